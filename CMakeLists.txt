@@ -1,0 +1,43 @@
+# tiltwin: a DDS-based digital twin that keeps wheel-legged harvesters from tipping over.
+cmake_minimum_required(VERSION 3.18)
+project(tiltwin VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(TILTWIN_WERROR "Treat warnings as errors (CI)" OFF)
+option(TILTWIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# POSIX.1-2008 for clock_gettime, sigaction, realpath in strict C11 mode.
+add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+add_compile_options(-Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes
+                    -Wshadow -Wformat=2 -Wundef -Wpointer-arith -Wvla)
+if(TILTWIN_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(TILTWIN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(CycloneDDS REQUIRED)
+find_package(SUNDIALS REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+include(GNUInstallDirs)
+enable_testing()
+
+# The data flows idl (contract) -> plant_ode (machine) -> twin (model) -> monitor (alerts).
+add_subdirectory(idl)
+add_subdirectory(twin)
+add_subdirectory(plant_ode)
+add_subdirectory(monitor)
+add_subdirectory(tests)
+add_subdirectory(bench)

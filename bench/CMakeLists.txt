@@ -1,0 +1,1 @@
+# bench/: speed benchmarks (not timed tests); scripts/bench.sh runs them all.

@@ -1,0 +1,137 @@
+/* tw_dds: DDS domain configuration and participant creation for tiltwin. */
+#include "tw_dds.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static const char default_xml[] =
+  "<CycloneDDS><Domain Id=\"any\">"
+  "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
+  "<AllowMulticast>false</AllowMulticast></General>"
+  "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
+  "<MaxAutoParticipantIndex>100</MaxAutoParticipantIndex>"
+  "<Peers><Peer Address=\"127.0.0.1\"/></Peers></Discovery>"
+  "</Domain></CycloneDDS>";
+
+const char *tw_dds_default_xml(void)
+{
+  return default_xml;
+}
+
+const char *tw_dds_usage(void)
+{
+  return "[--domain N] [--dds-config FILE.xml] [--dds-tag TAG]";
+}
+
+static int parse_domain(const char *s, uint32_t *out)
+{
+  char *end;
+  unsigned long v;
+  errno = 0;
+  v = strtoul(s, &end, 10);
+  if (errno != 0 || end == s || *end != '\0' || v > 230 || s[0] == '-')
+    return -1;
+  *out = (uint32_t)v;
+  return 0;
+}
+
+void tw_dds_opts_default(tw_dds_opts *opts)
+{
+  const char *d = getenv("TILTWIN_DOMAIN");
+  const char *t = getenv("TILTWIN_DDS_TAG");
+  opts->domain_id = 0;
+  opts->config = NULL;
+  opts->tag = (t != NULL && t[0] != '\0') ? t : NULL;
+  if (d != NULL && d[0] != '\0')
+    (void)parse_domain(d, &opts->domain_id);
+}
+
+int tw_dds_parse_arg(tw_dds_opts *opts, int argc, char **argv, int *i, char *err, size_t errlen)
+{
+  const char *opt = argv[*i];
+  const char *val;
+  if (strcmp(opt, "--domain") != 0 && strcmp(opt, "--dds-config") != 0 && strcmp(opt, "--dds-tag") != 0)
+    return 0;
+  if (*i + 1 >= argc) {
+    snprintf(err, errlen, "%s needs a value", opt);
+    return -1;
+  }
+  val = argv[++*i];
+  if (strcmp(opt, "--domain") == 0) {
+    if (parse_domain(val, &opts->domain_id) != 0) {
+      snprintf(err, errlen, "--domain: '%s' is not a domain id in 0..230", val);
+      return -1;
+    }
+  } else if (strcmp(opt, "--dds-config") == 0) {
+    if (access(val, R_OK) != 0) {
+      snprintf(err, errlen, "--dds-config: cannot read '%s': %s", val, strerror(errno));
+      return -1;
+    }
+    opts->config = val;
+  } else {
+    if (val[0] == '\0' || strpbrk(val, "<>&\"'") != NULL) {
+      snprintf(err, errlen, "--dds-tag: '%s' must be non-empty and free of XML characters", val);
+      return -1;
+    }
+    opts->tag = val;
+  }
+  return 1;
+}
+
+/* The configuration string for dds_create_domain: base config, then the
+ * tag fragment (Cyclone merges comma-separated fragments). malloc'd. */
+static char *config_string(const tw_dds_opts *opts)
+{
+  const char *env = getenv("CYCLONEDDS_URI");
+  char base[4096];
+  char *out;
+  size_t n;
+  if (opts->config != NULL) {
+    char *abs = realpath(opts->config, NULL);
+    if (abs == NULL)
+      return NULL;
+    snprintf(base, sizeof base, "file://%s", abs);
+    free(abs);
+  } else if (env != NULL && env[0] != '\0') {
+    snprintf(base, sizeof base, "%s", env);
+  } else {
+    snprintf(base, sizeof base, "%s", default_xml);
+  }
+  n = strlen(base) + (opts->tag ? strlen(opts->tag) : 0) + 128;
+  if ((out = malloc(n)) == NULL)
+    return NULL;
+  if (opts->tag != NULL)
+    snprintf(out, n, "%s,<CycloneDDS><Domain Id=\"any\"><Discovery><Tag>%s</Tag></Discovery></Domain></CycloneDDS>",
+             base, opts->tag);
+  else
+    snprintf(out, n, "%s", base);
+  return out;
+}
+
+dds_entity_t tw_dds_participant_create(const tw_dds_opts *opts, char *err, size_t errlen)
+{
+  dds_entity_t dom, pp;
+  char *cfg = config_string(opts);
+  if (cfg == NULL) {
+    snprintf(err, errlen, "cannot build the DDS configuration: %s", strerror(errno));
+    return DDS_RETCODE_ERROR;
+  }
+  dom = dds_create_domain(opts->domain_id, cfg);
+  free(cfg);
+  if (dom < 0 && dom != DDS_RETCODE_PRECONDITION_NOT_MET) { /* PRECONDITION: domain exists already */
+    snprintf(err, errlen, "cannot create DDS domain %u: %s (check the DDS configuration)", opts->domain_id,
+             dds_strretcode(dom));
+    return dom;
+  }
+  pp = dds_create_participant(opts->domain_id, NULL, NULL);
+  if (pp < 0) {
+    snprintf(err, errlen, "cannot create DDS participant in domain %u: %s", opts->domain_id,
+             dds_strretcode(pp));
+    if (dom > 0)
+      dds_delete(dom);
+  }
+  return pp;
+}

@@ -1,0 +1,94 @@
+/* tw_qos: topic names, descriptors and QoS of the tiltwin wire contract. */
+#include "tw_qos.h"
+
+#include <stddef.h>
+
+typedef struct topic_info {
+  const char *name;
+  const dds_topic_descriptor_t *desc;
+  dds_reliability_kind_t reliability;
+  dds_durability_kind_t durability;
+  dds_history_kind_t history;
+  int32_t depth;              /* for KEEP_LAST */
+  dds_duration_t deadline_ns; /* DDS_INFINITY: none */
+} topic_info;
+
+static const topic_info topics[TW_TOPIC_COUNT] = {
+  [TW_TOPIC_STATE] = {"tiltwin/ChassisState", &tiltwin_ChassisState_desc, DDS_RELIABILITY_BEST_EFFORT,
+                      DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 1, TW_QOS_STATE_DEADLINE_NS},
+  [TW_TOPIC_TRUTH] = {"tiltwin/PlantTruth", &tiltwin_PlantTruth_desc, DDS_RELIABILITY_BEST_EFFORT,
+                      DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 1, TW_QOS_STATE_DEADLINE_NS},
+  [TW_TOPIC_COMMAND] = {"tiltwin/ActuatorCommand", &tiltwin_ActuatorCommand_desc, DDS_RELIABILITY_RELIABLE,
+                        DDS_DURABILITY_TRANSIENT_LOCAL, DDS_HISTORY_KEEP_LAST, 1, DDS_INFINITY},
+  [TW_TOPIC_ESTIMATE] = {"tiltwin/TwinEstimate", &tiltwin_TwinEstimate_desc, DDS_RELIABILITY_RELIABLE,
+                         DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 4, TW_QOS_ESTIMATE_DEADLINE_NS},
+  [TW_TOPIC_ALERT] = {"tiltwin/Alert", &tiltwin_Alert_desc, DDS_RELIABILITY_RELIABLE,
+                      DDS_DURABILITY_TRANSIENT_LOCAL, DDS_HISTORY_KEEP_ALL, 0, DDS_INFINITY},
+};
+
+static const topic_info *info_of(tw_topic_id id)
+{
+  return (id >= 0 && id < TW_TOPIC_COUNT) ? &topics[id] : NULL;
+}
+
+const char *tw_topic_name(tw_topic_id id)
+{
+  const topic_info *ti = info_of(id);
+  return ti ? ti->name : "(invalid topic)";
+}
+
+const dds_topic_descriptor_t *tw_topic_descriptor(tw_topic_id id)
+{
+  const topic_info *ti = info_of(id);
+  return ti ? ti->desc : NULL;
+}
+
+dds_qos_t *tw_qos_create(tw_topic_id id, tw_role role, dds_duration_t deadline_ns)
+{
+  const topic_info *ti = info_of(id);
+  dds_qos_t *qos;
+  if (ti == NULL || (qos = dds_create_qos()) == NULL)
+    return NULL;
+  dds_qset_reliability(qos, ti->reliability, TW_QOS_MAX_BLOCKING_NS);
+  dds_qset_durability(qos, ti->durability);
+  dds_qset_history(qos, ti->history, ti->depth);
+  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, TW_QOS_LIVELINESS_LEASE_NS);
+  if (ti->deadline_ns != DDS_INFINITY)
+    dds_qset_deadline(qos, deadline_ns > 0 ? deadline_ns : ti->deadline_ns);
+  if (ti->durability == DDS_DURABILITY_TRANSIENT_LOCAL) {
+    /* What a late joiner gets is bounded by the durability service history,
+     * not by the history QoS: keep everything the history keeps. */
+    dds_qset_durability_service(qos, 0, ti->history, ti->history == DDS_HISTORY_KEEP_ALL ? 1 : ti->depth,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  }
+  if (ti->history == DDS_HISTORY_KEEP_ALL)
+    dds_qset_resource_limits(qos, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  /* Destination order stays BY_RECEPTION: the plant stamps samples with
+   * simulated time, which restarts at 0 when a plant restarts. */
+  (void)role;
+  return qos;
+}
+
+dds_entity_t tw_endpoint_create(dds_entity_t participant, tw_topic_id id, tw_role role,
+                                dds_duration_t deadline_ns, const dds_listener_t *listener)
+{
+  const topic_info *ti = info_of(id);
+  dds_qos_t *qos;
+  dds_entity_t topic, ep;
+  if (ti == NULL)
+    return DDS_RETCODE_BAD_PARAMETER;
+  if ((qos = tw_qos_create(id, role, deadline_ns)) == NULL)
+    return DDS_RETCODE_OUT_OF_RESOURCES;
+  topic = dds_create_topic(participant, ti->desc, ti->name, qos, NULL);
+  if (topic < 0) {
+    ep = topic;
+    goto free_qos;
+  }
+  if (role == TW_ROLE_WRITER)
+    ep = dds_create_writer(participant, topic, qos, listener);
+  else
+    ep = dds_create_reader(participant, topic, qos, listener);
+free_qos:
+  dds_delete_qos(qos);
+  return ep;
+}

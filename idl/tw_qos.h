@@ -1,0 +1,44 @@
+/* tw_qos: the QoS of every tiltwin topic, in one place, so no two processes
+ * can ever disagree on it. Every reader and writer in the project is made here. */
+#ifndef TW_QOS_H
+#define TW_QOS_H
+
+#include <dds/dds.h>
+
+#include "tiltwin.h"
+
+typedef enum tw_topic_id {
+  TW_TOPIC_STATE,    /* tiltwin_ChassisState: sensor state, latest value, deadline */
+  TW_TOPIC_TRUTH,    /* tiltwin_PlantTruth: simulator truth, latest value, deadline */
+  TW_TOPIC_COMMAND,  /* tiltwin_ActuatorCommand: reliable, latest command kept for late joiners */
+  TW_TOPIC_ESTIMATE, /* tiltwin_TwinEstimate: reliable, latest value, deadline */
+  TW_TOPIC_ALERT,    /* tiltwin_Alert: reliable, transient-local, keep-all for late joiners */
+  TW_TOPIC_COUNT
+} tw_topic_id;
+
+typedef enum tw_role { TW_ROLE_READER, TW_ROLE_WRITER } tw_role;
+
+/* Periods of the contract, in nanoseconds. Changing one changes it for all. */
+#define TW_QOS_STATE_DEADLINE_NS    DDS_MSECS(100) /* 10 periods at the 100 Hz default */
+#define TW_QOS_ESTIMATE_DEADLINE_NS DDS_MSECS(200) /* estimates may lag the state by a period */
+#define TW_QOS_LIVELINESS_LEASE_NS  DDS_MSECS(1000) /* a dead process is noticed within 1 s */
+#define TW_QOS_MAX_BLOCKING_NS      DDS_MSECS(500) /* reliable writers block at most this long */
+
+/* Topic name on the wire ("tiltwin/ChassisState", ...); never NULL for a valid id. */
+const char *tw_topic_name(tw_topic_id id);
+
+/* The generated type descriptor of the topic. */
+const dds_topic_descriptor_t *tw_topic_descriptor(tw_topic_id id);
+
+/* A new QoS for topic `id` in role `role`; the caller owns it (dds_delete_qos).
+ * The deadline is `deadline_ns` when > 0 and the topic has one, else the
+ * contract's default. NULL when out of memory. */
+dds_qos_t *tw_qos_create(tw_topic_id id, tw_role role, dds_duration_t deadline_ns);
+
+/* Creates the topic `id` on `participant` and a reader or writer on it with
+ * the contract's QoS (deadline override as for tw_qos_create) and `listener`
+ * (may be NULL). Returns the reader/writer, or a negative DDS return code. */
+dds_entity_t tw_endpoint_create(dds_entity_t participant, tw_topic_id id, tw_role role,
+                                dds_duration_t deadline_ns, const dds_listener_t *listener);
+
+#endif

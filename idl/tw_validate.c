@@ -1,0 +1,152 @@
+/* tw_validate: plausibility checks for ChassisState samples. */
+#include "tw_validate.h"
+
+#include <math.h>
+#include <stdio.h>
+
+static const char *const names[TW_VAL_COUNT] = {
+  [TW_VAL_OK] = "ok",
+  [TW_VAL_NONFINITE] = "nonfinite",
+  [TW_VAL_QUATERNION] = "quaternion-norm",
+  [TW_VAL_GYRO_RANGE] = "gyro-range",
+  [TW_VAL_ACCEL_RANGE] = "accel-range",
+  [TW_VAL_VEL_RANGE] = "velocity-range",
+  [TW_VAL_ARTIC_RANGE] = "articulation-range",
+  [TW_VAL_LEG_RANGE] = "leg-range",
+  [TW_VAL_LENGTH_RANGE] = "leg-length-range",
+  [TW_VAL_WHEEL_RANGE] = "wheel-speed-range",
+  [TW_VAL_FORCE_RANGE] = "force-range",
+  [TW_VAL_TIME_NEGATIVE] = "time-negative",
+  [TW_VAL_TIME_BACKWARDS] = "time-backwards",
+  [TW_VAL_TIME_REPEATED] = "time-repeated",
+};
+
+const char *tw_val_name(tw_val_result r)
+{
+  return (r >= 0 && r < TW_VAL_COUNT) ? names[r] : "unknown";
+}
+
+tw_val_limits tw_val_limits_default(void)
+{
+  tw_val_limits l = {
+    .quat_norm_tol = 1e-3,
+    .max_gyro = 34.9,        /* 2000 deg/s, a common MEMS IMU full scale */
+    .max_accel = 156.9,      /* 16 g full scale */
+    .max_speed = 15.0,       /* harvesters drive below 25 km/h; margin for slides */
+    .max_artic = 0.9,        /* +-44 deg articulation stops, plus margin */
+    .max_artic_rate = 2.0,   /* rad/s */
+    .max_leg = 1.2,          /* rad, beyond the swing stops */
+    .max_leg_rate = 3.0,     /* rad/s */
+    .max_leg_length = 5.0,   /* m */
+    .max_wheel = 60.0,       /* rad/s: 40 m/s at a 0.66 m tyre radius */
+    .max_force = 5.0e6,      /* N: 25 MPa on a 0.5 m bore, far above any cylinder here */
+  };
+  return l;
+}
+
+typedef struct field_ref {
+  const char *name;
+  const double *v;
+  size_t n;
+} field_ref;
+
+static tw_val_result fail(tw_val_result r, char *d, size_t dn, const char *field, size_t k, double v,
+                          double lim)
+{
+  if (d != NULL)
+    snprintf(d, dn, "%s: %s[%zu] = %g (limit %g)", tw_val_name(r), field, k, v, lim);
+  return r;
+}
+
+static tw_val_result check_finite(const tiltwin_ChassisState *s, char *d, size_t dn)
+{
+  const field_ref f[] = {
+    {"att_q", s->att_q, 4},           {"gyro", s->gyro, 3},
+    {"vel", s->vel, 3},               {"accel", s->accel, 3},
+    {"artic_angle", &s->artic_angle, 1}, {"artic_rate", &s->artic_rate, 1},
+    {"leg_angle", s->leg_angle, 4},   {"leg_rate", s->leg_rate, 4},
+    {"leg_length", s->leg_length, 4}, {"wheel_speed", s->wheel_speed, 4},
+    {"leg_cyl_force", s->leg_cyl_force, 4}, {"steer_torque", &s->steer_torque, 1},
+  };
+  for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
+    for (size_t k = 0; k < f[i].n; k++)
+      if (!isfinite(f[i].v[k]))
+        return fail(TW_VAL_NONFINITE, d, dn, f[i].name, k, f[i].v[k], 0.0);
+  return TW_VAL_OK;
+}
+
+/* First k with |v[k]| > lim (or v[k] <= 0 when positive is set), or n. */
+static size_t first_out(const double *v, size_t n, double lim, int positive)
+{
+  for (size_t k = 0; k < n; k++)
+    if (fabs(v[k]) > lim || (positive && v[k] <= 0.0))
+      return k;
+  return n;
+}
+
+typedef struct range_check {
+  tw_val_result r;
+  const char *name;
+  const double *v;
+  size_t n;
+  double lim;
+  int positive;
+} range_check;
+
+static tw_val_result check_ranges(const tiltwin_ChassisState *s, const tw_val_limits *l, char *d, size_t dn)
+{
+  const range_check c[] = {
+    {TW_VAL_GYRO_RANGE, "gyro", s->gyro, 3, l->max_gyro, 0},
+    {TW_VAL_ACCEL_RANGE, "accel", s->accel, 3, l->max_accel, 0},
+    {TW_VAL_VEL_RANGE, "vel", s->vel, 3, l->max_speed, 0},
+    {TW_VAL_ARTIC_RANGE, "artic_angle", &s->artic_angle, 1, l->max_artic, 0},
+    {TW_VAL_ARTIC_RANGE, "artic_rate", &s->artic_rate, 1, l->max_artic_rate, 0},
+    {TW_VAL_LEG_RANGE, "leg_angle", s->leg_angle, 4, l->max_leg, 0},
+    {TW_VAL_LEG_RANGE, "leg_rate", s->leg_rate, 4, l->max_leg_rate, 0},
+    {TW_VAL_LENGTH_RANGE, "leg_length", s->leg_length, 4, l->max_leg_length, 1},
+    {TW_VAL_WHEEL_RANGE, "wheel_speed", s->wheel_speed, 4, l->max_wheel, 0},
+    {TW_VAL_FORCE_RANGE, "leg_cyl_force", s->leg_cyl_force, 4, l->max_force, 0},
+    {TW_VAL_FORCE_RANGE, "steer_torque", &s->steer_torque, 1, l->max_force, 0},
+  };
+  for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+    size_t k = first_out(c[i].v, c[i].n, c[i].lim, c[i].positive);
+    if (k < c[i].n)
+      return fail(c[i].r, d, dn, c[i].name, k, c[i].v[k], c[i].lim);
+  }
+  return TW_VAL_OK;
+}
+
+static tw_val_result check_time(const tiltwin_ChassisState *s, int64_t prev_t_ns, char *d, size_t dn)
+{
+  tw_val_result r = TW_VAL_OK;
+  if (s->t_ns < 0)
+    r = TW_VAL_TIME_NEGATIVE;
+  else if (prev_t_ns != INT64_MIN && s->t_ns < prev_t_ns)
+    r = TW_VAL_TIME_BACKWARDS;
+  else if (prev_t_ns != INT64_MIN && s->t_ns == prev_t_ns)
+    r = TW_VAL_TIME_REPEATED;
+  if (r != TW_VAL_OK && d != NULL)
+    snprintf(d, dn, "%s: t_ns = %lld after %lld", tw_val_name(r), (long long)s->t_ns,
+             (long long)(prev_t_ns == INT64_MIN ? 0 : prev_t_ns));
+  return r;
+}
+
+tw_val_result tw_validate_state(const tiltwin_ChassisState *s, const tw_val_limits *lim, int64_t prev_t_ns,
+                                char *detail, size_t detail_len)
+{
+  tw_val_result r;
+  double qn;
+  if ((r = check_finite(s, detail, detail_len)) != TW_VAL_OK)
+    return r;
+  qn = sqrt(s->att_q[0] * s->att_q[0] + s->att_q[1] * s->att_q[1] + s->att_q[2] * s->att_q[2] +
+            s->att_q[3] * s->att_q[3]);
+  if (fabs(qn - 1.0) > lim->quat_norm_tol)
+    return fail(TW_VAL_QUATERNION, detail, detail_len, "|att_q|", 0, qn, 1.0 + lim->quat_norm_tol);
+  if ((r = check_ranges(s, lim, detail, detail_len)) != TW_VAL_OK)
+    return r;
+  if ((r = check_time(s, prev_t_ns, detail, detail_len)) != TW_VAL_OK)
+    return r;
+  if (detail != NULL && detail_len > 0)
+    detail[0] = '\0';
+  return TW_VAL_OK;
+}

@@ -1,0 +1,1 @@
+# monitor/: tiltwin-monitor, alerts from predictions against what the plant did.

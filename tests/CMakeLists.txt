@@ -1,0 +1,22 @@
+# Unit, property and multi-process tests. Every test that touches DDS gets
+# its own domain id from tiltwin_next_domain(), so ctest -j never cross-talks.
+set(TILTWIN_DOMAIN_COUNTER 10 CACHE INTERNAL "")
+function(tiltwin_next_domain out)
+  math(EXPR next "${TILTWIN_DOMAIN_COUNTER} + 1")
+  set(TILTWIN_DOMAIN_COUNTER ${next} CACHE INTERNAL "")
+  set(${out} ${TILTWIN_DOMAIN_COUNTER} PARENT_SCOPE)
+endfunction()
+
+# A cmocka unit test from one source file, linked with the given libraries.
+function(tiltwin_unit_test name src)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE ${ARGN} PkgConfig::CMOCKA)
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+# One folder per area; each owns its CMakeLists.txt.
+foreach(area wire kin model plant dds monitor system)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+tiltwin_unit_test(test_validate test_validate.c tiltwin_wire)
