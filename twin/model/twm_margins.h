@@ -1,0 +1,62 @@
+/* twm_margins: tip-over stability margins per support-polygon edge and
+ * overall (minimum): static margin, energy stability margin (J) and its
+ * normalised form (m), force-angle measure with inertial loads, dynamic
+ * energy margin, SSF, LTR. Definitions: docs/model.md. Frame G, z up, SI. */
+#ifndef TWM_MARGINS_H
+#define TWM_MARGINS_H
+
+#include "twm_support.h"
+
+/* What the margins need besides the polygon. Start from
+ * twm_margin_input_default() and fill in what you know. */
+typedef struct twm_margin_input {
+  double mass;          /* kg, > 0 */
+  double gravity;       /* m/s^2, magnitude of g = (0, 0, -gravity) in G */
+  double accel[3];      /* m/s^2, CoM acceleration in G (inertial load) */
+  double force[3];      /* N, external force on the body besides gravity and the support */
+  double moment[3];     /* N m, net moment about the CoM the support must carry
+                           (external moments minus dH/dt) */
+  double inertia[3][3]; /* kg m^2, about the CoM, G axes (zeros: point mass) */
+  double vel[3];        /* m/s, CoM velocity in G (dynamic energy margin) */
+  double omega[3];      /* rad/s, body angular velocity in G (dynamic energy margin) */
+  int has_wheel_loads;  /* 1 when wheel_load holds measured loads */
+  double wheel_load[TWM_NWHEELS]; /* N, normal load per wheel, order FL, FR, RL, RR (LTR) */
+} twm_margin_input;
+
+/* All margins of one edge. Positive means stable for every signed one. */
+typedef struct twm_edge_margin {
+  double static_margin;  /* m, signed horizontal distance CoM projection -> edge line (McGhee-Frank) */
+  double tip_angle;      /* rad, rotation about the edge that puts the CoM in its vertical plane */
+  double nesm;           /* m, CoM rise to that plane (normalised ESM), negative past it */
+  double esm;            /* J, m g nesm (Messuri-Klein) */
+  double force_angle;    /* rad, theta_i of Papadopoulos-Rey, positive: force line inside */
+  double force_angle_measure; /* N m rad, beta_i = theta_i |d_i| |f_i*| */
+  double axis_inertia;   /* kg m^2, I_a = u^T I_c u + m |u x (x_c - p_i)|^2 */
+  double axis_momentum;  /* kg m^2/s, angular momentum about the edge, positive tipping outward */
+  double dyn_energy;     /* J, esm - L^2 / (2 I_a) when L > 0 (tipping outward), else esm */
+  double ssf;            /* 1, static stability factor of this edge: horizontal / vertical CoM offset */
+} twm_edge_margin;
+
+typedef struct twm_margins {
+  int n;                              /* edges */
+  twm_edge_margin edge[TWM_SUPPORT_MAX];
+  int critical_edge;                  /* least force-angle measure */
+  double static_margin;               /* m, minimum over edges */
+  double nesm;                        /* m, minimum */
+  double esm;                         /* J, minimum */
+  double force_angle;                 /* rad, minimum */
+  double force_angle_measure;         /* N m rad, minimum */
+  double dyn_energy;                  /* J, minimum */
+  double ssf;                         /* 1, minimum */
+  double ltr;                         /* 1, (F_R - F_L) / (F_R + F_L); NaN without wheel loads */
+} twm_margins;
+
+/* Defaults: mass 0 (must be set), gravity 9.81, everything else zero. */
+twm_margin_input twm_margin_input_default(void);
+
+/* Margins of every edge of s (whose CoM is taken from s->com) for the loads
+ * in in. Returns 0, TWM_EINVAL (NULL, non-finite input) or TWM_EPHYS
+ * (mass <= 0, gravity <= 0, or a net support force that is zero). */
+int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_margins *out);
+
+#endif

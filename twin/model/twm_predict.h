@@ -1,0 +1,55 @@
+/* twm_predict: tilt prediction over a horizon from the current state, for a
+ * rigid body about a support edge or for the articulated chassis with
+ * prescribed leg and steering accelerations. Uses twm_tilt. */
+#ifndef TWM_PREDICT_H
+#define TWM_PREDICT_H
+
+#include "twm_support.h"
+#include "twm_tilt.h"
+
+/* What a prediction reports. */
+typedef struct twm_prediction {
+  twm_tilt_result run;   /* trajectory (fixed spacing, <= 64 samples) and events */
+  double peak_tilt;      /* rad, max phi over the horizon (>= phi0) */
+  double time_to_peak;   /* s */
+  int tips_over;         /* 1 when the CoM crosses the axis within the horizon */
+  double time_to_tip;    /* s, NaN when it does not tip */
+} twm_prediction;
+
+/* A rigid body tilting about edge `edge` of the support s (s->com is its
+ * CoM): mass (kg), inertia about the CoM (kg m^2, G axes), CoM acceleration
+ * accel (m/s^2, G, may be NULL) added as an inertial load, gravity (m/s^2).
+ * Starts at phi0 (rad) with phi_dot0 (rad/s, positive tipping outward) and
+ * predicts over horizon (s) with nout samples, using cfg_in for method and
+ * tolerances (NULL: defaults). Returns 0 or a TWM_* code. */
+int twm_predict_rigid(twm_tilt_solver *sol, const twm_support *s, int edge, double mass,
+                      const double inertia[3][3], const double accel[3], double gravity,
+                      double phi0, double phi_dot0, double horizon, int nout,
+                      const twm_tilt_config *cfg_in, twm_prediction *out);
+
+/* The chassis tilting about the line through the contacts of wheels
+ * wheel_a and wheel_b (TWM_FL..), with wheel_c on the far side defining the
+ * untilted stance (the three wheel centres keep their plane parallel to the
+ * ground). The joints j0 hold the current angles, rates and the prescribed
+ * accelerations (gamma_ddot, theta_ddot), kept until a rate limit
+ * (leg_rate_max, steer_rate_max) or a stop of the chassis is reached.
+ * ground_normal: upward unit normal of the (plane) ground in G (NULL: z). */
+typedef struct twm_chassis_tilt {
+  const twm_chassis *chassis;
+  twm_joints j0;
+  int wheel_a, wheel_b, wheel_c;
+  double ground_normal[3]; /* 1, in G */
+  double accel[3];         /* m/s^2, CoM acceleration of the untilted chassis in G (inertial load) */
+} twm_chassis_tilt;
+
+/* Prediction for the chassis (see twm_chassis_tilt). Returns 0 or a TWM_*
+ * code (TWM_EGEOM when the three wheels are collinear). */
+int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double phi0,
+                        double phi_dot0, double horizon, int nout, const twm_tilt_config *cfg_in,
+                        twm_prediction *out);
+
+/* Joint state at time t (s) of the prescribed motion from j0: constant
+ * accelerations, clamped by the chassis rate limits and stops. */
+void twm_predict_joints_at(const twm_chassis *c, const twm_joints *j0, double t, twm_joints *out);
+
+#endif
