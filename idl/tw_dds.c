@@ -23,7 +23,7 @@ const char *tw_dds_default_xml(void)
 
 const char *tw_dds_usage(void)
 {
-  return "[--domain N] [--dds-config FILE.xml] [--dds-tag TAG]";
+  return "[--domain N] [--dds-config FILE.xml] [--dds-tag TAG] [--dds-trace FILE]";
 }
 
 static int parse_domain(const char *s, uint32_t *out)
@@ -42,9 +42,11 @@ void tw_dds_opts_default(tw_dds_opts *opts)
 {
   const char *d = getenv("TILTWIN_DOMAIN");
   const char *t = getenv("TILTWIN_DDS_TAG");
+  const char *tr = getenv("TILTWIN_DDS_TRACE");
   opts->domain_id = 0;
   opts->config = NULL;
   opts->tag = (t != NULL && t[0] != '\0') ? t : NULL;
+  opts->trace = (tr != NULL && tr[0] != '\0') ? tr : NULL;
   if (d != NULL && d[0] != '\0')
     (void)parse_domain(d, &opts->domain_id);
 }
@@ -53,7 +55,8 @@ int tw_dds_parse_arg(tw_dds_opts *opts, int argc, char **argv, int *i, char *err
 {
   const char *opt = argv[*i];
   const char *val;
-  if (strcmp(opt, "--domain") != 0 && strcmp(opt, "--dds-config") != 0 && strcmp(opt, "--dds-tag") != 0)
+  if (strcmp(opt, "--domain") != 0 && strcmp(opt, "--dds-config") != 0 && strcmp(opt, "--dds-tag") != 0 &&
+      strcmp(opt, "--dds-trace") != 0)
     return 0;
   if (*i + 1 >= argc) {
     snprintf(err, errlen, "%s needs a value", opt);
@@ -71,6 +74,12 @@ int tw_dds_parse_arg(tw_dds_opts *opts, int argc, char **argv, int *i, char *err
       return -1;
     }
     opts->config = val;
+  } else if (strcmp(opt, "--dds-trace") == 0) {
+    if (val[0] == '\0' || strpbrk(val, "<>&\"'") != NULL) {
+      snprintf(err, errlen, "--dds-trace: '%s' must be a non-empty file name free of XML characters", val);
+      return -1;
+    }
+    opts->trace = val;
   } else {
     if (val[0] == '\0' || strpbrk(val, "<>&\"'") != NULL) {
       snprintf(err, errlen, "--dds-tag: '%s' must be non-empty and free of XML characters", val);
@@ -81,33 +90,49 @@ int tw_dds_parse_arg(tw_dds_opts *opts, int argc, char **argv, int *i, char *err
   return 1;
 }
 
-/* The configuration string for dds_create_domain: base config, then the
- * tag fragment (Cyclone merges comma-separated fragments). malloc'd. */
-static char *config_string(const tw_dds_opts *opts)
+/* The base configuration: --dds-config file, else CYCLONEDDS_URI (which
+ * replaces the default entirely), else the built-in loopback XML. */
+static int base_config(const tw_dds_opts *opts, char *base, size_t len)
 {
   const char *env = getenv("CYCLONEDDS_URI");
-  char base[4096];
-  char *out;
-  size_t n;
   if (opts->config != NULL) {
     char *abs = realpath(opts->config, NULL);
     if (abs == NULL)
-      return NULL;
-    snprintf(base, sizeof base, "file://%s", abs);
+      return -1;
+    snprintf(base, len, "file://%s", abs);
     free(abs);
   } else if (env != NULL && env[0] != '\0') {
-    snprintf(base, sizeof base, "%s", env);
+    snprintf(base, len, "%s", env);
   } else {
-    snprintf(base, sizeof base, "%s", default_xml);
+    snprintf(base, len, "%s", default_xml);
   }
-  n = strlen(base) + (opts->tag ? strlen(opts->tag) : 0) + 128;
+  return 0;
+}
+
+/* The configuration string for dds_create_domain: base config, then the tag
+ * and trace fragments (Cyclone merges comma-separated fragments, later ones
+ * adding to earlier ones). malloc'd; NULL with errno set on failure. */
+static char *config_string(const tw_dds_opts *opts)
+{
+  static const char open_dom[] = ",<CycloneDDS><Domain Id=\"any\">";
+  static const char close_dom[] = "</Domain></CycloneDDS>";
+  char base[4096];
+  char *out;
+  size_t n, used;
+  if (base_config(opts, base, sizeof base) != 0)
+    return NULL;
+  n = strlen(base) + (opts->tag ? strlen(opts->tag) : 0) + (opts->trace ? strlen(opts->trace) : 0) + 512;
   if ((out = malloc(n)) == NULL)
     return NULL;
+  used = (size_t)snprintf(out, n, "%s", base);
   if (opts->tag != NULL)
-    snprintf(out, n, "%s,<CycloneDDS><Domain Id=\"any\"><Discovery><Tag>%s</Tag></Discovery></Domain></CycloneDDS>",
-             base, opts->tag);
-  else
-    snprintf(out, n, "%s", base);
+    used += (size_t)snprintf(out + used, n - used, "%s<Discovery><Tag>%s</Tag></Discovery>%s", open_dom,
+                             opts->tag, close_dom);
+  if (opts->trace != NULL)
+    (void)snprintf(out + used, n - used,
+                   "%s<Tracing><Category>config,info,discovery</Category>"
+                   "<OutputFile>%s</OutputFile></Tracing>%s",
+                   open_dom, opts->trace, close_dom);
   return out;
 }
 

@@ -13,13 +13,16 @@ typedef struct tw_dds_opts {
   uint32_t domain_id; /* DDS domain id, 0..230 */
   const char *config; /* Cyclone XML file path, or NULL: CYCLONEDDS_URI, else the loopback default */
   const char *tag;    /* Discovery/Tag: participants only match others with the same tag; NULL: none */
+  const char *trace;  /* Cyclone trace file (categories config, info, discovery); NULL: no trace.
+                       * Adds only a Tracing fragment: it never changes the network settings. */
 } tw_dds_opts;
 
-/* Defaults: domain from TILTWIN_DOMAIN (else 0), config NULL, tag from TILTWIN_DDS_TAG (else NULL). */
+/* Defaults: domain from TILTWIN_DOMAIN (else 0), config NULL, tag from
+ * TILTWIN_DDS_TAG (else NULL), trace from TILTWIN_DDS_TRACE (else NULL). */
 void tw_dds_opts_default(tw_dds_opts *opts);
 
 /* Consumes one DDS option at argv[*i] (--domain N, --dds-config FILE,
- * --dds-tag TAG), advancing *i past its value. Returns 1 when consumed, 0 when
+ * --dds-tag TAG, --dds-trace FILE), advancing *i past its value. Returns 1 when consumed, 0 when
  * argv[*i] is not a DDS option, -1 on a bad value (message in err). */
 int tw_dds_parse_arg(tw_dds_opts *opts, int argc, char **argv, int *i, char *err, size_t errlen);
 

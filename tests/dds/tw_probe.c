@@ -1,0 +1,707 @@
+/* tw_probe: a test helper that publishes or checks every field of every tiltwin
+ * topic with deterministic values derived from a seed, so multi-process DDS
+ * tests can prove samples arrive intact, late joiners get every alert and
+ * deadline and liveliness are reported in time.
+ *
+ *   tw_probe pub TOPIC [--seed S] [--count N] [--period-ms P] [--wait-match MS]
+ *                      [--hold-ms H] [--ready-file F] [DDS options]
+ *   tw_probe sub TOPIC [--seed S] [--count N] [--exact] [--timeout-ms T]
+ *                      [--expect deadline|liveliness] [--kill-pid PID]
+ *                      [--min-frac A] [--max-frac B] [DDS options]
+ *
+ * TOPIC is state, truth, command, estimate or alert. Sample k (k = 1, 2, ...)
+ * carries k in its seq (alert_id for alerts); every other field is a hash of
+ * (seed, k, field, element), so the reader regenerates the expected sample and
+ * compares every byte that went over the wire. Exit status: 0 pass, 1 check
+ * failed, 2 bad arguments or DDS failure. */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "tw_dds.h"
+#include "tw_qos.h"
+
+/* ------------------------------------------------------------ field tables */
+
+typedef enum fkind { F_KEY, F_INDEX, F_U8, F_BOOL, F_U32, F_U64, F_I64, F_F32, F_F64, F_ENUM, F_STR, F_TRAJ } fkind;
+
+typedef struct field {
+  const char *name;
+  size_t offset;
+  size_t size; /* bytes of the whole member (array) */
+  fkind kind;
+  uint32_t mod; /* F_ENUM: number of enumerators */
+} field;
+
+#define FLD(T, m, k) {#m, offsetof(T, m), sizeof(((T *)0)->m), k, 0}
+#define ENM(T, m, n) {#m, offsetof(T, m), sizeof(((T *)0)->m), F_ENUM, n}
+#define END {NULL, 0, 0, F_U8, 0}
+
+_Static_assert(sizeof(tiltwin_ActuatorMode) == sizeof(int32_t), "enums travel as 32-bit");
+_Static_assert(sizeof(tiltwin_AlertKind) == sizeof(int32_t), "enums travel as 32-bit");
+
+#define S_ tiltwin_ChassisState
+static const field state_fields[] = {
+  FLD(S_, vehicle_id, F_KEY), FLD(S_, seq, F_INDEX), FLD(S_, t_ns, F_I64), FLD(S_, att_q, F_F64),
+  FLD(S_, gyro, F_F64), FLD(S_, vel, F_F64), FLD(S_, accel, F_F64), FLD(S_, artic_angle, F_F64),
+  FLD(S_, artic_rate, F_F64), FLD(S_, leg_angle, F_F64), FLD(S_, leg_rate, F_F64),
+  FLD(S_, leg_length, F_F64), FLD(S_, wheel_speed, F_F64), FLD(S_, leg_cyl_force, F_F64),
+  FLD(S_, steer_torque, F_F64), FLD(S_, status, F_U32), END};
+#undef S_
+
+#define P_ tiltwin_PlantTruth
+static const field truth_fields[] = {
+  FLD(P_, vehicle_id, F_KEY), FLD(P_, seq, F_INDEX), FLD(P_, t_ns, F_I64), FLD(P_, contact, F_F64),
+  FLD(P_, normal_force, F_F64), FLD(P_, in_contact, F_BOOL), FLD(P_, polygon_n, F_U8),
+  FLD(P_, polygon, F_U8), FLD(P_, axis_point, F_F64), FLD(P_, axis_dir, F_F64), FLD(P_, com, F_F64),
+  FLD(P_, tilt_angle, F_F64), FLD(P_, tilt_rate, F_F64), FLD(P_, static_margin, F_F64),
+  FLD(P_, active_faults, F_U32), END};
+#undef P_
+
+#define C_ tiltwin_ActuatorCommand
+static const field command_fields[] = {
+  FLD(C_, vehicle_id, F_KEY), FLD(C_, seq, F_INDEX), FLD(C_, t_ns, F_I64), ENM(C_, leg_mode, 4),
+  FLD(C_, leg_target, F_F64), ENM(C_, steer_mode, 4), FLD(C_, steer_target, F_F64),
+  FLD(C_, drive_torque, F_F64), END};
+#undef C_
+
+#define E_ tiltwin_TwinEstimate
+static const field estimate_fields[] = {
+  FLD(E_, vehicle_id, F_KEY), FLD(E_, seq, F_INDEX), FLD(E_, state_seq, F_U64), FLD(E_, t_ns, F_I64),
+  FLD(E_, contact, F_F64), FLD(E_, in_contact, F_BOOL), FLD(E_, polygon_n, F_U8), FLD(E_, polygon, F_U8),
+  FLD(E_, critical_edge, F_U8), FLD(E_, axis_point, F_F64), FLD(E_, axis_dir, F_F64), FLD(E_, com, F_F64),
+  FLD(E_, static_margin, F_F64), FLD(E_, esm, F_F64), FLD(E_, nesm, F_F64), FLD(E_, fa_angle, F_F64),
+  FLD(E_, fa_measure, F_F64), FLD(E_, dyn_energy_margin, F_F64), FLD(E_, ssf, F_F64), FLD(E_, ltr, F_F64),
+  FLD(E_, tilt_angle, F_F64), FLD(E_, tilt_rate, F_F64), FLD(E_, horizon, F_F64), FLD(E_, peak_tilt, F_F64),
+  FLD(E_, time_to_peak, F_F64), FLD(E_, tips_over, F_BOOL), FLD(E_, time_to_tip, F_F64),
+  FLD(E_, trajectory, F_TRAJ), FLD(E_, compute_ns, F_I64), END};
+#undef E_
+
+#define A_ tiltwin_Alert
+static const field alert_fields[] = {
+  FLD(A_, vehicle_id, F_KEY), FLD(A_, alert_id, F_INDEX), FLD(A_, monitor_id, F_U32), ENM(A_, kind, 5),
+  ENM(A_, severity, 3), ENM(A_, state, 2), FLD(A_, raise_t_ns, F_I64), FLD(A_, clear_t_ns, F_I64),
+  FLD(A_, value, F_F64), FLD(A_, threshold, F_F64), FLD(A_, reason, F_STR), END};
+#undef A_
+
+typedef struct topic_desc {
+  const char *arg;
+  tw_topic_id id;
+  const field *fields;
+} topic_desc;
+
+static const topic_desc topic_descs[] = {
+  {"state", TW_TOPIC_STATE, state_fields},          {"truth", TW_TOPIC_TRUTH, truth_fields},
+  {"command", TW_TOPIC_COMMAND, command_fields},    {"estimate", TW_TOPIC_ESTIMATE, estimate_fields},
+  {"alert", TW_TOPIC_ALERT, alert_fields},
+};
+
+/* ------------------------------------------------------------ values */
+
+static uint64_t mix(uint64_t x)
+{
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+static uint64_t value_hash(uint64_t seed, uint64_t k, size_t fi, size_t elem)
+{
+  return mix(mix(mix(seed) ^ k) ^ ((uint64_t)fi << 32 | (uint64_t)elem));
+}
+
+/* Exactly representable, sign-mixed, full-mantissa doubles; never NaN or inf. */
+static double hash_double(uint64_t h)
+{
+  return ldexp((double)(int64_t)(h >> 11) - 4503599627370496.0, -30);
+}
+
+static float hash_float(uint64_t h)
+{
+  return (float)(h >> 40) / 1024.0f - 8192.0f;
+}
+
+static size_t kind_size(fkind kind)
+{
+  switch (kind) {
+  case F_U8: case F_BOOL: case F_STR: return 1;
+  case F_U32: case F_KEY: case F_ENUM: return 4;
+  case F_F32: return 4;
+  default: return 8;
+  }
+}
+
+static uint32_t vehicle_of(uint64_t seed)
+{
+  return (uint32_t)(mix(seed) % 100000u) + 1u;
+}
+
+/* Fills the string: 1..size-1 printable characters, XML and quote characters included. */
+static void fill_string(char *s, size_t size, uint64_t seed, uint64_t k, size_t fi)
+{
+  size_t len = 1 + (size_t)(value_hash(seed, k, fi, 0) % (size - 1));
+  for (size_t i = 0; i < len; i++)
+    s[i] = (char)(' ' + value_hash(seed, k, fi, i + 1) % 95);
+  s[len] = '\0';
+}
+
+/* Fills the trajectory with k mod (MAX_PRED + 1) points; the buffer is dds_alloc'd and released with the sample. */
+static int fill_traj(dds_sequence_tiltwin_TiltPoint *seq, uint64_t seed, uint64_t k, size_t fi)
+{
+  uint32_t n = (uint32_t)(k % (tiltwin_MAX_PRED + 1));
+  seq->_maximum = seq->_length = n;
+  seq->_release = true;
+  seq->_buffer = NULL;
+  if (n == 0)
+    return 0;
+  if ((seq->_buffer = dds_sequence_tiltwin_TiltPoint_allocbuf(n)) == NULL)
+    return -1;
+  for (uint32_t i = 0; i < n; i++) {
+    seq->_buffer[i].t = hash_float(value_hash(seed, k, fi, 3 * i));
+    seq->_buffer[i].angle = hash_float(value_hash(seed, k, fi, 3 * i + 1));
+    seq->_buffer[i].rate = hash_float(value_hash(seed, k, fi, 3 * i + 2));
+  }
+  return 0;
+}
+
+static void fill_scalar(unsigned char *p, const field *f, uint64_t h, uint64_t seed, uint64_t k)
+{
+  uint8_t u8 = (uint8_t)h;
+  bool b = (h & 1u) != 0;
+  uint32_t u32 = f->kind == F_KEY ? vehicle_of(seed) : f->kind == F_ENUM ? (uint32_t)(h % f->mod) : (uint32_t)h;
+  uint64_t u64 = f->kind == F_INDEX ? k : h;
+  double d = hash_double(h);
+  float fl = hash_float(h);
+  switch (f->kind) {
+  case F_U8: memcpy(p, &u8, 1); break;
+  case F_BOOL: memcpy(p, &b, sizeof b); break;
+  case F_KEY: case F_U32: case F_ENUM: memcpy(p, &u32, 4); break;
+  case F_INDEX: case F_U64: case F_I64: memcpy(p, &u64, 8); break;
+  case F_F32: memcpy(p, &fl, 4); break;
+  case F_F64: memcpy(p, &d, 8); break;
+  default: break;
+  }
+}
+
+/* Fills sample number k of a topic. Returns 0, or -1 when out of memory. */
+static int fill_sample(void *sample, const field *fields, uint64_t seed, uint64_t k)
+{
+  for (size_t fi = 0; fields[fi].name != NULL; fi++) {
+    const field *f = &fields[fi];
+    unsigned char *p = (unsigned char *)sample + f->offset;
+    if (f->kind == F_STR) {
+      fill_string((char *)p, f->size, seed, k, fi);
+    } else if (f->kind == F_TRAJ) {
+      if (fill_traj((dds_sequence_tiltwin_TiltPoint *)(void *)p, seed, k, fi) != 0)
+        return -1;
+    } else {
+      for (size_t e = 0; e < f->size / kind_size(f->kind); e++)
+        fill_scalar(p + e * kind_size(f->kind), f, value_hash(seed, k, fi, e), seed, k);
+    }
+  }
+  return 0;
+}
+
+static bool traj_equal(const dds_sequence_tiltwin_TiltPoint *a, const dds_sequence_tiltwin_TiltPoint *b)
+{
+  if (a->_length != b->_length)
+    return false;
+  return a->_length == 0 || memcmp(a->_buffer, b->_buffer, a->_length * sizeof a->_buffer[0]) == 0;
+}
+
+/* Name of the first field where got differs from want, or NULL when all are equal. */
+static const char *first_difference(const void *got, const void *want, const field *fields)
+{
+  for (const field *f = fields; f->name != NULL; f++) {
+    const unsigned char *g = (const unsigned char *)got + f->offset;
+    const unsigned char *w = (const unsigned char *)want + f->offset;
+    bool same;
+    if (f->kind == F_STR)
+      same = strncmp((const char *)g, (const char *)w, f->size) == 0;
+    else if (f->kind == F_TRAJ)
+      same = traj_equal((const void *)g, (const void *)w);
+    else
+      same = memcmp(g, w, f->size) == 0;
+    if (!same)
+      return f->name;
+  }
+  return NULL;
+}
+
+static uint64_t index_of(const void *sample, const field *fields)
+{
+  uint64_t k = 0;
+  for (const field *f = fields; f->name != NULL; f++)
+    if (f->kind == F_INDEX)
+      memcpy(&k, (const unsigned char *)sample + f->offset, sizeof k);
+  return k;
+}
+
+/* ------------------------------------------------------------ options */
+
+typedef struct probe_opts {
+  bool pub;
+  const topic_desc *topic;
+  uint64_t seed;
+  uint64_t count;       /* pub: samples to write (0: until signalled); sub: samples needed */
+  int64_t period_ms;    /* pub: time between samples */
+  int64_t wait_match_ms; /* pub: wait this long for a reader before writing (0: do not wait) */
+  int64_t hold_ms;      /* pub: stay alive this long after writing (-1: until signalled) */
+  const char *ready_file; /* pub: created once every sample is written (and acknowledged) */
+  bool exact;           /* sub: samples 1..count, each exactly once */
+  int64_t timeout_ms;   /* sub: give up after this long */
+  const char *expect;   /* sub: NULL, "deadline" or "liveliness" */
+  long kill_pid;        /* sub: SIGKILL this process once count samples arrived */
+  double min_frac, max_frac; /* sub: accepted delay, as fractions of the reader's deadline or lease */
+  tw_dds_opts dds;
+} probe_opts;
+
+static volatile sig_atomic_t stop_requested;
+
+static void on_signal(int sig)
+{
+  (void)sig;
+  stop_requested = 1;
+}
+
+static int bad_arg(const char *what, const char *val)
+{
+  fprintf(stderr, "tw_probe: %s: '%s'\n", what, val ? val : "(missing)");
+  return -1;
+}
+
+static int parse_num(const char *s, double lo, double hi, double *out)
+{
+  char *end;
+  double v;
+  if (s == NULL)
+    return -1;
+  errno = 0;
+  v = strtod(s, &end);
+  if (errno != 0 || end == s || *end != '\0' || !(v >= lo && v <= hi))
+    return -1;
+  *out = v;
+  return 0;
+}
+
+static const topic_desc *find_topic(const char *arg)
+{
+  for (size_t i = 0; i < sizeof topic_descs / sizeof topic_descs[0]; i++)
+    if (strcmp(arg, topic_descs[i].arg) == 0)
+      return &topic_descs[i];
+  return NULL;
+}
+
+/* Parses one probe option with a numeric value; returns 1 if consumed, 0 if not ours, -1 on error. */
+static int parse_numeric_opt(probe_opts *o, const char *opt, const char *val)
+{
+  static const struct { const char *name; size_t off; bool is_double; double lo, hi; } tab[] = {
+    {"--seed", offsetof(probe_opts, seed), false, 0, 4e9},
+    {"--count", offsetof(probe_opts, count), false, 0, 1e7},
+    {"--period-ms", offsetof(probe_opts, period_ms), false, 0, 1e5},
+    {"--wait-match", offsetof(probe_opts, wait_match_ms), false, 0, 1e6},
+    {"--hold-ms", offsetof(probe_opts, hold_ms), false, -1, 1e7},
+    {"--timeout-ms", offsetof(probe_opts, timeout_ms), false, 1, 1e7},
+    {"--kill-pid", offsetof(probe_opts, kill_pid), false, 2, 4194304},
+    {"--min-frac", offsetof(probe_opts, min_frac), true, 0, 100},
+    {"--max-frac", offsetof(probe_opts, max_frac), true, 0, 100},
+  };
+  for (size_t i = 0; i < sizeof tab / sizeof tab[0]; i++) {
+    double v;
+    unsigned char *p = (unsigned char *)o + tab[i].off;
+    if (strcmp(opt, tab[i].name) != 0)
+      continue;
+    if (parse_num(val, tab[i].lo, tab[i].hi, &v) != 0)
+      return bad_arg(opt, val);
+    if (tab[i].is_double) {
+      memcpy(p, &v, sizeof v);
+    } else if (tab[i].off == offsetof(probe_opts, seed) || tab[i].off == offsetof(probe_opts, count)) {
+      uint64_t u = (uint64_t)v;
+      memcpy(p, &u, sizeof u);
+    } else if (tab[i].off == offsetof(probe_opts, kill_pid)) {
+      long l = (long)v;
+      memcpy(p, &l, sizeof l);
+    } else {
+      int64_t s = (int64_t)v;
+      memcpy(p, &s, sizeof s);
+    }
+    return 1;
+  }
+  return 0;
+}
+
+static int parse_opt(probe_opts *o, int argc, char **argv, int *i)
+{
+  char err[256];
+  const char *opt = argv[*i];
+  const char *val = *i + 1 < argc ? argv[*i + 1] : NULL;
+  int r = tw_dds_parse_arg(&o->dds, argc, argv, i, err, sizeof err);
+  if (r != 0) {
+    if (r < 0)
+      fprintf(stderr, "tw_probe: %s\n", err);
+    return r < 0 ? -1 : 0;
+  }
+  if (strcmp(opt, "--exact") == 0) {
+    o->exact = true;
+    return 0;
+  }
+  if (strcmp(opt, "--ready-file") == 0 || strcmp(opt, "--expect") == 0) {
+    if (val == NULL)
+      return bad_arg(opt, val);
+    if (opt[2] == 'r')
+      o->ready_file = val;
+    else if (strcmp(val, "deadline") == 0 || strcmp(val, "liveliness") == 0)
+      o->expect = val;
+    else
+      return bad_arg("--expect must be deadline or liveliness", val);
+    ++*i;
+    return 0;
+  }
+  r = parse_numeric_opt(o, opt, val);
+  if (r == 0)
+    return bad_arg("unknown option", opt);
+  if (r > 0)
+    ++*i;
+  return r < 0 ? -1 : 0;
+}
+
+static int parse_args(probe_opts *o, int argc, char **argv)
+{
+  memset(o, 0, sizeof *o);
+  o->seed = 1;
+  o->count = 100;
+  o->period_ms = 5;
+  o->wait_match_ms = 10000;
+  o->hold_ms = -1;
+  o->timeout_ms = 10000;
+  o->max_frac = 100;
+  tw_dds_opts_default(&o->dds);
+  if (argc < 3 || (strcmp(argv[1], "pub") != 0 && strcmp(argv[1], "sub") != 0))
+    return bad_arg("usage: tw_probe pub|sub state|truth|command|estimate|alert [options]; first argument",
+                   argc > 1 ? argv[1] : NULL);
+  o->pub = strcmp(argv[1], "pub") == 0;
+  if ((o->topic = find_topic(argv[2])) == NULL)
+    return bad_arg("unknown topic (state, truth, command, estimate, alert)", argv[2]);
+  for (int i = 3; i < argc; i++)
+    if (parse_opt(o, argc, argv, &i) != 0)
+      return -1;
+  if (o->kill_pid != 0 && (o->expect == NULL || strcmp(o->expect, "liveliness") != 0))
+    return bad_arg("--kill-pid needs --expect liveliness", "");
+  return 0;
+}
+
+/* ------------------------------------------------------------ time */
+
+static double now_ms(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static void sleep_ms(double ms)
+{
+  struct timespec ts = {(time_t)(ms / 1e3), (long)(fmod(ms, 1e3) * 1e6)};
+  while (nanosleep(&ts, &ts) != 0 && errno == EINTR && !stop_requested)
+    ;
+}
+
+/* ------------------------------------------------------------ publisher */
+
+static int wait_for_reader(dds_entity_t wr, int64_t timeout_ms)
+{
+  double t0 = now_ms();
+  dds_publication_matched_status_t st;
+  while (!stop_requested && now_ms() - t0 < (double)timeout_ms) {
+    if (dds_get_publication_matched_status(wr, &st) < 0)
+      return -1;
+    if (st.current_count > 0)
+      return 0;
+    sleep_ms(5);
+  }
+  fprintf(stderr, "tw_probe pub: no reader matched within %lld ms\n", (long long)timeout_ms);
+  return -1;
+}
+
+/* Writes sample k, retrying while a reliable writer's history is full. */
+static int write_one(dds_entity_t wr, const probe_opts *o, uint64_t k, uint64_t *retries)
+{
+  const dds_topic_descriptor_t *desc = tw_topic_descriptor(o->topic->id);
+  void *s = dds_alloc(desc->m_size);
+  dds_return_t rc;
+  if (s == NULL || fill_sample(s, o->topic->fields, o->seed, k) != 0) {
+    fprintf(stderr, "tw_probe pub: out of memory\n");
+    if (s != NULL)
+      dds_sample_free(s, desc, DDS_FREE_ALL);
+    return -1;
+  }
+  while ((rc = dds_write(wr, s)) == DDS_RETCODE_TIMEOUT && !stop_requested)
+    ++*retries;
+  dds_sample_free(s, desc, DDS_FREE_ALL);
+  if (rc < 0 && !stop_requested) {
+    fprintf(stderr, "tw_probe pub: dds_write: %s\n", dds_strretcode(rc));
+    return -1;
+  }
+  return 0;
+}
+
+static int touch(const char *path)
+{
+  FILE *f = fopen(path, "w");
+  if (f == NULL || fclose(f) != 0) {
+    fprintf(stderr, "tw_probe pub: cannot create ready file '%s': %s\n", path, strerror(errno));
+    return -1;
+  }
+  return 0;
+}
+
+static int run_pub(dds_entity_t pp, const probe_opts *o)
+{
+  uint64_t k, retries = 0;
+  double t_hold;
+  dds_entity_t wr = tw_endpoint_create(pp, o->topic->id, TW_ROLE_WRITER, 0, NULL);
+  if (wr < 0) {
+    fprintf(stderr, "tw_probe pub: cannot create writer: %s\n", dds_strretcode(wr));
+    return 2;
+  }
+  if (o->wait_match_ms > 0 && wait_for_reader(wr, o->wait_match_ms) != 0)
+    return 1;
+  for (k = 1; !stop_requested && (o->count == 0 || k <= o->count); k++) {
+    if (write_one(wr, o, k, &retries) != 0)
+      return 2;
+    if (o->period_ms > 0)
+      sleep_ms((double)o->period_ms);
+  }
+  if (o->wait_match_ms > 0 && !stop_requested)
+    (void)dds_wait_for_acks(wr, DDS_SECS(5));
+  printf("pub %s: wrote %llu samples (%llu write retries)\n", o->topic->arg, (unsigned long long)(k - 1),
+         (unsigned long long)retries);
+  fflush(stdout);
+  if (o->ready_file != NULL && touch(o->ready_file) != 0)
+    return 2;
+  t_hold = now_ms();
+  while (!stop_requested && (o->hold_ms < 0 || now_ms() - t_hold < (double)o->hold_ms))
+    sleep_ms(10);
+  return 0;
+}
+
+/* ------------------------------------------------------------ subscriber */
+
+typedef struct sub_state {
+  const probe_opts *o;
+  void *expected;       /* scratch sample for regeneration */
+  uint8_t *seen;        /* --exact: seen[k] for k in 1..count */
+  uint64_t distinct;    /* distinct intact samples */
+  uint64_t corrupt, duplicates, out_of_range;
+  double last_data_ms;  /* arrival of the newest sample */
+  double t_kill_ms;     /* when the writer was killed, or 0 */
+  double event_delay_ms; /* measured delay of the expected event, < 0 until seen */
+  double period_ms;     /* the reader's deadline (--expect deadline) or liveliness lease, ms */
+} sub_state;
+
+static void check_sample(sub_state *st, const void *got)
+{
+  const probe_opts *o = st->o;
+  const dds_topic_descriptor_t *desc = tw_topic_descriptor(o->topic->id);
+  uint64_t k = index_of(got, o->topic->fields);
+  const char *diff;
+  dds_sample_free(st->expected, desc, DDS_FREE_CONTENTS);
+  memset(st->expected, 0, desc->m_size);
+  if (fill_sample(st->expected, o->topic->fields, o->seed, k) != 0) {
+    st->corrupt++;
+    return;
+  }
+  if ((diff = first_difference(got, st->expected, o->topic->fields)) != NULL) {
+    if (st->corrupt++ == 0)
+      fprintf(stderr, "tw_probe sub %s: sample %llu: field '%s' differs\n", o->topic->arg,
+              (unsigned long long)k, diff);
+    return;
+  }
+  if (st->seen == NULL) {
+    st->distinct++;
+  } else if (k < 1 || k > o->count) {
+    st->out_of_range++;
+  } else if (st->seen[k]) {
+    st->duplicates++;
+  } else {
+    st->seen[k] = 1;
+    st->distinct++;
+  }
+}
+
+static int take_all(dds_entity_t rd, sub_state *st)
+{
+  void *buf[64] = {NULL};
+  dds_sample_info_t info[64];
+  dds_return_t n;
+  while ((n = dds_take(rd, buf, info, 64, 64)) > 0) {
+    st->last_data_ms = now_ms();
+    for (int i = 0; i < n; i++)
+      if (info[i].valid_data)
+        check_sample(st, buf[i]);
+    (void)dds_return_loan(rd, buf, n);
+  }
+  if (n < 0) {
+    fprintf(stderr, "tw_probe sub: dds_take: %s\n", dds_strretcode(n));
+    return -1;
+  }
+  return 0;
+}
+
+/* Looks at the deadline and liveliness statuses; records the delay of the expected event. */
+static int check_events(dds_entity_t rd, sub_state *st)
+{
+  dds_requested_deadline_missed_status_t dl;
+  dds_liveliness_changed_status_t lv;
+  bool have_all = st->distinct >= st->o->count;
+  if (dds_get_requested_deadline_missed_status(rd, &dl) < 0 || dds_get_liveliness_changed_status(rd, &lv) < 0)
+    return -1;
+  if (st->o->expect == NULL || !have_all || st->event_delay_ms >= 0)
+    return 0;
+  if (strcmp(st->o->expect, "deadline") == 0 && dl.total_count_change > 0)
+    st->event_delay_ms = now_ms() - st->last_data_ms;
+  else if (strcmp(st->o->expect, "liveliness") == 0 && st->t_kill_ms > 0 && lv.not_alive_count_change > 0)
+    st->event_delay_ms = now_ms() - st->t_kill_ms;
+  return 0;
+}
+
+static bool sub_done(const sub_state *st)
+{
+  if (st->distinct < st->o->count)
+    return false;
+  return st->o->expect == NULL || st->event_delay_ms >= 0;
+}
+
+static int kill_writer_once(sub_state *st)
+{
+  if (st->o->kill_pid == 0 || st->t_kill_ms > 0 || st->distinct < st->o->count)
+    return 0;
+  if (kill((pid_t)st->o->kill_pid, SIGKILL) != 0) {
+    fprintf(stderr, "tw_probe sub: cannot kill %ld: %s\n", st->o->kill_pid, strerror(errno));
+    return -1;
+  }
+  st->t_kill_ms = now_ms();
+  return 0;
+}
+
+static int sub_loop(dds_entity_t rd, dds_entity_t ws, sub_state *st)
+{
+  double t0 = now_ms();
+  while (!stop_requested && !sub_done(st)) {
+    if (now_ms() - t0 > (double)st->o->timeout_ms)
+      return 1;
+    if (dds_waitset_wait(ws, NULL, 0, DDS_MSECS(20)) < 0 || take_all(rd, st) != 0 || check_events(rd, st) != 0 ||
+        kill_writer_once(st) != 0)
+      return 2;
+  }
+  return sub_done(st) ? 0 : 1;
+}
+
+static int report_sub(const sub_state *st, int rc)
+{
+  const probe_opts *o = st->o;
+  bool bad = st->corrupt > 0 || st->duplicates > 0 || st->out_of_range > 0;
+  printf("sub %s: %llu intact samples of %llu needed, %llu corrupt, %llu duplicate, %llu out of range\n",
+         o->topic->arg, (unsigned long long)st->distinct, (unsigned long long)o->count,
+         (unsigned long long)st->corrupt, (unsigned long long)st->duplicates, (unsigned long long)st->out_of_range);
+  if (o->expect != NULL && st->event_delay_ms >= 0) {
+    double lo = o->min_frac * st->period_ms, hi = o->max_frac * st->period_ms;
+    printf("sub %s: %s reported %.1f ms after the %s; %s %.0f ms, accepted %.0f..%.0f ms\n", o->topic->arg,
+           o->expect, st->event_delay_ms, strcmp(o->expect, "deadline") == 0 ? "last sample" : "SIGKILL",
+           strcmp(o->expect, "deadline") == 0 ? "deadline" : "lease", st->period_ms, lo, hi);
+    bad = bad || st->event_delay_ms < lo || st->event_delay_ms > hi;
+  } else if (o->expect != NULL) {
+    printf("sub %s: %s never reported\n", o->topic->arg, o->expect);
+  }
+  if (rc == 1)
+    printf("sub %s: timed out after %lld ms\n", o->topic->arg, (long long)o->timeout_ms);
+  fflush(stdout);
+  return rc != 0 ? rc : bad ? 1 : 0;
+}
+
+/* The period the expected event is measured against: the reader's deadline or its liveliness lease, in ms. */
+static int reader_period_ms(dds_entity_t rd, const char *expect, double *out)
+{
+  dds_qos_t *q = dds_create_qos();
+  dds_duration_t d = DDS_INFINITY;
+  dds_liveliness_kind_t kind;
+  int rc = -1;
+  *out = 0;
+  if (q == NULL || dds_get_qos(rd, q) < 0)
+    goto free_qos;
+  if (expect != NULL && strcmp(expect, "deadline") == 0 && !dds_qget_deadline(q, &d))
+    goto free_qos;
+  if (expect != NULL && strcmp(expect, "liveliness") == 0 && !dds_qget_liveliness(q, &kind, &d))
+    goto free_qos;
+  *out = d == DDS_INFINITY ? 0 : (double)d * 1e-6;
+  rc = 0;
+free_qos:
+  dds_delete_qos(q);
+  return rc;
+}
+
+static int run_sub(dds_entity_t pp, const probe_opts *o)
+{
+  const dds_topic_descriptor_t *desc = tw_topic_descriptor(o->topic->id);
+  sub_state st = {.o = o, .event_delay_ms = -1.0};
+  dds_entity_t rd, ws;
+  int rc = 2;
+  if ((st.expected = dds_alloc(desc->m_size)) == NULL)
+    return 2;
+  memset(st.expected, 0, desc->m_size);
+  if (o->exact && (st.seen = calloc(o->count + 1, 1)) == NULL)
+    goto free_expected;
+  if ((rd = tw_endpoint_create(pp, o->topic->id, TW_ROLE_READER, 0, NULL)) < 0) {
+    fprintf(stderr, "tw_probe sub: cannot create reader: %s\n", dds_strretcode(rd));
+    goto free_seen;
+  }
+  if ((ws = dds_create_waitset(pp)) < 0 ||
+      dds_set_status_mask(rd, DDS_DATA_AVAILABLE_STATUS | DDS_REQUESTED_DEADLINE_MISSED_STATUS |
+                                  DDS_LIVELINESS_CHANGED_STATUS) < 0 ||
+      dds_waitset_attach(ws, rd, rd) < 0) {
+    fprintf(stderr, "tw_probe sub: cannot set up the waitset\n");
+    goto free_seen;
+  }
+  if (reader_period_ms(rd, o->expect, &st.period_ms) != 0) {
+    fprintf(stderr, "tw_probe sub: cannot read the reader's QoS\n");
+    goto free_seen;
+  }
+  rc = report_sub(&st, sub_loop(rd, ws, &st));
+free_seen:
+  free(st.seen);
+free_expected:
+  dds_sample_free(st.expected, desc, DDS_FREE_ALL);
+  return rc;
+}
+
+/* ------------------------------------------------------------ main */
+
+int main(int argc, char **argv)
+{
+  probe_opts o;
+  char err[256];
+  dds_entity_t pp;
+  struct sigaction sa;
+  int rc;
+  if (parse_args(&o, argc, argv) != 0)
+    return 2;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGTERM, &sa, NULL);
+  sigaction(SIGINT, &sa, NULL);
+  if ((pp = tw_dds_participant_create(&o.dds, err, sizeof err)) < 0) {
+    fprintf(stderr, "tw_probe: %s\n", err);
+    return 2;
+  }
+  rc = o.pub ? run_pub(pp, &o) : run_sub(pp, &o);
+  dds_delete(pp);
+  return rc;
+}
