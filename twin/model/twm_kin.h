@@ -7,6 +7,11 @@
 #include "twm_ground.h"
 #include "twm_types.h"
 
+/* C before C23 does not convert double[4][4] to const double[4][4]
+ * implicitly; wrap non-const arguments of the functions below in these. */
+#define TWM_CT44(T) ((const double(*)[4])(T))
+#define TWM_CM33(M) ((const double(*)[3])(M))
+
 /* Homogeneous transform exp([xi] theta) of a revolute joint with unit axis w
  * through point q, turning by theta (rad, right hand about w). The twist is
  * xi = (w, v) with v = -w x q (angular part first); T = [R, (I - R) q; 0 1]
@@ -26,10 +31,12 @@ void twm_T_apply(const double T[4][4], const double p[3], double out[3]);
  * (NULL or non-finite angle). */
 int twm_kin_wheel_centres(const twm_chassis *c, const twm_joints *j, double centre_O[4][3]);
 
-/* Transform of the rear frame (gamma) and of leg k's frame (pivot-centred,
- * O axes at theta = 0) in O: T_k = [exp(xi_gamma gamma)] exp(xi_k theta_k).
- * The leg-k frame's origin is at its pivot; at zero angles it is the pure
- * translation to P_k(0). k in 0..3. */
+/* Rigid displacements (POE factors) in O. twm_kin_rear_transform: the rear
+ * frame's, exp(xi_gamma gamma), a turn by gamma about the z axis through O.
+ * twm_kin_leg_transform: leg k's, g_k = [exp(xi_gamma gamma)] exp(xi_k
+ * theta_k) (articulation factor for rear legs only); g_k maps the position
+ * in O, at zero joint angles, of any point fixed to leg k to its current
+ * position in O. k in 0..3; j must be finite. */
 void twm_kin_leg_transform(const twm_chassis *c, const twm_joints *j, int k, double T[4][4]);
 void twm_kin_rear_transform(double gamma, double T[4][4]);
 

@@ -1,0 +1,535 @@
+/* twm_chassis: chassis parameter files (JSON via cJSON, a unit on every
+ * physical field) to SI twm_chassis, and the physical checks on it. */
+#include "twm_chassis.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Largest chassis file accepted (bytes); real ones are a few kB. */
+#define CH_MAX_FILE (1L << 20)
+/* Relative tolerance of the inertia symmetry and triangle-inequality checks. */
+#define CH_INERTIA_RTOL 1e-9
+
+/* Physical kinds of a field; each accepts a few units (table below). */
+enum kind { K_NONE, K_LEN, K_ANGLE, K_MASS, K_INERTIA, K_STIFF, K_DAMP, K_FORCE, K_TORQUE,
+            K_RATE, K_ACCEL };
+
+/* What a scalar field must satisfy. */
+enum rule { R_FINITE, R_POSITIVE, R_NONNEG };
+
+typedef struct unit_def {
+  enum kind kind;
+  const char *name;
+  double to_si;
+} unit_def;
+
+static const unit_def UNITS[] = {
+  {K_LEN, "m", 1.0},          {K_LEN, "mm", 1e-3},
+  {K_ANGLE, "rad", 1.0},      {K_ANGLE, "deg", M_PI / 180.0},
+  {K_MASS, "kg", 1.0},        {K_MASS, "t", 1e3},
+  {K_INERTIA, "kg m^2", 1.0},
+  {K_STIFF, "N/m", 1.0},      {K_STIFF, "kN/m", 1e3},
+  {K_DAMP, "N s/m", 1.0},     {K_DAMP, "kN s/m", 1e3},
+  {K_FORCE, "N", 1.0},        {K_FORCE, "kN", 1e3},
+  {K_TORQUE, "N m", 1.0},     {K_TORQUE, "kN m", 1e3},
+  {K_RATE, "rad/s", 1.0},     {K_RATE, "deg/s", M_PI / 180.0},
+  {K_ACCEL, "m/s^2", 1.0},
+};
+
+/* One scalar field: JSON group (NULL: top level), key, kind, rule, place. */
+typedef struct field_def {
+  const char *group;
+  const char *key;
+  enum kind kind;
+  enum rule rule;
+  size_t off;
+} field_def;
+
+#define F(g, k, kind, rule, member) {g, k, kind, rule, offsetof(twm_chassis, member)}
+static const field_def FIELDS[] = {
+  F(NULL, "gravity", K_ACCEL, R_POSITIVE, gravity),
+  F("geometry", "a", K_LEN, R_POSITIVE, a),
+  F("geometry", "b1", K_LEN, R_POSITIVE, b1),
+  F("geometry", "b2", K_LEN, R_POSITIVE, b2),
+  F("geometry", "pivot_z", K_LEN, R_FINITE, pivot_z),
+  F("geometry", "L1", K_LEN, R_POSITIVE, L1),
+  F("geometry", "r", K_LEN, R_POSITIVE, r),
+  F("geometry", "tyre_width", K_LEN, R_POSITIVE, tyre_width),
+  F("stops", "leg_angle0", K_ANGLE, R_FINITE, leg_angle0),
+  F("stops", "leg_angle_min", K_ANGLE, R_FINITE, leg_angle_min),
+  F("stops", "leg_angle_max", K_ANGLE, R_FINITE, leg_angle_max),
+  F("stops", "artic_max", K_ANGLE, R_POSITIVE, artic_max),
+  F("tyre", "kz", K_STIFF, R_POSITIVE, tyre_kz),
+  F("tyre", "cz", K_DAMP, R_NONNEG, tyre_cz),
+  F("tyre", "mu", K_NONE, R_POSITIVE, tyre_mu),
+  F("actuators", "leg_cyl_lever", K_LEN, R_POSITIVE, leg_cyl_lever),
+  F("actuators", "leg_cyl_fmax", K_FORCE, R_POSITIVE, leg_cyl_fmax),
+  F("actuators", "leg_rate_max", K_RATE, R_POSITIVE, leg_rate_max),
+  F("actuators", "steer_torque_max", K_TORQUE, R_POSITIVE, steer_torque_max),
+  F("actuators", "steer_rate_max", K_RATE, R_POSITIVE, steer_rate_max),
+  F("actuators", "drive_torque_max", K_TORQUE, R_POSITIVE, drive_torque_max),
+};
+#undef F
+#define NFIELDS (sizeof FIELDS / sizeof FIELDS[0])
+
+/* The four bodies under "bodies". */
+typedef struct body_def {
+  const char *key;
+  size_t off;
+} body_def;
+
+static const body_def BODIES[] = {
+  {"front", offsetof(twm_chassis, front)},
+  {"rear", offsetof(twm_chassis, rear)},
+  {"leg", offsetof(twm_chassis, leg)},
+  {"wheel", offsetof(twm_chassis, wheel)},
+};
+#define NBODIES (sizeof BODIES / sizeof BODIES[0])
+
+static const char *const GROUPS[] = {"geometry", "stops", "tyre", "actuators"};
+#define NGROUPS (sizeof GROUPS / sizeof GROUPS[0])
+static const char *const BODY_KEYS[] = {"mass", "com", "inertia"};
+
+/* Parse context: file name for messages, error buffer. */
+typedef struct ctx {
+  const char *file;
+  char *err;
+  size_t errlen;
+} ctx;
+
+/* Writes "FILE: field 'path': problem" (FILE omitted when c->file is NULL)
+ * and returns code. */
+static int fail(const ctx *c, int code, const char *path, const char *fmt, ...)
+{
+  char msg[256];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  if (c->err && c->errlen > 0) {
+    if (c->file)
+      snprintf(c->err, c->errlen, "%s: field '%s': %s", c->file, path, msg);
+    else
+      snprintf(c->err, c->errlen, "field '%s': %s", path, msg);
+  }
+  return code;
+}
+
+static void join_path(char *out, size_t n, const char *a, const char *b)
+{
+  if (a)
+    snprintf(out, n, "%s.%s", a, b);
+  else
+    snprintf(out, n, "%s", b);
+}
+
+static double *field_ptr(twm_chassis *ch, size_t off)
+{
+  return (double *)(void *)((char *)ch + off);
+}
+
+static const double *field_cptr(const twm_chassis *ch, size_t off)
+{
+  return (const double *)(const void *)((const char *)ch + off);
+}
+
+static const char *kind_name(enum kind k)
+{
+  static const char *const names[] = {"dimensionless", "length", "angle", "mass", "inertia",
+                                      "stiffness", "damping", "force", "torque",
+                                      "angular rate", "acceleration"};
+  return names[k];
+}
+
+/* Looks up a unit of kind k; sets *to_si. Returns 0, or TWM_EPARSE naming the
+ * problem (unknown unit, or a unit of another kind). */
+static int unit_lookup(const ctx *c, const char *path, enum kind k, const char *u, double *to_si)
+{
+  for (size_t i = 0; i < sizeof UNITS / sizeof UNITS[0]; i++) {
+    if (strcmp(UNITS[i].name, u) != 0)
+      continue;
+    if (UNITS[i].kind != k)
+      return fail(c, TWM_EPARSE, path, "unit '%s' is a %s unit, expected %s", u,
+                  kind_name(UNITS[i].kind), kind_name(k));
+    *to_si = UNITS[i].to_si;
+    return TWM_OK;
+  }
+  return fail(c, TWM_EPARSE, path, "unknown unit '%s' (expected a %s unit)", u, kind_name(k));
+}
+
+/* Splits [value, "unit"] into value and scale; for K_NONE a bare number is
+ * the value. */
+static int split_unit(const ctx *c, const char *path, const cJSON *item, enum kind k,
+                      const cJSON **value, double *to_si)
+{
+  *to_si = 1.0;
+  if (k == K_NONE) {
+    if (!cJSON_IsNumber(item))
+      return fail(c, TWM_EPARSE, path, "expected a number (dimensionless)");
+    *value = item;
+    return TWM_OK;
+  }
+  if (!cJSON_IsArray(item) || cJSON_GetArraySize(item) != 2 ||
+      !cJSON_IsString(cJSON_GetArrayItem(item, 1)))
+    return fail(c, TWM_EPARSE, path, "expected [value, \"unit\"] with a %s unit", kind_name(k));
+  *value = cJSON_GetArrayItem(item, 0);
+  return unit_lookup(c, path, k, cJSON_GetArrayItem(item, 1)->valuestring, to_si);
+}
+
+/* Reads n numbers (times scale) from a JSON array of exactly n numbers. */
+static int read_numbers(const ctx *c, const char *path, const cJSON *arr, int n, double scale,
+                        double *out)
+{
+  if (!cJSON_IsArray(arr) || cJSON_GetArraySize(arr) != n)
+    return fail(c, TWM_EPARSE, path, "expected an array of %d numbers", n);
+  for (int i = 0; i < n; i++) {
+    const cJSON *v = cJSON_GetArrayItem(arr, i);
+    if (!cJSON_IsNumber(v))
+      return fail(c, TWM_EPARSE, path, "element %d is not a number", i);
+    out[i] = v->valuedouble * scale;
+  }
+  return TWM_OK;
+}
+
+/* Fails on keys of obj not in the list (typos must not pass silently). */
+static int check_keys(const ctx *c, const char *where, const cJSON *obj, const char *const *keys,
+                      size_t nkeys)
+{
+  const cJSON *it;
+  cJSON_ArrayForEach(it, obj) {
+    size_t i = 0;
+    while (i < nkeys && strcmp(it->string, keys[i]) != 0)
+      i++;
+    if (i == nkeys) {
+      char path[96];
+      join_path(path, sizeof path, where, it->string);
+      return fail(c, TWM_EPARSE, path, "unknown key");
+    }
+  }
+  return TWM_OK;
+}
+
+/* Returns the member key of obj or fails "missing". */
+static int get_member(const ctx *c, const cJSON *obj, const char *group, const char *key,
+                      const cJSON **out)
+{
+  char path[96];
+  join_path(path, sizeof path, group, key);
+  *out = cJSON_GetObjectItemCaseSensitive(obj, key);
+  if (!*out)
+    return fail(c, TWM_EPARSE, path, "missing");
+  return TWM_OK;
+}
+
+static int read_scalar(const ctx *c, const cJSON *root, const field_def *f, twm_chassis *ch)
+{
+  const cJSON *obj = root, *item, *value;
+  char path[96];
+  double scale;
+  int rc;
+  if (f->group && (rc = get_member(c, root, NULL, f->group, &obj)) != TWM_OK)
+    return rc;
+  if (!cJSON_IsObject(obj))
+    return fail(c, TWM_EPARSE, f->group, "expected an object");
+  if ((rc = get_member(c, obj, f->group, f->key, &item)) != TWM_OK)
+    return rc;
+  join_path(path, sizeof path, f->group, f->key);
+  if ((rc = split_unit(c, path, item, f->kind, &value, &scale)) != TWM_OK)
+    return rc;
+  if (!cJSON_IsNumber(value))
+    return fail(c, TWM_EPARSE, path, "value is not a number");
+  *field_ptr(ch, f->off) = value->valuedouble * scale;
+  return TWM_OK;
+}
+
+/* Reads [value(s), "unit"] of kind k with n numbers (nested arrays of rows
+ * for rows > 1) into out. */
+static int read_quantity(const ctx *c, const char *path, const cJSON *item, enum kind k,
+                         int rows, int n, double *out)
+{
+  const cJSON *value;
+  double scale;
+  int rc = split_unit(c, path, item, k, &value, &scale);
+  if (rc != TWM_OK)
+    return rc;
+  if (rows == 0) {
+    if (!cJSON_IsNumber(value))
+      return fail(c, TWM_EPARSE, path, "value is not a number");
+    *out = value->valuedouble * scale;
+    return TWM_OK;
+  }
+  if (rows == 1)
+    return read_numbers(c, path, value, n, scale, out);
+  if (!cJSON_IsArray(value) || cJSON_GetArraySize(value) != rows)
+    return fail(c, TWM_EPARSE, path, "expected %d rows of %d numbers", rows, n);
+  for (int r = 0; r < rows; r++)
+    if ((rc = read_numbers(c, path, cJSON_GetArrayItem(value, r), n, scale, out + r * n)) != 0)
+      return rc;
+  return TWM_OK;
+}
+
+static int read_body(const ctx *c, const cJSON *bodies, const body_def *bd, twm_chassis *ch)
+{
+  const cJSON *obj, *item;
+  twm_body *b = (twm_body *)(void *)((char *)ch + bd->off);
+  char where[64], path[96];
+  int rc;
+  snprintf(where, sizeof where, "bodies.%s", bd->key);
+  if ((rc = get_member(c, bodies, "bodies", bd->key, &obj)) != TWM_OK)
+    return rc;
+  if (!cJSON_IsObject(obj))
+    return fail(c, TWM_EPARSE, where, "expected an object");
+  if ((rc = check_keys(c, where, obj, BODY_KEYS, 3)) != TWM_OK)
+    return rc;
+  static const enum kind kinds[3] = {K_MASS, K_LEN, K_INERTIA};
+  static const int rows[3] = {0, 1, 3}, cols[3] = {1, 3, 3};
+  double *dst[3] = {&b->mass, b->com, &b->inertia[0][0]};
+  for (int i = 0; i < 3; i++) {
+    if ((rc = get_member(c, obj, where, BODY_KEYS[i], &item)) != TWM_OK)
+      return rc;
+    join_path(path, sizeof path, where, BODY_KEYS[i]);
+    if ((rc = read_quantity(c, path, item, kinds[i], rows[i], cols[i], dst[i])) != TWM_OK)
+      return rc;
+  }
+  return TWM_OK;
+}
+
+static int read_groups_and_bodies(const ctx *c, const cJSON *root, twm_chassis *ch)
+{
+  static const char *const top[] = {"name", "description", "gravity", "geometry", "stops",
+                                    "tyre", "actuators", "bodies"};
+  int rc = check_keys(c, NULL, root, top, sizeof top / sizeof top[0]);
+  for (size_t g = 0; rc == TWM_OK && g < NGROUPS; g++) {
+    const cJSON *obj = cJSON_GetObjectItemCaseSensitive(root, GROUPS[g]);
+    const char *keys[16];
+    size_t n = 0;
+    for (size_t i = 0; i < NFIELDS && n < 16; i++)
+      if (FIELDS[i].group && strcmp(FIELDS[i].group, GROUPS[g]) == 0)
+        keys[n++] = FIELDS[i].key;
+    if (cJSON_IsObject(obj))
+      rc = check_keys(c, GROUPS[g], obj, keys, n);
+  }
+  for (size_t i = 0; rc == TWM_OK && i < NFIELDS; i++)
+    rc = read_scalar(c, root, &FIELDS[i], ch);
+  const cJSON *bodies = NULL;
+  if (rc == TWM_OK && (rc = get_member(c, root, NULL, "bodies", &bodies)) == TWM_OK &&
+      !cJSON_IsObject(bodies))
+    rc = fail(c, TWM_EPARSE, "bodies", "expected an object");
+  static const char *const bkeys[] = {"front", "rear", "leg", "wheel"};
+  if (rc == TWM_OK)
+    rc = check_keys(c, "bodies", bodies, bkeys, NBODIES);
+  for (size_t i = 0; rc == TWM_OK && i < NBODIES; i++)
+    rc = read_body(c, bodies, &BODIES[i], ch);
+  return rc;
+}
+
+static int read_name(const ctx *c, const cJSON *root, twm_chassis *ch)
+{
+  const cJSON *name;
+  int rc = get_member(c, root, NULL, "name", &name);
+  if (rc != TWM_OK)
+    return rc;
+  if (!cJSON_IsString(name))
+    return fail(c, TWM_EPARSE, "name", "expected a string");
+  if (strlen(name->valuestring) >= sizeof ch->name)
+    return fail(c, TWM_EPARSE, "name", "longer than %zu characters", sizeof ch->name - 1);
+  snprintf(ch->name, sizeof ch->name, "%s", name->valuestring);
+  const cJSON *desc = cJSON_GetObjectItemCaseSensitive(root, "description");
+  if (desc && !cJSON_IsString(desc))
+    return fail(c, TWM_EPARSE, "description", "expected a string");
+  return TWM_OK;
+}
+
+/* Reads the whole file into a NUL-terminated malloc'd buffer (caller frees). */
+static int slurp(const ctx *c, const char *path, char **out)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    if (c->err && c->errlen > 0)
+      snprintf(c->err, c->errlen, "%s: cannot open: %s", path, strerror(errno));
+    return TWM_EIO;
+  }
+  char *buf = malloc(CH_MAX_FILE + 1);
+  if (!buf)
+    goto close_file;
+  size_t n = fread(buf, 1, CH_MAX_FILE + 1, f);
+  if (ferror(f) || n > CH_MAX_FILE) {
+    if (c->err && c->errlen > 0)
+      snprintf(c->err, c->errlen, "%s: cannot read (error or larger than %ld bytes)", path,
+               CH_MAX_FILE);
+    goto free_buf;
+  }
+  buf[n] = '\0';
+  fclose(f);
+  *out = buf;
+  return TWM_OK;
+free_buf:
+  free(buf);
+  fclose(f);
+  return TWM_EIO;
+close_file:
+  fclose(f);
+  return TWM_ENOMEM;
+}
+
+int twm_chassis_load(const char *path, twm_chassis *out, char *err, size_t errlen)
+{
+  ctx c = {path, err, errlen};
+  char *text = NULL;
+  if (err && errlen > 0)
+    err[0] = '\0';
+  if (!path || !out)
+    return TWM_EINVAL;
+  int rc = slurp(&c, path, &text);
+  if (rc != TWM_OK)
+    return rc;
+  const char *where = NULL;
+  cJSON *root = cJSON_ParseWithOpts(text, &where, 1);
+  if (!root) {
+    long at = where ? (long)(where - text) : -1;
+    if (err && errlen > 0)
+      snprintf(err, errlen, "%s: malformed JSON near byte %ld", path, at);
+    rc = TWM_EPARSE;
+    goto free_text;
+  }
+  memset(out, 0, sizeof *out);
+  if (!cJSON_IsObject(root))
+    rc = fail(&c, TWM_EPARSE, "(top level)", "expected a JSON object");
+  if (rc == TWM_OK)
+    rc = read_name(&c, root, out);
+  if (rc == TWM_OK)
+    rc = read_groups_and_bodies(&c, root, out);
+  if (rc == TWM_OK) {
+    char msg[256];
+    rc = twm_chassis_validate(out, msg, sizeof msg);
+    if (rc != TWM_OK && err && errlen > 0)
+      snprintf(err, errlen, "%s: %s", path, msg);
+  }
+  cJSON_Delete(root);
+free_text:
+  free(text);
+  return rc;
+}
+
+/* ---- validation ---- */
+
+/* Eigenvalues of a symmetric 3x3 matrix, ascending (closed form, Smith 1961). */
+static void sym_eigenvalues(const double A[3][3], double ev[3])
+{
+  double p1 = A[0][1] * A[0][1] + A[0][2] * A[0][2] + A[1][2] * A[1][2];
+  double q = (A[0][0] + A[1][1] + A[2][2]) / 3.0;
+  double p2 = (A[0][0] - q) * (A[0][0] - q) + (A[1][1] - q) * (A[1][1] - q) +
+              (A[2][2] - q) * (A[2][2] - q) + 2.0 * p1;
+  double p = sqrt(p2 / 6.0);
+  if (p == 0.0) {
+    ev[0] = ev[1] = ev[2] = q;
+    return;
+  }
+  double B[3][3];
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++)
+      B[i][k] = (A[i][k] - (i == k ? q : 0.0)) / p;
+  double detB = B[0][0] * (B[1][1] * B[2][2] - B[1][2] * B[2][1]) -
+                B[0][1] * (B[1][0] * B[2][2] - B[1][2] * B[2][0]) +
+                B[0][2] * (B[1][0] * B[2][1] - B[1][1] * B[2][0]);
+  double r = fmax(-1.0, fmin(1.0, detB / 2.0));
+  double phi = acos(r) / 3.0;
+  ev[2] = q + 2.0 * p * cos(phi);
+  ev[0] = q + 2.0 * p * cos(phi + 2.0 * M_PI / 3.0);
+  ev[1] = 3.0 * q - ev[0] - ev[2];
+}
+
+static int check_inertia(const ctx *c, const char *path, const double I[3][3])
+{
+  double scale = 0.0, ev[3];
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++) {
+      if (!isfinite(I[i][k]))
+        return fail(c, TWM_EPHYS, path, "not finite");
+      scale = fmax(scale, fabs(I[i][k]));
+    }
+  for (int i = 0; i < 3; i++)
+    for (int k = i + 1; k < 3; k++)
+      if (fabs(I[i][k] - I[k][i]) > CH_INERTIA_RTOL * scale)
+        return fail(c, TWM_EPHYS, path, "not symmetric ([%d][%d] != [%d][%d])", i, k, k, i);
+  sym_eigenvalues(I, ev);
+  if (!(ev[0] > CH_INERTIA_RTOL * scale))
+    return fail(c, TWM_EPHYS, path, "not positive definite (principal moment %g kg m^2)", ev[0]);
+  if (ev[0] + ev[1] < ev[2] * (1.0 - CH_INERTIA_RTOL))
+    return fail(c, TWM_EPHYS, path,
+                "principal moments %g, %g, %g kg m^2 break the triangle inequality", ev[0],
+                ev[1], ev[2]);
+  return TWM_OK;
+}
+
+static int check_body(const ctx *c, const char *key, const twm_body *b)
+{
+  char path[96];
+  snprintf(path, sizeof path, "bodies.%s.mass", key);
+  if (!isfinite(b->mass))
+    return fail(c, TWM_EPHYS, path, "not finite");
+  if (!(b->mass > 0.0))
+    return fail(c, TWM_EPHYS, path, "must be positive (got %g kg)", b->mass);
+  snprintf(path, sizeof path, "bodies.%s.com", key);
+  for (int i = 0; i < 3; i++)
+    if (!isfinite(b->com[i]))
+      return fail(c, TWM_EPHYS, path, "not finite");
+  snprintf(path, sizeof path, "bodies.%s.inertia", key);
+  return check_inertia(c, path, b->inertia);
+}
+
+static int check_scalar(const ctx *c, const twm_chassis *ch, const field_def *f)
+{
+  char path[96];
+  double v = *field_cptr(ch, f->off);
+  join_path(path, sizeof path, f->group, f->key);
+  if (!isfinite(v))
+    return fail(c, TWM_EPHYS, path, "not finite");
+  if (f->rule == R_POSITIVE && !(v > 0.0))
+    return fail(c, TWM_EPHYS, path, "must be positive (got %g SI)", v);
+  if (f->rule == R_NONNEG && v < 0.0)
+    return fail(c, TWM_EPHYS, path, "must not be negative (got %g SI)", v);
+  return TWM_OK;
+}
+
+/* Stops in order and inside the range where the geometry means something:
+ * -90 deg < min < angle0 < max < 90 deg (the wheel stays on its side of
+ * the pivot), 0 < artic_max < 90 deg; wheels of one axle must not overlap. */
+static int check_relations(const ctx *c, const twm_chassis *ch)
+{
+  const double half_pi = 0.5 * M_PI;
+  if (!(ch->leg_angle_min > -half_pi))
+    return fail(c, TWM_EPHYS, "stops.leg_angle_min", "must be above -90 deg");
+  if (!(ch->leg_angle_min < ch->leg_angle0))
+    return fail(c, TWM_EPHYS, "stops.leg_angle0", "stops out of order: leg_angle_min must be < leg_angle0");
+  if (!(ch->leg_angle0 < ch->leg_angle_max))
+    return fail(c, TWM_EPHYS, "stops.leg_angle_max", "stops out of order: leg_angle0 must be < leg_angle_max");
+  if (!(ch->leg_angle_max < half_pi))
+    return fail(c, TWM_EPHYS, "stops.leg_angle_max", "must be below 90 deg");
+  if (!(ch->artic_max < half_pi))
+    return fail(c, TWM_EPHYS, "stops.artic_max", "must be below 90 deg");
+  if (!(ch->tyre_width < 2.0 * ch->a))
+    return fail(c, TWM_EPHYS, "geometry.tyre_width", "left and right tyres overlap (width >= 2 a)");
+  return TWM_OK;
+}
+
+int twm_chassis_validate(const twm_chassis *ch, char *err, size_t errlen)
+{
+  ctx c = {NULL, err, errlen};
+  if (!ch)
+    return TWM_EINVAL;
+  int rc = TWM_OK;
+  for (size_t i = 0; rc == TWM_OK && i < NFIELDS; i++)
+    rc = check_scalar(&c, ch, &FIELDS[i]);
+  for (size_t i = 0; rc == TWM_OK && i < NBODIES; i++)
+    rc = check_body(&c, BODIES[i].key,
+                    (const twm_body *)(const void *)((const char *)ch + BODIES[i].off));
+  if (rc == TWM_OK)
+    rc = check_relations(&c, ch);
+  return rc;
+}

@@ -1,0 +1,179 @@
+/* twm_estimate: contacts and wheel loads of the four wheels from joint
+ * angles, IMU gravity direction and leg cylinder forces (no ground map). */
+#include "twm_estimate.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "twm_kin.h"
+#include "twm_mass.h"
+#include "twm_vec.h"
+
+/* Below this horizontal lever (as a fraction of L1) the wheel is nearly
+ * under its pivot and the cylinder force says nothing about the load. */
+#define EST_MIN_LEVER_FRACTION 1e-3
+/* cos(45 deg): a fitted ground normal further than this from vertical is
+ * not believed (the wheel centres do not describe the ground then). */
+#define EST_MIN_NORMAL_COS 0.70710678118654752
+
+/* Per-wheel geometry the balance needs, all in O. */
+typedef struct est_leg {
+  double centre[3]; /* m, wheel centre */
+  double pivot[3];  /* m, pivot, current */
+  double axis[3];   /* 1, swing axis (+theta direction), current */
+  double com[3];    /* m, CoM of arm + wheel */
+  double mass;      /* kg, arm + wheel */
+} est_leg;
+
+int twm_estimate_frame(const double gravity_O[3], double R[3][3])
+{
+  if (!gravity_O || !R)
+    return TWM_EINVAL;
+  double gn = twm__norm(gravity_O);
+  if (!(gn > 0.0) || !isfinite(gn))
+    return TWM_EINVAL;
+  double z[3] = {-gravity_O[0] / gn, -gravity_O[1] / gn, -gravity_O[2] / gn};
+  double x[3] = {1.0, 0.0, 0.0}, y[3];
+  if (fabs(z[0]) > 0.99) { /* O's x axis (nearly) vertical: keep O's y axis horizontal instead */
+    double yo[3] = {0.0, 1.0, 0.0};
+    twm__axpy(yo, -z[1], z, y);
+    twm__cross(y, z, x);
+  } else {
+    twm__axpy(x, -z[0], z, x);
+  }
+  double xn = twm__norm(x);
+  for (int i = 0; i < 3; i++)
+    x[i] /= xn;
+  twm__cross(z, x, y);
+  for (int i = 0; i < 3; i++) {
+    R[0][i] = x[i];
+    R[1][i] = y[i];
+    R[2][i] = z[i];
+  }
+  return TWM_OK;
+}
+
+static int gather_legs(const twm_chassis *c, const twm_joints *j, est_leg leg[4], double *mass)
+{
+  double centre[4][3];
+  twm_bodyset b;
+  int rc = twm_kin_wheel_centres(c, j, centre);
+  if (rc == TWM_OK)
+    rc = twm_mass_bodies(c, j, &b);
+  if (rc != TWM_OK)
+    return rc;
+  twm_mass_total(&b, mass, NULL, NULL);
+  for (int k = 0; k < TWM_NWHEELS; k++) {
+    double P[3], w[3], T[4][4];
+    twm_kin_pivot0(c, k, P, w);
+    twm_kin_rear_transform(k >= TWM_RL ? j->gamma : 0.0, T);
+    twm_T_apply(TWM_CT44(T), P, leg[k].pivot);
+    for (int i = 0; i < 3; i++)
+      leg[k].axis[i] = T[i][0] * w[0] + T[i][1] * w[1] + T[i][2] * w[2];
+    memcpy(leg[k].centre, centre[k], sizeof centre[k]);
+    memcpy(leg[k].com, b.body[TWM_BODY_LEG0 + k].com, sizeof leg[k].com);
+    leg[k].mass = b.body[TWM_BODY_LEG0 + k].mass;
+  }
+  return TWM_OK;
+}
+
+/* Lever h of a downward (along ghat) force at point x about the leg's swing
+ * axis: its moment about the axis is |F| h, h = ((x - pivot) x ghat) . axis. */
+static double lever(const est_leg *L, const double x[3], const double ghat[3])
+{
+  double d[3], m[3];
+  twm__axpy(x, -1.0, L->pivot, d);
+  twm__cross(d, ghat, m);
+  return twm__dot(m, L->axis);
+}
+
+/* Loads for ground normal n (unit, up, in O): contact p = c - r n; static
+ * balance about the pivot: F lever_cyl + m_leg g h_com = N h_contact. */
+static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const double ghat[3],
+                            const double n[3], const double cyl[4], double p[4][3], double N[4])
+{
+  for (int k = 0; k < TWM_NWHEELS; k++) {
+    twm__axpy(leg[k].centre, -c->r, n, p[k]);
+    double h = lever(&leg[k], p[k], ghat), hc = lever(&leg[k], leg[k].com, ghat);
+    if (!(fabs(h) > EST_MIN_LEVER_FRACTION * c->L1))
+      return TWM_EGEOM;
+    N[k] = (cyl[k] * c->leg_cyl_lever + leg[k].mass * c->gravity * hc) / h;
+  }
+  return TWM_OK;
+}
+
+/* Normal of the plane through the loaded wheel centres (3: the triangle;
+ * 4: the cross product of the diagonals FL-RR and FR-RL, exact when they are
+ * coplanar), oriented up; stays -ghat when fewer than 3 are loaded or the
+ * plane is steeper than 45 deg. */
+static void fit_normal(const est_leg leg[4], const int loaded[4], const double ghat[3],
+                       double n[3])
+{
+  int idx[4], m = 0;
+  double u[3], v[3], t[3];
+  for (int k = 0; k < 4; k++)
+    if (loaded[k])
+      idx[m++] = k;
+  for (int i = 0; i < 3; i++)
+    n[i] = -ghat[i];
+  if (m < 3)
+    return;
+  if (m == 4) {
+    twm__axpy(leg[TWM_RR].centre, -1.0, leg[TWM_FL].centre, u);
+    twm__axpy(leg[TWM_RL].centre, -1.0, leg[TWM_FR].centre, v);
+  } else {
+    twm__axpy(leg[idx[1]].centre, -1.0, leg[idx[0]].centre, u);
+    twm__axpy(leg[idx[2]].centre, -1.0, leg[idx[0]].centre, v);
+  }
+  twm__cross(u, v, t);
+  double len = twm__norm(t);
+  if (!(len > 0.0))
+    return;
+  double s = twm__dot(t, ghat) < 0.0 ? 1.0 / len : -1.0 / len;
+  for (int i = 0; i < 3; i++)
+    t[i] *= s;
+  if (-twm__dot(t, ghat) >= EST_MIN_NORMAL_COS)
+    memcpy(n, t, sizeof t);
+}
+
+static int inputs_ok(const twm_chassis *c, const twm_joints *j, const double gravity_O[3],
+                     const double cyl[4], double p[4][3], int in_contact[4], double load[4])
+{
+  if (!c || !j || !gravity_O || !cyl || !p || !in_contact || !load)
+    return 0;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    if (!isfinite(cyl[k]))
+      return 0;
+  return 1;
+}
+
+int twm_estimate_contacts(const twm_chassis *c, const twm_joints *j, const double gravity_O[3],
+                          const double cyl_force[4], double p_Gl[4][3], int in_contact[4],
+                          double wheel_load[4])
+{
+  double R[3][3], ghat[3], n[3], mass, p[4][3];
+  est_leg leg[4];
+  if (!inputs_ok(c, j, gravity_O, cyl_force, p_Gl, in_contact, wheel_load))
+    return TWM_EINVAL;
+  int rc = twm_estimate_frame(gravity_O, R);
+  if (rc == TWM_OK)
+    rc = gather_legs(c, j, leg, &mass);
+  if (rc != TWM_OK)
+    return rc;
+  for (int i = 0; i < 3; i++) /* third row of R is up: ghat = -R[2] */
+    ghat[i] = -R[2][i];
+  for (int i = 0; i < 3; i++)
+    n[i] = -ghat[i];
+  double threshold = TWM_EST_LOAD_FRACTION * mass * c->gravity / 4.0;
+  for (int pass = 0; pass < 2; pass++) { /* pass 0: vertical normal; pass 1: fitted */
+    if ((rc = loads_for_normal(c, leg, ghat, n, cyl_force, p, wheel_load)) != TWM_OK)
+      return rc;
+    for (int k = 0; k < TWM_NWHEELS; k++)
+      in_contact[k] = wheel_load[k] > threshold;
+    if (pass == 0)
+      fit_normal(leg, in_contact, ghat, n);
+  }
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    twm__mv(TWM_CM33(R), p[k], p_Gl[k]);
+  return TWM_OK;
+}

@@ -1,0 +1,184 @@
+/* twm_kin: product-of-exponentials kinematics of the four-wheel-legged
+ * articulated chassis (derivation: docs/kinematics.md). */
+#include "twm_kin.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#include "twm_vec.h"
+
+/* Contact search: iterations of the normal-foot fixed point and its step tolerance (m). */
+#define KIN_FOOT_ITERS 12
+#define KIN_FOOT_TOL 1e-10
+
+static void T_identity(double T[4][4])
+{
+  for (int i = 0; i < 4; i++)
+    for (int k = 0; k < 4; k++)
+      T[i][k] = (i == k) ? 1.0 : 0.0;
+}
+
+void twm_screw_exp(const double w[3], const double q[3], double theta, double T[4][4])
+{
+  const double K[3][3] = {{0.0, -w[2], w[1]}, {w[2], 0.0, -w[0]}, {-w[1], w[0], 0.0}};
+  double s = sin(theta), c1 = 1.0 - cos(theta);
+  T_identity(T);
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++) {
+      double K2 = K[i][0] * K[0][k] + K[i][1] * K[1][k] + K[i][2] * K[2][k];
+      T[i][k] += s * K[i][k] + c1 * K2;
+    }
+  for (int i = 0; i < 3; i++) /* p = (I - R) q */
+    T[i][3] = q[i] - (T[i][0] * q[0] + T[i][1] * q[1] + T[i][2] * q[2]);
+}
+
+void twm_T_mul(const double A[4][4], const double B[4][4], double C[4][4])
+{
+  for (int i = 0; i < 4; i++)
+    for (int k = 0; k < 4; k++)
+      C[i][k] = A[i][0] * B[0][k] + A[i][1] * B[1][k] + A[i][2] * B[2][k] + A[i][3] * B[3][k];
+}
+
+void twm_T_apply(const double T[4][4], const double p[3], double out[3])
+{
+  double t[3];
+  for (int i = 0; i < 3; i++)
+    t[i] = T[i][0] * p[0] + T[i][1] * p[1] + T[i][2] * p[2] + T[i][3];
+  for (int i = 0; i < 3; i++)
+    out[i] = t[i];
+}
+
+void twm_kin_pivot0(const twm_chassis *c, int k, double P[3], double w[3])
+{
+  double s = (k == TWM_FL || k == TWM_FR) ? 1.0 : -1.0;
+  double l = (k == TWM_FL || k == TWM_RL) ? 1.0 : -1.0;
+  P[0] = s * (s > 0 ? c->b1 : c->b2);
+  P[1] = l * c->a;
+  P[2] = c->pivot_z;
+  w[0] = 0.0;
+  w[1] = s;
+  w[2] = 0.0;
+}
+
+void twm_kin_rear_transform(double gamma, double T[4][4])
+{
+  static const double z[3] = {0.0, 0.0, 1.0}, o[3] = {0.0, 0.0, 0.0};
+  twm_screw_exp(z, o, gamma, T);
+}
+
+void twm_kin_leg_transform(const twm_chassis *c, const twm_joints *j, int k, double T[4][4])
+{
+  double P[3], w[3], Tleg[4][4];
+  twm_kin_pivot0(c, k, P, w);
+  twm_screw_exp(w, P, j->theta[k], Tleg);
+  if (k == TWM_FL || k == TWM_FR) {
+    for (int i = 0; i < 4; i++)
+      for (int m = 0; m < 4; m++)
+        T[i][m] = Tleg[i][m];
+    return;
+  }
+  double Trear[4][4];
+  twm_kin_rear_transform(j->gamma, Trear);
+  twm_T_mul(TWM_CT44(Trear), TWM_CT44(Tleg), T);
+}
+
+static int joints_finite(const twm_joints *j)
+{
+  if (!isfinite(j->gamma))
+    return 0;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    if (!isfinite(j->theta[k]))
+      return 0;
+  return 1;
+}
+
+int twm_kin_wheel_centres(const twm_chassis *c, const twm_joints *j, double centre_O[4][3])
+{
+  if (!c || !j || !centre_O || !joints_finite(j))
+    return TWM_EINVAL;
+  for (int k = 0; k < TWM_NWHEELS; k++) {
+    double P[3], w[3], T[4][4];
+    twm_kin_pivot0(c, k, P, w);
+    double c0[3] = {P[0] + w[1] * c->L1, P[1], P[2]}; /* w[1] = s_k */
+    twm_kin_leg_transform(c, j, k, T);
+    twm_T_apply(TWM_CT44(T), c0, centre_O[k]);
+  }
+  return TWM_OK;
+}
+
+void twm_pose_to_G(const twm_pose *P, const double pO[3], double pG[3])
+{
+  twm__mv(P->R, pO, pG);
+  twm__axpy(pG, 1.0, P->t, pG);
+}
+
+void twm_pose_to_O(const twm_pose *P, const double pG[3], double pO[3])
+{
+  double d[3];
+  twm__axpy(pG, -1.0, P->t, d);
+  twm__mtv(P->R, d, pO);
+}
+
+void twm_pose_from_quat(const double q_wxyz[4], const double t[3], twm_pose *P)
+{
+  double n = sqrt(q_wxyz[0] * q_wxyz[0] + q_wxyz[1] * q_wxyz[1] + q_wxyz[2] * q_wxyz[2] +
+                  q_wxyz[3] * q_wxyz[3]);
+  double w = 1.0, x = 0.0, y = 0.0, z = 0.0;
+  if (n > 0.0 && isfinite(n)) {
+    w = q_wxyz[0] / n;
+    x = q_wxyz[1] / n;
+    y = q_wxyz[2] / n;
+    z = q_wxyz[3] / n;
+  }
+  P->R[0][0] = 1 - 2 * (y * y + z * z);
+  P->R[0][1] = 2 * (x * y - w * z);
+  P->R[0][2] = 2 * (x * z + w * y);
+  P->R[1][0] = 2 * (x * y + w * z);
+  P->R[1][1] = 1 - 2 * (x * x + z * z);
+  P->R[1][2] = 2 * (y * z - w * x);
+  P->R[2][0] = 2 * (x * z - w * y);
+  P->R[2][1] = 2 * (y * z + w * x);
+  P->R[2][2] = 1 - 2 * (x * x + y * y);
+  for (int i = 0; i < 3; i++)
+    P->t[i] = t[i];
+}
+
+/* Foot of the ground normal through point c (G): iterate "drop c onto the
+ * tangent plane at the current foot". Returns the distance from c to the
+ * ground along the normal n at the foot (negative: c below ground). */
+static double ground_foot(const twm_ground *g, const double c[3], double n[3])
+{
+  double x = c[0], y = c[1], d = 0.0;
+  for (int it = 0; it < KIN_FOOT_ITERS; it++) {
+    double s[3] = {x, y, twm_ground_height(g, x, y)}, diff[3];
+    twm_ground_normal(g, x, y, n);
+    twm__axpy(c, -1.0, s, diff);
+    d = twm__dot(diff, n);
+    double nx = c[0] - d * n[0], ny = c[1] - d * n[1];
+    double step = fabs(nx - x) + fabs(ny - y);
+    x = nx;
+    y = ny;
+    if (step < KIN_FOOT_TOL)
+      break;
+  }
+  return d;
+}
+
+int twm_kin_contacts(const twm_chassis *c, const twm_pose *P, const twm_joints *j,
+                     const twm_ground *g, double p_G[4][3], int in_contact[4], double tol)
+{
+  double centre[4][3];
+  if (!P || !g || !p_G || !in_contact || !isfinite(tol))
+    return TWM_EINVAL;
+  int rc = twm_kin_wheel_centres(c, j, centre);
+  if (rc != TWM_OK)
+    return rc;
+  for (int k = 0; k < TWM_NWHEELS; k++) {
+    double cG[3], n[3];
+    twm_pose_to_G(P, centre[k], cG);
+    double d = ground_foot(g, cG, n);
+    twm__axpy(cG, -c->r, n, p_G[k]);
+    in_contact[k] = d <= c->r + tol;
+  }
+  return TWM_OK;
+}

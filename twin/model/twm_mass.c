@@ -1,0 +1,150 @@
+/* twm_mass: the six bodies' mass properties and joint-induced velocities in
+ * frame O, and their totals (parallel-axis theorem). */
+#include "twm_mass.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "twm_kin.h"
+#include "twm_vec.h"
+
+static void set_body(twm_body_state *s, const twm_body *b)
+{
+  s->mass = b->mass;
+  memcpy(s->com, b->com, sizeof s->com);
+  memcpy(s->inertia, b->inertia, sizeof s->inertia);
+  memset(s->vel, 0, sizeof s->vel);
+  memset(s->omega, 0, sizeof s->omega);
+}
+
+/* Moves body s by the rigid displacement T (positions and inertia axes). */
+static void displace_body(twm_body_state *s, const double T[4][4])
+{
+  double R[3][3];
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++)
+      R[i][k] = T[i][k];
+  twm_T_apply(T, s->com, s->com);
+  twm__rotate_tensor(TWM_CM33(R), TWM_CM33(s->inertia), s->inertia);
+}
+
+/* Arm + wheel of the front-left leg lumped into one body in the leg frame
+ * (origin at the pivot, x along the arm; the wheel centre is at (L1, 0, 0)). */
+static void lump_leg(const twm_chassis *c, twm_body_state *s)
+{
+  const twm_body *arm = &c->leg, *wh = &c->wheel;
+  double wc[3] = {wh->com[0] + c->L1, wh->com[1], wh->com[2]};
+  double m = arm->mass + wh->mass, d[3];
+  memset(s, 0, sizeof *s);
+  s->mass = m;
+  for (int i = 0; i < 3; i++)
+    s->com[i] = (arm->mass * arm->com[i] + wh->mass * wc[i]) / m;
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++)
+      s->inertia[i][k] = arm->inertia[i][k] + wh->inertia[i][k];
+  twm__axpy(arm->com, -1.0, s->com, d);
+  twm__add_parallel_axis(s->inertia, arm->mass, d);
+  twm__axpy(wc, -1.0, s->com, d);
+  twm__add_parallel_axis(s->inertia, wh->mass, d);
+}
+
+/* Places the lumped front-left leg body as leg k at zero joint angles:
+ * mirror diag(s, l, 1) about the pivot, then shift to the pivot P_k(0). */
+static void mirror_leg(const twm_chassis *c, int k, twm_body_state *s)
+{
+  double P[3], w[3];
+  twm_kin_pivot0(c, k, P, w);
+  double D[3] = {w[1], P[1] > 0.0 ? 1.0 : -1.0, 1.0};
+  for (int i = 0; i < 3; i++) {
+    s->com[i] = P[i] + D[i] * s->com[i];
+    for (int m = 0; m < 3; m++)
+      s->inertia[i][m] *= D[i] * D[m];
+  }
+}
+
+/* Sets omega and the CoM velocity of body s from the spatial twist of its
+ * joint chain: rear articulation (if rear) and leg swing k (if k >= 0). */
+static void joint_velocity(const twm_chassis *c, const twm_joints *j, int rear, int k,
+                           twm_body_state *s)
+{
+  double v[3] = {0.0, 0.0, 0.0}, om[3] = {0.0, 0.0, 0.0};
+  if (rear) { /* xi_gamma: w = z through O */
+    om[2] = j->gamma_dot;
+    double z[3] = {0.0, 0.0, j->gamma_dot};
+    twm__cross(z, s->com, v);
+  }
+  if (k >= 0) { /* xi_k moved by the articulation: axis R_gamma w_k through R_gamma P_k */
+    double P[3], w[3], T[4][4], wk[3], Pk[3], d[3], vk[3];
+    twm_kin_pivot0(c, k, P, w);
+    twm_kin_rear_transform(rear ? j->gamma : 0.0, T);
+    twm_T_apply(TWM_CT44(T), P, Pk);
+    for (int i = 0; i < 3; i++)
+      wk[i] = (T[i][0] * w[0] + T[i][1] * w[1] + T[i][2] * w[2]) * j->theta_dot[k];
+    twm__axpy(s->com, -1.0, Pk, d);
+    twm__cross(wk, d, vk);
+    twm__axpy(v, 1.0, vk, v);
+    twm__axpy(om, 1.0, wk, om);
+  }
+  memcpy(s->vel, v, sizeof v);
+  memcpy(s->omega, om, sizeof om);
+}
+
+static int rates_finite(const twm_joints *j)
+{
+  if (!isfinite(j->gamma) || !isfinite(j->gamma_dot))
+    return 0;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    if (!isfinite(j->theta[k]) || !isfinite(j->theta_dot[k]))
+      return 0;
+  return 1;
+}
+
+int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out)
+{
+  if (!c || !j || !out || !rates_finite(j))
+    return TWM_EINVAL;
+  double T[4][4];
+  out->n = TWM_NBODIES;
+  set_body(&out->body[TWM_BODY_FRONT], &c->front);
+  set_body(&out->body[TWM_BODY_REAR], &c->rear);
+  twm_kin_rear_transform(j->gamma, T);
+  displace_body(&out->body[TWM_BODY_REAR], TWM_CT44(T));
+  joint_velocity(c, j, 1, -1, &out->body[TWM_BODY_REAR]);
+  twm_body_state leg;
+  lump_leg(c, &leg);
+  for (int k = 0; k < TWM_NWHEELS; k++) {
+    twm_body_state *s = &out->body[TWM_BODY_LEG0 + k];
+    *s = leg;
+    mirror_leg(c, k, s);
+    twm_kin_leg_transform(c, j, k, T);
+    displace_body(s, TWM_CT44(T));
+    joint_velocity(c, j, k >= TWM_RL, k, s);
+  }
+  return TWM_OK;
+}
+
+void twm_mass_total(const twm_bodyset *b, double *mass, double com[3], double inertia[3][3])
+{
+  double m = 0.0, x[3] = {0.0, 0.0, 0.0}, I[3][3] = {{0.0}};
+  int n = b->n < TWM_NBODIES ? b->n : TWM_NBODIES;
+  for (int i = 0; i < n; i++) {
+    m += b->body[i].mass;
+    twm__axpy(x, b->body[i].mass, b->body[i].com, x);
+  }
+  for (int i = 0; i < 3; i++)
+    x[i] = m > 0.0 ? x[i] / m : 0.0;
+  for (int i = 0; m > 0.0 && i < n; i++) {
+    double d[3];
+    for (int r = 0; r < 3; r++)
+      for (int k = 0; k < 3; k++)
+        I[r][k] += b->body[i].inertia[r][k];
+    twm__axpy(b->body[i].com, -1.0, x, d);
+    twm__add_parallel_axis(I, b->body[i].mass, d);
+  }
+  if (mass)
+    *mass = m;
+  if (com)
+    memcpy(com, x, sizeof x);
+  if (inertia)
+    memcpy(inertia, I, sizeof I);
+}
