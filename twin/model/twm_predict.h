@@ -33,13 +33,15 @@ int twm_predict_rigid(twm_tilt_solver *sol, const twm_support *s, int edge, doub
  * ground). The joints j0 hold the current angles, rates and the prescribed
  * accelerations (gamma_ddot, theta_ddot), kept until a rate limit
  * (leg_rate_max, steer_rate_max) or a stop of the chassis is reached.
- * ground_normal: upward unit normal of the (plane) ground in G (NULL: z). */
+ * g_eff_O: effective gravity g - a (m/s^2: gravity minus the CoM
+ * acceleration, as an accelerometer at rest reads it, sign flipped) in O at
+ * the start, when the chassis is tilted by phi0 (all zero: level ground and
+ * the chassis's gravity). */
 typedef struct twm_chassis_tilt {
   const twm_chassis *chassis;
   twm_joints j0;
   int wheel_a, wheel_b, wheel_c;
-  double ground_normal[3]; /* 1, in G */
-  double accel[3];         /* m/s^2, CoM acceleration of the untilted chassis in G (inertial load) */
+  double g_eff_O[3]; /* m/s^2, in O at t = 0 */
 } twm_chassis_tilt;
 
 /* Prediction for the chassis (see twm_chassis_tilt). Returns 0 or a TWM_*

@@ -1,0 +1,163 @@
+/* twm_margins: per-edge and overall tip-over stability margins (static,
+ * energy, normalised energy, force-angle, dynamic energy, SSF, LTR). */
+#include "twm_margins.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "twm_vec3.h"
+
+twm_margin_input twm_margin_input_default(void)
+{
+  twm_margin_input in;
+  memset(&in, 0, sizeof in);
+  in.gravity = 9.81;
+  return in;
+}
+
+static int input_ok(const twm_margin_input *in)
+{
+  if (!twm__finite3(in->accel) || !twm__finite3(in->force) || !twm__finite3(in->moment) ||
+      !twm__finite3(in->vel) || !twm__finite3(in->omega) || !isfinite(in->mass) ||
+      !isfinite(in->gravity))
+    return 0;
+  for (int i = 0; i < 3; i++)
+    if (!twm__finite3(in->inertia[i]))
+      return 0;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    if (in->has_wheel_loads && !isfinite(in->wheel_load[k]))
+      return 0;
+  return 1;
+}
+
+/* Static margin, tip angle, (N)ESM and SSF of edge e for CoM x_c. */
+static void energy_margins(const twm_edge *e, const double x_c[3], double m, double g,
+                           twm_edge_margin *out)
+{
+  const double *u = e->tip_axis;
+  double d[3], R[3], zp[3], rz[3];
+  twm__sub(x_c, e->p, d);
+  out->static_margin = twm__dot(d, e->inward);
+  for (int k = 0; k < 3; k++)
+    R[k] = -e->l[k];
+  /* zp: the vertical projected on the plane normal to the edge */
+  double zu = u[2];
+  zp[0] = -zu * u[0];
+  zp[1] = -zu * u[1];
+  zp[2] = 1.0 - zu * zu;
+  twm__cross(R, zp, rz);
+  out->tip_angle = atan2(twm__dot(rz, u), twm__dot(R, zp));
+  double rise = twm__norm(R) * sqrt(fmax(0.0, 1.0 - zu * zu)) - R[2];
+  out->nesm = out->tip_angle >= 0.0 ? rise : -rise;
+  out->esm = m * g * out->nesm;
+  out->ssf = tan(out->tip_angle);
+}
+
+/* Papadopoulos-Rey force angle of edge e for net force f_r and moment n_r. */
+static void force_angle(const twm_edge *e, const double f_r[3], const double n_r[3],
+                        twm_edge_margin *out)
+{
+  const double *a = e->axis;
+  double ll = twm__norm(e->l), lh[3], f[3], n[3], lxn[3], fs[3];
+  out->force_angle = 0.0;
+  out->force_angle_measure = 0.0;
+  if (!(ll > 0.0))
+    return; /* CoM on the edge line: no lever, no margin */
+  for (int k = 0; k < 3; k++)
+    lh[k] = e->l[k] / ll;
+  twm__axpy(f_r, -twm__dot(a, f_r), a, f);
+  double na = twm__dot(a, n_r);
+  for (int k = 0; k < 3; k++)
+    n[k] = na * a[k];
+  twm__cross(lh, n, lxn);
+  twm__axpy(f, 1.0 / ll, lxn, fs);
+  double fn = twm__norm(fs);
+  if (!(fn > 0.0))
+    return;
+  double fh[3] = {fs[0] / fn, fs[1] / fn, fs[2] / fn}, lxf[3], dv[3];
+  double c = fmax(-1.0, fmin(1.0, twm__dot(lh, fh)));
+  twm__cross(e->l, fs, lxf);
+  double sgn = twm__dot(lxf, e->tip_axis) >= 0.0 ? 1.0 : -1.0;
+  out->force_angle = sgn * acos(c);
+  double lf = twm__dot(e->l, fh);
+  for (int k = 0; k < 3; k++)
+    dv[k] = -e->l[k] + lf * fh[k]; /* d_i: edge to the force line */
+  out->force_angle_measure = out->force_angle * twm__norm(dv) * fn;
+}
+
+/* Axis inertia, angular momentum about the edge, dynamic energy margin. */
+static void dynamic_margin(const twm_edge *e, const double x_c[3], const twm_margin_input *in,
+                           twm_edge_margin *out)
+{
+  const double *u = e->tip_axis;
+  double r[3], uxr[3], Iu[3], Iw[3], rxv[3];
+  twm__sub(x_c, e->p, r);
+  twm__cross(u, r, uxr);
+  twm__mv(in->inertia, u, Iu);
+  out->axis_inertia = twm__dot(u, Iu) + in->mass * twm__dot(uxr, uxr);
+  twm__mv(in->inertia, in->omega, Iw);
+  twm__cross(r, in->vel, rxv);
+  out->axis_momentum = twm__dot(u, Iw) + in->mass * twm__dot(u, rxv);
+  double L = out->axis_momentum;
+  out->dyn_energy = out->esm;
+  if (L > 0.0 && out->axis_inertia > 0.0)
+    out->dyn_energy -= L * L / (2.0 * out->axis_inertia);
+}
+
+static void overall(twm_margins *m)
+{
+  const twm_edge_margin *e = m->edge;
+  m->critical_edge = 0;
+  m->static_margin = e[0].static_margin;
+  m->nesm = e[0].nesm;
+  m->esm = e[0].esm;
+  m->force_angle = e[0].force_angle;
+  m->force_angle_measure = e[0].force_angle_measure;
+  m->dyn_energy = e[0].dyn_energy;
+  m->ssf = e[0].ssf;
+  for (int i = 1; i < m->n; i++) {
+    if (e[i].force_angle_measure < m->force_angle_measure) {
+      m->force_angle_measure = e[i].force_angle_measure;
+      m->critical_edge = i;
+    }
+    m->static_margin = fmin(m->static_margin, e[i].static_margin);
+    m->nesm = fmin(m->nesm, e[i].nesm);
+    m->esm = fmin(m->esm, e[i].esm);
+    m->force_angle = fmin(m->force_angle, e[i].force_angle);
+    m->dyn_energy = fmin(m->dyn_energy, e[i].dyn_energy);
+    m->ssf = fmin(m->ssf, e[i].ssf);
+  }
+}
+
+static double load_transfer(const twm_margin_input *in)
+{
+  if (!in->has_wheel_loads)
+    return NAN;
+  double left = in->wheel_load[TWM_FL] + in->wheel_load[TWM_RL];
+  double right = in->wheel_load[TWM_FR] + in->wheel_load[TWM_RR];
+  double sum = left + right;
+  return sum > 0.0 ? (right - left) / sum : NAN;
+}
+
+int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_margins *out)
+{
+  if (!s || !in || !out || s->n < 3 || s->n > TWM_SUPPORT_MAX || !input_ok(in))
+    return TWM_EINVAL;
+  if (!(in->mass > 0.0) || !(in->gravity > 0.0))
+    return TWM_EPHYS;
+  double f_r[3];
+  for (int k = 0; k < 3; k++)
+    f_r[k] = in->mass * ((k == 2 ? -in->gravity : 0.0) - in->accel[k]) + in->force[k];
+  if (!(twm__norm(f_r) > 0.0))
+    return TWM_EPHYS;
+  memset(out, 0, sizeof *out);
+  out->n = s->n;
+  for (int i = 0; i < s->n; i++) {
+    energy_margins(&s->edge[i], s->com, in->mass, in->gravity, &out->edge[i]);
+    force_angle(&s->edge[i], f_r, in->moment, &out->edge[i]);
+    dynamic_margin(&s->edge[i], s->com, in, &out->edge[i]);
+  }
+  overall(out);
+  out->ltr = load_transfer(in);
+  return TWM_OK;
+}

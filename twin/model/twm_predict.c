@@ -1,0 +1,261 @@
+/* twm_predict: tilt predictions over a horizon for a rigid body about a
+ * support edge, and for the articulated chassis under prescribed leg and
+ * steering accelerations (coefficients from the six bodies each step). */
+#include "twm_predict.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "twm_kin.h"
+#include "twm_mass.h"
+#include "twm_vec3.h"
+
+/* Central-difference time step (s) for the stance frame's velocity. */
+#define TWM_PREDICT_FD 1e-5
+
+static void fill_prediction(twm_prediction *out)
+{
+  out->peak_tilt = out->run.peak_phi;
+  out->time_to_peak = out->run.t_peak;
+  out->tips_over = out->run.tipped;
+  out->time_to_tip = out->run.tipped ? out->run.t_tip : NAN;
+}
+
+static int run_prediction(twm_tilt_solver *sol, twm_tilt_config *cfg, const twm_tilt_config *cfg_in,
+                          double phi0, double phi_dot0, double horizon, int nout,
+                          twm_prediction *out)
+{
+  if (cfg_in) {
+    cfg->tyre_k = cfg_in->tyre_k;
+    cfg->tyre_c = cfg_in->tyre_c;
+    cfg->method = cfg_in->method;
+    cfg->dt_fixed = cfg_in->dt_fixed;
+    cfg->rtol = cfg_in->rtol;
+    cfg->atol = cfg_in->atol;
+    cfg->stop_at_tip = cfg_in->stop_at_tip;
+  }
+  memset(out, 0, sizeof *out);
+  int rc = twm_tilt_run(sol, cfg, phi0, phi_dot0, horizon, nout, &out->run);
+  if (rc == TWM_OK)
+    fill_prediction(out);
+  return rc;
+}
+
+/* ---- rigid body ---- */
+
+static int rigid_coeffs(double t, void *user, twm_tilt_coeffs *out)
+{
+  (void)t;
+  *out = *(const twm_tilt_coeffs *)user;
+  return TWM_OK;
+}
+
+int twm_predict_rigid(twm_tilt_solver *sol, const twm_support *s, int edge, double mass,
+                      const double inertia[3][3], const double accel[3], double gravity,
+                      double phi0, double phi_dot0, double horizon, int nout,
+                      const twm_tilt_config *cfg_in, twm_prediction *out)
+{
+  if (!sol || !s || !inertia || !out || edge < 0 || edge >= s->n || !isfinite(mass) ||
+      !isfinite(gravity) || (accel && !twm__finite3(accel)))
+    return TWM_EINVAL;
+  if (!(mass > 0.0) || !(gravity > 0.0))
+    return TWM_EPHYS;
+  const twm_edge *e = &s->edge[edge];
+  twm_bodyset b = {.n = 1};
+  b.body[0].mass = mass;
+  memcpy(b.body[0].com, s->com, sizeof b.body[0].com);
+  memcpy(b.body[0].inertia, inertia, sizeof b.body[0].inertia);
+  twm_tilt_coeffs k;
+  twm_tilt_coeffs_from_bodies(&b, e->p, e->tip_axis, &k);
+  twm_tilt_config cfg = twm_tilt_default_config();
+  memcpy(cfg.axis, e->tip_axis, sizeof cfg.axis);
+  for (int i = 0; i < 3; i++)
+    cfg.gravity[i] = (i == 2 ? -gravity : 0.0) - (accel ? accel[i] : 0.0);
+  cfg.coeffs = rigid_coeffs;
+  cfg.user = &k;
+  return run_prediction(sol, &cfg, cfg_in, phi0, phi_dot0, horizon, nout, out);
+}
+
+/* ---- prescribed joint motion ---- */
+
+/* One joint from (q0, v0) at constant acceleration acc, rate clamped to
+ * |v| <= vmax, angle stopped at [qmin, qmax] (velocity zero at the stop). */
+static void joint_at(double q0, double v0, double acc, double vmax, double qmin, double qmax,
+                     double t, double *q, double *v, double *a)
+{
+  double target = acc > 0.0 ? vmax : -vmax;
+  double t1 = acc != 0.0 ? (target - v0) / acc : INFINITY;
+  if (!(t1 > 0.0))
+    t1 = 0.0; /* already at or beyond the rate limit: coast */
+  double tc = fmin(t, t1);
+  *q = q0 + v0 * tc + 0.5 * acc * tc * tc;
+  *v = v0 + acc * tc;
+  *a = t < t1 ? acc : 0.0;
+  if (t > t1) {
+    *q += *v * (t - t1);
+  }
+  if (*q >= qmax || *q <= qmin) {
+    *q = fmin(qmax, fmax(qmin, *q));
+    *v = 0.0;
+    *a = 0.0;
+  }
+}
+
+void twm_predict_joints_at(const twm_chassis *c, const twm_joints *j0, double t, twm_joints *out)
+{
+  *out = *j0;
+  joint_at(j0->gamma, j0->gamma_dot, j0->gamma_ddot, c->steer_rate_max, -c->artic_max,
+           c->artic_max, t, &out->gamma, &out->gamma_dot, &out->gamma_ddot);
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    joint_at(j0->theta[k], j0->theta_dot[k], j0->theta_ddot[k], c->leg_rate_max,
+             c->leg_angle_min, c->leg_angle_max, t, &out->theta[k], &out->theta_dot[k],
+             &out->theta_ddot[k]);
+}
+
+/* The stance frame W in O: origin at wheel a's contact, e1 along the axis
+ * (wheel a -> wheel b), e3 normal to the plane of the three wheel centres
+ * (upward in O); R = [e1 e2 e3] maps W to O. sgn: +1 when a right-hand turn
+ * about e1 lifts wheel c. */
+typedef struct stance_frame {
+  double o[3];
+  double R[3][3];
+  double sgn;
+} stance_frame;
+
+static int stance_at(const twm_chassis_tilt *ct, const twm_joints *j, stance_frame *f)
+{
+  double cen[TWM_NWHEELS][3], e1[3], e2[3], e3[3], ac[3];
+  if (twm_kin_wheel_centres(ct->chassis, j, cen) != TWM_OK)
+    return TWM_EINVAL;
+  const double *A = cen[ct->wheel_a], *B = cen[ct->wheel_b], *C = cen[ct->wheel_c];
+  twm__sub(B, A, e1);
+  twm__sub(C, A, ac);
+  double len = twm__unit(e1);
+  twm__cross(e1, ac, e3);
+  if (!(twm__unit(e3) > 1e-9 * len))
+    return TWM_EGEOM;
+  f->sgn = 1.0;
+  if (e3[2] < 0.0) {
+    for (int i = 0; i < 3; i++)
+      e3[i] = -e3[i];
+    f->sgn = -1.0;
+  }
+  twm__cross(e3, e1, e2);
+  for (int i = 0; i < 3; i++) {
+    f->R[i][0] = e1[i];
+    f->R[i][1] = e2[i];
+    f->R[i][2] = e3[i];
+    f->o[i] = A[i] - ct->chassis->r * e3[i];
+  }
+  return TWM_OK;
+}
+
+/* Angular velocity (in O) and origin velocity of W from frames at t -+ h. */
+static void stance_rates(const stance_frame *m, const stance_frame *p, const stance_frame *f,
+                         double h, double w[3], double v[3])
+{
+  double Rd[3][3], Om[3][3];
+  for (int i = 0; i < 3; i++) {
+    v[i] = (p->o[i] - m->o[i]) / (2.0 * h);
+    for (int k = 0; k < 3; k++)
+      Rd[i][k] = (p->R[i][k] - m->R[i][k]) / (2.0 * h);
+  }
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++)
+      Om[i][k] = Rd[i][0] * f->R[k][0] + Rd[i][1] * f->R[k][1] + Rd[i][2] * f->R[k][2];
+  w[0] = 0.5 * (Om[2][1] - Om[1][2]);
+  w[1] = 0.5 * (Om[0][2] - Om[2][0]);
+  w[2] = 0.5 * (Om[1][0] - Om[0][1]);
+}
+
+/* Body k (in O, velocities relative to O) into W, velocities relative to W. */
+static void body_to_stance(twm_body_state *b, const stance_frame *f, const double w[3],
+                           const double v[3])
+{
+  double r[3], wxr[3], rel[3], x[3], tmp[3][3], Rt[3][3];
+  twm__sub(b->com, f->o, r);
+  twm__cross(w, r, wxr);
+  for (int i = 0; i < 3; i++)
+    rel[i] = b->vel[i] - v[i] - wxr[i];
+  twm__mtv(f->R, r, x);
+  memcpy(b->com, x, sizeof x);
+  twm__mtv(f->R, rel, b->vel);
+  twm__sub(b->omega, w, rel);
+  twm__mtv(f->R, rel, b->omega);
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++)
+      Rt[i][k] = f->R[k][i];
+  memcpy(tmp, b->inertia, sizeof tmp);
+  twm__rotate_tensor((const double(*)[3])Rt, (const double(*)[3])tmp, b->inertia); /* R^T I R */
+}
+
+/* The joints at t moved by s seconds along their current rates. */
+static void joints_shift(const twm_joints *j, double s, twm_joints *out)
+{
+  *out = *j;
+  out->gamma += s * j->gamma_dot;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    out->theta[k] += s * j->theta_dot[k];
+}
+
+typedef struct chassis_ctx {
+  const twm_chassis_tilt *ct;
+  double u[3]; /* tilt axis in W */
+} chassis_ctx;
+
+static int chassis_coeffs(double t, void *user, twm_tilt_coeffs *out)
+{
+  const chassis_ctx *cx = user;
+  const twm_chassis_tilt *ct = cx->ct;
+  twm_joints j, jm, jp;
+  stance_frame f, fm, fp;
+  twm_bodyset b;
+  double w[3], v[3], zero[3] = {0.0, 0.0, 0.0};
+  twm_predict_joints_at(ct->chassis, &ct->j0, t, &j);
+  joints_shift(&j, -TWM_PREDICT_FD, &jm);
+  joints_shift(&j, TWM_PREDICT_FD, &jp);
+  int rc = stance_at(ct, &j, &f);
+  rc = rc ? rc : stance_at(ct, &jm, &fm);
+  rc = rc ? rc : stance_at(ct, &jp, &fp);
+  rc = rc ? rc : twm_mass_bodies(ct->chassis, &j, &b);
+  if (rc != TWM_OK)
+    return rc;
+  stance_rates(&fm, &fp, &f, TWM_PREDICT_FD, w, v);
+  for (int k = 0; k < b.n; k++)
+    body_to_stance(&b.body[k], &f, w, v);
+  twm_tilt_coeffs_from_bodies(&b, zero, cx->u, out);
+  return TWM_OK;
+}
+
+static int wheels_ok(const twm_chassis_tilt *ct)
+{
+  int a = ct->wheel_a, b = ct->wheel_b, c = ct->wheel_c;
+  return a >= 0 && a < TWM_NWHEELS && b >= 0 && b < TWM_NWHEELS && c >= 0 && c < TWM_NWHEELS &&
+         a != b && a != c && b != c && twm__finite3(ct->g_eff_O);
+}
+
+int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double phi0,
+                        double phi_dot0, double horizon, int nout, const twm_tilt_config *cfg_in,
+                        twm_prediction *out)
+{
+  if (!sol || !ct || !ct->chassis || !out || !wheels_ok(ct) || !isfinite(phi0))
+    return TWM_EINVAL;
+  stance_frame f0;
+  const stance_frame *f0c = &f0;
+  int rc = stance_at(ct, &ct->j0, &f0);
+  if (rc != TWM_OK)
+    return rc;
+  chassis_ctx cx = {ct, {f0.sgn, 0.0, 0.0}};
+  twm_tilt_config cfg = twm_tilt_default_config();
+  memcpy(cfg.axis, cx.u, sizeof cfg.axis);
+  if (twm__norm(ct->g_eff_O) > 0.0) {
+    double gw[3];
+    twm__mtv(f0c->R, ct->g_eff_O, gw); /* untilted stance coordinates ... */
+    twm__rotate(cx.u, phi0, gw, cfg.gravity); /* ... of a ground-fixed vector */
+  } else {
+    cfg.gravity[2] = -ct->chassis->gravity;
+  }
+  cfg.coeffs = chassis_coeffs;
+  cfg.user = &cx;
+  return run_prediction(sol, &cfg, cfg_in, phi0, phi_dot0, horizon, nout, out);
+}

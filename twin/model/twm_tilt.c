@@ -1,0 +1,489 @@
+/* twm_tilt: Lagrange tilting dynamics in momentum form, y = (phi, p_phi),
+ * integrated by CVODE (Adams-Moulton, Newton with a dense direct solver,
+ * roots for tip-over, touchdown and tilt peaks) or by the paper's fixed-step
+ * iteration (semi-implicit Euler). Derivation: docs/model.md. */
+#include "twm_tilt.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "twm_vec3.h"
+
+enum { ROOT_TIP = 0, ROOT_TOUCH = 1, ROOT_PEAK = 2, NROOTS = 3 };
+
+struct twm_tilt_solver {
+  SUNContext ctx;
+  N_Vector y;
+  N_Vector abstol;
+  SUNMatrix A;
+  SUNLinearSolver LS;
+  void *mem;
+  int initialised;            /* CVodeInit done: later runs use CVodeReInit */
+  const twm_tilt_config *cfg; /* of the current run */
+  int err;                    /* first TWM_* error from the coefficients */
+  long nrhs;
+};
+
+twm_tilt_config twm_tilt_default_config(void)
+{
+  twm_tilt_config c;
+  memset(&c, 0, sizeof c);
+  c.method = TWM_TILT_CVODE;
+  c.dt_fixed = 0.1;
+  c.rtol = 1e-8;
+  c.atol = 1e-10;
+  c.stop_at_tip = 1;
+  return c;
+}
+
+double twm_tilt_gravity_torque(const double u[3], const double g_eff[3], double mass,
+                               const double r_c[3], double phi)
+{
+  double r[3], uxr[3];
+  twm__rotate(u, phi, r_c, r);
+  twm__cross(u, r, uxr);
+  return mass * twm__dot(g_eff, uxr);
+}
+
+double twm_tilt_energy(const double u[3], const double g_eff[3], const twm_tilt_coeffs *k,
+                       double phi, double phi_dot)
+{
+  double r[3];
+  twm__rotate(u, phi, k->r_c, r);
+  return 0.5 * k->J * phi_dot * phi_dot - k->mass * twm__dot(g_eff, r);
+}
+
+void twm_tilt_coeffs_from_bodies(const twm_bodyset *b, const double p[3], const double u[3],
+                                 twm_tilt_coeffs *out)
+{
+  memset(out, 0, sizeof *out);
+  for (int k = 0; k < b->n; k++) {
+    const twm_body_state *s = &b->body[k];
+    double r[3], uxr[3], Iu[3], Iw[3], rxv[3];
+    twm__sub(s->com, p, r);
+    twm__cross(u, r, uxr);
+    twm__mv(s->inertia, u, Iu);
+    twm__mv(s->inertia, s->omega, Iw);
+    twm__cross(r, s->vel, rxv);
+    out->J += twm__dot(u, Iu) + s->mass * twm__dot(uxr, uxr);
+    out->B += twm__dot(u, Iw) + s->mass * twm__dot(u, rxv);
+    out->mass += s->mass;
+    twm__axpy(out->r_c, s->mass, r, out->r_c);
+  }
+  if (out->mass > 0.0)
+    for (int i = 0; i < 3; i++)
+      out->r_c[i] /= out->mass;
+}
+
+/* Coefficients at t, checked; records the first error in s->err. */
+static int coeffs_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, twm_tilt_coeffs *k)
+{
+  int rc = cfg->coeffs(t, cfg->user, k);
+  if (rc == TWM_OK && (!(k->J > 0.0) || !(k->mass > 0.0)))
+    rc = TWM_EPHYS;
+  if (rc == TWM_OK && (!isfinite(k->B) || !isfinite(k->torque) || !twm__finite3(k->r_c)))
+    rc = TWM_EINVAL;
+  if (rc != TWM_OK && s && s->err == TWM_OK)
+    s->err = rc;
+  return rc;
+}
+
+/* Tyre reaction on the lifted side once it is pressed into the ground. */
+static double tyre_torque(const twm_tilt_config *cfg, double phi, double phi_dot)
+{
+  return phi < 0.0 ? -cfg->tyre_k * phi - cfg->tyre_c * phi_dot : 0.0;
+}
+
+/* phi_dot and p_phi_dot at (t, phi, p); returns 0 or a TWM_* code. */
+static int derivs(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, double phi, double p,
+                  double *phi_dot, double *p_dot, twm_tilt_coeffs *k)
+{
+  int rc = coeffs_at(s, cfg, t, k);
+  if (rc != TWM_OK)
+    return rc;
+  *phi_dot = (p - k->B) / k->J;
+  *p_dot = twm_tilt_gravity_torque(cfg->axis, cfg->gravity, k->mass, k->r_c, phi) + k->torque +
+           tyre_torque(cfg, phi, *phi_dot);
+  return TWM_OK;
+}
+
+/* Signed lever (m) of gravity about the axis: > 0 while it pulls back. */
+static double tip_lever(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, double phi)
+{
+  double g = twm__norm(cfg->gravity);
+  return -twm_tilt_gravity_torque(cfg->axis, cfg->gravity, 1.0, k->r_c, phi) / g;
+}
+
+static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
+{
+  twm_tilt_solver *s = user;
+  sunrealtype *yv = N_VGetArrayPointer(y), *dv = N_VGetArrayPointer(ydot);
+  double fd, pd;
+  twm_tilt_coeffs k;
+  s->nrhs++;
+  if (derivs(s, s->cfg, t, yv[0], yv[1], &fd, &pd, &k) != TWM_OK)
+    return -1;
+  dv[0] = fd;
+  dv[1] = pd;
+  return 0;
+}
+
+static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user)
+{
+  twm_tilt_solver *s = user;
+  sunrealtype *yv = N_VGetArrayPointer(y);
+  twm_tilt_coeffs k;
+  if (coeffs_at(s, s->cfg, t, &k) != TWM_OK)
+    return -1;
+  g[ROOT_TIP] = tip_lever(s->cfg, &k, yv[0]);
+  g[ROOT_TOUCH] = yv[0];
+  g[ROOT_PEAK] = (yv[1] - k.B) / k.J;
+  return 0;
+}
+
+static void cv_silent(int code, const char *module, const char *function, char *msg, void *data)
+{
+  (void)code;
+  (void)module;
+  (void)function;
+  (void)msg;
+  (void)data;
+}
+
+int twm_tilt_create(twm_tilt_solver **out)
+{
+  if (!out)
+    return TWM_EINVAL;
+  twm_tilt_solver *s = calloc(1, sizeof *s);
+  if (!s)
+    return TWM_ENOMEM;
+  if (SUNContext_Create(NULL, &s->ctx) != 0)
+    goto fail_free;
+  s->y = N_VNew_Serial(2, s->ctx);
+  s->abstol = N_VNew_Serial(2, s->ctx);
+  if (!s->y || !s->abstol)
+    goto fail_vectors;
+  s->A = SUNDenseMatrix(2, 2, s->ctx);
+  if (!s->A)
+    goto fail_vectors;
+  s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx);
+  if (!s->LS)
+    goto fail_matrix;
+  s->mem = CVodeCreate(CV_ADAMS, s->ctx);
+  if (!s->mem)
+    goto fail_linsol;
+  *out = s;
+  return TWM_OK;
+fail_linsol:
+  SUNLinSolFree(s->LS);
+fail_matrix:
+  SUNMatDestroy(s->A);
+fail_vectors:
+  if (s->abstol)
+    N_VDestroy(s->abstol);
+  if (s->y)
+    N_VDestroy(s->y);
+  SUNContext_Free(&s->ctx);
+fail_free:
+  free(s);
+  return TWM_ESOLVER;
+}
+
+void twm_tilt_destroy(twm_tilt_solver *s)
+{
+  if (!s)
+    return;
+  CVodeFree(&s->mem);
+  SUNLinSolFree(s->LS);
+  SUNMatDestroy(s->A);
+  N_VDestroy(s->abstol);
+  N_VDestroy(s->y);
+  SUNContext_Free(&s->ctx);
+  free(s);
+}
+
+/* ---- run bookkeeping shared by both methods ---- */
+
+typedef struct run_state {
+  const twm_tilt_config *cfg;
+  twm_tilt_result *out;
+  double spacing, horizon;
+  int nout;
+} run_state;
+
+static void note_sample(run_state *rs, double t, double phi, double phi_dot)
+{
+  twm_tilt_result *o = rs->out;
+  twm_tilt_coeffs k;
+  twm_tilt_sample *sm = &o->sample[o->n++];
+  sm->t = t;
+  sm->phi = phi;
+  sm->phi_dot = phi_dot;
+  sm->energy = NAN;
+  if (coeffs_at(NULL, rs->cfg, t, &k) == TWM_OK)
+    sm->energy = twm_tilt_energy(rs->cfg->axis, rs->cfg->gravity, &k, phi, phi_dot);
+}
+
+static double next_sample_time(const run_state *rs)
+{
+  return rs->out->n < rs->nout ? rs->out->n * rs->spacing : INFINITY;
+}
+
+static void note_peak(twm_tilt_result *o, double t, double phi)
+{
+  if (phi > o->peak_phi) {
+    o->peak_phi = phi;
+    o->t_peak = t;
+  }
+}
+
+static int config_ok(const twm_tilt_config *cfg, double phi0, double phi_dot0, double horizon,
+                     int nout)
+{
+  if (!cfg || !cfg->coeffs || nout < 2 || nout > TWM_TILT_MAXOUT || !(horizon > 0.0) ||
+      !isfinite(horizon) || !isfinite(phi0) || !isfinite(phi_dot0))
+    return 0;
+  if (!twm__finite3(cfg->axis) || fabs(twm__norm(cfg->axis) - 1.0) > 1e-9 ||
+      !twm__finite3(cfg->gravity) || !(twm__norm(cfg->gravity) > 0.0))
+    return 0;
+  if (!(cfg->tyre_k >= 0.0) || !(cfg->tyre_c >= 0.0) || !isfinite(cfg->tyre_k) ||
+      !isfinite(cfg->tyre_c))
+    return 0;
+  if (cfg->method == TWM_TILT_FIXED)
+    return cfg->dt_fixed > 0.0 && isfinite(cfg->dt_fixed);
+  return cfg->method == TWM_TILT_CVODE && cfg->rtol > 0.0 && cfg->atol > 0.0;
+}
+
+/* ---- CVODE ---- */
+
+static int cv_setup(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, double p0,
+                    double J0, double horizon)
+{
+  sunrealtype *y = N_VGetArrayPointer(s->y), *at = N_VGetArrayPointer(s->abstol);
+  int dirs[NROOTS] = {-1, -1, -1}; /* tip: lever falls through 0; touch: phi falls; peak: max */
+  int rc;
+  y[0] = phi0;
+  y[1] = p0;
+  at[0] = cfg->atol;
+  at[1] = cfg->atol * J0; /* p_phi = J phi_dot: same angular-rate accuracy */
+  if (!s->initialised) {
+    rc = CVodeInit(s->mem, cv_rhs, 0.0, s->y);
+    rc = rc ? rc : CVodeSetLinearSolver(s->mem, s->LS, s->A);
+    rc = rc ? rc : CVodeSetErrHandlerFn(s->mem, cv_silent, NULL);
+    rc = rc ? rc : CVodeSetUserData(s->mem, s);
+    rc = rc ? rc : CVodeRootInit(s->mem, NROOTS, cv_roots);
+    rc = rc ? rc : CVodeSetNoInactiveRootWarn(s->mem);
+    rc = rc ? rc : CVodeSetMaxNumSteps(s->mem, 100000);
+    if (rc)
+      return TWM_ESOLVER;
+    s->initialised = 1;
+  } else if (CVodeReInit(s->mem, 0.0, s->y) != CV_SUCCESS) {
+    return TWM_ESOLVER;
+  }
+  rc = CVodeSVtolerances(s->mem, cfg->rtol, s->abstol);
+  rc = rc ? rc : CVodeSetRootDirection(s->mem, dirs);
+  rc = rc ? rc : CVodeSetStopTime(s->mem, horizon);
+  rc = rc ? rc : CVodeSetMaxStep(s->mem, horizon / 8.0);
+  return rc ? TWM_ESOLVER : TWM_OK;
+}
+
+/* Samples due up to t from CVODE's interpolant. */
+static int cv_samples(twm_tilt_solver *s, run_state *rs, double t)
+{
+  twm_tilt_coeffs k;
+  while (next_sample_time(rs) <= t * (1.0 + 1e-12)) {
+    double ts = fmin(next_sample_time(rs), t);
+    if (CVodeGetDky(s->mem, ts, 0, s->y) != CV_SUCCESS)
+      return TWM_ESOLVER;
+    sunrealtype *y = N_VGetArrayPointer(s->y);
+    if (coeffs_at(s, rs->cfg, ts, &k) != TWM_OK)
+      return s->err;
+    note_sample(rs, ts, y[0], (y[1] - k.B) / k.J);
+  }
+  return TWM_OK;
+}
+
+/* Handles a root return at t; sets *stop when the run ends there. */
+static void cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const double *y, int *stop)
+{
+  int found[NROOTS];
+  twm_tilt_result *o = rs->out;
+  if (CVodeGetRootInfo(s->mem, found) != CV_SUCCESS)
+    return;
+  if (found[ROOT_PEAK])
+    note_peak(o, t, y[0]);
+  if (found[ROOT_TIP] && !o->tipped) {
+    o->tipped = 1;
+    o->t_tip = t;
+    *stop = *stop || rs->cfg->stop_at_tip;
+  }
+  if (found[ROOT_TOUCH] && !o->touched) {
+    o->touched = 1;
+    o->t_touch = t;
+    *stop = *stop || rs->cfg->tyre_k == 0.0;
+  }
+}
+
+/* phi_dot from the momentum p at t (NaN when the coefficients fail). */
+static double phi_dot_of(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, double p)
+{
+  twm_tilt_coeffs k;
+  return coeffs_at(s, cfg, t, &k) == TWM_OK ? (p - k.B) / k.J : NAN;
+}
+
+static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, double J0)
+{
+  twm_tilt_result *o = rs->out;
+  int rc = cv_setup(s, rs->cfg, phi0, p0, J0, rs->horizon), stop = 0;
+  N_Vector yv = N_VClone(s->y);
+  if (rc != TWM_OK || !yv) {
+    if (yv)
+      N_VDestroy(yv);
+    return rc != TWM_OK ? rc : TWM_ENOMEM;
+  }
+  double t = 0.0;
+  while (!stop && t < rs->horizon) {
+    int flag = CVode(s->mem, rs->horizon, yv, &t, CV_ONE_STEP);
+    if (flag < 0) {
+      rc = s->err != TWM_OK ? s->err : TWM_ESOLVER;
+      break;
+    }
+    sunrealtype *y = N_VGetArrayPointer(yv);
+    note_peak(o, t, y[0]);
+    if (flag == CV_ROOT_RETURN)
+      cv_root_event(s, rs, t, y, &stop);
+    if ((rc = cv_samples(s, rs, t)) != TWM_OK)
+      break;
+    o->t_end = t;
+    o->phi_end = y[0];
+    o->phi_dot_end = phi_dot_of(s, rs->cfg, t, y[1]);
+  }
+  long ns = 0;
+  CVodeGetNumSteps(s->mem, &ns);
+  o->steps = ns;
+  N_VDestroy(yv);
+  return rc;
+}
+
+/* ---- fixed step (the paper's iteration) ---- */
+
+typedef struct fx_point {
+  double t, phi, phi_dot, lever;
+} fx_point;
+
+static int fx_point_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, double phi,
+                       double p, fx_point *pt)
+{
+  twm_tilt_coeffs k;
+  if (coeffs_at(s, cfg, t, &k) != TWM_OK)
+    return s->err;
+  pt->t = t;
+  pt->phi = phi;
+  pt->phi_dot = (p - k.B) / k.J;
+  pt->lever = tip_lever(cfg, &k, phi);
+  return TWM_OK;
+}
+
+/* Linear interpolation of samples and events between two step ends. */
+static void fx_between(run_state *rs, const fx_point *a, const fx_point *b, int *stop)
+{
+  twm_tilt_result *o = rs->out;
+  double t_stop = b->t;
+  if (a->lever > 0.0 && b->lever <= 0.0 && !o->tipped) {
+    o->tipped = 1;
+    o->t_tip = a->t + (b->t - a->t) * a->lever / (a->lever - b->lever);
+    if (rs->cfg->stop_at_tip)
+      t_stop = fmin(t_stop, o->t_tip);
+  }
+  if (a->phi > 0.0 && b->phi <= 0.0 && !o->touched) {
+    o->touched = 1;
+    o->t_touch = a->t + (b->t - a->t) * a->phi / (a->phi - b->phi);
+    if (rs->cfg->tyre_k == 0.0)
+      t_stop = fmin(t_stop, o->t_touch);
+  }
+  *stop = t_stop < b->t || (o->tipped && rs->cfg->stop_at_tip) ||
+          (o->touched && rs->cfg->tyre_k == 0.0);
+  for (double ts = next_sample_time(rs); ts <= t_stop * (1.0 + 1e-12); ts = next_sample_time(rs)) {
+    double w = (ts - a->t) / (b->t - a->t);
+    note_sample(rs, ts, a->phi + w * (b->phi - a->phi), a->phi_dot + w * (b->phi_dot - a->phi_dot));
+  }
+  double w = (t_stop - a->t) / (b->t - a->t);
+  o->t_end = t_stop;
+  o->phi_end = a->phi + w * (b->phi - a->phi);
+  o->phi_dot_end = a->phi_dot + w * (b->phi_dot - a->phi_dot);
+  note_peak(o, o->t_end, o->phi_end);
+}
+
+static int fx_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0)
+{
+  const twm_tilt_config *cfg = rs->cfg;
+  double phi = phi0, p = p0, fd, pd;
+  fx_point a, b;
+  twm_tilt_coeffs k;
+  int rc = fx_point_at(s, cfg, 0.0, phi, p, &a), stop = 0;
+  for (long n = 0; rc == TWM_OK && !stop && a.t < rs->horizon * (1.0 - 1e-12); n++) {
+    double t1 = fmin((double)(n + 1) * cfg->dt_fixed, rs->horizon), h = t1 - a.t;
+    if ((rc = derivs(s, cfg, a.t, phi, p, &fd, &pd, &k)) != TWM_OK)
+      break;
+    s->nrhs++;
+    p += h * pd; /* semi-implicit Euler: momentum first, then the angle */
+    if ((rc = coeffs_at(s, cfg, t1, &k)) != TWM_OK)
+      break;
+    phi += h * (p - k.B) / k.J;
+    if ((rc = fx_point_at(s, cfg, t1, phi, p, &b)) != TWM_OK)
+      break;
+    fx_between(rs, &a, &b, &stop);
+    rs->out->steps++;
+    a = b;
+  }
+  return rc;
+}
+
+/* Start at phi0 = 0 moving down: the lifted side is already on the ground. */
+static int touches_at_start(const twm_tilt_config *cfg, double phi0, double phi_dot0)
+{
+  return cfg->tyre_k == 0.0 && phi0 <= 0.0 && phi_dot0 <= 0.0;
+}
+
+int twm_tilt_run(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, double phi_dot0,
+                 double horizon, int nout, twm_tilt_result *out)
+{
+  if (!s || !out || !config_ok(cfg, phi0, phi_dot0, horizon, nout))
+    return TWM_EINVAL;
+  twm_tilt_coeffs k0;
+  memset(out, 0, sizeof *out);
+  out->t_tip = out->t_touch = NAN;
+  s->cfg = cfg;
+  s->err = TWM_OK;
+  s->nrhs = 0;
+  int rc = coeffs_at(s, cfg, 0.0, &k0);
+  if (rc != TWM_OK)
+    return rc;
+  run_state rs = {cfg, out, horizon / (nout - 1), horizon, nout};
+  out->peak_phi = phi0;
+  out->phi_end = phi0;
+  out->phi_dot_end = phi_dot0;
+  note_sample(&rs, 0.0, phi0, phi_dot0);
+  if (tip_lever(cfg, &k0, phi0) <= 0.0) {
+    out->tipped = 1;
+    out->t_tip = 0.0;
+    if (cfg->stop_at_tip)
+      return TWM_OK;
+  }
+  if (touches_at_start(cfg, phi0, phi_dot0)) {
+    out->touched = 1;
+    out->t_touch = 0.0;
+    return TWM_OK;
+  }
+  double p0 = k0.J * phi_dot0 + k0.B;
+  rc = cfg->method == TWM_TILT_FIXED ? fx_run(s, &rs, phi0, p0) : cv_run(s, &rs, phi0, p0, k0.J);
+  out->rhs_evals = s->nrhs;
+  s->cfg = NULL;
+  return rc;
+}
