@@ -1,0 +1,212 @@
+/* test_kin_ground: ground heights and normals (plane, slope, block, bump)
+ * and wheel contacts from pose and joints against closed forms. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "kin_fixture.h"
+#include "twm_ground.h"
+#include "twm_kin.h"
+
+#define TOL 1e-12
+
+static void assert_v3(const double a[3], double x, double y, double z, double tol)
+{
+  assert_float_equal(a[0], x, tol);
+  assert_float_equal(a[1], y, tol);
+  assert_float_equal(a[2], z, tol);
+}
+
+static void test_flat(void **state)
+{
+  (void)state;
+  twm_ground g;
+  double n[3];
+  twm_ground_flat(&g);
+  assert_float_equal(twm_ground_height(&g, 12.0, -3.0), 0.0, TOL);
+  twm_ground_normal(&g, 12.0, -3.0, n);
+  assert_v3(n, 0, 0, 1, TOL);
+}
+
+/* Rising 10 deg along +x: z = x tan 10, n = (-sin 10, 0, cos 10); heading
+ * 90 deg: rising along +y. */
+static void test_slope(void **state)
+{
+  (void)state;
+  twm_ground g;
+  double n[3], a = 10 * KIN_DEG;
+  twm_ground_flat(&g);
+  twm_ground_set_slope(&g, a, 0.0);
+  assert_float_equal(twm_ground_height(&g, 2.0, 5.0), 2.0 * tan(a), TOL);
+  twm_ground_normal(&g, 2.0, 5.0, n);
+  assert_v3(n, -sin(a), 0, cos(a), TOL);
+  twm_ground_set_slope(&g, a, M_PI / 2);
+  assert_float_equal(twm_ground_height(&g, 2.0, 5.0), 5.0 * tan(a), TOL);
+  twm_ground_normal(&g, 2.0, 5.0, n);
+  assert_v3(n, 0, -sin(a), cos(a), TOL);
+}
+
+/* A 0.3 m block on a 5 deg slope: plane + 0.3 on the footprint (edges
+ * included), plane outside; the top is parallel to the plane. */
+static void test_block(void **state)
+{
+  (void)state;
+  twm_ground g;
+  double n[3], a = 5 * KIN_DEG, t = tan(a);
+  twm_ground_flat(&g);
+  twm_ground_set_slope(&g, a, 0.0);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 4.0, 1.0, 0.5, 0.25, 0.3), TWM_OK);
+  assert_float_equal(twm_ground_height(&g, 4.2, 1.1), 4.2 * t + 0.3, TOL);
+  assert_float_equal(twm_ground_height(&g, 4.5, 1.25), 4.5 * t + 0.3, TOL);
+  assert_float_equal(twm_ground_height(&g, 4.6, 1.0), 4.6 * t, TOL);
+  assert_float_equal(twm_ground_height(&g, 4.0, 1.3), 4.0 * t, TOL);
+  twm_ground_normal(&g, 4.2, 1.1, n);
+  assert_v3(n, -sin(a), 0, cos(a), TOL);
+}
+
+/* Raised cosine bump of height 0.2 m, radius 1 m at (0, 0): h(0) = 0.2,
+ * h(0.5) = 0.1 with slope -0.2 pi / 2 along the radius, h(1) = 0. */
+static void test_bump(void **state)
+{
+  (void)state;
+  twm_ground g;
+  double n[3];
+  twm_ground_flat(&g);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 0.0, 0.0, 1.0, 0.0, 0.2), TWM_OK);
+  assert_float_equal(twm_ground_height(&g, 0, 0), 0.2, TOL);
+  twm_ground_normal(&g, 0, 0, n);
+  assert_v3(n, 0, 0, 1, TOL);
+  double d = 0.5 / sqrt(2.0); /* distance 0.5 along the diagonal */
+  assert_float_equal(twm_ground_height(&g, d, d), 0.1, TOL);
+  double s = -0.1 * M_PI, gx = s / sqrt(2.0), len = sqrt(s * s + 1.0);
+  twm_ground_normal(&g, d, d, n);
+  assert_v3(n, -gx / len, -gx / len, 1.0 / len, TOL);
+  assert_float_equal(twm_ground_height(&g, 1.0, 0.0), 0.0, TOL);
+  assert_float_equal(twm_ground_height(&g, 0.0, -1.5), 0.0, TOL);
+}
+
+/* Overlap: the higher obstacle wins; a pit alone lowers the ground. */
+static void test_overlap_and_pit(void **state)
+{
+  (void)state;
+  twm_ground g;
+  twm_ground_flat(&g);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 0, 0, 1, 1, 0.1), TWM_OK);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 0.5, 0, 1, 1, 0.25), TWM_OK);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 5, 5, 1, 1, -0.4), TWM_OK);
+  assert_float_equal(twm_ground_height(&g, -0.8, 0), 0.1, TOL);
+  assert_float_equal(twm_ground_height(&g, 0.2, 0), 0.25, TOL);
+  assert_float_equal(twm_ground_height(&g, 5, 5), -0.4, TOL);
+}
+
+static void test_add_errors(void **state)
+{
+  (void)state;
+  twm_ground g;
+  twm_ground_flat(&g);
+  assert_int_equal(twm_ground_add(&g, 7, 0, 0, 1, 1, 0.1), TWM_EINVAL);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 0, 0, 0, 1, 0.1), TWM_EINVAL);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 0, 0, 1, 0, NAN), TWM_EINVAL);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, INFINITY, 0, 1, 1, 0.1), TWM_EINVAL);
+  for (int i = 0; i < TWM_GROUND_MAX_OBSTACLES; i++)
+    assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, i, 0, 1, 0, 0.1), TWM_OK);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 0, 0, 1, 0, 0.1), TWM_ENOMEM);
+}
+
+/* Level chassis on flat ground with legs at 0: wheel centres at 0.5 m above
+ * O; O at height r - pivot_z = 0 puts every tyre exactly on the ground,
+ * contacts at (c_x, c_y, 0). Raised by 2 tol: no contact. */
+static void test_contacts_flat(void **state)
+{
+  (void)state;
+  twm_chassis c;
+  twm_joints j;
+  twm_ground g;
+  twm_pose P;
+  double p[4][3], tol = 0.01;
+  int in[4];
+  const double q[4] = {1, 0, 0, 0}, t[3] = {3.0, 1.0, 0.0}, t_up[3] = {3.0, 1.0, 2 * 0.01};
+  kin_simple_chassis(&c);
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  twm_ground_flat(&g);
+  twm_pose_from_quat(q, t, &P);
+  assert_int_equal(twm_kin_contacts(&c, &P, &j, &g, p, in, tol), TWM_OK);
+  const double x[4] = {2, 2, -3, -3}, y[4] = {1, -1, 1, -1};
+  for (int k = 0; k < 4; k++) {
+    assert_v3(p[k], 3.0 + x[k], 1.0 + y[k], 0.0, TOL);
+    assert_int_equal(in[k], 1);
+  }
+  twm_pose_from_quat(q, t_up, &P);
+  assert_int_equal(twm_kin_contacts(&c, &P, &j, &g, p, in, tol), TWM_OK);
+  for (int k = 0; k < 4; k++)
+    assert_int_equal(in[k], 0);
+}
+
+/* Chassis pitched nose-up by the slope angle a on a slope rising along +x,
+ * O on the plane-parallel line at distance r - pivot_z = 0: each tyre
+ * touches; contact = centre - r n with n = (-sin a, 0, cos a). */
+static void test_contacts_slope(void **state)
+{
+  (void)state;
+  twm_chassis c;
+  twm_joints j;
+  twm_ground g;
+  twm_pose P;
+  double p[4][3], cen[4][3], a = 12 * KIN_DEG;
+  int in[4];
+  /* nose-up pitch is a negative turn about y: q = (cos(-a/2), 0, sin(-a/2), 0) */
+  const double q[4] = {cos(-a / 2), 0, sin(-a / 2), 0}, t[3] = {0, 0, 0};
+  kin_simple_chassis(&c);
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  twm_ground_flat(&g);
+  twm_ground_set_slope(&g, a, 0.0);
+  twm_pose_from_quat(q, t, &P);
+  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWM_OK);
+  assert_int_equal(twm_kin_contacts(&c, &P, &j, &g, p, in, 1e-6), TWM_OK);
+  for (int k = 0; k < 4; k++) {
+    double cg[3];
+    twm_pose_to_G(&P, cen[k], cg);
+    assert_v3(p[k], cg[0] + 0.5 * sin(a), cg[1], cg[2] - 0.5 * cos(a), 1e-9);
+    assert_float_equal(p[k][2], twm_ground_height(&g, p[k][0], p[k][1]), 1e-9);
+    assert_int_equal(in[k], 1);
+  }
+}
+
+/* A 0.2 m block under the front-right wheel, chassis level and raised
+ * 0.1 m: only that tyre reaches the ground (it overlaps the block by 0.1 m);
+ * its contact is the rigid tyre's lowest point c - r n, 0.1 m up. */
+static void test_contacts_block(void **state)
+{
+  (void)state;
+  twm_chassis c;
+  twm_joints j;
+  twm_ground g;
+  twm_pose P;
+  double p[4][3];
+  int in[4];
+  const double q[4] = {1, 0, 0, 0}, t[3] = {0, 0, 0.1};
+  kin_simple_chassis(&c);
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  twm_ground_flat(&g);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 2.0, -1.0, 0.4, 0.4, 0.2), TWM_OK);
+  twm_pose_from_quat(q, t, &P);
+  assert_int_equal(twm_kin_contacts(&c, &P, &j, &g, p, in, 0.01), TWM_OK);
+  assert_int_equal(in[TWM_FR], 1);
+  assert_int_equal(in[TWM_FL] + in[TWM_RL] + in[TWM_RR], 0);
+  assert_v3(p[TWM_FR], 2.0, -1.0, 0.1, TOL); /* c - r n: centre at 0.6, r = 0.5 */
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(test_flat),           cmocka_unit_test(test_slope),
+    cmocka_unit_test(test_block),          cmocka_unit_test(test_bump),
+    cmocka_unit_test(test_overlap_and_pit), cmocka_unit_test(test_add_errors),
+    cmocka_unit_test(test_contacts_flat),  cmocka_unit_test(test_contacts_slope),
+    cmocka_unit_test(test_contacts_block),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
