@@ -424,7 +424,7 @@ static int fx_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0)
 {
   const twm_tilt_config *cfg = rs->cfg;
   double phi = phi0, p = p0, fd, pd;
-  fx_point a, b;
+  fx_point a = {0}, b = {0};
   twm_tilt_coeffs k;
   int rc = fx_point_at(s, cfg, 0.0, phi, p, &a), stop = 0;
   for (long n = 0; rc == TWM_OK && !stop && a.t < rs->horizon * (1.0 - 1e-12); n++) {

@@ -1,0 +1,454 @@
+/* tiltwin-calc: stability margins and tilt predictions from JSON on stdin
+ * (or a chassis file), printed as JSON on stdout. Bad input: one line on
+ * stderr and exit status 2. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "twm_chassis.h"
+#include "twm_error.h"
+#include "twm_kin.h"
+#include "twm_margins.h"
+#include "twm_mass.h"
+#include "twm_predict.h"
+
+#define CALC_MAX_INPUT (1 << 20) /* bytes of JSON accepted on stdin */
+#define CALC_BAD 2               /* exit status for bad input */
+#define CALC_FAIL 1              /* exit status for a computation failure */
+
+static const double RAD2DEG = 57.29577951308232;
+
+/* Everything the margins and predict subcommands read. */
+typedef struct calc_input {
+  int n;
+  double contacts[TWM_SUPPORT_MAX][3];
+  double com[3];
+  twm_margin_input m;
+  double inertia[3][3];
+  int edge;
+  double tilt_rate, tilt0, horizon, dt;
+  int samples, method;
+} calc_input;
+
+/* One-line error about a field; returns CALC_BAD. */
+static int bad(const char *field, const char *problem)
+{
+  fprintf(stderr, "tiltwin-calc: field '%s': %s\n", field, problem);
+  return CALC_BAD;
+}
+
+/* One-line error without a field; returns CALC_BAD. */
+static int bad_msg(const char *what, const char *problem)
+{
+  fprintf(stderr, "tiltwin-calc: %s: %s\n", what, problem);
+  return CALC_BAD;
+}
+
+static void usage(FILE *f)
+{
+  fputs("usage: tiltwin-calc margins < state.json\n"
+        "       tiltwin-calc predict < state.json\n"
+        "       tiltwin-calc chassis FILE\n"
+        "       tiltwin-calc --help\n"
+        "margins: {\"contacts\": [[x,y,z],...] (3 or 4, G frame z up, polygon order),\n"
+        "          \"com\": [x,y,z], \"mass\": kg, \"gravity\": 9.81, \"accel\": [ax,ay,az],\n"
+        "          optional \"inertia\" 3x3 kg m^2, \"velocity\" m/s, \"omega\" rad/s,\n"
+        "          \"moment\" N m, \"force\" N, \"wheel_loads\" [FL,FR,RL,RR] N}\n"
+        "predict: the same plus \"inertia\" (required), \"edge\" (index), \"tilt_rate_dps\",\n"
+        "          \"horizon_s\", optional \"tilt_deg\", \"method\" (\"cvode\"|\"fixed\"),\n"
+        "          \"dt_s\" (fixed step, 0.1), \"samples\" (2..64, default 31)\n"
+        "chassis: margins of FILE's default stance on level ground\n"
+        "Output JSON on stdout; bad input: one line on stderr, exit status 2.\n",
+        f);
+}
+
+/* Reads all of stdin into a NUL-terminated buffer (caller frees), NULL on error. */
+static char *read_stdin(void)
+{
+  size_t cap = 4096, len = 0;
+  char *buf = malloc(cap);
+  while (buf) {
+    size_t got = fread(buf + len, 1, cap - len - 1, stdin);
+    len += got;
+    if (got == 0)
+      break;
+    if (len + 1 >= cap) {
+      char *nb = cap >= CALC_MAX_INPUT ? NULL : realloc(buf, cap * 2);
+      if (!nb) {
+        free(buf);
+        return NULL;
+      }
+      buf = nb;
+      cap *= 2;
+    }
+  }
+  if (buf)
+    buf[len] = '\0';
+  return buf;
+}
+
+/* ---- typed field readers: 0 ok, CALC_BAD after printing the error ---- */
+
+static int get_number(const cJSON *o, const char *name, int required, double *out)
+{
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, name);
+  if (!it)
+    return required ? bad(name, "missing") : 0;
+  if (!cJSON_IsNumber(it) || !isfinite(it->valuedouble))
+    return bad(name, "must be a finite number");
+  *out = it->valuedouble;
+  return 0;
+}
+
+static int vec3_from(const cJSON *it, const char *name, double out[3])
+{
+  if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) != 3)
+    return bad(name, "must be an array of 3 numbers");
+  for (int i = 0; i < 3; i++) {
+    const cJSON *x = cJSON_GetArrayItem(it, i);
+    if (!cJSON_IsNumber(x) || !isfinite(x->valuedouble))
+      return bad(name, "must be an array of 3 finite numbers");
+    out[i] = x->valuedouble;
+  }
+  return 0;
+}
+
+static int get_vec3(const cJSON *o, const char *name, int required, double out[3])
+{
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, name);
+  if (!it)
+    return required ? bad(name, "missing") : 0;
+  return vec3_from(it, name, out);
+}
+
+static int get_matrix3(const cJSON *o, const char *name, int required, double out[3][3])
+{
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, name);
+  if (!it)
+    return required ? bad(name, "missing") : 0;
+  if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) != 3)
+    return bad(name, "must be a 3x3 array of numbers");
+  for (int i = 0; i < 3; i++)
+    if (vec3_from(cJSON_GetArrayItem(it, i), name, out[i]))
+      return CALC_BAD;
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < i; k++)
+      if (fabs(out[i][k] - out[k][i]) > 1e-9 * (fabs(out[i][k]) + fabs(out[k][i]) + 1e-300))
+        return bad(name, "must be symmetric");
+  return 0;
+}
+
+static int get_contacts(const cJSON *o, calc_input *in)
+{
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, "contacts");
+  if (!it)
+    return bad("contacts", "missing");
+  if (!cJSON_IsArray(it))
+    return bad("contacts", "must be an array of [x,y,z] points");
+  in->n = cJSON_GetArraySize(it);
+  if (in->n < 3 || in->n > TWM_SUPPORT_MAX)
+    return bad("contacts", "needs 3 or 4 points");
+  for (int k = 0; k < in->n; k++)
+    if (vec3_from(cJSON_GetArrayItem(it, k), "contacts", in->contacts[k]))
+      return CALC_BAD;
+  return 0;
+}
+
+static int get_wheel_loads(const cJSON *o, twm_margin_input *m)
+{
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, "wheel_loads");
+  if (!it)
+    return 0;
+  if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) != TWM_NWHEELS)
+    return bad("wheel_loads", "must be an array of 4 numbers (FL, FR, RL, RR)");
+  for (int k = 0; k < TWM_NWHEELS; k++) {
+    const cJSON *x = cJSON_GetArrayItem(it, k);
+    if (!cJSON_IsNumber(x) || !(x->valuedouble >= 0.0) || !isfinite(x->valuedouble))
+      return bad("wheel_loads", "loads must be finite numbers >= 0");
+    m->wheel_load[k] = x->valuedouble;
+  }
+  m->has_wheel_loads = 1;
+  return 0;
+}
+
+/* Fields shared by margins and predict. */
+static int read_state(const cJSON *o, calc_input *in)
+{
+  twm_margin_input *m = &in->m;
+  if (!cJSON_IsObject(o))
+    return bad_msg("input", "must be a JSON object");
+  if (get_contacts(o, in) || get_vec3(o, "com", 1, in->com) || get_number(o, "mass", 1, &m->mass) ||
+      get_number(o, "gravity", 0, &m->gravity) || get_vec3(o, "accel", 0, m->accel) ||
+      get_matrix3(o, "inertia", 0, m->inertia) || get_vec3(o, "velocity", 0, m->vel) ||
+      get_vec3(o, "omega", 0, m->omega) || get_vec3(o, "moment", 0, m->moment) ||
+      get_vec3(o, "force", 0, m->force) || get_wheel_loads(o, m))
+    return CALC_BAD;
+  if (!(m->mass > 0.0))
+    return bad("mass", "must be positive (kg)");
+  if (!(m->gravity > 0.0))
+    return bad("gravity", "must be positive (m/s^2)");
+  return 0;
+}
+
+static int get_method(const cJSON *o, calc_input *in)
+{
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, "method");
+  in->method = TWM_TILT_CVODE;
+  if (!it)
+    return 0;
+  if (cJSON_IsString(it) && strcmp(it->valuestring, "cvode") == 0)
+    return 0;
+  if (cJSON_IsString(it) && strcmp(it->valuestring, "fixed") == 0) {
+    in->method = TWM_TILT_FIXED;
+    return 0;
+  }
+  return bad("method", "must be \"cvode\" or \"fixed\"");
+}
+
+static int get_int(const cJSON *o, const char *name, int required, int lo, int hi, int *out)
+{
+  double v = *out;
+  if (get_number(o, name, required, &v))
+    return CALC_BAD;
+  if (v != floor(v) || v < lo || v > hi) {
+    fprintf(stderr, "tiltwin-calc: field '%s': must be an integer in %d..%d\n", name, lo, hi);
+    return CALC_BAD;
+  }
+  *out = (int)v;
+  return 0;
+}
+
+static int read_predict(const cJSON *o, calc_input *in)
+{
+  in->samples = 31;
+  in->dt = 0.1;
+  if (get_matrix3(o, "inertia", 1, in->m.inertia) ||
+      get_int(o, "edge", 1, 0, in->n - 1, &in->edge) ||
+      get_number(o, "tilt_rate_dps", 1, &in->tilt_rate) ||
+      get_number(o, "horizon_s", 1, &in->horizon) || get_number(o, "tilt_deg", 0, &in->tilt0) ||
+      get_number(o, "dt_s", 0, &in->dt) || get_method(o, in) ||
+      get_int(o, "samples", 0, 2, TWM_TILT_MAXOUT, &in->samples))
+    return CALC_BAD;
+  if (!(in->horizon > 0.0) || in->horizon > 3600.0)
+    return bad("horizon_s", "must be in (0, 3600] s");
+  if (!(in->dt > 0.0))
+    return bad("dt_s", "must be positive (s)");
+  return 0;
+}
+
+/* Parses stdin into *in; with_predict adds the predict fields. */
+static int read_input(calc_input *in, int with_predict)
+{
+  char *text = read_stdin();
+  if (!text)
+    return bad_msg("stdin", "cannot read input (at most 1 MiB)");
+  cJSON *root = cJSON_Parse(text);
+  free(text);
+  if (!root)
+    return bad_msg("stdin", "not valid JSON");
+  memset(in, 0, sizeof *in);
+  in->m = twm_margin_input_default();
+  int rc = read_state(root, in);
+  if (rc == 0 && with_predict)
+    rc = read_predict(root, in);
+  cJSON_Delete(root);
+  return rc;
+}
+
+/* ---- output ---- */
+
+static void add_num_or_null(cJSON *o, const char *name, double v)
+{
+  if (isfinite(v))
+    cJSON_AddNumberToObject(o, name, v);
+  else
+    cJSON_AddNullToObject(o, name);
+}
+
+static cJSON *edge_json(const twm_support *s, const twm_margins *mg, int i)
+{
+  const twm_edge_margin *e = &mg->edge[i];
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "from", s->edge[i].from);
+  cJSON_AddNumberToObject(o, "to", s->edge[i].to);
+  cJSON_AddNumberToObject(o, "static_margin_m", e->static_margin);
+  cJSON_AddNumberToObject(o, "nesm_m", e->nesm);
+  cJSON_AddNumberToObject(o, "esm_j", e->esm);
+  cJSON_AddNumberToObject(o, "force_angle_deg", e->force_angle * RAD2DEG);
+  cJSON_AddNumberToObject(o, "force_angle_measure", e->force_angle_measure);
+  cJSON_AddNumberToObject(o, "tip_angle_deg", e->tip_angle * RAD2DEG);
+  cJSON_AddNumberToObject(o, "dynamic_energy_j", e->dyn_energy);
+  add_num_or_null(o, "ssf", e->ssf);
+  return o;
+}
+
+static cJSON *margins_json(const twm_support *s, const twm_margins *mg)
+{
+  cJSON *root = cJSON_CreateObject(), *edges = cJSON_AddArrayToObject(root, "edges");
+  for (int i = 0; i < mg->n; i++)
+    cJSON_AddItemToArray(edges, edge_json(s, mg, i));
+  cJSON_AddNumberToObject(root, "critical_edge", mg->critical_edge);
+  cJSON_AddNumberToObject(root, "static_margin_m", mg->static_margin);
+  cJSON_AddNumberToObject(root, "nesm_m", mg->nesm);
+  cJSON_AddNumberToObject(root, "esm_j", mg->esm);
+  cJSON_AddNumberToObject(root, "force_angle_deg", mg->force_angle * RAD2DEG);
+  cJSON_AddNumberToObject(root, "force_angle_measure", mg->force_angle_measure);
+  cJSON_AddNumberToObject(root, "dynamic_energy_j", mg->dyn_energy);
+  add_num_or_null(root, "ltr", mg->ltr);
+  return root;
+}
+
+/* Prints and frees root; returns 0 or CALC_FAIL. */
+static int print_json(cJSON *root)
+{
+  char *text = root ? cJSON_Print(root) : NULL;
+  cJSON_Delete(root);
+  if (!text) {
+    fprintf(stderr, "tiltwin-calc: out of memory printing JSON\n");
+    return CALC_FAIL;
+  }
+  puts(text);
+  cJSON_free(text);
+  return 0;
+}
+
+static int model_error(int rc, const char *what)
+{
+  if (rc == TWM_EGEOM)
+    return bad("contacts", "degenerate or non-convex polygon (give the points in polygon order)");
+  if (rc == TWM_EINVAL || rc == TWM_EPHYS)
+    return bad_msg("input", twm_strerror(rc));
+  fprintf(stderr, "tiltwin-calc: %s: %s\n", what, twm_strerror(rc));
+  return CALC_FAIL;
+}
+
+/* ---- subcommands ---- */
+
+static int cmd_margins(void)
+{
+  calc_input in;
+  twm_support s;
+  twm_margins mg;
+  int rc = read_input(&in, 0);
+  if (rc)
+    return rc;
+  if ((rc = twm_support_from_polygon((const double(*)[3])in.contacts, in.n, in.com, &s)))
+    return model_error(rc, "support");
+  if ((rc = twm_margins_compute(&s, &in.m, &mg)))
+    return model_error(rc, "margins");
+  return print_json(margins_json(&s, &mg));
+}
+
+static cJSON *prediction_json(const twm_prediction *p)
+{
+  cJSON *root = cJSON_CreateObject();
+  cJSON_AddNumberToObject(root, "peak_tilt_deg", p->peak_tilt * RAD2DEG);
+  cJSON_AddNumberToObject(root, "time_to_peak_s", p->time_to_peak);
+  cJSON_AddBoolToObject(root, "tips_over", p->tips_over);
+  add_num_or_null(root, "time_to_tip_s", p->time_to_tip);
+  add_num_or_null(root, "touchdown_s", p->run.touched ? p->run.t_touch : NAN);
+  cJSON_AddNumberToObject(root, "end_s", p->run.t_end);
+  cJSON *traj = cJSON_AddArrayToObject(root, "trajectory");
+  for (int i = 0; i < p->run.n; i++) {
+    const twm_tilt_sample *sm = &p->run.sample[i];
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "t_s", sm->t);
+    cJSON_AddNumberToObject(o, "tilt_deg", sm->phi * RAD2DEG);
+    cJSON_AddNumberToObject(o, "tilt_rate_dps", sm->phi_dot * RAD2DEG);
+    cJSON_AddItemToArray(traj, o);
+  }
+  return root;
+}
+
+static int cmd_predict(void)
+{
+  calc_input in;
+  twm_support s;
+  twm_prediction p;
+  twm_tilt_solver *sol = NULL;
+  int rc = read_input(&in, 1);
+  if (rc)
+    return rc;
+  if ((rc = twm_support_from_polygon((const double(*)[3])in.contacts, in.n, in.com, &s)))
+    return model_error(rc, "support");
+  if ((rc = twm_tilt_create(&sol)))
+    return model_error(rc, "solver");
+  twm_tilt_config cfg = twm_tilt_default_config();
+  cfg.method = in.method;
+  cfg.dt_fixed = in.dt;
+  rc = twm_predict_rigid(sol, &s, in.edge, in.m.mass, (const double(*)[3])in.m.inertia,
+                         in.m.accel, in.m.gravity, in.tilt0 / RAD2DEG, in.tilt_rate / RAD2DEG,
+                         in.horizon, in.samples, &cfg, &p);
+  twm_tilt_destroy(sol);
+  if (rc)
+    return model_error(rc, "predict");
+  return print_json(prediction_json(&p));
+}
+
+/* Contacts and CoM of the default stance (leg_angle0, gamma 0) on level
+ * ground, O axes taken as G axes. */
+static int default_stance(const twm_chassis *c, double p[TWM_NWHEELS][3], double com[3],
+                          double *mass)
+{
+  twm_joints j;
+  twm_bodyset b;
+  memset(&j, 0, sizeof j);
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    j.theta[k] = c->leg_angle0;
+  int rc = twm_kin_wheel_centres(c, &j, p);
+  rc = rc ? rc : twm_mass_bodies(c, &j, &b);
+  if (rc)
+    return rc;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    p[k][2] -= c->r;
+  twm_mass_total(&b, mass, com, NULL);
+  return TWM_OK;
+}
+
+static int cmd_chassis(const char *path)
+{
+  twm_chassis c;
+  char err[256];
+  double p[TWM_NWHEELS][3], com[3], mass;
+  twm_support s;
+  twm_margins mg;
+  if (twm_chassis_load(path, &c, err, sizeof err)) {
+    fprintf(stderr, "tiltwin-calc: %s\n", err);
+    return CALC_BAD;
+  }
+  twm_margin_input in = twm_margin_input_default();
+  int rc = default_stance(&c, p, com, &mass);
+  rc = rc ? rc : twm_support_build((const double(*)[3])p, NULL, TWM_NWHEELS, com, &s);
+  in.mass = mass;
+  in.gravity = c.gravity;
+  rc = rc ? rc : twm_margins_compute(&s, &in, &mg);
+  if (rc)
+    return model_error(rc, path);
+  cJSON *root = margins_json(&s, &mg);
+  cJSON_AddStringToObject(root, "chassis", c.name);
+  cJSON_AddNumberToObject(root, "mass_kg", mass);
+  cJSON *jc = cJSON_CreateDoubleArray(com, 3);
+  cJSON_AddItemToObject(root, "com_m", jc);
+  return print_json(root);
+}
+
+int main(int argc, char **argv)
+{
+  if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
+    usage(stdout);
+    return 0;
+  }
+  if (argc == 2 && strcmp(argv[1], "margins") == 0)
+    return cmd_margins();
+  if (argc == 2 && strcmp(argv[1], "predict") == 0)
+    return cmd_predict();
+  if (argc == 3 && strcmp(argv[1], "chassis") == 0)
+    return cmd_chassis(argv[2]);
+  if (argc < 2)
+    return bad_msg("usage", "missing subcommand (margins, predict, chassis FILE; see --help)");
+  fprintf(stderr, "tiltwin-calc: usage: bad subcommand or arguments '%s' (see --help)\n", argv[1]);
+  return CALC_BAD;
+}
