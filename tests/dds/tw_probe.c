@@ -319,8 +319,11 @@ static int parse_numeric_opt(probe_opts *o, const char *opt, const char *val)
     unsigned char *p = (unsigned char *)o + tab[i].off;
     if (strcmp(opt, tab[i].name) != 0)
       continue;
-    if (parse_num(val, tab[i].lo, tab[i].hi, &v) != 0)
-      return bad_arg(opt, val);
+    if (parse_num(val, tab[i].lo, tab[i].hi, &v) != 0 || (!tab[i].is_double && v != floor(v))) {
+      fprintf(stderr, "tw_probe: %s: '%s' is not %s in %g..%g\n", opt, val ? val : "(missing)",
+              tab[i].is_double ? "a number" : "an integer", tab[i].lo, tab[i].hi);
+      return -1;
+    }
     if (tab[i].is_double) {
       memcpy(p, &v, sizeof v);
     } else if (tab[i].off == offsetof(probe_opts, seed) || tab[i].off == offsetof(probe_opts, count)) {
