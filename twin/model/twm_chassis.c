@@ -138,6 +138,14 @@ static const double *field_cptr(const twm_chassis *ch, size_t off)
   return (const double *)(const void *)((const char *)ch + off);
 }
 
+/* SI unit of each kind, for messages. */
+static const char *si_name(enum kind k)
+{
+  static const char *const names[] = {"", "m", "rad", "kg", "kg m^2", "N/m", "N s/m", "N",
+                                      "N m", "rad/s", "m/s^2"};
+  return names[k];
+}
+
 static const char *kind_name(enum kind k)
 {
   static const char *const names[] = {"dimensionless", "length", "angle", "mass", "inertia",
@@ -358,10 +366,14 @@ static int slurp(const ctx *c, const char *path, char **out)
   if (!buf)
     goto close_file;
   size_t n = fread(buf, 1, CH_MAX_FILE + 1, f);
-  if (ferror(f) || n > CH_MAX_FILE) {
+  if (ferror(f)) {
     if (c->err && c->errlen > 0)
-      snprintf(c->err, c->errlen, "%s: cannot read (error or larger than %ld bytes)", path,
-               CH_MAX_FILE);
+      snprintf(c->err, c->errlen, "%s: cannot read: %s", path, strerror(errno));
+    goto free_buf;
+  }
+  if (n > CH_MAX_FILE) {
+    if (c->err && c->errlen > 0)
+      snprintf(c->err, c->errlen, "%s: cannot read: larger than %ld bytes", path, CH_MAX_FILE);
     goto free_buf;
   }
   buf[n] = '\0';
@@ -375,6 +387,17 @@ free_buf:
 close_file:
   fclose(f);
   return TWM_ENOMEM;
+}
+
+/* 1-based line of position at in text (0 when unknown). */
+static int line_of(const char *text, const char *at)
+{
+  int line = 1;
+  if (!at)
+    return 0;
+  for (const char *p = text; *p && p < at; p++)
+    line += *p == '\n';
+  return line;
 }
 
 int twm_chassis_load(const char *path, twm_chassis *out, char *err, size_t errlen)
@@ -391,9 +414,8 @@ int twm_chassis_load(const char *path, twm_chassis *out, char *err, size_t errle
   const char *where = NULL;
   cJSON *root = cJSON_ParseWithOpts(text, &where, 1);
   if (!root) {
-    long at = where ? (long)(where - text) : -1;
     if (err && errlen > 0)
-      snprintf(err, errlen, "%s: malformed JSON near byte %ld", path, at);
+      snprintf(err, errlen, "%s: malformed JSON at line %d", path, line_of(text, where));
     rc = TWM_EPARSE;
     goto free_text;
   }
@@ -491,9 +513,9 @@ static int check_scalar(const ctx *c, const twm_chassis *ch, const field_def *f)
   if (!isfinite(v))
     return fail(c, TWM_EPHYS, path, "not finite");
   if (f->rule == R_POSITIVE && !(v > 0.0))
-    return fail(c, TWM_EPHYS, path, "must be positive (got %g SI)", v);
+    return fail(c, TWM_EPHYS, path, "must be positive (got %g %s)", v, si_name(f->kind));
   if (f->rule == R_NONNEG && v < 0.0)
-    return fail(c, TWM_EPHYS, path, "must not be negative (got %g SI)", v);
+    return fail(c, TWM_EPHYS, path, "must not be negative (got %g %s)", v, si_name(f->kind));
   return TWM_OK;
 }
 
