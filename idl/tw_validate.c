@@ -58,6 +58,13 @@ static tw_val_result fail(tw_val_result r, char *d, size_t dn, const char *field
   return r;
 }
 
+static tw_val_result fail_nonfinite(char *d, size_t dn, const char *field, size_t k, double v)
+{
+  if (d != NULL)
+    snprintf(d, dn, "%s: %s[%zu] = %g", tw_val_name(TW_VAL_NONFINITE), field, k, v);
+  return TW_VAL_NONFINITE;
+}
+
 static tw_val_result check_finite(const tiltwin_ChassisState *s, char *d, size_t dn)
 {
   const field_ref f[] = {
@@ -71,7 +78,7 @@ static tw_val_result check_finite(const tiltwin_ChassisState *s, char *d, size_t
   for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
     for (size_t k = 0; k < f[i].n; k++)
       if (!isfinite(f[i].v[k]))
-        return fail(TW_VAL_NONFINITE, d, dn, f[i].name, k, f[i].v[k], 0.0);
+        return fail_nonfinite(d, dn, f[i].name, k, f[i].v[k]);
   return TW_VAL_OK;
 }
 

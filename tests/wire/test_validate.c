@@ -2,6 +2,7 @@
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
+#include <stdio.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <string.h>
@@ -96,6 +97,116 @@ static void rejects_time_going_backwards(void **state)
   expect(&s, INT64_MIN, TW_VAL_TIME_NEGATIVE);
 }
 
+/* Every double field, element by element: NaN is rejected and the detail names "field[k]". */
+static void every_field_nonfinite_is_named(void **state)
+{
+  static const struct { const char *name; size_t off, n; } f[] = {
+    {"att_q", offsetof(tiltwin_ChassisState, att_q), 4},
+    {"gyro", offsetof(tiltwin_ChassisState, gyro), 3},
+    {"vel", offsetof(tiltwin_ChassisState, vel), 3},
+    {"accel", offsetof(tiltwin_ChassisState, accel), 3},
+    {"artic_angle", offsetof(tiltwin_ChassisState, artic_angle), 1},
+    {"artic_rate", offsetof(tiltwin_ChassisState, artic_rate), 1},
+    {"leg_angle", offsetof(tiltwin_ChassisState, leg_angle), 4},
+    {"leg_rate", offsetof(tiltwin_ChassisState, leg_rate), 4},
+    {"leg_length", offsetof(tiltwin_ChassisState, leg_length), 4},
+    {"wheel_speed", offsetof(tiltwin_ChassisState, wheel_speed), 4},
+    {"leg_cyl_force", offsetof(tiltwin_ChassisState, leg_cyl_force), 4},
+    {"steer_torque", offsetof(tiltwin_ChassisState, steer_torque), 1},
+  };
+  tw_val_limits lim = tw_val_limits_default();
+  (void)state;
+  for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
+    for (size_t k = 0; k < f[i].n; k++) {
+      tiltwin_ChassisState s = good_sample();
+      char why[160], want[64];
+      double nan = NAN;
+      memcpy((unsigned char *)&s + f[i].off + k * sizeof(double), &nan, sizeof nan);
+      assert_int_equal(tw_validate_state(&s, &lim, INT64_MIN, why, sizeof why), TW_VAL_NONFINITE);
+      snprintf(want, sizeof want, "%s[%zu]", f[i].name, k);
+      assert_non_null(strstr(why, want));
+    }
+  }
+}
+
+/* A limit is the largest accepted magnitude: exactly at it passes, the next double above fails. */
+static void limits_are_inclusive(void **state)
+{
+  tw_val_limits lim = tw_val_limits_default();
+  struct { double *field; double lim; tw_val_result r; } c[4 * 9];
+  tiltwin_ChassisState s = good_sample();
+  size_t n = 0;
+  (void)state;
+#define CASE(fld, l, res) do { c[n].field = &s.fld; c[n].lim = (l); c[n].r = (res); n++; } while (0)
+  CASE(gyro[2], lim.max_gyro, TW_VAL_GYRO_RANGE);
+  CASE(accel[0], lim.max_accel, TW_VAL_ACCEL_RANGE);
+  CASE(vel[1], lim.max_speed, TW_VAL_VEL_RANGE);
+  CASE(artic_angle, lim.max_artic, TW_VAL_ARTIC_RANGE);
+  CASE(artic_rate, lim.max_artic_rate, TW_VAL_ARTIC_RANGE);
+  CASE(leg_angle[1], lim.max_leg, TW_VAL_LEG_RANGE);
+  CASE(leg_rate[3], lim.max_leg_rate, TW_VAL_LEG_RANGE);
+  CASE(leg_length[2], lim.max_leg_length, TW_VAL_LENGTH_RANGE);
+  CASE(wheel_speed[0], lim.max_wheel, TW_VAL_WHEEL_RANGE);
+  CASE(leg_cyl_force[2], lim.max_force, TW_VAL_FORCE_RANGE);
+  CASE(steer_torque, lim.max_force, TW_VAL_FORCE_RANGE);
+#undef CASE
+  for (size_t i = 0; i < n; i++) {
+    double keep = *c[i].field;
+    *c[i].field = c[i].lim;
+    assert_int_equal(tw_validate_state(&s, &lim, INT64_MIN, NULL, 0), TW_VAL_OK);
+    *c[i].field = nextafter(c[i].lim, INFINITY);
+    expect(&s, INT64_MIN, c[i].r);
+    *c[i].field = keep;
+  }
+}
+
+/* The quaternion norm tolerance: 0.9 of it passes, 1.1 of it fails, on either side of 1. */
+static void quaternion_tolerance(void **state)
+{
+  tw_val_limits lim = tw_val_limits_default();
+  tiltwin_ChassisState s = good_sample();
+  (void)state;
+  s.att_q[0] = 1.0 + 0.9 * lim.quat_norm_tol;
+  expect(&s, INT64_MIN, TW_VAL_OK);
+  s.att_q[0] = 1.0 - 0.9 * lim.quat_norm_tol;
+  expect(&s, INT64_MIN, TW_VAL_OK);
+  s.att_q[0] = 1.0 + 1.1 * lim.quat_norm_tol;
+  expect(&s, INT64_MIN, TW_VAL_QUATERNION);
+  s.att_q[0] = -(1.0 - 1.1 * lim.quat_norm_tol);
+  expect(&s, INT64_MIN, TW_VAL_QUATERNION);
+  /* A unit quaternion far from identity (90 deg roll) is fine. */
+  s.att_q[0] = sqrt(0.5);
+  s.att_q[1] = sqrt(0.5);
+  expect(&s, INT64_MIN, TW_VAL_OK);
+}
+
+static void steer_torque_range_and_null_detail(void **state)
+{
+  tw_val_limits lim = tw_val_limits_default();
+  tiltwin_ChassisState s = good_sample();
+  (void)state;
+  s.steer_torque = -2.0 * lim.max_force;
+  expect(&s, INT64_MIN, TW_VAL_FORCE_RANGE);
+  assert_int_equal(tw_validate_state(&s, &lim, INT64_MIN, NULL, 0), TW_VAL_FORCE_RANGE);
+  assert_string_equal(tw_val_name((tw_val_result)TW_VAL_COUNT), "unknown");
+}
+
+/* Time: the first sample may start at 0; later ones must strictly increase. */
+static void time_edges(void **state)
+{
+  tiltwin_ChassisState s = good_sample();
+  (void)state;
+  s.t_ns = 0;
+  expect(&s, INT64_MIN, TW_VAL_OK);
+  s.t_ns = 1;
+  expect(&s, 0, TW_VAL_OK);
+  s.t_ns = INT64_MAX;
+  expect(&s, INT64_MAX - 1, TW_VAL_OK);
+  expect(&s, INT64_MAX, TW_VAL_TIME_REPEATED);
+  s.t_ns = -1;
+  expect(&s, 0, TW_VAL_TIME_NEGATIVE);
+}
+
 static void reasons_are_distinct(void **state)
 {
   (void)state;
@@ -110,6 +221,9 @@ int main(void)
     cmocka_unit_test(accepts_good_sample),       cmocka_unit_test(rejects_nan_and_inf),
     cmocka_unit_test(rejects_bad_quaternion),    cmocka_unit_test(rejects_out_of_range),
     cmocka_unit_test(rejects_time_going_backwards), cmocka_unit_test(reasons_are_distinct),
+    cmocka_unit_test(every_field_nonfinite_is_named), cmocka_unit_test(limits_are_inclusive),
+    cmocka_unit_test(quaternion_tolerance),      cmocka_unit_test(steer_torque_range_and_null_detail),
+    cmocka_unit_test(time_edges),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
