@@ -1,0 +1,222 @@
+/* test_model_margins: static margin, (N)ESM, force angle (with inertial
+ * loads and moments), dynamic energy margin, SSF and LTR against the
+ * rectangle of stability-measures.md and hand-worked cases. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "model_fixture.h"
+#include "twm_margins.h"
+
+#define TOL 1e-12
+
+static void rect_margins(const twm_margin_input *in, twm_margins *m)
+{
+  twm_support s;
+  assert_int_equal(twm_support_from_polygon(RECT, 4, RECT_COM, &s), TWM_OK);
+  assert_int_equal(twm_margins_compute(&s, in, m), TWM_OK);
+}
+
+/* stability-measures.md: lateral edges 1.3 m, 45 deg, NESM 0.5385 m, 45 deg;
+ * the ends: b = 2, h = 1.3. beta = theta |d| |f| with |d| = 1.3 m. */
+static void test_rectangle_sanity(void **state)
+{
+  (void)state;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins m;
+  in.mass = 1.0;
+  rect_margins(&in, &m);
+  for (int i = 1; i < 4; i += 2) {
+    const twm_edge_margin *e = &m.edge[i];
+    assert_float_equal(e->static_margin, 1.3, TOL);
+    assert_float_equal(e->tip_angle, 45 * DEG, TOL);
+    assert_float_equal(e->nesm, sqrt(2 * 1.3 * 1.3) - 1.3, TOL);
+    assert_float_equal(e->nesm, 0.5385, 5e-5);
+    assert_float_equal(e->esm, 9.81 * (sqrt(2 * 1.3 * 1.3) - 1.3), TOL);
+    assert_float_equal(e->force_angle, 45 * DEG, TOL);
+    assert_float_equal(e->force_angle_measure, 45 * DEG * 1.3 * 9.81, 1e-10);
+    assert_float_equal(e->ssf, 1.0, TOL); /* t / 2h = 2.6 / 2.6 */
+  }
+  assert_float_equal(m.edge[0].static_margin, 2.0, TOL);
+  assert_float_equal(m.edge[0].nesm, sqrt(4 + 1.69) - 1.3, TOL);
+  assert_float_equal(m.edge[0].tip_angle, atan2(2.0, 1.3), TOL);
+  assert_float_equal(m.static_margin, 1.3, TOL);
+  assert_true(m.critical_edge == 1 || m.critical_edge == 3);
+  assert_true(isnan(m.ltr));
+}
+
+/* A lateral acceleration a toward +y (turning left) tilts the support force
+ * f = m (g - a) by atan(a / g) toward -y: the outer (right) edge's force
+ * angle drops and the inner one's rises by exactly that. */
+static void test_lateral_acceleration(void **state)
+{
+  (void)state;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins m;
+  in.mass = 1.0;
+  in.accel[1] = 3.0;
+  rect_margins(&in, &m);
+  double shift = atan(3.0 / 9.81);
+  assert_float_equal(m.edge[1].force_angle, 45 * DEG - shift, TOL);
+  assert_float_equal(m.edge[3].force_angle, 45 * DEG + shift, TOL);
+  assert_int_equal(m.critical_edge, 1);
+  /* the energy margins see gravity only */
+  assert_float_equal(m.edge[1].nesm, m.edge[3].nesm, TOL);
+  /* a = g tan(45 deg): the force line passes through the outer edge */
+  in.accel[1] = 9.81;
+  rect_margins(&in, &m);
+  assert_float_equal(m.edge[1].force_angle, 0.0, 1e-12);
+  in.accel[1] = 12.0;
+  rect_margins(&in, &m);
+  assert_true(m.edge[1].force_angle < 0.0 && m.force_angle_measure < 0.0);
+}
+
+/* Moment term: a tipping moment about the right edge equal to the gravity
+ * moment m g 1.3 turns f* onto l: force angle zero. */
+static void test_moment_term(void **state)
+{
+  (void)state;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins m;
+  in.mass = 2.0;
+  in.moment[0] = 2.0 * 9.81 * 1.3; /* about +x: tips over the right edge */
+  rect_margins(&in, &m);
+  assert_float_equal(m.edge[1].force_angle, 0.0, 1e-12);
+  assert_true(m.edge[3].force_angle > 45 * DEG);
+}
+
+/* Cross slope alpha (ground rotated about x, right side down): the right
+ * edge's tip angle and force angle become 45 deg - alpha, NESM
+ * rho (1 - cos(45 deg - alpha)), static margin rho sin(45 deg - alpha). */
+static void test_slope(void **state)
+{
+  (void)state;
+  double p[4][3], com[3] = {RECT_COM[0], RECT_COM[1], RECT_COM[2]}, alpha = 15 * DEG;
+  double rho = 1.3 * sqrt(2.0), b = 45 * DEG - alpha;
+  memcpy(p, RECT, sizeof p);
+  rotate_x(p, 4, alpha); /* z' = sin(alpha) y + ...: the right (-y) side goes down */
+  rotate_x((double(*)[3])com, 1, alpha);
+  twm_support s;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins m;
+  in.mass = 1.0;
+  assert_int_equal(twm_support_from_polygon(CP3(p), 4, com, &s), TWM_OK);
+  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_OK);
+  assert_true(p[1][2] < 0.0); /* the right side is downhill */
+  assert_float_equal(m.edge[1].tip_angle, b, 1e-12);
+  assert_float_equal(m.edge[1].force_angle, b, 1e-12);
+  assert_float_equal(m.edge[1].nesm, rho * (1 - cos(b)), 1e-12);
+  assert_float_equal(m.edge[1].static_margin, rho * sin(b), 1e-12);
+  assert_float_equal(m.edge[3].tip_angle, 45 * DEG + alpha, 1e-12);
+  assert_int_equal(m.critical_edge, 1);
+}
+
+/* Lifted front-right wheel: triangle FL, RR, RL with the CoM 0.5 m left of
+ * the FL-RR diagonal line y = 0.65 x. Distance to that line:
+ * |0.65 x0 - y0| / sqrt(1 + 0.65^2) for the CoM at (0, 0.5). */
+static void test_lifted_wheel(void **state)
+{
+  (void)state;
+  const double p[3][3] = {{2, 1.3, 0}, {-2, -1.3, 0}, {-2, 1.3, 0}};
+  const double com[3] = {0.0, 0.5, 1.0};
+  twm_support s;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins m;
+  in.mass = 10.0;
+  assert_int_equal(twm_support_from_polygon(p, 3, com, &s), TWM_OK);
+  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_OK);
+  double d = 0.5 / sqrt(1 + 0.65 * 0.65);
+  assert_float_equal(m.edge[0].static_margin, d, 1e-12);
+  assert_float_equal(m.edge[0].tip_angle, atan2(d, 1.0), 1e-12);
+  assert_float_equal(m.edge[0].nesm, hypot(d, 1.0) - 1.0, 1e-12);
+  assert_float_equal(m.edge[0].esm, 10 * 9.81 * (hypot(d, 1.0) - 1.0), 1e-9);
+  assert_int_equal(m.critical_edge, 0);
+  assert_float_equal(m.static_margin, d, 1e-12);
+}
+
+/* CoM outside the polygon: negative static, energy and force-angle margins. */
+static void test_outside_is_negative(void **state)
+{
+  (void)state;
+  const double com[3] = {0.0, -1.8, 1.0};
+  twm_support s;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins m;
+  in.mass = 1.0;
+  assert_int_equal(twm_support_from_polygon(RECT, 4, com, &s), TWM_OK);
+  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_OK);
+  assert_float_equal(m.edge[1].static_margin, -0.5, TOL);
+  assert_true(m.edge[1].nesm < 0 && m.edge[1].force_angle < 0 && m.edge[1].tip_angle < 0);
+  assert_float_equal(m.edge[1].tip_angle, -atan2(0.5, 1.0), TOL);
+}
+
+/* Rotating about the right edge at w (rad/s): L = I_a w, dynamic margin
+ * ESM - I_a w^2 / 2 with I_a = I_xx + m (1.3^2 + 1.3^2). Rotating away
+ * from the edge does not lower that edge's margin. */
+static void test_dynamic_energy_margin(void **state)
+{
+  (void)state;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins m;
+  double w = 0.8;
+  in.mass = 3.0;
+  in.inertia[0][0] = 2.0;
+  in.inertia[1][1] = 5.0;
+  in.inertia[2][2] = 6.0;
+  in.omega[0] = w; /* about +x: tipping over the right edge */
+  in.vel[1] = -w * 1.3; /* v = w x (x_c - p), p = (0, -1.3, 0) */
+  in.vel[2] = w * 1.3;
+  rect_margins(&in, &m);
+  double Ia = 2.0 + 3.0 * 2 * 1.3 * 1.3;
+  assert_float_equal(m.edge[1].axis_inertia, Ia, 1e-12);
+  assert_float_equal(m.edge[1].axis_momentum, Ia * w, 1e-12);
+  assert_float_equal(m.edge[1].dyn_energy, m.edge[1].esm - 0.5 * Ia * w * w, 1e-12);
+  assert_float_equal(m.edge[3].dyn_energy, m.edge[3].esm, 1e-12);
+  assert_true(m.edge[3].axis_momentum < 0.0);
+}
+
+static void test_load_transfer_ratio(void **state)
+{
+  (void)state;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins m;
+  in.mass = 1.0;
+  in.has_wheel_loads = 1;
+  const double load[4] = {1000, 3000, 2000, 4000}; /* FL FR RL RR: L 3000, R 7000 */
+  memcpy(in.wheel_load, load, sizeof load);
+  rect_margins(&in, &m);
+  assert_float_equal(m.ltr, 0.4, TOL);
+}
+
+static void test_bad_input(void **state)
+{
+  (void)state;
+  twm_support s;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins m;
+  assert_int_equal(twm_support_from_polygon(RECT, 4, RECT_COM, &s), TWM_OK);
+  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_EPHYS); /* mass 0 */
+  in.mass = -1;
+  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_EPHYS);
+  in.mass = 1;
+  in.accel[2] = -9.81; /* free fall: no support force */
+  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_EPHYS);
+  in.accel[2] = NAN;
+  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_EINVAL);
+  assert_int_equal(twm_margins_compute(NULL, &in, &m), TWM_EINVAL);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_rectangle_sanity),     cmocka_unit_test(test_lateral_acceleration),
+      cmocka_unit_test(test_moment_term),          cmocka_unit_test(test_slope),
+      cmocka_unit_test(test_lifted_wheel),         cmocka_unit_test(test_outside_is_negative),
+      cmocka_unit_test(test_dynamic_energy_margin), cmocka_unit_test(test_load_transfer_ratio),
+      cmocka_unit_test(test_bad_input),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
