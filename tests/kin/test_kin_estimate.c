@@ -1,0 +1,198 @@
+/* test_kin_estimate: sensor-only contact estimation (leg moment balance,
+ * gravity-aligned frame) against hand cases: level, rolled and pitched
+ * 10 deg, one wheel unloaded, the load threshold. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "kin_fixture.h"
+#include "twm_estimate.h"
+
+#define TOL 1e-9
+/* Simple chassis: lumped leg 300 kg with CoM 0.8 m along the arm, lever
+ * 0.5 m; with the legs horizontal (theta = 0) and level ground the contact is
+ * L1 = 1 m ahead of (or behind) the pivot, so N = 0.5 F + 300 g 0.8. */
+#define LEG_WEIGHT_MOMENT (300.0 * 9.81 * 0.8)
+
+static void assert_v3(const double a[3], double x, double y, double z, double tol)
+{
+  assert_float_equal(a[0], x, tol);
+  assert_float_equal(a[1], y, tol);
+  assert_float_equal(a[2], z, tol);
+}
+
+typedef struct est_out {
+  double p[4][3];
+  int in[4];
+  double N[4];
+} est_out;
+
+static int run(const twm_joints *j, const double g[3], const double F[4], est_out *o)
+{
+  twm_chassis c;
+  kin_simple_chassis(&c);
+  return twm_estimate_contacts(&c, j, g, F, o->p, o->in, o->N);
+}
+
+static void test_level(void **state)
+{
+  (void)state;
+  twm_joints j;
+  est_out o;
+  const double g[3] = {0, 0, -1}, F[4] = {1e4, 1e4, 1e4, 1e4};
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  assert_int_equal(run(&j, g, F, &o), TWM_OK);
+  const double x[4] = {2, 2, -3, -3}, y[4] = {1, -1, 1, -1};
+  for (int k = 0; k < 4; k++) {
+    assert_float_equal(o.N[k], 5000.0 + LEG_WEIGHT_MOMENT, TOL);
+    assert_int_equal(o.in[k], 1);
+    assert_v3(o.p[k], x[k], y[k], 0.0, TOL); /* centre 0.5 m up, r = 0.5 m */
+  }
+}
+
+/* Rolled 10 deg, left side up: gravity in O is (0, -sin 10, -cos 10). All
+ * wheels on the cross slope, so the ground normal is O's z and the contacts
+ * stay at c - r z in O. The leg axis (O's y) is tilted, so the vertical
+ * reaction's lever is L1 cos 10 and the weight's 0.8 cos 10:
+ * N = 5000 / cos 10 + 300 g 0.8. In Gl: p = (x, y cos 10, y sin 10). */
+static void test_rolled_10deg(void **state)
+{
+  (void)state;
+  twm_joints j;
+  est_out o;
+  const double a = 10 * KIN_DEG, ca = cos(a), sa = sin(a);
+  const double g[3] = {0, -sa, -ca}, F[4] = {1e4, 1e4, 1e4, 1e4};
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  assert_int_equal(run(&j, g, F, &o), TWM_OK);
+  const double x[4] = {2, 2, -3, -3}, y[4] = {1, -1, 1, -1};
+  for (int k = 0; k < 4; k++) {
+    assert_float_equal(o.N[k], 5000.0 / ca + LEG_WEIGHT_MOMENT, 1e-8);
+    assert_int_equal(o.in[k], 1);
+    assert_v3(o.p[k], x[k], y[k] * ca, y[k] * sa, TOL);
+  }
+}
+
+/* Pitched 10 deg nose-down: gravity in O is (sin 10, 0, -cos 10). The
+ * contact (1, 0, -0.5) from a front pivot has horizontal lever
+ * cos 10 - 0.5 sin 10, from a rear pivot cos 10 + 0.5 sin 10 (the tyre's
+ * radius leans downhill); the weight's lever is 0.8 cos 10 on both. */
+static void test_pitched_10deg(void **state)
+{
+  (void)state;
+  twm_joints j;
+  est_out o;
+  const double a = 10 * KIN_DEG, ca = cos(a), sa = sin(a);
+  const double g[3] = {sa, 0, -ca}, F[4] = {1e4, 1e4, 1e4, 1e4};
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  assert_int_equal(run(&j, g, F, &o), TWM_OK);
+  double num = 5000.0 + LEG_WEIGHT_MOMENT * ca;
+  assert_float_equal(o.N[TWM_FL], num / (ca - 0.5 * sa), 1e-8);
+  assert_float_equal(o.N[TWM_FR], num / (ca - 0.5 * sa), 1e-8);
+  assert_float_equal(o.N[TWM_RL], num / (ca + 0.5 * sa), 1e-8);
+  assert_float_equal(o.N[TWM_RR], num / (ca + 0.5 * sa), 1e-8);
+  /* Gl: x_l = (cos 10, 0, sin 10) in O; front contact (2, 1, 0) -> x 2 cos 10, z -2 sin 10 */
+  assert_v3(o.p[TWM_FL], 2 * ca, 1, -2 * sa, TOL);
+  assert_v3(o.p[TWM_RR], -3 * ca, -1, 3 * sa, TOL);
+}
+
+/* Front-right wheel hanging free (lowered leg over a hole, theta = 0.3):
+ * its cylinder holds only the leg, F = -300 g 0.8 / 0.5, so N = 0 and it is
+ * not in contact; the ground normal comes from the three loaded wheels
+ * (level), so their contacts are unchanged. */
+static void test_one_wheel_unloaded(void **state)
+{
+  (void)state;
+  twm_joints j;
+  est_out o;
+  const double th = 0.3, g[3] = {0, 0, -1};
+  const double F[4] = {1e4, -LEG_WEIGHT_MOMENT * cos(th) / 0.5, 1e4, 1e4};
+  kin_joints(&j, 0, 0, th, 0, 0);
+  assert_int_equal(run(&j, g, F, &o), TWM_OK);
+  assert_int_equal(o.in[TWM_FR], 0);
+  assert_float_equal(o.N[TWM_FR], 0.0, 1e-9);
+  assert_int_equal(o.in[TWM_FL] + o.in[TWM_RL] + o.in[TWM_RR], 3);
+  assert_v3(o.p[TWM_FL], 2, 1, 0, TOL);
+  assert_v3(o.p[TWM_RR], -3, -1, 0, TOL);
+  assert_v3(o.p[TWM_FR], 1 + cos(th), -1, -sin(th), TOL);
+}
+
+/* Threshold: 0.05 m g / 4 = 0.05 3200 9.81 / 4 = 392.4 N. A wheel with
+ * 300 N is free, one with 500 N is loaded. */
+static void test_threshold(void **state)
+{
+  (void)state;
+  twm_joints j;
+  est_out o;
+  const double g[3] = {0, 0, -1};
+  const double F[4] = {(300.0 - LEG_WEIGHT_MOMENT) / 0.5, (500.0 - LEG_WEIGHT_MOMENT) / 0.5, 1e4,
+                       1e4};
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  assert_int_equal(run(&j, g, F, &o), TWM_OK);
+  assert_float_equal(o.N[TWM_FL], 300.0, 1e-9);
+  assert_int_equal(o.in[TWM_FL], 0);
+  assert_int_equal(o.in[TWM_FR], 1);
+}
+
+/* Rolling the machine right-side-down and swapping left/right forces
+ * mirrors loads and contacts. */
+static void test_mirror(void **state)
+{
+  (void)state;
+  twm_joints j;
+  est_out o, m;
+  const double g[3] = {0.05, -0.2, -0.97}, gm[3] = {0.05, 0.2, -0.97};
+  const double F[4] = {2e4, 3e4, 1.5e4, 4e4}, Fm[4] = {3e4, 2e4, 4e4, 1.5e4};
+  static const int mir[4] = {TWM_FR, TWM_FL, TWM_RR, TWM_RL};
+  kin_joints(&j, 0, 0.1, 0.1, 0.1, 0.1);
+  assert_int_equal(run(&j, g, F, &o), TWM_OK);
+  assert_int_equal(run(&j, gm, Fm, &m), TWM_OK);
+  for (int k = 0; k < 4; k++) {
+    assert_float_equal(m.N[mir[k]], o.N[k], 1e-8);
+    assert_v3(m.p[mir[k]], o.p[k][0], -o.p[k][1], o.p[k][2], 1e-12);
+  }
+}
+
+static void test_frame(void **state)
+{
+  (void)state;
+  double R[3][3];
+  const double g2[3] = {0, 0, -2}, zero[3] = {0, 0, 0}, bad[3] = {NAN, 0, -1};
+  assert_int_equal(twm_estimate_frame(g2, R), TWM_OK);
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++)
+      assert_float_equal(R[i][k], i == k ? 1.0 : 0.0, TOL);
+  const double gx[3] = {-1, 0, 0}; /* nose straight up: x_l from O's y */
+  assert_int_equal(twm_estimate_frame(gx, R), TWM_OK);
+  assert_v3(R[2], 1, 0, 0, TOL);
+  assert_v3(R[1], 0, 1, 0, TOL);
+  assert_int_equal(twm_estimate_frame(zero, R), TWM_EINVAL);
+  assert_int_equal(twm_estimate_frame(bad, R), TWM_EINVAL);
+}
+
+static void test_bad_input(void **state)
+{
+  (void)state;
+  twm_joints j;
+  est_out o;
+  const double g[3] = {0, 0, -1}, zero[3] = {0, 0, 0};
+  const double F[4] = {1e4, 1e4, 1e4, 1e4}, Fbad[4] = {1e4, NAN, 1e4, 1e4};
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  assert_int_equal(run(&j, zero, F, &o), TWM_EINVAL);
+  assert_int_equal(run(&j, g, Fbad, &o), TWM_EINVAL);
+  kin_joints(&j, 0, M_PI / 2, 0, 0, 0); /* FL wheel right under its pivot */
+  assert_int_equal(run(&j, g, F, &o), TWM_EGEOM);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(test_level),       cmocka_unit_test(test_rolled_10deg),
+    cmocka_unit_test(test_pitched_10deg), cmocka_unit_test(test_one_wheel_unloaded),
+    cmocka_unit_test(test_threshold),   cmocka_unit_test(test_mirror),
+    cmocka_unit_test(test_frame),       cmocka_unit_test(test_bad_input),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
