@@ -1,1 +1,11 @@
-# monitor/: tiltwin-monitor, alerts from predictions against what the plant did.
+# monitor/: tiltwin-monitor, alerts from the twin's predictions against what the plant did.
+# tiltwin_monitor_core is the pure logic (no DDS calls: tilt, hysteresis, alert
+# state machines, alert log, options); tiltwin-monitor is the DDS glue.
+add_library(tiltwin_monitor_core STATIC
+  twmon_tilt.c twmon_hyst.c twmon_alert.c twmon_log.c twmon_core.c twmon_opts.c)
+target_include_directories(tiltwin_monitor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tiltwin_monitor_core PUBLIC tiltwin_wire PkgConfig::CJSON m)
+
+add_executable(tiltwin-monitor main.c)
+target_link_libraries(tiltwin-monitor PRIVATE tiltwin_monitor_core tiltwin_wire CycloneDDS::ddsc)
+install(TARGETS tiltwin-monitor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,387 @@
+/* tiltwin-monitor: the DDS glue around twmon_core. Reads ChassisState,
+ * TwinEstimate (and PlantTruth with --validate), feeds the core, records
+ * every alert in the log and on the Alert topic, shows the console view. */
+#include <signal.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <dds/dds.h>
+
+#include "tiltwin.h"
+#include "tw_dds.h"
+#include "tw_qos.h"
+#include "twmon_core.h"
+#include "twmon_log.h"
+#include "twmon_opts.h"
+
+#define BATCH 256
+#define VIEW_PERIOD_NS 500000000LL  /* 2 Hz */
+#define SWEEP_PERIOD_NS 50000000LL  /* staleness safety net */
+#define VIEW_MAX_LINES 40
+#define WRITE_RETRIES 3
+
+static volatile sig_atomic_t stop_flag, summary_flag;
+
+static void on_stop(int sig)
+{
+  (void)sig;
+  stop_flag = 1;
+}
+
+static void on_usr1(int sig)
+{
+  (void)sig;
+  summary_flag = 1;
+}
+
+typedef struct app {
+  twmon_opts o;
+  dds_entity_t pp, rd_state, rd_est, rd_truth, wr_alert, ws;
+  twmon_log *log;
+  twmon *mon;
+  bool view;
+  FILE *view_out;
+  uint64_t publish_failures;
+} app;
+
+static int64_t mono_ns(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
+/* Writes an alert on the topic; a reliable writer may time out when a reader
+ * lags: retry a few times, then count it. */
+static void publish(app *a, const tiltwin_Alert *al)
+{
+  dds_return_t rc = DDS_RETCODE_TIMEOUT;
+  for (int k = 0; k < WRITE_RETRIES && rc == DDS_RETCODE_TIMEOUT; k++)
+    rc = dds_write(a->wr_alert, al);
+  if (rc != DDS_RETCODE_OK) {
+    a->publish_failures++;
+    fprintf(stderr, "tiltwin-monitor: alert %llu not published: %s\n", (unsigned long long)al->alert_id,
+            dds_strretcode(rc));
+  }
+}
+
+/* twmon_emit_fn: log first (fsync), then topic and --json. */
+static int emit(void *ud, const tiltwin_Alert *al)
+{
+  app *a = ud;
+  char err[256], line[2048];
+  if (twmon_log_append(a->log, al, err, sizeof err) != 0) {
+    fprintf(stderr, "tiltwin-monitor: %s (alert not raised yet, retried)\n", err);
+    return -1;
+  }
+  publish(a, al);
+  if (a->o.json && twmon_alert_to_json(al, line, sizeof line) >= 0) {
+    fputs(line, stdout);
+    fputc('\n', stdout);
+    fflush(stdout);
+  }
+  return 0;
+}
+
+/* twmon_log_record_fn: each logged alert back into the core and on the topic. */
+static int restore(void *ud, const tiltwin_Alert *al)
+{
+  app *a = ud;
+  int rc = twmon_restore(a->mon, al);
+  if (rc == 0)
+    publish(a, al);
+  return rc;
+}
+
+/* ------------------------------------------------------------ readers */
+
+/* A sample that is no data: the instance was disposed or lost its writers. */
+static void instance_change(app *a, uint32_t vid, const dds_sample_info_t *si, twmon_source src)
+{
+  if (si->instance_state == DDS_IST_NOT_ALIVE_DISPOSED && src == TWMON_SRC_PLANT)
+    twmon_vehicle_left(a->mon, vid);
+  else if (si->instance_state != DDS_IST_ALIVE)
+    twmon_source_lost(a->mon, vid, src, mono_ns());
+}
+
+static void on_state(app *a, const tiltwin_ChassisState *s)
+{
+  char why[200];
+  int first = 0;
+  tw_val_result r = twmon_on_state(a->mon, s, mono_ns(), &first, why, sizeof why);
+  if (r != TW_VAL_OK && first)
+    fprintf(stderr, "tiltwin-monitor: vehicle %u: state seq %llu rejected: %s (counted; reported once per kind)\n",
+            s->vehicle_id, (unsigned long long)s->seq, why);
+}
+
+static void on_estimate(app *a, const tiltwin_TwinEstimate *e)
+{
+  char why[200];
+  if (twmon_on_estimate(a->mon, e, mono_ns(), why, sizeof why) == TWMON_EINVAL)
+    fprintf(stderr, "tiltwin-monitor: vehicle %u: estimate %llu rejected: %s\n", e->vehicle_id,
+            (unsigned long long)e->seq, why);
+}
+
+typedef enum rd_kind { RD_STATE, RD_EST, RD_TRUTH } rd_kind;
+
+static uint32_t vehicle_of(rd_kind k, const void *p)
+{
+  switch (k) {
+  case RD_STATE: return ((const tiltwin_ChassisState *)p)->vehicle_id;
+  case RD_EST: return ((const tiltwin_TwinEstimate *)p)->vehicle_id;
+  case RD_TRUTH: return ((const tiltwin_PlantTruth *)p)->vehicle_id;
+  }
+  return 0;
+}
+
+static void dispatch(app *a, rd_kind k, const void *p, const dds_sample_info_t *si)
+{
+  if (!si->valid_data) {
+    if (k != RD_TRUTH)
+      instance_change(a, vehicle_of(k, p), si, k == RD_STATE ? TWMON_SRC_PLANT : TWMON_SRC_TWIN);
+    return;
+  }
+  switch (k) {
+  case RD_STATE: on_state(a, p); break;
+  case RD_EST: on_estimate(a, p); break;
+  case RD_TRUTH: twmon_on_truth(a->mon, p); break;
+  }
+}
+
+/* Takes everything waiting on reader rd (loaned samples). 0, or -1 on error. */
+static int drain(app *a, dds_entity_t rd, rd_kind k)
+{
+  void *buf[BATCH];
+  dds_sample_info_t si[BATCH];
+  for (;;) {
+    buf[0] = NULL;
+    dds_return_t n = dds_take(rd, buf, si, BATCH, BATCH);
+    if (n < 0) {
+      fprintf(stderr, "tiltwin-monitor: dds_take: %s\n", dds_strretcode(n));
+      return -1;
+    }
+    for (int i = 0; i < n; i++)
+      dispatch(a, k, buf[i], &si[i]);
+    if (n > 0)
+      (void)dds_return_loan(rd, buf, n);
+    if (n < BATCH)
+      return 0;
+  }
+}
+
+/* Vehicle id of an instance handle of reader rd; 0 when unknown (-1 return). */
+static int instance_vehicle(dds_entity_t rd, rd_kind k, dds_instance_handle_t ih, uint32_t *vid)
+{
+  union {
+    tiltwin_ChassisState s;
+    tiltwin_TwinEstimate e;
+  } key;
+  memset(&key, 0, sizeof key);
+  if (dds_instance_get_key(rd, ih, &key) != DDS_RETCODE_OK)
+    return -1;
+  *vid = k == RD_STATE ? key.s.vehicle_id : key.e.vehicle_id;
+  if (k == RD_EST && key.e.trajectory._buffer != NULL)
+    dds_sample_free(&key.e, &tiltwin_TwinEstimate_desc, DDS_FREE_CONTENTS);
+  return 0;
+}
+
+/* Deadline and liveliness statuses of rd: the named instance goes stale now. */
+static bool check_status(app *a, dds_entity_t rd, rd_kind k)
+{
+  dds_requested_deadline_missed_status_t dl;
+  dds_liveliness_changed_status_t lv;
+  twmon_source src = k == RD_STATE ? TWMON_SRC_PLANT : TWMON_SRC_TWIN;
+  bool event = false;
+  uint32_t vid;
+  if (dds_get_requested_deadline_missed_status(rd, &dl) == DDS_RETCODE_OK && dl.total_count_change > 0) {
+    event = true;
+    if (instance_vehicle(rd, k, dl.last_instance_handle, &vid) == 0)
+      twmon_source_lost(a->mon, vid, src, mono_ns());
+  }
+  if (dds_get_liveliness_changed_status(rd, &lv) == DDS_RETCODE_OK && lv.not_alive_count_change > 0)
+    event = true;
+  return event;
+}
+
+/* ------------------------------------------------------------ view */
+
+static void print_view(app *a)
+{
+  FILE *f = a->view_out;
+  size_t n = twmon_vehicle_count(a->mon), shown = 0;
+  char line[256];
+  if (isatty(fileno(f)))
+    fputs("\033[H\033[2J", f);
+  fprintf(f, "tiltwin-monitor %u: %zu vehicles\n", a->o.cfg.monitor_id, n);
+  for (int pass = 0; pass < 2; pass++) { /* vehicles with alerts first */
+    for (size_t i = 0; i < n && shown < VIEW_MAX_LINES; i++) {
+      int alert = 0;
+      if (twmon_view_line(a->mon, i, line, sizeof line, &alert) == 0 && alert == (pass == 0)) {
+        fprintf(f, "%s\n", line);
+        shown++;
+      }
+    }
+  }
+  if (shown < n)
+    fprintf(f, "(%zu more vehicles without alerts)\n", n - shown);
+  fputc('\n', f);
+  fflush(f);
+}
+
+/* ------------------------------------------------------------ setup */
+
+static int make_reader(app *a, tw_topic_id t, dds_entity_t *rd)
+{
+  *rd = tw_endpoint_create(a->pp, t, TW_ROLE_READER, 0, NULL);
+  if (*rd < 0) {
+    fprintf(stderr, "tiltwin-monitor: reader on %s: %s\n", tw_topic_name(t), dds_strretcode(*rd));
+    return -1;
+  }
+  uint32_t mask = DDS_DATA_AVAILABLE_STATUS;
+  if (t != TW_TOPIC_TRUTH)
+    mask |= DDS_REQUESTED_DEADLINE_MISSED_STATUS | DDS_LIVELINESS_CHANGED_STATUS;
+  dds_return_t rc = dds_set_status_mask(*rd, mask);
+  if (rc == DDS_RETCODE_OK)
+    rc = dds_waitset_attach(a->ws, *rd, *rd);
+  if (rc != DDS_RETCODE_OK) {
+    fprintf(stderr, "tiltwin-monitor: waitset on %s: %s\n", tw_topic_name(t), dds_strretcode(rc));
+    return -1;
+  }
+  return 0;
+}
+
+/* Participant, alert writer, waitset, readers. 0, or -1 (reported). */
+static int dds_setup(app *a)
+{
+  char err[256];
+  if ((a->pp = tw_dds_participant_create(&a->o.dds, err, sizeof err)) < 0) {
+    fprintf(stderr, "tiltwin-monitor: %s\n", err);
+    return -1;
+  }
+  a->wr_alert = tw_endpoint_create(a->pp, TW_TOPIC_ALERT, TW_ROLE_WRITER, 0, NULL);
+  if (a->wr_alert < 0) {
+    fprintf(stderr, "tiltwin-monitor: alert writer: %s\n", dds_strretcode(a->wr_alert));
+    return -1;
+  }
+  if ((a->ws = dds_create_waitset(a->pp)) < 0) {
+    fprintf(stderr, "tiltwin-monitor: waitset: %s\n", dds_strretcode(a->ws));
+    return -1;
+  }
+  if (make_reader(a, TW_TOPIC_STATE, &a->rd_state) != 0 || make_reader(a, TW_TOPIC_ESTIMATE, &a->rd_est) != 0)
+    return -1;
+  if (a->o.validate && make_reader(a, TW_TOPIC_TRUTH, &a->rd_truth) != 0)
+    return -1;
+  return 0;
+}
+
+/* Opens the log: its alerts go back into the core and onto the topic. */
+static int log_setup(app *a)
+{
+  char err[512];
+  twmon_log_info info;
+  int rc = twmon_log_open(a->o.log, restore, a, &info, &a->log, err, sizeof err);
+  if (rc != 0) {
+    fprintf(stderr, "tiltwin-monitor: %s\n", err);
+    return rc;
+  }
+  if (info.torn_bytes > 0)
+    fprintf(stderr, "tiltwin-monitor: %s: cut %zu bytes of a torn last line (crash mid-append); %zu alerts kept\n",
+            a->o.log, info.torn_bytes, info.records);
+  fprintf(stderr, "tiltwin-monitor %u: log %s: %zu records, alert ids continue after %llu\n", a->o.cfg.monitor_id,
+          a->o.log, info.records, (unsigned long long)info.last_id);
+  return 0;
+}
+
+static void install_signals(void)
+{
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sigemptyset(&sa.sa_mask);
+  sa.sa_handler = on_stop;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  sa.sa_handler = on_usr1;
+  sigaction(SIGUSR1, &sa, NULL);
+}
+
+/* ------------------------------------------------------------ loop */
+
+static int run(app *a)
+{
+  int64_t start = mono_ns(), next_view = start, next_sweep = start;
+  int64_t end = a->o.duration > 0 ? start + (int64_t)(a->o.duration * 1e9) : INT64_MAX;
+  while (!stop_flag) {
+    dds_return_t rc = dds_waitset_wait(a->ws, NULL, 0, DDS_MSECS(100));
+    if (rc < 0) {
+      fprintf(stderr, "tiltwin-monitor: waitset: %s\n", dds_strretcode(rc));
+      return -1;
+    }
+    if (drain(a, a->rd_state, RD_STATE) != 0 || drain(a, a->rd_est, RD_EST) != 0 ||
+        (a->o.validate && drain(a, a->rd_truth, RD_TRUTH) != 0))
+      return -1;
+    bool ev = check_status(a, a->rd_state, RD_STATE);
+    ev = check_status(a, a->rd_est, RD_EST) || ev;
+    int64_t now = mono_ns();
+    if (ev || now >= next_sweep) {
+      twmon_sweep_stale(a->mon, now);
+      next_sweep = now + SWEEP_PERIOD_NS;
+    }
+    if (a->view && now >= next_view) {
+      print_view(a);
+      next_view = now + VIEW_PERIOD_NS;
+    }
+    if (summary_flag) {
+      summary_flag = 0;
+      twmon_summary_print(a->mon, stderr);
+    }
+    if (now >= end)
+      break;
+  }
+  return 0;
+}
+
+int main(int argc, char **argv)
+{
+  app a;
+  char err[512];
+  int status = 1;
+  memset(&a, 0, sizeof a);
+  if (twmon_opts_parse(&a.o, argc, argv, err, sizeof err) != 0) {
+    fprintf(stderr, "tiltwin-monitor: %s\n", err);
+    return 2;
+  }
+  if (a.o.help) {
+    printf("%s  %s\n", twmon_usage(), tw_dds_usage());
+    return 0;
+  }
+  a.view = a.o.view || (!a.o.no_view && !a.o.json && isatty(STDOUT_FILENO));
+  a.view_out = a.o.json ? stderr : stdout;
+  install_signals();
+  if ((a.mon = twmon_create(&a.o.cfg, emit, &a)) == NULL) {
+    fprintf(stderr, "tiltwin-monitor: out of memory\n");
+    return 1;
+  }
+  if (dds_setup(&a) != 0)
+    goto delete_dds;
+  if (log_setup(&a) != 0) {
+    status = 2;
+    goto delete_dds;
+  }
+  if (run(&a) == 0)
+    status = 0;
+  twmon_summary_print(a.mon, stderr);
+  if (a.publish_failures > 0)
+    fprintf(stderr, "  alerts not published on the topic: %llu\n", (unsigned long long)a.publish_failures);
+  (void)dds_wait_for_acks(a.wr_alert, DDS_SECS(1));
+  twmon_log_close(a.log);
+delete_dds:
+  if (a.pp > 0)
+    dds_delete(a.pp);
+  twmon_destroy(a.mon);
+  fflush(stdout);
+  return status;
+}

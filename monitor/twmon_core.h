@@ -1,0 +1,134 @@
+/* twmon_core: the monitor's pure logic, no DDS. Per vehicle it keeps the
+ * twin's recent predictions, measures the plant's tilt against them, and
+ * runs the alert state machines (TIP_WARNING, TIP_IMMINENT, DIVERGENCE,
+ * STALE_PLANT, STALE_TWIN); every raise and clear goes through one emit
+ * callback that records it (log, topic) before it counts. */
+#ifndef TWMON_CORE_H
+#define TWMON_CORE_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "tiltwin.h"
+#include "tw_validate.h"
+#include "twmon_alert.h"
+
+/* Thresholds and times; docs/monitor.md gives the reason for each default. */
+typedef struct twmon_config {
+  uint32_t monitor_id;     /* written into every alert */
+  double dem_warn;         /* J, TIP_WARNING when dyn_energy_margin falls below */
+  double dem_clear;        /* J, ... clears only when it is back above (>= dem_warn) */
+  double fa_warn;          /* N m, TIP_WARNING when fa_measure falls below */
+  double fa_clear;         /* N m, ... clears only when it is back above (>= fa_warn) */
+  double warn_hold;        /* s, a margin must stay below its threshold this long to raise */
+  double warn_clear_hold;  /* s, and above its clear threshold this long to clear */
+  double tip_horizon;      /* s, TIP_IMMINENT when the twin predicts a tip within min(this, its horizon) */
+  double tip_clear_hold;   /* s, no tip predicted this long before TIP_IMMINENT clears */
+  double div_angle;        /* rad, DIVERGENCE when |tilt residual| exceeds this ... */
+  double div_rate;         /* rad/s, ... or |tilt-rate residual| exceeds this ... */
+  double div_time;         /* s, ... continuously this long */
+  double div_clear_frac;   /* 1, clears when both residuals are below this fraction of their thresholds ... */
+  double div_clear_time;   /* s, ... continuously this long */
+  double div_lead;         /* s, residuals compare a state with the prediction made at least this long before */
+  double stale_plant;      /* s, STALE_PLANT when a vehicle's state is older than this (sweep) */
+  double stale_twin;       /* s, STALE_TWIN when its estimate is older than this (sweep) */
+} twmon_config;
+
+/* The defaults of docs/monitor.md (a 20 t harvester, 100 Hz data, the contract's deadlines). */
+twmon_config twmon_config_default(void);
+
+/* Checks ranges and orderings (clear beyond warn, times >= 0, ...). Returns 0,
+ * or TWMON_EINVAL with the option name and problem in err. */
+int twmon_config_check(const twmon_config *cfg, char *err, size_t errlen);
+
+/* Records one alert event (raise or clear): returns 0 when it is durably
+ * recorded; anything else means it did not happen and is retried later. */
+typedef int (*twmon_emit_fn)(void *ud, const tiltwin_Alert *a);
+
+typedef enum twmon_source { TWMON_SRC_PLANT, TWMON_SRC_TWIN } twmon_source;
+
+/* Running statistics of a signed quantity. */
+typedef struct twmon_running {
+  uint64_t n;     /* samples */
+  double sum;     /* sum of values, unit of the quantity */
+  double sumsq;   /* sum of squares */
+  double max_abs; /* largest |value| */
+} twmon_running;
+
+typedef struct twmon_stats {
+  uint64_t states;                         /* accepted ChassisState samples */
+  uint64_t states_rejected[TW_VAL_COUNT];  /* rejected, by tw_validate result */
+  uint64_t plant_restarts;                 /* seq back to 1 with time going back */
+  uint64_t estimates;                      /* accepted TwinEstimate samples */
+  uint64_t estimates_rejected;             /* NaN, non-unit axis, bad trajectory */
+  uint64_t truths;                         /* PlantTruth samples (validation mode) */
+  uint64_t raised[TWMON_NKINDS];           /* alerts raised, by kind */
+  uint64_t cleared[TWMON_NKINDS];          /* alerts cleared, by kind */
+  uint64_t emit_failures;                  /* events the emit callback refused (retried) */
+  twmon_running res_angle;                 /* rad, measured minus predicted tilt */
+  twmon_running res_rate;                  /* rad/s, measured minus predicted tilt rate */
+  twmon_running val_axis_angle;            /* rad, angle between twin and true tilt axis */
+  twmon_running val_axis_dist;             /* m, distance between the axes, each relative to its CoM */
+  twmon_running val_margin;                /* m, twin minus true static margin */
+} twmon_stats;
+
+typedef struct twmon twmon; /* opaque */
+
+/* A monitor with a copy of cfg (assumed checked) and the emit callback.
+ * NULL when out of memory. Destroy with twmon_destroy. */
+twmon *twmon_create(const twmon_config *cfg, twmon_emit_fn emit, void *ud);
+void twmon_destroy(twmon *m);
+
+/* Replays one record of the alert log at start: the next alert id follows the
+ * largest seen; a RAISED record without its CLEARED one becomes that
+ * vehicle's active alert of that kind again (so it is cleared with the same
+ * id, not raised twice). Returns 0 or TWMON_ENOMEM / TWMON_EINVAL (bad kind). */
+int twmon_restore(twmon *m, const tiltwin_Alert *a);
+
+/* One ChassisState received at monotonic time now_ns (ns, arrival clock for
+ * staleness). Validates it (tw_validate_state against the vehicle's previous
+ * accepted time), and for an accepted one clears STALE_PLANT, measures the
+ * tilt and its residual and steps DIVERGENCE. Returns TW_VAL_OK or the
+ * rejection; *first (may be NULL) is 1 when this vehicle had not yet had a
+ * rejection of that kind (log it once); detail gets the reason. */
+tw_val_result twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t now_ns, int *first, char *detail,
+                             size_t detail_len);
+
+/* One TwinEstimate: checks it (finite margins, unit axis, ordered finite
+ * trajectory of at most MAX_PRED points), clears STALE_TWIN, keeps its
+ * prediction and steps TIP_WARNING and TIP_IMMINENT at data time e->t_ns.
+ * Returns 0, or TWMON_EINVAL when rejected (reason in detail). */
+int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail, size_t detail_len);
+
+/* One PlantTruth (validation mode): compared with the twin's estimate made
+ * from the same seq, whichever of the two comes second. */
+void twmon_on_truth(twmon *m, const tiltwin_PlantTruth *t);
+
+/* The source of vehicle_id stopped (missed deadline, writer not alive):
+ * raises its STALE alert when the vehicle has had data from that source. */
+void twmon_source_lost(twmon *m, uint32_t vehicle_id, twmon_source src, int64_t now_ns);
+
+/* Raises STALE for every vehicle whose last data of a source is older than
+ * its stale threshold at monotonic time now_ns. */
+void twmon_sweep_stale(twmon *m, int64_t now_ns);
+
+/* The vehicle left (instance disposed): its active alerts are cleared and it
+ * is forgotten. */
+void twmon_vehicle_left(twmon *m, uint32_t vehicle_id);
+
+/* Vehicles known, and one console line for the i-th (sorted by id), NUL-
+ * terminated in buf; active_only: 1 when it has an active alert. Returns 0,
+ * or -1 when i is out of range. */
+size_t twmon_vehicle_count(const twmon *m);
+int twmon_view_line(const twmon *m, size_t i, char *buf, size_t buflen, int *has_alert);
+
+/* Active alerts of one kind over all vehicles. */
+size_t twmon_active_count(const twmon *m, int kind);
+
+const twmon_stats *twmon_get_stats(const twmon *m);
+
+/* Multi-line summary: counters, alerts per kind, residual and validation stats. */
+void twmon_summary_print(const twmon *m, FILE *f);
+
+#endif

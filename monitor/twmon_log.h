@@ -1,0 +1,42 @@
+/* twmon_log: the monitor's crash-safe alert log, one JSON line per alert
+ * event (raise or clear), appended and fsync'ed before the event counts. */
+#ifndef TWMON_LOG_H
+#define TWMON_LOG_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "twmon_alert.h"
+
+typedef struct twmon_log twmon_log; /* opaque: an open, locked log file */
+
+/* Called once per record found in the log at open, in file order; a non-zero
+ * return aborts the open with that code. */
+typedef int (*twmon_log_record_fn)(void *ud, const tiltwin_Alert *a);
+
+typedef struct twmon_log_info {
+  size_t records;     /* records read at open */
+  uint64_t last_id;   /* largest alert_id among them, 0 when none */
+  size_t torn_bytes;  /* bytes of an unfinished last line cut off at open */
+  int created;        /* 1 when the file did not exist */
+} twmon_log_info;
+
+/* Opens (creating it when missing) and exclusively locks the log at path,
+ * reads every record into fn (may be NULL), cuts off a torn tail (anything
+ * unparseable after the last good line: a crash mid-append) and fsyncs the
+ * cut. Returns 0 and the log in *out (caller closes it), or TWMON_EIO,
+ * TWMON_EBUSY (another monitor holds it), TWMON_EPARSE (a bad line followed
+ * by good ones: not a crash, the file was damaged; err names the line) or
+ * TWMON_ENOMEM, with a one-line reason naming the file in err. */
+int twmon_log_open(const char *path, twmon_log_record_fn fn, void *ud, twmon_log_info *info, twmon_log **out,
+                   char *err, size_t errlen);
+
+/* Appends `a` as one line with a single write and fsyncs it. Returns 0 only
+ * when the line is on stable storage; on failure the file is cut back to its
+ * previous length and TWMON_EIO (or TWMON_EINVAL: does not encode) returned. */
+int twmon_log_append(twmon_log *log, const tiltwin_Alert *a, char *err, size_t errlen);
+
+/* Closes and unlocks; NULL is ignored. */
+void twmon_log_close(twmon_log *log);
+
+#endif

@@ -1,0 +1,114 @@
+/* twmon_tilt: measured tilt about an axis from the IMU attitude, and line geometry. */
+#include "twmon_tilt.h"
+
+#include <math.h>
+
+#define DEGENERATE 1e-9
+
+static double dot3(const double a[3], const double b[3])
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void cross3(const double a[3], const double b[3], double out[3])
+{
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* Unit copy of v in out; -1 when v is not finite or too short. */
+static int unit3(const double v[3], double out[3])
+{
+  double n = sqrt(dot3(v, v));
+  if (!isfinite(n) || n < DEGENERATE)
+    return -1;
+  for (int i = 0; i < 3; i++)
+    out[i] = v[i] / n;
+  return 0;
+}
+
+/* v turned by the unit quaternion q (w, x, y, z): v' = v + 2 w (r x v) + 2 r x (r x v). */
+static void rotate(const double q[4], const double v[3], double out[3])
+{
+  const double r[3] = {q[1], q[2], q[3]};
+  double t[3], rt[3];
+  cross3(r, v, t);
+  for (int i = 0; i < 3; i++)
+    t[i] *= 2.0;
+  cross3(r, t, rt);
+  for (int i = 0; i < 3; i++)
+    out[i] = v[i] + q[0] * t[i] + rt[i];
+}
+
+/* Normalised quaternion; -1 when degenerate. */
+static int unit_quat(const double q[4], double out[4])
+{
+  double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (!isfinite(n) || n < DEGENERATE)
+    return -1;
+  for (int i = 0; i < 4; i++)
+    out[i] = q[i] / n;
+  return 0;
+}
+
+/* v minus its component along the unit vector u. */
+static void reject3(const double v[3], const double u[3], double out[3])
+{
+  double k = dot3(v, u);
+  for (int i = 0; i < 3; i++)
+    out[i] = v[i] - k * u[i];
+}
+
+int twmon_measured_tilt(const double att_q[4], const double axis_dir[3], double *tilt)
+{
+  static const double ez[3] = {0.0, 0.0, 1.0};
+  double q[4], a[3], u[3], zb[3], w[3], v[3], wxv[3];
+  if (unit_quat(att_q, q) != 0 || unit3(axis_dir, a) != 0)
+    return -1;
+  for (int i = 0; i < 3; i++)
+    u[i] = -a[i];
+  rotate(q, ez, zb);
+  reject3(ez, u, w);
+  reject3(zb, u, v);
+  cross3(w, v, wxv);
+  *tilt = atan2(dot3(u, wxv), dot3(w, v));
+  return 0;
+}
+
+int twmon_measured_tilt_rate(const double att_q[4], const double gyro[3], const double axis_dir[3],
+                             double *rate)
+{
+  double q[4], a[3], wg[3];
+  if (unit_quat(att_q, q) != 0 || unit3(axis_dir, a) != 0)
+    return -1;
+  if (!isfinite(gyro[0]) || !isfinite(gyro[1]) || !isfinite(gyro[2]))
+    return -1;
+  rotate(q, gyro, wg);
+  *rate = -dot3(wg, a);
+  return 0;
+}
+
+double twmon_angle_between(const double a[3], const double b[3])
+{
+  double ua[3], ub[3], c[3];
+  if (unit3(a, ua) != 0 || unit3(b, ub) != 0)
+    return -1.0;
+  cross3(ua, ub, c);
+  return atan2(sqrt(dot3(c, c)), dot3(ua, ub));
+}
+
+double twmon_line_distance(const double p1[3], const double d1[3], const double p2[3], const double d2[3])
+{
+  double u1[3], u2[3], n[3], dp[3], t[3];
+  if (unit3(d1, u1) != 0 || unit3(d2, u2) != 0)
+    return -1.0;
+  for (int i = 0; i < 3; i++)
+    dp[i] = p2[i] - p1[i];
+  cross3(u1, u2, n);
+  double nn = sqrt(dot3(n, n));
+  if (nn > 1e-9)
+    return fabs(dot3(dp, n)) / nn;
+  cross3(dp, u1, t); /* parallel: distance of p2 from line 1 */
+  return sqrt(dot3(t, t));
+}

@@ -1,0 +1,577 @@
+/* Unit tests of twmon_core: hysteresis, TIP_WARNING storms, TIP_IMMINENT,
+ * DIVERGENCE timing, STALE raise/clear, restore from a log, rejections, options. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "mon_test.h"
+#include "twmon_core.h"
+#include "twmon_hyst.h"
+#include "twmon_opts.h"
+
+#define MS 1000000LL
+#define MAXREC 64
+
+/* Emit sink: records every event; can refuse the next `refuse` events. */
+typedef struct sink {
+  tiltwin_Alert rec[MAXREC];
+  int n;
+  int refuse;
+} sink;
+
+static int sink_emit(void *ud, const tiltwin_Alert *a)
+{
+  sink *s = ud;
+  if (s->refuse > 0) {
+    s->refuse--;
+    return -1;
+  }
+  assert_true(s->n < MAXREC);
+  s->rec[s->n++] = *a;
+  return 0;
+}
+
+static int count(const sink *s, int kind, int state)
+{
+  int n = 0;
+  for (int i = 0; i < s->n; i++)
+    n += (int)s->rec[i].kind == kind && (int)s->rec[i].state == state;
+  return n;
+}
+
+static const tiltwin_Alert *find(const sink *s, int kind, int state)
+{
+  for (int i = 0; i < s->n; i++)
+    if ((int)s->rec[i].kind == kind && (int)s->rec[i].state == state)
+      return &s->rec[i];
+  return NULL;
+}
+
+static tiltwin_ChassisState state_at(uint32_t vid, uint64_t seq, int64_t t_ns, double roll)
+{
+  tiltwin_ChassisState s;
+  memset(&s, 0, sizeof s);
+  s.vehicle_id = vid;
+  s.seq = seq;
+  s.t_ns = t_ns;
+  s.att_q[0] = cos(roll / 2); /* roll about +x: tips over the right edge, axis -x */
+  s.att_q[1] = sin(roll / 2);
+  for (int k = 0; k < 4; k++) {
+    s.leg_length[k] = 1.6;
+    s.leg_cyl_force[k] = 4.0e4;
+  }
+  s.accel[2] = 9.81;
+  return s;
+}
+
+/* A calm estimate about the right edge (axis -x), flat predicted tilt `angle`. */
+static tiltwin_TwinEstimate estimate_at(uint32_t vid, uint64_t seq, int64_t t_ns, double angle,
+                                        tiltwin_TiltPoint *pts, uint32_t npts)
+{
+  tiltwin_TwinEstimate e;
+  memset(&e, 0, sizeof e);
+  e.vehicle_id = vid;
+  e.seq = seq;
+  e.state_seq = seq;
+  e.t_ns = t_ns;
+  e.axis_dir[0] = -1.0;
+  e.axis_point[1] = -1.3;
+  e.com[2] = 1.3;
+  e.static_margin = 1.3;
+  e.dyn_energy_margin = 1.0e5;
+  e.fa_measure = 1.5e5;
+  e.tilt_angle = angle;
+  e.horizon = 2.0;
+  e.time_to_tip = -1.0;
+  for (uint32_t k = 0; k < npts; k++)
+    pts[k] = (tiltwin_TiltPoint){(float)(2.0 * k / (npts - 1)), (float)angle, 0.0f};
+  e.trajectory._length = e.trajectory._maximum = npts;
+  e.trajectory._buffer = pts;
+  return e;
+}
+
+static twmon *make(sink *s, twmon_config *c)
+{
+  memset(s, 0, sizeof *s);
+  *c = twmon_config_default();
+  twmon *m = twmon_create(c, sink_emit, s);
+  assert_non_null(m);
+  return m;
+}
+
+/* ------------------------------------------------------------ hysteresis */
+
+static void hyst_hold_and_retry(void **state)
+{
+  (void)state;
+  twmon_hyst h = {0};
+  twmon_hyst_cfg c = {100 * MS, 300 * MS};
+  for (int64_t t = 0; t < 100 * MS; t += 10 * MS)
+    assert_int_equal(twmon_hyst_step(&h, &c, true, false, t), TWMON_HYST_NONE);
+  assert_int_equal(twmon_hyst_step(&h, &c, true, false, 100 * MS), TWMON_HYST_RAISE);
+  /* not recorded: due again on the next sample */
+  assert_int_equal(twmon_hyst_step(&h, &c, true, false, 110 * MS), TWMON_HYST_RAISE);
+  twmon_hyst_set(&h, true);
+  assert_int_equal(twmon_hyst_step(&h, &c, false, true, 120 * MS), TWMON_HYST_NONE);
+  assert_int_equal(twmon_hyst_step(&h, &c, false, false, 130 * MS), TWMON_HYST_NONE); /* resets the timer */
+  assert_int_equal(twmon_hyst_step(&h, &c, false, true, 140 * MS), TWMON_HYST_NONE);
+  assert_int_equal(twmon_hyst_step(&h, &c, false, true, 439 * MS), TWMON_HYST_NONE);
+  assert_int_equal(twmon_hyst_step(&h, &c, false, true, 440 * MS), TWMON_HYST_CLEAR);
+}
+
+/* ------------------------------------------------------------ TIP_WARNING */
+
+static uint32_t lcg(uint32_t *x)
+{
+  *x = *x * 1664525u + 1013904223u;
+  return *x >> 8;
+}
+
+/* A margin with +-30 % noise around its warning threshold crosses it
+ * hundreds of times and gives exactly one alert; clearing needs 2 s above
+ * the clear threshold. */
+static void noisy_margin_one_alert(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  tiltwin_TiltPoint pts[8];
+  uint32_t x = 12345;
+  int crossings = 0, below_prev = 0;
+  int64_t t = 0;
+  uint64_t seq = 1;
+  for (; t < 20000 * MS; t += 10 * MS, seq++) {
+    tiltwin_TwinEstimate e = estimate_at(1, seq, t, 0.0, pts, 8);
+    double drift = 1.15 - 0.3 * (double)t / (20000.0 * MS); /* mean from 15 % above to 15 % below */
+    e.dyn_energy_margin = c.dem_warn * (drift + 0.6 * ((double)(lcg(&x) % 10001) / 10000.0 - 0.5));
+    int below = e.dyn_energy_margin < c.dem_warn;
+    crossings += seq > 1 && below != below_prev;
+    below_prev = below;
+    assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
+  }
+  assert_true(crossings > 500);
+  assert_int_equal(count(&s, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED), 1);
+  assert_int_equal(count(&s, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_CLEARED), 0);
+  int64_t high_from = t;
+  for (; t < high_from + 3000 * MS; t += 10 * MS, seq++) {
+    tiltwin_TwinEstimate e = estimate_at(1, seq, t, 0.0, pts, 8);
+    assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
+  }
+  const tiltwin_Alert *cl = find(&s, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_CLEARED);
+  assert_non_null(cl);
+  assert_int_equal(count(&s, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_CLEARED), 1);
+  assert_int_equal(cl->clear_t_ns, high_from + 2000 * MS);
+  assert_int_equal(cl->alert_id, find(&s, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED)->alert_id);
+  twmon_destroy(m);
+}
+
+/* The force-angle measure alone raises it too; the alert carries the value. */
+static void force_angle_warning(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  tiltwin_TiltPoint pts[8];
+  for (int64_t k = 0; k <= 10; k++) {
+    tiltwin_TwinEstimate e = estimate_at(1, (uint64_t)k + 1, k * 10 * MS, 0.0, pts, 8);
+    e.fa_measure = 0.5 * c.fa_warn;
+    twmon_on_estimate(m, &e, 0, NULL, 0);
+  }
+  const tiltwin_Alert *a = find(&s, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED);
+  assert_non_null(a);
+  assert_int_equal(a->raise_t_ns, 100 * MS); /* warn_hold 0.1 s */
+  assert_double_equal(a->value, 0.5 * c.fa_warn, 1e-9);
+  assert_double_equal(a->threshold, c.fa_warn, 1e-9);
+  assert_int_equal(a->severity, tiltwin_SEV_WARNING);
+  twmon_destroy(m);
+}
+
+/* ------------------------------------------------------------ TIP_IMMINENT */
+
+static void tip_imminent(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  tiltwin_TiltPoint pts[8];
+  uint64_t seq = 1;
+  int64_t t = 0;
+  /* a tip predicted beyond the horizon is not imminent */
+  tiltwin_TwinEstimate e = estimate_at(4, seq++, t, 0.0, pts, 8);
+  e.tips_over = true;
+  e.time_to_tip = 3.0;
+  twmon_on_estimate(m, &e, t, NULL, 0);
+  assert_int_equal(s.n, 0);
+  /* within it: raised on the first sample; flickering keeps one alert */
+  for (t = 10 * MS; t < 610 * MS; t += 10 * MS) {
+    e = estimate_at(4, seq++, t, 0.0, pts, 8);
+    e.tips_over = (seq % 2) == 0;
+    e.time_to_tip = 0.8;
+    twmon_on_estimate(m, &e, t, NULL, 0);
+  }
+  const tiltwin_Alert *r = find(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_RAISED);
+  assert_non_null(r);
+  assert_int_equal(count(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_RAISED), 1);
+  assert_int_equal(r->severity, tiltwin_SEV_CRITICAL);
+  assert_double_equal(r->value, 0.8, 1e-12);
+  assert_double_equal(r->threshold, 2.0, 1e-12);
+  assert_int_equal(count(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_CLEARED), 0);
+  /* no tip for tip_clear_hold: cleared exactly then */
+  int64_t calm = t;
+  for (; t < calm + 1500 * MS; t += 10 * MS) {
+    e = estimate_at(4, seq++, t, 0.0, pts, 8);
+    twmon_on_estimate(m, &e, t, NULL, 0);
+  }
+  const tiltwin_Alert *cl = find(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_CLEARED);
+  assert_non_null(cl);
+  assert_int_equal(cl->clear_t_ns, calm + 1000 * MS);
+  assert_int_equal(cl->alert_id, r->alert_id);
+  assert_int_equal(cl->raise_t_ns, r->raise_t_ns);
+  twmon_destroy(m);
+}
+
+/* ------------------------------------------------------------ DIVERGENCE */
+
+/* States and estimates at 100 Hz; the twin always predicts a level chassis,
+ * the plant rolls `roll` rad between t_on and t_off. Returns the sink. */
+static void run_roll(twmon *m, double roll, int64_t t_on, int64_t t_off, int64_t t_end)
+{
+  tiltwin_TiltPoint pts[21];
+  uint64_t seq = 1;
+  for (int64_t t = 0; t < t_end; t += 10 * MS, seq++) {
+    tiltwin_ChassisState st = state_at(2, seq, t, t >= t_on && t < t_off ? roll : 0.0);
+    assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), TW_VAL_OK);
+    tiltwin_TwinEstimate e = estimate_at(2, seq, t, 0.0, pts, 21);
+    assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
+  }
+}
+
+static void divergence_timing(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  run_roll(m, 0.1, 1000 * MS, 3000 * MS, 5000 * MS);
+  const tiltwin_Alert *r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
+  const tiltwin_Alert *cl = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_CLEARED);
+  assert_non_null(r);
+  assert_non_null(cl);
+  assert_int_equal(r->raise_t_ns, 1000 * MS + 500 * MS);  /* div_time after the residual appears */
+  assert_int_equal(cl->clear_t_ns, 3000 * MS + 1000 * MS); /* div_clear_time after it vanishes */
+  assert_double_equal(r->value, 0.1, 1e-6);
+  assert_double_equal(r->threshold, c.div_angle, 1e-12);
+  assert_int_equal(s.n, 2);
+  const twmon_stats *st = twmon_get_stats(m);
+  assert_double_equal(st->res_angle.max_abs, 0.1, 1e-6);
+  twmon_destroy(m);
+}
+
+/* A residual shorter than div_time, or below the threshold, raises nothing. */
+static void divergence_short_or_small(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  run_roll(m, 0.1, 1000 * MS, 1400 * MS, 3000 * MS);
+  assert_int_equal(s.n, 0);
+  twmon_destroy(m);
+  m = make(&s, &c);
+  run_roll(m, 0.8 * c.div_angle, 1000 * MS, 3000 * MS, 4000 * MS);
+  assert_int_equal(s.n, 0);
+  twmon_destroy(m);
+}
+
+/* ------------------------------------------------------------ STALE */
+
+static void stale_raise_and_clear(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  uint64_t seq = 1;
+  int64_t t;
+  for (t = 0; t <= 1000 * MS; t += 10 * MS, seq++) {
+    tiltwin_ChassisState a = state_at(1, seq, t, 0.0), b = state_at(2, seq, t, 0.0);
+    twmon_on_state(m, &a, t, NULL, NULL, 0);
+    if (t < 500 * MS)
+      twmon_on_state(m, &b, t, NULL, NULL, 0);
+  }
+  twmon_sweep_stale(m, 560 * MS); /* vehicle 2 is 0.07 s old: not yet */
+  assert_int_equal(s.n, 0);
+  twmon_sweep_stale(m, 1000 * MS);
+  assert_int_equal(s.n, 1);
+  assert_int_equal(s.rec[0].vehicle_id, 2);
+  assert_int_equal(s.rec[0].kind, tiltwin_ALERT_STALE_PLANT);
+  assert_int_equal(s.rec[0].raise_t_ns, 490 * MS); /* its last data time */
+  twmon_sweep_stale(m, 1000 * MS);                 /* no second alert */
+  twmon_source_lost(m, 2, TWMON_SRC_PLANT, 1000 * MS);
+  twmon_source_lost(m, 1, TWMON_SRC_TWIN, 1000 * MS); /* never had estimates: nothing */
+  twmon_source_lost(m, 99, TWMON_SRC_PLANT, 1000 * MS); /* unknown vehicle */
+  assert_int_equal(s.n, 1);
+  tiltwin_ChassisState b = state_at(2, seq, t, 0.0);
+  twmon_on_state(m, &b, t, NULL, NULL, 0);
+  assert_int_equal(s.n, 2);
+  assert_int_equal(s.rec[1].state, tiltwin_ALERT_CLEARED);
+  assert_int_equal(s.rec[1].alert_id, s.rec[0].alert_id);
+  assert_int_equal(s.rec[1].clear_t_ns, t);
+  assert_int_equal(twmon_active_count(m, tiltwin_ALERT_STALE_PLANT), 0);
+  twmon_destroy(m);
+}
+
+/* A lost writer (liveliness) makes the twin's vehicles stale at once. */
+static void stale_twin_from_status(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  tiltwin_TiltPoint pts[8];
+  tiltwin_TwinEstimate e = estimate_at(5, 1, 0, 0.0, pts, 8);
+  twmon_on_estimate(m, &e, 0, NULL, 0);
+  twmon_source_lost(m, 5, TWMON_SRC_TWIN, 20 * MS);
+  assert_int_equal(s.n, 1);
+  assert_int_equal(s.rec[0].kind, tiltwin_ALERT_STALE_TWIN);
+  e = estimate_at(5, 2, 30 * MS, 0.0, pts, 8);
+  twmon_on_estimate(m, &e, 30 * MS, NULL, 0);
+  assert_int_equal(s.n, 2);
+  assert_int_equal(s.rec[1].state, tiltwin_ALERT_CLEARED);
+  twmon_destroy(m);
+}
+
+/* ------------------------------------------------------------ recording */
+
+/* A refused record is retried: the alert is raised once, ids have no gaps. */
+static void emit_failure_retried(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  tiltwin_TiltPoint pts[8];
+  s.refuse = 2;
+  for (int k = 0; k < 4; k++) {
+    tiltwin_TwinEstimate e = estimate_at(1, (uint64_t)k + 1, k * 10 * MS, 0.0, pts, 8);
+    e.tips_over = true;
+    e.time_to_tip = 0.5;
+    twmon_on_estimate(m, &e, 0, NULL, 0);
+  }
+  assert_int_equal(s.n, 1);
+  assert_int_equal(s.rec[0].alert_id, 1);
+  assert_int_equal(s.rec[0].raise_t_ns, 20 * MS);
+  assert_int_equal(twmon_get_stats(m)->emit_failures, 2);
+  twmon_destroy(m);
+}
+
+/* Restored from a log: ids continue, an open alert is cleared with its own id. */
+static void restore_continues(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  tiltwin_TiltPoint pts[8];
+  tiltwin_Alert a;
+  memset(&a, 0, sizeof a);
+  a.vehicle_id = 3;
+  a.alert_id = 6;
+  a.kind = tiltwin_ALERT_DIVERGENCE;
+  a.state = tiltwin_ALERT_RAISED;
+  assert_int_equal(twmon_restore(m, &a), 0);
+  a.state = tiltwin_ALERT_CLEARED;
+  assert_int_equal(twmon_restore(m, &a), 0);
+  a.alert_id = 7;
+  a.kind = tiltwin_ALERT_TIP_IMMINENT;
+  a.state = tiltwin_ALERT_RAISED;
+  a.raise_t_ns = 5;
+  assert_int_equal(twmon_restore(m, &a), 0);
+  assert_int_equal(twmon_active_count(m, tiltwin_ALERT_TIP_IMMINENT), 1);
+  assert_int_equal(twmon_active_count(m, tiltwin_ALERT_DIVERGENCE), 0);
+  /* still tipping: no second raise; a new kind gets id 8 */
+  tiltwin_TwinEstimate e = estimate_at(3, 1, 0, 0.0, pts, 8);
+  e.tips_over = true;
+  e.time_to_tip = 0.5;
+  e.dyn_energy_margin = -1.0;
+  for (int64_t t = 0; t <= 100 * MS; t += 10 * MS) {
+    e.t_ns = t;
+    twmon_on_estimate(m, &e, t, NULL, 0);
+  }
+  assert_int_equal(s.n, 1);
+  assert_int_equal(s.rec[0].kind, tiltwin_ALERT_TIP_WARNING);
+  assert_int_equal(s.rec[0].alert_id, 8);
+  for (int64_t t = 200 * MS; t <= 1300 * MS; t += 10 * MS) {
+    tiltwin_TwinEstimate calm = estimate_at(3, 2, t, 0.0, pts, 8);
+    twmon_on_estimate(m, &calm, t, NULL, 0);
+  }
+  const tiltwin_Alert *cl = find(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_CLEARED);
+  assert_non_null(cl);
+  assert_int_equal(cl->alert_id, 7);
+  assert_int_equal(cl->raise_t_ns, 5);
+  a.kind = (tiltwin_AlertKind)9;
+  assert_int_equal(twmon_restore(m, &a), TWMON_EINVAL);
+  twmon_destroy(m);
+}
+
+/* ------------------------------------------------------------ rejections */
+
+static void garbage_rejected_and_counted(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  char why[160];
+  int first = -1;
+  tiltwin_ChassisState st = state_at(1, 1, 100 * MS, 0.0);
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TW_VAL_OK);
+  st = state_at(1, 2, 110 * MS, 0.0);
+  st.gyro[1] = NAN;
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TW_VAL_NONFINITE);
+  assert_int_equal(first, 1);
+  assert_non_null(strstr(why, "gyro"));
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TW_VAL_NONFINITE);
+  assert_int_equal(first, 0);
+  st = state_at(1, 3, 50 * MS, 0.0);
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TW_VAL_TIME_BACKWARDS);
+  /* a plant restart (seq 1 again) is accepted */
+  st = state_at(1, 1, 0, 0.0);
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TW_VAL_OK);
+  const twmon_stats *sts = twmon_get_stats(m);
+  assert_int_equal(sts->states, 2);
+  assert_int_equal(sts->states_rejected[TW_VAL_NONFINITE], 2);
+  assert_int_equal(sts->states_rejected[TW_VAL_TIME_BACKWARDS], 1);
+  assert_int_equal(sts->plant_restarts, 1);
+  /* estimates: NaN margin, non-unit axis, unordered trajectory */
+  tiltwin_TiltPoint pts[8];
+  tiltwin_TwinEstimate e = estimate_at(1, 1, 0, 0.0, pts, 8);
+  e.fa_measure = NAN;
+  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWMON_EINVAL);
+  e = estimate_at(1, 1, 0, 0.0, pts, 8);
+  e.axis_dir[1] = 0.5;
+  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWMON_EINVAL);
+  assert_non_null(strstr(why, "axis_dir"));
+  e = estimate_at(1, 1, 0, 0.0, pts, 8);
+  pts[3].t = 0.0f;
+  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWMON_EINVAL);
+  assert_int_equal(sts->estimates_rejected, 3);
+  assert_int_equal(s.n, 0);
+  twmon_destroy(m);
+}
+
+/* ------------------------------------------------------------ fleet, validation */
+
+static void many_vehicles_sorted(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  for (int k = 0; k < 3000; k++) {
+    uint32_t vid = (uint32_t)((k * 7919) % 3000) + 1;
+    tiltwin_ChassisState st = state_at(vid, 1, 10 * MS, 0.0);
+    twmon_on_state(m, &st, 0, NULL, NULL, 0);
+  }
+  assert_int_equal(twmon_vehicle_count(m), 3000);
+  char line[256];
+  unsigned prev = 0, id = 0;
+  for (size_t i = 0; i < 3000; i++) {
+    assert_int_equal(twmon_view_line(m, i, line, sizeof line, NULL), 0);
+    assert_int_equal(sscanf(line, "vehicle %u", &id), 1);
+    assert_true(id > prev);
+    prev = id;
+  }
+  assert_int_equal(twmon_view_line(m, 3000, line, sizeof line, NULL), -1);
+  twmon_vehicle_left(m, 1500);
+  assert_int_equal(twmon_vehicle_count(m), 2999);
+  twmon_destroy(m);
+}
+
+static void validation_against_truth(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  tiltwin_TiltPoint pts[8];
+  tiltwin_PlantTruth tr;
+  memset(&tr, 0, sizeof tr);
+  tr.vehicle_id = 1;
+  tr.seq = 42;
+  tr.axis_dir[0] = -cos(0.1);
+  tr.axis_dir[1] = -sin(0.1);
+  tr.com[0] = 10.0; /* the truth is in world G, the twin's frame has its origin under O */
+  tr.com[2] = 1.4;
+  tr.axis_point[0] = 10.0;
+  tr.axis_point[1] = -1.25;
+  tr.static_margin = 1.25;
+  twmon_on_truth(m, &tr);
+  tiltwin_TwinEstimate e = estimate_at(1, 42, 0, 0.0, pts, 8);
+  twmon_on_estimate(m, &e, 0, NULL, 0);
+  const twmon_stats *st = twmon_get_stats(m);
+  assert_int_equal(st->val_axis_angle.n, 1);
+  assert_double_equal(st->val_axis_angle.max_abs, 0.1, 1e-12);
+  assert_double_equal(st->val_margin.sum, 1.3 - 1.25, 1e-12);
+  /* relative to its CoM, the twin's axis is 1.3 m right at -1.3 m height, the truth's
+   * 1.25 m right at -1.4 m, turned 0.1 rad about z: lines cross in plan, 0.1 m apart in z */
+  assert_double_equal(st->val_axis_dist.max_abs, 0.1, 1e-9);
+  twmon_on_truth(m, &tr); /* the same seq is compared once */
+  assert_int_equal(st->val_axis_angle.n, 1);
+  twmon_destroy(m);
+}
+
+/* ------------------------------------------------------------ options */
+
+static void options(void **state)
+{
+  (void)state;
+  twmon_opts o;
+  char err[256];
+  char *good[] = {"m", "--monitor-id", "9", "--log", "x.jsonl", "--div-angle", "0.05", "--json", "--domain", "3"};
+  assert_int_equal(twmon_opts_parse(&o, 10, good, err, sizeof err), 0);
+  assert_int_equal(o.cfg.monitor_id, 9);
+  assert_string_equal(o.log, "x.jsonl");
+  assert_double_equal(o.cfg.div_angle, 0.05, 0.0);
+  assert_true(o.json);
+  assert_int_equal(o.dds.domain_id, 3);
+  char *bad1[] = {"m", "--fa-warn", "abc"};
+  assert_int_equal(twmon_opts_parse(&o, 3, bad1, err, sizeof err), TWMON_EINVAL);
+  assert_non_null(strstr(err, "--fa-warn"));
+  char *bad2[] = {"m", "--dem-clear", "10"};
+  assert_int_equal(twmon_opts_parse(&o, 3, bad2, err, sizeof err), TWMON_EINVAL);
+  assert_non_null(strstr(err, "--dem-clear"));
+  char *bad3[] = {"m", "--monitor-id", "-1"};
+  assert_int_equal(twmon_opts_parse(&o, 3, bad3, err, sizeof err), TWMON_EINVAL);
+  char *bad4[] = {"m", "--bogus"};
+  assert_int_equal(twmon_opts_parse(&o, 2, bad4, err, sizeof err), TWMON_EINVAL);
+  char *bad5[] = {"m", "--div-time"};
+  assert_int_equal(twmon_opts_parse(&o, 2, bad5, err, sizeof err), TWMON_EINVAL);
+  char *bad6[] = {"m", "--div-angle", "nan"};
+  assert_int_equal(twmon_opts_parse(&o, 3, bad6, err, sizeof err), TWMON_EINVAL);
+  twmon_config d = twmon_config_default();
+  assert_int_equal(twmon_config_check(&d, err, sizeof err), 0);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(hyst_hold_and_retry),     cmocka_unit_test(noisy_margin_one_alert),
+    cmocka_unit_test(force_angle_warning),     cmocka_unit_test(tip_imminent),
+    cmocka_unit_test(divergence_timing),       cmocka_unit_test(divergence_short_or_small),
+    cmocka_unit_test(stale_raise_and_clear),   cmocka_unit_test(stale_twin_from_status),
+    cmocka_unit_test(emit_failure_retried),    cmocka_unit_test(restore_continues),
+    cmocka_unit_test(garbage_rejected_and_counted), cmocka_unit_test(many_vehicles_sorted),
+    cmocka_unit_test(validation_against_truth), cmocka_unit_test(options),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

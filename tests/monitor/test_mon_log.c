@@ -1,0 +1,267 @@
+/* Unit tests of twmon_log and twmon_alert: JSON round trip, append/reload,
+ * id continuation, torn last line, damaged file, lock. */
+#include <fcntl.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "mon_test.h"
+#include "twmon_log.h"
+
+#define MAXREC 16
+
+typedef struct loaded {
+  tiltwin_Alert rec[MAXREC];
+  int n;
+} loaded;
+
+static int collect(void *ud, const tiltwin_Alert *a)
+{
+  loaded *l = ud;
+  if (l->n >= MAXREC)
+    return TWMON_ENOMEM;
+  l->rec[l->n++] = *a;
+  return 0;
+}
+
+static tiltwin_Alert alert(uint64_t id, int kind, int state)
+{
+  tiltwin_Alert a;
+  memset(&a, 0, sizeof a);
+  a.vehicle_id = 4000000000u;
+  a.alert_id = id;
+  a.monitor_id = 3;
+  a.kind = (tiltwin_AlertKind)kind;
+  a.severity = tiltwin_SEV_CRITICAL;
+  a.state = (tiltwin_AlertState)state;
+  a.raise_t_ns = 1234567890123LL;
+  a.clear_t_ns = state == tiltwin_ALERT_CLEARED ? 1234567990123LL : 0;
+  a.value = 0.1 * (double)id;
+  a.threshold = -2.5e4;
+  snprintf(a.reason, sizeof a.reason, "reason \"%llu\"\twith escapes\\", (unsigned long long)id);
+  return a;
+}
+
+static void assert_same(const tiltwin_Alert *a, const tiltwin_Alert *b)
+{
+  assert_int_equal(a->vehicle_id, b->vehicle_id);
+  assert_int_equal(a->alert_id, b->alert_id);
+  assert_int_equal(a->monitor_id, b->monitor_id);
+  assert_int_equal(a->kind, b->kind);
+  assert_int_equal(a->severity, b->severity);
+  assert_int_equal(a->state, b->state);
+  assert_int_equal(a->raise_t_ns, b->raise_t_ns);
+  assert_int_equal(a->clear_t_ns, b->clear_t_ns);
+  assert_double_equal(a->value, b->value, 0.0);
+  assert_double_equal(a->threshold, b->threshold, 0.0);
+  assert_string_equal(a->reason, b->reason);
+}
+
+/* A fresh path in a private temporary directory. */
+static void temp_path(char *path, size_t n)
+{
+  char dir[] = "/tmp/twmon_log_XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  snprintf(path, n, "%s/alerts.jsonl", dir);
+}
+
+static void write_raw(const char *path, const char *bytes, size_t n)
+{
+  int fd = open(path, O_WRONLY | O_APPEND);
+  assert_true(fd >= 0);
+  assert_int_equal(write(fd, bytes, n), (ssize_t)n);
+  close(fd);
+}
+
+static off_t size_of(const char *path)
+{
+  struct stat st;
+  assert_int_equal(stat(path, &st), 0);
+  return st.st_size;
+}
+
+static void json_round_trip(void **state)
+{
+  (void)state;
+  char buf[1024], err[160];
+  tiltwin_Alert a = alert(77, tiltwin_ALERT_STALE_TWIN, tiltwin_ALERT_CLEARED), b;
+  int n = twmon_alert_to_json(&a, buf, sizeof buf);
+  assert_true(n > 0 && (size_t)n == strlen(buf));
+  assert_null(strchr(buf, '\n'));
+  assert_non_null(strstr(buf, "\"kind\":\"STALE_TWIN\""));
+  assert_int_equal(twmon_alert_from_json(buf, (size_t)n, &b, err, sizeof err), 0);
+  assert_same(&a, &b);
+  a.value = NAN; /* no NaN in JSON: written as null, read back as NaN */
+  n = twmon_alert_to_json(&a, buf, sizeof buf);
+  assert_int_equal(twmon_alert_from_json(buf, (size_t)n, &b, err, sizeof err), 0);
+  assert_true(isnan(b.value));
+  assert_int_equal(twmon_alert_to_json(&a, buf, 10), TWMON_EINVAL);
+}
+
+static void json_errors_name_the_field(void **state)
+{
+  (void)state;
+  char err[160];
+  tiltwin_Alert b;
+  const char *no_kind = "{\"alert_id\":1,\"vehicle_id\":1,\"monitor_id\":1,\"severity\":\"INFO\",\"state\":\"RAISED\","
+                        "\"raise_t_ns\":0,\"clear_t_ns\":0,\"value\":0,\"threshold\":0,\"reason\":\"\"}";
+  assert_int_equal(twmon_alert_from_json(no_kind, strlen(no_kind), &b, err, sizeof err), TWMON_EPARSE);
+  assert_non_null(strstr(err, "kind"));
+  const char *bad_id = "{\"alert_id\":1.5}";
+  assert_int_equal(twmon_alert_from_json(bad_id, strlen(bad_id), &b, err, sizeof err), TWMON_EPARSE);
+  assert_non_null(strstr(err, "alert_id"));
+  const char *torn = "{\"alert_id\":1,\"vehi";
+  assert_int_equal(twmon_alert_from_json(torn, strlen(torn), &b, err, sizeof err), TWMON_EPARSE);
+  const char *trailing = "{}x";
+  assert_int_equal(twmon_alert_from_json(trailing, strlen(trailing), &b, err, sizeof err), TWMON_EPARSE);
+}
+
+/* Appends, closes, reopens: every record back in order, ids continue. */
+static void append_and_reload(void **state)
+{
+  (void)state;
+  char path[256], err[256];
+  twmon_log *log;
+  twmon_log_info info;
+  loaded l = {.n = 0};
+  temp_path(path, sizeof path);
+  assert_int_equal(twmon_log_open(path, collect, &l, &info, &log, err, sizeof err), 0);
+  assert_int_equal(info.created, 1);
+  assert_int_equal(info.records, 0);
+  tiltwin_Alert in[3] = {alert(1, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED),
+                         alert(2, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_RAISED),
+                         alert(1, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_CLEARED)};
+  for (int i = 0; i < 3; i++)
+    assert_int_equal(twmon_log_append(log, &in[i], err, sizeof err), 0);
+  twmon_log_close(log);
+  assert_int_equal(twmon_log_open(path, collect, &l, &info, &log, err, sizeof err), 0);
+  assert_int_equal(info.created, 0);
+  assert_int_equal(info.records, 3);
+  assert_int_equal(info.last_id, 2);
+  assert_int_equal(info.torn_bytes, 0);
+  assert_int_equal(l.n, 3);
+  for (int i = 0; i < 3; i++)
+    assert_same(&in[i], &l.rec[i]);
+  twmon_log_close(log);
+}
+
+/* A crash mid-append leaves part of a line: cut at open, earlier records kept. */
+static void torn_last_line(void **state)
+{
+  (void)state;
+  char path[256], err[256];
+  twmon_log *log;
+  twmon_log_info info;
+  loaded l = {.n = 0};
+  temp_path(path, sizeof path);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, &info, &log, err, sizeof err), 0);
+  tiltwin_Alert a1 = alert(1, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
+  tiltwin_Alert a2 = alert(2, tiltwin_ALERT_STALE_PLANT, tiltwin_ALERT_RAISED);
+  assert_int_equal(twmon_log_append(log, &a1, err, sizeof err), 0);
+  assert_int_equal(twmon_log_append(log, &a2, err, sizeof err), 0);
+  twmon_log_close(log);
+  off_t good = size_of(path);
+  const char torn[] = "{\"alert_id\":3,\"vehicle_id\":40";
+  write_raw(path, torn, sizeof torn - 1);
+  assert_int_equal(twmon_log_open(path, collect, &l, &info, &log, err, sizeof err), 0);
+  assert_int_equal(info.records, 2);
+  assert_int_equal(info.torn_bytes, sizeof torn - 1);
+  assert_int_equal(info.last_id, 2);
+  assert_int_equal(size_of(path), good);
+  tiltwin_Alert a3 = alert(3, tiltwin_ALERT_STALE_PLANT, tiltwin_ALERT_CLEARED);
+  assert_int_equal(twmon_log_append(log, &a3, err, sizeof err), 0);
+  twmon_log_close(log);
+  l.n = 0;
+  assert_int_equal(twmon_log_open(path, collect, &l, &info, &log, err, sizeof err), 0);
+  assert_int_equal(info.records, 3);
+  assert_int_equal(info.torn_bytes, 0);
+  assert_same(&l.rec[2], &a3);
+  twmon_log_close(log);
+}
+
+/* Zeros after the last line (size grown, data lost) are a torn tail too;
+ * a complete last record without its newline is kept and ended. */
+static void zero_tail_and_missing_newline(void **state)
+{
+  (void)state;
+  char path[256], err[256], line[1024];
+  twmon_log *log;
+  twmon_log_info info;
+  temp_path(path, sizeof path);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, &info, &log, err, sizeof err), 0);
+  twmon_log_close(log);
+  tiltwin_Alert a = alert(5, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_RAISED);
+  int n = twmon_alert_to_json(&a, line, sizeof line);
+  write_raw(path, line, (size_t)n);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, &info, &log, err, sizeof err), 0);
+  assert_int_equal(info.records, 1);
+  assert_int_equal(info.torn_bytes, 0);
+  assert_int_equal(size_of(path), n + 1);
+  twmon_log_close(log);
+  const char zeros[64] = {0};
+  write_raw(path, zeros, sizeof zeros);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, &info, &log, err, sizeof err), 0);
+  assert_int_equal(info.records, 1);
+  assert_int_equal(info.torn_bytes, sizeof zeros);
+  assert_int_equal(info.last_id, 5);
+  twmon_log_close(log);
+}
+
+/* A bad line with good records after it is damage, not a crash: refused. */
+static void damaged_middle_line(void **state)
+{
+  (void)state;
+  char path[256], err[256], line[1024];
+  twmon_log *log;
+  twmon_log_info info;
+  temp_path(path, sizeof path);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, &info, &log, err, sizeof err), 0);
+  tiltwin_Alert a = alert(1, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED);
+  assert_int_equal(twmon_log_append(log, &a, err, sizeof err), 0);
+  twmon_log_close(log);
+  write_raw(path, "garbage\n", 8);
+  a.alert_id = 2;
+  int n = twmon_alert_to_json(&a, line, sizeof line - 1);
+  line[n++] = '\n';
+  write_raw(path, line, (size_t)n);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, &info, &log, err, sizeof err), TWMON_EPARSE);
+  assert_non_null(strstr(err, path));
+  assert_non_null(strstr(err, "line 2"));
+}
+
+static void second_monitor_is_refused(void **state)
+{
+  (void)state;
+  char path[256], err[256];
+  twmon_log *log, *other = NULL;
+  temp_path(path, sizeof path);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), 0);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &other, err, sizeof err), TWMON_EBUSY);
+  assert_null(other);
+  twmon_log_close(log);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &other, err, sizeof err), 0);
+  twmon_log_close(other);
+  assert_int_equal(twmon_log_open("/nonexistent-dir/x.jsonl", NULL, NULL, NULL, &other, err, sizeof err),
+                   TWMON_EIO);
+  assert_non_null(strstr(err, "/nonexistent-dir/x.jsonl"));
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(json_round_trip),    cmocka_unit_test(json_errors_name_the_field),
+    cmocka_unit_test(append_and_reload),  cmocka_unit_test(torn_last_line),
+    cmocka_unit_test(zero_tail_and_missing_newline), cmocka_unit_test(damaged_middle_line),
+    cmocka_unit_test(second_monitor_is_refused),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

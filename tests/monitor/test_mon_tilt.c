@@ -1,0 +1,159 @@
+/* Unit tests of twmon_tilt: measured tilt and rate about an axis, line geometry, in closed form. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "mon_test.h"
+#include "twmon_tilt.h"
+
+#define TOL 1e-12
+
+/* Quaternion (w, x, y, z) of a rotation by angle about the unit axis (ax, ay, az). */
+static void axis_angle(double ax, double ay, double az, double angle, double q[4])
+{
+  q[0] = cos(angle / 2);
+  q[1] = ax * sin(angle / 2);
+  q[2] = ay * sin(angle / 2);
+  q[3] = az * sin(angle / 2);
+}
+
+/* q = a * b (apply b first). */
+static void qmul(const double a[4], const double b[4], double q[4])
+{
+  q[0] = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
+  q[1] = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
+  q[2] = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
+  q[3] = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
+}
+
+static double tilt_of(const double q[4], const double a[3])
+{
+  double t = 99.0;
+  assert_int_equal(twmon_measured_tilt(q, a, &t), 0);
+  return t;
+}
+
+static void level_is_zero(void **state)
+{
+  (void)state;
+  const double id[4] = {1, 0, 0, 0};
+  const double axes[][3] = {{1, 0, 0}, {0, -1, 0}, {0.6, 0.8, 0}, {-0.6, 0.8, 0}};
+  for (size_t i = 0; i < 4; i++)
+    assert_double_equal(tilt_of(id, axes[i]), 0.0, TOL);
+}
+
+/* Right edge of a clockwise polygon runs rear-ward (-x): tipping right is +x rotation. */
+static void roll_about_edge_is_tilt(void **state)
+{
+  (void)state;
+  const double a[3] = {-1, 0, 0};
+  double q[4];
+  for (double th = -1.2; th <= 1.2; th += 0.3) {
+    axis_angle(1, 0, 0, th, q);
+    assert_double_equal(tilt_of(q, a), th, TOL);
+  }
+  /* the front edge (FL -> FR runs along -y): pitching nose-down is positive */
+  const double front[3] = {0, -1, 0};
+  axis_angle(0, 1, 0, 0.4, q);
+  assert_double_equal(tilt_of(q, front), 0.4, TOL);
+}
+
+static void yaw_does_not_tilt(void **state)
+{
+  (void)state;
+  const double a[3] = {0.6, -0.8, 0};
+  double q[4], yaw[4], roll[4];
+  for (double psi = -3.0; psi <= 3.0; psi += 0.5) {
+    axis_angle(0, 0, 1, psi, q);
+    assert_double_equal(tilt_of(q, a), 0.0, TOL);
+  }
+  /* a roll about the edge followed by a yaw about vertical is still that roll */
+  const double psi = 0.7, ex[3] = {-cos(psi), -sin(psi), 0}; /* the edge turns with the machine */
+  axis_angle(1, 0, 0, 0.25, roll);
+  axis_angle(0, 0, 1, psi, yaw);
+  qmul(yaw, roll, q);
+  assert_double_equal(tilt_of(q, ex), 0.25, TOL);
+}
+
+/* Axis at 45 deg in the horizontal plane, roll by th about x: tan(phi) = tan(th) / sqrt(2). */
+static void oblique_axis_closed_form(void **state)
+{
+  (void)state;
+  const double c = sqrt(0.5);
+  const double a[3] = {-c, -c, 0}; /* u = -a = (c, c, 0) */
+  double q[4];
+  for (double th = -0.9; th <= 0.9; th += 0.15) {
+    axis_angle(1, 0, 0, th, q);
+    assert_double_equal(tilt_of(q, a), atan(tan(th) * c), TOL);
+  }
+  /* roll about an axis normal to the edge leaves the edge tilt at zero */
+  const double ey[3] = {0, 1, 0};
+  axis_angle(1, 0, 0, 0.5, q);
+  assert_double_equal(tilt_of(q, ey), 0.0, TOL);
+}
+
+static void unnormalised_quaternion(void **state)
+{
+  (void)state;
+  const double a[3] = {-2, 0, 0}; /* not unit either */
+  double q[4];
+  axis_angle(1, 0, 0, 0.3, q);
+  for (int i = 0; i < 4; i++)
+    q[i] *= 3.0;
+  assert_double_equal(tilt_of(q, a), 0.3, TOL);
+}
+
+static void rate_projection(void **state)
+{
+  (void)state;
+  const double id[4] = {1, 0, 0, 0}, a[3] = {-1, 0, 0}, g[3] = {0.2, 0.05, -0.3};
+  double r = 0, q[4];
+  assert_int_equal(twmon_measured_tilt_rate(id, g, a, &r), 0);
+  assert_double_equal(r, 0.2, TOL);
+  /* yawed 90 deg left: body x points along G y; the front-edge axis -y gives u = +y */
+  const double front[3] = {0, -1, 0}, gx[3] = {0.2, 0, 0};
+  axis_angle(0, 0, 1, M_PI / 2, q);
+  assert_int_equal(twmon_measured_tilt_rate(q, gx, front, &r), 0);
+  assert_double_equal(r, 0.2, TOL);
+}
+
+static void degenerate_input(void **state)
+{
+  (void)state;
+  const double id[4] = {1, 0, 0, 0}, zero[3] = {0, 0, 0}, a[3] = {1, 0, 0};
+  const double nanq[4] = {NAN, 0, 0, 0}, g[3] = {0, NAN, 0};
+  double t = 7.0;
+  assert_int_equal(twmon_measured_tilt(id, zero, &t), -1);
+  assert_int_equal(twmon_measured_tilt(nanq, a, &t), -1);
+  assert_int_equal(twmon_measured_tilt_rate(id, g, a, &t), -1);
+  assert_double_equal(t, 7.0, 0.0);
+  assert_double_equal(twmon_angle_between(zero, a), -1.0, 0.0);
+}
+
+static void line_geometry(void **state)
+{
+  (void)state;
+  const double o[3] = {0, 0, 0}, x[3] = {1, 0, 0}, y[3] = {0, 2, 0}, nx[3] = {-3, 0, 0};
+  const double p[3] = {5, 1, 2}, q[3] = {0, 3, 4};
+  assert_double_equal(twmon_angle_between(x, y), M_PI / 2, TOL);
+  assert_double_equal(twmon_angle_between(x, x), 0.0, TOL);
+  assert_double_equal(twmon_angle_between(x, nx), M_PI, TOL);
+  assert_double_equal(twmon_line_distance(o, x, p, y), 2.0, TOL); /* skew: the z gap */
+  assert_double_equal(twmon_line_distance(o, x, q, nx), 5.0, TOL); /* parallel */
+  assert_double_equal(twmon_line_distance(o, x, o, y), 0.0, TOL);  /* crossing */
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(level_is_zero),        cmocka_unit_test(roll_about_edge_is_tilt),
+    cmocka_unit_test(yaw_does_not_tilt),    cmocka_unit_test(oblique_axis_closed_form),
+    cmocka_unit_test(unnormalised_quaternion), cmocka_unit_test(rate_projection),
+    cmocka_unit_test(degenerate_input),     cmocka_unit_test(line_geometry),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
