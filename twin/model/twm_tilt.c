@@ -28,6 +28,7 @@ struct twm_tilt_solver {
   const twm_tilt_config *cfg; /* of the current run */
   int err;                    /* first TWM_* error from the coefficients */
   long nrhs;
+  long steps_done;            /* steps of the run before its last restart */
 };
 
 twm_tilt_config twm_tilt_default_config(void)
@@ -266,7 +267,8 @@ static int cv_setup(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0,
                     double J0, double horizon)
 {
   sunrealtype *y = N_VGetArrayPointer(s->y), *at = N_VGetArrayPointer(s->abstol);
-  int dirs[NROOTS] = {-1, -1, -1}; /* tip: lever falls through 0; touch: phi falls; peak: max */
+  /* tip: lever falls through 0; touch: phi crosses 0 either way; peak: max */
+  int dirs[NROOTS] = {-1, 0, -1};
   int rc;
   y[0] = phi0;
   y[1] = p0;
@@ -309,6 +311,19 @@ static int cv_samples(twm_tilt_solver *s, run_state *rs, double t)
   return TWM_OK;
 }
 
+/* Restarts the integrator at (t, y) after a kink in the right-hand side. */
+static void cv_restart(twm_tilt_solver *s, run_state *rs, double t, const double *y)
+{
+  sunrealtype *v = N_VGetArrayPointer(s->y);
+  long ns = 0;
+  CVodeGetNumSteps(s->mem, &ns);
+  s->steps_done += ns;
+  v[0] = y[0];
+  v[1] = y[1];
+  if (CVodeReInit(s->mem, t, s->y) == CV_SUCCESS)
+    CVodeSetStopTime(s->mem, rs->horizon);
+}
+
 /* Handles a root return at t; sets *stop when the run ends there. */
 static void cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const double *y, int *stop)
 {
@@ -323,11 +338,13 @@ static void cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const dou
     o->t_tip = t;
     *stop = *stop || rs->cfg->stop_at_tip;
   }
-  if (found[ROOT_TOUCH] && !o->touched) {
+  if (found[ROOT_TOUCH] && found[ROOT_TOUCH] < 0 && !o->touched) {
     o->touched = 1;
     o->t_touch = t;
     *stop = *stop || rs->cfg->tyre_k == 0.0;
   }
+  if (found[ROOT_TOUCH] && !*stop)
+    cv_restart(s, rs, t, y); /* the tyre's force law has a kink at phi = 0 */
 }
 
 /* phi_dot from the momentum p at t (NaN when the coefficients fail). */
@@ -356,17 +373,17 @@ static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, dou
     }
     sunrealtype *y = N_VGetArrayPointer(yv);
     note_peak(o, t, y[0]);
-    if (flag == CV_ROOT_RETURN)
-      cv_root_event(s, rs, t, y, &stop);
     if ((rc = cv_samples(s, rs, t)) != TWM_OK)
       break;
+    if (flag == CV_ROOT_RETURN)
+      cv_root_event(s, rs, t, y, &stop);
     o->t_end = t;
     o->phi_end = y[0];
     o->phi_dot_end = phi_dot_of(s, rs->cfg, t, y[1]);
   }
   long ns = 0;
   CVodeGetNumSteps(s->mem, &ns);
-  o->steps = ns;
+  o->steps = s->steps_done + ns;
   N_VDestroy(yv);
   return rc;
 }
@@ -462,6 +479,7 @@ int twm_tilt_run(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, do
   s->cfg = cfg;
   s->err = TWM_OK;
   s->nrhs = 0;
+  s->steps_done = 0;
   int rc = coeffs_at(s, cfg, 0.0, &k0);
   if (rc != TWM_OK)
     return rc;
