@@ -8,6 +8,8 @@
 
 #include <cmocka.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
 
 #include "kin_fixture.h"
 #include "twm_chassis.h"
@@ -172,12 +174,63 @@ static void test_validate_struct(void **state)
   assert_non_null(strstr(err, "field 'stops.leg_angle_max'"));
 }
 
+/* Robustness (a cheap fuzz): every truncation and single-byte corruption of
+ * the default file loads or fails cleanly with a message naming the file;
+ * never crashes (run under ASan/UBSan too). */
+static void write_file(const char *path, const char *buf, size_t n)
+{
+  FILE *f = fopen(path, "wb");
+  assert_non_null(f);
+  assert_int_equal(fwrite(buf, 1, n, f), n);
+  assert_int_equal(fclose(f), 0);
+}
+
+static void load_expect_clean(const char *path)
+{
+  twm_chassis c;
+  char err[512];
+  int rc = twm_chassis_load(path, &c, err, sizeof err);
+  if (rc != TWM_OK && (strncmp(err, path, strlen(path)) != 0 || strchr(err, '\n')))
+    fail_msg("unclean error for rc %d: %s", rc, err);
+}
+
+static void test_corrupted_files(void **state)
+{
+  (void)state;
+  static char buf[8192], mod[8192];
+  char path[] = "/tmp/tiltwin_kin_fuzzXXXXXX";
+  FILE *f = fopen(DEFAULT_FILE, "rb");
+  assert_non_null(f);
+  size_t n = fread(buf, 1, sizeof buf, f);
+  fclose(f);
+  assert_true(n > 100 && n < sizeof buf);
+  int fd = mkstemp(path);
+  assert_true(fd >= 0);
+  close(fd);
+  for (size_t cut = 0; cut < n - 2; cut += 7) {
+    twm_chassis c;
+    char err[512];
+    write_file(path, buf, cut);
+    assert_int_not_equal(twm_chassis_load(path, &c, err, sizeof err), TWM_OK);
+  }
+  static const char subst[] = {'"', '9', '}', ']', 'x', '-', ',', '\0', 'e'};
+  for (size_t i = 0; i < n; i += 11)
+    for (size_t s = 0; s < sizeof subst; s++) {
+      memcpy(mod, buf, n);
+      mod[i] = subst[s];
+      write_file(path, mod, n);
+      load_expect_clean(path);
+    }
+  unlink(path);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(test_default_loads),   cmocka_unit_test(test_default_is_harvester_class),
     cmocka_unit_test(test_units_convert),   cmocka_unit_test(test_bad_files),
     cmocka_unit_test(test_unreadable),      cmocka_unit_test(test_validate_struct),
+    cmocka_unit_test(test_corrupted_files),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

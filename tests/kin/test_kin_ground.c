@@ -199,6 +199,49 @@ static void test_contacts_block(void **state)
   assert_v3(p[TWM_FR], 2.0, -1.0, 0.1, TOL); /* c - r n: centre at 0.6, r = 0.5 */
 }
 
+/* On a bump's flank the distance from a wheel centre to the ground (along
+ * the normal at the foot) must equal the true least distance; find the
+ * reported distance by bisecting tol on the in_contact flip and compare with
+ * a brute-force search over the ground profile (the bump is centred on the
+ * wheel's y line, so the nearest point lies in that vertical plane). */
+static void test_contacts_bump_distance(void **state)
+{
+  (void)state;
+  twm_chassis c;
+  twm_joints j;
+  twm_ground g;
+  twm_pose P;
+  double p[4][3], cen[4][3], cg[3];
+  int in[4];
+  const double q[4] = {1, 0, 0, 0}, t[3] = {0, 0, 0.15};
+  kin_simple_chassis(&c);
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  twm_ground_flat(&g);
+  /* FL wheel centre at (2, 1, 0.65); bump 0.3 m high, radius 1.2 m, centred 0.5 m ahead */
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 2.5, 1.0, 1.2, 0.0, 0.3), TWM_OK);
+  twm_pose_from_quat(q, t, &P);
+  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWM_OK);
+  twm_pose_to_G(&P, cen[TWM_FL], cg);
+  double best = 1e9;
+  for (int i = 0; i <= 200000; i++) {
+    double x = cg[0] - 1.0 + 2.0 * i / 200000.0, z = twm_ground_height(&g, x, cg[1]);
+    double d = sqrt((x - cg[0]) * (x - cg[0]) + (z - cg[2]) * (z - cg[2]));
+    best = fmin(best, d);
+  }
+  double lo = -0.5, hi = 0.5; /* tol bracket: in_contact iff d <= r + tol */
+  for (int it = 0; it < 60; it++) {
+    double mid = 0.5 * (lo + hi);
+    assert_int_equal(twm_kin_contacts(&c, &P, &j, &g, p, in, mid), TWM_OK);
+    if (in[TWM_FL])
+      hi = mid;
+    else
+      lo = mid;
+  }
+  assert_float_equal(c.r + hi, best, 1e-6);
+  /* the contact lies toward the bump: ahead of and below the centre */
+  assert_true(p[TWM_FL][0] > cg[0] && p[TWM_FL][2] < cg[2]);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -206,7 +249,7 @@ int main(void)
     cmocka_unit_test(test_block),          cmocka_unit_test(test_bump),
     cmocka_unit_test(test_overlap_and_pit), cmocka_unit_test(test_add_errors),
     cmocka_unit_test(test_contacts_flat),  cmocka_unit_test(test_contacts_slope),
-    cmocka_unit_test(test_contacts_block),
+    cmocka_unit_test(test_contacts_block), cmocka_unit_test(test_contacts_bump_distance),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
