@@ -504,7 +504,7 @@ typedef struct sub_state {
   uint8_t *seen;        /* --exact: seen[k] for k in 1..count */
   uint64_t distinct;    /* distinct intact samples */
   uint64_t corrupt, duplicates, out_of_range;
-  double last_data_ms;  /* arrival of the newest sample */
+  dds_time_t last_source_ts; /* newest source timestamp taken (writer's real-time clock), ns */
   double t_kill_ms;     /* when the writer was killed, or 0 */
   double event_delay_ms; /* measured delay of the expected event, < 0 until seen */
   double period_ms;     /* the reader's deadline (--expect deadline) or liveliness lease, ms */
@@ -546,10 +546,13 @@ static int take_all(dds_entity_t rd, sub_state *st)
   dds_sample_info_t info[64];
   dds_return_t n;
   while ((n = dds_take(rd, buf, info, 64, 64)) > 0) {
-    st->last_data_ms = now_ms();
-    for (int i = 0; i < n; i++)
-      if (info[i].valid_data)
-        check_sample(st, buf[i]);
+    for (int i = 0; i < n; i++) {
+      if (!info[i].valid_data)
+        continue;
+      check_sample(st, buf[i]);
+      if (info[i].source_timestamp > st->last_source_ts)
+        st->last_source_ts = info[i].source_timestamp;
+    }
     (void)dds_return_loan(rd, buf, n);
   }
   if (n < 0) {
@@ -569,8 +572,11 @@ static int check_events(dds_entity_t rd, sub_state *st)
     return -1;
   if (st->o->expect == NULL || !have_all || st->event_delay_ms >= 0)
     return 0;
+  /* The deadline runs from each sample's arrival, so measure from the newest
+   * one's source timestamp (same host: same real-time clock), which a slow
+   * wake-up of this process cannot shift. */
   if (strcmp(st->o->expect, "deadline") == 0 && dl.total_count_change > 0)
-    st->event_delay_ms = now_ms() - st->last_data_ms;
+    st->event_delay_ms = (double)(dds_time() - st->last_source_ts) * 1e-6;
   else if (strcmp(st->o->expect, "liveliness") == 0 && st->t_kill_ms > 0 && lv.not_alive_count_change > 0)
     st->event_delay_ms = now_ms() - st->t_kill_ms;
   return 0;
