@@ -139,6 +139,40 @@ static void test_centres_angles(void **state)
   assert_true(cen[TWM_RL][1] < 1.0 && cen[TWM_RR][1] < -1.0);
 }
 
+/* Leg pivot frames: origin at the current pivot, axes turned by the joints:
+ * front-left at theta: [Ry(theta) | P]; rear-right with gamma:
+ * [Rz(gamma) Ry(-theta) | Rz(gamma) P]; zero angles: pure translation. */
+static void test_leg_frames(void **state)
+{
+  (void)state;
+  twm_chassis c;
+  twm_joints j;
+  double T[4][4];
+  const double g = 25 * KIN_DEG, th = 35 * KIN_DEG, ct = cos(th), st = sin(th);
+  const double cg = cos(g), sg = sin(g);
+  kin_simple_chassis(&c);
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  twm_kin_leg_transform(&c, &j, TWM_RL, T);
+  const double E0[4][4] = {{1, 0, 0, -2}, {0, 1, 0, 1}, {0, 0, 1, 0.5}, {0, 0, 0, 1}};
+  assert_T(TWM_CT44(T), E0);
+  kin_joints(&j, g, th, 0, 0, th);
+  twm_kin_leg_transform(&c, &j, TWM_FL, T);
+  const double E1[4][4] = {{ct, 0, st, 1}, {0, 1, 0, 1}, {-st, 0, ct, 0.5}, {0, 0, 0, 1}};
+  assert_T(TWM_CT44(T), E1);
+  twm_kin_leg_transform(&c, &j, TWM_RR, T);
+  /* Rz(g) Ry(-th) = [[cg ct, -sg, -cg st], [sg ct, cg, -sg st], [st, 0, ct]];
+   * pivot (-2, -1, 0.5) -> (-2 cg + sg, -2 sg - cg, 0.5) */
+  const double E2[4][4] = {{cg * ct, -sg, -cg * st, -2 * cg + sg},
+                           {sg * ct, cg, -sg * st, -2 * sg - cg},
+                           {st, 0, ct, 0.5},
+                           {0, 0, 0, 1}};
+  assert_T(TWM_CT44(T), E2);
+  double x[3] = {-1.0, 0, 0}, cen[4][3], p[3]; /* wheel centre: (s L1, 0, 0) */
+  twm_T_apply(TWM_CT44(T), x, p);
+  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWM_OK);
+  assert_v3(p, cen[TWM_RR][0], cen[TWM_RR][1], cen[TWM_RR][2], TOL);
+}
+
 /* Mirror y -> -y maps (gamma, FL, FR, RL, RR) to (-gamma, FR, FL, RR, RL). */
 static void test_centres_mirror(void **state)
 {
@@ -208,7 +242,8 @@ int main(void)
     cmocka_unit_test(test_exp_zero_is_identity), cmocka_unit_test(test_exp_z_through_point),
     cmocka_unit_test(test_exp_y),               cmocka_unit_test(test_exp_diagonal_axis),
     cmocka_unit_test(test_composition),         cmocka_unit_test(test_centres_zero),
-    cmocka_unit_test(test_centres_angles),      cmocka_unit_test(test_centres_mirror),
+    cmocka_unit_test(test_centres_angles),      cmocka_unit_test(test_leg_frames),
+    cmocka_unit_test(test_centres_mirror),
     cmocka_unit_test(test_centres_bad_args),    cmocka_unit_test(test_pose_from_quat),
     cmocka_unit_test(test_pose_round_trip),
   };

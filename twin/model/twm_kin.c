@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #include "twm_vec.h"
 
@@ -68,18 +69,19 @@ void twm_kin_rear_transform(double gamma, double T[4][4])
 
 void twm_kin_leg_transform(const twm_chassis *c, const twm_joints *j, int k, double T[4][4])
 {
-  double P[3], w[3], Tleg[4][4];
+  double P[3], w[3], g[4][4], Trans[4][4];
   twm_kin_pivot0(c, k, P, w);
-  twm_screw_exp(w, P, j->theta[k], Tleg);
-  if (k == TWM_FL || k == TWM_FR) {
-    for (int i = 0; i < 4; i++)
-      for (int m = 0; m < 4; m++)
-        T[i][m] = Tleg[i][m];
-    return;
+  twm_screw_exp(w, P, j->theta[k], g);
+  if (k == TWM_RL || k == TWM_RR) {
+    double Trear[4][4], gl[4][4];
+    memcpy(gl, g, sizeof gl);
+    twm_kin_rear_transform(j->gamma, Trear);
+    twm_T_mul(TWM_CT44(Trear), TWM_CT44(gl), g);
   }
-  double Trear[4][4];
-  twm_kin_rear_transform(j->gamma, Trear);
-  twm_T_mul(TWM_CT44(Trear), TWM_CT44(Tleg), T);
+  T_identity(Trans);
+  for (int i = 0; i < 3; i++)
+    Trans[i][3] = P[i];
+  twm_T_mul(TWM_CT44(g), TWM_CT44(Trans), T);
 }
 
 static int joints_finite(const twm_joints *j)
@@ -99,7 +101,7 @@ int twm_kin_wheel_centres(const twm_chassis *c, const twm_joints *j, double cent
   for (int k = 0; k < TWM_NWHEELS; k++) {
     double P[3], w[3], T[4][4];
     twm_kin_pivot0(c, k, P, w);
-    double c0[3] = {P[0] + w[1] * c->L1, P[1], P[2]}; /* w[1] = s_k */
+    double c0[3] = {w[1] * c->L1, 0.0, 0.0}; /* in the pivot frame; w[1] = s_k */
     twm_kin_leg_transform(c, j, k, T);
     twm_T_apply(TWM_CT44(T), c0, centre_O[k]);
   }

@@ -31,12 +31,15 @@ void twm_T_apply(const double T[4][4], const double p[3], double out[3]);
  * (NULL or non-finite angle). */
 int twm_kin_wheel_centres(const twm_chassis *c, const twm_joints *j, double centre_O[4][3]);
 
-/* Rigid displacements (POE factors) in O. twm_kin_rear_transform: the rear
- * frame's, exp(xi_gamma gamma), a turn by gamma about the z axis through O.
- * twm_kin_leg_transform: leg k's, g_k = [exp(xi_gamma gamma)] exp(xi_k
- * theta_k) (articulation factor for rear legs only); g_k maps the position
- * in O, at zero joint angles, of any point fixed to leg k to its current
- * position in O. k in 0..3; j must be finite. */
+/* Frame poses in O. twm_kin_rear_transform: the rear frame's, exp(xi_gamma
+ * gamma), a turn by gamma about the z axis through O (origin O; for this
+ * frame pose and POE displacement coincide). twm_kin_leg_transform: leg k's
+ * pivot frame, T_k = g_k Trans(P_k(0)) with the POE displacement
+ * g_k = [exp(xi_gamma gamma)] exp(xi_k theta_k) (articulation factor for
+ * rear legs only): origin at the current pivot, axes = O's axes carried by
+ * the joints (at zero angles T_k is the pure translation to P_k(0)). A point
+ * with coordinates x in that frame is at T_k x in O; the wheel centre is at
+ * x = (s_k L1, 0, 0). k in 0..3; j must be finite. */
 void twm_kin_leg_transform(const twm_chassis *c, const twm_joints *j, int k, double T[4][4]);
 void twm_kin_rear_transform(double gamma, double T[4][4]);
 

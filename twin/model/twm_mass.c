@@ -17,7 +17,8 @@ static void set_body(twm_body_state *s, const twm_body *b)
   memset(s->omega, 0, sizeof s->omega);
 }
 
-/* Moves body s by the rigid displacement T (positions and inertia axes). */
+/* Moves body s from frame coordinates into O by the frame pose T (positions
+ * and inertia axes). */
 static void displace_body(twm_body_state *s, const double T[4][4])
 {
   double R[3][3];
@@ -48,15 +49,14 @@ static void lump_leg(const twm_chassis *c, twm_body_state *s)
   twm__add_parallel_axis(s->inertia, wh->mass, d);
 }
 
-/* Places the lumped front-left leg body as leg k at zero joint angles:
- * mirror diag(s, l, 1) about the pivot, then shift to the pivot P_k(0). */
-static void mirror_leg(const twm_chassis *c, int k, twm_body_state *s)
+/* Turns the lumped front-left leg body into leg k's, in leg k's pivot frame
+ * (twm_kin_leg_transform): mirror by diag(s, l, 1). */
+static void mirror_leg(int k, twm_body_state *s)
 {
-  double P[3], w[3];
-  twm_kin_pivot0(c, k, P, w);
-  double D[3] = {w[1], P[1] > 0.0 ? 1.0 : -1.0, 1.0};
+  double D[3] = {(k == TWM_FL || k == TWM_FR) ? 1.0 : -1.0,
+                 (k == TWM_FL || k == TWM_RL) ? 1.0 : -1.0, 1.0};
   for (int i = 0; i < 3; i++) {
-    s->com[i] = P[i] + D[i] * s->com[i];
+    s->com[i] = D[i] * s->com[i];
     for (int m = 0; m < 3; m++)
       s->inertia[i][m] *= D[i] * D[m];
   }
@@ -115,7 +115,7 @@ int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out)
   for (int k = 0; k < TWM_NWHEELS; k++) {
     twm_body_state *s = &out->body[TWM_BODY_LEG0 + k];
     *s = leg;
-    mirror_leg(c, k, s);
+    mirror_leg(k, s);
     twm_kin_leg_transform(c, j, k, T);
     displace_body(s, TWM_CT44(T));
     joint_velocity(c, j, k >= TWM_RL, k, s);
