@@ -82,10 +82,13 @@ twmon_config twmon_config_default(void)
 {
   twmon_config c = {
     .monitor_id = 1,
-    .dem_warn = 21.0e3,   /* 20 t, rho 1.8 m: CoM 20 deg of roll from the edge's vertical plane */
-    .dem_clear = 33.0e3,  /* the same at 25 deg */
-    .fa_warn = 42.0e3,    /* resultant 20 deg from the edge: 0.349 * 1.8 sin20 * 196 kN */
-    .fa_clear = 65.0e3,   /* the same at 25 deg */
+    /* Margins of the config/chassis/ecolog570d.json machine (m = 18.1 t, CoM 1.77 m
+     * from the side edge, docs/monitor.md) with its resultant 20 deg (warn) and
+     * 25 deg (clear) of roll short of the edge: m g rho (1 - cos a), a rho sin(a) m g. */
+    .dem_warn = 19.0e3,   /* J */
+    .dem_clear = 29.0e3,  /* J */
+    .fa_warn = 37.0e3,    /* N m */
+    .fa_clear = 58.0e3,   /* N m */
     .warn_hold = 0.1,     /* 10 samples at 100 Hz: a one-sample spike is not a warning */
     .warn_clear_hold = 2.0,
     .tip_horizon = 2.0,

@@ -35,7 +35,7 @@ typedef struct twmon_config {
   double stale_twin;       /* s, STALE_TWIN when its estimate is older than this (sweep) */
 } twmon_config;
 
-/* The defaults of docs/monitor.md (a 20 t harvester, 100 Hz data, the contract's deadlines). */
+/* The defaults of docs/monitor.md (the 18 t ecolog570d-class chassis, 100 Hz data, the contract's deadlines). */
 twmon_config twmon_config_default(void);
 
 /* Checks ranges and orderings (clear beyond warn, times >= 0, ...). Returns 0,

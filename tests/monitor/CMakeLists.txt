@@ -2,3 +2,15 @@
 tiltwin_unit_test(test_mon_tilt test_mon_tilt.c tiltwin_monitor_core)
 tiltwin_unit_test(test_mon_core test_mon_core.c tiltwin_monitor_core)
 tiltwin_unit_test(test_mon_log test_mon_log.c tiltwin_monitor_core)
+
+# Over DDS: a synthetic plant+twin publisher and a late Alert reader drive the real tiltwin-monitor.
+add_executable(mon_testpub mon_testpub.c)
+target_link_libraries(mon_testpub PRIVATE tiltwin_wire CycloneDDS::ddsc m)
+add_executable(mon_alertdump mon_alertdump.c)
+target_link_libraries(mon_alertdump PRIVATE tiltwin_monitor_core tiltwin_wire CycloneDDS::ddsc)
+tiltwin_next_domain(mon_dds_domain)
+add_test(NAME test_mon_dds
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_mon_dds.sh $<TARGET_FILE:tiltwin-monitor>
+                 $<TARGET_FILE:mon_testpub> $<TARGET_FILE:mon_alertdump> ${mon_dds_domain}
+                 ${CMAKE_CURRENT_BINARY_DIR}/mon_dds)
+set_tests_properties(test_mon_dds PROPERTIES TIMEOUT 90)

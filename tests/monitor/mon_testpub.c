@@ -1,0 +1,205 @@
+/* mon_testpub: a synthetic plant and twin for the monitor's DDS test. Publishes
+ * ChassisState and TwinEstimate at a fixed rate for vehicles 1..N through
+ * tw_endpoint_create: one vehicle is predicted to tip for a while, one pauses
+ * (no data at all) and sends two garbage states (NaN, time backwards). */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <dds/dds.h>
+
+#include "tiltwin.h"
+#include "tw_dds.h"
+#include "tw_qos.h"
+
+#define NPTS 21
+#define BASE_TILT 0.02 /* rad, a calm roll toward the right edge */
+
+static volatile sig_atomic_t stop_flag;
+
+static void on_stop(int sig)
+{
+  (void)sig;
+  stop_flag = 1;
+}
+
+typedef struct pub_opts {
+  tw_dds_opts dds;
+  double duration, rate;                 /* s, Hz */
+  unsigned vehicles;                     /* ids 1..vehicles */
+  unsigned tip_vehicle, pause_vehicle;   /* 0: none */
+  double tip_from, tip_until;            /* s, the twin predicts a tip in this window */
+  double pause_from, pause_until;        /* s, the paused vehicle sends nothing here */
+  double garbage_at;                     /* s, NaN state then a time-backwards one; < 0: none */
+} pub_opts;
+
+static int parse(pub_opts *o, int argc, char **argv)
+{
+  char err[256];
+  *o = (pub_opts){.duration = 10, .rate = 100, .vehicles = 2, .tip_vehicle = 1, .pause_vehicle = 2,
+                  .tip_from = 1.0, .tip_until = 6.0, .pause_from = 2.0, .pause_until = 3.5, .garbage_at = 0.5};
+  tw_dds_opts_default(&o->dds);
+  for (int i = 1; i < argc; i++) {
+    int rc = tw_dds_parse_arg(&o->dds, argc, argv, &i, err, sizeof err);
+    if (rc < 0 || (rc == 0 && i + 1 >= argc)) {
+      fprintf(stderr, "mon_testpub: %s\n", rc < 0 ? err : "option without value");
+      return -1;
+    }
+    if (rc > 0)
+      continue;
+    const char *k = argv[i], *v = argv[++i];
+    char *end;
+    double x = strtod(v, &end);
+    if (*end != '\0' || !isfinite(x)) {
+      fprintf(stderr, "mon_testpub: %s: bad value '%s'\n", k, v);
+      return -1;
+    }
+    if (strcmp(k, "--duration") == 0) o->duration = x;
+    else if (strcmp(k, "--rate") == 0) o->rate = x;
+    else if (strcmp(k, "--vehicles") == 0) o->vehicles = (unsigned)x;
+    else if (strcmp(k, "--tip-vehicle") == 0) o->tip_vehicle = (unsigned)x;
+    else if (strcmp(k, "--pause-vehicle") == 0) o->pause_vehicle = (unsigned)x;
+    else if (strcmp(k, "--tip-from") == 0) o->tip_from = x;
+    else if (strcmp(k, "--tip-until") == 0) o->tip_until = x;
+    else if (strcmp(k, "--pause-from") == 0) o->pause_from = x;
+    else if (strcmp(k, "--pause-until") == 0) o->pause_until = x;
+    else if (strcmp(k, "--garbage-at") == 0) o->garbage_at = x;
+    else {
+      fprintf(stderr, "mon_testpub: unknown option %s\n", k);
+      return -1;
+    }
+  }
+  return (o->rate > 0 && o->vehicles > 0) ? 0 : -1;
+}
+
+static tiltwin_ChassisState make_state(uint32_t vid, uint64_t seq, int64_t t_ns)
+{
+  tiltwin_ChassisState s;
+  memset(&s, 0, sizeof s);
+  s.vehicle_id = vid;
+  s.seq = seq;
+  s.t_ns = t_ns;
+  s.att_q[0] = cos(BASE_TILT / 2); /* roll about +x: toward the right edge (axis -x) */
+  s.att_q[1] = sin(BASE_TILT / 2);
+  s.accel[2] = 9.81;
+  for (int k = 0; k < 4; k++) {
+    s.leg_length[k] = 0.9;
+    s.leg_cyl_force[k] = 4.0e4;
+  }
+  return s;
+}
+
+/* Right edge FR -> RR of a clockwise polygon; calm margins unless tipping. */
+static void make_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint32_t vid, uint64_t seq, int64_t t_ns,
+                          int tipping)
+{
+  memset(e, 0, sizeof *e);
+  e->vehicle_id = vid;
+  e->seq = seq;
+  e->state_seq = seq;
+  e->t_ns = t_ns;
+  e->axis_dir[0] = -1.0;
+  e->axis_point[1] = -1.1;
+  e->com[2] = 1.38;
+  e->static_margin = 1.1;
+  e->dyn_energy_margin = tipping ? -5.0e3 : 1.2e5;
+  e->fa_measure = tipping ? 1.0e4 : 2.0e5;
+  e->tilt_angle = BASE_TILT;
+  e->horizon = 2.0;
+  e->tips_over = tipping != 0;
+  e->time_to_tip = tipping ? 0.8 : -1.0;
+  e->peak_tilt = tipping ? 0.7 : BASE_TILT;
+  for (int k = 0; k < NPTS; k++)
+    pts[k] = (tiltwin_TiltPoint){(float)(2.0 * k / (NPTS - 1)), (float)BASE_TILT, 0.0f};
+  e->trajectory._length = e->trajectory._maximum = NPTS;
+  e->trajectory._buffer = pts;
+}
+
+typedef struct pub {
+  pub_opts o;
+  dds_entity_t pp, wr_state, wr_est;
+  unsigned long long states, estimates, garbage, failures;
+} pub;
+
+static void write_one(pub *p, dds_entity_t wr, const void *sample, unsigned long long *ok)
+{
+  dds_return_t rc = dds_write(wr, sample);
+  if (rc == DDS_RETCODE_OK)
+    (*ok)++;
+  else
+    p->failures++;
+}
+
+/* One tick at simulated time t for vehicle vid. */
+static void tick(pub *p, uint32_t vid, uint64_t seq, double t, double period)
+{
+  const pub_opts *o = &p->o;
+  int64_t t_ns = (int64_t)llround(t * 1e9);
+  if (vid == o->pause_vehicle && t >= o->pause_from && t < o->pause_until)
+    return;
+  tiltwin_ChassisState s = make_state(vid, seq, t_ns);
+  if (vid == o->pause_vehicle && o->garbage_at >= 0 && fabs(t - o->garbage_at) < period / 2) {
+    s.gyro[1] = NAN;
+    write_one(p, p->wr_state, &s, &p->garbage);
+    return;
+  }
+  if (vid == o->pause_vehicle && o->garbage_at >= 0 && fabs(t - o->garbage_at - 2 * period) < period / 2) {
+    s.t_ns -= (int64_t)llround(5 * period * 1e9); /* before the previous sample */
+    write_one(p, p->wr_state, &s, &p->garbage);
+    return;
+  }
+  write_one(p, p->wr_state, &s, &p->states);
+  tiltwin_TwinEstimate e;
+  tiltwin_TiltPoint pts[NPTS];
+  make_estimate(&e, pts, vid, seq, t_ns, vid == o->tip_vehicle && t >= o->tip_from && t < o->tip_until);
+  write_one(p, p->wr_est, &e, &p->estimates);
+}
+
+static void sleep_until(struct timespec *next, long period_ns)
+{
+  next->tv_nsec += period_ns;
+  while (next->tv_nsec >= 1000000000L) {
+    next->tv_nsec -= 1000000000L;
+    next->tv_sec++;
+  }
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, next, NULL) == EINTR && !stop_flag)
+    ;
+}
+
+int main(int argc, char **argv)
+{
+  pub p;
+  char err[256];
+  memset(&p, 0, sizeof p);
+  if (parse(&p.o, argc, argv) != 0)
+    return 2;
+  signal(SIGINT, on_stop);
+  signal(SIGTERM, on_stop);
+  if ((p.pp = tw_dds_participant_create(&p.o.dds, err, sizeof err)) < 0) {
+    fprintf(stderr, "mon_testpub: %s\n", err);
+    return 1;
+  }
+  p.wr_state = tw_endpoint_create(p.pp, TW_TOPIC_STATE, TW_ROLE_WRITER, 0, NULL);
+  p.wr_est = tw_endpoint_create(p.pp, TW_TOPIC_ESTIMATE, TW_ROLE_WRITER, 0, NULL);
+  if (p.wr_state < 0 || p.wr_est < 0) {
+    fprintf(stderr, "mon_testpub: writers: %s\n", dds_strretcode(p.wr_state < 0 ? p.wr_state : p.wr_est));
+    dds_delete(p.pp);
+    return 1;
+  }
+  double period = 1.0 / p.o.rate;
+  struct timespec next;
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  for (uint64_t seq = 1; !stop_flag && (double)seq * period <= p.o.duration; seq++) {
+    for (uint32_t vid = 1; vid <= p.o.vehicles; vid++)
+      tick(&p, vid, seq, (double)seq * period, period);
+    sleep_until(&next, (long)llround(period * 1e9));
+  }
+  printf("mon_testpub: states %llu estimates %llu garbage %llu failed writes %llu\n", p.states, p.estimates,
+         p.garbage, p.failures);
+  dds_delete(p.pp);
+  return 0;
+}

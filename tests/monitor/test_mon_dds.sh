@@ -1,0 +1,100 @@
+#!/bin/sh
+# DDS test of tiltwin-monitor against mon_testpub on its own domain:
+#  - TIP_IMMINENT raised for the tipping vehicle, STALE only for the paused one,
+#    garbage states rejected and reported;
+#  - SIGKILL the monitor, restart it on the same log: ids continue, the open
+#    TIP_IMMINENT is cleared with its old id, and the log plus a late-joining
+#    Alert reader hold every alert event exactly once.
+# usage: test_mon_dds.sh MONITOR TESTPUB ALERTDUMP DOMAIN WORKDIR
+set -u
+MON=$1 PUB=$2 DUMP=$3 DOM=$4 WORK=$5
+LOG=$WORK/alerts.jsonl
+PIDS=""
+rm -rf "$WORK" && mkdir -p "$WORK" || exit 1
+
+cleanup() {
+  for p in $PIDS; do kill -KILL "$p" 2>/dev/null; done
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+
+fail() {
+  echo "FAIL: $*"
+  for f in "$WORK"/*.out "$WORK"/*.err "$LOG"; do [ -f "$f" ] && { echo "--- $f"; cat "$f"; }; done
+  exit 1
+}
+
+# Lines of file $1 matching all of the patterns $2..
+matching() {
+  f=$1; shift
+  out=$(cat "$f" 2>/dev/null)
+  for pat in "$@"; do out=$(printf '%s\n' "$out" | grep -e "$pat"); done
+  printf '%s\n' "$out" | grep -c .
+}
+
+# Waits up to $1 s until file $2 has a line matching all patterns $3..
+wait_for() {
+  t=$1; shift
+  i=0
+  while [ "$i" -lt $((t * 10)) ]; do
+    [ "$(matching "$@")" -ge 1 ] && return 0
+    sleep 0.1
+    i=$((i + 1))
+  done
+  return 1
+}
+
+pairs() { # "alert_id state" per line of a JSON-lines file, sorted
+  sed -n 's/.*"alert_id":\([0-9]*\),.*"state":"\([A-Z]*\)".*/\1 \2/p' "$1" | sort
+}
+
+MONARGS="--domain $DOM --log $LOG --monitor-id 7 --json --no-view"
+"$MON" $MONARGS >"$WORK/a.out" 2>"$WORK/a.err" &
+A=$!; PIDS="$PIDS $A"
+sleep 0.5
+"$PUB" --domain "$DOM" --duration 10 >"$WORK/pub.out" 2>&1 &
+P=$!; PIDS="$PIDS $P"
+
+wait_for 9 "$WORK/a.out" '"vehicle_id":2,' '"kind":"STALE_PLANT"' '"state":"CLEARED"' ||
+  fail "no STALE_PLANT raise and clear for the paused vehicle 2"
+[ "$(matching "$WORK/a.out" '"vehicle_id":1,' '"kind":"TIP_IMMINENT"' '"state":"RAISED"')" -eq 1 ] ||
+  fail "TIP_IMMINENT not raised exactly once for vehicle 1"
+[ "$(matching "$WORK/a.out" '"vehicle_id":1,' '"kind":"STALE_')" -eq 0 ] ||
+  fail "vehicle 1 went stale although it kept publishing"
+[ "$(matching "$WORK/a.out" '"vehicle_id":2,' '"kind":"STALE_PLANT"' '"state":"RAISED"')" -eq 1 ] ||
+  fail "STALE_PLANT for vehicle 2 not raised exactly once"
+grep -q 'rejected: nonfinite' "$WORK/a.err" || fail "NaN state not reported"
+grep -q 'rejected: time-backwards' "$WORK/a.err" || fail "time-backwards state not reported"
+echo "monitor A: $(grep -c . "$WORK/a.out") alert events before SIGKILL"
+
+kill -KILL "$A"; wait "$A" 2>/dev/null
+LAST_A=$(pairs "$LOG" | cut -d' ' -f1 | sort -n | tail -1)
+"$MON" $MONARGS >"$WORK/b.out" 2>"$WORK/b.err" &
+B=$!; PIDS="$PIDS $B"
+
+wait_for 9 "$WORK/b.out" '"vehicle_id":1,' '"kind":"TIP_IMMINENT"' '"state":"CLEARED"' ||
+  fail "restarted monitor did not clear TIP_IMMINENT"
+wait "$P" || fail "publisher failed"
+wait_for 5 "$WORK/b.out" '"vehicle_id":1,' '"kind":"STALE_PLANT"' '"state":"RAISED"' ||
+  fail "no STALE_PLANT after the publisher left"
+sleep 0.5
+"$DUMP" --domain "$DOM" --duration 2 >"$WORK/dump.out" 2>"$WORK/dump.err" || fail "alert reader failed"
+kill -TERM "$B"; wait "$B"; RC=$?
+[ "$RC" -eq 0 ] || fail "monitor B exit status $RC after SIGTERM"
+
+grep -q "ids continue after $LAST_A" "$WORK/b.err" || fail "monitor B did not continue after id $LAST_A"
+[ "$(matching "$WORK/b.out" '"kind":"TIP_IMMINENT"' '"state":"RAISED"')" -eq 0 ] ||
+  fail "restarted monitor raised TIP_IMMINENT again"
+TIP_R=$(grep '"kind":"TIP_IMMINENT"' "$LOG" | grep '"state":"RAISED"' | sed 's/.*"alert_id":\([0-9]*\),.*/\1/')
+TIP_C=$(grep '"kind":"TIP_IMMINENT"' "$LOG" | grep '"state":"CLEARED"' | sed 's/.*"alert_id":\([0-9]*\),.*/\1/')
+[ -n "$TIP_R" ] && [ "$TIP_R" = "$TIP_C" ] || fail "TIP_IMMINENT raise ($TIP_R) and clear ($TIP_C) ids differ"
+NEW_MIN=$(sed -n 's/.*"alert_id":\([0-9]*\),.*"state":"RAISED".*/\1/p' "$WORK/b.out" | sort -n | head -1)
+[ -n "$NEW_MIN" ] && [ "$NEW_MIN" -gt "$LAST_A" ] || fail "new ids ($NEW_MIN) do not continue after $LAST_A"
+[ -z "$(pairs "$LOG" | uniq -d)" ] || fail "duplicate events in the log: $(pairs "$LOG" | uniq -d)"
+[ -z "$(pairs "$WORK/dump.out" | uniq -d)" ] || fail "duplicate events on the Alert topic"
+pairs "$LOG" >"$WORK/log.pairs"
+pairs "$WORK/dump.out" >"$WORK/dump.pairs"
+cmp -s "$WORK/log.pairs" "$WORK/dump.pairs" || fail "log and Alert topic differ: $(diff "$WORK/log.pairs" "$WORK/dump.pairs")"
+grep -q 'rejected' "$WORK/b.err" || true
+echo "log: $(grep -c . "$LOG") events, ids 1..$(cut -d' ' -f1 "$WORK/log.pairs" | sort -n | tail -1); late reader: $(grep -c . "$WORK/dump.out") events, identical set"
+echo "PASS"
