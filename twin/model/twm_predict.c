@@ -112,40 +112,52 @@ void twm_predict_joints_at(const twm_chassis *c, const twm_joints *j0, double t,
              &out->theta_ddot[k]);
 }
 
-/* The stance frame W in O: origin at wheel a's contact, e1 along the axis
- * (wheel a -> wheel b), e3 normal to the plane of the three wheel centres
- * (upward in O); R = [e1 e2 e3] maps W to O. sgn: +1 when a right-hand turn
- * about e1 lifts wheel c. */
+/* The axis frame W in O: origin at wheel a's ground contact, e1 along the
+ * axis (wheel a -> wheel b), e3 the initial ground normal n0 made normal to
+ * e1, e2 = e3 x e1; R = [e1 e2 e3] maps W to O. Only the axis wheels move
+ * it: the lifted side's legs do not change the tilt's reference. */
 typedef struct stance_frame {
   double o[3];
   double R[3][3];
-  double sgn;
 } stance_frame;
 
-static int stance_at(const twm_chassis_tilt *ct, const twm_joints *j, stance_frame *f)
+static int stance_at(const twm_chassis_tilt *ct, const double n0[3], const double cen[4][3],
+                     stance_frame *f)
 {
-  double cen[TWM_NWHEELS][3], e1[3], e2[3], e3[3], ac[3];
-  if (twm_kin_wheel_centres(ct->chassis, j, cen) != TWM_OK)
-    return TWM_EINVAL;
-  const double *A = cen[ct->wheel_a], *B = cen[ct->wheel_b], *C = cen[ct->wheel_c];
-  twm__sub(B, A, e1);
-  twm__sub(C, A, ac);
-  double len = twm__unit(e1);
-  twm__cross(e1, ac, e3);
-  if (!(twm__unit(e3) > 1e-9 * len))
+  double e1[3], e2[3], e3[3];
+  twm__sub(cen[ct->wheel_b], cen[ct->wheel_a], e1);
+  if (!(twm__unit(e1) > 0.0))
     return TWM_EGEOM;
-  f->sgn = 1.0;
-  if (e3[2] < 0.0) {
-    for (int i = 0; i < 3; i++)
-      e3[i] = -e3[i];
-    f->sgn = -1.0;
-  }
+  twm__axpy(n0, -twm__dot(n0, e1), e1, e3);
+  if (!(twm__unit(e3) > 1e-6))
+    return TWM_EGEOM;
   twm__cross(e3, e1, e2);
   for (int i = 0; i < 3; i++) {
     f->R[i][0] = e1[i];
     f->R[i][1] = e2[i];
     f->R[i][2] = e3[i];
-    f->o[i] = A[i] - ct->chassis->r * e3[i];
+    f->o[i] = cen[ct->wheel_a][i] - ct->chassis->r * e3[i];
+  }
+  return TWM_OK;
+}
+
+/* Upward normal (in O) of the plane of wheel centres a, b, c and the sign
+ * s such that a right-hand turn about s e1 lifts wheel c. */
+static int initial_plane(const twm_chassis_tilt *ct, const double cen[4][3], double n0[3],
+                         double *sgn)
+{
+  double e1[3], ac[3];
+  twm__sub(cen[ct->wheel_b], cen[ct->wheel_a], e1);
+  twm__sub(cen[ct->wheel_c], cen[ct->wheel_a], ac);
+  double len = twm__unit(e1);
+  twm__cross(e1, ac, n0);
+  if (!(twm__unit(n0) > 1e-9 * len))
+    return TWM_EGEOM;
+  *sgn = 1.0;
+  if (n0[2] < 0.0) {
+    for (int i = 0; i < 3; i++)
+      n0[i] = -n0[i];
+    *sgn = -1.0;
   }
   return TWM_OK;
 }
@@ -200,8 +212,49 @@ static void joints_shift(const twm_joints *j, double s, twm_joints *out)
 
 typedef struct chassis_ctx {
   const twm_chassis_tilt *ct;
-  double u[3]; /* tilt axis in W */
+  double n0[3]; /* initial ground normal in O */
+  double sgn;   /* tilt axis u = sgn e1 */
+  double u[3];  /* tilt axis in W */
 } chassis_ctx;
+
+/* Tilt (rad) at which lifted wheel centre c (in W) is r above the ground:
+ * z(phi) = c_y sin(s phi) + c_z cos(s phi) = r, the root where z rises with
+ * phi and that lies nearest the current stance. */
+static double touch_angle(const double c[3], double s, double r)
+{
+  double rho = hypot(c[1], c[2]);
+  if (!(rho > r))
+    return -M_PI / 2; /* cannot reach the ground: never touches in range */
+  double beta = atan2(c[1], c[2]), d = acos(r / rho);
+  double a1 = s * (beta - d), a2 = s * (beta + d);
+  double rise1 = s * (c[1] * cos(s * a1) - c[2] * sin(s * a1));
+  return rise1 > 0.0 ? a1 : a2;
+}
+
+/* The lifted side's touchdown tilt: the first of its wheels to meet the
+ * ground as phi falls. */
+static double lifted_touch(const chassis_ctx *cx, const stance_frame *f, const double cen[4][3])
+{
+  double best = -INFINITY;
+  for (int k = 0; k < TWM_NWHEELS; k++) {
+    if (k == cx->ct->wheel_a || k == cx->ct->wheel_b)
+      continue;
+    double r[3], w[3];
+    twm__sub(cen[k], f->o, r);
+    twm__mtv(f->R, r, w);
+    best = fmax(best, touch_angle(w, cx->sgn, cx->ct->chassis->r));
+  }
+  return best;
+}
+
+/* W at joints j (and the wheel centres there). */
+static int frame_at(const chassis_ctx *cx, const twm_joints *j, stance_frame *f,
+                    double cen[4][3])
+{
+  if (twm_kin_wheel_centres(cx->ct->chassis, j, cen) != TWM_OK)
+    return TWM_EINVAL;
+  return stance_at(cx->ct, cx->n0, (const double(*)[3])cen, f);
+}
 
 static int chassis_coeffs(double t, void *user, twm_tilt_coeffs *out)
 {
@@ -210,13 +263,13 @@ static int chassis_coeffs(double t, void *user, twm_tilt_coeffs *out)
   twm_joints j, jm, jp;
   stance_frame f, fm, fp;
   twm_bodyset b;
-  double w[3], v[3], zero[3] = {0.0, 0.0, 0.0};
+  double w[3], v[3], zero[3] = {0.0, 0.0, 0.0}, cen[4][3], cm[4][3];
   twm_predict_joints_at(ct->chassis, &ct->j0, t, &j);
   joints_shift(&j, -TWM_PREDICT_FD, &jm);
   joints_shift(&j, TWM_PREDICT_FD, &jp);
-  int rc = stance_at(ct, &j, &f);
-  rc = rc ? rc : stance_at(ct, &jm, &fm);
-  rc = rc ? rc : stance_at(ct, &jp, &fp);
+  int rc = frame_at(cx, &j, &f, cen);
+  rc = rc ? rc : frame_at(cx, &jm, &fm, cm);
+  rc = rc ? rc : frame_at(cx, &jp, &fp, cm);
   rc = rc ? rc : twm_mass_bodies(ct->chassis, &j, &b);
   if (rc != TWM_OK)
     return rc;
@@ -224,6 +277,7 @@ static int chassis_coeffs(double t, void *user, twm_tilt_coeffs *out)
   for (int k = 0; k < b.n; k++)
     body_to_stance(&b.body[k], &f, w, v);
   twm_tilt_coeffs_from_bodies(&b, zero, cx->u, out);
+  out->phi_touch = lifted_touch(cx, &f, (const double(*)[3])cen);
   return TWM_OK;
 }
 
@@ -240,17 +294,23 @@ int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double
 {
   if (!sol || !ct || !ct->chassis || !out || !wheels_ok(ct) || !isfinite(phi0))
     return TWM_EINVAL;
+  chassis_ctx cx = {ct, {0.0, 0.0, 0.0}, 1.0, {0.0, 0.0, 0.0}};
   stance_frame f0;
   const stance_frame *f0c = &f0;
-  int rc = stance_at(ct, &ct->j0, &f0);
+  double cen[4][3];
+  int rc = twm_kin_wheel_centres(ct->chassis, &ct->j0, cen);
+  if (rc != TWM_OK)
+    return TWM_EINVAL;
+  rc = initial_plane(ct, (const double(*)[3])cen, cx.n0, &cx.sgn);
+  rc = rc ? rc : stance_at(ct, cx.n0, (const double(*)[3])cen, &f0);
   if (rc != TWM_OK)
     return rc;
-  chassis_ctx cx = {ct, {f0.sgn, 0.0, 0.0}};
+  cx.u[0] = cx.sgn;
   twm_tilt_config cfg = twm_tilt_default_config();
   memcpy(cfg.axis, cx.u, sizeof cfg.axis);
   if (twm__norm(ct->g_eff_O) > 0.0) {
     double gw[3];
-    twm__mtv(f0c->R, ct->g_eff_O, gw); /* untilted stance coordinates ... */
+    twm__mtv(f0c->R, ct->g_eff_O, gw); /* untilted axis-frame coordinates ... */
     twm__rotate(cx.u, phi0, gw, cfg.gravity); /* ... of a ground-fixed vector */
   } else {
     cfg.gravity[2] = -ct->chassis->gravity;

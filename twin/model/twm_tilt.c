@@ -88,7 +88,8 @@ static int coeffs_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, t
   int rc = cfg->coeffs(t, cfg->user, k);
   if (rc == TWM_OK && (!(k->J > 0.0) || !(k->mass > 0.0)))
     rc = TWM_EPHYS;
-  if (rc == TWM_OK && (!isfinite(k->B) || !isfinite(k->torque) || !twm__finite3(k->r_c)))
+  if (rc == TWM_OK && (!isfinite(k->B) || !isfinite(k->torque) || !isfinite(k->phi_touch) ||
+                       !twm__finite3(k->r_c)))
     rc = TWM_EINVAL;
   if (rc != TWM_OK && s && s->err == TWM_OK)
     s->err = rc;
@@ -96,9 +97,11 @@ static int coeffs_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, t
 }
 
 /* Tyre reaction on the lifted side once it is pressed into the ground. */
-static double tyre_torque(const twm_tilt_config *cfg, double phi, double phi_dot)
+static double tyre_torque(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, double phi,
+                          double phi_dot)
 {
-  return phi < 0.0 ? -cfg->tyre_k * phi - cfg->tyre_c * phi_dot : 0.0;
+  double pen = phi - k->phi_touch;
+  return pen < 0.0 ? -cfg->tyre_k * pen - cfg->tyre_c * phi_dot : 0.0;
 }
 
 /* phi_dot and p_phi_dot at (t, phi, p); returns 0 or a TWM_* code. */
@@ -110,7 +113,7 @@ static int derivs(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, doub
     return rc;
   *phi_dot = (p - k->B) / k->J;
   *p_dot = twm_tilt_gravity_torque(cfg->axis, cfg->gravity, k->mass, k->r_c, phi) + k->torque +
-           tyre_torque(cfg, phi, *phi_dot);
+           tyre_torque(cfg, k, phi, *phi_dot);
   return TWM_OK;
 }
 
@@ -143,7 +146,7 @@ static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user)
   if (coeffs_at(s, s->cfg, t, &k) != TWM_OK)
     return -1;
   g[ROOT_TIP] = tip_lever(s->cfg, &k, yv[0]);
-  g[ROOT_TOUCH] = yv[0];
+  g[ROOT_TOUCH] = yv[0] - k.phi_touch;
   g[ROOT_PEAK] = (yv[1] - k.B) / k.J;
   return 0;
 }
@@ -267,7 +270,7 @@ static int cv_setup(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0,
                     double J0, double horizon)
 {
   sunrealtype *y = N_VGetArrayPointer(s->y), *at = N_VGetArrayPointer(s->abstol);
-  /* tip: lever falls through 0; touch: phi crosses 0 either way; peak: max */
+  /* tip: lever falls through 0; touch: phi crosses phi_touch either way; peak: max */
   int dirs[NROOTS] = {-1, 0, -1};
   int rc;
   y[0] = phi0;
@@ -391,7 +394,7 @@ static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, dou
 /* ---- fixed step (the paper's iteration) ---- */
 
 typedef struct fx_point {
-  double t, phi, phi_dot, lever;
+  double t, phi, phi_dot, lever, touch; /* touch: phi - phi_touch */
 } fx_point;
 
 static int fx_point_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, double phi,
@@ -404,6 +407,7 @@ static int fx_point_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t,
   pt->phi = phi;
   pt->phi_dot = (p - k.B) / k.J;
   pt->lever = tip_lever(cfg, &k, phi);
+  pt->touch = phi - k.phi_touch;
   return TWM_OK;
 }
 
@@ -418,9 +422,9 @@ static void fx_between(run_state *rs, const fx_point *a, const fx_point *b, int 
     if (rs->cfg->stop_at_tip)
       t_stop = fmin(t_stop, o->t_tip);
   }
-  if (a->phi > 0.0 && b->phi <= 0.0 && !o->touched) {
+  if (a->touch > 0.0 && b->touch <= 0.0 && !o->touched) {
     o->touched = 1;
-    o->t_touch = a->t + (b->t - a->t) * a->phi / (a->phi - b->phi);
+    o->t_touch = a->t + (b->t - a->t) * a->touch / (a->touch - b->touch);
     if (rs->cfg->tyre_k == 0.0)
       t_stop = fmin(t_stop, o->t_touch);
   }
@@ -462,10 +466,11 @@ static int fx_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0)
   return rc;
 }
 
-/* Start at phi0 = 0 moving down: the lifted side is already on the ground. */
-static int touches_at_start(const twm_tilt_config *cfg, double phi0, double phi_dot0)
+/* Starting on the ground moving down: the lifted side is already down. */
+static int touches_at_start(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, double phi0,
+                            double phi_dot0)
 {
-  return cfg->tyre_k == 0.0 && phi0 <= 0.0 && phi_dot0 <= 0.0;
+  return cfg->tyre_k == 0.0 && phi0 <= k->phi_touch && phi_dot0 <= 0.0;
 }
 
 int twm_tilt_run(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, double phi_dot0,
@@ -494,7 +499,7 @@ int twm_tilt_run(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, do
     if (cfg->stop_at_tip)
       return TWM_OK;
   }
-  if (touches_at_start(cfg, phi0, phi_dot0)) {
+  if (touches_at_start(cfg, &k0, phi0, phi_dot0)) {
     out->touched = 1;
     out->t_touch = 0.0;
     return TWM_OK;

@@ -18,6 +18,8 @@ typedef struct twm_tilt_coeffs {
   double mass;     /* kg, total */
   double r_c[3];   /* m, total CoM minus the axis point, untilted */
   double torque;   /* N m, extra generalised force about the axis (positive tipping outward) */
+  double phi_touch;/* rad, tilt at which the lifted side meets the ground (0 for a rigid body;
+                      moves with the lifted side's legs) */
 } twm_tilt_coeffs;
 
 /* Fills *out for time t (s, from the start of the run). Returns 0 or a
@@ -31,9 +33,9 @@ typedef struct twm_tilt_config {
   double gravity[3];       /* m/s^2, effective gravity g - a (tilt frame) */
   twm_tilt_coeffs_fn coeffs; /* required */
   void *user;              /* passed to coeffs */
-  double tyre_k;           /* N m/rad, tilt stiffness of the lifted side's tyres once phi < 0
-                              (0: no tyre model, the run stops at touchdown) */
-  double tyre_c;           /* N m s/rad, tilt damping of those tyres (phi < 0 only) */
+  double tyre_k;           /* N m/rad, tilt stiffness of the lifted side's tyres once
+                              phi < phi_touch (0: no tyre model, the run stops at touchdown) */
+  double tyre_c;           /* N m s/rad, tilt damping of those tyres (phi < phi_touch only) */
   int method;              /* TWM_TILT_CVODE (BDF, dense) or TWM_TILT_FIXED */
   double dt_fixed;         /* s, step of the fixed-step iteration (default 0.1, the paper's) */
   double rtol;             /* 1, CVODE relative tolerance (default 1e-8) */
@@ -57,7 +59,7 @@ typedef struct twm_tilt_result {
   double t_peak;                          /* s */
   int tipped;                             /* 1 when the CoM crossed the axis's gravity plane */
   double t_tip;                           /* s, NaN when not tipped */
-  int touched;                            /* 1 when phi came back to 0 from above */
+  int touched;                            /* 1 when phi came back down to phi_touch */
   double t_touch;                         /* s, NaN when not */
   long steps;                             /* solver steps taken */
   long rhs_evals;                         /* right-hand side evaluations */
@@ -78,7 +80,8 @@ void twm_tilt_destroy(twm_tilt_solver *s);
 /* Integrates from (phi0 rad, phi_dot0 rad/s) at t = 0 to horizon (s),
  * keeping samples every spacing = horizon / (nout - 1) (nout 2..64).
  * Stops early at tip-over (stop_at_tip) or at touchdown (tyre_k == 0, phi
- * decreasing through 0; phi0 = 0 with phi_dot0 < 0 touches at once).
+ * decreasing through phi_touch; starting at or below it with phi_dot0 <= 0
+ * touches at once).
  * Returns 0, TWM_EINVAL (bad config/arguments), TWM_EPHYS (J <= 0,
  * mass <= 0) or TWM_ESOLVER. */
 int twm_tilt_run(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, double phi_dot0,
@@ -97,7 +100,7 @@ double twm_tilt_energy(const double u[3], const double g_eff[3], const twm_tilt_
 /* J = sum over bodies of u^T I_k u + m_k |u x (x_k - p)|^2 and
  * B = u . sum (m_k (x_k - p) x v_k + I_k w_k) for the bodies in b (all in
  * the tilt frame), with axis point p, unit axis u. Also fills mass and r_c;
- * torque is set to 0. */
+ * torque and phi_touch are set to 0. */
 void twm_tilt_coeffs_from_bodies(const twm_bodyset *b, const double p[3], const double u[3],
                                  twm_tilt_coeffs *out);
 
