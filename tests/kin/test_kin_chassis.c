@@ -105,6 +105,7 @@ static const bad_case BAD[] = {
   {"bad_unknown_key.json", TWM_EPARSE, "geometri", "unknown key"},
   {"bad_unknown_group_key.json", TWM_EPARSE, "tyre.kx", "unknown key"},
   {"bad_com_shape.json", TWM_EPARSE, "bodies.front.com", "array of 3 numbers"},
+  {"bad_duplicate_key.json", TWM_EPARSE, "tyre.mu", "given twice"},
 };
 
 static void check_bad(const char *path, const bad_case *b)

@@ -204,20 +204,23 @@ static int read_numbers(const ctx *c, const char *path, const cJSON *arr, int n,
   return TWM_OK;
 }
 
-/* Fails on keys of obj not in the list (typos must not pass silently). */
+/* Fails on keys of obj not in the list and on repeated keys (typos and
+ * copy-paste slips must not pass silently). */
 static int check_keys(const ctx *c, const char *where, const cJSON *obj, const char *const *keys,
                       size_t nkeys)
 {
   const cJSON *it;
   cJSON_ArrayForEach(it, obj) {
+    char path[96];
     size_t i = 0;
+    join_path(path, sizeof path, where, it->string);
     while (i < nkeys && strcmp(it->string, keys[i]) != 0)
       i++;
-    if (i == nkeys) {
-      char path[96];
-      join_path(path, sizeof path, where, it->string);
+    if (i == nkeys)
       return fail(c, TWM_EPARSE, path, "unknown key");
-    }
+    for (const cJSON *o = it->next; o; o = o->next)
+      if (strcmp(o->string, it->string) == 0)
+        return fail(c, TWM_EPARSE, path, "given twice");
   }
   return TWM_OK;
 }
@@ -406,8 +409,11 @@ int twm_chassis_load(const char *path, twm_chassis *out, char *err, size_t errle
   char *text = NULL;
   if (err && errlen > 0)
     err[0] = '\0';
-  if (!path || !out)
+  if (!path || !out) {
+    if (err && errlen > 0)
+      snprintf(err, errlen, "%s: bad argument", path ? path : "(null path)");
     return TWM_EINVAL;
+  }
   int rc = slurp(&c, path, &text);
   if (rc != TWM_OK)
     return rc;
