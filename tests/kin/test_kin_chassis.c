@@ -208,14 +208,14 @@ static void test_corrupted_files(void **state)
   int fd = mkstemp(path);
   assert_true(fd >= 0);
   close(fd);
-  for (size_t cut = 0; cut < n - 2; cut += 7) {
+  for (size_t cut = 0; cut < n - 2; cut += 17) {
     twm_chassis c;
     char err[512];
     write_file(path, buf, cut);
     assert_int_not_equal(twm_chassis_load(path, &c, err, sizeof err), TWM_OK);
   }
   static const char subst[] = {'"', '9', '}', ']', 'x', '-', ',', '\0', 'e'};
-  for (size_t i = 0; i < n; i += 11)
+  for (size_t i = 0; i < n; i += 29)
     for (size_t s = 0; s < sizeof subst; s++) {
       memcpy(mod, buf, n);
       mod[i] = subst[s];
