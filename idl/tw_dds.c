@@ -90,23 +90,21 @@ int tw_dds_parse_arg(tw_dds_opts *opts, int argc, char **argv, int *i, char *err
   return 1;
 }
 
-/* The base configuration: --dds-config file, else CYCLONEDDS_URI (which
- * replaces the default entirely), else the built-in loopback XML. */
-static int base_config(const tw_dds_opts *opts, char *base, size_t len)
+/* The base configuration, malloc'd: "file://" + the --dds-config file's
+ * absolute path, else CYCLONEDDS_URI (which replaces the default entirely),
+ * else the built-in loopback XML. NULL with errno set on failure. */
+static char *base_config(const tw_dds_opts *opts)
 {
   const char *env = getenv("CYCLONEDDS_URI");
-  if (opts->config != NULL) {
-    char *abs = realpath(opts->config, NULL);
-    if (abs == NULL)
-      return -1;
-    snprintf(base, len, "file://%s", abs);
-    free(abs);
-  } else if (env != NULL && env[0] != '\0') {
-    snprintf(base, len, "%s", env);
-  } else {
-    snprintf(base, len, "%s", default_xml);
-  }
-  return 0;
+  char *abs, *out;
+  if (opts->config == NULL)
+    return strdup(env != NULL && env[0] != '\0' ? env : default_xml);
+  if ((abs = realpath(opts->config, NULL)) == NULL)
+    return NULL;
+  if ((out = malloc(strlen(abs) + sizeof "file://")) != NULL)
+    sprintf(out, "file://%s", abs);
+  free(abs);
+  return out;
 }
 
 /* The configuration string for dds_create_domain: base config, then the tag
@@ -116,14 +114,13 @@ static char *config_string(const tw_dds_opts *opts)
 {
   static const char open_dom[] = ",<CycloneDDS><Domain Id=\"any\">";
   static const char close_dom[] = "</Domain></CycloneDDS>";
-  char base[4096];
-  char *out;
+  char *base, *out;
   size_t n, used;
-  if (base_config(opts, base, sizeof base) != 0)
+  if ((base = base_config(opts)) == NULL)
     return NULL;
   n = strlen(base) + (opts->tag ? strlen(opts->tag) : 0) + (opts->trace ? strlen(opts->trace) : 0) + 512;
   if ((out = malloc(n)) == NULL)
-    return NULL;
+    goto free_base;
   used = (size_t)snprintf(out, n, "%s", base);
   if (opts->tag != NULL)
     used += (size_t)snprintf(out + used, n - used, "%s<Discovery><Tag>%s</Tag></Discovery>%s", open_dom,
@@ -133,6 +130,8 @@ static char *config_string(const tw_dds_opts *opts)
                    "%s<Tracing><Category>config,info,discovery</Category>"
                    "<OutputFile>%s</OutputFile></Tracing>%s",
                    open_dom, opts->trace, close_dom);
+free_base:
+  free(base);
   return out;
 }
 

@@ -1,7 +1,7 @@
 # lib.sh: shared helpers of the tests/dds shell drivers: process bookkeeping,
 # bounded waits, and cleanup (by pid) on every exit path.
 # Drivers are called as: sh DRIVER.sh PROBE DOMAIN SOURCE_DIR
-# and source this file after setting nothing; it sets PROBE, DOM, SRC, TW_TMP.
+# and source this file; it sets PROBE, DOM, SRC, TW_TMP and TILTWIN_DDS_TAG.
 set -u
 PROBE=$1
 DOM=$2
@@ -9,6 +9,12 @@ SRC=$3
 TW_PIDS=""
 TW_EXTRA_CLEANUP=""
 TW_TMP=$(mktemp -d "${TMPDIR:-/tmp}/twdds.XXXXXX") || exit 2
+# The domain id alone does not isolate this run: another build tree's tests
+# (another checkout, a parallel CI job) number their domains the same way. A
+# discovery tag unique to this run (pid) does: participants with different
+# tags never match. Every probe picks it up through tw_dds_opts_default().
+TILTWIN_DDS_TAG=twdds-$$
+export TILTWIN_DDS_TAG
 
 tw_cleanup() {
   for p in $TW_PIDS; do kill -TERM "$p" 2>/dev/null; done

@@ -38,10 +38,10 @@ echo "host A: $NSA $VA $ADDR_A; host B: $NSB $VB $ADDR_B"
 
 CFG=$SRC/config/dds/multihost.xml
 on() { # on NS IFACE PEER CMD...: CMD on that host, configured the documented way.
-  # exec (here and inside ip netns exec) keeps the pid tw_start recorded the probe's own.
+  # exec (here, in env and in ip netns exec) keeps the pid tw_start recorded the probe's own.
   ns=$1 ifc=$2 peer=$3
   shift 3
-  TILTWIN_IFACE=$ifc TILTWIN_PEER_1=$peer exec ip netns exec "$ns" "$@"
+  exec env TILTWIN_IFACE="$ifc" TILTWIN_PEER_1="$peer" ip netns exec "$ns" "$@"
 }
 for t in $TW_TOPICS; do
   tw_start on "$NSA" "$VA" "$ADDR_B" "$PROBE" sub "$t" --domain "$DOM" --seed 61 --count 70 --timeout-ms 30000 \

@@ -300,41 +300,36 @@ static const topic_desc *find_topic(const char *arg)
   return NULL;
 }
 
+typedef enum num_kind { N_U64, N_I64, N_LONG, N_DOUBLE } num_kind;
+
 /* Parses one probe option with a numeric value; returns 1 if consumed, 0 if not ours, -1 on error. */
 static int parse_numeric_opt(probe_opts *o, const char *opt, const char *val)
 {
-  static const struct { const char *name; size_t off; bool is_double; double lo, hi; } tab[] = {
-    {"--seed", offsetof(probe_opts, seed), false, 0, 4e9},
-    {"--count", offsetof(probe_opts, count), false, 0, 1e7},
-    {"--period-ms", offsetof(probe_opts, period_ms), false, 0, 1e5},
-    {"--wait-match", offsetof(probe_opts, wait_match_ms), false, 0, 1e6},
-    {"--hold-ms", offsetof(probe_opts, hold_ms), false, -1, 1e7},
-    {"--timeout-ms", offsetof(probe_opts, timeout_ms), false, 1, 1e7},
-    {"--kill-pid", offsetof(probe_opts, kill_pid), false, 2, 4194304},
-    {"--min-frac", offsetof(probe_opts, min_frac), true, 0, 100},
-    {"--max-frac", offsetof(probe_opts, max_frac), true, 0, 100},
+  const struct { const char *name; void *dst; num_kind kind; double lo, hi; } tab[] = {
+    {"--seed", &o->seed, N_U64, 0, 4e9},
+    {"--count", &o->count, N_U64, 0, 1e7},
+    {"--period-ms", &o->period_ms, N_I64, 0, 1e5},
+    {"--wait-match", &o->wait_match_ms, N_I64, 0, 1e6},
+    {"--hold-ms", &o->hold_ms, N_I64, -1, 1e7},
+    {"--timeout-ms", &o->timeout_ms, N_I64, 1, 1e7},
+    {"--kill-pid", &o->kill_pid, N_LONG, 2, 4194304},
+    {"--min-frac", &o->min_frac, N_DOUBLE, 0, 100},
+    {"--max-frac", &o->max_frac, N_DOUBLE, 0, 100},
   };
   for (size_t i = 0; i < sizeof tab / sizeof tab[0]; i++) {
     double v;
-    unsigned char *p = (unsigned char *)o + tab[i].off;
     if (strcmp(opt, tab[i].name) != 0)
       continue;
-    if (parse_num(val, tab[i].lo, tab[i].hi, &v) != 0 || (!tab[i].is_double && v != floor(v))) {
+    if (parse_num(val, tab[i].lo, tab[i].hi, &v) != 0 || (tab[i].kind != N_DOUBLE && v != floor(v))) {
       fprintf(stderr, "tw_probe: %s: '%s' is not %s in %g..%g\n", opt, val ? val : "(missing)",
-              tab[i].is_double ? "a number" : "an integer", tab[i].lo, tab[i].hi);
+              tab[i].kind == N_DOUBLE ? "a number" : "an integer", tab[i].lo, tab[i].hi);
       return -1;
     }
-    if (tab[i].is_double) {
-      memcpy(p, &v, sizeof v);
-    } else if (tab[i].off == offsetof(probe_opts, seed) || tab[i].off == offsetof(probe_opts, count)) {
-      uint64_t u = (uint64_t)v;
-      memcpy(p, &u, sizeof u);
-    } else if (tab[i].off == offsetof(probe_opts, kill_pid)) {
-      long l = (long)v;
-      memcpy(p, &l, sizeof l);
-    } else {
-      int64_t s = (int64_t)v;
-      memcpy(p, &s, sizeof s);
+    switch (tab[i].kind) {
+    case N_U64: *(uint64_t *)tab[i].dst = (uint64_t)v; break;
+    case N_I64: *(int64_t *)tab[i].dst = (int64_t)v; break;
+    case N_LONG: *(long *)tab[i].dst = (long)v; break;
+    case N_DOUBLE: *(double *)tab[i].dst = v; break;
     }
     return 1;
   }
@@ -359,7 +354,7 @@ static int parse_opt(probe_opts *o, int argc, char **argv, int *i)
   if (strcmp(opt, "--ready-file") == 0 || strcmp(opt, "--expect") == 0) {
     if (val == NULL)
       return bad_arg(opt, val);
-    if (opt[2] == 'r')
+    if (strcmp(opt, "--ready-file") == 0)
       o->ready_file = val;
     else if (strcmp(val, "deadline") == 0 || strcmp(val, "liveliness") == 0)
       o->expect = val;
