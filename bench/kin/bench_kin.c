@@ -34,6 +34,15 @@ static int cmp_double(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
+/* A model call failing here means the benchmark measures nothing: stop. */
+static void must(int rc, const char *what)
+{
+  if (rc != TWM_OK) {
+    fprintf(stderr, "bench_kin: %s failed (%d)\n", what, rc);
+    exit(1);
+  }
+}
+
 static void step_joints(bench_ctx *b, int i)
 {
   b->j.theta[i & 3] = b->c.leg_angle0 + 1e-6 * (i & 7); /* defeat hoisting */
@@ -43,7 +52,7 @@ static void run_centres(bench_ctx *b, int i)
 {
   double cen[4][3];
   step_joints(b, i);
-  twm_kin_wheel_centres(&b->c, &b->j, cen);
+  must(twm_kin_wheel_centres(&b->c, &b->j, cen), "wheel_centres");
   b->sink += cen[i & 3][2];
 }
 
@@ -52,7 +61,7 @@ static void run_bodies(bench_ctx *b, int i)
   twm_bodyset s;
   double m, com[3], I[3][3];
   step_joints(b, i);
-  twm_mass_bodies(&b->c, &b->j, &s);
+  must(twm_mass_bodies(&b->c, &b->j, &s), "mass_bodies");
   twm_mass_total(&s, &m, com, I);
   b->sink += com[2] + I[0][0];
 }
@@ -63,7 +72,7 @@ static void run_estimate(bench_ctx *b, int i)
   double p[4][3], N[4];
   int in[4];
   step_joints(b, i);
-  twm_estimate_contacts(&b->c, &b->j, g, F, p, in, N);
+  must(twm_estimate_contacts(&b->c, &b->j, g, F, p, in, N), "estimate_contacts");
   b->sink += N[i & 3];
 }
 
@@ -72,7 +81,7 @@ static void run_contacts(bench_ctx *b, int i)
   double p[4][3];
   int in[4];
   step_joints(b, i);
-  twm_kin_contacts(&b->c, &b->P, &b->j, &b->g, p, in, 0.01);
+  must(twm_kin_contacts(&b->c, &b->P, &b->j, &b->g, p, in, 0.01), "kin_contacts");
   b->sink += p[i & 3][2];
 }
 
@@ -104,8 +113,8 @@ int main(int argc, char **argv)
   b.j.gamma_dot = 0.1;
   twm_ground_flat(&b.g);
   twm_ground_set_slope(&b.g, 0.1, 0.5);
-  twm_ground_add(&b.g, TWM_OBST_BUMP, 1.5, 1.1, 1.0, 0.0, 0.3);
-  twm_ground_add(&b.g, TWM_OBST_BLOCK, -2.5, -1.1, 0.4, 0.4, 0.2);
+  must(twm_ground_add(&b.g, TWM_OBST_BUMP, 1.5, 1.1, 1.0, 0.0, 0.3), "ground_add");
+  must(twm_ground_add(&b.g, TWM_OBST_BLOCK, -2.5, -1.1, 0.4, 0.4, 0.2), "ground_add");
   const double q[4] = {1, 0, 0, 0}, t[3] = {0, 0, 0.96};
   twm_pose_from_quat(q, t, &b.P);
   printf("bench_kin (median of %d runs x %d calls, ns per call)\n", RUNS, CALLS);
