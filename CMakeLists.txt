@@ -14,6 +14,8 @@ option(TILTWIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 
 # POSIX.1-2008 for clock_gettime, sigaction, realpath in strict C11 mode.
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+# Where the processes find the shipped configuration when none is given.
+add_compile_definitions(TILTWIN_SOURCE_CONFIG="${PROJECT_SOURCE_DIR}/config")
 add_compile_options(-Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes
                     -Wshadow -Wformat=2 -Wundef -Wpointer-arith -Wvla)
 if(TILTWIN_WERROR)

@@ -1,0 +1,1 @@
+tiltwin_unit_test(test_twin_engine test_twin_engine.c tiltwin_twin_engine)

@@ -1,0 +1,214 @@
+/* Tests of twt_engine, the twin's per-vehicle pipeline (no DDS): estimates at
+ * rest and while tipping, rejection counting and logging, skipped samples,
+ * the vehicle table under churn. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "twm_chassis.h"
+#include "twm_tilt.h"
+#include "twt_engine.h"
+
+#define CHASSIS_FILE TILTWIN_SOURCE_CONFIG "/chassis/ecolog570d.json"
+
+typedef struct fixture {
+  twm_chassis c;
+  twt_engine *e;
+  FILE *log;
+  tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  tiltwin_TwinEstimate est;
+} fixture;
+
+static int setup(void **state)
+{
+  static fixture f;
+  char err[256];
+  twt_config cfg = twt_default_config();
+  memset(&f, 0, sizeof f);
+  if (twm_chassis_load(CHASSIS_FILE, &f.c, err, sizeof err) != 0) {
+    fprintf(stderr, "%s\n", err);
+    return -1;
+  }
+  f.log = tmpfile();
+  cfg.log = f.log;
+  if (f.log == NULL || twt_engine_create(&f.c, &cfg, &f.e) != 0)
+    return -1;
+  f.est.trajectory._buffer = f.traj;
+  f.est.trajectory._maximum = tiltwin_MAX_PRED;
+  *state = &f;
+  return 0;
+}
+
+static int teardown(void **state)
+{
+  fixture *f = *state;
+  twt_engine_destroy(f->e);
+  fclose(f->log);
+  return 0;
+}
+
+/* Cylinder force that holds a wheel-leg in the air: its own weight moment
+ * about the pivot (arm CoM and wheel centre levers from the chassis file). */
+static double lifted_force(const fixture *f)
+{
+  double cth = cos(f->c.leg_angle0);
+  double arm = f->c.leg.mass * f->c.leg.com[0] * cth, wheel = f->c.wheel.mass * f->c.L1 * cth;
+  return -(arm + wheel) * f->c.gravity / f->c.leg_cyl_lever;
+}
+
+/* A level machine at rest in its nominal stance, every wheel carrying a
+ * quarter of the weight (cylinder force from the leg's moment balance). */
+static tiltwin_ChassisState level_state(const fixture *f, uint32_t id, uint64_t seq)
+{
+  tiltwin_ChassisState s;
+  double load = 18100.0 * f->c.gravity / 4.0;
+  memset(&s, 0, sizeof s);
+  s.vehicle_id = id;
+  s.seq = seq;
+  s.t_ns = (int64_t)seq * 10000000;
+  s.att_q[0] = 1.0;
+  s.accel[2] = f->c.gravity; /* specific force at rest: -g, i.e. +g up */
+  for (int k = 0; k < 4; k++) {
+    s.leg_angle[k] = f->c.leg_angle0;
+    s.leg_length[k] = f->c.L1;
+    s.leg_cyl_force[k] = load * f->c.L1 * cos(f->c.leg_angle0) / f->c.leg_cyl_lever;
+  }
+  return s;
+}
+
+static void level_rest_is_stable(void **state)
+{
+  fixture *f = *state;
+  tiltwin_ChassisState s = level_state(f, 1, 1);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(f->est.polygon_n, 4);
+  for (int k = 0; k < 4; k++)
+    assert_true(f->est.in_contact[k]);
+  /* Lateral edges are the critical ones: half track a plus nothing else. */
+  assert_true(f->est.static_margin > 0.5 && f->est.static_margin <= f->c.a + 1e-9);
+  assert_true(f->est.esm > 0.0 && f->est.fa_measure > 0.0 && f->est.dyn_energy_margin > 0.0);
+  assert_false(f->est.tips_over);
+  assert_true(f->est.time_to_tip < 0.0);
+  assert_float_equal(f->est.tilt_angle, 0.0, 1e-12);
+  assert_int_equal(f->est.trajectory._length, 31);
+  assert_float_equal(f->est.trajectory._buffer[30].t, 3.0, 1e-6);
+  /* axis direction is a unit vector in the horizontal plane */
+  double n = sqrt(f->est.axis_dir[0] * f->est.axis_dir[0] + f->est.axis_dir[1] * f->est.axis_dir[1] +
+                  f->est.axis_dir[2] * f->est.axis_dir[2]);
+  assert_float_equal(n, 1.0, 1e-9);
+}
+
+/* Balancing on the right wheels with a fast outward roll rate: the
+ * prediction must tip over, and quickly. */
+static void fast_roll_on_two_wheels_tips(void **state)
+{
+  fixture *f = *state;
+  tiltwin_ChassisState s = level_state(f, 2, 1);
+  double roll = -0.35; /* rad, right side down (right-hand about x) */
+  s.att_q[0] = cos(roll / 2);
+  s.att_q[1] = sin(roll / 2);
+  s.accel[1] = f->c.gravity * sin(roll);
+  s.accel[2] = f->c.gravity * cos(roll);
+  s.leg_cyl_force[0] = s.leg_cyl_force[2] = lifted_force(f); /* left wheels in the air */
+  s.leg_cyl_force[1] *= 2.0;
+  s.leg_cyl_force[3] *= 2.0;
+  s.gyro[0] = -1.5; /* rad/s, rolling further right */
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_false(f->est.in_contact[0]);
+  assert_true(f->est.in_contact[1] && f->est.in_contact[3]);
+  assert_true(f->est.tilt_rate > 1.0);
+  assert_true(f->est.tips_over);
+  assert_true(f->est.time_to_tip > 0.0 && f->est.time_to_tip < 1.0);
+}
+
+/* The same two-wheel stance rolling back toward the ground does not tip. */
+static void slow_roll_back_does_not_tip(void **state)
+{
+  fixture *f = *state;
+  tiltwin_ChassisState s = level_state(f, 3, 1);
+  double roll = -0.10;
+  s.att_q[0] = cos(roll / 2);
+  s.att_q[1] = sin(roll / 2);
+  s.accel[1] = f->c.gravity * sin(roll);
+  s.accel[2] = f->c.gravity * cos(roll);
+  s.leg_cyl_force[0] = s.leg_cyl_force[2] = lifted_force(f);
+  s.gyro[0] = 0.2; /* back toward level */
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_false(f->est.tips_over);
+  assert_true(f->est.peak_tilt < 0.5);
+}
+
+static void rejections_are_counted_and_logged_once(void **state)
+{
+  fixture *f = *state;
+  twt_counters c0, c1;
+  char line[512];
+  int lines = 0;
+  twt_engine_counters(f->e, &c0, NULL);
+  for (uint64_t k = 1; k <= 5; k++) {
+    tiltwin_ChassisState s = level_state(f, 4, k);
+    s.gyro[2] = NAN;
+    assert_int_equal(twt_engine_process(f->e, &s, &f->est), TW_VAL_NONFINITE);
+  }
+  tiltwin_ChassisState s = level_state(f, 4, 10);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  s = level_state(f, 4, 9); /* time going backwards */
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), TW_VAL_TIME_BACKWARDS);
+  twt_engine_counters(f->e, &c1, NULL);
+  assert_int_equal(c1.rejected - c0.rejected, 6);
+  assert_int_equal(c1.rejected_by[TW_VAL_NONFINITE] - c0.rejected_by[TW_VAL_NONFINITE], 5);
+  rewind(f->log);
+  while (fgets(line, sizeof line, f->log))
+    lines += strstr(line, "vehicle 4:") != NULL;
+  assert_int_equal(lines, 2); /* one per kind */
+}
+
+static void seq_gaps_count_as_skipped(void **state)
+{
+  fixture *f = *state;
+  uint64_t sk0, sk1;
+  twt_counters c;
+  twt_engine_counters(f->e, &c, &sk0);
+  tiltwin_ChassisState s = level_state(f, 5, 1);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  s = level_state(f, 5, 8);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  twt_engine_counters(f->e, &c, &sk1);
+  assert_int_equal(sk1 - sk0, 6);
+}
+
+static void fleet_table_churn(void **state)
+{
+  fixture *f = *state;
+  for (uint32_t id = 1000; id < 3000; id++) {
+    tiltwin_ChassisState s = level_state(f, id, 1);
+    assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  }
+  for (uint32_t id = 1000; id < 3000; id += 2)
+    twt_engine_forget(f->e, id);
+  /* Kept vehicles still know their time (backwards is caught), forgotten ones start afresh. */
+  for (uint32_t id = 1000; id < 3000; id++) {
+    tiltwin_ChassisState s = level_state(f, id, 1);
+    int want = (id % 2 == 0) ? 0 : TW_VAL_TIME_REPEATED;
+    assert_int_equal(twt_engine_process(f->e, &s, &f->est), want);
+  }
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(level_rest_is_stable),
+    cmocka_unit_test(fast_roll_on_two_wheels_tips),
+    cmocka_unit_test(slow_roll_back_does_not_tip),
+    cmocka_unit_test(rejections_are_counted_and_logged_once),
+    cmocka_unit_test(seq_gaps_count_as_skipped),
+    cmocka_unit_test(fleet_table_churn),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}

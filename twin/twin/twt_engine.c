@@ -1,0 +1,538 @@
+/* twt_engine: per-vehicle model pipeline of the twin (validate, estimate
+ * contacts, support, margins, predict), free of DDS. */
+#include "twt_engine.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "tw_validate.h"
+#include "twm_error.h"
+#include "twm_estimate.h"
+#include "twm_kin.h"
+#include "twm_margins.h"
+#include "twm_mass.h"
+#include "twm_predict.h"
+#include "twm_support.h"
+#include "twm_tilt.h"
+
+/* What the engine remembers of one vehicle. */
+typedef struct vehicle {
+  uint32_t id;
+  int used;
+  int64_t last_t_ns;                 /* INT64_MIN before the first accepted sample */
+  uint64_t last_seq;                 /* seq of the last accepted sample, 0 before */
+  uint64_t est_seq;                  /* estimates published */
+  uint32_t logged;                   /* bit r set: rejection reason r already logged */
+  double leg_acc[TWM_NWHEELS];       /* rad/s^2, commanded leg accelerations in force */
+  double steer_acc;                  /* rad/s^2, commanded steering acceleration in force */
+} vehicle;
+
+struct twt_engine {
+  twm_chassis chassis;
+  twt_config cfg;
+  tw_val_limits limits;
+  twm_tilt_solver *solver;
+  double mass;                       /* kg, whole machine */
+  vehicle *tab;                      /* open addressing, capacity a power of two */
+  size_t cap, count;
+  twt_counters c;
+  uint64_t skipped;
+};
+
+/* Everything estimated from one state, in the gravity-aligned frame Gl. */
+typedef struct estimate {
+  twm_joints j;
+  double R[3][3];        /* O -> Gl */
+  double p[4][3];        /* m, contacts */
+  int in_contact[4];
+  double load[4];        /* N */
+  int loaded;            /* wheels in contact */
+  twm_bodyset bodies;    /* in O */
+  double com[3];         /* m, in Gl */
+  double inertia[3][3];  /* kg m^2 about the CoM, Gl axes */
+  twm_support sup;
+  twm_margins mar;
+  int edge;              /* critical edge of sup */
+} estimate;
+
+twt_config twt_default_config(void)
+{
+  twt_config c = {.horizon = 3.0, .nout = 31, .method = TWM_TILT_CVODE, .rest_rate = 1e-3, .log = NULL};
+  return c;
+}
+
+static uint64_t now_ns(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+/* ------------------------------------------------------------ vehicle table */
+
+static size_t slot_of(uint32_t id, size_t cap)
+{
+  return (size_t)((id * 2654435761u) & (uint32_t)(cap - 1));
+}
+
+static vehicle *table_find(twt_engine *e, uint32_t id)
+{
+  for (size_t i = slot_of(id, e->cap);; i = (i + 1) & (e->cap - 1)) {
+    if (!e->tab[i].used)
+      return NULL;
+    if (e->tab[i].id == id)
+      return &e->tab[i];
+  }
+}
+
+static vehicle *table_insert_slot(vehicle *tab, size_t cap, uint32_t id)
+{
+  size_t i = slot_of(id, cap);
+  while (tab[i].used)
+    i = (i + 1) & (cap - 1);
+  return &tab[i];
+}
+
+static int table_grow(twt_engine *e)
+{
+  size_t ncap = e->cap * 2;
+  vehicle *nt = calloc(ncap, sizeof *nt);
+  if (nt == NULL)
+    return TWM_ENOMEM;
+  for (size_t i = 0; i < e->cap; i++)
+    if (e->tab[i].used)
+      *table_insert_slot(nt, ncap, e->tab[i].id) = e->tab[i];
+  free(e->tab);
+  e->tab = nt;
+  e->cap = ncap;
+  return TWM_OK;
+}
+
+/* The vehicle's record, created when new; NULL when out of memory. */
+static vehicle *table_get(twt_engine *e, uint32_t id)
+{
+  vehicle *v = table_find(e, id);
+  if (v != NULL)
+    return v;
+  if (2 * (e->count + 1) > e->cap && table_grow(e) != TWM_OK)
+    return NULL;
+  v = table_insert_slot(e->tab, e->cap, id);
+  memset(v, 0, sizeof *v);
+  v->id = id;
+  v->used = 1;
+  v->last_t_ns = INT64_MIN;
+  e->count++;
+  e->c.vehicles++;
+  return v;
+}
+
+void twt_engine_forget(twt_engine *e, uint32_t vehicle_id)
+{
+  vehicle *v = table_find(e, vehicle_id);
+  if (v == NULL)
+    return;
+  /* Backward-shift deletion keeps every probe chain intact. */
+  size_t i = (size_t)(v - e->tab);
+  for (size_t j = (i + 1) & (e->cap - 1); e->tab[j].used; j = (j + 1) & (e->cap - 1)) {
+    size_t home = slot_of(e->tab[j].id, e->cap);
+    if (((j - home) & (e->cap - 1)) >= ((j - i) & (e->cap - 1))) {
+      e->tab[i] = e->tab[j];
+      i = j;
+    }
+  }
+  e->tab[i].used = 0;
+  e->count--;
+}
+
+/* ------------------------------------------------------------ lifecycle */
+
+int twt_engine_create(const twm_chassis *chassis, const twt_config *cfg, twt_engine **out)
+{
+  twt_engine *e;
+  twm_bodyset b;
+  twm_joints j0 = {0};
+  int rc;
+  if (chassis == NULL || out == NULL || (cfg && (cfg->nout < 2 || cfg->nout > TWM_TILT_MAXOUT ||
+                                                 !(cfg->horizon > 0.0))))
+    return TWM_EINVAL;
+  if ((e = calloc(1, sizeof *e)) == NULL)
+    return TWM_ENOMEM;
+  e->chassis = *chassis;
+  e->cfg = cfg ? *cfg : twt_default_config();
+  e->limits = tw_val_limits_default();
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    j0.theta[k] = chassis->leg_angle0;
+  if ((rc = twm_mass_bodies(chassis, &j0, &b)) != TWM_OK)
+    goto free_engine;
+  twm_mass_total(&b, &e->mass, NULL, NULL);
+  e->cap = 64;
+  if ((e->tab = calloc(e->cap, sizeof *e->tab)) == NULL) {
+    rc = TWM_ENOMEM;
+    goto free_engine;
+  }
+  if ((rc = twm_tilt_create(&e->solver)) != TWM_OK)
+    goto free_table;
+  *out = e;
+  return TWM_OK;
+free_table:
+  free(e->tab);
+free_engine:
+  free(e);
+  return rc;
+}
+
+void twt_engine_destroy(twt_engine *e)
+{
+  if (e == NULL)
+    return;
+  twm_tilt_destroy(e->solver);
+  free(e->tab);
+  free(e);
+}
+
+int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd)
+{
+  vehicle *v = table_get(e, cmd->vehicle_id);
+  if (v == NULL)
+    return TWM_ENOMEM;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    v->leg_acc[k] = (cmd->leg_mode[k] == tiltwin_ACT_ACCEL && isfinite(cmd->leg_target[k])) ? cmd->leg_target[k] : 0.0;
+  v->steer_acc = (cmd->steer_mode == tiltwin_ACT_ACCEL && isfinite(cmd->steer_target)) ? cmd->steer_target : 0.0;
+  return TWM_OK;
+}
+
+/* ------------------------------------------------------------ pipeline */
+
+/* out = R v, R row-major 3x3 (a flat pointer: C11 forbids passing double[3][3] as const). */
+static void mat_vec(const double *R, const double v[3], double out[3])
+{
+  for (int i = 0; i < 3; i++)
+    out[i] = R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2];
+}
+
+static void joints_from_state(const tiltwin_ChassisState *s, const vehicle *v, twm_joints *j)
+{
+  j->gamma = s->artic_angle;
+  j->gamma_dot = s->artic_rate;
+  j->gamma_ddot = v->steer_acc;
+  for (int k = 0; k < TWM_NWHEELS; k++) {
+    j->theta[k] = s->leg_angle[k];
+    j->theta_dot[k] = s->leg_rate[k];
+    j->theta_ddot[k] = v->leg_acc[k];
+  }
+}
+
+/* Contacts, loads and mass properties in Gl. */
+static int estimate_geometry(const twt_engine *e, const tiltwin_ChassisState *s, estimate *x)
+{
+  twm_pose pose;
+  double down_G[3] = {0.0, 0.0, -1.0}, down_O[3], com_O[3], I_O[3][3], mass;
+  static const double zero[3] = {0.0, 0.0, 0.0};
+  int rc;
+  twm_pose_from_quat(s->att_q, zero, &pose);
+  for (int i = 0; i < 3; i++) /* down_O = R^T down_G */
+    down_O[i] = pose.R[0][i] * down_G[0] + pose.R[1][i] * down_G[1] + pose.R[2][i] * down_G[2];
+  if ((rc = twm_estimate_frame(down_O, x->R)) != TWM_OK)
+    return rc;
+  rc = twm_estimate_contacts(&e->chassis, &x->j, down_O, s->leg_cyl_force, x->p, x->in_contact, x->load);
+  if (rc != TWM_OK || (rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWM_OK)
+    return rc;
+  twm_mass_total(&x->bodies, &mass, com_O, I_O);
+  mat_vec(&x->R[0][0], com_O, x->com);
+  for (int a = 0; a < 3; a++) /* I_Gl = R I_O R^T */
+    for (int b = 0; b < 3; b++) {
+      double acc = 0.0;
+      for (int k = 0; k < 3; k++)
+        for (int l = 0; l < 3; l++)
+          acc += x->R[a][k] * I_O[k][l] * x->R[b][l];
+      x->inertia[a][b] = acc;
+    }
+  x->loaded = 0;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    x->loaded += x->in_contact[k] != 0;
+  return TWM_OK;
+}
+
+/* The polygon edge joining wheels a and b, or -1. */
+static int edge_between(const twm_support *sup, int a, int b)
+{
+  for (int i = 0; i < sup->n; i++)
+    if ((sup->edge[i].from == a && sup->edge[i].to == b) || (sup->edge[i].from == b && sup->edge[i].to == a))
+      return i;
+  return -1;
+}
+
+/* Support polygon and margins. With three or four wheels loaded the polygon
+ * is theirs; with two, the machine balances on the line through them, which
+ * is then the critical edge of the four-wheel polygon. */
+static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, estimate *x)
+{
+  twm_margin_input in = twm_margin_input_default();
+  int pair[2], np = 0, rc;
+  const int *mask = x->loaded >= 3 ? x->in_contact : NULL;
+  if ((rc = twm_support_build((const double(*)[3])x->p, mask, TWM_NWHEELS, x->com, &x->sup)) != TWM_OK)
+    return rc;
+  in.mass = e->mass;
+  in.gravity = e->chassis.gravity;
+  mat_vec(&x->R[0][0], s->accel, in.accel); /* specific force f = a - g, so a = f + g */
+  in.accel[2] -= e->chassis.gravity;
+  mat_vec(&x->R[0][0], s->vel, in.vel);
+  mat_vec(&x->R[0][0], s->gyro, in.omega);
+  memcpy(in.inertia, x->inertia, sizeof in.inertia);
+  in.has_wheel_loads = 1;
+  memcpy(in.wheel_load, x->load, sizeof in.wheel_load);
+  if ((rc = twm_margins_compute(&x->sup, &in, &x->mar)) != TWM_OK)
+    return rc;
+  x->edge = x->mar.critical_edge;
+  for (int k = 0; k < TWM_NWHEELS && x->loaded == 2; k++)
+    if (x->in_contact[k])
+      pair[np++] = k;
+  if (np == 2 && edge_between(&x->sup, pair[0], pair[1]) >= 0)
+    x->edge = edge_between(&x->sup, pair[0], pair[1]);
+  return TWM_OK;
+}
+
+/* Tilt of the chassis about edge ed now: the angle, about the tip axis, of
+ * the far wheel's contact above the plane through the edge parallel to the
+ * ground (0 while every wheel of the polygon is down). */
+static double stance_tilt(const estimate *x, const twm_edge *ed, int far)
+{
+  double d[3], lat[3], rise, run;
+  for (int i = 0; i < 3; i++)
+    d[i] = x->p[far][i] - ed->p[i];
+  /* lateral direction in the horizontal plane, toward the polygon */
+  memcpy(lat, ed->inward, sizeof lat);
+  run = d[0] * lat[0] + d[1] * lat[1] + d[2] * lat[2];
+  rise = d[2];
+  return (x->loaded == 2 && run > 1e-6) ? atan2(rise, run) : 0.0;
+}
+
+/* A wheel of the polygon that is not on edge ed (the stance's third point). */
+static int far_wheel(const twm_support *sup, const twm_edge *ed)
+{
+  for (int i = 0; i < sup->n; i++)
+    if (sup->index[i] != ed->from && sup->index[i] != ed->to)
+      return sup->index[i];
+  return -1;
+}
+
+static double dot3(const double a[3], const double b[3])
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* Tilt measured from the attitude, about the tip axis u (Gl, horizontal):
+ * the signed angle of the body z axis from vertical, right-handed about u. */
+static double attitude_tilt(const estimate *x, const double u[3])
+{
+  const double zhat[3] = {0.0, 0.0, 1.0};
+  double zb[3] = {x->R[0][2], x->R[1][2], x->R[2][2]}; /* O's z axis in Gl */
+  double side[3] = {u[1] * zhat[2] - u[2] * zhat[1], u[2] * zhat[0] - u[0] * zhat[2],
+                    u[0] * zhat[1] - u[1] * zhat[0]}; /* u x z: where +phi moves the top */
+  return atan2(dot3(zb, side), dot3(zb, zhat));
+}
+
+static int at_rest(const twt_engine *e, const estimate *x, double phi_dot0)
+{
+  int still = x->loaded == TWM_NWHEELS && fabs(phi_dot0) < e->cfg.rest_rate && x->mar.static_margin > 0.0;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    still = still && x->j.theta_ddot[k] == 0.0;
+  return still && x->j.gamma_ddot == 0.0;
+}
+
+static void fill_rest(const twt_engine *e, double tilt, tiltwin_TwinEstimate *out)
+{
+  uint32_t n = (uint32_t)e->cfg.nout;
+  out->peak_tilt = 0.0;
+  out->time_to_peak = 0.0;
+  out->tips_over = false;
+  out->time_to_tip = -1.0;
+  out->trajectory._length = n;
+  for (uint32_t k = 0; k < n; k++) {
+    out->trajectory._buffer[k].t = (float)(e->cfg.horizon * k / (n - 1));
+    out->trajectory._buffer[k].angle = (float)tilt;
+    out->trajectory._buffer[k].rate = 0.0f;
+  }
+}
+
+/* Copies a prediction into the estimate; after touchdown the chassis rests. */
+static void fill_prediction(const twt_engine *e, const twm_prediction *p, double tilt, double phi0,
+                            tiltwin_TwinEstimate *out)
+{
+  uint32_t n = (uint32_t)e->cfg.nout, k;
+  double spacing = e->cfg.horizon / (n - 1);
+  out->peak_tilt = p->peak_tilt;
+  out->time_to_peak = p->time_to_peak;
+  out->tips_over = p->tips_over != 0;
+  out->time_to_tip = p->tips_over ? p->time_to_tip : -1.0;
+  for (k = 0; k < (uint32_t)p->run.n && k < n; k++) {
+    out->trajectory._buffer[k].t = (float)p->run.sample[k].t;
+    out->trajectory._buffer[k].angle = (float)(tilt + p->run.sample[k].phi - phi0);
+    out->trajectory._buffer[k].rate = (float)p->run.sample[k].phi_dot;
+  }
+  for (; k < n && p->run.touched && !p->tips_over; k++) {
+    out->trajectory._buffer[k].t = (float)(spacing * k);
+    out->trajectory._buffer[k].angle = (float)(tilt - phi0);
+    out->trajectory._buffer[k].rate = 0.0f;
+  }
+  out->trajectory._length = k;
+}
+
+static int predict(twt_engine *e, const tiltwin_ChassisState *s, estimate *x, tiltwin_TwinEstimate *out)
+{
+  const twm_edge *ed = &x->sup.edge[x->edge];
+  double tilt = attitude_tilt(x, ed->tip_axis), phi0, phi_dot0, omega[3];
+  twm_chassis_tilt ct;
+  twm_tilt_config cfg = twm_tilt_default_config();
+  twm_prediction p;
+  int far = far_wheel(&x->sup, ed), rc;
+  mat_vec(&x->R[0][0], s->gyro, omega);
+  phi_dot0 = dot3(omega, ed->tip_axis);
+  out->tilt_angle = tilt;
+  out->tilt_rate = phi_dot0;
+  if (far < 0)
+    return TWM_EGEOM;
+  if (at_rest(e, x, phi_dot0)) {
+    e->c.rest_shortcuts++;
+    fill_rest(e, tilt, out);
+    return TWM_OK;
+  }
+  phi0 = stance_tilt(x, ed, far);
+  ct.chassis = &e->chassis;
+  ct.j0 = x->j;
+  ct.wheel_a = ed->from;
+  ct.wheel_b = ed->to;
+  ct.wheel_c = far;
+  for (int i = 0; i < 3; i++)
+    ct.g_eff_O[i] = -s->accel[i]; /* g - a = -(specific force) */
+  cfg.method = e->cfg.method;
+  e->c.predictions++;
+  rc = twm_predict_chassis(e->solver, &ct, phi0, phi_dot0, e->cfg.horizon, e->cfg.nout, &cfg, &p);
+  if (rc == TWM_OK)
+    fill_prediction(e, &p, tilt, phi0, out);
+  return rc;
+}
+
+static void fill_geometry(const estimate *x, tiltwin_TwinEstimate *out)
+{
+  const twm_edge *ed = &x->sup.edge[x->edge];
+  memcpy(out->contact, x->p, sizeof out->contact);
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    out->in_contact[k] = x->in_contact[k] != 0;
+  out->polygon_n = (uint8_t)x->sup.n;
+  for (int i = 0; i < x->sup.n; i++)
+    out->polygon[i] = (uint8_t)x->sup.index[i];
+  out->critical_edge = (uint8_t)x->edge;
+  memcpy(out->axis_point, ed->p, sizeof out->axis_point);
+  memcpy(out->axis_dir, ed->axis, sizeof out->axis_dir);
+  memcpy(out->com, x->com, sizeof out->com);
+}
+
+static void fill_margins(const estimate *x, tiltwin_TwinEstimate *out)
+{
+  const twm_edge_margin *m = &x->mar.edge[x->edge];
+  out->static_margin = m->static_margin;
+  out->esm = m->esm;
+  out->nesm = m->nesm;
+  out->fa_angle = m->force_angle;
+  out->fa_measure = m->force_angle_measure;
+  out->dyn_energy_margin = m->dyn_energy;
+  out->ssf = x->mar.ssf;
+  out->ltr = isfinite(x->mar.ltr) ? x->mar.ltr : 0.0;
+}
+
+static int reject(twt_engine *e, vehicle *v, tw_val_result r, const char *why)
+{
+  e->c.rejected++;
+  e->c.rejected_by[r]++;
+  if (e->cfg.log != NULL && !(v->logged & (1u << r))) {
+    fprintf(e->cfg.log, "tiltwin-twin: vehicle %u: rejected sample (%s); further '%s' rejections of this vehicle are only counted\n",
+            v->id, why, tw_val_name(r));
+    fflush(e->cfg.log);
+  }
+  v->logged |= 1u << r;
+  return (int)r;
+}
+
+int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_TwinEstimate *out)
+{
+  estimate x;
+  char why[160];
+  uint64_t t0 = now_ns(), t1, t2, t3;
+  vehicle *v = table_get(e, s->vehicle_id);
+  tw_val_result r;
+  int rc;
+  e->c.samples++;
+  if (v == NULL)
+    return TWM_ENOMEM;
+  r = tw_validate_state(s, &e->limits, v->last_t_ns, why, sizeof why);
+  t1 = now_ns();
+  e->c.ns_validate += t1 - t0;
+  if (r != TW_VAL_OK)
+    return reject(e, v, r, why);
+  v->last_t_ns = s->t_ns;
+  if (v->last_seq != 0 && s->seq > v->last_seq + 1)
+    e->skipped += s->seq - v->last_seq - 1;
+  v->last_seq = s->seq;
+  joints_from_state(s, v, &x.j);
+  rc = estimate_geometry(e, s, &x);
+  if (rc == TWM_OK)
+    rc = estimate_margins(e, s, &x);
+  t2 = now_ns();
+  e->c.ns_estimate += t2 - t1;
+  if (rc != TWM_OK) {
+    e->c.model_errors++;
+    return rc;
+  }
+  out->vehicle_id = s->vehicle_id;
+  out->seq = ++v->est_seq;
+  out->state_seq = s->seq;
+  out->t_ns = s->t_ns;
+  out->horizon = e->cfg.horizon;
+  fill_geometry(&x, out);
+  fill_margins(&x, out);
+  t3 = now_ns();
+  e->c.ns_margins += t3 - t2;
+  rc = predict(e, s, &x, out);
+  e->c.ns_predict += now_ns() - t3;
+  if (rc != TWM_OK) {
+    e->c.model_errors++;
+    return rc;
+  }
+  e->c.estimates++;
+  out->compute_ns = (int64_t)(now_ns() - t0);
+  return TWM_OK;
+}
+
+void twt_engine_counters(const twt_engine *e, twt_counters *out, uint64_t *skipped)
+{
+  *out = e->c;
+  if (skipped != NULL)
+    *skipped = e->skipped;
+}
+
+void twt_engine_print_counters(const twt_engine *e, FILE *f)
+{
+  const twt_counters *c = &e->c;
+  fprintf(f,
+          "{\"samples\":%llu,\"estimates\":%llu,\"rejected\":%llu,\"skipped\":%llu,\"model_errors\":%llu,"
+          "\"predictions\":%llu,\"rest_shortcuts\":%llu,\"vehicles\":%llu,\"active_vehicles\":%zu,"
+          "\"ns_validate\":%llu,\"ns_estimate\":%llu,\"ns_margins\":%llu,\"ns_predict\":%llu,\"rejected_by\":{",
+          (unsigned long long)c->samples, (unsigned long long)c->estimates, (unsigned long long)c->rejected,
+          (unsigned long long)e->skipped, (unsigned long long)c->model_errors,
+          (unsigned long long)c->predictions, (unsigned long long)c->rest_shortcuts,
+          (unsigned long long)c->vehicles, e->count, (unsigned long long)c->ns_validate,
+          (unsigned long long)c->ns_estimate, (unsigned long long)c->ns_margins,
+          (unsigned long long)c->ns_predict);
+  for (int r = 1, first = 1; r < TW_VAL_COUNT; r++) {
+    if (c->rejected_by[r] == 0)
+      continue;
+    fprintf(f, "%s\"%s\":%llu", first ? "" : ",", tw_val_name((tw_val_result)r),
+            (unsigned long long)c->rejected_by[r]);
+    first = 0;
+  }
+  fprintf(f, "}}\n");
+  fflush(f);
+}

@@ -1,0 +1,69 @@
+/* twt_engine: the twin's per-vehicle pipeline, without DDS: a validated
+ * ChassisState in, a TwinEstimate out (estimated contacts, support polygon,
+ * tilt axis, margins, CVODE tilt prediction). tiltwin-twin is DDS glue
+ * around it; tests and benchmarks drive it directly. */
+#ifndef TWT_ENGINE_H
+#define TWT_ENGINE_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "tiltwin.h"
+#include "tw_validate.h"
+#include "twm_types.h"
+
+typedef struct twt_config {
+  double horizon;    /* s, prediction horizon (default 3.0) */
+  int nout;          /* trajectory samples, 2..64 (default 31: every 0.1 s over 3 s) */
+  int method;        /* TWM_TILT_CVODE (default) or TWM_TILT_FIXED (the paper's 0.1 s iteration) */
+  double rest_rate;  /* rad/s: below this tilt rate, with every wheel loaded and no joint
+                        acceleration, the chassis rests on the ground and no ODE is solved
+                        (default 1e-3) */
+  FILE *log;         /* where rejections are reported once per vehicle and kind (NULL: silent) */
+} twt_config;
+
+/* Per-stage costs and counts, cumulative since creation. */
+typedef struct twt_counters {
+  uint64_t samples;                 /* states offered to twt_engine_process */
+  uint64_t estimates;               /* estimates produced */
+  uint64_t rejected;                /* samples the validator refused */
+  uint64_t rejected_by[TW_VAL_COUNT]; /* ... by reason */
+  uint64_t model_errors;            /* valid samples the model could not use (degenerate geometry) */
+  uint64_t predictions;             /* CVODE / fixed-step runs */
+  uint64_t rest_shortcuts;          /* estimates at rest that needed no ODE */
+  uint64_t vehicles;                /* vehicles seen */
+  uint64_t ns_validate, ns_estimate, ns_margins, ns_predict; /* ns spent per stage */
+} twt_counters;
+
+typedef struct twt_engine twt_engine;
+
+/* Defaults as documented in twt_config. */
+twt_config twt_default_config(void);
+
+/* Creates an engine for machines described by chassis (copied). Returns 0,
+ * TWM_EINVAL or TWM_ENOMEM / TWM_ESOLVER; *out owned by the caller. */
+int twt_engine_create(const twm_chassis *chassis, const twt_config *cfg, twt_engine **out);
+void twt_engine_destroy(twt_engine *e);
+
+/* Records the actuator command in force for its vehicle (prescribed leg and
+ * steering accelerations enter the prediction). Returns 0 or TWM_ENOMEM. */
+int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd);
+
+/* Validates s against the vehicle's previous sample and, when valid, fills
+ * *out. Returns 0 (estimate made), a positive tw_val_result (rejected,
+ * counted, logged once per vehicle and kind, *out untouched) or a negative
+ * TWM_* code (the model could not use the sample; counted). */
+int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_TwinEstimate *out);
+
+/* Forgets a vehicle (it left the domain): its time history and command. */
+void twt_engine_forget(twt_engine *e, uint32_t vehicle_id);
+
+/* Current counters. *skipped (may be NULL) counts the samples never
+ * processed, from gaps in each vehicle's seq: overwritten in the reader's
+ * keep-last cache while the twin worked on older ones, or lost on the way. */
+void twt_engine_counters(const twt_engine *e, twt_counters *out, uint64_t *skipped);
+
+/* Writes the counters as one JSON object line to f. */
+void twt_engine_print_counters(const twt_engine *e, FILE *f);
+
+#endif
