@@ -94,11 +94,62 @@ static void joint_at(double q0, double v0, double acc, double vmax, double qmin,
   if (t > t1) {
     *q += *v * (t - t1);
   }
-  if (*q >= qmax || *q <= qmin) {
+  if (*q > qmax || *q < qmin) {
     *q = fmin(qmax, fmax(qmin, *q));
     *v = 0.0;
     *a = 0.0;
   }
+}
+
+/* Times (s, > 0) where joint (q0, v0, acc) reaches its rate limit or a
+ * stop: up to two, appended to t[*n]. */
+static void joint_breaks(double q0, double v0, double acc, double vmax, double qmin, double qmax,
+                         double *t, int *n)
+{
+  if (acc == 0.0 && v0 == 0.0)
+    return;
+  double target = acc > 0.0 ? vmax : -vmax;
+  double t1 = acc != 0.0 ? fmax(0.0, (target - v0) / acc) : 0.0;
+  if (acc != 0.0 && t1 > 0.0)
+    t[(*n)++] = t1;
+  /* the stop: bisection on the monotone-in-time distance to the limit */
+  double q, v, a, lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 12; i++, hi *= 2.0) {
+    joint_at(q0, v0, acc, vmax, qmin, qmax, hi, &q, &v, &a);
+    if (v == 0.0 && a == 0.0)
+      break;
+  }
+  if (!(v == 0.0 && a == 0.0))
+    return; /* not within ~1 hour */
+  for (int i = 0; i < 60; i++) {
+    double mid = 0.5 * (lo + hi);
+    joint_at(q0, v0, acc, vmax, qmin, qmax, mid, &q, &v, &a);
+    if (v == 0.0 && a == 0.0)
+      hi = mid;
+    else
+      lo = mid;
+  }
+  t[(*n)++] = hi;
+}
+
+/* Sorted restart times of all joints' kinks into cfg. */
+static void motion_breaks(const twm_chassis *c, const twm_joints *j0, twm_tilt_config *cfg)
+{
+  double t[2 * (TWM_NWHEELS + 1)];
+  int n = 0;
+  joint_breaks(j0->gamma, j0->gamma_dot, j0->gamma_ddot, c->steer_rate_max, -c->artic_max,
+               c->artic_max, t, &n);
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    joint_breaks(j0->theta[k], j0->theta_dot[k], j0->theta_ddot[k], c->leg_rate_max,
+                 c->leg_angle_min, c->leg_angle_max, t, &n);
+  for (int i = 1; i < n; i++) /* insertion sort, n <= 10 */
+    for (int k = i; k > 0 && t[k] < t[k - 1]; k--) {
+      double x = t[k];
+      t[k] = t[k - 1];
+      t[k - 1] = x;
+    }
+  cfg->n_breaks = n < TWM_TILT_MAXBREAKS ? n : TWM_TILT_MAXBREAKS;
+  memcpy(cfg->breaks, t, (size_t)cfg->n_breaks * sizeof t[0]);
 }
 
 void twm_predict_joints_at(const twm_chassis *c, const twm_joints *j0, double t, twm_joints *out)
@@ -315,6 +366,7 @@ int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double
   } else {
     cfg.gravity[2] = -ct->chassis->gravity;
   }
+  motion_breaks(ct->chassis, &ct->j0, &cfg);
   cfg.coeffs = chassis_coeffs;
   cfg.user = &cx;
   return run_prediction(sol, &cfg, cfg_in, phi0, phi_dot0, horizon, nout, out);

@@ -259,6 +259,11 @@ static int config_ok(const twm_tilt_config *cfg, double phi0, double phi_dot0, d
   if (!(cfg->tyre_k >= 0.0) || !(cfg->tyre_c >= 0.0) || !isfinite(cfg->tyre_k) ||
       !isfinite(cfg->tyre_c))
     return 0;
+  if (cfg->n_breaks < 0 || cfg->n_breaks > TWM_TILT_MAXBREAKS)
+    return 0;
+  for (int i = 0; i < cfg->n_breaks; i++)
+    if (!isfinite(cfg->breaks[i]) || (i > 0 && cfg->breaks[i] < cfg->breaks[i - 1]))
+      return 0;
   if (cfg->method == TWM_TILT_FIXED)
     return cfg->dt_fixed > 0.0 && isfinite(cfg->dt_fixed);
   return cfg->method == TWM_TILT_CVODE && cfg->rtol > 0.0 && cfg->atol > 0.0;
@@ -267,7 +272,7 @@ static int config_ok(const twm_tilt_config *cfg, double phi0, double phi_dot0, d
 /* ---- CVODE ---- */
 
 static int cv_setup(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, double p0,
-                    double J0, double horizon)
+                    double J0, double t_stop)
 {
   sunrealtype *y = N_VGetArrayPointer(s->y), *at = N_VGetArrayPointer(s->abstol);
   /* tip: lever falls through 0; touch: phi crosses phi_touch either way; peak: max */
@@ -293,8 +298,7 @@ static int cv_setup(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0,
   }
   rc = CVodeSVtolerances(s->mem, cfg->rtol, s->abstol);
   rc = rc ? rc : CVodeSetRootDirection(s->mem, dirs);
-  rc = rc ? rc : CVodeSetStopTime(s->mem, horizon);
-  rc = rc ? rc : CVodeSetMaxStep(s->mem, horizon / 8.0);
+  rc = rc ? rc : CVodeSetStopTime(s->mem, t_stop);
   return rc ? TWM_ESOLVER : TWM_OK;
 }
 
@@ -314,8 +318,17 @@ static int cv_samples(twm_tilt_solver *s, run_state *rs, double t)
   return TWM_OK;
 }
 
+/* The first break time after t (the horizon when none is left). */
+static double next_break(const run_state *rs, double t)
+{
+  for (int i = 0; i < rs->cfg->n_breaks; i++)
+    if (rs->cfg->breaks[i] > t * (1.0 + 1e-12) + 1e-12 && rs->cfg->breaks[i] < rs->horizon)
+      return rs->cfg->breaks[i];
+  return rs->horizon;
+}
+
 /* Restarts the integrator at (t, y) after a kink in the right-hand side. */
-static void cv_restart(twm_tilt_solver *s, run_state *rs, double t, const double *y)
+static void cv_restart(twm_tilt_solver *s, double t, const double *y, double t_stop)
 {
   sunrealtype *v = N_VGetArrayPointer(s->y);
   long ns = 0;
@@ -324,7 +337,7 @@ static void cv_restart(twm_tilt_solver *s, run_state *rs, double t, const double
   v[0] = y[0];
   v[1] = y[1];
   if (CVodeReInit(s->mem, t, s->y) == CV_SUCCESS)
-    CVodeSetStopTime(s->mem, rs->horizon);
+    CVodeSetStopTime(s->mem, t_stop);
 }
 
 /* Handles a root return at t; sets *stop when the run ends there. */
@@ -347,7 +360,7 @@ static void cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const dou
     *stop = *stop || rs->cfg->tyre_k == 0.0;
   }
   if (found[ROOT_TOUCH] && !*stop)
-    cv_restart(s, rs, t, y); /* the tyre's force law has a kink at phi = 0 */
+    cv_restart(s, t, y, next_break(rs, t)); /* the tyre's force law has a kink there */
 }
 
 /* phi_dot from the momentum p at t (NaN when the coefficients fail). */
@@ -360,7 +373,9 @@ static double phi_dot_of(twm_tilt_solver *s, const twm_tilt_config *cfg, double 
 static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, double J0)
 {
   twm_tilt_result *o = rs->out;
-  int rc = cv_setup(s, rs->cfg, phi0, p0, J0, rs->horizon), stop = 0;
+  int rc = cv_setup(s, rs->cfg, phi0, p0, J0, next_break(rs, 0.0)), stop = 0;
+  if (rc == TWM_OK && CVodeSetMaxStep(s->mem, rs->horizon / 8.0) != CV_SUCCESS)
+    rc = TWM_ESOLVER; /* no step may hide a pair of roots or many samples */
   N_Vector yv = N_VClone(s->y);
   if (rc != TWM_OK || !yv) {
     if (yv)
@@ -380,6 +395,8 @@ static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, dou
       break;
     if (flag == CV_ROOT_RETURN)
       cv_root_event(s, rs, t, y, &stop);
+    if (flag == CV_TSTOP_RETURN && !stop && t < rs->horizon)
+      cv_restart(s, t, y, next_break(rs, t)); /* a kink in the coefficients */
     o->t_end = t;
     o->phi_end = y[0];
     o->phi_dot_end = phi_dot_of(s, rs->cfg, t, y[1]);

@@ -7,7 +7,8 @@
 
 #include "twm_types.h"
 
-#define TWM_TILT_MAXOUT 64 /* most trajectory samples a run keeps */
+#define TWM_TILT_MAXOUT 64    /* most trajectory samples a run keeps */
+#define TWM_TILT_MAXBREAKS 16 /* most restart times in a config */
 
 /* The time-dependent coefficients of the tilt Lagrangian at phi = 0, in the
  * tilt frame (the frame in which the axis is fixed):
@@ -41,6 +42,8 @@ typedef struct twm_tilt_config {
   double rtol;             /* 1, CVODE relative tolerance (default 1e-8) */
   double atol;             /* CVODE absolute tolerance on phi (rad) and p_phi (kg m^2/s) (default 1e-10) */
   int stop_at_tip;         /* 1 (default): stop when the tip-over root fires */
+  int n_breaks;            /* times (s, ascending) where the coefficients have kinks ... */
+  double breaks[TWM_TILT_MAXBREAKS]; /* ... (joint limits): CVODE restarts there */
 } twm_tilt_config;
 
 typedef struct twm_tilt_sample {

@@ -1,0 +1,216 @@
+/* test_model_predict: the chassis tilt prediction with prescribed leg and
+ * steering motion: joint profiles, agreement with the rigid-body model when
+ * nothing moves, mirror symmetry, CVODE vs a fine fixed step, and the
+ * physical trends of leg and steering actions. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include <cmocka.h>
+
+#include "model_fixture.h"
+#include "twm_chassis.h"
+#include "twm_kin.h"
+#include "twm_mass.h"
+#include "twm_predict.h"
+
+#define W0 (60 * DEG) /* initial tilt rate: an obstacle strike, illustrative */
+
+typedef struct fixture {
+  twm_chassis c;
+  twm_tilt_solver *sol;
+} fixture;
+
+static int setup(void **state)
+{
+  fixture *f = calloc(1, sizeof *f);
+  char err[256];
+  if (!f)
+    return -1;
+  if (twm_chassis_load(TILTWIN_SOURCE_DIR "/config/chassis/ecolog570d.json", &f->c, err, sizeof err)) {
+    fprintf(stderr, "%s\n", err);
+    free(f);
+    return -1;
+  }
+  if (twm_tilt_create(&f->sol) != TWM_OK) {
+    free(f);
+    return -1;
+  }
+  *state = f;
+  return 0;
+}
+
+static int teardown(void **state)
+{
+  fixture *f = *state;
+  twm_tilt_destroy(f->sol);
+  free(f);
+  return 0;
+}
+
+/* Tilting to the right (about FR-RR, FL lifted) or its mirror to the left. */
+static twm_chassis_tilt stance(const fixture *f, int right)
+{
+  twm_chassis_tilt ct;
+  memset(&ct, 0, sizeof ct);
+  ct.chassis = &f->c;
+  ct.wheel_a = right ? TWM_FR : TWM_FL;
+  ct.wheel_b = right ? TWM_RR : TWM_RL;
+  ct.wheel_c = right ? TWM_FL : TWM_FR;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    ct.j0.theta[k] = f->c.leg_angle0;
+  return ct;
+}
+
+static twm_prediction run(fixture *f, const twm_chassis_tilt *ct, const twm_tilt_config *cfg)
+{
+  twm_prediction p;
+  assert_int_equal(twm_predict_chassis(f->sol, ct, 0.0, W0, 3.0, 64, cfg, &p), TWM_OK);
+  return p;
+}
+
+/* From theta0 = 20 deg at 60 deg/s^2: the 20 deg/s limit is reached after
+ * 1/3 s at 20 + 10/3 deg; the 45 deg stop after (45 - 20 - 10/3) / 20 s more. */
+static void test_joint_profile(void **state)
+{
+  fixture *f = *state;
+  twm_joints j0, j;
+  memset(&j0, 0, sizeof j0);
+  j0.theta[0] = 20 * DEG;
+  j0.theta_ddot[0] = 60 * DEG;
+  j0.gamma_ddot = -30 * DEG;
+  twm_predict_joints_at(&f->c, &j0, 0.2, &j);
+  assert_float_equal(j.theta[0], 20 * DEG + 0.5 * 60 * DEG * 0.04, 1e-12);
+  assert_float_equal(j.theta_dot[0], 12 * DEG, 1e-12);
+  assert_float_equal(j.theta_ddot[0], 60 * DEG, 1e-12);
+  twm_predict_joints_at(&f->c, &j0, 1.0, &j);
+  assert_float_equal(j.theta[0], (20 + 10.0 / 3 + 20 * (1.0 - 1.0 / 3)) * DEG, 1e-12);
+  assert_float_equal(j.theta_dot[0], 20 * DEG, 1e-12);
+  assert_float_equal(j.theta_ddot[0], 0.0, 0.0);
+  twm_predict_joints_at(&f->c, &j0, 2.0, &j);
+  assert_float_equal(j.theta[0], 45 * DEG, 1e-12);
+  assert_float_equal(j.theta_dot[0], 0.0, 0.0);
+  assert_float_equal(j.gamma_dot, -20 * DEG, 1e-12); /* steering rate limit */
+  assert_float_equal(j.theta[1], 0.0, 0.0);           /* untouched joints stay */
+}
+
+/* Nothing moves: the chassis is one rigid body, so the prediction equals
+ * twm_predict_rigid on the level stance's support with the total mass. */
+static void test_rigid_when_joints_still(void **state)
+{
+  fixture *f = *state;
+  twm_chassis_tilt ct = stance(f, 1);
+  twm_prediction pc = run(f, &ct, NULL), pr;
+  double cen[4][3], com[3], I[3][3], m;
+  twm_bodyset b;
+  twm_support s;
+  assert_int_equal(twm_kin_wheel_centres(&f->c, &ct.j0, cen), TWM_OK);
+  assert_int_equal(twm_mass_bodies(&f->c, &ct.j0, &b), TWM_OK);
+  twm_mass_total(&b, &m, com, I);
+  for (int k = 0; k < 4; k++)
+    cen[k][2] -= f->c.r; /* level stance: O axes are ground axes */
+  assert_int_equal(twm_support_build(CP3(cen), NULL, 4, com, &s), TWM_OK);
+  int edge = -1;
+  for (int i = 0; i < s.n; i++)
+    if (s.edge[i].from == TWM_FR && s.edge[i].to == TWM_RR)
+      edge = i;
+  assert_true(edge >= 0);
+  assert_int_equal(twm_predict_rigid(f->sol, &s, edge, m, CP3(I), NULL, f->c.gravity, 0.0, W0, 3.0,
+                                     64, NULL, &pr),
+                   TWM_OK);
+  assert_float_equal(pc.peak_tilt, pr.peak_tilt, 1e-9);
+  assert_float_equal(pc.time_to_peak, pr.time_to_peak, 1e-7);
+  assert_float_equal(pc.run.t_touch, pr.run.t_touch, 1e-7);
+}
+
+/* The chassis is mirror-symmetric about its x-z plane: tilting right while
+ * lifting the right legs and steering right equals the mirror to the left. */
+static void test_mirror_symmetry(void **state)
+{
+  fixture *f = *state;
+  twm_chassis_tilt r = stance(f, 1), l = stance(f, 0);
+  r.j0.theta_ddot[TWM_FR] = r.j0.theta_ddot[TWM_RR] = 60 * DEG;
+  l.j0.theta_ddot[TWM_FL] = l.j0.theta_ddot[TWM_RL] = 60 * DEG;
+  r.j0.gamma_ddot = -30 * DEG; /* gamma < 0 steers right */
+  l.j0.gamma_ddot = 30 * DEG;
+  twm_prediction pr = run(f, &r, NULL), pl = run(f, &l, NULL);
+  assert_float_equal(pr.peak_tilt, pl.peak_tilt, 1e-9);
+  assert_float_equal(pr.time_to_peak, pl.time_to_peak, 1e-7);
+  assert_int_equal(pr.run.n, pl.run.n);
+  for (int i = 0; i < pr.run.n; i++)
+    assert_float_equal(pr.run.sample[i].phi, pl.run.sample[i].phi, 1e-8);
+}
+
+/* With legs moving (and hitting their rate limit), CVODE and a 1e-4 s
+ * fixed step agree to the fixed step's first-order error. */
+static void test_cvode_vs_fine_fixed_step(void **state)
+{
+  fixture *f = *state;
+  twm_chassis_tilt ct = stance(f, 1);
+  twm_tilt_config cfg = twm_tilt_default_config();
+  ct.j0.theta_ddot[TWM_FR] = ct.j0.theta_ddot[TWM_RR] = 60 * DEG;
+  twm_prediction c = run(f, &ct, NULL);
+  cfg.method = TWM_TILT_FIXED;
+  cfg.dt_fixed = 1e-4;
+  twm_prediction x = run(f, &ct, &cfg);
+  assert_float_equal(x.peak_tilt, c.peak_tilt, cfg.dt_fixed * W0);
+  assert_float_equal(x.run.t_touch, c.run.t_touch, 1e-3);
+}
+
+static double peak_with(fixture *f, const int legs[4], double leg_acc, double steer_acc)
+{
+  twm_chassis_tilt ct = stance(f, 1);
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    ct.j0.theta_ddot[k] = legs[k] * leg_acc;
+  ct.j0.gamma_ddot = steer_acc;
+  return run(f, &ct, NULL).peak_tilt;
+}
+
+/* The paper's three comparisons, tilting right (FL lifted): lifting the
+ * tilting-side legs (theta up: that frame side rises) lowers the peak,
+ * shortening them raises it; shortening the other side helps a little,
+ * lifting it hurts a little; steering to the tilting side helps, away hurts;
+ * lifting the tilting side beats shortening the other side. */
+static void test_paper_trends(void **state)
+{
+  fixture *f = *state;
+  const int none[4] = {0, 0, 0, 0}, tilt_side[4] = {0, 1, 0, 1}, other_side[4] = {1, 0, 1, 0};
+  double base = peak_with(f, none, 0, 0), a = 60 * DEG, s = 30 * DEG;
+  assert_true(peak_with(f, tilt_side, a, 0) < base);
+  assert_true(peak_with(f, tilt_side, -a, 0) > base);
+  assert_true(peak_with(f, other_side, -a, 0) < base);
+  assert_true(peak_with(f, other_side, a, 0) > base);
+  assert_true(peak_with(f, none, 0, -s) < base);
+  assert_true(peak_with(f, none, 0, s) > base);
+  assert_true(peak_with(f, tilt_side, a, 0) < peak_with(f, other_side, -a, 0));
+}
+
+static void test_bad_arguments(void **state)
+{
+  fixture *f = *state;
+  twm_chassis_tilt ct = stance(f, 1);
+  twm_prediction p;
+  ct.wheel_b = ct.wheel_a;
+  assert_int_equal(twm_predict_chassis(f->sol, &ct, 0, W0, 3, 64, NULL, &p), TWM_EINVAL);
+  ct = stance(f, 1);
+  ct.wheel_c = 7;
+  assert_int_equal(twm_predict_chassis(f->sol, &ct, 0, W0, 3, 64, NULL, &p), TWM_EINVAL);
+  ct = stance(f, 1);
+  ct.j0.theta[0] = NAN;
+  assert_int_not_equal(twm_predict_chassis(f->sol, &ct, 0, W0, 3, 64, NULL, &p), TWM_OK);
+  ct = stance(f, 1);
+  assert_int_equal(twm_predict_chassis(NULL, &ct, 0, W0, 3, 64, NULL, &p), TWM_EINVAL);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_joint_profile),          cmocka_unit_test(test_rigid_when_joints_still),
+      cmocka_unit_test(test_mirror_symmetry),        cmocka_unit_test(test_cvode_vs_fine_fixed_step),
+      cmocka_unit_test(test_paper_trends),           cmocka_unit_test(test_bad_arguments),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
