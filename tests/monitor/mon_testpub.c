@@ -1,7 +1,8 @@
 /* mon_testpub: a synthetic plant and twin for the monitor's DDS test. Publishes
  * ChassisState and TwinEstimate at a fixed rate for vehicles 1..N through
  * tw_endpoint_create: one vehicle is predicted to tip for a while, one pauses
- * (no data at all) and sends two garbage states (NaN, time backwards). */
+ * (no data at all) and sends two garbage states (NaN, time backwards). It
+ * also publishes a PlantTruth off the estimate by known amounts (--validate). */
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -18,6 +19,8 @@
 
 #define NPTS 21
 #define BASE_TILT 0.02 /* rad, a calm roll toward the right edge */
+#define TRUTH_YAW 0.05        /* rad */
+#define TRUTH_MARGIN_ERR 0.04 /* m */
 
 static volatile sig_atomic_t stop_flag;
 
@@ -119,10 +122,30 @@ static void make_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint3
   e->trajectory._buffer = pts;
 }
 
+/* The truth differs from the twin by known amounts: axis turned TRUTH_YAW about z,
+ * static margin TRUTH_MARGIN_ERR smaller; the monitor's --validate must report them. */
+static tiltwin_PlantTruth make_truth(uint32_t vid, uint64_t seq, int64_t t_ns)
+{
+  tiltwin_PlantTruth t;
+  memset(&t, 0, sizeof t);
+  t.vehicle_id = vid;
+  t.seq = seq;
+  t.t_ns = t_ns;
+  t.axis_dir[0] = -cos(TRUTH_YAW);
+  t.axis_dir[1] = -sin(TRUTH_YAW);
+  t.axis_point[0] = 25.0; /* world frame: the machine is 25 m along x */
+  t.axis_point[1] = -1.1;
+  t.com[0] = 25.0;
+  t.com[2] = 1.38;
+  t.static_margin = 1.1 - TRUTH_MARGIN_ERR;
+  t.tilt_angle = BASE_TILT;
+  return t;
+}
+
 typedef struct pub {
   pub_opts o;
-  dds_entity_t pp, wr_state, wr_est;
-  unsigned long long states, estimates, garbage, failures;
+  dds_entity_t pp, wr_state, wr_est, wr_truth;
+  unsigned long long states, estimates, truths, garbage, failures;
 } pub;
 
 static void write_one(pub *p, dds_entity_t wr, const void *sample, unsigned long long *ok)
@@ -157,6 +180,8 @@ static void tick(pub *p, uint32_t vid, uint64_t seq, double t, double period)
   tiltwin_TiltPoint pts[NPTS];
   make_estimate(&e, pts, vid, seq, t_ns, vid == o->tip_vehicle && t >= o->tip_from && t < o->tip_until);
   write_one(p, p->wr_est, &e, &p->estimates);
+  tiltwin_PlantTruth tr = make_truth(vid, seq, t_ns);
+  write_one(p, p->wr_truth, &tr, &p->truths);
 }
 
 static void sleep_until(struct timespec *next, long period_ns)
@@ -185,7 +210,8 @@ int main(int argc, char **argv)
   }
   p.wr_state = tw_endpoint_create(p.pp, TW_TOPIC_STATE, TW_ROLE_WRITER, 0, NULL);
   p.wr_est = tw_endpoint_create(p.pp, TW_TOPIC_ESTIMATE, TW_ROLE_WRITER, 0, NULL);
-  if (p.wr_state < 0 || p.wr_est < 0) {
+  p.wr_truth = tw_endpoint_create(p.pp, TW_TOPIC_TRUTH, TW_ROLE_WRITER, 0, NULL);
+  if (p.wr_state < 0 || p.wr_est < 0 || p.wr_truth < 0) {
     fprintf(stderr, "mon_testpub: writers: %s\n", dds_strretcode(p.wr_state < 0 ? p.wr_state : p.wr_est));
     dds_delete(p.pp);
     return 1;
@@ -198,7 +224,7 @@ int main(int argc, char **argv)
       tick(&p, vid, seq, (double)seq * period, period);
     sleep_until(&next, (long)llround(period * 1e9));
   }
-  printf("mon_testpub: states %llu estimates %llu garbage %llu failed writes %llu\n", p.states, p.estimates,
+  printf("mon_testpub: states %llu estimates %llu truths %llu garbage %llu failed writes %llu\n", p.states, p.estimates, p.truths,
          p.garbage, p.failures);
   dds_delete(p.pp);
   return 0;

@@ -4,7 +4,9 @@
 #    garbage states rejected and reported;
 #  - SIGKILL the monitor, restart it on the same log: ids continue, the open
 #    TIP_IMMINENT is cleared with its old id, and the log plus a late-joining
-#    Alert reader hold every alert event exactly once.
+#    Alert reader hold every alert event exactly once;
+#  - the restarted monitor runs with --validate and reports the known axis and
+#    margin errors of the synthetic truth.
 # usage: test_mon_dds.sh MONITOR TESTPUB ALERTDUMP DOMAIN WORKDIR
 set -u
 MON=$1 PUB=$2 DUMP=$3 DOM=$4 WORK=$5
@@ -69,14 +71,16 @@ echo "monitor A: $(grep -c . "$WORK/a.out") alert events before SIGKILL"
 
 kill -KILL "$A"; wait "$A" 2>/dev/null
 LAST_A=$(pairs "$LOG" | cut -d' ' -f1 | sort -n | tail -1)
-"$MON" $MONARGS >"$WORK/b.out" 2>"$WORK/b.err" &
+"$MON" $MONARGS --validate >"$WORK/b.out" 2>"$WORK/b.err" &
 B=$!; PIDS="$PIDS $B"
 
 wait_for 9 "$WORK/b.out" '"vehicle_id":1,' '"kind":"TIP_IMMINENT"' '"state":"CLEARED"' ||
   fail "restarted monitor did not clear TIP_IMMINENT"
-wait "$P" || fail "publisher failed"
-wait_for 5 "$WORK/b.out" '"vehicle_id":1,' '"kind":"STALE_PLANT"' '"state":"RAISED"' ||
-  fail "no STALE_PLANT after the publisher left"
+kill -KILL "$P"; wait "$P" 2>/dev/null # a crashed plant: no dispose, its writers lose liveliness
+for v in 1 2; do
+  wait_for 3 "$WORK/b.out" "\"vehicle_id\":$v," '"kind":"STALE_PLANT"' '"state":"RAISED"' ||
+    fail "no STALE_PLANT for vehicle $v after the plant was killed"
+done
 sleep 0.5
 "$DUMP" --domain "$DOM" --duration 2 >"$WORK/dump.out" 2>"$WORK/dump.err" || fail "alert reader failed"
 kill -TERM "$B"; wait "$B"; RC=$?
@@ -95,6 +99,10 @@ NEW_MIN=$(sed -n 's/.*"alert_id":\([0-9]*\),.*"state":"RAISED".*/\1/p' "$WORK/b.
 pairs "$LOG" >"$WORK/log.pairs"
 pairs "$WORK/dump.out" >"$WORK/dump.pairs"
 cmp -s "$WORK/log.pairs" "$WORK/dump.pairs" || fail "log and Alert topic differ: $(diff "$WORK/log.pairs" "$WORK/dump.pairs")"
-grep -q 'rejected' "$WORK/b.err" || true
+grep -q "validation axis angle: n=[1-9][0-9]* mean=0.05 rms=0.05 max|.|=0.05 rad" "$WORK/b.err" ||
+  fail "validation did not report the 0.05 rad axis error"
+grep -q "validation axis distance: n=[1-9][0-9]* mean=0 " "$WORK/b.err" || fail "validation axis distance not 0"
+grep -q "validation static margin error: n=[1-9][0-9]* mean=0.04 " "$WORK/b.err" ||
+  fail "validation did not report the 0.04 m margin error"
 echo "log: $(grep -c . "$LOG") events, ids 1..$(cut -d' ' -f1 "$WORK/log.pairs" | sort -n | tail -1); late reader: $(grep -c . "$WORK/dump.out") events, identical set"
 echo "PASS"
