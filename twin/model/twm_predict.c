@@ -266,6 +266,9 @@ typedef struct chassis_ctx {
   double n0[3]; /* initial ground normal in O */
   double sgn;   /* tilt axis u = sgn e1 */
   double u[3];  /* tilt axis in W */
+  int cached;   /* last holds the coefficients at last_t */
+  double last_t;
+  twm_tilt_coeffs last;
 } chassis_ctx;
 
 /* Tilt (rad) at which lifted wheel centre c (in W) is r above the ground:
@@ -307,9 +310,8 @@ static int frame_at(const chassis_ctx *cx, const twm_joints *j, stance_frame *f,
   return stance_at(cx->ct, cx->n0, (const double(*)[3])cen, f);
 }
 
-static int chassis_coeffs(double t, void *user, twm_tilt_coeffs *out)
+static int chassis_coeffs_eval(double t, const chassis_ctx *cx, twm_tilt_coeffs *out)
 {
-  const chassis_ctx *cx = user;
   const twm_chassis_tilt *ct = cx->ct;
   twm_joints j, jm, jp;
   stance_frame f, fm, fp;
@@ -332,6 +334,22 @@ static int chassis_coeffs(double t, void *user, twm_tilt_coeffs *out)
   return TWM_OK;
 }
 
+/* The solver asks for the same time several times (right-hand side, root
+ * functions, samples): one-entry cache. */
+static int chassis_coeffs(double t, void *user, twm_tilt_coeffs *out)
+{
+  chassis_ctx *cx = user;
+  if (cx->cached && cx->last_t == t) {
+    *out = cx->last;
+    return TWM_OK;
+  }
+  int rc = chassis_coeffs_eval(t, cx, out);
+  cx->cached = rc == TWM_OK;
+  cx->last_t = t;
+  cx->last = *out;
+  return rc;
+}
+
 static int wheels_ok(const twm_chassis_tilt *ct)
 {
   int a = ct->wheel_a, b = ct->wheel_b, c = ct->wheel_c;
@@ -345,7 +363,7 @@ int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double
 {
   if (!sol || !ct || !ct->chassis || !out || !wheels_ok(ct) || !isfinite(phi0))
     return TWM_EINVAL;
-  chassis_ctx cx = {ct, {0.0, 0.0, 0.0}, 1.0, {0.0, 0.0, 0.0}};
+  chassis_ctx cx = {.ct = ct, .sgn = 1.0};
   stance_frame f0;
   const stance_frame *f0c = &f0;
   double cen[4][3];
