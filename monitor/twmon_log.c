@@ -94,13 +94,16 @@ static int blank(const char *p, size_t n)
   return 1;
 }
 
-/* Parses buf line by line. *good_end: offset after the last good line.
- * A bad line is remembered; a good line after it makes the file damaged. */
-static int parse_records(load_ctx *c, const char *buf, off_t len, off_t *good_end, int *needs_newline)
+/* Parses buf line by line. Every complete line (ended by a newline) must be
+ * a record or blank: anything else is damage, not a crash, and the file is
+ * refused untouched. Only the final segment without a newline may be torn
+ * (a crash mid-append, or zeros where the data never reached the disk);
+ * *good_end is the offset after the last good record. With deliver set, each
+ * record goes to the callback (run it only once the whole file checked out). */
+static int parse_records(load_ctx *c, const char *buf, off_t len, int deliver, off_t *good_end, int *needs_newline)
 {
   off_t pos = 0;
-  long lineno = 0, bad_line = 0;
-  char bad_why[160] = "";
+  long lineno = 0;
   *good_end = 0;
   *needs_newline = 0;
   while (pos < len) {
@@ -108,34 +111,31 @@ static int parse_records(load_ctx *c, const char *buf, off_t len, off_t *good_en
     size_t n = nl ? (size_t)(nl - (buf + pos)) : (size_t)(len - pos);
     tiltwin_Alert a;
     char why[160];
+    int rc;
     lineno++;
-    if (blank(buf + pos, n)) {
-      /* empty line: nothing to keep */
-    } else if (twmon_alert_from_json(buf + pos, n, &a, why, sizeof why) != 0) {
-      if (bad_line == 0) {
-        bad_line = lineno;
-        snprintf(bad_why, sizeof bad_why, "%s", why);
+    if (!blank(buf + pos, n)) {
+      if (twmon_alert_from_json(buf + pos, n, &a, why, sizeof why) != 0) {
+        if (nl == NULL)
+          return 0; /* torn tail: *good_end stays before it */
+        if (c->err != NULL)
+          snprintf(c->err, c->errlen, "%s: line %ld: %s (damaged, or not an alert log; left untouched)", c->path,
+                   lineno, why);
+        return TWMON_EPARSE;
       }
-    } else if (bad_line != 0) {
-      if (c->err != NULL)
-        snprintf(c->err, c->errlen, "%s: line %ld: %s (damaged log: good records follow it)", c->path, bad_line,
-                 bad_why);
-      return TWMON_EPARSE;
-    } else {
-      int rc = c->fn ? c->fn(c->ud, &a) : 0;
-      if (rc != 0) {
+      if ((rc = deliver && c->fn ? c->fn(c->ud, &a) : 0) != 0) {
         if (c->err != NULL)
           snprintf(c->err, c->errlen, "%s: line %ld: record rejected (%s)", c->path, lineno, twmon_strerror(rc));
         return rc;
       }
-      c->info->records++;
-      if (a.alert_id > c->info->last_id)
-        c->info->last_id = a.alert_id;
+      if (deliver) {
+        c->info->records++;
+        if (a.alert_id > c->info->last_id)
+          c->info->last_id = a.alert_id;
+      }
       *needs_newline = (nl == NULL);
     }
     pos += (off_t)n + (nl ? 1 : 0);
-    if (bad_line == 0)
-      *good_end = pos;
+    *good_end = pos;
   }
   return 0;
 }
@@ -148,7 +148,9 @@ static int load(twmon_log *log, load_ctx *c)
   char *buf = read_all(log->fd, &len);
   if (buf == NULL)
     return io_fail(c->err, c->errlen, c->path, "cannot read");
-  int rc = parse_records(c, buf, len, &good_end, &needs_newline);
+  int rc = parse_records(c, buf, len, 0, &good_end, &needs_newline);
+  if (rc == 0)
+    rc = parse_records(c, buf, len, 1, &good_end, &needs_newline);
   free(buf);
   if (rc != 0)
     return rc;

@@ -22,12 +22,14 @@ typedef struct twmon_log_info {
 } twmon_log_info;
 
 /* Opens (creating it when missing) and exclusively locks the log at path,
- * reads every record into fn (may be NULL), cuts off a torn tail (anything
- * unparseable after the last good line: a crash mid-append) and fsyncs the
- * cut. Returns 0 and the log in *out (caller closes it), or TWMON_EIO,
- * TWMON_EBUSY (another monitor holds it), TWMON_EPARSE (a bad line followed
- * by good ones: not a crash, the file was damaged; err names the line) or
- * TWMON_ENOMEM, with a one-line reason naming the file in err. */
+ * checks every line, then hands every record to fn (may be NULL) in file
+ * order, cuts off a torn tail (an unparseable final segment without a
+ * newline: a crash mid-append) and fsyncs the cut. Returns 0 and the log in
+ * *out (caller closes it), or TWMON_EIO, TWMON_EBUSY (another monitor holds
+ * it), TWMON_EPARSE (a complete line that is no record: damage, or not an
+ * alert log; the file is left untouched and fn never called; err names the
+ * line), fn's own error, or TWMON_ENOMEM; err gets a one-line reason naming
+ * the file. */
 int twmon_log_open(const char *path, twmon_log_record_fn fn, void *ud, twmon_log_info *info, twmon_log **out,
                    char *err, size_t errlen);
 

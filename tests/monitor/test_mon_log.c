@@ -233,9 +233,30 @@ static void damaged_middle_line(void **state)
   int n = twmon_alert_to_json(&a, line, sizeof line - 1);
   line[n++] = '\n';
   write_raw(path, line, (size_t)n);
-  assert_int_equal(twmon_log_open(path, NULL, NULL, &info, &log, err, sizeof err), TWMON_EPARSE);
+  off_t before = size_of(path);
+  loaded l = {.n = 0};
+  assert_int_equal(twmon_log_open(path, collect, &l, &info, &log, err, sizeof err), TWMON_EPARSE);
   assert_non_null(strstr(err, path));
   assert_non_null(strstr(err, "line 2"));
+  assert_int_equal(l.n, 0); /* nothing restored from a refused file */
+  assert_int_equal(size_of(path), before);
+}
+
+/* A file that is not an alert log (complete lines that are no records) is
+ * refused and left untouched, even when its last line is the bad one. */
+static void foreign_file_untouched(void **state)
+{
+  (void)state;
+  char path[256], err[256];
+  twmon_log *log;
+  temp_path(path, sizeof path);
+  int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
+  assert_true(fd >= 0);
+  close(fd);
+  write_raw(path, "junk\n{\"alert_id\":1}\n", 21);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), TWMON_EPARSE);
+  assert_non_null(strstr(err, "line 1"));
+  assert_int_equal(size_of(path), 21);
 }
 
 static void second_monitor_is_refused(void **state)
@@ -261,7 +282,7 @@ int main(void)
     cmocka_unit_test(json_round_trip),    cmocka_unit_test(json_errors_name_the_field),
     cmocka_unit_test(append_and_reload),  cmocka_unit_test(torn_last_line),
     cmocka_unit_test(zero_tail_and_missing_newline), cmocka_unit_test(damaged_middle_line),
-    cmocka_unit_test(second_monitor_is_refused),
+    cmocka_unit_test(foreign_file_untouched), cmocka_unit_test(second_monitor_is_refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
