@@ -73,22 +73,32 @@ dds_entity_t tw_endpoint_create(dds_entity_t participant, tw_topic_id id, tw_rol
                                 dds_duration_t deadline_ns, const dds_listener_t *listener)
 {
   const topic_info *ti = info_of(id);
-  dds_qos_t *qos;
+  dds_qos_t *topic_qos, *ep_qos;
   dds_entity_t topic, ep;
   if (ti == NULL)
     return DDS_RETCODE_BAD_PARAMETER;
-  if ((qos = tw_qos_create(id, role, deadline_ns)) == NULL)
+  /* The topic always gets the contract's own QoS: a topic is created again
+   * for every endpoint, and Cyclone refuses a second creation of the same
+   * topic with a different QoS (INCONSISTENT_POLICY). Only the endpoint
+   * carries a deadline override. */
+  if ((topic_qos = tw_qos_create(id, role, 0)) == NULL)
     return DDS_RETCODE_OUT_OF_RESOURCES;
-  topic = dds_create_topic(participant, ti->desc, ti->name, qos, NULL);
+  if ((ep_qos = tw_qos_create(id, role, deadline_ns)) == NULL) {
+    ep = DDS_RETCODE_OUT_OF_RESOURCES;
+    goto free_topic_qos;
+  }
+  topic = dds_create_topic(participant, ti->desc, ti->name, topic_qos, NULL);
   if (topic < 0) {
     ep = topic;
-    goto free_qos;
+    goto free_ep_qos;
   }
   if (role == TW_ROLE_WRITER)
-    ep = dds_create_writer(participant, topic, qos, listener);
+    ep = dds_create_writer(participant, topic, ep_qos, listener);
   else
-    ep = dds_create_reader(participant, topic, qos, listener);
-free_qos:
-  dds_delete_qos(qos);
+    ep = dds_create_reader(participant, topic, ep_qos, listener);
+free_ep_qos:
+  dds_delete_qos(ep_qos);
+free_topic_qos:
+  dds_delete_qos(topic_qos);
   return ep;
 }

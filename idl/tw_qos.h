@@ -35,9 +35,13 @@ const dds_topic_descriptor_t *tw_topic_descriptor(tw_topic_id id);
  * contract's default. NULL when out of memory. */
 dds_qos_t *tw_qos_create(tw_topic_id id, tw_role role, dds_duration_t deadline_ns);
 
-/* Creates the topic `id` on `participant` and a reader or writer on it with
- * the contract's QoS (deadline override as for tw_qos_create) and `listener`
- * (may be NULL). Returns the reader/writer, or a negative DDS return code. */
+/* Creates the topic `id` on `participant` (with the contract's QoS; again
+ * for every endpoint, which is fine) and a reader or writer on it with the
+ * contract's QoS (deadline override as for tw_qos_create) and `listener`
+ * (may be NULL). Returns the reader/writer, or a negative DDS return code.
+ * Deadline overrides must keep requested >= offered: a reader may ask for a
+ * longer deadline than the contract, a writer may offer a shorter one; the
+ * other way round they do not match (requested_incompatible_qos). */
 dds_entity_t tw_endpoint_create(dds_entity_t participant, tw_topic_id id, tw_role role,
                                 dds_duration_t deadline_ns, const dds_listener_t *listener);
 
