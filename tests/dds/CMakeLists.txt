@@ -21,6 +21,7 @@ tiltwin_dds_test(dds_uri_replaces uri_replaces.sh)
 tiltwin_dds_test(dds_config_same config_same.sh)
 tiltwin_dds_test(dds_multihost_netns multihost_netns.sh)
 tiltwin_dds_test(dds_probe_bad_args probe_bad_args.sh)
+tiltwin_dds_test(dds_many_participants many_participants.sh)
 
 # The QoS contract, checked in one process (cmocka); its DDS cases use their own domain and tag.
 tiltwin_unit_test(test_qos test_qos.c tiltwin_wire)
