@@ -54,6 +54,11 @@ expect_ok tips "{$PRED, \"tilt_rate_dps\": 120, \"horizon_s\": 3, \"method\": \"
 "$CALC" chassis "$SRC/config/chassis/ecolog570d.json" >"$TMP/out" 2>"$TMP/err" ||
   fail "chassis: exit status $? ($(cat "$TMP/err"))"
 
+"$CALC" scenarios "$SRC/config/chassis/ecolog570d.json" 40 >"$TMP/out" 2>"$TMP/err" ||
+  fail "scenarios: exit status $? ($(cat "$TMP/err"))"
+[ "$(grep -c '"case":' "$TMP/out")" -eq 7 ] || fail "scenarios: want 7 cases"
+expect_bad scenarios-rate '' scenarios "$SRC/config/chassis/ecolog570d.json" -3
+
 expect_bad not-json '{"contacts": [' margins
 expect_bad empty '' margins
 expect_bad not-object '[1, 2, 3]' margins

@@ -170,7 +170,8 @@ static void test_tyre_rebound(void **state)
   fixture *f = *state;
   twm_tilt_config cfg = twm_tilt_default_config();
   twm_prediction p;
-  cfg.tyre_k = 5e6; /* N m/rad: 1.9e6 N/m tyres at 2.6 m, two of them, k d^2 */
+  cfg.tyre_k = 5e6; /* N m/rad: a soft tyre (two 1.9e6 N/m tyres at 2.6 m give 2.6e7) so the
+                       rebound spans several samples */
   predict(f, 1, 0.3, &cfg, &p);
   assert_true(p.run.touched);
   assert_float_equal(p.run.t_end, 3.0, 1e-12);

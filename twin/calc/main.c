@@ -18,6 +18,7 @@
 #define CALC_MAX_INPUT (1 << 20) /* bytes of JSON accepted on stdin */
 #define CALC_BAD 2               /* exit status for bad input */
 #define CALC_FAIL 1              /* exit status for a computation failure */
+#define CALC_DEG (3.14159265358979323846 / 180.0) /* rad per degree */
 
 static const double RAD2DEG = 57.29577951308232;
 
@@ -52,6 +53,7 @@ static void usage(FILE *f)
   fputs("usage: tiltwin-calc margins < state.json\n"
         "       tiltwin-calc predict < state.json\n"
         "       tiltwin-calc chassis FILE\n"
+        "       tiltwin-calc scenarios FILE [TILT_RATE_DPS]\n"
         "       tiltwin-calc --help\n"
         "margins: {\"contacts\": [[x,y,z],...] (3 or 4, G frame z up, polygon order),\n"
         "          \"com\": [x,y,z], \"mass\": kg, \"gravity\": 9.81, \"accel\": [ax,ay,az],\n"
@@ -61,6 +63,8 @@ static void usage(FILE *f)
         "          \"horizon_s\", optional \"tilt_deg\", \"method\" (\"cvode\"|\"fixed\"),\n"
         "          \"dt_s\" (fixed step, 0.1), \"samples\" (2..64, default 31)\n"
         "chassis: margins of FILE's default stance on level ground\n"
+        "scenarios: the paper's leg and steering adjustments while tilting right from\n"
+        "          TILT_RATE_DPS (default 60), 3 s predictions on FILE's chassis\n"
         "Output JSON on stdout; bad input: one line on stderr, exit status 2.\n",
         f);
 }
@@ -435,6 +439,84 @@ static int cmd_chassis(const char *path)
   return print_json(root);
 }
 
+/* The paper's adjustments, tilting right about FR-RR (FL lifted). */
+typedef struct scenario {
+  const char *name;
+  int legs[TWM_NWHEELS]; /* which legs get the leg acceleration */
+  double leg_acc;        /* rad/s^2 */
+  double steer_acc;      /* rad/s^2, gamma < 0 steers right (to the tilting side) */
+} scenario;
+
+static const scenario SCENARIOS[] = {
+    {"no adjustment", {0, 0, 0, 0}, 0.0, 0.0},
+    {"lift tilting-side legs", {0, 1, 0, 1}, 60.0 * CALC_DEG, 0.0},
+    {"shorten tilting-side legs", {0, 1, 0, 1}, -60.0 * CALC_DEG, 0.0},
+    {"lift other-side legs", {1, 0, 1, 0}, 60.0 * CALC_DEG, 0.0},
+    {"shorten other-side legs", {1, 0, 1, 0}, -60.0 * CALC_DEG, 0.0},
+    {"steer to the tilting side", {0, 0, 0, 0}, 0.0, -30.0 * CALC_DEG},
+    {"steer away from the tilting side", {0, 0, 0, 0}, 0.0, 30.0 * CALC_DEG},
+};
+
+static cJSON *scenario_json(twm_tilt_solver *sol, const twm_chassis *c, const scenario *sc,
+                            double rate, int *rc)
+{
+  twm_chassis_tilt ct;
+  twm_prediction p;
+  memset(&ct, 0, sizeof ct);
+  ct.chassis = c;
+  ct.wheel_a = TWM_FR;
+  ct.wheel_b = TWM_RR;
+  ct.wheel_c = TWM_FL;
+  for (int k = 0; k < TWM_NWHEELS; k++) {
+    ct.j0.theta[k] = c->leg_angle0;
+    ct.j0.theta_ddot[k] = sc->legs[k] * sc->leg_acc;
+  }
+  ct.j0.gamma_ddot = sc->steer_acc;
+  *rc = twm_predict_chassis(sol, &ct, 0.0, rate, 3.0, 31, NULL, &p);
+  if (*rc)
+    return NULL;
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddStringToObject(o, "case", sc->name);
+  cJSON_AddNumberToObject(o, "peak_tilt_deg", p.peak_tilt * RAD2DEG);
+  cJSON_AddNumberToObject(o, "time_to_peak_s", p.time_to_peak);
+  cJSON_AddNumberToObject(o, "mean_decel_dps2", rate / p.time_to_peak * RAD2DEG);
+  cJSON_AddBoolToObject(o, "tips_over", p.tips_over);
+  add_num_or_null(o, "touchdown_s", p.run.touched ? p.run.t_touch : NAN);
+  return o;
+}
+
+/* The paper's comparison (docs/model.md section 6) for chassis FILE. */
+static int cmd_scenarios(const char *path, const char *rate_arg)
+{
+  twm_chassis c;
+  twm_tilt_solver *sol = NULL;
+  char err[256], *end = NULL;
+  double rate_dps = rate_arg ? strtod(rate_arg, &end) : 60.0;
+  if (rate_arg && (end == rate_arg || *end != '\0' || !isfinite(rate_dps) || rate_dps <= 0.0))
+    return bad_msg("tilt rate", "must be a positive number of deg/s");
+  if (twm_chassis_load(path, &c, err, sizeof err)) {
+    fprintf(stderr, "tiltwin-calc: %s\n", err);
+    return CALC_BAD;
+  }
+  int rc = twm_tilt_create(&sol);
+  if (rc)
+    return model_error(rc, "solver");
+  cJSON *root = cJSON_CreateObject();
+  cJSON_AddNumberToObject(root, "tilt_rate_dps", rate_dps);
+  cJSON *cases = cJSON_AddArrayToObject(root, "cases");
+  for (size_t i = 0; rc == 0 && i < sizeof SCENARIOS / sizeof SCENARIOS[0]; i++) {
+    cJSON *o = scenario_json(sol, &c, &SCENARIOS[i], rate_dps / RAD2DEG, &rc);
+    if (o)
+      cJSON_AddItemToArray(cases, o);
+  }
+  twm_tilt_destroy(sol);
+  if (rc) {
+    cJSON_Delete(root);
+    return model_error(rc, path);
+  }
+  return print_json(root);
+}
+
 int main(int argc, char **argv)
 {
   if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
@@ -447,6 +529,8 @@ int main(int argc, char **argv)
     return cmd_predict();
   if (argc == 3 && strcmp(argv[1], "chassis") == 0)
     return cmd_chassis(argv[2]);
+  if ((argc == 3 || argc == 4) && strcmp(argv[1], "scenarios") == 0)
+    return cmd_scenarios(argv[2], argc == 4 ? argv[3] : NULL);
   if (argc < 2)
     return bad_msg("usage", "missing subcommand (margins, predict, chassis FILE; see --help)");
   fprintf(stderr, "tiltwin-calc: usage: bad subcommand or arguments '%s' (see --help)\n", argv[1]);
