@@ -1,0 +1,80 @@
+/* twp_dds: participant, writers and reader of the plant. */
+#include "twp_dds.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "tw_qos.h"
+
+struct twp_dds {
+  dds_entity_t participant;
+  dds_entity_t state_w, truth_w, cmd_r;
+};
+
+static int endpoint(dds_entity_t p, tw_topic_id id, tw_role role, dds_entity_t *out, char *err, size_t errlen)
+{
+  dds_entity_t e = tw_endpoint_create(p, id, role, 0, NULL);
+  if (e < 0) {
+    snprintf(err, errlen, "cannot create the %s %s: %s", tw_topic_name(id), role == TW_ROLE_WRITER ? "writer" : "reader",
+             dds_strretcode(e));
+    return (int)e;
+  }
+  *out = e;
+  return 0;
+}
+
+int twp_dds_open(const tw_dds_opts *opts, twp_dds **out, char *err, size_t errlen)
+{
+  twp_dds *d = calloc(1, sizeof *d);
+  int rc;
+  if (d == NULL)
+    return DDS_RETCODE_OUT_OF_RESOURCES;
+  if ((d->participant = tw_dds_participant_create(opts, err, errlen)) < 0) {
+    rc = (int)d->participant;
+    goto fail_free;
+  }
+  if ((rc = endpoint(d->participant, TW_TOPIC_STATE, TW_ROLE_WRITER, &d->state_w, err, errlen)) != 0 ||
+      (rc = endpoint(d->participant, TW_TOPIC_TRUTH, TW_ROLE_WRITER, &d->truth_w, err, errlen)) != 0 ||
+      (rc = endpoint(d->participant, TW_TOPIC_COMMAND, TW_ROLE_READER, &d->cmd_r, err, errlen)) != 0)
+    goto fail_participant;
+  *out = d;
+  return 0;
+fail_participant:
+  dds_delete(d->participant);
+fail_free:
+  free(d);
+  return rc;
+}
+
+void twp_dds_close(twp_dds *d)
+{
+  if (d == NULL)
+    return;
+  dds_delete(d->participant);
+  free(d);
+}
+
+int twp_dds_write_state(twp_dds *d, const tiltwin_ChassisState *st)
+{
+  dds_return_t rc = dds_write_ts(d->state_w, st, (dds_time_t)st->t_ns);
+  return rc < 0 ? (int)rc : 0;
+}
+
+int twp_dds_write_truth(twp_dds *d, const tiltwin_PlantTruth *tr)
+{
+  dds_return_t rc = dds_write_ts(d->truth_w, tr, (dds_time_t)tr->t_ns);
+  return rc < 0 ? (int)rc : 0;
+}
+
+int twp_dds_take_command(twp_dds *d, tiltwin_ActuatorCommand *cmd)
+{
+  void *samples[1] = {cmd};
+  dds_sample_info_t info;
+  for (;;) {
+    dds_return_t n = dds_take(d->cmd_r, samples, &info, 1, 1);
+    if (n <= 0)
+      return (int)n;
+    if (info.valid_data)
+      return 1;
+  }
+}

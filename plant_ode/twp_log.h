@@ -1,0 +1,33 @@
+/* twp_log: the plant's JSON-lines log: one line per published state and
+ * truth sample, per fault onset and end, and per vehicle event (tip-over,
+ * finish). Same scenario and seed: byte-identical file. Format: docs/plant.md. */
+#ifndef TWP_LOG_H
+#define TWP_LOG_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tiltwin.h"
+#include "twp_scenario.h"
+
+typedef struct twp_log twp_log;
+
+/* Opens (truncates) path for writing. Returns 0 or TWM_EIO with a reason in err. */
+int twp_log_open(const char *path, twp_log **out, char *err, size_t errlen);
+
+/* Flushes and closes; returns 0, or TWM_EIO when any write failed. NULL is fine. */
+int twp_log_close(twp_log *log);
+
+/* One state sample; delay_s > 0 when it was held back by a delay fault. */
+int twp_log_state(twp_log *log, const tiltwin_ChassisState *st, double delay_s);
+
+/* One truth sample; table_tilt (rad) is the tilt table's angle (0 otherwise). */
+int twp_log_truth(twp_log *log, const tiltwin_PlantTruth *tr, double table_tilt);
+
+/* A fault onset (start = 1) or end of fault ft of vehicle id at t_ns. */
+int twp_log_fault(twp_log *log, uint32_t id, int64_t t_ns, const twp_fault *ft, int index, int start);
+
+/* A vehicle event ("tipover", "finish", "dropped"). */
+int twp_log_event(twp_log *log, uint32_t id, int64_t t_ns, const char *what);
+
+#endif

@@ -1,0 +1,411 @@
+/* twp_run: the scenario runner shared by tiltwin-plant, the tests and the bench. */
+#include "twp_run.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "twm_chassis.h"
+#include "twp_dds.h"
+#include "twp_fault.h"
+#include "twp_ground.h"
+#include "twp_log.h"
+#include "twp_ode.h"
+
+#define MAX_EVENTS 8
+
+typedef struct delayed {
+  double release;           /* s, global time to publish it */
+  double delay;             /* s */
+  tiltwin_ChassisState st;
+} delayed;
+
+typedef struct vslot {
+  twp_vehicle *v;
+  twp_faults faults;
+  uint32_t id;
+  long long start_step;     /* global step at which it starts */
+  long long steps;          /* own steps taken */
+  long long max_steps;
+  int done;
+  uint64_t seq;
+  delayed *q;               /* ring of delayed state samples */
+  int q_cap, q_head, q_n;
+  int pending;              /* a command waits for its time */
+  int64_t pending_t_ns;
+  twp_command cmd;
+} vslot;
+
+typedef struct run_ctx {
+  const twp_run_opts *o;
+  twp_scenario s;
+  twm_chassis c;
+  twp_ground *g;
+  vslot *veh;
+  int n;
+  int per;                  /* steps per sample */
+  twp_log *log;
+  twp_dds *dds;
+  twp_run_stats st;
+  char *err;
+  size_t errlen;
+} run_ctx;
+
+void twp_run_opts_default(twp_run_opts *o)
+{
+  memset(o, 0, sizeof *o);
+  o->use_dds = 1;
+  o->realtime = 1;
+  tw_dds_opts_default(&o->dds);
+}
+
+static double now_s(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void sleep_until(double wall)
+{
+  struct timespec ts;
+  ts.tv_sec = (time_t)floor(wall);
+  ts.tv_nsec = (long)((wall - floor(wall)) * 1e9);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR)
+    ;
+}
+
+/* ------------------------------------------------------------ set-up */
+
+static int apply_overrides(run_ctx *r)
+{
+  const twp_run_opts *o = r->o;
+  double per;
+  if (o->rate > 0.0)
+    r->s.rate = o->rate;
+  if (o->fleet > 0)
+    r->s.fleet = o->fleet;
+  if (o->duration > 0.0)
+    r->s.duration = o->duration;
+  if (o->have_seed)
+    r->s.seed = o->seed;
+  per = 1.0 / (r->s.rate * r->s.step);
+  r->per = (int)floor(per + 0.5);
+  if (r->s.rate > 1000.0 || fabs(per - r->per) > 1e-6 || r->per < 1) {
+    snprintf(r->err, r->errlen, "--rate %g: must be at most 1000 Hz and divide the step rate %g Hz", r->s.rate,
+             1.0 / r->s.step);
+    return TWP_RUN_BADINPUT;
+  }
+  return 0;
+}
+
+static int load_inputs(run_ctx *r)
+{
+  int rc = twp_scenario_load(r->o->scenario, r->o->chassis, &r->s, r->err, r->errlen);
+  if (rc != 0)
+    return TWP_RUN_BADINPUT;
+  if ((rc = apply_overrides(r)) != 0)
+    return rc;
+  if (twm_chassis_load(r->s.chassis, &r->c, r->err, r->errlen) != 0)
+    return TWP_RUN_BADINPUT;
+  if ((rc = twp_ground_create(&r->s.ground, &r->g, r->err, r->errlen)) != 0)
+    return rc == TWM_ENOMEM ? TWP_RUN_FAILED : TWP_RUN_BADINPUT;
+  return 0;
+}
+
+static int make_queue(run_ctx *r, vslot *vs)
+{
+  double d = twp_faults_max_delay(&r->s);
+  if (d <= 0.0)
+    return 0;
+  vs->q_cap = (int)ceil(d * r->s.rate) + 2;
+  vs->q = calloc((size_t)vs->q_cap, sizeof *vs->q);
+  return vs->q == NULL ? TWM_ENOMEM : 0;
+}
+
+static int make_fleet(run_ctx *r)
+{
+  if ((r->veh = calloc((size_t)r->s.fleet, sizeof *r->veh)) == NULL)
+    return TWP_RUN_FAILED;
+  for (int i = 0; i < r->s.fleet; i++) {
+    vslot *vs = &r->veh[i];
+    int rc;
+    vs->id = r->s.base_id + (uint32_t)i;
+    vs->start_step = llround(i * r->s.stagger / r->s.step);
+    vs->max_steps = llround(r->s.duration / r->s.step);
+    rc = twp_vehicle_create(&r->c, &r->s, r->g, vs->id, &vs->v, r->err, r->errlen);
+    r->n = i + 1;
+    if (rc != 0)
+      return rc == TWM_EPHYS ? TWP_RUN_BADINPUT : TWP_RUN_FAILED;
+    if (make_queue(r, vs) != 0)
+      return TWP_RUN_FAILED;
+    twp_faults_init(&vs->faults, &r->s, vs->id);
+  }
+  return 0;
+}
+
+static int open_outputs(run_ctx *r)
+{
+  if (r->o->log_path != NULL && twp_log_open(r->o->log_path, &r->log, r->err, r->errlen) != 0)
+    return TWP_RUN_BADINPUT;
+  if (r->o->use_dds && twp_dds_open(&r->o->dds, &r->dds, r->err, r->errlen) != 0)
+    return TWP_RUN_FAILED;
+  return 0;
+}
+
+static void teardown(run_ctx *r)
+{
+  twp_dds_close(r->dds);
+  if (twp_log_close(r->log) != 0 && r->err[0] == '\0')
+    snprintf(r->err, r->errlen, "%s: writing the log failed", r->o->log_path);
+  for (int i = 0; i < r->n; i++) {
+    twp_vehicle_destroy(r->veh[i].v);
+    free(r->veh[i].q);
+  }
+  free(r->veh);
+  twp_ground_destroy(r->g);
+}
+
+/* ------------------------------------------------------------ publishing */
+
+static int64_t to_ns(double t)
+{
+  return (int64_t)llround(t * 1e9);
+}
+
+static int publish_state(run_ctx *r, const tiltwin_ChassisState *st, double delay)
+{
+  r->st.samples++;
+  if (r->log != NULL)
+    twp_log_state(r->log, st, delay);
+  if (r->dds != NULL && twp_dds_write_state(r->dds, st) != 0) {
+    snprintf(r->err, r->errlen, "writing ChassisState of vehicle %u failed", (unsigned)st->vehicle_id);
+    return TWP_RUN_FAILED;
+  }
+  return 0;
+}
+
+static int release_delayed(run_ctx *r, vslot *vs, double T)
+{
+  while (vs->q_n > 0 && vs->q[vs->q_head].release <= T + 1e-12) {
+    delayed *d = &vs->q[vs->q_head];
+    int rc = publish_state(r, &d->st, d->delay);
+    vs->q_head = (vs->q_head + 1) % vs->q_cap;
+    vs->q_n--;
+    if (rc != 0)
+      return rc;
+  }
+  return 0;
+}
+
+/* The state goes out now, later (delay fault) or never (drop fault). */
+static int route_state(run_ctx *r, vslot *vs, const tiltwin_ChassisState *st, double T, int *published)
+{
+  double delay = twp_faults_delay(&vs->faults);
+  *published = 0;
+  if (twp_faults_drop(&vs->faults))
+    return 0;
+  if (delay <= 0.0 || vs->q == NULL) {
+    *published = 1;
+    return publish_state(r, st, 0.0);
+  }
+  if (vs->q_n == vs->q_cap) /* cannot happen with the sized ring; drop the oldest to stay bounded */
+    release_delayed(r, vs, INFINITY);
+  vs->q[(vs->q_head + vs->q_n) % vs->q_cap] = (delayed){T + delay, delay, *st};
+  vs->q_n++;
+  return 0;
+}
+
+static int sample(run_ctx *r, vslot *vs, double T)
+{
+  tiltwin_ChassisState st;
+  tiltwin_PlantTruth tr;
+  int published, rc;
+  memset(&st, 0, sizeof st);
+  memset(&tr, 0, sizeof tr);
+  twp_vehicle_sense(vs->v, &st, &tr);
+  st.vehicle_id = tr.vehicle_id = vs->id;
+  st.seq = tr.seq = ++vs->seq;
+  st.t_ns = tr.t_ns = to_ns(T);
+  tr.active_faults = twp_faults_active(&vs->faults);
+  twp_faults_apply(&vs->faults, &st);
+  if ((rc = route_state(r, vs, &st, T, &published)) != 0)
+    return rc;
+  if (r->log != NULL)
+    twp_log_truth(r->log, &tr, twp_vehicle_table_tilt(vs->v));
+  if (r->dds != NULL && twp_dds_write_truth(r->dds, &tr) != 0) {
+    snprintf(r->err, r->errlen, "writing PlantTruth of vehicle %u failed", (unsigned)vs->id);
+    return TWP_RUN_FAILED;
+  }
+  if (r->o->on_sample != NULL)
+    r->o->on_sample(r->o->user, published ? &st : NULL, &tr, vs->v);
+  return 0;
+}
+
+/* ------------------------------------------------------------ stepping */
+
+static int update_faults(run_ctx *r, vslot *vs, double T)
+{
+  twp_fault_event ev[MAX_EVENTS];
+  int n, rc = twp_faults_update(&vs->faults, vs->v, twp_vehicle_time(vs->v), ev, MAX_EVENTS, &n);
+  if (rc != 0) {
+    snprintf(r->err, r->errlen, "vehicle %u: applying a fault failed", (unsigned)vs->id);
+    return TWP_RUN_FAILED;
+  }
+  for (int i = 0; r->log != NULL && i < n; i++)
+    twp_log_fault(r->log, vs->id, to_ns(T), &r->s.fault[ev[i].index], ev[i].index, ev[i].start);
+  return 0;
+}
+
+static void finish(run_ctx *r, vslot *vs, double T, const char *why)
+{
+  vs->done = 1;
+  if (r->log != NULL)
+    twp_log_event(r->log, vs->id, to_ns(T), why);
+}
+
+static int tick(run_ctx *r, vslot *vs, long long N)
+{
+  double h = r->s.step, T = (double)(N + 1) * h;
+  int rc, tipped;
+  if (vs->pending && to_ns(T - h) >= vs->pending_t_ns) {
+    twp_vehicle_command(vs->v, &vs->cmd);
+    vs->pending = 0;
+  }
+  if ((rc = update_faults(r, vs, T - h)) != 0)
+    return rc;
+  rc = twp_vehicle_step(vs->v);
+  if (rc == TWP_STEP_FAILED) {
+    snprintf(r->err, r->errlen, "vehicle %u: the ODE step at t = %.3f s failed", (unsigned)vs->id, T - h);
+    return TWP_RUN_FAILED;
+  }
+  tipped = rc == TWP_STEP_TIPPED;
+  r->st.steps++;
+  vs->steps++;
+  if ((rc = release_delayed(r, vs, T)) != 0)
+    return rc;
+  if (vs->steps % r->per == 0 || vs->steps >= vs->max_steps || tipped)
+    if ((rc = sample(r, vs, T)) != 0)
+      return rc;
+  if (tipped) {
+    r->st.tipped++;
+    finish(r, vs, T, "tipover");
+  } else if (vs->steps >= vs->max_steps) {
+    finish(r, vs, T, "finish");
+  }
+  return 0;
+}
+
+/* ------------------------------------------------------------ commands */
+
+static void to_command(const tiltwin_ActuatorCommand *a, twp_command *c)
+{
+  for (int k = 0; k < 4; k++) {
+    c->leg_mode[k] = (int)a->leg_mode[k];
+    c->leg_target[k] = a->leg_target[k];
+    c->drive_torque[k] = a->drive_torque[k];
+  }
+  c->steer_mode = (int)a->steer_mode;
+  c->steer_target = a->steer_target;
+}
+
+static int command_ok(const tiltwin_ActuatorCommand *a)
+{
+  int ok = a->steer_mode >= tiltwin_ACT_HOLD && a->steer_mode <= tiltwin_ACT_ACCEL;
+  for (int k = 0; k < 4; k++)
+    ok = ok && a->leg_mode[k] >= tiltwin_ACT_HOLD && a->leg_mode[k] <= tiltwin_ACT_ACCEL;
+  return ok;
+}
+
+static int poll_commands(run_ctx *r)
+{
+  tiltwin_ActuatorCommand a;
+  int rc;
+  while ((rc = twp_dds_take_command(r->dds, &a)) == 1) {
+    long long idx = (long long)a.vehicle_id - (long long)r->s.base_id;
+    if (idx < 0 || idx >= r->n)
+      continue;
+    if (!command_ok(&a)) {
+      fprintf(stderr, "tiltwin-plant: vehicle %u: command with an unknown actuator mode ignored\n",
+              (unsigned)a.vehicle_id);
+      continue;
+    }
+    to_command(&a, &r->veh[idx].cmd);
+    r->veh[idx].pending = 1;
+    r->veh[idx].pending_t_ns = a.t_ns;
+  }
+  if (rc < 0) {
+    snprintf(r->err, r->errlen, "reading ActuatorCommand failed: %s", dds_strretcode(rc));
+    return TWP_RUN_FAILED;
+  }
+  return 0;
+}
+
+/* ------------------------------------------------------------ the loop */
+
+static int step_fleet(run_ctx *r, long long N, int *active)
+{
+  *active = 0;
+  for (int i = 0; i < r->n; i++) {
+    vslot *vs = &r->veh[i];
+    int rc;
+    if (vs->done)
+      continue;
+    *active = 1;
+    if (N < vs->start_step)
+      continue;
+    if ((rc = tick(r, vs, N)) != 0)
+      return rc;
+  }
+  return 0;
+}
+
+static int main_loop(run_ctx *r)
+{
+  double wall0 = now_s(), h = r->s.step;
+  int active = 1, rc = 0;
+  long long N;
+  for (N = 0; active; N++) {
+    if (r->o->stop != NULL && *r->o->stop)
+      break;
+    if ((rc = step_fleet(r, N, &active)) != 0)
+      break;
+    if ((N + 1) % r->per != 0)
+      continue;
+    if (r->dds != NULL && (rc = poll_commands(r)) != 0)
+      break;
+    if (r->o->realtime)
+      sleep_until(wall0 + (double)(N + 1) * h);
+  }
+  r->st.sim_time = (double)N * h;
+  r->st.wall_time = now_s() - wall0;
+  return rc;
+}
+
+int twp_run(const twp_run_opts *o, twp_run_stats *stats, char *err, size_t errlen)
+{
+  run_ctx r;
+  int rc;
+  memset(&r, 0, sizeof r);
+  r.o = o;
+  r.err = err;
+  r.errlen = errlen;
+  if (errlen > 0)
+    err[0] = '\0';
+  if (twp_ode_init() != 0) {
+    snprintf(err, errlen, "cannot initialise ODE");
+    return TWP_RUN_FAILED;
+  }
+  if ((rc = load_inputs(&r)) == 0 && (rc = make_fleet(&r)) == 0 && (rc = open_outputs(&r)) == 0)
+    rc = main_loop(&r);
+  teardown(&r);
+  twp_ode_close();
+  if (rc == 0 && err[0] != '\0')
+    rc = TWP_RUN_FAILED;
+  if (stats != NULL)
+    *stats = r.st;
+  return rc;
+}

@@ -1,0 +1,915 @@
+/* twp_vehicle: the ODE model of one chassis (bodies, joints, motors, tyres),
+ * its actuator control, sensors and truth. Geometry convention: twm_types.h. */
+#include "twp_vehicle.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <ode/ode.h>
+
+#include "twm_kin.h"
+#include "twm_margins.h"
+#include "twm_support.h"
+#include "twp_ode.h"
+#include "twp_soft.h"
+
+/* Position loop gain of the hydraulic servos (leg cylinders, steering) in
+ * HOLD and POSITION modes, 1/s: a 0.1 s time constant, typical of a
+ * proportional-valve cylinder servo, well below the tyre-mass bounce
+ * frequency (about 20 rad/s) so holding does not excite it. */
+#define SERVO_GAIN 10.0
+/* A wheel carries load when its normal force exceeds this share of m g:
+ * 1e-3 is well above ODE's solver residual and far below a wheel's share. */
+#define CONTACT_FORCE_FRACTION 1e-3
+/* Before time 0 the machine settles at rest into static equilibrium on its
+ * tyres (brakes on, legs held) for SETTLE_TIME with velocity damping of
+ * SETTLE_DAMPING per step (a 0.1 s time constant at 1 ms), so a run starts
+ * from rest on the ground instead of from a drop; the damping is then off. */
+#define SETTLE_TIME 1.0
+#define SETTLE_DAMPING 0.01
+/* Radius (m) of the payload's inertia sphere: a compact load (logs in a bunk). */
+#define PAYLOAD_RADIUS 0.25
+
+typedef struct joint_ctl {
+  int mode;        /* TWP_MODE_HOLD..TWP_MODE_ACCEL */
+  double value;    /* rad (hold, position), rad/s (rate), rad/s^2 (accel) */
+  double t_end;    /* s, when the action ends and the joint holds */
+  double rate_cmd; /* rad/s, integrated rate of an ACCEL action */
+  int commanded;   /* an outside command owns the joint */
+} joint_ctl;
+
+typedef struct wheel_drive {
+  int mode;        /* TWP_MODE_SPEED, _TORQUE or _COAST */
+  double value;    /* m/s or N m */
+  double t_end;    /* s, when the action ends and the wheel coasts */
+  int commanded;
+} wheel_drive;
+
+struct twp_vehicle {
+  const twm_chassis *c;
+  const twp_scenario *s;
+  const twp_ground *g;
+  uint32_t id;
+  dWorldID world;
+  dJointGroupID contacts;
+  dBodyID front, rear, leg[4], wheel[4], payload;
+  dGeomID tyre[4];
+  dJointID artic, leg_j[4], wheel_j[4], payload_j;
+  dJointFeedback fb_artic, fb_leg[4], fb_contact[4][2];
+  dJointID contact_j[4][2];
+  dContactGeom contact_geom[4][2];
+  int n_contacts[4];            /* contact joints of each tyre in this step (0..2) */
+  double gamma0, theta0[4];     /* rad, joint angles at creation (hinge zero) */
+  double com_front_O[3];        /* m, front frame CoM in O */
+  joint_ctl leg_ctl[4], steer_ctl;
+  wheel_drive drive[4];
+  unsigned char started[TWP_MAX_ACTIONS];
+  int stalled[4];
+  double leg_factor[4];         /* 1, cylinder force factor */
+  double tyre_factor[4];        /* 1, tyre stiffness and damping factor */
+  double payload_mass;          /* kg */
+  long long n;                  /* steps taken */
+  double phi;                   /* rad, table tilt */
+  double gvec[3];               /* m/s^2, gravity in G */
+  double vO_prev[3];            /* m/s, velocity of O in G at the previous step */
+  double aO[3];                 /* m/s^2, acceleration of O in G over the last step */
+  int touching[4];              /* a contact joint existed in the last step */
+  double contact_pos[4][3];     /* m, contact points in G */
+  double fn[4];                 /* N, normal forces */
+  unsigned long ode_seed;       /* ODE's own RNG (quickstep ordering), per vehicle */
+  twp_ode_diag diag;
+};
+
+/* ------------------------------------------------------------ small vector helpers */
+
+static double dot3(const double a[3], const double b[3])
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void cross3(const double a[3], const double b[3], double o[3])
+{
+  o[0] = a[1] * b[2] - a[2] * b[1];
+  o[1] = a[2] * b[0] - a[0] * b[2];
+  o[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static void mat_vec(double R[3][3], const double v[3], double o[3])
+{
+  for (int i = 0; i < 3; i++)
+    o[i] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
+}
+
+static void mat_mul(double A[3][3], double B[3][3], double C[3][3])
+{
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      C[i][j] = A[i][0] * B[0][j] + A[i][1] * B[1][j] + A[i][2] * B[2][j];
+}
+
+static void to_dmatrix(double R[3][3], dMatrix3 M)
+{
+  for (int i = 0; i < 3; i++) {
+    for (int j = 0; j < 3; j++)
+      M[4 * i + j] = R[i][j];
+    M[4 * i + 3] = 0.0;
+  }
+}
+
+static void copy3(const dReal *src, double dst[3])
+{
+  dst[0] = src[0];
+  dst[1] = src[1];
+  dst[2] = src[2];
+}
+
+/* ------------------------------------------------------------ construction */
+
+/* Initial attitude: z along the ground normal at (x, y), x the heading made
+ * perpendicular to it. */
+static void initial_rotation(const twp_ground *g, double yaw, double R[3][3])
+{
+  double n[3], x[3] = {cos(yaw), sin(yaw), 0.0}, y[3], d;
+  twp_ground_plane_normal(g, n);
+  d = dot3(x, n);
+  for (int i = 0; i < 3; i++)
+    x[i] -= d * n[i];
+  d = sqrt(dot3(x, x));
+  for (int i = 0; i < 3; i++)
+    x[i] /= d;
+  cross3(n, x, y);
+  for (int i = 0; i < 3; i++) {
+    R[i][0] = x[i];
+    R[i][1] = y[i];
+    R[i][2] = n[i];
+  }
+}
+
+/* Height of O so that the lowest tyre touches the ground, pressed in by the
+ * mean static tyre deflection m g / (4 kz): the machine starts near rest. */
+static double initial_height(const twp_vehicle *v, double R[3][3], const double xy[2],
+                             double centre_O[4][3])
+{
+  const twm_chassis *c = v->c;
+  double n[3], z = -INFINITY, m = c->front.mass + c->rear.mass + 4.0 * (c->leg.mass + c->wheel.mass);
+  twp_ground_plane_normal(v->g, n);
+  for (int k = 0; k < 4; k++) {
+    double cG[3];
+    mat_vec(R, centre_O[k], cG);
+    double zk = twp_ground_height(v->g, xy[0] + cG[0], xy[1] + cG[1]) + v->c->r / n[2] - cG[2];
+    z = fmax(z, zk);
+  }
+  return z - m * c->gravity / (4.0 * c->tyre_kz) / n[2];
+}
+
+/* A body of mass properties b (given in its own frame, mirrored by the
+ * diagonal M) whose frame has rotation Rg and origin og in G. */
+static dBodyID make_body(twp_vehicle *v, const twm_body *b, const double M[3], double Rg[3][3],
+                         const double og[3])
+{
+  dBodyID body = dBodyCreate(v->world);
+  double com_l[3], com_g[3];
+  dMass m;
+  dMatrix3 R;
+  for (int i = 0; i < 3; i++)
+    com_l[i] = M[i] * b->com[i];
+  mat_vec(Rg, com_l, com_g);
+  dMassSetParameters(&m, b->mass, 0, 0, 0, b->inertia[0][0], b->inertia[1][1], b->inertia[2][2],
+                     M[0] * M[1] * b->inertia[0][1], M[0] * M[2] * b->inertia[0][2], M[1] * M[2] * b->inertia[1][2]);
+  dBodySetMass(body, &m);
+  dBodySetPosition(body, og[0] + com_g[0], og[1] + com_g[1], og[2] + com_g[2]);
+  to_dmatrix(Rg, R);
+  dBodySetRotation(body, R);
+  return body;
+}
+
+static dJointID make_hinge(twp_vehicle *v, dBodyID b1, dBodyID b2, const double anchor[3], const double axis[3])
+{
+  dJointID j = dJointCreateHinge(v->world, 0);
+  dJointAttach(j, b1, b2);
+  dJointSetHingeAnchor(j, anchor[0], anchor[1], anchor[2]);
+  dJointSetHingeAxis(j, axis[0], axis[1], axis[2]);
+  return j;
+}
+
+static void set_stops(dJointID j, double lo, double hi)
+{
+  /* hi first: ODE ignores a lo stop above the current hi */
+  dJointSetHingeParam(j, dParamHiStop, hi);
+  dJointSetHingeParam(j, dParamLoStop, lo);
+  dJointSetHingeParam(j, dParamHiStop, hi);
+}
+
+static void build_frames(twp_vehicle *v, const twm_joints *j0, double R[3][3], const double t[3])
+{
+  static const double id[3] = {1, 1, 1};
+  double Tr[4][4], Rr[3][3], Rrear[3][3], z[3] = {R[0][2], R[1][2], R[2][2]};
+  twm_kin_rear_transform(j0->gamma, Tr);
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++)
+      Rr[i][k] = Tr[i][k];
+  mat_mul(R, Rr, Rrear);
+  v->front = make_body(v, &v->c->front, id, R, t);
+  v->rear = make_body(v, &v->c->rear, id, Rrear, t);
+  v->artic = make_hinge(v, v->rear, v->front, t, z);
+  set_stops(v->artic, -v->c->artic_max - j0->gamma, v->c->artic_max - j0->gamma);
+  dJointSetFeedback(v->artic, &v->fb_artic);
+  memcpy(v->com_front_O, v->c->front.com, sizeof v->com_front_O);
+}
+
+/* Leg arm and wheel k, their hinges, and the tyre geom. */
+static int build_leg(twp_vehicle *v, int k, const twm_joints *j0, double R[3][3], const double t[3],
+                     const double centre_O[3])
+{
+  const twm_chassis *c = v->c;
+  double T[4][4], Rl[3][3], Rg[3][3], piv_O[3], piv[3], ctr[3], w0[3], P0[3], axis[3], axle[3];
+  double s = (k == TWM_FL || k == TWM_FR) ? 1.0 : -1.0, l = (k == TWM_FL || k == TWM_RL) ? 1.0 : -1.0;
+  double M[3] = {s, l, 1.0}, y[3] = {0, 1, 0}, yr[3];
+  dBodyID frame = s > 0 ? v->front : v->rear;
+  twm_kin_leg_transform(c, j0, k, T);
+  twm_kin_pivot0(c, k, P0, w0);
+  for (int i = 0; i < 3; i++) {
+    for (int m = 0; m < 3; m++)
+      Rl[i][m] = T[i][m];
+    piv_O[i] = T[i][3];
+  }
+  mat_mul(R, Rl, Rg);
+  mat_vec(R, piv_O, piv);
+  mat_vec(R, centre_O, ctr);
+  for (int i = 0; i < 3; i++) {
+    piv[i] += t[i];
+    ctr[i] += t[i];
+  }
+  v->leg[k] = make_body(v, &c->leg, M, Rg, piv);
+  v->wheel[k] = make_body(v, &c->wheel, M, Rg, ctr);
+  /* the swing axis w_k and the axle (O's y) turn with the frame, not with the swing */
+  {
+    double Tr[4][4], Rf[3][3], Rfg[3][3];
+    twm_kin_rear_transform(s > 0 ? 0.0 : j0->gamma, Tr);
+    for (int i = 0; i < 3; i++)
+      for (int m = 0; m < 3; m++)
+        Rf[i][m] = Tr[i][m];
+    mat_mul(R, Rf, Rfg);
+    mat_vec(Rfg, w0, axis);
+    mat_vec(Rfg, y, yr);
+    memcpy(axle, yr, sizeof axle);
+  }
+  v->leg_j[k] = make_hinge(v, v->leg[k], frame, piv, axis);
+  set_stops(v->leg_j[k], c->leg_angle_min - j0->theta[k], c->leg_angle_max - j0->theta[k]);
+  dJointSetFeedback(v->leg_j[k], &v->fb_leg[k]);
+  v->wheel_j[k] = make_hinge(v, v->wheel[k], v->leg[k], ctr, axle);
+  if ((v->tyre[k] = dCreateSphere(0, c->r)) == NULL)
+    return TWM_ENOMEM;
+  dGeomSetBody(v->tyre[k], v->wheel[k]);
+  return 0;
+}
+
+static int physics_step(twp_vehicle *v, double h);
+static void apply_actuators(twp_vehicle *v, double t, double h);
+static void point_O(const twp_vehicle *v, double pos[3], double vel[3]);
+
+/* Lets the machine come to rest (see SETTLE_TIME). Returns 0 or TWP_STEP_FAILED. */
+static int settle(twp_vehicle *v)
+{
+  long long n = llround(SETTLE_TIME / v->s->step);
+  dWorldSetLinearDamping(v->world, SETTLE_DAMPING);
+  dWorldSetAngularDamping(v->world, SETTLE_DAMPING);
+  for (long long i = 0; i < n; i++) {
+    int rc;
+    apply_actuators(v, 0.0, v->s->step);
+    if ((rc = physics_step(v, v->s->step)) != 0)
+      return rc;
+  }
+  dWorldSetLinearDamping(v->world, 0.0);
+  dWorldSetAngularDamping(v->world, 0.0);
+  return 0;
+}
+
+/* Adds the initial forward speed to the settled machine. */
+static void set_initial_motion(twp_vehicle *v, double R[3][3])
+{
+  double fwd[3] = {R[0][0], R[1][0], R[2][0]}, axle_w;
+  dBodyID all[10] = {v->front, v->rear, v->leg[0], v->leg[1], v->leg[2], v->leg[3],
+                     v->wheel[0], v->wheel[1], v->wheel[2], v->wheel[3]};
+  for (int i = 0; i < 10; i++) {
+    const dReal *u = dBodyGetLinearVel(all[i]);
+    dBodySetLinearVel(all[i], u[0] + v->s->speed * fwd[0], u[1] + v->s->speed * fwd[1], u[2] + v->s->speed * fwd[2]);
+  }
+  axle_w = v->s->speed / v->c->r;
+  for (int k = 0; k < 4; k++) {
+    dVector3 ax;
+    const dReal *w = dBodyGetAngularVel(v->wheel[k]);
+    dJointGetHingeAxis(v->wheel_j[k], ax);
+    dBodySetAngularVel(v->wheel[k], w[0] + axle_w * ax[0], w[1] + axle_w * ax[1], w[2] + axle_w * ax[2]);
+  }
+  point_O(v, NULL, v->vO_prev);
+}
+
+static void init_controls(twp_vehicle *v, const twm_joints *j0, double speed)
+{
+  for (int k = 0; k < 4; k++) {
+    v->leg_ctl[k] = (joint_ctl){TWP_MODE_HOLD, j0->theta[k], INFINITY, 0.0, 0};
+    v->drive[k] = (wheel_drive){TWP_MODE_SPEED, speed, INFINITY, 0};
+    v->leg_factor[k] = 1.0;
+    v->tyre_factor[k] = 1.0;
+  }
+  v->steer_ctl = (joint_ctl){TWP_MODE_HOLD, j0->gamma, INFINITY, 0.0, 0};
+}
+
+static int check_initial(const twp_vehicle *v, twm_joints *j0, char *err, size_t errlen)
+{
+  const twm_chassis *c = v->c;
+  j0->gamma = v->s->gamma;
+  for (int k = 0; k < 4; k++) {
+    j0->theta[k] = isnan(v->s->theta[k]) ? c->leg_angle0 : v->s->theta[k];
+    if (j0->theta[k] < c->leg_angle_min || j0->theta[k] > c->leg_angle_max) {
+      snprintf(err, errlen, "%s: field 'initial.leg_deg[%d]': %.2f deg is outside the chassis's stops [%.2f, %.2f] deg",
+               v->s->path, k, j0->theta[k] * 180 / M_PI, c->leg_angle_min * 180 / M_PI, c->leg_angle_max * 180 / M_PI);
+      return TWM_EPHYS;
+    }
+  }
+  if (fabs(j0->gamma) > c->artic_max) {
+    snprintf(err, errlen, "%s: field 'initial.artic_deg': %.2f deg is beyond the chassis's stop %.2f deg", v->s->path,
+             j0->gamma * 180 / M_PI, c->artic_max * 180 / M_PI);
+    return TWM_EPHYS;
+  }
+  return 0;
+}
+
+int twp_vehicle_create(const twm_chassis *c, const twp_scenario *s, const twp_ground *g, uint32_t id,
+                       twp_vehicle **out, char *err, size_t errlen)
+{
+  twp_vehicle *v = calloc(1, sizeof *v);
+  twm_joints j0;
+  double R[3][3], t[3], centre_O[4][3];
+  int rc;
+  if (v == NULL)
+    return TWM_ENOMEM;
+  memset(&j0, 0, sizeof j0);
+  *v = (twp_vehicle){.c = c, .s = s, .g = g, .id = id, .ode_seed = (unsigned long)(s->seed ^ id)};
+  v->diag.vehicle_id = id;
+  if ((rc = check_initial(v, &j0, err, errlen)) != 0)
+    goto fail_free;
+  if ((rc = twm_kin_wheel_centres(c, &j0, centre_O)) != 0) {
+    snprintf(err, errlen, "%s: initial joints rejected by the kinematics", s->path);
+    goto fail_free;
+  }
+  rc = TWM_ENOMEM;
+  if ((v->world = dWorldCreate()) == NULL)
+    goto fail_free;
+  if ((v->contacts = dJointGroupCreate(0)) == NULL)
+    goto fail_world;
+  twp_ground_gravity(c->gravity, 0.0, v->gvec);
+  dWorldSetGravity(v->world, v->gvec[0], v->gvec[1], v->gvec[2]);
+  if (s->quickstep)
+    dWorldSetQuickStepNumIterations(v->world, s->iterations);
+  initial_rotation(g, s->yaw, R);
+  t[0] = s->pos[0];
+  t[1] = s->pos[1];
+  t[2] = initial_height(v, R, s->pos, centre_O);
+  build_frames(v, &j0, R, t);
+  for (int k = 0; k < 4; k++)
+    if ((rc = build_leg(v, k, &j0, R, t, centre_O[k])) != 0)
+      goto fail_world;
+  v->gamma0 = j0.gamma;
+  memcpy(v->theta0, j0.theta, sizeof v->theta0);
+  init_controls(v, &j0, 0.0);
+  if ((rc = settle(v)) != 0) {
+    snprintf(err, errlen, "%s: vehicle %u did not come to rest on the ground at the start", s->path, (unsigned)id);
+    twp_vehicle_destroy(v);
+    return TWM_EPHYS;
+  }
+  init_controls(v, &j0, s->speed);
+  set_initial_motion(v, R);
+  *out = v;
+  return 0;
+fail_world:
+  twp_vehicle_destroy(v);
+  snprintf(err, errlen, "out of memory building vehicle %u", (unsigned)id);
+  return rc;
+fail_free:
+  free(v);
+  return rc;
+}
+
+void twp_vehicle_destroy(twp_vehicle *v)
+{
+  if (v == NULL)
+    return;
+  for (int k = 0; k < 4; k++)
+    if (v->tyre[k] != NULL)
+      dGeomDestroy(v->tyre[k]);
+  if (v->contacts != NULL)
+    dJointGroupDestroy(v->contacts);
+  if (v->world != NULL)
+    dWorldDestroy(v->world);
+  free(v);
+}
+
+/* ------------------------------------------------------------ actuators */
+
+static double clampd(double x, double lim)
+{
+  return fmax(-lim, fmin(lim, x));
+}
+
+static void start_joint(joint_ctl *ctl, int mode, double value, double t_end, double q, double qd)
+{
+  ctl->mode = mode;
+  ctl->value = mode == TWP_MODE_HOLD ? q : value;
+  ctl->t_end = t_end;
+  ctl->rate_cmd = qd;
+}
+
+static double leg_angle(const twp_vehicle *v, int k)
+{
+  return v->theta0[k] + dJointGetHingeAngle(v->leg_j[k]);
+}
+
+static double artic_angle(const twp_vehicle *v)
+{
+  return v->gamma0 + dJointGetHingeAngle(v->artic);
+}
+
+static void start_action(twp_vehicle *v, const twp_action *a, double t)
+{
+  double t_end = t + a->duration;
+  if (a->target == TWP_ACT_STEER && !v->steer_ctl.commanded) {
+    start_joint(&v->steer_ctl, a->mode, a->value, t_end, artic_angle(v), dJointGetHingeAngleRate(v->artic));
+    return;
+  }
+  for (int k = 0; k < 4; k++) {
+    if (!(a->mask & (1u << k)))
+      continue;
+    if (a->target == TWP_ACT_LEG && !v->leg_ctl[k].commanded)
+      start_joint(&v->leg_ctl[k], a->mode, a->value, t_end, leg_angle(v, k), dJointGetHingeAngleRate(v->leg_j[k]));
+    else if (a->target == TWP_ACT_DRIVE && !v->drive[k].commanded)
+      v->drive[k] = (wheel_drive){a->mode, a->value, t_end, 0};
+  }
+}
+
+static void run_schedule(twp_vehicle *v, double t)
+{
+  for (int i = 0; i < v->s->n_actions; i++) {
+    if (v->started[i] || v->s->action[i].t > t)
+      continue;
+    v->started[i] = 1;
+    start_action(v, &v->s->action[i], t);
+  }
+}
+
+/* Motor velocity (rad/s) a joint controller asks for now. */
+static double joint_velocity(joint_ctl *ctl, double q, double rate_max, double t, double h)
+{
+  double vel;
+  if (t >= ctl->t_end)
+    start_joint(ctl, TWP_MODE_HOLD, 0.0, INFINITY, q, 0.0);
+  switch (ctl->mode) {
+  case TWP_MODE_RATE:
+    vel = ctl->value;
+    break;
+  case TWP_MODE_ACCEL:
+    ctl->rate_cmd = clampd(ctl->rate_cmd + ctl->value * h, rate_max);
+    vel = ctl->rate_cmd;
+    break;
+  default: /* HOLD and POSITION */
+    vel = SERVO_GAIN * (ctl->value - q);
+    break;
+  }
+  return clampd(vel, rate_max);
+}
+
+static void apply_drive(twp_vehicle *v, int k, double t)
+{
+  wheel_drive *d = &v->drive[k];
+  double tmax = v->c->drive_torque_max;
+  if (t >= d->t_end)
+    *d = (wheel_drive){TWP_MODE_COAST, 0.0, INFINITY, d->commanded};
+  if (d->mode == TWP_MODE_SPEED) {
+    dJointSetHingeParam(v->wheel_j[k], dParamVel, d->value / v->c->r);
+    dJointSetHingeParam(v->wheel_j[k], dParamFMax, tmax);
+    return;
+  }
+  dJointSetHingeParam(v->wheel_j[k], dParamFMax, 0.0);
+  if (d->mode == TWP_MODE_TORQUE)
+    dJointAddHingeTorque(v->wheel_j[k], clampd(d->value, tmax));
+}
+
+static void apply_actuators(twp_vehicle *v, double t, double h)
+{
+  const twm_chassis *c = v->c;
+  double vel = joint_velocity(&v->steer_ctl, artic_angle(v), c->steer_rate_max, t, h);
+  dJointSetHingeParam(v->artic, dParamVel, vel);
+  dJointSetHingeParam(v->artic, dParamFMax, c->steer_torque_max);
+  for (int k = 0; k < 4; k++) {
+    vel = joint_velocity(&v->leg_ctl[k], leg_angle(v, k), c->leg_rate_max, t, h);
+    dJointSetHingeParam(v->leg_j[k], dParamVel, v->stalled[k] ? 0.0 : vel);
+    dJointSetHingeParam(v->leg_j[k], dParamFMax, c->leg_cyl_fmax * c->leg_cyl_lever * v->leg_factor[k]);
+    apply_drive(v, k, t);
+  }
+}
+
+void twp_vehicle_command(twp_vehicle *v, const twp_command *cmd)
+{
+  for (int k = 0; k < 4; k++) {
+    joint_ctl *lc = &v->leg_ctl[k];
+    if (isfinite(cmd->leg_target[k])) {
+      start_joint(lc, cmd->leg_mode[k], cmd->leg_target[k], INFINITY, leg_angle(v, k),
+                  dJointGetHingeAngleRate(v->leg_j[k]));
+      lc->commanded = 1;
+    } else if (lc->commanded) {
+      start_joint(lc, TWP_MODE_HOLD, 0.0, INFINITY, leg_angle(v, k), 0.0);
+      lc->commanded = 0;
+    }
+    if (isfinite(cmd->drive_torque[k]))
+      v->drive[k] = (wheel_drive){TWP_MODE_TORQUE, cmd->drive_torque[k], INFINITY, 1};
+    else
+      v->drive[k].commanded = 0;
+  }
+  if (isfinite(cmd->steer_target)) {
+    start_joint(&v->steer_ctl, cmd->steer_mode, cmd->steer_target, INFINITY, artic_angle(v),
+                dJointGetHingeAngleRate(v->artic));
+    v->steer_ctl.commanded = 1;
+  } else if (v->steer_ctl.commanded) {
+    start_joint(&v->steer_ctl, TWP_MODE_HOLD, 0.0, INFINITY, artic_angle(v), 0.0);
+    v->steer_ctl.commanded = 0;
+  }
+}
+
+/* ------------------------------------------------------------ contacts and step */
+
+static int make_contacts(twp_vehicle *v, double h)
+{
+  const twm_chassis *c = v->c;
+  for (int k = 0; k < 4; k++) {
+    twp_soft soft;
+    v->n_contacts[k] = twp_ground_contacts(v->g, v->tyre[k], c->r, v->contact_geom[k]);
+    if (v->n_contacts[k] == 0)
+      continue;
+    if (twp_soft_from_spring(h, c->tyre_kz * v->tyre_factor[k], c->tyre_cz * v->tyre_factor[k], &soft) != 0)
+      return TWP_STEP_FAILED;
+    for (int i = 0; i < v->n_contacts[k]; i++) {
+      dContact ct;
+      memset(&ct, 0, sizeof ct);
+      ct.geom = v->contact_geom[k][i];
+      ct.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
+      ct.surface.mu = c->tyre_mu * v->s->ground.friction;
+      ct.surface.soft_erp = soft.erp;
+      ct.surface.soft_cfm = soft.cfm;
+      if ((v->contact_j[k][i] = dJointCreateContact(v->world, v->contacts, &ct)) == NULL)
+        return TWP_STEP_FAILED;
+      dJointAttach(v->contact_j[k][i], v->wheel[k], 0);
+      dJointSetFeedback(v->contact_j[k][i], &v->fb_contact[k][i]);
+    }
+  }
+  return 0;
+}
+
+/* Normal forces and contact points; a tyre touching twice reports the sum
+ * and the point that carries more. */
+static void read_contacts(twp_vehicle *v)
+{
+  for (int k = 0; k < 4; k++) {
+    double best = -INFINITY;
+    v->touching[k] = v->n_contacts[k] > 0;
+    v->fn[k] = 0.0;
+    for (int i = 0; i < v->n_contacts[k]; i++) {
+      const dContactGeom *cg = &v->contact_geom[k][i];
+      double f = dot3(v->fb_contact[k][i].f1, cg->normal);
+      v->fn[k] += f;
+      if (f > best) {
+        best = f;
+        copy3(cg->pos, v->contact_pos[k]);
+      }
+    }
+  }
+  dJointGroupEmpty(v->contacts);
+}
+
+/* Position and velocity of O in G. */
+static void point_O(const twp_vehicle *v, double pos[3], double vel[3])
+{
+  dVector3 p, u;
+  dBodyGetRelPointPos(v->front, -v->com_front_O[0], -v->com_front_O[1], -v->com_front_O[2], p);
+  dBodyGetRelPointVel(v->front, -v->com_front_O[0], -v->com_front_O[1], -v->com_front_O[2], u);
+  if (pos != NULL)
+    copy3(p, pos);
+  if (vel != NULL)
+    copy3(u, vel);
+}
+
+static double tilt_of(const twp_vehicle *v, double *rate);
+
+static int ode_step(twp_vehicle *v, double h)
+{
+  twp_ode_diag *prev = twp_ode_bind(&v->diag);
+  int ok;
+  v->diag.t = twp_vehicle_time(v);
+  dRandSetSeed(v->ode_seed);
+  ok = v->s->quickstep ? dWorldQuickStep(v->world, h) : dWorldStep(v->world, h);
+  v->ode_seed = dRandGetSeed();
+  twp_ode_bind(prev);
+  return ok ? 0 : TWP_STEP_FAILED;
+}
+
+/* Contacts and one ODE step. Returns 0 or TWP_STEP_FAILED. */
+static int physics_step(twp_vehicle *v, double h)
+{
+  int rc;
+  if ((rc = make_contacts(v, h)) != 0 || (rc = ode_step(v, h)) != 0) {
+    dJointGroupEmpty(v->contacts);
+    return rc;
+  }
+  read_contacts(v);
+  return 0;
+}
+
+int twp_vehicle_step(twp_vehicle *v)
+{
+  double h = v->s->step, t = twp_vehicle_time(v), vO[3], pO[3], tilt;
+  int rc;
+  v->phi = twp_ground_tilt(&v->s->ground, t);
+  twp_ground_gravity(v->c->gravity, v->phi, v->gvec);
+  dWorldSetGravity(v->world, v->gvec[0], v->gvec[1], v->gvec[2]);
+  run_schedule(v, t);
+  apply_actuators(v, t, h);
+  if ((rc = physics_step(v, h)) != 0)
+    return rc;
+  v->n++;
+  point_O(v, pO, vO);
+  for (int i = 0; i < 3; i++) {
+    v->aO[i] = (vO[i] - v->vO_prev[i]) / h;
+    v->vO_prev[i] = vO[i];
+  }
+  if (!isfinite(pO[0] + pO[1] + pO[2] + v->aO[0] + v->aO[1] + v->aO[2]))
+    return TWP_STEP_FAILED;
+  tilt = tilt_of(v, NULL);
+  return fabs(tilt) > v->s->tipover_angle ? TWP_STEP_TIPPED : 0;
+}
+
+double twp_vehicle_time(const twp_vehicle *v)
+{
+  return (double)v->n * v->s->step;
+}
+
+double twp_vehicle_table_tilt(const twp_vehicle *v)
+{
+  return v->phi;
+}
+
+/* ------------------------------------------------------------ faults on the plant */
+
+int twp_vehicle_leg_stall(twp_vehicle *v, int leg, int on)
+{
+  if (leg < 0 || leg > 3)
+    return TWM_EINVAL;
+  v->stalled[leg] = on != 0;
+  return 0;
+}
+
+int twp_vehicle_leg_force(twp_vehicle *v, int leg, double factor)
+{
+  if (leg < 0 || leg > 3 || !(factor >= 0.0 && factor <= 1.0))
+    return TWM_EINVAL;
+  v->leg_factor[leg] = factor;
+  return 0;
+}
+
+int twp_vehicle_tyre_factor(twp_vehicle *v, int wheel, double factor)
+{
+  if (wheel < 0 || wheel > 3 || !(factor > 0.0 && factor <= 1.0))
+    return TWM_EINVAL;
+  v->tyre_factor[wheel] = factor;
+  return 0;
+}
+
+static void remove_payload(twp_vehicle *v)
+{
+  if (v->payload_j != NULL)
+    dJointDestroy(v->payload_j);
+  if (v->payload != NULL)
+    dBodyDestroy(v->payload);
+  v->payload_j = NULL;
+  v->payload = NULL;
+  v->payload_mass = 0.0;
+}
+
+int twp_vehicle_payload(twp_vehicle *v, double mass, const double pos[3])
+{
+  dVector3 p, u;
+  const dReal *w;
+  dMass m;
+  double rel[3];
+  if (!(mass >= 0.0) || !isfinite(mass))
+    return TWM_EINVAL;
+  remove_payload(v);
+  if (mass == 0.0)
+    return 0;
+  for (int i = 0; i < 3; i++)
+    rel[i] = pos[i] - v->com_front_O[i];
+  if ((v->payload = dBodyCreate(v->world)) == NULL || (v->payload_j = dJointCreateFixed(v->world, 0)) == NULL) {
+    remove_payload(v);
+    return TWM_ENOMEM;
+  }
+  dMassSetSphereTotal(&m, mass, PAYLOAD_RADIUS);
+  dBodySetMass(v->payload, &m);
+  dBodyGetRelPointPos(v->front, rel[0], rel[1], rel[2], p);
+  dBodyGetRelPointVel(v->front, rel[0], rel[1], rel[2], u);
+  w = dBodyGetAngularVel(v->front);
+  dBodySetPosition(v->payload, p[0], p[1], p[2]);
+  dBodySetRotation(v->payload, dBodyGetRotation(v->front));
+  dBodySetLinearVel(v->payload, u[0], u[1], u[2]);
+  dBodySetAngularVel(v->payload, w[0], w[1], w[2]);
+  dJointAttach(v->payload_j, v->payload, v->front);
+  dJointSetFixed(v->payload_j);
+  v->payload_mass = mass;
+  return 0;
+}
+
+/* ------------------------------------------------------------ sensors and truth */
+
+void twp_vehicle_com(const twp_vehicle *v, double *mass, double com[3])
+{
+  dBodyID all[11] = {v->front, v->rear, v->leg[0], v->leg[1], v->leg[2], v->leg[3],
+                     v->wheel[0], v->wheel[1], v->wheel[2], v->wheel[3], v->payload};
+  double m = 0.0, s[3] = {0, 0, 0};
+  for (int i = 0; i < 11; i++) {
+    dMass bm;
+    const dReal *p;
+    if (all[i] == NULL)
+      continue;
+    dBodyGetMass(all[i], &bm);
+    p = dBodyGetPosition(all[i]);
+    m += bm.mass;
+    for (int k = 0; k < 3; k++)
+      s[k] += bm.mass * p[k];
+  }
+  for (int k = 0; k < 3; k++)
+    com[k] = s[k] / m;
+  if (mass != NULL)
+    *mass = m;
+}
+
+void twp_vehicle_com_O(const twp_vehicle *v, double com_O[3])
+{
+  double com[3], pO[3], d[3];
+  dVector3 r;
+  twp_vehicle_com(v, NULL, com);
+  point_O(v, pO, NULL);
+  for (int i = 0; i < 3; i++)
+    d[i] = com[i] - pO[i];
+  dBodyVectorFromWorld(v->front, d[0], d[1], d[2], r);
+  copy3(r, com_O);
+}
+
+void twp_vehicle_joints(const twp_vehicle *v, twm_joints *j)
+{
+  memset(j, 0, sizeof *j);
+  j->gamma = artic_angle(v);
+  j->gamma_dot = dJointGetHingeAngleRate(v->artic);
+  for (int k = 0; k < 4; k++) {
+    j->theta[k] = leg_angle(v, k);
+    j->theta_dot[k] = dJointGetHingeAngleRate(v->leg_j[k]);
+  }
+}
+
+/* Torque (N m) that joint j's feedback puts on its body1 about the hinge axis. */
+static double hinge_torque(dJointID j, const dJointFeedback *fb)
+{
+  dVector3 anchor, axis;
+  const dReal *p = dBodyGetPosition(dJointGetBody(j, 0));
+  double r[3], f[3], t[3], rxf[3], ax[3];
+  dJointGetHingeAnchor(j, anchor);
+  dJointGetHingeAxis(j, axis);
+  for (int i = 0; i < 3; i++) {
+    r[i] = p[i] - anchor[i];
+    f[i] = fb->f1[i];
+    t[i] = fb->t1[i];
+    ax[i] = axis[i];
+  }
+  cross3(r, f, rxf);
+  for (int i = 0; i < 3; i++)
+    t[i] += rxf[i];
+  return dot3(ax, t);
+}
+
+/* Roll of the front frame relative to the ground plane (rad) and its rate. */
+static double tilt_of(const twp_vehicle *v, double *rate)
+{
+  const dReal *Rm = dBodyGetRotation(v->front), *w = dBodyGetAngularVel(v->front);
+  double n[3], y[3] = {Rm[1], Rm[5], Rm[9]}, z[3] = {Rm[2], Rm[6], Rm[10]}, om[3], wy[3], wz[3];
+  double a, b;
+  twp_ground_plane_normal(v->g, n);
+  a = dot3(y, n);
+  b = dot3(z, n);
+  if (rate != NULL) {
+    copy3(w, om);
+    cross3(om, y, wy);
+    cross3(om, z, wz);
+    *rate = (dot3(wy, n) * b - a * dot3(wz, n)) / (a * a + b * b);
+  }
+  return atan2(a, b);
+}
+
+static void sense_state(const twp_vehicle *v, tiltwin_ChassisState *st)
+{
+  const dReal *q = dBodyGetQuaternion(v->front), *w = dBodyGetAngularVel(v->front);
+  double vO[3], sf[3];
+  dVector3 r;
+  for (int i = 0; i < 4; i++)
+    st->att_q[i] = q[i];
+  dBodyVectorFromWorld(v->front, w[0], w[1], w[2], r);
+  copy3(r, st->gyro);
+  point_O(v, NULL, vO);
+  dBodyVectorFromWorld(v->front, vO[0], vO[1], vO[2], r);
+  copy3(r, st->vel);
+  for (int i = 0; i < 3; i++)
+    sf[i] = v->aO[i] - v->gvec[i];
+  dBodyVectorFromWorld(v->front, sf[0], sf[1], sf[2], r);
+  copy3(r, st->accel);
+  st->artic_angle = artic_angle(v);
+  st->artic_rate = dJointGetHingeAngleRate(v->artic);
+  st->steer_torque = hinge_torque(v->artic, &v->fb_artic);
+  for (int k = 0; k < 4; k++) {
+    st->leg_angle[k] = leg_angle(v, k);
+    st->leg_rate[k] = dJointGetHingeAngleRate(v->leg_j[k]);
+    st->leg_length[k] = v->c->L1;
+    st->wheel_speed[k] = dJointGetHingeAngleRate(v->wheel_j[k]);
+    st->leg_cyl_force[k] = hinge_torque(v->leg_j[k], &v->fb_leg[k]) / v->c->leg_cyl_lever;
+  }
+  st->status = 0;
+}
+
+/* p' = R_x(phi) p: into the frame where the tilted gravity points down. */
+static void rot_x(double phi, const double p[3], double o[3])
+{
+  double c = cos(phi), s = sin(phi), y = p[1], z = p[2];
+  o[0] = p[0];
+  o[1] = c * y - s * z;
+  o[2] = s * y + c * z;
+}
+
+/* Support polygon, critical axis and static margin, in the gravity frame. */
+static void truth_support(const twp_vehicle *v, const int in_contact[4], const double com[3], double mass,
+                          tiltwin_PlantTruth *tr)
+{
+  double p[4][3], cg[3];
+  twm_support sup;
+  twm_margins mg;
+  twm_margin_input in = twm_margin_input_default();
+  int n = 0;
+  for (int k = 0; k < 4; k++)
+    rot_x(v->phi, tr->contact[k], p[k]);
+  rot_x(v->phi, com, cg);
+  tr->static_margin = NAN;
+  for (int i = 0; i < 3; i++)
+    tr->axis_point[i] = tr->axis_dir[i] = NAN;
+  if (twm_support_build((const double(*)[3])p, in_contact, 4, cg, &sup) != 0) {
+    for (int k = 0; k < 4; k++)
+      if (in_contact[k])
+        tr->polygon[n++] = (uint8_t)k;
+    tr->polygon_n = (uint8_t)n;
+    return;
+  }
+  tr->polygon_n = (uint8_t)sup.n;
+  for (int i = 0; i < sup.n; i++)
+    tr->polygon[i] = (uint8_t)sup.index[i];
+  in.mass = mass;
+  in.gravity = v->c->gravity;
+  if (twm_margins_compute(&sup, &in, &mg) == 0)
+    tr->static_margin = mg.static_margin;
+  rot_x(-v->phi, sup.edge[sup.critical].p, tr->axis_point);
+  rot_x(-v->phi, sup.edge[sup.critical].tip_axis, tr->axis_dir);
+}
+
+static void sense_truth(const twp_vehicle *v, tiltwin_PlantTruth *tr)
+{
+  double mass, com[3], n[3];
+  int in_contact[4];
+  twp_vehicle_com(v, &mass, com);
+  twp_ground_plane_normal(v->g, n);
+  for (int k = 0; k < 4; k++) {
+    in_contact[k] = v->touching[k] && v->fn[k] > CONTACT_FORCE_FRACTION * mass * v->c->gravity;
+    tr->in_contact[k] = in_contact[k] != 0;
+    tr->normal_force[k] = v->touching[k] ? v->fn[k] : 0.0;
+    if (v->touching[k]) {
+      memcpy(tr->contact[k], v->contact_pos[k], sizeof tr->contact[k]);
+    } else {
+      const dReal *c = dBodyGetPosition(v->wheel[k]);
+      for (int i = 0; i < 3; i++)
+        tr->contact[k][i] = c[i] - v->c->r * n[i];
+    }
+  }
+  memcpy(tr->com, com, sizeof tr->com);
+  tr->tilt_angle = tilt_of(v, &tr->tilt_rate);
+  truth_support(v, in_contact, com, mass, tr);
+}
+
+void twp_vehicle_sense(const twp_vehicle *v, tiltwin_ChassisState *st, tiltwin_PlantTruth *tr)
+{
+  if (st != NULL)
+    sense_state(v, st);
+  if (tr != NULL)
+    sense_truth(v, tr);
+}

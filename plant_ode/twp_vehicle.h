@@ -1,0 +1,75 @@
+/* twp_vehicle: one articulated four-wheel-legged chassis as an ODE multibody
+ * system in its own world: 10 bodies (front and rear frame, four leg arms,
+ * four wheels), articulation, leg and wheel hinges with motors, soft tyre
+ * contacts; its actuators, its ideal sensors and the simulator's truth. */
+#ifndef TWP_VEHICLE_H
+#define TWP_VEHICLE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tiltwin.h"
+#include "twm_types.h"
+#include "twp_ground.h"
+#include "twp_scenario.h"
+
+/* twp_vehicle_step results besides 0. */
+#define TWP_STEP_TIPPED 1   /* the chassis passed the tip-over angle; stop stepping it */
+#define TWP_STEP_FAILED (-8) /* ODE's step failed or the state is no longer finite */
+
+typedef struct twp_vehicle twp_vehicle;
+
+/* Actuator commands from outside (ActuatorCommand): a non-finite target
+ * leaves that actuator to the scenario schedule. Modes as TWP_MODE_*. */
+typedef struct twp_command {
+  int leg_mode[4];        /* TWP_MODE_HOLD..TWP_MODE_ACCEL */
+  double leg_target[4];   /* rad, rad/s or rad/s^2 */
+  int steer_mode;         /* TWP_MODE_HOLD..TWP_MODE_ACCEL */
+  double steer_target;    /* rad, rad/s or rad/s^2 */
+  double drive_torque[4]; /* N m per wheel */
+} twp_command;
+
+/* Builds the vehicle of scenario s with chassis c on ground g (both must
+ * outlive it) and id. Returns 0 or TWM_EPHYS / TWM_ENOMEM with a one-line
+ * reason (naming the scenario field when it is one) in err. */
+int twp_vehicle_create(const twm_chassis *c, const twp_scenario *s, const twp_ground *g, uint32_t id,
+                       twp_vehicle **out, char *err, size_t errlen);
+
+void twp_vehicle_destroy(twp_vehicle *v);
+
+/* Advances one step of s->step seconds: schedule, actuators, contacts, ODE.
+ * Returns 0, TWP_STEP_TIPPED or TWP_STEP_FAILED (ODE's reason on stderr). */
+int twp_vehicle_step(twp_vehicle *v);
+
+/* Simulated time since the vehicle's start, s (a whole number of steps). */
+double twp_vehicle_time(const twp_vehicle *v);
+
+/* Ideal sensor values (no faults) and the truth at the current instant;
+ * seq, t_ns and active_faults are left for the caller. */
+void twp_vehicle_sense(const twp_vehicle *v, tiltwin_ChassisState *st, tiltwin_PlantTruth *tr);
+
+/* Takes over the actuators a command names (see twp_command). */
+void twp_vehicle_command(twp_vehicle *v, const twp_command *cmd);
+
+/* Actuator and plant faults. Leg faults: stall (locked), force factor
+ * (weaken; 1 restores), collapse (no force). Tyre stiffness/damping factor
+ * (1 restores). A payload of mass (kg) fixed at pos (m, front frame O), or
+ * mass 0 to remove it. Returns 0 or TWM_EINVAL / TWM_ENOMEM. */
+int twp_vehicle_leg_stall(twp_vehicle *v, int leg, int on);
+int twp_vehicle_leg_force(twp_vehicle *v, int leg, double factor);
+int twp_vehicle_tyre_factor(twp_vehicle *v, int wheel, double factor);
+int twp_vehicle_payload(twp_vehicle *v, double mass, const double pos[3]);
+
+/* Whole-machine mass (kg) and CoM in G (m), payload included. */
+void twp_vehicle_com(const twp_vehicle *v, double *mass, double com[3]);
+
+/* CoM (m) of the machine in the front frame O, payload included. */
+void twp_vehicle_com_O(const twp_vehicle *v, double com_O[3]);
+
+/* Current joint angles and rates (gamma, theta; accelerations zero). */
+void twp_vehicle_joints(const twp_vehicle *v, twm_joints *j);
+
+/* Table tilt angle (rad) now: the gravity tilt of a tilt table, else 0. */
+double twp_vehicle_table_tilt(const twp_vehicle *v);
+
+#endif
