@@ -110,7 +110,7 @@ static void fast_roll_on_two_wheels_tips(void **state)
 {
   fixture *f = *state;
   tiltwin_ChassisState s = level_state(f, 2, 1);
-  double roll = -0.35; /* rad, right side down (right-hand about x) */
+  double roll = 0.35; /* rad: a right-hand roll about x raises the left (+y) side */
   s.att_q[0] = cos(roll / 2);
   s.att_q[1] = sin(roll / 2);
   s.accel[1] = f->c.gravity * sin(roll);
@@ -118,7 +118,7 @@ static void fast_roll_on_two_wheels_tips(void **state)
   s.leg_cyl_force[0] = s.leg_cyl_force[2] = lifted_force(f); /* left wheels in the air */
   s.leg_cyl_force[1] *= 2.0;
   s.leg_cyl_force[3] *= 2.0;
-  s.gyro[0] = -1.5; /* rad/s, rolling further right */
+  s.gyro[0] = 1.5; /* rad/s, rolling further right */
   assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
   assert_false(f->est.in_contact[0]);
   assert_true(f->est.in_contact[1] && f->est.in_contact[3]);
@@ -132,16 +132,56 @@ static void slow_roll_back_does_not_tip(void **state)
 {
   fixture *f = *state;
   tiltwin_ChassisState s = level_state(f, 3, 1);
-  double roll = -0.10;
+  double roll = 0.10;
   s.att_q[0] = cos(roll / 2);
   s.att_q[1] = sin(roll / 2);
   s.accel[1] = f->c.gravity * sin(roll);
   s.accel[2] = f->c.gravity * cos(roll);
   s.leg_cyl_force[0] = s.leg_cyl_force[2] = lifted_force(f);
-  s.gyro[0] = 0.2; /* back toward level */
+  s.gyro[0] = -0.2; /* back toward level */
   assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
   assert_false(f->est.tips_over);
   assert_true(f->est.peak_tilt < 0.5);
+}
+
+/* A prediction is re-based on a later sample that it predicted right, and
+ * solved afresh when the sample departs from it. */
+static void predictions_are_rebased_while_they_hold(void **state)
+{
+  fixture *f = *state;
+  twt_counters c0, c1, c2;
+  tiltwin_ChassisState s = level_state(f, 6, 1);
+  double roll = 0.35;
+  s.att_q[0] = cos(roll / 2);
+  s.att_q[1] = sin(roll / 2);
+  s.accel[1] = f->c.gravity * sin(roll);
+  s.accel[2] = f->c.gravity * cos(roll);
+  s.leg_cyl_force[0] = s.leg_cyl_force[2] = lifted_force(f);
+  s.gyro[0] = 1.5;
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  double ttt = f->est.time_to_tip, a1 = f->est.trajectory._buffer[1].angle;
+  double r1 = f->est.trajectory._buffer[1].rate;
+  assert_true(f->est.tips_over);
+  twt_engine_counters(f->e, &c0, NULL);
+  /* 0.1 s later (one trajectory spacing), where the prediction said it would be */
+  s.seq = 2;
+  s.t_ns += 100000000 - 1; /* just under predict_every */
+  roll = a1;
+  s.att_q[0] = cos(roll / 2);
+  s.att_q[1] = sin(roll / 2);
+  s.gyro[0] = r1;
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  twt_engine_counters(f->e, &c1, NULL);
+  assert_int_equal(c1.reused - c0.reused, 1);
+  assert_int_equal(c1.predictions, c0.predictions);
+  assert_float_equal(f->est.time_to_tip, ttt - 0.1, 1e-6);
+  /* a sample the prediction did not foresee: solved again */
+  s.seq = 3;
+  s.t_ns += 10000000;
+  s.gyro[0] = r1 + 0.5;
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  twt_engine_counters(f->e, &c2, NULL);
+  assert_int_equal(c2.predictions - c1.predictions, 1);
 }
 
 static void rejections_are_counted_and_logged_once(void **state)
@@ -206,6 +246,7 @@ int main(void)
     cmocka_unit_test(level_rest_is_stable),
     cmocka_unit_test(fast_roll_on_two_wheels_tips),
     cmocka_unit_test(slow_roll_back_does_not_tip),
+    cmocka_unit_test(predictions_are_rebased_while_they_hold),
     cmocka_unit_test(rejections_are_counted_and_logged_once),
     cmocka_unit_test(seq_gaps_count_as_skipped),
     cmocka_unit_test(fleet_table_churn),

@@ -50,6 +50,7 @@ static void usage(FILE *f)
 {
   fprintf(f,
           "usage: tiltwin-twin [--chassis FILE] [--horizon S] [--points N] [--fixed-step]\n"
+          "                    [--predict-every S]\n"
           "                    [--duration S] [--stats-every S] %s\n"
           "Estimates contacts, tilt axis, margins and the tilt prediction of every vehicle\n"
           "publishing ChassisState, and publishes TwinEstimate. Counters go to stderr as JSON.\n",

@@ -27,6 +27,17 @@ typedef struct vehicle {
   uint32_t logged;                   /* bit r set: rejection reason r already logged */
   double leg_acc[TWM_NWHEELS];       /* rad/s^2, commanded leg accelerations in force */
   double steer_acc;                  /* rad/s^2, commanded steering acceleration in force */
+  struct {                           /* the last prediction, re-based while it holds */
+    int valid;
+    int64_t t_ns;                    /* state time it was made for */
+    int from, to;                    /* wheels of its tilt edge */
+    uint32_t n;                      /* trajectory samples */
+    float angle[TWM_TILT_MAXOUT];    /* rad, absolute tilt about the edge */
+    float rate[TWM_TILT_MAXOUT];     /* rad/s */
+    double peak, t_peak;             /* rad, s */
+    int tips;
+    double t_tip;                    /* s, -1 when it does not tip */
+  } pred;
 } vehicle;
 
 struct twt_engine {
@@ -59,7 +70,13 @@ typedef struct estimate {
 
 twt_config twt_default_config(void)
 {
-  twt_config c = {.horizon = 3.0, .nout = 31, .method = TWM_TILT_CVODE, .rest_rate = 1e-3, .log = NULL};
+  twt_config c = {.horizon = 3.0,
+                  .nout = 31,
+                  .method = TWM_TILT_CVODE,
+                  .predict_every = 0.1,
+                  .reuse_angle_tol = 0.01,
+                  .reuse_rate_tol = 0.05,
+                  .log = NULL};
   return c;
 }
 
@@ -334,12 +351,16 @@ static double attitude_tilt(const estimate *x, const double u[3])
   return atan2(dot3(zb, side), dot3(zb, zhat));
 }
 
-static int at_rest(const twt_engine *e, const estimate *x, double phi_dot0)
+/* The chassis stands in its stance (no tilt dynamics to predict) when every
+ * wheel of the polygon carries load, the net support force passes inside
+ * the polygon (force angle > 0) and the tilting kinetic energy could not
+ * carry it over the edge (dynamic energy margin > 0). The one-degree-of-
+ * freedom tilt starts only once a side unloads, which the next samples'
+ * cylinder forces show. */
+static int in_stance(const estimate *x)
 {
-  int still = x->loaded == TWM_NWHEELS && fabs(phi_dot0) < e->cfg.rest_rate && x->mar.static_margin > 0.0;
-  for (int k = 0; k < TWM_NWHEELS; k++)
-    still = still && x->j.theta_ddot[k] == 0.0;
-  return still && x->j.gamma_ddot == 0.0;
+  const twm_edge_margin *m = &x->mar.edge[x->edge];
+  return x->loaded == TWM_NWHEELS && m->force_angle > 0.0 && m->dyn_energy > 0.0;
 }
 
 static void fill_rest(const twt_engine *e, double tilt, tiltwin_TwinEstimate *out)
@@ -357,30 +378,82 @@ static void fill_rest(const twt_engine *e, double tilt, tiltwin_TwinEstimate *ou
   }
 }
 
-/* Copies a prediction into the estimate; after touchdown the chassis rests. */
-static void fill_prediction(const twt_engine *e, const twm_prediction *p, double tilt, double phi0,
-                            tiltwin_TwinEstimate *out)
+/* Keeps a fresh prediction in the vehicle's record, angles absolute
+ * (measured tilt + phi - phi0); after touchdown the chassis rests. */
+static void store_prediction(const twt_engine *e, vehicle *v, const twm_prediction *p, int64_t t_ns,
+                             const twm_edge *ed, double tilt, double phi0)
 {
   uint32_t n = (uint32_t)e->cfg.nout, k;
-  double spacing = e->cfg.horizon / (n - 1);
-  out->peak_tilt = p->peak_tilt;
-  out->time_to_peak = p->time_to_peak;
-  out->tips_over = p->tips_over != 0;
-  out->time_to_tip = p->tips_over ? p->time_to_tip : -1.0;
+  v->pred.valid = 1;
+  v->pred.t_ns = t_ns;
+  v->pred.from = ed->from;
+  v->pred.to = ed->to;
+  v->pred.peak = p->peak_tilt;
+  v->pred.t_peak = p->time_to_peak;
+  v->pred.tips = p->tips_over != 0;
+  v->pred.t_tip = p->tips_over ? p->time_to_tip : -1.0;
   for (k = 0; k < (uint32_t)p->run.n && k < n; k++) {
-    out->trajectory._buffer[k].t = (float)p->run.sample[k].t;
-    out->trajectory._buffer[k].angle = (float)(tilt + p->run.sample[k].phi - phi0);
-    out->trajectory._buffer[k].rate = (float)p->run.sample[k].phi_dot;
+    v->pred.angle[k] = (float)(tilt + p->run.sample[k].phi - phi0);
+    v->pred.rate[k] = (float)p->run.sample[k].phi_dot;
   }
   for (; k < n && p->run.touched && !p->tips_over; k++) {
-    out->trajectory._buffer[k].t = (float)(spacing * k);
-    out->trajectory._buffer[k].angle = (float)(tilt - phi0);
-    out->trajectory._buffer[k].rate = 0.0f;
+    v->pred.angle[k] = (float)(tilt - phi0);
+    v->pred.rate[k] = 0.0f;
+  }
+  v->pred.n = k;
+}
+
+/* The stored trajectory at time tau (s after it was made), linearly
+ * interpolated; 0 when tau is beyond its end. */
+static int pred_at(const twt_engine *e, const vehicle *v, double tau, float *angle, float *rate)
+{
+  double spacing = e->cfg.horizon / (e->cfg.nout - 1), u = tau / spacing;
+  uint32_t k = (uint32_t)u;
+  double w = u - k;
+  if (v->pred.n == 0 || tau < 0.0 || k >= v->pred.n || (k + 1 == v->pred.n && w > 1e-9))
+    return 0;
+  if (k + 1 == v->pred.n)
+    w = 0.0;
+  *angle = (float)(v->pred.angle[k] + w * (k + 1 < v->pred.n ? v->pred.angle[k + 1] - v->pred.angle[k] : 0.0));
+  *rate = (float)(v->pred.rate[k] + w * (k + 1 < v->pred.n ? v->pred.rate[k + 1] - v->pred.rate[k] : 0.0));
+  return 1;
+}
+
+/* The vehicle's stored prediction still describes this sample: same edge,
+ * younger than predict_every, and the measured tilt and rate within the
+ * tolerances of what it predicted for now. */
+static int prediction_holds(const twt_engine *e, const vehicle *v, const twm_edge *ed, int64_t t_ns,
+                            double tilt, double rate)
+{
+  float a, r;
+  double age = (double)(t_ns - v->pred.t_ns) * 1e-9;
+  if (!v->pred.valid || age >= e->cfg.predict_every || v->pred.from != ed->from || v->pred.to != ed->to)
+    return 0;
+  if (!pred_at(e, v, age, &a, &r))
+    return 0;
+  return fabs(a - tilt) <= e->cfg.reuse_angle_tol && fabs(r - rate) <= e->cfg.reuse_rate_tol;
+}
+
+/* Publishes the vehicle's stored prediction, shifted to start at t_ns. */
+static void emit_prediction(const twt_engine *e, const vehicle *v, int64_t t_ns, tiltwin_TwinEstimate *out)
+{
+  double age = (double)(t_ns - v->pred.t_ns) * 1e-9, spacing = e->cfg.horizon / (e->cfg.nout - 1);
+  uint32_t k;
+  out->peak_tilt = v->pred.peak;
+  out->time_to_peak = fmax(0.0, v->pred.t_peak - age);
+  out->tips_over = v->pred.tips != 0;
+  out->time_to_tip = v->pred.tips ? fmax(0.0, v->pred.t_tip - age) : -1.0;
+  for (k = 0; k < (uint32_t)e->cfg.nout; k++) {
+    tiltwin_TiltPoint *tp = &out->trajectory._buffer[k];
+    tp->t = (float)(spacing * k);
+    if (!pred_at(e, v, spacing * k + age, &tp->angle, &tp->rate))
+      break;
   }
   out->trajectory._length = k;
 }
 
-static int predict(twt_engine *e, const tiltwin_ChassisState *s, estimate *x, tiltwin_TwinEstimate *out)
+static int predict(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, estimate *x,
+                   tiltwin_TwinEstimate *out)
 {
   const twm_edge *ed = &x->sup.edge[x->edge];
   double tilt = attitude_tilt(x, ed->tip_axis), phi0, phi_dot0, omega[3];
@@ -394,9 +467,15 @@ static int predict(twt_engine *e, const tiltwin_ChassisState *s, estimate *x, ti
   out->tilt_rate = phi_dot0;
   if (far < 0)
     return TWM_EGEOM;
-  if (at_rest(e, x, phi_dot0)) {
+  if (in_stance(x)) {
     e->c.rest_shortcuts++;
+    v->pred.valid = 0;
     fill_rest(e, tilt, out);
+    return TWM_OK;
+  }
+  if (prediction_holds(e, v, ed, s->t_ns, tilt, phi_dot0)) {
+    e->c.reused++;
+    emit_prediction(e, v, s->t_ns, out);
     return TWM_OK;
   }
   phi0 = stance_tilt(x, ed, far);
@@ -410,9 +489,11 @@ static int predict(twt_engine *e, const tiltwin_ChassisState *s, estimate *x, ti
   cfg.method = e->cfg.method;
   e->c.predictions++;
   rc = twm_predict_chassis(e->solver, &ct, phi0, phi_dot0, e->cfg.horizon, e->cfg.nout, &cfg, &p);
-  if (rc == TWM_OK)
-    fill_prediction(e, &p, tilt, phi0, out);
-  return rc;
+  if (rc != TWM_OK)
+    return rc;
+  store_prediction(e, v, &p, s->t_ns, ed, tilt, phi0);
+  emit_prediction(e, v, s->t_ns, out);
+  return TWM_OK;
 }
 
 static void fill_geometry(const estimate *x, tiltwin_TwinEstimate *out)
@@ -495,7 +576,7 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   fill_margins(&x, out);
   t3 = now_ns();
   e->c.ns_margins += t3 - t2;
-  rc = predict(e, s, &x, out);
+  rc = predict(e, v, s, &x, out);
   e->c.ns_predict += now_ns() - t3;
   if (rc != TWM_OK) {
     e->c.model_errors++;
@@ -518,11 +599,11 @@ void twt_engine_print_counters(const twt_engine *e, FILE *f)
   const twt_counters *c = &e->c;
   fprintf(f,
           "{\"samples\":%llu,\"estimates\":%llu,\"rejected\":%llu,\"skipped\":%llu,\"model_errors\":%llu,"
-          "\"predictions\":%llu,\"rest_shortcuts\":%llu,\"vehicles\":%llu,\"active_vehicles\":%zu,"
+          "\"predictions\":%llu,\"reused\":%llu,\"rest_shortcuts\":%llu,\"vehicles\":%llu,\"active_vehicles\":%zu,"
           "\"ns_validate\":%llu,\"ns_estimate\":%llu,\"ns_margins\":%llu,\"ns_predict\":%llu,\"rejected_by\":{",
           (unsigned long long)c->samples, (unsigned long long)c->estimates, (unsigned long long)c->rejected,
           (unsigned long long)e->skipped, (unsigned long long)c->model_errors,
-          (unsigned long long)c->predictions, (unsigned long long)c->rest_shortcuts,
+          (unsigned long long)c->predictions, (unsigned long long)c->reused, (unsigned long long)c->rest_shortcuts,
           (unsigned long long)c->vehicles, e->count, (unsigned long long)c->ns_validate,
           (unsigned long long)c->ns_estimate, (unsigned long long)c->ns_margins,
           (unsigned long long)c->ns_predict);

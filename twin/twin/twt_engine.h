@@ -16,9 +16,11 @@ typedef struct twt_config {
   double horizon;    /* s, prediction horizon (default 3.0) */
   int nout;          /* trajectory samples, 2..64 (default 31: every 0.1 s over 3 s) */
   int method;        /* TWM_TILT_CVODE (default) or TWM_TILT_FIXED (the paper's 0.1 s iteration) */
-  double rest_rate;  /* rad/s: below this tilt rate, with every wheel loaded and no joint
-                        acceleration, the chassis rests on the ground and no ODE is solved
-                        (default 1e-3) */
+  double predict_every;   /* s: a prediction is re-based, not recomputed, on later samples
+                             while it is younger than this and still matches them
+                             (default 0.1; 0: solve on every sample) */
+  double reuse_angle_tol;  /* rad: ... matches = measured tilt within this of the predicted (0.01) */
+  double reuse_rate_tol;   /* rad/s: ... and measured tilt rate within this (0.05) */
   FILE *log;         /* where rejections are reported once per vehicle and kind (NULL: silent) */
 } twt_config;
 
@@ -30,7 +32,8 @@ typedef struct twt_counters {
   uint64_t rejected_by[TW_VAL_COUNT]; /* ... by reason */
   uint64_t model_errors;            /* valid samples the model could not use (degenerate geometry) */
   uint64_t predictions;             /* CVODE / fixed-step runs */
-  uint64_t rest_shortcuts;          /* estimates at rest that needed no ODE */
+  uint64_t reused;                  /* estimates that re-based a still-valid prediction */
+  uint64_t rest_shortcuts;          /* estimates in stance (every wheel loaded): no ODE */
   uint64_t vehicles;                /* vehicles seen */
   uint64_t ns_validate, ns_estimate, ns_margins, ns_predict; /* ns spent per stage */
 } twt_counters;
