@@ -278,15 +278,13 @@ static void clear_alert(twmon *m, vehicle *v, int kind, int64_t t_ns, const aler
   m->st.cleared[kind]++;
 }
 
-/* Steps the hysteresis of `kind` and records a due transition. */
-static void step_alert(twmon *m, vehicle *v, int kind, const twmon_hyst_cfg *hc, bool raise_cond,
-                       bool clear_cond, int64_t t_ns, const alert_msg *msg)
+/* Records a due transition of `kind` (the message is only built when one is due). */
+static void transition(twmon *m, vehicle *v, int kind, twmon_hyst_event ev, int64_t t_ns, const alert_msg *msg)
 {
-  switch (twmon_hyst_step(&v->slot[kind].h, hc, raise_cond, clear_cond, t_ns)) {
-  case TWMON_HYST_RAISE: raise_alert(m, v, kind, t_ns, msg); break;
-  case TWMON_HYST_CLEAR: clear_alert(m, v, kind, t_ns, msg); break;
-  case TWMON_HYST_NONE: break;
-  }
+  if (ev == TWMON_HYST_RAISE)
+    raise_alert(m, v, kind, t_ns, msg);
+  else if (ev == TWMON_HYST_CLEAR)
+    clear_alert(m, v, kind, t_ns, msg);
 }
 
 int twmon_restore(twmon *m, const tiltwin_Alert *a)
@@ -432,7 +430,8 @@ static void step_divergence(twmon *m, vehicle *v, const tiltwin_ChassisState *s)
 {
   const pred *p = pred_for(m, v, s->t_ns);
   double pa, pr, ma, mr;
-  if (p == NULL || pred_at(p, (double)(s->t_ns - p->t_ns) / NS_PER_S, &pa, &pr) != 0)
+  double lead = p ? (double)(s->t_ns - p->t_ns) / NS_PER_S : 0.0;
+  if (p == NULL || pred_at(p, lead, &pa, &pr) != 0)
     return;
   if (twmon_measured_tilt(s->att_q, p->axis_dir, &ma) != 0 ||
       twmon_measured_tilt_rate(s->att_q, s->gyro, p->axis_dir, &mr) != 0)
@@ -444,11 +443,15 @@ static void step_divergence(twmon *m, vehicle *v, const tiltwin_ChassisState *s)
   bool by_angle = fabs(ra) > c->div_angle;
   bool raise = by_angle || fabs(rr) > c->div_rate;
   bool clear = fabs(ra) < c->div_clear_frac * c->div_angle && fabs(rr) < c->div_clear_frac * c->div_rate;
-  alert_msg msg = {by_angle || !raise ? fabs(ra) : fabs(rr), by_angle || !raise ? c->div_angle : c->div_rate, ""};
-  snprintf(msg.reason, sizeof msg.reason, "tilt residual %+.4f rad, rate residual %+.4f rad/s at %.2f s lead", ra,
-           rr, (double)(s->t_ns - p->t_ns) / NS_PER_S);
   twmon_hyst_cfg hc = {s_to_ns(c->div_time), s_to_ns(c->div_clear_time)};
-  step_alert(m, v, tiltwin_ALERT_DIVERGENCE, &hc, raise, clear, s->t_ns, &msg);
+  twmon_hyst_event ev = twmon_hyst_step(&v->slot[tiltwin_ALERT_DIVERGENCE].h, &hc, raise, clear, s->t_ns);
+  if (ev == TWMON_HYST_NONE)
+    return;
+  bool angle_value = by_angle || !raise;
+  alert_msg msg = {angle_value ? fabs(ra) : fabs(rr), angle_value ? c->div_angle : c->div_rate, ""};
+  snprintf(msg.reason, sizeof msg.reason, "tilt residual %+.4f rad, rate residual %+.4f rad/s at %.2f s lead", ra,
+           rr, lead);
+  transition(m, v, tiltwin_ALERT_DIVERGENCE, ev, s->t_ns, &msg);
 }
 
 /* A plant restart: seq back to 1 and time back; history starts over. */
@@ -539,18 +542,21 @@ static void step_warning(twmon *m, vehicle *v, const tiltwin_TwinEstimate *e)
   const twmon_config *c = &m->cfg;
   bool dem_low = e->dyn_energy_margin < c->dem_warn, fa_low = e->fa_measure < c->fa_warn;
   bool clear = e->dyn_energy_margin > c->dem_clear && e->fa_measure > c->fa_clear;
+  twmon_hyst_cfg hc = {s_to_ns(c->warn_hold), s_to_ns(c->warn_clear_hold)};
+  twmon_hyst_event ev = twmon_hyst_step(&v->slot[tiltwin_ALERT_TIP_WARNING].h, &hc, dem_low || fa_low, clear, e->t_ns);
+  if (ev == TWMON_HYST_NONE)
+    return;
   alert_msg msg;
-  if (dem_low || !fa_low) {
+  if (dem_low || !fa_low) { /* the energy margin, unless only the force-angle is low */
     msg.value = e->dyn_energy_margin;
-    msg.threshold = dem_low ? c->dem_warn : c->dem_clear;
+    msg.threshold = ev == TWMON_HYST_RAISE ? c->dem_warn : c->dem_clear;
   } else {
     msg.value = e->fa_measure;
     msg.threshold = c->fa_warn;
   }
   snprintf(msg.reason, sizeof msg.reason, "dynamic energy margin %.4g J (warn %.4g), force-angle %.4g N m (warn %.4g)",
            e->dyn_energy_margin, c->dem_warn, e->fa_measure, c->fa_warn);
-  twmon_hyst_cfg hc = {s_to_ns(c->warn_hold), s_to_ns(c->warn_clear_hold)};
-  step_alert(m, v, tiltwin_ALERT_TIP_WARNING, &hc, dem_low || fa_low, clear, e->t_ns, &msg);
+  transition(m, v, tiltwin_ALERT_TIP_WARNING, ev, e->t_ns, &msg);
 }
 
 static void step_imminent(twmon *m, vehicle *v, const tiltwin_TwinEstimate *e)
@@ -558,14 +564,17 @@ static void step_imminent(twmon *m, vehicle *v, const tiltwin_TwinEstimate *e)
   const twmon_config *c = &m->cfg;
   double horizon = e->horizon > 0.0 && e->horizon < c->tip_horizon ? e->horizon : c->tip_horizon;
   bool tip = e->tips_over && e->time_to_tip >= 0.0 && e->time_to_tip <= horizon;
+  twmon_hyst_cfg hc = {0, s_to_ns(c->tip_clear_hold)};
+  twmon_hyst_event ev = twmon_hyst_step(&v->slot[tiltwin_ALERT_TIP_IMMINENT].h, &hc, tip, !tip, e->t_ns);
+  if (ev == TWMON_HYST_NONE)
+    return;
   alert_msg msg = {e->time_to_tip, horizon, ""};
   if (tip)
     snprintf(msg.reason, sizeof msg.reason, "twin predicts tip-over in %.2f s (peak tilt %.3f rad)", e->time_to_tip,
              e->peak_tilt);
   else
     snprintf(msg.reason, sizeof msg.reason, "no tip-over predicted within %.2f s", horizon);
-  twmon_hyst_cfg hc = {0, s_to_ns(c->tip_clear_hold)};
-  step_alert(m, v, tiltwin_ALERT_TIP_IMMINENT, &hc, tip, !tip, e->t_ns, &msg);
+  transition(m, v, tiltwin_ALERT_TIP_IMMINENT, ev, e->t_ns, &msg);
 }
 
 static void keep_summary(vehicle *v, const tiltwin_TwinEstimate *e)
