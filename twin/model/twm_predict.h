@@ -28,15 +28,17 @@ int twm_predict_rigid(twm_tilt_solver *sol, const twm_support *s, int edge, doub
                       const twm_tilt_config *cfg_in, twm_prediction *out);
 
 /* The chassis tilting about the line through the contacts of wheels
- * wheel_a and wheel_b (TWM_FL..), with wheel_c on the far side defining the
- * untilted stance (the three wheel centres keep their plane parallel to the
- * ground). The joints j0 hold the current angles, rates and the prescribed
+ * wheel_a and wheel_b (TWM_FL..); wheel_c (on the lifted side) fixes the
+ * ground plane at t = 0 (the plane of the three wheel centres is r above
+ * it). phi is the body's roll about that axis relative to the ground; the
+ * lifted side's legs move where it touches down (docs/model.md section 5).
+ * The joints j0 hold the current angles, rates and the prescribed
  * accelerations (gamma_ddot, theta_ddot), kept until a rate limit
  * (leg_rate_max, steer_rate_max) or a stop of the chassis is reached.
  * g_eff_O: effective gravity g - a (m/s^2: gravity minus the CoM
- * acceleration, as an accelerometer at rest reads it, sign flipped) in O at
- * the start, when the chassis is tilted by phi0 (all zero: level ground and
- * the chassis's gravity). */
+ * acceleration, i.e. minus an accelerometer's specific force) in O at the
+ * start, when the chassis is tilted by phi0 (all zero: level ground and the
+ * chassis's gravity). */
 typedef struct twm_chassis_tilt {
   const twm_chassis *chassis;
   twm_joints j0;
