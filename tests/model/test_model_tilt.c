@@ -237,6 +237,32 @@ static void test_momentum_exchange(void **state)
   assert_float_equal(res.sample[20].phi_dot, w0 - r.beta * 2.0 / r.J, 1e-12);
 }
 
+/* The block split into two halves (same total mass, CoM and inertia about
+ * the CoM) predicts exactly what the single rigid body does. */
+static void test_bodies_equal_rigid(void **state)
+{
+  fixture *f = *state;
+  twm_bodyset b;
+  twm_prediction pb, pr;
+  memset(&b, 0, sizeof b);
+  b.n = 2;
+  for (int k = 0; k < 2; k++) {
+    double dx = k == 0 ? 0.5 : -0.5; /* halves at +-0.5 m along x */
+    b.body[k].mass = M / 2;
+    b.body[k].com[0] = dx;
+    b.body[k].com[2] = 1.3;
+    b.body[k].inertia[0][0] = IXX / 2;
+    b.body[k].inertia[1][1] = (2000 - M * 0.25) / 2; /* parallel axes: 2 (m/2) 0.5^2 */
+    b.body[k].inertia[2][2] = (2400 - M * 0.25) / 2;
+  }
+  const double p[3] = {2.0, -1.3, 0.0}, u[3] = {1, 0, 0}, g[3] = {0, 0, -G};
+  assert_int_equal(twm_predict_bodies(f->sol, &b, p, u, g, 0.0, 0.3, 3.0, 64, NULL, &pb), TWM_OK);
+  predict(f, 1, 0.3, NULL, &pr);
+  assert_float_equal(pb.peak_tilt, pr.peak_tilt, 1e-12);
+  assert_float_equal(pb.run.t_touch, pr.run.t_touch, 1e-12);
+  assert_int_equal(twm_predict_bodies(f->sol, &b, p, u, g, 0.0, 0.3, 3.0, 1, NULL, &pb), TWM_EINVAL);
+}
+
 static void test_coeffs_from_bodies(void **state)
 {
   (void)state;
@@ -292,6 +318,7 @@ int main(void)
       cmocka_unit_test(test_solver_reuse),
       cmocka_unit_test(test_tyre_rebound),
       cmocka_unit_test(test_momentum_exchange),
+      cmocka_unit_test(test_bodies_equal_rigid),
       cmocka_unit_test(test_coeffs_from_bodies),
       cmocka_unit_test(test_bad_arguments),
   };

@@ -76,6 +76,24 @@ int twm_predict_rigid(twm_tilt_solver *sol, const twm_support *s, int edge, doub
   return run_prediction(sol, &cfg, cfg_in, phi0, phi_dot0, horizon, nout, out);
 }
 
+int twm_predict_bodies(twm_tilt_solver *sol, const twm_bodyset *b, const double axis_point[3],
+                       const double u[3], const double g_eff[3], double phi0, double phi_dot0,
+                       double horizon, int nout, const twm_tilt_config *cfg_in,
+                       twm_prediction *out)
+{
+  if (!sol || !b || !axis_point || !u || !g_eff || !out || b->n < 1 || b->n > TWM_NBODIES ||
+      !twm__finite3(axis_point) || !twm__finite3(u) || !twm__finite3(g_eff))
+    return TWM_EINVAL;
+  twm_tilt_coeffs k;
+  twm_tilt_config cfg = twm_tilt_default_config();
+  twm_tilt_coeffs_from_bodies(b, axis_point, u, &k);
+  memcpy(cfg.axis, u, sizeof cfg.axis);
+  memcpy(cfg.gravity, g_eff, sizeof cfg.gravity);
+  cfg.coeffs = rigid_coeffs;
+  cfg.user = &k;
+  return run_prediction(sol, &cfg, cfg_in, phi0, phi_dot0, horizon, nout, out);
+}
+
 /* ---- prescribed joint motion ---- */
 
 /* One joint from (q0, v0) at constant acceleration acc, rate clamped to

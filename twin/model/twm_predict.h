@@ -27,6 +27,17 @@ int twm_predict_rigid(twm_tilt_solver *sol, const twm_support *s, int edge, doub
                       double phi0, double phi_dot0, double horizon, int nout,
                       const twm_tilt_config *cfg_in, twm_prediction *out);
 
+/* Bodies b (all in one ground-fixed frame, z up, with their current
+ * joint-induced velocities, e.g. twm_mass_bodies moved to G) tilting about
+ * the axis through axis_point (m) along the unit tip axis u (positive phi
+ * tips outward), with the joint motion frozen at its current rates (J, B
+ * and the CoM constant over the horizon). g_eff: effective gravity g - a
+ * (m/s^2) in that frame. Returns 0 or a TWM_* code. */
+int twm_predict_bodies(twm_tilt_solver *sol, const twm_bodyset *b, const double axis_point[3],
+                       const double u[3], const double g_eff[3], double phi0, double phi_dot0,
+                       double horizon, int nout, const twm_tilt_config *cfg_in,
+                       twm_prediction *out);
+
 /* The chassis tilting about the line through the contacts of wheels
  * wheel_a and wheel_b (TWM_FL..); wheel_c (on the lifted side) fixes the
  * ground plane at t = 0 (the plane of the three wheel centres is r above
