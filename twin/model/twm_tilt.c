@@ -327,8 +327,9 @@ static double next_break(const run_state *rs, double t)
   return rs->horizon;
 }
 
-/* Restarts the integrator at (t, y) after a kink in the right-hand side. */
-static void cv_restart(twm_tilt_solver *s, double t, const double *y, double t_stop)
+/* Restarts the integrator at (t, y) after a kink in the right-hand side;
+ * returns 0 or TWM_ESOLVER. */
+static int cv_restart(twm_tilt_solver *s, double t, const double *y, double t_stop)
 {
   sunrealtype *v = N_VGetArrayPointer(s->y);
   long ns = 0;
@@ -336,17 +337,19 @@ static void cv_restart(twm_tilt_solver *s, double t, const double *y, double t_s
   s->steps_done += ns;
   v[0] = y[0];
   v[1] = y[1];
-  if (CVodeReInit(s->mem, t, s->y) == CV_SUCCESS)
-    CVodeSetStopTime(s->mem, t_stop);
+  if (CVodeReInit(s->mem, t, s->y) != CV_SUCCESS || CVodeSetStopTime(s->mem, t_stop) != CV_SUCCESS)
+    return TWM_ESOLVER;
+  return TWM_OK;
 }
 
-/* Handles a root return at t; sets *stop when the run ends there. */
-static void cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const double *y, int *stop)
+/* Handles a root return at t; sets *stop when the run ends there.
+ * Returns 0 or TWM_ESOLVER. */
+static int cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const double *y, int *stop)
 {
   int found[NROOTS];
   twm_tilt_result *o = rs->out;
   if (CVodeGetRootInfo(s->mem, found) != CV_SUCCESS)
-    return;
+    return TWM_ESOLVER;
   if (found[ROOT_PEAK])
     note_peak(o, t, y[0]);
   if (found[ROOT_TIP] && !o->tipped) {
@@ -360,7 +363,8 @@ static void cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const dou
     *stop = *stop || rs->cfg->tyre_k == 0.0;
   }
   if (found[ROOT_TOUCH] && !*stop)
-    cv_restart(s, t, y, next_break(rs, t)); /* the tyre's force law has a kink there */
+    return cv_restart(s, t, y, next_break(rs, t)); /* the tyre's force law has a kink there */
+  return TWM_OK;
 }
 
 /* phi_dot from the momentum p at t (NaN when the coefficients fail). */
@@ -394,9 +398,11 @@ static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, dou
     if ((rc = cv_samples(s, rs, t)) != TWM_OK)
       break;
     if (flag == CV_ROOT_RETURN)
-      cv_root_event(s, rs, t, y, &stop);
-    if (flag == CV_TSTOP_RETURN && !stop && t < rs->horizon)
-      cv_restart(s, t, y, next_break(rs, t)); /* a kink in the coefficients */
+      rc = cv_root_event(s, rs, t, y, &stop);
+    if (rc == TWM_OK && flag == CV_TSTOP_RETURN && !stop && t < rs->horizon)
+      rc = cv_restart(s, t, y, next_break(rs, t)); /* a kink in the coefficients */
+    if (rc != TWM_OK)
+      break;
     o->t_end = t;
     o->phi_end = y[0];
     o->phi_dot_end = phi_dot_of(s, rs->cfg, t, y[1]);
