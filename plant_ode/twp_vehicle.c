@@ -763,6 +763,23 @@ void twp_vehicle_com_O(const twp_vehicle *v, double com_O[3])
   copy3(r, com_O);
 }
 
+void twp_vehicle_wheel_centres_O(const twp_vehicle *v, double centre_O[4][3])
+{
+  double pO[3];
+  point_O(v, pO, NULL);
+  for (int k = 0; k < 4; k++) {
+    dVector3 p, r;
+    dJointGetHingeAnchor(v->wheel_j[k], p); /* the axle centre, on the wheel */
+    dBodyVectorFromWorld(v->front, p[0] - pO[0], p[1] - pO[1], p[2] - pO[2], r);
+    copy3(r, centre_O[k]);
+  }
+}
+
+const twm_chassis *twp_vehicle_chassis(const twp_vehicle *v)
+{
+  return v->c;
+}
+
 void twp_vehicle_joints(const twp_vehicle *v, twm_joints *j)
 {
   memset(j, 0, sizeof *j);

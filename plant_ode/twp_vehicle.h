@@ -66,6 +66,12 @@ void twp_vehicle_com(const twp_vehicle *v, double *mass, double com[3]);
 /* CoM (m) of the machine in the front frame O, payload included. */
 void twp_vehicle_com_O(const twp_vehicle *v, double com_O[3]);
 
+/* Wheel centres (m) in the front frame O, from the ODE bodies. */
+void twp_vehicle_wheel_centres_O(const twp_vehicle *v, double centre_O[4][3]);
+
+/* The chassis and scenario the vehicle was built from. */
+const twm_chassis *twp_vehicle_chassis(const twp_vehicle *v);
+
 /* Current joint angles and rates (gamma, theta; accelerations zero). */
 void twp_vehicle_joints(const twp_vehicle *v, twm_joints *j);
 
