@@ -46,6 +46,9 @@ typedef struct app {
   bool view;
   FILE *view_out;
   uint64_t publish_failures;
+  tiltwin_Alert *pending; /* events written to the log, waiting for its fsync */
+  size_t npending, cap_pending;
+  bool sync_failing;      /* the last fsync failed (reported once until it works) */
 } app;
 
 static int64_t mono_ns(void)
@@ -69,22 +72,53 @@ static void publish(app *a, const tiltwin_Alert *al)
   }
 }
 
-/* twmon_emit_fn: log first (fsync), then topic and --json. */
+/* twmon_emit_fn: the event goes into the log (written, not yet synced) and
+ * waits in `pending`; commit() makes the batch durable, then visible. */
 static int emit(void *ud, const tiltwin_Alert *al)
 {
   app *a = ud;
-  char err[256], line[2048];
-  if (twmon_log_append(a->log, al, err, sizeof err) != 0) {
+  char err[256];
+  if (a->npending == a->cap_pending) {
+    size_t cap = a->cap_pending ? 2 * a->cap_pending : 64;
+    tiltwin_Alert *np = realloc(a->pending, cap * sizeof *np);
+    if (np == NULL)
+      return -1;
+    a->pending = np;
+    a->cap_pending = cap;
+  }
+  if (twmon_log_write(a->log, al, err, sizeof err) != 0) {
     fprintf(stderr, "tiltwin-monitor: %s (alert not raised yet, retried)\n", err);
     return -1;
   }
-  publish(a, al);
-  if (a->o.json && twmon_alert_to_json(al, line, sizeof line) >= 0) {
-    fputs(line, stdout);
-    fputc('\n', stdout);
-    fflush(stdout);
-  }
+  a->pending[a->npending++] = *al;
   return 0;
+}
+
+/* Group commit: one fsync for the pass's events, then the topic and --json.
+ * Nothing is visible before it is on stable storage; a failed fsync keeps
+ * the batch pending and is retried on the next pass. */
+static void commit(app *a)
+{
+  char err[256], line[2048];
+  if (a->npending == 0)
+    return;
+  if (twmon_log_sync(a->log, err, sizeof err) != 0) {
+    if (!a->sync_failing)
+      fprintf(stderr, "tiltwin-monitor: %s (%zu alert events held back, retrying)\n", err, a->npending);
+    a->sync_failing = true;
+    return;
+  }
+  a->sync_failing = false;
+  for (size_t i = 0; i < a->npending; i++) {
+    publish(a, &a->pending[i]);
+    if (a->o.json && twmon_alert_to_json(&a->pending[i], line, sizeof line) >= 0) {
+      fputs(line, stdout);
+      fputc('\n', stdout);
+    }
+  }
+  if (a->o.json)
+    fflush(stdout);
+  a->npending = 0;
 }
 
 /* twmon_log_record_fn: each logged alert back into the core and on the topic. */
@@ -330,6 +364,7 @@ static int run(app *a)
       twmon_sweep_stale(a->mon, now);
       next_sweep = now + SWEEP_PERIOD_NS;
     }
+    commit(a);
     if (a->view && now >= next_view) {
       print_view(a);
       next_view = now + VIEW_PERIOD_NS;
@@ -373,6 +408,11 @@ int main(int argc, char **argv)
   }
   if (run(&a) == 0)
     status = 0;
+  commit(&a);
+  if (a.npending > 0) {
+    fprintf(stderr, "tiltwin-monitor: %zu alert events could not be synced to %s\n", a.npending, a.o.log);
+    status = 1;
+  }
   twmon_summary_print(a.mon, stderr);
   if (a.publish_failures > 0)
     fprintf(stderr, "  alerts not published on the topic: %llu\n", (unsigned long long)a.publish_failures);
@@ -382,6 +422,7 @@ delete_dds:
   if (a.pp > 0)
     dds_delete(a.pp);
   twmon_destroy(a.mon);
+  free(a.pending);
   fflush(stdout);
   return status;
 }

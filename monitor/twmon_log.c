@@ -15,7 +15,8 @@
 
 struct twmon_log {
   int fd;
-  off_t size; /* bytes of complete records */
+  off_t size;   /* bytes of complete records */
+  int unsynced; /* lines written since the last fsync */
   char path[4096];
 };
 
@@ -218,7 +219,7 @@ static int write_all(int fd, const char *p, size_t n)
   return 0;
 }
 
-int twmon_log_append(twmon_log *log, const tiltwin_Alert *a, char *err, size_t errlen)
+int twmon_log_write(twmon_log *log, const tiltwin_Alert *a, char *err, size_t errlen)
 {
   char line[LINE_MAX_BYTES];
   int n = twmon_alert_to_json(a, line, sizeof line - 1);
@@ -228,14 +229,31 @@ int twmon_log_append(twmon_log *log, const tiltwin_Alert *a, char *err, size_t e
     return TWMON_EINVAL;
   }
   line[n++] = '\n';
-  if (write_all(log->fd, line, (size_t)n) != 0 || fsync(log->fd) != 0) {
+  if (write_all(log->fd, line, (size_t)n) != 0) {
     int rc = io_fail(err, errlen, log->path, "cannot append");
-    if (ftruncate(log->fd, log->size) == 0)
-      (void)fsync(log->fd);
+    if (ftruncate(log->fd, log->size) != 0) /* no partial line left behind */
+      rc = io_fail(err, errlen, log->path, "cannot append, nor cut back a partial line");
     return rc;
   }
   log->size += n;
+  log->unsynced = 1;
   return 0;
+}
+
+int twmon_log_sync(twmon_log *log, char *err, size_t errlen)
+{
+  if (!log->unsynced)
+    return 0;
+  if (fsync(log->fd) != 0)
+    return io_fail(err, errlen, log->path, "cannot sync");
+  log->unsynced = 0;
+  return 0;
+}
+
+int twmon_log_append(twmon_log *log, const tiltwin_Alert *a, char *err, size_t errlen)
+{
+  int rc = twmon_log_write(log, a, err, errlen);
+  return rc != 0 ? rc : twmon_log_sync(log, err, errlen);
 }
 
 void twmon_log_close(twmon_log *log)

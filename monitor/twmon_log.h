@@ -33,9 +33,18 @@ typedef struct twmon_log_info {
 int twmon_log_open(const char *path, twmon_log_record_fn fn, void *ud, twmon_log_info *info, twmon_log **out,
                    char *err, size_t errlen);
 
-/* Appends `a` as one line with a single write and fsyncs it. Returns 0 only
- * when the line is on stable storage; on failure the file is cut back to its
- * previous length and TWMON_EIO (or TWMON_EINVAL: does not encode) returned. */
+/* Appends `a` as one line with a single write, without syncing: the line is
+ * durable only after the next twmon_log_sync (group commit: one fsync for all
+ * the events of a processing pass). Returns 0, or TWMON_EIO (the file is cut
+ * back to its previous length) or TWMON_EINVAL (does not encode), with a
+ * one-line reason in err. */
+int twmon_log_write(twmon_log *log, const tiltwin_Alert *a, char *err, size_t errlen);
+
+/* fsyncs every line written so far. Returns 0 when they are on stable
+ * storage, else TWMON_EIO (reason in err); lines stay pending for a retry. */
+int twmon_log_sync(twmon_log *log, char *err, size_t errlen);
+
+/* twmon_log_write then twmon_log_sync: 0 only when `a` is on stable storage. */
 int twmon_log_append(twmon_log *log, const tiltwin_Alert *a, char *err, size_t errlen);
 
 /* Closes and unlocks; NULL is ignored. */

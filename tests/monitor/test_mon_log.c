@@ -140,8 +140,11 @@ static void append_and_reload(void **state)
   tiltwin_Alert in[3] = {alert(1, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED),
                          alert(2, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_RAISED),
                          alert(1, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_CLEARED)};
-  for (int i = 0; i < 3; i++)
-    assert_int_equal(twmon_log_append(log, &in[i], err, sizeof err), 0);
+  assert_int_equal(twmon_log_append(log, &in[0], err, sizeof err), 0);
+  assert_int_equal(twmon_log_write(log, &in[1], err, sizeof err), 0); /* group commit: two writes, one sync */
+  assert_int_equal(twmon_log_write(log, &in[2], err, sizeof err), 0);
+  assert_int_equal(twmon_log_sync(log, err, sizeof err), 0);
+  assert_int_equal(twmon_log_sync(log, err, sizeof err), 0); /* nothing pending: no-op */
   twmon_log_close(log);
   assert_int_equal(twmon_log_open(path, collect, &l, &info, &log, err, sizeof err), 0);
   assert_int_equal(info.created, 0);
