@@ -1,1 +1,2 @@
 tiltwin_unit_test(test_twin_engine test_twin_engine.c tiltwin_twin_engine)
+tiltwin_unit_test(test_attitude test_attitude.c tiltwin_model)

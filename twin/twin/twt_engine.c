@@ -8,9 +8,9 @@
 #include <time.h>
 
 #include "tw_validate.h"
+#include "twm_attitude.h"
 #include "twm_error.h"
 #include "twm_estimate.h"
-#include "twm_kin.h"
 #include "twm_margins.h"
 #include "twm_mass.h"
 #include "twm_predict.h"
@@ -244,15 +244,12 @@ static void joints_from_state(const tiltwin_ChassisState *s, const vehicle *v, t
 /* Contacts, loads and mass properties in Gl. */
 static int estimate_geometry(const twt_engine *e, const tiltwin_ChassisState *s, estimate *x)
 {
-  twm_pose pose;
-  double down_G[3] = {0.0, 0.0, -1.0}, down_O[3], com_O[3], I_O[3][3], mass;
-  static const double zero[3] = {0.0, 0.0, 0.0};
+  double down_O[3], com_O[3], I_O[3][3], mass;
   int rc;
-  twm_pose_from_quat(s->att_q, zero, &pose);
-  for (int i = 0; i < 3; i++) /* down_O = R^T down_G */
-    down_O[i] = pose.R[0][i] * down_G[0] + pose.R[1][i] * down_G[1] + pose.R[2][i] * down_G[2];
-  if ((rc = twm_estimate_frame(down_O, x->R)) != TWM_OK)
+  if ((rc = twm_attitude_frame(s->att_q, x->R)) != TWM_OK)
     return rc;
+  for (int i = 0; i < 3; i++) /* Gl's z axis (up) in O is R's third row */
+    down_O[i] = -x->R[2][i];
   rc = twm_estimate_contacts(&e->chassis, &x->j, down_O, s->leg_cyl_force, x->p, x->in_contact, x->load);
   if (rc != TWM_OK || (rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWM_OK)
     return rc;
@@ -333,22 +330,6 @@ static int far_wheel(const twm_support *sup, const twm_edge *ed)
     if (sup->index[i] != ed->from && sup->index[i] != ed->to)
       return sup->index[i];
   return -1;
-}
-
-static double dot3(const double a[3], const double b[3])
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-/* Tilt measured from the attitude, about the tip axis u (Gl, horizontal):
- * the signed angle of the body z axis from vertical, right-handed about u. */
-static double attitude_tilt(const estimate *x, const double u[3])
-{
-  const double zhat[3] = {0.0, 0.0, 1.0};
-  double zb[3] = {x->R[0][2], x->R[1][2], x->R[2][2]}; /* O's z axis in Gl */
-  double side[3] = {u[1] * zhat[2] - u[2] * zhat[1], u[2] * zhat[0] - u[0] * zhat[2],
-                    u[0] * zhat[1] - u[1] * zhat[0]}; /* u x z: where +phi moves the top */
-  return atan2(dot3(zb, side), dot3(zb, zhat));
 }
 
 /* The chassis stands in its stance (no tilt dynamics to predict) when every
@@ -456,13 +437,14 @@ static int predict(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, est
                    tiltwin_TwinEstimate *out)
 {
   const twm_edge *ed = &x->sup.edge[x->edge];
-  double tilt = attitude_tilt(x, ed->tip_axis), phi0, phi_dot0, omega[3];
+  double tilt, phi0, phi_dot0;
   twm_chassis_tilt ct;
   twm_tilt_config cfg = twm_tilt_default_config();
   twm_prediction p;
   int far = far_wheel(&x->sup, ed), rc;
-  mat_vec(&x->R[0][0], s->gyro, omega);
-  phi_dot0 = dot3(omega, ed->tip_axis);
+  if (twm_attitude_tilt(s->att_q, ed->tip_axis, &tilt) != TWM_OK ||
+      twm_attitude_tilt_rate(s->att_q, s->gyro, ed->tip_axis, &phi_dot0) != TWM_OK)
+    return TWM_EINVAL;
   out->tilt_angle = tilt;
   out->tilt_rate = phi_dot0;
   if (far < 0)

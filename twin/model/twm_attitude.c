@@ -1,0 +1,57 @@
+/* twm_attitude: attitude in the gravity-aligned frame and tilt about an axis. */
+#include "twm_attitude.h"
+
+#include <math.h>
+
+#include "twm_estimate.h"
+#include "twm_kin.h"
+#include "twm_types.h"
+#include "twm_vec.h"
+
+int twm_attitude_frame(const double q_wxyz[4], double R[3][3])
+{
+  static const double zero[3] = {0.0, 0.0, 0.0};
+  double n2 = 0.0, down_O[3];
+  twm_pose pose;
+  for (int i = 0; i < 4; i++)
+    n2 += q_wxyz[i] * q_wxyz[i];
+  if (!(n2 > 1e-18) || !isfinite(n2))
+    return TWM_EINVAL;
+  twm_pose_from_quat(q_wxyz, zero, &pose);
+  for (int i = 0; i < 3; i++) /* down_O = R_OG^T (0, 0, -1) */
+    down_O[i] = -pose.R[2][i];
+  return twm_estimate_frame(down_O, R);
+}
+
+/* u made a unit vector; 0 when it is degenerate. */
+static int unit_axis(const double u[3], double out[3])
+{
+  double n = twm__norm(u);
+  if (!(n > 1e-9) || !isfinite(n))
+    return 0;
+  for (int i = 0; i < 3; i++)
+    out[i] = u[i] / n;
+  return 1;
+}
+
+int twm_attitude_tilt(const double q_wxyz[4], const double u[3], double *tilt)
+{
+  static const double zhat[3] = {0.0, 0.0, 1.0};
+  double R[3][3], a[3], side[3];
+  if (!unit_axis(u, a) || twm_attitude_frame(q_wxyz, R) != TWM_OK)
+    return TWM_EINVAL;
+  double zb[3] = {R[0][2], R[1][2], R[2][2]}; /* O's z axis in Gl */
+  twm__cross(a, zhat, side);                  /* where a turn +phi about a moves the top */
+  *tilt = atan2(twm__dot(zb, side), twm__dot(zb, zhat));
+  return TWM_OK;
+}
+
+int twm_attitude_tilt_rate(const double q_wxyz[4], const double gyro[3], const double u[3], double *rate)
+{
+  double R[3][3], a[3], w[3];
+  if (!unit_axis(u, a) || twm_attitude_frame(q_wxyz, R) != TWM_OK)
+    return TWM_EINVAL;
+  twm__mv(TWM_CM33(R), gyro, w);
+  *rate = twm__dot(w, a);
+  return TWM_OK;
+}
