@@ -131,6 +131,13 @@ int main(int argc, char **argv)
   printf("  predict rigid 3 s, fixed step 0.1 s         %8.3f us\n", median_us(&b, op_rigid, 20000));
   b.cfg = twm_tilt_default_config();
   printf("  predict chassis 3 s, legs 60 deg/s^2, CVODE %8.3f us\n", median_us(&b, op_chassis, 50));
+  b.cfg.rtol = 1e-6;
+  printf("  predict chassis 3 s, legs moving, rtol 1e-6 %8.3f us\n", median_us(&b, op_chassis, 50));
+  b.cfg = twm_tilt_default_config();
+  twm_joints moving = b.ct.j0;
+  memset(b.ct.j0.theta_ddot, 0, sizeof b.ct.j0.theta_ddot);
+  printf("  predict chassis 3 s, joints still, CVODE    %8.3f us\n", median_us(&b, op_chassis, 500));
+  b.ct.j0 = moving;
   b.cfg.method = TWM_TILT_FIXED;
   printf("  predict chassis 3 s, fixed step 0.1 s       %8.3f us\n", median_us(&b, op_chassis, 200));
   twm_tilt_destroy(b.sol);

@@ -368,6 +368,15 @@ static int chassis_coeffs(double t, void *user, twm_tilt_coeffs *out)
   return rc;
 }
 
+/* No joint moves now or later. */
+static int joints_still(const twm_joints *j)
+{
+  int still = j->gamma_dot == 0.0 && j->gamma_ddot == 0.0;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    still = still && j->theta_dot[k] == 0.0 && j->theta_ddot[k] == 0.0;
+  return still;
+}
+
 static int wheels_ok(const twm_chassis_tilt *ct)
 {
   int a = ct->wheel_a, b = ct->wheel_b, c = ct->wheel_c;
@@ -405,5 +414,12 @@ int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double
   motion_breaks(ct->chassis, &ct->j0, &cfg);
   cfg.coeffs = chassis_coeffs;
   cfg.user = &cx;
+  twm_tilt_coeffs still;
+  if (joints_still(&ct->j0)) { /* one rigid body: evaluate the coefficients once */
+    if ((rc = chassis_coeffs(0.0, &cx, &still)) != TWM_OK)
+      return rc;
+    cfg.coeffs = rigid_coeffs;
+    cfg.user = &still;
+  }
   return run_prediction(sol, &cfg, cfg_in, phi0, phi_dot0, horizon, nout, out);
 }
