@@ -1,0 +1,5 @@
+# bench/system: the fleet benchmark of the real twin and monitor over DDS
+# (tw_loadgen replays recorded plant states; bench_system.sh drives it all,
+# tw_benchreport prints the table of medians).
+add_executable(tw_loadgen tw_loadgen.c lg_record.c lg_stats.c)
+target_link_libraries(tw_loadgen PRIVATE tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON m)

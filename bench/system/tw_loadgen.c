@@ -1,0 +1,644 @@
+/* tw_loadgen: the system benchmark's load generator. Replays recorded plant
+ * states over DDS (ChassisState) and measures what comes back:
+ *   fleet mode: N vehicles at RATE Hz each (distinct ids, staggered phases,
+ *     fresh seq and t_ns); TwinEstimates matched by (vehicle_id, state_seq)
+ *     give the latency from dds_write of the state to the estimate's arrival,
+ *     and the share of the measured window's states that got an estimate;
+ *   alert mode: one vehicle's recording (a tip-over) replayed RUNS times
+ *     under fresh ids; Alerts matched by raise_t_ns give the latency from
+ *     dds_write of that state to the alert's arrival.
+ * Prints one JSON object line on stdout. Exit 0, 1 (DDS failure, nobody to
+ * talk to) or 2 (bad argument or recording). */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+
+#include <cjson/cJSON.h>
+#include <dds/dds.h>
+
+#include "lg_record.h"
+#include "lg_stats.h"
+#include "tiltwin.h"
+#include "tw_dds.h"
+#include "tw_qos.h"
+
+#define RING 256          /* per-vehicle write times kept: 2.56 s at 100 Hz */
+#define RX_BATCH 64       /* samples per dds_take in the listeners */
+#define MAX_VEHICLES 20000
+#define MAX_RUNS 1000
+#define SLEEP_MIN_NS 20000 /* closer than this to a due time: write now */
+
+typedef enum mode { MODE_FLEET, MODE_ALERT } mode;
+
+typedef struct options {
+  tw_dds_opts dds;
+  const char *states;  /* plant log */
+  mode mode;
+  uint32_t vehicles;   /* fleet size */
+  uint32_t id_base;    /* first vehicle id */
+  uint32_t runs;       /* alert mode: replays */
+  double rate_hz;      /* Hz per vehicle; 0: the recording's own rate */
+  double warmup_s;     /* s sent before the measured window */
+  double window_s;     /* s, the measured window */
+  double drain_s;      /* s waited after the last write for late answers */
+  double match_s;      /* s to wait for the readers to appear */
+  uint32_t readers;    /* ChassisState readers to wait for */
+} options;
+
+/* Write time of one state, readable from the listener thread (a seqlock:
+ * seq 0 while the slot is being rewritten). */
+typedef struct slot {
+  _Atomic uint64_t seq;
+  _Atomic int64_t t;   /* ns, CLOCK_MONOTONIC just before dds_write */
+} slot;
+
+typedef struct fleet_rx {
+  slot *ring;                      /* vehicles * RING */
+  uint32_t id_base, vehicles;
+  uint64_t first_seq, last_seq;    /* the measured window's states */
+  uint32_t *lat_ns;                /* latencies of the window's estimates */
+  size_t lat_cap;
+  _Atomic size_t lat_n;
+  _Atomic uint64_t received, unmatched, foreign;
+} fleet_rx;
+
+typedef struct alert_hit {
+  int kind;
+  uint32_t run;
+  double lat_ns;
+} alert_hit;
+
+typedef struct alert_rx {
+  _Atomic int64_t *wtime;          /* ns, write time of sample k of the current run, 0: not yet */
+  size_t n;
+  _Atomic uint32_t vehicle;        /* vehicle id of the current run */
+  _Atomic int64_t t0_ns;           /* t_ns of its sample 0 */
+  int64_t period_ns;
+  _Atomic int seen[tiltwin_ALERT_STALE_TWIN + 1]; /* this run already timed this kind */
+  alert_hit *hit;                  /* runs * kinds */
+  size_t hit_cap;
+  _Atomic size_t hit_n;
+  _Atomic uint32_t run;
+  _Atomic uint64_t foreign;
+} alert_rx;
+
+static volatile sig_atomic_t stop_flag;
+
+static void on_signal(int sig)
+{
+  (void)sig;
+  stop_flag = 1;
+}
+
+static int64_t mono_ns(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
+static void sleep_until(int64_t t_ns)
+{
+  struct timespec ts = {(time_t)(t_ns / 1000000000LL), (long)(t_ns % 1000000000LL)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR && !stop_flag)
+    ;
+}
+
+/* ------------------------------------------------------------ options */
+
+static void usage(FILE *f)
+{
+  fprintf(f,
+          "usage: tw_loadgen --states PLANT_LOG [--mode fleet|alert] [--vehicles N] [--id-base ID]\n"
+          "                  [--rate HZ] [--warmup S] [--window S] [--drain S] [--runs R]\n"
+          "                  [--match-timeout S] [--readers K] %s\n"
+          "Replays the recorded ChassisStates over DDS; fleet mode times TwinEstimates, alert mode\n"
+          "times Alerts. One JSON line of results on stdout.\n",
+          tw_dds_usage());
+}
+
+static int parse_num(const char *opt, const char *s, double lo, double hi, double *out)
+{
+  char *end;
+  errno = 0;
+  double v = strtod(s, &end);
+  if (errno != 0 || end == s || *end != '\0' || !(v >= lo && v <= hi)) {
+    fprintf(stderr, "tw_loadgen: %s: '%s' is not a number in [%g, %g]\n", opt, s, lo, hi);
+    return -1;
+  }
+  *out = v;
+  return 0;
+}
+
+static int parse_count(const char *opt, const char *s, double lo, double hi, uint32_t *out)
+{
+  double v;
+  if (parse_num(opt, s, lo, hi, &v) != 0)
+    return -1;
+  if (floor(v) != v) {
+    fprintf(stderr, "tw_loadgen: %s: '%s' is not an integer\n", opt, s);
+    return -1;
+  }
+  *out = (uint32_t)v;
+  return 0;
+}
+
+/* One option with a value; 0 or -1. */
+static int parse_valued(options *o, const char *a, const char *val)
+{
+  if (strcmp(a, "--states") == 0)
+    o->states = val;
+  else if (strcmp(a, "--mode") == 0) {
+    if (strcmp(val, "fleet") != 0 && strcmp(val, "alert") != 0) {
+      fprintf(stderr, "tw_loadgen: --mode: '%s' is neither 'fleet' nor 'alert'\n", val);
+      return -1;
+    }
+    o->mode = val[0] == 'f' ? MODE_FLEET : MODE_ALERT;
+  } else if (strcmp(a, "--vehicles") == 0)
+    return parse_count(a, val, 1, MAX_VEHICLES, &o->vehicles);
+  else if (strcmp(a, "--id-base") == 0)
+    return parse_count(a, val, 0, 4.0e9, &o->id_base);
+  else if (strcmp(a, "--runs") == 0)
+    return parse_count(a, val, 1, MAX_RUNS, &o->runs);
+  else if (strcmp(a, "--readers") == 0)
+    return parse_count(a, val, 1, 100, &o->readers);
+  else if (strcmp(a, "--rate") == 0)
+    return parse_num(a, val, 0.1, 10000.0, &o->rate_hz);
+  else if (strcmp(a, "--warmup") == 0)
+    return parse_num(a, val, 0.0, 3600.0, &o->warmup_s);
+  else if (strcmp(a, "--window") == 0)
+    return parse_num(a, val, 0.01, 3600.0, &o->window_s);
+  else if (strcmp(a, "--drain") == 0)
+    return parse_num(a, val, 0.0, 60.0, &o->drain_s);
+  else if (strcmp(a, "--match-timeout") == 0)
+    return parse_num(a, val, 0.1, 600.0, &o->match_s);
+  else {
+    fprintf(stderr, "tw_loadgen: unknown option '%s' (see --help)\n", a);
+    return -1;
+  }
+  return 0;
+}
+
+/* Returns 0 to run, 1 after --help, -1 on a bad argument. */
+static int parse_args(options *o, int argc, char **argv)
+{
+  char err[256];
+  memset(o, 0, sizeof *o);
+  tw_dds_opts_default(&o->dds);
+  *o = (options){.dds = o->dds, .mode = MODE_FLEET, .vehicles = 10, .id_base = 1000, .runs = 10,
+                 .rate_hz = 100.0, .warmup_s = 2.0, .window_s = 10.0, .drain_s = 1.0, .match_s = 20.0,
+                 .readers = 1};
+  for (int i = 1; i < argc; i++) {
+    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      usage(stdout);
+      return 1;
+    }
+    int r = tw_dds_parse_arg(&o->dds, argc, argv, &i, err, sizeof err);
+    if (r < 0) {
+      fprintf(stderr, "tw_loadgen: %s\n", err);
+      return -1;
+    }
+    if (r > 0)
+      continue;
+    if (i + 1 >= argc) {
+      fprintf(stderr, "tw_loadgen: unknown option or missing value: '%s' (see --help)\n", argv[i]);
+      return -1;
+    }
+    if (parse_valued(o, argv[i], argv[i + 1]) != 0)
+      return -1;
+    i++;
+  }
+  if (o->states == NULL) {
+    fprintf(stderr, "tw_loadgen: --states PLANT_LOG is required (see --help)\n");
+    return -1;
+  }
+  if ((uint64_t)o->id_base + o->vehicles + o->runs > 0xffffffffull) {
+    fprintf(stderr, "tw_loadgen: --id-base: ids would pass 2^32-1\n");
+    return -1;
+  }
+  return 0;
+}
+
+/* ------------------------------------------------------------ DDS helpers */
+
+/* Waits until `wr` has at least `readers` matched readers and `rd` at least
+ * one matched writer. 0, or -1 on timeout or signal. */
+static int wait_matched(dds_entity_t wr, dds_entity_t rd, uint32_t readers, double timeout_s)
+{
+  int64_t end = mono_ns() + (int64_t)(timeout_s * 1e9);
+  dds_publication_matched_status_t pm;
+  dds_subscription_matched_status_t sm;
+  while (!stop_flag && mono_ns() < end) {
+    if (dds_get_publication_matched_status(wr, &pm) < 0 || dds_get_subscription_matched_status(rd, &sm) < 0)
+      return -1;
+    if (pm.current_count >= readers && sm.current_count >= 1)
+      return 0;
+    dds_sleepfor(DDS_MSECS(10));
+  }
+  fprintf(stderr, "tw_loadgen: after %.1f s, %s\n", timeout_s,
+          "the expected readers of ChassisState or the writer of the answers did not appear");
+  return -1;
+}
+
+static dds_entity_t make_reader(dds_entity_t pp, tw_topic_id id, dds_on_data_available_fn fn, void *arg)
+{
+  dds_listener_t *l = dds_create_listener(arg);
+  dds_entity_t rd;
+  if (l == NULL)
+    return DDS_RETCODE_OUT_OF_RESOURCES;
+  dds_lset_data_available(l, fn);
+  rd = tw_endpoint_create(pp, id, TW_ROLE_READER, 0, l);
+  dds_delete_listener(l);
+  return rd;
+}
+
+/* ------------------------------------------------------------ fleet mode */
+
+static void fleet_account(fleet_rx *x, const tiltwin_TwinEstimate *e, int64_t now)
+{
+  uint32_t v = e->vehicle_id - x->id_base;
+  slot *s;
+  uint64_t s1, s2;
+  int64_t t;
+  if (e->vehicle_id < x->id_base || v >= x->vehicles) {
+    atomic_fetch_add(&x->foreign, 1);
+    return;
+  }
+  s = &x->ring[(size_t)v * RING + e->state_seq % RING];
+  s1 = atomic_load(&s->seq);
+  t = atomic_load(&s->t);
+  s2 = atomic_load(&s->seq);
+  if (s1 != e->state_seq || s2 != s1) {
+    atomic_fetch_add(&x->unmatched, 1); /* older than the ring, or not ours */
+    return;
+  }
+  if (e->state_seq < x->first_seq || e->state_seq > x->last_seq)
+    return;
+  atomic_fetch_add(&x->received, 1);
+  size_t i = atomic_fetch_add(&x->lat_n, 1);
+  if (i < x->lat_cap)
+    x->lat_ns[i] = (uint32_t)((now - t) > 0xffffffffLL ? 0xffffffffLL : (now - t));
+}
+
+static void on_estimates(dds_entity_t rd, void *arg)
+{
+  void *ptrs[RX_BATCH];
+  dds_sample_info_t info[RX_BATCH];
+  dds_return_t n;
+  for (;;) {
+    ptrs[0] = NULL;
+    if ((n = dds_take(rd, ptrs, info, RX_BATCH, RX_BATCH)) <= 0)
+      return;
+    int64_t now = mono_ns();
+    for (int k = 0; k < n; k++)
+      if (info[k].valid_data)
+        fleet_account(arg, ptrs[k], now);
+    (void)dds_return_loan(rd, ptrs, n);
+  }
+}
+
+typedef struct sender {
+  dds_entity_t wr;
+  const lg_record *rec;
+  int64_t period_ns;   /* ns between two samples of one vehicle */
+  int64_t t0_mono;     /* ns, CLOCK_MONOTONIC of cycle 0, vehicle 0 */
+  int64_t t0_data;     /* ns, data time (t_ns) of the same instant */
+  uint64_t sent, write_errors, late;
+  int64_t late_max_ns; /* worst lateness of a write behind its due time */
+} sender;
+
+/* Writes sample `k` (seq k+1) of the vehicle with index v of n at its due
+ * time, after recording the write time in *sl (fleet mode) or *wt (alert
+ * mode) when not NULL. */
+static void send_one(sender *s, slot *sl, _Atomic int64_t *wt, uint32_t id, uint32_t v, uint32_t n, uint64_t k)
+{
+  tiltwin_ChassisState st = s->rec->state[((size_t)v * s->rec->n / n + k) % s->rec->n];
+  int64_t offset = (int64_t)k * s->period_ns + (int64_t)v * s->period_ns / n, due = s->t0_mono + offset, now;
+  if (due - mono_ns() > SLEEP_MIN_NS)
+    sleep_until(due);
+  st.vehicle_id = id;
+  st.seq = k + 1;
+  st.t_ns = s->t0_data + offset;
+  if (sl != NULL)
+    atomic_store(&sl->seq, 0);
+  now = mono_ns();
+  if (sl != NULL) {
+    atomic_store(&sl->t, now);
+    atomic_store(&sl->seq, st.seq);
+  }
+  if (wt != NULL)
+    atomic_store(wt, now);
+  if (dds_write(s->wr, &st) != DDS_RETCODE_OK)
+    s->write_errors++;
+  else
+    s->sent++;
+  if (now - due > s->late_max_ns)
+    s->late_max_ns = now - due;
+  s->late += now - due > s->period_ns;
+}
+
+static void sender_start(sender *s, dds_entity_t wr, const lg_record *rec, double rate_hz)
+{
+  memset(s, 0, sizeof *s);
+  s->wr = wr;
+  s->rec = rec;
+  s->period_ns = rate_hz > 0 ? (int64_t)llround(1e9 / rate_hz) : rec->period_ns;
+  s->t0_mono = mono_ns() + DDS_MSECS(10);
+  s->t0_data = dds_time() + DDS_MSECS(10);
+}
+
+static double cpu_s(void)
+{
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+         1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
+static void add_us(cJSON *o, const char *key, double ns)
+{
+  if (isfinite(ns))
+    cJSON_AddNumberToObject(o, key, round(ns / 10.0) / 100.0);
+  else
+    cJSON_AddNullToObject(o, key);
+}
+
+static int print_json(cJSON *o)
+{
+  char *text = o ? cJSON_PrintUnformatted(o) : NULL;
+  int rc = text != NULL && printf("%s\n", text) > 0 && fflush(stdout) == 0 ? 0 : 1;
+  free(text);
+  cJSON_Delete(o);
+  if (rc != 0)
+    fprintf(stderr, "tw_loadgen: cannot print the results\n");
+  return rc;
+}
+
+static int fleet_report(const options *o, const sender *s, fleet_rx *x, uint64_t window_sent, double wall_s,
+                        double cpu)
+{
+  size_t n = atomic_load(&x->lat_n) < x->lat_cap ? atomic_load(&x->lat_n) : x->lat_cap;
+  double *lat = malloc((n ? n : 1) * sizeof *lat);
+  cJSON *r = cJSON_CreateObject();
+  uint64_t got = atomic_load(&x->received);
+  if (lat == NULL || r == NULL) {
+    free(lat);
+    cJSON_Delete(r);
+    fprintf(stderr, "tw_loadgen: out of memory\n");
+    return 1;
+  }
+  for (size_t i = 0; i < n; i++)
+    lat[i] = x->lat_ns[i];
+  cJSON_AddStringToObject(r, "mode", "fleet");
+  cJSON_AddNumberToObject(r, "vehicles", o->vehicles);
+  cJSON_AddNumberToObject(r, "rate_hz", 1e9 / (double)s->period_ns);
+  cJSON_AddNumberToObject(r, "window_s", o->window_s);
+  cJSON_AddNumberToObject(r, "states_sent", (double)window_sent);
+  cJSON_AddNumberToObject(r, "estimates_received", (double)got);
+  cJSON_AddNumberToObject(r, "ratio", window_sent ? (double)got / (double)window_sent : 0.0);
+  add_us(r, "lat_median_us", lg_quantile(lat, n, 0.5));
+  add_us(r, "lat_p99_us", lg_quantile(lat, n, 0.99));
+  add_us(r, "lat_max_us", n ? lat[n - 1] : NAN);
+  cJSON_AddNumberToObject(r, "unmatched", (double)atomic_load(&x->unmatched));
+  cJSON_AddNumberToObject(r, "write_errors", (double)s->write_errors);
+  cJSON_AddNumberToObject(r, "late_writes", (double)s->late);
+  add_us(r, "late_max_us", (double)s->late_max_ns);
+  cJSON_AddNumberToObject(r, "loadgen_cpu_share", round(1000.0 * cpu / wall_s) / 1000.0);
+  free(lat);
+  return print_json(r);
+}
+
+/* Sends cycles [k0, k1) of every vehicle; stops early on a signal. */
+static void send_cycles(sender *s, fleet_rx *x, uint32_t n, uint32_t id_base, uint64_t k0, uint64_t k1)
+{
+  for (uint64_t k = k0; k < k1 && !stop_flag; k++)
+    for (uint32_t v = 0; v < n; v++)
+      send_one(s, &x->ring[(size_t)v * RING + (k + 1) % RING], NULL, id_base + v, v, n, k);
+}
+
+static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
+{
+  fleet_rx x = {.id_base = o->id_base, .vehicles = o->vehicles};
+  sender s;
+  dds_entity_t wr, rd;
+  uint64_t kw, km, sent_before;
+  int64_t t_start;
+  double c0;
+  int rc = 1;
+  x.ring = calloc((size_t)o->vehicles * RING, sizeof *x.ring);
+  sender_start(&s, 0, rec, o->rate_hz);
+  kw = (uint64_t)llround(o->warmup_s * 1e9 / (double)s.period_ns);
+  km = (uint64_t)llround(o->window_s * 1e9 / (double)s.period_ns);
+  x.first_seq = kw + 1;
+  x.last_seq = kw + km;
+  x.lat_cap = (size_t)(km * o->vehicles);
+  x.lat_ns = malloc(x.lat_cap * sizeof *x.lat_ns);
+  if (x.ring == NULL || x.lat_ns == NULL) {
+    fprintf(stderr, "tw_loadgen: out of memory for %u vehicles\n", (unsigned)o->vehicles);
+    goto free_mem;
+  }
+  wr = tw_endpoint_create(pp, TW_TOPIC_STATE, TW_ROLE_WRITER, 0, NULL);
+  rd = make_reader(pp, TW_TOPIC_ESTIMATE, on_estimates, &x);
+  if (wr < 0 || rd < 0) {
+    fprintf(stderr, "tw_loadgen: cannot create the state writer or estimate reader: %s\n",
+            dds_strretcode(wr < 0 ? wr : rd));
+    goto free_mem;
+  }
+  if (wait_matched(wr, rd, o->readers, o->match_s) != 0)
+    goto delete_endpoints;
+  t_start = mono_ns();
+  c0 = cpu_s();
+  sender_start(&s, wr, rec, o->rate_hz);
+  send_cycles(&s, &x, o->vehicles, o->id_base, 0, kw);
+  sent_before = s.sent;
+  send_cycles(&s, &x, o->vehicles, o->id_base, kw, kw + km);
+  sleep_until(mono_ns() + (int64_t)(o->drain_s * 1e9));
+  /* Deleting the reader waits for a running listener: afterwards x is ours alone. */
+  (void)dds_delete(rd);
+  rd = 0;
+  rc = stop_flag ? 1 : fleet_report(o, &s, &x, s.sent - sent_before, (double)(mono_ns() - t_start) / 1e9,
+                                     cpu_s() - c0);
+delete_endpoints:
+  if (rd > 0)
+    (void)dds_delete(rd);
+  (void)dds_delete(wr);
+free_mem:
+  free(x.lat_ns);
+  free(x.ring);
+  return rc;
+}
+
+/* ------------------------------------------------------------ alert mode */
+
+static void alert_account(alert_rx *x, const tiltwin_Alert *a, int64_t now)
+{
+  int64_t d = a->raise_t_ns - atomic_load(&x->t0_ns), w;
+  int kind = (int)a->kind;
+  if (a->state != tiltwin_ALERT_RAISED || a->vehicle_id != atomic_load(&x->vehicle) || kind < 0 ||
+      kind > tiltwin_ALERT_STALE_TWIN || d < 0 || d % x->period_ns != 0 || (size_t)(d / x->period_ns) >= x->n ||
+      (w = atomic_load(&x->wtime[d / x->period_ns])) == 0) {
+    atomic_fetch_add(&x->foreign, 1); /* earlier runs (transient-local), clears, other vehicles */
+    return;
+  }
+  if (atomic_exchange(&x->seen[kind], 1) != 0)
+    return;
+  size_t i = atomic_fetch_add(&x->hit_n, 1);
+  if (i < x->hit_cap)
+    x->hit[i] = (alert_hit){kind, atomic_load(&x->run), (double)(now - w)};
+}
+
+static void on_alerts(dds_entity_t rd, void *arg)
+{
+  void *ptrs[RX_BATCH];
+  dds_sample_info_t info[RX_BATCH];
+  dds_return_t n;
+  for (;;) {
+    ptrs[0] = NULL;
+    if ((n = dds_take(rd, ptrs, info, RX_BATCH, RX_BATCH)) <= 0)
+      return;
+    int64_t now = mono_ns();
+    for (int k = 0; k < n; k++)
+      if (info[k].valid_data)
+        alert_account(arg, ptrs[k], now);
+    (void)dds_return_loan(rd, ptrs, n);
+  }
+}
+
+/* One replay of the recording under vehicle id `id`. */
+static void alert_run(const options *o, sender *s, alert_rx *x, uint32_t run, uint32_t id)
+{
+  for (size_t k = 0; k < x->n; k++)
+    atomic_store(&x->wtime[k], 0);
+  for (int k = 0; k <= tiltwin_ALERT_STALE_TWIN; k++)
+    atomic_store(&x->seen[k], 0);
+  sender_start(s, s->wr, s->rec, o->rate_hz);
+  atomic_store(&x->run, run);
+  atomic_store(&x->t0_ns, s->t0_data);
+  atomic_store(&x->vehicle, id);
+  for (size_t k = 0; k < x->n && !stop_flag; k++)
+    send_one(s, NULL, &x->wtime[k], id, 0, 1, k);
+  sleep_until(mono_ns() + (int64_t)(o->drain_s * 1e9));
+  /* The vehicle leaves: twin and monitor may forget it. */
+  tiltwin_ChassisState key = {.vehicle_id = id};
+  (void)dds_unregister_instance(s->wr, &key);
+}
+
+/* Latency statistics of one alert kind over the runs. */
+static cJSON *kind_stats(const alert_rx *x, size_t n, int kind, uint32_t runs)
+{
+  double *lat = malloc((n ? n : 1) * sizeof *lat);
+  size_t m = 0;
+  cJSON *o = cJSON_CreateObject();
+  if (lat == NULL || o == NULL) {
+    free(lat);
+    cJSON_Delete(o);
+    return NULL;
+  }
+  for (size_t i = 0; i < n; i++)
+    if (x->hit[i].kind == kind)
+      lat[m++] = x->hit[i].lat_ns;
+  cJSON_AddNumberToObject(o, "kind", kind);
+  cJSON_AddNumberToObject(o, "runs_raised", (double)m);
+  cJSON_AddNumberToObject(o, "runs", runs);
+  add_us(o, "lat_median_us", lg_quantile(lat, m, 0.5));
+  add_us(o, "lat_p99_us", lg_quantile(lat, m, 0.99));
+  add_us(o, "lat_min_us", m ? lat[0] : NAN);
+  add_us(o, "lat_max_us", m ? lat[m - 1] : NAN);
+  free(lat);
+  return o;
+}
+
+static int alert_report(const options *o, const alert_rx *x)
+{
+  size_t n = atomic_load(&x->hit_n) < x->hit_cap ? atomic_load(&x->hit_n) : x->hit_cap;
+  cJSON *r = cJSON_CreateObject(), *kinds = cJSON_AddArrayToObject(r, "kinds");
+  if (kinds == NULL) {
+    cJSON_Delete(r);
+    return 1;
+  }
+  cJSON_AddStringToObject(r, "mode", "alert");
+  cJSON_AddNumberToObject(r, "runs", o->runs);
+  cJSON_AddNumberToObject(r, "samples_per_run", (double)x->n);
+  for (int k = 0; k <= tiltwin_ALERT_STALE_TWIN; k++)
+    cJSON_AddItemToArray(kinds, kind_stats(x, n, k, o->runs));
+  return print_json(r);
+}
+
+static int run_alerts(const options *o, dds_entity_t pp, const lg_record *rec)
+{
+  alert_rx x = {.n = rec->n};
+  sender s;
+  dds_entity_t wr, rd;
+  int rc = 1;
+  x.wtime = calloc(rec->n, sizeof *x.wtime);
+  x.hit_cap = (size_t)o->runs * (tiltwin_ALERT_STALE_TWIN + 1);
+  x.hit = calloc(x.hit_cap, sizeof *x.hit);
+  if (x.wtime == NULL || x.hit == NULL) {
+    fprintf(stderr, "tw_loadgen: out of memory\n");
+    goto free_mem;
+  }
+  sender_start(&s, 0, rec, o->rate_hz);
+  x.period_ns = s.period_ns;
+  wr = tw_endpoint_create(pp, TW_TOPIC_STATE, TW_ROLE_WRITER, 0, NULL);
+  rd = make_reader(pp, TW_TOPIC_ALERT, on_alerts, &x);
+  if (wr < 0 || rd < 0) {
+    fprintf(stderr, "tw_loadgen: cannot create the state writer or alert reader: %s\n",
+            dds_strretcode(wr < 0 ? wr : rd));
+    goto free_mem;
+  }
+  if (wait_matched(wr, rd, o->readers, o->match_s) != 0)
+    goto delete_endpoints;
+  s.wr = wr;
+  for (uint32_t r = 0; r < o->runs && !stop_flag; r++)
+    alert_run(o, &s, &x, r, o->id_base + r);
+  (void)dds_delete(rd);
+  rd = 0;
+  rc = stop_flag ? 1 : alert_report(o, &x);
+delete_endpoints:
+  if (rd > 0)
+    (void)dds_delete(rd);
+  (void)dds_delete(wr);
+free_mem:
+  free(x.hit);
+  free(x.wtime);
+  return rc;
+}
+
+/* ------------------------------------------------------------ main */
+
+int main(int argc, char **argv)
+{
+  options o;
+  lg_record rec;
+  char err[512];
+  dds_entity_t pp;
+  struct sigaction sa;
+  int rc = parse_args(&o, argc, argv);
+  if (rc != 0)
+    return rc > 0 ? 0 : 2;
+  if (lg_record_load(o.states, UINT32_MAX, &rec, err, sizeof err) != 0) {
+    fprintf(stderr, "tw_loadgen: %s\n", err);
+    return 2;
+  }
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  if ((pp = tw_dds_participant_create(&o.dds, err, sizeof err)) < 0) {
+    fprintf(stderr, "tw_loadgen: %s\n", err);
+    rc = 1;
+    goto free_record;
+  }
+  rc = o.mode == MODE_FLEET ? run_fleet(&o, pp, &rec) : run_alerts(&o, pp, &rec);
+  (void)dds_delete(pp);
+free_record:
+  lg_record_free(&rec);
+  return rc;
+}
