@@ -489,7 +489,7 @@ static void fill_geometry(const estimate *x, tiltwin_TwinEstimate *out)
     out->polygon[i] = (uint8_t)x->sup.index[i];
   out->critical_edge = (uint8_t)x->edge;
   memcpy(out->axis_point, ed->p, sizeof out->axis_point);
-  memcpy(out->axis_dir, ed->axis, sizeof out->axis_dir);
+  memcpy(out->axis_dir, ed->tip_axis, sizeof out->axis_dir); /* tilting outward is right-handed about it */
   memcpy(out->com, x->com, sizeof out->com);
 }
 
