@@ -109,8 +109,15 @@ static int load_inputs(run_ctx *r)
     return TWP_RUN_BADINPUT;
   if ((rc = apply_overrides(r)) != 0)
     return rc;
-  if (twm_chassis_load(r->s.chassis, &r->c, r->err, r->errlen) != 0)
+  if (twm_chassis_load(r->s.chassis, &r->c, r->err, r->errlen) != 0) {
+    char why[512];
+    snprintf(why, sizeof why, "%s", r->err);
+    if (r->o->chassis != NULL)
+      snprintf(r->err, r->errlen, "--chassis: %s", why);
+    else
+      snprintf(r->err, r->errlen, "%s: field 'chassis': %s", r->s.path, why);
     return TWP_RUN_BADINPUT;
+  }
   if ((rc = twp_ground_create(&r->s.ground, &r->g, r->err, r->errlen)) != 0)
     return rc == TWM_ENOMEM ? TWP_RUN_FAILED : TWP_RUN_BADINPUT;
   return 0;

@@ -179,26 +179,26 @@ static double get_value(pctx *c, const cJSON *obj, const char *prefix, int dim)
 
 /* ------------------------------------------------------------ files and extends */
 
-static cJSON *read_json(pctx *c, const char *path)
+static cJSON *read_json(pctx *c, const char *path, const char *field)
 {
   FILE *f = fopen(path, "rb");
   char *buf;
   long n;
   cJSON *root;
   if (f == NULL) {
-    fail(c, TWM_EIO, "extends", "cannot open %s", path);
+    fail(c, TWM_EIO, field, "cannot open %s", path);
     return NULL;
   }
   if (fseek(f, 0, SEEK_END) != 0 || (n = ftell(f)) < 0 || n > MAX_FILE_BYTES || fseek(f, 0, SEEK_SET) != 0) {
     fclose(f);
-    fail(c, TWM_EIO, "extends", "cannot read %s (or larger than %d bytes)", path, MAX_FILE_BYTES);
+    fail(c, TWM_EIO, field, "cannot read %s (or larger than %d bytes)", path, MAX_FILE_BYTES);
     return NULL;
   }
   buf = malloc((size_t)n + 1);
   if (buf == NULL || fread(buf, 1, (size_t)n, f) != (size_t)n) {
     free(buf);
     fclose(f);
-    fail(c, TWM_EIO, "extends", "cannot read %s", path);
+    fail(c, TWM_EIO, field, "cannot read %s", path);
     return NULL;
   }
   fclose(f);
@@ -282,7 +282,7 @@ static cJSON *load_merged(pctx *c, const char *path, int depth)
     fail(c, TWM_EPARSE, "extends", "chain deeper than %d (a loop?) at %s", MAX_EXTENDS, path);
     return NULL;
   }
-  if ((doc = read_json(c, path)) == NULL)
+  if ((doc = read_json(c, path, depth == 0 ? "(file)" : "extends")) == NULL)
     return NULL;
   fix_chassis_path(c, doc, path);
   ext = cJSON_DetachItemFromObjectCaseSensitive(doc, "extends");

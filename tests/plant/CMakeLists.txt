@@ -15,3 +15,14 @@ add_test(NAME test_plant_tilt COMMAND test_plant_tilt ${SCEN}/tilt_table.json)
 add_executable(test_plant_paper test_plant_paper.c)
 target_link_libraries(test_plant_paper PRIVATE tiltwin_plant)
 add_test(NAME test_plant_paper COMMAND test_plant_paper ${SCEN})
+
+add_executable(test_plant_faults test_plant_faults.c)
+target_link_libraries(test_plant_faults PRIVATE tiltwin_plant)
+add_test(NAME test_plant_faults COMMAND test_plant_faults ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR})
+
+add_test(NAME test_plant_determinism
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/determinism.sh $<TARGET_FILE:tiltwin-plant>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/determinism.json ${CMAKE_CURRENT_BINARY_DIR})
+
+add_test(NAME test_plant_bad_files
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad_files.sh $<TARGET_FILE:tiltwin-plant> ${CMAKE_CURRENT_SOURCE_DIR}/bad)
