@@ -67,7 +67,10 @@ wait_for 9 "$WORK/a.out" '"vehicle_id":2,' '"kind":"STALE_PLANT"' '"state":"CLEA
   fail "STALE_PLANT for vehicle 2 not raised exactly once"
 grep -q 'rejected: nonfinite' "$WORK/a.err" || fail "NaN state not reported"
 grep -q 'rejected: time-backwards' "$WORK/a.err" || fail "time-backwards state not reported"
-echo "monitor A: $(grep -c . "$WORK/a.out") alert events before SIGKILL"
+kill -USR1 "$A" # summary on demand: the garbage is counted by kind
+wait_for 3 "$WORK/a.err" 'states: [0-9]* accepted, 2 rejected nonfinite=1 time-backwards=1,' ||
+  fail "SIGUSR1 summary does not count one NaN and one time-backwards state"
+echo "monitor A: $(grep -c . "$WORK/a.out") alert events before SIGKILL; $(grep 'states:' "$WORK/a.err")"
 
 kill -KILL "$A"; wait "$A" 2>/dev/null
 LAST_A=$(pairs "$LOG" | cut -d' ' -f1 | sort -n | tail -1)
