@@ -26,3 +26,11 @@ add_test(NAME test_plant_determinism
 
 add_test(NAME test_plant_bad_files
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad_files.sh $<TARGET_FILE:tiltwin-plant> ${CMAKE_CURRENT_SOURCE_DIR}/bad)
+
+add_executable(plant_sub plant_sub.c)
+target_link_libraries(plant_sub PRIVATE tiltwin_wire)
+tiltwin_next_domain(plant_dom)
+add_test(NAME test_plant_dds
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/dds_smoke.sh $<TARGET_FILE:tiltwin-plant> $<TARGET_FILE:plant_sub>
+                 ${plant_dom} ${SCEN}/idle_flat.json)
+set_tests_properties(test_plant_dds PROPERTIES TIMEOUT 60 LABELS dds)
