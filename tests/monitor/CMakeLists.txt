@@ -14,3 +14,8 @@ add_test(NAME test_mon_dds
                  $<TARGET_FILE:mon_testpub> $<TARGET_FILE:mon_alertdump> ${mon_dds_domain}
                  ${CMAKE_CURRENT_BINARY_DIR}/mon_dds)
 set_tests_properties(test_mon_dds PROPERTIES TIMEOUT 90)
+tiltwin_next_domain(mon_twin_domain)
+add_test(NAME test_mon_twin
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_mon_twin.sh $<TARGET_FILE:tiltwin-monitor>
+                 $<TARGET_FILE:mon_testpub> ${mon_twin_domain} ${CMAKE_CURRENT_BINARY_DIR}/mon_twin)
+set_tests_properties(test_mon_twin PROPERTIES TIMEOUT 60)

@@ -2,10 +2,12 @@
  * ChassisState and TwinEstimate at a fixed rate for vehicles 1..N through
  * tw_endpoint_create: one vehicle is predicted to tip for a while, one pauses
  * (no data at all) and sends two garbage states (NaN, time backwards). It
- * also publishes a PlantTruth off the estimate by known amounts (--validate). */
+ * also publishes a PlantTruth off the estimate by known amounts (--validate).
+ * --topics state,estimate,truth picks what this process plays (plant, twin). */
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,13 +40,32 @@ typedef struct pub_opts {
   double tip_from, tip_until;            /* s, the twin predicts a tip in this window */
   double pause_from, pause_until;        /* s, the paused vehicle sends nothing here */
   double garbage_at;                     /* s, NaN state then a time-backwards one; < 0: none */
+  unsigned topics;                       /* --topics: bit set of PUB_STATE, PUB_EST, PUB_TRUTH */
 } pub_opts;
+
+enum { PUB_STATE = 1, PUB_EST = 2, PUB_TRUTH = 4 };
+
+/* "state,estimate,truth" (any subset) into a bit set; 0 on a bad name. */
+static unsigned parse_topics(const char *v)
+{
+  char buf[64];
+  unsigned bits = 0;
+  snprintf(buf, sizeof buf, "%s", v);
+  for (char *save = NULL, *t = strtok_r(buf, ",", &save); t != NULL; t = strtok_r(NULL, ",", &save)) {
+    if (strcmp(t, "state") == 0) bits |= PUB_STATE;
+    else if (strcmp(t, "estimate") == 0) bits |= PUB_EST;
+    else if (strcmp(t, "truth") == 0) bits |= PUB_TRUTH;
+    else return 0;
+  }
+  return bits;
+}
 
 static int parse(pub_opts *o, int argc, char **argv)
 {
   char err[256];
   *o = (pub_opts){.duration = 10, .rate = 100, .vehicles = 2, .tip_vehicle = 1, .pause_vehicle = 2,
-                  .tip_from = 1.0, .tip_until = 6.0, .pause_from = 2.0, .pause_until = 3.5, .garbage_at = 0.5};
+                  .tip_from = 1.0, .tip_until = 6.0, .pause_from = 2.0, .pause_until = 3.5, .garbage_at = 0.5,
+                  .topics = PUB_STATE | PUB_EST | PUB_TRUTH};
   tw_dds_opts_default(&o->dds);
   for (int i = 1; i < argc; i++) {
     int rc = tw_dds_parse_arg(&o->dds, argc, argv, &i, err, sizeof err);
@@ -56,6 +77,13 @@ static int parse(pub_opts *o, int argc, char **argv)
       continue;
     const char *k = argv[i], *v = argv[++i];
     char *end;
+    if (strcmp(k, "--topics") == 0) {
+      if ((o->topics = parse_topics(v)) == 0) {
+        fprintf(stderr, "mon_testpub: --topics: '%s' is not a list of state, estimate, truth\n", v);
+        return -1;
+      }
+      continue;
+    }
     double x = strtod(v, &end);
     if (*end != '\0' || !isfinite(x)) {
       fprintf(stderr, "mon_testpub: %s: bad value '%s'\n", k, v);
@@ -165,23 +193,27 @@ static void tick(pub *p, uint32_t vid, uint64_t seq, double t, double period)
   if (vid == o->pause_vehicle && t >= o->pause_from && t < o->pause_until)
     return;
   tiltwin_ChassisState s = make_state(vid, seq, t_ns);
-  if (vid == o->pause_vehicle && o->garbage_at >= 0 && fabs(t - o->garbage_at) < period / 2) {
+  bool garbage = (o->topics & PUB_STATE) && vid == o->pause_vehicle && o->garbage_at >= 0;
+  if (garbage && fabs(t - o->garbage_at) < period / 2) {
     s.gyro[1] = NAN;
     write_one(p, p->wr_state, &s, &p->garbage);
     return;
   }
-  if (vid == o->pause_vehicle && o->garbage_at >= 0 && fabs(t - o->garbage_at - 2 * period) < period / 2) {
+  if (garbage && fabs(t - o->garbage_at - 2 * period) < period / 2) {
     s.t_ns -= (int64_t)llround(5 * period * 1e9); /* before the previous sample */
     write_one(p, p->wr_state, &s, &p->garbage);
     return;
   }
-  write_one(p, p->wr_state, &s, &p->states);
+  if (o->topics & PUB_STATE)
+    write_one(p, p->wr_state, &s, &p->states);
   tiltwin_TwinEstimate e;
   tiltwin_TiltPoint pts[NPTS];
   make_estimate(&e, pts, vid, seq, t_ns, vid == o->tip_vehicle && t >= o->tip_from && t < o->tip_until);
-  write_one(p, p->wr_est, &e, &p->estimates);
+  if (o->topics & PUB_EST)
+    write_one(p, p->wr_est, &e, &p->estimates);
   tiltwin_PlantTruth tr = make_truth(vid, seq, t_ns);
-  write_one(p, p->wr_truth, &tr, &p->truths);
+  if (o->topics & PUB_TRUTH)
+    write_one(p, p->wr_truth, &tr, &p->truths);
 }
 
 static void sleep_until(struct timespec *next, long period_ns)
