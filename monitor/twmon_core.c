@@ -225,56 +225,47 @@ typedef struct alert_msg {
   char reason[161];
 } alert_msg;
 
-static int emit(twmon *m, const tiltwin_Alert *a)
+/* Builds the wire form of one event of v's `kind` alert and records it. */
+static int record(twmon *m, const vehicle *v, int kind, tiltwin_AlertState state, uint64_t id, int64_t raise_t_ns,
+                  int64_t clear_t_ns, const alert_msg *msg)
 {
-  int rc = m->emit ? m->emit(m->ud, a) : 0;
+  tiltwin_Alert a;
+  memset(&a, 0, sizeof a);
+  a.vehicle_id = v->id;
+  a.alert_id = id;
+  a.monitor_id = m->cfg.monitor_id;
+  a.kind = (tiltwin_AlertKind)kind;
+  a.severity = severity_of[kind];
+  a.state = state;
+  a.raise_t_ns = raise_t_ns;
+  a.clear_t_ns = clear_t_ns;
+  a.value = msg->value;
+  a.threshold = msg->threshold;
+  memcpy(a.reason, msg->reason, sizeof a.reason);
+  int rc = m->emit ? m->emit(m->ud, &a) : 0;
   if (rc != 0)
     m->st.emit_failures++;
   return rc;
 }
 
-/* Raises `kind` for v; the slot turns active only once recorded. */
+/* Raises `kind` for v with the next id; the slot turns active only once recorded. */
 static void raise_alert(twmon *m, vehicle *v, int kind, int64_t t_ns, const alert_msg *msg)
 {
-  tiltwin_Alert a;
-  memset(&a, 0, sizeof a);
-  a.vehicle_id = v->id;
-  a.alert_id = m->next_id;
-  a.monitor_id = m->cfg.monitor_id;
-  a.kind = (tiltwin_AlertKind)kind;
-  a.severity = severity_of[kind];
-  a.state = tiltwin_ALERT_RAISED;
-  a.raise_t_ns = t_ns;
-  a.value = msg->value;
-  a.threshold = msg->threshold;
-  memcpy(a.reason, msg->reason, sizeof a.reason);
-  if (emit(m, &a) != 0)
+  if (record(m, v, kind, tiltwin_ALERT_RAISED, m->next_id, t_ns, 0, msg) != 0)
     return;
-  m->next_id++;
-  v->slot[kind].id = a.alert_id;
+  v->slot[kind].id = m->next_id++;
   v->slot[kind].raise_t_ns = t_ns;
   twmon_hyst_set(&v->slot[kind].h, true);
   m->st.raised[kind]++;
 }
 
+/* Clears v's active `kind` alert (same id and raise time) at data time t_ns. */
 static void clear_alert(twmon *m, vehicle *v, int kind, int64_t t_ns, const alert_msg *msg)
 {
-  tiltwin_Alert a;
-  memset(&a, 0, sizeof a);
-  a.vehicle_id = v->id;
-  a.alert_id = v->slot[kind].id;
-  a.monitor_id = m->cfg.monitor_id;
-  a.kind = (tiltwin_AlertKind)kind;
-  a.severity = severity_of[kind];
-  a.state = tiltwin_ALERT_CLEARED;
-  a.raise_t_ns = v->slot[kind].raise_t_ns;
-  a.clear_t_ns = t_ns;
-  a.value = msg->value;
-  a.threshold = msg->threshold;
-  memcpy(a.reason, msg->reason, sizeof a.reason);
-  if (emit(m, &a) != 0)
+  alert_slot *sl = &v->slot[kind];
+  if (record(m, v, kind, tiltwin_ALERT_CLEARED, sl->id, sl->raise_t_ns, t_ns, msg) != 0)
     return;
-  twmon_hyst_set(&v->slot[kind].h, false);
+  twmon_hyst_set(&sl->h, false);
   m->st.cleared[kind]++;
 }
 
