@@ -1,0 +1,20 @@
+# tests/system/: end-to-end tests of tiltwin-plant + tiltwin-twin + tiltwin-monitor
+# over DDS (issue 5). Each test is a shell driver (sourcing lib.sh) with its own
+# domain id; helper programs record, publish garbage and check the logs.
+add_executable(sys_rec sys_rec.c)
+target_link_libraries(sys_rec PRIVATE tiltwin_monitor_core tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON)
+add_executable(sys_garbage sys_garbage.c)
+target_link_libraries(sys_garbage PRIVATE tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON m)
+add_executable(sys_check sys_check.c)
+target_link_libraries(sys_check PRIVATE PkgConfig::CJSON m)
+
+set(SYS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+# tiltwin_system_test(name script timeout): the driver gets every program by environment.
+function(tiltwin_system_test name script timeout)
+  tiltwin_next_domain(dom)
+  add_test(NAME ${name} COMMAND sh ${SYS_DIR}/${script})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} LABELS system ENVIRONMENT
+    "SYS_DOMAIN=${dom};SYS_SRC=${PROJECT_SOURCE_DIR};SYS_WORK=${CMAKE_CURRENT_BINARY_DIR}/${name};SYS_PLANT=$<TARGET_FILE:tiltwin-plant>;SYS_TWIN=$<TARGET_FILE:tiltwin-twin>;SYS_MON=$<TARGET_FILE:tiltwin-monitor>;SYS_REC=$<TARGET_FILE:sys_rec>;SYS_GARBAGE=$<TARGET_FILE:sys_garbage>;SYS_CHECK=$<TARGET_FILE:sys_check>;SYS_DUMP=$<TARGET_FILE:mon_alertdump>")
+endfunction()
+
+tiltwin_system_test(system_tipover test_tipover.sh 60)

@@ -1,0 +1,653 @@
+/* sys_check: reads the JSON-lines files of a system test run (plant log,
+ * monitor alerts, sys_rec recordings, the twin's counters) and prints the
+ * numbers the shell drivers assert on: tip-over lead time, estimate errors
+ * against PlantTruth, alert counts, exactly-once alert sets.
+ * usage: sys_check lead|compare|once|alerts|counter|estimates|fault ... (see usage()) */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#define NS_PER_S 1e9
+
+/* ------------------------------------------------------------ files */
+
+/* Every line of a JSON-lines file that parses as an object (others skipped). */
+typedef struct jlines {
+  cJSON **v;
+  size_t n, cap;
+} jlines;
+
+static void jl_free(jlines *j)
+{
+  for (size_t i = 0; i < j->n; i++)
+    cJSON_Delete(j->v[i]);
+  free(j->v);
+  j->v = NULL;
+  j->n = j->cap = 0;
+}
+
+static int jl_push(jlines *j, cJSON *o)
+{
+  if (j->n == j->cap) {
+    size_t cap = j->cap ? 2 * j->cap : 256;
+    cJSON **v = realloc(j->v, cap * sizeof *v);
+    if (v == NULL)
+      return -1;
+    j->v = v;
+    j->cap = cap;
+  }
+  j->v[j->n++] = o;
+  return 0;
+}
+
+/* Reads path into j. 0, or -1 with a one-line message. */
+static int jl_read(const char *path, jlines *j)
+{
+  FILE *f = fopen(path, "r");
+  char *line = NULL;
+  size_t cap = 0;
+  int rc = 0;
+  memset(j, 0, sizeof *j);
+  if (f == NULL) {
+    fprintf(stderr, "sys_check: %s: cannot open: %s\n", path, strerror(errno));
+    return -1;
+  }
+  while (rc == 0 && getline(&line, &cap, f) >= 0) {
+    if (line[0] != '{')
+      continue;
+    cJSON *o = cJSON_Parse(line);
+    if (cJSON_IsObject(o))
+      rc = jl_push(j, o);
+    else
+      cJSON_Delete(o);
+  }
+  free(line);
+  fclose(f);
+  if (rc != 0) {
+    fprintf(stderr, "sys_check: %s: out of memory\n", path);
+    jl_free(j);
+  }
+  return rc;
+}
+
+static double num(const cJSON *o, const char *key)
+{
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, key);
+  return cJSON_IsNumber(it) ? it->valuedouble : NAN; /* cJSON writes NaN as null */
+}
+
+static const char *str(const cJSON *o, const char *key)
+{
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, key);
+  return cJSON_IsString(it) ? it->valuestring : "";
+}
+
+/* n numbers of array `key` into v; missing or null entries become NaN. */
+static void vec(const cJSON *o, const char *key, double *v, int n)
+{
+  const cJSON *a = cJSON_GetObjectItemCaseSensitive(o, key);
+  for (int i = 0; i < n; i++) {
+    const cJSON *e = cJSON_IsArray(a) ? cJSON_GetArrayItem(a, i) : NULL;
+    v[i] = cJSON_IsNumber(e) ? e->valuedouble : NAN;
+  }
+}
+
+/* An alert object from a monitor log / --json line or a sys_rec alert line; NULL otherwise. */
+static const cJSON *as_alert(const cJSON *o)
+{
+  if (strcmp(str(o, "topic"), "alert") == 0)
+    return cJSON_GetObjectItemCaseSensitive(o, "alert");
+  return cJSON_GetObjectItemCaseSensitive(o, "alert_id") ? o : NULL;
+}
+
+/* ------------------------------------------------------------ geometry */
+
+static double dot3(const double a[3], const double b[3])
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void cross3(const double a[3], const double b[3], double o[3])
+{
+  o[0] = a[1] * b[2] - a[2] * b[1];
+  o[1] = a[2] * b[0] - a[0] * b[2];
+  o[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static int finite3(const double v[3])
+{
+  return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
+/* p' = R_x(phi) p: the plant's frame where its (tilted-table) gravity points down. */
+static void rot_x(double phi, const double p[3], double o[3])
+{
+  double c = cos(phi), s = sin(phi), y = p[1], z = p[2];
+  o[0] = p[0];
+  o[1] = c * y - s * z;
+  o[2] = s * y + c * z;
+}
+
+/* ------------------------------------------------------------ lead */
+
+static double cross2(const double o[2], const double a[2], const double b[2])
+{
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+static int pt_cmp(const void *pa, const void *pb)
+{
+  const double *a = pa, *b = pb;
+  if (a[0] != b[0])
+    return a[0] < b[0] ? -1 : 1;
+  return (a[1] > b[1]) - (a[1] < b[1]);
+}
+
+/* Convex hull (counter-clockwise) of n <= 4 points into h; its vertex count (monotone chain). */
+static int hull2(double p[4][2], int n, double h[8][2])
+{
+  int k = 0;
+  qsort(p, (size_t)n, sizeof p[0], pt_cmp);
+  for (int i = 0; i < n; i++) {
+    while (k >= 2 && cross2(h[k - 2], h[k - 1], p[i]) <= 0)
+      k--;
+    memcpy(h[k++], p[i], sizeof p[i]);
+  }
+  for (int i = n - 2, lo = k + 1; i >= 0; i--) {
+    while (k >= lo && cross2(h[k - 2], h[k - 1], p[i]) <= 0)
+      k--;
+    memcpy(h[k++], p[i], sizeof p[i]);
+  }
+  return k - 1;
+}
+
+/* Signed horizontal distance (m) of the CoM from the nearest edge of the
+ * polygon of all four wheels (in contact or lifted), positive inside: the
+ * CoM crosses the tilt axis the machine falls over when this turns negative.
+ * While all four wheels touch it is the static margin; while only the
+ * downhill pair touches, its edge is the line through their contacts. A
+ * diagonal pair is not a tipping axis: the other wheels catch the body. NaN
+ * when a field is missing. Horizontal is the plant's gravity frame (tilted by
+ * table_tilt on the tilt table). */
+static double com_margin(const cJSON *o)
+{
+  const cJSON *cs = cJSON_GetObjectItemCaseSensitive(o, "contact");
+  double p[4][2], h[8][2], raw[3], g[3], phi = num(o, "table_tilt"), best = INFINITY;
+  if (!isfinite(phi))
+    phi = 0.0;
+  for (int k = 0; k < 4; k++) {
+    const cJSON *ck = cJSON_GetArrayItem(cs, k);
+    for (int i = 0; i < 3; i++) {
+      const cJSON *e = cJSON_GetArrayItem(ck, i);
+      raw[i] = cJSON_IsNumber(e) ? e->valuedouble : NAN;
+    }
+    rot_x(phi, raw, g);
+    if (!finite3(g))
+      return NAN;
+    p[k][0] = g[0];
+    p[k][1] = g[1];
+  }
+  vec(o, "com", raw, 3);
+  rot_x(phi, raw, g);
+  if (!finite3(g))
+    return NAN;
+  int n = hull2(p, 4, h);
+  for (int i = 0; i < n; i++) {
+    double len = hypot(h[i + 1][0] - h[i][0], h[i + 1][1] - h[i][1]);
+    double d = cross2(h[i], h[i + 1], g) / len;
+    if (d < best)
+      best = d;
+  }
+  return n >= 3 ? best : NAN;
+}
+
+/* Time (s) at which vehicle's CoM first crosses its tilt axis in the plant log; NaN when never. */
+static double crossing_time(const jlines *plant, double vehicle, double *last_margin)
+{
+  for (size_t i = 0; i < plant->n; i++) {
+    const cJSON *o = plant->v[i];
+    if (strcmp(str(o, "type"), "truth") != 0 || num(o, "vehicle") != vehicle)
+      continue;
+    double m = com_margin(o);
+    if (isfinite(m))
+      *last_margin = m;
+    if (m < 0.0)
+      return num(o, "t_ns") / NS_PER_S;
+  }
+  return NAN;
+}
+
+static int alert_is(const cJSON *a, const char *kind, const char *state, double vehicle)
+{
+  return a != NULL && (kind == NULL || strcmp(str(a, "kind"), kind) == 0) &&
+         (state == NULL || strcmp(str(a, "state"), state) == 0) && (vehicle < 0 || num(a, "vehicle_id") == vehicle);
+}
+
+/* Data time (s) at which alert id was cleared; INFINITY when never. */
+static double cleared_at(const jlines *al, double id)
+{
+  for (size_t i = 0; i < al->n; i++) {
+    const cJSON *a = as_alert(al->v[i]);
+    if (alert_is(a, NULL, "CLEARED", -1) && num(a, "alert_id") == id)
+      return num(a, "clear_t_ns") / NS_PER_S;
+  }
+  return INFINITY;
+}
+
+static int cmd_lead(const char *plant_path, const char *alerts_path, double vehicle)
+{
+  jlines plant, al;
+  double last = NAN, t_cross, lead = NAN, first = NAN;
+  int raises = 0, rc = 1;
+  if (jl_read(plant_path, &plant) != 0)
+    return 2;
+  if (jl_read(alerts_path, &al) != 0) {
+    jl_free(&plant);
+    return 2;
+  }
+  t_cross = crossing_time(&plant, vehicle, &last);
+  for (size_t i = 0; i < al.n; i++) {
+    const cJSON *a = as_alert(al.v[i]);
+    if (!alert_is(a, "TIP_IMMINENT", "RAISED", vehicle))
+      continue;
+    double t = num(a, "raise_t_ns") / NS_PER_S, tc = cleared_at(&al, num(a, "alert_id"));
+    raises++;
+    printf("TIP_IMMINENT id %.0f raised at %.3f s, cleared at %.3f s\n", num(a, "alert_id"), t, tc);
+    if (!(first <= t))
+      first = t;
+    if (t <= t_cross && tc >= t_cross && !(lead >= t_cross - t))
+      lead = t_cross - t;
+  }
+  if (!isfinite(t_cross))
+    printf("the CoM never crossed the tilt axis (last margin %.3f m): nothing to lead\n", last);
+  else if (isfinite(lead)) {
+    printf("CoM crosses the tilt axis at %.3f s; TIP_IMMINENT active since %.3f s: lead time %.3f s "
+           "(%d raises, first at %.3f s)\n", t_cross, t_cross - lead, lead, raises, first);
+    rc = 0;
+  } else
+    printf("CoM crosses the tilt axis at %.3f s with no TIP_IMMINENT active (%d raises)\n", t_cross, raises);
+  jl_free(&plant);
+  jl_free(&al);
+  return rc;
+}
+
+/* ------------------------------------------------------------ compare */
+
+typedef struct tkey {
+  double vehicle, t_ns;
+  const cJSON *o;
+} tkey;
+
+static int tkey_cmp(const void *pa, const void *pb)
+{
+  const tkey *a = pa, *b = pb;
+  if (a->vehicle != b->vehicle)
+    return a->vehicle < b->vehicle ? -1 : 1;
+  return (a->t_ns > b->t_ns) - (a->t_ns < b->t_ns);
+}
+
+static int dbl_cmp(const void *pa, const void *pb)
+{
+  double a = *(const double *)pa, b = *(const double *)pb;
+  return (a > b) - (a < b);
+}
+
+/* Absolute errors of one measure; printed as n, median, p95, max. */
+typedef struct errs {
+  double *v;
+  size_t n;
+} errs;
+
+static double quantile(errs *e, double q)
+{
+  if (e->n == 0)
+    return NAN;
+  qsort(e->v, e->n, sizeof *e->v, dbl_cmp);
+  size_t k = (size_t)ceil(q * (double)e->n) - (q > 0 ? 1 : 0);
+  return e->v[k < e->n ? k : e->n - 1];
+}
+
+/* Prints the measure; 1 when its 95th percentile exceeds tol. */
+static int report(const char *what, const char *unit, errs *e, double tol)
+{
+  double p50 = quantile(e, 0.5), p95 = quantile(e, 0.95), mx = quantile(e, 1.0);
+  int bad = !(p95 <= tol);
+  printf("  %-22s n=%zu median=%.4g p95=%.4g max=%.4g %s (tolerance p95 <= %g)%s\n", what, e->n, p50, p95, mx, unit,
+         tol, bad ? "  EXCEEDED" : "");
+  return bad;
+}
+
+/* Distance (m) from the point of line (pt, dt) nearest the origin to line (pe, de). */
+static double axis_distance(const double pe[3], const double de[3], const double pt[3], const double dt[3])
+{
+  double q[3], w[3], c[3], kt = dot3(pt, dt) / dot3(dt, dt);
+  for (int i = 0; i < 3; i++)
+    q[i] = pt[i] - kt * dt[i];
+  for (int i = 0; i < 3; i++)
+    w[i] = q[i] - pe[i];
+  cross3(w, de, c);
+  return sqrt(dot3(c, c) / dot3(de, de));
+}
+
+typedef struct cmp_acc {
+  errs angle, dist, margin;
+  size_t matched, both_support, same_contacts;
+} cmp_acc;
+
+static void same_contacts(const cJSON *e, const cJSON *t, cmp_acc *acc)
+{
+  double ie[4], it[4];
+  vec(e, "in_contact", ie, 4);
+  vec(t, "in_contact", it, 4);
+  for (int k = 0; k < 4; k++)
+    if ((ie[k] != 0) != (it[k] != 0))
+      return;
+  acc->same_contacts++;
+}
+
+/* Errors of estimate e against truth t (both with a support polygon of >= 3 wheels). */
+static void compare_one(const cJSON *e, const cJSON *t, cmp_acc *acc)
+{
+  double ae[3], at[3], pe[3], pt[3], ce[3], ct[3];
+  vec(e, "axis_dir", ae, 3);
+  vec(t, "axis_dir", at, 3);
+  vec(e, "axis_point", pe, 3);
+  vec(t, "axis_point", pt, 3);
+  vec(e, "com", ce, 3);
+  vec(t, "com", ct, 3);
+  acc->matched++;
+  if (!finite3(at) || !finite3(ae) || !isfinite(num(t, "static_margin")) || !isfinite(num(e, "static_margin")))
+    return;
+  acc->both_support++;
+  same_contacts(e, t, acc);
+  for (int i = 0; i < 3; i++) {
+    pe[i] -= ce[i]; /* the twin knows no world position: compare relative to each one's CoM */
+    pt[i] -= ct[i];
+  }
+  double c = fabs(dot3(ae, at)) / sqrt(dot3(ae, ae) * dot3(at, at)); /* an axis is a line: sign-free */
+  acc->angle.v[acc->angle.n++] = acos(c < 1.0 ? c : 1.0);
+  acc->dist.v[acc->dist.n++] = axis_distance(pe, ae, pt, at);
+  acc->margin.v[acc->margin.n++] = fabs(num(e, "static_margin") - num(t, "static_margin"));
+}
+
+/* Sorted truth records of the plant log, for lookup by (vehicle, t_ns). */
+static tkey *truth_index(const jlines *plant, size_t *n)
+{
+  tkey *k = malloc((plant->n + 1) * sizeof *k);
+  *n = 0;
+  if (k == NULL)
+    return NULL;
+  for (size_t i = 0; i < plant->n; i++)
+    if (strcmp(str(plant->v[i], "type"), "truth") == 0)
+      k[(*n)++] = (tkey){num(plant->v[i], "vehicle"), num(plant->v[i], "t_ns"), plant->v[i]};
+  qsort(k, *n, sizeof *k, tkey_cmp);
+  return k;
+}
+
+static int cmp_alloc(cmp_acc *acc, size_t n)
+{
+  memset(acc, 0, sizeof *acc);
+  acc->angle.v = malloc((n + 1) * sizeof(double));
+  acc->dist.v = malloc((n + 1) * sizeof(double));
+  acc->margin.v = malloc((n + 1) * sizeof(double));
+  return acc->angle.v && acc->dist.v && acc->margin.v ? 0 : -1;
+}
+
+static void cmp_free(cmp_acc *acc)
+{
+  free(acc->angle.v);
+  free(acc->dist.v);
+  free(acc->margin.v);
+}
+
+static int cmd_compare(const char *name, const char *plant_path, const char *rec_path, const double tol[4])
+{
+  jlines plant, rec;
+  cmp_acc acc;
+  size_t nt;
+  tkey *idx;
+  int bad = 2;
+  if (jl_read(plant_path, &plant) != 0)
+    return 2;
+  if (jl_read(rec_path, &rec) != 0)
+    goto free_plant;
+  if ((idx = truth_index(&plant, &nt)) == NULL || cmp_alloc(&acc, rec.n) != 0) {
+    fprintf(stderr, "sys_check: out of memory\n");
+    goto free_idx;
+  }
+  for (size_t i = 0; i < rec.n; i++) {
+    const cJSON *e = rec.v[i];
+    tkey key = {num(e, "vehicle"), num(e, "t_ns"), NULL}, *t;
+    if (strcmp(str(e, "topic"), "estimate") == 0 && (t = bsearch(&key, idx, nt, sizeof *idx, tkey_cmp)) != NULL)
+      compare_one(e, t->o, &acc);
+  }
+  double agree = acc.both_support ? (double)acc.same_contacts / (double)acc.both_support : 0.0;
+  printf("%s: %zu estimates matched to truth, %zu with a support polygon on both sides, same wheels in contact "
+         "in %.1f %% (tolerance >= %.0f %%)\n", name, acc.matched, acc.both_support, 100.0 * agree, 100.0 * tol[3]);
+  bad = report("axis angle", "rad", &acc.angle, tol[0]);
+  bad |= report("axis offset near CoM", "m", &acc.dist, tol[1]);
+  bad |= report("static margin error", "m", &acc.margin, tol[2]);
+  bad |= !(agree >= tol[3]) || acc.both_support == 0;
+  cmp_free(&acc);
+free_idx:
+  free(idx);
+  jl_free(&rec);
+free_plant:
+  jl_free(&plant);
+  return bad;
+}
+
+/* ------------------------------------------------------------ once */
+
+typedef struct pair {
+  double id;
+  int cleared;
+} pair;
+
+static int pair_cmp(const void *pa, const void *pb)
+{
+  const pair *a = pa, *b = pb;
+  if (a->id != b->id)
+    return a->id < b->id ? -1 : 1;
+  return a->cleared - b->cleared;
+}
+
+/* Sorted (alert_id, state) pairs of the alerts in j. */
+static pair *pairs_of(const jlines *j, size_t *n)
+{
+  pair *p = malloc((j->n + 1) * sizeof *p);
+  *n = 0;
+  if (p == NULL)
+    return NULL;
+  for (size_t i = 0; i < j->n; i++) {
+    const cJSON *a = as_alert(j->v[i]);
+    if (a != NULL)
+      p[(*n)++] = (pair){num(a, "alert_id"), strcmp(str(a, "state"), "CLEARED") == 0};
+  }
+  qsort(p, *n, sizeof *p, pair_cmp);
+  return p;
+}
+
+static size_t dups(const pair *p, size_t n, const char *what)
+{
+  size_t d = 0;
+  for (size_t i = 1; i < n; i++)
+    if (pair_cmp(&p[i - 1], &p[i]) == 0 && d++ < 5)
+      printf("  duplicate in %s: alert %.0f %s\n", what, p[i].id, p[i].cleared ? "CLEARED" : "RAISED");
+  return d;
+}
+
+/* Pairs of a missing from b (b sorted). */
+static size_t missing(const pair *a, size_t na, const pair *b, size_t nb, const char *what)
+{
+  size_t m = 0;
+  for (size_t i = 0; i < na; i++)
+    if (bsearch(&a[i], b, nb, sizeof *b, pair_cmp) == NULL && m++ < 5)
+      printf("  alert %.0f %s missing from %s\n", a[i].id, a[i].cleared ? "CLEARED" : "RAISED", what);
+  return m;
+}
+
+/* 0 when the log and the late reader hold the same alert events, each once, and
+ * the live recording (may be NULL; it sees republished events twice) holds no other. */
+static int cmd_once(const char *log_path, const char *dump_path, const char *live_path)
+{
+  jlines lg, dp, lv = {NULL, 0, 0};
+  size_t nl, nd, nv = 0, bad;
+  if (jl_read(log_path, &lg) != 0 || jl_read(dump_path, &dp) != 0 || (live_path && jl_read(live_path, &lv) != 0))
+    return 2;
+  pair *pl = pairs_of(&lg, &nl), *pd = pairs_of(&dp, &nd), *pv = pairs_of(&lv, &nv);
+  if (pl == NULL || pd == NULL || pv == NULL)
+    return 2;
+  bad = dups(pl, nl, "the log") + dups(pd, nd, "the late reader") + missing(pl, nl, pd, nd, "the late reader") +
+        missing(pd, nd, pl, nl, "the log") + missing(pv, nv, pl, nl, "the log (seen live)");
+  printf("log: %zu alert events; late reader: %zu; live recording: %zu; %s\n", nl, nd, nv,
+         bad ? "MISMATCH" : "same events, each exactly once");
+  free(pl);
+  free(pd);
+  free(pv);
+  jl_free(&lg);
+  jl_free(&dp);
+  jl_free(&lv);
+  return bad ? 1 : 0;
+}
+
+/* ------------------------------------------------------------ small queries */
+
+/* alerts FILE [--kind K] [--state S] [--vehicle V] [--from S] [--until S]:
+ * prints the count of matching alert events and the data time of the first. */
+static int cmd_alerts(int argc, char **argv)
+{
+  const char *kind = NULL, *state = NULL;
+  double vehicle = -1, from = -INFINITY, until = INFINITY, first = NAN;
+  jlines al;
+  size_t n = 0;
+  for (int i = 3; i + 1 < argc; i += 2) {
+    if (strcmp(argv[i], "--kind") == 0)
+      kind = argv[i + 1];
+    else if (strcmp(argv[i], "--state") == 0)
+      state = argv[i + 1];
+    else if (strcmp(argv[i], "--vehicle") == 0)
+      vehicle = atof(argv[i + 1]);
+    else if (strcmp(argv[i], "--from") == 0)
+      from = atof(argv[i + 1]);
+    else if (strcmp(argv[i], "--until") == 0)
+      until = atof(argv[i + 1]);
+    else {
+      fprintf(stderr, "sys_check alerts: unknown option %s\n", argv[i]);
+      return 2;
+    }
+  }
+  if (jl_read(argv[2], &al) != 0)
+    return 2;
+  for (size_t i = 0; i < al.n; i++) {
+    const cJSON *a = as_alert(al.v[i]);
+    if (!alert_is(a, kind, state, vehicle))
+      continue;
+    double t = num(a, strcmp(str(a, "state"), "CLEARED") == 0 ? "clear_t_ns" : "raise_t_ns") / NS_PER_S;
+    if (t >= from && t <= until) {
+      if (n++ == 0)
+        first = t;
+    }
+  }
+  printf("%zu %.3f\n", n, first);
+  jl_free(&al);
+  return 0;
+}
+
+/* counter FILE KEY [SUBKEY]: the value in the last JSON line of the twin's stderr (0 when absent). */
+static int cmd_counter(const char *path, const char *key, const char *sub)
+{
+  jlines j;
+  if (jl_read(path, &j) != 0)
+    return 2;
+  if (j.n == 0) {
+    fprintf(stderr, "sys_check: %s: no counter line\n", path);
+    jl_free(&j);
+    return 2;
+  }
+  const cJSON *o = j.v[j.n - 1];
+  if (sub != NULL)
+    o = cJSON_GetObjectItemCaseSensitive(o, key);
+  double v = num(o, sub ? sub : key);
+  printf("%.0f\n", isfinite(v) ? v : 0.0);
+  jl_free(&j);
+  return 0;
+}
+
+/* estimates REC VEHICLE [AFTER_WALL_NS]: count and first arrival (wall ns) of the vehicle's estimates. */
+static int cmd_estimates(const char *path, double vehicle, double after)
+{
+  jlines j;
+  size_t n = 0;
+  double first = 0;
+  if (jl_read(path, &j) != 0)
+    return 2;
+  for (size_t i = 0; i < j.n; i++) {
+    const cJSON *o = j.v[i];
+    if (strcmp(str(o, "topic"), "estimate") != 0 || num(o, "vehicle") != vehicle || !(num(o, "recv_ns") > after))
+      continue;
+    if (n++ == 0)
+      first = num(o, "recv_ns");
+  }
+  printf("%zu %.0f\n", n, first);
+  jl_free(&j);
+  return 0;
+}
+
+/* fault PLANT_LOG VEHICLE: kind and onset (s) of the vehicle's first fault. */
+static int cmd_fault(const char *path, double vehicle)
+{
+  jlines j;
+  int rc = 1;
+  if (jl_read(path, &j) != 0)
+    return 2;
+  for (size_t i = 0; i < j.n && rc != 0; i++) {
+    const cJSON *o = j.v[i];
+    if (strcmp(str(o, "type"), "fault") == 0 && strcmp(str(o, "event"), "start") == 0 && num(o, "vehicle") == vehicle) {
+      printf("%s %.3f\n", str(o, "kind"), num(o, "t_ns") / NS_PER_S);
+      rc = 0;
+    }
+  }
+  if (rc != 0)
+    printf("none nan\n");
+  jl_free(&j);
+  return rc;
+}
+
+static int usage(void)
+{
+  fprintf(stderr, "usage: sys_check lead PLANT_LOG ALERTS VEHICLE\n"
+                  "       sys_check compare NAME PLANT_LOG REC_LOG MAX_ANGLE MAX_DIST MAX_MARGIN MIN_SAME\n"
+                  "       sys_check once ALERT_LOG LATE_READER [LIVE_REC]\n"
+                  "       sys_check alerts FILE [--kind K] [--state S] [--vehicle V] [--from S] [--until S]\n"
+                  "       sys_check counter TWIN_STDERR KEY [SUBKEY]\n"
+                  "       sys_check estimates REC_LOG VEHICLE [AFTER_WALL_NS]\n"
+                  "       sys_check fault PLANT_LOG VEHICLE\n");
+  return 2;
+}
+
+int main(int argc, char **argv)
+{
+  const char *c = argc > 1 ? argv[1] : "";
+  if (strcmp(c, "lead") == 0 && argc == 5)
+    return cmd_lead(argv[2], argv[3], atof(argv[4]));
+  if (strcmp(c, "compare") == 0 && argc == 9) {
+    double tol[4] = {atof(argv[5]), atof(argv[6]), atof(argv[7]), atof(argv[8])};
+    return cmd_compare(argv[2], argv[3], argv[4], tol);
+  }
+  if (strcmp(c, "once") == 0 && (argc == 4 || argc == 5))
+    return cmd_once(argv[2], argv[3], argc == 5 ? argv[4] : NULL);
+  if (strcmp(c, "alerts") == 0 && argc >= 3)
+    return cmd_alerts(argc, argv);
+  if (strcmp(c, "counter") == 0 && (argc == 4 || argc == 5))
+    return cmd_counter(argv[2], argv[3], argc == 5 ? argv[4] : NULL);
+  if (strcmp(c, "estimates") == 0 && (argc == 4 || argc == 5))
+    return cmd_estimates(argv[2], atof(argv[3]), argc == 5 ? atof(argv[4]) : -1.0);
+  if (strcmp(c, "fault") == 0 && argc == 4)
+    return cmd_fault(argv[2], atof(argv[3]));
+  return usage();
+}

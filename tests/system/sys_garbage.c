@@ -1,0 +1,229 @@
+/* sys_garbage: publishes bad ChassisState samples for the system tests. It
+ * takes a real sample from a plant log as its template and, for three vehicle
+ * ids the plant does not use, alternates good samples (the template at
+ * advancing times) with bad ones: vehicle BASE gets NaN fields, BASE+1 wild
+ * values (gyro 100 rad/s, then speed 300 m/s, alternately), BASE+2 a sample
+ * 5 ms older than the one before. Prints how many of each it sent.
+ * usage: sys_garbage --template PLANT_LOG --base ID --count N [--period-ms P] [DDS options] */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+#include <dds/dds.h>
+
+#include "tiltwin.h"
+#include "tw_dds.h"
+#include "tw_qos.h"
+
+#define LINE_MAX_CHARS 65536
+#define GARBAGE_KINDS 3
+
+typedef struct options {
+  tw_dds_opts dds;
+  const char *template_path;
+  long base;      /* first vehicle id */
+  long count;     /* bad samples per vehicle */
+  long period_ms; /* between samples of one vehicle, ms */
+} options;
+
+/* Copies the JSON array `key` of n numbers into v. 0, or -1 naming the field. */
+static int get_vec(const cJSON *o, const char *key, double *v, int n, const char *path)
+{
+  const cJSON *a = cJSON_GetObjectItemCaseSensitive(o, key);
+  if (n == 1 && cJSON_IsNumber(a)) {
+    v[0] = a->valuedouble;
+    return 0;
+  }
+  if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) != n) {
+    fprintf(stderr, "sys_garbage: %s: state field \"%s\": expected %d numbers\n", path, key, n);
+    return -1;
+  }
+  for (int i = 0; i < n; i++) {
+    const cJSON *e = cJSON_GetArrayItem(a, i);
+    if (!cJSON_IsNumber(e)) {
+      fprintf(stderr, "sys_garbage: %s: state field \"%s\"[%d]: not a number\n", path, key, i);
+      return -1;
+    }
+    v[i] = e->valuedouble;
+  }
+  return 0;
+}
+
+static int fill_state(const cJSON *o, tiltwin_ChassisState *s, const char *path)
+{
+  struct {
+    const char *key;
+    double *v;
+    int n;
+  } f[] = {{"att_q", s->att_q, 4},         {"gyro", s->gyro, 3},
+           {"vel", s->vel, 3},             {"accel", s->accel, 3},
+           {"artic_angle", &s->artic_angle, 1}, {"artic_rate", &s->artic_rate, 1},
+           {"leg_angle", s->leg_angle, 4}, {"leg_rate", s->leg_rate, 4},
+           {"leg_length", s->leg_length, 4}, {"wheel_speed", s->wheel_speed, 4},
+           {"leg_cyl_force", s->leg_cyl_force, 4}, {"steer_torque", &s->steer_torque, 1}};
+  for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
+    if (get_vec(o, f[i].key, f[i].v, f[i].n, path) != 0)
+      return -1;
+  return 0;
+}
+
+/* The last "state" record of the plant log at path. 0, or -1 (reported). */
+static int load_template(const char *path, tiltwin_ChassisState *s)
+{
+  static char line[LINE_MAX_CHARS];
+  FILE *f = fopen(path, "r");
+  int found = 0, rc = 0;
+  if (f == NULL) {
+    fprintf(stderr, "sys_garbage: %s: cannot open: %s\n", path, strerror(errno));
+    return -1;
+  }
+  while (rc == 0 && fgets(line, sizeof line, f) != NULL) {
+    cJSON *o = cJSON_Parse(line);
+    const cJSON *type = cJSON_GetObjectItemCaseSensitive(o, "type");
+    if (cJSON_IsString(type) && strcmp(type->valuestring, "state") == 0) {
+      rc = fill_state(o, s, path);
+      found = 1;
+    }
+    cJSON_Delete(o);
+  }
+  fclose(f);
+  if (rc == 0 && !found) {
+    fprintf(stderr, "sys_garbage: %s: no \"state\" record\n", path);
+    rc = -1;
+  }
+  return rc;
+}
+
+static int long_arg(const char *name, const char *val, long lo, long hi, long *out)
+{
+  char *end;
+  errno = 0;
+  *out = strtol(val, &end, 10);
+  if (errno != 0 || *end != '\0' || end == val || *out < lo || *out > hi) {
+    fprintf(stderr, "sys_garbage: %s %s: expected an integer in [%ld, %ld]\n", name, val, lo, hi);
+    return -1;
+  }
+  return 0;
+}
+
+static int parse_args(int argc, char **argv, options *o)
+{
+  char err[256];
+  tw_dds_opts_default(&o->dds);
+  o->template_path = NULL;
+  o->base = 900;
+  o->count = 10;
+  o->period_ms = 20;
+  for (int i = 1; i < argc; i++) {
+    int rc = tw_dds_parse_arg(&o->dds, argc, argv, &i, err, sizeof err);
+    const char *a = argv[i];
+    if (rc < 0) {
+      fprintf(stderr, "sys_garbage: %s\n", err);
+      return -1;
+    }
+    if (rc == 1)
+      continue;
+    if (i + 1 >= argc) {
+      fprintf(stderr, "sys_garbage: %s: unknown option or missing value\n", a);
+      return -1;
+    }
+    const char *v = argv[++i];
+    if (strcmp(a, "--template") == 0)
+      o->template_path = v;
+    else if ((strcmp(a, "--base") == 0 && long_arg(a, v, 1, 4000000000L, &o->base) == 0) ||
+             (strcmp(a, "--count") == 0 && long_arg(a, v, 1, 100000, &o->count) == 0) ||
+             (strcmp(a, "--period-ms") == 0 && long_arg(a, v, 1, 10000, &o->period_ms) == 0))
+      continue;
+    else {
+      fprintf(stderr, "sys_garbage: bad option %s %s\n", a, v);
+      return -1;
+    }
+  }
+  if (o->template_path == NULL) {
+    fprintf(stderr, "sys_garbage: --template PLANT_LOG is required\n");
+    return -1;
+  }
+  return 0;
+}
+
+/* Spoils sample s of garbage kind k (0 NaN, 1 wild, 2 backwards), j-th time. */
+static void spoil(tiltwin_ChassisState *s, int k, long j, long long prev_t)
+{
+  switch (k) {
+  case 0:
+    if (j % 2 == 0)
+      s->att_q[0] = NAN;
+    else
+      s->leg_angle[2] = NAN;
+    break;
+  case 1:
+    if (j % 2 == 0)
+      s->gyro[2] = 100.0; /* rad/s: beyond a 2000 deg/s (34.9 rad/s) IMU */
+    else
+      s->vel[0] = 300.0; /* m/s: no forestry machine */
+    break;
+  default:
+    s->t_ns = prev_t - 5000000; /* 5 ms before the previous sample */
+    break;
+  }
+}
+
+static int publish_all(dds_entity_t wr, const options *o, const tiltwin_ChassisState *tmpl)
+{
+  long long t = 0;
+  unsigned long long seq = 0;
+  for (long j = 0; j < 2 * o->count; j++) {
+    int bad = j % 2 == 1;
+    if (!bad)
+      t += o->period_ms * 1000000LL;
+    seq++;
+    for (int k = 0; k < GARBAGE_KINDS; k++) {
+      tiltwin_ChassisState s = *tmpl;
+      s.vehicle_id = (uint32_t)(o->base + k);
+      s.seq = seq;
+      s.t_ns = bad ? t + 1000000 : t; /* a bad sample 1 ms after the good one (unless going back) */
+      if (bad)
+        spoil(&s, k, j / 2, t);
+      dds_return_t rc = dds_write(wr, &s);
+      if (rc != DDS_RETCODE_OK) {
+        fprintf(stderr, "sys_garbage: dds_write: %s\n", dds_strretcode(rc));
+        return -1;
+      }
+    }
+    dds_sleepfor(DDS_MSECS(o->period_ms));
+  }
+  return 0;
+}
+
+int main(int argc, char **argv)
+{
+  options o;
+  tiltwin_ChassisState tmpl;
+  char err[256];
+  int status = 1;
+  memset(&tmpl, 0, sizeof tmpl);
+  if (parse_args(argc, argv, &o) != 0 || load_template(o.template_path, &tmpl) != 0)
+    return 2;
+  dds_entity_t pp = tw_dds_participant_create(&o.dds, err, sizeof err);
+  if (pp < 0) {
+    fprintf(stderr, "sys_garbage: %s\n", err);
+    return 1;
+  }
+  dds_entity_t wr = tw_endpoint_create(pp, TW_TOPIC_STATE, TW_ROLE_WRITER, 0, NULL);
+  if (wr < 0) {
+    fprintf(stderr, "sys_garbage: writer: %s\n", dds_strretcode(wr));
+    goto delete_pp;
+  }
+  if (publish_all(wr, &o, &tmpl) != 0)
+    goto delete_pp;
+  printf("sent per vehicle: %ld good, %ld bad (ids %ld nonfinite, %ld wild: %ld gyro + %ld velocity, %ld "
+         "time-backwards)\n",
+         o.count, o.count, o.base, o.base + 1, (o.count + 1) / 2, o.count / 2, o.base + 2);
+  status = 0;
+delete_pp:
+  dds_delete(pp);
+  return status;
+}

@@ -1,0 +1,211 @@
+/* sys_rec: a recorder for the system tests: subscribes to TwinEstimate and
+ * Alert and writes every sample as one JSON line (flushed) with the wall-clock
+ * time it arrived, so the shell drivers can wait on it and sys_check can
+ * compare it with the plant's log.
+ * usage: sys_rec --out FILE [--duration S] [DDS options] */
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <cjson/cJSON.h>
+#include <dds/dds.h>
+
+#include "tiltwin.h"
+#include "tw_dds.h"
+#include "tw_qos.h"
+#include "twmon_alert.h"
+
+static volatile sig_atomic_t stop_flag;
+
+static void on_signal(int sig)
+{
+  (void)sig;
+  stop_flag = 1;
+}
+
+/* Wall-clock time, ns since the epoch (comparable with `date +%s%N`). */
+static long long wall_ns(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return (long long)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
+/* Prints root as one line on f, flushes, frees root. 0, or -1 when it failed. */
+static int emit(FILE *f, cJSON *root)
+{
+  char *text = root ? cJSON_PrintUnformatted(root) : NULL;
+  int rc = (text != NULL && fprintf(f, "%s\n", text) > 0 && fflush(f) == 0) ? 0 : -1;
+  free(text);
+  cJSON_Delete(root);
+  return rc;
+}
+
+static cJSON *estimate_json(const tiltwin_TwinEstimate *e, long long recv)
+{
+  cJSON *o = cJSON_CreateObject();
+  int poly[4], inc[4];
+  if (o == NULL)
+    return NULL;
+  for (int k = 0; k < 4; k++) {
+    inc[k] = e->in_contact[k];
+    poly[k] = e->polygon[k];
+  }
+  cJSON_AddStringToObject(o, "topic", "estimate");
+  cJSON_AddNumberToObject(o, "recv_ns", (double)recv);
+  cJSON_AddNumberToObject(o, "vehicle", e->vehicle_id);
+  cJSON_AddNumberToObject(o, "seq", (double)e->seq);
+  cJSON_AddNumberToObject(o, "state_seq", (double)e->state_seq);
+  cJSON_AddNumberToObject(o, "t_ns", (double)e->t_ns);
+  cJSON_AddItemToObject(o, "in_contact", cJSON_CreateIntArray(inc, 4));
+  cJSON_AddItemToObject(o, "polygon", cJSON_CreateIntArray(poly, e->polygon_n <= 4 ? e->polygon_n : 4));
+  cJSON_AddItemToObject(o, "axis_point", cJSON_CreateDoubleArray(e->axis_point, 3));
+  cJSON_AddItemToObject(o, "axis_dir", cJSON_CreateDoubleArray(e->axis_dir, 3));
+  cJSON_AddItemToObject(o, "com", cJSON_CreateDoubleArray(e->com, 3));
+  cJSON_AddNumberToObject(o, "static_margin", e->static_margin);
+  cJSON_AddNumberToObject(o, "nesm", e->nesm);
+  cJSON_AddNumberToObject(o, "dyn_energy_margin", e->dyn_energy_margin);
+  cJSON_AddNumberToObject(o, "fa_measure", e->fa_measure);
+  cJSON_AddNumberToObject(o, "tilt_angle", e->tilt_angle);
+  cJSON_AddNumberToObject(o, "tilt_rate", e->tilt_rate);
+  cJSON_AddBoolToObject(o, "tips_over", e->tips_over);
+  cJSON_AddNumberToObject(o, "time_to_tip", e->time_to_tip);
+  return o;
+}
+
+/* The alert as the monitor's log line, wrapped with the topic and arrival time. */
+static cJSON *alert_json(const tiltwin_Alert *a, long long recv)
+{
+  char line[2048];
+  cJSON *o, *al;
+  if (twmon_alert_to_json(a, line, sizeof line) < 0 || (al = cJSON_Parse(line)) == NULL)
+    return NULL;
+  if ((o = cJSON_CreateObject()) == NULL) {
+    cJSON_Delete(al);
+    return NULL;
+  }
+  cJSON_AddStringToObject(o, "topic", "alert");
+  cJSON_AddNumberToObject(o, "recv_ns", (double)recv);
+  cJSON_AddItemToObject(o, "alert", al);
+  return o;
+}
+
+/* Takes every waiting sample of rd and writes it. 0, or -1 on a failure. */
+static int drain(dds_entity_t rd, int is_alert, FILE *out)
+{
+  void *buf[64] = {NULL};
+  dds_sample_info_t si[64];
+  dds_return_t n;
+  while ((n = dds_take(rd, buf, si, 64, 64)) > 0) { /* buf[0] NULL: loaned samples */
+    long long now = wall_ns();
+    int rc = 0;
+    for (int i = 0; i < n && rc == 0; i++)
+      if (si[i].valid_data)
+        rc = emit(out, is_alert ? alert_json(buf[i], now) : estimate_json(buf[i], now));
+    (void)dds_return_loan(rd, buf, n);
+    buf[0] = NULL;
+    if (rc != 0)
+      return -1;
+  }
+  return n < 0 ? -1 : 0;
+}
+
+static int parse_args(int argc, char **argv, tw_dds_opts *o, const char **out, double *duration)
+{
+  char err[256];
+  for (int i = 1; i < argc; i++) {
+    int rc = tw_dds_parse_arg(o, argc, argv, &i, err, sizeof err);
+    if (rc < 0) {
+      fprintf(stderr, "sys_rec: %s\n", err);
+      return -1;
+    }
+    if (rc == 1)
+      continue;
+    if (strcmp(argv[i], "--out") == 0 && i + 1 < argc)
+      *out = argv[++i];
+    else if (strcmp(argv[i], "--duration") == 0 && i + 1 < argc) {
+      char *end;
+      errno = 0;
+      *duration = strtod(argv[++i], &end);
+      if (errno != 0 || *end != '\0' || !(*duration > 0.0 && *duration < 1e6)) {
+        fprintf(stderr, "sys_rec: --duration %s: expected seconds in (0, 1e6)\n", argv[i]);
+        return -1;
+      }
+    } else {
+      fprintf(stderr, "sys_rec: unknown option %s; usage: sys_rec --out FILE [--duration S] %s\n", argv[i],
+              tw_dds_usage());
+      return -1;
+    }
+  }
+  if (*out == NULL) {
+    fprintf(stderr, "sys_rec: --out FILE is required\n");
+    return -1;
+  }
+  return 0;
+}
+
+/* Readers on both topics, attached to a waitset. 0, or -1 (reported). */
+static int setup(dds_entity_t pp, dds_entity_t *rd_est, dds_entity_t *rd_alert, dds_entity_t *ws)
+{
+  *rd_est = tw_endpoint_create(pp, TW_TOPIC_ESTIMATE, TW_ROLE_READER, 0, NULL);
+  *rd_alert = tw_endpoint_create(pp, TW_TOPIC_ALERT, TW_ROLE_READER, 0, NULL);
+  *ws = dds_create_waitset(pp);
+  if (*rd_est < 0 || *rd_alert < 0 || *ws < 0) {
+    fprintf(stderr, "sys_rec: cannot create the readers or the waitset\n");
+    return -1;
+  }
+  dds_entity_t c1 = dds_create_readcondition(*rd_est, DDS_ANY_STATE);
+  dds_entity_t c2 = dds_create_readcondition(*rd_alert, DDS_ANY_STATE);
+  if (c1 < 0 || c2 < 0 || dds_waitset_attach(*ws, c1, 0) < 0 || dds_waitset_attach(*ws, c2, 1) < 0) {
+    fprintf(stderr, "sys_rec: cannot attach the readers to the waitset\n");
+    return -1;
+  }
+  return 0;
+}
+
+int main(int argc, char **argv)
+{
+  tw_dds_opts o;
+  const char *path = NULL;
+  double duration = 600.0;
+  char err[256];
+  dds_entity_t pp, rd_est, rd_alert, ws;
+  FILE *out;
+  int status = 1;
+  struct sigaction sa;
+  tw_dds_opts_default(&o);
+  if (parse_args(argc, argv, &o, &path, &duration) != 0)
+    return 2;
+  if ((out = fopen(path, "w")) == NULL) {
+    fprintf(stderr, "sys_rec: %s: cannot open for writing: %s\n", path, strerror(errno));
+    return 2;
+  }
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  if ((pp = tw_dds_participant_create(&o, err, sizeof err)) < 0) {
+    fprintf(stderr, "sys_rec: %s\n", err);
+    goto close_out;
+  }
+  if (setup(pp, &rd_est, &rd_alert, &ws) != 0)
+    goto delete_pp;
+  long long end = wall_ns() + (long long)(duration * 1e9);
+  while (!stop_flag && wall_ns() < end) {
+    (void)dds_waitset_wait(ws, NULL, 0, DDS_MSECS(50));
+    if (drain(rd_est, 0, out) != 0 || drain(rd_alert, 1, out) != 0) {
+      fprintf(stderr, "sys_rec: reading or writing %s failed\n", path);
+      goto delete_pp;
+    }
+  }
+  status = 0;
+delete_pp:
+  dds_delete(pp);
+close_out:
+  if (fclose(out) != 0)
+    status = 1;
+  return status;
+}
