@@ -160,6 +160,27 @@ static void test_cvode_vs_fine_fixed_step(void **state)
   assert_float_equal(x.run.t_touch, c.run.t_touch, 1e-3);
 }
 
+/* The Chebyshev interpolants reproduce the direct evaluation: legs and
+ * steering moving, through the rate-limit kinks. */
+static void test_interpolated_equals_exact(void **state)
+{
+  fixture *f = *state;
+  twm_chassis_tilt ct = stance(f, 1);
+  ct.j0.theta_ddot[TWM_FR] = ct.j0.theta_ddot[TWM_RR] = 60 * DEG;
+  ct.j0.theta_ddot[TWM_FL] = -60 * DEG;
+  ct.j0.gamma_ddot = -30 * DEG;
+  twm_prediction fast = run(f, &ct, NULL);
+  ct.exact_coeffs = 1;
+  twm_prediction exact = run(f, &ct, NULL);
+  /* to the solver's own accuracy (rtol 1e-8): the step sequences differ */
+  assert_float_equal(fast.peak_tilt, exact.peak_tilt, 1e-8);
+  assert_float_equal(fast.time_to_peak, exact.time_to_peak, 1e-7);
+  assert_float_equal(fast.run.t_touch, exact.run.t_touch, 1e-7);
+  assert_int_equal(fast.run.n, exact.run.n);
+  for (int i = 0; i < fast.run.n; i++)
+    assert_float_equal(fast.run.sample[i].phi, exact.run.sample[i].phi, 1e-7);
+}
+
 static double peak_with(fixture *f, const int legs[4], double leg_acc, double steer_acc)
 {
   twm_chassis_tilt ct = stance(f, 1);
@@ -211,6 +232,7 @@ int main(void)
       cmocka_unit_test(test_joint_profile),          cmocka_unit_test(test_rigid_when_joints_still),
       cmocka_unit_test(test_mirror_symmetry),        cmocka_unit_test(test_cvode_vs_fine_fixed_step),
       cmocka_unit_test(test_paper_trends),           cmocka_unit_test(test_bad_arguments),
+      cmocka_unit_test(test_interpolated_equals_exact),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

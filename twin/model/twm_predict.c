@@ -279,14 +279,30 @@ static void joints_shift(const twm_joints *j, double s, twm_joints *out)
     out->theta[k] += s * j->theta_dot[k];
 }
 
+/* Coefficients between two kinks are analytic in time, so they are
+ * interpolated at Chebyshev points of the first kind on segments of at most
+ * CHEB_SPAN seconds (first kind: no node sits on a kink). Values packed as
+ * J, B, M, r_c (3), phi_touch. */
+#define CHEB_NODES 11  /* degree 10: interpolation error below CVODE's (docs/model.md) */
+#define CHEB_SPAN 0.5 /* s */
+enum { CF_J = 0, CF_B, CF_M, CF_R, CF_TOUCH = CF_R + 3, CF_N };
+
+typedef struct cheb_seg {
+  int valid;
+  double t0, t1;                 /* s, segment */
+  double f[CHEB_NODES][CF_N];    /* values at the nodes */
+} cheb_seg;
+
 typedef struct chassis_ctx {
   const twm_chassis_tilt *ct;
+  const twm_tilt_config *cfg; /* its breaks bound the segments */
   double n0[3]; /* initial ground normal in O */
   double sgn;   /* tilt axis u = sgn e1 */
   double u[3];  /* tilt axis in W */
-  int cached;   /* last holds the coefficients at last_t */
-  double last_t;
-  twm_tilt_coeffs last;
+  cheb_seg seg[2]; /* the two most recent segments */
+  int next_slot;   /* which one to replace */
+  double node[CHEB_NODES];   /* cos((2j+1) pi / 2N) on [-1, 1] */
+  double weight[CHEB_NODES]; /* barycentric weights (-1)^j sin((2j+1) pi / 2N) */
 } chassis_ctx;
 
 /* Tilt (rad) at which lifted wheel centre c (in W) is r above the ground:
@@ -352,20 +368,104 @@ static int chassis_coeffs_eval(double t, const chassis_ctx *cx, twm_tilt_coeffs 
   return TWM_OK;
 }
 
-/* The solver asks for the same time several times (right-hand side, root
- * functions, samples): one-entry cache. */
+/* The segment [t0, t1) containing t: between consecutive breaks, cut into
+ * pieces of at most CHEB_SPAN. */
+static void segment_bounds(const chassis_ctx *cx, double t, double *t0, double *t1)
+{
+  double lo = 0.0, hi = INFINITY;
+  for (int i = 0; i < cx->cfg->n_breaks; i++) {
+    double b = cx->cfg->breaks[i];
+    if (b <= t)
+      lo = fmax(lo, b);
+    else
+      hi = fmin(hi, b);
+  }
+  double k = floor((t - lo) / CHEB_SPAN);
+  *t0 = lo + k * CHEB_SPAN;
+  *t1 = fmin(*t0 + CHEB_SPAN, hi);
+}
+
+static void cheb_init(chassis_ctx *cx)
+{
+  for (int j = 0; j < CHEB_NODES; j++) {
+    double th = (2 * j + 1) * M_PI / (2 * CHEB_NODES);
+    cx->node[j] = cos(th);
+    cx->weight[j] = (j % 2 ? -1.0 : 1.0) * sin(th);
+  }
+}
+
+static int cheb_build(const chassis_ctx *cx, double t0, double t1, cheb_seg *s)
+{
+  double mid = 0.5 * (t0 + t1), half = 0.5 * (t1 - t0);
+  twm_tilt_coeffs k;
+  for (int j = 0; j < CHEB_NODES; j++) {
+    int rc = chassis_coeffs_eval(mid + half * cx->node[j], cx, &k);
+    if (rc != TWM_OK)
+      return rc;
+    s->f[j][CF_J] = k.J;
+    s->f[j][CF_B] = k.B;
+    s->f[j][CF_M] = k.mass;
+    for (int i = 0; i < 3; i++)
+      s->f[j][CF_R + i] = k.r_c[i];
+    s->f[j][CF_TOUCH] = k.phi_touch;
+  }
+  s->t0 = t0;
+  s->t1 = t1;
+  s->valid = 1;
+  return TWM_OK;
+}
+
+/* Barycentric interpolation on segment s. */
+static void cheb_eval(const chassis_ctx *cx, const cheb_seg *s, double t, twm_tilt_coeffs *out)
+{
+  double x = (2.0 * t - s->t0 - s->t1) / (s->t1 - s->t0), num[CF_N] = {0}, den = 0.0;
+  for (int j = 0; j < CHEB_NODES; j++) {
+    double d = x - cx->node[j];
+    if (d == 0.0) {
+      memcpy(num, s->f[j], sizeof num);
+      den = 1.0;
+      break;
+    }
+    double w = cx->weight[j] / d;
+    for (int i = 0; i < CF_N; i++)
+      num[i] += w * s->f[j][i];
+    den += w;
+  }
+  memset(out, 0, sizeof *out);
+  out->J = num[CF_J] / den;
+  out->B = num[CF_B] / den;
+  out->mass = num[CF_M] / den;
+  for (int i = 0; i < 3; i++)
+    out->r_c[i] = num[CF_R + i] / den;
+  out->phi_touch = num[CF_TOUCH] / den;
+}
+
+/* Coefficients at t from the segment interpolants (built on first use). */
 static int chassis_coeffs(double t, void *user, twm_tilt_coeffs *out)
 {
   chassis_ctx *cx = user;
-  if (cx->cached && cx->last_t == t) {
-    *out = cx->last;
-    return TWM_OK;
+  double t0, t1;
+  segment_bounds(cx, t, &t0, &t1);
+  for (int i = 0; i < 2; i++)
+    if (cx->seg[i].valid && cx->seg[i].t0 == t0 && cx->seg[i].t1 == t1) {
+      cheb_eval(cx, &cx->seg[i], t, out);
+      return TWM_OK;
+    }
+  cheb_seg *s = &cx->seg[cx->next_slot];
+  cx->next_slot ^= 1;
+  int rc = cheb_build(cx, t0, t1, s);
+  if (rc != TWM_OK) {
+    s->valid = 0;
+    return rc;
   }
-  int rc = chassis_coeffs_eval(t, cx, out);
-  cx->cached = rc == TWM_OK;
-  cx->last_t = t;
-  cx->last = *out;
-  return rc;
+  cheb_eval(cx, s, t, out);
+  return TWM_OK;
+}
+
+/* Direct evaluation (reference mode): every request rebuilds the bodies. */
+static int chassis_coeffs_exact(double t, void *user, twm_tilt_coeffs *out)
+{
+  return chassis_coeffs_eval(t, user, out);
 }
 
 /* No joint moves now or later. */
@@ -391,6 +491,7 @@ int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double
   if (!sol || !ct || !ct->chassis || !out || !wheels_ok(ct) || !isfinite(phi0))
     return TWM_EINVAL;
   chassis_ctx cx = {.ct = ct, .sgn = 1.0};
+  cheb_init(&cx);
   stance_frame f0;
   const stance_frame *f0c = &f0;
   double cen[4][3];
@@ -412,11 +513,12 @@ int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double
     cfg.gravity[2] = -ct->chassis->gravity;
   }
   motion_breaks(ct->chassis, &ct->j0, &cfg);
-  cfg.coeffs = chassis_coeffs;
+  cx.cfg = &cfg;
+  cfg.coeffs = ct->exact_coeffs ? chassis_coeffs_exact : chassis_coeffs;
   cfg.user = &cx;
   twm_tilt_coeffs still;
   if (joints_still(&ct->j0)) { /* one rigid body: evaluate the coefficients once */
-    if ((rc = chassis_coeffs(0.0, &cx, &still)) != TWM_OK)
+    if ((rc = chassis_coeffs_eval(0.0, &cx, &still)) != TWM_OK)
       return rc;
     cfg.coeffs = rigid_coeffs;
     cfg.user = &still;

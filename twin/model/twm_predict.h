@@ -55,6 +55,8 @@ typedef struct twm_chassis_tilt {
   twm_joints j0;
   int wheel_a, wheel_b, wheel_c;
   double g_eff_O[3]; /* m/s^2, in O at t = 0 */
+  int exact_coeffs;  /* 1: rebuild the bodies at every solver request (reference, slow);
+                        0: degree-16 Chebyshev interpolants per smooth segment (<= 0.5 s) */
 } twm_chassis_tilt;
 
 /* Prediction for the chassis (see twm_chassis_tilt). Returns 0 or a TWM_*
