@@ -142,20 +142,25 @@ static void instance_change(app *a, uint32_t vid, const dds_sample_info_t *si, t
     twmon_source_lost(a->mon, vid, src, mono_ns());
 }
 
-static void on_state(app *a, const tiltwin_ChassisState *s)
+static void on_state(app *a, const tiltwin_ChassisState *s, dds_instance_handle_t writer)
 {
   char why[200];
   int first = 0;
   tw_val_result r = twmon_on_state(a->mon, s, mono_ns(), &first, why, sizeof why);
-  if (r != TW_VAL_OK && first)
+  if (r == TW_VAL_OK)
+    twmon_note_writer(a->mon, s->vehicle_id, TWMON_SRC_PLANT, writer);
+  else if (first)
     fprintf(stderr, "tiltwin-monitor: vehicle %u: state seq %llu rejected: %s (counted; reported once per kind)\n",
             s->vehicle_id, (unsigned long long)s->seq, why);
 }
 
-static void on_estimate(app *a, const tiltwin_TwinEstimate *e)
+static void on_estimate(app *a, const tiltwin_TwinEstimate *e, dds_instance_handle_t writer)
 {
   char why[200];
-  if (twmon_on_estimate(a->mon, e, mono_ns(), why, sizeof why) == TWMON_EINVAL)
+  int rc = twmon_on_estimate(a->mon, e, mono_ns(), why, sizeof why);
+  if (rc == 0)
+    twmon_note_writer(a->mon, e->vehicle_id, TWMON_SRC_TWIN, writer);
+  else if (rc == TWMON_EINVAL)
     fprintf(stderr, "tiltwin-monitor: vehicle %u: estimate %llu rejected: %s\n", e->vehicle_id,
             (unsigned long long)e->seq, why);
 }
@@ -180,8 +185,8 @@ static void dispatch(app *a, rd_kind k, const void *p, const dds_sample_info_t *
     return;
   }
   switch (k) {
-  case RD_STATE: on_state(a, p); break;
-  case RD_EST: on_estimate(a, p); break;
+  case RD_STATE: on_state(a, p, si->publication_handle); break;
+  case RD_EST: on_estimate(a, p, si->publication_handle); break;
   case RD_TRUTH: twmon_on_truth(a->mon, p); break;
   }
 }
@@ -223,7 +228,8 @@ static int instance_vehicle(dds_entity_t rd, rd_kind k, dds_instance_handle_t ih
   return 0;
 }
 
-/* Deadline and liveliness statuses of rd: the named instance goes stale now. */
+/* Deadline and liveliness statuses of rd: the named instance, or the vehicles
+ * last served by the named writer, go stale now. Returns true on any event. */
 static bool check_status(app *a, dds_entity_t rd, rd_kind k)
 {
   dds_requested_deadline_missed_status_t dl;
@@ -236,8 +242,10 @@ static bool check_status(app *a, dds_entity_t rd, rd_kind k)
     if (instance_vehicle(rd, k, dl.last_instance_handle, &vid) == 0)
       twmon_source_lost(a->mon, vid, src, mono_ns());
   }
-  if (dds_get_liveliness_changed_status(rd, &lv) == DDS_RETCODE_OK && lv.not_alive_count_change > 0)
-    event = true;
+  if (dds_get_liveliness_changed_status(rd, &lv) == DDS_RETCODE_OK && lv.not_alive_count_change > 0) {
+    event = true; /* the status names the last writer only: the sweep after it catches the others */
+    twmon_writer_lost(a->mon, src, lv.last_publication_handle, mono_ns());
+  }
   return event;
 }
 

@@ -50,6 +50,7 @@ typedef struct vehicle {
   int64_t state_t_ns, est_t_ns;      /* ns, data time of the last accepted sample */
   int64_t state_rx_ns, est_rx_ns;    /* ns, monotonic arrival of the last accepted sample */
   uint32_t rejected_seen;            /* bit per tw_val_result already reported */
+  uint64_t writer[2];                /* opaque writer id of the last sample, by twmon_source */
   bool have_tilt;
   double tilt, tilt_rate;            /* rad, rad/s: measured about the last estimate's axis */
   pred ring[RING];
@@ -343,8 +344,22 @@ void twmon_source_lost(twmon *m, uint32_t vehicle_id, twmon_source src, int64_t 
 {
   vehicle *v = lookup(m, vehicle_id);
   if (v != NULL)
-    raise_stale(m, v, src, now_ns, src == TWMON_SRC_PLANT ? "plant deadline missed or writer lost"
-                                                          : "twin deadline missed or writer lost");
+    raise_stale(m, v, src, now_ns, src == TWMON_SRC_PLANT ? "plant deadline missed" : "twin deadline missed");
+}
+
+void twmon_note_writer(twmon *m, uint32_t vehicle_id, twmon_source src, uint64_t writer)
+{
+  vehicle *v = lookup(m, vehicle_id);
+  if (v != NULL)
+    v->writer[src] = writer;
+}
+
+void twmon_writer_lost(twmon *m, twmon_source src, uint64_t writer, int64_t now_ns)
+{
+  for (size_t i = 0; i < m->n; i++)
+    if (m->v[i]->writer[src] == writer)
+      raise_stale(m, m->v[i], src, now_ns, src == TWMON_SRC_PLANT ? "plant writer lost its liveliness"
+                                                                  : "twin writer lost its liveliness");
 }
 
 void twmon_sweep_stale(twmon *m, int64_t now_ns)

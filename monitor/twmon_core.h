@@ -109,6 +109,14 @@ void twmon_on_truth(twmon *m, const tiltwin_PlantTruth *t);
  * raises its STALE alert when the vehicle has had data from that source. */
 void twmon_source_lost(twmon *m, uint32_t vehicle_id, twmon_source src, int64_t now_ns);
 
+/* The writer (an opaque id: the DDS publication handle) of the vehicle's last
+ * accepted sample from src, so a lost writer can be traced to its vehicles. */
+void twmon_note_writer(twmon *m, uint32_t vehicle_id, twmon_source src, uint64_t writer);
+
+/* Writer `writer` of src lost its liveliness: every vehicle whose last sample
+ * from src came from it goes stale now. */
+void twmon_writer_lost(twmon *m, twmon_source src, uint64_t writer, int64_t now_ns);
+
 /* Raises STALE for every vehicle whose last data of a source is older than
  * its stale threshold at monotonic time now_ns. */
 void twmon_sweep_stale(twmon *m, int64_t now_ns);

@@ -350,6 +350,27 @@ static void stale_twin_from_status(void **state)
   twmon_destroy(m);
 }
 
+/* A lost writer makes exactly the vehicles it served stale. */
+static void stale_by_lost_writer(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  for (uint32_t vid = 1; vid <= 4; vid++) {
+    tiltwin_ChassisState st = state_at(vid, 1, 10 * MS, 0.0);
+    twmon_on_state(m, &st, 0, NULL, NULL, 0);
+    twmon_note_writer(m, vid, TWMON_SRC_PLANT, vid <= 2 ? 11 : 12);
+  }
+  twmon_writer_lost(m, TWMON_SRC_PLANT, 12, 20 * MS);
+  twmon_writer_lost(m, TWMON_SRC_TWIN, 11, 20 * MS); /* no estimates from it: nothing */
+  assert_int_equal(s.n, 2);
+  assert_int_equal(s.rec[0].vehicle_id, 3);
+  assert_int_equal(s.rec[1].vehicle_id, 4);
+  assert_int_equal(s.rec[0].kind, tiltwin_ALERT_STALE_PLANT);
+  twmon_destroy(m);
+}
+
 /* ------------------------------------------------------------ recording */
 
 /* A refused record is retried: the alert is raised once, ids have no gaps. */
@@ -569,6 +590,7 @@ int main(void)
     cmocka_unit_test(force_angle_warning),     cmocka_unit_test(tip_imminent),
     cmocka_unit_test(divergence_timing),       cmocka_unit_test(divergence_short_or_small),
     cmocka_unit_test(stale_raise_and_clear),   cmocka_unit_test(stale_twin_from_status),
+    cmocka_unit_test(stale_by_lost_writer),
     cmocka_unit_test(emit_failure_retried),    cmocka_unit_test(restore_continues),
     cmocka_unit_test(garbage_rejected_and_counted), cmocka_unit_test(many_vehicles_sorted),
     cmocka_unit_test(validation_against_truth), cmocka_unit_test(options),
