@@ -3,3 +3,5 @@
 # tw_benchreport prints the table of medians).
 add_executable(tw_loadgen tw_loadgen.c lg_record.c lg_stats.c)
 target_link_libraries(tw_loadgen PRIVATE tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON m)
+add_executable(tw_benchreport tw_benchreport.c lg_stats.c)
+target_link_libraries(tw_benchreport PRIVATE PkgConfig::CJSON m)

@@ -14,6 +14,7 @@
 #include <signal.h>
 #include <stdatomic.h>
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -34,6 +35,9 @@
 #define MAX_VEHICLES 20000
 #define MAX_RUNS 1000
 #define SLEEP_MIN_NS 20000 /* closer than this to a due time: write now */
+/* Alert kinds timed: TIP_WARNING, TIP_IMMINENT, DIVERGENCE. STALE alerts are
+ * not: their raise_t_ns names the last sample before a silence. */
+#define TIMED_KINDS (tiltwin_ALERT_DIVERGENCE + 1)
 
 typedef enum mode { MODE_FLEET, MODE_ALERT } mode;
 
@@ -72,17 +76,21 @@ typedef struct fleet_rx {
 typedef struct alert_hit {
   int kind;
   uint32_t run;
-  double lat_ns;
+  double lat_ns;     /* ns, state written -> Alert arrived */
+  double est_ns;     /* ns, same state written -> its TwinEstimate arrived (NAN: not seen) */
+  double compute_ns; /* ns, the twin's compute_ns for that estimate (NAN: not seen) */
 } alert_hit;
 
 typedef struct alert_rx {
   _Atomic int64_t *wtime;          /* ns, write time of sample k of the current run, 0: not yet */
+  _Atomic int64_t *etime;          /* ns, arrival of its TwinEstimate, 0: not yet */
+  _Atomic int64_t *ecomp;          /* ns, that estimate's compute_ns */
   size_t n;
   _Atomic uint32_t vehicle;        /* vehicle id of the current run */
   _Atomic int64_t t0_ns;           /* t_ns of its sample 0 */
   int64_t period_ns;
-  _Atomic int seen[tiltwin_ALERT_STALE_TWIN + 1]; /* this run already timed this kind */
-  alert_hit *hit;                  /* runs * kinds */
+  _Atomic int seen[TIMED_KINDS];   /* this run already timed this kind */
+  alert_hit *hit;                  /* runs * TIMED_KINDS */
   size_t hit_cap;
   _Atomic size_t hit_n;
   _Atomic uint32_t run;
@@ -479,19 +487,48 @@ free_mem:
 
 static void alert_account(alert_rx *x, const tiltwin_Alert *a, int64_t now)
 {
-  int64_t d = a->raise_t_ns - atomic_load(&x->t0_ns), w;
+  int64_t d = a->raise_t_ns - atomic_load(&x->t0_ns), w, et;
   int kind = (int)a->kind;
+  size_t k = d >= 0 ? (size_t)(d / x->period_ns) : 0;
   if (a->state != tiltwin_ALERT_RAISED || a->vehicle_id != atomic_load(&x->vehicle) || kind < 0 ||
-      kind > tiltwin_ALERT_STALE_TWIN || d < 0 || d % x->period_ns != 0 || (size_t)(d / x->period_ns) >= x->n ||
-      (w = atomic_load(&x->wtime[d / x->period_ns])) == 0) {
-    atomic_fetch_add(&x->foreign, 1); /* earlier runs (transient-local), clears, other vehicles */
+      kind >= TIMED_KINDS || d < 0 || d % x->period_ns != 0 || k >= x->n || (w = atomic_load(&x->wtime[k])) == 0) {
+    atomic_fetch_add(&x->foreign, 1); /* earlier runs (transient-local), clears, stale, other vehicles */
     return;
   }
   if (atomic_exchange(&x->seen[kind], 1) != 0)
     return;
+  et = atomic_load(&x->etime[k]);
   size_t i = atomic_fetch_add(&x->hit_n, 1);
   if (i < x->hit_cap)
-    x->hit[i] = (alert_hit){kind, atomic_load(&x->run), (double)(now - w)};
+    x->hit[i] = (alert_hit){kind, atomic_load(&x->run), (double)(now - w), et ? (double)(et - w) : NAN,
+                            et ? (double)atomic_load(&x->ecomp[k]) : NAN};
+}
+
+/* Estimates of the current run's vehicle: when each arrived. */
+static void run_estimate(alert_rx *x, const tiltwin_TwinEstimate *e, int64_t now)
+{
+  int64_t zero = 0;
+  if (e->vehicle_id != atomic_load(&x->vehicle) || e->state_seq < 1 || e->state_seq > x->n)
+    return;
+  atomic_store(&x->ecomp[e->state_seq - 1], e->compute_ns);
+  (void)atomic_compare_exchange_strong(&x->etime[e->state_seq - 1], &zero, now);
+}
+
+static void on_run_estimates(dds_entity_t rd, void *arg)
+{
+  void *ptrs[RX_BATCH];
+  dds_sample_info_t info[RX_BATCH];
+  dds_return_t n;
+  for (;;) {
+    ptrs[0] = NULL;
+    if ((n = dds_take(rd, ptrs, info, RX_BATCH, RX_BATCH)) <= 0)
+      return;
+    int64_t now = mono_ns();
+    for (int k = 0; k < n; k++)
+      if (info[k].valid_data)
+        run_estimate(arg, ptrs[k], now);
+    (void)dds_return_loan(rd, ptrs, n);
+  }
 }
 
 static void on_alerts(dds_entity_t rd, void *arg)
@@ -514,9 +551,12 @@ static void on_alerts(dds_entity_t rd, void *arg)
 /* One replay of the recording under vehicle id `id`. */
 static void alert_run(const options *o, sender *s, alert_rx *x, uint32_t run, uint32_t id)
 {
-  for (size_t k = 0; k < x->n; k++)
+  atomic_store(&x->vehicle, UINT32_MAX);
+  for (size_t k = 0; k < x->n; k++) {
     atomic_store(&x->wtime[k], 0);
-  for (int k = 0; k <= tiltwin_ALERT_STALE_TWIN; k++)
+    atomic_store(&x->etime[k], 0);
+  }
+  for (int k = 0; k < TIMED_KINDS; k++)
     atomic_store(&x->seen[k], 0);
   sender_start(s, s->wr, s->rec, o->rate_hz);
   atomic_store(&x->run, run);
@@ -530,28 +570,40 @@ static void alert_run(const options *o, sender *s, alert_rx *x, uint32_t run, ui
   (void)dds_unregister_instance(s->wr, &key);
 }
 
+/* Adds the values of field `off` of kind `kind`'s hits, in us, as array `key`,
+ * and their median and p99 as key_median / key_p99. Returns how many. */
+static size_t add_series(cJSON *o, const alert_rx *x, size_t n, int kind, size_t off, const char *key)
+{
+  double *v = malloc((n ? n : 1) * sizeof *v);
+  char name[64];
+  size_t m = 0;
+  if (v == NULL)
+    return 0;
+  for (size_t i = 0; i < n; i++) {
+    double ns = *(const double *)((const char *)&x->hit[i] + off);
+    if (x->hit[i].kind == kind && isfinite(ns))
+      v[m++] = round(ns / 10.0) / 100.0;
+  }
+  cJSON_AddItemToObject(o, key, cJSON_CreateDoubleArray(v, (int)m));
+  snprintf(name, sizeof name, "%s_median", key);
+  add_us(o, name, 1e3 * lg_quantile(v, m, 0.5));
+  snprintf(name, sizeof name, "%s_p99", key);
+  add_us(o, name, 1e3 * lg_quantile(v, m, 0.99));
+  free(v);
+  return m;
+}
+
 /* Latency statistics of one alert kind over the runs. */
 static cJSON *kind_stats(const alert_rx *x, size_t n, int kind, uint32_t runs)
 {
-  double *lat = malloc((n ? n : 1) * sizeof *lat);
-  size_t m = 0;
   cJSON *o = cJSON_CreateObject();
-  if (lat == NULL || o == NULL) {
-    free(lat);
-    cJSON_Delete(o);
+  if (o == NULL)
     return NULL;
-  }
-  for (size_t i = 0; i < n; i++)
-    if (x->hit[i].kind == kind)
-      lat[m++] = x->hit[i].lat_ns;
   cJSON_AddNumberToObject(o, "kind", kind);
-  cJSON_AddNumberToObject(o, "runs_raised", (double)m);
   cJSON_AddNumberToObject(o, "runs", runs);
-  add_us(o, "lat_median_us", lg_quantile(lat, m, 0.5));
-  add_us(o, "lat_p99_us", lg_quantile(lat, m, 0.99));
-  add_us(o, "lat_min_us", m ? lat[0] : NAN);
-  add_us(o, "lat_max_us", m ? lat[m - 1] : NAN);
-  free(lat);
+  cJSON_AddNumberToObject(o, "runs_raised", (double)add_series(o, x, n, kind, offsetof(alert_hit, lat_ns), "lat_us"));
+  (void)add_series(o, x, n, kind, offsetof(alert_hit, est_ns), "est_lat_us");
+  (void)add_series(o, x, n, kind, offsetof(alert_hit, compute_ns), "compute_us");
   return o;
 }
 
@@ -566,7 +618,7 @@ static int alert_report(const options *o, const alert_rx *x)
   cJSON_AddStringToObject(r, "mode", "alert");
   cJSON_AddNumberToObject(r, "runs", o->runs);
   cJSON_AddNumberToObject(r, "samples_per_run", (double)x->n);
-  for (int k = 0; k <= tiltwin_ALERT_STALE_TWIN; k++)
+  for (int k = 0; k < TIMED_KINDS; k++)
     cJSON_AddItemToArray(kinds, kind_stats(x, n, k, o->runs));
   return print_json(r);
 }
@@ -575,12 +627,15 @@ static int run_alerts(const options *o, dds_entity_t pp, const lg_record *rec)
 {
   alert_rx x = {.n = rec->n};
   sender s;
-  dds_entity_t wr, rd;
+  dds_entity_t wr, rd, erd = 0;
   int rc = 1;
   x.wtime = calloc(rec->n, sizeof *x.wtime);
-  x.hit_cap = (size_t)o->runs * (tiltwin_ALERT_STALE_TWIN + 1);
+  x.etime = calloc(rec->n, sizeof *x.etime);
+  x.ecomp = calloc(rec->n, sizeof *x.ecomp);
+  x.hit_cap = (size_t)o->runs * TIMED_KINDS;
   x.hit = calloc(x.hit_cap, sizeof *x.hit);
-  if (x.wtime == NULL || x.hit == NULL) {
+  atomic_store(&x.vehicle, UINT32_MAX);
+  if (x.wtime == NULL || x.etime == NULL || x.ecomp == NULL || x.hit == NULL) {
     fprintf(stderr, "tw_loadgen: out of memory\n");
     goto free_mem;
   }
@@ -588,9 +643,10 @@ static int run_alerts(const options *o, dds_entity_t pp, const lg_record *rec)
   x.period_ns = s.period_ns;
   wr = tw_endpoint_create(pp, TW_TOPIC_STATE, TW_ROLE_WRITER, 0, NULL);
   rd = make_reader(pp, TW_TOPIC_ALERT, on_alerts, &x);
-  if (wr < 0 || rd < 0) {
-    fprintf(stderr, "tw_loadgen: cannot create the state writer or alert reader: %s\n",
-            dds_strretcode(wr < 0 ? wr : rd));
+  erd = make_reader(pp, TW_TOPIC_ESTIMATE, on_run_estimates, &x);
+  if (wr < 0 || rd < 0 || erd < 0) {
+    fprintf(stderr, "tw_loadgen: cannot create the state writer or alert/estimate reader: %s\n",
+            dds_strretcode(wr < 0 ? wr : rd < 0 ? rd : erd));
     goto free_mem;
   }
   if (wait_matched(wr, rd, o->readers, o->match_s) != 0)
@@ -599,14 +655,19 @@ static int run_alerts(const options *o, dds_entity_t pp, const lg_record *rec)
   for (uint32_t r = 0; r < o->runs && !stop_flag; r++)
     alert_run(o, &s, &x, r, o->id_base + r);
   (void)dds_delete(rd);
-  rd = 0;
+  (void)dds_delete(erd);
+  rd = erd = 0;
   rc = stop_flag ? 1 : alert_report(o, &x);
 delete_endpoints:
   if (rd > 0)
     (void)dds_delete(rd);
+  if (erd > 0)
+    (void)dds_delete(erd);
   (void)dds_delete(wr);
 free_mem:
   free(x.hit);
+  free(x.ecomp);
+  free(x.etime);
   free(x.wtime);
   return rc;
 }

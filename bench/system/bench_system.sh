@@ -1,0 +1,157 @@
+#!/bin/sh
+# bench_system.sh: the fleet benchmark of the real tiltwin-twin and
+# tiltwin-monitor over DDS on loopback (issue 5, "Speed"). Records plant
+# states once (tiltwin-plant --no-dds --fast --log), then:
+#   1. ddsperf ping/pong round trip (reference), with config/dds/loopback.xml;
+#   2. fleet sizes 10, 100, 250, 500, 1000, 2000, ... at 100 Hz per vehicle,
+#      tw_loadgen against a fresh tiltwin-twin, RUNS runs each; sizes above
+#      1000 only while every run of the previous size kept up;
+#   3. alert latency: tiltwin-twin + tiltwin-monitor, tw_loadgen replays the
+#      slope_tipover states ALERT_RUNS times;
+#   4. ddsperf again; then the table of medians (tw_benchreport).
+# usage: bench_system.sh BUILD_DIR [OUT_DIR]
+# Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (10 s),
+# TILTWIN_BENCH_FLEETS ("10 100 250 500 1000 2000 5000"), TILTWIN_BENCH_ALERT_RUNS (20),
+# TILTWIN_BENCH_DOMAIN (first of the 3 domain ids used, 200).
+# Every process it starts is stopped by pid on exit. Traffic stays on loopback.
+set -u
+
+BUILD=${1:?usage: bench_system.sh BUILD_DIR [OUT_DIR]}
+BUILD=$(cd "$BUILD" && pwd) || exit 2
+SRC=$(cd "$(dirname "$0")/../.." && pwd)
+OUT=${2:-$BUILD/bench/system/out}
+RUNS=${TILTWIN_BENCH_RUNS:-3}
+WINDOW=${TILTWIN_BENCH_WINDOW:-10}
+FLEETS=${TILTWIN_BENCH_FLEETS:-"10 100 250 500 1000 2000 5000"}
+ALERT_RUNS=${TILTWIN_BENCH_ALERT_RUNS:-20}
+DOMAIN=${TILTWIN_BENCH_DOMAIN:-200}
+PING_S=5
+PING_SIZE=320 # bytes: about one serialized ChassisState
+
+PLANT=$BUILD/plant_ode/tiltwin-plant
+TWIN=$BUILD/twin/twin/tiltwin-twin
+MON=$BUILD/monitor/tiltwin-monitor
+LOADGEN=$BUILD/bench/system/tw_loadgen
+REPORT=$BUILD/bench/system/tw_benchreport
+for exe in "$PLANT" "$TWIN" "$MON" "$LOADGEN" "$REPORT"; do
+  [ -x "$exe" ] || { echo "bench_system: $exe: not built" >&2; exit 2; }
+done
+command -v ddsperf >/dev/null || { echo "bench_system: ddsperf not found (Debian package cyclonedds-tools)" >&2; exit 2; }
+
+mkdir -p "$OUT" || exit 2
+RESULTS=$OUT/results.jsonl
+: >"$RESULTS"
+# Same loopback configuration for every process; a discovery tag of this run
+# keeps other runs on the same domain ids out.
+export CYCLONEDDS_URI="file://$SRC/config/dds/loopback.xml"
+TAG="bench-$(hostname)-$$"
+DDS="--dds-tag $TAG"
+
+PIDS=""
+stop_all() {
+  for p in $PIDS; do kill -TERM "$p" 2>/dev/null; done
+  for p in $PIDS; do wait "$p" 2>/dev/null; done
+  PIDS=""
+}
+trap 'stop_all' EXIT
+trap 'stop_all; exit 130' INT TERM
+
+# Stops one process by pid and waits for it.
+stop_pid() {
+  kill -TERM "$1" 2>/dev/null
+  wait "$1" 2>/dev/null
+  PIDS=$(echo " $PIDS " | sed "s/ $1 / /")
+}
+
+# CPU seconds (user + system) a running process has used.
+cpu_of() {
+  awk -v hz="$(getconf CLK_TCK)" '{ sub(/^.*\) /, ""); print ($12 + $13) / hz }' "/proc/$1/stat" 2>/dev/null || echo 0
+}
+
+now_s() { date +%s.%N; }
+
+record() {
+  "$PLANT" run "$SRC/config/scenarios/$1.json" --no-dds --fast --quiet --log "$OUT/$1.jsonl" >"$OUT/$1.plant.txt" 2>&1 ||
+    { echo "bench_system: recording $1 failed (see $OUT/$1.plant.txt)" >&2; exit 1; }
+}
+
+# ddsperf round trip for PING_S s in its own domain; one JSON line per
+# one-second report into RESULTS.
+ddsperf_ping() {
+  ddsperf -D $((PING_S + 4)) -i $((DOMAIN + 2)) pong >"$OUT/pong.txt" 2>&1 &
+  pp=$!
+  PIDS="$PIDS $pp"
+  ddsperf -D "$PING_S" -i $((DOMAIN + 2)) ping size $PING_SIZE >"$OUT/ping-$1.txt" 2>&1
+  stop_pid "$pp"
+  awk -v size=$PING_SIZE '/ size [0-9]+ .* 50% / {
+      for (i = 1; i < NF; i++) { v = $(i + 1); sub(/us$/, "", v); if ($i == "50%") p50 = v; if ($i == "99%") p99 = v }
+      printf "{\"kind\":\"ddsperf\",\"size\":%d,\"p50_us\":%s,\"p99_us\":%s}\n", size, p50, p99 }' \
+    "$OUT/ping-$1.txt" >>"$RESULTS"
+}
+
+# One fleet run: a fresh twin, tw_loadgen with N vehicles; one JSON line.
+fleet_run() {
+  n=$1 r=$2 base="$OUT/fleet-$1-$2"
+  "$TWIN" --domain "$DOMAIN" $DDS 2>"$base.twin.txt" &
+  tp=$!
+  PIDS="$PIDS $tp"
+  t0=$(now_s)
+  "$LOADGEN" --states "$OUT/paper_obstacle.jsonl" --vehicles "$n" --window "$WINDOW" --domain "$DOMAIN" $DDS \
+    >"$base.loadgen.json" 2>"$base.loadgen.txt"
+  lrc=$?
+  cpu=$(cpu_of "$tp")
+  wall=$(awk -v a="$t0" -v b="$(now_s)" 'BEGIN { print b - a }')
+  stop_pid "$tp"
+  lg=$(cat "$base.loadgen.json")
+  tw=$(grep '^{' "$base.twin.txt" | tail -n 1)
+  [ "$lrc" -eq 0 ] && [ -n "$lg" ] || lg=null
+  [ -n "$tw" ] || tw=null
+  printf '{"kind":"fleet","vehicles":%s,"run":%s,"twin_cpu_s":%s,"twin_wall_s":%s,"loadgen":%s,"twin":%s}\n' \
+    "$n" "$r" "$cpu" "$wall" "$lg" "$tw" >>"$RESULTS"
+  echo "  fleet $n run $r: $(cat "$base.loadgen.json" 2>/dev/null | cut -c1-160)" >&2
+}
+
+alert_runs() {
+  base="$OUT/alert"
+  rm -f "$base.alerts.jsonl"
+  "$TWIN" --domain $((DOMAIN + 1)) $DDS 2>"$base.twin.txt" &
+  tp=$!
+  "$MON" --domain $((DOMAIN + 1)) $DDS --no-view --log "$base.alerts.jsonl" >"$base.monitor.txt" 2>&1 &
+  mp=$!
+  PIDS="$PIDS $tp $mp"
+  sleep 1 # twin and monitor discover each other
+  "$LOADGEN" --mode alert --states "$OUT/slope_tipover.jsonl" --runs "$ALERT_RUNS" --readers 2 \
+    --domain $((DOMAIN + 1)) $DDS >"$base.loadgen.json" 2>"$base.loadgen.txt"
+  lrc=$?
+  stop_pid "$mp"
+  stop_pid "$tp"
+  if [ "$lrc" -eq 0 ]; then
+    sed 's/^{/{"kind":"alert",/' "$base.loadgen.json" >>"$RESULTS"
+  else
+    echo "bench_system: alert runs failed (see $base.loadgen.txt)" >&2
+  fi
+}
+
+echo "bench_system: recording plant states" >&2
+record paper_obstacle
+record slope_tipover
+echo "bench_system: ddsperf round trip" >&2
+ddsperf_ping before
+for n in $FLEETS; do
+  echo "bench_system: fleet of $n vehicles, $RUNS runs" >&2
+  r=1
+  while [ "$r" -le "$RUNS" ]; do
+    fleet_run "$n" "$r"
+    r=$((r + 1))
+  done
+  # Sizes up to the goal of 1000 always run (their counters show where the
+  # twin's time goes); larger ones only while every run keeps up.
+  if ! "$REPORT" check "$RESULTS" "$n" && [ "$n" -ge 1000 ]; then break; fi
+done
+echo "bench_system: alert latency, $ALERT_RUNS tip-overs" >&2
+alert_runs
+echo "bench_system: ddsperf round trip again" >&2
+ddsperf_ping after
+echo
+"$REPORT" table "$RESULTS"
+echo "(raw results: $RESULTS)"

@@ -1,0 +1,294 @@
+/* tw_benchreport: turns the system benchmark's results (JSON lines written by
+ * bench_system.sh: fleet runs, alert runs, ddsperf reports) into the table
+ * of medians, or checks whether one fleet size kept up.
+ *   tw_benchreport table RESULTS.jsonl
+ *   tw_benchreport check RESULTS.jsonl N   (exit 0: every run of N kept up, 1: not)
+ * Exit 2 on a bad file or argument. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "lg_stats.h"
+
+#define MAX_RUNS 256
+#define MAX_FLEETS 64
+#define KEEP_RATIO 0.99 /* estimates per state sent that count as keeping up */
+
+static const char *const KIND_NAMES[] = {"TIP_WARNING", "TIP_IMMINENT", "DIVERGENCE"}; /* the kinds tw_loadgen times */
+#define NKINDS (sizeof KIND_NAMES / sizeof KIND_NAMES[0])
+
+/* Everything the table needs from one fleet run. */
+typedef struct fleet_run {
+  double vehicles, ratio, lat_med, lat_p99, skipped, samples, twin_cpu, twin_wall, lg_cpu, late;
+  double ns[4]; /* validate, estimate, margins, predict: ns per sample */
+  int ok;       /* the loadgen finished and the twin printed its counters */
+} fleet_run;
+
+typedef struct results {
+  fleet_run fleet[MAX_RUNS];
+  size_t nfleet;
+  double ping_p50[MAX_RUNS], ping_p99[MAX_RUNS]; /* us, one per ddsperf one-second report */
+  size_t nping;
+  double ping_size;
+  /* us, one per run that raised the kind: state -> alert, state -> estimate, twin's compute */
+  double alert_lat[NKINDS][MAX_RUNS], alert_est[NKINDS][MAX_RUNS], alert_comp[NKINDS][MAX_RUNS];
+  size_t nalert[NKINDS], nest[NKINDS], ncomp[NKINDS];
+  double alert_runs;   /* replays per tw_loadgen process */
+  int have_alert;
+} results;
+
+static double num(const cJSON *o, const char *key)
+{
+  const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+  return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+static void take_fleet(results *r, const cJSON *o)
+{
+  const cJSON *lg = cJSON_GetObjectItemCaseSensitive(o, "loadgen"), *tw = cJSON_GetObjectItemCaseSensitive(o, "twin");
+  static const char *const stage[4] = {"ns_validate", "ns_estimate", "ns_margins", "ns_predict"};
+  fleet_run *f;
+  if (r->nfleet == MAX_RUNS)
+    return;
+  f = &r->fleet[r->nfleet++];
+  f->vehicles = num(o, "vehicles");
+  f->twin_cpu = num(o, "twin_cpu_s");
+  f->twin_wall = num(o, "twin_wall_s");
+  f->ok = cJSON_IsObject(lg) && cJSON_IsObject(tw);
+  f->ratio = num(lg, "ratio");
+  f->lat_med = num(lg, "lat_median_us");
+  f->lat_p99 = num(lg, "lat_p99_us");
+  f->lg_cpu = num(lg, "loadgen_cpu_share");
+  f->late = num(lg, "late_writes");
+  f->skipped = num(tw, "skipped");
+  f->samples = num(tw, "samples");
+  for (int k = 0; k < 4; k++)
+    f->ns[k] = num(tw, stage[k]) / f->samples;
+  f->ok = f->ok && isfinite(f->ratio) && isfinite(f->skipped) && f->samples > 0;
+}
+
+/* Appends the numbers of array `key` of o to v[*n] (at most MAX_RUNS). */
+static void append_array(const cJSON *o, const char *key, double *v, size_t *n)
+{
+  const cJSON *a = cJSON_GetObjectItemCaseSensitive(o, key), *x;
+  cJSON_ArrayForEach(x, a)
+    if (cJSON_IsNumber(x) && *n < MAX_RUNS)
+      v[(*n)++] = x->valuedouble;
+}
+
+static void take_alert(results *r, const cJSON *o)
+{
+  const cJSON *kinds = cJSON_GetObjectItemCaseSensitive(o, "kinds"), *k;
+  r->have_alert = 1;
+  r->alert_runs = num(o, "runs");
+  cJSON_ArrayForEach(k, kinds) {
+    double kind = num(k, "kind");
+    if (!(kind >= 0 && kind < NKINDS))
+      continue;
+    size_t i = (size_t)kind;
+    append_array(k, "lat_us", r->alert_lat[i], &r->nalert[i]);
+    append_array(k, "est_lat_us", r->alert_est[i], &r->nest[i]);
+    append_array(k, "compute_us", r->alert_comp[i], &r->ncomp[i]);
+  }
+}
+
+static void take_ping(results *r, const cJSON *o)
+{
+  if (r->nping == MAX_RUNS)
+    return;
+  r->ping_p50[r->nping] = num(o, "p50_us");
+  r->ping_p99[r->nping] = num(o, "p99_us");
+  r->ping_size = num(o, "size");
+  if (isfinite(r->ping_p50[r->nping]) && isfinite(r->ping_p99[r->nping]))
+    r->nping++;
+}
+
+/* Reads the results file; 0, or -1 with a message on stderr. */
+static int load(const char *path, results *r)
+{
+  FILE *f = fopen(path, "r");
+  char *line = NULL;
+  size_t cap = 0;
+  long no = 0;
+  int rc = 0;
+  if (f == NULL) {
+    fprintf(stderr, "tw_benchreport: %s: cannot open: %s\n", path, strerror(errno));
+    return -1;
+  }
+  while (rc == 0 && getline(&line, &cap, f) >= 0) {
+    cJSON *o = cJSON_Parse(line);
+    const cJSON *kind = cJSON_GetObjectItemCaseSensitive(o, "kind");
+    no++;
+    if (!cJSON_IsString(kind)) {
+      fprintf(stderr, "tw_benchreport: %s:%ld: field 'kind': missing, or the line is not a JSON object\n", path, no);
+      rc = -1;
+    } else if (strcmp(kind->valuestring, "fleet") == 0)
+      take_fleet(r, o);
+    else if (strcmp(kind->valuestring, "alert") == 0)
+      take_alert(r, o);
+    else if (strcmp(kind->valuestring, "ddsperf") == 0)
+      take_ping(r, o);
+    cJSON_Delete(o);
+  }
+  free(line);
+  fclose(f);
+  return rc;
+}
+
+static int kept_up(const fleet_run *f)
+{
+  return f->ok && f->ratio >= KEEP_RATIO && f->skipped == 0;
+}
+
+/* Median of field `get` over the runs of fleet size n. */
+static double median_of(const results *r, double n, double (*get)(const fleet_run *))
+{
+  double v[MAX_RUNS];
+  size_t m = 0;
+  for (size_t i = 0; i < r->nfleet; i++)
+    if (r->fleet[i].vehicles == n && r->fleet[i].ok)
+      v[m++] = get(&r->fleet[i]);
+  return lg_quantile(v, m, 0.5);
+}
+
+static double g_ratio(const fleet_run *f) { return f->ratio; }
+static double g_med(const fleet_run *f) { return f->lat_med; }
+static double g_p99(const fleet_run *f) { return f->lat_p99; }
+static double g_skip(const fleet_run *f) { return f->skipped; }
+static double g_tcpu(const fleet_run *f) { return f->twin_cpu / f->twin_wall; }
+static double g_lcpu(const fleet_run *f) { return f->lg_cpu; }
+static double g_late(const fleet_run *f) { return f->late; }
+static double g_val(const fleet_run *f) { return f->ns[0] / 1e3; }
+static double g_est(const fleet_run *f) { return (f->ns[1] + f->ns[2]) / 1e3; }
+static double g_pred(const fleet_run *f) { return f->ns[3] / 1e3; }
+static double g_rest(const fleet_run *f)
+{
+  return (f->twin_cpu * 1e9 / f->samples - f->ns[0] - f->ns[1] - f->ns[2] - f->ns[3]) / 1e3;
+}
+
+/* Distinct fleet sizes in the order they were run. */
+static size_t fleet_sizes(const results *r, double *n)
+{
+  size_t m = 0;
+  for (size_t i = 0; i < r->nfleet; i++) {
+    size_t j = 0;
+    while (j < m && n[j] != r->fleet[i].vehicles)
+      j++;
+    if (j == m && m < MAX_FLEETS)
+      n[m++] = r->fleet[i].vehicles;
+  }
+  return m;
+}
+
+/* Runs of size n that kept up, and how many runs there were. */
+static void count_kept(const results *r, double n, int *kept, int *runs)
+{
+  *kept = *runs = 0;
+  for (size_t i = 0; i < r->nfleet; i++)
+    if (r->fleet[i].vehicles == n) {
+      (*runs)++;
+      *kept += kept_up(&r->fleet[i]);
+    }
+}
+
+static double ping_median(results *r)
+{
+  double v[MAX_RUNS];
+  memcpy(v, r->ping_p50, r->nping * sizeof *v);
+  return lg_quantile(v, r->nping, 0.5);
+}
+
+static void print_ping(results *r)
+{
+  double p99[MAX_RUNS];
+  memcpy(p99, r->ping_p99, r->nping * sizeof *p99);
+  printf("ddsperf ping/pong round trip (%g-byte samples, config/dds/loopback.xml, own domain), medians of %zu\n"
+         "one-second reports: median %.1f us, p99 %.1f us\n\n",
+         r->ping_size, r->nping, ping_median(r), lg_quantile(p99, r->nping, 0.5));
+}
+
+static void print_fleet_row(const results *r, double n, double *best)
+{
+  int kept, runs;
+  count_kept(r, n, &kept, &runs);
+  printf("%8.0f %6.4f %7.0f %9.1f %9.1f %5.2f %5.2f %6.0f %3d/%-3d %6.2f %7.2f %8.2f %7.2f\n", n,
+         median_of(r, n, g_ratio), median_of(r, n, g_skip), median_of(r, n, g_med), median_of(r, n, g_p99),
+         median_of(r, n, g_tcpu), median_of(r, n, g_lcpu), median_of(r, n, g_late), kept, runs,
+         median_of(r, n, g_val), median_of(r, n, g_est), median_of(r, n, g_pred), median_of(r, n, g_rest));
+  if (kept == runs && runs > 0 && n > *best)
+    *best = n;
+}
+
+static void print_fleet(const results *r)
+{
+  double sizes[MAX_FLEETS], best = 0;
+  size_t m = fleet_sizes(r, sizes);
+  if (m == 0)
+    return;
+  printf("Fleet: tw_loadgen replays paper_obstacle states, 100 Hz per vehicle, phases staggered;\n"
+         "medians over the runs of each size. est/st: estimates received per state sent in the\n"
+         "10 s window; skipped: the twin's count (whole run); lat: dds_write of a state to arrival of\n"
+         "its estimate; cpu: cores used by twin and tw_loadgen; late: writes > 1 period behind\n"
+         "schedule; us/sample: the twin's stages, 'dds+rest' = twin CPU minus the stages.\n"
+         "NOTE: 2 cores. tw_loadgen (and Cyclone's threads in both processes) compete with the twin.\n\n");
+  printf("vehicles est/st skipped  lat med   lat p99 twin  lgen   late  kept    us/sample: valid. est+mar  predict dds+rest\n"
+         "                           us        us    cpu   cpu         up\n");
+  for (size_t i = 0; i < m; i++)
+    print_fleet_row(r, sizes[i], &best);
+  printf("\nLargest fleet kept up (every run: >= %.0f %% of the window's states estimated, 0 skipped): %.0f vehicles\n\n",
+         100 * KEEP_RATIO, best);
+}
+
+static void print_alerts(results *r, double ping)
+{
+  if (!r->have_alert)
+    return;
+  printf("Alert latency: tiltwin-twin + tiltwin-monitor running; tw_loadgen replays slope_tipover\n"
+         "(%g runs, a fresh vehicle id each); dds_write of the state the alert's raise_t_ns names ->\n"
+         "arrival of the Alert. Median and p99 over the runs (p99 of few runs ~ their maximum).\n"
+         "Not timed: STALE alerts (their raise_t_ns names the last sample before a silence).\n\n",
+         r->alert_runs);
+  printf("  kind          runs  alert median     p99  = x ddsperf RTT | its estimate median   p99 | twin compute median\n");
+  for (size_t k = 0; k < NKINDS; k++) {
+    if (r->nalert[k] == 0)
+      continue;
+    double med = lg_quantile(r->alert_lat[k], r->nalert[k], 0.5), p99 = lg_quantile(r->alert_lat[k], r->nalert[k], 0.99);
+    printf("  %-13s %4zu %10.1f us %8.1f %8.1f       | %12.1f us %7.1f | %10.1f us\n", KIND_NAMES[k], r->nalert[k], med,
+           p99, med / ping, lg_quantile(r->alert_est[k], r->nest[k], 0.5), lg_quantile(r->alert_est[k], r->nest[k], 0.99),
+           lg_quantile(r->alert_comp[k], r->ncomp[k], 0.5));
+  }
+  printf("  (its estimate: dds_write of the same state -> arrival of its TwinEstimate at tw_loadgen; the rest of\n"
+         "   the alert latency is the monitor: taking the estimate, the alert log written and flushed, the Alert)\n\n");
+}
+
+int main(int argc, char **argv)
+{
+  static results r;
+  char *end;
+  if (argc < 3 || (strcmp(argv[1], "table") != 0 && strcmp(argv[1], "check") != 0) ||
+      (strcmp(argv[1], "check") == 0 && argc != 4)) {
+    fprintf(stderr, "usage: tw_benchreport table RESULTS.jsonl | tw_benchreport check RESULTS.jsonl N\n");
+    return 2;
+  }
+  if (load(argv[2], &r) != 0)
+    return 2;
+  if (strcmp(argv[1], "check") == 0) {
+    double n = strtod(argv[3], &end);
+    int kept, runs;
+    if (end == argv[3] || *end != '\0') {
+      fprintf(stderr, "tw_benchreport: check: '%s' is not a fleet size\n", argv[3]);
+      return 2;
+    }
+    count_kept(&r, n, &kept, &runs);
+    return runs > 0 && kept == runs ? 0 : 1;
+  }
+  if (r.nping > 0)
+    print_ping(&r);
+  print_fleet(&r);
+  print_alerts(&r, r.nping > 0 ? ping_median(&r) : NAN);
+  return 0;
+}

@@ -1,0 +1,22 @@
+#!/bin/sh
+# bench.sh: the `make bench` driver. Runs every benchmark program built under
+# BUILD_DIR/bench/*/ (the bench_* executables; each prints medians of several
+# runs), then the system benchmark of the real processes over DDS
+# (bench/system/bench_system.sh). Exit status 1 when any of them failed.
+# usage: scripts/bench.sh [BUILD_DIR]   (default: build)
+set -u
+BUILD=${1:-build}
+SRC=$(cd "$(dirname "$0")/.." && pwd)
+[ -d "$BUILD/bench" ] || { echo "bench.sh: $BUILD/bench: not built (run make build)" >&2; exit 2; }
+echo "tiltwin benchmarks on $(nproc) cores, $(date -u +%Y-%m-%dT%H:%MZ)"
+status=0
+for exe in "$BUILD"/bench/*/bench_*; do
+  [ -f "$exe" ] && [ -x "$exe" ] || continue
+  echo
+  echo "== $(basename "$exe")"
+  "$exe" || { echo "bench.sh: $(basename "$exe") failed" >&2; status=1; }
+done
+echo
+echo "== system (bench/system/bench_system.sh)"
+sh "$SRC/bench/system/bench_system.sh" "$BUILD" || { echo "bench.sh: the system benchmark failed" >&2; status=1; }
+exit $status
