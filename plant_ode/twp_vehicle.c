@@ -26,7 +26,7 @@
  * tyres (brakes on, legs held) for SETTLE_TIME with velocity damping of
  * SETTLE_DAMPING per step (a 0.1 s time constant at 1 ms), so a run starts
  * from rest on the ground instead of from a drop; the damping is then off. */
-#define SETTLE_TIME 1.0
+#define SETTLE_TIME 0.5
 #define SETTLE_DAMPING 0.01
 /* Radius (m) of the payload's inertia sphere: a compact load (logs in a bunk). */
 #define PAYLOAD_RADIUS 0.25

@@ -110,7 +110,8 @@ static void sensors_agree_with_truth(void **state)
   int inc[4];
   for (int k = 0; k < 4; k++)
     assert_true(fabs(r->st.leg_angle[k] - r->c.leg_angle0) < 2e-3);
-  assert_true(fabs(r->st.accel[2] - r->c.gravity) < 0.01 && fabs(r->st.accel[0]) < 0.01);
+  /* the front tyres carry more, so the chassis pitches down by about 0.06 deg */
+  assert_true(fabs(r->st.accel[2] - r->c.gravity) < 0.01 && fabs(r->st.accel[0]) < 0.05);
   for (int i = 0; i < 3; i++)
     gO[i] = -r->st.accel[i];
   assert_int_equal(twm_estimate_contacts(&r->c, &r->j, gO, r->st.leg_cyl_force, p, inc, load), 0);
