@@ -70,6 +70,16 @@ cpu_of() {
 
 now_s() { date +%s.%N; }
 
+# Busy and total jiffies of all cores (/proc/stat), "busy total".
+cpu_jiffies() {
+  awk '/^cpu / { print $2 + $3 + $4 + $7 + $8 + $9, $2 + $3 + $4 + $5 + $6 + $7 + $8 + $9; exit }' /proc/stat
+}
+
+# Cores busy between two cpu_jiffies readings.
+busy_cores() {
+  echo "$1 $2" | awk -v n="$(nproc)" '{ print ($4 > $2) ? n * ($3 - $1) / ($4 - $2) : 0 }'
+}
+
 record() {
   "$PLANT" run "$SRC/config/scenarios/$1.json" --no-dds --fast --quiet --log "$OUT/$1.jsonl" >"$OUT/$1.plant.txt" 2>&1 ||
     { echo "bench_system: recording $1 failed (see $OUT/$1.plant.txt)" >&2; exit 1; }
@@ -96,18 +106,20 @@ fleet_run() {
   tp=$!
   PIDS="$PIDS $tp"
   t0=$(now_s)
+  j0=$(cpu_jiffies)
   "$LOADGEN" --states "$OUT/paper_obstacle.jsonl" --vehicles "$n" --window "$WINDOW" --domain "$DOMAIN" $DDS \
     >"$base.loadgen.json" 2>"$base.loadgen.txt"
   lrc=$?
   cpu=$(cpu_of "$tp")
   wall=$(awk -v a="$t0" -v b="$(now_s)" 'BEGIN { print b - a }')
+  busy=$(busy_cores "$j0" "$(cpu_jiffies)")
   stop_pid "$tp"
   lg=$(cat "$base.loadgen.json")
   tw=$(grep '^{' "$base.twin.txt" | tail -n 1)
   [ "$lrc" -eq 0 ] && [ -n "$lg" ] || lg=null
   [ -n "$tw" ] || tw=null
-  printf '{"kind":"fleet","vehicles":%s,"run":%s,"twin_cpu_s":%s,"twin_wall_s":%s,"loadgen":%s,"twin":%s}\n' \
-    "$n" "$r" "$cpu" "$wall" "$lg" "$tw" >>"$RESULTS"
+  printf '{"kind":"fleet","vehicles":%s,"run":%s,"twin_cpu_s":%s,"twin_wall_s":%s,"machine_busy":%s,"loadgen":%s,"twin":%s}\n' \
+    "$n" "$r" "$cpu" "$wall" "$busy" "$lg" "$tw" >>"$RESULTS"
   echo "  fleet $n run $r: $(cat "$base.loadgen.json" 2>/dev/null | cut -c1-160)" >&2
 }
 
@@ -132,6 +144,7 @@ alert_runs() {
   fi
 }
 
+printf '{"kind":"machine","cores":%s,"load_start":"%s"}\n' "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
 echo "bench_system: recording plant states" >&2
 record paper_obstacle
 record slope_tipover
@@ -152,6 +165,7 @@ echo "bench_system: alert latency, $ALERT_RUNS tip-overs" >&2
 alert_runs
 echo "bench_system: ddsperf round trip again" >&2
 ddsperf_ping after
+printf '{"kind":"machine","load_end":"%s"}\n' "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
 echo
 "$REPORT" table "$RESULTS"
 echo "(raw results: $RESULTS)"

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cjson/cJSON.h>
 
@@ -23,7 +24,7 @@ static const char *const KIND_NAMES[] = {"TIP_WARNING", "TIP_IMMINENT", "DIVERGE
 
 /* Everything the table needs from one fleet run. */
 typedef struct fleet_run {
-  double vehicles, ratio, lat_med, lat_p99, skipped, samples, twin_cpu, twin_wall, lg_cpu, late;
+  double vehicles, ratio, lat_med, lat_p99, skipped, samples, twin_cpu, twin_wall, lg_cpu, late, send_rate, busy;
   double ns[4]; /* validate, estimate, margins, predict: ns per sample */
   int ok;       /* the loadgen finished and the twin printed its counters */
 } fleet_run;
@@ -39,6 +40,8 @@ typedef struct results {
   size_t nalert[NKINDS], nest[NKINDS], ncomp[NKINDS];
   double alert_runs;   /* replays per tw_loadgen process */
   int have_alert;
+  double window_s;                    /* s, the fleet runs' measured window */
+  char load_start[64], load_end[64];  /* /proc/loadavg before and after */
 } results;
 
 static double num(const cJSON *o, const char *key)
@@ -58,12 +61,16 @@ static void take_fleet(results *r, const cJSON *o)
   f->vehicles = num(o, "vehicles");
   f->twin_cpu = num(o, "twin_cpu_s");
   f->twin_wall = num(o, "twin_wall_s");
+  f->busy = num(o, "machine_busy");
+  f->send_rate = num(lg, "send_rate_hz");
   f->ok = cJSON_IsObject(lg) && cJSON_IsObject(tw);
   f->ratio = num(lg, "ratio");
   f->lat_med = num(lg, "lat_median_us");
   f->lat_p99 = num(lg, "lat_p99_us");
   f->lg_cpu = num(lg, "loadgen_cpu_share");
   f->late = num(lg, "late_writes");
+  if (isfinite(num(lg, "window_s")))
+    r->window_s = num(lg, "window_s");
   f->skipped = num(tw, "skipped");
   f->samples = num(tw, "samples");
   for (int k = 0; k < 4; k++)
@@ -107,6 +114,19 @@ static void take_ping(results *r, const cJSON *o)
     r->nping++;
 }
 
+static void copy_string(const cJSON *o, const char *key, char *dst, size_t n)
+{
+  const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+  if (cJSON_IsString(v))
+    snprintf(dst, n, "%s", v->valuestring);
+}
+
+static void take_machine(results *r, const cJSON *o)
+{
+  copy_string(o, "load_start", r->load_start, sizeof r->load_start);
+  copy_string(o, "load_end", r->load_end, sizeof r->load_end);
+}
+
 /* Reads the results file; 0, or -1 with a message on stderr. */
 static int load(const char *path, results *r)
 {
@@ -132,6 +152,8 @@ static int load(const char *path, results *r)
       take_alert(r, o);
     else if (strcmp(kind->valuestring, "ddsperf") == 0)
       take_ping(r, o);
+    else if (strcmp(kind->valuestring, "machine") == 0)
+      take_machine(r, o);
     cJSON_Delete(o);
   }
   free(line);
@@ -161,7 +183,8 @@ static double g_p99(const fleet_run *f) { return f->lat_p99; }
 static double g_skip(const fleet_run *f) { return f->skipped; }
 static double g_tcpu(const fleet_run *f) { return f->twin_cpu / f->twin_wall; }
 static double g_lcpu(const fleet_run *f) { return f->lg_cpu; }
-static double g_late(const fleet_run *f) { return f->late; }
+static double g_rate(const fleet_run *f) { return f->send_rate; }
+static double g_other(const fleet_run *f) { return f->busy - f->twin_cpu / f->twin_wall - f->lg_cpu; }
 static double g_val(const fleet_run *f) { return f->ns[0] / 1e3; }
 static double g_est(const fleet_run *f) { return (f->ns[1] + f->ns[2]) / 1e3; }
 static double g_pred(const fleet_run *f) { return f->ns[3] / 1e3; }
@@ -215,9 +238,9 @@ static void print_fleet_row(const results *r, double n, double *best)
 {
   int kept, runs;
   count_kept(r, n, &kept, &runs);
-  printf("%8.0f %6.4f %7.0f %9.1f %9.1f %5.2f %5.2f %6.0f %3d/%-3d %6.2f %7.2f %8.2f %7.2f\n", n,
-         median_of(r, n, g_ratio), median_of(r, n, g_skip), median_of(r, n, g_med), median_of(r, n, g_p99),
-         median_of(r, n, g_tcpu), median_of(r, n, g_lcpu), median_of(r, n, g_late), kept, runs,
+  printf("%8.0f %7.0f %6.4f %7.0f %9.1f %9.1f %5.2f %5.2f %5.2f %3d/%-3d %6.2f %7.2f %8.2f %7.2f\n", n,
+         median_of(r, n, g_rate), median_of(r, n, g_ratio), median_of(r, n, g_skip), median_of(r, n, g_med),
+         median_of(r, n, g_p99), median_of(r, n, g_tcpu), median_of(r, n, g_lcpu), median_of(r, n, g_other), kept, runs,
          median_of(r, n, g_val), median_of(r, n, g_est), median_of(r, n, g_pred), median_of(r, n, g_rest));
   if (kept == runs && runs > 0 && n > *best)
     *best = n;
@@ -231,12 +254,14 @@ static void print_fleet(const results *r)
     return;
   printf("Fleet: tw_loadgen replays paper_obstacle states, 100 Hz per vehicle, phases staggered;\n"
          "medians over the runs of each size. est/st: estimates received per state sent in the\n"
-         "10 s window; skipped: the twin's count (whole run); lat: dds_write of a state to arrival of\n"
-         "its estimate; cpu: cores used by twin and tw_loadgen; late: writes > 1 period behind\n"
-         "schedule; us/sample: the twin's stages, 'dds+rest' = twin CPU minus the stages.\n"
-         "NOTE: 2 cores. tw_loadgen (and Cyclone's threads in both processes) compete with the twin.\n\n");
-  printf("vehicles est/st skipped  lat med   lat p99 twin  lgen   late  kept    us/sample: valid. est+mar  predict dds+rest\n"
-         "                           us        us    cpu   cpu         up\n");
+         "%g s window; skipped: the twin's count (whole run); lat: dds_write of a state to arrival of\n"
+         "its estimate; sent/s: states tw_loadgen achieved (goal: vehicles x 100); cpu: cores used\n"
+         "by the twin, by tw_loadgen, and by everything else on the machine meanwhile; us/sample:\n"
+         "the twin's stages per sample, 'dds+rest' = twin CPU minus the stages.\n"
+         "NOTE: %ld cores. tw_loadgen (and Cyclone's threads in both processes) compete with the twin\n"
+         "for them, and so does whatever else runs on the machine ('other').\n\n", r->window_s, sysconf(_SC_NPROCESSORS_ONLN));
+  printf("vehicles  sent/s est/st skipped  lat med   lat p99  twin  lgen other kept    us/sample: valid. est+mar  predict dds+rest\n"
+         "                                    us        us   cpu   cpu   cpu  up\n");
   for (size_t i = 0; i < m; i++)
     print_fleet_row(r, sizes[i], &best);
   printf("\nLargest fleet kept up (every run: >= %.0f %% of the window's states estimated, 0 skipped): %.0f vehicles\n\n",
@@ -286,6 +311,9 @@ int main(int argc, char **argv)
     count_kept(&r, n, &kept, &runs);
     return runs > 0 && kept == runs ? 0 : 1;
   }
+  if (r.load_start[0] != '\0')
+    printf("Machine load average (1, 5, 15 min) at the start: %s; at the end: %s\n\n", r.load_start,
+           r.load_end[0] != '\0' ? r.load_end : "?");
   if (r.nping > 0)
     print_ping(&r);
   print_fleet(&r);

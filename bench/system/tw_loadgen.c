@@ -389,8 +389,8 @@ static int print_json(cJSON *o)
   return rc;
 }
 
-static int fleet_report(const options *o, const sender *s, fleet_rx *x, uint64_t window_sent, double wall_s,
-                        double cpu)
+static int fleet_report(const options *o, const sender *s, fleet_rx *x, uint64_t window_sent, double window_wall_s,
+                        double wall_s, double cpu)
 {
   size_t n = atomic_load(&x->lat_n) < x->lat_cap ? atomic_load(&x->lat_n) : x->lat_cap;
   double *lat = malloc((n ? n : 1) * sizeof *lat);
@@ -409,6 +409,7 @@ static int fleet_report(const options *o, const sender *s, fleet_rx *x, uint64_t
   cJSON_AddNumberToObject(r, "rate_hz", 1e9 / (double)s->period_ns);
   cJSON_AddNumberToObject(r, "window_s", o->window_s);
   cJSON_AddNumberToObject(r, "states_sent", (double)window_sent);
+  cJSON_AddNumberToObject(r, "send_rate_hz", round((double)window_sent / window_wall_s));
   cJSON_AddNumberToObject(r, "estimates_received", (double)got);
   cJSON_AddNumberToObject(r, "ratio", window_sent ? (double)got / (double)window_sent : 0.0);
   add_us(r, "lat_median_us", lg_quantile(lat, n, 0.5));
@@ -437,7 +438,7 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
   sender s;
   dds_entity_t wr, rd;
   uint64_t kw, km, sent_before;
-  int64_t t_start;
+  int64_t t_start, t_window;
   double c0;
   int rc = 1;
   x.ring = calloc((size_t)o->vehicles * RING, sizeof *x.ring);
@@ -466,13 +467,15 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
   sender_start(&s, wr, rec, o->rate_hz);
   send_cycles(&s, &x, o->vehicles, o->id_base, 0, kw);
   sent_before = s.sent;
+  t_window = mono_ns();
   send_cycles(&s, &x, o->vehicles, o->id_base, kw, kw + km);
+  double window_wall = (double)(mono_ns() - t_window) / 1e9;
   sleep_until(mono_ns() + (int64_t)(o->drain_s * 1e9));
   /* Deleting the reader waits for a running listener: afterwards x is ours alone. */
   (void)dds_delete(rd);
   rd = 0;
-  rc = stop_flag ? 1 : fleet_report(o, &s, &x, s.sent - sent_before, (double)(mono_ns() - t_start) / 1e9,
-                                     cpu_s() - c0);
+  rc = stop_flag ? 1 : fleet_report(o, &s, &x, s.sent - sent_before, window_wall,
+                                     (double)(mono_ns() - t_start) / 1e9, cpu_s() - c0);
 delete_endpoints:
   if (rd > 0)
     (void)dds_delete(rd);
