@@ -10,7 +10,8 @@
 #include "twmon_tilt.h"
 
 #define NS_PER_S 1e9
-#define RING 6 /* predictions kept per vehicle (decimated to div_lead / 4 apart) */
+#define RING 6      /* predictions kept per vehicle (decimated to div_lead / 4 apart) */
+#define ATT_RING 8  /* attitudes of the last accepted states, to bring a truth into Gl */
 
 /* One kept prediction of the twin. */
 typedef struct pred {
@@ -31,7 +32,7 @@ typedef struct alert_slot {
 typedef struct est_summary {
   bool valid;
   uint64_t state_seq;
-  double axis_point[3], axis_dir[3], com[3]; /* m, 1, m in G (origin under O) */
+  double axis_point[3], axis_dir[3], com[3]; /* m, 1, m in Gl (heading-free, origin at O) */
   double static_margin;                      /* m */
   double dem;                                /* J */
   double fa;                                 /* N m */
@@ -58,6 +59,8 @@ typedef struct vehicle {
   est_summary est;
   truth_summary truth;
   uint64_t compared_seq;             /* last seq validated, 0: none */
+  uint64_t att_seq[ATT_RING];        /* seq of the state each attitude came from, 0: none */
+  double att_q[ATT_RING][4];         /* its att_q (O -> G) */
   alert_slot slot[TWMON_NKINDS];
 } vehicle;
 
@@ -460,6 +463,8 @@ static void step_divergence(twmon *m, vehicle *v, const tiltwin_ChassisState *s)
   transition(m, v, tiltwin_ALERT_DIVERGENCE, ev, s->t_ns, &msg);
 }
 
+static void compare_truth(twmon *m, vehicle *v);
+
 /* A plant restart: seq back to 1 and time back; history starts over. */
 static bool is_restart(const vehicle *v, const tiltwin_ChassisState *s)
 {
@@ -493,6 +498,8 @@ tw_val_result twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t no
   }
   int64_t prev_rx = v->state_rx_ns;
   m->st.states++;
+  v->att_seq[s->seq % ATT_RING] = s->seq;
+  memcpy(v->att_q[s->seq % ATT_RING], s->att_q, sizeof v->att_q[0]);
   v->have_state = true;
   v->state_t_ns = s->t_ns;
   v->state_rx_ns = now_ns;
@@ -501,6 +508,7 @@ tw_val_result twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t no
     v->have_tilt = twmon_measured_tilt(s->att_q, v->est.axis_dir, &v->tilt) == 0 &&
                    twmon_measured_tilt_rate(s->att_q, s->gyro, v->est.axis_dir, &v->tilt_rate) == 0;
   step_divergence(m, v, s);
+  compare_truth(m, v);
   return TW_VAL_OK;
 }
 
@@ -596,8 +604,6 @@ static void keep_summary(vehicle *v, const tiltwin_TwinEstimate *e)
   s->fa = e->fa_measure;
 }
 
-static void compare_truth(twmon *m, vehicle *v);
-
 int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail, size_t detail_len)
 {
   if (check_estimate(e, detail, detail_len) != 0) {
@@ -623,19 +629,32 @@ int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, c
 
 /* ------------------------------------------------------------ validation */
 
+/* The attitude of the vehicle's accepted state `seq`, or NULL. */
+static const double *attitude_of(const vehicle *v, uint64_t seq)
+{
+  int k = (int)(seq % ATT_RING);
+  return seq != 0 && v->att_seq[k] == seq ? v->att_q[k] : NULL;
+}
+
+/* Twin against truth for the same seq: the truth (world G) is brought into
+ * the twin's heading-free frame Gl with that state's attitude, and each axis
+ * is taken relative to its own CoM (O's position in G is not on the wire). */
 static void compare_truth(twmon *m, vehicle *v)
 {
   const est_summary *e = &v->est;
   const truth_summary *t = &v->truth;
   if (!e->valid || !t->valid || e->state_seq != t->seq || v->compared_seq == t->seq)
     return;
-  double pe[3], pt[3];
+  const double *q = attitude_of(v, t->seq);
+  double pe[3], pt_g[3], pt[3], dt[3];
   for (int i = 0; i < 3; i++) {
     pe[i] = e->axis_point[i] - e->com[i];
-    pt[i] = t->axis_point[i] - t->com[i];
+    pt_g[i] = t->axis_point[i] - t->com[i];
   }
-  double ang = twmon_angle_between(e->axis_dir, t->axis_dir);
-  double dist = twmon_line_distance(pe, e->axis_dir, pt, t->axis_dir);
+  if (q == NULL || twmon_world_to_level(q, pt_g, pt) != 0 || twmon_world_to_level(q, t->axis_dir, dt) != 0)
+    return;
+  double ang = twmon_angle_between(e->axis_dir, dt);
+  double dist = twmon_line_distance(pe, e->axis_dir, pt, dt);
   if (ang < 0.0 || dist < 0.0)
     return;
   v->compared_seq = t->seq;

@@ -102,7 +102,9 @@ tw_val_result twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t no
 int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail, size_t detail_len);
 
 /* One PlantTruth (validation mode): compared with the twin's estimate made
- * from the same seq, whichever of the two comes second. */
+ * from the same seq, whichever of the two comes second, once the state of
+ * that seq has been accepted too (its attitude turns the truth's world frame
+ * into the twin's heading-free frame). */
 void twmon_on_truth(twmon *m, const tiltwin_PlantTruth *t);
 
 /* The source of vehicle_id stopped (missed deadline, writer not alive):

@@ -1,7 +1,10 @@
-/* twmon_tilt: measured tilt about an axis from the IMU attitude, and line geometry. */
+/* twmon_tilt: measured tilt (the model's definition), world-to-level frame change, line geometry. */
 #include "twmon_tilt.h"
 
 #include <math.h>
+
+#include "twm_attitude.h"
+#include "twm_types.h"
 
 #define DEGENERATE 1e-9
 
@@ -52,40 +55,36 @@ static int unit_quat(const double q[4], double out[4])
   return 0;
 }
 
-/* v minus its component along the unit vector u. */
-static void reject3(const double v[3], const double u[3], double out[3])
-{
-  double k = dot3(v, u);
-  for (int i = 0; i < 3; i++)
-    out[i] = v[i] - k * u[i];
-}
-
 int twmon_measured_tilt(const double att_q[4], const double axis_dir[3], double *tilt)
 {
-  static const double ez[3] = {0.0, 0.0, 1.0};
-  double q[4], a[3], u[3], zb[3], w[3], v[3], wxv[3];
-  if (unit_quat(att_q, q) != 0 || unit3(axis_dir, a) != 0)
+  double t;
+  if (twm_attitude_tilt(att_q, axis_dir, &t) != TWM_OK || !isfinite(t))
     return -1;
-  for (int i = 0; i < 3; i++)
-    u[i] = -a[i];
-  rotate(q, ez, zb);
-  reject3(ez, u, w);
-  reject3(zb, u, v);
-  cross3(w, v, wxv);
-  *tilt = atan2(dot3(u, wxv), dot3(w, v));
+  *tilt = t;
   return 0;
 }
 
 int twmon_measured_tilt_rate(const double att_q[4], const double gyro[3], const double axis_dir[3],
                              double *rate)
 {
-  double q[4], a[3], wg[3];
-  if (unit_quat(att_q, q) != 0 || unit3(axis_dir, a) != 0)
+  double r;
+  if (twm_attitude_tilt_rate(att_q, gyro, axis_dir, &r) != TWM_OK || !isfinite(r))
     return -1;
-  if (!isfinite(gyro[0]) || !isfinite(gyro[1]) || !isfinite(gyro[2]))
+  *rate = r;
+  return 0;
+}
+
+int twmon_world_to_level(const double att_q[4], const double v[3], double out[3])
+{
+  double q[4], qc[4], R[3][3], vo[3];
+  if (unit_quat(att_q, q) != 0 || twm_attitude_frame(q, R) != TWM_OK)
     return -1;
-  rotate(q, gyro, wg);
-  *rate = -dot3(wg, a);
+  qc[0] = q[0]; /* the conjugate turns G into O */
+  for (int i = 1; i < 4; i++)
+    qc[i] = -q[i];
+  rotate(qc, v, vo);
+  for (int i = 0; i < 3; i++)
+    out[i] = R[i][0] * vo[0] + R[i][1] * vo[1] + R[i][2] * vo[2];
   return 0;
 }
 

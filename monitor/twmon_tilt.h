@@ -1,24 +1,31 @@
 /* twmon_tilt: the plant's measured tilt about the twin's critical axis, and the
- * line geometry the validation mode compares against the truth. Pure math. */
+ * frame change and line geometry the validation mode compares against the
+ * truth. Pure math (the tilt itself is the model's twm_attitude). */
 #ifndef TWMON_TILT_H
 #define TWMON_TILT_H
 
-/* Measured tilt of the front frame about the tilt axis with unit direction
- * axis_dir (gravity-aligned frame, z up; the contract orders the support
- * polygon clockwise seen from above, so tipping outward over an edge is a
- * right-hand rotation about -axis_dir). att_q is the IMU attitude body->G
- * (w, x, y, z; normalised here). Let u = -axis_dir, z_b the body z axis in G,
- * and P the projection onto the plane normal to u: the tilt is the signed
- * angle from P e_z to P z_b, right-handed about u, in rad, (-pi, pi].
- * Zero when the front frame is level. Returns 0, or -1 when axis_dir or att_q
- * is degenerate (norm below 1e-9) or not finite; *tilt is then untouched. */
+/* Measured tilt of the front frame O about the tilt axis axis_dir, as the
+ * contract defines it (docs/topics.md): axis_dir is a unit vector in the
+ * twin's heading-free frame Gl (z up, x the heading made horizontal) oriented
+ * so that tipping outward is a right-hand rotation about it; the tilt is the
+ * angle of O's z axis from vertical, right-handed about axis_dir, rad in
+ * (-pi, pi], zero when O is level. att_q is the IMU attitude O -> G (w, x, y,
+ * z; normalised here; its yaw drops out). This is the model's own definition
+ * (twm_attitude_tilt), so the twin's predicted and the monitor's measured
+ * tilt mean the same. Returns 0, or -1 on a degenerate or non-finite
+ * quaternion or axis; *tilt is then untouched. */
 int twmon_measured_tilt(const double att_q[4], const double axis_dir[3], double *tilt);
 
-/* Rate of that tilt: the body angular rate gyro (rad/s, body frame) turned
- * into G by att_q and projected on u = -axis_dir, in rad/s. Returns 0, or -1
- * on degenerate input as above. */
+/* Rate of that tilt: the body rate gyro (rad/s, O axes) turned into Gl and
+ * projected on axis_dir, in rad/s (twm_attitude_tilt_rate). Returns 0, or -1
+ * on degenerate or non-finite input. */
 int twmon_measured_tilt_rate(const double att_q[4], const double gyro[3], const double axis_dir[3],
                              double *rate);
+
+/* A vector of the world frame G (such as PlantTruth's axis_dir) expressed in
+ * the heading-free frame Gl of attitude att_q: out = R_OGl R_OG^T v.
+ * Returns 0, or -1 on a degenerate quaternion. */
+int twmon_world_to_level(const double att_q[4], const double v[3], double out[3]);
 
 /* Angle between two directions (need not be unit), rad in [0, pi]; -1 when
  * either is degenerate. */

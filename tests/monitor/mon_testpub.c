@@ -21,7 +21,8 @@
 
 #define NPTS 21
 #define BASE_TILT 0.02 /* rad, a calm roll toward the right edge */
-#define TRUTH_YAW 0.05        /* rad */
+#define TRUTH_YAW 0.05        /* rad, the truth's axis is turned by this about z */
+#define HEADING 0.6           /* rad, every vehicle heads this way in the world frame */
 #define TRUTH_MARGIN_ERR 0.04 /* m */
 
 static volatile sig_atomic_t stop_flag;
@@ -114,8 +115,11 @@ static tiltwin_ChassisState make_state(uint32_t vid, uint64_t seq, int64_t t_ns)
   s.vehicle_id = vid;
   s.seq = seq;
   s.t_ns = t_ns;
-  s.att_q[0] = cos(BASE_TILT / 2); /* roll about +x: toward the right edge (axis -x) */
-  s.att_q[1] = sin(BASE_TILT / 2);
+  /* roll about body +x (toward the right edge, tip axis +x), then heading about G z */
+  s.att_q[0] = cos(HEADING / 2) * cos(BASE_TILT / 2);
+  s.att_q[1] = cos(HEADING / 2) * sin(BASE_TILT / 2);
+  s.att_q[2] = sin(HEADING / 2) * sin(BASE_TILT / 2);
+  s.att_q[3] = sin(HEADING / 2) * cos(BASE_TILT / 2);
   s.accel[2] = 9.81;
   for (int k = 0; k < 4; k++) {
     s.leg_length[k] = 0.9;
@@ -124,7 +128,7 @@ static tiltwin_ChassisState make_state(uint32_t vid, uint64_t seq, int64_t t_ns)
   return s;
 }
 
-/* Right edge FR -> RR of a clockwise polygon; calm margins unless tipping. */
+/* The right edge (tip axis +x in the twin's heading-free frame); calm margins unless tipping. */
 static void make_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint32_t vid, uint64_t seq, int64_t t_ns,
                           int tipping)
 {
@@ -133,7 +137,7 @@ static void make_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint3
   e->seq = seq;
   e->state_seq = seq;
   e->t_ns = t_ns;
-  e->axis_dir[0] = -1.0;
+  e->axis_dir[0] = 1.0;
   e->axis_point[1] = -1.1;
   e->com[2] = 1.38;
   e->static_margin = 1.1;
@@ -150,21 +154,26 @@ static void make_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint3
   e->trajectory._buffer = pts;
 }
 
-/* The truth differs from the twin by known amounts: axis turned TRUTH_YAW about z,
- * static margin TRUTH_MARGIN_ERR smaller; the monitor's --validate must report them. */
+/* The truth (world frame: the machine at (25, 5), heading HEADING) differs
+ * from the twin by known amounts: axis turned TRUTH_YAW about z, static margin
+ * TRUTH_MARGIN_ERR smaller; the monitor's --validate must report them. */
 static tiltwin_PlantTruth make_truth(uint32_t vid, uint64_t seq, int64_t t_ns)
 {
   tiltwin_PlantTruth t;
+  const double ch = cos(HEADING), sh = sin(HEADING);
+  const double dl[3] = {cos(TRUTH_YAW), sin(TRUTH_YAW), 0.0}, rel[3] = {0.0, -1.1, -1.38};
   memset(&t, 0, sizeof t);
   t.vehicle_id = vid;
   t.seq = seq;
   t.t_ns = t_ns;
-  t.axis_dir[0] = -cos(TRUTH_YAW);
-  t.axis_dir[1] = -sin(TRUTH_YAW);
-  t.axis_point[0] = 25.0; /* world frame: the machine is 25 m along x */
-  t.axis_point[1] = -1.1;
+  t.axis_dir[0] = ch * dl[0] - sh * dl[1];
+  t.axis_dir[1] = sh * dl[0] + ch * dl[1];
   t.com[0] = 25.0;
+  t.com[1] = 5.0;
   t.com[2] = 1.38;
+  t.axis_point[0] = t.com[0] + ch * rel[0] - sh * rel[1];
+  t.axis_point[1] = t.com[1] + sh * rel[0] + ch * rel[1];
+  t.axis_point[2] = t.com[2] + rel[2];
   t.static_margin = 1.1 - TRUTH_MARGIN_ERR;
   t.tilt_angle = BASE_TILT;
   return t;

@@ -60,7 +60,7 @@ static tiltwin_ChassisState state_at(uint32_t vid, uint64_t seq, int64_t t_ns, d
   s.vehicle_id = vid;
   s.seq = seq;
   s.t_ns = t_ns;
-  s.att_q[0] = cos(roll / 2); /* roll about +x: tips over the right edge, axis -x */
+  s.att_q[0] = cos(roll / 2); /* roll about +x: toward the right edge, tip axis +x */
   s.att_q[1] = sin(roll / 2);
   for (int k = 0; k < 4; k++) {
     s.leg_length[k] = 1.6;
@@ -70,7 +70,7 @@ static tiltwin_ChassisState state_at(uint32_t vid, uint64_t seq, int64_t t_ns, d
   return s;
 }
 
-/* A calm estimate about the right edge (axis -x), flat predicted tilt `angle`. */
+/* A calm estimate about the right edge (tip axis +x), flat predicted tilt `angle`. */
 static tiltwin_TwinEstimate estimate_at(uint32_t vid, uint64_t seq, int64_t t_ns, double angle,
                                         tiltwin_TiltPoint *pts, uint32_t npts)
 {
@@ -80,7 +80,7 @@ static tiltwin_TwinEstimate estimate_at(uint32_t vid, uint64_t seq, int64_t t_ns
   e.seq = seq;
   e.state_seq = seq;
   e.t_ns = t_ns;
-  e.axis_dir[0] = -1.0;
+  e.axis_dir[0] = 1.0;
   e.axis_point[1] = -1.3;
   e.com[2] = 1.3;
   e.static_margin = 1.3;
@@ -518,6 +518,8 @@ static void many_vehicles_sorted(void **state)
   twmon_destroy(m);
 }
 
+/* The machine heads psi = 0.6 rad in the world: the truth (world G) is brought
+ * into the twin's heading-free frame with the state's attitude before comparing. */
 static void validation_against_truth(void **state)
 {
   (void)state;
@@ -525,29 +527,43 @@ static void validation_against_truth(void **state)
   twmon_config c;
   twmon *m = make(&s, &c);
   tiltwin_TiltPoint pts[8];
+  const double psi = 0.6, cp = cos(psi), sp = sin(psi);
+  tiltwin_ChassisState st = state_at(1, 42, 420 * MS, 0.0);
+  st.att_q[0] = cos(psi / 2);
+  st.att_q[3] = sin(psi / 2);
+  assert_int_equal(twmon_on_state(m, &st, 0, NULL, NULL, 0), TW_VAL_OK);
   tiltwin_PlantTruth tr;
   memset(&tr, 0, sizeof tr);
   tr.vehicle_id = 1;
   tr.seq = 42;
-  tr.axis_dir[0] = -cos(0.1);
-  tr.axis_dir[1] = -sin(0.1);
-  tr.com[0] = 10.0; /* the truth is in world G, the twin's frame has its origin under O */
+  const double dl[3] = {cos(0.1), sin(0.1), 0.0}; /* in Gl: 0.1 rad off the twin's +x */
+  tr.axis_dir[0] = cp * dl[0] - sp * dl[1];
+  tr.axis_dir[1] = sp * dl[0] + cp * dl[1];
+  const double rel[3] = {0.0, -1.25, -1.4}; /* axis point relative to the CoM, in Gl */
+  tr.com[0] = 10.0; /* the truth is in world G, the twin's frame has its origin at O */
+  tr.com[1] = 5.0;
   tr.com[2] = 1.4;
-  tr.axis_point[0] = 10.0;
-  tr.axis_point[1] = -1.25;
+  tr.axis_point[0] = tr.com[0] + cp * rel[0] - sp * rel[1];
+  tr.axis_point[1] = tr.com[1] + sp * rel[0] + cp * rel[1];
+  tr.axis_point[2] = tr.com[2] + rel[2];
   tr.static_margin = 1.25;
   twmon_on_truth(m, &tr);
-  tiltwin_TwinEstimate e = estimate_at(1, 42, 0, 0.0, pts, 8);
+  tiltwin_TwinEstimate e = estimate_at(1, 42, 420 * MS, 0.0, pts, 8);
   twmon_on_estimate(m, &e, 0, NULL, 0);
-  const twmon_stats *st = twmon_get_stats(m);
-  assert_int_equal(st->val_axis_angle.n, 1);
-  assert_double_equal(st->val_axis_angle.max_abs, 0.1, 1e-12);
-  assert_double_equal(st->val_margin.sum, 1.3 - 1.25, 1e-12);
+  const twmon_stats *sts = twmon_get_stats(m);
+  assert_int_equal(sts->val_axis_angle.n, 1);
+  assert_double_equal(sts->val_axis_angle.max_abs, 0.1, 1e-12);
+  assert_double_equal(sts->val_margin.sum, 1.3 - 1.25, 1e-12);
   /* relative to its CoM, the twin's axis is 1.3 m right at -1.3 m height, the truth's
    * 1.25 m right at -1.4 m, turned 0.1 rad about z: lines cross in plan, 0.1 m apart in z */
-  assert_double_equal(st->val_axis_dist.max_abs, 0.1, 1e-9);
+  assert_double_equal(sts->val_axis_dist.max_abs, 0.1, 1e-9);
   twmon_on_truth(m, &tr); /* the same seq is compared once */
-  assert_int_equal(st->val_axis_angle.n, 1);
+  assert_int_equal(sts->val_axis_angle.n, 1);
+  tr.seq = 43; /* no accepted state 43: no attitude, no comparison */
+  e.state_seq = 43;
+  twmon_on_truth(m, &tr);
+  twmon_on_estimate(m, &e, 0, NULL, 0);
+  assert_int_equal(sts->val_axis_angle.n, 1);
   twmon_destroy(m);
 }
 

@@ -104,7 +104,8 @@ pairs "$WORK/dump.out" >"$WORK/dump.pairs"
 cmp -s "$WORK/log.pairs" "$WORK/dump.pairs" || fail "log and Alert topic differ: $(diff "$WORK/log.pairs" "$WORK/dump.pairs")"
 grep -q "validation axis angle: n=[1-9][0-9]* mean=0.05 rms=0.05 max|.|=0.05 rad" "$WORK/b.err" ||
   fail "validation did not report the 0.05 rad axis error"
-grep -q "validation axis distance: n=[1-9][0-9]* mean=0 " "$WORK/b.err" || fail "validation axis distance not 0"
+DIST=$(sed -n 's/.*validation axis distance: n=[1-9][0-9]* .*max|.|=\([^ ]*\) m/\1/p' "$WORK/b.err")
+[ -n "$DIST" ] && awk -v d="$DIST" 'BEGIN { exit !(d < 1e-9) }' || fail "validation axis distance '$DIST' not 0"
 grep -q "validation static margin error: n=[1-9][0-9]* mean=0.04 " "$WORK/b.err" ||
   fail "validation did not report the 0.04 m margin error"
 echo "log: $(grep -c . "$LOG") events, ids 1..$(cut -d' ' -f1 "$WORK/log.pairs" | sort -n | tail -1); late reader: $(grep -c . "$WORK/dump.out") events, identical set"

@@ -1,4 +1,5 @@
-/* Unit tests of twmon_tilt: measured tilt and rate about an axis, line geometry, in closed form. */
+/* Unit tests of twmon_tilt: measured tilt and rate about an axis (contract: right-handed about
+ * axis_dir, heading-free frame Gl), world-to-level frame change, line geometry, in closed form. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -46,37 +47,39 @@ static void level_is_zero(void **state)
     assert_double_equal(tilt_of(id, axes[i]), 0.0, TOL);
 }
 
-/* Right edge of a clockwise polygon runs rear-ward (-x): tipping right is +x rotation. */
+/* The right edge's tip axis is +x (tipping right turns the top toward -y). */
 static void roll_about_edge_is_tilt(void **state)
 {
   (void)state;
-  const double a[3] = {-1, 0, 0};
+  const double a[3] = {1, 0, 0};
   double q[4];
   for (double th = -1.2; th <= 1.2; th += 0.3) {
     axis_angle(1, 0, 0, th, q);
     assert_double_equal(tilt_of(q, a), th, TOL);
   }
-  /* the front edge (FL -> FR runs along -y): pitching nose-down is positive */
-  const double front[3] = {0, -1, 0};
+  /* the front edge: tipping forward (top toward +x) is right-handed about +y */
+  const double front[3] = {0, 1, 0};
   axis_angle(0, 1, 0, 0.4, q);
   assert_double_equal(tilt_of(q, front), 0.4, TOL);
+  const double left[3] = {-1, 0, 0}; /* and the same roll seen from the left edge */
+  axis_angle(1, 0, 0, 0.3, q);
+  assert_double_equal(tilt_of(q, left), -0.3, TOL);
 }
 
+/* Gl is heading-free: a yaw changes nothing, before or after a roll. */
 static void yaw_does_not_tilt(void **state)
 {
   (void)state;
-  const double a[3] = {0.6, -0.8, 0};
+  const double a[3] = {0.6, -0.8, 0}, ex[3] = {1, 0, 0};
   double q[4], yaw[4], roll[4];
   for (double psi = -3.0; psi <= 3.0; psi += 0.5) {
     axis_angle(0, 0, 1, psi, q);
     assert_double_equal(tilt_of(q, a), 0.0, TOL);
+    axis_angle(1, 0, 0, 0.25, roll);
+    axis_angle(0, 0, 1, psi, yaw);
+    qmul(yaw, roll, q);
+    assert_double_equal(tilt_of(q, ex), 0.25, TOL);
   }
-  /* a roll about the edge followed by a yaw about vertical is still that roll */
-  const double psi = 0.7, ex[3] = {-cos(psi), -sin(psi), 0}; /* the edge turns with the machine */
-  axis_angle(1, 0, 0, 0.25, roll);
-  axis_angle(0, 0, 1, psi, yaw);
-  qmul(yaw, roll, q);
-  assert_double_equal(tilt_of(q, ex), 0.25, TOL);
 }
 
 /* Axis at 45 deg in the horizontal plane, roll by th about x: tan(phi) = tan(th) / sqrt(2). */
@@ -84,7 +87,7 @@ static void oblique_axis_closed_form(void **state)
 {
   (void)state;
   const double c = sqrt(0.5);
-  const double a[3] = {-c, -c, 0}; /* u = -a = (c, c, 0) */
+  const double a[3] = {c, c, 0};
   double q[4];
   for (double th = -0.9; th <= 0.9; th += 0.15) {
     axis_angle(1, 0, 0, th, q);
@@ -99,7 +102,7 @@ static void oblique_axis_closed_form(void **state)
 static void unnormalised_quaternion(void **state)
 {
   (void)state;
-  const double a[3] = {-2, 0, 0}; /* not unit either */
+  const double a[3] = {2, 0, 0}; /* not unit either */
   double q[4];
   axis_angle(1, 0, 0, 0.3, q);
   for (int i = 0; i < 4; i++)
@@ -110,15 +113,35 @@ static void unnormalised_quaternion(void **state)
 static void rate_projection(void **state)
 {
   (void)state;
-  const double id[4] = {1, 0, 0, 0}, a[3] = {-1, 0, 0}, g[3] = {0.2, 0.05, -0.3};
+  const double id[4] = {1, 0, 0, 0}, a[3] = {1, 0, 0}, g[3] = {0.2, 0.05, -0.3};
   double r = 0, q[4];
   assert_int_equal(twmon_measured_tilt_rate(id, g, a, &r), 0);
   assert_double_equal(r, 0.2, TOL);
-  /* yawed 90 deg left: body x points along G y; the front-edge axis -y gives u = +y */
-  const double front[3] = {0, -1, 0}, gx[3] = {0.2, 0, 0};
+  /* yawed 90 deg: in Gl the body x axis is still x */
+  const double gx[3] = {0.2, 0, 0};
   axis_angle(0, 0, 1, M_PI / 2, q);
-  assert_int_equal(twmon_measured_tilt_rate(q, gx, front, &r), 0);
+  assert_int_equal(twmon_measured_tilt_rate(q, gx, a, &r), 0);
   assert_double_equal(r, 0.2, TOL);
+}
+
+/* World vectors into Gl: the heading drops out, vertical stays vertical. */
+static void world_to_level(void **state)
+{
+  (void)state;
+  const double psi = 0.7, th = 0.2;
+  double q[4], yaw[4], roll[4], out[3];
+  axis_angle(0, 0, 1, psi, yaw);
+  axis_angle(1, 0, 0, th, roll);
+  qmul(yaw, roll, q);
+  const double heading[3] = {cos(psi), sin(psi), 0}, up[3] = {0, 0, 1};
+  assert_int_equal(twmon_world_to_level(q, heading, out), 0);
+  assert_double_equal(out[0], 1.0, TOL);
+  assert_double_equal(out[1], 0.0, TOL);
+  assert_double_equal(out[2], 0.0, TOL);
+  assert_int_equal(twmon_world_to_level(q, up, out), 0);
+  assert_double_equal(out[2], 1.0, TOL);
+  const double zero[4] = {0, 0, 0, 0};
+  assert_int_equal(twmon_world_to_level(zero, up, out), -1);
 }
 
 static void degenerate_input(void **state)
@@ -153,6 +176,7 @@ int main(void)
     cmocka_unit_test(level_is_zero),        cmocka_unit_test(roll_about_edge_is_tilt),
     cmocka_unit_test(yaw_does_not_tilt),    cmocka_unit_test(oblique_axis_closed_form),
     cmocka_unit_test(unnormalised_quaternion), cmocka_unit_test(rate_projection),
+    cmocka_unit_test(world_to_level),
     cmocka_unit_test(degenerate_input),     cmocka_unit_test(line_geometry),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
