@@ -1,0 +1,865 @@
+/* tiltwin-reproduce: the source paper's nine situations (three series of
+ * three), our ODE plant standing in for its ADAMS runs beside our analytic
+ * model (the twin's engine, CVODE and the paper's 0.1 s fixed step); prints
+ * one table and writes it as JSON (docs/reproduce.md). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "trp_excursion.h"
+#include "twm_chassis.h"
+#include "twm_error.h"
+#include "twm_tilt.h"
+#include "twp_run.h"
+#include "twp_scenario.h"
+#include "twt_engine.h"
+
+#define NSIT 9
+#define NSERIES 3
+#define NMETHOD 2
+#define DEG 0.017453292519943295 /* rad per degree */
+
+/* Onset of the obstacle strike: the outward tilt rate first above 1 deg/s.
+ * Rolling on level ground the plant's tilt rate stays below 1e-5 deg/s;
+ * the strike drives it to tens of deg/s within 0.1 s, so any threshold in
+ * between finds the same excursion; 1 deg/s is far from both. */
+#define ONSET_RATE (1.0 * DEG)
+/* --quick simulates the first 2 s of each situation (the excursion of every
+ * paper_* scenario peaks before 1 s); the full run is the scenario's. */
+#define QUICK_DURATION 2.0
+/* Model trajectory: the most samples the engine keeps (64), spaced a
+ * quarter of the paper's 0.1 s step so that the fixed-step method's step
+ * ends are samples; the horizon this gives (1.575 s) is five times the
+ * plant's time from the start of the free tilt to its peak (about 0.3 s). */
+#define MODEL_NOUT 64
+#define MODEL_SPACING 0.025
+#define MODEL_HORIZON (MODEL_SPACING * (MODEL_NOUT - 1))
+
+/* One situation of the paper and the paper's numbers for it (its "Result
+ * comparison" section and Table 1). NAN: the paper gives no number. */
+typedef struct situation {
+  const char *name;     /* our label */
+  const char *file;     /* scenario file in the scenarios directory */
+  int series;           /* 1..3 */
+  const char *wording;  /* the paper's wording */
+  double adams_accel;   /* deg/s^2, paper's ADAMS average angular acceleration */
+  double adams_peak;    /* deg, paper's ADAMS maximum tilting angle */
+  double calc_accel;    /* deg/s^2, paper's calculated (dynamic analysis) */
+  double calc_peak;     /* deg, paper's calculated */
+  double adams_change;  /* %, paper's Table 1 change rate, signed (NAN for the base) */
+  double calc_change;   /* %, same, calculation */
+} situation;
+
+static const situation SIT[NSIT] = {
+  {"none", "paper_obstacle.json", 1, "tilting without adjustment", 133.72, -13.57, 126.44, -10.19, NAN, NAN},
+  {"tilt_lift", "paper_tilt_lift.json", 1, "lifting the tilting-side legs at 60 deg/s^2", 146.41, -12.63, 136.10,
+   -9.12, 9.49, 7.64},
+  {"tilt_shorten", "paper_tilt_shorten.json", 1, "shortening the tilting-side legs at 60 deg/s^2", 122.5, -14.84,
+   112.10, -11.55, -8.39, -11.34},
+  {"none", "paper_obstacle.json", 2, "tilting without adjustment", 133.72, -13.57, 126.44, -10.19, NAN, NAN},
+  {"other_lift", "paper_other_lift.json", 2, "lifting the other-side legs at 60 deg/s^2", 128.97, -13.77, 121.35,
+   -10.32, -3.55, -4.03},
+  {"other_shorten", "paper_other_shorten.json", 2, "shortening the other-side legs at 60 deg/s^2", 136.81, -13.38,
+   130.45, -10.13, 2.31, 3.17},
+  {"none", "paper_obstacle.json", 3, "tilting without adjustment", 133.72, -13.57, 126.44, -10.19, NAN, NAN},
+  {"steer_toward", "paper_steer_toward.json", 3, "turning to the tilting side at 30 deg/s^2", 139.03, -13.32,
+   136.55, -9.44, 3.91, 8.0},
+  {"steer_away", "paper_steer_away.json", 3, "turning off the tilting side at 30 deg/s^2", 124.08, -14.69, 115.48,
+   -10.93, -7.21, -8.67},
+};
+
+/* The paper's "average error of the change rate between simulation and
+ * calculation" per series, %. */
+static const double PAPER_SERIES_ERROR[NSERIES] = {2.4, 0.67, 2.75};
+
+static const int METHOD[NMETHOD] = {TWM_TILT_CVODE, TWM_TILT_FIXED};
+static const char *const METHOD_KEY[NMETHOD] = {"model_cvode", "model_fixed"};
+
+typedef struct options {
+  const char *out;       /* JSON output file or NULL */
+  const char *dir;       /* scenarios directory */
+  int quick;             /* 1: QUICK_DURATION per situation */
+} options;
+
+/* What one plant run gave. */
+typedef struct plant_result {
+  twp_scenario sc;               /* the scenario as loaded */
+  twm_chassis chassis;           /* its chassis */
+  double duration;               /* s, simulated per situation */
+  int tipped;                    /* the plant tipped over */
+  trp_excursion x;               /* the first excursion (outward positive) */
+  double t_contact;              /* s, obstacle contact (onset) */
+  double t_vehicle;              /* s, vehicle time of the free-tilt start (schedule clock) */
+  tiltwin_ChassisState start;    /* the sensor state at the free-tilt start */
+} plant_result;
+
+/* What one model run gave, outward positive about its critical edge. */
+typedef struct model_result {
+  int edge[2];          /* wheels of the critical edge (from, to) */
+  int roll_sign;        /* +1: outward over that edge is a positive roll (to the right), -1: to the left */
+  double tilt0;         /* rad, tilt about the edge at the start */
+  double rate0;         /* rad/s, tilt rate about the edge at the start */
+  double peak;          /* rad, predicted peak tilt, absolute (like tilt0) */
+  double stance_peak;   /* rad, the engine's peak_tilt field: relative to the stance through its contacts */
+  double t_peak;        /* s after the start */
+  double avg_accel;     /* rad/s^2, rate0 / t_peak */
+  int tips;             /* predicted to tip over within the horizon */
+  double leg_acc[4];    /* rad/s^2, prescribed leg accelerations given to the model */
+  double steer_acc;     /* rad/s^2, prescribed steering acceleration */
+} model_result;
+
+typedef struct row {
+  const situation *sit;
+  plant_result *plant;      /* shared between rows of the same scenario */
+  model_result model[NMETHOD];
+} row;
+
+/* ------------------------------------------------------------ arguments */
+
+static void usage(FILE *f)
+{
+  fprintf(f, "usage: tiltwin-reproduce [--out FILE.json] [--scenarios DIR] [--quick]\n");
+}
+
+static int parse_args(int argc, char **argv, options *o)
+{
+  o->out = NULL;
+  o->dir = TILTWIN_SOURCE_CONFIG "/scenarios";
+  o->quick = 0;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (strcmp(a, "--quick") == 0) {
+      o->quick = 1;
+    } else if (strcmp(a, "--out") == 0 || strcmp(a, "--scenarios") == 0) {
+      if (i + 1 >= argc || argv[i + 1][0] == '\0') {
+        fprintf(stderr, "tiltwin-reproduce: %s needs a value\n", a);
+        return -1;
+      }
+      *(a[2] == 'o' ? &o->out : &o->dir) = argv[++i];
+    } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      usage(stdout);
+      exit(0);
+    } else {
+      fprintf(stderr, "tiltwin-reproduce: unknown argument '%s'\n", a);
+      usage(stderr);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+/* ------------------------------------------------------------ plant */
+
+/* Collects the plant's samples: tilt outward positive, the sensor state and
+ * the vehicle's clock of each. */
+typedef struct collector {
+  int side;                  /* +1: tilting left (negative roll), -1: right */
+  int n, cap, oom;
+  trp_sample *s;
+  tiltwin_ChassisState *st;
+  double *tv;                /* s, vehicle time */
+} collector;
+
+static int collector_grow(collector *c)
+{
+  int cap = c->cap ? 2 * c->cap : 1024;
+  trp_sample *s = realloc(c->s, (size_t)cap * sizeof *s);
+  if (s == NULL)
+    return -1;
+  c->s = s;
+  tiltwin_ChassisState *st = realloc(c->st, (size_t)cap * sizeof *st);
+  if (st == NULL)
+    return -1;
+  c->st = st;
+  double *tv = realloc(c->tv, (size_t)cap * sizeof *tv);
+  if (tv == NULL)
+    return -1;
+  c->tv = tv;
+  c->cap = cap;
+  return 0;
+}
+
+static void collector_free(collector *c)
+{
+  free(c->s);
+  free(c->st);
+  free(c->tv);
+}
+
+static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_PlantTruth *tr, const twp_vehicle *v)
+{
+  collector *c = user;
+  if (st == NULL || c->oom)
+    return;
+  if (c->n == c->cap && collector_grow(c) != 0) {
+    c->oom = 1;
+    return;
+  }
+  /* Plant roll is positive with the left side up (tilting right). */
+  c->s[c->n].t = (double)tr->t_ns * 1e-9;
+  c->s[c->n].tilt = -c->side * tr->tilt_angle;
+  c->s[c->n].rate = -c->side * tr->tilt_rate;
+  c->st[c->n] = *st;
+  c->tv[c->n] = twp_vehicle_time(v);
+  c->n++;
+}
+
+/* Sample rate: every ODE step, at most 1000 Hz (twp_run's limit). */
+static double sample_rate(double step)
+{
+  double k = ceil(1.0 / (1000.0 * step) - 1e-9);
+  return 1.0 / ((k < 1.0 ? 1.0 : k) * step);
+}
+
+/* Loads the scenario and its chassis. Returns 0 or 2 (bad file, said on stderr). */
+static int load_inputs(const char *path, plant_result *p)
+{
+  char err[600];
+  if (twp_scenario_load(path, NULL, &p->sc, err, sizeof err) != 0) {
+    fprintf(stderr, "tiltwin-reproduce: %s\n", err);
+    return 2;
+  }
+  if (twm_chassis_load(p->sc.chassis, &p->chassis, err, sizeof err) != 0) {
+    fprintf(stderr, "tiltwin-reproduce: %s\n", err);
+    return 2;
+  }
+  return 0;
+}
+
+/* Finds the excursion in the collected samples and keeps its start state.
+ * Returns 0 or 1 (said on stderr). */
+static int analyse_plant(const collector *c, plant_result *p)
+{
+  int rc = trp_excursion_find(c->s, c->n, ONSET_RATE, &p->x);
+  if (rc != 0) {
+    fprintf(stderr, "tiltwin-reproduce: %s: plant: %s\n", p->sc.path, trp_strerror(rc));
+    return 1;
+  }
+  p->t_contact = c->s[p->x.contact].t;
+  p->t_vehicle = c->tv[p->x.start];
+  p->start = c->st[p->x.start];
+  return 0;
+}
+
+/* Runs the plant of the scenario at path without DDS as fast as it goes.
+ * Returns 0, 1 (simulation failed) or 2 (bad input); said on stderr. */
+static int run_plant(const char *path, int quick, plant_result *p)
+{
+  twp_run_opts o;
+  twp_run_stats stats;
+  collector c = {0};
+  char err[600];
+  int rc = load_inputs(path, p);
+  if (rc != 0)
+    return rc;
+  c.side = p->sc.tilting_side;
+  twp_run_opts_default(&o);
+  o.scenario = path;
+  o.use_dds = 0;
+  o.realtime = 0;
+  o.fleet = 1;
+  o.rate = sample_rate(p->sc.step);
+  o.duration = quick ? fmin(QUICK_DURATION, p->sc.duration) : 0.0;
+  p->duration = quick ? o.duration : p->sc.duration;
+  o.on_sample = on_sample;
+  o.user = &c;
+  rc = twp_run(&o, &stats, err, sizeof err);
+  if (rc != TWP_RUN_OK) {
+    fprintf(stderr, "tiltwin-reproduce: %s: plant: %s\n", path, err);
+    goto free_samples;
+  }
+  if (c.oom) {
+    fprintf(stderr, "tiltwin-reproduce: %s: out of memory for the samples\n", path);
+    rc = 1;
+    goto free_samples;
+  }
+  p->tipped = stats.tipped > 0;
+  rc = analyse_plant(&c, p);
+free_samples:
+  collector_free(&c);
+  return rc;
+}
+
+/* ------------------------------------------------------------ model */
+
+/* The scenario's prescribed accelerations in force at vehicle time t as an
+ * ActuatorCommand (joints without an acceleration action hold). */
+static void command_at(const twp_scenario *sc, double t, uint32_t id, tiltwin_ActuatorCommand *cmd)
+{
+  memset(cmd, 0, sizeof *cmd);
+  cmd->vehicle_id = id;
+  for (int k = 0; k < 4; k++)
+    cmd->leg_mode[k] = tiltwin_ACT_HOLD;
+  cmd->steer_mode = tiltwin_ACT_HOLD;
+  for (int i = 0; i < sc->n_actions; i++) {
+    const twp_action *a = &sc->action[i];
+    if (a->mode != TWP_MODE_ACCEL || t < a->t || t >= a->t + a->duration)
+      continue;
+    if (a->target == TWP_ACT_STEER) {
+      cmd->steer_mode = tiltwin_ACT_ACCEL;
+      cmd->steer_target = a->value;
+    }
+    for (int k = 0; k < 4 && a->target == TWP_ACT_LEG; k++)
+      if (a->mask & (1u << k)) {
+        cmd->leg_mode[k] = tiltwin_ACT_ACCEL;
+        cmd->leg_target[k] = a->value;
+      }
+  }
+}
+
+/* +1 when tipping outward over the estimate's critical edge rolls the front
+ * frame positively (to the right), -1 when to the left: the sign of the tip
+ * axis axis_dir (outward tilt is right-handed about it) along the machine's
+ * forward direction (front minus rear contacts). */
+static int roll_sign_of(const tiltwin_TwinEstimate *e)
+{
+  double d = 0.0;
+  for (int i = 0; i < 3; i++)
+    d += e->axis_dir[i] * (e->contact[0][i] + e->contact[1][i] - e->contact[2][i] - e->contact[3][i]);
+  return d >= 0.0 ? 1 : -1;
+}
+
+/* Peak of the engine's trajectory (absolute, like its tilt_angle): the
+ * largest sample; for a smooth solution (CVODE) refined by the parabola
+ * through it and its neighbours. The fixed step's samples are linear
+ * between step ends, which fall on samples (MODEL_SPACING divides 0.1 s),
+ * so there the largest sample is the peak. */
+static double trajectory_peak(const tiltwin_TwinEstimate *e, int smooth)
+{
+  const tiltwin_TiltPoint *p = e->trajectory._buffer;
+  uint32_t n = e->trajectory._length, k = 0;
+  double y0, y1, y2, den;
+  for (uint32_t i = 1; i < n; i++)
+    if (p[i].angle > p[k].angle)
+      k = i;
+  if (!smooth || k == 0 || k + 1 >= n)
+    return p[k].angle;
+  y0 = p[k - 1].angle;
+  y1 = p[k].angle;
+  y2 = p[k + 1].angle;
+  den = y0 - 2.0 * y1 + y2; /* < 0 at a strict maximum */
+  return den < 0.0 ? y1 - (y0 - y2) * (y0 - y2) / (8.0 * den) : y1;
+}
+
+static void fill_model(const tiltwin_TwinEstimate *est, const tiltwin_ActuatorCommand *cmd, int method,
+                       model_result *m)
+{
+  int n = est->polygon_n, ce = est->critical_edge;
+  m->edge[0] = est->polygon[ce];
+  m->edge[1] = est->polygon[(ce + 1) % n];
+  m->roll_sign = roll_sign_of(est);
+  m->tilt0 = est->tilt_angle;
+  m->rate0 = est->tilt_rate;
+  m->peak = trajectory_peak(est, method == TWM_TILT_CVODE);
+  m->stance_peak = est->peak_tilt;
+  m->t_peak = est->time_to_peak;
+  m->avg_accel = m->t_peak > 0.0 ? m->rate0 / m->t_peak : NAN;
+  m->tips = est->tips_over;
+  for (int k = 0; k < 4; k++)
+    m->leg_acc[k] = cmd->leg_mode[k] == tiltwin_ACT_ACCEL ? cmd->leg_target[k] : 0.0;
+  m->steer_acc = cmd->steer_mode == tiltwin_ACT_ACCEL ? cmd->steer_target : 0.0;
+}
+
+/* Feeds the plant's free-tilt start state to a fresh twin engine with the
+ * situation's prescribed accelerations. Returns 0 or 1 (said on stderr). */
+static int run_model(const plant_result *p, int method, model_result *m)
+{
+  twt_config cfg = twt_default_config();
+  twt_engine *e;
+  twt_counters cnt;
+  tiltwin_ActuatorCommand cmd;
+  tiltwin_TwinEstimate est;
+  tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  int rc;
+  cfg.method = method;
+  cfg.predict_every = 0.0;
+  cfg.horizon = MODEL_HORIZON;
+  cfg.nout = MODEL_NOUT;
+  cfg.log = stderr;
+  if ((rc = twt_engine_create(&p->chassis, &cfg, &e)) != TWM_OK) {
+    fprintf(stderr, "tiltwin-reproduce: model: %s\n", twm_strerror(rc));
+    return 1;
+  }
+  command_at(&p->sc, p->t_vehicle, p->start.vehicle_id, &cmd);
+  memset(&est, 0, sizeof est);
+  est.trajectory._buffer = traj;
+  est.trajectory._maximum = tiltwin_MAX_PRED;
+  if ((rc = twt_engine_command(e, &cmd)) == TWM_OK)
+    rc = twt_engine_process(e, &p->start, &est);
+  twt_engine_counters(e, &cnt, NULL);
+  twt_engine_destroy(e);
+  if (rc != TWM_OK) {
+    fprintf(stderr, "tiltwin-reproduce: %s: model: %s\n", p->sc.path,
+            rc > 0 ? "the validator refused the start state" : twm_strerror(rc));
+    return 1;
+  }
+  if (cnt.predictions == 0) {
+    fprintf(stderr, "tiltwin-reproduce: %s: model: the start state is a stance (every wheel loaded), no tilt to predict\n",
+            p->sc.path);
+    return 1;
+  }
+  fill_model(&est, &cmd, method, m);
+  if (getenv("TRP_DEBUG"))
+    fprintf(stderr, "DBG %s t=%.3f inc=%d%d%d%d poly=%d%d%d%d/%d ce=%d cyl=(%.0f %.0f %.0f %.0f) fa=%.3f dyn=%.0f\n", p->sc.name, p->x.t_start,
+      est.in_contact[0], est.in_contact[1], est.in_contact[2], est.in_contact[3], est.polygon[0], est.polygon[1], est.polygon[2], est.polygon[3], est.polygon_n, est.critical_edge,
+      p->start.leg_cyl_force[0], p->start.leg_cyl_force[1], p->start.leg_cyl_force[2], p->start.leg_cyl_force[3], est.fa_angle, est.dyn_energy_margin);
+  return 0;
+}
+
+/* ------------------------------------------------------------ derived numbers */
+
+/* Change rate of x against the base, %. */
+static double change_pct(double x, double base)
+{
+  return 100.0 * (x - base) / base;
+}
+
+/* The series' base row (no adjustment). */
+static const row *base_of(const row *rows, int series)
+{
+  for (int i = 0; i < NSIT; i++)
+    if (rows[i].sit->series == series && isnan(rows[i].sit->adams_change))
+      return &rows[i];
+  return NULL;
+}
+
+static double plant_accel(const row *r)
+{
+  return r->plant->x.avg_accel / DEG;
+}
+
+static double model_accel(const row *r, int m)
+{
+  return r->model[m].avg_accel / DEG;
+}
+
+/* Paper convention (and the plant's): negative = tilting to the left. */
+static double plant_peak_signed(const row *r)
+{
+  return -r->plant->sc.tilting_side * r->plant->x.peak_tilt / DEG;
+}
+
+static double model_peak_signed(const row *r, int m)
+{
+  return r->model[m].roll_sign * r->model[m].peak / DEG;
+}
+
+/* Change rates of the row's average acceleration: plant, CVODE, fixed. */
+static void row_changes(const row *rows, const row *r, double ch[1 + NMETHOD])
+{
+  const row *b = base_of(rows, r->sit->series);
+  ch[0] = change_pct(plant_accel(r), plant_accel(b));
+  for (int m = 0; m < NMETHOD; m++)
+    ch[1 + m] = change_pct(model_accel(r, m), model_accel(b, m));
+}
+
+/* Mean |model change - plant change| over the series' adjusted rows, %. */
+static double series_error(const row *rows, int series, int m)
+{
+  double sum = 0.0, ch[1 + NMETHOD];
+  int n = 0;
+  for (int i = 0; i < NSIT; i++) {
+    if (rows[i].sit->series != series || isnan(rows[i].sit->adams_change))
+      continue;
+    row_changes(rows, &rows[i], ch);
+    sum += fabs(ch[1 + m] - ch[0]);
+    n++;
+  }
+  return n ? sum / n : NAN;
+}
+
+/* The paper's finding for an adjustment, judged from a pair of numbers
+ * against the base: helps (average acceleration up and |peak| down), hurts
+ * (both the other way), mixed, or n/a (a number missing). */
+typedef enum { V_NA, V_HELPS, V_HURTS, V_MIXED } verdict;
+static const char *const VERDICT_NAME[] = {"n/a", "helps", "hurts", "mixed"};
+
+static verdict judge(double accel, double peak, double base_accel, double base_peak)
+{
+  int up, down;
+  if (!isfinite(accel) || !isfinite(peak) || !isfinite(base_accel) || !isfinite(base_peak))
+    return V_NA;
+  up = accel > base_accel;
+  down = fabs(peak) < fabs(base_peak);
+  return up && down ? V_HELPS : (!up && !down ? V_HURTS : V_MIXED);
+}
+
+/* Verdicts of row r: 0 paper ADAMS, 1 paper calc, 2 plant, 3.. models. */
+#define NVERDICT (3 + NMETHOD)
+static const char *const VERDICT_KEY[NVERDICT] = {"paper_adams", "paper_calc", "plant", "model_cvode", "model_fixed"};
+
+static void row_verdicts(const row *rows, const row *r, verdict v[NVERDICT])
+{
+  const row *b = base_of(rows, r->sit->series);
+  v[0] = judge(r->sit->adams_accel, r->sit->adams_peak, b->sit->adams_accel, b->sit->adams_peak);
+  v[1] = judge(r->sit->calc_accel, r->sit->calc_peak, b->sit->calc_accel, b->sit->calc_peak);
+  v[2] = judge(plant_accel(r), plant_peak_signed(r), plant_accel(b), plant_peak_signed(b));
+  for (int m = 0; m < NMETHOD; m++)
+    v[3 + m] = judge(model_accel(r, m), model_peak_signed(r, m), model_accel(b, m), model_peak_signed(b, m));
+}
+
+/* The row named name (its first occurrence). */
+static const row *row_named(const row *rows, const char *name)
+{
+  for (int i = 0; i < NSIT; i++)
+    if (strcmp(rows[i].sit->name, name) == 0)
+      return &rows[i];
+  return NULL;
+}
+
+/* The paper's "lifting the tilting-side legs is more effective than
+ * shortening the other side's": change of tilt_lift > change of
+ * other_shorten. k as in row_verdicts; -1 when a number is missing. */
+static int lift_beats_shorten(const row *rows, int k)
+{
+  const row *a = row_named(rows, "tilt_lift"), *b = row_named(rows, "other_shorten");
+  double ca[1 + NMETHOD], cb[1 + NMETHOD], x, y;
+  if (k < 2) {
+    x = k == 0 ? a->sit->adams_change : a->sit->calc_change;
+    y = k == 0 ? b->sit->adams_change : b->sit->calc_change;
+  } else {
+    row_changes(rows, a, ca);
+    row_changes(rows, b, cb);
+    x = ca[k - 2];
+    y = cb[k - 2];
+  }
+  return isfinite(x) && isfinite(y) ? x > y : -1;
+}
+
+/* ------------------------------------------------------------ the table */
+
+/* One table cell: " %W.Pf" (with a sign when signed), or "n/a" when v is not finite. */
+static void cell(double v, int width, int prec, int with_sign)
+{
+  if (!isfinite(v))
+    printf(" %*s", width, "n/a");
+  else
+    printf(with_sign ? " %+*.*f" : " %*.*f", width, prec, v);
+}
+
+static void print_row(const row *rows, const row *r)
+{
+  const situation *s = r->sit;
+  double ch[1 + NMETHOD];
+  printf("%d %-14s %5.3f %6.1f |", s->series, s->name, r->plant->x.t_start, r->plant->x.w0 / DEG);
+  cell(plant_peak_signed(r), 6, 2, 0);
+  for (int m = 0; m < NMETHOD; m++)
+    cell(model_peak_signed(r, m), 6, 2, 0);
+  cell(s->adams_peak, 6, 2, 0);
+  cell(s->calc_peak, 6, 2, 0);
+  printf(" |");
+  cell(plant_accel(r), 6, 1, 0);
+  for (int m = 0; m < NMETHOD; m++)
+    cell(model_accel(r, m), 6, 1, 0);
+  cell(s->adams_accel, 6, 1, 0);
+  cell(s->calc_accel, 6, 1, 0);
+  printf(" |");
+  if (isnan(s->adams_change)) {
+    printf(" %6s %6s %6s %6s %6s\n", "-", "-", "-", "-", "-");
+    return;
+  }
+  row_changes(rows, r, ch);
+  for (int k = 0; k < 1 + NMETHOD; k++)
+    cell(ch[k], 6, 2, 1);
+  cell(s->adams_change, 6, 2, 1);
+  cell(s->calc_change, 6, 2, 1);
+  printf("\n");
+}
+
+static void print_verdicts(const row *rows, const row *r)
+{
+  verdict v[NVERDICT];
+  if (isnan(r->sit->adams_change))
+    return;
+  row_verdicts(rows, r, v);
+  printf("  %-14s", r->sit->name);
+  for (int k = 0; k < NVERDICT; k++)
+    printf(k + 1 < NVERDICT ? " %-12s" : " %s\n", VERDICT_NAME[v[k]]);
+}
+
+static void print_table(const row *rows, const options *o)
+{
+  printf("tiltwin-reproduce: the paper's nine situations, plant (ODE, for its ADAMS) beside model (twin engine)%s\n",
+         o->quick ? " [quick]" : "");
+  printf("tilt: negative = to the left; peak = first excursion's peak; avg accel = start rate / time from start to peak\n");
+  printf("%-16s %5s %6s |%-35s |%-35s |%s\n", "", "start", "rate0", " peak tilt (deg)", " avg tilt accel (deg/s^2)",
+         " change of avg accel (%)");
+  printf("%-16s %5s %6s |", "s situation", "(s)", "(dps)");
+  for (int k = 0; k < 3; k++)
+    printf(" %6s %6s %6s %6s %6s%s", "plant", "CVODE", "fixed", "ADAMS*", "calc*", k < 2 ? " |" : "\n");
+  for (int i = 0; i < NSIT; i++)
+    print_row(rows, &rows[i]);
+  printf("* the paper's numbers, quoted (ADAMS simulation and its calculation); every other number is computed in this run\n");
+  printf("mean |change of model - change of plant| over each series' two adjustments (%%):\n");
+  for (int s = 1; s <= NSERIES; s++)
+    printf("  series %d: CVODE %5.2f  fixed %5.2f  (paper*, its calculation vs ADAMS: %.2f)\n", s,
+           series_error(rows, s, 0), series_error(rows, s, 1), PAPER_SERIES_ERROR[s - 1]);
+  printf("the paper's findings (helps: avg accel up and |peak| down; hurts: both the other way):\n");
+  printf("  %-14s", "");
+  for (int k = 0; k < NVERDICT; k++)
+    printf(k + 1 < NVERDICT ? " %-12s" : " %s\n", VERDICT_KEY[k]);
+  for (int i = 0; i < NSIT; i++)
+    print_verdicts(rows, &rows[i]);
+  printf("  %-14s", "lift > o.short");
+  for (int k = 0; k < NVERDICT; k++) {
+    int b = lift_beats_shorten(rows, k);
+    printf(k + 1 < NVERDICT ? " %-12s" : " %s\n", b < 0 ? "n/a" : b ? "yes" : "no");
+  }
+}
+
+/* ------------------------------------------------------------ JSON */
+
+/* Adds a number, or null when it is not finite. */
+static void add_num(cJSON *o, const char *k, double v)
+{
+  if (isfinite(v))
+    cJSON_AddNumberToObject(o, k, v);
+  else
+    cJSON_AddNullToObject(o, k);
+}
+
+static const char *side_name(int side)
+{
+  return side > 0 ? "left" : "right";
+}
+
+static cJSON *plant_json(const row *r)
+{
+  const plant_result *p = r->plant;
+  cJSON *o = cJSON_CreateObject();
+  add_num(o, "duration_s", p->duration);
+  add_num(o, "contact_s", p->t_contact);
+  add_num(o, "start_s", p->x.t_start);
+  add_num(o, "start_rate_dps", p->x.w0 / DEG);
+  add_num(o, "peak_s", p->x.t_peak);
+  add_num(o, "peak_tilt_deg", plant_peak_signed(r));
+  add_num(o, "avg_accel_dps2", plant_accel(r));
+  add_num(o, "tipover_deg", p->sc.tipover_angle / DEG);
+  cJSON_AddBoolToObject(o, "tipped", p->tipped);
+  return o;
+}
+
+static cJSON *model_json(const row *r, int m)
+{
+  const model_result *x = &r->model[m];
+  cJSON *o = cJSON_CreateObject(), *a;
+  cJSON_AddStringToObject(o, "method", m == 0 ? "cvode" : "fixed_0.1s");
+  a = cJSON_AddArrayToObject(o, "edge_wheels");
+  cJSON_AddItemToArray(a, cJSON_CreateNumber(x->edge[0]));
+  cJSON_AddItemToArray(a, cJSON_CreateNumber(x->edge[1]));
+  cJSON_AddStringToObject(o, "side", x->roll_sign < 0 ? "left" : "right");
+  add_num(o, "start_tilt_deg", x->tilt0 / DEG);
+  add_num(o, "start_rate_dps", x->rate0 / DEG);
+  add_num(o, "peak_tilt_deg", model_peak_signed(r, m));
+  add_num(o, "engine_peak_tilt_field_deg", x->stance_peak / DEG);
+  add_num(o, "time_to_peak_s", x->t_peak);
+  add_num(o, "avg_accel_dps2", model_accel(r, m));
+  cJSON_AddBoolToObject(o, "tips_over", x->tips);
+  a = cJSON_AddArrayToObject(o, "leg_accel_dps2");
+  for (int k = 0; k < 4; k++)
+    cJSON_AddItemToArray(a, cJSON_CreateNumber(x->leg_acc[k] / DEG));
+  add_num(o, "steer_accel_dps2", x->steer_acc / DEG);
+  return o;
+}
+
+static cJSON *paper_json(const situation *s)
+{
+  cJSON *o = cJSON_CreateObject();
+  add_num(o, "adams_peak_tilt_deg", s->adams_peak);
+  add_num(o, "adams_avg_accel_dps2", s->adams_accel);
+  add_num(o, "calc_peak_tilt_deg", s->calc_peak);
+  add_num(o, "calc_avg_accel_dps2", s->calc_accel);
+  if (!isnan(s->adams_change)) {
+    add_num(o, "adams_change_pct", s->adams_change);
+    add_num(o, "calc_change_pct", s->calc_change);
+  }
+  return o;
+}
+
+static cJSON *row_json(const row *rows, const row *r)
+{
+  cJSON *o = cJSON_CreateObject();
+  double ch[1 + NMETHOD];
+  cJSON_AddNumberToObject(o, "series", r->sit->series);
+  cJSON_AddStringToObject(o, "name", r->sit->name);
+  cJSON_AddStringToObject(o, "paper_wording", r->sit->wording);
+  cJSON_AddStringToObject(o, "scenario", r->plant->sc.path);
+  cJSON_AddStringToObject(o, "tilting_side", side_name(r->plant->sc.tilting_side));
+  cJSON_AddItemToObject(o, "plant", plant_json(r));
+  for (int m = 0; m < NMETHOD; m++)
+    cJSON_AddItemToObject(o, METHOD_KEY[m], model_json(r, m));
+  if (!isnan(r->sit->adams_change)) {
+    cJSON *c = cJSON_AddObjectToObject(o, "change_pct");
+    row_changes(rows, r, ch);
+    add_num(c, "plant", ch[0]);
+    for (int m = 0; m < NMETHOD; m++)
+      add_num(c, METHOD_KEY[m], ch[1 + m]);
+  }
+  cJSON_AddItemToObject(o, "paper", paper_json(r->sit));
+  return o;
+}
+
+static cJSON *series_json(const row *rows)
+{
+  cJSON *a = cJSON_CreateArray();
+  for (int s = 1; s <= NSERIES; s++) {
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "series", s);
+    for (int m = 0; m < NMETHOD; m++) {
+      char k[64];
+      snprintf(k, sizeof k, "%s_mean_abs_change_error_pct", METHOD_KEY[m]);
+      add_num(o, k, series_error(rows, s, m));
+    }
+    add_num(o, "paper_calc_vs_adams_mean_abs_change_error_pct", PAPER_SERIES_ERROR[s - 1]);
+    cJSON_AddItemToArray(a, o);
+  }
+  return a;
+}
+
+static cJSON *findings_json(const row *rows)
+{
+  cJSON *o = cJSON_CreateObject(), *a = cJSON_AddArrayToObject(o, "adjustments"), *l;
+  verdict v[NVERDICT];
+  for (int i = 0; i < NSIT; i++) {
+    cJSON *e;
+    if (isnan(rows[i].sit->adams_change))
+      continue;
+    row_verdicts(rows, &rows[i], v);
+    e = cJSON_CreateObject();
+    cJSON_AddStringToObject(e, "situation", rows[i].sit->name);
+    for (int k = 0; k < NVERDICT; k++)
+      cJSON_AddStringToObject(e, VERDICT_KEY[k], VERDICT_NAME[v[k]]);
+    cJSON_AddItemToArray(a, e);
+  }
+  l = cJSON_AddObjectToObject(o, "tilt_lift_beats_other_shorten");
+  for (int k = 0; k < NVERDICT; k++) {
+    int b = lift_beats_shorten(rows, k);
+    if (b < 0)
+      cJSON_AddNullToObject(l, VERDICT_KEY[k]);
+    else
+      cJSON_AddBoolToObject(l, VERDICT_KEY[k], b);
+  }
+  return o;
+}
+
+static cJSON *definitions_json(void)
+{
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddStringToObject(o, "sign", "tilt angles are the front frame's roll relative to the ground plane, negative = "
+                                     "tilting to the left (the paper's convention for its right-side obstacle)");
+  cJSON_AddStringToObject(o, "contact", "first plant sample whose outward tilt rate exceeds onset_rate_dps");
+  cJSON_AddStringToObject(o, "start", "free-tilt start: the plant sample with the largest outward tilt rate between "
+                                      "contact and the peak");
+  cJSON_AddStringToObject(o, "peak", "first excursion's peak: the largest outward tilt before the outward rate first "
+                                     "turns <= 0; its time is the rate's zero crossing, interpolated");
+  cJSON_AddStringToObject(o, "avg_accel", "average tilting angular acceleration: outward rate at the start divided by "
+                                          "the time from the start to the peak (mean deceleration, positive)");
+  cJSON_AddStringToObject(o, "model", "the plant's sensor state at the start fed to a fresh twin engine "
+                                      "(twt_engine_process, predict_every 0) with the scenario's accelerations in "
+                                      "force then (twt_engine_command, ACT_ACCEL); peak and time to peak as predicted, "
+                                      "avg accel = its start rate about the critical edge / its time to peak");
+  cJSON_AddStringToObject(o, "change_pct", "100 (x - x_base) / x_base of the average acceleration, as the paper's Table 1");
+  cJSON_AddStringToObject(o, "paper", "objects named paper and keys starting paper_ hold the paper's published numbers "
+                                      "or verdicts computed from them");
+  cJSON_AddStringToObject(o, "findings", "helps: average acceleration up and |peak| down against no adjustment; "
+                                         "hurts: both the other way; mixed: one each");
+  add_num(o, "onset_rate_dps", ONSET_RATE / DEG);
+  return o;
+}
+
+/* Writes the whole result to path. Returns 0 or 1 (said on stderr). */
+static int write_json(const row *rows, const options *opt)
+{
+  cJSON *root = cJSON_CreateObject(), *a;
+  char *text;
+  FILE *f;
+  int rc = 1;
+  cJSON_AddStringToObject(root, "tool", "tiltwin-reproduce");
+  cJSON_AddBoolToObject(root, "quick", opt->quick);
+  cJSON_AddStringToObject(root, "scenarios_dir", opt->dir);
+  cJSON_AddItemToObject(root, "definitions", definitions_json());
+  a = cJSON_AddArrayToObject(root, "situations");
+  for (int i = 0; i < NSIT; i++)
+    cJSON_AddItemToArray(a, row_json(rows, &rows[i]));
+  cJSON_AddItemToObject(root, "series", series_json(rows));
+  cJSON_AddItemToObject(root, "findings", findings_json(rows));
+  text = cJSON_Print(root);
+  cJSON_Delete(root);
+  if (text == NULL) {
+    fprintf(stderr, "tiltwin-reproduce: out of memory for the JSON\n");
+    return 1;
+  }
+  if ((f = fopen(opt->out, "w")) == NULL) {
+    fprintf(stderr, "tiltwin-reproduce: %s: %s\n", opt->out, strerror(errno));
+    goto free_text;
+  }
+  if (fputs(text, f) >= 0 && fputc('\n', f) != EOF)
+    rc = 0;
+  if (fclose(f) != 0)
+    rc = 1;
+  if (rc != 0)
+    fprintf(stderr, "tiltwin-reproduce: %s: write failed\n", opt->out);
+free_text:
+  cJSON_free(text);
+  return rc;
+}
+
+/* ------------------------------------------------------------ main */
+
+/* Runs the plant of row i, or shares an earlier row's run of the same file. */
+static int plant_for_row(row *rows, int i, plant_result *store, const options *o)
+{
+  char path[TWP_PATH_MAX];
+  for (int j = 0; j < i; j++)
+    if (strcmp(SIT[j].file, SIT[i].file) == 0) {
+      rows[i].plant = rows[j].plant;
+      return 0;
+    }
+  if (snprintf(path, sizeof path, "%s/%s", o->dir, SIT[i].file) >= (int)sizeof path) {
+    fprintf(stderr, "tiltwin-reproduce: --scenarios %s: path too long\n", o->dir);
+    return 2;
+  }
+  rows[i].plant = &store[i];
+  return run_plant(path, o->quick, &store[i]);
+}
+
+static int run_all(row *rows, plant_result *store, const options *o)
+{
+  int rc;
+  for (int i = 0; i < NSIT; i++) {
+    rows[i].sit = &SIT[i];
+    if ((rc = plant_for_row(rows, i, store, o)) != 0)
+      return rc;
+    for (int m = 0; m < NMETHOD; m++)
+      if ((rc = run_model(rows[i].plant, METHOD[m], &rows[i].model[m])) != 0)
+        return rc;
+  }
+  return 0;
+}
+
+int main(int argc, char **argv)
+{
+  options o;
+  row rows[NSIT];
+  plant_result *store;
+  int rc;
+  if (parse_args(argc, argv, &o) != 0)
+    return 2;
+  if ((store = calloc(NSIT, sizeof *store)) == NULL) {
+    fprintf(stderr, "tiltwin-reproduce: out of memory\n");
+    return 1;
+  }
+  memset(rows, 0, sizeof rows);
+  rc = run_all(rows, store, &o);
+  if (rc == 0) {
+    print_table(rows, &o);
+    if (o.out != NULL)
+      rc = write_json(rows, &o);
+  }
+  free(store);
+  return rc;
+}
