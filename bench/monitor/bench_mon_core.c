@@ -56,7 +56,7 @@ static void fill_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint3
   e->vehicle_id = vid;
   e->seq = e->state_seq = seq;
   e->t_ns = t_ns;
-  e->axis_dir[0] = -1.0;
+  e->axis_dir[0] = 1.0; /* the right edge's tip axis: the roll above tilts toward it */
   e->axis_point[1] = -1.1;
   e->com[2] = 1.38;
   e->static_margin = 1.1;
