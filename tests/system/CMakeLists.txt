@@ -9,12 +9,15 @@ add_executable(sys_check sys_check.c)
 target_link_libraries(sys_check PRIVATE PkgConfig::CJSON m)
 
 set(SYS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
-# tiltwin_system_test(name script timeout): the driver gets every program by environment.
+# tiltwin_system_test(name script timeout [args...]): the driver gets every program by environment.
 function(tiltwin_system_test name script timeout)
   tiltwin_next_domain(dom)
-  add_test(NAME ${name} COMMAND sh ${SYS_DIR}/${script})
+  add_test(NAME ${name} COMMAND sh ${SYS_DIR}/${script} ${ARGN})
   set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} LABELS system ENVIRONMENT
     "SYS_DOMAIN=${dom};SYS_SRC=${PROJECT_SOURCE_DIR};SYS_WORK=${CMAKE_CURRENT_BINARY_DIR}/${name};SYS_PLANT=$<TARGET_FILE:tiltwin-plant>;SYS_TWIN=$<TARGET_FILE:tiltwin-twin>;SYS_MON=$<TARGET_FILE:tiltwin-monitor>;SYS_REC=$<TARGET_FILE:sys_rec>;SYS_GARBAGE=$<TARGET_FILE:sys_garbage>;SYS_CHECK=$<TARGET_FILE:sys_check>;SYS_DUMP=$<TARGET_FILE:mon_alertdump>")
 endfunction()
 
 tiltwin_system_test(system_tipover test_tipover.sh 60)
+tiltwin_system_test(system_nominal_idle test_nominal.sh 60 idle_flat)
+tiltwin_system_test(system_nominal_obstacle test_nominal.sh 60 paper_obstacle)
+tiltwin_system_test(system_plant_leaves test_plant_leaves.sh 60)

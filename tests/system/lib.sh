@@ -104,9 +104,12 @@ has_alert() {
   [ "$(count_alerts "$@")" -ge 1 ]
 }
 
-# start_twin_monitor [MONITOR ARGS...]: monitor (with --json) and twin, then a
-# pause for discovery. Pids in MON_PID, TWIN_PID.
+# start_twin_monitor [MONITOR ARGS...]: recorder ($WORK/rec.jsonl), monitor
+# (with --json) and twin, then a pause for discovery. Pids in REC_PID,
+# MON_PID, TWIN_PID.
 start_twin_monitor() {
+  sys_start rec "$SYS_REC" $DDS --out "$WORK/rec.jsonl"
+  REC_PID=$LAST_PID
   sys_start mon "$SYS_MON" $DDS --json --no-view --log "$WORK/alerts.jsonl" "$@"
   MON_PID=$LAST_PID
   sys_start twin "$SYS_TWIN" $DDS
@@ -123,4 +126,22 @@ run_plant() {
   shift 2
   sys_start "$name.plant" "$SYS_PLANT" run "$scen" $DDS --realtime --log "$WORK/$name.plant.jsonl" "$@"
   sys_wait "$LAST_PID" 90 || fail "plant on $scen failed (status $?)"
+}
+
+# ge A B: true when the number A >= B.
+ge() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a >= b) }'; }
+
+# check_stale ALERTS UNTIL: a STALE alert raised up to data time UNTIL (s) is
+# only accepted when the recording shows the data really stopped that long
+# (on a loaded machine a process can stall); fails otherwise.
+check_stale() {
+  for kind in STALE_PLANT:state:0.09 STALE_TWIN:estimate:0.18; do
+    k=${kind%%:*}
+    rest=${kind#*:}
+    n=$(count_alerts "$1" --kind "$k" --state RAISED --until "$2")
+    [ "$n" -eq 0 ] && continue
+    gap=$("$SYS_CHECK" gap "$WORK/rec.jsonl" "${rest%%:*}" 1)
+    ge "$gap" "${rest#*:}" || fail "$n $k alerts although no ${rest%%:*} was more than $gap s late"
+    echo "note: $n $k alerts, and ${rest%%:*} samples did stop for $gap s (a stalled process on a loaded machine)"
+  done
 }

@@ -598,6 +598,28 @@ static int cmd_estimates(const char *path, double vehicle, double after)
   return 0;
 }
 
+/* gap REC TOPIC VEHICLE: the longest time (s, wall clock) between two
+ * arrivals of the vehicle's samples of TOPIC (state or estimate). */
+static int cmd_gap(const char *path, const char *topic, double vehicle)
+{
+  jlines j;
+  double prev = NAN, gap = 0.0;
+  if (jl_read(path, &j) != 0)
+    return 2;
+  for (size_t i = 0; i < j.n; i++) {
+    const cJSON *o = j.v[i];
+    if (strcmp(str(o, "topic"), topic) != 0 || num(o, "vehicle") != vehicle)
+      continue;
+    double t = num(o, "recv_ns") / NS_PER_S;
+    if (t - prev > gap)
+      gap = t - prev;
+    prev = t;
+  }
+  printf("%.3f\n", gap);
+  jl_free(&j);
+  return 0;
+}
+
 /* fault PLANT_LOG VEHICLE: kind and onset (s) of the vehicle's first fault. */
 static int cmd_fault(const char *path, double vehicle)
 {
@@ -626,6 +648,7 @@ static int usage(void)
                   "       sys_check alerts FILE [--kind K] [--state S] [--vehicle V] [--from S] [--until S]\n"
                   "       sys_check counter TWIN_STDERR KEY [SUBKEY]\n"
                   "       sys_check estimates REC_LOG VEHICLE [AFTER_WALL_NS]\n"
+                  "       sys_check gap REC_LOG state|estimate VEHICLE\n"
                   "       sys_check fault PLANT_LOG VEHICLE\n");
   return 2;
 }
@@ -647,6 +670,8 @@ int main(int argc, char **argv)
     return cmd_counter(argv[2], argv[3], argc == 5 ? argv[4] : NULL);
   if (strcmp(c, "estimates") == 0 && (argc == 4 || argc == 5))
     return cmd_estimates(argv[2], atof(argv[3]), argc == 5 ? atof(argv[4]) : -1.0);
+  if (strcmp(c, "gap") == 0 && argc == 5)
+    return cmd_gap(argv[2], argv[3], atof(argv[4]));
   if (strcmp(c, "fault") == 0 && argc == 4)
     return cmd_fault(argv[2], atof(argv[3]));
   return usage();

@@ -76,6 +76,20 @@ static cJSON *estimate_json(const tiltwin_TwinEstimate *e, long long recv)
   return o;
 }
 
+/* Arrival of a ChassisState: only what the staleness checks need. */
+static cJSON *state_json(const tiltwin_ChassisState *st, long long recv)
+{
+  cJSON *o = cJSON_CreateObject();
+  if (o == NULL)
+    return NULL;
+  cJSON_AddStringToObject(o, "topic", "state");
+  cJSON_AddNumberToObject(o, "recv_ns", (double)recv);
+  cJSON_AddNumberToObject(o, "vehicle", st->vehicle_id);
+  cJSON_AddNumberToObject(o, "seq", (double)st->seq);
+  cJSON_AddNumberToObject(o, "t_ns", (double)st->t_ns);
+  return o;
+}
+
 /* The alert as the monitor's log line, wrapped with the topic and arrival time. */
 static cJSON *alert_json(const tiltwin_Alert *a, long long recv)
 {
@@ -94,7 +108,19 @@ static cJSON *alert_json(const tiltwin_Alert *a, long long recv)
 }
 
 /* Takes every waiting sample of rd and writes it. 0, or -1 on a failure. */
-static int drain(dds_entity_t rd, int is_alert, FILE *out)
+typedef enum rec_kind { REC_ESTIMATE, REC_ALERT, REC_STATE } rec_kind;
+
+static cJSON *to_json(rec_kind k, const void *sample, long long recv)
+{
+  switch (k) {
+  case REC_ESTIMATE: return estimate_json(sample, recv);
+  case REC_ALERT: return alert_json(sample, recv);
+  case REC_STATE: return state_json(sample, recv);
+  }
+  return NULL;
+}
+
+static int drain(dds_entity_t rd, rec_kind kind, FILE *out)
 {
   void *buf[64] = {NULL};
   dds_sample_info_t si[64];
@@ -104,7 +130,7 @@ static int drain(dds_entity_t rd, int is_alert, FILE *out)
     int rc = 0;
     for (int i = 0; i < n && rc == 0; i++)
       if (si[i].valid_data)
-        rc = emit(out, is_alert ? alert_json(buf[i], now) : estimate_json(buf[i], now));
+        rc = emit(out, to_json(kind, buf[i], now));
     (void)dds_return_loan(rd, buf, n);
     buf[0] = NULL;
     if (rc != 0)
@@ -147,21 +173,21 @@ static int parse_args(int argc, char **argv, tw_dds_opts *o, const char **out, d
   return 0;
 }
 
-/* Readers on both topics, attached to a waitset. 0, or -1 (reported). */
-static int setup(dds_entity_t pp, dds_entity_t *rd_est, dds_entity_t *rd_alert, dds_entity_t *ws)
+/* Readers on the three topics (indexed by rec_kind), attached to a waitset. 0, or -1 (reported). */
+static int setup(dds_entity_t pp, dds_entity_t rd[3], dds_entity_t *ws)
 {
-  *rd_est = tw_endpoint_create(pp, TW_TOPIC_ESTIMATE, TW_ROLE_READER, 0, NULL);
-  *rd_alert = tw_endpoint_create(pp, TW_TOPIC_ALERT, TW_ROLE_READER, 0, NULL);
-  *ws = dds_create_waitset(pp);
-  if (*rd_est < 0 || *rd_alert < 0 || *ws < 0) {
-    fprintf(stderr, "sys_rec: cannot create the readers or the waitset\n");
+  static const tw_topic_id topic[3] = {TW_TOPIC_ESTIMATE, TW_TOPIC_ALERT, TW_TOPIC_STATE};
+  if ((*ws = dds_create_waitset(pp)) < 0) {
+    fprintf(stderr, "sys_rec: waitset: %s\n", dds_strretcode(*ws));
     return -1;
   }
-  dds_entity_t c1 = dds_create_readcondition(*rd_est, DDS_ANY_STATE);
-  dds_entity_t c2 = dds_create_readcondition(*rd_alert, DDS_ANY_STATE);
-  if (c1 < 0 || c2 < 0 || dds_waitset_attach(*ws, c1, 0) < 0 || dds_waitset_attach(*ws, c2, 1) < 0) {
-    fprintf(stderr, "sys_rec: cannot attach the readers to the waitset\n");
-    return -1;
+  for (int k = 0; k < 3; k++) {
+    dds_entity_t c;
+    rd[k] = tw_endpoint_create(pp, topic[k], TW_ROLE_READER, 0, NULL);
+    if (rd[k] < 0 || (c = dds_create_readcondition(rd[k], DDS_ANY_STATE)) < 0 || dds_waitset_attach(*ws, c, k) < 0) {
+      fprintf(stderr, "sys_rec: cannot set up the reader on %s\n", tw_topic_name(topic[k]));
+      return -1;
+    }
   }
   return 0;
 }
@@ -172,7 +198,7 @@ int main(int argc, char **argv)
   const char *path = NULL;
   double duration = 600.0;
   char err[256];
-  dds_entity_t pp, rd_est, rd_alert, ws;
+  dds_entity_t pp, rd[3], ws;
   FILE *out;
   int status = 1;
   struct sigaction sa;
@@ -191,12 +217,13 @@ int main(int argc, char **argv)
     fprintf(stderr, "sys_rec: %s\n", err);
     goto close_out;
   }
-  if (setup(pp, &rd_est, &rd_alert, &ws) != 0)
+  if (setup(pp, rd, &ws) != 0)
     goto delete_pp;
   long long end = wall_ns() + (long long)(duration * 1e9);
   while (!stop_flag && wall_ns() < end) {
     (void)dds_waitset_wait(ws, NULL, 0, DDS_MSECS(50));
-    if (drain(rd_est, 0, out) != 0 || drain(rd_alert, 1, out) != 0) {
+    if (drain(rd[REC_ESTIMATE], REC_ESTIMATE, out) != 0 || drain(rd[REC_ALERT], REC_ALERT, out) != 0 ||
+        drain(rd[REC_STATE], REC_STATE, out) != 0) {
       fprintf(stderr, "sys_rec: reading or writing %s failed\n", path);
       goto delete_pp;
     }
