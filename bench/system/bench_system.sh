@@ -8,7 +8,9 @@
 #      1000 only while every run of the previous size kept up;
 #   3. alert latency: tiltwin-twin + tiltwin-monitor, tw_loadgen replays the
 #      slope_tipover states ALERT_RUNS times;
-#   4. ddsperf again; then the table of medians (tw_benchreport).
+#   4. ddsperf again; then the table of medians (tw_benchreport);
+#   5. the twin's engine alone on the same load, without DDS (tw_engine_replay):
+#      the per-sample cost that bounds the fleet one core can serve.
 # usage: bench_system.sh BUILD_DIR [OUT_DIR]
 # Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (10 s),
 # TILTWIN_BENCH_FLEETS ("10 100 250 500 1000 2000 5000"), TILTWIN_BENCH_ALERT_RUNS (20),
@@ -33,7 +35,8 @@ TWIN=$BUILD/twin/twin/tiltwin-twin
 MON=$BUILD/monitor/tiltwin-monitor
 LOADGEN=$BUILD/bench/system/tw_loadgen
 REPORT=$BUILD/bench/system/tw_benchreport
-for exe in "$PLANT" "$TWIN" "$MON" "$LOADGEN" "$REPORT"; do
+REPLAY=$BUILD/bench/system/tw_engine_replay
+for exe in "$PLANT" "$TWIN" "$MON" "$LOADGEN" "$REPORT" "$REPLAY"; do
   [ -x "$exe" ] || { echo "bench_system: $exe: not built" >&2; exit 2; }
 done
 command -v ddsperf >/dev/null || { echo "bench_system: ddsperf not found (Debian package cyclonedds-tools)" >&2; exit 2; }
@@ -166,6 +169,9 @@ alert_runs
 echo "bench_system: ddsperf round trip again" >&2
 ddsperf_ping after
 printf '{"kind":"machine","load_end":"%s"}\n' "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
+echo "bench_system: the twin's engine alone" >&2
+"$REPLAY" "$OUT/paper_obstacle.jsonl" 1000 >"$OUT/engine.txt" 2>&1 || echo "bench_system: tw_engine_replay failed" >&2
 echo
 "$REPORT" table "$RESULTS"
+cat "$OUT/engine.txt"
 echo "(raw results: $RESULTS)"

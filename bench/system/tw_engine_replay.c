@@ -1,0 +1,116 @@
+/* tw_engine_replay: the twin's engine alone (no DDS) on the fleet
+ * benchmark's load: recorded plant states replayed for V vehicles with
+ * staggered phases, fresh seq and t_ns, through twt_engine_process. Prints
+ * medians over several runs of the cost per sample, by stage, and the fleet
+ * at 100 Hz that one core could serve at that cost: the ceiling tiltwin-twin
+ * cannot pass, whatever DDS does.
+ * usage: tw_engine_replay PLANT_LOG [VEHICLES [CHASSIS]] (bench_system.sh runs it) */
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "lg_record.h"
+#include "lg_stats.h"
+#include "twm_chassis.h"
+#include "twm_error.h"
+#include "twt_engine.h"
+
+#define RUNS 5
+#define RATE_HZ 100.0
+
+typedef struct run_cost {
+  double us_total, us_stage[4]; /* us per sample: wall, validate, estimate, margins, predict */
+  double predicted;             /* share of samples that ran a prediction */
+} run_cost;
+
+static double now_s(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* One replay of the whole recording for `vehicles` vehicles on a new engine. */
+static int replay(const twm_chassis *c, const lg_record *rec, unsigned vehicles, run_cost *out)
+{
+  twt_config cfg = twt_default_config();
+  twt_engine *e;
+  twt_counters k;
+  static tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  tiltwin_TwinEstimate est = {.trajectory = {._buffer = traj, ._maximum = tiltwin_MAX_PRED}};
+  int64_t period = rec->period_ns;
+  double t0;
+  int rc = twt_engine_create(c, &cfg, &e);
+  if (rc != TWM_OK) {
+    fprintf(stderr, "tw_engine_replay: cannot create the engine: %s\n", twm_strerror(rc));
+    return -1;
+  }
+  t0 = now_s();
+  for (size_t step = 0; step < rec->n; step++)
+    for (unsigned v = 0; v < vehicles; v++) {
+      tiltwin_ChassisState s = rec->state[((size_t)v * rec->n / vehicles + step) % rec->n];
+      s.vehicle_id = 1000 + v;
+      s.seq = step + 1;
+      s.t_ns = (int64_t)step * period + (int64_t)v * period / vehicles + period;
+      (void)twt_engine_process(e, &s, &est);
+    }
+  double wall = now_s() - t0;
+  twt_engine_counters(e, &k, NULL);
+  twt_engine_destroy(e);
+  double n = (double)k.samples;
+  out->us_total = 1e6 * wall / n;
+  out->us_stage[0] = 1e-3 * (double)k.ns_validate / n;
+  out->us_stage[1] = 1e-3 * (double)k.ns_estimate / n;
+  out->us_stage[2] = 1e-3 * (double)k.ns_margins / n;
+  out->us_stage[3] = 1e-3 * (double)k.ns_predict / n;
+  out->predicted = (double)k.predictions / n;
+  return k.estimates == k.samples ? 0 : (fprintf(stderr, "tw_engine_replay: %llu of %llu samples gave no estimate\n",
+                                                 (unsigned long long)(k.samples - k.estimates),
+                                                 (unsigned long long)k.samples), -1);
+}
+
+static double median_field(run_cost *r, size_t off)
+{
+  double v[RUNS];
+  for (int i = 0; i < RUNS; i++)
+    v[i] = *(double *)((char *)&r[i] + off);
+  return lg_quantile(v, RUNS, 0.5);
+}
+
+int main(int argc, char **argv)
+{
+  const char *log = argv[1];
+  unsigned long vehicles = argc > 2 ? strtoul(argv[2], NULL, 10) : 100;
+  const char *chassis = argc > 3 ? argv[3] : TILTWIN_SOURCE_CONFIG "/chassis/ecolog570d.json";
+  static const char *const stage[4] = {"validate", "estimate", "margins", "predict"};
+  char err[512];
+  lg_record rec;
+  twm_chassis c;
+  run_cost r[RUNS];
+  if (argc < 2 || vehicles < 1 || vehicles > 100000) {
+    fprintf(stderr, "usage: tw_engine_replay PLANT_LOG [VEHICLES (1..100000, default 100) [CHASSIS]]\n");
+    return 2;
+  }
+  if (twm_chassis_load(chassis, &c, err, sizeof err) != 0 || lg_record_load(log, UINT32_MAX, &rec, err, sizeof err) != 0) {
+    fprintf(stderr, "tw_engine_replay: %s\n", err);
+    return 2;
+  }
+  for (int i = 0; i < RUNS; i++)
+    if (replay(&c, &rec, (unsigned)vehicles, &r[i]) != 0) {
+      lg_record_free(&rec);
+      return 1;
+    }
+  double total = median_field(r, offsetof(run_cost, us_total));
+  printf("tw_engine_replay: twt_engine alone, %lu vehicles x %zu recorded states (%s), medians of %d runs\n", vehicles,
+         rec.n, log, RUNS);
+  printf("  per sample %8.2f us (wall, one thread)", total);
+  for (int k = 0; k < 4; k++)
+    printf("  %s %.2f", stage[k], median_field(r, offsetof(run_cost, us_stage) + (size_t)k * sizeof(double)));
+  printf(" us\n  samples that ran a prediction: %.1f %%\n", 100.0 * median_field(r, offsetof(run_cost, predicted)));
+  printf("  one core at this cost serves at most %.0f vehicles at %.0f Hz (goal: 1000)\n", 1e6 / total / RATE_HZ, RATE_HZ);
+  lg_record_free(&rec);
+  return 0;
+}
