@@ -11,8 +11,9 @@
 
 #define ROUGH_WAVES 24      /* cosine waves summed for rough ground */
 #define MAX_CONTACTS 8      /* contacts asked of one tyre-block pair */
-#define SEARCH_HALF 4       /* nearest-point search grid: (2 SEARCH_HALF + 1)^2 samples under a tyre */
-#define REFINE_STEPS 4      /* foot-point iterations after the grid search */
+#define SEARCH_HALF 2       /* nearest-point search grid: (2 SEARCH_HALF + 1)^2 samples under a tyre */
+#define REFINE_STEPS 20     /* most Gauss-Newton steps after the grid search */
+#define FOOT_TOL 1e-9       /* m, they stop when the distance falls by less */
 #define BLOCK_FOOTING 0.5   /* m, blocks reach this far below the plane so no tyre falls into one */
 
 typedef struct wave {
@@ -256,12 +257,41 @@ static double dist_to(const double c[3], double x, double y, double z)
   return sqrt((c[0] - x) * (c[0] - x) + (c[1] - y) * (c[1] - y) + (c[2] - z) * (c[2] - z));
 }
 
+/* One damped Gauss-Newton step toward the foot point of c on the surface
+ * from (x, y): minimises |c - (x, y, h(x, y))|. Returns the new distance
+ * and moves q when it is smaller, else returns best unchanged. */
+static double gauss_newton(const twp_ground *g, const double c[3], double q[3], double best)
+{
+  double n[3], hx, hy, rx, ry, rz, a, b, d, det, dx, dy;
+  surface(g, q[0], q[1], n);
+  hx = -n[0] / n[2];
+  hy = -n[1] / n[2];
+  rx = c[0] - q[0];
+  ry = c[1] - q[1];
+  rz = c[2] - q[2];
+  a = rx + hx * rz;
+  b = ry + hy * rz;
+  det = (1.0 + hx * hx) * (1.0 + hy * hy) - hx * hx * hy * hy;
+  dx = ((1.0 + hy * hy) * a - hx * hy * b) / det;
+  dy = ((1.0 + hx * hx) * b - hx * hy * a) / det;
+  for (double s = 1.0; s > 1.0 / 64.0; s *= 0.5) { /* backtrack until the distance falls */
+    double x = q[0] + s * dx, y = q[1] + s * dy, z = surface(g, x, y, NULL);
+    if ((d = dist_to(c, x, y, z)) < best) {
+      q[0] = x;
+      q[1] = y;
+      q[2] = z;
+      return d;
+    }
+  }
+  return best;
+}
+
 /* Nearest point q of the smooth surface to c: the best of a grid of
- * SEARCH_N^2 samples under the sphere, refined by the foot-point iteration
- * q_xy = c_xy - |c - q| n_xy(q). */
+ * (2 SEARCH_HALF + 1)^2 samples under the sphere (the surface may have
+ * several local minima), refined by Gauss-Newton to FOOT_TOL. */
 static double nearest_surface(const twp_ground *g, const double c[3], double r, double q[3])
 {
-  double best = INFINITY, n[3], d;
+  double best = INFINITY, d;
   for (int i = -SEARCH_HALF; i <= SEARCH_HALF; i++)
     for (int j = -SEARCH_HALF; j <= SEARCH_HALF; j++) {
       double x = c[0] + r * i / SEARCH_HALF, y = c[1] + r * j / SEARCH_HALF, z = surface(g, x, y, NULL);
@@ -273,17 +303,10 @@ static double nearest_surface(const twp_ground *g, const double c[3], double r, 
       }
     }
   for (int it = 0; it < REFINE_STEPS; it++) {
-    double x, y, z;
-    surface(g, q[0], q[1], n);
-    x = c[0] - best * n[0];
-    y = c[1] - best * n[1];
-    z = surface(g, x, y, NULL);
-    if ((d = dist_to(c, x, y, z)) >= best)
+    double before = best;
+    best = gauss_newton(g, c, q, best);
+    if (before - best < FOOT_TOL)
       break;
-    best = d;
-    q[0] = x;
-    q[1] = y;
-    q[2] = z;
   }
   return best;
 }

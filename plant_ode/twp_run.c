@@ -219,7 +219,7 @@ static int route_state(run_ctx *r, vslot *vs, const tiltwin_ChassisState *st, do
     *published = 1;
     return publish_state(r, st, 0.0);
   }
-  if (vs->q_n == vs->q_cap) /* cannot happen with the sized ring; drop the oldest to stay bounded */
+  if (vs->q_n == vs->q_cap) /* cannot happen with the ring sized for the largest delay; stay bounded */
     release_delayed(r, vs, INFINITY);
   vs->q[(vs->q_head + vs->q_n) % vs->q_cap] = (delayed){T + delay, delay, *st};
   vs->q_n++;

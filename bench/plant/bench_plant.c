@@ -59,7 +59,7 @@ static int run_case(const bcase *c, double *median_rtf)
 
 int main(void)
 {
-  printf("tiltwin-plant real-time factor, 1 ms step, median of %d runs (includes 1 s settling per vehicle)\n", RUNS);
+  printf("tiltwin-plant real-time factor, 1 ms step, median of %d runs (includes the 0.5 s settling of each vehicle)\n", RUNS);
   printf("%-38s %10s %16s\n", "case", "RTF", "vehicle-s per s");
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     double rtf;
