@@ -1,10 +1,13 @@
 /* test_plant_paper: the source paper's run (obstacle under the right front
  * tyre, 5 m/s) and its adjustments: the chassis tilts to the other (left)
- * side and settles back; peak tilts printed beside the paper's ADAMS values. */
+ * side and settles back, and every state passes the contract's validator;
+ * peak tilts printed beside the paper's ADAMS values. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "tw_validate.h"
 #include "twp_run.h"
 
 #define DEG (180.0 / M_PI)
@@ -19,14 +22,24 @@ typedef struct peak {
   double t_end;                /* s, duration */
   int all_down;                /* all tyres in contact at the last sample */
   double first;                /* rad, the first tilt beyond FIRST_TILT (0 until then) */
+  int invalid;                 /* states the contract's validator rejects */
+  int64_t prev_t;              /* ns, previous state time */
 } peak;
 
 static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_PlantTruth *tr, const twp_vehicle *v)
 {
   peak *p = user;
   double t = 1e-9 * (double)tr->t_ns;
-  (void)st;
   (void)v;
+  if (st != NULL) {
+    tw_val_limits lim = tw_val_limits_default();
+    char why[160];
+    if (tw_validate_state(st, &lim, p->prev_t, why, sizeof why) != TW_VAL_OK) {
+      if (p->invalid++ == 0)
+        fprintf(stderr, "invalid state: %s\n", why);
+    }
+    p->prev_t = st->t_ns;
+  }
   if (p->first == 0.0 && fabs(tr->tilt_angle) > FIRST_TILT / DEG)
     p->first = tr->tilt_angle;
   p->min_tilt = fmin(p->min_tilt, tr->tilt_angle);
@@ -65,7 +78,7 @@ static int run_one(const char *dir, const situation *s, peak *p)
   o.realtime = 0;
   o.on_sample = on_sample;
   o.user = p;
-  *p = (peak){INFINITY, -INFINITY, INFINITY, -INFINITY, 6.0, 0, 0.0};
+  *p = (peak){INFINITY, -INFINITY, INFINITY, -INFINITY, 6.0, 0, 0.0, 0, INT64_MIN};
   if (twp_run(&o, NULL, err, sizeof err) != TWP_RUN_OK) {
     fprintf(stderr, "%s: %s\n", s->file, err);
     return -1;
@@ -89,7 +102,7 @@ int main(int argc, char **argv)
     /* first tilts to the left (negative roll) and settles; the base run,
      * tilting left more than it ever tilts right, settles back level
      * (adjusted legs keep their offset) */
-    ok = p.first < 0.0 && (p.end_hi - p.end_lo) * DEG < SETTLED_SPREAD && p.all_down;
+    ok = p.first < 0.0 && (p.end_hi - p.end_lo) * DEG < SETTLED_SPREAD && p.all_down && p.invalid == 0;
     if (i == 0)
       ok = ok && -p.min_tilt > p.max_tilt && fmax(fabs(p.end_lo), fabs(p.end_hi)) * DEG < LEVEL_TILT;
     printf("%-34s %11.2f %12.2f %7.2f .. %5.2f %10.2f %s\n", cases[i].label, p.min_tilt * DEG, cases[i].adams_deg,
