@@ -1,8 +1,8 @@
 # reproduce/: tiltwin-reproduce, the source paper's nine situations with the
 # ODE plant (for the paper's ADAMS) beside the twin's model (docs/reproduce.md).
-add_library(tiltwin_reproduce STATIC trp_excursion.c)
+add_library(tiltwin_reproduce STATIC trp_excursion.c trp_model.c)
 target_include_directories(tiltwin_reproduce PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tiltwin_reproduce PUBLIC m)
+target_link_libraries(tiltwin_reproduce PUBLIC tiltwin_model tiltwin_wire m)
 
 add_executable(tiltwin-reproduce main.c)
 target_link_libraries(tiltwin-reproduce PRIVATE tiltwin_reproduce tiltwin_plant tiltwin_twin_engine

@@ -11,6 +11,7 @@
 #include <cjson/cJSON.h>
 
 #include "trp_excursion.h"
+#include "trp_model.h"
 #include "twm_chassis.h"
 #include "twm_error.h"
 #include "twm_tilt.h"
@@ -77,7 +78,7 @@ static const situation SIT[NSIT] = {
 static const double PAPER_SERIES_ERROR[NSERIES] = {2.4, 0.67, 2.75};
 
 static const int METHOD[NMETHOD] = {TWM_TILT_CVODE, TWM_TILT_FIXED};
-static const char *const METHOD_KEY[NMETHOD] = {"model_cvode", "model_fixed"};
+static const char *const METHOD_KEY[NMETHOD + 1] = {"model_cvode", "model_fixed", "twin_engine"};
 
 typedef struct options {
   const char *out;       /* JSON output file or NULL */
@@ -104,7 +105,9 @@ typedef struct model_result {
   double tilt0;         /* rad, tilt about the edge at the start */
   double rate0;         /* rad/s, tilt rate about the edge at the start */
   double peak;          /* rad, predicted peak tilt, absolute (like tilt0) */
-  double stance_peak;   /* rad, the engine's peak_tilt field: relative to the stance through its contacts */
+  double stance_peak;   /* rad, the engine's peak_tilt field: relative to the stance through its
+                           contacts (NAN for the side model) */
+  int tracks;           /* 1: the prediction is about an edge on the tilting side and the tilt rises */
   double t_peak;        /* s after the start */
   double avg_accel;     /* rad/s^2, rate0 / t_peak */
   int tips;             /* predicted to tip over within the horizon */
@@ -112,10 +115,13 @@ typedef struct model_result {
   double steer_acc;     /* rad/s^2, prescribed steering acceleration */
 } model_result;
 
+/* Results of a row: model[0..NMETHOD-1] the model about the tilting side's
+ * edge by method, model[TWIN] the twin engine as it runs (its own edge). */
+#define TWIN NMETHOD
 typedef struct row {
   const situation *sit;
   plant_result *plant;      /* shared between rows of the same scenario */
-  model_result model[NMETHOD];
+  model_result model[NMETHOD + 1];
 } row;
 
 /* ------------------------------------------------------------ arguments */
@@ -345,8 +351,22 @@ static double trajectory_peak(const tiltwin_TwinEstimate *e, int smooth)
   return den < 0.0 ? y1 - (y0 - y2) * (y0 - y2) / (8.0 * den) : y1;
 }
 
-static void fill_model(const tiltwin_TwinEstimate *est, const tiltwin_ActuatorCommand *cmd, int method,
-                       model_result *m)
+/* The prescribed accelerations of a command (ACT_ACCEL targets, else 0). */
+static void accels_of(const tiltwin_ActuatorCommand *cmd, model_result *m)
+{
+  for (int k = 0; k < 4; k++)
+    m->leg_acc[k] = cmd->leg_mode[k] == tiltwin_ACT_ACCEL ? cmd->leg_target[k] : 0.0;
+  m->steer_acc = cmd->steer_mode == tiltwin_ACT_ACCEL ? cmd->steer_target : 0.0;
+}
+
+static void no_prediction(model_result *m)
+{
+  m->peak = m->stance_peak = m->t_peak = m->avg_accel = NAN;
+  m->tips = 0;
+  m->tracks = 0;
+}
+
+static void fill_engine(const tiltwin_TwinEstimate *est, int tilting_side, model_result *m)
 {
   int n = est->polygon_n, ce = est->critical_edge;
   m->edge[0] = est->polygon[ce];
@@ -354,19 +374,19 @@ static void fill_model(const tiltwin_TwinEstimate *est, const tiltwin_ActuatorCo
   m->roll_sign = roll_sign_of(est);
   m->tilt0 = est->tilt_angle;
   m->rate0 = est->tilt_rate;
-  m->peak = trajectory_peak(est, method == TWM_TILT_CVODE);
+  m->peak = trajectory_peak(est, 1);
   m->stance_peak = est->peak_tilt;
   m->t_peak = est->time_to_peak;
   m->avg_accel = m->t_peak > 0.0 ? m->rate0 / m->t_peak : NAN;
   m->tips = est->tips_over;
-  for (int k = 0; k < 4; k++)
-    m->leg_acc[k] = cmd->leg_mode[k] == tiltwin_ACT_ACCEL ? cmd->leg_target[k] : 0.0;
-  m->steer_acc = cmd->steer_mode == tiltwin_ACT_ACCEL ? cmd->steer_target : 0.0;
+  m->tracks = m->roll_sign == -tilting_side && m->t_peak > 0.0;
 }
 
-/* Feeds the plant's free-tilt start state to a fresh twin engine with the
- * situation's prescribed accelerations. Returns 0 or 1 (said on stderr). */
-static int run_model(const plant_result *p, int method, model_result *m)
+/* Feeds the plant's free-tilt start state to a fresh twin engine (CVODE,
+ * as the twin runs) with the situation's prescribed accelerations; the
+ * engine picks its own tilt edge. A state the model cannot use or a stance
+ * is a result (no prediction), not a failure. Returns 0 or 1 (said on stderr). */
+static int run_engine(const plant_result *p, model_result *m)
 {
   twt_config cfg = twt_default_config();
   twt_engine *e;
@@ -375,16 +395,16 @@ static int run_model(const plant_result *p, int method, model_result *m)
   tiltwin_TwinEstimate est;
   tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
   int rc;
-  cfg.method = method;
   cfg.predict_every = 0.0;
   cfg.horizon = MODEL_HORIZON;
   cfg.nout = MODEL_NOUT;
   cfg.log = stderr;
   if ((rc = twt_engine_create(&p->chassis, &cfg, &e)) != TWM_OK) {
-    fprintf(stderr, "tiltwin-reproduce: model: %s\n", twm_strerror(rc));
+    fprintf(stderr, "tiltwin-reproduce: twin engine: %s\n", twm_strerror(rc));
     return 1;
   }
   command_at(&p->sc, p->t_vehicle, p->start.vehicle_id, &cmd);
+  accels_of(&cmd, m);
   memset(&est, 0, sizeof est);
   est.trajectory._buffer = traj;
   est.trajectory._maximum = tiltwin_MAX_PRED;
@@ -392,21 +412,52 @@ static int run_model(const plant_result *p, int method, model_result *m)
     rc = twt_engine_process(e, &p->start, &est);
   twt_engine_counters(e, &cnt, NULL);
   twt_engine_destroy(e);
-  if (rc != TWM_OK) {
-    fprintf(stderr, "tiltwin-reproduce: %s: model: %s\n", p->sc.path,
+  if (rc > 0 || rc == TWM_ENOMEM) {
+    fprintf(stderr, "tiltwin-reproduce: %s: twin engine: %s\n", p->sc.path,
             rc > 0 ? "the validator refused the start state" : twm_strerror(rc));
     return 1;
   }
-  if (cnt.predictions == 0) {
-    fprintf(stderr, "tiltwin-reproduce: %s: model: the start state is a stance (every wheel loaded), no tilt to predict\n",
-            p->sc.path);
+  no_prediction(m);
+  if (rc == TWM_OK)
+    fill_engine(&est, p->sc.tilting_side, m);
+  if (rc == TWM_OK && cnt.predictions == 0)
+    m->tracks = 0; /* a stance: no tilt predicted */
+  return 0;
+}
+
+/* The model about the tilting side's edge (trp_model) by method. Returns 0
+ * or 1 (said on stderr). */
+static int run_side_model(const plant_result *p, twm_tilt_solver *sol, int method, model_result *m)
+{
+  tiltwin_ActuatorCommand cmd;
+  trp_model_in in;
+  trp_model_out out;
+  int rc;
+  command_at(&p->sc, p->t_vehicle, p->start.vehicle_id, &cmd);
+  accels_of(&cmd, m);
+  in.chassis = &p->chassis;
+  in.state = &p->start;
+  memcpy(in.leg_acc, m->leg_acc, sizeof in.leg_acc);
+  in.steer_acc = m->steer_acc;
+  in.side = p->sc.tilting_side;
+  in.method = method;
+  in.horizon = MODEL_HORIZON;
+  in.nout = MODEL_NOUT;
+  if ((rc = trp_model_side(sol, &in, &out)) != TWM_OK) {
+    fprintf(stderr, "tiltwin-reproduce: %s: model: %s\n", p->sc.path, twm_strerror(rc));
     return 1;
   }
-  fill_model(&est, &cmd, method, m);
-  if (getenv("TRP_DEBUG"))
-    fprintf(stderr, "DBG %s t=%.3f inc=%d%d%d%d poly=%d%d%d%d/%d ce=%d cyl=(%.0f %.0f %.0f %.0f) fa=%.3f dyn=%.0f\n", p->sc.name, p->x.t_start,
-      est.in_contact[0], est.in_contact[1], est.in_contact[2], est.in_contact[3], est.polygon[0], est.polygon[1], est.polygon[2], est.polygon[3], est.polygon_n, est.critical_edge,
-      p->start.leg_cyl_force[0], p->start.leg_cyl_force[1], p->start.leg_cyl_force[2], p->start.leg_cyl_force[3], est.fa_angle, est.dyn_energy_margin);
+  m->edge[0] = out.wheel_a;
+  m->edge[1] = out.wheel_b;
+  m->roll_sign = -p->sc.tilting_side;
+  m->tilt0 = out.phi0;
+  m->rate0 = out.rate0;
+  m->peak = out.peak;
+  m->stance_peak = NAN;
+  m->t_peak = out.t_peak;
+  m->avg_accel = out.t_peak > 0.0 ? out.rate0 / out.t_peak : NAN;
+  m->tips = out.tips;
+  m->tracks = out.t_peak > 0.0;
   return 0;
 }
 
@@ -432,9 +483,11 @@ static double plant_accel(const row *r)
   return r->plant->x.avg_accel / DEG;
 }
 
+/* Model results by index: 0..NMETHOD-1 the side model, TWIN the engine
+ * (NAN when it did not predict the excursion). */
 static double model_accel(const row *r, int m)
 {
-  return r->model[m].avg_accel / DEG;
+  return r->model[m].tracks ? r->model[m].avg_accel / DEG : NAN;
 }
 
 /* Paper convention (and the plant's): negative = tilting to the left. */
@@ -445,7 +498,7 @@ static double plant_peak_signed(const row *r)
 
 static double model_peak_signed(const row *r, int m)
 {
-  return r->model[m].roll_sign * r->model[m].peak / DEG;
+  return m < NMETHOD || r->model[m].tracks ? r->model[m].roll_sign * r->model[m].peak / DEG : NAN;
 }
 
 /* Change rates of the row's average acceleration: plant, CVODE, fixed. */
@@ -547,13 +600,13 @@ static void print_row(const row *rows, const row *r)
   double ch[1 + NMETHOD];
   printf("%d %-14s %5.3f %6.1f |", s->series, s->name, r->plant->x.t_start, r->plant->x.w0 / DEG);
   cell(plant_peak_signed(r), 6, 2, 0);
-  for (int m = 0; m < NMETHOD; m++)
+  for (int m = 0; m <= TWIN; m++)
     cell(model_peak_signed(r, m), 6, 2, 0);
   cell(s->adams_peak, 6, 2, 0);
   cell(s->calc_peak, 6, 2, 0);
   printf(" |");
   cell(plant_accel(r), 6, 1, 0);
-  for (int m = 0; m < NMETHOD; m++)
+  for (int m = 0; m <= TWIN; m++)
     cell(model_accel(r, m), 6, 1, 0);
   cell(s->adams_accel, 6, 1, 0);
   cell(s->calc_accel, 6, 1, 0);
@@ -586,11 +639,12 @@ static void print_table(const row *rows, const options *o)
   printf("tiltwin-reproduce: the paper's nine situations, plant (ODE, for its ADAMS) beside model (twin engine)%s\n",
          o->quick ? " [quick]" : "");
   printf("tilt: negative = to the left; peak = first excursion's peak; avg accel = start rate / time from start to peak\n");
-  printf("%-16s %5s %6s |%-35s |%-35s |%s\n", "", "start", "rate0", " peak tilt (deg)", " avg tilt accel (deg/s^2)",
+  printf("%-16s %5s %6s |%-42s |%-42s |%s\n", "", "start", "rate0", " peak tilt (deg)", " avg tilt accel (deg/s^2)",
          " change of avg accel (%)");
   printf("%-16s %5s %6s |", "s situation", "(s)", "(dps)");
-  for (int k = 0; k < 3; k++)
-    printf(" %6s %6s %6s %6s %6s%s", "plant", "CVODE", "fixed", "ADAMS*", "calc*", k < 2 ? " |" : "\n");
+  for (int k = 0; k < 2; k++)
+    printf(" %6s %6s %6s %6s %6s %6s |", "plant", "CVODE", "fixed", "twin", "ADAMS*", "calc*");
+  printf(" %6s %6s %6s %6s %6s\n", "plant", "CVODE", "fixed", "ADAMS*", "calc*");
   for (int i = 0; i < NSIT; i++)
     print_row(rows, &rows[i]);
   printf("* the paper's numbers, quoted (ADAMS simulation and its calculation); every other number is computed in this run\n");
@@ -647,7 +701,7 @@ static cJSON *model_json(const row *r, int m)
 {
   const model_result *x = &r->model[m];
   cJSON *o = cJSON_CreateObject(), *a;
-  cJSON_AddStringToObject(o, "method", m == 0 ? "cvode" : "fixed_0.1s");
+  cJSON_AddStringToObject(o, "method", m == 1 ? "fixed_0.1s" : "cvode");
   a = cJSON_AddArrayToObject(o, "edge_wheels");
   cJSON_AddItemToArray(a, cJSON_CreateNumber(x->edge[0]));
   cJSON_AddItemToArray(a, cJSON_CreateNumber(x->edge[1]));
@@ -655,7 +709,10 @@ static cJSON *model_json(const row *r, int m)
   add_num(o, "start_tilt_deg", x->tilt0 / DEG);
   add_num(o, "start_rate_dps", x->rate0 / DEG);
   add_num(o, "peak_tilt_deg", model_peak_signed(r, m));
-  add_num(o, "engine_peak_tilt_field_deg", x->stance_peak / DEG);
+  if (m == TWIN) {
+    cJSON_AddBoolToObject(o, "tracks_excursion", x->tracks);
+    add_num(o, "engine_peak_tilt_field_deg", x->stance_peak / DEG);
+  }
   add_num(o, "time_to_peak_s", x->t_peak);
   add_num(o, "avg_accel_dps2", model_accel(r, m));
   cJSON_AddBoolToObject(o, "tips_over", x->tips);
@@ -690,7 +747,7 @@ static cJSON *row_json(const row *rows, const row *r)
   cJSON_AddStringToObject(o, "scenario", r->plant->sc.path);
   cJSON_AddStringToObject(o, "tilting_side", side_name(r->plant->sc.tilting_side));
   cJSON_AddItemToObject(o, "plant", plant_json(r));
-  for (int m = 0; m < NMETHOD; m++)
+  for (int m = 0; m <= TWIN; m++)
     cJSON_AddItemToObject(o, METHOD_KEY[m], model_json(r, m));
   if (!isnan(r->sit->adams_change)) {
     cJSON *c = cJSON_AddObjectToObject(o, "change_pct");
@@ -758,10 +815,17 @@ static cJSON *definitions_json(void)
                                      "turns <= 0; its time is the rate's zero crossing, interpolated");
   cJSON_AddStringToObject(o, "avg_accel", "average tilting angular acceleration: outward rate at the start divided by "
                                           "the time from the start to the peak (mean deceleration, positive)");
-  cJSON_AddStringToObject(o, "model", "the plant's sensor state at the start fed to a fresh twin engine "
-                                      "(twt_engine_process, predict_every 0) with the scenario's accelerations in "
-                                      "force then (twt_engine_command, ACT_ACCEL); peak and time to peak as predicted, "
-                                      "avg accel = its start rate about the critical edge / its time to peak");
+  cJSON_AddStringToObject(o, "model", "model_cvode, model_fixed: the twin's model (twm_predict_chassis, CVODE or the "
+                                      "paper's 0.1 s fixed step) about the tilting side's edge (the paper's tilting "
+                                      "axis) from the plant's sensor state at the start, with the scenario's "
+                                      "accelerations in force then; tilt relative to the plane through that edge and "
+                                      "the lower lifted-side contact; avg accel = its start rate / its time to peak");
+  cJSON_AddStringToObject(o, "twin_engine", "the same state and accelerations through the twin's pipeline "
+                                            "(twt_engine_command ACT_ACCEL, twt_engine_process, predict_every 0), which "
+                                            "picks its own critical edge; peak = the peak of its trajectory (absolute, "
+                                            "like its tilt_angle); null when it did not predict this excursion "
+                                            "(tracks_excursion false: its edge is on the other side, or the tilt does "
+                                            "not rise about it)");
   cJSON_AddStringToObject(o, "change_pct", "100 (x - x_base) / x_base of the average acceleration, as the paper's Table 1");
   cJSON_AddStringToObject(o, "paper", "objects named paper and keys starting paper_ hold the paper's published numbers "
                                       "or verdicts computed from them");
@@ -829,16 +893,23 @@ static int plant_for_row(row *rows, int i, plant_result *store, const options *o
 
 static int run_all(row *rows, plant_result *store, const options *o)
 {
-  int rc;
-  for (int i = 0; i < NSIT; i++) {
+  twm_tilt_solver *sol;
+  int rc = twm_tilt_create(&sol);
+  if (rc != TWM_OK) {
+    fprintf(stderr, "tiltwin-reproduce: model: %s\n", twm_strerror(rc));
+    return 1;
+  }
+  for (int i = 0; i < NSIT && rc == 0; i++) {
     rows[i].sit = &SIT[i];
     if ((rc = plant_for_row(rows, i, store, o)) != 0)
-      return rc;
-    for (int m = 0; m < NMETHOD; m++)
-      if ((rc = run_model(rows[i].plant, METHOD[m], &rows[i].model[m])) != 0)
-        return rc;
+      break;
+    for (int m = 0; m < NMETHOD && rc == 0; m++)
+      rc = run_side_model(rows[i].plant, sol, METHOD[m], &rows[i].model[m]);
+    if (rc == 0)
+      rc = run_engine(rows[i].plant, &rows[i].model[TWIN]);
   }
-  return 0;
+  twm_tilt_destroy(sol);
+  return rc;
 }
 
 int main(int argc, char **argv)

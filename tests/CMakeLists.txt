@@ -15,7 +15,7 @@ function(tiltwin_unit_test name src)
 endfunction()
 
 # One folder per area; each owns its CMakeLists.txt.
-foreach(area wire kin model twin plant dds monitor system)
+foreach(area wire kin model twin plant dds monitor system reproduce)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

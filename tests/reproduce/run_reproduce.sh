@@ -1,0 +1,40 @@
+#!/bin/sh
+# run_reproduce.sh: runs tiltwin-reproduce --quick, checks its JSON with
+# check_reproduce, and checks that bad arguments and a bad scenario file
+# give one line on stderr and exit status 2.
+# Usage: run_reproduce.sh TILTWIN_REPRODUCE CHECK_REPRODUCE SCENARIOS_DIR WORKDIR
+set -u
+exe=$1 check=$2 scen=$3 work=$4
+fail=0
+mkdir -p "$work" || exit 1
+out="$work/reproduce_quick.json"
+rm -f "$out"
+
+"$exe" --quick --scenarios "$scen" --out "$out" >"$work/table.txt" || { echo "tiltwin-reproduce failed ($?)"; fail=1; }
+cat "$work/table.txt"
+grep -q "^3 steer_away" "$work/table.txt" || { echo "table lacks the last situation"; fail=1; }
+"$check" "$out" || fail=1
+
+# exit status 2 and a one-line reason naming the problem
+expect2() {
+  what=$1; shift
+  "$exe" "$@" >/dev/null 2>"$work/err.txt"
+  rc=$?
+  lines=$(wc -l <"$work/err.txt")
+  if [ "$rc" -ne 2 ] || [ "$lines" -lt 1 ]; then
+    echo "$what: exit $rc, stderr:"; cat "$work/err.txt"; fail=1
+  fi
+}
+expect2 "unknown option" --bogus
+expect2 "--out without a value" --out
+expect2 "missing scenarios directory" --quick --scenarios "$work/no-such-dir"
+
+# a scenarios directory whose base file is broken JSON: the error names it
+bad="$work/bad-scenarios"
+mkdir -p "$bad" && cp "$scen"/paper_*.json "$bad"/ || exit 1
+printf '{"name": "paper_obstacle",\n' >"$bad/paper_obstacle.json"
+expect2 "broken scenario file" --quick --scenarios "$bad"
+grep -q "paper_obstacle.json" "$work/err.txt" || { echo "error does not name the broken file:"; cat "$work/err.txt"; fail=1; }
+rm -rf "$bad"
+
+exit $fail
