@@ -25,3 +25,5 @@ tiltwin_system_test(system_fault_payload_shift test_fault.sh 60 fault_payload_sh
 tiltwin_system_test(system_fault_gyro_bias test_fault.sh 60 fault_gyro_bias DIVERGENCE)
 tiltwin_system_test(system_fault_leg_collapse test_fault.sh 60 fault_leg_collapse TIP_WARNING)
 tiltwin_system_test(system_fault_tyre_loss test_fault.sh 60 fault_tyre_loss TIP_WARNING)
+tiltwin_system_test(system_kill_restart test_kill.sh 90)
+tiltwin_system_test(system_garbage test_garbage.sh 60)

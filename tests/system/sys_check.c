@@ -518,11 +518,13 @@ static int cmd_once(const char *log_path, const char *dump_path, const char *liv
 /* ------------------------------------------------------------ small queries */
 
 /* alerts FILE [--kind K] [--state S] [--vehicle V] [--from S] [--until S]:
- * prints the count of matching alert events and the data time of the first. */
+ * prints the count of matching alert events, the data time (s) of the first
+ * (raise or clear time by its state) and, for a sys_rec file, its arrival
+ * (wall ns; 0 otherwise). */
 static int cmd_alerts(int argc, char **argv)
 {
   const char *kind = NULL, *state = NULL;
-  double vehicle = -1, from = -INFINITY, until = INFINITY, first = NAN;
+  double vehicle = -1, from = -INFINITY, until = INFINITY, first = NAN, recv = NAN;
   jlines al;
   size_t n = 0;
   for (int i = 3; i + 1 < argc; i += 2) {
@@ -548,12 +550,12 @@ static int cmd_alerts(int argc, char **argv)
     if (!alert_is(a, kind, state, vehicle))
       continue;
     double t = num(a, strcmp(str(a, "state"), "CLEARED") == 0 ? "clear_t_ns" : "raise_t_ns") / NS_PER_S;
-    if (t >= from && t <= until) {
-      if (n++ == 0)
-        first = t;
+    if (t >= from && t <= until && n++ == 0) {
+      first = t;
+      recv = num(al.v[i], "recv_ns"); /* sys_rec lines only */
     }
   }
-  printf("%zu %.3f\n", n, first);
+  printf("%zu %.3f %.0f\n", n, first, isfinite(recv) ? recv : 0.0);
   jl_free(&al);
   return 0;
 }

@@ -4,7 +4,9 @@
  * advancing times) with bad ones: vehicle BASE gets NaN fields, BASE+1 wild
  * values (gyro 100 rad/s, then speed 300 m/s, alternately), BASE+2 a sample
  * 5 ms older than the one before. Prints how many of each it sent.
- * usage: sys_garbage --template PLANT_LOG --base ID --count N [--period-ms P] [DDS options] */
+ * Waits until it has matched --readers readers (default 1) first, so that no
+ * sample is lost to discovery.
+ * usage: sys_garbage --template PLANT_LOG --base ID --count N [--period-ms P] [--readers R] [DDS options] */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -27,6 +29,7 @@ typedef struct options {
   long base;      /* first vehicle id */
   long count;     /* bad samples per vehicle */
   long period_ms; /* between samples of one vehicle, ms */
+  long readers;   /* readers to match before publishing */
 } options;
 
 /* Copies the JSON array `key` of n numbers into v. 0, or -1 naming the field. */
@@ -117,6 +120,7 @@ static int parse_args(int argc, char **argv, options *o)
   o->base = 900;
   o->count = 10;
   o->period_ms = 20;
+  o->readers = 1;
   for (int i = 1; i < argc; i++) {
     int rc = tw_dds_parse_arg(&o->dds, argc, argv, &i, err, sizeof err);
     const char *a = argv[i];
@@ -135,7 +139,8 @@ static int parse_args(int argc, char **argv, options *o)
       o->template_path = v;
     else if ((strcmp(a, "--base") == 0 && long_arg(a, v, 1, 4000000000L, &o->base) == 0) ||
              (strcmp(a, "--count") == 0 && long_arg(a, v, 1, 100000, &o->count) == 0) ||
-             (strcmp(a, "--period-ms") == 0 && long_arg(a, v, 1, 10000, &o->period_ms) == 0))
+             (strcmp(a, "--period-ms") == 0 && long_arg(a, v, 1, 10000, &o->period_ms) == 0) ||
+             (strcmp(a, "--readers") == 0 && long_arg(a, v, 0, 1000, &o->readers) == 0))
       continue;
     else {
       fprintf(stderr, "sys_garbage: bad option %s %s\n", a, v);
@@ -169,6 +174,27 @@ static void spoil(tiltwin_ChassisState *s, int k, long j, long long prev_t)
     s->t_ns = prev_t - 5000000; /* 5 ms before the previous sample */
     break;
   }
+}
+
+/* Waits up to 5 s until wr has matched n readers, then 300 ms for the
+ * readers' side of discovery. 0, or -1 (reported). */
+static int wait_readers(dds_entity_t wr, long n)
+{
+  dds_publication_matched_status_t st;
+  for (int i = 0; i < 100; i++) {
+    dds_return_t rc = dds_get_publication_matched_status(wr, &st);
+    if (rc != DDS_RETCODE_OK) {
+      fprintf(stderr, "sys_garbage: matched status: %s\n", dds_strretcode(rc));
+      return -1;
+    }
+    if ((long)st.current_count >= n) {
+      dds_sleepfor(DDS_MSECS(300));
+      return 0;
+    }
+    dds_sleepfor(DDS_MSECS(50));
+  }
+  fprintf(stderr, "sys_garbage: matched %u of %ld readers after 5 s\n", st.current_count, n);
+  return -1;
 }
 
 static int publish_all(dds_entity_t wr, const options *o, const tiltwin_ChassisState *tmpl)
@@ -217,7 +243,7 @@ int main(int argc, char **argv)
     fprintf(stderr, "sys_garbage: writer: %s\n", dds_strretcode(wr));
     goto delete_pp;
   }
-  if (publish_all(wr, &o, &tmpl) != 0)
+  if (wait_readers(wr, o.readers) != 0 || publish_all(wr, &o, &tmpl) != 0)
     goto delete_pp;
   printf("sent per vehicle: %ld good, %ld bad (ids %ld nonfinite, %ld wild: %ld gyro + %ld velocity, %ld "
          "time-backwards)\n",
