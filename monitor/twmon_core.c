@@ -59,6 +59,9 @@ typedef struct vehicle {
   est_summary est;
   truth_summary truth;
   uint64_t compared_seq;             /* last seq validated, 0: none */
+  bool have_lp;
+  int64_t lp_t_ns;                   /* ns, data time of the last residual */
+  double lp_angle, lp_rate;          /* rad, rad/s: low-passed residuals */
   uint64_t att_seq[ATT_RING];        /* seq of the state each attitude came from, 0: none */
   double att_q[ATT_RING][4];         /* its att_q (O -> G) */
   alert_slot slot[TWMON_NKINDS];
@@ -103,6 +106,7 @@ twmon_config twmon_config_default(void)
     .div_clear_frac = 0.5,
     .div_clear_time = 1.0,
     .div_lead = 0.25,
+    .div_tau = 0.5,       /* the tyre roll mode's decay time: attenuates its ~3.4 Hz ringing ~10x */
     .stale_plant = 0.1,   /* TW_QOS_STATE_DEADLINE_NS */
     .stale_twin = 0.2,    /* TW_QOS_ESTIMATE_DEADLINE_NS */
   };
@@ -131,6 +135,7 @@ int twmon_config_check(const twmon_config *c, char *err, size_t errlen)
     {"--div-angle", c->div_angle, 1e-6, 3.15},     {"--div-rate", c->div_rate, 1e-6, 100},
     {"--div-time", c->div_time, 0, 3600},          {"--div-clear-frac", c->div_clear_frac, 0, 1},
     {"--div-clear-time", c->div_clear_time, 0, 3600}, {"--div-lead", c->div_lead, 0, 60},
+    {"--div-tau", c->div_tau, 0, 60},
     {"--stale-plant", c->stale_plant, 1e-3, 3600}, {"--stale-twin", c->stale_twin, 1e-3, 3600},
   };
   for (size_t i = 0; i < sizeof r / sizeof r[0]; i++)
@@ -327,6 +332,8 @@ static void raise_stale(twmon *m, vehicle *v, twmon_source src, int64_t now_ns, 
     return;
   int64_t rx = src == TWMON_SRC_PLANT ? v->state_rx_ns : v->est_rx_ns;
   double limit = src == TWMON_SRC_PLANT ? m->cfg.stale_plant : m->cfg.stale_twin;
+  if (now_ns - rx <= s_to_ns(limit))
+    return; /* data newer than the limit: the status that led here is about the past */
   alert_msg msg = {(double)(now_ns - rx) / NS_PER_S, limit, ""};
   snprintf(msg.reason, sizeof msg.reason, "no %s for %.2f s (%s)", src_topic[src], msg.value, why);
   raise_alert(m, v, kind, src == TWMON_SRC_PLANT ? v->state_t_ns : v->est_t_ns, &msg);
@@ -435,6 +442,23 @@ static const pred *pred_for(const twmon *m, const vehicle *v, int64_t t_ns)
 
 /* ------------------------------------------------------------ states */
 
+/* First-order low-pass of the residuals in data time (time constant div_tau);
+ * restarts from the raw value after a gap of 5 time constants or time going back. */
+static void low_pass(const twmon_config *c, vehicle *v, int64_t t_ns, double ra, double rr)
+{
+  double dt = (double)(t_ns - v->lp_t_ns) / NS_PER_S;
+  if (!v->have_lp || dt < 0.0 || dt > 5.0 * c->div_tau || c->div_tau <= 0.0) {
+    v->lp_angle = ra;
+    v->lp_rate = rr;
+  } else {
+    double k = 1.0 - exp(-dt / c->div_tau);
+    v->lp_angle += k * (ra - v->lp_angle);
+    v->lp_rate += k * (rr - v->lp_rate);
+  }
+  v->have_lp = true;
+  v->lp_t_ns = t_ns;
+}
+
 static void step_divergence(twmon *m, vehicle *v, const tiltwin_ChassisState *s)
 {
   const pred *p = pred_for(m, v, s->t_ns);
@@ -445,21 +469,25 @@ static void step_divergence(twmon *m, vehicle *v, const tiltwin_ChassisState *s)
   if (twmon_measured_tilt(s->att_q, p->axis_dir, &ma) != 0 ||
       twmon_measured_tilt_rate(s->att_q, s->gyro, p->axis_dir, &mr) != 0)
     return;
-  double ra = ma - pa, rr = mr - pr;
   const twmon_config *c = &m->cfg;
-  run_add(&m->st.res_angle, ra);
-  run_add(&m->st.res_rate, rr);
-  bool by_angle = fabs(ra) > c->div_angle;
-  bool raise = by_angle || fabs(rr) > c->div_rate;
-  bool clear = fabs(ra) < c->div_clear_frac * c->div_angle && fabs(rr) < c->div_clear_frac * c->div_rate;
+  low_pass(c, v, s->t_ns, ma - pa, mr - pr);
+  double fa = v->lp_angle, fr = v->lp_rate;
+  run_add(&m->st.res_angle, ma - pa);
+  run_add(&m->st.res_rate, mr - pr);
+  run_add(&m->st.res_angle_lp, fa);
+  run_add(&m->st.res_rate_lp, fr);
+  bool by_angle = fabs(fa) > c->div_angle;
+  bool raise = by_angle || fabs(fr) > c->div_rate;
+  bool clear = fabs(fa) < c->div_clear_frac * c->div_angle && fabs(fr) < c->div_clear_frac * c->div_rate;
   twmon_hyst_cfg hc = {s_to_ns(c->div_time), s_to_ns(c->div_clear_time)};
   twmon_hyst_event ev = twmon_hyst_step(&v->slot[tiltwin_ALERT_DIVERGENCE].h, &hc, raise, clear, s->t_ns);
   if (ev == TWMON_HYST_NONE)
     return;
   bool angle_value = by_angle || !raise;
-  alert_msg msg = {angle_value ? fabs(ra) : fabs(rr), angle_value ? c->div_angle : c->div_rate, ""};
-  snprintf(msg.reason, sizeof msg.reason, "tilt residual %+.4f rad, rate residual %+.4f rad/s at %.2f s lead", ra,
-           rr, lead);
+  alert_msg msg = {angle_value ? fabs(fa) : fabs(fr), angle_value ? c->div_angle : c->div_rate, ""};
+  snprintf(msg.reason, sizeof msg.reason,
+           "low-passed residuals: tilt %+.4f rad, rate %+.4f rad/s (raw %+.4f, %+.4f) at %.2f s lead", fa, fr,
+           ma - pa, mr - pr, lead);
   transition(m, v, tiltwin_ALERT_DIVERGENCE, ev, s->t_ns, &msg);
 }
 
@@ -495,6 +523,7 @@ tw_val_result twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t no
   if (restart) {
     m->st.plant_restarts++;
     v->ring_n = 0;
+    v->have_lp = false;
   }
   int64_t prev_rx = v->state_rx_ns;
   m->st.states++;
@@ -799,6 +828,8 @@ void twmon_summary_print(const twmon *m, FILE *f)
   fprintf(f, "  alert events not recorded (retried): %llu\n", (unsigned long long)s->emit_failures);
   print_running(f, "tilt residual", "rad", &s->res_angle);
   print_running(f, "tilt-rate residual", "rad/s", &s->res_rate);
+  print_running(f, "low-passed tilt residual", "rad", &s->res_angle_lp);
+  print_running(f, "low-passed tilt-rate residual", "rad/s", &s->res_rate_lp);
   if (s->truths > 0) {
     print_running(f, "validation axis angle", "rad", &s->val_axis_angle);
     print_running(f, "validation axis distance", "m", &s->val_axis_dist);

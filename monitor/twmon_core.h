@@ -31,6 +31,7 @@ typedef struct twmon_config {
   double div_clear_frac;   /* 1, clears when both residuals are below this fraction of their thresholds ... */
   double div_clear_time;   /* s, ... continuously this long */
   double div_lead;         /* s, residuals compare a state with the prediction made at least this long before */
+  double div_tau;          /* s, time constant of the low-pass on the residuals DIVERGENCE looks at (0: raw) */
   double stale_plant;      /* s, STALE_PLANT when a vehicle's state is older than this (sweep) */
   double stale_twin;       /* s, STALE_TWIN when its estimate is older than this (sweep) */
 } twmon_config;
@@ -68,6 +69,8 @@ typedef struct twmon_stats {
   uint64_t emit_failures;                  /* events the emit callback refused (retried) */
   twmon_running res_angle;                 /* rad, measured minus predicted tilt */
   twmon_running res_rate;                  /* rad/s, measured minus predicted tilt rate */
+  twmon_running res_angle_lp;              /* rad, the same low-passed (div_tau) */
+  twmon_running res_rate_lp;               /* rad/s, the same low-passed (div_tau) */
   twmon_running val_axis_angle;            /* rad, angle between twin and true tilt axis */
   twmon_running val_axis_dist;             /* m, distance between the axes, each relative to its CoM */
   twmon_running val_margin;                /* m, twin minus true static margin */
@@ -108,7 +111,9 @@ int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, c
 void twmon_on_truth(twmon *m, const tiltwin_PlantTruth *t);
 
 /* The source of vehicle_id stopped (missed deadline, writer not alive):
- * raises its STALE alert when the vehicle has had data from that source. */
+ * raises its STALE alert when the vehicle has had data from that source and
+ * its newest is older than the stale limit (a status read after fresh data
+ * arrived is about the past and raises nothing). */
 void twmon_source_lost(twmon *m, uint32_t vehicle_id, twmon_source src, int64_t now_ns);
 
 /* The writer (an opaque id: the DDS publication handle) of the vehicle's last
@@ -116,7 +121,7 @@ void twmon_source_lost(twmon *m, uint32_t vehicle_id, twmon_source src, int64_t 
 void twmon_note_writer(twmon *m, uint32_t vehicle_id, twmon_source src, uint64_t writer);
 
 /* Writer `writer` of src lost its liveliness: every vehicle whose last sample
- * from src came from it goes stale now. */
+ * from src came from it (and is older than the stale limit) goes stale now. */
 void twmon_writer_lost(twmon *m, twmon_source src, uint64_t writer, int64_t now_ns);
 
 /* Raises STALE for every vehicle whose last data of a source is older than

@@ -62,6 +62,7 @@ static size_t num_opts(twmon_opts *o, num_opt *t)
     {"--div-angle", &c->div_angle},       {"--div-rate", &c->div_rate},
     {"--div-time", &c->div_time},         {"--div-clear-frac", &c->div_clear_frac},
     {"--div-clear-time", &c->div_clear_time}, {"--div-lead", &c->div_lead},
+    {"--div-tau", &c->div_tau},
     {"--stale-plant", &c->stale_plant},   {"--stale-twin", &c->stale_twin},
     {"--duration", &o->duration},
   };
@@ -153,6 +154,7 @@ const char *twmon_usage(void)
          "  --tip-horizon S --tip-clear-hold S  TIP_IMMINENT (2, 1)\n"
          "  --div-angle RAD --div-rate RAD/S    DIVERGENCE residual thresholds (0.035, 0.15)\n"
          "  --div-time S --div-clear-time S --div-clear-frac F --div-lead S  (0.5, 1, 0.5, 0.25)\n"
+         "  --div-tau S                         low-pass time constant of the residuals (0.5; 0: raw)\n"
          "  --stale-plant S --stale-twin S      STALE sweep ages (0.1, 0.2)\n"
          "SIGINT/SIGTERM: clean exit 0; SIGUSR1: print the summary.\n";
 }

@@ -241,18 +241,56 @@ static void tip_imminent(void **state)
 
 /* ------------------------------------------------------------ DIVERGENCE */
 
-/* States and estimates at 100 Hz; the twin always predicts a level chassis,
- * the plant rolls `roll` rad between t_on and t_off. Returns the sink. */
-static void run_roll(twmon *m, double roll, int64_t t_on, int64_t t_off, int64_t t_end)
+/* The plant's roll as a function of data time. */
+typedef double (*roll_fn)(int64_t t_ns);
+
+/* States and estimates at 100 Hz for t < t_end; the twin always predicts a
+ * level chassis, the plant rolls roll(t) rad. */
+static void run_rolls(twmon *m, roll_fn roll, int64_t t_end)
 {
   tiltwin_TiltPoint pts[21];
   uint64_t seq = 1;
   for (int64_t t = 0; t < t_end; t += 10 * MS, seq++) {
-    tiltwin_ChassisState st = state_at(2, seq, t, t >= t_on && t < t_off ? roll : 0.0);
+    tiltwin_ChassisState st = state_at(2, seq, t, roll(t));
     assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), TW_VAL_OK);
     tiltwin_TwinEstimate e = estimate_at(2, seq, t, 0.0, pts, 21);
     assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
   }
+}
+
+static double step_0p1(int64_t t) /* 0.1 rad from 1 s to 3 s */
+{
+  return t >= 1000 * MS && t < 3000 * MS ? 0.1 : 0.0;
+}
+
+static double short_0p1(int64_t t) /* 0.1 rad from 1.0 s to 1.4 s */
+{
+  return t >= 1000 * MS && t < 1400 * MS ? 0.1 : 0.0;
+}
+
+static double small_step(int64_t t) /* 0.8 x div_angle from 1 s to 3 s */
+{
+  return t >= 1000 * MS && t < 3000 * MS ? 0.8 * 0.035 : 0.0;
+}
+
+static double ringing(int64_t t) /* tyre roll mode: 3.4 Hz, 0.1 rad, from 1 s */
+{
+  return t >= 1000 * MS ? 0.1 * sin(2.0 * M_PI * 3.4 * (double)(t - 1000 * MS) * 1e-9) : 0.0;
+}
+
+static double bias_0p05(int64_t t) /* a lasting 0.05 rad offset from 1 s */
+{
+  return t >= 1000 * MS ? 0.05 : 0.0;
+}
+
+static twmon *make_raw(sink *s, twmon_config *c) /* no low-pass: exact timing */
+{
+  memset(s, 0, sizeof *s);
+  *c = twmon_config_default();
+  c->div_tau = 0.0;
+  twmon *m = twmon_create(c, sink_emit, s);
+  assert_non_null(m);
+  return m;
 }
 
 static void divergence_timing(void **state)
@@ -260,8 +298,8 @@ static void divergence_timing(void **state)
   (void)state;
   sink s;
   twmon_config c;
-  twmon *m = make(&s, &c);
-  run_roll(m, 0.1, 1000 * MS, 3000 * MS, 5000 * MS);
+  twmon *m = make_raw(&s, &c);
+  run_rolls(m, step_0p1, 5000 * MS);
   const tiltwin_Alert *r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
   const tiltwin_Alert *cl = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_CLEARED);
   assert_non_null(r);
@@ -282,13 +320,36 @@ static void divergence_short_or_small(void **state)
   (void)state;
   sink s;
   twmon_config c;
-  twmon *m = make(&s, &c);
-  run_roll(m, 0.1, 1000 * MS, 1400 * MS, 3000 * MS);
+  twmon *m = make_raw(&s, &c);
+  run_rolls(m, short_0p1, 3000 * MS);
   assert_int_equal(s.n, 0);
   twmon_destroy(m);
-  m = make(&s, &c);
-  run_roll(m, 0.8 * c.div_angle, 1000 * MS, 3000 * MS, 4000 * MS);
+  m = make_raw(&s, &c);
+  run_rolls(m, small_step, 4000 * MS);
   assert_int_equal(s.n, 0);
+  twmon_destroy(m);
+}
+
+/* With the default low-pass (0.5 s): the tyre roll mode ringing at three times
+ * the threshold raises nothing; a lasting 0.05 rad bias raises when the
+ * filtered residual has passed 0.035 rad (n = 61 samples: 0.05 (1 - e^(-0.02 n))
+ * > 0.035) and held for div_time. */
+static void divergence_low_pass(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  run_rolls(m, ringing, 4000 * MS);
+  assert_int_equal(s.n, 0);
+  assert_true(twmon_get_stats(m)->res_angle.max_abs > 0.09);
+  assert_true(twmon_get_stats(m)->res_angle_lp.max_abs < c.div_angle);
+  twmon_destroy(m);
+  m = make(&s, &c);
+  run_rolls(m, bias_0p05, 3000 * MS);
+  const tiltwin_Alert *r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
+  assert_non_null(r);
+  assert_int_equal(r->raise_t_ns, 1000 * MS + 600 * MS + 500 * MS);
   twmon_destroy(m);
 }
 
@@ -330,7 +391,8 @@ static void stale_raise_and_clear(void **state)
   twmon_destroy(m);
 }
 
-/* A lost writer (liveliness) makes the twin's vehicles stale at once. */
+/* A status (deadline, lost writer) makes a vehicle stale at once, unless its
+ * data is newer than the limit (the status is then about the past). */
 static void stale_twin_from_status(void **state)
 {
   (void)state;
@@ -340,11 +402,13 @@ static void stale_twin_from_status(void **state)
   tiltwin_TiltPoint pts[8];
   tiltwin_TwinEstimate e = estimate_at(5, 1, 0, 0.0, pts, 8);
   twmon_on_estimate(m, &e, 0, NULL, 0);
-  twmon_source_lost(m, 5, TWMON_SRC_TWIN, 20 * MS);
+  twmon_source_lost(m, 5, TWMON_SRC_TWIN, 150 * MS); /* younger than the 0.2 s limit: a late status */
+  assert_int_equal(s.n, 0);
+  twmon_source_lost(m, 5, TWMON_SRC_TWIN, 250 * MS);
   assert_int_equal(s.n, 1);
   assert_int_equal(s.rec[0].kind, tiltwin_ALERT_STALE_TWIN);
   e = estimate_at(5, 2, 30 * MS, 0.0, pts, 8);
-  twmon_on_estimate(m, &e, 30 * MS, NULL, 0);
+  twmon_on_estimate(m, &e, 260 * MS, NULL, 0);
   assert_int_equal(s.n, 2);
   assert_int_equal(s.rec[1].state, tiltwin_ALERT_CLEARED);
   twmon_destroy(m);
@@ -362,8 +426,8 @@ static void stale_by_lost_writer(void **state)
     twmon_on_state(m, &st, 0, NULL, NULL, 0);
     twmon_note_writer(m, vid, TWMON_SRC_PLANT, vid <= 2 ? 11 : 12);
   }
-  twmon_writer_lost(m, TWMON_SRC_PLANT, 12, 20 * MS);
-  twmon_writer_lost(m, TWMON_SRC_TWIN, 11, 20 * MS); /* no estimates from it: nothing */
+  twmon_writer_lost(m, TWMON_SRC_PLANT, 12, 1000 * MS);
+  twmon_writer_lost(m, TWMON_SRC_TWIN, 11, 1000 * MS); /* no estimates from it: nothing */
   assert_int_equal(s.n, 2);
   assert_int_equal(s.rec[0].vehicle_id, 3);
   assert_int_equal(s.rec[1].vehicle_id, 4);
@@ -605,6 +669,7 @@ int main(void)
     cmocka_unit_test(hyst_hold_and_retry),     cmocka_unit_test(noisy_margin_one_alert),
     cmocka_unit_test(force_angle_warning),     cmocka_unit_test(tip_imminent),
     cmocka_unit_test(divergence_timing),       cmocka_unit_test(divergence_short_or_small),
+    cmocka_unit_test(divergence_low_pass),
     cmocka_unit_test(stale_raise_and_clear),   cmocka_unit_test(stale_twin_from_status),
     cmocka_unit_test(stale_by_lost_writer),
     cmocka_unit_test(emit_failure_retried),    cmocka_unit_test(restore_continues),
