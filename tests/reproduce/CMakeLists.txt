@@ -1,6 +1,7 @@
 # tests/reproduce/: the excursion analysis against hand-worked histories,
 # and a quick run of tiltwin-reproduce whose JSON is checked for sanity.
 tiltwin_unit_test(test_repro_excursion test_repro_excursion.c tiltwin_reproduce)
+tiltwin_unit_test(test_repro_model test_repro_model.c tiltwin_reproduce)
 
 add_executable(check_reproduce check_reproduce.c)
 target_link_libraries(check_reproduce PRIVATE PkgConfig::CJSON m)
