@@ -106,7 +106,7 @@ twmon_config twmon_config_default(void)
     .div_clear_frac = 0.5,
     .div_clear_time = 1.0,
     .div_lead = 0.25,
-    .div_tau = 0.5,       /* the tyre roll mode's decay time: attenuates its ~3.4 Hz ringing ~10x */
+    .div_tau = 0.5,       /* the tyre roll mode's (shorter) decay time: its 2-3.4 Hz ringing 7-10x weaker */
     .stale_plant = 0.1,   /* TW_QOS_STATE_DEADLINE_NS */
     .stale_twin = 0.2,    /* TW_QOS_ESTIMATE_DEADLINE_NS */
   };

@@ -273,7 +273,7 @@ static double small_step(int64_t t) /* 0.8 x div_angle from 1 s to 3 s */
   return t >= 1000 * MS && t < 3000 * MS ? 0.8 * 0.035 : 0.0;
 }
 
-static double ringing(int64_t t) /* tyre roll mode: 3.4 Hz, 0.1 rad, from 1 s */
+static double ringing(int64_t t) /* tyre roll mode (2.1-3.4 Hz): 3.4 Hz, 0.1 rad, from 1 s */
 {
   return t >= 1000 * MS ? 0.1 * sin(2.0 * M_PI * 3.4 * (double)(t - 1000 * MS) * 1e-9) : 0.0;
 }
