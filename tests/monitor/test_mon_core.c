@@ -278,6 +278,11 @@ static double ringing(int64_t t) /* tyre roll mode (2.1-3.4 Hz): 3.4 Hz, 0.1 rad
   return t >= 1000 * MS ? 0.1 * sin(2.0 * M_PI * 3.4 * (double)(t - 1000 * MS) * 1e-9) : 0.0;
 }
 
+static double ringing_slow(int64_t t) /* the same mode rolling about the ground line: 2.1 Hz */
+{
+  return t >= 1000 * MS ? 0.1 * sin(2.0 * M_PI * 2.1 * (double)(t - 1000 * MS) * 1e-9) : 0.0;
+}
+
 static double bias_0p05(int64_t t) /* a lasting 0.05 rad offset from 1 s */
 {
   return t >= 1000 * MS ? 0.05 : 0.0;
@@ -330,8 +335,8 @@ static void divergence_short_or_small(void **state)
   twmon_destroy(m);
 }
 
-/* With the default low-pass (0.5 s): the tyre roll mode ringing at three times
- * the threshold raises nothing; a lasting 0.05 rad bias raises when the
+/* With the default low-pass (0.5 s): the tyre roll mode ringing (3.4 or 2.1 Hz)
+ * at three times the threshold raises nothing; a lasting 0.05 rad bias raises when the
  * filtered residual has passed 0.035 rad (n = 61 samples: 0.05 (1 - e^(-0.02 n))
  * > 0.035) and held for div_time. */
 static void divergence_low_pass(void **state)
@@ -339,12 +344,16 @@ static void divergence_low_pass(void **state)
   (void)state;
   sink s;
   twmon_config c;
-  twmon *m = make(&s, &c);
-  run_rolls(m, ringing, 4000 * MS);
-  assert_int_equal(s.n, 0);
-  assert_true(twmon_get_stats(m)->res_angle.max_abs > 0.09);
-  assert_true(twmon_get_stats(m)->res_angle_lp.max_abs < c.div_angle);
-  twmon_destroy(m);
+  twmon *m;
+  roll_fn modes[2] = {ringing, ringing_slow};
+  for (int k = 0; k < 2; k++) {
+    m = make(&s, &c);
+    run_rolls(m, modes[k], 4000 * MS);
+    assert_int_equal(s.n, 0);
+    assert_true(twmon_get_stats(m)->res_angle.max_abs > 0.09);
+    assert_true(twmon_get_stats(m)->res_angle_lp.max_abs < c.div_angle);
+    twmon_destroy(m);
+  }
   m = make(&s, &c);
   run_rolls(m, bias_0p05, 3000 * MS);
   const tiltwin_Alert *r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
