@@ -1,7 +1,8 @@
 /* tiltwin-reproduce: the source paper's nine situations (three series of
  * three), our ODE plant standing in for its ADAMS runs beside our analytic
- * model (the twin's engine, CVODE and the paper's 0.1 s fixed step); prints
- * one table and writes it as JSON (docs/reproduce.md). */
+ * model about the tilting side's edge (CVODE and the paper's 0.1 s fixed
+ * step) and beside the twin engine as it runs; prints one table and writes
+ * it as JSON (docs/reproduce.md). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -636,9 +637,11 @@ static void print_verdicts(const row *rows, const row *r)
 
 static void print_table(const row *rows, const options *o)
 {
-  printf("tiltwin-reproduce: the paper's nine situations, plant (ODE, for its ADAMS) beside model (twin engine)%s\n",
+  printf("tiltwin-reproduce: the paper's nine situations%s; plant = our ODE plant (for the paper's ADAMS), CVODE / fixed =\n"
+         "our model about the tilting side's edge (CVODE / the paper's 0.1 s step), twin = the twin engine as it runs\n",
          o->quick ? " [quick]" : "");
-  printf("tilt: negative = to the left; peak = first excursion's peak; avg accel = start rate / time from start to peak\n");
+  printf("tilt: negative = to the left; start = free-tilt start (largest outward rate), rate0 = plant's rate there;\n"
+         "peak = first excursion's peak; avg accel = start rate / time from start to peak; n/a = no such number\n");
   printf("%-16s %5s %6s |%-42s |%-42s |%s\n", "", "start", "rate0", " peak tilt (deg)", " avg tilt accel (deg/s^2)",
          " change of avg accel (%)");
   printf("%-16s %5s %6s |", "s situation", "(s)", "(dps)");
@@ -688,6 +691,7 @@ static cJSON *plant_json(const row *r)
   add_num(o, "duration_s", p->duration);
   add_num(o, "contact_s", p->t_contact);
   add_num(o, "start_s", p->x.t_start);
+  add_num(o, "start_tilt_deg", -p->sc.tilting_side * p->x.start_tilt / DEG);
   add_num(o, "start_rate_dps", p->x.w0 / DEG);
   add_num(o, "peak_s", p->x.t_peak);
   add_num(o, "peak_tilt_deg", plant_peak_signed(r));

@@ -65,6 +65,7 @@ int trp_excursion_find(const trp_sample *s, int n, double onset_rate, trp_excurs
   x.start = argmax(s, c, turn, 1);
   x.peak = argmax(s, c, turn, 0);
   x.t_start = s[x.start].t;
+  x.start_tilt = s[x.start].tilt;
   x.w0 = s[x.start].rate;
   x.t_peak = t_zero;
   x.peak_tilt = s[x.peak].tilt;

@@ -24,6 +24,7 @@ typedef struct trp_excursion {
   int peak;         /* index of the largest outward tilt from contact up to the first
                        sample whose outward rate is <= 0 */
   double t_start;   /* s, time of the start sample */
+  double start_tilt; /* rad, outward tilt at the start sample */
   double w0;        /* rad/s, outward rate at the start sample */
   double t_peak;    /* s, where the outward rate crosses zero (linear interpolation
                        between the last positive and the first non-positive sample) */

@@ -63,6 +63,7 @@ static void test_constant_deceleration(void **state)
   assert_int_equal(x.start, 400);
   assert_float_equal(x.t_start, T_FREE, 1e-12);
   assert_float_equal(x.w0, W0, 1e-12);
+  assert_float_equal(x.start_tilt, 0.5 * W0 * (T_FREE - T_HIT), 1e-12);
   /* the rate is linear, so the interpolated zero crossing is exact */
   assert_float_equal(x.t_peak, t_peak, 1e-9);
   assert_float_equal(x.avg_accel, DECEL, 1e-6);
