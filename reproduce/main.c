@@ -97,6 +97,9 @@ typedef struct plant_result {
   double t_contact;              /* s, obstacle contact (onset) */
   double t_vehicle;              /* s, vehicle time of the free-tilt start (schedule clock) */
   tiltwin_ChassisState start;    /* the sensor state at the free-tilt start */
+  int scan_n;                    /* published samples from contact to peak fed to the twin engine */
+  int scan_tracking;             /* ... from which it predicted this excursion */
+  int scan_stance;               /* ... which it took for a stance */
 } plant_result;
 
 /* What one model run gave, outward positive about its critical edge. */
@@ -112,6 +115,7 @@ typedef struct model_result {
   double t_peak;        /* s after the start */
   double avg_accel;     /* rad/s^2, rate0 / t_peak */
   int tips;             /* predicted to tip over within the horizon */
+  int stance;           /* twin engine: it took the state for a stance (no tilt to predict) */
   double leg_acc[4];    /* rad/s^2, prescribed leg accelerations given to the model */
   double steer_acc;     /* rad/s^2, prescribed steering acceleration */
 } model_result;
@@ -161,15 +165,18 @@ static int parse_args(int argc, char **argv, options *o)
 
 /* ------------------------------------------------------------ plant */
 
+typedef struct collector collector;
+static int scan_engine(const collector *c, plant_result *p);
+
 /* Collects the plant's samples: tilt outward positive, the sensor state and
  * the vehicle's clock of each. */
-typedef struct collector {
+struct collector {
   int side;                  /* +1: tilting left (negative roll), -1: right */
   int n, cap, oom;
   trp_sample *s;
   tiltwin_ChassisState *st;
   double *tv;                /* s, vehicle time */
-} collector;
+};
 
 static int collector_grow(collector *c)
 {
@@ -286,6 +293,8 @@ static int run_plant(const char *path, int quick, plant_result *p)
   }
   p->tipped = stats.tipped > 0;
   rc = analyse_plant(&c, p);
+  if (rc == 0)
+    rc = scan_engine(&c, p);
 free_samples:
   collector_free(&c);
   return rc;
@@ -387,7 +396,7 @@ static void fill_engine(const tiltwin_TwinEstimate *est, int tilting_side, model
  * as the twin runs) with the situation's prescribed accelerations; the
  * engine picks its own tilt edge. A state the model cannot use or a stance
  * is a result (no prediction), not a failure. Returns 0 or 1 (said on stderr). */
-static int run_engine(const plant_result *p, model_result *m)
+static int run_engine_at(const plant_result *p, const tiltwin_ChassisState *st, double t_vehicle, model_result *m)
 {
   twt_config cfg = twt_default_config();
   twt_engine *e;
@@ -404,13 +413,13 @@ static int run_engine(const plant_result *p, model_result *m)
     fprintf(stderr, "tiltwin-reproduce: twin engine: %s\n", twm_strerror(rc));
     return 1;
   }
-  command_at(&p->sc, p->t_vehicle, p->start.vehicle_id, &cmd);
+  command_at(&p->sc, t_vehicle, st->vehicle_id, &cmd);
   accels_of(&cmd, m);
   memset(&est, 0, sizeof est);
   est.trajectory._buffer = traj;
   est.trajectory._maximum = tiltwin_MAX_PRED;
   if ((rc = twt_engine_command(e, &cmd)) == TWM_OK)
-    rc = twt_engine_process(e, &p->start, &est);
+    rc = twt_engine_process(e, st, &est);
   twt_engine_counters(e, &cnt, NULL);
   twt_engine_destroy(e);
   if (rc > 0 || rc == TWM_ENOMEM) {
@@ -421,8 +430,35 @@ static int run_engine(const plant_result *p, model_result *m)
   no_prediction(m);
   if (rc == TWM_OK)
     fill_engine(&est, p->sc.tilting_side, m);
-  if (rc == TWM_OK && cnt.predictions == 0)
-    m->tracks = 0; /* a stance: no tilt predicted */
+  m->stance = rc == TWM_OK && cnt.predictions == 0;
+  if (m->stance)
+    m->tracks = 0; /* no tilt predicted */
+  return 0;
+}
+
+/* The twin engine on the free-tilt start state. */
+static int run_engine(const plant_result *p, model_result *m)
+{
+  return run_engine_at(p, &p->start, p->t_vehicle, m);
+}
+
+/* The twin engine on every published sample (the scenario's rate) from the
+ * contact to the peak, each fed to a fresh engine: how many of them it
+ * predicts this excursion from (tracks) or takes for a stance. Returns 0
+ * or 1 (said on stderr). */
+static int scan_engine(const collector *c, plant_result *p)
+{
+  int every = (int)lround(1.0 / (p->sc.rate * (c->s[1].t - c->s[0].t)));
+  model_result m;
+  p->scan_n = p->scan_tracking = p->scan_stance = 0;
+  for (int i = p->x.contact; i < c->n && c->s[i].t < p->x.t_peak; i += every > 0 ? every : 1) {
+    memset(&m, 0, sizeof m);
+    if (run_engine_at(p, &c->st[i], c->tv[i], &m) != 0)
+      return 1;
+    p->scan_n++;
+    p->scan_tracking += m.tracks;
+    p->scan_stance += m.stance;
+  }
   return 0;
 }
 
@@ -613,15 +649,15 @@ static void print_row(const row *rows, const row *r)
   cell(s->calc_accel, 6, 1, 0);
   printf(" |");
   if (isnan(s->adams_change)) {
-    printf(" %6s %6s %6s %6s %6s\n", "-", "-", "-", "-", "-");
-    return;
+    printf(" %6s %6s %6s %6s %6s", "-", "-", "-", "-", "-");
+  } else {
+    row_changes(rows, r, ch);
+    for (int k = 0; k < 1 + NMETHOD; k++)
+      cell(ch[k], 6, 2, 1);
+    cell(s->adams_change, 6, 2, 1);
+    cell(s->calc_change, 6, 2, 1);
   }
-  row_changes(rows, r, ch);
-  for (int k = 0; k < 1 + NMETHOD; k++)
-    cell(ch[k], 6, 2, 1);
-  cell(s->adams_change, 6, 2, 1);
-  cell(s->calc_change, 6, 2, 1);
-  printf("\n");
+  printf(" | %2d/%-2d\n", r->plant->scan_tracking, r->plant->scan_n);
 }
 
 static void print_verdicts(const row *rows, const row *r)
@@ -642,15 +678,17 @@ static void print_table(const row *rows, const options *o)
          o->quick ? " [quick]" : "");
   printf("tilt: negative = to the left; start = free-tilt start (largest outward rate), rate0 = plant's rate there;\n"
          "peak = first excursion's peak; avg accel = start rate / time from start to peak; n/a = no such number\n");
-  printf("%-16s %5s %6s |%-42s |%-42s |%s\n", "", "start", "rate0", " peak tilt (deg)", " avg tilt accel (deg/s^2)",
-         " change of avg accel (%)");
+  printf("%-16s %5s %6s |%-42s |%-42s |%-35s | %s\n", "", "start", "rate0", " peak tilt (deg)",
+         " avg tilt accel (deg/s^2)", " change of avg accel (%)", "twin");
   printf("%-16s %5s %6s |", "s situation", "(s)", "(dps)");
   for (int k = 0; k < 2; k++)
     printf(" %6s %6s %6s %6s %6s %6s |", "plant", "CVODE", "fixed", "twin", "ADAMS*", "calc*");
-  printf(" %6s %6s %6s %6s %6s\n", "plant", "CVODE", "fixed", "ADAMS*", "calc*");
+  printf(" %6s %6s %6s %6s %6s | %s\n", "plant", "CVODE", "fixed", "ADAMS*", "calc*", "scan");
   for (int i = 0; i < NSIT; i++)
     print_row(rows, &rows[i]);
   printf("* the paper's numbers, quoted (ADAMS simulation and its calculation); every other number is computed in this run\n");
+  printf("twin scan k/n: of the n published samples from contact to peak, each fed to a fresh twin engine, k gave a\n"
+         "prediction of this excursion (its critical edge on the tilting side and a rising tilt)\n");
   printf("mean |change of model - change of plant| over each series' two adjustments (%%):\n");
   for (int s = 1; s <= NSERIES; s++)
     printf("  series %d: CVODE %5.2f  fixed %5.2f  (paper*, its calculation vs ADAMS: %.2f)\n", s,
@@ -698,6 +736,9 @@ static cJSON *plant_json(const row *r)
   add_num(o, "avg_accel_dps2", plant_accel(r));
   add_num(o, "tipover_deg", p->sc.tipover_angle / DEG);
   cJSON_AddBoolToObject(o, "tipped", p->tipped);
+  cJSON_AddNumberToObject(o, "twin_scan_samples", p->scan_n);
+  cJSON_AddNumberToObject(o, "twin_scan_tracking", p->scan_tracking);
+  cJSON_AddNumberToObject(o, "twin_scan_stance", p->scan_stance);
   return o;
 }
 
