@@ -95,6 +95,7 @@ typedef struct plant_result {
   int tipped;                    /* the plant tipped over */
   trp_excursion x;               /* the first excursion (outward positive) */
   double t_contact;              /* s, obstacle contact (onset) */
+  double run_peak;               /* rad, largest outward tilt of the whole run (later excursions too) */
   double t_vehicle;              /* s, vehicle time of the free-tilt start (schedule clock) */
   tiltwin_ChassisState start;    /* the sensor state at the free-tilt start */
   int scan_n;                    /* published samples from contact to peak fed to the twin engine */
@@ -254,6 +255,9 @@ static int analyse_plant(const collector *c, plant_result *p)
     return 1;
   }
   p->t_contact = c->s[p->x.contact].t;
+  p->run_peak = c->s[0].tilt;
+  for (int i = 1; i < c->n; i++)
+    p->run_peak = fmax(p->run_peak, c->s[i].tilt);
   p->t_vehicle = c->tv[p->x.start];
   p->start = c->st[p->x.start];
   return 0;
@@ -734,6 +738,7 @@ static cJSON *plant_json(const row *r)
   add_num(o, "peak_s", p->x.t_peak);
   add_num(o, "peak_tilt_deg", plant_peak_signed(r));
   add_num(o, "avg_accel_dps2", plant_accel(r));
+  add_num(o, "run_peak_tilt_deg", -p->sc.tilting_side * p->run_peak / DEG);
   add_num(o, "tipover_deg", p->sc.tipover_angle / DEG);
   cJSON_AddBoolToObject(o, "tipped", p->tipped);
   cJSON_AddNumberToObject(o, "twin_scan_samples", p->scan_n);
