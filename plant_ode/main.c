@@ -20,7 +20,7 @@ static void on_signal(int sig)
 static void usage(FILE *f)
 {
   fprintf(f,
-          "usage: tiltwin-plant run SCENARIO [--log FILE] [--no-dds] [--fast|--realtime] [--rate HZ]\n"
+          "usage: tiltwin-plant run SCENARIO [SCENARIO...] [--log FILE] [--no-dds] [--fast|--realtime] [--rate HZ]\n"
           "                     [--fleet N] [--chassis FILE] [--duration S] [--seed N] [--quiet] %s\n",
           tw_dds_usage());
 }
@@ -97,7 +97,11 @@ static int parse_args(twp_run_opts *o, int argc, char **argv, int *quiet)
     return -1;
   }
   o->scenario = argv[2];
-  for (int i = 3; i < argc; i++) {
+  /* Further scenario files (arguments up to the first option) run beside it. */
+  o->more = (const char *const *)&argv[3];
+  for (o->n_more = 0; 3 + o->n_more < argc && argv[3 + o->n_more][0] != '-'; o->n_more++)
+    ;
+  for (int i = 3 + o->n_more; i < argc; i++) {
     int rc = tw_dds_parse_arg(&o->dds, argc, argv, &i, err, sizeof err);
     if (rc < 0) {
       fprintf(stderr, "tiltwin-plant: %s\n", err);

@@ -23,7 +23,15 @@ typedef struct delayed {
   tiltwin_ChassisState st;
 } delayed;
 
+/* One scenario of the run, with what it is built from. */
+typedef struct group {
+  twp_scenario s;
+  twm_chassis c;
+  twp_ground *g;
+} group;
+
 typedef struct vslot {
+  const group *grp;         /* its scenario */
   twp_vehicle *v;
   twp_faults faults;
   uint32_t id;
@@ -41,9 +49,10 @@ typedef struct vslot {
 
 typedef struct run_ctx {
   const twp_run_opts *o;
-  twp_scenario s;
-  twm_chassis c;
-  twp_ground *g;
+  group *grp;               /* the scenarios, side by side on one clock */
+  int ngrp;
+  double step;              /* s, common ODE step */
+  double rate;              /* Hz, common publish rate */
   vslot *veh;
   int n;
   int per;                  /* steps per sample */
@@ -80,77 +89,128 @@ static void sleep_until(double wall)
 
 /* ------------------------------------------------------------ set-up */
 
-static int apply_overrides(run_ctx *r)
+static void apply_overrides(const twp_run_opts *o, twp_scenario *s)
 {
-  const twp_run_opts *o = r->o;
-  double per;
   if (o->rate > 0.0)
-    r->s.rate = o->rate;
+    s->rate = o->rate;
   if (o->fleet > 0)
-    r->s.fleet = o->fleet;
+    s->fleet = o->fleet;
   if (o->duration > 0.0)
-    r->s.duration = o->duration;
+    s->duration = o->duration;
   if (o->have_seed)
-    r->s.seed = o->seed;
-  per = 1.0 / (r->s.rate * r->s.step);
+    s->seed = o->seed;
+}
+
+/* The common clock: every scenario must share the first one's step and
+ * rate, and the rate must divide the step rate. */
+static int check_clock(run_ctx *r, const twp_scenario *s)
+{
+  double per;
+  if (r->ngrp == 1) {
+    r->step = s->step;
+    r->rate = s->rate;
+  } else if (s->step != r->step || s->rate != r->rate) {
+    snprintf(r->err, r->errlen, "%s: step %g s and rate %g Hz differ from the first scenario's (%g s, %g Hz)",
+             s->path, s->step, s->rate, r->step, r->rate);
+    return TWP_RUN_BADINPUT;
+  }
+  per = 1.0 / (r->rate * r->step);
   r->per = (int)floor(per + 0.5);
-  if (r->s.rate > 1000.0 || fabs(per - r->per) > 1e-6 || r->per < 1) {
-    snprintf(r->err, r->errlen, "--rate %g: must be at most 1000 Hz and divide the step rate %g Hz", r->s.rate,
-             1.0 / r->s.step);
+  if (r->rate > 1000.0 || fabs(per - r->per) > 1e-6 || r->per < 1) {
+    snprintf(r->err, r->errlen, "--rate %g: must be at most 1000 Hz and divide the step rate %g Hz", r->rate,
+             1.0 / r->step);
     return TWP_RUN_BADINPUT;
   }
   return 0;
 }
 
-static int load_inputs(run_ctx *r)
+static int load_group(run_ctx *r, const char *path, group *gr)
 {
-  int rc = twp_scenario_load(r->o->scenario, r->o->chassis, &r->s, r->err, r->errlen);
+  int rc = twp_scenario_load(path, r->o->chassis, &gr->s, r->err, r->errlen);
   if (rc != 0)
     return TWP_RUN_BADINPUT;
-  if ((rc = apply_overrides(r)) != 0)
+  apply_overrides(r->o, &gr->s);
+  r->ngrp++;
+  if ((rc = check_clock(r, &gr->s)) != 0)
     return rc;
-  if (twm_chassis_load(r->s.chassis, &r->c, r->err, r->errlen) != 0) {
+  if (twm_chassis_load(gr->s.chassis, &gr->c, r->err, r->errlen) != 0) {
     char why[512];
     snprintf(why, sizeof why, "%s", r->err);
     if (r->o->chassis != NULL)
       snprintf(r->err, r->errlen, "--chassis: %s", why);
     else
-      snprintf(r->err, r->errlen, "%s: field 'chassis': %s", r->s.path, why);
+      snprintf(r->err, r->errlen, "%s: field 'chassis': %s", gr->s.path, why);
     return TWP_RUN_BADINPUT;
   }
-  if ((rc = twp_ground_create(&r->s.ground, &r->g, r->err, r->errlen)) != 0)
+  if ((rc = twp_ground_create(&gr->s.ground, &gr->g, r->err, r->errlen)) != 0)
     return rc == TWM_ENOMEM ? TWP_RUN_FAILED : TWP_RUN_BADINPUT;
   return 0;
 }
 
-static int make_queue(run_ctx *r, vslot *vs)
+static int load_inputs(run_ctx *r)
 {
-  double d = twp_faults_max_delay(&r->s);
+  int n = 1 + (r->o->more != NULL ? r->o->n_more : 0), rc;
+  if ((r->grp = calloc((size_t)n, sizeof *r->grp)) == NULL)
+    return TWP_RUN_FAILED;
+  for (int i = 0; i < n; i++)
+    if ((rc = load_group(r, i == 0 ? r->o->scenario : r->o->more[i - 1], &r->grp[i])) != 0)
+      return rc;
+  return 0;
+}
+
+static int make_queue(vslot *vs)
+{
+  double d = twp_faults_max_delay(&vs->grp->s);
   if (d <= 0.0)
     return 0;
-  vs->q_cap = (int)ceil(d * r->s.rate) + 2;
+  vs->q_cap = (int)ceil(d * vs->grp->s.rate) + 2;
   vs->q = calloc((size_t)vs->q_cap, sizeof *vs->q);
   return vs->q == NULL ? TWM_ENOMEM : 0;
 }
 
+/* The slot of vehicle id, or NULL. */
+static vslot *find_vehicle(run_ctx *r, uint32_t id)
+{
+  for (int i = 0; i < r->n; i++)
+    if (r->veh[i].id == id)
+      return &r->veh[i];
+  return NULL;
+}
+
+static int make_vehicle(run_ctx *r, const group *gr, int i)
+{
+  vslot *vs = &r->veh[r->n];
+  int rc;
+  vs->grp = gr;
+  vs->id = gr->s.base_id + (uint32_t)i;
+  if (find_vehicle(r, vs->id) != NULL) {
+    snprintf(r->err, r->errlen, "%s: vehicle id %u is already taken by another scenario of this run",
+             gr->s.path, (unsigned)vs->id);
+    return TWP_RUN_BADINPUT;
+  }
+  vs->start_step = llround(i * gr->s.stagger / r->step);
+  vs->max_steps = llround(gr->s.duration / r->step);
+  rc = twp_vehicle_create(&gr->c, &gr->s, gr->g, vs->id, &vs->v, r->err, r->errlen);
+  r->n++;
+  if (rc != 0)
+    return rc == TWM_EPHYS ? TWP_RUN_BADINPUT : TWP_RUN_FAILED;
+  if (make_queue(vs) != 0)
+    return TWP_RUN_FAILED;
+  twp_faults_init(&vs->faults, &gr->s, vs->id);
+  return 0;
+}
+
 static int make_fleet(run_ctx *r)
 {
-  if ((r->veh = calloc((size_t)r->s.fleet, sizeof *r->veh)) == NULL)
+  int total = 0, rc;
+  for (int g = 0; g < r->ngrp; g++)
+    total += r->grp[g].s.fleet;
+  if ((r->veh = calloc((size_t)total, sizeof *r->veh)) == NULL)
     return TWP_RUN_FAILED;
-  for (int i = 0; i < r->s.fleet; i++) {
-    vslot *vs = &r->veh[i];
-    int rc;
-    vs->id = r->s.base_id + (uint32_t)i;
-    vs->start_step = llround(i * r->s.stagger / r->s.step);
-    vs->max_steps = llround(r->s.duration / r->s.step);
-    rc = twp_vehicle_create(&r->c, &r->s, r->g, vs->id, &vs->v, r->err, r->errlen);
-    r->n = i + 1;
-    if (rc != 0)
-      return rc == TWM_EPHYS ? TWP_RUN_BADINPUT : TWP_RUN_FAILED;
-    if (make_queue(r, vs) != 0)
-      return TWP_RUN_FAILED;
-    twp_faults_init(&vs->faults, &r->s, vs->id);
-  }
+  for (int g = 0; g < r->ngrp; g++)
+    for (int i = 0; i < r->grp[g].s.fleet; i++)
+      if ((rc = make_vehicle(r, &r->grp[g], i)) != 0)
+        return rc;
   return 0;
 }
 
@@ -173,7 +233,9 @@ static void teardown(run_ctx *r)
     free(r->veh[i].q);
   }
   free(r->veh);
-  twp_ground_destroy(r->g);
+  for (int g = 0; g < r->ngrp; g++)
+    twp_ground_destroy(r->grp[g].g);
+  free(r->grp);
 }
 
 /* ------------------------------------------------------------ publishing */
@@ -263,7 +325,7 @@ static int update_faults(run_ctx *r, vslot *vs, double T)
     return TWP_RUN_FAILED;
   }
   for (int i = 0; r->log != NULL && i < n; i++)
-    twp_log_fault(r->log, vs->id, to_ns(T), &r->s.fault[ev[i].index], ev[i].index, ev[i].start);
+    twp_log_fault(r->log, vs->id, to_ns(T), &vs->grp->s.fault[ev[i].index], ev[i].index, ev[i].start);
   return 0;
 }
 
@@ -276,7 +338,7 @@ static void finish(run_ctx *r, vslot *vs, double T, const char *why)
 
 static int tick(run_ctx *r, vslot *vs, long long N)
 {
-  double h = r->s.step, T = (double)(N + 1) * h;
+  double h = r->step, T = (double)(N + 1) * h;
   int rc, tipped;
   if (vs->pending && to_ns(T - h) >= vs->pending_t_ns) {
     twp_vehicle_command(vs->v, &vs->cmd);
@@ -332,17 +394,17 @@ static int poll_commands(run_ctx *r)
   tiltwin_ActuatorCommand a;
   int rc;
   while ((rc = twp_dds_take_command(r->dds, &a)) == 1) {
-    long long idx = (long long)a.vehicle_id - (long long)r->s.base_id;
-    if (idx < 0 || idx >= r->n)
+    vslot *vs = find_vehicle(r, a.vehicle_id);
+    if (vs == NULL)
       continue;
     if (!command_ok(&a)) {
       fprintf(stderr, "tiltwin-plant: vehicle %u: command with an unknown actuator mode ignored\n",
               (unsigned)a.vehicle_id);
       continue;
     }
-    to_command(&a, &r->veh[idx].cmd);
-    r->veh[idx].pending = 1;
-    r->veh[idx].pending_t_ns = a.t_ns;
+    to_command(&a, &vs->cmd);
+    vs->pending = 1;
+    vs->pending_t_ns = a.t_ns;
   }
   if (rc < 0) {
     snprintf(r->err, r->errlen, "reading ActuatorCommand failed: %s", dds_strretcode(rc));
@@ -372,7 +434,7 @@ static int step_fleet(run_ctx *r, long long N, int *active)
 
 static int main_loop(run_ctx *r)
 {
-  double wall0 = now_s(), h = r->s.step;
+  double wall0 = now_s(), h = r->step;
   int active = 1, rc = 0;
   long long N;
   for (N = 0; active; N++) {

@@ -24,6 +24,9 @@ typedef void twp_sample_fn(void *user, const tiltwin_ChassisState *st, const til
 
 typedef struct twp_run_opts {
   const char *scenario;            /* scenario file */
+  const char *const *more;         /* further scenario files run beside it on the same clock
+                                      (same step and rate; distinct vehicle ids), or NULL */
+  int n_more;                      /* entries in more */
   const char *chassis;             /* chassis file replacing the scenario's, or NULL */
   const char *log_path;            /* JSON-lines log, or NULL for none */
   int use_dds;                     /* publish and subscribe */

@@ -144,6 +144,22 @@ static void slow_roll_back_does_not_tip(void **state)
   assert_true(f->est.peak_tilt < 0.5);
 }
 
+/* One wheel lifted: the support is a triangle, but the published tilt axis
+ * is an edge of the four-wheel footprint (over the triangle's diagonal the
+ * chassis only rocks onto the lifted wheel). */
+static void lifted_wheel_axis_is_a_footprint_edge(void **state)
+{
+  fixture *f = *state;
+  tiltwin_ChassisState s = level_state(f, 7, 1);
+  s.leg_cyl_force[TWM_FR] = lifted_force(f);
+  s.gyro[0] = 0.3;
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(f->est.polygon_n, 3);
+  assert_false(f->est.in_contact[TWM_FR]);
+  assert_true(fabs(f->est.axis_dir[0]) > 0.999 || fabs(f->est.axis_dir[1]) > 0.999);
+  assert_false(f->est.tips_over);
+}
+
 /* A prediction is re-based on a later sample that it predicted right, and
  * solved afresh when the sample departs from it. */
 static void predictions_are_rebased_while_they_hold(void **state)
@@ -246,6 +262,7 @@ int main(void)
     cmocka_unit_test(level_rest_is_stable),
     cmocka_unit_test(fast_roll_on_two_wheels_tips),
     cmocka_unit_test(slow_roll_back_does_not_tip),
+    cmocka_unit_test(lifted_wheel_axis_is_a_footprint_edge),
     cmocka_unit_test(predictions_are_rebased_while_they_hold),
     cmocka_unit_test(rejections_are_counted_and_logged_once),
     cmocka_unit_test(seq_gaps_count_as_skipped),

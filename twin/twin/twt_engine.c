@@ -63,9 +63,12 @@ typedef struct estimate {
   twm_bodyset bodies;    /* in O */
   double com[3];         /* m, in Gl */
   double inertia[3][3];  /* kg m^2 about the CoM, Gl axes */
-  twm_support sup;
+  twm_support sup;       /* support polygon of the loaded wheels (all four when only two are) */
   twm_margins mar;
-  int edge;              /* critical edge of sup */
+  int edge;              /* critical edge of sup: the margins published */
+  twm_support foot;      /* footprint: polygon of all four contacts */
+  twm_margins foot_mar;
+  int tip;               /* edge of foot the chassis would tip over: the axis published and predicted */
 } estimate;
 
 twt_config twt_default_config(void)
@@ -278,33 +281,52 @@ static int edge_between(const twm_support *sup, int a, int b)
   return -1;
 }
 
+/* The loads the margins need, in Gl. */
+static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, const estimate *x,
+                         twm_margin_input *in)
+{
+  *in = twm_margin_input_default();
+  in->mass = e->mass;
+  in->gravity = e->chassis.gravity;
+  mat_vec(&x->R[0][0], s->accel, in->accel); /* specific force f = a - g, so a = f + g */
+  in->accel[2] -= e->chassis.gravity;
+  mat_vec(&x->R[0][0], s->vel, in->vel);
+  mat_vec(&x->R[0][0], s->gyro, in->omega);
+  memcpy(in->inertia, x->inertia, sizeof in->inertia);
+  in->has_wheel_loads = 1;
+  memcpy(in->wheel_load, x->load, sizeof in->wheel_load);
+}
+
 /* Support polygon and margins. With three or four wheels loaded the polygon
  * is theirs; with two, the machine balances on the line through them, which
- * is then the critical edge of the four-wheel polygon. */
+ * is then the critical edge of the four-wheel polygon. The chassis tips over
+ * an edge of its footprint (all four wheels): over a diagonal of a triangle
+ * of loaded wheels it only rocks until the lifted wheel lands, so the tilt
+ * axis that is published and predicted is a footprint edge: the loaded pair's
+ * with two wheels loaded, else the footprint's least force-angle measure. */
 static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, estimate *x)
 {
-  twm_margin_input in = twm_margin_input_default();
+  twm_margin_input in;
   int pair[2], np = 0, rc;
-  const int *mask = x->loaded >= 3 ? x->in_contact : NULL;
-  if ((rc = twm_support_build((const double(*)[3])x->p, mask, TWM_NWHEELS, x->com, &x->sup)) != TWM_OK)
+  const int *mask = x->loaded == 3 ? x->in_contact : NULL;
+  margin_input(e, s, x, &in);
+  if ((rc = twm_support_build((const double(*)[3])x->p, mask, TWM_NWHEELS, x->com, &x->sup)) != TWM_OK ||
+      (rc = twm_margins_compute(&x->sup, &in, &x->mar)) != TWM_OK)
     return rc;
-  in.mass = e->mass;
-  in.gravity = e->chassis.gravity;
-  mat_vec(&x->R[0][0], s->accel, in.accel); /* specific force f = a - g, so a = f + g */
-  in.accel[2] -= e->chassis.gravity;
-  mat_vec(&x->R[0][0], s->vel, in.vel);
-  mat_vec(&x->R[0][0], s->gyro, in.omega);
-  memcpy(in.inertia, x->inertia, sizeof in.inertia);
-  in.has_wheel_loads = 1;
-  memcpy(in.wheel_load, x->load, sizeof in.wheel_load);
-  if ((rc = twm_margins_compute(&x->sup, &in, &x->mar)) != TWM_OK)
+  if (mask == NULL) {
+    x->foot = x->sup;
+    x->foot_mar = x->mar;
+  } else if ((rc = twm_support_build((const double(*)[3])x->p, NULL, TWM_NWHEELS, x->com, &x->foot)) != TWM_OK ||
+             (rc = twm_margins_compute(&x->foot, &in, &x->foot_mar)) != TWM_OK) {
     return rc;
+  }
   x->edge = x->mar.critical_edge;
+  x->tip = x->foot_mar.critical_edge;
   for (int k = 0; k < TWM_NWHEELS && x->loaded == 2; k++)
     if (x->in_contact[k])
       pair[np++] = k;
-  if (np == 2 && edge_between(&x->sup, pair[0], pair[1]) >= 0)
-    x->edge = edge_between(&x->sup, pair[0], pair[1]);
+  if (np == 2 && edge_between(&x->foot, pair[0], pair[1]) >= 0)
+    x->edge = x->tip = edge_between(&x->foot, pair[0], pair[1]);
   return TWM_OK;
 }
 
@@ -436,12 +458,12 @@ static void emit_prediction(const twt_engine *e, const vehicle *v, int64_t t_ns,
 static int predict(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, estimate *x,
                    tiltwin_TwinEstimate *out)
 {
-  const twm_edge *ed = &x->sup.edge[x->edge];
+  const twm_edge *ed = &x->foot.edge[x->tip];
   double tilt, phi0, phi_dot0;
   twm_chassis_tilt ct;
   twm_tilt_config cfg = twm_tilt_default_config();
   twm_prediction p;
-  int far = far_wheel(&x->sup, ed), rc;
+  int far = far_wheel(&x->foot, ed), rc;
   if (twm_attitude_tilt(s->att_q, ed->tip_axis, &tilt) != TWM_OK ||
       twm_attitude_tilt_rate(s->att_q, s->gyro, ed->tip_axis, &phi_dot0) != TWM_OK)
     return TWM_EINVAL;
@@ -480,7 +502,7 @@ static int predict(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, est
 
 static void fill_geometry(const estimate *x, tiltwin_TwinEstimate *out)
 {
-  const twm_edge *ed = &x->sup.edge[x->edge];
+  const twm_edge *ed = &x->foot.edge[x->tip];
   memcpy(out->contact, x->p, sizeof out->contact);
   for (int k = 0; k < TWM_NWHEELS; k++)
     out->in_contact[k] = x->in_contact[k] != 0;
