@@ -6,7 +6,7 @@ target_link_libraries(sys_rec PRIVATE tiltwin_monitor_core tiltwin_wire CycloneD
 add_executable(sys_garbage sys_garbage.c)
 target_link_libraries(sys_garbage PRIVATE tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON m)
 add_executable(sys_check sys_check.c)
-target_link_libraries(sys_check PRIVATE PkgConfig::CJSON m)
+target_link_libraries(sys_check PRIVATE tiltwin_monitor_core PkgConfig::CJSON m)
 
 set(SYS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 # tiltwin_system_test(name script timeout [args...]): the driver gets every program by environment.
@@ -27,3 +27,14 @@ tiltwin_system_test(system_fault_leg_collapse test_fault.sh 60 fault_leg_collaps
 tiltwin_system_test(system_fault_tyre_loss test_fault.sh 60 fault_tyre_loss TIP_WARNING)
 tiltwin_system_test(system_kill_restart test_kill.sh 90)
 tiltwin_system_test(system_garbage test_garbage.sh 60)
+tiltwin_system_test(system_validate_idle_flat test_validate.sh 90 idle_flat)
+tiltwin_system_test(system_validate_paper_obstacle test_validate.sh 90 paper_obstacle)
+tiltwin_system_test(system_validate_paper_other_lift test_validate.sh 90 paper_other_lift)
+tiltwin_system_test(system_validate_paper_other_shorten test_validate.sh 90 paper_other_shorten)
+tiltwin_system_test(system_validate_paper_steer_away test_validate.sh 90 paper_steer_away)
+tiltwin_system_test(system_validate_paper_steer_toward test_validate.sh 90 paper_steer_toward)
+tiltwin_system_test(system_validate_paper_tilt_lift test_validate.sh 90 paper_tilt_lift)
+tiltwin_system_test(system_validate_paper_tilt_shorten test_validate.sh 90 paper_tilt_shorten)
+tiltwin_system_test(system_validate_rough_ground test_validate.sh 90 rough_ground)
+tiltwin_system_test(system_validate_slope_tipover test_validate.sh 90 slope_tipover)
+tiltwin_system_test(system_validate_tilt_table test_validate.sh 90 tilt_table)

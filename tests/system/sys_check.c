@@ -11,6 +11,8 @@
 
 #include <cjson/cJSON.h>
 
+#include "twmon_tilt.h"
+
 #define NS_PER_S 1e9
 
 /* ------------------------------------------------------------ files */
@@ -105,18 +107,6 @@ static const cJSON *as_alert(const cJSON *o)
 }
 
 /* ------------------------------------------------------------ geometry */
-
-static double dot3(const double a[3], const double b[3])
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double o[3])
-{
-  o[0] = a[1] * b[2] - a[2] * b[1];
-  o[1] = a[2] * b[0] - a[0] * b[2];
-  o[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 static int finite3(const double v[3])
 {
@@ -321,68 +311,114 @@ static int report(const char *what, const char *unit, errs *e, double tol)
   return bad;
 }
 
-/* Distance (m) from the point of line (pt, dt) nearest the origin to line (pe, de). */
-static double axis_distance(const double pe[3], const double de[3], const double pt[3], const double dt[3])
-{
-  double q[3], w[3], c[3], kt = dot3(pt, dt) / dot3(dt, dt);
-  for (int i = 0; i < 3; i++)
-    q[i] = pt[i] - kt * dt[i];
-  for (int i = 0; i < 3; i++)
-    w[i] = q[i] - pe[i];
-  cross3(w, de, c);
-  return sqrt(dot3(c, c) / dot3(de, de));
-}
-
 typedef struct cmp_acc {
-  errs angle, dist, margin;
-  size_t matched, both_support, same_contacts;
+  errs margin, angle, offset;
+  size_t matched, both_support, same_contacts, same_edge;
 } cmp_acc;
 
-static void same_contacts(const cJSON *e, const cJSON *t, cmp_acc *acc)
+static int same_contacts(const cJSON *e, const cJSON *t)
 {
   double ie[4], it[4];
   vec(e, "in_contact", ie, 4);
   vec(t, "in_contact", it, 4);
   for (int k = 0; k < 4; k++)
     if ((ie[k] != 0) != (it[k] != 0))
-      return;
-  acc->same_contacts++;
+      return 0;
+  return 1;
 }
 
-/* Errors of estimate e against truth t (both with a support polygon of >= 3 wheels). */
-static void compare_one(const cJSON *e, const cJSON *t, cmp_acc *acc)
+/* Wheel pair (unordered, as a bit set) of the truth's critical edge: the
+ * wheel whose contact is axis_point and the one the axis runs to. */
+static int truth_edge(const cJSON *t)
 {
-  double ae[3], at[3], pe[3], pt[3], ce[3], ct[3];
-  vec(e, "axis_dir", ae, 3);
-  vec(t, "axis_dir", at, 3);
-  vec(e, "axis_point", pe, 3);
-  vec(t, "axis_point", pt, 3);
-  vec(e, "com", ce, 3);
-  vec(t, "com", ct, 3);
+  const cJSON *cs = cJSON_GetObjectItemCaseSensitive(t, "contact");
+  double ap[3], ad[3], c[4][3], best_d = INFINITY, best_a = 0.0;
+  int from = -1, to = -1;
+  vec(t, "axis_point", ap, 3);
+  vec(t, "axis_dir", ad, 3);
+  for (int k = 0; k < 4; k++) {
+    for (int i = 0; i < 3; i++) {
+      const cJSON *x = cJSON_GetArrayItem(cJSON_GetArrayItem(cs, k), i);
+      c[k][i] = cJSON_IsNumber(x) ? x->valuedouble : NAN;
+    }
+    double d = hypot(hypot(c[k][0] - ap[0], c[k][1] - ap[1]), c[k][2] - ap[2]);
+    if (d < best_d) {
+      best_d = d;
+      from = k;
+    }
+  }
+  for (int k = 0; k < 4 && from >= 0; k++) {
+    double v[3] = {c[k][0] - c[from][0], c[k][1] - c[from][1], c[k][2] - c[from][2]};
+    double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    double a = k == from || n < 1e-6 ? 0.0 : fabs(v[0] * ad[0] + v[1] * ad[1] + v[2] * ad[2]) / n;
+    if (a > best_a) {
+      best_a = a;
+      to = k;
+    }
+  }
+  return (from >= 0 && to >= 0) ? (1 << from) | (1 << to) : 0;
+}
+
+/* Wheel pair (bit set) of the twin's critical edge. */
+static int twin_edge(const cJSON *e)
+{
+  const cJSON *poly = cJSON_GetObjectItemCaseSensitive(e, "polygon");
+  int n = cJSON_GetArraySize(poly), ce = (int)num(e, "critical_edge");
+  if (n < 2 || ce < 0 || ce >= n)
+    return -1;
+  return (1 << cJSON_GetArrayItem(poly, ce)->valueint) | (1 << cJSON_GetArrayItem(poly, (ce + 1) % n)->valueint);
+}
+
+/* The truth's axis (point relative to its CoM, direction) in the twin's
+ * heading-free frame Gl, with the attitude att_q of the same instant. 0 or -1. */
+static int truth_axis_gl(const cJSON *t, const double att_q[4], double p[3], double d[3])
+{
+  double ap[3], ad[3], com[3], rel[3];
+  vec(t, "axis_point", ap, 3);
+  vec(t, "axis_dir", ad, 3);
+  vec(t, "com", com, 3);
+  for (int i = 0; i < 3; i++)
+    rel[i] = ap[i] - com[i];
+  return twmon_world_to_level(att_q, rel, p) == 0 && twmon_world_to_level(att_q, ad, d) == 0 ? 0 : -1;
+}
+
+/* Errors of estimate e against truth t (attitude att_q of that state): wheel
+ * agreement and static margin whenever both have a support polygon of >= 3
+ * wheels; the axis geometry when both chose the same edge as critical (on
+ * level ground a machine's left and right edges tie: which one is named is
+ * then arbitrary and no error). */
+static void compare_one(const cJSON *e, const cJSON *t, const double att_q[4], cmp_acc *acc)
+{
+  double pe[3], de[3], ce[3], pt[3], dt[3];
   acc->matched++;
-  if (!finite3(at) || !finite3(ae) || !isfinite(num(t, "static_margin")) || !isfinite(num(e, "static_margin")))
+  if (!isfinite(num(t, "static_margin")) || !isfinite(num(e, "static_margin")))
     return;
   acc->both_support++;
-  same_contacts(e, t, acc);
-  for (int i = 0; i < 3; i++) {
-    pe[i] -= ce[i]; /* the twin knows no world position: compare relative to each one's CoM */
-    pt[i] -= ct[i];
-  }
-  double c = fabs(dot3(ae, at)) / sqrt(dot3(ae, ae) * dot3(at, at)); /* an axis is a line: sign-free */
-  acc->angle.v[acc->angle.n++] = acos(c < 1.0 ? c : 1.0);
-  acc->dist.v[acc->dist.n++] = axis_distance(pe, ae, pt, at);
+  acc->same_contacts += (size_t)same_contacts(e, t);
   acc->margin.v[acc->margin.n++] = fabs(num(e, "static_margin") - num(t, "static_margin"));
+  if (twin_edge(e) != truth_edge(t))
+    return;
+  acc->same_edge++;
+  vec(e, "axis_point", pe, 3);
+  vec(e, "axis_dir", de, 3);
+  vec(e, "com", ce, 3);
+  for (int i = 0; i < 3; i++)
+    pe[i] -= ce[i];
+  if (truth_axis_gl(t, att_q, pt, dt) != 0)
+    return;
+  acc->angle.v[acc->angle.n++] = twmon_angle_between(de, dt);
+  acc->offset.v[acc->offset.n++] = twmon_line_distance(pe, de, pt, dt);
 }
 
-/* Sorted truth records of the plant log, for lookup by (vehicle, t_ns). */
-static tkey *truth_index(const jlines *plant, size_t *n)
+/* Sorted records of one type ("truth", "state") of the plant log, for lookup by (vehicle, t_ns). */
+static tkey *plant_index(const jlines *plant, const char *type, size_t *n)
 {
   tkey *k = malloc((plant->n + 1) * sizeof *k);
   *n = 0;
   if (k == NULL)
     return NULL;
   for (size_t i = 0; i < plant->n; i++)
-    if (strcmp(str(plant->v[i], "type"), "truth") == 0)
+    if (strcmp(str(plant->v[i], "type"), type) == 0)
       k[(*n)++] = (tkey){num(plant->v[i], "vehicle"), num(plant->v[i], "t_ns"), plant->v[i]};
   qsort(k, *n, sizeof *k, tkey_cmp);
   return k;
@@ -391,50 +427,74 @@ static tkey *truth_index(const jlines *plant, size_t *n)
 static int cmp_alloc(cmp_acc *acc, size_t n)
 {
   memset(acc, 0, sizeof *acc);
-  acc->angle.v = malloc((n + 1) * sizeof(double));
-  acc->dist.v = malloc((n + 1) * sizeof(double));
   acc->margin.v = malloc((n + 1) * sizeof(double));
-  return acc->angle.v && acc->dist.v && acc->margin.v ? 0 : -1;
+  acc->angle.v = malloc((n + 1) * sizeof(double));
+  acc->offset.v = malloc((n + 1) * sizeof(double));
+  return acc->margin.v && acc->angle.v && acc->offset.v ? 0 : -1;
 }
 
 static void cmp_free(cmp_acc *acc)
 {
-  free(acc->angle.v);
-  free(acc->dist.v);
   free(acc->margin.v);
+  free(acc->angle.v);
+  free(acc->offset.v);
 }
 
+/* The state record (for its attitude) of truth t, NULL when the log has none. */
+static const cJSON *state_of(const tkey *states, size_t ns, const cJSON *t)
+{
+  tkey key = {num(t, "vehicle"), num(t, "t_ns"), NULL}, *s = bsearch(&key, states, ns, sizeof *states, tkey_cmp);
+  return s ? s->o : NULL;
+}
+
+static void compare_all(const jlines *rec, const tkey *truths, size_t nt, const tkey *states, size_t ns, cmp_acc *acc)
+{
+  for (size_t i = 0; i < rec->n; i++) {
+    const cJSON *e = rec->v[i], *st;
+    tkey key = {num(e, "vehicle"), num(e, "t_ns"), NULL}, *t;
+    double q[4];
+    if (strcmp(str(e, "topic"), "estimate") != 0 || (t = bsearch(&key, truths, nt, sizeof *truths, tkey_cmp)) == NULL ||
+        (st = state_of(states, ns, t->o)) == NULL)
+      continue;
+    vec(st, "att_q", q, 4);
+    compare_one(e, t->o, q, acc);
+  }
+}
+
+/* compare: tolerances tol[0] p95 of |static margin error| (m), tol[1] p95
+ * of the axis angle (rad), tol[2] p95 of the axis offset near the CoM (m),
+ * tol[3] least fraction of samples with the same wheels carrying load.
+ * 0 when all hold, 1 when one does not, 2 on bad input. */
 static int cmd_compare(const char *name, const char *plant_path, const char *rec_path, const double tol[4])
 {
   jlines plant, rec;
   cmp_acc acc;
-  size_t nt;
-  tkey *idx;
+  size_t nt, ns;
+  tkey *truths = NULL, *states = NULL;
   int bad = 2;
   if (jl_read(plant_path, &plant) != 0)
     return 2;
   if (jl_read(rec_path, &rec) != 0)
     goto free_plant;
-  if ((idx = truth_index(&plant, &nt)) == NULL || cmp_alloc(&acc, rec.n) != 0) {
+  truths = plant_index(&plant, "truth", &nt);
+  states = plant_index(&plant, "state", &ns);
+  if (truths == NULL || states == NULL || cmp_alloc(&acc, rec.n) != 0) {
     fprintf(stderr, "sys_check: out of memory\n");
     goto free_idx;
   }
-  for (size_t i = 0; i < rec.n; i++) {
-    const cJSON *e = rec.v[i];
-    tkey key = {num(e, "vehicle"), num(e, "t_ns"), NULL}, *t;
-    if (strcmp(str(e, "topic"), "estimate") == 0 && (t = bsearch(&key, idx, nt, sizeof *idx, tkey_cmp)) != NULL)
-      compare_one(e, t->o, &acc);
-  }
-  double agree = acc.both_support ? (double)acc.same_contacts / (double)acc.both_support : 0.0;
-  printf("%s: %zu estimates matched to truth, %zu with a support polygon on both sides, same wheels in contact "
-         "in %.1f %% (tolerance >= %.0f %%)\n", name, acc.matched, acc.both_support, 100.0 * agree, 100.0 * tol[3]);
-  bad = report("axis angle", "rad", &acc.angle, tol[0]);
-  bad |= report("axis offset near CoM", "m", &acc.dist, tol[1]);
-  bad |= report("static margin error", "m", &acc.margin, tol[2]);
+  compare_all(&rec, truths, nt, states, ns, &acc);
+  double n = (double)acc.both_support, agree = n > 0 ? (double)acc.same_contacts / n : 0.0;
+  printf("%s: %zu estimates matched to truth, %zu with a support polygon on both sides; same wheels carry load in "
+         "%.1f %% (tolerance >= %.0f %%), same critical edge in %.1f %%\n", name, acc.matched, acc.both_support,
+         100.0 * agree, 100.0 * tol[3], n > 0 ? 100.0 * (double)acc.same_edge / n : 0.0);
+  bad = report("static margin error", "m", &acc.margin, tol[0]);
+  bad |= report("axis angle (same edge)", "rad", &acc.angle, tol[1]);
+  bad |= report("axis offset (same edge)", "m", &acc.offset, tol[2]);
   bad |= !(agree >= tol[3]) || acc.both_support == 0;
   cmp_free(&acc);
 free_idx:
-  free(idx);
+  free(truths);
+  free(states);
   jl_free(&rec);
 free_plant:
   jl_free(&plant);
@@ -645,7 +705,7 @@ static int cmd_fault(const char *path, double vehicle)
 static int usage(void)
 {
   fprintf(stderr, "usage: sys_check lead PLANT_LOG ALERTS VEHICLE\n"
-                  "       sys_check compare NAME PLANT_LOG REC_LOG MAX_ANGLE MAX_DIST MAX_MARGIN MIN_SAME\n"
+                  "       sys_check compare NAME PLANT_LOG REC_LOG MARGIN_P95 ANGLE_P95 OFFSET_P95 MIN_SAME_WHEELS\n"
                   "       sys_check once ALERT_LOG LATE_READER [LIVE_REC]\n"
                   "       sys_check alerts FILE [--kind K] [--state S] [--vehicle V] [--from S] [--until S]\n"
                   "       sys_check counter TWIN_STDERR KEY [SUBKEY]\n"

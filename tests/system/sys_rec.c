@@ -62,6 +62,7 @@ static cJSON *estimate_json(const tiltwin_TwinEstimate *e, long long recv)
   cJSON_AddNumberToObject(o, "t_ns", (double)e->t_ns);
   cJSON_AddItemToObject(o, "in_contact", cJSON_CreateIntArray(inc, 4));
   cJSON_AddItemToObject(o, "polygon", cJSON_CreateIntArray(poly, e->polygon_n <= 4 ? e->polygon_n : 4));
+  cJSON_AddNumberToObject(o, "critical_edge", e->critical_edge);
   cJSON_AddItemToObject(o, "axis_point", cJSON_CreateDoubleArray(e->axis_point, 3));
   cJSON_AddItemToObject(o, "axis_dir", cJSON_CreateDoubleArray(e->axis_dir, 3));
   cJSON_AddItemToObject(o, "com", cJSON_CreateDoubleArray(e->com, 3));

@@ -1,0 +1,27 @@
+#!/bin/sh
+# System test 6: the twin's estimated support, tilt axis and static margin
+# against PlantTruth over one shipped scenario (argument: its name in
+# config/scenarios). Plant (--fast: the geometry of an estimate does not
+# depend on pacing; estimates are matched to the truth of the same instant,
+# so samples the twin skips only thin the statistics), twin, monitor
+# --validate (its numbers are printed) and the recorder; sys_check compare
+# asserts the tolerances justified in README.md:
+#   |static margin error| p95 <= 0.10 m, axis angle p95 <= 0.05 rad and axis
+#   offset near the CoM p95 <= 0.05 m where both name the same critical edge,
+#   same wheels carrying load in >= 90 % of the samples.
+. "$(dirname "$0")/lib.sh"
+NAME=${1:?scenario name}
+
+start_twin_monitor --validate
+sys_start plant "$SYS_PLANT" run "$SCEN/$NAME.json" $DDS --fast --log "$WORK/plant.jsonl"
+sys_wait "$LAST_PID" 60 || fail "plant failed"
+sleep 0.5
+sys_stop "$MON_PID" || fail "monitor exit status $?"
+sys_stop "$TWIN_PID" || fail "twin exit status $?"
+sys_stop "$REC_PID"
+echo "plant: $(cat "$WORK/plant.err")"
+echo "twin: $(tail -n 1 "$WORK/twin.err")"
+sed -n 's/^  \(validation.*\)/monitor \1/p' "$WORK/mon.err"
+"$SYS_CHECK" compare "$NAME" "$WORK/plant.jsonl" "$WORK/rec.jsonl" 0.10 0.05 0.05 0.90 ||
+  fail "estimates of $NAME outside the tolerances"
+echo "PASS"
