@@ -7,7 +7,8 @@
 #      tw_loadgen against a fresh tiltwin-twin, RUNS runs each; sizes above
 #      1000 only while every run of the previous size kept up;
 #   3. alert latency: tiltwin-twin + tiltwin-monitor, tw_loadgen replays the
-#      slope_tipover states ALERT_RUNS times;
+#      slope_tipover states ALERT_RUNS times; again with the monitor's alert
+#      log on tmpfs (/dev/shm) to show what its fsync costs;
 #   4. ddsperf again; then the table of medians (tw_benchreport);
 #   5. the twin's engine alone on the same load, without DDS (tw_engine_replay):
 #      the per-sample cost that bounds the fleet one core can serve.
@@ -126,12 +127,14 @@ fleet_run() {
   echo "  fleet $n run $r: $(cat "$base.loadgen.json" 2>/dev/null | cut -c1-160)" >&2
 }
 
+# alert_runs LABEL LOGDIR: twin + monitor (alert log in LOGDIR), ALERT_RUNS tip-overs.
 alert_runs() {
-  base="$OUT/alert"
-  rm -f "$base.alerts.jsonl"
+  base="$OUT/alert-$1"
+  log="$2/tiltwin-bench-alerts-$$.jsonl"
+  rm -f "$log"
   "$TWIN" --domain $((DOMAIN + 1)) $DDS 2>"$base.twin.txt" &
   tp=$!
-  "$MON" --domain $((DOMAIN + 1)) $DDS --no-view --log "$base.alerts.jsonl" >"$base.monitor.txt" 2>&1 &
+  "$MON" --domain $((DOMAIN + 1)) $DDS --no-view --log "$log" >"$base.monitor.txt" 2>&1 &
   mp=$!
   PIDS="$PIDS $tp $mp"
   sleep 1 # twin and monitor discover each other
@@ -140,8 +143,9 @@ alert_runs() {
   lrc=$?
   stop_pid "$mp"
   stop_pid "$tp"
+  mv -f "$log" "$base.alerts.jsonl" 2>/dev/null
   if [ "$lrc" -eq 0 ]; then
-    sed 's/^{/{"kind":"alert",/' "$base.loadgen.json" >>"$RESULTS"
+    sed "s|^{|{\"kind\":\"alert\",\"log\":\"$3\",|" "$base.loadgen.json" >>"$RESULTS"
   else
     echo "bench_system: alert runs failed (see $base.loadgen.txt)" >&2
   fi
@@ -165,7 +169,13 @@ for n in $FLEETS; do
   if ! "$REPORT" check "$RESULTS" "$n" && [ "$n" -ge 1000 ]; then break; fi
 done
 echo "bench_system: alert latency, $ALERT_RUNS tip-overs" >&2
-alert_runs
+alert_runs disk "$OUT" "disk ($OUT)"
+# The same with the log on tmpfs, where fsync costs next to nothing: the
+# difference is what the monitor's durable log costs.
+if [ -d /dev/shm ] && [ -w /dev/shm ]; then
+  echo "bench_system: alert latency, alert log on tmpfs" >&2
+  alert_runs tmpfs /dev/shm "tmpfs (/dev/shm)"
+fi
 echo "bench_system: ddsperf round trip again" >&2
 ddsperf_ping after
 printf '{"kind":"machine","load_end":"%s"}\n' "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"

@@ -22,6 +22,17 @@
 static const char *const KIND_NAMES[] = {"TIP_WARNING", "TIP_IMMINENT", "DIVERGENCE"}; /* the kinds tw_loadgen times */
 #define NKINDS (sizeof KIND_NAMES / sizeof KIND_NAMES[0])
 
+#define MAX_GROUPS 4 /* alert measurements with different monitor settings */
+
+/* The alert runs of one monitor setting (where its log lives). */
+typedef struct alert_group {
+  char label[64];
+  double runs; /* replays per tw_loadgen process */
+  /* us, one per run that raised the kind: state -> alert, state -> estimate, twin's compute */
+  double lat[NKINDS][MAX_RUNS], est[NKINDS][MAX_RUNS], comp[NKINDS][MAX_RUNS];
+  size_t nlat[NKINDS], nest[NKINDS], ncomp[NKINDS];
+} alert_group;
+
 /* Everything the table needs from one fleet run. */
 typedef struct fleet_run {
   double vehicles, ratio, lat_med, lat_p99, skipped, samples, twin_cpu, twin_wall, lg_cpu, late, send_rate, busy;
@@ -35,11 +46,8 @@ typedef struct results {
   double ping_p50[MAX_RUNS], ping_p99[MAX_RUNS]; /* us, one per ddsperf one-second report */
   size_t nping;
   double ping_size;
-  /* us, one per run that raised the kind: state -> alert, state -> estimate, twin's compute */
-  double alert_lat[NKINDS][MAX_RUNS], alert_est[NKINDS][MAX_RUNS], alert_comp[NKINDS][MAX_RUNS];
-  size_t nalert[NKINDS], nest[NKINDS], ncomp[NKINDS];
-  double alert_runs;   /* replays per tw_loadgen process */
-  int have_alert;
+  alert_group alert[MAX_GROUPS];
+  size_t nalert_groups;
   double window_s;                    /* s, the fleet runs' measured window */
   char load_start[64], load_end[64];  /* /proc/loadavg before and after */
 } results;
@@ -87,19 +95,35 @@ static void append_array(const cJSON *o, const char *key, double *v, size_t *n)
       v[(*n)++] = x->valuedouble;
 }
 
+/* The group with this label, made when new; NULL when there are too many. */
+static alert_group *group_of(results *r, const char *label)
+{
+  for (size_t i = 0; i < r->nalert_groups; i++)
+    if (strcmp(r->alert[i].label, label) == 0)
+      return &r->alert[i];
+  if (r->nalert_groups == MAX_GROUPS)
+    return NULL;
+  alert_group *g = &r->alert[r->nalert_groups++];
+  snprintf(g->label, sizeof g->label, "%s", label);
+  return g;
+}
+
 static void take_alert(results *r, const cJSON *o)
 {
   const cJSON *kinds = cJSON_GetObjectItemCaseSensitive(o, "kinds"), *k;
-  r->have_alert = 1;
-  r->alert_runs = num(o, "runs");
+  const cJSON *label = cJSON_GetObjectItemCaseSensitive(o, "log");
+  alert_group *g = group_of(r, cJSON_IsString(label) ? label->valuestring : "?");
+  if (g == NULL)
+    return;
+  g->runs = num(o, "runs");
   cJSON_ArrayForEach(k, kinds) {
     double kind = num(k, "kind");
     if (!(kind >= 0 && kind < NKINDS))
       continue;
     size_t i = (size_t)kind;
-    append_array(k, "lat_us", r->alert_lat[i], &r->nalert[i]);
-    append_array(k, "est_lat_us", r->alert_est[i], &r->nest[i]);
-    append_array(k, "compute_us", r->alert_comp[i], &r->ncomp[i]);
+    append_array(k, "lat_us", g->lat[i], &g->nlat[i]);
+    append_array(k, "est_lat_us", g->est[i], &g->nest[i]);
+    append_array(k, "compute_us", g->comp[i], &g->ncomp[i]);
   }
 }
 
@@ -234,10 +258,12 @@ static void print_ping(results *r)
          r->ping_size, r->nping, ping_median(r), lg_quantile(p99, r->nping, 0.5));
 }
 
-static void print_fleet_row(const results *r, double n, double *best)
+static void print_fleet_row(const results *r, double n, double *best, double *best_any)
 {
   int kept, runs;
   count_kept(r, n, &kept, &runs);
+  if (kept > 0 && n > *best_any)
+    *best_any = n;
   printf("%8.0f %7.0f %6.4f %7.0f %9.1f %9.1f %5.2f %5.2f %5.2f %3d/%-3d %6.2f %7.2f %8.2f %7.2f\n", n,
          median_of(r, n, g_rate), median_of(r, n, g_ratio), median_of(r, n, g_skip), median_of(r, n, g_med),
          median_of(r, n, g_p99), median_of(r, n, g_tcpu), median_of(r, n, g_lcpu), median_of(r, n, g_other), kept, runs,
@@ -248,7 +274,7 @@ static void print_fleet_row(const results *r, double n, double *best)
 
 static void print_fleet(const results *r)
 {
-  double sizes[MAX_FLEETS], best = 0;
+  double sizes[MAX_FLEETS], best = 0, best_any = 0;
   size_t m = fleet_sizes(r, sizes);
   if (m == 0)
     return;
@@ -263,31 +289,40 @@ static void print_fleet(const results *r)
   printf("vehicles  sent/s est/st skipped  lat med   lat p99  twin  lgen other kept    us/sample: valid. est+mar  predict dds+rest\n"
          "                                    us        us   cpu   cpu   cpu  up\n");
   for (size_t i = 0; i < m; i++)
-    print_fleet_row(r, sizes[i], &best);
-  printf("\nLargest fleet kept up (every run: >= %.0f %% of the window's states estimated, 0 skipped): %.0f vehicles\n\n",
-         100 * KEEP_RATIO, best);
+    print_fleet_row(r, sizes[i], &best, &best_any);
+  printf("\nKept up = >= %.0f %% of the window's states estimated and 0 skipped (whole run, warm-up included).\n"
+         "Largest fleet kept up in every run: %.0f vehicles; in at least one run: %.0f vehicles.\n\n",
+         100 * KEEP_RATIO, best, best_any);
+}
+
+static void print_group(alert_group *g, double ping)
+{
+  printf("  monitor's alert log on %s:\n", g->label);
+  printf("  kind          runs  alert median     p99  = x ddsperf RTT | its estimate median   p99 | twin compute median\n");
+  for (size_t k = 0; k < NKINDS; k++) {
+    if (g->nlat[k] == 0)
+      continue;
+    double med = lg_quantile(g->lat[k], g->nlat[k], 0.5), p99 = lg_quantile(g->lat[k], g->nlat[k], 0.99);
+    printf("  %-13s %4zu %10.1f us %8.1f %8.1f       | %12.1f us %7.1f | %10.1f us\n", KIND_NAMES[k], g->nlat[k], med,
+           p99, med / ping, lg_quantile(g->est[k], g->nest[k], 0.5), lg_quantile(g->est[k], g->nest[k], 0.99),
+           lg_quantile(g->comp[k], g->ncomp[k], 0.5));
+  }
+  printf("\n");
 }
 
 static void print_alerts(results *r, double ping)
 {
-  if (!r->have_alert)
+  if (r->nalert_groups == 0)
     return;
   printf("Alert latency: tiltwin-twin + tiltwin-monitor running; tw_loadgen replays slope_tipover\n"
          "(%g runs, a fresh vehicle id each); dds_write of the state the alert's raise_t_ns names ->\n"
          "arrival of the Alert. Median and p99 over the runs (p99 of few runs ~ their maximum).\n"
-         "Not timed: STALE alerts (their raise_t_ns names the last sample before a silence).\n\n",
-         r->alert_runs);
-  printf("  kind          runs  alert median     p99  = x ddsperf RTT | its estimate median   p99 | twin compute median\n");
-  for (size_t k = 0; k < NKINDS; k++) {
-    if (r->nalert[k] == 0)
-      continue;
-    double med = lg_quantile(r->alert_lat[k], r->nalert[k], 0.5), p99 = lg_quantile(r->alert_lat[k], r->nalert[k], 0.99);
-    printf("  %-13s %4zu %10.1f us %8.1f %8.1f       | %12.1f us %7.1f | %10.1f us\n", KIND_NAMES[k], r->nalert[k], med,
-           p99, med / ping, lg_quantile(r->alert_est[k], r->nest[k], 0.5), lg_quantile(r->alert_est[k], r->nest[k], 0.99),
-           lg_quantile(r->alert_comp[k], r->ncomp[k], 0.5));
-  }
-  printf("  (its estimate: dds_write of the same state -> arrival of its TwinEstimate at tw_loadgen; the rest of\n"
-         "   the alert latency is the monitor: taking the estimate, the alert log written and flushed, the Alert)\n\n");
+         "Not timed: STALE alerts (their raise_t_ns names the last sample before a silence).\n"
+         "'its estimate': dds_write of the same state -> arrival of its TwinEstimate at tw_loadgen; the\n"
+         "rest of the alert latency is the monitor (the alert log written and fsync'ed, then the Alert).\n\n",
+         r->alert[0].runs);
+  for (size_t i = 0; i < r->nalert_groups; i++)
+    print_group(&r->alert[i], ping);
 }
 
 int main(int argc, char **argv)
