@@ -65,6 +65,7 @@ typedef struct vehicle {
   uint64_t att_seq[ATT_RING];        /* seq of the state each attitude came from, 0: none */
   double att_q[ATT_RING][4];         /* its att_q (O -> G) */
   alert_slot slot[TWMON_NKINDS];
+  twmon_hyst dem_low, fa_low;        /* TIP_WARNING's two detectors: below threshold since (never set active) */
 } vehicle;
 
 struct twmon {
@@ -97,6 +98,7 @@ twmon_config twmon_config_default(void)
     .fa_warn = 37.0e3,    /* N m */
     .fa_clear = 58.0e3,   /* N m */
     .warn_hold = 0.1,     /* 10 samples at 100 Hz: a one-sample spike is not a warning */
+    .fa_hold = 0.5,       /* a roll period of the tyre mode (2.1 Hz): impulsive loads are not a warning */
     .warn_clear_hold = 2.0,
     .tip_horizon = 2.0,
     .tip_clear_hold = 1.0,
@@ -131,6 +133,7 @@ int twmon_config_check(const twmon_config *c, char *err, size_t errlen)
     {"--dem-warn", c->dem_warn, -1e12, 1e12},      {"--dem-clear", c->dem_clear, -1e12, 1e12},
     {"--fa-warn", c->fa_warn, -1e12, 1e12},        {"--fa-clear", c->fa_clear, -1e12, 1e12},
     {"--warn-hold", c->warn_hold, 0, 3600},        {"--warn-clear-hold", c->warn_clear_hold, 0, 3600},
+    {"--fa-hold", c->fa_hold, 0, 3600},
     {"--tip-horizon", c->tip_horizon, 0, 3600},    {"--tip-clear-hold", c->tip_clear_hold, 0, 3600},
     {"--div-angle", c->div_angle, 1e-6, 3.15},     {"--div-rate", c->div_rate, 1e-6, 100},
     {"--div-time", c->div_time, 0, 3600},          {"--div-clear-frac", c->div_clear_frac, 0, 1},
@@ -580,12 +583,24 @@ static int check_estimate(const tiltwin_TwinEstimate *e, char *d, size_t n)
   return check_trajectory(&e->trajectory, d, n);
 }
 
+/* True once cond has held for `hold` s (a twmon_hyst that is never set active). */
+static bool held(twmon_hyst *h, bool cond, double hold, int64_t t_ns)
+{
+  twmon_hyst_cfg hc = {s_to_ns(hold), 0};
+  return twmon_hyst_step(h, &hc, cond, false, t_ns) == TWMON_HYST_RAISE;
+}
+
+/* TIP_WARNING: the energy margin low for warn_hold, or the force-angle
+ * measure low for fa_hold (it follows every impulsive load, the energy
+ * margin only what can roll the machine over); cleared when both are back
+ * above their clear thresholds for warn_clear_hold. */
 static void step_warning(twmon *m, vehicle *v, const tiltwin_TwinEstimate *e)
 {
   const twmon_config *c = &m->cfg;
-  bool dem_low = e->dyn_energy_margin < c->dem_warn, fa_low = e->fa_measure < c->fa_warn;
+  bool dem_low = held(&v->dem_low, e->dyn_energy_margin < c->dem_warn, c->warn_hold, e->t_ns);
+  bool fa_low = held(&v->fa_low, e->fa_measure < c->fa_warn, c->fa_hold, e->t_ns);
   bool clear = e->dyn_energy_margin > c->dem_clear && e->fa_measure > c->fa_clear;
-  twmon_hyst_cfg hc = {s_to_ns(c->warn_hold), s_to_ns(c->warn_clear_hold)};
+  twmon_hyst_cfg hc = {0, s_to_ns(c->warn_clear_hold)};
   twmon_hyst_event ev = twmon_hyst_step(&v->slot[tiltwin_ALERT_TIP_WARNING].h, &hc, dem_low || fa_low, clear, e->t_ns);
   if (ev == TWMON_HYST_NONE)
     return;

@@ -21,7 +21,8 @@ typedef struct twmon_config {
   double dem_clear;        /* J, ... clears only when it is back above (>= dem_warn) */
   double fa_warn;          /* N m, TIP_WARNING when fa_measure falls below */
   double fa_clear;         /* N m, ... clears only when it is back above (>= fa_warn) */
-  double warn_hold;        /* s, a margin must stay below its threshold this long to raise */
+  double warn_hold;        /* s, the energy margin must stay below its threshold this long to raise */
+  double fa_hold;          /* s, the force-angle measure must stay below its threshold this long to raise */
   double warn_clear_hold;  /* s, and above its clear threshold this long to clear */
   double tip_horizon;      /* s, TIP_IMMINENT when the twin predicts a tip within min(this, its horizon) */
   double tip_clear_hold;   /* s, no tip predicted this long before TIP_IMMINENT clears */

@@ -58,6 +58,7 @@ static size_t num_opts(twmon_opts *o, num_opt *t)
     {"--dem-warn", &c->dem_warn},         {"--dem-clear", &c->dem_clear},
     {"--fa-warn", &c->fa_warn},           {"--fa-clear", &c->fa_clear},
     {"--warn-hold", &c->warn_hold},       {"--warn-clear-hold", &c->warn_clear_hold},
+    {"--fa-hold", &c->fa_hold},
     {"--tip-horizon", &c->tip_horizon},   {"--tip-clear-hold", &c->tip_clear_hold},
     {"--div-angle", &c->div_angle},       {"--div-rate", &c->div_rate},
     {"--div-time", &c->div_time},         {"--div-clear-frac", &c->div_clear_frac},
@@ -150,7 +151,7 @@ const char *twmon_usage(void)
          "thresholds (defaults in docs/monitor.md):\n"
          "  --dem-warn J --dem-clear J       dynamic energy margin, TIP_WARNING (19e3, 29e3)\n"
          "  --fa-warn Nm --fa-clear Nm       force-angle measure, TIP_WARNING (37e3, 58e3)\n"
-         "  --warn-hold S --warn-clear-hold S   (0.1, 2)\n"
+         "  --warn-hold S --fa-hold S --warn-clear-hold S  energy / force-angle raise, clear (0.1, 0.5, 2)\n"
          "  --tip-horizon S --tip-clear-hold S  TIP_IMMINENT (2, 1)\n"
          "  --div-angle RAD --div-rate RAD/S    DIVERGENCE residual thresholds (0.035, 0.15)\n"
          "  --div-time S --div-clear-time S --div-clear-frac F --div-lead S  (0.5, 1, 0.5, 0.25)\n"

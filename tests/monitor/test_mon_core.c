@@ -172,7 +172,8 @@ static void noisy_margin_one_alert(void **state)
   twmon_destroy(m);
 }
 
-/* The force-angle measure alone raises it too; the alert carries the value. */
+/* The force-angle measure alone raises it too, after fa_hold (an impulsive
+ * dip shorter than that raises nothing); the alert carries the value. */
 static void force_angle_warning(void **state)
 {
   (void)state;
@@ -180,14 +181,17 @@ static void force_angle_warning(void **state)
   twmon_config c;
   twmon *m = make(&s, &c);
   tiltwin_TiltPoint pts[8];
-  for (int64_t k = 0; k <= 10; k++) {
-    tiltwin_TwinEstimate e = estimate_at(1, (uint64_t)k + 1, k * 10 * MS, 0.0, pts, 8);
-    e.fa_measure = 0.5 * c.fa_warn;
+  for (int64_t k = 0; k <= 120; k++) { /* 0.3 s dip from 0.2 s, then a lasting one from 0.6 s */
+    int64_t t = k * 10 * MS;
+    tiltwin_TwinEstimate e = estimate_at(1, (uint64_t)k + 1, t, 0.0, pts, 8);
+    if ((t >= 200 * MS && t < 500 * MS) || t >= 600 * MS)
+      e.fa_measure = 0.5 * c.fa_warn;
     twmon_on_estimate(m, &e, 0, NULL, 0);
   }
+  assert_int_equal(s.n, 1);
   const tiltwin_Alert *a = find(&s, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED);
   assert_non_null(a);
-  assert_int_equal(a->raise_t_ns, 100 * MS); /* warn_hold 0.1 s */
+  assert_int_equal(a->raise_t_ns, 1100 * MS); /* the lasting dip's onset (0.6 s) + fa_hold (0.5 s) */
   assert_double_equal(a->value, 0.5 * c.fa_warn, 1e-9);
   assert_double_equal(a->threshold, c.fa_warn, 1e-9);
   assert_int_equal(a->severity, tiltwin_SEV_WARNING);
