@@ -98,6 +98,7 @@ typedef struct plant_result {
   double run_peak;               /* rad, largest outward tilt of the whole run (later excursions too) */
   double t_vehicle;              /* s, vehicle time of the free-tilt start (schedule clock) */
   tiltwin_ChassisState start;    /* the sensor state at the free-tilt start */
+  int start_contact[4];          /* wheels touching the ground then (PlantTruth) */
   int scan_n;                    /* published samples from contact to peak fed to the twin engine */
   int scan_tracking;             /* ... from which it predicted this excursion */
   int scan_stance;               /* ... which it took for a stance */
@@ -117,6 +118,7 @@ typedef struct model_result {
   double avg_accel;     /* rad/s^2, rate0 / t_peak */
   int tips;             /* predicted to tip over within the horizon */
   int stance;           /* twin engine: it took the state for a stance (no tilt to predict) */
+  int in_contact[4];    /* twin engine: wheels it estimated loaded */
   double leg_acc[4];    /* rad/s^2, prescribed leg accelerations given to the model */
   double steer_acc;     /* rad/s^2, prescribed steering acceleration */
 } model_result;
@@ -177,6 +179,7 @@ struct collector {
   trp_sample *s;
   tiltwin_ChassisState *st;
   double *tv;                /* s, vehicle time */
+  unsigned char *contact;    /* bit k: wheel k touches (PlantTruth.in_contact) */
 };
 
 static int collector_grow(collector *c)
@@ -194,6 +197,10 @@ static int collector_grow(collector *c)
   if (tv == NULL)
     return -1;
   c->tv = tv;
+  unsigned char *ct = realloc(c->contact, (size_t)cap * sizeof *ct);
+  if (ct == NULL)
+    return -1;
+  c->contact = ct;
   c->cap = cap;
   return 0;
 }
@@ -203,6 +210,7 @@ static void collector_free(collector *c)
   free(c->s);
   free(c->st);
   free(c->tv);
+  free(c->contact);
 }
 
 static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_PlantTruth *tr, const twp_vehicle *v)
@@ -220,6 +228,9 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
   c->s[c->n].rate = -c->side * tr->tilt_rate;
   c->st[c->n] = *st;
   c->tv[c->n] = twp_vehicle_time(v);
+  c->contact[c->n] = 0;
+  for (int k = 0; k < 4; k++)
+    c->contact[c->n] |= (unsigned char)(tr->in_contact[k] ? 1u << k : 0u);
   c->n++;
 }
 
@@ -260,6 +271,8 @@ static int analyse_plant(const collector *c, plant_result *p)
     p->run_peak = fmax(p->run_peak, c->s[i].tilt);
   p->t_vehicle = c->tv[p->x.start];
   p->start = c->st[p->x.start];
+  for (int k = 0; k < 4; k++)
+    p->start_contact[k] = (c->contact[p->x.start] >> k) & 1u;
   return 0;
 }
 
@@ -394,6 +407,8 @@ static void fill_engine(const tiltwin_TwinEstimate *est, int tilting_side, model
   m->avg_accel = m->t_peak > 0.0 ? m->rate0 / m->t_peak : NAN;
   m->tips = est->tips_over;
   m->tracks = m->roll_sign == -tilting_side && m->t_peak > 0.0;
+  for (int k = 0; k < 4; k++)
+    m->in_contact[k] = est->in_contact[k];
 }
 
 /* Feeds the plant's free-tilt start state to a fresh twin engine (CVODE,
@@ -729,12 +744,15 @@ static const char *side_name(int side)
 static cJSON *plant_json(const row *r)
 {
   const plant_result *p = r->plant;
-  cJSON *o = cJSON_CreateObject();
+  cJSON *o = cJSON_CreateObject(), *ic;
   add_num(o, "duration_s", p->duration);
   add_num(o, "contact_s", p->t_contact);
   add_num(o, "start_s", p->x.t_start);
   add_num(o, "start_tilt_deg", -p->sc.tilting_side * p->x.start_tilt / DEG);
   add_num(o, "start_rate_dps", p->x.w0 / DEG);
+  ic = cJSON_AddArrayToObject(o, "start_in_contact");
+  for (int k = 0; k < 4; k++)
+    cJSON_AddItemToArray(ic, cJSON_CreateBool(p->start_contact[k]));
   add_num(o, "peak_s", p->x.t_peak);
   add_num(o, "peak_tilt_deg", plant_peak_signed(r));
   add_num(o, "avg_accel_dps2", plant_accel(r));
@@ -760,6 +778,9 @@ static cJSON *model_json(const row *r, int m)
   add_num(o, "start_rate_dps", x->rate0 / DEG);
   add_num(o, "peak_tilt_deg", model_peak_signed(r, m));
   if (m == TWIN) {
+    cJSON *ic = cJSON_AddArrayToObject(o, "in_contact_estimated");
+    for (int k = 0; k < 4; k++)
+      cJSON_AddItemToArray(ic, cJSON_CreateBool(x->in_contact[k]));
     cJSON_AddBoolToObject(o, "tracks_excursion", x->tracks);
     add_num(o, "engine_peak_tilt_field_deg", x->stance_peak / DEG);
   }
