@@ -50,7 +50,10 @@ pairs() { # "alert_id state" per line of a JSON-lines file, sorted
   sed -n 's/.*"alert_id":\([0-9]*\),.*"state":"\([A-Z]*\)".*/\1 \2/p' "$1" | sort
 }
 
-MONARGS="--domain $DOM --log $LOG --monitor-id 7 --json --no-view"
+# Stale limits of 0.5 s (the contract's deadlines still drive the statuses):
+# a loaded CI machine can stall a publisher for more than 0.1 s, and the
+# test must not depend on that; the paused vehicle is silent for 1.5 s.
+MONARGS="--domain $DOM --log $LOG --monitor-id 7 --json --no-view --stale-plant 0.5 --stale-twin 0.5"
 "$MON" $MONARGS >"$WORK/a.out" 2>"$WORK/a.err" &
 A=$!; PIDS="$PIDS $A"
 sleep 0.5

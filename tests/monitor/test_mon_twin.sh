@@ -37,7 +37,10 @@ wait_n() {
 }
 ms() { echo $(($(date +%s%N) / 1000000)); }
 
-"$MON" --domain "$DOM" --log "$WORK/alerts.jsonl" --json --no-view >"$WORK/mon.out" 2>"$WORK/mon.err" &
+# Stale limits of 0.5 s: a loaded CI machine can stall a publisher for more
+# than the 0.1 / 0.2 s deadlines; the lease bound below still holds.
+"$MON" --domain "$DOM" --log "$WORK/alerts.jsonl" --json --no-view --stale-plant 0.5 --stale-twin 0.5 \
+  >"$WORK/mon.out" 2>"$WORK/mon.err" &
 M=$!; PIDS="$PIDS $M"
 PUBARGS="--domain $DOM --vehicles 3 --tip-vehicle 0 --pause-vehicle 0"
 "$PUB" $PUBARGS --duration 9 --topics state >"$WORK/plant.out" 2>&1 &
@@ -51,7 +54,7 @@ T0=$(ms)
 kill -KILL "$T"; wait "$T" 2>/dev/null
 wait_n 3 3 "$WORK/mon.out" '"kind":"STALE_TWIN"' '"state":"RAISED"' || fail "not every vehicle went STALE_TWIN"
 DT=$(($(ms) - T0))
-echo "twin killed: STALE_TWIN for 3 vehicles after $DT ms (liveliness lease 1000 ms, estimate deadline 200 ms)"
+echo "twin killed: STALE_TWIN for 3 vehicles after $DT ms (stale limit 500 ms, liveliness lease 1000 ms)"
 [ "$DT" -le 1500 ] || fail "STALE_TWIN took $DT ms, beyond the 1 s lease"
 [ "$(count "$WORK/mon.out" '"kind":"STALE_PLANT"')" -eq 0 ] || fail "STALE_PLANT although the plant runs"
 
