@@ -138,6 +138,8 @@ static void instance_change(app *a, uint32_t vid, const dds_sample_info_t *si, t
 {
   if (si->instance_state == DDS_IST_NOT_ALIVE_DISPOSED && src == TWMON_SRC_PLANT)
     twmon_vehicle_left(a->mon, vid);
+  else if (si->instance_state == DDS_IST_NOT_ALIVE_DISPOSED)
+    return; /* the twin disposes a vehicle's estimates when the vehicle left */
   else if (si->instance_state != DDS_IST_ALIVE)
     twmon_source_lost(a->mon, vid, src, mono_ns());
 }
@@ -177,18 +179,20 @@ static uint32_t vehicle_of(rd_kind k, const void *p)
   return 0;
 }
 
+/* A sample, then what its instance state says: with keep-last 1 the last
+ * sample of a vehicle can arrive already marked disposed, with no separate
+ * invalid sample, so the state is looked at on valid samples too. */
 static void dispatch(app *a, rd_kind k, const void *p, const dds_sample_info_t *si)
 {
-  if (!si->valid_data) {
-    if (k != RD_TRUTH)
-      instance_change(a, vehicle_of(k, p), si, k == RD_STATE ? TWMON_SRC_PLANT : TWMON_SRC_TWIN);
-    return;
+  if (si->valid_data) {
+    switch (k) {
+    case RD_STATE: on_state(a, p, si->publication_handle); break;
+    case RD_EST: on_estimate(a, p, si->publication_handle); break;
+    case RD_TRUTH: twmon_on_truth(a->mon, p); break;
+    }
   }
-  switch (k) {
-  case RD_STATE: on_state(a, p, si->publication_handle); break;
-  case RD_EST: on_estimate(a, p, si->publication_handle); break;
-  case RD_TRUTH: twmon_on_truth(a->mon, p); break;
-  }
+  if (k != RD_TRUTH && si->instance_state != DDS_IST_ALIVE)
+    instance_change(a, vehicle_of(k, p), si, k == RD_STATE ? TWMON_SRC_PLANT : TWMON_SRC_TWIN);
 }
 
 /* Takes everything waiting on reader rd (loaned samples). 0, or -1 on error. */

@@ -134,8 +134,8 @@ void twmon_sweep_stale(twmon *m, int64_t now_ns);
 void twmon_vehicle_left(twmon *m, uint32_t vehicle_id);
 
 /* Vehicles known, and one console line for the i-th (sorted by id), NUL-
- * terminated in buf; active_only: 1 when it has an active alert. Returns 0,
- * or -1 when i is out of range. */
+ * terminated in buf; *has_alert (may be NULL) is 1 when it has an active
+ * alert. Returns 0, or -1 when i is out of range. */
 size_t twmon_vehicle_count(const twmon *m);
 int twmon_view_line(const twmon *m, size_t i, char *buf, size_t buflen, int *has_alert);
 
