@@ -773,7 +773,7 @@ static cJSON *model_json(const row *r, int m)
   a = cJSON_AddArrayToObject(o, "edge_wheels");
   cJSON_AddItemToArray(a, cJSON_CreateNumber(x->edge[0]));
   cJSON_AddItemToArray(a, cJSON_CreateNumber(x->edge[1]));
-  cJSON_AddStringToObject(o, "side", x->roll_sign < 0 ? "left" : "right");
+  cJSON_AddStringToObject(o, "side", x->roll_sign < 0 ? "left" : x->roll_sign > 0 ? "right" : "none");
   add_num(o, "start_tilt_deg", x->tilt0 / DEG);
   add_num(o, "start_rate_dps", x->rate0 / DEG);
   add_num(o, "peak_tilt_deg", model_peak_signed(r, m));
