@@ -40,6 +40,13 @@ static int fail(const loader *l, const char *key, const char *problem)
   return -1;
 }
 
+/* A problem of the whole line, not of one field. */
+static int fail_line(const loader *l, const char *problem)
+{
+  snprintf(l->err, l->errlen, "%s:%ld: %s", l->path, l->line, problem);
+  return -1;
+}
+
 /* One finite number, or an array of exactly n finite numbers, into out. */
 static int get_doubles(const loader *l, const cJSON *o, const field *f, double *out)
 {
@@ -116,7 +123,7 @@ static int take_line(const loader *l, const char *text, uint32_t *want, lg_recor
   int rc = 0;
   if (o == NULL || !cJSON_IsObject(o)) {
     cJSON_Delete(o);
-    return fail(l, "(line)", "not a JSON object");
+    return fail_line(l, "not a JSON object");
   }
   type = cJSON_GetObjectItemCaseSensitive(o, "type");
   if (!cJSON_IsString(type))
@@ -125,7 +132,7 @@ static int take_line(const loader *l, const char *text, uint32_t *want, lg_recor
     if (*want == UINT32_MAX)
       *want = s.vehicle_id;
     if (s.vehicle_id == *want && append(r, cap, &s) != 0)
-      rc = fail(l, "(line)", "out of memory");
+      rc = fail_line(l, "out of memory");
   }
   cJSON_Delete(o);
   return rc;
@@ -156,8 +163,10 @@ static int read_all(loader *l, FILE *f, uint32_t want, lg_record *out)
       rc = take_line(l, buf, &want, out, &cap);
   }
   free(buf);
-  if (rc == 0 && ferror(f))
-    rc = fail(l, "(file)", "read error");
+  if (rc == 0 && ferror(f)) {
+    snprintf(l->err, l->errlen, "%s: read error: %s", l->path, strerror(errno));
+    rc = -1;
+  }
   out->vehicle_id = want;
   return rc;
 }
@@ -173,7 +182,10 @@ int lg_record_load(const char *path, uint32_t vehicle_id, lg_record *out, char *
   }
   int rc = read_all(&l, f, vehicle_id, out);
   fclose(f);
-  if (rc == 0 && out->n < 2) {
+  if (rc == 0 && out->n == 0) {
+    snprintf(err, errlen, "%s: no \"state\" lines (expected a tiltwin-plant --log file)", path);
+    rc = -1;
+  } else if (rc == 0 && out->n < 2) {
     snprintf(err, errlen, "%s: fewer than 2 state samples of vehicle %u", path, (unsigned)out->vehicle_id);
     rc = -1;
   }
