@@ -106,6 +106,19 @@ static const cJSON *as_alert(const cJSON *o)
   return cJSON_GetObjectItemCaseSensitive(o, "alert_id") ? o : NULL;
 }
 
+/* The number in argument text a; a bad one ends the program with status 2. */
+static double arg(const char *a)
+{
+  char *end;
+  errno = 0;
+  double v = strtod(a, &end);
+  if (errno != 0 || end == a || *end != '\0' || isnan(v)) {
+    fprintf(stderr, "sys_check: '%s' is not a number\n", a);
+    exit(2);
+  }
+  return v;
+}
+
 /* ------------------------------------------------------------ geometry */
 
 static int finite3(const double v[3])
@@ -593,11 +606,11 @@ static int cmd_alerts(int argc, char **argv)
     else if (strcmp(argv[i], "--state") == 0)
       state = argv[i + 1];
     else if (strcmp(argv[i], "--vehicle") == 0)
-      vehicle = atof(argv[i + 1]);
+      vehicle = arg(argv[i + 1]);
     else if (strcmp(argv[i], "--from") == 0)
-      from = atof(argv[i + 1]);
+      from = arg(argv[i + 1]);
     else if (strcmp(argv[i], "--until") == 0)
-      until = atof(argv[i + 1]);
+      until = arg(argv[i + 1]);
     else {
       fprintf(stderr, "sys_check alerts: unknown option %s\n", argv[i]);
       return 2;
@@ -719,9 +732,9 @@ int main(int argc, char **argv)
 {
   const char *c = argc > 1 ? argv[1] : "";
   if (strcmp(c, "lead") == 0 && argc == 5)
-    return cmd_lead(argv[2], argv[3], atof(argv[4]));
+    return cmd_lead(argv[2], argv[3], arg(argv[4]));
   if (strcmp(c, "compare") == 0 && argc == 9) {
-    double tol[4] = {atof(argv[5]), atof(argv[6]), atof(argv[7]), atof(argv[8])};
+    double tol[4] = {arg(argv[5]), arg(argv[6]), arg(argv[7]), arg(argv[8])};
     return cmd_compare(argv[2], argv[3], argv[4], tol);
   }
   if (strcmp(c, "once") == 0 && (argc == 4 || argc == 5))
@@ -731,10 +744,10 @@ int main(int argc, char **argv)
   if (strcmp(c, "counter") == 0 && (argc == 4 || argc == 5))
     return cmd_counter(argv[2], argv[3], argc == 5 ? argv[4] : NULL);
   if (strcmp(c, "estimates") == 0 && (argc == 4 || argc == 5))
-    return cmd_estimates(argv[2], atof(argv[3]), argc == 5 ? atof(argv[4]) : -1.0);
+    return cmd_estimates(argv[2], arg(argv[3]), argc == 5 ? arg(argv[4]) : -1.0);
   if (strcmp(c, "gap") == 0 && argc == 5)
-    return cmd_gap(argv[2], argv[3], atof(argv[4]));
+    return cmd_gap(argv[2], argv[3], arg(argv[4]));
   if (strcmp(c, "fault") == 0 && argc == 4)
-    return cmd_fault(argv[2], atof(argv[3]));
+    return cmd_fault(argv[2], arg(argv[3]));
   return usage();
 }
