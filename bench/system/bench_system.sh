@@ -89,18 +89,20 @@ record() {
     { echo "bench_system: recording $1 failed (see $OUT/$1.plant.txt)" >&2; exit 1; }
 }
 
-# ddsperf round trip for PING_S s in its own domain; one JSON line per
-# one-second report into RESULTS.
+# ddsperf round trip for PING_S s in its own domain, the pong side taking
+# in a listener (ddsperf's default) or after a waitset wakes (as the twin and
+# the monitor do); one JSON line per one-second report into RESULTS.
+# usage: ddsperf_ping LABEL listener|waitset
 ddsperf_ping() {
-  ddsperf -D $((PING_S + 4)) -i $((DOMAIN + 2)) pong >"$OUT/pong.txt" 2>&1 &
+  ddsperf -D $((PING_S + 4)) -i $((DOMAIN + 2)) pong "$2" >"$OUT/pong-$1-$2.txt" 2>&1 &
   pp=$!
   PIDS="$PIDS $pp"
-  ddsperf -D "$PING_S" -i $((DOMAIN + 2)) ping size $PING_SIZE >"$OUT/ping-$1.txt" 2>&1
+  ddsperf -D "$PING_S" -i $((DOMAIN + 2)) ping size $PING_SIZE "$2" >"$OUT/ping-$1-$2.txt" 2>&1
   stop_pid "$pp"
-  awk -v size=$PING_SIZE '/ size [0-9]+ .* 50% / {
+  awk -v size=$PING_SIZE -v mode="$2" '/ size [0-9]+ .* 50% / {
       for (i = 1; i < NF; i++) { v = $(i + 1); sub(/us$/, "", v); if ($i == "50%") p50 = v; if ($i == "99%") p99 = v }
-      printf "{\"kind\":\"ddsperf\",\"size\":%d,\"p50_us\":%s,\"p99_us\":%s}\n", size, p50, p99 }' \
-    "$OUT/ping-$1.txt" >>"$RESULTS"
+      printf "{\"kind\":\"ddsperf\",\"mode\":\"%s\",\"size\":%d,\"p50_us\":%s,\"p99_us\":%s}\n", mode, size, p50, p99 }' \
+    "$OUT/ping-$1-$2.txt" >>"$RESULTS"
 }
 
 # One fleet run: a fresh twin, tw_loadgen with N vehicles; one JSON line.
@@ -156,7 +158,8 @@ echo "bench_system: recording plant states" >&2
 record paper_obstacle
 record slope_tipover
 echo "bench_system: ddsperf round trip" >&2
-ddsperf_ping before
+ddsperf_ping before listener
+ddsperf_ping before waitset
 for n in $FLEETS; do
   echo "bench_system: fleet of $n vehicles, $RUNS runs" >&2
   r=1
@@ -177,7 +180,8 @@ if [ -d /dev/shm ] && [ -w /dev/shm ]; then
   alert_runs tmpfs /dev/shm "tmpfs (/dev/shm)"
 fi
 echo "bench_system: ddsperf round trip again" >&2
-ddsperf_ping after
+ddsperf_ping after listener
+ddsperf_ping after waitset
 printf '{"kind":"machine","load_end":"%s"}\n' "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
 echo "bench_system: the twin's engine alone" >&2
 "$REPLAY" "$OUT/paper_obstacle.jsonl" 1000 >"$OUT/engine.txt" 2>&1 || echo "bench_system: tw_engine_replay failed" >&2

@@ -43,8 +43,9 @@ typedef struct fleet_run {
 typedef struct results {
   fleet_run fleet[MAX_RUNS];
   size_t nfleet;
-  double ping_p50[MAX_RUNS], ping_p99[MAX_RUNS]; /* us, one per ddsperf one-second report */
-  size_t nping;
+  /* us, one per ddsperf one-second report; [0] listener mode (the default), [1] waitset */
+  double ping_p50[2][MAX_RUNS], ping_p99[2][MAX_RUNS];
+  size_t nping[2];
   double ping_size;
   alert_group alert[MAX_GROUPS];
   size_t nalert_groups;
@@ -129,13 +130,16 @@ static void take_alert(results *r, const cJSON *o)
 
 static void take_ping(results *r, const cJSON *o)
 {
-  if (r->nping == MAX_RUNS)
+  const cJSON *mode = cJSON_GetObjectItemCaseSensitive(o, "mode");
+  int m = cJSON_IsString(mode) && strcmp(mode->valuestring, "waitset") == 0;
+  size_t i = r->nping[m];
+  if (i == MAX_RUNS)
     return;
-  r->ping_p50[r->nping] = num(o, "p50_us");
-  r->ping_p99[r->nping] = num(o, "p99_us");
+  r->ping_p50[m][i] = num(o, "p50_us");
+  r->ping_p99[m][i] = num(o, "p99_us");
   r->ping_size = num(o, "size");
-  if (isfinite(r->ping_p50[r->nping]) && isfinite(r->ping_p99[r->nping]))
-    r->nping++;
+  if (isfinite(r->ping_p50[m][i]) && isfinite(r->ping_p99[m][i]))
+    r->nping[m]++;
 }
 
 static void copy_string(const cJSON *o, const char *key, char *dst, size_t n)
@@ -242,20 +246,25 @@ static void count_kept(const results *r, double n, int *kept, int *runs)
     }
 }
 
-static double ping_median(results *r)
+/* Median over the one-second reports of mode m of their medians (p = 0) or p99s (p = 1). */
+static double ping_stat(const results *r, int m, int p)
 {
   double v[MAX_RUNS];
-  memcpy(v, r->ping_p50, r->nping * sizeof *v);
-  return lg_quantile(v, r->nping, 0.5);
+  memcpy(v, p ? r->ping_p99[m] : r->ping_p50[m], r->nping[m] * sizeof *v);
+  return lg_quantile(v, r->nping[m], 0.5);
 }
 
-static void print_ping(results *r)
+static void print_ping(const results *r)
 {
-  double p99[MAX_RUNS];
-  memcpy(p99, r->ping_p99, r->nping * sizeof *p99);
-  printf("ddsperf ping/pong round trip (%g-byte samples, config/dds/loopback.xml, own domain), medians of %zu\n"
-         "one-second reports: median %.1f us, p99 %.1f us\n\n",
-         r->ping_size, r->nping, ping_median(r), lg_quantile(p99, r->nping, 0.5));
+  static const char *const how[2] = {"listener (ddsperf's default)", "waitset (as twin and monitor)"};
+  printf("ddsperf ping/pong round trip (%g-byte samples, config/dds/loopback.xml, own domain;\n"
+         "medians of the one-second reports, before and after the rest):\n",
+         r->ping_size);
+  for (int m = 0; m < 2; m++)
+    if (r->nping[m] > 0)
+      printf("  taking in a %-30s median %6.1f us, p99 %6.1f us (%zu reports)\n", how[m], ping_stat(r, m, 0),
+             ping_stat(r, m, 1), r->nping[m]);
+  printf("\n");
 }
 
 static void print_fleet_row(const results *r, double n, double *best, double *best_any)
@@ -319,7 +328,8 @@ static void print_alerts(results *r, double ping)
          "arrival of the Alert. Median and p99 over the runs (p99 of few runs ~ their maximum).\n"
          "Not timed: STALE alerts (their raise_t_ns names the last sample before a silence).\n"
          "'its estimate': dds_write of the same state -> arrival of its TwinEstimate at tw_loadgen; the\n"
-         "rest of the alert latency is the monitor (the alert log written and fsync'ed, then the Alert).\n\n",
+         "rest of the alert latency is the monitor (the alert log written and fsync'ed, then the Alert).\n"
+         "'x ddsperf RTT': alert median over ddsperf's listener-mode median round trip.\n\n",
          r->alert[0].runs);
   for (size_t i = 0; i < r->nalert_groups; i++)
     print_group(&r->alert[i], ping);
@@ -349,9 +359,9 @@ int main(int argc, char **argv)
   if (r.load_start[0] != '\0')
     printf("Machine load average (1, 5, 15 min) at the start: %s; at the end: %s\n\n", r.load_start,
            r.load_end[0] != '\0' ? r.load_end : "?");
-  if (r.nping > 0)
+  if (r.nping[0] + r.nping[1] > 0)
     print_ping(&r);
   print_fleet(&r);
-  print_alerts(&r, r.nping > 0 ? ping_median(&r) : NAN);
+  print_alerts(&r, r.nping[0] > 0 ? ping_stat(&r, 0, 0) : NAN);
   return 0;
 }
