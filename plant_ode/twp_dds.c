@@ -66,6 +66,18 @@ int twp_dds_write_truth(twp_dds *d, const tiltwin_PlantTruth *tr)
   return rc < 0 ? (int)rc : 0;
 }
 
+int twp_dds_dispose(twp_dds *d, uint32_t vehicle_id)
+{
+  tiltwin_ChassisState st = {.vehicle_id = vehicle_id};
+  tiltwin_PlantTruth tr = {.vehicle_id = vehicle_id};
+  dds_return_t rc = dds_dispose(d->state_w, &st);
+  if (rc == DDS_RETCODE_OK)
+    rc = dds_dispose(d->truth_w, &tr);
+  dds_write_flush(d->state_w); /* out now, not in a batch that an exit may drop */
+  dds_write_flush(d->truth_w);
+  return rc < 0 ? (int)rc : 0;
+}
+
 int twp_dds_take_command(twp_dds *d, tiltwin_ActuatorCommand *cmd)
 {
   void *samples[1] = {cmd};

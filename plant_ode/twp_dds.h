@@ -23,6 +23,11 @@ void twp_dds_close(twp_dds *d);
 int twp_dds_write_state(twp_dds *d, const tiltwin_ChassisState *st);
 int twp_dds_write_truth(twp_dds *d, const tiltwin_PlantTruth *tr);
 
+/* Disposes the vehicle's ChassisState and PlantTruth instances: it has
+ * finished (end of its run or tipped over), so readers see it leave.
+ * Returns 0 or a negative DDS return code. */
+int twp_dds_dispose(twp_dds *d, uint32_t vehicle_id);
+
 /* Takes one received command into *cmd: 1 when one was taken, 0 when none
  * is waiting, or a negative DDS return code. */
 int twp_dds_take_command(twp_dds *d, tiltwin_ActuatorCommand *cmd);

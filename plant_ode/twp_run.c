@@ -329,11 +329,16 @@ static int update_faults(run_ctx *r, vslot *vs, double T)
   return 0;
 }
 
-static void finish(run_ctx *r, vslot *vs, double T, const char *why)
+static int finish(run_ctx *r, vslot *vs, double T, const char *why)
 {
   vs->done = 1;
   if (r->log != NULL)
     twp_log_event(r->log, vs->id, to_ns(T), why);
+  if (r->dds != NULL && twp_dds_dispose(r->dds, vs->id) != 0) {
+    snprintf(r->err, r->errlen, "disposing vehicle %u failed", (unsigned)vs->id);
+    return TWP_RUN_FAILED;
+  }
+  return 0;
 }
 
 static int tick(run_ctx *r, vslot *vs, long long N)
@@ -361,11 +366,9 @@ static int tick(run_ctx *r, vslot *vs, long long N)
       return rc;
   if (tipped) {
     r->st.tipped++;
-    finish(r, vs, T, "tipover");
-  } else if (vs->steps >= vs->max_steps) {
-    finish(r, vs, T, "finish");
+    return finish(r, vs, T, "tipover");
   }
-  return 0;
+  return vs->steps >= vs->max_steps ? finish(r, vs, T, "finish") : 0;
 }
 
 /* ------------------------------------------------------------ commands */

@@ -867,6 +867,37 @@ static void rot_x(double phi, const double p[3], double o[3])
   o[2] = s * y + c * z;
 }
 
+/* The tilt axis: an edge of the footprint of all four contacts (over a
+ * diagonal of a loaded triangle the chassis only rocks onto the lifted
+ * wheel), the loaded pair's when two wheels carry the machine, else the
+ * footprint edge nearest the CoM; the same rule as the twin's. With only
+ * two wheels loaded the static margin is that edge's. p and cg in the
+ * gravity frame. */
+static void truth_axis(const twp_vehicle *v, const double p[4][3], const int in_contact[4], const double cg[3],
+                       double mass, tiltwin_PlantTruth *tr)
+{
+  twm_support foot;
+  twm_margins mg;
+  twm_margin_input in = twm_margin_input_default();
+  int pair[2], np = 0, e;
+  if (twm_support_build(p, NULL, 4, cg, &foot) != 0)
+    return;
+  e = foot.critical;
+  for (int k = 0; k < 4; k++)
+    if (in_contact[k] && np < 2)
+      pair[np++] = k;
+  for (int i = 0; i < foot.n && np == 2 && tr->polygon_n == 2; i++)
+    if ((foot.edge[i].from == pair[0] && foot.edge[i].to == pair[1]) ||
+        (foot.edge[i].from == pair[1] && foot.edge[i].to == pair[0]))
+      e = i;
+  rot_x(-v->phi, foot.edge[e].p, tr->axis_point);
+  rot_x(-v->phi, foot.edge[e].tip_axis, tr->axis_dir);
+  in.mass = mass;
+  in.gravity = v->c->gravity;
+  if (tr->polygon_n == 2 && twm_margins_compute(&foot, &in, &mg) == 0)
+    tr->static_margin = mg.edge[e].static_margin;
+}
+
 /* Support polygon, critical axis and static margin, in the gravity frame. */
 static void truth_support(const twp_vehicle *v, const int in_contact[4], const double com[3], double mass,
                           tiltwin_PlantTruth *tr)
@@ -887,6 +918,7 @@ static void truth_support(const twp_vehicle *v, const int in_contact[4], const d
       if (in_contact[k])
         tr->polygon[n++] = (uint8_t)k;
     tr->polygon_n = (uint8_t)n;
+    truth_axis(v, (const double(*)[3])p, in_contact, cg, mass, tr);
     return;
   }
   tr->polygon_n = (uint8_t)sup.n;
@@ -896,8 +928,7 @@ static void truth_support(const twp_vehicle *v, const int in_contact[4], const d
   in.gravity = v->c->gravity;
   if (twm_margins_compute(&sup, &in, &mg) == 0)
     tr->static_margin = mg.static_margin;
-  rot_x(-v->phi, sup.edge[sup.critical].p, tr->axis_point);
-  rot_x(-v->phi, sup.edge[sup.critical].tip_axis, tr->axis_dir);
+  truth_axis(v, (const double(*)[3])p, in_contact, cg, mass, tr);
 }
 
 static void sense_truth(const twp_vehicle *v, tiltwin_PlantTruth *tr)

@@ -1,6 +1,6 @@
 # tests/model: support polygon, margins, tilt dynamics, prediction (MODEL-B),
 # and tiltwin-calc through a shell script.
-foreach(t support margins tilt predict)
+foreach(t support margins tilt predict touch)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_model_${t}.c)
     tiltwin_unit_test(test_model_${t} test_model_${t}.c tiltwin_model)
     target_compile_definitions(test_model_${t} PRIVATE TILTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

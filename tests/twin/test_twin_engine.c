@@ -237,6 +237,14 @@ static void seq_gaps_count_as_skipped(void **state)
   assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
   twt_engine_counters(f->e, &c, &sk1);
   assert_int_equal(sk1 - sk0, 6);
+  /* a rejected sample was seen: it is no gap */
+  s = level_state(f, 5, 9);
+  s.gyro[0] = NAN;
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), TW_VAL_NONFINITE);
+  s = level_state(f, 5, 10);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  twt_engine_counters(f->e, &c, &sk0);
+  assert_int_equal(sk0, sk1);
 }
 
 static void fleet_table_churn(void **state)

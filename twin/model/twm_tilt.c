@@ -29,6 +29,7 @@ struct twm_tilt_solver {
   int err;                    /* first TWM_* error from the coefficients */
   long nrhs;
   long steps_done;            /* steps of the run before its last restart */
+  double touch_cap;           /* rad: touchdown no higher than this (see touch_of) */
 };
 
 twm_tilt_config twm_tilt_default_config(void)
@@ -117,6 +118,15 @@ static int derivs(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, doub
   return TWM_OK;
 }
 
+/* Distance (rad) above touchdown. On rigid ground a run that starts at or
+ * below the lifted side's touchdown angle starts with that side on the
+ * ground (uneven ground, or a fourth wheel below the stance plane): it lands
+ * again where it started, so touchdown is capped at phi0 (touch_cap). */
+static double touch_of(const twm_tilt_solver *s, const twm_tilt_coeffs *k, double phi)
+{
+  return phi - fmin(k->phi_touch, s->touch_cap);
+}
+
 /* Signed lever (m) of gravity about the axis: > 0 while it pulls back. */
 static double tip_lever(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, double phi)
 {
@@ -146,7 +156,7 @@ static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user)
   if (coeffs_at(s, s->cfg, t, &k) != TWM_OK)
     return -1;
   g[ROOT_TIP] = tip_lever(s->cfg, &k, yv[0]);
-  g[ROOT_TOUCH] = yv[0] - k.phi_touch;
+  g[ROOT_TOUCH] = touch_of(s, &k, yv[0]);
   g[ROOT_PEAK] = (yv[1] - k.B) / k.J;
   return 0;
 }
@@ -430,7 +440,7 @@ static int fx_point_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t,
   pt->phi = phi;
   pt->phi_dot = (p - k.B) / k.J;
   pt->lever = tip_lever(cfg, &k, phi);
-  pt->touch = phi - k.phi_touch;
+  pt->touch = touch_of(s, &k, phi);
   return TWM_OK;
 }
 
@@ -522,6 +532,7 @@ int twm_tilt_run(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, do
     if (cfg->stop_at_tip)
       return TWM_OK;
   }
+  s->touch_cap = (cfg->tyre_k == 0.0 && phi0 < k0.phi_touch) ? phi0 : INFINITY;
   if (touches_at_start(cfg, &k0, phi0, phi_dot0)) {
     out->touched = 1;
     out->t_touch = 0.0;

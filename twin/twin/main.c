@@ -151,6 +151,22 @@ static void publish(twin *t, const tiltwin_ChassisState *s)
   }
 }
 
+/* The vehicle's state instance is gone. Disposed (its run ended): the twin
+ * disposes its estimate instance too, so readers see it leave rather than a
+ * silent twin. Without writers (the plant died): the estimates just stop. */
+static void vehicle_left(twin *t, uint32_t vehicle_id, dds_instance_state_t st)
+{
+  tiltwin_TwinEstimate key;
+  twt_engine_forget(t->engine, vehicle_id);
+  if (st != DDS_IST_NOT_ALIVE_DISPOSED)
+    return;
+  memset(&key, 0, sizeof key);
+  key.vehicle_id = vehicle_id;
+  dds_return_t rc = dds_dispose(t->est_wr, &key);
+  if (rc != DDS_RETCODE_OK && rc != DDS_RETCODE_PRECONDITION_NOT_MET)
+    fprintf(stderr, "tiltwin-twin: disposing the estimate of vehicle %u: %s\n", vehicle_id, dds_strretcode(rc));
+}
+
 /* Takes what is waiting; the reader keeps the latest sample per vehicle, so
  * under overload the twin works on the newest state of each vehicle. */
 static void handle_states(twin *t)
@@ -163,8 +179,9 @@ static void handle_states(twin *t)
     for (int i = 0; i < n; i++) {
       if (t->infos[i].valid_data)
         publish(t, &t->states[i]);
-      else if (t->infos[i].instance_state != DDS_IST_ALIVE)
-        twt_engine_forget(t->engine, t->states[i].vehicle_id);
+      /* the last sample may come already marked disposed (keep-last 1) */
+      if (t->infos[i].instance_state != DDS_IST_ALIVE)
+        vehicle_left(t, t->states[i].vehicle_id, t->infos[i].instance_state);
     }
   }
 }

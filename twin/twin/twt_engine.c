@@ -22,11 +22,12 @@ typedef struct vehicle {
   uint32_t id;
   int used;
   int64_t last_t_ns;                 /* INT64_MIN before the first accepted sample */
-  uint64_t last_seq;                 /* seq of the last accepted sample, 0 before */
+  uint64_t last_seq;                 /* highest seq seen (accepted or rejected), 0 before */
   uint64_t est_seq;                  /* estimates published */
   uint32_t logged;                   /* bit r set: rejection reason r already logged */
   double leg_acc[TWM_NWHEELS];       /* rad/s^2, commanded leg accelerations in force */
   double steer_acc;                  /* rad/s^2, commanded steering acceleration in force */
+  unsigned moving;                   /* bit k: leg k under a rate or acceleration command; bit 4: steering */
   struct {                           /* the last prediction, re-based while it holds */
     int valid;
     int64_t t_ns;                    /* state time it was made for */
@@ -79,6 +80,7 @@ twt_config twt_default_config(void)
                   .predict_every = 0.1,
                   .reuse_angle_tol = 0.01,
                   .reuse_rate_tol = 0.05,
+                  .stance_rate = 0.02,
                   .log = NULL};
   return c;
 }
@@ -217,9 +219,15 @@ int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd)
   vehicle *v = table_get(e, cmd->vehicle_id);
   if (v == NULL)
     return TWM_ENOMEM;
-  for (int k = 0; k < TWM_NWHEELS; k++)
+  v->moving = 0;
+  for (int k = 0; k < TWM_NWHEELS; k++) {
     v->leg_acc[k] = (cmd->leg_mode[k] == tiltwin_ACT_ACCEL && isfinite(cmd->leg_target[k])) ? cmd->leg_target[k] : 0.0;
+    if (cmd->leg_mode[k] == tiltwin_ACT_RATE || cmd->leg_mode[k] == tiltwin_ACT_ACCEL)
+      v->moving |= 1u << k;
+  }
   v->steer_acc = (cmd->steer_mode == tiltwin_ACT_ACCEL && isfinite(cmd->steer_target)) ? cmd->steer_target : 0.0;
+  if (cmd->steer_mode == tiltwin_ACT_RATE || cmd->steer_mode == tiltwin_ACT_ACCEL)
+    v->moving |= 1u << TWM_NWHEELS;
   return TWM_OK;
 }
 
@@ -281,6 +289,17 @@ static int edge_between(const twm_support *sup, int a, int b)
   return -1;
 }
 
+/* The footprint edge with the least dynamic energy margin: the energy still
+ * needed to tip over it, less the tilting energy already heading there. */
+static int least_energy_edge(const twm_margins *m)
+{
+  int best = 0;
+  for (int i = 1; i < m->n; i++)
+    if (m->edge[i].dyn_energy < m->edge[best].dyn_energy)
+      best = i;
+  return best;
+}
+
 /* The loads the margins need, in Gl. */
 static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, const estimate *x,
                          twm_margin_input *in)
@@ -303,7 +322,8 @@ static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, con
  * an edge of its footprint (all four wheels): over a diagonal of a triangle
  * of loaded wheels it only rocks until the lifted wheel lands, so the tilt
  * axis that is published and predicted is a footprint edge: the loaded pair's
- * with two wheels loaded, else the footprint's least force-angle measure. */
+ * with two wheels loaded, else the footprint edge of least dynamic energy
+ * margin (so a chassis rolling toward an edge is predicted about it). */
 static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, estimate *x)
 {
   twm_margin_input in;
@@ -321,7 +341,7 @@ static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, 
     return rc;
   }
   x->edge = x->mar.critical_edge;
-  x->tip = x->foot_mar.critical_edge;
+  x->tip = least_energy_edge(&x->foot_mar);
   for (int k = 0; k < TWM_NWHEELS && x->loaded == 2; k++)
     if (x->in_contact[k])
       pair[np++] = k;
@@ -359,17 +379,20 @@ static int far_wheel(const twm_support *sup, const twm_edge *ed)
  * the polygon (force angle > 0) and the tilting kinetic energy could not
  * carry it over the edge (dynamic energy margin > 0). The one-degree-of-
  * freedom tilt starts only once a side unloads, which the next samples'
- * cylinder forces show. */
-static int in_stance(const estimate *x)
+ * cylinder forces show; and the tilt rate about the axis is below
+ * stance_rate, because the load estimate (a static balance of each leg)
+ * lags a wheel that is leaving the ground. */
+static int in_stance(const twt_engine *e, const estimate *x, double phi_dot0)
 {
   const twm_edge_margin *m = &x->mar.edge[x->edge];
-  return x->loaded == TWM_NWHEELS && m->force_angle > 0.0 && m->dyn_energy > 0.0;
+  return x->loaded == TWM_NWHEELS && m->force_angle > 0.0 && m->dyn_energy > 0.0 &&
+         fabs(phi_dot0) < e->cfg.stance_rate;
 }
 
 static void fill_rest(const twt_engine *e, double tilt, tiltwin_TwinEstimate *out)
 {
   uint32_t n = (uint32_t)e->cfg.nout;
-  out->peak_tilt = 0.0;
+  out->peak_tilt = tilt;
   out->time_to_peak = 0.0;
   out->tips_over = false;
   out->time_to_tip = -1.0;
@@ -391,7 +414,7 @@ static void store_prediction(const twt_engine *e, vehicle *v, const twm_predicti
   v->pred.t_ns = t_ns;
   v->pred.from = ed->from;
   v->pred.to = ed->to;
-  v->pred.peak = p->peak_tilt;
+  v->pred.peak = tilt + p->peak_tilt - phi0; /* absolute, like tilt_angle */
   v->pred.t_peak = p->time_to_peak;
   v->pred.tips = p->tips_over != 0;
   v->pred.t_tip = p->tips_over ? p->time_to_tip : -1.0;
@@ -455,6 +478,37 @@ static void emit_prediction(const twt_engine *e, const vehicle *v, int64_t t_ns,
   out->trajectory._length = k;
 }
 
+/* The prescribed motion over the horizon: a joint keeps its measured rate
+ * only under a rate or acceleration command; otherwise its hydraulics hold
+ * it, and the rate it shows now (a leg kicked by a bump) dies out at once. */
+static void hold_uncommanded(const vehicle *v, twm_joints *j)
+{
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    if (!(v->moving & (1u << k)))
+      j->theta_dot[k] = 0.0;
+  if (!(v->moving & (1u << TWM_NWHEELS)))
+    j->gamma_dot = 0.0;
+}
+
+/* The effective gravity g - a (O axes) the prediction tilts under, seconds
+ * ahead: gravity from the attitude, minus the inertial load that lasts: the
+ * centripetal acceleration of a turn, yaw rate times horizontal velocity (in
+ * Gl: (0, 0, w_z) x (v_x, v_y, 0)). The accelerometer's reading, and pitch
+ * or roll rates times speed, are not used: over a bump they spike for
+ * milliseconds and in a bounce the accelerometer reads free fall, neither of
+ * which lasts over the horizon. The margins use the instantaneous load. */
+static void lasting_gravity(const twt_engine *e, const tiltwin_ChassisState *s, const estimate *x, double g_O[3])
+{
+  double w[3], v[3], g_Gl[3];
+  mat_vec(&x->R[0][0], s->gyro, w);
+  mat_vec(&x->R[0][0], s->vel, v);
+  g_Gl[0] = w[2] * v[1];
+  g_Gl[1] = -w[2] * v[0];
+  g_Gl[2] = -e->chassis.gravity;
+  for (int i = 0; i < 3; i++) /* g_O = R^T g_Gl */
+    g_O[i] = x->R[0][i] * g_Gl[0] + x->R[1][i] * g_Gl[1] + x->R[2][i] * g_Gl[2];
+}
+
 static int predict(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, estimate *x,
                    tiltwin_TwinEstimate *out)
 {
@@ -471,7 +525,7 @@ static int predict(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, est
   out->tilt_rate = phi_dot0;
   if (far < 0)
     return TWM_EGEOM;
-  if (in_stance(x)) {
+  if (in_stance(e, x, phi_dot0)) {
     e->c.rest_shortcuts++;
     v->pred.valid = 0;
     fill_rest(e, tilt, out);
@@ -485,11 +539,11 @@ static int predict(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, est
   phi0 = stance_tilt(x, ed, far);
   ct.chassis = &e->chassis;
   ct.j0 = x->j;
+  hold_uncommanded(v, &ct.j0);
   ct.wheel_a = ed->from;
   ct.wheel_b = ed->to;
   ct.wheel_c = far;
-  for (int i = 0; i < 3; i++)
-    ct.g_eff_O[i] = -s->accel[i]; /* g - a = -(specific force) */
+  lasting_gravity(e, s, x, ct.g_eff_O);
   cfg.method = e->cfg.method;
   e->c.predictions++;
   rc = twm_predict_chassis(e->solver, &ct, phi0, phi_dot0, e->cfg.horizon, e->cfg.nout, &cfg, &p);
@@ -552,15 +606,18 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   e->c.samples++;
   if (v == NULL)
     return TWM_ENOMEM;
+  /* Gaps in seq are samples never seen (overwritten or lost); a rejected
+   * sample was seen, so it closes its gap too. */
+  if (v->last_seq != 0 && s->seq > v->last_seq + 1)
+    e->skipped += s->seq - v->last_seq - 1;
+  if (s->seq > v->last_seq)
+    v->last_seq = s->seq;
   r = tw_validate_state(s, &e->limits, v->last_t_ns, why, sizeof why);
   t1 = now_ns();
   e->c.ns_validate += t1 - t0;
   if (r != TW_VAL_OK)
     return reject(e, v, r, why);
   v->last_t_ns = s->t_ns;
-  if (v->last_seq != 0 && s->seq > v->last_seq + 1)
-    e->skipped += s->seq - v->last_seq - 1;
-  v->last_seq = s->seq;
   joints_from_state(s, v, &x.j);
   rc = estimate_geometry(e, s, &x);
   if (rc == TWM_OK)

@@ -21,6 +21,8 @@ typedef struct twt_config {
                              (default 0.1; 0: solve on every sample) */
   double reuse_angle_tol;  /* rad: ... matches = measured tilt within this of the predicted (0.01) */
   double reuse_rate_tol;   /* rad/s: ... and measured tilt rate within this (0.05) */
+  double stance_rate;      /* rad/s: with every wheel loaded and the tilt rate about the axis
+                              below this (0.02, about 1 deg/s), the chassis stands: no ODE */
   FILE *log;         /* where rejections are reported once per vehicle and kind (NULL: silent) */
 } twt_config;
 
