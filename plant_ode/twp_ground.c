@@ -384,6 +384,14 @@ double twp_ground_tilt(const twp_ground_spec *spec, double t)
   return fmax(-spec->tilt_max, fmin(spec->tilt_max, phi));
 }
 
+double twp_ground_tilt_rate(const twp_ground_spec *spec, double t)
+{
+  double phi = twp_ground_tilt(spec, t);
+  if (spec->tilt_rate == 0.0 || t < spec->tilt_start || fabs(phi) >= spec->tilt_max)
+    return 0.0;
+  return spec->tilt_rate;
+}
+
 void twp_ground_gravity(double gmag, double phi, double out[3])
 {
   out[0] = 0.0;

@@ -35,6 +35,10 @@ int twp_ground_contacts(const twp_ground *g, dGeomID tyre, double r, dContactGeo
  * t (s) after the vehicle's start: 0 without a tilt table. */
 double twp_ground_tilt(const twp_ground_spec *spec, double t);
 
+/* Rate (rad/s) of that tilt at time t: the table's angular velocity about
+ * G's x axis over the step starting at t. */
+double twp_ground_tilt_rate(const twp_ground_spec *spec, double t);
+
 /* Gravity vector in G (m/s^2) of magnitude gmag at table tilt phi (rad):
  * tilting the ground by phi about x is the same as tilting gravity by -phi. */
 void twp_ground_gravity(double gmag, double phi, double out[3]);
