@@ -74,6 +74,11 @@ cpu_of() {
 
 now_s() { date +%s.%N; }
 
+# Prefixes every line of stdin with the time it arrived (s since the epoch).
+stamp() {
+  while IFS= read -r line; do printf '%s %s\n' "$(date +%s.%N)" "$line"; done
+}
+
 # Busy and total jiffies of all cores (/proc/stat), "busy total".
 cpu_jiffies() {
   awk '/^cpu / { print $2 + $3 + $4 + $7 + $8 + $9, $2 + $3 + $4 + $5 + $6 + $7 + $8 + $9; exit }' /proc/stat
@@ -108,9 +113,14 @@ ddsperf_ping() {
 # One fleet run: a fresh twin, tw_loadgen with N vehicles; one JSON line.
 fleet_run() {
   n=$1 r=$2 base="$OUT/fleet-$1-$2"
-  "$TWIN" --domain "$DOMAIN" $DDS 2>"$base.twin.txt" &
+  # The twin's counters every 0.5 s, time-stamped, to cut them to the window.
+  rm -f "$base.fifo"
+  mkfifo "$base.fifo" || exit 1
+  stamp <"$base.fifo" >"$base.twin.txt" &
+  sp=$!
+  "$TWIN" --domain "$DOMAIN" $DDS --stats-every 0.5 2>"$base.fifo" &
   tp=$!
-  PIDS="$PIDS $tp"
+  PIDS="$PIDS $tp $sp"
   t0=$(now_s)
   j0=$(cpu_jiffies)
   "$LOADGEN" --states "$OUT/paper_obstacle.jsonl" --vehicles "$n" --window "$WINDOW" --domain "$DOMAIN" $DDS \
@@ -120,12 +130,17 @@ fleet_run() {
   wall=$(awk -v a="$t0" -v b="$(now_s)" 'BEGIN { print b - a }')
   busy=$(busy_cores "$j0" "$(cpu_jiffies)")
   stop_pid "$tp"
+  wait "$sp" 2>/dev/null # ends with the twin's stderr
+  PIDS=$(echo " $PIDS " | sed "s/ $sp / /")
+  rm -f "$base.fifo"
   lg=$(cat "$base.loadgen.json")
-  tw=$(grep '^{' "$base.twin.txt" | tail -n 1)
+  tw=$(grep '^[0-9.]* {' "$base.twin.txt" | tail -n 1 | cut -d' ' -f2-)
   [ "$lrc" -eq 0 ] && [ -n "$lg" ] || lg=null
   [ -n "$tw" ] || tw=null
-  printf '{"kind":"fleet","vehicles":%s,"run":%s,"twin_cpu_s":%s,"twin_wall_s":%s,"machine_busy":%s,"loadgen":%s,"twin":%s}\n' \
-    "$n" "$r" "$cpu" "$wall" "$busy" "$lg" "$tw" >>"$RESULTS"
+  win=null
+  [ "$lg" = null ] || win=$("$REPORT" window "$base.twin.txt" "$base.loadgen.json") || win=null
+  printf '{"kind":"fleet","vehicles":%s,"run":%s,"twin_cpu_s":%s,"twin_wall_s":%s,"machine_busy":%s,"loadgen":%s,"twin":%s,"twin_window":%s}\n' \
+    "$n" "$r" "$cpu" "$wall" "$busy" "$lg" "$tw" "$win" >>"$RESULTS"
   echo "  fleet $n run $r: $(cat "$base.loadgen.json" 2>/dev/null | cut -c1-160)" >&2
 }
 

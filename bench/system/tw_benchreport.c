@@ -1,8 +1,14 @@
 /* tw_benchreport: turns the system benchmark's results (JSON lines written by
  * bench_system.sh: fleet runs, alert runs, ddsperf reports) into the table
- * of medians, or checks whether one fleet size kept up.
+ * of medians, checks whether one fleet size kept up, or cuts the twin's
+ * counters down to tw_loadgen's measured window.
  *   tw_benchreport table RESULTS.jsonl
  *   tw_benchreport check RESULTS.jsonl N   (exit 0: every run of N kept up, 1: not)
+ *   tw_benchreport window TWIN_STATS LOADGEN.json
+ *     TWIN_STATS: lines "EPOCH_S {counters}" (tiltwin-twin --stats-every,
+ *     time-stamped); prints the counters' growth from the last line at or
+ *     before the window's start to the first at or after its end, as JSON
+ *     ({"skipped":..,"samples":..,"estimates":..,"from_s":..,"to_s":..}), or null.
  * Exit 2 on a bad file or argument. */
 #include <errno.h>
 #include <math.h>
@@ -36,6 +42,7 @@ typedef struct alert_group {
 /* Everything the table needs from one fleet run. */
 typedef struct fleet_run {
   double vehicles, ratio, lat_med, lat_p99, skipped, samples, twin_cpu, twin_wall, lg_cpu, late, send_rate, busy;
+  double skipped_window; /* the twin's skipped counter over tw_loadgen's window (NAN: unknown) */
   double ns[4]; /* validate, estimate, margins, predict: ns per sample */
   int ok;       /* the loadgen finished and the twin printed its counters */
 } fleet_run;
@@ -81,6 +88,7 @@ static void take_fleet(results *r, const cJSON *o)
   if (isfinite(num(lg, "window_s")))
     r->window_s = num(lg, "window_s");
   f->skipped = num(tw, "skipped");
+  f->skipped_window = num(cJSON_GetObjectItemCaseSensitive(o, "twin_window"), "skipped");
   f->samples = num(tw, "samples");
   for (int k = 0; k < 4; k++)
     f->ns[k] = num(tw, stage[k]) / f->samples;
@@ -189,9 +197,12 @@ static int load(const char *path, results *r)
   return rc;
 }
 
+/* The brief's test: >= 99 % of the window's states estimated, none skipped in
+ * the window (the whole run when the window's count is unknown). */
 static int kept_up(const fleet_run *f)
 {
-  return f->ok && f->ratio >= KEEP_RATIO && f->skipped == 0;
+  double skipped = isfinite(f->skipped_window) ? f->skipped_window : f->skipped;
+  return f->ok && f->ratio >= KEEP_RATIO && skipped == 0;
 }
 
 /* Median of field `get` over the runs of fleet size n. */
@@ -209,6 +220,7 @@ static double g_ratio(const fleet_run *f) { return f->ratio; }
 static double g_med(const fleet_run *f) { return f->lat_med; }
 static double g_p99(const fleet_run *f) { return f->lat_p99; }
 static double g_skip(const fleet_run *f) { return f->skipped; }
+static double g_skipw(const fleet_run *f) { return f->skipped_window; }
 static double g_tcpu(const fleet_run *f) { return f->twin_cpu / f->twin_wall; }
 static double g_lcpu(const fleet_run *f) { return f->lg_cpu; }
 static double g_rate(const fleet_run *f) { return f->send_rate; }
@@ -273,8 +285,9 @@ static void print_fleet_row(const results *r, double n, double *best, double *be
   count_kept(r, n, &kept, &runs);
   if (kept > 0 && n > *best_any)
     *best_any = n;
-  printf("%8.0f %7.0f %6.4f %7.0f %9.1f %9.1f %5.2f %5.2f %5.2f %3d/%-3d %6.2f %7.2f %8.2f %7.2f\n", n,
-         median_of(r, n, g_rate), median_of(r, n, g_ratio), median_of(r, n, g_skip), median_of(r, n, g_med),
+  printf("%8.0f %7.0f %6.4f %7.0f %7.0f %9.1f %9.1f %5.2f %5.2f %5.2f %3d/%-3d %6.2f %7.2f %8.2f %7.2f\n", n,
+         median_of(r, n, g_rate), median_of(r, n, g_ratio), median_of(r, n, g_skipw), median_of(r, n, g_skip),
+         median_of(r, n, g_med),
          median_of(r, n, g_p99), median_of(r, n, g_tcpu), median_of(r, n, g_lcpu), median_of(r, n, g_other), kept, runs,
          median_of(r, n, g_val), median_of(r, n, g_est), median_of(r, n, g_pred), median_of(r, n, g_rest));
   if (kept == runs && runs > 0 && n > *best)
@@ -289,17 +302,18 @@ static void print_fleet(const results *r)
     return;
   printf("Fleet: tw_loadgen replays paper_obstacle states, 100 Hz per vehicle, phases staggered;\n"
          "medians over the runs of each size. est/st: estimates received per state sent in the\n"
-         "%g s window; skipped: the twin's count (whole run); lat: dds_write of a state to arrival of\n"
+         "%g s window; skipped: the twin's count over the window (from its --stats-every 0.5 lines,\n"
+         "so up to 0.5 s more on each side) and over the whole run; lat: dds_write of a state to arrival of\n"
          "its estimate; sent/s: states tw_loadgen achieved (goal: vehicles x 100); cpu: cores used\n"
          "by the twin, by tw_loadgen, and by everything else on the machine meanwhile; us/sample:\n"
          "the twin's stages per sample, 'dds+rest' = twin CPU minus the stages.\n"
          "NOTE: %ld cores. tw_loadgen (and Cyclone's threads in both processes) compete with the twin\n"
          "for them, and so does whatever else runs on the machine ('other').\n\n", r->window_s, sysconf(_SC_NPROCESSORS_ONLN));
-  printf("vehicles  sent/s est/st skipped  lat med   lat p99  twin  lgen other kept    us/sample: valid. est+mar  predict dds+rest\n"
-         "                                    us        us   cpu   cpu   cpu  up\n");
+  printf("vehicles  sent/s est/st skipped skipped  lat med   lat p99  twin  lgen other kept    us/sample: valid. est+mar  predict dds+rest\n"
+         "                        window  run      us        us    cpu   cpu   cpu  up\n");
   for (size_t i = 0; i < m; i++)
     print_fleet_row(r, sizes[i], &best, &best_any);
-  printf("\nKept up = >= %.0f %% of the window's states estimated and 0 skipped (whole run, warm-up included).\n"
+  printf("\nKept up = >= %.0f %% of the window's states estimated and 0 skipped in the window.\n"
          "Largest fleet kept up in every run: %.0f vehicles; in at least one run: %.0f vehicles.\n\n",
          100 * KEEP_RATIO, best, best_any);
 }
@@ -335,13 +349,91 @@ static void print_alerts(results *r, double ping)
     print_group(&r->alert[i], ping);
 }
 
+/* ------------------------------------------------------------ window */
+
+/* The twin's counters of one time-stamped stats line. */
+typedef struct stats_line {
+  double t_s, skipped, samples, estimates;
+} stats_line;
+
+/* Parses "EPOCH_S {json}"; 0, or -1 when the line is something else. */
+static int parse_stats(const char *line, stats_line *out)
+{
+  char *end;
+  double t = strtod(line, &end);
+  cJSON *o;
+  if (end == line || *end != ' ' || (o = cJSON_Parse(end + 1)) == NULL)
+    return -1;
+  out->t_s = t;
+  out->skipped = num(o, "skipped");
+  out->samples = num(o, "samples");
+  out->estimates = num(o, "estimates");
+  cJSON_Delete(o);
+  return isfinite(out->skipped) && isfinite(out->samples) && isfinite(out->estimates) ? 0 : -1;
+}
+
+/* Reads the window bounds from tw_loadgen's result file. */
+static int window_bounds(const char *path, double *start, double *end)
+{
+  FILE *f = fopen(path, "r");
+  char *line = NULL;
+  size_t cap = 0;
+  cJSON *o = NULL;
+  if (f != NULL && getline(&line, &cap, f) >= 0)
+    o = cJSON_Parse(line);
+  if (f != NULL)
+    fclose(f);
+  free(line);
+  *start = num(o, "window_start_s");
+  *end = num(o, "window_end_s");
+  cJSON_Delete(o);
+  if (!(isfinite(*start) && isfinite(*end) && *end >= *start)) {
+    fprintf(stderr, "tw_benchreport: %s: fields 'window_start_s'/'window_end_s': missing or not a window\n", path);
+    return -1;
+  }
+  return 0;
+}
+
+static int print_window(const char *stats_path, const char *loadgen_path)
+{
+  double start, end;
+  stats_line cur, from = {.t_s = NAN}, to = {.t_s = NAN};
+  char *line = NULL;
+  size_t cap = 0;
+  FILE *f;
+  if (window_bounds(loadgen_path, &start, &end) != 0)
+    return 2;
+  if ((f = fopen(stats_path, "r")) == NULL) {
+    fprintf(stderr, "tw_benchreport: %s: cannot open: %s\n", stats_path, strerror(errno));
+    return 2;
+  }
+  while (getline(&line, &cap, f) >= 0)
+    if (parse_stats(line, &cur) == 0) {
+      if (cur.t_s <= start)
+        from = cur;
+      else if (cur.t_s >= end && isnan(to.t_s))
+        to = cur;
+    }
+  free(line);
+  fclose(f);
+  if (isnan(from.t_s) || isnan(to.t_s))
+    printf("null\n");
+  else
+    printf("{\"skipped\":%.0f,\"samples\":%.0f,\"estimates\":%.0f,\"from_s\":%.3f,\"to_s\":%.3f}\n",
+           to.skipped - from.skipped, to.samples - from.samples, to.estimates - from.estimates, from.t_s, to.t_s);
+  return 0;
+}
+
 int main(int argc, char **argv)
 {
   static results r;
   char *end;
+  if (argc == 4 && strcmp(argv[1], "window") == 0)
+    return print_window(argv[2], argv[3]);
   if (argc < 3 || (strcmp(argv[1], "table") != 0 && strcmp(argv[1], "check") != 0) ||
       (strcmp(argv[1], "check") == 0 && argc != 4)) {
-    fprintf(stderr, "usage: tw_benchreport table RESULTS.jsonl | tw_benchreport check RESULTS.jsonl N\n");
+    fprintf(stderr, "usage: tw_benchreport table RESULTS.jsonl | check RESULTS.jsonl N |"
+                    " window TWIN_STATS LOADGEN.json\n");
     return 2;
   }
   if (load(argv[2], &r) != 0)

@@ -389,8 +389,13 @@ static int print_json(cJSON *o)
   return rc;
 }
 
+/* Wall-clock (CLOCK_REALTIME) bounds of the measured window's sends. */
+typedef struct window_rt {
+  double start_s, end_s; /* s since the epoch */
+} window_rt;
+
 static int fleet_report(const options *o, const sender *s, fleet_rx *x, uint64_t window_sent, double window_wall_s,
-                        double wall_s, double cpu)
+                        window_rt wrt, double wall_s, double cpu)
 {
   size_t n = atomic_load(&x->lat_n) < x->lat_cap ? atomic_load(&x->lat_n) : x->lat_cap;
   double *lat = malloc((n ? n : 1) * sizeof *lat);
@@ -410,6 +415,8 @@ static int fleet_report(const options *o, const sender *s, fleet_rx *x, uint64_t
   cJSON_AddNumberToObject(r, "window_s", o->window_s);
   cJSON_AddNumberToObject(r, "states_sent", (double)window_sent);
   cJSON_AddNumberToObject(r, "send_rate_hz", round((double)window_sent / window_wall_s));
+  cJSON_AddNumberToObject(r, "window_start_s", wrt.start_s);
+  cJSON_AddNumberToObject(r, "window_end_s", wrt.end_s);
   cJSON_AddNumberToObject(r, "estimates_received", (double)got);
   cJSON_AddNumberToObject(r, "ratio", window_sent ? (double)got / (double)window_sent : 0.0);
   add_us(r, "lat_median_us", lg_quantile(lat, n, 0.5));
@@ -468,13 +475,15 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
   send_cycles(&s, &x, o->vehicles, o->id_base, 0, kw);
   sent_before = s.sent;
   t_window = mono_ns();
+  window_rt wrt = {.start_s = (double)dds_time() / 1e9};
   send_cycles(&s, &x, o->vehicles, o->id_base, kw, kw + km);
   double window_wall = (double)(mono_ns() - t_window) / 1e9;
+  wrt.end_s = (double)dds_time() / 1e9;
   sleep_until(mono_ns() + (int64_t)(o->drain_s * 1e9));
   /* Deleting the reader waits for a running listener: afterwards x is ours alone. */
   (void)dds_delete(rd);
   rd = 0;
-  rc = stop_flag ? 1 : fleet_report(o, &s, &x, s.sent - sent_before, window_wall,
+  rc = stop_flag ? 1 : fleet_report(o, &s, &x, s.sent - sent_before, window_wall, wrt,
                                      (double)(mono_ns() - t_start) / 1e9, cpu_s() - c0);
 delete_endpoints:
   if (rd > 0)
