@@ -74,6 +74,7 @@ static tw_val_result check_finite(const tiltwin_ChassisState *s, char *d, size_t
     {"leg_angle", s->leg_angle, 4},   {"leg_rate", s->leg_rate, 4},
     {"leg_length", s->leg_length, 4}, {"wheel_speed", s->wheel_speed, 4},
     {"leg_cyl_force", s->leg_cyl_force, 4}, {"steer_torque", &s->steer_torque, 1},
+    {"drive_torque", s->drive_torque, 4},
   };
   for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
     for (size_t k = 0; k < f[i].n; k++)
@@ -114,6 +115,7 @@ static tw_val_result check_ranges(const tiltwin_ChassisState *s, const tw_val_li
     {TW_VAL_WHEEL_RANGE, "wheel_speed", s->wheel_speed, 4, l->max_wheel, 0},
     {TW_VAL_FORCE_RANGE, "leg_cyl_force", s->leg_cyl_force, 4, l->max_force, 0},
     {TW_VAL_FORCE_RANGE, "steer_torque", &s->steer_torque, 1, l->max_force, 0},
+    {TW_VAL_FORCE_RANGE, "drive_torque", s->drive_torque, 4, l->max_force, 0},
   };
   for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
     size_t k = first_out(c[i].v, c[i].n, c[i].lim, c[i].positive);

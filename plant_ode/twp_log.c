@@ -87,6 +87,7 @@ int twp_log_state(twp_log *log, const tiltwin_ChassisState *st, double delay_s)
   add_vec(o, "leg_rate", st->leg_rate, 4);
   add_vec(o, "leg_length", st->leg_length, 4);
   add_vec(o, "wheel_speed", st->wheel_speed, 4);
+  add_vec(o, "drive_torque", st->drive_torque, 4);
   add_vec(o, "leg_cyl_force", st->leg_cyl_force, 4);
   cJSON_AddNumberToObject(o, "steer_torque", st->steer_torque);
   cJSON_AddNumberToObject(o, "status", st->status);
@@ -113,6 +114,7 @@ int twp_log_truth(twp_log *log, const tiltwin_PlantTruth *tr, double table_tilt)
   cJSON_AddItemToObject(o, "polygon", cJSON_CreateIntArray(poly, tr->polygon_n));
   add_vec(o, "axis_point", tr->axis_point, 3);
   add_vec(o, "axis_dir", tr->axis_dir, 3);
+  cJSON_AddItemToObject(o, "axis_wheels", cJSON_CreateIntArray((const int[]){tr->axis_wheels[0], tr->axis_wheels[1]}, 2));
   add_vec(o, "com", tr->com, 3);
   cJSON_AddNumberToObject(o, "tilt_angle", tr->tilt_angle);
   cJSON_AddNumberToObject(o, "tilt_rate", tr->tilt_rate);

@@ -68,11 +68,11 @@ static void run_bodies(bench_ctx *b, int i)
 
 static void run_estimate(bench_ctx *b, int i)
 {
-  const double g[3] = {0.05, -0.17, -0.98}, F[4] = {1.1e5, 1.0e5, 1.2e5, 0.9e5};
+  const twm_est_sensors s = {.down_O = {0.05, -0.17, -0.98}, .cyl_force = {1.1e5, 1.0e5, 1.2e5, 0.9e5}};
   double p[4][3], N[4];
   int in[4];
   step_joints(b, i);
-  must(twm_estimate_contacts(&b->c, &b->j, g, F, p, in, N), "estimate_contacts");
+  must(twm_estimate_contacts(&b->c, &b->j, &s, p, in, N), "estimate_contacts");
   b->sink += N[i & 3];
 }
 

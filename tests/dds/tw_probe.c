@@ -53,7 +53,7 @@ static const field state_fields[] = {
   FLD(S_, gyro, F_F64), FLD(S_, vel, F_F64), FLD(S_, accel, F_F64), FLD(S_, artic_angle, F_F64),
   FLD(S_, artic_rate, F_F64), FLD(S_, leg_angle, F_F64), FLD(S_, leg_rate, F_F64),
   FLD(S_, leg_length, F_F64), FLD(S_, wheel_speed, F_F64), FLD(S_, leg_cyl_force, F_F64),
-  FLD(S_, steer_torque, F_F64), FLD(S_, status, F_U32), END};
+  FLD(S_, steer_torque, F_F64), FLD(S_, status, F_U32), FLD(S_, drive_torque, F_F64), END};
 #undef S_
 
 #define P_ tiltwin_PlantTruth

@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include <cmocka.h>
 
@@ -34,7 +35,10 @@ static int run(const twm_joints *j, const double g[3], const double F[4], est_ou
 {
   twm_chassis c;
   kin_simple_chassis(&c);
-  return twm_estimate_contacts(&c, j, g, F, o->p, o->in, o->N);
+  twm_est_sensors in = {.have_f = 0};
+  memcpy(in.down_O, g, sizeof in.down_O);
+  memcpy(in.cyl_force, F, sizeof in.cyl_force);
+  return twm_estimate_contacts(&c, j, &in, o->p, o->in, o->N);
 }
 
 static void test_level(void **state)
@@ -58,6 +62,53 @@ static void test_level(void **state)
  * stay at c - r z in O. The leg axis (O's y) is tilted, so the vertical
  * reaction's lever is L1 cos 10 and the weight's 0.8 cos 10:
  * N = 5000 / cos 10 + 300 g 0.8. In Gl: p = (x, y cos 10, y sin 10). */
+/* Legs horizontal (theta = 0): a forward traction tau / r at the contact,
+ * r below the pivot, has the moment tau about it; the vertical reaction's
+ * lever is L1. So a drive torque tau takes tau / L1 off each front wheel's
+ * estimate and adds it to each rear one (their wheels trail their pivots). */
+static void test_drive_torque(void **state)
+{
+  (void)state;
+  twm_joints j;
+  twm_chassis c;
+  est_out o0, o;
+  const double g[3] = {0, 0, -1}, F[4] = {1e4, 1e4, 1e4, 1e4}, tau = 2000.0;
+  twm_est_sensors in = {.have_f = 0};
+  kin_simple_chassis(&c);
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  assert_int_equal(run(&j, g, F, &o0), TWM_OK);
+  memcpy(in.down_O, g, sizeof in.down_O);
+  memcpy(in.cyl_force, F, sizeof in.cyl_force);
+  for (int k = 0; k < 4; k++)
+    in.drive_torque[k] = tau;
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N), TWM_OK);
+  for (int k = 0; k < 4; k++)
+    assert_float_equal(o.N[k] - o0.N[k], (k < TWM_RL ? -tau : tau) / c.L1, 1e-3); /* N, of 2 kN */
+}
+
+/* In a bounce's free fall the accelerometer reads zero: the legs weigh
+ * nothing relative to the frame, so a cylinder force of zero means no load
+ * (statically it would mean the wheel carries the leg's weight). */
+static void test_free_fall(void **state)
+{
+  (void)state;
+  twm_joints j;
+  twm_chassis c;
+  est_out o;
+  twm_est_sensors in = {.down_O = {0, 0, -1}, .have_f = 1};
+  kin_simple_chassis(&c);
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N), TWM_OK);
+  for (int k = 0; k < 4; k++) {
+    assert_float_equal(o.N[k], 0.0, TOL);
+    assert_int_equal(o.in[k], 0);
+  }
+  in.f_O[2] = c.gravity; /* at rest the accelerometer reads +g up: the static case */
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N), TWM_OK);
+  for (int k = 0; k < 4; k++)
+    assert_float_equal(o.N[k], LEG_WEIGHT_MOMENT, TOL);
+}
+
 static void test_rolled_10deg(void **state)
 {
   (void)state;
@@ -193,6 +244,7 @@ int main(void)
     cmocka_unit_test(test_pitched_10deg), cmocka_unit_test(test_one_wheel_unloaded),
     cmocka_unit_test(test_threshold),   cmocka_unit_test(test_mirror),
     cmocka_unit_test(test_frame),       cmocka_unit_test(test_bad_input),
+    cmocka_unit_test(test_drive_torque), cmocka_unit_test(test_free_fall),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

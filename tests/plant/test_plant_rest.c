@@ -106,15 +106,20 @@ static void wheel_centres_match_kinematics(void **state)
 static void sensors_agree_with_truth(void **state)
 {
   rest *r = *state;
-  double gO[3], p[4][3], load[4];
+  double p[4][3], load[4];
+  twm_est_sensors in = {.have_f = 1};
   int inc[4];
   for (int k = 0; k < 4; k++)
     assert_true(fabs(r->st.leg_angle[k] - r->c.leg_angle0) < 2e-3);
   /* the front tyres carry more, so the chassis pitches down by about 0.06 deg */
   assert_true(fabs(r->st.accel[2] - r->c.gravity) < 0.01 && fabs(r->st.accel[0]) < 0.05);
-  for (int i = 0; i < 3; i++)
-    gO[i] = -r->st.accel[i];
-  assert_int_equal(twm_estimate_contacts(&r->c, &r->j, gO, r->st.leg_cyl_force, p, inc, load), 0);
+  for (int i = 0; i < 3; i++) {
+    in.down_O[i] = -r->st.accel[i];
+    in.f_O[i] = r->st.accel[i];
+  }
+  memcpy(in.cyl_force, r->st.leg_cyl_force, sizeof in.cyl_force);
+  memcpy(in.drive_torque, r->st.drive_torque, sizeof in.drive_torque);
+  assert_int_equal(twm_estimate_contacts(&r->c, &r->j, &in, p, inc, load), 0);
   for (int k = 0; k < 4; k++) {
     printf("wheel %d: cylinder %.0f N -> load %.0f N, truth %.0f N\n", k, r->st.leg_cyl_force[k], load[k],
            r->tr.normal_force[k]);

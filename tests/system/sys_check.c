@@ -340,46 +340,16 @@ static int same_contacts(const cJSON *e, const cJSON *t)
   return 1;
 }
 
-/* Wheel pair (unordered, as a bit set) of the truth's critical edge: the
- * wheel whose contact is axis_point and the one the axis runs to. */
-static int truth_edge(const cJSON *t)
+/* Wheel pair (unordered, as a bit set) at the ends of a record's tilt axis
+ * (axis_wheels, the same field in TwinEstimate and PlantTruth); -1 without. */
+static int axis_pair(const cJSON *r)
 {
-  const cJSON *cs = cJSON_GetObjectItemCaseSensitive(t, "contact");
-  double ap[3], ad[3], c[4][3], best_d = INFINITY, best_a = 0.0;
-  int from = -1, to = -1;
-  vec(t, "axis_point", ap, 3);
-  vec(t, "axis_dir", ad, 3);
-  for (int k = 0; k < 4; k++) {
-    for (int i = 0; i < 3; i++) {
-      const cJSON *x = cJSON_GetArrayItem(cJSON_GetArrayItem(cs, k), i);
-      c[k][i] = cJSON_IsNumber(x) ? x->valuedouble : NAN;
-    }
-    double d = hypot(hypot(c[k][0] - ap[0], c[k][1] - ap[1]), c[k][2] - ap[2]);
-    if (d < best_d) {
-      best_d = d;
-      from = k;
-    }
-  }
-  for (int k = 0; k < 4 && from >= 0; k++) {
-    double v[3] = {c[k][0] - c[from][0], c[k][1] - c[from][1], c[k][2] - c[from][2]};
-    double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    double a = k == from || n < 1e-6 ? 0.0 : fabs(v[0] * ad[0] + v[1] * ad[1] + v[2] * ad[2]) / n;
-    if (a > best_a) {
-      best_a = a;
-      to = k;
-    }
-  }
-  return (from >= 0 && to >= 0) ? (1 << from) | (1 << to) : 0;
-}
-
-/* Wheel pair (bit set) of the twin's critical edge. */
-static int twin_edge(const cJSON *e)
-{
-  const cJSON *poly = cJSON_GetObjectItemCaseSensitive(e, "polygon");
-  int n = cJSON_GetArraySize(poly), ce = (int)num(e, "critical_edge");
-  if (n < 2 || ce < 0 || ce >= n)
+  const cJSON *w = cJSON_GetObjectItemCaseSensitive(r, "axis_wheels");
+  const cJSON *a = cJSON_GetArrayItem(w, 0), *b = cJSON_GetArrayItem(w, 1);
+  if (!cJSON_IsNumber(a) || !cJSON_IsNumber(b) || a->valueint < 0 || a->valueint > 3 || b->valueint < 0 ||
+      b->valueint > 3)
     return -1;
-  return (1 << cJSON_GetArrayItem(poly, ce)->valueint) | (1 << cJSON_GetArrayItem(poly, (ce + 1) % n)->valueint);
+  return (1 << a->valueint) | (1 << b->valueint);
 }
 
 /* The truth's axis (point relative to its CoM, direction) in the twin's
@@ -397,9 +367,9 @@ static int truth_axis_gl(const cJSON *t, const double att_q[4], double p[3], dou
 
 /* Errors of estimate e against truth t (attitude att_q of that state): wheel
  * agreement and static margin whenever both have a support polygon of >= 3
- * wheels; the axis geometry when both chose the same edge as critical (on
- * level ground a machine's left and right edges tie: which one is named is
- * then arbitrary and no error). */
+ * wheels; the axis geometry when both chose the same wheels for the axis
+ * (on level ground a machine's left and right edges tie: which one is named
+ * is then arbitrary and no error). */
 static void compare_one(const cJSON *e, const cJSON *t, const double att_q[4], cmp_acc *acc)
 {
   double pe[3], de[3], ce[3], pt[3], dt[3];
@@ -409,7 +379,7 @@ static void compare_one(const cJSON *e, const cJSON *t, const double att_q[4], c
   acc->both_support++;
   acc->same_contacts += (size_t)same_contacts(e, t);
   acc->margin.v[acc->margin.n++] = fabs(num(e, "static_margin") - num(t, "static_margin"));
-  if (twin_edge(e) != truth_edge(t))
+  if (axis_pair(e) < 0 || axis_pair(e) != axis_pair(t))
     return;
   acc->same_edge++;
   vec(e, "axis_point", pe, 3);

@@ -66,7 +66,8 @@ static int fill_state(const cJSON *o, tiltwin_ChassisState *s, const char *path)
            {"artic_angle", &s->artic_angle, 1}, {"artic_rate", &s->artic_rate, 1},
            {"leg_angle", s->leg_angle, 4}, {"leg_rate", s->leg_rate, 4},
            {"leg_length", s->leg_length, 4}, {"wheel_speed", s->wheel_speed, 4},
-           {"leg_cyl_force", s->leg_cyl_force, 4}, {"steer_torque", &s->steer_torque, 1}};
+           {"leg_cyl_force", s->leg_cyl_force, 4}, {"steer_torque", &s->steer_torque, 1},
+           {"drive_torque", s->drive_torque, 4}};
   for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
     if (get_vec(o, f[i].key, f[i].v, f[i].n, path) != 0)
       return -1;

@@ -65,6 +65,7 @@ static cJSON *estimate_json(const tiltwin_TwinEstimate *e, long long recv)
   cJSON_AddNumberToObject(o, "critical_edge", e->critical_edge);
   cJSON_AddItemToObject(o, "axis_point", cJSON_CreateDoubleArray(e->axis_point, 3));
   cJSON_AddItemToObject(o, "axis_dir", cJSON_CreateDoubleArray(e->axis_dir, 3));
+  cJSON_AddItemToObject(o, "axis_wheels", cJSON_CreateIntArray((const int[]){e->axis_wheels[0], e->axis_wheels[1]}, 2));
   cJSON_AddItemToObject(o, "com", cJSON_CreateDoubleArray(e->com, 3));
   cJSON_AddNumberToObject(o, "static_margin", e->static_margin);
   cJSON_AddNumberToObject(o, "nesm", e->nesm);

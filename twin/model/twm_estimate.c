@@ -7,7 +7,7 @@
 
 #include "twm_kin.h"
 #include "twm_mass.h"
-#include "twm_vec.h"
+#include "twm_vec3.h"
 
 /* Below this horizontal lever (as a fraction of L1) the wheel is nearly
  * under its pivot and the cylinder force says nothing about the load. */
@@ -87,17 +87,42 @@ static double lever(const est_leg *L, const double x[3], const double ghat[3])
   return twm__dot(m, L->axis);
 }
 
+/* Moment about the leg's swing axis of the traction force tau / r that a
+ * drive torque tau sets up at the contact p, along the rolling direction:
+ * the ground tangent normal to the swing axis, forward (+x in O: the rear
+ * frame turns less than 90 deg), for a wheel turning forward. */
+static double traction_moment(const twm_chassis *c, const est_leg *L, const double p[3], const double n[3],
+                              double tau)
+{
+  double d[3], rp[3], m[3];
+  twm__cross(L->axis, n, d);
+  double dn = twm__norm(d);
+  if (!(dn > 0.0) || tau == 0.0)
+    return 0.0;
+  if (d[0] < 0.0) /* swing axes of mirrored legs point either way; forward is +x */
+    dn = -dn;
+  for (int i = 0; i < 3; i++)
+    d[i] *= tau / (c->r * dn);
+  twm__axpy(p, -1.0, L->pivot, rp);
+  twm__cross(rp, d, m);
+  return twm__dot(m, L->axis);
+}
+
 /* Loads for ground normal n (unit, up, in O): contact p = c - r n; static
- * balance about the pivot: F lever_cyl + m_leg g h_com = N h_contact. */
+ * balance about the pivot of leg and wheel together:
+ * F lever_cyl + m_leg g h_com + M_traction = N h_contact (the drive motor's
+ * torque is internal to leg and wheel; the traction it causes is not). */
 static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const double ghat[3],
-                            const double n[3], const double cyl[4], double p[4][3], double N[4])
+                            const double g_eff[3], const double n[3], const twm_est_sensors *in,
+                            double p[4][3], double N[4])
 {
   for (int k = 0; k < TWM_NWHEELS; k++) {
     twm__axpy(leg[k].centre, -c->r, n, p[k]);
-    double h = lever(&leg[k], p[k], ghat), hc = lever(&leg[k], leg[k].com, ghat);
+    double h = lever(&leg[k], p[k], ghat), weight = leg[k].mass * lever(&leg[k], leg[k].com, g_eff);
     if (!(fabs(h) > EST_MIN_LEVER_FRACTION * c->L1))
       return TWM_EGEOM;
-    N[k] = (cyl[k] * c->leg_cyl_lever + leg[k].mass * c->gravity * hc) / h;
+    double mt = traction_moment(c, &leg[k], p[k], n, in->drive_torque[k]);
+    N[k] = (in->cyl_force[k] * c->leg_cyl_lever + weight + mt) / h;
   }
   return TWM_OK;
 }
@@ -136,37 +161,39 @@ static void fit_normal(const est_leg leg[4], const int loaded[4], const double g
     memcpy(n, t, sizeof t);
 }
 
-static int inputs_ok(const twm_chassis *c, const twm_joints *j, const double gravity_O[3],
-                     const double cyl[4], double p[4][3], int in_contact[4], double load[4])
+static int inputs_ok(const twm_chassis *c, const twm_joints *j, const twm_est_sensors *in, double p[4][3],
+                     int in_contact[4], double load[4])
 {
-  if (!c || !j || !gravity_O || !cyl || !p || !in_contact || !load)
+  if (!c || !j || !in || !p || !in_contact || !load || !twm__finite3(in->f_O))
     return 0;
   for (int k = 0; k < TWM_NWHEELS; k++)
-    if (!isfinite(cyl[k]))
+    if (!isfinite(in->cyl_force[k]) || !isfinite(in->drive_torque[k]))
       return 0;
   return 1;
 }
 
-int twm_estimate_contacts(const twm_chassis *c, const twm_joints *j, const double gravity_O[3],
-                          const double cyl_force[4], double p_Gl[4][3], int in_contact[4],
-                          double wheel_load[4])
+int twm_estimate_contacts(const twm_chassis *c, const twm_joints *j, const twm_est_sensors *in,
+                          double p_Gl[4][3], int in_contact[4], double wheel_load[4])
 {
-  double R[3][3], ghat[3], n[3], mass, p[4][3];
+  double R[3][3], ghat[3], g_eff[3], n[3], mass, p[4][3];
   est_leg leg[4];
-  if (!inputs_ok(c, j, gravity_O, cyl_force, p_Gl, in_contact, wheel_load))
+  if (!inputs_ok(c, j, in, p_Gl, in_contact, wheel_load))
     return TWM_EINVAL;
-  int rc = twm_estimate_frame(gravity_O, R);
+  int rc = twm_estimate_frame(in->down_O, R);
   if (rc == TWM_OK)
     rc = gather_legs(c, j, leg, &mass);
   if (rc != TWM_OK)
     return rc;
   for (int i = 0; i < 3; i++) /* third row of R is up: ghat = -R[2] */
     ghat[i] = -R[2][i];
-  for (int i = 0; i < 3; i++)
+  for (int i = 0; i < 3; i++) {
     n[i] = -ghat[i];
+    /* the weight the legs feel relative to the frame: g - a = -f */
+    g_eff[i] = in->have_f ? -in->f_O[i] : c->gravity * ghat[i];
+  }
   double threshold = TWM_EST_LOAD_FRACTION * mass * c->gravity / 4.0;
   for (int pass = 0; pass < 2; pass++) { /* pass 0: vertical normal; pass 1: fitted */
-    if ((rc = loads_for_normal(c, leg, ghat, n, cyl_force, p, wheel_load)) != TWM_OK)
+    if ((rc = loads_for_normal(c, leg, ghat, g_eff, n, in, p, wheel_load)) != TWM_OK)
       return rc;
     for (int k = 0; k < TWM_NWHEELS; k++)
       in_contact[k] = wheel_load[k] > threshold;

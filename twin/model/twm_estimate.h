@@ -16,19 +16,28 @@
  * and finite. Returns 0 or TWM_EINVAL. */
 int twm_estimate_frame(const double gravity_O[3], double R[3][3]);
 
-/* Contacts and wheel loads from sensors. gravity_O: the "down" direction in
- * O (from the IMU attitude); cyl_force: leg cylinder forces (N, positive
- * pushing the wheel toward the ground). Outputs: p_Gl contact points (m) in
- * the frame of twm_estimate_frame(); wheel_load (N, vertical ground reaction
- * from the static moment balance of each leg about its pivot, including
- * the leg's and wheel's own weight); in_contact = load above
+/* What the machine's sensors say, for the contact estimate. */
+typedef struct twm_est_sensors {
+  double down_O[3];       /* gravity's direction in O, from the IMU attitude (need not be unit) */
+  int have_f;             /* 1: f_O holds the accelerometer reading; 0: static, g along down_O */
+  double f_O[3];          /* m/s^2, IMU specific force a - g in O */
+  double cyl_force[4];    /* N, leg cylinder forces, positive pushing the wheel toward the ground */
+  double drive_torque[4]; /* N m, wheel drive torques, positive driving forward (zeros: none) */
+} twm_est_sensors;
+
+/* Contacts and wheel loads from sensors. Each leg and wheel is balanced
+ * about its pivot, quasi-statically in the frame's accelerating reference:
+ * cylinder torque, the leg's weight under the effective gravity g - a = -f
+ * (so a leg in a bounce's free fall weighs nothing), the traction of the
+ * drive torque at the contact, and the ground's normal reaction. Outputs:
+ * p_Gl contact points (m) in the frame of twm_estimate_frame(down_O);
+ * wheel_load (N, that normal reaction); in_contact = load above
  * TWM_EST_LOAD_FRACTION m g / 4. The ground normal under the wheels is taken
  * as the normal of the plane through the loaded wheel centres (3 or 4) when
- * it is within 45 deg of vertical, else vertical.
- * Returns 0, TWM_EINVAL (NULL, non-finite or zero input) or TWM_EGEOM (a
- * wheel's contact is vertically under its pivot, so its load is unknown). */
-int twm_estimate_contacts(const twm_chassis *c, const twm_joints *j, const double gravity_O[3],
-                          const double cyl_force[4], double p_Gl[4][3], int in_contact[4],
-                          double wheel_load[4]);
+ * it is within 45 deg of vertical, else vertical. Returns 0, TWM_EINVAL
+ * (NULL, non-finite or zero input) or TWM_EGEOM (a wheel's contact is
+ * vertically under its pivot, so its load is unknown). */
+int twm_estimate_contacts(const twm_chassis *c, const twm_joints *j, const twm_est_sensors *in,
+                          double p_Gl[4][3], int in_contact[4], double wheel_load[4]);
 
 #endif

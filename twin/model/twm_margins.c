@@ -161,3 +161,21 @@ int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_ma
   out->ltr = load_transfer(in);
   return TWM_OK;
 }
+
+/* The pair of contact indices of edge i, as a bit set. */
+static int pair_code(const twm_support *s, int i)
+{
+  return (1 << s->edge[i].from) | (1 << s->edge[i].to);
+}
+
+int twm_margins_tip_edge(const twm_support *s, const twm_margins *m)
+{
+  int best = 0;
+  for (int i = 1; i < m->n; i++) {
+    double d = m->edge[i].dyn_energy - m->edge[best].dyn_energy;
+    double tol = 1e-9 * fmax(1.0, fabs(m->edge[best].dyn_energy));
+    if (d < -tol || (fabs(d) <= tol && pair_code(s, i) < pair_code(s, best)))
+      best = i;
+  }
+  return best;
+}

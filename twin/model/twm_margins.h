@@ -59,4 +59,11 @@ twm_margin_input twm_margin_input_default(void);
  * (mass <= 0, gravity <= 0, or a net support force that is zero). */
 int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_margins *out);
 
+/* The edge of s the chassis would tip over first: the least dynamic energy
+ * margin (the energy still needed to tip over the edge, less the tilting
+ * energy already heading there), ties within 1e-9 of it broken by the
+ * lowest pair of contact indices, so every caller picks the same edge of
+ * a symmetric machine. m holds the margins of s. Returns the edge index. */
+int twm_margins_tip_edge(const twm_support *s, const twm_margins *m);
+
 #endif

@@ -255,13 +255,17 @@ static void joints_from_state(const tiltwin_ChassisState *s, const vehicle *v, t
 /* Contacts, loads and mass properties in Gl. */
 static int estimate_geometry(const twt_engine *e, const tiltwin_ChassisState *s, estimate *x)
 {
-  double down_O[3], com_O[3], I_O[3][3], mass;
+  double com_O[3], I_O[3][3], mass;
+  twm_est_sensors sens = {.have_f = 1};
   int rc;
   if ((rc = twm_attitude_frame(s->att_q, x->R)) != TWM_OK)
     return rc;
   for (int i = 0; i < 3; i++) /* Gl's z axis (up) in O is R's third row */
-    down_O[i] = -x->R[2][i];
-  rc = twm_estimate_contacts(&e->chassis, &x->j, down_O, s->leg_cyl_force, x->p, x->in_contact, x->load);
+    sens.down_O[i] = -x->R[2][i];
+  memcpy(sens.f_O, s->accel, sizeof sens.f_O);
+  memcpy(sens.cyl_force, s->leg_cyl_force, sizeof sens.cyl_force);
+  memcpy(sens.drive_torque, s->drive_torque, sizeof sens.drive_torque);
+  rc = twm_estimate_contacts(&e->chassis, &x->j, &sens, x->p, x->in_contact, x->load);
   if (rc != TWM_OK || (rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWM_OK)
     return rc;
   twm_mass_total(&x->bodies, &mass, com_O, I_O);
@@ -287,17 +291,6 @@ static int edge_between(const twm_support *sup, int a, int b)
     if ((sup->edge[i].from == a && sup->edge[i].to == b) || (sup->edge[i].from == b && sup->edge[i].to == a))
       return i;
   return -1;
-}
-
-/* The footprint edge with the least dynamic energy margin: the energy still
- * needed to tip over it, less the tilting energy already heading there. */
-static int least_energy_edge(const twm_margins *m)
-{
-  int best = 0;
-  for (int i = 1; i < m->n; i++)
-    if (m->edge[i].dyn_energy < m->edge[best].dyn_energy)
-      best = i;
-  return best;
 }
 
 /* The loads the margins need, in Gl. */
@@ -341,7 +334,7 @@ static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, 
     return rc;
   }
   x->edge = x->mar.critical_edge;
-  x->tip = least_energy_edge(&x->foot_mar);
+  x->tip = twm_margins_tip_edge(&x->foot, &x->foot_mar);
   for (int k = 0; k < TWM_NWHEELS && x->loaded == 2; k++)
     if (x->in_contact[k])
       pair[np++] = k;
@@ -565,6 +558,8 @@ static void fill_geometry(const estimate *x, tiltwin_TwinEstimate *out)
     out->polygon[i] = (uint8_t)x->sup.index[i];
   out->critical_edge = (uint8_t)x->edge;
   memcpy(out->axis_point, ed->p, sizeof out->axis_point);
+  out->axis_wheels[0] = (uint8_t)ed->from;
+  out->axis_wheels[1] = (uint8_t)ed->to;
   memcpy(out->axis_dir, ed->tip_axis, sizeof out->axis_dir); /* tilting outward is right-handed about it */
   memcpy(out->com, x->com, sizeof out->com);
 }
