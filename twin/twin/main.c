@@ -183,6 +183,10 @@ static void handle_states(twin *t)
       if (t->infos[i].instance_state != DDS_IST_ALIVE)
         vehicle_left(t, t->states[i].vehicle_id, t->infos[i].instance_state);
     }
+    /* With Internal/WriteBatch in the configuration, the batch's estimates
+     * leave in a few large messages here (far fewer syscalls under load);
+     * without it, writes went out at once and this does nothing. */
+    dds_write_flush(t->est_wr);
   }
 }
 
