@@ -2,9 +2,13 @@
 # System test 2: a nominal scenario (argument: its name in config/scenarios)
 # over DDS with plant, twin and monitor: no alert at all while the plant runs
 # (data times up to its last sample; how the vehicle leaves at the end is
-# system_plant_leaves), and the twin estimated without model errors.
+# system_plant_leaves), and the twin estimated without model errors. A second
+# argument narrows the alerts that must not be raised: a scenario that tilts
+# and recovers (the paper's obstacle) may warn, but must not raise
+# TIP_IMMINENT (docs/monitor.md).
 . "$(dirname "$0")/lib.sh"
 NAME=${1:?scenario name}
+KINDS=${2:-TIP_WARNING TIP_IMMINENT DIVERGENCE}
 
 start_twin_monitor
 run_plant nom "$SCEN/$NAME.json"
@@ -12,17 +16,18 @@ sleep 0.5
 sys_stop "$MON_PID" || fail "monitor exit status $?"
 sys_stop "$TWIN_PID" || fail "twin exit status $?"
 sys_stop "$REC_PID"
-grep -q " 0 tipped over" "$WORK/nom.plant.err" || fail "the plant tipped over in a nominal scenario"
+grep -q " 0 tipped over" "$WORK/nom.plant.err" || fail "the plant tipped over in $NAME"
 echo "plant: $(cat "$WORK/nom.plant.err")"
 echo "twin: $(tail -n 1 "$WORK/twin.err")"
 sed -n 's/^  \(tilt.*residual.*\)/monitor \1/p' "$WORK/mon.err"
 END=$(sed -n 's/.* \([0-9.]*\) s simulated.*/\1/p' "$WORK/nom.plant.err")
 UNTIL=$(awk "BEGIN{print $END - 0.002}")
-for k in TIP_WARNING TIP_IMMINENT DIVERGENCE; do
+for k in $KINDS; do
   N=$(count_alerts "$WORK/mon.out" --kind $k --state RAISED --until "$UNTIL")
-  [ "$N" -eq 0 ] || fail "$N $k alerts in a nominal scenario: $(grep $k "$WORK/mon.out" | cut -c1-300)"
+  [ "$N" -eq 0 ] || fail "$N $k alerts in $NAME: $(grep $k "$WORK/mon.out" | cut -c1-300)"
 done
 check_stale "$WORK/mon.out" "$UNTIL"
 [ "$("$SYS_CHECK" counter "$WORK/twin.err" estimates)" -gt 0 ] || fail "the twin made no estimate"
 [ "$("$SYS_CHECK" counter "$WORK/twin.err" model_errors)" -eq 0 ] || fail "the twin had model errors"
-echo "PASS: $NAME raised no alert"
+echo "raised (allowed): $(grep -o '"kind":"[A-Z_]*","severity":"[A-Z]*","state":"RAISED"' "$WORK/mon.out" | cut -d'"' -f4 | sort | uniq -c | tr '\n' ' ')"
+echo "PASS: $NAME raised none of: $KINDS"
