@@ -5,7 +5,9 @@
 #   1. ddsperf ping/pong round trip (reference), with config/dds/loopback.xml;
 #   2. fleet sizes 10, 100, 250, 500, 1000, 2000, ... at 100 Hz per vehicle,
 #      tw_loadgen against a fresh tiltwin-twin, RUNS runs each; sizes above
-#      1000 only while every run of the previous size kept up;
+#      1000 only while every run of the previous size kept up; all of it for
+#      the twin with the loopback configuration, and with Internal/WriteBatch
+#      added (the twin's writes only; everything else keeps the plain one);
 #   3. alert latency: tiltwin-twin + tiltwin-monitor, tw_loadgen replays the
 #      slope_tipover states ALERT_RUNS times; again with the monitor's alert
 #      log on tmpfs (/dev/shm) to show what its fsync costs;
@@ -15,7 +17,8 @@
 # usage: bench_system.sh BUILD_DIR [OUT_DIR]
 # Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (10 s),
 # TILTWIN_BENCH_FLEETS ("10 100 250 500 1000 2000 5000"), TILTWIN_BENCH_ALERT_RUNS (20),
-# TILTWIN_BENCH_DOMAIN (first of the 3 domain ids used, 200).
+# TILTWIN_BENCH_DOMAIN (first of the 3 domain ids used, 200),
+# TILTWIN_BENCH_TWIN_CONFIGS ("default writebatch").
 # Every process it starts is stopped by pid on exit. Traffic stays on loopback.
 set -u
 
@@ -50,6 +53,11 @@ RESULTS=$OUT/results.jsonl
 export CYCLONEDDS_URI="file://$SRC/config/dds/loopback.xml"
 TAG="bench-$(hostname)-$$"
 DDS="--dds-tag $TAG"
+# The twin's configurations: the default, and the same plus write batching
+# (tiltwin-twin flushes its estimates after each batch it takes, so a
+# batch's estimates leave in a few large messages instead of one each).
+WRITEBATCH="<Internal><WriteBatch>true</WriteBatch></Internal>"
+TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default writebatch"}
 
 PIDS=""
 stop_all() {
@@ -110,15 +118,19 @@ ddsperf_ping() {
     "$OUT/ping-$1-$2.txt" >>"$RESULTS"
 }
 
-# One fleet run: a fresh twin, tw_loadgen with N vehicles; one JSON line.
+# One fleet run: a fresh twin (DDS configuration CONFIG: default, or
+# writebatch), tw_loadgen with N vehicles; one JSON line.
+# usage: fleet_run N RUN CONFIG
 fleet_run() {
-  n=$1 r=$2 base="$OUT/fleet-$1-$2"
+  n=$1 r=$2 base="$OUT/fleet-$3-$1-$2"
+  twin_uri=$CYCLONEDDS_URI
+  [ "$3" = writebatch ] && twin_uri="$CYCLONEDDS_URI,$WRITEBATCH"
   # The twin's counters every 0.5 s, time-stamped, to cut them to the window.
   rm -f "$base.fifo"
   mkfifo "$base.fifo" || exit 1
   stamp <"$base.fifo" >"$base.twin.txt" &
   sp=$!
-  "$TWIN" --domain "$DOMAIN" $DDS --stats-every 0.5 2>"$base.fifo" &
+  CYCLONEDDS_URI=$twin_uri "$TWIN" --domain "$DOMAIN" $DDS --stats-every 0.5 2>"$base.fifo" &
   tp=$!
   PIDS="$PIDS $tp $sp"
   t0=$(now_s)
@@ -139,9 +151,9 @@ fleet_run() {
   [ -n "$tw" ] || tw=null
   win=null
   [ "$lg" = null ] || win=$("$REPORT" window "$base.twin.txt" "$base.loadgen.json") || win=null
-  printf '{"kind":"fleet","vehicles":%s,"run":%s,"twin_cpu_s":%s,"twin_wall_s":%s,"machine_busy":%s,"loadgen":%s,"twin":%s,"twin_window":%s}\n' \
-    "$n" "$r" "$cpu" "$wall" "$busy" "$lg" "$tw" "$win" >>"$RESULTS"
-  echo "  fleet $n run $r: $(cat "$base.loadgen.json" 2>/dev/null | cut -c1-160)" >&2
+  printf '{"kind":"fleet","twin_config":"%s","vehicles":%s,"run":%s,"twin_cpu_s":%s,"twin_wall_s":%s,"machine_busy":%s,"loadgen":%s,"twin":%s,"twin_window":%s}\n' \
+    "$3" "$n" "$r" "$cpu" "$wall" "$busy" "$lg" "$tw" "$win" >>"$RESULTS"
+  echo "  fleet $3 $n run $r: $(cut -c1-160 "$base.loadgen.json" 2>/dev/null)" >&2
 }
 
 # alert_runs LABEL LOGDIR: twin + monitor (alert log in LOGDIR), ALERT_RUNS tip-overs.
@@ -175,16 +187,18 @@ record slope_tipover
 echo "bench_system: ddsperf round trip" >&2
 ddsperf_ping before listener
 ddsperf_ping before waitset
-for n in $FLEETS; do
-  echo "bench_system: fleet of $n vehicles, $RUNS runs" >&2
-  r=1
-  while [ "$r" -le "$RUNS" ]; do
-    fleet_run "$n" "$r"
-    r=$((r + 1))
+for config in $TWIN_CONFIGS; do
+  for n in $FLEETS; do
+    echo "bench_system: fleet of $n vehicles, twin configuration $config, $RUNS runs" >&2
+    r=1
+    while [ "$r" -le "$RUNS" ]; do
+      fleet_run "$n" "$r" "$config"
+      r=$((r + 1))
+    done
+    # Sizes up to the goal of 1000 always run (their counters show where the
+    # twin's time goes); larger ones only while every run keeps up.
+    if ! "$REPORT" check "$RESULTS" "$n" "$config" && [ "$n" -ge 1000 ]; then break; fi
   done
-  # Sizes up to the goal of 1000 always run (their counters show where the
-  # twin's time goes); larger ones only while every run keeps up.
-  if ! "$REPORT" check "$RESULTS" "$n" && [ "$n" -ge 1000 ]; then break; fi
 done
 echo "bench_system: alert latency, $ALERT_RUNS tip-overs" >&2
 alert_runs disk "$OUT" "disk ($OUT)"

@@ -3,7 +3,8 @@
  * of medians, checks whether one fleet size kept up, or cuts the twin's
  * counters down to tw_loadgen's measured window.
  *   tw_benchreport table RESULTS.jsonl
- *   tw_benchreport check RESULTS.jsonl N   (exit 0: every run of N kept up, 1: not)
+ *   tw_benchreport check RESULTS.jsonl N [TWIN_CONFIG]
+ *     (exit 0: every run of N, of that twin configuration, kept up; 1: not)
  *   tw_benchreport window TWIN_STATS LOADGEN.json
  *     TWIN_STATS: lines "EPOCH_S {counters}" (tiltwin-twin --stats-every,
  *     time-stamped); prints the counters' growth from the last line at or
@@ -43,6 +44,7 @@ typedef struct alert_group {
 typedef struct fleet_run {
   double vehicles, ratio, lat_med, lat_p99, skipped, samples, twin_cpu, twin_wall, lg_cpu, late, send_rate, busy;
   double skipped_window; /* the twin's skipped counter over tw_loadgen's window (NAN: unknown) */
+  int series;            /* index of the twin's DDS configuration label */
   double ns[4]; /* validate, estimate, margins, predict: ns per sample */
   int ok;       /* the loadgen finished and the twin printed its counters */
 } fleet_run;
@@ -50,6 +52,8 @@ typedef struct fleet_run {
 typedef struct results {
   fleet_run fleet[MAX_RUNS];
   size_t nfleet;
+  char series[MAX_GROUPS][64]; /* the twin's DDS configuration of each fleet series */
+  int nseries;
   /* us, one per ddsperf one-second report; [0] listener mode (the default), [1] waitset */
   double ping_p50[2][MAX_RUNS], ping_p99[2][MAX_RUNS];
   size_t nping[2];
@@ -66,14 +70,28 @@ static double num(const cJSON *o, const char *key)
   return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
+/* Index of the series with this label, made when new (the last one when full). */
+static int series_of(results *r, const char *label)
+{
+  for (int i = 0; i < r->nseries; i++)
+    if (strcmp(r->series[i], label) == 0)
+      return i;
+  if (r->nseries == MAX_GROUPS)
+    return MAX_GROUPS - 1;
+  snprintf(r->series[r->nseries], sizeof r->series[0], "%s", label);
+  return r->nseries++;
+}
+
 static void take_fleet(results *r, const cJSON *o)
 {
+  const cJSON *label = cJSON_GetObjectItemCaseSensitive(o, "twin_config");
   const cJSON *lg = cJSON_GetObjectItemCaseSensitive(o, "loadgen"), *tw = cJSON_GetObjectItemCaseSensitive(o, "twin");
   static const char *const stage[4] = {"ns_validate", "ns_estimate", "ns_margins", "ns_predict"};
   fleet_run *f;
   if (r->nfleet == MAX_RUNS)
     return;
   f = &r->fleet[r->nfleet++];
+  f->series = series_of(r, cJSON_IsString(label) ? label->valuestring : "default");
   f->vehicles = num(o, "vehicles");
   f->twin_cpu = num(o, "twin_cpu_s");
   f->twin_wall = num(o, "twin_wall_s");
@@ -205,13 +223,13 @@ static int kept_up(const fleet_run *f)
   return f->ok && f->ratio >= KEEP_RATIO && skipped == 0;
 }
 
-/* Median of field `get` over the runs of fleet size n. */
-static double median_of(const results *r, double n, double (*get)(const fleet_run *))
+/* Median of field `get` over the runs of fleet size n in series s. */
+static double median_of(const results *r, int s, double n, double (*get)(const fleet_run *))
 {
   double v[MAX_RUNS];
   size_t m = 0;
   for (size_t i = 0; i < r->nfleet; i++)
-    if (r->fleet[i].vehicles == n && r->fleet[i].ok)
+    if (r->fleet[i].series == s && r->fleet[i].vehicles == n && r->fleet[i].ok)
       v[m++] = get(&r->fleet[i]);
   return lg_quantile(v, m, 0.5);
 }
@@ -233,12 +251,14 @@ static double g_rest(const fleet_run *f)
   return (f->twin_cpu * 1e9 / f->samples - f->ns[0] - f->ns[1] - f->ns[2] - f->ns[3]) / 1e3;
 }
 
-/* Distinct fleet sizes in the order they were run. */
-static size_t fleet_sizes(const results *r, double *n)
+/* Distinct fleet sizes of series s in the order they were run. */
+static size_t fleet_sizes(const results *r, int s, double *n)
 {
   size_t m = 0;
   for (size_t i = 0; i < r->nfleet; i++) {
     size_t j = 0;
+    if (r->fleet[i].series != s)
+      continue;
     while (j < m && n[j] != r->fleet[i].vehicles)
       j++;
     if (j == m && m < MAX_FLEETS)
@@ -247,12 +267,12 @@ static size_t fleet_sizes(const results *r, double *n)
   return m;
 }
 
-/* Runs of size n that kept up, and how many runs there were. */
-static void count_kept(const results *r, double n, int *kept, int *runs)
+/* Runs of size n in series s that kept up, and how many runs there were. */
+static void count_kept(const results *r, int s, double n, int *kept, int *runs)
 {
   *kept = *runs = 0;
   for (size_t i = 0; i < r->nfleet; i++)
-    if (r->fleet[i].vehicles == n) {
+    if (r->fleet[i].series == s && r->fleet[i].vehicles == n) {
       (*runs)++;
       *kept += kept_up(&r->fleet[i]);
     }
@@ -279,26 +299,37 @@ static void print_ping(const results *r)
   printf("\n");
 }
 
-static void print_fleet_row(const results *r, double n, double *best, double *best_any)
+static void print_fleet_row(const results *r, int s, double n, double *best, double *best_any)
 {
   int kept, runs;
-  count_kept(r, n, &kept, &runs);
+  count_kept(r, s, n, &kept, &runs);
   if (kept > 0 && n > *best_any)
     *best_any = n;
   printf("%8.0f %7.0f %6.4f %7.0f %7.0f %9.1f %9.1f %5.2f %5.2f %5.2f %3d/%-3d %6.2f %7.2f %8.2f %7.2f\n", n,
-         median_of(r, n, g_rate), median_of(r, n, g_ratio), median_of(r, n, g_skipw), median_of(r, n, g_skip),
-         median_of(r, n, g_med),
-         median_of(r, n, g_p99), median_of(r, n, g_tcpu), median_of(r, n, g_lcpu), median_of(r, n, g_other), kept, runs,
-         median_of(r, n, g_val), median_of(r, n, g_est), median_of(r, n, g_pred), median_of(r, n, g_rest));
+         median_of(r, s, n, g_rate), median_of(r, s, n, g_ratio), median_of(r, s, n, g_skipw),
+         median_of(r, s, n, g_skip), median_of(r, s, n, g_med), median_of(r, s, n, g_p99), median_of(r, s, n, g_tcpu),
+         median_of(r, s, n, g_lcpu), median_of(r, s, n, g_other), kept, runs, median_of(r, s, n, g_val),
+         median_of(r, s, n, g_est), median_of(r, s, n, g_pred), median_of(r, s, n, g_rest));
   if (kept == runs && runs > 0 && n > *best)
     *best = n;
 }
 
-static void print_fleet(const results *r)
+/* One table per series (the twin's DDS configuration). */
+static void print_series(const results *r, int s)
 {
   double sizes[MAX_FLEETS], best = 0, best_any = 0;
-  size_t m = fleet_sizes(r, sizes);
-  if (m == 0)
+  size_t m = fleet_sizes(r, s, sizes);
+  printf("tiltwin-twin with DDS configuration: %s\n", r->series[s]);
+  printf("vehicles  sent/s est/st skipped skipped  lat med   lat p99  twin  lgen other kept    us/sample: valid. est+mar  predict dds+rest\n"
+         "                        window  run      us        us    cpu   cpu   cpu  up\n");
+  for (size_t i = 0; i < m; i++)
+    print_fleet_row(r, s, sizes[i], &best, &best_any);
+  printf("Largest fleet kept up in every run: %.0f vehicles; in at least one run: %.0f vehicles.\n\n", best, best_any);
+}
+
+static void print_fleet(const results *r)
+{
+  if (r->nfleet == 0)
     return;
   printf("Fleet: tw_loadgen replays paper_obstacle states, 100 Hz per vehicle, phases staggered;\n"
          "medians over the runs of each size. est/st: estimates received per state sent in the\n"
@@ -309,13 +340,10 @@ static void print_fleet(const results *r)
          "the twin's stages per sample, 'dds+rest' = twin CPU minus the stages.\n"
          "NOTE: %ld cores. tw_loadgen (and Cyclone's threads in both processes) compete with the twin\n"
          "for them, and so does whatever else runs on the machine ('other').\n\n", r->window_s, sysconf(_SC_NPROCESSORS_ONLN));
-  printf("vehicles  sent/s est/st skipped skipped  lat med   lat p99  twin  lgen other kept    us/sample: valid. est+mar  predict dds+rest\n"
-         "                        window  run      us        us    cpu   cpu   cpu  up\n");
-  for (size_t i = 0; i < m; i++)
-    print_fleet_row(r, sizes[i], &best, &best_any);
-  printf("\nKept up = >= %.0f %% of the window's states estimated and 0 skipped in the window.\n"
-         "Largest fleet kept up in every run: %.0f vehicles; in at least one run: %.0f vehicles.\n\n",
-         100 * KEEP_RATIO, best, best_any);
+  printf("Kept up = >= %.0f %% of the window's states estimated and 0 skipped in the window.\n\n",
+         100 * KEEP_RATIO);
+  for (int s = 0; s < r->nseries; s++)
+    print_series(r, s);
 }
 
 static void print_group(alert_group *g, double ping)
@@ -431,8 +459,8 @@ int main(int argc, char **argv)
   if (argc == 4 && strcmp(argv[1], "window") == 0)
     return print_window(argv[2], argv[3]);
   if (argc < 3 || (strcmp(argv[1], "table") != 0 && strcmp(argv[1], "check") != 0) ||
-      (strcmp(argv[1], "check") == 0 && argc != 4)) {
-    fprintf(stderr, "usage: tw_benchreport table RESULTS.jsonl | check RESULTS.jsonl N |"
+      (strcmp(argv[1], "check") == 0 && argc != 4 && argc != 5)) {
+    fprintf(stderr, "usage: tw_benchreport table RESULTS.jsonl | check RESULTS.jsonl N [TWIN_CONFIG] |"
                     " window TWIN_STATS LOADGEN.json\n");
     return 2;
   }
@@ -445,7 +473,7 @@ int main(int argc, char **argv)
       fprintf(stderr, "tw_benchreport: check: '%s' is not a fleet size\n", argv[3]);
       return 2;
     }
-    count_kept(&r, n, &kept, &runs);
+    count_kept(&r, argc > 4 ? series_of(&r, argv[4]) : 0, n, &kept, &runs);
     return runs > 0 && kept == runs ? 0 : 1;
   }
   if (r.load_start[0] != '\0')
