@@ -56,7 +56,7 @@ struct twp_vehicle {
   dBodyID front, rear, leg[4], wheel[4], payload;
   dGeomID tyre[4];
   dJointID artic, leg_j[4], wheel_j[4], payload_j;
-  dJointFeedback fb_artic, fb_leg[4], fb_contact[4][2];
+  dJointFeedback fb_artic, fb_leg[4], fb_wheel[4], fb_contact[4][2];
   dJointID contact_j[4][2];
   dContactGeom contact_geom[4][2];
   int n_contacts[4];            /* contact joints of each tyre in this step (0..2) */
@@ -71,6 +71,7 @@ struct twp_vehicle {
   double payload_mass;          /* kg */
   long long n;                  /* steps taken */
   double phi;                   /* rad, table tilt */
+  double phi_dot;               /* rad/s, its rate */
   double gvec[3];               /* m/s^2, gravity in G */
   double vO_prev[3];            /* m/s, velocity of O in G at the previous step */
   double aO[3];                 /* m/s^2, acceleration of O in G over the last step */
@@ -259,6 +260,7 @@ static int build_leg(twp_vehicle *v, int k, const twm_joints *j0, double R[3][3]
   set_stops(v->leg_j[k], c->leg_angle_min - j0->theta[k], c->leg_angle_max - j0->theta[k]);
   dJointSetFeedback(v->leg_j[k], &v->fb_leg[k]);
   v->wheel_j[k] = make_hinge(v, v->wheel[k], v->leg[k], ctr, axle);
+  dJointSetFeedback(v->wheel_j[k], &v->fb_wheel[k]); /* the drive motor's torque, as its pressure reports it */
   if ((v->tyre[k] = dCreateSphere(0, c->r)) == NULL)
     return TWM_ENOMEM;
   dGeomSetBody(v->tyre[k], v->wheel[k]);
@@ -630,6 +632,7 @@ int twp_vehicle_step(twp_vehicle *v)
   double h = v->s->step, t = twp_vehicle_time(v), vO[3], pO[3], tilt;
   int rc;
   v->phi = twp_ground_tilt(&v->s->ground, t);
+  v->phi_dot = twp_ground_tilt_rate(&v->s->ground, t);
   twp_ground_gravity(v->c->gravity, v->phi, v->gvec);
   dWorldSetGravity(v->world, v->gvec[0], v->gvec[1], v->gvec[2]);
   run_schedule(v, t);
@@ -829,14 +832,26 @@ static double tilt_of(const twp_vehicle *v, double *rate)
   return atan2(a, b);
 }
 
+/* The IMU's inertial frame is the gravity frame (gravity along -z), which the
+ * tilt table's frame G is turned from by phi about x: q_W = q_x(phi) q_G
+ * (quaternions w, x, y, z), and the table turns at phi_dot about x. */
+static void imu_attitude(double phi, const dReal *q, double att[4])
+{
+  double c = cos(0.5 * phi), s = sin(0.5 * phi);
+  att[0] = c * q[0] - s * q[1];
+  att[1] = c * q[1] + s * q[0];
+  att[2] = c * q[2] - s * q[3];
+  att[3] = c * q[3] + s * q[2];
+}
+
 static void sense_state(const twp_vehicle *v, tiltwin_ChassisState *st)
 {
   const dReal *q = dBodyGetQuaternion(v->front), *w = dBodyGetAngularVel(v->front);
-  double vO[3], sf[3];
+  double vO[3], sf[3], phi_dot = v->phi_dot;
   dVector3 r;
-  for (int i = 0; i < 4; i++)
-    st->att_q[i] = q[i];
-  dBodyVectorFromWorld(v->front, w[0], w[1], w[2], r);
+  imu_attitude(v->phi, q, st->att_q);
+  /* the gyro senses the body's rate relative to the table plus the table's own */
+  dBodyVectorFromWorld(v->front, w[0] + phi_dot, w[1], w[2], r);
   copy3(r, st->gyro);
   point_O(v, NULL, vO);
   dBodyVectorFromWorld(v->front, vO[0], vO[1], vO[2], r);
@@ -853,6 +868,7 @@ static void sense_state(const twp_vehicle *v, tiltwin_ChassisState *st)
     st->leg_rate[k] = dJointGetHingeAngleRate(v->leg_j[k]);
     st->leg_length[k] = v->c->L1;
     st->wheel_speed[k] = dJointGetHingeAngleRate(v->wheel_j[k]);
+    st->drive_torque[k] = hinge_torque(v->wheel_j[k], &v->fb_wheel[k]);
     st->leg_cyl_force[k] = hinge_torque(v->leg_j[k], &v->fb_leg[k]) / v->c->leg_cyl_lever;
   }
   st->status = 0;
