@@ -34,3 +34,7 @@ add_test(NAME test_plant_dds
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/dds_smoke.sh $<TARGET_FILE:tiltwin-plant> $<TARGET_FILE:plant_sub>
                  ${plant_dom} ${SCEN}/idle_flat.json)
 set_tests_properties(test_plant_dds PROPERTIES TIMEOUT 60 LABELS dds)
+
+add_executable(test_plant_steer test_plant_steer.c)
+target_link_libraries(test_plant_steer PRIVATE tiltwin_plant)
+add_test(NAME test_plant_steer COMMAND test_plant_steer ${SCEN}/slope_tipover.json ${CMAKE_CURRENT_SOURCE_DIR}/data/slope_no_steer.json)
