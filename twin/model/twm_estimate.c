@@ -23,6 +23,7 @@ typedef struct est_leg {
   double axis[3];   /* 1, swing axis (+theta direction), current */
   double com[3];    /* m, CoM of arm + wheel */
   double mass;      /* kg, arm + wheel */
+  double I_axis;    /* kg m^2, arm + wheel about the swing axis */
 } est_leg;
 
 int twm_estimate_frame(const double gravity_O[3], double R[3][3])
@@ -53,6 +54,17 @@ int twm_estimate_frame(const double gravity_O[3], double R[3][3])
   return TWM_OK;
 }
 
+/* Moment of inertia of body b about the line through p along unit u:
+ * u^T I u + m |u x (x - p)|^2. */
+static double axis_inertia(const twm_body_state *b, const double p[3], const double u[3])
+{
+  double r[3], ur[3], Iu[3];
+  twm__axpy(b->com, -1.0, p, r);
+  twm__cross(u, r, ur);
+  twm__mv(TWM_CM33(b->inertia), u, Iu);
+  return twm__dot(u, Iu) + b->mass * twm__dot(ur, ur);
+}
+
 static int gather_legs(const twm_chassis *c, const twm_joints *j, est_leg leg[4], double *mass)
 {
   double centre[4][3];
@@ -73,6 +85,7 @@ static int gather_legs(const twm_chassis *c, const twm_joints *j, est_leg leg[4]
     memcpy(leg[k].centre, centre[k], sizeof centre[k]);
     memcpy(leg[k].com, b.body[TWM_BODY_LEG0 + k].com, sizeof leg[k].com);
     leg[k].mass = b.body[TWM_BODY_LEG0 + k].mass;
+    leg[k].I_axis = axis_inertia(&b.body[TWM_BODY_LEG0 + k], leg[k].pivot, leg[k].axis);
   }
   return TWM_OK;
 }
@@ -108,10 +121,11 @@ static double traction_moment(const twm_chassis *c, const est_leg *L, const doub
   return twm__dot(m, L->axis);
 }
 
-/* Loads for ground normal n (unit, up, in O): contact p = c - r n; static
- * balance about the pivot of leg and wheel together:
- * F lever_cyl + m_leg g h_com + M_traction = N h_contact (the drive motor's
- * torque is internal to leg and wheel; the traction it causes is not). */
+/* Loads for ground normal n (unit, up, in O): contact p = c - r n; balance
+ * about the pivot of leg and wheel together, in the frame's accelerating
+ * reference: F lever_cyl + m_leg (g - a) . h_com + M_traction - N h_contact
+ * = I_axis theta_ddot (the drive motor's torque is internal to leg and
+ * wheel; the traction it causes is not). */
 static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const double ghat[3],
                             const double g_eff[3], const double n[3], const twm_est_sensors *in,
                             double p[4][3], double N[4])
@@ -122,7 +136,7 @@ static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const do
     if (!(fabs(h) > EST_MIN_LEVER_FRACTION * c->L1))
       return TWM_EGEOM;
     double mt = traction_moment(c, &leg[k], p[k], n, in->drive_torque[k]);
-    N[k] = (in->cyl_force[k] * c->leg_cyl_lever + weight + mt) / h;
+    N[k] = (in->cyl_force[k] * c->leg_cyl_lever + weight + mt - leg[k].I_axis * in->theta_ddot[k]) / h;
   }
   return TWM_OK;
 }
@@ -167,7 +181,7 @@ static int inputs_ok(const twm_chassis *c, const twm_joints *j, const twm_est_se
   if (!c || !j || !in || !p || !in_contact || !load || !twm__finite3(in->f_O))
     return 0;
   for (int k = 0; k < TWM_NWHEELS; k++)
-    if (!isfinite(in->cyl_force[k]) || !isfinite(in->drive_torque[k]))
+    if (!isfinite(in->cyl_force[k]) || !isfinite(in->drive_torque[k]) || !isfinite(in->theta_ddot[k]))
       return 0;
   return 1;
 }

@@ -23,13 +23,15 @@ typedef struct twm_est_sensors {
   double f_O[3];          /* m/s^2, IMU specific force a - g in O */
   double cyl_force[4];    /* N, leg cylinder forces, positive pushing the wheel toward the ground */
   double drive_torque[4]; /* N m, wheel drive torques, positive driving forward (zeros: none) */
+  double theta_ddot[4];   /* rad/s^2, leg swing accelerations (from successive leg rates; zeros: none) */
 } twm_est_sensors;
 
 /* Contacts and wheel loads from sensors. Each leg and wheel is balanced
- * about its pivot, quasi-statically in the frame's accelerating reference:
- * cylinder torque, the leg's weight under the effective gravity g - a = -f
- * (so a leg in a bounce's free fall weighs nothing), the traction of the
- * drive torque at the contact, and the ground's normal reaction. Outputs:
+ * about its pivot in the frame's accelerating reference: cylinder torque,
+ * the leg's weight under the effective gravity g - a = -f (so a leg in a
+ * bounce's free fall weighs nothing), the traction of the drive torque at
+ * the contact, the ground's normal reaction, and the leg's own swing
+ * acceleration times its inertia about the pivot. Outputs:
  * p_Gl contact points (m) in the frame of twm_estimate_frame(down_O);
  * wheel_load (N, that normal reaction); in_contact = load above
  * TWM_EST_LOAD_FRACTION m g / 4. The ground normal under the wheels is taken

@@ -173,7 +173,7 @@ int twm_margins_tip_edge(const twm_support *s, const twm_margins *m)
   int best = 0;
   for (int i = 1; i < m->n; i++) {
     double d = m->edge[i].dyn_energy - m->edge[best].dyn_energy;
-    double tol = 1e-9 * fmax(1.0, fabs(m->edge[best].dyn_energy));
+    double tol = 1e-4 * fmax(1.0, fabs(m->edge[best].dyn_energy));
     if (d < -tol || (fabs(d) <= tol && pair_code(s, i) < pair_code(s, best)))
       best = i;
   }

@@ -61,9 +61,11 @@ int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_ma
 
 /* The edge of s the chassis would tip over first: the least dynamic energy
  * margin (the energy still needed to tip over the edge, less the tilting
- * energy already heading there), ties within 1e-9 of it broken by the
- * lowest pair of contact indices, so every caller picks the same edge of
- * a symmetric machine. m holds the margins of s. Returns the edge index. */
+ * energy already heading there); edges within 1e-4 of it (relative: a few
+ * joules of tens of kJ, below what the estimate can resolve) tie, and the
+ * lowest pair of contact indices wins, so the twin and the plant's truth
+ * name the same edge of a symmetric machine. m holds the margins of s.
+ * Returns the edge index. */
 int twm_margins_tip_edge(const twm_support *s, const twm_margins *m);
 
 #endif

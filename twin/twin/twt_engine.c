@@ -28,6 +28,7 @@ typedef struct vehicle {
   double leg_acc[TWM_NWHEELS];       /* rad/s^2, commanded leg accelerations in force */
   double steer_acc;                  /* rad/s^2, commanded steering acceleration in force */
   unsigned moving;                   /* bit k: leg k under a rate or acceleration command; bit 4: steering */
+  double leg_rate[TWM_NWHEELS];      /* rad/s, leg rates of the last accepted sample */
   struct {                           /* the last prediction, re-based while it holds */
     int valid;
     int64_t t_ns;                    /* state time it was made for */
@@ -56,6 +57,7 @@ struct twt_engine {
 /* Everything estimated from one state, in the gravity-aligned frame Gl. */
 typedef struct estimate {
   twm_joints j;
+  double leg_acc[4];     /* rad/s^2, measured leg swing accelerations (successive rates) */
   double R[3][3];        /* O -> Gl */
   double p[4][3];        /* m, contacts */
   int in_contact[4];
@@ -240,6 +242,15 @@ static void mat_vec(const double *R, const double v[3], double out[3])
     out[i] = R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2];
 }
 
+/* Leg swing accelerations from this sample's and the last accepted one's
+ * rates (zero for a vehicle's first sample or after a gap of over 0.1 s). */
+static void leg_accelerations(const vehicle *v, const tiltwin_ChassisState *s, double acc[4])
+{
+  double dt = v->last_t_ns == INT64_MIN ? 0.0 : (double)(s->t_ns - v->last_t_ns) * 1e-9;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    acc[k] = (dt > 0.0 && dt <= 0.1) ? (s->leg_rate[k] - v->leg_rate[k]) / dt : 0.0;
+}
+
 static void joints_from_state(const tiltwin_ChassisState *s, const vehicle *v, twm_joints *j)
 {
   j->gamma = s->artic_angle;
@@ -265,6 +276,7 @@ static int estimate_geometry(const twt_engine *e, const tiltwin_ChassisState *s,
   memcpy(sens.f_O, s->accel, sizeof sens.f_O);
   memcpy(sens.cyl_force, s->leg_cyl_force, sizeof sens.cyl_force);
   memcpy(sens.drive_torque, s->drive_torque, sizeof sens.drive_torque);
+  memcpy(sens.theta_ddot, x->leg_acc, sizeof sens.theta_ddot);
   rc = twm_estimate_contacts(&e->chassis, &x->j, &sens, x->p, x->in_contact, x->load);
   if (rc != TWM_OK || (rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWM_OK)
     return rc;
@@ -612,6 +624,8 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   e->c.ns_validate += t1 - t0;
   if (r != TW_VAL_OK)
     return reject(e, v, r, why);
+  leg_accelerations(v, s, x.leg_acc);
+  memcpy(v->leg_rate, s->leg_rate, sizeof v->leg_rate);
   v->last_t_ns = s->t_ns;
   joints_from_state(s, v, &x.j);
   rc = estimate_geometry(e, s, &x);
