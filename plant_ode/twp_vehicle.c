@@ -79,6 +79,9 @@ struct twp_vehicle {
   double contact_pos[4][3];     /* m, contact points in G */
   double fn[4];                 /* N, normal forces */
   unsigned long ode_seed;       /* ODE's own RNG (quickstep ordering), per vehicle */
+  double motor_fmax[9];         /* N m, force limits of the motors this step (speculative step) */
+  unsigned char relaxed[9];     /* motor i's limit was lifted for the first solve */
+  int spec_wait;                /* steps left before the next speculative solve */
   twp_ode_diag diag;
 };
 
@@ -541,12 +544,21 @@ void twp_vehicle_command(twp_vehicle *v, const twp_command *cmd)
 
 /* ------------------------------------------------------------ contacts and step */
 
-static int make_contacts(twp_vehicle *v, double h)
+/* Where each tyre touches the ground this step (contact_geom, n_contacts). */
+static void find_contacts(twp_vehicle *v)
+{
+  for (int k = 0; k < 4; k++)
+    v->n_contacts[k] = twp_ground_contacts(v->g, v->tyre[k], v->c->r, v->contact_geom[k]);
+}
+
+/* Contact joints for the contacts found: soft tyres, the friction pyramid
+ * scaled by the normal force; with `relaxed` the friction is left unbounded
+ * (sticking) for the speculative first solve (see physics_step). */
+static int make_contacts(twp_vehicle *v, double h, int relaxed)
 {
   const twm_chassis *c = v->c;
   for (int k = 0; k < 4; k++) {
     twp_soft soft;
-    v->n_contacts[k] = twp_ground_contacts(v->g, v->tyre[k], c->r, v->contact_geom[k]);
     if (v->n_contacts[k] == 0)
       continue;
     if (twp_soft_from_spring(h, c->tyre_kz * v->tyre_factor[k], c->tyre_cz * v->tyre_factor[k], &soft) != 0)
@@ -555,8 +567,8 @@ static int make_contacts(twp_vehicle *v, double h)
       dContact ct;
       memset(&ct, 0, sizeof ct);
       ct.geom = v->contact_geom[k][i];
-      ct.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
-      ct.surface.mu = c->tyre_mu * v->s->ground.friction;
+      ct.surface.mode = dContactSoftERP | dContactSoftCFM | (relaxed ? 0 : dContactApprox1);
+      ct.surface.mu = relaxed ? dInfinity : c->tyre_mu * v->s->ground.friction;
       ct.surface.soft_erp = soft.erp;
       ct.surface.soft_cfm = soft.cfm;
       if ((v->contact_j[k][i] = dJointCreateContact(v->world, v->contacts, &ct)) == NULL)
@@ -615,16 +627,170 @@ static int ode_step(twp_vehicle *v, double h)
   return ok ? 0 : TWP_STEP_FAILED;
 }
 
-/* Contacts and one ODE step. Returns 0 or TWP_STEP_FAILED. */
+/* ------------------------------------------------------------ speculative solve
+ *
+ * In most steps no inequality of the LCP is active except the contact
+ * normals': every motor stays below its force limit and every tyre sticks.
+ * ODE's direct solver factors the rows without bounds in one go but pivots
+ * each bounded row in one at a time, which is most of the cost of a step
+ * (profile: dLCP pivoting 60 % of the run time). So the step is first solved
+ * with the motors' force limits and the tyres' friction limits lifted; when
+ * that solution keeps within them, it satisfies every condition of the
+ * bounded problem (each such row strictly inside its bounds) and is the
+ * bounded problem's solution, so it is kept. Otherwise the bodies are put back
+ * and the step is solved again with all bounds (and, while they stay active,
+ * the next steps at once: SPEC_BACKOFF). The physics is unchanged;
+ * results agree to round-off. Motors at a stop keep their limit (ODE applies
+ * a powered joint's limit force explicitly there). The iterative solver
+ * (quickstep) gains nothing from it and always solves with the bounds. */
+
+#define N_MOTORS 9 /* articulation, four legs, four wheels */
+/* A failed speculation means a bound is active (a sliding or lifted tyre, the
+ * wind-up of the locked all-wheel drive while driving, a motor at its limit),
+ * which lasts; the next SPEC_BACKOFF steps are then solved with the bounds at
+ * once. A failed try costs about one step, so while bounds stay active the
+ * overhead is about 1/SPEC_BACKOFF (1.6 %). */
+#define SPEC_BACKOFF 64
+
+typedef struct body_state {
+  dReal pos[3], q[4], lv[3], av[3], f[3], t[3];
+} body_state;
+
+static int body_list(const twp_vehicle *v, dBodyID b[11])
+{
+  dBodyID all[11] = {v->front, v->rear, v->leg[0], v->leg[1], v->leg[2], v->leg[3],
+                     v->wheel[0], v->wheel[1], v->wheel[2], v->wheel[3], v->payload};
+  memcpy(b, all, sizeof all);
+  return v->payload != NULL ? 11 : 10;
+}
+
+static void copy_n(const dReal *src, dReal *dst, int n)
+{
+  for (int i = 0; i < n; i++)
+    dst[i] = src[i];
+}
+
+static void save_bodies(const twp_vehicle *v, body_state st[11])
+{
+  dBodyID b[11];
+  int n = body_list(v, b);
+  for (int i = 0; i < n; i++) {
+    copy_n(dBodyGetPosition(b[i]), st[i].pos, 3);
+    copy_n(dBodyGetQuaternion(b[i]), st[i].q, 4);
+    copy_n(dBodyGetLinearVel(b[i]), st[i].lv, 3);
+    copy_n(dBodyGetAngularVel(b[i]), st[i].av, 3);
+    copy_n(dBodyGetForce(b[i]), st[i].f, 3);
+    copy_n(dBodyGetTorque(b[i]), st[i].t, 3);
+  }
+}
+
+static void restore_bodies(twp_vehicle *v, const body_state st[11])
+{
+  dBodyID b[11];
+  int n = body_list(v, b);
+  for (int i = 0; i < n; i++) {
+    dBodySetPosition(b[i], st[i].pos[0], st[i].pos[1], st[i].pos[2]);
+    dBodySetQuaternion(b[i], st[i].q);
+    dBodySetLinearVel(b[i], st[i].lv[0], st[i].lv[1], st[i].lv[2]);
+    dBodySetAngularVel(b[i], st[i].av[0], st[i].av[1], st[i].av[2]);
+    dBodySetForce(b[i], st[i].f[0], st[i].f[1], st[i].f[2]);
+    dBodySetTorque(b[i], st[i].t[0], st[i].t[1], st[i].t[2]);
+  }
+}
+
+static dJointID motor_hinge(const twp_vehicle *v, int i)
+{
+  return i == 0 ? v->artic : i <= 4 ? v->leg_j[i - 1] : v->wheel_j[i - 5];
+}
+
+static const dJointFeedback *motor_feedback(const twp_vehicle *v, int i)
+{
+  return i == 0 ? &v->fb_artic : i <= 4 ? &v->fb_leg[i - 1] : &v->fb_wheel[i - 5];
+}
+
+/* Lifts the force limit of every powered motor that is off its stops. */
+static void relax_motors(twp_vehicle *v)
+{
+  for (int i = 0; i < N_MOTORS; i++) {
+    dJointID j = motor_hinge(v, i);
+    double a = dJointGetHingeAngle(j);
+    v->motor_fmax[i] = dJointGetHingeParam(j, dParamFMax);
+    v->relaxed[i] = v->motor_fmax[i] > 0.0 && a > dJointGetHingeParam(j, dParamLoStop) &&
+                    a < dJointGetHingeParam(j, dParamHiStop);
+    if (v->relaxed[i])
+      dJointSetHingeParam(j, dParamFMax, dInfinity);
+  }
+}
+
+static void restore_motors(twp_vehicle *v)
+{
+  for (int i = 0; i < N_MOTORS; i++)
+    if (v->relaxed[i]) {
+      dJointSetHingeParam(motor_hinge(v, i), dParamFMax, v->motor_fmax[i]);
+      v->relaxed[i] = 0;
+    }
+}
+
+static double hinge_torque(dJointID j, const dJointFeedback *fb);
+
+/* Did the unbounded solve keep every lifted motor within its limit? (Off
+ * its stops a hinge's torque about its axis is its motor's alone.) */
+static int motors_within(const twp_vehicle *v)
+{
+  for (int i = 0; i < N_MOTORS; i++)
+    if (v->relaxed[i] && !(fabs(hinge_torque(motor_hinge(v, i), motor_feedback(v, i))) <= v->motor_fmax[i]))
+      return 0;
+  return 1;
+}
+
+/* Did every tyre stick: both friction components inside ODE's pyramid
+ * |f_t| <= mu f_n, in the tangent basis ODE builds (dPlaneSpace of the normal)? */
+static int friction_within(const twp_vehicle *v)
+{
+  double mu = v->c->tyre_mu * v->s->ground.friction;
+  for (int k = 0; k < 4; k++)
+    for (int i = 0; i < v->n_contacts[k]; i++) {
+      const dReal *f = v->fb_contact[k][i].f1, *n = v->contact_geom[k][i].normal;
+      dVector3 t1, t2;
+      double fn = f[0] * n[0] + f[1] * n[1] + f[2] * n[2];
+      dPlaneSpace(n, t1, t2);
+      if (!(fabs(f[0] * t1[0] + f[1] * t1[1] + f[2] * t1[2]) <= mu * fn) ||
+          !(fabs(f[0] * t2[0] + f[1] * t2[1] + f[2] * t2[2]) <= mu * fn))
+        return 0;
+    }
+  return 1;
+}
+
+/* Contacts and one ODE step (speculative first solve, see above). Returns 0
+ * or TWP_STEP_FAILED. */
 static int physics_step(twp_vehicle *v, double h)
 {
-  int rc;
-  if ((rc = make_contacts(v, h)) != 0 || (rc = ode_step(v, h)) != 0) {
-    dJointGroupEmpty(v->contacts);
-    return rc;
+  body_state saved[11];
+  int rc, spec = !v->s->quickstep && v->spec_wait == 0;
+  if (v->spec_wait > 0)
+    v->spec_wait--;
+  find_contacts(v);
+  if (spec) {
+    save_bodies(v, saved);
+    relax_motors(v);
   }
+  if ((rc = make_contacts(v, h, spec)) != 0 || (rc = ode_step(v, h)) != 0)
+    goto fail;
+  if (spec && !(motors_within(v) && friction_within(v))) {
+    dJointGroupEmpty(v->contacts);
+    restore_bodies(v, saved);
+    restore_motors(v);
+    v->spec_wait = SPEC_BACKOFF;
+    if ((rc = make_contacts(v, h, 0)) != 0 || (rc = ode_step(v, h)) != 0)
+      goto fail;
+  }
+  restore_motors(v);
   read_contacts(v);
   return 0;
+fail:
+  restore_motors(v);
+  dJointGroupEmpty(v->contacts);
+  return rc;
 }
 
 int twp_vehicle_step(twp_vehicle *v)
