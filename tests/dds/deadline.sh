@@ -7,12 +7,12 @@
 fail=0
 subs=""
 for t in state truth estimate; do
-  tw_start "$PROBE" pub "$t" --domain "$DOM" --seed 31 --count 40 --period-ms 10
-  tw_start "$PROBE" sub "$t" --domain "$DOM" --seed 31 --count 30 --expect deadline \
+  proc_start "$PROBE" pub "$t" --domain "$DOM" --seed 31 --count 40 --period-ms 10
+  proc_start "$PROBE" sub "$t" --domain "$DOM" --seed 31 --count 30 --expect deadline \
     --min-frac 0.95 --max-frac 1.8 --timeout-ms 20000
-  subs="$subs $TW_LAST"
+  subs="$subs $PROC_LAST"
 done
 for s in $subs; do
-  tw_wait "$s" 30 || { echo "FAIL: deadline miss not reported in time (pid $s)"; fail=1; }
+  proc_wait "$s" 30 || { echo "FAIL: deadline miss not reported in time (pid $s)"; fail=1; }
 done
 exit $fail

@@ -3,15 +3,15 @@
 # (covering trajectories of 0..64 points and alert reasons up to 160 chars).
 . "$(dirname "$0")/lib.sh"
 for t in $TW_TOPICS; do
-  tw_start "$PROBE" sub "$t" --domain "$DOM" --seed 11 --count 70 --timeout-ms 20000
-  eval "sub_$t=\$TW_LAST"
-  tw_start "$PROBE" pub "$t" --domain "$DOM" --seed 11 --count 0 --period-ms 5
-  eval "pub_$t=\$TW_LAST"
+  proc_start "$PROBE" sub "$t" --domain "$DOM" --seed 11 --count 70 --timeout-ms 20000
+  eval "sub_$t=\$PROC_LAST"
+  proc_start "$PROBE" pub "$t" --domain "$DOM" --seed 11 --count 0 --period-ms 5
+  eval "pub_$t=\$PROC_LAST"
 done
 fail=0
 for t in $TW_TOPICS; do
   eval "s=\$sub_$t p=\$pub_$t"
-  tw_wait "$s" 30 || { echo "FAIL: $t did not arrive intact"; fail=1; }
-  tw_stop "$p" || { echo "FAIL: $t publisher failed"; fail=1; }
+  proc_wait "$s" 30 || { echo "FAIL: $t did not arrive intact"; fail=1; }
+  proc_stop "$p" || { echo "FAIL: $t publisher failed"; fail=1; }
 done
 exit $fail

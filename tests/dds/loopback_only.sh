@@ -6,12 +6,12 @@
 # 127.0.0.1 (our own and the peer's).
 . "$(dirname "$0")/lib.sh"
 unset CYCLONEDDS_URI TILTWIN_DDS_TRACE
-tw_start "$PROBE" sub state --domain "$DOM" --seed 51 --count 10 --timeout-ms 20000 --dds-trace "$TW_TMP/sub.log"
-sub=$TW_LAST
-tw_start "$PROBE" pub state --domain "$DOM" --seed 51 --count 0 --dds-trace "$TW_TMP/pub.log"
-pub=$TW_LAST
-tw_wait "$sub" 30 || { echo "FAIL: no exchange on the default configuration"; exit 1; }
-tw_stop "$pub" || { echo "FAIL: publisher failed"; exit 1; }
+proc_start "$PROBE" sub state --domain "$DOM" --seed 51 --count 10 --timeout-ms 20000 --dds-trace "$TW_TMP/sub.log"
+sub=$PROC_LAST
+proc_start "$PROBE" pub state --domain "$DOM" --seed 51 --count 0 --dds-trace "$TW_TMP/pub.log"
+pub=$PROC_LAST
+proc_wait "$sub" 30 || { echo "FAIL: no exchange on the default configuration"; exit 1; }
+proc_stop "$pub" || { echo "FAIL: publisher failed"; exit 1; }
 
 fail=0
 check() { # check LOG DESCRIPTION: fails when the last command failed

@@ -10,16 +10,16 @@ N=40
 subs=""
 i=0
 while [ "$i" -lt "$N" ]; do
-  tw_start "$PROBE" sub state --domain "$DOM" --seed 71 --count 20 --timeout-ms 30000 >"$TW_TMP/sub$i.out"
-  subs="$subs $TW_LAST"
+  proc_start "$PROBE" sub state --domain "$DOM" --seed 71 --count 20 --timeout-ms 30000 >"$TW_TMP/sub$i.out"
+  subs="$subs $PROC_LAST"
   i=$((i + 1))
 done
-tw_start "$PROBE" pub state --domain "$DOM" --seed 71 --count 0 --period-ms 5
-pub=$TW_LAST
+proc_start "$PROBE" pub state --domain "$DOM" --seed 71 --count 0 --period-ms 5
+pub=$PROC_LAST
 ok=0
 for s in $subs; do
-  tw_wait "$s" 40 && ok=$((ok + 1))
+  proc_wait "$s" 40 && ok=$((ok + 1))
 done
-tw_stop "$pub" || { echo "FAIL: publisher failed"; exit 1; }
+proc_stop "$pub" || { echo "FAIL: publisher failed"; exit 1; }
 echo "$ok of $N reader processes (plus one writer) got every field of 20 samples intact"
 [ "$ok" = "$N" ] || { cat "$TW_TMP"/sub*.out | grep -v " 0 corrupt" | head -5; exit 1; }

@@ -38,32 +38,32 @@ echo "host A: $NSA $VA $ADDR_A; host B: $NSB $VB $ADDR_B"
 
 CFG=$SRC/config/dds/multihost.xml
 on() { # on NS IFACE PEER CMD...: CMD on that host, configured the documented way.
-  # exec (here, in env and in ip netns exec) keeps the pid tw_start recorded the probe's own.
+  # exec (here, in env and in ip netns exec) keeps the pid proc_start recorded the probe's own.
   ns=$1 ifc=$2 peer=$3
   shift 3
   exec env TILTWIN_IFACE="$ifc" TILTWIN_PEER_1="$peer" ip netns exec "$ns" "$@"
 }
 for t in $TW_TOPICS; do
-  tw_start on "$NSA" "$VA" "$ADDR_B" "$PROBE" sub "$t" --domain "$DOM" --seed 61 --count 70 --timeout-ms 30000 \
+  proc_start on "$NSA" "$VA" "$ADDR_B" "$PROBE" sub "$t" --domain "$DOM" --seed 61 --count 70 --timeout-ms 30000 \
     --dds-config "$CFG" --dds-trace "$TW_TMP/a_$t.log"
-  eval "sub_$t=\$TW_LAST"
-  tw_start on "$NSB" "$VB" "$ADDR_A" "$PROBE" pub "$t" --domain "$DOM" --seed 61 --count 0 --period-ms 5 \
+  eval "sub_$t=\$PROC_LAST"
+  proc_start on "$NSB" "$VB" "$ADDR_A" "$PROBE" pub "$t" --domain "$DOM" --seed 61 --count 0 --period-ms 5 \
     --wait-match 30000 --dds-config "$CFG" --dds-trace "$TW_TMP/b_$t.log"
-  eval "pub_$t=\$TW_LAST"
+  eval "pub_$t=\$PROC_LAST"
 done
 # Two processes on the same host find each other through the TILTWIN_PEER_2
 # default (127.0.0.1); their own discovery tag keeps them apart from the rest.
-tw_start on "$NSA" "$VA" "$ADDR_B" "$PROBE" sub state --domain "$DOM" --dds-tag local --seed 62 --count 20 \
+proc_start on "$NSA" "$VA" "$ADDR_B" "$PROBE" sub state --domain "$DOM" --dds-tag local --seed 62 --count 20 \
   --timeout-ms 30000 --dds-config "$CFG"
-sub_local=$TW_LAST
-tw_start on "$NSA" "$VA" "$ADDR_B" "$PROBE" pub state --domain "$DOM" --dds-tag local --seed 62 --count 0 \
+sub_local=$PROC_LAST
+proc_start on "$NSA" "$VA" "$ADDR_B" "$PROBE" pub state --domain "$DOM" --dds-tag local --seed 62 --count 0 \
   --wait-match 30000 --dds-config "$CFG"
-pub_local=$TW_LAST
+pub_local=$PROC_LAST
 fail=0
 for t in $TW_TOPICS local; do
   eval "s=\$sub_$t p=\$pub_$t"
-  tw_wait "$s" 40 || { echo "FAIL: $t did not cross from host B to host A intact"; fail=1; }
-  tw_stop "$p" || { echo "FAIL: $t publisher on host B failed"; fail=1; }
+  proc_wait "$s" 40 || { echo "FAIL: $t did not cross from host B to host A intact"; fail=1; }
+  proc_stop "$p" || { echo "FAIL: $t publisher on host B failed"; fail=1; }
 done
 # The trace shows each side chose the veth, not lo, and found the other host.
 for t in $TW_TOPICS; do

@@ -11,40 +11,7 @@
 set -u
 MON=$1 PUB=$2 DUMP=$3 DOM=$4 WORK=$5
 LOG=$WORK/alerts.jsonl
-PIDS=""
-rm -rf "$WORK" && mkdir -p "$WORK" || exit 1
-
-cleanup() {
-  for p in $PIDS; do kill -KILL "$p" 2>/dev/null; done
-}
-trap cleanup EXIT
-trap 'exit 1' INT TERM
-
-fail() {
-  echo "FAIL: $*"
-  for f in "$WORK"/*.out "$WORK"/*.err "$LOG"; do [ -f "$f" ] && { echo "--- $f"; cat "$f"; }; done
-  exit 1
-}
-
-# Lines of file $1 matching all of the patterns $2..
-matching() {
-  f=$1; shift
-  out=$(cat "$f" 2>/dev/null)
-  for pat in "$@"; do out=$(printf '%s\n' "$out" | grep -e "$pat"); done
-  printf '%s\n' "$out" | grep -c .
-}
-
-# Waits up to $1 s until file $2 has a line matching all patterns $3..
-wait_for() {
-  t=$1; shift
-  i=0
-  while [ "$i" -lt $((t * 10)) ]; do
-    [ "$(matching "$@")" -ge 1 ] && return 0
-    sleep 0.1
-    i=$((i + 1))
-  done
-  return 1
-}
+. "$(dirname "$0")/lib.sh"
 
 pairs() { # "alert_id state" per line of a JSON-lines file, sorted
   sed -n 's/.*"alert_id":\([0-9]*\),.*"state":"\([A-Z]*\)".*/\1 \2/p' "$1" | sort
@@ -54,13 +21,13 @@ pairs() { # "alert_id state" per line of a JSON-lines file, sorted
 # a loaded CI machine can stall a publisher for more than 0.1 s, and the
 # test must not depend on that; the paused vehicle is silent for 1.5 s.
 MONARGS="--domain $DOM --log $LOG --monitor-id 7 --json --no-view --stale-plant 0.5 --stale-twin 0.5"
-"$MON" $MONARGS >"$WORK/a.out" 2>"$WORK/a.err" &
-A=$!; PIDS="$PIDS $A"
+proc_start "$MON" $MONARGS >"$WORK/a.out" 2>"$WORK/a.err"
+A=$PROC_LAST
 sleep 0.5
-"$PUB" --domain "$DOM" --duration 10 >"$WORK/pub.out" 2>&1 &
-P=$!; PIDS="$PIDS $P"
+proc_start "$PUB" --domain "$DOM" --duration 10 >"$WORK/pub.out" 2>&1
+P=$PROC_LAST
 
-wait_for 9 "$WORK/a.out" '"vehicle_id":2,' '"kind":"STALE_PLANT"' '"state":"CLEARED"' ||
+wait_n 9 1 "$WORK/a.out" '"vehicle_id":2,' '"kind":"STALE_PLANT"' '"state":"CLEARED"' ||
   fail "no STALE_PLANT raise and clear for the paused vehicle 2"
 [ "$(matching "$WORK/a.out" '"vehicle_id":1,' '"kind":"TIP_IMMINENT"' '"state":"RAISED"')" -eq 1 ] ||
   fail "TIP_IMMINENT not raised exactly once for vehicle 1"
@@ -71,25 +38,25 @@ wait_for 9 "$WORK/a.out" '"vehicle_id":2,' '"kind":"STALE_PLANT"' '"state":"CLEA
 grep -q 'rejected: nonfinite' "$WORK/a.err" || fail "NaN state not reported"
 grep -q 'rejected: time-backwards' "$WORK/a.err" || fail "time-backwards state not reported"
 kill -USR1 "$A" # summary on demand: the garbage is counted by kind
-wait_for 3 "$WORK/a.err" 'states: [0-9]* accepted, 2 rejected nonfinite=1 time-backwards=1,' ||
+wait_n 3 1 "$WORK/a.err" 'states: [0-9]* accepted, 2 rejected nonfinite=1 time-backwards=1,' ||
   fail "SIGUSR1 summary does not count one NaN and one time-backwards state"
 echo "monitor A: $(grep -c . "$WORK/a.out") alert events before SIGKILL; $(grep 'states:' "$WORK/a.err")"
 
-kill -KILL "$A"; wait "$A" 2>/dev/null
+proc_kill "$A"
 LAST_A=$(pairs "$LOG" | cut -d' ' -f1 | sort -n | tail -1)
-"$MON" $MONARGS --validate >"$WORK/b.out" 2>"$WORK/b.err" &
-B=$!; PIDS="$PIDS $B"
+proc_start "$MON" $MONARGS --validate >"$WORK/b.out" 2>"$WORK/b.err"
+B=$PROC_LAST
 
-wait_for 9 "$WORK/b.out" '"vehicle_id":1,' '"kind":"TIP_IMMINENT"' '"state":"CLEARED"' ||
+wait_n 9 1 "$WORK/b.out" '"vehicle_id":1,' '"kind":"TIP_IMMINENT"' '"state":"CLEARED"' ||
   fail "restarted monitor did not clear TIP_IMMINENT"
-kill -KILL "$P"; wait "$P" 2>/dev/null # a crashed plant: no dispose, its writers lose liveliness
+proc_kill "$P" # a crashed plant: no dispose, its writers lose liveliness
 for v in 1 2; do
-  wait_for 3 "$WORK/b.out" "\"vehicle_id\":$v," '"kind":"STALE_PLANT"' '"state":"RAISED"' ||
+  wait_n 3 1 "$WORK/b.out" "\"vehicle_id\":$v," '"kind":"STALE_PLANT"' '"state":"RAISED"' ||
     fail "no STALE_PLANT for vehicle $v after the plant was killed"
 done
 sleep 0.5
 "$DUMP" --domain "$DOM" --duration 2 >"$WORK/dump.out" 2>"$WORK/dump.err" || fail "alert reader failed"
-kill -TERM "$B"; wait "$B"; RC=$?
+proc_stop "$B"; RC=$?
 [ "$RC" -eq 0 ] || fail "monitor B exit status $RC after SIGTERM"
 
 grep -q "ids continue after $LAST_A" "$WORK/b.err" || fail "monitor B did not continue after id $LAST_A"

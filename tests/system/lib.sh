@@ -1,73 +1,30 @@
 # lib.sh: shared helpers of the system test drivers: the programs (from the
 # environment ctest sets, see CMakeLists.txt), a fresh work dir, a DDS tag
-# unique to this run, start/stop by pid, bounded waits, and a trap that
-# kills every process the test started on every exit path.
+# unique to this run, start with named outputs, bounded waits, and a trap that
+# kills every process the test started on every exit path (process bookkeeping
+# from tests/lib/proc.sh: proc_wait/proc_stop/proc_kill...).
 set -u
+. "$(dirname "$0")/../lib/proc.sh"
 for v in SYS_DOMAIN SYS_SRC SYS_WORK SYS_PLANT SYS_TWIN SYS_MON SYS_REC SYS_GARBAGE SYS_CHECK SYS_DUMP; do
   eval "[ -n \"\${$v:-}\" ]" || { echo "lib.sh: $v is not set (run through ctest)" >&2; exit 2; }
 done
 WORK=$SYS_WORK
 SCEN=$SYS_SRC/config/scenarios
 MY_SCEN=$SYS_SRC/tests/system/scenarios
-SYS_PIDS=""
 rm -rf "$WORK" && mkdir -p "$WORK" || exit 2
 # The domain id alone does not isolate a run (other build trees number their
 # domains the same way); a discovery tag unique to this run does.
 DDS="--domain $SYS_DOMAIN --dds-tag tiltwin-sys-$$-$(date +%s%N)"
 
-sys_cleanup() {
-  for p in $SYS_PIDS; do kill -KILL "$p" 2>/dev/null; done
-  wait 2>/dev/null
-}
-trap 'sys_cleanup' EXIT
+trap 'proc_cleanup' EXIT
 trap 'exit 1' INT TERM HUP
 
-# sys_start NAME CMD...: runs CMD in the background, stdout/stderr into
-# $WORK/NAME.out and .err; its pid in LAST_PID.
+# sys_start NAME CMD...: proc_start CMD with stdout/stderr into
+# $WORK/NAME.out and .err; its pid in PROC_LAST.
 sys_start() {
   name=$1
   shift
-  "$@" >"$WORK/$name.out" 2>"$WORK/$name.err" &
-  LAST_PID=$!
-  SYS_PIDS="$SYS_PIDS $LAST_PID"
-}
-
-# sys_alive PID: true while PID runs (a zombie counts as finished).
-sys_alive() {
-  [ -r "/proc/$1/stat" ] || return 1
-  case "$(sed 's/^.*) //' "/proc/$1/stat" 2>/dev/null | cut -c1)" in
-  Z | X | "") return 1 ;;
-  esac
-  return 0
-}
-
-# sys_wait PID SECONDS: waits for PID to end; its status, or 124 after killing it.
-sys_wait() {
-  n=0
-  while sys_alive "$1"; do
-    n=$((n + 1))
-    if [ "$n" -gt $(($2 * 20)) ]; then
-      echo "timeout: process $1 still running after $2 s, killed" >&2
-      kill -KILL "$1" 2>/dev/null
-      wait "$1" 2>/dev/null
-      return 124
-    fi
-    sleep 0.05
-  done
-  wait "$1"
-}
-
-# sys_stop PID: SIGTERM, then waits up to 5 s; returns its exit status.
-sys_stop() {
-  kill -TERM "$1" 2>/dev/null
-  sys_wait "$1" 5
-}
-
-# sys_kill PID: SIGKILL (a crash) and reap.
-sys_kill() {
-  kill -KILL "$1" 2>/dev/null
-  wait "$1" 2>/dev/null
-  return 0
+  proc_start "$@" >"$WORK/$name.out" 2>"$WORK/$name.err"
 }
 
 now_ns() { date +%s%N; }
@@ -109,11 +66,11 @@ has_alert() {
 # MON_PID, TWIN_PID.
 start_twin_monitor() {
   sys_start rec "$SYS_REC" $DDS --out "$WORK/rec.jsonl"
-  REC_PID=$LAST_PID
+  REC_PID=$PROC_LAST
   sys_start mon "$SYS_MON" $DDS --json --no-view --log "$WORK/alerts.jsonl" "$@"
-  MON_PID=$LAST_PID
+  MON_PID=$PROC_LAST
   sys_start twin "$SYS_TWIN" $DDS
-  TWIN_PID=$LAST_PID
+  TWIN_PID=$PROC_LAST
   wait_until 5 grep -q "alert ids continue" "$WORK/mon.err" || fail "monitor did not start"
   sleep 0.5
 }
@@ -125,7 +82,7 @@ run_plant() {
   scen=$2
   shift 2
   sys_start "$name.plant" "$SYS_PLANT" run "$scen" $DDS --realtime --log "$WORK/$name.plant.jsonl" "$@"
-  sys_wait "$LAST_PID" 90 || fail "plant on $scen failed (status $?)"
+  proc_wait "$PROC_LAST" 90 || fail "plant on $scen failed (status $?)"
 }
 
 # ge A B: true when the number A >= B.

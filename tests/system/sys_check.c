@@ -366,8 +366,9 @@ static int truth_axis_gl(const cJSON *t, const double att_q[4], double p[3], dou
 }
 
 /* Errors of estimate e against truth t (attitude att_q of that state): wheel
- * agreement and static margin whenever both have a support polygon of >= 3
- * wheels; the axis geometry when both chose the same wheels for the axis
+ * agreement whenever both have a support polygon; the static margin when
+ * they also agree on the wheels carrying load (else the two margins are of
+ * different polygons); the axis geometry when both chose the same wheels for the axis
  * (on level ground a machine's left and right edges tie: which one is named
  * is then arbitrary and no error). */
 static void compare_one(const cJSON *e, const cJSON *t, const double att_q[4], cmp_acc *acc)
@@ -377,7 +378,9 @@ static void compare_one(const cJSON *e, const cJSON *t, const double att_q[4], c
   if (!isfinite(num(t, "static_margin")) || !isfinite(num(e, "static_margin")))
     return;
   acc->both_support++;
-  acc->same_contacts += (size_t)same_contacts(e, t);
+  if (!same_contacts(e, t))
+    return; /* a different support polygon: its margin is another quantity */
+  acc->same_contacts++;
   acc->margin.v[acc->margin.n++] = fabs(num(e, "static_margin") - num(t, "static_margin"));
   if (axis_pair(e) < 0 || axis_pair(e) != axis_pair(t))
     return;
@@ -470,7 +473,7 @@ static int cmd_compare(const char *name, const char *plant_path, const char *rec
   printf("%s: %zu estimates matched to truth, %zu with a support polygon on both sides; same wheels carry load in "
          "%.1f %% (tolerance >= %.0f %%), same critical edge in %.1f %%\n", name, acc.matched, acc.both_support,
          100.0 * agree, 100.0 * tol[3], n > 0 ? 100.0 * (double)acc.same_edge / n : 0.0);
-  bad = report("static margin error", "m", &acc.margin, tol[0]);
+  bad = report("static margin error (same wheels)", "m", &acc.margin, tol[0]);
   bad |= report("axis angle (same edge)", "rad", &acc.angle, tol[1]);
   bad |= report("axis offset (same edge)", "m", &acc.offset, tol[2]);
   bad |= !(agree >= tol[3]) || acc.both_support == 0;

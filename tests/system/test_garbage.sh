@@ -15,23 +15,23 @@ REC=$WORK/rec.jsonl
 "$SYS_PLANT" run "$SCEN/idle_flat.json" --no-dds --fast --quiet --duration 0.5 --log "$WORK/template.jsonl" ||
   fail "template run of the plant failed"
 sys_start rec "$SYS_REC" $DDS --out "$REC"
-REC_PID=$LAST_PID
+REC_PID=$PROC_LAST
 sys_start twin "$SYS_TWIN" $DDS
-TWIN_PID=$LAST_PID
+TWIN_PID=$PROC_LAST
 sleep 0.5
 sys_start plant "$SYS_PLANT" run "$SCEN/idle_flat.json" $DDS --realtime --duration 5 --log "$WORK/plant.jsonl"
-PLANT_PID=$LAST_PID
+PLANT_PID=$PROC_LAST
 wait_until 5 sh -c "[ \$('$SYS_CHECK' estimates '$REC' 1 | cut -d' ' -f1) -ge 10 ]" || fail "no estimates for vehicle 1"
 T0=$(now_ns)
 "$SYS_GARBAGE" $DDS --template "$WORK/template.jsonl" --base 901 --count $N --period-ms $PERIOD_MS --readers 2 >"$WORK/garbage.out" 2>&1 ||
   fail "sys_garbage failed: $(cat "$WORK/garbage.out")"
 T1=$(now_ns)
 cat "$WORK/garbage.out"
-sys_wait "$PLANT_PID" 20 || fail "plant failed"
+proc_wait "$PLANT_PID" 20 || fail "plant failed"
 sleep 0.3
-sys_alive "$TWIN_PID" || fail "the twin died"
-sys_stop "$TWIN_PID" || fail "twin exit status $?"
-sys_stop "$REC_PID"
+proc_alive "$TWIN_PID" || fail "the twin died"
+proc_stop "$TWIN_PID" || fail "twin exit status $?"
+proc_stop "$REC_PID"
 echo "twin: $(tail -n 1 "$WORK/twin.err")"
 
 counter() { "$SYS_CHECK" counter "$WORK/twin.err" "$@"; }

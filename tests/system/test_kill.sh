@@ -21,13 +21,13 @@ since_s() { awk "BEGIN{printf \"%.3f\", ($1 - $2) / 1e9}"; }
 
 start_twin_monitor
 sys_start plant "$SYS_PLANT" run "$SCEN/idle_flat.json" $DDS --realtime --duration 16 --log "$WORK/plant.jsonl"
-PLANT_PID=$LAST_PID
+PLANT_PID=$PROC_LAST
 wait_until 5 recv_after 0 || fail "no estimate for vehicle 1"
 sleep 1
 
 # 1. the twin dies and comes back
 K1=$(now_ns)
-sys_kill "$TWIN_PID"
+proc_kill "$TWIN_PID"
 wait_until 3 has_alert "$REC" --kind STALE_TWIN --state RAISED --vehicle 1 || fail "no STALE_TWIN after the twin was killed"
 D1=$(since_s "$(first_recv --kind STALE_TWIN --state RAISED)" "$K1")
 echo "twin killed: STALE_TWIN after $D1 s (lease $LEASE s)"
@@ -35,7 +35,7 @@ ge "$LEASE" "$D1" || fail "STALE_TWIN $D1 s after the kill, later than the $LEAS
 sleep 0.5
 R1=$(now_ns)
 sys_start twin2 "$SYS_TWIN" $DDS
-TWIN_PID=$LAST_PID
+TWIN_PID=$PROC_LAST
 wait_until 5 recv_after "$R1" || fail "no estimate after the twin restarted"
 wait_until 3 has_alert "$REC" --kind STALE_TWIN --state CLEARED --vehicle 1 || fail "STALE_TWIN not cleared after the restart"
 E1=$(since_s "$("$SYS_CHECK" estimates "$REC" 1 "$R1" | cut -d' ' -f2)" "$R1")
@@ -43,15 +43,15 @@ C1=$(since_s "$(first_recv --kind STALE_TWIN --state CLEARED)" "$R1")
 echo "twin restarted: first estimate after $E1 s, STALE_TWIN cleared after $C1 s"
 
 # 2. the monitor dies while an alert is open
-sys_kill "$TWIN_PID"
+proc_kill "$TWIN_PID"
 wait_until 3 sh -c "[ \$('$SYS_CHECK' alerts '$WORK/mon.out' --kind STALE_TWIN --state RAISED | cut -d' ' -f1) -ge 2 ]" ||
   fail "no second STALE_TWIN"
-sys_kill "$MON_PID"
+proc_kill "$MON_PID"
 LAST_A=$(count_alerts "$WORK/alerts.jsonl" --state RAISED)
 sys_start twin3 "$SYS_TWIN" $DDS
-TWIN_PID=$LAST_PID
+TWIN_PID=$PROC_LAST
 sys_start mon2 "$SYS_MON" $DDS --json --no-view --log "$WORK/alerts.jsonl"
-MON_PID=$LAST_PID
+MON_PID=$PROC_LAST
 wait_until 5 grep -q "alert ids continue after $LAST_A\$" "$WORK/mon2.err" ||
   fail "restarted monitor does not continue after id $LAST_A: $(cat "$WORK/mon2.err")"
 wait_until 5 has_alert "$WORK/mon2.out" --kind STALE_TWIN --state CLEARED --vehicle 1 ||
@@ -59,14 +59,14 @@ wait_until 5 has_alert "$WORK/mon2.out" --kind STALE_TWIN --state CLEARED --vehi
 OPEN_ID=$(sed -n 's/.*"alert_id":\([0-9]*\),.*"kind":"STALE_TWIN".*"state":"RAISED".*/\1/p' "$WORK/alerts.jsonl" | tail -n 1)
 grep -q "\"alert_id\":$OPEN_ID,.*\"kind\":\"STALE_TWIN\".*\"state\":\"CLEARED\"" "$WORK/mon2.out" ||
   fail "the open STALE_TWIN (id $OPEN_ID) was not cleared with its own id"
-sys_wait "$PLANT_PID" 30 || fail "plant failed"
+proc_wait "$PLANT_PID" 30 || fail "plant failed"
 sleep 0.5
 
 # 3. a late reader, then the comparison
 sys_start dump "$SYS_DUMP" $DDS --duration 2
-sys_wait "$LAST_PID" 10 || fail "late Alert reader failed"
-sys_stop "$MON_PID" || fail "monitor exit status $?"
-sys_stop "$TWIN_PID"
-sys_stop "$REC_PID"
+proc_wait "$PROC_LAST" 10 || fail "late Alert reader failed"
+proc_stop "$MON_PID" || fail "monitor exit status $?"
+proc_stop "$TWIN_PID"
+proc_stop "$REC_PID"
 "$SYS_CHECK" once "$WORK/alerts.jsonl" "$WORK/dump.out" "$REC" || fail "log and Alert topic do not hold every alert exactly once"
 echo "PASS"
