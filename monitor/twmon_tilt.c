@@ -4,6 +4,7 @@
 #include <math.h>
 
 #include "twm_attitude.h"
+#include "twm_kin.h"
 #include "twm_types.h"
 
 #define DEGENERATE 1e-9
@@ -31,30 +32,6 @@ static int unit3(const double v[3], double out[3])
   return 0;
 }
 
-/* v turned by the unit quaternion q (w, x, y, z): v' = v + 2 w (r x v) + 2 r x (r x v). */
-static void rotate(const double q[4], const double v[3], double out[3])
-{
-  const double r[3] = {q[1], q[2], q[3]};
-  double t[3], rt[3];
-  cross3(r, v, t);
-  for (int i = 0; i < 3; i++)
-    t[i] *= 2.0;
-  cross3(r, t, rt);
-  for (int i = 0; i < 3; i++)
-    out[i] = v[i] + q[0] * t[i] + rt[i];
-}
-
-/* Normalised quaternion; -1 when degenerate. */
-static int unit_quat(const double q[4], double out[4])
-{
-  double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (!isfinite(n) || n < DEGENERATE)
-    return -1;
-  for (int i = 0; i < 4; i++)
-    out[i] = q[i] / n;
-  return 0;
-}
-
 int twmon_measured_tilt(const double att_q[4], const double axis_dir[3], double *tilt)
 {
   double t;
@@ -76,15 +53,15 @@ int twmon_measured_tilt_rate(const double att_q[4], const double gyro[3], const 
 
 int twmon_world_to_level(const double att_q[4], const double v[3], double out[3])
 {
-  double q[4], qc[4], R[3][3], vo[3];
-  if (unit_quat(att_q, q) != 0 || twm_attitude_frame(q, R) != TWM_OK)
+  static const double origin[3] = {0.0, 0.0, 0.0};
+  double R[3][3], vo[3];
+  twm_pose pose;
+  if (twm_attitude_frame(att_q, R) != TWM_OK) /* also rejects a degenerate att_q */
     return -1;
-  qc[0] = q[0]; /* the conjugate turns G into O */
-  for (int i = 1; i < 4; i++)
-    qc[i] = -q[i];
-  rotate(qc, v, vo);
+  twm_pose_from_quat(att_q, origin, &pose); /* R_OG */
+  twm_pose_to_O(&pose, v, vo);              /* R_OG^T v */
   for (int i = 0; i < 3; i++)
-    out[i] = R[i][0] * vo[0] + R[i][1] * vo[1] + R[i][2] * vo[2];
+    out[i] = dot3(R[i], vo);
   return 0;
 }
 
