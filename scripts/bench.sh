@@ -8,6 +8,8 @@ set -u
 BUILD=${1:-build}
 SRC=$(cd "$(dirname "$0")/.." && pwd)
 [ -d "$BUILD/bench" ] || { echo "bench.sh: $BUILD/bench: not built (run make build)" >&2; exit 2; }
+BUILD=$(cd "$BUILD" && pwd)
+cd "$SRC" || exit 2 # some benchmarks find config/ relative to the source tree
 echo "tiltwin benchmarks on $(nproc) cores, $(date -u +%Y-%m-%dT%H:%MZ)"
 status=0
 for exe in "$BUILD"/bench/*/bench_*; do
