@@ -1052,7 +1052,8 @@ static void rot_x(double phi, const double p[3], double o[3])
 /* The tilt axis: an edge of the footprint of all four contacts (over a
  * diagonal of a loaded triangle the chassis only rocks onto the lifted
  * wheel), the loaded pair's when two wheels carry the machine, else the
- * footprint edge nearest the CoM; the same rule as the twin's. With only
+ * footprint edge of least dynamic energy margin (twm_margins_tip_edge, the
+ * twin's rule too). With only
  * two wheels loaded the static margin is that edge's. p and cg in the
  * gravity frame. */
 static void truth_axis(const twp_vehicle *v, const double p[4][3], const int in_contact[4], const double cg[3],
@@ -1061,10 +1062,18 @@ static void truth_axis(const twp_vehicle *v, const double p[4][3], const int in_
   twm_support foot;
   twm_margins mg;
   twm_margin_input in = twm_margin_input_default();
+  const dReal *w = dBodyGetAngularVel(v->front), *u = dBodyGetLinearVel(v->front);
+  double wg[3] = {w[0], w[1], w[2]}, ug[3] = {u[0], u[1], u[2]};
   int pair[2], np = 0, e;
   if (twm_support_build(p, NULL, 4, cg, &foot) != 0)
     return;
-  e = foot.critical;
+  in.mass = mass;
+  in.gravity = v->c->gravity;
+  rot_x(v->phi, wg, in.omega); /* the front frame's motion, for the tilting energy */
+  rot_x(v->phi, ug, in.vel);
+  if (twm_margins_compute(&foot, &in, &mg) != 0)
+    return;
+  e = twm_margins_tip_edge(&foot, &mg);
   for (int k = 0; k < 4; k++)
     if (in_contact[k] && np < 2)
       pair[np++] = k;
@@ -1072,11 +1081,11 @@ static void truth_axis(const twp_vehicle *v, const double p[4][3], const int in_
     if ((foot.edge[i].from == pair[0] && foot.edge[i].to == pair[1]) ||
         (foot.edge[i].from == pair[1] && foot.edge[i].to == pair[0]))
       e = i;
-  rot_x(-v->phi, foot.edge[e].p, tr->axis_point);
-  rot_x(-v->phi, foot.edge[e].tip_axis, tr->axis_dir);
-  in.mass = mass;
-  in.gravity = v->c->gravity;
-  if (tr->polygon_n == 2 && twm_margins_compute(&foot, &in, &mg) == 0)
+  tr->axis_wheels[0] = (uint8_t)foot.edge[e].from;
+  tr->axis_wheels[1] = (uint8_t)foot.edge[e].to;
+  memcpy(tr->axis_point, foot.edge[e].p, sizeof tr->axis_point); /* in the gravity frame, G */
+  memcpy(tr->axis_dir, foot.edge[e].tip_axis, sizeof tr->axis_dir);
+  if (tr->polygon_n == 2)
     tr->static_margin = mg.edge[e].static_margin;
 }
 
@@ -1134,6 +1143,13 @@ static void sense_truth(const twp_vehicle *v, tiltwin_PlantTruth *tr)
   memcpy(tr->com, com, sizeof tr->com);
   tr->tilt_angle = tilt_of(v, &tr->tilt_rate);
   truth_support(v, in_contact, com, mass, tr);
+  /* The contract's G has gravity along -z: on the tilt table (gravity tilted
+   * by phi about x) that is the simulation's frame turned by phi. */
+  for (int k = 0; k < 4; k++) {
+    double w[3] = {tr->contact[k][0], tr->contact[k][1], tr->contact[k][2]};
+    rot_x(v->phi, w, tr->contact[k]);
+  }
+  rot_x(v->phi, com, tr->com);
 }
 
 void twp_vehicle_sense(const twp_vehicle *v, tiltwin_ChassisState *st, tiltwin_PlantTruth *tr)

@@ -72,7 +72,7 @@ static void run_estimate(bench_ctx *b, int i)
   double p[4][3], N[4];
   int in[4];
   step_joints(b, i);
-  must(twm_estimate_contacts(&b->c, &b->j, &s, p, in, N), "estimate_contacts");
+  must(twm_estimate_contacts(&b->c, &b->j, &s, p, in, N, NULL), "estimate_contacts");
   b->sink += N[i & 3];
 }
 

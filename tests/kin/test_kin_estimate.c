@@ -18,13 +18,6 @@
  * L1 = 1 m ahead of (or behind) the pivot, so N = 0.5 F + 300 g 0.8. */
 #define LEG_WEIGHT_MOMENT (300.0 * 9.81 * 0.8)
 
-static void assert_v3(const double a[3], double x, double y, double z, double tol)
-{
-  assert_float_equal(a[0], x, tol);
-  assert_float_equal(a[1], y, tol);
-  assert_float_equal(a[2], z, tol);
-}
-
 typedef struct est_out {
   double p[4][3];
   int in[4];
@@ -38,7 +31,7 @@ static int run(const twm_joints *j, const double g[3], const double F[4], est_ou
   twm_est_sensors in = {.have_f = 0};
   memcpy(in.down_O, g, sizeof in.down_O);
   memcpy(in.cyl_force, F, sizeof in.cyl_force);
-  return twm_estimate_contacts(&c, j, &in, o->p, o->in, o->N);
+  return twm_estimate_contacts(&c, j, &in, o->p, o->in, o->N, NULL);
 }
 
 static void test_level(void **state)
@@ -81,7 +74,7 @@ static void test_drive_torque(void **state)
   memcpy(in.cyl_force, F, sizeof in.cyl_force);
   for (int k = 0; k < 4; k++)
     in.drive_torque[k] = tau;
-  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N), TWM_OK);
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWM_OK);
   for (int k = 0; k < 4; k++)
     assert_float_equal(o.N[k] - o0.N[k], (k < TWM_RL ? -tau : tau) / c.L1, 1e-3); /* N, of 2 kN */
 }
@@ -98,13 +91,13 @@ static void test_free_fall(void **state)
   twm_est_sensors in = {.down_O = {0, 0, -1}, .have_f = 1};
   kin_simple_chassis(&c);
   kin_joints(&j, 0, 0, 0, 0, 0);
-  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N), TWM_OK);
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWM_OK);
   for (int k = 0; k < 4; k++) {
     assert_float_equal(o.N[k], 0.0, TOL);
     assert_int_equal(o.in[k], 0);
   }
   in.f_O[2] = c.gravity; /* at rest the accelerometer reads +g up: the static case */
-  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N), TWM_OK);
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWM_OK);
   for (int k = 0; k < 4; k++)
     assert_float_equal(o.N[k], LEG_WEIGHT_MOMENT, TOL);
 }

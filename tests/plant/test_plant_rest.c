@@ -119,7 +119,7 @@ static void sensors_agree_with_truth(void **state)
   }
   memcpy(in.cyl_force, r->st.leg_cyl_force, sizeof in.cyl_force);
   memcpy(in.drive_torque, r->st.drive_torque, sizeof in.drive_torque);
-  assert_int_equal(twm_estimate_contacts(&r->c, &r->j, &in, p, inc, load), 0);
+  assert_int_equal(twm_estimate_contacts(&r->c, &r->j, &in, p, inc, load, NULL), 0);
   for (int k = 0; k < 4; k++) {
     printf("wheel %d: cylinder %.0f N -> load %.0f N, truth %.0f N\n", k, r->st.leg_cyl_force[k], load[k],
            r->tr.normal_force[k]);

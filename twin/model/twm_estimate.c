@@ -143,10 +143,11 @@ static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const do
 
 /* Normal of the plane through the loaded wheel centres (3: the triangle;
  * 4: the cross product of the diagonals FL-RR and FR-RL, exact when they are
- * coplanar), oriented up; stays -ghat when fewer than 3 are loaded or the
+ * coplanar), oriented up; with fewer than 3 loaded the hint (the ground seen
+ * before the wheels lifted; zero: none), else -ghat; -ghat too when the
  * plane is steeper than 45 deg. */
 static void fit_normal(const est_leg leg[4], const int loaded[4], const double ghat[3],
-                       double n[3])
+                       const double hint[3], double n[3])
 {
   int idx[4], m = 0;
   double u[3], v[3], t[3];
@@ -155,8 +156,13 @@ static void fit_normal(const est_leg leg[4], const int loaded[4], const double g
       idx[m++] = k;
   for (int i = 0; i < 3; i++)
     n[i] = -ghat[i];
-  if (m < 3)
+  if (m < 3) {
+    double hn = twm__norm(hint);
+    if (hn > 0.0 && -twm__dot(hint, ghat) >= EST_MIN_NORMAL_COS * hn)
+      for (int i = 0; i < 3; i++)
+        n[i] = hint[i] / hn;
     return;
+  }
   if (m == 4) {
     twm__axpy(leg[TWM_RR].centre, -1.0, leg[TWM_FL].centre, u);
     twm__axpy(leg[TWM_RL].centre, -1.0, leg[TWM_FR].centre, v);
@@ -187,7 +193,7 @@ static int inputs_ok(const twm_chassis *c, const twm_joints *j, const twm_est_se
 }
 
 int twm_estimate_contacts(const twm_chassis *c, const twm_joints *j, const twm_est_sensors *in,
-                          double p_Gl[4][3], int in_contact[4], double wheel_load[4])
+                          double p_Gl[4][3], int in_contact[4], double wheel_load[4], double normal_O[3])
 {
   double R[3][3], ghat[3], g_eff[3], n[3], mass, p[4][3];
   est_leg leg[4];
@@ -212,9 +218,11 @@ int twm_estimate_contacts(const twm_chassis *c, const twm_joints *j, const twm_e
     for (int k = 0; k < TWM_NWHEELS; k++)
       in_contact[k] = wheel_load[k] > threshold;
     if (pass == 0)
-      fit_normal(leg, in_contact, ghat, n);
+      fit_normal(leg, in_contact, ghat, in->ground_hint_O, n);
   }
   for (int k = 0; k < TWM_NWHEELS; k++)
     twm__mv(TWM_CM33(R), p[k], p_Gl[k]);
+  if (normal_O != NULL)
+    memcpy(normal_O, n, sizeof n);
   return TWM_OK;
 }

@@ -24,6 +24,8 @@ typedef struct twm_est_sensors {
   double cyl_force[4];    /* N, leg cylinder forces, positive pushing the wheel toward the ground */
   double drive_torque[4]; /* N m, wheel drive torques, positive driving forward (zeros: none) */
   double theta_ddot[4];   /* rad/s^2, leg swing accelerations (from successive leg rates; zeros: none) */
+  double ground_hint_O[3]; /* the ground's up normal in O when fewer than three wheels are loaded
+                              (the last one fitted, say); zeros: vertical */
 } twm_est_sensors;
 
 /* Contacts and wheel loads from sensors. Each leg and wheel is balanced
@@ -35,11 +37,12 @@ typedef struct twm_est_sensors {
  * p_Gl contact points (m) in the frame of twm_estimate_frame(down_O);
  * wheel_load (N, that normal reaction); in_contact = load above
  * TWM_EST_LOAD_FRACTION m g / 4. The ground normal under the wheels is taken
- * as the normal of the plane through the loaded wheel centres (3 or 4) when
- * it is within 45 deg of vertical, else vertical. Returns 0, TWM_EINVAL
+ * as the normal of the plane through the loaded wheel centres (3 or 4), or
+ * the hint with fewer, when within 45 deg of vertical, else vertical; it is
+ * written to normal_O (unit, up, in O; may be NULL). Returns 0, TWM_EINVAL
  * (NULL, non-finite or zero input) or TWM_EGEOM (a wheel's contact is
  * vertically under its pivot, so its load is unknown). */
 int twm_estimate_contacts(const twm_chassis *c, const twm_joints *j, const twm_est_sensors *in,
-                          double p_Gl[4][3], int in_contact[4], double wheel_load[4]);
+                          double p_Gl[4][3], int in_contact[4], double wheel_load[4], double normal_O[3]);
 
 #endif

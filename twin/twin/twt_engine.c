@@ -29,6 +29,7 @@ typedef struct vehicle {
   double steer_acc;                  /* rad/s^2, commanded steering acceleration in force */
   unsigned moving;                   /* bit k: leg k under a rate or acceleration command; bit 4: steering */
   double leg_rate[TWM_NWHEELS];      /* rad/s, leg rates of the last accepted sample */
+  double ground_Gl[3];               /* the ground's up normal in Gl when three or more wheels were last loaded */
   struct {                           /* the last prediction, re-based while it holds */
     int valid;
     int64_t t_ns;                    /* state time it was made for */
@@ -264,8 +265,9 @@ static void joints_from_state(const tiltwin_ChassisState *s, const vehicle *v, t
 }
 
 /* Contacts, loads and mass properties in Gl. */
-static int estimate_geometry(const twt_engine *e, const tiltwin_ChassisState *s, estimate *x)
+static int estimate_geometry(const twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, estimate *x)
 {
+  double n_O[3];
   double com_O[3], I_O[3][3], mass;
   twm_est_sensors sens = {.have_f = 1};
   int rc;
@@ -277,7 +279,9 @@ static int estimate_geometry(const twt_engine *e, const tiltwin_ChassisState *s,
   memcpy(sens.cyl_force, s->leg_cyl_force, sizeof sens.cyl_force);
   memcpy(sens.drive_torque, s->drive_torque, sizeof sens.drive_torque);
   memcpy(sens.theta_ddot, x->leg_acc, sizeof sens.theta_ddot);
-  rc = twm_estimate_contacts(&e->chassis, &x->j, &sens, x->p, x->in_contact, x->load);
+  for (int i = 0; i < 3; i++) /* the ground last seen under three or more wheels, Gl -> O */
+    sens.ground_hint_O[i] = x->R[0][i] * v->ground_Gl[0] + x->R[1][i] * v->ground_Gl[1] + x->R[2][i] * v->ground_Gl[2];
+  rc = twm_estimate_contacts(&e->chassis, &x->j, &sens, x->p, x->in_contact, x->load, n_O);
   if (rc != TWM_OK || (rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWM_OK)
     return rc;
   twm_mass_total(&x->bodies, &mass, com_O, I_O);
@@ -293,6 +297,8 @@ static int estimate_geometry(const twt_engine *e, const tiltwin_ChassisState *s,
   x->loaded = 0;
   for (int k = 0; k < TWM_NWHEELS; k++)
     x->loaded += x->in_contact[k] != 0;
+  if (x->loaded >= 3) /* remember the ground, for when the wheels lift */
+    mat_vec(&x->R[0][0], n_O, v->ground_Gl);
   return TWM_OK;
 }
 
@@ -628,7 +634,7 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   memcpy(v->leg_rate, s->leg_rate, sizeof v->leg_rate);
   v->last_t_ns = s->t_ns;
   joints_from_state(s, v, &x.j);
-  rc = estimate_geometry(e, s, &x);
+  rc = estimate_geometry(e, v, s, &x);
   if (rc == TWM_OK)
     rc = estimate_margins(e, s, &x);
   t2 = now_ns();
