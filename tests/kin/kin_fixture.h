@@ -1,10 +1,16 @@
-/* kin_fixture: a small hand-checkable chassis and tolerance helpers shared
- * by the tests/kin tests. */
+/* kin_fixture: a small hand-checkable chassis, joint setter and vector
+ * assert shared by the tests/kin tests. */
 #ifndef KIN_FIXTURE_H
 #define KIN_FIXTURE_H
 
 #include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <string.h>
+
+#include <cmocka.h>
 
 #include "twm_types.h"
 
@@ -52,6 +58,14 @@ static inline void kin_joints(twm_joints *j, double gamma, double t0, double t1,
   j->theta[1] = t1;
   j->theta[2] = t2;
   j->theta[3] = t3;
+}
+
+/* Asserts a == (x, y, z) component by component within tol. */
+static inline void assert_v3(const double a[3], double x, double y, double z, double tol)
+{
+  assert_float_equal(a[0], x, tol);
+  assert_float_equal(a[1], y, tol);
+  assert_float_equal(a[2], z, tol);
 }
 
 #define KIN_DEG (M_PI / 180.0)

@@ -13,13 +13,6 @@
 
 #define TOL 1e-12
 
-static void assert_v3(const double a[3], double x, double y, double z, double tol)
-{
-  assert_float_equal(a[0], x, tol);
-  assert_float_equal(a[1], y, tol);
-  assert_float_equal(a[2], z, tol);
-}
-
 static void test_flat(void **state)
 {
   (void)state;

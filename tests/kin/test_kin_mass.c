@@ -12,13 +12,6 @@
 
 #define TOL 1e-9
 
-static void assert_v3(const double a[3], double x, double y, double z, double tol)
-{
-  assert_float_equal(a[0], x, tol);
-  assert_float_equal(a[1], y, tol);
-  assert_float_equal(a[2], z, tol);
-}
-
 /* Lumped leg (arm 100 kg at 0.4 m, wheel 200 kg at 1 m): CoM 0.8 m along
  * the arm; Ixx = 1 + 10 = 11; Iyy = 2 + 20 + 100 0.4^2 + 200 0.2^2 = 46;
  * Izz = 2.5 + 10 + 16 + 8 = 36.5 (kg m^2). At zero angles the leg CoMs are

@@ -19,13 +19,6 @@ static void assert_T(const double T[4][4], const double E[4][4])
       assert_float_equal(T[i][k], E[i][k], TOL);
 }
 
-static void assert_v3(const double a[3], double x, double y, double z, double tol)
-{
-  assert_float_equal(a[0], x, tol);
-  assert_float_equal(a[1], y, tol);
-  assert_float_equal(a[2], z, tol);
-}
-
 static void test_exp_zero_is_identity(void **state)
 {
   (void)state;

@@ -82,6 +82,23 @@ static tiltwin_ChassisState level_state(const fixture *f, uint32_t id, uint64_t 
   return s;
 }
 
+/* Attitude rolled by roll (rad) about x: a right-hand roll raises the left (+y) side. */
+static void set_roll(tiltwin_ChassisState *s, double roll)
+{
+  s->att_q[0] = cos(roll / 2);
+  s->att_q[1] = sin(roll / 2);
+}
+
+/* s rolled by roll (rad, set_roll) with the specific force of rest turned
+ * with it, balancing on its right wheels: the left legs held in the air. */
+static void on_right_wheels(const fixture *f, tiltwin_ChassisState *s, double roll)
+{
+  set_roll(s, roll);
+  s->accel[1] = f->c.gravity * sin(roll);
+  s->accel[2] = f->c.gravity * cos(roll);
+  s->leg_cyl_force[TWM_FL] = s->leg_cyl_force[TWM_RL] = lifted_force(f);
+}
+
 static void level_rest_is_stable(void **state)
 {
   fixture *f = *state;
@@ -110,12 +127,7 @@ static void fast_roll_on_two_wheels_tips(void **state)
 {
   fixture *f = *state;
   tiltwin_ChassisState s = level_state(f, 2, 1);
-  double roll = 0.35; /* rad: a right-hand roll about x raises the left (+y) side */
-  s.att_q[0] = cos(roll / 2);
-  s.att_q[1] = sin(roll / 2);
-  s.accel[1] = f->c.gravity * sin(roll);
-  s.accel[2] = f->c.gravity * cos(roll);
-  s.leg_cyl_force[0] = s.leg_cyl_force[2] = lifted_force(f); /* left wheels in the air */
+  on_right_wheels(f, &s, 0.35);
   s.leg_cyl_force[1] *= 2.0;
   s.leg_cyl_force[3] *= 2.0;
   s.gyro[0] = 1.5; /* rad/s, rolling further right */
@@ -132,12 +144,7 @@ static void slow_roll_back_does_not_tip(void **state)
 {
   fixture *f = *state;
   tiltwin_ChassisState s = level_state(f, 3, 1);
-  double roll = 0.10;
-  s.att_q[0] = cos(roll / 2);
-  s.att_q[1] = sin(roll / 2);
-  s.accel[1] = f->c.gravity * sin(roll);
-  s.accel[2] = f->c.gravity * cos(roll);
-  s.leg_cyl_force[0] = s.leg_cyl_force[2] = lifted_force(f);
+  on_right_wheels(f, &s, 0.10);
   s.gyro[0] = -0.2; /* back toward level */
   assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
   assert_false(f->est.tips_over);
@@ -167,12 +174,7 @@ static void predictions_are_rebased_while_they_hold(void **state)
   fixture *f = *state;
   twt_counters c0, c1, c2;
   tiltwin_ChassisState s = level_state(f, 6, 1);
-  double roll = 0.35;
-  s.att_q[0] = cos(roll / 2);
-  s.att_q[1] = sin(roll / 2);
-  s.accel[1] = f->c.gravity * sin(roll);
-  s.accel[2] = f->c.gravity * cos(roll);
-  s.leg_cyl_force[0] = s.leg_cyl_force[2] = lifted_force(f);
+  on_right_wheels(f, &s, 0.35);
   s.gyro[0] = 1.5;
   assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
   double ttt = f->est.time_to_tip, a1 = f->est.trajectory._buffer[1].angle;
@@ -182,9 +184,7 @@ static void predictions_are_rebased_while_they_hold(void **state)
   /* 0.1 s later (one trajectory spacing), where the prediction said it would be */
   s.seq = 2;
   s.t_ns += 100000000 - 1; /* just under predict_every */
-  roll = a1;
-  s.att_q[0] = cos(roll / 2);
-  s.att_q[1] = sin(roll / 2);
+  set_roll(&s, a1);
   s.gyro[0] = r1;
   assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
   twt_engine_counters(f->e, &c1, NULL);
