@@ -12,6 +12,14 @@
 
 #define TOL 1e-9
 
+/* Bodies of the simple chassis (kin_fixture.h) at joints j; asserts success. */
+static void simple_bodies(const twm_joints *j, twm_bodyset *b)
+{
+  twm_chassis c;
+  kin_simple_chassis(&c);
+  assert_int_equal(twm_mass_bodies(&c, j, b), TWM_OK);
+}
+
 /* Lumped leg (arm 100 kg at 0.4 m, wheel 200 kg at 1 m): CoM 0.8 m along
  * the arm; Ixx = 1 + 10 = 11; Iyy = 2 + 20 + 100 0.4^2 + 200 0.2^2 = 46;
  * Izz = 2.5 + 10 + 16 + 8 = 36.5 (kg m^2). At zero angles the leg CoMs are
@@ -19,12 +27,10 @@
 static void test_leg_bodies_zero(void **state)
 {
   (void)state;
-  twm_chassis c;
   twm_joints j;
   twm_bodyset b;
-  kin_simple_chassis(&c);
   kin_joints(&j, 0, 0, 0, 0, 0);
-  assert_int_equal(twm_mass_bodies(&c, &j, &b), TWM_OK);
+  simple_bodies(&j, &b);
   assert_int_equal(b.n, 6);
   const double x[4] = {1.8, 1.8, -2.8, -2.8}, y[4] = {1, -1, 1, -1};
   for (int k = 0; k < 4; k++) {
@@ -45,13 +51,11 @@ static void test_leg_bodies_zero(void **state)
 static void test_totals_by_hand(void **state)
 {
   (void)state;
-  twm_chassis c;
   twm_joints j;
   twm_bodyset b;
   double m, com[3], I[3][3];
-  kin_simple_chassis(&c);
   kin_joints(&j, 0, 0, 0, 0, 0);
-  assert_int_equal(twm_mass_bodies(&c, &j, &b), TWM_OK);
+  simple_bodies(&j, &b);
   twm_mass_total(&b, &m, com, I);
   assert_float_equal(m, 3200.0, TOL);
   assert_v3(com, -0.34375, 0.0, 0.40625, TOL);
@@ -92,12 +96,10 @@ static void test_parallel_axis(void **state)
 static void test_rear_rotated(void **state)
 {
   (void)state;
-  twm_chassis c;
   twm_joints j;
   twm_bodyset b;
-  kin_simple_chassis(&c);
   kin_joints(&j, M_PI / 2, 0, 0, 0, 0);
-  assert_int_equal(twm_mass_bodies(&c, &j, &b), TWM_OK);
+  simple_bodies(&j, &b);
   const twm_body_state *r = &b.body[TWM_BODY_REAR];
   assert_v3(r->com, 0, -1, 0.2, TOL);
   assert_v3(r->inertia[0], 200, 0, 0, TOL);
@@ -111,15 +113,13 @@ static void test_rear_rotated(void **state)
 static void test_joint_velocities(void **state)
 {
   (void)state;
-  twm_chassis c;
   twm_joints j;
   twm_bodyset b;
-  kin_simple_chassis(&c);
   kin_joints(&j, 0, 0, 0, 0, 0);
   j.gamma_dot = 0.5;
   j.theta_dot[TWM_FL] = 1.0;
   j.theta_dot[TWM_RL] = 1.0;
-  assert_int_equal(twm_mass_bodies(&c, &j, &b), TWM_OK);
+  simple_bodies(&j, &b);
   assert_v3(b.body[TWM_BODY_FRONT].vel, 0, 0, 0, TOL);
   assert_v3(b.body[TWM_BODY_FRONT].omega, 0, 0, 0, TOL);
   assert_v3(b.body[TWM_BODY_REAR].vel, 0, -0.5, 0, TOL);

@@ -33,6 +33,23 @@ static int collect(void *ud, const tiltwin_Alert *a)
   return 0;
 }
 
+/* Opens the log at path (its records replayed into l, from l->rec[0], unless
+ * l is NULL) and closes it again; the open must succeed. Returns what the
+ * open found. */
+static twmon_log_info open_close(const char *path, loaded *l)
+{
+  char err[256];
+  twmon_log *log;
+  twmon_log_info info;
+  if (l != NULL)
+    l->n = 0;
+  int rc = twmon_log_open(path, l != NULL ? collect : NULL, l, &info, &log, err, sizeof err);
+  if (rc != 0)
+    fail_msg("%s", err);
+  twmon_log_close(log);
+  return info;
+}
+
 static tiltwin_Alert alert(uint64_t id, int kind, int state)
 {
   tiltwin_Alert a;
@@ -146,7 +163,7 @@ static void append_and_reload(void **state)
   assert_int_equal(twmon_log_sync(log, err, sizeof err), 0);
   assert_int_equal(twmon_log_sync(log, err, sizeof err), 0); /* nothing pending: no-op */
   twmon_log_close(log);
-  assert_int_equal(twmon_log_open(path, collect, &l, &info, &log, err, sizeof err), 0);
+  info = open_close(path, &l);
   assert_int_equal(info.created, 0);
   assert_int_equal(info.records, 3);
   assert_int_equal(info.last_id, 2);
@@ -154,7 +171,6 @@ static void append_and_reload(void **state)
   assert_int_equal(l.n, 3);
   for (int i = 0; i < 3; i++)
     assert_same(&in[i], &l.rec[i]);
-  twmon_log_close(log);
 }
 
 /* A crash mid-append leaves part of a line: cut at open, earlier records kept. */
@@ -183,12 +199,10 @@ static void torn_last_line(void **state)
   tiltwin_Alert a3 = alert(3, tiltwin_ALERT_STALE_PLANT, tiltwin_ALERT_CLEARED);
   assert_int_equal(twmon_log_append(log, &a3, err, sizeof err), 0);
   twmon_log_close(log);
-  l.n = 0;
-  assert_int_equal(twmon_log_open(path, collect, &l, &info, &log, err, sizeof err), 0);
+  info = open_close(path, &l);
   assert_int_equal(info.records, 3);
   assert_int_equal(info.torn_bytes, 0);
   assert_same(&l.rec[2], &a3);
-  twmon_log_close(log);
 }
 
 /* Zeros after the last line (size grown, data lost) are a torn tail too;
@@ -196,27 +210,23 @@ static void torn_last_line(void **state)
 static void zero_tail_and_missing_newline(void **state)
 {
   (void)state;
-  char path[256], err[256], line[1024];
-  twmon_log *log;
+  char path[256], line[1024];
   twmon_log_info info;
   temp_path(path, sizeof path);
-  assert_int_equal(twmon_log_open(path, NULL, NULL, &info, &log, err, sizeof err), 0);
-  twmon_log_close(log);
+  (void)open_close(path, NULL);
   tiltwin_Alert a = alert(5, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_RAISED);
   int n = twmon_alert_to_json(&a, line, sizeof line);
   write_raw(path, line, (size_t)n);
-  assert_int_equal(twmon_log_open(path, NULL, NULL, &info, &log, err, sizeof err), 0);
+  info = open_close(path, NULL);
   assert_int_equal(info.records, 1);
   assert_int_equal(info.torn_bytes, 0);
   assert_int_equal(size_of(path), n + 1);
-  twmon_log_close(log);
   const char zeros[64] = {0};
   write_raw(path, zeros, sizeof zeros);
-  assert_int_equal(twmon_log_open(path, NULL, NULL, &info, &log, err, sizeof err), 0);
+  info = open_close(path, NULL);
   assert_int_equal(info.records, 1);
   assert_int_equal(info.torn_bytes, sizeof zeros);
   assert_int_equal(info.last_id, 5);
-  twmon_log_close(log);
 }
 
 /* A bad line with good records after it is damage, not a crash: refused. */
