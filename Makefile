@@ -1,7 +1,8 @@
 # tiltwin: a thin Makefile over CMake (the way neovim does it).
 #   make demo   install what is missing, build, run the main job on loopback
-#   make test   install what is missing, build (warnings fatal), run every test
-# Other targets: build, test-asan (ASan+UBSan build in build-asan/), bench,
+#   make test   install what is missing, build (warnings fatal), run every test,
+#               then the unit and DDS tests again under ASan+UBSan (build-asan/)
+# Other targets: build, test-asan (the whole suite under ASan+UBSan), bench,
 # install (PREFIX=/usr/local), clean.
 
 BUILD_DIR  ?= build
@@ -12,7 +13,7 @@ CMAKE_ARGS ?=
 DEB_PACKAGES := build-essential cmake pkg-config cyclonedds-dev cyclonedds-tools \
                 libode-dev libsundials-dev libcjson-dev libcmocka-dev iproute2
 
-.PHONY: all deps configure build test test-asan demo bench install clean
+.PHONY: all deps configure build test test-all test-sanitized test-asan demo bench install clean
 
 all: build
 
@@ -25,11 +26,20 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-test: build
+test: test-all test-sanitized
+
+test-all: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 300
 
+# The end-to-end system tests (label "system") run at real-time pace and are
+# left out here: the sanitizers watch the same code in the unit and DDS tests.
+test-sanitized: deps
+	@cmake -S . -B build-asan -DTILTWIN_WERROR=ON -DTILTWIN_SANITIZE=ON $(CMAKE_ARGS) >/dev/null
+	@cmake --build build-asan -j $(JOBS)
+	@cd build-asan && ctest --output-on-failure -j $(JOBS) --timeout 300 -LE system
+
 test-asan:
-	@$(MAKE) --no-print-directory test BUILD_DIR=build-asan CMAKE_ARGS="-DTILTWIN_SANITIZE=ON $(CMAKE_ARGS)"
+	@$(MAKE) --no-print-directory test-all BUILD_DIR=build-asan CMAKE_ARGS="-DTILTWIN_SANITIZE=ON $(CMAKE_ARGS)"
 
 demo: build
 	@scripts/demo.sh $(BUILD_DIR)
