@@ -13,11 +13,18 @@
 
 #define TOL 1e-12
 
-static void rect_margins(const twm_margin_input *in, twm_margins *m)
+/* Margins of the support polygon p[0..n-1] with CoM com; both steps must succeed. */
+static void margins_of(const double (*p)[3], int n, const double com[3], const twm_margin_input *in,
+                       twm_margins *m)
 {
   twm_support s;
-  assert_int_equal(twm_support_from_polygon(RECT, 4, RECT_COM, &s), TWM_OK);
+  assert_int_equal(twm_support_from_polygon(p, n, com, &s), TWM_OK);
   assert_int_equal(twm_margins_compute(&s, in, m), TWM_OK);
+}
+
+static void rect_margins(const twm_margin_input *in, twm_margins *m)
+{
+  margins_of(RECT, 4, RECT_COM, in, m);
 }
 
 /* stability-measures.md: lateral edges 1.3 m, 45 deg, NESM 0.5385 m, 45 deg;
@@ -99,12 +106,10 @@ static void test_slope(void **state)
   memcpy(p, RECT, sizeof p);
   rotate_x(p, 4, alpha); /* z' = sin(alpha) y + ...: the right (-y) side goes down */
   rotate_x((double(*)[3])com, 1, alpha);
-  twm_support s;
   twm_margin_input in = twm_margin_input_default();
   twm_margins m;
   in.mass = 1.0;
-  assert_int_equal(twm_support_from_polygon(CP3(p), 4, com, &s), TWM_OK);
-  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_OK);
+  margins_of(CP3(p), 4, com, &in, &m);
   assert_true(p[1][2] < 0.0); /* the right side is downhill */
   assert_float_equal(m.edge[1].tip_angle, b, 1e-12);
   assert_float_equal(m.edge[1].force_angle, b, 1e-12);
@@ -122,12 +127,10 @@ static void test_lifted_wheel(void **state)
   (void)state;
   const double p[3][3] = {{2, 1.3, 0}, {-2, -1.3, 0}, {-2, 1.3, 0}};
   const double com[3] = {0.0, 0.5, 1.0};
-  twm_support s;
   twm_margin_input in = twm_margin_input_default();
   twm_margins m;
   in.mass = 10.0;
-  assert_int_equal(twm_support_from_polygon(p, 3, com, &s), TWM_OK);
-  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_OK);
+  margins_of(p, 3, com, &in, &m);
   double d = 0.5 / sqrt(1 + 0.65 * 0.65);
   assert_float_equal(m.edge[0].static_margin, d, 1e-12);
   assert_float_equal(m.edge[0].tip_angle, atan2(d, 1.0), 1e-12);
@@ -142,12 +145,10 @@ static void test_outside_is_negative(void **state)
 {
   (void)state;
   const double com[3] = {0.0, -1.8, 1.0};
-  twm_support s;
   twm_margin_input in = twm_margin_input_default();
   twm_margins m;
   in.mass = 1.0;
-  assert_int_equal(twm_support_from_polygon(RECT, 4, com, &s), TWM_OK);
-  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_OK);
+  margins_of(RECT, 4, com, &in, &m);
   assert_float_equal(m.edge[1].static_margin, -0.5, TOL);
   assert_true(m.edge[1].nesm < 0 && m.edge[1].force_angle < 0 && m.edge[1].tip_angle < 0);
   assert_float_equal(m.edge[1].tip_angle, -atan2(0.5, 1.0), TOL);
