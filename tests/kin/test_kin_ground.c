@@ -109,33 +109,50 @@ static void test_add_errors(void **state)
   assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 0, 0, 1, 0, 0.1), TWM_ENOMEM);
 }
 
+/* The simple chassis (kin_fixture.h) with its legs at 0 over flat ground, O
+ * at the pose (q, t); a test adds its ground features to g. */
+typedef struct contact_case {
+  twm_chassis c;
+  twm_joints j;
+  twm_ground g;
+  twm_pose P;
+} contact_case;
+
+static void contact_case_init(contact_case *k, const double q[4], const double t[3])
+{
+  kin_simple_chassis(&k->c);
+  kin_joints(&k->j, 0, 0, 0, 0, 0);
+  twm_ground_flat(&k->g);
+  twm_pose_from_quat(q, t, &k->P);
+}
+
+/* Contact points and flags of case k at tolerance tol (m); the call must succeed. */
+static void contacts(const contact_case *k, double tol, double p[4][3], int in[4])
+{
+  assert_int_equal(twm_kin_contacts(&k->c, &k->P, &k->j, &k->g, p, in, tol), TWM_OK);
+}
+
 /* Level chassis on flat ground with legs at 0: wheel centres at 0.5 m above
  * O; O at height r - pivot_z = 0 puts every tyre exactly on the ground,
  * contacts at (c_x, c_y, 0). Raised by 2 tol: no contact. */
 static void test_contacts_flat(void **state)
 {
   (void)state;
-  twm_chassis c;
-  twm_joints j;
-  twm_ground g;
-  twm_pose P;
+  contact_case k;
   double p[4][3], tol = 0.01;
   int in[4];
   const double q[4] = {1, 0, 0, 0}, t[3] = {3.0, 1.0, 0.0}, t_up[3] = {3.0, 1.0, 2 * 0.01};
-  kin_simple_chassis(&c);
-  kin_joints(&j, 0, 0, 0, 0, 0);
-  twm_ground_flat(&g);
-  twm_pose_from_quat(q, t, &P);
-  assert_int_equal(twm_kin_contacts(&c, &P, &j, &g, p, in, tol), TWM_OK);
+  contact_case_init(&k, q, t);
+  contacts(&k, tol, p, in);
   const double x[4] = {2, 2, -3, -3}, y[4] = {1, -1, 1, -1};
-  for (int k = 0; k < 4; k++) {
-    assert_v3(p[k], 3.0 + x[k], 1.0 + y[k], 0.0, TOL);
-    assert_int_equal(in[k], 1);
+  for (int w = 0; w < 4; w++) {
+    assert_v3(p[w], 3.0 + x[w], 1.0 + y[w], 0.0, TOL);
+    assert_int_equal(in[w], 1);
   }
-  twm_pose_from_quat(q, t_up, &P);
-  assert_int_equal(twm_kin_contacts(&c, &P, &j, &g, p, in, tol), TWM_OK);
-  for (int k = 0; k < 4; k++)
-    assert_int_equal(in[k], 0);
+  twm_pose_from_quat(q, t_up, &k.P);
+  contacts(&k, tol, p, in);
+  for (int w = 0; w < 4; w++)
+    assert_int_equal(in[w], 0);
 }
 
 /* Chassis pitched nose-up by the slope angle a on a slope rising along +x,
@@ -144,27 +161,21 @@ static void test_contacts_flat(void **state)
 static void test_contacts_slope(void **state)
 {
   (void)state;
-  twm_chassis c;
-  twm_joints j;
-  twm_ground g;
-  twm_pose P;
+  contact_case k;
   double p[4][3], cen[4][3], a = 12 * KIN_DEG;
   int in[4];
   /* nose-up pitch is a negative turn about y: q = (cos(-a/2), 0, sin(-a/2), 0) */
   const double q[4] = {cos(-a / 2), 0, sin(-a / 2), 0}, t[3] = {0, 0, 0};
-  kin_simple_chassis(&c);
-  kin_joints(&j, 0, 0, 0, 0, 0);
-  twm_ground_flat(&g);
-  twm_ground_set_slope(&g, a, 0.0);
-  twm_pose_from_quat(q, t, &P);
-  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWM_OK);
-  assert_int_equal(twm_kin_contacts(&c, &P, &j, &g, p, in, 1e-6), TWM_OK);
-  for (int k = 0; k < 4; k++) {
+  contact_case_init(&k, q, t);
+  twm_ground_set_slope(&k.g, a, 0.0);
+  assert_int_equal(twm_kin_wheel_centres(&k.c, &k.j, cen), TWM_OK);
+  contacts(&k, 1e-6, p, in);
+  for (int w = 0; w < 4; w++) {
     double cg[3];
-    twm_pose_to_G(&P, cen[k], cg);
-    assert_v3(p[k], cg[0] + 0.5 * sin(a), cg[1], cg[2] - 0.5 * cos(a), 1e-9);
-    assert_float_equal(p[k][2], twm_ground_height(&g, p[k][0], p[k][1]), 1e-9);
-    assert_int_equal(in[k], 1);
+    twm_pose_to_G(&k.P, cen[w], cg);
+    assert_v3(p[w], cg[0] + 0.5 * sin(a), cg[1], cg[2] - 0.5 * cos(a), 1e-9);
+    assert_float_equal(p[w][2], twm_ground_height(&k.g, p[w][0], p[w][1]), 1e-9);
+    assert_int_equal(in[w], 1);
   }
 }
 
@@ -174,19 +185,13 @@ static void test_contacts_slope(void **state)
 static void test_contacts_block(void **state)
 {
   (void)state;
-  twm_chassis c;
-  twm_joints j;
-  twm_ground g;
-  twm_pose P;
+  contact_case k;
   double p[4][3];
   int in[4];
   const double q[4] = {1, 0, 0, 0}, t[3] = {0, 0, 0.1};
-  kin_simple_chassis(&c);
-  kin_joints(&j, 0, 0, 0, 0, 0);
-  twm_ground_flat(&g);
-  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 2.0, -1.0, 0.4, 0.4, 0.2), TWM_OK);
-  twm_pose_from_quat(q, t, &P);
-  assert_int_equal(twm_kin_contacts(&c, &P, &j, &g, p, in, 0.01), TWM_OK);
+  contact_case_init(&k, q, t);
+  assert_int_equal(twm_ground_add(&k.g, TWM_OBST_BLOCK, 2.0, -1.0, 0.4, 0.4, 0.2), TWM_OK);
+  contacts(&k, 0.01, p, in);
   assert_int_equal(in[TWM_FR], 1);
   assert_int_equal(in[TWM_FL] + in[TWM_RL] + in[TWM_RR], 0);
   assert_v3(p[TWM_FR], 2.0, -1.0, 0.1, TOL); /* c - r n: centre at 0.6, r = 0.5 */
@@ -200,37 +205,31 @@ static void test_contacts_block(void **state)
 static void test_contacts_bump_distance(void **state)
 {
   (void)state;
-  twm_chassis c;
-  twm_joints j;
-  twm_ground g;
-  twm_pose P;
+  contact_case k;
   double p[4][3], cen[4][3], cg[3];
   int in[4];
   const double q[4] = {1, 0, 0, 0}, t[3] = {0, 0, 0.15};
-  kin_simple_chassis(&c);
-  kin_joints(&j, 0, 0, 0, 0, 0);
-  twm_ground_flat(&g);
+  contact_case_init(&k, q, t);
   /* FL wheel centre at (2, 1, 0.65); bump 0.3 m high, radius 1.2 m, centred 0.5 m ahead */
-  assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 2.5, 1.0, 1.2, 0.0, 0.3), TWM_OK);
-  twm_pose_from_quat(q, t, &P);
-  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWM_OK);
-  twm_pose_to_G(&P, cen[TWM_FL], cg);
+  assert_int_equal(twm_ground_add(&k.g, TWM_OBST_BUMP, 2.5, 1.0, 1.2, 0.0, 0.3), TWM_OK);
+  assert_int_equal(twm_kin_wheel_centres(&k.c, &k.j, cen), TWM_OK);
+  twm_pose_to_G(&k.P, cen[TWM_FL], cg);
   double best = 1e9;
   for (int i = 0; i <= 200000; i++) {
-    double x = cg[0] - 1.0 + 2.0 * i / 200000.0, z = twm_ground_height(&g, x, cg[1]);
+    double x = cg[0] - 1.0 + 2.0 * i / 200000.0, z = twm_ground_height(&k.g, x, cg[1]);
     double d = sqrt((x - cg[0]) * (x - cg[0]) + (z - cg[2]) * (z - cg[2]));
     best = fmin(best, d);
   }
   double lo = -0.5, hi = 0.5; /* tol bracket: in_contact iff d <= r + tol */
   for (int it = 0; it < 60; it++) {
     double mid = 0.5 * (lo + hi);
-    assert_int_equal(twm_kin_contacts(&c, &P, &j, &g, p, in, mid), TWM_OK);
+    contacts(&k, mid, p, in);
     if (in[TWM_FL])
       hi = mid;
     else
       lo = mid;
   }
-  assert_float_equal(c.r + hi, best, 1e-6);
+  assert_float_equal(k.c.r + hi, best, 1e-6);
   /* the contact lies toward the bump: ahead of and below the centre */
   assert_true(p[TWM_FL][0] > cg[0] && p[TWM_FL][2] < cg[2]);
 }
