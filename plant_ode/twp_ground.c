@@ -52,12 +52,41 @@ static void make_waves(twp_ground *g)
   }
 }
 
-static double waves_at(const twp_ground *g, double x, double y)
+/* Adds every wave to the zeroed field: at each sample (x_i, y_j) the sum over
+ * the waves, in their order, of amp cos(kx x_i + ky y_j + phase), each cosine
+ * from the angle-sum identity
+ * cos(a_i + b_j) = cos a_i cos b_j - sin a_i sin b_j with a_i = kx x_i and
+ * b_j = ky y_j + phase tabulated once per wave: 2 (nx + ny) trigonometric
+ * calls per wave instead of nx ny (the field was most of a short rough-ground
+ * run's set-up). Equal to the direct sum to round-off. Returns 0 or -1 (memory). */
+static int fill_rough_field(twp_ground *g)
 {
-  double h = 0.0;
-  for (int i = 0; i < g->n_waves; i++)
-    h += g->waves[i].amp * cos(g->waves[i].kx * x + g->waves[i].ky * y + g->waves[i].phase);
-  return h;
+  const twp_ground_spec *s = &g->spec;
+  size_t nx = (size_t)g->nx, ny = (size_t)g->ny;
+  double *ca = malloc(sizeof(double) * 2 * (nx + ny)), *sa, *cb, *sb;
+  if (ca == NULL)
+    return -1;
+  sa = ca + nx;
+  cb = sa + nx;
+  sb = cb + ny;
+  for (int w = 0; w < g->n_waves; w++) {
+    const double amp = g->waves[w].amp;
+    for (size_t i = 0; i < nx; i++) {
+      double a = g->waves[w].kx * (s->extent[0] + (double)i * s->cell);
+      ca[i] = cos(a);
+      sa[i] = sin(a);
+    }
+    for (size_t j = 0; j < ny; j++) {
+      double b = g->waves[w].ky * (s->extent[2] + (double)j * s->cell) + g->waves[w].phase;
+      cb[j] = amp * cos(b);
+      sb[j] = amp * sin(b);
+    }
+    for (size_t j = 0; j < ny; j++)
+      for (size_t i = 0; i < nx; i++)
+        g->rough[j * nx + i] += ca[i] * cb[j] - sa[i] * sb[j];
+  }
+  free(ca);
+  return 0;
 }
 
 /* Samples the rough ground into a height field over the extent. */
@@ -74,12 +103,9 @@ static int make_rough_field(twp_ground *g, char *err, size_t errlen)
   }
   g->nx = (int)nxd;
   g->ny = (int)nyd;
-  if ((g->rough = malloc(sizeof(double) * (size_t)g->nx * (size_t)g->ny)) == NULL)
+  if ((g->rough = calloc((size_t)g->nx * (size_t)g->ny, sizeof(double))) == NULL)
     return TWM_ENOMEM;
-  for (int j = 0; j < g->ny; j++)
-    for (int i = 0; i < g->nx; i++)
-      g->rough[(size_t)j * g->nx + i] = waves_at(g, s->extent[0] + i * s->cell, s->extent[2] + j * s->cell);
-  return 0;
+  return fill_rough_field(g) == 0 ? 0 : TWM_ENOMEM;
 }
 
 /* Bilinear rough height (m) and its gradient at (x, y); clamped at the edges. */
