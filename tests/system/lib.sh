@@ -75,6 +75,14 @@ start_twin_monitor() {
   sleep 0.5
 }
 
+# stop_twin_monitor: stops what start_twin_monitor started (SIGTERM, bounded
+# waits); fails the test when the monitor or the twin does not exit with 0.
+stop_twin_monitor() {
+  proc_stop "$MON_PID" || fail "monitor exit status $?"
+  proc_stop "$TWIN_PID" || fail "twin exit status $?"
+  proc_stop "$REC_PID"
+}
+
 # run_plant NAME SCENARIO [PLANT ARGS...]: runs the plant in real time to its
 # end (at most 90 s), logging to $WORK/NAME.plant.jsonl.
 run_plant() {

@@ -12,9 +12,7 @@ NAME=${1:?scenario} KIND=${2:?alert kind}
 start_twin_monitor
 run_plant fault "$MY_SCEN/$NAME.json"
 sleep 0.5
-proc_stop "$MON_PID" || fail "monitor exit status $?"
-proc_stop "$TWIN_PID" || fail "twin exit status $?"
-proc_stop "$REC_PID"
+stop_twin_monitor
 set -- $("$SYS_CHECK" fault "$WORK/fault.plant.jsonl" 1)
 FKIND=$1 ONSET=$2
 [ "$FKIND" != none ] || fail "the plant log shows no fault"

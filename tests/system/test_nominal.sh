@@ -13,9 +13,7 @@ KINDS=${2:-TIP_WARNING TIP_IMMINENT DIVERGENCE}
 start_twin_monitor
 run_plant nom "$SCEN/$NAME.json"
 sleep 0.5
-proc_stop "$MON_PID" || fail "monitor exit status $?"
-proc_stop "$TWIN_PID" || fail "twin exit status $?"
-proc_stop "$REC_PID"
+stop_twin_monitor
 grep -q " 0 tipped over" "$WORK/nom.plant.err" || fail "the plant tipped over in $NAME"
 echo "plant: $(cat "$WORK/nom.plant.err")"
 echo "twin: $(tail -n 1 "$WORK/twin.err")"

@@ -11,9 +11,7 @@ for i in 1 2 3; do
   run_plant "leave$i" "$SCEN/idle_flat.json" --duration 1
   sleep 0.6
 done
-proc_stop "$MON_PID" || fail "monitor exit status $?"
-proc_stop "$TWIN_PID" || fail "twin exit status $?"
-proc_stop "$REC_PID"
+stop_twin_monitor
 N=$(count_alerts "$WORK/mon.out" --state RAISED)
 [ "$N" -eq 0 ] || fail "$N alerts raised when the plant ended its runs (a lost dispose?): $(cut -c1-200 "$WORK/mon.out")"
 echo "PASS: three runs ended without a STALE alert"

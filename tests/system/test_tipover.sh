@@ -9,9 +9,7 @@
 start_twin_monitor
 run_plant tip "$SCEN/slope_tipover.json"
 sleep 0.5
-proc_stop "$MON_PID" || fail "monitor exit status $?"
-proc_stop "$TWIN_PID" || fail "twin exit status $?"
-proc_stop "$REC_PID"
+stop_twin_monitor
 grep -q "1 tipped over" "$WORK/tip.plant.err" || fail "the plant did not tip over: $(cat "$WORK/tip.plant.err")"
 echo "twin: $(tail -n 1 "$WORK/twin.err")"
 "$SYS_CHECK" lead "$WORK/tip.plant.jsonl" "$WORK/mon.out" 1 || fail "TIP_IMMINENT not raised before the CoM crossed the tilt axis"

@@ -22,9 +22,7 @@ start_twin_monitor --validate
 sys_start plant "$SYS_PLANT" run "$SCEN/$NAME.json" $DDS --fast --log "$WORK/plant.jsonl"
 proc_wait "$PROC_LAST" 60 || fail "plant failed"
 sleep 0.5
-proc_stop "$MON_PID" || fail "monitor exit status $?"
-proc_stop "$TWIN_PID" || fail "twin exit status $?"
-proc_stop "$REC_PID"
+stop_twin_monitor
 echo "plant: $(cat "$WORK/plant.err")"
 echo "twin: $(tail -n 1 "$WORK/twin.err")"
 sed -n 's/^  \(validation.*\)/monitor \1/p' "$WORK/mon.err"
