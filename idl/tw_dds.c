@@ -47,8 +47,9 @@ void tw_dds_opts_default(tw_dds_opts *opts)
   opts->config = NULL;
   opts->tag = (t != NULL && t[0] != '\0') ? t : NULL;
   opts->trace = (tr != NULL && tr[0] != '\0') ? tr : NULL;
-  if (d != NULL && d[0] != '\0')
-    (void)parse_domain(d, &opts->domain_id);
+  opts->bad_domain_env = NULL;
+  if (d != NULL && d[0] != '\0' && parse_domain(d, &opts->domain_id) != 0)
+    opts->bad_domain_env = d;
 }
 
 int tw_dds_parse_arg(tw_dds_opts *opts, int argc, char **argv, int *i, char *err, size_t errlen)
@@ -68,6 +69,7 @@ int tw_dds_parse_arg(tw_dds_opts *opts, int argc, char **argv, int *i, char *err
       snprintf(err, errlen, "--domain: '%s' is not a domain id in 0..230", val);
       return -1;
     }
+    opts->bad_domain_env = NULL; /* the option overrides the environment */
   } else if (strcmp(opt, "--dds-config") == 0) {
     if (access(val, R_OK) != 0) {
       snprintf(err, errlen, "--dds-config: cannot read '%s': %s", val, strerror(errno));
@@ -138,7 +140,12 @@ free_base:
 dds_entity_t tw_dds_participant_create(const tw_dds_opts *opts, char *err, size_t errlen)
 {
   dds_entity_t dom, pp;
-  char *cfg = config_string(opts);
+  char *cfg;
+  if (opts->bad_domain_env != NULL) {
+    snprintf(err, errlen, "TILTWIN_DOMAIN: '%s' is not a domain id in 0..230", opts->bad_domain_env);
+    return DDS_RETCODE_BAD_PARAMETER;
+  }
+  cfg = config_string(opts);
   if (cfg == NULL) {
     snprintf(err, errlen, "cannot build the DDS configuration: %s", strerror(errno));
     return DDS_RETCODE_ERROR;

@@ -15,6 +15,8 @@ typedef struct tw_dds_opts {
   const char *tag;    /* Discovery/Tag: participants only match others with the same tag; NULL: none */
   const char *trace;  /* Cyclone trace file (categories config, info, discovery); NULL: no trace.
                        * Adds only a Tracing fragment: it never changes the network settings. */
+  const char *bad_domain_env; /* TILTWIN_DOMAIN when it is no domain id (participant creation
+                                 then fails saying so); NULL when fine or unset */
 } tw_dds_opts;
 
 /* Defaults: domain from TILTWIN_DOMAIN (else 0), config NULL, tag from

@@ -196,7 +196,7 @@ static int setup_dds(twin *t, const options *o)
   dds_entity_t rdcond;
   if ((t->pp = tw_dds_participant_create(&o->dds, err, sizeof err)) < 0) {
     fprintf(stderr, "tiltwin-twin: %s\n", err);
-    return -1;
+    return t->pp == DDS_RETCODE_BAD_PARAMETER ? -2 : -1; /* -2: a bad setting, exit 2 */
   }
   t->state_rd = tw_endpoint_create(t->pp, TW_TOPIC_STATE, TW_ROLE_READER, 0, NULL);
   t->cmd_rd = tw_endpoint_create(t->pp, TW_TOPIC_COMMAND, TW_ROLE_READER, 0, NULL);
@@ -255,8 +255,10 @@ int main(int argc, char **argv)
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
-  if (setup_dds(&t, &o) != 0)
+  if ((rc = setup_dds(&t, &o)) != 0) {
+    status = rc == -2 ? 2 : 1;
     goto delete_dds;
+  }
   run(&t, &o);
   status = 0;
 delete_dds:
