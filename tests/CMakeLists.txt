@@ -11,6 +11,7 @@ endfunction()
 function(tiltwin_unit_test name src)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE ${ARGN} PkgConfig::CMOCKA)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/lib)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 

@@ -7,6 +7,8 @@
 #include <stdint.h>
 
 #include <cmocka.h>
+
+#include "tw_test.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -27,20 +29,20 @@ static void test_default_loads(void **state)
   if (rc != TWM_OK)
     fail_msg("%s", err);
   assert_string_equal(c.name, "ecolog570d-class");
-  assert_float_equal(c.a, 1.10, 1e-12);
-  assert_float_equal(c.r, 0.656, 1e-12);
-  assert_float_equal(c.tyre_width, 0.710, 1e-12); /* given in mm */
-  assert_float_equal(c.leg_angle0, 20 * KIN_DEG, 1e-12);
-  assert_float_equal(c.leg_angle_min, -10 * KIN_DEG, 1e-12);
-  assert_float_equal(c.artic_max, 42 * KIN_DEG, 1e-12);
-  assert_float_equal(c.front.mass, 7300, 1e-9);
-  assert_float_equal(c.rear.inertia[2][2], 8542, 1e-9);
-  assert_float_equal(c.leg.com[1], -0.25, 1e-12);
-  assert_float_equal(c.tyre_kz, 1.9e6, 1e-6);
-  assert_float_equal(c.tyre_mu, 0.7, 1e-12);
-  assert_float_equal(c.leg_cyl_fmax, 385e3, 1e-6);      /* kN */
-  assert_float_equal(c.leg_rate_max, 20 * KIN_DEG, 1e-12); /* deg/s */
-  assert_float_equal(c.steer_torque_max, 120e3, 1e-6);  /* kN m */
+  assert_double_equal(c.a, 1.10, 1e-12);
+  assert_double_equal(c.r, 0.656, 1e-12);
+  assert_double_equal(c.tyre_width, 0.710, 1e-12); /* given in mm */
+  assert_double_equal(c.leg_angle0, 20 * KIN_DEG, 1e-12);
+  assert_double_equal(c.leg_angle_min, -10 * KIN_DEG, 1e-12);
+  assert_double_equal(c.artic_max, 42 * KIN_DEG, 1e-12);
+  assert_double_equal(c.front.mass, 7300, 1e-9);
+  assert_double_equal(c.rear.inertia[2][2], 8542, 1e-9);
+  assert_double_equal(c.leg.com[1], -0.25, 1e-12);
+  assert_double_equal(c.tyre_kz, 1.9e6, 1e-6);
+  assert_double_equal(c.tyre_mu, 0.7, 1e-12);
+  assert_double_equal(c.leg_cyl_fmax, 385e3, 1e-6);      /* kN */
+  assert_double_equal(c.leg_rate_max, 20 * KIN_DEG, 1e-12); /* deg/s */
+  assert_double_equal(c.steer_torque_max, 120e3, 1e-6);  /* kN m */
   assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWM_OK);
 }
 
@@ -79,7 +81,7 @@ static void test_units_convert(void **state)
   const double *pa = &a.gravity, *pb = &b.gravity;
   size_t n = (sizeof a - offsetof(twm_chassis, gravity)) / sizeof(double);
   for (size_t i = 0; i < n; i++)
-    assert_float_equal(pa[i], pb[i], 1e-9 * (fabs(pa[i]) + 1.0));
+    assert_double_equal(pa[i], pb[i], 1e-9 * (fabs(pa[i]) + 1.0));
 }
 
 typedef struct bad_case {

@@ -9,6 +9,8 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "kin_fixture.h"
 #include "twm_estimate.h"
 
@@ -44,7 +46,7 @@ static void test_level(void **state)
   assert_int_equal(run(&j, g, F, &o), TWM_OK);
   const double x[4] = {2, 2, -3, -3}, y[4] = {1, -1, 1, -1};
   for (int k = 0; k < 4; k++) {
-    assert_float_equal(o.N[k], 5000.0 + LEG_WEIGHT_MOMENT, TOL);
+    assert_double_equal(o.N[k], 5000.0 + LEG_WEIGHT_MOMENT, TOL);
     assert_int_equal(o.in[k], 1);
     assert_v3(o.p[k], x[k], y[k], 0.0, TOL); /* centre 0.5 m up, r = 0.5 m */
   }
@@ -76,7 +78,7 @@ static void test_drive_torque(void **state)
     in.drive_torque[k] = tau;
   assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWM_OK);
   for (int k = 0; k < 4; k++)
-    assert_float_equal(o.N[k] - o0.N[k], (k < TWM_RL ? -tau : tau) / c.L1, 1e-3); /* N, of 2 kN */
+    assert_double_equal(o.N[k] - o0.N[k], (k < TWM_RL ? -tau : tau) / c.L1, 1e-3); /* N, of 2 kN */
 }
 
 /* In a bounce's free fall the accelerometer reads zero: the legs weigh
@@ -93,13 +95,13 @@ static void test_free_fall(void **state)
   kin_joints(&j, 0, 0, 0, 0, 0);
   assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWM_OK);
   for (int k = 0; k < 4; k++) {
-    assert_float_equal(o.N[k], 0.0, TOL);
+    assert_double_equal(o.N[k], 0.0, TOL);
     assert_int_equal(o.in[k], 0);
   }
   in.f_O[2] = c.gravity; /* at rest the accelerometer reads +g up: the static case */
   assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWM_OK);
   for (int k = 0; k < 4; k++)
-    assert_float_equal(o.N[k], LEG_WEIGHT_MOMENT, TOL);
+    assert_double_equal(o.N[k], LEG_WEIGHT_MOMENT, TOL);
 }
 
 static void test_rolled_10deg(void **state)
@@ -113,7 +115,7 @@ static void test_rolled_10deg(void **state)
   assert_int_equal(run(&j, g, F, &o), TWM_OK);
   const double x[4] = {2, 2, -3, -3}, y[4] = {1, -1, 1, -1};
   for (int k = 0; k < 4; k++) {
-    assert_float_equal(o.N[k], 5000.0 / ca + LEG_WEIGHT_MOMENT, 1e-8);
+    assert_double_equal(o.N[k], 5000.0 / ca + LEG_WEIGHT_MOMENT, 1e-8);
     assert_int_equal(o.in[k], 1);
     assert_v3(o.p[k], x[k], y[k] * ca, y[k] * sa, TOL);
   }
@@ -133,10 +135,10 @@ static void test_pitched_10deg(void **state)
   kin_joints(&j, 0, 0, 0, 0, 0);
   assert_int_equal(run(&j, g, F, &o), TWM_OK);
   double num = 5000.0 + LEG_WEIGHT_MOMENT * ca;
-  assert_float_equal(o.N[TWM_FL], num / (ca - 0.5 * sa), 1e-8);
-  assert_float_equal(o.N[TWM_FR], num / (ca - 0.5 * sa), 1e-8);
-  assert_float_equal(o.N[TWM_RL], num / (ca + 0.5 * sa), 1e-8);
-  assert_float_equal(o.N[TWM_RR], num / (ca + 0.5 * sa), 1e-8);
+  assert_double_equal(o.N[TWM_FL], num / (ca - 0.5 * sa), 1e-8);
+  assert_double_equal(o.N[TWM_FR], num / (ca - 0.5 * sa), 1e-8);
+  assert_double_equal(o.N[TWM_RL], num / (ca + 0.5 * sa), 1e-8);
+  assert_double_equal(o.N[TWM_RR], num / (ca + 0.5 * sa), 1e-8);
   /* Gl: x_l = (cos 10, 0, sin 10) in O; front contact (2, 1, 0) -> x 2 cos 10, z -2 sin 10 */
   assert_v3(o.p[TWM_FL], 2 * ca, 1, -2 * sa, TOL);
   assert_v3(o.p[TWM_RR], -3 * ca, -1, 3 * sa, TOL);
@@ -156,7 +158,7 @@ static void test_one_wheel_unloaded(void **state)
   kin_joints(&j, 0, 0, th, 0, 0);
   assert_int_equal(run(&j, g, F, &o), TWM_OK);
   assert_int_equal(o.in[TWM_FR], 0);
-  assert_float_equal(o.N[TWM_FR], 0.0, 1e-9);
+  assert_double_equal(o.N[TWM_FR], 0.0, 1e-9);
   assert_int_equal(o.in[TWM_FL] + o.in[TWM_RL] + o.in[TWM_RR], 3);
   assert_v3(o.p[TWM_FL], 2, 1, 0, TOL);
   assert_v3(o.p[TWM_RR], -3, -1, 0, TOL);
@@ -175,7 +177,7 @@ static void test_threshold(void **state)
                        1e4};
   kin_joints(&j, 0, 0, 0, 0, 0);
   assert_int_equal(run(&j, g, F, &o), TWM_OK);
-  assert_float_equal(o.N[TWM_FL], 300.0, 1e-9);
+  assert_double_equal(o.N[TWM_FL], 300.0, 1e-9);
   assert_int_equal(o.in[TWM_FL], 0);
   assert_int_equal(o.in[TWM_FR], 1);
 }
@@ -194,7 +196,7 @@ static void test_mirror(void **state)
   assert_int_equal(run(&j, g, F, &o), TWM_OK);
   assert_int_equal(run(&j, gm, Fm, &m), TWM_OK);
   for (int k = 0; k < 4; k++) {
-    assert_float_equal(m.N[mir[k]], o.N[k], 1e-8);
+    assert_double_equal(m.N[mir[k]], o.N[k], 1e-8);
     assert_v3(m.p[mir[k]], o.p[k][0], -o.p[k][1], o.p[k][2], 1e-12);
   }
 }
@@ -207,7 +209,7 @@ static void test_frame(void **state)
   assert_int_equal(twm_estimate_frame(g2, R), TWM_OK);
   for (int i = 0; i < 3; i++)
     for (int k = 0; k < 3; k++)
-      assert_float_equal(R[i][k], i == k ? 1.0 : 0.0, TOL);
+      assert_double_equal(R[i][k], i == k ? 1.0 : 0.0, TOL);
   const double gx[3] = {-1, 0, 0}; /* nose straight up: x_l from O's y */
   assert_int_equal(twm_estimate_frame(gx, R), TWM_OK);
   assert_v3(R[2], 1, 0, 0, TOL);

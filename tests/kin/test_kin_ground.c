@@ -7,6 +7,8 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "kin_fixture.h"
 #include "twm_ground.h"
 #include "twm_kin.h"
@@ -19,7 +21,7 @@ static void test_flat(void **state)
   twm_ground g;
   double n[3];
   twm_ground_flat(&g);
-  assert_float_equal(twm_ground_height(&g, 12.0, -3.0), 0.0, TOL);
+  assert_double_equal(twm_ground_height(&g, 12.0, -3.0), 0.0, TOL);
   twm_ground_normal(&g, 12.0, -3.0, n);
   assert_v3(n, 0, 0, 1, TOL);
 }
@@ -33,11 +35,11 @@ static void test_slope(void **state)
   double n[3], a = 10 * KIN_DEG;
   twm_ground_flat(&g);
   twm_ground_set_slope(&g, a, 0.0);
-  assert_float_equal(twm_ground_height(&g, 2.0, 5.0), 2.0 * tan(a), TOL);
+  assert_double_equal(twm_ground_height(&g, 2.0, 5.0), 2.0 * tan(a), TOL);
   twm_ground_normal(&g, 2.0, 5.0, n);
   assert_v3(n, -sin(a), 0, cos(a), TOL);
   twm_ground_set_slope(&g, a, M_PI / 2);
-  assert_float_equal(twm_ground_height(&g, 2.0, 5.0), 5.0 * tan(a), TOL);
+  assert_double_equal(twm_ground_height(&g, 2.0, 5.0), 5.0 * tan(a), TOL);
   twm_ground_normal(&g, 2.0, 5.0, n);
   assert_v3(n, 0, -sin(a), cos(a), TOL);
 }
@@ -52,10 +54,10 @@ static void test_block(void **state)
   twm_ground_flat(&g);
   twm_ground_set_slope(&g, a, 0.0);
   assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 4.0, 1.0, 0.5, 0.25, 0.3), TWM_OK);
-  assert_float_equal(twm_ground_height(&g, 4.2, 1.1), 4.2 * t + 0.3, TOL);
-  assert_float_equal(twm_ground_height(&g, 4.5, 1.25), 4.5 * t + 0.3, TOL);
-  assert_float_equal(twm_ground_height(&g, 4.6, 1.0), 4.6 * t, TOL);
-  assert_float_equal(twm_ground_height(&g, 4.0, 1.3), 4.0 * t, TOL);
+  assert_double_equal(twm_ground_height(&g, 4.2, 1.1), 4.2 * t + 0.3, TOL);
+  assert_double_equal(twm_ground_height(&g, 4.5, 1.25), 4.5 * t + 0.3, TOL);
+  assert_double_equal(twm_ground_height(&g, 4.6, 1.0), 4.6 * t, TOL);
+  assert_double_equal(twm_ground_height(&g, 4.0, 1.3), 4.0 * t, TOL);
   twm_ground_normal(&g, 4.2, 1.1, n);
   assert_v3(n, -sin(a), 0, cos(a), TOL);
 }
@@ -69,16 +71,16 @@ static void test_bump(void **state)
   double n[3];
   twm_ground_flat(&g);
   assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 0.0, 0.0, 1.0, 0.0, 0.2), TWM_OK);
-  assert_float_equal(twm_ground_height(&g, 0, 0), 0.2, TOL);
+  assert_double_equal(twm_ground_height(&g, 0, 0), 0.2, TOL);
   twm_ground_normal(&g, 0, 0, n);
   assert_v3(n, 0, 0, 1, TOL);
   double d = 0.5 / sqrt(2.0); /* distance 0.5 along the diagonal */
-  assert_float_equal(twm_ground_height(&g, d, d), 0.1, TOL);
+  assert_double_equal(twm_ground_height(&g, d, d), 0.1, TOL);
   double s = -0.1 * M_PI, gx = s / sqrt(2.0), len = sqrt(s * s + 1.0);
   twm_ground_normal(&g, d, d, n);
   assert_v3(n, -gx / len, -gx / len, 1.0 / len, TOL);
-  assert_float_equal(twm_ground_height(&g, 1.0, 0.0), 0.0, TOL);
-  assert_float_equal(twm_ground_height(&g, 0.0, -1.5), 0.0, TOL);
+  assert_double_equal(twm_ground_height(&g, 1.0, 0.0), 0.0, TOL);
+  assert_double_equal(twm_ground_height(&g, 0.0, -1.5), 0.0, TOL);
 }
 
 /* Overlap: the higher obstacle wins; a pit alone lowers the ground. */
@@ -90,9 +92,9 @@ static void test_overlap_and_pit(void **state)
   assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 0, 0, 1, 1, 0.1), TWM_OK);
   assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 0.5, 0, 1, 1, 0.25), TWM_OK);
   assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 5, 5, 1, 1, -0.4), TWM_OK);
-  assert_float_equal(twm_ground_height(&g, -0.8, 0), 0.1, TOL);
-  assert_float_equal(twm_ground_height(&g, 0.2, 0), 0.25, TOL);
-  assert_float_equal(twm_ground_height(&g, 5, 5), -0.4, TOL);
+  assert_double_equal(twm_ground_height(&g, -0.8, 0), 0.1, TOL);
+  assert_double_equal(twm_ground_height(&g, 0.2, 0), 0.25, TOL);
+  assert_double_equal(twm_ground_height(&g, 5, 5), -0.4, TOL);
 }
 
 static void test_add_errors(void **state)
@@ -174,7 +176,7 @@ static void test_contacts_slope(void **state)
     double cg[3];
     twm_pose_to_G(&k.P, cen[w], cg);
     assert_v3(p[w], cg[0] + 0.5 * sin(a), cg[1], cg[2] - 0.5 * cos(a), 1e-9);
-    assert_float_equal(p[w][2], twm_ground_height(&k.g, p[w][0], p[w][1]), 1e-9);
+    assert_double_equal(p[w][2], twm_ground_height(&k.g, p[w][0], p[w][1]), 1e-9);
     assert_int_equal(in[w], 1);
   }
 }
@@ -229,7 +231,7 @@ static void test_contacts_bump_distance(void **state)
     else
       lo = mid;
   }
-  assert_float_equal(k.c.r + hi, best, 1e-6);
+  assert_double_equal(k.c.r + hi, best, 1e-6);
   /* the contact lies toward the bump: ahead of and below the centre */
   assert_true(p[TWM_FL][0] > cg[0] && p[TWM_FL][2] < cg[2]);
 }

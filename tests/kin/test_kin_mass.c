@@ -7,6 +7,8 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "kin_fixture.h"
 #include "twm_mass.h"
 
@@ -35,7 +37,7 @@ static void test_leg_bodies_zero(void **state)
   const double x[4] = {1.8, 1.8, -2.8, -2.8}, y[4] = {1, -1, 1, -1};
   for (int k = 0; k < 4; k++) {
     const twm_body_state *s = &b.body[TWM_BODY_LEG0 + k];
-    assert_float_equal(s->mass, 300.0, TOL);
+    assert_double_equal(s->mass, 300.0, TOL);
     assert_v3(s->com, x[k], y[k], 0.5, TOL);
     assert_v3(s->inertia[0], 11, 0, 0, TOL);
     assert_v3(s->inertia[1], 0, 46, 0, TOL);
@@ -57,7 +59,7 @@ static void test_totals_by_hand(void **state)
   kin_joints(&j, 0, 0, 0, 0, 0);
   simple_bodies(&j, &b);
   twm_mass_total(&b, &m, com, I);
-  assert_float_equal(m, 3200.0, TOL);
+  assert_double_equal(m, 3200.0, TOL);
   assert_v3(com, -0.34375, 0.0, 0.40625, TOL);
   assert_v3(I[0], 1505.875, 0.0, -196.875, 1e-8);
   assert_v3(I[1], 0.0, 8165.75, 0.0, 1e-8);
@@ -77,7 +79,7 @@ static void test_parallel_axis(void **state)
   b.body[0].com[0] = 1.0;
   b.body[1].com[0] = -1.0;
   twm_mass_total(&b, &m, com, I);
-  assert_float_equal(m, 2.0, TOL);
+  assert_double_equal(m, 2.0, TOL);
   assert_v3(com, 0, 0, 0, TOL);
   assert_v3(I[0], 0, 0, 0, TOL);
   assert_v3(I[1], 0, 2, 0, TOL);
@@ -86,9 +88,9 @@ static void test_parallel_axis(void **state)
   b.body[0].com[1] = 3.0; /* now d = (+-1, +-1.5, 0) from CoM (0, 1.5, 0) */
   twm_mass_total(&b, &m, com, I);
   assert_v3(com, 0, 1.5, 0, TOL);
-  assert_float_equal(I[0][0], 0.5 + 2 * 1.5 * 1.5, TOL);
-  assert_float_equal(I[0][1], -(1.0 * 1.5 + 1.0 * 1.5), TOL);
-  assert_float_equal(I[2][2], 2 * (1.0 + 1.5 * 1.5), TOL);
+  assert_double_equal(I[0][0], 0.5 + 2 * 1.5 * 1.5, TOL);
+  assert_double_equal(I[0][1], -(1.0 * 1.5 + 1.0 * 1.5), TOL);
+  assert_double_equal(I[2][2], 2 * (1.0 + 1.5 * 1.5), TOL);
 }
 
 /* gamma = 90 deg turns the rear frame's inertia axes: diag(100, 200, 250)
@@ -158,7 +160,7 @@ static void test_velocity_is_derivative(void **state)
   assert_int_equal(twm_mass_bodies(&c, &jm, &bm), TWM_OK);
   for (int i = 0; i < 6; i++)
     for (int d = 0; d < 3; d++)
-      assert_float_equal(b.body[i].vel[d], (bp.body[i].com[d] - bm.body[i].com[d]) / (2 * h),
+      assert_double_equal(b.body[i].vel[d], (bp.body[i].com[d] - bm.body[i].com[d]) / (2 * h),
                          1e-7);
 }
 
@@ -183,9 +185,9 @@ static void test_mirror(void **state)
   for (int i = 0; i < 6; i++) {
     const twm_body_state *s = &b.body[i], *t = &bm.body[mirror[i]];
     for (int d = 0; d < 3; d++) {
-      assert_float_equal(t->com[d], D[d] * s->com[d], TOL);
+      assert_double_equal(t->com[d], D[d] * s->com[d], TOL);
       for (int e = 0; e < 3; e++)
-        assert_float_equal(t->inertia[d][e], D[d] * D[e] * s->inertia[d][e], TOL);
+        assert_double_equal(t->inertia[d][e], D[d] * D[e] * s->inertia[d][e], TOL);
     }
   }
   /* the left arm sits inboard: its CoM is nearer the centre line than a */

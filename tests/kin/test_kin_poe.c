@@ -7,6 +7,8 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "kin_fixture.h"
 #include "twm_kin.h"
 
@@ -16,7 +18,7 @@ static void assert_T(const double T[4][4], const double E[4][4])
 {
   for (int i = 0; i < 4; i++)
     for (int k = 0; k < 4; k++)
-      assert_float_equal(T[i][k], E[i][k], TOL);
+      assert_double_equal(T[i][k], E[i][k], TOL);
 }
 
 static void test_exp_zero_is_identity(void **state)

@@ -8,6 +8,8 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "model_fixture.h"
 #include "twm_margins.h"
 
@@ -38,19 +40,19 @@ static void test_rectangle_sanity(void **state)
   rect_margins(&in, &m);
   for (int i = 1; i < 4; i += 2) {
     const twm_edge_margin *e = &m.edge[i];
-    assert_float_equal(e->static_margin, 1.3, TOL);
-    assert_float_equal(e->tip_angle, 45 * DEG, TOL);
-    assert_float_equal(e->nesm, sqrt(2 * 1.3 * 1.3) - 1.3, TOL);
-    assert_float_equal(e->nesm, 0.5385, 5e-5);
-    assert_float_equal(e->esm, 9.81 * (sqrt(2 * 1.3 * 1.3) - 1.3), TOL);
-    assert_float_equal(e->force_angle, 45 * DEG, TOL);
-    assert_float_equal(e->force_angle_measure, 45 * DEG * 1.3 * 9.81, 1e-10);
-    assert_float_equal(e->ssf, 1.0, TOL); /* t / 2h = 2.6 / 2.6 */
+    assert_double_equal(e->static_margin, 1.3, TOL);
+    assert_double_equal(e->tip_angle, 45 * DEG, TOL);
+    assert_double_equal(e->nesm, sqrt(2 * 1.3 * 1.3) - 1.3, TOL);
+    assert_double_equal(e->nesm, 0.5385, 5e-5);
+    assert_double_equal(e->esm, 9.81 * (sqrt(2 * 1.3 * 1.3) - 1.3), TOL);
+    assert_double_equal(e->force_angle, 45 * DEG, TOL);
+    assert_double_equal(e->force_angle_measure, 45 * DEG * 1.3 * 9.81, 1e-10);
+    assert_double_equal(e->ssf, 1.0, TOL); /* t / 2h = 2.6 / 2.6 */
   }
-  assert_float_equal(m.edge[0].static_margin, 2.0, TOL);
-  assert_float_equal(m.edge[0].nesm, sqrt(4 + 1.69) - 1.3, TOL);
-  assert_float_equal(m.edge[0].tip_angle, atan2(2.0, 1.3), TOL);
-  assert_float_equal(m.static_margin, 1.3, TOL);
+  assert_double_equal(m.edge[0].static_margin, 2.0, TOL);
+  assert_double_equal(m.edge[0].nesm, sqrt(4 + 1.69) - 1.3, TOL);
+  assert_double_equal(m.edge[0].tip_angle, atan2(2.0, 1.3), TOL);
+  assert_double_equal(m.static_margin, 1.3, TOL);
   assert_true(m.critical_edge == 1 || m.critical_edge == 3);
   assert_true(isnan(m.ltr));
 }
@@ -67,15 +69,15 @@ static void test_lateral_acceleration(void **state)
   in.accel[1] = 3.0;
   rect_margins(&in, &m);
   double shift = atan(3.0 / 9.81);
-  assert_float_equal(m.edge[1].force_angle, 45 * DEG - shift, TOL);
-  assert_float_equal(m.edge[3].force_angle, 45 * DEG + shift, TOL);
+  assert_double_equal(m.edge[1].force_angle, 45 * DEG - shift, TOL);
+  assert_double_equal(m.edge[3].force_angle, 45 * DEG + shift, TOL);
   assert_int_equal(m.critical_edge, 1);
   /* the energy margins see gravity only */
-  assert_float_equal(m.edge[1].nesm, m.edge[3].nesm, TOL);
+  assert_double_equal(m.edge[1].nesm, m.edge[3].nesm, TOL);
   /* a = g tan(45 deg): the force line passes through the outer edge */
   in.accel[1] = 9.81;
   rect_margins(&in, &m);
-  assert_float_equal(m.edge[1].force_angle, 0.0, 1e-12);
+  assert_double_equal(m.edge[1].force_angle, 0.0, 1e-12);
   in.accel[1] = 12.0;
   rect_margins(&in, &m);
   assert_true(m.edge[1].force_angle < 0.0 && m.force_angle_measure < 0.0);
@@ -91,7 +93,7 @@ static void test_moment_term(void **state)
   in.mass = 2.0;
   in.moment[0] = 2.0 * 9.81 * 1.3; /* about +x: tips over the right edge */
   rect_margins(&in, &m);
-  assert_float_equal(m.edge[1].force_angle, 0.0, 1e-12);
+  assert_double_equal(m.edge[1].force_angle, 0.0, 1e-12);
   assert_true(m.edge[3].force_angle > 45 * DEG);
 }
 
@@ -111,11 +113,11 @@ static void test_slope(void **state)
   in.mass = 1.0;
   margins_of(CP3(p), 4, com, &in, &m);
   assert_true(p[1][2] < 0.0); /* the right side is downhill */
-  assert_float_equal(m.edge[1].tip_angle, b, 1e-12);
-  assert_float_equal(m.edge[1].force_angle, b, 1e-12);
-  assert_float_equal(m.edge[1].nesm, rho * (1 - cos(b)), 1e-12);
-  assert_float_equal(m.edge[1].static_margin, rho * sin(b), 1e-12);
-  assert_float_equal(m.edge[3].tip_angle, 45 * DEG + alpha, 1e-12);
+  assert_double_equal(m.edge[1].tip_angle, b, 1e-12);
+  assert_double_equal(m.edge[1].force_angle, b, 1e-12);
+  assert_double_equal(m.edge[1].nesm, rho * (1 - cos(b)), 1e-12);
+  assert_double_equal(m.edge[1].static_margin, rho * sin(b), 1e-12);
+  assert_double_equal(m.edge[3].tip_angle, 45 * DEG + alpha, 1e-12);
   assert_int_equal(m.critical_edge, 1);
 }
 
@@ -132,12 +134,12 @@ static void test_lifted_wheel(void **state)
   in.mass = 10.0;
   margins_of(p, 3, com, &in, &m);
   double d = 0.5 / sqrt(1 + 0.65 * 0.65);
-  assert_float_equal(m.edge[0].static_margin, d, 1e-12);
-  assert_float_equal(m.edge[0].tip_angle, atan2(d, 1.0), 1e-12);
-  assert_float_equal(m.edge[0].nesm, hypot(d, 1.0) - 1.0, 1e-12);
-  assert_float_equal(m.edge[0].esm, 10 * 9.81 * (hypot(d, 1.0) - 1.0), 1e-9);
+  assert_double_equal(m.edge[0].static_margin, d, 1e-12);
+  assert_double_equal(m.edge[0].tip_angle, atan2(d, 1.0), 1e-12);
+  assert_double_equal(m.edge[0].nesm, hypot(d, 1.0) - 1.0, 1e-12);
+  assert_double_equal(m.edge[0].esm, 10 * 9.81 * (hypot(d, 1.0) - 1.0), 1e-9);
   assert_int_equal(m.critical_edge, 0);
-  assert_float_equal(m.static_margin, d, 1e-12);
+  assert_double_equal(m.static_margin, d, 1e-12);
 }
 
 /* CoM outside the polygon: negative static, energy and force-angle margins. */
@@ -149,9 +151,9 @@ static void test_outside_is_negative(void **state)
   twm_margins m;
   in.mass = 1.0;
   margins_of(RECT, 4, com, &in, &m);
-  assert_float_equal(m.edge[1].static_margin, -0.5, TOL);
+  assert_double_equal(m.edge[1].static_margin, -0.5, TOL);
   assert_true(m.edge[1].nesm < 0 && m.edge[1].force_angle < 0 && m.edge[1].tip_angle < 0);
-  assert_float_equal(m.edge[1].tip_angle, -atan2(0.5, 1.0), TOL);
+  assert_double_equal(m.edge[1].tip_angle, -atan2(0.5, 1.0), TOL);
 }
 
 /* Rotating about the right edge at w (rad/s): L = I_a w, dynamic margin
@@ -172,10 +174,10 @@ static void test_dynamic_energy_margin(void **state)
   in.vel[2] = w * 1.3;
   rect_margins(&in, &m);
   double Ia = 2.0 + 3.0 * 2 * 1.3 * 1.3;
-  assert_float_equal(m.edge[1].axis_inertia, Ia, 1e-12);
-  assert_float_equal(m.edge[1].axis_momentum, Ia * w, 1e-12);
-  assert_float_equal(m.edge[1].dyn_energy, m.edge[1].esm - 0.5 * Ia * w * w, 1e-12);
-  assert_float_equal(m.edge[3].dyn_energy, m.edge[3].esm, 1e-12);
+  assert_double_equal(m.edge[1].axis_inertia, Ia, 1e-12);
+  assert_double_equal(m.edge[1].axis_momentum, Ia * w, 1e-12);
+  assert_double_equal(m.edge[1].dyn_energy, m.edge[1].esm - 0.5 * Ia * w * w, 1e-12);
+  assert_double_equal(m.edge[3].dyn_energy, m.edge[3].esm, 1e-12);
   assert_true(m.edge[3].axis_momentum < 0.0);
 }
 
@@ -189,7 +191,7 @@ static void test_load_transfer_ratio(void **state)
   const double load[4] = {1000, 3000, 2000, 4000}; /* FL FR RL RR: L 3000, R 7000 */
   memcpy(in.wheel_load, load, sizeof load);
   rect_margins(&in, &m);
-  assert_float_equal(m.ltr, 0.4, TOL);
+  assert_double_equal(m.ltr, 0.4, TOL);
 }
 
 static void test_bad_input(void **state)

@@ -11,6 +11,8 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "model_fixture.h"
 #include "twm_chassis.h"
 #include "twm_kin.h"
@@ -83,18 +85,18 @@ static void test_joint_profile(void **state)
   j0.theta_ddot[0] = 60 * DEG;
   j0.gamma_ddot = -30 * DEG;
   twm_predict_joints_at(&f->c, &j0, 0.2, &j);
-  assert_float_equal(j.theta[0], 20 * DEG + 0.5 * 60 * DEG * 0.04, 1e-12);
-  assert_float_equal(j.theta_dot[0], 12 * DEG, 1e-12);
-  assert_float_equal(j.theta_ddot[0], 60 * DEG, 1e-12);
+  assert_double_equal(j.theta[0], 20 * DEG + 0.5 * 60 * DEG * 0.04, 1e-12);
+  assert_double_equal(j.theta_dot[0], 12 * DEG, 1e-12);
+  assert_double_equal(j.theta_ddot[0], 60 * DEG, 1e-12);
   twm_predict_joints_at(&f->c, &j0, 1.0, &j);
-  assert_float_equal(j.theta[0], (20 + 10.0 / 3 + 20 * (1.0 - 1.0 / 3)) * DEG, 1e-12);
-  assert_float_equal(j.theta_dot[0], 20 * DEG, 1e-12);
-  assert_float_equal(j.theta_ddot[0], 0.0, 0.0);
+  assert_double_equal(j.theta[0], (20 + 10.0 / 3 + 20 * (1.0 - 1.0 / 3)) * DEG, 1e-12);
+  assert_double_equal(j.theta_dot[0], 20 * DEG, 1e-12);
+  assert_double_equal(j.theta_ddot[0], 0.0, 0.0);
   twm_predict_joints_at(&f->c, &j0, 2.0, &j);
-  assert_float_equal(j.theta[0], 45 * DEG, 1e-12);
-  assert_float_equal(j.theta_dot[0], 0.0, 0.0);
-  assert_float_equal(j.gamma_dot, -20 * DEG, 1e-12); /* steering rate limit */
-  assert_float_equal(j.theta[1], 0.0, 0.0);           /* untouched joints stay */
+  assert_double_equal(j.theta[0], 45 * DEG, 1e-12);
+  assert_double_equal(j.theta_dot[0], 0.0, 0.0);
+  assert_double_equal(j.gamma_dot, -20 * DEG, 1e-12); /* steering rate limit */
+  assert_double_equal(j.theta[1], 0.0, 0.0);           /* untouched joints stay */
 }
 
 /* Nothing moves: the chassis is one rigid body, so the prediction equals
@@ -121,9 +123,9 @@ static void test_rigid_when_joints_still(void **state)
   assert_int_equal(twm_predict_rigid(f->sol, &s, edge, m, CP3(I), NULL, f->c.gravity, 0.0, W0, 3.0,
                                      64, NULL, &pr),
                    TWM_OK);
-  assert_float_equal(pc.peak_tilt, pr.peak_tilt, 1e-9);
-  assert_float_equal(pc.time_to_peak, pr.time_to_peak, 1e-7);
-  assert_float_equal(pc.run.t_touch, pr.run.t_touch, 1e-7);
+  assert_double_equal(pc.peak_tilt, pr.peak_tilt, 1e-9);
+  assert_double_equal(pc.time_to_peak, pr.time_to_peak, 1e-7);
+  assert_double_equal(pc.run.t_touch, pr.run.t_touch, 1e-7);
 }
 
 /* The chassis is mirror-symmetric about its x-z plane: tilting right while
@@ -137,11 +139,11 @@ static void test_mirror_symmetry(void **state)
   r.j0.gamma_ddot = -30 * DEG; /* gamma < 0 steers right */
   l.j0.gamma_ddot = 30 * DEG;
   twm_prediction pr = run(f, &r, NULL), pl = run(f, &l, NULL);
-  assert_float_equal(pr.peak_tilt, pl.peak_tilt, 1e-9);
-  assert_float_equal(pr.time_to_peak, pl.time_to_peak, 1e-7);
+  assert_double_equal(pr.peak_tilt, pl.peak_tilt, 1e-9);
+  assert_double_equal(pr.time_to_peak, pl.time_to_peak, 1e-7);
   assert_int_equal(pr.run.n, pl.run.n);
   for (int i = 0; i < pr.run.n; i++)
-    assert_float_equal(pr.run.sample[i].phi, pl.run.sample[i].phi, 1e-8);
+    assert_double_equal(pr.run.sample[i].phi, pl.run.sample[i].phi, 1e-8);
 }
 
 /* With legs moving (and hitting their rate limit), CVODE and a 1e-4 s
@@ -156,8 +158,8 @@ static void test_cvode_vs_fine_fixed_step(void **state)
   cfg.method = TWM_TILT_FIXED;
   cfg.dt_fixed = 1e-4;
   twm_prediction x = run(f, &ct, &cfg);
-  assert_float_equal(x.peak_tilt, c.peak_tilt, cfg.dt_fixed * W0);
-  assert_float_equal(x.run.t_touch, c.run.t_touch, 1e-3);
+  assert_double_equal(x.peak_tilt, c.peak_tilt, cfg.dt_fixed * W0);
+  assert_double_equal(x.run.t_touch, c.run.t_touch, 1e-3);
 }
 
 /* The Chebyshev interpolants reproduce the direct evaluation: legs and
@@ -173,12 +175,12 @@ static void test_interpolated_equals_exact(void **state)
   ct.exact_coeffs = 1;
   twm_prediction exact = run(f, &ct, NULL);
   /* to the solver's own accuracy (rtol 1e-8): the step sequences differ */
-  assert_float_equal(fast.peak_tilt, exact.peak_tilt, 1e-8);
-  assert_float_equal(fast.time_to_peak, exact.time_to_peak, 1e-7);
-  assert_float_equal(fast.run.t_touch, exact.run.t_touch, 1e-7);
+  assert_double_equal(fast.peak_tilt, exact.peak_tilt, 1e-8);
+  assert_double_equal(fast.time_to_peak, exact.time_to_peak, 1e-7);
+  assert_double_equal(fast.run.t_touch, exact.run.t_touch, 1e-7);
   assert_int_equal(fast.run.n, exact.run.n);
   for (int i = 0; i < fast.run.n; i++)
-    assert_float_equal(fast.run.sample[i].phi, exact.run.sample[i].phi, 1e-7);
+    assert_double_equal(fast.run.sample[i].phi, exact.run.sample[i].phi, 1e-7);
 }
 
 static double peak_with(fixture *f, const int legs[4], double leg_acc, double steer_acc)

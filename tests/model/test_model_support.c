@@ -7,15 +7,17 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "model_fixture.h"
 
 #define TOL 1e-12
 
 static void assert_v3(const double a[3], double x, double y, double z)
 {
-  assert_float_equal(a[0], x, TOL);
-  assert_float_equal(a[1], y, TOL);
-  assert_float_equal(a[2], z, TOL);
+  assert_double_equal(a[0], x, TOL);
+  assert_double_equal(a[1], y, TOL);
+  assert_double_equal(a[2], z, TOL);
 }
 
 /* Wheels in FL, FR, RL, RR order (not polygon order): the hull puts them
@@ -52,7 +54,7 @@ static void test_edge_axes_and_pyramid(void **state)
   assert_v3(e->tip_axis, 1, 0, 0);
   assert_v3(e->inward, 0, 1, 0);
   assert_v3(e->l, 0, -1.3, -1.3);
-  assert_float_equal(e->length, 4.0, TOL);
+  assert_double_equal(e->length, 4.0, TOL);
   assert_v3(s.edge[0].l, 2.0, 0, -1.3);
   assert_true(s.critical == 1 || s.critical == 3); /* 1.3 m to the sides, 2 m to the ends */
 }

@@ -10,6 +10,8 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "model_fixture.h"
 #include "twm_predict.h"
 #include "twm_tilt.h"
@@ -68,7 +70,7 @@ static void test_energy_conserved(void **state)
   predict(f, 1, 20 * DEG, NULL, &p); /* up and back down to touchdown */
   double E0 = p.run.sample[0].energy, scale = M * G * rho();
   for (int i = 0; i < p.run.n; i++)
-    assert_float_equal(p.run.sample[i].energy, E0, 1e-7 * scale);
+    assert_double_equal(p.run.sample[i].energy, E0, 1e-7 * scale);
   assert_true(p.run.n >= 2);
 }
 
@@ -79,11 +81,11 @@ static void test_peak_matches_energy_balance(void **state)
   for (double w = 5 * DEG; w < 40 * DEG; w += 10 * DEG) {
     predict(f, 1, w, NULL, &p);
     assert_false(p.tips_over);
-    assert_float_equal(p.peak_tilt, peak_closed_form(w), 1e-7);
+    assert_double_equal(p.peak_tilt, peak_closed_form(w), 1e-7);
     /* no damping: it comes back to the ground after twice the rise time */
     assert_true(p.run.touched);
-    assert_float_equal(p.run.t_touch, 2 * p.time_to_peak, 1e-6);
-    assert_float_equal(p.run.phi_dot_end, -w, 1e-6);
+    assert_double_equal(p.run.t_touch, 2 * p.time_to_peak, 1e-6);
+    assert_double_equal(p.run.phi_dot_end, -w, 1e-6);
   }
 }
 
@@ -96,11 +98,11 @@ static void test_tip_root_at_axis_crossing(void **state)
   double wc = sqrt(2 * M * G * rho() * (1 - cos(45 * DEG)) / J_axis());
   predict(f, 1, 1.02 * wc, NULL, &p);
   assert_true(p.tips_over);
-  assert_float_equal(p.run.phi_end, 45 * DEG, 1e-9);
-  assert_float_equal(p.run.t_end, p.time_to_tip, 0.0);
+  assert_double_equal(p.run.phi_end, 45 * DEG, 1e-9);
+  assert_double_equal(p.run.t_end, p.time_to_tip, 0.0);
   /* energy at the crossing: 1/2 J w^2 = 1/2 J (1.02 wc)^2 - m g rho (1 - cos a0) */
   double w2 = (1.02 * 1.02 - 1.0) * wc * wc;
-  assert_float_equal(p.run.phi_dot_end, sqrt(w2), 1e-6);
+  assert_double_equal(p.run.phi_dot_end, sqrt(w2), 1e-6);
   predict(f, 1, 0.98 * wc, NULL, &p);
   assert_false(p.tips_over);
   assert_true(isnan(p.time_to_tip));
@@ -115,11 +117,11 @@ static void test_mirror_symmetry(void **state)
   const double ar[3] = {0, 2.0, 0}, al[3] = {0, -2.0, 0};
   assert_int_equal(twm_predict_rigid(f->sol, &f->s, 1, M, INERTIA, ar, G, 0.0, 0.3, 3.0, 64, NULL, &r), 0);
   assert_int_equal(twm_predict_rigid(f->sol, &f->s, 3, M, INERTIA, al, G, 0.0, 0.3, 3.0, 64, NULL, &l), 0);
-  assert_float_equal(r.peak_tilt, l.peak_tilt, 1e-12);
-  assert_float_equal(r.time_to_peak, l.time_to_peak, 1e-12);
+  assert_double_equal(r.peak_tilt, l.peak_tilt, 1e-12);
+  assert_double_equal(r.time_to_peak, l.time_to_peak, 1e-12);
   assert_int_equal(r.run.n, l.run.n);
   for (int i = 0; i < r.run.n; i++)
-    assert_float_equal(r.run.sample[i].phi, l.run.sample[i].phi, 1e-12);
+    assert_double_equal(r.run.sample[i].phi, l.run.sample[i].phi, 1e-12);
   /* and the outer-edge acceleration tilts further than none */
   twm_prediction n;
   predict(f, 1, 0.3, NULL, &n);
@@ -138,10 +140,10 @@ static void test_cvode_vs_fixed_step(void **state)
   cfg.dt_fixed = 1e-4;
   predict(f, 1, 25 * DEG, &cfg, &x);
   /* semi-implicit Euler lags by about dt w / 2 in phi: allow dt w */
-  assert_float_equal(x.peak_tilt, c.peak_tilt, cfg.dt_fixed * 25 * DEG);
-  assert_float_equal(x.run.t_touch, c.run.t_touch, 1e-3);
+  assert_double_equal(x.peak_tilt, c.peak_tilt, cfg.dt_fixed * 25 * DEG);
+  assert_double_equal(x.run.t_touch, c.run.t_touch, 1e-3);
   for (int i = 0; i < x.run.n && i < c.run.n; i++)
-    assert_float_equal(x.run.sample[i].phi, c.run.sample[i].phi, 1e-4);
+    assert_double_equal(x.run.sample[i].phi, c.run.sample[i].phi, 1e-4);
   double err[2];
   for (int k = 0; k < 2; k++) {
     cfg.dt_fixed = k == 0 ? 0.01 : 0.001;
@@ -160,7 +162,7 @@ static void test_solver_reuse(void **state)
   predict(f, 0, 0.5, NULL, &other);
   predict(f, 1, 0.2, NULL, &b);
   assert_memory_equal(&a.run.sample, &b.run.sample, sizeof a.run.sample);
-  assert_float_equal(a.peak_tilt, b.peak_tilt, 0.0);
+  assert_double_equal(a.peak_tilt, b.peak_tilt, 0.0);
 }
 
 /* An elastic tyre (no damping): the tilt rebounds to the same peak; with
@@ -174,17 +176,17 @@ static void test_tyre_rebound(void **state)
                        rebound spans several samples */
   predict(f, 1, 0.3, &cfg, &p);
   assert_true(p.run.touched);
-  assert_float_equal(p.run.t_end, 3.0, 1e-12);
+  assert_double_equal(p.run.t_end, 3.0, 1e-12);
   double second = -INFINITY;
   for (int i = 0; i < p.run.n; i++)
     if (p.run.sample[i].t > p.run.t_touch + 0.05)
       second = fmax(second, p.run.sample[i].phi);
-  assert_float_equal(p.peak_tilt, peak_closed_form(0.3), 1e-7);
+  assert_double_equal(p.peak_tilt, peak_closed_form(0.3), 1e-7);
   assert_true(second > 0.9 * p.peak_tilt && second <= p.peak_tilt + 1e-7);
   double E0 = p.run.sample[0].energy;
   for (int i = 0; i < p.run.n; i++)
     if (p.run.sample[i].phi >= 0.0)
-      assert_float_equal(p.run.sample[i].energy, E0, 1e-6 * M * G * rho());
+      assert_double_equal(p.run.sample[i].energy, E0, 1e-6 * M * G * rho());
   cfg.tyre_c = 2e5;
   twm_prediction d;
   predict(f, 1, 0.3, &cfg, &d);
@@ -228,13 +230,13 @@ static void test_momentum_exchange(void **state)
   assert_int_equal(res.n, 21);
   for (int i = 0; i < res.n; i++) {
     double t = res.sample[i].t;
-    assert_float_equal(res.sample[i].phi, w0 * t - r.beta * t * t / (2 * r.J), 1e-7);
-    assert_float_equal(res.sample[i].phi_dot, w0 - r.beta * t / r.J, 1e-7);
+    assert_double_equal(res.sample[i].phi, w0 * t - r.beta * t * t / (2 * r.J), 1e-7);
+    assert_double_equal(res.sample[i].phi_dot, w0 - r.beta * t / r.J, 1e-7);
   }
   cfg.method = TWM_TILT_FIXED;
   cfg.dt_fixed = 0.1;
   assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, w0, 2.0, 21, &res), TWM_OK);
-  assert_float_equal(res.sample[20].phi_dot, w0 - r.beta * 2.0 / r.J, 1e-12);
+  assert_double_equal(res.sample[20].phi_dot, w0 - r.beta * 2.0 / r.J, 1e-12);
 }
 
 /* The block split into two halves (same total mass, CoM and inertia about
@@ -258,8 +260,8 @@ static void test_bodies_equal_rigid(void **state)
   const double p[3] = {2.0, -1.3, 0.0}, u[3] = {1, 0, 0}, g[3] = {0, 0, -G};
   assert_int_equal(twm_predict_bodies(f->sol, &b, p, u, g, 0.0, 0.3, 3.0, 64, NULL, &pb), TWM_OK);
   predict(f, 1, 0.3, NULL, &pr);
-  assert_float_equal(pb.peak_tilt, pr.peak_tilt, 1e-12);
-  assert_float_equal(pb.run.t_touch, pr.run.t_touch, 1e-12);
+  assert_double_equal(pb.peak_tilt, pr.peak_tilt, 1e-12);
+  assert_double_equal(pb.run.t_touch, pr.run.t_touch, 1e-12);
   assert_int_equal(twm_predict_bodies(f->sol, &b, p, u, g, 0.0, 0.3, 3.0, 1, NULL, &pb), TWM_EINVAL);
 }
 
@@ -275,11 +277,11 @@ static void test_coeffs_from_bodies(void **state)
   twm_tilt_coeffs k;
   twm_tilt_coeffs_from_bodies(&b, p, u, &k);
   /* J = (1 + 2 * 2) + (4 + 1 * 4); B = (0.5 + 2 * (1*1 - 1*0)) + (0 + 1 * (0*0 - (-2)*1)) */
-  assert_float_equal(k.J, 13.0, 1e-12);
-  assert_float_equal(k.B, 2.5 + 2.0, 1e-12);
-  assert_float_equal(k.mass, 3.0, 0.0);
-  assert_float_equal(k.r_c[0], 1.0, 1e-12);
-  assert_float_equal(k.r_c[2], 0.0, 1e-12);
+  assert_double_equal(k.J, 13.0, 1e-12);
+  assert_double_equal(k.B, 2.5 + 2.0, 1e-12);
+  assert_double_equal(k.mass, 3.0, 0.0);
+  assert_double_equal(k.r_c[0], 1.0, 1e-12);
+  assert_double_equal(k.r_c[2], 0.0, 1e-12);
 }
 
 static void test_bad_arguments(void **state)

@@ -11,6 +11,8 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "twm_tilt.h"
 
 typedef struct block {
@@ -59,7 +61,7 @@ static void lands_where_it_started(void **state)
     assert_false(flat.tipped);
     assert_true(below.touched);
     assert_false(below.tipped);
-    assert_float_equal(below.t_touch, flat.t_touch, 1e-6);
+    assert_double_equal(below.t_touch, flat.t_touch, 1e-6);
     assert_true(below.peak_phi < 0.01);
   }
 }

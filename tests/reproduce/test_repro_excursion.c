@@ -9,6 +9,8 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "trp_excursion.h"
 
 #define DEG 0.017453292519943295
@@ -61,12 +63,12 @@ static void test_constant_deceleration(void **state)
   /* rate passes 1 deg/s at 0.3 + 0.1/30 s = 0.30333 s: first sample after */
   assert_int_equal(x.contact, 304);
   assert_int_equal(x.start, 400);
-  assert_float_equal(x.t_start, T_FREE, 1e-12);
-  assert_float_equal(x.w0, W0, 1e-12);
-  assert_float_equal(x.start_tilt, 0.5 * W0 * (T_FREE - T_HIT), 1e-12);
+  assert_double_equal(x.t_start, T_FREE, 1e-12);
+  assert_double_equal(x.w0, W0, 1e-12);
+  assert_double_equal(x.start_tilt, 0.5 * W0 * (T_FREE - T_HIT), 1e-12);
   /* the rate is linear, so the interpolated zero crossing is exact */
-  assert_float_equal(x.t_peak, t_peak, 1e-9);
-  assert_float_equal(x.avg_accel, DECEL, 1e-6);
+  assert_double_equal(x.t_peak, t_peak, 1e-9);
+  assert_double_equal(x.avg_accel, DECEL, 1e-6);
   /* the largest sample lies within half a step of the peak: error <= DECEL (DT/2)^2 / 2 */
   assert_true(x.peak_tilt <= peak + 1e-12);
   assert_true(x.peak_tilt >= peak - 0.5 * DECEL * 0.25 * DT * DT - 1e-12);
@@ -84,8 +86,8 @@ static void test_first_excursion_only(void **state)
     s[i].tilt = 1.0 + (s[i].t - 1.5) * s[i].rate;
   }
   assert_int_equal(trp_excursion_find(s, N, 1.0 * DEG, &x), 0);
-  assert_float_equal(x.w0, W0, 1e-12);
-  assert_float_equal(x.t_peak, T_FREE + W0 / DECEL, 1e-9);
+  assert_double_equal(x.w0, W0, 1e-12);
+  assert_double_equal(x.t_peak, T_FREE + W0 / DECEL, 1e-9);
   free(s);
 }
 

@@ -9,6 +9,8 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "trp_model.h"
 #include "twm_chassis.h"
 
@@ -78,8 +80,8 @@ static void test_start_from_attitude(void **state)
   assert_int_equal(out.wheel_a, TWM_FL);
   assert_int_equal(out.wheel_b, TWM_RL);
   /* outward over the left edge: the roll and rate with their sign flipped */
-  assert_float_equal(out.phi0, 2.0 * DEG, 1e-9);
-  assert_float_equal(out.rate0, 30.0 * DEG, 1e-9);
+  assert_double_equal(out.phi0, 2.0 * DEG, 1e-9);
+  assert_double_equal(out.rate0, 30.0 * DEG, 1e-9);
   /* gravity slows the tilt: it rises, peaks, and a 30 deg/s strike cannot
    * carry the CoM over the edge (static tip angle ~ 40 deg) */
   assert_true(out.peak > out.phi0 + 1.0 * DEG);
@@ -101,10 +103,10 @@ static void test_mirror_symmetry(void **state)
   assert_int_equal(trp_model_side(f->sol, &ir, &r), 0);
   assert_int_equal(r.wheel_a, TWM_FR);
   assert_int_equal(r.wheel_b, TWM_RR);
-  assert_float_equal(l.phi0, r.phi0, 1e-12);
-  assert_float_equal(l.rate0, r.rate0, 1e-12);
-  assert_float_equal(l.peak, r.peak, 1e-8);
-  assert_float_equal(l.t_peak, r.t_peak, 1e-8);
+  assert_double_equal(l.phi0, r.phi0, 1e-12);
+  assert_double_equal(l.rate0, r.rate0, 1e-12);
+  assert_double_equal(l.peak, r.peak, 1e-8);
+  assert_double_equal(l.t_peak, r.t_peak, 1e-8);
 }
 
 static void test_inward_motion_does_not_rise(void **state)
@@ -117,8 +119,8 @@ static void test_inward_motion_does_not_rise(void **state)
   trp_model_out out;
   assert_int_equal(trp_model_side(f->sol, &in, &out), 0);
   assert_true(out.rate0 < 0.0);
-  assert_float_equal(out.peak, out.phi0, 1e-12);
-  assert_float_equal(out.t_peak, 0.0, 1e-12);
+  assert_double_equal(out.peak, out.phi0, 1e-12);
+  assert_double_equal(out.t_peak, 0.0, 1e-12);
 }
 
 static void test_bad_input(void **state)

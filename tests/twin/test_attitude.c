@@ -8,6 +8,8 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "twm_attitude.h"
 #include "twm_types.h"
 
@@ -27,7 +29,7 @@ static void level_has_no_tilt(void **state)
   const double q[4] = {1, 0, 0, 0}, u[3] = {1, 0, 0};
   double t = 1.0;
   assert_int_equal(twm_attitude_tilt(q, u, &t), 0);
-  assert_float_equal(t, 0.0, 1e-15);
+  assert_double_equal(t, 0.0, 1e-15);
 }
 
 static void roll_is_tilt_about_x_whatever_the_heading(void **state)
@@ -39,8 +41,8 @@ static void roll_is_tilt_about_x_whatever_the_heading(void **state)
     quat_yaw_roll(psi, 0.3, q);
     assert_int_equal(twm_attitude_tilt(q, u, &t), 0);
     assert_int_equal(twm_attitude_tilt(q, mu, &tm), 0);
-    assert_float_equal(t, 0.3, 1e-12);
-    assert_float_equal(tm, -0.3, 1e-12);
+    assert_double_equal(t, 0.3, 1e-12);
+    assert_double_equal(tm, -0.3, 1e-12);
   }
 }
 
@@ -51,8 +53,8 @@ static void pitch_is_no_tilt_about_x(void **state)
   double t, tv;
   assert_int_equal(twm_attitude_tilt(q, u, &t), 0);
   assert_int_equal(twm_attitude_tilt(q, v, &tv), 0);
-  assert_float_equal(t, 0.0, 1e-12);
-  assert_float_equal(tv, 0.2, 1e-12); /* pitching nose down is +rotation about +y */
+  assert_double_equal(t, 0.0, 1e-12);
+  assert_double_equal(tv, 0.2, 1e-12); /* pitching nose down is +rotation about +y */
 }
 
 static void rate_is_gyro_projected(void **state)
@@ -62,7 +64,7 @@ static void rate_is_gyro_projected(void **state)
   double q[4], r;
   quat_yaw_roll(1.2, 0.0, q);
   assert_int_equal(twm_attitude_tilt_rate(q, gyro, u, &r), 0);
-  assert_float_equal(r, 0.7, 1e-12);
+  assert_double_equal(r, 0.7, 1e-12);
 }
 
 static void degenerate_input_is_refused(void **state)
@@ -74,7 +76,7 @@ static void degenerate_input_is_refused(void **state)
   assert_int_equal(twm_attitude_tilt(q0, u, &t), TWM_EINVAL);
   assert_int_equal(twm_attitude_tilt(q, u0, &t), TWM_EINVAL);
   assert_int_equal(twm_attitude_tilt(qn, u, &t), TWM_EINVAL);
-  assert_float_equal(t, 5.0, 0.0);
+  assert_double_equal(t, 5.0, 0.0);
 }
 
 int main(void)

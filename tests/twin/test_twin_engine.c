@@ -11,6 +11,8 @@
 
 #include <cmocka.h>
 
+#include "tw_test.h"
+
 #include "twm_chassis.h"
 #include "twm_tilt.h"
 #include "twt_engine.h"
@@ -112,13 +114,13 @@ static void level_rest_is_stable(void **state)
   assert_true(f->est.esm > 0.0 && f->est.fa_measure > 0.0 && f->est.dyn_energy_margin > 0.0);
   assert_false(f->est.tips_over);
   assert_true(f->est.time_to_tip < 0.0);
-  assert_float_equal(f->est.tilt_angle, 0.0, 1e-12);
+  assert_double_equal(f->est.tilt_angle, 0.0, 1e-12);
   assert_int_equal(f->est.trajectory._length, 31);
-  assert_float_equal(f->est.trajectory._buffer[30].t, 3.0, 1e-6);
+  assert_double_equal(f->est.trajectory._buffer[30].t, 3.0, 1e-6);
   /* axis direction is a unit vector in the horizontal plane */
   double n = sqrt(f->est.axis_dir[0] * f->est.axis_dir[0] + f->est.axis_dir[1] * f->est.axis_dir[1] +
                   f->est.axis_dir[2] * f->est.axis_dir[2]);
-  assert_float_equal(n, 1.0, 1e-9);
+  assert_double_equal(n, 1.0, 1e-9);
 }
 
 /* Balancing on the right wheels with a fast outward roll rate: the
@@ -190,7 +192,7 @@ static void predictions_are_rebased_while_they_hold(void **state)
   twt_engine_counters(f->e, &c1, NULL);
   assert_int_equal(c1.reused - c0.reused, 1);
   assert_int_equal(c1.predictions, c0.predictions);
-  assert_float_equal(f->est.time_to_tip, ttt - 0.1, 1e-6);
+  assert_double_equal(f->est.time_to_tip, ttt - 0.1, 1e-6);
   /* a sample the prediction did not foresee: solved again */
   s.seq = 3;
   s.t_ns += 10000000;
