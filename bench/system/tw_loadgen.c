@@ -48,7 +48,7 @@ typedef struct options {
   uint32_t vehicles;   /* fleet size */
   uint32_t id_base;    /* first vehicle id */
   uint32_t runs;       /* alert mode: replays */
-  double rate_hz;      /* Hz per vehicle; 0: the recording's own rate */
+  double rate_hz;      /* Hz per vehicle (default 100, the recording's rate) */
   double warmup_s;     /* s sent before the measured window */
   double window_s;     /* s, the measured window */
   double drain_s;      /* s waited after the last write for late answers */
@@ -198,9 +198,9 @@ static int parse_valued(options *o, const char *a, const char *val)
 static int parse_args(options *o, int argc, char **argv)
 {
   char err[256];
-  memset(o, 0, sizeof *o);
-  tw_dds_opts_default(&o->dds);
-  *o = (options){.dds = o->dds, .mode = MODE_FLEET, .vehicles = 10, .id_base = 1000, .runs = 10,
+  tw_dds_opts dds;
+  tw_dds_opts_default(&dds);
+  *o = (options){.dds = dds, .mode = MODE_FLEET, .vehicles = 10, .id_base = 1000, .runs = 10,
                  .rate_hz = 100.0, .warmup_s = 2.0, .window_s = 10.0, .drain_s = 1.0, .match_s = 20.0,
                  .readers = 1};
   for (int i = 1; i < argc; i++) {
@@ -357,7 +357,7 @@ static void sender_start(sender *s, dds_entity_t wr, const lg_record *rec, doubl
   memset(s, 0, sizeof *s);
   s->wr = wr;
   s->rec = rec;
-  s->period_ns = rate_hz > 0 ? (int64_t)llround(1e9 / rate_hz) : rec->period_ns;
+  s->period_ns = (int64_t)llround(1e9 / rate_hz);
   s->t0_mono = mono_ns() + DDS_MSECS(10);
   s->t0_data = dds_time() + DDS_MSECS(10);
 }
