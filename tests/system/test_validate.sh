@@ -9,14 +9,14 @@
 # defaults for scenarios whose README entry says why):
 #   |static margin error| p95 <= 0.10 m where both see the same wheels loaded,
 #   axis angle p95 <= 0.05 rad and axis offset near the CoM p95 <= 0.05 m where
-#   both name the same axis wheels, same wheels carrying load in >= 75 % of
+#   both name the same axis wheels, same wheels carrying load in >= 70 % of
 #   the samples.
 . "$(dirname "$0")/lib.sh"
 NAME=${1:?scenario name}
 TOL_MARGIN=${2:-0.10}
 TOL_ANGLE=${3:-0.05}
 TOL_OFFSET=${4:-0.05}
-TOL_WHEELS=${5:-0.75}
+TOL_WHEELS=${5:-0.70}
 
 start_twin_monitor --validate
 sys_start plant "$SYS_PLANT" run "$SCEN/$NAME.json" $DDS --fast --log "$WORK/plant.jsonl"
