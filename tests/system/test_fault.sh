@@ -18,8 +18,12 @@ FKIND=$1 ONSET=$2
 [ "$FKIND" != none ] || fail "the plant log shows no fault"
 echo "fault $FKIND at $ONSET s; twin: $(tail -n 1 "$WORK/twin.err")"
 sed -n 's/^  \(tilt.*residual.*\)/monitor \1/p' "$WORK/mon.err"
-BEFORE=$(count_alerts "$WORK/mon.out" --state RAISED --until "$(awk "BEGIN{print $ONSET - 0.001}")")
-[ "$BEFORE" -eq 0 ] || fail "$BEFORE alerts before the fault's onset"
+UNTIL=$(awk "BEGIN{print $ONSET - 0.001}")
+for k in TIP_WARNING TIP_IMMINENT DIVERGENCE; do
+  BEFORE=$(count_alerts "$WORK/mon.out" --kind $k --state RAISED --until "$UNTIL")
+  [ "$BEFORE" -eq 0 ] || fail "$BEFORE $k alerts before the fault's onset"
+done
+check_stale "$WORK/mon.out" "$UNTIL" # STALE only where the data really stopped (a stalled process)
 set -- $("$SYS_CHECK" alerts "$WORK/mon.out" --kind "$KIND" --state RAISED --vehicle 1 --from "$ONSET")
 [ "$1" -ge 1 ] || fail "no $KIND after the $FKIND fault at $ONSET s"
 echo "alerts after the onset: $(sed -n 's/.*"kind":"\([A-Z_]*\)".*"state":"RAISED".*"raise_t_ns":\([0-9]*\),.*/\1@\2ns/p' "$WORK/mon.out" | tr '\n' ' ')"

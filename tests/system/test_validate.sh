@@ -1,9 +1,8 @@
 #!/bin/sh
 # System test 6: the twin's estimated support, tilt axis and static margin
 # against PlantTruth over one shipped scenario (argument: its name in
-# config/scenarios). Plant (--fast: the geometry of an estimate does not
-# depend on pacing; estimates are matched to the truth of the same instant,
-# so samples the twin skips only thin the statistics), twin, monitor
+# config/scenarios). Plant in real time (at --fast a loaded machine can let
+# the whole run pass before the recorder has matched), twin, monitor
 # --validate (its numbers are printed) and the recorder; sys_check compare
 # asserts the tolerances justified in README.md (arguments 2-5 override the
 # defaults for scenarios whose README entry says why):
@@ -19,8 +18,8 @@ TOL_OFFSET=${4:-0.05}
 TOL_WHEELS=${5:-0.70}
 
 start_twin_monitor --validate
-sys_start plant "$SYS_PLANT" run "$SCEN/$NAME.json" $DDS --fast --log "$WORK/plant.jsonl"
-proc_wait "$PROC_LAST" 60 || fail "plant failed"
+sys_start plant "$SYS_PLANT" run "$SCEN/$NAME.json" $DDS --realtime --log "$WORK/plant.jsonl"
+proc_wait "$PROC_LAST" 100 || fail "plant failed"
 sleep 0.5
 stop_twin_monitor
 echo "plant: $(cat "$WORK/plant.err")"
