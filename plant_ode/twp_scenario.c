@@ -629,26 +629,39 @@ static void parse_action(pctx *c, const cJSON *o, const char *p, int tilting_sid
   }
 }
 
-static void parse_schedule(pctx *c, const cJSON *d, twp_scenario *s)
+/* Parses the array d[key] into up to max entries, *n of them, calling
+ * one(c, item, "key[i]", s, i) for each; errors name the entry. */
+static void parse_list(pctx *c, const cJSON *d, const char *key, const char *what, int max, int *n,
+                       twp_scenario *s, void (*one)(pctx *, const cJSON *, const char *, twp_scenario *, int))
 {
-  const cJSON *a = cJSON_GetObjectItemCaseSensitive(d, "schedule"), *it;
-  s->n_actions = 0;
+  const cJSON *a = cJSON_GetObjectItemCaseSensitive(d, key), *it;
+  *n = 0;
   if (a == NULL)
     return;
   if (!cJSON_IsArray(a)) {
-    fail(c, TWM_EPARSE, "schedule", "must be an array of actions");
+    fail(c, TWM_EPARSE, key, "must be an array of %s", what);
     return;
   }
   cJSON_ArrayForEach(it, a)
   {
     char p[48];
-    snprintf(p, sizeof p, "schedule[%d]", s->n_actions);
-    if (s->n_actions == TWP_MAX_ACTIONS) {
-      fail(c, TWM_EPARSE, p, "more than %d actions", TWP_MAX_ACTIONS);
+    snprintf(p, sizeof p, "%s[%d]", key, *n);
+    if (*n == max) {
+      fail(c, TWM_EPARSE, p, "more than %d %s", max, what);
       return;
     }
-    parse_action(c, it, p, s->tilting_side, &s->action[s->n_actions++]);
+    one(c, it, p, s, (*n)++);
   }
+}
+
+static void one_action(pctx *c, const cJSON *it, const char *p, twp_scenario *s, int i)
+{
+  parse_action(c, it, p, s->tilting_side, &s->action[i]);
+}
+
+static void parse_schedule(pctx *c, const cJSON *d, twp_scenario *s)
+{
+  parse_list(c, d, "schedule", "actions", TWP_MAX_ACTIONS, &s->n_actions, s, one_action);
 }
 
 /* The sensor fault's fields: sensor, axis/leg index, value in its unit. */
@@ -749,26 +762,14 @@ static void parse_fault(pctx *c, const cJSON *o, const char *p, twp_fault *ft)
     parse_fault_params(c, o, p, ft);
 }
 
+static void one_fault(pctx *c, const cJSON *it, const char *p, twp_scenario *s, int i)
+{
+  parse_fault(c, it, p, &s->fault[i]);
+}
+
 static void parse_faults(pctx *c, const cJSON *d, twp_scenario *s)
 {
-  const cJSON *a = cJSON_GetObjectItemCaseSensitive(d, "faults"), *it;
-  s->n_faults = 0;
-  if (a == NULL)
-    return;
-  if (!cJSON_IsArray(a)) {
-    fail(c, TWM_EPARSE, "faults", "must be an array of faults");
-    return;
-  }
-  cJSON_ArrayForEach(it, a)
-  {
-    char p[48];
-    snprintf(p, sizeof p, "faults[%d]", s->n_faults);
-    if (s->n_faults == TWP_MAX_FAULTS) {
-      fail(c, TWM_EPARSE, p, "more than %d faults", TWP_MAX_FAULTS);
-      return;
-    }
-    parse_fault(c, it, p, &s->fault[s->n_faults++]);
-  }
+  parse_list(c, d, "faults", "faults", TWP_MAX_FAULTS, &s->n_faults, s, one_fault);
 }
 
 /* Cross-field checks once every field is read. */

@@ -295,7 +295,9 @@ static void fleet_account(fleet_rx *x, const tiltwin_TwinEstimate *e, int64_t no
     x->lat_ns[i] = (uint32_t)((now - t) > 0xffffffffLL ? 0xffffffffLL : (now - t));
 }
 
-static void on_estimates(dds_entity_t rd, void *arg)
+/* Takes every waiting estimate of rd (loaned) and hands each valid one,
+ * with its arrival time, to each(arg, estimate, now). */
+static void take_estimates(dds_entity_t rd, void *arg, void (*each)(void *, const tiltwin_TwinEstimate *, int64_t))
 {
   void *ptrs[RX_BATCH];
   dds_sample_info_t info[RX_BATCH];
@@ -307,9 +309,19 @@ static void on_estimates(dds_entity_t rd, void *arg)
     int64_t now = mono_ns();
     for (int k = 0; k < n; k++)
       if (info[k].valid_data)
-        fleet_account(arg, ptrs[k], now);
+        each(arg, ptrs[k], now);
     (void)dds_return_loan(rd, ptrs, n);
   }
+}
+
+static void fleet_each(void *arg, const tiltwin_TwinEstimate *e, int64_t now)
+{
+  fleet_account(arg, e, now);
+}
+
+static void on_estimates(dds_entity_t rd, void *arg)
+{
+  take_estimates(rd, arg, fleet_each);
 }
 
 typedef struct sender {
@@ -526,21 +538,14 @@ static void run_estimate(alert_rx *x, const tiltwin_TwinEstimate *e, int64_t now
   (void)atomic_compare_exchange_strong(&x->etime[e->state_seq - 1], &zero, now);
 }
 
+static void run_each(void *arg, const tiltwin_TwinEstimate *e, int64_t now)
+{
+  run_estimate(arg, e, now);
+}
+
 static void on_run_estimates(dds_entity_t rd, void *arg)
 {
-  void *ptrs[RX_BATCH];
-  dds_sample_info_t info[RX_BATCH];
-  dds_return_t n;
-  for (;;) {
-    ptrs[0] = NULL;
-    if ((n = dds_take(rd, ptrs, info, RX_BATCH, RX_BATCH)) <= 0)
-      return;
-    int64_t now = mono_ns();
-    for (int k = 0; k < n; k++)
-      if (info[k].valid_data)
-        run_estimate(arg, ptrs[k], now);
-    (void)dds_return_loan(rd, ptrs, n);
-  }
+  take_estimates(rd, arg, run_each);
 }
 
 static void on_alerts(dds_entity_t rd, void *arg)
