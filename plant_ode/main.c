@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "tw_cli.h"
 #include "twp_run.h"
 
 static volatile sig_atomic_t stop_flag;
@@ -28,19 +29,12 @@ static void usage(FILE *f)
 /* Parses a number option's value into *out within [lo, hi]; 0 or -1. */
 static int num_arg(int argc, char **argv, int *i, double lo, double hi, double *out)
 {
-  char *end;
   const char *name = argv[*i];
   if (*i + 1 >= argc) {
     fprintf(stderr, "tiltwin-plant: %s needs a value\n", name);
     return -1;
   }
-  errno = 0;
-  *out = strtod(argv[++*i], &end);
-  if (errno != 0 || *end != '\0' || end == argv[*i] || !isfinite(*out) || *out < lo || *out > hi) {
-    fprintf(stderr, "tiltwin-plant: %s %s: expected a number in [%g, %g]\n", name, argv[*i], lo, hi);
-    return -1;
-  }
-  return 0;
+  return tw_cli_number("tiltwin-plant", name, argv[++*i], lo, hi, out);
 }
 
 static int str_arg(int argc, char **argv, int *i, const char **out)

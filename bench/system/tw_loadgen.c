@@ -27,6 +27,7 @@
 #include "lg_record.h"
 #include "lg_stats.h"
 #include "tiltwin.h"
+#include "tw_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
 
@@ -134,15 +135,7 @@ static void usage(FILE *f)
 
 static int parse_num(const char *opt, const char *s, double lo, double hi, double *out)
 {
-  char *end;
-  errno = 0;
-  double v = strtod(s, &end);
-  if (errno != 0 || end == s || *end != '\0' || !(v >= lo && v <= hi)) {
-    fprintf(stderr, "tw_loadgen: %s: '%s' is not a number in [%g, %g]\n", opt, s, lo, hi);
-    return -1;
-  }
-  *out = v;
-  return 0;
+  return tw_cli_number("tw_loadgen", opt, s, lo, hi, out);
 }
 
 static int parse_count(const char *opt, const char *s, double lo, double hi, uint32_t *out)
@@ -295,9 +288,9 @@ static void fleet_account(fleet_rx *x, const tiltwin_TwinEstimate *e, int64_t no
     x->lat_ns[i] = (uint32_t)((now - t) > 0xffffffffLL ? 0xffffffffLL : (now - t));
 }
 
-/* Takes every waiting estimate of rd (loaned) and hands each valid one,
- * with its arrival time, to each(arg, estimate, now). */
-static void take_estimates(dds_entity_t rd, void *arg, void (*each)(void *, const tiltwin_TwinEstimate *, int64_t))
+/* Takes every waiting sample of rd (loaned) and hands each valid one, with
+ * its arrival time, to each(arg, sample, now). */
+static void take_all(dds_entity_t rd, void *arg, void (*each)(void *, const void *, int64_t))
 {
   void *ptrs[RX_BATCH];
   dds_sample_info_t info[RX_BATCH];
@@ -314,14 +307,14 @@ static void take_estimates(dds_entity_t rd, void *arg, void (*each)(void *, cons
   }
 }
 
-static void fleet_each(void *arg, const tiltwin_TwinEstimate *e, int64_t now)
+static void fleet_each(void *arg, const void *e, int64_t now)
 {
   fleet_account(arg, e, now);
 }
 
 static void on_estimates(dds_entity_t rd, void *arg)
 {
-  take_estimates(rd, arg, fleet_each);
+  take_all(rd, arg, fleet_each);
 }
 
 typedef struct sender {
@@ -538,31 +531,24 @@ static void run_estimate(alert_rx *x, const tiltwin_TwinEstimate *e, int64_t now
   (void)atomic_compare_exchange_strong(&x->etime[e->state_seq - 1], &zero, now);
 }
 
-static void run_each(void *arg, const tiltwin_TwinEstimate *e, int64_t now)
+static void run_each(void *arg, const void *e, int64_t now)
 {
   run_estimate(arg, e, now);
 }
 
 static void on_run_estimates(dds_entity_t rd, void *arg)
 {
-  take_estimates(rd, arg, run_each);
+  take_all(rd, arg, run_each);
+}
+
+static void alert_each(void *arg, const void *al, int64_t now)
+{
+  alert_account(arg, al, now);
 }
 
 static void on_alerts(dds_entity_t rd, void *arg)
 {
-  void *ptrs[RX_BATCH];
-  dds_sample_info_t info[RX_BATCH];
-  dds_return_t n;
-  for (;;) {
-    ptrs[0] = NULL;
-    if ((n = dds_take(rd, ptrs, info, RX_BATCH, RX_BATCH)) <= 0)
-      return;
-    int64_t now = mono_ns();
-    for (int k = 0; k < n; k++)
-      if (info[k].valid_data)
-        alert_account(arg, ptrs[k], now);
-    (void)dds_return_loan(rd, ptrs, n);
-  }
+  take_all(rd, arg, alert_each);
 }
 
 /* One replay of the recording under vehicle id `id`. */

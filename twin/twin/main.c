@@ -1,6 +1,5 @@
 /* tiltwin-twin: runs the analytic model on every vehicle's ChassisState as it
  * arrives and publishes a TwinEstimate for each (DDS glue around twt_engine). */
-#include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +7,7 @@
 
 #include <dds/dds.h>
 
+#include "tw_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
 #include "twm_chassis.h"
@@ -59,15 +59,7 @@ static void usage(FILE *f)
 
 static int parse_double(const char *opt, const char *s, double lo, double hi, double *out)
 {
-  char *end;
-  errno = 0;
-  double v = strtod(s, &end);
-  if (errno != 0 || end == s || *end != '\0' || !(v >= lo && v <= hi)) {
-    fprintf(stderr, "tiltwin-twin: %s: '%s' is not a number in [%g, %g]\n", opt, s, lo, hi);
-    return -1;
-  }
-  *out = v;
-  return 0;
+  return tw_cli_number("tiltwin-twin", opt, s, lo, hi, out);
 }
 
 /* Parses one non-DDS option at argv[*i]; returns 0, or -1 on error. */
