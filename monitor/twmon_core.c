@@ -33,6 +33,7 @@ typedef struct est_summary {
   bool valid;
   uint64_t state_seq;
   double axis_point[3], axis_dir[3], com[3]; /* m, 1, m in Gl (heading-free, origin at O) */
+  unsigned axis_pair;                        /* bit set of the axis wheels */
   double static_margin;                      /* m */
   double dem;                                /* J */
   double fa;                                 /* N m */
@@ -42,6 +43,7 @@ typedef struct truth_summary {
   bool valid;
   uint64_t seq;
   double axis_point[3], axis_dir[3], com[3]; /* m, 1, m in G */
+  unsigned axis_pair;                        /* bit set of the axis wheels */
   double static_margin;                      /* m */
 } truth_summary;
 
@@ -635,6 +637,12 @@ static void step_imminent(twmon *m, vehicle *v, const tiltwin_TwinEstimate *e)
   transition(m, v, tiltwin_ALERT_TIP_IMMINENT, ev, e->t_ns, &msg);
 }
 
+/* Axis wheels (two indices 0..3) as a bit set; 0 when out of range. */
+static unsigned wheel_pair(const uint8_t w[2])
+{
+  return (w[0] < 4 && w[1] < 4) ? (1u << w[0]) | (1u << w[1]) : 0u;
+}
+
 static void keep_summary(vehicle *v, const tiltwin_TwinEstimate *e)
 {
   est_summary *s = &v->est;
@@ -642,6 +650,7 @@ static void keep_summary(vehicle *v, const tiltwin_TwinEstimate *e)
   s->state_seq = e->state_seq;
   memcpy(s->axis_point, e->axis_point, sizeof s->axis_point);
   memcpy(s->axis_dir, e->axis_dir, sizeof s->axis_dir);
+  s->axis_pair = wheel_pair(e->axis_wheels);
   memcpy(s->com, e->com, sizeof s->com);
   s->static_margin = e->static_margin;
   s->dem = e->dyn_energy_margin;
@@ -702,9 +711,13 @@ static void compare_truth(twmon *m, vehicle *v)
   if (ang < 0.0 || dist < 0.0)
     return;
   v->compared_seq = t->seq;
+  run_add(&m->st.val_margin, e->static_margin - t->static_margin);
+  m->st.val_compared++;
+  if (e->axis_pair != t->axis_pair)
+    return; /* another edge: on level ground left and right tie, which one is named is arbitrary */
+  m->st.val_same_axis++;
   run_add(&m->st.val_axis_angle, ang);
   run_add(&m->st.val_axis_dist, dist);
-  run_add(&m->st.val_margin, e->static_margin - t->static_margin);
 }
 
 void twmon_on_truth(twmon *m, const tiltwin_PlantTruth *t)
@@ -719,6 +732,7 @@ void twmon_on_truth(twmon *m, const tiltwin_PlantTruth *t)
   memcpy(s->axis_point, t->axis_point, sizeof s->axis_point);
   memcpy(s->axis_dir, t->axis_dir, sizeof s->axis_dir);
   memcpy(s->com, t->com, sizeof s->com);
+  s->axis_pair = wheel_pair(t->axis_wheels);
   s->static_margin = t->static_margin;
   compare_truth(m, v);
 }
@@ -846,8 +860,10 @@ void twmon_summary_print(const twmon *m, FILE *f)
   print_running(f, "low-passed tilt residual", "rad", &s->res_angle_lp);
   print_running(f, "low-passed tilt-rate residual", "rad/s", &s->res_rate_lp);
   if (s->truths > 0) {
-    print_running(f, "validation axis angle", "rad", &s->val_axis_angle);
-    print_running(f, "validation axis distance", "m", &s->val_axis_dist);
+    fprintf(f, "  validation: %llu estimates against the truth, the same axis wheels in %llu\n",
+            (unsigned long long)s->val_compared, (unsigned long long)s->val_same_axis);
+    print_running(f, "validation axis angle (same wheels)", "rad", &s->val_axis_angle);
+    print_running(f, "validation axis distance (same wheels)", "m", &s->val_axis_dist);
     print_running(f, "validation static margin error", "m", &s->val_margin);
   }
 }

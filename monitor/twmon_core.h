@@ -75,6 +75,8 @@ typedef struct twmon_stats {
   twmon_running val_axis_angle;            /* rad, angle between twin and true tilt axis */
   twmon_running val_axis_dist;             /* m, distance between the axes, each relative to its CoM */
   twmon_running val_margin;                /* m, twin minus true static margin */
+  uint64_t val_compared;                   /* estimates compared with the truth */
+  uint64_t val_same_axis;                  /* ... naming the same axis wheels (the axis stats) */
 } twmon_stats;
 
 typedef struct twmon twmon; /* opaque */

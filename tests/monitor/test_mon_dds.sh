@@ -72,9 +72,9 @@ NEW_MIN=$(sed -n 's/.*"alert_id":\([0-9]*\),.*"state":"RAISED".*/\1/p' "$WORK/b.
 pairs "$LOG" >"$WORK/log.pairs"
 pairs "$WORK/dump.out" >"$WORK/dump.pairs"
 cmp -s "$WORK/log.pairs" "$WORK/dump.pairs" || fail "log and Alert topic differ: $(diff "$WORK/log.pairs" "$WORK/dump.pairs")"
-grep -q "validation axis angle: n=[1-9][0-9]* mean=0.05 rms=0.05 max|.|=0.05 rad" "$WORK/b.err" ||
+grep -q "validation axis angle (same wheels): n=[1-9][0-9]* mean=0.05 rms=0.05 max|.|=0.05 rad" "$WORK/b.err" ||
   fail "validation did not report the 0.05 rad axis error"
-DIST=$(sed -n 's/.*validation axis distance: n=[1-9][0-9]* .*max|.|=\([^ ]*\) m/\1/p' "$WORK/b.err")
+DIST=$(sed -n 's/.*validation axis distance (same wheels): n=[1-9][0-9]* .*max|.|=\([^ ]*\) m/\1/p' "$WORK/b.err")
 [ -n "$DIST" ] && awk -v d="$DIST" 'BEGIN { exit !(d < 1e-9) }' || fail "validation axis distance '$DIST' not 0"
 grep -q "validation static margin error: n=[1-9][0-9]* mean=0.04 " "$WORK/b.err" ||
   fail "validation did not report the 0.04 m margin error"
