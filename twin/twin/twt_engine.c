@@ -366,14 +366,11 @@ static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, 
  * ground (0 while every wheel of the polygon is down). */
 static double stance_tilt(const estimate *x, const twm_edge *ed, int far)
 {
-  double d[3], lat[3], rise, run;
+  double d[3], run;
   for (int i = 0; i < 3; i++)
     d[i] = x->p[far][i] - ed->p[i];
-  /* lateral direction in the horizontal plane, toward the polygon */
-  memcpy(lat, ed->inward, sizeof lat);
-  run = d[0] * lat[0] + d[1] * lat[1] + d[2] * lat[2];
-  rise = d[2];
-  return (x->loaded == 2 && run > 1e-6) ? atan2(rise, run) : 0.0;
+  run = d[0] * ed->inward[0] + d[1] * ed->inward[1]; /* inward: horizontal, toward the polygon */
+  return (x->loaded == 2 && run > 1e-6) ? atan2(d[2], run) : 0.0;
 }
 
 /* A wheel of the polygon that is not on edge ed (the stance's third point). */
