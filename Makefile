@@ -2,7 +2,8 @@
 #   make demo   install what is missing, build, run the main job on loopback
 #   make test   install what is missing, build (warnings fatal), run every test,
 #               then the unit and DDS tests again under ASan+UBSan (build-asan/)
-# Other targets: build, test-asan (the whole suite under ASan+UBSan), bench,
+# Other targets: build, test-asan (the whole suite under ASan+UBSan),
+# reproduce (the paper's table and figures, plant against model), bench,
 # install (PREFIX=/usr/local), clean.
 
 BUILD_DIR  ?= build
@@ -11,9 +12,9 @@ JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
 # Debian 12 packages the build and the tests need (README.md says why each).
 DEB_PACKAGES := build-essential cmake pkg-config cyclonedds-dev cyclonedds-tools \
-                libode-dev libsundials-dev libcjson-dev libcmocka-dev iproute2
+                libode-dev libsundials-dev libcjson-dev libcmocka-dev iproute2 gnuplot-nox
 
-.PHONY: all deps configure build test test-all test-sanitized test-asan demo bench install clean
+.PHONY: all deps configure build test test-all test-sanitized test-asan demo reproduce bench install clean
 
 all: build
 
@@ -43,6 +44,12 @@ test-asan:
 
 demo: build
 	@scripts/demo.sh $(BUILD_DIR)
+
+# The paper's nine situations, plant against model: table, runs, figures.
+REPRODUCE_OUT ?= $(BUILD_DIR)/reproduction
+reproduce: build
+	@$(BUILD_DIR)/reproduce/tiltwin-reproduce --out $(REPRODUCE_OUT)
+	@echo "tiltwin: table, runs and figures in $(REPRODUCE_OUT)/"
 
 bench: build
 	@scripts/bench.sh $(BUILD_DIR)

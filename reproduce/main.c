@@ -2,17 +2,20 @@
  * three), our ODE plant standing in for its ADAMS runs beside our analytic
  * model about the tilting side's edge (CVODE and the paper's 0.1 s fixed
  * step) and beside the twin engine as it runs; prints one table and writes
- * it as JSON (docs/reproduce.md). */
+ * it as JSON (docs/reproduction.md). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <sys/stat.h>
+
 #include <cjson/cJSON.h>
 
 #include "trp_excursion.h"
 #include "trp_model.h"
+#include "trp_plot.h"
 #include "twm_chassis.h"
 #include "twm_error.h"
 #include "twm_tilt.h"
@@ -40,6 +43,9 @@
 #define MODEL_NOUT 64
 #define MODEL_SPACING 0.025
 #define MODEL_HORIZON (MODEL_SPACING * (MODEL_NOUT - 1))
+/* The figures' model curves: 64 samples 0.01 s apart (the fixed step's
+ * ends fall on samples), twice the plant's free tilt. */
+#define PLOT_HORIZON (0.01 * (MODEL_NOUT - 1))
 
 /* One situation of the paper and the paper's numbers for it (its "Result
  * comparison" section and Table 1). NAN: the paper gives no number. */
@@ -82,9 +88,10 @@ static const int METHOD[NMETHOD] = {TWM_TILT_CVODE, TWM_TILT_FIXED};
 static const char *const METHOD_KEY[NMETHOD + 1] = {"model_cvode", "model_fixed", "twin_engine"};
 
 typedef struct options {
-  const char *out;       /* JSON output file or NULL */
+  const char *out;       /* output directory or NULL */
   const char *dir;       /* scenarios directory */
   int quick;             /* 1: QUICK_DURATION per situation */
+  int plots;             /* 1: draw the figures with gnuplot (when out is set) */
 } options;
 
 /* What one plant run gave. */
@@ -102,6 +109,8 @@ typedef struct plant_result {
   int scan_n;                    /* published samples from contact to peak fed to the twin engine */
   int scan_tracking;             /* ... from which it predicted this excursion */
   int scan_stance;               /* ... which it took for a stance */
+  trp_sample *trace;             /* every sample of the run (outward positive), owned */
+  int trace_n;
 } plant_result;
 
 /* What one model run gave, outward positive about its critical edge. */
@@ -121,6 +130,8 @@ typedef struct model_result {
   int in_contact[4];    /* twin engine: wheels it estimated loaded */
   double leg_acc[4];    /* rad/s^2, prescribed leg accelerations given to the model */
   double steer_acc;     /* rad/s^2, prescribed steering acceleration */
+  int trace_n;          /* side model: trajectory for the figures (PLOT_HORIZON) */
+  twm_tilt_sample trace[TWM_TILT_MAXOUT];
 } model_result;
 
 /* Results of a row: model[0..NMETHOD-1] the model about the tilting side's
@@ -136,7 +147,12 @@ typedef struct row {
 
 static void usage(FILE *f)
 {
-  fprintf(f, "usage: tiltwin-reproduce [--out FILE.json] [--scenarios DIR] [--quick]\n");
+  fprintf(f, "usage: tiltwin-reproduce [--out DIR] [--scenarios DIR] [--quick] [--no-plots]\n"
+             "  --out DIR     write reproduce.json, table.md, runs/*.csv, figures.gp and the figures\n"
+             "                fig7_tilting_side.png, fig8_other_side.png, fig9_steering.png into DIR\n"
+             "  --scenarios   the folder of the paper_*.json scenarios (default: the source tree's)\n"
+             "  --quick       simulate the first 2 s of each situation (the excursion peaks before 1 s)\n"
+             "  --no-plots    write everything but the figures (no gnuplot needed)\n");
 }
 
 static int parse_args(int argc, char **argv, options *o)
@@ -144,10 +160,13 @@ static int parse_args(int argc, char **argv, options *o)
   o->out = NULL;
   o->dir = TILTWIN_SOURCE_CONFIG "/scenarios";
   o->quick = 0;
+  o->plots = 1;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (strcmp(a, "--quick") == 0) {
       o->quick = 1;
+    } else if (strcmp(a, "--no-plots") == 0) {
+      o->plots = 0;
     } else if (strcmp(a, "--out") == 0 || strcmp(a, "--scenarios") == 0) {
       if (i + 1 >= argc || argv[i + 1][0] == '\0') {
         fprintf(stderr, "tiltwin-reproduce: %s needs a value\n", a);
@@ -312,6 +331,9 @@ static int run_plant(const char *path, int quick, plant_result *p)
   rc = analyse_plant(&c, p);
   if (rc == 0)
     rc = scan_engine(&c, p);
+  p->trace = c.s; /* the run's history is kept for the CSV and the figures */
+  p->trace_n = c.n;
+  c.s = NULL;
 free_samples:
   collector_free(&c);
   return rc;
@@ -481,14 +503,22 @@ static int scan_engine(const collector *c, plant_result *p)
   return 0;
 }
 
-/* The model about the tilting side's edge (trp_model) by method. Returns 0
- * or 1 (said on stderr). */
+static int side_run(const plant_result *p, twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *out)
+{
+  int rc = trp_model_side(sol, in, out);
+  if (rc != TWM_OK)
+    fprintf(stderr, "tiltwin-reproduce: %s: model: %s\n", p->sc.path, twm_strerror(rc));
+  return rc == TWM_OK ? 0 : 1;
+}
+
+/* The model about the tilting side's edge (trp_model) by method: its
+ * numbers, and its trajectory again over PLOT_HORIZON for the figures.
+ * Returns 0 or 1 (said on stderr). */
 static int run_side_model(const plant_result *p, twm_tilt_solver *sol, int method, model_result *m)
 {
   tiltwin_ActuatorCommand cmd;
   trp_model_in in;
   trp_model_out out;
-  int rc;
   command_at(&p->sc, p->t_vehicle, p->start.vehicle_id, &cmd);
   accels_of(&cmd, m);
   in.chassis = &p->chassis;
@@ -499,10 +529,8 @@ static int run_side_model(const plant_result *p, twm_tilt_solver *sol, int metho
   in.method = method;
   in.horizon = MODEL_HORIZON;
   in.nout = MODEL_NOUT;
-  if ((rc = trp_model_side(sol, &in, &out)) != TWM_OK) {
-    fprintf(stderr, "tiltwin-reproduce: %s: model: %s\n", p->sc.path, twm_strerror(rc));
+  if (side_run(p, sol, &in, &out) != 0)
     return 1;
-  }
   m->edge[0] = out.wheel_a;
   m->edge[1] = out.wheel_b;
   m->roll_sign = -p->sc.tilting_side;
@@ -514,6 +542,12 @@ static int run_side_model(const plant_result *p, twm_tilt_solver *sol, int metho
   m->avg_accel = out.t_peak > 0.0 ? out.rate0 / out.t_peak : NAN;
   m->tips = out.tips;
   m->tracks = out.t_peak > 0.0;
+  /* the same run again, finer, for the figures */
+  in.horizon = PLOT_HORIZON;
+  if (side_run(p, sol, &in, &out) != 0)
+    return 1;
+  m->trace_n = out.n;
+  memcpy(m->trace, out.traj, (size_t)out.n * sizeof m->trace[0]);
   return 0;
 }
 
@@ -641,42 +675,79 @@ static int lift_beats_shorten(const row *rows, int k)
 
 /* ------------------------------------------------------------ the table */
 
-/* One table cell: " %W.Pf" (with a sign when signed), or "n/a" when v is not finite. */
-static void cell(double v, int width, int prec, int with_sign)
+/* The table's columns: Markdown header, text width, left-aligned, a "|"
+ * after it in the text table (end of a group). */
+#define NCOL 22
+typedef struct column {
+  const char *md;
+  int width, left, bar;
+} column;
+static const column COL[NCOL] = {
+  {"s", 1, 1, 0},           {"situation", 14, 1, 0},  {"start (s)", 5, 0, 0},   {"rate0 (deg/s)", 6, 0, 1},
+  {"peak plant", 6, 0, 0},  {"peak CVODE", 6, 0, 0},  {"peak fixed", 6, 0, 0},  {"peak twin", 6, 0, 0},
+  {"peak ADAMS*", 6, 0, 0}, {"peak calc*", 6, 0, 1},  {"accel plant", 6, 0, 0}, {"accel CVODE", 6, 0, 0},
+  {"accel fixed", 6, 0, 0}, {"accel twin", 6, 0, 0},  {"accel ADAMS*", 6, 0, 0}, {"accel calc*", 6, 0, 1},
+  {"change plant", 6, 0, 0}, {"change CVODE", 6, 0, 0}, {"change fixed", 6, 0, 0}, {"change ADAMS*", 6, 0, 0},
+  {"change calc*", 6, 0, 1}, {"twin scan", 5, 1, 0},
+};
+typedef char cell_text[24];
+
+/* v as "%.Pf" (with a sign when signed), or "n/a" when it is not finite. */
+static void fmt(cell_text c, double v, int prec, int with_sign)
 {
   if (!isfinite(v))
-    printf(" %*s", width, "n/a");
+    snprintf(c, sizeof(cell_text), "n/a");
   else
-    printf(with_sign ? " %+*.*f" : " %*.*f", width, prec, v);
+    snprintf(c, sizeof(cell_text), with_sign ? "%+.*f" : "%.*f", prec, v);
+}
+
+/* Six cells from k on: plant, CVODE, fixed, twin, ADAMS*, calc*. */
+static int model_cells(const row *r, double (*of)(const row *, int), double plant, double adams, double calc,
+                       int prec, cell_text *c, int k)
+{
+  fmt(c[k++], plant, prec, 0);
+  for (int m = 0; m <= TWIN; m++)
+    fmt(c[k++], of(r, m), prec, 0);
+  fmt(c[k++], adams, prec, 0);
+  fmt(c[k++], calc, prec, 0);
+  return k;
+}
+
+/* The row's cells, in COL's order. */
+static void row_cells(const row *rows, const row *r, cell_text c[NCOL])
+{
+  const situation *s = r->sit;
+  double ch[1 + NMETHOD];
+  int k = 4;
+  snprintf(c[0], sizeof c[0], "%d", s->series);
+  snprintf(c[1], sizeof c[1], "%s", s->name);
+  fmt(c[2], r->plant->x.t_start, 3, 0);
+  fmt(c[3], r->plant->x.w0 / DEG, 1, 0);
+  k = model_cells(r, model_peak_signed, plant_peak_signed(r), s->adams_peak, s->calc_peak, 2, c, k);
+  k = model_cells(r, model_accel, plant_accel(r), s->adams_accel, s->calc_accel, 1, c, k);
+  if (isnan(s->adams_change)) {
+    for (int i = 0; i < 5; i++)
+      snprintf(c[k++], sizeof c[0], "-");
+  } else {
+    row_changes(rows, r, ch);
+    for (int i = 0; i < 1 + NMETHOD; i++)
+      fmt(c[k++], ch[i], 2, 1);
+    fmt(c[k++], s->adams_change, 2, 1);
+    fmt(c[k++], s->calc_change, 2, 1);
+  }
+  snprintf(c[k], sizeof c[0], "%d/%d", r->plant->scan_tracking, r->plant->scan_n);
 }
 
 static void print_row(const row *rows, const row *r)
 {
-  const situation *s = r->sit;
-  double ch[1 + NMETHOD];
-  printf("%d %-14s %5.3f %6.1f |", s->series, s->name, r->plant->x.t_start, r->plant->x.w0 / DEG);
-  cell(plant_peak_signed(r), 6, 2, 0);
-  for (int m = 0; m <= TWIN; m++)
-    cell(model_peak_signed(r, m), 6, 2, 0);
-  cell(s->adams_peak, 6, 2, 0);
-  cell(s->calc_peak, 6, 2, 0);
-  printf(" |");
-  cell(plant_accel(r), 6, 1, 0);
-  for (int m = 0; m <= TWIN; m++)
-    cell(model_accel(r, m), 6, 1, 0);
-  cell(s->adams_accel, 6, 1, 0);
-  cell(s->calc_accel, 6, 1, 0);
-  printf(" |");
-  if (isnan(s->adams_change)) {
-    printf(" %6s %6s %6s %6s %6s", "-", "-", "-", "-", "-");
-  } else {
-    row_changes(rows, r, ch);
-    for (int k = 0; k < 1 + NMETHOD; k++)
-      cell(ch[k], 6, 2, 1);
-    cell(s->adams_change, 6, 2, 1);
-    cell(s->calc_change, 6, 2, 1);
+  cell_text c[NCOL];
+  row_cells(rows, r, c);
+  for (int i = 0; i < NCOL; i++) {
+    printf(COL[i].left ? "%s%-*s" : "%s%*s", i ? " " : "", COL[i].width, c[i]);
+    if (COL[i].bar)
+      printf(" |");
   }
-  printf(" | %2d/%-2d\n", r->plant->scan_tracking, r->plant->scan_n);
+  printf("\n");
 }
 
 static void print_verdicts(const row *rows, const row *r)
@@ -723,6 +794,28 @@ static void print_table(const row *rows, const options *o)
     int b = lift_beats_shorten(rows, k);
     printf(k + 1 < NVERDICT ? " %-12s" : " %s\n", b < 0 ? "n/a" : b ? "yes" : "no");
   }
+}
+
+/* ------------------------------------------------------------ files */
+
+/* fopen for writing, the reason on stderr when it fails. */
+static FILE *open_out(const char *path)
+{
+  FILE *f = fopen(path, "w");
+  if (f == NULL)
+    fprintf(stderr, "tiltwin-reproduce: %s: %s\n", path, strerror(errno));
+  return f;
+}
+
+/* fclose that reports a failed write (ferror or fclose). Returns 0 or 1. */
+static int close_out(FILE *f, const char *path)
+{
+  int bad = ferror(f);
+  if (fclose(f) != 0)
+    bad = 1;
+  if (bad)
+    fprintf(stderr, "tiltwin-reproduce: %s: write failed\n", path);
+  return bad ? 1 : 0;
 }
 
 /* ------------------------------------------------------------ JSON */
@@ -907,7 +1000,7 @@ static cJSON *definitions_json(void)
 }
 
 /* Writes the whole result to path. Returns 0 or 1 (said on stderr). */
-static int write_json(const row *rows, const options *opt)
+static int write_json(const row *rows, const options *opt, const char *path)
 {
   cJSON *root = cJSON_CreateObject(), *a;
   char *text;
@@ -928,19 +1021,284 @@ static int write_json(const row *rows, const options *opt)
     fprintf(stderr, "tiltwin-reproduce: out of memory for the JSON\n");
     return 1;
   }
-  if ((f = fopen(opt->out, "w")) == NULL) {
-    fprintf(stderr, "tiltwin-reproduce: %s: %s\n", opt->out, strerror(errno));
-    goto free_text;
+  if ((f = open_out(path)) != NULL) {
+    fputs(text, f);
+    fputc('\n', f);
+    rc = close_out(f, path);
   }
-  if (fputs(text, f) >= 0 && fputc('\n', f) != EOF)
-    rc = 0;
-  if (fclose(f) != 0)
-    rc = 1;
-  if (rc != 0)
-    fprintf(stderr, "tiltwin-reproduce: %s: write failed\n", opt->out);
-free_text:
   cJSON_free(text);
   return rc;
+}
+
+/* ------------------------------------------------------------ Markdown */
+
+static void md_line(FILE *f, cell_text *c, int n)
+{
+  for (int i = 0; i < n; i++)
+    fprintf(f, "| %s ", c[i]);
+  fprintf(f, "|\n");
+}
+
+static void md_table(FILE *f, const row *rows)
+{
+  cell_text c[NCOL];
+  for (int i = 0; i < NCOL; i++)
+    snprintf(c[i], sizeof c[i], "%s", COL[i].md);
+  md_line(f, c, NCOL);
+  for (int i = 0; i < NCOL; i++)
+    snprintf(c[i], sizeof c[i], "%s", COL[i].left ? "---" : "---:");
+  md_line(f, c, NCOL);
+  for (int i = 0; i < NSIT; i++) {
+    row_cells(rows, &rows[i], c);
+    md_line(f, c, NCOL);
+  }
+}
+
+static void md_series(FILE *f, const row *rows)
+{
+  fprintf(f, "| series | CVODE vs plant | fixed 0.1 s vs plant | paper*: calculation vs ADAMS |\n"
+             "| --- | ---: | ---: | ---: |\n");
+  for (int s = 1; s <= NSERIES; s++)
+    fprintf(f, "| %d | %.2f | %.2f | %.2f |\n", s, series_error(rows, s, 0), series_error(rows, s, 1),
+            PAPER_SERIES_ERROR[s - 1]);
+}
+
+static void md_findings(FILE *f, const row *rows)
+{
+  verdict v[NVERDICT];
+  fprintf(f, "| adjustment |");
+  for (int k = 0; k < NVERDICT; k++)
+    fprintf(f, " %s |", VERDICT_KEY[k]);
+  fprintf(f, "\n| --- |");
+  for (int k = 0; k < NVERDICT; k++)
+    fprintf(f, " --- |");
+  fprintf(f, "\n");
+  for (int i = 0; i < NSIT; i++) {
+    if (isnan(rows[i].sit->adams_change))
+      continue;
+    row_verdicts(rows, &rows[i], v);
+    fprintf(f, "| %s |", rows[i].sit->name);
+    for (int k = 0; k < NVERDICT; k++)
+      fprintf(f, " %s |", VERDICT_NAME[v[k]]);
+    fprintf(f, "\n");
+  }
+  fprintf(f, "| lifting the tilting side beats shortening the other side |");
+  for (int k = 0; k < NVERDICT; k++) {
+    int b = lift_beats_shorten(rows, k);
+    fprintf(f, " %s |", b < 0 ? "n/a" : b ? "yes" : "no");
+  }
+  fprintf(f, "\n");
+}
+
+/* table.md: the table, the series errors and the findings. Returns 0 or 1. */
+static int write_markdown(const row *rows, const options *o, const char *path)
+{
+  FILE *f = open_out(path);
+  if (f == NULL)
+    return 1;
+  fprintf(f, "# The paper's nine situations: plant against model%s\n\n", o->quick ? " (quick: first 2 s)" : "");
+  fprintf(f, "Written by tiltwin-reproduce (docs/reproduction.md defines every column). Peak tilt in deg, "
+             "negative = to the left; accel = the average tilting angular acceleration (deg/s^2) of the "
+             "first excursion; change = its change rate against no adjustment (%%). plant = our ODE plant "
+             "(for the paper's ADAMS); CVODE, fixed = our model about the tilting side's edge (CVODE, the "
+             "paper's 0.1 s step); twin = the twin engine as it runs; * = the paper's numbers, quoted.\n\n");
+  md_table(f, rows);
+  fprintf(f, "\nMean |change of model - change of plant| over each series' two adjustments (%%):\n\n");
+  md_series(f, rows);
+  fprintf(f, "\nThe paper's findings (helps: average acceleration up and |peak| down; hurts: both the "
+             "other way; mixed: one each):\n\n");
+  md_findings(f, rows);
+  return close_out(f, path);
+}
+
+
+/* ------------------------------------------------------------ runs and figures */
+
+static const char *const FIGURE_PNG[NSERIES] = {"fig7_tilting_side.png", "fig8_other_side.png", "fig9_steering.png"};
+static const char *const FIGURE_TITLE[NSERIES] = {
+  "Figure 7: the tilting-side legs lifted or shortened at 60 deg/s^2",
+  "Figure 8: the other-side legs lifted or shortened at 60 deg/s^2",
+  "Figure 9: steering toward and away from the tilting side at 30 deg/s^2"};
+#define RUNS_DIR "runs"
+
+/* runs/NAME_SOURCE.csv (relative to the output directory). */
+static void run_csv_name(char *buf, size_t len, const row *r, int source)
+{
+  snprintf(buf, len, RUNS_DIR "/%s_%s.csv", r->sit->name, source == 0 ? "plant" : METHOD_KEY[source - 1]);
+}
+
+/* DIR/rel. Returns 0, or 1 when it does not fit (said on stderr). */
+static int out_path(char *buf, size_t len, const char *dir, const char *rel)
+{
+  if (snprintf(buf, len, "%s/%s", dir, rel) < (int)len)
+    return 0;
+  fprintf(stderr, "tiltwin-reproduce: --out %s: path too long\n", dir);
+  return 1;
+}
+
+static int csv_out(const options *o, const char *rel, const char *header, int ncol, const double *const *col, int n)
+{
+  char path[TWP_PATH_MAX + 64], err[TWP_PATH_MAX + 128];
+  if (out_path(path, sizeof path, o->out, rel) != 0)
+    return 1;
+  if (trp_csv_write(path, header, ncol, col, n, err, sizeof err) != 0) {
+    fprintf(stderr, "tiltwin-reproduce: %s\n", err);
+    return 1;
+  }
+  return 0;
+}
+
+/* The plant's whole run: time, tilt (the paper's sign) and the outward tilt and rate. */
+static int write_plant_csv(const row *r, const options *o)
+{
+  const plant_result *p = r->plant;
+  int n = p->trace_n, rc;
+  double *buf = malloc((size_t)(n > 0 ? n : 1) * 4 * sizeof *buf);
+  const double *col[4];
+  char rel[128];
+  if (buf == NULL) {
+    fprintf(stderr, "tiltwin-reproduce: out of memory for the CSV\n");
+    return 1;
+  }
+  for (int i = 0; i < n; i++) {
+    buf[i] = p->trace[i].t;
+    buf[n + i] = -p->sc.tilting_side * p->trace[i].tilt / DEG;
+    buf[2 * n + i] = p->trace[i].tilt / DEG;
+    buf[3 * n + i] = p->trace[i].rate / DEG;
+  }
+  for (int c = 0; c < 4; c++)
+    col[c] = buf + (size_t)c * (size_t)n;
+  run_csv_name(rel, sizeof rel, r, 0);
+  rc = csv_out(o, rel, "t_s,tilt_deg,outward_tilt_deg,outward_rate_dps", 4, col, n);
+  free(buf);
+  return rc;
+}
+
+/* The side model's trajectory on the plant's clock (from the free-tilt start). */
+static int write_model_csv(const row *r, int m, const options *o)
+{
+  const model_result *x = &r->model[m];
+  double t[TWM_TILT_MAXOUT], phi[TWM_TILT_MAXOUT], rate[TWM_TILT_MAXOUT];
+  const double *col[3] = {t, phi, rate};
+  char rel[128];
+  for (int i = 0; i < x->trace_n; i++) {
+    t[i] = r->plant->x.t_start + x->trace[i].t;
+    phi[i] = x->trace[i].phi / DEG;
+    rate[i] = x->trace[i].phi_dot / DEG;
+  }
+  run_csv_name(rel, sizeof rel, r, 1 + m);
+  return csv_out(o, rel, "t_s,outward_tilt_deg,outward_rate_dps", 3, col, x->trace_n);
+}
+
+/* Each situation's runs once (the base appears in every series). */
+static int write_runs(const row *rows, const options *o)
+{
+  int rc = 0;
+  for (int i = 0; i < NSIT && rc == 0; i++) {
+    if (row_named(rows, rows[i].sit->name) != &rows[i])
+      continue;
+    rc = write_plant_csv(&rows[i], o);
+    for (int m = 0; m < NMETHOD && rc == 0; m++)
+      rc = write_model_csv(&rows[i], m, o);
+  }
+  return rc;
+}
+
+/* Figure of series s: tilting angular velocity of each situation, plant
+ * (solid), CVODE (dashed) and the fixed step (dotted), from just before
+ * the contact to after the latest peak. */
+static void series_figure(const row *rows, int s, trp_figure *g, char names[][128], char titles[][96])
+{
+  int colour = 0;
+  g->png = FIGURE_PNG[s - 1];
+  g->title = FIGURE_TITLE[s - 1];
+  g->xlabel = "time (s)";
+  g->ylabel = "tilting angular velocity toward the tilting side (deg/s)";
+  g->xmin = INFINITY;
+  g->xmax = -INFINITY;
+  g->n = 0;
+  for (int i = 0; i < NSIT; i++) {
+    const row *r = row_named(rows, rows[i].sit->name);
+    if (rows[i].sit->series != s)
+      continue;
+    g->xmin = fmin(g->xmin, r->plant->t_contact - 0.05);
+    g->xmax = fmax(g->xmax, r->plant->x.t_peak + 0.3);
+    for (int src = 0; src <= NMETHOD; src++, g->n++) {
+      trp_curve *c = &g->curve[g->n];
+      run_csv_name(names[g->n], 128, r, src);
+      snprintf(titles[g->n], 96, "%s: %s", r->sit->name, src == 0 ? "plant" : src == 1 ? "model, CVODE" : "model, 0.1 s step");
+      c->csv = names[g->n];
+      c->xcol = 1;
+      c->ycol = src == 0 ? 4 : 3;
+      c->title = titles[g->n];
+      c->colour = colour;
+      c->dash = src;
+    }
+    colour++;
+  }
+}
+
+/* figures.gp, and gnuplot run on it. Returns 0 or 1 (said on stderr). */
+static int write_figures(const row *rows, const options *o)
+{
+  trp_figure fig[NSERIES];
+  char names[NSERIES][TRP_PLOT_MAXCURVES][128], titles[NSERIES][TRP_PLOT_MAXCURVES][96];
+  char path[TWP_PATH_MAX + 64], err[TWP_PATH_MAX + 128];
+  FILE *f;
+  for (int s = 1; s <= NSERIES; s++)
+    series_figure(rows, s, &fig[s - 1], names[s - 1], titles[s - 1]);
+  if (out_path(path, sizeof path, o->out, "figures.gp") != 0 || (f = open_out(path)) == NULL)
+    return 1;
+  if (trp_plot_script(f, fig, NSERIES) != 0) {
+    fprintf(stderr, "tiltwin-reproduce: %s: a title or file name with a single quote\n", path);
+    fclose(f);
+    return 1;
+  }
+  if (close_out(f, path) != 0)
+    return 1;
+  if (!o->plots)
+    return 0;
+  if (trp_plot_run(o->out, "figures.gp", err, sizeof err) != 0) {
+    fprintf(stderr, "tiltwin-reproduce: %s\n", err);
+    return 1;
+  }
+  return 0;
+}
+
+/* mkdir that accepts an existing directory. Returns 0 or 2 (not a
+ * directory and cannot be made one: a bad --out; said on stderr). */
+static int make_dir(const char *path)
+{
+  struct stat st;
+  if (mkdir(path, 0777) == 0)
+    return 0;
+  if (errno == EEXIST && stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+    return 0;
+  fprintf(stderr, "tiltwin-reproduce: --out: %s: %s\n", path, errno == EEXIST ? "not a directory" : strerror(errno));
+  return 2;
+}
+
+/* o->out and its runs folder, made before anything runs. Returns 0 or 2
+ * (bad --out; said on stderr). */
+static int make_out_dirs(const options *o)
+{
+  char runs[TWP_PATH_MAX + 64];
+  if (out_path(runs, sizeof runs, o->out, RUNS_DIR) != 0 || make_dir(o->out) != 0 || make_dir(runs) != 0)
+    return 2;
+  return 0;
+}
+
+/* Everything into o->out (made by make_out_dirs). Returns 0 or 1 (a write
+ * failed; said on stderr). */
+static int write_outputs(const row *rows, const options *o)
+{
+  char json[TWP_PATH_MAX + 64], md[TWP_PATH_MAX + 64];
+  if (out_path(json, sizeof json, o->out, "reproduce.json") != 0 ||
+      out_path(md, sizeof md, o->out, "table.md") != 0)
+    return 1;
+  if (write_json(rows, o, json) != 0 || write_markdown(rows, o, md) != 0 || write_runs(rows, o) != 0)
+    return 1;
+  return write_figures(rows, o);
 }
 
 /* ------------------------------------------------------------ main */
@@ -989,7 +1347,7 @@ int main(int argc, char **argv)
   row rows[NSIT];
   plant_result *store;
   int rc;
-  if (parse_args(argc, argv, &o) != 0)
+  if (parse_args(argc, argv, &o) != 0 || (o.out != NULL && make_out_dirs(&o) != 0))
     return 2;
   if ((store = calloc(NSIT, sizeof *store)) == NULL) {
     fprintf(stderr, "tiltwin-reproduce: out of memory\n");
@@ -1000,8 +1358,10 @@ int main(int argc, char **argv)
   if (rc == 0) {
     print_table(rows, &o);
     if (o.out != NULL)
-      rc = write_json(rows, &o);
+      rc = write_outputs(rows, &o);
   }
+  for (int i = 0; i < NSIT; i++)
+    free(store[i].trace);
   free(store);
   return rc;
 }

@@ -1,6 +1,6 @@
 /* trp_excursion: finds the first tilt excursion in a sampled tilt history
  * (obstacle contact, start of the free tilt, peak) and its average tilting
- * angular acceleration, as tiltwin-reproduce defines them (docs/reproduce.md). */
+ * angular acceleration, as tiltwin-reproduce defines them (docs/reproduction.md). */
 #ifndef TRP_EXCURSION_H
 #define TRP_EXCURSION_H
 

@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #include "twm_attitude.h"
 #include "twm_kin.h"
@@ -91,5 +92,7 @@ int trp_model_side(twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *
   out->peak = pr.peak_tilt;
   out->t_peak = pr.time_to_peak;
   out->tips = pr.tips_over;
+  out->n = pr.run.n;
+  memcpy(out->traj, pr.run.sample, (size_t)pr.run.n * sizeof out->traj[0]);
   return TWM_OK;
 }

@@ -29,6 +29,9 @@ typedef struct trp_model_out {
   double peak;          /* rad, predicted peak tilt (same reference as phi0) */
   double t_peak;        /* s after the start */
   int tips;             /* predicted to tip over within the horizon */
+  int n;                /* trajectory samples kept */
+  twm_tilt_sample traj[TWM_TILT_MAXOUT]; /* at horizon / (nout - 1) spacing from the start (t in s
+                                            after it, phi rad and phi_dot rad/s outward) */
 } trp_model_out;
 
 /* Predicts the tilt about the tilting side's edge: axis along the tilting

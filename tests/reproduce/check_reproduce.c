@@ -1,15 +1,28 @@
-/* check_reproduce: checks the JSON that tiltwin-reproduce wrote: it parses,
- * all nine situations are present, every number is finite and every value
- * physically sane (docs/reproduce.md, "What the test checks"). It does not
+/* check_reproduce: checks what tiltwin-reproduce --out DIR wrote: the JSON
+ * parses, all nine situations are present, every number is finite and every
+ * value physically sane; plant and model (CVODE) agree on the direction of
+ * every adjustment's effect and their change rates differ by at most
+ * CHANGE_BOUND; table.md, the runs' CSV files and the three figures are
+ * well formed (docs/reproduction.md, "What the test checks"). It does not
  * check the paper's findings: those are reported, not required.
- * Usage: check_reproduce FILE.json; exit 0 when sane, 1 with one line per
- * problem, 2 when the file cannot be read or parsed. */
+ * Usage: check_reproduce DIR [--no-plots]; exit 0 when all holds, 1 with
+ * one line per problem, 2 when the JSON cannot be read or parsed. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <cjson/cJSON.h>
+
+/* Largest |change rate of the model - change rate of the plant| allowed for
+ * one adjustment, percentage points: the largest effect the paper reports
+ * (9.49 %, lifting the tilting side) rounded up. A model that missed the
+ * plant's change by more would be wrong by as much as the effects it is to
+ * rank. (The paper's own calculation missed ADAMS by at most 4.1 points;
+ * ours by 8.3, docs/reproduction.md.) */
+#define CHANGE_BOUND 10.0
+/* Columns of table.md's main table (tiltwin-reproduce's COL). */
+#define TABLE_COLS 22
 
 /* The nine situations in order: series and name. */
 static const struct {
@@ -174,6 +187,46 @@ static void check_bases(checker *c, const cJSON *a)
   cJSON_free(b0);
 }
 
+/* -1, 0, +1 */
+static int sign_of(double v)
+{
+  return (v > 0.0) - (v < 0.0);
+}
+
+/* Plant and model (CVODE) against the base of the series: the same
+ * direction of the average acceleration's change and of |peak|'s, and
+ * change rates within CHANGE_BOUND. */
+static void check_direction(checker *c, const cJSON *s, const cJSON *base)
+{
+  const cJSON *ch = cJSON_GetObjectItemCaseSensitive(s, "change_pct");
+  const char *src[2] = {"plant", "model_cvode"};
+  double dpeak[2], chg[2];
+  for (int k = 0; k < 2; k++) {
+    double p = num(cJSON_GetObjectItemCaseSensitive(s, src[k]), "peak_tilt_deg");
+    double b = num(cJSON_GetObjectItemCaseSensitive(base, src[k]), "peak_tilt_deg");
+    dpeak[k] = fabs(p) - fabs(b);
+    chg[k] = num(ch, src[k]);
+  }
+  expect(c, sign_of(chg[0]) != 0 && sign_of(chg[0]) == sign_of(chg[1]),
+         "plant and model change the average acceleration in different directions", chg[1]);
+  expect(c, sign_of(dpeak[0]) != 0 && sign_of(dpeak[0]) == sign_of(dpeak[1]),
+         "plant and model change |peak tilt| in different directions", dpeak[1]);
+  expect(c, fabs(chg[1] - chg[0]) <= CHANGE_BOUND, "model change rate further than CHANGE_BOUND from the plant's",
+         chg[1] - chg[0]);
+}
+
+static void check_directions(checker *c, const cJSON *a)
+{
+  char where[96];
+  for (int i = 0; i < 9; i++) {
+    if (i % 3 == 0)
+      continue;
+    snprintf(where, sizeof where, "direction of %s", EXPECTED[i].name);
+    c->where = where;
+    check_direction(c, cJSON_GetArrayItem(a, i), cJSON_GetArrayItem(a, i - i % 3));
+  }
+}
+
 static char *slurp(const char *path)
 {
   FILE *f = fopen(path, "rb");
@@ -194,36 +247,201 @@ static char *slurp(const char *path)
   return buf;
 }
 
+/* ------------------------------------------------------------ table.md */
+
+/* Splits a Markdown table line "| a | b |" into trimmed cells (in place).
+ * Returns the number of cells. */
+static int md_cells(char *line, char **cell, int max)
+{
+  int n = 0;
+  char *p = strchr(line, '|');
+  while (p != NULL && n < max) {
+    char *q = strchr(p + 1, '|'), *b = p + 1, *e;
+    if (q == NULL)
+      break;
+    *q = '\0';
+    while (*b == ' ')
+      b++;
+    for (e = q; e > b && e[-1] == ' '; e--)
+      e[-1] = '\0';
+    cell[n++] = b;
+    p = q;
+  }
+  return n;
+}
+
+static int is_number(const char *t)
+{
+  char *end;
+  if (*t == '\0')
+    return 0;
+  (void)strtod(t, &end);
+  return *end == '\0';
+}
+
+/* One data row of the main table against the JSON's situation i. */
+static void check_md_row(checker *c, char **cell, int n, const cJSON *s, int i)
+{
+  double peak = num(cJSON_GetObjectItemCaseSensitive(s, "plant"), "peak_tilt_deg");
+  expect(c, n == TABLE_COLS, "table.md row with the wrong number of cells", n);
+  if (n != TABLE_COLS)
+    return;
+  expect(c, atoi(cell[0]) == EXPECTED[i].series && strcmp(cell[1], EXPECTED[i].name) == 0,
+         "table.md row out of order", i);
+  for (int k = 2; k < TABLE_COLS - 1; k++)
+    expect(c, is_number(cell[k]) || strcmp(cell[k], "-") == 0 || strcmp(cell[k], "n/a") == 0,
+           "table.md cell neither a number, - nor n/a", k);
+  expect(c, is_number(cell[4]) && fabs(strtod(cell[4], NULL) - peak) <= 0.0051,
+         "table.md plant peak differs from the JSON's", strtod(cell[4], NULL));
+}
+
+/* The first table of table.md: header, separator, the nine rows. */
+static void check_table(checker *c, const char *dir, const cJSON *a)
+{
+  char path[1024], *text, *line, *save = NULL, *cell[TABLE_COLS + 2];
+  int row = 0;
+  snprintf(path, sizeof path, "%s/table.md", dir);
+  c->where = "table.md";
+  if ((text = slurp(path)) == NULL) {
+    problem(c, "cannot read", 0);
+    return;
+  }
+  for (line = strtok_r(text, "\n", &save); line != NULL && row < 11; line = strtok_r(NULL, "\n", &save)) {
+    int n;
+    if (line[0] != '|')
+      continue;
+    n = md_cells(line, cell, TABLE_COLS + 2);
+    if (row == 0)
+      expect(c, n == TABLE_COLS && strcmp(cell[1], "situation") == 0, "table.md header", n);
+    else if (row == 1)
+      expect(c, n == TABLE_COLS && strncmp(cell[0], "---", 3) == 0, "table.md separator", n);
+    else
+      check_md_row(c, cell, n, cJSON_GetArrayItem(a, row - 2), row - 2);
+    row++;
+  }
+  expect(c, row == 11, "table.md lacks rows of the nine situations", row);
+  free(text);
+}
+
+/* ------------------------------------------------------------ the runs (CSV) */
+
+/* One CSV: the header, at least two rows of ncol numbers, time increasing. */
+static void check_csv(checker *c, const char *dir, const char *name, const char *source, const char *header,
+                      int ncol)
+{
+  char path[1024], *text, *line, *save = NULL;
+  int rows = 0, bad = 0;
+  double t_prev = -INFINITY;
+  snprintf(path, sizeof path, "%s/runs/%s_%s.csv", dir, name, source);
+  c->where = path;
+  if ((text = slurp(path)) == NULL) {
+    problem(c, "cannot read", 0);
+    return;
+  }
+  line = strtok_r(text, "\n", &save);
+  expect(c, line != NULL && strcmp(line, header) == 0, "wrong header", 0);
+  while ((line = strtok_r(NULL, "\n", &save)) != NULL && !bad) {
+    char *p = line, *end;
+    double t = strtod(p, &end);
+    bad = end == p || !(t > t_prev);
+    t_prev = t;
+    for (int k = 1; k < ncol && !bad; k++) {
+      p = end;
+      bad = *p != ',' || (strtod(p + 1, &end), end == p + 1);
+    }
+    bad |= *end != '\0';
+    rows++;
+  }
+  expect(c, !bad, "a row that is not ncol numbers with the time increasing", rows);
+  expect(c, rows >= 2, "fewer than two rows", rows);
+  free(text);
+}
+
+static void check_runs(checker *c, const char *dir)
+{
+  static const char *const NAMES[7] = {"none", "tilt_lift", "tilt_shorten", "other_lift", "other_shorten",
+                                       "steer_toward", "steer_away"};
+  for (int i = 0; i < 7; i++) {
+    check_csv(c, dir, NAMES[i], "plant", "t_s,tilt_deg,outward_tilt_deg,outward_rate_dps", 4);
+    for (int m = 0; m < 2; m++)
+      check_csv(c, dir, NAMES[i], MODELS[m], "t_s,outward_tilt_deg,outward_rate_dps", 3);
+  }
+}
+
+/* ------------------------------------------------------------ figures */
+
+static unsigned long be32(const unsigned char *b)
+{
+  return (unsigned long)b[0] << 24 | (unsigned long)b[1] << 16 | (unsigned long)b[2] << 8 | b[3];
+}
+
+/* A PNG: signature, an IHDR of 900 x 560, and an IEND chunk at the end. */
+static void check_png(checker *c, const char *dir, const char *name)
+{
+  static const unsigned char SIG[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static const unsigned char IEND[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  unsigned char head[24], tail[12];
+  char path[1024];
+  FILE *f;
+  int ok;
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  c->where = path;
+  if ((f = fopen(path, "rb")) == NULL) {
+    problem(c, "cannot read", 0);
+    return;
+  }
+  ok = fread(head, 1, sizeof head, f) == sizeof head && fseek(f, -12, SEEK_END) == 0 &&
+       fread(tail, 1, sizeof tail, f) == sizeof tail;
+  fclose(f);
+  expect(c, ok && memcmp(head, SIG, 8) == 0 && memcmp(head + 12, "IHDR", 4) == 0, "not a PNG", 0);
+  expect(c, ok && be32(head + 16) == 900 && be32(head + 20) == 560, "not 900 x 560", ok ? (double)be32(head + 16) : 0);
+  expect(c, ok && memcmp(tail, IEND, 12) == 0, "PNG does not end with IEND (truncated)", 0);
+}
+
+static void check_figures(checker *c, const char *dir)
+{
+  check_png(c, dir, "fig7_tilting_side.png");
+  check_png(c, dir, "fig8_other_side.png");
+  check_png(c, dir, "fig9_steering.png");
+}
+
 int main(int argc, char **argv)
 {
   checker c = {0, "document"};
-  char *text;
+  char json[1024], *text;
   cJSON *root;
   const cJSON *a;
-  if (argc != 2) {
-    fprintf(stderr, "usage: check_reproduce FILE.json\n");
+  int plots = !(argc == 3 && strcmp(argv[2], "--no-plots") == 0);
+  if (argc != 2 && plots) {
+    fprintf(stderr, "usage: check_reproduce DIR [--no-plots]\n");
     return 2;
   }
-  if ((text = slurp(argv[1])) == NULL) {
-    fprintf(stderr, "check_reproduce: %s: cannot read\n", argv[1]);
+  snprintf(json, sizeof json, "%s/reproduce.json", argv[1]);
+  if ((text = slurp(json)) == NULL) {
+    fprintf(stderr, "check_reproduce: %s: cannot read\n", json);
     return 2;
   }
   root = cJSON_Parse(text);
   free(text);
   if (root == NULL) {
-    fprintf(stderr, "check_reproduce: %s: not JSON\n", argv[1]);
+    fprintf(stderr, "check_reproduce: %s: not JSON\n", json);
     return 2;
   }
   all_finite(&c, root, "$");
   a = cJSON_GetObjectItemCaseSensitive(root, "situations");
   if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) != 9) {
-    fprintf(stderr, "check_reproduce: %s: 'situations' is not an array of nine\n", argv[1]);
+    fprintf(stderr, "check_reproduce: %s: 'situations' is not an array of nine\n", json);
     c.problems++;
   } else {
     for (int i = 0; i < 9; i++)
       check_situation(&c, cJSON_GetArrayItem(a, i), i);
     check_bases(&c, a);
+    check_directions(&c, a);
+    check_table(&c, argv[1], a);
   }
+  check_runs(&c, argv[1]);
+  if (plots)
+    check_figures(&c, argv[1]);
   cJSON_Delete(root);
   if (c.problems)
     fprintf(stderr, "check_reproduce: %d problem(s)\n", c.problems);

@@ -1,19 +1,26 @@
 #!/bin/sh
-# run_reproduce.sh: runs tiltwin-reproduce --quick, checks its JSON with
-# check_reproduce, and checks that bad arguments and a bad scenario file
-# give one line on stderr and exit status 2.
+# run_reproduce.sh: runs tiltwin-reproduce --quick --out DIR, checks what it
+# wrote (JSON, table.md, runs/*.csv, the three PNG figures) with
+# check_reproduce, checks --no-plots, and that bad arguments and a bad
+# scenario file give one line on stderr and exit status 2.
 # Usage: run_reproduce.sh TILTWIN_REPRODUCE CHECK_REPRODUCE SCENARIOS_DIR WORKDIR
 set -u
 exe=$1 check=$2 scen=$3 work=$4
 fail=0
 mkdir -p "$work" || exit 1
-out="$work/reproduce_quick.json"
-rm -f "$out"
+out="$work/out"
+rm -rf "$out" "$work/out-noplots"
 
 "$exe" --quick --scenarios "$scen" --out "$out" >"$work/table.txt" || { echo "tiltwin-reproduce failed ($?)"; fail=1; }
 cat "$work/table.txt"
 grep -q "^3 steer_away" "$work/table.txt" || { echo "table lacks the last situation"; fail=1; }
 "$check" "$out" || fail=1
+
+# --no-plots: everything but the figures, the same table
+"$exe" --quick --no-plots --scenarios "$scen" --out "$work/out-noplots" >/dev/null || { echo "--no-plots failed"; fail=1; }
+"$check" "$work/out-noplots" --no-plots || fail=1
+ls "$work/out-noplots"/*.png >/dev/null 2>&1 && { echo "--no-plots drew figures"; fail=1; }
+cmp -s "$out/table.md" "$work/out-noplots/table.md" || { echo "--no-plots changed table.md"; fail=1; }
 
 # exit status 2 and a one-line reason naming the problem
 expect2() {
@@ -28,6 +35,9 @@ expect2() {
 expect2 "unknown option" --bogus
 expect2 "--out without a value" --out
 expect2 "missing scenarios directory" --quick --scenarios "$work/no-such-dir"
+: >"$work/a-file"
+expect2 "--out onto a file" --quick --no-plots --scenarios "$scen" --out "$work/a-file"
+grep -q "a-file: not a directory" "$work/err.txt" || { echo "--out onto a file: unclear error"; cat "$work/err.txt"; fail=1; }
 
 # a scenarios directory whose base file is broken JSON: the error names it
 bad="$work/bad-scenarios"
