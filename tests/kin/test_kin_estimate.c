@@ -165,6 +165,42 @@ static void test_one_wheel_unloaded(void **state)
   assert_v3(o.p[TWM_FR], 1 + cos(th), -1, -sin(th), TOL);
 }
 
+/* The ground last seen (the hint) against the plane of the loaded wheel
+ * centres, on the level case of test_one_wheel_unloaded (FL, RL, RR loaded,
+ * their centres on a level plane): a hint rolled 20 deg from that plane is
+ * a turn no ground makes in one sample, so the hint stays the ground and
+ * each contact is c - r h; a hint 5 deg off lets the level plane through;
+ * with all four wheels loaded on one plane (test_level) that plane is the
+ * ground whatever the hint; a hint steeper than 45 deg is no hint. */
+static void hint_case(int fr_loaded, double roll, double expect_roll)
+{
+  twm_joints j;
+  twm_chassis c;
+  est_out o;
+  const double th = fr_loaded ? 0.0 : 0.3;
+  twm_est_sensors in = {.down_O = {0, 0, -1}, .have_f = 0};
+  const double cyl[4] = {1e4, fr_loaded ? 1e4 : -LEG_WEIGHT_MOMENT * cos(th) / 0.5, 1e4, 1e4};
+  kin_simple_chassis(&c);
+  kin_joints(&j, 0, 0, th, 0, 0);
+  memcpy(in.cyl_force, cyl, sizeof cyl);
+  in.ground_hint_O[1] = -2.0 * sin(roll); /* any length */
+  in.ground_hint_O[2] = 2.0 * cos(roll);
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWM_OK);
+  assert_int_equal(o.in[TWM_FL] + o.in[TWM_RL] + o.in[TWM_RR], 3);
+  assert_int_equal(o.in[TWM_FR], fr_loaded);
+  /* FL's centre is (2, 1, 0.5), r = 0.5: its contact c - r n */
+  assert_v3(o.p[TWM_FL], 2, 1 + 0.5 * sin(expect_roll), 0.5 - 0.5 * cos(expect_roll), 1e-9);
+}
+
+static void test_ground_hint(void **state)
+{
+  (void)state;
+  hint_case(0, 20 * KIN_DEG, 20 * KIN_DEG); /* three loaded, a 20 deg turn: the hint */
+  hint_case(0, 5 * KIN_DEG, 0.0);           /* a 5 deg turn: the fitted level plane */
+  hint_case(1, 20 * KIN_DEG, 0.0);          /* four coplanar: their plane */
+  hint_case(0, 50 * KIN_DEG, 0.0);          /* steeper than 45 deg: ignored */
+}
+
 /* Threshold: 0.05 m g / 4 = 0.05 3200 9.81 / 4 = 392.4 N. A wheel with
  * 300 N is free, one with 500 N is loaded. */
 static void test_threshold(void **state)
@@ -240,6 +276,7 @@ int main(void)
     cmocka_unit_test(test_threshold),   cmocka_unit_test(test_mirror),
     cmocka_unit_test(test_frame),       cmocka_unit_test(test_bad_input),
     cmocka_unit_test(test_drive_torque), cmocka_unit_test(test_free_fall),
+    cmocka_unit_test(test_ground_hint),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -15,6 +15,21 @@
 /* cos(45 deg): a fitted ground normal further than this from vertical is
  * not believed (the wheel centres do not describe the ground then). */
 #define EST_MIN_NORMAL_COS 0.70710678118654752
+/* cos(10 deg): the most a fitted ground may turn from the ground last seen
+ * (the hint) in one sample. Forest ground under a machine turns slowly: a
+ * 0.5 m stone under one wheel tilts the plane of the wheel centres by
+ * atan(0.5 / 2.2 m track) = 13 deg over the 0.3 s or more the wheel takes
+ * to climb it, about 0.4 deg per 10 ms sample. A plane that turns by more in
+ * one sample means a wheel taken for loaded is in the air (the static leg
+ * balance lags a wheel leaving the ground while the chassis rolls fast), and
+ * the plane through its centre is not the ground. */
+#define EST_MAX_GROUND_TURN_COS 0.98480775301220802
+/* m: four loaded wheel centres this close to one plane (the distance
+ * between the diagonals FL-RR and FR-RL) show the ground by themselves, so
+ * their plane is taken even when it turned more than the above (the machine
+ * stands on new ground); about the spread of the tyres' static deflections
+ * (a 60 kN wheel load on 1.9e6 N/m is 3 cm). */
+#define EST_COPLANAR_TOL 0.05
 
 /* Per-wheel geometry the balance needs, all in O. */
 typedef struct est_leg {
@@ -141,28 +156,26 @@ static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const do
   return TWM_OK;
 }
 
-/* Normal of the plane through the loaded wheel centres (3: the triangle;
- * 4: the cross product of the diagonals FL-RR and FR-RL, exact when they are
- * coplanar), oriented up; with fewer than 3 loaded the hint (the ground seen
- * before the wheels lifted; zero: none), else -ghat; -ghat too when the
- * plane is steeper than 45 deg. */
-static void fit_normal(const est_leg leg[4], const int loaded[4], const double ghat[3],
-                       const double hint[3], double n[3])
+/* The hint (the ground last seen, any length; zero: none) as a unit normal
+ * in h. Returns 1, or 0 when there is none or it is steeper than 45 deg. */
+static int unit_hint(const double hint[3], const double ghat[3], double h[3])
 {
-  int idx[4], m = 0;
-  double u[3], v[3], t[3];
-  for (int k = 0; k < 4; k++)
-    if (loaded[k])
-      idx[m++] = k;
+  double hn = twm__norm(hint);
+  if (!(hn > 0.0) || -twm__dot(hint, ghat) < EST_MIN_NORMAL_COS * hn)
+    return 0;
   for (int i = 0; i < 3; i++)
-    n[i] = -ghat[i];
-  if (m < 3) {
-    double hn = twm__norm(hint);
-    if (hn > 0.0 && -twm__dot(hint, ghat) >= EST_MIN_NORMAL_COS * hn)
-      for (int i = 0; i < 3; i++)
-        n[i] = hint[i] / hn;
-    return;
-  }
+    h[i] = hint[i] / hn;
+  return 1;
+}
+
+/* Unit normal t (oriented up) of the plane through the loaded wheel centres
+ * idx[0..m-1], m 3 or 4 (4: the cross product of the diagonals FL-RR and
+ * FR-RL, exact when they are coplanar; *twist: the distance between the
+ * diagonals, m; 0 for 3). Returns 0, or -1 when degenerate. */
+static int centre_plane(const est_leg leg[4], const int idx[4], int m, const double ghat[3], double t[3],
+                        double *twist)
+{
+  double u[3], v[3], d[3];
   if (m == 4) {
     twm__axpy(leg[TWM_RR].centre, -1.0, leg[TWM_FL].centre, u);
     twm__axpy(leg[TWM_RL].centre, -1.0, leg[TWM_FR].centre, v);
@@ -173,12 +186,35 @@ static void fit_normal(const est_leg leg[4], const int loaded[4], const double g
   twm__cross(u, v, t);
   double len = twm__norm(t);
   if (!(len > 0.0))
-    return;
+    return -1;
   double s = twm__dot(t, ghat) < 0.0 ? 1.0 / len : -1.0 / len;
   for (int i = 0; i < 3; i++)
     t[i] *= s;
-  if (-twm__dot(t, ghat) >= EST_MIN_NORMAL_COS)
-    memcpy(n, t, sizeof t);
+  twm__axpy(leg[TWM_FR].centre, -1.0, leg[TWM_FL].centre, d);
+  *twist = m == 4 ? fabs(twm__dot(d, t)) : 0.0;
+  return 0;
+}
+
+/* The ground normal n (unit, up, in O): the plane through the loaded wheel
+ * centres when three or four are loaded, it is within 45 deg of vertical,
+ * and it turned at most 10 deg from the hint or four coplanar centres show
+ * it; else the hint; else -ghat (level ground). */
+static void fit_normal(const est_leg leg[4], const int loaded[4], const double ghat[3],
+                       const double hint[3], double n[3])
+{
+  int idx[4], m = 0, have_hint;
+  double t[3], h[3], twist;
+  for (int k = 0; k < 4; k++)
+    if (loaded[k])
+      idx[m++] = k;
+  have_hint = unit_hint(hint, ghat, h);
+  for (int i = 0; i < 3; i++)
+    n[i] = have_hint ? h[i] : -ghat[i];
+  if (m < 3 || centre_plane(leg, idx, m, ghat, t, &twist) != 0 || -twm__dot(t, ghat) < EST_MIN_NORMAL_COS)
+    return;
+  if (have_hint && twm__dot(t, h) < EST_MAX_GROUND_TURN_COS && !(m == 4 && twist <= EST_COPLANAR_TOL))
+    return;
+  memcpy(n, t, sizeof t);
 }
 
 static int inputs_ok(const twm_chassis *c, const twm_joints *j, const twm_est_sensors *in, double p[4][3],
