@@ -46,6 +46,16 @@ typedef struct wheel_drive {
   int commanded;
 } wheel_drive;
 
+/* One tyre contact as the step builds it (see make_contacts). */
+typedef struct tyre_contact {
+  double roll[3]; /* 1, rolling direction: axle x n, normalised */
+  double lever;   /* m, wheel centre to contact point (the loaded rolling radius) */
+  double cosine;  /* 1, |axle x n|: 1 unless the wheel leans against the surface */
+  double t1[3];   /* 1, ODE's friction direction 1: roll when driven, else lateral */
+  double lim1;    /* N, absolute bound of direction 1, or 0: mu times the normal force */
+  int two;        /* direction 2 (n x t1) is a friction row too */
+} tyre_contact;
+
 struct twp_vehicle {
   const twm_chassis *c;
   const twp_scenario *s;
@@ -53,12 +63,16 @@ struct twp_vehicle {
   uint32_t id;
   dWorldID world;
   dJointGroupID contacts;
-  dBodyID front, rear, leg[4], wheel[4], payload;
-  dGeomID tyre[4];
-  dJointID artic, leg_j[4], wheel_j[4], payload_j;
-  dJointFeedback fb_artic, fb_leg[4], fb_wheel[4], fb_contact[4][2];
+  dBodyID front, rear, leg[4], payload; /* leg k carries wheel k (its spin is kinematic) */
+  dGeomID tyre[4];              /* wheel k's sphere, on leg body k */
+  dJointID artic, leg_j[4], payload_j;
+  dJointFeedback fb_artic, fb_leg[4], fb_contact[4][2];
   dJointID contact_j[4][2];
   dContactGeom contact_geom[4][2];
+  tyre_contact tc[4][2];
+  double axle_b[4][3];          /* 1, wheel k's axle in leg body k's frame */
+  double spin_rate[4];          /* rad/s, wheel spin relative to its leg (positive drives forward) */
+  double drive_t[4];            /* N m, drive torque: the tyre's force along its rolling direction times its lever */
   int n_contacts[4];            /* contact joints of each tyre in this step (0..2) */
   double gamma0, theta0[4];     /* rad, joint angles at creation (hinge zero) */
   double com_front_O[3];        /* m, front frame CoM in O */
@@ -79,8 +93,8 @@ struct twp_vehicle {
   double contact_pos[4][3];     /* m, contact points in G */
   double fn[4];                 /* N, normal forces */
   unsigned long ode_seed;       /* ODE's own RNG (quickstep ordering), per vehicle */
-  double motor_fmax[9];         /* N m, force limits of the motors this step (speculative step) */
-  unsigned char relaxed[9];     /* motor i's limit was lifted for the first solve */
+  double motor_fmax[5];         /* N m, force limits of the motors this step (speculative step) */
+  unsigned char relaxed[5];     /* motor i's limit was lifted for the first solve */
   int spec_wait;                /* steps left before the next speculative solve */
   twp_ode_diag diag;
 };
@@ -167,25 +181,60 @@ static double initial_height(const twp_vehicle *v, double R[3][3], const double 
   return z - m * c->gravity / (4.0 * c->tyre_kz) / n[2];
 }
 
-/* A body of mass properties b (given in its own frame, mirrored by the
- * diagonal M) whose frame has rotation Rg and origin og in G. */
-static dBodyID make_body(twp_vehicle *v, const twm_body *b, const double M[3], double Rg[3][3],
-                         const double og[3])
+/* Mass properties of part b (given in its own frame, mirrored by the
+ * diagonal M) whose frame origin sits at o in the frame m is given in. */
+static void part_mass(const twm_body *b, const double M[3], const double o[3], dMass *m)
+{
+  dMassSetParameters(m, b->mass, 0, 0, 0, b->inertia[0][0], b->inertia[1][1], b->inertia[2][2],
+                     M[0] * M[1] * b->inertia[0][1], M[0] * M[2] * b->inertia[0][2], M[1] * M[2] * b->inertia[1][2]);
+  dMassTranslate(m, o[0] + M[0] * b->com[0], o[1] + M[1] * b->com[1], o[2] + M[2] * b->com[2]);
+}
+
+/* A body of mass m (given in a frame of rotation Rg and origin og in G),
+ * placed with its origin at the CoM as ODE requires. */
+static dBodyID place_body(twp_vehicle *v, dMass *m, double Rg[3][3], const double og[3])
 {
   dBodyID body = dBodyCreate(v->world);
-  double com_l[3], com_g[3];
-  dMass m;
+  double com_l[3] = {m->c[0], m->c[1], m->c[2]}, com_g[3];
   dMatrix3 R;
-  for (int i = 0; i < 3; i++)
-    com_l[i] = M[i] * b->com[i];
+  dMassTranslate(m, -com_l[0], -com_l[1], -com_l[2]);
   mat_vec(Rg, com_l, com_g);
-  dMassSetParameters(&m, b->mass, 0, 0, 0, b->inertia[0][0], b->inertia[1][1], b->inertia[2][2],
-                     M[0] * M[1] * b->inertia[0][1], M[0] * M[2] * b->inertia[0][2], M[1] * M[2] * b->inertia[1][2]);
-  dBodySetMass(body, &m);
+  dBodySetMass(body, m);
   dBodySetPosition(body, og[0] + com_g[0], og[1] + com_g[1], og[2] + com_g[2]);
   to_dmatrix(Rg, R);
   dBodySetRotation(body, R);
   return body;
+}
+
+/* A body of mass properties b (mirrored by M) whose frame has rotation Rg
+ * and origin og in G. */
+static dBodyID make_body(twp_vehicle *v, const twm_body *b, const double M[3], double Rg[3][3],
+                         const double og[3])
+{
+  static const double zero[3] = {0, 0, 0};
+  dMass m;
+  part_mass(b, M, zero, &m);
+  return place_body(v, &m, Rg, og);
+}
+
+/* Leg arm k and its wheel as one body: the arm's frame (rotation Rg, origin
+ * piv in G) and the wheel's, turned alike, at the wheel centre ctr. The
+ * wheel's whole inertia moves with the arm; only its spin is left out (see
+ * make_contacts and docs/plant.md). */
+static dBodyID make_leg_body(twp_vehicle *v, const double M[3], double Rg[3][3], const double piv[3],
+                             const double ctr[3])
+{
+  static const double zero[3] = {0, 0, 0};
+  double d[3], ctr_l[3];
+  dMass ml, mw;
+  for (int i = 0; i < 3; i++)
+    d[i] = ctr[i] - piv[i];
+  for (int i = 0; i < 3; i++)
+    ctr_l[i] = Rg[0][i] * d[0] + Rg[1][i] * d[1] + Rg[2][i] * d[2]; /* Rg^T d */
+  part_mass(&v->c->leg, M, zero, &ml);
+  part_mass(&v->c->wheel, M, ctr_l, &mw);
+  dMassAdd(&ml, &mw);
+  return place_body(v, &ml, Rg, piv);
 }
 
 static dJointID make_hinge(twp_vehicle *v, dBodyID b1, dBodyID b2, const double anchor[3], const double axis[3])
@@ -222,7 +271,7 @@ static void build_frames(twp_vehicle *v, const twm_joints *j0, double R[3][3], c
   memcpy(v->com_front_O, v->c->front.com, sizeof v->com_front_O);
 }
 
-/* Leg arm and wheel k, their hinges, and the tyre geom. */
+/* Leg arm k with wheel k, its hinge, the axle and the tyre geom. */
 static int build_leg(twp_vehicle *v, int k, const twm_joints *j0, double R[3][3], const double t[3],
                      const double centre_O[3])
 {
@@ -245,8 +294,7 @@ static int build_leg(twp_vehicle *v, int k, const twm_joints *j0, double R[3][3]
     piv[i] += t[i];
     ctr[i] += t[i];
   }
-  v->leg[k] = make_body(v, &c->leg, M, Rg, piv);
-  v->wheel[k] = make_body(v, &c->wheel, M, Rg, ctr);
+  v->leg[k] = make_leg_body(v, M, Rg, piv, ctr);
   /* the swing axis w_k and the axle (O's y) turn with the frame, not with the swing */
   {
     double Tr[4][4], Rf[3][3], Rfg[3][3];
@@ -262,11 +310,15 @@ static int build_leg(twp_vehicle *v, int k, const twm_joints *j0, double R[3][3]
   v->leg_j[k] = make_hinge(v, v->leg[k], frame, piv, axis);
   set_stops(v->leg_j[k], c->leg_angle_min - j0->theta[k], c->leg_angle_max - j0->theta[k]);
   dJointSetFeedback(v->leg_j[k], &v->fb_leg[k]);
-  v->wheel_j[k] = make_hinge(v, v->wheel[k], v->leg[k], ctr, axle);
-  dJointSetFeedback(v->wheel_j[k], &v->fb_wheel[k]); /* the drive motor's torque, as its pressure reports it */
+  {
+    dVector3 ab;
+    dBodyVectorFromWorld(v->leg[k], axle[0], axle[1], axle[2], ab);
+    copy3(ab, v->axle_b[k]);
+  }
   if ((v->tyre[k] = dCreateSphere(0, c->r)) == NULL)
     return TWM_ENOMEM;
-  dGeomSetBody(v->tyre[k], v->wheel[k]);
+  dGeomSetBody(v->tyre[k], v->leg[k]);
+  dGeomSetOffsetWorldPosition(v->tyre[k], ctr[0], ctr[1], ctr[2]);
   return 0;
 }
 
@@ -294,20 +346,14 @@ static int settle(twp_vehicle *v)
 /* Adds the initial forward speed to the settled machine. */
 static void set_initial_motion(twp_vehicle *v, double R[3][3])
 {
-  double fwd[3] = {R[0][0], R[1][0], R[2][0]}, axle_w;
-  dBodyID all[10] = {v->front, v->rear, v->leg[0], v->leg[1], v->leg[2], v->leg[3],
-                     v->wheel[0], v->wheel[1], v->wheel[2], v->wheel[3]};
-  for (int i = 0; i < 10; i++) {
+  double fwd[3] = {R[0][0], R[1][0], R[2][0]};
+  dBodyID all[6] = {v->front, v->rear, v->leg[0], v->leg[1], v->leg[2], v->leg[3]};
+  for (int i = 0; i < 6; i++) {
     const dReal *u = dBodyGetLinearVel(all[i]);
     dBodySetLinearVel(all[i], u[0] + v->s->speed * fwd[0], u[1] + v->s->speed * fwd[1], u[2] + v->s->speed * fwd[2]);
   }
-  axle_w = v->s->speed / v->c->r;
-  for (int k = 0; k < 4; k++) {
-    dVector3 ax;
-    const dReal *w = dBodyGetAngularVel(v->wheel[k]);
-    dJointGetHingeAxis(v->wheel_j[k], ax);
-    dBodySetAngularVel(v->wheel[k], w[0] + axle_w * ax[0], w[1] + axle_w * ax[1], w[2] + axle_w * ax[2]);
-  }
+  for (int k = 0; k < 4; k++)
+    v->spin_rate[k] = v->s->speed / v->c->r;
   point_O(v, NULL, v->vO_prev);
 }
 
@@ -485,20 +531,13 @@ static double joint_velocity(joint_ctl *ctl, double q, double rate_max, double t
   return clampd(vel, rate_max);
 }
 
+/* The drive acts through the tyre contacts (make_contacts); here only an
+ * action that ended lets the wheel coast. */
 static void apply_drive(twp_vehicle *v, int k, double t)
 {
   wheel_drive *d = &v->drive[k];
-  double tmax = v->c->drive_torque_max;
   if (t >= d->t_end)
     *d = (wheel_drive){TWP_MODE_COAST, 0.0, INFINITY, d->commanded};
-  if (d->mode == TWP_MODE_SPEED) {
-    dJointSetHingeParam(v->wheel_j[k], dParamVel, d->value / v->c->r);
-    dJointSetHingeParam(v->wheel_j[k], dParamFMax, tmax);
-    return;
-  }
-  dJointSetHingeParam(v->wheel_j[k], dParamFMax, 0.0);
-  if (d->mode == TWP_MODE_TORQUE)
-    dJointAddHingeTorque(v->wheel_j[k], clampd(d->value, tmax));
 }
 
 static void apply_actuators(twp_vehicle *v, double t, double h)
@@ -551,9 +590,88 @@ static void find_contacts(twp_vehicle *v)
     v->n_contacts[k] = twp_ground_contacts(v->g, v->tyre[k], v->c->r, v->contact_geom[k]);
 }
 
-/* Contact joints for the contacts found: soft tyres, the friction pyramid
- * scaled by the normal force; with `relaxed` the friction is left unbounded
- * (sticking) for the speculative first solve (see physics_step). */
+static double tyre_mu(const twp_vehicle *v)
+{
+  return v->c->tyre_mu * v->s->ground.friction;
+}
+
+/* Rolling direction, lever and lean of wheel k at contact cg. */
+static void contact_kinematics(const twp_vehicle *v, int k, const dContactGeom *cg, tyre_contact *tc)
+{
+  const dReal *c = dGeomGetPosition(v->tyre[k]);
+  dVector3 ax;
+  double a[3], n[3], d[3];
+  dBodyVectorToWorld(v->leg[k], v->axle_b[k][0], v->axle_b[k][1], v->axle_b[k][2], ax);
+  copy3(ax, a);
+  copy3(cg->normal, n);
+  cross3(a, n, tc->roll);
+  tc->cosine = sqrt(dot3(tc->roll, tc->roll));
+  if (tc->cosine > 1e-9) {
+    for (int i = 0; i < 3; i++)
+      tc->roll[i] /= tc->cosine;
+  } else { /* axle along the normal: the wheel lies flat, any tangent will do */
+    dVector3 t1, t2;
+    dPlaneSpace(cg->normal, t1, t2);
+    copy3(t1, tc->roll);
+  }
+  for (int i = 0; i < 3; i++)
+    d[i] = c[i] - cg->pos[i];
+  tc->lever = sqrt(dot3(d, d));
+}
+
+/* How wheel k's drive shapes the friction rows of one of its contacts.
+ * Driven (SPEED: the hydrostatic drive holds the wheel at v/r), direction 1
+ * is the rolling direction, moving at the wheel's surface speed there
+ * (spin x lever x lean), bounded by the friction pyramid or, where the
+ * last step's normal force makes that the higher bound, by the drive's
+ * torque limit over the lever; direction 2 is lateral, bounded by friction.
+ * Coasting or torque-driven, the wheel rolls freely: only the lateral
+ * direction is a friction row (a torque is an applied force, drive_force).
+ * relaxed lifts the bounds (the speculative solve, see physics_step). */
+static void drive_surface(const twp_vehicle *v, int k, const double n[3], int relaxed, tyre_contact *tc,
+                          dSurfaceParameters *sp)
+{
+  double mu = tyre_mu(v), lim = v->c->drive_torque_max / (tc->lever * v->n_contacts[k]);
+  int driven = v->drive[k].mode == TWP_MODE_SPEED;
+  tc->two = driven;
+  tc->lim1 = driven && lim < mu * v->fn[k] ? lim : 0.0;
+  sp->mode = dContactFDir1 | dContactMu2;
+  if (driven) {
+    memcpy(tc->t1, tc->roll, sizeof tc->t1);
+    sp->mode |= dContactMotion1;
+    sp->motion1 = v->drive[k].value / v->c->r * tc->lever * tc->cosine;
+  } else {
+    cross3(n, tc->roll, tc->t1);
+  }
+  sp->mu = relaxed ? dInfinity : tc->lim1 > 0.0 ? tc->lim1 : mu;
+  sp->mu2 = !driven ? 0.0 : relaxed ? dInfinity : mu;
+  if (!relaxed)
+    sp->mode |= (tc->lim1 > 0.0 ? 0 : dContactApprox1_1) | (driven ? dContactApprox1_2 : 0);
+}
+
+/* A torque-driven wheel pushes at its first contact with T / lever along
+ * the rolling direction, at most mu times the last step's normal force (a
+ * wheel driven harder spins); its drive torque is what it transmits. */
+static void drive_force(twp_vehicle *v, int k)
+{
+  const tyre_contact *tc = &v->tc[k][0];
+  const dReal *p = v->contact_geom[k][0].pos;
+  double f;
+  if (v->drive[k].mode != TWP_MODE_TORQUE)
+    return;
+  v->drive_t[k] = 0.0;
+  if (v->n_contacts[k] == 0 || !(tc->lever > 0.0))
+    return;
+  f = clampd(clampd(v->drive[k].value, v->c->drive_torque_max) / tc->lever, tyre_mu(v) * v->fn[k]);
+  dBodyAddForceAtPos(v->leg[k], f * tc->roll[0], f * tc->roll[1], f * tc->roll[2], p[0], p[1], p[2]);
+  v->drive_t[k] = f * tc->lever;
+}
+
+/* Contact joints for the contacts found: soft tyres on leg body k, the
+ * friction pyramid scaled by the normal force in the wheel's rolling and
+ * lateral directions, the drive (drive_surface, drive_force); with
+ * `relaxed` the friction is left unbounded (sticking) for the speculative
+ * first solve (see physics_step). */
 static int make_contacts(twp_vehicle *v, double h, int relaxed)
 {
   const twm_chassis *c = v->c;
@@ -565,23 +683,62 @@ static int make_contacts(twp_vehicle *v, double h, int relaxed)
       return TWP_STEP_FAILED;
     for (int i = 0; i < v->n_contacts[k]; i++) {
       dContact ct;
+      tyre_contact *tc = &v->tc[k][i];
       memset(&ct, 0, sizeof ct);
       ct.geom = v->contact_geom[k][i];
-      ct.surface.mode = dContactSoftERP | dContactSoftCFM | (relaxed ? 0 : dContactApprox1);
-      ct.surface.mu = relaxed ? dInfinity : c->tyre_mu * v->s->ground.friction;
+      contact_kinematics(v, k, &ct.geom, tc);
+      drive_surface(v, k, ct.geom.normal, relaxed, tc, &ct.surface);
+      ct.surface.mode |= dContactSoftERP | dContactSoftCFM;
       ct.surface.soft_erp = soft.erp;
       ct.surface.soft_cfm = soft.cfm;
+      for (int j = 0; j < 3; j++)
+        ct.fdir1[j] = tc->t1[j];
       if ((v->contact_j[k][i] = dJointCreateContact(v->world, v->contacts, &ct)) == NULL)
         return TWP_STEP_FAILED;
-      dJointAttach(v->contact_j[k][i], v->wheel[k], 0);
+      dJointAttach(v->contact_j[k][i], v->leg[k], 0);
       dJointSetFeedback(v->contact_j[k][i], &v->fb_contact[k][i]);
     }
+    drive_force(v, k);
   }
   return 0;
 }
 
-/* Normal forces and contact points; a tyre touching twice reports the sum
- * and the point that carries more. */
+/* Spin rate (rad/s) of wheel k rolling with the ground at its first contact. */
+static double rolling_rate(const twp_vehicle *v, int k)
+{
+  const tyre_contact *tc = &v->tc[k][0];
+  const dReal *p = v->contact_geom[k][0].pos;
+  double den = tc->lever * tc->cosine, u[3];
+  dVector3 pv;
+  dBodyGetPointVel(v->leg[k], p[0], p[1], p[2], pv);
+  copy3(pv, u);
+  return den > 1e-6 ? dot3(u, tc->roll) / den : v->spin_rate[k];
+}
+
+/* Wheel k's drive torque and spin after the step. SPEED holds the wheel at
+ * its commanded rate unless the torque limit holds the tyre back; then, and
+ * coasting or torque-driven, a wheel on the ground rolls with it and a
+ * lifted one keeps its spin (no bearing friction). */
+static void read_drive(twp_vehicle *v, int k)
+{
+  const wheel_drive *d = &v->drive[k];
+  int limited = 0, speed = d->mode == TWP_MODE_SPEED;
+  if (d->mode != TWP_MODE_TORQUE)
+    v->drive_t[k] = 0.0;
+  for (int i = 0; i < v->n_contacts[k] && speed; i++) {
+    const tyre_contact *tc = &v->tc[k][i];
+    double f = dot3(v->fb_contact[k][i].f1, tc->roll);
+    v->drive_t[k] += f * tc->lever;
+    limited |= tc->lim1 > 0.0 && fabs(f) >= tc->lim1 * (1.0 - 1e-6);
+  }
+  if (speed && !limited)
+    v->spin_rate[k] = d->value / v->c->r;
+  else if (v->n_contacts[k] > 0)
+    v->spin_rate[k] = rolling_rate(v, k);
+}
+
+/* Normal forces and contact points (a tyre touching twice reports the sum
+ * and the point that carries more), the drive's torque and the wheel's spin. */
 static void read_contacts(twp_vehicle *v)
 {
   for (int k = 0; k < 4; k++) {
@@ -597,6 +754,7 @@ static void read_contacts(twp_vehicle *v)
         copy3(cg->pos, v->contact_pos[k]);
       }
     }
+    read_drive(v, k);
   }
   dJointGroupEmpty(v->contacts);
 }
@@ -644,7 +802,7 @@ static int ode_step(twp_vehicle *v, double h)
  * a powered joint's limit force explicitly there). The iterative solver
  * (quickstep) gains nothing from it and always solves with the bounds. */
 
-#define N_MOTORS 9 /* articulation, four legs, four wheels */
+#define N_MOTORS 5 /* articulation, four legs (the drive is in the contacts) */
 /* A failed speculation means a bound is active (a sliding or lifted tyre, the
  * wind-up of the locked all-wheel drive while driving, a motor at its limit),
  * which lasts; the next SPEC_BACKOFF steps are then solved with the bounds at
@@ -656,12 +814,13 @@ typedef struct body_state {
   dReal pos[3], q[4], lv[3], av[3], f[3], t[3];
 } body_state;
 
-static int body_list(const twp_vehicle *v, dBodyID b[11])
+#define MAX_BODIES 7 /* two frames, four legs with their wheels, the payload */
+
+static int body_list(const twp_vehicle *v, dBodyID b[MAX_BODIES])
 {
-  dBodyID all[11] = {v->front, v->rear, v->leg[0], v->leg[1], v->leg[2], v->leg[3],
-                     v->wheel[0], v->wheel[1], v->wheel[2], v->wheel[3], v->payload};
+  dBodyID all[MAX_BODIES] = {v->front, v->rear, v->leg[0], v->leg[1], v->leg[2], v->leg[3], v->payload};
   memcpy(b, all, sizeof all);
-  return v->payload != NULL ? 11 : 10;
+  return v->payload != NULL ? MAX_BODIES : MAX_BODIES - 1;
 }
 
 static void copy_n(const dReal *src, dReal *dst, int n)
@@ -670,9 +829,9 @@ static void copy_n(const dReal *src, dReal *dst, int n)
     dst[i] = src[i];
 }
 
-static void save_bodies(const twp_vehicle *v, body_state st[11])
+static void save_bodies(const twp_vehicle *v, body_state st[MAX_BODIES])
 {
-  dBodyID b[11];
+  dBodyID b[MAX_BODIES];
   int n = body_list(v, b);
   for (int i = 0; i < n; i++) {
     copy_n(dBodyGetPosition(b[i]), st[i].pos, 3);
@@ -684,9 +843,9 @@ static void save_bodies(const twp_vehicle *v, body_state st[11])
   }
 }
 
-static void restore_bodies(twp_vehicle *v, const body_state st[11])
+static void restore_bodies(twp_vehicle *v, const body_state st[MAX_BODIES])
 {
-  dBodyID b[11];
+  dBodyID b[MAX_BODIES];
   int n = body_list(v, b);
   for (int i = 0; i < n; i++) {
     dBodySetPosition(b[i], st[i].pos[0], st[i].pos[1], st[i].pos[2]);
@@ -700,12 +859,12 @@ static void restore_bodies(twp_vehicle *v, const body_state st[11])
 
 static dJointID motor_hinge(const twp_vehicle *v, int i)
 {
-  return i == 0 ? v->artic : i <= 4 ? v->leg_j[i - 1] : v->wheel_j[i - 5];
+  return i == 0 ? v->artic : v->leg_j[i - 1];
 }
 
 static const dJointFeedback *motor_feedback(const twp_vehicle *v, int i)
 {
-  return i == 0 ? &v->fb_artic : i <= 4 ? &v->fb_leg[i - 1] : &v->fb_wheel[i - 5];
+  return i == 0 ? &v->fb_artic : &v->fb_leg[i - 1];
 }
 
 /* Lifts the force limit of every powered motor that is off its stops. */
@@ -743,19 +902,22 @@ static int motors_within(const twp_vehicle *v)
   return 1;
 }
 
-/* Did every tyre stick: both friction components inside ODE's pyramid
- * |f_t| <= mu f_n, in the tangent basis ODE builds (dPlaneSpace of the normal)? */
+/* Did every tyre stick: each friction row's force within the bound the
+ * bounded solve gives it (drive_surface), in the directions t1 and
+ * t2 = n x t1 ODE uses? */
 static int friction_within(const twp_vehicle *v)
 {
-  double mu = v->c->tyre_mu * v->s->ground.friction;
+  double mu = tyre_mu(v);
   for (int k = 0; k < 4; k++)
     for (int i = 0; i < v->n_contacts[k]; i++) {
-      const dReal *f = v->fb_contact[k][i].f1, *n = v->contact_geom[k][i].normal;
-      dVector3 t1, t2;
-      double fn = f[0] * n[0] + f[1] * n[1] + f[2] * n[2];
-      dPlaneSpace(n, t1, t2);
-      if (!(fabs(f[0] * t1[0] + f[1] * t1[1] + f[2] * t1[2]) <= mu * fn) ||
-          !(fabs(f[0] * t2[0] + f[1] * t2[1] + f[2] * t2[2]) <= mu * fn))
+      const tyre_contact *tc = &v->tc[k][i];
+      double f[3], n[3], t2[3], fn;
+      copy3(v->fb_contact[k][i].f1, f);
+      copy3(v->contact_geom[k][i].normal, n);
+      fn = dot3(f, n);
+      cross3(n, tc->t1, t2);
+      if (!(fabs(dot3(f, tc->t1)) <= (tc->lim1 > 0.0 ? tc->lim1 : mu * fn)) ||
+          (tc->two && !(fabs(dot3(f, t2)) <= mu * fn)))
         return 0;
     }
   return 1;
@@ -765,7 +927,7 @@ static int friction_within(const twp_vehicle *v)
  * or TWP_STEP_FAILED. */
 static int physics_step(twp_vehicle *v, double h)
 {
-  body_state saved[11];
+  body_state saved[MAX_BODIES];
   int rc, spec = !v->s->quickstep && v->spec_wait == 0;
   if (v->spec_wait > 0)
     v->spec_wait--;
@@ -900,14 +1062,12 @@ int twp_vehicle_payload(twp_vehicle *v, double mass, const double pos[3])
 
 void twp_vehicle_com(const twp_vehicle *v, double *mass, double com[3])
 {
-  dBodyID all[11] = {v->front, v->rear, v->leg[0], v->leg[1], v->leg[2], v->leg[3],
-                     v->wheel[0], v->wheel[1], v->wheel[2], v->wheel[3], v->payload};
+  dBodyID all[MAX_BODIES];
   double m = 0.0, s[3] = {0, 0, 0};
-  for (int i = 0; i < 11; i++) {
+  int nb = body_list(v, all);
+  for (int i = 0; i < nb; i++) {
     dMass bm;
     const dReal *p;
-    if (all[i] == NULL)
-      continue;
     dBodyGetMass(all[i], &bm);
     p = dBodyGetPosition(all[i]);
     m += bm.mass;
@@ -937,8 +1097,8 @@ void twp_vehicle_wheel_centres_O(const twp_vehicle *v, double centre_O[4][3])
   double pO[3];
   point_O(v, pO, NULL);
   for (int k = 0; k < 4; k++) {
-    dVector3 p, r;
-    dJointGetHingeAnchor(v->wheel_j[k], p); /* the axle centre, on the wheel */
+    dVector3 r;
+    const dReal *p = dGeomGetPosition(v->tyre[k]); /* the axle centre */
     dBodyVectorFromWorld(v->front, p[0] - pO[0], p[1] - pO[1], p[2] - pO[2], r);
     copy3(r, centre_O[k]);
   }
@@ -1033,8 +1193,8 @@ static void sense_state(const twp_vehicle *v, tiltwin_ChassisState *st)
     st->leg_angle[k] = leg_angle(v, k);
     st->leg_rate[k] = dJointGetHingeAngleRate(v->leg_j[k]);
     st->leg_length[k] = v->c->L1;
-    st->wheel_speed[k] = dJointGetHingeAngleRate(v->wheel_j[k]);
-    st->drive_torque[k] = hinge_torque(v->wheel_j[k], &v->fb_wheel[k]);
+    st->wheel_speed[k] = v->spin_rate[k];
+    st->drive_torque[k] = v->drive_t[k];
     st->leg_cyl_force[k] = hinge_torque(v->leg_j[k], &v->fb_leg[k]) / v->c->leg_cyl_lever;
   }
   st->status = 0;
@@ -1135,7 +1295,7 @@ static void sense_truth(const twp_vehicle *v, tiltwin_PlantTruth *tr)
     if (v->touching[k]) {
       memcpy(tr->contact[k], v->contact_pos[k], sizeof tr->contact[k]);
     } else {
-      const dReal *c = dBodyGetPosition(v->wheel[k]);
+      const dReal *c = dGeomGetPosition(v->tyre[k]);
       for (int i = 0; i < 3; i++)
         tr->contact[k][i] = c[i] - v->c->r * n[i];
     }

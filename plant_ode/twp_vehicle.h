@@ -1,7 +1,8 @@
 /* twp_vehicle: one articulated four-wheel-legged chassis as an ODE multibody
- * system in its own world: 10 bodies (front and rear frame, four leg arms,
- * four wheels), articulation, leg and wheel hinges with motors, soft tyre
- * contacts; its actuators, its ideal sensors and the simulator's truth. */
+ * system in its own world: 6 bodies (front and rear frame, four leg arms
+ * each carrying its wheel), articulation and leg hinges with motors, soft
+ * tyre contacts that carry the wheel drive (the wheels' spin is kinematic);
+ * its actuators, its ideal sensors and the simulator's truth. */
 #ifndef TWP_VEHICLE_H
 #define TWP_VEHICLE_H
 
