@@ -28,6 +28,12 @@
  * from rest on the ground instead of from a drop; the damping is then off. */
 #define SETTLE_TIME 0.5
 #define SETTLE_DAMPING 0.01
+/* Longitudinal slip stiffness of a tyre per unit of its load, 1 (force per
+ * unit slip over normal force): the slope at zero slip of the Brixius
+ * traction equation for off-road tyres (ASABE D497), 0.88 x 7.5 (1 -
+ * exp(-0.1 Bn)), which is 6.6 on firm ground (large mobility number Bn). It
+ * is taken at the wheel's static share of the weight, m g / 4. */
+#define TYRE_SLIP_PER_LOAD 6.6
 /* Radius (m) of the payload's inertia sphere: a compact load (logs in a bunk). */
 #define PAYLOAD_RADIUS 0.25
 
@@ -73,6 +79,7 @@ struct twp_vehicle {
   double axle_b[4][3];          /* 1, wheel k's axle in leg body k's frame */
   double spin_rate[4];          /* rad/s, wheel spin relative to its leg (positive drives forward) */
   double drive_t[4];            /* N m, drive torque: the tyre's force along its rolling direction times its lever */
+  double slip_stiffness;        /* N, tyre longitudinal slip stiffness (force per unit slip), TYRE_SLIP_PER_LOAD */
   int n_contacts[4];            /* contact joints of each tyre in this step (0..2) */
   double gamma0, theta0[4];     /* rad, joint angles at creation (hinge zero) */
   double com_front_O[3];        /* m, front frame CoM in O */
@@ -423,6 +430,11 @@ int twp_vehicle_create(const twm_chassis *c, const twp_scenario *s, const twp_gr
   for (int k = 0; k < 4; k++)
     if ((rc = build_leg(v, k, &j0, R, t, centre_O[k])) != 0)
       goto fail_world;
+  {
+    double m, com[3];
+    twp_vehicle_com(v, &m, com);
+    v->slip_stiffness = TYRE_SLIP_PER_LOAD * m * c->gravity / 4.0;
+  }
   v->gamma0 = j0.gamma;
   memcpy(v->theta0, j0.theta, sizeof v->theta0);
   init_controls(v, &j0, 0.0);
@@ -622,9 +634,10 @@ static void contact_kinematics(const twp_vehicle *v, int k, const dContactGeom *
 /* How wheel k's drive shapes the friction rows of one of its contacts.
  * Driven (SPEED: the hydrostatic drive holds the wheel at v/r), direction 1
  * is the rolling direction, moving at the wheel's surface speed there
- * (spin x lever x lean), bounded by the friction pyramid or, where the
- * last step's normal force makes that the higher bound, by the drive's
- * torque limit over the lever; direction 2 is lateral, bounded by friction.
+ * (spin x lever x lean) less the tyre's slip (force x speed / slip
+ * stiffness), bounded by the friction pyramid or, where the drive's torque
+ * limit over the lever is lower than mu times the last step's normal force,
+ * by that; direction 2 is lateral, bounded by friction.
  * Coasting or torque-driven, the wheel rolls freely: only the lateral
  * direction is a friction row (a torque is an applied force, drive_force).
  * relaxed lifts the bounds (the speculative solve, see physics_step). */
@@ -640,6 +653,10 @@ static void drive_surface(const twp_vehicle *v, int k, const double n[3], int re
     memcpy(tc->t1, tc->roll, sizeof tc->t1);
     sp->mode |= dContactMotion1;
     sp->motion1 = v->drive[k].value / v->c->r * tc->lever * tc->cosine;
+    if (sp->motion1 != 0.0) { /* slip velocity = force x speed / slip stiffness */
+      sp->mode |= dContactSlip1;
+      sp->slip1 = fabs(sp->motion1) / v->slip_stiffness;
+    }
   } else {
     cross3(n, tc->roll, tc->t1);
   }
