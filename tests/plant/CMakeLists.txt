@@ -38,3 +38,7 @@ set_tests_properties(test_plant_dds PROPERTIES TIMEOUT 60 LABELS dds)
 add_executable(test_plant_steer test_plant_steer.c)
 target_link_libraries(test_plant_steer PRIVATE tiltwin_plant)
 add_test(NAME test_plant_steer COMMAND test_plant_steer ${SCEN}/slope_tipover.json ${CMAKE_CURRENT_SOURCE_DIR}/data/slope_no_steer.json)
+
+add_executable(test_plant_drive test_plant_drive.c)
+target_link_libraries(test_plant_drive PRIVATE tiltwin_plant)
+add_test(NAME test_plant_drive COMMAND test_plant_drive ${CMAKE_CURRENT_SOURCE_DIR}/data)
