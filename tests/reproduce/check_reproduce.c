@@ -19,7 +19,7 @@
  * (9.49 %, lifting the tilting side) rounded up. A model that missed the
  * plant's change by more would be wrong by as much as the effects it is to
  * rank. (The paper's own calculation missed ADAMS by at most 4.1 points;
- * ours by 8.3, docs/reproduction.md.) */
+ * ours by 4.1, docs/reproduction.md.) */
 #define CHANGE_BOUND 10.0
 /* Columns of table.md's main table (tiltwin-reproduce's COL). */
 #define TABLE_COLS 22
