@@ -2,7 +2,8 @@
 # bench.sh: the `make bench` driver. Runs every benchmark program built under
 # BUILD_DIR/bench/*/ (the bench_* executables; each prints medians of several
 # runs), then the system benchmark of the real processes over DDS
-# (bench/system/bench_system.sh). Exit status 1 when any of them failed.
+# (bench/system/bench_system.sh), with the plant's campaign of ten-second runs
+# (bench/plant/campaign.sh) between them. Exit status 1 when any failed.
 # usage: scripts/bench.sh [BUILD_DIR]   (default: build)
 set -u
 BUILD=${1:-build}
@@ -18,6 +19,9 @@ for exe in "$BUILD"/bench/*/bench_*; do
   echo "== $(basename "$exe")"
   "$exe" || { echo "bench.sh: $(basename "$exe") failed" >&2; status=1; }
 done
+echo
+echo "== plant campaign (bench/plant/campaign.sh)"
+sh "$SRC/bench/plant/campaign.sh" "$BUILD" || { echo "bench.sh: the plant campaign failed" >&2; status=1; }
 echo
 echo "== system (bench/system/bench_system.sh)"
 sh "$SRC/bench/system/bench_system.sh" "$BUILD" || { echo "bench.sh: the system benchmark failed" >&2; status=1; }
