@@ -18,7 +18,10 @@
 # Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (10 s),
 # TILTWIN_BENCH_FLEETS ("10 100 250 500 1000 2000 5000"), TILTWIN_BENCH_ALERT_RUNS (20),
 # TILTWIN_BENCH_DOMAIN (first of the 3 domain ids used, 200),
-# TILTWIN_BENCH_TWIN_CONFIGS ("default writebatch").
+# TILTWIN_BENCH_TWIN_CONFIGS ("default writebatch"), TILTWIN_BENCH_ONLY ("fleet":
+# only the fleet runs and the table, no ddsperf, alert or engine runs),
+# TILTWIN_BENCH_TWIN (the tiltwin-twin to measure, default BUILD_DIR's: for
+# before/after comparisons in one session).
 # Every process it starts is stopped by pid on exit. Traffic stays on loopback.
 set -u
 
@@ -35,7 +38,7 @@ PING_S=5
 PING_SIZE=320 # bytes: about one serialized ChassisState
 
 PLANT=$BUILD/plant_ode/tiltwin-plant
-TWIN=$BUILD/twin/twin/tiltwin-twin
+TWIN=${TILTWIN_BENCH_TWIN:-$BUILD/twin/twin/tiltwin-twin}
 MON=$BUILD/monitor/tiltwin-monitor
 LOADGEN=$BUILD/bench/system/tw_loadgen
 REPORT=$BUILD/bench/system/tw_benchreport
@@ -58,6 +61,7 @@ DDS="--dds-tag $TAG"
 # batch's estimates leave in a few large messages instead of one each).
 WRITEBATCH="<Internal><WriteBatch>true</WriteBatch></Internal>"
 TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default writebatch"}
+ONLY=${TILTWIN_BENCH_ONLY:-all}
 
 PIDS=""
 stop_all() {
@@ -82,9 +86,17 @@ cpu_of() {
 
 now_s() { date +%s.%N; }
 
-# Prefixes every line of stdin with the time it arrived (s since the epoch).
+# Prefixes every line of stdin with the time it arrived (s since the epoch);
+# into each JSON object line it adds "cpu_s", the CPU time process PID
+# (the twin) had used by then, so its CPU per sample can be cut to a window.
+# usage: stamp PID
 stamp() {
-  while IFS= read -r line; do printf '%s %s\n' "$(date +%s.%N)" "$line"; done
+  while IFS= read -r line; do
+    case $line in
+      "{"*) printf '%s {"cpu_s":%s,%s\n' "$(date +%s.%N)" "$(cpu_of "$1")" "${line#?}" ;;
+      *) printf '%s %s\n' "$(date +%s.%N)" "$line" ;;
+    esac
+  done
 }
 
 # Busy and total jiffies of all cores (/proc/stat), "busy total".
@@ -128,10 +140,11 @@ fleet_run() {
   # The twin's counters every 0.5 s, time-stamped, to cut them to the window.
   rm -f "$base.fifo"
   mkfifo "$base.fifo" || exit 1
-  stamp <"$base.fifo" >"$base.twin.txt" &
-  sp=$!
+  # (the twin's shell blocks opening the fifo until stamp opens it to read)
   CYCLONEDDS_URI=$twin_uri "$TWIN" --domain "$DOMAIN" $DDS --stats-every 0.5 2>"$base.fifo" &
   tp=$!
+  stamp "$tp" <"$base.fifo" >"$base.twin.txt" &
+  sp=$!
   PIDS="$PIDS $tp $sp"
   t0=$(now_s)
   j0=$(cpu_jiffies)
@@ -184,9 +197,11 @@ printf '{"kind":"machine","cores":%s,"load_start":"%s"}\n' "$(nproc)" "$(cut -d'
 echo "bench_system: recording plant states" >&2
 record paper_obstacle
 record slope_tipover
-echo "bench_system: ddsperf round trip" >&2
-ddsperf_ping before listener
-ddsperf_ping before waitset
+if [ "$ONLY" != fleet ]; then
+  echo "bench_system: ddsperf round trip" >&2
+  ddsperf_ping before listener
+  ddsperf_ping before waitset
+fi
 for config in $TWIN_CONFIGS; do
   for n in $FLEETS; do
     echo "bench_system: fleet of $n vehicles, twin configuration $config, $RUNS runs" >&2
@@ -200,6 +215,12 @@ for config in $TWIN_CONFIGS; do
     if ! "$REPORT" check "$RESULTS" "$n" "$config" && [ "$n" -ge 1000 ]; then break; fi
   done
 done
+if [ "$ONLY" = fleet ]; then
+  printf '{"kind":"machine","load_end":"%s"}\n' "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
+  "$REPORT" table "$RESULTS"
+  echo "(raw results: $RESULTS)"
+  exit 0
+fi
 echo "bench_system: alert latency, $ALERT_RUNS tip-overs" >&2
 alert_runs disk "$OUT" "disk ($OUT)"
 # The same with the log on tmpfs, where fsync costs next to nothing: the

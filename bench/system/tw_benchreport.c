@@ -9,7 +9,8 @@
  *     TWIN_STATS: lines "EPOCH_S {counters}" (tiltwin-twin --stats-every,
  *     time-stamped); prints the counters' growth from the last line at or
  *     before the window's start to the first at or after its end, as JSON
- *     ({"skipped":..,"samples":..,"estimates":..,"from_s":..,"to_s":..}), or null.
+ *     ({"skipped":..,"samples":..,"estimates":..,["cpu_s":..,]"from_s":..,"to_s":..}:
+ *     cpu_s when the lines carry the twin's CPU time, bench_system.sh adds it), or null.
  * Exit 2 on a bad file or argument. */
 #include <errno.h>
 #include <math.h>
@@ -44,6 +45,7 @@ typedef struct alert_group {
 typedef struct fleet_run {
   double vehicles, ratio, lat_med, lat_p99, skipped, samples, twin_cpu, twin_wall, lg_cpu, late, send_rate, busy;
   double skipped_window; /* the twin's skipped counter over tw_loadgen's window (NAN: unknown) */
+  double us_window;      /* us, the twin's CPU time per sample over the window (NAN: unknown) */
   int series;            /* index of the twin's DDS configuration label */
   double ns[4]; /* validate, estimate, margins, predict: ns per sample */
   int ok;       /* the loadgen finished and the twin printed its counters */
@@ -107,6 +109,8 @@ static void take_fleet(results *r, const cJSON *o)
     r->window_s = num(lg, "window_s");
   f->skipped = num(tw, "skipped");
   f->skipped_window = num(cJSON_GetObjectItemCaseSensitive(o, "twin_window"), "skipped");
+  f->us_window = 1e6 * num(cJSON_GetObjectItemCaseSensitive(o, "twin_window"), "cpu_s") /
+                 num(cJSON_GetObjectItemCaseSensitive(o, "twin_window"), "samples");
   f->samples = num(tw, "samples");
   for (int k = 0; k < 4; k++)
     f->ns[k] = num(tw, stage[k]) / f->samples;
@@ -246,9 +250,13 @@ static double g_other(const fleet_run *f) { return f->busy - f->twin_cpu / f->tw
 static double g_val(const fleet_run *f) { return f->ns[0] / 1e3; }
 static double g_est(const fleet_run *f) { return (f->ns[1] + f->ns[2]) / 1e3; }
 static double g_pred(const fleet_run *f) { return f->ns[3] / 1e3; }
+static double g_usw(const fleet_run *f) { return f->us_window; }
+/* The twin's CPU per sample (the window's when known, else the whole run's)
+ * minus its stages. */
 static double g_rest(const fleet_run *f)
 {
-  return (f->twin_cpu * 1e9 / f->samples - f->ns[0] - f->ns[1] - f->ns[2] - f->ns[3]) / 1e3;
+  double us = isfinite(f->us_window) ? f->us_window : f->twin_cpu * 1e6 / f->samples;
+  return us - (f->ns[0] + f->ns[1] + f->ns[2] + f->ns[3]) / 1e3;
 }
 
 /* Distinct fleet sizes of series s in the order they were run. */
@@ -305,10 +313,11 @@ static void print_fleet_row(const results *r, int s, double n, double *best, dou
   count_kept(r, s, n, &kept, &runs);
   if (kept > 0 && n > *best_any)
     *best_any = n;
-  printf("%8.0f %7.0f %6.4f %7.0f %7.0f %9.1f %9.1f %5.2f %5.2f %5.2f %3d/%-3d %6.2f %7.2f %8.2f %7.2f\n", n,
+  printf("%8.0f %7.0f %6.4f %7.0f %7.0f %9.1f %9.1f %5.2f %5.2f %5.2f %3d/%-3d %6.2f %6.2f %7.2f %8.2f %7.2f\n", n,
          median_of(r, s, n, g_rate), median_of(r, s, n, g_ratio), median_of(r, s, n, g_skipw),
          median_of(r, s, n, g_skip), median_of(r, s, n, g_med), median_of(r, s, n, g_p99), median_of(r, s, n, g_tcpu),
-         median_of(r, s, n, g_lcpu), median_of(r, s, n, g_other), kept, runs, median_of(r, s, n, g_val),
+         median_of(r, s, n, g_lcpu), median_of(r, s, n, g_other), kept, runs, median_of(r, s, n, g_usw),
+         median_of(r, s, n, g_val),
          median_of(r, s, n, g_est), median_of(r, s, n, g_pred), median_of(r, s, n, g_rest));
   if (kept == runs && runs > 0 && n > *best)
     *best = n;
@@ -320,8 +329,8 @@ static void print_series(const results *r, int s)
   double sizes[MAX_FLEETS], best = 0, best_any = 0;
   size_t m = fleet_sizes(r, s, sizes);
   printf("tiltwin-twin with DDS configuration: %s\n", r->series[s]);
-  printf("vehicles  sent/s est/st skipped skipped  lat med   lat p99  twin  lgen other kept    us/sample: valid. est+mar  predict dds+rest\n"
-         "                        window  run      us        us    cpu   cpu   cpu  up\n");
+  printf("vehicles  sent/s est/st skipped skipped  lat med   lat p99  twin  lgen other kept    us/sample: twin  valid. est+mar  predict dds+rest\n"
+         "                        window  run      us        us    cpu   cpu   cpu  up                 cpu\n");
   for (size_t i = 0; i < m; i++)
     print_fleet_row(r, s, sizes[i], &best, &best_any);
   printf("Largest fleet kept up in every run: %.0f vehicles; in at least one run: %.0f vehicles.\n\n", best, best_any);
@@ -337,7 +346,8 @@ static void print_fleet(const results *r)
          "so up to 0.5 s more on each side) and over the whole run; lat: dds_write of a state to arrival of\n"
          "its estimate; sent/s: states tw_loadgen achieved (goal: vehicles x 100); cpu: cores used\n"
          "by the twin, by tw_loadgen, and by everything else on the machine meanwhile; us/sample:\n"
-         "the twin's stages per sample, 'dds+rest' = twin CPU minus the stages.\n"
+         "the twin's CPU time per sample over the window ('twin cpu', from /proc) and its stages per\n"
+         "sample; 'dds+rest' = twin CPU minus the stages.\n"
          "NOTE: %ld cores. tw_loadgen (and Cyclone's threads in both processes) compete with the twin\n"
          "for them, and so does whatever else runs on the machine ('other').\n\n", r->window_s, sysconf(_SC_NPROCESSORS_ONLN));
   printf("Kept up = >= %.0f %% of the window's states estimated and 0 skipped in the window.\n\n",
@@ -381,7 +391,7 @@ static void print_alerts(results *r, double ping)
 
 /* The twin's counters of one time-stamped stats line. */
 typedef struct stats_line {
-  double t_s, skipped, samples, estimates;
+  double t_s, skipped, samples, estimates, cpu_s; /* cpu_s: NAN when the line has none */
 } stats_line;
 
 /* Parses "EPOCH_S {json}"; 0, or -1 when the line is something else. */
@@ -396,6 +406,7 @@ static int parse_stats(const char *line, stats_line *out)
   out->skipped = num(o, "skipped");
   out->samples = num(o, "samples");
   out->estimates = num(o, "estimates");
+  out->cpu_s = num(o, "cpu_s");
   cJSON_Delete(o);
   return isfinite(out->skipped) && isfinite(out->samples) && isfinite(out->estimates) ? 0 : -1;
 }
@@ -446,9 +457,13 @@ static int print_window(const char *stats_path, const char *loadgen_path)
   fclose(f);
   if (isnan(from.t_s) || isnan(to.t_s))
     printf("null\n");
-  else
+  else if (isnan(to.cpu_s - from.cpu_s))
     printf("{\"skipped\":%.0f,\"samples\":%.0f,\"estimates\":%.0f,\"from_s\":%.3f,\"to_s\":%.3f}\n",
            to.skipped - from.skipped, to.samples - from.samples, to.estimates - from.estimates, from.t_s, to.t_s);
+  else
+    printf("{\"skipped\":%.0f,\"samples\":%.0f,\"estimates\":%.0f,\"cpu_s\":%.2f,\"from_s\":%.3f,\"to_s\":%.3f}\n",
+           to.skipped - from.skipped, to.samples - from.samples, to.estimates - from.estimates, to.cpu_s - from.cpu_s,
+           from.t_s, to.t_s);
   return 0;
 }
 
