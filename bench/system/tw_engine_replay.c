@@ -3,10 +3,13 @@
  * staggered phases, fresh seq and t_ns, through twt_engine_process. Prints
  * medians over several runs of the cost per sample, by stage, and the fleet
  * at 100 Hz that one core could serve at that cost: the ceiling tiltwin-twin
- * cannot pass, whatever DDS does.
+ * cannot pass, whatever DDS does. Also prints a checksum of every estimate
+ * (all but compute_ns), to show that a change to the engine left its
+ * results as they were.
  * usage: tw_engine_replay PLANT_LOG [VEHICLES [CHASSIS]] (bench_system.sh runs it) */
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,7 +27,27 @@
 typedef struct run_cost {
   double us_total, us_stage[4]; /* us per sample: wall, validate, estimate, margins, predict */
   double predicted;             /* share of samples that ran a prediction */
+  uint64_t checksum;            /* FNV-1a of the estimates */
 } run_cost;
+
+/* FNV-1a over n bytes, continuing from h. */
+static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
+{
+  const unsigned char *b = p;
+  for (size_t i = 0; i < n; i++)
+    h = (h ^ b[i]) * 1099511628211u;
+  return h;
+}
+
+/* Folds one estimate into h: every field but compute_ns (the fields before
+ * the trajectory as laid out, padding included: the estimate starts zeroed
+ * and only its fields are ever written). */
+static uint64_t fold_estimate(uint64_t h, const tiltwin_TwinEstimate *e)
+{
+  h = fnv1a(h, e, offsetof(tiltwin_TwinEstimate, trajectory));
+  h = fnv1a(h, e->trajectory._buffer, e->trajectory._length * sizeof e->trajectory._buffer[0]);
+  return fnv1a(h, e->axis_wheels, sizeof e->axis_wheels);
+}
 
 static double now_s(void)
 {
@@ -40,10 +63,14 @@ static int replay(const twm_chassis *c, const lg_record *rec, unsigned vehicles,
   twt_engine *e;
   twt_counters k;
   static tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
-  tiltwin_TwinEstimate est = {.trajectory = {._buffer = traj, ._maximum = tiltwin_MAX_PRED}};
+  tiltwin_TwinEstimate est;
   int64_t period = rec->period_ns;
   double t0;
+  uint64_t sum = 14695981039346656037u;
   int rc = twt_engine_create(c, &cfg, &e);
+  memset(&est, 0, sizeof est); /* padding too: the checksum reads it */
+  est.trajectory._buffer = traj;
+  est.trajectory._maximum = tiltwin_MAX_PRED;
   if (rc != TWM_OK) {
     fprintf(stderr, "tw_engine_replay: cannot create the engine: %s\n", twm_strerror(rc));
     return -1;
@@ -55,7 +82,8 @@ static int replay(const twm_chassis *c, const lg_record *rec, unsigned vehicles,
       s.vehicle_id = 1000 + v;
       s.seq = step + 1;
       s.t_ns = (int64_t)step * period + (int64_t)v * period / vehicles + period;
-      (void)twt_engine_process(e, &s, &est);
+      if (twt_engine_process(e, &s, &est) == 0)
+        sum = fold_estimate(sum, &est);
     }
   double wall = now_s() - t0;
   twt_engine_counters(e, &k, NULL);
@@ -67,6 +95,7 @@ static int replay(const twm_chassis *c, const lg_record *rec, unsigned vehicles,
   out->us_stage[2] = 1e-3 * (double)k.ns_margins / n;
   out->us_stage[3] = 1e-3 * (double)k.ns_predict / n;
   out->predicted = (double)k.predictions / n;
+  out->checksum = sum;
   return k.estimates == k.samples ? 0 : (fprintf(stderr, "tw_engine_replay: %llu of %llu samples gave no estimate\n",
                                                  (unsigned long long)(k.samples - k.estimates),
                                                  (unsigned long long)k.samples), -1);
@@ -110,6 +139,7 @@ int main(int argc, char **argv)
   for (int k = 0; k < 4; k++)
     printf("  %s %.2f", stage[k], median_field(r, offsetof(run_cost, us_stage) + (size_t)k * sizeof(double)));
   printf(" us\n  samples that ran a prediction: %.1f %%\n", 100.0 * median_field(r, offsetof(run_cost, predicted)));
+  printf("  estimates checksum %016llx (FNV-1a, all fields but compute_ns)\n", (unsigned long long)r[0].checksum);
   printf("  one core at this cost serves at most %.0f vehicles at %.0f Hz (goal: 1000)\n", 1e6 / total / RATE_HZ, RATE_HZ);
   lg_record_free(&rec);
   return 0;
