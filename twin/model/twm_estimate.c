@@ -65,16 +65,17 @@ static double axis_inertia(const twm_body_state *b, const double p[3], const dou
   return twm__dot(u, Iu) + b->mass * twm__dot(ur, ur);
 }
 
-static int gather_legs(const twm_chassis *c, const twm_joints *j, est_leg leg[4], double *mass)
+/* The legs' pivots, axes, wheel centres and mass properties at joints j;
+ * b: the bodies at j (twm_mass_bodies). */
+static int gather_legs(const twm_chassis *c, const twm_joints *j, const twm_bodyset *bs, est_leg leg[4],
+                       double *mass)
 {
   double centre[4][3];
-  twm_bodyset b;
+  const twm_body_state *b = bs->body;
   int rc = twm_kin_wheel_centres(c, j, centre);
-  if (rc == TWM_OK)
-    rc = twm_mass_bodies(c, j, &b);
   if (rc != TWM_OK)
     return rc;
-  twm_mass_total(&b, mass, NULL, NULL);
+  twm_mass_total(bs, mass, NULL, NULL);
   for (int k = 0; k < TWM_NWHEELS; k++) {
     double P[3], w[3], T[4][4];
     twm_kin_pivot0(c, k, P, w);
@@ -83,9 +84,9 @@ static int gather_legs(const twm_chassis *c, const twm_joints *j, est_leg leg[4]
     for (int i = 0; i < 3; i++)
       leg[k].axis[i] = T[i][0] * w[0] + T[i][1] * w[1] + T[i][2] * w[2];
     memcpy(leg[k].centre, centre[k], sizeof centre[k]);
-    memcpy(leg[k].com, b.body[TWM_BODY_LEG0 + k].com, sizeof leg[k].com);
-    leg[k].mass = b.body[TWM_BODY_LEG0 + k].mass;
-    leg[k].I_axis = axis_inertia(&b.body[TWM_BODY_LEG0 + k], leg[k].pivot, leg[k].axis);
+    memcpy(leg[k].com, b[TWM_BODY_LEG0 + k].com, sizeof leg[k].com);
+    leg[k].mass = b[TWM_BODY_LEG0 + k].mass;
+    leg[k].I_axis = axis_inertia(&b[TWM_BODY_LEG0 + k], leg[k].pivot, leg[k].axis);
   }
   return TWM_OK;
 }
@@ -195,13 +196,26 @@ static int inputs_ok(const twm_chassis *c, const twm_joints *j, const twm_est_se
 int twm_estimate_contacts(const twm_chassis *c, const twm_joints *j, const twm_est_sensors *in,
                           double p_Gl[4][3], int in_contact[4], double wheel_load[4], double normal_O[3])
 {
+  twm_bodyset b;
+  if (!inputs_ok(c, j, in, p_Gl, in_contact, wheel_load))
+    return TWM_EINVAL;
+  int rc = twm_mass_bodies(c, j, &b);
+  if (rc != TWM_OK)
+    return rc;
+  return twm_estimate_contacts_at(c, j, &b, in, p_Gl, in_contact, wheel_load, normal_O);
+}
+
+int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const twm_bodyset *bodies,
+                             const twm_est_sensors *in, double p_Gl[4][3], int in_contact[4], double wheel_load[4],
+                             double normal_O[3])
+{
   double R[3][3], ghat[3], g_eff[3], n[3], mass, p[4][3];
   est_leg leg[4];
-  if (!inputs_ok(c, j, in, p_Gl, in_contact, wheel_load))
+  if (!bodies || !inputs_ok(c, j, in, p_Gl, in_contact, wheel_load))
     return TWM_EINVAL;
   int rc = twm_estimate_frame(in->down_O, R);
   if (rc == TWM_OK)
-    rc = gather_legs(c, j, leg, &mass);
+    rc = gather_legs(c, j, bodies, leg, &mass);
   if (rc != TWM_OK)
     return rc;
   for (int i = 0; i < 3; i++) /* third row of R is up: ghat = -R[2] */

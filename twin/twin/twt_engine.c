@@ -281,8 +281,9 @@ static int estimate_geometry(const twt_engine *e, vehicle *v, const tiltwin_Chas
   memcpy(sens.theta_ddot, x->leg_acc, sizeof sens.theta_ddot);
   for (int i = 0; i < 3; i++) /* the ground last seen under three or more wheels, Gl -> O */
     sens.ground_hint_O[i] = x->R[0][i] * v->ground_Gl[0] + x->R[1][i] * v->ground_Gl[1] + x->R[2][i] * v->ground_Gl[2];
-  rc = twm_estimate_contacts(&e->chassis, &x->j, &sens, x->p, x->in_contact, x->load, n_O);
-  if (rc != TWM_OK || (rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWM_OK)
+  if ((rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWM_OK ||
+      (rc = twm_estimate_contacts_at(&e->chassis, &x->j, &x->bodies, &sens, x->p, x->in_contact, x->load, n_O)) !=
+          TWM_OK)
     return rc;
   twm_mass_total(&x->bodies, &mass, com_O, I_O);
   mat_vec(&x->R[0][0], com_O, x->com);
