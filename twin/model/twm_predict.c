@@ -344,6 +344,15 @@ static int frame_at(const chassis_ctx *cx, const twm_joints *j, stance_frame *f,
   return stance_at(cx->ct, cx->n0, (const double(*)[3])cen, f);
 }
 
+/* No joint moves at this instant (joints_shift leaves j as it is). */
+static int joints_rates_zero(const twm_joints *j)
+{
+  int zero = j->gamma_dot == 0.0;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    zero = zero && j->theta_dot[k] == 0.0;
+  return zero;
+}
+
 static int chassis_coeffs_eval(double t, const chassis_ctx *cx, twm_tilt_coeffs *out)
 {
   const twm_chassis_tilt *ct = cx->ct;
@@ -355,8 +364,12 @@ static int chassis_coeffs_eval(double t, const chassis_ctx *cx, twm_tilt_coeffs 
   joints_shift(&j, -TWM_PREDICT_FD, &jm);
   joints_shift(&j, TWM_PREDICT_FD, &jp);
   int rc = frame_at(cx, &j, &f, cen);
-  rc = rc ? rc : frame_at(cx, &jm, &fm, cm);
-  rc = rc ? rc : frame_at(cx, &jp, &fp, cm);
+  if (rc == TWM_OK && joints_rates_zero(&j)) { /* jm = jp = j: the frame stands still */
+    fm = fp = f;
+  } else {
+    rc = rc ? rc : frame_at(cx, &jm, &fm, cm);
+    rc = rc ? rc : frame_at(cx, &jp, &fp, cm);
+  }
   rc = rc ? rc : twm_mass_bodies(ct->chassis, &j, &b);
   if (rc != TWM_OK)
     return rc;
