@@ -62,14 +62,14 @@ has_alert() {
 }
 
 # start_twin_monitor [MONITOR ARGS...]: recorder ($WORK/rec.jsonl), monitor
-# (with --json) and twin, then a pause for discovery. Pids in REC_PID,
+# (with --json) and twin (with $SYS_TWIN_ARGS), then a pause for discovery. Pids in REC_PID,
 # MON_PID, TWIN_PID.
 start_twin_monitor() {
   sys_start rec "$SYS_REC" $DDS --out "$WORK/rec.jsonl"
   REC_PID=$PROC_LAST
   sys_start mon "$SYS_MON" $DDS --json --no-view --log "$WORK/alerts.jsonl" "$@"
   MON_PID=$PROC_LAST
-  sys_start twin "$SYS_TWIN" $DDS
+  sys_start twin "$SYS_TWIN" $DDS ${SYS_TWIN_ARGS:-}
   TWIN_PID=$PROC_LAST
   wait_until 5 grep -q "alert ids continue" "$WORK/mon.err" || fail "monitor did not start"
   sleep 0.5

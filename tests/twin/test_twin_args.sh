@@ -25,6 +25,8 @@ expect2 "missing value" "$twin" --horizon
 expect2 "horizon not a number" "$twin" --horizon soon
 expect2 "horizon out of range" "$twin" --horizon -3
 expect2 "too many points" "$twin" --points 1000
+expect2 "too many threads" "$twin" --threads 9
+expect2 "predict-every out of range" "$twin" --predict-every -1
 expect2 "bad domain" "$twin" --domain 999
 expect2 "unreadable DDS config" "$twin" --dds-config "$tmp/none.xml"
 expect2 "missing chassis file" "$twin" --chassis "$tmp/none.json"

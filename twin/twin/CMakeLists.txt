@@ -4,6 +4,7 @@ add_library(tiltwin_twin_engine STATIC twt_engine.c)
 target_include_directories(tiltwin_twin_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tiltwin_twin_engine PUBLIC tiltwin_model tiltwin_wire)
 
+find_package(Threads REQUIRED)
 add_executable(tiltwin-twin main.c)
-target_link_libraries(tiltwin-twin PRIVATE tiltwin_twin_engine)
+target_link_libraries(tiltwin-twin PRIVATE tiltwin_twin_engine Threads::Threads)
 install(TARGETS tiltwin-twin RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

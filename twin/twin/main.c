@@ -1,6 +1,11 @@
 /* tiltwin-twin: runs the analytic model on every vehicle's ChassisState as it
- * arrives and publishes a TwinEstimate for each (DDS glue around twt_engine). */
+ * arrives and publishes a TwinEstimate for each (DDS glue around twt_engine).
+ * With --threads N, N workers each serve the vehicles with id % N == their
+ * index: own engine, own query conditions on the shared readers, one writer. */
+#include <pthread.h>
 #include <signal.h>
+#include <stdatomic.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,7 +20,8 @@
 #include "twm_tilt.h"
 #include "twt_engine.h"
 
-#define BATCH 256 /* samples taken per dds_take */
+#define BATCH 256    /* samples taken per dds_take */
+#define MAX_WORKERS 4 /* --threads: one query-condition filter per worker index below */
 
 typedef struct options {
   tw_dds_opts dds;
@@ -23,38 +29,72 @@ typedef struct options {
   twt_config cfg;
   double duration;       /* s of wall time, 0: until signalled */
   double stats_every;    /* s between counter lines on stderr, 0: only at exit */
+  int threads;           /* worker threads, 1..MAX_WORKERS */
 } options;
 
-typedef struct twin {
-  dds_entity_t pp, state_rd, cmd_rd, est_wr, ws, guard;
+/* One worker thread: its vehicles' engine, its conditions, its buffers. */
+typedef struct worker {
+  struct twin *t;
+  int index;
+  pthread_t thread;
+  int started;
+  pthread_mutex_t lock; /* held while the engine works: the counters are read under it */
   twt_engine *engine;
+  dds_entity_t ws, state_cond, cmd_cond;
   tiltwin_ChassisState states[BATCH];
   dds_sample_info_t infos[BATCH];
   tiltwin_TwinEstimate est;
   tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
   uint64_t write_failures;
+} worker;
+
+typedef struct twin {
+  dds_entity_t pp, state_rd, cmd_rd, est_wr, guard;
+  int nworkers;
+  worker *w[MAX_WORKERS];
 } twin;
 
-static volatile sig_atomic_t stop_flag;
+static atomic_int stop_flag;
 static dds_entity_t stop_guard; /* a guard condition the signal handler triggers */
+static uint32_t nparts = 1;     /* workers the vehicles are split over (the filters' modulus) */
 
 static void on_signal(int sig)
 {
   (void)sig;
-  stop_flag = 1;
+  atomic_store(&stop_flag, 1);
   if (stop_guard > 0)
     (void)dds_set_guardcondition(stop_guard, true);
 }
+
+/* Query-condition filters (they take no argument): part_K_state(s) holds
+ * when worker K serves the vehicle of sample s, likewise for commands. */
+#define TWIN_PART_FILTERS(K)                                                              \
+  static bool part_##K##_state(const void *s)                                            \
+  {                                                                                       \
+    return ((const tiltwin_ChassisState *)s)->vehicle_id % nparts == K;                  \
+  }                                                                                       \
+  static bool part_##K##_cmd(const void *s)                                              \
+  {                                                                                       \
+    return ((const tiltwin_ActuatorCommand *)s)->vehicle_id % nparts == K;               \
+  }
+TWIN_PART_FILTERS(0)
+TWIN_PART_FILTERS(1)
+TWIN_PART_FILTERS(2)
+TWIN_PART_FILTERS(3)
+static const dds_querycondition_filter_fn state_filter[MAX_WORKERS] = {part_0_state, part_1_state, part_2_state,
+                                                                       part_3_state};
+static const dds_querycondition_filter_fn cmd_filter[MAX_WORKERS] = {part_0_cmd, part_1_cmd, part_2_cmd, part_3_cmd};
 
 static void usage(FILE *f)
 {
   fprintf(f,
           "usage: tiltwin-twin [--chassis FILE] [--horizon S] [--points N] [--fixed-step]\n"
-          "                    [--predict-every S]\n"
+          "                    [--predict-every S] [--threads N]\n"
           "                    [--duration S] [--stats-every S] %s\n"
           "Estimates contacts, tilt axis, margins and the tilt prediction of every vehicle\n"
-          "publishing ChassisState, and publishes TwinEstimate. Counters go to stderr as JSON.\n",
-          tw_dds_usage());
+          "publishing ChassisState, and publishes TwinEstimate. Counters go to stderr as JSON.\n"
+          "--threads N: N worker threads (1..%d, default 1), vehicles split by id modulo N.\n",
+          tw_dds_usage(), MAX_WORKERS);
 }
 
 static int parse_double(const char *opt, const char *s, double lo, double hi, double *out)
@@ -84,11 +124,17 @@ static int parse_one(options *o, int argc, char **argv, int *i)
     if (parse_double(a, val, 2, tiltwin_MAX_PRED, &v) != 0)
       return -1;
     o->cfg.nout = (int)v;
-  } else if (strcmp(a, "--duration") == 0)
+  } else if (strcmp(a, "--predict-every") == 0)
+    return parse_double(a, val, 0.0, 60.0, &o->cfg.predict_every);
+  else if (strcmp(a, "--duration") == 0)
     return parse_double(a, val, 0.0, 1e9, &o->duration);
   else if (strcmp(a, "--stats-every") == 0)
     return parse_double(a, val, 0.0, 1e9, &o->stats_every);
-  else {
+  else if (strcmp(a, "--threads") == 0) {
+    if (parse_double(a, val, 1, MAX_WORKERS, &v) != 0)
+      return -1;
+    o->threads = (int)v;
+  } else {
     fprintf(stderr, "tiltwin-twin: unknown option '%s' (see --help)\n", a);
     return -1;
   }
@@ -105,6 +151,7 @@ static int parse_args(options *o, int argc, char **argv)
   o->cfg.log = stderr;
   o->duration = 0.0;
   o->stats_every = 0.0;
+  o->threads = 1;
   for (int i = 1; i < argc; i++) {
     if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
       usage(stdout);
@@ -121,71 +168,92 @@ static int parse_args(options *o, int argc, char **argv)
   return 0;
 }
 
-static void handle_commands(twin *t)
+static void handle_commands(worker *w)
 {
   tiltwin_ActuatorCommand cmd;
   void *buf[1] = {&cmd};
   dds_sample_info_t info;
-  while (dds_take(t->cmd_rd, buf, &info, 1, 1) > 0)
-    if (info.valid_data && twt_engine_command(t->engine, &cmd) != 0)
+  while (dds_take(w->cmd_cond, buf, &info, 1, 1) > 0)
+    if (info.valid_data && twt_engine_command(w->engine, &cmd) != 0)
       fprintf(stderr, "tiltwin-twin: out of memory recording a command\n");
 }
 
-static void publish(twin *t, const tiltwin_ChassisState *s)
+static void publish(worker *w, const tiltwin_ChassisState *s)
 {
-  int rc = twt_engine_process(t->engine, s, &t->est);
+  int rc = twt_engine_process(w->engine, s, &w->est);
   if (rc != 0)
     return; /* rejected or unusable: counted by the engine */
-  dds_return_t w = dds_write_ts(t->est_wr, &t->est, s->t_ns);
-  if (w != DDS_RETCODE_OK) {
-    if (t->write_failures++ == 0)
-      fprintf(stderr, "tiltwin-twin: writing TwinEstimate failed: %s (counted from now on)\n", dds_strretcode(w));
+  dds_return_t r = dds_write_ts(w->t->est_wr, &w->est, s->t_ns);
+  if (r != DDS_RETCODE_OK) {
+    if (w->write_failures++ == 0)
+      fprintf(stderr, "tiltwin-twin: writing TwinEstimate failed: %s (counted from now on)\n", dds_strretcode(r));
   }
 }
 
 /* The vehicle's state instance is gone. Disposed (its run ended): the twin
  * disposes its estimate instance too, so readers see it leave rather than a
  * silent twin. Without writers (the plant died): the estimates just stop. */
-static void vehicle_left(twin *t, uint32_t vehicle_id, dds_instance_state_t st)
+static void vehicle_left(worker *w, uint32_t vehicle_id, dds_instance_state_t st)
 {
   tiltwin_TwinEstimate key;
-  twt_engine_forget(t->engine, vehicle_id);
+  twt_engine_forget(w->engine, vehicle_id);
   if (st != DDS_IST_NOT_ALIVE_DISPOSED)
     return;
   memset(&key, 0, sizeof key);
   key.vehicle_id = vehicle_id;
-  dds_return_t rc = dds_dispose(t->est_wr, &key);
+  dds_return_t rc = dds_dispose(w->t->est_wr, &key);
   if (rc != DDS_RETCODE_OK && rc != DDS_RETCODE_PRECONDITION_NOT_MET)
     fprintf(stderr, "tiltwin-twin: disposing the estimate of vehicle %u: %s\n", vehicle_id, dds_strretcode(rc));
 }
 
-/* Takes what is waiting; the reader keeps the latest sample per vehicle, so
- * under overload the twin works on the newest state of each vehicle. */
-static void handle_states(twin *t)
+/* Takes what is waiting for this worker; the reader keeps the latest sample
+ * per vehicle, so under overload the twin works on the newest state of each. */
+static void handle_states(worker *w)
 {
   void *ptrs[BATCH];
   dds_return_t n;
   for (int i = 0; i < BATCH; i++)
-    ptrs[i] = &t->states[i];
-  while ((n = dds_take(t->state_rd, ptrs, t->infos, BATCH, BATCH)) > 0) {
+    ptrs[i] = &w->states[i];
+  while ((n = dds_take(w->state_cond, ptrs, w->infos, BATCH, BATCH)) > 0) {
     for (int i = 0; i < n; i++) {
-      if (t->infos[i].valid_data)
-        publish(t, &t->states[i]);
+      if (w->infos[i].valid_data)
+        publish(w, &w->states[i]);
       /* the last sample may come already marked disposed (keep-last 1) */
-      if (t->infos[i].instance_state != DDS_IST_ALIVE)
-        vehicle_left(t, t->states[i].vehicle_id, t->infos[i].instance_state);
+      if (w->infos[i].instance_state != DDS_IST_ALIVE)
+        vehicle_left(w, w->states[i].vehicle_id, w->infos[i].instance_state);
     }
     /* With Internal/WriteBatch in the configuration, the batch's estimates
      * leave in a few large messages here (far fewer syscalls under load);
      * without it, writes went out at once and this does nothing. */
-    dds_write_flush(t->est_wr);
+    dds_write_flush(w->t->est_wr);
   }
+}
+
+/* The worker's conditions: every sample of the readers with one worker, the
+ * samples of its vehicles (a query condition) with several. */
+static dds_entity_t part_condition(const twin *t, dds_entity_t rd, const dds_querycondition_filter_fn *filter, int k)
+{
+  if (t->nworkers == 1)
+    return dds_create_readcondition(rd, DDS_ANY_STATE);
+  return dds_create_querycondition(rd, DDS_ANY_STATE, filter[k]);
+}
+
+static int worker_setup(twin *t, worker *w)
+{
+  w->state_cond = part_condition(t, t->state_rd, state_filter, w->index);
+  w->cmd_cond = part_condition(t, t->cmd_rd, cmd_filter, w->index);
+  w->ws = dds_create_waitset(t->pp);
+  if (w->state_cond < 0 || w->cmd_cond < 0 || w->ws < 0 || dds_waitset_attach(w->ws, w->state_cond, 0) < 0 ||
+      dds_waitset_attach(w->ws, t->guard, 1) < 0) {
+    fprintf(stderr, "tiltwin-twin: cannot set up worker %d's conditions and waitset\n", w->index);
+    return -1;
+  }
+  return 0;
 }
 
 static int setup_dds(twin *t, const options *o)
 {
   char err[256];
-  dds_entity_t rdcond;
   if ((t->pp = tw_dds_participant_create(&o->dds, err, sizeof err)) < 0) {
     fprintf(stderr, "tiltwin-twin: %s\n", err);
     return t->pp == DDS_RETCODE_BAD_PARAMETER ? -2 : -1; /* -2: a bad setting, exit 2 */
@@ -193,34 +261,102 @@ static int setup_dds(twin *t, const options *o)
   t->state_rd = tw_endpoint_create(t->pp, TW_TOPIC_STATE, TW_ROLE_READER, 0, NULL);
   t->cmd_rd = tw_endpoint_create(t->pp, TW_TOPIC_COMMAND, TW_ROLE_READER, 0, NULL);
   t->est_wr = tw_endpoint_create(t->pp, TW_TOPIC_ESTIMATE, TW_ROLE_WRITER, 0, NULL);
-  t->ws = dds_create_waitset(t->pp);
   t->guard = dds_create_guardcondition(t->pp);
-  if (t->state_rd < 0 || t->cmd_rd < 0 || t->est_wr < 0 || t->ws < 0 || t->guard < 0) {
+  if (t->state_rd < 0 || t->cmd_rd < 0 || t->est_wr < 0 || t->guard < 0) {
     fprintf(stderr, "tiltwin-twin: cannot create DDS readers/writers\n");
     return -1;
   }
-  rdcond = dds_create_readcondition(t->state_rd, DDS_ANY_STATE);
-  if (rdcond < 0 || dds_waitset_attach(t->ws, rdcond, 0) < 0 || dds_waitset_attach(t->ws, t->guard, 1) < 0) {
-    fprintf(stderr, "tiltwin-twin: cannot set up the waitset\n");
-    return -1;
-  }
+  for (int k = 0; k < t->nworkers; k++)
+    if (worker_setup(t, t->w[k]) != 0)
+      return -1;
   stop_guard = t->guard;
   return 0;
 }
 
-static void run(twin *t, const options *o)
+static void *worker_run(void *arg)
+{
+  worker *w = arg;
+  while (!atomic_load(&stop_flag)) {
+    (void)dds_waitset_wait(w->ws, NULL, 0, DDS_MSECS(100));
+    pthread_mutex_lock(&w->lock);
+    handle_commands(w);
+    handle_states(w);
+    pthread_mutex_unlock(&w->lock);
+  }
+  return NULL;
+}
+
+/* The summed counters of every worker, each engine read under its lock. */
+static void print_counters(twin *t)
+{
+  const twt_engine *e[MAX_WORKERS];
+  for (int k = 0; k < t->nworkers; k++) {
+    pthread_mutex_lock(&t->w[k]->lock);
+    e[k] = t->w[k]->engine;
+  }
+  twt_engine_print_counters_sum(e, (size_t)t->nworkers, stderr);
+  for (int k = 0; k < t->nworkers; k++)
+    pthread_mutex_unlock(&t->w[k]->lock);
+}
+
+/* Starts the workers, prints the counters every stats_every s, stops them
+ * at a signal or after the duration. Returns 0, or -1 when a thread could
+ * not be started. */
+static int run(twin *t, const options *o)
 {
   dds_time_t start = dds_time(), next_stats = start + (dds_duration_t)(o->stats_every * 1e9);
   dds_time_t end = o->duration > 0 ? start + (dds_duration_t)(o->duration * 1e9) : DDS_NEVER;
-  while (!stop_flag && dds_time() < end) {
-    (void)dds_waitset_wait(t->ws, NULL, 0, DDS_MSECS(100));
-    handle_commands(t);
-    handle_states(t);
+  int rc = 0;
+  for (int k = 0; k < t->nworkers && rc == 0; k++) {
+    if ((rc = pthread_create(&t->w[k]->thread, NULL, worker_run, t->w[k])) != 0)
+      fprintf(stderr, "tiltwin-twin: cannot start worker thread %d: %s\n", k, strerror(rc));
+    t->w[k]->started = rc == 0;
+  }
+  while (rc == 0 && !atomic_load(&stop_flag) && dds_time() < end) {
+    dds_sleepfor(DDS_MSECS(20));
     if (o->stats_every > 0 && dds_time() >= next_stats) {
-      twt_engine_print_counters(t->engine, stderr);
+      print_counters(t);
       next_stats += (dds_duration_t)(o->stats_every * 1e9);
     }
   }
+  atomic_store(&stop_flag, 1);
+  (void)dds_set_guardcondition(t->guard, true);
+  for (int k = 0; k < t->nworkers; k++)
+    if (t->w[k]->started)
+      pthread_join(t->w[k]->thread, NULL);
+  return rc == 0 ? 0 : -1;
+}
+
+static void workers_destroy(twin *t)
+{
+  for (int k = 0; k < t->nworkers; k++) {
+    twt_engine_destroy(t->w[k]->engine);
+    pthread_mutex_destroy(&t->w[k]->lock);
+    free(t->w[k]);
+  }
+  t->nworkers = 0;
+}
+
+/* One engine and buffers per worker. Returns 0, or -1 (reported). */
+static int workers_create(twin *t, const options *o, const twm_chassis *chassis)
+{
+  nparts = (uint32_t)o->threads;
+  for (int k = 0; k < o->threads; k++) {
+    worker *w = calloc(1, sizeof *w);
+    int rc = w == NULL ? TWM_ENOMEM : twt_engine_create(chassis, &o->cfg, &w->engine);
+    if (rc != 0) {
+      free(w);
+      fprintf(stderr, "tiltwin-twin: cannot create the model engine: %s\n", twm_strerror(rc));
+      return -1;
+    }
+    pthread_mutex_init(&w->lock, NULL);
+    w->t = t;
+    w->index = k;
+    w->est.trajectory._buffer = w->traj;
+    w->est.trajectory._maximum = tiltwin_MAX_PRED;
+    t->w[t->nworkers++] = w;
+  }
+  return 0;
 }
 
 int main(int argc, char **argv)
@@ -237,12 +373,8 @@ int main(int argc, char **argv)
     fprintf(stderr, "tiltwin-twin: %s\n", err);
     return 2;
   }
-  if ((rc = twt_engine_create(&chassis, &o.cfg, &t.engine)) != 0) {
-    fprintf(stderr, "tiltwin-twin: cannot create the model engine: %s\n", twm_strerror(rc));
-    return 1;
-  }
-  t.est.trajectory._buffer = t.traj;
-  t.est.trajectory._maximum = tiltwin_MAX_PRED;
+  if (workers_create(&t, &o, &chassis) != 0)
+    goto free_workers;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
@@ -251,12 +383,12 @@ int main(int argc, char **argv)
     status = rc == -2 ? 2 : 1;
     goto delete_dds;
   }
-  run(&t, &o);
-  status = 0;
+  status = run(&t, &o) == 0 ? 0 : 1;
 delete_dds:
   stop_guard = 0;
-  twt_engine_print_counters(t.engine, stderr);
+  print_counters(&t);
   dds_delete(DDS_CYCLONEDDS_HANDLE);
-  twt_engine_destroy(t.engine);
+free_workers:
+  workers_destroy(&t);
   return status;
 }

@@ -668,17 +668,35 @@ void twt_engine_counters(const twt_engine *e, twt_counters *out, uint64_t *skipp
     *skipped = e->skipped;
 }
 
-void twt_engine_print_counters(const twt_engine *e, FILE *f)
+/* sum += c, field by field. */
+static void counters_add(twt_counters *sum, const twt_counters *c)
 {
-  const twt_counters *c = &e->c;
+  sum->samples += c->samples;
+  sum->estimates += c->estimates;
+  sum->rejected += c->rejected;
+  for (int r = 0; r < TW_VAL_COUNT; r++)
+    sum->rejected_by[r] += c->rejected_by[r];
+  sum->model_errors += c->model_errors;
+  sum->predictions += c->predictions;
+  sum->reused += c->reused;
+  sum->rest_shortcuts += c->rest_shortcuts;
+  sum->vehicles += c->vehicles;
+  sum->ns_validate += c->ns_validate;
+  sum->ns_estimate += c->ns_estimate;
+  sum->ns_margins += c->ns_margins;
+  sum->ns_predict += c->ns_predict;
+}
+
+static void print_counters(const twt_counters *c, uint64_t skipped, size_t active, FILE *f)
+{
   fprintf(f,
           "{\"samples\":%llu,\"estimates\":%llu,\"rejected\":%llu,\"skipped\":%llu,\"model_errors\":%llu,"
           "\"predictions\":%llu,\"reused\":%llu,\"rest_shortcuts\":%llu,\"vehicles\":%llu,\"active_vehicles\":%zu,"
           "\"ns_validate\":%llu,\"ns_estimate\":%llu,\"ns_margins\":%llu,\"ns_predict\":%llu,\"rejected_by\":{",
           (unsigned long long)c->samples, (unsigned long long)c->estimates, (unsigned long long)c->rejected,
-          (unsigned long long)e->skipped, (unsigned long long)c->model_errors,
+          (unsigned long long)skipped, (unsigned long long)c->model_errors,
           (unsigned long long)c->predictions, (unsigned long long)c->reused, (unsigned long long)c->rest_shortcuts,
-          (unsigned long long)c->vehicles, e->count, (unsigned long long)c->ns_validate,
+          (unsigned long long)c->vehicles, active, (unsigned long long)c->ns_validate,
           (unsigned long long)c->ns_estimate, (unsigned long long)c->ns_margins,
           (unsigned long long)c->ns_predict);
   for (int r = 1, first = 1; r < TW_VAL_COUNT; r++) {
@@ -690,4 +708,23 @@ void twt_engine_print_counters(const twt_engine *e, FILE *f)
   }
   fprintf(f, "}}\n");
   fflush(f);
+}
+
+void twt_engine_print_counters_sum(const twt_engine *const *e, size_t n, FILE *f)
+{
+  twt_counters sum;
+  uint64_t skipped = 0;
+  size_t active = 0;
+  memset(&sum, 0, sizeof sum);
+  for (size_t i = 0; i < n; i++) {
+    counters_add(&sum, &e[i]->c);
+    skipped += e[i]->skipped;
+    active += e[i]->count;
+  }
+  print_counters(&sum, skipped, active, f);
+}
+
+void twt_engine_print_counters(const twt_engine *e, FILE *f)
+{
+  print_counters(&e->c, e->skipped, e->count, f);
 }

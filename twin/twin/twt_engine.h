@@ -71,4 +71,8 @@ void twt_engine_counters(const twt_engine *e, twt_counters *out, uint64_t *skipp
 /* Writes the counters as one JSON object line to f. */
 void twt_engine_print_counters(const twt_engine *e, FILE *f);
 
+/* The same line for the sum of n engines that serve disjoint sets of
+ * vehicles (one per worker thread): counts, costs and vehicles add up. */
+void twt_engine_print_counters_sum(const twt_engine *const *e, size_t n, FILE *f);
+
 #endif

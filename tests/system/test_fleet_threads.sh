@@ -1,0 +1,29 @@
+#!/bin/sh
+# System test: the twin with two worker threads (--threads 2, vehicles split
+# by id) on the demo's fleet of three in one plant process: vehicle 1 hits
+# the paper's obstacle and recovers, vehicle 2 tips over on a side slope
+# (steering commands), vehicle 3 idles. Every vehicle gets its estimates
+# from its own worker; TIP_IMMINENT comes for vehicle 2 before its CoM crosses
+# the tilt axis; no vehicle goes stale; the twin skips nothing.
+. "$(dirname "$0")/lib.sh"
+
+D=$SYS_SRC/config/scenarios/demo
+SYS_TWIN_ARGS="--threads 2"
+start_twin_monitor
+sys_start fleet.plant "$SYS_PLANT" run "$D/obstacle.json" "$D/slope.json" "$D/idle.json" $DDS --realtime \
+  --log "$WORK/fleet.plant.jsonl"
+proc_wait "$PROC_LAST" 90 || fail "plant fleet failed (status $?)"
+sleep 0.5
+stop_twin_monitor
+for v in 1 2 3; do
+  n=$(grep -c "\"topic\":\"estimate\",[^}]*\"vehicle\":$v," "$WORK/rec.jsonl")
+  [ "$n" -ge 100 ] || fail "vehicle $v: only $n estimates"
+  echo "vehicle $v: $n estimates"
+done
+twin=$(tail -n 1 "$WORK/twin.err")
+echo "twin: $twin"
+echo "$twin" | grep -q '"skipped":0,' || fail "the twin skipped samples: $twin"
+N=$(count_alerts "$WORK/mon.out" --kind STALE_TWIN --state RAISED)
+[ "$N" -eq 0 ] || fail "$N STALE_TWIN alerts"
+"$SYS_CHECK" lead "$WORK/fleet.plant.jsonl" "$WORK/mon.out" 2 || fail "TIP_IMMINENT not raised for vehicle 2 before the CoM crossed the tilt axis"
+echo "PASS"
