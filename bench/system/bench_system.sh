@@ -6,8 +6,9 @@
 #   2. fleet sizes 10, 100, 250, 500, 1000, 2000, ... at 100 Hz per vehicle,
 #      tw_loadgen against a fresh tiltwin-twin, RUNS runs each; sizes above
 #      1000 only while every run of the previous size kept up; all of it for
-#      the twin with the loopback configuration, and with Internal/WriteBatch
-#      added (the twin's writes only; everything else keeps the plain one);
+#      the twin with the loopback configuration, with Internal/WriteBatch
+#      added (the twin's writes only; everything else keeps the plain one),
+#      and with WriteBatch and two worker threads (--threads 2);
 #   3. alert latency: tiltwin-twin + tiltwin-monitor, tw_loadgen replays the
 #      slope_tipover states ALERT_RUNS times; again with the monitor's alert
 #      log on tmpfs (/dev/shm) to show what its fsync costs;
@@ -18,7 +19,7 @@
 # Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (10 s),
 # TILTWIN_BENCH_FLEETS ("10 100 250 500 1000 2000 5000"), TILTWIN_BENCH_ALERT_RUNS (20),
 # TILTWIN_BENCH_DOMAIN (first of the 3 domain ids used, 200),
-# TILTWIN_BENCH_TWIN_CONFIGS ("default writebatch"), TILTWIN_BENCH_ONLY ("fleet":
+# TILTWIN_BENCH_TWIN_CONFIGS ("default writebatch threads2"), TILTWIN_BENCH_ONLY ("fleet":
 # only the fleet runs and the table, no ddsperf, alert or engine runs),
 # TILTWIN_BENCH_TWIN (the tiltwin-twin to measure, default BUILD_DIR's: for
 # before/after comparisons in one session).
@@ -60,7 +61,7 @@ DDS="--dds-tag $TAG"
 # (tiltwin-twin flushes its estimates after each batch it takes, so a
 # batch's estimates leave in a few large messages instead of one each).
 WRITEBATCH="<Internal><WriteBatch>true</WriteBatch></Internal>"
-TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default writebatch"}
+TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default writebatch threads2"}
 ONLY=${TILTWIN_BENCH_ONLY:-all}
 
 PIDS=""
@@ -130,18 +131,22 @@ ddsperf_ping() {
     "$OUT/ping-$1-$2.txt" >>"$RESULTS"
 }
 
-# One fleet run: a fresh twin (DDS configuration CONFIG: default, or
-# writebatch), tw_loadgen with N vehicles; one JSON line.
+# One fleet run: a fresh twin (CONFIG: default; writebatch: with
+# Internal/WriteBatch; threads2: the same and --threads 2), tw_loadgen with N
+# vehicles; one JSON line.
 # usage: fleet_run N RUN CONFIG
 fleet_run() {
   n=$1 r=$2 base="$OUT/fleet-$3-$1-$2"
-  twin_uri=$CYCLONEDDS_URI
-  [ "$3" = writebatch ] && twin_uri="$CYCLONEDDS_URI,$WRITEBATCH"
+  twin_uri=$CYCLONEDDS_URI twin_args=""
+  case $3 in
+    writebatch) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" ;;
+    threads2) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" twin_args="--threads 2" ;;
+  esac
   # The twin's counters every 0.5 s, time-stamped, to cut them to the window.
   rm -f "$base.fifo"
   mkfifo "$base.fifo" || exit 1
   # (the twin's shell blocks opening the fifo until stamp opens it to read)
-  CYCLONEDDS_URI=$twin_uri "$TWIN" --domain "$DOMAIN" $DDS --stats-every 0.5 2>"$base.fifo" &
+  CYCLONEDDS_URI=$twin_uri "$TWIN" --domain "$DOMAIN" $DDS $twin_args --stats-every 0.5 2>"$base.fifo" &
   tp=$!
   stamp "$tp" <"$base.fifo" >"$base.twin.txt" &
   sp=$!
