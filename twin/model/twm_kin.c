@@ -22,8 +22,12 @@ static void T_identity(double T[4][4])
 void twm_screw_exp(const double w[3], const double q[3], double theta, double T[4][4])
 {
   const double K[3][3] = {{0.0, -w[2], w[1]}, {w[2], 0.0, -w[0]}, {-w[1], w[0], 0.0}};
-  double s = sin(theta), c1 = 1.0 - cos(theta);
+  double s, c1;
   T_identity(T);
+  if (theta == 0.0)
+    return; /* exactly what the general case gives: I, no translation */
+  s = sin(theta);
+  c1 = 1.0 - cos(theta);
   for (int i = 0; i < 3; i++)
     for (int k = 0; k < 3; k++) {
       double K2 = K[i][0] * K[0][k] + K[i][1] * K[1][k] + K[i][2] * K[2][k];
