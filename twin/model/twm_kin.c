@@ -73,7 +73,7 @@ void twm_kin_rear_transform(double gamma, double T[4][4])
 
 void twm_kin_leg_transform(const twm_chassis *c, const twm_joints *j, int k, double T[4][4])
 {
-  double P[3], w[3], g[4][4], Trans[4][4];
+  double P[3], w[3], g[4][4];
   twm_kin_pivot0(c, k, P, w);
   twm_screw_exp(w, P, j->theta[k], g);
   if (k == TWM_RL || k == TWM_RR) {
@@ -82,10 +82,15 @@ void twm_kin_leg_transform(const twm_chassis *c, const twm_joints *j, int k, dou
     twm_kin_rear_transform(j->gamma, Trear);
     twm_T_mul(TWM_CT44(Trear), TWM_CT44(gl), g);
   }
-  T_identity(Trans);
-  for (int i = 0; i < 3; i++)
-    Trans[i][3] = P[i];
-  twm_T_mul(TWM_CT44(g), TWM_CT44(Trans), T);
+  /* T = g Trans(P), written out: R stays, the translation is R P + p (the
+   * same sums, in the same order, as the product with the translation). */
+  for (int i = 0; i < 3; i++) {
+    for (int m = 0; m < 3; m++)
+      T[i][m] = g[i][m];
+    T[i][3] = g[i][0] * P[0] + g[i][1] * P[1] + g[i][2] * P[2] + g[i][3];
+  }
+  T[3][0] = T[3][1] = T[3][2] = 0.0;
+  T[3][3] = 1.0;
 }
 
 static int joints_finite(const twm_joints *j)
