@@ -19,20 +19,34 @@ static void T_identity(double T[4][4])
       T[i][k] = (i == k) ? 1.0 : 0.0;
 }
 
+/* K^2 for K = [w]x, the sums of K K without its zero terms (in the same
+ * order: dropping a +-0 term changes no value the caller sees). */
+static void skew_squared(const double w[3], double K2[3][3])
+{
+  K2[0][0] = -w[2] * w[2] - w[1] * w[1];
+  K2[1][1] = -w[2] * w[2] - w[0] * w[0];
+  K2[2][2] = -w[1] * w[1] - w[0] * w[0];
+  K2[0][1] = w[1] * w[0];
+  K2[0][2] = w[2] * w[0];
+  K2[1][0] = w[0] * w[1];
+  K2[1][2] = w[2] * w[1];
+  K2[2][0] = w[0] * w[2];
+  K2[2][1] = w[1] * w[2];
+}
+
 void twm_screw_exp(const double w[3], const double q[3], double theta, double T[4][4])
 {
   const double K[3][3] = {{0.0, -w[2], w[1]}, {w[2], 0.0, -w[0]}, {-w[1], w[0], 0.0}};
-  double s, c1;
+  double s, c1, K2[3][3];
   T_identity(T);
   if (theta == 0.0)
     return; /* exactly what the general case gives: I, no translation */
   s = sin(theta);
   c1 = 1.0 - cos(theta);
+  skew_squared(w, K2);
   for (int i = 0; i < 3; i++)
-    for (int k = 0; k < 3; k++) {
-      double K2 = K[i][0] * K[0][k] + K[i][1] * K[1][k] + K[i][2] * K[2][k];
-      T[i][k] += s * K[i][k] + c1 * K2;
-    }
+    for (int k = 0; k < 3; k++)
+      T[i][k] += s * K[i][k] + c1 * K2[i][k];
   for (int i = 0; i < 3; i++) /* p = (I - R) q */
     T[i][3] = q[i] - (T[i][0] * q[0] + T[i][1] * q[1] + T[i][2] * q[2]);
 }
