@@ -610,7 +610,7 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
 {
   estimate x;
   char why[160];
-  uint64_t t0 = now_ns(), t1, t2, t3;
+  uint64_t t0 = now_ns(), t1, t2, t3, t4;
   vehicle *v = table_get(e, s->vehicle_id);
   tw_val_result r;
   int rc;
@@ -651,13 +651,14 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   t3 = now_ns();
   e->c.ns_margins += t3 - t2;
   rc = predict(e, v, s, &x, out);
-  e->c.ns_predict += now_ns() - t3;
+  t4 = now_ns();
+  e->c.ns_predict += t4 - t3;
   if (rc != TWM_OK) {
     e->c.model_errors++;
     return rc;
   }
   e->c.estimates++;
-  out->compute_ns = (int64_t)(now_ns() - t0);
+  out->compute_ns = (int64_t)(t4 - t0);
   return TWM_OK;
 }
 
