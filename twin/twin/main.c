@@ -206,15 +206,17 @@ static void vehicle_left(worker *w, uint32_t vehicle_id, dds_instance_state_t st
     fprintf(stderr, "tiltwin-twin: disposing the estimate of vehicle %u: %s\n", vehicle_id, dds_strretcode(rc));
 }
 
-/* Takes what is waiting for this worker; the reader keeps the latest sample
- * per vehicle, so under overload the twin works on the newest state of each. */
+/* Takes one batch of what is waiting for this worker (one at a time, so
+ * that commands are seen between batches under overload too); the reader
+ * keeps the latest sample per vehicle, so under overload the twin works on
+ * the newest state of each. */
 static void handle_states(worker *w)
 {
   void *ptrs[BATCH];
   dds_return_t n;
   for (int i = 0; i < BATCH; i++)
     ptrs[i] = &w->states[i];
-  while ((n = dds_take(w->state_cond, ptrs, w->infos, BATCH, BATCH)) > 0) {
+  if ((n = dds_take(w->state_cond, ptrs, w->infos, BATCH, BATCH)) > 0) {
     for (int i = 0; i < n; i++) {
       if (w->infos[i].valid_data)
         publish(w, &w->states[i]);
