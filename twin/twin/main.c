@@ -38,8 +38,11 @@ typedef struct worker {
   int index;
   pthread_t thread;
   int started;
-  pthread_mutex_t lock; /* held while the engine works: the counters are read under it */
   twt_engine *engine;
+  pthread_mutex_t lock;   /* guards the snapshot below, copied after every batch */
+  twt_counters snap;      /* the engine's counters, skipped samples, active vehicles */
+  uint64_t snap_skipped;
+  size_t snap_active;
   dds_entity_t ws, state_cond, cmd_cond;
   tiltwin_ChassisState states[BATCH];
   dds_sample_info_t infos[BATCH];
@@ -275,30 +278,49 @@ static int setup_dds(twin *t, const options *o)
   return 0;
 }
 
+/* Copies the engine's counters where the main thread reads them (the lock
+ * is held only for the copy, so a busy worker never starves the reader). */
+static void snapshot_counters(worker *w)
+{
+  twt_counters c;
+  uint64_t skipped;
+  size_t active = twt_engine_active(w->engine);
+  twt_engine_counters(w->engine, &c, &skipped);
+  pthread_mutex_lock(&w->lock);
+  w->snap = c;
+  w->snap_skipped = skipped;
+  w->snap_active = active;
+  pthread_mutex_unlock(&w->lock);
+}
+
 static void *worker_run(void *arg)
 {
   worker *w = arg;
   while (!atomic_load(&stop_flag)) {
     (void)dds_waitset_wait(w->ws, NULL, 0, DDS_MSECS(100));
-    pthread_mutex_lock(&w->lock);
     handle_commands(w);
     handle_states(w);
-    pthread_mutex_unlock(&w->lock);
+    snapshot_counters(w);
   }
   return NULL;
 }
 
-/* The summed counters of every worker, each engine read under its lock. */
+/* The sum of the workers' latest snapshots, as one JSON line on stderr. */
 static void print_counters(twin *t)
 {
-  const twt_engine *e[MAX_WORKERS];
+  twt_counters sum;
+  uint64_t skipped = 0;
+  size_t active = 0;
+  memset(&sum, 0, sizeof sum);
   for (int k = 0; k < t->nworkers; k++) {
-    pthread_mutex_lock(&t->w[k]->lock);
-    e[k] = t->w[k]->engine;
+    worker *w = t->w[k];
+    pthread_mutex_lock(&w->lock);
+    twt_counters_add(&sum, &w->snap);
+    skipped += w->snap_skipped;
+    active += w->snap_active;
+    pthread_mutex_unlock(&w->lock);
   }
-  twt_engine_print_counters_sum(e, (size_t)t->nworkers, stderr);
-  for (int k = 0; k < t->nworkers; k++)
-    pthread_mutex_unlock(&t->w[k]->lock);
+  twt_counters_print(&sum, skipped, active, stderr);
 }
 
 /* Starts the workers, prints the counters every stats_every s, stops them
@@ -323,9 +345,11 @@ static int run(twin *t, const options *o)
   }
   atomic_store(&stop_flag, 1);
   (void)dds_set_guardcondition(t->guard, true);
-  for (int k = 0; k < t->nworkers; k++)
+  for (int k = 0; k < t->nworkers; k++) {
     if (t->w[k]->started)
       pthread_join(t->w[k]->thread, NULL);
+    snapshot_counters(t->w[k]); /* the final counters (the thread is gone) */
+  }
   return rc == 0 ? 0 : -1;
 }
 

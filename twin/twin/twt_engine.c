@@ -669,8 +669,12 @@ void twt_engine_counters(const twt_engine *e, twt_counters *out, uint64_t *skipp
     *skipped = e->skipped;
 }
 
-/* sum += c, field by field. */
-static void counters_add(twt_counters *sum, const twt_counters *c)
+size_t twt_engine_active(const twt_engine *e)
+{
+  return e->count;
+}
+
+void twt_counters_add(twt_counters *sum, const twt_counters *c)
 {
   sum->samples += c->samples;
   sum->estimates += c->estimates;
@@ -688,7 +692,7 @@ static void counters_add(twt_counters *sum, const twt_counters *c)
   sum->ns_predict += c->ns_predict;
 }
 
-static void print_counters(const twt_counters *c, uint64_t skipped, size_t active, FILE *f)
+void twt_counters_print(const twt_counters *c, uint64_t skipped, size_t active, FILE *f)
 {
   fprintf(f,
           "{\"samples\":%llu,\"estimates\":%llu,\"rejected\":%llu,\"skipped\":%llu,\"model_errors\":%llu,"
@@ -711,21 +715,7 @@ static void print_counters(const twt_counters *c, uint64_t skipped, size_t activ
   fflush(f);
 }
 
-void twt_engine_print_counters_sum(const twt_engine *const *e, size_t n, FILE *f)
-{
-  twt_counters sum;
-  uint64_t skipped = 0;
-  size_t active = 0;
-  memset(&sum, 0, sizeof sum);
-  for (size_t i = 0; i < n; i++) {
-    counters_add(&sum, &e[i]->c);
-    skipped += e[i]->skipped;
-    active += e[i]->count;
-  }
-  print_counters(&sum, skipped, active, f);
-}
-
 void twt_engine_print_counters(const twt_engine *e, FILE *f)
 {
-  print_counters(&e->c, e->skipped, e->count, f);
+  twt_counters_print(&e->c, e->skipped, e->count, f);
 }

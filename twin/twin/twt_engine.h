@@ -71,8 +71,15 @@ void twt_engine_counters(const twt_engine *e, twt_counters *out, uint64_t *skipp
 /* Writes the counters as one JSON object line to f. */
 void twt_engine_print_counters(const twt_engine *e, FILE *f);
 
-/* The same line for the sum of n engines that serve disjoint sets of
- * vehicles (one per worker thread): counts, costs and vehicles add up. */
-void twt_engine_print_counters_sum(const twt_engine *const *e, size_t n, FILE *f);
+/* Vehicles the engine tracks now (seen and not forgotten). */
+size_t twt_engine_active(const twt_engine *e);
+
+/* sum += c, field by field: the counters of engines that serve disjoint
+ * sets of vehicles (one per worker thread) add up. */
+void twt_counters_add(twt_counters *sum, const twt_counters *c);
+
+/* The line twt_engine_print_counters writes, for counters c, skipped
+ * samples and active vehicles gathered by the caller. */
+void twt_counters_print(const twt_counters *c, uint64_t skipped, size_t active, FILE *f);
 
 #endif
