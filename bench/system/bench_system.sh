@@ -6,8 +6,9 @@
 #   2. fleet sizes 10, 100, 250, 500, 1000, 2000, ... at 100 Hz per vehicle,
 #      tw_loadgen against a fresh tiltwin-twin, RUNS runs each; sizes above
 #      1000 only while every run of the previous size kept up; all of it for
-#      the twin with the loopback configuration, and with Internal/WriteBatch
-#      added (the twin's writes only; everything else keeps the plain one);
+#      the twin with the loopback configuration, with Internal/WriteBatch
+#      added (the twin's writes only; everything else keeps the plain one),
+#      and with WriteBatch and two worker threads (--threads 2);
 #   3. alert latency: tiltwin-twin + tiltwin-monitor, tw_loadgen replays the
 #      slope_tipover states ALERT_RUNS times; again with the monitor's alert
 #      log on tmpfs (/dev/shm) to show what its fsync costs;
@@ -18,7 +19,10 @@
 # Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (10 s),
 # TILTWIN_BENCH_FLEETS ("10 100 250 500 1000 2000 5000"), TILTWIN_BENCH_ALERT_RUNS (20),
 # TILTWIN_BENCH_DOMAIN (first of the 3 domain ids used, 200),
-# TILTWIN_BENCH_TWIN_CONFIGS ("default writebatch").
+# TILTWIN_BENCH_TWIN_CONFIGS ("default writebatch threads2"), TILTWIN_BENCH_ONLY ("fleet":
+# only the fleet runs and the table, no ddsperf, alert or engine runs),
+# TILTWIN_BENCH_TWIN (the tiltwin-twin to measure, default BUILD_DIR's: for
+# before/after comparisons in one session).
 # Every process it starts is stopped by pid on exit. Traffic stays on loopback.
 set -u
 
@@ -35,7 +39,7 @@ PING_S=5
 PING_SIZE=320 # bytes: about one serialized ChassisState
 
 PLANT=$BUILD/plant_ode/tiltwin-plant
-TWIN=$BUILD/twin/twin/tiltwin-twin
+TWIN=${TILTWIN_BENCH_TWIN:-$BUILD/twin/twin/tiltwin-twin}
 MON=$BUILD/monitor/tiltwin-monitor
 LOADGEN=$BUILD/bench/system/tw_loadgen
 REPORT=$BUILD/bench/system/tw_benchreport
@@ -57,7 +61,8 @@ DDS="--dds-tag $TAG"
 # (tiltwin-twin flushes its estimates after each batch it takes, so a
 # batch's estimates leave in a few large messages instead of one each).
 WRITEBATCH="<Internal><WriteBatch>true</WriteBatch></Internal>"
-TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default writebatch"}
+TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default writebatch threads2"}
+ONLY=${TILTWIN_BENCH_ONLY:-all}
 
 PIDS=""
 stop_all() {
@@ -82,9 +87,17 @@ cpu_of() {
 
 now_s() { date +%s.%N; }
 
-# Prefixes every line of stdin with the time it arrived (s since the epoch).
+# Prefixes every line of stdin with the time it arrived (s since the epoch);
+# into each JSON object line it adds "cpu_s", the CPU time process PID
+# (the twin) had used by then, so its CPU per sample can be cut to a window.
+# usage: stamp PID
 stamp() {
-  while IFS= read -r line; do printf '%s %s\n' "$(date +%s.%N)" "$line"; done
+  while IFS= read -r line; do
+    case $line in
+      "{"*) printf '%s {"cpu_s":%s,%s\n' "$(date +%s.%N)" "$(cpu_of "$1")" "${line#?}" ;;
+      *) printf '%s %s\n' "$(date +%s.%N)" "$line" ;;
+    esac
+  done
 }
 
 # Busy and total jiffies of all cores (/proc/stat), "busy total".
@@ -118,20 +131,25 @@ ddsperf_ping() {
     "$OUT/ping-$1-$2.txt" >>"$RESULTS"
 }
 
-# One fleet run: a fresh twin (DDS configuration CONFIG: default, or
-# writebatch), tw_loadgen with N vehicles; one JSON line.
+# One fleet run: a fresh twin (CONFIG: default; writebatch: with
+# Internal/WriteBatch; threads2: the same and --threads 2), tw_loadgen with N
+# vehicles; one JSON line.
 # usage: fleet_run N RUN CONFIG
 fleet_run() {
   n=$1 r=$2 base="$OUT/fleet-$3-$1-$2"
-  twin_uri=$CYCLONEDDS_URI
-  [ "$3" = writebatch ] && twin_uri="$CYCLONEDDS_URI,$WRITEBATCH"
+  twin_uri=$CYCLONEDDS_URI twin_args=""
+  case $3 in
+    writebatch) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" ;;
+    threads2) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" twin_args="--threads 2" ;;
+  esac
   # The twin's counters every 0.5 s, time-stamped, to cut them to the window.
   rm -f "$base.fifo"
   mkfifo "$base.fifo" || exit 1
-  stamp <"$base.fifo" >"$base.twin.txt" &
-  sp=$!
-  CYCLONEDDS_URI=$twin_uri "$TWIN" --domain "$DOMAIN" $DDS --stats-every 0.5 2>"$base.fifo" &
+  # (the twin's shell blocks opening the fifo until stamp opens it to read)
+  CYCLONEDDS_URI=$twin_uri "$TWIN" --domain "$DOMAIN" $DDS $twin_args --stats-every 0.5 2>"$base.fifo" &
   tp=$!
+  stamp "$tp" <"$base.fifo" >"$base.twin.txt" &
+  sp=$!
   PIDS="$PIDS $tp $sp"
   t0=$(now_s)
   j0=$(cpu_jiffies)
@@ -184,9 +202,11 @@ printf '{"kind":"machine","cores":%s,"load_start":"%s"}\n' "$(nproc)" "$(cut -d'
 echo "bench_system: recording plant states" >&2
 record paper_obstacle
 record slope_tipover
-echo "bench_system: ddsperf round trip" >&2
-ddsperf_ping before listener
-ddsperf_ping before waitset
+if [ "$ONLY" != fleet ]; then
+  echo "bench_system: ddsperf round trip" >&2
+  ddsperf_ping before listener
+  ddsperf_ping before waitset
+fi
 for config in $TWIN_CONFIGS; do
   for n in $FLEETS; do
     echo "bench_system: fleet of $n vehicles, twin configuration $config, $RUNS runs" >&2
@@ -200,6 +220,12 @@ for config in $TWIN_CONFIGS; do
     if ! "$REPORT" check "$RESULTS" "$n" "$config" && [ "$n" -ge 1000 ]; then break; fi
   done
 done
+if [ "$ONLY" = fleet ]; then
+  printf '{"kind":"machine","load_end":"%s"}\n' "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
+  "$REPORT" table "$RESULTS"
+  echo "(raw results: $RESULTS)"
+  exit 0
+fi
 echo "bench_system: alert latency, $ALERT_RUNS tip-overs" >&2
 alert_runs disk "$OUT" "disk ($OUT)"
 # The same with the log on tmpfs, where fsync costs next to nothing: the

@@ -281,8 +281,9 @@ static int estimate_geometry(const twt_engine *e, vehicle *v, const tiltwin_Chas
   memcpy(sens.theta_ddot, x->leg_acc, sizeof sens.theta_ddot);
   for (int i = 0; i < 3; i++) /* the ground last seen under three or more wheels, Gl -> O */
     sens.ground_hint_O[i] = x->R[0][i] * v->ground_Gl[0] + x->R[1][i] * v->ground_Gl[1] + x->R[2][i] * v->ground_Gl[2];
-  rc = twm_estimate_contacts(&e->chassis, &x->j, &sens, x->p, x->in_contact, x->load, n_O);
-  if (rc != TWM_OK || (rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWM_OK)
+  if ((rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWM_OK ||
+      (rc = twm_estimate_contacts_at(&e->chassis, &x->j, &x->bodies, &sens, x->p, x->in_contact, x->load, n_O)) !=
+          TWM_OK)
     return rc;
   twm_mass_total(&x->bodies, &mass, com_O, I_O);
   mat_vec(&x->R[0][0], com_O, x->com);
@@ -609,7 +610,7 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
 {
   estimate x;
   char why[160];
-  uint64_t t0 = now_ns(), t1, t2, t3;
+  uint64_t t0 = now_ns(), t1, t2, t3, t4;
   vehicle *v = table_get(e, s->vehicle_id);
   tw_val_result r;
   int rc;
@@ -650,13 +651,14 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   t3 = now_ns();
   e->c.ns_margins += t3 - t2;
   rc = predict(e, v, s, &x, out);
-  e->c.ns_predict += now_ns() - t3;
+  t4 = now_ns();
+  e->c.ns_predict += t4 - t3;
   if (rc != TWM_OK) {
     e->c.model_errors++;
     return rc;
   }
   e->c.estimates++;
-  out->compute_ns = (int64_t)(now_ns() - t0);
+  out->compute_ns = (int64_t)(t4 - t0);
   return TWM_OK;
 }
 
@@ -667,17 +669,39 @@ void twt_engine_counters(const twt_engine *e, twt_counters *out, uint64_t *skipp
     *skipped = e->skipped;
 }
 
-void twt_engine_print_counters(const twt_engine *e, FILE *f)
+size_t twt_engine_active(const twt_engine *e)
 {
-  const twt_counters *c = &e->c;
+  return e->count;
+}
+
+void twt_counters_add(twt_counters *sum, const twt_counters *c)
+{
+  sum->samples += c->samples;
+  sum->estimates += c->estimates;
+  sum->rejected += c->rejected;
+  for (int r = 0; r < TW_VAL_COUNT; r++)
+    sum->rejected_by[r] += c->rejected_by[r];
+  sum->model_errors += c->model_errors;
+  sum->predictions += c->predictions;
+  sum->reused += c->reused;
+  sum->rest_shortcuts += c->rest_shortcuts;
+  sum->vehicles += c->vehicles;
+  sum->ns_validate += c->ns_validate;
+  sum->ns_estimate += c->ns_estimate;
+  sum->ns_margins += c->ns_margins;
+  sum->ns_predict += c->ns_predict;
+}
+
+void twt_counters_print(const twt_counters *c, uint64_t skipped, size_t active, FILE *f)
+{
   fprintf(f,
           "{\"samples\":%llu,\"estimates\":%llu,\"rejected\":%llu,\"skipped\":%llu,\"model_errors\":%llu,"
           "\"predictions\":%llu,\"reused\":%llu,\"rest_shortcuts\":%llu,\"vehicles\":%llu,\"active_vehicles\":%zu,"
           "\"ns_validate\":%llu,\"ns_estimate\":%llu,\"ns_margins\":%llu,\"ns_predict\":%llu,\"rejected_by\":{",
           (unsigned long long)c->samples, (unsigned long long)c->estimates, (unsigned long long)c->rejected,
-          (unsigned long long)e->skipped, (unsigned long long)c->model_errors,
+          (unsigned long long)skipped, (unsigned long long)c->model_errors,
           (unsigned long long)c->predictions, (unsigned long long)c->reused, (unsigned long long)c->rest_shortcuts,
-          (unsigned long long)c->vehicles, e->count, (unsigned long long)c->ns_validate,
+          (unsigned long long)c->vehicles, active, (unsigned long long)c->ns_validate,
           (unsigned long long)c->ns_estimate, (unsigned long long)c->ns_margins,
           (unsigned long long)c->ns_predict);
   for (int r = 1, first = 1; r < TW_VAL_COUNT; r++) {
@@ -689,4 +713,9 @@ void twt_engine_print_counters(const twt_engine *e, FILE *f)
   }
   fprintf(f, "}}\n");
   fflush(f);
+}
+
+void twt_engine_print_counters(const twt_engine *e, FILE *f)
+{
+  twt_counters_print(&e->c, e->skipped, e->count, f);
 }
