@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "twp_run.h"
+#include "plant_test.h"
 
 /* Wind-up bound, N m per wheel: the tyre slip takes up the radii's
  * difference (a few mm in 656) at a slip stiffness of about 290 kN, under
@@ -55,24 +55,14 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
 
 static int run(const char *dir, const char *file, double t_from, drive_watch *w)
 {
-  twp_run_opts o;
-  char path[1024], err[256];
+  char path[1024];
+  twp_run_opts o = plant_test_opts(path, on_sample, w);
   memset(w, 0, sizeof *w);
   w->t_from = t_from;
   w->min_rear_torque = INFINITY;
   w->max_rear_spin = -INFINITY;
   snprintf(path, sizeof path, "%s/%s", dir, file);
-  twp_run_opts_default(&o);
-  o.scenario = path;
-  o.use_dds = 0;
-  o.realtime = 0;
-  o.on_sample = on_sample;
-  o.user = w;
-  if (twp_run(&o, NULL, err, sizeof err) != TWP_RUN_OK || w->n == 0) {
-    fprintf(stderr, "run failed: %s\n", err);
-    return 1;
-  }
-  return 0;
+  return plant_test_run(&o, NULL) != 0 || w->n == 0 ? 1 : 0;
 }
 
 static int level(const char *dir)

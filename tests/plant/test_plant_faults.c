@@ -8,7 +8,7 @@
 
 #include <cjson/cJSON.h>
 
-#include "twp_run.h"
+#include "plant_test.h"
 
 #define MAX_LINE 8192
 #define ONSET_NS 1000000000LL
@@ -18,18 +18,9 @@ static const char *const kinds[] = {"sensor_bias", "sensor_noise", "sensor_freez
 
 static int run_to_log(const char *scenario, const char *log)
 {
-  twp_run_opts o;
-  char err[256];
-  twp_run_opts_default(&o);
-  o.scenario = scenario;
+  twp_run_opts o = plant_test_opts(scenario, NULL, NULL);
   o.log_path = log;
-  o.use_dds = 0;
-  o.realtime = 0;
-  if (twp_run(&o, NULL, err, sizeof err) != TWP_RUN_OK) {
-    fprintf(stderr, "%s: %s\n", scenario, err);
-    return -1;
-  }
-  return 0;
+  return plant_test_run(&o, NULL);
 }
 
 /* The next non-fault line of f into buf (its type in *type: 's'tate, 't'ruth, 'e'vent, 'f'ault seen). */

@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "tw_validate.h"
-#include "twp_run.h"
+#include "plant_test.h"
 
 #define DEG (180.0 / M_PI)
 #define SETTLE_WINDOW 0.5  /* s at the end of the run */
@@ -69,21 +69,11 @@ static const situation cases[] = {
 
 static int run_one(const char *dir, const situation *s, peak *p)
 {
-  char path[1024], err[256];
-  twp_run_opts o;
+  char path[1024];
+  twp_run_opts o = plant_test_opts(path, on_sample, p);
   snprintf(path, sizeof path, "%s/%s", dir, s->file);
-  twp_run_opts_default(&o);
-  o.scenario = path;
-  o.use_dds = 0;
-  o.realtime = 0;
-  o.on_sample = on_sample;
-  o.user = p;
   *p = (peak){INFINITY, -INFINITY, INFINITY, -INFINITY, 6.0, 0, 0.0, 0, INT64_MIN};
-  if (twp_run(&o, NULL, err, sizeof err) != TWP_RUN_OK) {
-    fprintf(stderr, "%s: %s\n", s->file, err);
-    return -1;
-  }
-  return 0;
+  return plant_test_run(&o, NULL);
 }
 
 int main(int argc, char **argv)

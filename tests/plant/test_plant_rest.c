@@ -13,7 +13,7 @@
 #include "twm_estimate.h"
 #include "twm_kin.h"
 #include "twm_mass.h"
-#include "twp_run.h"
+#include "plant_test.h"
 
 static const char *scenario_path;
 
@@ -43,20 +43,11 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
 static int setup(void **state)
 {
   static rest r;
-  twp_run_opts o;
-  char err[256];
-  twp_run_opts_default(&o);
-  o.scenario = scenario_path;
-  o.use_dds = 0;
-  o.realtime = 0;
+  twp_run_opts o = plant_test_opts(scenario_path, on_sample, &r);
   o.duration = 3.0;
-  o.on_sample = on_sample;
-  o.user = &r;
   memset(&r, 0, sizeof r);
-  if (twp_run(&o, NULL, err, sizeof err) != TWP_RUN_OK) {
-    fprintf(stderr, "run failed: %s\n", err);
+  if (plant_test_run(&o, NULL) != 0)
     return -1;
-  }
   *state = &r;
   return r.n > 0 ? 0 : -1;
 }

@@ -8,7 +8,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "twp_run.h"
+#include "plant_test.h"
 #include "twp_scenario.h"
 
 #define DEG (180.0 / M_PI)
@@ -49,19 +49,8 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
 
 static int run(const char *path, steer_watch *w, twp_run_stats *stats)
 {
-  twp_run_opts o;
-  char err[256];
-  twp_run_opts_default(&o);
-  o.scenario = path;
-  o.use_dds = 0;
-  o.realtime = 0;
-  o.on_sample = on_sample;
-  o.user = w;
-  if (twp_run(&o, stats, err, sizeof err) != TWP_RUN_OK) {
-    fprintf(stderr, "run failed: %s\n", err);
-    return 1;
-  }
-  return 0;
+  twp_run_opts o = plant_test_opts(path, on_sample, w);
+  return plant_test_run(&o, stats) != 0 ? 1 : 0;
 }
 
 /* The first steering action of the scenario at path. */

@@ -9,7 +9,7 @@
 
 #include "twm_margins.h"
 #include "twm_support.h"
-#include "twp_run.h"
+#include "plant_test.h"
 
 #define DEG (180.0 / M_PI)
 
@@ -91,24 +91,15 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
 
 int main(int argc, char **argv)
 {
-  twp_run_opts o;
   twp_run_stats stats;
   table t = {.tip_model = NAN, .lift_off = NAN};
-  char err[256];
   if (argc != 2) {
     fprintf(stderr, "usage: %s tilt_table.json\n", argv[0]);
     return 2;
   }
-  twp_run_opts_default(&o);
-  o.scenario = argv[1];
-  o.use_dds = 0;
-  o.realtime = 0;
-  o.on_sample = on_sample;
-  o.user = &t;
-  if (twp_run(&o, &stats, err, sizeof err) != TWP_RUN_OK) {
-    fprintf(stderr, "run failed: %s\n", err);
+  twp_run_opts o = plant_test_opts(argv[1], on_sample, &t);
+  if (plant_test_run(&o, &stats) != 0)
     return 1;
-  }
   printf("tilt table: uphill wheels lift off at %.2f deg; model static tip angle %.2f deg; tipped over: %d\n",
          t.lift_off * DEG, t.tip_model * DEG, stats.tipped);
   printf("IMU before lift-off (%d samples, roll %.2f deg at the last): max |roll - (table + chassis roll)| %.4f deg, "
