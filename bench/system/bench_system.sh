@@ -2,7 +2,8 @@
 # bench_system.sh: the fleet benchmark of the real tiltwin-twin and
 # tiltwin-monitor over DDS on loopback (issue 5, "Speed"). Records plant
 # states once (tiltwin-plant --no-dds --fast --log), then:
-#   1. ddsperf ping/pong round trip (reference), with config/dds/loopback.xml;
+#   1. ddsperf ping/pong round trip (reference), with config/dds/loopback.xml,
+#      as fast as it goes and paced at 100 Hz (one vehicle's rate);
 #   2. fleet sizes 10, 100, 250, 500, 1000, 2000, ... at 100 Hz per vehicle,
 #      tw_loadgen against a fresh tiltwin-twin, RUNS runs each; sizes above
 #      1000 only while every run of the previous size kept up; all of it for
@@ -117,18 +118,26 @@ record() {
 
 # ddsperf round trip for PING_S s in its own domain, the pong side taking
 # in a listener (ddsperf's default) or after a waitset wakes (as the twin and
-# the monitor do); one JSON line per one-second report into RESULTS.
-# usage: ddsperf_ping LABEL listener|waitset
+# the monitor do), pinging as fast as it goes (RATE max) or at RATE (e.g.
+# 100Hz, the pace of one vehicle's states: processes that sleep between
+# samples wake slower); one JSON line per one-second report into RESULTS.
+# usage: ddsperf_ping LABEL listener|waitset [RATE]
 ddsperf_ping() {
-  ddsperf -D $((PING_S + 4)) -i $((DOMAIN + 2)) pong "$2" >"$OUT/pong-$1-$2.txt" 2>&1 &
+  rate=${3:-max}
+  f="$OUT/ping-$1-$2-$rate.txt"
+  ddsperf -D $((PING_S + 4)) -i $((DOMAIN + 2)) pong "$2" >"$OUT/pong-$1-$2-$rate.txt" 2>&1 &
   pp=$!
   PIDS="$PIDS $pp"
-  ddsperf -D "$PING_S" -i $((DOMAIN + 2)) ping size $PING_SIZE "$2" >"$OUT/ping-$1-$2.txt" 2>&1
+  if [ "$rate" = max ]; then
+    ddsperf -D "$PING_S" -i $((DOMAIN + 2)) ping size $PING_SIZE "$2" >"$f" 2>&1
+  else
+    ddsperf -D "$PING_S" -i $((DOMAIN + 2)) ping "$rate" size $PING_SIZE "$2" >"$f" 2>&1
+  fi
   stop_pid "$pp"
-  awk -v size=$PING_SIZE -v mode="$2" '/ size [0-9]+ .* 50% / {
+  awk -v size=$PING_SIZE -v mode="$2" -v rate="$rate" '/ size [0-9]+ .* 50% / {
       for (i = 1; i < NF; i++) { v = $(i + 1); sub(/us$/, "", v); if ($i == "50%") p50 = v; if ($i == "99%") p99 = v }
-      printf "{\"kind\":\"ddsperf\",\"mode\":\"%s\",\"size\":%d,\"p50_us\":%s,\"p99_us\":%s}\n", mode, size, p50, p99 }' \
-    "$OUT/ping-$1-$2.txt" >>"$RESULTS"
+      printf "{\"kind\":\"ddsperf\",\"mode\":\"%s\",\"rate\":\"%s\",\"size\":%d,\"p50_us\":%s,\"p99_us\":%s}\n", mode, rate, size, p50, p99 }' \
+    "$f" >>"$RESULTS"
 }
 
 # One fleet run: a fresh twin (CONFIG: default; writebatch: with
@@ -206,6 +215,8 @@ if [ "$ONLY" != fleet ]; then
   echo "bench_system: ddsperf round trip" >&2
   ddsperf_ping before listener
   ddsperf_ping before waitset
+  ddsperf_ping before listener 100Hz
+  ddsperf_ping before waitset 100Hz
 fi
 for config in $TWIN_CONFIGS; do
   for n in $FLEETS; do
@@ -237,6 +248,8 @@ fi
 echo "bench_system: ddsperf round trip again" >&2
 ddsperf_ping after listener
 ddsperf_ping after waitset
+ddsperf_ping after listener 100Hz
+ddsperf_ping after waitset 100Hz
 printf '{"kind":"machine","load_end":"%s"}\n' "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
 echo "bench_system: the twin's engine alone" >&2
 "$REPLAY" "$OUT/paper_obstacle.jsonl" 1000 >"$OUT/engine.txt" 2>&1 || echo "bench_system: tw_engine_replay failed" >&2

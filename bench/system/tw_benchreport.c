@@ -26,6 +26,12 @@
 #define MAX_RUNS 256
 #define MAX_FLEETS 64
 #define KEEP_RATIO 0.99 /* estimates per state sent that count as keeping up */
+/* ddsperf's four round trips: listener / waitset, as fast as it goes / paced
+ * at the alert runs' 100 Hz (a process that sleeps between samples wakes
+ * slower than one kept busy; the paced ones are the like-for-like reference
+ * for a single vehicle's alert). */
+#define NPING 4
+#define PING_WAITSET_PACED 3
 
 static const char *const KIND_NAMES[] = {"TIP_WARNING", "TIP_IMMINENT", "DIVERGENCE"}; /* the kinds tw_loadgen times */
 #define NKINDS (sizeof KIND_NAMES / sizeof KIND_NAMES[0])
@@ -56,9 +62,10 @@ typedef struct results {
   size_t nfleet;
   char series[MAX_GROUPS][64]; /* the twin's DDS configuration of each fleet series */
   int nseries;
-  /* us, one per ddsperf one-second report; [0] listener mode (the default), [1] waitset */
-  double ping_p50[2][MAX_RUNS], ping_p99[2][MAX_RUNS];
-  size_t nping[2];
+  /* us, one per ddsperf one-second report; [mode + 2 paced]: mode 0 listener
+   * (the default), 1 waitset; paced 0 as fast as it goes, 1 at PACED_RATE */
+  double ping_p50[NPING][MAX_RUNS], ping_p99[NPING][MAX_RUNS];
+  size_t nping[NPING];
   double ping_size;
   alert_group alert[MAX_GROUPS];
   size_t nalert_groups;
@@ -160,8 +167,9 @@ static void take_alert(results *r, const cJSON *o)
 
 static void take_ping(results *r, const cJSON *o)
 {
-  const cJSON *mode = cJSON_GetObjectItemCaseSensitive(o, "mode");
-  int m = cJSON_IsString(mode) && strcmp(mode->valuestring, "waitset") == 0;
+  const cJSON *mode = cJSON_GetObjectItemCaseSensitive(o, "mode"), *rate = cJSON_GetObjectItemCaseSensitive(o, "rate");
+  int m = (cJSON_IsString(mode) && strcmp(mode->valuestring, "waitset") == 0) +
+          2 * (cJSON_IsString(rate) && strcmp(rate->valuestring, "max") != 0);
   size_t i = r->nping[m];
   if (i == MAX_RUNS)
     return;
@@ -296,11 +304,12 @@ static double ping_stat(const results *r, int m, int p)
 
 static void print_ping(const results *r)
 {
-  static const char *const how[2] = {"listener (ddsperf's default)", "waitset (as twin and monitor)"};
+  static const char *const how[NPING] = {"listener (ddsperf's default)", "waitset (as twin and monitor)",
+                                         "listener, pinging at 100 Hz", "waitset, pinging at 100 Hz"};
   printf("ddsperf ping/pong round trip (%g-byte samples, config/dds/loopback.xml, own domain;\n"
          "medians of the one-second reports, before and after the rest):\n",
          r->ping_size);
-  for (int m = 0; m < 2; m++)
+  for (int m = 0; m < NPING; m++)
     if (r->nping[m] > 0)
       printf("  taking in a %-30s median %6.1f us, p99 %6.1f us (%zu reports)\n", how[m], ping_stat(r, m, 0),
              ping_stat(r, m, 1), r->nping[m]);
@@ -356,22 +365,22 @@ static void print_fleet(const results *r)
     print_series(r, s);
 }
 
-static void print_group(alert_group *g, double ping)
+static void print_group(alert_group *g, const double ping[2])
 {
   printf("  monitor's alert log on %s:\n", g->label);
-  printf("  kind          runs  alert median     p99  = x ddsperf RTT | its estimate median   p99 | twin compute median\n");
+  printf("  kind          runs  alert median     p99  x RTT x RTT@100Hz | its estimate median   p99 | twin compute median\n");
   for (size_t k = 0; k < NKINDS; k++) {
     if (g->nlat[k] == 0)
       continue;
     double med = lg_quantile(g->lat[k], g->nlat[k], 0.5), p99 = lg_quantile(g->lat[k], g->nlat[k], 0.99);
-    printf("  %-13s %4zu %10.1f us %8.1f %8.1f       | %12.1f us %7.1f | %10.1f us\n", KIND_NAMES[k], g->nlat[k], med,
-           p99, med / ping, lg_quantile(g->est[k], g->nest[k], 0.5), lg_quantile(g->est[k], g->nest[k], 0.99),
+    printf("  %-13s %4zu %10.1f us %8.1f %6.1f %11.1f | %12.1f us %7.1f | %10.1f us\n", KIND_NAMES[k], g->nlat[k], med,
+           p99, med / ping[0], med / ping[1], lg_quantile(g->est[k], g->nest[k], 0.5), lg_quantile(g->est[k], g->nest[k], 0.99),
            lg_quantile(g->comp[k], g->ncomp[k], 0.5));
   }
   printf("\n");
 }
 
-static void print_alerts(results *r, double ping)
+static void print_alerts(results *r, const double ping[2])
 {
   if (r->nalert_groups == 0)
     return;
@@ -381,7 +390,9 @@ static void print_alerts(results *r, double ping)
          "Not timed: STALE alerts (their raise_t_ns names the last sample before a silence).\n"
          "'its estimate': dds_write of the same state -> arrival of its TwinEstimate at tw_loadgen; the\n"
          "rest of the alert latency is the monitor (the alert log written and fsync'ed, then the Alert).\n"
-         "'x ddsperf RTT': alert median over ddsperf's listener-mode median round trip.\n\n",
+         "'x RTT': alert median over ddsperf's listener-mode median round trip as fast as it goes;\n"
+         "'x RTT@100Hz': over its waitset-mode round trip pinging at 100 Hz, the alert runs' pace\n"
+         "and the way twin and monitor take their data.\n\n",
          r->alert[0].runs);
   for (size_t i = 0; i < r->nalert_groups; i++)
     print_group(&r->alert[i], ping);
@@ -497,6 +508,8 @@ int main(int argc, char **argv)
   if (r.nping[0] + r.nping[1] > 0)
     print_ping(&r);
   print_fleet(&r);
-  print_alerts(&r, r.nping[0] > 0 ? ping_stat(&r, 0, 0) : NAN);
+  double ping[2] = {r.nping[0] > 0 ? ping_stat(&r, 0, 0) : NAN,
+                    r.nping[PING_WAITSET_PACED] > 0 ? ping_stat(&r, PING_WAITSET_PACED, 0) : NAN};
+  print_alerts(&r, ping);
   return 0;
 }
