@@ -22,6 +22,12 @@ grep -q "^3 steer_away" "$work/table.txt" || { echo "table lacks the last situat
 ls "$work/out-noplots"/*.png >/dev/null 2>&1 && { echo "--no-plots drew figures"; fail=1; }
 cmp -s "$out/table.md" "$work/out-noplots/table.md" || { echo "--no-plots changed table.md"; fail=1; }
 
+# without gnuplot on PATH: exit status 1 and a line that says what to install
+PATH=/nonexistent "$exe" --quick --scenarios "$scen" --out "$work/out-nognuplot" >/dev/null 2>"$work/err.txt"
+rc=$?
+[ "$rc" -eq 1 ] && grep -q "gnuplot not found (Debian package gnuplot-nox" "$work/err.txt" ||
+  { echo "no gnuplot: exit $rc, stderr:"; cat "$work/err.txt"; fail=1; }
+
 # exit status 2 and a one-line reason naming the problem
 expect2() {
   what=$1; shift
