@@ -167,12 +167,13 @@ static void test_one_wheel_unloaded(void **state)
 
 /* The ground last seen (the hint) against the plane of the loaded wheel
  * centres, on the level case of test_one_wheel_unloaded (FL, RL, RR loaded,
- * their centres on a level plane): a hint rolled 20 deg from that plane is
- * a turn no ground makes in one sample, so the hint stays the ground and
- * each contact is c - r h; a hint 5 deg off lets the level plane through;
- * with all four wheels loaded on one plane (test_level) that plane is the
- * ground whatever the hint; a hint steeper than 45 deg is no hint. */
-static void hint_case(int fr_loaded, double roll, double expect_roll)
+ * their centres on a level plane): a hint rolled 20 deg from that plane with
+ * a limit of 10 deg for this sample's turn keeps the hint as the ground, so
+ * each contact is c - r h; a hint 5 deg off, or no limit, lets the level
+ * plane through; with all four wheels loaded on one plane (test_level) that
+ * plane is the ground whatever the hint; a hint steeper than 45 deg is no
+ * hint. */
+static void hint_case(int fr_loaded, double roll, double max_turn, double expect_roll)
 {
   twm_joints j;
   twm_chassis c;
@@ -185,6 +186,7 @@ static void hint_case(int fr_loaded, double roll, double expect_roll)
   memcpy(in.cyl_force, cyl, sizeof cyl);
   in.ground_hint_O[1] = -2.0 * sin(roll); /* any length */
   in.ground_hint_O[2] = 2.0 * cos(roll);
+  in.max_ground_turn = max_turn;
   assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWM_OK);
   assert_int_equal(o.in[TWM_FL] + o.in[TWM_RL] + o.in[TWM_RR], 3);
   assert_int_equal(o.in[TWM_FR], fr_loaded);
@@ -195,10 +197,12 @@ static void hint_case(int fr_loaded, double roll, double expect_roll)
 static void test_ground_hint(void **state)
 {
   (void)state;
-  hint_case(0, 20 * KIN_DEG, 20 * KIN_DEG); /* three loaded, a 20 deg turn: the hint */
-  hint_case(0, 5 * KIN_DEG, 0.0);           /* a 5 deg turn: the fitted level plane */
-  hint_case(1, 20 * KIN_DEG, 0.0);          /* four coplanar: their plane */
-  hint_case(0, 50 * KIN_DEG, 0.0);          /* steeper than 45 deg: ignored */
+  const double lim = 10 * KIN_DEG;
+  hint_case(0, 20 * KIN_DEG, lim, 20 * KIN_DEG); /* three loaded, a 20 deg turn: the hint */
+  hint_case(0, 5 * KIN_DEG, lim, 0.0);           /* a 5 deg turn: the fitted level plane */
+  hint_case(0, 20 * KIN_DEG, 0.0, 0.0);          /* no limit: the fitted plane */
+  hint_case(1, 20 * KIN_DEG, lim, 0.0);          /* four coplanar: their plane */
+  hint_case(0, 50 * KIN_DEG, lim, 0.0);          /* steeper than 45 deg: ignored */
 }
 
 /* Threshold: 0.05 m g / 4 = 0.05 3200 9.81 / 4 = 392.4 N. A wheel with

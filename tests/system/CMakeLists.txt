@@ -42,5 +42,5 @@ tiltwin_system_test(system_validate_paper_tilt_shorten test_validate.sh 90 paper
 # (README.md). Slope: after lift-off the margin of the downhill pair is off
 # by up to 0.3 m (about r sin 30 deg; open, see README.md).
 tiltwin_system_test(system_validate_rough_ground test_validate.sh 90 rough_ground 0.15 0.08 0.10 0.70)
-tiltwin_system_test(system_validate_slope_tipover test_validate.sh 90 slope_tipover 0.25 0.05 0.25 0.70)
+tiltwin_system_test(system_validate_slope_tipover test_validate.sh 90 slope_tipover 0.15 0.05 0.15 0.70)
 tiltwin_system_test(system_validate_tilt_table test_validate.sh 150 tilt_table)

@@ -15,15 +15,6 @@
 /* cos(45 deg): a fitted ground normal further than this from vertical is
  * not believed (the wheel centres do not describe the ground then). */
 #define EST_MIN_NORMAL_COS 0.70710678118654752
-/* cos(10 deg): the most a fitted ground may turn from the ground last seen
- * (the hint) in one sample. Forest ground under a machine turns slowly: a
- * 0.5 m stone under one wheel tilts the plane of the wheel centres by
- * atan(0.5 / 2.2 m track) = 13 deg over the 0.3 s or more the wheel takes
- * to climb it, about 0.4 deg per 10 ms sample. A plane that turns by more in
- * one sample means a wheel taken for loaded is in the air (the static leg
- * balance lags a wheel leaving the ground while the chassis rolls fast), and
- * the plane through its centre is not the ground. */
-#define EST_MAX_GROUND_TURN_COS 0.98480775301220802
 /* m: four loaded wheel centres this close to one plane (the distance
  * between the diagonals FL-RR and FR-RL) show the ground by themselves, so
  * their plane is taken even when it turned more than the above (the machine
@@ -198,10 +189,14 @@ static int centre_plane(const est_leg leg[4], const int idx[4], int m, const dou
 
 /* The ground normal n (unit, up, in O): the plane through the loaded wheel
  * centres when three or four are loaded, it is within 45 deg of vertical,
- * and it turned at most 10 deg from the hint or four coplanar centres show
- * it; else the hint; else -ghat (level ground). */
+ * and it turned at most max_turn (rad; <= 0: any) from the hint or four
+ * coplanar centres show it; else the hint; else -ghat (level ground). A
+ * plane that turns faster than ground can under a moving machine means a
+ * wheel taken for loaded is in the air (the static leg balance lags a wheel
+ * leaving the ground while the chassis rolls fast), and the plane through
+ * its centre is not the ground. */
 static void fit_normal(const est_leg leg[4], const int loaded[4], const double ghat[3],
-                       const double hint[3], double n[3])
+                       const double hint[3], double max_turn, double n[3])
 {
   int idx[4], m = 0, have_hint;
   double t[3], h[3], twist;
@@ -213,7 +208,8 @@ static void fit_normal(const est_leg leg[4], const int loaded[4], const double g
     n[i] = have_hint ? h[i] : -ghat[i];
   if (m < 3 || centre_plane(leg, idx, m, ghat, t, &twist) != 0 || -twm__dot(t, ghat) < EST_MIN_NORMAL_COS)
     return;
-  if (have_hint && twm__dot(t, h) < EST_MAX_GROUND_TURN_COS && !(m == 4 && twist <= EST_COPLANAR_TOL))
+  if (have_hint && max_turn > 0.0 && twm__dot(t, h) < cos(fmin(max_turn, M_PI)) &&
+      !(m == 4 && twist <= EST_COPLANAR_TOL))
     return;
   memcpy(n, t, sizeof t);
 }
@@ -268,7 +264,7 @@ int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const tw
     for (int k = 0; k < TWM_NWHEELS; k++)
       in_contact[k] = wheel_load[k] > threshold;
     if (pass == 0)
-      fit_normal(leg, in_contact, ghat, in->ground_hint_O, n);
+      fit_normal(leg, in_contact, ghat, in->ground_hint_O, in->max_ground_turn, n);
   }
   for (int k = 0; k < TWM_NWHEELS; k++)
     twm__mv(TWM_CM33(R), p[k], p_Gl[k]);

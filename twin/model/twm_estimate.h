@@ -26,6 +26,9 @@ typedef struct twm_est_sensors {
   double theta_ddot[4];   /* rad/s^2, leg swing accelerations (from successive leg rates; zeros: none) */
   double ground_hint_O[3]; /* the ground's up normal in O when fewer than three wheels are loaded
                               (the last one fitted, say); zeros: vertical */
+  double max_ground_turn;  /* rad, the most a fitted ground may turn from the hint in this sample
+                              (the ground's turn rate times the time since the hint's sample);
+                              <= 0: no limit */
 } twm_est_sensors;
 
 /* Contacts and wheel loads from sensors. Each leg and wheel is balanced

@@ -17,6 +17,15 @@
 #include "twm_support.h"
 #include "twm_tilt.h"
 
+/* rad/s: the fastest the plane under a machine's wheels turns. A wheel
+ * climbing a face at angle a raises its centre at v tan a; across the 2.2 m
+ * track at the 5 m/s of the paper's run over a 45 deg stone face that is
+ * 2.3 rad/s, and a 0.3 m step under a 0.7 m tyre (its contact normal 55 deg
+ * from vertical at first touch) 3.2 rad/s. A fitted ground that turns faster
+ * than 4 rad/s from the ground last seen (2.3 deg in a 10 ms sample) is not
+ * the ground (twm_est_sensors.max_ground_turn). */
+#define GROUND_TURN_RATE 4.0
+
 /* What the engine remembers of one vehicle. */
 typedef struct vehicle {
   uint32_t id;
@@ -58,6 +67,7 @@ struct twt_engine {
 /* Everything estimated from one state, in the gravity-aligned frame Gl. */
 typedef struct estimate {
   twm_joints j;
+  double dt;             /* s, since the vehicle's last accepted sample (0 for its first) */
   double leg_acc[4];     /* rad/s^2, measured leg swing accelerations (successive rates) */
   double R[3][3];        /* O -> Gl */
   double p[4][3];        /* m, contacts */
@@ -243,11 +253,17 @@ static void mat_vec(const double *R, const double v[3], double out[3])
     out[i] = R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2];
 }
 
-/* Leg swing accelerations from this sample's and the last accepted one's
- * rates (zero for a vehicle's first sample or after a gap of over 0.1 s). */
-static void leg_accelerations(const vehicle *v, const tiltwin_ChassisState *s, double acc[4])
+/* s, from the vehicle's last accepted sample to s (0 for its first). */
+static double sample_dt(const vehicle *v, const tiltwin_ChassisState *s)
 {
-  double dt = v->last_t_ns == INT64_MIN ? 0.0 : (double)(s->t_ns - v->last_t_ns) * 1e-9;
+  return v->last_t_ns == INT64_MIN ? 0.0 : (double)(s->t_ns - v->last_t_ns) * 1e-9;
+}
+
+/* Leg swing accelerations from this sample's and the last accepted one's
+ * rates, dt apart (zero for a vehicle's first sample or after a gap of over
+ * 0.1 s). */
+static void leg_accelerations(const vehicle *v, const tiltwin_ChassisState *s, double dt, double acc[4])
+{
   for (int k = 0; k < TWM_NWHEELS; k++)
     acc[k] = (dt > 0.0 && dt <= 0.1) ? (s->leg_rate[k] - v->leg_rate[k]) / dt : 0.0;
 }
@@ -281,6 +297,7 @@ static int estimate_geometry(const twt_engine *e, vehicle *v, const tiltwin_Chas
   memcpy(sens.theta_ddot, x->leg_acc, sizeof sens.theta_ddot);
   for (int i = 0; i < 3; i++) /* the ground last seen under three or more wheels, Gl -> O */
     sens.ground_hint_O[i] = x->R[0][i] * v->ground_Gl[0] + x->R[1][i] * v->ground_Gl[1] + x->R[2][i] * v->ground_Gl[2];
+  sens.max_ground_turn = GROUND_TURN_RATE * x->dt;
   if ((rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWM_OK ||
       (rc = twm_estimate_contacts_at(&e->chassis, &x->j, &x->bodies, &sens, x->p, x->in_contact, x->load, n_O)) !=
           TWM_OK)
@@ -628,7 +645,8 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   e->c.ns_validate += t1 - t0;
   if (r != TW_VAL_OK)
     return reject(e, v, r, why);
-  leg_accelerations(v, s, x.leg_acc);
+  x.dt = sample_dt(v, s);
+  leg_accelerations(v, s, x.dt, x.leg_acc);
   memcpy(v->leg_rate, s->leg_rate, sizeof v->leg_rate);
   v->last_t_ns = s->t_ns;
   joints_from_state(s, v, &x.j);
