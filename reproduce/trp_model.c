@@ -9,19 +9,7 @@
 #include "twm_attitude.h"
 #include "twm_kin.h"
 #include "twm_predict.h"
-
-static void joints_of(const trp_model_in *in, twm_joints *j)
-{
-  const tiltwin_ChassisState *s = in->state;
-  j->gamma = s->artic_angle;
-  j->gamma_dot = s->artic_rate;
-  j->gamma_ddot = in->steer_acc;
-  for (int k = 0; k < TWM_NWHEELS; k++) {
-    j->theta[k] = s->leg_angle[k];
-    j->theta_dot[k] = s->leg_rate[k];
-    j->theta_ddot[k] = in->leg_acc[k];
-  }
-}
+#include "twt_engine.h"
 
 /* out = R v (R row-major 3x3). */
 static void rotate(double R[3][3], const double v[3], double out[3])
@@ -62,7 +50,7 @@ int trp_model_side(twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *
       (in->side != 1 && in->side != -1))
     return TWM_EINVAL;
   s = in->state;
-  joints_of(in, &ct.j0);
+  twt_joints_of_state(s, in->leg_acc, in->steer_acc, &ct.j0);
   if ((rc = twm_attitude_frame(s->att_q, R)) != TWM_OK ||
       (rc = twm_kin_wheel_centres(in->chassis, &ct.j0, cen_O)) != TWM_OK)
     return rc;

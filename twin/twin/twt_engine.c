@@ -268,15 +268,15 @@ static void leg_accelerations(const vehicle *v, const tiltwin_ChassisState *s, d
     acc[k] = (dt > 0.0 && dt <= 0.1) ? (s->leg_rate[k] - v->leg_rate[k]) / dt : 0.0;
 }
 
-static void joints_from_state(const tiltwin_ChassisState *s, const vehicle *v, twm_joints *j)
+void twt_joints_of_state(const tiltwin_ChassisState *s, const double leg_acc[4], double steer_acc, twm_joints *j)
 {
   j->gamma = s->artic_angle;
   j->gamma_dot = s->artic_rate;
-  j->gamma_ddot = v->steer_acc;
+  j->gamma_ddot = steer_acc;
   for (int k = 0; k < TWM_NWHEELS; k++) {
     j->theta[k] = s->leg_angle[k];
     j->theta_dot[k] = s->leg_rate[k];
-    j->theta_ddot[k] = v->leg_acc[k];
+    j->theta_ddot[k] = leg_acc[k];
   }
 }
 
@@ -649,7 +649,7 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   leg_accelerations(v, s, x.dt, x.leg_acc);
   memcpy(v->leg_rate, s->leg_rate, sizeof v->leg_rate);
   v->last_t_ns = s->t_ns;
-  joints_from_state(s, v, &x.j);
+  twt_joints_of_state(s, v->leg_acc, v->steer_acc, &x.j);
   rc = estimate_geometry(e, v, s, &x);
   if (rc == TWM_OK)
     rc = estimate_margins(e, s, &x);

@@ -82,4 +82,9 @@ void twt_counters_add(twt_counters *sum, const twt_counters *c);
  * samples and active vehicles gathered by the caller. */
 void twt_counters_print(const twt_counters *c, uint64_t skipped, size_t active, FILE *f);
 
+/* The model's joints from a sensor state: angles and rates as measured,
+ * with the leg swing accelerations leg_acc[4] and steering acceleration
+ * steer_acc (rad/s^2) given by the caller. */
+void twt_joints_of_state(const tiltwin_ChassisState *s, const double leg_acc[4], double steer_acc, twm_joints *j);
+
 #endif
