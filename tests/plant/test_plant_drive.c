@@ -56,12 +56,13 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
 static int run(const char *dir, const char *file, double t_from, drive_watch *w)
 {
   char path[1024];
-  twp_run_opts o = plant_test_opts(path, on_sample, w);
+  twp_run_opts o;
+  snprintf(path, sizeof path, "%s/%s", dir, file);
   memset(w, 0, sizeof *w);
   w->t_from = t_from;
   w->min_rear_torque = INFINITY;
   w->max_rear_spin = -INFINITY;
-  snprintf(path, sizeof path, "%s/%s", dir, file);
+  o = plant_test_opts(path, on_sample, w);
   return plant_test_run(&o, NULL) != 0 || w->n == 0 ? 1 : 0;
 }
 

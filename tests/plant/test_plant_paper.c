@@ -70,9 +70,10 @@ static const situation cases[] = {
 static int run_one(const char *dir, const situation *s, peak *p)
 {
   char path[1024];
-  twp_run_opts o = plant_test_opts(path, on_sample, p);
+  twp_run_opts o;
   snprintf(path, sizeof path, "%s/%s", dir, s->file);
   *p = (peak){INFINITY, -INFINITY, INFINITY, -INFINITY, 6.0, 0, 0.0, 0, INT64_MIN};
+  o = plant_test_opts(path, on_sample, p);
   return plant_test_run(&o, NULL);
 }
 

@@ -357,14 +357,15 @@ static void check_csv(checker *c, const char *dir, const char *name, const char 
   free(text);
 }
 
+/* Each situation's runs once: the base ("none") is the first of every series. */
 static void check_runs(checker *c, const char *dir)
 {
-  static const char *const NAMES[7] = {"none", "tilt_lift", "tilt_shorten", "other_lift", "other_shorten",
-                                       "steer_toward", "steer_away"};
-  for (int i = 0; i < 7; i++) {
-    check_csv(c, dir, NAMES[i], "plant", "t_s,tilt_deg,outward_tilt_deg,outward_rate_dps", 4);
+  for (int i = 0; i < 9; i++) {
+    if (i > 0 && i % 3 == 0)
+      continue;
+    check_csv(c, dir, EXPECTED[i].name, "plant", "t_s,tilt_deg,outward_tilt_deg,outward_rate_dps", 4);
     for (int m = 0; m < 2; m++)
-      check_csv(c, dir, NAMES[i], MODELS[m], "t_s,outward_tilt_deg,outward_rate_dps", 3);
+      check_csv(c, dir, EXPECTED[i].name, MODELS[m], "t_s,outward_tilt_deg,outward_rate_dps", 3);
   }
 }
 
