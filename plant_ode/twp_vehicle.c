@@ -73,6 +73,8 @@ struct twp_vehicle {
   dGeomID tyre[4];              /* wheel k's sphere, on leg body k */
   dJointID artic, leg_j[4], payload_j;
   dJointFeedback fb_artic, fb_leg[4], fb_contact[4][2];
+  dJointFeedback fb_row[4][2][3]; /* the speculative solve's rows of each contact (normal, t1, t2) */
+  int n_rows[4][2];             /* how many of them */
   dJointID contact_j[4][2];
   dContactGeom contact_geom[4][2];
   tyre_contact tc[4][2];
@@ -102,7 +104,8 @@ struct twp_vehicle {
   unsigned long ode_seed;       /* ODE's own RNG (quickstep ordering), per vehicle */
   double motor_fmax[5];         /* N m, force limits of the motors this step (speculative step) */
   unsigned char relaxed[5];     /* motor i's limit was lifted for the first solve */
-  int spec_wait;                /* steps left before the next speculative solve */
+  unsigned char tyre_relaxed[4]; /* tyre k's contacts were unbounded rows in it */
+  int hold[5 + 4];              /* steps left in which motor i (0..4) / tyre k (5 + k) keeps its bounds in it */
   twp_ode_diag diag;
 };
 
@@ -641,9 +644,9 @@ static void contact_kinematics(const twp_vehicle *v, int k, const dContactGeom *
  * Coasting or torque-driven, the wheel rolls freely: only the lateral
  * direction is a friction row (a torque is an applied force, drive_force).
  * relaxed lifts the bounds (the speculative solve, see physics_step). */
-static void drive_surface(const twp_vehicle *v, int k, const double n[3], int relaxed, tyre_contact *tc,
-                          dSurfaceParameters *sp)
+static void drive_surface(const twp_vehicle *v, int k, const double n[3], tyre_contact *tc, dSurfaceParameters *sp)
 {
+  int relaxed = v->tyre_relaxed[k];
   double mu = tyre_mu(v), lim = v->c->drive_torque_max / (tc->lever * v->n_contacts[k]);
   int driven = v->drive[k].mode == TWP_MODE_SPEED;
   tc->two = driven;
@@ -684,12 +687,88 @@ static void drive_force(twp_vehicle *v, int k)
   v->drive_t[k] = f * tc->lever;
 }
 
+/* Contact i of tyre k as one ODE contact joint. Returns 0 or -1. */
+static int contact_joint(twp_vehicle *v, int k, int i, const dContact *ct)
+{
+  dJointID j = dJointCreateContact(v->world, v->contacts, ct);
+  if (j == NULL)
+    return -1;
+  dJointAttach(j, v->leg[k], 0);
+  dJointSetFeedback(j, &v->fb_contact[k][i]);
+  return 0;
+}
+
+/* One unbounded constraint row on leg body k at point p (G): the velocity
+ * of p along the unit vector u equals `rhs` (m/s) with constraint force
+ * mixing cfm. A double-ball joint to a world point ROW_ARM behind p along u
+ * is exactly that row: its Jacobian is u and (p - CoM) x u, and with ERP 1
+ * its right-hand side is (target - distance) / h, so the target is set to
+ * ROW_ARM + rhs h. Returns 0 or -1. */
+#define ROW_ARM 1.0 /* m */
+static int add_row(twp_vehicle *v, int k, const dReal *p, const double u[3], double rhs, double cfm, double h,
+                   dJointFeedback *fb)
+{
+  dJointID j = dJointCreateDBall(v->world, v->contacts);
+  if (j == NULL)
+    return -1;
+  dJointAttach(j, v->leg[k], 0);
+  dJointSetDBallAnchor1(j, p[0], p[1], p[2]);
+  dJointSetDBallAnchor2(j, p[0] - ROW_ARM * u[0], p[1] - ROW_ARM * u[1], p[2] - ROW_ARM * u[2]);
+  dJointSetDBallDistance(j, ROW_ARM + rhs * h);
+  dJointSetDBallParam(j, dParamERP, 1.0);
+  dJointSetDBallParam(j, dParamCFM, cfm);
+  dJointSetFeedback(j, fb);
+  return 0;
+}
+
+/* Contact i of tyre k as the rows an ODE contact joint would make of ct
+ * (ODE's contact.cpp: the normal's push-out k depth capped by the world's
+ * correcting velocity, the friction directions t1 and n x t1 with their
+ * surface velocity and slip), all unbounded. ODE's direct solver factors
+ * unbounded rows at once but pivots each bounded one, and a contact
+ * normal is always bounded (no pull), so the speculative solve states the
+ * contacts this way; physics_step accepts it only if every normal force
+ * came out pushing. Returns 0 or -1. */
+static int contact_rows(twp_vehicle *v, int k, int i, const dContact *ct, double h)
+{
+  const dSurfaceParameters *sp = &ct->surface;
+  double n[3], t1[3], t2[3], depth = ct->geom.depth - dWorldGetContactSurfaceLayer(v->world);
+  double push = fmin(sp->soft_erp / h * fmax(depth, 0.0), dWorldGetContactMaxCorrectingVel(v->world));
+  double cfm = dWorldGetCFM(v->world);
+  dJointFeedback *fb = v->fb_row[k][i];
+  const dReal *p = ct->geom.pos;
+  copy3(ct->geom.normal, n);
+  copy3(ct->fdir1, t1);
+  cross3(n, t1, t2);
+  v->n_rows[k][i] = 2 + (sp->mu2 > 0.0);
+  if (add_row(v, k, p, n, push, sp->soft_cfm, h, &fb[0]) != 0 ||
+      add_row(v, k, p, t1, sp->mode & dContactMotion1 ? sp->motion1 : 0.0, sp->mode & dContactSlip1 ? sp->slip1 : cfm,
+              h, &fb[1]) != 0 ||
+      (v->n_rows[k][i] == 3 && add_row(v, k, p, t2, 0.0, cfm, h, &fb[2]) != 0))
+    return -1;
+  return 0;
+}
+
+/* After a speculative solve: each contact's force (the sum of its rows'),
+ * as a contact joint's feedback would give it. */
+static void gather_rows(twp_vehicle *v)
+{
+  for (int k = 0; k < 4; k++)
+    for (int i = 0; i < v->n_contacts[k] && v->tyre_relaxed[k]; i++) {
+      dReal *f = v->fb_contact[k][i].f1;
+      f[0] = f[1] = f[2] = 0.0;
+      for (int r = 0; r < v->n_rows[k][i]; r++)
+        for (int j = 0; j < 3; j++)
+          f[j] += v->fb_row[k][i][r].f1[j];
+    }
+}
+
 /* Contact joints for the contacts found: soft tyres on leg body k, the
  * friction pyramid scaled by the normal force in the wheel's rolling and
- * lateral directions, the drive (drive_surface, drive_force); with
- * `relaxed` the friction is left unbounded (sticking) for the speculative
- * first solve (see physics_step). */
-static int make_contacts(twp_vehicle *v, double h, int relaxed)
+ * lateral directions, the drive (drive_surface, drive_force); a tyre in
+ * tyre_relaxed is stated as unbounded rows instead (contact_rows), for the
+ * speculative first solve (see physics_step). */
+static int make_contacts(twp_vehicle *v, double h)
 {
   const twm_chassis *c = v->c;
   for (int k = 0; k < 4; k++) {
@@ -704,16 +783,14 @@ static int make_contacts(twp_vehicle *v, double h, int relaxed)
       memset(&ct, 0, sizeof ct);
       ct.geom = v->contact_geom[k][i];
       contact_kinematics(v, k, &ct.geom, tc);
-      drive_surface(v, k, ct.geom.normal, relaxed, tc, &ct.surface);
+      drive_surface(v, k, ct.geom.normal, tc, &ct.surface);
       ct.surface.mode |= dContactSoftERP | dContactSoftCFM;
       ct.surface.soft_erp = soft.erp;
       ct.surface.soft_cfm = soft.cfm;
       for (int j = 0; j < 3; j++)
         ct.fdir1[j] = tc->t1[j];
-      if ((v->contact_j[k][i] = dJointCreateContact(v->world, v->contacts, &ct)) == NULL)
+      if (v->tyre_relaxed[k] ? contact_rows(v, k, i, &ct, h) != 0 : contact_joint(v, k, i, &ct) != 0)
         return TWP_STEP_FAILED;
-      dJointAttach(v->contact_j[k][i], v->leg[k], 0);
-      dJointSetFeedback(v->contact_j[k][i], &v->fb_contact[k][i]);
     }
     drive_force(v, k);
   }
@@ -804,28 +881,30 @@ static int ode_step(twp_vehicle *v, double h)
 
 /* ------------------------------------------------------------ speculative solve
  *
- * In most steps no inequality of the LCP is active except the contact
- * normals': every motor stays below its force limit and every tyre sticks.
- * ODE's direct solver factors the rows without bounds in one go but pivots
- * each bounded row in one at a time, which is most of the cost of a step
- * (profile: dLCP pivoting 60 % of the run time). So the step is first solved
- * with the motors' force limits and the tyres' friction limits lifted; when
- * that solution keeps within them, it satisfies every condition of the
- * bounded problem (each such row strictly inside its bounds) and is the
- * bounded problem's solution, so it is kept. Otherwise the bodies are put back
- * and the step is solved again with all bounds (and, while they stay active,
- * the next steps at once: SPEC_BACKOFF). The physics is unchanged;
- * results agree to round-off. Motors at a stop keep their limit (ODE applies
- * a powered joint's limit force explicitly there). The iterative solver
- * (quickstep) gains nothing from it and always solves with the bounds. */
+ * In most steps no inequality of the LCP is active: every contact pushes,
+ * every motor stays below its force limit and every tyre sticks. ODE's
+ * direct solver factors the rows without bounds in one go but pivots each
+ * bounded row in one at a time, which is most of the cost of a step
+ * (profile: dLCP pivoting 60 % of the run time). So the step is first
+ * solved with the motors' force limits and the tyres' friction limits
+ * lifted and the contacts stated as unbounded rows (contact_rows); when
+ * that solution keeps within the bounds, it satisfies every condition of
+ * the bounded problem (each such row strictly inside its bounds) and is the
+ * bounded problem's solution, so it is kept. Otherwise the bodies are put
+ * back and the step is solved again with all bounds. A bound that was
+ * active stays so for a while (a lifted wheel, a sliding tyre, a cylinder
+ * at its relief pressure): that motor or tyre keeps its bounds in the next
+ * SPEC_HOLD speculative solves while the others are still lifted. The
+ * physics is unchanged; results agree to round-off. Motors at a stop keep
+ * their limit (ODE applies a powered joint's limit force explicitly there).
+ * The iterative solver (quickstep) gains nothing from it and always solves
+ * with the bounds. */
 
 #define N_MOTORS 5 /* articulation, four legs (the drive is in the contacts) */
-/* A failed speculation means a bound is active (a sliding or lifted tyre, the
- * wind-up of the locked all-wheel drive while driving, a motor at its limit),
- * which lasts; the next SPEC_BACKOFF steps are then solved with the bounds at
- * once. A failed try costs about one step, so while bounds stay active the
- * overhead is about 1/SPEC_BACKOFF (1.6 %). */
-#define SPEC_BACKOFF 64
+/* A failed try costs about one step; holding the constraint that failed it
+ * for SPEC_HOLD steps keeps that overhead near 1/SPEC_HOLD (1.6 %) while
+ * the constraint stays active. */
+#define SPEC_HOLD 64
 
 typedef struct body_state {
   dReal pos[3], q[4], lv[3], av[3], f[3], t[3];
@@ -884,14 +963,17 @@ static const dJointFeedback *motor_feedback(const twp_vehicle *v, int i)
   return i == 0 ? &v->fb_artic : &v->fb_leg[i - 1];
 }
 
-/* Lifts the force limit of every powered motor that is off its stops. */
-static void relax_motors(twp_vehicle *v)
+/* Lifts the force limit of every powered motor that is off its stops and
+ * not held, and marks the tyres not held for unbounded rows. */
+static void relax(twp_vehicle *v)
 {
+  for (int k = 0; k < 4; k++)
+    v->tyre_relaxed[k] = v->hold[N_MOTORS + k] == 0;
   for (int i = 0; i < N_MOTORS; i++) {
     dJointID j = motor_hinge(v, i);
     double a = dJointGetHingeAngle(j);
     v->motor_fmax[i] = dJointGetHingeParam(j, dParamFMax);
-    v->relaxed[i] = v->motor_fmax[i] > 0.0 && a > dJointGetHingeParam(j, dParamLoStop) &&
+    v->relaxed[i] = v->hold[i] == 0 && v->motor_fmax[i] > 0.0 && a > dJointGetHingeParam(j, dParamLoStop) &&
                     a < dJointGetHingeParam(j, dParamHiStop);
     if (v->relaxed[i])
       dJointSetHingeParam(j, dParamFMax, dInfinity);
@@ -900,6 +982,7 @@ static void relax_motors(twp_vehicle *v)
 
 static void restore_motors(twp_vehicle *v)
 {
+  memset(v->tyre_relaxed, 0, sizeof v->tyre_relaxed);
   for (int i = 0; i < N_MOTORS; i++)
     if (v->relaxed[i]) {
       dJointSetHingeParam(motor_hinge(v, i), dParamFMax, v->motor_fmax[i]);
@@ -909,35 +992,52 @@ static void restore_motors(twp_vehicle *v)
 
 static double hinge_torque(dJointID j, const dJointFeedback *fb);
 
-/* Did the unbounded solve keep every lifted motor within its limit? (Off
+/* Did the speculative solve keep lifted motor i within its limit? (Off
  * its stops a hinge's torque about its axis is its motor's alone.) */
-static int motors_within(const twp_vehicle *v)
+static int motor_within(const twp_vehicle *v, int i)
 {
-  for (int i = 0; i < N_MOTORS; i++)
-    if (v->relaxed[i] && !(fabs(hinge_torque(motor_hinge(v, i), motor_feedback(v, i))) <= v->motor_fmax[i]))
+  return !v->relaxed[i] || fabs(hinge_torque(motor_hinge(v, i), motor_feedback(v, i))) <= v->motor_fmax[i];
+}
+
+/* Did relaxed tyre k push and stick: each normal force at least 0 and each
+ * friction row's force within the bound the bounded solve gives it
+ * (drive_surface), in the directions t1 and t2 = n x t1 ODE uses? */
+static int tyre_within(const twp_vehicle *v, int k)
+{
+  double mu = tyre_mu(v);
+  for (int i = 0; i < v->n_contacts[k] && v->tyre_relaxed[k]; i++) {
+    const tyre_contact *tc = &v->tc[k][i];
+    double f[3], n[3], t2[3], fn;
+    copy3(v->fb_contact[k][i].f1, f);
+    copy3(v->contact_geom[k][i].normal, n);
+    fn = dot3(f, n);
+    cross3(n, tc->t1, t2);
+    if (!(fn >= 0.0) || !(fabs(dot3(f, tc->t1)) <= (tc->lim1 > 0.0 ? tc->lim1 : mu * fn)) ||
+        (tc->two && !(fabs(dot3(f, t2)) <= mu * fn)))
       return 0;
+  }
   return 1;
 }
 
-/* Did every tyre stick: each friction row's force within the bound the
- * bounded solve gives it (drive_surface), in the directions t1 and
- * t2 = n x t1 ODE uses? */
-static int friction_within(const twp_vehicle *v)
+/* Is the speculative solution the bounded problem's? Every motor and tyre
+ * that broke a bound is held (SPEC_HOLD). */
+static int speculation_holds(twp_vehicle *v)
 {
-  double mu = tyre_mu(v);
-  for (int k = 0; k < 4; k++)
-    for (int i = 0; i < v->n_contacts[k]; i++) {
-      const tyre_contact *tc = &v->tc[k][i];
-      double f[3], n[3], t2[3], fn;
-      copy3(v->fb_contact[k][i].f1, f);
-      copy3(v->contact_geom[k][i].normal, n);
-      fn = dot3(f, n);
-      cross3(n, tc->t1, t2);
-      if (!(fabs(dot3(f, tc->t1)) <= (tc->lim1 > 0.0 ? tc->lim1 : mu * fn)) ||
-          (tc->two && !(fabs(dot3(f, t2)) <= mu * fn)))
-        return 0;
+  int ok = 1;
+  for (int i = 0; i < N_MOTORS + 4; i++)
+    if (!(i < N_MOTORS ? motor_within(v, i) : tyre_within(v, i - N_MOTORS))) {
+      v->hold[i] = SPEC_HOLD;
+      ok = 0;
     }
-  return 1;
+  return ok;
+}
+
+/* One step less for every held motor and tyre. */
+static void count_down_holds(twp_vehicle *v)
+{
+  for (int i = 0; i < N_MOTORS + 4; i++)
+    if (v->hold[i] > 0)
+      v->hold[i]--;
 }
 
 /* Contacts and one ODE step (speculative first solve, see above). Returns 0
@@ -945,22 +1045,22 @@ static int friction_within(const twp_vehicle *v)
 static int physics_step(twp_vehicle *v, double h)
 {
   body_state saved[MAX_BODIES];
-  int rc, spec = !v->s->quickstep && v->spec_wait == 0;
-  if (v->spec_wait > 0)
-    v->spec_wait--;
+  int rc, spec = !v->s->quickstep;
+  count_down_holds(v);
   find_contacts(v);
   if (spec) {
     save_bodies(v, saved);
-    relax_motors(v);
+    relax(v);
   }
-  if ((rc = make_contacts(v, h, spec)) != 0 || (rc = ode_step(v, h)) != 0)
+  if ((rc = make_contacts(v, h)) != 0 || (rc = ode_step(v, h)) != 0)
     goto fail;
-  if (spec && !(motors_within(v) && friction_within(v))) {
+  if (spec)
+    gather_rows(v);
+  if (spec && !speculation_holds(v)) {
     dJointGroupEmpty(v->contacts);
     restore_bodies(v, saved);
     restore_motors(v);
-    v->spec_wait = SPEC_BACKOFF;
-    if ((rc = make_contacts(v, h, 0)) != 0 || (rc = ode_step(v, h)) != 0)
+    if ((rc = make_contacts(v, h)) != 0 || (rc = ode_step(v, h)) != 0)
       goto fail;
   }
   restore_motors(v);
