@@ -334,13 +334,14 @@ static void parse_top(pctx *c, const cJSON *d, twp_scenario *s)
 
 static void parse_solver(pctx *c, const cJSON *d, twp_scenario *s)
 {
-  static const char *const keys[] = {"kind", "iterations", NULL};
+  static const char *const keys[] = {"kind", "iterations", "speculative", NULL};
   static const char *const kinds[] = {"step", "quickstep", NULL};
-  const cJSON *o = get_obj(c, d, "", "solver");
+  const cJSON *o = get_obj(c, d, "", "solver"), *spec;
   const char *k;
   double it;
   s->quickstep = 0;
   s->iterations = 0;
+  s->speculative = 1;
   if (o == NULL)
     return;
   check_keys(c, o, "solver", keys);
@@ -349,6 +350,11 @@ static void parse_solver(pctx *c, const cJSON *d, twp_scenario *s)
     s->quickstep = pick(c, "solver.kind", k, kinds, 2);
   get_num(c, o, "solver", "iterations", 1, 1000, 0, 50, &it);
   s->iterations = (int)it;
+  if ((spec = cJSON_GetObjectItemCaseSensitive(o, "speculative")) == NULL)
+    return;
+  if (!cJSON_IsBool(spec))
+    fail(c, TWM_EPARSE, "solver.speculative", "must be true or false");
+  s->speculative = cJSON_IsTrue(spec);
 }
 
 static void parse_fleet(pctx *c, const cJSON *d, twp_scenario *s)

@@ -93,6 +93,7 @@ typedef struct twp_scenario {
   uint64_t seed;                   /* random seed (noise, drops) */
   int quickstep;                   /* 1: dWorldQuickStep, 0: dWorldStep */
   int iterations;                  /* quickstep iterations */
+  int speculative;                 /* 1 (default): dWorldStep tries the unbounded solve first (physics_step) */
   uint32_t base_id;                /* first vehicle id */
   int fleet;                       /* vehicles */
   double stagger;                  /* s, start offset between consecutive vehicles */

@@ -75,7 +75,6 @@ struct twp_vehicle {
   dJointFeedback fb_artic, fb_leg[4], fb_contact[4][2];
   dJointFeedback fb_row[4][2][3]; /* the speculative solve's rows of each contact (normal, t1, t2) */
   int n_rows[4][2];             /* how many of them */
-  dJointID contact_j[4][2];
   dContactGeom contact_geom[4][2];
   tyre_contact tc[4][2];
   double axle_b[4][3];          /* 1, wheel k's axle in leg body k's frame */
@@ -106,6 +105,7 @@ struct twp_vehicle {
   unsigned char relaxed[5];     /* motor i's limit was lifted for the first solve */
   unsigned char tyre_relaxed[4]; /* tyre k's contacts were unbounded rows in it */
   int hold[5 + 4];              /* steps left in which motor i (0..4) / tyre k (5 + k) keeps its bounds in it */
+  twp_solver_stats solver;      /* speculative solves kept and failed */
   twp_ode_diag diag;
 };
 
@@ -1040,12 +1040,32 @@ static void count_down_holds(twp_vehicle *v)
       v->hold[i]--;
 }
 
+/* After a speculative solve: keeps it if it is the bounded problem's
+ * solution, else puts the bodies back (saved) and solves the step again
+ * with all bounds. Returns 0 or TWP_STEP_FAILED. */
+static int keep_or_redo(twp_vehicle *v, double h, const body_state saved[MAX_BODIES])
+{
+  int rc;
+  gather_rows(v);
+  if (speculation_holds(v)) {
+    v->solver.kept++;
+    return 0;
+  }
+  v->solver.failed++;
+  dJointGroupEmpty(v->contacts);
+  restore_bodies(v, saved);
+  restore_motors(v);
+  if ((rc = make_contacts(v, h)) != 0)
+    return rc;
+  return ode_step(v, h);
+}
+
 /* Contacts and one ODE step (speculative first solve, see above). Returns 0
  * or TWP_STEP_FAILED. */
 static int physics_step(twp_vehicle *v, double h)
 {
   body_state saved[MAX_BODIES];
-  int rc, spec = !v->s->quickstep;
+  int rc, spec = !v->s->quickstep && v->s->speculative;
   count_down_holds(v);
   find_contacts(v);
   if (spec) {
@@ -1054,15 +1074,8 @@ static int physics_step(twp_vehicle *v, double h)
   }
   if ((rc = make_contacts(v, h)) != 0 || (rc = ode_step(v, h)) != 0)
     goto fail;
-  if (spec)
-    gather_rows(v);
-  if (spec && !speculation_holds(v)) {
-    dJointGroupEmpty(v->contacts);
-    restore_bodies(v, saved);
-    restore_motors(v);
-    if ((rc = make_contacts(v, h)) != 0 || (rc = ode_step(v, h)) != 0)
-      goto fail;
-  }
+  if (spec && (rc = keep_or_redo(v, h, saved)) != 0)
+    goto fail;
   restore_motors(v);
   read_contacts(v);
   return 0;
@@ -1094,6 +1107,11 @@ int twp_vehicle_step(twp_vehicle *v)
     return TWP_STEP_FAILED;
   tilt = tilt_of(v, NULL);
   return fabs(tilt) > v->s->tipover_angle ? TWP_STEP_TIPPED : 0;
+}
+
+void twp_vehicle_solver_stats(const twp_vehicle *v, twp_solver_stats *out)
+{
+  *out = v->solver;
 }
 
 double twp_vehicle_time(const twp_vehicle *v)

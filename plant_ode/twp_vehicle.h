@@ -45,6 +45,16 @@ int twp_vehicle_step(twp_vehicle *v);
 /* Simulated time since the vehicle's start, s (a whole number of steps). */
 double twp_vehicle_time(const twp_vehicle *v);
 
+/* How the direct solver's steps went (physics_step): steps whose
+ * speculative unbounded solve was kept, and tries that broke a bound and
+ * were solved again with all bounds. Both 0 with quickstep or
+ * "speculative": false. */
+typedef struct twp_solver_stats {
+  long long kept;
+  long long failed;
+} twp_solver_stats;
+void twp_vehicle_solver_stats(const twp_vehicle *v, twp_solver_stats *out);
+
 /* Ideal sensor values (no faults) and the truth at the current instant;
  * seq, t_ns and active_faults are left for the caller. */
 void twp_vehicle_sense(const twp_vehicle *v, tiltwin_ChassisState *st, tiltwin_PlantTruth *tr);

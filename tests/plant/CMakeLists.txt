@@ -42,3 +42,13 @@ add_test(NAME test_plant_steer COMMAND test_plant_steer ${SCEN}/slope_tipover.js
 add_executable(test_plant_drive test_plant_drive.c)
 target_link_libraries(test_plant_drive PRIVATE tiltwin_plant)
 add_test(NAME test_plant_drive COMMAND test_plant_drive ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+add_executable(test_plant_speculative test_plant_speculative.c)
+target_link_libraries(test_plant_speculative PRIVATE tiltwin_plant)
+set(SPEC_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+add_test(NAME test_plant_speculative
+         COMMAND test_plant_speculative
+                 ${SCEN}/paper_obstacle.json ${SPEC_DATA}/paper_obstacle_bounded.json
+                 ${SCEN}/tilt_table.json ${SPEC_DATA}/tilt_table_bounded.json
+                 ${SCEN}/slope_tipover.json ${SPEC_DATA}/slope_tipover_bounded.json
+                 ${SCEN}/rough_ground.json ${SPEC_DATA}/rough_ground_bounded.json)

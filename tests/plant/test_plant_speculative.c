@@ -1,0 +1,127 @@
+/* test_plant_speculative: the speculative solve (physics_step in
+ * twp_vehicle.c) gives the bounded problem's solution. Each scenario runs
+ * twice, as shipped and with "speculative": false (every step solved with
+ * all bounds, data/SCENARIO_bounded.json); the two runs must take the speculative
+ * path as the counters say (kept in most steps, some failed tries; none
+ * without it) and agree sample by sample in tilt, normal forces and CoM.
+ * Usage: test_plant_speculative SCENARIO BOUNDED [SCENARIO BOUNDED ...] */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "plant_test.h"
+
+#define DEG (180.0 / M_PI)
+#define G 9.81 /* m/s^2, the chassis files' gravity (for the weight only) */
+#define MAX_SAMPLES 8192
+/* The two solves differ by round-off in a step (the same LCP, its rows in
+ * another order), but the runs are stiff contact dynamics: a strike or a
+ * tyre landing on rough ground amplifies a 1e-12 difference. Measured (13
+ * Dec 2026) between the two, largest over the run: tilt 0.0014 / 0.0081 /
+ * 0.0053 deg, normal-force sum 0.12 / 0.16 / 2.7 % of m g (one landing),
+ * CoM 0.07 / 0.33 / 0.51 mm on the paper run / slope / rough ground; the
+ * tilt table is quasi-static and agrees to the last printed digit. A
+ * speculative solve kept whatever its bounds say (tried: physics_step
+ * accepting every try) differs by 6.5 / 2.6 / 5.2 deg, 256 / 14 / 109 % and
+ * 2.3 / 0.018 / 0.46 m. The bounds lie between the two. */
+#define TOL_TILT 0.05  /* deg */
+#define TOL_FORCE 0.05 /* of m g */
+#define TOL_COM 0.005  /* m */
+/* Every step tries the speculative solve; it must be kept in at least this
+ * share of them (measured: 98 % on rough ground and the slope, 99 % on the
+ * paper run and the tilt table). */
+#define MIN_KEPT 0.9
+
+typedef struct trace {
+  int n;
+  double tilt[MAX_SAMPLES];    /* rad */
+  double force[MAX_SAMPLES];   /* N, sum of the normal forces */
+  double com[MAX_SAMPLES][3];  /* m */
+  double weight;               /* N, m g */
+  twp_solver_stats solver;
+} trace;
+
+static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_PlantTruth *tr, const twp_vehicle *v)
+{
+  trace *t = user;
+  (void)st;
+  double com[3];
+  twp_vehicle_solver_stats(v, &t->solver);
+  twp_vehicle_com(v, &t->weight, com);
+  t->weight *= G;
+  if (tr == NULL || t->n >= MAX_SAMPLES)
+    return;
+  t->tilt[t->n] = tr->tilt_angle;
+  t->force[t->n] = tr->normal_force[0] + tr->normal_force[1] + tr->normal_force[2] + tr->normal_force[3];
+  for (int i = 0; i < 3; i++)
+    t->com[t->n][i] = tr->com[i];
+  t->n++;
+}
+
+static int run(const char *path, trace *t, twp_run_stats *st)
+{
+  twp_run_opts o = plant_test_opts(path, on_sample, t);
+  t->n = 0;
+  return plant_test_run(&o, st);
+}
+
+/* Largest differences between the runs a and b over their samples. */
+static void compare(const trace *a, const trace *b, double *tilt, double *force, double *com)
+{
+  *tilt = *force = *com = 0.0;
+  for (int i = 0; i < a->n && i < b->n; i++) {
+    *tilt = fmax(*tilt, fabs(a->tilt[i] - b->tilt[i]) * DEG);
+    *force = fmax(*force, fabs(a->force[i] - b->force[i]));
+    for (int j = 0; j < 3; j++)
+      *com = fmax(*com, fabs(a->com[i][j] - b->com[i][j]));
+  }
+}
+
+static int check_pair(const char *spec_path, const char *bounded_path)
+{
+  static trace a, b;
+  twp_run_stats sa, sb;
+  double tilt, force, com, weight, kept;
+  int ok = 1;
+  if (run(spec_path, &a, &sa) != 0 || run(bounded_path, &b, &sb) != 0)
+    return 0;
+  weight = b.weight;
+  compare(&a, &b, &tilt, &force, &com);
+  kept = (double)a.solver.kept / fmax(1.0, (double)(a.solver.kept + a.solver.failed));
+  printf("%s: %d samples; speculative solves kept %lld, failed %lld (%.1f %% kept) | bounded run: kept %lld, "
+         "failed %lld | largest differences: tilt %.5f deg, normal-force sum %.1f N (%.4f %% of %.0f N), CoM %.6f m\n",
+         spec_path, a.n, a.solver.kept, a.solver.failed, 100.0 * kept, b.solver.kept, b.solver.failed, tilt, force,
+         weight > 0.0 ? 100.0 * force / weight : 0.0, weight, com);
+  if (a.n != b.n || a.n == 0) {
+    fprintf(stderr, "  FAIL: %d against %d samples\n", a.n, b.n);
+    ok = 0;
+  }
+  if (b.solver.kept != 0 || b.solver.failed != 0) {
+    fprintf(stderr, "  FAIL: the bounded run took the speculative path\n");
+    ok = 0;
+  }
+  if (!(kept >= MIN_KEPT)) {
+    fprintf(stderr, "  FAIL: speculative solve kept in %.1f %% of the steps (at least %.0f %%)\n", 100.0 * kept,
+            100.0 * MIN_KEPT);
+    ok = 0;
+  }
+  if (!(tilt <= TOL_TILT && force <= TOL_FORCE * weight && com <= TOL_COM)) {
+    fprintf(stderr, "  FAIL: runs differ beyond %.2f deg / %.0f %% of the weight / %.3f m\n", TOL_TILT,
+            100.0 * TOL_FORCE, TOL_COM);
+    ok = 0;
+  }
+  return ok;
+}
+
+int main(int argc, char **argv)
+{
+  int ok = 1;
+  if (argc < 3 || argc % 2 != 1) {
+    fprintf(stderr, "usage: test_plant_speculative SCENARIO BOUNDED [SCENARIO BOUNDED ...]\n");
+    return 2;
+  }
+  for (int i = 1; i + 1 < argc; i += 2)
+    ok &= check_pair(argv[i], argv[i + 1]);
+  printf("%s\n", ok ? "PASS" : "FAIL");
+  return ok ? 0 : 1;
+}
