@@ -336,20 +336,37 @@ static int physics_step(twp_vehicle *v, double h);
 static void apply_actuators(twp_vehicle *v, double t, double h);
 static void point_O(const twp_vehicle *v, double pos[3], double vel[3]);
 
+#define MAX_BODIES 7 /* two frames, four legs with their wheels, the payload */
+
+static int body_list(const twp_vehicle *v, dBodyID b[MAX_BODIES])
+{
+  dBodyID all[MAX_BODIES] = {v->front, v->rear, v->leg[0], v->leg[1], v->leg[2], v->leg[3], v->payload};
+  memcpy(b, all, sizeof all);
+  return v->payload != NULL ? MAX_BODIES : MAX_BODIES - 1;
+}
+
+/* Velocity damping of every body, 1 per step (ODE's bodies take the
+ * world's damping when they are created, not when the world's changes). */
+static void set_damping(const twp_vehicle *v, double scale)
+{
+  dBodyID b[MAX_BODIES];
+  int n = body_list(v, b);
+  for (int i = 0; i < n; i++)
+    dBodySetDamping(b[i], scale, scale);
+}
+
 /* Lets the machine come to rest (see SETTLE_TIME). Returns 0 or TWP_STEP_FAILED. */
 static int settle(twp_vehicle *v)
 {
   long long n = llround(SETTLE_TIME / v->s->step);
-  dWorldSetLinearDamping(v->world, SETTLE_DAMPING);
-  dWorldSetAngularDamping(v->world, SETTLE_DAMPING);
+  set_damping(v, SETTLE_DAMPING);
   for (long long i = 0; i < n; i++) {
     int rc;
     apply_actuators(v, 0.0, v->s->step);
     if ((rc = physics_step(v, v->s->step)) != 0)
       return rc;
   }
-  dWorldSetLinearDamping(v->world, 0.0);
-  dWorldSetAngularDamping(v->world, 0.0);
+  set_damping(v, 0.0);
   return 0;
 }
 
@@ -909,15 +926,6 @@ static int ode_step(twp_vehicle *v, double h)
 typedef struct body_state {
   dReal pos[3], q[4], lv[3], av[3], f[3], t[3];
 } body_state;
-
-#define MAX_BODIES 7 /* two frames, four legs with their wheels, the payload */
-
-static int body_list(const twp_vehicle *v, dBodyID b[MAX_BODIES])
-{
-  dBodyID all[MAX_BODIES] = {v->front, v->rear, v->leg[0], v->leg[1], v->leg[2], v->leg[3], v->payload};
-  memcpy(b, all, sizeof all);
-  return v->payload != NULL ? MAX_BODIES : MAX_BODIES - 1;
-}
 
 static void copy_n(const dReal *src, dReal *dst, int n)
 {

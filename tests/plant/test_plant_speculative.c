@@ -16,17 +16,19 @@
 #define MAX_SAMPLES 8192
 /* The two solves differ by round-off in a step (the same LCP, its rows in
  * another order), but the runs are stiff contact dynamics: a strike or a
- * tyre landing on rough ground amplifies a 1e-12 difference. Measured (13
- * Dec 2026) between the two, largest over the run: tilt 0.0014 / 0.0081 /
- * 0.0053 deg, normal-force sum 0.12 / 0.16 / 2.7 % of m g (one landing),
- * CoM 0.07 / 0.33 / 0.51 mm on the paper run / slope / rough ground; the
- * tilt table is quasi-static and agrees to the last printed digit. A
- * speculative solve kept whatever its bounds say (tried: physics_step
- * accepting every try) differs by 6.5 / 2.6 / 5.2 deg, 256 / 14 / 109 % and
- * 2.3 / 0.018 / 0.46 m. The bounds lie between the two. */
-#define TOL_TILT 0.05  /* deg */
-#define TOL_FORCE 0.05 /* of m g */
-#define TOL_COM 0.005  /* m */
+ * tyre landing on rough ground amplifies a 1e-12 difference, and the force
+ * of one sample at a strike moves with a fraction of a step's shift (so the
+ * forces are compared by their mean difference). Measured (13 Dec 2026)
+ * between the two on the paper run / slope / rough ground: tilt 0.013 /
+ * 0.0009 / 0.0033 deg, CoM 2.9 / 0.03 / 0.08 mm (at 5 m/s a shift of half a
+ * step is 2.5 mm), normal-force sum 0.080 / 0.0003 / 0.011 % of m g on
+ * average; the tilt table is quasi-static and agrees to the printed digits.
+ * A speculative solve kept whatever its bounds say (tried: physics_step
+ * accepting every try) differs by 6.6 / 3.4 / 2.4 deg, 2.3 m / 26 / 104 mm
+ * and 29 / 5.7 / 16 %. The bounds lie between the two. */
+#define TOL_TILT 0.05   /* deg */
+#define TOL_FORCE 0.005 /* of m g, the mean difference of the normal-force sum */
+#define TOL_COM 0.01    /* m */
 /* Every step tries the speculative solve; it must be kept in at least this
  * share of them (measured: 98 % on rough ground and the slope, 99 % on the
  * paper run and the tilt table). */
@@ -66,12 +68,17 @@ static int run(const char *path, trace *t, twp_run_stats *st)
 }
 
 /* Largest differences between the runs a and b over their samples. */
-static void compare(const trace *a, const trace *b, double *tilt, double *force, double *com)
+/* Largest differences between the runs a and b over their samples (tilt,
+ * CoM, normal-force sum) and the mean one of the normal-force sum. */
+static void compare(const trace *a, const trace *b, double *tilt, double *com, double *force_max, double *force_mean)
 {
-  *tilt = *force = *com = 0.0;
-  for (int i = 0; i < a->n && i < b->n; i++) {
+  int n = a->n < b->n ? a->n : b->n;
+  *tilt = *com = *force_max = *force_mean = 0.0;
+  for (int i = 0; i < n; i++) {
+    double df = fabs(a->force[i] - b->force[i]);
     *tilt = fmax(*tilt, fabs(a->tilt[i] - b->tilt[i]) * DEG);
-    *force = fmax(*force, fabs(a->force[i] - b->force[i]));
+    *force_max = fmax(*force_max, df);
+    *force_mean += df / n;
     for (int j = 0; j < 3; j++)
       *com = fmax(*com, fabs(a->com[i][j] - b->com[i][j]));
   }
@@ -81,17 +88,18 @@ static int check_pair(const char *spec_path, const char *bounded_path)
 {
   static trace a, b;
   twp_run_stats sa, sb;
-  double tilt, force, com, weight, kept;
+  double tilt, com, force_max, force, weight, kept;
   int ok = 1;
   if (run(spec_path, &a, &sa) != 0 || run(bounded_path, &b, &sb) != 0)
     return 0;
   weight = b.weight;
-  compare(&a, &b, &tilt, &force, &com);
+  compare(&a, &b, &tilt, &com, &force_max, &force);
   kept = (double)a.solver.kept / fmax(1.0, (double)(a.solver.kept + a.solver.failed));
   printf("%s: %d samples; speculative solves kept %lld, failed %lld (%.1f %% kept) | bounded run: kept %lld, "
-         "failed %lld | largest differences: tilt %.5f deg, normal-force sum %.1f N (%.4f %% of %.0f N), CoM %.6f m\n",
-         spec_path, a.n, a.solver.kept, a.solver.failed, 100.0 * kept, b.solver.kept, b.solver.failed, tilt, force,
-         weight > 0.0 ? 100.0 * force / weight : 0.0, weight, com);
+         "failed %lld | largest differences: tilt %.5f deg, CoM %.6f m, normal-force sum %.1f N; its mean difference "
+         "%.1f N (%.4f %% of m g = %.0f N)\n",
+         spec_path, a.n, a.solver.kept, a.solver.failed, 100.0 * kept, b.solver.kept, b.solver.failed, tilt, com,
+         force_max, force, 100.0 * force / weight, weight);
   if (a.n != b.n || a.n == 0) {
     fprintf(stderr, "  FAIL: %d against %d samples\n", a.n, b.n);
     ok = 0;
@@ -106,7 +114,7 @@ static int check_pair(const char *spec_path, const char *bounded_path)
     ok = 0;
   }
   if (!(tilt <= TOL_TILT && force <= TOL_FORCE * weight && com <= TOL_COM)) {
-    fprintf(stderr, "  FAIL: runs differ beyond %.2f deg / %.0f %% of the weight / %.3f m\n", TOL_TILT,
+    fprintf(stderr, "  FAIL: runs differ beyond %.2f deg / %.1f %% of m g on average / %.3f m\n", TOL_TILT,
             100.0 * TOL_FORCE, TOL_COM);
     ok = 0;
   }
