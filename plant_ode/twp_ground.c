@@ -312,22 +312,37 @@ static double gauss_newton(const twp_ground *g, const double c[3], double q[3], 
   return best;
 }
 
+/* The start grid's offsets (i, j) in units of r / SEARCH_HALF, nearest to
+ * the centre first (ties in row-major order). */
+static const signed char GRID[][2] = {
+    {0, 0},   {-1, 0},  {0, -1}, {0, 1},  {1, 0},   {-1, -1}, {-1, 1},  {1, -1}, {1, 1},
+    {-2, 0},  {0, -2},  {0, 2},  {2, 0},  {-2, -1}, {-2, 1},  {-1, -2}, {-1, 2}, {1, -2},
+    {1, 2},   {2, -1},  {2, 1},  {-2, -2}, {-2, 2}, {2, -2},  {2, 2}};
+#define GRID_N ((int)(sizeof GRID / sizeof GRID[0]))
+_Static_assert(GRID_N == (2 * SEARCH_HALF + 1) * (2 * SEARCH_HALF + 1), "GRID lists the whole start grid");
+
 /* Nearest point q of the smooth surface to c: the best of a grid of
  * (2 SEARCH_HALF + 1)^2 samples under the sphere (the surface may have
- * several local minima), refined by Gauss-Newton to FOOT_TOL. */
+ * several local minima), refined by Gauss-Newton to FOOT_TOL. The samples
+ * are visited nearest to the centre first: a sample's distance from c is at
+ * least its horizontal offset, so once that offset reaches the best
+ * distance found no later sample can be closer and the rest are skipped
+ * (a tyre on the ground visits 9 of the 25; the result is the same). */
 static double nearest_surface(const twp_ground *g, const double c[3], double r, double q[3])
 {
   double best = INFINITY, d;
-  for (int i = -SEARCH_HALF; i <= SEARCH_HALF; i++)
-    for (int j = -SEARCH_HALF; j <= SEARCH_HALF; j++) {
-      double x = c[0] + r * i / SEARCH_HALF, y = c[1] + r * j / SEARCH_HALF, z = surface(g, x, y, NULL);
-      if ((d = dist_to(c, x, y, z)) < best) {
-        best = d;
-        q[0] = x;
-        q[1] = y;
-        q[2] = z;
-      }
+  for (int k = 0; k < GRID_N; k++) {
+    double dx = r * GRID[k][0] / SEARCH_HALF, dy = r * GRID[k][1] / SEARCH_HALF, z;
+    if (dx * dx + dy * dy >= best * best)
+      break;
+    z = surface(g, c[0] + dx, c[1] + dy, NULL);
+    if ((d = dist_to(c, c[0] + dx, c[1] + dy, z)) < best) {
+      best = d;
+      q[0] = c[0] + dx;
+      q[1] = c[1] + dy;
+      q[2] = z;
     }
+  }
   for (int it = 0; it < REFINE_STEPS; it++) {
     double before = best;
     best = gauss_newton(g, c, q, best);
