@@ -74,6 +74,7 @@ struct twp_vehicle {
   dJointID artic, leg_j[4], payload_j;
   dJointFeedback fb_artic, fb_leg[4], fb_contact[4][2];
   dJointFeedback fb_row[4][2][3]; /* the speculative solve's rows of each contact (normal, t1, t2) */
+  dJointID row_j[4][2][3];      /* their double-ball joints on leg k, disabled while unused (contact_rows) */
   int n_rows[4][2];             /* how many of them */
   dContactGeom contact_geom[4][2];
   tyre_contact tc[4][2];
@@ -281,6 +282,25 @@ static void build_frames(twp_vehicle *v, const twm_joints *j0, double R[3][3], c
   memcpy(v->com_front_O, v->c->front.com, sizeof v->com_front_O);
 }
 
+/* Leg k's row joints for the speculative solve (contact_rows): created once,
+ * attached to the leg and the world, disabled until a step uses them.
+ * Returns 0 or -1. */
+static int make_rows(twp_vehicle *v, int k)
+{
+  for (int i = 0; i < 2; i++)
+    for (int r = 0; r < 3; r++) {
+      dJointID j = dJointCreateDBall(v->world, 0);
+      if (j == NULL)
+        return -1;
+      dJointAttach(j, v->leg[k], 0);
+      dJointSetDBallParam(j, dParamERP, 1.0);
+      dJointSetFeedback(j, &v->fb_row[k][i][r]);
+      dJointDisable(j);
+      v->row_j[k][i][r] = j;
+    }
+  return 0;
+}
+
 /* Leg arm k with wheel k, its hinge, the axle and the tyre geom. */
 static int build_leg(twp_vehicle *v, int k, const twm_joints *j0, double R[3][3], const double t[3],
                      const double centre_O[3])
@@ -320,6 +340,8 @@ static int build_leg(twp_vehicle *v, int k, const twm_joints *j0, double R[3][3]
   v->leg_j[k] = make_hinge(v, v->leg[k], frame, piv, axis);
   set_stops(v->leg_j[k], c->leg_angle_min - j0->theta[k], c->leg_angle_max - j0->theta[k]);
   dJointSetFeedback(v->leg_j[k], &v->fb_leg[k]);
+  if (make_rows(v, k) != 0)
+    return TWM_ENOMEM;
   {
     dVector3 ab;
     dBodyVectorFromWorld(v->leg[k], axle[0], axle[1], axle[2], ab);
@@ -715,27 +737,20 @@ static int contact_joint(twp_vehicle *v, int k, int i, const dContact *ct)
   return 0;
 }
 
-/* One unbounded constraint row on leg body k at point p (G): the velocity
- * of p along the unit vector u equals `rhs` (m/s) with constraint force
- * mixing cfm. A double-ball joint to a world point ROW_ARM behind p along u
- * is exactly that row: its Jacobian is u and (p - CoM) x u, and with ERP 1
- * its right-hand side is (target - distance) / h, so the target is set to
- * ROW_ARM + rhs h. Returns 0 or -1. */
+/* One unbounded constraint row on its leg body at point p (G), through the
+ * row joint j (make_rows): the velocity of p along the unit vector u equals
+ * `rhs` (m/s) with constraint force mixing cfm. A double-ball joint to a
+ * world point ROW_ARM behind p along u is exactly that row: its Jacobian is
+ * u and (p - CoM) x u, and with ERP 1 its right-hand side is (target -
+ * distance) / h, so the target is set to ROW_ARM + rhs h. */
 #define ROW_ARM 1.0 /* m */
-static int add_row(twp_vehicle *v, int k, const dReal *p, const double u[3], double rhs, double cfm, double h,
-                   dJointFeedback *fb)
+static void set_row(dJointID j, const dReal *p, const double u[3], double rhs, double cfm, double h)
 {
-  dJointID j = dJointCreateDBall(v->world, v->contacts);
-  if (j == NULL)
-    return -1;
-  dJointAttach(j, v->leg[k], 0);
+  dJointEnable(j);
   dJointSetDBallAnchor1(j, p[0], p[1], p[2]);
   dJointSetDBallAnchor2(j, p[0] - ROW_ARM * u[0], p[1] - ROW_ARM * u[1], p[2] - ROW_ARM * u[2]);
   dJointSetDBallDistance(j, ROW_ARM + rhs * h);
-  dJointSetDBallParam(j, dParamERP, 1.0);
   dJointSetDBallParam(j, dParamCFM, cfm);
-  dJointSetFeedback(j, fb);
-  return 0;
 }
 
 /* Contact i of tyre k as the rows an ODE contact joint would make of ct
@@ -745,25 +760,33 @@ static int add_row(twp_vehicle *v, int k, const dReal *p, const double u[3], dou
  * unbounded rows at once but pivots each bounded one, and a contact
  * normal is always bounded (no pull), so the speculative solve states the
  * contacts this way; physics_step accepts it only if every normal force
- * came out pushing. Returns 0 or -1. */
-static int contact_rows(twp_vehicle *v, int k, int i, const dContact *ct, double h)
+ * came out pushing. */
+static void contact_rows(twp_vehicle *v, int k, int i, const dContact *ct, double h)
 {
   const dSurfaceParameters *sp = &ct->surface;
   double n[3], t1[3], t2[3], depth = ct->geom.depth - dWorldGetContactSurfaceLayer(v->world);
   double push = fmin(sp->soft_erp / h * fmax(depth, 0.0), dWorldGetContactMaxCorrectingVel(v->world));
   double cfm = dWorldGetCFM(v->world);
-  dJointFeedback *fb = v->fb_row[k][i];
+  dJointID *j = v->row_j[k][i];
   const dReal *p = ct->geom.pos;
   copy3(ct->geom.normal, n);
   copy3(ct->fdir1, t1);
   cross3(n, t1, t2);
   v->n_rows[k][i] = 2 + (sp->mu2 > 0.0);
-  if (add_row(v, k, p, n, push, sp->soft_cfm, h, &fb[0]) != 0 ||
-      add_row(v, k, p, t1, sp->mode & dContactMotion1 ? sp->motion1 : 0.0, sp->mode & dContactSlip1 ? sp->slip1 : cfm,
-              h, &fb[1]) != 0 ||
-      (v->n_rows[k][i] == 3 && add_row(v, k, p, t2, 0.0, cfm, h, &fb[2]) != 0))
-    return -1;
-  return 0;
+  set_row(j[0], p, n, push, sp->soft_cfm, h);
+  set_row(j[1], p, t1, sp->mode & dContactMotion1 ? sp->motion1 : 0.0, sp->mode & dContactSlip1 ? sp->slip1 : cfm, h);
+  if (v->n_rows[k][i] == 3)
+    set_row(j[2], p, t2, 0.0, cfm, h);
+}
+
+/* Empties the step's contact joints and disables the row joints. */
+static void clear_contacts(twp_vehicle *v)
+{
+  dJointGroupEmpty(v->contacts);
+  for (int k = 0; k < 4; k++)
+    for (int i = 0; i < 2; i++)
+      for (int r = 0; r < 3; r++)
+        dJointDisable(v->row_j[k][i][r]);
 }
 
 /* After a speculative solve: each contact's force (the sum of its rows'),
@@ -806,7 +829,9 @@ static int make_contacts(twp_vehicle *v, double h)
       ct.surface.soft_cfm = soft.cfm;
       for (int j = 0; j < 3; j++)
         ct.fdir1[j] = tc->t1[j];
-      if (v->tyre_relaxed[k] ? contact_rows(v, k, i, &ct, h) != 0 : contact_joint(v, k, i, &ct) != 0)
+      if (v->tyre_relaxed[k])
+        contact_rows(v, k, i, &ct, h);
+      else if (contact_joint(v, k, i, &ct) != 0)
         return TWP_STEP_FAILED;
     }
     drive_force(v, k);
@@ -867,7 +892,7 @@ static void read_contacts(twp_vehicle *v)
     }
     read_drive(v, k);
   }
-  dJointGroupEmpty(v->contacts);
+  clear_contacts(v);
 }
 
 /* Position and velocity of O in G. */
@@ -1060,7 +1085,7 @@ static int keep_or_redo(twp_vehicle *v, double h, const body_state saved[MAX_BOD
     return 0;
   }
   v->solver.failed++;
-  dJointGroupEmpty(v->contacts);
+  clear_contacts(v);
   restore_bodies(v, saved);
   restore_motors(v);
   if ((rc = make_contacts(v, h)) != 0)
@@ -1089,7 +1114,7 @@ static int physics_step(twp_vehicle *v, double h)
   return 0;
 fail:
   restore_motors(v);
-  dJointGroupEmpty(v->contacts);
+  clear_contacts(v);
   return rc;
 }
 
