@@ -103,6 +103,7 @@ struct twp_vehicle {
   double fn[4];                 /* N, normal forces */
   unsigned long ode_seed;       /* ODE's own RNG (quickstep ordering), per vehicle */
   double motor_fmax[5];         /* N m, force limits of the motors this step (speculative step) */
+  double motor_q[5];            /* rad, their hinge angles at the start of this step (apply_actuators) */
   unsigned char relaxed[5];     /* motor i's limit was lifted for the first solve */
   unsigned char tyre_relaxed[4]; /* tyre k's contacts were unbounded rows in it */
   int hold[5 + 4];              /* steps left in which motor i (0..4) / tyre k (5 + k) keeps its bounds in it */
@@ -597,11 +598,14 @@ static void apply_drive(twp_vehicle *v, int k, double t)
 static void apply_actuators(twp_vehicle *v, double t, double h)
 {
   const twm_chassis *c = v->c;
-  double vel = joint_velocity(&v->steer_ctl, artic_angle(v), c->steer_rate_max, t, h);
+  double vel;
+  v->motor_q[0] = dJointGetHingeAngle(v->artic);
+  vel = joint_velocity(&v->steer_ctl, v->gamma0 + v->motor_q[0], c->steer_rate_max, t, h);
   dJointSetHingeParam(v->artic, dParamVel, vel);
   dJointSetHingeParam(v->artic, dParamFMax, c->steer_torque_max);
   for (int k = 0; k < 4; k++) {
-    vel = joint_velocity(&v->leg_ctl[k], leg_angle(v, k), c->leg_rate_max, t, h);
+    v->motor_q[k + 1] = dJointGetHingeAngle(v->leg_j[k]);
+    vel = joint_velocity(&v->leg_ctl[k], v->theta0[k] + v->motor_q[k + 1], c->leg_rate_max, t, h);
     dJointSetHingeParam(v->leg_j[k], dParamVel, v->stalled[k] ? 0.0 : vel);
     dJointSetHingeParam(v->leg_j[k], dParamFMax, c->leg_cyl_fmax * c->leg_cyl_lever * v->leg_factor[k]);
     apply_drive(v, k, t);
@@ -997,14 +1001,15 @@ static const dJointFeedback *motor_feedback(const twp_vehicle *v, int i)
 }
 
 /* Lifts the force limit of every powered motor that is off its stops and
- * not held, and marks the tyres not held for unbounded rows. */
+ * not held, and marks the tyres not held for unbounded rows. The hinge
+ * angles are this step's (apply_actuators runs before every physics_step). */
 static void relax(twp_vehicle *v)
 {
   for (int k = 0; k < 4; k++)
     v->tyre_relaxed[k] = v->hold[N_MOTORS + k] == 0;
   for (int i = 0; i < N_MOTORS; i++) {
     dJointID j = motor_hinge(v, i);
-    double a = dJointGetHingeAngle(j);
+    double a = v->motor_q[i];
     v->motor_fmax[i] = dJointGetHingeParam(j, dParamFMax);
     v->relaxed[i] = v->hold[i] == 0 && v->motor_fmax[i] > 0.0 && a > dJointGetHingeParam(j, dParamLoStop) &&
                     a < dJointGetHingeParam(j, dParamHiStop);
