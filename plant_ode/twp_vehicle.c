@@ -24,10 +24,16 @@
 #define CONTACT_FORCE_FRACTION 1e-3
 /* Before time 0 the machine settles at rest into static equilibrium on its
  * tyres (brakes on, legs held) for SETTLE_TIME with velocity damping of
- * SETTLE_DAMPING per step (a 0.1 s time constant at 1 ms), so a run starts
- * from rest on the ground instead of from a drop; the damping is then off. */
-#define SETTLE_TIME 0.5
-#define SETTLE_DAMPING 0.01
+ * time constant SETTLE_TAU, so a run starts from rest on the ground instead
+ * of from a drop; the damping is then off. The settling only has to reach
+ * the static equilibrium, which the soft tyres (ERP and CFM from their
+ * stiffness and damping for the step used, twp_soft) and the held joints
+ * make the same at any step, so it steps at SETTLE_STEP (or the scenario's
+ * step if longer): 100 steps instead of 500 at 1 ms. The tyres' vertical
+ * mode (about 3.3 Hz) is resolved with 60 steps a period. */
+#define SETTLE_TIME 0.5   /* s */
+#define SETTLE_TAU 0.1    /* s */
+#define SETTLE_STEP 0.005 /* s */
 /* Longitudinal slip stiffness of a tyre per unit of its load, 1 (force per
  * unit slip over normal force): the slope at zero slip of the Brixius
  * traction equation for off-road tyres (ASABE D497), 0.88 x 7.5 (1 -
@@ -381,12 +387,13 @@ static void set_damping(const twp_vehicle *v, double scale)
 /* Lets the machine come to rest (see SETTLE_TIME). Returns 0 or TWP_STEP_FAILED. */
 static int settle(twp_vehicle *v)
 {
-  long long n = llround(SETTLE_TIME / v->s->step);
-  set_damping(v, SETTLE_DAMPING);
+  double h = fmax(SETTLE_STEP, v->s->step);
+  long long n = llround(SETTLE_TIME / h);
+  set_damping(v, 1.0 - exp(-h / SETTLE_TAU));
   for (long long i = 0; i < n; i++) {
     int rc;
-    apply_actuators(v, 0.0, v->s->step);
-    if ((rc = physics_step(v, v->s->step)) != 0)
+    apply_actuators(v, 0.0, h);
+    if ((rc = physics_step(v, h)) != 0)
       return rc;
   }
   set_damping(v, 0.0);
