@@ -120,6 +120,20 @@ static const char *get_str(pctx *c, const cJSON *obj, const char *prefix, const 
   return it->valuestring;
 }
 
+/* A true/false field; *out unchanged when absent. */
+static void get_bool(pctx *c, const cJSON *obj, const char *prefix, const char *key, int *out)
+{
+  char f[160];
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(obj, key);
+  join(f, sizeof f, prefix, key);
+  if (it == NULL)
+    return;
+  if (!cJSON_IsBool(it))
+    fail(c, TWM_EPARSE, f, "must be true or false");
+  else
+    *out = cJSON_IsTrue(it);
+}
+
 /* Index of s in the NULL-terminated names, or -1 with an error. */
 static int pick(pctx *c, const char *field, const char *s, const char *const *names, int n)
 {
@@ -336,7 +350,7 @@ static void parse_solver(pctx *c, const cJSON *d, twp_scenario *s)
 {
   static const char *const keys[] = {"kind", "iterations", "speculative", NULL};
   static const char *const kinds[] = {"step", "quickstep", NULL};
-  const cJSON *o = get_obj(c, d, "", "solver"), *spec;
+  const cJSON *o = get_obj(c, d, "", "solver");
   const char *k;
   double it;
   s->quickstep = 0;
@@ -350,11 +364,7 @@ static void parse_solver(pctx *c, const cJSON *d, twp_scenario *s)
     s->quickstep = pick(c, "solver.kind", k, kinds, 2);
   get_num(c, o, "solver", "iterations", 1, 1000, 0, 50, &it);
   s->iterations = (int)it;
-  if ((spec = cJSON_GetObjectItemCaseSensitive(o, "speculative")) == NULL)
-    return;
-  if (!cJSON_IsBool(spec))
-    fail(c, TWM_EPARSE, "solver.speculative", "must be true or false");
-  s->speculative = cJSON_IsTrue(spec);
+  get_bool(c, o, "solver", "speculative", &s->speculative);
 }
 
 static void parse_fleet(pctx *c, const cJSON *d, twp_scenario *s)

@@ -404,8 +404,9 @@ static int settle(twp_vehicle *v)
 static void set_initial_motion(twp_vehicle *v, double R[3][3])
 {
   double fwd[3] = {R[0][0], R[1][0], R[2][0]};
-  dBodyID all[6] = {v->front, v->rear, v->leg[0], v->leg[1], v->leg[2], v->leg[3]};
-  for (int i = 0; i < 6; i++) {
+  dBodyID all[MAX_BODIES];
+  int n = body_list(v, all);
+  for (int i = 0; i < n; i++) {
     const dReal *u = dBodyGetLinearVel(all[i]);
     dBodySetLinearVel(all[i], u[0] + v->s->speed * fwd[0], u[1] + v->s->speed * fwd[1], u[2] + v->s->speed * fwd[2]);
   }
@@ -805,7 +806,7 @@ static void clear_contacts(twp_vehicle *v)
 static void gather_rows(twp_vehicle *v)
 {
   for (int k = 0; k < 4; k++)
-    for (int i = 0; i < v->n_contacts[k] && v->tyre_relaxed[k]; i++) {
+    for (int i = 0; i < (v->tyre_relaxed[k] ? v->n_contacts[k] : 0); i++) {
       dReal *f = v->fb_contact[k][i].f1;
       f[0] = f[1] = f[2] = 0.0;
       for (int r = 0; r < v->n_rows[k][i]; r++)
@@ -1050,7 +1051,9 @@ static int motor_within(const twp_vehicle *v, int i)
 static int tyre_within(const twp_vehicle *v, int k)
 {
   double mu = tyre_mu(v);
-  for (int i = 0; i < v->n_contacts[k] && v->tyre_relaxed[k]; i++) {
+  if (!v->tyre_relaxed[k])
+    return 1;
+  for (int i = 0; i < v->n_contacts[k]; i++) {
     const tyre_contact *tc = &v->tc[k][i];
     double f[3], n[3], t2[3], fn;
     copy3(v->fb_contact[k][i].f1, f);

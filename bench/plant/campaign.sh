@@ -19,15 +19,17 @@ cores=$(nproc)
 
 now_ms() { date +%s%3N; }
 
-one_run() { "$plant" run "$scen" --no-dds --fast --quiet --duration 10 --seed "$1" >/dev/null; }
+# every run: the scenario stretched to 10 s, no DDS, as fast as it goes
+flags="--no-dds --fast --quiet --duration 10"
+plant_run() { "$plant" run "$scen" $flags "$@" >/dev/null; }
 
 sequential() {
   i=1
-  while [ "$i" -le "$n" ]; do one_run "$i"; i=$((i + 1)); done
+  while [ "$i" -le "$n" ]; do plant_run --seed "$i"; i=$((i + 1)); done
 }
 
 parallel() {
-  seq 1 "$n" | xargs -P "$cores" -I{} "$plant" run "$scen" --no-dds --fast --quiet --duration 10 --seed {} >/dev/null
+  seq 1 "$n" | xargs -P "$cores" -I{} "$plant" run "$scen" $flags --seed {} >/dev/null
 }
 
 # the N runs as fleets of N / cores vehicles, one process per core
@@ -36,7 +38,7 @@ fleets() {
   pids=""
   c=0
   while [ "$c" -lt "$cores" ]; do
-    "$plant" run "$scen" --no-dds --fast --quiet --duration 10 --fleet "$per" --seed "$((c + 1))" >/dev/null &
+    plant_run --fleet "$per" --seed "$((c + 1))" &
     pids="$pids $!"
     c=$((c + 1))
   done

@@ -36,6 +36,7 @@
 
 typedef struct trace {
   int n;
+  int overflow;                /* more samples than MAX_SAMPLES (the run is not compared whole) */
   double tilt[MAX_SAMPLES];    /* rad */
   double force[MAX_SAMPLES];   /* N, sum of the normal forces */
   double com[MAX_SAMPLES][3];  /* m */
@@ -51,8 +52,12 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
   twp_vehicle_solver_stats(v, &t->solver);
   twp_vehicle_com(v, &t->weight, com);
   t->weight *= G;
-  if (tr == NULL || t->n >= MAX_SAMPLES)
+  if (tr == NULL)
     return;
+  if (t->n >= MAX_SAMPLES) {
+    t->overflow = 1;
+    return;
+  }
   t->tilt[t->n] = tr->tilt_angle;
   t->force[t->n] = tr->normal_force[0] + tr->normal_force[1] + tr->normal_force[2] + tr->normal_force[3];
   for (int i = 0; i < 3; i++)
@@ -64,6 +69,7 @@ static int run(const char *path, trace *t, twp_run_stats *st)
 {
   twp_run_opts o = plant_test_opts(path, on_sample, t);
   t->n = 0;
+  t->overflow = 0;
   return plant_test_run(&o, st);
 }
 
@@ -100,8 +106,8 @@ static int check_pair(const char *spec_path, const char *bounded_path)
          "%.1f N (%.4f %% of m g = %.0f N)\n",
          spec_path, a.n, a.solver.kept, a.solver.failed, 100.0 * kept, b.solver.kept, b.solver.failed, tilt, com,
          force_max, force, 100.0 * force / weight, weight);
-  if (a.n != b.n || a.n == 0) {
-    fprintf(stderr, "  FAIL: %d against %d samples\n", a.n, b.n);
+  if (a.n != b.n || a.n == 0 || a.overflow || b.overflow) {
+    fprintf(stderr, "  FAIL: %d against %d samples (at most %d compared)\n", a.n, b.n, MAX_SAMPLES);
     ok = 0;
   }
   if (b.solver.kept != 0 || b.solver.failed != 0) {
