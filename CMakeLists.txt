@@ -36,11 +36,17 @@ pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 include(GNUInstallDirs)
 enable_testing()
 
-# The data flows idl (contract) -> plant_ode (machine) -> twin (model) -> monitor (alerts).
+# Floors, bottom up; a folder links only what stands below it.
+#   ground:    idl (the wire contract), model (the machine model: pure C, no DDS, no ODE)
+#   processes: plant_ode (ODE plant), twin (estimates and predictions), monitor (alerts)
+#   on top:    tools (tiltwin-calc), reproduce (the paper's situations), bench, tests
+# Data flows plant -> ChassisState -> twin -> TwinEstimate -> monitor -> Alert.
 add_subdirectory(idl)
-add_subdirectory(twin)
+add_subdirectory(model)
 add_subdirectory(plant_ode)
+add_subdirectory(twin)
 add_subdirectory(monitor)
+add_subdirectory(tools)
 add_subdirectory(reproduce)
-add_subdirectory(tests)
 add_subdirectory(bench)
+add_subdirectory(tests)

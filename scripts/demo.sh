@@ -31,7 +31,7 @@ echo
 # The monitor first (it must see the first estimates), then the twin, then the plant.
 "$bin/monitor/tiltwin-monitor" $dds --log "$out/alerts.jsonl" --validate --view 2>"$out/monitor.err" &
 pids="$pids $!"
-"$bin/twin/twin/tiltwin-twin" $dds 2>"$out/twin.err" &
+"$bin/twin/tiltwin-twin" $dds 2>"$out/twin.err" &
 pids="$pids $!"
 sleep 1
 "$bin/plant_ode/tiltwin-plant" run "$scen/obstacle.json" "$scen/slope.json" "$scen/idle.json" \

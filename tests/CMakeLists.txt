@@ -17,7 +17,5 @@ endfunction()
 
 # One folder per area; each owns its CMakeLists.txt.
 foreach(area wire kin model twin plant dds monitor system reproduce)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+  add_subdirectory(${area})
 endforeach()

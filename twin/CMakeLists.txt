@@ -1,9 +1,10 @@
-# twin/: the analytic model library (model/, pure C, no DDS, no ODE), the
-# calculator over it (calc/) and the real-time twin process (twin/).
-add_subdirectory(model)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calc/CMakeLists.txt)
-  add_subdirectory(calc)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/twin/CMakeLists.txt)
-  add_subdirectory(twin)
-endif()
+# tiltwin-twin: the real-time twin process. twt_engine is the pipeline
+# (no DDS calls; tested and benchmarked alone), main.c the DDS glue.
+add_library(tiltwin_twin_engine STATIC twt_engine.c)
+target_include_directories(tiltwin_twin_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tiltwin_twin_engine PUBLIC tiltwin_model tiltwin_wire)
+
+find_package(Threads REQUIRED)
+add_executable(tiltwin-twin main.c)
+target_link_libraries(tiltwin-twin PRIVATE tiltwin_twin_engine Threads::Threads)
+install(TARGETS tiltwin-twin RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

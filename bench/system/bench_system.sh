@@ -40,7 +40,7 @@ PING_S=5
 PING_SIZE=320 # bytes: about one serialized ChassisState
 
 PLANT=$BUILD/plant_ode/tiltwin-plant
-TWIN=${TILTWIN_BENCH_TWIN:-$BUILD/twin/twin/tiltwin-twin}
+TWIN=${TILTWIN_BENCH_TWIN:-$BUILD/twin/tiltwin-twin}
 MON=$BUILD/monitor/tiltwin-monitor
 LOADGEN=$BUILD/bench/system/tw_loadgen
 REPORT=$BUILD/bench/system/tw_benchreport

@@ -1,8 +1,6 @@
 # tests/kin: chassis loader, POE kinematics, ground and contacts, mass
 # properties, contact estimation (MODEL-A).
 foreach(t chassis poe ground mass estimate)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_kin_${t}.c)
-    tiltwin_unit_test(test_kin_${t} test_kin_${t}.c tiltwin_model)
-    target_compile_definitions(test_kin_${t} PRIVATE TILTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  endif()
+  tiltwin_unit_test(test_kin_${t} test_kin_${t}.c tiltwin_model)
+  target_compile_definitions(test_kin_${t} PRIVATE TILTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
