@@ -37,10 +37,12 @@ include(GNUInstallDirs)
 enable_testing()
 
 # Floors, bottom up; a folder links only what stands below it.
+#   base:      math and units, the error space, the quantity reader, the command line
 #   ground:    idl (the wire contract), model (the machine model: pure C, no DDS, no ODE)
 #   processes: plant_ode (ODE plant), twin (estimates and predictions), monitor (alerts)
 #   on top:    tools (tiltwin-calc), reproduce (the paper's situations), bench, tests
 # Data flows plant -> ChassisState -> twin -> TwinEstimate -> monitor -> Alert.
+add_subdirectory(base)
 add_subdirectory(idl)
 add_subdirectory(model)
 add_subdirectory(plant_ode)

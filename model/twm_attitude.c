@@ -6,7 +6,7 @@
 #include "twm_estimate.h"
 #include "twm_kin.h"
 #include "twm_types.h"
-#include "twm_vec.h"
+#include "twb_math.h"
 
 int twm_attitude_frame(const double q_wxyz[4], double R[3][3])
 {
@@ -16,7 +16,7 @@ int twm_attitude_frame(const double q_wxyz[4], double R[3][3])
   for (int i = 0; i < 4; i++)
     n2 += q_wxyz[i] * q_wxyz[i];
   if (!(n2 > 1e-18) || !isfinite(n2))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   twm_pose_from_quat(q_wxyz, zero, &pose);
   for (int i = 0; i < 3; i++) /* down_O = R_OG^T (0, 0, -1) */
     down_O[i] = -pose.R[2][i];
@@ -26,7 +26,7 @@ int twm_attitude_frame(const double q_wxyz[4], double R[3][3])
 /* u made a unit vector; 0 when it is degenerate. */
 static int unit_axis(const double u[3], double out[3])
 {
-  double n = twm__norm(u);
+  double n = twb_norm(u);
   if (!(n > 1e-9) || !isfinite(n))
     return 0;
   for (int i = 0; i < 3; i++)
@@ -38,20 +38,20 @@ int twm_attitude_tilt(const double q_wxyz[4], const double u[3], double *tilt)
 {
   static const double zhat[3] = {0.0, 0.0, 1.0};
   double R[3][3], a[3], side[3];
-  if (!unit_axis(u, a) || twm_attitude_frame(q_wxyz, R) != TWM_OK)
-    return TWM_EINVAL;
+  if (!unit_axis(u, a) || twm_attitude_frame(q_wxyz, R) != TWB_OK)
+    return TWB_EINVAL;
   double zb[3] = {R[0][2], R[1][2], R[2][2]}; /* O's z axis in Gl */
-  twm__cross(a, zhat, side);                  /* where a turn +phi about a moves the top */
-  *tilt = atan2(twm__dot(zb, side), twm__dot(zb, zhat));
-  return TWM_OK;
+  twb_cross(a, zhat, side);                  /* where a turn +phi about a moves the top */
+  *tilt = atan2(twb_dot(zb, side), twb_dot(zb, zhat));
+  return TWB_OK;
 }
 
 int twm_attitude_tilt_rate(const double q_wxyz[4], const double gyro[3], const double u[3], double *rate)
 {
   double R[3][3], a[3], w[3];
-  if (!unit_axis(u, a) || twm_attitude_frame(q_wxyz, R) != TWM_OK)
-    return TWM_EINVAL;
-  twm__mv(TWM_CM33(R), gyro, w);
-  *rate = twm__dot(w, a);
-  return TWM_OK;
+  if (!unit_axis(u, a) || twm_attitude_frame(q_wxyz, R) != TWB_OK)
+    return TWB_EINVAL;
+  twb_mv(TWM_CM33(R), gyro, w);
+  *rate = twb_dot(w, a);
+  return TWB_OK;
 }

@@ -6,17 +6,17 @@
 #define TWM_ATTITUDE_H
 
 /* Rotation R (O -> Gl) from the attitude quaternion q (w, x, y, z; body/O ->
- * G, normalised here): the yaw drops out. Returns 0 or TWM_EINVAL. */
+ * G, normalised here): the yaw drops out. Returns 0 or TWB_EINVAL. */
 int twm_attitude_frame(const double q_wxyz[4], double R[3][3]);
 
 /* Tilt (rad, (-pi, pi]) of O's z axis from vertical, right-handed about the
  * horizontal tip axis u (unit, in Gl; for a polygon edge, twm_edge.tip_axis,
  * which is -axis_dir on the wire). Zero when O is level. Returns 0 or
- * TWM_EINVAL (degenerate quaternion or axis). */
+ * TWB_EINVAL (degenerate quaternion or axis). */
 int twm_attitude_tilt(const double q_wxyz[4], const double u[3], double *tilt);
 
 /* Rate of that tilt (rad/s): the body rate gyro (rad/s, O axes) projected on
- * u in Gl. Returns 0 or TWM_EINVAL. */
+ * u in Gl. Returns 0 or TWB_EINVAL. */
 int twm_attitude_tilt_rate(const double q_wxyz[4], const double gyro[3], const double u[3], double *rate);
 
 #endif

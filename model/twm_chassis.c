@@ -154,7 +154,7 @@ static const char *kind_name(enum kind k)
   return names[k];
 }
 
-/* Looks up a unit of kind k; sets *to_si. Returns 0, or TWM_EPARSE naming the
+/* Looks up a unit of kind k; sets *to_si. Returns 0, or TWB_EPARSE naming the
  * problem (unknown unit, or a unit of another kind). */
 static int unit_lookup(const ctx *c, const char *path, enum kind k, const char *u, double *to_si)
 {
@@ -162,12 +162,12 @@ static int unit_lookup(const ctx *c, const char *path, enum kind k, const char *
     if (strcmp(UNITS[i].name, u) != 0)
       continue;
     if (UNITS[i].kind != k)
-      return fail(c, TWM_EPARSE, path, "unit '%s' is a %s unit, expected %s", u,
+      return fail(c, TWB_EPARSE, path, "unit '%s' is a %s unit, expected %s", u,
                   kind_name(UNITS[i].kind), kind_name(k));
     *to_si = UNITS[i].to_si;
-    return TWM_OK;
+    return TWB_OK;
   }
-  return fail(c, TWM_EPARSE, path, "unknown unit '%s' (expected a %s unit)", u, kind_name(k));
+  return fail(c, TWB_EPARSE, path, "unknown unit '%s' (expected a %s unit)", u, kind_name(k));
 }
 
 /* Splits [value, "unit"] into value and scale; for K_NONE a bare number is
@@ -178,13 +178,13 @@ static int split_unit(const ctx *c, const char *path, const cJSON *item, enum ki
   *to_si = 1.0;
   if (k == K_NONE) {
     if (!cJSON_IsNumber(item))
-      return fail(c, TWM_EPARSE, path, "expected a number (dimensionless)");
+      return fail(c, TWB_EPARSE, path, "expected a number (dimensionless)");
     *value = item;
-    return TWM_OK;
+    return TWB_OK;
   }
   if (!cJSON_IsArray(item) || cJSON_GetArraySize(item) != 2 ||
       !cJSON_IsString(cJSON_GetArrayItem(item, 1)))
-    return fail(c, TWM_EPARSE, path, "expected [value, \"unit\"] with a %s unit", kind_name(k));
+    return fail(c, TWB_EPARSE, path, "expected [value, \"unit\"] with a %s unit", kind_name(k));
   *value = cJSON_GetArrayItem(item, 0);
   return unit_lookup(c, path, k, cJSON_GetArrayItem(item, 1)->valuestring, to_si);
 }
@@ -194,14 +194,14 @@ static int read_numbers(const ctx *c, const char *path, const cJSON *arr, int n,
                         double *out)
 {
   if (!cJSON_IsArray(arr) || cJSON_GetArraySize(arr) != n)
-    return fail(c, TWM_EPARSE, path, "expected an array of %d numbers", n);
+    return fail(c, TWB_EPARSE, path, "expected an array of %d numbers", n);
   for (int i = 0; i < n; i++) {
     const cJSON *v = cJSON_GetArrayItem(arr, i);
     if (!cJSON_IsNumber(v))
-      return fail(c, TWM_EPARSE, path, "element %d is not a number", i);
+      return fail(c, TWB_EPARSE, path, "element %d is not a number", i);
     out[i] = v->valuedouble * scale;
   }
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Fails on keys of obj not in the list and on repeated keys (typos and
@@ -217,12 +217,12 @@ static int check_keys(const ctx *c, const char *where, const cJSON *obj, const c
     while (i < nkeys && strcmp(it->string, keys[i]) != 0)
       i++;
     if (i == nkeys)
-      return fail(c, TWM_EPARSE, path, "unknown key");
+      return fail(c, TWB_EPARSE, path, "unknown key");
     for (const cJSON *o = it->next; o; o = o->next)
       if (strcmp(o->string, it->string) == 0)
-        return fail(c, TWM_EPARSE, path, "given twice");
+        return fail(c, TWB_EPARSE, path, "given twice");
   }
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Returns the member key of obj or fails "missing". */
@@ -233,8 +233,8 @@ static int get_member(const ctx *c, const cJSON *obj, const char *group, const c
   join_path(path, sizeof path, group, key);
   *out = cJSON_GetObjectItemCaseSensitive(obj, key);
   if (!*out)
-    return fail(c, TWM_EPARSE, path, "missing");
-  return TWM_OK;
+    return fail(c, TWB_EPARSE, path, "missing");
+  return TWB_OK;
 }
 
 static int read_scalar(const ctx *c, const cJSON *root, const field_def *f, twm_chassis *ch)
@@ -243,19 +243,19 @@ static int read_scalar(const ctx *c, const cJSON *root, const field_def *f, twm_
   char path[96];
   double scale;
   int rc;
-  if (f->group && (rc = get_member(c, root, NULL, f->group, &obj)) != TWM_OK)
+  if (f->group && (rc = get_member(c, root, NULL, f->group, &obj)) != TWB_OK)
     return rc;
   if (!cJSON_IsObject(obj))
-    return fail(c, TWM_EPARSE, f->group, "expected an object");
-  if ((rc = get_member(c, obj, f->group, f->key, &item)) != TWM_OK)
+    return fail(c, TWB_EPARSE, f->group, "expected an object");
+  if ((rc = get_member(c, obj, f->group, f->key, &item)) != TWB_OK)
     return rc;
   join_path(path, sizeof path, f->group, f->key);
-  if ((rc = split_unit(c, path, item, f->kind, &value, &scale)) != TWM_OK)
+  if ((rc = split_unit(c, path, item, f->kind, &value, &scale)) != TWB_OK)
     return rc;
   if (!cJSON_IsNumber(value))
-    return fail(c, TWM_EPARSE, path, "value is not a number");
+    return fail(c, TWB_EPARSE, path, "value is not a number");
   *field_ptr(ch, f->off) = value->valuedouble * scale;
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Reads [value(s), "unit"] of kind k with n numbers (nested arrays of rows
@@ -266,22 +266,22 @@ static int read_quantity(const ctx *c, const char *path, const cJSON *item, enum
   const cJSON *value;
   double scale;
   int rc = split_unit(c, path, item, k, &value, &scale);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   if (rows == 0) {
     if (!cJSON_IsNumber(value))
-      return fail(c, TWM_EPARSE, path, "value is not a number");
+      return fail(c, TWB_EPARSE, path, "value is not a number");
     *out = value->valuedouble * scale;
-    return TWM_OK;
+    return TWB_OK;
   }
   if (rows == 1)
     return read_numbers(c, path, value, n, scale, out);
   if (!cJSON_IsArray(value) || cJSON_GetArraySize(value) != rows)
-    return fail(c, TWM_EPARSE, path, "expected %d rows of %d numbers", rows, n);
+    return fail(c, TWB_EPARSE, path, "expected %d rows of %d numbers", rows, n);
   for (int r = 0; r < rows; r++)
     if ((rc = read_numbers(c, path, cJSON_GetArrayItem(value, r), n, scale, out + r * n)) != 0)
       return rc;
-  return TWM_OK;
+  return TWB_OK;
 }
 
 static int read_body(const ctx *c, const cJSON *bodies, const body_def *bd, twm_chassis *ch)
@@ -291,23 +291,23 @@ static int read_body(const ctx *c, const cJSON *bodies, const body_def *bd, twm_
   char where[64], path[96];
   int rc;
   snprintf(where, sizeof where, "bodies.%s", bd->key);
-  if ((rc = get_member(c, bodies, "bodies", bd->key, &obj)) != TWM_OK)
+  if ((rc = get_member(c, bodies, "bodies", bd->key, &obj)) != TWB_OK)
     return rc;
   if (!cJSON_IsObject(obj))
-    return fail(c, TWM_EPARSE, where, "expected an object");
-  if ((rc = check_keys(c, where, obj, BODY_KEYS, 3)) != TWM_OK)
+    return fail(c, TWB_EPARSE, where, "expected an object");
+  if ((rc = check_keys(c, where, obj, BODY_KEYS, 3)) != TWB_OK)
     return rc;
   static const enum kind kinds[3] = {K_MASS, K_LEN, K_INERTIA};
   static const int rows[3] = {0, 1, 3}, cols[3] = {1, 3, 3};
   double *dst[3] = {&b->mass, b->com, &b->inertia[0][0]};
   for (int i = 0; i < 3; i++) {
-    if ((rc = get_member(c, obj, where, BODY_KEYS[i], &item)) != TWM_OK)
+    if ((rc = get_member(c, obj, where, BODY_KEYS[i], &item)) != TWB_OK)
       return rc;
     join_path(path, sizeof path, where, BODY_KEYS[i]);
-    if ((rc = read_quantity(c, path, item, kinds[i], rows[i], cols[i], dst[i])) != TWM_OK)
+    if ((rc = read_quantity(c, path, item, kinds[i], rows[i], cols[i], dst[i])) != TWB_OK)
       return rc;
   }
-  return TWM_OK;
+  return TWB_OK;
 }
 
 static int read_groups_and_bodies(const ctx *c, const cJSON *root, twm_chassis *ch)
@@ -315,7 +315,7 @@ static int read_groups_and_bodies(const ctx *c, const cJSON *root, twm_chassis *
   static const char *const top[] = {"name", "description", "gravity", "geometry", "stops",
                                     "tyre", "actuators", "bodies"};
   int rc = check_keys(c, NULL, root, top, sizeof top / sizeof top[0]);
-  for (size_t g = 0; rc == TWM_OK && g < NGROUPS; g++) {
+  for (size_t g = 0; rc == TWB_OK && g < NGROUPS; g++) {
     const cJSON *obj = cJSON_GetObjectItemCaseSensitive(root, GROUPS[g]);
     const char *keys[16];
     size_t n = 0;
@@ -325,16 +325,16 @@ static int read_groups_and_bodies(const ctx *c, const cJSON *root, twm_chassis *
     if (cJSON_IsObject(obj))
       rc = check_keys(c, GROUPS[g], obj, keys, n);
   }
-  for (size_t i = 0; rc == TWM_OK && i < NFIELDS; i++)
+  for (size_t i = 0; rc == TWB_OK && i < NFIELDS; i++)
     rc = read_scalar(c, root, &FIELDS[i], ch);
   const cJSON *bodies = NULL;
-  if (rc == TWM_OK && (rc = get_member(c, root, NULL, "bodies", &bodies)) == TWM_OK &&
+  if (rc == TWB_OK && (rc = get_member(c, root, NULL, "bodies", &bodies)) == TWB_OK &&
       !cJSON_IsObject(bodies))
-    rc = fail(c, TWM_EPARSE, "bodies", "expected an object");
+    rc = fail(c, TWB_EPARSE, "bodies", "expected an object");
   static const char *const bkeys[] = {"front", "rear", "leg", "wheel"};
-  if (rc == TWM_OK)
+  if (rc == TWB_OK)
     rc = check_keys(c, "bodies", bodies, bkeys, NBODIES);
-  for (size_t i = 0; rc == TWM_OK && i < NBODIES; i++)
+  for (size_t i = 0; rc == TWB_OK && i < NBODIES; i++)
     rc = read_body(c, bodies, &BODIES[i], ch);
   return rc;
 }
@@ -343,17 +343,17 @@ static int read_name(const ctx *c, const cJSON *root, twm_chassis *ch)
 {
   const cJSON *name;
   int rc = get_member(c, root, NULL, "name", &name);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   if (!cJSON_IsString(name))
-    return fail(c, TWM_EPARSE, "name", "expected a string");
+    return fail(c, TWB_EPARSE, "name", "expected a string");
   if (strlen(name->valuestring) >= sizeof ch->name)
-    return fail(c, TWM_EPARSE, "name", "longer than %zu characters", sizeof ch->name - 1);
+    return fail(c, TWB_EPARSE, "name", "longer than %zu characters", sizeof ch->name - 1);
   snprintf(ch->name, sizeof ch->name, "%s", name->valuestring);
   const cJSON *desc = cJSON_GetObjectItemCaseSensitive(root, "description");
   if (desc && !cJSON_IsString(desc))
-    return fail(c, TWM_EPARSE, "description", "expected a string");
-  return TWM_OK;
+    return fail(c, TWB_EPARSE, "description", "expected a string");
+  return TWB_OK;
 }
 
 /* Reads the whole file into a NUL-terminated malloc'd buffer (caller frees). */
@@ -363,7 +363,7 @@ static int slurp(const ctx *c, const char *path, char **out)
   if (!f) {
     if (c->err && c->errlen > 0)
       snprintf(c->err, c->errlen, "%s: cannot open: %s", path, strerror(errno));
-    return TWM_EIO;
+    return TWB_EIO;
   }
   char *buf = malloc(CH_MAX_FILE + 1);
   if (!buf)
@@ -382,14 +382,14 @@ static int slurp(const ctx *c, const char *path, char **out)
   buf[n] = '\0';
   fclose(f);
   *out = buf;
-  return TWM_OK;
+  return TWB_OK;
 free_buf:
   free(buf);
   fclose(f);
-  return TWM_EIO;
+  return TWB_EIO;
 close_file:
   fclose(f);
-  return TWM_ENOMEM;
+  return TWB_ENOMEM;
 }
 
 /* 1-based line of position at in text (0 when unknown). */
@@ -412,30 +412,30 @@ int twm_chassis_load(const char *path, twm_chassis *out, char *err, size_t errle
   if (!path || !out) {
     if (err && errlen > 0)
       snprintf(err, errlen, "%s: bad argument", path ? path : "(null path)");
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   }
   int rc = slurp(&c, path, &text);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   const char *where = NULL;
   cJSON *root = cJSON_ParseWithOpts(text, &where, 1);
   if (!root) {
     if (err && errlen > 0)
       snprintf(err, errlen, "%s: malformed JSON at line %d", path, line_of(text, where));
-    rc = TWM_EPARSE;
+    rc = TWB_EPARSE;
     goto free_text;
   }
   memset(out, 0, sizeof *out);
   if (!cJSON_IsObject(root))
-    rc = fail(&c, TWM_EPARSE, "(top level)", "expected a JSON object");
-  if (rc == TWM_OK)
+    rc = fail(&c, TWB_EPARSE, "(top level)", "expected a JSON object");
+  if (rc == TWB_OK)
     rc = read_name(&c, root, out);
-  if (rc == TWM_OK)
+  if (rc == TWB_OK)
     rc = read_groups_and_bodies(&c, root, out);
-  if (rc == TWM_OK) {
+  if (rc == TWB_OK) {
     char msg[256];
     rc = twm_chassis_validate(out, msg, sizeof msg);
-    if (rc != TWM_OK && err && errlen > 0)
+    if (rc != TWB_OK && err && errlen > 0)
       snprintf(err, errlen, "%s: %s", path, msg);
   }
   cJSON_Delete(root);
@@ -478,21 +478,21 @@ static int check_inertia(const ctx *c, const char *path, const double I[3][3])
   for (int i = 0; i < 3; i++)
     for (int k = 0; k < 3; k++) {
       if (!isfinite(I[i][k]))
-        return fail(c, TWM_EPHYS, path, "not finite");
+        return fail(c, TWB_EPHYS, path, "not finite");
       scale = fmax(scale, fabs(I[i][k]));
     }
   for (int i = 0; i < 3; i++)
     for (int k = i + 1; k < 3; k++)
       if (fabs(I[i][k] - I[k][i]) > CH_INERTIA_RTOL * scale)
-        return fail(c, TWM_EPHYS, path, "not symmetric ([%d][%d] != [%d][%d])", i, k, k, i);
+        return fail(c, TWB_EPHYS, path, "not symmetric ([%d][%d] != [%d][%d])", i, k, k, i);
   sym_eigenvalues(I, ev);
   if (!(ev[0] > CH_INERTIA_RTOL * scale))
-    return fail(c, TWM_EPHYS, path, "not positive definite (principal moment %g kg m^2)", ev[0]);
+    return fail(c, TWB_EPHYS, path, "not positive definite (principal moment %g kg m^2)", ev[0]);
   if (ev[0] + ev[1] < ev[2] * (1.0 - CH_INERTIA_RTOL))
-    return fail(c, TWM_EPHYS, path,
+    return fail(c, TWB_EPHYS, path,
                 "principal moments %g, %g, %g kg m^2 break the triangle inequality", ev[0],
                 ev[1], ev[2]);
-  return TWM_OK;
+  return TWB_OK;
 }
 
 static int check_body(const ctx *c, const char *key, const twm_body *b)
@@ -500,13 +500,13 @@ static int check_body(const ctx *c, const char *key, const twm_body *b)
   char path[96];
   snprintf(path, sizeof path, "bodies.%s.mass", key);
   if (!isfinite(b->mass))
-    return fail(c, TWM_EPHYS, path, "not finite");
+    return fail(c, TWB_EPHYS, path, "not finite");
   if (!(b->mass > 0.0))
-    return fail(c, TWM_EPHYS, path, "must be positive (got %g kg)", b->mass);
+    return fail(c, TWB_EPHYS, path, "must be positive (got %g kg)", b->mass);
   snprintf(path, sizeof path, "bodies.%s.com", key);
   for (int i = 0; i < 3; i++)
     if (!isfinite(b->com[i]))
-      return fail(c, TWM_EPHYS, path, "not finite");
+      return fail(c, TWB_EPHYS, path, "not finite");
   snprintf(path, sizeof path, "bodies.%s.inertia", key);
   return check_inertia(c, path, b->inertia);
 }
@@ -517,12 +517,12 @@ static int check_scalar(const ctx *c, const twm_chassis *ch, const field_def *f)
   double v = *field_cptr(ch, f->off);
   join_path(path, sizeof path, f->group, f->key);
   if (!isfinite(v))
-    return fail(c, TWM_EPHYS, path, "not finite");
+    return fail(c, TWB_EPHYS, path, "not finite");
   if (f->rule == R_POSITIVE && !(v > 0.0))
-    return fail(c, TWM_EPHYS, path, "must be positive (got %g %s)", v, si_name(f->kind));
+    return fail(c, TWB_EPHYS, path, "must be positive (got %g %s)", v, si_name(f->kind));
   if (f->rule == R_NONNEG && v < 0.0)
-    return fail(c, TWM_EPHYS, path, "must not be negative (got %g %s)", v, si_name(f->kind));
-  return TWM_OK;
+    return fail(c, TWB_EPHYS, path, "must not be negative (got %g %s)", v, si_name(f->kind));
+  return TWB_OK;
 }
 
 /* Stops in order and inside the range where the geometry means something:
@@ -532,32 +532,32 @@ static int check_relations(const ctx *c, const twm_chassis *ch)
 {
   const double half_pi = 0.5 * M_PI;
   if (!(ch->leg_angle_min > -half_pi))
-    return fail(c, TWM_EPHYS, "stops.leg_angle_min", "must be above -90 deg");
+    return fail(c, TWB_EPHYS, "stops.leg_angle_min", "must be above -90 deg");
   if (!(ch->leg_angle_min < ch->leg_angle0))
-    return fail(c, TWM_EPHYS, "stops.leg_angle0", "stops out of order: leg_angle_min must be < leg_angle0");
+    return fail(c, TWB_EPHYS, "stops.leg_angle0", "stops out of order: leg_angle_min must be < leg_angle0");
   if (!(ch->leg_angle0 < ch->leg_angle_max))
-    return fail(c, TWM_EPHYS, "stops.leg_angle_max", "stops out of order: leg_angle0 must be < leg_angle_max");
+    return fail(c, TWB_EPHYS, "stops.leg_angle_max", "stops out of order: leg_angle0 must be < leg_angle_max");
   if (!(ch->leg_angle_max < half_pi))
-    return fail(c, TWM_EPHYS, "stops.leg_angle_max", "must be below 90 deg");
+    return fail(c, TWB_EPHYS, "stops.leg_angle_max", "must be below 90 deg");
   if (!(ch->artic_max < half_pi))
-    return fail(c, TWM_EPHYS, "stops.artic_max", "must be below 90 deg");
+    return fail(c, TWB_EPHYS, "stops.artic_max", "must be below 90 deg");
   if (!(ch->tyre_width < 2.0 * ch->a))
-    return fail(c, TWM_EPHYS, "geometry.tyre_width", "left and right tyres overlap (width >= 2 a)");
-  return TWM_OK;
+    return fail(c, TWB_EPHYS, "geometry.tyre_width", "left and right tyres overlap (width >= 2 a)");
+  return TWB_OK;
 }
 
 int twm_chassis_validate(const twm_chassis *ch, char *err, size_t errlen)
 {
   ctx c = {NULL, err, errlen};
   if (!ch)
-    return TWM_EINVAL;
-  int rc = TWM_OK;
-  for (size_t i = 0; rc == TWM_OK && i < NFIELDS; i++)
+    return TWB_EINVAL;
+  int rc = TWB_OK;
+  for (size_t i = 0; rc == TWB_OK && i < NFIELDS; i++)
     rc = check_scalar(&c, ch, &FIELDS[i]);
-  for (size_t i = 0; rc == TWM_OK && i < NBODIES; i++)
+  for (size_t i = 0; rc == TWB_OK && i < NBODIES; i++)
     rc = check_body(&c, BODIES[i].key,
                     (const twm_body *)(const void *)((const char *)ch + BODIES[i].off));
-  if (rc == TWM_OK)
+  if (rc == TWB_OK)
     rc = check_relations(&c, ch);
   return rc;
 }

@@ -9,9 +9,9 @@
 
 /* Reads the chassis file at path (format: config/chassis/README.md) into
  * *out, converted to SI, and checks it with twm_chassis_validate().
- * Returns 0, or TWM_EIO (unreadable), TWM_EPARSE (malformed JSON, missing
- * field, wrong type, unknown or wrong-kind unit, unknown key), TWM_EPHYS
- * (physically impossible value), TWM_EINVAL (NULL argument). On error *out is
+ * Returns 0, or TWB_EIO (unreadable), TWB_EPARSE (malformed JSON, missing
+ * field, wrong type, unknown or wrong-kind unit, unknown key), TWB_EPHYS
+ * (physically impossible value), TWB_EINVAL (NULL argument). On error *out is
  * unspecified and err (if errlen > 0) holds one line
  * "FILE: field 'group.name': problem". */
 int twm_chassis_load(const char *path, twm_chassis *out, char *err, size_t errlen);
@@ -19,8 +19,8 @@ int twm_chassis_load(const char *path, twm_chassis *out, char *err, size_t errle
 /* Checks a chassis for physical sense: finite values, positive masses and
  * lengths, symmetric positive-definite inertias obeying the triangle
  * inequality, stops in order (min < angle0 < max), positive limits.
- * Returns 0 or TWM_EPHYS with err = "field 'group.name': problem"
- * (TWM_EINVAL for NULL c). */
+ * Returns 0 or TWB_EPHYS with err = "field 'group.name': problem"
+ * (TWB_EINVAL for NULL c). */
 int twm_chassis_validate(const twm_chassis *c, char *err, size_t errlen);
 
 #endif

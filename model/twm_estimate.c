@@ -7,7 +7,7 @@
 
 #include "twm_kin.h"
 #include "twm_mass.h"
-#include "twm_vec3.h"
+#include "twb_math.h"
 
 /* Below this horizontal lever (as a fraction of L1) the wheel is nearly
  * under its pivot and the cylinder force says nothing about the load. */
@@ -35,29 +35,29 @@ typedef struct est_leg {
 int twm_estimate_frame(const double gravity_O[3], double R[3][3])
 {
   if (!gravity_O || !R)
-    return TWM_EINVAL;
-  double gn = twm__norm(gravity_O);
+    return TWB_EINVAL;
+  double gn = twb_norm(gravity_O);
   if (!(gn > 0.0) || !isfinite(gn))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   double z[3] = {-gravity_O[0] / gn, -gravity_O[1] / gn, -gravity_O[2] / gn};
   double x[3] = {1.0, 0.0, 0.0}, y[3];
   if (fabs(z[0]) > 0.99) { /* O's x axis (nearly) vertical: keep O's y axis horizontal instead */
     double yo[3] = {0.0, 1.0, 0.0};
-    twm__axpy(yo, -z[1], z, y);
-    twm__cross(y, z, x);
+    twb_axpy(yo, -z[1], z, y);
+    twb_cross(y, z, x);
   } else {
-    twm__axpy(x, -z[0], z, x);
+    twb_axpy(x, -z[0], z, x);
   }
-  double xn = twm__norm(x);
+  double xn = twb_norm(x);
   for (int i = 0; i < 3; i++)
     x[i] /= xn;
-  twm__cross(z, x, y);
+  twb_cross(z, x, y);
   for (int i = 0; i < 3; i++) {
     R[0][i] = x[i];
     R[1][i] = y[i];
     R[2][i] = z[i];
   }
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Moment of inertia of body b about the line through p along unit u:
@@ -65,10 +65,10 @@ int twm_estimate_frame(const double gravity_O[3], double R[3][3])
 static double axis_inertia(const twm_body_state *b, const double p[3], const double u[3])
 {
   double r[3], ur[3], Iu[3];
-  twm__axpy(b->com, -1.0, p, r);
-  twm__cross(u, r, ur);
-  twm__mv(TWM_CM33(b->inertia), u, Iu);
-  return twm__dot(u, Iu) + b->mass * twm__dot(ur, ur);
+  twb_axpy(b->com, -1.0, p, r);
+  twb_cross(u, r, ur);
+  twb_mv(TWM_CM33(b->inertia), u, Iu);
+  return twb_dot(u, Iu) + b->mass * twb_dot(ur, ur);
 }
 
 /* The legs' pivots, axes, wheel centres and mass properties at joints j;
@@ -79,7 +79,7 @@ static int gather_legs(const twm_chassis *c, const twm_joints *j, const twm_body
   double centre[4][3];
   const twm_body_state *b = bs->body;
   int rc = twm_kin_wheel_centres(c, j, centre);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   twm_mass_total(bs, mass, NULL, NULL);
   for (int k = 0; k < TWM_NWHEELS; k++) {
@@ -94,7 +94,7 @@ static int gather_legs(const twm_chassis *c, const twm_joints *j, const twm_body
     leg[k].mass = b[TWM_BODY_LEG0 + k].mass;
     leg[k].I_axis = axis_inertia(&b[TWM_BODY_LEG0 + k], leg[k].pivot, leg[k].axis);
   }
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Lever h of a downward (along ghat) force at point x about the leg's swing
@@ -102,9 +102,9 @@ static int gather_legs(const twm_chassis *c, const twm_joints *j, const twm_body
 static double lever(const est_leg *L, const double x[3], const double ghat[3])
 {
   double d[3], m[3];
-  twm__axpy(x, -1.0, L->pivot, d);
-  twm__cross(d, ghat, m);
-  return twm__dot(m, L->axis);
+  twb_axpy(x, -1.0, L->pivot, d);
+  twb_cross(d, ghat, m);
+  return twb_dot(m, L->axis);
 }
 
 /* Moment about the leg's swing axis of the traction force tau / r that a
@@ -115,17 +115,17 @@ static double traction_moment(const twm_chassis *c, const est_leg *L, const doub
                               double tau)
 {
   double d[3], rp[3], m[3];
-  twm__cross(L->axis, n, d);
-  double dn = twm__norm(d);
+  twb_cross(L->axis, n, d);
+  double dn = twb_norm(d);
   if (!(dn > 0.0) || tau == 0.0)
     return 0.0;
   if (d[0] < 0.0) /* swing axes of mirrored legs point either way; forward is +x */
     dn = -dn;
   for (int i = 0; i < 3; i++)
     d[i] *= tau / (c->r * dn);
-  twm__axpy(p, -1.0, L->pivot, rp);
-  twm__cross(rp, d, m);
-  return twm__dot(m, L->axis);
+  twb_axpy(p, -1.0, L->pivot, rp);
+  twb_cross(rp, d, m);
+  return twb_dot(m, L->axis);
 }
 
 /* Loads for ground normal n (unit, up, in O): contact p = c - r n; balance
@@ -138,22 +138,22 @@ static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const do
                             double p[4][3], double N[4])
 {
   for (int k = 0; k < TWM_NWHEELS; k++) {
-    twm__axpy(leg[k].centre, -c->r, n, p[k]);
+    twb_axpy(leg[k].centre, -c->r, n, p[k]);
     double h = lever(&leg[k], p[k], ghat), weight = leg[k].mass * lever(&leg[k], leg[k].com, g_eff);
     if (!(fabs(h) > EST_MIN_LEVER_FRACTION * c->L1))
-      return TWM_EGEOM;
+      return TWB_EGEOM;
     double mt = traction_moment(c, &leg[k], p[k], n, in->drive_torque[k]);
     N[k] = (in->cyl_force[k] * c->leg_cyl_lever + weight + mt - leg[k].I_axis * in->theta_ddot[k]) / h;
   }
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* The hint (the ground last seen, any length; zero: none) as a unit normal
  * in h. Returns 1, or 0 when there is none or it is steeper than 45 deg. */
 static int unit_hint(const double hint[3], const double ghat[3], double h[3])
 {
-  double hn = twm__norm(hint);
-  if (!(hn > 0.0) || -twm__dot(hint, ghat) < EST_MIN_NORMAL_COS * hn)
+  double hn = twb_norm(hint);
+  if (!(hn > 0.0) || -twb_dot(hint, ghat) < EST_MIN_NORMAL_COS * hn)
     return 0;
   for (int i = 0; i < 3; i++)
     h[i] = hint[i] / hn;
@@ -169,21 +169,21 @@ static int centre_plane(const est_leg leg[4], const int idx[4], int m, const dou
 {
   double u[3], v[3], d[3];
   if (m == 4) {
-    twm__axpy(leg[TWM_RR].centre, -1.0, leg[TWM_FL].centre, u);
-    twm__axpy(leg[TWM_RL].centre, -1.0, leg[TWM_FR].centre, v);
+    twb_axpy(leg[TWM_RR].centre, -1.0, leg[TWM_FL].centre, u);
+    twb_axpy(leg[TWM_RL].centre, -1.0, leg[TWM_FR].centre, v);
   } else {
-    twm__axpy(leg[idx[1]].centre, -1.0, leg[idx[0]].centre, u);
-    twm__axpy(leg[idx[2]].centre, -1.0, leg[idx[0]].centre, v);
+    twb_axpy(leg[idx[1]].centre, -1.0, leg[idx[0]].centre, u);
+    twb_axpy(leg[idx[2]].centre, -1.0, leg[idx[0]].centre, v);
   }
-  twm__cross(u, v, t);
-  double len = twm__norm(t);
+  twb_cross(u, v, t);
+  double len = twb_norm(t);
   if (!(len > 0.0))
     return -1;
-  double s = twm__dot(t, ghat) < 0.0 ? 1.0 / len : -1.0 / len;
+  double s = twb_dot(t, ghat) < 0.0 ? 1.0 / len : -1.0 / len;
   for (int i = 0; i < 3; i++)
     t[i] *= s;
-  twm__axpy(leg[TWM_FR].centre, -1.0, leg[TWM_FL].centre, d);
-  *twist = m == 4 ? fabs(twm__dot(d, t)) : 0.0;
+  twb_axpy(leg[TWM_FR].centre, -1.0, leg[TWM_FL].centre, d);
+  *twist = m == 4 ? fabs(twb_dot(d, t)) : 0.0;
   return 0;
 }
 
@@ -206,9 +206,9 @@ static void fit_normal(const est_leg leg[4], const int loaded[4], const double g
   have_hint = unit_hint(hint, ghat, h);
   for (int i = 0; i < 3; i++)
     n[i] = have_hint ? h[i] : -ghat[i];
-  if (m < 3 || centre_plane(leg, idx, m, ghat, t, &twist) != 0 || -twm__dot(t, ghat) < EST_MIN_NORMAL_COS)
+  if (m < 3 || centre_plane(leg, idx, m, ghat, t, &twist) != 0 || -twb_dot(t, ghat) < EST_MIN_NORMAL_COS)
     return;
-  if (have_hint && max_turn > 0.0 && twm__dot(t, h) < cos(fmin(max_turn, M_PI)) &&
+  if (have_hint && max_turn > 0.0 && twb_dot(t, h) < cos(fmin(max_turn, M_PI)) &&
       !(m == 4 && twist <= EST_COPLANAR_TOL))
     return;
   memcpy(n, t, sizeof t);
@@ -217,7 +217,7 @@ static void fit_normal(const est_leg leg[4], const int loaded[4], const double g
 static int inputs_ok(const twm_chassis *c, const twm_joints *j, const twm_est_sensors *in, double p[4][3],
                      int in_contact[4], double load[4])
 {
-  if (!c || !j || !in || !p || !in_contact || !load || !twm__finite3(in->f_O))
+  if (!c || !j || !in || !p || !in_contact || !load || !twb_finite3(in->f_O))
     return 0;
   for (int k = 0; k < TWM_NWHEELS; k++)
     if (!isfinite(in->cyl_force[k]) || !isfinite(in->drive_torque[k]) || !isfinite(in->theta_ddot[k]))
@@ -230,9 +230,9 @@ int twm_estimate_contacts(const twm_chassis *c, const twm_joints *j, const twm_e
 {
   twm_bodyset b;
   if (!inputs_ok(c, j, in, p_Gl, in_contact, wheel_load))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   int rc = twm_mass_bodies(c, j, &b);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   return twm_estimate_contacts_at(c, j, &b, in, p_Gl, in_contact, wheel_load, normal_O);
 }
@@ -244,11 +244,11 @@ int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const tw
   double R[3][3], ghat[3], g_eff[3], n[3], mass, p[4][3];
   est_leg leg[4];
   if (!bodies || !inputs_ok(c, j, in, p_Gl, in_contact, wheel_load))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   int rc = twm_estimate_frame(in->down_O, R);
-  if (rc == TWM_OK)
+  if (rc == TWB_OK)
     rc = gather_legs(c, j, bodies, leg, &mass);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   for (int i = 0; i < 3; i++) /* third row of R is up: ghat = -R[2] */
     ghat[i] = -R[2][i];
@@ -259,7 +259,7 @@ int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const tw
   }
   double threshold = TWM_EST_LOAD_FRACTION * mass * c->gravity / 4.0;
   for (int pass = 0; pass < 2; pass++) { /* pass 0: vertical normal; pass 1: fitted */
-    if ((rc = loads_for_normal(c, leg, ghat, g_eff, n, in, p, wheel_load)) != TWM_OK)
+    if ((rc = loads_for_normal(c, leg, ghat, g_eff, n, in, p, wheel_load)) != TWB_OK)
       return rc;
     for (int k = 0; k < TWM_NWHEELS; k++)
       in_contact[k] = wheel_load[k] > threshold;
@@ -267,8 +267,8 @@ int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const tw
       fit_normal(leg, in_contact, ghat, in->ground_hint_O, in->max_ground_turn, n);
   }
   for (int k = 0; k < TWM_NWHEELS; k++)
-    twm__mv(TWM_CM33(R), p[k], p_Gl[k]);
+    twb_mv(TWM_CM33(R), p[k], p_Gl[k]);
   if (normal_O != NULL)
     memcpy(normal_O, n, sizeof n);
-  return TWM_OK;
+  return TWB_OK;
 }

@@ -13,7 +13,7 @@
 /* Rotation R from O into the gravity-aligned frame Gl: z_l = -gravity_O
  * (up), x_l = O's x axis made horizontal (heading kept), y_l = z_l x x_l;
  * origin at O. pGl = R pO. gravity_O need not be unit but must be non-zero
- * and finite. Returns 0 or TWM_EINVAL. */
+ * and finite. Returns 0 or TWB_EINVAL. */
 int twm_estimate_frame(const double gravity_O[3], double R[3][3]);
 
 /* What the machine's sensors say, for the contact estimate. */
@@ -42,14 +42,14 @@ typedef struct twm_est_sensors {
  * TWM_EST_LOAD_FRACTION m g / 4. The ground normal under the wheels is taken
  * as the normal of the plane through the loaded wheel centres (3 or 4), or
  * the hint with fewer, when within 45 deg of vertical, else vertical; it is
- * written to normal_O (unit, up, in O; may be NULL). Returns 0, TWM_EINVAL
- * (NULL, non-finite or zero input) or TWM_EGEOM (a wheel's contact is
+ * written to normal_O (unit, up, in O; may be NULL). Returns 0, TWB_EINVAL
+ * (NULL, non-finite or zero input) or TWB_EGEOM (a wheel's contact is
  * vertically under its pivot, so its load is unknown). */
 int twm_estimate_contacts(const twm_chassis *c, const twm_joints *j, const twm_est_sensors *in,
                           double p_Gl[4][3], int in_contact[4], double wheel_load[4], double normal_O[3]);
 
 /* The same with the bodies at j given (twm_mass_bodies(c, j), which the
- * caller needs too: computed once). Same returns; TWM_EINVAL for NULL bodies. */
+ * caller needs too: computed once). Same returns; TWB_EINVAL for NULL bodies. */
 int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const twm_bodyset *bodies,
                              const twm_est_sensors *in, double p_Gl[4][3], int in_contact[4], double wheel_load[4],
                              double normal_O[3]);

@@ -25,13 +25,13 @@ int twm_ground_add(twm_ground *g, int kind, double x, double y, double half_x,
                    double half_y, double height)
 {
   if (!g || (kind != TWM_OBST_BLOCK && kind != TWM_OBST_BUMP))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   if (!isfinite(x) || !isfinite(y) || !isfinite(height) || !(half_x > 0.0) || !isfinite(half_x))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   if (kind == TWM_OBST_BLOCK && (!(half_y > 0.0) || !isfinite(half_y)))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   if (g->n_obstacles < 0 || g->n_obstacles >= TWM_GROUND_MAX_OBSTACLES)
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   twm_obstacle *o = &g->obstacle[g->n_obstacles++];
   o->kind = kind;
   o->x = x;
@@ -39,7 +39,7 @@ int twm_ground_add(twm_ground *g, int kind, double x, double y, double half_x,
   o->half_x = half_x;
   o->half_y = kind == TWM_OBST_BLOCK ? half_y : half_x;
   o->height = height;
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Height of obstacle o at (x, y) above the plane and its gradient (dz/dx,

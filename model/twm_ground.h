@@ -37,8 +37,8 @@ void twm_ground_flat(twm_ground *g);
  * heading + y sin heading). Keeps the obstacles. */
 void twm_ground_set_slope(twm_ground *g, double angle, double heading);
 
-/* Appends an obstacle; returns 0, TWM_EINVAL (bad kind, non-positive or
- * non-finite size, non-finite place or height) or TWM_ENOMEM (full). */
+/* Appends an obstacle; returns 0, TWB_EINVAL (bad kind, non-positive or
+ * non-finite size, non-finite place or height) or TWB_ENOMEM (full). */
 int twm_ground_add(twm_ground *g, int kind, double x, double y, double half_x,
                    double half_y, double height);
 

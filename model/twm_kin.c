@@ -6,7 +6,7 @@
 #include <stddef.h>
 #include <string.h>
 
-#include "twm_vec.h"
+#include "twb_math.h"
 
 /* Contact search: iterations of the normal-foot fixed point and its step tolerance (m). */
 #define KIN_FOOT_ITERS 12
@@ -120,7 +120,7 @@ static int joints_finite(const twm_joints *j)
 int twm_kin_wheel_centres(const twm_chassis *c, const twm_joints *j, double centre_O[4][3])
 {
   if (!c || !j || !centre_O || !joints_finite(j))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   for (int k = 0; k < TWM_NWHEELS; k++) {
     double P[3], w[3], T[4][4];
     twm_kin_pivot0(c, k, P, w);
@@ -128,20 +128,20 @@ int twm_kin_wheel_centres(const twm_chassis *c, const twm_joints *j, double cent
     twm_kin_leg_transform(c, j, k, T);
     twm_T_apply(TWM_CT44(T), c0, centre_O[k]);
   }
-  return TWM_OK;
+  return TWB_OK;
 }
 
 void twm_pose_to_G(const twm_pose *P, const double pO[3], double pG[3])
 {
-  twm__mv(P->R, pO, pG);
-  twm__axpy(pG, 1.0, P->t, pG);
+  twb_mv(P->R, pO, pG);
+  twb_axpy(pG, 1.0, P->t, pG);
 }
 
 void twm_pose_to_O(const twm_pose *P, const double pG[3], double pO[3])
 {
   double d[3];
-  twm__axpy(pG, -1.0, P->t, d);
-  twm__mtv(P->R, d, pO);
+  twb_axpy(pG, -1.0, P->t, d);
+  twb_mtv(P->R, d, pO);
 }
 
 void twm_pose_from_quat(const double q_wxyz[4], const double t[3], twm_pose *P)
@@ -177,8 +177,8 @@ static double ground_foot(const twm_ground *g, const double c[3], double n[3])
   for (int it = 0; it < KIN_FOOT_ITERS; it++) {
     double s[3] = {x, y, twm_ground_height(g, x, y)}, diff[3];
     twm_ground_normal(g, x, y, n);
-    twm__axpy(c, -1.0, s, diff);
-    d = twm__dot(diff, n);
+    twb_axpy(c, -1.0, s, diff);
+    d = twb_dot(diff, n);
     double nx = c[0] - d * n[0], ny = c[1] - d * n[1];
     double step = fabs(nx - x) + fabs(ny - y);
     x = nx;
@@ -194,16 +194,16 @@ int twm_kin_contacts(const twm_chassis *c, const twm_pose *P, const twm_joints *
 {
   double centre[4][3];
   if (!P || !g || !p_G || !in_contact || !isfinite(tol))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   int rc = twm_kin_wheel_centres(c, j, centre);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   for (int k = 0; k < TWM_NWHEELS; k++) {
     double cG[3], n[3];
     twm_pose_to_G(P, centre[k], cG);
     double d = ground_foot(g, cG, n);
-    twm__axpy(cG, -c->r, n, p_G[k]);
+    twb_axpy(cG, -c->r, n, p_G[k]);
     in_contact[k] = d <= c->r + tol;
   }
-  return TWM_OK;
+  return TWB_OK;
 }

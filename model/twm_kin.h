@@ -27,7 +27,7 @@ void twm_T_apply(const double T[4][4], const double p[3], double out[3]);
 /* Wheel centres (m) in frame O for the joint angles in j:
  * c_k = exp(xi_gamma gamma) exp(xi_k theta_k) c_k(0) for rear legs (no
  * articulation factor for front legs), xi_gamma about the z axis through O,
- * xi_k about (0, s_k, 0) through the pivot P_k(0). Returns 0 or TWM_EINVAL
+ * xi_k about (0, s_k, 0) through the pivot P_k(0). Returns 0 or TWB_EINVAL
  * (NULL or non-finite angle). */
 int twm_kin_wheel_centres(const twm_chassis *c, const twm_joints *j, double centre_O[4][3]);
 
@@ -61,7 +61,7 @@ void twm_pose_from_quat(const double q_wxyz[4], const double t[3], twm_pose *P);
  * the foot of the normal through the wheel centre c (the tyre meets the
  * ground perpendicularly; found by a short fixed-point iteration, exact on a
  * plane). in_contact[k] = 1 when the tyre reaches the ground within tol (m):
- * distance from c to the ground along n <= r + tol. Returns 0 or TWM_EINVAL. */
+ * distance from c to the ground along n <= r + tol. Returns 0 or TWB_EINVAL. */
 int twm_kin_contacts(const twm_chassis *c, const twm_pose *P, const twm_joints *j,
                      const twm_ground *g, double p_G[4][3], int in_contact[4], double tol);
 

@@ -5,7 +5,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "twm_vec3.h"
+#include "twb_math.h"
 
 twm_margin_input twm_margin_input_default(void)
 {
@@ -17,12 +17,12 @@ twm_margin_input twm_margin_input_default(void)
 
 static int input_ok(const twm_margin_input *in)
 {
-  if (!twm__finite3(in->accel) || !twm__finite3(in->force) || !twm__finite3(in->moment) ||
-      !twm__finite3(in->vel) || !twm__finite3(in->omega) || !isfinite(in->mass) ||
+  if (!twb_finite3(in->accel) || !twb_finite3(in->force) || !twb_finite3(in->moment) ||
+      !twb_finite3(in->vel) || !twb_finite3(in->omega) || !isfinite(in->mass) ||
       !isfinite(in->gravity))
     return 0;
   for (int i = 0; i < 3; i++)
-    if (!twm__finite3(in->inertia[i]))
+    if (!twb_finite3(in->inertia[i]))
       return 0;
   for (int k = 0; k < TWM_NWHEELS; k++)
     if (in->has_wheel_loads && !isfinite(in->wheel_load[k]))
@@ -36,8 +36,8 @@ static void energy_margins(const twm_edge *e, const double x_c[3], double m, dou
 {
   const double *u = e->tip_axis;
   double d[3], R[3], zp[3], rz[3];
-  twm__sub(x_c, e->p, d);
-  out->static_margin = twm__dot(d, e->inward);
+  twb_sub(x_c, e->p, d);
+  out->static_margin = twb_dot(d, e->inward);
   for (int k = 0; k < 3; k++)
     R[k] = -e->l[k];
   /* zp: the vertical projected on the plane normal to the edge */
@@ -45,9 +45,9 @@ static void energy_margins(const twm_edge *e, const double x_c[3], double m, dou
   zp[0] = -zu * u[0];
   zp[1] = -zu * u[1];
   zp[2] = 1.0 - zu * zu;
-  twm__cross(R, zp, rz);
-  out->tip_angle = atan2(twm__dot(rz, u), twm__dot(R, zp));
-  double rise = twm__norm(R) * sqrt(fmax(0.0, 1.0 - zu * zu)) - R[2];
+  twb_cross(R, zp, rz);
+  out->tip_angle = atan2(twb_dot(rz, u), twb_dot(R, zp));
+  double rise = twb_norm(R) * sqrt(fmax(0.0, 1.0 - zu * zu)) - R[2];
   out->nesm = out->tip_angle >= 0.0 ? rise : -rise;
   out->esm = m * g * out->nesm;
   out->ssf = tan(out->tip_angle);
@@ -58,31 +58,31 @@ static void force_angle(const twm_edge *e, const double f_r[3], const double n_r
                         twm_edge_margin *out)
 {
   const double *a = e->axis;
-  double ll = twm__norm(e->l), lh[3], f[3], n[3], lxn[3], fs[3];
+  double ll = twb_norm(e->l), lh[3], f[3], n[3], lxn[3], fs[3];
   out->force_angle = 0.0;
   out->force_angle_measure = 0.0;
   if (!(ll > 0.0))
     return; /* CoM on the edge line: no lever, no margin */
   for (int k = 0; k < 3; k++)
     lh[k] = e->l[k] / ll;
-  twm__axpy(f_r, -twm__dot(a, f_r), a, f);
-  double na = twm__dot(a, n_r);
+  twb_axpy(f_r, -twb_dot(a, f_r), a, f);
+  double na = twb_dot(a, n_r);
   for (int k = 0; k < 3; k++)
     n[k] = na * a[k];
-  twm__cross(lh, n, lxn);
-  twm__axpy(f, 1.0 / ll, lxn, fs);
-  double fn = twm__norm(fs);
+  twb_cross(lh, n, lxn);
+  twb_axpy(f, 1.0 / ll, lxn, fs);
+  double fn = twb_norm(fs);
   if (!(fn > 0.0))
     return;
   double fh[3] = {fs[0] / fn, fs[1] / fn, fs[2] / fn}, lxf[3], dv[3];
-  double c = fmax(-1.0, fmin(1.0, twm__dot(lh, fh)));
-  twm__cross(e->l, fs, lxf);
-  double sgn = twm__dot(lxf, e->tip_axis) >= 0.0 ? 1.0 : -1.0;
+  double c = fmax(-1.0, fmin(1.0, twb_dot(lh, fh)));
+  twb_cross(e->l, fs, lxf);
+  double sgn = twb_dot(lxf, e->tip_axis) >= 0.0 ? 1.0 : -1.0;
   out->force_angle = sgn * acos(c);
-  double lf = twm__dot(e->l, fh);
+  double lf = twb_dot(e->l, fh);
   for (int k = 0; k < 3; k++)
     dv[k] = -e->l[k] + lf * fh[k]; /* d_i: edge to the force line */
-  out->force_angle_measure = out->force_angle * twm__norm(dv) * fn;
+  out->force_angle_measure = out->force_angle * twb_norm(dv) * fn;
 }
 
 /* Axis inertia, angular momentum about the edge, dynamic energy margin. */
@@ -91,13 +91,13 @@ static void dynamic_margin(const twm_edge *e, const double x_c[3], const twm_mar
 {
   const double *u = e->tip_axis;
   double r[3], uxr[3], Iu[3], Iw[3], rxv[3];
-  twm__sub(x_c, e->p, r);
-  twm__cross(u, r, uxr);
-  twm__mv(in->inertia, u, Iu);
-  out->axis_inertia = twm__dot(u, Iu) + in->mass * twm__dot(uxr, uxr);
-  twm__mv(in->inertia, in->omega, Iw);
-  twm__cross(r, in->vel, rxv);
-  out->axis_momentum = twm__dot(u, Iw) + in->mass * twm__dot(u, rxv);
+  twb_sub(x_c, e->p, r);
+  twb_cross(u, r, uxr);
+  twb_mv(in->inertia, u, Iu);
+  out->axis_inertia = twb_dot(u, Iu) + in->mass * twb_dot(uxr, uxr);
+  twb_mv(in->inertia, in->omega, Iw);
+  twb_cross(r, in->vel, rxv);
+  out->axis_momentum = twb_dot(u, Iw) + in->mass * twb_dot(u, rxv);
   double L = out->axis_momentum;
   out->dyn_energy = out->esm;
   if (L > 0.0 && out->axis_inertia > 0.0)
@@ -142,14 +142,14 @@ static double load_transfer(const twm_margin_input *in)
 int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_margins *out)
 {
   if (!s || !in || !out || s->n < 3 || s->n > TWM_SUPPORT_MAX || !input_ok(in))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   if (!(in->mass > 0.0) || !(in->gravity > 0.0))
-    return TWM_EPHYS;
+    return TWB_EPHYS;
   double f_r[3];
   for (int k = 0; k < 3; k++)
     f_r[k] = in->mass * ((k == 2 ? -in->gravity : 0.0) - in->accel[k]) + in->force[k];
-  if (!(twm__norm(f_r) > 0.0))
-    return TWM_EPHYS;
+  if (!(twb_norm(f_r) > 0.0))
+    return TWB_EPHYS;
   memset(out, 0, sizeof *out);
   out->n = s->n;
   for (int i = 0; i < s->n; i++) {
@@ -159,7 +159,7 @@ int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_ma
   }
   overall(out);
   out->ltr = load_transfer(in);
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* The pair of contact indices of edge i, as a bit set. */

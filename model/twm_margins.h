@@ -55,7 +55,7 @@ typedef struct twm_margins {
 twm_margin_input twm_margin_input_default(void);
 
 /* Margins of every edge of s (whose CoM is taken from s->com) for the loads
- * in in. Returns 0, TWM_EINVAL (NULL, non-finite input) or TWM_EPHYS
+ * in in. Returns 0, TWB_EINVAL (NULL, non-finite input) or TWB_EPHYS
  * (mass <= 0, gravity <= 0, or a net support force that is zero). */
 int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_margins *out);
 

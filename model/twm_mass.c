@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "twm_kin.h"
-#include "twm_vec.h"
+#include "twb_math.h"
 
 static void set_body(twm_body_state *s, const twm_body *b)
 {
@@ -26,7 +26,7 @@ static void displace_body(twm_body_state *s, const double T[4][4])
     for (int k = 0; k < 3; k++)
       R[i][k] = T[i][k];
   twm_T_apply(T, s->com, s->com);
-  twm__rotate_tensor(TWM_CM33(R), TWM_CM33(s->inertia), s->inertia);
+  twb_rotate_tensor(TWM_CM33(R), TWM_CM33(s->inertia), s->inertia);
 }
 
 /* Arm + wheel of the front-left leg lumped into one body in the leg frame
@@ -43,10 +43,10 @@ static void lump_leg(const twm_chassis *c, twm_body_state *s)
   for (int i = 0; i < 3; i++)
     for (int k = 0; k < 3; k++)
       s->inertia[i][k] = arm->inertia[i][k] + wh->inertia[i][k];
-  twm__axpy(arm->com, -1.0, s->com, d);
-  twm__add_parallel_axis(s->inertia, arm->mass, d);
-  twm__axpy(wc, -1.0, s->com, d);
-  twm__add_parallel_axis(s->inertia, wh->mass, d);
+  twb_axpy(arm->com, -1.0, s->com, d);
+  twb_add_parallel_axis(s->inertia, arm->mass, d);
+  twb_axpy(wc, -1.0, s->com, d);
+  twb_add_parallel_axis(s->inertia, wh->mass, d);
 }
 
 /* Turns the lumped front-left leg body into leg k's, in leg k's pivot frame
@@ -71,7 +71,7 @@ static void joint_velocity(const twm_chassis *c, const twm_joints *j, int rear, 
   if (rear) { /* xi_gamma: w = z through O */
     om[2] = j->gamma_dot;
     double z[3] = {0.0, 0.0, j->gamma_dot};
-    twm__cross(z, s->com, v);
+    twb_cross(z, s->com, v);
   }
   if (k >= 0) { /* xi_k moved by the articulation: axis R_gamma w_k through R_gamma P_k */
     double P[3], w[3], T[4][4], wk[3], Pk[3], d[3], vk[3];
@@ -80,10 +80,10 @@ static void joint_velocity(const twm_chassis *c, const twm_joints *j, int rear, 
     twm_T_apply(TWM_CT44(T), P, Pk);
     for (int i = 0; i < 3; i++)
       wk[i] = (T[i][0] * w[0] + T[i][1] * w[1] + T[i][2] * w[2]) * j->theta_dot[k];
-    twm__axpy(s->com, -1.0, Pk, d);
-    twm__cross(wk, d, vk);
-    twm__axpy(v, 1.0, vk, v);
-    twm__axpy(om, 1.0, wk, om);
+    twb_axpy(s->com, -1.0, Pk, d);
+    twb_cross(wk, d, vk);
+    twb_axpy(v, 1.0, vk, v);
+    twb_axpy(om, 1.0, wk, om);
   }
   memcpy(s->vel, v, sizeof v);
   memcpy(s->omega, om, sizeof om);
@@ -102,7 +102,7 @@ static int rates_finite(const twm_joints *j)
 int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out)
 {
   if (!c || !j || !out || !rates_finite(j))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   double T[4][4];
   out->n = TWM_NBODIES;
   set_body(&out->body[TWM_BODY_FRONT], &c->front);
@@ -120,7 +120,7 @@ int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out)
     displace_body(s, TWM_CT44(T));
     joint_velocity(c, j, k >= TWM_RL, k, s);
   }
-  return TWM_OK;
+  return TWB_OK;
 }
 
 void twm_mass_total(const twm_bodyset *b, double *mass, double com[3], double inertia[3][3])
@@ -129,7 +129,7 @@ void twm_mass_total(const twm_bodyset *b, double *mass, double com[3], double in
   int n = b->n < TWM_NBODIES ? b->n : TWM_NBODIES;
   for (int i = 0; i < n; i++) {
     m += b->body[i].mass;
-    twm__axpy(x, b->body[i].mass, b->body[i].com, x);
+    twb_axpy(x, b->body[i].mass, b->body[i].com, x);
   }
   for (int i = 0; i < 3; i++)
     x[i] = m > 0.0 ? x[i] / m : 0.0;
@@ -138,8 +138,8 @@ void twm_mass_total(const twm_bodyset *b, double *mass, double com[3], double in
     for (int r = 0; r < 3; r++)
       for (int k = 0; k < 3; k++)
         I[r][k] += b->body[i].inertia[r][k];
-    twm__axpy(b->body[i].com, -1.0, x, d);
-    twm__add_parallel_axis(I, b->body[i].mass, d);
+    twb_axpy(b->body[i].com, -1.0, x, d);
+    twb_add_parallel_axis(I, b->body[i].mass, d);
   }
   if (mass)
     *mass = m;

@@ -8,7 +8,7 @@
 
 #include "twm_kin.h"
 #include "twm_mass.h"
-#include "twm_vec3.h"
+#include "twb_math.h"
 
 /* Central-difference time step (s) for the stance frame's velocity. */
 #define TWM_PREDICT_FD 1e-5
@@ -36,7 +36,7 @@ static int run_prediction(twm_tilt_solver *sol, twm_tilt_config *cfg, const twm_
   }
   memset(out, 0, sizeof *out);
   int rc = twm_tilt_run(sol, cfg, phi0, phi_dot0, horizon, nout, &out->run);
-  if (rc == TWM_OK)
+  if (rc == TWB_OK)
     fill_prediction(out);
   return rc;
 }
@@ -47,7 +47,7 @@ static int rigid_coeffs(double t, void *user, twm_tilt_coeffs *out)
 {
   (void)t;
   *out = *(const twm_tilt_coeffs *)user;
-  return TWM_OK;
+  return TWB_OK;
 }
 
 int twm_predict_rigid(twm_tilt_solver *sol, const twm_support *s, int edge, double mass,
@@ -56,10 +56,10 @@ int twm_predict_rigid(twm_tilt_solver *sol, const twm_support *s, int edge, doub
                       const twm_tilt_config *cfg_in, twm_prediction *out)
 {
   if (!sol || !s || !inertia || !out || edge < 0 || edge >= s->n || !isfinite(mass) ||
-      !isfinite(gravity) || (accel && !twm__finite3(accel)))
-    return TWM_EINVAL;
+      !isfinite(gravity) || (accel && !twb_finite3(accel)))
+    return TWB_EINVAL;
   if (!(mass > 0.0) || !(gravity > 0.0))
-    return TWM_EPHYS;
+    return TWB_EPHYS;
   const twm_edge *e = &s->edge[edge];
   twm_bodyset b = {.n = 1};
   b.body[0].mass = mass;
@@ -82,8 +82,8 @@ int twm_predict_bodies(twm_tilt_solver *sol, const twm_bodyset *b, const double 
                        twm_prediction *out)
 {
   if (!sol || !b || !axis_point || !u || !g_eff || !out || b->n < 1 || b->n > TWM_NBODIES ||
-      !twm__finite3(axis_point) || !twm__finite3(u) || !twm__finite3(g_eff))
-    return TWM_EINVAL;
+      !twb_finite3(axis_point) || !twb_finite3(u) || !twb_finite3(g_eff))
+    return TWB_EINVAL;
   twm_tilt_coeffs k;
   twm_tilt_config cfg = twm_tilt_default_config();
   twm_tilt_coeffs_from_bodies(b, axis_point, u, &k);
@@ -194,20 +194,20 @@ static int stance_at(const twm_chassis_tilt *ct, const double n0[3], const doubl
                      stance_frame *f)
 {
   double e1[3], e2[3], e3[3];
-  twm__sub(cen[ct->wheel_b], cen[ct->wheel_a], e1);
-  if (!(twm__unit(e1) > 0.0))
-    return TWM_EGEOM;
-  twm__axpy(n0, -twm__dot(n0, e1), e1, e3);
-  if (!(twm__unit(e3) > 1e-6))
-    return TWM_EGEOM;
-  twm__cross(e3, e1, e2);
+  twb_sub(cen[ct->wheel_b], cen[ct->wheel_a], e1);
+  if (!(twb_unit(e1) > 0.0))
+    return TWB_EGEOM;
+  twb_axpy(n0, -twb_dot(n0, e1), e1, e3);
+  if (!(twb_unit(e3) > 1e-6))
+    return TWB_EGEOM;
+  twb_cross(e3, e1, e2);
   for (int i = 0; i < 3; i++) {
     f->R[i][0] = e1[i];
     f->R[i][1] = e2[i];
     f->R[i][2] = e3[i];
     f->o[i] = cen[ct->wheel_a][i] - ct->chassis->r * e3[i];
   }
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Upward normal (in O) of the plane of wheel centres a, b, c and the sign
@@ -216,19 +216,19 @@ static int initial_plane(const twm_chassis_tilt *ct, const double cen[4][3], dou
                          double *sgn)
 {
   double e1[3], ac[3];
-  twm__sub(cen[ct->wheel_b], cen[ct->wheel_a], e1);
-  twm__sub(cen[ct->wheel_c], cen[ct->wheel_a], ac);
-  double len = twm__unit(e1);
-  twm__cross(e1, ac, n0);
-  if (!(twm__unit(n0) > 1e-9 * len))
-    return TWM_EGEOM;
+  twb_sub(cen[ct->wheel_b], cen[ct->wheel_a], e1);
+  twb_sub(cen[ct->wheel_c], cen[ct->wheel_a], ac);
+  double len = twb_unit(e1);
+  twb_cross(e1, ac, n0);
+  if (!(twb_unit(n0) > 1e-9 * len))
+    return TWB_EGEOM;
   *sgn = 1.0;
   if (n0[2] < 0.0) {
     for (int i = 0; i < 3; i++)
       n0[i] = -n0[i];
     *sgn = -1.0;
   }
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Angular velocity (in O) and origin velocity of W from frames at t -+ h. */
@@ -254,20 +254,20 @@ static void body_to_stance(twm_body_state *b, const stance_frame *f, const doubl
                            const double v[3])
 {
   double r[3], wxr[3], rel[3], x[3], tmp[3][3], Rt[3][3];
-  twm__sub(b->com, f->o, r);
-  twm__cross(w, r, wxr);
+  twb_sub(b->com, f->o, r);
+  twb_cross(w, r, wxr);
   for (int i = 0; i < 3; i++)
     rel[i] = b->vel[i] - v[i] - wxr[i];
-  twm__mtv(f->R, r, x);
+  twb_mtv(f->R, r, x);
   memcpy(b->com, x, sizeof x);
-  twm__mtv(f->R, rel, b->vel);
-  twm__sub(b->omega, w, rel);
-  twm__mtv(f->R, rel, b->omega);
+  twb_mtv(f->R, rel, b->vel);
+  twb_sub(b->omega, w, rel);
+  twb_mtv(f->R, rel, b->omega);
   for (int i = 0; i < 3; i++)
     for (int k = 0; k < 3; k++)
       Rt[i][k] = f->R[k][i];
   memcpy(tmp, b->inertia, sizeof tmp);
-  twm__rotate_tensor((const double(*)[3])Rt, (const double(*)[3])tmp, b->inertia); /* R^T I R */
+  twb_rotate_tensor((const double(*)[3])Rt, (const double(*)[3])tmp, b->inertia); /* R^T I R */
 }
 
 /* The joints at t moved by s seconds along their current rates. */
@@ -328,8 +328,8 @@ static double lifted_touch(const chassis_ctx *cx, const stance_frame *f, const d
     if (k == cx->ct->wheel_a || k == cx->ct->wheel_b)
       continue;
     double r[3], w[3];
-    twm__sub(cen[k], f->o, r);
-    twm__mtv(f->R, r, w);
+    twb_sub(cen[k], f->o, r);
+    twb_mtv(f->R, r, w);
     best = fmax(best, touch_angle(w, cx->sgn, cx->ct->chassis->r));
   }
   return best;
@@ -339,8 +339,8 @@ static double lifted_touch(const chassis_ctx *cx, const stance_frame *f, const d
 static int frame_at(const chassis_ctx *cx, const twm_joints *j, stance_frame *f,
                     double cen[4][3])
 {
-  if (twm_kin_wheel_centres(cx->ct->chassis, j, cen) != TWM_OK)
-    return TWM_EINVAL;
+  if (twm_kin_wheel_centres(cx->ct->chassis, j, cen) != TWB_OK)
+    return TWB_EINVAL;
   return stance_at(cx->ct, cx->n0, (const double(*)[3])cen, f);
 }
 
@@ -364,21 +364,21 @@ static int chassis_coeffs_eval(double t, const chassis_ctx *cx, twm_tilt_coeffs 
   joints_shift(&j, -TWM_PREDICT_FD, &jm);
   joints_shift(&j, TWM_PREDICT_FD, &jp);
   int rc = frame_at(cx, &j, &f, cen);
-  if (rc == TWM_OK && joints_rates_zero(&j)) { /* jm = jp = j: the frame stands still */
+  if (rc == TWB_OK && joints_rates_zero(&j)) { /* jm = jp = j: the frame stands still */
     fm = fp = f;
   } else {
     rc = rc ? rc : frame_at(cx, &jm, &fm, cm);
     rc = rc ? rc : frame_at(cx, &jp, &fp, cm);
   }
   rc = rc ? rc : twm_mass_bodies(ct->chassis, &j, &b);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   stance_rates(&fm, &fp, &f, TWM_PREDICT_FD, w, v);
   for (int k = 0; k < b.n; k++)
     body_to_stance(&b.body[k], &f, w, v);
   twm_tilt_coeffs_from_bodies(&b, zero, cx->u, out);
   out->phi_touch = lifted_touch(cx, &f, (const double(*)[3])cen);
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* The segment [t0, t1) containing t: between consecutive breaks, cut into
@@ -413,7 +413,7 @@ static int cheb_build(const chassis_ctx *cx, double t0, double t1, cheb_seg *s)
   twm_tilt_coeffs k;
   for (int j = 0; j < CHEB_NODES; j++) {
     int rc = chassis_coeffs_eval(mid + half * cx->node[j], cx, &k);
-    if (rc != TWM_OK)
+    if (rc != TWB_OK)
       return rc;
     s->f[j][CF_J] = k.J;
     s->f[j][CF_B] = k.B;
@@ -425,7 +425,7 @@ static int cheb_build(const chassis_ctx *cx, double t0, double t1, cheb_seg *s)
   s->t0 = t0;
   s->t1 = t1;
   s->valid = 1;
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Barycentric interpolation on segment s. */
@@ -462,17 +462,17 @@ static int chassis_coeffs(double t, void *user, twm_tilt_coeffs *out)
   for (int i = 0; i < 2; i++)
     if (cx->seg[i].valid && cx->seg[i].t0 == t0 && cx->seg[i].t1 == t1) {
       cheb_eval(cx, &cx->seg[i], t, out);
-      return TWM_OK;
+      return TWB_OK;
     }
   cheb_seg *s = &cx->seg[cx->next_slot];
   cx->next_slot ^= 1;
   int rc = cheb_build(cx, t0, t1, s);
-  if (rc != TWM_OK) {
+  if (rc != TWB_OK) {
     s->valid = 0;
     return rc;
   }
   cheb_eval(cx, s, t, out);
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Direct evaluation (reference mode): every request rebuilds the bodies. */
@@ -494,7 +494,7 @@ static int wheels_ok(const twm_chassis_tilt *ct)
 {
   int a = ct->wheel_a, b = ct->wheel_b, c = ct->wheel_c;
   return a >= 0 && a < TWM_NWHEELS && b >= 0 && b < TWM_NWHEELS && c >= 0 && c < TWM_NWHEELS &&
-         a != b && a != c && b != c && twm__finite3(ct->g_eff_O);
+         a != b && a != c && b != c && twb_finite3(ct->g_eff_O);
 }
 
 int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double phi0,
@@ -502,26 +502,26 @@ int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double
                         twm_prediction *out)
 {
   if (!sol || !ct || !ct->chassis || !out || !wheels_ok(ct) || !isfinite(phi0))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   chassis_ctx cx = {.ct = ct, .sgn = 1.0};
   cheb_init(&cx);
   stance_frame f0;
   const stance_frame *f0c = &f0;
   double cen[4][3];
   int rc = twm_kin_wheel_centres(ct->chassis, &ct->j0, cen);
-  if (rc != TWM_OK)
-    return TWM_EINVAL;
+  if (rc != TWB_OK)
+    return TWB_EINVAL;
   rc = initial_plane(ct, (const double(*)[3])cen, cx.n0, &cx.sgn);
   rc = rc ? rc : stance_at(ct, cx.n0, (const double(*)[3])cen, &f0);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   cx.u[0] = cx.sgn;
   twm_tilt_config cfg = twm_tilt_default_config();
   memcpy(cfg.axis, cx.u, sizeof cfg.axis);
-  if (twm__norm(ct->g_eff_O) > 0.0) {
+  if (twb_norm(ct->g_eff_O) > 0.0) {
     double gw[3];
-    twm__mtv(f0c->R, ct->g_eff_O, gw); /* untilted axis-frame coordinates ... */
-    twm__rotate(cx.u, phi0, gw, cfg.gravity); /* ... of a ground-fixed vector */
+    twb_mtv(f0c->R, ct->g_eff_O, gw); /* untilted axis-frame coordinates ... */
+    twb_rotate(cx.u, phi0, gw, cfg.gravity); /* ... of a ground-fixed vector */
   } else {
     cfg.gravity[2] = -ct->chassis->gravity;
   }
@@ -531,7 +531,7 @@ int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double
   cfg.user = &cx;
   twm_tilt_coeffs still;
   if (joints_still(&ct->j0)) { /* one rigid body: evaluate the coefficients once */
-    if ((rc = chassis_coeffs_eval(0.0, &cx, &still)) != TWM_OK)
+    if ((rc = chassis_coeffs_eval(0.0, &cx, &still)) != TWB_OK)
       return rc;
     cfg.coeffs = rigid_coeffs;
     cfg.user = &still;

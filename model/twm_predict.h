@@ -60,7 +60,7 @@ typedef struct twm_chassis_tilt {
 } twm_chassis_tilt;
 
 /* Prediction for the chassis (see twm_chassis_tilt). Returns 0 or a TWM_*
- * code (TWM_EGEOM when the three wheels are collinear). */
+ * code (TWB_EGEOM when the three wheels are collinear). */
 int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double phi0,
                         double phi_dot0, double horizon, int nout, const twm_tilt_config *cfg_in,
                         twm_prediction *out);

@@ -5,7 +5,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "twm_vec3.h"
+#include "twb_math.h"
 
 /* Relative size below which a cross product counts as zero (collinear). */
 #define TWM_SUPPORT_EPS 1e-12
@@ -24,18 +24,18 @@ static double span2(const double a[3], const double b[3])
 int twm_support_plane(const double a[3], const double b[3], const double c[3], double n[3])
 {
   double ab[3], ac[3];
-  twm__sub(b, a, ab);
-  twm__sub(c, a, ac);
-  twm__cross(ab, ac, n);
-  double len = twm__unit(n), scale = twm__norm(ab) * twm__norm(ac);
+  twb_sub(b, a, ab);
+  twb_sub(c, a, ac);
+  twb_cross(ab, ac, n);
+  double len = twb_unit(n), scale = twb_norm(ab) * twb_norm(ac);
   if (!(len > TWM_SUPPORT_EPS * scale) || scale == 0.0)
-    return TWM_EGEOM;
+    return TWB_EGEOM;
   if (fabs(n[2]) < TWM_SUPPORT_EPS)
-    return TWM_EGEOM;
+    return TWB_EGEOM;
   if (n[2] < 0.0)
     for (int i = 0; i < 3; i++)
       n[i] = -n[i];
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Fills the CoM-independent parts of edge i of s from its vertices. */
@@ -47,15 +47,15 @@ static void edge_geometry(twm_support *s, int i)
   e->to = s->index[j];
   memcpy(e->p, s->vertex[i], sizeof e->p);
   memcpy(e->q, s->vertex[j], sizeof e->q);
-  twm__sub(e->q, e->p, e->axis);
-  e->length = twm__unit(e->axis);
+  twb_sub(e->q, e->p, e->axis);
+  e->length = twb_unit(e->axis);
   /* Clockwise seen from above, the outside is on the left of the walking
    * direction a_i, so tipping outward is a right-hand turn about -a_i. */
   double sgn = s->clockwise ? -1.0 : 1.0;
   for (int k = 0; k < 3; k++)
     e->tip_axis[k] = sgn * e->axis[k];
   double in[3] = {-e->tip_axis[1], e->tip_axis[0], 0.0}; /* z x u */
-  twm__unit(in);
+  twb_unit(in);
   memcpy(e->inward, in, sizeof e->inward);
 }
 
@@ -67,9 +67,9 @@ void twm_support_set_com(twm_support *s, const double com[3])
   for (int i = 0; i < s->n; i++) {
     twm_edge *e = &s->edge[i];
     double d[3];
-    twm__sub(e->p, com, d);
-    twm__axpy(d, -twm__dot(e->axis, d), e->axis, e->l);
-    double margin = -twm__dot(d, e->inward); /* (x_c - p) . inward */
+    twb_sub(e->p, com, d);
+    twb_axpy(d, -twb_dot(e->axis, d), e->axis, e->l);
+    double margin = -twb_dot(d, e->inward); /* (x_c - p) . inward */
     if (margin < best) {
       best = margin;
       s->critical = i;
@@ -87,27 +87,27 @@ static int finish_polygon(twm_support *s, const double com[3])
     scale = fmax(scale, span2(a, b));
   }
   if (!(fabs(area2) > TWM_SUPPORT_EPS * scale * scale))
-    return TWM_EGEOM;
+    return TWB_EGEOM;
   s->clockwise = area2 < 0.0;
   for (int i = 0; i < s->n; i++) {
     double c = cross2(s->vertex[i], s->vertex[(i + 1) % s->n], s->vertex[(i + 2) % s->n]);
     if (!(fabs(c) > TWM_SUPPORT_EPS * scale * scale) || (c < 0.0) != s->clockwise)
-      return TWM_EGEOM;
+      return TWB_EGEOM;
   }
-  if (twm_support_plane(s->vertex[0], s->vertex[1], s->vertex[2], s->normal) != TWM_OK)
-    return TWM_EGEOM;
+  if (twm_support_plane(s->vertex[0], s->vertex[1], s->vertex[2], s->normal) != TWB_OK)
+    return TWB_EGEOM;
   for (int i = 0; i < s->n; i++)
     edge_geometry(s, i);
   twm_support_set_com(s, com);
-  return TWM_OK;
+  return TWB_OK;
 }
 
 static int points_ok(const double p[][3], int n, const double com[3])
 {
-  if (!p || !com || n < 0 || n > TWM_SUPPORT_MAX || !twm__finite3(com))
+  if (!p || !com || n < 0 || n > TWM_SUPPORT_MAX || !twb_finite3(com))
     return 0;
   for (int k = 0; k < n; k++)
-    if (!twm__finite3(p[k]))
+    if (!twb_finite3(p[k]))
       return 0;
   return 1;
 }
@@ -115,9 +115,9 @@ static int points_ok(const double p[][3], int n, const double com[3])
 int twm_support_from_polygon(const double p[][3], int n, const double com[3], twm_support *out)
 {
   if (!out || !points_ok(p, n, com))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   if (n < 3)
-    return TWM_EGEOM;
+    return TWB_EGEOM;
   memset(out, 0, sizeof *out);
   out->n = n;
   for (int k = 0; k < n; k++) {
@@ -164,16 +164,16 @@ int twm_support_build(const double p[][3], const int *in_contact, int n, const d
 {
   int idx[TWM_SUPPORT_MAX], m = 0, hull[2 * TWM_SUPPORT_MAX];
   if (!out || !points_ok(p, n, com))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   for (int k = 0; k < n; k++)
     if (!in_contact || in_contact[k])
       idx[m++] = k;
   if (m < 3)
-    return TWM_EGEOM;
+    return TWB_EGEOM;
   sort_xy(p, idx, m);
   int h = hull_clockwise(p, idx, m, hull);
   if (h < 3)
-    return TWM_EGEOM;
+    return TWB_EGEOM;
   memset(out, 0, sizeof *out);
   out->n = h;
   for (int i = 0; i < h; i++) {

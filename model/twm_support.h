@@ -37,14 +37,14 @@ typedef struct twm_support {
  * is non-zero (in_contact NULL: all): their convex hull in the horizontal
  * projection, ordered clockwise seen from above (points inside the hull of
  * the others are dropped), with each edge as tilt axis for the CoM com.
- * Returns 0, TWM_EINVAL (NULL, n out of 0..4, non-finite value) or
- * TWM_EGEOM (fewer than 3 contacts, or all on one line). */
+ * Returns 0, TWB_EINVAL (NULL, n out of 0..4, non-finite value) or
+ * TWB_EGEOM (fewer than 3 contacts, or all on one line). */
 int twm_support_build(const double p[][3], const int *in_contact, int n, const double com[3],
                       twm_support *out);
 
 /* As twm_support_build, but the n (3..4) points are already in polygon order
  * (either orientation; edge i joins point i and i+1) and are kept in that
- * order and numbering. Returns TWM_EGEOM also when the projected polygon is
+ * order and numbering. Returns TWB_EGEOM also when the projected polygon is
  * not strictly convex. */
 int twm_support_from_polygon(const double p[][3], int n, const double com[3], twm_support *out);
 
@@ -52,7 +52,7 @@ int twm_support_from_polygon(const double p[][3], int n, const double com[3], tw
 void twm_support_set_com(twm_support *s, const double com[3]);
 
 /* Upward unit normal of the plane through three points; returns 0 or
- * TWM_EGEOM when they are (nearly) collinear or the plane is vertical. */
+ * TWB_EGEOM when they are (nearly) collinear or the plane is vertical. */
 int twm_support_plane(const double a[3], const double b[3], const double c[3], double n[3]);
 
 #endif

@@ -13,7 +13,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-#include "twm_vec3.h"
+#include "twb_math.h"
 
 enum { ROOT_TIP = 0, ROOT_TOUCH = 1, ROOT_PEAK = 2, NROOTS = 3 };
 
@@ -48,17 +48,17 @@ double twm_tilt_gravity_torque(const double u[3], const double g_eff[3], double 
                                const double r_c[3], double phi)
 {
   double r[3], uxr[3];
-  twm__rotate(u, phi, r_c, r);
-  twm__cross(u, r, uxr);
-  return mass * twm__dot(g_eff, uxr);
+  twb_rotate(u, phi, r_c, r);
+  twb_cross(u, r, uxr);
+  return mass * twb_dot(g_eff, uxr);
 }
 
 double twm_tilt_energy(const double u[3], const double g_eff[3], const twm_tilt_coeffs *k,
                        double phi, double phi_dot)
 {
   double r[3];
-  twm__rotate(u, phi, k->r_c, r);
-  return 0.5 * k->J * phi_dot * phi_dot - k->mass * twm__dot(g_eff, r);
+  twb_rotate(u, phi, k->r_c, r);
+  return 0.5 * k->J * phi_dot * phi_dot - k->mass * twb_dot(g_eff, r);
 }
 
 void twm_tilt_coeffs_from_bodies(const twm_bodyset *b, const double p[3], const double u[3],
@@ -68,15 +68,15 @@ void twm_tilt_coeffs_from_bodies(const twm_bodyset *b, const double p[3], const 
   for (int k = 0; k < b->n; k++) {
     const twm_body_state *s = &b->body[k];
     double r[3], uxr[3], Iu[3], Iw[3], rxv[3];
-    twm__sub(s->com, p, r);
-    twm__cross(u, r, uxr);
-    twm__mv(s->inertia, u, Iu);
-    twm__mv(s->inertia, s->omega, Iw);
-    twm__cross(r, s->vel, rxv);
-    out->J += twm__dot(u, Iu) + s->mass * twm__dot(uxr, uxr);
-    out->B += twm__dot(u, Iw) + s->mass * twm__dot(u, rxv);
+    twb_sub(s->com, p, r);
+    twb_cross(u, r, uxr);
+    twb_mv(s->inertia, u, Iu);
+    twb_mv(s->inertia, s->omega, Iw);
+    twb_cross(r, s->vel, rxv);
+    out->J += twb_dot(u, Iu) + s->mass * twb_dot(uxr, uxr);
+    out->B += twb_dot(u, Iw) + s->mass * twb_dot(u, rxv);
     out->mass += s->mass;
-    twm__axpy(out->r_c, s->mass, r, out->r_c);
+    twb_axpy(out->r_c, s->mass, r, out->r_c);
   }
   if (out->mass > 0.0)
     for (int i = 0; i < 3; i++)
@@ -87,12 +87,12 @@ void twm_tilt_coeffs_from_bodies(const twm_bodyset *b, const double p[3], const 
 static int coeffs_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, twm_tilt_coeffs *k)
 {
   int rc = cfg->coeffs(t, cfg->user, k);
-  if (rc == TWM_OK && (!(k->J > 0.0) || !(k->mass > 0.0)))
-    rc = TWM_EPHYS;
-  if (rc == TWM_OK && (!isfinite(k->B) || !isfinite(k->torque) || !isfinite(k->phi_touch) ||
-                       !twm__finite3(k->r_c)))
-    rc = TWM_EINVAL;
-  if (rc != TWM_OK && s && s->err == TWM_OK)
+  if (rc == TWB_OK && (!(k->J > 0.0) || !(k->mass > 0.0)))
+    rc = TWB_EPHYS;
+  if (rc == TWB_OK && (!isfinite(k->B) || !isfinite(k->torque) || !isfinite(k->phi_touch) ||
+                       !twb_finite3(k->r_c)))
+    rc = TWB_EINVAL;
+  if (rc != TWB_OK && s && s->err == TWB_OK)
     s->err = rc;
   return rc;
 }
@@ -110,12 +110,12 @@ static int derivs(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, doub
                   double *phi_dot, double *p_dot, twm_tilt_coeffs *k)
 {
   int rc = coeffs_at(s, cfg, t, k);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   *phi_dot = (p - k->B) / k->J;
   *p_dot = twm_tilt_gravity_torque(cfg->axis, cfg->gravity, k->mass, k->r_c, phi) + k->torque +
            tyre_torque(cfg, k, phi, *phi_dot);
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Distance (rad) above touchdown. On rigid ground a run that starts at or
@@ -130,7 +130,7 @@ static double touch_of(const twm_tilt_solver *s, const twm_tilt_coeffs *k, doubl
 /* Signed lever (m) of gravity about the axis: > 0 while it pulls back. */
 static double tip_lever(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, double phi)
 {
-  double g = twm__norm(cfg->gravity);
+  double g = twb_norm(cfg->gravity);
   return -twm_tilt_gravity_torque(cfg->axis, cfg->gravity, 1.0, k->r_c, phi) / g;
 }
 
@@ -141,7 +141,7 @@ static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
   double fd, pd;
   twm_tilt_coeffs k;
   s->nrhs++;
-  if (derivs(s, s->cfg, t, yv[0], yv[1], &fd, &pd, &k) != TWM_OK)
+  if (derivs(s, s->cfg, t, yv[0], yv[1], &fd, &pd, &k) != TWB_OK)
     return -1;
   dv[0] = fd;
   dv[1] = pd;
@@ -153,7 +153,7 @@ static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user)
   twm_tilt_solver *s = user;
   sunrealtype *yv = N_VGetArrayPointer(y);
   twm_tilt_coeffs k;
-  if (coeffs_at(s, s->cfg, t, &k) != TWM_OK)
+  if (coeffs_at(s, s->cfg, t, &k) != TWB_OK)
     return -1;
   g[ROOT_TIP] = tip_lever(s->cfg, &k, yv[0]);
   g[ROOT_TOUCH] = touch_of(s, &k, yv[0]);
@@ -173,10 +173,10 @@ static void cv_silent(int code, const char *module, const char *function, char *
 int twm_tilt_create(twm_tilt_solver **out)
 {
   if (!out)
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   twm_tilt_solver *s = calloc(1, sizeof *s);
   if (!s)
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   if (SUNContext_Create(NULL, &s->ctx) != 0)
     goto fail_free;
   s->y = N_VNew_Serial(2, s->ctx);
@@ -193,7 +193,7 @@ int twm_tilt_create(twm_tilt_solver **out)
   if (!s->mem)
     goto fail_linsol;
   *out = s;
-  return TWM_OK;
+  return TWB_OK;
 fail_linsol:
   SUNLinSolFree(s->LS);
 fail_matrix:
@@ -206,7 +206,7 @@ fail_vectors:
   SUNContext_Free(&s->ctx);
 fail_free:
   free(s);
-  return TWM_ESOLVER;
+  return TWB_ESOLVER;
 }
 
 void twm_tilt_destroy(twm_tilt_solver *s)
@@ -240,7 +240,7 @@ static void note_sample(run_state *rs, double t, double phi, double phi_dot)
   sm->phi = phi;
   sm->phi_dot = phi_dot;
   sm->energy = NAN;
-  if (coeffs_at(NULL, rs->cfg, t, &k) == TWM_OK)
+  if (coeffs_at(NULL, rs->cfg, t, &k) == TWB_OK)
     sm->energy = twm_tilt_energy(rs->cfg->axis, rs->cfg->gravity, &k, phi, phi_dot);
 }
 
@@ -263,8 +263,8 @@ static int config_ok(const twm_tilt_config *cfg, double phi0, double phi_dot0, d
   if (!cfg || !cfg->coeffs || nout < 2 || nout > TWM_TILT_MAXOUT || !(horizon > 0.0) ||
       !isfinite(horizon) || !isfinite(phi0) || !isfinite(phi_dot0))
     return 0;
-  if (!twm__finite3(cfg->axis) || fabs(twm__norm(cfg->axis) - 1.0) > 1e-9 ||
-      !twm__finite3(cfg->gravity) || !(twm__norm(cfg->gravity) > 0.0))
+  if (!twb_finite3(cfg->axis) || fabs(twb_norm(cfg->axis) - 1.0) > 1e-9 ||
+      !twb_finite3(cfg->gravity) || !(twb_norm(cfg->gravity) > 0.0))
     return 0;
   if (!(cfg->tyre_k >= 0.0) || !(cfg->tyre_c >= 0.0) || !isfinite(cfg->tyre_k) ||
       !isfinite(cfg->tyre_c))
@@ -301,15 +301,15 @@ static int cv_setup(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0,
     rc = rc ? rc : CVodeSetNoInactiveRootWarn(s->mem);
     rc = rc ? rc : CVodeSetMaxNumSteps(s->mem, 100000);
     if (rc)
-      return TWM_ESOLVER;
+      return TWB_ESOLVER;
     s->initialised = 1;
   } else if (CVodeReInit(s->mem, 0.0, s->y) != CV_SUCCESS) {
-    return TWM_ESOLVER;
+    return TWB_ESOLVER;
   }
   rc = CVodeSVtolerances(s->mem, cfg->rtol, s->abstol);
   rc = rc ? rc : CVodeSetRootDirection(s->mem, dirs);
   rc = rc ? rc : CVodeSetStopTime(s->mem, t_stop);
-  return rc ? TWM_ESOLVER : TWM_OK;
+  return rc ? TWB_ESOLVER : TWB_OK;
 }
 
 /* Samples due up to t from CVODE's interpolant. */
@@ -319,13 +319,13 @@ static int cv_samples(twm_tilt_solver *s, run_state *rs, double t)
   while (next_sample_time(rs) <= t * (1.0 + 1e-12)) {
     double ts = fmin(next_sample_time(rs), t);
     if (CVodeGetDky(s->mem, ts, 0, s->y) != CV_SUCCESS)
-      return TWM_ESOLVER;
+      return TWB_ESOLVER;
     sunrealtype *y = N_VGetArrayPointer(s->y);
-    if (coeffs_at(s, rs->cfg, ts, &k) != TWM_OK)
+    if (coeffs_at(s, rs->cfg, ts, &k) != TWB_OK)
       return s->err;
     note_sample(rs, ts, y[0], (y[1] - k.B) / k.J);
   }
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* The first break time after t (the horizon when none is left). */
@@ -338,7 +338,7 @@ static double next_break(const run_state *rs, double t)
 }
 
 /* Restarts the integrator at (t, y) after a kink in the right-hand side;
- * returns 0 or TWM_ESOLVER. */
+ * returns 0 or TWB_ESOLVER. */
 static int cv_restart(twm_tilt_solver *s, double t, const double *y, double t_stop)
 {
   sunrealtype *v = N_VGetArrayPointer(s->y);
@@ -348,18 +348,18 @@ static int cv_restart(twm_tilt_solver *s, double t, const double *y, double t_st
   v[0] = y[0];
   v[1] = y[1];
   if (CVodeReInit(s->mem, t, s->y) != CV_SUCCESS || CVodeSetStopTime(s->mem, t_stop) != CV_SUCCESS)
-    return TWM_ESOLVER;
-  return TWM_OK;
+    return TWB_ESOLVER;
+  return TWB_OK;
 }
 
 /* Handles a root return at t; sets *stop when the run ends there.
- * Returns 0 or TWM_ESOLVER. */
+ * Returns 0 or TWB_ESOLVER. */
 static int cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const double *y, int *stop)
 {
   int found[NROOTS];
   twm_tilt_result *o = rs->out;
   if (CVodeGetRootInfo(s->mem, found) != CV_SUCCESS)
-    return TWM_ESOLVER;
+    return TWB_ESOLVER;
   if (found[ROOT_PEAK])
     note_peak(o, t, y[0]);
   if (found[ROOT_TIP] && !o->tipped) {
@@ -374,44 +374,44 @@ static int cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const doub
   }
   if (found[ROOT_TOUCH] && !*stop)
     return cv_restart(s, t, y, next_break(rs, t)); /* the tyre's force law has a kink there */
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* phi_dot from the momentum p at t (NaN when the coefficients fail). */
 static double phi_dot_of(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, double p)
 {
   twm_tilt_coeffs k;
-  return coeffs_at(s, cfg, t, &k) == TWM_OK ? (p - k.B) / k.J : NAN;
+  return coeffs_at(s, cfg, t, &k) == TWB_OK ? (p - k.B) / k.J : NAN;
 }
 
 static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, double J0)
 {
   twm_tilt_result *o = rs->out;
   int rc = cv_setup(s, rs->cfg, phi0, p0, J0, next_break(rs, 0.0)), stop = 0;
-  if (rc == TWM_OK && CVodeSetMaxStep(s->mem, rs->horizon / 8.0) != CV_SUCCESS)
-    rc = TWM_ESOLVER; /* no step may hide a pair of roots or many samples */
+  if (rc == TWB_OK && CVodeSetMaxStep(s->mem, rs->horizon / 8.0) != CV_SUCCESS)
+    rc = TWB_ESOLVER; /* no step may hide a pair of roots or many samples */
   N_Vector yv = N_VClone(s->y);
-  if (rc != TWM_OK || !yv) {
+  if (rc != TWB_OK || !yv) {
     if (yv)
       N_VDestroy(yv);
-    return rc != TWM_OK ? rc : TWM_ENOMEM;
+    return rc != TWB_OK ? rc : TWB_ENOMEM;
   }
   double t = 0.0;
   while (!stop && t < rs->horizon) {
     int flag = CVode(s->mem, rs->horizon, yv, &t, CV_ONE_STEP);
     if (flag < 0) {
-      rc = s->err != TWM_OK ? s->err : TWM_ESOLVER;
+      rc = s->err != TWB_OK ? s->err : TWB_ESOLVER;
       break;
     }
     sunrealtype *y = N_VGetArrayPointer(yv);
     note_peak(o, t, y[0]);
-    if ((rc = cv_samples(s, rs, t)) != TWM_OK)
+    if ((rc = cv_samples(s, rs, t)) != TWB_OK)
       break;
     if (flag == CV_ROOT_RETURN)
       rc = cv_root_event(s, rs, t, y, &stop);
-    if (rc == TWM_OK && flag == CV_TSTOP_RETURN && !stop && t < rs->horizon)
+    if (rc == TWB_OK && flag == CV_TSTOP_RETURN && !stop && t < rs->horizon)
       rc = cv_restart(s, t, y, next_break(rs, t)); /* a kink in the coefficients */
-    if (rc != TWM_OK)
+    if (rc != TWB_OK)
       break;
     o->t_end = t;
     o->phi_end = y[0];
@@ -434,14 +434,14 @@ static int fx_point_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t,
                        double p, fx_point *pt)
 {
   twm_tilt_coeffs k;
-  if (coeffs_at(s, cfg, t, &k) != TWM_OK)
+  if (coeffs_at(s, cfg, t, &k) != TWB_OK)
     return s->err;
   pt->t = t;
   pt->phi = phi;
   pt->phi_dot = (p - k.B) / k.J;
   pt->lever = tip_lever(cfg, &k, phi);
   pt->touch = touch_of(s, &k, phi);
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Linear interpolation of samples and events between two step ends. */
@@ -481,16 +481,16 @@ static int fx_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0)
   fx_point a = {0}, b = {0};
   twm_tilt_coeffs k;
   int rc = fx_point_at(s, cfg, 0.0, phi, p, &a), stop = 0;
-  for (long n = 0; rc == TWM_OK && !stop && a.t < rs->horizon * (1.0 - 1e-12); n++) {
+  for (long n = 0; rc == TWB_OK && !stop && a.t < rs->horizon * (1.0 - 1e-12); n++) {
     double t1 = fmin((double)(n + 1) * cfg->dt_fixed, rs->horizon), h = t1 - a.t;
-    if ((rc = derivs(s, cfg, a.t, phi, p, &fd, &pd, &k)) != TWM_OK)
+    if ((rc = derivs(s, cfg, a.t, phi, p, &fd, &pd, &k)) != TWB_OK)
       break;
     s->nrhs++;
     p += h * pd; /* semi-implicit Euler: momentum first, then the angle */
-    if ((rc = coeffs_at(s, cfg, t1, &k)) != TWM_OK)
+    if ((rc = coeffs_at(s, cfg, t1, &k)) != TWB_OK)
       break;
     phi += h * (p - k.B) / k.J;
-    if ((rc = fx_point_at(s, cfg, t1, phi, p, &b)) != TWM_OK)
+    if ((rc = fx_point_at(s, cfg, t1, phi, p, &b)) != TWB_OK)
       break;
     fx_between(rs, &a, &b, &stop);
     rs->out->steps++;
@@ -510,16 +510,16 @@ int twm_tilt_run(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, do
                  double horizon, int nout, twm_tilt_result *out)
 {
   if (!s || !out || !config_ok(cfg, phi0, phi_dot0, horizon, nout))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   twm_tilt_coeffs k0;
   memset(out, 0, sizeof *out);
   out->t_tip = out->t_touch = NAN;
   s->cfg = cfg;
-  s->err = TWM_OK;
+  s->err = TWB_OK;
   s->nrhs = 0;
   s->steps_done = 0;
   int rc = coeffs_at(s, cfg, 0.0, &k0);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   run_state rs = {cfg, out, horizon / (nout - 1), horizon, nout};
   out->peak_phi = phi0;
@@ -530,13 +530,13 @@ int twm_tilt_run(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, do
     out->tipped = 1;
     out->t_tip = 0.0;
     if (cfg->stop_at_tip)
-      return TWM_OK;
+      return TWB_OK;
   }
   s->touch_cap = (cfg->tyre_k == 0.0 && phi0 < k0.phi_touch) ? phi0 : INFINITY;
   if (touches_at_start(cfg, &k0, phi0, phi_dot0)) {
     out->touched = 1;
     out->t_touch = 0.0;
-    return TWM_OK;
+    return TWB_OK;
   }
   double p0 = k0.J * phi_dot0 + k0.B;
   rc = cfg->method == TWM_TILT_FIXED ? fx_run(s, &rs, phi0, p0) : cv_run(s, &rs, phi0, p0, k0.J);

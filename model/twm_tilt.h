@@ -76,7 +76,7 @@ typedef struct twm_tilt_solver twm_tilt_solver;
 twm_tilt_config twm_tilt_default_config(void);
 
 /* Creates a solver; *out owned by the caller (twm_tilt_destroy). Returns 0,
- * TWM_EINVAL or TWM_ESOLVER / TWM_ENOMEM. */
+ * TWB_EINVAL or TWB_ESOLVER / TWB_ENOMEM. */
 int twm_tilt_create(twm_tilt_solver **out);
 void twm_tilt_destroy(twm_tilt_solver *s);
 
@@ -85,8 +85,8 @@ void twm_tilt_destroy(twm_tilt_solver *s);
  * Stops early at tip-over (stop_at_tip) or at touchdown (tyre_k == 0, phi
  * decreasing through phi_touch; starting at or below it with phi_dot0 <= 0
  * touches at once).
- * Returns 0, TWM_EINVAL (bad config/arguments), TWM_EPHYS (J <= 0,
- * mass <= 0) or TWM_ESOLVER. */
+ * Returns 0, TWB_EINVAL (bad config/arguments), TWB_EPHYS (J <= 0,
+ * mass <= 0) or TWB_ESOLVER. */
 int twm_tilt_run(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, double phi_dot0,
                  double horizon, int nout, twm_tilt_result *out);
 

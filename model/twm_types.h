@@ -6,23 +6,13 @@
 
 #include <stddef.h>
 
+#include "twb_error.h"
+
 #define TWM_NWHEELS 4
 #define TWM_NBODIES 6 /* front frame, rear frame, four wheel-legs (arm + wheel) */
 
 /* Wheel / leg index, the same on the wire (idl/tiltwin.idl). */
 enum { TWM_FL = 0, TWM_FR = 1, TWM_RL = 2, TWM_RR = 3 };
-
-/* Library error codes: negative, 0 is success; twm_strerror() names them. */
-enum {
-  TWM_OK = 0,
-  TWM_EINVAL = -1,   /* bad argument */
-  TWM_EPARSE = -2,   /* malformed input file */
-  TWM_EPHYS = -3,    /* physically impossible value */
-  TWM_ENOMEM = -4,   /* out of memory */
-  TWM_ESOLVER = -5,  /* CVODE failed */
-  TWM_EGEOM = -6,    /* degenerate geometry (fewer than 3 contacts, ...) */
-  TWM_EIO = -7       /* cannot read a file */
-};
 
 /* One rigid body's mass properties in its own body frame. */
 typedef struct twm_body {

@@ -162,7 +162,7 @@ static void on_estimate(app *a, const tiltwin_TwinEstimate *e, dds_instance_hand
   int rc = twmon_on_estimate(a->mon, e, mono_ns(), why, sizeof why);
   if (rc == 0)
     twmon_note_writer(a->mon, e->vehicle_id, TWMON_SRC_TWIN, writer);
-  else if (rc == TWMON_EINVAL)
+  else if (rc == TWB_EINVAL)
     fprintf(stderr, "tiltwin-monitor: vehicle %u: estimate %llu rejected: %s\n", e->vehicle_id,
             (unsigned long long)e->seq, why);
 }

@@ -28,19 +28,6 @@ static int index_of(const char *const *names, int n, const char *s)
   return -1;
 }
 
-const char *twmon_strerror(int err)
-{
-  switch (err) {
-  case TWMON_OK: return "success";
-  case TWMON_EINVAL: return "invalid argument";
-  case TWMON_EPARSE: return "malformed input";
-  case TWMON_EIO: return "input/output error";
-  case TWMON_ENOMEM: return "out of memory";
-  case TWMON_EBUSY: return "locked by another process";
-  default: return "unknown error";
-  }
-}
-
 const char *twmon_kind_name(int kind)
 {
   return name_of(kind_names, COUNT(kind_names), kind);
@@ -105,15 +92,15 @@ int twmon_alert_to_json(const tiltwin_Alert *a, char *buf, size_t buflen)
 {
   cJSON *o = alert_object(a);
   if (o == NULL)
-    return TWMON_ENOMEM;
+    return TWB_ENOMEM;
   char *txt = cJSON_PrintUnformatted(o);
   cJSON_Delete(o);
   if (txt == NULL)
-    return TWMON_ENOMEM;
+    return TWB_ENOMEM;
   size_t n = strlen(txt);
   int rc = (int)n;
   if (n + 1 > buflen)
-    rc = TWMON_EINVAL;
+    rc = TWB_EINVAL;
   else
     memcpy(buf, txt, n + 1);
   free(txt);
@@ -130,7 +117,7 @@ static int fail(parse_ctx *c, const char *field, const char *problem)
 {
   if (c->err != NULL)
     snprintf(c->err, c->errlen, "field \"%s\": %s", field, problem);
-  return TWMON_EPARSE;
+  return TWB_EPARSE;
 }
 
 /* An integral number in [lo, hi]. */
@@ -181,7 +168,7 @@ static int parse_fields(parse_ctx *c, tiltwin_Alert *a)
       get_real(c, "threshold", &a->threshold) || get_name(c, "kind", kind_names, COUNT(kind_names), &kind) ||
       get_name(c, "severity", sev_names, COUNT(sev_names), &sev) ||
       get_name(c, "state", state_names, COUNT(state_names), &state))
-    return TWMON_EPARSE;
+    return TWB_EPARSE;
   reason = cJSON_GetObjectItemCaseSensitive(c->obj, "reason");
   if (!cJSON_IsString(reason))
     return fail(c, "reason", "missing or not a string");
@@ -217,7 +204,7 @@ int twmon_alert_from_json(const char *text, size_t len, tiltwin_Alert *a, char *
     cJSON_Delete(o);
     if (err != NULL)
       snprintf(err, errlen, "not a JSON object");
-    return TWMON_EPARSE;
+    return TWB_EPARSE;
   }
   c.obj = o;
   memset(a, 0, sizeof *a);

@@ -121,7 +121,7 @@ static int bad(char *err, size_t n, const char *opt, const char *problem)
 {
   if (err != NULL)
     snprintf(err, n, "%s: %s", opt, problem);
-  return TWMON_EINVAL;
+  return TWB_EINVAL;
 }
 
 typedef struct range_rule {
@@ -295,10 +295,10 @@ static void transition(twmon *m, vehicle *v, int kind, twmon_hyst_event ev, int6
 int twmon_restore(twmon *m, const tiltwin_Alert *a)
 {
   if ((int)a->kind < 0 || (int)a->kind >= TWMON_NKINDS)
-    return TWMON_EINVAL;
+    return TWB_EINVAL;
   vehicle *v = get_or_add(m, a->vehicle_id);
   if (v == NULL)
-    return TWMON_ENOMEM;
+    return TWB_ENOMEM;
   if (a->alert_id >= m->next_id)
     m->next_id = a->alert_id + 1;
   alert_slot *s = &v->slot[a->kind];
@@ -552,7 +552,7 @@ static int reject(char *d, size_t n, const char *field, const char *problem)
 {
   if (d != NULL)
     snprintf(d, n, "estimate field %s: %s", field, problem);
-  return TWMON_EINVAL;
+  return TWB_EINVAL;
 }
 
 static int check_trajectory(const dds_sequence_tiltwin_TiltPoint *tr, char *d, size_t n)
@@ -661,11 +661,11 @@ int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, c
 {
   if (check_estimate(e, detail, detail_len) != 0) {
     m->st.estimates_rejected++;
-    return TWMON_EINVAL;
+    return TWB_EINVAL;
   }
   vehicle *v = get_or_add(m, e->vehicle_id);
   if (v == NULL)
-    return TWMON_ENOMEM;
+    return TWB_ENOMEM;
   int64_t prev_rx = v->est_rx_ns;
   m->st.estimates++;
   v->have_est = true;

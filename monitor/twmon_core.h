@@ -41,7 +41,7 @@ typedef struct twmon_config {
 twmon_config twmon_config_default(void);
 
 /* Checks ranges and orderings (clear beyond warn, times >= 0, ...). Returns 0,
- * or TWMON_EINVAL with the option name and problem in err. */
+ * or TWB_EINVAL with the option name and problem in err. */
 int twmon_config_check(const twmon_config *cfg, char *err, size_t errlen);
 
 /* Records one alert event (raise or clear): returns 0 when it is durably
@@ -89,7 +89,7 @@ void twmon_destroy(twmon *m);
 /* Replays one record of the alert log at start: the next alert id follows the
  * largest seen; a RAISED record without its CLEARED one becomes that
  * vehicle's active alert of that kind again (so it is cleared with the same
- * id, not raised twice). Returns 0 or TWMON_ENOMEM / TWMON_EINVAL (bad kind). */
+ * id, not raised twice). Returns 0 or TWB_ENOMEM / TWB_EINVAL (bad kind). */
 int twmon_restore(twmon *m, const tiltwin_Alert *a);
 
 /* One ChassisState received at monotonic time now_ns (ns, arrival clock for
@@ -104,7 +104,7 @@ tw_val_result twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t no
 /* One TwinEstimate: checks it (finite margins, unit axis, ordered finite
  * trajectory of at most MAX_PRED points), clears STALE_TWIN, keeps its
  * prediction and steps TIP_WARNING and TIP_IMMINENT at data time e->t_ns.
- * Returns 0, or TWMON_EINVAL when rejected (reason in detail). */
+ * Returns 0, or TWB_EINVAL when rejected (reason in detail). */
 int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail, size_t detail_len);
 
 /* One PlantTruth (validation mode): compared with the twin's estimate made

@@ -33,7 +33,7 @@ static int io_fail(char *err, size_t errlen, const char *path, const char *what)
 {
   if (err != NULL)
     snprintf(err, errlen, "%s: %s: %s", path, what, strerror(errno));
-  return TWMON_EIO;
+  return TWB_EIO;
 }
 
 /* fsync of the directory holding path, so a new file's name is durable too. */
@@ -121,11 +121,11 @@ static int parse_records(load_ctx *c, const char *buf, off_t len, int deliver, o
         if (c->err != NULL)
           snprintf(c->err, c->errlen, "%s: line %ld: %s (damaged, or not an alert log; left untouched)", c->path,
                    lineno, why);
-        return TWMON_EPARSE;
+        return TWB_EPARSE;
       }
       if ((rc = deliver && c->fn ? c->fn(c->ud, &a) : 0) != 0) {
         if (c->err != NULL)
-          snprintf(c->err, c->errlen, "%s: line %ld: record rejected (%s)", c->path, lineno, twmon_strerror(rc));
+          snprintf(c->err, c->errlen, "%s: line %ld: record rejected (%s)", c->path, lineno, twb_strerror(rc));
         return rc;
       }
       if (deliver) {
@@ -178,14 +178,14 @@ int twmon_log_open(const char *path, twmon_log_record_fn fn, void *ud, twmon_log
   memset(c.info, 0, sizeof *c.info);
   twmon_log *log = calloc(1, sizeof *log);
   if (log == NULL)
-    return TWMON_ENOMEM;
+    return TWB_ENOMEM;
   snprintf(log->path, sizeof log->path, "%s", path);
   if ((log->fd = open_file(path, &c.info->created)) < 0) {
     rc = io_fail(err, errlen, path, "cannot open");
     goto free_log;
   }
   if (flock(log->fd, LOCK_EX | LOCK_NB) != 0) {
-    rc = errno == EWOULDBLOCK ? TWMON_EBUSY : TWMON_EIO;
+    rc = errno == EWOULDBLOCK ? TWB_EBUSY : TWB_EIO;
     io_fail(err, errlen, path, "cannot lock (another monitor uses this log?)");
     goto close_fd;
   }
@@ -226,7 +226,7 @@ int twmon_log_write(twmon_log *log, const tiltwin_Alert *a, char *err, size_t er
   if (n < 0) {
     if (err != NULL)
       snprintf(err, errlen, "%s: alert %llu does not encode", log->path, (unsigned long long)a->alert_id);
-    return TWMON_EINVAL;
+    return TWB_EINVAL;
   }
   line[n++] = '\n';
   if (write_all(log->fd, line, (size_t)n) != 0) {

@@ -25,23 +25,23 @@ typedef struct twmon_log_info {
  * checks every line, then hands every record to fn (may be NULL) in file
  * order, cuts off a torn tail (an unparseable final segment without a
  * newline: a crash mid-append) and fsyncs the cut. Returns 0 and the log in
- * *out (caller closes it), or TWMON_EIO, TWMON_EBUSY (another monitor holds
- * it), TWMON_EPARSE (a complete line that is no record: damage, or not an
+ * *out (caller closes it), or TWB_EIO, TWB_EBUSY (another monitor holds
+ * it), TWB_EPARSE (a complete line that is no record: damage, or not an
  * alert log; the file is left untouched and fn never called; err names the
- * line), fn's own error, or TWMON_ENOMEM; err gets a one-line reason naming
+ * line), fn's own error, or TWB_ENOMEM; err gets a one-line reason naming
  * the file. */
 int twmon_log_open(const char *path, twmon_log_record_fn fn, void *ud, twmon_log_info *info, twmon_log **out,
                    char *err, size_t errlen);
 
 /* Appends `a` as one line with a single write, without syncing: the line is
  * durable only after the next twmon_log_sync (group commit: one fsync for all
- * the events of a processing pass). Returns 0, or TWMON_EIO (the file is cut
- * back to its previous length) or TWMON_EINVAL (does not encode), with a
+ * the events of a processing pass). Returns 0, or TWB_EIO (the file is cut
+ * back to its previous length) or TWB_EINVAL (does not encode), with a
  * one-line reason in err. */
 int twmon_log_write(twmon_log *log, const tiltwin_Alert *a, char *err, size_t errlen);
 
 /* fsyncs every line written so far. Returns 0 when they are on stable
- * storage, else TWMON_EIO (reason in err); lines stay pending for a retry. */
+ * storage, else TWB_EIO (reason in err); lines stay pending for a retry. */
 int twmon_log_sync(twmon_log *log, char *err, size_t errlen);
 
 /* twmon_log_write then twmon_log_sync: 0 only when `a` is on stable storage. */

@@ -15,7 +15,7 @@ typedef struct num_opt {
 static int fail(char *err, size_t n, const char *opt, const char *problem)
 {
   snprintf(err, n, "%s: %s", opt, problem);
-  return TWMON_EINVAL;
+  return TWB_EINVAL;
 }
 
 /* Value after argv[*i], or NULL (message in err). */
@@ -90,7 +90,7 @@ static int parse_flag(twmon_opts *o, const char *a)
   return 1;
 }
 
-/* One option at argv[*i]; 0 ok, TWMON_EINVAL otherwise. */
+/* One option at argv[*i]; 0 ok, TWB_EINVAL otherwise. */
 static int parse_one(twmon_opts *o, int argc, char **argv, int *i, char *err, size_t n)
 {
   const char *a = argv[*i], *val;
@@ -98,12 +98,12 @@ static int parse_one(twmon_opts *o, int argc, char **argv, int *i, char *err, si
   size_t nt = num_opts(o, t);
   int rc = tw_dds_parse_arg(&o->dds, argc, argv, i, err, n);
   if (rc != 0)
-    return rc > 0 ? 0 : TWMON_EINVAL;
+    return rc > 0 ? 0 : TWB_EINVAL;
   if (parse_flag(o, a))
     return 0;
   if (strcmp(a, "--log") == 0 || strcmp(a, "--monitor-id") == 0) {
     if ((val = value_of(argc, argv, i, err, n)) == NULL)
-      return TWMON_EINVAL;
+      return TWB_EINVAL;
     if (a[2] == 'l') {
       o->log = val;
       return val[0] ? 0 : fail(err, n, a, "empty path");
@@ -114,7 +114,7 @@ static int parse_one(twmon_opts *o, int argc, char **argv, int *i, char *err, si
     if (strcmp(a, t[k].name) != 0)
       continue;
     if ((val = value_of(argc, argv, i, err, n)) == NULL)
-      return TWMON_EINVAL;
+      return TWB_EINVAL;
     return parse_double(a, val, t[k].dst, err, n);
   }
   return fail(err, n, a, "unknown option (see --help)");
@@ -128,7 +128,7 @@ int twmon_opts_parse(twmon_opts *o, int argc, char **argv, char *err, size_t err
   o->cfg = twmon_config_default();
   for (int i = 1; i < argc; i++)
     if (parse_one(o, argc, argv, &i, err, errlen) != 0)
-      return TWMON_EINVAL;
+      return TWB_EINVAL;
   if (o->help)
     return 0;
   if (o->duration < 0.0)

@@ -20,7 +20,7 @@ typedef struct twmon_opts {
   bool help;           /* --help */
 } twmon_opts;
 
-/* Defaults, then argv. Returns 0, or TWMON_EINVAL with a one-line message
+/* Defaults, then argv. Returns 0, or TWB_EINVAL with a one-line message
  * naming the option and problem in err. */
 int twmon_opts_parse(twmon_opts *o, int argc, char **argv, char *err, size_t errlen);
 

@@ -35,7 +35,7 @@ static int unit3(const double v[3], double out[3])
 int twmon_measured_tilt(const double att_q[4], const double axis_dir[3], double *tilt)
 {
   double t;
-  if (twm_attitude_tilt(att_q, axis_dir, &t) != TWM_OK || !isfinite(t))
+  if (twm_attitude_tilt(att_q, axis_dir, &t) != TWB_OK || !isfinite(t))
     return -1;
   *tilt = t;
   return 0;
@@ -45,7 +45,7 @@ int twmon_measured_tilt_rate(const double att_q[4], const double gyro[3], const 
                              double *rate)
 {
   double r;
-  if (twm_attitude_tilt_rate(att_q, gyro, axis_dir, &r) != TWM_OK || !isfinite(r))
+  if (twm_attitude_tilt_rate(att_q, gyro, axis_dir, &r) != TWB_OK || !isfinite(r))
     return -1;
   *rate = r;
   return 0;
@@ -56,7 +56,7 @@ int twmon_world_to_level(const double att_q[4], const double v[3], double out[3]
   static const double origin[3] = {0.0, 0.0, 0.0};
   double R[3][3], vo[3];
   twm_pose pose;
-  if (twm_attitude_frame(att_q, R) != TWM_OK) /* also rejects a degenerate att_q */
+  if (twm_attitude_frame(att_q, R) != TWB_OK) /* also rejects a degenerate att_q */
     return -1;
   twm_pose_from_quat(att_q, origin, &pose); /* R_OG */
   twm_pose_to_O(&pose, v, vo);              /* R_OG^T v */

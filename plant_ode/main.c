@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tw_cli.h"
+#include "twb_cli.h"
 #include "twp_run.h"
 
 static volatile sig_atomic_t stop_flag;
@@ -34,7 +34,7 @@ static int num_arg(int argc, char **argv, int *i, double lo, double hi, double *
     fprintf(stderr, "tiltwin-plant: %s needs a value\n", name);
     return -1;
   }
-  return tw_cli_number("tiltwin-plant", name, argv[++*i], lo, hi, out);
+  return twb_cli_number("tiltwin-plant", name, argv[++*i], lo, hi, out);
 }
 
 static int str_arg(int argc, char **argv, int *i, const char **out)

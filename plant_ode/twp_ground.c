@@ -99,13 +99,13 @@ static int make_rough_field(twp_ground *g, char *err, size_t errlen)
   if (nxd * nyd > 2e7) {
     snprintf(err, errlen, "ground: a height field of %.0f x %.0f samples is too large (ground.cell_m, ground.extent_m)",
              nxd, nyd);
-    return TWM_EPHYS;
+    return TWB_EPHYS;
   }
   g->nx = (int)nxd;
   g->ny = (int)nyd;
   if ((g->rough = calloc((size_t)g->nx * (size_t)g->ny, sizeof(double))) == NULL)
-    return TWM_ENOMEM;
-  return fill_rough_field(g) == 0 ? 0 : TWM_ENOMEM;
+    return TWB_ENOMEM;
+  return fill_rough_field(g) == 0 ? 0 : TWB_ENOMEM;
 }
 
 /* Bilinear rough height (m) and its gradient at (x, y); clamped at the edges. */
@@ -197,7 +197,7 @@ static int add_block(twp_ground *g, const twm_obstacle *o)
   dGeomID box;
   twp_ground_plane_normal(g, n);
   if ((box = dCreateBox(0, 2.0 * o->half_x, 2.0 * o->half_y, h)) == NULL)
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   frame_of_normal(n, R);
   /* top face centre `height` above the plane along its normal, sides normal to the plane */
   dGeomSetPosition(box, o->x + (o->height - 0.5 * h) * n[0], o->y + (o->height - 0.5 * h) * n[1],
@@ -221,7 +221,7 @@ int twp_ground_create(const twp_ground_spec *spec, twp_ground **out, char *err, 
   twp_ground *g = calloc(1, sizeof *g);
   int rc = 0;
   if (g == NULL)
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   g->spec = *spec;
   make_waves(g);
   split_obstacles(g);
@@ -230,7 +230,7 @@ int twp_ground_create(const twp_ground_spec *spec, twp_ground **out, char *err, 
     if (spec->shape.obstacle[i].kind == TWM_OBST_BLOCK)
       rc = add_block(g, &spec->shape.obstacle[i]);
   if (rc != 0) {
-    if (rc == TWM_ENOMEM)
+    if (rc == TWB_ENOMEM)
       snprintf(err, errlen, "out of memory building the ground");
     twp_ground_destroy(g);
     return rc;

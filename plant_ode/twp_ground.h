@@ -13,7 +13,7 @@
 
 typedef struct twp_ground twp_ground;
 
-/* Builds the ground of spec (copied). Returns 0, or TWM_ENOMEM / TWM_EPHYS
+/* Builds the ground of spec (copied). Returns 0, or TWB_ENOMEM / TWB_EPHYS
  * with a one-line reason in err. The caller frees it with twp_ground_destroy. */
 int twp_ground_create(const twp_ground_spec *spec, twp_ground **out, char *err, size_t errlen);
 

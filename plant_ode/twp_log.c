@@ -19,11 +19,11 @@ int twp_log_open(const char *path, twp_log **out, char *err, size_t errlen)
 {
   twp_log *log = calloc(1, sizeof *log);
   if (log == NULL)
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   if ((log->f = fopen(path, "w")) == NULL) {
     snprintf(err, errlen, "%s: cannot open the log for writing: %s", path, strerror(errno));
     free(log);
-    return TWM_EIO;
+    return TWB_EIO;
   }
   *out = log;
   return 0;
@@ -36,7 +36,7 @@ int twp_log_close(twp_log *log)
     return 0;
   failed = log->failed | (fclose(log->f) != 0);
   free(log);
-  return failed ? TWM_EIO : 0;
+  return failed ? TWB_EIO : 0;
 }
 
 /* Writes root as one line and frees it. */
@@ -45,14 +45,14 @@ static int emit(twp_log *log, cJSON *root)
   char *text;
   if (root == NULL) {
     log->failed = 1;
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   }
   text = cJSON_PrintUnformatted(root);
   cJSON_Delete(root);
   if (text == NULL || fputs(text, log->f) < 0 || fputc('\n', log->f) == EOF)
     log->failed = 1;
   free(text);
-  return log->failed ? TWM_EIO : 0;
+  return log->failed ? TWB_EIO : 0;
 }
 
 static cJSON *head(const char *type, uint32_t id, int64_t t_ns)

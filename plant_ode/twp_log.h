@@ -12,10 +12,10 @@
 
 typedef struct twp_log twp_log;
 
-/* Opens (truncates) path for writing. Returns 0 or TWM_EIO with a reason in err. */
+/* Opens (truncates) path for writing. Returns 0 or TWB_EIO with a reason in err. */
 int twp_log_open(const char *path, twp_log **out, char *err, size_t errlen);
 
-/* Flushes and closes; returns 0, or TWM_EIO when any write failed. NULL is fine. */
+/* Flushes and closes; returns 0, or TWB_EIO when any write failed. NULL is fine. */
 int twp_log_close(twp_log *log);
 
 /* One state sample; delay_s > 0 when it was held back by a delay fault. */

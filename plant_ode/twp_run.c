@@ -143,7 +143,7 @@ static int load_group(run_ctx *r, const char *path, group *gr)
     return TWP_RUN_BADINPUT;
   }
   if ((rc = twp_ground_create(&gr->s.ground, &gr->g, r->err, r->errlen)) != 0)
-    return rc == TWM_ENOMEM ? TWP_RUN_FAILED : TWP_RUN_BADINPUT;
+    return rc == TWB_ENOMEM ? TWP_RUN_FAILED : TWP_RUN_BADINPUT;
   return 0;
 }
 
@@ -165,7 +165,7 @@ static int make_queue(vslot *vs)
     return 0;
   vs->q_cap = (int)ceil(d * vs->grp->s.rate) + 2;
   vs->q = calloc((size_t)vs->q_cap, sizeof *vs->q);
-  return vs->q == NULL ? TWM_ENOMEM : 0;
+  return vs->q == NULL ? TWB_ENOMEM : 0;
 }
 
 /* The slot of vehicle id, or NULL. */
@@ -193,7 +193,7 @@ static int make_vehicle(run_ctx *r, const group *gr, int i)
   rc = twp_vehicle_create(&gr->c, &gr->s, gr->g, vs->id, &vs->v, r->err, r->errlen);
   r->n++;
   if (rc != 0)
-    return rc == TWM_EPHYS ? TWP_RUN_BADINPUT : TWP_RUN_FAILED;
+    return rc == TWB_EPHYS ? TWP_RUN_BADINPUT : TWP_RUN_FAILED;
   if (make_queue(vs) != 0)
     return TWP_RUN_FAILED;
   twp_faults_init(&vs->faults, &gr->s, vs->id);
@@ -352,7 +352,7 @@ static int tick(run_ctx *r, vslot *vs, long long N)
   if ((rc = update_faults(r, vs, T - h)) != 0)
     return rc;
   rc = twp_vehicle_step(vs->v);
-  if (rc == TWP_STEP_FAILED) {
+  if (rc == TWB_EODE) {
     snprintf(r->err, r->errlen, "vehicle %u: the ODE step at t = %.3f s failed", (unsigned)vs->id, T - h);
     return TWP_RUN_FAILED;
   }

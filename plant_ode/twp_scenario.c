@@ -73,7 +73,7 @@ static void check_keys(pctx *c, const cJSON *obj, const char *prefix, const char
     if (!ok) {
       char f[160];
       join(f, sizeof f, prefix, it->string);
-      fail(c, TWM_EPARSE, f, "unknown key");
+      fail(c, TWB_EPARSE, f, "unknown key");
     }
   }
 }
@@ -88,15 +88,15 @@ static void get_num(pctx *c, const cJSON *obj, const char *prefix, const char *k
   *out = def;
   if (it == NULL) {
     if (required)
-      fail(c, TWM_EPARSE, f, "missing");
+      fail(c, TWB_EPARSE, f, "missing");
     return;
   }
   if (!cJSON_IsNumber(it)) {
-    fail(c, TWM_EPARSE, f, "must be a number");
+    fail(c, TWB_EPARSE, f, "must be a number");
     return;
   }
   if (!isfinite(it->valuedouble) || it->valuedouble < lo || it->valuedouble > hi) {
-    fail(c, TWM_EPHYS, f, "%g is outside [%g, %g]", it->valuedouble, lo, hi);
+    fail(c, TWB_EPHYS, f, "%g is outside [%g, %g]", it->valuedouble, lo, hi);
     return;
   }
   *out = it->valuedouble;
@@ -110,11 +110,11 @@ static const char *get_str(pctx *c, const cJSON *obj, const char *prefix, const 
   join(f, sizeof f, prefix, key);
   if (it == NULL) {
     if (required)
-      fail(c, TWM_EPARSE, f, "missing");
+      fail(c, TWB_EPARSE, f, "missing");
     return NULL;
   }
   if (!cJSON_IsString(it)) {
-    fail(c, TWM_EPARSE, f, "must be a string");
+    fail(c, TWB_EPARSE, f, "must be a string");
     return NULL;
   }
   return it->valuestring;
@@ -129,7 +129,7 @@ static void get_bool(pctx *c, const cJSON *obj, const char *prefix, const char *
   if (it == NULL)
     return;
   if (!cJSON_IsBool(it))
-    fail(c, TWM_EPARSE, f, "must be true or false");
+    fail(c, TWB_EPARSE, f, "must be true or false");
   else
     *out = cJSON_IsTrue(it);
 }
@@ -140,7 +140,7 @@ static int pick(pctx *c, const char *field, const char *s, const char *const *na
   for (int i = 0; i < n; i++)
     if (names[i] != NULL && strcmp(names[i], s) == 0)
       return i;
-  fail(c, TWM_EPARSE, field, "unknown value \"%s\"", s);
+  fail(c, TWB_EPARSE, field, "unknown value \"%s\"", s);
   return -1;
 }
 
@@ -151,7 +151,7 @@ static const cJSON *get_obj(pctx *c, const cJSON *obj, const char *prefix, const
   if (it != NULL && !cJSON_IsObject(it)) {
     char f[160];
     join(f, sizeof f, prefix, key);
-    fail(c, TWM_EPARSE, f, "must be an object");
+    fail(c, TWB_EPARSE, f, "must be an object");
     return NULL;
   }
   return it;
@@ -184,10 +184,10 @@ static double get_value(pctx *c, const cJSON *obj, const char *prefix, int dim)
     if (strcmp(units[i].name, u) != 0)
       continue;
     if (units[i].dim != dim)
-      fail(c, TWM_EPARSE, f, "unit \"%s\" is the wrong kind here", u);
+      fail(c, TWB_EPARSE, f, "unit \"%s\" is the wrong kind here", u);
     return v * units[i].scale;
   }
-  fail(c, TWM_EPARSE, f, "unknown unit \"%s\"", u);
+  fail(c, TWB_EPARSE, f, "unknown unit \"%s\"", u);
   return 0.0;
 }
 
@@ -200,19 +200,19 @@ static cJSON *read_json(pctx *c, const char *path, const char *field)
   long n;
   cJSON *root;
   if (f == NULL) {
-    fail(c, TWM_EIO, field, "cannot open %s", path);
+    fail(c, TWB_EIO, field, "cannot open %s", path);
     return NULL;
   }
   if (fseek(f, 0, SEEK_END) != 0 || (n = ftell(f)) < 0 || n > MAX_FILE_BYTES || fseek(f, 0, SEEK_SET) != 0) {
     fclose(f);
-    fail(c, TWM_EIO, field, "cannot read %s (or larger than %d bytes)", path, MAX_FILE_BYTES);
+    fail(c, TWB_EIO, field, "cannot read %s (or larger than %d bytes)", path, MAX_FILE_BYTES);
     return NULL;
   }
   buf = malloc((size_t)n + 1);
   if (buf == NULL || fread(buf, 1, (size_t)n, f) != (size_t)n) {
     free(buf);
     fclose(f);
-    fail(c, TWM_EIO, field, "cannot read %s", path);
+    fail(c, TWB_EIO, field, "cannot read %s", path);
     return NULL;
   }
   fclose(f);
@@ -221,7 +221,7 @@ static cJSON *read_json(pctx *c, const char *path, const char *field)
   if (root == NULL || !cJSON_IsObject(root)) {
     const char *at = cJSON_GetErrorPtr();
     long off = (root == NULL && at != NULL && at >= buf && at <= buf + n) ? (long)(at - buf) : 0;
-    fail(c, TWM_EPARSE, "(document)", "%s is not a JSON object (syntax error near byte %ld)", path, off);
+    fail(c, TWB_EPARSE, "(document)", "%s is not a JSON object (syntax error near byte %ld)", path, off);
     cJSON_Delete(root);
     root = NULL;
   }
@@ -280,7 +280,7 @@ static void fix_chassis_path(pctx *c, cJSON *doc, const char *file)
   if (ch == NULL)
     return;
   if (!cJSON_IsString(ch)) {
-    fail(c, TWM_EPARSE, "chassis", "must be a string (a file path)");
+    fail(c, TWB_EPARSE, "chassis", "must be a string (a file path)");
     return;
   }
   resolve(file, ch->valuestring, full, sizeof full);
@@ -293,7 +293,7 @@ static cJSON *load_merged(pctx *c, const char *path, int depth)
   cJSON *doc, *ext, *base;
   char base_path[TWP_PATH_MAX];
   if (depth > MAX_EXTENDS) {
-    fail(c, TWM_EPARSE, "extends", "chain deeper than %d (a loop?) at %s", MAX_EXTENDS, path);
+    fail(c, TWB_EPARSE, "extends", "chain deeper than %d (a loop?) at %s", MAX_EXTENDS, path);
     return NULL;
   }
   if ((doc = read_json(c, path, depth == 0 ? "(file)" : "extends")) == NULL)
@@ -303,7 +303,7 @@ static cJSON *load_merged(pctx *c, const char *path, int depth)
   if (ext == NULL)
     return doc;
   if (!cJSON_IsString(ext)) {
-    fail(c, TWM_EPARSE, "extends", "must be a string (a file path)");
+    fail(c, TWB_EPARSE, "extends", "must be a string (a file path)");
     goto fail_ext;
   }
   resolve(path, ext->valuestring, base_path, sizeof base_path);
@@ -391,7 +391,7 @@ static void parse_leg_angles(pctx *c, const cJSON *o, twp_scenario *s)
   if (a == NULL)
     return;
   if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) != 4) {
-    fail(c, TWM_EPARSE, "initial.leg_deg", "must be an array of 4 numbers (FL, FR, RL, RR)");
+    fail(c, TWB_EPARSE, "initial.leg_deg", "must be an array of 4 numbers (FL, FR, RL, RR)");
     return;
   }
   for (int k = 0; k < 4; k++) {
@@ -399,7 +399,7 @@ static void parse_leg_angles(pctx *c, const cJSON *o, twp_scenario *s)
     char f[64];
     snprintf(f, sizeof f, "initial.leg_deg[%d]", k);
     if (!cJSON_IsNumber(e) || fabs(e->valuedouble) > 90.0)
-      fail(c, TWM_EPHYS, f, "must be a number in [-90, 90]");
+      fail(c, TWB_EPHYS, f, "must be a number in [-90, 90]");
     else
       s->theta[k] = e->valuedouble * DEG;
   }
@@ -434,7 +434,7 @@ static void parse_obstacle(pctx *c, const cJSON *o, const char *p, twm_ground *g
   int kind = 0;
   char f[96];
   if (!cJSON_IsObject(o)) {
-    fail(c, TWM_EPARSE, p, "must be an object");
+    fail(c, TWB_EPARSE, p, "must be an object");
     return;
   }
   check_keys(c, o, p, keys);
@@ -454,9 +454,9 @@ static void parse_obstacle(pctx *c, const cJSON *o, const char *p, twm_ground *g
   if (c->rc != 0)
     return;
   if (kind == TWM_OBST_BLOCK && h <= 0.0)
-    fail(c, TWM_EPHYS, p, "a block needs height_m > 0 (use a bump with negative height for a pit)");
+    fail(c, TWB_EPHYS, p, "a block needs height_m > 0 (use a bump with negative height for a pit)");
   else if (twm_ground_add(g, kind, x, y, kind == TWM_OBST_BLOCK ? len / 2 : rad, wid / 2, h) != 0)
-    fail(c, TWM_EPHYS, p, "cannot add (more than %d obstacles, or a bad size)", TWM_GROUND_MAX_OBSTACLES);
+    fail(c, TWB_EPHYS, p, "cannot add (more than %d obstacles, or a bad size)", TWM_GROUND_MAX_OBSTACLES);
 }
 
 static void parse_obstacles(pctx *c, const cJSON *gj, twp_ground_spec *g)
@@ -466,7 +466,7 @@ static void parse_obstacles(pctx *c, const cJSON *gj, twp_ground_spec *g)
   if (a == NULL)
     return;
   if (!cJSON_IsArray(a)) {
-    fail(c, TWM_EPARSE, "ground.obstacles", "must be an array");
+    fail(c, TWB_EPARSE, "ground.obstacles", "must be an array");
     return;
   }
   cJSON_ArrayForEach(it, a)
@@ -501,19 +501,19 @@ static void parse_extent(pctx *c, const cJSON *gj, twp_ground_spec *g)
   if (a == NULL)
     return;
   if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) != 4) {
-    fail(c, TWM_EPARSE, "ground.extent_m", "must be [x0, x1, y0, y1]");
+    fail(c, TWB_EPARSE, "ground.extent_m", "must be [x0, x1, y0, y1]");
     return;
   }
   for (int i = 0; i < 4; i++) {
     const cJSON *e = cJSON_GetArrayItem(a, i);
     if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble)) {
-      fail(c, TWM_EPARSE, "ground.extent_m", "element %d must be a number", i);
+      fail(c, TWB_EPARSE, "ground.extent_m", "element %d must be a number", i);
       return;
     }
     g->extent[i] = e->valuedouble;
   }
   if (!(g->extent[1] > g->extent[0] + 1.0 && g->extent[3] > g->extent[2] + 1.0))
-    fail(c, TWM_EPHYS, "ground.extent_m", "needs x1 > x0 + 1 and y1 > y0 + 1");
+    fail(c, TWB_EPHYS, "ground.extent_m", "needs x1 > x0 + 1 and y1 > y0 + 1");
 }
 
 static void parse_tilt(pctx *c, const cJSON *gj, twp_ground_spec *g)
@@ -574,14 +574,14 @@ static unsigned parse_which(pctx *c, const cJSON *o, const char *p, int tilting_
     return ((i == 5) == (tilting_side > 0)) ? 0x5 : 0xA;
   }
   if (!cJSON_IsArray(w) || cJSON_GetArraySize(w) < 1) {
-    fail(c, TWM_EPARSE, f, "must be a side (all, left, right, front, rear, tilting, other) or leg indices");
+    fail(c, TWB_EPARSE, f, "must be a side (all, left, right, front, rear, tilting, other) or leg indices");
     return 0;
   }
   const cJSON *e;
   cJSON_ArrayForEach(e, w)
   {
     if (!cJSON_IsNumber(e) || e->valuedouble < 0 || e->valuedouble > 3 || e->valuedouble != (int)e->valuedouble) {
-      fail(c, TWM_EPARSE, f, "leg indices must be integers 0..3 (FL, FR, RL, RR)");
+      fail(c, TWB_EPARSE, f, "leg indices must be integers 0..3 (FL, FR, RL, RR)");
       return 0;
     }
     m |= 1u << (int)e->valuedouble;
@@ -613,7 +613,7 @@ static void parse_action(pctx *c, const cJSON *o, const char *p, int tilting_sid
   char f[96];
   int dim;
   if (!cJSON_IsObject(o)) {
-    fail(c, TWM_EPARSE, p, "must be an object");
+    fail(c, TWB_EPARSE, p, "must be an object");
     return;
   }
   check_keys(c, o, p, keys);
@@ -628,7 +628,7 @@ static void parse_action(pctx *c, const cJSON *o, const char *p, int tilting_sid
   if (c->rc != 0)
     return;
   if ((dim = mode_dim(a->target, a->mode)) == -2) {
-    fail(c, TWM_EPARSE, f, "mode \"%s\" does not apply to actuator \"%s\"", modes[a->mode], acts[a->target]);
+    fail(c, TWB_EPARSE, f, "mode \"%s\" does not apply to actuator \"%s\"", modes[a->mode], acts[a->target]);
     return;
   }
   a->value = dim >= 0 ? get_value(c, o, p, dim) : 0.0;
@@ -637,7 +637,7 @@ static void parse_action(pctx *c, const cJSON *o, const char *p, int tilting_sid
   if (s != NULL) {
     join(f, sizeof f, p, "toward");
     if (a->target != TWP_ACT_STEER)
-      fail(c, TWM_EPARSE, f, "only steering has a direction toward or away from the tilting side");
+      fail(c, TWB_EPARSE, f, "only steering has a direction toward or away from the tilting side");
     /* gamma > 0 turns the rear frame counter-clockwise (its tail to the
      * right), which turns the machine to the right: toward the left is gamma < 0. */
     else if (pick(c, f, s, toward, 2) >= 0)
@@ -655,7 +655,7 @@ static void parse_list(pctx *c, const cJSON *d, const char *key, const char *wha
   if (a == NULL)
     return;
   if (!cJSON_IsArray(a)) {
-    fail(c, TWM_EPARSE, key, "must be an array of %s", what);
+    fail(c, TWB_EPARSE, key, "must be an array of %s", what);
     return;
   }
   cJSON_ArrayForEach(it, a)
@@ -663,7 +663,7 @@ static void parse_list(pctx *c, const cJSON *d, const char *key, const char *wha
     char p[48];
     snprintf(p, sizeof p, "%s[%d]", key, *n);
     if (*n == max) {
-      fail(c, TWM_EPARSE, p, "more than %d %s", max, what);
+      fail(c, TWB_EPARSE, p, "more than %d %s", max, what);
       return;
     }
     one(c, it, p, s, (*n)++);
@@ -697,7 +697,7 @@ static void parse_sensor_fault(pctx *c, const cJSON *o, const char *p, twp_fault
   if (ft->kind != TWP_FAULT_SENSOR_FREEZE)
     ft->value = get_value(c, o, p, dims[ft->sensor]);
   if (ft->kind == TWP_FAULT_SENSOR_NOISE && ft->value < 0.0)
-    fail(c, TWM_EPHYS, p, "a noise standard deviation must be >= 0");
+    fail(c, TWB_EPHYS, p, "a noise standard deviation must be >= 0");
 }
 
 static void parse_payload(pctx *c, const cJSON *o, const char *p, twp_fault *ft)
@@ -707,13 +707,13 @@ static void parse_payload(pctx *c, const cJSON *o, const char *p, twp_fault *ft)
   get_num(c, o, p, "mass_kg", 1.0, 1e5, 1, 0, &ft->value);
   join(f, sizeof f, p, "pos_m");
   if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) != 3) {
-    fail(c, TWM_EPARSE, f, "must be [x, y, z] in the front frame O, m");
+    fail(c, TWB_EPARSE, f, "must be [x, y, z] in the front frame O, m");
     return;
   }
   for (int i = 0; i < 3; i++) {
     const cJSON *e = cJSON_GetArrayItem(a, i);
     if (!cJSON_IsNumber(e) || fabs(e->valuedouble) > 20.0) {
-      fail(c, TWM_EPHYS, f, "element %d must be a number within 20 m of O", i);
+      fail(c, TWB_EPHYS, f, "element %d must be a number within 20 m of O", i);
       return;
     }
     ft->pos[i] = e->valuedouble;
@@ -762,7 +762,7 @@ static void parse_fault(pctx *c, const cJSON *o, const char *p, twp_fault *ft)
   const char *k;
   char f[96];
   if (!cJSON_IsObject(o)) {
-    fail(c, TWM_EPARSE, p, "must be an object");
+    fail(c, TWB_EPARSE, p, "must be an object");
     return;
   }
   memset(ft, 0, sizeof *ft);
@@ -793,7 +793,7 @@ static void check_timing(pctx *c, twp_scenario *s)
 {
   double per = 1.0 / (s->rate * s->step);
   if (fabs(per - floor(per + 0.5)) > 1e-6 || floor(per + 0.5) < 1.0)
-    fail(c, TWM_EPHYS, "rate_hz", "%g Hz is not a whole divisor of the step rate %g Hz", s->rate, 1.0 / s->step);
+    fail(c, TWB_EPHYS, "rate_hz", "%g Hz is not a whole divisor of the step rate %g Hz", s->rate, 1.0 / s->step);
 }
 
 int twp_scenario_load(const char *path, const char *chassis_override, twp_scenario *out, char *err,
@@ -802,13 +802,13 @@ int twp_scenario_load(const char *path, const char *chassis_override, twp_scenar
   pctx c = {path, err, errlen, 0};
   cJSON *doc;
   if (path == NULL || out == NULL)
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   memset(out, 0, sizeof *out);
   snprintf(out->path, sizeof out->path, "%s", path);
   if (chassis_override != NULL)
     snprintf(out->chassis, sizeof out->chassis, "%s", chassis_override);
   if ((doc = load_merged(&c, path, 0)) == NULL)
-    return c.rc ? c.rc : TWM_EPARSE;
+    return c.rc ? c.rc : TWB_EPARSE;
   parse_top(&c, doc, out);
   parse_solver(&c, doc, out);
   parse_fleet(&c, doc, out);

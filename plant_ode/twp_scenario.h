@@ -114,8 +114,8 @@ typedef struct twp_scenario {
 /* Reads the scenario at path (following "extends" chains, at most 8 deep;
  * objects merge key by key, other values replace; a relative "chassis" or
  * "extends" is relative to the file naming it). When chassis_override is not
- * NULL it replaces the file's "chassis". Returns 0, or TWM_EIO / TWM_EPARSE /
- * TWM_EPHYS / TWM_EINVAL with err = "FILE: field 'a.b[2].c': problem". */
+ * NULL it replaces the file's "chassis". Returns 0, or TWB_EIO / TWB_EPARSE /
+ * TWB_EPHYS / TWB_EINVAL with err = "FILE: field 'a.b[2].c': problem". */
 int twp_scenario_load(const char *path, const char *chassis_override, twp_scenario *out, char *err,
                       size_t errlen);
 

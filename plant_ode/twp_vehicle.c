@@ -348,14 +348,14 @@ static int build_leg(twp_vehicle *v, int k, const twm_joints *j0, double R[3][3]
   set_stops(v->leg_j[k], c->leg_angle_min - j0->theta[k], c->leg_angle_max - j0->theta[k]);
   dJointSetFeedback(v->leg_j[k], &v->fb_leg[k]);
   if (make_rows(v, k) != 0)
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   {
     dVector3 ab;
     dBodyVectorFromWorld(v->leg[k], axle[0], axle[1], axle[2], ab);
     copy3(ab, v->axle_b[k]);
   }
   if ((v->tyre[k] = dCreateSphere(0, c->r)) == NULL)
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   dGeomSetBody(v->tyre[k], v->leg[k]);
   dGeomSetOffsetWorldPosition(v->tyre[k], ctr[0], ctr[1], ctr[2]);
   return 0;
@@ -384,7 +384,7 @@ static void set_damping(const twp_vehicle *v, double scale)
     dBodySetDamping(b[i], scale, scale);
 }
 
-/* Lets the machine come to rest (see SETTLE_TIME). Returns 0 or TWP_STEP_FAILED. */
+/* Lets the machine come to rest (see SETTLE_TIME). Returns 0 or TWB_EODE. */
 static int settle(twp_vehicle *v)
 {
   double h = fmax(SETTLE_STEP, v->s->step);
@@ -435,13 +435,13 @@ static int check_initial(const twp_vehicle *v, twm_joints *j0, char *err, size_t
     if (j0->theta[k] < c->leg_angle_min || j0->theta[k] > c->leg_angle_max) {
       snprintf(err, errlen, "%s: field 'initial.leg_deg[%d]': %.2f deg is outside the chassis's stops [%.2f, %.2f] deg",
                v->s->path, k, j0->theta[k] * 180 / M_PI, c->leg_angle_min * 180 / M_PI, c->leg_angle_max * 180 / M_PI);
-      return TWM_EPHYS;
+      return TWB_EPHYS;
     }
   }
   if (fabs(j0->gamma) > c->artic_max) {
     snprintf(err, errlen, "%s: field 'initial.artic_deg': %.2f deg is beyond the chassis's stop %.2f deg", v->s->path,
              j0->gamma * 180 / M_PI, c->artic_max * 180 / M_PI);
-    return TWM_EPHYS;
+    return TWB_EPHYS;
   }
   return 0;
 }
@@ -454,7 +454,7 @@ int twp_vehicle_create(const twm_chassis *c, const twp_scenario *s, const twp_gr
   double R[3][3], t[3], centre_O[4][3];
   int rc;
   if (v == NULL)
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   memset(&j0, 0, sizeof j0);
   *v = (twp_vehicle){.c = c, .s = s, .g = g, .id = id, .ode_seed = (unsigned long)(s->seed ^ id)};
   v->diag.vehicle_id = id;
@@ -464,7 +464,7 @@ int twp_vehicle_create(const twm_chassis *c, const twp_scenario *s, const twp_gr
     snprintf(err, errlen, "%s: initial joints rejected by the kinematics", s->path);
     goto fail_free;
   }
-  rc = TWM_ENOMEM;
+  rc = TWB_ENOMEM;
   if ((v->world = dWorldCreate()) == NULL)
     goto fail_free;
   if ((v->contacts = dJointGroupCreate(0)) == NULL)
@@ -492,7 +492,7 @@ int twp_vehicle_create(const twm_chassis *c, const twp_scenario *s, const twp_gr
   if ((rc = settle(v)) != 0) {
     snprintf(err, errlen, "%s: vehicle %u did not come to rest on the ground at the start", s->path, (unsigned)id);
     twp_vehicle_destroy(v);
-    return TWM_EPHYS;
+    return TWB_EPHYS;
   }
   init_controls(v, &j0, s->speed);
   set_initial_motion(v, R);
@@ -828,7 +828,7 @@ static int make_contacts(twp_vehicle *v, double h)
     if (v->n_contacts[k] == 0)
       continue;
     if (twp_soft_from_spring(h, c->tyre_kz * v->tyre_factor[k], c->tyre_cz * v->tyre_factor[k], &soft) != 0)
-      return TWP_STEP_FAILED;
+      return TWB_EODE;
     for (int i = 0; i < v->n_contacts[k]; i++) {
       dContact ct;
       tyre_contact *tc = &v->tc[k][i];
@@ -844,7 +844,7 @@ static int make_contacts(twp_vehicle *v, double h)
       if (v->tyre_relaxed[k])
         contact_rows(v, k, i, &ct, h);
       else if (contact_joint(v, k, i, &ct) != 0)
-        return TWP_STEP_FAILED;
+        return TWB_EODE;
     }
     drive_force(v, k);
   }
@@ -930,7 +930,7 @@ static int ode_step(twp_vehicle *v, double h)
   ok = v->s->quickstep ? dWorldQuickStep(v->world, h) : dWorldStep(v->world, h);
   v->ode_seed = dRandGetSeed();
   twp_ode_bind(prev);
-  return ok ? 0 : TWP_STEP_FAILED;
+  return ok ? 0 : TWB_EODE;
 }
 
 /* ------------------------------------------------------------ speculative solve
@@ -1090,7 +1090,7 @@ static void count_down_holds(twp_vehicle *v)
 
 /* After a speculative solve: keeps it if it is the bounded problem's
  * solution, else puts the bodies back (saved) and solves the step again
- * with all bounds. Returns 0 or TWP_STEP_FAILED. */
+ * with all bounds. Returns 0 or TWB_EODE. */
 static int keep_or_redo(twp_vehicle *v, double h, const body_state saved[MAX_BODIES])
 {
   int rc;
@@ -1109,7 +1109,7 @@ static int keep_or_redo(twp_vehicle *v, double h, const body_state saved[MAX_BOD
 }
 
 /* Contacts and one ODE step (speculative first solve, see above). Returns 0
- * or TWP_STEP_FAILED. */
+ * or TWB_EODE. */
 static int physics_step(twp_vehicle *v, double h)
 {
   body_state saved[MAX_BODIES];
@@ -1152,7 +1152,7 @@ int twp_vehicle_step(twp_vehicle *v)
     v->vO_prev[i] = vO[i];
   }
   if (!isfinite(pO[0] + pO[1] + pO[2] + v->aO[0] + v->aO[1] + v->aO[2]))
-    return TWP_STEP_FAILED;
+    return TWB_EODE;
   tilt = tilt_of(v, NULL);
   return fabs(tilt) > v->s->tipover_angle ? TWP_STEP_TIPPED : 0;
 }
@@ -1177,7 +1177,7 @@ double twp_vehicle_table_tilt(const twp_vehicle *v)
 int twp_vehicle_leg_stall(twp_vehicle *v, int leg, int on)
 {
   if (leg < 0 || leg > 3)
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   v->stalled[leg] = on != 0;
   return 0;
 }
@@ -1185,7 +1185,7 @@ int twp_vehicle_leg_stall(twp_vehicle *v, int leg, int on)
 int twp_vehicle_leg_force(twp_vehicle *v, int leg, double factor)
 {
   if (leg < 0 || leg > 3 || !(factor >= 0.0 && factor <= 1.0))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   v->leg_factor[leg] = factor;
   return 0;
 }
@@ -1193,7 +1193,7 @@ int twp_vehicle_leg_force(twp_vehicle *v, int leg, double factor)
 int twp_vehicle_tyre_factor(twp_vehicle *v, int wheel, double factor)
 {
   if (wheel < 0 || wheel > 3 || !(factor > 0.0 && factor <= 1.0))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   v->tyre_factor[wheel] = factor;
   return 0;
 }
@@ -1216,7 +1216,7 @@ int twp_vehicle_payload(twp_vehicle *v, double mass, const double pos[3])
   dMass m;
   double rel[3];
   if (!(mass >= 0.0) || !isfinite(mass))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   remove_payload(v);
   if (mass == 0.0)
     return 0;
@@ -1224,7 +1224,7 @@ int twp_vehicle_payload(twp_vehicle *v, double mass, const double pos[3])
     rel[i] = pos[i] - v->com_front_O[i];
   if ((v->payload = dBodyCreate(v->world)) == NULL || (v->payload_j = dJointCreateFixed(v->world, 0)) == NULL) {
     remove_payload(v);
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   }
   dMassSetSphereTotal(&m, mass, PAYLOAD_RADIUS);
   dBodySetMass(v->payload, &m);

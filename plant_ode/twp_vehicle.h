@@ -16,7 +16,6 @@
 
 /* twp_vehicle_step results besides 0. */
 #define TWP_STEP_TIPPED 1   /* the chassis passed the tip-over angle; stop stepping it */
-#define TWP_STEP_FAILED (-8) /* ODE's step failed or the state is no longer finite */
 
 typedef struct twp_vehicle twp_vehicle;
 
@@ -31,7 +30,7 @@ typedef struct twp_command {
 } twp_command;
 
 /* Builds the vehicle of scenario s with chassis c on ground g (both must
- * outlive it) and id. Returns 0 or TWM_EPHYS / TWM_ENOMEM with a one-line
+ * outlive it) and id. Returns 0 or TWB_EPHYS / TWB_ENOMEM with a one-line
  * reason (naming the scenario field when it is one) in err. */
 int twp_vehicle_create(const twm_chassis *c, const twp_scenario *s, const twp_ground *g, uint32_t id,
                        twp_vehicle **out, char *err, size_t errlen);
@@ -39,7 +38,7 @@ int twp_vehicle_create(const twm_chassis *c, const twp_scenario *s, const twp_gr
 void twp_vehicle_destroy(twp_vehicle *v);
 
 /* Advances one step of s->step seconds: schedule, actuators, contacts, ODE.
- * Returns 0, TWP_STEP_TIPPED or TWP_STEP_FAILED (ODE's reason on stderr). */
+ * Returns 0, TWP_STEP_TIPPED or TWB_EODE (ODE's reason on stderr). */
 int twp_vehicle_step(twp_vehicle *v);
 
 /* Simulated time since the vehicle's start, s (a whole number of steps). */
@@ -65,7 +64,7 @@ void twp_vehicle_command(twp_vehicle *v, const twp_command *cmd);
 /* Actuator and plant faults. Leg faults: stall (locked), force factor
  * (weaken; 1 restores), collapse (no force). Tyre stiffness/damping factor
  * (1 restores). A payload of mass (kg) fixed at pos (m, front frame O), or
- * mass 0 to remove it. Returns 0 or TWM_EINVAL / TWM_ENOMEM. */
+ * mass 0 to remove it. Returns 0 or TWB_EINVAL / TWB_ENOMEM. */
 int twp_vehicle_leg_stall(twp_vehicle *v, int leg, int on);
 int twp_vehicle_leg_force(twp_vehicle *v, int leg, double factor);
 int twp_vehicle_tyre_factor(twp_vehicle *v, int wheel, double factor);

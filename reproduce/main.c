@@ -17,7 +17,7 @@
 #include "trp_model.h"
 #include "trp_plot.h"
 #include "twm_chassis.h"
-#include "twm_error.h"
+#include "twb_error.h"
 #include "twm_tilt.h"
 #include "twp_run.h"
 #include "twp_scenario.h"
@@ -281,7 +281,7 @@ static int analyse_plant(const collector *c, plant_result *p)
 {
   int rc = trp_excursion_find(c->s, c->n, ONSET_RATE, &p->x);
   if (rc != 0) {
-    fprintf(stderr, "tiltwin-reproduce: %s: plant: %s\n", p->sc.path, trp_strerror(rc));
+    fprintf(stderr, "tiltwin-reproduce: %s: plant: %s\n", p->sc.path, twb_strerror(rc));
     return 1;
   }
   p->t_contact = c->s[p->x.contact].t;
@@ -450,8 +450,8 @@ static int run_engine_at(const plant_result *p, const tiltwin_ChassisState *st, 
   cfg.horizon = MODEL_HORIZON;
   cfg.nout = MODEL_NOUT;
   cfg.log = stderr;
-  if ((rc = twt_engine_create(&p->chassis, &cfg, &e)) != TWM_OK) {
-    fprintf(stderr, "tiltwin-reproduce: twin engine: %s\n", twm_strerror(rc));
+  if ((rc = twt_engine_create(&p->chassis, &cfg, &e)) != TWB_OK) {
+    fprintf(stderr, "tiltwin-reproduce: twin engine: %s\n", twb_strerror(rc));
     return 1;
   }
   command_at(&p->sc, t_vehicle, st->vehicle_id, &cmd);
@@ -459,19 +459,19 @@ static int run_engine_at(const plant_result *p, const tiltwin_ChassisState *st, 
   memset(&est, 0, sizeof est);
   est.trajectory._buffer = traj;
   est.trajectory._maximum = tiltwin_MAX_PRED;
-  if ((rc = twt_engine_command(e, &cmd)) == TWM_OK)
+  if ((rc = twt_engine_command(e, &cmd)) == TWB_OK)
     rc = twt_engine_process(e, st, &est);
   twt_engine_counters(e, &cnt, NULL);
   twt_engine_destroy(e);
-  if (rc > 0 || rc == TWM_ENOMEM) {
+  if (rc > 0 || rc == TWB_ENOMEM) {
     fprintf(stderr, "tiltwin-reproduce: %s: twin engine: %s\n", p->sc.path,
-            rc > 0 ? "the validator refused the start state" : twm_strerror(rc));
+            rc > 0 ? "the validator refused the start state" : twb_strerror(rc));
     return 1;
   }
   no_prediction(m);
-  if (rc == TWM_OK)
+  if (rc == TWB_OK)
     fill_engine(&est, p->sc.tilting_side, m);
-  m->stance = rc == TWM_OK && cnt.predictions == 0;
+  m->stance = rc == TWB_OK && cnt.predictions == 0;
   if (m->stance)
     m->tracks = 0; /* no tilt predicted */
   return 0;
@@ -506,9 +506,9 @@ static int scan_engine(const collector *c, plant_result *p)
 static int side_run(const plant_result *p, twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *out)
 {
   int rc = trp_model_side(sol, in, out);
-  if (rc != TWM_OK)
-    fprintf(stderr, "tiltwin-reproduce: %s: model: %s\n", p->sc.path, twm_strerror(rc));
-  return rc == TWM_OK ? 0 : 1;
+  if (rc != TWB_OK)
+    fprintf(stderr, "tiltwin-reproduce: %s: model: %s\n", p->sc.path, twb_strerror(rc));
+  return rc == TWB_OK ? 0 : 1;
 }
 
 /* The model about the tilting side's edge (trp_model) by method: its
@@ -1324,8 +1324,8 @@ static int run_all(row *rows, plant_result *store, const options *o)
 {
   twm_tilt_solver *sol;
   int rc = twm_tilt_create(&sol);
-  if (rc != TWM_OK) {
-    fprintf(stderr, "tiltwin-reproduce: model: %s\n", twm_strerror(rc));
+  if (rc != TWB_OK) {
+    fprintf(stderr, "tiltwin-reproduce: model: %s\n", twb_strerror(rc));
     return 1;
   }
   for (int i = 0; i < NSIT && rc == 0; i++) {

@@ -51,13 +51,13 @@ int trp_excursion_find(const trp_sample *s, int n, double onset_rate, trp_excurs
   double r0, r1, t_zero;
   trp_excursion x;
   if (s == NULL || out == NULL || n < 2 || !(onset_rate > 0.0))
-    return TRP_EINVAL;
+    return TWB_EINVAL;
   if (!samples_valid(s, n))
-    return TRP_EDATA;
+    return TWB_EDATA;
   if ((c = first_onset(s, n, onset_rate)) < 0)
-    return TRP_ENOONSET;
+    return TWB_ENOONSET;
   if ((turn = first_turn(s, n, c)) < 0)
-    return TRP_ENOPEAK;
+    return TWB_ENOPEAK;
   r0 = s[turn - 1].rate; /* > 0 */
   r1 = s[turn].rate;     /* <= 0 */
   t_zero = s[turn - 1].t + (s[turn].t - s[turn - 1].t) * r0 / (r0 - r1);
@@ -74,20 +74,3 @@ int trp_excursion_find(const trp_sample *s, int n, double onset_rate, trp_excurs
   return 0;
 }
 
-const char *trp_strerror(int code)
-{
-  switch (code) {
-  case 0:
-    return "ok";
-  case TRP_EINVAL:
-    return "bad argument";
-  case TRP_ENOONSET:
-    return "no tilt: the outward tilt rate never exceeds the onset threshold";
-  case TRP_ENOPEAK:
-    return "no tilt peak before the end of the run";
-  case TRP_EDATA:
-    return "non-finite sample or time not increasing";
-  default:
-    return "unknown error";
-  }
-}

@@ -4,11 +4,7 @@
 #ifndef TRP_EXCURSION_H
 #define TRP_EXCURSION_H
 
-/* trp_excursion_find results besides 0. */
-#define TRP_EINVAL (-1)  /* bad argument (NULL, n < 2, non-positive threshold) */
-#define TRP_ENOONSET (-2) /* the outward tilt rate never exceeds the onset threshold */
-#define TRP_ENOPEAK (-3)  /* the outward tilt rate never turns back before the last sample */
-#define TRP_EDATA (-4)    /* a non-finite sample or time not increasing */
+#include "twb_error.h"
 
 /* One sample of the tilt, outward positive (toward the tilting side). */
 typedef struct trp_sample {
@@ -35,10 +31,8 @@ typedef struct trp_excursion {
 
 /* Scans s[0..n-1] (time increasing) for the first excursion whose outward
  * rate exceeds onset_rate (rad/s, > 0). Returns 0 with *out filled, or a
- * TRP_E* code (then *out is untouched). */
+ * TWB_EINVAL (NULL, n < 2, onset_rate <= 0), TWB_ENOONSET, TWB_ENOPEAK or
+ * TWB_EDATA (then *out is untouched). */
 int trp_excursion_find(const trp_sample *s, int n, double onset_rate, trp_excursion *out);
-
-/* A short static description of a TRP_E* code. */
-const char *trp_strerror(int code);
 
 #endif

@@ -20,12 +20,12 @@ static void rotate(double R[3][3], const double v[3], double out[3])
 
 /* Horizontal tip axis u along the wheel centres a -> b (Gl), oriented so
  * that a right-hand rotation about it lifts the centre c (tips outward).
- * Returns 0 or TWM_EGEOM (a and b on one vertical). */
+ * Returns 0 or TWB_EGEOM (a and b on one vertical). */
 static int tip_axis(double cen[4][3], int a, int b, int c, double u[3])
 {
   double e[2] = {cen[b][0] - cen[a][0], cen[b][1] - cen[a][1]}, len = hypot(e[0], e[1]), run;
   if (!(len > 1e-6))
-    return TWM_EGEOM;
+    return TWB_EGEOM;
   u[0] = e[0] / len;
   u[1] = e[1] / len;
   u[2] = 0.0;
@@ -35,7 +35,7 @@ static int tip_axis(double cen[4][3], int a, int b, int c, double u[3])
     u[0] = -u[0];
     u[1] = -u[1];
   }
-  return TWM_OK;
+  return TWB_OK;
 }
 
 int trp_model_side(twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *out)
@@ -48,11 +48,11 @@ int trp_model_side(twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *
   twm_prediction pr;
   if (sol == NULL || in == NULL || out == NULL || in->chassis == NULL || in->state == NULL ||
       (in->side != 1 && in->side != -1))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   s = in->state;
   twt_joints_of_state(s, in->leg_acc, in->steer_acc, &ct.j0);
-  if ((rc = twm_attitude_frame(s->att_q, R)) != TWM_OK ||
-      (rc = twm_kin_wheel_centres(in->chassis, &ct.j0, cen_O)) != TWM_OK)
+  if ((rc = twm_attitude_frame(s->att_q, R)) != TWB_OK ||
+      (rc = twm_kin_wheel_centres(in->chassis, &ct.j0, cen_O)) != TWB_OK)
     return rc;
   for (int k = 0; k < TWM_NWHEELS; k++)
     rotate(R, cen_O[k], cen[k]);
@@ -62,9 +62,9 @@ int trp_model_side(twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *
   lifted[1] = in->side > 0 ? TWM_RR : TWM_RL;
   /* the lifted side's lower wheel lands first: phi = 0 when it is down */
   out->wheel_c = cen[lifted[1]][2] < cen[lifted[0]][2] ? lifted[1] : lifted[0];
-  if ((rc = tip_axis(cen, out->wheel_a, out->wheel_b, out->wheel_c, u)) != TWM_OK ||
-      (rc = twm_attitude_tilt(s->att_q, u, &out->phi0)) != TWM_OK ||
-      (rc = twm_attitude_tilt_rate(s->att_q, s->gyro, u, &out->rate0)) != TWM_OK)
+  if ((rc = tip_axis(cen, out->wheel_a, out->wheel_b, out->wheel_c, u)) != TWB_OK ||
+      (rc = twm_attitude_tilt(s->att_q, u, &out->phi0)) != TWB_OK ||
+      (rc = twm_attitude_tilt_rate(s->att_q, s->gyro, u, &out->rate0)) != TWB_OK)
     return rc;
   ct.chassis = in->chassis;
   ct.wheel_a = out->wheel_a;
@@ -75,12 +75,12 @@ int trp_model_side(twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *
     ct.g_eff_O[i] = -in->chassis->gravity * R[2][i];
   cfg.method = in->method;
   rc = twm_predict_chassis(sol, &ct, out->phi0, out->rate0, in->horizon, in->nout, &cfg, &pr);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   out->peak = pr.peak_tilt;
   out->t_peak = pr.time_to_peak;
   out->tips = pr.tips_over;
   out->n = pr.run.n;
   memcpy(out->traj, pr.run.sample, (size_t)pr.run.n * sizeof out->traj[0]);
-  return TWM_OK;
+  return TWB_OK;
 }

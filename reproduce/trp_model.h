@@ -37,8 +37,8 @@ typedef struct trp_model_out {
 /* Predicts the tilt about the tilting side's edge: axis along the tilting
  * side's wheel centres made horizontal, start tilt and rate from the IMU
  * attitude and gyro about it, joints from the state with the prescribed
- * accelerations. Returns 0, or TWM_EINVAL (bad input), TWM_EGEOM
- * (degenerate geometry), TWM_ESOLVER. */
+ * accelerations. Returns 0, or TWB_EINVAL (bad input), TWB_EGEOM
+ * (degenerate geometry), TWB_ESOLVER. */
 int trp_model_side(twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *out);
 
 #endif

@@ -12,11 +12,11 @@
 
 #include <dds/dds.h>
 
-#include "tw_cli.h"
+#include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
 #include "twm_chassis.h"
-#include "twm_error.h"
+#include "twb_error.h"
 #include "twm_tilt.h"
 #include "twt_engine.h"
 
@@ -102,7 +102,7 @@ static void usage(FILE *f)
 
 static int parse_double(const char *opt, const char *s, double lo, double hi, double *out)
 {
-  return tw_cli_number("tiltwin-twin", opt, s, lo, hi, out);
+  return twb_cli_number("tiltwin-twin", opt, s, lo, hi, out);
 }
 
 /* Parses one non-DDS option at argv[*i]; returns 0, or -1 on error. */
@@ -369,10 +369,10 @@ static int workers_create(twin *t, const options *o, const twm_chassis *chassis)
   nparts = (uint32_t)o->threads;
   for (int k = 0; k < o->threads; k++) {
     worker *w = calloc(1, sizeof *w);
-    int rc = w == NULL ? TWM_ENOMEM : twt_engine_create(chassis, &o->cfg, &w->engine);
+    int rc = w == NULL ? TWB_ENOMEM : twt_engine_create(chassis, &o->cfg, &w->engine);
     if (rc != 0) {
       free(w);
-      fprintf(stderr, "tiltwin-twin: cannot create the model engine: %s\n", twm_strerror(rc));
+      fprintf(stderr, "tiltwin-twin: cannot create the model engine: %s\n", twb_strerror(rc));
       return -1;
     }
     pthread_mutex_init(&w->lock, NULL);

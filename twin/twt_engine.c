@@ -9,7 +9,7 @@
 
 #include "tw_validate.h"
 #include "twm_attitude.h"
-#include "twm_error.h"
+#include "twb_error.h"
 #include "twm_estimate.h"
 #include "twm_margins.h"
 #include "twm_mass.h"
@@ -135,14 +135,14 @@ static int table_grow(twt_engine *e)
   size_t ncap = e->cap * 2;
   vehicle *nt = calloc(ncap, sizeof *nt);
   if (nt == NULL)
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   for (size_t i = 0; i < e->cap; i++)
     if (e->tab[i].used)
       *table_insert_slot(nt, ncap, e->tab[i].id) = e->tab[i];
   free(e->tab);
   e->tab = nt;
   e->cap = ncap;
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* The vehicle's record, created when new; NULL when out of memory. */
@@ -151,7 +151,7 @@ static vehicle *table_get(twt_engine *e, uint32_t id)
   vehicle *v = table_find(e, id);
   if (v != NULL)
     return v;
-  if (2 * (e->count + 1) > e->cap && table_grow(e) != TWM_OK)
+  if (2 * (e->count + 1) > e->cap && table_grow(e) != TWB_OK)
     return NULL;
   v = table_insert_slot(e->tab, e->cap, id);
   memset(v, 0, sizeof *v);
@@ -191,26 +191,26 @@ int twt_engine_create(const twm_chassis *chassis, const twt_config *cfg, twt_eng
   int rc;
   if (chassis == NULL || out == NULL || (cfg && (cfg->nout < 2 || cfg->nout > TWM_TILT_MAXOUT ||
                                                  !(cfg->horizon > 0.0))))
-    return TWM_EINVAL;
+    return TWB_EINVAL;
   if ((e = calloc(1, sizeof *e)) == NULL)
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   e->chassis = *chassis;
   e->cfg = cfg ? *cfg : twt_default_config();
   e->limits = tw_val_limits_default();
   for (int k = 0; k < TWM_NWHEELS; k++)
     j0.theta[k] = chassis->leg_angle0;
-  if ((rc = twm_mass_bodies(chassis, &j0, &b)) != TWM_OK)
+  if ((rc = twm_mass_bodies(chassis, &j0, &b)) != TWB_OK)
     goto free_engine;
   twm_mass_total(&b, &e->mass, NULL, NULL);
   e->cap = 64;
   if ((e->tab = calloc(e->cap, sizeof *e->tab)) == NULL) {
-    rc = TWM_ENOMEM;
+    rc = TWB_ENOMEM;
     goto free_engine;
   }
-  if ((rc = twm_tilt_create(&e->solver)) != TWM_OK)
+  if ((rc = twm_tilt_create(&e->solver)) != TWB_OK)
     goto free_table;
   *out = e;
-  return TWM_OK;
+  return TWB_OK;
 free_table:
   free(e->tab);
 free_engine:
@@ -231,7 +231,7 @@ int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd)
 {
   vehicle *v = table_get(e, cmd->vehicle_id);
   if (v == NULL)
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   v->moving = 0;
   for (int k = 0; k < TWM_NWHEELS; k++) {
     v->leg_acc[k] = (cmd->leg_mode[k] == tiltwin_ACT_ACCEL && isfinite(cmd->leg_target[k])) ? cmd->leg_target[k] : 0.0;
@@ -241,7 +241,7 @@ int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd)
   v->steer_acc = (cmd->steer_mode == tiltwin_ACT_ACCEL && isfinite(cmd->steer_target)) ? cmd->steer_target : 0.0;
   if (cmd->steer_mode == tiltwin_ACT_RATE || cmd->steer_mode == tiltwin_ACT_ACCEL)
     v->moving |= 1u << TWM_NWHEELS;
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* ------------------------------------------------------------ pipeline */
@@ -287,7 +287,7 @@ static int estimate_geometry(const twt_engine *e, vehicle *v, const tiltwin_Chas
   double com_O[3], I_O[3][3], mass;
   twm_est_sensors sens = {.have_f = 1};
   int rc;
-  if ((rc = twm_attitude_frame(s->att_q, x->R)) != TWM_OK)
+  if ((rc = twm_attitude_frame(s->att_q, x->R)) != TWB_OK)
     return rc;
   for (int i = 0; i < 3; i++) /* Gl's z axis (up) in O is R's third row */
     sens.down_O[i] = -x->R[2][i];
@@ -298,9 +298,9 @@ static int estimate_geometry(const twt_engine *e, vehicle *v, const tiltwin_Chas
   for (int i = 0; i < 3; i++) /* the ground last seen under three or more wheels, Gl -> O */
     sens.ground_hint_O[i] = x->R[0][i] * v->ground_Gl[0] + x->R[1][i] * v->ground_Gl[1] + x->R[2][i] * v->ground_Gl[2];
   sens.max_ground_turn = GROUND_TURN_RATE * x->dt;
-  if ((rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWM_OK ||
+  if ((rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWB_OK ||
       (rc = twm_estimate_contacts_at(&e->chassis, &x->j, &x->bodies, &sens, x->p, x->in_contact, x->load, n_O)) !=
-          TWM_OK)
+          TWB_OK)
     return rc;
   twm_mass_total(&x->bodies, &mass, com_O, I_O);
   mat_vec(&x->R[0][0], com_O, x->com);
@@ -317,7 +317,7 @@ static int estimate_geometry(const twt_engine *e, vehicle *v, const tiltwin_Chas
     x->loaded += x->in_contact[k] != 0;
   if (x->loaded >= 3) /* remember the ground, for when the wheels lift */
     mat_vec(&x->R[0][0], n_O, v->ground_Gl);
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* The polygon edge joining wheels a and b, or -1. */
@@ -359,14 +359,14 @@ static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, 
   int pair[2], np = 0, rc;
   const int *mask = x->loaded == 3 ? x->in_contact : NULL;
   margin_input(e, s, x, &in);
-  if ((rc = twm_support_build((const double(*)[3])x->p, mask, TWM_NWHEELS, x->com, &x->sup)) != TWM_OK ||
-      (rc = twm_margins_compute(&x->sup, &in, &x->mar)) != TWM_OK)
+  if ((rc = twm_support_build((const double(*)[3])x->p, mask, TWM_NWHEELS, x->com, &x->sup)) != TWB_OK ||
+      (rc = twm_margins_compute(&x->sup, &in, &x->mar)) != TWB_OK)
     return rc;
   if (mask == NULL) {
     x->foot = x->sup;
     x->foot_mar = x->mar;
-  } else if ((rc = twm_support_build((const double(*)[3])x->p, NULL, TWM_NWHEELS, x->com, &x->foot)) != TWM_OK ||
-             (rc = twm_margins_compute(&x->foot, &in, &x->foot_mar)) != TWM_OK) {
+  } else if ((rc = twm_support_build((const double(*)[3])x->p, NULL, TWM_NWHEELS, x->com, &x->foot)) != TWB_OK ||
+             (rc = twm_margins_compute(&x->foot, &in, &x->foot_mar)) != TWB_OK) {
     return rc;
   }
   x->edge = x->mar.critical_edge;
@@ -376,7 +376,7 @@ static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, 
       pair[np++] = k;
   if (np == 2 && edge_between(&x->foot, pair[0], pair[1]) >= 0)
     x->edge = x->tip = edge_between(&x->foot, pair[0], pair[1]);
-  return TWM_OK;
+  return TWB_OK;
 }
 
 /* Tilt of the chassis about edge ed now: the angle, about the tip axis, of
@@ -544,23 +544,23 @@ static int predict(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, est
   twm_tilt_config cfg = twm_tilt_default_config();
   twm_prediction p;
   int far = far_wheel(&x->foot, ed), rc;
-  if (twm_attitude_tilt(s->att_q, ed->tip_axis, &tilt) != TWM_OK ||
-      twm_attitude_tilt_rate(s->att_q, s->gyro, ed->tip_axis, &phi_dot0) != TWM_OK)
-    return TWM_EINVAL;
+  if (twm_attitude_tilt(s->att_q, ed->tip_axis, &tilt) != TWB_OK ||
+      twm_attitude_tilt_rate(s->att_q, s->gyro, ed->tip_axis, &phi_dot0) != TWB_OK)
+    return TWB_EINVAL;
   out->tilt_angle = tilt;
   out->tilt_rate = phi_dot0;
   if (far < 0)
-    return TWM_EGEOM;
+    return TWB_EGEOM;
   if (in_stance(e, x, phi_dot0)) {
     e->c.rest_shortcuts++;
     v->pred.valid = 0;
     fill_rest(e, tilt, out);
-    return TWM_OK;
+    return TWB_OK;
   }
   if (prediction_holds(e, v, ed, s->t_ns, tilt, phi_dot0)) {
     e->c.reused++;
     emit_prediction(e, v, s->t_ns, out);
-    return TWM_OK;
+    return TWB_OK;
   }
   phi0 = stance_tilt(x, ed, far);
   ct.chassis = &e->chassis;
@@ -573,11 +573,11 @@ static int predict(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, est
   cfg.method = e->cfg.method;
   e->c.predictions++;
   rc = twm_predict_chassis(e->solver, &ct, phi0, phi_dot0, e->cfg.horizon, e->cfg.nout, &cfg, &p);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     return rc;
   store_prediction(e, v, &p, s->t_ns, ed, tilt, phi0);
   emit_prediction(e, v, s->t_ns, out);
-  return TWM_OK;
+  return TWB_OK;
 }
 
 static void fill_geometry(const estimate *x, tiltwin_TwinEstimate *out)
@@ -633,7 +633,7 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   int rc;
   e->c.samples++;
   if (v == NULL)
-    return TWM_ENOMEM;
+    return TWB_ENOMEM;
   /* Gaps in seq are samples never seen (overwritten or lost); a rejected
    * sample was seen, so it closes its gap too. */
   if (v->last_seq != 0 && s->seq > v->last_seq + 1)
@@ -651,11 +651,11 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   v->last_t_ns = s->t_ns;
   twt_joints_of_state(s, v->leg_acc, v->steer_acc, &x.j);
   rc = estimate_geometry(e, v, s, &x);
-  if (rc == TWM_OK)
+  if (rc == TWB_OK)
     rc = estimate_margins(e, s, &x);
   t2 = now_ns();
   e->c.ns_estimate += t2 - t1;
-  if (rc != TWM_OK) {
+  if (rc != TWB_OK) {
     e->c.model_errors++;
     return rc;
   }
@@ -671,13 +671,13 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   rc = predict(e, v, s, &x, out);
   t4 = now_ns();
   e->c.ns_predict += t4 - t3;
-  if (rc != TWM_OK) {
+  if (rc != TWB_OK) {
     e->c.model_errors++;
     return rc;
   }
   e->c.estimates++;
   out->compute_ns = (int64_t)(t4 - t0);
-  return TWM_OK;
+  return TWB_OK;
 }
 
 void twt_engine_counters(const twt_engine *e, twt_counters *out, uint64_t *skipped)

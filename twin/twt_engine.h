@@ -46,12 +46,12 @@ typedef struct twt_engine twt_engine;
 twt_config twt_default_config(void);
 
 /* Creates an engine for machines described by chassis (copied). Returns 0,
- * TWM_EINVAL or TWM_ENOMEM / TWM_ESOLVER; *out owned by the caller. */
+ * TWB_EINVAL or TWB_ENOMEM / TWB_ESOLVER; *out owned by the caller. */
 int twt_engine_create(const twm_chassis *chassis, const twt_config *cfg, twt_engine **out);
 void twt_engine_destroy(twt_engine *e);
 
 /* Records the actuator command in force for its vehicle (prescribed leg and
- * steering accelerations enter the prediction). Returns 0 or TWM_ENOMEM. */
+ * steering accelerations enter the prediction). Returns 0 or TWB_ENOMEM. */
 int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd);
 
 /* Validates s against the vehicle's previous sample and, when valid, fills

@@ -37,7 +37,7 @@ static int cmp_double(const void *a, const void *b)
 /* A model call failing here means the benchmark measures nothing: stop. */
 static void must(int rc, const char *what)
 {
-  if (rc != TWM_OK) {
+  if (rc != TWB_OK) {
     fprintf(stderr, "bench_kin: %s failed (%d)\n", what, rc);
     exit(1);
   }
@@ -103,7 +103,7 @@ int main(int argc, char **argv)
   static bench_ctx b;
   char err[256];
   const char *path = argc > 1 ? argv[1] : "config/chassis/ecolog570d.json";
-  if (twm_chassis_load(path, &b.c, err, sizeof err) != TWM_OK) {
+  if (twm_chassis_load(path, &b.c, err, sizeof err) != TWB_OK) {
     fprintf(stderr, "%s\n", err);
     return 2;
   }

@@ -18,7 +18,7 @@
 #include "lg_record.h"
 #include "lg_stats.h"
 #include "twm_chassis.h"
-#include "twm_error.h"
+#include "twb_error.h"
 #include "twt_engine.h"
 
 #define RUNS 5
@@ -71,8 +71,8 @@ static int replay(const twm_chassis *c, const lg_record *rec, unsigned vehicles,
   memset(&est, 0, sizeof est); /* padding too: the checksum reads it */
   est.trajectory._buffer = traj;
   est.trajectory._maximum = tiltwin_MAX_PRED;
-  if (rc != TWM_OK) {
-    fprintf(stderr, "tw_engine_replay: cannot create the engine: %s\n", twm_strerror(rc));
+  if (rc != TWB_OK) {
+    fprintf(stderr, "tw_engine_replay: cannot create the engine: %s\n", twb_strerror(rc));
     return -1;
   }
   t0 = now_s();

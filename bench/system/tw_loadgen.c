@@ -27,7 +27,7 @@
 #include "lg_record.h"
 #include "lg_stats.h"
 #include "tiltwin.h"
-#include "tw_cli.h"
+#include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
 
@@ -135,7 +135,7 @@ static void usage(FILE *f)
 
 static int parse_num(const char *opt, const char *s, double lo, double hi, double *out)
 {
-  return tw_cli_number("tw_loadgen", opt, s, lo, hi, out);
+  return twb_cli_number("tw_loadgen", opt, s, lo, hi, out);
 }
 
 static int parse_count(const char *opt, const char *s, double lo, double hi, uint32_t *out)

@@ -26,7 +26,7 @@ static void test_default_loads(void **state)
   twm_chassis c;
   char err[256];
   int rc = twm_chassis_load(DEFAULT_FILE, &c, err, sizeof err);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     fail_msg("%s", err);
   assert_string_equal(c.name, "ecolog570d-class");
   assert_double_equal(c.a, 1.10, 1e-12);
@@ -43,7 +43,7 @@ static void test_default_loads(void **state)
   assert_double_equal(c.leg_cyl_fmax, 385e3, 1e-6);      /* kN */
   assert_double_equal(c.leg_rate_max, 20 * KIN_DEG, 1e-12); /* deg/s */
   assert_double_equal(c.steer_torque_max, 120e3, 1e-6);  /* kN m */
-  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWM_OK);
+  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWB_OK);
 }
 
 /* The brief's class figures: 17-20 t operating mass, 2.8-3 m wide, and the
@@ -56,9 +56,9 @@ static void test_default_is_harvester_class(void **state)
   twm_bodyset b;
   double m;
   char err[256];
-  assert_int_equal(twm_chassis_load(DEFAULT_FILE, &c, err, sizeof err), TWM_OK);
+  assert_int_equal(twm_chassis_load(DEFAULT_FILE, &c, err, sizeof err), TWB_OK);
   kin_joints(&j, 0, c.leg_angle0, c.leg_angle0, c.leg_angle0, c.leg_angle0);
-  assert_int_equal(twm_mass_bodies(&c, &j, &b), TWM_OK);
+  assert_int_equal(twm_mass_bodies(&c, &j, &b), TWB_OK);
   twm_mass_total(&b, &m, NULL, NULL);
   assert_true(m >= 17e3 && m <= 20e3);
   double width = 2 * c.a + c.tyre_width;
@@ -74,9 +74,9 @@ static void test_units_convert(void **state)
   (void)state;
   twm_chassis a, b;
   char err[256];
-  assert_int_equal(twm_chassis_load(DEFAULT_FILE, &a, err, sizeof err), TWM_OK);
+  assert_int_equal(twm_chassis_load(DEFAULT_FILE, &a, err, sizeof err), TWB_OK);
   int rc = twm_chassis_load(DATA("good_units.json"), &b, err, sizeof err);
-  if (rc != TWM_OK)
+  if (rc != TWB_OK)
     fail_msg("%s", err);
   const double *pa = &a.gravity, *pb = &b.gravity;
   size_t n = (sizeof a - offsetof(twm_chassis, gravity)) / sizeof(double);
@@ -92,22 +92,22 @@ typedef struct bad_case {
 } bad_case;
 
 static const bad_case BAD[] = {
-  {"bad_malformed.json", TWM_EPARSE, NULL, "malformed JSON"},
-  {"bad_missing.json", TWM_EPARSE, "geometry.L1", "missing"},
-  {"bad_type.json", TWM_EPARSE, "geometry.a", "expected [value, \"unit\"]"},
-  {"bad_unit_unknown.json", TWM_EPARSE, "geometry.b1", "unknown unit 'furlong'"},
-  {"bad_unit_kind.json", TWM_EPARSE, "bodies.rear.mass", "is a length unit, expected mass"},
-  {"bad_nonfinite.json", TWM_EPHYS, "geometry.r", "not finite"},
-  {"bad_mass_negative.json", TWM_EPHYS, "bodies.front.mass", "must be positive"},
-  {"bad_length_zero.json", TWM_EPHYS, "geometry.r", "must be positive"},
-  {"bad_inertia_asym.json", TWM_EPHYS, "bodies.rear.inertia", "not symmetric"},
-  {"bad_inertia_nonpd.json", TWM_EPHYS, "bodies.leg.inertia", "not positive definite"},
-  {"bad_inertia_triangle.json", TWM_EPHYS, "bodies.wheel.inertia", "triangle inequality"},
-  {"bad_stops_order.json", TWM_EPHYS, "stops.leg_angle0", "out of order"},
-  {"bad_unknown_key.json", TWM_EPARSE, "geometri", "unknown key"},
-  {"bad_unknown_group_key.json", TWM_EPARSE, "tyre.kx", "unknown key"},
-  {"bad_com_shape.json", TWM_EPARSE, "bodies.front.com", "array of 3 numbers"},
-  {"bad_duplicate_key.json", TWM_EPARSE, "tyre.mu", "given twice"},
+  {"bad_malformed.json", TWB_EPARSE, NULL, "malformed JSON"},
+  {"bad_missing.json", TWB_EPARSE, "geometry.L1", "missing"},
+  {"bad_type.json", TWB_EPARSE, "geometry.a", "expected [value, \"unit\"]"},
+  {"bad_unit_unknown.json", TWB_EPARSE, "geometry.b1", "unknown unit 'furlong'"},
+  {"bad_unit_kind.json", TWB_EPARSE, "bodies.rear.mass", "is a length unit, expected mass"},
+  {"bad_nonfinite.json", TWB_EPHYS, "geometry.r", "not finite"},
+  {"bad_mass_negative.json", TWB_EPHYS, "bodies.front.mass", "must be positive"},
+  {"bad_length_zero.json", TWB_EPHYS, "geometry.r", "must be positive"},
+  {"bad_inertia_asym.json", TWB_EPHYS, "bodies.rear.inertia", "not symmetric"},
+  {"bad_inertia_nonpd.json", TWB_EPHYS, "bodies.leg.inertia", "not positive definite"},
+  {"bad_inertia_triangle.json", TWB_EPHYS, "bodies.wheel.inertia", "triangle inequality"},
+  {"bad_stops_order.json", TWB_EPHYS, "stops.leg_angle0", "out of order"},
+  {"bad_unknown_key.json", TWB_EPARSE, "geometri", "unknown key"},
+  {"bad_unknown_group_key.json", TWB_EPARSE, "tyre.kx", "unknown key"},
+  {"bad_com_shape.json", TWB_EPARSE, "bodies.front.com", "array of 3 numbers"},
+  {"bad_duplicate_key.json", TWB_EPARSE, "tyre.mu", "given twice"},
 };
 
 static void check_bad(const char *path, const bad_case *b)
@@ -145,11 +145,11 @@ static void test_unreadable(void **state)
   twm_chassis c;
   char err[256];
   const char *path = DATA("no_such_file.json");
-  assert_int_equal(twm_chassis_load(path, &c, err, sizeof err), TWM_EIO);
+  assert_int_equal(twm_chassis_load(path, &c, err, sizeof err), TWB_EIO);
   assert_non_null(strstr(err, path));
   assert_non_null(strstr(err, "cannot open"));
-  assert_int_equal(twm_chassis_load(DATA(""), &c, err, sizeof err), TWM_EIO); /* a directory */
-  assert_int_equal(twm_chassis_load(NULL, &c, err, sizeof err), TWM_EINVAL);
+  assert_int_equal(twm_chassis_load(DATA(""), &c, err, sizeof err), TWB_EIO); /* a directory */
+  assert_int_equal(twm_chassis_load(NULL, &c, err, sizeof err), TWB_EINVAL);
 }
 
 /* Validation of an in-memory chassis names the field without a file. */
@@ -159,21 +159,21 @@ static void test_validate_struct(void **state)
   twm_chassis c;
   char err[256];
   kin_simple_chassis(&c);
-  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWM_OK);
+  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWB_OK);
   c.gravity = -9.81;
-  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWM_EPHYS);
+  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWB_EPHYS);
   assert_string_equal(err, "field 'gravity': must be positive (got -9.81 m/s^2)");
   kin_simple_chassis(&c);
   c.tyre_cz = NAN;
-  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWM_EPHYS);
+  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWB_EPHYS);
   assert_non_null(strstr(err, "field 'tyre.cz': not finite"));
   kin_simple_chassis(&c);
   c.tyre_width = 2.5;
-  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWM_EPHYS);
+  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWB_EPHYS);
   assert_non_null(strstr(err, "field 'geometry.tyre_width'"));
   kin_simple_chassis(&c);
   c.leg_angle_max = 2.0;
-  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWM_EPHYS);
+  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWB_EPHYS);
   assert_non_null(strstr(err, "field 'stops.leg_angle_max'"));
 }
 
@@ -193,7 +193,7 @@ static void load_expect_clean(const char *path)
   twm_chassis c;
   char err[512];
   int rc = twm_chassis_load(path, &c, err, sizeof err);
-  if (rc != TWM_OK && (strncmp(err, path, strlen(path)) != 0 || strchr(err, '\n')))
+  if (rc != TWB_OK && (strncmp(err, path, strlen(path)) != 0 || strchr(err, '\n')))
     fail_msg("unclean error for rc %d: %s", rc, err);
 }
 
@@ -214,7 +214,7 @@ static void test_corrupted_files(void **state)
     twm_chassis c;
     char err[512];
     write_file(path, buf, cut);
-    assert_int_not_equal(twm_chassis_load(path, &c, err, sizeof err), TWM_OK);
+    assert_int_not_equal(twm_chassis_load(path, &c, err, sizeof err), TWB_OK);
   }
   static const char subst[] = {'"', '9', '}', ']', 'x', '-', ',', '\0', 'e'};
   for (size_t i = 0; i < n; i += 29)

@@ -43,7 +43,7 @@ static void test_level(void **state)
   est_out o;
   const double g[3] = {0, 0, -1}, F[4] = {1e4, 1e4, 1e4, 1e4};
   kin_joints(&j, 0, 0, 0, 0, 0);
-  assert_int_equal(run(&j, g, F, &o), TWM_OK);
+  assert_int_equal(run(&j, g, F, &o), TWB_OK);
   const double x[4] = {2, 2, -3, -3}, y[4] = {1, -1, 1, -1};
   for (int k = 0; k < 4; k++) {
     assert_double_equal(o.N[k], 5000.0 + LEG_WEIGHT_MOMENT, TOL);
@@ -71,12 +71,12 @@ static void test_drive_torque(void **state)
   twm_est_sensors in = {.have_f = 0};
   kin_simple_chassis(&c);
   kin_joints(&j, 0, 0, 0, 0, 0);
-  assert_int_equal(run(&j, g, F, &o0), TWM_OK);
+  assert_int_equal(run(&j, g, F, &o0), TWB_OK);
   memcpy(in.down_O, g, sizeof in.down_O);
   memcpy(in.cyl_force, F, sizeof in.cyl_force);
   for (int k = 0; k < 4; k++)
     in.drive_torque[k] = tau;
-  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWM_OK);
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWB_OK);
   for (int k = 0; k < 4; k++)
     assert_double_equal(o.N[k] - o0.N[k], (k < TWM_RL ? -tau : tau) / c.L1, 1e-3); /* N, of 2 kN */
 }
@@ -93,13 +93,13 @@ static void test_free_fall(void **state)
   twm_est_sensors in = {.down_O = {0, 0, -1}, .have_f = 1};
   kin_simple_chassis(&c);
   kin_joints(&j, 0, 0, 0, 0, 0);
-  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWM_OK);
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWB_OK);
   for (int k = 0; k < 4; k++) {
     assert_double_equal(o.N[k], 0.0, TOL);
     assert_int_equal(o.in[k], 0);
   }
   in.f_O[2] = c.gravity; /* at rest the accelerometer reads +g up: the static case */
-  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWM_OK);
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWB_OK);
   for (int k = 0; k < 4; k++)
     assert_double_equal(o.N[k], LEG_WEIGHT_MOMENT, TOL);
 }
@@ -112,7 +112,7 @@ static void test_rolled_10deg(void **state)
   const double a = 10 * KIN_DEG, ca = cos(a), sa = sin(a);
   const double g[3] = {0, -sa, -ca}, F[4] = {1e4, 1e4, 1e4, 1e4};
   kin_joints(&j, 0, 0, 0, 0, 0);
-  assert_int_equal(run(&j, g, F, &o), TWM_OK);
+  assert_int_equal(run(&j, g, F, &o), TWB_OK);
   const double x[4] = {2, 2, -3, -3}, y[4] = {1, -1, 1, -1};
   for (int k = 0; k < 4; k++) {
     assert_double_equal(o.N[k], 5000.0 / ca + LEG_WEIGHT_MOMENT, 1e-8);
@@ -133,7 +133,7 @@ static void test_pitched_10deg(void **state)
   const double a = 10 * KIN_DEG, ca = cos(a), sa = sin(a);
   const double g[3] = {sa, 0, -ca}, F[4] = {1e4, 1e4, 1e4, 1e4};
   kin_joints(&j, 0, 0, 0, 0, 0);
-  assert_int_equal(run(&j, g, F, &o), TWM_OK);
+  assert_int_equal(run(&j, g, F, &o), TWB_OK);
   double num = 5000.0 + LEG_WEIGHT_MOMENT * ca;
   assert_double_equal(o.N[TWM_FL], num / (ca - 0.5 * sa), 1e-8);
   assert_double_equal(o.N[TWM_FR], num / (ca - 0.5 * sa), 1e-8);
@@ -156,7 +156,7 @@ static void test_one_wheel_unloaded(void **state)
   const double th = 0.3, g[3] = {0, 0, -1};
   const double F[4] = {1e4, -LEG_WEIGHT_MOMENT * cos(th) / 0.5, 1e4, 1e4};
   kin_joints(&j, 0, 0, th, 0, 0);
-  assert_int_equal(run(&j, g, F, &o), TWM_OK);
+  assert_int_equal(run(&j, g, F, &o), TWB_OK);
   assert_int_equal(o.in[TWM_FR], 0);
   assert_double_equal(o.N[TWM_FR], 0.0, 1e-9);
   assert_int_equal(o.in[TWM_FL] + o.in[TWM_RL] + o.in[TWM_RR], 3);
@@ -187,7 +187,7 @@ static void hint_case(int fr_loaded, double roll, double max_turn, double expect
   in.ground_hint_O[1] = -2.0 * sin(roll); /* any length */
   in.ground_hint_O[2] = 2.0 * cos(roll);
   in.max_ground_turn = max_turn;
-  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWM_OK);
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWB_OK);
   assert_int_equal(o.in[TWM_FL] + o.in[TWM_RL] + o.in[TWM_RR], 3);
   assert_int_equal(o.in[TWM_FR], fr_loaded);
   /* FL's centre is (2, 1, 0.5), r = 0.5: its contact c - r n */
@@ -216,7 +216,7 @@ static void test_threshold(void **state)
   const double F[4] = {(300.0 - LEG_WEIGHT_MOMENT) / 0.5, (500.0 - LEG_WEIGHT_MOMENT) / 0.5, 1e4,
                        1e4};
   kin_joints(&j, 0, 0, 0, 0, 0);
-  assert_int_equal(run(&j, g, F, &o), TWM_OK);
+  assert_int_equal(run(&j, g, F, &o), TWB_OK);
   assert_double_equal(o.N[TWM_FL], 300.0, 1e-9);
   assert_int_equal(o.in[TWM_FL], 0);
   assert_int_equal(o.in[TWM_FR], 1);
@@ -233,8 +233,8 @@ static void test_mirror(void **state)
   const double F[4] = {2e4, 3e4, 1.5e4, 4e4}, Fm[4] = {3e4, 2e4, 4e4, 1.5e4};
   static const int mir[4] = {TWM_FR, TWM_FL, TWM_RR, TWM_RL};
   kin_joints(&j, 0, 0.1, 0.1, 0.1, 0.1);
-  assert_int_equal(run(&j, g, F, &o), TWM_OK);
-  assert_int_equal(run(&j, gm, Fm, &m), TWM_OK);
+  assert_int_equal(run(&j, g, F, &o), TWB_OK);
+  assert_int_equal(run(&j, gm, Fm, &m), TWB_OK);
   for (int k = 0; k < 4; k++) {
     assert_double_equal(m.N[mir[k]], o.N[k], 1e-8);
     assert_v3(m.p[mir[k]], o.p[k][0], -o.p[k][1], o.p[k][2], 1e-12);
@@ -246,16 +246,16 @@ static void test_frame(void **state)
   (void)state;
   double R[3][3];
   const double g2[3] = {0, 0, -2}, zero[3] = {0, 0, 0}, bad[3] = {NAN, 0, -1};
-  assert_int_equal(twm_estimate_frame(g2, R), TWM_OK);
+  assert_int_equal(twm_estimate_frame(g2, R), TWB_OK);
   for (int i = 0; i < 3; i++)
     for (int k = 0; k < 3; k++)
       assert_double_equal(R[i][k], i == k ? 1.0 : 0.0, TOL);
   const double gx[3] = {-1, 0, 0}; /* nose straight up: x_l from O's y */
-  assert_int_equal(twm_estimate_frame(gx, R), TWM_OK);
+  assert_int_equal(twm_estimate_frame(gx, R), TWB_OK);
   assert_v3(R[2], 1, 0, 0, TOL);
   assert_v3(R[1], 0, 1, 0, TOL);
-  assert_int_equal(twm_estimate_frame(zero, R), TWM_EINVAL);
-  assert_int_equal(twm_estimate_frame(bad, R), TWM_EINVAL);
+  assert_int_equal(twm_estimate_frame(zero, R), TWB_EINVAL);
+  assert_int_equal(twm_estimate_frame(bad, R), TWB_EINVAL);
 }
 
 static void test_bad_input(void **state)
@@ -266,10 +266,10 @@ static void test_bad_input(void **state)
   const double g[3] = {0, 0, -1}, zero[3] = {0, 0, 0};
   const double F[4] = {1e4, 1e4, 1e4, 1e4}, Fbad[4] = {1e4, NAN, 1e4, 1e4};
   kin_joints(&j, 0, 0, 0, 0, 0);
-  assert_int_equal(run(&j, zero, F, &o), TWM_EINVAL);
-  assert_int_equal(run(&j, g, Fbad, &o), TWM_EINVAL);
+  assert_int_equal(run(&j, zero, F, &o), TWB_EINVAL);
+  assert_int_equal(run(&j, g, Fbad, &o), TWB_EINVAL);
   kin_joints(&j, 0, M_PI / 2, 0, 0, 0); /* FL wheel right under its pivot */
-  assert_int_equal(run(&j, g, F, &o), TWM_EGEOM);
+  assert_int_equal(run(&j, g, F, &o), TWB_EGEOM);
 }
 
 int main(void)

@@ -53,7 +53,7 @@ static void test_block(void **state)
   double n[3], a = 5 * KIN_DEG, t = tan(a);
   twm_ground_flat(&g);
   twm_ground_set_slope(&g, a, 0.0);
-  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 4.0, 1.0, 0.5, 0.25, 0.3), TWM_OK);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 4.0, 1.0, 0.5, 0.25, 0.3), TWB_OK);
   assert_double_equal(twm_ground_height(&g, 4.2, 1.1), 4.2 * t + 0.3, TOL);
   assert_double_equal(twm_ground_height(&g, 4.5, 1.25), 4.5 * t + 0.3, TOL);
   assert_double_equal(twm_ground_height(&g, 4.6, 1.0), 4.6 * t, TOL);
@@ -70,7 +70,7 @@ static void test_bump(void **state)
   twm_ground g;
   double n[3];
   twm_ground_flat(&g);
-  assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 0.0, 0.0, 1.0, 0.0, 0.2), TWM_OK);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 0.0, 0.0, 1.0, 0.0, 0.2), TWB_OK);
   assert_double_equal(twm_ground_height(&g, 0, 0), 0.2, TOL);
   twm_ground_normal(&g, 0, 0, n);
   assert_v3(n, 0, 0, 1, TOL);
@@ -89,9 +89,9 @@ static void test_overlap_and_pit(void **state)
   (void)state;
   twm_ground g;
   twm_ground_flat(&g);
-  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 0, 0, 1, 1, 0.1), TWM_OK);
-  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 0.5, 0, 1, 1, 0.25), TWM_OK);
-  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 5, 5, 1, 1, -0.4), TWM_OK);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 0, 0, 1, 1, 0.1), TWB_OK);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 0.5, 0, 1, 1, 0.25), TWB_OK);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 5, 5, 1, 1, -0.4), TWB_OK);
   assert_double_equal(twm_ground_height(&g, -0.8, 0), 0.1, TOL);
   assert_double_equal(twm_ground_height(&g, 0.2, 0), 0.25, TOL);
   assert_double_equal(twm_ground_height(&g, 5, 5), -0.4, TOL);
@@ -102,13 +102,13 @@ static void test_add_errors(void **state)
   (void)state;
   twm_ground g;
   twm_ground_flat(&g);
-  assert_int_equal(twm_ground_add(&g, 7, 0, 0, 1, 1, 0.1), TWM_EINVAL);
-  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 0, 0, 0, 1, 0.1), TWM_EINVAL);
-  assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 0, 0, 1, 0, NAN), TWM_EINVAL);
-  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, INFINITY, 0, 1, 1, 0.1), TWM_EINVAL);
+  assert_int_equal(twm_ground_add(&g, 7, 0, 0, 1, 1, 0.1), TWB_EINVAL);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 0, 0, 0, 1, 0.1), TWB_EINVAL);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 0, 0, 1, 0, NAN), TWB_EINVAL);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, INFINITY, 0, 1, 1, 0.1), TWB_EINVAL);
   for (int i = 0; i < TWM_GROUND_MAX_OBSTACLES; i++)
-    assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, i, 0, 1, 0, 0.1), TWM_OK);
-  assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 0, 0, 1, 0, 0.1), TWM_ENOMEM);
+    assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, i, 0, 1, 0, 0.1), TWB_OK);
+  assert_int_equal(twm_ground_add(&g, TWM_OBST_BUMP, 0, 0, 1, 0, 0.1), TWB_ENOMEM);
 }
 
 /* The simple chassis (kin_fixture.h) with its legs at 0 over flat ground, O
@@ -131,7 +131,7 @@ static void contact_case_init(contact_case *k, const double q[4], const double t
 /* Contact points and flags of case k at tolerance tol (m); the call must succeed. */
 static void contacts(const contact_case *k, double tol, double p[4][3], int in[4])
 {
-  assert_int_equal(twm_kin_contacts(&k->c, &k->P, &k->j, &k->g, p, in, tol), TWM_OK);
+  assert_int_equal(twm_kin_contacts(&k->c, &k->P, &k->j, &k->g, p, in, tol), TWB_OK);
 }
 
 /* Level chassis on flat ground with legs at 0: wheel centres at 0.5 m above
@@ -170,7 +170,7 @@ static void test_contacts_slope(void **state)
   const double q[4] = {cos(-a / 2), 0, sin(-a / 2), 0}, t[3] = {0, 0, 0};
   contact_case_init(&k, q, t);
   twm_ground_set_slope(&k.g, a, 0.0);
-  assert_int_equal(twm_kin_wheel_centres(&k.c, &k.j, cen), TWM_OK);
+  assert_int_equal(twm_kin_wheel_centres(&k.c, &k.j, cen), TWB_OK);
   contacts(&k, 1e-6, p, in);
   for (int w = 0; w < 4; w++) {
     double cg[3];
@@ -192,7 +192,7 @@ static void test_contacts_block(void **state)
   int in[4];
   const double q[4] = {1, 0, 0, 0}, t[3] = {0, 0, 0.1};
   contact_case_init(&k, q, t);
-  assert_int_equal(twm_ground_add(&k.g, TWM_OBST_BLOCK, 2.0, -1.0, 0.4, 0.4, 0.2), TWM_OK);
+  assert_int_equal(twm_ground_add(&k.g, TWM_OBST_BLOCK, 2.0, -1.0, 0.4, 0.4, 0.2), TWB_OK);
   contacts(&k, 0.01, p, in);
   assert_int_equal(in[TWM_FR], 1);
   assert_int_equal(in[TWM_FL] + in[TWM_RL] + in[TWM_RR], 0);
@@ -213,8 +213,8 @@ static void test_contacts_bump_distance(void **state)
   const double q[4] = {1, 0, 0, 0}, t[3] = {0, 0, 0.15};
   contact_case_init(&k, q, t);
   /* FL wheel centre at (2, 1, 0.65); bump 0.3 m high, radius 1.2 m, centred 0.5 m ahead */
-  assert_int_equal(twm_ground_add(&k.g, TWM_OBST_BUMP, 2.5, 1.0, 1.2, 0.0, 0.3), TWM_OK);
-  assert_int_equal(twm_kin_wheel_centres(&k.c, &k.j, cen), TWM_OK);
+  assert_int_equal(twm_ground_add(&k.g, TWM_OBST_BUMP, 2.5, 1.0, 1.2, 0.0, 0.3), TWB_OK);
+  assert_int_equal(twm_kin_wheel_centres(&k.c, &k.j, cen), TWB_OK);
   twm_pose_to_G(&k.P, cen[TWM_FL], cg);
   double best = 1e9;
   for (int i = 0; i <= 200000; i++) {

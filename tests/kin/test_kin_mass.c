@@ -19,7 +19,7 @@ static void simple_bodies(const twm_joints *j, twm_bodyset *b)
 {
   twm_chassis c;
   kin_simple_chassis(&c);
-  assert_int_equal(twm_mass_bodies(&c, j, b), TWM_OK);
+  assert_int_equal(twm_mass_bodies(&c, j, b), TWB_OK);
 }
 
 /* Lumped leg (arm 100 kg at 0.4 m, wheel 200 kg at 1 m): CoM 0.8 m along
@@ -155,9 +155,9 @@ static void test_velocity_is_derivative(void **state)
     jp.theta[k] += h * rate[k + 1];
     jm.theta[k] -= h * rate[k + 1];
   }
-  assert_int_equal(twm_mass_bodies(&c, &j, &b), TWM_OK);
-  assert_int_equal(twm_mass_bodies(&c, &jp, &bp), TWM_OK);
-  assert_int_equal(twm_mass_bodies(&c, &jm, &bm), TWM_OK);
+  assert_int_equal(twm_mass_bodies(&c, &j, &b), TWB_OK);
+  assert_int_equal(twm_mass_bodies(&c, &jp, &bp), TWB_OK);
+  assert_int_equal(twm_mass_bodies(&c, &jm, &bm), TWB_OK);
   for (int i = 0; i < 6; i++)
     for (int d = 0; d < 3; d++)
       assert_double_equal(b.body[i].vel[d], (bp.body[i].com[d] - bm.body[i].com[d]) / (2 * h),
@@ -180,8 +180,8 @@ static void test_mirror(void **state)
   c.leg.com[2] = 0.1;
   kin_joints(&j, 0.3, 0.1, 0.4, -0.2, 0.6);
   kin_joints(&jm, -0.3, 0.4, 0.1, 0.6, -0.2);
-  assert_int_equal(twm_mass_bodies(&c, &j, &b), TWM_OK);
-  assert_int_equal(twm_mass_bodies(&c, &jm, &bm), TWM_OK);
+  assert_int_equal(twm_mass_bodies(&c, &j, &b), TWB_OK);
+  assert_int_equal(twm_mass_bodies(&c, &jm, &bm), TWB_OK);
   for (int i = 0; i < 6; i++) {
     const twm_body_state *s = &b.body[i], *t = &bm.body[mirror[i]];
     for (int d = 0; d < 3; d++) {
@@ -203,8 +203,8 @@ static void test_bad_args(void **state)
   kin_simple_chassis(&c);
   kin_joints(&j, 0, 0, 0, 0, 0);
   j.theta_dot[2] = NAN;
-  assert_int_equal(twm_mass_bodies(&c, &j, &b), TWM_EINVAL);
-  assert_int_equal(twm_mass_bodies(&c, NULL, &b), TWM_EINVAL);
+  assert_int_equal(twm_mass_bodies(&c, &j, &b), TWB_EINVAL);
+  assert_int_equal(twm_mass_bodies(&c, NULL, &b), TWB_EINVAL);
 }
 
 int main(void)

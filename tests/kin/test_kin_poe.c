@@ -102,7 +102,7 @@ static void test_centres_zero(void **state)
   double cen[4][3];
   kin_simple_chassis(&c);
   kin_joints(&j, 0, 0, 0, 0, 0);
-  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWM_OK);
+  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWB_OK);
   assert_v3(cen[TWM_FL], 2, 1, 0.5, TOL);
   assert_v3(cen[TWM_FR], 2, -1, 0.5, TOL);
   assert_v3(cen[TWM_RL], -3, 1, 0.5, TOL);
@@ -121,7 +121,7 @@ static void test_centres_angles(void **state)
                t3 = 5 * KIN_DEG;
   kin_simple_chassis(&c);
   kin_joints(&j, g, t0, t1, t2, t3);
-  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWM_OK);
+  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWB_OK);
   assert_v3(cen[TWM_FL], 1 + cos(t0), 1, 0.5 - sin(t0), TOL);
   assert_v3(cen[TWM_FR], 1 + cos(t1), -1, 0.5 - sin(t1), TOL);
   const double th[2] = {t2, t3}, l[2] = {1, -1};
@@ -164,7 +164,7 @@ static void test_leg_frames(void **state)
   assert_T(TWM_CT44(T), E2);
   double x[3] = {-1.0, 0, 0}, cen[4][3], p[3]; /* wheel centre: (s L1, 0, 0) */
   twm_T_apply(TWM_CT44(T), x, p);
-  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWM_OK);
+  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWB_OK);
   assert_v3(p, cen[TWM_RR][0], cen[TWM_RR][1], cen[TWM_RR][2], TOL);
 }
 
@@ -179,8 +179,8 @@ static void test_centres_mirror(void **state)
   kin_simple_chassis(&c);
   kin_joints(&j, 0.3, 0.1, 0.4, -0.2, 0.6);
   kin_joints(&jm, -0.3, 0.4, 0.1, 0.6, -0.2);
-  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWM_OK);
-  assert_int_equal(twm_kin_wheel_centres(&c, &jm, cm), TWM_OK);
+  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWB_OK);
+  assert_int_equal(twm_kin_wheel_centres(&c, &jm, cm), TWB_OK);
   for (int k = 0; k < 4; k++)
     assert_v3(cm[mirror[k]], cen[k][0], -cen[k][1], cen[k][2], TOL);
 }
@@ -193,10 +193,10 @@ static void test_centres_bad_args(void **state)
   double cen[4][3];
   kin_simple_chassis(&c);
   kin_joints(&j, NAN, 0, 0, 0, 0);
-  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWM_EINVAL);
+  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWB_EINVAL);
   kin_joints(&j, 0, 0, INFINITY, 0, 0);
-  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWM_EINVAL);
-  assert_int_equal(twm_kin_wheel_centres(NULL, &j, cen), TWM_EINVAL);
+  assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWB_EINVAL);
+  assert_int_equal(twm_kin_wheel_centres(NULL, &j, cen), TWB_EINVAL);
 }
 
 /* q = (cos 45, 0, 0, sin 45) is Rz(90): O's x axis points along G's y. */

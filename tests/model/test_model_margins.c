@@ -20,8 +20,8 @@ static void margins_of(const double (*p)[3], int n, const double com[3], const t
                        twm_margins *m)
 {
   twm_support s;
-  assert_int_equal(twm_support_from_polygon(p, n, com, &s), TWM_OK);
-  assert_int_equal(twm_margins_compute(&s, in, m), TWM_OK);
+  assert_int_equal(twm_support_from_polygon(p, n, com, &s), TWB_OK);
+  assert_int_equal(twm_margins_compute(&s, in, m), TWB_OK);
 }
 
 static void rect_margins(const twm_margin_input *in, twm_margins *m)
@@ -200,16 +200,16 @@ static void test_bad_input(void **state)
   twm_support s;
   twm_margin_input in = twm_margin_input_default();
   twm_margins m;
-  assert_int_equal(twm_support_from_polygon(RECT, 4, RECT_COM, &s), TWM_OK);
-  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_EPHYS); /* mass 0 */
+  assert_int_equal(twm_support_from_polygon(RECT, 4, RECT_COM, &s), TWB_OK);
+  assert_int_equal(twm_margins_compute(&s, &in, &m), TWB_EPHYS); /* mass 0 */
   in.mass = -1;
-  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_EPHYS);
+  assert_int_equal(twm_margins_compute(&s, &in, &m), TWB_EPHYS);
   in.mass = 1;
   in.accel[2] = -9.81; /* free fall: no support force */
-  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_EPHYS);
+  assert_int_equal(twm_margins_compute(&s, &in, &m), TWB_EPHYS);
   in.accel[2] = NAN;
-  assert_int_equal(twm_margins_compute(&s, &in, &m), TWM_EINVAL);
-  assert_int_equal(twm_margins_compute(NULL, &in, &m), TWM_EINVAL);
+  assert_int_equal(twm_margins_compute(&s, &in, &m), TWB_EINVAL);
+  assert_int_equal(twm_margins_compute(NULL, &in, &m), TWB_EINVAL);
 }
 
 int main(void)

@@ -37,7 +37,7 @@ static int setup(void **state)
     free(f);
     return -1;
   }
-  if (twm_tilt_create(&f->sol) != TWM_OK) {
+  if (twm_tilt_create(&f->sol) != TWB_OK) {
     free(f);
     return -1;
   }
@@ -70,7 +70,7 @@ static twm_chassis_tilt stance(const fixture *f, int right)
 static twm_prediction run(fixture *f, const twm_chassis_tilt *ct, const twm_tilt_config *cfg)
 {
   twm_prediction p;
-  assert_int_equal(twm_predict_chassis(f->sol, ct, 0.0, W0, 3.0, 64, cfg, &p), TWM_OK);
+  assert_int_equal(twm_predict_chassis(f->sol, ct, 0.0, W0, 3.0, 64, cfg, &p), TWB_OK);
   return p;
 }
 
@@ -109,12 +109,12 @@ static void test_rigid_when_joints_still(void **state)
   double cen[4][3], com[3], I[3][3], m;
   twm_bodyset b;
   twm_support s;
-  assert_int_equal(twm_kin_wheel_centres(&f->c, &ct.j0, cen), TWM_OK);
-  assert_int_equal(twm_mass_bodies(&f->c, &ct.j0, &b), TWM_OK);
+  assert_int_equal(twm_kin_wheel_centres(&f->c, &ct.j0, cen), TWB_OK);
+  assert_int_equal(twm_mass_bodies(&f->c, &ct.j0, &b), TWB_OK);
   twm_mass_total(&b, &m, com, I);
   for (int k = 0; k < 4; k++)
     cen[k][2] -= f->c.r; /* level stance: O axes are ground axes */
-  assert_int_equal(twm_support_build(CP3(cen), NULL, 4, com, &s), TWM_OK);
+  assert_int_equal(twm_support_build(CP3(cen), NULL, 4, com, &s), TWB_OK);
   int edge = -1;
   for (int i = 0; i < s.n; i++)
     if (s.edge[i].from == TWM_FR && s.edge[i].to == TWM_RR)
@@ -122,7 +122,7 @@ static void test_rigid_when_joints_still(void **state)
   assert_true(edge >= 0);
   assert_int_equal(twm_predict_rigid(f->sol, &s, edge, m, CP3(I), NULL, f->c.gravity, 0.0, W0, 3.0,
                                      64, NULL, &pr),
-                   TWM_OK);
+                   TWB_OK);
   assert_double_equal(pc.peak_tilt, pr.peak_tilt, 1e-9);
   assert_double_equal(pc.time_to_peak, pr.time_to_peak, 1e-7);
   assert_double_equal(pc.run.t_touch, pr.run.t_touch, 1e-7);
@@ -217,15 +217,15 @@ static void test_bad_arguments(void **state)
   twm_chassis_tilt ct = stance(f, 1);
   twm_prediction p;
   ct.wheel_b = ct.wheel_a;
-  assert_int_equal(twm_predict_chassis(f->sol, &ct, 0, W0, 3, 64, NULL, &p), TWM_EINVAL);
+  assert_int_equal(twm_predict_chassis(f->sol, &ct, 0, W0, 3, 64, NULL, &p), TWB_EINVAL);
   ct = stance(f, 1);
   ct.wheel_c = 7;
-  assert_int_equal(twm_predict_chassis(f->sol, &ct, 0, W0, 3, 64, NULL, &p), TWM_EINVAL);
+  assert_int_equal(twm_predict_chassis(f->sol, &ct, 0, W0, 3, 64, NULL, &p), TWB_EINVAL);
   ct = stance(f, 1);
   ct.j0.theta[0] = NAN;
-  assert_int_not_equal(twm_predict_chassis(f->sol, &ct, 0, W0, 3, 64, NULL, &p), TWM_OK);
+  assert_int_not_equal(twm_predict_chassis(f->sol, &ct, 0, W0, 3, 64, NULL, &p), TWB_OK);
   ct = stance(f, 1);
-  assert_int_equal(twm_predict_chassis(NULL, &ct, 0, W0, 3, 64, NULL, &p), TWM_EINVAL);
+  assert_int_equal(twm_predict_chassis(NULL, &ct, 0, W0, 3, 64, NULL, &p), TWB_EINVAL);
 }
 
 int main(void)

@@ -27,7 +27,7 @@ static void test_hull_orders_clockwise(void **state)
   (void)state;
   const double p[4][3] = {{2, 1.3, 0}, {2, -1.3, 0}, {-2, 1.3, 0}, {-2, -1.3, 0}};
   twm_support s;
-  assert_int_equal(twm_support_build(p, NULL, 4, RECT_COM, &s), TWM_OK);
+  assert_int_equal(twm_support_build(p, NULL, 4, RECT_COM, &s), TWB_OK);
   assert_int_equal(s.n, 4);
   assert_true(s.clockwise);
   int start = 0;
@@ -46,7 +46,7 @@ static void test_edge_axes_and_pyramid(void **state)
 {
   (void)state;
   twm_support s;
-  assert_int_equal(twm_support_from_polygon(RECT, 4, RECT_COM, &s), TWM_OK);
+  assert_int_equal(twm_support_from_polygon(RECT, 4, RECT_COM, &s), TWB_OK);
   const twm_edge *e = &s.edge[1];
   assert_int_equal(e->from, 1);
   assert_int_equal(e->to, 2);
@@ -66,7 +66,7 @@ static void test_counter_clockwise_polygon(void **state)
   (void)state;
   const double p[4][3] = {{2, -1.3, 0}, {2, 1.3, 0}, {-2, 1.3, 0}, {-2, -1.3, 0}};
   twm_support s;
-  assert_int_equal(twm_support_from_polygon(p, 4, RECT_COM, &s), TWM_OK);
+  assert_int_equal(twm_support_from_polygon(p, 4, RECT_COM, &s), TWB_OK);
   assert_false(s.clockwise);
   /* edge 3 runs (-2,-1.3) -> (2,-1.3): the right side */
   assert_v3(s.edge[3].axis, 1, 0, 0);
@@ -81,7 +81,7 @@ static void test_lifted_wheel_triangle(void **state)
   const double p[4][3] = {{2, 1.3, 0}, {2, -1.3, 0.3}, {-2, 1.3, 0}, {-2, -1.3, 0}};
   const int contact[4] = {1, 0, 1, 1};
   twm_support s;
-  assert_int_equal(twm_support_build(p, contact, 4, RECT_COM, &s), TWM_OK);
+  assert_int_equal(twm_support_build(p, contact, 4, RECT_COM, &s), TWB_OK);
   assert_int_equal(s.n, 3);
   for (int i = 0; i < 3; i++)
     assert_int_not_equal(s.index[i], TWM_FR);
@@ -103,7 +103,7 @@ static void test_interior_point_dropped(void **state)
   (void)state;
   const double p[4][3] = {{2, 0, 0}, {-1, 1.5, 0}, {0, 0, 0}, {-1, -1.5, 0}};
   twm_support s;
-  assert_int_equal(twm_support_build(p, NULL, 4, RECT_COM, &s), TWM_OK);
+  assert_int_equal(twm_support_build(p, NULL, 4, RECT_COM, &s), TWB_OK);
   assert_int_equal(s.n, 3);
   for (int i = 0; i < 3; i++)
     assert_int_not_equal(s.index[i], 2);
@@ -119,13 +119,13 @@ static void test_degenerate_inputs(void **state)
   memcpy(bad, RECT, sizeof bad);
   bad[2][1] = NAN;
   twm_support s;
-  assert_int_equal(twm_support_build(line, NULL, 3, RECT_COM, &s), TWM_EGEOM);
-  assert_int_equal(twm_support_build(RECT, two, 4, RECT_COM, &s), TWM_EGEOM);
-  assert_int_equal(twm_support_from_polygon(bow, 4, RECT_COM, &s), TWM_EGEOM);
-  assert_int_equal(twm_support_from_polygon(RECT, 2, RECT_COM, &s), TWM_EGEOM);
-  assert_int_equal(twm_support_build(CP3(bad), NULL, 4, RECT_COM, &s), TWM_EINVAL);
-  assert_int_equal(twm_support_build(RECT, NULL, 5, RECT_COM, &s), TWM_EINVAL);
-  assert_int_equal(twm_support_build(RECT, NULL, 4, NULL, &s), TWM_EINVAL);
+  assert_int_equal(twm_support_build(line, NULL, 3, RECT_COM, &s), TWB_EGEOM);
+  assert_int_equal(twm_support_build(RECT, two, 4, RECT_COM, &s), TWB_EGEOM);
+  assert_int_equal(twm_support_from_polygon(bow, 4, RECT_COM, &s), TWB_EGEOM);
+  assert_int_equal(twm_support_from_polygon(RECT, 2, RECT_COM, &s), TWB_EGEOM);
+  assert_int_equal(twm_support_build(CP3(bad), NULL, 4, RECT_COM, &s), TWB_EINVAL);
+  assert_int_equal(twm_support_build(RECT, NULL, 5, RECT_COM, &s), TWB_EINVAL);
+  assert_int_equal(twm_support_build(RECT, NULL, 4, NULL, &s), TWB_EINVAL);
 }
 
 /* Plane of three points on a cross slope of 20 deg: normal (0, -sin, cos). */
@@ -134,10 +134,10 @@ static void test_contact_plane_slope(void **state)
   (void)state;
   double p[3][3] = {{2, 1.3, 0}, {2, -1.3, 0}, {-2, -1.3, 0}}, n[3];
   rotate_x(p, 3, 20 * DEG);
-  assert_int_equal(twm_support_plane(p[0], p[1], p[2], n), TWM_OK);
+  assert_int_equal(twm_support_plane(p[0], p[1], p[2], n), TWB_OK);
   assert_v3(n, 0, -sin(20 * DEG), cos(20 * DEG));
   const double wall[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}};
-  assert_int_equal(twm_support_plane(wall[0], wall[1], wall[2], n), TWM_EGEOM);
+  assert_int_equal(twm_support_plane(wall[0], wall[1], wall[2], n), TWB_EGEOM);
 }
 
 int main(void)

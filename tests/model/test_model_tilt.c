@@ -42,8 +42,8 @@ typedef struct fixture {
 static int setup(void **state)
 {
   fixture *f = calloc(1, sizeof *f);
-  if (!f || twm_tilt_create(&f->sol) != TWM_OK ||
-      twm_support_from_polygon(RECT, 4, RECT_COM, &f->s) != TWM_OK)
+  if (!f || twm_tilt_create(&f->sol) != TWB_OK ||
+      twm_support_from_polygon(RECT, 4, RECT_COM, &f->s) != TWB_OK)
     return -1;
   *state = f;
   return 0;
@@ -60,7 +60,7 @@ static int teardown(void **state)
 static void predict(fixture *f, int edge, double w, const twm_tilt_config *cfg, twm_prediction *p)
 {
   assert_int_equal(twm_predict_rigid(f->sol, &f->s, edge, M, INERTIA, NULL, G, 0.0, w, 3.0, 64, cfg, p),
-                   TWM_OK);
+                   TWB_OK);
 }
 
 static void test_energy_conserved(void **state)
@@ -210,7 +210,7 @@ static int ramp_coeffs(double t, void *user, twm_tilt_coeffs *k)
   k->mass = 100.0;
   k->r_c[1] = 1.0;
   k->r_c[2] = 1.0;
-  return TWM_OK;
+  return TWB_OK;
 }
 
 static void test_momentum_exchange(void **state)
@@ -225,7 +225,7 @@ static void test_momentum_exchange(void **state)
   cfg.user = &r;
   cfg.stop_at_tip = 0;
   double w0 = 1.0;
-  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, w0, 2.0, 21, &res), TWM_OK);
+  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, w0, 2.0, 21, &res), TWB_OK);
   /* rises until t = w0 J / beta = 2.5 s: no touchdown within 2 s */
   assert_int_equal(res.n, 21);
   for (int i = 0; i < res.n; i++) {
@@ -235,7 +235,7 @@ static void test_momentum_exchange(void **state)
   }
   cfg.method = TWM_TILT_FIXED;
   cfg.dt_fixed = 0.1;
-  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, w0, 2.0, 21, &res), TWM_OK);
+  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, w0, 2.0, 21, &res), TWB_OK);
   assert_double_equal(res.sample[20].phi_dot, w0 - r.beta * 2.0 / r.J, 1e-12);
 }
 
@@ -258,11 +258,11 @@ static void test_bodies_equal_rigid(void **state)
     b.body[k].inertia[2][2] = (2400 - M * 0.25) / 2;
   }
   const double p[3] = {2.0, -1.3, 0.0}, u[3] = {1, 0, 0}, g[3] = {0, 0, -G};
-  assert_int_equal(twm_predict_bodies(f->sol, &b, p, u, g, 0.0, 0.3, 3.0, 64, NULL, &pb), TWM_OK);
+  assert_int_equal(twm_predict_bodies(f->sol, &b, p, u, g, 0.0, 0.3, 3.0, 64, NULL, &pb), TWB_OK);
   predict(f, 1, 0.3, NULL, &pr);
   assert_double_equal(pb.peak_tilt, pr.peak_tilt, 1e-12);
   assert_double_equal(pb.run.t_touch, pr.run.t_touch, 1e-12);
-  assert_int_equal(twm_predict_bodies(f->sol, &b, p, u, g, 0.0, 0.3, 3.0, 1, NULL, &pb), TWM_EINVAL);
+  assert_int_equal(twm_predict_bodies(f->sol, &b, p, u, g, 0.0, 0.3, 3.0, 1, NULL, &pb), TWB_EINVAL);
 }
 
 static void test_coeffs_from_bodies(void **state)
@@ -294,19 +294,19 @@ static void test_bad_arguments(void **state)
   cfg.gravity[2] = -9.81;
   cfg.coeffs = ramp_coeffs;
   cfg.user = &r;
-  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, 1.0, 2.0, 21, &res), TWM_EPHYS); /* J = 0 */
+  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, 1.0, 2.0, 21, &res), TWB_EPHYS); /* J = 0 */
   r.J = 1.0;
-  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, 1.0, 2.0, 1, &res), TWM_EINVAL);
-  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, 1.0, 2.0, 65, &res), TWM_EINVAL);
-  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, 1.0, -1.0, 21, &res), TWM_EINVAL);
-  assert_int_equal(twm_tilt_run(f->sol, &cfg, NAN, 1.0, 1.0, 21, &res), TWM_EINVAL);
+  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, 1.0, 2.0, 1, &res), TWB_EINVAL);
+  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, 1.0, 2.0, 65, &res), TWB_EINVAL);
+  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, 1.0, -1.0, 21, &res), TWB_EINVAL);
+  assert_int_equal(twm_tilt_run(f->sol, &cfg, NAN, 1.0, 1.0, 21, &res), TWB_EINVAL);
   cfg.axis[0] = 2.0;
-  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, 1.0, 1.0, 21, &res), TWM_EINVAL);
+  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, 1.0, 1.0, 21, &res), TWB_EINVAL);
   twm_prediction p;
   assert_int_equal(twm_predict_rigid(f->sol, &f->s, 4, M, INERTIA, NULL, G, 0, 0.1, 1, 8, NULL, &p),
-                   TWM_EINVAL);
+                   TWB_EINVAL);
   assert_int_equal(twm_predict_rigid(f->sol, &f->s, 1, 0.0, INERTIA, NULL, G, 0, 0.1, 1, 8, NULL, &p),
-                   TWM_EPHYS);
+                   TWB_EPHYS);
 }
 
 int main(void)

@@ -31,7 +31,7 @@ static int block_coeffs(double t, void *user, twm_tilt_coeffs *k)
   k->r_c[1] = 1.0;
   k->r_c[2] = 1.0;
   k->phi_touch = b->phi_touch;
-  return TWM_OK;
+  return TWB_OK;
 }
 
 static void run_block(double phi_touch, int method, twm_tilt_result *res)
@@ -45,8 +45,8 @@ static void run_block(double phi_touch, int method, twm_tilt_result *res)
   cfg.user = &b;
   cfg.method = method;
   cfg.dt_fixed = 0.01;
-  assert_int_equal(twm_tilt_create(&sol), TWM_OK);
-  assert_int_equal(twm_tilt_run(sol, &cfg, 0.0, 0.05, 3.0, 31, res), TWM_OK);
+  assert_int_equal(twm_tilt_create(&sol), TWB_OK);
+  assert_int_equal(twm_tilt_run(sol, &cfg, 0.0, 0.05, 3.0, 31, res), TWB_OK);
   twm_tilt_destroy(sol);
 }
 

@@ -517,7 +517,7 @@ static void restore_continues(void **state)
   assert_int_equal(cl->alert_id, 7);
   assert_int_equal(cl->raise_t_ns, 5);
   a.kind = (tiltwin_AlertKind)9;
-  assert_int_equal(twmon_restore(m, &a), TWMON_EINVAL);
+  assert_int_equal(twmon_restore(m, &a), TWB_EINVAL);
   twmon_destroy(m);
 }
 
@@ -554,14 +554,14 @@ static void garbage_rejected_and_counted(void **state)
   tiltwin_TiltPoint pts[8];
   tiltwin_TwinEstimate e = estimate_at(1, 1, 0, 0.0, pts, 8);
   e.fa_measure = NAN;
-  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWMON_EINVAL);
+  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EINVAL);
   e = estimate_at(1, 1, 0, 0.0, pts, 8);
   e.axis_dir[1] = 0.5;
-  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWMON_EINVAL);
+  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EINVAL);
   assert_non_null(strstr(why, "axis_dir"));
   e = estimate_at(1, 1, 0, 0.0, pts, 8);
   pts[3].t = 0.0f;
-  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWMON_EINVAL);
+  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EINVAL);
   assert_int_equal(sts->estimates_rejected, 3);
   assert_int_equal(s.n, 0);
   twmon_destroy(m);
@@ -659,19 +659,19 @@ static void options(void **state)
   assert_true(o.json);
   assert_int_equal(o.dds.domain_id, 3);
   char *bad1[] = {"m", "--fa-warn", "abc"};
-  assert_int_equal(twmon_opts_parse(&o, 3, bad1, err, sizeof err), TWMON_EINVAL);
+  assert_int_equal(twmon_opts_parse(&o, 3, bad1, err, sizeof err), TWB_EINVAL);
   assert_non_null(strstr(err, "--fa-warn"));
   char *bad2[] = {"m", "--dem-clear", "10"};
-  assert_int_equal(twmon_opts_parse(&o, 3, bad2, err, sizeof err), TWMON_EINVAL);
+  assert_int_equal(twmon_opts_parse(&o, 3, bad2, err, sizeof err), TWB_EINVAL);
   assert_non_null(strstr(err, "--dem-clear"));
   char *bad3[] = {"m", "--monitor-id", "-1"};
-  assert_int_equal(twmon_opts_parse(&o, 3, bad3, err, sizeof err), TWMON_EINVAL);
+  assert_int_equal(twmon_opts_parse(&o, 3, bad3, err, sizeof err), TWB_EINVAL);
   char *bad4[] = {"m", "--bogus"};
-  assert_int_equal(twmon_opts_parse(&o, 2, bad4, err, sizeof err), TWMON_EINVAL);
+  assert_int_equal(twmon_opts_parse(&o, 2, bad4, err, sizeof err), TWB_EINVAL);
   char *bad5[] = {"m", "--div-time"};
-  assert_int_equal(twmon_opts_parse(&o, 2, bad5, err, sizeof err), TWMON_EINVAL);
+  assert_int_equal(twmon_opts_parse(&o, 2, bad5, err, sizeof err), TWB_EINVAL);
   char *bad6[] = {"m", "--div-angle", "nan"};
-  assert_int_equal(twmon_opts_parse(&o, 3, bad6, err, sizeof err), TWMON_EINVAL);
+  assert_int_equal(twmon_opts_parse(&o, 3, bad6, err, sizeof err), TWB_EINVAL);
   twmon_config d = twmon_config_default();
   assert_int_equal(twmon_config_check(&d, err, sizeof err), 0);
 }

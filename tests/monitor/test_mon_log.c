@@ -28,7 +28,7 @@ static int collect(void *ud, const tiltwin_Alert *a)
 {
   loaded *l = ud;
   if (l->n >= MAXREC)
-    return TWMON_ENOMEM;
+    return TWB_ENOMEM;
   l->rec[l->n++] = *a;
   return 0;
 }
@@ -121,7 +121,7 @@ static void json_round_trip(void **state)
   n = twmon_alert_to_json(&a, buf, sizeof buf);
   assert_int_equal(twmon_alert_from_json(buf, (size_t)n, &b, err, sizeof err), 0);
   assert_true(isnan(b.value));
-  assert_int_equal(twmon_alert_to_json(&a, buf, 10), TWMON_EINVAL);
+  assert_int_equal(twmon_alert_to_json(&a, buf, 10), TWB_EINVAL);
 }
 
 static void json_errors_name_the_field(void **state)
@@ -131,15 +131,15 @@ static void json_errors_name_the_field(void **state)
   tiltwin_Alert b;
   const char *no_kind = "{\"alert_id\":1,\"vehicle_id\":1,\"monitor_id\":1,\"severity\":\"INFO\",\"state\":\"RAISED\","
                         "\"raise_t_ns\":0,\"clear_t_ns\":0,\"value\":0,\"threshold\":0,\"reason\":\"\"}";
-  assert_int_equal(twmon_alert_from_json(no_kind, strlen(no_kind), &b, err, sizeof err), TWMON_EPARSE);
+  assert_int_equal(twmon_alert_from_json(no_kind, strlen(no_kind), &b, err, sizeof err), TWB_EPARSE);
   assert_non_null(strstr(err, "kind"));
   const char *bad_id = "{\"alert_id\":1.5}";
-  assert_int_equal(twmon_alert_from_json(bad_id, strlen(bad_id), &b, err, sizeof err), TWMON_EPARSE);
+  assert_int_equal(twmon_alert_from_json(bad_id, strlen(bad_id), &b, err, sizeof err), TWB_EPARSE);
   assert_non_null(strstr(err, "alert_id"));
   const char *torn = "{\"alert_id\":1,\"vehi";
-  assert_int_equal(twmon_alert_from_json(torn, strlen(torn), &b, err, sizeof err), TWMON_EPARSE);
+  assert_int_equal(twmon_alert_from_json(torn, strlen(torn), &b, err, sizeof err), TWB_EPARSE);
   const char *trailing = "{}x";
-  assert_int_equal(twmon_alert_from_json(trailing, strlen(trailing), &b, err, sizeof err), TWMON_EPARSE);
+  assert_int_equal(twmon_alert_from_json(trailing, strlen(trailing), &b, err, sizeof err), TWB_EPARSE);
 }
 
 /* Appends, closes, reopens: every record back in order, ids continue. */
@@ -248,7 +248,7 @@ static void damaged_middle_line(void **state)
   write_raw(path, line, (size_t)n);
   off_t before = size_of(path);
   loaded l = {.n = 0};
-  assert_int_equal(twmon_log_open(path, collect, &l, &info, &log, err, sizeof err), TWMON_EPARSE);
+  assert_int_equal(twmon_log_open(path, collect, &l, &info, &log, err, sizeof err), TWB_EPARSE);
   assert_non_null(strstr(err, path));
   assert_non_null(strstr(err, "line 2"));
   assert_int_equal(l.n, 0); /* nothing restored from a refused file */
@@ -267,7 +267,7 @@ static void foreign_file_untouched(void **state)
   assert_true(fd >= 0);
   close(fd);
   write_raw(path, "junk\n{\"alert_id\":1}\n", 21);
-  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), TWMON_EPARSE);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), TWB_EPARSE);
   assert_non_null(strstr(err, "line 1"));
   assert_int_equal(size_of(path), 21);
 }
@@ -279,13 +279,13 @@ static void second_monitor_is_refused(void **state)
   twmon_log *log, *other = NULL;
   temp_path(path, sizeof path);
   assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), 0);
-  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &other, err, sizeof err), TWMON_EBUSY);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &other, err, sizeof err), TWB_EBUSY);
   assert_null(other);
   twmon_log_close(log);
   assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &other, err, sizeof err), 0);
   twmon_log_close(other);
   assert_int_equal(twmon_log_open("/nonexistent-dir/x.jsonl", NULL, NULL, NULL, &other, err, sizeof err),
-                   TWMON_EIO);
+                   TWB_EIO);
   assert_non_null(strstr(err, "/nonexistent-dir/x.jsonl"));
 }
 

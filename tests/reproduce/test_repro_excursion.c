@@ -99,20 +99,20 @@ static void test_errors_leave_output(void **state)
   memset(&x, 0x5a, sizeof x);
   orig = x;
   /* never above the onset */
-  assert_int_equal(trp_excursion_find(s, N, 40 * DEG, &x), TRP_ENOONSET);
+  assert_int_equal(trp_excursion_find(s, N, 40 * DEG, &x), TWB_ENOONSET);
   /* history cut before the rate turns */
-  assert_int_equal(trp_excursion_find(s, 500, 1.0 * DEG, &x), TRP_ENOPEAK);
-  assert_int_equal(trp_excursion_find(NULL, N, 1.0 * DEG, &x), TRP_EINVAL);
-  assert_int_equal(trp_excursion_find(s, 1, 1.0 * DEG, &x), TRP_EINVAL);
-  assert_int_equal(trp_excursion_find(s, N, 0.0, &x), TRP_EINVAL);
-  assert_int_equal(trp_excursion_find(s, N, NAN, &x), TRP_EINVAL);
+  assert_int_equal(trp_excursion_find(s, 500, 1.0 * DEG, &x), TWB_ENOPEAK);
+  assert_int_equal(trp_excursion_find(NULL, N, 1.0 * DEG, &x), TWB_EINVAL);
+  assert_int_equal(trp_excursion_find(s, 1, 1.0 * DEG, &x), TWB_EINVAL);
+  assert_int_equal(trp_excursion_find(s, N, 0.0, &x), TWB_EINVAL);
+  assert_int_equal(trp_excursion_find(s, N, NAN, &x), TWB_EINVAL);
   s[700].tilt = NAN;
-  assert_int_equal(trp_excursion_find(s, N, 1.0 * DEG, &x), TRP_EDATA);
+  assert_int_equal(trp_excursion_find(s, N, 1.0 * DEG, &x), TWB_EDATA);
   s[700].tilt = 0.0;
   s[900].t = s[899].t;
-  assert_int_equal(trp_excursion_find(s, N, 1.0 * DEG, &x), TRP_EDATA);
+  assert_int_equal(trp_excursion_find(s, N, 1.0 * DEG, &x), TWB_EDATA);
   assert_memory_equal(&x, &orig, sizeof x);
-  assert_string_equal(trp_strerror(TRP_ENOPEAK), "no tilt peak before the end of the run");
+  assert_string_equal(twb_strerror(TWB_ENOPEAK), "no tilt peak before the end of the run");
   free(s);
 }
 

@@ -129,14 +129,14 @@ static void test_bad_input(void **state)
   tiltwin_ChassisState s = rolled(&f->chassis, 0.0, 0.0);
   trp_model_in in = input(f, &s, 0);
   trp_model_out out;
-  assert_int_equal(trp_model_side(f->sol, &in, &out), TWM_EINVAL);
+  assert_int_equal(trp_model_side(f->sol, &in, &out), TWB_EINVAL);
   in.side = 1;
-  assert_int_equal(trp_model_side(NULL, &in, &out), TWM_EINVAL);
+  assert_int_equal(trp_model_side(NULL, &in, &out), TWB_EINVAL);
   in.state = NULL;
-  assert_int_equal(trp_model_side(f->sol, &in, &out), TWM_EINVAL);
+  assert_int_equal(trp_model_side(f->sol, &in, &out), TWB_EINVAL);
   in.state = &s;
   s.att_q[0] = 0.0; /* degenerate quaternion */
-  assert_int_equal(trp_model_side(f->sol, &in, &out), TWM_EINVAL);
+  assert_int_equal(trp_model_side(f->sol, &in, &out), TWB_EINVAL);
 }
 
 int main(void)

@@ -73,9 +73,9 @@ static void degenerate_input_is_refused(void **state)
   const double q0[4] = {0, 0, 0, 0}, q[4] = {1, 0, 0, 0}, u0[3] = {0, 0, 0}, u[3] = {1, 0, 0};
   const double qn[4] = {NAN, 0, 0, 0};
   double t = 5.0;
-  assert_int_equal(twm_attitude_tilt(q0, u, &t), TWM_EINVAL);
-  assert_int_equal(twm_attitude_tilt(q, u0, &t), TWM_EINVAL);
-  assert_int_equal(twm_attitude_tilt(qn, u, &t), TWM_EINVAL);
+  assert_int_equal(twm_attitude_tilt(q0, u, &t), TWB_EINVAL);
+  assert_int_equal(twm_attitude_tilt(q, u0, &t), TWB_EINVAL);
+  assert_int_equal(twm_attitude_tilt(qn, u, &t), TWB_EINVAL);
   assert_double_equal(t, 5.0, 0.0);
 }
 

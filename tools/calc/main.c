@@ -9,7 +9,7 @@
 #include <cjson/cJSON.h>
 
 #include "twm_chassis.h"
-#include "twm_error.h"
+#include "twb_error.h"
 #include "twm_kin.h"
 #include "twm_margins.h"
 #include "twm_mass.h"
@@ -321,11 +321,11 @@ static int print_json(cJSON *root)
 
 static int model_error(int rc, const char *what)
 {
-  if (rc == TWM_EGEOM)
+  if (rc == TWB_EGEOM)
     return bad("contacts", "degenerate or non-convex polygon (give the points in polygon order)");
-  if (rc == TWM_EINVAL || rc == TWM_EPHYS)
-    return bad_msg("input", twm_strerror(rc));
-  fprintf(stderr, "tiltwin-calc: %s: %s\n", what, twm_strerror(rc));
+  if (rc == TWB_EINVAL || rc == TWB_EPHYS)
+    return bad_msg("input", twb_strerror(rc));
+  fprintf(stderr, "tiltwin-calc: %s: %s\n", what, twb_strerror(rc));
   return CALC_FAIL;
 }
 
@@ -409,7 +409,7 @@ static int default_stance(const twm_chassis *c, double p[TWM_NWHEELS][3], double
   for (int k = 0; k < TWM_NWHEELS; k++)
     p[k][2] -= c->r;
   twm_mass_total(&b, mass, com, NULL);
-  return TWM_OK;
+  return TWB_OK;
 }
 
 static int cmd_chassis(const char *path)

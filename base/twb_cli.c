@@ -1,11 +1,11 @@
-/* tw_cli: command-line number parsing shared by the tiltwin programs. */
-#include "tw_cli.h"
+/* twb_cli: command-line number parsing shared by the tiltwin programs. */
+#include "twb_cli.h"
 
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 
-int tw_cli_number(const char *prog, const char *opt, const char *s, double lo, double hi, double *out)
+int twb_cli_number(const char *prog, const char *opt, const char *s, double lo, double hi, double *out)
 {
   char *end;
   double v;
