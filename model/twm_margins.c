@@ -179,3 +179,25 @@ int twm_margins_tip_edge(const twm_support *s, const twm_margins *m)
   }
   return best;
 }
+
+/* Index of the edge of s between contacts a and b, or -1. */
+static int edge_between(const twm_support *s, int a, int b)
+{
+  for (int i = 0; i < s->n; i++)
+    if ((s->edge[i].from == a && s->edge[i].to == b) || (s->edge[i].from == b && s->edge[i].to == a))
+      return i;
+  return -1;
+}
+
+int twm_margins_tip_axis(const twm_support *foot, const twm_margins *m, const int in_contact[TWM_NWHEELS],
+                         int *on_pair)
+{
+  int pair[TWM_NWHEELS], np = 0, e;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    if (in_contact[k])
+      pair[np++] = k;
+  e = np == 2 ? edge_between(foot, pair[0], pair[1]) : -1;
+  if (on_pair != NULL)
+    *on_pair = e >= 0;
+  return e >= 0 ? e : twm_margins_tip_edge(foot, m);
+}

@@ -68,4 +68,14 @@ int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_ma
  * Returns the edge index. */
 int twm_margins_tip_edge(const twm_support *s, const twm_margins *m);
 
+/* The tilt axis the chassis would tip over first, the one rule of the twin
+ * and of the plant's truth: an edge of the footprint foot (the polygon of all
+ * four contacts; m its margins), since over a diagonal of a triangle of loaded
+ * wheels the chassis only rocks until the lifted wheel lands. With exactly two
+ * wheels in contact (in_contact: 1 per loaded wheel) it is the edge through
+ * them, where the footprint has one (*on_pair = 1, else 0); otherwise
+ * twm_margins_tip_edge. on_pair may be NULL. Returns the edge index. */
+int twm_margins_tip_axis(const twm_support *foot, const twm_margins *m, const int in_contact[TWM_NWHEELS],
+                         int *on_pair);
+
 #endif

@@ -1392,13 +1392,9 @@ static void rot_x(double phi, const double p[3], double o[3])
   o[2] = s * y + c * z;
 }
 
-/* The tilt axis: an edge of the footprint of all four contacts (over a
- * diagonal of a loaded triangle the chassis only rocks onto the lifted
- * wheel), the loaded pair's when two wheels carry the machine, else the
- * footprint edge of least dynamic energy margin (twm_margins_tip_edge, the
- * twin's rule too). With only
- * two wheels loaded the static margin is that edge's. p and cg in the
- * gravity frame. */
+/* The tilt axis, by the twin's rule (twm_margins_tip_axis). With only two
+ * wheels loaded the static margin is that edge's. p and cg in the gravity
+ * frame. */
 static void truth_axis(const twp_vehicle *v, const double p[4][3], const int in_contact[4], const double cg[3],
                        double mass, tiltwin_PlantTruth *tr)
 {
@@ -1407,7 +1403,7 @@ static void truth_axis(const twp_vehicle *v, const double p[4][3], const int in_
   twm_margin_input in = twm_margin_input_default();
   const dReal *w = dBodyGetAngularVel(v->front), *u = dBodyGetLinearVel(v->front);
   double wg[3] = {w[0], w[1], w[2]}, ug[3] = {u[0], u[1], u[2]};
-  int pair[2], np = 0, e;
+  int e;
   if (twm_support_build(p, NULL, 4, cg, &foot) != 0)
     return;
   in.mass = mass;
@@ -1416,14 +1412,7 @@ static void truth_axis(const twp_vehicle *v, const double p[4][3], const int in_
   rot_x(v->phi, ug, in.vel);
   if (twm_margins_compute(&foot, &in, &mg) != 0)
     return;
-  e = twm_margins_tip_edge(&foot, &mg);
-  for (int k = 0; k < 4; k++)
-    if (in_contact[k] && np < 2)
-      pair[np++] = k;
-  for (int i = 0; i < foot.n && np == 2 && tr->polygon_n == 2; i++)
-    if ((foot.edge[i].from == pair[0] && foot.edge[i].to == pair[1]) ||
-        (foot.edge[i].from == pair[1] && foot.edge[i].to == pair[0]))
-      e = i;
+  e = twm_margins_tip_axis(&foot, &mg, in_contact, NULL);
   tr->axis_wheels[0] = (uint8_t)foot.edge[e].from;
   tr->axis_wheels[1] = (uint8_t)foot.edge[e].to;
   memcpy(tr->axis_point, foot.edge[e].p, sizeof tr->axis_point); /* in the gravity frame, G */

@@ -321,14 +321,6 @@ static int estimate_geometry(const twt_engine *e, vehicle *v, const tiltwin_Chas
 }
 
 /* The polygon edge joining wheels a and b, or -1. */
-static int edge_between(const twm_support *sup, int a, int b)
-{
-  for (int i = 0; i < sup->n; i++)
-    if ((sup->edge[i].from == a && sup->edge[i].to == b) || (sup->edge[i].from == b && sup->edge[i].to == a))
-      return i;
-  return -1;
-}
-
 /* The loads the margins need, in Gl. */
 static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, const estimate *x,
                          twm_margin_input *in)
@@ -347,16 +339,12 @@ static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, con
 
 /* Support polygon and margins. With three or four wheels loaded the polygon
  * is theirs; with two, the machine balances on the line through them, which
- * is then the critical edge of the four-wheel polygon. The chassis tips over
- * an edge of its footprint (all four wheels): over a diagonal of a triangle
- * of loaded wheels it only rocks until the lifted wheel lands, so the tilt
- * axis that is published and predicted is a footprint edge: the loaded pair's
- * with two wheels loaded, else the footprint edge of least dynamic energy
- * margin (so a chassis rolling toward an edge is predicted about it). */
+ * is then the critical edge of the four-wheel polygon. The tilt axis that is
+ * published and predicted is the footprint edge of twm_margins_tip_axis. */
 static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, estimate *x)
 {
   twm_margin_input in;
-  int pair[2], np = 0, rc;
+  int on_pair, rc;
   const int *mask = x->loaded == 3 ? x->in_contact : NULL;
   margin_input(e, s, x, &in);
   if ((rc = twm_support_build((const double(*)[3])x->p, mask, TWM_NWHEELS, x->com, &x->sup)) != TWB_OK ||
@@ -370,12 +358,9 @@ static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, 
     return rc;
   }
   x->edge = x->mar.critical_edge;
-  x->tip = twm_margins_tip_edge(&x->foot, &x->foot_mar);
-  for (int k = 0; k < TWM_NWHEELS && x->loaded == 2; k++)
-    if (x->in_contact[k])
-      pair[np++] = k;
-  if (np == 2 && edge_between(&x->foot, pair[0], pair[1]) >= 0)
-    x->edge = x->tip = edge_between(&x->foot, pair[0], pair[1]);
+  x->tip = twm_margins_tip_axis(&x->foot, &x->foot_mar, x->in_contact, &on_pair);
+  if (on_pair)
+    x->edge = x->tip;
   return TWB_OK;
 }
 

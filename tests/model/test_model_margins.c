@@ -142,6 +142,34 @@ static void test_lifted_wheel(void **state)
   assert_double_equal(m.static_margin, d, 1e-12);
 }
 
+/* The tilt axis rule: the loaded pair's footprint edge on two wheels, else
+ * the edge of least dynamic energy margin (the left one, with the CoM moved
+ * left), also for a diagonal pair, which is no edge of the footprint. */
+static void test_tip_axis(void **state)
+{
+  (void)state;
+  const double com[3] = {0.0, 0.5, 1.3};
+  const int all[4] = {1, 1, 1, 1}, front[4] = {1, 1, 0, 0}, right[4] = {0, 1, 1, 0};
+  const int diagonal[4] = {1, 0, 1, 0}, three[4] = {1, 1, 1, 0};
+  twm_margin_input in = twm_margin_input_default();
+  twm_support s;
+  twm_margins m;
+  int on_pair = -1;
+  in.mass = 1.0;
+  assert_int_equal(twm_support_from_polygon(RECT, 4, com, &s), TWB_OK);
+  assert_int_equal(twm_margins_compute(&s, &in, &m), TWB_OK);
+  assert_int_equal(twm_margins_tip_edge(&s, &m), 3);
+  assert_int_equal(twm_margins_tip_axis(&s, &m, all, &on_pair), 3);
+  assert_int_equal(on_pair, 0);
+  assert_int_equal(twm_margins_tip_axis(&s, &m, front, &on_pair), 0);
+  assert_int_equal(on_pair, 1);
+  assert_int_equal(twm_margins_tip_axis(&s, &m, right, &on_pair), 1);
+  assert_int_equal(on_pair, 1);
+  assert_int_equal(twm_margins_tip_axis(&s, &m, diagonal, &on_pair), 3);
+  assert_int_equal(on_pair, 0);
+  assert_int_equal(twm_margins_tip_axis(&s, &m, three, NULL), 3);
+}
+
 /* CoM outside the polygon: negative static, energy and force-angle margins. */
 static void test_outside_is_negative(void **state)
 {
@@ -219,7 +247,7 @@ int main(void)
       cmocka_unit_test(test_moment_term),          cmocka_unit_test(test_slope),
       cmocka_unit_test(test_lifted_wheel),         cmocka_unit_test(test_outside_is_negative),
       cmocka_unit_test(test_dynamic_energy_margin), cmocka_unit_test(test_load_transfer_ratio),
-      cmocka_unit_test(test_bad_input),
+      cmocka_unit_test(test_bad_input),            cmocka_unit_test(test_tip_axis),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
