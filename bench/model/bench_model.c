@@ -11,9 +11,9 @@
 #include "twm_chassis.h"
 #include "twm_margins.h"
 #include "twm_predict.h"
+#include "twb_math.h"
 
 #define RUNS 9
-#define DEG (M_PI / 180.0)
 
 typedef struct bench_ctx {
   twm_support s;
@@ -54,7 +54,7 @@ static void op_margins(bench_ctx *b)
 static void op_rigid(bench_ctx *b)
 {
   twm_prediction p;
-  if (twm_predict_rigid(b->sol, &b->s, 1, 18000.0, INERTIA, NULL, 9.81, 0.0, 30 * DEG, 3.0, 64,
+  if (twm_predict_rigid(b->sol, &b->s, 1, 18000.0, INERTIA, NULL, 9.81, 0.0, 30 * TWB_RAD_PER_DEG, 3.0, 64,
                         &b->cfg, &p))
     b->failed = 1;
   b->sink += p.peak_tilt;
@@ -63,7 +63,7 @@ static void op_rigid(bench_ctx *b)
 static void op_chassis(bench_ctx *b)
 {
   twm_prediction p;
-  if (twm_predict_chassis(b->sol, &b->ct, 0.0, 60 * DEG, 3.0, 64, &b->cfg, &p))
+  if (twm_predict_chassis(b->sol, &b->ct, 0.0, 60 * TWB_RAD_PER_DEG, 3.0, 64, &b->cfg, &p))
     b->failed = 1;
   b->sink += p.peak_tilt;
 }
@@ -103,7 +103,7 @@ static int setup(bench_ctx *b, const char *chassis_path)
   b->ct.wheel_c = TWM_FL;
   for (int k = 0; k < TWM_NWHEELS; k++)
     b->ct.j0.theta[k] = b->c.leg_angle0;
-  b->ct.j0.theta_ddot[TWM_FR] = b->ct.j0.theta_ddot[TWM_RR] = 60 * DEG;
+  b->ct.j0.theta_ddot[TWM_FR] = b->ct.j0.theta_ddot[TWM_RR] = 60 * TWB_RAD_PER_DEG;
   b->cfg = twm_tilt_default_config();
   return 0;
 }

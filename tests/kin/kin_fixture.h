@@ -13,6 +13,7 @@
 #include <cmocka.h>
 
 #include "twm_types.h"
+#include "twb_math.h"
 
 /* Round numbers so that every expected value below can be worked by hand:
  * a = 1, b1 = 1, b2 = 2, pivot 0.5 m above O, legs 1 m, tyres r = 0.5 m.
@@ -67,7 +68,5 @@ static inline void assert_v3(const double a[3], double x, double y, double z, do
   assert_float_equal(a[1], y, tol);
   assert_float_equal(a[2], z, tol);
 }
-
-#define KIN_DEG (M_PI / 180.0)
 
 #endif

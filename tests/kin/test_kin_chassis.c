@@ -32,16 +32,16 @@ static void test_default_loads(void **state)
   assert_double_equal(c.a, 1.10, 1e-12);
   assert_double_equal(c.r, 0.656, 1e-12);
   assert_double_equal(c.tyre_width, 0.710, 1e-12); /* given in mm */
-  assert_double_equal(c.leg_angle0, 20 * KIN_DEG, 1e-12);
-  assert_double_equal(c.leg_angle_min, -10 * KIN_DEG, 1e-12);
-  assert_double_equal(c.artic_max, 42 * KIN_DEG, 1e-12);
+  assert_double_equal(c.leg_angle0, 20 * TWB_RAD_PER_DEG, 1e-12);
+  assert_double_equal(c.leg_angle_min, -10 * TWB_RAD_PER_DEG, 1e-12);
+  assert_double_equal(c.artic_max, 42 * TWB_RAD_PER_DEG, 1e-12);
   assert_double_equal(c.front.mass, 7300, 1e-9);
   assert_double_equal(c.rear.inertia[2][2], 8542, 1e-9);
   assert_double_equal(c.leg.com[1], -0.25, 1e-12);
   assert_double_equal(c.tyre_kz, 1.9e6, 1e-6);
   assert_double_equal(c.tyre_mu, 0.7, 1e-12);
   assert_double_equal(c.leg_cyl_fmax, 385e3, 1e-6);      /* kN */
-  assert_double_equal(c.leg_rate_max, 20 * KIN_DEG, 1e-12); /* deg/s */
+  assert_double_equal(c.leg_rate_max, 20 * TWB_RAD_PER_DEG, 1e-12); /* deg/s */
   assert_double_equal(c.steer_torque_max, 120e3, 1e-6);  /* kN m */
   assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWB_OK);
 }

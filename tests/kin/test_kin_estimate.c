@@ -109,7 +109,7 @@ static void test_rolled_10deg(void **state)
   (void)state;
   twm_joints j;
   est_out o;
-  const double a = 10 * KIN_DEG, ca = cos(a), sa = sin(a);
+  const double a = 10 * TWB_RAD_PER_DEG, ca = cos(a), sa = sin(a);
   const double g[3] = {0, -sa, -ca}, F[4] = {1e4, 1e4, 1e4, 1e4};
   kin_joints(&j, 0, 0, 0, 0, 0);
   assert_int_equal(run(&j, g, F, &o), TWB_OK);
@@ -130,7 +130,7 @@ static void test_pitched_10deg(void **state)
   (void)state;
   twm_joints j;
   est_out o;
-  const double a = 10 * KIN_DEG, ca = cos(a), sa = sin(a);
+  const double a = 10 * TWB_RAD_PER_DEG, ca = cos(a), sa = sin(a);
   const double g[3] = {sa, 0, -ca}, F[4] = {1e4, 1e4, 1e4, 1e4};
   kin_joints(&j, 0, 0, 0, 0, 0);
   assert_int_equal(run(&j, g, F, &o), TWB_OK);
@@ -197,12 +197,12 @@ static void hint_case(int fr_loaded, double roll, double max_turn, double expect
 static void test_ground_hint(void **state)
 {
   (void)state;
-  const double lim = 10 * KIN_DEG;
-  hint_case(0, 20 * KIN_DEG, lim, 20 * KIN_DEG); /* three loaded, a 20 deg turn: the hint */
-  hint_case(0, 5 * KIN_DEG, lim, 0.0);           /* a 5 deg turn: the fitted level plane */
-  hint_case(0, 20 * KIN_DEG, 0.0, 0.0);          /* no limit: the fitted plane */
-  hint_case(1, 20 * KIN_DEG, lim, 0.0);          /* four coplanar: their plane */
-  hint_case(0, 50 * KIN_DEG, lim, 0.0);          /* steeper than 45 deg: ignored */
+  const double lim = 10 * TWB_RAD_PER_DEG;
+  hint_case(0, 20 * TWB_RAD_PER_DEG, lim, 20 * TWB_RAD_PER_DEG); /* three loaded, a 20 deg turn: the hint */
+  hint_case(0, 5 * TWB_RAD_PER_DEG, lim, 0.0);           /* a 5 deg turn: the fitted level plane */
+  hint_case(0, 20 * TWB_RAD_PER_DEG, 0.0, 0.0);          /* no limit: the fitted plane */
+  hint_case(1, 20 * TWB_RAD_PER_DEG, lim, 0.0);          /* four coplanar: their plane */
+  hint_case(0, 50 * TWB_RAD_PER_DEG, lim, 0.0);          /* steeper than 45 deg: ignored */
 }
 
 /* Threshold: 0.05 m g / 4 = 0.05 3200 9.81 / 4 = 392.4 N. A wheel with

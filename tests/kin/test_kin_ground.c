@@ -32,7 +32,7 @@ static void test_slope(void **state)
 {
   (void)state;
   twm_ground g;
-  double n[3], a = 10 * KIN_DEG;
+  double n[3], a = 10 * TWB_RAD_PER_DEG;
   twm_ground_flat(&g);
   twm_ground_set_slope(&g, a, 0.0);
   assert_double_equal(twm_ground_height(&g, 2.0, 5.0), 2.0 * tan(a), TOL);
@@ -50,7 +50,7 @@ static void test_block(void **state)
 {
   (void)state;
   twm_ground g;
-  double n[3], a = 5 * KIN_DEG, t = tan(a);
+  double n[3], a = 5 * TWB_RAD_PER_DEG, t = tan(a);
   twm_ground_flat(&g);
   twm_ground_set_slope(&g, a, 0.0);
   assert_int_equal(twm_ground_add(&g, TWM_OBST_BLOCK, 4.0, 1.0, 0.5, 0.25, 0.3), TWB_OK);
@@ -164,7 +164,7 @@ static void test_contacts_slope(void **state)
 {
   (void)state;
   contact_case k;
-  double p[4][3], cen[4][3], a = 12 * KIN_DEG;
+  double p[4][3], cen[4][3], a = 12 * TWB_RAD_PER_DEG;
   int in[4];
   /* nose-up pitch is a negative turn about y: q = (cos(-a/2), 0, sin(-a/2), 0) */
   const double q[4] = {cos(-a / 2), 0, sin(-a / 2), 0}, t[3] = {0, 0, 0};

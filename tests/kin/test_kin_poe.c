@@ -53,7 +53,7 @@ static void test_exp_z_through_point(void **state)
 static void test_exp_y(void **state)
 {
   (void)state;
-  const double w[3] = {0, 1, 0}, q[3] = {0, 0, 0}, th = 30 * KIN_DEG;
+  const double w[3] = {0, 1, 0}, q[3] = {0, 0, 0}, th = 30 * TWB_RAD_PER_DEG;
   const double c = cos(th), s = sin(th);
   const double E[4][4] = {{c, 0, s, 0}, {0, 1, 0, 0}, {-s, 0, c, 0}, {0, 0, 0, 1}};
   double T[4][4];
@@ -117,8 +117,8 @@ static void test_centres_angles(void **state)
   twm_chassis c;
   twm_joints j;
   double cen[4][3];
-  const double g = 20 * KIN_DEG, t0 = 30 * KIN_DEG, t1 = -10 * KIN_DEG, t2 = 40 * KIN_DEG,
-               t3 = 5 * KIN_DEG;
+  const double g = 20 * TWB_RAD_PER_DEG, t0 = 30 * TWB_RAD_PER_DEG, t1 = -10 * TWB_RAD_PER_DEG, t2 = 40 * TWB_RAD_PER_DEG,
+               t3 = 5 * TWB_RAD_PER_DEG;
   kin_simple_chassis(&c);
   kin_joints(&j, g, t0, t1, t2, t3);
   assert_int_equal(twm_kin_wheel_centres(&c, &j, cen), TWB_OK);
@@ -143,7 +143,7 @@ static void test_leg_frames(void **state)
   twm_chassis c;
   twm_joints j;
   double T[4][4];
-  const double g = 25 * KIN_DEG, th = 35 * KIN_DEG, ct = cos(th), st = sin(th);
+  const double g = 25 * TWB_RAD_PER_DEG, th = 35 * TWB_RAD_PER_DEG, ct = cos(th), st = sin(th);
   const double cg = cos(g), sg = sin(g);
   kin_simple_chassis(&c);
   kin_joints(&j, 0, 0, 0, 0, 0);

@@ -7,8 +7,7 @@
 #include <string.h>
 
 #include "twm_support.h"
-
-#define DEG (M_PI / 180.0)
+#include "twb_math.h"
 
 /* double[][3] as const double (*)[3] (C11 does not convert implicitly). */
 #define CP3(x) ((const double(*)[3])(x))

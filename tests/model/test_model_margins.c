@@ -41,12 +41,12 @@ static void test_rectangle_sanity(void **state)
   for (int i = 1; i < 4; i += 2) {
     const twm_edge_margin *e = &m.edge[i];
     assert_double_equal(e->static_margin, 1.3, TOL);
-    assert_double_equal(e->tip_angle, 45 * DEG, TOL);
+    assert_double_equal(e->tip_angle, 45 * TWB_RAD_PER_DEG, TOL);
     assert_double_equal(e->nesm, sqrt(2 * 1.3 * 1.3) - 1.3, TOL);
     assert_double_equal(e->nesm, 0.5385, 5e-5);
     assert_double_equal(e->esm, 9.81 * (sqrt(2 * 1.3 * 1.3) - 1.3), TOL);
-    assert_double_equal(e->force_angle, 45 * DEG, TOL);
-    assert_double_equal(e->force_angle_measure, 45 * DEG * 1.3 * 9.81, 1e-10);
+    assert_double_equal(e->force_angle, 45 * TWB_RAD_PER_DEG, TOL);
+    assert_double_equal(e->force_angle_measure, 45 * TWB_RAD_PER_DEG * 1.3 * 9.81, 1e-10);
     assert_double_equal(e->ssf, 1.0, TOL); /* t / 2h = 2.6 / 2.6 */
   }
   assert_double_equal(m.edge[0].static_margin, 2.0, TOL);
@@ -69,8 +69,8 @@ static void test_lateral_acceleration(void **state)
   in.accel[1] = 3.0;
   rect_margins(&in, &m);
   double shift = atan(3.0 / 9.81);
-  assert_double_equal(m.edge[1].force_angle, 45 * DEG - shift, TOL);
-  assert_double_equal(m.edge[3].force_angle, 45 * DEG + shift, TOL);
+  assert_double_equal(m.edge[1].force_angle, 45 * TWB_RAD_PER_DEG - shift, TOL);
+  assert_double_equal(m.edge[3].force_angle, 45 * TWB_RAD_PER_DEG + shift, TOL);
   assert_int_equal(m.critical_edge, 1);
   /* the energy margins see gravity only */
   assert_double_equal(m.edge[1].nesm, m.edge[3].nesm, TOL);
@@ -94,7 +94,7 @@ static void test_moment_term(void **state)
   in.moment[0] = 2.0 * 9.81 * 1.3; /* about +x: tips over the right edge */
   rect_margins(&in, &m);
   assert_double_equal(m.edge[1].force_angle, 0.0, 1e-12);
-  assert_true(m.edge[3].force_angle > 45 * DEG);
+  assert_true(m.edge[3].force_angle > 45 * TWB_RAD_PER_DEG);
 }
 
 /* Cross slope alpha (ground rotated about x, right side down): the right
@@ -103,8 +103,8 @@ static void test_moment_term(void **state)
 static void test_slope(void **state)
 {
   (void)state;
-  double p[4][3], com[3] = {RECT_COM[0], RECT_COM[1], RECT_COM[2]}, alpha = 15 * DEG;
-  double rho = 1.3 * sqrt(2.0), b = 45 * DEG - alpha;
+  double p[4][3], com[3] = {RECT_COM[0], RECT_COM[1], RECT_COM[2]}, alpha = 15 * TWB_RAD_PER_DEG;
+  double rho = 1.3 * sqrt(2.0), b = 45 * TWB_RAD_PER_DEG - alpha;
   memcpy(p, RECT, sizeof p);
   rotate_x(p, 4, alpha); /* z' = sin(alpha) y + ...: the right (-y) side goes down */
   rotate_x((double(*)[3])com, 1, alpha);
@@ -117,7 +117,7 @@ static void test_slope(void **state)
   assert_double_equal(m.edge[1].force_angle, b, 1e-12);
   assert_double_equal(m.edge[1].nesm, rho * (1 - cos(b)), 1e-12);
   assert_double_equal(m.edge[1].static_margin, rho * sin(b), 1e-12);
-  assert_double_equal(m.edge[3].tip_angle, 45 * DEG + alpha, 1e-12);
+  assert_double_equal(m.edge[3].tip_angle, 45 * TWB_RAD_PER_DEG + alpha, 1e-12);
   assert_int_equal(m.critical_edge, 1);
 }
 

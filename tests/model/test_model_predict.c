@@ -19,7 +19,7 @@
 #include "twm_mass.h"
 #include "twm_predict.h"
 
-#define W0 (60 * DEG) /* initial tilt rate: an obstacle strike, illustrative */
+#define W0 (60 * TWB_RAD_PER_DEG) /* initial tilt rate: an obstacle strike, illustrative */
 
 typedef struct fixture {
   twm_chassis c;
@@ -81,21 +81,21 @@ static void test_joint_profile(void **state)
   fixture *f = *state;
   twm_joints j0, j;
   memset(&j0, 0, sizeof j0);
-  j0.theta[0] = 20 * DEG;
-  j0.theta_ddot[0] = 60 * DEG;
-  j0.gamma_ddot = -30 * DEG;
+  j0.theta[0] = 20 * TWB_RAD_PER_DEG;
+  j0.theta_ddot[0] = 60 * TWB_RAD_PER_DEG;
+  j0.gamma_ddot = -30 * TWB_RAD_PER_DEG;
   twm_predict_joints_at(&f->c, &j0, 0.2, &j);
-  assert_double_equal(j.theta[0], 20 * DEG + 0.5 * 60 * DEG * 0.04, 1e-12);
-  assert_double_equal(j.theta_dot[0], 12 * DEG, 1e-12);
-  assert_double_equal(j.theta_ddot[0], 60 * DEG, 1e-12);
+  assert_double_equal(j.theta[0], 20 * TWB_RAD_PER_DEG + 0.5 * 60 * TWB_RAD_PER_DEG * 0.04, 1e-12);
+  assert_double_equal(j.theta_dot[0], 12 * TWB_RAD_PER_DEG, 1e-12);
+  assert_double_equal(j.theta_ddot[0], 60 * TWB_RAD_PER_DEG, 1e-12);
   twm_predict_joints_at(&f->c, &j0, 1.0, &j);
-  assert_double_equal(j.theta[0], (20 + 10.0 / 3 + 20 * (1.0 - 1.0 / 3)) * DEG, 1e-12);
-  assert_double_equal(j.theta_dot[0], 20 * DEG, 1e-12);
+  assert_double_equal(j.theta[0], (20 + 10.0 / 3 + 20 * (1.0 - 1.0 / 3)) * TWB_RAD_PER_DEG, 1e-12);
+  assert_double_equal(j.theta_dot[0], 20 * TWB_RAD_PER_DEG, 1e-12);
   assert_double_equal(j.theta_ddot[0], 0.0, 0.0);
   twm_predict_joints_at(&f->c, &j0, 2.0, &j);
-  assert_double_equal(j.theta[0], 45 * DEG, 1e-12);
+  assert_double_equal(j.theta[0], 45 * TWB_RAD_PER_DEG, 1e-12);
   assert_double_equal(j.theta_dot[0], 0.0, 0.0);
-  assert_double_equal(j.gamma_dot, -20 * DEG, 1e-12); /* steering rate limit */
+  assert_double_equal(j.gamma_dot, -20 * TWB_RAD_PER_DEG, 1e-12); /* steering rate limit */
   assert_double_equal(j.theta[1], 0.0, 0.0);           /* untouched joints stay */
 }
 
@@ -134,10 +134,10 @@ static void test_mirror_symmetry(void **state)
 {
   fixture *f = *state;
   twm_chassis_tilt r = stance(f, 1), l = stance(f, 0);
-  r.j0.theta_ddot[TWM_FR] = r.j0.theta_ddot[TWM_RR] = 60 * DEG;
-  l.j0.theta_ddot[TWM_FL] = l.j0.theta_ddot[TWM_RL] = 60 * DEG;
-  r.j0.gamma_ddot = -30 * DEG; /* gamma < 0 steers right */
-  l.j0.gamma_ddot = 30 * DEG;
+  r.j0.theta_ddot[TWM_FR] = r.j0.theta_ddot[TWM_RR] = 60 * TWB_RAD_PER_DEG;
+  l.j0.theta_ddot[TWM_FL] = l.j0.theta_ddot[TWM_RL] = 60 * TWB_RAD_PER_DEG;
+  r.j0.gamma_ddot = -30 * TWB_RAD_PER_DEG; /* gamma < 0 steers right */
+  l.j0.gamma_ddot = 30 * TWB_RAD_PER_DEG;
   twm_prediction pr = run(f, &r, NULL), pl = run(f, &l, NULL);
   assert_double_equal(pr.peak_tilt, pl.peak_tilt, 1e-9);
   assert_double_equal(pr.time_to_peak, pl.time_to_peak, 1e-7);
@@ -153,7 +153,7 @@ static void test_cvode_vs_fine_fixed_step(void **state)
   fixture *f = *state;
   twm_chassis_tilt ct = stance(f, 1);
   twm_tilt_config cfg = twm_tilt_default_config();
-  ct.j0.theta_ddot[TWM_FR] = ct.j0.theta_ddot[TWM_RR] = 60 * DEG;
+  ct.j0.theta_ddot[TWM_FR] = ct.j0.theta_ddot[TWM_RR] = 60 * TWB_RAD_PER_DEG;
   twm_prediction c = run(f, &ct, NULL);
   cfg.method = TWM_TILT_FIXED;
   cfg.dt_fixed = 1e-4;
@@ -168,9 +168,9 @@ static void test_interpolated_equals_exact(void **state)
 {
   fixture *f = *state;
   twm_chassis_tilt ct = stance(f, 1);
-  ct.j0.theta_ddot[TWM_FR] = ct.j0.theta_ddot[TWM_RR] = 60 * DEG;
-  ct.j0.theta_ddot[TWM_FL] = -60 * DEG;
-  ct.j0.gamma_ddot = -30 * DEG;
+  ct.j0.theta_ddot[TWM_FR] = ct.j0.theta_ddot[TWM_RR] = 60 * TWB_RAD_PER_DEG;
+  ct.j0.theta_ddot[TWM_FL] = -60 * TWB_RAD_PER_DEG;
+  ct.j0.gamma_ddot = -30 * TWB_RAD_PER_DEG;
   twm_prediction fast = run(f, &ct, NULL);
   ct.exact_coeffs = 1;
   twm_prediction exact = run(f, &ct, NULL);
@@ -201,7 +201,7 @@ static void test_paper_trends(void **state)
 {
   fixture *f = *state;
   const int none[4] = {0, 0, 0, 0}, tilt_side[4] = {0, 1, 0, 1}, other_side[4] = {1, 0, 1, 0};
-  double base = peak_with(f, none, 0, 0), a = 60 * DEG, s = 30 * DEG;
+  double base = peak_with(f, none, 0, 0), a = 60 * TWB_RAD_PER_DEG, s = 30 * TWB_RAD_PER_DEG;
   assert_true(peak_with(f, tilt_side, a, 0) < base);
   assert_true(peak_with(f, tilt_side, -a, 0) > base);
   assert_true(peak_with(f, other_side, -a, 0) < base);

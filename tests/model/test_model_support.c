@@ -133,9 +133,9 @@ static void test_contact_plane_slope(void **state)
 {
   (void)state;
   double p[3][3] = {{2, 1.3, 0}, {2, -1.3, 0}, {-2, -1.3, 0}}, n[3];
-  rotate_x(p, 3, 20 * DEG);
+  rotate_x(p, 3, 20 * TWB_RAD_PER_DEG);
   assert_int_equal(twm_support_plane(p[0], p[1], p[2], n), TWB_OK);
-  assert_v3(n, 0, -sin(20 * DEG), cos(20 * DEG));
+  assert_v3(n, 0, -sin(20 * TWB_RAD_PER_DEG), cos(20 * TWB_RAD_PER_DEG));
   const double wall[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}};
   assert_int_equal(twm_support_plane(wall[0], wall[1], wall[2], n), TWB_EGEOM);
 }

@@ -30,7 +30,7 @@ static double J_axis(void) { return IXX + M * rho() * rho(); }
 /* Largest tilt of a free tilt from rate w: 1/2 J w^2 = m g rho (cos(a0 - p) - cos a0). */
 static double peak_closed_form(double w)
 {
-  double a0 = 45 * DEG;
+  double a0 = 45 * TWB_RAD_PER_DEG;
   return a0 - acos(cos(a0) + J_axis() * w * w / (2 * M * G * rho()));
 }
 
@@ -67,7 +67,7 @@ static void test_energy_conserved(void **state)
 {
   fixture *f = *state;
   twm_prediction p;
-  predict(f, 1, 20 * DEG, NULL, &p); /* up and back down to touchdown */
+  predict(f, 1, 20 * TWB_RAD_PER_DEG, NULL, &p); /* up and back down to touchdown */
   double E0 = p.run.sample[0].energy, scale = M * G * rho();
   for (int i = 0; i < p.run.n; i++)
     assert_double_equal(p.run.sample[i].energy, E0, 1e-7 * scale);
@@ -78,7 +78,7 @@ static void test_peak_matches_energy_balance(void **state)
 {
   fixture *f = *state;
   twm_prediction p;
-  for (double w = 5 * DEG; w < 40 * DEG; w += 10 * DEG) {
+  for (double w = 5 * TWB_RAD_PER_DEG; w < 40 * TWB_RAD_PER_DEG; w += 10 * TWB_RAD_PER_DEG) {
     predict(f, 1, w, NULL, &p);
     assert_false(p.tips_over);
     assert_double_equal(p.peak_tilt, peak_closed_form(w), 1e-7);
@@ -95,10 +95,10 @@ static void test_tip_root_at_axis_crossing(void **state)
 {
   fixture *f = *state;
   twm_prediction p;
-  double wc = sqrt(2 * M * G * rho() * (1 - cos(45 * DEG)) / J_axis());
+  double wc = sqrt(2 * M * G * rho() * (1 - cos(45 * TWB_RAD_PER_DEG)) / J_axis());
   predict(f, 1, 1.02 * wc, NULL, &p);
   assert_true(p.tips_over);
-  assert_double_equal(p.run.phi_end, 45 * DEG, 1e-9);
+  assert_double_equal(p.run.phi_end, 45 * TWB_RAD_PER_DEG, 1e-9);
   assert_double_equal(p.run.t_end, p.time_to_tip, 0.0);
   /* energy at the crossing: 1/2 J w^2 = 1/2 J (1.02 wc)^2 - m g rho (1 - cos a0) */
   double w2 = (1.02 * 1.02 - 1.0) * wc * wc;
@@ -135,19 +135,19 @@ static void test_cvode_vs_fixed_step(void **state)
   fixture *f = *state;
   twm_prediction c, x;
   twm_tilt_config cfg = twm_tilt_default_config();
-  predict(f, 1, 25 * DEG, NULL, &c);
+  predict(f, 1, 25 * TWB_RAD_PER_DEG, NULL, &c);
   cfg.method = TWM_TILT_FIXED;
   cfg.dt_fixed = 1e-4;
-  predict(f, 1, 25 * DEG, &cfg, &x);
+  predict(f, 1, 25 * TWB_RAD_PER_DEG, &cfg, &x);
   /* semi-implicit Euler lags by about dt w / 2 in phi: allow dt w */
-  assert_double_equal(x.peak_tilt, c.peak_tilt, cfg.dt_fixed * 25 * DEG);
+  assert_double_equal(x.peak_tilt, c.peak_tilt, cfg.dt_fixed * 25 * TWB_RAD_PER_DEG);
   assert_double_equal(x.run.t_touch, c.run.t_touch, 1e-3);
   for (int i = 0; i < x.run.n && i < c.run.n; i++)
     assert_double_equal(x.run.sample[i].phi, c.run.sample[i].phi, 1e-4);
   double err[2];
   for (int k = 0; k < 2; k++) {
     cfg.dt_fixed = k == 0 ? 0.01 : 0.001;
-    predict(f, 1, 25 * DEG, &cfg, &x);
+    predict(f, 1, 25 * TWB_RAD_PER_DEG, &cfg, &x);
     err[k] = fabs(x.run.t_touch - c.run.t_touch);
   }
   assert_true(err[1] < 0.3 * err[0]);

@@ -9,8 +9,8 @@
 
 #include "tw_validate.h"
 #include "plant_test.h"
+#include "twb_math.h"
 
-#define DEG (180.0 / M_PI)
 #define SETTLE_WINDOW 0.5  /* s at the end of the run */
 #define SETTLED_SPREAD 0.5 /* deg: settled when the tilt varies less than this in that window */
 #define LEVEL_TILT 1.0     /* deg: without adjustment it settles back level, within this */
@@ -40,7 +40,7 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
     }
     p->prev_t = st->t_ns;
   }
-  if (p->first == 0.0 && fabs(tr->tilt_angle) > FIRST_TILT / DEG)
+  if (p->first == 0.0 && fabs(tr->tilt_angle) > FIRST_TILT / TWB_DEG_PER_RAD)
     p->first = tr->tilt_angle;
   p->min_tilt = fmin(p->min_tilt, tr->tilt_angle);
   p->max_tilt = fmax(p->max_tilt, tr->tilt_angle);
@@ -93,11 +93,11 @@ int main(int argc, char **argv)
     /* first tilts to the left (negative roll) and settles; the base run,
      * tilting left more than it ever tilts right, settles back level
      * (adjusted legs keep their offset) */
-    ok = p.first < 0.0 && (p.end_hi - p.end_lo) * DEG < SETTLED_SPREAD && p.all_down && p.invalid == 0;
+    ok = p.first < 0.0 && (p.end_hi - p.end_lo) * TWB_DEG_PER_RAD < SETTLED_SPREAD && p.all_down && p.invalid == 0;
     if (i == 0)
-      ok = ok && -p.min_tilt > p.max_tilt && fmax(fabs(p.end_lo), fabs(p.end_hi)) * DEG < LEVEL_TILT;
-    printf("%-34s %11.2f %12.2f %7.2f .. %5.2f %10.2f %s\n", cases[i].label, p.min_tilt * DEG, cases[i].adams_deg,
-           p.end_lo * DEG, p.end_hi * DEG, p.max_tilt * DEG, ok ? "" : "FAIL");
+      ok = ok && -p.min_tilt > p.max_tilt && fmax(fabs(p.end_lo), fabs(p.end_hi)) * TWB_DEG_PER_RAD < LEVEL_TILT;
+    printf("%-34s %11.2f %12.2f %7.2f .. %5.2f %10.2f %s\n", cases[i].label, p.min_tilt * TWB_DEG_PER_RAD, cases[i].adams_deg,
+           p.end_lo * TWB_DEG_PER_RAD, p.end_hi * TWB_DEG_PER_RAD, p.max_tilt * TWB_DEG_PER_RAD, ok ? "" : "FAIL");
     fails += !ok;
   }
   return fails == 0 ? 0 : 1;

@@ -10,8 +10,8 @@
 #include <stdlib.h>
 
 #include "plant_test.h"
+#include "twb_math.h"
 
-#define DEG (180.0 / M_PI)
 #define G 9.81 /* m/s^2, the chassis files' gravity (for the weight only) */
 #define MAX_SAMPLES 8192
 /* The two solves differ by round-off in a step (the same LCP, its rows in
@@ -82,7 +82,7 @@ static void compare(const trace *a, const trace *b, double *tilt, double *com, d
   *tilt = *com = *force_max = *force_mean = 0.0;
   for (int i = 0; i < n; i++) {
     double df = fabs(a->force[i] - b->force[i]);
-    *tilt = fmax(*tilt, fabs(a->tilt[i] - b->tilt[i]) * DEG);
+    *tilt = fmax(*tilt, fabs(a->tilt[i] - b->tilt[i]) * TWB_DEG_PER_RAD);
     *force_max = fmax(*force_max, df);
     *force_mean += df / n;
     for (int j = 0; j < 3; j++)

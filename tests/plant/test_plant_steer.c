@@ -10,8 +10,8 @@
 
 #include "plant_test.h"
 #include "twp_scenario.h"
+#include "twb_math.h"
 
-#define DEG (180.0 / M_PI)
 /* The steering servo reaches the commanded rate within one step (the motor
  * is a velocity servo with 120 kN m against a small articulation inertia);
  * samples from SETTLE_S after the onset on must hold it. */
@@ -78,15 +78,15 @@ static int check_steered(const steer_watch *w, int tilting_side, const twp_run_s
   int ok = 1;
   printf("steer: commanded %.2f deg/s for %.2f s; rate error max %.4f deg/s over %d samples; turned %.3f deg "
          "(want %.3f); %.3f deg 0.2 s after; tipped %d\n",
-         w->act.value * DEG, w->act.duration, w->max_rate_err * DEG, w->n_in, turn * DEG, want * DEG,
-         w->gamma_hold * DEG, st->tipped);
+         w->act.value * TWB_DEG_PER_RAD, w->act.duration, w->max_rate_err * TWB_DEG_PER_RAD, w->n_in, turn * TWB_DEG_PER_RAD, want * TWB_DEG_PER_RAD,
+         w->gamma_hold * TWB_DEG_PER_RAD, st->tipped);
   /* away from the tilting side: gamma < 0 turns left (docs/plant.md), so its sign is the tilting side's */
   ok &= (w->act.value > 0.0) == (tilting_side > 0);
   ok &= w->n_in > 50;
   ok &= w->max_rate_err < 0.02 * fabs(w->act.value);
   ok &= fabs(turn - want) < 0.02 * fabs(want);
   /* HOLD keeps the angle of the end (servo gain 10 1/s: within 0.5 deg) */
-  ok &= fabs(w->gamma_hold - w->gamma_end) < 0.5 / DEG;
+  ok &= fabs(w->gamma_hold - w->gamma_end) < 0.5 / TWB_DEG_PER_RAD;
   ok &= st->tipped == 1;
   return ok;
 }
@@ -107,9 +107,9 @@ int main(int argc, char **argv)
   w0.act = w.act;
   if (run(argv[2], &w0, &st0) != 0)
     return 1;
-  printf("without steering: max |artic| %.5f deg; tipped %d\n", w0.max_abs * DEG, st0.tipped);
+  printf("without steering: max |artic| %.5f deg; tipped %d\n", w0.max_abs * TWB_DEG_PER_RAD, st0.tipped);
   if (!check_steered(&w, side, &st))
     return 1;
   /* held straight, the servo yields only a little to the tip-over's loads (as in HOLD above) */
-  return (w0.max_abs < 0.5 / DEG && st0.tipped == 1) ? 0 : 1;
+  return (w0.max_abs < 0.5 / TWB_DEG_PER_RAD && st0.tipped == 1) ? 0 : 1;
 }

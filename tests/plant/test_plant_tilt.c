@@ -10,8 +10,7 @@
 #include "twm_margins.h"
 #include "twm_support.h"
 #include "plant_test.h"
-
-#define DEG (180.0 / M_PI)
+#include "twb_math.h"
 
 typedef struct table {
   int have_rest;          /* the model's tip angle is computed from the last sample before tilting */
@@ -101,16 +100,16 @@ int main(int argc, char **argv)
   if (plant_test_run(&o, &stats) != 0)
     return 1;
   printf("tilt table: uphill wheels lift off at %.2f deg; model static tip angle %.2f deg; tipped over: %d\n",
-         t.lift_off * DEG, t.tip_model * DEG, stats.tipped);
+         t.lift_off * TWB_DEG_PER_RAD, t.tip_model * TWB_DEG_PER_RAD, stats.tipped);
   printf("IMU before lift-off (%d samples, roll %.2f deg at the last): max |roll - (table + chassis roll)| %.4f deg, "
          "|roll - table| %.3f deg, |specific-force roll - roll| %.3f deg, |gyro x - (table + chassis roll rate)| %.4f deg/s\n",
-         t.n_imu, t.roll_at_lift * DEG, t.err_att * DEG, t.err_table * DEG, t.err_acc * DEG, t.err_gyro * DEG);
+         t.n_imu, t.roll_at_lift * TWB_DEG_PER_RAD, t.err_att * TWB_DEG_PER_RAD, t.err_table * TWB_DEG_PER_RAD, t.err_acc * TWB_DEG_PER_RAD, t.err_gyro * TWB_DEG_PER_RAD);
   if (!t.have_rest || isnan(t.tip_model) || isnan(t.lift_off) || stats.tipped != 1 || t.n_imu < 100)
     return 1;
   /* tolerances: 0.05 deg and 0.01 deg/s cover the Z-Y-X roll's coupling with the
    * chassis's small pitch and yaw; 1 deg the tyres' compression on the downhill
    * side; 0.2 deg the chassis's own small accelerations on its tyres */
-  if (t.err_att * DEG > 0.05 || t.err_table * DEG > 1.0 || t.err_acc * DEG > 0.2 || t.err_gyro * DEG > 0.01)
+  if (t.err_att * TWB_DEG_PER_RAD > 0.05 || t.err_table * TWB_DEG_PER_RAD > 1.0 || t.err_acc * TWB_DEG_PER_RAD > 0.2 || t.err_gyro * TWB_DEG_PER_RAD > 0.01)
     return 1;
-  return fabs(t.lift_off - t.tip_model) * DEG < 1.0 ? 0 : 1;
+  return fabs(t.lift_off - t.tip_model) * TWB_DEG_PER_RAD < 1.0 ? 0 : 1;
 }

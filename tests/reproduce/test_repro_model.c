@@ -13,8 +13,7 @@
 
 #include "trp_model.h"
 #include "twm_chassis.h"
-
-#define DEG 0.017453292519943295
+#include "twb_math.h"
 
 typedef struct fixture {
   twm_chassis chassis;
@@ -73,18 +72,18 @@ static void test_start_from_attitude(void **state)
 {
   fixture *f = *state;
   /* tilting left: left side down (negative roll), rolling further left */
-  tiltwin_ChassisState s = rolled(&f->chassis, -2.0 * DEG, -30.0 * DEG);
+  tiltwin_ChassisState s = rolled(&f->chassis, -2.0 * TWB_RAD_PER_DEG, -30.0 * TWB_RAD_PER_DEG);
   trp_model_in in = input(f, &s, 1);
   trp_model_out out;
   assert_int_equal(trp_model_side(f->sol, &in, &out), 0);
   assert_int_equal(out.wheel_a, TWM_FL);
   assert_int_equal(out.wheel_b, TWM_RL);
   /* outward over the left edge: the roll and rate with their sign flipped */
-  assert_double_equal(out.phi0, 2.0 * DEG, 1e-9);
-  assert_double_equal(out.rate0, 30.0 * DEG, 1e-9);
+  assert_double_equal(out.phi0, 2.0 * TWB_RAD_PER_DEG, 1e-9);
+  assert_double_equal(out.rate0, 30.0 * TWB_RAD_PER_DEG, 1e-9);
   /* gravity slows the tilt: it rises, peaks, and a 30 deg/s strike cannot
    * carry the CoM over the edge (static tip angle ~ 40 deg) */
-  assert_true(out.peak > out.phi0 + 1.0 * DEG);
+  assert_true(out.peak > out.phi0 + 1.0 * TWB_RAD_PER_DEG);
   assert_true(out.t_peak > 0.0 && out.t_peak < 1.0);
   assert_false(out.tips);
 }
@@ -92,13 +91,13 @@ static void test_start_from_attitude(void **state)
 static void test_mirror_symmetry(void **state)
 {
   fixture *f = *state;
-  tiltwin_ChassisState sl = rolled(&f->chassis, -2.0 * DEG, -30.0 * DEG);
-  tiltwin_ChassisState sr = rolled(&f->chassis, 2.0 * DEG, 30.0 * DEG);
+  tiltwin_ChassisState sl = rolled(&f->chassis, -2.0 * TWB_RAD_PER_DEG, -30.0 * TWB_RAD_PER_DEG);
+  tiltwin_ChassisState sr = rolled(&f->chassis, 2.0 * TWB_RAD_PER_DEG, 30.0 * TWB_RAD_PER_DEG);
   trp_model_in il = input(f, &sl, 1), ir = input(f, &sr, -1);
   trp_model_out l, r;
   /* the same prescribed lift of the tilting side's legs on both sides */
-  il.leg_acc[TWM_FL] = il.leg_acc[TWM_RL] = 60.0 * DEG;
-  ir.leg_acc[TWM_FR] = ir.leg_acc[TWM_RR] = 60.0 * DEG;
+  il.leg_acc[TWM_FL] = il.leg_acc[TWM_RL] = 60.0 * TWB_RAD_PER_DEG;
+  ir.leg_acc[TWM_FR] = ir.leg_acc[TWM_RR] = 60.0 * TWB_RAD_PER_DEG;
   assert_int_equal(trp_model_side(f->sol, &il, &l), 0);
   assert_int_equal(trp_model_side(f->sol, &ir, &r), 0);
   assert_int_equal(r.wheel_a, TWM_FR);
@@ -114,7 +113,7 @@ static void test_inward_motion_does_not_rise(void **state)
   fixture *f = *state;
   /* left side down but rolling back to the right: about the left edge the
    * tilt only falls, so the peak is the start */
-  tiltwin_ChassisState s = rolled(&f->chassis, -2.0 * DEG, 10.0 * DEG);
+  tiltwin_ChassisState s = rolled(&f->chassis, -2.0 * TWB_RAD_PER_DEG, 10.0 * TWB_RAD_PER_DEG);
   trp_model_in in = input(f, &s, 1);
   trp_model_out out;
   assert_int_equal(trp_model_side(f->sol, &in, &out), 0);
