@@ -3,3 +3,4 @@
 add_library(tiltwin_base STATIC twb_error.c twb_cli.c)
 target_include_directories(tiltwin_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tiltwin_base PUBLIC m)
+target_compile_definitions(tiltwin_base PRIVATE TILTWIN_VERSION="${PROJECT_VERSION}")
