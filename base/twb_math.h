@@ -11,6 +11,10 @@
 #define TWB_RAD_PER_DEG (TWB_PI / 180.0) /* multiply deg by it to get rad */
 #define TWB_DEG_PER_RAD (180.0 / TWB_PI) /* multiply rad by it to get deg */
 
+/* A double[3][3] passed where a const double[3][3] is asked for (C11 does
+ * not convert a pointer to arrays to one to const arrays by itself). */
+#define TWB_CM33(M) ((const double(*)[3])(M))
+
 static inline double twb_dot(const double a[3], const double b[3])
 {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];

@@ -10,6 +10,7 @@
 #include "tw_validate.h"
 #include "twm_attitude.h"
 #include "twb_error.h"
+#include "twb_math.h"
 #include "twm_estimate.h"
 #include "twm_margins.h"
 #include "twm_mass.h"
@@ -246,13 +247,6 @@ int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd)
 
 /* ------------------------------------------------------------ pipeline */
 
-/* out = R v, R row-major 3x3 (a flat pointer: C11 forbids passing double[3][3] as const). */
-static void mat_vec(const double *R, const double v[3], double out[3])
-{
-  for (int i = 0; i < 3; i++)
-    out[i] = R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2];
-}
-
 /* s, from the vehicle's last accepted sample to s (0 for its first). */
 static double sample_dt(const vehicle *v, const tiltwin_ChassisState *s)
 {
@@ -295,32 +289,23 @@ static int estimate_geometry(const twt_engine *e, vehicle *v, const tiltwin_Chas
   memcpy(sens.cyl_force, s->leg_cyl_force, sizeof sens.cyl_force);
   memcpy(sens.drive_torque, s->drive_torque, sizeof sens.drive_torque);
   memcpy(sens.theta_ddot, x->leg_acc, sizeof sens.theta_ddot);
-  for (int i = 0; i < 3; i++) /* the ground last seen under three or more wheels, Gl -> O */
-    sens.ground_hint_O[i] = x->R[0][i] * v->ground_Gl[0] + x->R[1][i] * v->ground_Gl[1] + x->R[2][i] * v->ground_Gl[2];
+  twb_mtv(TWB_CM33(x->R), v->ground_Gl, sens.ground_hint_O); /* the ground last seen under three or more wheels */
   sens.max_ground_turn = GROUND_TURN_RATE * x->dt;
   if ((rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWB_OK ||
       (rc = twm_estimate_contacts_at(&e->chassis, &x->j, &x->bodies, &sens, x->p, x->in_contact, x->load, n_O)) !=
           TWB_OK)
     return rc;
   twm_mass_total(&x->bodies, &mass, com_O, I_O);
-  mat_vec(&x->R[0][0], com_O, x->com);
-  for (int a = 0; a < 3; a++) /* I_Gl = R I_O R^T */
-    for (int b = 0; b < 3; b++) {
-      double acc = 0.0;
-      for (int k = 0; k < 3; k++)
-        for (int l = 0; l < 3; l++)
-          acc += x->R[a][k] * I_O[k][l] * x->R[b][l];
-      x->inertia[a][b] = acc;
-    }
+  twb_mv(TWB_CM33(x->R), com_O, x->com);
+  twb_rotate_tensor(TWB_CM33(x->R), TWB_CM33(I_O), x->inertia);
   x->loaded = 0;
   for (int k = 0; k < TWM_NWHEELS; k++)
     x->loaded += x->in_contact[k] != 0;
   if (x->loaded >= 3) /* remember the ground, for when the wheels lift */
-    mat_vec(&x->R[0][0], n_O, v->ground_Gl);
+    twb_mv(TWB_CM33(x->R), n_O, v->ground_Gl);
   return TWB_OK;
 }
 
-/* The polygon edge joining wheels a and b, or -1. */
 /* The loads the margins need, in Gl. */
 static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, const estimate *x,
                          twm_margin_input *in)
@@ -328,10 +313,10 @@ static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, con
   *in = twm_margin_input_default();
   in->mass = e->mass;
   in->gravity = e->chassis.gravity;
-  mat_vec(&x->R[0][0], s->accel, in->accel); /* specific force f = a - g, so a = f + g */
+  twb_mv(TWB_CM33(x->R), s->accel, in->accel); /* specific force f = a - g, so a = f + g */
   in->accel[2] -= e->chassis.gravity;
-  mat_vec(&x->R[0][0], s->vel, in->vel);
-  mat_vec(&x->R[0][0], s->gyro, in->omega);
+  twb_mv(TWB_CM33(x->R), s->vel, in->vel);
+  twb_mv(TWB_CM33(x->R), s->gyro, in->omega);
   memcpy(in->inertia, x->inertia, sizeof in->inertia);
   in->has_wheel_loads = 1;
   memcpy(in->wheel_load, x->load, sizeof in->wheel_load);
@@ -511,8 +496,8 @@ static void hold_uncommanded(const vehicle *v, twm_joints *j)
 static void lasting_gravity(const twt_engine *e, const tiltwin_ChassisState *s, const estimate *x, double g_O[3])
 {
   double w[3], v[3], g_Gl[3];
-  mat_vec(&x->R[0][0], s->gyro, w);
-  mat_vec(&x->R[0][0], s->vel, v);
+  twb_mv(TWB_CM33(x->R), s->gyro, w);
+  twb_mv(TWB_CM33(x->R), s->vel, v);
   g_Gl[0] = w[2] * v[1];
   g_Gl[1] = -w[2] * v[0];
   g_Gl[2] = -e->chassis.gravity;
