@@ -21,7 +21,7 @@ typedef struct twm_prediction {
  * accel (m/s^2, G, may be NULL) added as an inertial load, gravity (m/s^2).
  * Starts at phi0 (rad) with phi_dot0 (rad/s, positive tipping outward) and
  * predicts over horizon (s) with nout samples, using cfg_in for method and
- * tolerances (NULL: defaults). Returns 0 or a TWM_* code. */
+ * tolerances (NULL: defaults). Returns 0 or a TWB_E* code. */
 int twm_predict_rigid(twm_tilt_solver *sol, const twm_support *s, int edge, double mass,
                       const double inertia[3][3], const double accel[3], double gravity,
                       double phi0, double phi_dot0, double horizon, int nout,
@@ -32,7 +32,7 @@ int twm_predict_rigid(twm_tilt_solver *sol, const twm_support *s, int edge, doub
  * the axis through axis_point (m) along the unit tip axis u (positive phi
  * tips outward), with the joint motion frozen at its current rates (J, B
  * and the CoM constant over the horizon). g_eff: effective gravity g - a
- * (m/s^2) in that frame. Returns 0 or a TWM_* code. */
+ * (m/s^2) in that frame. Returns 0 or a TWB_E* code. */
 int twm_predict_bodies(twm_tilt_solver *sol, const twm_bodyset *b, const double axis_point[3],
                        const double u[3], const double g_eff[3], double phi0, double phi_dot0,
                        double horizon, int nout, const twm_tilt_config *cfg_in,
@@ -56,7 +56,7 @@ typedef struct twm_chassis_tilt {
   int wheel_a, wheel_b, wheel_c;
   double g_eff_O[3]; /* m/s^2, in O at t = 0 */
   int exact_coeffs;  /* 1: rebuild the bodies at every solver request (reference, slow);
-                        0: degree-16 Chebyshev interpolants per smooth segment (<= 0.5 s) */
+                        0: degree-10 Chebyshev interpolants (11 nodes) per smooth segment (<= 0.5 s) */
 } twm_chassis_tilt;
 
 /* Prediction for the chassis (see twm_chassis_tilt). Returns 0 or a TWM_*

@@ -105,7 +105,7 @@ static double tyre_torque(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, 
   return pen < 0.0 ? -cfg->tyre_k * pen - cfg->tyre_c * phi_dot : 0.0;
 }
 
-/* phi_dot and p_phi_dot at (t, phi, p); returns 0 or a TWM_* code. */
+/* phi_dot and p_phi_dot at (t, phi, p); returns 0 or a TWB_E* code. */
 static int derivs(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, double phi, double p,
                   double *phi_dot, double *p_dot, twm_tilt_coeffs *k)
 {

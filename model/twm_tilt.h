@@ -24,7 +24,7 @@ typedef struct twm_tilt_coeffs {
 } twm_tilt_coeffs;
 
 /* Fills *out for time t (s, from the start of the run). Returns 0 or a
- * negative TWM_* code (the run stops with it). */
+ * negative TWB_E* code (the run stops with it). */
 typedef int (*twm_tilt_coeffs_fn)(double t, void *user, twm_tilt_coeffs *out);
 
 enum { TWM_TILT_CVODE = 0, TWM_TILT_FIXED = 1 };

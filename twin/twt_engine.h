@@ -57,7 +57,7 @@ int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd);
 /* Validates s against the vehicle's previous sample and, when valid, fills
  * *out. Returns 0 (estimate made), a positive tw_val_result (rejected,
  * counted, logged once per vehicle and kind, *out untouched) or a negative
- * TWM_* code (the model could not use the sample; counted). */
+ * TWB_E* code (the model could not use the sample; counted). */
 int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_TwinEstimate *out);
 
 /* Forgets a vehicle (it left the domain): its time history and command. */

@@ -1,4 +1,4 @@
-# tests/model: support polygon, margins, tilt dynamics, prediction (MODEL-B),
+# tests/model: support polygon, margins, tilt dynamics, prediction,
 # and tiltwin-calc through a shell script.
 foreach(t support margins tilt predict touch)
   tiltwin_unit_test(test_model_${t} test_model_${t}.c tiltwin_model)

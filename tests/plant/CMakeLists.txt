@@ -1,4 +1,4 @@
-# tests/plant: the ODE plant (issue 4). Scenarios from config/scenarios/;
+# tests/plant: the ODE plant. Scenarios from config/scenarios/;
 # bad files in bad/, fault cases in data/.
 set(SCEN ${PROJECT_SOURCE_DIR}/config/scenarios)
 

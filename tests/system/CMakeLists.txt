@@ -1,5 +1,5 @@
 # tests/system/: end-to-end tests of tiltwin-plant + tiltwin-twin + tiltwin-monitor
-# over DDS (issue 5). Each test is a shell driver (sourcing lib.sh) with its own
+# over DDS. Each test is a shell driver (sourcing lib.sh) with its own
 # domain id; helper programs record, publish garbage and check the logs.
 add_executable(sys_rec sys_rec.c)
 target_link_libraries(sys_rec PRIVATE tiltwin_monitor_core tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON)
