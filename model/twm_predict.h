@@ -59,7 +59,7 @@ typedef struct twm_chassis_tilt {
                         0: degree-10 Chebyshev interpolants (11 nodes) per smooth segment (<= 0.5 s) */
 } twm_chassis_tilt;
 
-/* Prediction for the chassis (see twm_chassis_tilt). Returns 0 or a TWM_*
+/* Prediction for the chassis (see twm_chassis_tilt). Returns 0 or a TWB_E*
  * code (TWB_EGEOM when the three wheels are collinear). */
 int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double phi0,
                         double phi_dot0, double horizon, int nout, const twm_tilt_config *cfg_in,

@@ -26,7 +26,7 @@ struct twm_tilt_solver {
   void *mem;
   int initialised;            /* CVodeInit done: later runs use CVodeReInit */
   const twm_tilt_config *cfg; /* of the current run */
-  int err;                    /* first TWM_* error from the coefficients */
+  int err;                    /* first TWB_E* error from the coefficients */
   long nrhs;
   long steps_done;            /* steps of the run before its last restart */
   double touch_cap;           /* rad: touchdown no higher than this (see touch_of) */
