@@ -1,0 +1,209 @@
+/* trp_internal: what the parts of tiltwin-reproduce share (not a public
+ * API): the paper's nine situations, the options, each row's plant, model
+ * and twin engine results, and the trp__ functions of each part. Functions
+ * that can fail say why on stderr and return an exit status: 0, 1 (a run or
+ * a write failed) or 2 (bad input). Degrees are rad / TWB_RAD_PER_DEG. */
+#ifndef TRP_INTERNAL_H
+#define TRP_INTERNAL_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "tiltwin.h"
+#include "twb_math.h"
+#include "trp_excursion.h"
+#include "twm_tilt.h"
+#include "twm_types.h"
+#include "twp_scenario.h"
+
+#define TRP_PROG "tiltwin-reproduce"
+
+#define TRP_NSIT 9
+#define TRP_NSERIES 3
+#define TRP_NMETHOD 2          /* the side model's methods: CVODE, the fixed 0.1 s step */
+#define TRP_TWIN TRP_NMETHOD   /* a row's model[] index of the twin engine */
+
+/* Onset of the obstacle strike: the outward tilt rate first above 1 deg/s.
+ * Rolling on level ground the plant's tilt rate stays below 1e-5 deg/s;
+ * the strike drives it to tens of deg/s within 0.1 s, so any threshold in
+ * between finds the same excursion; 1 deg/s is far from both. */
+#define TRP_ONSET_RATE (1.0 * TWB_RAD_PER_DEG) /* rad/s */
+
+/* Model trajectory: the most samples the engine keeps (64), spaced a
+ * quarter of the paper's 0.1 s step so that the fixed-step method's step
+ * ends are samples; the horizon this gives (1.575 s) is five times the
+ * plant's time from the start of the free tilt to its peak (about 0.3 s). */
+#define TRP_MODEL_NOUT 64
+#define TRP_MODEL_SPACING 0.025 /* s */
+#define TRP_MODEL_HORIZON (TRP_MODEL_SPACING * (TRP_MODEL_NOUT - 1)) /* s */
+
+#define TRP_RUNS_DIR "runs" /* the CSV runs' folder in the output directory */
+
+/* One situation of the paper and the paper's numbers for it (its "Result
+ * comparison" section and Table 1). NAN: the paper gives no number. */
+typedef struct trp_situation {
+  const char *name;     /* our label */
+  const char *file;     /* scenario file in the scenarios directory */
+  int series;           /* 1..TRP_NSERIES */
+  const char *wording;  /* the paper's wording */
+  double adams_accel;   /* deg/s^2, paper's ADAMS average angular acceleration */
+  double adams_peak;    /* deg, paper's ADAMS maximum tilting angle */
+  double calc_accel;    /* deg/s^2, paper's calculated (dynamic analysis) */
+  double calc_peak;     /* deg, paper's calculated */
+  double adams_change;  /* %, paper's Table 1 change rate, signed (NAN for the base) */
+  double calc_change;   /* %, same, calculation */
+} trp_situation;
+
+/* The paper's situations in the table's order (trp_paper.c). */
+extern const trp_situation trp__situation[TRP_NSIT];
+/* The paper's "average error of the change rate between simulation and
+ * calculation" per series, %. */
+extern const double trp__paper_series_error[TRP_NSERIES];
+/* The model methods (TWM_TILT_*) by model[] index, and the JSON and file
+ * name keys of model[0..TRP_TWIN]. */
+extern const int trp__method[TRP_NMETHOD];
+extern const char *const trp__method_key[TRP_NMETHOD + 1];
+
+typedef struct trp_options {
+  const char *out;       /* output directory or NULL */
+  const char *dir;       /* scenarios directory */
+  int quick;             /* 1: the first 2 s of each situation */
+  int plots;             /* 1: draw the figures with gnuplot (when out is set) */
+} trp_options;
+
+/* What one plant run gave. */
+typedef struct trp_plant_result {
+  twp_scenario sc;               /* the scenario as loaded */
+  twm_chassis chassis;           /* its chassis */
+  double duration;               /* s, simulated per situation */
+  int tipped;                    /* the plant tipped over */
+  trp_excursion x;               /* the first excursion (outward positive) */
+  double t_contact;              /* s, obstacle contact (onset) */
+  double run_peak;               /* rad, largest outward tilt of the whole run (later excursions too) */
+  double t_vehicle;              /* s, vehicle time of the free-tilt start (schedule clock) */
+  tiltwin_ChassisState start;    /* the sensor state at the free-tilt start */
+  int start_contact[4];          /* wheels touching the ground then (PlantTruth) */
+  int scan_n;                    /* published samples from contact to peak fed to the twin engine */
+  int scan_tracking;             /* ... from which it predicted this excursion */
+  int scan_stance;               /* ... which it took for a stance */
+  trp_sample *trace;             /* every sample of the run (outward positive), owned */
+  int trace_n;
+} trp_plant_result;
+
+/* What one model run gave, outward positive about its critical edge. */
+typedef struct trp_model_result {
+  int edge[2];          /* wheels of the critical edge (from, to) */
+  int roll_sign;        /* +1: outward over that edge is a positive roll (to the right), -1: to the left */
+  double tilt0;         /* rad, tilt about the edge at the start */
+  double rate0;         /* rad/s, tilt rate about the edge at the start */
+  double peak;          /* rad, predicted peak tilt, absolute (like tilt0) */
+  double stance_peak;   /* rad, the engine's peak_tilt field: relative to the stance through its
+                           contacts (NAN for the side model) */
+  int tracks;           /* 1: the prediction is about an edge on the tilting side and the tilt rises */
+  double t_peak;        /* s after the start */
+  double avg_accel;     /* rad/s^2, rate0 / t_peak */
+  int tips;             /* predicted to tip over within the horizon */
+  int stance;           /* twin engine: it took the state for a stance (no tilt to predict) */
+  int in_contact[4];    /* twin engine: wheels it estimated loaded */
+  double leg_acc[4];    /* rad/s^2, prescribed leg accelerations given to the model */
+  double steer_acc;     /* rad/s^2, prescribed steering acceleration */
+  int trace_n;          /* side model: trajectory for the figures */
+  twm_tilt_sample trace[TWM_TILT_MAXOUT];
+} trp_model_result;
+
+/* Results of a row: model[0..TRP_NMETHOD-1] the model about the tilting
+ * side's edge by method, model[TRP_TWIN] the twin engine as it runs (its
+ * own edge). */
+typedef struct trp_row {
+  const trp_situation *sit;
+  trp_plant_result *plant;      /* shared between rows of the same scenario */
+  trp_model_result model[TRP_NMETHOD + 1];
+} trp_row;
+
+/* ---- running (trp_rows.c, trp_plant_run.c, trp_side_run.c, trp_engine_run.c, trp_command.c) */
+
+/* Runs every row: its plant (once per scenario file, into store[0..TRP_NSIT-1],
+ * whose traces the caller frees with trp__free_plants), the side model by
+ * method and the twin engine. rows zeroed by the caller. Returns 0, 1 or 2. */
+int trp__run_rows(trp_row rows[TRP_NSIT], trp_plant_result *store, const trp_options *o);
+void trp__free_plants(trp_plant_result *store);
+
+/* Runs the plant of the scenario at path without DDS as fast as it goes,
+ * finds its first excursion and scans the twin engine over it. Returns 0,
+ * 1 (simulation failed) or 2 (bad input). */
+int trp__run_plant(const char *path, int quick, trp_plant_result *p);
+
+/* The model about the tilting side's edge by method (TWM_TILT_*) from the
+ * plant's free-tilt start, and its trajectory for the figures. Returns 0 or 1. */
+int trp__run_side_model(const trp_plant_result *p, twm_tilt_solver *sol, int method, trp_model_result *m);
+
+/* A fresh twin engine fed st (at vehicle time t_vehicle, s) with the
+ * scenario's prescribed accelerations; a stance or an unusable state is a
+ * result (no prediction), not a failure. Returns 0 or 1. */
+int trp__run_engine_at(const trp_plant_result *p, const tiltwin_ChassisState *st, double t_vehicle,
+                       trp_model_result *m);
+
+/* The scenario's prescribed accelerations in force at vehicle time t (s) as
+ * the ActuatorCommand of vehicle id (joints without an acceleration hold),
+ * and into m->leg_acc and m->steer_acc (rad/s^2). */
+void trp__command_at(const twp_scenario *sc, double t, uint32_t id, tiltwin_ActuatorCommand *cmd,
+                     trp_model_result *m);
+
+/* ---- derived numbers (trp_analysis.c); degrees, the paper's sign; NAN: no number */
+
+/* The paper's finding for an adjustment against its series' base. */
+typedef enum { TRP_NA, TRP_HELPS, TRP_HURTS, TRP_MIXED } trp_verdict;
+extern const char *const trp__verdict_name[]; /* by trp_verdict */
+
+/* Verdicts of a row: 0 paper ADAMS, 1 paper calc, 2 plant, 3.. models. */
+#define TRP_NVERDICT (3 + TRP_NMETHOD)
+extern const char *const trp__verdict_key[TRP_NVERDICT];
+
+double trp__plant_accel(const trp_row *r);       /* deg/s^2 */
+double trp__plant_peak_signed(const trp_row *r); /* deg */
+/* m: 0..TRP_NMETHOD-1 the side model, TRP_TWIN the engine (NAN when it
+ * did not predict the excursion). */
+double trp__model_accel(const trp_row *r, int m);       /* deg/s^2 */
+double trp__model_peak_signed(const trp_row *r, int m); /* deg */
+/* Change rates of the row's average acceleration against its series' base,
+ * %: plant, then the side model by method. */
+void trp__row_changes(const trp_row *rows, const trp_row *r, double ch[1 + TRP_NMETHOD]);
+/* Mean |model change - plant change| over the series' adjusted rows, %. */
+double trp__series_error(const trp_row *rows, int series, int m);
+void trp__row_verdicts(const trp_row *rows, const trp_row *r, trp_verdict v[TRP_NVERDICT]);
+/* The row named name (its first occurrence), or NULL. */
+const trp_row *trp__row_named(const trp_row *rows, const char *name);
+/* Lifting the tilting side beats shortening the other side by verdict
+ * source k: 1, 0, or -1 when a number is missing. */
+int trp__lift_beats_shorten(const trp_row *rows, int k);
+/* "yes" (b > 0), "no" (0) or "n/a" (b < 0). */
+const char *trp__yes_no(int b);
+
+/* ---- output (trp_table.c, trp_markdown.c, trp_json.c, trp_runs.c, trp_figures.c, trp_output.c) */
+
+/* The table, the series errors and the findings on stdout. */
+void trp__print_table(const trp_row *rows, const trp_options *o);
+/* The table as Markdown rows (header, alignment, the nine rows) into f. */
+void trp__md_table(FILE *f, const trp_row *rows);
+
+int trp__write_markdown(const trp_row *rows, const trp_options *o, const char *path); /* 0 or 1 */
+int trp__write_json(const trp_row *rows, const trp_options *o, const char *path);     /* 0 or 1 */
+int trp__write_runs(const trp_row *rows, const trp_options *o);                       /* 0 or 1 */
+int trp__write_figures(const trp_row *rows, const trp_options *o);                    /* 0 or 1 */
+
+/* runs/NAME_SOURCE.csv (relative to the output directory); source 0 the
+ * plant, 1 + m the side model by method. */
+void trp__run_csv_name(char *buf, size_t len, const trp_row *r, int source);
+
+/* o->out and its runs folder, made before anything runs. Returns 0 or 2. */
+int trp__make_out_dirs(const trp_options *o);
+/* Everything into o->out. Returns 0 or 1. */
+int trp__write_outputs(const trp_row *rows, const trp_options *o);
+
+/* fopen for writing (NULL, said), fclose that reports a failed write (0 or
+ * 1), and DIR/rel into buf (0, or 1 when it does not fit). */
+FILE *trp__open_out(const char *path);
+int trp__close_out(FILE *f, const char *path);
+int trp__out_path(char *buf, size_t len, const char *dir, const char *rel);
+
+#endif

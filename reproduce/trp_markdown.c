@@ -1,0 +1,59 @@
+/* trp_markdown: table.md: the table, the series errors and the findings in
+ * Markdown. */
+#include <math.h>
+
+#include "trp_internal.h"
+
+static void md_series(FILE *f, const trp_row *rows)
+{
+  fprintf(f, "| series | CVODE vs plant | fixed 0.1 s vs plant | paper*: calculation vs ADAMS |\n"
+             "| --- | ---: | ---: | ---: |\n");
+  for (int s = 1; s <= TRP_NSERIES; s++)
+    fprintf(f, "| %d | %.2f | %.2f | %.2f |\n", s, trp__series_error(rows, s, 0), trp__series_error(rows, s, 1),
+            trp__paper_series_error[s - 1]);
+}
+
+static void md_findings(FILE *f, const trp_row *rows)
+{
+  trp_verdict v[TRP_NVERDICT];
+  fprintf(f, "| adjustment |");
+  for (int k = 0; k < TRP_NVERDICT; k++)
+    fprintf(f, " %s |", trp__verdict_key[k]);
+  fprintf(f, "\n| --- |");
+  for (int k = 0; k < TRP_NVERDICT; k++)
+    fprintf(f, " --- |");
+  fprintf(f, "\n");
+  for (int i = 0; i < TRP_NSIT; i++) {
+    if (isnan(rows[i].sit->adams_change))
+      continue;
+    trp__row_verdicts(rows, &rows[i], v);
+    fprintf(f, "| %s |", rows[i].sit->name);
+    for (int k = 0; k < TRP_NVERDICT; k++)
+      fprintf(f, " %s |", trp__verdict_name[v[k]]);
+    fprintf(f, "\n");
+  }
+  fprintf(f, "| lifting the tilting side beats shortening the other side |");
+  for (int k = 0; k < TRP_NVERDICT; k++)
+    fprintf(f, " %s |", trp__yes_no(trp__lift_beats_shorten(rows, k)));
+  fprintf(f, "\n");
+}
+
+int trp__write_markdown(const trp_row *rows, const trp_options *o, const char *path)
+{
+  FILE *f = trp__open_out(path);
+  if (f == NULL)
+    return 1;
+  fprintf(f, "# The paper's nine situations: plant against model%s\n\n", o->quick ? " (quick: first 2 s)" : "");
+  fprintf(f, "Written by " TRP_PROG " (docs/reproduction.md defines every column). Peak tilt in deg, "
+             "negative = to the left; accel = the average tilting angular acceleration (deg/s^2) of the "
+             "first excursion; change = its change rate against no adjustment (%%). plant = our ODE plant "
+             "(for the paper's ADAMS); CVODE, fixed = our model about the tilting side's edge (CVODE, the "
+             "paper's 0.1 s step); twin = the twin engine as it runs; * = the paper's numbers, quoted.\n\n");
+  trp__md_table(f, rows);
+  fprintf(f, "\nMean |change of model - change of plant| over each series' two adjustments (%%):\n\n");
+  md_series(f, rows);
+  fprintf(f, "\nThe paper's findings (helps: average acceleration up and |peak| down; hurts: both the "
+             "other way; mixed: one each):\n\n");
+  md_findings(f, rows);
+  return trp__close_out(f, path);
+}

@@ -1,0 +1,182 @@
+/* trp_plant_run: one situation's plant run (the ODE plant without DDS, as
+ * fast as it goes), its first excursion, and the twin engine scanned over
+ * the published samples of that excursion. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "trp_internal.h"
+#include "twb_error.h"
+#include "twm_chassis.h"
+#include "twp_run.h"
+
+/* --quick simulates the first 2 s of each situation (the excursion of every
+ * paper_* scenario peaks before 1 s); the full run is the scenario's. */
+#define QUICK_DURATION 2.0 /* s */
+
+/* Collects the plant's samples: tilt outward positive, the sensor state and
+ * the vehicle's clock of each. */
+typedef struct collector {
+  int side;                  /* +1: tilting left (negative roll), -1: right */
+  int n, cap, oom;
+  trp_sample *s;
+  tiltwin_ChassisState *st;
+  double *tv;                /* s, vehicle time */
+  unsigned char *contact;    /* bit k: wheel k touches (PlantTruth.in_contact) */
+} collector;
+
+static int collector_grow(collector *c)
+{
+  int cap = c->cap ? 2 * c->cap : 1024;
+  trp_sample *s = realloc(c->s, (size_t)cap * sizeof *s);
+  if (s == NULL)
+    return -1;
+  c->s = s;
+  tiltwin_ChassisState *st = realloc(c->st, (size_t)cap * sizeof *st);
+  if (st == NULL)
+    return -1;
+  c->st = st;
+  double *tv = realloc(c->tv, (size_t)cap * sizeof *tv);
+  if (tv == NULL)
+    return -1;
+  c->tv = tv;
+  unsigned char *ct = realloc(c->contact, (size_t)cap * sizeof *ct);
+  if (ct == NULL)
+    return -1;
+  c->contact = ct;
+  c->cap = cap;
+  return 0;
+}
+
+static void collector_free(collector *c)
+{
+  free(c->s);
+  free(c->st);
+  free(c->tv);
+  free(c->contact);
+}
+
+static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_PlantTruth *tr, const twp_vehicle *v)
+{
+  collector *c = user;
+  if (st == NULL || c->oom)
+    return;
+  if (c->n == c->cap && collector_grow(c) != 0) {
+    c->oom = 1;
+    return;
+  }
+  /* Plant roll is positive with the left side up (tilting right). */
+  c->s[c->n].t = (double)tr->t_ns * 1e-9;
+  c->s[c->n].tilt = -c->side * tr->tilt_angle;
+  c->s[c->n].rate = -c->side * tr->tilt_rate;
+  c->st[c->n] = *st;
+  c->tv[c->n] = twp_vehicle_time(v);
+  c->contact[c->n] = 0;
+  for (int k = 0; k < 4; k++)
+    c->contact[c->n] |= (unsigned char)(tr->in_contact[k] ? 1u << k : 0u);
+  c->n++;
+}
+
+/* Sample rate: every ODE step, at most 1000 Hz (twp_run's limit). */
+static double sample_rate(double step)
+{
+  double k = ceil(1.0 / (1000.0 * step) - 1e-9);
+  return 1.0 / ((k < 1.0 ? 1.0 : k) * step);
+}
+
+/* Loads the scenario and its chassis. Returns 0 or 2 (bad file, said on stderr). */
+static int load_inputs(const char *path, trp_plant_result *p)
+{
+  char err[600];
+  if (twp_scenario_load(path, NULL, &p->sc, err, sizeof err) != 0) {
+    fprintf(stderr, TRP_PROG ": %s\n", err);
+    return 2;
+  }
+  if (twm_chassis_load(p->sc.chassis, &p->chassis, err, sizeof err) != 0) {
+    fprintf(stderr, TRP_PROG ": %s\n", err);
+    return 2;
+  }
+  return 0;
+}
+
+/* Finds the excursion in the collected samples and keeps its start state.
+ * Returns 0 or 1 (said on stderr). */
+static int analyse_plant(const collector *c, trp_plant_result *p)
+{
+  int rc = trp_excursion_find(c->s, c->n, TRP_ONSET_RATE, &p->x);
+  if (rc != 0) {
+    fprintf(stderr, TRP_PROG ": %s: plant: %s\n", p->sc.path, twb_strerror(rc));
+    return 1;
+  }
+  p->t_contact = c->s[p->x.contact].t;
+  p->run_peak = c->s[0].tilt;
+  for (int i = 1; i < c->n; i++)
+    p->run_peak = fmax(p->run_peak, c->s[i].tilt);
+  p->t_vehicle = c->tv[p->x.start];
+  p->start = c->st[p->x.start];
+  for (int k = 0; k < 4; k++)
+    p->start_contact[k] = (c->contact[p->x.start] >> k) & 1u;
+  return 0;
+}
+
+/* The twin engine on every published sample (the scenario's rate) from the
+ * contact to the peak, each fed to a fresh engine: how many of them it
+ * predicts this excursion from (tracks) or takes for a stance. Returns 0
+ * or 1 (said on stderr). */
+static int scan_engine(const collector *c, trp_plant_result *p)
+{
+  int every = (int)lround(1.0 / (p->sc.rate * (c->s[1].t - c->s[0].t)));
+  trp_model_result m;
+  p->scan_n = p->scan_tracking = p->scan_stance = 0;
+  for (int i = p->x.contact; i < c->n && c->s[i].t < p->x.t_peak; i += every > 0 ? every : 1) {
+    memset(&m, 0, sizeof m);
+    if (trp__run_engine_at(p, &c->st[i], c->tv[i], &m) != 0)
+      return 1;
+    p->scan_n++;
+    p->scan_tracking += m.tracks;
+    p->scan_stance += m.stance;
+  }
+  return 0;
+}
+
+int trp__run_plant(const char *path, int quick, trp_plant_result *p)
+{
+  twp_run_opts o;
+  twp_run_stats stats;
+  collector c = {0};
+  char err[600];
+  int rc = load_inputs(path, p);
+  if (rc != 0)
+    return rc;
+  c.side = p->sc.tilting_side;
+  twp_run_opts_default(&o);
+  o.scenario = path;
+  o.use_dds = 0;
+  o.realtime = 0;
+  o.fleet = 1;
+  o.rate = sample_rate(p->sc.step);
+  o.duration = quick ? fmin(QUICK_DURATION, p->sc.duration) : 0.0;
+  p->duration = quick ? o.duration : p->sc.duration;
+  o.on_sample = on_sample;
+  o.user = &c;
+  rc = twp_run(&o, &stats, err, sizeof err);
+  if (rc != TWP_RUN_OK) {
+    fprintf(stderr, TRP_PROG ": %s: plant: %s\n", path, err);
+    goto free_samples;
+  }
+  if (c.oom) {
+    fprintf(stderr, TRP_PROG ": %s: out of memory for the samples\n", path);
+    rc = 1;
+    goto free_samples;
+  }
+  p->tipped = stats.tipped > 0;
+  rc = analyse_plant(&c, p);
+  if (rc == 0)
+    rc = scan_engine(&c, p);
+  p->trace = c.s; /* the run's history is kept for the CSV and the figures */
+  p->trace_n = c.n;
+  c.s = NULL;
+free_samples:
+  collector_free(&c);
+  return rc;
+}
