@@ -1,8 +1,9 @@
 #!/bin/sh
 # run_reproduce.sh: runs tiltwin-reproduce --quick --out DIR, checks what it
 # wrote (JSON, table.md, runs/*.csv, the three PNG figures) with
-# check_reproduce, checks --no-plots, and that bad arguments and a bad
-# scenario file give one line on stderr and exit status 2.
+# check_reproduce, checks --no-plots, and that a missing scenarios folder,
+# an --out onto a file and a bad scenario file give one line on stderr and
+# exit status 2 (the options themselves: run_reproduce_cli.sh).
 # Usage: run_reproduce.sh TILTWIN_REPRODUCE CHECK_REPRODUCE SCENARIOS_DIR WORKDIR
 set -u
 exe=$1 check=$2 scen=$3 work=$4
@@ -34,12 +35,10 @@ expect2() {
   "$exe" "$@" >/dev/null 2>"$work/err.txt"
   rc=$?
   lines=$(wc -l <"$work/err.txt")
-  if [ "$rc" -ne 2 ] || [ "$lines" -lt 1 ]; then
+  if [ "$rc" -ne 2 ] || [ "$lines" -ne 1 ]; then
     echo "$what: exit $rc, stderr:"; cat "$work/err.txt"; fail=1
   fi
 }
-expect2 "unknown option" --bogus
-expect2 "--out without a value" --out
 expect2 "missing scenarios directory" --quick --scenarios "$work/no-such-dir"
 : >"$work/a-file"
 expect2 "--out onto a file" --quick --no-plots --scenarios "$scen" --out "$work/a-file"
