@@ -501,8 +501,7 @@ static void lasting_gravity(const twt_engine *e, const tiltwin_ChassisState *s, 
   g_Gl[0] = w[2] * v[1];
   g_Gl[1] = -w[2] * v[0];
   g_Gl[2] = -e->chassis.gravity;
-  for (int i = 0; i < 3; i++) /* g_O = R^T g_Gl */
-    g_O[i] = x->R[0][i] * g_Gl[0] + x->R[1][i] * g_Gl[1] + x->R[2][i] * g_Gl[2];
+  twb_mtv(TWB_CM33(x->R), g_Gl, g_O);
 }
 
 static int predict(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, estimate *x,
