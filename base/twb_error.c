@@ -18,6 +18,7 @@ const char *twb_strerror(int code)
   case TWB_ENOPEAK: return "no tilt peak before the end of the run";
   case TWB_EDATA: return "non-finite sample or time not increasing";
   case TWB_EDDS: return "DDS failure";
+  case TWB_EREJECTED: return "sample rejected by the validator";
   default: return "unknown error";
   }
 }

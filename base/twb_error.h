@@ -20,7 +20,8 @@ enum {
   TWB_ENOONSET = -10, /* a tilt history never exceeds the onset rate */
   TWB_ENOPEAK = -11, /* a tilt history has no peak before its end */
   TWB_EDATA = -12,   /* a non-finite sample or time not increasing */
-  TWB_EDDS = -13     /* a Cyclone DDS call failed */
+  TWB_EDDS = -13,    /* a Cyclone DDS call failed */
+  TWB_EREJECTED = -14 /* a sample refused by the validator (counted and logged by the reader) */
 };
 
 /* A short static description of a TWB_* code ("bad argument", ...);

@@ -91,12 +91,12 @@ int trp__run_engine_at(const trp_plant_result *p, const tiltwin_ChassisState *st
   est.trajectory._buffer = traj;
   est.trajectory._maximum = tiltwin_MAX_PRED;
   if ((rc = twt_engine_command(e, &cmd)) == TWB_OK)
-    rc = twt_engine_process(e, st, &est);
+    rc = twt_engine_process(e, st, &est, NULL);
   twt_engine_counters(e, &cnt, NULL);
   twt_engine_destroy(e);
-  if (rc > 0 || rc == TWB_ENOMEM) {
+  if (rc == TWB_EREJECTED || rc == TWB_ENOMEM) {
     fprintf(stderr, TRP_PROG ": %s: twin engine: %s\n", p->sc.path,
-            rc > 0 ? "the validator refused the start state" : twb_strerror(rc));
+            rc == TWB_EREJECTED ? "the validator refused the start state" : twb_strerror(rc));
     return 1;
   }
   no_prediction(m);

@@ -183,7 +183,7 @@ static void handle_commands(worker *w)
 
 static void publish(worker *w, const tiltwin_ChassisState *s)
 {
-  int rc = twt_engine_process(w->engine, s, &w->est);
+  int rc = twt_engine_process(w->engine, s, &w->est, NULL);
   if (rc != 0)
     return; /* rejected or unusable: counted by the engine */
   dds_return_t r = dds_write_ts(w->t->est_wr, &w->est, s->t_ns);

@@ -579,6 +579,7 @@ static void fill_margins(const estimate *x, tiltwin_TwinEstimate *out)
   out->ltr = isfinite(x->mar.ltr) ? x->mar.ltr : 0.0;
 }
 
+/* Counts and (once per vehicle and reason) logs a rejected sample; returns TWB_EREJECTED. */
 static int reject(twt_engine *e, vehicle *v, tw_val_result r, const char *why)
 {
   e->c.rejected++;
@@ -589,13 +590,14 @@ static int reject(twt_engine *e, vehicle *v, tw_val_result r, const char *why)
     fflush(e->cfg.log);
   }
   v->logged |= 1u << r;
-  return (int)r;
+  return TWB_EREJECTED;
 }
 
-int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_TwinEstimate *out)
+int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_TwinEstimate *out,
+                       tw_val_result *why)
 {
   estimate x;
-  char why[160];
+  char detail[160];
   uint64_t t0 = now_ns(), t1, t2, t3, t4;
   vehicle *v = table_get(e, s->vehicle_id);
   tw_val_result r;
@@ -609,11 +611,13 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
     e->skipped += s->seq - v->last_seq - 1;
   if (s->seq > v->last_seq)
     v->last_seq = s->seq;
-  r = tw_validate_state(s, &e->limits, v->last_t_ns, why, sizeof why);
+  r = tw_validate_state(s, &e->limits, v->last_t_ns, detail, sizeof detail);
+  if (why != NULL)
+    *why = r;
   t1 = now_ns();
   e->c.ns_validate += t1 - t0;
   if (r != TW_VAL_OK)
-    return reject(e, v, r, why);
+    return reject(e, v, r, detail);
   x.dt = sample_dt(v, s);
   leg_accelerations(v, s, x.dt, x.leg_acc);
   memcpy(v->leg_rate, s->leg_rate, sizeof v->leg_rate);

@@ -55,10 +55,12 @@ void twt_engine_destroy(twt_engine *e);
 int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd);
 
 /* Validates s against the vehicle's previous sample and, when valid, fills
- * *out. Returns 0 (estimate made), a positive tw_val_result (rejected,
- * counted, logged once per vehicle and kind, *out untouched) or a negative
- * TWB_E* code (the model could not use the sample; counted). */
-int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_TwinEstimate *out);
+ * *out. Returns 0 (estimate made), TWB_EREJECTED (the validator refused s:
+ * counted by reason, logged once per vehicle and reason; *why, when not
+ * NULL, says the reason) or another TWB_E* code (the model could not use the
+ * sample; counted). *out is untouched unless 0 is returned. */
+int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_TwinEstimate *out,
+                       tw_val_result *why);
 
 /* Forgets a vehicle (it left the domain): its time history and command. */
 void twt_engine_forget(twt_engine *e, uint32_t vehicle_id);

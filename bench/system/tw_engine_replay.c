@@ -82,7 +82,7 @@ static int replay(const twm_chassis *c, const lg_record *rec, unsigned vehicles,
       s.vehicle_id = 1000 + v;
       s.seq = step + 1;
       s.t_ns = (int64_t)step * period + (int64_t)v * period / vehicles + period;
-      if (twt_engine_process(e, &s, &est) == 0)
+      if (twt_engine_process(e, &s, &est, NULL) == 0)
         sum = fold_estimate(sum, &est);
     }
   double wall = now_s() - t0;

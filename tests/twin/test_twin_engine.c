@@ -105,7 +105,7 @@ static void level_rest_is_stable(void **state)
 {
   fixture *f = *state;
   tiltwin_ChassisState s = level_state(f, 1, 1);
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   assert_int_equal(f->est.polygon_n, 4);
   for (int k = 0; k < 4; k++)
     assert_true(f->est.in_contact[k]);
@@ -133,7 +133,7 @@ static void fast_roll_on_two_wheels_tips(void **state)
   s.leg_cyl_force[1] *= 2.0;
   s.leg_cyl_force[3] *= 2.0;
   s.gyro[0] = 1.5; /* rad/s, rolling further right */
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   assert_false(f->est.in_contact[0]);
   assert_true(f->est.in_contact[1] && f->est.in_contact[3]);
   assert_true(f->est.tilt_rate > 1.0);
@@ -148,7 +148,7 @@ static void slow_roll_back_does_not_tip(void **state)
   tiltwin_ChassisState s = level_state(f, 3, 1);
   on_right_wheels(f, &s, 0.10);
   s.gyro[0] = -0.2; /* back toward level */
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   assert_false(f->est.tips_over);
   assert_true(f->est.peak_tilt < 0.5);
 }
@@ -162,7 +162,7 @@ static void lifted_wheel_axis_is_a_footprint_edge(void **state)
   tiltwin_ChassisState s = level_state(f, 7, 1);
   s.leg_cyl_force[TWM_FR] = lifted_force(f);
   s.gyro[0] = 0.3;
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   assert_int_equal(f->est.polygon_n, 3);
   assert_false(f->est.in_contact[TWM_FR]);
   assert_true(fabs(f->est.axis_dir[0]) > 0.999 || fabs(f->est.axis_dir[1]) > 0.999);
@@ -178,7 +178,7 @@ static void predictions_are_rebased_while_they_hold(void **state)
   tiltwin_ChassisState s = level_state(f, 6, 1);
   on_right_wheels(f, &s, 0.35);
   s.gyro[0] = 1.5;
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   double ttt = f->est.time_to_tip, a1 = f->est.trajectory._buffer[1].angle;
   double r1 = f->est.trajectory._buffer[1].rate;
   assert_true(f->est.tips_over);
@@ -188,7 +188,7 @@ static void predictions_are_rebased_while_they_hold(void **state)
   s.t_ns += 100000000 - 1; /* just under predict_every */
   set_roll(&s, a1);
   s.gyro[0] = r1;
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   twt_engine_counters(f->e, &c1, NULL);
   assert_int_equal(c1.reused - c0.reused, 1);
   assert_int_equal(c1.predictions, c0.predictions);
@@ -197,9 +197,20 @@ static void predictions_are_rebased_while_they_hold(void **state)
   s.seq = 3;
   s.t_ns += 10000000;
   s.gyro[0] = r1 + 0.5;
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   twt_engine_counters(f->e, &c2, NULL);
   assert_int_equal(c2.predictions - c1.predictions, 1);
+}
+
+/* s is refused by the validator for reason want, and the estimate is untouched. */
+static void assert_rejected(fixture *f, const tiltwin_ChassisState *s, tw_val_result want)
+{
+  uint64_t seq = f->est.seq, state_seq = f->est.state_seq;
+  tw_val_result why = TW_VAL_OK;
+  assert_int_equal(twt_engine_process(f->e, s, &f->est, &why), TWB_EREJECTED);
+  assert_int_equal(why, want);
+  assert_int_equal(f->est.seq, seq);
+  assert_int_equal(f->est.state_seq, state_seq);
 }
 
 static void rejections_are_counted_and_logged_once(void **state)
@@ -212,12 +223,12 @@ static void rejections_are_counted_and_logged_once(void **state)
   for (uint64_t k = 1; k <= 5; k++) {
     tiltwin_ChassisState s = level_state(f, 4, k);
     s.gyro[2] = NAN;
-    assert_int_equal(twt_engine_process(f->e, &s, &f->est), TW_VAL_NONFINITE);
+    assert_rejected(f, &s, TW_VAL_NONFINITE);
   }
   tiltwin_ChassisState s = level_state(f, 4, 10);
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   s = level_state(f, 4, 9); /* time going backwards */
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), TW_VAL_TIME_BACKWARDS);
+  assert_rejected(f, &s, TW_VAL_TIME_BACKWARDS);
   twt_engine_counters(f->e, &c1, NULL);
   assert_int_equal(c1.rejected - c0.rejected, 6);
   assert_int_equal(c1.rejected_by[TW_VAL_NONFINITE] - c0.rejected_by[TW_VAL_NONFINITE], 5);
@@ -234,17 +245,17 @@ static void seq_gaps_count_as_skipped(void **state)
   twt_counters c;
   twt_engine_counters(f->e, &c, &sk0);
   tiltwin_ChassisState s = level_state(f, 5, 1);
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   s = level_state(f, 5, 8);
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   twt_engine_counters(f->e, &c, &sk1);
   assert_int_equal(sk1 - sk0, 6);
   /* a rejected sample was seen: it is no gap */
   s = level_state(f, 5, 9);
   s.gyro[0] = NAN;
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), TW_VAL_NONFINITE);
+  assert_rejected(f, &s, TW_VAL_NONFINITE);
   s = level_state(f, 5, 10);
-  assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   twt_engine_counters(f->e, &c, &sk0);
   assert_int_equal(sk0, sk1);
 }
@@ -254,15 +265,17 @@ static void fleet_table_churn(void **state)
   fixture *f = *state;
   for (uint32_t id = 1000; id < 3000; id++) {
     tiltwin_ChassisState s = level_state(f, id, 1);
-    assert_int_equal(twt_engine_process(f->e, &s, &f->est), 0);
+    assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   }
   for (uint32_t id = 1000; id < 3000; id += 2)
     twt_engine_forget(f->e, id);
   /* Kept vehicles still know their time (backwards is caught), forgotten ones start afresh. */
   for (uint32_t id = 1000; id < 3000; id++) {
     tiltwin_ChassisState s = level_state(f, id, 1);
-    int want = (id % 2 == 0) ? 0 : TW_VAL_TIME_REPEATED;
-    assert_int_equal(twt_engine_process(f->e, &s, &f->est), want);
+    if (id % 2 == 0)
+      assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
+    else
+      assert_rejected(f, &s, TW_VAL_TIME_REPEATED);
   }
 }
 
