@@ -4,6 +4,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "twb_math.h"
+
 enum { PENDING = 0, ACTIVE = 1, OVER = 2 };
 
 void twp_faults_init(twp_faults *f, const twp_scenario *s, uint32_t id)
@@ -37,11 +39,10 @@ static int plant_fault(twp_vehicle *v, const twp_fault *ft, int on)
   }
 }
 
-static int add_event(twp_fault_event *ev, int max, int *n, int index, int start)
+static void add_event(twp_fault_event *ev, int max, int *n, int index, int start)
 {
   if (*n < max)
     ev[(*n)++] = (twp_fault_event){index, start};
-  return 0;
 }
 
 int twp_faults_update(twp_faults *f, twp_vehicle *v, double t, twp_fault_event *ev, int max, int *n)
@@ -78,7 +79,7 @@ uint32_t twp_faults_active(const twp_faults *f)
 /* q <- q (x) exp(rotation vector r / 2): a body-frame attitude error. */
 static void rotate_quat(double q[4], const double r[3])
 {
-  double ang = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]), s, d[4], o[4];
+  double ang = twb_norm(r), s, d[4], o[4];
   if (ang == 0.0)
     return;
   s = sin(0.5 * ang) / ang;

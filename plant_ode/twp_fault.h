@@ -30,7 +30,7 @@ void twp_faults_init(twp_faults *f, const twp_scenario *s, uint32_t id);
 
 /* Starts and ends the faults due at time t (s since the vehicle's start),
  * applying plant faults to v; writes up to max events to ev and their count
- * to *n. Returns 0 or a TWM_* error of the vehicle call. */
+ * to *n. Returns 0 or the vehicle call's TWB_EINVAL / TWB_ENOMEM. */
 int twp_faults_update(twp_faults *f, twp_vehicle *v, double t, twp_fault_event *ev, int max, int *n);
 
 /* Bit set of the active fault kinds (bit k: kind k). */

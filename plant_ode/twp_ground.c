@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "twb_math.h"
 #include "twm_types.h"
 #include "twp_rng.h"
 
@@ -42,12 +43,12 @@ static void make_waves(twp_ground *g)
   twp_rng_seed(&r, s->rough_seed);
   g->n_waves = ROUGH_WAVES;
   for (int i = 0; i < ROUGH_WAVES; i++) {
-    double dir = 2.0 * M_PI * twp_rng_uniform(&r);
+    double dir = 2.0 * TWB_PI * twp_rng_uniform(&r);
     double lambda = s->rough_length * pow(2.0, 2.0 * twp_rng_uniform(&r) - 1.0); /* one octave either side */
-    double k = 2.0 * M_PI / lambda;
+    double k = 2.0 * TWB_PI / lambda;
     g->waves[i].kx = k * cos(dir);
     g->waves[i].ky = k * sin(dir);
-    g->waves[i].phase = 2.0 * M_PI * twp_rng_uniform(&r);
+    g->waves[i].phase = 2.0 * TWB_PI * twp_rng_uniform(&r);
     g->waves[i].amp = s->rough_rms * sqrt(2.0 / ROUGH_WAVES); /* RMS of the sum = rough_rms */
   }
 }
@@ -58,14 +59,14 @@ static void make_waves(twp_ground *g)
  * cos(a_i + b_j) = cos a_i cos b_j - sin a_i sin b_j with a_i = kx x_i and
  * b_j = ky y_j + phase tabulated once per wave: 2 (nx + ny) trigonometric
  * calls per wave instead of nx ny (the field was most of a short rough-ground
- * run's set-up). Equal to the direct sum to round-off. Returns 0 or -1 (memory). */
+ * run's set-up). Equal to the direct sum to round-off. Returns 0 or TWB_ENOMEM. */
 static int fill_rough_field(twp_ground *g)
 {
   const twp_ground_spec *s = &g->spec;
   size_t nx = (size_t)g->nx, ny = (size_t)g->ny;
   double *ca = malloc(sizeof(double) * 2 * (nx + ny)), *sa, *cb, *sb;
   if (ca == NULL)
-    return -1;
+    return TWB_ENOMEM;
   sa = ca + nx;
   cb = sa + nx;
   sb = cb + ny;
@@ -105,7 +106,7 @@ static int make_rough_field(twp_ground *g, char *err, size_t errlen)
   g->ny = (int)nyd;
   if ((g->rough = calloc((size_t)g->nx * (size_t)g->ny, sizeof(double))) == NULL)
     return TWB_ENOMEM;
-  return fill_rough_field(g) == 0 ? 0 : TWB_ENOMEM;
+  return fill_rough_field(g);
 }
 
 /* Bilinear rough height (m) and its gradient at (x, y); clamped at the edges. */
@@ -138,14 +139,14 @@ static double surface(const twp_ground *g, double x, double y, double n[3])
 {
   double grad[2], h = twm_ground_height(&g->smooth, x, y) + rough_at(g, x, y, grad);
   if (n != NULL) {
-    double m[3], gx, gy, len;
+    double m[3], gx, gy; /* gx, gy: the slopes dh/dx, dh/dy */
     twm_ground_normal(&g->smooth, x, y, m);
     gx = -m[0] / m[2] + grad[0];
     gy = -m[1] / m[2] + grad[1];
-    len = sqrt(gx * gx + gy * gy + 1.0);
-    n[0] = -gx / len;
-    n[1] = -gy / len;
-    n[2] = 1.0 / len;
+    n[0] = -gx;
+    n[1] = -gy;
+    n[2] = 1.0;
+    twb_unit(n);
   }
   return h;
 }
@@ -173,14 +174,9 @@ void twp_ground_plane_normal(const twp_ground *g, double n[3])
  * perpendicular to n (n must not be along x). */
 static void frame_of_normal(const double n[3], dMatrix3 R)
 {
-  double x[3] = {1.0 - n[0] * n[0], -n[0] * n[1], -n[0] * n[2]};
-  double lx = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-  double y[3];
-  for (int i = 0; i < 3; i++)
-    x[i] /= lx;
-  y[0] = n[1] * x[2] - n[2] * x[1];
-  y[1] = n[2] * x[0] - n[0] * x[2];
-  y[2] = n[0] * x[1] - n[1] * x[0];
+  double x[3] = {1.0 - n[0] * n[0], -n[0] * n[1], -n[0] * n[2]}, y[3];
+  twb_unit(x);
+  twb_cross(n, x, y);
   for (int i = 0; i < 3; i++) {
     R[4 * i + 0] = x[i];
     R[4 * i + 1] = y[i];
@@ -191,7 +187,7 @@ static void frame_of_normal(const double n[3], dMatrix3 R)
 
 static int add_block(twp_ground *g, const twm_obstacle *o)
 {
-  double n[3], zc = twm_ground_height(&g->smooth, o->x, o->y);
+  double n[3], p[3] = {o->x, o->y, twm_ground_height(&g->smooth, o->x, o->y)};
   double h = o->height + BLOCK_FOOTING;
   dMatrix3 R;
   dGeomID box;
@@ -200,8 +196,8 @@ static int add_block(twp_ground *g, const twm_obstacle *o)
     return TWB_ENOMEM;
   frame_of_normal(n, R);
   /* top face centre `height` above the plane along its normal, sides normal to the plane */
-  dGeomSetPosition(box, o->x + (o->height - 0.5 * h) * n[0], o->y + (o->height - 0.5 * h) * n[1],
-                   zc + (o->height - 0.5 * h) * n[2]);
+  twb_axpy(p, o->height - 0.5 * h, n, p);
+  dGeomSetPosition(box, p[0], p[1], p[2]);
   dGeomSetRotation(box, R);
   g->geom[g->n_geoms++] = box;
   return 0;
@@ -265,22 +261,22 @@ static int plane_only(const twp_ground *g, const double c[3], double r)
 
 static int plane_contact(const twp_ground *g, const double c[3], double r, dContactGeom *out)
 {
-  double n[3], d;
+  double n[3], cz[3] = {c[0], c[1], c[2] - g->spec.shape.z0}, d;
   twp_ground_plane_normal(g, n);
-  d = n[0] * c[0] + n[1] * c[1] + n[2] * (c[2] - g->spec.shape.z0);
+  d = twb_dot(n, cz); /* the centre's height over the plane */
   if (d >= r)
     return 0;
-  for (int i = 0; i < 3; i++) {
-    out->pos[i] = c[i] - d * n[i];
-    out->normal[i] = n[i];
-  }
+  twb_axpy(c, -d, n, out->pos);
+  memcpy(out->normal, n, sizeof n);
   out->depth = r - d;
   return 1;
 }
 
-static double dist_to(const double c[3], double x, double y, double z)
+static double dist_to(const double c[3], const double p[3])
 {
-  return sqrt((c[0] - x) * (c[0] - x) + (c[1] - y) * (c[1] - y) + (c[2] - z) * (c[2] - z));
+  double d[3];
+  twb_sub(c, p, d);
+  return twb_norm(d);
 }
 
 /* One damped Gauss-Newton step toward the foot point of c on the surface
@@ -301,11 +297,10 @@ static double gauss_newton(const twp_ground *g, const double c[3], double q[3], 
   dx = ((1.0 + hy * hy) * a - hx * hy * b) / det;
   dy = ((1.0 + hx * hx) * b - hx * hy * a) / det;
   for (double s = 1.0; s > 1.0 / 64.0; s *= 0.5) { /* backtrack until the distance falls */
-    double x = q[0] + s * dx, y = q[1] + s * dy, z = surface(g, x, y, NULL);
-    if ((d = dist_to(c, x, y, z)) < best) {
-      q[0] = x;
-      q[1] = y;
-      q[2] = z;
+    double p[3] = {q[0] + s * dx, q[1] + s * dy};
+    p[2] = surface(g, p[0], p[1], NULL);
+    if ((d = dist_to(c, p)) < best) {
+      memcpy(q, p, sizeof p);
       return d;
     }
   }
@@ -332,15 +327,15 @@ static double nearest_surface(const twp_ground *g, const double c[3], double r, 
 {
   double best = INFINITY, d;
   for (int k = 0; k < GRID_N; k++) {
-    double dx = r * GRID[k][0] / SEARCH_HALF, dy = r * GRID[k][1] / SEARCH_HALF, z;
+    double dx = r * GRID[k][0] / SEARCH_HALF, dy = r * GRID[k][1] / SEARCH_HALF, p[3];
     if (dx * dx + dy * dy >= best * best)
       break;
-    z = surface(g, c[0] + dx, c[1] + dy, NULL);
-    if ((d = dist_to(c, c[0] + dx, c[1] + dy, z)) < best) {
+    p[0] = c[0] + dx;
+    p[1] = c[1] + dy;
+    p[2] = surface(g, p[0], p[1], NULL);
+    if ((d = dist_to(c, p)) < best) {
       best = d;
-      q[0] = c[0] + dx;
-      q[1] = c[1] + dy;
-      q[2] = z;
+      memcpy(q, p, sizeof p);
     }
   }
   for (int it = 0; it < REFINE_STEPS; it++) {
@@ -358,19 +353,16 @@ static int surface_contact(const twp_ground *g, const double c[3], double r, dCo
   if (plane_only(g, c, r))
     return plane_contact(g, c, r, out);
   if (c[2] <= surface(g, c[0], c[1], n)) { /* centre below the surface: push out along its normal */
-    for (int i = 0; i < 3; i++) {
-      out->pos[i] = c[i];
-      out->normal[i] = n[i];
-    }
+    memcpy(out->pos, c, 3 * sizeof c[0]);
+    memcpy(out->normal, n, sizeof n);
     out->depth = r;
     return 1;
   }
   if ((d = nearest_surface(g, c, r, q)) >= r || d <= 0.0)
     return 0;
-  for (int i = 0; i < 3; i++) {
-    out->pos[i] = q[i];
-    out->normal[i] = (c[i] - q[i]) / d;
-  }
+  memcpy(out->pos, q, sizeof q);
+  twb_sub(c, q, out->normal); /* of length d */
+  twb_unit(out->normal);
   out->depth = r - d;
   return 1;
 }
@@ -391,9 +383,9 @@ static int block_contact(const twp_ground *g, dGeomID geom, dContactGeom *best)
     }
   }
   if (found) {
-    double s = (centre[0] - best->pos[0]) * best->normal[0] + (centre[1] - best->pos[1]) * best->normal[1] +
-               (centre[2] - best->pos[2]) * best->normal[2];
-    if (s < 0.0)
+    double to_centre[3];
+    twb_sub(centre, best->pos, to_centre);
+    if (twb_dot(to_centre, best->normal) < 0.0)
       for (int i = 0; i < 3; i++)
         best->normal[i] = -best->normal[i];
   }

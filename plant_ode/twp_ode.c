@@ -6,6 +6,8 @@
 
 #include <ode/ode.h>
 
+#include "twb_error.h"
+
 /* The only file-scope state of the library: ODE's handlers take no context
  * argument, so the context is bound per thread around each step. */
 static _Thread_local twp_ode_diag *bound;
@@ -51,9 +53,9 @@ static void on_message(int num, const char *msg, va_list ap)
 int twp_ode_init(void)
 {
   if (!dInitODE2(0))
-    return -1;
+    return TWB_EODE;
   if (!dAllocateODEDataForThread(dAllocateMaskAll))
-    return -1;
+    return TWB_EODE;
   dSetErrorHandler(on_error);
   dSetDebugHandler(on_debug);
   dSetMessageHandler(on_message);

@@ -13,7 +13,7 @@ typedef struct twp_ode_diag {
   char last[160];       /* the latest message text */
 } twp_ode_diag;
 
-/* Initialises ODE for this thread and installs the handlers. Returns 0 or -1. */
+/* Initialises ODE for this thread and installs the handlers. Returns 0 or TWB_EODE. */
 int twp_ode_init(void);
 
 /* Closes ODE (after every world is destroyed). */

@@ -3,6 +3,8 @@
 
 #include <math.h>
 
+#include "twb_math.h"
+
 static uint64_t splitmix64(uint64_t *x)
 {
   uint64_t z = (*x += 0x9E3779B97F4A7C15ull);
@@ -46,5 +48,5 @@ double twp_rng_gauss(twp_rng *r)
 {
   double u1 = 1.0 - twp_rng_uniform(r); /* (0, 1]: log is finite */
   double u2 = twp_rng_uniform(r);
-  return sqrt(-2.0 * log(u1)) * cos(2.0 * M_PI * u2);
+  return sqrt(-2.0 * log(u1)) * cos(2.0 * TWB_PI * u2);
 }

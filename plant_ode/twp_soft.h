@@ -9,8 +9,9 @@ typedef struct twp_soft {
 
 /* ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd) for step h (s), stiffness
  * kp (N/m) and damping kd (N s/m); a constraint so softened acts as the
- * spring-damper kp, kd (implicitly integrated). Returns 0, or -1 (out
- * untouched) when h <= 0, kp < 0, kd < 0, h kp + kd == 0 or any is not finite. */
+ * spring-damper kp, kd (implicitly integrated). Returns 0, or TWB_EINVAL (out
+ * untouched) when out is NULL, h <= 0, kp < 0, kd < 0, h kp + kd == 0 or any
+ * is not finite. */
 int twp_soft_from_spring(double h, double kp, double kd, twp_soft *out);
 
 #endif
