@@ -1,10 +1,12 @@
-/* twp_dds: participant, writers and reader of the plant. */
+/* twp_dds: participant, writers and reader of the plant; Cyclone's return
+ * codes become TWB_EDDS here. */
 #include "twp_dds.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 
 #include "tw_qos.h"
+#include "twb_error.h"
 
 struct twp_dds {
   dds_entity_t participant;
@@ -17,7 +19,7 @@ static int endpoint(dds_entity_t p, tw_topic_id id, tw_role role, dds_entity_t *
   if (e < 0) {
     snprintf(err, errlen, "cannot create the %s %s: %s", tw_topic_name(id), role == TW_ROLE_WRITER ? "writer" : "reader",
              dds_strretcode(e));
-    return (int)e;
+    return TWB_EDDS;
   }
   *out = e;
   return 0;
@@ -26,13 +28,13 @@ static int endpoint(dds_entity_t p, tw_topic_id id, tw_role role, dds_entity_t *
 int twp_dds_open(const tw_dds_opts *opts, twp_dds **out, char *err, size_t errlen)
 {
   twp_dds *d = calloc(1, sizeof *d);
-  int rc;
-  if (d == NULL)
-    return DDS_RETCODE_OUT_OF_RESOURCES;
-  if ((d->participant = tw_dds_participant_create(opts, err, errlen)) < 0) {
-    rc = (int)d->participant;
-    goto fail_free;
+  int rc = TWB_EDDS;
+  if (d == NULL) {
+    snprintf(err, errlen, "out of memory opening DDS");
+    return TWB_ENOMEM;
   }
+  if ((d->participant = tw_dds_participant_create(opts, err, errlen)) < 0)
+    goto fail_free;
   if ((rc = endpoint(d->participant, TW_TOPIC_STATE, TW_ROLE_WRITER, &d->state_w, err, errlen)) != 0 ||
       (rc = endpoint(d->participant, TW_TOPIC_TRUTH, TW_ROLE_WRITER, &d->truth_w, err, errlen)) != 0 ||
       (rc = endpoint(d->participant, TW_TOPIC_COMMAND, TW_ROLE_READER, &d->cmd_r, err, errlen)) != 0)
@@ -56,14 +58,12 @@ void twp_dds_close(twp_dds *d)
 
 int twp_dds_write_state(twp_dds *d, const tiltwin_ChassisState *st)
 {
-  dds_return_t rc = dds_write_ts(d->state_w, st, (dds_time_t)st->t_ns);
-  return rc < 0 ? (int)rc : 0;
+  return dds_write_ts(d->state_w, st, (dds_time_t)st->t_ns) < 0 ? TWB_EDDS : 0;
 }
 
 int twp_dds_write_truth(twp_dds *d, const tiltwin_PlantTruth *tr)
 {
-  dds_return_t rc = dds_write_ts(d->truth_w, tr, (dds_time_t)tr->t_ns);
-  return rc < 0 ? (int)rc : 0;
+  return dds_write_ts(d->truth_w, tr, (dds_time_t)tr->t_ns) < 0 ? TWB_EDDS : 0;
 }
 
 int twp_dds_dispose(twp_dds *d, uint32_t vehicle_id)
@@ -75,17 +75,21 @@ int twp_dds_dispose(twp_dds *d, uint32_t vehicle_id)
     rc = dds_dispose(d->truth_w, &tr);
   dds_write_flush(d->state_w); /* out now, not in a batch that an exit may drop */
   dds_write_flush(d->truth_w);
-  return rc < 0 ? (int)rc : 0;
+  return rc < 0 ? TWB_EDDS : 0;
 }
 
-int twp_dds_take_command(twp_dds *d, tiltwin_ActuatorCommand *cmd)
+int twp_dds_take_command(twp_dds *d, tiltwin_ActuatorCommand *cmd, char *err, size_t errlen)
 {
   void *samples[1] = {cmd};
   dds_sample_info_t info;
   for (;;) {
     dds_return_t n = dds_take(d->cmd_r, samples, &info, 1, 1);
-    if (n <= 0)
-      return (int)n;
+    if (n < 0) {
+      snprintf(err, errlen, "reading ActuatorCommand failed: %s", dds_strretcode(n));
+      return TWB_EDDS;
+    }
+    if (n == 0)
+      return 0;
     if (info.valid_data)
       return 1;
   }

@@ -11,25 +11,25 @@
 
 typedef struct twp_dds twp_dds;
 
-/* Joins the domain of opts and creates the endpoints. Returns 0 or a
- * negative DDS return code with a one-line reason in err. */
+/* Joins the domain of opts and creates the endpoints. Returns 0, or
+ * TWB_EDDS / TWB_ENOMEM with a one-line reason in err. */
 int twp_dds_open(const tw_dds_opts *opts, twp_dds **out, char *err, size_t errlen);
 
 /* Deletes the participant and everything in it. NULL is fine. */
 void twp_dds_close(twp_dds *d);
 
-/* Writes a sample with source timestamp t_ns of the sample. Returns 0 or a
- * negative DDS return code. */
+/* Writes a sample with source timestamp t_ns of the sample. Returns 0 or
+ * TWB_EDDS. */
 int twp_dds_write_state(twp_dds *d, const tiltwin_ChassisState *st);
 int twp_dds_write_truth(twp_dds *d, const tiltwin_PlantTruth *tr);
 
 /* Disposes the vehicle's ChassisState and PlantTruth instances: it has
  * finished (end of its run or tipped over), so readers see it leave.
- * Returns 0 or a negative DDS return code. */
+ * Returns 0 or TWB_EDDS. */
 int twp_dds_dispose(twp_dds *d, uint32_t vehicle_id);
 
 /* Takes one received command into *cmd: 1 when one was taken, 0 when none
- * is waiting, or a negative DDS return code. */
-int twp_dds_take_command(twp_dds *d, tiltwin_ActuatorCommand *cmd);
+ * is waiting, or TWB_EDDS with a one-line reason in err. */
+int twp_dds_take_command(twp_dds *d, tiltwin_ActuatorCommand *cmd, char *err, size_t errlen);
 
 #endif

@@ -12,11 +12,15 @@
 
 typedef struct twp_log twp_log;
 
-/* Opens (truncates) path for writing. Returns 0 or TWB_EIO with a reason in err. */
+/* Opens (truncates) path for writing. Returns 0, or TWB_EIO / TWB_ENOMEM
+ * with a reason in err. */
 int twp_log_open(const char *path, twp_log **out, char *err, size_t errlen);
 
 /* Flushes and closes; returns 0, or TWB_EIO when any write failed. NULL is fine. */
 int twp_log_close(twp_log *log);
+
+/* The writers below return 0, or TWB_ENOMEM / TWB_EIO when the record could
+ * not be built or written (twp_log_close reports it too). */
 
 /* One state sample; delay_s > 0 when it was held back by a delay fault. */
 int twp_log_state(twp_log *log, const tiltwin_ChassisState *st, double delay_s);

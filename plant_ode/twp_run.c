@@ -8,6 +8,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "twb_error.h"
 #include "twm_chassis.h"
 #include "twp_dds.h"
 #include "twp_fault.h"
@@ -102,7 +103,7 @@ static void apply_overrides(const twp_run_opts *o, twp_scenario *s)
 }
 
 /* The common clock: every scenario must share the first one's step and
- * rate, and the rate must divide the step rate. */
+ * rate, and the rate must divide the step rate. Returns 0 or TWB_EINVAL. */
 static int check_clock(run_ctx *r, const twp_scenario *s)
 {
   double per;
@@ -112,46 +113,52 @@ static int check_clock(run_ctx *r, const twp_scenario *s)
   } else if (s->step != r->step || s->rate != r->rate) {
     snprintf(r->err, r->errlen, "%s: step %g s and rate %g Hz differ from the first scenario's (%g s, %g Hz)",
              s->path, s->step, s->rate, r->step, r->rate);
-    return TWP_RUN_BADINPUT;
+    return TWB_EINVAL;
   }
   per = 1.0 / (r->rate * r->step);
   r->per = (int)floor(per + 0.5);
   if (r->rate > 1000.0 || fabs(per - r->per) > 1e-6 || r->per < 1) {
     snprintf(r->err, r->errlen, "--rate %g: must be at most 1000 Hz and divide the step rate %g Hz", r->rate,
              1.0 / r->step);
-    return TWP_RUN_BADINPUT;
+    return TWB_EINVAL;
   }
   return 0;
 }
 
+/* Scenario path with its chassis and ground. Returns 0 or a TWB code with
+ * the reason in r->err. */
 static int load_group(run_ctx *r, const char *path, group *gr)
 {
   int rc = twp_scenario_load(path, r->o->chassis, &gr->s, r->err, r->errlen);
   if (rc != 0)
-    return TWP_RUN_BADINPUT;
+    return rc;
   apply_overrides(r->o, &gr->s);
   r->ngrp++;
   if ((rc = check_clock(r, &gr->s)) != 0)
     return rc;
-  if (twm_chassis_load(gr->s.chassis, &gr->c, r->err, r->errlen) != 0) {
+  if ((rc = twm_chassis_load(gr->s.chassis, &gr->c, r->err, r->errlen)) != 0) {
     char why[512];
     snprintf(why, sizeof why, "%s", r->err);
     if (r->o->chassis != NULL)
       snprintf(r->err, r->errlen, "--chassis: %s", why);
     else
       snprintf(r->err, r->errlen, "%s: field 'chassis': %s", gr->s.path, why);
-    return TWP_RUN_BADINPUT;
+    return rc;
   }
-  if ((rc = twp_ground_create(&gr->s.ground, &gr->g, r->err, r->errlen)) != 0)
-    return rc == TWB_ENOMEM ? TWP_RUN_FAILED : TWP_RUN_BADINPUT;
-  return 0;
+  return twp_ground_create(&gr->s.ground, &gr->g, r->err, r->errlen);
+}
+
+static int out_of_memory(run_ctx *r)
+{
+  snprintf(r->err, r->errlen, "out of memory");
+  return TWB_ENOMEM;
 }
 
 static int load_inputs(run_ctx *r)
 {
   int n = 1 + (r->o->more != NULL ? r->o->n_more : 0), rc;
   if ((r->grp = calloc((size_t)n, sizeof *r->grp)) == NULL)
-    return TWP_RUN_FAILED;
+    return out_of_memory(r);
   for (int i = 0; i < n; i++)
     if ((rc = load_group(r, i == 0 ? r->o->scenario : r->o->more[i - 1], &r->grp[i])) != 0)
       return rc;
@@ -186,16 +193,16 @@ static int make_vehicle(run_ctx *r, const group *gr, int i)
   if (find_vehicle(r, vs->id) != NULL) {
     snprintf(r->err, r->errlen, "%s: vehicle id %u is already taken by another scenario of this run",
              gr->s.path, (unsigned)vs->id);
-    return TWP_RUN_BADINPUT;
+    return TWB_EINVAL;
   }
   vs->start_step = llround(i * gr->s.stagger / r->step);
   vs->max_steps = llround(gr->s.duration / r->step);
   rc = twp_vehicle_create(&gr->c, &gr->s, gr->g, vs->id, &vs->v, r->err, r->errlen);
   r->n++;
   if (rc != 0)
-    return rc == TWB_EPHYS ? TWP_RUN_BADINPUT : TWP_RUN_FAILED;
+    return rc;
   if (make_queue(vs) != 0)
-    return TWP_RUN_FAILED;
+    return out_of_memory(r);
   twp_faults_init(&vs->faults, &gr->s, vs->id);
   return 0;
 }
@@ -206,7 +213,7 @@ static int make_fleet(run_ctx *r)
   for (int g = 0; g < r->ngrp; g++)
     total += r->grp[g].s.fleet;
   if ((r->veh = calloc((size_t)total, sizeof *r->veh)) == NULL)
-    return TWP_RUN_FAILED;
+    return out_of_memory(r);
   for (int g = 0; g < r->ngrp; g++)
     for (int i = 0; i < r->grp[g].s.fleet; i++)
       if ((rc = make_vehicle(r, &r->grp[g], i)) != 0)
@@ -216,10 +223,11 @@ static int make_fleet(run_ctx *r)
 
 static int open_outputs(run_ctx *r)
 {
-  if (r->o->log_path != NULL && twp_log_open(r->o->log_path, &r->log, r->err, r->errlen) != 0)
-    return TWP_RUN_BADINPUT;
-  if (r->o->use_dds && twp_dds_open(&r->o->dds, &r->dds, r->err, r->errlen) != 0)
-    return TWP_RUN_FAILED;
+  int rc;
+  if (r->o->log_path != NULL && (rc = twp_log_open(r->o->log_path, &r->log, r->err, r->errlen)) != 0)
+    return rc;
+  if (r->o->use_dds && (rc = twp_dds_open(&r->o->dds, &r->dds, r->err, r->errlen)) != 0)
+    return rc;
   return 0;
 }
 
@@ -247,12 +255,13 @@ static int64_t to_ns(double t)
 
 static int publish_state(run_ctx *r, const tiltwin_ChassisState *st, double delay)
 {
+  int rc;
   r->st.samples++;
   if (r->log != NULL)
     twp_log_state(r->log, st, delay);
-  if (r->dds != NULL && twp_dds_write_state(r->dds, st) != 0) {
+  if (r->dds != NULL && (rc = twp_dds_write_state(r->dds, st)) != 0) {
     snprintf(r->err, r->errlen, "writing ChassisState of vehicle %u failed", (unsigned)st->vehicle_id);
-    return TWP_RUN_FAILED;
+    return rc;
   }
   return 0;
 }
@@ -305,9 +314,9 @@ static int sample(run_ctx *r, vslot *vs, double T)
     return rc;
   if (r->log != NULL)
     twp_log_truth(r->log, &tr, twp_vehicle_table_tilt(vs->v));
-  if (r->dds != NULL && twp_dds_write_truth(r->dds, &tr) != 0) {
+  if (r->dds != NULL && (rc = twp_dds_write_truth(r->dds, &tr)) != 0) {
     snprintf(r->err, r->errlen, "writing PlantTruth of vehicle %u failed", (unsigned)vs->id);
-    return TWP_RUN_FAILED;
+    return rc;
   }
   if (r->o->on_sample != NULL)
     r->o->on_sample(r->o->user, published ? &st : NULL, &tr, vs->v);
@@ -322,7 +331,7 @@ static int update_faults(run_ctx *r, vslot *vs, double T)
   int n, rc = twp_faults_update(&vs->faults, vs->v, twp_vehicle_time(vs->v), ev, MAX_EVENTS, &n);
   if (rc != 0) {
     snprintf(r->err, r->errlen, "vehicle %u: applying a fault failed", (unsigned)vs->id);
-    return TWP_RUN_FAILED;
+    return rc;
   }
   for (int i = 0; r->log != NULL && i < n; i++)
     twp_log_fault(r->log, vs->id, to_ns(T), &vs->grp->s.fault[ev[i].index], ev[i].index, ev[i].start);
@@ -331,12 +340,13 @@ static int update_faults(run_ctx *r, vslot *vs, double T)
 
 static int finish(run_ctx *r, vslot *vs, double T, const char *why)
 {
+  int rc;
   vs->done = 1;
   if (r->log != NULL)
     twp_log_event(r->log, vs->id, to_ns(T), why);
-  if (r->dds != NULL && twp_dds_dispose(r->dds, vs->id) != 0) {
+  if (r->dds != NULL && (rc = twp_dds_dispose(r->dds, vs->id)) != 0) {
     snprintf(r->err, r->errlen, "disposing vehicle %u failed", (unsigned)vs->id);
-    return TWP_RUN_FAILED;
+    return rc;
   }
   return 0;
 }
@@ -352,9 +362,9 @@ static int tick(run_ctx *r, vslot *vs, long long N)
   if ((rc = update_faults(r, vs, T - h)) != 0)
     return rc;
   rc = twp_vehicle_step(vs->v);
-  if (rc == TWB_EODE) {
+  if (rc < 0) {
     snprintf(r->err, r->errlen, "vehicle %u: the ODE step at t = %.3f s failed", (unsigned)vs->id, T - h);
-    return TWP_RUN_FAILED;
+    return rc;
   }
   tipped = rc == TWP_STEP_TIPPED;
   r->st.steps++;
@@ -396,7 +406,7 @@ static int poll_commands(run_ctx *r)
 {
   tiltwin_ActuatorCommand a;
   int rc;
-  while ((rc = twp_dds_take_command(r->dds, &a)) == 1) {
+  while ((rc = twp_dds_take_command(r->dds, &a, r->err, r->errlen)) == 1) {
     vslot *vs = find_vehicle(r, a.vehicle_id);
     if (vs == NULL)
       continue;
@@ -409,11 +419,7 @@ static int poll_commands(run_ctx *r)
     vs->pending = 1;
     vs->pending_t_ns = a.t_ns;
   }
-  if (rc < 0) {
-    snprintf(r->err, r->errlen, "reading ActuatorCommand failed: %s", dds_strretcode(rc));
-    return TWP_RUN_FAILED;
-  }
-  return 0;
+  return rc;
 }
 
 /* ------------------------------------------------------------ the loop */
@@ -457,10 +463,19 @@ static int main_loop(run_ctx *r)
   return rc;
 }
 
+/* The run's result for the set-up's code rc: a scenario, chassis, option
+ * or log path it rejects is bad input; lacking memory or DDS is a failure. */
+static int setup_result(int rc)
+{
+  if (rc == 0)
+    return TWP_RUN_OK;
+  return rc == TWB_ENOMEM || rc == TWB_EDDS ? TWP_RUN_FAILED : TWP_RUN_BADINPUT;
+}
+
 int twp_run(const twp_run_opts *o, twp_run_stats *stats, char *err, size_t errlen)
 {
   run_ctx r;
-  int rc;
+  int rc, result;
   memset(&r, 0, sizeof r);
   r.o = o;
   r.err = err;
@@ -472,12 +487,14 @@ int twp_run(const twp_run_opts *o, twp_run_stats *stats, char *err, size_t errle
     return TWP_RUN_FAILED;
   }
   if ((rc = load_inputs(&r)) == 0 && (rc = make_fleet(&r)) == 0 && (rc = open_outputs(&r)) == 0)
-    rc = main_loop(&r);
+    result = main_loop(&r) == 0 ? TWP_RUN_OK : TWP_RUN_FAILED; /* anything failing while running */
+  else
+    result = setup_result(rc);
   teardown(&r);
   twp_ode_close();
-  if (rc == 0 && err[0] != '\0')
-    rc = TWP_RUN_FAILED;
+  if (result == TWP_RUN_OK && err[0] != '\0')
+    result = TWP_RUN_FAILED;
   if (stats != NULL)
     *stats = r.st;
-  return rc;
+  return result;
 }
