@@ -144,7 +144,7 @@ static void build_frames(twp_vehicle *v, const twm_joints *j0, const double R[3]
   twm_kin_rear_transform(j0->gamma, Tr);
   turn(R, TWM_CT44(Tr), Rrear);
   v->front = make_body(v, &v->c->front, id, R, t);
-  v->rear = make_body(v, &v->c->rear, id, TWM_CM33(Rrear), t);
+  v->rear = make_body(v, &v->c->rear, id, TWB_CM33(Rrear), t);
   v->artic = make_hinge(v, v->rear, v->front, t, z);
   set_stops(v->artic, -v->c->artic_max - j0->gamma, v->c->artic_max - j0->gamma);
   dJointSetFeedback(v->artic, &v->fb_artic);
@@ -179,8 +179,8 @@ static void leg_axes(const twm_joints *j0, int k, const double R[3][3], const do
   double Tf[4][4], Rf[3][3];
   twm_kin_rear_transform(k == TWM_FL || k == TWM_FR ? 0.0 : j0->gamma, Tf);
   turn(R, TWM_CT44(Tf), Rf);
-  twb_mv(TWM_CM33(Rf), w0, axis);
-  twb_mv(TWM_CM33(Rf), y, axle);
+  twb_mv(TWB_CM33(Rf), w0, axis);
+  twb_mv(TWB_CM33(Rf), y, axle);
 }
 
 /* Leg arm k with wheel k (centre centre_O in O), its hinge, its row joints,
@@ -205,7 +205,7 @@ static int build_leg(twp_vehicle *v, int k, const twm_joints *j0, const double R
   twb_mv(R, centre_O, ctr);
   twb_axpy(piv, 1.0, t, piv);
   twb_axpy(ctr, 1.0, t, ctr);
-  v->leg[k] = make_leg_body(v, M, TWM_CM33(Rg), piv, ctr);
+  v->leg[k] = make_leg_body(v, M, TWB_CM33(Rg), piv, ctr);
   leg_axes(j0, k, R, w0, axis, axle);
   v->leg_j[k] = make_hinge(v, v->leg[k], frame, piv, axis);
   set_stops(v->leg_j[k], c->leg_angle_min - j0->theta[k], c->leg_angle_max - j0->theta[k]);
@@ -228,10 +228,10 @@ int twp__build_bodies(twp_vehicle *v, const twm_joints *j0, const double centre_
   initial_rotation(v->g, v->s->yaw, R);
   t[0] = v->s->pos[0];
   t[1] = v->s->pos[1];
-  t[2] = initial_height(v, TWM_CM33(R), v->s->pos, centre_O);
-  build_frames(v, j0, TWM_CM33(R), t);
+  t[2] = initial_height(v, TWB_CM33(R), v->s->pos, centre_O);
+  build_frames(v, j0, TWB_CM33(R), t);
   for (int k = 0; k < 4; k++)
-    if ((rc = build_leg(v, k, j0, TWM_CM33(R), t, centre_O[k])) != 0)
+    if ((rc = build_leg(v, k, j0, TWB_CM33(R), t, centre_O[k])) != 0)
       return rc;
   return 0;
 }

@@ -6,7 +6,6 @@
 #include <string.h>
 
 #include "twb_math.h"
-#include "twm_kin.h"
 #include "twm_margins.h"
 #include "twm_support.h"
 
@@ -187,12 +186,12 @@ static void truth_support(const twp_vehicle *v, const int in_contact[4], const d
   tr->static_margin = NAN;
   for (int i = 0; i < 3; i++)
     tr->axis_point[i] = tr->axis_dir[i] = NAN;
-  if (twm_support_build(TWM_CM33(p), in_contact, 4, cg, &sup) != 0) {
+  if (twm_support_build(TWB_CM33(p), in_contact, 4, cg, &sup) != 0) {
     for (int k = 0; k < 4; k++)
       if (in_contact[k])
         tr->polygon[n++] = (uint8_t)k;
     tr->polygon_n = (uint8_t)n;
-    truth_axis(v, TWM_CM33(p), in_contact, cg, mass, tr);
+    truth_axis(v, TWB_CM33(p), in_contact, cg, mass, tr);
     return;
   }
   tr->polygon_n = (uint8_t)sup.n;
@@ -202,7 +201,7 @@ static void truth_support(const twp_vehicle *v, const int in_contact[4], const d
   in.gravity = v->c->gravity;
   if (twm_margins_compute(&sup, &in, &mg) == 0)
     tr->static_margin = mg.static_margin;
-  truth_axis(v, TWM_CM33(p), in_contact, cg, mass, tr);
+  truth_axis(v, TWB_CM33(p), in_contact, cg, mass, tr);
 }
 
 static void sense_truth(const twp_vehicle *v, tiltwin_PlantTruth *tr)

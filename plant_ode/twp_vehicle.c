@@ -129,7 +129,7 @@ int twp_vehicle_create(const twm_chassis *c, const twp_scenario *s, const twp_gr
     rc = TWB_EPHYS;
     goto fail;
   }
-  if ((rc = make_world(v)) != 0 || (rc = twp__build_bodies(v, &j0, TWM_CM33(centre_O), R)) != 0) {
+  if ((rc = make_world(v)) != 0 || (rc = twp__build_bodies(v, &j0, TWB_CM33(centre_O), R)) != 0) {
     snprintf(err, errlen, "out of memory building vehicle %u", (unsigned)id);
     goto fail;
   }
@@ -144,7 +144,7 @@ int twp_vehicle_create(const twm_chassis *c, const twp_scenario *s, const twp_gr
     goto fail;
   }
   twp__init_controls(v, &j0, s->speed);
-  set_initial_motion(v, TWM_CM33(R));
+  set_initial_motion(v, TWB_CM33(R));
   *out = v;
   return 0;
 fail:
