@@ -43,12 +43,12 @@ static void rejects_bad_input(void **state)
 {
   twp_soft s = {0.5, 0.5};
   (void)state;
-  assert_int_equal(twp_soft_from_spring(0.0, 1e6, 1e3, &s), -1);
-  assert_int_equal(twp_soft_from_spring(-1e-3, 1e6, 1e3, &s), -1);
-  assert_int_equal(twp_soft_from_spring(1e-3, -1.0, 1e3, &s), -1);
-  assert_int_equal(twp_soft_from_spring(1e-3, 1e6, -1.0, &s), -1);
-  assert_int_equal(twp_soft_from_spring(1e-3, 0.0, 0.0, &s), -1);
-  assert_int_equal(twp_soft_from_spring(1e-3, NAN, 1e3, &s), -1);
+  assert_int_equal(twp_soft_from_spring(0.0, 1e6, 1e3, &s), TWB_EINVAL);
+  assert_int_equal(twp_soft_from_spring(-1e-3, 1e6, 1e3, &s), TWB_EINVAL);
+  assert_int_equal(twp_soft_from_spring(1e-3, -1.0, 1e3, &s), TWB_EINVAL);
+  assert_int_equal(twp_soft_from_spring(1e-3, 1e6, -1.0, &s), TWB_EINVAL);
+  assert_int_equal(twp_soft_from_spring(1e-3, 0.0, 0.0, &s), TWB_EINVAL);
+  assert_int_equal(twp_soft_from_spring(1e-3, NAN, 1e3, &s), TWB_EINVAL);
   assert_int_equal(twp_soft_from_spring(INFINITY, 1e6, 1e3, &s), -1);
   assert_int_equal(twp_soft_from_spring(1e-3, 1e6, 1e3, NULL), -1);
   assert_true(s.erp == 0.5 && s.cfm == 0.5);
