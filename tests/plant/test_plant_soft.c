@@ -6,6 +6,7 @@
 
 #include <cmocka.h>
 
+#include "twb_error.h"
 #include "twp_soft.h"
 
 /* The paper's tyre (1.9e6 N/m) with 1.48e4 N s/m at 1 ms: h kp + kd = 16700 N s/m. */

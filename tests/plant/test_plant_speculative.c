@@ -1,5 +1,5 @@
 /* test_plant_speculative: the speculative solve (physics_step in
- * twp_vehicle.c) gives the bounded problem's solution. Each scenario runs
+ * twp_solve.c) gives the bounded problem's solution. Each scenario runs
  * twice, as shipped and with "speculative": false (every step solved with
  * all bounds, data/SCENARIO_bounded.json); the two runs must take the speculative
  * path as the counters say (kept in most steps, some failed tries; none
