@@ -10,69 +10,51 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "twb_quantity.h"
+
 /* Largest chassis file accepted (bytes); real ones are a few kB. */
 #define CH_MAX_FILE (1L << 20)
 /* Relative tolerance of the inertia symmetry and triangle-inequality checks. */
 #define CH_INERTIA_RTOL 1e-9
 
-/* Physical kinds of a field; each accepts a few units (table below). */
-enum kind { K_NONE, K_LEN, K_ANGLE, K_MASS, K_INERTIA, K_STIFF, K_DAMP, K_FORCE, K_TORQUE,
-            K_RATE, K_ACCEL };
+/* The kind of tyre.mu, a plain number (dimensionless), beside twb_kind's. */
+#define CH_PLAIN TWB_KINDS
 
 /* What a scalar field must satisfy. */
 enum rule { R_FINITE, R_POSITIVE, R_NONNEG };
-
-typedef struct unit_def {
-  enum kind kind;
-  const char *name;
-  double to_si;
-} unit_def;
-
-static const unit_def UNITS[] = {
-  {K_LEN, "m", 1.0},          {K_LEN, "mm", 1e-3},
-  {K_ANGLE, "rad", 1.0},      {K_ANGLE, "deg", M_PI / 180.0},
-  {K_MASS, "kg", 1.0},        {K_MASS, "t", 1e3},
-  {K_INERTIA, "kg m^2", 1.0},
-  {K_STIFF, "N/m", 1.0},      {K_STIFF, "kN/m", 1e3},
-  {K_DAMP, "N s/m", 1.0},     {K_DAMP, "kN s/m", 1e3},
-  {K_FORCE, "N", 1.0},        {K_FORCE, "kN", 1e3},
-  {K_TORQUE, "N m", 1.0},     {K_TORQUE, "kN m", 1e3},
-  {K_RATE, "rad/s", 1.0},     {K_RATE, "deg/s", M_PI / 180.0},
-  {K_ACCEL, "m/s^2", 1.0},
-};
 
 /* One scalar field: JSON group (NULL: top level), key, kind, rule, place. */
 typedef struct field_def {
   const char *group;
   const char *key;
-  enum kind kind;
+  twb_kind kind; /* or CH_PLAIN */
   enum rule rule;
   size_t off;
 } field_def;
 
 #define F(g, k, kind, rule, member) {g, k, kind, rule, offsetof(twm_chassis, member)}
 static const field_def FIELDS[] = {
-  F(NULL, "gravity", K_ACCEL, R_POSITIVE, gravity),
-  F("geometry", "a", K_LEN, R_POSITIVE, a),
-  F("geometry", "b1", K_LEN, R_POSITIVE, b1),
-  F("geometry", "b2", K_LEN, R_POSITIVE, b2),
-  F("geometry", "pivot_z", K_LEN, R_FINITE, pivot_z),
-  F("geometry", "L1", K_LEN, R_POSITIVE, L1),
-  F("geometry", "r", K_LEN, R_POSITIVE, r),
-  F("geometry", "tyre_width", K_LEN, R_POSITIVE, tyre_width),
-  F("stops", "leg_angle0", K_ANGLE, R_FINITE, leg_angle0),
-  F("stops", "leg_angle_min", K_ANGLE, R_FINITE, leg_angle_min),
-  F("stops", "leg_angle_max", K_ANGLE, R_FINITE, leg_angle_max),
-  F("stops", "artic_max", K_ANGLE, R_POSITIVE, artic_max),
-  F("tyre", "kz", K_STIFF, R_POSITIVE, tyre_kz),
-  F("tyre", "cz", K_DAMP, R_NONNEG, tyre_cz),
-  F("tyre", "mu", K_NONE, R_POSITIVE, tyre_mu),
-  F("actuators", "leg_cyl_lever", K_LEN, R_POSITIVE, leg_cyl_lever),
-  F("actuators", "leg_cyl_fmax", K_FORCE, R_POSITIVE, leg_cyl_fmax),
-  F("actuators", "leg_rate_max", K_RATE, R_POSITIVE, leg_rate_max),
-  F("actuators", "steer_torque_max", K_TORQUE, R_POSITIVE, steer_torque_max),
-  F("actuators", "steer_rate_max", K_RATE, R_POSITIVE, steer_rate_max),
-  F("actuators", "drive_torque_max", K_TORQUE, R_POSITIVE, drive_torque_max),
+  F(NULL, "gravity", TWB_ACCEL, R_POSITIVE, gravity),
+  F("geometry", "a", TWB_LENGTH, R_POSITIVE, a),
+  F("geometry", "b1", TWB_LENGTH, R_POSITIVE, b1),
+  F("geometry", "b2", TWB_LENGTH, R_POSITIVE, b2),
+  F("geometry", "pivot_z", TWB_LENGTH, R_FINITE, pivot_z),
+  F("geometry", "L1", TWB_LENGTH, R_POSITIVE, L1),
+  F("geometry", "r", TWB_LENGTH, R_POSITIVE, r),
+  F("geometry", "tyre_width", TWB_LENGTH, R_POSITIVE, tyre_width),
+  F("stops", "leg_angle0", TWB_ANGLE, R_FINITE, leg_angle0),
+  F("stops", "leg_angle_min", TWB_ANGLE, R_FINITE, leg_angle_min),
+  F("stops", "leg_angle_max", TWB_ANGLE, R_FINITE, leg_angle_max),
+  F("stops", "artic_max", TWB_ANGLE, R_POSITIVE, artic_max),
+  F("tyre", "kz", TWB_STIFFNESS, R_POSITIVE, tyre_kz),
+  F("tyre", "cz", TWB_DAMPING, R_NONNEG, tyre_cz),
+  F("tyre", "mu", CH_PLAIN, R_POSITIVE, tyre_mu),
+  F("actuators", "leg_cyl_lever", TWB_LENGTH, R_POSITIVE, leg_cyl_lever),
+  F("actuators", "leg_cyl_fmax", TWB_FORCE, R_POSITIVE, leg_cyl_fmax),
+  F("actuators", "leg_rate_max", TWB_ANGULAR_RATE, R_POSITIVE, leg_rate_max),
+  F("actuators", "steer_torque_max", TWB_TORQUE, R_POSITIVE, steer_torque_max),
+  F("actuators", "steer_rate_max", TWB_ANGULAR_RATE, R_POSITIVE, steer_rate_max),
+  F("actuators", "drive_torque_max", TWB_TORQUE, R_POSITIVE, drive_torque_max),
 };
 #undef F
 #define NFIELDS (sizeof FIELDS / sizeof FIELDS[0])
@@ -138,70 +120,13 @@ static const double *field_cptr(const twm_chassis *ch, size_t off)
   return (const double *)(const void *)((const char *)ch + off);
 }
 
-/* SI unit of each kind, for messages. */
-static const char *si_name(enum kind k)
+/* The message of a twb_quantity reader, "field 'path': problem", behind
+ * "FILE: "; returns code. */
+static int fail_quantity(const ctx *c, int code, const char *msg)
 {
-  static const char *const names[] = {"", "m", "rad", "kg", "kg m^2", "N/m", "N s/m", "N",
-                                      "N m", "rad/s", "m/s^2"};
-  return names[k];
-}
-
-static const char *kind_name(enum kind k)
-{
-  static const char *const names[] = {"dimensionless", "length", "angle", "mass", "inertia",
-                                      "stiffness", "damping", "force", "torque",
-                                      "angular rate", "acceleration"};
-  return names[k];
-}
-
-/* Looks up a unit of kind k; sets *to_si. Returns 0, or TWB_EPARSE naming the
- * problem (unknown unit, or a unit of another kind). */
-static int unit_lookup(const ctx *c, const char *path, enum kind k, const char *u, double *to_si)
-{
-  for (size_t i = 0; i < sizeof UNITS / sizeof UNITS[0]; i++) {
-    if (strcmp(UNITS[i].name, u) != 0)
-      continue;
-    if (UNITS[i].kind != k)
-      return fail(c, TWB_EPARSE, path, "unit '%s' is a %s unit, expected %s", u,
-                  kind_name(UNITS[i].kind), kind_name(k));
-    *to_si = UNITS[i].to_si;
-    return TWB_OK;
-  }
-  return fail(c, TWB_EPARSE, path, "unknown unit '%s' (expected a %s unit)", u, kind_name(k));
-}
-
-/* Splits [value, "unit"] into value and scale; for K_NONE a bare number is
- * the value. */
-static int split_unit(const ctx *c, const char *path, const cJSON *item, enum kind k,
-                      const cJSON **value, double *to_si)
-{
-  *to_si = 1.0;
-  if (k == K_NONE) {
-    if (!cJSON_IsNumber(item))
-      return fail(c, TWB_EPARSE, path, "expected a number (dimensionless)");
-    *value = item;
-    return TWB_OK;
-  }
-  if (!cJSON_IsArray(item) || cJSON_GetArraySize(item) != 2 ||
-      !cJSON_IsString(cJSON_GetArrayItem(item, 1)))
-    return fail(c, TWB_EPARSE, path, "expected [value, \"unit\"] with a %s unit", kind_name(k));
-  *value = cJSON_GetArrayItem(item, 0);
-  return unit_lookup(c, path, k, cJSON_GetArrayItem(item, 1)->valuestring, to_si);
-}
-
-/* Reads n numbers (times scale) from a JSON array of exactly n numbers. */
-static int read_numbers(const ctx *c, const char *path, const cJSON *arr, int n, double scale,
-                        double *out)
-{
-  if (!cJSON_IsArray(arr) || cJSON_GetArraySize(arr) != n)
-    return fail(c, TWB_EPARSE, path, "expected an array of %d numbers", n);
-  for (int i = 0; i < n; i++) {
-    const cJSON *v = cJSON_GetArrayItem(arr, i);
-    if (!cJSON_IsNumber(v))
-      return fail(c, TWB_EPARSE, path, "element %d is not a number", i);
-    out[i] = v->valuedouble * scale;
-  }
-  return TWB_OK;
+  if (c->err && c->errlen > 0)
+    snprintf(c->err, c->errlen, "%s%s%s", c->file ? c->file : "", c->file ? ": " : "", msg);
+  return code;
 }
 
 /* Fails on keys of obj not in the list and on repeated keys (typos and
@@ -239,9 +164,9 @@ static int get_member(const ctx *c, const cJSON *obj, const char *group, const c
 
 static int read_scalar(const ctx *c, const cJSON *root, const field_def *f, twm_chassis *ch)
 {
-  const cJSON *obj = root, *item, *value;
-  char path[96];
-  double scale;
+  const cJSON *obj = root, *item;
+  char path[96], msg[256];
+  double *out = field_ptr(ch, f->off);
   int rc;
   if (f->group && (rc = get_member(c, root, NULL, f->group, &obj)) != TWB_OK)
     return rc;
@@ -250,45 +175,37 @@ static int read_scalar(const ctx *c, const cJSON *root, const field_def *f, twm_
   if ((rc = get_member(c, obj, f->group, f->key, &item)) != TWB_OK)
     return rc;
   join_path(path, sizeof path, f->group, f->key);
-  if ((rc = split_unit(c, path, item, f->kind, &value, &scale)) != TWB_OK)
-    return rc;
-  if (!cJSON_IsNumber(value))
-    return fail(c, TWB_EPARSE, path, "value is not a number");
-  *field_ptr(ch, f->off) = value->valuedouble * scale;
-  return TWB_OK;
+  if (f->kind == CH_PLAIN)
+    rc = twb_quantity_number(item, path, -INFINITY, INFINITY, out, msg, sizeof msg);
+  else
+    rc = twb_quantity_scalar(item, path, f->kind, -INFINITY, INFINITY, out, msg, sizeof msg);
+  return rc != TWB_OK ? fail_quantity(c, rc, msg) : TWB_OK;
 }
 
-/* Reads [value(s), "unit"] of kind k with n numbers (nested arrays of rows
- * for rows > 1) into out. */
-static int read_quantity(const ctx *c, const char *path, const cJSON *item, enum kind k,
-                         int rows, int n, double *out)
+/* A body's mass, CoM and inertia (ranges: twm_chassis_validate). */
+static int read_body_fields(const ctx *c, const cJSON *obj, const char *where, twm_body *b)
 {
-  const cJSON *value;
-  double scale;
-  int rc = split_unit(c, path, item, k, &value, &scale);
-  if (rc != TWB_OK)
-    return rc;
-  if (rows == 0) {
-    if (!cJSON_IsNumber(value))
-      return fail(c, TWB_EPARSE, path, "value is not a number");
-    *out = value->valuedouble * scale;
-    return TWB_OK;
-  }
-  if (rows == 1)
-    return read_numbers(c, path, value, n, scale, out);
-  if (!cJSON_IsArray(value) || cJSON_GetArraySize(value) != rows)
-    return fail(c, TWB_EPARSE, path, "expected %d rows of %d numbers", rows, n);
-  for (int r = 0; r < rows; r++)
-    if ((rc = read_numbers(c, path, cJSON_GetArrayItem(value, r), n, scale, out + r * n)) != 0)
+  const cJSON *item[3];
+  char path[3][96], msg[256];
+  int rc = TWB_OK;
+  for (int i = 0; i < 3; i++) {
+    if ((rc = get_member(c, obj, where, BODY_KEYS[i], &item[i])) != TWB_OK)
       return rc;
-  return TWB_OK;
+    join_path(path[i], sizeof path[i], where, BODY_KEYS[i]);
+  }
+  rc = twb_quantity_scalar(item[0], path[0], TWB_MASS, -INFINITY, INFINITY, &b->mass, msg, sizeof msg);
+  if (rc == TWB_OK)
+    rc = twb_quantity_vec3(item[1], path[1], TWB_LENGTH, -INFINITY, INFINITY, b->com, msg, sizeof msg);
+  if (rc == TWB_OK)
+    rc = twb_quantity_tensor3(item[2], path[2], TWB_INERTIA, -INFINITY, INFINITY, b->inertia, msg, sizeof msg);
+  return rc != TWB_OK ? fail_quantity(c, rc, msg) : TWB_OK;
 }
 
 static int read_body(const ctx *c, const cJSON *bodies, const body_def *bd, twm_chassis *ch)
 {
-  const cJSON *obj, *item;
+  const cJSON *obj;
   twm_body *b = (twm_body *)(void *)((char *)ch + bd->off);
-  char where[64], path[96];
+  char where[64];
   int rc;
   snprintf(where, sizeof where, "bodies.%s", bd->key);
   if ((rc = get_member(c, bodies, "bodies", bd->key, &obj)) != TWB_OK)
@@ -297,17 +214,7 @@ static int read_body(const ctx *c, const cJSON *bodies, const body_def *bd, twm_
     return fail(c, TWB_EPARSE, where, "expected an object");
   if ((rc = check_keys(c, where, obj, BODY_KEYS, 3)) != TWB_OK)
     return rc;
-  static const enum kind kinds[3] = {K_MASS, K_LEN, K_INERTIA};
-  static const int rows[3] = {0, 1, 3}, cols[3] = {1, 3, 3};
-  double *dst[3] = {&b->mass, b->com, &b->inertia[0][0]};
-  for (int i = 0; i < 3; i++) {
-    if ((rc = get_member(c, obj, where, BODY_KEYS[i], &item)) != TWB_OK)
-      return rc;
-    join_path(path, sizeof path, where, BODY_KEYS[i]);
-    if ((rc = read_quantity(c, path, item, kinds[i], rows[i], cols[i], dst[i])) != TWB_OK)
-      return rc;
-  }
-  return TWB_OK;
+  return read_body_fields(c, obj, where, b);
 }
 
 static int read_groups_and_bodies(const ctx *c, const cJSON *root, twm_chassis *ch)
@@ -511,6 +418,18 @@ static int check_body(const ctx *c, const char *key, const twm_body *b)
   return check_inertia(c, path, b->inertia);
 }
 
+/* The SI unit of a field's kind for messages ("" for a plain number) and
+ * the space before it. */
+static const char *unit_si(twb_kind k)
+{
+  return k == CH_PLAIN ? "" : twb_kind_si(k);
+}
+
+static const char *unit_sep(twb_kind k)
+{
+  return k == CH_PLAIN ? "" : " ";
+}
+
 static int check_scalar(const ctx *c, const twm_chassis *ch, const field_def *f)
 {
   char path[96];
@@ -519,9 +438,9 @@ static int check_scalar(const ctx *c, const twm_chassis *ch, const field_def *f)
   if (!isfinite(v))
     return fail(c, TWB_EPHYS, path, "not finite");
   if (f->rule == R_POSITIVE && !(v > 0.0))
-    return fail(c, TWB_EPHYS, path, "must be positive (got %g %s)", v, si_name(f->kind));
+    return fail(c, TWB_EPHYS, path, "must be positive (got %g%s%s)", v, unit_sep(f->kind), unit_si(f->kind));
   if (f->rule == R_NONNEG && v < 0.0)
-    return fail(c, TWB_EPHYS, path, "must not be negative (got %g %s)", v, si_name(f->kind));
+    return fail(c, TWB_EPHYS, path, "must not be negative (got %g%s%s)", v, unit_sep(f->kind), unit_si(f->kind));
   return TWB_OK;
 }
 

@@ -96,7 +96,7 @@ static const bad_case BAD[] = {
   {"bad_missing.json", TWB_EPARSE, "geometry.L1", "missing"},
   {"bad_type.json", TWB_EPARSE, "geometry.a", "expected [value, \"unit\"]"},
   {"bad_unit_unknown.json", TWB_EPARSE, "geometry.b1", "unknown unit 'furlong'"},
-  {"bad_unit_kind.json", TWB_EPARSE, "bodies.rear.mass", "is a length unit, expected mass"},
+  {"bad_unit_kind.json", TWB_EPARSE, "bodies.rear.mass", "is a length unit; expected a mass unit (kg, t)"},
   {"bad_nonfinite.json", TWB_EPHYS, "geometry.r", "not finite"},
   {"bad_mass_negative.json", TWB_EPHYS, "bodies.front.mass", "must be positive"},
   {"bad_length_zero.json", TWB_EPHYS, "geometry.r", "must be positive"},
@@ -106,7 +106,7 @@ static const bad_case BAD[] = {
   {"bad_stops_order.json", TWB_EPHYS, "stops.leg_angle0", "out of order"},
   {"bad_unknown_key.json", TWB_EPARSE, "geometri", "unknown key"},
   {"bad_unknown_group_key.json", TWB_EPARSE, "tyre.kx", "unknown key"},
-  {"bad_com_shape.json", TWB_EPARSE, "bodies.front.com", "array of 3 numbers"},
+  {"bad_com_shape.json", TWB_EPARSE, "bodies.front.com", "expected [[3 numbers], \"unit\"]"},
   {"bad_duplicate_key.json", TWB_EPARSE, "tyre.mu", "given twice"},
 };
 
