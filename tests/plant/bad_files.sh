@@ -17,6 +17,12 @@ while IFS='|' read -r file text; do
   check "$file" 2 "$text" "$plant" run "$dir/$file" --no-dds --fast
   check "$file names the file" 2 "$file" "$plant" run "$dir/$file" --no-dds --fast
 done < "$dir/expect.txt"
+# Every bad file has its expected message (not_a_chassis.json is a chassis file another one names).
+for f in "$dir"/*.json; do
+  name=$(basename "$f")
+  [ "$name" = not_a_chassis.json ] || grep -q "^$name|" "$dir/expect.txt" ||
+    { echo "FAIL $name: no line in expect.txt"; fails=$((fails + 1)); }
+done
 good=$dir/../../../config/scenarios/idle_flat.json
 check "no arguments" 2 "usage" "$plant"
 check "unknown option" 2 "unknown option --bogus" "$plant" run "$good" --no-dds --bogus
