@@ -144,6 +144,12 @@ static const char *shape_text(const req *r, char *buf, size_t n)
   return buf;
 }
 
+/* Whether item has the form [anything, "unit"]. */
+static int is_unit_pair(const cJSON *item)
+{
+  return cJSON_IsArray(item) && cJSON_GetArraySize(item) == 2 && cJSON_IsString(cJSON_GetArrayItem(item, 1));
+}
+
 /* Whether item looks like the value alone, its unit left out. */
 static int looks_bare(const cJSON *item, int rank)
 {
@@ -188,9 +194,10 @@ static int split(req *r, const cJSON *item, const cJSON **value)
   char units[128];
   if (item == NULL)
     return qfail(r->err, r->errlen, TWB_EPARSE, r->path, "missing");
-  if (!cJSON_IsArray(item) || cJSON_GetArraySize(item) != 2 || !cJSON_IsString(u = cJSON_GetArrayItem(item, 1)))
+  if (!is_unit_pair(item))
     return bad_form(r, item);
   *value = cJSON_GetArrayItem(item, 0);
+  u = cJSON_GetArrayItem(item, 1);
   r->unit = unit_find(u->valuestring);
   if (r->unit == NULL)
     return qfail(r->err, r->errlen, TWB_EPARSE, r->path, "unknown unit '%s'; expected %s", u->valuestring,
@@ -299,7 +306,7 @@ int twb_quantity_number(const cJSON *item, const char *path, double lo, double h
 {
   if (item == NULL)
     return qfail(err, errlen, TWB_EPARSE, path, "missing");
-  if (cJSON_IsArray(item) && cJSON_GetArraySize(item) == 2 && cJSON_IsString(cJSON_GetArrayItem(item, 1)))
+  if (is_unit_pair(item))
     return qfail(err, errlen, TWB_EPARSE, path, "a plain number (dimensionless), not [value, \"unit\"]");
   if (!cJSON_IsNumber(item))
     return qfail(err, errlen, TWB_EPARSE, path, "must be a number");
@@ -319,7 +326,8 @@ static int is_allowed(const char *key, const char *const *allowed)
   return 0;
 }
 
-/* "field 'PREFIX.KEY': old form; write \"NEW\": [VALUE, \"UNIT\"]". */
+/* "field 'PREFIX.KEY': old form; write \"NEW\": [VALUE, \"UNIT\"]" (or the
+ * value as it is when it already has its unit). */
 static int old_form_fail(const char *prefix, const char *key, const char *new_key, const cJSON *value,
                          const char *unit, char *err, size_t errlen)
 {
@@ -328,8 +336,10 @@ static int old_form_fail(const char *prefix, const char *key, const char *new_ke
     snprintf(path, sizeof path, "%s", key);
   else
     snprintf(path, sizeof path, "%s.%s", prefix, key);
-  return qfail(err, errlen, TWB_EPARSE, path, "old form; write \"%s\": [%s, \"%s\"]", new_key,
-               json_text(value, text, sizeof text), unit);
+  json_text(value, text, sizeof text);
+  if (is_unit_pair(value))
+    return qfail(err, errlen, TWB_EPARSE, path, "old form; write \"%s\": %s", new_key, text);
+  return qfail(err, errlen, TWB_EPARSE, path, "old form; write \"%s\": [%s, \"%s\"]", new_key, text, unit);
 }
 
 int twb_quantity_old_form(const cJSON *obj, const cJSON *member, const char *prefix,
@@ -338,7 +348,7 @@ int twb_quantity_old_form(const cJSON *obj, const cJSON *member, const char *pre
   const char *key = member->string;
   size_t klen = strlen(key);
   const cJSON *value = cJSON_GetObjectItemCaseSensitive(obj, "value");
-  if (strcmp(key, "unit") == 0 && value != NULL && is_allowed("value", allowed))
+  if (strcmp(key, "unit") == 0 && value != NULL && !is_unit_pair(value) && is_allowed("value", allowed))
     return old_form_fail(prefix, key, "value", value, cJSON_IsString(member) ? member->valuestring : "unit", err,
                          errlen);
   for (size_t i = 0; i < sizeof OLD_SUFFIXES / sizeof OLD_SUFFIXES[0]; i++) {

@@ -271,7 +271,9 @@ static void test_old_form(void **state)
 {
   char err[256] = "";
   cJSON *o = json("{\"yaw_deg\": 30, \"speed_m_s\": 5.0, \"rate_deg_s\": 1.5, \"leg_deg\": [0, 0, 0, 0],"
-                  " \"t_s\": 0.35, \"value\": 60, \"unit\": \"deg/s^2\", \"comment_s\": 1, \"colour\": 2}");
+                  " \"t_s\": 0.35, \"value\": 60, \"unit\": \"deg/s^2\", \"comment_s\": 1, \"colour\": 2,"
+                  " \"speed_s\": [5, \"m/s\"]}");
+  cJSON *v = json("{\"value\": [60, \"deg/s^2\"], \"unit\": \"deg/s^2\"}");
   (void)state;
   assert_int_equal(old_form(o, "yaw_deg", "initial", err, sizeof err), TWB_EPARSE);
   assert_string_equal(err, "field 'initial.yaw_deg': old form; write \"yaw\": [30, \"deg\"]");
@@ -285,11 +287,17 @@ static void test_old_form(void **state)
   assert_string_equal(err, "field 't_s': old form; write \"t\": [0.35, \"s\"]");
   assert_int_equal(old_form(o, "unit", "schedule[0]", err, sizeof err), TWB_EPARSE);
   assert_string_equal(err, "field 'schedule[0].unit': old form; write \"value\": [60, \"deg/s^2\"]");
+  /* an old key whose value already has its unit: written as it is */
+  assert_int_equal(old_form(o, "speed_s", "initial", err, sizeof err), TWB_EPARSE);
+  assert_string_equal(err, "field 'initial.speed_s': old form; write \"speed\": [5,\"m/s\"]");
   /* not old forms: a suffix on a key that is not allowed, a key without a suffix */
   err[0] = '\0';
   assert_int_equal(old_form(o, "comment_s", "", err, sizeof err), TWB_OK);
   assert_int_equal(old_form(o, "colour", "", err, sizeof err), TWB_OK);
+  /* a stray "unit" beside a value that has its own is just an unknown key */
+  assert_int_equal(old_form(v, "unit", "schedule[0]", err, sizeof err), TWB_OK);
   assert_string_equal(err, "");
+  cJSON_Delete(v);
   cJSON_Delete(o);
 }
 
