@@ -1,6 +1,7 @@
 /* tiltwin-calc: stability margins and tilt predictions from JSON on stdin
  * (or a chassis file), printed as JSON on stdout. Bad input: one line on
  * stderr and exit status 2. */
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,44 +9,58 @@
 
 #include <cjson/cJSON.h>
 
-#include "twm_chassis.h"
+#include "twb_cli.h"
 #include "twb_error.h"
+#include "twb_math.h"
+#include "twb_quantity.h"
+#include "twm_chassis.h"
 #include "twm_kin.h"
 #include "twm_margins.h"
 #include "twm_mass.h"
 #include "twm_predict.h"
 
+#define PROG "tiltwin-calc"
 #define CALC_MAX_INPUT (1 << 20) /* bytes of JSON accepted on stdin */
-#define CALC_BAD 2               /* exit status for bad input */
 #define CALC_FAIL 1              /* exit status for a computation failure */
-#define CALC_DEG (3.14159265358979323846 / 180.0) /* rad per degree */
 
-static const double RAD2DEG = 57.29577951308232;
-
-/* Everything the margins and predict subcommands read. */
+/* Everything the margins and predict subcommands read, in SI. */
 typedef struct calc_input {
   int n;
-  double contacts[TWM_SUPPORT_MAX][3];
-  double com[3];
+  double contacts[TWM_SUPPORT_MAX][3]; /* m, G frame */
+  double com[3];                       /* m, G frame */
   twm_margin_input m;
-  double inertia[3][3];
   int edge;
-  double tilt_rate, tilt0, horizon, dt;
+  double tilt_rate; /* rad/s, initial outward tilt rate */
+  double tilt0;     /* rad, initial tilt */
+  double horizon;   /* s */
+  double dt;        /* s, fixed step */
   int samples, method;
 } calc_input;
 
-/* One-line error about a field; returns CALC_BAD. */
+/* The keys of the input JSON (margins reads the first eleven). */
+static const char *const KEYS[] = {"contacts", "com", "mass", "gravity", "accel", "inertia", "velocity",
+                                   "omega", "moment", "force", "wheel_loads", "edge", "tilt_rate",
+                                   "horizon", "tilt", "method", "dt", "samples", NULL};
+
+/* One-line error about a field; returns TWB_CLI_BAD. */
 static int bad(const char *field, const char *problem)
 {
-  fprintf(stderr, "tiltwin-calc: field '%s': %s\n", field, problem);
-  return CALC_BAD;
+  fprintf(stderr, PROG ": field '%s': %s\n", field, problem);
+  return TWB_CLI_BAD;
 }
 
-/* One-line error without a field; returns CALC_BAD. */
+/* One-line error without a field; returns TWB_CLI_BAD. */
 static int bad_msg(const char *what, const char *problem)
 {
-  fprintf(stderr, "tiltwin-calc: %s: %s\n", what, problem);
-  return CALC_BAD;
+  fprintf(stderr, PROG ": %s: %s\n", what, problem);
+  return TWB_CLI_BAD;
+}
+
+/* A twb_quantity message ("field 'x': problem") on stderr; returns TWB_CLI_BAD. */
+static int bad_quantity(const char *msg)
+{
+  fprintf(stderr, PROG ": %s\n", msg);
+  return TWB_CLI_BAD;
 }
 
 static void usage(FILE *f)
@@ -54,14 +69,16 @@ static void usage(FILE *f)
         "       tiltwin-calc predict < state.json\n"
         "       tiltwin-calc chassis FILE\n"
         "       tiltwin-calc scenarios FILE [TILT_RATE_DPS]\n"
-        "       tiltwin-calc --help\n"
-        "margins: {\"contacts\": [[x,y,z],...] (3 or 4, G frame z up, polygon order),\n"
-        "          \"com\": [x,y,z], \"mass\": kg, \"gravity\": 9.81, \"accel\": [ax,ay,az],\n"
-        "          optional \"inertia\" 3x3 kg m^2, \"velocity\" m/s, \"omega\" rad/s,\n"
-        "          \"moment\" N m, \"force\" N, \"wheel_loads\" [FL,FR,RL,RR] N}\n"
-        "predict: the same plus \"inertia\" (required), \"edge\" (index), \"tilt_rate_dps\",\n"
-        "          \"horizon_s\", optional \"tilt_deg\", \"method\" (\"cvode\"|\"fixed\"),\n"
-        "          \"dt_s\" (fixed step, 0.1), \"samples\" (2..64, default 31)\n"
+        "       tiltwin-calc --help | --version\n"
+        "Physical values are [value, \"unit\"], vectors [[x, y, z], \"unit\"]; counts plain numbers.\n"
+        "margins: {\"contacts\": [[[x,y,z], ...], \"m\"] (3 or 4, G frame z up, polygon order),\n"
+        "          \"com\": [[x,y,z], \"m\"], \"mass\": [m, \"kg\"], optional \"gravity\": [9.81, \"m/s^2\"],\n"
+        "          \"accel\" [[ax,ay,az], \"m/s^2\"], \"inertia\" [[[3 x 3]], \"kg m^2\"], \"velocity\"\n"
+        "          (m/s), \"omega\" (rad/s), \"moment\" (N m), \"force\" (N), \"wheel_loads\"\n"
+        "          [[FL,FR,RL,RR], \"N\"]}\n"
+        "predict: the same plus \"inertia\" (required), \"edge\" (index), \"tilt_rate\": [w, \"deg/s\"],\n"
+        "          \"horizon\": [t, \"s\"], optional \"tilt\": [phi, \"deg\"], \"method\" (\"cvode\"|\"fixed\"),\n"
+        "          \"dt\": [0.1, \"s\"] (the fixed step), \"samples\" (2..64, default 31)\n"
         "chassis: margins of FILE's default stance on level ground\n"
         "scenarios: the paper's leg and steering adjustments while tilting right from\n"
         "          TILT_RATE_DPS (default 60), 3 s predictions on FILE's chassis\n"
@@ -94,86 +111,86 @@ static char *read_stdin(void)
   return buf;
 }
 
-/* ---- typed field readers: 0 ok, CALC_BAD after printing the error ---- */
+/* ---- field readers: 0 ok, TWB_CLI_BAD after printing the error ---- */
 
-static int get_number(const cJSON *o, const char *name, int required, double *out)
+/* Unknown keys are refused, old-form ones ("tilt_rate_dps") with the new form. */
+static int check_keys(const cJSON *o)
 {
-  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, name);
-  if (!it)
-    return required ? bad(name, "missing") : 0;
-  if (!cJSON_IsNumber(it) || !isfinite(it->valuedouble))
-    return bad(name, "must be a finite number");
-  *out = it->valuedouble;
-  return 0;
-}
-
-static int vec3_from(const cJSON *it, const char *name, double out[3])
-{
-  if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) != 3)
-    return bad(name, "must be an array of 3 numbers");
-  for (int i = 0; i < 3; i++) {
-    const cJSON *x = cJSON_GetArrayItem(it, i);
-    if (!cJSON_IsNumber(x) || !isfinite(x->valuedouble))
-      return bad(name, "must be an array of 3 finite numbers");
-    out[i] = x->valuedouble;
+  const cJSON *it;
+  char msg[320];
+  cJSON_ArrayForEach(it, o)
+  {
+    int known = 0;
+    for (const char *const *k = KEYS; *k != NULL && !known; k++)
+      known = strcmp(*k, it->string) == 0;
+    if (known)
+      continue;
+    if (twb_quantity_old_form(o, it, "", KEYS, msg, sizeof msg) != 0)
+      return bad_quantity(msg);
+    return bad(it->string, "unknown key");
   }
   return 0;
 }
 
-static int get_vec3(const cJSON *o, const char *name, int required, double out[3])
+/* [value, "unit"] of kind into *out (SI); *out untouched when absent and not required. */
+static int get_scalar(const cJSON *o, const char *name, twb_kind kind, int required, double *out)
 {
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, name);
-  if (!it)
-    return required ? bad(name, "missing") : 0;
-  return vec3_from(it, name, out);
+  char msg[320];
+  if (!it && !required)
+    return 0;
+  if (twb_quantity_scalar(it, name, kind, -INFINITY, INFINITY, out, msg, sizeof msg) != 0)
+    return bad_quantity(msg);
+  return 0;
 }
 
-static int get_matrix3(const cJSON *o, const char *name, int required, double out[3][3])
+/* [[x, y, z], "unit"] of kind into out (SI), as get_scalar. */
+static int get_vec3(const cJSON *o, const char *name, twb_kind kind, int required, double out[3])
 {
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, name);
-  if (!it)
-    return required ? bad(name, "missing") : 0;
-  if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) != 3)
-    return bad(name, "must be a 3x3 array of numbers");
-  for (int i = 0; i < 3; i++)
-    if (vec3_from(cJSON_GetArrayItem(it, i), name, out[i]))
-      return CALC_BAD;
+  char msg[320];
+  if (!it && !required)
+    return 0;
+  if (twb_quantity_vec3(it, name, kind, -INFINITY, INFINITY, out, msg, sizeof msg) != 0)
+    return bad_quantity(msg);
+  return 0;
+}
+
+/* The inertia tensor (kg m^2), which must be symmetric. */
+static int get_inertia(const cJSON *o, int required, double out[3][3])
+{
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, "inertia");
+  char msg[320];
+  if (!it && !required)
+    return 0;
+  if (twb_quantity_tensor3(it, "inertia", TWB_INERTIA, -INFINITY, INFINITY, out, msg, sizeof msg) != 0)
+    return bad_quantity(msg);
   for (int i = 0; i < 3; i++)
     for (int k = 0; k < i; k++)
       if (fabs(out[i][k] - out[k][i]) > 1e-9 * (fabs(out[i][k]) + fabs(out[k][i]) + 1e-300))
-        return bad(name, "must be symmetric");
+        return bad("inertia", "must be symmetric");
   return 0;
 }
 
 static int get_contacts(const cJSON *o, calc_input *in)
 {
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, "contacts");
-  if (!it)
-    return bad("contacts", "missing");
-  if (!cJSON_IsArray(it))
-    return bad("contacts", "must be an array of [x,y,z] points");
-  in->n = cJSON_GetArraySize(it);
-  if (in->n < 3 || in->n > TWM_SUPPORT_MAX)
-    return bad("contacts", "needs 3 or 4 points");
-  for (int k = 0; k < in->n; k++)
-    if (vec3_from(cJSON_GetArrayItem(it, k), "contacts", in->contacts[k]))
-      return CALC_BAD;
+  char msg[320];
+  if (twb_quantity_points(it, "contacts", TWB_LENGTH, 3, TWM_SUPPORT_MAX, -INFINITY, INFINITY, in->contacts,
+                          &in->n, msg, sizeof msg) != 0)
+    return bad_quantity(msg);
   return 0;
 }
 
 static int get_wheel_loads(const cJSON *o, twm_margin_input *m)
 {
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, "wheel_loads");
+  char msg[320];
   if (!it)
     return 0;
-  if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) != TWM_NWHEELS)
-    return bad("wheel_loads", "must be an array of 4 numbers (FL, FR, RL, RR)");
-  for (int k = 0; k < TWM_NWHEELS; k++) {
-    const cJSON *x = cJSON_GetArrayItem(it, k);
-    if (!cJSON_IsNumber(x) || !(x->valuedouble >= 0.0) || !isfinite(x->valuedouble))
-      return bad("wheel_loads", "loads must be finite numbers >= 0");
-    m->wheel_load[k] = x->valuedouble;
-  }
+  if (twb_quantity_array(it, "wheel_loads", TWB_FORCE, TWM_NWHEELS, 0.0, INFINITY, m->wheel_load, msg,
+                         sizeof msg) != 0)
+    return bad_quantity(msg);
   m->has_wheel_loads = 1;
   return 0;
 }
@@ -184,12 +201,13 @@ static int read_state(const cJSON *o, calc_input *in)
   twm_margin_input *m = &in->m;
   if (!cJSON_IsObject(o))
     return bad_msg("input", "must be a JSON object");
-  if (get_contacts(o, in) || get_vec3(o, "com", 1, in->com) || get_number(o, "mass", 1, &m->mass) ||
-      get_number(o, "gravity", 0, &m->gravity) || get_vec3(o, "accel", 0, m->accel) ||
-      get_matrix3(o, "inertia", 0, m->inertia) || get_vec3(o, "velocity", 0, m->vel) ||
-      get_vec3(o, "omega", 0, m->omega) || get_vec3(o, "moment", 0, m->moment) ||
-      get_vec3(o, "force", 0, m->force) || get_wheel_loads(o, m))
-    return CALC_BAD;
+  if (check_keys(o) || get_contacts(o, in) || get_vec3(o, "com", TWB_LENGTH, 1, in->com) ||
+      get_scalar(o, "mass", TWB_MASS, 1, &m->mass) || get_scalar(o, "gravity", TWB_ACCEL, 0, &m->gravity) ||
+      get_vec3(o, "accel", TWB_ACCEL, 0, m->accel) || get_inertia(o, 0, m->inertia) ||
+      get_vec3(o, "velocity", TWB_SPEED, 0, m->vel) || get_vec3(o, "omega", TWB_ANGULAR_RATE, 0, m->omega) ||
+      get_vec3(o, "moment", TWB_TORQUE, 0, m->moment) || get_vec3(o, "force", TWB_FORCE, 0, m->force) ||
+      get_wheel_loads(o, m))
+    return TWB_CLI_BAD;
   if (!(m->mass > 0.0))
     return bad("mass", "must be positive (kg)");
   if (!(m->gravity > 0.0))
@@ -212,15 +230,18 @@ static int get_method(const cJSON *o, calc_input *in)
   return bad("method", "must be \"cvode\" or \"fixed\"");
 }
 
+/* A whole plain number in lo..hi; *out untouched when absent and not required. */
 static int get_int(const cJSON *o, const char *name, int required, int lo, int hi, int *out)
 {
-  double v = *out;
-  if (get_number(o, name, required, &v))
-    return CALC_BAD;
-  if (v != floor(v) || v < lo || v > hi) {
-    fprintf(stderr, "tiltwin-calc: field '%s': must be an integer in %d..%d\n", name, lo, hi);
-    return CALC_BAD;
-  }
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, name);
+  char msg[320];
+  double v;
+  if (!it && !required)
+    return 0;
+  if (twb_quantity_number(it, name, lo, hi, &v, msg, sizeof msg) != 0)
+    return bad_quantity(msg);
+  if (v != floor(v))
+    return bad(name, "must be a whole number");
   *out = (int)v;
   return 0;
 }
@@ -229,17 +250,16 @@ static int read_predict(const cJSON *o, calc_input *in)
 {
   in->samples = 31;
   in->dt = 0.1;
-  if (get_matrix3(o, "inertia", 1, in->m.inertia) ||
-      get_int(o, "edge", 1, 0, in->n - 1, &in->edge) ||
-      get_number(o, "tilt_rate_dps", 1, &in->tilt_rate) ||
-      get_number(o, "horizon_s", 1, &in->horizon) || get_number(o, "tilt_deg", 0, &in->tilt0) ||
-      get_number(o, "dt_s", 0, &in->dt) || get_method(o, in) ||
+  if (get_inertia(o, 1, in->m.inertia) || get_int(o, "edge", 1, 0, in->n - 1, &in->edge) ||
+      get_scalar(o, "tilt_rate", TWB_ANGULAR_RATE, 1, &in->tilt_rate) ||
+      get_scalar(o, "horizon", TWB_TIME, 1, &in->horizon) || get_scalar(o, "tilt", TWB_ANGLE, 0, &in->tilt0) ||
+      get_scalar(o, "dt", TWB_TIME, 0, &in->dt) || get_method(o, in) ||
       get_int(o, "samples", 0, 2, TWM_TILT_MAXOUT, &in->samples))
-    return CALC_BAD;
+    return TWB_CLI_BAD;
   if (!(in->horizon > 0.0) || in->horizon > 3600.0)
-    return bad("horizon_s", "must be in (0, 3600] s");
+    return bad("horizon", "must be in (0, 3600] s");
   if (!(in->dt > 0.0))
-    return bad("dt_s", "must be positive (s)");
+    return bad("dt", "must be positive (s)");
   return 0;
 }
 
@@ -281,9 +301,9 @@ static cJSON *edge_json(const twm_support *s, const twm_margins *mg, int i)
   cJSON_AddNumberToObject(o, "static_margin_m", e->static_margin);
   cJSON_AddNumberToObject(o, "nesm_m", e->nesm);
   cJSON_AddNumberToObject(o, "esm_j", e->esm);
-  cJSON_AddNumberToObject(o, "force_angle_deg", e->force_angle * RAD2DEG);
+  cJSON_AddNumberToObject(o, "force_angle_deg", e->force_angle * TWB_DEG_PER_RAD);
   cJSON_AddNumberToObject(o, "force_angle_measure", e->force_angle_measure);
-  cJSON_AddNumberToObject(o, "tip_angle_deg", e->tip_angle * RAD2DEG);
+  cJSON_AddNumberToObject(o, "tip_angle_deg", e->tip_angle * TWB_DEG_PER_RAD);
   cJSON_AddNumberToObject(o, "dynamic_energy_j", e->dyn_energy);
   add_num_or_null(o, "ssf", e->ssf);
   return o;
@@ -298,7 +318,7 @@ static cJSON *margins_json(const twm_support *s, const twm_margins *mg)
   cJSON_AddNumberToObject(root, "static_margin_m", mg->static_margin);
   cJSON_AddNumberToObject(root, "nesm_m", mg->nesm);
   cJSON_AddNumberToObject(root, "esm_j", mg->esm);
-  cJSON_AddNumberToObject(root, "force_angle_deg", mg->force_angle * RAD2DEG);
+  cJSON_AddNumberToObject(root, "force_angle_deg", mg->force_angle * TWB_DEG_PER_RAD);
   cJSON_AddNumberToObject(root, "force_angle_measure", mg->force_angle_measure);
   cJSON_AddNumberToObject(root, "dynamic_energy_j", mg->dyn_energy);
   add_num_or_null(root, "ltr", mg->ltr);
@@ -311,7 +331,7 @@ static int print_json(cJSON *root)
   char *text = root ? cJSON_Print(root) : NULL;
   cJSON_Delete(root);
   if (!text) {
-    fprintf(stderr, "tiltwin-calc: out of memory printing JSON\n");
+    fprintf(stderr, PROG ": out of memory printing JSON\n");
     return CALC_FAIL;
   }
   puts(text);
@@ -325,7 +345,7 @@ static int model_error(int rc, const char *what)
     return bad("contacts", "degenerate or non-convex polygon (give the points in polygon order)");
   if (rc == TWB_EINVAL || rc == TWB_EPHYS)
     return bad_msg("input", twb_strerror(rc));
-  fprintf(stderr, "tiltwin-calc: %s: %s\n", what, twb_strerror(rc));
+  fprintf(stderr, PROG ": %s: %s\n", what, twb_strerror(rc));
   return CALC_FAIL;
 }
 
@@ -349,7 +369,7 @@ static int cmd_margins(void)
 static cJSON *prediction_json(const twm_prediction *p)
 {
   cJSON *root = cJSON_CreateObject();
-  cJSON_AddNumberToObject(root, "peak_tilt_deg", p->peak_tilt * RAD2DEG);
+  cJSON_AddNumberToObject(root, "peak_tilt_deg", p->peak_tilt * TWB_DEG_PER_RAD);
   cJSON_AddNumberToObject(root, "time_to_peak_s", p->time_to_peak);
   cJSON_AddBoolToObject(root, "tips_over", p->tips_over);
   add_num_or_null(root, "time_to_tip_s", p->time_to_tip);
@@ -360,8 +380,8 @@ static cJSON *prediction_json(const twm_prediction *p)
     const twm_tilt_sample *sm = &p->run.sample[i];
     cJSON *o = cJSON_CreateObject();
     cJSON_AddNumberToObject(o, "t_s", sm->t);
-    cJSON_AddNumberToObject(o, "tilt_deg", sm->phi * RAD2DEG);
-    cJSON_AddNumberToObject(o, "tilt_rate_dps", sm->phi_dot * RAD2DEG);
+    cJSON_AddNumberToObject(o, "tilt_deg", sm->phi * TWB_DEG_PER_RAD);
+    cJSON_AddNumberToObject(o, "tilt_rate_dps", sm->phi_dot * TWB_DEG_PER_RAD);
     cJSON_AddItemToArray(traj, o);
   }
   return root;
@@ -384,7 +404,7 @@ static int cmd_predict(void)
   cfg.method = in.method;
   cfg.dt_fixed = in.dt;
   rc = twm_predict_rigid(sol, &s, in.edge, in.m.mass, (const double(*)[3])in.m.inertia,
-                         in.m.accel, in.m.gravity, in.tilt0 / RAD2DEG, in.tilt_rate / RAD2DEG,
+                         in.m.accel, in.m.gravity, in.tilt0, in.tilt_rate,
                          in.horizon, in.samples, &cfg, &p);
   twm_tilt_destroy(sol);
   if (rc)
@@ -420,8 +440,8 @@ static int cmd_chassis(const char *path)
   twm_support s;
   twm_margins mg;
   if (twm_chassis_load(path, &c, err, sizeof err)) {
-    fprintf(stderr, "tiltwin-calc: %s\n", err);
-    return CALC_BAD;
+    fprintf(stderr, PROG ": %s\n", err);
+    return TWB_CLI_BAD;
   }
   twm_margin_input in = twm_margin_input_default();
   int rc = default_stance(&c, p, com, &mass);
@@ -449,12 +469,12 @@ typedef struct scenario {
 
 static const scenario SCENARIOS[] = {
     {"no adjustment", {0, 0, 0, 0}, 0.0, 0.0},
-    {"lift tilting-side legs", {0, 1, 0, 1}, 60.0 * CALC_DEG, 0.0},
-    {"shorten tilting-side legs", {0, 1, 0, 1}, -60.0 * CALC_DEG, 0.0},
-    {"lift other-side legs", {1, 0, 1, 0}, 60.0 * CALC_DEG, 0.0},
-    {"shorten other-side legs", {1, 0, 1, 0}, -60.0 * CALC_DEG, 0.0},
-    {"steer to the tilting side", {0, 0, 0, 0}, 0.0, -30.0 * CALC_DEG},
-    {"steer away from the tilting side", {0, 0, 0, 0}, 0.0, 30.0 * CALC_DEG},
+    {"lift tilting-side legs", {0, 1, 0, 1}, 60.0 * TWB_RAD_PER_DEG, 0.0},
+    {"shorten tilting-side legs", {0, 1, 0, 1}, -60.0 * TWB_RAD_PER_DEG, 0.0},
+    {"lift other-side legs", {1, 0, 1, 0}, 60.0 * TWB_RAD_PER_DEG, 0.0},
+    {"shorten other-side legs", {1, 0, 1, 0}, -60.0 * TWB_RAD_PER_DEG, 0.0},
+    {"steer to the tilting side", {0, 0, 0, 0}, 0.0, -30.0 * TWB_RAD_PER_DEG},
+    {"steer away from the tilting side", {0, 0, 0, 0}, 0.0, 30.0 * TWB_RAD_PER_DEG},
 };
 
 static cJSON *scenario_json(twm_tilt_solver *sol, const twm_chassis *c, const scenario *sc,
@@ -477,26 +497,27 @@ static cJSON *scenario_json(twm_tilt_solver *sol, const twm_chassis *c, const sc
     return NULL;
   cJSON *o = cJSON_CreateObject();
   cJSON_AddStringToObject(o, "case", sc->name);
-  cJSON_AddNumberToObject(o, "peak_tilt_deg", p.peak_tilt * RAD2DEG);
+  cJSON_AddNumberToObject(o, "peak_tilt_deg", p.peak_tilt * TWB_DEG_PER_RAD);
   cJSON_AddNumberToObject(o, "time_to_peak_s", p.time_to_peak);
-  cJSON_AddNumberToObject(o, "mean_decel_dps2", rate / p.time_to_peak * RAD2DEG);
+  cJSON_AddNumberToObject(o, "mean_decel_dps2", rate / p.time_to_peak * TWB_DEG_PER_RAD);
   cJSON_AddBoolToObject(o, "tips_over", p.tips_over);
   add_num_or_null(o, "touchdown_s", p.run.touched ? p.run.t_touch : NAN);
   return o;
 }
 
-/* The paper's comparison (docs/model.md section 6) for chassis FILE. */
+/* The paper's comparison (docs/model.md section 6) for chassis FILE;
+ * rate_arg (deg/s) NULL: 60. */
 static int cmd_scenarios(const char *path, const char *rate_arg)
 {
   twm_chassis c;
   twm_tilt_solver *sol = NULL;
-  char err[256], *end = NULL;
-  double rate_dps = rate_arg ? strtod(rate_arg, &end) : 60.0;
-  if (rate_arg && (end == rate_arg || *end != '\0' || !isfinite(rate_dps) || rate_dps <= 0.0))
-    return bad_msg("tilt rate", "must be a positive number of deg/s");
+  char err[256];
+  double rate_dps = 60.0;
+  if (rate_arg && twb_cli_number(PROG, "TILT_RATE_DPS", rate_arg, 1e-3, 1e4, &rate_dps) != 0)
+    return TWB_CLI_BAD;
   if (twm_chassis_load(path, &c, err, sizeof err)) {
-    fprintf(stderr, "tiltwin-calc: %s\n", err);
-    return CALC_BAD;
+    fprintf(stderr, PROG ": %s\n", err);
+    return TWB_CLI_BAD;
   }
   int rc = twm_tilt_create(&sol);
   if (rc)
@@ -505,7 +526,7 @@ static int cmd_scenarios(const char *path, const char *rate_arg)
   cJSON_AddNumberToObject(root, "tilt_rate_dps", rate_dps);
   cJSON *cases = cJSON_AddArrayToObject(root, "cases");
   for (size_t i = 0; rc == 0 && i < sizeof SCENARIOS / sizeof SCENARIOS[0]; i++) {
-    cJSON *o = scenario_json(sol, &c, &SCENARIOS[i], rate_dps / RAD2DEG, &rc);
+    cJSON *o = scenario_json(sol, &c, &SCENARIOS[i], rate_dps / TWB_DEG_PER_RAD, &rc);
     if (o)
       cJSON_AddItemToArray(cases, o);
   }
@@ -517,22 +538,43 @@ static int cmd_scenarios(const char *path, const char *rate_arg)
   return print_json(root);
 }
 
+/* The subcommand and its arguments (argv[0] is the subcommand). */
+static int run(int argc, char **argv)
+{
+  if (argc < 1)
+    return bad_msg("usage", "missing subcommand (margins, predict, chassis FILE, scenarios FILE; see --help)");
+  if (argc == 1 && strcmp(argv[0], "margins") == 0)
+    return cmd_margins();
+  if (argc == 1 && strcmp(argv[0], "predict") == 0)
+    return cmd_predict();
+  if (argc == 2 && strcmp(argv[0], "chassis") == 0)
+    return cmd_chassis(argv[1]);
+  if ((argc == 2 || argc == 3) && strcmp(argv[0], "scenarios") == 0)
+    return cmd_scenarios(argv[1], argc == 3 ? argv[2] : NULL);
+  fprintf(stderr, PROG ": usage: bad subcommand or arguments '%s' (see --help)\n", argv[0]);
+  return TWB_CLI_BAD;
+}
+
 int main(int argc, char **argv)
 {
-  if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
-    usage(stdout);
-    return 0;
+  static const struct option options[] = {
+    {"help", no_argument, NULL, 'h'},
+    {"version", no_argument, NULL, 'V'},
+    {NULL, 0, NULL, 0},
+  };
+  int c;
+  opterr = 0;
+  while ((c = getopt_long(argc, argv, ":h", options, NULL)) != -1) {
+    switch (c) {
+    case 'h':
+      usage(stdout);
+      return 0;
+    case 'V':
+      twb_cli_version(PROG);
+      return 0;
+    default:
+      return twb_cli_bad_option(PROG, c, argv);
+    }
   }
-  if (argc == 2 && strcmp(argv[1], "margins") == 0)
-    return cmd_margins();
-  if (argc == 2 && strcmp(argv[1], "predict") == 0)
-    return cmd_predict();
-  if (argc == 3 && strcmp(argv[1], "chassis") == 0)
-    return cmd_chassis(argv[2]);
-  if ((argc == 3 || argc == 4) && strcmp(argv[1], "scenarios") == 0)
-    return cmd_scenarios(argv[2], argc == 4 ? argv[3] : NULL);
-  if (argc < 2)
-    return bad_msg("usage", "missing subcommand (margins, predict, chassis FILE; see --help)");
-  fprintf(stderr, "tiltwin-calc: usage: bad subcommand or arguments '%s' (see --help)\n", argv[1]);
-  return CALC_BAD;
+  return run(argc - optind, argv + optind);
 }
