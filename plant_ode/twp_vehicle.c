@@ -81,14 +81,14 @@ static int check_initial(const twp_vehicle *v, twm_joints *j0, char *err, size_t
   for (int k = 0; k < 4; k++) {
     j0->theta[k] = isnan(v->s->theta[k]) ? c->leg_angle0 : v->s->theta[k];
     if (j0->theta[k] < c->leg_angle_min || j0->theta[k] > c->leg_angle_max) {
-      snprintf(err, errlen, "%s: field 'initial.leg_deg[%d]': %.2f deg is outside the chassis's stops [%.2f, %.2f] deg",
+      snprintf(err, errlen, "%s: field 'initial.leg[%d]': %.2f deg is outside the chassis's stops [%.2f, %.2f] deg",
                v->s->path, k, j0->theta[k] * TWB_DEG_PER_RAD, c->leg_angle_min * TWB_DEG_PER_RAD,
                c->leg_angle_max * TWB_DEG_PER_RAD);
       return TWB_EPHYS;
     }
   }
   if (fabs(j0->gamma) > c->artic_max) {
-    snprintf(err, errlen, "%s: field 'initial.artic_deg': %.2f deg is beyond the chassis's stop %.2f deg", v->s->path,
+    snprintf(err, errlen, "%s: field 'initial.artic': %.2f deg is beyond the chassis's stop %.2f deg", v->s->path,
              j0->gamma * TWB_DEG_PER_RAD, c->artic_max * TWB_DEG_PER_RAD);
     return TWB_EPHYS;
   }
