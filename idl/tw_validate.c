@@ -1,8 +1,10 @@
-/* tw_validate: plausibility checks for ChassisState samples. */
+/* tw_validate: plausibility checks for ChassisState and TwinEstimate samples. */
 #include "tw_validate.h"
 
 #include <math.h>
 #include <stdio.h>
+
+#include "twb_math.h"
 
 static const char *const names[TW_VAL_COUNT] = {
   [TW_VAL_OK] = "ok",
@@ -19,6 +21,11 @@ static const char *const names[TW_VAL_COUNT] = {
   [TW_VAL_TIME_NEGATIVE] = "time-negative",
   [TW_VAL_TIME_BACKWARDS] = "time-backwards",
   [TW_VAL_TIME_REPEATED] = "time-repeated",
+  [TW_VAL_AXIS_NORM] = "axis-norm",
+  [TW_VAL_HORIZON_NEGATIVE] = "horizon-negative",
+  [TW_VAL_TRAJ_LENGTH] = "trajectory-length",
+  [TW_VAL_TRAJ_POINT] = "trajectory-point",
+  [TW_VAL_TRAJ_ORDER] = "trajectory-order",
 };
 
 const char *tw_val_name(tw_val_result r)
@@ -40,6 +47,7 @@ tw_val_limits tw_val_limits_default(void)
     .max_leg_length = 5.0,   /* m */
     .max_wheel = 60.0,       /* rad/s: 40 m/s at a 0.66 m tyre radius */
     .max_force = 5.0e6,      /* N: 25 MPa on a 0.5 m bore, far above any cylinder here */
+    .axis_norm_tol = 1e-3,
   };
   return l;
 }
@@ -65,6 +73,17 @@ static tw_val_result fail_nonfinite(char *d, size_t dn, const char *field, size_
   return TW_VAL_NONFINITE;
 }
 
+/* Index into f of the first field with a non-finite element (that element's
+ * index in *k), or n when all are finite. */
+static size_t first_nonfinite(const field_ref *f, size_t n, size_t *k)
+{
+  for (size_t i = 0; i < n; i++)
+    for (*k = 0; *k < f[i].n; (*k)++)
+      if (!isfinite(f[i].v[*k]))
+        return i;
+  return n;
+}
+
 static tw_val_result check_finite(const tiltwin_ChassisState *s, char *d, size_t dn)
 {
   const field_ref f[] = {
@@ -76,11 +95,8 @@ static tw_val_result check_finite(const tiltwin_ChassisState *s, char *d, size_t
     {"leg_cyl_force", s->leg_cyl_force, 4}, {"steer_torque", &s->steer_torque, 1},
     {"drive_torque", s->drive_torque, 4},
   };
-  for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
-    for (size_t k = 0; k < f[i].n; k++)
-      if (!isfinite(f[i].v[k]))
-        return fail_nonfinite(d, dn, f[i].name, k, f[i].v[k]);
-  return TW_VAL_OK;
+  size_t n = sizeof f / sizeof f[0], k, i = first_nonfinite(f, n, &k);
+  return i < n ? fail_nonfinite(d, dn, f[i].name, k, f[i].v[k]) : TW_VAL_OK;
 }
 
 /* First k with |v[k]| > lim (or v[k] <= 0 when positive is set), or n. */
@@ -140,6 +156,12 @@ static tw_val_result check_time(const tiltwin_ChassisState *s, int64_t prev_t_ns
   return r;
 }
 
+static void clear_detail(char *d, size_t dn)
+{
+  if (d != NULL && dn > 0)
+    d[0] = '\0';
+}
+
 tw_val_result tw_validate_state(const tiltwin_ChassisState *s, const tw_val_limits *lim, int64_t prev_t_ns,
                                 char *detail, size_t detail_len)
 {
@@ -155,7 +177,53 @@ tw_val_result tw_validate_state(const tiltwin_ChassisState *s, const tw_val_limi
     return r;
   if ((r = check_time(s, prev_t_ns, detail, detail_len)) != TW_VAL_OK)
     return r;
-  if (detail != NULL && detail_len > 0)
-    detail[0] = '\0';
+  clear_detail(detail, detail_len);
+  return TW_VAL_OK;
+}
+
+/* ------------------------------------------------------------ TwinEstimate */
+
+static tw_val_result reject(tw_val_result r, char *d, size_t dn, const char *field, const char *problem)
+{
+  if (d != NULL)
+    snprintf(d, dn, "estimate field %s: %s", field, problem);
+  return r;
+}
+
+static tw_val_result check_trajectory(const dds_sequence_tiltwin_TiltPoint *tr, char *d, size_t dn)
+{
+  if (tr->_length > tiltwin_MAX_PRED || (tr->_length > 0 && tr->_buffer == NULL))
+    return reject(TW_VAL_TRAJ_LENGTH, d, dn, "trajectory", "too long");
+  for (uint32_t k = 0; k < tr->_length; k++) {
+    const tiltwin_TiltPoint *p = &tr->_buffer[k];
+    if (!isfinite(p->t) || !isfinite(p->angle) || !isfinite(p->rate) || p->t < 0.0f)
+      return reject(TW_VAL_TRAJ_POINT, d, dn, "trajectory", "non-finite or negative point");
+    if (k > 0 && p->t < tr->_buffer[k - 1].t)
+      return reject(TW_VAL_TRAJ_ORDER, d, dn, "trajectory", "times not increasing");
+  }
+  return TW_VAL_OK;
+}
+
+tw_val_result tw_validate_estimate(const tiltwin_TwinEstimate *e, const tw_val_limits *lim, char *detail,
+                                   size_t detail_len)
+{
+  const field_ref f[] = {
+    {"static_margin", &e->static_margin, 1}, {"dyn_energy_margin", &e->dyn_energy_margin, 1},
+    {"fa_measure", &e->fa_measure, 1},       {"horizon", &e->horizon, 1},
+    {"time_to_tip", &e->time_to_tip, 1},     {"axis_dir", e->axis_dir, 3},
+    {"axis_point", e->axis_point, 3},        {"com", e->com, 3},
+    {"tilt_angle", &e->tilt_angle, 1},
+  };
+  size_t n = sizeof f / sizeof f[0], k;
+  tw_val_result r;
+  if (first_nonfinite(f, n, &k) < n)
+    return reject(TW_VAL_NONFINITE, detail, detail_len, "margins/axis/com", "not finite");
+  if (fabs(twb_norm(e->axis_dir) - 1.0) > lim->axis_norm_tol)
+    return reject(TW_VAL_AXIS_NORM, detail, detail_len, "axis_dir", "not a unit vector");
+  if (e->horizon < 0.0)
+    return reject(TW_VAL_HORIZON_NEGATIVE, detail, detail_len, "horizon", "negative");
+  if ((r = check_trajectory(&e->trajectory, detail, detail_len)) != TW_VAL_OK)
+    return r;
+  clear_detail(detail, detail_len);
   return TW_VAL_OK;
 }

@@ -548,43 +548,6 @@ tw_val_result twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t no
 
 /* ------------------------------------------------------------ estimates */
 
-static int reject(char *d, size_t n, const char *field, const char *problem)
-{
-  if (d != NULL)
-    snprintf(d, n, "estimate field %s: %s", field, problem);
-  return TWB_EINVAL;
-}
-
-static int check_trajectory(const dds_sequence_tiltwin_TiltPoint *tr, char *d, size_t n)
-{
-  if (tr->_length > tiltwin_MAX_PRED || (tr->_length > 0 && tr->_buffer == NULL))
-    return reject(d, n, "trajectory", "too long");
-  for (uint32_t k = 0; k < tr->_length; k++) {
-    const tiltwin_TiltPoint *p = &tr->_buffer[k];
-    if (!isfinite(p->t) || !isfinite(p->angle) || !isfinite(p->rate) || p->t < 0.0f)
-      return reject(d, n, "trajectory", "non-finite or negative point");
-    if (k > 0 && p->t < tr->_buffer[k - 1].t)
-      return reject(d, n, "trajectory", "times not increasing");
-  }
-  return 0;
-}
-
-static int check_estimate(const tiltwin_TwinEstimate *e, char *d, size_t n)
-{
-  const double f[] = {e->static_margin, e->dyn_energy_margin, e->fa_measure, e->horizon,   e->time_to_tip,
-                      e->axis_dir[0],   e->axis_dir[1],       e->axis_dir[2], e->axis_point[0], e->axis_point[1],
-                      e->axis_point[2], e->com[0],            e->com[1],      e->com[2],       e->tilt_angle};
-  for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
-    if (!isfinite(f[i]))
-      return reject(d, n, "margins/axis/com", "not finite");
-  double an = sqrt(e->axis_dir[0] * e->axis_dir[0] + e->axis_dir[1] * e->axis_dir[1] + e->axis_dir[2] * e->axis_dir[2]);
-  if (fabs(an - 1.0) > 1e-3)
-    return reject(d, n, "axis_dir", "not a unit vector");
-  if (e->horizon < 0.0)
-    return reject(d, n, "horizon", "negative");
-  return check_trajectory(&e->trajectory, d, n);
-}
-
 /* True once cond has held for `hold` s (a twmon_hyst that is never set active). */
 static bool held(twmon_hyst *h, bool cond, double hold, int64_t t_ns)
 {
@@ -659,7 +622,7 @@ static void keep_summary(vehicle *v, const tiltwin_TwinEstimate *e)
 
 int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail, size_t detail_len)
 {
-  if (check_estimate(e, detail, detail_len) != 0) {
+  if (tw_validate_estimate(e, &m->lim, detail, detail_len) != TW_VAL_OK) {
     m->st.estimates_rejected++;
     return TWB_EINVAL;
   }

@@ -63,7 +63,7 @@ typedef struct twmon_stats {
   uint64_t states_rejected[TW_VAL_COUNT];  /* rejected, by tw_validate result */
   uint64_t plant_restarts;                 /* seq back to 1 with time going back */
   uint64_t estimates;                      /* accepted TwinEstimate samples */
-  uint64_t estimates_rejected;             /* NaN, non-unit axis, bad trajectory */
+  uint64_t estimates_rejected;             /* rejected by tw_validate_estimate */
   uint64_t truths;                         /* PlantTruth samples (validation mode) */
   uint64_t raised[TWMON_NKINDS];           /* alerts raised, by kind */
   uint64_t cleared[TWMON_NKINDS];          /* alerts cleared, by kind */
@@ -101,10 +101,11 @@ int twmon_restore(twmon *m, const tiltwin_Alert *a);
 tw_val_result twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t now_ns, int *first, char *detail,
                              size_t detail_len);
 
-/* One TwinEstimate: checks it (finite margins, unit axis, ordered finite
- * trajectory of at most MAX_PRED points), clears STALE_TWIN, keeps its
- * prediction and steps TIP_WARNING and TIP_IMMINENT at data time e->t_ns.
- * Returns 0, or TWB_EINVAL when rejected (reason in detail). */
+/* One TwinEstimate: checks it (tw_validate_estimate: finite margins, unit
+ * axis, ordered finite trajectory of at most MAX_PRED points), clears
+ * STALE_TWIN, keeps its prediction and steps TIP_WARNING and TIP_IMMINENT at
+ * data time e->t_ns. Returns 0, TWB_EINVAL when rejected (counted; reason in
+ * detail), or TWB_ENOMEM. */
 int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail, size_t detail_len);
 
 /* One PlantTruth (validation mode): compared with the twin's estimate made

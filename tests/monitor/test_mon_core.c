@@ -558,7 +558,7 @@ static void garbage_rejected_and_counted(void **state)
   e = estimate_at(1, 1, 0, 0.0, pts, 8);
   e.axis_dir[1] = 0.5;
   assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EINVAL);
-  assert_non_null(strstr(why, "axis_dir"));
+  assert_string_equal(why, "estimate field axis_dir: not a unit vector"); /* the monitor logs this text */
   e = estimate_at(1, 1, 0, 0.0, pts, 8);
   pts[3].t = 0.0f;
   assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EINVAL);

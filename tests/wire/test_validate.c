@@ -1,4 +1,5 @@
-/* Unit tests of tw_validate: every kind of bad sample is rejected with its own reason. */
+/* Unit tests of tw_validate: every kind of bad ChassisState and TwinEstimate
+ * sample is rejected with its own reason. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -215,6 +216,167 @@ static void reasons_are_distinct(void **state)
       assert_string_not_equal(tw_val_name((tw_val_result)a), tw_val_name((tw_val_result)b));
 }
 
+/* ------------------------------------------------------------ TwinEstimate */
+
+#define NPTS 8
+
+typedef struct est_fixture {
+  tiltwin_TwinEstimate e;
+  tiltwin_TiltPoint pts[tiltwin_MAX_PRED + 1];
+} est_fixture;
+
+/* A calm estimate about the right edge with an 8-point flat trajectory. */
+static void good_estimate(est_fixture *f)
+{
+  memset(f, 0, sizeof *f);
+  f->e.vehicle_id = 7;
+  f->e.seq = 3;
+  f->e.state_seq = 2;
+  f->e.t_ns = 20000000;
+  f->e.axis_dir[0] = 1.0;
+  f->e.axis_point[1] = -1.3;
+  f->e.com[2] = 1.3;
+  f->e.static_margin = 1.3;
+  f->e.dyn_energy_margin = 1.0e5;
+  f->e.fa_measure = 1.5e5;
+  f->e.horizon = 2.0;
+  f->e.time_to_tip = -1.0;
+  for (int k = 0; k < tiltwin_MAX_PRED + 1; k++)
+    f->pts[k] = (tiltwin_TiltPoint){0.03f * (float)k, 0.01f, 0.0f};
+  f->e.trajectory._length = NPTS;
+  f->e.trajectory._maximum = tiltwin_MAX_PRED + 1;
+  f->e.trajectory._buffer = f->pts;
+}
+
+/* `e` gets `want`, with and without a detail; the detail is `text` (the
+ * monitor logs it) or empty when accepted. */
+static void expect_est(const tiltwin_TwinEstimate *e, tw_val_result want, const char *text)
+{
+  tw_val_limits lim = tw_val_limits_default();
+  char why[160] = "untouched";
+  assert_int_equal(tw_validate_estimate(e, &lim, why, sizeof why), want);
+  assert_string_equal(why, want == TW_VAL_OK ? "" : text);
+  assert_int_equal(tw_validate_estimate(e, &lim, NULL, 0), want);
+}
+
+static void accepts_good_estimate(void **state)
+{
+  est_fixture f;
+  (void)state;
+  good_estimate(&f);
+  expect_est(&f.e, TW_VAL_OK, NULL);
+  f.pts[4].t = f.pts[3].t; /* a repeated time is no going back */
+  expect_est(&f.e, TW_VAL_OK, NULL);
+  good_estimate(&f);
+  f.e.trajectory._length = tiltwin_MAX_PRED; /* the longest the contract allows */
+  expect_est(&f.e, TW_VAL_OK, NULL);
+  f.e.trajectory._length = 0; /* no prediction */
+  f.e.trajectory._buffer = NULL;
+  expect_est(&f.e, TW_VAL_OK, NULL);
+  good_estimate(&f);
+  f.e.horizon = 0.0;
+  f.e.axis_dir[0] = sqrt(0.5);
+  f.e.axis_dir[1] = -sqrt(0.5);
+  expect_est(&f.e, TW_VAL_OK, NULL);
+}
+
+/* Every double the monitor uses, element by element. */
+static void estimate_nonfinite(void **state)
+{
+  static const struct { size_t off, n; } fld[] = {
+    {offsetof(tiltwin_TwinEstimate, static_margin), 1}, {offsetof(tiltwin_TwinEstimate, dyn_energy_margin), 1},
+    {offsetof(tiltwin_TwinEstimate, fa_measure), 1},    {offsetof(tiltwin_TwinEstimate, horizon), 1},
+    {offsetof(tiltwin_TwinEstimate, time_to_tip), 1},   {offsetof(tiltwin_TwinEstimate, axis_dir), 3},
+    {offsetof(tiltwin_TwinEstimate, axis_point), 3},    {offsetof(tiltwin_TwinEstimate, com), 3},
+    {offsetof(tiltwin_TwinEstimate, tilt_angle), 1},
+  };
+  const double bad[2] = {NAN, -INFINITY};
+  est_fixture f;
+  (void)state;
+  for (size_t i = 0; i < sizeof fld / sizeof fld[0]; i++)
+    for (size_t k = 0; k < fld[i].n; k++)
+      for (int b = 0; b < 2; b++) {
+        good_estimate(&f);
+        memcpy((unsigned char *)&f.e + fld[i].off + k * sizeof(double), &bad[b], sizeof(double));
+        expect_est(&f.e, TW_VAL_NONFINITE, "estimate field margins/axis/com: not finite");
+      }
+}
+
+/* The axis norm tolerance: 0.9 of it passes, 1.1 of it fails, on either side of 1. */
+static void estimate_axis_norm(void **state)
+{
+  tw_val_limits lim = tw_val_limits_default();
+  const char *text = "estimate field axis_dir: not a unit vector";
+  est_fixture f;
+  (void)state;
+  good_estimate(&f);
+  f.e.axis_dir[1] = 0.5;
+  expect_est(&f.e, TW_VAL_AXIS_NORM, text);
+  f.e.axis_dir[0] = f.e.axis_dir[1] = 0.0;
+  expect_est(&f.e, TW_VAL_AXIS_NORM, text);
+  f.e.axis_dir[2] = -(1.0 + 0.9 * lim.axis_norm_tol);
+  expect_est(&f.e, TW_VAL_OK, NULL);
+  f.e.axis_dir[2] = 1.0 - 0.9 * lim.axis_norm_tol;
+  expect_est(&f.e, TW_VAL_OK, NULL);
+  f.e.axis_dir[2] = 1.0 + 1.1 * lim.axis_norm_tol;
+  expect_est(&f.e, TW_VAL_AXIS_NORM, text);
+  f.e.axis_dir[2] = -(1.0 - 1.1 * lim.axis_norm_tol);
+  expect_est(&f.e, TW_VAL_AXIS_NORM, text);
+}
+
+static void estimate_horizon_negative(void **state)
+{
+  est_fixture f;
+  (void)state;
+  good_estimate(&f);
+  f.e.horizon = -0.1;
+  expect_est(&f.e, TW_VAL_HORIZON_NEGATIVE, "estimate field horizon: negative");
+}
+
+static void estimate_trajectory_length(void **state)
+{
+  const char *text = "estimate field trajectory: too long";
+  est_fixture f;
+  (void)state;
+  good_estimate(&f);
+  f.e.trajectory._length = tiltwin_MAX_PRED + 1;
+  expect_est(&f.e, TW_VAL_TRAJ_LENGTH, text);
+  good_estimate(&f);
+  f.e.trajectory._buffer = NULL; /* points announced, none there */
+  expect_est(&f.e, TW_VAL_TRAJ_LENGTH, text);
+}
+
+static void estimate_trajectory_point(void **state)
+{
+  const char *text = "estimate field trajectory: non-finite or negative point";
+  est_fixture f;
+  (void)state;
+  good_estimate(&f);
+  f.pts[0].t = -0.01f;
+  expect_est(&f.e, TW_VAL_TRAJ_POINT, text);
+  good_estimate(&f);
+  f.pts[NPTS - 1].t = NAN;
+  expect_est(&f.e, TW_VAL_TRAJ_POINT, text);
+  good_estimate(&f);
+  f.pts[3].angle = NAN;
+  expect_est(&f.e, TW_VAL_TRAJ_POINT, text);
+  good_estimate(&f);
+  f.pts[5].rate = INFINITY;
+  expect_est(&f.e, TW_VAL_TRAJ_POINT, text);
+  good_estimate(&f);
+  f.pts[NPTS].angle = NAN; /* beyond _length: not part of the sample */
+  expect_est(&f.e, TW_VAL_OK, NULL);
+}
+
+static void estimate_trajectory_order(void **state)
+{
+  est_fixture f;
+  (void)state;
+  good_estimate(&f);
+  f.pts[5].t = f.pts[4].t - 0.001f;
+  expect_est(&f.e, TW_VAL_TRAJ_ORDER, "estimate field trajectory: times not increasing");
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -224,6 +386,10 @@ int main(void)
     cmocka_unit_test(every_field_nonfinite_is_named), cmocka_unit_test(limits_are_inclusive),
     cmocka_unit_test(quaternion_tolerance),      cmocka_unit_test(steer_torque_range_and_null_detail),
     cmocka_unit_test(time_edges),
+    cmocka_unit_test(accepts_good_estimate),     cmocka_unit_test(estimate_nonfinite),
+    cmocka_unit_test(estimate_axis_norm),        cmocka_unit_test(estimate_horizon_negative),
+    cmocka_unit_test(estimate_trajectory_length), cmocka_unit_test(estimate_trajectory_point),
+    cmocka_unit_test(estimate_trajectory_order),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
