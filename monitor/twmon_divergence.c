@@ -1,0 +1,112 @@
+/* twmon_divergence: the twin's kept predictions and the DIVERGENCE alert on
+ * the low-passed residual between a state and the prediction made before it. */
+#include "twmon_core.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "twmon_internal.h"
+#include "twmon_tilt.h"
+
+static const twmon_pred *ring_at(const twmon_vehicle *v, int k) /* k = 0: newest */
+{
+  return &v->ring[(v->ring_head - k + TWMON_RING) % TWMON_RING];
+}
+
+void twmon__ring_push(twmon *m, twmon_vehicle *v, const tiltwin_TwinEstimate *e)
+{
+  int64_t spacing = twmon__s_to_ns(m->cfg.div_lead / 4.0);
+  if (v->ring_n > 0) {
+    const twmon_pred *newest = ring_at(v, 0);
+    if (e->t_ns < newest->t_ns)
+      v->ring_n = 0; /* the twin restarted its clock: old predictions mean nothing now */
+    else if (e->t_ns < newest->t_ns + spacing)
+      return;
+  }
+  v->ring_head = (v->ring_head + 1) % TWMON_RING;
+  if (v->ring_n < TWMON_RING)
+    v->ring_n++;
+  twmon_pred *p = &v->ring[v->ring_head];
+  p->t_ns = e->t_ns;
+  memcpy(p->axis_dir, e->axis_dir, sizeof p->axis_dir);
+  p->horizon = e->horizon;
+  p->n = e->trajectory._length;
+  memcpy(p->pts, e->trajectory._buffer, p->n * sizeof p->pts[0]);
+}
+
+/* Predicted angle and rate of p at dt s after its time; -1 outside it. */
+static int pred_at(const twmon_pred *p, double dt, double *angle, double *rate)
+{
+  if (p->n == 0 || dt < p->pts[0].t || dt > p->pts[p->n - 1].t || dt > p->horizon)
+    return -1;
+  uint32_t k = 0;
+  while (k + 1 < p->n && p->pts[k + 1].t < dt)
+    k++;
+  const tiltwin_TiltPoint *a = &p->pts[k], *b = &p->pts[k + 1 < p->n ? k + 1 : k];
+  double span = (double)b->t - (double)a->t;
+  double f = span > 0 ? (dt - a->t) / span : 0.0;
+  *angle = a->angle + f * ((double)b->angle - a->angle);
+  *rate = a->rate + f * ((double)b->rate - a->rate);
+  return 0;
+}
+
+/* The newest kept prediction made at least div_lead before t_ns. */
+static const twmon_pred *pred_for(const twmon *m, const twmon_vehicle *v, int64_t t_ns)
+{
+  int64_t lead = twmon__s_to_ns(m->cfg.div_lead);
+  for (int k = 0; k < v->ring_n; k++) {
+    const twmon_pred *p = ring_at(v, k);
+    if (p->t_ns <= t_ns - lead && p->t_ns < t_ns)
+      return p;
+  }
+  return NULL;
+}
+
+/* First-order low-pass of the residuals in data time (time constant div_tau);
+ * restarts from the raw value after a gap of 5 time constants or time going back. */
+static void low_pass(const twmon_config *c, twmon_vehicle *v, int64_t t_ns, double ra, double rr)
+{
+  double dt = (double)(t_ns - v->lp_t_ns) / TWMON_NS_PER_S;
+  if (!v->have_lp || dt < 0.0 || dt > 5.0 * c->div_tau || c->div_tau <= 0.0) {
+    v->lp_angle = ra;
+    v->lp_rate = rr;
+  } else {
+    double k = 1.0 - exp(-dt / c->div_tau);
+    v->lp_angle += k * (ra - v->lp_angle);
+    v->lp_rate += k * (rr - v->lp_rate);
+  }
+  v->have_lp = true;
+  v->lp_t_ns = t_ns;
+}
+
+void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisState *s)
+{
+  const twmon_pred *p = pred_for(m, v, s->t_ns);
+  double pa, pr, ma, mr;
+  double lead = p ? (double)(s->t_ns - p->t_ns) / TWMON_NS_PER_S : 0.0;
+  if (p == NULL || pred_at(p, lead, &pa, &pr) != 0)
+    return;
+  if (twmon_measured_tilt(s->att_q, p->axis_dir, &ma) != 0 ||
+      twmon_measured_tilt_rate(s->att_q, s->gyro, p->axis_dir, &mr) != 0)
+    return;
+  const twmon_config *c = &m->cfg;
+  low_pass(c, v, s->t_ns, ma - pa, mr - pr);
+  double fa = v->lp_angle, fr = v->lp_rate;
+  twmon__run_add(&m->st.res_angle, ma - pa);
+  twmon__run_add(&m->st.res_rate, mr - pr);
+  twmon__run_add(&m->st.res_angle_lp, fa);
+  twmon__run_add(&m->st.res_rate_lp, fr);
+  bool by_angle = fabs(fa) > c->div_angle;
+  bool raise = by_angle || fabs(fr) > c->div_rate;
+  bool clear = fabs(fa) < c->div_clear_frac * c->div_angle && fabs(fr) < c->div_clear_frac * c->div_rate;
+  twmon_hyst_cfg hc = {twmon__s_to_ns(c->div_time), twmon__s_to_ns(c->div_clear_time)};
+  twmon_hyst_event ev = twmon_hyst_step(&v->slot[tiltwin_ALERT_DIVERGENCE].h, &hc, raise, clear, s->t_ns);
+  if (ev == TWMON_HYST_NONE)
+    return;
+  bool angle_value = by_angle || !raise;
+  twmon_alert_msg msg = {angle_value ? fabs(fa) : fabs(fr), angle_value ? c->div_angle : c->div_rate, ""};
+  snprintf(msg.reason, sizeof msg.reason,
+           "low-passed residuals: tilt %+.4f rad, rate %+.4f rad/s (raw %+.4f, %+.4f) at %.2f s lead", fa, fr,
+           ma - pa, mr - pr, lead);
+  twmon__transition(m, v, tiltwin_ALERT_DIVERGENCE, ev, s->t_ns, &msg);
+}

@@ -1,0 +1,132 @@
+/* twmon_internal: what the files of the monitor core share (the per-vehicle
+ * record, the monitor object, the steps one file calls in another); callers
+ * outside the core use twmon_core.h. */
+#ifndef TWMON_INTERNAL_H
+#define TWMON_INTERNAL_H
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "twmon_core.h"
+#include "twmon_hyst.h"
+
+#define TWMON_NS_PER_S 1e9
+#define TWMON_RING 6     /* predictions kept per vehicle (decimated to div_lead / 4 apart) */
+#define TWMON_ATT_RING 8 /* attitudes of the last accepted states, to bring a truth into Gl */
+
+/* One kept prediction of the twin. */
+typedef struct twmon_pred {
+  int64_t t_ns;                              /* ns, time of the state it was made from */
+  double axis_dir[3];                        /* unit critical axis in G */
+  double horizon;                            /* s */
+  uint32_t n;                                /* points used */
+  tiltwin_TiltPoint pts[tiltwin_MAX_PRED];   /* t s, angle rad, rate rad/s */
+} twmon_pred;
+
+typedef struct twmon_slot {
+  twmon_hyst h;       /* active flag and pending timer */
+  uint64_t id;        /* alert_id while active */
+  int64_t raise_t_ns; /* ns, data time of the raise */
+} twmon_slot;
+
+/* The twin's last estimate, what validation and the view need of it. */
+typedef struct twmon_est_summary {
+  bool valid;
+  uint64_t state_seq;
+  double axis_point[3], axis_dir[3], com[3]; /* m, 1, m in Gl (heading-free, origin at O) */
+  unsigned axis_pair;                        /* bit set of the axis wheels */
+  double static_margin;                      /* m */
+  double dem;                                /* J */
+  double fa;                                 /* N m */
+} twmon_est_summary;
+
+typedef struct twmon_truth_summary {
+  bool valid;
+  uint64_t seq;
+  double axis_point[3], axis_dir[3], com[3]; /* m, 1, m in G */
+  unsigned axis_pair;                        /* bit set of the axis wheels */
+  double static_margin;                      /* m */
+} twmon_truth_summary;
+
+typedef struct twmon_vehicle {
+  uint32_t id;
+  bool have_state, have_est;
+  int64_t state_t_ns, est_t_ns;      /* ns, data time of the last accepted sample */
+  int64_t state_rx_ns, est_rx_ns;    /* ns, monotonic arrival of the last accepted sample */
+  uint32_t rejected_seen;            /* bit per tw_val_result already reported */
+  uint64_t writer[2];                /* opaque writer id of the last sample, by twmon_source */
+  bool have_tilt;
+  double tilt, tilt_rate;            /* rad, rad/s: measured about the last estimate's axis */
+  twmon_pred ring[TWMON_RING];
+  int ring_n, ring_head;             /* head: index of the newest */
+  twmon_est_summary est;
+  twmon_truth_summary truth;
+  uint64_t compared_seq;             /* last seq validated, 0: none */
+  bool have_lp;
+  int64_t lp_t_ns;                   /* ns, data time of the last residual */
+  double lp_angle, lp_rate;          /* rad, rad/s: low-passed residuals */
+  uint64_t att_seq[TWMON_ATT_RING];  /* seq of the state each attitude came from, 0: none */
+  double att_q[TWMON_ATT_RING][4];   /* its att_q (O -> G) */
+  twmon_slot slot[TWMON_NKINDS];
+  twmon_hyst dem_low, fa_low;        /* TIP_WARNING's two detectors: below threshold since (never set active) */
+} twmon_vehicle;
+
+struct twmon {
+  twmon_config cfg;
+  twmon_emit_fn emit;
+  void *ud;
+  uint64_t next_id;
+  twmon_vehicle **v; /* sorted by id */
+  size_t n, cap;
+  tw_val_limits lim;
+  twmon_stats st;
+};
+
+/* What an alert event says: value, threshold and reason. */
+typedef struct twmon_alert_msg {
+  double value;     /* unit by kind (docs/topics.md) */
+  double threshold; /* same unit */
+  char reason[161];
+} twmon_alert_msg;
+
+/* s to ns, rounded. */
+static inline int64_t twmon__s_to_ns(double s)
+{
+  return (int64_t)llround(s * TWMON_NS_PER_S);
+}
+
+/* twmon_core.c: the vehicle `id`, or NULL when unknown; ... or a new one
+ * (NULL when out of memory). */
+twmon_vehicle *twmon__lookup(const twmon *m, uint32_t id);
+twmon_vehicle *twmon__get_or_add(twmon *m, uint32_t id);
+
+/* twmon_event.c: raises `kind` for v with the next id at data time t_ns (the
+ * slot turns active only once recorded); clears v's active `kind` (same id
+ * and raise time); records whichever transition ev says is due. */
+void twmon__raise(twmon *m, twmon_vehicle *v, int kind, int64_t t_ns, const twmon_alert_msg *msg);
+void twmon__clear(twmon *m, twmon_vehicle *v, int kind, int64_t t_ns, const twmon_alert_msg *msg);
+void twmon__transition(twmon *m, twmon_vehicle *v, int kind, twmon_hyst_event ev, int64_t t_ns,
+                       const twmon_alert_msg *msg);
+
+/* twmon_stale.c: a sample of src accepted at data time t_ns, arrival now_ns
+ * (ns), the previous one having arrived at prev_rx: clears src's STALE alert. */
+void twmon__clear_stale(twmon *m, twmon_vehicle *v, twmon_source src, int64_t t_ns, int64_t now_ns,
+                        int64_t prev_rx);
+
+/* twmon_divergence.c: keeps e's prediction (decimated); compares the accepted
+ * state s with the prediction made div_lead before it and steps DIVERGENCE. */
+void twmon__ring_push(twmon *m, twmon_vehicle *v, const tiltwin_TwinEstimate *e);
+void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisState *s);
+
+/* twmon_truth.c: axis wheels (two indices 0..3) as a bit set, 0 when out of
+ * range; keeps the attitude of an accepted state; compares v's estimate with
+ * its truth once both and that state's attitude are there (once per seq). */
+unsigned twmon__wheel_pair(const uint8_t w[2]);
+void twmon__keep_attitude(twmon_vehicle *v, const tiltwin_ChassisState *s);
+void twmon__compare_truth(twmon *m, twmon_vehicle *v);
+
+/* twmon_report.c: adds x to the running statistics r. */
+void twmon__run_add(twmon_running *r, double x);
+
+#endif
