@@ -3,6 +3,7 @@
 
 #include <math.h>
 
+#include "twb_math.h"
 #include "twmon_internal.h"
 
 void twmon__run_add(twmon_running *r, double x)
@@ -44,8 +45,8 @@ int twmon_view_line(const twmon *m, size_t i, char *buf, size_t buflen, int *has
   if (has_alert != NULL)
     *has_alert = any;
   if (v->have_tilt)
-    snprintf(tilt, sizeof tilt, "tilt %+6.2f deg %+6.2f deg/s", v->tilt * 57.29577951308232,
-             v->tilt_rate * 57.29577951308232);
+    snprintf(tilt, sizeof tilt, "tilt %+6.2f deg %+6.2f deg/s", v->tilt * TWB_DEG_PER_RAD,
+             v->tilt_rate * TWB_DEG_PER_RAD);
   if (v->est.valid)
     snprintf(margin, sizeof margin, "margin %6.3f m  dem %9.3g J  fa %9.3g N m", v->est.static_margin, v->est.dem,
              v->est.fa);

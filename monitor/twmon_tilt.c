@@ -2,34 +2,21 @@
 #include "twmon_tilt.h"
 
 #include <math.h>
+#include <string.h>
 
+#include "twb_math.h"
 #include "twm_attitude.h"
 #include "twm_kin.h"
 #include "twm_types.h"
 
 #define DEGENERATE 1e-9
 
-static double dot3(const double a[3], const double b[3])
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double out[3])
-{
-  out[0] = a[1] * b[2] - a[2] * b[1];
-  out[1] = a[2] * b[0] - a[0] * b[2];
-  out[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /* Unit copy of v in out; -1 when v is not finite or too short. */
 static int unit3(const double v[3], double out[3])
 {
-  double n = sqrt(dot3(v, v));
-  if (!isfinite(n) || n < DEGENERATE)
-    return -1;
-  for (int i = 0; i < 3; i++)
-    out[i] = v[i] / n;
-  return 0;
+  memcpy(out, v, 3 * sizeof *out);
+  double n = twb_unit(out);
+  return isfinite(n) && n >= DEGENERATE ? 0 : -1;
 }
 
 int twmon_measured_tilt(const double att_q[4], const double axis_dir[3], double *tilt)
@@ -60,8 +47,7 @@ int twmon_world_to_level(const double att_q[4], const double v[3], double out[3]
     return -1;
   twm_pose_from_quat(att_q, origin, &pose); /* R_OG */
   twm_pose_to_O(&pose, v, vo);              /* R_OG^T v */
-  for (int i = 0; i < 3; i++)
-    out[i] = dot3(R[i], vo);
+  twb_mv(TWB_CM33(R), vo, out);
   return 0;
 }
 
@@ -70,8 +56,8 @@ double twmon_angle_between(const double a[3], const double b[3])
   double ua[3], ub[3], c[3];
   if (unit3(a, ua) != 0 || unit3(b, ub) != 0)
     return -1.0;
-  cross3(ua, ub, c);
-  return atan2(sqrt(dot3(c, c)), dot3(ua, ub));
+  twb_cross(ua, ub, c);
+  return atan2(twb_norm(c), twb_dot(ua, ub));
 }
 
 double twmon_line_distance(const double p1[3], const double d1[3], const double p2[3], const double d2[3])
@@ -79,12 +65,11 @@ double twmon_line_distance(const double p1[3], const double d1[3], const double 
   double u1[3], u2[3], n[3], dp[3], t[3];
   if (unit3(d1, u1) != 0 || unit3(d2, u2) != 0)
     return -1.0;
-  for (int i = 0; i < 3; i++)
-    dp[i] = p2[i] - p1[i];
-  cross3(u1, u2, n);
-  double nn = sqrt(dot3(n, n));
+  twb_sub(p2, p1, dp);
+  twb_cross(u1, u2, n);
+  double nn = twb_norm(n);
   if (nn > 1e-9)
-    return fabs(dot3(dp, n)) / nn;
-  cross3(dp, u1, t); /* parallel: distance of p2 from line 1 */
-  return sqrt(dot3(t, t));
+    return fabs(twb_dot(dp, n)) / nn;
+  twb_cross(dp, u1, t); /* parallel: distance of p2 from line 1 */
+  return twb_norm(t);
 }

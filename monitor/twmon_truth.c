@@ -4,6 +4,7 @@
 
 #include <string.h>
 
+#include "twb_math.h"
 #include "twmon_internal.h"
 #include "twmon_tilt.h"
 
@@ -36,10 +37,8 @@ void twmon__compare_truth(twmon *m, twmon_vehicle *v)
     return;
   const double *q = attitude_of(v, t->seq);
   double pe[3], pt_g[3], pt[3], dt[3], ang, dist;
-  for (int i = 0; i < 3; i++) {
-    pe[i] = e->axis_point[i] - e->com[i];
-    pt_g[i] = t->axis_point[i] - t->com[i];
-  }
+  twb_sub(e->axis_point, e->com, pe);
+  twb_sub(t->axis_point, t->com, pt_g);
   if (q == NULL || twmon_world_to_level(q, pt_g, pt) != 0 || twmon_world_to_level(q, t->axis_dir, dt) != 0)
     return;
   ang = twmon_angle_between(e->axis_dir, dt);
