@@ -20,6 +20,7 @@ static const char *name_of(const char *const *names, int n, int v)
   return (v >= 0 && v < n) ? names[v] : "?";
 }
 
+/* Index of s in names, or -1 when it is none of them. */
 static int index_of(const char *const *names, int n, const char *s)
 {
   for (int i = 0; i < n; i++)
@@ -43,6 +44,12 @@ const char *twmon_state_name(int state)
   return name_of(state_names, COUNT(state_names), state);
 }
 
+/* The add_* helpers return 0, or TWB_ENOMEM when cJSON could not add the item. */
+static int added(const cJSON *item)
+{
+  return item != NULL ? 0 : TWB_ENOMEM;
+}
+
 /* Adds an exact integer (cJSON numbers are doubles; raw text keeps all digits). */
 static int add_int(cJSON *o, const char *key, long long v, unsigned long long uv, int is_unsigned)
 {
@@ -51,17 +58,22 @@ static int add_int(cJSON *o, const char *key, long long v, unsigned long long uv
     snprintf(txt, sizeof txt, "%llu", uv);
   else
     snprintf(txt, sizeof txt, "%lld", v);
-  return cJSON_AddRawToObject(o, key, txt) ? 0 : -1;
+  return added(cJSON_AddRawToObject(o, key, txt));
 }
 
 /* Adds a finite double, or null for NaN/inf (JSON has no such numbers). */
 static int add_real(cJSON *o, const char *key, double v)
 {
   if (!isfinite(v))
-    return cJSON_AddNullToObject(o, key) ? 0 : -1;
+    return added(cJSON_AddNullToObject(o, key));
   char txt[40];
   snprintf(txt, sizeof txt, "%.17g", v);
-  return cJSON_AddRawToObject(o, key, txt) ? 0 : -1;
+  return added(cJSON_AddRawToObject(o, key, txt));
+}
+
+static int add_str(cJSON *o, const char *key, const char *v)
+{
+  return added(cJSON_AddStringToObject(o, key, v));
 }
 
 static cJSON *alert_object(const tiltwin_Alert *a)
@@ -73,14 +85,14 @@ static cJSON *alert_object(const tiltwin_Alert *a)
   bad |= add_int(o, "alert_id", 0, a->alert_id, 1);
   bad |= add_int(o, "vehicle_id", 0, a->vehicle_id, 1);
   bad |= add_int(o, "monitor_id", 0, a->monitor_id, 1);
-  bad |= cJSON_AddStringToObject(o, "kind", twmon_kind_name((int)a->kind)) ? 0 : -1;
-  bad |= cJSON_AddStringToObject(o, "severity", twmon_severity_name((int)a->severity)) ? 0 : -1;
-  bad |= cJSON_AddStringToObject(o, "state", twmon_state_name((int)a->state)) ? 0 : -1;
+  bad |= add_str(o, "kind", twmon_kind_name((int)a->kind));
+  bad |= add_str(o, "severity", twmon_severity_name((int)a->severity));
+  bad |= add_str(o, "state", twmon_state_name((int)a->state));
   bad |= add_int(o, "raise_t_ns", a->raise_t_ns, 0, 0);
   bad |= add_int(o, "clear_t_ns", a->clear_t_ns, 0, 0);
   bad |= add_real(o, "value", a->value);
   bad |= add_real(o, "threshold", a->threshold);
-  bad |= cJSON_AddStringToObject(o, "reason", a->reason) ? 0 : -1;
+  bad |= add_str(o, "reason", a->reason);
   if (bad) {
     cJSON_Delete(o);
     return NULL;

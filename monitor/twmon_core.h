@@ -45,7 +45,8 @@ twmon_config twmon_config_default(void);
 int twmon_config_check(const twmon_config *cfg, char *err, size_t errlen);
 
 /* Records one alert event (raise or clear): returns 0 when it is durably
- * recorded; anything else means it did not happen and is retried later. */
+ * recorded; a TWB_E* code (any non-zero) means it did not happen and is
+ * retried later. */
 typedef int (*twmon_emit_fn)(void *ud, const tiltwin_Alert *a);
 
 typedef enum twmon_source { TWMON_SRC_PLANT, TWMON_SRC_TWIN } twmon_source;
@@ -95,11 +96,12 @@ int twmon_restore(twmon *m, const tiltwin_Alert *a);
 /* One ChassisState received at monotonic time now_ns (ns, arrival clock for
  * staleness). Validates it (tw_validate_state against the vehicle's previous
  * accepted time), and for an accepted one clears STALE_PLANT, measures the
- * tilt and its residual and steps DIVERGENCE. Returns TW_VAL_OK or the
- * rejection; *first (may be NULL) is 1 when this vehicle had not yet had a
- * rejection of that kind (log it once); detail gets the reason. */
-tw_val_result twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t now_ns, int *first, char *detail,
-                             size_t detail_len);
+ * tilt and its residual and steps DIVERGENCE. Returns 0, TWB_EINVAL when
+ * rejected (counted by tw_val_result in the stats; detail gets the reason,
+ * led by tw_val_name), or TWB_ENOMEM; *first (may be NULL) is 1 when this
+ * vehicle had not yet had a rejection of that kind (log it once). */
+int twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t now_ns, int *first, char *detail,
+                   size_t detail_len);
 
 /* One TwinEstimate: checks it (tw_validate_estimate: finite margins, unit
  * axis, ordered finite trajectory of at most MAX_PRED points), clears
@@ -138,7 +140,7 @@ void twmon_vehicle_left(twmon *m, uint32_t vehicle_id);
 
 /* Vehicles known, and one console line for the i-th (sorted by id), NUL-
  * terminated in buf; *has_alert (may be NULL) is 1 when it has an active
- * alert. Returns 0, or -1 when i is out of range. */
+ * alert. Returns 0, or TWB_EINVAL when i is out of range. */
 size_t twmon_vehicle_count(const twmon *m);
 int twmon_view_line(const twmon *m, size_t i, char *buf, size_t buflen, int *has_alert);
 

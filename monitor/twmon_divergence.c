@@ -34,11 +34,12 @@ void twmon__ring_push(twmon *m, twmon_vehicle *v, const tiltwin_TwinEstimate *e)
   memcpy(p->pts, e->trajectory._buffer, p->n * sizeof p->pts[0]);
 }
 
-/* Predicted angle and rate of p at dt s after its time; -1 outside it. */
+/* Predicted angle and rate of p at dt s after its time: 0, or TWB_EINVAL
+ * when dt is outside the trajectory or its horizon. */
 static int pred_at(const twmon_pred *p, double dt, double *angle, double *rate)
 {
   if (p->n == 0 || dt < p->pts[0].t || dt > p->pts[p->n - 1].t || dt > p->horizon)
-    return -1;
+    return TWB_EINVAL;
   uint32_t k = 0;
   while (k + 1 < p->n && p->pts[k + 1].t < dt)
     k++;

@@ -36,15 +36,16 @@ static int io_fail(char *err, size_t errlen, const char *path, const char *what)
   return TWB_EIO;
 }
 
-/* fsync of the directory holding path, so a new file's name is durable too. */
+/* fsync of the directory holding path, so a new file's name is durable too:
+ * 0, or TWB_EIO (errno set). */
 static int sync_dir(const char *path)
 {
   char copy[4096];
   snprintf(copy, sizeof copy, "%s", path);
   int dfd = open(dirname(copy), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd < 0)
-    return -1;
-  int rc = fsync(dfd);
+    return TWB_EIO;
+  int rc = fsync(dfd) == 0 ? 0 : TWB_EIO;
   close(dfd);
   return rc;
 }
@@ -204,7 +205,7 @@ free_log:
   return rc;
 }
 
-/* write() until done; -1 on error. */
+/* write() until done: 0, or TWB_EIO (errno set). */
 static int write_all(int fd, const char *p, size_t n)
 {
   while (n > 0) {
@@ -212,7 +213,7 @@ static int write_all(int fd, const char *p, size_t n)
     if (w < 0 && errno == EINTR)
       continue;
     if (w <= 0)
-      return -1;
+      return TWB_EIO;
     p += w;
     n -= (size_t)w;
   }

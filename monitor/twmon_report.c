@@ -38,7 +38,7 @@ static int state_text(const twmon_vehicle *v, char *buf, size_t n)
 int twmon_view_line(const twmon *m, size_t i, char *buf, size_t buflen, int *has_alert)
 {
   if (i >= m->n)
-    return -1;
+    return TWB_EINVAL;
   const twmon_vehicle *v = m->v[i];
   char st[96], tilt[48] = "tilt     --", margin[96] = "margin --";
   int any = state_text(v, st, sizeof st);

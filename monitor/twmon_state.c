@@ -33,8 +33,8 @@ static void measure_tilt(twmon_vehicle *v, const tiltwin_ChassisState *s)
                    twmon_measured_tilt_rate(s->att_q, s->gyro, v->est.axis_dir, &v->tilt_rate) == 0;
 }
 
-tw_val_result twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t now_ns, int *first, char *detail,
-                             size_t detail_len)
+int twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t now_ns, int *first, char *detail,
+                   size_t detail_len)
 {
   twmon_vehicle *v = twmon__get_or_add(m, s->vehicle_id);
   if (first != NULL)
@@ -42,14 +42,14 @@ tw_val_result twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t no
   if (v == NULL) {
     if (detail != NULL)
       snprintf(detail, detail_len, "out of memory");
-    return TW_VAL_COUNT;
+    return TWB_ENOMEM;
   }
   bool restart = is_restart(v, s);
   tw_val_result r = tw_validate_state(s, &m->lim, v->have_state && !restart ? v->state_t_ns : INT64_MIN, detail,
                                       detail_len);
   if (r != TW_VAL_OK) {
     count_rejection(m, v, r, first);
-    return r;
+    return TWB_EINVAL;
   }
   if (restart) {
     m->st.plant_restarts++;
@@ -66,5 +66,5 @@ tw_val_result twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t no
   measure_tilt(v, s);
   twmon__step_divergence(m, v, s);
   twmon__compare_truth(m, v);
-  return TW_VAL_OK;
+  return 0;
 }

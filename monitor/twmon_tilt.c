@@ -11,19 +11,19 @@
 
 #define DEGENERATE 1e-9
 
-/* Unit copy of v in out; -1 when v is not finite or too short. */
+/* Unit copy of v in out: 0, or TWB_EINVAL when v is not finite or too short. */
 static int unit3(const double v[3], double out[3])
 {
   memcpy(out, v, 3 * sizeof *out);
   double n = twb_unit(out);
-  return isfinite(n) && n >= DEGENERATE ? 0 : -1;
+  return isfinite(n) && n >= DEGENERATE ? 0 : TWB_EINVAL;
 }
 
 int twmon_measured_tilt(const double att_q[4], const double axis_dir[3], double *tilt)
 {
   double t;
   if (twm_attitude_tilt(att_q, axis_dir, &t) != TWB_OK || !isfinite(t))
-    return -1;
+    return TWB_EINVAL;
   *tilt = t;
   return 0;
 }
@@ -33,7 +33,7 @@ int twmon_measured_tilt_rate(const double att_q[4], const double gyro[3], const 
 {
   double r;
   if (twm_attitude_tilt_rate(att_q, gyro, axis_dir, &r) != TWB_OK || !isfinite(r))
-    return -1;
+    return TWB_EINVAL;
   *rate = r;
   return 0;
 }
@@ -44,7 +44,7 @@ int twmon_world_to_level(const double att_q[4], const double v[3], double out[3]
   double R[3][3], vo[3];
   twm_pose pose;
   if (twm_attitude_frame(att_q, R) != TWB_OK) /* also rejects a degenerate att_q */
-    return -1;
+    return TWB_EINVAL;
   twm_pose_from_quat(att_q, origin, &pose); /* R_OG */
   twm_pose_to_O(&pose, v, vo);              /* R_OG^T v */
   twb_mv(TWB_CM33(R), vo, out);

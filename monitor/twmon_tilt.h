@@ -4,6 +4,8 @@
 #ifndef TWMON_TILT_H
 #define TWMON_TILT_H
 
+#include "twb_error.h"
+
 /* Measured tilt of the front frame O about the tilt axis axis_dir, as the
  * contract defines it (docs/topics.md): axis_dir is a unit vector in the
  * twin's heading-free frame Gl (z up, x the heading made horizontal) oriented
@@ -12,19 +14,19 @@
  * (-pi, pi], zero when O is level. att_q is the IMU attitude O -> G (w, x, y,
  * z; normalised here; its yaw drops out). This is the model's own definition
  * (twm_attitude_tilt), so the twin's predicted and the monitor's measured
- * tilt mean the same. Returns 0, or -1 on a degenerate or non-finite
- * quaternion or axis; *tilt is then untouched. */
+ * tilt mean the same. Returns 0, or TWB_EINVAL on a degenerate or
+ * non-finite quaternion or axis; *tilt is then untouched. */
 int twmon_measured_tilt(const double att_q[4], const double axis_dir[3], double *tilt);
 
 /* Rate of that tilt: the body rate gyro (rad/s, O axes) turned into Gl and
- * projected on axis_dir, in rad/s (twm_attitude_tilt_rate). Returns 0, or -1
- * on degenerate or non-finite input. */
+ * projected on axis_dir, in rad/s (twm_attitude_tilt_rate). Returns 0, or
+ * TWB_EINVAL on degenerate or non-finite input. */
 int twmon_measured_tilt_rate(const double att_q[4], const double gyro[3], const double axis_dir[3],
                              double *rate);
 
 /* A vector of the world frame G (such as PlantTruth's axis_dir) expressed in
  * the heading-free frame Gl of attitude att_q: out = R_OGl R_OG^T v.
- * Returns 0, or -1 on a degenerate quaternion. */
+ * Returns 0, or TWB_EINVAL on a degenerate quaternion. */
 int twmon_world_to_level(const double att_q[4], const double v[3], double out[3]);
 
 /* Angle between two directions (need not be unit), rad in [0, pi]; -1 when

@@ -30,7 +30,7 @@ static int sink_emit(void *ud, const tiltwin_Alert *a)
   sink *s = ud;
   if (s->refuse > 0) {
     s->refuse--;
-    return -1;
+    return TWB_EIO;
   }
   assert_true(s->n < MAXREC);
   s->rec[s->n++] = *a;
@@ -256,7 +256,7 @@ static void run_rolls(twmon *m, roll_fn roll, int64_t t_end)
   uint64_t seq = 1;
   for (int64_t t = 0; t < t_end; t += 10 * MS, seq++) {
     tiltwin_ChassisState st = state_at(2, seq, t, roll(t));
-    assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), TW_VAL_OK);
+    assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), 0);
     tiltwin_TwinEstimate e = estimate_at(2, seq, t, 0.0, pts, 21);
     assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
   }
@@ -532,19 +532,21 @@ static void garbage_rejected_and_counted(void **state)
   char why[160];
   int first = -1;
   tiltwin_ChassisState st = state_at(1, 1, 100 * MS, 0.0);
-  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TW_VAL_OK);
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), 0);
   st = state_at(1, 2, 110 * MS, 0.0);
   st.gyro[1] = NAN;
-  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TW_VAL_NONFINITE);
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TWB_EINVAL);
   assert_int_equal(first, 1);
-  assert_non_null(strstr(why, "gyro"));
-  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TW_VAL_NONFINITE);
+  assert_non_null(strstr(why, "nonfinite: gyro"));
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TWB_EINVAL);
   assert_int_equal(first, 0);
   st = state_at(1, 3, 50 * MS, 0.0);
-  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TW_VAL_TIME_BACKWARDS);
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TWB_EINVAL);
+  assert_int_equal(first, 1);
+  assert_non_null(strstr(why, "time-backwards"));
   /* a plant restart (seq 1 again) is accepted */
   st = state_at(1, 1, 0, 0.0);
-  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TW_VAL_OK);
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), 0);
   const twmon_stats *sts = twmon_get_stats(m);
   assert_int_equal(sts->states, 2);
   assert_int_equal(sts->states_rejected[TW_VAL_NONFINITE], 2);
@@ -589,7 +591,7 @@ static void many_vehicles_sorted(void **state)
     assert_true(id > prev);
     prev = id;
   }
-  assert_int_equal(twmon_view_line(m, 3000, line, sizeof line, NULL), -1);
+  assert_int_equal(twmon_view_line(m, 3000, line, sizeof line, NULL), TWB_EINVAL);
   twmon_vehicle_left(m, 1500);
   assert_int_equal(twmon_vehicle_count(m), 2999);
   twmon_destroy(m);
@@ -608,7 +610,7 @@ static void validation_against_truth(void **state)
   tiltwin_ChassisState st = state_at(1, 42, 420 * MS, 0.0);
   st.att_q[0] = cos(psi / 2);
   st.att_q[3] = sin(psi / 2);
-  assert_int_equal(twmon_on_state(m, &st, 0, NULL, NULL, 0), TW_VAL_OK);
+  assert_int_equal(twmon_on_state(m, &st, 0, NULL, NULL, 0), 0);
   tiltwin_PlantTruth tr;
   memset(&tr, 0, sizeof tr);
   tr.vehicle_id = 1;

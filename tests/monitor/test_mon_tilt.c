@@ -141,7 +141,7 @@ static void world_to_level(void **state)
   assert_int_equal(twmon_world_to_level(q, up, out), 0);
   assert_double_equal(out[2], 1.0, TOL);
   const double zero[4] = {0, 0, 0, 0};
-  assert_int_equal(twmon_world_to_level(zero, up, out), -1);
+  assert_int_equal(twmon_world_to_level(zero, up, out), TWB_EINVAL);
 }
 
 static void degenerate_input(void **state)
@@ -150,9 +150,9 @@ static void degenerate_input(void **state)
   const double id[4] = {1, 0, 0, 0}, zero[3] = {0, 0, 0}, a[3] = {1, 0, 0};
   const double nanq[4] = {NAN, 0, 0, 0}, g[3] = {0, NAN, 0};
   double t = 7.0;
-  assert_int_equal(twmon_measured_tilt(id, zero, &t), -1);
-  assert_int_equal(twmon_measured_tilt(nanq, a, &t), -1);
-  assert_int_equal(twmon_measured_tilt_rate(id, g, a, &t), -1);
+  assert_int_equal(twmon_measured_tilt(id, zero, &t), TWB_EINVAL);
+  assert_int_equal(twmon_measured_tilt(nanq, a, &t), TWB_EINVAL);
+  assert_int_equal(twmon_measured_tilt_rate(id, g, a, &t), TWB_EINVAL);
   assert_double_equal(t, 7.0, 0.0);
   assert_double_equal(twmon_angle_between(zero, a), -1.0, 0.0);
 }
