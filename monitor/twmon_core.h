@@ -96,10 +96,10 @@ int twmon_restore(twmon *m, const tiltwin_Alert *a);
 /* One ChassisState received at monotonic time now_ns (ns, arrival clock for
  * staleness). Validates it (tw_validate_state against the vehicle's previous
  * accepted time), and for an accepted one clears STALE_PLANT, measures the
- * tilt and its residual and steps DIVERGENCE. Returns 0, TWB_EINVAL when
- * rejected (counted by tw_val_result in the stats; detail gets the reason,
- * led by tw_val_name), or TWB_ENOMEM; *first (may be NULL) is 1 when this
- * vehicle had not yet had a rejection of that kind (log it once). */
+ * tilt and its residual and steps DIVERGENCE. Returns 0, TWB_EREJECTED
+ * (counted by tw_val_result in the stats; detail gets the reason, led by
+ * tw_val_name), or TWB_ENOMEM; *first (may be NULL) is 1 when this vehicle
+ * had not yet had a rejection of that kind (log it once). */
 int twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t now_ns, int *first, char *detail,
                    size_t detail_len);
 

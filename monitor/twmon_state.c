@@ -49,7 +49,7 @@ int twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t now_ns, int 
                                       detail_len);
   if (r != TW_VAL_OK) {
     count_rejection(m, v, r, first);
-    return TWB_EINVAL;
+    return TWB_EREJECTED;
   }
   if (restart) {
     m->st.plant_restarts++;

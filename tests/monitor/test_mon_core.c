@@ -535,13 +535,13 @@ static void garbage_rejected_and_counted(void **state)
   assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), 0);
   st = state_at(1, 2, 110 * MS, 0.0);
   st.gyro[1] = NAN;
-  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TWB_EINVAL);
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TWB_EREJECTED);
   assert_int_equal(first, 1);
   assert_non_null(strstr(why, "nonfinite: gyro"));
-  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TWB_EINVAL);
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TWB_EREJECTED);
   assert_int_equal(first, 0);
   st = state_at(1, 3, 50 * MS, 0.0);
-  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TWB_EINVAL);
+  assert_int_equal(twmon_on_state(m, &st, 0, &first, why, sizeof why), TWB_EREJECTED);
   assert_int_equal(first, 1);
   assert_non_null(strstr(why, "time-backwards"));
   /* a plant restart (seq 1 again) is accepted */
