@@ -1,7 +1,7 @@
 /* twp_actuator: the vehicle's actuator control: the scenario's schedule and
  * outside commands driving the hydraulic servos of the articulation and the
  * legs (hinge motors), the wheel drive modes, and the cylinder faults. */
-#include "twp_vehicle_int.h"
+#include "twp_vehicle_internal.h"
 
 /* Position loop gain of the hydraulic servos (leg cylinders, steering) in
  * HOLD and POSITION modes, 1/s: a 0.1 s time constant, typical of a

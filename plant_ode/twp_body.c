@@ -1,7 +1,7 @@
 /* twp_body: the vehicle's ODE bodies, hinges, row joints and tyre geoms as
  * they are placed at the start, and the payload a fault adds. Geometry
  * convention: twm_types.h. */
-#include "twp_vehicle_int.h"
+#include "twp_vehicle_internal.h"
 
 #include <string.h>
 

@@ -2,7 +2,7 @@
  * as ODE contact joints (or as unbounded rows for the speculative solve),
  * the wheel drive carried by them, and their forces read back; the tyre
  * fault. */
-#include "twp_vehicle_int.h"
+#include "twp_vehicle_internal.h"
 
 #include <string.h>
 

@@ -1,7 +1,7 @@
 /* twp_sense: what the vehicle's ideal sensors read (IMU, joints, wheels,
  * cylinders) and the simulator's truth (contacts, support polygon, tilt
  * axis, static margin, CoM, tilt), in the frames the wire contract uses. */
-#include "twp_vehicle_int.h"
+#include "twp_vehicle_internal.h"
 
 #include <string.h>
 

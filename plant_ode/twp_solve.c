@@ -20,7 +20,7 @@
  * their limit (ODE applies a powered joint's limit force explicitly there).
  * The iterative solver (quickstep) gains nothing from it and always solves
  * with the bounds. */
-#include "twp_vehicle_int.h"
+#include "twp_vehicle_internal.h"
 
 #include <string.h>
 

@@ -1,7 +1,7 @@
 /* twp_vehicle: one vehicle's life: its ODE world built and settled at rest,
  * its steps, the public accessors of its state. The parts: twp_body.c,
  * twp_actuator.c, twp_contact.c, twp_solve.c, twp_sense.c. */
-#include "twp_vehicle_int.h"
+#include "twp_vehicle_internal.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -2,8 +2,8 @@
  * them may use: the vehicle's record, its control and contact records, and
  * the twp__ functions each file gives the others (twp_body.c, twp_actuator.c,
  * twp_contact.c, twp_solve.c, twp_sense.c, twp_vehicle.c). */
-#ifndef TWP_VEHICLE_INT_H
-#define TWP_VEHICLE_INT_H
+#ifndef TWP_VEHICLE_INTERNAL_H
+#define TWP_VEHICLE_INTERNAL_H
 
 #include <math.h>
 
