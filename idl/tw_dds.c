@@ -2,10 +2,13 @@
 #include "tw_dds.h"
 
 #include <errno.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+
+#include "twb_error.h"
 
 static const char default_xml[] =
   "<CycloneDDS><Domain Id=\"any\">"
@@ -50,6 +53,59 @@ void tw_dds_opts_default(tw_dds_opts *opts)
   opts->bad_domain_env = NULL;
   if (d != NULL && d[0] != '\0' && parse_domain(d, &opts->domain_id) != 0)
     opts->bad_domain_env = d;
+}
+
+/* A --dds-tag or --dds-trace value: non-empty and free of XML characters,
+ * since it goes into the configuration's XML as it is. */
+static bool xml_safe(const char *s)
+{
+  return s[0] != '\0' && strpbrk(s, "<>&\"'") == NULL;
+}
+
+int tw_dds_option(tw_dds_opts *opts, int code, const char *arg, char *err, size_t errlen)
+{
+  switch (code) {
+  case TW_DDS_OPT_DOMAIN:
+    if (parse_domain(arg, &opts->domain_id) != 0) {
+      snprintf(err, errlen, "--domain: '%s' is not a domain id in 0..230", arg);
+      return TWB_EINVAL;
+    }
+    opts->bad_domain_env = NULL; /* the option overrides the environment */
+    return 0;
+  case TW_DDS_OPT_CONFIG:
+    if (access(arg, R_OK) != 0) {
+      snprintf(err, errlen, "--dds-config: cannot read '%s': %s", arg, strerror(errno));
+      return TWB_EINVAL;
+    }
+    opts->config = arg;
+    return 0;
+  case TW_DDS_OPT_TAG:
+    if (!xml_safe(arg)) {
+      snprintf(err, errlen, "--dds-tag: '%s' must be non-empty and free of XML characters", arg);
+      return TWB_EINVAL;
+    }
+    opts->tag = arg;
+    return 0;
+  case TW_DDS_OPT_TRACE:
+    if (!xml_safe(arg)) {
+      snprintf(err, errlen, "--dds-trace: '%s' must be a non-empty file name free of XML characters", arg);
+      return TWB_EINVAL;
+    }
+    opts->trace = arg;
+    return 0;
+  default:
+    snprintf(err, errlen, "option code %d is no DDS option", code);
+    return TWB_EINVAL;
+  }
+}
+
+int tw_dds_cli_option(const char *prog, tw_dds_opts *opts, int code, const char *arg)
+{
+  char err[512];
+  if (tw_dds_option(opts, code, arg, err, sizeof err) == 0)
+    return 0;
+  fprintf(stderr, "%s: %s\n", prog, err);
+  return -1;
 }
 
 int tw_dds_parse_arg(tw_dds_opts *opts, int argc, char **argv, int *i, char *err, size_t errlen)

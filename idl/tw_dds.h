@@ -7,6 +7,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include <getopt.h>
+
 #include <dds/dds.h>
 
 typedef struct tw_dds_opts {
@@ -22,6 +24,30 @@ typedef struct tw_dds_opts {
 /* Defaults: domain from TILTWIN_DOMAIN (else 0), config NULL, tag from
  * TILTWIN_DDS_TAG (else NULL), trace from TILTWIN_DDS_TRACE (else NULL). */
 void tw_dds_opts_default(tw_dds_opts *opts);
+
+/* getopt_long codes of the DDS options, above every character code. */
+enum { TW_DDS_OPT_DOMAIN = 0x100, TW_DDS_OPT_CONFIG, TW_DDS_OPT_TAG, TW_DDS_OPT_TRACE };
+
+/* The DDS options' getopt_long entries (--domain N, --dds-config FILE,
+ * --dds-tag TAG, --dds-trace FILE), for a program's own table:
+ *   static const struct option opts[] = {{"log", required_argument, NULL, 'l'},
+ *                                        TW_DDS_LONG_OPTIONS, {NULL, 0, NULL, 0}}; */
+#define TW_DDS_LONG_OPTIONS                                     \
+  {"domain", required_argument, NULL, TW_DDS_OPT_DOMAIN},       \
+  {"dds-config", required_argument, NULL, TW_DDS_OPT_CONFIG},   \
+  {"dds-tag", required_argument, NULL, TW_DDS_OPT_TAG},         \
+  {"dds-trace", required_argument, NULL, TW_DDS_OPT_TRACE}
+
+/* Applies the DDS option getopt_long returned as code (a TW_DDS_OPT_*) with
+ * its value arg to opts; --domain overrides TILTWIN_DOMAIN, --dds-tag and
+ * --dds-trace their variables. Returns 0, or TWB_EINVAL with a one-line
+ * reason naming the option in err (a bad value, or a code that is no DDS
+ * option). */
+int tw_dds_option(tw_dds_opts *opts, int code, const char *arg, char *err, size_t errlen);
+
+/* As tw_dds_option, for a program's getopt_long loop: a refused value is
+ * said on stderr as "prog: reason". Returns 0, or -1 (as twb_cli_number). */
+int tw_dds_cli_option(const char *prog, tw_dds_opts *opts, int code, const char *arg);
 
 /* Consumes one DDS option at argv[*i] (--domain N, --dds-config FILE,
  * --dds-tag TAG, --dds-trace FILE), advancing *i past its value. Returns 1 when consumed, 0 when

@@ -27,3 +27,6 @@ tiltwin_dds_test(dds_many_participants many_participants.sh)
 tiltwin_unit_test(test_qos test_qos.c tiltwin_wire)
 tiltwin_next_domain(qos_dom)
 set_tests_properties(test_qos PROPERTIES ENVIRONMENT "TILTWIN_DOMAIN=${qos_dom}" TIMEOUT 60 LABELS dds)
+
+# The shared DDS options (tw_dds_option, TW_DDS_LONG_OPTIONS): pure, no DDS entity.
+tiltwin_unit_test(test_dds_opts test_dds_opts.c tiltwin_wire)
