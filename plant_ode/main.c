@@ -1,7 +1,6 @@
 /* tiltwin-plant: the ODE plant process; argument parsing and signals only,
  * the work is in twp_run (libtiltwin_plant). */
-#include <errno.h>
-#include <math.h>
+#include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,93 +17,93 @@ static void on_signal(int sig)
   stop_flag = 1;
 }
 
+#define PROG "tiltwin-plant"
+
 static void usage(FILE *f)
 {
   fprintf(f,
-          "usage: tiltwin-plant run SCENARIO [SCENARIO...] [--log FILE] [--no-dds] [--fast|--realtime] [--rate HZ]\n"
-          "                     [--fleet N] [--chassis FILE] [--duration S] [--seed N] [--quiet] %s\n",
+          "usage: tiltwin-plant run SCENARIO [SCENARIO...] [--log FILE] [--no-dds] [--fast|--realtime]\n"
+          "                     [--rate HZ] [--fleet N] [--chassis FILE] [--duration S] [--seed N] [--quiet]\n"
+          "                     %s\n"
+          "       tiltwin-plant --help | --version\n"
+          "Runs the scenarios' vehicles side by side on one simulated clock (docs/plant.md).\n",
           tw_dds_usage());
 }
 
-/* Parses a number option's value into *out within [lo, hi]; 0 or -1. */
-static int num_arg(int argc, char **argv, int *i, double lo, double hi, double *out)
-{
-  const char *name = argv[*i];
-  if (*i + 1 >= argc) {
-    fprintf(stderr, "tiltwin-plant: %s needs a value\n", name);
-    return -1;
-  }
-  return twb_cli_number("tiltwin-plant", name, argv[++*i], lo, hi, out);
-}
+enum { OPT_LOG = 'l', OPT_NO_DDS = 'n', OPT_FAST = 'f', OPT_REALTIME = 'r', OPT_RATE = 'R', OPT_FLEET = 'F',
+       OPT_CHASSIS = 'c', OPT_DURATION = 'd', OPT_SEED = 's', OPT_QUIET = 'q' };
 
-static int str_arg(int argc, char **argv, int *i, const char **out)
-{
-  if (*i + 1 >= argc) {
-    fprintf(stderr, "tiltwin-plant: %s needs a value\n", argv[*i]);
-    return -1;
-  }
-  *out = argv[++*i];
-  return 0;
-}
+static const struct option run_options[] = {
+  {"log", required_argument, NULL, OPT_LOG},           {"no-dds", no_argument, NULL, OPT_NO_DDS},
+  {"fast", no_argument, NULL, OPT_FAST},               {"realtime", no_argument, NULL, OPT_REALTIME},
+  {"rate", required_argument, NULL, OPT_RATE},         {"fleet", required_argument, NULL, OPT_FLEET},
+  {"chassis", required_argument, NULL, OPT_CHASSIS},   {"duration", required_argument, NULL, OPT_DURATION},
+  {"seed", required_argument, NULL, OPT_SEED},         {"quiet", no_argument, NULL, OPT_QUIET},
+  TWB_CLI_LONG_OPTIONS,                                TW_DDS_LONG_OPTIONS,
+  {NULL, 0, NULL, 0}};
 
-static int parse_option(twp_run_opts *o, int argc, char **argv, int *i, int *quiet)
+/* Applies the option getopt_long returned as c. Returns 0, or -1 after
+ * saying why on stderr. */
+static int apply_option(twp_run_opts *o, int c, int *quiet)
 {
-  const char *a = argv[*i];
-  double x;
-  if (strcmp(a, "--log") == 0)
-    return str_arg(argc, argv, i, &o->log_path);
-  if (strcmp(a, "--chassis") == 0)
-    return str_arg(argc, argv, i, &o->chassis);
-  if (strcmp(a, "--no-dds") == 0)
-    o->use_dds = 0;
-  else if (strcmp(a, "--fast") == 0)
-    o->realtime = 0;
-  else if (strcmp(a, "--realtime") == 0)
-    o->realtime = 1;
-  else if (strcmp(a, "--quiet") == 0)
-    *quiet = 1;
-  else if (strcmp(a, "--rate") == 0)
-    return num_arg(argc, argv, i, 0.1, 1000.0, &o->rate);
-  else if (strcmp(a, "--duration") == 0)
-    return num_arg(argc, argv, i, 1e-3, 1e6, &o->duration);
-  else if (strcmp(a, "--fleet") == 0) {
-    if (num_arg(argc, argv, i, 1, 1024, &x) != 0 || x != floor(x))
+  long long n;
+  switch (c) {
+  case OPT_LOG: o->log_path = optarg; break;
+  case OPT_CHASSIS: o->chassis = optarg; break;
+  case OPT_NO_DDS: o->use_dds = 0; break;
+  case OPT_FAST: o->realtime = 0; break;
+  case OPT_REALTIME: o->realtime = 1; break;
+  case OPT_QUIET: *quiet = 1; break;
+  case OPT_RATE: return twb_cli_number(PROG, "--rate", optarg, 0.1, 1000.0, &o->rate);
+  case OPT_DURATION: return twb_cli_number(PROG, "--duration", optarg, 1e-3, 1e6, &o->duration);
+  case OPT_FLEET:
+    if (twb_cli_whole(PROG, "--fleet", optarg, 1, 1024, &n) != 0)
       return -1;
-    o->fleet = (int)x;
-  } else if (strcmp(a, "--seed") == 0) {
-    if (num_arg(argc, argv, i, 0, 9007199254740991.0, &x) != 0 || x != floor(x))
+    o->fleet = (int)n;
+    break;
+  case OPT_SEED:
+    if (twb_cli_whole(PROG, "--seed", optarg, 0, 9007199254740991LL, &n) != 0)
       return -1;
-    o->seed = (uint64_t)x;
+    o->seed = (uint64_t)n;
     o->have_seed = 1;
-  } else {
-    fprintf(stderr, "tiltwin-plant: unknown option %s\n", a);
-    return -1;
+    break;
+  default: return tw_dds_cli_option(PROG, &o->dds, c, optarg);
   }
   return 0;
 }
 
+/* Parses "run SCENARIO... [options]" (argv[0] is "run"). Returns 0 to run,
+ * 1 when --help or --version was answered, TWB_CLI_BAD on a bad argument. */
+static int parse_run(twp_run_opts *o, int argc, char **argv, int *quiet)
+{
+  int c, rc;
+  twb_cli_reset();
+  while ((c = getopt_long(argc, argv, ":h", run_options, NULL)) != -1) {
+    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
+      return rc;
+    if (apply_option(o, c, quiet) != 0)
+      return TWB_CLI_BAD;
+  }
+  if (optind >= argc) {
+    fprintf(stderr, PROG ": run: no SCENARIO file given (see --help)\n");
+    return TWB_CLI_BAD;
+  }
+  /* getopt_long moved the scenario files, in their order, behind the options. */
+  o->scenario = argv[optind];
+  o->more = (const char *const *)&argv[optind + 1];
+  o->n_more = argc - optind - 1;
+  return 0;
+}
+
+/* Parses the command line: "run ..." or --help / --version. Returns as
+ * parse_run. */
 static int parse_args(twp_run_opts *o, int argc, char **argv, int *quiet)
 {
-  char err[256];
-  if (argc < 3 || strcmp(argv[1], "run") != 0) {
-    usage(stderr);
-    return -1;
-  }
-  o->scenario = argv[2];
-  /* Further scenario files (arguments up to the first option) run beside it. */
-  o->more = (const char *const *)&argv[3];
-  for (o->n_more = 0; 3 + o->n_more < argc && argv[3 + o->n_more][0] != '-'; o->n_more++)
-    ;
-  for (int i = 3 + o->n_more; i < argc; i++) {
-    int rc = tw_dds_parse_arg(&o->dds, argc, argv, &i, err, sizeof err);
-    if (rc < 0) {
-      fprintf(stderr, "tiltwin-plant: %s\n", err);
-      return -1;
-    }
-    if (rc == 0 && parse_option(o, argc, argv, &i, quiet) != 0)
-      return -1;
-  }
-  return 0;
+  static const char *const commands[] = {"run", NULL};
+  int status;
+  if (twb_cli_subcommand(PROG, argc, argv, commands, usage, &status) < 0)
+    return status == 0 ? 1 : status;
+  return parse_run(o, argc - 1, argv + 1, quiet);
 }
 
 static int install_signals(void)
@@ -122,13 +121,9 @@ int main(int argc, char **argv)
   twp_run_stats st;
   char err[512];
   int quiet = 0, rc;
-  if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
-    usage(stdout);
-    return 0;
-  }
   twp_run_opts_default(&o);
-  if (parse_args(&o, argc, argv, &quiet) != 0)
-    return TWP_RUN_BADINPUT;
+  if ((rc = parse_args(&o, argc, argv, &quiet)) != 0)
+    return rc == 1 ? TWP_RUN_OK : TWP_RUN_BADINPUT;
   if (install_signals() != 0) {
     perror("tiltwin-plant: sigaction");
     return TWP_RUN_FAILED;
