@@ -2,6 +2,7 @@
  * arrives and publishes a TwinEstimate for each (DDS glue around twt_engine).
  * With --threads N, N workers each serve the vehicles with id % N == their
  * index: own engine, own query conditions on the shared readers, one writer. */
+#include <getopt.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
@@ -88,66 +89,68 @@ static const dds_querycondition_filter_fn state_filter[MAX_WORKERS] = {part_0_st
                                                                        part_3_state};
 static const dds_querycondition_filter_fn cmd_filter[MAX_WORKERS] = {part_0_cmd, part_1_cmd, part_2_cmd, part_3_cmd};
 
+#define PROG "tiltwin-twin"
+
 static void usage(FILE *f)
 {
   fprintf(f,
           "usage: tiltwin-twin [--chassis FILE] [--horizon S] [--points N] [--fixed-step]\n"
           "                    [--predict-every S] [--threads N]\n"
           "                    [--duration S] [--stats-every S] %s\n"
+          "       tiltwin-twin --help | --version\n"
           "Estimates contacts, tilt axis, margins and the tilt prediction of every vehicle\n"
           "publishing ChassisState, and publishes TwinEstimate. Counters go to stderr as JSON.\n"
           "--threads N: N worker threads (1..%d, default 1), vehicles split by id modulo N.\n",
           tw_dds_usage(), MAX_WORKERS);
 }
 
-static int parse_double(const char *opt, const char *s, double lo, double hi, double *out)
-{
-  return twb_cli_number("tiltwin-twin", opt, s, lo, hi, out);
-}
+enum { OPT_CHASSIS = 'c', OPT_HORIZON = 'H', OPT_POINTS = 'p', OPT_FIXED_STEP = 'f', OPT_PREDICT_EVERY = 'e',
+       OPT_DURATION = 'd', OPT_STATS_EVERY = 's', OPT_THREADS = 't' };
 
-/* Parses one non-DDS option at argv[*i]; returns 0, or -1 on error. */
-static int parse_one(options *o, int argc, char **argv, int *i)
+static const struct option long_options[] = {
+  {"chassis", required_argument, NULL, OPT_CHASSIS},
+  {"horizon", required_argument, NULL, OPT_HORIZON},
+  {"points", required_argument, NULL, OPT_POINTS},
+  {"fixed-step", no_argument, NULL, OPT_FIXED_STEP},
+  {"predict-every", required_argument, NULL, OPT_PREDICT_EVERY},
+  {"duration", required_argument, NULL, OPT_DURATION},
+  {"stats-every", required_argument, NULL, OPT_STATS_EVERY},
+  {"threads", required_argument, NULL, OPT_THREADS},
+  TWB_CLI_LONG_OPTIONS,
+  TW_DDS_LONG_OPTIONS,
+  {NULL, 0, NULL, 0}};
+
+/* A whole-number option's value into *out; 0, or -1 (reported). */
+static int parse_int(const char *opt, long long lo, long long hi, int *out)
 {
-  const char *a = argv[*i];
-  double v;
-  if (strcmp(a, "--fixed-step") == 0) {
-    o->cfg.method = TWM_TILT_FIXED;
-    return 0;
-  }
-  if (*i + 1 >= argc) {
-    fprintf(stderr, "tiltwin-twin: unknown option or missing value: '%s' (see --help)\n", a);
+  long long v;
+  if (twb_cli_whole(PROG, opt, optarg, lo, hi, &v) != 0)
     return -1;
-  }
-  const char *val = argv[++*i];
-  if (strcmp(a, "--chassis") == 0)
-    o->chassis = val;
-  else if (strcmp(a, "--horizon") == 0)
-    return parse_double(a, val, 0.01, 60.0, &o->cfg.horizon);
-  else if (strcmp(a, "--points") == 0) {
-    if (parse_double(a, val, 2, tiltwin_MAX_PRED, &v) != 0)
-      return -1;
-    o->cfg.nout = (int)v;
-  } else if (strcmp(a, "--predict-every") == 0)
-    return parse_double(a, val, 0.0, 60.0, &o->cfg.predict_every);
-  else if (strcmp(a, "--duration") == 0)
-    return parse_double(a, val, 0.0, 1e9, &o->duration);
-  else if (strcmp(a, "--stats-every") == 0)
-    return parse_double(a, val, 0.0, 1e9, &o->stats_every);
-  else if (strcmp(a, "--threads") == 0) {
-    if (parse_double(a, val, 1, MAX_WORKERS, &v) != 0)
-      return -1;
-    o->threads = (int)v;
-  } else {
-    fprintf(stderr, "tiltwin-twin: unknown option '%s' (see --help)\n", a);
-    return -1;
-  }
+  *out = (int)v;
   return 0;
 }
 
-/* Returns 0 to run, 1 when help was printed, -1 on a bad argument. */
+/* Applies the option getopt_long returned as c; 0, or -1 (reported). */
+static int apply_option(options *o, int c)
+{
+  switch (c) {
+  case OPT_CHASSIS: o->chassis = optarg; return 0;
+  case OPT_FIXED_STEP: o->cfg.method = TWM_TILT_FIXED; return 0;
+  case OPT_HORIZON: return twb_cli_number(PROG, "--horizon", optarg, 0.01, 60.0, &o->cfg.horizon);
+  case OPT_POINTS: return parse_int("--points", 2, tiltwin_MAX_PRED, &o->cfg.nout);
+  case OPT_PREDICT_EVERY: return twb_cli_number(PROG, "--predict-every", optarg, 0.0, 60.0, &o->cfg.predict_every);
+  case OPT_DURATION: return twb_cli_number(PROG, "--duration", optarg, 0.0, 1e9, &o->duration);
+  case OPT_STATS_EVERY: return twb_cli_number(PROG, "--stats-every", optarg, 0.0, 1e9, &o->stats_every);
+  case OPT_THREADS: return parse_int("--threads", 1, MAX_WORKERS, &o->threads);
+  default: return tw_dds_cli_option(PROG, &o->dds, c, optarg);
+  }
+}
+
+/* Returns 0 to run, 1 when --help or --version was answered, TWB_CLI_BAD
+ * on a bad argument. */
 static int parse_args(options *o, int argc, char **argv)
 {
-  char err[256];
+  int c, rc;
   tw_dds_opts_default(&o->dds);
   o->chassis = TILTWIN_SOURCE_CONFIG "/chassis/ecolog570d.json";
   o->cfg = twt_default_config();
@@ -155,19 +158,15 @@ static int parse_args(options *o, int argc, char **argv)
   o->duration = 0.0;
   o->stats_every = 0.0;
   o->threads = 1;
-  for (int i = 1; i < argc; i++) {
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      usage(stdout);
-      return 1;
-    }
-    int r = tw_dds_parse_arg(&o->dds, argc, argv, &i, err, sizeof err);
-    if (r < 0) {
-      fprintf(stderr, "tiltwin-twin: %s\n", err);
-      return -1;
-    }
-    if (r == 0 && parse_one(o, argc, argv, &i) != 0)
-      return -1;
+  twb_cli_reset();
+  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
+    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
+      return rc;
+    if (apply_option(o, c) != 0)
+      return TWB_CLI_BAD;
   }
+  if (twb_cli_no_operands(PROG, argc, argv) != 0)
+    return TWB_CLI_BAD;
   return 0;
 }
 
@@ -394,7 +393,7 @@ int main(int argc, char **argv)
   static twin t;
   struct sigaction sa;
   if ((rc = parse_args(&o, argc, argv)) != 0)
-    return rc > 0 ? 0 : 2;
+    return rc == 1 ? 0 : TWB_CLI_BAD;
   if (twm_chassis_load(o.chassis, &chassis, err, sizeof err) != 0) {
     fprintf(stderr, "tiltwin-twin: %s\n", err);
     return 2;
