@@ -12,6 +12,7 @@
 #include <dds/dds.h>
 
 #include "tiltwin.h"
+#include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
 #include "twmon_core.h"
@@ -399,10 +400,14 @@ int main(int argc, char **argv)
   memset(&a, 0, sizeof a);
   if (twmon_opts_parse(&a.o, argc, argv, err, sizeof err) != 0) {
     fprintf(stderr, "tiltwin-monitor: %s\n", err);
-    return 2;
+    return TWB_CLI_BAD;
   }
   if (a.o.help) {
     printf("%s  %s\n", twmon_usage(), tw_dds_usage());
+    return 0;
+  }
+  if (a.o.version) {
+    twb_cli_version("tiltwin-monitor");
     return 0;
   }
   a.view = a.o.view || (!a.o.no_view && !a.o.json && isatty(STDOUT_FILENO));

@@ -1,14 +1,27 @@
 /* twmon_opts: tiltwin-monitor option parsing. */
 #include "twmon_opts.h"
 
-#include <errno.h>
-#include <math.h>
+#include <getopt.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
+#include "twb_cli.h"
+#include "twb_error.h"
+
+#define NUM_MAX 24 /* room in the table of number options */
+
+enum { OPT_LOG = 'l', OPT_MONITOR_ID = 'm', OPT_JSON = 'j', OPT_VIEW = 'v', OPT_NO_VIEW = 'n', OPT_VALIDATE = 'a',
+       OPT_NUM = 0x200 /* + index into the number options */ };
+
+static const struct option fixed_options[] = {
+  {"log", required_argument, NULL, OPT_LOG},     {"monitor-id", required_argument, NULL, OPT_MONITOR_ID},
+  {"json", no_argument, NULL, OPT_JSON},         {"view", no_argument, NULL, OPT_VIEW},
+  {"no-view", no_argument, NULL, OPT_NO_VIEW},   {"validate", no_argument, NULL, OPT_VALIDATE},
+  TWB_CLI_LONG_OPTIONS,                          TW_DDS_LONG_OPTIONS};
+#define N_FIXED (sizeof fixed_options / sizeof fixed_options[0])
+
 typedef struct num_opt {
-  const char *name;
+  const char *name; /* "--dem-warn" */
   double *dst;
 } num_opt;
 
@@ -18,39 +31,7 @@ static int fail(char *err, size_t n, const char *opt, const char *problem)
   return TWB_EINVAL;
 }
 
-/* Value after argv[*i], or NULL (message in err). */
-static const char *value_of(int argc, char **argv, int *i, char *err, size_t n)
-{
-  if (*i + 1 >= argc) {
-    fail(err, n, argv[*i], "missing value");
-    return NULL;
-  }
-  return argv[++*i];
-}
-
-static int parse_double(const char *opt, const char *s, double *out, char *err, size_t n)
-{
-  char *end;
-  errno = 0;
-  double v = strtod(s, &end);
-  if (end == s || *end != '\0' || errno != 0 || !isfinite(v))
-    return fail(err, n, opt, "not a finite number");
-  *out = v;
-  return 0;
-}
-
-static int parse_u32(const char *opt, const char *s, uint32_t *out, char *err, size_t n)
-{
-  char *end;
-  errno = 0;
-  unsigned long long v = strtoull(s, &end, 10);
-  if (end == s || *end != '\0' || errno != 0 || v > 0xffffffffull || s[0] == '-')
-    return fail(err, n, opt, "not an integer in 0..4294967295");
-  *out = (uint32_t)v;
-  return 0;
-}
-
-/* Threshold options: name -> field. */
+/* Number options (thresholds, --duration): name -> field of o. */
 static size_t num_opts(twmon_opts *o, num_opt *t)
 {
   twmon_config *c = &o->cfg;
@@ -67,69 +48,83 @@ static size_t num_opts(twmon_opts *o, num_opt *t)
     {"--stale-plant", &c->stale_plant},   {"--stale-twin", &c->stale_twin},
     {"--duration", &o->duration},
   };
+  _Static_assert(sizeof all / sizeof all[0] <= NUM_MAX, "NUM_MAX too small");
   memcpy(t, all, sizeof all);
   return sizeof all / sizeof all[0];
 }
 
-static int parse_flag(twmon_opts *o, const char *a)
+/* getopt_long's table: the number options (OPT_NUM + index), then the
+ * fixed ones, then the terminating entry. */
+static void long_options(const num_opt *num, size_t nn, struct option *table)
 {
-  bool *dst = NULL;
-  if (strcmp(a, "--json") == 0)
-    dst = &o->json;
-  else if (strcmp(a, "--view") == 0)
-    dst = &o->view;
-  else if (strcmp(a, "--no-view") == 0)
-    dst = &o->no_view;
-  else if (strcmp(a, "--validate") == 0)
-    dst = &o->validate;
-  else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0)
-    dst = &o->help;
-  if (dst == NULL)
-    return 0;
-  *dst = true;
-  return 1;
+  for (size_t k = 0; k < nn; k++)
+    table[k] = (struct option){num[k].name + 2, required_argument, NULL, OPT_NUM + (int)k};
+  memcpy(table + nn, fixed_options, sizeof fixed_options);
+  table[nn + N_FIXED] = (struct option){NULL, 0, NULL, 0};
 }
 
-/* One option at argv[*i]; 0 ok, TWB_EINVAL otherwise. */
-static int parse_one(twmon_opts *o, int argc, char **argv, int *i, char *err, size_t n)
+/* A number option's value: finite, within the widest range any threshold
+ * allows (twmon_config_check checks each one's own). */
+static int parse_number(const num_opt *opt, char *err, size_t n)
 {
-  const char *a = argv[*i], *val;
-  num_opt t[24];
-  size_t nt = num_opts(o, t);
-  int rc = tw_dds_parse_arg(&o->dds, argc, argv, i, err, n);
-  if (rc != 0)
-    return rc > 0 ? 0 : TWB_EINVAL;
-  if (parse_flag(o, a))
-    return 0;
-  if (strcmp(a, "--log") == 0 || strcmp(a, "--monitor-id") == 0) {
-    if ((val = value_of(argc, argv, i, err, n)) == NULL)
-      return TWB_EINVAL;
-    if (a[2] == 'l') {
-      o->log = val;
-      return val[0] ? 0 : fail(err, n, a, "empty path");
-    }
-    return parse_u32(a, val, &o->cfg.monitor_id, err, n);
+  return twb_cli_number_err(opt->name, optarg, -1e12, 1e12, opt->dst, err, n) == 0 ? 0 : TWB_EINVAL;
+}
+
+static int parse_monitor_id(twmon_opts *o, char *err, size_t n)
+{
+  long long v;
+  if (twb_cli_whole_err("--monitor-id", optarg, 0, 4294967295LL, &v, err, n) != 0)
+    return TWB_EINVAL;
+  o->cfg.monitor_id = (uint32_t)v;
+  return 0;
+}
+
+/* Applies the option getopt_long returned as c; 0 or TWB_EINVAL. */
+static int apply(twmon_opts *o, int c, const num_opt *num, size_t nn, char **argv, char *err, size_t n)
+{
+  switch (c) {
+  case '?':
+  case ':':
+    twb_cli_option_error(c, argv, err, n);
+    return TWB_EINVAL;
+  case OPT_JSON: o->json = true; return 0;
+  case OPT_VIEW: o->view = true; return 0;
+  case OPT_NO_VIEW: o->no_view = true; return 0;
+  case OPT_VALIDATE: o->validate = true; return 0;
+  case TWB_CLI_OPT_HELP: o->help = true; return 0;
+  case TWB_CLI_OPT_VERSION: o->version = true; return 0;
+  case OPT_MONITOR_ID: return parse_monitor_id(o, err, n);
+  case OPT_LOG:
+    o->log = optarg;
+    return optarg[0] != '\0' ? 0 : fail(err, n, "--log", "empty path");
+  default:
+    if (c >= OPT_NUM && (size_t)(c - OPT_NUM) < nn)
+      return parse_number(&num[c - OPT_NUM], err, n);
+    return tw_dds_option(&o->dds, c, optarg, err, n);
   }
-  for (size_t k = 0; k < nt; k++) {
-    if (strcmp(a, t[k].name) != 0)
-      continue;
-    if ((val = value_of(argc, argv, i, err, n)) == NULL)
-      return TWB_EINVAL;
-    return parse_double(a, val, t[k].dst, err, n);
-  }
-  return fail(err, n, a, "unknown option (see --help)");
 }
 
 int twmon_opts_parse(twmon_opts *o, int argc, char **argv, char *err, size_t errlen)
 {
+  num_opt num[NUM_MAX];
+  struct option table[NUM_MAX + N_FIXED + 1];
+  size_t nn;
+  int c;
   memset(o, 0, sizeof *o);
   tw_dds_opts_default(&o->dds);
   o->log = "tiltwin-alerts.jsonl";
   o->cfg = twmon_config_default();
-  for (int i = 1; i < argc; i++)
-    if (parse_one(o, argc, argv, &i, err, errlen) != 0)
+  nn = num_opts(o, num);
+  long_options(num, nn, table);
+  twb_cli_reset();
+  while ((c = getopt_long(argc, argv, ":h", table, NULL)) != -1)
+    if (apply(o, c, num, nn, argv, err, errlen) != 0)
       return TWB_EINVAL;
-  if (o->help)
+  if (optind < argc) {
+    snprintf(err, errlen, "unexpected argument '%s' (see --help)", argv[optind]);
+    return TWB_EINVAL;
+  }
+  if (o->help || o->version)
     return 0;
   if (o->duration < 0.0)
     return fail(err, errlen, "--duration", "negative");
@@ -142,6 +137,7 @@ const char *twmon_usage(void)
 {
   return "usage: tiltwin-monitor [DDS options] [--log FILE] [--monitor-id N] [--duration S]\n"
          "                       [--json] [--view | --no-view] [--validate] [thresholds]\n"
+         "       tiltwin-monitor --help | --version\n"
          "  --log FILE          alert log, JSON lines, fsync'ed (default tiltwin-alerts.jsonl)\n"
          "  --monitor-id N      id written into every alert (default 1)\n"
          "  --duration S        stop after S s (default 0: until SIGINT/SIGTERM)\n"

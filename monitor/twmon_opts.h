@@ -9,7 +9,7 @@
 #include "twmon_core.h"
 
 typedef struct twmon_opts {
-  tw_dds_opts dds;     /* --domain, --dds-config, --dds-tag */
+  tw_dds_opts dds;     /* --domain, --dds-config, --dds-tag, --dds-trace */
   const char *log;     /* --log FILE, alert log path (default tiltwin-alerts.jsonl) */
   twmon_config cfg;    /* --monitor-id and thresholds */
   double duration;     /* s, --duration; 0: until SIGINT/SIGTERM */
@@ -18,10 +18,13 @@ typedef struct twmon_opts {
   bool no_view;        /* --no-view: never the console view */
   bool validate;       /* --validate: read PlantTruth and report estimate errors */
   bool help;           /* --help */
+  bool version;        /* --version */
 } twmon_opts;
 
-/* Defaults, then argv. Returns 0, or TWB_EINVAL with a one-line message
- * naming the option and problem in err. */
+/* Defaults, then argv (getopt_long: it may reorder argv and uses optind;
+ * any number of calls per process). Returns 0 (with help or version set,
+ * the values are not checked), or TWB_EINVAL with a one-line message naming
+ * the option and problem in err. */
 int twmon_opts_parse(twmon_opts *o, int argc, char **argv, char *err, size_t errlen);
 
 /* Usage text (static storage). */
