@@ -7,6 +7,7 @@
  * (all but compute_ns), to show that a change to the engine left its
  * results as they were.
  * usage: tw_engine_replay PLANT_LOG [VEHICLES [CHASSIS]] (bench_system.sh runs it) */
+#include <getopt.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -17,6 +18,7 @@
 
 #include "lg_record.h"
 #include "lg_stats.h"
+#include "twb_cli.h"
 #include "twm_chassis.h"
 #include "twb_error.h"
 #include "twt_engine.h"
@@ -109,20 +111,48 @@ static double median_field(run_cost *r, size_t off)
   return lg_quantile(v, RUNS, 0.5);
 }
 
+#define PROG "tw_engine_replay"
+
+static void usage(FILE *f)
+{
+  fprintf(f, "usage: tw_engine_replay PLANT_LOG [VEHICLES (1..100000, default 100) [CHASSIS]]\n");
+}
+
+/* PLANT_LOG [VEHICLES [CHASSIS]] into *log, *vehicles, *chassis. Returns 0
+ * to run, 1 after --help or --version, TWB_CLI_BAD on a bad argument (reported). */
+static int parse_args(int argc, char **argv, const char **log, long long *vehicles, const char **chassis)
+{
+  static const struct option long_options[] = {
+    TWB_CLI_LONG_OPTIONS, {NULL, 0, NULL, 0}};
+  int c, n;
+  twb_cli_reset();
+  if ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1)
+    return twb_cli_common(PROG, c, argv, usage);
+  n = argc - optind;
+  if (n < 1 || n > 3) {
+    fprintf(stderr, PROG ": needs PLANT_LOG [VEHICLES [CHASSIS]] (see --help)\n");
+    return TWB_CLI_BAD;
+  }
+  *log = argv[optind];
+  if (n > 1 && twb_cli_whole(PROG, "VEHICLES", argv[optind + 1], 1, 100000, vehicles) != 0)
+    return TWB_CLI_BAD;
+  if (n > 2)
+    *chassis = argv[optind + 2];
+  return 0;
+}
+
 int main(int argc, char **argv)
 {
-  const char *log = argv[1];
-  unsigned long vehicles = argc > 2 ? strtoul(argv[2], NULL, 10) : 100;
-  const char *chassis = argc > 3 ? argv[3] : TILTWIN_SOURCE_CONFIG "/chassis/ecolog570d.json";
+  const char *log = NULL, *chassis = TILTWIN_SOURCE_CONFIG "/chassis/ecolog570d.json";
+  long long vehicles = 100;
   static const char *const stage[4] = {"validate", "estimate", "margins", "predict"};
   char err[512];
   lg_record rec;
   twm_chassis c;
   run_cost r[RUNS];
-  if (argc < 2 || vehicles < 1 || vehicles > 100000) {
-    fprintf(stderr, "usage: tw_engine_replay PLANT_LOG [VEHICLES (1..100000, default 100) [CHASSIS]]\n");
-    return 2;
-  }
+  int rc = parse_args(argc, argv, &log, &vehicles, &chassis);
+  if (rc != 0)
+    return rc == 1 ? 0 : TWB_CLI_BAD;
   if (twm_chassis_load(chassis, &c, err, sizeof err) != 0 || lg_record_load(log, UINT32_MAX, &rec, err, sizeof err) != 0) {
     fprintf(stderr, "tw_engine_replay: %s\n", err);
     return 2;
@@ -133,7 +163,7 @@ int main(int argc, char **argv)
       return 1;
     }
   double total = median_field(r, offsetof(run_cost, us_total));
-  printf("tw_engine_replay: twt_engine alone, %lu vehicles x %zu recorded states (%s), medians of %d runs\n", vehicles,
+  printf("tw_engine_replay: twt_engine alone, %lld vehicles x %zu recorded states (%s), medians of %d runs\n", vehicles,
          rec.n, log, RUNS);
   printf("  per sample %8.2f us (wall, one thread)", total);
   for (int k = 0; k < 4; k++)

@@ -10,6 +10,7 @@
  * Prints one JSON object line on stdout. Exit 0, 1 (DDS failure, nobody to
  * talk to) or 2 (bad argument or recording). */
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdatomic.h>
@@ -133,98 +134,93 @@ static void usage(FILE *f)
           tw_dds_usage());
 }
 
-static int parse_num(const char *opt, const char *s, double lo, double hi, double *out)
+#define PROG "tw_loadgen"
+
+enum { OPT_STATES = 's', OPT_MODE = 'm', OPT_VEHICLES = 'n', OPT_ID_BASE = 'i', OPT_RUNS = 'R', OPT_READERS = 'k',
+       OPT_RATE = 'r', OPT_WARMUP = 'w', OPT_WINDOW = 'W', OPT_DRAIN = 'd', OPT_MATCH = 'M' };
+
+static const struct option long_options[] = {
+  {"states", required_argument, NULL, OPT_STATES},       {"mode", required_argument, NULL, OPT_MODE},
+  {"vehicles", required_argument, NULL, OPT_VEHICLES},   {"id-base", required_argument, NULL, OPT_ID_BASE},
+  {"runs", required_argument, NULL, OPT_RUNS},           {"readers", required_argument, NULL, OPT_READERS},
+  {"rate", required_argument, NULL, OPT_RATE},           {"warmup", required_argument, NULL, OPT_WARMUP},
+  {"window", required_argument, NULL, OPT_WINDOW},       {"drain", required_argument, NULL, OPT_DRAIN},
+  {"match-timeout", required_argument, NULL, OPT_MATCH}, TWB_CLI_LONG_OPTIONS,
+  TW_DDS_LONG_OPTIONS,                                   {NULL, 0, NULL, 0}};
+
+static int parse_num(const char *opt, double lo, double hi, double *out)
 {
-  return twb_cli_number("tw_loadgen", opt, s, lo, hi, out);
+  return twb_cli_number(PROG, opt, optarg, lo, hi, out);
 }
 
-static int parse_count(const char *opt, const char *s, double lo, double hi, uint32_t *out)
+static int parse_count(const char *opt, long long lo, long long hi, uint32_t *out)
 {
-  double v;
-  if (parse_num(opt, s, lo, hi, &v) != 0)
+  long long v;
+  if (twb_cli_whole(PROG, opt, optarg, lo, hi, &v) != 0)
     return -1;
-  if (floor(v) != v) {
-    fprintf(stderr, "tw_loadgen: %s: '%s' is not an integer\n", opt, s);
-    return -1;
-  }
   *out = (uint32_t)v;
   return 0;
 }
 
-/* One option with a value; 0 or -1. */
-static int parse_valued(options *o, const char *a, const char *val)
+/* Applies the option getopt_long returned as c; 0, or -1 (reported). */
+static int apply_option(options *o, int c)
 {
-  if (strcmp(a, "--states") == 0)
-    o->states = val;
-  else if (strcmp(a, "--mode") == 0) {
-    if (strcmp(val, "fleet") != 0 && strcmp(val, "alert") != 0) {
-      fprintf(stderr, "tw_loadgen: --mode: '%s' is neither 'fleet' nor 'alert'\n", val);
+  switch (c) {
+  case OPT_STATES: o->states = optarg; return 0;
+  case OPT_MODE:
+    if (strcmp(optarg, "fleet") != 0 && strcmp(optarg, "alert") != 0) {
+      fprintf(stderr, PROG ": --mode: '%s' is neither 'fleet' nor 'alert'\n", optarg);
       return -1;
     }
-    o->mode = val[0] == 'f' ? MODE_FLEET : MODE_ALERT;
-  } else if (strcmp(a, "--vehicles") == 0)
-    return parse_count(a, val, 1, MAX_VEHICLES, &o->vehicles);
-  else if (strcmp(a, "--id-base") == 0)
-    return parse_count(a, val, 0, 4.0e9, &o->id_base);
-  else if (strcmp(a, "--runs") == 0)
-    return parse_count(a, val, 1, MAX_RUNS, &o->runs);
-  else if (strcmp(a, "--readers") == 0)
-    return parse_count(a, val, 1, 100, &o->readers);
-  else if (strcmp(a, "--rate") == 0)
-    return parse_num(a, val, 0.1, 10000.0, &o->rate_hz);
-  else if (strcmp(a, "--warmup") == 0)
-    return parse_num(a, val, 0.0, 3600.0, &o->warmup_s);
-  else if (strcmp(a, "--window") == 0)
-    return parse_num(a, val, 0.01, 3600.0, &o->window_s);
-  else if (strcmp(a, "--drain") == 0)
-    return parse_num(a, val, 0.0, 60.0, &o->drain_s);
-  else if (strcmp(a, "--match-timeout") == 0)
-    return parse_num(a, val, 0.1, 600.0, &o->match_s);
-  else {
-    fprintf(stderr, "tw_loadgen: unknown option '%s' (see --help)\n", a);
+    o->mode = optarg[0] == 'f' ? MODE_FLEET : MODE_ALERT;
+    return 0;
+  case OPT_VEHICLES: return parse_count("--vehicles", 1, MAX_VEHICLES, &o->vehicles);
+  case OPT_ID_BASE: return parse_count("--id-base", 0, 4000000000LL, &o->id_base);
+  case OPT_RUNS: return parse_count("--runs", 1, MAX_RUNS, &o->runs);
+  case OPT_READERS: return parse_count("--readers", 1, 100, &o->readers);
+  case OPT_RATE: return parse_num("--rate", 0.1, 10000.0, &o->rate_hz);
+  case OPT_WARMUP: return parse_num("--warmup", 0.0, 3600.0, &o->warmup_s);
+  case OPT_WINDOW: return parse_num("--window", 0.01, 3600.0, &o->window_s);
+  case OPT_DRAIN: return parse_num("--drain", 0.0, 60.0, &o->drain_s);
+  case OPT_MATCH: return parse_num("--match-timeout", 0.1, 600.0, &o->match_s);
+  default: return tw_dds_cli_option(PROG, &o->dds, c, optarg);
+  }
+}
+
+/* What the options leave to check; 0, or -1 (reported). */
+static int check_options(const options *o, int argc, char **argv)
+{
+  if (twb_cli_no_operands(PROG, argc, argv) != 0)
+    return -1;
+  if (o->states == NULL) {
+    fprintf(stderr, PROG ": --states PLANT_LOG is required (see --help)\n");
+    return -1;
+  }
+  if ((uint64_t)o->id_base + o->vehicles + o->runs > 0xffffffffull) {
+    fprintf(stderr, PROG ": --id-base: ids would pass 2^32-1\n");
     return -1;
   }
   return 0;
 }
 
-/* Returns 0 to run, 1 after --help, -1 on a bad argument. */
+/* Returns 0 to run, 1 after --help or --version, TWB_CLI_BAD on a bad
+ * argument (reported). */
 static int parse_args(options *o, int argc, char **argv)
 {
-  char err[256];
   tw_dds_opts dds;
+  int c, rc;
   tw_dds_opts_default(&dds);
   *o = (options){.dds = dds, .mode = MODE_FLEET, .vehicles = 10, .id_base = 1000, .runs = 10,
                  .rate_hz = 100.0, .warmup_s = 2.0, .window_s = 10.0, .drain_s = 1.0, .match_s = 20.0,
                  .readers = 1};
-  for (int i = 1; i < argc; i++) {
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      usage(stdout);
-      return 1;
-    }
-    int r = tw_dds_parse_arg(&o->dds, argc, argv, &i, err, sizeof err);
-    if (r < 0) {
-      fprintf(stderr, "tw_loadgen: %s\n", err);
-      return -1;
-    }
-    if (r > 0)
-      continue;
-    if (i + 1 >= argc) {
-      fprintf(stderr, "tw_loadgen: unknown option or missing value: '%s' (see --help)\n", argv[i]);
-      return -1;
-    }
-    if (parse_valued(o, argv[i], argv[i + 1]) != 0)
-      return -1;
-    i++;
+  twb_cli_reset();
+  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
+    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
+      return rc;
+    if (apply_option(o, c) != 0)
+      return TWB_CLI_BAD;
   }
-  if (o->states == NULL) {
-    fprintf(stderr, "tw_loadgen: --states PLANT_LOG is required (see --help)\n");
-    return -1;
-  }
-  if ((uint64_t)o->id_base + o->vehicles + o->runs > 0xffffffffull) {
-    fprintf(stderr, "tw_loadgen: --id-base: ids would pass 2^32-1\n");
-    return -1;
-  }
-  return 0;
+  return check_options(o, argc, argv) == 0 ? 0 : TWB_CLI_BAD;
 }
 
 /* ------------------------------------------------------------ DDS helpers */
@@ -686,7 +682,7 @@ int main(int argc, char **argv)
   struct sigaction sa;
   int rc = parse_args(&o, argc, argv);
   if (rc != 0)
-    return rc > 0 ? 0 : 2;
+    return rc == 1 ? 0 : TWB_CLI_BAD;
   if (lg_record_load(o.states, UINT32_MAX, &rec, err, sizeof err) != 0) {
     fprintf(stderr, "tw_loadgen: %s\n", err);
     return 2;

@@ -15,6 +15,7 @@
  * compares every byte that went over the wire. Exit status: 0 pass, 1 check
  * failed, 2 bad arguments or DDS failure. */
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdbool.h>
@@ -25,6 +26,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
 
@@ -252,12 +254,12 @@ typedef struct probe_opts {
   const topic_desc *topic;
   uint64_t seed;
   uint64_t count;       /* pub: samples to write (0: until signalled); sub: samples needed */
-  int64_t period_ms;    /* pub: time between samples */
-  int64_t wait_match_ms; /* pub: wait this long for a reader before writing (0: do not wait) */
-  int64_t hold_ms;      /* pub: stay alive this long after writing (-1: until signalled) */
+  long long period_ms;  /* pub: time between samples */
+  long long wait_match_ms; /* pub: wait this long for a reader before writing (0: do not wait) */
+  long long hold_ms;    /* pub: stay alive this long after writing (-1: until signalled) */
   const char *ready_file; /* pub: created once every sample is written (and acknowledged) */
   bool exact;           /* sub: samples 1..count, each exactly once */
-  int64_t timeout_ms;   /* sub: give up after this long */
+  long long timeout_ms; /* sub: give up after this long */
   const char *expect;   /* sub: NULL, "deadline" or "liveliness" */
   long kill_pid;        /* sub: SIGKILL this process once count samples arrived */
   double min_frac, max_frac; /* sub: accepted delay, as fractions of the reader's deadline or lease */
@@ -272,25 +274,32 @@ static void on_signal(int sig)
   stop_requested = 1;
 }
 
-static int bad_arg(const char *what, const char *val)
+#define PROG "tw_probe"
+
+static void usage(FILE *f)
 {
-  fprintf(stderr, "tw_probe: %s: '%s'\n", what, val ? val : "(missing)");
-  return -1;
+  fprintf(f, "usage: tw_probe pub TOPIC [--seed S] [--count N] [--period-ms P] [--wait-match MS]\n"
+             "                          [--hold-ms H] [--ready-file F] [DDS options]\n"
+             "       tw_probe sub TOPIC [--seed S] [--count N] [--exact] [--timeout-ms T]\n"
+             "                          [--expect deadline|liveliness] [--kill-pid PID]\n"
+             "                          [--min-frac A] [--max-frac B] [DDS options]\n"
+             "TOPIC: state, truth, command, estimate or alert. DDS options: %s\n",
+          tw_dds_usage());
 }
 
-static int parse_num(const char *s, double lo, double hi, double *out)
-{
-  char *end;
-  double v;
-  if (s == NULL)
-    return -1;
-  errno = 0;
-  v = strtod(s, &end);
-  if (errno != 0 || end == s || *end != '\0' || !(v >= lo && v <= hi))
-    return -1;
-  *out = v;
-  return 0;
-}
+enum { OPT_SEED = 's', OPT_COUNT = 'n', OPT_PERIOD = 'p', OPT_WAIT_MATCH = 'w', OPT_HOLD = 'H', OPT_READY = 'r',
+       OPT_EXACT = 'x', OPT_TIMEOUT = 't', OPT_EXPECT = 'e', OPT_KILL_PID = 'k', OPT_MIN_FRAC = 'a',
+       OPT_MAX_FRAC = 'b' };
+
+static const struct option long_options[] = {
+  {"seed", required_argument, NULL, OPT_SEED},             {"count", required_argument, NULL, OPT_COUNT},
+  {"period-ms", required_argument, NULL, OPT_PERIOD},      {"wait-match", required_argument, NULL, OPT_WAIT_MATCH},
+  {"hold-ms", required_argument, NULL, OPT_HOLD},          {"ready-file", required_argument, NULL, OPT_READY},
+  {"exact", no_argument, NULL, OPT_EXACT},                 {"timeout-ms", required_argument, NULL, OPT_TIMEOUT},
+  {"expect", required_argument, NULL, OPT_EXPECT},         {"kill-pid", required_argument, NULL, OPT_KILL_PID},
+  {"min-frac", required_argument, NULL, OPT_MIN_FRAC},     {"max-frac", required_argument, NULL, OPT_MAX_FRAC},
+  TWB_CLI_LONG_OPTIONS,                                    TW_DDS_LONG_OPTIONS,
+  {NULL, 0, NULL, 0}};
 
 static const topic_desc *find_topic(const char *arg)
 {
@@ -300,79 +309,94 @@ static const topic_desc *find_topic(const char *arg)
   return NULL;
 }
 
-typedef enum num_kind { N_U64, N_I64, N_LONG, N_DOUBLE } num_kind;
-
-/* Parses one probe option with a numeric value; returns 1 if consumed, 0 if not ours, -1 on error. */
-static int parse_numeric_opt(probe_opts *o, const char *opt, const char *val)
+/* The whole-number value of option opt into *out; 0, or -1 (reported). */
+static int whole(const char *opt, long long lo, long long hi, long long *out)
 {
-  const struct { const char *name; void *dst; num_kind kind; double lo, hi; } tab[] = {
-    {"--seed", &o->seed, N_U64, 0, 4e9},
-    {"--count", &o->count, N_U64, 0, 1e7},
-    {"--period-ms", &o->period_ms, N_I64, 0, 1e5},
-    {"--wait-match", &o->wait_match_ms, N_I64, 0, 1e6},
-    {"--hold-ms", &o->hold_ms, N_I64, -1, 1e7},
-    {"--timeout-ms", &o->timeout_ms, N_I64, 1, 1e7},
-    {"--kill-pid", &o->kill_pid, N_LONG, 2, 4194304},
-    {"--min-frac", &o->min_frac, N_DOUBLE, 0, 100},
-    {"--max-frac", &o->max_frac, N_DOUBLE, 0, 100},
-  };
-  for (size_t i = 0; i < sizeof tab / sizeof tab[0]; i++) {
-    double v;
-    if (strcmp(opt, tab[i].name) != 0)
-      continue;
-    if (parse_num(val, tab[i].lo, tab[i].hi, &v) != 0 || (tab[i].kind != N_DOUBLE && v != floor(v))) {
-      fprintf(stderr, "tw_probe: %s: '%s' is not %s in %g..%g\n", opt, val ? val : "(missing)",
-              tab[i].kind == N_DOUBLE ? "a number" : "an integer", tab[i].lo, tab[i].hi);
+  return twb_cli_whole(PROG, opt, optarg, lo, hi, out);
+}
+
+/* Applies option c, one with a whole-number value; 0, or -1 (reported). */
+static int apply_whole(probe_opts *o, int c)
+{
+  long long v;
+  switch (c) {
+  case OPT_SEED:
+    if (whole("--seed", 0, 4000000000LL, &v) != 0)
+      return -1;
+    o->seed = (uint64_t)v;
+    return 0;
+  case OPT_COUNT:
+    if (whole("--count", 0, 10000000, &v) != 0)
+      return -1;
+    o->count = (uint64_t)v;
+    return 0;
+  case OPT_KILL_PID:
+    if (whole("--kill-pid", 2, 4194304, &v) != 0)
+      return -1;
+    o->kill_pid = (long)v;
+    return 0;
+  case OPT_PERIOD: return whole("--period-ms", 0, 100000, &o->period_ms);
+  case OPT_WAIT_MATCH: return whole("--wait-match", 0, 1000000, &o->wait_match_ms);
+  case OPT_HOLD: return whole("--hold-ms", -1, 10000000, &o->hold_ms);
+  case OPT_TIMEOUT: return whole("--timeout-ms", 1, 10000000, &o->timeout_ms);
+  default: return -1; /* no whole-number option */
+  }
+}
+
+/* Applies the option getopt_long returned as c; 0, or -1 (reported). */
+static int apply_option(probe_opts *o, int c)
+{
+  switch (c) {
+  case OPT_EXACT: o->exact = true; return 0;
+  case OPT_READY: o->ready_file = optarg; return 0;
+  case OPT_EXPECT:
+    if (strcmp(optarg, "deadline") != 0 && strcmp(optarg, "liveliness") != 0) {
+      fprintf(stderr, PROG ": --expect must be deadline or liveliness: '%s'\n", optarg);
       return -1;
     }
-    switch (tab[i].kind) {
-    case N_U64: *(uint64_t *)tab[i].dst = (uint64_t)v; break;
-    case N_I64: *(int64_t *)tab[i].dst = (int64_t)v; break;
-    case N_LONG: *(long *)tab[i].dst = (long)v; break;
-    case N_DOUBLE: *(double *)tab[i].dst = v; break;
-    }
-    return 1;
+    o->expect = optarg;
+    return 0;
+  case OPT_MIN_FRAC: return twb_cli_number(PROG, "--min-frac", optarg, 0, 100, &o->min_frac);
+  case OPT_MAX_FRAC: return twb_cli_number(PROG, "--max-frac", optarg, 0, 100, &o->max_frac);
+  case OPT_SEED: case OPT_COUNT: case OPT_PERIOD: case OPT_WAIT_MATCH: case OPT_HOLD: case OPT_TIMEOUT:
+  case OPT_KILL_PID:
+    return apply_whole(o, c);
+  default: return tw_dds_cli_option(PROG, &o->dds, c, optarg);
+  }
+}
+
+/* Parses "pub|sub TOPIC [options]" (argv[0] is pub or sub). Returns 0 to
+ * run, 1 after --help or --version, TWB_CLI_BAD on a bad argument (reported). */
+static int parse_command(probe_opts *o, int argc, char **argv)
+{
+  int c, rc;
+  twb_cli_reset();
+  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
+    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
+      return rc;
+    if (apply_option(o, c) != 0)
+      return TWB_CLI_BAD;
+  }
+  if (optind + 1 != argc) {
+    fprintf(stderr, PROG ": %s needs one TOPIC (state, truth, command, estimate, alert; see --help)\n", argv[0]);
+    return TWB_CLI_BAD;
+  }
+  if ((o->topic = find_topic(argv[optind])) == NULL) {
+    fprintf(stderr, PROG ": unknown topic '%s' (state, truth, command, estimate, alert)\n", argv[optind]);
+    return TWB_CLI_BAD;
+  }
+  if (o->kill_pid != 0 && (o->expect == NULL || strcmp(o->expect, "liveliness") != 0)) {
+    fprintf(stderr, PROG ": --kill-pid needs --expect liveliness\n");
+    return TWB_CLI_BAD;
   }
   return 0;
 }
 
-static int parse_opt(probe_opts *o, int argc, char **argv, int *i)
-{
-  char err[256];
-  const char *opt = argv[*i];
-  const char *val = *i + 1 < argc ? argv[*i + 1] : NULL;
-  int r = tw_dds_parse_arg(&o->dds, argc, argv, i, err, sizeof err);
-  if (r != 0) {
-    if (r < 0)
-      fprintf(stderr, "tw_probe: %s\n", err);
-    return r < 0 ? -1 : 0;
-  }
-  if (strcmp(opt, "--exact") == 0) {
-    o->exact = true;
-    return 0;
-  }
-  if (strcmp(opt, "--ready-file") == 0 || strcmp(opt, "--expect") == 0) {
-    if (val == NULL)
-      return bad_arg(opt, val);
-    if (strcmp(opt, "--ready-file") == 0)
-      o->ready_file = val;
-    else if (strcmp(val, "deadline") == 0 || strcmp(val, "liveliness") == 0)
-      o->expect = val;
-    else
-      return bad_arg("--expect must be deadline or liveliness", val);
-    ++*i;
-    return 0;
-  }
-  r = parse_numeric_opt(o, opt, val);
-  if (r == 0)
-    return bad_arg("unknown option", opt);
-  if (r > 0)
-    ++*i;
-  return r < 0 ? -1 : 0;
-}
-
+/* Defaults, then the command line. Returns as parse_command. */
 static int parse_args(probe_opts *o, int argc, char **argv)
 {
+  static const char *const commands[] = {"pub", "sub", NULL};
+  int cmd, status;
   memset(o, 0, sizeof *o);
   o->seed = 1;
   o->count = 100;
@@ -382,18 +406,10 @@ static int parse_args(probe_opts *o, int argc, char **argv)
   o->timeout_ms = 10000;
   o->max_frac = 100;
   tw_dds_opts_default(&o->dds);
-  if (argc < 3 || (strcmp(argv[1], "pub") != 0 && strcmp(argv[1], "sub") != 0))
-    return bad_arg("usage: tw_probe pub|sub state|truth|command|estimate|alert [options]; first argument",
-                   argc > 1 ? argv[1] : NULL);
-  o->pub = strcmp(argv[1], "pub") == 0;
-  if ((o->topic = find_topic(argv[2])) == NULL)
-    return bad_arg("unknown topic (state, truth, command, estimate, alert)", argv[2]);
-  for (int i = 3; i < argc; i++)
-    if (parse_opt(o, argc, argv, &i) != 0)
-      return -1;
-  if (o->kill_pid != 0 && (o->expect == NULL || strcmp(o->expect, "liveliness") != 0))
-    return bad_arg("--kill-pid needs --expect liveliness", "");
-  return 0;
+  if ((cmd = twb_cli_subcommand(PROG, argc, argv, commands, usage, &status)) < 0)
+    return status == 0 ? 1 : status;
+  o->pub = cmd == 0;
+  return parse_command(o, argc - 1, argv + 1);
 }
 
 /* ------------------------------------------------------------ time */
@@ -414,7 +430,7 @@ static void sleep_ms(double ms)
 
 /* ------------------------------------------------------------ publisher */
 
-static int wait_for_reader(dds_entity_t wr, int64_t timeout_ms)
+static int wait_for_reader(dds_entity_t wr, long long timeout_ms)
 {
   double t0 = now_ms();
   dds_publication_matched_status_t st;
@@ -425,7 +441,7 @@ static int wait_for_reader(dds_entity_t wr, int64_t timeout_ms)
       return 0;
     sleep_ms(5);
   }
-  fprintf(stderr, "tw_probe pub: no reader matched within %lld ms\n", (long long)timeout_ms);
+  fprintf(stderr, "tw_probe pub: no reader matched within %lld ms\n", timeout_ms);
   return -1;
 }
 
@@ -626,7 +642,7 @@ static int report_sub(const sub_state *st, int rc)
     printf("sub %s: %s never reported\n", o->topic->arg, o->expect);
   }
   if (rc == 1)
-    printf("sub %s: timed out after %lld ms\n", o->topic->arg, (long long)o->timeout_ms);
+    printf("sub %s: timed out after %lld ms\n", o->topic->arg, o->timeout_ms);
   fflush(stdout);
   return rc != 0 ? rc : bad ? 1 : 0;
 }
@@ -695,8 +711,8 @@ int main(int argc, char **argv)
   dds_entity_t pp;
   struct sigaction sa;
   int rc;
-  if (parse_args(&o, argc, argv) != 0)
-    return 2;
+  if ((rc = parse_args(&o, argc, argv)) != 0)
+    return rc == 1 ? 0 : TWB_CLI_BAD;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_signal;
   sigaction(SIGTERM, &sa, NULL);

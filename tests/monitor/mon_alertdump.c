@@ -1,13 +1,13 @@
 /* mon_alertdump: a late-joining Alert reader for the monitor's DDS test:
  * reads tiltwin/Alert (transient-local, keep-all) for a while and prints
  * every sample as a JSON line, the format of the alert log. */
+#include <getopt.h>
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 
 #include <dds/dds.h>
 
 #include "tiltwin.h"
+#include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
 #include "twmon_alert.h"
@@ -29,21 +29,50 @@ static int drain(dds_entity_t rd)
   return n;
 }
 
+#define PROG "mon_alertdump"
+
+static void usage(FILE *f)
+{
+  fprintf(f, "usage: mon_alertdump [--duration S] %s\n"
+             "Reads tiltwin/Alert for S s (default 2) and prints every sample as a JSON line.\n",
+          tw_dds_usage());
+}
+
+/* The command line into o and *duration. Returns 0 to run, 1 after --help
+ * or --version, TWB_CLI_BAD on a bad argument (reported). */
+static int parse_args(tw_dds_opts *o, double *duration, int argc, char **argv)
+{
+  static const struct option long_options[] = {
+    {"duration", required_argument, NULL, 'd'}, TWB_CLI_LONG_OPTIONS, TW_DDS_LONG_OPTIONS, {NULL, 0, NULL, 0}};
+  int c, rc;
+  twb_cli_reset();
+  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
+    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
+      return rc;
+    switch (c) {
+    case 'd':
+      if (twb_cli_number(PROG, "--duration", optarg, 0.0, 3600.0, duration) != 0)
+        return TWB_CLI_BAD;
+      break;
+    default:
+      if (tw_dds_cli_option(PROG, o, c, optarg) != 0)
+        return TWB_CLI_BAD;
+    }
+  }
+  if (twb_cli_no_operands(PROG, argc, argv) != 0)
+    return TWB_CLI_BAD;
+  return 0;
+}
+
 int main(int argc, char **argv)
 {
   tw_dds_opts o;
   char err[256];
   double duration = 2.0;
+  int rc;
   tw_dds_opts_default(&o);
-  for (int i = 1; i < argc; i++) {
-    int rc = tw_dds_parse_arg(&o, argc, argv, &i, err, sizeof err);
-    if (rc == 0 && strcmp(argv[i], "--duration") == 0 && i + 1 < argc)
-      duration = atof(argv[++i]);
-    else if (rc <= 0) {
-      fprintf(stderr, "mon_alertdump: %s\n", rc < 0 ? err : "usage: mon_alertdump [--domain N] [--duration S]");
-      return 2;
-    }
-  }
+  if ((rc = parse_args(&o, &duration, argc, argv)) != 0)
+    return rc == 1 ? 0 : TWB_CLI_BAD;
   dds_entity_t pp = tw_dds_participant_create(&o, err, sizeof err);
   if (pp < 0) {
     fprintf(stderr, "mon_alertdump: %s\n", err);

@@ -5,6 +5,7 @@
  * also publishes a PlantTruth off the estimate by known amounts (--validate).
  * --topics state,estimate,truth picks what this process plays (plant, twin). */
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdbool.h>
@@ -16,6 +17,7 @@
 #include <dds/dds.h>
 
 #include "tiltwin.h"
+#include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
 
@@ -61,51 +63,89 @@ static unsigned parse_topics(const char *v)
   return bits;
 }
 
+#define PROG "mon_testpub"
+
+static void usage(FILE *f)
+{
+  fprintf(f, "usage: mon_testpub [--duration S] [--rate HZ] [--vehicles N] [--tip-vehicle ID] [--pause-vehicle ID]\n"
+             "                   [--tip-from S] [--tip-until S] [--pause-from S] [--pause-until S]\n"
+             "                   [--garbage-at S] [--topics state,estimate,truth] %s\n"
+             "A vehicle id 0 is none; --garbage-at below 0: no garbage.\n",
+          tw_dds_usage());
+}
+
+enum { OPT_DURATION = 'd', OPT_RATE = 'r', OPT_VEHICLES = 'n', OPT_TIP_VEHICLE = 't', OPT_PAUSE_VEHICLE = 'p',
+       OPT_TIP_FROM = 'a', OPT_TIP_UNTIL = 'b', OPT_PAUSE_FROM = 'c', OPT_PAUSE_UNTIL = 'e', OPT_GARBAGE_AT = 'g',
+       OPT_TOPICS = 'T' };
+
+static const struct option long_options[] = {
+  {"duration", required_argument, NULL, OPT_DURATION},       {"rate", required_argument, NULL, OPT_RATE},
+  {"vehicles", required_argument, NULL, OPT_VEHICLES},       {"tip-vehicle", required_argument, NULL, OPT_TIP_VEHICLE},
+  {"pause-vehicle", required_argument, NULL, OPT_PAUSE_VEHICLE},
+  {"tip-from", required_argument, NULL, OPT_TIP_FROM},       {"tip-until", required_argument, NULL, OPT_TIP_UNTIL},
+  {"pause-from", required_argument, NULL, OPT_PAUSE_FROM},   {"pause-until", required_argument, NULL, OPT_PAUSE_UNTIL},
+  {"garbage-at", required_argument, NULL, OPT_GARBAGE_AT},   {"topics", required_argument, NULL, OPT_TOPICS},
+  TWB_CLI_LONG_OPTIONS,                                      TW_DDS_LONG_OPTIONS,
+  {NULL, 0, NULL, 0}};
+
+/* Times of the script (s): any finite value up to a year either way. */
+static int script_time(const char *opt, double *out)
+{
+  return twb_cli_number(PROG, opt, optarg, -3.2e7, 3.2e7, out);
+}
+
+/* A vehicle count or id (0: none) into *out; 0, or -1 (reported). */
+static int vehicle(const char *opt, long long lo, unsigned *out)
+{
+  long long v;
+  if (twb_cli_whole(PROG, opt, optarg, lo, 1000000, &v) != 0)
+    return -1;
+  *out = (unsigned)v;
+  return 0;
+}
+
+/* Applies the option getopt_long returned as c; 0, or -1 (reported). */
+static int apply_option(pub_opts *o, int c)
+{
+  switch (c) {
+  case OPT_DURATION: return twb_cli_number(PROG, "--duration", optarg, 0.0, 3.2e7, &o->duration);
+  case OPT_RATE: return twb_cli_number(PROG, "--rate", optarg, 1e-3, 1e4, &o->rate);
+  case OPT_VEHICLES: return vehicle("--vehicles", 1, &o->vehicles);
+  case OPT_TIP_VEHICLE: return vehicle("--tip-vehicle", 0, &o->tip_vehicle);
+  case OPT_PAUSE_VEHICLE: return vehicle("--pause-vehicle", 0, &o->pause_vehicle);
+  case OPT_TIP_FROM: return script_time("--tip-from", &o->tip_from);
+  case OPT_TIP_UNTIL: return script_time("--tip-until", &o->tip_until);
+  case OPT_PAUSE_FROM: return script_time("--pause-from", &o->pause_from);
+  case OPT_PAUSE_UNTIL: return script_time("--pause-until", &o->pause_until);
+  case OPT_GARBAGE_AT: return script_time("--garbage-at", &o->garbage_at);
+  case OPT_TOPICS:
+    if ((o->topics = parse_topics(optarg)) != 0)
+      return 0;
+    fprintf(stderr, PROG ": --topics: '%s' is not a list of state, estimate, truth\n", optarg);
+    return -1;
+  default: return tw_dds_cli_option(PROG, &o->dds, c, optarg);
+  }
+}
+
+/* Defaults, then argv. Returns 0 to run, 1 after --help or --version,
+ * TWB_CLI_BAD on a bad argument (reported). */
 static int parse(pub_opts *o, int argc, char **argv)
 {
-  char err[256];
+  int c, rc;
   *o = (pub_opts){.duration = 10, .rate = 100, .vehicles = 2, .tip_vehicle = 1, .pause_vehicle = 2,
                   .tip_from = 1.0, .tip_until = 6.0, .pause_from = 2.0, .pause_until = 3.5, .garbage_at = 0.5,
                   .topics = PUB_STATE | PUB_EST | PUB_TRUTH};
   tw_dds_opts_default(&o->dds);
-  for (int i = 1; i < argc; i++) {
-    int rc = tw_dds_parse_arg(&o->dds, argc, argv, &i, err, sizeof err);
-    if (rc < 0 || (rc == 0 && i + 1 >= argc)) {
-      fprintf(stderr, "mon_testpub: %s\n", rc < 0 ? err : "option without value");
-      return -1;
-    }
-    if (rc > 0)
-      continue;
-    const char *k = argv[i], *v = argv[++i];
-    char *end;
-    if (strcmp(k, "--topics") == 0) {
-      if ((o->topics = parse_topics(v)) == 0) {
-        fprintf(stderr, "mon_testpub: --topics: '%s' is not a list of state, estimate, truth\n", v);
-        return -1;
-      }
-      continue;
-    }
-    double x = strtod(v, &end);
-    if (*end != '\0' || !isfinite(x)) {
-      fprintf(stderr, "mon_testpub: %s: bad value '%s'\n", k, v);
-      return -1;
-    }
-    if (strcmp(k, "--duration") == 0) o->duration = x;
-    else if (strcmp(k, "--rate") == 0) o->rate = x;
-    else if (strcmp(k, "--vehicles") == 0) o->vehicles = (unsigned)x;
-    else if (strcmp(k, "--tip-vehicle") == 0) o->tip_vehicle = (unsigned)x;
-    else if (strcmp(k, "--pause-vehicle") == 0) o->pause_vehicle = (unsigned)x;
-    else if (strcmp(k, "--tip-from") == 0) o->tip_from = x;
-    else if (strcmp(k, "--tip-until") == 0) o->tip_until = x;
-    else if (strcmp(k, "--pause-from") == 0) o->pause_from = x;
-    else if (strcmp(k, "--pause-until") == 0) o->pause_until = x;
-    else if (strcmp(k, "--garbage-at") == 0) o->garbage_at = x;
-    else {
-      fprintf(stderr, "mon_testpub: unknown option %s\n", k);
-      return -1;
-    }
+  twb_cli_reset();
+  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
+    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
+      return rc;
+    if (apply_option(o, c) != 0)
+      return TWB_CLI_BAD;
   }
-  return (o->rate > 0 && o->vehicles > 0) ? 0 : -1;
+  if (twb_cli_no_operands(PROG, argc, argv) != 0)
+    return TWB_CLI_BAD;
+  return 0;
 }
 
 static tiltwin_ChassisState make_state(uint32_t vid, uint64_t seq, int64_t t_ns)
@@ -240,9 +280,10 @@ int main(int argc, char **argv)
 {
   pub p;
   char err[256];
+  int rc;
   memset(&p, 0, sizeof p);
-  if (parse(&p.o, argc, argv) != 0)
-    return 2;
+  if ((rc = parse(&p.o, argc, argv)) != 0)
+    return rc == 1 ? 0 : TWB_CLI_BAD;
   signal(SIGINT, on_stop);
   signal(SIGTERM, on_stop);
   if ((p.pp = tw_dds_participant_create(&p.o.dds, err, sizeof err)) < 0) {

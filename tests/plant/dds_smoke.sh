@@ -8,7 +8,7 @@ plant=$1 sub=$2 dom=$3 scen=$4
 "$plant" run "$scen" --domain "$dom" --realtime --duration 60 --quiet &
 pid=$!
 trap 'kill "$pid" 2>/dev/null' EXIT INT TERM
-"$sub" "$dom" 1 20; rc=$?
+"$sub" --domain "$dom" 1 20; rc=$?
 kill -TERM "$pid"
 wait "$pid"; prc=$?
 trap - EXIT INT TERM

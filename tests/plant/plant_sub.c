@@ -2,13 +2,15 @@
  * ChassisState and PlantTruth of one vehicle (states must pass the contract's
  * validator, source timestamps must be the simulated time), then commands
  * leg 0 to a position and waits until the state shows it there.
- * usage: plant_sub DOMAIN VEHICLE_ID TIMEOUT_S; exit 0 on success, 1 otherwise. */
+ * usage: plant_sub [DDS options] VEHICLE_ID TIMEOUT_S; exit 0 on success,
+ * 1 otherwise, 2 on a bad argument. */
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "tiltwin.h"
+#include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
 #include "tw_validate.h"
@@ -71,21 +73,51 @@ static int send_command(dds_entity_t w, uint32_t id, double target)
   return dds_write(w, &c) < 0 ? -1 : 0;
 }
 
+#define PROG "plant_sub"
+
+static void usage(FILE *f)
+{
+  fprintf(f, "usage: plant_sub [DDS options] VEHICLE_ID TIMEOUT_S\nDDS options: %s\n", tw_dds_usage());
+}
+
+/* The command line into o, *id and *timeout. Returns 0 to run, 1 after
+ * --help or --version, TWB_CLI_BAD on a bad argument (reported). */
+static int parse_args(tw_dds_opts *o, uint32_t *id, double *timeout, int argc, char **argv)
+{
+  static const struct option long_options[] = {
+    TWB_CLI_LONG_OPTIONS, TW_DDS_LONG_OPTIONS, {NULL, 0, NULL, 0}};
+  long long v;
+  int c, rc;
+  twb_cli_reset();
+  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
+    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
+      return rc;
+    if (tw_dds_cli_option(PROG, o, c, optarg) != 0)
+      return TWB_CLI_BAD;
+  }
+  if (argc - optind != 2) {
+    fprintf(stderr, PROG ": needs VEHICLE_ID and TIMEOUT_S (see --help)\n");
+    return TWB_CLI_BAD;
+  }
+  if (twb_cli_whole(PROG, "VEHICLE_ID", argv[optind], 0, 4294967295LL, &v) != 0 ||
+      twb_cli_number(PROG, "TIMEOUT_S", argv[optind + 1], 0.0, 3600.0, timeout) != 0)
+    return TWB_CLI_BAD;
+  *id = (uint32_t)v;
+  return 0;
+}
+
 int main(int argc, char **argv)
 {
   tw_dds_opts o;
   char err[256];
   dds_entity_t p, rs, rt, wc;
   seen s = {0, 0, 0, 0.0, 0.0, INT64_MIN};
-  int sent = 0, ok = 0;
-  uint32_t id;
-  double timeout;
-  if (argc != 4)
-    return 2;
+  int sent = 0, ok = 0, rc;
+  uint32_t id = 0;
+  double timeout = 0.0;
   tw_dds_opts_default(&o);
-  o.domain_id = (uint32_t)atoi(argv[1]);
-  id = (uint32_t)atoi(argv[2]);
-  timeout = atof(argv[3]);
+  if ((rc = parse_args(&o, &id, &timeout, argc, argv)) != 0)
+    return rc == 1 ? 0 : TWB_CLI_BAD;
   if ((p = tw_dds_participant_create(&o, err, sizeof err)) < 0) {
     fprintf(stderr, "plant_sub: %s\n", err);
     return 1;

@@ -2,8 +2,9 @@
  * monitor alerts, sys_rec recordings, the twin's counters) and prints the
  * numbers the shell drivers assert on: tip-over lead time, estimate errors
  * against PlantTruth, alert counts, exactly-once alert sets.
- * usage: sys_check lead|compare|once|alerts|counter|estimates|fault ... (see usage()) */
+ * usage: sys_check lead|compare|once|alerts|counter|estimates|gap|fault ... (see usage()) */
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,7 +12,10 @@
 
 #include <cjson/cJSON.h>
 
+#include "twb_cli.h"
 #include "twmon_tilt.h"
+
+#define PROG "sys_check"
 
 #define NS_PER_S 1e9
 
@@ -569,27 +573,33 @@ static int cmd_once(const char *log_path, const char *dump_path, const char *liv
  * (wall ns; 0 otherwise). */
 static int cmd_alerts(int argc, char **argv)
 {
+  static const struct option long_options[] = {
+    {"kind", required_argument, NULL, 'k'},    {"state", required_argument, NULL, 's'},
+    {"vehicle", required_argument, NULL, 'v'}, {"from", required_argument, NULL, 'f'},
+    {"until", required_argument, NULL, 'u'},   {NULL, 0, NULL, 0}};
   const char *kind = NULL, *state = NULL;
   double vehicle = -1, from = -INFINITY, until = INFINITY, first = NAN, recv = NAN;
   jlines al;
   size_t n = 0;
-  for (int i = 3; i + 1 < argc; i += 2) {
-    if (strcmp(argv[i], "--kind") == 0)
-      kind = argv[i + 1];
-    else if (strcmp(argv[i], "--state") == 0)
-      state = argv[i + 1];
-    else if (strcmp(argv[i], "--vehicle") == 0)
-      vehicle = arg(argv[i + 1]);
-    else if (strcmp(argv[i], "--from") == 0)
-      from = arg(argv[i + 1]);
-    else if (strcmp(argv[i], "--until") == 0)
-      until = arg(argv[i + 1]);
-    else {
-      fprintf(stderr, "sys_check alerts: unknown option %s\n", argv[i]);
-      return 2;
+  int c, bad = 0;
+  twb_cli_reset();
+  while (!bad && (c = getopt_long(argc, argv, ":", long_options, NULL)) != -1) {
+    switch (c) {
+    case 'k': kind = optarg; break;
+    case 's': state = optarg; break;
+    case 'v': bad = twb_cli_number(PROG, "--vehicle", optarg, 0, 4294967295.0, &vehicle); break;
+    case 'f': bad = twb_cli_number(PROG, "--from", optarg, -INFINITY, INFINITY, &from); break;
+    case 'u': bad = twb_cli_number(PROG, "--until", optarg, -INFINITY, INFINITY, &until); break;
+    default: return twb_cli_bad_option(PROG, c, argv);
     }
   }
-  if (jl_read(argv[2], &al) != 0)
+  if (bad)
+    return TWB_CLI_BAD;
+  if (argc - optind != 1) {
+    fprintf(stderr, PROG " alerts: needs one FILE (see --help)\n");
+    return TWB_CLI_BAD;
+  }
+  if (jl_read(argv[optind], &al) != 0)
     return 2;
   for (size_t i = 0; i < al.n; i++) {
     const cJSON *a = as_alert(al.v[i]);
@@ -688,39 +698,43 @@ static int cmd_fault(const char *path, double vehicle)
   return rc;
 }
 
-static int usage(void)
+static void usage(FILE *f)
 {
-  fprintf(stderr, "usage: sys_check lead PLANT_LOG ALERTS VEHICLE\n"
-                  "       sys_check compare NAME PLANT_LOG REC_LOG MARGIN_P95 ANGLE_P95 OFFSET_P95 MIN_SAME_WHEELS\n"
-                  "       sys_check once ALERT_LOG LATE_READER [LIVE_REC]\n"
-                  "       sys_check alerts FILE [--kind K] [--state S] [--vehicle V] [--from S] [--until S]\n"
-                  "       sys_check counter TWIN_STDERR KEY [SUBKEY]\n"
-                  "       sys_check estimates REC_LOG VEHICLE [AFTER_WALL_NS]\n"
-                  "       sys_check gap REC_LOG state|estimate VEHICLE\n"
-                  "       sys_check fault PLANT_LOG VEHICLE\n");
-  return 2;
+  fprintf(f, "usage: sys_check lead PLANT_LOG ALERTS VEHICLE\n"
+             "       sys_check compare NAME PLANT_LOG REC_LOG MARGIN_P95 ANGLE_P95 OFFSET_P95 MIN_SAME_WHEELS\n"
+             "       sys_check once ALERT_LOG LATE_READER [LIVE_REC]\n"
+             "       sys_check alerts FILE [--kind K] [--state S] [--vehicle V] [--from S] [--until S]\n"
+             "       sys_check counter TWIN_STDERR KEY [SUBKEY]\n"
+             "       sys_check estimates REC_LOG VEHICLE [AFTER_WALL_NS]\n"
+             "       sys_check gap REC_LOG state|estimate VEHICLE\n"
+             "       sys_check fault PLANT_LOG VEHICLE\n");
 }
 
 int main(int argc, char **argv)
 {
-  const char *c = argc > 1 ? argv[1] : "";
-  if (strcmp(c, "lead") == 0 && argc == 5)
+  static const char *const commands[] = {"lead", "compare", "once", "alerts", "counter",
+                                         "estimates", "gap", "fault", NULL};
+  int status, cmd = twb_cli_subcommand(PROG, argc, argv, commands, usage, &status);
+  if (cmd < 0)
+    return status;
+  if (cmd == 0 && argc == 5)
     return cmd_lead(argv[2], argv[3], arg(argv[4]));
-  if (strcmp(c, "compare") == 0 && argc == 9) {
+  if (cmd == 1 && argc == 9) {
     double tol[4] = {arg(argv[5]), arg(argv[6]), arg(argv[7]), arg(argv[8])};
     return cmd_compare(argv[2], argv[3], argv[4], tol);
   }
-  if (strcmp(c, "once") == 0 && (argc == 4 || argc == 5))
+  if (cmd == 2 && (argc == 4 || argc == 5))
     return cmd_once(argv[2], argv[3], argc == 5 ? argv[4] : NULL);
-  if (strcmp(c, "alerts") == 0 && argc >= 3)
-    return cmd_alerts(argc, argv);
-  if (strcmp(c, "counter") == 0 && (argc == 4 || argc == 5))
+  if (cmd == 3)
+    return cmd_alerts(argc - 1, argv + 1);
+  if (cmd == 4 && (argc == 4 || argc == 5))
     return cmd_counter(argv[2], argv[3], argc == 5 ? argv[4] : NULL);
-  if (strcmp(c, "estimates") == 0 && (argc == 4 || argc == 5))
+  if (cmd == 5 && (argc == 4 || argc == 5))
     return cmd_estimates(argv[2], arg(argv[3]), argc == 5 ? arg(argv[4]) : -1.0);
-  if (strcmp(c, "gap") == 0 && argc == 5)
+  if (cmd == 6 && argc == 5)
     return cmd_gap(argv[2], argv[3], arg(argv[4]));
-  if (strcmp(c, "fault") == 0 && argc == 4)
+  if (cmd == 7 && argc == 4)
     return cmd_fault(argv[2], arg(argv[3]));
-  return usage();
+  fprintf(stderr, PROG " %s: wrong number of arguments (see --help)\n", argv[1]);
+  return TWB_CLI_BAD;
 }

@@ -8,6 +8,7 @@
  * sample is lost to discovery.
  * usage: sys_garbage --template PLANT_LOG --base ID --count N [--period-ms P] [--readers R] [DDS options] */
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +18,7 @@
 #include <dds/dds.h>
 
 #include "tiltwin.h"
+#include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
 
@@ -101,56 +103,66 @@ static int load_template(const char *path, tiltwin_ChassisState *s)
   return rc;
 }
 
-static int long_arg(const char *name, const char *val, long lo, long hi, long *out)
+#define PROG "sys_garbage"
+
+static void usage(FILE *f)
 {
-  char *end;
-  errno = 0;
-  *out = strtol(val, &end, 10);
-  if (errno != 0 || *end != '\0' || end == val || *out < lo || *out > hi) {
-    fprintf(stderr, "sys_garbage: %s %s: expected an integer in [%ld, %ld]\n", name, val, lo, hi);
+  fprintf(f, "usage: sys_garbage --template PLANT_LOG [--base ID] [--count N] [--period-ms P] [--readers R]\n"
+             "                   %s\n",
+          tw_dds_usage());
+}
+
+/* A whole-number option's value in [lo, hi] into *out; 0, or -1 (reported). */
+static int long_arg(const char *name, long lo, long hi, long *out)
+{
+  long long v;
+  if (twb_cli_whole(PROG, name, optarg, lo, hi, &v) != 0)
     return -1;
-  }
+  *out = (long)v;
   return 0;
 }
 
+/* Applies the option getopt_long returned as c; 0, or -1 (reported). */
+static int apply_option(options *o, int c)
+{
+  switch (c) {
+  case 't': o->template_path = optarg; return 0;
+  case 'b': return long_arg("--base", 1, 4000000000L, &o->base);
+  case 'n': return long_arg("--count", 1, 100000, &o->count);
+  case 'p': return long_arg("--period-ms", 1, 10000, &o->period_ms);
+  case 'r': return long_arg("--readers", 0, 1000, &o->readers);
+  default: return tw_dds_cli_option(PROG, &o->dds, c, optarg);
+  }
+}
+
+/* Defaults, then argv. Returns 0 to run, 1 after --help or --version,
+ * TWB_CLI_BAD on a bad argument (reported). */
 static int parse_args(int argc, char **argv, options *o)
 {
-  char err[256];
+  static const struct option long_options[] = {
+    {"template", required_argument, NULL, 't'}, {"base", required_argument, NULL, 'b'},
+    {"count", required_argument, NULL, 'n'},    {"period-ms", required_argument, NULL, 'p'},
+    {"readers", required_argument, NULL, 'r'},  TWB_CLI_LONG_OPTIONS,
+    TW_DDS_LONG_OPTIONS,                        {NULL, 0, NULL, 0}};
+  int c, rc;
   tw_dds_opts_default(&o->dds);
   o->template_path = NULL;
   o->base = 900;
   o->count = 10;
   o->period_ms = 20;
   o->readers = 1;
-  for (int i = 1; i < argc; i++) {
-    int rc = tw_dds_parse_arg(&o->dds, argc, argv, &i, err, sizeof err);
-    const char *a = argv[i];
-    if (rc < 0) {
-      fprintf(stderr, "sys_garbage: %s\n", err);
-      return -1;
-    }
-    if (rc == 1)
-      continue;
-    if (i + 1 >= argc) {
-      fprintf(stderr, "sys_garbage: %s: unknown option or missing value\n", a);
-      return -1;
-    }
-    const char *v = argv[++i];
-    if (strcmp(a, "--template") == 0)
-      o->template_path = v;
-    else if ((strcmp(a, "--base") == 0 && long_arg(a, v, 1, 4000000000L, &o->base) == 0) ||
-             (strcmp(a, "--count") == 0 && long_arg(a, v, 1, 100000, &o->count) == 0) ||
-             (strcmp(a, "--period-ms") == 0 && long_arg(a, v, 1, 10000, &o->period_ms) == 0) ||
-             (strcmp(a, "--readers") == 0 && long_arg(a, v, 0, 1000, &o->readers) == 0))
-      continue;
-    else {
-      fprintf(stderr, "sys_garbage: bad option %s %s\n", a, v);
-      return -1;
-    }
+  twb_cli_reset();
+  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
+    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
+      return rc;
+    if (apply_option(o, c) != 0)
+      return TWB_CLI_BAD;
   }
+  if (twb_cli_no_operands(PROG, argc, argv) != 0)
+    return TWB_CLI_BAD;
   if (o->template_path == NULL) {
-    fprintf(stderr, "sys_garbage: --template PLANT_LOG is required\n");
-    return -1;
+    fprintf(stderr, PROG ": --template PLANT_LOG is required (see --help)\n");
+    return TWB_CLI_BAD;
   }
   return 0;
 }
@@ -230,10 +242,12 @@ int main(int argc, char **argv)
   options o;
   tiltwin_ChassisState tmpl;
   char err[256];
-  int status = 1;
+  int status = 1, rc;
   memset(&tmpl, 0, sizeof tmpl);
-  if (parse_args(argc, argv, &o) != 0 || load_template(o.template_path, &tmpl) != 0)
-    return 2;
+  if ((rc = parse_args(argc, argv, &o)) != 0)
+    return rc == 1 ? 0 : TWB_CLI_BAD;
+  if (load_template(o.template_path, &tmpl) != 0)
+    return TWB_CLI_BAD;
   dds_entity_t pp = tw_dds_participant_create(&o.dds, err, sizeof err);
   if (pp < 0) {
     fprintf(stderr, "sys_garbage: %s\n", err);

@@ -4,6 +4,7 @@
  * compare it with the plant's log.
  * usage: sys_rec --out FILE [--duration S] [DDS options] */
 #include <errno.h>
+#include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +15,7 @@
 #include <dds/dds.h>
 
 #include "tiltwin.h"
+#include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
 #include "twmon_alert.h"
@@ -141,36 +143,42 @@ static int drain(dds_entity_t rd, rec_kind kind, FILE *out)
   return n < 0 ? -1 : 0;
 }
 
+#define PROG "sys_rec"
+
+static void usage(FILE *f)
+{
+  fprintf(f, "usage: sys_rec --out FILE [--duration S] %s\n", tw_dds_usage());
+}
+
+/* The command line into o, *out and *duration. Returns 0 to run, 1 after
+ * --help or --version, TWB_CLI_BAD on a bad argument (reported). */
 static int parse_args(int argc, char **argv, tw_dds_opts *o, const char **out, double *duration)
 {
-  char err[256];
-  for (int i = 1; i < argc; i++) {
-    int rc = tw_dds_parse_arg(o, argc, argv, &i, err, sizeof err);
-    if (rc < 0) {
-      fprintf(stderr, "sys_rec: %s\n", err);
-      return -1;
-    }
-    if (rc == 1)
-      continue;
-    if (strcmp(argv[i], "--out") == 0 && i + 1 < argc)
-      *out = argv[++i];
-    else if (strcmp(argv[i], "--duration") == 0 && i + 1 < argc) {
-      char *end;
-      errno = 0;
-      *duration = strtod(argv[++i], &end);
-      if (errno != 0 || *end != '\0' || !(*duration > 0.0 && *duration < 1e6)) {
-        fprintf(stderr, "sys_rec: --duration %s: expected seconds in (0, 1e6)\n", argv[i]);
-        return -1;
-      }
-    } else {
-      fprintf(stderr, "sys_rec: unknown option %s; usage: sys_rec --out FILE [--duration S] %s\n", argv[i],
-              tw_dds_usage());
-      return -1;
+  static const struct option long_options[] = {
+    {"out", required_argument, NULL, 'o'}, {"duration", required_argument, NULL, 'd'},
+    TWB_CLI_LONG_OPTIONS,                  TW_DDS_LONG_OPTIONS,
+    {NULL, 0, NULL, 0}};
+  int c, rc;
+  twb_cli_reset();
+  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
+    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
+      return rc;
+    switch (c) {
+    case 'o': *out = optarg; break;
+    case 'd':
+      if (twb_cli_number(PROG, "--duration", optarg, 1e-3, 1e6, duration) != 0)
+        return TWB_CLI_BAD;
+      break;
+    default:
+      if (tw_dds_cli_option(PROG, o, c, optarg) != 0)
+        return TWB_CLI_BAD;
     }
   }
+  if (twb_cli_no_operands(PROG, argc, argv) != 0)
+    return TWB_CLI_BAD;
   if (*out == NULL) {
-    fprintf(stderr, "sys_rec: --out FILE is required\n");
-    return -1;
+    fprintf(stderr, PROG ": --out FILE is required (see --help)\n");
+    return TWB_CLI_BAD;
   }
   return 0;
 }
@@ -202,11 +210,11 @@ int main(int argc, char **argv)
   char err[256];
   dds_entity_t pp, rd[3], ws;
   FILE *out;
-  int status = 1;
+  int status = 1, rc;
   struct sigaction sa;
   tw_dds_opts_default(&o);
-  if (parse_args(argc, argv, &o, &path, &duration) != 0)
-    return 2;
+  if ((rc = parse_args(argc, argv, &o, &path, &duration)) != 0)
+    return rc == 1 ? 0 : TWB_CLI_BAD;
   if ((out = fopen(path, "w")) == NULL) {
     fprintf(stderr, "sys_rec: %s: cannot open for writing: %s\n", path, strerror(errno));
     return 2;
