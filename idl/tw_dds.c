@@ -108,46 +108,6 @@ int tw_dds_cli_option(const char *prog, tw_dds_opts *opts, int code, const char 
   return -1;
 }
 
-int tw_dds_parse_arg(tw_dds_opts *opts, int argc, char **argv, int *i, char *err, size_t errlen)
-{
-  const char *opt = argv[*i];
-  const char *val;
-  if (strcmp(opt, "--domain") != 0 && strcmp(opt, "--dds-config") != 0 && strcmp(opt, "--dds-tag") != 0 &&
-      strcmp(opt, "--dds-trace") != 0)
-    return 0;
-  if (*i + 1 >= argc) {
-    snprintf(err, errlen, "%s needs a value", opt);
-    return -1;
-  }
-  val = argv[++*i];
-  if (strcmp(opt, "--domain") == 0) {
-    if (parse_domain(val, &opts->domain_id) != 0) {
-      snprintf(err, errlen, "--domain: '%s' is not a domain id in 0..230", val);
-      return -1;
-    }
-    opts->bad_domain_env = NULL; /* the option overrides the environment */
-  } else if (strcmp(opt, "--dds-config") == 0) {
-    if (access(val, R_OK) != 0) {
-      snprintf(err, errlen, "--dds-config: cannot read '%s': %s", val, strerror(errno));
-      return -1;
-    }
-    opts->config = val;
-  } else if (strcmp(opt, "--dds-trace") == 0) {
-    if (val[0] == '\0' || strpbrk(val, "<>&\"'") != NULL) {
-      snprintf(err, errlen, "--dds-trace: '%s' must be a non-empty file name free of XML characters", val);
-      return -1;
-    }
-    opts->trace = val;
-  } else {
-    if (val[0] == '\0' || strpbrk(val, "<>&\"'") != NULL) {
-      snprintf(err, errlen, "--dds-tag: '%s' must be non-empty and free of XML characters", val);
-      return -1;
-    }
-    opts->tag = val;
-  }
-  return 1;
-}
-
 /* The base configuration, malloc'd: "file://" + the --dds-config file's
  * absolute path, else CYCLONEDDS_URI (which replaces the default entirely),
  * else the built-in loopback XML. NULL with errno set on failure. */

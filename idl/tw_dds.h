@@ -49,11 +49,6 @@ int tw_dds_option(tw_dds_opts *opts, int code, const char *arg, char *err, size_
  * said on stderr as "prog: reason". Returns 0, or -1 (as twb_cli_number). */
 int tw_dds_cli_option(const char *prog, tw_dds_opts *opts, int code, const char *arg);
 
-/* Consumes one DDS option at argv[*i] (--domain N, --dds-config FILE,
- * --dds-tag TAG, --dds-trace FILE), advancing *i past its value. Returns 1 when consumed, 0 when
- * argv[*i] is not a DDS option, -1 on a bad value (message in err). */
-int tw_dds_parse_arg(tw_dds_opts *opts, int argc, char **argv, int *i, char *err, size_t errlen);
-
 /* One line of usage text for the options above. */
 const char *tw_dds_usage(void);
 
