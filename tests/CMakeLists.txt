@@ -16,6 +16,6 @@ function(tiltwin_unit_test name src)
 endfunction()
 
 # One folder per area; each owns its CMakeLists.txt.
-foreach(area base wire kin model twin plant dds monitor system reproduce)
+foreach(area base wire kin model twin plant dds monitor system reproduce cli)
   add_subdirectory(${area})
 endforeach()
