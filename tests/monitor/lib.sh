@@ -1,10 +1,16 @@
 # lib.sh: shared helpers of the tests/monitor shell drivers: a fresh work dir
-# ($WORK, set by the driver before it sources this file), cleanup by pid on
-# every exit path (tests/lib/proc.sh: proc_start/proc_stop/proc_kill...), the
-# failure report, and polling for matching lines of the monitor's output.
+# ($WORK, set by the driver before it sources this file), a DDS tag unique to
+# this run, cleanup by pid on every exit path (tests/lib/proc.sh:
+# proc_start/proc_stop/proc_kill...), the failure report, and polling for
+# matching lines of the monitor's output.
 set -u
 . "$(dirname "$0")/../lib/proc.sh"
 rm -rf "$WORK" && mkdir -p "$WORK" || exit 1
+# The domain id alone does not isolate this run (another build tree numbers
+# its test domains the same way); a discovery tag unique to this run does.
+# Every process picks it up through tw_dds_opts_default().
+TILTWIN_DDS_TAG=twmon-$$
+export TILTWIN_DDS_TAG
 trap 'proc_cleanup' EXIT
 trap 'exit 1' INT TERM
 
