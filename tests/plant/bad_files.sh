@@ -25,7 +25,7 @@ for f in "$dir"/*.json; do
 done
 good=$dir/../../../config/scenarios/idle_flat.json
 check "no arguments" 2 "usage" "$plant"
-check "unknown option" 2 "unknown option --bogus" "$plant" run "$good" --no-dds --bogus
+check "unknown option" 2 "unknown option '--bogus'" "$plant" run "$good" --no-dds --bogus
 check "bad rate" 2 "--rate" "$plant" run "$good" --no-dds --rate 7000
 check "rate not a divisor" 2 "--rate 300" "$plant" run "$good" --no-dds --fast --rate 300
 check "bad fleet" 2 "--fleet" "$plant" run "$good" --no-dds --fleet 0
