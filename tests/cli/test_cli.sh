@@ -63,8 +63,8 @@ check_program() {
   # shellcheck disable=SC2086 # split the specification at '|'
   set -- $1
   unset IFS
-  prog=$1 args=$2 option=$3
-  shift 3
+  prog=$1 args=${2-} option=${3-}
+  shift $(($# < 3 ? $# : 3)) # trailing empty fields are not split off
   name=$(basename "$prog")
   answers_usage "$name --help" "$prog" --help
   run "$prog" --version
@@ -81,8 +81,10 @@ check_program() {
   fi
   # shellcheck disable=SC2086
   refuses "$name: unknown option" "--no-such-option" "$prog" $args --no-such-option
-  # shellcheck disable=SC2086
-  refuses "$name: missing value" "$option" "$prog" $args "$option"
+  if [ -n "$option" ]; then
+    # shellcheck disable=SC2086
+    refuses "$name: missing value" "$option" "$prog" $args "$option"
+  fi
   for bad in "$@"; do
     # shellcheck disable=SC2086 # bad: an option and its malformed value
     refuses "$name: malformed value" "$bad" "$prog" $args $bad
