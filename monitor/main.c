@@ -83,13 +83,13 @@ static int emit(void *ud, const tiltwin_Alert *al)
     size_t cap = a->cap_pending ? 2 * a->cap_pending : 64;
     tiltwin_Alert *np = realloc(a->pending, cap * sizeof *np);
     if (np == NULL)
-      return -1;
+      return TWB_ENOMEM;
     a->pending = np;
     a->cap_pending = cap;
   }
   if (twmon_log_write(a->log, al, err, sizeof err) != 0) {
     fprintf(stderr, "tiltwin-monitor: %s (alert not raised yet, retried)\n", err);
-    return -1;
+    return TWB_EIO;
   }
   a->pending[a->npending++] = *al;
   return 0;
@@ -149,8 +149,8 @@ static void on_state(app *a, const tiltwin_ChassisState *s, dds_instance_handle_
 {
   char why[200];
   int first = 0;
-  tw_val_result r = twmon_on_state(a->mon, s, mono_ns(), &first, why, sizeof why);
-  if (r == TW_VAL_OK)
+  int rc = twmon_on_state(a->mon, s, mono_ns(), &first, why, sizeof why);
+  if (rc == TWB_OK)
     twmon_note_writer(a->mon, s->vehicle_id, TWMON_SRC_PLANT, writer);
   else if (first)
     fprintf(stderr, "tiltwin-monitor: vehicle %u: state seq %llu rejected: %s (counted; reported once per kind)\n",
@@ -163,7 +163,7 @@ static void on_estimate(app *a, const tiltwin_TwinEstimate *e, dds_instance_hand
   int rc = twmon_on_estimate(a->mon, e, mono_ns(), why, sizeof why);
   if (rc == 0)
     twmon_note_writer(a->mon, e->vehicle_id, TWMON_SRC_TWIN, writer);
-  else if (rc == TWB_EINVAL)
+  else if (rc == TWB_EREJECTED)
     fprintf(stderr, "tiltwin-monitor: vehicle %u: estimate %llu rejected: %s\n", e->vehicle_id,
             (unsigned long long)e->seq, why);
 }

@@ -106,8 +106,8 @@ int twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t now_ns, int 
 /* One TwinEstimate: checks it (tw_validate_estimate: finite margins, unit
  * axis, ordered finite trajectory of at most MAX_PRED points), clears
  * STALE_TWIN, keeps its prediction and steps TIP_WARNING and TIP_IMMINENT at
- * data time e->t_ns. Returns 0, TWB_EINVAL when rejected (counted; reason in
- * detail), or TWB_ENOMEM. */
+ * data time e->t_ns. Returns 0, TWB_EREJECTED (counted; reason in detail),
+ * or TWB_ENOMEM. */
 int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail, size_t detail_len);
 
 /* One PlantTruth (validation mode): compared with the twin's estimate made

@@ -77,7 +77,7 @@ int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, c
 {
   if (tw_validate_estimate(e, &m->lim, detail, detail_len) != TW_VAL_OK) {
     m->st.estimates_rejected++;
-    return TWB_EINVAL;
+    return TWB_EREJECTED;
   }
   twmon_vehicle *v = twmon__get_or_add(m, e->vehicle_id);
   if (v == NULL)

@@ -556,14 +556,14 @@ static void garbage_rejected_and_counted(void **state)
   tiltwin_TiltPoint pts[8];
   tiltwin_TwinEstimate e = estimate_at(1, 1, 0, 0.0, pts, 8);
   e.fa_measure = NAN;
-  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EINVAL);
+  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EREJECTED);
   e = estimate_at(1, 1, 0, 0.0, pts, 8);
   e.axis_dir[1] = 0.5;
-  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EINVAL);
+  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EREJECTED);
   assert_string_equal(why, "estimate field axis_dir: not a unit vector"); /* the monitor logs this text */
   e = estimate_at(1, 1, 0, 0.0, pts, 8);
   pts[3].t = 0.0f;
-  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EINVAL);
+  assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EREJECTED);
   assert_int_equal(sts->estimates_rejected, 3);
   assert_int_equal(s.n, 0);
   twmon_destroy(m);
