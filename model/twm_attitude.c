@@ -51,7 +51,7 @@ int twm_attitude_tilt_rate(const double q_wxyz[4], const double gyro[3], const d
   double R[3][3], a[3], w[3];
   if (!unit_axis(u, a) || twm_attitude_frame(q_wxyz, R) != TWB_OK)
     return TWB_EINVAL;
-  twb_mv(TWM_CM33(R), gyro, w);
+  twb_mv(TWB_CM33(R), gyro, w);
   *rate = twb_dot(w, a);
   return TWB_OK;
 }

@@ -67,7 +67,7 @@ static double axis_inertia(const twm_body_state *b, const double p[3], const dou
   double r[3], ur[3], Iu[3];
   twb_axpy(b->com, -1.0, p, r);
   twb_cross(u, r, ur);
-  twb_mv(TWM_CM33(b->inertia), u, Iu);
+  twb_mv(TWB_CM33(b->inertia), u, Iu);
   return twb_dot(u, Iu) + b->mass * twb_dot(ur, ur);
 }
 
@@ -267,7 +267,7 @@ int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const tw
       fit_normal(leg, in_contact, ghat, in->ground_hint_O, in->max_ground_turn, n);
   }
   for (int k = 0; k < TWM_NWHEELS; k++)
-    twb_mv(TWM_CM33(R), p[k], p_Gl[k]);
+    twb_mv(TWB_CM33(R), p[k], p_Gl[k]);
   if (normal_O != NULL)
     memcpy(normal_O, n, sizeof n);
   return TWB_OK;

@@ -10,7 +10,6 @@
 /* C before C23 does not convert double[4][4] to const double[4][4]
  * implicitly; wrap non-const arguments of the functions below in these. */
 #define TWM_CT44(T) ((const double(*)[4])(T))
-#define TWM_CM33(M) ((const double(*)[3])(M))
 
 /* Homogeneous transform exp([xi] theta) of a revolute joint with unit axis w
  * through point q, turning by theta (rad, right hand about w). The twist is

@@ -26,7 +26,7 @@ static void displace_body(twm_body_state *s, const double T[4][4])
     for (int k = 0; k < 3; k++)
       R[i][k] = T[i][k];
   twm_T_apply(T, s->com, s->com);
-  twb_rotate_tensor(TWM_CM33(R), TWM_CM33(s->inertia), s->inertia);
+  twb_rotate_tensor(TWB_CM33(R), TWB_CM33(s->inertia), s->inertia);
 }
 
 /* Arm + wheel of the front-left leg lumped into one body in the leg frame

@@ -53,7 +53,7 @@ int trp_model_side(twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *
       (rc = twm_kin_wheel_centres(in->chassis, &ct.j0, cen_O)) != TWB_OK)
     return rc;
   for (int k = 0; k < TWM_NWHEELS; k++)
-    twb_mv(TWM_CM33(R), cen_O[k], cen[k]);
+    twb_mv(TWB_CM33(R), cen_O[k], cen[k]);
   out->wheel_a = in->side > 0 ? TWM_FL : TWM_FR;
   out->wheel_b = in->side > 0 ? TWM_RL : TWM_RR;
   lifted[0] = in->side > 0 ? TWM_FR : TWM_FL;
@@ -71,7 +71,7 @@ int trp_model_side(twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *
   ct.wheel_b = out->wheel_b;
   ct.wheel_c = out->wheel_c;
   /* gravity alone (the paper's model: no inertial load), in O from the attitude */
-  twb_mtv(TWM_CM33(R), g_Gl, ct.g_eff_O);
+  twb_mtv(TWB_CM33(R), g_Gl, ct.g_eff_O);
   cfg.method = in->method;
   rc = twm_predict_chassis(sol, &ct, out->phi0, out->rate0, in->horizon, in->nout, &cfg, &pr);
   if (rc != TWB_OK)
