@@ -4,6 +4,6 @@
 add_executable(tw_loadgen tw_loadgen.c lg_record.c lg_stats.c)
 target_link_libraries(tw_loadgen PRIVATE tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON m)
 add_executable(tw_benchreport tw_benchreport.c lg_stats.c)
-target_link_libraries(tw_benchreport PRIVATE PkgConfig::CJSON m)
+target_link_libraries(tw_benchreport PRIVATE tiltwin_base PkgConfig::CJSON m)
 add_executable(tw_engine_replay tw_engine_replay.c lg_record.c lg_stats.c)
 target_link_libraries(tw_engine_replay PRIVATE tiltwin_twin_engine PkgConfig::CJSON m)

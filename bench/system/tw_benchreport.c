@@ -22,6 +22,9 @@
 #include <cjson/cJSON.h>
 
 #include "lg_stats.h"
+#include "twb_cli.h"
+
+#define PROG "tw_benchreport"
 
 #define MAX_RUNS 256
 #define MAX_FLEETS 64
@@ -478,28 +481,34 @@ static int print_window(const char *stats_path, const char *loadgen_path)
   return 0;
 }
 
+static void usage(FILE *f)
+{
+  fprintf(f, "usage: tw_benchreport table RESULTS.jsonl | check RESULTS.jsonl N [TWIN_CONFIG] |"
+             " window TWIN_STATS LOADGEN.json\n"
+             "       tw_benchreport --help | --version\n");
+}
+
 int main(int argc, char **argv)
 {
+  static const char *const commands[] = {"table", "check", "window", NULL};
   static results r;
-  char *end;
-  if (argc == 4 && strcmp(argv[1], "window") == 0)
+  long long n;
+  int status, cmd = twb_cli_subcommand(PROG, argc, argv, commands, usage, &status);
+  if (cmd < 0)
+    return status;
+  if (cmd == 2 && argc == 4)
     return print_window(argv[2], argv[3]);
-  if (argc < 3 || (strcmp(argv[1], "table") != 0 && strcmp(argv[1], "check") != 0) ||
-      (strcmp(argv[1], "check") == 0 && argc != 4 && argc != 5)) {
-    fprintf(stderr, "usage: tw_benchreport table RESULTS.jsonl | check RESULTS.jsonl N [TWIN_CONFIG] |"
-                    " window TWIN_STATS LOADGEN.json\n");
-    return 2;
+  if (!((cmd == 0 && argc == 3) || (cmd == 1 && (argc == 4 || argc == 5)))) {
+    fprintf(stderr, PROG " %s: wrong number of arguments (see --help)\n", argv[1]);
+    return TWB_CLI_BAD;
   }
   if (load(argv[2], &r) != 0)
-    return 2;
-  if (strcmp(argv[1], "check") == 0) {
-    double n = strtod(argv[3], &end);
+    return TWB_CLI_BAD;
+  if (cmd == 1) {
     int kept, runs;
-    if (end == argv[3] || *end != '\0') {
-      fprintf(stderr, "tw_benchreport: check: '%s' is not a fleet size\n", argv[3]);
-      return 2;
-    }
-    count_kept(&r, argc > 4 ? series_of(&r, argv[4]) : 0, n, &kept, &runs);
+    if (twb_cli_whole(PROG " check", "N", argv[3], 1, 1000000, &n) != 0)
+      return TWB_CLI_BAD;
+    count_kept(&r, argc > 4 ? series_of(&r, argv[4]) : 0, (double)n, &kept, &runs);
     return runs > 0 && kept == runs ? 0 : 1;
   }
   if (r.load_start[0] != '\0')
