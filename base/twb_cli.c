@@ -57,6 +57,23 @@ int twb_cli_common(const char *prog, int c, char *const argv[], void (*usage)(FI
   }
 }
 
+int twb_cli_parse(const char *prog, int argc, char *argv[], const struct option *opts, void (*usage)(FILE *),
+                  twb_cli_option_fn *apply, void *user, int *first)
+{
+  int c, rc;
+  twb_cli_reset();
+  while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
+    if ((rc = twb_cli_common(prog, c, argv, usage)) != 0)
+      return rc;
+    if (apply == NULL || apply(user, c) != 0)
+      return TWB_CLI_BAD;
+  }
+  if (first == NULL)
+    return twb_cli_no_operands(prog, argc, argv);
+  *first = optind;
+  return 0;
+}
+
 int twb_cli_no_operands(const char *prog, int argc, char *const argv[])
 {
   if (optind >= argc)

@@ -44,6 +44,21 @@ int twb_cli_bad_option(const char *prog, int c, char *const argv[]);
  * then exits 0). Returns 0 for any other c: the program's own option. */
 int twb_cli_common(const char *prog, int c, char *const argv[], void (*usage)(FILE *));
 
+/* A program's own option, as getopt_long returned it in c (its value in
+ * optarg). Returns 0, or nonzero after one line on stderr. */
+typedef int twb_cli_option_fn(void *user, int c);
+
+/* The getopt_long loop of every program: twb_cli_reset, then every option
+ * of argv (argv[0] the program or its sub-command) in opts through
+ * twb_cli_common (--help, --version, bad options) or apply(user, c) (may be
+ * NULL when opts has no options of the program's own). Returns 0 to go on,
+ * with the operands, in their order, at argv[*first..argc-1]; first NULL:
+ * the program takes none and any left is refused (twb_cli_no_operands).
+ * Returns 1 after --help or --version (the program then exits 0), or
+ * TWB_CLI_BAD after one line on stderr. */
+int twb_cli_parse(const char *prog, int argc, char *argv[], const struct option *opts, void (*usage)(FILE *),
+                  twb_cli_option_fn *apply, void *user, int *first);
+
 /* After getopt_long's loop, for a program that takes no operands: returns 0
  * when none is left (argv[optind..argc-1]), else TWB_CLI_BAD after
  * "prog: unexpected argument 'X' (see --help)" on stderr. */

@@ -42,10 +42,17 @@ static const struct option run_options[] = {
   TWB_CLI_LONG_OPTIONS,                                TW_DDS_LONG_OPTIONS,
   {NULL, 0, NULL, 0}};
 
-/* Applies the option getopt_long returned as c. Returns 0, or -1 after
- * saying why on stderr. */
-static int apply_option(twp_run_opts *o, int c, int *quiet)
+/* What "run"'s options set. */
+typedef struct run_args {
+  twp_run_opts *o;
+  int *quiet;
+} run_args;
+
+/* twb_cli_option_fn: applies the option getopt_long returned as c. Returns
+ * 0, or -1 after saying why on stderr. */
+static int apply_option(void *user, int c)
 {
+  twp_run_opts *o = ((run_args *)user)->o;
   long long n;
   switch (c) {
   case OPT_LOG: o->log_path = optarg; break;
@@ -53,7 +60,7 @@ static int apply_option(twp_run_opts *o, int c, int *quiet)
   case OPT_NO_DDS: o->use_dds = 0; break;
   case OPT_FAST: o->realtime = 0; break;
   case OPT_REALTIME: o->realtime = 1; break;
-  case OPT_QUIET: *quiet = 1; break;
+  case OPT_QUIET: *((run_args *)user)->quiet = 1; break;
   case OPT_RATE: return twb_cli_number(PROG, "--rate", optarg, 0.1, 1000.0, &o->rate);
   case OPT_DURATION: return twb_cli_number(PROG, "--duration", optarg, 1e-3, 1e6, &o->duration);
   case OPT_FLEET:
@@ -76,22 +83,18 @@ static int apply_option(twp_run_opts *o, int c, int *quiet)
  * 1 when --help or --version was answered, TWB_CLI_BAD on a bad argument. */
 static int parse_run(twp_run_opts *o, int argc, char **argv, int *quiet)
 {
-  int c, rc;
-  twb_cli_reset();
-  while ((c = getopt_long(argc, argv, ":h", run_options, NULL)) != -1) {
-    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
-      return rc;
-    if (apply_option(o, c, quiet) != 0)
-      return TWB_CLI_BAD;
-  }
-  if (optind >= argc) {
+  run_args args = {o, quiet};
+  int first, rc = twb_cli_parse(PROG, argc, argv, run_options, usage, apply_option, &args, &first);
+  if (rc != 0)
+    return rc;
+  if (first >= argc) {
     fprintf(stderr, PROG ": run: no SCENARIO file given (see --help)\n");
     return TWB_CLI_BAD;
   }
   /* getopt_long moved the scenario files, in their order, behind the options. */
-  o->scenario = argv[optind];
-  o->more = (const char *const *)&argv[optind + 1];
-  o->n_more = argc - optind - 1;
+  o->scenario = argv[first];
+  o->more = (const char *const *)&argv[first + 1];
+  o->n_more = argc - first - 1;
   return 0;
 }
 

@@ -11,7 +11,6 @@
 #include "trp_internal.h"
 #include "twb_cli.h"
 
-#define GO_ON (-1) /* parse_args: run with the options read */
 
 static void usage(FILE *f)
 {
@@ -25,15 +24,14 @@ static void usage(FILE *f)
              "  --version        print the version and exit\n");
 }
 
-enum { OPT_OUT = 256, OPT_SCENARIOS, OPT_QUICK, OPT_NO_PLOTS, OPT_VERSION };
+enum { OPT_OUT = 256, OPT_SCENARIOS, OPT_QUICK, OPT_NO_PLOTS };
 
 static const struct option LONG_OPTIONS[] = {
   {"out", required_argument, NULL, OPT_OUT},
   {"scenarios", required_argument, NULL, OPT_SCENARIOS},
   {"quick", no_argument, NULL, OPT_QUICK},
   {"no-plots", no_argument, NULL, OPT_NO_PLOTS},
-  {"help", no_argument, NULL, 'h'},
-  {"version", no_argument, NULL, OPT_VERSION},
+  TWB_CLI_LONG_OPTIONS,
   {NULL, 0, NULL, 0},
 };
 
@@ -45,35 +43,20 @@ static int take_dir(const char *name, const char **dir)
     return TWB_CLI_BAD;
   }
   *dir = optarg;
-  return GO_ON;
+  return 0;
 }
 
-/* Reads the options into o. Returns GO_ON, or the exit status: 0 after
- * --help or --version, TWB_CLI_BAD after one line on stderr. */
-static int parse_args(int argc, char **argv, trp_options *o)
+/* twb_cli_option_fn: one of tiltwin-reproduce's own options into the trp_options. */
+static int apply_option(void *user, int c)
 {
-  int c, rc = GO_ON;
-  o->out = NULL;
-  o->dir = TILTWIN_SOURCE_CONFIG "/scenarios";
-  o->quick = 0;
-  o->plots = 1;
-  opterr = 0;
-  while (rc == GO_ON && (c = getopt_long(argc, argv, ":h", LONG_OPTIONS, NULL)) != -1) {
-    switch (c) {
-    case OPT_OUT: rc = take_dir("out", &o->out); break;
-    case OPT_SCENARIOS: rc = take_dir("scenarios", &o->dir); break;
-    case OPT_QUICK: o->quick = 1; break;
-    case OPT_NO_PLOTS: o->plots = 0; break;
-    case 'h': usage(stdout); return 0;
-    case OPT_VERSION: twb_cli_version(TRP_PROG); return 0;
-    default: return twb_cli_bad_option(TRP_PROG, c, argv);
-    }
+  trp_options *o = user;
+  switch (c) {
+  case OPT_OUT: return take_dir("out", &o->out);
+  case OPT_SCENARIOS: return take_dir("scenarios", &o->dir);
+  case OPT_QUICK: o->quick = 1; return 0;
+  case OPT_NO_PLOTS: o->plots = 0; return 0;
+  default: return TWB_CLI_BAD;
   }
-  if (rc == GO_ON && optind < argc) {
-    fprintf(stderr, TRP_PROG ": unexpected argument '%s'\n", argv[optind]);
-    return TWB_CLI_BAD;
-  }
-  return rc;
 }
 
 int main(int argc, char **argv)
@@ -81,9 +64,13 @@ int main(int argc, char **argv)
   trp_options o;
   trp_row rows[TRP_NSIT];
   trp_plant_result *store;
-  int rc = parse_args(argc, argv, &o);
-  if (rc != GO_ON)
-    return rc;
+  int rc;
+  o.out = NULL;
+  o.dir = TILTWIN_SOURCE_CONFIG "/scenarios";
+  o.quick = 0;
+  o.plots = 1;
+  if ((rc = twb_cli_parse(TRP_PROG, argc, argv, LONG_OPTIONS, usage, apply_option, &o, NULL)) != 0)
+    return rc == 1 ? 0 : rc;
   if (o.out != NULL && trp__make_out_dirs(&o) != 0)
     return 2;
   if ((store = calloc(TRP_NSIT, sizeof *store)) == NULL) {

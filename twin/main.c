@@ -130,9 +130,10 @@ static int parse_int(const char *opt, long long lo, long long hi, int *out)
   return 0;
 }
 
-/* Applies the option getopt_long returned as c; 0, or -1 (reported). */
-static int apply_option(options *o, int c)
+/* twb_cli_option_fn: the option getopt_long returned as c; 0, or -1 (reported). */
+static int apply_option(void *user, int c)
 {
+  options *o = user;
   switch (c) {
   case OPT_CHASSIS: o->chassis = optarg; return 0;
   case OPT_FIXED_STEP: o->cfg.method = TWM_TILT_FIXED; return 0;
@@ -150,7 +151,6 @@ static int apply_option(options *o, int c)
  * on a bad argument. */
 static int parse_args(options *o, int argc, char **argv)
 {
-  int c, rc;
   tw_dds_opts_default(&o->dds);
   o->chassis = TILTWIN_SOURCE_CONFIG "/chassis/ecolog570d.json";
   o->cfg = twt_default_config();
@@ -158,16 +158,7 @@ static int parse_args(options *o, int argc, char **argv)
   o->duration = 0.0;
   o->stats_every = 0.0;
   o->threads = 1;
-  twb_cli_reset();
-  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
-    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
-      return rc;
-    if (apply_option(o, c) != 0)
-      return TWB_CLI_BAD;
-  }
-  if (twb_cli_no_operands(PROG, argc, argv) != 0)
-    return TWB_CLI_BAD;
-  return 0;
+  return twb_cli_parse(PROG, argc, argv, long_options, usage, apply_option, o, NULL);
 }
 
 static void handle_commands(worker *w)

@@ -124,20 +124,19 @@ static int parse_args(int argc, char **argv, const char **log, long long *vehicl
 {
   static const struct option long_options[] = {
     TWB_CLI_LONG_OPTIONS, {NULL, 0, NULL, 0}};
-  int c, n;
-  twb_cli_reset();
-  if ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1)
-    return twb_cli_common(PROG, c, argv, usage);
-  n = argc - optind;
+  int first, n, rc = twb_cli_parse(PROG, argc, argv, long_options, usage, NULL, NULL, &first);
+  if (rc != 0)
+    return rc;
+  n = argc - first;
   if (n < 1 || n > 3) {
     fprintf(stderr, PROG ": needs PLANT_LOG [VEHICLES [CHASSIS]] (see --help)\n");
     return TWB_CLI_BAD;
   }
-  *log = argv[optind];
-  if (n > 1 && twb_cli_whole(PROG, "VEHICLES", argv[optind + 1], 1, 100000, vehicles) != 0)
+  *log = argv[first];
+  if (n > 1 && twb_cli_whole(PROG, "VEHICLES", argv[first + 1], 1, 100000, vehicles) != 0)
     return TWB_CLI_BAD;
   if (n > 2)
-    *chassis = argv[optind + 2];
+    *chassis = argv[first + 2];
   return 0;
 }
 

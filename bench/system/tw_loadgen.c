@@ -163,8 +163,9 @@ static int parse_count(const char *opt, long long lo, long long hi, uint32_t *ou
 }
 
 /* Applies the option getopt_long returned as c; 0, or -1 (reported). */
-static int apply_option(options *o, int c)
+static int apply_option(void *user, int c)
 {
+  options *o = user;
   switch (c) {
   case OPT_STATES: o->states = optarg; return 0;
   case OPT_MODE:
@@ -188,10 +189,8 @@ static int apply_option(options *o, int c)
 }
 
 /* What the options leave to check; 0, or -1 (reported). */
-static int check_options(const options *o, int argc, char **argv)
+static int check_options(const options *o)
 {
-  if (twb_cli_no_operands(PROG, argc, argv) != 0)
-    return -1;
   if (o->states == NULL) {
     fprintf(stderr, PROG ": --states PLANT_LOG is required (see --help)\n");
     return -1;
@@ -208,19 +207,14 @@ static int check_options(const options *o, int argc, char **argv)
 static int parse_args(options *o, int argc, char **argv)
 {
   tw_dds_opts dds;
-  int c, rc;
+  int rc;
   tw_dds_opts_default(&dds);
   *o = (options){.dds = dds, .mode = MODE_FLEET, .vehicles = 10, .id_base = 1000, .runs = 10,
                  .rate_hz = 100.0, .warmup_s = 2.0, .window_s = 10.0, .drain_s = 1.0, .match_s = 20.0,
                  .readers = 1};
-  twb_cli_reset();
-  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
-    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
-      return rc;
-    if (apply_option(o, c) != 0)
-      return TWB_CLI_BAD;
-  }
-  return check_options(o, argc, argv) == 0 ? 0 : TWB_CLI_BAD;
+  if ((rc = twb_cli_parse(PROG, argc, argv, long_options, usage, apply_option, o, NULL)) != 0)
+    return rc;
+  return check_options(o) == 0 ? 0 : TWB_CLI_BAD;
 }
 
 /* ------------------------------------------------------------ DDS helpers */

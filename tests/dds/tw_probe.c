@@ -344,8 +344,9 @@ static int apply_whole(probe_opts *o, int c)
 }
 
 /* Applies the option getopt_long returned as c; 0, or -1 (reported). */
-static int apply_option(probe_opts *o, int c)
+static int apply_option(void *user, int c)
 {
+  probe_opts *o = user;
   switch (c) {
   case OPT_EXACT: o->exact = true; return 0;
   case OPT_READY: o->ready_file = optarg; return 0;
@@ -369,20 +370,15 @@ static int apply_option(probe_opts *o, int c)
  * run, 1 after --help or --version, TWB_CLI_BAD on a bad argument (reported). */
 static int parse_command(probe_opts *o, int argc, char **argv)
 {
-  int c, rc;
-  twb_cli_reset();
-  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
-    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
-      return rc;
-    if (apply_option(o, c) != 0)
-      return TWB_CLI_BAD;
-  }
-  if (optind + 1 != argc) {
+  int first, rc = twb_cli_parse(PROG, argc, argv, long_options, usage, apply_option, o, &first);
+  if (rc != 0)
+    return rc;
+  if (first + 1 != argc) {
     fprintf(stderr, PROG ": %s needs one TOPIC (state, truth, command, estimate, alert; see --help)\n", argv[0]);
     return TWB_CLI_BAD;
   }
-  if ((o->topic = find_topic(argv[optind])) == NULL) {
-    fprintf(stderr, PROG ": unknown topic '%s' (state, truth, command, estimate, alert)\n", argv[optind]);
+  if ((o->topic = find_topic(argv[first])) == NULL) {
+    fprintf(stderr, PROG ": unknown topic '%s' (state, truth, command, estimate, alert)\n", argv[first]);
     return TWB_CLI_BAD;
   }
   if (o->kill_pid != 0 && (o->expect == NULL || strcmp(o->expect, "liveliness") != 0)) {

@@ -38,30 +38,28 @@ static void usage(FILE *f)
           tw_dds_usage());
 }
 
+typedef struct dump_opts {
+  tw_dds_opts *dds;
+  double *duration; /* s */
+} dump_opts;
+
+/* twb_cli_option_fn: --duration or a DDS option. */
+static int apply_option(void *user, int c)
+{
+  dump_opts *o = user;
+  if (c == 'd')
+    return twb_cli_number(PROG, "--duration", optarg, 0.0, 3600.0, o->duration);
+  return tw_dds_cli_option(PROG, o->dds, c, optarg);
+}
+
 /* The command line into o and *duration. Returns 0 to run, 1 after --help
  * or --version, TWB_CLI_BAD on a bad argument (reported). */
 static int parse_args(tw_dds_opts *o, double *duration, int argc, char **argv)
 {
   static const struct option long_options[] = {
     {"duration", required_argument, NULL, 'd'}, TWB_CLI_LONG_OPTIONS, TW_DDS_LONG_OPTIONS, {NULL, 0, NULL, 0}};
-  int c, rc;
-  twb_cli_reset();
-  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
-    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
-      return rc;
-    switch (c) {
-    case 'd':
-      if (twb_cli_number(PROG, "--duration", optarg, 0.0, 3600.0, duration) != 0)
-        return TWB_CLI_BAD;
-      break;
-    default:
-      if (tw_dds_cli_option(PROG, o, c, optarg) != 0)
-        return TWB_CLI_BAD;
-    }
-  }
-  if (twb_cli_no_operands(PROG, argc, argv) != 0)
-    return TWB_CLI_BAD;
-  return 0;
+  dump_opts d = {o, duration};
+  return twb_cli_parse(PROG, argc, argv, long_options, usage, apply_option, &d, NULL);
 }
 
 int main(int argc, char **argv)

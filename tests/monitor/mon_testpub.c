@@ -105,8 +105,9 @@ static int vehicle(const char *opt, long long lo, unsigned *out)
 }
 
 /* Applies the option getopt_long returned as c; 0, or -1 (reported). */
-static int apply_option(pub_opts *o, int c)
+static int apply_option(void *user, int c)
 {
+  pub_opts *o = user;
   switch (c) {
   case OPT_DURATION: return twb_cli_number(PROG, "--duration", optarg, 0.0, 3.2e7, &o->duration);
   case OPT_RATE: return twb_cli_number(PROG, "--rate", optarg, 1e-3, 1e4, &o->rate);
@@ -131,20 +132,13 @@ static int apply_option(pub_opts *o, int c)
  * TWB_CLI_BAD on a bad argument (reported). */
 static int parse(pub_opts *o, int argc, char **argv)
 {
-  int c, rc;
+  int rc;
   *o = (pub_opts){.duration = 10, .rate = 100, .vehicles = 2, .tip_vehicle = 1, .pause_vehicle = 2,
                   .tip_from = 1.0, .tip_until = 6.0, .pause_from = 2.0, .pause_until = 3.5, .garbage_at = 0.5,
                   .topics = PUB_STATE | PUB_EST | PUB_TRUTH};
   tw_dds_opts_default(&o->dds);
-  twb_cli_reset();
-  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
-    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
-      return rc;
-    if (apply_option(o, c) != 0)
-      return TWB_CLI_BAD;
-  }
-  if (twb_cli_no_operands(PROG, argc, argv) != 0)
-    return TWB_CLI_BAD;
+  if ((rc = twb_cli_parse(PROG, argc, argv, long_options, usage, apply_option, o, NULL)) != 0)
+    return rc;
   return 0;
 }
 

@@ -80,6 +80,12 @@ static void usage(FILE *f)
   fprintf(f, "usage: plant_sub [DDS options] VEHICLE_ID TIMEOUT_S\nDDS options: %s\n", tw_dds_usage());
 }
 
+/* twb_cli_option_fn: the DDS options are plant_sub's only ones. */
+static int apply_option(void *user, int c)
+{
+  return tw_dds_cli_option(PROG, user, c, optarg);
+}
+
 /* The command line into o, *id and *timeout. Returns 0 to run, 1 after
  * --help or --version, TWB_CLI_BAD on a bad argument (reported). */
 static int parse_args(tw_dds_opts *o, uint32_t *id, double *timeout, int argc, char **argv)
@@ -87,20 +93,15 @@ static int parse_args(tw_dds_opts *o, uint32_t *id, double *timeout, int argc, c
   static const struct option long_options[] = {
     TWB_CLI_LONG_OPTIONS, TW_DDS_LONG_OPTIONS, {NULL, 0, NULL, 0}};
   long long v;
-  int c, rc;
-  twb_cli_reset();
-  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
-    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
-      return rc;
-    if (tw_dds_cli_option(PROG, o, c, optarg) != 0)
-      return TWB_CLI_BAD;
-  }
-  if (argc - optind != 2) {
+  int first, rc = twb_cli_parse(PROG, argc, argv, long_options, usage, apply_option, o, &first);
+  if (rc != 0)
+    return rc;
+  if (argc - first != 2) {
     fprintf(stderr, PROG ": needs VEHICLE_ID and TIMEOUT_S (see --help)\n");
     return TWB_CLI_BAD;
   }
-  if (twb_cli_whole(PROG, "VEHICLE_ID", argv[optind], 0, 4294967295LL, &v) != 0 ||
-      twb_cli_number(PROG, "TIMEOUT_S", argv[optind + 1], 0.0, 3600.0, timeout) != 0)
+  if (twb_cli_whole(PROG, "VEHICLE_ID", argv[first], 0, 4294967295LL, &v) != 0 ||
+      twb_cli_number(PROG, "TIMEOUT_S", argv[first + 1], 0.0, 3600.0, timeout) != 0)
     return TWB_CLI_BAD;
   *id = (uint32_t)v;
   return 0;

@@ -55,7 +55,7 @@ bad "tiltwin-reproduce: option '--out' needs a value" --out
 bad "tiltwin-reproduce: option '--scenarios' needs a value" --quick --scenarios
 bad "tiltwin-reproduce: option '--out' needs a value" --out ""
 bad "tiltwin-reproduce: option '--scenarios' needs a value" --scenarios=
-bad "tiltwin-reproduce: unexpected argument 'extra'" --quick extra
+bad "tiltwin-reproduce: unexpected argument 'extra' (see --help)" --quick extra
 # --scenarios=DIR takes DIR as the value: the missing folder is the error
 bad "tiltwin-reproduce: $work/none/paper_obstacle.json: field '(file)': cannot open $work/none/paper_obstacle.json" \
   --quick --scenarios="$work/none"

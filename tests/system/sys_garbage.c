@@ -123,8 +123,9 @@ static int long_arg(const char *name, long lo, long hi, long *out)
 }
 
 /* Applies the option getopt_long returned as c; 0, or -1 (reported). */
-static int apply_option(options *o, int c)
+static int apply_option(void *user, int c)
 {
+  options *o = user;
   switch (c) {
   case 't': o->template_path = optarg; return 0;
   case 'b': return long_arg("--base", 1, 4000000000L, &o->base);
@@ -144,22 +145,15 @@ static int parse_args(int argc, char **argv, options *o)
     {"count", required_argument, NULL, 'n'},    {"period-ms", required_argument, NULL, 'p'},
     {"readers", required_argument, NULL, 'r'},  TWB_CLI_LONG_OPTIONS,
     TW_DDS_LONG_OPTIONS,                        {NULL, 0, NULL, 0}};
-  int c, rc;
+  int rc;
   tw_dds_opts_default(&o->dds);
   o->template_path = NULL;
   o->base = 900;
   o->count = 10;
   o->period_ms = 20;
   o->readers = 1;
-  twb_cli_reset();
-  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
-    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
-      return rc;
-    if (apply_option(o, c) != 0)
-      return TWB_CLI_BAD;
-  }
-  if (twb_cli_no_operands(PROG, argc, argv) != 0)
-    return TWB_CLI_BAD;
+  if ((rc = twb_cli_parse(PROG, argc, argv, long_options, usage, apply_option, o, NULL)) != 0)
+    return rc;
   if (o->template_path == NULL) {
     fprintf(stderr, PROG ": --template PLANT_LOG is required (see --help)\n");
     return TWB_CLI_BAD;

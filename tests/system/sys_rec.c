@@ -150,6 +150,23 @@ static void usage(FILE *f)
   fprintf(f, "usage: sys_rec --out FILE [--duration S] %s\n", tw_dds_usage());
 }
 
+typedef struct rec_opts {
+  tw_dds_opts *dds;
+  const char **out;
+  double *duration; /* s */
+} rec_opts;
+
+/* twb_cli_option_fn: --out, --duration or a DDS option. */
+static int apply_option(void *user, int c)
+{
+  rec_opts *o = user;
+  switch (c) {
+  case 'o': *o->out = optarg; return 0;
+  case 'd': return twb_cli_number(PROG, "--duration", optarg, 1e-3, 1e6, o->duration);
+  default: return tw_dds_cli_option(PROG, o->dds, c, optarg);
+  }
+}
+
 /* The command line into o, *out and *duration. Returns 0 to run, 1 after
  * --help or --version, TWB_CLI_BAD on a bad argument (reported). */
 static int parse_args(int argc, char **argv, tw_dds_opts *o, const char **out, double *duration)
@@ -158,24 +175,10 @@ static int parse_args(int argc, char **argv, tw_dds_opts *o, const char **out, d
     {"out", required_argument, NULL, 'o'}, {"duration", required_argument, NULL, 'd'},
     TWB_CLI_LONG_OPTIONS,                  TW_DDS_LONG_OPTIONS,
     {NULL, 0, NULL, 0}};
-  int c, rc;
-  twb_cli_reset();
-  while ((c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
-    if ((rc = twb_cli_common(PROG, c, argv, usage)) != 0)
-      return rc;
-    switch (c) {
-    case 'o': *out = optarg; break;
-    case 'd':
-      if (twb_cli_number(PROG, "--duration", optarg, 1e-3, 1e6, duration) != 0)
-        return TWB_CLI_BAD;
-      break;
-    default:
-      if (tw_dds_cli_option(PROG, o, c, optarg) != 0)
-        return TWB_CLI_BAD;
-    }
-  }
-  if (twb_cli_no_operands(PROG, argc, argv) != 0)
-    return TWB_CLI_BAD;
+  rec_opts r = {o, out, duration};
+  int rc = twb_cli_parse(PROG, argc, argv, long_options, usage, apply_option, &r, NULL);
+  if (rc != 0)
+    return rc;
   if (*out == NULL) {
     fprintf(stderr, PROG ": --out FILE is required (see --help)\n");
     return TWB_CLI_BAD;

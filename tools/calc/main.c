@@ -557,24 +557,9 @@ static int run(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
-  static const struct option options[] = {
-    {"help", no_argument, NULL, 'h'},
-    {"version", no_argument, NULL, 'V'},
-    {NULL, 0, NULL, 0},
-  };
-  int c;
-  opterr = 0;
-  while ((c = getopt_long(argc, argv, ":h", options, NULL)) != -1) {
-    switch (c) {
-    case 'h':
-      usage(stdout);
-      return 0;
-    case 'V':
-      twb_cli_version(PROG);
-      return 0;
-    default:
-      return twb_cli_bad_option(PROG, c, argv);
-    }
-  }
-  return run(argc - optind, argv + optind);
+  static const struct option options[] = {TWB_CLI_LONG_OPTIONS, {NULL, 0, NULL, 0}};
+  int first, rc = twb_cli_parse(PROG, argc, argv, options, usage, NULL, NULL, &first);
+  if (rc != 0)
+    return rc == 1 ? 0 : rc;
+  return run(argc - first, argv + first);
 }
