@@ -163,7 +163,7 @@ static int unit_hint(const double hint[3], const double ghat[3], double h[3])
 /* Unit normal t (oriented up) of the plane through the loaded wheel centres
  * idx[0..m-1], m 3 or 4 (4: the cross product of the diagonals FL-RR and
  * FR-RL, exact when they are coplanar; *twist: the distance between the
- * diagonals, m; 0 for 3). Returns 0, or -1 when degenerate. */
+ * diagonals, m; 0 for 3). Returns 0, or TWB_EGEOM when degenerate. */
 static int centre_plane(const est_leg leg[4], const int idx[4], int m, const double ghat[3], double t[3],
                         double *twist)
 {
@@ -178,7 +178,7 @@ static int centre_plane(const est_leg leg[4], const int idx[4], int m, const dou
   twb_cross(u, v, t);
   double len = twb_norm(t);
   if (!(len > 0.0))
-    return -1;
+    return TWB_EGEOM;
   double s = twb_dot(t, ghat) < 0.0 ? 1.0 / len : -1.0 / len;
   for (int i = 0; i < 3; i++)
     t[i] *= s;

@@ -25,24 +25,25 @@ typedef struct collector {
   unsigned char *contact;    /* bit k: wheel k touches (PlantTruth.in_contact) */
 } collector;
 
+/* Doubles the collector's room; 0 or TWB_ENOMEM (what was kept stays). */
 static int collector_grow(collector *c)
 {
   int cap = c->cap ? 2 * c->cap : 1024;
   trp_sample *s = realloc(c->s, (size_t)cap * sizeof *s);
   if (s == NULL)
-    return -1;
+    return TWB_ENOMEM;
   c->s = s;
   tiltwin_ChassisState *st = realloc(c->st, (size_t)cap * sizeof *st);
   if (st == NULL)
-    return -1;
+    return TWB_ENOMEM;
   c->st = st;
   double *tv = realloc(c->tv, (size_t)cap * sizeof *tv);
   if (tv == NULL)
-    return -1;
+    return TWB_ENOMEM;
   c->tv = tv;
   unsigned char *ct = realloc(c->contact, (size_t)cap * sizeof *ct);
   if (ct == NULL)
-    return -1;
+    return TWB_ENOMEM;
   c->contact = ct;
   c->cap = cap;
   return 0;
