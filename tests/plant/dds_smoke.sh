@@ -5,6 +5,10 @@
 # usage: dds_smoke.sh PLANT SUB DOMAIN SCENARIO
 set -u
 plant=$1 sub=$2 dom=$3 scen=$4
+# The domain id alone does not isolate this run from another build tree's
+# tests; a discovery tag unique to the run does (both programs read it).
+TILTWIN_DDS_TAG=twplant-$$
+export TILTWIN_DDS_TAG
 "$plant" run "$scen" --domain "$dom" --realtime --duration 60 --quiet &
 pid=$!
 trap 'kill "$pid" 2>/dev/null' EXIT INT TERM
