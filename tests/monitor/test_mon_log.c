@@ -1,5 +1,5 @@
 /* Unit tests of twmon_log and twmon_alert: JSON round trip, append/reload,
- * id continuation, torn last line, damaged file, lock. */
+ * id continuation, torn last line, damaged file, lock, compaction. */
 #include <fcntl.h>
 #include <math.h>
 #include <setjmp.h>
@@ -289,6 +289,122 @@ static void second_monitor_is_refused(void **state)
   assert_non_null(strstr(err, "/nonexistent-dir/x.jsonl"));
 }
 
+/* ------------------------------------------------------------ compaction */
+
+typedef struct array_src {
+  const tiltwin_Alert *rec;
+  int n;
+  int fail_after; /* records handed over before TWB_ENOMEM; -1: never */
+} array_src;
+
+/* twmon_log_source_fn over an array. */
+static int from_array(void *src, twmon_log_record_fn fn, void *ud)
+{
+  const array_src *s = src;
+  for (int i = 0; i < s->n; i++) {
+    if (i == s->fail_after)
+      return TWB_ENOMEM;
+    int rc = fn(ud, &s->rec[i]);
+    if (rc != 0)
+      return rc;
+  }
+  return 0;
+}
+
+static int exists(const char *path)
+{
+  struct stat st;
+  return stat(path, &st) == 0;
+}
+
+/* Ten records compacted to three: the file holds exactly those, in the given
+ * order; appends go on into the new file; the lock stays held. */
+static void compact_to_given_records(void **state)
+{
+  (void)state;
+  char path[256], temp[300], err[256];
+  twmon_log *log, *other = NULL;
+  tiltwin_Alert all[10];
+  loaded l = {.n = 0};
+  temp_path(path, sizeof path);
+  snprintf(temp, sizeof temp, "%s.compact", path);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), 0);
+  for (int i = 0; i < 10; i++) {
+    all[i] = alert((uint64_t)(i / 2 + 1), tiltwin_ALERT_DIVERGENCE, i % 2);
+    assert_int_equal(twmon_log_write(log, &all[i], err, sizeof err), 0);
+  }
+  assert_int_equal(twmon_log_sync(log, err, sizeof err), 0);
+  assert_int_equal(twmon_log_records(log), 10);
+  tiltwin_Alert keep[3] = {all[8], all[4], all[5]};
+  array_src src = {keep, 3, -1};
+  assert_int_equal(twmon_log_compact(log, from_array, &src, err, sizeof err), 0);
+  assert_int_equal(twmon_log_records(log), 3);
+  assert_int_equal((off_t)twmon_log_bytes(log), size_of(path));
+  assert_false(exists(temp));
+  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &other, err, sizeof err), TWB_EBUSY);
+  assert_int_equal(twmon_log_append(log, &all[9], err, sizeof err), 0);
+  twmon_log_close(log);
+  twmon_log_info info = open_close(path, &l);
+  assert_int_equal(info.records, 4);
+  assert_int_equal(info.last_id, 5);
+  assert_same(&l.rec[0], &keep[0]);
+  assert_same(&l.rec[1], &keep[1]);
+  assert_same(&l.rec[2], &keep[2]);
+  assert_same(&l.rec[3], &all[9]);
+}
+
+/* A compaction whose records cannot all be had leaves the log as it was,
+ * still in use, and no temporary file. */
+static void failed_compaction_changes_nothing(void **state)
+{
+  (void)state;
+  char path[256], temp[300], err[256];
+  twmon_log *log;
+  tiltwin_Alert a[4];
+  loaded l = {.n = 0};
+  temp_path(path, sizeof path);
+  snprintf(temp, sizeof temp, "%s.compact", path);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), 0);
+  for (int i = 0; i < 4; i++) {
+    a[i] = alert((uint64_t)i + 1, tiltwin_ALERT_STALE_TWIN, tiltwin_ALERT_RAISED);
+    assert_int_equal(twmon_log_append(log, &a[i], err, sizeof err), 0);
+  }
+  off_t before = size_of(path);
+  array_src src = {a, 4, 2};
+  assert_int_equal(twmon_log_compact(log, from_array, &src, err, sizeof err), TWB_ENOMEM);
+  assert_non_null(strstr(err, path));
+  assert_false(exists(temp));
+  assert_int_equal(size_of(path), before);
+  assert_int_equal(twmon_log_records(log), 4);
+  assert_int_equal(twmon_log_append(log, &a[0], err, sizeof err), 0); /* appends go on */
+  twmon_log_close(log);
+  (void)open_close(path, &l);
+  assert_int_equal(l.n, 5);
+}
+
+/* A temporary file left by a compaction a crash interrupted is deleted at
+ * open; the log itself is read as it is. */
+static void stale_temp_deleted_at_open(void **state)
+{
+  (void)state;
+  char path[256], temp[300], err[256];
+  twmon_log *log;
+  temp_path(path, sizeof path);
+  snprintf(temp, sizeof temp, "%s.compact", path);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), 0);
+  tiltwin_Alert a = alert(3, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED);
+  assert_int_equal(twmon_log_append(log, &a, err, sizeof err), 0);
+  twmon_log_close(log);
+  int fd = open(temp, O_WRONLY | O_CREAT | O_EXCL, 0644);
+  assert_true(fd >= 0);
+  close(fd);
+  write_raw(temp, "{\"alert_id\":9", 13);
+  twmon_log_info info = open_close(path, NULL);
+  assert_int_equal(info.records, 1);
+  assert_int_equal(info.last_id, 3);
+  assert_false(exists(temp));
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -296,6 +412,8 @@ int main(void)
     cmocka_unit_test(append_and_reload),  cmocka_unit_test(torn_last_line),
     cmocka_unit_test(zero_tail_and_missing_newline), cmocka_unit_test(damaged_middle_line),
     cmocka_unit_test(foreign_file_untouched), cmocka_unit_test(second_monitor_is_refused),
+    cmocka_unit_test(compact_to_given_records), cmocka_unit_test(failed_compaction_changes_nothing),
+    cmocka_unit_test(stale_temp_deleted_at_open),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
