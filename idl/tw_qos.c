@@ -11,19 +11,21 @@ typedef struct topic_info {
   dds_history_kind_t history;
   int32_t depth;              /* for KEEP_LAST */
   dds_duration_t deadline_ns; /* DDS_INFINITY: none */
+  int32_t late_depth;         /* transient-local: samples per instance a late joiner gets */
 } topic_info;
 
 static const topic_info topics[TW_TOPIC_COUNT] = {
   [TW_TOPIC_STATE] = {"tiltwin/ChassisState", &tiltwin_ChassisState_desc, DDS_RELIABILITY_BEST_EFFORT,
-                      DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 1, TW_QOS_STATE_DEADLINE_NS},
+                      DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 1, TW_QOS_STATE_DEADLINE_NS, 0},
   [TW_TOPIC_TRUTH] = {"tiltwin/PlantTruth", &tiltwin_PlantTruth_desc, DDS_RELIABILITY_BEST_EFFORT,
-                      DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 1, TW_QOS_STATE_DEADLINE_NS},
+                      DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 1, TW_QOS_STATE_DEADLINE_NS, 0},
   [TW_TOPIC_COMMAND] = {"tiltwin/ActuatorCommand", &tiltwin_ActuatorCommand_desc, DDS_RELIABILITY_RELIABLE,
-                        DDS_DURABILITY_TRANSIENT_LOCAL, DDS_HISTORY_KEEP_LAST, 1, DDS_INFINITY},
+                        DDS_DURABILITY_TRANSIENT_LOCAL, DDS_HISTORY_KEEP_LAST, 1, DDS_INFINITY, 1},
   [TW_TOPIC_ESTIMATE] = {"tiltwin/TwinEstimate", &tiltwin_TwinEstimate_desc, DDS_RELIABILITY_RELIABLE,
-                         DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 4, TW_QOS_ESTIMATE_DEADLINE_NS},
+                         DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 4, TW_QOS_ESTIMATE_DEADLINE_NS, 0},
   [TW_TOPIC_ALERT] = {"tiltwin/Alert", &tiltwin_Alert_desc, DDS_RELIABILITY_RELIABLE,
-                      DDS_DURABILITY_TRANSIENT_LOCAL, DDS_HISTORY_KEEP_ALL, 0, DDS_INFINITY},
+                      DDS_DURABILITY_TRANSIENT_LOCAL, DDS_HISTORY_KEEP_ALL, 0, DDS_INFINITY,
+                      TW_QOS_ALERT_LATE_DEPTH},
 };
 
 static const topic_info *info_of(tw_topic_id id)
@@ -57,9 +59,12 @@ dds_qos_t *tw_qos_create(tw_topic_id id, tw_role role, dds_duration_t deadline_n
     dds_qset_deadline(qos, deadline_ns > 0 ? deadline_ns : ti->deadline_ns);
   if (ti->durability == DDS_DURABILITY_TRANSIENT_LOCAL) {
     /* What a late joiner gets is bounded by the durability service history,
-     * not by the history QoS: keep everything the history keeps. */
-    dds_qset_durability_service(qos, 0, ti->history, ti->history == DDS_HISTORY_KEEP_ALL ? 1 : ti->depth,
-                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+     * not by the history QoS. It is KEEP_LAST per instance: with KEEP_ALL
+     * there, Cyclone's writer never frees a sample, not even of an
+     * unregistered instance; with KEEP_LAST it frees an unregistered
+     * instance's samples once they are acknowledged. */
+    dds_qset_durability_service(qos, 0, DDS_HISTORY_KEEP_LAST, ti->late_depth, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   }
   if (ti->history == DDS_HISTORY_KEEP_ALL)
     dds_qset_resource_limits(qos, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);

@@ -12,7 +12,7 @@ typedef enum tw_topic_id {
   TW_TOPIC_TRUTH,    /* tiltwin_PlantTruth: simulator truth, latest value, deadline */
   TW_TOPIC_COMMAND,  /* tiltwin_ActuatorCommand: reliable, latest command kept for late joiners */
   TW_TOPIC_ESTIMATE, /* tiltwin_TwinEstimate: reliable, latest value, deadline */
-  TW_TOPIC_ALERT,    /* tiltwin_Alert: reliable, transient-local, keep-all for late joiners */
+  TW_TOPIC_ALERT,    /* tiltwin_Alert: reliable, keep-all; transient-local: raise and clear of each kept alert */
   TW_TOPIC_COUNT
 } tw_topic_id;
 
@@ -23,6 +23,11 @@ typedef enum tw_role { TW_ROLE_READER, TW_ROLE_WRITER } tw_role;
 #define TW_QOS_ESTIMATE_DEADLINE_NS DDS_MSECS(200) /* estimates may lag the state by a period */
 #define TW_QOS_LIVELINESS_LEASE_NS  DDS_MSECS(1000) /* a dead process is noticed within 1 s */
 #define TW_QOS_MAX_BLOCKING_NS      DDS_MSECS(500) /* reliable writers block at most this long */
+
+/* Samples per Alert instance a late joiner gets (durability service KEEP_LAST):
+ * its raise and its clear. The monitor unregisters the alerts it no longer
+ * keeps, which frees them in its writer. */
+#define TW_QOS_ALERT_LATE_DEPTH 2
 
 /* Topic name on the wire ("tiltwin/ChassisState", ...); never NULL for a valid id. */
 const char *tw_topic_name(tw_topic_id id);

@@ -23,15 +23,16 @@ typedef struct promise {
   dds_history_kind_t history;
   int32_t depth;           /* KEEP_LAST only */
   dds_duration_t deadline; /* DDS_INFINITY: none */
+  int32_t late_depth;      /* transient-local only: durability service KEEP_LAST depth */
 } promise;
 
 /* docs/topics.md, "QoS, topic by topic, and why". */
 static const promise promises[] = {
-  {TW_TOPIC_STATE, DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 1, DDS_MSECS(100)},
-  {TW_TOPIC_TRUTH, DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 1, DDS_MSECS(100)},
-  {TW_TOPIC_COMMAND, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, DDS_HISTORY_KEEP_LAST, 1, DDS_INFINITY},
-  {TW_TOPIC_ESTIMATE, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 4, DDS_MSECS(200)},
-  {TW_TOPIC_ALERT, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, DDS_HISTORY_KEEP_ALL, 0, DDS_INFINITY},
+  {TW_TOPIC_STATE, DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 1, DDS_MSECS(100), 0},
+  {TW_TOPIC_TRUTH, DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 1, DDS_MSECS(100), 0},
+  {TW_TOPIC_COMMAND, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, DDS_HISTORY_KEEP_LAST, 1, DDS_INFINITY, 1},
+  {TW_TOPIC_ESTIMATE, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE, DDS_HISTORY_KEEP_LAST, 4, DDS_MSECS(200), 0},
+  {TW_TOPIC_ALERT, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, DDS_HISTORY_KEEP_ALL, 0, DDS_INFINITY, 2},
 };
 
 static void check_promise(const promise *p, const dds_qos_t *q)
@@ -58,7 +59,9 @@ static void check_promise(const promise *p, const dds_qos_t *q)
   assert_int_equal(lease, TW_QOS_LIVELINESS_LEASE_NS);
 }
 
-/* What a late joiner gets: the durability service keeps what the history keeps. */
+/* What a late joiner gets: the durability service keeps the last late_depth
+ * samples of each instance (KEEP_LAST: with KEEP_ALL Cyclone's writer would
+ * never free a sample of a transient-local topic). */
 static void check_durability_service(const promise *p, const dds_qos_t *q)
 {
   dds_duration_t delay;
@@ -67,9 +70,8 @@ static void check_durability_service(const promise *p, const dds_qos_t *q)
   if (p->durability != DDS_DURABILITY_TRANSIENT_LOCAL)
     return;
   assert_true(dds_qget_durability_service(q, &delay, &hist, &depth, &max_samples, &max_instances, &max_per_instance));
-  assert_int_equal(hist, p->history);
-  if (hist == DDS_HISTORY_KEEP_LAST)
-    assert_int_equal(depth, p->depth);
+  assert_int_equal(hist, DDS_HISTORY_KEEP_LAST);
+  assert_int_equal(depth, p->late_depth);
   assert_int_equal(max_samples, DDS_LENGTH_UNLIMITED);
   assert_int_equal(max_instances, DDS_LENGTH_UNLIMITED);
   assert_int_equal(max_per_instance, DDS_LENGTH_UNLIMITED);
