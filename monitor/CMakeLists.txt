@@ -1,9 +1,10 @@
 # monitor/: tiltwin-monitor, alerts from the twin's predictions against what the plant did.
 # tiltwin_monitor_core is the pure logic (no DDS calls; tilt from tiltwin_model; hysteresis, alert
-# state machines, alert log, options); tiltwin-monitor is the DDS glue.
+# state machines, alert log and the alerts it keeps, options); tiltwin-monitor is the DDS glue.
 add_library(tiltwin_monitor_core STATIC
   twmon_tilt.c twmon_hyst.c twmon_alert.c twmon_log.c twmon_core.c twmon_config.c twmon_event.c twmon_stale.c
-  twmon_divergence.c twmon_state.c twmon_estimate.c twmon_truth.c twmon_report.c twmon_opts.c)
+  twmon_divergence.c twmon_state.c twmon_estimate.c twmon_truth.c twmon_report.c twmon_opts.c
+  twmon_retain.c twmon_recorder.c)
 target_include_directories(tiltwin_monitor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tiltwin_monitor_core PUBLIC tiltwin_wire tiltwin_model PkgConfig::CJSON m)
 

@@ -1,6 +1,7 @@
 /* tiltwin-monitor: the DDS glue around twmon_core. Reads ChassisState,
  * TwinEstimate (and PlantTruth with --validate), feeds the core, records
- * every alert in the log and on the Alert topic, shows the console view. */
+ * every alert in the log (twmon_recorder) and on the Alert topic, takes
+ * cleared alerts beyond the window off the topic, shows the console view. */
 #include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
@@ -16,8 +17,8 @@
 #include "tw_dds.h"
 #include "tw_qos.h"
 #include "twmon_core.h"
-#include "twmon_log.h"
 #include "twmon_opts.h"
+#include "twmon_recorder.h"
 
 #define BATCH 256
 #define VIEW_PERIOD_NS 500000000LL  /* 2 Hz */
@@ -42,14 +43,13 @@ static void on_usr1(int sig)
 typedef struct app {
   twmon_opts o;
   dds_entity_t pp, rd_state, rd_est, rd_truth, wr_alert, ws;
-  twmon_log *log;
+  twmon_recorder *rec;
   twmon *mon;
   bool view;
   FILE *view_out;
   uint64_t publish_failures;
-  tiltwin_Alert *pending; /* events written to the log, waiting for its fsync */
-  size_t npending, cap_pending;
-  bool sync_failing;      /* the last fsync failed (reported once until it works) */
+  uint64_t forget_failures; /* cleared alerts beyond the window not taken off the topic */
+  bool sync_failing;        /* the last fsync failed (reported once until it works) */
 } app;
 
 static int64_t mono_ns(void)
@@ -59,77 +59,90 @@ static int64_t mono_ns(void)
   return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
 }
 
-/* Writes an alert on the topic; a reliable writer may time out when a reader
- * lags: retry a few times, then count it. */
-static void publish(app *a, const tiltwin_Alert *al)
+/* A write or an unregister of an alert on the topic; a reliable writer may
+ * time out when a reader lags: retry a few times, then count it. */
+static void on_topic(app *a, const tiltwin_Alert *al, bool unregister)
 {
   dds_return_t rc = DDS_RETCODE_TIMEOUT;
   for (int k = 0; k < WRITE_RETRIES && rc == DDS_RETCODE_TIMEOUT; k++)
-    rc = dds_write(a->wr_alert, al);
+    rc = unregister ? dds_unregister_instance(a->wr_alert, al) : dds_write(a->wr_alert, al);
   if (rc != DDS_RETCODE_OK) {
-    a->publish_failures++;
-    fprintf(stderr, "tiltwin-monitor: alert %llu not published: %s\n", (unsigned long long)al->alert_id,
-            dds_strretcode(rc));
+    (*(unregister ? &a->forget_failures : &a->publish_failures))++;
+    fprintf(stderr, "tiltwin-monitor: alert %llu not %s the topic: %s\n", (unsigned long long)al->alert_id,
+            unregister ? "taken off" : "published on", dds_strretcode(rc));
   }
 }
 
-/* twmon_emit_fn: the event goes into the log (written, not yet synced) and
- * waits in `pending`; commit() makes the batch durable, then visible. */
+/* twmon_retain_fn: a kept record (restored at start) on the topic. */
+static int publish(void *ud, const tiltwin_Alert *al)
+{
+  on_topic(ud, al, false);
+  return 0;
+}
+
+/* twmon_retain_fn: a new durable event on the topic and --json. */
+static int publish_new(void *ud, const tiltwin_Alert *al)
+{
+  app *a = ud;
+  char line[2048];
+  on_topic(a, al, false);
+  if (a->o.json && twmon_alert_to_json(al, line, sizeof line) >= 0) {
+    fputs(line, stdout);
+    fputc('\n', stdout);
+  }
+  return 0;
+}
+
+/* twmon_retain_fn: a cleared alert left the window: its instance is
+ * unregistered (and so disposed), which frees it in the writer's history. */
+static int forget(void *ud, const tiltwin_Alert *al)
+{
+  on_topic(ud, al, true);
+  return 0;
+}
+
+/* twmon_emit_fn: the event goes into the log (written, not yet synced);
+ * commit() makes the pass's events durable, then visible. */
 static int emit(void *ud, const tiltwin_Alert *al)
 {
   app *a = ud;
   char err[256];
-  if (a->npending == a->cap_pending) {
-    size_t cap = a->cap_pending ? 2 * a->cap_pending : 64;
-    tiltwin_Alert *np = realloc(a->pending, cap * sizeof *np);
-    if (np == NULL)
-      return TWB_ENOMEM;
-    a->pending = np;
-    a->cap_pending = cap;
-  }
-  if (twmon_log_write(a->log, al, err, sizeof err) != 0) {
+  int rc = twmon_recorder_write(a->rec, al, err, sizeof err);
+  if (rc != 0)
     fprintf(stderr, "tiltwin-monitor: %s (alert not raised yet, retried)\n", err);
-    return TWB_EIO;
-  }
-  a->pending[a->npending++] = *al;
-  return 0;
+  return rc;
 }
 
-/* Group commit: one fsync for the pass's events, then the topic and --json.
- * Nothing is visible before it is on stable storage; a failed fsync keeps
- * the batch pending and is retried on the next pass. */
+/* Group commit: one fsync for the pass's events, then the topic and --json;
+ * then the window (cleared alerts beyond it off the topic) and, when due, the
+ * log's compaction. Nothing is visible before it is on stable storage; a
+ * failed fsync keeps the events pending and is retried on the next pass. */
 static void commit(app *a)
 {
-  char err[256], line[2048];
-  if (a->npending == 0)
-    return;
-  if (twmon_log_sync(a->log, err, sizeof err) != 0) {
+  char err[512];
+  const twmon_recorder_sink sink = {publish_new, forget, a};
+  size_t n = twmon_recorder_pending(a->rec);
+  int rc = twmon_recorder_commit(a->rec, mono_ns(), &sink, err, sizeof err);
+  if (rc == TWB_EIO) {
     if (!a->sync_failing)
-      fprintf(stderr, "tiltwin-monitor: %s (%zu alert events held back, retrying)\n", err, a->npending);
+      fprintf(stderr, "tiltwin-monitor: %s (%zu alert events held back, retrying)\n", err, n);
     a->sync_failing = true;
     return;
   }
   a->sync_failing = false;
-  for (size_t i = 0; i < a->npending; i++) {
-    publish(a, &a->pending[i]);
-    if (a->o.json && twmon_alert_to_json(&a->pending[i], line, sizeof line) >= 0) {
-      fputs(line, stdout);
-      fputc('\n', stdout);
-    }
-  }
-  if (a->o.json)
+  if (rc != 0)
+    fprintf(stderr, "tiltwin-monitor: %s\n", err);
+  if (a->o.json && n > 0)
     fflush(stdout);
-  a->npending = 0;
+  if (twmon_recorder_compact(a->rec, err, sizeof err) < 0)
+    fprintf(stderr, "tiltwin-monitor: %s (log not compacted; it stays valid)\n", err);
 }
 
-/* twmon_log_record_fn: each logged alert back into the core and on the topic. */
+/* twmon_log_record_fn: each logged alert back into the core. */
 static int restore(void *ud, const tiltwin_Alert *al)
 {
   app *a = ud;
-  int rc = twmon_restore(a->mon, al);
-  if (rc == 0)
-    publish(a, al);
-  return rc;
+  return twmon_restore(a->mon, al);
 }
 
 /* ------------------------------------------------------------ readers */
@@ -325,12 +338,16 @@ static int dds_setup(app *a)
   return 0;
 }
 
-/* Opens the log: its alerts go back into the core and onto the topic. */
+/* Opens the log: its alerts go back into the core, the kept ones (active,
+ * and the window of cleared ones) onto the topic. */
 static int log_setup(app *a)
 {
   char err[512];
   twmon_log_info info;
-  int rc = twmon_log_open(a->o.log, restore, a, &info, &a->log, err, sizeof err);
+  twmon_recorder_stats st;
+  int compacted = 0;
+  int rc = twmon_recorder_open(a->o.log, &a->o.cfg, restore, a, mono_ns(), &info, &compacted, &a->rec, err,
+                               sizeof err);
   if (rc != 0) {
     fprintf(stderr, "tiltwin-monitor: %s\n", err);
     return rc;
@@ -338,9 +355,29 @@ static int log_setup(app *a)
   if (info.torn_bytes > 0)
     fprintf(stderr, "tiltwin-monitor: %s: cut %zu bytes of a torn last line (crash mid-append); %zu alerts kept\n",
             a->o.log, info.torn_bytes, info.records);
+  if (compacted < 0)
+    fprintf(stderr, "tiltwin-monitor: %s (log not compacted; it stays valid)\n", err);
+  twmon_recorder_get_stats(a->rec, &st);
   fprintf(stderr, "tiltwin-monitor %u: log %s: %zu records, alert ids continue after %llu\n", a->o.cfg.monitor_id,
           a->o.log, info.records, (unsigned long long)info.last_id);
-  return 0;
+  fprintf(stderr, "tiltwin-monitor %u: keeps %zu active and %zu cleared alerts%s\n", a->o.cfg.monitor_id,
+          st.active, st.cleared, compacted > 0 ? "; log compacted to them" : "");
+  return twmon_recorder_each(a->rec, publish, a);
+}
+
+/* The alert log's part of the summary. */
+static void log_summary(const app *a)
+{
+  twmon_recorder_stats st;
+  twmon_recorder_get_stats(a->rec, &st);
+  fprintf(stderr, "  alert log: %zu records, %llu bytes, %llu compactions; kept: %zu active, %zu cleared alerts"
+                  " (%llu left the window)\n",
+          st.log_records, (unsigned long long)st.log_bytes, (unsigned long long)st.compactions, st.active, st.cleared,
+          (unsigned long long)st.forgotten);
+  if (a->publish_failures > 0)
+    fprintf(stderr, "  alerts not published on the topic: %llu\n", (unsigned long long)a->publish_failures);
+  if (a->forget_failures > 0)
+    fprintf(stderr, "  cleared alerts not taken off the topic: %llu\n", (unsigned long long)a->forget_failures);
 }
 
 static void install_signals(void)
@@ -426,20 +463,19 @@ int main(int argc, char **argv)
   if (run(&a) == 0)
     status = 0;
   commit(&a);
-  if (a.npending > 0) {
-    fprintf(stderr, "tiltwin-monitor: %zu alert events could not be synced to %s\n", a.npending, a.o.log);
+  if (twmon_recorder_pending(a.rec) > 0) {
+    fprintf(stderr, "tiltwin-monitor: %zu alert events could not be synced to %s\n", twmon_recorder_pending(a.rec),
+            a.o.log);
     status = 1;
   }
   twmon_summary_print(a.mon, stderr);
-  if (a.publish_failures > 0)
-    fprintf(stderr, "  alerts not published on the topic: %llu\n", (unsigned long long)a.publish_failures);
+  log_summary(&a);
   (void)dds_wait_for_acks(a.wr_alert, DDS_SECS(1));
-  twmon_log_close(a.log);
 delete_dds:
+  twmon_recorder_close(a.rec);
   if (a.pp > 0)
     dds_delete(a.pp);
   twmon_destroy(a.mon);
-  free(a.pending);
   fflush(stdout);
   return status;
 }

@@ -29,6 +29,9 @@ twmon_config twmon_config_default(void)
     .div_tau = 0.5,       /* the tyre roll mode's (shorter) decay time: its 2-3.4 Hz ringing 7-10x weaker */
     .stale_plant = 0.1,   /* TW_QOS_STATE_DEADLINE_NS */
     .stale_twin = 0.2,    /* TW_QOS_ESTIMATE_DEADLINE_NS */
+    .alert_keep = 1000,   /* the clears of a fleet-wide event of 1000 vehicles (bench/monitor's fleet) */
+    .alert_keep_age = 3600.0, /* what an operator opening a dashboard wants of the last hour */
+    .log_slack = 4096,    /* compaction at most every 4096 events: about 1 MB of log */
   };
   return c;
 }
@@ -58,6 +61,8 @@ int twmon_config_check(const twmon_config *c, char *err, size_t errlen)
     {"--div-clear-time", c->div_clear_time, 0, 3600}, {"--div-lead", c->div_lead, 0, 60},
     {"--div-tau", c->div_tau, 0, 60},
     {"--stale-plant", c->stale_plant, 1e-3, 3600}, {"--stale-twin", c->stale_twin, 1e-3, 3600},
+    {"--alert-keep", c->alert_keep, 0, TWMON_KEEP_MAX}, {"--alert-keep-age", c->alert_keep_age, 0, 3.2e7},
+    {"--log-slack", c->log_slack, 0, TWMON_SLACK_MAX},
   };
   for (size_t i = 0; i < sizeof r / sizeof r[0]; i++)
     if (!isfinite(r[i].v) || r[i].v < r[i].lo || r[i].v > r[i].hi)

@@ -35,10 +35,17 @@ typedef struct twmon_config {
   double div_tau;          /* s, time constant of the low-pass on the residuals DIVERGENCE looks at (0: raw) */
   double stale_plant;      /* s, STALE_PLANT when a vehicle's state is older than this (sweep) */
   double stale_twin;       /* s, STALE_TWIN when its estimate is older than this (sweep) */
+  uint32_t alert_keep;     /* cleared alerts kept on the topic and in the log, at most (the window) */
+  double alert_keep_age;   /* s, ... each for less than this after its clear */
+  uint32_t log_slack;      /* lines, the log is compacted when it holds more than this (and more
+                              than it must keep) beyond the records it must keep */
 } twmon_config;
 
 /* The defaults of docs/monitor.md (the 18 t ecolog570d-class chassis, 100 Hz data, the contract's deadlines). */
 twmon_config twmon_config_default(void);
+
+#define TWMON_KEEP_MAX 1000000     /* largest alert_keep */
+#define TWMON_SLACK_MAX 100000000  /* largest log_slack */
 
 /* Checks ranges and orderings (clear beyond warn, times >= 0, ...). Returns 0,
  * or TWB_EINVAL with the option name and problem in err. */

@@ -11,12 +11,13 @@
 #define NUM_MAX 24 /* room in the table of number options */
 
 enum { OPT_LOG = 'l', OPT_MONITOR_ID = 'm', OPT_JSON = 'j', OPT_VIEW = 'v', OPT_NO_VIEW = 'n', OPT_VALIDATE = 'a',
-       OPT_NUM = 0x200 /* + index into the number options */ };
+       OPT_ALERT_KEEP = 'k', OPT_LOG_SLACK = 's', OPT_NUM = 0x200 /* + index into the number options */ };
 
 static const struct option fixed_options[] = {
   {"log", required_argument, NULL, OPT_LOG},     {"monitor-id", required_argument, NULL, OPT_MONITOR_ID},
   {"json", no_argument, NULL, OPT_JSON},         {"view", no_argument, NULL, OPT_VIEW},
   {"no-view", no_argument, NULL, OPT_NO_VIEW},   {"validate", no_argument, NULL, OPT_VALIDATE},
+  {"alert-keep", required_argument, NULL, OPT_ALERT_KEEP}, {"log-slack", required_argument, NULL, OPT_LOG_SLACK},
   TWB_CLI_LONG_OPTIONS,                          TW_DDS_LONG_OPTIONS};
 #define N_FIXED (sizeof fixed_options / sizeof fixed_options[0])
 
@@ -46,6 +47,7 @@ static size_t num_opts(twmon_opts *o, num_opt *t)
     {"--div-clear-time", &c->div_clear_time}, {"--div-lead", &c->div_lead},
     {"--div-tau", &c->div_tau},
     {"--stale-plant", &c->stale_plant},   {"--stale-twin", &c->stale_twin},
+    {"--alert-keep-age", &c->alert_keep_age},
     {"--duration", &o->duration},
   };
   _Static_assert(sizeof all / sizeof all[0] <= NUM_MAX, "NUM_MAX too small");
@@ -70,12 +72,13 @@ static int parse_number(const num_opt *opt, char *err, size_t n)
   return twb_cli_number_err(opt->name, optarg, -1e12, 1e12, opt->dst, err, n) == 0 ? 0 : TWB_EINVAL;
 }
 
-static int parse_monitor_id(twmon_opts *o, char *err, size_t n)
+/* A whole-number option's value in [0, hi] into *dst. */
+static int parse_whole(const char *name, long long hi, uint32_t *dst, char *err, size_t n)
 {
   long long v;
-  if (twb_cli_whole_err("--monitor-id", optarg, 0, 4294967295LL, &v, err, n) != 0)
+  if (twb_cli_whole_err(name, optarg, 0, hi, &v, err, n) != 0)
     return TWB_EINVAL;
-  o->cfg.monitor_id = (uint32_t)v;
+  *dst = (uint32_t)v;
   return 0;
 }
 
@@ -93,7 +96,9 @@ static int apply(twmon_opts *o, int c, const num_opt *num, size_t nn, char **arg
   case OPT_VALIDATE: o->validate = true; return 0;
   case TWB_CLI_OPT_HELP: o->help = true; return 0;
   case TWB_CLI_OPT_VERSION: o->version = true; return 0;
-  case OPT_MONITOR_ID: return parse_monitor_id(o, err, n);
+  case OPT_MONITOR_ID: return parse_whole("--monitor-id", 4294967295LL, &o->cfg.monitor_id, err, n);
+  case OPT_ALERT_KEEP: return parse_whole("--alert-keep", TWMON_KEEP_MAX, &o->cfg.alert_keep, err, n);
+  case OPT_LOG_SLACK: return parse_whole("--log-slack", TWMON_SLACK_MAX, &o->cfg.log_slack, err, n);
   case OPT_LOG:
     o->log = optarg;
     return optarg[0] != '\0' ? 0 : fail(err, n, "--log", "empty path");
@@ -137,6 +142,7 @@ const char *twmon_usage(void)
 {
   return "usage: tiltwin-monitor [DDS options] [--log FILE] [--monitor-id N] [--duration S]\n"
          "                       [--json] [--view | --no-view] [--validate] [thresholds]\n"
+         "                       [--alert-keep N] [--alert-keep-age S] [--log-slack N]\n"
          "       tiltwin-monitor --help | --version\n"
          "  --log FILE          alert log, JSON lines, fsync'ed (default tiltwin-alerts.jsonl)\n"
          "  --monitor-id N      id written into every alert (default 1)\n"
@@ -153,5 +159,8 @@ const char *twmon_usage(void)
          "  --div-time S --div-clear-time S --div-clear-frac F --div-lead S  (0.5, 1, 0.5, 0.25)\n"
          "  --div-tau S                         low-pass time constant of the residuals (0.5; 0: raw)\n"
          "  --stale-plant S --stale-twin S      STALE sweep ages (0.1, 0.2)\n"
+         "cleared alerts kept on the Alert topic and in the log (docs/monitor.md):\n"
+         "  --alert-keep N --alert-keep-age S   the last N cleared, each for S s after its clear (1000, 3600)\n"
+         "  --log-slack N       compact the log beyond N lines more than it must keep (4096)\n"
          "SIGINT/SIGTERM: clean exit 0; SIGUSR1: print the summary.\n";
 }

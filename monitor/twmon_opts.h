@@ -11,7 +11,7 @@
 typedef struct twmon_opts {
   tw_dds_opts dds;     /* --domain, --dds-config, --dds-tag, --dds-trace */
   const char *log;     /* --log FILE, alert log path (default tiltwin-alerts.jsonl) */
-  twmon_config cfg;    /* --monitor-id and thresholds */
+  twmon_config cfg;    /* --monitor-id, thresholds, --alert-keep, --alert-keep-age, --log-slack */
   double duration;     /* s, --duration; 0: until SIGINT/SIGTERM */
   bool json;           /* --json: alerts as JSON lines on stdout */
   bool view;           /* --view: console view even when stdout is not a tty */

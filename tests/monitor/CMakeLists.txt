@@ -2,6 +2,8 @@
 tiltwin_unit_test(test_mon_tilt test_mon_tilt.c tiltwin_monitor_core)
 tiltwin_unit_test(test_mon_core test_mon_core.c tiltwin_monitor_core)
 tiltwin_unit_test(test_mon_log test_mon_log.c tiltwin_monitor_core)
+tiltwin_unit_test(test_mon_retain test_mon_retain.c tiltwin_monitor_core)
+tiltwin_unit_test(test_mon_crash test_mon_crash.c tiltwin_monitor_core)
 
 # Over DDS: a synthetic plant+twin publisher and a late Alert reader drive the real tiltwin-monitor.
 add_executable(mon_testpub mon_testpub.c)
