@@ -9,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_mon_data.h"
 #include "twmon_core.h"
 
 #define RATE 100.0
@@ -32,22 +33,6 @@ static int no_emit(void *ud, const tiltwin_Alert *a)
   (void)a;
   (*(unsigned long *)ud)++;
   return 0;
-}
-
-static void fill_state(tiltwin_ChassisState *s, uint32_t vid, uint64_t seq, int64_t t_ns)
-{
-  double roll = 0.02 + 0.01 * sin(1e-9 * (double)t_ns + vid);
-  memset(s, 0, sizeof *s);
-  s->vehicle_id = vid;
-  s->seq = seq;
-  s->t_ns = t_ns;
-  s->att_q[0] = cos(roll / 2);
-  s->att_q[1] = sin(roll / 2);
-  s->accel[2] = 9.81;
-  for (int k = 0; k < 4; k++) {
-    s->leg_length[k] = 0.9;
-    s->leg_cyl_force[k] = 4.0e4;
-  }
 }
 
 static void fill_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint32_t vid, uint64_t seq, int64_t t_ns)
@@ -87,7 +72,7 @@ static int run(uint32_t n, double secs, double *ns_state, double *ns_est)
     int64_t t_ns = (int64_t)k * 10000000LL;
     double t0 = now_s();
     for (uint32_t v = 1; v <= n; v++) {
-      fill_state(&s, v, k, t_ns);
+      bench_mon_fill_state(&s, v, k, t_ns);
       twmon_on_state(m, &s, t_ns, NULL, NULL, 0);
     }
     double t1 = now_s();
