@@ -24,3 +24,9 @@ add_test(NAME test_mon_twin
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_mon_twin.sh $<TARGET_FILE:tiltwin-monitor>
                  $<TARGET_FILE:mon_testpub> ${mon_twin_domain} ${CMAKE_CURRENT_BINARY_DIR}/mon_twin)
 set_tests_properties(test_mon_twin PROPERTIES TIMEOUT 60)
+tiltwin_next_domain(mon_window_domain)
+add_test(NAME test_mon_window
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_mon_window.sh $<TARGET_FILE:tiltwin-monitor>
+                 $<TARGET_FILE:mon_testpub> $<TARGET_FILE:mon_alertdump> ${mon_window_domain}
+                 ${CMAKE_CURRENT_BINARY_DIR}/mon_window)
+set_tests_properties(test_mon_window PROPERTIES TIMEOUT 60)
