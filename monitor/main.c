@@ -67,7 +67,10 @@ static void on_topic(app *a, const tiltwin_Alert *al, bool unregister)
   for (int k = 0; k < WRITE_RETRIES && rc == DDS_RETCODE_TIMEOUT; k++)
     rc = unregister ? dds_unregister_instance(a->wr_alert, al) : dds_write(a->wr_alert, al);
   if (rc != DDS_RETCODE_OK) {
-    (*(unregister ? &a->forget_failures : &a->publish_failures))++;
+    if (unregister)
+      a->forget_failures++;
+    else
+      a->publish_failures++;
     fprintf(stderr, "tiltwin-monitor: alert %llu not %s the topic: %s\n", (unsigned long long)al->alert_id,
             unregister ? "taken off" : "published on", dds_strretcode(rc));
   }

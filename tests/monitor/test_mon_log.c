@@ -382,6 +382,44 @@ static void failed_compaction_changes_nothing(void **state)
   assert_int_equal(l.n, 5);
 }
 
+typedef struct probe {
+  const char *path;
+  int refused; /* steps at which a second open was refused as busy */
+} probe;
+
+/* twmon_log_step_fn: a second monitor tries the log at every step. */
+static void try_open(void *ud, twmon_log_step step)
+{
+  probe *p = ud;
+  twmon_log *other = NULL;
+  char err[256];
+  (void)step;
+  if (twmon_log_open(p->path, NULL, NULL, NULL, &other, err, sizeof err) == TWB_EBUSY)
+    p->refused++;
+  twmon_log_close(other);
+}
+
+/* The lock holds through every step of a compaction: the temporary file is
+ * locked before it gets the log's name. */
+static void locked_while_compacting(void **state)
+{
+  (void)state;
+  char path[256], err[256];
+  twmon_log *log;
+  temp_path(path, sizeof path);
+  assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), 0);
+  tiltwin_Alert a[2] = {alert(1, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED),
+                        alert(2, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED)};
+  for (int i = 0; i < 2; i++)
+    assert_int_equal(twmon_log_append(log, &a[i], err, sizeof err), 0);
+  probe p = {path, 0};
+  twmon_log_set_step_hook(log, try_open, &p);
+  array_src src = {a, 2, -1};
+  assert_int_equal(twmon_log_compact(log, from_array, &src, err, sizeof err), 0);
+  assert_int_equal(p.refused, TWMON_LOG_STEP_COUNT);
+  twmon_log_close(log);
+}
+
 /* A temporary file left by a compaction a crash interrupted is deleted at
  * open; the log itself is read as it is. */
 static void stale_temp_deleted_at_open(void **state)
@@ -413,7 +451,7 @@ int main(void)
     cmocka_unit_test(zero_tail_and_missing_newline), cmocka_unit_test(damaged_middle_line),
     cmocka_unit_test(foreign_file_untouched), cmocka_unit_test(second_monitor_is_refused),
     cmocka_unit_test(compact_to_given_records), cmocka_unit_test(failed_compaction_changes_nothing),
-    cmocka_unit_test(stale_temp_deleted_at_open),
+    cmocka_unit_test(stale_temp_deleted_at_open), cmocka_unit_test(locked_while_compacting),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
