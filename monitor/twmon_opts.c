@@ -161,6 +161,6 @@ const char *twmon_usage(void)
          "  --stale-plant S --stale-twin S      STALE sweep ages (0.1, 0.2)\n"
          "cleared alerts kept on the Alert topic and in the log (docs/monitor.md):\n"
          "  --alert-keep N --alert-keep-age S   the last N cleared, each for S s after its clear (1000, 3600)\n"
-         "  --log-slack N       compact the log beyond N lines more than it must keep (4096)\n"
+         "  --log-slack N                       compact the log beyond N lines more than it keeps (4096)\n"
          "SIGINT/SIGTERM: clean exit 0; SIGUSR1: print the summary.\n";
 }
