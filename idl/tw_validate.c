@@ -26,6 +26,10 @@ static const char *const names[TW_VAL_COUNT] = {
   [TW_VAL_TRAJ_LENGTH] = "trajectory-length",
   [TW_VAL_TRAJ_POINT] = "trajectory-point",
   [TW_VAL_TRAJ_ORDER] = "trajectory-order",
+  [TW_VAL_STATUS] = "status",
+  [TW_VAL_DRIVE_RANGE] = "drive-torque-range",
+  [TW_VAL_TIME_JUMP] = "time-jump",
+  [TW_VAL_TIME_AHEAD] = "time-ahead",
 };
 
 const char *tw_val_name(tw_val_result r)
@@ -47,7 +51,12 @@ tw_val_limits tw_val_limits_default(void)
     .max_leg_length = 5.0,   /* m */
     .max_wheel = 60.0,       /* rad/s: 40 m/s at a 0.66 m tyre radius */
     .max_force = 5.0e6,      /* N: 25 MPa on a 0.5 m bore, far above any cylinder here */
+    .max_drive_torque = 1.0e5, /* N m: 4 x the 25 kN m hub drives of config/chassis/ecolog570d.json */
     .axis_norm_tol = 1e-3,
+    .max_time_jump = 5.0,    /* s: 500 samples at 100 Hz that the receiver's clock did not see pass */
+    .max_time_lead = 1.0,    /* s: well above latency jitter and a receiver's stalls; a sample
+                                accepted this far ahead costs at most this much of later data */
+    .time_resync = 1.0,      /* s: a clock that really moved loses about this much data */
   };
   return l;
 }
@@ -131,7 +140,7 @@ static tw_val_result check_ranges(const tiltwin_ChassisState *s, const tw_val_li
     {TW_VAL_WHEEL_RANGE, "wheel_speed", s->wheel_speed, 4, l->max_wheel, 0},
     {TW_VAL_FORCE_RANGE, "leg_cyl_force", s->leg_cyl_force, 4, l->max_force, 0},
     {TW_VAL_FORCE_RANGE, "steer_torque", &s->steer_torque, 1, l->max_force, 0},
-    {TW_VAL_FORCE_RANGE, "drive_torque", s->drive_torque, 4, l->max_force, 0},
+    {TW_VAL_DRIVE_RANGE, "drive_torque", s->drive_torque, 4, l->max_drive_torque, 0},
   };
   for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
     size_t k = first_out(c[i].v, c[i].n, c[i].lim, c[i].positive);
@@ -141,19 +150,104 @@ static tw_val_result check_ranges(const tiltwin_ChassisState *s, const tw_val_li
   return TW_VAL_OK;
 }
 
-static tw_val_result check_time(const tiltwin_ChassisState *s, int64_t prev_t_ns, char *d, size_t dn)
+/* ------------------------------------------------------------ time */
+
+#define NONE TW_VAL_NO_CLOCK
+
+void tw_val_clock_init(tw_val_clock *c)
 {
-  tw_val_result r = TW_VAL_OK;
-  if (s->t_ns < 0)
-    r = TW_VAL_TIME_NEGATIVE;
-  else if (prev_t_ns != INT64_MIN && s->t_ns < prev_t_ns)
-    r = TW_VAL_TIME_BACKWARDS;
-  else if (prev_t_ns != INT64_MIN && s->t_ns == prev_t_ns)
-    r = TW_VAL_TIME_REPEATED;
+  c->t_ns = INT64_MIN;
+  c->rx_ns = c->lead_ns = c->bad_since_ns = NONE;
+}
+
+/* Rejections that a clock which really moved (restarted, stepped, runs
+ * fast) gives on every sample: they start the resync wait. */
+static int moved_clock(tw_val_result r)
+{
+  return r == TW_VAL_TIME_BACKWARDS || r == TW_VAL_TIME_JUMP || r == TW_VAL_TIME_AHEAD;
+}
+
+void tw_val_clock_note(tw_val_clock *c, int64_t t_ns, int64_t rx_ns, tw_val_result r)
+{
+  if (rx_ns < 0)
+    rx_ns = NONE;
+  if (r == TW_VAL_OK) {
+    int rebase = c->lead_ns == NONE || c->bad_since_ns != NONE;
+    c->t_ns = t_ns;
+    c->rx_ns = rx_ns;
+    if (rx_ns == NONE)
+      c->lead_ns = NONE;
+    else if (rebase || t_ns - rx_ns > c->lead_ns) /* both >= 0: no overflow */
+      c->lead_ns = t_ns - rx_ns;
+    c->bad_since_ns = NONE;
+  } else if (moved_clock(r) && c->bad_since_ns == NONE) {
+    c->bad_since_ns = rx_ns;
+  }
+}
+
+/* The time rule that t_ns, received at rx_ns, breaks after the accepted
+ * samples of c, or TW_VAL_OK; *by (s) is the jump or the lead. A big jump
+ * that the receiver's clock saw pass too is a vehicle back from silence. */
+static tw_val_result time_rule(const tw_val_clock *c, int64_t t_ns, int64_t rx_ns, const tw_val_limits *l,
+                               double *by)
+{
+  int clocked = rx_ns != NONE && c->rx_ns != NONE;
+  if (t_ns < 0)
+    return TW_VAL_TIME_NEGATIVE;
+  if (c->t_ns == INT64_MIN)
+    return TW_VAL_OK;
+  if (t_ns < c->t_ns)
+    return TW_VAL_TIME_BACKWARDS;
+  if (t_ns == c->t_ns)
+    return TW_VAL_TIME_REPEATED;
+  *by = ((double)t_ns - (double)c->t_ns) * 1e-9; /* a caller's prev_t_ns may be negative: no int64 overflow */
+  if (*by > l->max_time_jump && !(clocked && *by <= (double)(rx_ns - c->rx_ns) * 1e-9 + l->max_time_lead))
+    return TW_VAL_TIME_JUMP;
+  if (!clocked)
+    return TW_VAL_OK;
+  *by = ((double)t_ns - (double)rx_ns - (double)c->lead_ns) * 1e-9;
+  return *by > l->max_time_lead ? TW_VAL_TIME_AHEAD : TW_VAL_OK;
+}
+
+static void describe_time(tw_val_result r, const char *field, int64_t t_ns, const tw_val_clock *c, double by,
+                          const tw_val_limits *l, char *d, size_t dn)
+{
+  long long t = (long long)t_ns, prev = (long long)(c->t_ns == INT64_MIN ? 0 : c->t_ns);
+  if (r == TW_VAL_TIME_JUMP)
+    snprintf(d, dn, "%s: %s = %lld is %.3g s after %lld (limit %g s)", tw_val_name(r), field, t, by, prev,
+             l->max_time_jump);
+  else if (r == TW_VAL_TIME_AHEAD)
+    snprintf(d, dn, "%s: %s = %lld runs %.3g s ahead of the receiver's clock (limit %g s)", tw_val_name(r), field,
+             t, by, l->max_time_lead);
+  else
+    snprintf(d, dn, "%s: %s = %lld after %lld", tw_val_name(r), field, t, prev);
+}
+
+/* The time checks of a sample at t_ns received at rx_ns, with the resync:
+ * a vehicle whose clock moved is taken again after time_resync. */
+static tw_val_result check_time(const tw_val_clock *c, int64_t t_ns, int64_t rx_ns, const tw_val_limits *l,
+                                const char *field, char *d, size_t dn)
+{
+  double by = 0.0;
+  tw_val_result r;
+  if (rx_ns < 0)
+    rx_ns = NONE;
+  r = time_rule(c, t_ns, rx_ns, l, &by);
+  if (moved_clock(r) && rx_ns != NONE && c->bad_since_ns != NONE &&
+      (double)(rx_ns - c->bad_since_ns) * 1e-9 >= l->time_resync)
+    return TW_VAL_OK;
   if (r != TW_VAL_OK && d != NULL)
-    snprintf(d, dn, "%s: t_ns = %lld after %lld", tw_val_name(r), (long long)s->t_ns,
-             (long long)(prev_t_ns == INT64_MIN ? 0 : prev_t_ns));
+    describe_time(r, field, t_ns, c, by, l, d, dn);
   return r;
+}
+
+/* A clock that knows only the previous accepted time. */
+static tw_val_clock clock_after(int64_t prev_t_ns)
+{
+  tw_val_clock c;
+  tw_val_clock_init(&c);
+  c.t_ns = prev_t_ns;
+  return c;
 }
 
 static void clear_detail(char *d, size_t dn)
@@ -162,23 +256,40 @@ static void clear_detail(char *d, size_t dn)
     d[0] = '\0';
 }
 
-tw_val_result tw_validate_state(const tiltwin_ChassisState *s, const tw_val_limits *lim, int64_t prev_t_ns,
-                                char *detail, size_t detail_len)
+/* ------------------------------------------------------------ ChassisState */
+
+static tw_val_result check_status(const tiltwin_ChassisState *s, char *d, size_t dn)
+{
+  if (s->status == 0)
+    return TW_VAL_OK;
+  if (d != NULL)
+    snprintf(d, dn, "%s: status = 0x%x (0: all valid)", tw_val_name(TW_VAL_STATUS), (unsigned)s->status);
+  return TW_VAL_STATUS;
+}
+
+tw_val_result tw_validate_state_at(const tiltwin_ChassisState *s, const tw_val_limits *lim, const tw_val_clock *c,
+                                   int64_t rx_ns, char *detail, size_t detail_len)
 {
   tw_val_result r;
   double qn;
-  if ((r = check_finite(s, detail, detail_len)) != TW_VAL_OK)
+  if ((r = check_status(s, detail, detail_len)) != TW_VAL_OK || (r = check_finite(s, detail, detail_len)) != TW_VAL_OK)
     return r;
   qn = sqrt(s->att_q[0] * s->att_q[0] + s->att_q[1] * s->att_q[1] + s->att_q[2] * s->att_q[2] +
             s->att_q[3] * s->att_q[3]);
   if (fabs(qn - 1.0) > lim->quat_norm_tol)
     return fail(TW_VAL_QUATERNION, detail, detail_len, "|att_q|", 0, qn, 1.0 + lim->quat_norm_tol);
-  if ((r = check_ranges(s, lim, detail, detail_len)) != TW_VAL_OK)
-    return r;
-  if ((r = check_time(s, prev_t_ns, detail, detail_len)) != TW_VAL_OK)
+  if ((r = check_ranges(s, lim, detail, detail_len)) != TW_VAL_OK ||
+      (r = check_time(c, s->t_ns, rx_ns, lim, "t_ns", detail, detail_len)) != TW_VAL_OK)
     return r;
   clear_detail(detail, detail_len);
   return TW_VAL_OK;
+}
+
+tw_val_result tw_validate_state(const tiltwin_ChassisState *s, const tw_val_limits *lim, int64_t prev_t_ns,
+                                char *detail, size_t detail_len)
+{
+  tw_val_clock c = clock_after(prev_t_ns);
+  return tw_validate_state_at(s, lim, &c, NONE, detail, detail_len);
 }
 
 /* ------------------------------------------------------------ TwinEstimate */
@@ -204,8 +315,8 @@ static tw_val_result check_trajectory(const dds_sequence_tiltwin_TiltPoint *tr, 
   return TW_VAL_OK;
 }
 
-tw_val_result tw_validate_estimate(const tiltwin_TwinEstimate *e, const tw_val_limits *lim, char *detail,
-                                   size_t detail_len)
+tw_val_result tw_validate_estimate_at(const tiltwin_TwinEstimate *e, const tw_val_limits *lim, const tw_val_clock *c,
+                                      int64_t rx_ns, char *detail, size_t detail_len)
 {
   const field_ref f[] = {
     {"static_margin", &e->static_margin, 1}, {"dyn_energy_margin", &e->dyn_energy_margin, 1},
@@ -222,8 +333,16 @@ tw_val_result tw_validate_estimate(const tiltwin_TwinEstimate *e, const tw_val_l
     return reject(TW_VAL_AXIS_NORM, detail, detail_len, "axis_dir", "not a unit vector");
   if (e->horizon < 0.0)
     return reject(TW_VAL_HORIZON_NEGATIVE, detail, detail_len, "horizon", "negative");
-  if ((r = check_trajectory(&e->trajectory, detail, detail_len)) != TW_VAL_OK)
+  if ((r = check_trajectory(&e->trajectory, detail, detail_len)) != TW_VAL_OK ||
+      (r = check_time(c, e->t_ns, rx_ns, lim, "estimate t_ns", detail, detail_len)) != TW_VAL_OK)
     return r;
   clear_detail(detail, detail_len);
   return TW_VAL_OK;
+}
+
+tw_val_result tw_validate_estimate(const tiltwin_TwinEstimate *e, const tw_val_limits *lim, int64_t prev_t_ns,
+                                   char *detail, size_t detail_len)
+{
+  tw_val_clock c = clock_after(prev_t_ns);
+  return tw_validate_estimate_at(e, lim, &c, NONE, detail, detail_len);
 }

@@ -75,7 +75,7 @@ static void keep_summary(twmon_vehicle *v, const tiltwin_TwinEstimate *e)
 
 int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail, size_t detail_len)
 {
-  if (tw_validate_estimate(e, &m->lim, detail, detail_len) != TW_VAL_OK) {
+  if (tw_validate_estimate(e, &m->lim, INT64_MIN, detail, detail_len) != TW_VAL_OK) {
     m->st.estimates_rejected++;
     return TWB_EREJECTED;
   }

@@ -1,5 +1,7 @@
 /* Unit tests of tw_validate: every kind of bad ChassisState and TwinEstimate
- * sample is rejected with its own reason. */
+ * sample is rejected with its own reason; the time rules with and without a
+ * receiver clock, and the recovery of a vehicle whose clock was polluted or
+ * really moved. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -86,6 +88,18 @@ static void rejects_out_of_range(void **state)
   s = good_sample(); s.leg_length[1] = 9.0; expect(&s, INT64_MIN, TW_VAL_LENGTH_RANGE);
   s = good_sample(); s.wheel_speed[3] = 100.0; expect(&s, INT64_MIN, TW_VAL_WHEEL_RANGE);
   s = good_sample(); s.leg_cyl_force[0] = 1e7; expect(&s, INT64_MIN, TW_VAL_FORCE_RANGE);
+  s = good_sample(); s.drive_torque[2] = -2e5; expect(&s, INT64_MIN, TW_VAL_DRIVE_RANGE);
+}
+
+/* A nonzero sensor status is refused before anything else is looked at. */
+static void rejects_sensor_status(void **state)
+{
+  (void)state;
+  tiltwin_ChassisState s = good_sample();
+  s.status = 0x4;
+  expect(&s, INT64_MIN, TW_VAL_STATUS);
+  s.gyro[0] = NAN; /* the machine said the reading is invalid: that is the reason */
+  expect(&s, INT64_MIN, TW_VAL_STATUS);
 }
 
 static void rejects_time_going_backwards(void **state)
@@ -114,6 +128,7 @@ static void every_field_nonfinite_is_named(void **state)
     {"wheel_speed", offsetof(tiltwin_ChassisState, wheel_speed), 4},
     {"leg_cyl_force", offsetof(tiltwin_ChassisState, leg_cyl_force), 4},
     {"steer_torque", offsetof(tiltwin_ChassisState, steer_torque), 1},
+    {"drive_torque", offsetof(tiltwin_ChassisState, drive_torque), 4},
   };
   tw_val_limits lim = tw_val_limits_default();
   (void)state;
@@ -150,6 +165,7 @@ static void limits_are_inclusive(void **state)
   CASE(wheel_speed[0], lim.max_wheel, TW_VAL_WHEEL_RANGE);
   CASE(leg_cyl_force[2], lim.max_force, TW_VAL_FORCE_RANGE);
   CASE(steer_torque, lim.max_force, TW_VAL_FORCE_RANGE);
+  CASE(drive_torque[3], lim.max_drive_torque, TW_VAL_DRIVE_RANGE);
 #undef CASE
   for (size_t i = 0; i < n; i++) {
     double keep = *c[i].field;
@@ -192,10 +208,13 @@ static void steer_torque_range_and_null_detail(void **state)
   assert_string_equal(tw_val_name((tw_val_result)TW_VAL_COUNT), "unknown");
 }
 
-/* Time: the first sample may start at 0; later ones must strictly increase. */
+/* Time: the first sample may start at 0; later ones must strictly
+ * increase, by at most max_time_jump without a receiver clock. */
 static void time_edges(void **state)
 {
+  tw_val_limits lim = tw_val_limits_default();
   tiltwin_ChassisState s = good_sample();
+  const int64_t jump = (int64_t)(lim.max_time_jump * 1e9);
   (void)state;
   s.t_ns = 0;
   expect(&s, INT64_MIN, TW_VAL_OK);
@@ -204,8 +223,119 @@ static void time_edges(void **state)
   s.t_ns = INT64_MAX;
   expect(&s, INT64_MAX - 1, TW_VAL_OK);
   expect(&s, INT64_MAX, TW_VAL_TIME_REPEATED);
+  expect(&s, 20000000, TW_VAL_TIME_JUMP); /* a sample from the far future */
+  s.t_ns = 20000000 + jump;
+  expect(&s, 20000000, TW_VAL_OK);
+  s.t_ns++;
+  expect(&s, 20000000, TW_VAL_TIME_JUMP);
   s.t_ns = -1;
   expect(&s, 0, TW_VAL_TIME_NEGATIVE);
+}
+
+/* ------------------------------------------------------------ receiver clock */
+
+#define MS 1000000LL
+#define S 1000000000LL
+
+typedef struct stream {
+  tw_val_limits lim;
+  tw_val_clock c;
+  tiltwin_ChassisState s;
+} stream;
+
+static void stream_start(stream *x)
+{
+  x->lim = tw_val_limits_default();
+  tw_val_clock_init(&x->c);
+  x->s = good_sample();
+}
+
+/* Offers the sample at data time t, received at rx, and records the verdict. */
+static tw_val_result offer(stream *x, int64_t t, int64_t rx)
+{
+  char why[160];
+  x->s.t_ns = t;
+  tw_val_result r = tw_validate_state_at(&x->s, &x->lim, &x->c, rx, why, sizeof why);
+  if (r != TW_VAL_OK)
+    assert_non_null(strstr(why, tw_val_name(r)));
+  tw_val_clock_note(&x->c, t, rx, r);
+  return r;
+}
+
+/* Data time may not run ahead of the receiver's clock by more than
+ * max_time_lead; a rejected sample does not move the vehicle's clock, and
+ * the next good sample is taken (the polluted vehicle recovers). */
+static void time_ahead_of_receiver(void **state)
+{
+  stream x;
+  (void)state;
+  stream_start(&x);
+  assert_int_equal(offer(&x, 100 * S, 7 * S), TW_VAL_OK);
+  assert_int_equal(offer(&x, 100 * S + 10 * MS, 7 * S + 10 * MS), TW_VAL_OK);
+  assert_int_equal(offer(&x, 103 * S, 7 * S + 20 * MS), TW_VAL_TIME_AHEAD); /* 3 s in the future */
+  assert_int_equal(x.c.t_ns, 100 * S + 10 * MS);
+  assert_int_equal(offer(&x, 100 * S + 30 * MS, 7 * S + 30 * MS), TW_VAL_OK);
+  assert_int_equal(offer(&x, 101 * S + 40 * MS, 7 * S + 40 * MS), TW_VAL_OK); /* exactly max_time_lead ahead */
+  assert_int_equal(offer(&x, 102 * S + 50 * MS + 1, 7 * S + 50 * MS), TW_VAL_TIME_AHEAD);
+  assert_int_equal(offer(&x, INT64_MAX, 7 * S + 60 * MS), TW_VAL_TIME_JUMP);
+  assert_int_equal(offer(&x, 101 * S + 70 * MS, 7 * S + 70 * MS), TW_VAL_OK);
+}
+
+/* A vehicle back from a silence longer than max_time_jump is taken when the
+ * receiver's clock saw that silence pass too; without a clock it is a jump. */
+static void long_silence_seen_by_receiver(void **state)
+{
+  stream x;
+  (void)state;
+  stream_start(&x);
+  assert_int_equal(offer(&x, 10 * S, 0), TW_VAL_OK);
+  assert_int_equal(offer(&x, 40 * S, 30 * S), TW_VAL_OK);
+  assert_int_equal(offer(&x, 80 * S, 31 * S), TW_VAL_TIME_JUMP);
+  x.s.t_ns = 80 * S;
+  assert_int_equal(tw_validate_state(&x.s, &x.lim, 40 * S, NULL, 0), TW_VAL_TIME_JUMP);
+}
+
+/* The reference is the most punctual accepted sample: one the receiver took
+ * late does not make the prompt ones after it look ahead; a source running
+ * faster than real time (the plant's --fast) is never ahead of its own pace. */
+static void reference_and_fast_source(void **state)
+{
+  stream x;
+  (void)state;
+  stream_start(&x);
+  assert_int_equal(offer(&x, 1 * S, 1 * S), TW_VAL_OK);
+  assert_int_equal(offer(&x, 1 * S + 10 * MS, 2 * S + 510 * MS), TW_VAL_OK); /* taken 1.5 s late */
+  assert_int_equal(offer(&x, 2 * S + 520 * MS, 2 * S + 520 * MS), TW_VAL_OK);
+  assert_int_equal(x.c.lead_ns, 0);
+  stream_start(&x);
+  for (int64_t k = 0; k < 3000; k++) /* 30 s of data in 3 s */
+    assert_int_equal(offer(&x, k * 10 * MS, k * MS), TW_VAL_OK);
+}
+
+/* A clock that really moved (a restarted source: time far back; a clock
+ * stepped forward) is rejected for time_resync of the receiver's clock, then
+ * taken; without a receiver clock it never is. */
+static void moved_clock_resyncs(void **state)
+{
+  stream x;
+  int64_t rx = 50 * S, t = 0;
+  (void)state;
+  stream_start(&x);
+  assert_int_equal(offer(&x, 600 * S, rx), TW_VAL_OK);
+  for (; rx < 51 * S; rx += 10 * MS, t += 10 * MS)
+    assert_int_equal(offer(&x, t, rx), TW_VAL_TIME_BACKWARDS);
+  assert_int_equal(offer(&x, t, rx), TW_VAL_OK);
+  assert_int_equal(x.c.t_ns, t);
+  assert_int_equal(offer(&x, t + 10 * MS, rx + 10 * MS), TW_VAL_OK);
+  t += 20 * MS + 3600 * S; /* stepped an hour forward */
+  for (rx += 20 * MS; rx < 52 * S + 20 * MS; rx += 10 * MS, t += 10 * MS)
+    assert_int_not_equal(offer(&x, t, rx), TW_VAL_OK);
+  assert_int_equal(offer(&x, t, rx), TW_VAL_OK);
+  assert_int_equal(offer(&x, t + 10 * MS, rx + 10 * MS), TW_VAL_OK);
+  stream_start(&x);
+  assert_int_equal(offer(&x, 600 * S, TW_VAL_NO_CLOCK), TW_VAL_OK);
+  for (t = 0; t < 5 * S; t += 10 * MS)
+    assert_int_equal(offer(&x, t, TW_VAL_NO_CLOCK), TW_VAL_TIME_BACKWARDS);
 }
 
 static void reasons_are_distinct(void **state)
@@ -254,9 +384,9 @@ static void expect_est(const tiltwin_TwinEstimate *e, tw_val_result want, const 
 {
   tw_val_limits lim = tw_val_limits_default();
   char why[160] = "untouched";
-  assert_int_equal(tw_validate_estimate(e, &lim, why, sizeof why), want);
+  assert_int_equal(tw_validate_estimate(e, &lim, INT64_MIN, why, sizeof why), want);
   assert_string_equal(why, want == TW_VAL_OK ? "" : text);
-  assert_int_equal(tw_validate_estimate(e, &lim, NULL, 0), want);
+  assert_int_equal(tw_validate_estimate(e, &lim, INT64_MIN, NULL, 0), want);
 }
 
 static void accepts_good_estimate(void **state)
@@ -377,6 +507,33 @@ static void estimate_trajectory_order(void **state)
   expect_est(&f.e, TW_VAL_TRAJ_ORDER, "estimate field trajectory: times not increasing");
 }
 
+/* An estimate's time against the vehicle's previous accepted estimate, as a state's. */
+static void estimate_time(void **state)
+{
+  tw_val_limits lim = tw_val_limits_default();
+  char why[160];
+  est_fixture f;
+  tw_val_clock c;
+  (void)state;
+  good_estimate(&f);
+  assert_int_equal(tw_validate_estimate(&f.e, &lim, f.e.t_ns - 10 * MS, NULL, 0), TW_VAL_OK);
+  assert_int_equal(tw_validate_estimate(&f.e, &lim, f.e.t_ns + 10 * MS, why, sizeof why), TW_VAL_TIME_BACKWARDS);
+  assert_string_equal(why, "time-backwards: estimate t_ns = 20000000 after 30000000");
+  assert_int_equal(tw_validate_estimate(&f.e, &lim, f.e.t_ns, NULL, 0), TW_VAL_TIME_REPEATED);
+  f.e.t_ns = INT64_MAX;
+  assert_int_equal(tw_validate_estimate(&f.e, &lim, 20000000, why, sizeof why), TW_VAL_TIME_JUMP);
+  assert_non_null(strstr(why, "time-jump: estimate t_ns = 9223372036854775807"));
+  f.e.t_ns = -1;
+  assert_int_equal(tw_validate_estimate(&f.e, &lim, INT64_MIN, NULL, 0), TW_VAL_TIME_NEGATIVE);
+  tw_val_clock_init(&c);
+  f.e.t_ns = 5 * S;
+  tw_val_clock_note(&c, f.e.t_ns, 0, tw_validate_estimate_at(&f.e, &lim, &c, 0, NULL, 0));
+  f.e.t_ns = 8 * S;
+  assert_int_equal(tw_validate_estimate_at(&f.e, &lim, &c, 1 * S, NULL, 0), TW_VAL_TIME_AHEAD);
+  f.pts[2].t = NAN; /* the fields first */
+  assert_int_equal(tw_validate_estimate_at(&f.e, &lim, &c, 1 * S, NULL, 0), TW_VAL_TRAJ_POINT);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -385,11 +542,13 @@ int main(void)
     cmocka_unit_test(rejects_time_going_backwards), cmocka_unit_test(reasons_are_distinct),
     cmocka_unit_test(every_field_nonfinite_is_named), cmocka_unit_test(limits_are_inclusive),
     cmocka_unit_test(quaternion_tolerance),      cmocka_unit_test(steer_torque_range_and_null_detail),
-    cmocka_unit_test(time_edges),
+    cmocka_unit_test(time_edges),              cmocka_unit_test(rejects_sensor_status),
+    cmocka_unit_test(time_ahead_of_receiver),  cmocka_unit_test(long_silence_seen_by_receiver),
+    cmocka_unit_test(reference_and_fast_source), cmocka_unit_test(moved_clock_resyncs),
     cmocka_unit_test(accepts_good_estimate),     cmocka_unit_test(estimate_nonfinite),
     cmocka_unit_test(estimate_axis_norm),        cmocka_unit_test(estimate_horizon_negative),
     cmocka_unit_test(estimate_trajectory_length), cmocka_unit_test(estimate_trajectory_point),
-    cmocka_unit_test(estimate_trajectory_order),
+    cmocka_unit_test(estimate_trajectory_order), cmocka_unit_test(estimate_time),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
