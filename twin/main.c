@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <dds/dds.h>
 
@@ -95,17 +96,18 @@ static void usage(FILE *f)
 {
   fprintf(f,
           "usage: tiltwin-twin [--chassis FILE] [--horizon S] [--points N] [--fixed-step]\n"
-          "                    [--predict-every S] [--threads N]\n"
+          "                    [--predict-every S] [--threads N] [--evict-after S]\n"
           "                    [--duration S] [--stats-every S] %s\n"
           "       tiltwin-twin --help | --version\n"
           "Estimates contacts, tilt axis, margins and the tilt prediction of every vehicle\n"
           "publishing ChassisState, and publishes TwinEstimate. Counters go to stderr as JSON.\n"
-          "--threads N: N worker threads (1..%d, default 1), vehicles split by id modulo N.\n",
+          "--threads N: N worker threads (1..%d, default 1), vehicles split by id modulo N.\n"
+          "--evict-after S: forget a vehicle with no sample or command for S s (default 60).\n",
           tw_dds_usage(), MAX_WORKERS);
 }
 
 enum { OPT_CHASSIS = 'c', OPT_HORIZON = 'H', OPT_POINTS = 'p', OPT_FIXED_STEP = 'f', OPT_PREDICT_EVERY = 'e',
-       OPT_DURATION = 'd', OPT_STATS_EVERY = 's', OPT_THREADS = 't' };
+       OPT_DURATION = 'd', OPT_STATS_EVERY = 's', OPT_THREADS = 't', OPT_EVICT_AFTER = 'E' };
 
 static const struct option long_options[] = {
   {"chassis", required_argument, NULL, OPT_CHASSIS},
@@ -116,6 +118,7 @@ static const struct option long_options[] = {
   {"duration", required_argument, NULL, OPT_DURATION},
   {"stats-every", required_argument, NULL, OPT_STATS_EVERY},
   {"threads", required_argument, NULL, OPT_THREADS},
+  {"evict-after", required_argument, NULL, OPT_EVICT_AFTER},
   TWB_CLI_LONG_OPTIONS,
   TW_DDS_LONG_OPTIONS,
   {NULL, 0, NULL, 0}};
@@ -143,6 +146,7 @@ static int apply_option(void *user, int c)
   case OPT_DURATION: return twb_cli_number(PROG, "--duration", optarg, 0.0, 1e9, &o->duration);
   case OPT_STATS_EVERY: return twb_cli_number(PROG, "--stats-every", optarg, 0.0, 1e9, &o->stats_every);
   case OPT_THREADS: return parse_int("--threads", 1, MAX_WORKERS, &o->threads);
+  case OPT_EVICT_AFTER: return twb_cli_number(PROG, "--evict-after", optarg, 1.0, 1e6, &o->cfg.evict_after);
   default: return tw_dds_cli_option(PROG, &o->dds, c, optarg);
   }
 }
@@ -283,11 +287,20 @@ static void snapshot_counters(worker *w)
   pthread_mutex_unlock(&w->lock);
 }
 
+static int64_t mono_ns(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
 static void *worker_run(void *arg)
 {
   worker *w = arg;
   while (!atomic_load(&stop_flag)) {
     (void)dds_waitset_wait(w->ws, NULL, 0, DDS_MSECS(100));
+    /* the receive time of what is taken next, and the silent vehicles forgotten */
+    (void)twt_engine_evict(w->engine, mono_ns());
     handle_commands(w);
     handle_states(w);
     snapshot_counters(w);

@@ -27,12 +27,16 @@
  * the ground (twm_est_sensors.max_ground_turn). */
 #define GROUND_TURN_RATE 4.0
 
+#define EVICT_SCAN_NS 1000000000LL /* ns between scans of the table for silent vehicles */
+
 /* What the engine remembers of one vehicle. */
 typedef struct vehicle {
   uint32_t id;
   int used;
-  int64_t last_t_ns;                 /* INT64_MIN before the first accepted sample */
-  uint64_t last_seq;                 /* highest seq seen (accepted or rejected), 0 before */
+  tw_val_clock clock;                /* times of its accepted samples, for the validator */
+  int64_t heard_ns;                  /* ns, receiver's clock at its last sample or command; INT64_MIN: unknown */
+  uint64_t last_seq;                 /* seq of the last accepted sample, 0 before */
+  uint64_t rejected_after;           /* rejected samples since then with a higher seq (seen: no gap) */
   uint64_t est_seq;                  /* estimates published */
   uint32_t logged;                   /* bit r set: rejection reason r already logged */
   double leg_acc[TWM_NWHEELS];       /* rad/s^2, commanded leg accelerations in force */
@@ -63,6 +67,8 @@ struct twt_engine {
   size_t cap, count;
   twt_counters c;
   uint64_t skipped;
+  int64_t now_ns;                    /* ns, receiver's clock (twt_engine_evict); TW_VAL_NO_CLOCK before */
+  int64_t next_scan_ns;              /* ns, when the table is next scanned for silent vehicles */
 };
 
 /* Everything estimated from one state, in the gravity-aligned frame Gl. */
@@ -95,6 +101,7 @@ twt_config twt_default_config(void)
                   .reuse_angle_tol = 0.01,
                   .reuse_rate_tol = 0.05,
                   .stance_rate = 0.02,
+                  .evict_after = 60.0,
                   .log = NULL};
   return c;
 }
@@ -158,19 +165,17 @@ static vehicle *table_get(twt_engine *e, uint32_t id)
   memset(v, 0, sizeof *v);
   v->id = id;
   v->used = 1;
-  v->last_t_ns = INT64_MIN;
+  tw_val_clock_init(&v->clock);
+  v->heard_ns = e->now_ns;
   e->count++;
   e->c.vehicles++;
   return v;
 }
 
-void twt_engine_forget(twt_engine *e, uint32_t vehicle_id)
+/* Empties slot i; backward-shift deletion keeps every probe chain intact
+ * (an entry further along the chain may move into slot i). */
+static void table_remove(twt_engine *e, size_t i)
 {
-  vehicle *v = table_find(e, vehicle_id);
-  if (v == NULL)
-    return;
-  /* Backward-shift deletion keeps every probe chain intact. */
-  size_t i = (size_t)(v - e->tab);
   for (size_t j = (i + 1) & (e->cap - 1); e->tab[j].used; j = (j + 1) & (e->cap - 1)) {
     size_t home = slot_of(e->tab[j].id, e->cap);
     if (((j - home) & (e->cap - 1)) >= ((j - i) & (e->cap - 1))) {
@@ -182,6 +187,35 @@ void twt_engine_forget(twt_engine *e, uint32_t vehicle_id)
   e->count--;
 }
 
+void twt_engine_forget(twt_engine *e, uint32_t vehicle_id)
+{
+  vehicle *v = table_find(e, vehicle_id);
+  if (v != NULL)
+    table_remove(e, (size_t)(v - e->tab));
+}
+
+size_t twt_engine_evict(twt_engine *e, int64_t now_ns)
+{
+  size_t n = 0;
+  e->now_ns = now_ns;
+  if (e->next_scan_ns != TW_VAL_NO_CLOCK && now_ns < e->next_scan_ns)
+    return 0;
+  e->next_scan_ns = now_ns + EVICT_SCAN_NS;
+  for (size_t i = 0; i < e->cap;) {
+    vehicle *v = &e->tab[i];
+    if (v->used && v->heard_ns == INT64_MIN)
+      v->heard_ns = now_ns; /* heard before the engine had a clock: silent from now */
+    if (v->used && (double)(now_ns - v->heard_ns) * 1e-9 > e->cfg.evict_after) {
+      table_remove(e, i); /* slot i may hold another vehicle now: look again */
+      n++;
+    } else {
+      i++;
+    }
+  }
+  e->c.evicted += n;
+  return n;
+}
+
 /* ------------------------------------------------------------ lifecycle */
 
 int twt_engine_create(const twm_chassis *chassis, const twt_config *cfg, twt_engine **out)
@@ -191,13 +225,14 @@ int twt_engine_create(const twm_chassis *chassis, const twt_config *cfg, twt_eng
   twm_joints j0 = {0};
   int rc;
   if (chassis == NULL || out == NULL || (cfg && (cfg->nout < 2 || cfg->nout > TWM_TILT_MAXOUT ||
-                                                 !(cfg->horizon > 0.0))))
+                                                 !(cfg->horizon > 0.0) || !(cfg->evict_after > 0.0))))
     return TWB_EINVAL;
   if ((e = calloc(1, sizeof *e)) == NULL)
     return TWB_ENOMEM;
   e->chassis = *chassis;
   e->cfg = cfg ? *cfg : twt_default_config();
   e->limits = tw_val_limits_default();
+  e->now_ns = e->next_scan_ns = TW_VAL_NO_CLOCK;
   for (int k = 0; k < TWM_NWHEELS; k++)
     j0.theta[k] = chassis->leg_angle0;
   if ((rc = twm_mass_bodies(chassis, &j0, &b)) != TWB_OK)
@@ -233,6 +268,7 @@ int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd)
   vehicle *v = table_get(e, cmd->vehicle_id);
   if (v == NULL)
     return TWB_ENOMEM;
+  v->heard_ns = e->now_ns;
   v->moving = 0;
   for (int k = 0; k < TWM_NWHEELS; k++) {
     v->leg_acc[k] = (cmd->leg_mode[k] == tiltwin_ACT_ACCEL && isfinite(cmd->leg_target[k])) ? cmd->leg_target[k] : 0.0;
@@ -246,12 +282,6 @@ int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd)
 }
 
 /* ------------------------------------------------------------ pipeline */
-
-/* s, from the vehicle's last accepted sample to s (0 for its first). */
-static double sample_dt(const vehicle *v, const tiltwin_ChassisState *s)
-{
-  return v->last_t_ns == INT64_MIN ? 0.0 : (double)(s->t_ns - v->last_t_ns) * 1e-9;
-}
 
 /* Leg swing accelerations from this sample's and the last accepted one's
  * rates, dt apart (zero for a vehicle's first sample or after a gap of over
@@ -593,6 +623,44 @@ static int reject(twt_engine *e, vehicle *v, tw_val_result r, const char *why)
   return TWB_EREJECTED;
 }
 
+/* Gaps in seq between accepted samples are samples never seen (overwritten
+ * or lost); a rejected sample in between was seen. One with a seq beyond
+ * this one (garbage) hides one gap sample: skipped may count low, never high. */
+static void count_gap(twt_engine *e, vehicle *v, uint64_t seq)
+{
+  if (v->last_seq != 0 && seq > v->last_seq + 1) {
+    uint64_t gap = seq - v->last_seq - 1;
+    e->skipped += gap > v->rejected_after ? gap - v->rejected_after : 0;
+  }
+  v->last_seq = seq;
+  v->rejected_after = 0;
+}
+
+/* Validates s and moves the vehicle's clock and seq for an accepted one;
+ * *dt gets the s since the vehicle's last accepted sample (0 for its first,
+ * and for one whose clock went back: another run, whose history is dropped). */
+static tw_val_result admit(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, double *dt, char *detail,
+                           size_t detail_len)
+{
+  tw_val_result r = tw_validate_state_at(s, &e->limits, &v->clock, e->now_ns, detail, detail_len);
+  int64_t prev_t_ns = v->clock.t_ns;
+  v->heard_ns = e->now_ns;
+  tw_val_clock_note(&v->clock, s->t_ns, e->now_ns, r);
+  if (r != TW_VAL_OK) {
+    v->rejected_after += s->seq > v->last_seq;
+    return r;
+  }
+  count_gap(e, v, s->seq);
+  *dt = prev_t_ns == INT64_MIN ? 0.0 : (double)(s->t_ns - prev_t_ns) * 1e-9;
+  if (*dt < 0.0) {
+    *dt = 0.0;
+    memset(v->leg_rate, 0, sizeof v->leg_rate);
+    memset(v->ground_Gl, 0, sizeof v->ground_Gl);
+    v->pred.valid = 0;
+  }
+  return r;
+}
+
 int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_TwinEstimate *out,
                        tw_val_result *why)
 {
@@ -605,23 +673,15 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   e->c.samples++;
   if (v == NULL)
     return TWB_ENOMEM;
-  /* Gaps in seq are samples never seen (overwritten or lost); a rejected
-   * sample was seen, so it closes its gap too. */
-  if (v->last_seq != 0 && s->seq > v->last_seq + 1)
-    e->skipped += s->seq - v->last_seq - 1;
-  if (s->seq > v->last_seq)
-    v->last_seq = s->seq;
-  r = tw_validate_state(s, &e->limits, v->last_t_ns, detail, sizeof detail);
+  r = admit(e, v, s, &x.dt, detail, sizeof detail);
   if (why != NULL)
     *why = r;
   t1 = now_ns();
   e->c.ns_validate += t1 - t0;
   if (r != TW_VAL_OK)
     return reject(e, v, r, detail);
-  x.dt = sample_dt(v, s);
   leg_accelerations(v, s, x.dt, x.leg_acc);
   memcpy(v->leg_rate, s->leg_rate, sizeof v->leg_rate);
-  v->last_t_ns = s->t_ns;
   twt_joints_of_state(s, v->leg_acc, v->steer_acc, &x.j);
   rc = estimate_geometry(e, v, s, &x);
   if (rc == TWB_OK)
@@ -665,6 +725,11 @@ size_t twt_engine_active(const twt_engine *e)
   return e->count;
 }
 
+size_t twt_engine_capacity(const twt_engine *e)
+{
+  return e->cap;
+}
+
 void twt_counters_add(twt_counters *sum, const twt_counters *c)
 {
   sum->samples += c->samples;
@@ -677,6 +742,7 @@ void twt_counters_add(twt_counters *sum, const twt_counters *c)
   sum->reused += c->reused;
   sum->rest_shortcuts += c->rest_shortcuts;
   sum->vehicles += c->vehicles;
+  sum->evicted += c->evicted;
   sum->ns_validate += c->ns_validate;
   sum->ns_estimate += c->ns_estimate;
   sum->ns_margins += c->ns_margins;
@@ -688,11 +754,12 @@ void twt_counters_print(const twt_counters *c, uint64_t skipped, size_t active, 
   fprintf(f,
           "{\"samples\":%llu,\"estimates\":%llu,\"rejected\":%llu,\"skipped\":%llu,\"model_errors\":%llu,"
           "\"predictions\":%llu,\"reused\":%llu,\"rest_shortcuts\":%llu,\"vehicles\":%llu,\"active_vehicles\":%zu,"
+          "\"evicted\":%llu,"
           "\"ns_validate\":%llu,\"ns_estimate\":%llu,\"ns_margins\":%llu,\"ns_predict\":%llu,\"rejected_by\":{",
           (unsigned long long)c->samples, (unsigned long long)c->estimates, (unsigned long long)c->rejected,
           (unsigned long long)skipped, (unsigned long long)c->model_errors,
           (unsigned long long)c->predictions, (unsigned long long)c->reused, (unsigned long long)c->rest_shortcuts,
-          (unsigned long long)c->vehicles, active, (unsigned long long)c->ns_validate,
+          (unsigned long long)c->vehicles, active, (unsigned long long)c->evicted, (unsigned long long)c->ns_validate,
           (unsigned long long)c->ns_estimate, (unsigned long long)c->ns_margins,
           (unsigned long long)c->ns_predict);
   for (int r = 1, first = 1; r < TW_VAL_COUNT; r++) {

@@ -23,6 +23,8 @@ typedef struct twt_config {
   double reuse_rate_tol;   /* rad/s: ... and measured tilt rate within this (0.05) */
   double stance_rate;      /* rad/s: with every wheel loaded and the tilt rate about the axis
                               below this (0.02, about 1 deg/s), the chassis stands: no ODE */
+  double evict_after;      /* s of the receiver's clock (twt_engine_evict): a vehicle with no
+                              sample or command for longer is forgotten (default 60) */
   FILE *log;         /* where rejections are reported once per vehicle and kind (NULL: silent) */
 } twt_config;
 
@@ -37,6 +39,7 @@ typedef struct twt_counters {
   uint64_t reused;                  /* estimates that re-based a still-valid prediction */
   uint64_t rest_shortcuts;          /* estimates in stance (every wheel loaded): no ODE */
   uint64_t vehicles;                /* vehicles seen */
+  uint64_t evicted;                 /* vehicles forgotten after evict_after of silence */
   uint64_t ns_validate, ns_estimate, ns_margins, ns_predict; /* ns spent per stage */
 } twt_counters;
 
@@ -54,19 +57,32 @@ void twt_engine_destroy(twt_engine *e);
  * steering accelerations enter the prediction). Returns 0 or TWB_ENOMEM. */
 int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd);
 
-/* Validates s against the vehicle's previous sample and, when valid, fills
- * *out. Returns 0 (estimate made), TWB_EREJECTED (the validator refused s:
- * counted by reason, logged once per vehicle and reason; *why, when not
- * NULL, says the reason) or another TWB_E* code (the model could not use the
- * sample; counted). *out is untouched unless 0 is returned. */
+/* Validates s against the vehicle's previous samples (tw_validate_state_at,
+ * received at the clock of the last twt_engine_evict, or without a receiver
+ * clock when it was never called) and, when valid, fills *out. Returns 0
+ * (estimate made), TWB_EREJECTED (the validator refused s: counted by
+ * reason, logged once per vehicle and reason; *why, when not NULL, says the
+ * reason; the vehicle's clock and seq stay where its last accepted sample
+ * left them) or another TWB_E* code (the model could not use the sample;
+ * counted). *out is untouched unless 0 is returned. An accepted sample whose
+ * time went back (the validator re-based a restarted clock) starts the
+ * vehicle's history over. */
 int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_TwinEstimate *out,
                        tw_val_result *why);
 
 /* Forgets a vehicle (it left the domain): its time history and command. */
 void twt_engine_forget(twt_engine *e, uint32_t vehicle_id);
 
+/* The engine has no clock of its own: now_ns (ns >= 0, the caller's
+ * monotonic clock) is the receive time of the samples and commands that
+ * follow, and vehicles with none for more than cfg.evict_after s are
+ * forgotten (the table is scanned at most once a second). Returns the
+ * number forgotten now. */
+size_t twt_engine_evict(twt_engine *e, int64_t now_ns);
+
 /* Current counters. *skipped (may be NULL) counts the samples never
- * processed, from gaps in each vehicle's seq: overwritten in the reader's
+ * processed, from gaps in each vehicle's seq between accepted samples, less
+ * the rejected samples seen in between: overwritten in the reader's
  * keep-last cache while the twin worked on older ones, or lost on the way. */
 void twt_engine_counters(const twt_engine *e, twt_counters *out, uint64_t *skipped);
 
@@ -75,6 +91,10 @@ void twt_engine_print_counters(const twt_engine *e, FILE *f);
 
 /* Vehicles the engine tracks now (seen and not forgotten). */
 size_t twt_engine_active(const twt_engine *e);
+
+/* Slots of the vehicle table: the memory it holds (it grows with the
+ * vehicles tracked at once, and is reused after they are forgotten). */
+size_t twt_engine_capacity(const twt_engine *e);
 
 /* sum += c, field by field: the counters of engines that serve disjoint
  * sets of vehicles (one per worker thread) add up. */

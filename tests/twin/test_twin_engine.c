@@ -1,6 +1,7 @@
 /* Tests of twt_engine, the twin's per-vehicle pipeline (no DDS): estimates at
  * rest and while tipping, rejection counting and logging, skipped samples,
- * the vehicle table under churn. */
+ * the vehicle table under churn, a polluted or restarted clock, eviction of
+ * silent vehicles. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -260,6 +261,119 @@ static void seq_gaps_count_as_skipped(void **state)
   assert_int_equal(sk0, sk1);
 }
 
+/* A rejected sample with a huge seq (garbage) does not move the vehicle's
+ * seq: the gap to the next accepted one is not counted as skipped. */
+static void rejected_seq_is_not_skipped(void **state)
+{
+  fixture *f = *state;
+  uint64_t sk0, sk1;
+  twt_counters c;
+  tiltwin_ChassisState s = level_state(f, 8, 1);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
+  twt_engine_counters(f->e, &c, &sk0);
+  s = level_state(f, 8, 2);
+  s.seq = UINT64_MAX / 2;
+  s.status = 1;
+  assert_rejected(f, &s, TW_VAL_STATUS);
+  s = level_state(f, 8, 2);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
+  twt_engine_counters(f->e, &c, &sk1);
+  assert_int_equal(sk1, sk0);
+  s = level_state(f, 8, 6); /* 3, 4 and 5 never came */
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
+  twt_engine_counters(f->e, &c, &sk1);
+  assert_int_equal(sk1 - sk0, 3);
+}
+
+/* A sample from the far future is rejected without moving the vehicle's
+ * clock; its next real sample is taken. */
+static void future_sample_does_not_lock_out(void **state)
+{
+  fixture *f = *state;
+  tiltwin_ChassisState s = level_state(f, 9, 1);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
+  s = level_state(f, 9, 2);
+  s.t_ns = INT64_MAX;
+  assert_rejected(f, &s, TW_VAL_TIME_JUMP);
+  s = level_state(f, 9, 3);
+  s.drive_torque[1] = 3e5;
+  assert_rejected(f, &s, TW_VAL_DRIVE_RANGE);
+  s = level_state(f, 9, 4);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
+  assert_int_equal(f->est.state_seq, 4);
+}
+
+/* An engine of its own, with a clock from 0 (the receiver's). */
+static twt_engine *clocked_engine(const fixture *f, double evict_after)
+{
+  twt_config cfg = twt_default_config();
+  twt_engine *e;
+  cfg.evict_after = evict_after;
+  assert_int_equal(twt_engine_create(&f->c, &cfg, &e), 0);
+  assert_int_equal(twt_engine_evict(e, 0), 0);
+  return e;
+}
+
+/* With a receiver clock: a sample running 2 s ahead of it is rejected, the
+ * next is taken; a plant restarted under the same id (time far back) is
+ * taken after time_resync, as a first sample. */
+static void clock_ahead_and_restart(void **state)
+{
+  fixture *f = *state;
+  twt_engine *e = clocked_engine(f, 60.0);
+  twt_counters c;
+  int64_t rx = 0;
+  for (uint64_t k = 1001; k <= 1050; k++, rx += 10000000) { /* 10.01 s to 10.5 s of a long run */
+    tiltwin_ChassisState s = level_state(f, 1, k);
+    twt_engine_evict(e, rx);
+    if (k == 1020)
+      s.t_ns += 2000000000;
+    assert_int_equal(twt_engine_process(e, &s, &f->est, NULL), k == 1020 ? TWB_EREJECTED : 0);
+  }
+  for (uint64_t r = 1; rx < 2000000000; r++, rx += 10000000) { /* the new run from 0.01 s */
+    tiltwin_ChassisState s = level_state(f, 1, r);
+    twt_engine_evict(e, rx);
+    assert_int_equal(twt_engine_process(e, &s, &f->est, NULL), rx < 1500000000 ? TWB_EREJECTED : 0);
+  }
+  assert_int_equal(f->est.state_seq, 150);
+  twt_engine_counters(e, &c, NULL);
+  assert_int_equal(c.rejected_by[TW_VAL_TIME_AHEAD], 1);
+  assert_int_equal(c.rejected_by[TW_VAL_TIME_BACKWARDS], 100);
+  assert_int_equal(c.model_errors, 0);
+  twt_engine_destroy(e);
+}
+
+/* A spray of 10 000 vehicle ids, one sample each, then silence: after
+ * evict_after the table is empty again, and its memory does not grow over
+ * repeated sprays. */
+static void silent_vehicles_are_evicted(void **state)
+{
+  fixture *f = *state;
+  twt_engine *e = clocked_engine(f, 60.0);
+  size_t cap = 0;
+  int64_t t0 = 0;
+  for (int round = 0; round < 3; round++, t0 += 100000000000LL) {
+    twt_engine_evict(e, t0);
+    for (uint32_t id = 0; id < 10000; id++) {
+      tiltwin_ChassisState s = level_state(f, 100000 + id * 7, 1);
+      assert_int_equal(twt_engine_process(e, &s, &f->est, NULL), 0);
+    }
+    assert_int_equal(twt_engine_active(e), 10000);
+    assert_int_equal(twt_engine_evict(e, t0 + 59000000000LL), 0);
+    assert_int_equal(twt_engine_active(e), 10000);
+    assert_int_equal(twt_engine_evict(e, t0 + 61000000000LL), 10000);
+    assert_int_equal(twt_engine_active(e), 0);
+    if (round == 0)
+      cap = twt_engine_capacity(e);
+    assert_int_equal(twt_engine_capacity(e), cap);
+  }
+  assert_true(cap >= 10000 && cap <= 32768);
+  twt_counters c;
+  twt_engine_counters(e, &c, NULL);
+  assert_int_equal(c.evicted, 30000);
+  twt_engine_destroy(e);
+}
+
 static void fleet_table_churn(void **state)
 {
   fixture *f = *state;
@@ -290,6 +404,10 @@ int main(void)
     cmocka_unit_test(rejections_are_counted_and_logged_once),
     cmocka_unit_test(seq_gaps_count_as_skipped),
     cmocka_unit_test(fleet_table_churn),
+    cmocka_unit_test(rejected_seq_is_not_skipped),
+    cmocka_unit_test(future_sample_does_not_lock_out),
+    cmocka_unit_test(clock_ahead_and_restart),
+    cmocka_unit_test(silent_vehicles_are_evicted),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
