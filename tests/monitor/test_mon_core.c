@@ -1,5 +1,6 @@
-/* Unit tests of twmon_core: hysteresis, TIP_WARNING storms, TIP_IMMINENT,
- * DIVERGENCE timing, STALE raise/clear, restore from a log, rejections, options. */
+/* Unit tests of twmon_core: TIP_WARNING storms, TIP_IMMINENT, DIVERGENCE
+ * timing, STALE raise/clear, restore from a log, rejections, validation
+ * against the truth. (twmon_hyst and twmon_opts: test_mon_tilt.c.) */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -12,8 +13,6 @@
 
 #include "mon_test.h"
 #include "twmon_core.h"
-#include "twmon_hyst.h"
-#include "twmon_opts.h"
 
 #define MS 1000000LL
 #define MAXREC 64
@@ -103,26 +102,6 @@ static twmon *make(sink *s, twmon_config *c)
   twmon *m = twmon_create(c, sink_emit, s);
   assert_non_null(m);
   return m;
-}
-
-/* ------------------------------------------------------------ hysteresis */
-
-static void hyst_hold_and_retry(void **state)
-{
-  (void)state;
-  twmon_hyst h = {0};
-  twmon_hyst_cfg c = {100 * MS, 300 * MS};
-  for (int64_t t = 0; t < 100 * MS; t += 10 * MS)
-    assert_int_equal(twmon_hyst_step(&h, &c, true, false, t), TWMON_HYST_NONE);
-  assert_int_equal(twmon_hyst_step(&h, &c, true, false, 100 * MS), TWMON_HYST_RAISE);
-  /* not recorded: due again on the next sample */
-  assert_int_equal(twmon_hyst_step(&h, &c, true, false, 110 * MS), TWMON_HYST_RAISE);
-  twmon_hyst_set(&h, true);
-  assert_int_equal(twmon_hyst_step(&h, &c, false, true, 120 * MS), TWMON_HYST_NONE);
-  assert_int_equal(twmon_hyst_step(&h, &c, false, false, 130 * MS), TWMON_HYST_NONE); /* resets the timer */
-  assert_int_equal(twmon_hyst_step(&h, &c, false, true, 140 * MS), TWMON_HYST_NONE);
-  assert_int_equal(twmon_hyst_step(&h, &c, false, true, 439 * MS), TWMON_HYST_NONE);
-  assert_int_equal(twmon_hyst_step(&h, &c, false, true, 440 * MS), TWMON_HYST_CLEAR);
 }
 
 /* ------------------------------------------------------------ TIP_WARNING */
@@ -646,42 +625,10 @@ static void validation_against_truth(void **state)
   twmon_destroy(m);
 }
 
-/* ------------------------------------------------------------ options */
-
-static void options(void **state)
-{
-  (void)state;
-  twmon_opts o;
-  char err[256];
-  char *good[] = {"m", "--monitor-id", "9", "--log", "x.jsonl", "--div-angle", "0.05", "--json", "--domain", "3"};
-  assert_int_equal(twmon_opts_parse(&o, 10, good, err, sizeof err), 0);
-  assert_int_equal(o.cfg.monitor_id, 9);
-  assert_string_equal(o.log, "x.jsonl");
-  assert_double_equal(o.cfg.div_angle, 0.05, 0.0);
-  assert_true(o.json);
-  assert_int_equal(o.dds.domain_id, 3);
-  char *bad1[] = {"m", "--fa-warn", "abc"};
-  assert_int_equal(twmon_opts_parse(&o, 3, bad1, err, sizeof err), TWB_EINVAL);
-  assert_non_null(strstr(err, "--fa-warn"));
-  char *bad2[] = {"m", "--dem-clear", "10"};
-  assert_int_equal(twmon_opts_parse(&o, 3, bad2, err, sizeof err), TWB_EINVAL);
-  assert_non_null(strstr(err, "--dem-clear"));
-  char *bad3[] = {"m", "--monitor-id", "-1"};
-  assert_int_equal(twmon_opts_parse(&o, 3, bad3, err, sizeof err), TWB_EINVAL);
-  char *bad4[] = {"m", "--bogus"};
-  assert_int_equal(twmon_opts_parse(&o, 2, bad4, err, sizeof err), TWB_EINVAL);
-  char *bad5[] = {"m", "--div-time"};
-  assert_int_equal(twmon_opts_parse(&o, 2, bad5, err, sizeof err), TWB_EINVAL);
-  char *bad6[] = {"m", "--div-angle", "nan"};
-  assert_int_equal(twmon_opts_parse(&o, 3, bad6, err, sizeof err), TWB_EINVAL);
-  twmon_config d = twmon_config_default();
-  assert_int_equal(twmon_config_check(&d, err, sizeof err), 0);
-}
-
 int main(void)
 {
   const struct CMUnitTest tests[] = {
-    cmocka_unit_test(hyst_hold_and_retry),     cmocka_unit_test(noisy_margin_one_alert),
+    cmocka_unit_test(noisy_margin_one_alert),
     cmocka_unit_test(force_angle_warning),     cmocka_unit_test(tip_imminent),
     cmocka_unit_test(divergence_timing),       cmocka_unit_test(divergence_short_or_small),
     cmocka_unit_test(divergence_low_pass),
@@ -689,7 +636,7 @@ int main(void)
     cmocka_unit_test(stale_by_lost_writer),
     cmocka_unit_test(emit_failure_retried),    cmocka_unit_test(restore_continues),
     cmocka_unit_test(garbage_rejected_and_counted), cmocka_unit_test(many_vehicles_sorted),
-    cmocka_unit_test(validation_against_truth), cmocka_unit_test(options),
+    cmocka_unit_test(validation_against_truth),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

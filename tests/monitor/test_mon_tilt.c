@@ -1,17 +1,22 @@
-/* Unit tests of twmon_tilt: measured tilt and rate about an axis (contract: right-handed about
- * axis_dir, heading-free frame Gl), world-to-level frame change, line geometry, in closed form. */
+/* Unit tests of the monitor's building blocks outside its core: twmon_tilt (measured tilt and
+ * rate about an axis; contract: right-handed about axis_dir, heading-free frame Gl; world-to-level
+ * frame change, line geometry, in closed form), twmon_hyst (hold times, retry) and twmon_opts. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include <cmocka.h>
 
 #include "mon_test.h"
+#include "twmon_hyst.h"
+#include "twmon_opts.h"
 #include "twmon_tilt.h"
 
 #define TOL 1e-12
+#define MS 1000000LL
 
 /* Quaternion (w, x, y, z) of a rotation by angle about the unit axis (ax, ay, az). */
 static void axis_angle(double ax, double ay, double az, double angle, double q[4])
@@ -170,6 +175,58 @@ static void line_geometry(void **state)
   assert_double_equal(twmon_line_distance(o, x, o, y), 0.0, TOL);  /* crossing */
 }
 
+/* ------------------------------------------------------------ hysteresis */
+
+static void hyst_hold_and_retry(void **state)
+{
+  (void)state;
+  twmon_hyst h = {0};
+  twmon_hyst_cfg c = {100 * MS, 300 * MS};
+  for (int64_t t = 0; t < 100 * MS; t += 10 * MS)
+    assert_int_equal(twmon_hyst_step(&h, &c, true, false, t), TWMON_HYST_NONE);
+  assert_int_equal(twmon_hyst_step(&h, &c, true, false, 100 * MS), TWMON_HYST_RAISE);
+  /* not recorded: due again on the next sample */
+  assert_int_equal(twmon_hyst_step(&h, &c, true, false, 110 * MS), TWMON_HYST_RAISE);
+  twmon_hyst_set(&h, true);
+  assert_int_equal(twmon_hyst_step(&h, &c, false, true, 120 * MS), TWMON_HYST_NONE);
+  assert_int_equal(twmon_hyst_step(&h, &c, false, false, 130 * MS), TWMON_HYST_NONE); /* resets the timer */
+  assert_int_equal(twmon_hyst_step(&h, &c, false, true, 140 * MS), TWMON_HYST_NONE);
+  assert_int_equal(twmon_hyst_step(&h, &c, false, true, 439 * MS), TWMON_HYST_NONE);
+  assert_int_equal(twmon_hyst_step(&h, &c, false, true, 440 * MS), TWMON_HYST_CLEAR);
+}
+
+/* ------------------------------------------------------------ options */
+
+static void options(void **state)
+{
+  (void)state;
+  twmon_opts o;
+  char err[256];
+  char *good[] = {"m", "--monitor-id", "9", "--log", "x.jsonl", "--div-angle", "0.05", "--json", "--domain", "3"};
+  assert_int_equal(twmon_opts_parse(&o, 10, good, err, sizeof err), 0);
+  assert_int_equal(o.cfg.monitor_id, 9);
+  assert_string_equal(o.log, "x.jsonl");
+  assert_double_equal(o.cfg.div_angle, 0.05, 0.0);
+  assert_true(o.json);
+  assert_int_equal(o.dds.domain_id, 3);
+  char *bad1[] = {"m", "--fa-warn", "abc"};
+  assert_int_equal(twmon_opts_parse(&o, 3, bad1, err, sizeof err), TWB_EINVAL);
+  assert_non_null(strstr(err, "--fa-warn"));
+  char *bad2[] = {"m", "--dem-clear", "10"};
+  assert_int_equal(twmon_opts_parse(&o, 3, bad2, err, sizeof err), TWB_EINVAL);
+  assert_non_null(strstr(err, "--dem-clear"));
+  char *bad3[] = {"m", "--monitor-id", "-1"};
+  assert_int_equal(twmon_opts_parse(&o, 3, bad3, err, sizeof err), TWB_EINVAL);
+  char *bad4[] = {"m", "--bogus"};
+  assert_int_equal(twmon_opts_parse(&o, 2, bad4, err, sizeof err), TWB_EINVAL);
+  char *bad5[] = {"m", "--div-time"};
+  assert_int_equal(twmon_opts_parse(&o, 2, bad5, err, sizeof err), TWB_EINVAL);
+  char *bad6[] = {"m", "--div-angle", "nan"};
+  assert_int_equal(twmon_opts_parse(&o, 3, bad6, err, sizeof err), TWB_EINVAL);
+  twmon_config d = twmon_config_default();
+  assert_int_equal(twmon_config_check(&d, err, sizeof err), 0);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -178,6 +235,7 @@ int main(void)
     cmocka_unit_test(unnormalised_quaternion), cmocka_unit_test(rate_projection),
     cmocka_unit_test(world_to_level),
     cmocka_unit_test(degenerate_input),     cmocka_unit_test(line_geometry),
+    cmocka_unit_test(hyst_hold_and_retry),  cmocka_unit_test(options),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
