@@ -179,9 +179,9 @@ static void on_estimate(app *a, const tiltwin_TwinEstimate *e, dds_instance_hand
   int rc = twmon_on_estimate(a->mon, e, mono_ns(), why, sizeof why);
   if (rc == 0)
     twmon_note_writer(a->mon, e->vehicle_id, TWMON_SRC_TWIN, writer);
-  else if (rc == TWB_EREJECTED)
-    fprintf(stderr, "tiltwin-monitor: vehicle %u: estimate %llu rejected: %s\n", e->vehicle_id,
-            (unsigned long long)e->seq, why);
+  else if (rc == TWB_EREJECTED && why[0] != '\0')
+    fprintf(stderr, "tiltwin-monitor: vehicle %u: estimate %llu rejected: %s (counted; reported once per kind)\n",
+            e->vehicle_id, (unsigned long long)e->seq, why);
 }
 
 typedef enum rd_kind { RD_STATE, RD_EST, RD_TRUTH } rd_kind;
@@ -415,6 +415,7 @@ static int run(app *a)
     int64_t now = mono_ns();
     if (ev || now >= next_sweep) {
       twmon_sweep_stale(a->mon, now);
+      (void)twmon_evict(a->mon, now);
       next_sweep = now + SWEEP_PERIOD_NS;
     }
     commit(a);

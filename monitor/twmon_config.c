@@ -32,6 +32,7 @@ twmon_config twmon_config_default(void)
     .alert_keep = 1000,   /* the clears of a fleet-wide event of 1000 vehicles (bench/monitor's fleet) */
     .alert_keep_age = 3600.0, /* what an operator opening a dashboard wants of the last hour */
     .log_slack = 4096,    /* compaction at most every 4096 events: about 1 MB of log */
+    .evict_after = 60.0,  /* a vehicle silent for a minute has left without saying so */
   };
   return c;
 }
@@ -63,6 +64,7 @@ int twmon_config_check(const twmon_config *c, char *err, size_t errlen)
     {"--stale-plant", c->stale_plant, 1e-3, 3600}, {"--stale-twin", c->stale_twin, 1e-3, 3600},
     {"--alert-keep", c->alert_keep, 0, TWMON_KEEP_MAX}, {"--alert-keep-age", c->alert_keep_age, 0, 3.2e7},
     {"--log-slack", c->log_slack, 0, TWMON_SLACK_MAX},
+    {"--evict-after", c->evict_after, 1, 1e6},
   };
   for (size_t i = 0; i < sizeof r / sizeof r[0]; i++)
     if (!isfinite(r[i].v) || r[i].v < r[i].lo || r[i].v > r[i].hi)
@@ -71,5 +73,7 @@ int twmon_config_check(const twmon_config *c, char *err, size_t errlen)
     return bad(err, errlen, "--dem-clear", "must not be below --dem-warn");
   if (c->fa_clear < c->fa_warn)
     return bad(err, errlen, "--fa-clear", "must not be below --fa-warn");
+  if (c->evict_after <= c->stale_plant || c->evict_after <= c->stale_twin)
+    return bad(err, errlen, "--evict-after", "must be above --stale-plant and --stale-twin (a vehicle goes stale first)");
   return 0;
 }

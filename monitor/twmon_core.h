@@ -39,6 +39,8 @@ typedef struct twmon_config {
   double alert_keep_age;   /* s, ... each for less than this after its clear */
   uint32_t log_slack;      /* lines, the log is compacted when it holds more than this (and more
                               than it must keep) beyond the records it must keep */
+  double evict_after;      /* s, a vehicle with no state or estimate for this long is forgotten,
+                              its active alerts cleared first (twmon_evict) */
 } twmon_config;
 
 /* The defaults of docs/monitor.md (the 18 t ecolog570d-class chassis, 100 Hz data, the contract's deadlines). */
@@ -69,9 +71,11 @@ typedef struct twmon_running {
 typedef struct twmon_stats {
   uint64_t states;                         /* accepted ChassisState samples */
   uint64_t states_rejected[TW_VAL_COUNT];  /* rejected, by tw_validate result */
-  uint64_t plant_restarts;                 /* seq back to 1 with time going back */
+  uint64_t plant_restarts;                 /* seq back to 1 with time going back, or a clock re-based back */
   uint64_t estimates;                      /* accepted TwinEstimate samples */
-  uint64_t estimates_rejected;             /* rejected by tw_validate_estimate */
+  uint64_t estimates_rejected[TW_VAL_COUNT]; /* rejected, by tw_validate_estimate result */
+  uint64_t estimates_after_leave;          /* estimates of a vehicle that had left the fleet: ignored */
+  uint64_t evicted;                        /* vehicles forgotten after evict_after of silence */
   uint64_t truths;                         /* PlantTruth samples (validation mode) */
   uint64_t raised[TWMON_NKINDS];           /* alerts raised, by kind */
   uint64_t cleared[TWMON_NKINDS];          /* alerts cleared, by kind */
@@ -100,27 +104,38 @@ void twmon_destroy(twmon *m);
  * id, not raised twice). Returns 0 or TWB_ENOMEM / TWB_EINVAL (bad kind). */
 int twmon_restore(twmon *m, const tiltwin_Alert *a);
 
-/* One ChassisState received at monotonic time now_ns (ns, arrival clock for
- * staleness). Validates it (tw_validate_state against the vehicle's previous
- * accepted time), and for an accepted one clears STALE_PLANT, measures the
- * tilt and its residual and steps DIVERGENCE. Returns 0, TWB_EREJECTED
- * (counted by tw_val_result in the stats; detail gets the reason, led by
- * tw_val_name), or TWB_ENOMEM; *first (may be NULL) is 1 when this vehicle
- * had not yet had a rejection of that kind (log it once). */
+/* One ChassisState received at monotonic time now_ns (ns >= 0, arrival
+ * clock for staleness, pace and eviction). Validates it
+ * (tw_validate_state_at with the vehicle's state clock; a state with seq 1
+ * whose time goes back is a plant restart, checked as a first sample), and
+ * for an accepted one clears STALE_PLANT, measures the tilt and its residual
+ * and steps DIVERGENCE; one whose time went back (a restart) drops the
+ * vehicle's history. A state of a vehicle that left brings it back (a new
+ * run). Returns 0, TWB_EREJECTED (counted by tw_val_result in the stats;
+ * detail gets the reason, led by tw_val_name), or TWB_ENOMEM; *first (may
+ * be NULL) is 1 when this vehicle had not yet had a rejection of that kind
+ * (log it once). */
 int twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t now_ns, int *first, char *detail,
                    size_t detail_len);
 
-/* One TwinEstimate: checks it (tw_validate_estimate: finite margins, unit
- * axis, ordered finite trajectory of at most MAX_PRED points), clears
+/* One TwinEstimate received at monotonic time now_ns: checks it
+ * (tw_validate_estimate_at with the vehicle's estimate clock: finite
+ * margins, unit axis, ordered finite trajectory of at most MAX_PRED points,
+ * its time against the vehicle's previous accepted estimate), clears
  * STALE_TWIN, keeps its prediction and steps TIP_WARNING and TIP_IMMINENT at
- * data time e->t_ns. Returns 0, TWB_EREJECTED (counted; reason in detail),
- * or TWB_ENOMEM. */
+ * data time e->t_ns. An estimate of a vehicle that left the fleet (its last
+ * ones arrive after its state's dispose) is ignored and counted: a vehicle
+ * that left raises nothing. Returns 0, TWB_EREJECTED (counted by
+ * tw_val_result; detail, when not NULL, gets the reason the first time this
+ * vehicle has an estimate rejected for it and is empty after that: log it
+ * when not empty), or TWB_ENOMEM. */
 int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail, size_t detail_len);
 
 /* One PlantTruth (validation mode): compared with the twin's estimate made
  * from the same seq, whichever of the two comes second, once the state of
  * that seq has been accepted too (its attitude turns the truth's world frame
- * into the twin's heading-free frame). */
+ * into the twin's heading-free frame). A truth of a vehicle that left is
+ * ignored. */
 void twmon_on_truth(twmon *m, const tiltwin_PlantTruth *t);
 
 /* The source of vehicle_id stopped (missed deadline, writer not alive):
@@ -142,13 +157,25 @@ void twmon_writer_lost(twmon *m, twmon_source src, uint64_t writer, int64_t now_
 void twmon_sweep_stale(twmon *m, int64_t now_ns);
 
 /* The vehicle left (instance disposed): its active alerts are cleared and it
- * is forgotten. */
+ * is forgotten; for evict_after its estimates are ignored (a state brings it
+ * back). One whose clear could not be recorded stays until it leaves again. */
 void twmon_vehicle_left(twmon *m, uint32_t vehicle_id);
+
+/* At monotonic time now_ns: forgets every vehicle that has had no state or
+ * estimate (accepted or not) for more than evict_after s, after clearing
+ * its active alerts (reason "vehicle evicted: ..."); one whose clear could
+ * not be recorded stays and is tried again on the next call. Vehicles that
+ * left longer ago are forgotten too. Returns the number of vehicles
+ * forgotten. */
+size_t twmon_evict(twmon *m, int64_t now_ns);
 
 /* Vehicles known, and one console line for the i-th (sorted by id), NUL-
  * terminated in buf; *has_alert (may be NULL) is 1 when it has an active
  * alert. Returns 0, or TWB_EINVAL when i is out of range. */
 size_t twmon_vehicle_count(const twmon *m);
+/* Slots of the vehicle table: the memory it holds (it grows with the
+ * vehicles known at once and is reused after they are forgotten). */
+size_t twmon_vehicle_capacity(const twmon *m);
 int twmon_view_line(const twmon *m, size_t i, char *buf, size_t buflen, int *has_alert);
 
 /* Active alerts of one kind over all vehicles. */

@@ -73,15 +73,33 @@ static void keep_summary(twmon_vehicle *v, const tiltwin_TwinEstimate *e)
   s->fa = e->fa_measure;
 }
 
+/* Validates e against v's estimate clock and moves it for an accepted one;
+ * counts a rejection, its detail kept only the first time (log it once). */
+static tw_val_result admit(twmon *m, twmon_vehicle *v, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail,
+                           size_t detail_len)
+{
+  tw_val_clock *c = &v->clock[TWMON_SRC_TWIN];
+  tw_val_result r = tw_validate_estimate_at(e, &m->lim, c, now_ns, detail, detail_len);
+  tw_val_clock_note(c, e->t_ns, now_ns, r);
+  if (r != TW_VAL_OK && !twmon__rejected(m, v, TWMON_SRC_TWIN, r) && detail != NULL && detail_len > 0)
+    detail[0] = '\0';
+  return r;
+}
+
 int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail, size_t detail_len)
 {
-  if (tw_validate_estimate(e, &m->lim, INT64_MIN, detail, detail_len) != TW_VAL_OK) {
-    m->st.estimates_rejected++;
-    return TWB_EREJECTED;
+  twmon_vehicle *v;
+  bool gone;
+  if (detail != NULL && detail_len > 0)
+    detail[0] = '\0';
+  m->now_ns = now_ns;
+  if ((v = twmon__for_sample(m, e->vehicle_id, false, &gone)) == NULL) {
+    m->st.estimates_after_leave += gone;
+    return gone ? 0 : TWB_ENOMEM;
   }
-  twmon_vehicle *v = twmon__get_or_add(m, e->vehicle_id);
-  if (v == NULL)
-    return TWB_ENOMEM;
+  v->heard_ns = now_ns;
+  if (admit(m, v, e, now_ns, detail, detail_len) != TW_VAL_OK)
+    return TWB_EREJECTED;
   int64_t prev_rx = v->est_rx_ns;
   m->st.estimates++;
   v->have_est = true;

@@ -54,7 +54,10 @@ typedef struct twmon_vehicle {
   bool have_state, have_est;
   int64_t state_t_ns, est_t_ns;      /* ns, data time of the last accepted sample */
   int64_t state_rx_ns, est_rx_ns;    /* ns, monotonic arrival of the last accepted sample */
-  uint32_t rejected_seen;            /* bit per tw_val_result already reported */
+  tw_val_clock clock[2];             /* by twmon_source: what the validator keeps of their times */
+  int64_t heard_ns;                  /* ns, monotonic arrival of its last state or estimate, accepted or
+                                        not (eviction); INT64_MIN: none since the monitor started */
+  uint32_t rejected_seen[2];         /* by twmon_source: bit per tw_val_result already reported */
   uint64_t writer[2];                /* opaque writer id of the last sample, by twmon_source */
   bool have_tilt;
   double tilt, tilt_rate;            /* rad, rad/s: measured about the last estimate's axis */
@@ -72,6 +75,13 @@ typedef struct twmon_vehicle {
   twmon_hyst dem_low, fa_low;        /* TIP_WARNING's two detectors: below threshold since (never set active) */
 } twmon_vehicle;
 
+/* A vehicle that left the fleet (its instance disposed), kept for
+ * evict_after so that its last estimates, still on the way, raise nothing. */
+typedef struct twmon_gone {
+  uint32_t id;
+  int64_t rx_ns; /* ns, monotonic arrival of its last sample */
+} twmon_gone;
+
 struct twmon {
   twmon_config cfg;
   twmon_emit_fn emit;
@@ -79,6 +89,9 @@ struct twmon {
   uint64_t next_id;
   twmon_vehicle **v; /* sorted by id */
   size_t n, cap;
+  twmon_gone *gone;  /* unordered */
+  size_t ngone, cap_gone;
+  int64_t now_ns;    /* ns, the latest monotonic time given by a caller; INT64_MIN before */
   tw_val_limits lim;
   twmon_stats st;
 };
@@ -100,6 +113,16 @@ static inline int64_t twmon__s_to_ns(double s)
  * (NULL when out of memory). */
 twmon_vehicle *twmon__lookup(const twmon *m, uint32_t id);
 twmon_vehicle *twmon__get_or_add(twmon *m, uint32_t id);
+
+/* twmon_core.c: the record a sample of vehicle `id` goes to: the known one;
+ * for a vehicle that left less than evict_after ago NULL with *gone (may be
+ * NULL) set, or with `revive` (a state: a new run) a new one; else a new
+ * one. NULL (and *gone false) when out of memory. */
+twmon_vehicle *twmon__for_sample(twmon *m, uint32_t id, bool revive, bool *gone);
+
+/* twmon_core.c: counts rejection r of a sample of v from src; true when v
+ * had none of that kind from src yet (report it once). */
+bool twmon__rejected(twmon *m, twmon_vehicle *v, twmon_source src, tw_val_result r);
 
 /* twmon_event.c: raises `kind` for v with the next id at data time t_ns (the
  * slot turns active only once recorded); clears v's active `kind` (same id

@@ -48,7 +48,7 @@ static size_t num_opts(twmon_opts *o, num_opt *t)
     {"--div-tau", &c->div_tau},
     {"--stale-plant", &c->stale_plant},   {"--stale-twin", &c->stale_twin},
     {"--alert-keep-age", &c->alert_keep_age},
-    {"--duration", &o->duration},
+    {"--evict-after", &c->evict_after},   {"--duration", &o->duration},
   };
   _Static_assert(sizeof all / sizeof all[0] <= NUM_MAX, "NUM_MAX too small");
   memcpy(t, all, sizeof all);
@@ -159,6 +159,7 @@ const char *twmon_usage(void)
          "  --div-time S --div-clear-time S --div-clear-frac F --div-lead S  (0.5, 1, 0.5, 0.25)\n"
          "  --div-tau S                         low-pass time constant of the residuals (0.5; 0: raw)\n"
          "  --stale-plant S --stale-twin S      STALE sweep ages (0.1, 0.2)\n"
+         "  --evict-after S                     forget a vehicle silent this long, alerts cleared (60)\n"
          "cleared alerts kept on the Alert topic and in the log (docs/monitor.md):\n"
          "  --alert-keep N --alert-keep-age S   the last N cleared, each for S s after its clear (1000, 3600)\n"
          "  --log-slack N                       compact the log beyond N lines more than it keeps (4096)\n"

@@ -65,26 +65,43 @@ static void print_running(FILE *f, const char *name, const char *unit, const twm
           sqrt(r->sumsq / (double)r->n), r->max_abs, unit);
 }
 
-static void print_rejections(FILE *f, const twmon_stats *s)
+/* " reason=n" for every reason with rejections in by[]. */
+static void print_by_reason(FILE *f, const uint64_t by[TW_VAL_COUNT])
+{
+  for (int r = 0; r < TW_VAL_COUNT; r++)
+    if (by[r] > 0)
+      fprintf(f, " %s=%llu", tw_val_name((tw_val_result)r), (unsigned long long)by[r]);
+}
+
+/* Rejections over all reasons. */
+static uint64_t sum_of(const uint64_t by[TW_VAL_COUNT])
 {
   uint64_t total = 0;
   for (int r = 0; r < TW_VAL_COUNT; r++)
-    total += s->states_rejected[r];
-  fprintf(f, "  states: %llu accepted, %llu rejected", (unsigned long long)s->states, (unsigned long long)total);
-  for (int r = 0; r < TW_VAL_COUNT; r++)
-    if (s->states_rejected[r] > 0)
-      fprintf(f, " %s=%llu", tw_val_name((tw_val_result)r), (unsigned long long)s->states_rejected[r]);
+    total += by[r];
+  return total;
+}
+
+static void print_rejections(FILE *f, const twmon_stats *s)
+{
+  fprintf(f, "  states: %llu accepted, %llu rejected", (unsigned long long)s->states,
+          (unsigned long long)sum_of(s->states_rejected));
+  print_by_reason(f, s->states_rejected);
   fprintf(f, ", %llu plant restarts\n", (unsigned long long)s->plant_restarts);
+  fprintf(f, "  estimates: %llu accepted, %llu rejected", (unsigned long long)s->estimates,
+          (unsigned long long)sum_of(s->estimates_rejected));
+  print_by_reason(f, s->estimates_rejected);
+  fprintf(f, ", %llu after their vehicle left; truths: %llu\n", (unsigned long long)s->estimates_after_leave,
+          (unsigned long long)s->truths);
 }
 
 void twmon_summary_print(const twmon *m, FILE *f)
 {
   const twmon_stats *s = &m->st;
-  fprintf(f, "tiltwin-monitor %u summary: %zu vehicles, next alert id %llu\n", m->cfg.monitor_id, m->n,
+  fprintf(f, "tiltwin-monitor %u summary: %zu vehicles (%llu evicted after %g s of silence), next alert id %llu\n",
+          m->cfg.monitor_id, m->n, (unsigned long long)s->evicted, m->cfg.evict_after,
           (unsigned long long)m->next_id);
   print_rejections(f, s);
-  fprintf(f, "  estimates: %llu accepted, %llu rejected; truths: %llu\n", (unsigned long long)s->estimates,
-          (unsigned long long)s->estimates_rejected, (unsigned long long)s->truths);
   for (int k = 0; k < TWMON_NKINDS; k++)
     fprintf(f, "  alerts %-12s raised=%llu cleared=%llu active=%zu\n", twmon_kind_name(k),
             (unsigned long long)s->raised[k], (unsigned long long)s->cleared[k], twmon_active_count(m, k));

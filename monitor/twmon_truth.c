@@ -57,9 +57,9 @@ void twmon__compare_truth(twmon *m, twmon_vehicle *v)
 
 void twmon_on_truth(twmon *m, const tiltwin_PlantTruth *t)
 {
-  twmon_vehicle *v = twmon__get_or_add(m, t->vehicle_id);
+  twmon_vehicle *v = twmon__for_sample(m, t->vehicle_id, false, NULL);
   if (v == NULL)
-    return;
+    return; /* it left (its last truths may follow its dispose), or out of memory */
   m->st.truths++;
   twmon_truth_summary *s = &v->truth;
   s->valid = isfinite(t->static_margin);

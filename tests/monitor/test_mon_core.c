@@ -1,6 +1,7 @@
 /* Unit tests of twmon_core: TIP_WARNING storms, TIP_IMMINENT, DIVERGENCE
- * timing, STALE raise/clear, restore from a log, rejections, validation
- * against the truth. (twmon_hyst and twmon_opts: test_mon_tilt.c.) */
+ * timing, STALE raise/clear, restore from a log, rejections and time
+ * checks, vehicles that leave or fall silent, validation against the truth.
+ * (twmon_hyst and twmon_opts: test_mon_tilt.c.) */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -15,6 +16,7 @@
 #include "twmon_core.h"
 
 #define MS 1000000LL
+#define S 1000000000LL
 #define MAXREC 64
 
 /* Emit sink: records every event; can refuse the next `refuse` events. */
@@ -543,8 +545,144 @@ static void garbage_rejected_and_counted(void **state)
   e = estimate_at(1, 1, 0, 0.0, pts, 8);
   pts[3].t = 0.0f;
   assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EREJECTED);
-  assert_int_equal(sts->estimates_rejected, 3);
+  assert_int_equal(sts->estimates_rejected[TW_VAL_NONFINITE], 1);
+  assert_int_equal(sts->estimates_rejected[TW_VAL_AXIS_NORM], 1);
+  assert_int_equal(sts->estimates_rejected[TW_VAL_TRAJ_ORDER], 1);
   assert_int_equal(s.n, 0);
+  twmon_destroy(m);
+}
+
+/* Estimate times per vehicle like state times: backwards, repeated, a jump
+ * into the far future and one running ahead of the monitor's clock are
+ * rejected, counted by reason, reported once per vehicle and reason; a
+ * polluted vehicle takes its next good sample. */
+static void time_checks_and_recovery(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  char why[160];
+  tiltwin_TiltPoint pts[8];
+  const int64_t te[] = {100 * MS, 90 * MS, 80 * MS, 100 * MS, INT64_MAX, 3000 * MS, 110 * MS};
+  const int want[] = {TW_VAL_OK, TW_VAL_TIME_BACKWARDS, TW_VAL_TIME_BACKWARDS, TW_VAL_TIME_REPEATED,
+                      TW_VAL_TIME_JUMP, TW_VAL_TIME_AHEAD, TW_VAL_OK};
+  for (int k = 0; k < 7; k++) {
+    tiltwin_TwinEstimate e = estimate_at(3, (uint64_t)k + 1, te[k], 0.0, pts, 8);
+    assert_int_equal(twmon_on_estimate(m, &e, (100 + k) * MS, why, sizeof why), want[k] ? TWB_EREJECTED : 0);
+    if (want[k] != TW_VAL_OK && k != 2)
+      assert_non_null(strstr(why, tw_val_name((tw_val_result)want[k])));
+    else
+      assert_string_equal(why, ""); /* accepted, or the same reason again: only counted */
+  }
+  const twmon_stats *sts = twmon_get_stats(m);
+  assert_int_equal(sts->estimates, 2);
+  assert_int_equal(sts->estimates_rejected[TW_VAL_TIME_BACKWARDS], 2);
+  assert_int_equal(sts->estimates_rejected[TW_VAL_TIME_JUMP], 1);
+  assert_int_equal(sts->estimates_rejected[TW_VAL_TIME_AHEAD], 1);
+  /* states: a future one, one with a sensor status, then the next good one */
+  const int64_t ts[] = {1 * S, INT64_MAX, 1 * S + 20 * MS, 1 * S + 30 * MS};
+  const int wst[] = {TW_VAL_OK, TW_VAL_TIME_JUMP, TW_VAL_STATUS, TW_VAL_OK};
+  for (int k = 0; k < 4; k++) {
+    tiltwin_ChassisState st = state_at(3, (uint64_t)k + 1, ts[k], 0.0);
+    st.status = k == 2 ? 0x2 : 0;
+    assert_int_equal(twmon_on_state(m, &st, 1 * S + k * 10 * MS, NULL, NULL, 0), wst[k] ? TWB_EREJECTED : 0);
+    assert_int_equal(sts->states_rejected[wst[k]], wst[k] ? 1 : 0);
+  }
+  assert_int_equal(sts->states, 2);
+  assert_int_equal(s.n, 0);
+  twmon_destroy(m);
+}
+
+/* ------------------------------------------------------------ leaving, silence */
+
+/* A vehicle whose run ended (its state disposed, TIP_IMMINENT active) is
+ * cleared and forgotten; the twin's last estimate of it, which comes after
+ * the dispose, raises nothing; a new run (its state) brings it back. */
+static void left_vehicle_raises_nothing(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  tiltwin_TiltPoint pts[8];
+  tiltwin_ChassisState st = state_at(2, 1, 10 * MS, 0.0);
+  tiltwin_TwinEstimate e = estimate_at(2, 1, 10 * MS, 0.0, pts, 8);
+  e.tips_over = true;
+  e.time_to_tip = 0.5;
+  assert_int_equal(twmon_on_state(m, &st, 10 * MS, NULL, NULL, 0), 0);
+  assert_int_equal(twmon_on_estimate(m, &e, 10 * MS, NULL, 0), 0);
+  assert_int_equal(count(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_RAISED), 1);
+  twmon_vehicle_left(m, 2); /* the plant disposed it */
+  assert_int_equal(count(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_CLEARED), 1);
+  e = estimate_at(2, 2, 20 * MS, 1.5, pts, 8); /* the twin's last: tip-over in 0.00 s */
+  e.tips_over = true;
+  e.time_to_tip = 0.0;
+  assert_int_equal(twmon_on_estimate(m, &e, 21 * MS, NULL, 0), 0);
+  twmon_vehicle_left(m, 2); /* the twin disposed its estimate */
+  assert_int_equal(s.n, 2);
+  assert_int_equal(twmon_vehicle_count(m), 0);
+  assert_int_equal(twmon_get_stats(m)->estimates_after_leave, 1);
+  st = state_at(2, 1, 10 * MS, 0.0);
+  assert_int_equal(twmon_on_state(m, &st, 5 * S, NULL, NULL, 0), 0);
+  e = estimate_at(2, 1, 10 * MS, 0.0, pts, 8);
+  e.tips_over = true;
+  e.time_to_tip = 0.5;
+  assert_int_equal(twmon_on_estimate(m, &e, 5 * S, NULL, 0), 0);
+  assert_int_equal(count(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_RAISED), 2);
+  twmon_destroy(m);
+}
+
+/* 10 000 vehicle ids, one state each, then silence: after evict_after the
+ * table is empty, and its memory does not grow over repeated sprays. */
+static void silent_vehicles_evicted(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  size_t cap = 0;
+  for (int64_t round = 0; round < 3; round++) {
+    int64_t t0 = round * 100 * S;
+    for (uint32_t id = 1; id <= 10000; id++) {
+      tiltwin_ChassisState st = state_at(id * 3 + (uint32_t)round, 1, 10 * MS, 0.0);
+      assert_int_equal(twmon_on_state(m, &st, t0, NULL, NULL, 0), 0);
+    }
+    assert_int_equal(twmon_vehicle_count(m), 10000);
+    assert_int_equal(twmon_evict(m, t0 + 59 * S), 0);
+    assert_int_equal(twmon_evict(m, t0 + 61 * S), 10000);
+    assert_int_equal(twmon_vehicle_count(m), 0);
+    if (round == 0)
+      cap = twmon_vehicle_capacity(m);
+    assert_int_equal(twmon_vehicle_capacity(m), cap);
+  }
+  assert_true(cap >= 10000 && cap <= 16384);
+  assert_int_equal(twmon_get_stats(m)->evicted, 30000);
+  assert_int_equal(s.n, 0);
+  twmon_destroy(m);
+}
+
+/* A silent vehicle's active alerts are cleared before it is forgotten; a
+ * clear that is not recorded keeps it, to be tried again. */
+static void eviction_clears_alerts_first(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  tiltwin_ChassisState st = state_at(5, 1, 10 * MS, 0.0);
+  assert_int_equal(twmon_on_state(m, &st, 0, NULL, NULL, 0), 0);
+  twmon_sweep_stale(m, 1 * S);
+  assert_int_equal(count(&s, tiltwin_ALERT_STALE_PLANT, tiltwin_ALERT_RAISED), 1);
+  s.refuse = 1;
+  assert_int_equal(twmon_evict(m, 61 * S), 0);
+  assert_int_equal(twmon_vehicle_count(m), 1);
+  assert_int_equal(twmon_evict(m, 62 * S), 1);
+  assert_int_equal(s.n, 2);
+  assert_int_equal(s.rec[1].state, tiltwin_ALERT_CLEARED);
+  assert_int_equal(s.rec[1].alert_id, s.rec[0].alert_id);
+  assert_non_null(strstr(s.rec[1].reason, "evicted"));
+  assert_int_equal(twmon_vehicle_count(m), 0);
   twmon_destroy(m);
 }
 
@@ -619,6 +757,7 @@ static void validation_against_truth(void **state)
   assert_int_equal(sts->val_axis_angle.n, 1);
   tr.seq = 43; /* no accepted state 43: no attitude, no comparison */
   e.state_seq = 43;
+  e.t_ns = 430 * MS;
   twmon_on_truth(m, &tr);
   twmon_on_estimate(m, &e, 0, NULL, 0);
   assert_int_equal(sts->val_axis_angle.n, 1);
@@ -635,7 +774,9 @@ int main(void)
     cmocka_unit_test(stale_raise_and_clear),   cmocka_unit_test(stale_twin_from_status),
     cmocka_unit_test(stale_by_lost_writer),
     cmocka_unit_test(emit_failure_retried),    cmocka_unit_test(restore_continues),
-    cmocka_unit_test(garbage_rejected_and_counted), cmocka_unit_test(many_vehicles_sorted),
+    cmocka_unit_test(garbage_rejected_and_counted), cmocka_unit_test(time_checks_and_recovery),
+    cmocka_unit_test(left_vehicle_raises_nothing), cmocka_unit_test(silent_vehicles_evicted),
+    cmocka_unit_test(eviction_clears_alerts_first), cmocka_unit_test(many_vehicles_sorted),
     cmocka_unit_test(validation_against_truth),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

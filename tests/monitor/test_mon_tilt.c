@@ -223,6 +223,12 @@ static void options(void **state)
   assert_int_equal(twmon_opts_parse(&o, 2, bad5, err, sizeof err), TWB_EINVAL);
   char *bad6[] = {"m", "--div-angle", "nan"};
   assert_int_equal(twmon_opts_parse(&o, 3, bad6, err, sizeof err), TWB_EINVAL);
+  char *evict[] = {"m", "--evict-after", "5"};
+  assert_int_equal(twmon_opts_parse(&o, 3, evict, err, sizeof err), 0);
+  assert_double_equal(o.cfg.evict_after, 5.0, 0.0);
+  char *bad7[] = {"m", "--stale-twin", "10", "--evict-after", "5"};
+  assert_int_equal(twmon_opts_parse(&o, 5, bad7, err, sizeof err), TWB_EINVAL);
+  assert_non_null(strstr(err, "--evict-after"));
   twmon_config d = twmon_config_default();
   assert_int_equal(twmon_config_check(&d, err, sizeof err), 0);
 }
