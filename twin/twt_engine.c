@@ -1,5 +1,5 @@
 /* twt_engine: per-vehicle model pipeline of the twin (validate, estimate
- * contacts, support, margins, predict), free of DDS. */
+ * contacts, support, margins; the prediction is twt_predict.c), free of DDS. */
 #include "twt_engine.h"
 
 #include <math.h>
@@ -14,9 +14,9 @@
 #include "twm_estimate.h"
 #include "twm_margins.h"
 #include "twm_mass.h"
-#include "twm_predict.h"
 #include "twm_support.h"
 #include "twm_tilt.h"
+#include "twt_internal.h"
 
 /* rad/s: the fastest the plane under a machine's wheels turns. A wheel
  * climbing a face at angle a raises its centre at v tan a; across the 2.2 m
@@ -28,69 +28,6 @@
 #define GROUND_TURN_RATE 4.0
 
 #define EVICT_SCAN_NS 1000000000LL /* ns between scans of the table for silent vehicles */
-
-/* What the engine remembers of one vehicle. */
-typedef struct vehicle {
-  uint32_t id;
-  int used;
-  tw_val_clock clock;                /* times of its accepted samples, for the validator */
-  int64_t heard_ns;                  /* ns, receiver's clock at its last sample or command; INT64_MIN: unknown */
-  uint64_t last_seq;                 /* seq of the last accepted sample, 0 before */
-  uint64_t rejected_after;           /* rejected samples since then with a higher seq (seen: no gap) */
-  uint64_t est_seq;                  /* estimates published */
-  uint32_t logged;                   /* bit r set: rejection reason r already logged */
-  double leg_acc[TWM_NWHEELS];       /* rad/s^2, commanded leg accelerations in force */
-  double steer_acc;                  /* rad/s^2, commanded steering acceleration in force */
-  unsigned moving;                   /* bit k: leg k under a rate or acceleration command; bit 4: steering */
-  double leg_rate[TWM_NWHEELS];      /* rad/s, leg rates of the last accepted sample */
-  double ground_Gl[3];               /* the ground's up normal in Gl when three or more wheels were last loaded */
-  struct {                           /* the last prediction, re-based while it holds */
-    int valid;
-    int64_t t_ns;                    /* state time it was made for */
-    int from, to;                    /* wheels of its tilt edge */
-    uint32_t n;                      /* trajectory samples */
-    float angle[TWM_TILT_MAXOUT];    /* rad, absolute tilt about the edge */
-    float rate[TWM_TILT_MAXOUT];     /* rad/s */
-    double peak, t_peak;             /* rad, s */
-    int tips;
-    double t_tip;                    /* s, -1 when it does not tip */
-  } pred;
-} vehicle;
-
-struct twt_engine {
-  twm_chassis chassis;
-  twt_config cfg;
-  tw_val_limits limits;
-  twm_tilt_solver *solver;
-  double mass;                       /* kg, whole machine */
-  vehicle *tab;                      /* open addressing, capacity a power of two */
-  size_t cap, count;
-  twt_counters c;
-  uint64_t skipped;
-  int64_t now_ns;                    /* ns, receiver's clock (twt_engine_evict); TW_VAL_NO_CLOCK before */
-  int64_t next_scan_ns;              /* ns, when the table is next scanned for silent vehicles */
-};
-
-/* Everything estimated from one state, in the gravity-aligned frame Gl. */
-typedef struct estimate {
-  twm_joints j;
-  double dt;             /* s, since the vehicle's last accepted sample (0 for its first) */
-  double leg_acc[4];     /* rad/s^2, measured leg swing accelerations (successive rates) */
-  double R[3][3];        /* O -> Gl */
-  double p[4][3];        /* m, contacts */
-  int in_contact[4];
-  double load[4];        /* N */
-  int loaded;            /* wheels in contact */
-  twm_bodyset bodies;    /* in O */
-  double com[3];         /* m, in Gl */
-  double inertia[3][3];  /* kg m^2 about the CoM, Gl axes */
-  twm_support sup;       /* support polygon of the loaded wheels (all four when only two are) */
-  twm_margins mar;
-  int edge;              /* critical edge of sup: the margins published */
-  twm_support foot;      /* footprint: polygon of all four contacts */
-  twm_margins foot_mar;
-  int tip;               /* edge of foot the chassis would tip over: the axis published and predicted */
-} estimate;
 
 twt_config twt_default_config(void)
 {
@@ -120,7 +57,7 @@ static size_t slot_of(uint32_t id, size_t cap)
   return (size_t)((id * 2654435761u) & (uint32_t)(cap - 1));
 }
 
-static vehicle *table_find(twt_engine *e, uint32_t id)
+static twt__vehicle *table_find(twt_engine *e, uint32_t id)
 {
   for (size_t i = slot_of(id, e->cap);; i = (i + 1) & (e->cap - 1)) {
     if (!e->tab[i].used)
@@ -130,7 +67,7 @@ static vehicle *table_find(twt_engine *e, uint32_t id)
   }
 }
 
-static vehicle *table_insert_slot(vehicle *tab, size_t cap, uint32_t id)
+static twt__vehicle *table_insert_slot(twt__vehicle *tab, size_t cap, uint32_t id)
 {
   size_t i = slot_of(id, cap);
   while (tab[i].used)
@@ -141,7 +78,7 @@ static vehicle *table_insert_slot(vehicle *tab, size_t cap, uint32_t id)
 static int table_grow(twt_engine *e)
 {
   size_t ncap = e->cap * 2;
-  vehicle *nt = calloc(ncap, sizeof *nt);
+  twt__vehicle *nt = calloc(ncap, sizeof *nt);
   if (nt == NULL)
     return TWB_ENOMEM;
   for (size_t i = 0; i < e->cap; i++)
@@ -154,9 +91,9 @@ static int table_grow(twt_engine *e)
 }
 
 /* The vehicle's record, created when new; NULL when out of memory. */
-static vehicle *table_get(twt_engine *e, uint32_t id)
+static twt__vehicle *table_get(twt_engine *e, uint32_t id)
 {
-  vehicle *v = table_find(e, id);
+  twt__vehicle *v = table_find(e, id);
   if (v != NULL)
     return v;
   if (2 * (e->count + 1) > e->cap && table_grow(e) != TWB_OK)
@@ -189,7 +126,7 @@ static void table_remove(twt_engine *e, size_t i)
 
 void twt_engine_forget(twt_engine *e, uint32_t vehicle_id)
 {
-  vehicle *v = table_find(e, vehicle_id);
+  twt__vehicle *v = table_find(e, vehicle_id);
   if (v != NULL)
     table_remove(e, (size_t)(v - e->tab));
 }
@@ -202,7 +139,7 @@ size_t twt_engine_evict(twt_engine *e, int64_t now_ns)
     return 0;
   e->next_scan_ns = now_ns + EVICT_SCAN_NS;
   for (size_t i = 0; i < e->cap;) {
-    vehicle *v = &e->tab[i];
+    twt__vehicle *v = &e->tab[i];
     if (v->used && v->heard_ns == INT64_MIN)
       v->heard_ns = now_ns; /* heard before the engine had a clock: silent from now */
     if (v->used && (double)(now_ns - v->heard_ns) * 1e-9 > e->cfg.evict_after) {
@@ -265,7 +202,7 @@ void twt_engine_destroy(twt_engine *e)
 
 int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd)
 {
-  vehicle *v = table_get(e, cmd->vehicle_id);
+  twt__vehicle *v = table_get(e, cmd->vehicle_id);
   if (v == NULL)
     return TWB_ENOMEM;
   v->heard_ns = e->now_ns;
@@ -286,7 +223,7 @@ int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd)
 /* Leg swing accelerations from this sample's and the last accepted one's
  * rates, dt apart (zero for a vehicle's first sample or after a gap of over
  * 0.1 s). */
-static void leg_accelerations(const vehicle *v, const tiltwin_ChassisState *s, double dt, double acc[4])
+static void leg_accelerations(const twt__vehicle *v, const tiltwin_ChassisState *s, double dt, double acc[4])
 {
   for (int k = 0; k < TWM_NWHEELS; k++)
     acc[k] = (dt > 0.0 && dt <= 0.1) ? (s->leg_rate[k] - v->leg_rate[k]) / dt : 0.0;
@@ -305,7 +242,7 @@ void twt_joints_of_state(const tiltwin_ChassisState *s, const double leg_acc[4],
 }
 
 /* Contacts, loads and mass properties in Gl. */
-static int estimate_geometry(const twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, estimate *x)
+static int estimate_geometry(const twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, twt__estimate *x)
 {
   double n_O[3];
   double com_O[3], I_O[3][3], mass;
@@ -337,7 +274,7 @@ static int estimate_geometry(const twt_engine *e, vehicle *v, const tiltwin_Chas
 }
 
 /* The loads the margins need, in Gl. */
-static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, const estimate *x,
+static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, const twt__estimate *x,
                          twm_margin_input *in)
 {
   *in = twm_margin_input_default();
@@ -356,7 +293,7 @@ static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, con
  * is theirs; with two, the machine balances on the line through them, which
  * is then the critical edge of the four-wheel polygon. The tilt axis that is
  * published and predicted is the footprint edge of twm_margins_tip_axis. */
-static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, estimate *x)
+static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, twt__estimate *x)
 {
   twm_margin_input in;
   int on_pair, rc;
@@ -379,207 +316,8 @@ static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, 
   return TWB_OK;
 }
 
-/* Tilt of the chassis about edge ed now: the angle, about the tip axis, of
- * the far wheel's contact above the plane through the edge parallel to the
- * ground (0 while every wheel of the polygon is down). */
-static double stance_tilt(const estimate *x, const twm_edge *ed, int far)
-{
-  double d[3], run;
-  for (int i = 0; i < 3; i++)
-    d[i] = x->p[far][i] - ed->p[i];
-  run = d[0] * ed->inward[0] + d[1] * ed->inward[1]; /* inward: horizontal, toward the polygon */
-  return (x->loaded == 2 && run > 1e-6) ? atan2(d[2], run) : 0.0;
-}
 
-/* A wheel of the polygon that is not on edge ed (the stance's third point). */
-static int far_wheel(const twm_support *sup, const twm_edge *ed)
-{
-  for (int i = 0; i < sup->n; i++)
-    if (sup->index[i] != ed->from && sup->index[i] != ed->to)
-      return sup->index[i];
-  return -1;
-}
-
-/* The chassis stands in its stance (no tilt dynamics to predict) when every
- * wheel of the polygon carries load, the net support force passes inside
- * the polygon (force angle > 0) and the tilting kinetic energy could not
- * carry it over the edge (dynamic energy margin > 0). The one-degree-of-
- * freedom tilt starts only once a side unloads, which the next samples'
- * cylinder forces show; and the tilt rate about the axis is below
- * stance_rate, because the load estimate (a static balance of each leg)
- * lags a wheel that is leaving the ground. */
-static int in_stance(const twt_engine *e, const estimate *x, double phi_dot0)
-{
-  const twm_edge_margin *m = &x->mar.edge[x->edge];
-  return x->loaded == TWM_NWHEELS && m->force_angle > 0.0 && m->dyn_energy > 0.0 &&
-         fabs(phi_dot0) < e->cfg.stance_rate;
-}
-
-static void fill_rest(const twt_engine *e, double tilt, tiltwin_TwinEstimate *out)
-{
-  uint32_t n = (uint32_t)e->cfg.nout;
-  out->peak_tilt = tilt;
-  out->time_to_peak = 0.0;
-  out->tips_over = false;
-  out->time_to_tip = -1.0;
-  out->trajectory._length = n;
-  for (uint32_t k = 0; k < n; k++) {
-    out->trajectory._buffer[k].t = (float)(e->cfg.horizon * k / (n - 1));
-    out->trajectory._buffer[k].angle = (float)tilt;
-    out->trajectory._buffer[k].rate = 0.0f;
-  }
-}
-
-/* Keeps a fresh prediction in the vehicle's record, angles absolute
- * (measured tilt + phi - phi0); after touchdown the chassis rests. */
-static void store_prediction(const twt_engine *e, vehicle *v, const twm_prediction *p, int64_t t_ns,
-                             const twm_edge *ed, double tilt, double phi0)
-{
-  uint32_t n = (uint32_t)e->cfg.nout, k;
-  v->pred.valid = 1;
-  v->pred.t_ns = t_ns;
-  v->pred.from = ed->from;
-  v->pred.to = ed->to;
-  v->pred.peak = tilt + p->peak_tilt - phi0; /* absolute, like tilt_angle */
-  v->pred.t_peak = p->time_to_peak;
-  v->pred.tips = p->tips_over != 0;
-  v->pred.t_tip = p->tips_over ? p->time_to_tip : -1.0;
-  for (k = 0; k < (uint32_t)p->run.n && k < n; k++) {
-    v->pred.angle[k] = (float)(tilt + p->run.sample[k].phi - phi0);
-    v->pred.rate[k] = (float)p->run.sample[k].phi_dot;
-  }
-  for (; k < n && p->run.touched && !p->tips_over; k++) {
-    v->pred.angle[k] = (float)(tilt - phi0);
-    v->pred.rate[k] = 0.0f;
-  }
-  v->pred.n = k;
-}
-
-/* The stored trajectory at time tau (s after it was made), linearly
- * interpolated; 0 when tau is beyond its end. */
-static int pred_at(const twt_engine *e, const vehicle *v, double tau, float *angle, float *rate)
-{
-  double spacing = e->cfg.horizon / (e->cfg.nout - 1), u = tau / spacing;
-  uint32_t k = (uint32_t)u;
-  double w = u - k;
-  if (v->pred.n == 0 || tau < 0.0 || k >= v->pred.n || (k + 1 == v->pred.n && w > 1e-9))
-    return 0;
-  if (k + 1 == v->pred.n)
-    w = 0.0;
-  *angle = (float)(v->pred.angle[k] + w * (k + 1 < v->pred.n ? v->pred.angle[k + 1] - v->pred.angle[k] : 0.0));
-  *rate = (float)(v->pred.rate[k] + w * (k + 1 < v->pred.n ? v->pred.rate[k + 1] - v->pred.rate[k] : 0.0));
-  return 1;
-}
-
-/* The vehicle's stored prediction still describes this sample: same edge,
- * younger than predict_every, and the measured tilt and rate within the
- * tolerances of what it predicted for now. */
-static int prediction_holds(const twt_engine *e, const vehicle *v, const twm_edge *ed, int64_t t_ns,
-                            double tilt, double rate)
-{
-  float a, r;
-  double age = (double)(t_ns - v->pred.t_ns) * 1e-9;
-  if (!v->pred.valid || age >= e->cfg.predict_every || v->pred.from != ed->from || v->pred.to != ed->to)
-    return 0;
-  if (!pred_at(e, v, age, &a, &r))
-    return 0;
-  return fabs(a - tilt) <= e->cfg.reuse_angle_tol && fabs(r - rate) <= e->cfg.reuse_rate_tol;
-}
-
-/* Publishes the vehicle's stored prediction, shifted to start at t_ns. */
-static void emit_prediction(const twt_engine *e, const vehicle *v, int64_t t_ns, tiltwin_TwinEstimate *out)
-{
-  double age = (double)(t_ns - v->pred.t_ns) * 1e-9, spacing = e->cfg.horizon / (e->cfg.nout - 1);
-  uint32_t k;
-  out->peak_tilt = v->pred.peak;
-  out->time_to_peak = fmax(0.0, v->pred.t_peak - age);
-  out->tips_over = v->pred.tips != 0;
-  out->time_to_tip = v->pred.tips ? fmax(0.0, v->pred.t_tip - age) : -1.0;
-  for (k = 0; k < (uint32_t)e->cfg.nout; k++) {
-    tiltwin_TiltPoint *tp = &out->trajectory._buffer[k];
-    tp->t = (float)(spacing * k);
-    if (!pred_at(e, v, spacing * k + age, &tp->angle, &tp->rate))
-      break;
-  }
-  out->trajectory._length = k;
-}
-
-/* The prescribed motion over the horizon: a joint keeps its measured rate
- * only under a rate or acceleration command; otherwise its hydraulics hold
- * it, and the rate it shows now (a leg kicked by a bump) dies out at once. */
-static void hold_uncommanded(const vehicle *v, twm_joints *j)
-{
-  for (int k = 0; k < TWM_NWHEELS; k++)
-    if (!(v->moving & (1u << k)))
-      j->theta_dot[k] = 0.0;
-  if (!(v->moving & (1u << TWM_NWHEELS)))
-    j->gamma_dot = 0.0;
-}
-
-/* The effective gravity g - a (O axes) the prediction tilts under, seconds
- * ahead: gravity from the attitude, minus the inertial load that lasts: the
- * centripetal acceleration of a turn, yaw rate times horizontal velocity (in
- * Gl: (0, 0, w_z) x (v_x, v_y, 0)). The accelerometer's reading, and pitch
- * or roll rates times speed, are not used: over a bump they spike for
- * milliseconds and in a bounce the accelerometer reads free fall, neither of
- * which lasts over the horizon. The margins use the instantaneous load. */
-static void lasting_gravity(const twt_engine *e, const tiltwin_ChassisState *s, const estimate *x, double g_O[3])
-{
-  double w[3], v[3], g_Gl[3];
-  twb_mv(TWB_CM33(x->R), s->gyro, w);
-  twb_mv(TWB_CM33(x->R), s->vel, v);
-  g_Gl[0] = w[2] * v[1];
-  g_Gl[1] = -w[2] * v[0];
-  g_Gl[2] = -e->chassis.gravity;
-  twb_mtv(TWB_CM33(x->R), g_Gl, g_O);
-}
-
-static int predict(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, estimate *x,
-                   tiltwin_TwinEstimate *out)
-{
-  const twm_edge *ed = &x->foot.edge[x->tip];
-  double tilt, phi0, phi_dot0;
-  twm_chassis_tilt ct;
-  twm_tilt_config cfg = twm_tilt_default_config();
-  twm_prediction p;
-  int far = far_wheel(&x->foot, ed), rc;
-  if (twm_attitude_tilt(s->att_q, ed->tip_axis, &tilt) != TWB_OK ||
-      twm_attitude_tilt_rate(s->att_q, s->gyro, ed->tip_axis, &phi_dot0) != TWB_OK)
-    return TWB_EINVAL;
-  out->tilt_angle = tilt;
-  out->tilt_rate = phi_dot0;
-  if (far < 0)
-    return TWB_EGEOM;
-  if (in_stance(e, x, phi_dot0)) {
-    e->c.rest_shortcuts++;
-    v->pred.valid = 0;
-    fill_rest(e, tilt, out);
-    return TWB_OK;
-  }
-  if (prediction_holds(e, v, ed, s->t_ns, tilt, phi_dot0)) {
-    e->c.reused++;
-    emit_prediction(e, v, s->t_ns, out);
-    return TWB_OK;
-  }
-  phi0 = stance_tilt(x, ed, far);
-  ct.chassis = &e->chassis;
-  ct.j0 = x->j;
-  hold_uncommanded(v, &ct.j0);
-  ct.wheel_a = ed->from;
-  ct.wheel_b = ed->to;
-  ct.wheel_c = far;
-  lasting_gravity(e, s, x, ct.g_eff_O);
-  cfg.method = e->cfg.method;
-  e->c.predictions++;
-  rc = twm_predict_chassis(e->solver, &ct, phi0, phi_dot0, e->cfg.horizon, e->cfg.nout, &cfg, &p);
-  if (rc != TWB_OK)
-    return rc;
-  store_prediction(e, v, &p, s->t_ns, ed, tilt, phi0);
-  emit_prediction(e, v, s->t_ns, out);
-  return TWB_OK;
-}
-
-static void fill_geometry(const estimate *x, tiltwin_TwinEstimate *out)
+static void fill_geometry(const twt__estimate *x, tiltwin_TwinEstimate *out)
 {
   const twm_edge *ed = &x->foot.edge[x->tip];
   memcpy(out->contact, x->p, sizeof out->contact);
@@ -596,7 +334,7 @@ static void fill_geometry(const estimate *x, tiltwin_TwinEstimate *out)
   memcpy(out->com, x->com, sizeof out->com);
 }
 
-static void fill_margins(const estimate *x, tiltwin_TwinEstimate *out)
+static void fill_margins(const twt__estimate *x, tiltwin_TwinEstimate *out)
 {
   const twm_edge_margin *m = &x->mar.edge[x->edge];
   out->static_margin = m->static_margin;
@@ -610,7 +348,7 @@ static void fill_margins(const estimate *x, tiltwin_TwinEstimate *out)
 }
 
 /* Counts and (once per vehicle and reason) logs a rejected sample; returns TWB_EREJECTED. */
-static int reject(twt_engine *e, vehicle *v, tw_val_result r, const char *why)
+static int reject(twt_engine *e, twt__vehicle *v, tw_val_result r, const char *why)
 {
   e->c.rejected++;
   e->c.rejected_by[r]++;
@@ -626,7 +364,7 @@ static int reject(twt_engine *e, vehicle *v, tw_val_result r, const char *why)
 /* Gaps in seq between accepted samples are samples never seen (overwritten
  * or lost); a rejected sample in between was seen. One with a seq beyond
  * this one (garbage) hides one gap sample: skipped may count low, never high. */
-static void count_gap(twt_engine *e, vehicle *v, uint64_t seq)
+static void count_gap(twt_engine *e, twt__vehicle *v, uint64_t seq)
 {
   if (v->last_seq != 0 && seq > v->last_seq + 1) {
     uint64_t gap = seq - v->last_seq - 1;
@@ -639,7 +377,7 @@ static void count_gap(twt_engine *e, vehicle *v, uint64_t seq)
 /* Validates s and moves the vehicle's clock and seq for an accepted one;
  * *dt gets the s since the vehicle's last accepted sample (0 for its first,
  * and for one whose clock went back: another run, whose history is dropped). */
-static tw_val_result admit(twt_engine *e, vehicle *v, const tiltwin_ChassisState *s, double *dt, char *detail,
+static tw_val_result admit(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, double *dt, char *detail,
                            size_t detail_len)
 {
   tw_val_result r = tw_validate_state_at(s, &e->limits, &v->clock, e->now_ns, detail, detail_len);
@@ -664,10 +402,10 @@ static tw_val_result admit(twt_engine *e, vehicle *v, const tiltwin_ChassisState
 int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_TwinEstimate *out,
                        tw_val_result *why)
 {
-  estimate x;
+  twt__estimate x;
   char detail[160];
   uint64_t t0 = now_ns(), t1, t2, t3, t4;
-  vehicle *v = table_get(e, s->vehicle_id);
+  twt__vehicle *v = table_get(e, s->vehicle_id);
   tw_val_result r;
   int rc;
   e->c.samples++;
@@ -701,7 +439,7 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   fill_margins(&x, out);
   t3 = now_ns();
   e->c.ns_margins += t3 - t2;
-  rc = predict(e, v, s, &x, out);
+  rc = twt__predict(e, v, s, &x, out);
   t4 = now_ns();
   e->c.ns_predict += t4 - t3;
   if (rc != TWB_OK) {

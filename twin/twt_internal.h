@@ -1,0 +1,87 @@
+/* twt_internal: what the files of the twin's engine share: the engine, its
+ * vehicle table's entries and one state's estimate (twt_engine.c admits and
+ * estimates, twt_predict.c predicts). */
+#ifndef TWT_INTERNAL_H
+#define TWT_INTERNAL_H
+
+#include <stdint.h>
+
+#include "tw_validate.h"
+#include "twm_margins.h"
+#include "twm_mass.h"
+#include "twm_support.h"
+#include "twm_tilt.h"
+#include "twt_engine.h"
+
+/* What the engine remembers of one vehicle. */
+typedef struct twt__vehicle {
+  uint32_t id;
+  int used;
+  tw_val_clock clock;                /* times of its accepted samples, for the validator */
+  int64_t heard_ns;                  /* ns, receiver's clock at its last sample or command; INT64_MIN: unknown */
+  uint64_t last_seq;                 /* seq of the last accepted sample, 0 before */
+  uint64_t rejected_after;           /* rejected samples since then with a higher seq (seen: no gap) */
+  uint64_t est_seq;                  /* estimates published */
+  uint32_t logged;                   /* bit r set: rejection reason r already logged */
+  double leg_acc[TWM_NWHEELS];       /* rad/s^2, commanded leg accelerations in force */
+  double steer_acc;                  /* rad/s^2, commanded steering acceleration in force */
+  unsigned moving;                   /* bit k: leg k under a rate or acceleration command; bit 4: steering */
+  double leg_rate[TWM_NWHEELS];      /* rad/s, leg rates of the last accepted sample */
+  double ground_Gl[3];               /* the ground's up normal in Gl when three or more wheels were last loaded */
+  struct {                           /* the last prediction, re-based while it holds */
+    int valid;
+    int64_t t_ns;                    /* state time it was made for */
+    int from, to;                    /* wheels of its tilt edge */
+    uint32_t n;                      /* trajectory samples */
+    float angle[TWM_TILT_MAXOUT];    /* rad, absolute tilt about the edge */
+    float rate[TWM_TILT_MAXOUT];     /* rad/s */
+    double peak, t_peak;             /* rad, s */
+    int tips;
+    double t_tip;                    /* s, -1 when it does not tip */
+  } pred;
+} twt__vehicle;
+
+struct twt_engine {
+  twm_chassis chassis;
+  twt_config cfg;
+  tw_val_limits limits;
+  twm_tilt_solver *solver;
+  double mass;                       /* kg, whole machine */
+  twt__vehicle *tab;                      /* open addressing, capacity a power of two */
+  size_t cap, count;
+  twt_counters c;
+  uint64_t skipped;
+  int64_t now_ns;                    /* ns, receiver's clock (twt_engine_evict); TW_VAL_NO_CLOCK before */
+  int64_t next_scan_ns;              /* ns, when the table is next scanned for silent vehicles */
+};
+
+/* Everything estimated from one state, in the gravity-aligned frame Gl. */
+typedef struct twt__estimate {
+  twm_joints j;
+  double dt;             /* s, since the vehicle's last accepted sample (0 for its first) */
+  double leg_acc[4];     /* rad/s^2, measured leg swing accelerations (successive rates) */
+  double R[3][3];        /* O -> Gl */
+  double p[4][3];        /* m, contacts */
+  int in_contact[4];
+  double load[4];        /* N */
+  int loaded;            /* wheels in contact */
+  twm_bodyset bodies;    /* in O */
+  double com[3];         /* m, in Gl */
+  double inertia[3][3];  /* kg m^2 about the CoM, Gl axes */
+  twm_support sup;       /* support polygon of the loaded wheels (all four when only two are) */
+  twm_margins mar;
+  int edge;              /* critical edge of sup: the margins published */
+  twm_support foot;      /* footprint: polygon of all four contacts */
+  twm_margins foot_mar;
+  int tip;               /* edge of foot the chassis would tip over: the axis published and predicted */
+} twt__estimate;
+
+/* The prediction stage for the accepted state s of vehicle v with its
+ * estimate x: the tilt and rate about x's tip axis into out, and the
+ * trajectory: none at rest, the last one re-based while it holds, else a new
+ * CVODE run. Returns 0 or a TWB_E* code (TWB_EINVAL: no tilt from the
+ * attitude, TWB_EGEOM: no wheel off the edge, or the prediction's code). */
+int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, const twt__estimate *x,
+                 tiltwin_TwinEstimate *out);
+
+#endif

@@ -1,0 +1,211 @@
+/* twt_predict: the twin's prediction stage: the tilt about the tip axis,
+ * the rest shortcut, the reuse of the last prediction while it holds, and a
+ * new prediction of the chassis about the axis under the lasting gravity. */
+#include <math.h>
+#include <string.h>
+
+#include "twb_error.h"
+#include "twb_math.h"
+#include "twm_attitude.h"
+#include "twm_predict.h"
+#include "twt_internal.h"
+
+/* Tilt of the chassis about edge ed now: the angle, about the tip axis, of
+ * the far wheel's contact above the plane through the edge parallel to the
+ * ground (0 while every wheel of the polygon is down). */
+static double stance_tilt(const twt__estimate *x, const twm_edge *ed, int far)
+{
+  double d[3], run;
+  for (int i = 0; i < 3; i++)
+    d[i] = x->p[far][i] - ed->p[i];
+  run = d[0] * ed->inward[0] + d[1] * ed->inward[1]; /* inward: horizontal, toward the polygon */
+  return (x->loaded == 2 && run > 1e-6) ? atan2(d[2], run) : 0.0;
+}
+
+/* A wheel of the polygon that is not on edge ed (the stance's third point). */
+static int far_wheel(const twm_support *sup, const twm_edge *ed)
+{
+  for (int i = 0; i < sup->n; i++)
+    if (sup->index[i] != ed->from && sup->index[i] != ed->to)
+      return sup->index[i];
+  return -1;
+}
+
+/* The chassis stands in its stance (no tilt dynamics to predict) when every
+ * wheel of the polygon carries load, the net support force passes inside
+ * the polygon (force angle > 0) and the tilting kinetic energy could not
+ * carry it over the edge (dynamic energy margin > 0). The one-degree-of-
+ * freedom tilt starts only once a side unloads, which the next samples'
+ * cylinder forces show; and the tilt rate about the axis is below
+ * stance_rate, because the load estimate (a static balance of each leg)
+ * lags a wheel that is leaving the ground. */
+static int in_stance(const twt_engine *e, const twt__estimate *x, double phi_dot0)
+{
+  const twm_edge_margin *m = &x->mar.edge[x->edge];
+  return x->loaded == TWM_NWHEELS && m->force_angle > 0.0 && m->dyn_energy > 0.0 &&
+         fabs(phi_dot0) < e->cfg.stance_rate;
+}
+
+static void fill_rest(const twt_engine *e, double tilt, tiltwin_TwinEstimate *out)
+{
+  uint32_t n = (uint32_t)e->cfg.nout;
+  out->peak_tilt = tilt;
+  out->time_to_peak = 0.0;
+  out->tips_over = false;
+  out->time_to_tip = -1.0;
+  out->trajectory._length = n;
+  for (uint32_t k = 0; k < n; k++) {
+    out->trajectory._buffer[k].t = (float)(e->cfg.horizon * k / (n - 1));
+    out->trajectory._buffer[k].angle = (float)tilt;
+    out->trajectory._buffer[k].rate = 0.0f;
+  }
+}
+
+/* Keeps a fresh prediction in the vehicle's record, angles absolute
+ * (measured tilt + phi - phi0); after touchdown the chassis rests. */
+static void store_prediction(const twt_engine *e, twt__vehicle *v, const twm_prediction *p, int64_t t_ns,
+                             const twm_edge *ed, double tilt, double phi0)
+{
+  uint32_t n = (uint32_t)e->cfg.nout, k;
+  v->pred.valid = 1;
+  v->pred.t_ns = t_ns;
+  v->pred.from = ed->from;
+  v->pred.to = ed->to;
+  v->pred.peak = tilt + p->peak_tilt - phi0; /* absolute, like tilt_angle */
+  v->pred.t_peak = p->time_to_peak;
+  v->pred.tips = p->tips_over != 0;
+  v->pred.t_tip = p->tips_over ? p->time_to_tip : -1.0;
+  for (k = 0; k < (uint32_t)p->run.n && k < n; k++) {
+    v->pred.angle[k] = (float)(tilt + p->run.sample[k].phi - phi0);
+    v->pred.rate[k] = (float)p->run.sample[k].phi_dot;
+  }
+  for (; k < n && p->run.touched && !p->tips_over; k++) {
+    v->pred.angle[k] = (float)(tilt - phi0);
+    v->pred.rate[k] = 0.0f;
+  }
+  v->pred.n = k;
+}
+
+/* The stored trajectory at time tau (s after it was made), linearly
+ * interpolated; 0 when tau is beyond its end. */
+static int pred_at(const twt_engine *e, const twt__vehicle *v, double tau, float *angle, float *rate)
+{
+  double spacing = e->cfg.horizon / (e->cfg.nout - 1), u = tau / spacing;
+  uint32_t k = (uint32_t)u;
+  double w = u - k;
+  if (v->pred.n == 0 || tau < 0.0 || k >= v->pred.n || (k + 1 == v->pred.n && w > 1e-9))
+    return 0;
+  if (k + 1 == v->pred.n)
+    w = 0.0;
+  *angle = (float)(v->pred.angle[k] + w * (k + 1 < v->pred.n ? v->pred.angle[k + 1] - v->pred.angle[k] : 0.0));
+  *rate = (float)(v->pred.rate[k] + w * (k + 1 < v->pred.n ? v->pred.rate[k + 1] - v->pred.rate[k] : 0.0));
+  return 1;
+}
+
+/* The vehicle's stored prediction still describes this sample: same edge,
+ * younger than predict_every, and the measured tilt and rate within the
+ * tolerances of what it predicted for now. */
+static int prediction_holds(const twt_engine *e, const twt__vehicle *v, const twm_edge *ed, int64_t t_ns,
+                            double tilt, double rate)
+{
+  float a, r;
+  double age = (double)(t_ns - v->pred.t_ns) * 1e-9;
+  if (!v->pred.valid || age >= e->cfg.predict_every || v->pred.from != ed->from || v->pred.to != ed->to)
+    return 0;
+  if (!pred_at(e, v, age, &a, &r))
+    return 0;
+  return fabs(a - tilt) <= e->cfg.reuse_angle_tol && fabs(r - rate) <= e->cfg.reuse_rate_tol;
+}
+
+/* Publishes the vehicle's stored prediction, shifted to start at t_ns. */
+static void emit_prediction(const twt_engine *e, const twt__vehicle *v, int64_t t_ns, tiltwin_TwinEstimate *out)
+{
+  double age = (double)(t_ns - v->pred.t_ns) * 1e-9, spacing = e->cfg.horizon / (e->cfg.nout - 1);
+  uint32_t k;
+  out->peak_tilt = v->pred.peak;
+  out->time_to_peak = fmax(0.0, v->pred.t_peak - age);
+  out->tips_over = v->pred.tips != 0;
+  out->time_to_tip = v->pred.tips ? fmax(0.0, v->pred.t_tip - age) : -1.0;
+  for (k = 0; k < (uint32_t)e->cfg.nout; k++) {
+    tiltwin_TiltPoint *tp = &out->trajectory._buffer[k];
+    tp->t = (float)(spacing * k);
+    if (!pred_at(e, v, spacing * k + age, &tp->angle, &tp->rate))
+      break;
+  }
+  out->trajectory._length = k;
+}
+
+/* The prescribed motion over the horizon: a joint keeps its measured rate
+ * only under a rate or acceleration command; otherwise its hydraulics hold
+ * it, and the rate it shows now (a leg kicked by a bump) dies out at once. */
+static void hold_uncommanded(const twt__vehicle *v, twm_joints *j)
+{
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    if (!(v->moving & (1u << k)))
+      j->theta_dot[k] = 0.0;
+  if (!(v->moving & (1u << TWM_NWHEELS)))
+    j->gamma_dot = 0.0;
+}
+
+/* The effective gravity g - a (O axes) the prediction tilts under, seconds
+ * ahead: gravity from the attitude, minus the inertial load that lasts: the
+ * centripetal acceleration of a turn, yaw rate times horizontal velocity (in
+ * Gl: (0, 0, w_z) x (v_x, v_y, 0)). The accelerometer's reading, and pitch
+ * or roll rates times speed, are not used: over a bump they spike for
+ * milliseconds and in a bounce the accelerometer reads free fall, neither of
+ * which lasts over the horizon. The margins use the instantaneous load. */
+static void lasting_gravity(const twt_engine *e, const tiltwin_ChassisState *s, const twt__estimate *x, double g_O[3])
+{
+  double w[3], v[3], g_Gl[3];
+  twb_mv(TWB_CM33(x->R), s->gyro, w);
+  twb_mv(TWB_CM33(x->R), s->vel, v);
+  g_Gl[0] = w[2] * v[1];
+  g_Gl[1] = -w[2] * v[0];
+  g_Gl[2] = -e->chassis.gravity;
+  twb_mtv(TWB_CM33(x->R), g_Gl, g_O);
+}
+
+int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, const twt__estimate *x,
+                 tiltwin_TwinEstimate *out)
+{
+  const twm_edge *ed = &x->foot.edge[x->tip];
+  double tilt, phi0, phi_dot0;
+  twm_chassis_tilt ct;
+  twm_tilt_config cfg = twm_tilt_default_config();
+  twm_prediction p;
+  int far = far_wheel(&x->foot, ed), rc;
+  if (twm_attitude_tilt(s->att_q, ed->tip_axis, &tilt) != TWB_OK ||
+      twm_attitude_tilt_rate(s->att_q, s->gyro, ed->tip_axis, &phi_dot0) != TWB_OK)
+    return TWB_EINVAL;
+  out->tilt_angle = tilt;
+  out->tilt_rate = phi_dot0;
+  if (far < 0)
+    return TWB_EGEOM;
+  if (in_stance(e, x, phi_dot0)) {
+    e->c.rest_shortcuts++;
+    v->pred.valid = 0;
+    fill_rest(e, tilt, out);
+    return TWB_OK;
+  }
+  if (prediction_holds(e, v, ed, s->t_ns, tilt, phi_dot0)) {
+    e->c.reused++;
+    emit_prediction(e, v, s->t_ns, out);
+    return TWB_OK;
+  }
+  phi0 = stance_tilt(x, ed, far);
+  ct.chassis = &e->chassis;
+  ct.j0 = x->j;
+  hold_uncommanded(v, &ct.j0);
+  ct.wheel_a = ed->from;
+  ct.wheel_b = ed->to;
+  ct.wheel_c = far;
+  lasting_gravity(e, s, x, ct.g_eff_O);
+  cfg.method = e->cfg.method;
+  e->c.predictions++;
+  rc = twm_predict_chassis(e->solver, &ct, phi0, phi_dot0, e->cfg.horizon, e->cfg.nout, &cfg, &p);
+  if (rc != TWB_OK)
+    return rc;
+  store_prediction(e, v, &p, s->t_ns, ed, tilt, phi0);
+  emit_prediction(e, v, s->t_ns, out);
+  return TWB_OK;
+}
