@@ -158,6 +158,24 @@ void tw_val_clock_init(tw_val_clock *c)
 {
   c->t_ns = INT64_MIN;
   c->rx_ns = c->lead_ns = c->bad_since_ns = NONE;
+  c->cand_t_ns = INT64_MIN;
+  c->cand_rx_ns = NONE;
+  c->cand_n = 0;
+}
+
+/* Samples in a row on one timeline before a moved clock is taken: a
+ * restarted source sends a hundred a second; garbage times jump about. */
+#define RESYNC_SAMPLES 10
+/* ns: how much faster than the receiver's clock a timeline may advance
+ * between two of its samples (the default max_time_lead: latency jitter). */
+#define CAND_SLACK_NS 1000000000LL
+
+/* 1 when t_ns received at rx_ns continues the timeline of c's rejected samples. */
+static int on_timeline(const tw_val_clock *c, int64_t t_ns, int64_t rx_ns)
+{
+  if (c->cand_n == 0 || rx_ns == NONE || c->cand_rx_ns == NONE || t_ns <= c->cand_t_ns)
+    return 0;
+  return (double)t_ns - (double)c->cand_t_ns <= (double)(rx_ns - c->cand_rx_ns) + (double)CAND_SLACK_NS;
 }
 
 /* Rejections that a clock which really moved (restarted, stepped, runs
@@ -180,8 +198,13 @@ void tw_val_clock_note(tw_val_clock *c, int64_t t_ns, int64_t rx_ns, tw_val_resu
     else if (rebase || t_ns - rx_ns > c->lead_ns) /* both >= 0: no overflow */
       c->lead_ns = t_ns - rx_ns;
     c->bad_since_ns = NONE;
-  } else if (moved_clock(r) && c->bad_since_ns == NONE) {
-    c->bad_since_ns = rx_ns;
+    c->cand_n = 0;
+  } else if (moved_clock(r)) {
+    if (c->bad_since_ns == NONE)
+      c->bad_since_ns = rx_ns;
+    c->cand_n = on_timeline(c, t_ns, rx_ns) ? c->cand_n + 1 : 1;
+    c->cand_t_ns = t_ns;
+    c->cand_rx_ns = rx_ns;
   }
 }
 
@@ -224,7 +247,10 @@ static void describe_time(tw_val_result r, const char *field, int64_t t_ns, cons
 }
 
 /* The time checks of a sample at t_ns received at rx_ns, with the resync:
- * a vehicle whose clock moved is taken again after time_resync. */
+ * a vehicle whose clock moved is taken again after time_resync of time
+ * rejections, by a sample that continues the timeline the last
+ * RESYNC_SAMPLES rejected ones followed (so a spray of garbage times, which
+ * follows none, never moves the clock). */
 static tw_val_result check_time(const tw_val_clock *c, int64_t t_ns, int64_t rx_ns, const tw_val_limits *l,
                                 const char *field, char *d, size_t dn)
 {
@@ -234,7 +260,8 @@ static tw_val_result check_time(const tw_val_clock *c, int64_t t_ns, int64_t rx_
     rx_ns = NONE;
   r = time_rule(c, t_ns, rx_ns, l, &by);
   if (moved_clock(r) && rx_ns != NONE && c->bad_since_ns != NONE &&
-      (double)(rx_ns - c->bad_since_ns) * 1e-9 >= l->time_resync)
+      (double)(rx_ns - c->bad_since_ns) * 1e-9 >= l->time_resync && c->cand_n >= RESYNC_SAMPLES &&
+      on_timeline(c, t_ns, rx_ns))
     return TW_VAL_OK;
   if (r != TW_VAL_OK && d != NULL)
     describe_time(r, field, t_ns, c, by, l, d, dn);

@@ -78,6 +78,11 @@ typedef struct tw_val_clock {
                            one since the last re-base; TW_VAL_NO_CLOCK: none */
   int64_t bad_since_ns; /* ns, receiver's clock at the first time rejection since the last
                            accepted sample; TW_VAL_NO_CLOCK: none */
+  int64_t cand_t_ns;    /* ns, data time of the last time-rejected sample: the timeline a
+                           clock that really moved follows */
+  int64_t cand_rx_ns;   /* ns, receiver's clock when it arrived */
+  uint32_t cand_n;      /* time-rejected samples in a row that followed that timeline (each
+                           later than the one before, no faster than the receiver's clock) */
 } tw_val_clock;
 
 /* A clock with no sample yet. */
@@ -86,7 +91,8 @@ void tw_val_clock_init(tw_val_clock *c);
 /* Records the verdict r on a sample at data time t_ns received at rx_ns
  * (TW_VAL_NO_CLOCK: unknown): an accepted one moves the clock (and re-bases
  * the reference when it follows time rejections); a time rejection starts
- * the resync wait; other rejections change nothing. */
+ * the resync wait and extends, or restarts, the timeline the rejected
+ * samples follow; other rejections change nothing. */
 void tw_val_clock_note(tw_val_clock *c, int64_t t_ns, int64_t rx_ns, tw_val_result r);
 
 /* Checks `s` received at rx_ns (TW_VAL_NO_CLOCK: unknown) against the

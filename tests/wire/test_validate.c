@@ -338,6 +338,26 @@ static void moved_clock_resyncs(void **state)
     assert_int_equal(offer(&x, t, TW_VAL_NO_CLOCK), TW_VAL_TIME_BACKWARDS);
 }
 
+/* Garbage times (ten years ahead, two seconds ahead of the receiver's clock, halfway back, in turn)
+ * for 3 s of the receiver's clock follow no timeline: the clock never
+ * resyncs to them, and the vehicle's next good sample is taken. */
+static void garbage_times_never_resync(void **state)
+{
+  stream x;
+  int64_t rx = 10 * S, t0 = 100 * S;
+  const int64_t year = 365LL * 24 * 3600 * S;
+  (void)state;
+  stream_start(&x);
+  assert_int_equal(offer(&x, t0, rx), TW_VAL_OK);
+  for (int k = 0; rx < 13 * S; k++) {
+    rx += MS / 10; /* 10 000 a second */
+    int64_t t = k % 3 == 0 ? t0 + 10 * year : k % 3 == 1 ? t0 + (rx - 10 * S) + 2 * S : t0 / 2;
+    assert_int_not_equal(offer(&x, t, rx), TW_VAL_OK);
+  }
+  assert_int_equal(x.c.t_ns, t0);
+  assert_int_equal(offer(&x, t0 + 10 * MS, rx + 10 * MS), TW_VAL_OK);
+}
+
 static void reasons_are_distinct(void **state)
 {
   (void)state;
@@ -545,6 +565,7 @@ int main(void)
     cmocka_unit_test(time_edges),              cmocka_unit_test(rejects_sensor_status),
     cmocka_unit_test(time_ahead_of_receiver),  cmocka_unit_test(long_silence_seen_by_receiver),
     cmocka_unit_test(reference_and_fast_source), cmocka_unit_test(moved_clock_resyncs),
+    cmocka_unit_test(garbage_times_never_resync),
     cmocka_unit_test(accepts_good_estimate),     cmocka_unit_test(estimate_nonfinite),
     cmocka_unit_test(estimate_axis_norm),        cmocka_unit_test(estimate_horizon_negative),
     cmocka_unit_test(estimate_trajectory_length), cmocka_unit_test(estimate_trajectory_point),
