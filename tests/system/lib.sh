@@ -93,6 +93,16 @@ run_plant() {
   proc_wait "$PROC_LAST" 90 || fail "plant on $scen failed (status $?)"
 }
 
+# get_counter VAR FILE KEY [SUBKEY]: the twin's counter KEY (SUBKEY of
+# object KEY) from the last counter line in FILE into VAR; fails the test
+# when the line lacks it.
+get_counter() {
+  _gc_var=$1
+  shift
+  _gc_val=$("$SYS_CHECK" counter "$@") || fail "the twin's counter $2${3:+ $3} is missing from $1"
+  eval "$_gc_var=\$_gc_val"
+}
+
 # ge A B: true when the number A >= B.
 ge() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a >= b) }'; }
 

@@ -24,9 +24,9 @@ twin=$(tail -n 1 "$WORK/twin.err")
 echo "twin: $twin"
 # a loaded machine can delay a worker past a vehicle's next sample (keep-last
 # 1 overwrites it): allow 1 % of the samples
-samples=$(echo "$twin" | sed -n 's/.*"samples":\([0-9]*\).*/\1/p')
-skipped=$(echo "$twin" | sed -n 's/.*"skipped":\([0-9]*\).*/\1/p')
-[ -n "$samples" ] && [ "$((skipped * 100))" -le "$samples" ] || fail "the twin skipped more than 1 % of the samples: $twin"
+get_counter samples "$WORK/twin.err" samples
+get_counter skipped "$WORK/twin.err" skipped
+[ "$((skipped * 100))" -le "$samples" ] || fail "the twin skipped $skipped of $samples samples, more than 1 %"
 N=$(count_alerts "$WORK/mon.out" --kind STALE_TWIN --state RAISED)
 [ "$N" -eq 0 ] || fail "$N STALE_TWIN alerts"
 "$SYS_CHECK" lead "$WORK/fleet.plant.jsonl" "$WORK/mon.out" 2 || fail "TIP_IMMINENT not raised for vehicle 2 before the CoM crossed the tilt axis"

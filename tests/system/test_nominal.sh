@@ -25,7 +25,9 @@ for k in $KINDS; do
   [ "$N" -eq 0 ] || fail "$N $k alerts in $NAME: $(grep $k "$WORK/mon.out" | cut -c1-300)"
 done
 check_stale "$WORK/mon.out" "$UNTIL"
-[ "$("$SYS_CHECK" counter "$WORK/twin.err" estimates)" -gt 0 ] || fail "the twin made no estimate"
-[ "$("$SYS_CHECK" counter "$WORK/twin.err" model_errors)" -eq 0 ] || fail "the twin had model errors"
+get_counter estimates "$WORK/twin.err" estimates
+get_counter model_errors "$WORK/twin.err" model_errors
+[ "$estimates" -gt 0 ] || fail "the twin made no estimate"
+[ "$model_errors" -eq 0 ] || fail "the twin had $model_errors model errors"
 echo "raised (allowed): $(grep -o '"kind":"[A-Z_]*","severity":"[A-Z]*","state":"RAISED"' "$WORK/mon.out" | cut -d'"' -f4 | sort | uniq -c | tr '\n' ' ')"
 echo "PASS: $NAME raised none of: $KINDS"
