@@ -1,8 +1,10 @@
 #!/bin/sh
 # DDS test: the twin dies and comes back. A plant process (states) and a twin
 # process (estimates) feed the real tiltwin-monitor; SIGKILL the twin: every
-# vehicle goes STALE_TWIN within the liveliness lease (and no STALE_PLANT);
-# restart it: the alerts clear with their own ids.
+# vehicle goes STALE_TWIN (and none STALE_PLANT) between the 0.5 s stale limit
+# (less two 10 ms estimate periods) and the 1 s liveliness lease (plus 150 ms:
+# this script polls every 50 ms, the monitor sweeps every 50 ms); restart it:
+# within 5 s the alerts clear with their own ids.
 # usage: test_mon_twin.sh MONITOR TESTPUB DOMAIN WORKDIR
 set -u
 MON=$1 PUB=$2 DOM=$3 WORK=$4
@@ -24,16 +26,19 @@ sleep 2
 
 T0=$(ms)
 proc_kill "$T"
-wait_n 3 3 "$WORK/mon.out" '"kind":"STALE_TWIN"' '"state":"RAISED"' || fail "not every vehicle went STALE_TWIN"
+wait_n 3 3 "$WORK/mon.out" '"kind":"STALE_TWIN"' '"state":"RAISED"' || fail "not every vehicle went STALE_TWIN within 3 s"
 DT=$(($(ms) - T0))
-echo "twin killed: STALE_TWIN for 3 vehicles after $DT ms (stale limit 500 ms, liveliness lease 1000 ms)"
-[ "$DT" -le 1500 ] || fail "STALE_TWIN took $DT ms, beyond the 1 s lease"
+DT_MIN=480  # ms: the 500 ms stale limit less two estimate periods
+DT_MAX=1150 # ms: the 1000 ms lease plus the polling here and the monitor's sweep
+echo "twin killed: STALE_TWIN for 3 vehicles after $DT ms (accepted $DT_MIN..$DT_MAX ms: stale limit 500 ms, lease 1000 ms)"
+[ "$DT" -ge "$DT_MIN" ] && [ "$DT" -le "$DT_MAX" ] || fail "STALE_TWIN after $DT ms, accepted $DT_MIN..$DT_MAX ms"
 [ "$(matching "$WORK/mon.out" '"kind":"STALE_PLANT"')" -eq 0 ] || fail "STALE_PLANT although the plant runs"
 
 T1=$(ms)
 proc_start "$PUB" $PUBARGS --duration 3 --topics estimate >"$WORK/twin2.out" 2>&1
 T=$PROC_LAST
-wait_n 5 3 "$WORK/mon.out" '"kind":"STALE_TWIN"' '"state":"CLEARED"' || fail "STALE_TWIN not cleared after the restart"
+wait_n 5 3 "$WORK/mon.out" '"kind":"STALE_TWIN"' '"state":"CLEARED"' ||
+  fail "STALE_TWIN not cleared for every vehicle within 5 s after the restart"
 echo "twin restarted: STALE_TWIN cleared for 3 vehicles after $(($(ms) - T1)) ms (process start and discovery included)"
 for v in 1 2 3; do
   R=$(grep "\"vehicle_id\":$v," "$WORK/mon.out" | grep RAISED | sed 's/.*"alert_id":\([0-9]*\),.*/\1/')

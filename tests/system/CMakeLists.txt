@@ -23,10 +23,14 @@ tiltwin_system_test(system_nominal_drive test_nominal.sh 60 drive_flat)
 tiltwin_system_test(system_recovers_obstacle test_nominal.sh 60 paper_obstacle TIP_IMMINENT)
 tiltwin_system_test(system_plant_leaves test_plant_leaves.sh 60)
 tiltwin_system_test(system_fleet_threads test_fleet_threads.sh 90)
-tiltwin_system_test(system_fault_payload_shift test_fault.sh 60 fault_payload_shift DIVERGENCE)
-tiltwin_system_test(system_fault_gyro_bias test_fault.sh 60 fault_gyro_bias DIVERGENCE)
-tiltwin_system_test(system_fault_leg_collapse test_fault.sh 60 fault_leg_collapse TIP_WARNING)
-tiltwin_system_test(system_fault_tyre_loss test_fault.sh 60 fault_tyre_loss TIP_WARNING)
+# Faults: the alert expected and its detection delay (s after the onset,
+# data time). At least the monitor's hold for that alert (div-time 0.5 s,
+# warn-hold 0.1 s): none can come sooner. At most the delay measured
+# (README.md: 1.29, 1.67, 0.30, 0.33 s) plus half again, rounded up to 0.5 s.
+tiltwin_system_test(system_fault_payload_shift test_fault.sh 60 fault_payload_shift DIVERGENCE 0.5 2.0)
+tiltwin_system_test(system_fault_gyro_bias test_fault.sh 60 fault_gyro_bias DIVERGENCE 0.5 2.5)
+tiltwin_system_test(system_fault_leg_collapse test_fault.sh 60 fault_leg_collapse TIP_WARNING 0.1 0.5)
+tiltwin_system_test(system_fault_tyre_loss test_fault.sh 60 fault_tyre_loss TIP_WARNING 0.1 0.5)
 tiltwin_system_test(system_kill_restart test_kill.sh 90)
 tiltwin_system_test(system_garbage test_garbage.sh 60)
 tiltwin_system_test(system_validate_idle_flat test_validate.sh 90 idle_flat)

@@ -103,6 +103,15 @@ get_counter() {
   eval "$_gc_var=\$_gc_val"
 }
 
+# The lead time a TIP_IMMINENT must have before the CoM crosses the tilt
+# axis (s, data time; sys_check lead). At least LEAD_MIN_S: two thirds of
+# the least measured (0.29 s, README.md), an alert much later is too late to
+# act on. At most LEAD_MAX_S, the monitor's tip horizon (--tip-horizon, 2 s):
+# an alert raised longer before than the horizon it predicts over was raised
+# for something else and not cleared.
+LEAD_MIN_S=0.2
+LEAD_MAX_S=2.0
+
 # ge A B: true when the number A >= B.
 ge() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a >= b) }'; }
 

@@ -162,7 +162,9 @@ static double cleared_at(const jlines *al, double id)
   return INFINITY;
 }
 
-static int cmd_lead(const char *plant_path, const char *alerts_path, double vehicle)
+/* lead: 0 when a TIP_IMMINENT of vehicle is active as its CoM crosses the
+ * tilt axis and the lead time (s, data time) lies in [lo, hi]; 1 otherwise. */
+static int cmd_lead(const char *plant_path, const char *alerts_path, double vehicle, double lo, double hi)
 {
   jlines plant, al;
   double last = NAN, t_cross, lead = NAN, first = NAN;
@@ -189,9 +191,10 @@ static int cmd_lead(const char *plant_path, const char *alerts_path, double vehi
   if (!isfinite(t_cross))
     printf("the CoM never crossed the tilt axis (last margin %.3f m): nothing to lead\n", last);
   else if (isfinite(lead)) {
-    printf("CoM crosses the tilt axis at %.3f s; TIP_IMMINENT active since %.3f s: lead time %.3f s "
-           "(%d raises, first at %.3f s)\n", t_cross, t_cross - lead, lead, raises, first);
-    rc = 0;
+    rc = !(lead >= lo && lead <= hi);
+    printf("CoM crosses the tilt axis at %.3f s; TIP_IMMINENT active since %.3f s: lead time %.3f s, accepted "
+           "%.3f..%.3f s%s (%d raises, first at %.3f s)\n", t_cross, t_cross - lead, lead, lo, hi,
+           rc ? ": OUTSIDE" : "", raises, first);
   } else
     printf("CoM crosses the tilt axis at %.3f s with no TIP_IMMINENT active (%d raises)\n", t_cross, raises);
   jl_free(&plant);
@@ -418,7 +421,7 @@ static int cmd_fault(const char *path, double vehicle)
 
 static void usage(FILE *f)
 {
-  fprintf(f, "usage: sys_check lead PLANT_LOG ALERTS VEHICLE\n"
+  fprintf(f, "usage: sys_check lead PLANT_LOG ALERTS VEHICLE MIN_LEAD_S MAX_LEAD_S\n"
              "       sys_check compare NAME PLANT_LOG REC_LOG MARGIN_P95 ANGLE_P95 OFFSET_P95 MIN_SAME_WHEELS\n"
              "       sys_check once ALERT_LOG LATE_READER [LIVE_REC]\n"
              "       sys_check alerts FILE [--kind K] [--state S] [--vehicle V] [--from S] [--until S]\n"
@@ -435,8 +438,8 @@ int main(int argc, char **argv)
   int status, cmd = twb_cli_subcommand(PROG, argc, argv, commands, usage, &status);
   if (cmd < 0)
     return status;
-  if (cmd == 0 && argc == 5)
-    return cmd_lead(argv[2], argv[3], arg(argv[4]));
+  if (cmd == 0 && argc == 7)
+    return cmd_lead(argv[2], argv[3], arg(argv[4]), arg(argv[5]), arg(argv[6]));
   if (cmd == 1 && argc == 9) {
     double tol[4] = {arg(argv[5]), arg(argv[6]), arg(argv[7]), arg(argv[8])};
     return sys_compare(argv[2], argv[3], argv[4], tol);

@@ -3,8 +3,9 @@
 # by id) on the demo's fleet of three in one plant process: vehicle 1 hits
 # the paper's obstacle and recovers, vehicle 2 tips over on a side slope
 # (steering commands), vehicle 3 idles. Every vehicle gets its estimates
-# from its own worker; TIP_IMMINENT comes for vehicle 2 before its CoM crosses
-# the tilt axis; no vehicle goes stale; the twin skips at most 1 %.
+# from its own worker; a TIP_IMMINENT for vehicle 2 is active when its CoM
+# crosses the tilt axis, raised 0.2 to 2 s before (lib.sh); no vehicle goes
+# STALE_TWIN; the twin skips at most 1 %.
 . "$(dirname "$0")/lib.sh"
 
 D=$SYS_SRC/config/scenarios/demo
@@ -29,5 +30,6 @@ get_counter skipped "$WORK/twin.err" skipped
 [ "$((skipped * 100))" -le "$samples" ] || fail "the twin skipped $skipped of $samples samples, more than 1 %"
 N=$(count_alerts "$WORK/mon.out" --kind STALE_TWIN --state RAISED)
 [ "$N" -eq 0 ] || fail "$N STALE_TWIN alerts"
-"$SYS_CHECK" lead "$WORK/fleet.plant.jsonl" "$WORK/mon.out" 2 || fail "TIP_IMMINENT not raised for vehicle 2 before the CoM crossed the tilt axis"
+"$SYS_CHECK" lead "$WORK/fleet.plant.jsonl" "$WORK/mon.out" 2 "$LEAD_MIN_S" "$LEAD_MAX_S" ||
+  fail "no TIP_IMMINENT for vehicle 2 active when the CoM crossed the tilt axis with a lead time of $LEAD_MIN_S..$LEAD_MAX_S s"
 echo "PASS"

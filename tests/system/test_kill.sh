@@ -1,15 +1,18 @@
 #!/bin/sh
 # System test 4: processes that die. Plant (idle_flat, 16 s), twin, monitor
 # and a recorder over DDS:
-#  - SIGKILL the twin: STALE_TWIN within its liveliness lease (1 s,
-#    idl/tw_qos.h); restart it: the alert clears and estimates resume;
+#  - SIGKILL the twin: STALE_TWIN no sooner than the monitor's 0.2 s stale
+#    limit allows (less a sample period and the recorder's wake-up) and
+#    within the twin's liveliness lease (1 s, idl/tw_qos.h); restart it:
+#    estimates resume within 5 s and the alert clears within 3 s;
 #  - kill the twin again, then SIGKILL the monitor while that STALE_TWIN is
 #    open; restart the twin and then the monitor on the same log: the
 #    restarted monitor continues the alert ids and clears the open alert with
 #    its old id; the log and a late-joining Alert reader hold every alert
 #    event exactly once, and every event seen live on the topic is in the log.
 . "$(dirname "$0")/lib.sh"
-LEASE=1.0
+LEASE=1.0      # s, TW_QOS_LIVELINESS_LEASE_NS: STALE_TWIN at the latest
+STALE_MIN=0.15 # s, the 0.2 s --stale-twin default less a 10 ms sample and margin: STALE_TWIN at the soonest
 REC=$WORK/rec.jsonl
 
 # first_recv FILTERS...: arrival (wall ns) of the first matching alert event in the recording.
@@ -28,16 +31,18 @@ sleep 1
 # 1. the twin dies and comes back
 K1=$(now_ns)
 proc_kill "$TWIN_PID"
-wait_until 3 has_alert "$REC" --kind STALE_TWIN --state RAISED --vehicle 1 || fail "no STALE_TWIN after the twin was killed"
+wait_until 3 has_alert "$REC" --kind STALE_TWIN --state RAISED --vehicle 1 ||
+  fail "no STALE_TWIN within 3 s after the twin was killed"
 D1=$(since_s "$(first_recv --kind STALE_TWIN --state RAISED)" "$K1")
-echo "twin killed: STALE_TWIN after $D1 s (lease $LEASE s)"
-ge "$LEASE" "$D1" || fail "STALE_TWIN $D1 s after the kill, later than the $LEASE s lease"
+echo "twin killed: STALE_TWIN after $D1 s (accepted $STALE_MIN..$LEASE s)"
+ge "$LEASE" "$D1" && ge "$D1" "$STALE_MIN" || fail "STALE_TWIN $D1 s after the kill, accepted $STALE_MIN..$LEASE s"
 sleep 0.5
 R1=$(now_ns)
 sys_start twin2 "$SYS_TWIN" $DDS
 TWIN_PID=$PROC_LAST
-wait_until 5 recv_after "$R1" || fail "no estimate after the twin restarted"
-wait_until 3 has_alert "$REC" --kind STALE_TWIN --state CLEARED --vehicle 1 || fail "STALE_TWIN not cleared after the restart"
+wait_until 5 recv_after "$R1" || fail "no estimate within 5 s after the twin restarted"
+wait_until 3 has_alert "$REC" --kind STALE_TWIN --state CLEARED --vehicle 1 ||
+  fail "STALE_TWIN not cleared within 3 s after the first new estimate"
 E1=$(since_s "$("$SYS_CHECK" estimates "$REC" 1 "$R1" | cut -d' ' -f2)" "$R1")
 C1=$(since_s "$(first_recv --kind STALE_TWIN --state CLEARED)" "$R1")
 echo "twin restarted: first estimate after $E1 s, STALE_TWIN cleared after $C1 s"
