@@ -3,7 +3,7 @@
 # domain id; helper programs record, publish garbage and check the logs.
 add_executable(sys_rec sys_rec.c)
 target_link_libraries(sys_rec PRIVATE tiltwin_monitor_core tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON)
-add_executable(sys_garbage sys_garbage.c)
+add_executable(sys_garbage sys_garbage.c sys_bad.c)
 target_link_libraries(sys_garbage PRIVATE tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON m)
 add_executable(sys_check sys_check.c sys_compare.c sys_jlines.c)
 target_link_libraries(sys_check PRIVATE tiltwin_monitor_core PkgConfig::CJSON m)

@@ -61,11 +61,11 @@ has_alert() {
   [ "$(count_alerts "$@")" -ge 1 ]
 }
 
-# start_twin_monitor [MONITOR ARGS...]: recorder ($WORK/rec.jsonl), monitor
-# (with --json) and twin (with $SYS_TWIN_ARGS), then a pause for discovery. Pids in REC_PID,
-# MON_PID, TWIN_PID.
+# start_twin_monitor [MONITOR ARGS...]: recorder ($WORK/rec.jsonl, with
+# $SYS_REC_ARGS), monitor (with --json) and twin (with $SYS_TWIN_ARGS), then a
+# pause for discovery. Pids in REC_PID, MON_PID, TWIN_PID.
 start_twin_monitor() {
-  sys_start rec "$SYS_REC" $DDS --out "$WORK/rec.jsonl"
+  sys_start rec "$SYS_REC" $DDS --out "$WORK/rec.jsonl" ${SYS_REC_ARGS:-}
   REC_PID=$PROC_LAST
   sys_start mon "$SYS_MON" $DDS --json --no-view --log "$WORK/alerts.jsonl" "$@"
   MON_PID=$PROC_LAST
@@ -101,6 +101,23 @@ get_counter() {
   shift
   _gc_val=$("$SYS_CHECK" counter "$@") || fail "the twin's counter $2${3:+ $3} is missing from $1"
   eval "$_gc_var=\$_gc_val"
+}
+
+# get_mon_rejected VAR FILE REASON: the monitor's count of states rejected
+# for REASON, from the last summary in FILE (its stderr), into VAR; fails
+# the test when the summary does not list the reason.
+get_mon_rejected() {
+  _gm_val=$(grep '^  states: .* rejected' "$2" | tail -n 1 | tr ' ,' '\n\n' | sed -n "s/^$3=\([0-9]*\)\$/\1/p")
+  [ -n "$_gm_val" ] || fail "the monitor's summary in $2 lists no '$3' rejections"
+  eval "$1=\$_gm_val"
+}
+
+# get_mon_estimates_rejected VAR FILE: the monitor's count of rejected
+# estimates, from the last summary in FILE, into VAR; fails without one.
+get_mon_estimates_rejected() {
+  _gm_val=$(grep '^  estimates: ' "$2" | tail -n 1 | sed -n 's/.*accepted, \([0-9]*\) rejected.*/\1/p')
+  [ -n "$_gm_val" ] || fail "no monitor summary with the estimates rejected in $2"
+  eval "$1=\$_gm_val"
 }
 
 # The lead time a TIP_IMMINENT must have before the CoM crosses the tilt

@@ -2,7 +2,7 @@
  * monitor alerts, sys_rec recordings, the twin's counters) and prints the
  * numbers the shell drivers assert on: tip-over lead time, estimate errors
  * against PlantTruth, alert counts, exactly-once alert sets.
- * usage: sys_check lead|compare|once|alerts|counter|estimates|gap|fault ... (see usage()) */
+ * usage: sys_check lead|compare|once|alerts|counter|estimates|gap|fault|arrivals ... (see usage()) */
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -377,6 +377,24 @@ static int cmd_estimates(const char *path, double vehicle, double after)
   return 0;
 }
 
+/* arrivals REC TOPIC VEHICLE FROM_NS TO_NS: how many of the vehicle's
+ * samples of TOPIC (state or estimate) arrived in [FROM_NS, TO_NS] (wall ns). */
+static int cmd_arrivals(const char *path, const char *topic, double vehicle, double from, double to)
+{
+  jlines j;
+  size_t n = 0;
+  if (jl_read(path, &j) != 0)
+    return 2;
+  for (size_t i = 0; i < j.n; i++) {
+    const cJSON *o = j.v[i];
+    double t = jl_num(o, "recv_ns");
+    n += strcmp(jl_str(o, "topic"), topic) == 0 && jl_num(o, "vehicle") == vehicle && t >= from && t <= to;
+  }
+  printf("%zu\n", n);
+  jl_free(&j);
+  return 0;
+}
+
 /* gap REC TOPIC VEHICLE: the longest time (s, wall clock) between two
  * arrivals of the vehicle's samples of TOPIC (state or estimate). */
 static int cmd_gap(const char *path, const char *topic, double vehicle)
@@ -427,6 +445,7 @@ static void usage(FILE *f)
              "       sys_check alerts FILE [--kind K] [--state S] [--vehicle V] [--from S] [--until S]\n"
              "       sys_check counter TWIN_STDERR KEY [SUBKEY]\n"
              "       sys_check estimates REC_LOG VEHICLE [AFTER_WALL_NS]\n"
+             "       sys_check arrivals REC_LOG state|estimate VEHICLE FROM_NS TO_NS\n"
              "       sys_check gap REC_LOG state|estimate VEHICLE\n"
              "       sys_check fault PLANT_LOG VEHICLE\n");
 }
@@ -434,7 +453,7 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
   static const char *const commands[] = {"lead", "compare", "once", "alerts", "counter",
-                                         "estimates", "gap", "fault", NULL};
+                                         "estimates", "gap", "fault", "arrivals", NULL};
   int status, cmd = twb_cli_subcommand(PROG, argc, argv, commands, usage, &status);
   if (cmd < 0)
     return status;
@@ -456,6 +475,8 @@ int main(int argc, char **argv)
     return cmd_gap(argv[2], argv[3], arg(argv[4]));
   if (cmd == 7 && argc == 4)
     return cmd_fault(argv[2], arg(argv[3]));
+  if (cmd == 8 && argc == 7)
+    return cmd_arrivals(argv[2], argv[3], arg(argv[4]), arg(argv[5]), arg(argv[6]));
   fprintf(stderr, PROG " %s: wrong number of arguments (see --help)\n", argv[1]);
   return TWB_CLI_BAD;
 }

@@ -1,8 +1,10 @@
 /* sys_rec: a recorder for the system tests: subscribes to TwinEstimate and
  * Alert and writes every sample as one JSON line (flushed) with the wall-clock
  * time it arrived, so the shell drivers can wait on it and sys_check can
- * compare it with the plant's log.
- * usage: sys_rec --out FILE [--duration S] [DDS options] */
+ * compare it with the plant's log. --state-max-id ID records the states of
+ * vehicles up to ID only (a flood of another vehicle's states stays out of
+ * the file).
+ * usage: sys_rec --out FILE [--duration S] [--state-max-id ID] [DDS options] */
 #include <errno.h>
 #include <getopt.h>
 #include <signal.h>
@@ -124,7 +126,13 @@ static cJSON *to_json(rec_kind k, const void *sample, long long recv)
   return NULL;
 }
 
-static int drain(dds_entity_t rd, rec_kind kind, FILE *out)
+/* Whether sample of kind k is recorded: every estimate and alert, the states up to max_state_id. */
+static int wanted(rec_kind k, const void *sample, long long max_state_id)
+{
+  return k != REC_STATE || (long long)((const tiltwin_ChassisState *)sample)->vehicle_id <= max_state_id;
+}
+
+static int drain(dds_entity_t rd, rec_kind kind, long long max_state_id, FILE *out)
 {
   void *buf[64] = {NULL};
   dds_sample_info_t si[64];
@@ -133,7 +141,7 @@ static int drain(dds_entity_t rd, rec_kind kind, FILE *out)
     long long now = wall_ns();
     int rc = 0;
     for (int i = 0; i < n && rc == 0; i++)
-      if (si[i].valid_data)
+      if (si[i].valid_data && wanted(kind, buf[i], max_state_id))
         rc = emit(out, to_json(kind, buf[i], now));
     (void)dds_return_loan(rd, buf, n);
     buf[0] = NULL;
@@ -147,39 +155,40 @@ static int drain(dds_entity_t rd, rec_kind kind, FILE *out)
 
 static void usage(FILE *f)
 {
-  fprintf(f, "usage: sys_rec --out FILE [--duration S] %s\n", tw_dds_usage());
+  fprintf(f, "usage: sys_rec --out FILE [--duration S] [--state-max-id ID] %s\n", tw_dds_usage());
 }
 
 typedef struct rec_opts {
   tw_dds_opts *dds;
   const char **out;
   double *duration; /* s */
+  long long *max_state_id;
 } rec_opts;
 
-/* twb_cli_option_fn: --out, --duration or a DDS option. */
+/* twb_cli_option_fn: --out, --duration, --state-max-id or a DDS option. */
 static int apply_option(void *user, int c)
 {
   rec_opts *o = user;
   switch (c) {
   case 'o': *o->out = optarg; return 0;
   case 'd': return twb_cli_number(PROG, "--duration", optarg, 1e-3, 1e6, o->duration);
+  case 'm': return twb_cli_whole(PROG, "--state-max-id", optarg, 0, 4294967295LL, o->max_state_id);
   default: return tw_dds_cli_option(PROG, o->dds, c, optarg);
   }
 }
 
-/* The command line into o, *out and *duration. Returns 0 to run, 1 after
- * --help or --version, TWB_CLI_BAD on a bad argument (reported). */
-static int parse_args(int argc, char **argv, tw_dds_opts *o, const char **out, double *duration)
+/* The command line into r. Returns 0 to run, 1 after --help or --version,
+ * TWB_CLI_BAD on a bad argument (reported). */
+static int parse_args(int argc, char **argv, rec_opts r)
 {
   static const struct option long_options[] = {
-    {"out", required_argument, NULL, 'o'}, {"duration", required_argument, NULL, 'd'},
-    TWB_CLI_LONG_OPTIONS,                  TW_DDS_LONG_OPTIONS,
-    {NULL, 0, NULL, 0}};
-  rec_opts r = {o, out, duration};
+    {"out", required_argument, NULL, 'o'},          {"duration", required_argument, NULL, 'd'},
+    {"state-max-id", required_argument, NULL, 'm'}, TWB_CLI_LONG_OPTIONS,
+    TW_DDS_LONG_OPTIONS,                            {NULL, 0, NULL, 0}};
   int rc = twb_cli_parse(PROG, argc, argv, long_options, usage, apply_option, &r, NULL);
   if (rc != 0)
     return rc;
-  if (*out == NULL) {
+  if (*r.out == NULL) {
     fprintf(stderr, PROG ": --out FILE is required (see --help)\n");
     return TWB_CLI_BAD;
   }
@@ -210,13 +219,14 @@ int main(int argc, char **argv)
   tw_dds_opts o;
   const char *path = NULL;
   double duration = 600.0;
+  long long max_state_id = 4294967295LL;
   char err[256];
   dds_entity_t pp, rd[3], ws;
   FILE *out;
   int status = 1, rc;
   struct sigaction sa;
   tw_dds_opts_default(&o);
-  if ((rc = parse_args(argc, argv, &o, &path, &duration)) != 0)
+  if ((rc = parse_args(argc, argv, (rec_opts){&o, &path, &duration, &max_state_id})) != 0)
     return rc == 1 ? 0 : TWB_CLI_BAD;
   if ((out = fopen(path, "w")) == NULL) {
     fprintf(stderr, "sys_rec: %s: cannot open for writing: %s\n", path, strerror(errno));
@@ -235,8 +245,9 @@ int main(int argc, char **argv)
   long long end = wall_ns() + (long long)(duration * 1e9);
   while (!stop_flag && wall_ns() < end) {
     (void)dds_waitset_wait(ws, NULL, 0, DDS_MSECS(50));
-    if (drain(rd[REC_ESTIMATE], REC_ESTIMATE, out) != 0 || drain(rd[REC_ALERT], REC_ALERT, out) != 0 ||
-        drain(rd[REC_STATE], REC_STATE, out) != 0) {
+    if (drain(rd[REC_ESTIMATE], REC_ESTIMATE, max_state_id, out) != 0 ||
+        drain(rd[REC_ALERT], REC_ALERT, max_state_id, out) != 0 ||
+        drain(rd[REC_STATE], REC_STATE, max_state_id, out) != 0) {
       fprintf(stderr, "sys_rec: reading or writing %s failed\n", path);
       goto delete_pp;
     }

@@ -1,68 +1,148 @@
 #!/bin/sh
-# System test 5: garbage on the wire. While the plant (idle_flat, vehicle 1)
-# runs, sys_garbage publishes, for vehicles 901..903, good samples (a real
-# plant state as template) alternating with bad ones: NaN fields, wild values
-# (gyro 100 rad/s, speed 300 m/s), time going backwards. The twin rejects and
-# counts each (its counter JSON at exit), logs one line per vehicle and kind,
-# keeps estimating the garbage vehicles' good samples and keeps serving
-# vehicle 1 at the plant's rate. (sys_garbage first waits for the twin and the
-# recorder to match, so none of its samples is lost to discovery.)
+# System test 5: garbage on the wire. The plant runs idle_flat for a fleet of
+# three (vehicles 1-3, 100 Hz, real time) with twin (counters every 0.2 s),
+# monitor and recorder (states of vehicles 1-3 only), while sys_garbage
+# publishes bad samples made by sys_bad.c, one maker per rejection reason of
+# the validator:
+#  1. table: every state maker on its own vehicle (901...): N good samples
+#     alternating with N bad ones; every estimate maker on its own vehicle
+#     (951...): N bad TwinEstimates for the monitor. Then, from a snapshot of
+#     both processes' counters: the twin counts every reason's bad states
+#     under that reason (rejected_by) and logs one line per vehicle naming
+#     it, and estimates the good ones; the monitor counts every reason's bad
+#     states under it and rejects every bad estimate (one line each).
+#  2. flood: 10 000 bad samples a second for 3 s of vehicle 990 (the makers in
+#     turn): the twin accounts for every one (rejected, or skipped when a newer
+#     one overwrote it), vehicles 1-3 get their states and estimates at the
+#     plant's 100 Hz meanwhile, and vehicle 990's first good sample after the
+#     flood is estimated.
 . "$(dirname "$0")/lib.sh"
-N=25          # bad samples per garbage vehicle
-PERIOD_MS=20  # between samples of one garbage vehicle
+N=20            # bad samples per table maker
+RATE=10000      # flood, bad samples per second
+FLOOD_S=3
+FLOOD_V=990
 REC=$WORK/rec.jsonl
+
+# within WHAT GOT LO HI: fails unless LO <= GOT <= HI (numbers).
+within() {
+  awk -v g="$2" -v a="$3" -v b="$4" 'BEGIN { exit !(g >= a && g <= b) }' || fail "$1: $2, accepted $3..$4"
+}
+# most WHAT GOT SENT: ChassisState is best effort (the latest value is what
+# counts), so on a loaded machine a sample can be lost on the way: of what
+# was sent at least 90 % must be counted, and never more than was sent.
+most() { within "$1 (of $3 sent)" "$2" "$(((9 * $3 + 9) / 10))" "$3"; }
 
 "$SYS_PLANT" run "$SCEN/idle_flat.json" --no-dds --fast --quiet --duration 0.5 --log "$WORK/template.jsonl" ||
   fail "template run of the plant failed"
-sys_start rec "$SYS_REC" $DDS --out "$REC"
-REC_PID=$PROC_LAST
-sys_start twin "$SYS_TWIN" $DDS
-TWIN_PID=$PROC_LAST
-sleep 0.5
-sys_start plant "$SYS_PLANT" run "$SCEN/idle_flat.json" $DDS --realtime --duration 5 --log "$WORK/plant.jsonl"
+SYS_TWIN_ARGS="--stats-every 0.2"
+SYS_REC_ARGS="--state-max-id 3"
+start_twin_monitor
+sys_start plant "$SYS_PLANT" run "$SCEN/idle_flat.json" $DDS --realtime --fleet 3 --duration 14 \
+  --log "$WORK/plant.jsonl"
 PLANT_PID=$PROC_LAST
-wait_until 5 sh -c "[ \$('$SYS_CHECK' estimates '$REC' 1 | cut -d' ' -f1) -ge 10 ]" || fail "no estimates for vehicle 1"
-T0=$(now_ns)
-"$SYS_GARBAGE" $DDS --template "$WORK/template.jsonl" --base 901 --count $N --period-ms $PERIOD_MS --readers 2 >"$WORK/garbage.out" 2>&1 ||
-  fail "sys_garbage failed: $(cat "$WORK/garbage.out")"
-T1=$(now_ns)
-cat "$WORK/garbage.out"
+for v in 1 2 3; do
+  wait_until 5 sh -c "[ \$('$SYS_CHECK' estimates '$REC' $v | cut -d' ' -f1) -ge 10 ]" ||
+    fail "no estimates for vehicle $v"
+done
+
+# 1. the table, then a snapshot of the counters
+"$SYS_GARBAGE" table $DDS --template "$WORK/template.jsonl" --base 901 --count $N --period-ms 20 \
+  --state-readers 3 --estimate-readers 2 >"$WORK/table.out" 2>"$WORK/table.err" || fail "sys_garbage table failed"
+sleep 0.6 # three counter lines of the twin after the last sample
+cp "$WORK/twin.err" "$WORK/twin.table.err"
+kill -USR1 "$MON_PID"
+wait_until 3 grep -q " summary: " "$WORK/mon.err" || fail "the monitor printed no summary on SIGUSR1"
+sleep 0.2
+cp "$WORK/mon.err" "$WORK/mon.table.err"
+
+# 2. the flood
+"$SYS_GARBAGE" flood $DDS --template "$WORK/template.jsonl" --base $FLOOD_V --rate $RATE --seconds $FLOOD_S \
+  --state-readers 3 >"$WORK/flood.out" 2>"$WORK/flood.err" || fail "sys_garbage flood failed"
 proc_wait "$PLANT_PID" 20 || fail "plant failed"
 sleep 0.3
 proc_alive "$TWIN_PID" || fail "the twin died"
-proc_stop "$TWIN_PID" || fail "twin exit status $?"
-proc_stop "$REC_PID"
-echo "twin: $(tail -n 1 "$WORK/twin.err")"
+stop_twin_monitor
+cat "$WORK/table.out" "$WORK/flood.out"
+echo "twin after the table: $(tail -n 1 "$WORK/twin.table.err")"
+echo "twin at exit:         $(tail -n 1 "$WORK/twin.err")"
+grep -A 2 " summary: " "$WORK/mon.table.err" | sed 's/^/monitor after the table: /'
 
-counter() { "$SYS_CHECK" counter "$WORK/twin.err" "$@"; }
-expect() { # expect NAME GOT WANT
-  [ "$2" -eq "$3" ] || fail "$1: $2, expected $3"
-}
-# ChassisState is best effort (the latest value is what counts), so on a
-# loaded machine a sample can be lost on the way: of what was sent, at least
-# 90 % must arrive, and every sample that arrived must be accounted for.
-expect_most() { # expect_most NAME GOT SENT
-  [ "$2" -le "$3" ] && [ $((10 * $2)) -ge $((9 * $3)) ] || fail "$1: $2 of $3 sent"
-}
-expect_most "rejected nonfinite" "$(counter rejected_by nonfinite)" $N
-expect_most "rejected gyro-range" "$(counter rejected_by gyro-range)" $(((N + 1) / 2))
-expect_most "rejected velocity-range" "$(counter rejected_by velocity-range)" $((N / 2))
-expect_most "rejected time-backwards" "$(counter rejected_by time-backwards)" $N
-expect_most "rejected in all" "$(counter rejected)" $((3 * N))
-expect "samples = estimates + rejected + model errors" "$(counter samples)" \
-  $(($(counter estimates) + $(counter rejected) + $(counter model_errors)))
-for v in 901:1 902:2 903:1; do
-  expect "log lines for vehicle ${v%:*}" "$(grep -c "vehicle ${v%:*}: rejected sample" "$WORK/twin.err")" "${v#*:}"
+# ---- the table: every reason counted under its name by both, and logged
+T=$WORK/twin.table.err
+M=$WORK/mon.table.err
+bad_sum=0
+for reason in $(awk '$1 == "state" { print $4 }' "$WORK/table.out" | sort -u); do
+  sent=$(awk -v r="$reason" '$1 == "state" && $4 == r { n += $5 } END { print n }' "$WORK/table.out")
+  get_counter twin_n "$T" rejected_by "$reason"
+  get_mon_rejected mon_n "$M" "$reason"
+  most "twin: states rejected as $reason" "$twin_n" "$sent"
+  most "monitor: states rejected as $reason" "$mon_n" "$sent"
+  echo "ok: $reason: $sent sent; the twin counted $twin_n, the monitor $mon_n"
+  bad_sum=$((bad_sum + sent))
 done
-for v in 901 902 903; do
-  expect_most "estimates of vehicle $v (its good samples)" "$("$SYS_CHECK" estimates "$REC" $v | cut -d' ' -f1)" $N
+while read -r what maker v reason sent; do
+  case $what in
+  state)
+    tl=$(grep "tiltwin-twin: vehicle $v: rejected sample" "$WORK/twin.err")
+    [ "$(echo "$tl" | grep -c .)" -eq 1 ] && echo "$tl" | grep -q "further '$reason' rejections" ||
+      fail "twin: vehicle $v ($maker) should have one log line naming '$reason': $tl"
+    ml=$(grep "tiltwin-monitor: vehicle $v: state seq [0-9]* rejected: " "$WORK/mon.err")
+    [ "$(echo "$ml" | grep -c .)" -eq 1 ] && echo "$ml" | grep -q "rejected: $reason: " ||
+      fail "monitor: vehicle $v ($maker) should have one log line naming '$reason': $ml"
+    most "twin: estimates of vehicle $v's good samples" "$("$SYS_CHECK" estimates "$REC" "$v" | cut -d' ' -f1)" $N
+    ;;
+  estimate)
+    n=$(grep -c "tiltwin-monitor: vehicle $v: estimate [0-9]* rejected: " "$WORK/mon.err")
+    if [ "$sent" = refused ]; then
+      [ "$n" -eq 0 ] || fail "monitor: $n estimates of vehicle $v ($maker), although the writer refused them all"
+      echo "ok: $reason: no such estimate can be written (the writer refuses it), none arrived"
+    else
+      [ "$n" -eq "$sent" ] || fail "monitor: $n of vehicle $v's $sent $reason estimates rejected (reliable: all)"
+      echo "ok: $reason: the monitor rejected all $sent estimates of vehicle $v"
+      est_sum=$((${est_sum:-0} + sent))
+    fi
+    ;;
+  inactive) echo "note: the validator has no reason '$v' yet; maker $maker not run" ;;
+  esac
+done <"$WORK/table.out"
+get_mon_estimates_rejected mon_est "$M"
+[ "$mon_est" -eq "${est_sum:-0}" ] || fail "monitor: $mon_est estimates rejected, ${est_sum:-0} bad ones sent"
+get_counter rejected "$T" rejected
+most "twin: states rejected in all" "$rejected" "$bad_sum"
+get_counter samples "$T" samples
+get_counter estimates "$T" estimates
+get_counter model_errors "$T" model_errors
+[ "$samples" -eq $((estimates + rejected + model_errors)) ] ||
+  fail "twin: $samples samples, but $estimates estimates + $rejected rejected + $model_errors model errors"
+
+# ---- the flood
+set -- $(grep '^flood ' "$WORK/flood.out")
+[ "$#" -eq 6 ] || fail "sys_garbage flood printed no flood line"
+SENT=$3 GOT_RATE=$4 W0=$5 W1=$6
+within "the flood's rate (bad samples/s; the test is of $RATE/s)" "$GOT_RATE" $((RATE * 9 / 10)) $((RATE * 11 / 10))
+for k in rejected skipped; do
+  get_counter "${k}0" "$T" "$k"
+  get_counter "${k}1" "$WORK/twin.err" "$k"
 done
-# Vehicle 1 while the garbage flowed: its samples arrive at 100 Hz; every one
-# of them must have had its estimate (the recorder sees both).
-W_S=$(awk "BEGIN{print ($T1 - $T0) / 1e9}")
-S1=$(awk -v a="$T0" -v b="$T1" -F'"recv_ns":' '/"topic":"state"/ && /"vehicle":1,/ { split($2, x, ","); if (x[1] + 0 >= a + 0 && x[1] + 0 <= b + 0) n++ } END { print n + 0 }' "$REC")
-E1=$(( $("$SYS_CHECK" estimates "$REC" 1 "$T0" | cut -d' ' -f1) - $("$SYS_CHECK" estimates "$REC" 1 "$T1" | cut -d' ' -f1) ))
-echo "during the garbage ($W_S s): vehicle 1 published $S1 states, the twin published $E1 estimates for it"
-ge "$E1" "$(awk "BEGIN{print 0.95 * $S1}")" || fail "vehicle 1 lost estimates while the garbage flowed"
-ge "$S1" "$(awk "BEGIN{print 90 * $W_S}")" || fail "vehicle 1's states did not arrive at 100 Hz"
+accounted=$((rejected1 - rejected0 + skipped1 - skipped0))
+# Every flood sample is rejected or, overwritten before the twin took it,
+# counted as skipped (its seq gap closes with the next sample seen); the
+# vehicles 1-3 may add a few skipped of their own.
+within "twin: flood samples rejected or skipped (of $SENT sent)" "$accounted" "$SENT" $((SENT + SENT / 100))
+echo "ok: flood: $SENT bad samples at $GOT_RATE/s; the twin rejected $((rejected1 - rejected0)), skipped $((skipped1 - skipped0))"
+W_S=$(awk "BEGIN { print ($W1 - $W0) / 1e9 }")
+lo=$(awk "BEGIN { printf \"%d\", 0.9 * 100 * $W_S }")
+hi=$(awk "BEGIN { printf \"%d\", 1.1 * 100 * $W_S + 2 }")
+for v in 1 2 3; do
+  s=$("$SYS_CHECK" arrivals "$REC" state $v "$W0" "$W1")
+  e=$("$SYS_CHECK" arrivals "$REC" estimate $v "$W0" "$W1")
+  within "vehicle $v: states during the $W_S s flood (100 Hz)" "$s" "$lo" "$hi"
+  within "vehicle $v: estimates during the $W_S s flood (one per state)" "$e" "$(((95 * s) / 100))" $((s + 2))
+  echo "ok: vehicle $v during the flood: $s states, $e estimates"
+done
+set -- $(grep '^recover ' "$WORK/flood.out")
+[ "$#" -eq 3 ] || fail "sys_garbage flood printed no recover line"
+grep -q "\"topic\":\"estimate\",.*\"vehicle\":$2,\"seq\":[0-9]*,\"state_seq\":$3," "$REC" ||
+  fail "vehicle $2: no estimate of its first good sample after the flood (seq $3)"
+echo "ok: vehicle $2 recovered: its first good sample after the flood (seq $3) was estimated"
 echo "PASS"
