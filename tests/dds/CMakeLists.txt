@@ -12,6 +12,7 @@ function(tiltwin_dds_test name script)
   set_tests_properties(${name} PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77 LABELS dds)
 endfunction()
 
+tiltwin_dds_test(dds_fields_idl fields_idl.sh)
 tiltwin_dds_test(dds_exchange exchange.sh)
 tiltwin_dds_test(dds_late_joiner late_joiner.sh)
 tiltwin_dds_test(dds_deadline deadline.sh)

@@ -1,6 +1,7 @@
 # exchange.sh: every topic type goes between separate processes over loopback
 # with the project's QoS; each reader checks every field of 70 samples
 # (covering trajectories of 0..64 points and alert reasons up to 160 chars).
+# That the probe's tables hold every member of the IDL is dds_fields_idl.
 . "$(dirname "$0")/lib.sh"
 for t in $TW_TOPICS; do
   proc_start "$PROBE" sub "$t" --domain "$DOM" --seed 11 --count 70 --timeout-ms 20000

@@ -8,6 +8,8 @@
  *   tw_probe sub TOPIC [--seed S] [--count N] [--exact] [--timeout-ms T]
  *                      [--expect deadline|liveliness] [--kill-pid PID]
  *                      [--min-frac A] [--max-frac B] [DDS options]
+ *   tw_probe fields    (one line per type: its name and the members the probe
+ *                       fills and compares, for checking against the IDL)
  *
  * TOPIC is state, truth, command, estimate or alert. Sample k (k = 1, 2, ...)
  * carries k in its seq (alert_id for alerts); every other field is a hash of
@@ -64,7 +66,7 @@ static const field truth_fields[] = {
   FLD(P_, normal_force, F_F64), FLD(P_, in_contact, F_BOOL), FLD(P_, polygon_n, F_U8),
   FLD(P_, polygon, F_U8), FLD(P_, axis_point, F_F64), FLD(P_, axis_dir, F_F64), FLD(P_, com, F_F64),
   FLD(P_, tilt_angle, F_F64), FLD(P_, tilt_rate, F_F64), FLD(P_, static_margin, F_F64),
-  FLD(P_, active_faults, F_U32), END};
+  FLD(P_, active_faults, F_U32), FLD(P_, axis_wheels, F_U8), END};
 #undef P_
 
 #define C_ tiltwin_ActuatorCommand
@@ -83,8 +85,13 @@ static const field estimate_fields[] = {
   FLD(E_, fa_measure, F_F64), FLD(E_, dyn_energy_margin, F_F64), FLD(E_, ssf, F_F64), FLD(E_, ltr, F_F64),
   FLD(E_, tilt_angle, F_F64), FLD(E_, tilt_rate, F_F64), FLD(E_, horizon, F_F64), FLD(E_, peak_tilt, F_F64),
   FLD(E_, time_to_peak, F_F64), FLD(E_, tips_over, F_BOOL), FLD(E_, time_to_tip, F_F64),
-  FLD(E_, trajectory, F_TRAJ), FLD(E_, compute_ns, F_I64), END};
+  FLD(E_, trajectory, F_TRAJ), FLD(E_, compute_ns, F_I64), FLD(E_, axis_wheels, F_U8), END};
 #undef E_
+
+/* The members of one trajectory point (the elements of F_TRAJ). */
+#define T_ tiltwin_TiltPoint
+static const field point_fields[] = {FLD(T_, t, F_F32), FLD(T_, angle, F_F32), FLD(T_, rate, F_F32), END};
+#undef T_
 
 #define A_ tiltwin_Alert
 static const field alert_fields[] = {
@@ -155,24 +162,6 @@ static void fill_string(char *s, size_t size, uint64_t seed, uint64_t k, size_t 
   s[len] = '\0';
 }
 
-/* Fills the trajectory with k mod (MAX_PRED + 1) points; the buffer is dds_alloc'd and released with the sample. */
-static int fill_traj(dds_sequence_tiltwin_TiltPoint *seq, uint64_t seed, uint64_t k, size_t fi)
-{
-  uint32_t n = (uint32_t)(k % (tiltwin_MAX_PRED + 1));
-  seq->_maximum = seq->_length = n;
-  seq->_release = true;
-  seq->_buffer = NULL;
-  if (n == 0)
-    return 0;
-  if ((seq->_buffer = dds_sequence_tiltwin_TiltPoint_allocbuf(n)) == NULL)
-    return -1;
-  for (uint32_t i = 0; i < n; i++) {
-    seq->_buffer[i].t = hash_float(value_hash(seed, k, fi, 3 * i));
-    seq->_buffer[i].angle = hash_float(value_hash(seed, k, fi, 3 * i + 1));
-    seq->_buffer[i].rate = hash_float(value_hash(seed, k, fi, 3 * i + 2));
-  }
-  return 0;
-}
 
 static void fill_scalar(unsigned char *p, const field *f, uint64_t h, uint64_t seed, uint64_t k)
 {
@@ -191,6 +180,26 @@ static void fill_scalar(unsigned char *p, const field *f, uint64_t h, uint64_t s
   case F_F64: memcpy(p, &d, 8); break;
   default: break;
   }
+}
+
+static int fill_sample(void *sample, const field *fields, uint64_t seed, uint64_t k);
+
+/* Fills the trajectory with k mod (MAX_PRED + 1) points, point i as sample
+ * (k, i) of point_fields under a seed of this field's own; the buffer is
+ * dds_alloc'd and released with the sample. 0, or -1 when out of memory. */
+static int fill_traj(dds_sequence_tiltwin_TiltPoint *seq, uint64_t seed, uint64_t k, size_t fi)
+{
+  uint32_t n = (uint32_t)(k % (tiltwin_MAX_PRED + 1));
+  seq->_maximum = seq->_length = n;
+  seq->_release = true;
+  seq->_buffer = NULL;
+  if (n == 0)
+    return 0;
+  if ((seq->_buffer = dds_sequence_tiltwin_TiltPoint_allocbuf(n)) == NULL)
+    return -1;
+  for (uint32_t i = 0; i < n; i++)
+    (void)fill_sample(&seq->_buffer[i], point_fields, value_hash(seed, k, fi, 0), i);
+  return 0;
 }
 
 /* Fills sample number k of a topic. Returns 0, or -1 when out of memory. */
@@ -283,6 +292,7 @@ static void usage(FILE *f)
              "       tw_probe sub TOPIC [--seed S] [--count N] [--exact] [--timeout-ms T]\n"
              "                          [--expect deadline|liveliness] [--kill-pid PID]\n"
              "                          [--min-frac A] [--max-frac B] [DDS options]\n"
+             "       tw_probe fields\n"
              "TOPIC: state, truth, command, estimate or alert. DDS options: %s\n",
           tw_dds_usage());
 }
@@ -388,10 +398,27 @@ static int parse_command(probe_opts *o, int argc, char **argv)
   return 0;
 }
 
-/* Defaults, then the command line. Returns as parse_command. */
+/* Prints each type's name and the members its table fills and compares,
+ * one line per type ("ChassisState vehicle_id seq ..."). Returns 0. */
+static int print_fields(void)
+{
+  for (size_t i = 0; i <= sizeof topic_descs / sizeof topic_descs[0]; i++) {
+    int last = i == sizeof topic_descs / sizeof topic_descs[0];
+    const char *type = last ? "tiltwin::TiltPoint" : tw_topic_descriptor(topic_descs[i].id)->m_typename;
+    const char *colon = strrchr(type, ':');
+    printf("%s", colon != NULL ? colon + 1 : type);
+    for (const field *f = last ? point_fields : topic_descs[i].fields; f->name != NULL; f++)
+      printf(" %s", f->name);
+    printf("\n");
+  }
+  return 0;
+}
+
+/* Defaults, then the command line. Returns as parse_command; 1 after
+ * "fields" (printed). */
 static int parse_args(probe_opts *o, int argc, char **argv)
 {
-  static const char *const commands[] = {"pub", "sub", NULL};
+  static const char *const commands[] = {"pub", "sub", "fields", NULL};
   int cmd, status;
   memset(o, 0, sizeof *o);
   o->seed = 1;
@@ -404,6 +431,12 @@ static int parse_args(probe_opts *o, int argc, char **argv)
   tw_dds_opts_default(&o->dds);
   if ((cmd = twb_cli_subcommand(PROG, argc, argv, commands, usage, &status)) < 0)
     return status == 0 ? 1 : status;
+  if (cmd == 2) {
+    static const struct option no_options[] = {TWB_CLI_LONG_OPTIONS, {NULL, 0, NULL, 0}};
+    if ((status = twb_cli_parse(PROG, argc - 1, argv + 1, no_options, usage, NULL, NULL, NULL)) != 0)
+      return status;
+    return print_fields() == 0 ? 1 : TWB_CLI_BAD;
+  }
   o->pub = cmd == 0;
   return parse_command(o, argc - 1, argv + 1);
 }
