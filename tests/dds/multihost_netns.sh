@@ -3,11 +3,15 @@
 # documented multi-host way (config/dds/multihost.xml with TILTWIN_IFACE and
 # TILTWIN_PEER_1 in the environment, docs/multihost.md). Every topic goes from
 # host B to host A; the namespaces share no loopback, so it can only cross the
-# veth link. Everything made is removed on every exit path. Skips (77) when
-# not root or when `ip netns` is unavailable.
+# veth link. Everything made is removed on every exit path. Skips (77) only
+# when not root; as root, a missing `ip` or a namespace or link it cannot make
+# (no CAP_SYS_ADMIN / CAP_NET_ADMIN, as in a container started without them)
+# fails, saying what is missing.
 . "$(dirname "$0")/lib.sh"
-[ "$(id -u)" = 0 ] || { echo "SKIP: needs root for ip netns"; exit 77; }
-command -v ip >/dev/null 2>&1 && ip netns list >/dev/null 2>&1 || { echo "SKIP: ip netns unavailable"; exit 77; }
+[ "$(id -u)" = 0 ] || { echo "SKIP: needs root for ip netns (running as uid $(id -u))"; exit 77; }
+CAPS="root, but this test needs CAP_SYS_ADMIN and CAP_NET_ADMIN to make namespaces and veth links (a container: --cap-add SYS_ADMIN --cap-add NET_ADMIN, or --privileged)"
+command -v ip >/dev/null 2>&1 || { echo "FAIL: running as root, but 'ip' is not installed (Debian package iproute2)"; exit 1; }
+ip netns list >/dev/null 2>"$TW_TMP/ip.err" || { echo "FAIL: 'ip netns list' failed: $(cat "$TW_TMP/ip.err"); $CAPS"; exit 1; }
 
 id=$$
 NSA=twA$id
@@ -25,15 +29,19 @@ netns_cleanup() {
 }
 TW_EXTRA_CLEANUP=netns_cleanup
 
-setup() {
+setup() { # its errors into $TW_TMP/setup.err
+  exec 3>&2 2>"$TW_TMP/setup.err"
   ip netns add "$NSA" && ip netns add "$NSB" &&
     ip link add "$VA" type veth peer name "$VB" &&
     ip link set "$VA" netns "$NSA" && ip link set "$VB" netns "$NSB" &&
     ip -n "$NSA" link set lo up && ip -n "$NSB" link set lo up &&
     ip -n "$NSA" addr add "$ADDR_A/24" dev "$VA" && ip -n "$NSB" addr add "$ADDR_B/24" dev "$VB" &&
     ip -n "$NSA" link set "$VA" up && ip -n "$NSB" link set "$VB" up
+  _rc=$?
+  exec 2>&3 3>&-
+  return $_rc
 }
-setup || { echo "FAIL: cannot set up the namespaces"; exit 1; }
+setup || { echo "FAIL: cannot set up the namespaces: $(tr '\n' ' ' <"$TW_TMP/setup.err"); $CAPS"; exit 1; }
 echo "host A: $NSA $VA $ADDR_A; host B: $NSB $VB $ADDR_B"
 
 CFG=$SRC/config/dds/multihost.xml
