@@ -1,8 +1,9 @@
 /* check_reproduce: checks what tiltwin-reproduce --out DIR wrote: the JSON
  * parses, all nine situations are present, every number is finite and every
  * value physically sane; plant and model (CVODE) agree on the direction of
- * every adjustment's effect and their change rates differ by at most
- * CHANGE_BOUND; table.md, the runs' CSV files and the three figures are
+ * every adjustment's effect, their change rates differ by at most
+ * CHANGE_BOUND, and each change rate is within EFFECT_TOL of today's
+ * (EFFECTS); table.md, the runs' CSV files and the three figures are
  * well formed (docs/reproduction.md, "What the test checks"). It does not
  * check the paper's findings: those are reported, not required.
  * Usage: check_reproduce DIR [--no-plots]; exit 0 when all holds, 1 with
@@ -15,12 +16,26 @@
 #include <cjson/cJSON.h>
 
 /* Largest |change rate of the model - change rate of the plant| allowed for
- * one adjustment, percentage points: the largest effect the paper reports
- * (9.49 %, lifting the tilting side) rounded up. A model that missed the
- * plant's change by more would be wrong by as much as the effects it is to
- * rank. (The paper's own calculation missed ADAMS by at most 4.1 points;
- * ours by 4.1, docs/reproduction.md.) */
-#define CHANGE_BOUND 10.0
+ * one adjustment, percentage points: the paper's own worst agreement (its
+ * calculation 8.00 % against ADAMS 3.91 % for steering toward the tilting
+ * side). Ours is at most 3.64 points today (steering away;
+ * docs/reproduction.md). */
+#define CHANGE_BOUND 4.1
+
+/* Each adjustment's change rate of the average acceleration, plant and
+ * model (CVODE), %, as tiltwin-reproduce --quick computes them today (the
+ * table in docs/reproduction.md, from the JSON's change_pct to 4 digits). */
+static const struct {
+  const char *name;
+  double plant, model; /* % */
+} EFFECTS[6] = {{"tilt_lift", 6.289, 8.099},    {"tilt_shorten", -3.658, -7.190}, {"other_lift", -1.506, -1.704},
+                {"other_shorten", 0.352, 2.773}, {"steer_toward", -3.385, -2.360}, {"steer_away", 6.326, 2.684}};
+
+/* How far a change rate may be from today's, as a fraction of today's: a
+ * halved effect (off by 0.5 of itself) or a doubled one (off by 1) fails;
+ * a plant or model change that moves an effect by up to 40 % of itself
+ * passes (then the numbers above are updated with the table). */
+#define EFFECT_TOL 0.4
 /* Columns of table.md's main table (tiltwin-reproduce's COL). */
 #define TABLE_COLS 22
 
@@ -215,15 +230,32 @@ static void check_direction(checker *c, const cJSON *s, const cJSON *base)
          chg[1] - chg[0]);
 }
 
+/* The plant's and the model's change rates of situation s within EFFECT_TOL of today's (EFFECTS[e]). */
+static void check_effect_size(checker *c, const cJSON *s, int e)
+{
+  const cJSON *ch = cJSON_GetObjectItemCaseSensitive(s, "change_pct");
+  const char *src[2] = {"plant", "model_cvode"};
+  const double want[2] = {EFFECTS[e].plant, EFFECTS[e].model};
+  char what[160];
+  for (int k = 0; k < 2; k++) {
+    double lo = want[k] - EFFECT_TOL * fabs(want[k]), hi = want[k] + EFFECT_TOL * fabs(want[k]);
+    snprintf(what, sizeof what, "%s change rate outside %.3f..%.3f %% (today's %+.3f %% +-%.0f %%)", src[k], lo, hi,
+             want[k], 100.0 * EFFECT_TOL);
+    expect(c, num(ch, src[k]) >= lo && num(ch, src[k]) <= hi, what, num(ch, src[k]));
+  }
+}
+
 static void check_directions(checker *c, const cJSON *a)
 {
   char where[96];
-  for (int i = 0; i < 9; i++) {
+  for (int i = 0, e = 0; i < 9; i++) {
     if (i % 3 == 0)
       continue;
-    snprintf(where, sizeof where, "direction of %s", EXPECTED[i].name);
+    snprintf(where, sizeof where, "effect of %s", EXPECTED[i].name);
     c->where = where;
     check_direction(c, cJSON_GetArrayItem(a, i), cJSON_GetArrayItem(a, i - i % 3));
+    expect(c, strcmp(EFFECTS[e].name, EXPECTED[i].name) == 0, "EFFECTS out of the situations' order", e);
+    check_effect_size(c, cJSON_GetArrayItem(a, i), e++);
   }
 }
 
