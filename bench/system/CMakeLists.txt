@@ -7,3 +7,7 @@ add_executable(tw_benchreport tw_benchreport.c lg_stats.c)
 target_link_libraries(tw_benchreport PRIVATE tiltwin_base PkgConfig::CJSON m)
 add_executable(tw_engine_replay tw_engine_replay.c lg_record.c lg_stats.c)
 target_link_libraries(tw_engine_replay PRIVATE tiltwin_twin_engine PkgConfig::CJSON m)
+
+# tw_benchreport's "kept up" on made-up fleet runs (no DDS, no timing).
+add_test(NAME bench_kept_up
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_kept_up.sh $<TARGET_FILE:tw_benchreport> ${CMAKE_CURRENT_BINARY_DIR}/kept_up)

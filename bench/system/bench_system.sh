@@ -6,7 +6,9 @@
 #      as fast as it goes and paced at 100 Hz (one vehicle's rate);
 #   2. fleet sizes 10, 100, 250, 500, 1000, 2000, ... at 100 Hz per vehicle,
 #      tw_loadgen against a fresh tiltwin-twin, RUNS runs each; sizes above
-#      1000 only while every run of the previous size kept up; all of it for
+#      1000 only while every run of the previous size kept up (tw_benchreport
+#      check: the nominal load delivered, 99 % estimated, none skipped in
+#      the whole run; README.md); all of it for
 #      the twin with the loopback configuration, with Internal/WriteBatch
 #      added (the twin's writes only; everything else keeps the plain one),
 #      and with WriteBatch and two worker threads (--threads 2);

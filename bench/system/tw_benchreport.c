@@ -29,6 +29,7 @@
 #define MAX_RUNS 256
 #define MAX_FLEETS 64
 #define KEEP_RATIO 0.99 /* estimates per state sent that count as keeping up */
+#define RATE_RATIO 0.99 /* states/s tw_loadgen sent over the nominal vehicles x rate that count as delivered */
 /* ddsperf's four round trips: listener / waitset, as fast as it goes / paced
  * at the alert runs' 100 Hz (a process that sleeps between samples wakes
  * slower than one kept busy; the paced ones are the like-for-like reference
@@ -53,6 +54,8 @@ typedef struct alert_group {
 /* Everything the table needs from one fleet run. */
 typedef struct fleet_run {
   double vehicles, ratio, lat_med, lat_p99, skipped, samples, twin_cpu, twin_wall, lg_cpu, late, send_rate, busy;
+  double nominal_rate;   /* states/s tw_loadgen was to send: vehicles x its rate per vehicle */
+  double write_errors;   /* tw_loadgen's failed writes */
   double skipped_window; /* the twin's skipped counter over tw_loadgen's window (NAN: unknown) */
   double us_window;      /* us, the twin's CPU time per sample over the window (NAN: unknown) */
   int series;            /* index of the twin's DDS configuration label */
@@ -109,6 +112,8 @@ static void take_fleet(results *r, const cJSON *o)
   f->twin_wall = num(o, "twin_wall_s");
   f->busy = num(o, "machine_busy");
   f->send_rate = num(lg, "send_rate_hz");
+  f->nominal_rate = num(lg, "vehicles") * num(lg, "rate_hz");
+  f->write_errors = num(lg, "write_errors");
   f->ok = cJSON_IsObject(lg) && cJSON_IsObject(tw);
   f->ratio = num(lg, "ratio");
   f->lat_med = num(lg, "lat_median_us");
@@ -230,12 +235,15 @@ static int load(const char *path, results *r)
   return rc;
 }
 
-/* The brief's test: >= 99 % of the window's states estimated, none skipped in
- * the window (the whole run when the window's count is unknown). */
+/* bench/system/README.md's test: tw_loadgen delivered the nominal rate
+ * (>= RATE_RATIO of vehicles x rate over the window, no failed write), >=
+ * KEEP_RATIO of the window's states estimated, and the twin's skipped
+ * counter 0 over the whole run (warm-up included: stricter than the
+ * window's). A run whose load fell short says nothing about the twin. */
 static int kept_up(const fleet_run *f)
 {
-  double skipped = isfinite(f->skipped_window) ? f->skipped_window : f->skipped;
-  return f->ok && f->ratio >= KEEP_RATIO && skipped == 0;
+  return f->ok && f->send_rate >= RATE_RATIO * f->nominal_rate && f->write_errors == 0 && f->ratio >= KEEP_RATIO &&
+         f->skipped == 0;
 }
 
 /* Median of field `get` over the runs of fleet size n in series s. */
@@ -362,8 +370,9 @@ static void print_fleet(const results *r)
          "sample; 'dds+rest' = twin CPU minus the stages.\n"
          "NOTE: %ld cores. tw_loadgen (and Cyclone's threads in both processes) compete with the twin\n"
          "for them, and so does whatever else runs on the machine ('other').\n\n", r->window_s, sysconf(_SC_NPROCESSORS_ONLN));
-  printf("Kept up = >= %.0f %% of the window's states estimated and 0 skipped in the window.\n\n",
-         100 * KEEP_RATIO);
+  printf("Kept up = tw_loadgen sent >= %.0f %% of its nominal vehicles x rate with no failed write, >= %.0f %% of\n"
+         "the window's states estimated, and the twin skipped none in the whole run.\n\n",
+         100 * RATE_RATIO, 100 * KEEP_RATIO);
   for (int s = 0; s < r->nseries; s++)
     print_series(r, s);
 }

@@ -1,0 +1,41 @@
+# test_kept_up.sh: tw_benchreport check's "kept up" on made-up fleet runs
+# (bench/system/README.md): a run counts only when tw_loadgen delivered the
+# nominal rate (>= 99 % of vehicles x rate, no failed write), >= 99 % of the
+# window's states were estimated and the twin skipped none in the whole run
+# (the window's count is not enough). One fleet size per case.
+# usage: test_kept_up.sh TW_BENCHREPORT WORKDIR
+set -u
+REPORT=$1 WORK=$2
+mkdir -p "$WORK" || exit 2
+R=$WORK/results.jsonl
+# run N SEND_RATE_HZ WRITE_ERRORS RATIO SKIPPED_RUN SKIPPED_WINDOW: one fleet line of N vehicles at 100 Hz each.
+run() {
+  printf '{"kind":"fleet","twin_config":"default","vehicles":%s,"run":1,"twin_cpu_s":1,"twin_wall_s":14,"machine_busy":1,' "$1"
+  printf '"loadgen":{"mode":"fleet","vehicles":%s,"rate_hz":100,"window_s":10,"states_sent":%s,"send_rate_hz":%s,' "$1" $(($2 * 10)) "$2"
+  printf '"ratio":%s,"lat_median_us":80,"lat_p99_us":900,"write_errors":%s,"late_writes":0,"loadgen_cpu_share":0.1},' "$4" "$3"
+  printf '"twin":{"samples":%s,"estimates":%s,"skipped":%s,"ns_validate":1,"ns_estimate":1,"ns_margins":1,"ns_predict":1},' $(($1 * 1300)) $(($1 * 1300)) "$5"
+  printf '"twin_window":{"skipped":%s,"samples":%s,"estimates":%s,"cpu_s":0.5,"from_s":0,"to_s":10}}\n' "$6" $(($1 * 1000)) $(($1 * 1000))
+}
+{
+  run 10 1000 0 1.0 0 0    # kept up
+  run 11 1100 0 0.995 0 0  # kept up: 99.5 % estimated
+  run 20 1000 0 1.0 0 0    # tw_loadgen sent 1000 of the 2000 states/s
+  run 30 3000 2 1.0 0 0    # two failed writes
+  run 40 4000 0 0.98 0 0   # 98 % estimated
+  run 50 5000 0 1.0 7 0    # 7 skipped in the warm-up, none in the window
+} >"$R"
+fail=0
+expect() { # expect N STATUS WHY
+  "$REPORT" check "$R" "$1" default
+  rc=$?
+  if [ "$rc" = "$2" ]; then echo "ok: $1 vehicles: check $rc ($3)"; else echo "FAIL: $1 vehicles: check $rc, expected $2 ($3)"; fail=1; fi
+}
+expect 10 0 "every condition met"
+expect 11 0 "99.5 % of the states estimated"
+expect 20 1 "tw_loadgen delivered half the nominal rate"
+expect 30 1 "tw_loadgen's writes failed"
+expect 40 1 "98 % of the states estimated"
+expect 50 1 "the twin skipped samples in the warm-up"
+"$REPORT" table "$R" | grep -q "^Largest fleet kept up in every run: 11 vehicles" ||
+  { echo "FAIL: the table's largest fleet kept up is not 11:"; "$REPORT" table "$R" | grep "Largest"; fail=1; }
+exit $fail
