@@ -42,9 +42,9 @@ tiltwin_system_test(system_validate_paper_steer_toward test_validate.sh 90 paper
 tiltwin_system_test(system_validate_paper_tilt_lift test_validate.sh 90 paper_tilt_lift)
 tiltwin_system_test(system_validate_paper_tilt_shorten test_validate.sh 90 paper_tilt_shorten)
 # Rough ground: the twin assumes the plane of the loaded wheel centres under
-# every tyre; the height field (8 cm RMS, 3 m wavelength) tilts each contact's own normal
-# (README.md). Slope: after lift-off the margin of the downhill pair is off
-# by up to 0.3 m (about r sin 30 deg; open, see README.md).
+# every tyre; the height field (8 cm RMS, 3 m wavelength) tilts each contact's own normal.
+# Slope: as the machine rolls over its downhill pair the estimate lags the
+# wheels leaving the ground (README.md says why these tolerances).
 tiltwin_system_test(system_validate_rough_ground test_validate.sh 90 rough_ground 0.15 0.08 0.10 0.70)
 tiltwin_system_test(system_validate_slope_tipover test_validate.sh 90 slope_tipover 0.15 0.05 0.15 0.70)
 tiltwin_system_test(system_validate_tilt_table test_validate.sh 150 tilt_table)

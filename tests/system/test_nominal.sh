@@ -1,8 +1,10 @@
 #!/bin/sh
 # System test 2: a nominal scenario (argument: its name in config/scenarios)
-# over DDS with plant, twin and monitor: no alert at all while the plant runs
-# (data times up to its last sample; how the vehicle leaves at the end is
-# system_plant_leaves), and the twin estimated without model errors. A second
+# over DDS with plant, twin and monitor: the plant does not tip over; no
+# TIP_WARNING, TIP_IMMINENT or DIVERGENCE while it runs (data times up to its
+# last sample; how the vehicle leaves at the end is system_plant_leaves), a
+# STALE alert only where the recording shows the data really stopped; the
+# twin made estimates and no model errors. A second
 # argument narrows the alerts that must not be raised: a scenario that tilts
 # and recovers (the paper's obstacle) may warn, but must not raise
 # TIP_IMMINENT (docs/monitor.md).

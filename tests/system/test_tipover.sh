@@ -3,8 +3,8 @@
 # processes: a TIP_IMMINENT is active when the plant's CoM crosses the tilt
 # axis (from the plant's PlantTruth log), raised 0.2 to 2 s before (the lead
 # time; LEAD_MIN_S, LEAD_MAX_S in lib.sh say why).
-# The plant runs in real time: with --fast (9x) the twin skips about a quarter
-# of the samples (README.md), which is not the situation to judge it in.
+# The plant runs in real time: with --fast (about 40x) the twin skips about a
+# quarter of the samples (README.md), which is not the situation to judge it in.
 . "$(dirname "$0")/lib.sh"
 
 start_twin_monitor
