@@ -370,8 +370,8 @@ static void print_fleet(const results *r)
          "sample; 'dds+rest' = twin CPU minus the stages.\n"
          "NOTE: %ld cores. tw_loadgen (and Cyclone's threads in both processes) compete with the twin\n"
          "for them, and so does whatever else runs on the machine ('other').\n\n", r->window_s, sysconf(_SC_NPROCESSORS_ONLN));
-  printf("Kept up = tw_loadgen sent >= %.0f %% of its nominal vehicles x rate with no failed write, >= %.0f %% of\n"
-         "the window's states estimated, and the twin skipped none in the whole run.\n\n",
+  printf("Kept up = tw_loadgen sent >= %.0f %% of its nominal vehicles x rate with no failed write,\n"
+         ">= %.0f %% of the window's states estimated, and the twin skipped none in the whole run.\n\n",
          100 * RATE_RATIO, 100 * KEEP_RATIO);
   for (int s = 0; s < r->nseries; s++)
     print_series(r, s);

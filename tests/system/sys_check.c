@@ -148,7 +148,8 @@ static double crossing_time(const jlines *plant, double vehicle, double *last_ma
 static int alert_is(const cJSON *a, const char *kind, const char *state, double vehicle)
 {
   return a != NULL && (kind == NULL || strcmp(jl_str(a, "kind"), kind) == 0) &&
-         (state == NULL || strcmp(jl_str(a, "state"), state) == 0) && (vehicle < 0 || jl_num(a, "vehicle_id") == vehicle);
+         (state == NULL || strcmp(jl_str(a, "state"), state) == 0) &&
+         (vehicle < 0 || jl_num(a, "vehicle_id") == vehicle);
 }
 
 /* Data time (s) at which alert id was cleared; INFINITY when never. */
@@ -426,7 +427,8 @@ static int cmd_fault(const char *path, double vehicle)
     return 2;
   for (size_t i = 0; i < j.n && rc != 0; i++) {
     const cJSON *o = j.v[i];
-    if (strcmp(jl_str(o, "type"), "fault") == 0 && strcmp(jl_str(o, "event"), "start") == 0 && jl_num(o, "vehicle") == vehicle) {
+    if (strcmp(jl_str(o, "type"), "fault") == 0 && strcmp(jl_str(o, "event"), "start") == 0 &&
+        jl_num(o, "vehicle") == vehicle) {
       printf("%s %.3f\n", jl_str(o, "kind"), jl_num(o, "t_ns") / NS_PER_S);
       rc = 0;
     }

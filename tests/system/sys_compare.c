@@ -168,8 +168,8 @@ static void compare_all(const jlines *rec, const tkey *truths, size_t nt, const 
     const cJSON *e = rec->v[i], *st;
     tkey key = {jl_num(e, "vehicle"), jl_num(e, "t_ns"), NULL}, *t;
     double q[4];
-    if (strcmp(jl_str(e, "topic"), "estimate") != 0 || (t = bsearch(&key, truths, nt, sizeof *truths, tkey_cmp)) == NULL ||
-        (st = state_of(states, ns, t->o)) == NULL)
+    if (strcmp(jl_str(e, "topic"), "estimate") != 0 ||
+        (t = bsearch(&key, truths, nt, sizeof *truths, tkey_cmp)) == NULL || (st = state_of(states, ns, t->o)) == NULL)
       continue;
     jl_vec(st, "att_q", q, 4);
     compare_one(e, t->o, q, acc);
