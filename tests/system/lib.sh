@@ -112,6 +112,15 @@ get_mon_rejected() {
   eval "$1=\$_gm_val"
 }
 
+# get_mon_est_rejected VAR FILE REASON: the monitor's count of estimates
+# rejected for REASON, from the last summary in FILE, into VAR; fails the test
+# when the summary does not list the reason.
+get_mon_est_rejected() {
+  _gm_val=$(grep '^  estimates: .* rejected' "$2" | tail -n 1 | tr ' ,' '\n\n' | sed -n "s/^$3=\([0-9]*\)\$/\1/p")
+  [ -n "$_gm_val" ] || fail "the monitor's summary in $2 lists no '$3' estimate rejections"
+  eval "$1=\$_gm_val"
+}
+
 # get_mon_estimates_rejected VAR FILE: the monitor's count of rejected
 # estimates, from the last summary in FILE, into VAR; fails without one.
 get_mon_estimates_rejected() {

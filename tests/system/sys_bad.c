@@ -92,17 +92,21 @@ static void st_wheel(tiltwin_ChassisState *s, long j, long long t_prev)
   s->wheel_speed[j % 4] = beyond(tw_val_limits_default().max_wheel, j);
 }
 
-/* A cylinder force, the steering torque or a drive torque in turn. */
+/* A cylinder force or the steering torque in turn. */
 static void st_force(tiltwin_ChassisState *s, long j, long long t_prev)
 {
   double f = beyond(tw_val_limits_default().max_force, j);
   (void)t_prev;
-  if (j % 3 == 0)
+  if (j % 2 == 0)
     s->leg_cyl_force[j % 4] = f;
-  else if (j % 3 == 1)
-    s->steer_torque = f;
   else
-    s->drive_torque[j % 4] = f;
+    s->steer_torque = f;
+}
+
+static void st_drive_torque(tiltwin_ChassisState *s, long j, long long t_prev)
+{
+  (void)t_prev;
+  s->drive_torque[j % 4] = (j % 2 ? -2.0 : 2.0) * tw_val_limits_default().max_drive_torque;
 }
 
 static void st_time_negative(tiltwin_ChassisState *s, long j, long long t_prev)
@@ -122,6 +126,14 @@ static void st_time_repeated(tiltwin_ChassisState *s, long j, long long t_prev)
 {
   (void)j;
   s->t_ns = t_prev;
+}
+
+/* Two seconds after the previous sample, which arrived just before it: within
+ * the jump bound, but ahead of the receiver's clock. */
+static void st_time_ahead(tiltwin_ChassisState *s, long j, long long t_prev)
+{
+  (void)j;
+  s->t_ns = t_prev + 2000 * MS;
 }
 
 /* Ten years after the previous sample. */
@@ -153,10 +165,10 @@ const sys_state_maker sys_state_makers[] = {
   {"time-negative", "time-negative", st_time_negative},
   {"time-backwards", "time-backwards", st_time_backwards},
   {"time-repeated", "time-repeated", st_time_repeated},
-  /* ---- reasons the validator is gaining (idl/tw_validate.h): left out until
-   * tw_val_name knows them, then they run like the rest. */
-  {"time-jump", "time-jump", st_time_jump}, /* a far-future t_ns */
-  {"status", "status", st_status},          /* a sensor status bit set */
+  {"time-jump", "time-jump", st_time_jump},
+  {"time-ahead", "time-ahead", st_time_ahead},
+  {"status", "status", st_status},
+  {"drive-torque-range", "drive-torque-range", st_drive_torque},
 };
 const size_t sys_state_maker_count = sizeof sys_state_makers / sizeof sys_state_makers[0];
 
@@ -260,8 +272,12 @@ static int said(const char *name, const char *reason, tw_val_result r, const cha
 int sys_bad_check_state(const sys_state_maker *m, const tiltwin_ChassisState *s, long long t_prev_ns)
 {
   tw_val_limits lim = tw_val_limits_default();
+  tw_val_clock clock;
   char detail[160];
-  tw_val_result r = tw_validate_state(s, &lim, t_prev_ns, detail, sizeof detail);
+  /* as a receiver sees it: the previous sample arrived on time, this one 10 ms later */
+  tw_val_clock_init(&clock);
+  tw_val_clock_note(&clock, t_prev_ns, t_prev_ns, TW_VAL_OK);
+  tw_val_result r = tw_validate_state_at(s, &lim, &clock, t_prev_ns + 10 * MS, detail, sizeof detail);
   return said(m->name, m->reason, r, detail);
 }
 
@@ -269,7 +285,7 @@ int sys_bad_check_estimate(const sys_est_maker *m, const tiltwin_TwinEstimate *e
 {
   tw_val_limits lim = tw_val_limits_default();
   char detail[160];
-  tw_val_result r = tw_validate_estimate(e, &lim, detail, sizeof detail);
+  tw_val_result r = tw_validate_estimate(e, &lim, INT64_MIN, detail, sizeof detail);
   return said(m->name, m->reason, r, detail);
 }
 

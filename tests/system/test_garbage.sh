@@ -97,8 +97,10 @@ while read -r what maker v reason sent; do
       [ "$n" -eq 0 ] || fail "monitor: $n estimates of vehicle $v ($maker), although the writer refused them all"
       echo "ok: $reason: no such estimate can be written (the writer refuses it), none arrived"
     else
-      [ "$n" -eq "$sent" ] || fail "monitor: $n of vehicle $v's $sent $reason estimates rejected (reliable: all)"
-      echo "ok: $reason: the monitor rejected all $sent estimates of vehicle $v"
+      [ "$n" -eq 1 ] || fail "monitor: vehicle $v ($maker) should have one log line for its $reason estimates, has $n"
+      get_mon_est_rejected mon_n "$M" "$reason"
+      [ "$mon_n" -eq "$sent" ] || fail "monitor: $mon_n of $sent $reason estimates rejected (reliable: all)"
+      echo "ok: $reason: the monitor rejected all $sent estimates of vehicle $v, logged once"
       est_sum=$((${est_sum:-0} + sent))
     fi
     ;;
