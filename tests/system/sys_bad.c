@@ -128,12 +128,14 @@ static void st_time_repeated(tiltwin_ChassisState *s, long j, long long t_prev)
   s->t_ns = t_prev;
 }
 
-/* Two seconds after the previous sample, which arrived just before it: within
- * the jump bound, but ahead of the receiver's clock. */
+/* 4.5 s after the previous good sample: within the 5 s jump bound, but
+ * more than the 1 s lead ahead of the receiver's clock as long as the
+ * receiver has seen less than 3.5 s pass since that sample (the flood
+ * lasts 3 s). */
 static void st_time_ahead(tiltwin_ChassisState *s, long j, long long t_prev)
 {
   (void)j;
-  s->t_ns = t_prev + 2000 * MS;
+  s->t_ns = t_prev + 4500 * MS;
 }
 
 /* Ten years after the previous sample. */
