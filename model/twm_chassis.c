@@ -310,44 +310,74 @@ static int line_of(const char *text, const char *at)
   return line;
 }
 
+/* Parses the NUL-terminated text of c->file into *out and validates it. */
+static int parse_text(const ctx *c, const char *text, twm_chassis *out)
+{
+  const char *where = NULL;
+  int rc = TWB_OK;
+  cJSON *root = cJSON_ParseWithOpts(text, &where, 1);
+  if (!root) {
+    if (c->err && c->errlen > 0)
+      snprintf(c->err, c->errlen, "%s: malformed JSON at line %d", c->file, line_of(text, where));
+    return TWB_EPARSE;
+  }
+  memset(out, 0, sizeof *out);
+  if (!cJSON_IsObject(root))
+    rc = fail(c, TWB_EPARSE, "(top level)", "expected a JSON object");
+  if (rc == TWB_OK)
+    rc = read_name(c, root, out);
+  if (rc == TWB_OK)
+    rc = read_groups_and_bodies(c, root, out);
+  if (rc == TWB_OK) {
+    char msg[256];
+    rc = twm_chassis_validate(out, msg, sizeof msg);
+    if (rc != TWB_OK && c->err && c->errlen > 0)
+      snprintf(c->err, c->errlen, "%s: %s", c->file, msg);
+  }
+  cJSON_Delete(root);
+  return rc;
+}
+
+/* Clears err; TWB_EINVAL with "NAME: bad argument" when a pointer is NULL. */
+static int check_args(const char *name, const void *in, const twm_chassis *out, char *err, size_t errlen)
+{
+  if (err && errlen > 0)
+    err[0] = '\0';
+  if (name && in && out)
+    return TWB_OK;
+  if (err && errlen > 0)
+    snprintf(err, errlen, "%s: bad argument", name ? name : "(null path)");
+  return TWB_EINVAL;
+}
+
 int twm_chassis_load(const char *path, twm_chassis *out, char *err, size_t errlen)
 {
   ctx c = {path, err, errlen};
   char *text = NULL;
-  if (err && errlen > 0)
-    err[0] = '\0';
-  if (!path || !out) {
-    if (err && errlen > 0)
-      snprintf(err, errlen, "%s: bad argument", path ? path : "(null path)");
-    return TWB_EINVAL;
-  }
-  int rc = slurp(&c, path, &text);
+  int rc = check_args(path, path, out, err, errlen);
+  if (rc == TWB_OK)
+    rc = slurp(&c, path, &text);
   if (rc != TWB_OK)
     return rc;
-  const char *where = NULL;
-  cJSON *root = cJSON_ParseWithOpts(text, &where, 1);
-  if (!root) {
-    if (err && errlen > 0)
-      snprintf(err, errlen, "%s: malformed JSON at line %d", path, line_of(text, where));
-    rc = TWB_EPARSE;
-    goto free_text;
-  }
-  memset(out, 0, sizeof *out);
-  if (!cJSON_IsObject(root))
-    rc = fail(&c, TWB_EPARSE, "(top level)", "expected a JSON object");
-  if (rc == TWB_OK)
-    rc = read_name(&c, root, out);
-  if (rc == TWB_OK)
-    rc = read_groups_and_bodies(&c, root, out);
-  if (rc == TWB_OK) {
-    char msg[256];
-    rc = twm_chassis_validate(out, msg, sizeof msg);
-    if (rc != TWB_OK && err && errlen > 0)
-      snprintf(err, errlen, "%s: %s", path, msg);
-  }
-  cJSON_Delete(root);
-free_text:
+  rc = parse_text(&c, text, out);
   free(text);
+  return rc;
+}
+
+int twm_chassis_parse(const char *text, size_t len, const char *name, twm_chassis *out, char *err,
+                      size_t errlen)
+{
+  ctx c = {name, err, errlen};
+  int rc = check_args(name, text, out, err, errlen);
+  if (rc != TWB_OK)
+    return rc;
+  char *copy = malloc(len + 1);
+  if (!copy)
+    return TWB_ENOMEM;
+  memcpy(copy, text, len);
+  copy[len] = '\0';
+  rc = parse_text(&c, copy, out);
+  free(copy);
   return rc;
 }
 

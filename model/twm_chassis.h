@@ -16,6 +16,13 @@
  * "FILE: field 'group.name': problem". */
 int twm_chassis_load(const char *path, twm_chassis *out, char *err, size_t errlen);
 
+/* As twm_chassis_load, from the len bytes at text (a file's contents, not
+ * necessarily NUL-terminated; a NUL ends the JSON as in a file) with name
+ * standing for the file in messages. Returns as twm_chassis_load, with
+ * TWB_ENOMEM in place of TWB_EIO. */
+int twm_chassis_parse(const char *text, size_t len, const char *name, twm_chassis *out, char *err,
+                      size_t errlen);
+
 /* Checks a chassis for physical sense: finite values, positive masses and
  * lengths, symmetric positive-definite inertias obeying the triangle
  * inequality, stops in order (min < angle0 < max), positive limits.

@@ -178,6 +178,21 @@ const cJSON *twp__sc_obj(twp__sctx *c, const cJSON *obj, const char *prefix, con
 
 /* ------------------------------------------------------------ files and extends */
 
+/* The JSON object in the n bytes at buf (read from path); NULL on error. */
+static cJSON *parse_json(twp__sctx *c, const char *buf, size_t n, const char *path)
+{
+  cJSON *root = cJSON_ParseWithLength(buf, n);
+  if (root == NULL || !cJSON_IsObject(root)) {
+    const char *at = cJSON_GetErrorPtr();
+    long off = (root == NULL && at != NULL && at >= buf && at <= buf + n) ? (long)(at - buf) : 0;
+    twp__sc_fail(c, TWB_EPARSE, "(document)", "%s is not a JSON object (syntax error near byte %ld)", path,
+                 off);
+    cJSON_Delete(root);
+    root = NULL;
+  }
+  return root;
+}
+
 static cJSON *read_json(twp__sctx *c, const char *path, const char *field)
 {
   FILE *f = fopen(path, "rb");
@@ -202,15 +217,7 @@ static cJSON *read_json(twp__sctx *c, const char *path, const char *field)
   }
   fclose(f);
   buf[n] = '\0';
-  root = cJSON_ParseWithLength(buf, (size_t)n);
-  if (root == NULL || !cJSON_IsObject(root)) {
-    const char *at = cJSON_GetErrorPtr();
-    long off = (root == NULL && at != NULL && at >= buf && at <= buf + n) ? (long)(at - buf) : 0;
-    twp__sc_fail(c, TWB_EPARSE, "(document)", "%s is not a JSON object (syntax error near byte %ld)", path,
-                 off);
-    cJSON_Delete(root);
-    root = NULL;
-  }
+  root = parse_json(c, buf, (size_t)n, path);
   free(buf);
   return root;
 }
@@ -273,17 +280,14 @@ static void fix_chassis_path(twp__sctx *c, cJSON *doc, const char *file)
   cJSON_SetValuestring(ch, full);
 }
 
-/* The document at path with its "extends" chain merged in; NULL on error. */
-static cJSON *load_merged(twp__sctx *c, const char *path, int depth)
+static cJSON *load_merged(twp__sctx *c, const char *path, int depth);
+
+/* doc (read from path, depth files down the chain; consumed) with its
+ * "extends" chain merged in; NULL on error. */
+static cJSON *merge_extends(twp__sctx *c, cJSON *doc, const char *path, int depth)
 {
-  cJSON *doc, *ext, *base;
+  cJSON *ext, *base;
   char base_path[TWP_PATH_MAX];
-  if (depth > MAX_EXTENDS) {
-    twp__sc_fail(c, TWB_EPARSE, "extends", "chain deeper than %d (a loop?) at %s", MAX_EXTENDS, path);
-    return NULL;
-  }
-  if ((doc = read_json(c, path, depth == 0 ? "(file)" : "extends")) == NULL)
-    return NULL;
   fix_chassis_path(c, doc, path);
   ext = cJSON_DetachItemFromObjectCaseSensitive(doc, "extends");
   if (ext == NULL)
@@ -303,6 +307,19 @@ fail_ext:
   cJSON_Delete(ext);
   cJSON_Delete(doc);
   return NULL;
+}
+
+/* The document at path with its "extends" chain merged in; NULL on error. */
+static cJSON *load_merged(twp__sctx *c, const char *path, int depth)
+{
+  cJSON *doc;
+  if (depth > MAX_EXTENDS) {
+    twp__sc_fail(c, TWB_EPARSE, "extends", "chain deeper than %d (a loop?) at %s", MAX_EXTENDS, path);
+    return NULL;
+  }
+  if ((doc = read_json(c, path, depth == 0 ? "(file)" : "extends")) == NULL)
+    return NULL;
+  return merge_extends(c, doc, path, depth);
 }
 
 /* ------------------------------------------------------------ sections */
@@ -400,28 +417,51 @@ static void check_timing(twp__sctx *c, twp_scenario *s)
                  1.0 / s->step);
 }
 
-int twp_scenario_load(const char *path, const char *chassis_override, twp_scenario *out, char *err,
-                      size_t errlen)
+/* Clears *out and names it after path, with the chassis override. */
+static void start(twp_scenario *out, const char *path, const char *chassis_override)
 {
-  twp__sctx c = {path, err, errlen, 0};
-  cJSON *doc;
-  if (path == NULL || out == NULL)
-    return TWB_EINVAL;
   memset(out, 0, sizeof *out);
   snprintf(out->path, sizeof out->path, "%s", path);
   if (chassis_override != NULL)
     snprintf(out->chassis, sizeof out->chassis, "%s", chassis_override);
-  if ((doc = load_merged(&c, path, 0)) == NULL)
-    return c.rc ? c.rc : TWB_EPARSE;
-  parse_top(&c, doc, out);
-  parse_solver(&c, doc, out);
-  parse_fleet(&c, doc, out);
-  parse_initial(&c, doc, out);
-  twp__sc_ground(&c, doc, &out->ground);
-  twp__sc_schedule(&c, doc, out);
-  twp__sc_faults(&c, doc, out);
-  if (c.rc == 0)
-    check_timing(&c, out);
+}
+
+/* Reads the merged document doc (NULL: it failed) into out and frees it. */
+static int finish(twp__sctx *c, cJSON *doc, twp_scenario *out)
+{
+  if (doc == NULL)
+    return c->rc ? c->rc : TWB_EPARSE;
+  parse_top(c, doc, out);
+  parse_solver(c, doc, out);
+  parse_fleet(c, doc, out);
+  parse_initial(c, doc, out);
+  twp__sc_ground(c, doc, &out->ground);
+  twp__sc_schedule(c, doc, out);
+  twp__sc_faults(c, doc, out);
+  if (c->rc == 0)
+    check_timing(c, out);
   cJSON_Delete(doc);
-  return c.rc;
+  return c->rc;
+}
+
+int twp_scenario_load(const char *path, const char *chassis_override, twp_scenario *out, char *err,
+                      size_t errlen)
+{
+  twp__sctx c = {path, err, errlen, 0};
+  if (path == NULL || out == NULL)
+    return TWB_EINVAL;
+  start(out, path, chassis_override);
+  return finish(&c, load_merged(&c, path, 0), out);
+}
+
+int twp_scenario_parse(const char *text, size_t len, const char *path, const char *chassis_override,
+                       twp_scenario *out, char *err, size_t errlen)
+{
+  twp__sctx c = {path, err, errlen, 0};
+  cJSON *doc;
+  if (text == NULL || path == NULL || out == NULL)
+    return TWB_EINVAL;
+  start(out, path, chassis_override);
+  doc = parse_json(&c, text, len, path);
+  return finish(&c, doc ? merge_extends(&c, doc, path, 0) : NULL, out);
 }

@@ -119,6 +119,13 @@ typedef struct twp_scenario {
 int twp_scenario_load(const char *path, const char *chassis_override, twp_scenario *out, char *err,
                       size_t errlen);
 
+/* As twp_scenario_load, from the len bytes at text (a file's contents, not
+ * necessarily NUL-terminated) taken as the file at path: messages name path,
+ * and a relative "chassis" or "extends" is relative to its folder (an
+ * "extends" still reads its base from the file system). */
+int twp_scenario_parse(const char *text, size_t len, const char *path, const char *chassis_override,
+                       twp_scenario *out, char *err, size_t errlen);
+
 /* Name of a fault kind ("sensor_bias", ...) or of a sensor ("gyro", ...). */
 const char *twp_fault_name(int kind);
 const char *twp_sensor_name(int sensor);

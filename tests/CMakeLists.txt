@@ -15,7 +15,11 @@ function(tiltwin_unit_test name src)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
-# One folder per area; each owns its CMakeLists.txt.
-foreach(area base wire kin model twin plant dds monitor system reproduce cli)
+# One folder per area; each owns its CMakeLists.txt. fuzz (libFuzzer) only in a fuzz build.
+set(areas base wire kin model twin plant dds monitor system reproduce cli)
+if(TILTWIN_FUZZ)
+  list(APPEND areas fuzz)
+endif()
+foreach(area ${areas})
   add_subdirectory(${area})
 endforeach()

@@ -263,14 +263,10 @@ static int read_predict(const cJSON *o, calc_input *in)
   return 0;
 }
 
-/* Parses stdin into *in; with_predict adds the predict fields. */
-static int read_input(calc_input *in, int with_predict)
+/* Parses the JSON text (from stdin) into *in; with_predict adds the predict fields. */
+static int read_input(const char *text, calc_input *in, int with_predict)
 {
-  char *text = read_stdin();
-  if (!text)
-    return bad_msg("stdin", "cannot read input (at most 1 MiB)");
   cJSON *root = cJSON_Parse(text);
-  free(text);
   if (!root)
     return bad_msg("stdin", "not valid JSON");
   memset(in, 0, sizeof *in);
@@ -351,12 +347,13 @@ static int model_error(int rc, const char *what)
 
 /* ---- subcommands ---- */
 
-static int cmd_margins(void)
+/* margins and predict take the JSON text read from stdin (NUL-terminated). */
+static int cmd_margins(const char *text)
 {
   calc_input in;
   twm_support s;
   twm_margins mg;
-  int rc = read_input(&in, 0);
+  int rc = read_input(text, &in, 0);
   if (rc)
     return rc;
   if ((rc = twm_support_from_polygon((const double(*)[3])in.contacts, in.n, in.com, &s)))
@@ -387,13 +384,13 @@ static cJSON *prediction_json(const twm_prediction *p)
   return root;
 }
 
-static int cmd_predict(void)
+static int cmd_predict(const char *text)
 {
   calc_input in;
   twm_support s;
   twm_prediction p;
   twm_tilt_solver *sol = NULL;
-  int rc = read_input(&in, 1);
+  int rc = read_input(text, &in, 1);
   if (rc)
     return rc;
   if ((rc = twm_support_from_polygon((const double(*)[3])in.contacts, in.n, in.com, &s)))
@@ -538,15 +535,26 @@ static int cmd_scenarios(const char *path, const char *rate_arg)
   return print_json(root);
 }
 
+/* Runs cmd (margins or predict) on all of stdin. */
+static int cmd_stdin(int (*cmd)(const char *text))
+{
+  char *text = read_stdin();
+  if (!text)
+    return bad_msg("stdin", "cannot read input (at most 1 MiB)");
+  int rc = cmd(text);
+  free(text);
+  return rc;
+}
+
 /* The subcommand and its arguments (argv[0] is the subcommand). */
 static int run(int argc, char **argv)
 {
   if (argc < 1)
     return bad_msg("usage", "missing subcommand (margins, predict, chassis FILE, scenarios FILE; see --help)");
   if (argc == 1 && strcmp(argv[0], "margins") == 0)
-    return cmd_margins();
+    return cmd_stdin(cmd_margins);
   if (argc == 1 && strcmp(argv[0], "predict") == 0)
-    return cmd_predict();
+    return cmd_stdin(cmd_predict);
   if (argc == 2 && strcmp(argv[0], "chassis") == 0)
     return cmd_chassis(argv[1]);
   if ((argc == 2 || argc == 3) && strcmp(argv[0], "scenarios") == 0)
