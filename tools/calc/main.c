@@ -22,6 +22,7 @@
 #define PROG "tiltwin-calc"
 #define CALC_MAX_INPUT (1 << 20) /* bytes of JSON accepted on stdin */
 #define CALC_FAIL 1              /* exit status for a computation failure */
+#define CALC_MAX_FIXED_STEPS 1e6 /* steps of the fixed-step method over the horizon: bounds its time */
 
 /* Everything the margins and predict subcommands read, in SI. */
 typedef struct calc_input {
@@ -78,7 +79,8 @@ static void usage(FILE *f)
         "          [[FL,FR,RL,RR], \"N\"]}\n"
         "predict: the same plus \"inertia\" (required), \"edge\" (index), \"tilt_rate\": [w, \"deg/s\"],\n"
         "          \"horizon\": [t, \"s\"], optional \"tilt\": [phi, \"deg\"], \"method\" (\"cvode\"|\"fixed\"),\n"
-        "          \"dt\": [0.1, \"s\"] (the fixed step), \"samples\" (2..64, default 31)\n"
+        "          \"dt\": [0.1, \"s\"] (the fixed step, at least horizon/1e6),\n"
+        "          \"samples\" (2..64, default 31)\n"
         "chassis: margins of FILE's default stance on level ground\n"
         "scenarios: the paper's leg and steering adjustments while tilting right from\n"
         "          TILT_RATE_DPS (default 60), 3 s predictions on FILE's chassis\n"
@@ -260,6 +262,8 @@ static int read_predict(const cJSON *o, calc_input *in)
     return bad("horizon", "must be in (0, 3600] s");
   if (!(in->dt > 0.0))
     return bad("dt", "must be positive (s)");
+  if (in->method == TWM_TILT_FIXED && in->horizon / in->dt > CALC_MAX_FIXED_STEPS)
+    return bad("dt", "too small: the fixed method takes at most 1e6 steps over the horizon");
   return 0;
 }
 
