@@ -67,7 +67,8 @@ TSAN_PROGRAMS := tiltwin-plant tiltwin-twin tiltwin-monitor sys_rec sys_garbage 
 test-tsan: deps
 	@cmake -S . -B build-tsan -DTILTWIN_WERROR=ON -DTILTWIN_TSAN=ON $(CMAKE_ARGS) >/dev/null
 	@cmake --build build-tsan -j $(JOBS) --target $(TSAN_PROGRAMS)
-	@cd build-tsan && ctest --output-on-failure --timeout 300 -R '^system_fleet_threads$$'
+	@cd build-tsan && TSAN_OPTIONS="suppressions=$(CURDIR)/tests/tsan-suppressions.txt $${TSAN_OPTIONS:-}" \
+	  ctest --output-on-failure --timeout 300 -R '^system_fleet_threads$$'
 
 demo: build
 	@scripts/demo.sh $(BUILD_DIR)
