@@ -2,14 +2,15 @@
  * serialized sample (CDR encapsulation header and body, as in an RTPS DATA
  * submessage) that Cyclone DDS's own deserialiser turns into a ChassisState
  * (or, built with FUZZ_WIRE_ESTIMATE, a TwinEstimate) through the topic's
- * sertype, exactly as on receipt, then tw_validate_state / _estimate judges
- * it. No input may crash, leak or trip a sanitizer.
+ * sertype, as on receipt, then tw_validate_state / _estimate judges it. No
+ * input may crash, leak or trip a sanitizer.
  *
  * The sertype comes from a topic in a private domain (its id from
  * TILTWIN_DOMAIN, a discovery tag unique to the process, loopback, no
- * multicast, no peers, no participant index: it has no one to send to). With
- * FUZZ_WIRE_SEEDS=DIR set, writes Cyclone's serialization of a few good
- * samples into DIR (the seed corpus) and exits. */
+ * multicast, no peers), deaf and mute from before its participant exists: it
+ * sends nothing (docs/fuzzing.md). With FUZZ_WIRE_SEEDS=DIR set, writes
+ * Cyclone's serialization of a few good samples into DIR (the seed corpus)
+ * and exits. */
 #include "fuzz.h"
 
 #include <time.h>
