@@ -22,6 +22,7 @@
 #define PROG "tiltwin-calc"
 #define CALC_MAX_INPUT (1 << 20) /* bytes of JSON accepted on stdin */
 #define CALC_FAIL 1              /* exit status for a computation failure */
+#define CALC_MAX_FIXED_STEPS 1e6 /* steps of the fixed-step method over the horizon: bounds its time */
 
 /* Everything the margins and predict subcommands read, in SI. */
 typedef struct calc_input {
@@ -78,7 +79,8 @@ static void usage(FILE *f)
         "          [[FL,FR,RL,RR], \"N\"]}\n"
         "predict: the same plus \"inertia\" (required), \"edge\" (index), \"tilt_rate\": [w, \"deg/s\"],\n"
         "          \"horizon\": [t, \"s\"], optional \"tilt\": [phi, \"deg\"], \"method\" (\"cvode\"|\"fixed\"),\n"
-        "          \"dt\": [0.1, \"s\"] (the fixed step), \"samples\" (2..64, default 31)\n"
+        "          \"dt\": [0.1, \"s\"] (the fixed step, at least horizon/1e6),\n"
+        "          \"samples\" (2..64, default 31)\n"
         "chassis: margins of FILE's default stance on level ground\n"
         "scenarios: the paper's leg and steering adjustments while tilting right from\n"
         "          TILT_RATE_DPS (default 60), 3 s predictions on FILE's chassis\n"
@@ -260,17 +262,15 @@ static int read_predict(const cJSON *o, calc_input *in)
     return bad("horizon", "must be in (0, 3600] s");
   if (!(in->dt > 0.0))
     return bad("dt", "must be positive (s)");
+  if (in->method == TWM_TILT_FIXED && in->horizon / in->dt > CALC_MAX_FIXED_STEPS)
+    return bad("dt", "too small: the fixed method takes at most 1e6 steps over the horizon");
   return 0;
 }
 
-/* Parses stdin into *in; with_predict adds the predict fields. */
-static int read_input(calc_input *in, int with_predict)
+/* Parses the JSON text (from stdin) into *in; with_predict adds the predict fields. */
+static int read_input(const char *text, calc_input *in, int with_predict)
 {
-  char *text = read_stdin();
-  if (!text)
-    return bad_msg("stdin", "cannot read input (at most 1 MiB)");
   cJSON *root = cJSON_Parse(text);
-  free(text);
   if (!root)
     return bad_msg("stdin", "not valid JSON");
   memset(in, 0, sizeof *in);
@@ -351,12 +351,13 @@ static int model_error(int rc, const char *what)
 
 /* ---- subcommands ---- */
 
-static int cmd_margins(void)
+/* margins and predict take the JSON text read from stdin (NUL-terminated). */
+static int cmd_margins(const char *text)
 {
   calc_input in;
   twm_support s;
   twm_margins mg;
-  int rc = read_input(&in, 0);
+  int rc = read_input(text, &in, 0);
   if (rc)
     return rc;
   if ((rc = twm_support_from_polygon((const double(*)[3])in.contacts, in.n, in.com, &s)))
@@ -387,13 +388,13 @@ static cJSON *prediction_json(const twm_prediction *p)
   return root;
 }
 
-static int cmd_predict(void)
+static int cmd_predict(const char *text)
 {
   calc_input in;
   twm_support s;
   twm_prediction p;
   twm_tilt_solver *sol = NULL;
-  int rc = read_input(&in, 1);
+  int rc = read_input(text, &in, 1);
   if (rc)
     return rc;
   if ((rc = twm_support_from_polygon((const double(*)[3])in.contacts, in.n, in.com, &s)))
@@ -538,15 +539,26 @@ static int cmd_scenarios(const char *path, const char *rate_arg)
   return print_json(root);
 }
 
+/* Runs cmd (margins or predict) on all of stdin. */
+static int cmd_stdin(int (*cmd)(const char *text))
+{
+  char *text = read_stdin();
+  if (!text)
+    return bad_msg("stdin", "cannot read input (at most 1 MiB)");
+  int rc = cmd(text);
+  free(text);
+  return rc;
+}
+
 /* The subcommand and its arguments (argv[0] is the subcommand). */
 static int run(int argc, char **argv)
 {
   if (argc < 1)
     return bad_msg("usage", "missing subcommand (margins, predict, chassis FILE, scenarios FILE; see --help)");
   if (argc == 1 && strcmp(argv[0], "margins") == 0)
-    return cmd_margins();
+    return cmd_stdin(cmd_margins);
   if (argc == 1 && strcmp(argv[0], "predict") == 0)
-    return cmd_predict();
+    return cmd_stdin(cmd_predict);
   if (argc == 2 && strcmp(argv[0], "chassis") == 0)
     return cmd_chassis(argv[1]);
   if ((argc == 2 || argc == 3) && strcmp(argv[0], "scenarios") == 0)
