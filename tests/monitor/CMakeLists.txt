@@ -6,7 +6,9 @@ tiltwin_unit_test(test_mon_retain test_mon_retain.c tiltwin_monitor_core)
 tiltwin_unit_test(test_mon_crash test_mon_crash.c tiltwin_monitor_core)
 # Memory and log stay flat over 10^5 raised-and-cleared alerts (core and log; bench/monitor runs 10^6).
 add_test(NAME test_mon_growth COMMAND bench_mon_growth --alerts 100000 --check)
-set_tests_properties(test_mon_growth PROPERTIES TIMEOUT 60)
+# Under AddressSanitizer freed memory waits in its quarantine (256 MB) before
+# it is reused, which reads as growth: the quarantine is off for this test.
+set_tests_properties(test_mon_growth PROPERTIES TIMEOUT 60 ENVIRONMENT "ASAN_OPTIONS=quarantine_size_mb=0")
 
 # Over DDS: a synthetic plant+twin publisher and a late Alert reader drive the real tiltwin-monitor.
 add_executable(mon_testpub mon_testpub.c)
