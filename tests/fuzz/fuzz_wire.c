@@ -49,7 +49,7 @@ static tw_val_result judge(const wire_sample *s)
   tw_val_limits lim = tw_val_limits_default();
   char detail[256];
 #ifdef FUZZ_WIRE_ESTIMATE
-  return tw_validate_estimate(s, &lim, detail, sizeof detail);
+  return tw_validate_estimate(s, &lim, INT64_MIN, detail, sizeof detail);
 #else
   return tw_validate_state(s, &lim, INT64_MIN, detail, sizeof detail);
 #endif
