@@ -203,6 +203,19 @@ static void vehicle_left(worker *w, uint32_t vehicle_id, dds_instance_state_t st
     fprintf(stderr, "tiltwin-twin: disposing the estimate of vehicle %u: %s\n", vehicle_id, dds_strretcode(rc));
 }
 
+/* twt_evicted_fn: a vehicle silent for --evict-after; the writer lets its
+ * estimate instance go, so a spray of vehicle ids cannot grow its history. */
+static void estimate_evicted(void *user, uint32_t vehicle_id)
+{
+  worker *w = user;
+  tiltwin_TwinEstimate key;
+  memset(&key, 0, sizeof key);
+  key.vehicle_id = vehicle_id;
+  dds_return_t rc = dds_unregister_instance(w->t->est_wr, &key);
+  if (rc != DDS_RETCODE_OK && rc != DDS_RETCODE_PRECONDITION_NOT_MET && rc != DDS_RETCODE_BAD_PARAMETER)
+    fprintf(stderr, "tiltwin-twin: releasing the estimate of vehicle %u: %s\n", vehicle_id, dds_strretcode(rc));
+}
+
 /* Takes one batch of what is waiting for this worker (one at a time, so
  * that commands are seen between batches under overload too); the reader
  * keeps the latest sample per vehicle, so under overload the twin works on
@@ -300,7 +313,7 @@ static void *worker_run(void *arg)
   while (!atomic_load(&stop_flag)) {
     (void)dds_waitset_wait(w->ws, NULL, 0, DDS_MSECS(100));
     /* the receive time of what is taken next, and the silent vehicles forgotten */
-    (void)twt_engine_evict(w->engine, mono_ns());
+    (void)twt_engine_evict(w->engine, mono_ns(), estimate_evicted, w);
     handle_commands(w);
     handle_states(w);
     snapshot_counters(w);

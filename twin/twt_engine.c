@@ -131,7 +131,7 @@ void twt_engine_forget(twt_engine *e, uint32_t vehicle_id)
     table_remove(e, (size_t)(v - e->tab));
 }
 
-size_t twt_engine_evict(twt_engine *e, int64_t now_ns)
+size_t twt_engine_evict(twt_engine *e, int64_t now_ns, twt_evicted_fn *evicted, void *user)
 {
   size_t n = 0;
   e->now_ns = now_ns;
@@ -143,7 +143,10 @@ size_t twt_engine_evict(twt_engine *e, int64_t now_ns)
     if (v->used && v->heard_ns == INT64_MIN)
       v->heard_ns = now_ns; /* heard before the engine had a clock: silent from now */
     if (v->used && (double)(now_ns - v->heard_ns) * 1e-9 > e->cfg.evict_after) {
+      uint32_t id = v->id;
       table_remove(e, i); /* slot i may hold another vehicle now: look again */
+      if (evicted != NULL)
+        evicted(user, id);
       n++;
     } else {
       i++;

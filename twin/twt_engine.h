@@ -73,12 +73,17 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
 /* Forgets a vehicle (it left the domain): its time history and command. */
 void twt_engine_forget(twt_engine *e, uint32_t vehicle_id);
 
+/* Told of each vehicle twt_engine_evict forgets (to free what the caller
+ * keeps of it: its estimate instance). */
+typedef void twt_evicted_fn(void *user, uint32_t vehicle_id);
+
 /* The engine has no clock of its own: now_ns (ns >= 0, the caller's
  * monotonic clock) is the receive time of the samples and commands that
  * follow, and vehicles with none for more than cfg.evict_after s are
- * forgotten (the table is scanned at most once a second). Returns the
- * number forgotten now. */
-size_t twt_engine_evict(twt_engine *e, int64_t now_ns);
+ * forgotten (the table is scanned at most once a second), each told to
+ * evicted(user, id) when evicted is not NULL. Returns the number forgotten
+ * now. */
+size_t twt_engine_evict(twt_engine *e, int64_t now_ns, twt_evicted_fn *evicted, void *user);
 
 /* Current counters. *skipped (may be NULL) counts the samples never
  * processed, from gaps in each vehicle's seq between accepted samples, less

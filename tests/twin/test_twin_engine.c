@@ -310,7 +310,7 @@ static twt_engine *clocked_engine(const fixture *f, double evict_after)
   twt_engine *e;
   cfg.evict_after = evict_after;
   assert_int_equal(twt_engine_create(&f->c, &cfg, &e), 0);
-  assert_int_equal(twt_engine_evict(e, 0), 0);
+  assert_int_equal(twt_engine_evict(e, 0, NULL, NULL), 0);
   return e;
 }
 
@@ -325,14 +325,14 @@ static void clock_ahead_and_restart(void **state)
   int64_t rx = 0;
   for (uint64_t k = 1001; k <= 1050; k++, rx += 10000000) { /* 10.01 s to 10.5 s of a long run */
     tiltwin_ChassisState s = level_state(f, 1, k);
-    twt_engine_evict(e, rx);
+    twt_engine_evict(e, rx, NULL, NULL);
     if (k == 1020)
       s.t_ns += 2000000000;
     assert_int_equal(twt_engine_process(e, &s, &f->est, NULL), k == 1020 ? TWB_EREJECTED : 0);
   }
   for (uint64_t r = 1; rx < 2000000000; r++, rx += 10000000) { /* the new run from 0.01 s */
     tiltwin_ChassisState s = level_state(f, 1, r);
-    twt_engine_evict(e, rx);
+    twt_engine_evict(e, rx, NULL, NULL);
     assert_int_equal(twt_engine_process(e, &s, &f->est, NULL), rx < 1500000000 ? TWB_EREJECTED : 0);
   }
   assert_int_equal(f->est.state_seq, 150);
@@ -341,6 +341,14 @@ static void clock_ahead_and_restart(void **state)
   assert_int_equal(c.rejected_by[TW_VAL_TIME_BACKWARDS], 100);
   assert_int_equal(c.model_errors, 0);
   twt_engine_destroy(e);
+}
+
+/* twt_evicted_fn: counts the vehicles told and adds up their ids. */
+static void count_evicted(void *user, uint32_t vehicle_id)
+{
+  uint64_t *n_sum = user;
+  n_sum[0]++;
+  n_sum[1] += vehicle_id;
 }
 
 /* A spray of 10 000 vehicle ids, one sample each, then silence: after
@@ -353,15 +361,18 @@ static void silent_vehicles_are_evicted(void **state)
   size_t cap = 0;
   int64_t t0 = 0;
   for (int round = 0; round < 3; round++, t0 += 100000000000LL) {
-    twt_engine_evict(e, t0);
+    twt_engine_evict(e, t0, NULL, NULL);
     for (uint32_t id = 0; id < 10000; id++) {
       tiltwin_ChassisState s = level_state(f, 100000 + id * 7, 1);
       assert_int_equal(twt_engine_process(e, &s, &f->est, NULL), 0);
     }
     assert_int_equal(twt_engine_active(e), 10000);
-    assert_int_equal(twt_engine_evict(e, t0 + 59000000000LL), 0);
+    assert_int_equal(twt_engine_evict(e, t0 + 59000000000LL, NULL, NULL), 0);
     assert_int_equal(twt_engine_active(e), 10000);
-    assert_int_equal(twt_engine_evict(e, t0 + 61000000000LL), 10000);
+    uint64_t told[2] = {0, 0};
+    assert_int_equal(twt_engine_evict(e, t0 + 61000000000LL, count_evicted, told), 10000);
+    assert_int_equal(told[0], 10000); /* each evicted vehicle told once: its ids 100000 + 7 k */
+    assert_int_equal(told[1], 10000ull * 100000 + 7ull * 9999 * 10000 / 2);
     assert_int_equal(twt_engine_active(e), 0);
     if (round == 0)
       cap = twt_engine_capacity(e);
