@@ -2,6 +2,11 @@
 tiltwin_unit_test(test_mon_tilt test_mon_tilt.c tiltwin_monitor_core)
 tiltwin_unit_test(test_mon_core test_mon_core.c tiltwin_monitor_core)
 tiltwin_unit_test(test_mon_log test_mon_log.c tiltwin_monitor_core)
+tiltwin_unit_test(test_mon_retain test_mon_retain.c tiltwin_monitor_core)
+tiltwin_unit_test(test_mon_crash test_mon_crash.c tiltwin_monitor_core)
+# Memory and log stay flat over 10^5 raised-and-cleared alerts (core and log; bench/monitor runs 10^6).
+add_test(NAME test_mon_growth COMMAND bench_mon_growth --alerts 100000 --check)
+set_tests_properties(test_mon_growth PROPERTIES TIMEOUT 60)
 
 # Over DDS: a synthetic plant+twin publisher and a late Alert reader drive the real tiltwin-monitor.
 add_executable(mon_testpub mon_testpub.c)
@@ -19,3 +24,9 @@ add_test(NAME test_mon_twin
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_mon_twin.sh $<TARGET_FILE:tiltwin-monitor>
                  $<TARGET_FILE:mon_testpub> ${mon_twin_domain} ${CMAKE_CURRENT_BINARY_DIR}/mon_twin)
 set_tests_properties(test_mon_twin PROPERTIES TIMEOUT 60)
+tiltwin_next_domain(mon_window_domain)
+add_test(NAME test_mon_window
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_mon_window.sh $<TARGET_FILE:tiltwin-monitor>
+                 $<TARGET_FILE:mon_testpub> $<TARGET_FILE:mon_alertdump> ${mon_window_domain}
+                 ${CMAKE_CURRENT_BINARY_DIR}/mon_window)
+set_tests_properties(test_mon_window PROPERTIES TIMEOUT 60)

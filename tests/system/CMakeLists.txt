@@ -3,9 +3,9 @@
 # domain id; helper programs record, publish garbage and check the logs.
 add_executable(sys_rec sys_rec.c)
 target_link_libraries(sys_rec PRIVATE tiltwin_monitor_core tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON)
-add_executable(sys_garbage sys_garbage.c)
+add_executable(sys_garbage sys_garbage.c sys_bad.c)
 target_link_libraries(sys_garbage PRIVATE tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON m)
-add_executable(sys_check sys_check.c)
+add_executable(sys_check sys_check.c sys_compare.c sys_jlines.c)
 target_link_libraries(sys_check PRIVATE tiltwin_monitor_core PkgConfig::CJSON m)
 
 set(SYS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
@@ -23,10 +23,14 @@ tiltwin_system_test(system_nominal_drive test_nominal.sh 60 drive_flat)
 tiltwin_system_test(system_recovers_obstacle test_nominal.sh 60 paper_obstacle TIP_IMMINENT)
 tiltwin_system_test(system_plant_leaves test_plant_leaves.sh 60)
 tiltwin_system_test(system_fleet_threads test_fleet_threads.sh 90)
-tiltwin_system_test(system_fault_payload_shift test_fault.sh 60 fault_payload_shift DIVERGENCE)
-tiltwin_system_test(system_fault_gyro_bias test_fault.sh 60 fault_gyro_bias DIVERGENCE)
-tiltwin_system_test(system_fault_leg_collapse test_fault.sh 60 fault_leg_collapse TIP_WARNING)
-tiltwin_system_test(system_fault_tyre_loss test_fault.sh 60 fault_tyre_loss TIP_WARNING)
+# Faults: the alert expected and its detection delay (s after the onset,
+# data time). At least the monitor's hold for that alert (div-time 0.5 s,
+# warn-hold 0.1 s): none can come sooner. At most the delay measured
+# (README.md: 1.29, 1.67, 0.30, 0.33 s) plus half again, rounded up to 0.5 s.
+tiltwin_system_test(system_fault_payload_shift test_fault.sh 60 fault_payload_shift DIVERGENCE 0.5 2.0)
+tiltwin_system_test(system_fault_gyro_bias test_fault.sh 60 fault_gyro_bias DIVERGENCE 0.5 2.5)
+tiltwin_system_test(system_fault_leg_collapse test_fault.sh 60 fault_leg_collapse TIP_WARNING 0.1 0.5)
+tiltwin_system_test(system_fault_tyre_loss test_fault.sh 60 fault_tyre_loss TIP_WARNING 0.1 0.5)
 tiltwin_system_test(system_kill_restart test_kill.sh 90)
 tiltwin_system_test(system_garbage test_garbage.sh 60)
 tiltwin_system_test(system_validate_idle_flat test_validate.sh 90 idle_flat)
@@ -38,9 +42,9 @@ tiltwin_system_test(system_validate_paper_steer_toward test_validate.sh 90 paper
 tiltwin_system_test(system_validate_paper_tilt_lift test_validate.sh 90 paper_tilt_lift)
 tiltwin_system_test(system_validate_paper_tilt_shorten test_validate.sh 90 paper_tilt_shorten)
 # Rough ground: the twin assumes the plane of the loaded wheel centres under
-# every tyre; the height field (8 cm RMS, 3 m wavelength) tilts each contact's own normal
-# (README.md). Slope: after lift-off the margin of the downhill pair is off
-# by up to 0.3 m (about r sin 30 deg; open, see README.md).
+# every tyre; the height field (8 cm RMS, 3 m wavelength) tilts each contact's own normal.
+# Slope: as the machine rolls over its downhill pair the estimate lags the
+# wheels leaving the ground (README.md says why these tolerances).
 tiltwin_system_test(system_validate_rough_ground test_validate.sh 90 rough_ground 0.15 0.08 0.10 0.70)
 tiltwin_system_test(system_validate_slope_tipover test_validate.sh 90 slope_tipover 0.15 0.05 0.15 0.70)
 tiltwin_system_test(system_validate_tilt_table test_validate.sh 150 tilt_table)

@@ -61,11 +61,11 @@ has_alert() {
   [ "$(count_alerts "$@")" -ge 1 ]
 }
 
-# start_twin_monitor [MONITOR ARGS...]: recorder ($WORK/rec.jsonl), monitor
-# (with --json) and twin (with $SYS_TWIN_ARGS), then a pause for discovery. Pids in REC_PID,
-# MON_PID, TWIN_PID.
+# start_twin_monitor [MONITOR ARGS...]: recorder ($WORK/rec.jsonl, with
+# $SYS_REC_ARGS), monitor (with --json) and twin (with $SYS_TWIN_ARGS), then a
+# pause for discovery. Pids in REC_PID, MON_PID, TWIN_PID.
 start_twin_monitor() {
-  sys_start rec "$SYS_REC" $DDS --out "$WORK/rec.jsonl"
+  sys_start rec "$SYS_REC" $DDS --out "$WORK/rec.jsonl" ${SYS_REC_ARGS:-}
   REC_PID=$PROC_LAST
   sys_start mon "$SYS_MON" $DDS --json --no-view --log "$WORK/alerts.jsonl" "$@"
   MON_PID=$PROC_LAST
@@ -92,6 +92,51 @@ run_plant() {
   sys_start "$name.plant" "$SYS_PLANT" run "$scen" $DDS --realtime --log "$WORK/$name.plant.jsonl" "$@"
   proc_wait "$PROC_LAST" 90 || fail "plant on $scen failed (status $?)"
 }
+
+# get_counter VAR FILE KEY [SUBKEY]: the twin's counter KEY (SUBKEY of
+# object KEY) from the last counter line in FILE into VAR; fails the test
+# when the line lacks it.
+get_counter() {
+  _gc_var=$1
+  shift
+  _gc_val=$("$SYS_CHECK" counter "$@") || fail "the twin's counter $2${3:+ $3} is missing from $1"
+  eval "$_gc_var=\$_gc_val"
+}
+
+# get_mon_rejected VAR FILE REASON: the monitor's count of states rejected
+# for REASON, from the last summary in FILE (its stderr), into VAR; fails
+# the test when the summary does not list the reason.
+get_mon_rejected() {
+  _gm_val=$(grep '^  states: .* rejected' "$2" | tail -n 1 | tr ' ,' '\n\n' | sed -n "s/^$3=\([0-9]*\)\$/\1/p")
+  [ -n "$_gm_val" ] || fail "the monitor's summary in $2 lists no '$3' rejections"
+  eval "$1=\$_gm_val"
+}
+
+# get_mon_est_rejected VAR FILE REASON: the monitor's count of estimates
+# rejected for REASON, from the last summary in FILE, into VAR; fails the test
+# when the summary does not list the reason.
+get_mon_est_rejected() {
+  _gm_val=$(grep '^  estimates: .* rejected' "$2" | tail -n 1 | tr ' ,' '\n\n' | sed -n "s/^$3=\([0-9]*\)\$/\1/p")
+  [ -n "$_gm_val" ] || fail "the monitor's summary in $2 lists no '$3' estimate rejections"
+  eval "$1=\$_gm_val"
+}
+
+# get_mon_estimates_rejected VAR FILE: the monitor's count of rejected
+# estimates, from the last summary in FILE, into VAR; fails without one.
+get_mon_estimates_rejected() {
+  _gm_val=$(grep '^  estimates: ' "$2" | tail -n 1 | sed -n 's/.*accepted, \([0-9]*\) rejected.*/\1/p')
+  [ -n "$_gm_val" ] || fail "no monitor summary with the estimates rejected in $2"
+  eval "$1=\$_gm_val"
+}
+
+# The lead time a TIP_IMMINENT must have before the CoM crosses the tilt
+# axis (s, data time; sys_check lead). At least LEAD_MIN_S: two thirds of
+# the least measured (0.29 s, README.md), an alert much later is too late to
+# act on. At most LEAD_MAX_S, the monitor's tip horizon (--tip-horizon, 2 s):
+# an alert raised longer before than the horizon it predicts over was raised
+# for something else and not cleared.
+LEAD_MIN_S=0.2
+LEAD_MAX_S=2.0
 
 # ge A B: true when the number A >= B.
 ge() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a >= b) }'; }

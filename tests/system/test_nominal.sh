@@ -1,8 +1,10 @@
 #!/bin/sh
 # System test 2: a nominal scenario (argument: its name in config/scenarios)
-# over DDS with plant, twin and monitor: no alert at all while the plant runs
-# (data times up to its last sample; how the vehicle leaves at the end is
-# system_plant_leaves), and the twin estimated without model errors. A second
+# over DDS with plant, twin and monitor: the plant does not tip over; no
+# TIP_WARNING, TIP_IMMINENT or DIVERGENCE while it runs (data times up to its
+# last sample; how the vehicle leaves at the end is system_plant_leaves), a
+# STALE alert only where the recording shows the data really stopped; the
+# twin made estimates and no model errors. A second
 # argument narrows the alerts that must not be raised: a scenario that tilts
 # and recovers (the paper's obstacle) may warn, but must not raise
 # TIP_IMMINENT (docs/monitor.md).
@@ -25,7 +27,9 @@ for k in $KINDS; do
   [ "$N" -eq 0 ] || fail "$N $k alerts in $NAME: $(grep $k "$WORK/mon.out" | cut -c1-300)"
 done
 check_stale "$WORK/mon.out" "$UNTIL"
-[ "$("$SYS_CHECK" counter "$WORK/twin.err" estimates)" -gt 0 ] || fail "the twin made no estimate"
-[ "$("$SYS_CHECK" counter "$WORK/twin.err" model_errors)" -eq 0 ] || fail "the twin had model errors"
+get_counter estimates "$WORK/twin.err" estimates
+get_counter model_errors "$WORK/twin.err" model_errors
+[ "$estimates" -gt 0 ] || fail "the twin made no estimate"
+[ "$model_errors" -eq 0 ] || fail "the twin had $model_errors model errors"
 echo "raised (allowed): $(grep -o '"kind":"[A-Z_]*","severity":"[A-Z]*","state":"RAISED"' "$WORK/mon.out" | cut -d'"' -f4 | sort | uniq -c | tr '\n' ' ')"
 echo "PASS: $NAME raised none of: $KINDS"
