@@ -43,15 +43,18 @@ typedef tiltwin_ChassisState wire_sample;
 static struct ddsi_sertype *g_type; /* the reader's sertype, for the process's life */
 static size_t g_room;               /* KNOWN_BUG_ROOM, or 0 with FUZZ_WIRE_EXACT=1 */
 
-/* What the twin and the monitor do with a received sample. */
+/* What the twin and the monitor do with a received sample: the first of its
+ * vehicle, arriving 1 s into the receiver's clock. */
 static tw_val_result judge(const wire_sample *s)
 {
   tw_val_limits lim = tw_val_limits_default();
+  tw_val_clock clock;
   char detail[256];
+  tw_val_clock_init(&clock);
 #ifdef FUZZ_WIRE_ESTIMATE
-  return tw_validate_estimate(s, &lim, detail, sizeof detail);
+  return tw_validate_estimate_at(s, &lim, &clock, 1000000000, detail, sizeof detail);
 #else
-  return tw_validate_state(s, &lim, INT64_MIN, detail, sizeof detail);
+  return tw_validate_state_at(s, &lim, &clock, 1000000000, detail, sizeof detail);
 #endif
 }
 
