@@ -121,6 +121,8 @@ expect_bad no-edge "{$RECT, \"mass\": [1000, \"kg\"], $INERTIA, \"tilt_rate\": [
 expect_bad edge-range "{$RECT, \"mass\": [1000, \"kg\"], $INERTIA, \"edge\": 4, \"tilt_rate\": [5, \"deg/s\"], \"horizon\": [3, \"s\"]}" predict
 expect_says edge-fraction "field 'edge': must be a whole number" "{$RECT, \"mass\": [1000, \"kg\"], $INERTIA, \"edge\": 1.5, \"tilt_rate\": [5, \"deg/s\"], \"horizon\": [3, \"s\"]}" predict
 expect_says no-rate "field 'tilt_rate': missing" "{$PRED, \"horizon\": [3, \"s\"]}" predict
+# a fixed step that would take more than 1e6 steps over the horizon (it ran for minutes)
+expect_says fixed-steps-bound "field 'dt': too small" "$(cat "$SRC/tests/fuzz/corpus/calc/fixed-steps-bound.json")" predict
 expect_bad rate-kind "{$PRED, \"tilt_rate\": [5, \"deg/s^2\"], \"horizon\": [3, \"s\"]}" predict
 expect_bad no-horizon "{$PRED, \"tilt_rate\": [5, \"deg/s\"]}" predict
 expect_bad horizon-negative "{$PRED, \"tilt_rate\": [5, \"deg/s\"], \"horizon\": [-1, \"s\"]}" predict
