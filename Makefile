@@ -47,9 +47,9 @@ test-sanitized: deps
 test-asan: test-sanitized
 
 # The libFuzzer targets (tests/fuzz/, docs/fuzzing.md), built with clang in
-# build-fuzz/ (clang's own warnings are not made fatal: gcc's builds are).
+# build-fuzz/, warnings fatal as in the gcc builds.
 fuzz-build: deps
-	@CC=clang cmake -S . -B build-fuzz -DTILTWIN_FUZZ=ON $(CMAKE_ARGS) >/dev/null
+	@CC=clang cmake -S . -B build-fuzz -DTILTWIN_WERROR=ON -DTILTWIN_FUZZ=ON $(CMAKE_ARGS) >/dev/null
 	@cmake --build build-fuzz -j $(JOBS) --target tiltwin_fuzz
 
 # Each target for 3 s from its seed corpus: a crash, leak or sanitizer report fails.

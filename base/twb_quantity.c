@@ -97,7 +97,8 @@ int twb_unit_find(const char *u, twb_kind *kind, double *to_si)
 }
 
 /* Writes "field 'PATH': problem" into err; returns code. */
-static int qfail(char *err, size_t errlen, int code, const char *path, const char *fmt, ...)
+__attribute__((format(printf, 5, 6))) static int qfail(char *err, size_t errlen, int code, const char *path,
+                                                        const char *fmt, ...)
 {
   char msg[320];
   va_list ap;

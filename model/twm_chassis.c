@@ -86,7 +86,7 @@ typedef struct ctx {
 
 /* Writes "FILE: field 'path': problem" (FILE omitted when c->file is NULL)
  * and returns code. */
-static int fail(const ctx *c, int code, const char *path, const char *fmt, ...)
+__attribute__((format(printf, 4, 5))) static int fail(const ctx *c, int code, const char *path, const char *fmt, ...)
 {
   char msg[256];
   va_list ap;

@@ -19,7 +19,8 @@ twp_ode_diag *twp_ode_bind(twp_ode_diag *d)
   return old;
 }
 
-static void report(const char *kind, int num, const char *msg, va_list ap)
+/* msg is ODE's printf format for ap. */
+__attribute__((format(printf, 3, 0))) static void report(const char *kind, int num, const char *msg, va_list ap)
 {
   char text[160];
   vsnprintf(text, sizeof text, msg, ap);
@@ -34,18 +35,18 @@ static void report(const char *kind, int num, const char *msg, va_list ap)
 }
 
 /* Fatal in ODE (it exits after the handler returns): say who and when. */
-static void on_error(int num, const char *msg, va_list ap)
+__attribute__((format(printf, 2, 0))) static void on_error(int num, const char *msg, va_list ap)
 {
   report("error", num, msg, ap);
 }
 
-static void on_debug(int num, const char *msg, va_list ap)
+__attribute__((format(printf, 2, 0))) static void on_debug(int num, const char *msg, va_list ap)
 {
   report("internal error", num, msg, ap);
 }
 
 /* Non-fatal: counted; the vehicle reports them with its step. */
-static void on_message(int num, const char *msg, va_list ap)
+__attribute__((format(printf, 2, 0))) static void on_message(int num, const char *msg, va_list ap)
 {
   report("message", num, msg, ap);
 }

@@ -22,7 +22,8 @@ typedef struct twp__sctx {
 } twp__sctx;
 
 /* Records the first error as "FILE: field 'FIELD': problem". */
-void twp__sc_fail(twp__sctx *c, int code, const char *field, const char *fmt, ...);
+void twp__sc_fail(twp__sctx *c, int code, const char *field, const char *fmt, ...)
+  __attribute__((format(printf, 4, 5)));
 
 /* out = "prefix.key" ("key" for prefix ""). */
 void twp__sc_join(char *out, size_t n, const char *prefix, const char *key);
