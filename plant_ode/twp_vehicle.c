@@ -186,7 +186,12 @@ int twp_vehicle_step(twp_vehicle *v)
   memcpy(v->vO_prev, vO, sizeof v->vO_prev);
   if (!twb_finite3(pO) || !twb_finite3(v->aO))
     return TWB_EODE;
-  return fabs(twp__tilt(v, NULL)) > v->s->tipover_angle ? TWP_STEP_TIPPED : 0;
+  return twp_vehicle_tipped(v) ? TWP_STEP_TIPPED : 0;
+}
+
+int twp_vehicle_tipped(const twp_vehicle *v)
+{
+  return fabs(twp__tilt(v, NULL)) > v->s->tipover_angle;
 }
 
 void twp_vehicle_solver_stats(const twp_vehicle *v, twp_solver_stats *out)

@@ -41,6 +41,10 @@ void twp_vehicle_destroy(twp_vehicle *v);
  * Returns 0, TWP_STEP_TIPPED or TWB_EODE (ODE's reason on stderr). */
 int twp_vehicle_step(twp_vehicle *v);
 
+/* 1 when the vehicle has tipped over (|tilt| beyond its scenario's
+ * tipover angle: the step that got there returned TWP_STEP_TIPPED), else 0. */
+int twp_vehicle_tipped(const twp_vehicle *v);
+
 /* Simulated time since the vehicle's start, s (a whole number of steps). */
 double twp_vehicle_time(const twp_vehicle *v);
 

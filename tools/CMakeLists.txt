@@ -1,2 +1,3 @@
-# tools/: command-line programs over the libraries below (tiltwin-calc).
+# tools/: command-line programs over the libraries below (tiltwin-calc, tiltwin-score).
 add_subdirectory(calc)
+add_subdirectory(score)

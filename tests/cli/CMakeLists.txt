@@ -9,6 +9,7 @@ set(cli_programs
   "$<TARGET_FILE:tiltwin-twin>||--chassis|--points abc|--threads 1.5|--domain x"
   "$<TARGET_FILE:tiltwin-monitor>||--log|--monitor-id 1.5|--div-angle abc|--domain x"
   "$<TARGET_FILE:tiltwin-calc>|margins|"
-  "$<TARGET_FILE:tiltwin-reproduce>||--out")
+  "$<TARGET_FILE:tiltwin-reproduce>||--out"
+  "$<TARGET_FILE:tiltwin-score>||--duration|--seed 1.5|--duration abc")
 add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh ${PROJECT_VERSION} ${cli_programs})
 set_tests_properties(test_cli PROPERTIES TIMEOUT 120)

@@ -1,0 +1,95 @@
+#include <string.h>
+/* tiltwin-score's library: plant -> engine -> monitor core in one process,
+ * scored against the truth, on shipped scenarios whose outcome is known. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+
+#include "tw_test.h"
+#include "tws_score.h"
+
+#define SCEN TILTWIN_SOURCE_DIR "/config/scenarios/"
+
+static void run(const char *const *paths, int n, tws_result *r)
+{
+  tws_opts o = {.scenarios = paths, .n_scenarios = n};
+  char err[256];
+  int rc = tws_run(&o, r, err, sizeof err);
+  if (rc != 0)
+    print_error("%s\n", err);
+  assert_int_equal(rc, 0);
+}
+
+/* A machine standing still on flat ground: nothing to alert, and the
+ * estimate matches the truth on every sample. */
+static void test_idle_is_quiet(void **state)
+{
+  (void)state;
+  const char *p[] = {SCEN "idle_flat.json"};
+  tws_result r;
+  run(p, 1, &r);
+  assert_int_equal(r.n, 1);
+  const tws_vehicle *v = &r.v[0];
+  for (int k = 0; k < TWMON_NKINDS; k++)
+    assert_int_equal(v->raised[k], 0);
+  assert_false(v->tipped);
+  assert_true(isnan(tws_lead(v)));
+  assert_true(v->compared > 100);
+  assert_double_equal(tws_loaded_share(v), 1.0, 0.0);
+  assert_true(tws_margin_rms(v) < 1e-3);
+  tws_result_free(&r);
+}
+
+/* The slope tip-over beside an idle machine: the tip-over is seen, its CoM
+ * crosses the axis before the tilt reaches the tipover angle, TIP_IMMINENT
+ * comes before the crossing, and only that vehicle alerts. */
+static void test_slope_tips(void **state)
+{
+  (void)state;
+  const char *p[] = {SCEN "slope_tipover.json", SCEN "demo/idle.json"};
+  tws_result r;
+  run(p, 2, &r);
+  assert_int_equal(r.n, 2);
+  const tws_vehicle *v = &r.v[0], *idle = &r.v[1];
+  assert_true(v->tipped);
+  assert_true(v->cross_t > 1.0 && v->cross_t < v->tip_t);
+  assert_true(v->tip_t < 5.0);
+  assert_true(v->peak_tilt > 0.5);
+  assert_int_equal(v->raised[tiltwin_ALERT_TIP_IMMINENT], 1);
+  assert_true(tws_lead(v) > 0.2 && tws_lead(v) < 3.0);
+  assert_true(v->imminent_ttt > 0.0 && v->imminent_ttt < 3.0);
+  assert_double_equal(tws_true_ttt(v), v->cross_t - v->first_raise_t[tiltwin_ALERT_TIP_IMMINENT], 1e-12);
+  assert_int_equal(v->raised[tiltwin_ALERT_STALE_PLANT], 0); /* it left the fleet: no stale alert */
+  assert_true(tws_loaded_share(v) > 0.5 && tws_loaded_share(v) <= 1.0);
+  assert_false(idle->tipped);
+  for (int k = 0; k < TWMON_NKINDS; k++)
+    assert_int_equal(idle->raised[k], 0);
+  tws_result_free(&r);
+}
+
+static void test_bad_file(void **state)
+{
+  (void)state;
+  const char *p[] = {TILTWIN_SOURCE_DIR "/tests/score/no_such_scenario.json"};
+  tws_opts o = {.scenarios = p, .n_scenarios = 1};
+  tws_result r;
+  char err[256] = "";
+  assert_int_equal(tws_run(&o, &r, err, sizeof err), 2);
+  assert_non_null(strstr(err, "no_such_scenario.json"));
+  tws_result_free(&r);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(test_idle_is_quiet),
+    cmocka_unit_test(test_slope_tips),
+    cmocka_unit_test(test_bad_file),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,144 @@
+/* tiltwin-score: runs scenarios through the plant, the twin's engine and the
+ * monitor's core in one process (no DDS, simulated time) and prints, per
+ * vehicle, what the alerts and the estimates got right against the truth. */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include <cjson/cJSON.h>
+
+#include "twb_cli.h"
+#include "tws_score.h"
+
+#define PROG "tiltwin-score"
+
+typedef struct opts {
+  tws_opts run;
+  int json;
+} opts;
+
+static void usage(FILE *f)
+{
+  fputs("usage: tiltwin-score SCENARIO [SCENARIO...] [--duration S] [--seed N] [--json]\n"
+        "       tiltwin-score --help | --version\n"
+        "Runs the scenarios beside each other on one simulated clock through the plant,\n"
+        "the twin's engine and the monitor's core (default configurations) and prints per\n"
+        "vehicle: alerts raised by kind; for a tip-over, when the CoM crossed the tilt axis,\n"
+        "the lead of TIP_IMMINENT before it and the predicted against the true time to tip;\n"
+        "the share of samples with the same loaded wheels as the truth; the static margin\n"
+        "error (rms, max). --json: one JSON object per vehicle and line.\n",
+        f);
+}
+
+enum { OPT_DURATION = 256, OPT_SEED, OPT_JSON };
+
+static const struct option OPTIONS[] = {
+  TWB_CLI_LONG_OPTIONS,
+  {"duration", required_argument, NULL, OPT_DURATION},
+  {"seed", required_argument, NULL, OPT_SEED},
+  {"json", no_argument, NULL, OPT_JSON},
+  {NULL, 0, NULL, 0},
+};
+
+static int apply(void *user, int c)
+{
+  opts *o = user;
+  long long seed;
+  switch (c) {
+  case OPT_DURATION: return twb_cli_number(PROG, "--duration", optarg, 0.01, 1e6, &o->run.duration);
+  case OPT_SEED:
+    if (twb_cli_whole(PROG, "--seed", optarg, 0, 9007199254740991LL, &seed) != 0)
+      return -1;
+    o->run.seed = (uint64_t)seed;
+    o->run.have_seed = 1;
+    return 0;
+  case OPT_JSON: o->json = 1; return 0;
+  default: return twb_cli_bad_option(PROG, c, NULL);
+  }
+}
+
+/* NaN as JSON null. */
+static void add_num(cJSON *o, const char *k, double x)
+{
+  if (isfinite(x))
+    cJSON_AddNumberToObject(o, k, x);
+  else
+    cJSON_AddNullToObject(o, k);
+}
+
+static int print_json(const tws_vehicle *v)
+{
+  cJSON *o = cJSON_CreateObject(), *r = cJSON_AddObjectToObject(o, "raised");
+  char *s;
+  cJSON_AddNumberToObject(o, "vehicle", v->vehicle_id);
+  cJSON_AddBoolToObject(o, "tipped", v->tipped);
+  add_num(o, "tip_t_s", v->tip_t);
+  add_num(o, "cross_t_s", v->cross_t);
+  add_num(o, "peak_tilt_rad", v->peak_tilt);
+  for (int k = 0; k < TWMON_NKINDS; k++)
+    cJSON_AddNumberToObject(r, twmon_kind_name(k), v->raised[k]);
+  add_num(o, "imminent_t_s", v->first_raise_t[1]);
+  add_num(o, "imminent_time_to_tip_s", v->imminent_ttt);
+  add_num(o, "true_time_to_tip_s", tws_true_ttt(v));
+  add_num(o, "lead_s", tws_lead(v));
+  add_num(o, "loaded_same_share", tws_loaded_share(v));
+  add_num(o, "margin_rms_m", tws_margin_rms(v));
+  add_num(o, "margin_max_m", v->margin_n ? v->margin_max : NAN);
+  cJSON_AddNumberToObject(o, "compared", (double)v->compared);
+  if ((s = cJSON_PrintUnformatted(o)) == NULL) {
+    cJSON_Delete(o);
+    return -1;
+  }
+  puts(s);
+  free(s);
+  cJSON_Delete(o);
+  return 0;
+}
+
+static void print_text(const tws_vehicle *v)
+{
+  printf("vehicle %u:", (unsigned)v->vehicle_id);
+  for (int k = 0; k < TWMON_NKINDS; k++)
+    printf(" %s %u", twmon_kind_name(k), (unsigned)v->raised[k]);
+  printf("\n  ");
+  if (v->tipped)
+    printf("tipped over at %.3f s, CoM over the axis at %.3f s; TIP_IMMINENT first at %.3f s "
+           "predicting %.3f s (true %.3f s), lead %.3f s\n  ",
+           v->tip_t, v->cross_t, v->first_raise_t[1], v->imminent_ttt, tws_true_ttt(v), tws_lead(v));
+  else
+    printf("no tip-over, largest tilt %.2f deg\n  ", v->peak_tilt * 57.29577951308232);
+  printf("same loaded wheels %.1f %% of %llu samples; static margin error rms %.4f m, max %.4f m\n",
+         100.0 * tws_loaded_share(v), (unsigned long long)v->compared, tws_margin_rms(v),
+         v->margin_n ? v->margin_max : NAN);
+}
+
+int main(int argc, char *argv[])
+{
+  opts o = {0};
+  tws_result r;
+  char err[512];
+  int first, rc = twb_cli_parse(PROG, argc, argv, OPTIONS, usage, apply, &o, &first);
+  if (rc != 0)
+    return rc == 1 ? 0 : TWB_CLI_BAD;
+  if (first >= argc) {
+    fprintf(stderr, PROG ": no scenario given (see --help)\n");
+    return TWB_CLI_BAD;
+  }
+  o.run.scenarios = (const char *const *)(argv + first);
+  o.run.n_scenarios = argc - first;
+  rc = tws_run(&o.run, &r, err, sizeof err);
+  if (rc != 0) {
+    fprintf(stderr, PROG ": %s\n", err);
+    tws_result_free(&r);
+    return rc == 2 ? TWB_CLI_BAD : 1;
+  }
+  for (size_t i = 0; i < r.n; i++)
+    if (o.json ? print_json(&r.v[i]) != 0 : (print_text(&r.v[i]), 0))
+      rc = 1;
+  if (!o.json)
+    printf("%.3f s simulated, %llu estimates, %llu samples rejected, %llu model errors\n", r.sim_time,
+           (unsigned long long)r.estimates, (unsigned long long)r.rejected, (unsigned long long)r.model_errors);
+  tws_result_free(&r);
+  return rc;
+}

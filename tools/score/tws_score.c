@@ -1,0 +1,266 @@
+/* tws_score: plant -> engine -> monitor core in one process, scored against
+ * the plant's truth sample by sample. */
+#include "tws_score.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "twb_error.h"
+#include "twmon_core.h"
+#include "twp_run.h"
+#include "twt_engine.h"
+
+typedef struct track {
+  tws_vehicle s;
+  double neg_start;     /* s, start of the current stretch of negative true static margin; NaN */
+  double neg_lead_raise; /* s, the last TIP_IMMINENT raise at or before neg_start */
+  double last_imminent; /* s, the last TIP_IMMINENT raise so far */
+} track;
+
+typedef struct ctx {
+  twt_engine *eng;
+  twmon *mon;
+  track *v;
+  size_t n, cap;
+  track *cur;           /* the vehicle whose sample is being processed (emit's) */
+  int imminent_raised;  /* emit saw a TIP_IMMINENT raise for cur */
+  tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  int rc;
+  char *err;
+  size_t errlen;
+} ctx;
+
+static double sec(int64_t t_ns) { return (double)t_ns * 1e-9; }
+
+static track *find(ctx *c, uint32_t id)
+{
+  for (size_t i = 0; i < c->n; i++)
+    if (c->v[i].s.vehicle_id == id)
+      return &c->v[i];
+  if (c->n == c->cap) {
+    size_t cap = c->cap ? 2 * c->cap : 8;
+    track *nv = realloc(c->v, cap * sizeof *nv);
+    if (nv == NULL)
+      return NULL;
+    c->v = nv;
+    c->cap = cap;
+  }
+  track *t = &c->v[c->n++];
+  memset(t, 0, sizeof *t);
+  t->s.vehicle_id = id;
+  t->s.tip_t = t->s.cross_t = t->s.imminent_ttt = t->s.imminent_last_t = NAN;
+  for (int k = 0; k < TWMON_NKINDS; k++)
+    t->s.first_raise_t[k] = NAN;
+  t->neg_start = t->neg_lead_raise = t->last_imminent = NAN;
+  return t;
+}
+
+/* The monitor's emit: every alert is recorded here, none is refused. */
+static int emit(void *ud, const tiltwin_Alert *a)
+{
+  ctx *c = ud;
+  track *t = c->cur != NULL && c->cur->s.vehicle_id == a->vehicle_id ? c->cur : find(c, a->vehicle_id);
+  if (t == NULL)
+    return TWB_ENOMEM;
+  if (a->state != tiltwin_ALERT_RAISED || (int)a->kind < 0 || (int)a->kind >= TWMON_NKINDS)
+    return 0;
+  t->s.raised[a->kind]++;
+  if (isnan(t->s.first_raise_t[a->kind]))
+    t->s.first_raise_t[a->kind] = sec(a->raise_t_ns);
+  if (a->kind == tiltwin_ALERT_TIP_IMMINENT) {
+    t->last_imminent = sec(a->raise_t_ns);
+    c->imminent_raised = t == c->cur;
+  }
+  return 0;
+}
+
+static int fail(ctx *c, int rc, const char *what, uint32_t id)
+{
+  snprintf(c->err, c->errlen, "vehicle %u: %s (%s)", (unsigned)id, what, twb_strerror(rc));
+  c->rc = rc;
+  return rc;
+}
+
+/* The estimate against the truth of the same sample. */
+static void compare(tws_vehicle *s, const tiltwin_TwinEstimate *e, const tiltwin_PlantTruth *tr)
+{
+  int same = 1;
+  for (int k = 0; k < 4; k++)
+    same &= e->in_contact[k] == tr->in_contact[k];
+  s->compared++;
+  s->same_loaded += (uint64_t)same;
+  if (isfinite(e->static_margin) && isfinite(tr->static_margin)) {
+    double d = e->static_margin - tr->static_margin;
+    s->margin_n++;
+    s->margin_sumsq += d * d;
+    s->margin_max = fmax(s->margin_max, fabs(d));
+  }
+}
+
+static int estimate(ctx *c, track *t, const tiltwin_ChassisState *st, const tiltwin_PlantTruth *tr, int64_t now)
+{
+  tiltwin_TwinEstimate est;
+  char detail[160];
+  int first, rc;
+  memset(&est, 0, sizeof est);
+  est.trajectory._buffer = c->traj;
+  est.trajectory._maximum = tiltwin_MAX_PRED;
+  rc = twmon_on_state(c->mon, st, now, &first, detail, sizeof detail);
+  if (rc != 0 && rc != TWB_EREJECTED)
+    return fail(c, rc, "the monitor failed on a state", st->vehicle_id);
+  rc = twt_engine_process(c->eng, st, &est, NULL);
+  if (rc != 0)
+    return 0; /* rejected or unusable: counted by the engine, as the twin would */
+  c->imminent_raised = 0;
+  rc = twmon_on_estimate(c->mon, &est, now, NULL, 0);
+  if (rc != 0 && rc != TWB_EREJECTED)
+    return fail(c, rc, "the monitor failed on an estimate", st->vehicle_id);
+  if (c->imminent_raised && isnan(t->s.imminent_ttt))
+    t->s.imminent_ttt = est.time_to_tip;
+  compare(&t->s, &est, tr);
+  return 0;
+}
+
+/* The truth's tilt, margin stretches and tip-over. */
+static void follow_truth(track *t, const tiltwin_PlantTruth *tr, int tipped)
+{
+  double now = sec(tr->t_ns);
+  t->s.peak_tilt = fmax(t->s.peak_tilt, fabs(tr->tilt_angle));
+  if (isfinite(tr->static_margin)) {
+    if (tr->static_margin >= 0.0) {
+      t->neg_start = NAN;
+    } else if (isnan(t->neg_start)) {
+      t->neg_start = now;
+      t->neg_lead_raise = t->last_imminent;
+    }
+  }
+  if (tipped && !t->s.tipped) {
+    t->s.tipped = 1;
+    t->s.tip_t = now;
+    t->s.cross_t = isnan(t->neg_start) ? now : t->neg_start;
+    t->s.imminent_last_t = isnan(t->neg_start) ? t->last_imminent : t->neg_lead_raise;
+  }
+}
+
+static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_PlantTruth *tr,
+                      const twp_vehicle *v)
+{
+  ctx *c = user;
+  int64_t now = tr->t_ns;
+  int rc;
+  if (c->rc != 0)
+    return;
+  if (c->eng == NULL) {
+    twt_config cfg = twt_default_config();
+    if ((rc = twt_engine_create(twp_vehicle_chassis(v), &cfg, &c->eng)) != 0) {
+      fail(c, rc, "creating the twin's engine failed", tr->vehicle_id);
+      return;
+    }
+  }
+  if ((c->cur = find(c, tr->vehicle_id)) == NULL) {
+    fail(c, TWB_ENOMEM, "out of memory", tr->vehicle_id);
+    return;
+  }
+  if (st != NULL && estimate(c, c->cur, st, tr, now) != 0)
+    return;
+  twmon_sweep_stale(c->mon, now);
+  follow_truth(c->cur, tr, twp_vehicle_tipped(v));
+  if (c->cur->s.tipped) { /* the plant disposes a vehicle that tipped over: it leaves */
+    twmon_vehicle_left(c->mon, tr->vehicle_id);
+    twt_engine_forget(c->eng, tr->vehicle_id);
+  }
+}
+
+static int by_id(const void *a, const void *b)
+{
+  uint32_t x = ((const tws_vehicle *)a)->vehicle_id, y = ((const tws_vehicle *)b)->vehicle_id;
+  return (x > y) - (x < y);
+}
+
+static int collect(ctx *c, tws_result *r)
+{
+  twt_counters k;
+  if ((r->v = calloc(c->n ? c->n : 1, sizeof *r->v)) == NULL)
+    return TWB_ENOMEM;
+  for (size_t i = 0; i < c->n; i++)
+    r->v[i] = c->v[i].s;
+  r->n = c->n;
+  qsort(r->v, r->n, sizeof *r->v, by_id);
+  if (c->eng != NULL) {
+    twt_engine_counters(c->eng, &k, NULL);
+    r->estimates = k.estimates;
+    r->rejected = k.rejected;
+    r->model_errors = k.model_errors;
+  }
+  return 0;
+}
+
+int tws_run(const tws_opts *o, tws_result *r, char *err, size_t errlen)
+{
+  ctx c = {.err = err, .errlen = errlen};
+  twmon_config mcfg = twmon_config_default();
+  twp_run_opts po;
+  twp_run_stats st;
+  int rc;
+  memset(r, 0, sizeof *r);
+  if (o->n_scenarios < 1) {
+    snprintf(err, errlen, "no scenario given");
+    return 2;
+  }
+  if ((c.mon = twmon_create(&mcfg, emit, &c)) == NULL) {
+    snprintf(err, errlen, "out of memory creating the monitor");
+    return TWB_ENOMEM;
+  }
+  twp_run_opts_default(&po);
+  po.scenario = o->scenarios[0];
+  po.more = o->scenarios + 1;
+  po.n_more = o->n_scenarios - 1;
+  po.use_dds = 0;
+  po.realtime = 0;
+  po.duration = o->duration;
+  po.have_seed = o->have_seed;
+  po.seed = o->seed;
+  po.on_sample = on_sample;
+  po.user = &c;
+  rc = twp_run(&po, &st, err, errlen);
+  if (rc == TWP_RUN_BADINPUT)
+    rc = 2;
+  else if (rc == 0 && c.rc != 0)
+    rc = c.rc;
+  else if (rc == 0)
+    rc = collect(&c, r);
+  r->sim_time = st.sim_time;
+  twt_engine_destroy(c.eng);
+  twmon_destroy(c.mon);
+  free(c.v);
+  return rc;
+}
+
+void tws_result_free(tws_result *r)
+{
+  free(r->v);
+  r->v = NULL;
+  r->n = 0;
+}
+
+double tws_lead(const tws_vehicle *v)
+{
+  return v->tipped ? v->cross_t - v->imminent_last_t : NAN;
+}
+
+double tws_true_ttt(const tws_vehicle *v)
+{
+  return v->tipped ? v->cross_t - v->first_raise_t[tiltwin_ALERT_TIP_IMMINENT] : NAN;
+}
+
+double tws_margin_rms(const tws_vehicle *v)
+{
+  return v->margin_n ? sqrt(v->margin_sumsq / (double)v->margin_n) : NAN;
+}
+
+double tws_loaded_share(const tws_vehicle *v)
+{
+  return v->compared ? (double)v->same_loaded / (double)v->compared : NAN;
+}

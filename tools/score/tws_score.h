@@ -1,0 +1,64 @@
+/* tws_score: runs scenarios through the plant, the twin's engine and the
+ * monitor's core in one process, on the plant's simulated clock (no DDS,
+ * deterministic), and scores each vehicle's alerts and estimates against the
+ * plant's truth: what tiltwin-score prints and what a campaign is made of. */
+#ifndef TWS_SCORE_H
+#define TWS_SCORE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "twmon_alert.h"
+
+/* One vehicle's score. Times are s of simulated time; NaN when the event did
+ * not happen. */
+typedef struct tws_vehicle {
+  uint32_t vehicle_id;
+  int tipped;              /* 1 when the plant's tilt passed its tipover angle */
+  double tip_t;            /* s, when it did */
+  double cross_t;          /* s, the CoM over the tilt axis: start of the last stretch of
+                              negative true static margin before the tip-over */
+  double peak_tilt;        /* rad, largest |true tilt| */
+  uint32_t raised[TWMON_NKINDS]; /* alerts raised, by kind */
+  double first_raise_t[TWMON_NKINDS]; /* s, the first raise of each kind */
+  double imminent_ttt;     /* s, time_to_tip of the estimate that raised the first TIP_IMMINENT */
+  double imminent_last_t;  /* s, the last TIP_IMMINENT raise at or before cross_t (the lead's) */
+  uint64_t compared;       /* estimates compared with the truth of their sample */
+  uint64_t same_loaded;    /* ... with the same set of loaded wheels */
+  uint64_t margin_n;       /* ... whose static margins are both finite */
+  double margin_sumsq;     /* m^2, sum of squared static margin errors (twin - truth) */
+  double margin_max;       /* m, largest |error| */
+} tws_vehicle;
+
+typedef struct tws_opts {
+  const char *const *scenarios; /* run beside each other on one clock, as tiltwin-plant runs them */
+  int n_scenarios;
+  double duration;              /* s per vehicle; <= 0: the scenarios' */
+  int have_seed;
+  uint64_t seed;
+} tws_opts;
+
+typedef struct tws_result {
+  size_t n;                     /* vehicles */
+  tws_vehicle *v;               /* sorted by id; owned, tws_result_free */
+  uint64_t estimates, rejected, model_errors;
+  double sim_time;              /* s */
+} tws_result;
+
+/* Runs o and scores it into *r. Returns 0, 2 (a bad scenario file: err says
+ * why) or another non-zero value (the plant, the engine or the monitor
+ * failed; err says which). r is always safe to free afterwards. */
+int tws_run(const tws_opts *o, tws_result *r, char *err, size_t errlen);
+
+void tws_result_free(tws_result *r);
+
+/* The lead of TIP_IMMINENT before the CoM crossed the axis (s), the true
+ * time left at the first TIP_IMMINENT (s), the rms static margin error (m)
+ * and the share of samples with the same loaded wheels (1); NaN when the
+ * run has nothing to measure it on. */
+double tws_lead(const tws_vehicle *v);
+double tws_true_ttt(const tws_vehicle *v);
+double tws_margin_rms(const tws_vehicle *v);
+double tws_loaded_share(const tws_vehicle *v);
+
+#endif
