@@ -30,25 +30,38 @@ static int input_ok(const twm_margin_input *in)
   return 1;
 }
 
+/* The work (J) to turn the CoM about edge e's tip axis into the plane
+ * through the edge along up (N: the opposite of the constant load the
+ * support carries, m g ez statically), and in *tip_angle that rotation (rad,
+ * negative when the CoM is already past the plane). The CoM moves on a
+ * circle of radius |R| about the edge, so only the part of up normal to the
+ * edge works: |up_n| (|R| - R . unit(up_n)). Signed like the tip angle. */
+static double barrier(const twm_edge *e, const double up[3], double *tip_angle)
+{
+  const double *u = e->tip_axis;
+  double R[3], un[3], rz[3];
+  for (int k = 0; k < 3; k++)
+    R[k] = -e->l[k];
+  twb_axpy(up, -twb_dot(u, up), u, un);
+  double f = twb_norm(un);
+  if (!(f > 0.0)) { /* a load along the edge does not resist turning about it */
+    *tip_angle = 0.0;
+    return 0.0;
+  }
+  twb_cross(R, un, rz);
+  *tip_angle = atan2(twb_dot(rz, u), twb_dot(R, un));
+  double work = f * twb_norm(R) - twb_dot(R, un);
+  return *tip_angle >= 0.0 ? work : -work;
+}
+
 /* Static margin, tip angle, (N)ESM and SSF of edge e for CoM x_c. */
 static void energy_margins(const twm_edge *e, const double x_c[3], double m, double g,
                            twm_edge_margin *out)
 {
-  const double *u = e->tip_axis;
-  double d[3], R[3], zp[3], rz[3];
+  double d[3], up[3] = {0.0, 0.0, 1.0};
   twb_sub(x_c, e->p, d);
   out->static_margin = twb_dot(d, e->inward);
-  for (int k = 0; k < 3; k++)
-    R[k] = -e->l[k];
-  /* zp: the vertical projected on the plane normal to the edge */
-  double zu = u[2];
-  zp[0] = -zu * u[0];
-  zp[1] = -zu * u[1];
-  zp[2] = 1.0 - zu * zu;
-  twb_cross(R, zp, rz);
-  out->tip_angle = atan2(twb_dot(rz, u), twb_dot(R, zp));
-  double rise = twb_norm(R) * sqrt(fmax(0.0, 1.0 - zu * zu)) - R[2];
-  out->nesm = out->tip_angle >= 0.0 ? rise : -rise;
+  out->nesm = barrier(e, up, &out->tip_angle);
   out->esm = m * g * out->nesm;
   out->ssf = tan(out->tip_angle);
 }
@@ -85,10 +98,14 @@ static void force_angle(const twm_edge *e, const double f_r[3], const double n_r
   out->force_angle_measure = out->force_angle * twb_norm(dv) * fn;
 }
 
-/* Axis inertia, angular momentum about the edge, dynamic energy margin. */
+/* Axis inertia, angular momentum about the edge, dynamic energy margin:
+ * the work to tip over the edge against the load the support carries now,
+ * f_r = m (g - a) + external force (Ghasempoor and Sepehri's effective
+ * gravity), less the tilting energy already heading there. */
 static void dynamic_margin(const twm_edge *e, const double x_c[3], const twm_margin_input *in,
-                           twm_edge_margin *out)
+                           const double f_r[3], twm_edge_margin *out)
 {
+  double up[3] = {-f_r[0], -f_r[1], -f_r[2]}, tip;
   const double *u = e->tip_axis;
   double r[3], uxr[3], Iu[3], Iw[3], rxv[3];
   twb_sub(x_c, e->p, r);
@@ -99,7 +116,7 @@ static void dynamic_margin(const twm_edge *e, const double x_c[3], const twm_mar
   twb_cross(r, in->vel, rxv);
   out->axis_momentum = twb_dot(u, Iw) + in->mass * twb_dot(u, rxv);
   double L = out->axis_momentum;
-  out->dyn_energy = out->esm;
+  out->dyn_energy = barrier(e, up, &tip);
   if (L > 0.0 && out->axis_inertia > 0.0)
     out->dyn_energy -= L * L / (2.0 * out->axis_inertia);
 }
@@ -155,7 +172,7 @@ int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_ma
   for (int i = 0; i < s->n; i++) {
     energy_margins(&s->edge[i], s->com, in->mass, in->gravity, &out->edge[i]);
     force_angle(&s->edge[i], f_r, in->moment, &out->edge[i]);
-    dynamic_margin(&s->edge[i], s->com, in, &out->edge[i]);
+    dynamic_margin(&s->edge[i], s->com, in, f_r, &out->edge[i]);
   }
   overall(out);
   out->ltr = load_transfer(in);

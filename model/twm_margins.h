@@ -33,7 +33,8 @@ typedef struct twm_edge_margin {
   double force_angle_measure; /* N m rad, beta_i = theta_i |d_i| |f_i*| */
   double axis_inertia;   /* kg m^2, I_a = u^T I_c u + m |u x (x_c - p_i)|^2 */
   double axis_momentum;  /* kg m^2/s, angular momentum about the edge, positive tipping outward */
-  double dyn_energy;     /* J, esm - L^2 / (2 I_a) when L > 0 (tipping outward), else esm */
+  double dyn_energy;     /* J, the esm under the effective load f = m (g - a) + force, less
+                            L^2 / (2 I_a) when L > 0 (tipping outward) */
   double ssf;            /* 1, static stability factor of this edge: horizontal / vertical CoM offset */
 } twm_edge_margin;
 

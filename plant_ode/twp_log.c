@@ -162,6 +162,7 @@ int twp_log_truth(twp_log *log, const tiltwin_PlantTruth *tr, double table_tilt)
   add_num(&r, "tilt_angle", tr->tilt_angle);
   add_num(&r, "tilt_rate", tr->tilt_rate);
   add_num(&r, "static_margin", tr->static_margin);
+  add_num(&r, "dyn_energy_margin", tr->dyn_energy_margin);
   add_num(&r, "active_faults", tr->active_faults);
   add_num(&r, "table_tilt", table_tilt);
   return emit(log, &r);

@@ -46,6 +46,8 @@ typedef struct vslot {
   int pending;              /* a command waits for its time */
   int64_t pending_t_ns;
   twp_command cmd;
+  int64_t doomed_ns;        /* ns, start of the stretch of negative true dynamic energy margin
+                               the vehicle is in; -1: none */
 } vslot;
 
 typedef struct run_ctx {
@@ -190,6 +192,7 @@ static int make_vehicle(run_ctx *r, const group *gr, int i)
   int rc;
   vs->grp = gr;
   vs->id = gr->s.base_id + (uint32_t)i;
+  vs->doomed_ns = -1;
   if (find_vehicle(r, vs->id) != NULL) {
     snprintf(r->err, r->errlen, "%s: vehicle id %u is already taken by another scenario of this run",
              gr->s.path, (unsigned)vs->id);
@@ -312,6 +315,10 @@ static int sample(run_ctx *r, vslot *vs, double T)
   twp_faults_apply(&vs->faults, &st);
   if ((rc = route_state(r, vs, &st, T, &published)) != 0)
     return rc;
+  if (!(tr.dyn_energy_margin < 0.0))
+    vs->doomed_ns = -1;
+  else if (vs->doomed_ns < 0)
+    vs->doomed_ns = tr.t_ns;
   if (r->log != NULL)
     twp_log_truth(r->log, &tr, twp_vehicle_table_tilt(vs->v));
   if (r->dds != NULL && (rc = twp_dds_write_truth(r->dds, &tr)) != 0) {
@@ -376,6 +383,10 @@ static int tick(run_ctx *r, vslot *vs, long long N)
       return rc;
   if (tipped) {
     r->st.tipped++;
+    /* Told in hindsight: the first instant the true dynamic energy margin
+     * stayed negative until the tip-over, when it became inevitable. */
+    if (r->log != NULL && vs->doomed_ns >= 0)
+      twp_log_event(r->log, vs->id, vs->doomed_ns, "tip_inevitable");
     return finish(r, vs, T, "tipover");
   }
   return vs->steps >= vs->max_steps ? finish(r, vs, T, "finish") : 0;

@@ -60,21 +60,30 @@ double twp__tilt(const twp_vehicle *v, double *rate)
   return atan2(a, b);
 }
 
-void twp_vehicle_com(const twp_vehicle *v, double *mass, double com[3])
+void twp__com_motion(const twp_vehicle *v, double *mass, double com[3], double vel[3])
 {
   dBodyID all[TWP_MAX_BODIES];
-  double m = 0.0, s[3] = {0, 0, 0};
+  double m = 0.0, s[3] = {0, 0, 0}, p[3] = {0, 0, 0};
   int nb = twp__body_list(v, all);
   for (int i = 0; i < nb; i++) {
     dMass bm;
     dBodyGetMass(all[i], &bm);
     m += bm.mass;
     twb_axpy(s, bm.mass, dBodyGetPosition(all[i]), s);
+    twb_axpy(p, bm.mass, dBodyGetLinearVel(all[i]), p);
   }
-  for (int k = 0; k < 3; k++)
+  for (int k = 0; k < 3; k++) {
     com[k] = s[k] / m;
+    if (vel != NULL)
+      vel[k] = p[k] / m;
+  }
   if (mass != NULL)
     *mass = m;
+}
+
+void twp_vehicle_com(const twp_vehicle *v, double *mass, double com[3])
+{
+  twp__com_motion(v, mass, com, NULL);
 }
 
 void twp_vehicle_com_O(const twp_vehicle *v, double com_O[3])
@@ -160,9 +169,15 @@ static void truth_axis(const twp_vehicle *v, const double p[4][3], const int in_
   in.gravity = v->c->gravity;
   rot_x(v->phi, dBodyGetAngularVel(v->front), in.omega); /* the front frame's motion, for the tilting energy */
   rot_x(v->phi, dBodyGetLinearVel(v->front), in.vel);
+  /* the axis under gravity alone (the twin's rule), its margin under the
+   * true load */
   if (twm_margins_compute(&foot, &in, &mg) != 0)
     return;
   e = twm_margins_tip_axis(&foot, &mg, in_contact, NULL);
+  rot_x(v->phi, v->acom, in.accel);
+  if (twm_margins_compute(&foot, &in, &mg) != 0)
+    return;
+  tr->dyn_energy_margin = mg.edge[e].dyn_energy;
   tr->axis_wheels[0] = (uint8_t)foot.edge[e].from;
   tr->axis_wheels[1] = (uint8_t)foot.edge[e].to;
   memcpy(tr->axis_point, foot.edge[e].p, sizeof tr->axis_point); /* in the gravity frame, G */
@@ -183,7 +198,7 @@ static void truth_support(const twp_vehicle *v, const int in_contact[4], const d
   for (int k = 0; k < 4; k++)
     rot_x(v->phi, tr->contact[k], p[k]);
   rot_x(v->phi, com, cg);
-  tr->static_margin = NAN;
+  tr->static_margin = tr->dyn_energy_margin = NAN;
   for (int i = 0; i < 3; i++)
     tr->axis_point[i] = tr->axis_dir[i] = NAN;
   if (twm_support_build(TWB_CM33(p), in_contact, 4, cg, &sup) != 0) {

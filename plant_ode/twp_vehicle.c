@@ -61,6 +61,7 @@ static void set_initial_motion(twp_vehicle *v, const double R[3][3])
 {
   double fwd[3] = {R[0][0], R[1][0], R[2][0]};
   dBodyID all[TWP_MAX_BODIES];
+  double com[3];
   int n = twp__body_list(v, all);
   for (int i = 0; i < n; i++) {
     double u[3];
@@ -70,6 +71,7 @@ static void set_initial_motion(twp_vehicle *v, const double R[3][3])
   for (int k = 0; k < 4; k++)
     v->spin_rate[k] = v->s->speed / v->c->r;
   twp__point_O(v, NULL, v->vO_prev);
+  twp__com_motion(v, NULL, com, v->vcom_prev);
 }
 
 /* The scenario's initial joints into j0, checked against the chassis's
@@ -168,7 +170,7 @@ void twp_vehicle_destroy(twp_vehicle *v)
 
 int twp_vehicle_step(twp_vehicle *v)
 {
-  double h = v->s->step, t = twp_vehicle_time(v), vO[3], pO[3];
+  double h = v->s->step, t = twp_vehicle_time(v), vO[3], pO[3], pc[3], vc[3];
   int rc;
   v->phi = twp_ground_tilt(&v->s->ground, t);
   v->phi_dot = twp_ground_tilt_rate(&v->s->ground, t);
@@ -184,6 +186,10 @@ int twp_vehicle_step(twp_vehicle *v)
   for (int i = 0; i < 3; i++)
     v->aO[i] /= h;
   memcpy(v->vO_prev, vO, sizeof v->vO_prev);
+  twp__com_motion(v, NULL, pc, vc);
+  for (int i = 0; i < 3; i++)
+    v->acom[i] = (vc[i] - v->vcom_prev[i]) / h;
+  memcpy(v->vcom_prev, vc, sizeof v->vcom_prev);
   if (!twb_finite3(pO) || !twb_finite3(v->aO))
     return TWB_EODE;
   return twp_vehicle_tipped(v) ? TWP_STEP_TIPPED : 0;

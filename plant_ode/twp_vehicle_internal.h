@@ -81,6 +81,8 @@ struct twp_vehicle {
   double gvec[3];               /* m/s^2, gravity in G */
   double vO_prev[3];            /* m/s, velocity of O in G at the previous step */
   double aO[3];                 /* m/s^2, acceleration of O in G over the last step */
+  double vcom_prev[3];          /* m/s, velocity of the CoM in G at the previous step */
+  double acom[3];               /* m/s^2, acceleration of the CoM in G over the last step (truth) */
   int touching[4];              /* a contact joint existed in the last step */
   double contact_pos[4][3];     /* m, contact points in G */
   double fn[4];                 /* N, normal forces */
@@ -163,6 +165,8 @@ int twp__physics_step(twp_vehicle *v, double h);
 
 /* Position (m) and velocity (m/s) of O in G; either may be NULL. */
 void twp__point_O(const twp_vehicle *v, double pos[3], double vel[3]);
+/* Mass (kg), CoM (m) and CoM velocity (m/s) of all bodies, in G; vel may be NULL. */
+void twp__com_motion(const twp_vehicle *v, double *mass, double com[3], double vel[3]);
 
 /* Torque (N m) that joint j's feedback fb puts on its body1 about the hinge axis. */
 double twp__hinge_torque(dJointID j, const dJointFeedback *fb);

@@ -299,6 +299,7 @@ static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, con
 static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, twt__estimate *x)
 {
   twm_margin_input in;
+  twm_margins statik;
   int on_pair, rc;
   const int *mask = x->loaded == 3 ? x->in_contact : NULL;
   margin_input(e, s, x, &in);
@@ -313,7 +314,12 @@ static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, 
     return rc;
   }
   x->edge = x->mar.critical_edge;
-  x->tip = twm_margins_tip_axis(&x->foot, &x->foot_mar, x->in_contact, &on_pair);
+  /* The axis is chosen under gravity alone (docs/twin.md: the measured
+   * load, instantaneous or lasting, picks the wrong side in a strike) */
+  memset(in.accel, 0, sizeof in.accel);
+  if ((rc = twm_margins_compute(&x->foot, &in, &statik)) != TWB_OK)
+    return rc;
+  x->tip = twm_margins_tip_axis(&x->foot, &statik, x->in_contact, &on_pair);
   if (on_pair)
     x->edge = x->tip;
   return TWB_OK;

@@ -66,7 +66,7 @@ static const field truth_fields[] = {
   FLD(P_, normal_force, F_F64), FLD(P_, in_contact, F_BOOL), FLD(P_, polygon_n, F_U8),
   FLD(P_, polygon, F_U8), FLD(P_, axis_point, F_F64), FLD(P_, axis_dir, F_F64), FLD(P_, com, F_F64),
   FLD(P_, tilt_angle, F_F64), FLD(P_, tilt_rate, F_F64), FLD(P_, static_margin, F_F64),
-  FLD(P_, active_faults, F_U32), FLD(P_, axis_wheels, F_U8), END};
+  FLD(P_, dyn_energy_margin, F_F64),  FLD(P_, active_faults, F_U32), FLD(P_, axis_wheels, F_U8), END};
 #undef P_
 
 #define C_ tiltwin_ActuatorCommand

@@ -209,6 +209,39 @@ static void test_dynamic_energy_margin(void **state)
   assert_true(m.edge[3].axis_momentum < 0.0);
 }
 
+/* A steady lateral acceleration a_y = g toward +y (a left turn's
+ * centripetal acceleration): the effective load m (g - a) points 45 deg down
+ * to the right, exactly through the right edge from the CoM at (0, 0, 1.3),
+ * so the right edge has no barrier left and the left one m g' (|R| - R . u)
+ * = 2.6 m g; the static ESM does not see it. At a_y = g / 2 the closed form
+ * m (|f_n| |R| - R . f_n) with f_n = (0, a_y, g). */
+static void test_dynamic_energy_effective_gravity(void **state)
+{
+  (void)state;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins m;
+  double g = in.gravity, r = 1.3 * sqrt(2.0);
+  in.mass = 2.0;
+  in.accel[1] = g;
+  rect_margins(&in, &m);
+  assert_double_equal(m.edge[1].dyn_energy, 0.0, 1e-9);
+  assert_double_equal(m.edge[3].dyn_energy, 2.0 * 2.6 * g, 1e-9);
+  assert_double_equal(m.edge[1].esm, 2.0 * g * (r - 1.3), 1e-9);
+  {
+    twm_support sup;
+    assert_int_equal(twm_support_from_polygon(RECT, 4, RECT_COM, &sup), TWB_OK);
+    assert_int_equal(twm_margins_tip_edge(&sup, &m), 1);
+  }
+  in.accel[1] = 0.5 * g;
+  rect_margins(&in, &m);
+  double fn = sqrt(0.25 * g * g + g * g);
+  assert_double_equal(m.edge[1].dyn_energy, 2.0 * (fn * r - 1.3 * (0.5 * g + g)), 1e-9);
+  assert_double_equal(m.edge[3].dyn_energy, 2.0 * (fn * r - 1.3 * (g - 0.5 * g)), 1e-9);
+  in.accel[1] = 1.5 * g; /* past the edge: negative, like the static margins */
+  rect_margins(&in, &m);
+  assert_true(m.edge[1].dyn_energy < 0.0 && m.edge[3].dyn_energy > 0.0);
+}
+
 static void test_load_transfer_ratio(void **state)
 {
   (void)state;
@@ -246,7 +279,8 @@ int main(void)
       cmocka_unit_test(test_rectangle_sanity),     cmocka_unit_test(test_lateral_acceleration),
       cmocka_unit_test(test_moment_term),          cmocka_unit_test(test_slope),
       cmocka_unit_test(test_lifted_wheel),         cmocka_unit_test(test_outside_is_negative),
-      cmocka_unit_test(test_dynamic_energy_margin), cmocka_unit_test(test_load_transfer_ratio),
+      cmocka_unit_test(test_dynamic_energy_margin), cmocka_unit_test(test_dynamic_energy_effective_gravity),
+      cmocka_unit_test(test_load_transfer_ratio),
       cmocka_unit_test(test_bad_input),            cmocka_unit_test(test_tip_axis),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

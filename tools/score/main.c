@@ -25,7 +25,8 @@ static void usage(FILE *f)
         "Runs the scenarios beside each other on one simulated clock through the plant,\n"
         "the twin's engine and the monitor's core (default configurations) and prints per\n"
         "vehicle: alerts raised by kind; for a tip-over, when the CoM crossed the tilt axis,\n"
-        "the lead of TIP_IMMINENT before it and the predicted against the true time to tip;\n"
+        "when it became inevitable (the true dynamic energy margin stayed negative from then),\n"
+        "the lead of TIP_IMMINENT before the crossing and its predicted against the true time to tip;\n"
         "the share of samples with the same loaded wheels as the truth; the static margin\n"
         "error (rms, max). --json: one JSON object per vehicle and line.\n",
         f);
@@ -75,6 +76,8 @@ static int print_json(const tws_vehicle *v)
   cJSON_AddBoolToObject(o, "tipped", v->tipped);
   add_num(o, "tip_t_s", v->tip_t);
   add_num(o, "cross_t_s", v->cross_t);
+  add_num(o, "inevitable_t_s", v->inevitable_t);
+  add_num(o, "imminent_after_inevitable_s", tws_after_inevitable(v));
   add_num(o, "peak_tilt_rad", v->peak_tilt);
   for (int k = 0; k < TWMON_NKINDS; k++)
     cJSON_AddNumberToObject(r, twmon_kind_name(k), v->raised[k]);
@@ -103,9 +106,10 @@ static void print_text(const tws_vehicle *v)
     printf(" %s %u", twmon_kind_name(k), (unsigned)v->raised[k]);
   printf("\n  ");
   if (v->tipped)
-    printf("tipped over at %.3f s, CoM over the axis at %.3f s; TIP_IMMINENT first at %.3f s "
-           "predicting %.3f s (true %.3f s), lead %.3f s\n  ",
-           v->tip_t, v->cross_t, v->first_raise_t[1], v->imminent_ttt, tws_true_ttt(v), tws_lead(v));
+    printf("tipped over at %.3f s, inevitable from %.3f s, CoM over the axis at %.3f s;\n  TIP_IMMINENT first at "
+           "%.3f s (%+.3f s after inevitable) predicting %.3f s (true %.3f s), lead %.3f s\n  ",
+           v->tip_t, v->inevitable_t, v->cross_t, v->first_raise_t[1], tws_after_inevitable(v), v->imminent_ttt,
+           tws_true_ttt(v), tws_lead(v));
   else
     printf("no tip-over, largest tilt %.2f deg\n  ", v->peak_tilt * 57.29577951308232);
   printf("same loaded wheels %.1f %% of %llu samples; static margin error rms %.4f m, max %.4f m\n",

@@ -16,6 +16,7 @@ typedef struct track {
   tws_vehicle s;
   double neg_start;     /* s, start of the current stretch of negative true static margin; NaN */
   double neg_lead_raise; /* s, the last TIP_IMMINENT raise at or before neg_start */
+  double doomed;        /* s, start of the current stretch of negative true dynamic energy margin; NaN */
   double last_imminent; /* s, the last TIP_IMMINENT raise so far */
 } track;
 
@@ -53,7 +54,8 @@ static track *find(ctx *c, uint32_t id)
   t->s.tip_t = t->s.cross_t = t->s.imminent_ttt = t->s.imminent_last_t = NAN;
   for (int k = 0; k < TWMON_NKINDS; k++)
     t->s.first_raise_t[k] = NAN;
-  t->neg_start = t->neg_lead_raise = t->last_imminent = NAN;
+  t->s.inevitable_t = NAN;
+  t->neg_start = t->neg_lead_raise = t->last_imminent = t->doomed = NAN;
   return t;
 }
 
@@ -136,8 +138,13 @@ static void follow_truth(track *t, const tiltwin_PlantTruth *tr, int tipped)
       t->neg_lead_raise = t->last_imminent;
     }
   }
+  if (!(tr->dyn_energy_margin < 0.0))
+    t->doomed = NAN;
+  else if (isnan(t->doomed))
+    t->doomed = now;
   if (tipped && !t->s.tipped) {
     t->s.tipped = 1;
+    t->s.inevitable_t = t->doomed;
     t->s.tip_t = now;
     t->s.cross_t = isnan(t->neg_start) ? now : t->neg_start;
     t->s.imminent_last_t = isnan(t->neg_start) ? t->last_imminent : t->neg_lead_raise;
@@ -248,6 +255,11 @@ void tws_result_free(tws_result *r)
 double tws_lead(const tws_vehicle *v)
 {
   return v->tipped ? v->cross_t - v->imminent_last_t : NAN;
+}
+
+double tws_after_inevitable(const tws_vehicle *v)
+{
+  return v->tipped ? v->first_raise_t[tiltwin_ALERT_TIP_IMMINENT] - v->inevitable_t : NAN;
 }
 
 double tws_true_ttt(const tws_vehicle *v)

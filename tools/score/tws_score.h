@@ -18,6 +18,8 @@ typedef struct tws_vehicle {
   double tip_t;            /* s, when it did */
   double cross_t;          /* s, the CoM over the tilt axis: start of the last stretch of
                               negative true static margin before the tip-over */
+  double inevitable_t;     /* s, the tip-over became inevitable: start of the last stretch of
+                              negative true dynamic energy margin before it */
   double peak_tilt;        /* rad, largest |true tilt| */
   uint32_t raised[TWMON_NKINDS]; /* alerts raised, by kind */
   double first_raise_t[TWMON_NKINDS]; /* s, the first raise of each kind */
@@ -57,6 +59,8 @@ void tws_result_free(tws_result *r);
  * and the share of samples with the same loaded wheels (1); NaN when the
  * run has nothing to measure it on. */
 double tws_lead(const tws_vehicle *v);
+/* s, first TIP_IMMINENT after (> 0) or before (< 0) the tip became inevitable; NaN */
+double tws_after_inevitable(const tws_vehicle *v);
 double tws_true_ttt(const tws_vehicle *v);
 double tws_margin_rms(const tws_vehicle *v);
 double tws_loaded_share(const tws_vehicle *v);
