@@ -21,6 +21,7 @@ for v in $(grep '"type":"truth"' "$out/plant.jsonl" | num vehicle | sort -un); d
   grep "\"type\":\"truth\",\"vehicle\":$v," "$out/plant.jsonl" |
     sed -n 's/.*"t_ns":\([0-9]*\),.*"tilt_angle":\([-0-9.eE+]*\),.*"static_margin":\([-0-9.eE+]*\|null\),.*/\1 \2 \3/p' >"$out/v$v.truth"
   tip=$(grep "\"type\":\"event\",\"vehicle\":$v,[^}]*\"event\":\"tipover\"" "$out/plant.jsonl" | num t_ns | head -n 1)
+  doom=$(grep "\"type\":\"event\",\"vehicle\":$v,[^}]*\"event\":\"tip_inevitable\"" "$out/plant.jsonl" | num t_ns | head -n 1)
   if [ -z "$tip" ]; then
     awk -v v="$v" '{ a = $2 < 0 ? -$2 : $2; if (a > peak) peak = a } END {
       printf "  vehicle %s: no tip-over (largest tilt %.1f deg)\n", v, peak * 57.29578 }' "$out/v$v.truth"
@@ -31,9 +32,12 @@ for v in $(grep '"type":"truth"' "$out/plant.jsonl" | num vehicle | sort -un); d
   raise=$(grep "\"vehicle_id\":$v,[^}]*\"kind\":\"TIP_IMMINENT\",[^}]*\"state\":\"RAISED\"" "$out/alerts.jsonl" |
           num raise_t_ns | awk -v c="${cross:-$tip}" '$1 <= c' | tail -n 1)
   if [ -n "$raise" ]; then
-    awk -v v="$v" -v t="${cross:-$tip}" -v r="$raise" 'BEGIN {
+    awk -v v="$v" -v t="${cross:-$tip}" -v r="$raise" -v d="${doom:-}" 'BEGIN {
       printf "  vehicle %s: tipped over; CoM over the tilt axis at t = %.2f s; TIP_IMMINENT raised at %.2f s: lead time %.2f s\n",
-             v, t / 1e9, r / 1e9, (t - r) / 1e9 }'
+             v, t / 1e9, r / 1e9, (t - r) / 1e9
+      if (d != "")
+        printf "    the tip-over was inevitable from t = %.2f s (true dynamic energy margin negative): TIP_IMMINENT %+.2f s after\n",
+               d / 1e9, (r - d) / 1e9 }'
   else
     awk -v v="$v" -v t="${cross:-$tip}" 'BEGIN {
       printf "  vehicle %s: tipped over; CoM over the tilt axis at t = %.2f s; NO TIP_IMMINENT before it\n", v, t / 1e9 }'

@@ -62,6 +62,10 @@ static void test_slope_tips(void **state)
   assert_true(v->peak_tilt > 0.5);
   assert_int_equal(v->raised[tiltwin_ALERT_TIP_IMMINENT], 1);
   assert_true(tws_lead(v) > 0.2 && tws_lead(v) < 3.0);
+  /* issue 12's bar: TIP_IMMINENT no later than 50 ms after the tip became
+   * inevitable (the true dynamic energy margin negative from then on) */
+  assert_true(v->inevitable_t > 1.0 && v->inevitable_t < v->cross_t);
+  assert_true(tws_after_inevitable(v) <= 0.05 && tws_after_inevitable(v) > -1.0);
   assert_true(v->imminent_ttt > 0.0 && v->imminent_ttt < 3.0);
   assert_double_equal(tws_true_ttt(v), v->cross_t - v->first_raise_t[tiltwin_ALERT_TIP_IMMINENT], 1e-12);
   assert_int_equal(v->raised[tiltwin_ALERT_STALE_PLANT], 0); /* it left the fleet: no stale alert */
