@@ -20,7 +20,7 @@ static double change_pct(double x, double base)
 static const trp_row *base_of(const trp_row *rows, int series)
 {
   for (int i = 0; i < TRP_NSIT; i++)
-    if (rows[i].sit->series == series && isnan(rows[i].sit->adams_change))
+    if (rows[i].sit->series == series && isnan(rows[i].sit->adams_change.v))
       return &rows[i];
   return NULL;
 }
@@ -60,7 +60,7 @@ double trp__series_error(const trp_row *rows, int series, int m)
   double sum = 0.0, ch[1 + TRP_NMETHOD];
   int n = 0;
   for (int i = 0; i < TRP_NSIT; i++) {
-    if (rows[i].sit->series != series || isnan(rows[i].sit->adams_change))
+    if (rows[i].sit->series != series || isnan(rows[i].sit->adams_change.v))
       continue;
     trp__row_changes(rows, &rows[i], ch);
     sum += fabs(ch[1 + m] - ch[0]);
@@ -86,8 +86,8 @@ void trp__row_verdicts(const trp_row *rows, const trp_row *r, trp_verdict v[TRP_
 {
   const trp_row *b = base_of(rows, r->sit->series);
   const trp_situation *s = r->sit, *bs = b->sit;
-  v[0] = judge(s->adams_accel, s->adams_peak, bs->adams_accel, bs->adams_peak);
-  v[1] = judge(s->calc_accel, s->calc_peak, bs->calc_accel, bs->calc_peak);
+  v[0] = judge(s->adams_accel.v, s->adams_peak.v, bs->adams_accel.v, bs->adams_peak.v);
+  v[1] = judge(s->calc_accel.v, s->calc_peak.v, bs->calc_accel.v, bs->calc_peak.v);
   v[2] = judge(trp__plant_accel(r), trp__plant_peak_signed(r), trp__plant_accel(b), trp__plant_peak_signed(b));
   for (int m = 0; m < TRP_NMETHOD; m++)
     v[3 + m] = judge(trp__model_accel(r, m), trp__model_peak_signed(r, m), trp__model_accel(b, m),
@@ -110,8 +110,8 @@ int trp__lift_beats_shorten(const trp_row *rows, int k)
   const trp_row *a = trp__row_named(rows, "tilt_lift"), *b = trp__row_named(rows, "other_shorten");
   double ca[1 + TRP_NMETHOD], cb[1 + TRP_NMETHOD], x, y;
   if (k < 2) {
-    x = k == 0 ? a->sit->adams_change : a->sit->calc_change;
-    y = k == 0 ? b->sit->adams_change : b->sit->calc_change;
+    x = k == 0 ? a->sit->adams_change.v : a->sit->calc_change.v;
+    y = k == 0 ? b->sit->adams_change.v : b->sit->calc_change.v;
   } else {
     trp__row_changes(rows, a, ca);
     trp__row_changes(rows, b, cb);

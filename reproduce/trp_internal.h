@@ -41,24 +41,33 @@
 
 /* One situation of the paper and the paper's numbers for it (its "Result
  * comparison" section and Table 1). NAN: the paper gives no number. */
+/* A number the paper prints, with its text as printed (digits kept: 133.72,
+ * 122.5, 8.0), so the table quotes it and does not round it. */
+typedef struct trp_quoted {
+  double v;
+  const char *text; /* NULL: the paper has no such number */
+} trp_quoted;
+#define TRP_QUOTE(x) {x, #x}
+#define TRP_UNQUOTED {NAN, NULL}
+
 typedef struct trp_situation {
   const char *name;     /* our label */
   const char *file;     /* scenario file in the scenarios directory */
   int series;           /* 1..TRP_NSERIES */
   const char *wording;  /* the paper's wording */
-  double adams_accel;   /* deg/s^2, paper's ADAMS average angular acceleration */
-  double adams_peak;    /* deg, paper's ADAMS maximum tilting angle */
-  double calc_accel;    /* deg/s^2, paper's calculated (dynamic analysis) */
-  double calc_peak;     /* deg, paper's calculated */
-  double adams_change;  /* %, paper's Table 1 change rate, signed (NAN for the base) */
-  double calc_change;   /* %, same, calculation */
+  trp_quoted adams_accel;  /* deg/s^2, paper's ADAMS average angular acceleration */
+  trp_quoted adams_peak;   /* deg, paper's ADAMS maximum tilting angle */
+  trp_quoted calc_accel;   /* deg/s^2, paper's calculated (dynamic analysis) */
+  trp_quoted calc_peak;    /* deg, paper's calculated */
+  trp_quoted adams_change; /* %, paper's Table 1 change rate, signed (unquoted for the base) */
+  trp_quoted calc_change;  /* %, same, calculation */
 } trp_situation;
 
 /* The paper's situations in the table's order (trp_paper.c). */
 extern const trp_situation trp__situation[TRP_NSIT];
 /* The paper's "average error of the change rate between simulation and
  * calculation" per series, %. */
-extern const double trp__paper_series_error[TRP_NSERIES];
+extern const trp_quoted trp__paper_series_error[TRP_NSERIES];
 /* The model methods (TWM_TILT_*) by model[] index, and the JSON and file
  * name keys of model[0..TRP_TWIN]. */
 extern const int trp__method[TRP_NMETHOD];

@@ -77,13 +77,13 @@ static cJSON *model_json(const trp_row *r, int m)
 static cJSON *paper_json(const trp_situation *s)
 {
   cJSON *o = cJSON_CreateObject();
-  add_num(o, "adams_peak_tilt_deg", s->adams_peak);
-  add_num(o, "adams_avg_accel_dps2", s->adams_accel);
-  add_num(o, "calc_peak_tilt_deg", s->calc_peak);
-  add_num(o, "calc_avg_accel_dps2", s->calc_accel);
-  if (!isnan(s->adams_change)) {
-    add_num(o, "adams_change_pct", s->adams_change);
-    add_num(o, "calc_change_pct", s->calc_change);
+  add_num(o, "adams_peak_tilt_deg", s->adams_peak.v);
+  add_num(o, "adams_avg_accel_dps2", s->adams_accel.v);
+  add_num(o, "calc_peak_tilt_deg", s->calc_peak.v);
+  add_num(o, "calc_avg_accel_dps2", s->calc_accel.v);
+  if (!isnan(s->adams_change.v)) {
+    add_num(o, "adams_change_pct", s->adams_change.v);
+    add_num(o, "calc_change_pct", s->calc_change.v);
   }
   return o;
 }
@@ -100,7 +100,7 @@ static cJSON *row_json(const trp_row *rows, const trp_row *r)
   cJSON_AddItemToObject(o, "plant", plant_json(r));
   for (int m = 0; m <= TRP_TWIN; m++)
     cJSON_AddItemToObject(o, trp__method_key[m], model_json(r, m));
-  if (!isnan(r->sit->adams_change)) {
+  if (!isnan(r->sit->adams_change.v)) {
     cJSON *c = cJSON_AddObjectToObject(o, "change_pct");
     trp__row_changes(rows, r, ch);
     add_num(c, "plant", ch[0]);
@@ -122,7 +122,7 @@ static cJSON *series_json(const trp_row *rows)
       snprintf(k, sizeof k, "%s_mean_abs_change_error_pct", trp__method_key[m]);
       add_num(o, k, trp__series_error(rows, s, m));
     }
-    add_num(o, "paper_calc_vs_adams_mean_abs_change_error_pct", trp__paper_series_error[s - 1]);
+    add_num(o, "paper_calc_vs_adams_mean_abs_change_error_pct", trp__paper_series_error[s - 1].v);
     cJSON_AddItemToArray(a, o);
   }
   return a;
@@ -134,7 +134,7 @@ static cJSON *findings_json(const trp_row *rows)
   trp_verdict v[TRP_NVERDICT];
   for (int i = 0; i < TRP_NSIT; i++) {
     cJSON *e;
-    if (isnan(rows[i].sit->adams_change))
+    if (isnan(rows[i].sit->adams_change.v))
       continue;
     trp__row_verdicts(rows, &rows[i], v);
     e = cJSON_CreateObject();

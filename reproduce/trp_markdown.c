@@ -9,8 +9,8 @@ static void md_series(FILE *f, const trp_row *rows)
   fprintf(f, "| series | CVODE vs plant | fixed 0.1 s vs plant | paper*: calculation vs ADAMS |\n"
              "| --- | ---: | ---: | ---: |\n");
   for (int s = 1; s <= TRP_NSERIES; s++)
-    fprintf(f, "| %d | %.2f | %.2f | %.2f |\n", s, trp__series_error(rows, s, 0), trp__series_error(rows, s, 1),
-            trp__paper_series_error[s - 1]);
+    fprintf(f, "| %d | %.2f | %.2f | %s |\n", s, trp__series_error(rows, s, 0), trp__series_error(rows, s, 1),
+            trp__paper_series_error[s - 1].text);
 }
 
 static void md_findings(FILE *f, const trp_row *rows)
@@ -24,7 +24,7 @@ static void md_findings(FILE *f, const trp_row *rows)
     fprintf(f, " --- |");
   fprintf(f, "\n");
   for (int i = 0; i < TRP_NSIT; i++) {
-    if (isnan(rows[i].sit->adams_change))
+    if (isnan(rows[i].sit->adams_change.v))
       continue;
     trp__row_verdicts(rows, &rows[i], v);
     fprintf(f, "| %s |", rows[i].sit->name);

@@ -30,15 +30,24 @@ static void fmt(cell_text c, double v, int prec, int with_sign)
     snprintf(c, sizeof(cell_text), with_sign ? "%+.*f" : "%.*f", prec, v);
 }
 
+/* The paper's number as it prints it (a sign added when signed), or "n/a". */
+static void quote(cell_text c, const trp_quoted *q, int with_sign)
+{
+  if (q->text == NULL)
+    snprintf(c, sizeof(cell_text), "n/a");
+  else
+    snprintf(c, sizeof(cell_text), "%s%s", with_sign && q->text[0] != '-' ? "+" : "", q->text);
+}
+
 /* Six cells from k on: plant, CVODE, fixed, twin, ADAMS*, calc*. */
-static int model_cells(const trp_row *r, double (*of)(const trp_row *, int), double plant, double adams,
-                       double calc, int prec, cell_text *c, int k)
+static int model_cells(const trp_row *r, double (*of)(const trp_row *, int), double plant, const trp_quoted *adams,
+                       const trp_quoted *calc, int prec, cell_text *c, int k)
 {
   fmt(c[k++], plant, prec, 0);
   for (int m = 0; m <= TRP_TWIN; m++)
     fmt(c[k++], of(r, m), prec, 0);
-  fmt(c[k++], adams, prec, 0);
-  fmt(c[k++], calc, prec, 0);
+  quote(c[k++], adams, 0);
+  quote(c[k++], calc, 0);
   return k;
 }
 
@@ -52,17 +61,17 @@ static void row_cells(const trp_row *rows, const trp_row *r, cell_text c[NCOL])
   snprintf(c[1], sizeof c[1], "%s", s->name);
   fmt(c[2], r->plant->x.t_start, 3, 0);
   fmt(c[3], r->plant->x.w0 / TWB_RAD_PER_DEG, 1, 0);
-  k = model_cells(r, trp__model_peak_signed, trp__plant_peak_signed(r), s->adams_peak, s->calc_peak, 2, c, k);
-  k = model_cells(r, trp__model_accel, trp__plant_accel(r), s->adams_accel, s->calc_accel, 1, c, k);
-  if (isnan(s->adams_change)) {
+  k = model_cells(r, trp__model_peak_signed, trp__plant_peak_signed(r), &s->adams_peak, &s->calc_peak, 2, c, k);
+  k = model_cells(r, trp__model_accel, trp__plant_accel(r), &s->adams_accel, &s->calc_accel, 1, c, k);
+  if (isnan(s->adams_change.v)) {
     for (int i = 0; i < 5; i++)
       snprintf(c[k++], sizeof c[0], "-");
   } else {
     trp__row_changes(rows, r, ch);
     for (int i = 0; i < 1 + TRP_NMETHOD; i++)
       fmt(c[k++], ch[i], 2, 1);
-    fmt(c[k++], s->adams_change, 2, 1);
-    fmt(c[k++], s->calc_change, 2, 1);
+    quote(c[k++], &s->adams_change, 1);
+    quote(c[k++], &s->calc_change, 1);
   }
   snprintf(c[k], sizeof c[0], "%d/%d", r->plant->scan_tracking, r->plant->scan_n);
 }
@@ -92,7 +101,7 @@ static void print_verdicts(const trp_row *rows, const trp_row *r)
 {
   trp_verdict v[TRP_NVERDICT];
   const char *word[TRP_NVERDICT];
-  if (isnan(r->sit->adams_change))
+  if (isnan(r->sit->adams_change.v))
     return;
   trp__row_verdicts(rows, r, v);
   for (int k = 0; k < TRP_NVERDICT; k++)
@@ -133,8 +142,8 @@ void trp__print_table(const trp_row *rows, const trp_options *o)
          "prediction of this excursion (its critical edge on the tilting side and a rising tilt)\n");
   printf("mean |change of model - change of plant| over each series' two adjustments (%%):\n");
   for (int s = 1; s <= TRP_NSERIES; s++)
-    printf("  series %d: CVODE %5.2f  fixed %5.2f  (paper*, its calculation vs ADAMS: %.2f)\n", s,
-           trp__series_error(rows, s, 0), trp__series_error(rows, s, 1), trp__paper_series_error[s - 1]);
+    printf("  series %d: CVODE %5.2f  fixed %5.2f  (paper*, its calculation vs ADAMS: %s)\n", s,
+           trp__series_error(rows, s, 0), trp__series_error(rows, s, 1), trp__paper_series_error[s - 1].text);
   printf("the paper's findings (helps: avg accel up and |peak| down; hurts: both the other way):\n");
   print_findings_line("", trp__verdict_key);
   for (int i = 0; i < TRP_NSIT; i++)
