@@ -52,3 +52,7 @@ add_test(NAME test_plant_speculative
                  ${SCEN}/tilt_table.json ${SPEC_DATA}/tilt_table_bounded.json
                  ${SCEN}/slope_tipover.json ${SPEC_DATA}/slope_tipover_bounded.json
                  ${SCEN}/rough_ground.json ${SPEC_DATA}/rough_ground_bounded.json)
+
+add_executable(test_plant_steer_geometry test_plant_steer_geometry.c)
+target_link_libraries(test_plant_steer_geometry PRIVATE tiltwin_plant)
+add_test(NAME test_plant_steer_geometry COMMAND test_plant_steer_geometry ${SCEN}/idle_flat.json)
