@@ -24,8 +24,9 @@ typedef struct twm_body {
 /* Chassis parameters, in the paper's notation where it has one. Frames:
  * chassis frame O (x forward, y left, z up) fixed to the front frame, origin
  * on the articulation axis (vertical, through O). The rear frame turns about
- * that axis by the articulation angle gamma (positive: rear swings to the
- * right, i.e. the machine steers left).
+ * that axis by the articulation angle gamma (positive: counter-clockwise
+ * seen from above, the rear's tail swings to the right, -y, and the machine
+ * steers right: the axle lines meet on -y; docs/kinematics.md).
  *
  * Wheel-leg k has its pivot at P_k = (s_k b, l_k a, pivot_z) in its frame's
  * coordinates, with s = +1, b = b1 for front legs and s = -1, b = b2 for rear

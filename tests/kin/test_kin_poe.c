@@ -130,7 +130,7 @@ static void test_centres_angles(void **state)
     assert_v3(cen[TWM_RL + i], cos(g) * x - sin(g) * y, sin(g) * x + cos(g) * y,
               0.5 - sin(th[i]), TOL);
   }
-  /* positive gamma swings the rear to the right (-y) */
+  /* positive gamma swings the rear to the right (-y): the machine steers right */
   assert_true(cen[TWM_RL][1] < 1.0 && cen[TWM_RR][1] < -1.0);
 }
 
