@@ -68,6 +68,13 @@ expect_ok tips "{$PRED, \"tilt_rate\": [120, \"deg/s\"], \"horizon\": [3000, \"m
 "$CALC" scenarios "$SRC/config/chassis/ecolog570d.json" 40 >"$TMP/out" 2>"$TMP/err" ||
   fail "scenarios: exit status $? ($(cat "$TMP/err"))"
 [ "$(grep -c '"case":' "$TMP/out")" -eq 7 ] || fail "scenarios: want 7 cases"
+# tilting right, and gamma > 0 steers right (docs/kinematics.md): toward the
+# tilting side is +30 deg/s^2, away -30
+for want in "to the tilting side|30" "away from the tilting side|-30"; do
+  grep -A1 "\"case\":[[:space:]]*\"steer ${want%|*}\"" "$TMP/out" |
+    grep -Eq "\"steer_accel_dps2\":[[:space:]]*${want#*|}," ||
+    fail "scenarios: steering ${want%|*} is not ${want#*|} deg/s^2"
+done
 expect_says scenarios-rate "TILT_RATE_DPS: '0' is not a number in [0.001, 10000]" '' scenarios "$SRC/config/chassis/ecolog570d.json" 0
 # options come anywhere: a negative rate reads as one, unless after --
 expect_says scenarios-rate-option "unknown option '-3'" '' scenarios "$SRC/config/chassis/ecolog570d.json" -3

@@ -129,14 +129,14 @@ static void test_rigid_when_joints_still(void **state)
 }
 
 /* The chassis is mirror-symmetric about its x-z plane: tilting right while
- * lifting the right legs and steering right equals the mirror to the left. */
+ * lifting the right legs and steering left equals the mirror to the left. */
 static void test_mirror_symmetry(void **state)
 {
   fixture *f = *state;
   twm_chassis_tilt r = stance(f, 1), l = stance(f, 0);
   r.j0.theta_ddot[TWM_FR] = r.j0.theta_ddot[TWM_RR] = 60 * TWB_RAD_PER_DEG;
   l.j0.theta_ddot[TWM_FL] = l.j0.theta_ddot[TWM_RL] = 60 * TWB_RAD_PER_DEG;
-  r.j0.gamma_ddot = -30 * TWB_RAD_PER_DEG; /* gamma < 0 steers right */
+  r.j0.gamma_ddot = -30 * TWB_RAD_PER_DEG; /* gamma < 0 steers left (docs/kinematics.md) */
   l.j0.gamma_ddot = 30 * TWB_RAD_PER_DEG;
   twm_prediction pr = run(f, &r, NULL), pl = run(f, &l, NULL);
   assert_double_equal(pr.peak_tilt, pl.peak_tilt, 1e-9);
@@ -192,23 +192,54 @@ static double peak_with(fixture *f, const int legs[4], double leg_acc, double st
   return run(f, &ct, NULL).peak_tilt;
 }
 
+/* Peak tilt (rad) tilting right with the articulation at gamma (rad),
+ * gamma_dot (rad/s) and gamma_ddot (rad/s^2) at the start, legs still. */
+static double peak_steering(fixture *f, double gamma, double gamma_dot, double gamma_ddot)
+{
+  twm_chassis_tilt ct = stance(f, 1);
+  ct.j0.gamma = gamma;
+  ct.j0.gamma_dot = gamma_dot;
+  ct.j0.gamma_ddot = gamma_ddot;
+  return run(f, &ct, NULL).peak_tilt;
+}
+
 /* The paper's three comparisons, tilting right (FL lifted): lifting the
  * tilting-side legs (theta up: that frame side rises) lowers the peak,
  * shortening them raises it; shortening the other side helps a little,
- * lifting it hurts a little; steering to the tilting side helps, away hurts;
- * lifting the tilting side beats shortening the other side. */
+ * lifting it hurts a little; lifting the tilting side beats shortening the
+ * other side; all as the paper finds. Steering is the other way round from
+ * the paper: steering to the tilting side (right, gamma > 0) swings the
+ * rear's mass toward the tip axis and raises the peak, steering away lowers
+ * it (docs/model.md section 6: the model has no turn, only the tilt). */
 static void test_paper_trends(void **state)
 {
   fixture *f = *state;
   const int none[4] = {0, 0, 0, 0}, tilt_side[4] = {0, 1, 0, 1}, other_side[4] = {1, 0, 1, 0};
-  double base = peak_with(f, none, 0, 0), a = 60 * TWB_RAD_PER_DEG, s = 30 * TWB_RAD_PER_DEG;
+  double base = peak_with(f, none, 0, 0), a = 60 * TWB_RAD_PER_DEG, toward = 30 * TWB_RAD_PER_DEG;
   assert_true(peak_with(f, tilt_side, a, 0) < base);
   assert_true(peak_with(f, tilt_side, -a, 0) > base);
   assert_true(peak_with(f, other_side, -a, 0) < base);
   assert_true(peak_with(f, other_side, a, 0) > base);
-  assert_true(peak_with(f, none, 0, -s) < base);
-  assert_true(peak_with(f, none, 0, s) > base);
+  assert_true(peak_with(f, none, 0, toward) > base);
+  assert_true(peak_with(f, none, 0, -toward) < base);
   assert_true(peak_with(f, tilt_side, a, 0) < peak_with(f, other_side, -a, 0));
+}
+
+/* Where the model's steering effect comes from (docs/model.md section 6):
+ * not from where the articulation puts the mass. Tilting right, the
+ * machine already turned to the right (gamma = +4 deg, the articulation at
+ * the peak of a 30 deg/s^2 start) or turning right at a steady 15 deg/s
+ * tilts less than straight (the tail swings the rear wheel on the axis
+ * outward more than the CoM); starting the turn from rest at 30 deg/s^2
+ * tilts more: the effect is the articulation's acceleration. */
+static void test_steering_effect_is_the_acceleration(void **state)
+{
+  fixture *f = *state;
+  double d = TWB_RAD_PER_DEG, base = peak_steering(f, 0, 0, 0);
+  assert_true(peak_steering(f, 4 * d, 0, 0) < base);
+  assert_true(peak_steering(f, -4 * d, 0, 0) > base);
+  assert_true(peak_steering(f, 0, 15 * d, 0) < base);
+  assert_true(peak_steering(f, 0, 0, 30 * d) > base);
 }
 
 static void test_bad_arguments(void **state)
@@ -234,7 +265,7 @@ int main(void)
       cmocka_unit_test(test_joint_profile),          cmocka_unit_test(test_rigid_when_joints_still),
       cmocka_unit_test(test_mirror_symmetry),        cmocka_unit_test(test_cvode_vs_fine_fixed_step),
       cmocka_unit_test(test_paper_trends),           cmocka_unit_test(test_bad_arguments),
-      cmocka_unit_test(test_interpolated_equals_exact),
+      cmocka_unit_test(test_interpolated_equals_exact), cmocka_unit_test(test_steering_effect_is_the_acceleration),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -84,6 +84,7 @@ static void usage(FILE *f)
         "chassis: margins of FILE's default stance on level ground\n"
         "scenarios: the paper's leg and steering adjustments while tilting right from\n"
         "          TILT_RATE_DPS (default 60), 3 s predictions on FILE's chassis\n"
+        "          (steering to the tilting side: +30 deg/s^2, gamma > 0 steers right)\n"
         "Output JSON on stdout; bad input: one line on stderr, exit status 2.\n",
         f);
 }
@@ -465,7 +466,7 @@ typedef struct scenario {
   const char *name;
   int legs[TWM_NWHEELS]; /* which legs get the leg acceleration */
   double leg_acc;        /* rad/s^2 */
-  double steer_acc;      /* rad/s^2, gamma < 0 steers right (to the tilting side) */
+  double steer_acc;      /* rad/s^2, gamma > 0 steers right (to the tilting side; docs/kinematics.md) */
 } scenario;
 
 static const scenario SCENARIOS[] = {
@@ -474,8 +475,8 @@ static const scenario SCENARIOS[] = {
     {"shorten tilting-side legs", {0, 1, 0, 1}, -60.0 * TWB_RAD_PER_DEG, 0.0},
     {"lift other-side legs", {1, 0, 1, 0}, 60.0 * TWB_RAD_PER_DEG, 0.0},
     {"shorten other-side legs", {1, 0, 1, 0}, -60.0 * TWB_RAD_PER_DEG, 0.0},
-    {"steer to the tilting side", {0, 0, 0, 0}, 0.0, -30.0 * TWB_RAD_PER_DEG},
-    {"steer away from the tilting side", {0, 0, 0, 0}, 0.0, 30.0 * TWB_RAD_PER_DEG},
+    {"steer to the tilting side", {0, 0, 0, 0}, 0.0, 30.0 * TWB_RAD_PER_DEG},
+    {"steer away from the tilting side", {0, 0, 0, 0}, 0.0, -30.0 * TWB_RAD_PER_DEG},
 };
 
 static cJSON *scenario_json(twm_tilt_solver *sol, const twm_chassis *c, const scenario *sc,
@@ -498,6 +499,7 @@ static cJSON *scenario_json(twm_tilt_solver *sol, const twm_chassis *c, const sc
     return NULL;
   cJSON *o = cJSON_CreateObject();
   cJSON_AddStringToObject(o, "case", sc->name);
+  cJSON_AddNumberToObject(o, "steer_accel_dps2", sc->steer_acc * TWB_DEG_PER_RAD);
   cJSON_AddNumberToObject(o, "peak_tilt_deg", p.peak_tilt * TWB_DEG_PER_RAD);
   cJSON_AddNumberToObject(o, "time_to_peak_s", p.time_to_peak);
   cJSON_AddNumberToObject(o, "mean_decel_dps2", rate / p.time_to_peak * TWB_DEG_PER_RAD);
