@@ -231,7 +231,8 @@ int main(int argc, char **argv)
     fprintf(stderr, "usage: %s idle_flat.json\n", argv[0]);
     return 2;
   }
-  if (twp_scenario_load(argv[1], NULL, &s, err, sizeof err) != 0 || twm_chassis_load(s.chassis, &c, err, sizeof err) != 0) {
+  if (twp_scenario_load(argv[1], NULL, &s, err, sizeof err) != 0 ||
+      twm_chassis_load(s.chassis, &c, err, sizeof err) != 0) {
     fprintf(stderr, "%s\n", err);
     return 2;
   }
