@@ -8,6 +8,7 @@
 
 #include "twm_kin.h"
 #include "twm_mass.h"
+#include "twm_turn.h"
 #include "twb_math.h"
 
 /* Central-difference time step (s) for the stance frame's velocity. */
@@ -285,7 +286,7 @@ static void joints_shift(const twm_joints *j, double s, twm_joints *out)
  * J, B, M, r_c (3), phi_touch. */
 #define CHEB_NODES 11  /* degree 10: interpolation error below CVODE's (docs/model.md) */
 #define CHEB_SPAN 0.5 /* s */
-enum { CF_J = 0, CF_B, CF_M, CF_R, CF_TOUCH = CF_R + 3, CF_N };
+enum { CF_J = 0, CF_B, CF_M, CF_R, CF_TOUCH = CF_R + 3, CF_A, CF_N = CF_A + 3 };
 
 typedef struct cheb_seg {
   int valid;
@@ -303,6 +304,8 @@ typedef struct chassis_ctx {
   int next_slot;   /* which one to replace */
   double node[CHEB_NODES];   /* cos((2j+1) pi / 2N) on [-1, 1] */
   double weight[CHEB_NODES]; /* barycentric weights (-1)^j sin((2j+1) pi / 2N) */
+  double to_tilt[3][3]; /* a ground-fixed vector in O at t = 0 -> tilt-frame coordinates */
+  double a0[3];         /* m/s^2, the turn's acceleration at the CoM at t = 0, in O */
 } chassis_ctx;
 
 /* Tilt (rad) at which lifted wheel centre c (in W) is r above the ground:
@@ -353,13 +356,29 @@ static int joints_rates_zero(const twm_joints *j)
   return zero;
 }
 
+/* The acceleration (m/s^2, in O) at the CoM of bodies b of the machine
+ * driving at ct->speed with joints j (wheel centres cen): the front frame's
+ * planar motion, its yaw from the articulation (twm_turn). */
+static void turn_accel_O(const twm_chassis_tilt *ct, const twm_joints *j, const double cen[4][3],
+                         const twm_bodyset *b, double a[3])
+{
+  double L_f, L_r, mass, com[3], inertia[3][3], axle[3];
+  twm_turn_axles(cen, j->gamma, &L_f, &L_r);
+  double w = twm_turn_yaw_rate(ct->speed, j->gamma, j->gamma_dot, L_f, L_r);
+  double w_dot = twm_turn_yaw_accel(ct->speed, j->gamma, j->gamma_dot, j->gamma_ddot, L_f, L_r);
+  twm_mass_total(b, &mass, com, inertia);
+  for (int i = 0; i < 3; i++)
+    axle[i] = 0.5 * (cen[TWM_FL][i] + cen[TWM_FR][i]);
+  twm_turn_accel(ct->speed, w, w_dot, axle, com, a);
+}
+
 static int chassis_coeffs_eval(double t, const chassis_ctx *cx, twm_tilt_coeffs *out)
 {
   const twm_chassis_tilt *ct = cx->ct;
   twm_joints j, jm, jp;
   stance_frame f, fm, fp;
   twm_bodyset b;
-  double w[3], v[3], zero[3] = {0.0, 0.0, 0.0}, cen[4][3], cm[4][3];
+  double w[3], v[3], zero[3] = {0.0, 0.0, 0.0}, cen[4][3], cm[4][3], a[3] = {0.0, 0.0, 0.0};
   twm_predict_joints_at(ct->chassis, &ct->j0, t, &j);
   joints_shift(&j, -TWM_PREDICT_FD, &jm);
   joints_shift(&j, TWM_PREDICT_FD, &jp);
@@ -373,11 +392,17 @@ static int chassis_coeffs_eval(double t, const chassis_ctx *cx, twm_tilt_coeffs 
   rc = rc ? rc : twm_mass_bodies(ct->chassis, &j, &b);
   if (rc != TWB_OK)
     return rc;
+  if (ct->speed != 0.0)
+    turn_accel_O(ct, &j, (const double(*)[3])cen, &b, a);
   stance_rates(&fm, &fp, &f, TWM_PREDICT_FD, w, v);
   for (int k = 0; k < b.n; k++)
     body_to_stance(&b.body[k], &f, w, v);
   twm_tilt_coeffs_from_bodies(&b, zero, cx->u, out);
   out->phi_touch = lifted_touch(cx, &f, (const double(*)[3])cen);
+  if (ct->speed != 0.0) {
+    twb_axpy(a, -1.0, cx->a0, a);
+    twb_mv(cx->to_tilt, a, out->accel);
+  }
   return TWB_OK;
 }
 
@@ -421,6 +446,8 @@ static int cheb_build(const chassis_ctx *cx, double t0, double t1, cheb_seg *s)
     for (int i = 0; i < 3; i++)
       s->f[j][CF_R + i] = k.r_c[i];
     s->f[j][CF_TOUCH] = k.phi_touch;
+    for (int i = 0; i < 3; i++)
+      s->f[j][CF_A + i] = k.accel[i];
   }
   s->t0 = t0;
   s->t1 = t1;
@@ -451,6 +478,8 @@ static void cheb_eval(const chassis_ctx *cx, const cheb_seg *s, double t, twm_ti
   for (int i = 0; i < 3; i++)
     out->r_c[i] = num[CF_R + i] / den;
   out->phi_touch = num[CF_TOUCH] / den;
+  for (int i = 0; i < 3; i++)
+    out->accel[i] = num[CF_A + i] / den;
 }
 
 /* Coefficients at t from the segment interpolants (built on first use). */
@@ -494,7 +523,34 @@ static int wheels_ok(const twm_chassis_tilt *ct)
 {
   int a = ct->wheel_a, b = ct->wheel_b, c = ct->wheel_c;
   return a >= 0 && a < TWM_NWHEELS && b >= 0 && b < TWM_NWHEELS && c >= 0 && c < TWM_NWHEELS &&
-         a != b && a != c && b != c && twb_finite3(ct->g_eff_O);
+         a != b && a != c && b != c && twb_finite3(ct->g_eff_O) && isfinite(ct->speed);
+}
+
+/* The map of a ground-fixed vector given in O at t = 0 (stance frame f0,
+ * tilted by phi0 about u) to untilted tilt-frame coordinates. */
+static void o_to_tilt(const stance_frame *f0, const double u[3], double phi0, double M[3][3])
+{
+  for (int c = 0; c < 3; c++) {
+    double e[3] = {c == 0, c == 1, c == 2}, w[3], r[3];
+    twb_mtv(f0->R, e, w);
+    twb_rotate(u, phi0, w, r);
+    for (int i = 0; i < 3; i++)
+      M[i][c] = r[i];
+  }
+}
+
+/* The turn's acceleration at t = 0 that the caller's g_eff_O already holds
+ * (turn_change_only), else none. */
+static int turn_baseline(const twm_chassis_tilt *ct, const double cen[4][3], double a0[3])
+{
+  twm_bodyset b;
+  memset(a0, 0, 3 * sizeof a0[0]);
+  if (ct->speed == 0.0 || !ct->turn_change_only)
+    return TWB_OK;
+  int rc = twm_mass_bodies(ct->chassis, &ct->j0, &b);
+  if (rc == TWB_OK)
+    turn_accel_O(ct, &ct->j0, cen, &b, a0);
+  return rc;
 }
 
 int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double phi0,
@@ -516,6 +572,9 @@ int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double
   if (rc != TWB_OK)
     return rc;
   cx.u[0] = cx.sgn;
+  o_to_tilt(f0c, cx.u, phi0, cx.to_tilt);
+  if ((rc = turn_baseline(ct, (const double(*)[3])cen, cx.a0)) != TWB_OK)
+    return rc;
   twm_tilt_config cfg = twm_tilt_default_config();
   memcpy(cfg.axis, cx.u, sizeof cfg.axis);
   if (twb_norm(ct->g_eff_O) > 0.0) {

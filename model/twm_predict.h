@@ -55,6 +55,11 @@ typedef struct twm_chassis_tilt {
   twm_joints j0;
   int wheel_a, wheel_b, wheel_c;
   double g_eff_O[3]; /* m/s^2, in O at t = 0 */
+  double speed;      /* m/s, forward speed of the front axle (constant over the horizon): the
+                        machine then yaws with the articulation (twm_turn) and the tilt feels
+                        that motion's acceleration at the CoM; 0: the frame stands */
+  int turn_change_only; /* 1: only the change of that acceleration from t = 0 enters (g_eff_O
+                           holds the measured load of now, the twin's case) */
   int exact_coeffs;  /* 1: rebuild the bodies at every solver request (reference, slow);
                         0: degree-10 Chebyshev interpolants (11 nodes) per smooth segment (<= 0.5 s) */
 } twm_chassis_tilt;

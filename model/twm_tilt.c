@@ -86,15 +86,23 @@ void twm_tilt_coeffs_from_bodies(const twm_bodyset *b, const double p[3], const 
 /* Coefficients at t, checked; records the first error in s->err. */
 static int coeffs_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, twm_tilt_coeffs *k)
 {
+  memset(k, 0, sizeof *k); /* a coefficient function may leave the ones it has no use for */
   int rc = cfg->coeffs(t, cfg->user, k);
   if (rc == TWB_OK && (!(k->J > 0.0) || !(k->mass > 0.0)))
     rc = TWB_EPHYS;
   if (rc == TWB_OK && (!isfinite(k->B) || !isfinite(k->torque) || !isfinite(k->phi_touch) ||
-                       !twb_finite3(k->r_c)))
+                       !twb_finite3(k->r_c) || !twb_finite3(k->accel)))
     rc = TWB_EINVAL;
   if (rc != TWB_OK && s && s->err == TWB_OK)
     s->err = rc;
   return rc;
+}
+
+/* The effective gravity at the instant of k: the config's, less the
+ * moving frame's acceleration there. */
+static void g_eff_at(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, double g[3])
+{
+  twb_sub(cfg->gravity, k->accel, g);
 }
 
 /* Tyre reaction on the lifted side once it is pressed into the ground. */
@@ -109,11 +117,13 @@ static double tyre_torque(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, 
 static int derivs(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, double phi, double p,
                   double *phi_dot, double *p_dot, twm_tilt_coeffs *k)
 {
+  double g[3];
   int rc = coeffs_at(s, cfg, t, k);
   if (rc != TWB_OK)
     return rc;
+  g_eff_at(cfg, k, g);
   *phi_dot = (p - k->B) / k->J;
-  *p_dot = twm_tilt_gravity_torque(cfg->axis, cfg->gravity, k->mass, k->r_c, phi) + k->torque +
+  *p_dot = twm_tilt_gravity_torque(cfg->axis, g, k->mass, k->r_c, phi) + k->torque +
            tyre_torque(cfg, k, phi, *phi_dot);
   return TWB_OK;
 }
@@ -130,8 +140,9 @@ static double touch_of(const twm_tilt_solver *s, const twm_tilt_coeffs *k, doubl
 /* Signed lever (m) of gravity about the axis: > 0 while it pulls back. */
 static double tip_lever(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, double phi)
 {
-  double g = twb_norm(cfg->gravity);
-  return -twm_tilt_gravity_torque(cfg->axis, cfg->gravity, 1.0, k->r_c, phi) / g;
+  double g[3];
+  g_eff_at(cfg, k, g);
+  return -twm_tilt_gravity_torque(cfg->axis, g, 1.0, k->r_c, phi) / twb_norm(g);
 }
 
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
@@ -240,8 +251,11 @@ static void note_sample(run_state *rs, double t, double phi, double phi_dot)
   sm->phi = phi;
   sm->phi_dot = phi_dot;
   sm->energy = NAN;
-  if (coeffs_at(NULL, rs->cfg, t, &k) == TWB_OK)
-    sm->energy = twm_tilt_energy(rs->cfg->axis, rs->cfg->gravity, &k, phi, phi_dot);
+  if (coeffs_at(NULL, rs->cfg, t, &k) == TWB_OK) {
+    double g[3];
+    g_eff_at(rs->cfg, &k, g);
+    sm->energy = twm_tilt_energy(rs->cfg->axis, g, &k, phi, phi_dot);
+  }
 }
 
 static double next_sample_time(const run_state *rs)

@@ -21,6 +21,8 @@ typedef struct twm_tilt_coeffs {
   double torque;   /* N m, extra generalised force about the axis (positive tipping outward) */
   double phi_touch;/* rad, tilt at which the lifted side meets the ground (0 for a rigid body;
                       moves with the lifted side's legs) */
+  double accel[3]; /* m/s^2, acceleration of the moving tilt frame at the CoM (a turn's), tilt
+                      frame: the effective gravity at t is the config's gravity minus it */
 } twm_tilt_coeffs;
 
 /* Fills *out for time t (s, from the start of the run). Returns 0 or a
@@ -31,7 +33,8 @@ enum { TWM_TILT_CVODE = 0, TWM_TILT_FIXED = 1 };
 
 typedef struct twm_tilt_config {
   double axis[3];          /* 1, unit tilt axis u; phi is a right-hand rotation about it */
-  double gravity[3];       /* m/s^2, effective gravity g - a (tilt frame) */
+  double gravity[3];       /* m/s^2, effective gravity g - a (tilt frame), less each instant's
+                              coefficient accel */
   twm_tilt_coeffs_fn coeffs; /* required */
   void *user;              /* passed to coeffs */
   double tyre_k;           /* N m/rad, tilt stiffness of the lifted side's tyres once

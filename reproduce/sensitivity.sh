@@ -23,7 +23,9 @@ for r in "$@"; do
   cp "$src"/config/scenarios/paper_*.json "$work/s/"
   cp "$src"/config/chassis/*.json "$work/chassis/"
   # the hump's radius; the chassis path stays relative (../chassis/)
-  sed -i "s#\"radius_m\": [0-9.]*#\"radius_m\": $r#" "$work/s/paper_obstacle.json"
+  sed -i "s#\"radius\": \[[0-9.]*, \"m\"\]#\"radius\": [$r, \"m\"]#" "$work/s/paper_obstacle.json"
+  grep -q "\"radius\": \[$r, \"m\"\]" "$work/s/paper_obstacle.json" ||
+    { echo "sensitivity.sh: no hump radius in paper_obstacle.json to change" >&2; exit 1; }
   "$exe" --quick --no-plots --scenarios "$work/s" --out "$work/out" >/dev/null
   # table.md: the main table's change columns (plant, CVODE: cells 17, 18),
   # then the series errors' table (CVODE: cell 2)

@@ -70,8 +70,10 @@ int trp_model_side(twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *
   ct.wheel_a = out->wheel_a;
   ct.wheel_b = out->wheel_b;
   ct.wheel_c = out->wheel_c;
-  /* gravity alone (the paper's model: no inertial load), in O from the attitude */
+  /* gravity, in O from the attitude, and the paper's driving direction: the
+   * machine moves on at its speed and yaws with the articulation */
   twb_mtv(TWB_CM33(R), g_Gl, ct.g_eff_O);
+  ct.speed = s->vel[0];
   cfg.method = in->method;
   rc = twm_predict_chassis(sol, &ct, out->phi0, out->rate0, in->horizon, in->nout, &cfg, &pr);
   if (rc != TWB_OK)

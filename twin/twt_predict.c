@@ -170,7 +170,7 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
 {
   const twm_edge *ed = &x->foot.edge[x->tip];
   double tilt, phi0, phi_dot0;
-  twm_chassis_tilt ct;
+  twm_chassis_tilt ct = {0};
   twm_tilt_config cfg = twm_tilt_default_config();
   twm_prediction p;
   int far = far_wheel(&x->foot, ed), rc;
@@ -200,6 +200,8 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
   ct.wheel_b = ed->to;
   ct.wheel_c = far;
   lasting_gravity(e, s, x, ct.g_eff_O);
+  ct.speed = s->vel[0]; /* the articulation's yaw over the horizon: its change from now */
+  ct.turn_change_only = 1;
   cfg.method = e->cfg.method;
   e->c.predictions++;
   rc = twm_predict_chassis(e->solver, &ct, phi0, phi_dot0, e->cfg.horizon, e->cfg.nout, &cfg, &p);

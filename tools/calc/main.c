@@ -482,7 +482,7 @@ static const scenario SCENARIOS[] = {
 static cJSON *scenario_json(twm_tilt_solver *sol, const twm_chassis *c, const scenario *sc,
                             double rate, int *rc)
 {
-  twm_chassis_tilt ct;
+  twm_chassis_tilt ct = {0};
   twm_prediction p;
   memset(&ct, 0, sizeof ct);
   ct.chassis = c;
