@@ -34,13 +34,15 @@ static const unit_def UNITS[] = {
   {"kN m", TWB_TORQUE, 1e3},        {"N/m", TWB_STIFFNESS, 1.0},
   {"kN/m", TWB_STIFFNESS, 1e3},     {"N s/m", TWB_DAMPING, 1.0},
   {"kN s/m", TWB_DAMPING, 1e3},     {"kg m^2", TWB_INERTIA, 1.0},
-  {"t m^2", TWB_INERTIA, 1e3},
+  {"t m^2", TWB_INERTIA, 1e3},       {"N/rad", TWB_CORNERING, 1.0},
+  {"kN/rad", TWB_CORNERING, 1e3},   {"N/deg", TWB_CORNERING, TWB_DEG_PER_RAD},
+  {"kN/deg", TWB_CORNERING, 1e3 * TWB_DEG_PER_RAD},
 };
 #define NUNITS (sizeof UNITS / sizeof UNITS[0])
 
 static const char *const KIND_NAMES[TWB_KINDS] = {
   "length", "angle", "time", "frequency", "speed", "angular rate", "angular acceleration",
-  "acceleration", "mass", "force", "torque", "stiffness", "damping", "inertia"};
+  "acceleration", "mass", "force", "torque", "stiffness", "damping", "inertia", "cornering stiffness"};
 
 /* The unit suffixes of the old key-suffix convention ("yaw_deg"), longest
  * first, and the unit each meant. */

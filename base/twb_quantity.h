@@ -32,6 +32,7 @@ typedef enum twb_kind {
   TWB_STIFFNESS,     /* N/m */
   TWB_DAMPING,       /* N s/m */
   TWB_INERTIA,       /* kg m^2 */
+  TWB_CORNERING,     /* N/rad, a force per angle (tyre cornering stiffness) */
   TWB_KINDS
 } twb_kind;
 

@@ -84,6 +84,8 @@ static void test_every_kind(void **state)
     {"[14.8, \"kN s/m\"]", TWB_DAMPING, 14.8 * 1e3},
     {"[116.4, \"kg m^2\"]", TWB_INERTIA, 116.4},
     {"[17.2, \"t m^2\"]", TWB_INERTIA, 17.2 * 1e3},
+    {"[1.5e5, \"N/rad\"]", TWB_CORNERING, 1.5e5},
+    {"[2.6, \"kN/deg\"]", TWB_CORNERING, 2.6 * (1e3 * TWB_DEG_PER_RAD)},
   };
   int seen[TWB_KINDS] = {0};
   char err[256];
