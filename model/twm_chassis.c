@@ -49,6 +49,7 @@ static const field_def FIELDS[] = {
   F("tyre", "kz", TWB_STIFFNESS, R_POSITIVE, tyre_kz),
   F("tyre", "cz", TWB_DAMPING, R_NONNEG, tyre_cz),
   F("tyre", "mu", CH_PLAIN, R_POSITIVE, tyre_mu),
+  F("tyre", "section_height", TWB_LENGTH, R_POSITIVE, tyre_section_height),
   F("actuators", "leg_cyl_lever", TWB_LENGTH, R_POSITIVE, leg_cyl_lever),
   F("actuators", "leg_cyl_fmax", TWB_FORCE, R_POSITIVE, leg_cyl_fmax),
   F("actuators", "leg_rate_max", TWB_ANGULAR_RATE, R_POSITIVE, leg_rate_max),
@@ -476,7 +477,8 @@ static int check_scalar(const ctx *c, const twm_chassis *ch, const field_def *f)
 
 /* Stops in order and inside the range where the geometry means something:
  * -90 deg < min < angle0 < max < 90 deg (the wheel stays on its side of
- * the pivot), 0 < artic_max < 90 deg; wheels of one axle must not overlap. */
+ * the pivot), 0 < artic_max < 90 deg; wheels of one axle must not overlap;
+ * the tyre's section is part of its radius. */
 static int check_relations(const ctx *c, const twm_chassis *ch)
 {
   const double half_pi = 0.5 * M_PI;
@@ -492,6 +494,8 @@ static int check_relations(const ctx *c, const twm_chassis *ch)
     return fail(c, TWB_EPHYS, "stops.artic_max", "must be below 90 deg");
   if (!(ch->tyre_width < 2.0 * ch->a))
     return fail(c, TWB_EPHYS, "geometry.tyre_width", "left and right tyres overlap (width >= 2 a)");
+  if (!(ch->tyre_section_height < ch->r))
+    return fail(c, TWB_EPHYS, "tyre.section_height", "must be below the tyre radius r (the rim inside it)");
   return TWB_OK;
 }
 

@@ -56,6 +56,7 @@ typedef struct twm_chassis {
   double tyre_kz;           /* N/m, vertical tyre stiffness */
   double tyre_cz;           /* N s/m, vertical tyre damping */
   double tyre_mu;           /* 1, tyre-ground friction coefficient */
+  double tyre_section_height; /* m, tyre section height, rim to tread: the deflection where the rim bottoms */
   double leg_cyl_lever;     /* m, moment arm of a leg cylinder about its pivot */
   double leg_cyl_fmax;      /* N, leg cylinder force limit */
   double leg_rate_max;      /* rad/s, leg swing rate limit */

@@ -42,6 +42,7 @@ static inline void kin_simple_chassis(twm_chassis *c)
   c->tyre_kz = 1.0e6;
   c->tyre_cz = 1.0e4;
   c->tyre_mu = 0.7;
+  c->tyre_section_height = 0.32;
   c->leg_cyl_lever = 0.5;
   c->leg_cyl_fmax = 1.0e5;
   c->leg_rate_max = 0.5;

@@ -40,6 +40,7 @@ static void test_default_loads(void **state)
   assert_double_equal(c.leg.com[1], -0.25, 1e-12);
   assert_double_equal(c.tyre_kz, 1.9e6, 1e-6);
   assert_double_equal(c.tyre_mu, 0.7, 1e-12);
+  assert_double_equal(c.tyre_section_height, 0.32, 1e-12);
   assert_double_equal(c.leg_cyl_fmax, 385e3, 1e-6);      /* kN */
   assert_double_equal(c.leg_rate_max, 20 * TWB_RAD_PER_DEG, 1e-12); /* deg/s */
   assert_double_equal(c.steer_torque_max, 120e3, 1e-6);  /* kN m */
@@ -175,6 +176,10 @@ static void test_validate_struct(void **state)
   c.leg_angle_max = 2.0;
   assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWB_EPHYS);
   assert_non_null(strstr(err, "field 'stops.leg_angle_max'"));
+  kin_simple_chassis(&c);
+  c.tyre_section_height = c.r;
+  assert_int_equal(twm_chassis_validate(&c, err, sizeof err), TWB_EPHYS);
+  assert_non_null(strstr(err, "field 'tyre.section_height'"));
 }
 
 /* Robustness (a cheap fuzz): every truncation and single-byte corruption of
