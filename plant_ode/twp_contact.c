@@ -8,9 +8,19 @@
 
 #include "twb_math.h"
 #include "twp_soft.h"
+#include "twp_tyre.h"
 
 /* Length (m) of a row joint's arm (set_row). */
 #define ROW_ARM 1.0
+
+/* Stiffness (N/m) the rim adds once the tyre is pressed flat to its section
+ * height (both tyre modes): the load then goes from the rim flanges through the
+ * folded carcass and tread, about 60 mm of rubber and ply, into the ground.
+ * Rubber of about 5 MPa compressive modulus over the rim's footprint (a
+ * 0.6 m wide rim over about 0.3 m of patch, 0.18 m^2): E A / t = 5e6 x 0.18
+ * / 0.06 = 1.5e7 N/m, about 8 times the tyre's kz. An estimate of the order
+ * (docs/plant.md, "Tyre modes"), not fitted to anything. */
+#define RIM_STIFFNESS 1.5e7
 
 void twp__find_contacts(twp_vehicle *v)
 {
@@ -23,10 +33,12 @@ double twp__tyre_mu(const twp_vehicle *v)
   return v->c->tyre_mu * v->s->ground.friction;
 }
 
-/* Rolling direction, lever and lean of wheel k at contact cg. */
+/* Rolling and lateral directions, lever, lean, deflection and slip of wheel
+ * k at contact cg. */
 static void contact_kinematics(const twp_vehicle *v, int k, const dContactGeom *cg, twp__tyre_contact *tc)
 {
-  dVector3 a;
+  const dReal *c = dGeomGetPosition(v->tyre[k]);
+  dVector3 a, u;
   double d[3];
   dBodyVectorToWorld(v->leg[k], v->axle_b[k][0], v->axle_b[k][1], v->axle_b[k][2], a);
   twb_cross(a, cg->normal, tc->roll);
@@ -36,8 +48,30 @@ static void contact_kinematics(const twp_vehicle *v, int k, const dContactGeom *
     dPlaneSpace(cg->normal, t1, t2);
     memcpy(tc->roll, t1, sizeof tc->roll);
   }
-  twb_sub(dGeomGetPosition(v->tyre[k]), cg->pos, d);
+  twb_sub(c, cg->pos, d);
   tc->lever = twb_norm(d);
+  twb_cross(cg->normal, tc->roll, tc->lat);
+  dBodyGetPointVel(v->leg[k], c[0], c[1], c[2], u);
+  tc->vx = twb_dot(u, tc->roll);
+  tc->tan_alpha = twb_dot(u, tc->lat) / fmax(fabs(tc->vx), TWP__V_SLIP_MIN);
+  tc->depth = cg->depth;
+}
+
+/* The lateral row of tyre k at contact tc: its slip compliance (m/(N s)),
+ * 0 for a row rigid up to friction (stick mode, or a wheel at rest), or -1
+ * for no row at all (fiala mode where the force is zero: a cornering
+ * stiffness of 0, or no load). Fiala: the row slips at |vx| / C' per unit
+ * force, C' the Fiala force's secant at this step's slip and the last
+ * step's load (per contact), so the row's force is the Fiala force at the
+ * slip (twp_tyre.h); beyond full sliding the friction bound mu fz holds it. */
+static double lateral_slip(const twp_vehicle *v, int k, const twp__tyre_contact *tc)
+{
+  const twp_tyre_spec *t = &v->s->tyre;
+  double fz = v->fn[k] / v->n_contacts[k], secant;
+  if (t->mode != TWP_TYRE_FIALA)
+    return 0.0;
+  secant = fz > 0.0 ? twp_tyre_fiala_secant(t->cornering, twp__tyre_mu(v), fz, tc->tan_alpha) : t->cornering;
+  return secant > 0.0 ? fabs(tc->vx) / secant : -1.0;
 }
 
 /* How wheel k's drive shapes the friction rows of one of its contacts.
@@ -49,14 +83,16 @@ static void contact_kinematics(const twp_vehicle *v, int k, const dContactGeom *
  * by that; direction 2 is lateral, bounded by friction.
  * Coasting or torque-driven, the wheel rolls freely: only the lateral
  * direction is a friction row (a torque is an applied force, drive_force).
+ * The lateral row is as lateral_slip says (none, rigid or slipping).
  * A relaxed tyre's bounds are lifted (the speculative solve, twp_solve.c). */
 static void drive_surface(const twp_vehicle *v, int k, const double n[3], twp__tyre_contact *tc,
                           dSurfaceParameters *sp)
 {
   int relaxed = v->tyre_relaxed[k];
   double mu = twp__tyre_mu(v), lim = v->c->drive_torque_max / (tc->lever * v->n_contacts[k]);
+  double lat = lateral_slip(v, k, tc);
   int driven = v->drive[k].mode == TWP_MODE_SPEED;
-  tc->two = driven;
+  tc->two = driven && lat >= 0.0;
   tc->lim1 = driven && lim < mu * v->fn[k] ? lim : 0.0;
   sp->mode = dContactFDir1 | dContactMu2;
   if (driven) {
@@ -67,13 +103,21 @@ static void drive_surface(const twp_vehicle *v, int k, const double n[3], twp__t
       sp->mode |= dContactSlip1;
       sp->slip1 = fabs(sp->motion1) / v->slip_stiffness;
     }
+    if (lat > 0.0) {
+      sp->mode |= dContactSlip2;
+      sp->slip2 = lat;
+    }
   } else {
     twb_cross(n, tc->roll, tc->t1);
+    if (lat > 0.0) {
+      sp->mode |= dContactSlip1;
+      sp->slip1 = lat;
+    }
   }
-  sp->mu = relaxed ? dInfinity : tc->lim1 > 0.0 ? tc->lim1 : mu;
-  sp->mu2 = !driven ? 0.0 : relaxed ? dInfinity : mu;
+  sp->mu = !driven && lat < 0.0 ? 0.0 : relaxed ? dInfinity : tc->lim1 > 0.0 ? tc->lim1 : mu;
+  sp->mu2 = !tc->two ? 0.0 : relaxed ? dInfinity : mu;
   if (!relaxed)
-    sp->mode |= (tc->lim1 > 0.0 ? 0 : dContactApprox1_1) | (driven ? dContactApprox1_2 : 0);
+    sp->mode |= (tc->lim1 > 0.0 ? 0 : dContactApprox1_1) | (tc->two ? dContactApprox1_2 : 0);
 }
 
 /* A torque-driven wheel pushes at its first contact with T / lever along
@@ -125,7 +169,8 @@ static void set_row(dJointID j, const dReal *p, const double u[3], double rhs, d
 /* Contact i of tyre k as the rows an ODE contact joint would make of ct
  * (ODE's contact.cpp: the normal's push-out k depth capped by the world's
  * correcting velocity, the friction directions t1 and n x t1 with their
- * surface velocity and slip), all unbounded. ODE's direct solver factors
+ * surface velocity and slip, each only where its mu is above 0), all
+ * unbounded. ODE's direct solver factors
  * unbounded rows at once but pivots each bounded one, and a contact
  * normal is always bounded (no pull), so the speculative solve states the
  * contacts this way; twp_solve.c accepts it only if every normal force
@@ -138,12 +183,15 @@ static void contact_rows(twp_vehicle *v, int k, int i, const dContact *ct, doubl
   double push = fmin(sp->soft_erp / h * fmax(depth, 0.0), dWorldGetContactMaxCorrectingVel(v->world));
   double cfm = dWorldGetCFM(v->world);
   dJointID *j = v->row_j[k][i];
+  int r = 1;
   twb_cross(n, t1, t2);
-  v->n_rows[k][i] = 2 + (sp->mu2 > 0.0);
   set_row(j[0], p, n, push, sp->soft_cfm, h);
-  set_row(j[1], p, t1, sp->mode & dContactMotion1 ? sp->motion1 : 0.0, sp->mode & dContactSlip1 ? sp->slip1 : cfm, h);
-  if (v->n_rows[k][i] == 3)
-    set_row(j[2], p, t2, 0.0, cfm, h);
+  if (sp->mu > 0.0)
+    set_row(j[r++], p, t1, sp->mode & dContactMotion1 ? sp->motion1 : 0.0,
+            sp->mode & dContactSlip1 ? sp->slip1 : cfm, h);
+  if (sp->mu2 > 0.0)
+    set_row(j[r++], p, t2, 0.0, sp->mode & dContactSlip2 ? sp->slip2 : cfm, h);
+  v->n_rows[k][i] = r;
 }
 
 void twp__clear_contacts(twp_vehicle *v)
@@ -166,29 +214,49 @@ void twp__gather_rows(twp_vehicle *v)
     }
 }
 
-/* Contact joints for the contacts found: soft tyres on leg body k, the
- * friction pyramid scaled by the normal force in the wheel's rolling and
- * lateral directions, the drive (drive_surface, drive_force); a tyre in
- * tyre_relaxed is stated as unbounded rows instead (contact_rows). */
+/* Contact i of tyre k where its rim bottoms (in both tyre modes; no
+ * shipped stick-mode run reaches the section height): the softness of
+ * tyre and rim together into soft, its depth moved by the spring's offset
+ * (twp_tyre_spring_at). Returns 0 or TWB_EODE. */
+static int bottom_out(twp_vehicle *v, int k, double h, dContact *ct, twp_soft *soft)
+{
+  twp_tyre_spring sp;
+  double f = v->tyre_factor[k];
+  if (!twp_tyre_spring_at(v->c->tyre_kz * f, RIM_STIFFNESS, v->c->tyre_section_height, ct->geom.depth, &sp))
+    return 0;
+  v->bottomed[k] = 1;
+  ct->geom.depth -= sp.offset;
+  return twp_soft_from_spring(h, sp.k, v->tyre_cz * f, soft) != 0 ? TWB_EODE : 0;
+}
+
+/* Contact joints for the contacts found: soft tyres on leg body k (the rim
+ * bottoming, bottom_out), the friction pyramid scaled by the normal force in
+ * the wheel's rolling and lateral directions, the drive (drive_surface,
+ * drive_force); a tyre in tyre_relaxed is stated as unbounded rows instead
+ * (contact_rows). */
 int twp__make_contacts(twp_vehicle *v, double h)
 {
   const twm_chassis *c = v->c;
   for (int k = 0; k < 4; k++) {
     twp_soft soft;
+    v->bottomed[k] = 0;
     if (v->n_contacts[k] == 0)
       continue;
-    if (twp_soft_from_spring(h, c->tyre_kz * v->tyre_factor[k], c->tyre_cz * v->tyre_factor[k], &soft) != 0)
+    if (twp_soft_from_spring(h, c->tyre_kz * v->tyre_factor[k], v->tyre_cz * v->tyre_factor[k], &soft) != 0)
       return TWB_EODE;
     for (int i = 0; i < v->n_contacts[k]; i++) {
       dContact ct;
+      twp_soft s = soft;
       twp__tyre_contact *tc = &v->tc[k][i];
       memset(&ct, 0, sizeof ct);
       ct.geom = v->contact_geom[k][i];
       contact_kinematics(v, k, &ct.geom, tc);
       drive_surface(v, k, ct.geom.normal, tc, &ct.surface);
+      if (bottom_out(v, k, h, &ct, &s) != 0)
+        return TWB_EODE;
       ct.surface.mode |= dContactSoftERP | dContactSoftCFM;
-      ct.surface.soft_erp = soft.erp;
-      ct.surface.soft_cfm = soft.cfm;
+      ct.surface.soft_erp = s.erp;
+      ct.surface.soft_cfm = s.cfm;
       memcpy(ct.fdir1, tc->t1, sizeof tc->t1);
       if (v->tyre_relaxed[k])
         contact_rows(v, k, i, &ct, h);
@@ -234,17 +302,23 @@ static void read_drive(twp_vehicle *v, int k)
 }
 
 /* Normal forces and contact points (a tyre touching twice reports the sum
- * and the point that carries more), the drive's torque and the wheel's spin. */
+ * and the point that carries more), the forces along the wheel's directions,
+ * its slip and deflection, the drive's torque and the wheel's spin. */
 void twp__read_contacts(twp_vehicle *v)
 {
   for (int k = 0; k < 4; k++) {
     double best = -INFINITY;
     v->touching[k] = v->n_contacts[k] > 0;
-    v->fn[k] = 0.0;
+    v->fn[k] = v->f_roll[k] = v->f_lat[k] = v->deflection[k] = 0.0;
+    v->tan_alpha[k] = v->touching[k] ? v->tc[k][0].tan_alpha : 0.0;
     for (int i = 0; i < v->n_contacts[k]; i++) {
       const dContactGeom *cg = &v->contact_geom[k][i];
+      const twp__tyre_contact *tc = &v->tc[k][i];
       double f = twb_dot(v->fb_contact[k][i].f1, cg->normal);
       v->fn[k] += f;
+      v->f_roll[k] += twb_dot(v->fb_contact[k][i].f1, tc->roll);
+      v->f_lat[k] += twb_dot(v->fb_contact[k][i].f1, tc->lat);
+      v->deflection[k] = fmax(v->deflection[k], tc->depth);
       if (f > best) {
         best = f;
         memcpy(v->contact_pos[k], cg->pos, sizeof v->contact_pos[k]);
@@ -253,6 +327,11 @@ void twp__read_contacts(twp_vehicle *v)
     read_drive(v, k);
   }
   twp__clear_contacts(v);
+}
+
+void twp_vehicle_tyre(const twp_vehicle *v, int k, twp_tyre_state *out)
+{
+  *out = (twp_tyre_state){v->fn[k], v->f_roll[k], v->f_lat[k], v->tan_alpha[k], v->deflection[k], v->bottomed[k]};
 }
 
 int twp_vehicle_tyre_factor(twp_vehicle *v, int wheel, double factor)

@@ -196,3 +196,15 @@ int twp_log_event(twp_log *log, uint32_t id, int64_t t_ns, const char *what)
   add_str(&r, "event", what);
   return emit(log, &r);
 }
+
+int twp_log_episode(twp_log *log, uint32_t id, int64_t t_ns, const twp_vehicle_event *ev)
+{
+  rec r = head("event", id, t_ns);
+  add_str(&r, "event", twp_event_name(ev->kind));
+  add_str(&r, "phase", ev->start ? "start" : "end");
+  if (ev->wheel >= 0)
+    add_num(&r, "wheel", ev->wheel);
+  if (!ev->start)
+    add_num(&r, "peak", ev->peak);
+  return emit(log, &r);
+}

@@ -1,6 +1,6 @@
 /* twp_log: the plant's JSON-lines log: one line per published state and
- * truth sample, per fault onset and end, and per vehicle event (tip-over,
- * finish). Same scenario and seed: byte-identical file. Format: docs/plant.md. */
+ * truth sample, per fault onset and end, per vehicle event (tip-over,
+ * finish) and per start and end of an episode (relief, stops, bottoming). Same scenario and seed: byte-identical file. Format: docs/plant.md. */
 #ifndef TWP_LOG_H
 #define TWP_LOG_H
 
@@ -9,6 +9,7 @@
 
 #include "tiltwin.h"
 #include "twp_scenario.h"
+#include "twp_vehicle.h"
 
 typedef struct twp_log twp_log;
 
@@ -33,5 +34,10 @@ int twp_log_fault(twp_log *log, uint32_t id, int64_t t_ns, const twp_fault *ft, 
 
 /* A vehicle event ("tipover", "finish", "dropped"). */
 int twp_log_event(twp_log *log, uint32_t id, int64_t t_ns, const char *what);
+
+/* The start or end of episode ev of vehicle id at t_ns: an "event" record
+ * named after its kind with "phase" start or end, "wheel" (not for the
+ * articulation) and, at the end, "peak" (SI: N or N m, twp_vehicle_event). */
+int twp_log_episode(twp_log *log, uint32_t id, int64_t t_ns, const twp_vehicle_event *ev);
 
 #endif

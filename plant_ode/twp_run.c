@@ -345,10 +345,23 @@ static int update_faults(run_ctx *r, vslot *vs, double T)
   return 0;
 }
 
+/* Logs the episode events the vehicle queued in its last step (time T, s). */
+static void log_episodes(run_ctx *r, vslot *vs, double T)
+{
+  twp_vehicle_event ev[TWP_EV_KINDS * 4];
+  int n = twp_vehicle_events(vs->v, ev, TWP_EV_KINDS * 4);
+  for (int i = 0; r->log != NULL && i < n; i++)
+    twp_log_episode(r->log, vs->id, to_ns(T), &ev[i]);
+}
+
+/* The vehicle's run ends at T (s) for why: its open episodes end, then the
+ * event, and its instance is disposed. */
 static int finish(run_ctx *r, vslot *vs, double T, const char *why)
 {
   int rc;
   vs->done = 1;
+  twp_vehicle_end_episodes(vs->v);
+  log_episodes(r, vs, T);
   if (r->log != NULL)
     twp_log_event(r->log, vs->id, to_ns(T), why);
   if (r->dds != NULL && (rc = twp_dds_dispose(r->dds, vs->id)) != 0) {
@@ -374,6 +387,7 @@ static int tick(run_ctx *r, vslot *vs, long long N)
     return rc;
   }
   tipped = rc == TWP_STEP_TIPPED;
+  log_episodes(r, vs, T);
   r->st.steps++;
   vs->steps++;
   if ((rc = release_delayed(r, vs, T)) != 0)

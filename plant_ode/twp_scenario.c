@@ -328,7 +328,7 @@ static void parse_top(twp__sctx *c, const cJSON *d, twp_scenario *s)
 {
   static const char *const keys[] = {"name", "chassis", "duration", "step", "rate", "seed", "solver",
                                      "fleet", "initial", "tilting_side", "tipover", "ground",
-                                     "schedule", "faults", "comment", NULL};
+                                     "tyre", "schedule", "faults", "comment", NULL};
   static const char *const sides[] = {"right", NULL, "left"};
   double seed;
   const char *name, *side, *ch;
@@ -368,6 +368,26 @@ static void parse_solver(twp__sctx *c, const cJSON *d, twp_scenario *s)
   twp__sc_num(c, o, "solver", "iterations", 1, 1000, 0, 50, &it);
   s->iterations = (int)it;
   get_bool(c, o, "solver", "speculative", &s->speculative);
+}
+
+/* "tyre": {"mode": "stick" | "fiala", "cornering_stiffness" (fiala only,
+ * default 0), "damping" (default: the chassis's cz)}. */
+static void parse_tyre(twp__sctx *c, const cJSON *d, twp_tyre_spec *t)
+{
+  static const char *const keys[] = {"mode", "cornering_stiffness", "damping", NULL};
+  static const char *const modes[] = {"stick", "fiala", NULL};
+  const cJSON *o = twp__sc_obj(c, d, "", "tyre");
+  const char *m;
+  *t = (twp_tyre_spec){TWP_TYRE_STICK, 0.0, NAN};
+  if (o == NULL)
+    return;
+  twp__sc_keys(c, o, "tyre", keys);
+  if ((m = twp__sc_str(c, o, "tyre", "mode", 1)) != NULL)
+    t->mode = twp__sc_pick(c, "tyre.mode", m, modes, 2);
+  twp__sc_qty(c, o, "tyre", "cornering_stiffness", TWB_CORNERING, 0.0, 1e8, 0, 0.0, &t->cornering);
+  twp__sc_qty(c, o, "tyre", "damping", TWB_DAMPING, 0.0, 1e8, 0, NAN, &t->damping);
+  if (t->mode != TWP_TYRE_FIALA && cJSON_GetObjectItemCaseSensitive(o, "cornering_stiffness") != NULL)
+    twp__sc_fail(c, TWB_EPARSE, "tyre.cornering_stiffness", "only the \"fiala\" mode has a cornering stiffness");
 }
 
 static void parse_fleet(twp__sctx *c, const cJSON *d, twp_scenario *s)
@@ -434,6 +454,7 @@ static int finish(twp__sctx *c, cJSON *doc, twp_scenario *out)
   parse_top(c, doc, out);
   parse_solver(c, doc, out);
   parse_fleet(c, doc, out);
+  parse_tyre(c, doc, &out->tyre);
   parse_initial(c, doc, out);
   twp__sc_ground(c, doc, &out->ground);
   twp__sc_schedule(c, doc, out);

@@ -83,6 +83,19 @@ typedef struct twp_ground_spec {
   double tilt_max;       /* rad, where it stops */
 } twp_ground_spec;
 
+/* How the tyres make their lateral force (docs/plant.md, "Tyre modes").
+ * STICK (the default): lateral row rigid up to friction. FIALA: the lateral
+ * force of a Fiala tyre from a cornering stiffness (0: none at all, as in
+ * the source paper's ADAMS runs). In both the rim bottoms at the chassis's
+ * section height. */
+enum { TWP_TYRE_STICK = 0, TWP_TYRE_FIALA };
+
+typedef struct twp_tyre_spec {
+  int mode;          /* TWP_TYRE_* */
+  double cornering;  /* N/rad, cornering stiffness C_alpha (FIALA), >= 0 */
+  double damping;    /* N s/m, vertical damping replacing the chassis's cz; NaN: the chassis's */
+} twp_tyre_spec;
+
 typedef struct twp_scenario {
   char path[TWP_PATH_MAX];         /* the file it came from */
   char name[64];                   /* label */
@@ -105,6 +118,7 @@ typedef struct twp_scenario {
   int tilting_side;                /* +1 left, -1 right: the side the chassis is expected to tilt to */
   double tipover_angle;            /* rad, |tilt| beyond which the vehicle has tipped over and stops */
   twp_ground_spec ground;
+  twp_tyre_spec tyre;
   int n_actions;
   twp_action action[TWP_MAX_ACTIONS];
   int n_faults;

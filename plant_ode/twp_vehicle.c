@@ -137,6 +137,7 @@ int twp_vehicle_create(const twm_chassis *c, const twp_scenario *s, const twp_gr
   }
   twp_vehicle_com(v, &m, com);
   v->slip_stiffness = TYRE_SLIP_PER_LOAD * m * c->gravity / 4.0;
+  v->tyre_cz = isnan(s->tyre.damping) ? c->tyre_cz : s->tyre.damping;
   v->gamma0 = j0.gamma;
   memcpy(v->theta0, j0.theta, sizeof v->theta0);
   twp__init_controls(v, &j0, 0.0);
@@ -180,6 +181,7 @@ int twp_vehicle_step(twp_vehicle *v)
   twp__apply_actuators(v, t, h);
   if ((rc = twp__physics_step(v, h)) != 0)
     return rc;
+  twp__watch_episodes(v);
   v->n++;
   twp__point_O(v, pO, vO);
   twb_sub(vO, v->vO_prev, v->aO);

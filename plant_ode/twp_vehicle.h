@@ -92,4 +92,38 @@ void twp_vehicle_joints(const twp_vehicle *v, twm_joints *j);
 /* Table tilt angle (rad) now: the gravity tilt of a tilt table, else 0. */
 double twp_vehicle_table_tilt(const twp_vehicle *v);
 
+/* Tyre k after the last step. */
+typedef struct twp_tyre_state {
+  double fz;         /* N, normal force */
+  double fx, fy;     /* N, contact force along the rolling direction and the lateral n x roll */
+  double tan_alpha;  /* 1, lateral slip: wheel centre's lateral over longitudinal speed (0 lifted) */
+  double deflection; /* m, largest tyre deflection of its contacts (0 lifted) */
+  int bottomed;      /* the rim bottomed (deflection at the section height) */
+} twp_tyre_state;
+void twp_vehicle_tyre(const twp_vehicle *v, int k, twp_tyre_state *out);
+
+/* Episodes the plant reports (docs/plant.md, "Log"): a leg cylinder at its
+ * relief pressure (its force limit), a leg on its hard stop, the
+ * articulation on its stop, a tyre's rim bottomed. */
+enum { TWP_EV_LEG_RELIEF = 0, TWP_EV_LEG_STOP, TWP_EV_ARTIC_STOP, TWP_EV_TYRE_BOTTOMING, TWP_EV_KINDS };
+
+typedef struct twp_vehicle_event {
+  int kind;    /* TWP_EV_* */
+  int wheel;   /* leg or wheel 0..3; -1 for the articulation */
+  int start;   /* 1: the episode starts, 0: it ends */
+  double peak; /* at the end: the episode's largest cylinder force (N, relief), hinge torque
+                  about its axis (N m, stops) or tyre normal force (N, bottoming); else 0 */
+} twp_vehicle_event;
+
+/* Moves up to max queued events (oldest first) into out and returns how
+ * many; the queue holds the steps since the last call (at most one start or
+ * end per episode a step). */
+int twp_vehicle_events(twp_vehicle *v, twp_vehicle_event *out, int max);
+
+/* Ends every open episode (queued as events), as when the run stops. */
+void twp_vehicle_end_episodes(twp_vehicle *v);
+
+/* Name of an event kind ("leg_relief", "leg_stop", "artic_stop", "tyre_bottoming"). */
+const char *twp_event_name(int kind);
+
 #endif

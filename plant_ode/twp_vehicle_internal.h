@@ -43,7 +43,24 @@ typedef struct twp__tyre_contact {
   double t1[3];   /* 1, ODE's friction direction 1: roll when driven, else lateral */
   double lim1;    /* N, absolute bound of direction 1, or 0: mu times the normal force */
   int two;        /* direction 2 (n x t1) is a friction row too */
+  double lat[3];  /* 1, lateral direction n x roll */
+  double vx;      /* m/s, wheel centre's velocity along roll before the step */
+  double tan_alpha; /* 1, lateral slip: its velocity along lat over |vx| (at least TWP__V_SLIP_MIN) */
+  double depth;   /* m, the tyre's deflection at this contact */
 } twp__tyre_contact;
+
+/* Longitudinal speed (m/s) below which the lateral slip is taken over this
+ * speed instead (the slip of a tyre at rest is not defined). */
+#define TWP__V_SLIP_MIN 0.01
+
+/* An event episode being watched (twp_episode.c). */
+typedef struct twp__episode {
+  int on;      /* the episode is open */
+  double peak; /* N or N m, the largest magnitude since it began */
+  double off;  /* s, how long the condition has not held while open */
+} twp__episode;
+
+#define TWP__EVQ 16 /* queued events: at most one start or end per episode a step (13) */
 
 struct twp_vehicle {
   const twm_chassis *c;
@@ -86,6 +103,14 @@ struct twp_vehicle {
   int touching[4];              /* a contact joint existed in the last step */
   double contact_pos[4][3];     /* m, contact points in G */
   double fn[4];                 /* N, normal forces */
+  double f_roll[4], f_lat[4];   /* N, contact force along the rolling and lateral directions */
+  double tan_alpha[4];          /* 1, lateral slip at the first contact (0 when lifted) */
+  double deflection[4];         /* m, the tyre's largest deflection in the last step (0 when lifted) */
+  int bottomed[4];              /* the rim bottomed in the last step */
+  double tyre_cz;               /* N s/m, tyre damping: the scenario's or the chassis's */
+  twp__episode ep[TWP_EV_KINDS][4]; /* event episodes; the articulation's is [TWP_EV_ARTIC_STOP][0] */
+  twp_vehicle_event evq[TWP__EVQ];
+  int n_ev;
   unsigned long ode_seed;       /* ODE's own RNG (quickstep ordering), per vehicle */
   double motor_fmax[TWP_N_MOTORS]; /* N m, force limits of the motors this step (speculative step) */
   double motor_q[TWP_N_MOTORS];    /* rad, their hinge angles at the start of this step (twp__apply_actuators) */
@@ -160,6 +185,12 @@ double twp__tyre_mu(const twp_vehicle *v);
 /* Contacts and one ODE step of h (s), the speculative first solve where it
  * applies (twp_solve.c). Returns 0 or TWB_EODE. */
 int twp__physics_step(twp_vehicle *v, double h);
+
+/* ------------------------------------------------------------ twp_episode.c */
+
+/* After a step: starts and ends the event episodes (relief, stops,
+ * bottoming) and queues them. */
+void twp__watch_episodes(twp_vehicle *v);
 
 /* ------------------------------------------------------------ twp_sense.c */
 
