@@ -56,3 +56,7 @@ add_test(NAME test_plant_speculative
 add_executable(test_plant_steer_geometry test_plant_steer_geometry.c)
 target_link_libraries(test_plant_steer_geometry PRIVATE tiltwin_plant)
 add_test(NAME test_plant_steer_geometry COMMAND test_plant_steer_geometry ${SCEN}/idle_flat.json)
+add_executable(test_plant_tyre test_plant_tyre.c)
+target_link_libraries(test_plant_tyre PRIVATE tiltwin_plant)
+target_compile_definitions(test_plant_tyre PRIVATE PROJECT_CHASSIS="${PROJECT_SOURCE_DIR}/config/chassis/ecolog570d.json")
+add_test(NAME test_plant_tyre COMMAND test_plant_tyre ${SCEN} ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR})
