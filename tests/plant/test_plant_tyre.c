@@ -294,6 +294,7 @@ static int test_bottoming(const char *data, const char *out, const twm_chassis *
   check(balanced(&r), "rock edge: every episode that starts ends");
   if (run_one(data, "fiala_flat.json", out, 0.0, 0.0, &r) != 0)
     return -1;
+  print_run("fiala_flat", &r);
   check(count(&r, "tyre_bottoming", 1) == 0 && max4(r.s.max_defl) > 0.01 && max4(r.s.max_defl) < 0.05,
         "flat driving: no bottoming (deflection 10-50 mm)");
   return 0;
