@@ -51,7 +51,9 @@ add_test(NAME test_plant_speculative
                  ${SCEN}/paper_obstacle.json ${SPEC_DATA}/paper_obstacle_bounded.json
                  ${SCEN}/tilt_table.json ${SPEC_DATA}/tilt_table_bounded.json
                  ${SCEN}/slope_tipover.json ${SPEC_DATA}/slope_tipover_bounded.json
-                 ${SCEN}/rough_ground.json ${SPEC_DATA}/rough_ground_bounded.json)
+                 ${SCEN}/rough_ground.json ${SPEC_DATA}/rough_ground_bounded.json
+                 ${SCEN}/paper_obstacle_adams.json ${SPEC_DATA}/paper_obstacle_adams_bounded.json
+                 ${SPEC_DATA}/fiala_side_slope.json ${SPEC_DATA}/fiala_side_slope_bounded.json)
 
 add_executable(test_plant_steer_geometry test_plant_steer_geometry.c)
 target_link_libraries(test_plant_steer_geometry PRIVATE tiltwin_plant)
