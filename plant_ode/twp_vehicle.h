@@ -92,7 +92,7 @@ void twp_vehicle_joints(const twp_vehicle *v, twm_joints *j);
 /* Table tilt angle (rad) now: the gravity tilt of a tilt table, else 0. */
 double twp_vehicle_table_tilt(const twp_vehicle *v);
 
-/* Tyre k after the last step. */
+/* Tyre k (0..3) after the last step. */
 typedef struct twp_tyre_state {
   double fz;         /* N, normal force */
   double fx, fy;     /* N, contact force along the rolling direction and the lateral n x roll */

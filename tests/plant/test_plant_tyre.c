@@ -2,8 +2,8 @@
  * Fiala lateral force against its closed form (the function, and each
  * tyre's force at its slip on a side slope); zero cornering stiffness gives
  * no lateral force (the machine slides down a side slope at g sin); the rim
- * bottoms where a rock edge presses the tyre to its section height and not
- * on flat driving; relief and hard-stop events where a closed form says
+ * bottoms where a rock presses the tyre to its section height and not on
+ * flat driving; relief and hard-stop events where a closed form says
  * when. Prints the paper run's peaks in the stick and the ADAMS (fiala,
  * C_alpha = 0) modes. */
 #include <math.h>
