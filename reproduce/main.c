@@ -5,6 +5,7 @@
  * it as JSON, Markdown, CSV runs and figures (docs/reproduction.md). The
  * options are read here; the trp_*.c files do the rest. */
 #include <getopt.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -14,23 +15,33 @@
 
 static void usage(FILE *f)
 {
-  fprintf(f, "usage: " TRP_PROG " [--out DIR] [--scenarios DIR] [--quick] [--no-plots]\n"
+  fprintf(f, "usage: " TRP_PROG " [--out DIR] [--scenarios DIR] [--quick] [--no-plots] [--tyre stick|adams]\n"
+             "                         [--hump-height M | --calibrate]\n"
              "  --out DIR        write reproduce.json, table.md, runs/*.csv, figures.gp and the figures\n"
              "                   fig7_tilting_side.png, fig8_other_side.png, fig9_steering.png into DIR\n"
              "  --scenarios DIR  the folder of the paper_*.json scenarios (default: the source tree's)\n"
              "  --quick          simulate the first 2 s of each situation (the excursion peaks before 1 s)\n"
              "  --no-plots       write everything but the figures (no gnuplot needed)\n"
+             "  --tyre MODE      stick: tyres that grip (default); adams: the paper's ADAMS tyre, each\n"
+             "                   situation's paper_*_adams.json\n"
+             "  --hump-height M  the obstacle's height in m (0.05..0.6) instead of the scenarios'\n"
+             "  --calibrate      the table with the scenarios' hump, then the hump's height fitted on the\n"
+             "                   no-adjustment run alone to the paper's ADAMS peak (-13.57 deg) and the table\n"
+             "                   again at that height; --out gets the calibrated run (table_uncalibrated.md too)\n"
              "  -h, --help       print this and exit\n"
              "  --version        print the version and exit\n");
 }
 
-enum { OPT_OUT = 256, OPT_SCENARIOS, OPT_QUICK, OPT_NO_PLOTS };
+enum { OPT_OUT = 256, OPT_SCENARIOS, OPT_QUICK, OPT_NO_PLOTS, OPT_TYRE, OPT_HUMP, OPT_CALIBRATE };
 
 static const struct option LONG_OPTIONS[] = {
   {"out", required_argument, NULL, OPT_OUT},
   {"scenarios", required_argument, NULL, OPT_SCENARIOS},
   {"quick", no_argument, NULL, OPT_QUICK},
   {"no-plots", no_argument, NULL, OPT_NO_PLOTS},
+  {"tyre", required_argument, NULL, OPT_TYRE},
+  {"hump-height", required_argument, NULL, OPT_HUMP},
+  {"calibrate", no_argument, NULL, OPT_CALIBRATE},
   TWB_CLI_LONG_OPTIONS,
   {NULL, 0, NULL, 0},
 };
@@ -55,8 +66,48 @@ static int apply_option(void *user, int c)
   case OPT_SCENARIOS: return take_dir("scenarios", &o->dir);
   case OPT_QUICK: o->quick = 1; return 0;
   case OPT_NO_PLOTS: o->plots = 0; return 0;
+  case OPT_TYRE:
+    if (strcmp(optarg, "stick") != 0 && strcmp(optarg, "adams") != 0) {
+      fprintf(stderr, TRP_PROG ": --tyre: '%s' is not stick or adams\n", optarg);
+      return TWB_CLI_BAD;
+    }
+    o->adams = strcmp(optarg, "adams") == 0;
+    return 0;
+  case OPT_HUMP: return twb_cli_number(TRP_PROG, "--hump-height", optarg, 0.05, 0.6, &o->hump_height) ? TWB_CLI_BAD : 0;
+  case OPT_CALIBRATE: o->calibrate = 1; return 0;
   default: return TWB_CLI_BAD;
   }
+}
+
+/* Runs the nine rows under o and prints their table; the runs' results
+ * stay in rows and store (the caller frees store's traces). */
+static int run_table(trp_row rows[TRP_NSIT], trp_plant_result *store, trp_options *o)
+{
+  int rc;
+  if (!isnan(o->hump_height) && (rc = trp__write_variants(o)) != 0)
+    return rc;
+  memset(rows, 0, TRP_NSIT * sizeof rows[0]);
+  memset(store, 0, TRP_NSIT * sizeof store[0]);
+  if ((rc = trp__run_rows(rows, store, o)) == 0)
+    trp__print_table(rows, o);
+  return rc;
+}
+
+/* The table at the scenarios' hump (its Markdown as table_uncalibrated.md),
+ * then the fit, and o left at the fitted height. */
+static int uncalibrated_then_fit(trp_row rows[TRP_NSIT], trp_plant_result *store, trp_options *o)
+{
+  char md[TWP_PATH_MAX + 64];
+  double h, peak;
+  int rc = run_table(rows, store, o);
+  if (rc == 0 && o->out != NULL)
+    rc = trp__out_path(md, sizeof md, o->out, "table_uncalibrated.md") || trp__write_markdown(rows, o, md);
+  trp__free_plants(store);
+  if (rc == 0 && (rc = trp__calibrate(o, &h, &peak)) == 0) {
+    o->fitted_peak = peak;
+    printf("\n");
+  }
+  return rc;
 }
 
 int main(int argc, char **argv)
@@ -65,26 +116,29 @@ int main(int argc, char **argv)
   trp_row rows[TRP_NSIT];
   trp_plant_result *store;
   int rc;
-  o.out = NULL;
+  memset(&o, 0, sizeof o);
   o.dir = TILTWIN_SOURCE_CONFIG "/scenarios";
-  o.quick = 0;
   o.plots = 1;
+  o.hump_height = NAN;
   if ((rc = twb_cli_parse(TRP_PROG, argc, argv, LONG_OPTIONS, usage, apply_option, &o, NULL)) != 0)
     return rc == 1 ? 0 : rc;
+  if (o.calibrate && !isnan(o.hump_height)) {
+    fprintf(stderr, TRP_PROG ": --calibrate fits the hump's height: give it or --hump-height, not both\n");
+    return TWB_CLI_BAD;
+  }
   if (o.out != NULL && trp__make_out_dirs(&o) != 0)
     return 2;
   if ((store = calloc(TRP_NSIT, sizeof *store)) == NULL) {
     fprintf(stderr, TRP_PROG ": out of memory\n");
     return 1;
   }
-  memset(rows, 0, sizeof rows);
-  rc = trp__run_rows(rows, store, &o);
-  if (rc == 0) {
-    trp__print_table(rows, &o);
-    if (o.out != NULL)
-      rc = trp__write_outputs(rows, &o);
-  }
+  rc = o.calibrate ? uncalibrated_then_fit(rows, store, &o) : 0;
+  if (rc == 0)
+    rc = run_table(rows, store, &o);
+  if (rc == 0 && o.out != NULL)
+    rc = trp__write_outputs(rows, &o);
   trp__free_plants(store);
+  trp__remove_variants(&o);
   free(store);
   return rc;
 }

@@ -78,6 +78,11 @@ typedef struct trp_options {
   const char *dir;       /* scenarios directory */
   int quick;             /* 1: the first 2 s of each situation */
   int plots;             /* 1: draw the figures with gnuplot (when out is set) */
+  int adams;             /* 1: each situation's paper_*_adams.json (the paper's ADAMS tyre) */
+  double hump_height;    /* m, the obstacle's height replacing the scenarios' (NaN: theirs) */
+  int calibrate;         /* 1: fit hump_height on the no-adjustment run (trp_calibrate.c) */
+  char tmp[TWP_PATH_MAX];/* the folder of the scenarios written for hump_height ("" until made) */
+  double fitted_peak;    /* deg, the plant's no-adjustment peak at the fitted height (calibrate) */
 } trp_options;
 
 /* What one plant run gave. */
@@ -138,9 +143,29 @@ int trp__run_rows(trp_row rows[TRP_NSIT], trp_plant_result *store, const trp_opt
 void trp__free_plants(trp_plant_result *store);
 
 /* Runs the plant of the scenario at path without DDS as fast as it goes,
- * finds its first excursion and scans the twin engine over it. Returns 0,
+ * finds its first excursion and, when scan is 1, scans the twin engine over it. Returns 0,
  * 1 (simulation failed) or 2 (bad input). */
-int trp__run_plant(const char *path, int quick, trp_plant_result *p);
+int trp__run_plant(const char *path, int quick, int scan, trp_plant_result *p);
+
+/* ---- the tyre mode and the one calibration (trp_calibrate.c) */
+
+/* Situation sit's scenario under o: its shipped file (paper_X_adams.json
+ * with o->adams) or, with a hump_height, the file written for it into
+ * o->tmp. Returns 0 or 2 (path too long; said on stderr). */
+int trp__scenario_path(const trp_options *o, const trp_situation *sit, char *buf, size_t len);
+/* Writes one scenario per situation into o->tmp (made on first use):
+ * extends the shipped file, every hump at o->hump_height. Returns 0, 1 or 2. */
+int trp__write_variants(trp_options *o);
+/* Removes what trp__write_variants wrote. */
+void trp__remove_variants(trp_options *o);
+/* Fits the hump's height on the no-adjustment run alone: the height (m, in
+ * *fitted, to 0.5 mm) at which the plant's first excursion peaks at the
+ * paper's ADAMS peak tilt (-13.57 deg); *peak the plant's peak there (deg).
+ * Leaves o->hump_height at the fit and its variants written. Returns 0, 1
+ * (the paper's peak is not reached between 0.05 and 0.6 m: said) or 2. */
+int trp__calibrate(trp_options *o, double *fitted, double *peak);
+/* One line (NUL-terminated in buf) saying the tyres and the hump of the run o describes. */
+void trp__setup_line(const trp_options *o, char *buf, size_t len);
 
 /* The model about the tilting side's edge by method (TWM_TILT_*) from the
  * plant's free-tilt start, and its trajectory for the figures. Returns 0 or 1. */

@@ -195,6 +195,18 @@ int trp__write_json(const trp_row *rows, const trp_options *opt, const char *pat
   cJSON_AddStringToObject(root, "tool", TRP_PROG);
   cJSON_AddBoolToObject(root, "quick", opt->quick);
   cJSON_AddStringToObject(root, "scenarios_dir", opt->dir);
+  cJSON_AddStringToObject(root, "tyre", opt->adams ? "adams" : "stick");
+  if (!isnan(opt->hump_height)) /* the scenarios' own otherwise */
+    add_num(root, "hump_height_m", opt->hump_height);
+  cJSON_AddBoolToObject(root, "calibrated", opt->calibrate);
+  if (opt->calibrate) {
+    cJSON *c = cJSON_AddObjectToObject(root, "calibration");
+    cJSON_AddStringToObject(c, "parameter", "the hump's height (ground.obstacles[].height), m");
+    cJSON_AddStringToObject(c, "fitted_on", "the no-adjustment run's plant peak tilt; the six adjustments are out of sample");
+    add_num(c, "target_peak_deg", trp__situation[0].adams_peak.v);
+    add_num(c, "plant_peak_deg", opt->fitted_peak);
+    add_num(c, "fitted_m", opt->hump_height);
+  }
   cJSON_AddItemToObject(root, "definitions", definitions_json());
   a = cJSON_AddArrayToObject(root, "situations");
   for (int i = 0; i < TRP_NSIT; i++)

@@ -49,6 +49,9 @@ int trp__write_markdown(const trp_row *rows, const trp_options *o, const char *p
              "first excursion; change = its change rate against no adjustment (%%). plant = our ODE plant "
              "(for the paper's ADAMS); CVODE, fixed = our model about the tilting side's edge (CVODE, the "
              "paper's 0.1 s step); twin = the twin engine as it runs; * = the paper's numbers, quoted.\n\n");
+  char setup[512];
+  trp__setup_line(o, setup, sizeof setup);
+  fprintf(f, "%c%s.\n\n", setup[0] - 32, setup + 1);
   trp__md_table(f, rows);
   fprintf(f, "\nMean |change of model - change of plant| over each series' two adjustments (%%):\n\n");
   md_series(f, rows);

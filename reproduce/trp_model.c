@@ -73,7 +73,7 @@ int trp_model_side(twm_tilt_solver *sol, const trp_model_in *in, trp_model_out *
   /* gravity, in O from the attitude, and the paper's driving direction: the
    * machine moves on at its speed and yaws with the articulation */
   twb_mtv(TWB_CM33(R), g_Gl, ct.g_eff_O);
-  ct.speed = s->vel[0];
+  ct.speed = in->steers ? s->vel[0] : 0.0;
   cfg.method = in->method;
   rc = twm_predict_chassis(sol, &ct, out->phi0, out->rate0, in->horizon, in->nout, &cfg, &pr);
   if (rc != TWB_OK)

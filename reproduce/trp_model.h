@@ -18,6 +18,9 @@ typedef struct trp_model_in {
   int method;                        /* TWM_TILT_CVODE or TWM_TILT_FIXED (0.1 s) */
   double horizon;                    /* s */
   int nout;                          /* trajectory samples, 2..TWM_TILT_MAXOUT */
+  int steers;                        /* 1: the tyres hold the machine to its path, so it yaws
+                                        with the articulation as it drives on (twm_turn); 0:
+                                        they cannot (no cornering stiffness): the frame stands */
 } trp_model_in;
 
 typedef struct trp_model_out {

@@ -140,7 +140,7 @@ static int scan_engine(const collector *c, trp_plant_result *p)
   return 0;
 }
 
-int trp__run_plant(const char *path, int quick, trp_plant_result *p)
+int trp__run_plant(const char *path, int quick, int scan, trp_plant_result *p)
 {
   twp_run_opts o;
   twp_run_stats stats;
@@ -172,7 +172,7 @@ int trp__run_plant(const char *path, int quick, trp_plant_result *p)
   }
   p->tipped = stats.tipped > 0;
   rc = analyse_plant(&c, p);
-  if (rc == 0)
+  if (rc == 0 && scan)
     rc = scan_engine(&c, p);
   p->trace = c.s; /* the run's history is kept for the CSV and the figures */
   p->trace_n = c.n;

@@ -15,12 +15,10 @@ static int plant_for_row(trp_row *rows, int i, trp_plant_result *store, const tr
       rows[i].plant = rows[j].plant;
       return 0;
     }
-  if (snprintf(path, sizeof path, "%s/%s", o->dir, trp__situation[i].file) >= (int)sizeof path) {
-    fprintf(stderr, TRP_PROG ": --scenarios %s: path too long\n", o->dir);
+  if (trp__scenario_path(o, &trp__situation[i], path, sizeof path) != 0)
     return 2;
-  }
   rows[i].plant = &store[i];
-  return trp__run_plant(path, o->quick, &store[i]);
+  return trp__run_plant(path, o->quick, 1, &store[i]);
 }
 
 int trp__run_rows(trp_row rows[TRP_NSIT], trp_plant_result *store, const trp_options *o)
@@ -48,6 +46,8 @@ int trp__run_rows(trp_row rows[TRP_NSIT], trp_plant_result *store, const trp_opt
 
 void trp__free_plants(trp_plant_result *store)
 {
-  for (int i = 0; i < TRP_NSIT; i++)
+  for (int i = 0; i < TRP_NSIT; i++) {
     free(store[i].trace);
+    store[i].trace = NULL;
+  }
 }

@@ -119,11 +119,14 @@ static void print_lift_beats_shorten(const trp_row *rows)
 
 static void print_header(const trp_options *o)
 {
+  char setup[512];
+  trp__setup_line(o, setup, sizeof setup);
   printf(TRP_PROG ": the paper's nine situations%s; plant = our ODE plant (for the paper's ADAMS), CVODE / fixed =\n"
          "our model about the tilting side's edge (CVODE / the paper's 0.1 s step), twin = the twin engine as it runs\n",
          o->quick ? " [quick]" : "");
   printf("tilt: negative = to the left; start = free-tilt start (largest outward rate), rate0 = plant's rate there;\n"
          "peak = first excursion's peak; avg accel = start rate / time from start to peak; n/a = no such number\n");
+  printf("%s\n", setup);
   printf("%-16s %5s %6s |%-42s |%-42s |%-35s | %s\n", "", "start", "rate0", " peak tilt (deg)",
          " avg tilt accel (deg/s^2)", " change of avg accel (%)", "twin");
   printf("%-16s %5s %6s |", "s situation", "(s)", "(dps)");

@@ -23,6 +23,17 @@ grep -q "^3 steer_away" "$work/table.txt" || { echo "table lacks the last situat
 ls "$work/out-noplots"/*.png >/dev/null 2>&1 && { echo "--no-plots drew figures"; fail=1; }
 cmp -s "$out/table.md" "$work/out-noplots/table.md" || { echo "--no-plots changed table.md"; fail=1; }
 
+# --calibrate with the ADAMS tyre: the hump's height fitted on the base run to
+# the paper's -13.57 deg, the uncalibrated table beside the calibrated one
+"$exe" --quick --no-plots --tyre adams --calibrate --scenarios "$scen" --out "$work/out-cal" >"$work/cal.txt" ||
+  { echo "--calibrate failed ($?)"; fail=1; }
+jnum() { sed -n "s/.*\"$1\":[[:space:]]*\(-\{0,1\}[0-9.eE+-]*\).*/\1/p" "$work/out-cal/reproduce.json" | head -n 1; }
+awk -v h="$(jnum fitted_m)" -v p="$(jnum plant_peak_deg)" 'BEGIN { exit !(h > 0.05 && h < 0.6 && p > -13.62 && p < -13.52) }' ||
+  { echo "--calibrate: fitted $(jnum fitted_m) m, plant peak $(jnum plant_peak_deg) deg (want -13.57 +- 0.05)"; fail=1; }
+grep -q "^setup: .*CALIBRATED" "$work/cal.txt" || { echo "--calibrate: the table does not say it is calibrated"; fail=1; }
+grep -q "uncalibrated" "$work/out-cal/table_uncalibrated.md" && ! cmp -s "$work/out-cal/table.md" "$work/out-cal/table_uncalibrated.md" ||
+  { echo "--calibrate: no uncalibrated table beside the calibrated one"; fail=1; }
+
 # without gnuplot on PATH: exit status 1 and a line that says what to install
 PATH=/nonexistent "$exe" --quick --scenarios "$scen" --out "$work/out-nognuplot" >/dev/null 2>"$work/err.txt"
 rc=$?

@@ -32,7 +32,7 @@ for h in --help -h; do
   run "$h" 0 "$h"
   empty "$err" "$h stderr"
   head -n 1 "$out" | grep -q '^usage: tiltwin-reproduce ' || { echo "$h: no usage line"; cat "$out"; fail=1; }
-  for opt in --out --scenarios --quick --no-plots --help --version; do
+  for opt in --out --scenarios --quick --no-plots --tyre --hump-height --calibrate --help --version; do
     grep -q -- "$opt" "$out" || { echo "$h: usage does not name $opt"; fail=1; }
   done
 done
@@ -56,6 +56,10 @@ bad "tiltwin-reproduce: option '--scenarios' needs a value" --quick --scenarios
 bad "tiltwin-reproduce: option '--out' needs a value" --out ""
 bad "tiltwin-reproduce: option '--scenarios' needs a value" --scenarios=
 bad "tiltwin-reproduce: unexpected argument 'extra' (see --help)" --quick extra
+bad "tiltwin-reproduce: --tyre: 'soft' is not stick or adams" --tyre soft
+bad "tiltwin-reproduce: --hump-height: '0.9' is not a number in [0.05, 0.6]" --hump-height 0.9
+bad "tiltwin-reproduce: --calibrate fits the hump's height: give it or --hump-height, not both" \
+  --calibrate --hump-height 0.3
 # --scenarios=DIR takes DIR as the value: the missing folder is the error
 bad "tiltwin-reproduce: $work/none/paper_obstacle.json: field '(file)': cannot open $work/none/paper_obstacle.json" \
   --quick --scenarios="$work/none"
