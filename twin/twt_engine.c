@@ -285,8 +285,12 @@ static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, con
   in->gravity = e->chassis.gravity;
   twb_mv(TWB_CM33(x->R), s->accel, in->accel); /* specific force f = a - g, so a = f + g */
   in->accel[2] -= e->chassis.gravity;
-  twb_mv(TWB_CM33(x->R), s->vel, in->vel);
   twb_mv(TWB_CM33(x->R), s->gyro, in->omega);
+  twb_mv(TWB_CM33(x->R), s->vel, in->vel); /* O's velocity, moved to the CoM: v_c = v_O + w x com */
+  double wxc[3];
+  twb_cross(in->omega, x->com, wxc);
+  for (int i = 0; i < 3; i++)
+    in->vel[i] += wxc[i];
   memcpy(in->inertia, x->inertia, sizeof in->inertia);
   in->has_wheel_loads = 1;
   memcpy(in->wheel_load, x->load, sizeof in->wheel_load);
