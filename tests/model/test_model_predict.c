@@ -14,44 +14,13 @@
 #include "tw_test.h"
 
 #include "model_fixture.h"
+#include "chassis_fixture.h"
 #include "twm_chassis.h"
 #include "twm_kin.h"
 #include "twm_mass.h"
 #include "twm_predict.h"
 
 #define W0 (60 * TWB_RAD_PER_DEG) /* initial tilt rate: an obstacle strike, illustrative */
-
-typedef struct fixture {
-  twm_chassis c;
-  twm_tilt_solver *sol;
-} fixture;
-
-static int setup(void **state)
-{
-  fixture *f = calloc(1, sizeof *f);
-  char err[256];
-  if (!f)
-    return -1;
-  if (twm_chassis_load(TILTWIN_SOURCE_DIR "/config/chassis/ecolog570d.json", &f->c, err, sizeof err)) {
-    fprintf(stderr, "%s\n", err);
-    free(f);
-    return -1;
-  }
-  if (twm_tilt_create(&f->sol) != TWB_OK) {
-    free(f);
-    return -1;
-  }
-  *state = f;
-  return 0;
-}
-
-static int teardown(void **state)
-{
-  fixture *f = *state;
-  twm_tilt_destroy(f->sol);
-  free(f);
-  return 0;
-}
 
 /* Tilting to the right (about FR-RR, FL lifted) or its mirror to the left. */
 static twm_chassis_tilt stance(const fixture *f, int right)

@@ -16,6 +16,7 @@
 
 #include "twb_math.h"
 
+#include "chassis_fixture.h"
 #include "twm_chassis.h"
 #include "twm_kin.h"
 #include "twm_mass.h"
@@ -23,35 +24,6 @@
 #include "twm_turn.h"
 
 #define V 5.0 /* m/s, the paper's driving speed */
-
-typedef struct fixture {
-  twm_chassis c;
-  twm_tilt_solver *sol;
-} fixture;
-
-static int setup(void **state)
-{
-  fixture *f = calloc(1, sizeof *f);
-  char err[256];
-  if (!f)
-    return -1;
-  if (twm_chassis_load(TILTWIN_SOURCE_DIR "/config/chassis/ecolog570d.json", &f->c, err, sizeof err) ||
-      twm_tilt_create(&f->sol) != TWB_OK) {
-    fprintf(stderr, "%s\n", err);
-    free(f);
-    return -1;
-  }
-  *state = f;
-  return 0;
-}
-
-static int teardown(void **state)
-{
-  fixture *f = *state;
-  twm_tilt_destroy(f->sol);
-  free(f);
-  return 0;
-}
 
 static twm_joints joints(const fixture *f, double gamma, double gamma_dot)
 {
