@@ -315,9 +315,11 @@ static int sample(run_ctx *r, vslot *vs, double T)
   twp_faults_apply(&vs->faults, &st);
   if ((rc = route_state(r, vs, &st, T, &published)) != 0)
     return rc;
-  if (!(tr.dyn_energy_margin < 0.0))
+  if (fabs(tr.tilt_angle) >= TWP_TRUTH_ROLL_MAX) /* rolled so far that the footprint margins lose their meaning */
+    ;
+  else if (tr.dyn_energy_margin >= 0.0) /* NaN (no load on the wheels: falling) leaves it */
     vs->doomed_ns = -1;
-  else if (vs->doomed_ns < 0)
+  else if (tr.dyn_energy_margin < 0.0 && vs->doomed_ns < 0)
     vs->doomed_ns = tr.t_ns;
   if (r->log != NULL)
     twp_log_truth(r->log, &tr, twp_vehicle_table_tilt(vs->v));

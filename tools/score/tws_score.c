@@ -130,7 +130,9 @@ static void follow_truth(track *t, const tiltwin_PlantTruth *tr, int tipped)
 {
   double now = sec(tr->t_ns);
   t->s.peak_tilt = fmax(t->s.peak_tilt, fabs(tr->tilt_angle));
-  if (isfinite(tr->static_margin)) {
+  if (fabs(tr->tilt_angle) >= TWP_TRUTH_ROLL_MAX) /* the footprint margins lose their meaning there */
+    ;
+  else if (isfinite(tr->static_margin)) {
     if (tr->static_margin >= 0.0) {
       t->neg_start = NAN;
     } else if (isnan(t->neg_start)) {
@@ -138,9 +140,11 @@ static void follow_truth(track *t, const tiltwin_PlantTruth *tr, int tipped)
       t->neg_lead_raise = t->last_imminent;
     }
   }
-  if (!(tr->dyn_energy_margin < 0.0))
+  if (fabs(tr->tilt_angle) >= TWP_TRUTH_ROLL_MAX)
+    ;
+  else if (tr->dyn_energy_margin >= 0.0) /* NaN (no load on the wheels: falling) leaves it */
     t->doomed = NAN;
-  else if (isnan(t->doomed))
+  else if (tr->dyn_energy_margin < 0.0 && isnan(t->doomed))
     t->doomed = now;
   if (tipped && !t->s.tipped) {
     t->s.tipped = 1;

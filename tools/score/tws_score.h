@@ -17,7 +17,8 @@ typedef struct tws_vehicle {
   int tipped;              /* 1 when the plant's tilt passed its tipover angle */
   double tip_t;            /* s, when it did */
   double cross_t;          /* s, the CoM over the tilt axis: start of the last stretch of
-                              negative true static margin before the tip-over */
+                              negative true static margin before the tip-over (followed
+                              while the roll is below TWP_TRUTH_ROLL_MAX) */
   double inevitable_t;     /* s, the tip-over became inevitable: start of the last stretch of
                               negative true dynamic energy margin before it */
   double peak_tilt;        /* rad, largest |true tilt| */
