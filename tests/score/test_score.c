@@ -76,6 +76,24 @@ static void test_slope_tips(void **state)
   tws_result_free(&r);
 }
 
+/* The tilt table tips the machine over slowly: issue 12's bar for a tip-over
+ * that becomes inevitable late is TIP_IMMINENT at least 1.0 s before the
+ * CoM crosses the axis (1.39 s today), and the crossing and the moment of no
+ * return come together at the end of the roll-over, not at the tipover angle. */
+static void test_tilt_table_lead(void **state)
+{
+  (void)state;
+  const char *p[] = {SCEN "tilt_table.json"};
+  tws_result r;
+  run(p, 1, &r);
+  const tws_vehicle *v = &r.v[0];
+  assert_true(v->tipped);
+  assert_true(v->cross_t > 30.0 && v->cross_t < v->tip_t - 1.0);
+  assert_true(v->inevitable_t <= v->cross_t + 0.05 && v->inevitable_t > v->cross_t - 1.0);
+  assert_true(tws_lead(v) >= 1.0 && tws_lead(v) < 10.0);
+  tws_result_free(&r);
+}
+
 static void test_bad_file(void **state)
 {
   (void)state;
@@ -93,6 +111,7 @@ int main(void)
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(test_idle_is_quiet),
     cmocka_unit_test(test_slope_tips),
+    cmocka_unit_test(test_tilt_table_lead),
     cmocka_unit_test(test_bad_file),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
