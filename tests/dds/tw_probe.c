@@ -30,86 +30,17 @@
 
 #include "twb_cli.h"
 #include "tw_dds.h"
+#include "tw_fields.h"
 #include "tw_qos.h"
-
-/* ------------------------------------------------------------ field tables */
-
-typedef enum fkind { F_KEY, F_INDEX, F_U8, F_BOOL, F_U32, F_U64, F_I64, F_F32, F_F64, F_ENUM, F_STR, F_TRAJ } fkind;
-
-typedef struct field {
-  const char *name;
-  size_t offset;
-  size_t size; /* bytes of the whole member (array) */
-  fkind kind;
-  uint32_t mod; /* F_ENUM: number of enumerators */
-} field;
-
-#define FLD(T, m, k) {#m, offsetof(T, m), sizeof(((T *)0)->m), k, 0}
-#define ENM(T, m, n) {#m, offsetof(T, m), sizeof(((T *)0)->m), F_ENUM, n}
-#define END {NULL, 0, 0, F_U8, 0}
-
-_Static_assert(sizeof(tiltwin_ActuatorMode) == sizeof(int32_t), "enums travel as 32-bit");
-_Static_assert(sizeof(tiltwin_AlertKind) == sizeof(int32_t), "enums travel as 32-bit");
-
-#define S_ tiltwin_ChassisState
-static const field state_fields[] = {
-  FLD(S_, vehicle_id, F_KEY), FLD(S_, seq, F_INDEX), FLD(S_, t_ns, F_I64), FLD(S_, att_q, F_F64),
-  FLD(S_, gyro, F_F64), FLD(S_, vel, F_F64), FLD(S_, accel, F_F64), FLD(S_, artic_angle, F_F64),
-  FLD(S_, artic_rate, F_F64), FLD(S_, leg_angle, F_F64), FLD(S_, leg_rate, F_F64),
-  FLD(S_, leg_length, F_F64), FLD(S_, wheel_speed, F_F64), FLD(S_, leg_cyl_force, F_F64),
-  FLD(S_, steer_torque, F_F64), FLD(S_, status, F_U32), FLD(S_, drive_torque, F_F64), END};
-#undef S_
-
-#define P_ tiltwin_PlantTruth
-static const field truth_fields[] = {
-  FLD(P_, vehicle_id, F_KEY), FLD(P_, seq, F_INDEX), FLD(P_, t_ns, F_I64), FLD(P_, contact, F_F64),
-  FLD(P_, normal_force, F_F64), FLD(P_, in_contact, F_BOOL), FLD(P_, polygon_n, F_U8),
-  FLD(P_, polygon, F_U8), FLD(P_, axis_point, F_F64), FLD(P_, axis_dir, F_F64), FLD(P_, com, F_F64),
-  FLD(P_, tilt_angle, F_F64), FLD(P_, tilt_rate, F_F64), FLD(P_, static_margin, F_F64),
-  FLD(P_, dyn_energy_margin, F_F64),  FLD(P_, active_faults, F_U32), FLD(P_, axis_wheels, F_U8), END};
-#undef P_
-
-#define C_ tiltwin_ActuatorCommand
-static const field command_fields[] = {
-  FLD(C_, vehicle_id, F_KEY), FLD(C_, seq, F_INDEX), FLD(C_, t_ns, F_I64), ENM(C_, leg_mode, 4),
-  FLD(C_, leg_target, F_F64), ENM(C_, steer_mode, 4), FLD(C_, steer_target, F_F64),
-  FLD(C_, drive_torque, F_F64), END};
-#undef C_
-
-#define E_ tiltwin_TwinEstimate
-static const field estimate_fields[] = {
-  FLD(E_, vehicle_id, F_KEY), FLD(E_, seq, F_INDEX), FLD(E_, state_seq, F_U64), FLD(E_, t_ns, F_I64),
-  FLD(E_, contact, F_F64), FLD(E_, in_contact, F_BOOL), FLD(E_, polygon_n, F_U8), FLD(E_, polygon, F_U8),
-  FLD(E_, critical_edge, F_U8), FLD(E_, axis_point, F_F64), FLD(E_, axis_dir, F_F64), FLD(E_, com, F_F64),
-  FLD(E_, static_margin, F_F64), FLD(E_, esm, F_F64), FLD(E_, nesm, F_F64), FLD(E_, fa_angle, F_F64),
-  FLD(E_, fa_measure, F_F64), FLD(E_, dyn_energy_margin, F_F64), FLD(E_, ssf, F_F64), FLD(E_, ltr, F_F64),
-  FLD(E_, tilt_angle, F_F64), FLD(E_, tilt_rate, F_F64), FLD(E_, horizon, F_F64), FLD(E_, peak_tilt, F_F64),
-  FLD(E_, time_to_peak, F_F64), FLD(E_, tips_over, F_BOOL), FLD(E_, time_to_tip, F_F64),
-  FLD(E_, trajectory, F_TRAJ), FLD(E_, compute_ns, F_I64), FLD(E_, axis_wheels, F_U8), END};
-#undef E_
-
-/* The members of one trajectory point (the elements of F_TRAJ). */
-#define T_ tiltwin_TiltPoint
-static const field point_fields[] = {FLD(T_, t, F_F32), FLD(T_, angle, F_F32), FLD(T_, rate, F_F32), END};
-#undef T_
-
-#define A_ tiltwin_Alert
-static const field alert_fields[] = {
-  FLD(A_, vehicle_id, F_KEY), FLD(A_, alert_id, F_INDEX), FLD(A_, monitor_id, F_U32), ENM(A_, kind, 5),
-  ENM(A_, severity, 3), ENM(A_, state, 2), FLD(A_, raise_t_ns, F_I64), FLD(A_, clear_t_ns, F_I64),
-  FLD(A_, value, F_F64), FLD(A_, threshold, F_F64), FLD(A_, reason, F_STR), END};
-#undef A_
 
 typedef struct topic_desc {
   const char *arg;
   tw_topic_id id;
-  const field *fields;
 } topic_desc;
 
 static const topic_desc topic_descs[] = {
-  {"state", TW_TOPIC_STATE, state_fields},          {"truth", TW_TOPIC_TRUTH, truth_fields},
-  {"command", TW_TOPIC_COMMAND, command_fields},    {"estimate", TW_TOPIC_ESTIMATE, estimate_fields},
-  {"alert", TW_TOPIC_ALERT, alert_fields},
+  {"state", TW_TOPIC_STATE},       {"truth", TW_TOPIC_TRUTH}, {"command", TW_TOPIC_COMMAND},
+  {"estimate", TW_TOPIC_ESTIMATE}, {"alert", TW_TOPIC_ALERT},
 };
 
 /* ------------------------------------------------------------ values */
@@ -138,16 +69,6 @@ static float hash_float(uint64_t h)
   return (float)(h >> 40) / 1024.0f - 8192.0f;
 }
 
-static size_t kind_size(fkind kind)
-{
-  switch (kind) {
-  case F_U8: case F_BOOL: case F_STR: return 1;
-  case F_U32: case F_KEY: case F_ENUM: return 4;
-  case F_F32: return 4;
-  default: return 8;
-  }
-}
-
 static uint32_t vehicle_of(uint64_t seed)
 {
   return (uint32_t)(mix(seed) % 100000u) + 1u;
@@ -163,29 +84,29 @@ static void fill_string(char *s, size_t size, uint64_t seed, uint64_t k, size_t 
 }
 
 
-static void fill_scalar(unsigned char *p, const field *f, uint64_t h, uint64_t seed, uint64_t k)
+static void fill_scalar(unsigned char *p, const tw_field *f, uint64_t h, uint64_t seed, uint64_t k)
 {
   uint8_t u8 = (uint8_t)h;
   bool b = (h & 1u) != 0;
-  uint32_t u32 = f->kind == F_KEY ? vehicle_of(seed) : f->kind == F_ENUM ? (uint32_t)(h % f->mod) : (uint32_t)h;
-  uint64_t u64 = f->kind == F_INDEX ? k : h;
+  uint32_t u32 = f->kind == TW_F_KEY ? vehicle_of(seed) : f->kind == TW_F_ENUM ? (uint32_t)(h % f->mod) : (uint32_t)h;
+  uint64_t u64 = f->kind == TW_F_INDEX ? k : h;
   double d = hash_double(h);
   float fl = hash_float(h);
   switch (f->kind) {
-  case F_U8: memcpy(p, &u8, 1); break;
-  case F_BOOL: memcpy(p, &b, sizeof b); break;
-  case F_KEY: case F_U32: case F_ENUM: memcpy(p, &u32, 4); break;
-  case F_INDEX: case F_U64: case F_I64: memcpy(p, &u64, 8); break;
-  case F_F32: memcpy(p, &fl, 4); break;
-  case F_F64: memcpy(p, &d, 8); break;
+  case TW_F_U8: memcpy(p, &u8, 1); break;
+  case TW_F_BOOL: memcpy(p, &b, sizeof b); break;
+  case TW_F_KEY: case TW_F_U32: case TW_F_ENUM: memcpy(p, &u32, 4); break;
+  case TW_F_INDEX: case TW_F_U64: case TW_F_I64: memcpy(p, &u64, 8); break;
+  case TW_F_F32: memcpy(p, &fl, 4); break;
+  case TW_F_F64: memcpy(p, &d, 8); break;
   default: break;
   }
 }
 
-static int fill_sample(void *sample, const field *fields, uint64_t seed, uint64_t k);
+static int fill_sample(void *sample, const tw_field *fields, uint64_t seed, uint64_t k);
 
 /* Fills the trajectory with k mod (MAX_PRED + 1) points, point i as sample
- * (k, i) of point_fields under a seed of this field's own; the buffer is
+ * (k, i) of tw_point_fields() under a seed of this field's own; the buffer is
  * dds_alloc'd and released with the sample. 0, or -1 when out of memory. */
 static int fill_traj(dds_sequence_tiltwin_TiltPoint *seq, uint64_t seed, uint64_t k, size_t fi)
 {
@@ -198,24 +119,24 @@ static int fill_traj(dds_sequence_tiltwin_TiltPoint *seq, uint64_t seed, uint64_
   if ((seq->_buffer = dds_sequence_tiltwin_TiltPoint_allocbuf(n)) == NULL)
     return -1;
   for (uint32_t i = 0; i < n; i++)
-    (void)fill_sample(&seq->_buffer[i], point_fields, value_hash(seed, k, fi, 0), i);
+    (void)fill_sample(&seq->_buffer[i], tw_point_fields(), value_hash(seed, k, fi, 0), i);
   return 0;
 }
 
 /* Fills sample number k of a topic. Returns 0, or -1 when out of memory. */
-static int fill_sample(void *sample, const field *fields, uint64_t seed, uint64_t k)
+static int fill_sample(void *sample, const tw_field *fields, uint64_t seed, uint64_t k)
 {
   for (size_t fi = 0; fields[fi].name != NULL; fi++) {
-    const field *f = &fields[fi];
+    const tw_field *f = &fields[fi];
     unsigned char *p = (unsigned char *)sample + f->offset;
-    if (f->kind == F_STR) {
+    if (f->kind == TW_F_STR) {
       fill_string((char *)p, f->size, seed, k, fi);
-    } else if (f->kind == F_TRAJ) {
+    } else if (f->kind == TW_F_TRAJ) {
       if (fill_traj((dds_sequence_tiltwin_TiltPoint *)(void *)p, seed, k, fi) != 0)
         return -1;
     } else {
-      for (size_t e = 0; e < f->size / kind_size(f->kind); e++)
-        fill_scalar(p + e * kind_size(f->kind), f, value_hash(seed, k, fi, e), seed, k);
+      for (size_t e = 0; e < f->size / tw_fkind_size(f->kind); e++)
+        fill_scalar(p + e * tw_fkind_size(f->kind), f, value_hash(seed, k, fi, e), seed, k);
     }
   }
   return 0;
@@ -229,15 +150,15 @@ static bool traj_equal(const dds_sequence_tiltwin_TiltPoint *a, const dds_sequen
 }
 
 /* Name of the first field where got differs from want, or NULL when all are equal. */
-static const char *first_difference(const void *got, const void *want, const field *fields)
+static const char *first_difference(const void *got, const void *want, const tw_field *fields)
 {
-  for (const field *f = fields; f->name != NULL; f++) {
+  for (const tw_field *f = fields; f->name != NULL; f++) {
     const unsigned char *g = (const unsigned char *)got + f->offset;
     const unsigned char *w = (const unsigned char *)want + f->offset;
     bool same;
-    if (f->kind == F_STR)
+    if (f->kind == TW_F_STR)
       same = strncmp((const char *)g, (const char *)w, f->size) == 0;
-    else if (f->kind == F_TRAJ)
+    else if (f->kind == TW_F_TRAJ)
       same = traj_equal((const void *)g, (const void *)w);
     else
       same = memcmp(g, w, f->size) == 0;
@@ -247,11 +168,11 @@ static const char *first_difference(const void *got, const void *want, const fie
   return NULL;
 }
 
-static uint64_t index_of(const void *sample, const field *fields)
+static uint64_t index_of(const void *sample, const tw_field *fields)
 {
   uint64_t k = 0;
-  for (const field *f = fields; f->name != NULL; f++)
-    if (f->kind == F_INDEX)
+  for (const tw_field *f = fields; f->name != NULL; f++)
+    if (f->kind == TW_F_INDEX)
       memcpy(&k, (const unsigned char *)sample + f->offset, sizeof k);
   return k;
 }
@@ -407,7 +328,7 @@ static int print_fields(void)
     const char *type = last ? "tiltwin::TiltPoint" : tw_topic_descriptor(topic_descs[i].id)->m_typename;
     const char *colon = strrchr(type, ':');
     printf("%s", colon != NULL ? colon + 1 : type);
-    for (const field *f = last ? point_fields : topic_descs[i].fields; f->name != NULL; f++)
+    for (const tw_field *f = last ? tw_point_fields() : tw_fields(topic_descs[i].id); f->name != NULL; f++)
       printf(" %s", f->name);
     printf("\n");
   }
@@ -480,7 +401,7 @@ static int write_one(dds_entity_t wr, const probe_opts *o, uint64_t k, uint64_t 
   const dds_topic_descriptor_t *desc = tw_topic_descriptor(o->topic->id);
   void *s = dds_alloc(desc->m_size);
   dds_return_t rc;
-  if (s == NULL || fill_sample(s, o->topic->fields, o->seed, k) != 0) {
+  if (s == NULL || fill_sample(s, tw_fields(o->topic->id), o->seed, k) != 0) {
     fprintf(stderr, "tw_probe pub: out of memory\n");
     if (s != NULL)
       dds_sample_free(s, desc, DDS_FREE_ALL);
@@ -554,15 +475,15 @@ static void check_sample(sub_state *st, const void *got)
 {
   const probe_opts *o = st->o;
   const dds_topic_descriptor_t *desc = tw_topic_descriptor(o->topic->id);
-  uint64_t k = index_of(got, o->topic->fields);
+  uint64_t k = index_of(got, tw_fields(o->topic->id));
   const char *diff;
   dds_sample_free(st->expected, desc, DDS_FREE_CONTENTS);
   memset(st->expected, 0, desc->m_size);
-  if (fill_sample(st->expected, o->topic->fields, o->seed, k) != 0) {
+  if (fill_sample(st->expected, tw_fields(o->topic->id), o->seed, k) != 0) {
     st->corrupt++;
     return;
   }
-  if ((diff = first_difference(got, st->expected, o->topic->fields)) != NULL) {
+  if ((diff = first_difference(got, st->expected, tw_fields(o->topic->id))) != NULL) {
     if (st->corrupt++ == 0)
       fprintf(stderr, "tw_probe sub %s: sample %llu: field '%s' differs\n", o->topic->arg,
               (unsigned long long)k, diff);
