@@ -1,3 +1,5 @@
-# tools/: command-line programs over the libraries below (tiltwin-calc, tiltwin-score).
+# tools/: command-line programs over the libraries below (tiltwin-calc,
+# tiltwin-score, tiltwin-topic).
 add_subdirectory(calc)
 add_subdirectory(score)
+add_subdirectory(topic)

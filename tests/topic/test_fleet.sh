@@ -1,0 +1,119 @@
+#!/bin/sh
+# tiltwin-topic on the demo fleet (5 s of it): record beside a live twin and
+# monitor while hz and echo watch; then info, sqlite3 and the plant's log
+# agree on every vehicle's ChassisState count, hz says 100 Hz within 5 %,
+# echo --json holds every IDL field (tw_probe's tables), export holds every
+# message, and the recording played into a fresh twin and monitor raises
+# the same alerts (vehicle, kind, raise_t_ns) as live.
+. "$(dirname "$0")/lib.sh"
+REC=$WORK/rec.db
+
+start rec "$TOPIC" record --out "$REC" $DDS
+REC_PID=$PROC_LAST
+start mon "$TP_MON" $DDS --json --no-view --log "$WORK/live.alerts.jsonl"
+MON_PID=$PROC_LAST
+start twin "$TP_TWIN" $DDS
+TWIN_PID=$PROC_LAST
+start hz "$TOPIC" hz ChassisState --duration 4 $DDS
+HZ_PID=$PROC_LAST
+start echo_state "$TOPIC" echo tiltwin/ChassisState --json --count 50 $DDS
+ECHO1_PID=$PROC_LAST
+start echo_est "$TOPIC" echo TwinEstimate --json --count 50 --vehicle 2 $DDS
+ECHO2_PID=$PROC_LAST
+wait_until 5 grep -q "alert ids continue" "$WORK/mon.err" || fail "the monitor did not start"
+sleep 0.5
+fleet live 5
+sleep 0.5
+for p in $HZ_PID $ECHO1_PID $ECHO2_PID; do proc_wait "$p" 10 || fail "hz or echo exit status $?"; done
+proc_stop "$MON_PID" || fail "monitor exit status $?"
+proc_stop "$TWIN_PID" || fail "twin exit status $?"
+proc_stop "$REC_PID" || fail "recorder exit status $?"
+
+# ---- counts: info, sqlite3 and the plant's log, per vehicle
+"$TOPIC" info "$REC" >"$WORK/info.out" || fail "info exit status $?"
+for v in 1 2 3; do
+  n_info=$(awk -v v="$v" '$1 == "tiltwin/ChassisState" && $2 == "vehicle" && $3 == v { print $4 }' "$WORK/info.out")
+  n_sql=$(sql "$REC" "SELECT count(*) FROM messages WHERE topic = 'tiltwin/ChassisState' AND kind = 0 AND vehicle_id = $v")
+  range=$(sql "$REC" "SELECT min(t_ns) || ' ' || max(t_ns) FROM messages WHERE topic = 'tiltwin/ChassisState' AND kind = 0 AND vehicle_id = $v")
+  first=${range% *}
+  n_log=$(plant_states "$WORK/live.plant.jsonl" "$v" "$first")
+  echo "vehicle $v: info $n_info, sqlite3 $n_sql, plant log $n_log (from t_ns $first on)"
+  [ -n "$n_info" ] && [ "$n_info" = "$n_sql" ] && [ "$n_sql" = "$n_log" ] || fail "vehicle $v: counts differ"
+  # Best effort: what the plant wrote before the recorder matched its writer is lost: discovery, well
+  # under 0.5 s even on a loaded machine (0.01 to 0.12 s seen).
+  [ "$first" -le 500000000 ] || fail "vehicle $v: the recording starts only at t_ns $first"
+  [ "$n_sql" -ge 250 ] || fail "vehicle $v: only $n_sql states recorded"
+done
+
+# ---- hz: the plant's 100 Hz within 5 %, every vehicle
+grep -A3 '^final:' "$WORK/hz.out" >"$WORK/hz.final"
+[ "$(grep -c '^vehicle' "$WORK/hz.final")" -eq 3 ] || fail "hz reported $(grep -c '^vehicle' "$WORK/hz.final") vehicles, not 3"
+awk '/^vehicle/ { print } /^vehicle/ && ($4 < 95 || $4 > 105) { bad = 1 } END { exit bad }' "$WORK/hz.final" ||
+  fail "hz is not within 5 % of 100 Hz"
+
+# ---- echo --json: every line parses and has exactly the IDL's members (tw_probe's field tables)
+for t in ChassisState:echo_state TwinEstimate:echo_est; do
+  type=${t%%:*}
+  out=$WORK/${t#*:}.out
+  [ "$(wc -l <"$out")" -eq 50 ] || fail "echo $type printed $(wc -l <"$out") lines, not 50"
+  want=$("$TP_PROBE" fields | awk -v t="$type" '$1 == t { $1 = ""; print substr($0, 2) }')
+  jq -e -r 'keys_unsorted | join(" ")' "$out" | sort -u >"$WORK/$type.keys" || fail "echo $type: not JSON"
+  [ "$(cat "$WORK/$type.keys")" = "$want" ] || fail "echo $type members '$(cat "$WORK/$type.keys")' are not '$want'"
+done
+jq -e 'select(.vehicle_id != 2)' "$WORK/echo_est.out" >/dev/null && fail "echo --vehicle 2 printed another vehicle"
+jq -e '.trajectory[0] | .t and .angle and .rate' "$WORK/echo_est.out" >/dev/null || fail "echo: no trajectory points"
+echo "echo: 50 ChassisState and 50 TwinEstimate lines, every field of the IDL"
+
+# ---- export: every message once (JSON lines), every state (CSV)
+total=$(sql "$REC" "SELECT count(*) FROM messages")
+"$TOPIC" export "$REC" --jsonl >"$WORK/export.jsonl" || fail "export --jsonl exit status $?"
+[ "$(jq -c . "$WORK/export.jsonl" | wc -l)" -eq "$total" ] || fail "export --jsonl holds not the $total messages"
+"$TOPIC" export "$REC" --csv --topics ChassisState >"$WORK/export.csv" || fail "export --csv exit status $?"
+states=$(sql "$REC" "SELECT count(*) FROM messages WHERE topic = 'tiltwin/ChassisState' AND kind = 0")
+[ "$(($(wc -l <"$WORK/export.csv") - 1))" -eq "$states" ] || fail "export --csv holds not the $states states"
+echo "export: $total messages as JSON lines, $states states as CSV rows"
+
+# ---- play into a fresh twin and monitor
+# The live twin began with the first state it matched in time; the replay
+# begins with the same one (earlier states, which only the recorder got,
+# are left out of a copy), so both see the same input.
+cp "$REC" "$WORK/play.db"
+sql "$WORK/play.db" "DELETE FROM messages WHERE topic = 'tiltwin/ChassisState' AND kind = 0 AND t_ns < (SELECT min(e.t_ns)
+  FROM messages e WHERE e.topic = 'tiltwin/TwinEstimate' AND e.kind = 0 AND e.vehicle_id = messages.vehicle_id)"
+for v in 1 2 3; do
+  missing=$(sql "$REC" "SELECT (SELECT min(t_ns) FROM messages WHERE topic = 'tiltwin/TwinEstimate' AND kind = 0 AND vehicle_id = $v) <
+    (SELECT min(t_ns) FROM messages WHERE topic = 'tiltwin/ChassisState' AND kind = 0 AND vehicle_id = $v)")
+  [ "$missing" = 0 ] || fail "vehicle $v: the live twin used a state the recorder missed"
+done
+DDS="--domain $TP_DOMAIN --dds-tag tiltwin-topic-play-$$-$(date +%s%N)"
+start mon2 "$TP_MON" $DDS --json --no-view --log "$WORK/play.alerts.jsonl"
+MON_PID=$PROC_LAST
+start twin2 "$TP_TWIN" $DDS
+TWIN_PID=$PROC_LAST
+wait_until 5 grep -q "alert ids continue" "$WORK/mon2.err" || fail "the second monitor did not start"
+start play "$TOPIC" play "$WORK/play.db" --topics ChassisState $DDS
+proc_wait "$PROC_LAST" 30 || fail "play exit status $?"
+sleep 0.5
+proc_stop "$MON_PID" || fail "monitor exit status $?"
+proc_stop "$TWIN_PID" || fail "twin exit status $?"
+for run in live play; do
+  jq -r '[.vehicle_id, .kind, .raise_t_ns] | @tsv' "$WORK/$run.alerts.jsonl" | sort -u >"$WORK/$run.alerts"
+done
+[ -s "$WORK/live.alerts" ] || fail "no alert live: the demo fleet raises some"
+# The twin reads the latest state (KEEP_LAST 1): on a loaded machine it
+# skips some, and which it skips is not repeatable. With no skip in either
+# run the alerts must be identical; with skips a raise may move by the
+# samples skipped around it, at most two periods (20 ms) here.
+skips=$(cat "$WORK/twin.err" "$WORK/twin2.err" | sed -n 's/.*"skipped":\([0-9]*\).*/\1/p' | awk '{ s += $1 } END { print s + 0 }')
+tol=0
+[ "$skips" -gt 0 ] && tol=20000000
+[ "$(wc -l <"$WORK/live.alerts")" -eq "$(wc -l <"$WORK/play.alerts")" ] ||
+  { diff "$WORK/live.alerts" "$WORK/play.alerts"; fail "the replay raised another number of alerts (>) than live (<)"; }
+paste "$WORK/live.alerts" "$WORK/play.alerts" | awk -v tol="$tol" '
+  { d = $3 - $6; if (d < 0) d = -d }
+  $1 != $4 || $2 != $5 || d > tol { print "live: " $1 " " $2 " " $3 ", play: " $4 " " $5 " " $6; bad = 1 }
+  END { exit bad }' || fail "the replay's alerts differ from live (the twins skipped $skips states)"
+echo "play: the same $(wc -l <"$WORK/live.alerts") alerts (vehicle, kind) as live, raise_t_ns within $tol ns" \
+  "($skips states skipped by the two twins)"
+cmp -s "$WORK/live.alerts" "$WORK/play.alerts" && echo "play: raise_t_ns identical too"
+echo "PASS"

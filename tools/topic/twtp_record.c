@@ -1,0 +1,261 @@
+/* twtp_record: "record": every sample of the chosen topics, as its CDR
+ * bytes, into a new recording, committed at least every TWTP_COMMIT_NS. */
+#include <inttypes.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include "twb_cli.h"
+#include "twb_error.h"
+#include "twtp.h"
+
+#define CMD TWTP_PROG " record"
+#define TWTP_COMMIT_NS DDS_MSECS(200) /* the most a crash can lose: well inside the promised second */
+#define TAKE_BATCH 256
+
+typedef struct rec_opts {
+  tw_dds_opts dds;
+  const char *out;
+  double duration; /* s of wall time; 0: until signalled */
+} rec_opts;
+
+typedef struct recorder {
+  twtp_bag *bag;
+  dds_entity_t readers[TW_TOPIC_COUNT]; /* 0: topic not recorded */
+  void *scratch[TW_TOPIC_COUNT];        /* one sample of each type, for its key and time */
+  unsigned char *buf;                   /* one sample's CDR */
+  size_t bufsize;
+  int64_t counts[TW_TOPIC_COUNT]; /* samples */
+  int64_t events;                  /* instance events (disposed, no writers) */
+  int64_t lost_events;             /* of which the instance was gone before its key was read */
+  int64_t last_commit_ns;
+} recorder;
+
+static int rec_option(void *user, int c)
+{
+  rec_opts *o = user;
+  if (c == 'o') {
+    o->out = optarg;
+    return 0;
+  }
+  if (c == 'd')
+    return twb_cli_number(CMD, "--duration", optarg, 0.0, 1e9, &o->duration);
+  return tw_dds_cli_option(CMD, &o->dds, c, optarg);
+}
+
+/* Bytes of sd into r->buf (grown as needed); its size, or 0 when out of memory. */
+static size_t serialize(recorder *r, const struct ddsi_serdata *sd)
+{
+  size_t n = ddsi_serdata_size(sd);
+  if (n > r->bufsize) {
+    unsigned char *b = realloc(r->buf, n);
+    if (b == NULL)
+      return 0;
+    r->buf = b;
+    r->bufsize = n;
+  }
+  ddsi_serdata_to_ser(sd, 0, n, r->buf);
+  return n;
+}
+
+/* An instance's end: its key (from the instance handle: Cyclone 0.10.2's
+ * ddsi_serdata_to_sample crashes on a key-only serdata), serialized, as the
+ * message's data. */
+static int store_event(recorder *r, tw_topic_id id, const dds_sample_info_t *si, twtp_msg *m)
+{
+  unsigned char *data;
+  int rc;
+  memset(r->scratch[id], 0, tw_topic_descriptor(id)->m_size);
+  if (dds_instance_get_key(r->readers[id], si->instance_handle, r->scratch[id]) < 0) {
+    r->lost_events++; /* the instance is gone already: nothing to record it by */
+    return 0;
+  }
+  m->vehicle_id = twtp_sample_vehicle(r->scratch[id]);
+  rc = twtp_cdr_encode(id, r->scratch[id], &data, &m->size);
+  dds_sample_free(r->scratch[id], tw_topic_descriptor(id), DDS_FREE_CONTENTS);
+  if (rc != 0)
+    return rc;
+  m->data = data;
+  rc = twtp_bag_put(r->bag, m);
+  free(data);
+  return rc;
+}
+
+/* One sample into the recording. */
+static int store_sample(recorder *r, tw_topic_id id, const struct ddsi_serdata *sd, twtp_msg *m)
+{
+  int rc;
+  if ((m->size = serialize(r, sd)) == 0)
+    return TWB_ENOMEM;
+  m->data = r->buf;
+  /* Decoding what was recorded proves the bytes readable and gives the key and time. */
+  if ((rc = twtp_cdr_decode(id, m->data, m->size, r->scratch[id])) != 0)
+    return rc;
+  m->vehicle_id = twtp_sample_vehicle(r->scratch[id]);
+  m->t_ns = twtp_sample_time(id, r->scratch[id]);
+  dds_sample_free(r->scratch[id], tw_topic_descriptor(id), DDS_FREE_CONTENTS);
+  if ((rc = twtp_bag_put(r->bag, m)) == 0)
+    r->counts[id]++;
+  return rc;
+}
+
+/* What was read, into the recording: the sample when it holds data, then
+ * the instance's end when it has ended. Cyclone says an end on the
+ * instance's last sample read (sample_rank 0), or, when no sample was left
+ * to carry it, on a sample without data. */
+static int store(recorder *r, tw_topic_id id, const struct ddsi_serdata *sd, const dds_sample_info_t *si)
+{
+  twtp_msg m = {.topic = id, .recv_ns = twtp_wall_ns(), .src_ns = si->source_timestamp};
+  int rc;
+  if (si->valid_data && (rc = store_sample(r, id, sd, &m)) != 0)
+    return rc;
+  if (si->instance_state == DDS_IST_ALIVE || (si->valid_data && si->sample_rank != 0))
+    return 0;
+  m = (twtp_msg){.topic = id, .recv_ns = m.recv_ns, .src_ns = si->source_timestamp,
+                 .kind = si->instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? TWTP_DISPOSE : TWTP_UNREGISTER};
+  if ((rc = store_event(r, id, si, &m)) == 0)
+    r->events++;
+  return rc;
+}
+
+/* Stores everything reader id holds that it has not read yet, then takes
+ * it out. Reading first keeps an ended instance alive until its key is
+ * looked up (store_event). */
+static int drain(recorder *r, tw_topic_id id)
+{
+  struct ddsi_serdata *sd[TAKE_BATCH];
+  dds_sample_info_t si[TAKE_BATCH];
+  const uint32_t unread = DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE;
+  const uint32_t read = DDS_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE;
+  int32_t n;
+  int rc = 0;
+  do {
+    if ((n = dds_readcdr(r->readers[id], sd, TAKE_BATCH, si, unread)) < 0)
+      return TWB_EDDS;
+    for (int32_t i = 0; i < n; i++) {
+      if (rc == 0)
+        rc = store(r, id, sd[i], &si[i]);
+      ddsi_serdata_unref(sd[i]);
+    }
+    int32_t m;
+    while ((m = dds_takecdr(r->readers[id], sd, TAKE_BATCH, si, read)) > 0)
+      for (int32_t i = 0; i < m; i++)
+        ddsi_serdata_unref(sd[i]);
+    if (m < 0)
+      return TWB_EDDS;
+  } while (rc == 0 && n == TAKE_BATCH);
+  return rc;
+}
+
+static int setup(recorder *r, dds_entity_t pp, dds_entity_t ws, unsigned mask)
+{
+  for (int i = 0; i < TW_TOPIC_COUNT; i++) {
+    if (!(mask & 1u << i))
+      continue;
+    dds_entity_t rd = twtp_reader_create(pp, (tw_topic_id)i);
+    if (rd < 0 || dds_set_status_mask(rd, DDS_DATA_AVAILABLE_STATUS) < 0 || dds_waitset_attach(ws, rd, i) < 0) {
+      fprintf(stderr, CMD ": cannot subscribe to %s: %s\n", tw_topic_name((tw_topic_id)i),
+              dds_strretcode(rd < 0 ? rd : DDS_RETCODE_ERROR));
+      return TWB_EDDS;
+    }
+    r->readers[i] = rd;
+    if ((r->scratch[i] = calloc(1, tw_topic_descriptor((tw_topic_id)i)->m_size)) == NULL)
+      return TWB_ENOMEM;
+  }
+  return 0;
+}
+
+/* Waits for data until signalled or the duration ends, draining every
+ * reader and committing at least every TWTP_COMMIT_NS. */
+static int loop(recorder *r, dds_entity_t ws, double duration)
+{
+  int64_t end = duration > 0 ? twtp_mono_ns() + (int64_t)(duration * 1e9) : INT64_MAX;
+  int rc = 0;
+  r->last_commit_ns = twtp_mono_ns();
+  while (rc == 0 && !twtp_stopping() && twtp_mono_ns() < end) {
+    if (dds_waitset_wait(ws, NULL, 0, DDS_MSECS(50)) < 0)
+      return TWB_EDDS;
+    for (int i = 0; i < TW_TOPIC_COUNT && rc == 0; i++)
+      if (r->readers[i] > 0)
+        rc = drain(r, (tw_topic_id)i);
+    if (rc == 0 && twtp_mono_ns() - r->last_commit_ns >= TWTP_COMMIT_NS) {
+      rc = twtp_bag_commit(r->bag);
+      r->last_commit_ns = twtp_mono_ns();
+    }
+  }
+  return rc;
+}
+
+static void report(const recorder *r, const char *out)
+{
+  int64_t total = 0;
+  fprintf(stderr, CMD ": %s:", out);
+  for (int i = 0; i < TW_TOPIC_COUNT; i++) {
+    if (r->readers[i] > 0)
+      fprintf(stderr, " %s %" PRId64, tw_topic_name((tw_topic_id)i), r->counts[i]);
+    total += r->counts[i];
+  }
+  fprintf(stderr, " (%" PRId64 " samples, %" PRId64 " instance events, %" PRId64 " events without key)\n", total,
+          r->events, r->lost_events);
+}
+
+static int record(const rec_opts *o, unsigned mask)
+{
+  recorder r = {0};
+  char err[512];
+  dds_entity_t pp, ws, guard;
+  int rc;
+  if ((rc = twtp_bag_create(o->out, mask, &r.bag, err, sizeof err)) != 0) {
+    fprintf(stderr, CMD ": %s\n", err);
+    return rc == TWB_EINVAL ? TWB_CLI_BAD : 1;
+  }
+  if ((pp = twtp_participant(CMD, &o->dds)) < 0) {
+    rc = pp == DDS_RETCODE_BAD_PARAMETER ? TWB_CLI_BAD : 1;
+    goto close_bag;
+  }
+  rc = 1;
+  if ((ws = dds_create_waitset(pp)) < 0 || (guard = twtp_stop_guard(pp)) < 0 || dds_waitset_attach(ws, guard, -1) < 0) {
+    fprintf(stderr, CMD ": cannot create the waitset\n");
+    goto delete_pp;
+  }
+  if (setup(&r, pp, ws, mask) != 0)
+    goto delete_pp;
+  fprintf(stderr, CMD ": recording to %s\n", o->out);
+  if ((rc = loop(&r, ws, o->duration)) != 0)
+    fprintf(stderr, CMD ": %s while recording\n", twb_strerror(rc));
+  rc = rc != 0;
+delete_pp:
+  dds_delete(pp);
+close_bag:
+  for (int i = 0; i < TW_TOPIC_COUNT; i++)
+    free(r.scratch[i]);
+  free(r.buf);
+  if (twtp_bag_close(r.bag) != 0) {
+    fprintf(stderr, CMD ": %s: cannot finish the file\n", o->out);
+    rc = 1;
+  }
+  if (rc == 0)
+    report(&r, o->out);
+  return rc;
+}
+
+int twtp_cmd_record(int argc, char **argv)
+{
+  static const struct option opts[] = {{"out", required_argument, NULL, 'o'},
+                                       {"duration", required_argument, NULL, 'd'},
+                                       TW_DDS_LONG_OPTIONS, TWB_CLI_LONG_OPTIONS, {NULL, 0, NULL, 0}};
+  rec_opts o = {0};
+  unsigned mask;
+  int first, rc;
+  tw_dds_opts_default(&o.dds);
+  if ((rc = twb_cli_parse(CMD, argc, argv, opts, twtp_usage, rec_option, &o, &first)) != 0)
+    return rc == 1 ? 0 : rc;
+  if (o.out == NULL) {
+    fprintf(stderr, CMD ": --out FILE is required\n");
+    return TWB_CLI_BAD;
+  }
+  if (twtp_topic_mask(argv + first, argc - first, &mask) != 0)
+    return TWB_CLI_BAD;
+  return record(&o, mask);
+}
