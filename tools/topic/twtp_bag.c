@@ -166,8 +166,11 @@ static int check_file(sqlite3 *db, const char *path, char *err, size_t errlen)
   const unsigned char *verdict = r == SQLITE_ROW ? sqlite3_column_text(st, 0) : NULL;
   if (verdict != NULL && strcmp((const char *)verdict, "ok") == 0)
     rc = 0;
-  else if (verdict != NULL)
+  else if (verdict != NULL) {
     snprintf(err, errlen, "%s: damaged: %s", path, verdict);
+    for (char *c = err; *c != '\0'; c++)
+      *c = *c == '\n' ? ' ' : *c; /* one line */
+  }
   else
     db_error(db, path, TWB_EPARSE, err, errlen);
   sqlite3_finalize(st);
