@@ -17,7 +17,7 @@ FUZZ_SECONDS ?= 60
 # Debian 12 packages the build and the tests need (README.md says why each).
 DEB_PACKAGES := build-essential cmake pkg-config cyclonedds-dev cyclonedds-tools \
                 libode-dev libsundials-dev libcjson-dev libcmocka-dev iproute2 gnuplot-nox \
-                clang libclang-rt-14-dev
+                clang libclang-rt-14-dev libsqlite3-dev sqlite3 jq
 
 .PHONY: all deps configure build test test-all test-sanitized test-asan test-fuzz test-tsan \
         fuzz fuzz-build demo reproduce bench install clean
