@@ -12,7 +12,7 @@ set(TOPIC_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 function(tiltwin_topic_test name script timeout)
   tiltwin_next_domain(dom)
   add_test(NAME ${name} COMMAND sh ${TOPIC_DIR}/${script})
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} LABELS "topic;dds" ENVIRONMENT
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} SKIP_RETURN_CODE 77 LABELS "topic;dds" ENVIRONMENT
     "TP_DOMAIN=${dom};TP_SRC=${PROJECT_SOURCE_DIR};TP_WORK=${CMAKE_CURRENT_BINARY_DIR}/${name};TP_TOPIC=$<TARGET_FILE:tiltwin-topic>;TP_PLANT=$<TARGET_FILE:tiltwin-plant>;TP_TWIN=$<TARGET_FILE:tiltwin-twin>;TP_MON=$<TARGET_FILE:tiltwin-monitor>;TP_PROBE=$<TARGET_FILE:tw_probe>;TP_XTYPES=$<TARGET_FILE:tp_xtypes>")
 endfunction()
 

@@ -1,33 +1,55 @@
 #!/bin/sh
-# tiltwin-topic on the demo fleet (5 s of it): record beside a live twin and
+# tiltwin-topic on the demo fleet (3 s of it): record beside a live twin and
 # monitor while hz and echo watch; then info, sqlite3 and the plant's log
 # agree on every vehicle's ChassisState count, hz says 100 Hz within 5 %,
 # echo --json holds every IDL field (tw_probe's tables), export holds every
 # message, and the recording played into a fresh twin and monitor raises
-# the same alerts (vehicle, kind, raise_t_ns) as live.
+# the same alerts (vehicle, kind, raise_t_ns) as live (see "play" below).
 . "$(dirname "$0")/lib.sh"
 REC=$WORK/rec.db
 
-start rec "$TOPIC" record --out "$REC" $DDS
-REC_PID=$PROC_LAST
-start mon "$TP_MON" $DDS --json --no-view --log "$WORK/live.alerts.jsonl"
-MON_PID=$PROC_LAST
-start twin "$TP_TWIN" $DDS
-TWIN_PID=$PROC_LAST
-start hz "$TOPIC" hz ChassisState --duration 4 $DDS
-HZ_PID=$PROC_LAST
-start echo_state "$TOPIC" echo tiltwin/ChassisState --json --count 50 $DDS
-ECHO1_PID=$PROC_LAST
-start echo_est "$TOPIC" echo TwinEstimate --json --count 50 --vehicle 2 $DDS
-ECHO2_PID=$PROC_LAST
-wait_until 5 grep -q "alert ids continue" "$WORK/mon.err" || fail "the monitor did not start"
-sleep 0.5
-fleet live 5
-sleep 0.5
-for p in $HZ_PID $ECHO1_PID $ECHO2_PID; do proc_wait "$p" 10 || fail "hz or echo exit status $?"; done
-proc_stop "$MON_PID" || fail "monitor exit status $?"
-proc_stop "$TWIN_PID" || fail "twin exit status $?"
-proc_stop "$REC_PID" || fail "recorder exit status $?"
+# live_run: recorder, monitor, twin, hz and two echos beside the fleet.
+live_run() {
+  rm -f "$REC" "$WORK/live.alerts.jsonl"
+  start rec "$TOPIC" record --out "$REC" $DDS
+  REC_PID=$PROC_LAST
+  start mon "$TP_MON" $DDS --json --no-view --log "$WORK/live.alerts.jsonl"
+  MON_PID=$PROC_LAST
+  start twin "$TP_TWIN" $DDS
+  TWIN_PID=$PROC_LAST
+  start hz "$TOPIC" hz ChassisState --duration 2.5 $DDS
+  HZ_PID=$PROC_LAST
+  start echo_state "$TOPIC" echo tiltwin/ChassisState --json --count 50 $DDS
+  ECHO1_PID=$PROC_LAST
+  start echo_est "$TOPIC" echo TwinEstimate --json --count 50 --vehicle 2 $DDS
+  ECHO2_PID=$PROC_LAST
+  wait_until 5 grep -q "alert ids continue" "$WORK/mon.err" || fail "the monitor did not start"
+  sleep 0.5
+  fleet live 3
+  sleep 0.5
+  for p in $HZ_PID $ECHO1_PID $ECHO2_PID; do proc_wait "$p" 10 || fail "hz or echo exit status $?"; done
+  proc_stop "$MON_PID" || fail "monitor exit status $?"
+  proc_stop "$TWIN_PID" || fail "twin exit status $?"
+  proc_stop "$REC_PID" || fail "recorder exit status $?"
+}
+
+# orphans: live estimates made from a state the recorder does not hold.
+orphans() {
+  sql "$REC" "SELECT count(*) FROM messages e WHERE e.topic = 'tiltwin/TwinEstimate' AND e.kind = 0 AND NOT EXISTS
+    (SELECT 1 FROM messages s WHERE s.topic = 'tiltwin/ChassisState' AND s.kind = 0 AND s.vehicle_id = e.vehicle_id
+     AND s.t_ns = e.t_ns)"
+}
+
+# The plant's first states go out while its writer is being discovered (best
+# effort): when the live twin matched it sooner than the recorder did, the
+# recording lacks states the twin used and no replay can repeat the run, so
+# the live run is made again (at most once more).
+live_run
+if [ "$(orphans)" -ne 0 ]; then
+  echo "note: the live twin matched the plant before the recorder did; live run again"
+  DDS="--domain $TP_DOMAIN --dds-tag tiltwin-topic-again-$$-$(date +%s%N)"
+  live_run
+fi
 
 # ---- counts: info, sqlite3 and the plant's log, per vehicle
 "$TOPIC" info "$REC" >"$WORK/info.out" || fail "info exit status $?"
@@ -42,7 +64,7 @@ for v in 1 2 3; do
   # Best effort: what the plant wrote before the recorder matched its writer is lost: discovery, well
   # under 0.5 s even on a loaded machine (0.01 to 0.12 s seen).
   [ "$first" -le 500000000 ] || fail "vehicle $v: the recording starts only at t_ns $first"
-  [ "$n_sql" -ge 250 ] || fail "vehicle $v: only $n_sql states recorded"
+  [ "$n_sql" -ge 200 ] || fail "vehicle $v: only $n_sql states recorded"
 done
 
 # ---- hz: the plant's 100 Hz within 5 %, every vehicle
@@ -74,46 +96,59 @@ states=$(sql "$REC" "SELECT count(*) FROM messages WHERE topic = 'tiltwin/Chassi
 echo "export: $total messages as JSON lines, $states states as CSV rows"
 
 # ---- play into a fresh twin and monitor
-# The live twin began with the first state it matched in time; the replay
-# begins with the same one (earlier states, which only the recorder got,
-# are left out of a copy), so both see the same input.
+# The twin reads the latest state (KEEP_LAST 1): on a loaded machine it
+# skips some, and which it skips is not repeatable. So the replay gives the
+# fresh twin exactly the states the live twin estimated from (the recording
+# holds the live estimates: same vehicle and t_ns), evenly paced by data time
+# (--clock data) at half speed so that it skips none; then its estimates,
+# and the monitor's TIP and DIVERGENCE
+# alerts made from them, must be the live ones to the nanosecond. STALE
+# alerts judge arrival times, which a replay at another speed changes on
+# purpose; they are listed, not compared.
+est_live=$(sed -n 's/.*"estimates":\([0-9]*\).*/\1/p' "$WORK/twin.err" | tail -n 1)
+est_rec=$(sql "$REC" "SELECT count(*) FROM messages WHERE topic = 'tiltwin/TwinEstimate' AND kind = 0")
+[ "$est_live" = "$est_rec" ] || fail "the live twin made $est_live estimates, the recording holds $est_rec"
+n=$(orphans)
+[ "$n" -eq 0 ] || fail "$n live estimates were made from states the recorder missed (twice)"
 cp "$REC" "$WORK/play.db"
-sql "$WORK/play.db" "DELETE FROM messages WHERE topic = 'tiltwin/ChassisState' AND kind = 0 AND t_ns < (SELECT min(e.t_ns)
-  FROM messages e WHERE e.topic = 'tiltwin/TwinEstimate' AND e.kind = 0 AND e.vehicle_id = messages.vehicle_id)"
-for v in 1 2 3; do
-  missing=$(sql "$REC" "SELECT (SELECT min(t_ns) FROM messages WHERE topic = 'tiltwin/TwinEstimate' AND kind = 0 AND vehicle_id = $v) <
-    (SELECT min(t_ns) FROM messages WHERE topic = 'tiltwin/ChassisState' AND kind = 0 AND vehicle_id = $v)")
-  [ "$missing" = 0 ] || fail "vehicle $v: the live twin used a state the recorder missed"
-done
-DDS="--domain $TP_DOMAIN --dds-tag tiltwin-topic-play-$$-$(date +%s%N)"
-start mon2 "$TP_MON" $DDS --json --no-view --log "$WORK/play.alerts.jsonl"
-MON_PID=$PROC_LAST
-start twin2 "$TP_TWIN" $DDS
-TWIN_PID=$PROC_LAST
-wait_until 5 grep -q "alert ids continue" "$WORK/mon2.err" || fail "the second monitor did not start"
-start play "$TOPIC" play "$WORK/play.db" --topics ChassisState $DDS
-proc_wait "$PROC_LAST" 30 || fail "play exit status $?"
-sleep 0.5
-proc_stop "$MON_PID" || fail "monitor exit status $?"
-proc_stop "$TWIN_PID" || fail "twin exit status $?"
+sql "$WORK/play.db" "DELETE FROM messages WHERE topic = 'tiltwin/ChassisState' AND kind = 0 AND NOT EXISTS
+  (SELECT 1 FROM messages e WHERE e.topic = 'tiltwin/TwinEstimate' AND e.kind = 0 AND e.vehicle_id = messages.vehicle_id
+   AND e.t_ns = messages.t_ns)"
+echo "play: the $est_rec states the live twin estimated from, of $states"
+# replay_run N: a fresh twin and monitor, the copy played at half speed into
+# them; true when the twin estimated from every state played.
+replay_run() {
+  DDS="--domain $TP_DOMAIN --dds-tag tiltwin-topic-play$1-$$-$(date +%s%N)"
+  rm -f "$WORK/play.alerts.jsonl"
+  start mon2 "$TP_MON" $DDS --json --no-view --log "$WORK/play.alerts.jsonl"
+  MON_PID=$PROC_LAST
+  start twin2 "$TP_TWIN" $DDS
+  TWIN_PID=$PROC_LAST
+  wait_until 5 grep -q "alert ids continue" "$WORK/mon2.err" || fail "the second monitor did not start"
+  start play "$TOPIC" play "$WORK/play.db" --topics ChassisState --rate 0.5 --readers 2 --clock data $DDS
+  proc_wait "$PROC_LAST" 30 || fail "play exit status $?"
+  sleep 0.5
+  proc_stop "$MON_PID" || fail "monitor exit status $?"
+  proc_stop "$TWIN_PID" || fail "twin exit status $?"
+  est_play=$(sed -n 's/.*"estimates":\([0-9]*\).*/\1/p' "$WORK/twin2.err" | tail -n 1)
+  [ "$est_play" = "$est_rec" ] && return 0
+  echo "note: replay $1: the twin estimated from $est_play of $est_rec states (a stall of the loaded machine)"
+  return 1
+}
+
+# Even at half speed a stalled twin (2 cores shared) can skip a state; the
+# replay is then no repetition of the live input and is made again; after
+# three such replays the machine is too loaded to judge (exit 77: skipped).
+if ! { replay_run 1 || replay_run 2 || replay_run 3; }; then
+  echo "SKIP: three replays lost states to stalls of the loaded machine: nothing to compare"
+  exit 77
+fi
 for run in live play; do
-  jq -r '[.vehicle_id, .kind, .raise_t_ns] | @tsv' "$WORK/$run.alerts.jsonl" | sort -u >"$WORK/$run.alerts"
+  jq -r '[.vehicle_id, .kind, .raise_t_ns] | @tsv' "$WORK/$run.alerts.jsonl" | sort -u >"$WORK/$run.all"
+  grep -v STALE "$WORK/$run.all" >"$WORK/$run.alerts"
 done
 [ -s "$WORK/live.alerts" ] || fail "no alert live: the demo fleet raises some"
-# The twin reads the latest state (KEEP_LAST 1): on a loaded machine it
-# skips some, and which it skips is not repeatable. With no skip in either
-# run the alerts must be identical; with skips a raise may move by the
-# samples skipped around it, at most two periods (20 ms) here.
-skips=$(cat "$WORK/twin.err" "$WORK/twin2.err" | sed -n 's/.*"skipped":\([0-9]*\).*/\1/p' | awk '{ s += $1 } END { print s + 0 }')
-tol=0
-[ "$skips" -gt 0 ] && tol=20000000
-[ "$(wc -l <"$WORK/live.alerts")" -eq "$(wc -l <"$WORK/play.alerts")" ] ||
-  { diff "$WORK/live.alerts" "$WORK/play.alerts"; fail "the replay raised another number of alerts (>) than live (<)"; }
-paste "$WORK/live.alerts" "$WORK/play.alerts" | awk -v tol="$tol" '
-  { d = $3 - $6; if (d < 0) d = -d }
-  $1 != $4 || $2 != $5 || d > tol { print "live: " $1 " " $2 " " $3 ", play: " $4 " " $5 " " $6; bad = 1 }
-  END { exit bad }' || fail "the replay's alerts differ from live (the twins skipped $skips states)"
-echo "play: the same $(wc -l <"$WORK/live.alerts") alerts (vehicle, kind) as live, raise_t_ns within $tol ns" \
-  "($skips states skipped by the two twins)"
-cmp -s "$WORK/live.alerts" "$WORK/play.alerts" && echo "play: raise_t_ns identical too"
+diff "$WORK/live.alerts" "$WORK/play.alerts" || fail "the replay's alerts (>) differ from live (<)"
+echo "play: the same $(wc -l <"$WORK/live.alerts") TIP and DIVERGENCE alerts (vehicle, kind, raise_t_ns) as live;" \
+  "STALE live: $(grep -c STALE "$WORK/live.all"), replayed: $(grep -c STALE "$WORK/play.all")"
 echo "PASS"

@@ -93,6 +93,8 @@ typedef struct twtp_msg {
   int64_t src_ns;  /* its DDS source timestamp, ns */
   const void *data; /* CDR as on the wire, size bytes */
   size_t size;
+  int64_t data_order_ns; /* twtp_bag_each_by_data_time only: t_ns, or for an instance's
+                            end its previous sample's t_ns plus the gap they arrived with */
 } twtp_msg;
 
 typedef struct twtp_bag twtp_bag;
@@ -119,6 +121,12 @@ int twtp_bag_open(const char *path, twtp_bag **bag, char *err, size_t errlen);
  * reason in err when a row is malformed (unknown topic, oversized data). */
 typedef int twtp_msg_fn(void *user, const twtp_msg *m);
 int twtp_bag_each(twtp_bag *bag, unsigned mask, twtp_msg_fn *fn, void *user, char *err, size_t errlen);
+
+/* As twtp_bag_each, in the order of data time (data_order_ns; ties in
+ * recording order): samples taken in one batch may have arrived out of
+ * their data-time order. Sorts the whole file first. */
+int twtp_bag_each_by_data_time(twtp_bag *bag, unsigned mask, twtp_msg_fn *fn, void *user, char *err,
+                               size_t errlen);
 
 /* One row of twtp_bag_summary: count and data times of one (topic,
  * vehicle), samples only (instance events are not counted). */

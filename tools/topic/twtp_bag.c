@@ -289,15 +289,17 @@ static int row_msg(sqlite3_stmt *st, twtp_msg *m, char *err, size_t errlen)
   return 0;
 }
 
-int twtp_bag_each(twtp_bag *bag, unsigned mask, twtp_msg_fn *fn, void *user, char *err, size_t errlen)
+/* Every row of query (the columns of row_msg, then data_order_ns) through fn. */
+static int each(twtp_bag *bag, const char *query, unsigned mask, twtp_msg_fn *fn, void *user, char *err,
+                size_t errlen)
 {
   sqlite3_stmt *st;
   int r, rc = 0;
-  if (sqlite3_prepare_v2(bag->db, "SELECT topic, vehicle_id, t_ns, recv_ns, src_ns, data, id, kind FROM messages"
-                         " ORDER BY id", -1, &st, NULL) != SQLITE_OK)
+  if (sqlite3_prepare_v2(bag->db, query, -1, &st, NULL) != SQLITE_OK)
     return db_error(bag->db, "messages", TWB_EPARSE, err, errlen);
   while (rc == 0 && (r = sqlite3_step(st)) == SQLITE_ROW) {
     twtp_msg m;
+    m.data_order_ns = sqlite3_column_int64(st, 8);
     if ((rc = row_msg(st, &m, err, errlen)) == 0 && (mask & 1u << m.topic))
       rc = fn(user, &m);
   }
@@ -305,6 +307,23 @@ int twtp_bag_each(twtp_bag *bag, unsigned mask, twtp_msg_fn *fn, void *user, cha
     rc = db_error(bag->db, "messages", TWB_EPARSE, err, errlen);
   sqlite3_finalize(st);
   return rc;
+}
+
+int twtp_bag_each(twtp_bag *bag, unsigned mask, twtp_msg_fn *fn, void *user, char *err, size_t errlen)
+{
+  return each(bag, "SELECT topic, vehicle_id, t_ns, recv_ns, src_ns, data, id, kind, t_ns FROM messages ORDER BY id",
+              mask, fn, user, err, errlen);
+}
+
+int twtp_bag_each_by_data_time(twtp_bag *bag, unsigned mask, twtp_msg_fn *fn, void *user, char *err,
+                               size_t errlen)
+{
+  return each(bag,
+              "SELECT topic, vehicle_id, t_ns, recv_ns, src_ns, data, id, kind, CASE WHEN kind = 0 THEN t_ns ELSE"
+              " (SELECT p.t_ns + (messages.recv_ns - p.recv_ns) FROM messages p WHERE p.kind = 0 AND p.id < messages.id"
+              " AND p.topic = messages.topic AND p.vehicle_id = messages.vehicle_id ORDER BY p.id DESC LIMIT 1)"
+              " END AS o FROM messages ORDER BY o, id",
+              mask, fn, user, err, errlen);
 }
 
 int twtp_bag_summary(twtp_bag *bag, twtp_row_fn *fn, void *user, char *err, size_t errlen)

@@ -1,6 +1,6 @@
 /* twtp_play: "play": republishes a recording with its original timing
- * (the gaps between arrivals, divided by --rate) and each sample's source
- * timestamp, through writers with the contract's QoS, so live processes
+ * (the gaps between arrivals, or with --clock data between the samples' own
+ * times, divided by --rate) and each sample's source timestamp, through writers with the contract's QoS, so live processes
  * take it as they took the plant. The whole file is checked before the
  * first sample is written: a bad file writes nothing to the domain. */
 #include <errno.h>
@@ -15,12 +15,15 @@
 
 #define CMD TWTP_PROG " play"
 #define STOP 1 /* a callback's "stop here": the run was signalled */
+#define SLEEP_MIN_NS 200000
 
 typedef struct play_opts {
   tw_dds_opts dds;
   double rate;       /* playback speed, x real time */
-  double wait_match; /* s to wait for a reader on every writer before starting */
+  double wait_match; /* s to wait for the readers on every writer before starting */
+  long long readers; /* readers each writer waits for */
   bool loop;
+  bool data_time;    /* pace by the samples' own t_ns instead of their arrival */
   unsigned mask;     /* topics to play */
 } play_opts;
 
@@ -29,7 +32,7 @@ typedef struct player {
   dds_entity_t writers[TW_TOPIC_COUNT];
   void *scratch[TW_TOPIC_COUNT];
   int64_t counts[TW_TOPIC_COUNT];
-  int64_t recv0_ns;  /* first message's arrival, of this pass */
+  int64_t t0_ns;     /* first message's arrival (or data time), of this pass */
   int64_t start_ns;  /* monotonic start of this pass */
   int64_t played;    /* messages checked, then written */
   unsigned present;  /* topics with at least one message */
@@ -41,7 +44,15 @@ static int play_option(void *user, int c)
   switch (c) {
   case 'r': return twb_cli_number(CMD, "--rate", optarg, 1e-3, 1e6, &o->rate);
   case 'w': return twb_cli_number(CMD, "--wait-match", optarg, 0.0, 3600.0, &o->wait_match);
+  case 'n': return twb_cli_whole(CMD, "--readers", optarg, 1, 1000, &o->readers);
   case 'l': o->loop = true; return 0;
+  case 'c':
+    if (strcmp(optarg, "data") != 0 && strcmp(optarg, "arrival") != 0) {
+      fprintf(stderr, CMD ": --clock: '%s' is neither 'arrival' nor 'data'\n", optarg);
+      return -1;
+    }
+    o->data_time = strcmp(optarg, "data") == 0;
+    return 0;
   case 't': return twtp_topic_list(optarg, &o->mask) == 0 ? 0 : -1;
   default: return tw_dds_cli_option(CMD, &o->dds, c, optarg);
   }
@@ -59,9 +70,14 @@ static int check_msg(void *user, const twtp_msg *m)
   return 0;
 }
 
-/* Sleeps until the monotonic time t_ns; STOP when signalled meanwhile. */
+/* Sleeps until the monotonic time t_ns; STOP when signalled meanwhile. A
+ * time less than SLEEP_MIN_NS ahead is taken as reached: a sleep costs the
+ * kernel's timer slack (50 us), which at 100 000 samples/s is the budget
+ * of several samples. */
 static int sleep_until(int64_t t_ns)
 {
+  if (t_ns - twtp_mono_ns() < SLEEP_MIN_NS)
+    return twtp_stopping() ? STOP : 0;
   while (!twtp_stopping()) {
     struct timespec ts = {(time_t)(t_ns / 1000000000), (long)(t_ns % 1000000000)};
     int r = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL);
@@ -79,11 +95,12 @@ static int play_msg(void *user, const twtp_msg *m)
   player *p = user;
   void *s = p->scratch[m->topic];
   int rc;
-  if (p->recv0_ns == INT64_MIN) {
-    p->recv0_ns = m->recv_ns;
+  int64_t t = p->o->data_time ? m->data_order_ns : m->recv_ns;
+  if (p->t0_ns == INT64_MIN) {
+    p->t0_ns = t;
     p->start_ns = twtp_mono_ns();
   }
-  int64_t delay = m->recv_ns > p->recv0_ns ? (int64_t)((double)(m->recv_ns - p->recv0_ns) / p->o->rate) : 0;
+  int64_t delay = t > p->t0_ns ? (int64_t)((double)(t - p->t0_ns) / p->o->rate) : 0;
   if ((rc = sleep_until(p->start_ns + delay)) != 0)
     return rc;
   if (twtp_cdr_decode(m->topic, m->data, m->size, s) != 0)
@@ -102,17 +119,20 @@ static int play_msg(void *user, const twtp_msg *m)
   return 0;
 }
 
-/* Waits up to o->wait_match s until every writer has a reader. */
+/* Waits up to o->wait_match s until every writer has o->readers readers:
+ * the state topics are best effort, so a reader matched late misses the
+ * first samples. */
 static void wait_readers(const player *p)
 {
   int64_t end = twtp_mono_ns() + (int64_t)(p->o->wait_match * 1e9);
   for (int i = 0; i < TW_TOPIC_COUNT && !twtp_stopping(); i++) {
     dds_publication_matched_status_t st = {0};
     while (p->writers[i] > 0 && dds_get_publication_matched_status(p->writers[i], &st) == 0 &&
-           st.current_count == 0 && twtp_mono_ns() < end && !twtp_stopping())
+           st.current_count < p->o->readers && twtp_mono_ns() < end && !twtp_stopping())
       dds_sleepfor(DDS_MSECS(10));
-    if (p->writers[i] > 0 && st.current_count == 0)
-      fprintf(stderr, CMD ": note: no reader of %s yet, playing anyway\n", tw_topic_name((tw_topic_id)i));
+    if (p->writers[i] > 0 && st.current_count < p->o->readers)
+      fprintf(stderr, CMD ": note: %d of %lld readers of %s, playing anyway\n", (int)st.current_count,
+              p->o->readers, tw_topic_name((tw_topic_id)i));
   }
 }
 
@@ -135,8 +155,9 @@ static int play_passes(player *p, twtp_bag *bag)
   char err[256];
   int rc;
   do {
-    p->recv0_ns = INT64_MIN;
-    rc = twtp_bag_each(bag, p->o->mask, play_msg, p, err, sizeof err);
+    p->t0_ns = INT64_MIN;
+    rc = p->o->data_time ? twtp_bag_each_by_data_time(bag, p->o->mask, play_msg, p, err, sizeof err)
+                         : twtp_bag_each(bag, p->o->mask, play_msg, p, err, sizeof err);
   } while (rc == 0 && p->o->loop && !twtp_stopping());
   if (rc != 0 && rc != STOP)
     fprintf(stderr, CMD ": %s\n", rc == TWB_EDDS ? "stopped: DDS write failed" : twb_strerror(rc));
@@ -196,8 +217,10 @@ int twtp_cmd_play(int argc, char **argv)
                                        {"loop", no_argument, NULL, 'l'},
                                        {"topics", required_argument, NULL, 't'},
                                        {"wait-match", required_argument, NULL, 'w'},
+                                       {"readers", required_argument, NULL, 'n'},
+                                       {"clock", required_argument, NULL, 'c'},
                                        TW_DDS_LONG_OPTIONS, TWB_CLI_LONG_OPTIONS, {NULL, 0, NULL, 0}};
-  play_opts o = {.rate = 1.0, .wait_match = 2.0};
+  play_opts o = {.rate = 1.0, .wait_match = 2.0, .readers = 1};
   int first, rc;
   tw_dds_opts_default(&o.dds);
   if ((rc = twb_cli_parse(CMD, argc, argv, opts, twtp_usage, play_option, &o, &first)) != 0)
