@@ -27,6 +27,10 @@
  * names no tiltwin topic. */
 int twtp_topic_parse(const char *name, tw_topic_id *id);
 
+/* As twtp_topic_parse, after "tiltwin-topic: unknown topic 'X' ..." on
+ * stderr when name is none. */
+int twtp_topic_arg(const char *name, tw_topic_id *id);
+
 /* The topics named by names[0..n-1] as a bit set (bit id); all topics when
  * n == 0. TWB_EINVAL after "tiltwin-topic: unknown topic 'X' ..." on stderr. */
 int twtp_topic_mask(char *const names[], int n, unsigned *mask);

@@ -95,9 +95,5 @@ int twtp_cmd_echo(int argc, char **argv)
     fprintf(stderr, CMD ": needs exactly one TOPIC (see --help)\n");
     return TWB_CLI_BAD;
   }
-  unsigned mask;
-  if (twtp_topic_mask(argv + first, 1, &mask) != 0)
-    return TWB_CLI_BAD;
-  (void)twtp_topic_parse(argv[first], &id);
-  return echo(&o, id);
+  return twtp_topic_arg(argv[first], &id) == 0 ? echo(&o, id) : TWB_CLI_BAD;
 }

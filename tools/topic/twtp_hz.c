@@ -199,9 +199,5 @@ int twtp_cmd_hz(int argc, char **argv)
     fprintf(stderr, CMD ": needs exactly one TOPIC (see --help)\n");
     return TWB_CLI_BAD;
   }
-  if (twtp_topic_parse(argv[first], &id) != 0) {
-    unsigned mask;
-    return twtp_topic_mask(argv + first, 1, &mask) == 0 ? 0 : TWB_CLI_BAD;
-  }
-  return hz(&o, id);
+  return twtp_topic_arg(argv[first], &id) == 0 ? hz(&o, id) : TWB_CLI_BAD;
 }

@@ -178,7 +178,6 @@ static int play(const play_opts *o, const char *path)
   for (int i = 0; i < TW_TOPIC_COUNT; i++)
     if ((p.scratch[i] = calloc(1, tw_topic_descriptor((tw_topic_id)i)->m_size)) == NULL)
       goto done;
-  p.o = o;
   err[0] = '\0';
   if ((rc = twtp_bag_each(bag, o->mask, check_msg, &p, err, sizeof err)) != 0) {
     if (err[0] == '\0')

@@ -19,16 +19,22 @@ int twtp_topic_parse(const char *name, tw_topic_id *id)
   return TWB_EINVAL;
 }
 
+int twtp_topic_arg(const char *name, tw_topic_id *id)
+{
+  if (twtp_topic_parse(name, id) == 0)
+    return 0;
+  fprintf(stderr, TWTP_PROG ": unknown topic '%s' (tiltwin/ChassisState, PlantTruth, ActuatorCommand, "
+                  "TwinEstimate, Alert)\n", name);
+  return TWB_EINVAL;
+}
+
 int twtp_topic_mask(char *const names[], int n, unsigned *mask)
 {
   *mask = n == 0 ? (1u << TW_TOPIC_COUNT) - 1u : 0u;
   for (int i = 0; i < n; i++) {
     tw_topic_id id;
-    if (twtp_topic_parse(names[i], &id) != 0) {
-      fprintf(stderr, TWTP_PROG ": unknown topic '%s' (tiltwin/ChassisState, PlantTruth, ActuatorCommand, "
-                      "TwinEstimate, Alert)\n", names[i]);
+    if (twtp_topic_arg(names[i], &id) != 0)
       return TWB_EINVAL;
-    }
     *mask |= 1u << id;
   }
   return 0;
@@ -39,10 +45,10 @@ int twtp_topic_list(const char *list, unsigned *mask)
   char buf[512], *save = NULL;
   snprintf(buf, sizeof buf, "%s", list);
   for (char *t = strtok_r(buf, ",", &save); t != NULL; t = strtok_r(NULL, ",", &save)) {
-    unsigned m;
-    if (twtp_topic_mask(&t, 1, &m) != 0)
+    tw_topic_id id;
+    if (twtp_topic_arg(t, &id) != 0)
       return TWB_EINVAL;
-    *mask |= m;
+    *mask |= 1u << id;
   }
   return 0;
 }
