@@ -56,6 +56,13 @@ WATCH_PID=$PROC_LAST
 sleep 0.5
 refused "message .* no valid sample" "$TOPIC" play "$WORK/badcdr.db" --wait-match 0 $DDS
 refused "message .* no valid sample" "$TOPIC" export "$WORK/badcdr.db" --jsonl
+# Cyclone 0.10.2's XCDR2 check passes a DHEADER that ends inside an array of
+# doubles (docs/fuzzing.md): here 256, inside wheel_speed[4], the body cut
+# there; the decoder must neither read behind the blob nor accept it.
+cp "$GOOD" "$WORK/short.db"
+first=$(sql "$WORK/short.db" "SELECT min(id) FROM messages WHERE topic = 'tiltwin/ChassisState' AND kind = 0")
+sql "$WORK/short.db" "UPDATE messages SET data = substr(data, 1, 4) || x'00010000' || substr(data, 9, 256) WHERE id = $first"
+refused "message .* no valid sample" "$TOPIC" export "$WORK/short.db" --jsonl
 sleep 0.3
 proc_stop "$WATCH_PID" || fail "watching recorder exit status $?"
 [ "$(sql "$WORK/watch.db" "SELECT count(*) FROM messages")" -eq 0 ] || fail "the refused play wrote to the domain"

@@ -115,8 +115,8 @@ sql "$WORK/play.db" "DELETE FROM messages WHERE topic = 'tiltwin/ChassisState' A
   (SELECT 1 FROM messages e WHERE e.topic = 'tiltwin/TwinEstimate' AND e.kind = 0 AND e.vehicle_id = messages.vehicle_id
    AND e.t_ns = messages.t_ns)"
 echo "play: the $est_rec states the live twin estimated from, of $states"
-# replay_run N: a fresh twin and monitor, the copy played at half speed into
-# them; true when the twin estimated from every state played.
+# replay_run N RATE: a fresh twin and monitor, the copy played at RATE x
+# real time into them; true when the twin estimated from every state played.
 replay_run() {
   DDS="--domain $TP_DOMAIN --dds-tag tiltwin-topic-play$1-$$-$(date +%s%N)"
   rm -f "$WORK/play.alerts.jsonl"
@@ -125,21 +125,22 @@ replay_run() {
   start twin2 "$TP_TWIN" $DDS
   TWIN_PID=$PROC_LAST
   wait_until 5 grep -q "alert ids continue" "$WORK/mon2.err" || fail "the second monitor did not start"
-  start play "$TOPIC" play "$WORK/play.db" --topics ChassisState --rate 0.5 --readers 2 --clock data $DDS
+  start play "$TOPIC" play "$WORK/play.db" --topics ChassisState --rate "$2" --readers 2 --clock data $DDS
   proc_wait "$PROC_LAST" 30 || fail "play exit status $?"
   sleep 0.5
   proc_stop "$MON_PID" || fail "monitor exit status $?"
   proc_stop "$TWIN_PID" || fail "twin exit status $?"
   est_play=$(sed -n 's/.*"estimates":\([0-9]*\).*/\1/p' "$WORK/twin2.err" | tail -n 1)
   [ "$est_play" = "$est_rec" ] && return 0
-  echo "note: replay $1: the twin estimated from $est_play of $est_rec states (a stall of the loaded machine)"
+  echo "note: replay $1 at ${2}x: the twin estimated from $est_play of $est_rec states (it stalled)"
   return 1
 }
 
-# Even at half speed a stalled twin (2 cores shared) can skip a state; the
-# replay is then no repetition of the live input and is made again; after
-# three such replays the machine is too loaded to judge (exit 77: skipped).
-if ! { replay_run 1 || replay_run 2 || replay_run 3; }; then
+# Even at half speed a stalled twin (2 cores shared; slower under ASan) can
+# skip a state; the replay is then no repetition of the live input and is
+# made again, slower; after three such replays the machine is too loaded to
+# judge (exit 77: skipped).
+if ! { replay_run 1 0.5 || replay_run 2 0.25 || replay_run 3 0.25; }; then
   echo "SKIP: three replays lost states to stalls of the loaded machine: nothing to compare"
   exit 77
 fi

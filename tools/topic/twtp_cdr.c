@@ -21,6 +21,14 @@
 #define ENC_MAX 0x000bu
 #define ENC_XCDR2_MIN 0x0006u
 #define ENC_HEADER 4u
+/* Cyclone 0.10.2's XCDR2 normaliser checks an 8-byte value, or an array of n
+ * of them, for 4 (4 n) bytes only (docs/fuzzing.md): a body whose DHEADER
+ * ends inside one passes, and reading it then copies up to 4 n bytes from
+ * behind the body (and a big-endian one is swapped in place there first).
+ * The copy carries this much zeroed room behind the body, more than the
+ * 4 n = 48 bytes of the largest array of the types (contact[4][3]); such a
+ * body is then refused because it does not serialize back to its own size. */
+#define SLACK 256u
 
 static void fake_sertype(struct ddsi_sertype_default *st, const dds_topic_descriptor_t *desc)
 {
@@ -30,6 +38,18 @@ static void fake_sertype(struct ddsi_sertype_default *st, const dds_topic_descri
   st->type.flagset = desc->m_flagset;
   st->type.ops.nops = desc->m_nops;
   st->type.ops.ops = (uint32_t *)desc->m_ops; /* only read */
+}
+
+/* Bytes of sample's XCDR2 body: a valid body of an @appendable type read
+ * back is exactly as long (its DHEADER covers all of its members). */
+static uint32_t reencoded_size(const dds_topic_descriptor_t *desc, const void *sample)
+{
+  dds_ostream_t os;
+  dds_ostream_init(&os, 0, 2);
+  (void)dds_stream_write(&os, sample, desc->m_ops);
+  uint32_t n = os.m_index;
+  dds_ostream_fini(&os);
+  return n;
 }
 
 int twtp_cdr_encode(tw_topic_id id, const void *sample, unsigned char **data, size_t *size)
@@ -74,7 +94,7 @@ int twtp_cdr_decode(tw_topic_id id, const void *data, size_t size, void *sample)
     return TWB_EPARSE;
   /* Normalising swaps in place, so a copy: the caller's bytes stay as recorded. */
   uint32_t body = (uint32_t)(size - ENC_HEADER);
-  char *copy = malloc(body > 0 ? body : 1);
+  char *copy = calloc(1, (size_t)body + SLACK);
   if (copy == NULL)
     return TWB_ENOMEM;
   memcpy(copy, bytes + ENC_HEADER, body);
@@ -87,7 +107,9 @@ int twtp_cdr_decode(tw_topic_id id, const void *data, size_t size, void *sample)
     memset(sample, 0, desc->m_size);
     dds_stream_read_sample(&is, sample, &st);
     dds_istream_fini(&is);
-    rc = 0;
+    rc = xcdr == 2 && reencoded_size(desc, sample) != actual ? TWB_EPARSE : 0;
+    if (rc != 0)
+      dds_sample_free(sample, desc, DDS_FREE_CONTENTS);
   }
   free(copy);
   return rc;
