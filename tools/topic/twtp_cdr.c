@@ -52,6 +52,19 @@ static uint32_t reencoded_size(const dds_topic_descriptor_t *desc, const void *s
   return n;
 }
 
+/* Whether a normalized XCDR2 body of actual bytes holds every member of
+ * the type: at least as long as the smallest sample (a zeroed one, empty
+ * strings and sequences). A shorter one would be an older version of the
+ * type, of which there is none, and Cyclone 0.10.2 aborts while reading one
+ * that lacks an array of enums (ActuatorCommand with DHEADER 0: found by
+ * tests/fuzz/fuzz_topic.c). sample is scratch (zeroed on return). */
+static bool holds_every_member(const dds_topic_descriptor_t *desc, uint32_t actual, void *sample)
+{
+  memset(sample, 0, desc->m_size);
+  uint32_t smallest = reencoded_size(desc, sample);
+  return actual >= smallest;
+}
+
 int twtp_cdr_encode(tw_topic_id id, const void *sample, unsigned char **data, size_t *size)
 {
   const dds_topic_descriptor_t *desc = tw_topic_descriptor(id);
@@ -101,7 +114,8 @@ int twtp_cdr_decode(tw_topic_id id, const void *data, size_t size, void *sample)
   uint32_t xcdr = enc >= ENC_XCDR2_MIN ? 2u : 1u;
   bool bswap = ((enc & 1u) != 0) != (DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN); /* byte order not the host's */
   fake_sertype(&st, desc);
-  if (dds_stream_normalize(copy, body, bswap, xcdr, &st, false, &actual)) {
+  if (dds_stream_normalize(copy, body, bswap, xcdr, &st, false, &actual) &&
+      (xcdr != 2 || holds_every_member(desc, actual, sample))) {
     dds_istream_t is;
     dds_istream_init(&is, actual, copy, xcdr);
     memset(sample, 0, desc->m_size);
