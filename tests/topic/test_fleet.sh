@@ -17,7 +17,7 @@ live_run() {
   MON_PID=$PROC_LAST
   start twin "$TP_TWIN" $DDS
   TWIN_PID=$PROC_LAST
-  start hz "$TOPIC" hz ChassisState --duration 2.5 $DDS
+  start hz "$TOPIC" hz ChassisState $DDS
   HZ_PID=$PROC_LAST
   start echo_state "$TOPIC" echo tiltwin/ChassisState --json --count 50 $DDS
   ECHO1_PID=$PROC_LAST
@@ -27,7 +27,11 @@ live_run() {
   sleep 0.5
   fleet live 3
   sleep 0.5
-  for p in $HZ_PID $ECHO1_PID $ECHO2_PID; do proc_wait "$p" 10 || fail "hz or echo exit status $?"; done
+  # hz until the fleet is over (SIGTERM: its final block), so that its window
+  # holds the whole run: on a loaded machine the plant falls behind and
+  # catches up within it, and only the whole run is at 100 Hz.
+  proc_stop "$HZ_PID" || fail "hz exit status $?"
+  for p in $ECHO1_PID $ECHO2_PID; do proc_wait "$p" 10 || fail "echo exit status $?"; done
   proc_stop "$MON_PID" || fail "monitor exit status $?"
   proc_stop "$TWIN_PID" || fail "twin exit status $?"
   proc_stop "$REC_PID" || fail "recorder exit status $?"
