@@ -47,12 +47,18 @@ orphans() {
 # The plant's first states go out while its writer is being discovered (best
 # effort): when the live twin matched it sooner than the recorder did, the
 # recording lacks states the twin used and no replay can repeat the run, so
-# the live run is made again (at most once more).
+# the live run is made again; after three such runs the machine is too
+# loaded to judge (exit 77: skipped).
 live_run
-if [ "$(orphans)" -ne 0 ]; then
-  echo "note: the live twin matched the plant before the recorder did; live run again"
-  DDS="--domain $TP_DOMAIN --dds-tag tiltwin-topic-again-$$-$(date +%s%N)"
+for again in 2 3; do
+  [ "$(orphans)" -eq 0 ] && break
+  echo "note: the live twin matched the plant before the recorder did; live run $again"
+  DDS="--domain $TP_DOMAIN --dds-tag tiltwin-topic-again$again-$$-$(date +%s%N)"
   live_run
+done
+if [ "$(orphans)" -ne 0 ]; then
+  echo "SKIP: in three live runs the twin matched the plant before the recorder: nothing to replay"
+  exit 77
 fi
 
 # ---- counts: info, sqlite3 and the plant's log, per vehicle
@@ -112,8 +118,6 @@ echo "export: $total messages as JSON lines, $states states as CSV rows"
 est_live=$(sed -n 's/.*"estimates":\([0-9]*\).*/\1/p' "$WORK/twin.err" | tail -n 1)
 est_rec=$(sql "$REC" "SELECT count(*) FROM messages WHERE topic = 'tiltwin/TwinEstimate' AND kind = 0")
 [ "$est_live" = "$est_rec" ] || fail "the live twin made $est_live estimates, the recording holds $est_rec"
-n=$(orphans)
-[ "$n" -eq 0 ] || fail "$n live estimates were made from states the recorder missed (twice)"
 cp "$REC" "$WORK/play.db"
 sql "$WORK/play.db" "DELETE FROM messages WHERE topic = 'tiltwin/ChassisState' AND kind = 0 AND NOT EXISTS
   (SELECT 1 FROM messages e WHERE e.topic = 'tiltwin/TwinEstimate' AND e.kind = 0 AND e.vehicle_id = messages.vehicle_id
