@@ -58,6 +58,7 @@ enable_testing()
 #   on top:    tools (tiltwin-calc), reproduce (the paper's situations), bench, tests
 # Data flows plant -> ChassisState -> twin -> TwinEstimate -> monitor -> Alert.
 add_subdirectory(base)
+add_subdirectory(http)
 add_subdirectory(idl)
 add_subdirectory(model)
 add_subdirectory(plant_ode)

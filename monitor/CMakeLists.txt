@@ -4,10 +4,22 @@
 add_library(tiltwin_monitor_core STATIC
   twmon_tilt.c twmon_hyst.c twmon_alert.c twmon_log.c twmon_core.c twmon_config.c twmon_event.c twmon_stale.c
   twmon_divergence.c twmon_state.c twmon_estimate.c twmon_truth.c twmon_report.c twmon_opts.c
-  twmon_retain.c twmon_recorder.c)
+  twmon_retain.c twmon_recorder.c twmon_snapshot.c)
 target_include_directories(tiltwin_monitor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tiltwin_monitor_core PUBLIC tiltwin_wire tiltwin_model PkgConfig::CJSON m)
 
 add_executable(tiltwin-monitor main.c)
 target_link_libraries(tiltwin-monitor PRIVATE tiltwin_monitor_core tiltwin_wire CycloneDDS::ddsc)
 install(TARGETS tiltwin-monitor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# tiltwin_monitor_http: /metrics, the JSON API and the live view over tiltwin_http;
+# the live view's static files (web/) are installed with the program.
+add_library(tiltwin_monitor_http STATIC twmon_http.c twmon_api.c twmon_metrics.c)
+target_include_directories(tiltwin_monitor_http PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tiltwin_monitor_http PUBLIC tiltwin_monitor_core tiltwin_http)
+target_link_libraries(tiltwin-monitor PRIVATE tiltwin_monitor_http)
+set(TILTWIN_WEB_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/tiltwin/web)
+target_compile_definitions(tiltwin-monitor PRIVATE
+  TILTWIN_WEB_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web"
+  TILTWIN_WEB_INSTALLED_DIR="${CMAKE_INSTALL_PREFIX}/${TILTWIN_WEB_INSTALL_DIR}")
+install(FILES web/index.html web/app.js web/style.css DESTINATION ${TILTWIN_WEB_INSTALL_DIR})

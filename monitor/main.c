@@ -16,7 +16,9 @@
 #include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
+#include "twh_server.h"
 #include "twmon_core.h"
+#include "twmon_http.h"
 #include "twmon_opts.h"
 #include "twmon_recorder.h"
 
@@ -50,6 +52,8 @@ typedef struct app {
   uint64_t publish_failures;
   uint64_t forget_failures; /* cleared alerts beyond the window not taken off the topic */
   bool sync_failing;        /* the last fsync failed (reported once until it works) */
+  twmon_http *http;         /* --http: metrics, API, live view; NULL: off */
+  int64_t taken_ns;         /* ns, monotonic take of the samples being processed; 0 outside a take */
 } app;
 
 static int64_t mono_ns(void)
@@ -79,7 +83,10 @@ static void on_topic(app *a, const tiltwin_Alert *al, bool unregister)
 /* twmon_retain_fn: a kept record (restored at start) on the topic. */
 static int publish(void *ud, const tiltwin_Alert *al)
 {
-  on_topic(ud, al, false);
+  app *a = ud;
+  on_topic(a, al, false);
+  if (a->http != NULL)
+    twmon_http_published(a->http, al, mono_ns());
   return 0;
 }
 
@@ -89,6 +96,8 @@ static int publish_new(void *ud, const tiltwin_Alert *al)
   app *a = ud;
   char line[2048];
   on_topic(a, al, false);
+  if (a->http != NULL)
+    twmon_http_published(a->http, al, mono_ns());
   if (a->o.json && twmon_alert_to_json(al, line, sizeof line) >= 0) {
     fputs(line, stdout);
     fputc('\n', stdout);
@@ -113,6 +122,8 @@ static int emit(void *ud, const tiltwin_Alert *al)
   int rc = twmon_recorder_write(a->rec, al, err, sizeof err);
   if (rc != 0)
     fprintf(stderr, "tiltwin-monitor: %s (alert not raised yet, retried)\n", err);
+  else if (a->http != NULL)
+    twmon_http_emitted(a->http, al, a->taken_ns);
   return rc;
 }
 
@@ -224,8 +235,10 @@ static int drain(app *a, dds_entity_t rd, rd_kind k)
       fprintf(stderr, "tiltwin-monitor: dds_take: %s\n", dds_strretcode(n));
       return -1;
     }
+    a->taken_ns = mono_ns(); /* the state-to-alert latency counts from here */
     for (int i = 0; i < n; i++)
       dispatch(a, k, buf[i], &si[i]);
+    a->taken_ns = 0;
     if (n > 0)
       (void)dds_return_loan(rd, buf, n);
     if (n < BATCH)
@@ -395,6 +408,44 @@ static void install_signals(void)
   sigaction(SIGUSR1, &sa, NULL);
 }
 
+/* ------------------------------------------------------------ http */
+
+/* The live view's files: --web-dir, else the source tree's (a build-tree
+ * run), else the installed ones. */
+static const char *web_dir(const app *a)
+{
+  if (a->o.web_dir != NULL)
+    return a->o.web_dir;
+  return access(TILTWIN_WEB_SOURCE_DIR "/index.html", R_OK) == 0 ? TILTWIN_WEB_SOURCE_DIR : TILTWIN_WEB_INSTALLED_DIR;
+}
+
+/* --http: starts serving. 0, or the exit status (2: a bad address, 1: cannot serve). */
+static int http_setup(app *a)
+{
+  char err[512];
+  twh_config c = twh_default_config();
+  if (twh_parse_addr(a->o.http, &c, err, sizeof err) != 0) {
+    fprintf(stderr, "tiltwin-monitor: --http %s\n", err);
+    return 2;
+  }
+  if (twmon_http_start(&c, web_dir(a), &a->http, err, sizeof err) != 0) {
+    fprintf(stderr, "tiltwin-monitor: %s\n", err);
+    return 1;
+  }
+  char url[64];
+  twh_server_url(twmon_http_server(a->http), url, sizeof url);
+  fprintf(stderr, "tiltwin-monitor %u: live view %s/ metrics %s/metrics\n", a->o.cfg.monitor_id, url, url);
+  return 0;
+}
+
+static void http_tick(app *a)
+{
+  twmon_recorder_stats st;
+  twmon_recorder_get_stats(a->rec, &st);
+  if (twmon_http_tick(a->http, a->mon, &st, mono_ns()) != 0)
+    fprintf(stderr, "tiltwin-monitor: out of memory for the HTTP snapshot (the last one stays)\n");
+}
+
 /* ------------------------------------------------------------ loop */
 
 static int run(app *a)
@@ -419,6 +470,8 @@ static int run(app *a)
       next_sweep = now + SWEEP_PERIOD_NS;
     }
     commit(a);
+    if (a->http != NULL)
+      http_tick(a);
     if (a->view && now >= next_view) {
       print_view(a);
       next_view = now + VIEW_PERIOD_NS;
@@ -458,6 +511,9 @@ int main(int argc, char **argv)
     fprintf(stderr, "tiltwin-monitor: out of memory\n");
     return 1;
   }
+  if (a.o.http != NULL && (status = http_setup(&a)) != 0)
+    goto delete_dds;
+  status = 1;
   if (dds_setup(&a) != 0)
     goto delete_dds;
   if (log_setup(&a) != 0) {
@@ -476,6 +532,7 @@ int main(int argc, char **argv)
   log_summary(&a);
   (void)dds_wait_for_acks(a.wr_alert, DDS_SECS(1));
 delete_dds:
+  twmon_http_stop(a.http);
   twmon_recorder_close(a.rec);
   if (a.pp > 0)
     dds_delete(a.pp);

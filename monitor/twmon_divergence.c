@@ -91,6 +91,8 @@ void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisSta
       twmon_measured_tilt_rate(s->att_q, s->gyro, p->axis_dir, &mr) != 0)
     return;
   const twmon_config *c = &m->cfg;
+  v->have_pred_tilt = true;
+  v->pred_tilt = pa;
   low_pass(c, v, s->t_ns, ma - pa, mr - pr);
   double fa = v->lp_angle, fr = v->lp_rate;
   twmon__run_add(&m->st.res_angle, ma - pa);

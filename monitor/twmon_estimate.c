@@ -71,6 +71,7 @@ static void keep_summary(twmon_vehicle *v, const tiltwin_TwinEstimate *e)
   s->static_margin = e->static_margin;
   s->dem = e->dyn_energy_margin;
   s->fa = e->fa_measure;
+  s->time_to_tip = e->tips_over && e->time_to_tip >= 0.0 ? e->time_to_tip : NAN;
 }
 
 /* Validates e against v's estimate clock and moves it for an accepted one;

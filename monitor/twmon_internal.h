@@ -39,6 +39,7 @@ typedef struct twmon_est_summary {
   double static_margin;                      /* m */
   double dem;                                /* J */
   double fa;                                 /* N m */
+  double time_to_tip;                        /* s after the estimate's time; NaN when it predicts no tip */
 } twmon_est_summary;
 
 typedef struct twmon_truth_summary {
@@ -61,6 +62,9 @@ typedef struct twmon_vehicle {
   uint64_t writer[2];                /* opaque writer id of the last sample, by twmon_source */
   bool have_tilt;
   double tilt, tilt_rate;            /* rad, rad/s: measured about the last estimate's axis */
+  bool have_pred_tilt;
+  double pred_tilt;                  /* rad, the tilt predicted for the last state's time (DIVERGENCE's
+                                        comparison, made div_lead before it) */
   twmon_pred ring[TWMON_RING];
   int ring_n, ring_head;             /* head: index of the newest */
   twmon_est_summary est;

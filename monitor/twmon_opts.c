@@ -11,13 +11,14 @@
 #define NUM_MAX 24 /* room in the table of number options */
 
 enum { OPT_LOG = 'l', OPT_MONITOR_ID = 'm', OPT_JSON = 'j', OPT_VIEW = 'v', OPT_NO_VIEW = 'n', OPT_VALIDATE = 'a',
-       OPT_ALERT_KEEP = 'k', OPT_LOG_SLACK = 's', OPT_NUM = 0x200 /* + index into the number options */ };
+       OPT_ALERT_KEEP = 'k', OPT_LOG_SLACK = 's', OPT_HTTP = 'H', OPT_WEB_DIR = 'W', OPT_NUM = 0x200 /* + index into the number options */ };
 
 static const struct option fixed_options[] = {
   {"log", required_argument, NULL, OPT_LOG},     {"monitor-id", required_argument, NULL, OPT_MONITOR_ID},
   {"json", no_argument, NULL, OPT_JSON},         {"view", no_argument, NULL, OPT_VIEW},
   {"no-view", no_argument, NULL, OPT_NO_VIEW},   {"validate", no_argument, NULL, OPT_VALIDATE},
   {"alert-keep", required_argument, NULL, OPT_ALERT_KEEP}, {"log-slack", required_argument, NULL, OPT_LOG_SLACK},
+  {"http", required_argument, NULL, OPT_HTTP},   {"web-dir", required_argument, NULL, OPT_WEB_DIR},
   TWB_CLI_LONG_OPTIONS,                          TW_DDS_LONG_OPTIONS};
 #define N_FIXED (sizeof fixed_options / sizeof fixed_options[0])
 
@@ -99,6 +100,12 @@ static int apply(twmon_opts *o, int c, const num_opt *num, size_t nn, char **arg
   case OPT_MONITOR_ID: return parse_whole("--monitor-id", 4294967295LL, &o->cfg.monitor_id, err, n);
   case OPT_ALERT_KEEP: return parse_whole("--alert-keep", TWMON_KEEP_MAX, &o->cfg.alert_keep, err, n);
   case OPT_LOG_SLACK: return parse_whole("--log-slack", TWMON_SLACK_MAX, &o->cfg.log_slack, err, n);
+  case OPT_HTTP:
+    o->http = optarg;
+    return optarg[0] != '\0' ? 0 : fail(err, n, "--http", "empty address (ADDR:PORT or PORT)");
+  case OPT_WEB_DIR:
+    o->web_dir = optarg;
+    return optarg[0] != '\0' ? 0 : fail(err, n, "--web-dir", "empty path");
   case OPT_LOG:
     o->log = optarg;
     return optarg[0] != '\0' ? 0 : fail(err, n, "--log", "empty path");
@@ -143,6 +150,7 @@ const char *twmon_usage(void)
   return "usage: tiltwin-monitor [DDS options] [--log FILE] [--monitor-id N] [--duration S]\n"
          "                       [--json] [--view | --no-view] [--validate] [thresholds]\n"
          "                       [--alert-keep N] [--alert-keep-age S] [--log-slack N]\n"
+         "                       [--http [ADDR:]PORT] [--web-dir DIR]\n"
          "       tiltwin-monitor --help | --version\n"
          "  --log FILE          alert log, JSON lines, fsync'ed (default tiltwin-alerts.jsonl)\n"
          "  --monitor-id N      id written into every alert (default 1)\n"
@@ -150,6 +158,9 @@ const char *twmon_usage(void)
          "  --json              print every alert event as a JSON line on stdout\n"
          "  --view / --no-view  console view at 2 Hz (default: when stdout is a tty)\n"
          "  --validate          also read PlantTruth; report tilt-axis and margin errors\n"
+         "  --http [ADDR:]PORT  serve /metrics, /api/ and the live view / (off by default;\n"
+         "                      ADDR 127.0.0.1 unless given, * for all; port 0: any free one)\n"
+         "  --web-dir DIR       the live view's files (default: the installed or source ones)\n"
          "thresholds (defaults in docs/monitor.md):\n"
          "  --dem-warn J --dem-clear J       dynamic energy margin, TIP_WARNING (19e3, 29e3)\n"
          "  --fa-warn Nm --fa-clear Nm       force-angle measure, TIP_WARNING (37e3, 58e3)\n"

@@ -17,6 +17,8 @@ typedef struct twmon_opts {
   bool view;           /* --view: console view even when stdout is not a tty */
   bool no_view;        /* --no-view: never the console view */
   bool validate;       /* --validate: read PlantTruth and report estimate errors */
+  const char *http;    /* --http [ADDR:]PORT: serve metrics, API and live view; NULL: off */
+  const char *web_dir; /* --web-dir DIR: the live view's files; NULL: the default */
   bool help;           /* --help */
   bool version;        /* --version */
 } twmon_opts;

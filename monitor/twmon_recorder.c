@@ -6,6 +6,7 @@
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
 
 struct twmon_recorder {
   twmon_log *log;
@@ -19,6 +20,8 @@ struct twmon_recorder {
   bool incomplete;         /* an event missed the kept set: compacting would lose it */
   size_t retry_at;         /* after a failed compaction, not before the log holds this many records */
   uint64_t forgotten, compactions;
+  uint64_t syncs;          /* commits with events to sync */
+  double last_sync_s;      /* s, the last one's fsync */
 };
 
 /* A new largest id means a new alert: it is kept (active), no anchor needed. */
@@ -135,7 +138,14 @@ size_t twmon_recorder_pending(const twmon_recorder *r)
 int twmon_recorder_commit(twmon_recorder *r, int64_t now_ns, const twmon_recorder_sink *sink, char *err,
                           size_t errlen)
 {
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
   int rc = twmon_log_sync(r->log, err, errlen);
+  if (r->npending > 0) { /* the group commit's cost, for the monitor's fsync histogram */
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    r->syncs++;
+    r->last_sync_s = (double)(t1.tv_sec - t0.tv_sec) + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-9;
+  }
   if (rc != 0)
     return rc;
   for (size_t i = 0; i < r->npending; i++) {
@@ -198,6 +208,8 @@ void twmon_recorder_get_stats(const twmon_recorder *r, twmon_recorder_stats *st)
   st->cleared = twmon_retain_cleared(r->kept);
   st->forgotten = r->forgotten;
   st->compactions = r->compactions;
+  st->syncs = r->syncs;
+  st->last_sync_s = r->last_sync_s;
 }
 
 twmon_log *twmon_recorder_log(twmon_recorder *r)

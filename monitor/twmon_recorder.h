@@ -33,6 +33,8 @@ typedef struct twmon_recorder_stats {
   size_t cleared;       /* cleared alerts in the window */
   uint64_t forgotten;   /* cleared alerts that left the window */
   uint64_t compactions; /* of the log, since open */
+  uint64_t syncs;       /* commits that synced events to the log (successful or not) */
+  double last_sync_s;   /* s, wall time the last of them spent in the fsync */
 } twmon_recorder_stats;
 
 /* Opens the log at path (twmon_log_open) with the window and slack of cfg:
