@@ -8,3 +8,9 @@ find_package(Threads REQUIRED)
 add_executable(tiltwin-twin main.c)
 target_link_libraries(tiltwin-twin PRIVATE tiltwin_twin_engine Threads::Threads)
 install(TARGETS tiltwin-twin RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# tiltwin_twin_http: the twin's /metrics over tiltwin_http.
+add_library(tiltwin_twin_http STATIC twt_http.c)
+target_include_directories(tiltwin_twin_http PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tiltwin_twin_http PUBLIC tiltwin_twin_engine tiltwin_http)
+target_link_libraries(tiltwin-twin PRIVATE tiltwin_twin_http)

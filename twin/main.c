@@ -21,6 +21,7 @@
 #include "twb_error.h"
 #include "twm_tilt.h"
 #include "twt_engine.h"
+#include "twt_http.h"
 
 #define BATCH 256    /* samples taken per dds_take */
 #define MAX_WORKERS 4 /* --threads: one query-condition filter per worker index below */
@@ -32,6 +33,7 @@ typedef struct options {
   double duration;       /* s of wall time, 0: until signalled */
   double stats_every;    /* s between counter lines on stderr, 0: only at exit */
   int threads;           /* worker threads, 1..MAX_WORKERS */
+  const char *http;      /* --http [ADDR:]PORT: serve /metrics; NULL: off */
 } options;
 
 /* One worker thread: its vehicles' engine, its conditions, its buffers. */
@@ -45,6 +47,9 @@ typedef struct worker {
   twt_counters snap;      /* the engine's counters, skipped samples, active vehicles */
   uint64_t snap_skipped;
   size_t snap_active;
+  twh_hist latency;       /* s, take to estimate write (this worker's) */
+  twh_hist snap_latency;
+  uint64_t snap_write_failures;
   dds_entity_t ws, state_cond, cmd_cond;
   tiltwin_ChassisState states[BATCH];
   dds_sample_info_t infos[BATCH];
@@ -55,6 +60,7 @@ typedef struct worker {
 
 typedef struct twin {
   dds_entity_t pp, state_rd, cmd_rd, est_wr, guard;
+  twt_http *http;
   int nworkers;
   worker *w[MAX_WORKERS];
 } twin;
@@ -97,17 +103,19 @@ static void usage(FILE *f)
   fprintf(f,
           "usage: tiltwin-twin [--chassis FILE] [--horizon S] [--points N] [--fixed-step]\n"
           "                    [--predict-every S] [--threads N] [--evict-after S]\n"
-          "                    [--duration S] [--stats-every S] %s\n"
+          "                    [--duration S] [--stats-every S] [--http [ADDR:]PORT] %s\n"
           "       tiltwin-twin --help | --version\n"
           "Estimates contacts, tilt axis, margins and the tilt prediction of every vehicle\n"
           "publishing ChassisState, and publishes TwinEstimate. Counters go to stderr as JSON.\n"
           "--threads N: N worker threads (1..%d, default 1), vehicles split by id modulo N.\n"
-          "--evict-after S: forget a vehicle with no sample or command for S s (default 60).\n",
+          "--evict-after S: forget a vehicle with no sample or command for S s (default 60).\n"
+          "--http [ADDR:]PORT: serve /metrics (Prometheus) there; off by default, ADDR 127.0.0.1\n"
+          "  unless given (* for all), port 0: any free one.\n",
           tw_dds_usage(), MAX_WORKERS);
 }
 
 enum { OPT_CHASSIS = 'c', OPT_HORIZON = 'H', OPT_POINTS = 'p', OPT_FIXED_STEP = 'f', OPT_PREDICT_EVERY = 'e',
-       OPT_DURATION = 'd', OPT_STATS_EVERY = 's', OPT_THREADS = 't', OPT_EVICT_AFTER = 'E' };
+       OPT_DURATION = 'd', OPT_STATS_EVERY = 's', OPT_THREADS = 't', OPT_EVICT_AFTER = 'E', OPT_HTTP = 'P' };
 
 static const struct option long_options[] = {
   {"chassis", required_argument, NULL, OPT_CHASSIS},
@@ -119,6 +127,7 @@ static const struct option long_options[] = {
   {"stats-every", required_argument, NULL, OPT_STATS_EVERY},
   {"threads", required_argument, NULL, OPT_THREADS},
   {"evict-after", required_argument, NULL, OPT_EVICT_AFTER},
+  {"http", required_argument, NULL, OPT_HTTP},
   TWB_CLI_LONG_OPTIONS,
   TW_DDS_LONG_OPTIONS,
   {NULL, 0, NULL, 0}};
@@ -139,6 +148,7 @@ static int apply_option(void *user, int c)
   options *o = user;
   switch (c) {
   case OPT_CHASSIS: o->chassis = optarg; return 0;
+  case OPT_HTTP: o->http = optarg; return 0;
   case OPT_FIXED_STEP: o->cfg.method = TWM_TILT_FIXED; return 0;
   case OPT_HORIZON: return twb_cli_number(PROG, "--horizon", optarg, 0.01, 60.0, &o->cfg.horizon);
   case OPT_POINTS: return parse_int("--points", 2, tiltwin_MAX_PRED, &o->cfg.nout);
@@ -162,6 +172,7 @@ static int parse_args(options *o, int argc, char **argv)
   o->duration = 0.0;
   o->stats_every = 0.0;
   o->threads = 1;
+  o->http = NULL;
   return twb_cli_parse(PROG, argc, argv, long_options, usage, apply_option, o, NULL);
 }
 
@@ -175,12 +186,22 @@ static void handle_commands(worker *w)
       fprintf(stderr, "tiltwin-twin: out of memory recording a command\n");
 }
 
-static void publish(worker *w, const tiltwin_ChassisState *s)
+static int64_t mono_ns(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
+/* One state taken at monotonic taken_ns: its estimate written, the latency counted. */
+static void publish(worker *w, const tiltwin_ChassisState *s, int64_t taken_ns)
 {
   int rc = twt_engine_process(w->engine, s, &w->est, NULL);
   if (rc != 0)
     return; /* rejected or unusable: counted by the engine */
   dds_return_t r = dds_write_ts(w->t->est_wr, &w->est, s->t_ns);
+  if (r == DDS_RETCODE_OK)
+    twh_hist_observe(&w->latency, (double)(mono_ns() - taken_ns) * 1e-9);
   if (r != DDS_RETCODE_OK) {
     if (w->write_failures++ == 0)
       fprintf(stderr, "tiltwin-twin: writing TwinEstimate failed: %s (counted from now on)\n", dds_strretcode(r));
@@ -227,9 +248,10 @@ static void handle_states(worker *w)
   for (int i = 0; i < BATCH; i++)
     ptrs[i] = &w->states[i];
   if ((n = dds_take(w->state_cond, ptrs, w->infos, BATCH, BATCH)) > 0) {
+    int64_t taken = mono_ns();
     for (int i = 0; i < n; i++) {
       if (w->infos[i].valid_data)
-        publish(w, &w->states[i]);
+        publish(w, &w->states[i], taken);
       /* the last sample may come already marked disposed (keep-last 1) */
       if (w->infos[i].instance_state != DDS_IST_ALIVE)
         vehicle_left(w, w->states[i].vehicle_id, w->infos[i].instance_state);
@@ -297,14 +319,9 @@ static void snapshot_counters(worker *w)
   w->snap = c;
   w->snap_skipped = skipped;
   w->snap_active = active;
+  w->snap_latency = w->latency;
+  w->snap_write_failures = w->write_failures;
   pthread_mutex_unlock(&w->lock);
-}
-
-static int64_t mono_ns(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
 }
 
 static void *worker_run(void *arg)
@@ -337,6 +354,36 @@ static void print_counters(twin *t)
     pthread_mutex_unlock(&w->lock);
   }
   twt_counters_print(&sum, skipped, active, stderr);
+}
+
+/* twt_gather_fn: the workers' snapshots added up, for /metrics (an HTTP thread). */
+static void gather(void *ud, twt_http_view *v)
+{
+  twin *t = ud;
+  twt_latency_init(&v->latency);
+  for (int k = 0; k < t->nworkers; k++) {
+    worker *w = t->w[k];
+    pthread_mutex_lock(&w->lock);
+    twt_counters_add(&v->c, &w->snap);
+    v->skipped += w->snap_skipped;
+    v->active += w->snap_active;
+    v->write_failures += w->snap_write_failures;
+    twh_hist_add(&v->latency, &w->snap_latency);
+    pthread_mutex_unlock(&w->lock);
+  }
+}
+
+/* --http: serves /metrics on c's address (the workers exist). 0, or -1 (reported). */
+static int http_setup(twin *t, const twh_config *c)
+{
+  char err[512], url[64];
+  if (twt_http_start(c, gather, t, &t->http, err, sizeof err) != 0) {
+    fprintf(stderr, "tiltwin-twin: %s\n", err);
+    return -1;
+  }
+  twh_server_url(twt_http_server(t->http), url, sizeof url);
+  fprintf(stderr, "tiltwin-twin: metrics %s/metrics\n", url);
+  return 0;
 }
 
 /* Starts the workers, prints the counters every stats_every s, stops them
@@ -396,6 +443,8 @@ static int workers_create(twin *t, const options *o, const twm_chassis *chassis)
     w->index = k;
     w->est.trajectory._buffer = w->traj;
     w->est.trajectory._maximum = tiltwin_MAX_PRED;
+    twt_latency_init(&w->latency);
+    w->snap_latency = w->latency;
     t->w[t->nworkers++] = w;
   }
   return 0;
@@ -409,8 +458,13 @@ int main(int argc, char **argv)
   int rc, status = 1;
   static twin t;
   struct sigaction sa;
+  twh_config http = twh_default_config();
   if ((rc = parse_args(&o, argc, argv)) != 0)
     return rc == 1 ? 0 : TWB_CLI_BAD;
+  if (o.http != NULL && twh_parse_addr(o.http, &http, err, sizeof err) != 0) {
+    fprintf(stderr, "tiltwin-twin: --http %s\n", err);
+    return TWB_CLI_BAD;
+  }
   if (twm_chassis_load(o.chassis, &chassis, err, sizeof err) != 0) {
     fprintf(stderr, "tiltwin-twin: %s\n", err);
     return 2;
@@ -425,8 +479,11 @@ int main(int argc, char **argv)
     status = rc == -2 ? 2 : 1;
     goto delete_dds;
   }
+  if (o.http != NULL && http_setup(&t, &http) != 0)
+    goto delete_dds;
   status = run(&t, &o) == 0 ? 0 : 1;
 delete_dds:
+  twt_http_stop(t.http);
   stop_guard = 0;
   print_counters(&t);
   dds_delete(DDS_CYCLONEDDS_HANDLE);

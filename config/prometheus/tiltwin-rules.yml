@@ -1,0 +1,70 @@
+# Alert rules for a tiltwin site (docs/http.md says why each threshold).
+# The monitor decides what is dangerous (its alerts have their own holds and
+# hysteresis); these rules forward its verdicts to the control room, and add
+# what only Prometheus can see: a process that stopped answering, a twin
+# that keeps refusing samples. Unit tests: tiltwin-rules.test.yml
+# (promtool test rules tiltwin-rules.test.yml).
+groups:
+  - name: tiltwin
+    rules:
+      # A tipping vehicle: the monitor's TIP_IMMINENT, at once (it comes
+      # 0.2 to 2 s before the tip: no time for a `for`).
+      - alert: TiltwinTipImminent
+        expr: tiltwin_alert_active{kind="TIP_IMMINENT"} == 1
+        labels:
+          severity: critical
+        annotations:
+          summary: "Vehicle {{ $labels.vehicle }} is about to tip over"
+          description: "The twin predicts a tip-over of vehicle {{ $labels.vehicle }} within its horizon."
+      # Low stability margin: TIP_WARNING held for 5 s (a warning that comes
+      # and goes with every bump is the monitor's console's business).
+      - alert: TiltwinTipWarning
+        expr: tiltwin_alert_active{kind="TIP_WARNING"} == 1
+        for: 5s
+        labels:
+          severity: warning
+        annotations:
+          summary: "Vehicle {{ $labels.vehicle }} runs with a low stability margin"
+      # The twin's predictions no longer match what the vehicle does (a
+      # sensor fault, an unmodelled load): its predictions cannot be trusted.
+      - alert: TiltwinDivergence
+        expr: tiltwin_alert_active{kind="DIVERGENCE"} == 1
+        for: 5s
+        labels:
+          severity: warning
+        annotations:
+          summary: "The twin of vehicle {{ $labels.vehicle }} diverges from the vehicle"
+      # A stale plant or twin: the monitor's STALE alert held 10 s, or the
+      # vehicle's data older than 5 s (an alert the monitor could not raise).
+      - alert: TiltwinStalePlant
+        expr: tiltwin_alert_active{kind="STALE_PLANT"} == 1 or tiltwin_vehicle_data_age_seconds{source="plant"} > 5
+        for: 10s
+        labels:
+          severity: warning
+        annotations:
+          summary: "No fresh state from vehicle {{ $labels.vehicle }}"
+      - alert: TiltwinStaleTwin
+        expr: tiltwin_alert_active{kind="STALE_TWIN"} == 1 or tiltwin_vehicle_data_age_seconds{source="twin"} > 5
+        for: 10s
+        labels:
+          severity: warning
+        annotations:
+          summary: "No fresh estimate of vehicle {{ $labels.vehicle }}: the twin is not keeping up or is down"
+      # A tiltwin process that does not answer its scrape is as stale as it gets.
+      - alert: TiltwinProcessDown
+        expr: up{job=~"tiltwin-.*"} == 0
+        for: 15s
+        labels:
+          severity: critical
+        annotations:
+          summary: "{{ $labels.job }} on {{ $labels.instance }} does not answer"
+      # A twin rejecting samples: more than 1 a second for a minute is a
+      # sensor or a plant gone wrong, not the odd bad sample (those are
+      # counted and logged once).
+      - alert: TiltwinTwinRejectingSamples
+        expr: sum by (instance, reason) (rate(tiltwin_twin_samples_rejected_total[1m])) > 1
+        for: 1m
+        labels:
+          severity: warning
+        annotations:
+          summary: "The twin rejects {{ $labels.reason }} samples ({{ $value | humanize }}/s)"
