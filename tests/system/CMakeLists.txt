@@ -19,6 +19,7 @@ endfunction()
 
 tiltwin_system_test(system_tipover test_tipover.sh 60)
 tiltwin_system_test(system_prometheus test_prometheus.sh 90)
+tiltwin_system_test(system_http_bad test_http_bad.sh 90)
 tiltwin_system_test(system_nominal_idle test_nominal.sh 60 idle_flat)
 tiltwin_system_test(system_nominal_drive test_nominal.sh 60 drive_flat)
 tiltwin_system_test(system_recovers_obstacle test_nominal.sh 60 paper_obstacle TIP_IMMINENT)
