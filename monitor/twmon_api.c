@@ -184,16 +184,14 @@ void twmon__api_alerts(twmon_http *h, const twh_request *req, twh_response *res)
   twh_buf_puts(&res->body, "}\n");
 }
 
-/* The track of vehicle id as JSON into b, or null: copied under the lock, rendered outside it. */
-static void track_of(twmon_http *h, uint32_t id, twh_buf *b)
+/* A copy of vehicle id's track (malloc'ed, the caller frees it), or NULL
+ * when it has none (or out of memory). */
+static twmon_track *track_copy(twmon_http *h, uint32_t id)
 {
   size_t lo = 0, hi;
-  bool found = false;
   twmon_track *t = malloc(sizeof *t);
-  if (t == NULL) {
-    b->failed = true;
-    return;
-  }
+  if (t == NULL)
+    return NULL;
   pthread_mutex_lock(&h->track_lock);
   hi = h->ntracks;
   while (lo < hi) {
@@ -203,18 +201,20 @@ static void track_of(twmon_http *h, uint32_t id, twh_buf *b)
     else
       hi = mid;
   }
-  if (lo < h->ntracks && h->tracks[lo]->id == id) {
-    *t = *h->tracks[lo];
-    found = true;
-  }
-  pthread_mutex_unlock(&h->track_lock);
+  bool found = lo < h->ntracks && h->tracks[lo]->id == id;
   if (found)
-    twmon__track_json(b, t);
-  else
-    twh_buf_puts(b, "null");
-  free(t);
+    *t = *h->tracks[lo];
+  pthread_mutex_unlock(&h->track_lock);
+  if (!found) {
+    free(t);
+    return NULL;
+  }
+  return t;
 }
 
+/* /api/vehicles/ID: its row (the snapshot's; for a vehicle that left the
+ * fleet less than 10 min ago, its last one, with "in_fleet": false), its
+ * tilt history and its alert events. 404 for a vehicle not known. */
 void twmon__api_vehicle(twmon_http *h, const char *id, twh_response *res)
 {
   long long vid = whole(id, UINT32_MAX);
@@ -222,20 +222,25 @@ void twmon__api_vehicle(twmon_http *h, const char *id, twh_response *res)
     bad_request(res, "a vehicle id is a whole number");
     return;
   }
+  twmon_track *t = track_copy(h, (uint32_t)vid);
   twh_ref *ref = twh_share_acquire(h->share, NULL);
   const twmon_web_snap *w = twh_ref_get(ref);
   const twmon_row *r = w != NULL ? twmon_snapshot_find(&w->s, (uint32_t)vid) : NULL;
-  if (r == NULL) {
+  if (r == NULL && t == NULL) {
     twh_share_release(h->share, ref);
     not_found(res, "no such vehicle in the fleet");
     return;
   }
   res->content_type = JSON_TYPE;
-  twh_buf_puts(&res->body, "{\"vehicle\":");
-  twmon__row_json(&res->body, r);
+  twh_buf_printf(&res->body, "{\"in_fleet\":%s,\"vehicle\":", r != NULL ? "true" : "false");
+  twmon__row_json(&res->body, r != NULL ? r : &t->last);
   twh_share_release(h->share, ref);
   twh_buf_puts(&res->body, ",\"history\":");
-  track_of(h, (uint32_t)vid, &res->body);
+  if (t != NULL)
+    twmon__track_json(&res->body, t);
+  else
+    twh_buf_puts(&res->body, "null");
+  free(t);
   twh_buf_puts(&res->body, ",\"alerts\":");
   alert_filter f = {0, vid, -1, -1};
   events_json(h, &f, &res->body);

@@ -70,34 +70,39 @@ static void track_add(twmon_track *t, const twmon_row *r)
     t->n++;
 }
 
-/* The tracks follow the snapshot's vehicles: a merge of two id-sorted lists;
- * a vehicle gone from the snapshot loses its track. TWB_ENOMEM keeps the old ones. */
-static int tracks_update(twmon_http *h, const twmon_snapshot *s)
+/* The tracks follow the snapshot's vehicles: a merge of two id-sorted lists.
+ * A vehicle gone from the snapshot keeps its track (its page) for
+ * TWMON_GONE_KEEP_NS; one whose track cannot be allocated has no history
+ * for now. TWB_ENOMEM keeps the old tracks. */
+static int tracks_update(twmon_http *h, const twmon_snapshot *s, int64_t now_ns)
 {
-  twmon_track **nt = s->n ? malloc(s->n * sizeof *nt) : NULL;
-  size_t j = 0;
-  if (s->n > 0 && nt == NULL)
+  size_t cap = s->n + h->ntracks, n = 0, i = 0, j = 0;
+  twmon_track **nt = cap ? malloc(cap * sizeof *nt) : NULL;
+  if (cap > 0 && nt == NULL)
     return TWB_ENOMEM;
   pthread_mutex_lock(&h->track_lock);
-  for (size_t i = 0; i < s->n; i++) {
-    while (j < h->ntracks && h->tracks[j]->id < s->rows[i].id)
-      free(h->tracks[j++]);
-    if (j < h->ntracks && h->tracks[j]->id == s->rows[i].id)
-      nt[i] = h->tracks[j++];
-    else
-      nt[i] = track_new(s->rows[i].id);
-    if (nt[i] == NULL) { /* out of memory: this vehicle has no history for now */
-      nt[i] = NULL;
+  while (i < s->n || j < h->ntracks) {
+    twmon_track *old = j < h->ntracks ? h->tracks[j] : NULL;
+    if (i < s->n && (old == NULL || s->rows[i].id <= old->id)) {
+      twmon_track *t = old != NULL && old->id == s->rows[i].id ? old : track_new(s->rows[i].id);
+      j += t == old;
+      if (t != NULL) {
+        t->gone_ns = 0;
+        t->last = s->rows[i];
+        track_add(t, &s->rows[i]);
+        nt[n++] = t;
+      }
+      i++;
       continue;
     }
-    track_add(nt[i], &s->rows[i]);
+    j++; /* old is no longer in the snapshot */
+    if (old->gone_ns == 0)
+      old->gone_ns = now_ns;
+    if (now_ns - old->gone_ns < TWMON_GONE_KEEP_NS)
+      nt[n++] = old;
+    else
+      free(old);
   }
-  while (j < h->ntracks)
-    free(h->tracks[j++]);
-  size_t n = 0; /* drop the tracks that could not be allocated */
-  for (size_t i = 0; i < s->n; i++)
-    if (nt[i] != NULL)
-      nt[n++] = nt[i];
   free(h->tracks);
   h->tracks = nt;
   h->ntracks = n;
@@ -129,7 +134,7 @@ int twmon_http_tick(twmon_http *h, const twmon *m, const twmon_recorder_stats *s
   w->fsync = h->fsync;
   w->latency = h->latency;
   w->fleet_json = twh_buf_init();
-  int rc = tracks_update(h, &w->s);
+  int rc = tracks_update(h, &w->s, now_ns);
   int rc2 = twh_share_publish(h->share, w);
   return rc != 0 ? rc : rc2;
 }

@@ -17,6 +17,7 @@
 #define TWMON_TRACK_POINTS 600 /* tilt history per vehicle: 60 s at the 10 Hz of the snapshots */
 #define TWMON_EVENTS 4096      /* alert events kept for /api/alerts and the pages */
 #define TWMON_PENDING 256      /* alerts written and not yet published, timed for their latency */
+#define TWMON_GONE_KEEP_NS 600000000000LL /* a vehicle that left keeps its page for 10 min */
 
 /* One published snapshot: immutable once shared, but for the fleet JSON the
  * first reader renders (once) for all the live streams. */
@@ -35,6 +36,8 @@ typedef struct twmon_track {
   uint32_t id;
   int n, head;              /* points held, index of the next write */
   int64_t last_t_ns;        /* ns, data time of the newest point */
+  twmon_row last;           /* the vehicle's row in the last snapshot it was in */
+  int64_t gone_ns;          /* ns, monotonic time it left the snapshots; 0 while in them */
   double t[TWMON_TRACK_POINTS];     /* s, data time */
   float tilt[TWMON_TRACK_POINTS];   /* rad, measured (NaN: none) */
   float pred[TWMON_TRACK_POINTS];   /* rad, predicted for that time (NaN: none) */
@@ -59,7 +62,8 @@ struct twmon_http {
   tiltwin_Alert *ev;        /* ring of TWMON_EVENTS */
   uint64_t ev_total;        /* events ever appended: event k is at ev[k % TWMON_EVENTS] */
   pthread_mutex_t track_lock;
-  twmon_track **tracks;     /* sorted by id: the vehicles of the last snapshot */
+  twmon_track **tracks;     /* sorted by id: the vehicles of the last snapshot, and those that
+                               left it less than TWMON_GONE_KEEP_NS ago */
   size_t ntracks;
   /* the live view's files, read at start */
   char *file[3];
