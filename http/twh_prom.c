@@ -8,10 +8,13 @@
 
 #include "twb_error.h"
 
-/* s with backslash and newline escaped, and the double quote too in a label value. */
+/* s with backslash and newline escaped, and the double quote too in a label
+ * value; most values need none and go in one piece. */
 static void put_escaped(twh_buf *b, const char *s, int quote)
 {
-  for (; *s != '\0'; s++) {
+  size_t plain = strcspn(s, quote ? "\\\n\"" : "\\\n");
+  twh_buf_put(b, s, plain);
+  for (s += plain; *s != '\0'; s++) {
     if (*s == '\\')
       twh_buf_put(b, "\\\\", 2);
     else if (*s == '\n')
@@ -37,7 +40,10 @@ static void put_name(twh_buf *b, const char *name, const twh_label *labels, size
     return;
   twh_buf_put(b, "{", 1);
   for (size_t i = 0; i < nlabels; i++) {
-    twh_buf_printf(b, "%s%s=\"", i ? "," : "", labels[i].name);
+    if (i > 0)
+      twh_buf_put(b, ",", 1);
+    twh_buf_puts(b, labels[i].name);
+    twh_buf_put(b, "=\"", 2);
     put_escaped(b, labels[i].value, 1);
     twh_buf_put(b, "\"", 1);
   }
@@ -62,8 +68,14 @@ void twh_prom_sample(twh_buf *b, const char *name, const twh_label *labels, size
 
 void twh_prom_count(twh_buf *b, const char *name, const twh_label *labels, size_t nlabels, uint64_t value)
 {
+  char digits[24], *p = digits + sizeof digits;
   put_name(b, name, labels, nlabels);
-  twh_buf_printf(b, " %" PRIu64 "\n", value);
+  *--p = '\n'; /* by hand: the /metrics of a large fleet is mostly these (printf was most of its cost) */
+  do
+    *--p = (char)('0' + value % 10);
+  while ((value /= 10) > 0);
+  *--p = ' ';
+  twh_buf_put(b, p, (size_t)(digits + sizeof digits - p));
 }
 
 int twh_hist_init(twh_hist *h, const double *le, size_t n)

@@ -6,6 +6,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <microhttpd.h>
 
@@ -17,6 +20,7 @@ struct twh_server {
   struct MHD_Daemon *d;
   twh_config cfg;
   uint16_t port;
+  int nice_target; /* the serving threads' nice value: the starting thread's plus thread_nice */
 };
 
 /* What a stream response keeps between reads. */
@@ -39,6 +43,7 @@ twh_config twh_default_config(void)
   c.max_connections = 64;
   c.idle_timeout = 10;
   c.max_request = 8192;
+  c.thread_nice = 10;
   return c;
 }
 
@@ -177,6 +182,21 @@ static enum MHD_Result serve(twh_server *s, struct MHD_Connection *conn, const c
   return rc;
 }
 
+/* The connection's thread (one per connection: libmicrohttpd's thread-per-
+ * connection mode) runs at thread_nice above the process: on Linux a nice
+ * value is per thread, so the DDS threads keep their share of a busy CPU.
+ * Best effort: a failure leaves the thread where it was. */
+static void lower_priority(const twh_server *s)
+{
+  if (s->cfg.thread_nice <= 0)
+    return;
+  pid_t tid = (pid_t)syscall(SYS_gettid);
+  errno = 0;
+  int now = getpriority(PRIO_PROCESS, (id_t)tid);
+  if (errno == 0 && now < s->nice_target)
+    (void)setpriority(PRIO_PROCESS, (id_t)tid, s->nice_target);
+}
+
 /* libmicrohttpd's access handler: called with the headers (first call),
  * then with pieces of a body. */
 static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const char *url, const char *method,
@@ -189,6 +209,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
     return answer_text(conn, MHD_HTTP_CONTENT_TOO_LARGE, "request body not accepted\n");
   }
   *con_cls = &marker;
+  lower_priority(cls);
   bool head = strcmp(method, MHD_HTTP_METHOD_HEAD) == 0;
   if (!head && strcmp(method, MHD_HTTP_METHOD_GET) != 0)
     return answer_text(conn, MHD_HTTP_METHOD_NOT_ALLOWED, "read-only: GET and HEAD only\n");
@@ -206,6 +227,9 @@ int twh_server_start(const twh_config *c, twh_server **out, char *err, size_t er
   if (s == NULL)
     return TWB_ENOMEM;
   s->cfg = *c;
+  errno = 0;
+  int base = getpriority(PRIO_PROCESS, 0); /* the calling thread's (Linux) */
+  s->nice_target = errno != 0 ? 19 : base + c->thread_nice > 19 ? 19 : base + c->thread_nice;
   unsigned flags = MHD_USE_THREAD_PER_CONNECTION | MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_POLL;
   s->d = MHD_start_daemon(flags, ntohs(c->addr.sin_port), NULL, NULL, on_request, s, MHD_OPTION_SOCK_ADDR,
                           (const struct sockaddr *)&s->cfg.addr, MHD_OPTION_CONNECTION_LIMIT,

@@ -48,6 +48,8 @@ typedef struct twh_config {
   unsigned max_connections; /* at once, beyond which new ones are refused (default 64) */
   unsigned idle_timeout;    /* s, a connection silent this long is closed (default 10) */
   size_t max_request;       /* bytes of request line and headers at most (default 8192) */
+  int thread_nice;          /* added to the nice value of the threads that serve requests (default 10):
+                               under CPU contention the process's DDS threads run first */
   twh_handler_fn *handler;
   void *ud;
 } twh_config;
