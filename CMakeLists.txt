@@ -53,6 +53,7 @@ enable_testing()
 
 # Floors, bottom up; a folder links only what stands below it.
 #   base:      math and units, the error space, the quantity reader, the command line
+#   http:      the read-only HTTP server (libmicrohttpd), snapshots, the Prometheus exposition
 #   ground:    idl (the wire contract), model (the machine model: pure C, no DDS, no ODE)
 #   processes: plant_ode (ODE plant), twin (estimates and predictions), monitor (alerts)
 #   on top:    tools (tiltwin-calc), reproduce (the paper's situations), bench, tests

@@ -1,5 +1,6 @@
 # tiltwin: a thin Makefile over CMake (the way neovim does it).
-#   make demo   install what is missing, build, run the main job on loopback
+#   make demo   install what is missing, build, run the main job on loopback and
+#               print the live view's and the metrics' URLs (KEEP=1: run until Ctrl-C)
 #   make test   install what is missing, build (warnings fatal), run every test,
 #               then every test again under ASan+UBSan (build-asan/), each
 #               libFuzzer target for a few seconds (build-fuzz/, clang) and the
@@ -17,7 +18,11 @@ FUZZ_SECONDS ?= 60
 # Debian 12 packages the build and the tests need (README.md says why each).
 DEB_PACKAGES := build-essential cmake pkg-config cyclonedds-dev cyclonedds-tools \
                 libode-dev libsundials-dev libcjson-dev libcmocka-dev iproute2 gnuplot-nox \
-                clang libclang-rt-14-dev libsqlite3-dev sqlite3 jq
+                clang libclang-rt-14-dev libsqlite3-dev sqlite3 jq \
+                libmicrohttpd-dev prometheus curl chromium nodejs
+# npm drives the browser test's puppeteer-core; Debian's nodejs ships without
+# it, other builds of nodejs (NodeSource) bundle it and conflict with Debian's.
+DEB_PACKAGES += $(if $(shell command -v npm 2>/dev/null),,npm)
 
 .PHONY: all deps configure build test test-all test-sanitized test-asan test-fuzz test-tsan \
         fuzz fuzz-build demo reproduce bench install clean
