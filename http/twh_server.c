@@ -14,7 +14,7 @@
 
 #include "twb_error.h"
 
-#define STREAM_BLOCK 4096 /* bytes handed to libmicrohttpd per stream read */
+#define STREAM_BLOCK 65536 /* bytes handed to libmicrohttpd per stream read: a fleet event of 1000 vehicles in 5 writes */
 
 struct twh_server {
   struct MHD_Daemon *d;
@@ -31,8 +31,6 @@ typedef struct stream_state {
   twh_buf pending; /* produced, not yet handed over */
   size_t off;      /* bytes of pending handed over */
 } stream_state;
-
-static int marker; /* *con_cls of a request already seen once */
 
 twh_config twh_default_config(void)
 {
@@ -208,7 +206,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
     *upload_size = 0;
     return answer_text(conn, MHD_HTTP_CONTENT_TOO_LARGE, "request body not accepted\n");
   }
-  *con_cls = &marker;
+  *con_cls = cls; /* any non-NULL: the request was seen once */
   lower_priority(cls);
   bool head = strcmp(method, MHD_HTTP_METHOD_HEAD) == 0;
   if (!head && strcmp(method, MHD_HTTP_METHOD_GET) != 0)

@@ -96,14 +96,17 @@ for path in metrics api/vehicles; do
 done
 
 # 10 live views (event stream + /api/vehicles every second) and a scraper.
+# The clients stand for browsers and a Prometheus on other machines: they run
+# at nice 19 so that their own CPU does not count against the monitor on a
+# 2-core host (the monitor's serving threads are its cost, and are measured).
 clients_start() {
   for i in 1 2 3 4 5 6 7 8 9 10; do
-    curl -s -N "$URL/api/events" >/dev/null &
+    nice -n 19 curl -s -N "$URL/api/events" >/dev/null &
     CLIENTS="$CLIENTS $!"
-    sh -c "while :; do curl -s -o /dev/null '$URL/api/vehicles'; sleep 1; done" &
+    nice -n 19 sh -c "while :; do curl -s -o /dev/null '$URL/api/vehicles'; sleep 1; done" &
     CLIENTS="$CLIENTS $!"
   done
-  sh -c "while :; do curl -s -o /dev/null '$URL/metrics'; done" &
+  nice -n 19 sh -c "while :; do curl -s -o /dev/null '$URL/metrics'; done" &
   CLIENTS="$CLIENTS $!"
 }
 
