@@ -195,6 +195,26 @@ static void lower_priority(const twh_server *s)
     (void)setpriority(PRIO_PROCESS, (id_t)tid, s->nice_target);
 }
 
+/* MHD_KeyValueIterator: adds a header's size to *cls. */
+static enum MHD_Result add_size(void *cls, enum MHD_ValueKind kind, const char *key, const char *value)
+{
+  (void)kind;
+  *(size_t *)cls += strlen(key) + (value != NULL ? strlen(value) : 0) + 4; /* ": " and CRLF */
+  return MHD_YES;
+}
+
+/* 414 or 431 when the request line or the headers pass max_request (the
+ * connection's memory holds more, for the stream's block); else 0. */
+static unsigned too_large(const twh_server *s, struct MHD_Connection *conn, const char *url)
+{
+  size_t line = strlen(url), headers = 0;
+  (void)MHD_get_connection_values(conn, MHD_GET_ARGUMENT_KIND, add_size, &line); /* the query */
+  if (line > s->cfg.max_request)
+    return MHD_HTTP_URI_TOO_LONG;
+  (void)MHD_get_connection_values(conn, MHD_HEADER_KIND, add_size, &headers);
+  return headers > s->cfg.max_request ? MHD_HTTP_REQUEST_HEADER_FIELDS_TOO_LARGE : 0;
+}
+
 /* libmicrohttpd's access handler: called with the headers (first call),
  * then with pieces of a body. */
 static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const char *url, const char *method,
@@ -211,6 +231,9 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
   bool head = strcmp(method, MHD_HTTP_METHOD_HEAD) == 0;
   if (!head && strcmp(method, MHD_HTTP_METHOD_GET) != 0)
     return answer_text(conn, MHD_HTTP_METHOD_NOT_ALLOWED, "read-only: GET and HEAD only\n");
+  unsigned big = too_large(cls, conn, url);
+  if (big != 0)
+    return answer_text(conn, big, big == MHD_HTTP_URI_TOO_LONG ? "request line too long\n" : "headers too large\n");
   const char *len = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
   if ((len != NULL && strcmp(len, "0") != 0) ||
       MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_TRANSFER_ENCODING) != NULL)
