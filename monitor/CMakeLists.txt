@@ -21,5 +21,5 @@ target_link_libraries(tiltwin-monitor PRIVATE tiltwin_monitor_http)
 set(TILTWIN_WEB_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/tiltwin/web)
 target_compile_definitions(tiltwin-monitor PRIVATE
   TILTWIN_WEB_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web"
-  TILTWIN_WEB_INSTALLED_DIR="${CMAKE_INSTALL_PREFIX}/${TILTWIN_WEB_INSTALL_DIR}")
+  TILTWIN_WEB_RELDIR="${TILTWIN_WEB_INSTALL_DIR}")
 install(FILES web/index.html web/app.js web/style.css DESTINATION ${TILTWIN_WEB_INSTALL_DIR})

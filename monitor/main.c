@@ -410,25 +410,41 @@ static void install_signals(void)
 
 /* ------------------------------------------------------------ http */
 
-/* The live view's files: --web-dir, else the source tree's (a build-tree
- * run), else the installed ones. */
-static const char *web_dir(const app *a)
+/* The live view's files: --web-dir; else the installed ones beside the
+ * program (BINDIR/../TILTWIN_WEB_RELDIR, wherever `make install PREFIX=`
+ * put both); else the source tree's (a build-tree run). buf holds the path. */
+static const char *web_dir(const app *a, char *buf, size_t n)
 {
   if (a->o.web_dir != NULL)
     return a->o.web_dir;
-  return access(TILTWIN_WEB_SOURCE_DIR "/index.html", R_OK) == 0 ? TILTWIN_WEB_SOURCE_DIR : TILTWIN_WEB_INSTALLED_DIR;
+  ssize_t len = readlink("/proc/self/exe", buf, n - 1);
+  if (len > 0) {
+    buf[len] = '\0';
+    for (int up = 0; up < 2; up++) {
+      char *slash = strrchr(buf, '/');
+      if (slash != NULL)
+        *slash = '\0';
+    }
+    size_t used = strlen(buf);
+    snprintf(buf + used, n - used, "/%s/index.html", TILTWIN_WEB_RELDIR);
+    if (access(buf, R_OK) == 0) {
+      buf[strlen(buf) - strlen("/index.html")] = '\0';
+      return buf;
+    }
+  }
+  return TILTWIN_WEB_SOURCE_DIR;
 }
 
 /* --http: starts serving. 0, or the exit status (2: a bad address, 1: cannot serve). */
 static int http_setup(app *a)
 {
-  char err[512];
+  char err[512], dir[4096];
   twh_config c = twh_default_config();
   if (twh_parse_addr(a->o.http, &c, err, sizeof err) != 0) {
     fprintf(stderr, "tiltwin-monitor: --http %s\n", err);
     return 2;
   }
-  if (twmon_http_start(&c, web_dir(a), &a->http, err, sizeof err) != 0) {
+  if (twmon_http_start(&c, web_dir(a, dir, sizeof dir), &a->http, err, sizeof err) != 0) {
     fprintf(stderr, "tiltwin-monitor: %s\n", err);
     return 1;
   }
