@@ -75,20 +75,51 @@ void twh_share_destroy(twh_share *s)
   free(s);
 }
 
-int twh_share_publish(twh_share *s, void *obj)
+/* Makes r current (the lock held); returns the old object to free outside it, or NULL. */
+static void *swap_in(twh_share *s, twh_ref *r)
 {
-  twh_ref *r = malloc(sizeof *r);
-  if (r == NULL) {
-    free_obj(s, obj);
-    return TWB_ENOMEM;
-  }
-  r->obj = obj;
-  r->refs = 1;
-  pthread_mutex_lock(&s->lock);
   void *old = unref(s->cur);
   s->cur = r;
   s->version++;
   pthread_cond_broadcast(&s->changed);
+  return old;
+}
+
+static twh_ref *ref_new(void *obj)
+{
+  twh_ref *r = malloc(sizeof *r);
+  if (r != NULL) {
+    r->obj = obj;
+    r->refs = 1;
+  }
+  return r;
+}
+
+int twh_share_try_publish(twh_share *s, void *obj)
+{
+  if (pthread_mutex_trylock(&s->lock) != 0)
+    return TWB_EBUSY;
+  twh_ref *r = ref_new(obj);
+  if (r == NULL) {
+    pthread_mutex_unlock(&s->lock);
+    free_obj(s, obj);
+    return TWB_ENOMEM;
+  }
+  void *old = swap_in(s, r);
+  pthread_mutex_unlock(&s->lock);
+  free_obj(s, old);
+  return 0;
+}
+
+int twh_share_publish(twh_share *s, void *obj)
+{
+  twh_ref *r = ref_new(obj);
+  if (r == NULL) {
+    free_obj(s, obj);
+    return TWB_ENOMEM;
+  }
+  pthread_mutex_lock(&s->lock);
+  void *old = swap_in(s, r);
   pthread_mutex_unlock(&s->lock);
   free_obj(s, old);
   return 0;

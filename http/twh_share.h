@@ -27,6 +27,12 @@ void twh_share_destroy(twh_share *s);
  * freed, the previous snapshot stays current). */
 int twh_share_publish(twh_share *s, void *obj);
 
+/* As twh_share_publish, for a publisher that must never wait: when the
+ * mutex is held by a reader at that instant (a reader preempted inside its
+ * few instructions under the lock, at a lower priority), returns TWB_EBUSY
+ * at once and obj stays the caller's (try again later). */
+int twh_share_try_publish(twh_share *s, void *obj);
+
 /* A reference to the current snapshot (NULL when none was published yet),
  * and its version in *version (may be NULL). Release it. */
 twh_ref *twh_share_acquire(twh_share *s, uint64_t *version);

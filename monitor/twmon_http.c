@@ -80,7 +80,10 @@ static int tracks_update(twmon_http *h, const twmon_snapshot *s, int64_t now_ns)
   twmon_track **nt = cap ? malloc(cap * sizeof *nt) : NULL;
   if (cap > 0 && nt == NULL)
     return TWB_ENOMEM;
-  pthread_mutex_lock(&h->track_lock);
+  if (pthread_mutex_trylock(&h->track_lock) != 0) { /* a reader holds it: this point is skipped */
+    free(nt);
+    return 0;
+  }
   while (i < s->n || j < h->ntracks) {
     twmon_track *old = j < h->ntracks ? h->tracks[j] : NULL;
     if (i < s->n && (old == NULL || s->rows[i].id <= old->id)) {
@@ -110,15 +113,49 @@ static int tracks_update(twmon_http *h, const twmon_snapshot *s, int64_t now_ns)
   return 0;
 }
 
+/* The staged events into the ring, unless a reader holds its lock (then
+ * next time; with the stage full, waiting for the lock: never lose one). */
+static void flush_events(twmon_http *h)
+{
+  if (h->nstage == 0)
+    return;
+  if (pthread_mutex_trylock(&h->ev_lock) != 0) {
+    if (h->nstage < TWMON_EVENTS)
+      return;
+    pthread_mutex_lock(&h->ev_lock);
+  }
+  for (size_t i = 0; i < h->nstage; i++)
+    h->ev[h->ev_total++ % TWMON_EVENTS] = h->stage_ev[i];
+  pthread_mutex_unlock(&h->ev_lock);
+  h->nstage = 0;
+}
+
+/* Publishes the staged snapshot unless the exchange is busy (then it stays staged). */
+static int publish_staged(twmon_http *h)
+{
+  if (h->staged == NULL)
+    return 0;
+  int rc = twh_share_try_publish(h->share, h->staged);
+  if (rc == TWB_EBUSY)
+    return 0;
+  h->staged = NULL;
+  return rc;
+}
+
 int twmon_http_tick(twmon_http *h, const twmon *m, const twmon_recorder_stats *st, int64_t now_ns)
 {
   if (st->syncs != h->syncs_seen) {
     h->syncs_seen = st->syncs;
     twh_hist_observe(&h->fsync, st->last_sync_s);
   }
+  flush_events(h);
   if (now_ns < h->next_tick_ns)
-    return 0;
+    return publish_staged(h);
   h->next_tick_ns = now_ns + PERIOD_NS;
+  if (h->staged != NULL) { /* never got out: a fresh one replaces it */
+    snap_free(h->staged);
+    h->staged = NULL;
+  }
   twmon_web_snap *w = calloc(1, sizeof *w);
   if (w == NULL)
     return TWB_ENOMEM;
@@ -135,7 +172,8 @@ int twmon_http_tick(twmon_http *h, const twmon *m, const twmon_recorder_stats *s
   w->latency = h->latency;
   w->fleet_json = twh_buf_init();
   int rc = tracks_update(h, &w->s, now_ns);
-  int rc2 = twh_share_publish(h->share, w);
+  h->staged = w;
+  int rc2 = publish_staged(h);
   return rc != 0 ? rc : rc2;
 }
 
@@ -157,10 +195,9 @@ void twmon_http_published(twmon_http *h, const tiltwin_Alert *a, int64_t now_ns)
     h->pending[i] = h->pending[--h->npending];
     break;
   }
-  pthread_mutex_lock(&h->ev_lock);
-  h->ev[h->ev_total % TWMON_EVENTS] = *a;
-  h->ev_total++;
-  pthread_mutex_unlock(&h->ev_lock);
+  if (h->nstage == TWMON_EVENTS)
+    flush_events(h);
+  h->stage_ev[h->nstage++] = *a; /* into the ring at the pass's end (twmon_http_tick) */
 }
 
 /* ------------------------------------------------------------ live stream */
@@ -325,6 +362,9 @@ static void free_all(twmon_http *h)
   for (size_t i = 0; i < COUNT(files); i++)
     free(h->file[i]);
   free(h->ev);
+  free(h->stage_ev);
+  if (h->staged != NULL)
+    snap_free(h->staged);
   twh_share_destroy(h->share);
   pthread_mutex_destroy(&h->ev_lock);
   pthread_mutex_destroy(&h->track_lock);
@@ -339,7 +379,8 @@ int twmon_http_start(const twh_config *srv, const char *web_dir, twmon_http **ou
   pthread_mutex_init(&h->ev_lock, NULL);
   pthread_mutex_init(&h->track_lock, NULL);
   int rc = twh_share_create(snap_free, &h->share);
-  if (rc == 0 && (h->ev = calloc(TWMON_EVENTS, sizeof *h->ev)) == NULL)
+  if (rc == 0 && ((h->ev = calloc(TWMON_EVENTS, sizeof *h->ev)) == NULL ||
+                  (h->stage_ev = calloc(TWMON_EVENTS, sizeof *h->stage_ev)) == NULL))
     rc = TWB_ENOMEM;
   if (rc == 0)
     rc = twh_hist_init(&h->fsync, fsync_le, COUNT(fsync_le));

@@ -32,13 +32,15 @@ const twh_server *twmon_http_server(const twmon_http *h);
 void twmon_http_emitted(twmon_http *h, const tiltwin_Alert *a, int64_t taken_ns);
 
 /* DDS loop: alert event a is durable and published at monotonic now_ns:
- * the state-to-alert latency of a raise is observed, the event joins the
- * history /api/alerts and the live view show. */
+ * the state-to-alert latency of a raise is observed; the event joins the
+ * history /api/alerts and the live view show at the pass's twmon_http_tick. */
 void twmon_http_published(twmon_http *h, const tiltwin_Alert *a, int64_t now_ns);
 
 /* DDS loop, after every pass: takes the fsync time of a new group commit
- * from st, and every period (100 ms) publishes a snapshot of m at
- * monotonic now_ns. Returns 0, or TWB_ENOMEM (no new snapshot this time). */
+ * from st, moves the pass's alert events into the history, and every period
+ * (100 ms) publishes a snapshot of m at monotonic now_ns. It never waits for
+ * an HTTP thread: what finds a lock held is kept and tried on the next pass.
+ * Returns 0, or TWB_ENOMEM (no new snapshot this time). */
 int twmon_http_tick(twmon_http *h, const twmon *m, const twmon_recorder_stats *st, int64_t now_ns);
 
 /* Ends the live streams, stops the server, frees everything. NULL is ignored. */

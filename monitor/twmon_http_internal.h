@@ -57,7 +57,12 @@ struct twmon_http {
   twmon_pending pending[TWMON_PENDING];
   size_t npending;
   int64_t next_tick_ns;
-  /* shared, each under its lock */
+  twmon_web_snap *staged;   /* a snapshot not yet published: the exchange was busy */
+  tiltwin_Alert *stage_ev;  /* events not yet in the ring (its lock was busy), TWMON_EVENTS */
+  size_t nstage;
+  /* shared, each under its lock; the DDS loop only ever try-locks them,
+   * so a reader preempted under a lock (its threads run at a lower
+   * priority) never makes the DDS loop wait */
   pthread_mutex_t ev_lock;
   tiltwin_Alert *ev;        /* ring of TWMON_EVENTS */
   uint64_t ev_total;        /* events ever appended: event k is at ev[k % TWMON_EVENTS] */

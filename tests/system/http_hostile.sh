@@ -9,6 +9,9 @@ port=$1
 secs=$2
 out=$3
 big=$(head -c 20000 /dev/zero | tr '\0' a)
+# The server may close while a request is still being written (it answered
+# already): a write error, not a reason to die of SIGPIPE.
+trap "" PIPE
 for i in $(seq 24); do exec {fd}<>"/dev/tcp/127.0.0.1/$port" || exit 1; done
 for i in $(seq 24); do
   exec {fd}<>"/dev/tcp/127.0.0.1/$port" || exit 1
