@@ -3,7 +3,8 @@
 # BUILD_DIR/bench/*/ (the bench_* executables; each prints medians of several
 # runs), then the system benchmark of the real processes over DDS
 # (bench/system/bench_system.sh), with the plant's campaign of ten-second runs
-# (bench/plant/campaign.sh) between them. Exit status 1 when any failed.
+# (bench/plant/campaign.sh) between them, then the HTTP side's cost
+# (bench/http/bench_http.sh). Exit status 1 when any failed.
 # usage: scripts/bench.sh [BUILD_DIR]   (default: build)
 set -u
 BUILD=${1:-build}
@@ -25,4 +26,7 @@ sh "$SRC/bench/plant/campaign.sh" "$BUILD" || { echo "bench.sh: the plant campai
 echo
 echo "== system (bench/system/bench_system.sh)"
 sh "$SRC/bench/system/bench_system.sh" "$BUILD" || { echo "bench.sh: the system benchmark failed" >&2; status=1; }
+echo
+echo "== HTTP (bench/http/bench_http.sh)"
+sh "$SRC/bench/http/bench_http.sh" "$BUILD" || { echo "bench.sh: the HTTP benchmark failed" >&2; status=1; }
 exit $status
