@@ -7,12 +7,12 @@
 #      the same for /api/vehicles (the live view's fleet JSON);
 #   2. ROUNDS rounds of the alert latency (tw_loadgen --mode alert, ALERT_RUNS
 #      slope_tipover replays under fresh ids, state write -> Alert arrival),
-#      each round once quiet and once with 10 live views (10 event streams of
-#      /api/events, each also fetching /api/vehicles every second as the page
-#      does) and a scraper hammering /metrics back to back; a ddsperf round
-#      trip (ping/pong through a waitset, 10 s) before and after as the
-#      machine's reference. The goal: the loaded medians within the quiet
-#      rounds' spread (run-to-run noise), measured in the same run.
+#      each round quiet, with 10 live views (10 event streams of /api/events,
+#      each also fetching /api/vehicles every second as the page does), and
+#      with a scraper hammering /metrics back to back; a ddsperf round trip
+#      (ping/pong through a waitset, 10 s) before and after as the machine's
+#      reference. The goal: the loaded medians within the quiet rounds'
+#      spread (run-to-run noise), measured in the same run.
 # usage: bench_http.sh BUILD_DIR [OUT_DIR]
 # Environment: TILTWIN_BENCH_SCRAPES (20), TILTWIN_BENCH_ROUNDS (3),
 # TILTWIN_BENCH_ALERT_RUNS (10), TILTWIN_BENCH_DOMAIN (first of 2 ids, 230),
@@ -56,7 +56,10 @@ maxof() { sort -g | tail -n 1; }
 "$TWIN" $DDS 2>"$OUT/twin.err" &
 PIDS="$PIDS $!"
 LOG=/dev/shm/tiltwin-bench-http-$$.jsonl
-"$MON" $DDS --no-view --log "$LOG" --http 127.0.0.1:0 >"$OUT/mon.out" 2>"$OUT/mon.err" &
+# The fleet sends at 10 Hz, a tenth of the contract's 100 Hz: the staleness
+# limits scale with it (at 0.1 s every vehicle would go stale between two
+# samples, an alert storm that is not what this measures).
+"$MON" $DDS --no-view --log "$LOG" --http 127.0.0.1:0 --stale-plant 1 --stale-twin 2 >"$OUT/mon.out" 2>"$OUT/mon.err" &
 PIDS="$PIDS $!"
 sleep 1
 URL=$(grep -o 'http://127.0.0.1:[0-9]*' "$OUT/mon.err" | head -n 1)
@@ -95,19 +98,23 @@ for path in metrics api/vehicles; do
     "$(cut -d' ' -f2 "$f" | maxof)"
 done
 
-# 10 live views (event stream + /api/vehicles every second) and a scraper.
-# The clients stand for browsers and a Prometheus on other machines: they run
-# at nice 19 so that their own CPU does not count against the monitor on a
-# 2-core host (the monitor's serving threads are its cost, and are measured).
+# views: 10 live views (event stream + /api/vehicles every second); scraper:
+# /metrics back to back. The clients stand for browsers and a Prometheus on
+# other machines: they run at nice 19 so that their own CPU does not count
+# against the monitor on a 2-core host (the monitor's serving threads are
+# its cost, and are measured).
 clients_start() {
-  for i in 1 2 3 4 5 6 7 8 9 10; do
-    nice -n 19 curl -s -N "$URL/api/events" >/dev/null &
+  if [ "$1" = views ]; then
+    for i in 1 2 3 4 5 6 7 8 9 10; do
+      nice -n 19 curl -s -N "$URL/api/events" >/dev/null &
+      CLIENTS="$CLIENTS $!"
+      nice -n 19 sh -c "while :; do curl -s -o /dev/null '$URL/api/vehicles'; sleep 1; done" &
+      CLIENTS="$CLIENTS $!"
+    done
+  else
+    nice -n 19 sh -c "while :; do curl -s -o /dev/null '$URL/metrics'; done" &
     CLIENTS="$CLIENTS $!"
-    nice -n 19 sh -c "while :; do curl -s -o /dev/null '$URL/api/vehicles'; sleep 1; done" &
-    CLIENTS="$CLIENTS $!"
-  done
-  nice -n 19 sh -c "while :; do curl -s -o /dev/null '$URL/metrics'; done" &
-  CLIENTS="$CLIENTS $!"
+  fi
 }
 
 # The TIP_IMMINENT latencies (us) of one alert-mode result: state -> alert,
@@ -119,23 +126,28 @@ tip_est() { tip_kind "$1" | sed -n 's/.*"est_lat_us":\[\([^]]*\)\].*/\1/p' | tr 
 echo "bench_http: ddsperf round trip at 100 Hz (reference): $(ddsperf_rtt) us median"
 printf '%-6s %-7s %-22s %-22s\n' round clients "TIP_IMMINENT median us" "monitor share median us"
 for r in $(seq "$ROUNDS"); do
-  for mode in quiet loaded; do
-    [ "$mode" = loaded ] && clients_start
+  for mode in quiet views scraper; do
+    [ "$mode" != quiet ] && clients_start "$mode"
     res=$OUT/alert-$r-$mode.json
     "$LOADGEN" --mode alert --states "$OUT/slope.jsonl" --runs "$ALERT_RUNS" --readers 2 \
-      --id-base $((100000 + r * 1000 + $([ $mode = quiet ] && echo 0 || echo 500))) $DDS >"$res" 2>"$OUT/alert-$r-$mode.err" ||
+      --id-base $((100000 + r * 1000 + $(case $mode in quiet) echo 0 ;; views) echo 300 ;; *) echo 600 ;; esac))) $DDS >"$res" 2>"$OUT/alert-$r-$mode.err" ||
       echo "bench_http: alert round $r $mode failed (see $OUT/alert-$r-$mode.err)" >&2
-    [ "$mode" = loaded ] && { stop_list "$CLIENTS"; CLIENTS=""; }
+    [ "$mode" != quiet ] && { stop_list "$CLIENTS"; CLIENTS=""; }
     tip_lat "$res" >"$res.lat"
     tip_est "$res" >"$res.est"
     paste "$res.lat" "$res.est" | awk '{ print $1 - $2 }' >"$res.mon"
     printf '%-6s %-7s %-22s %-22s\n' "$r" "$mode" "$(median <"$res.lat")" "$(median <"$res.mon")"
   done
 done
-for mode in quiet loaded; do
+for mode in quiet views scraper; do
   printf '  %s: medians of the rounds %s us; monitor share %s us\n' "$mode" \
     "$(for r in $(seq "$ROUNDS"); do median <"$OUT/alert-$r-$mode.json.lat"; echo; done | sort -g | tr '\n' ' ')" \
     "$(for r in $(seq "$ROUNDS"); do median <"$OUT/alert-$r-$mode.json.mon"; echo; done | sort -g | tr '\n' ' ')"
 done
 echo "bench_http: ddsperf round trip at 100 Hz after: $(ddsperf_rtt) us median"
+# What the monitor itself counted over the whole run (an alert storm would show here).
+curl -s "$URL/metrics" | awk '/^tiltwin_alerts_raised_total/ { printf "  %s %s\n", $1, $2 }
+  /^tiltwin_state_to_alert_latency_seconds_(sum|count)/ { v[$1] = $2 }
+  END { c = v["tiltwin_state_to_alert_latency_seconds_count"]
+        if (c > 0) printf "  monitor state-to-alert latency: %d alerts, mean %.3f ms\n", c, 1e3 * v["tiltwin_state_to_alert_latency_seconds_sum"] / c }'
 rm -f "$LOG"
