@@ -89,6 +89,14 @@ void twh_buf_json_num(twh_buf *b, double x)
     twh_buf_puts(b, "null");
 }
 
+void twh_buf_json_short(twh_buf *b, double x)
+{
+  if (isfinite(x))
+    twh_buf_printf(b, "%.5g", x);
+  else
+    twh_buf_puts(b, "null");
+}
+
 void twh_buf_reset(twh_buf *b)
 {
   b->len = 0;

@@ -26,8 +26,10 @@ void twh_buf_printf(twh_buf *b, const char *fmt, ...) __attribute__((format(prin
 /* Appends s as a JSON string (quotes and escapes included). */
 void twh_buf_json_str(twh_buf *b, const char *s);
 
-/* Appends x as a JSON number, or null when it is not finite (JSON has no NaN). */
+/* Appends x as a JSON number (9 significant digits; twh_buf_json_short: 5,
+ * for displays), or null when it is not finite (JSON has no NaN). */
 void twh_buf_json_num(twh_buf *b, double x);
+void twh_buf_json_short(twh_buf *b, double x);
 
 /* Empties the buffer, keeping its memory (and clearing failed). */
 void twh_buf_reset(twh_buf *b);

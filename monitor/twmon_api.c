@@ -51,6 +51,42 @@ void twmon__fleet_json(twh_buf *b, const twmon_web_snap *w)
   twh_buf_puts(b, "]}");
 }
 
+/* The columns of the live stream's fleet event: name and row field. */
+static const struct {
+  const char *name;
+  size_t offset; /* of a double in twmon_row */
+} columns[] = {
+  {"tilt_rad", offsetof(twmon_row, tilt)},           {"tilt_rate_rad_s", offsetof(twmon_row, tilt_rate)},
+  {"pred_tilt_rad", offsetof(twmon_row, pred_tilt)}, {"static_margin_m", offsetof(twmon_row, static_margin)},
+  {"dem_j", offsetof(twmon_row, dem)},               {"fa_nm", offsetof(twmon_row, fa)},
+  {"time_to_tip_s", offsetof(twmon_row, time_to_tip)}, {"state_age_s", offsetof(twmon_row, state_age)},
+  {"estimate_age_s", offsetof(twmon_row, est_age)},
+};
+
+void twmon__fleet_columns(twh_buf *b, const twmon_web_snap *w)
+{
+  const twmon_snapshot *s = &w->s;
+  twh_buf_printf(b, "{\"monitor_id\":%u,\"t_s\":%.3f,\"id\":[", s->monitor_id, (double)s->t_ns * 1e-9);
+  for (size_t i = 0; i < s->n; i++)
+    twh_buf_printf(b, "%s%u", i ? "," : "", s->rows[i].id);
+  for (size_t c = 0; c < sizeof columns / sizeof columns[0]; c++) {
+    twh_buf_printf(b, "],\"%s\":[", columns[c].name);
+    for (size_t i = 0; i < s->n; i++) {
+      if (i > 0)
+        twh_buf_put(b, ",", 1);
+      twh_buf_json_short(b, *(const double *)((const char *)&s->rows[i] + columns[c].offset));
+    }
+  }
+  twh_buf_puts(b, "],\"alerts\":[");
+  for (size_t i = 0; i < s->n; i++) {
+    unsigned bits = 0;
+    for (int k = 0; k < TWMON_NKINDS; k++)
+      bits |= (unsigned)s->rows[i].active[k] << k;
+    twh_buf_printf(b, "%s%u", i ? "," : "", bits);
+  }
+  twh_buf_puts(b, "]}");
+}
+
 void twmon__alert_json(twh_buf *b, const tiltwin_Alert *a)
 {
   char line[1024];

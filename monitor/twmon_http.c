@@ -33,6 +33,7 @@ static void snap_free(void *obj)
   twmon_web_snap *w = obj;
   twmon_snapshot_free(&w->s);
   twh_buf_free(&w->fleet_json);
+  twh_buf_free(&w->stream_json);
   pthread_mutex_destroy(&w->json_lock);
   free(w);
 }
@@ -46,6 +47,17 @@ const twh_buf *twmon__fleet_of(twmon_web_snap *w)
   }
   pthread_mutex_unlock(&w->json_lock);
   return &w->fleet_json;
+}
+
+const twh_buf *twmon__stream_of(twmon_web_snap *w)
+{
+  pthread_mutex_lock(&w->json_lock);
+  if (!w->stream_done) {
+    twmon__fleet_columns(&w->stream_json, w);
+    w->stream_done = true;
+  }
+  pthread_mutex_unlock(&w->json_lock);
+  return &w->stream_json;
 }
 
 /* A new track (no points yet), or NULL. */
@@ -171,6 +183,7 @@ int twmon_http_tick(twmon_http *h, const twmon *m, const twmon_recorder_stats *s
   w->fsync = h->fsync;
   w->latency = h->latency;
   w->fleet_json = twh_buf_init();
+  w->stream_json = twh_buf_init();
   int rc = tracks_update(h, &w->s, now_ns);
   h->staged = w;
   int rc2 = publish_staged(h);
@@ -252,7 +265,7 @@ static int stream_next(void *ctx, twh_buf *out)
   twh_ref *ref = twh_share_acquire(st->h->share, &st->version);
   twmon_web_snap *w = (twmon_web_snap *)twh_ref_get(ref);
   if (w != NULL) {
-    const twh_buf *j = twmon__fleet_of(w);
+    const twh_buf *j = twmon__stream_of(w);
     twh_buf_puts(out, "event: fleet\ndata: ");
     twh_buf_put(out, j->p, j->len);
     twh_buf_puts(out, "\n\n");

@@ -28,7 +28,9 @@ typedef struct twmon_web_snap {
   twh_hist latency;         /* s, sample taken to alert published */
   pthread_mutex_t json_lock;
   bool json_done;
-  twh_buf fleet_json;       /* the "fleet" event's data, rendered on first use */
+  twh_buf fleet_json;       /* /api/vehicles' answer, rendered on first use */
+  bool stream_done;
+  twh_buf stream_json;      /* the "fleet" event's data (columns), rendered on first use */
 } twmon_web_snap;
 
 /* Tilt history of one vehicle (a ring, data times of its states). */
@@ -84,6 +86,10 @@ void twmon__metrics(const twmon_web_snap *w, twh_buf *b);
  * match the filters of req (vehicle, kind, state) as /api/alerts answers. */
 void twmon__row_json(twh_buf *b, const twmon_row *r);
 void twmon__fleet_json(twh_buf *b, const twmon_web_snap *w);
+/* twmon_api.c: the live stream's fleet event: the same by columns ("id",
+ * "tilt_rad", ..., "alerts": bit k set while kind k is active), numbers to 5
+ * digits: a third of the bytes, sent 10 times a second to every view. */
+void twmon__fleet_columns(twh_buf *b, const twmon_web_snap *w);
 void twmon__alert_json(twh_buf *b, const tiltwin_Alert *a);
 void twmon__track_json(twh_buf *b, const twmon_track *t);
 
@@ -92,7 +98,9 @@ void twmon__api_vehicles(twmon_http *h, const twh_request *req, twh_response *re
 void twmon__api_vehicle(twmon_http *h, const char *id, twh_response *res);
 void twmon__api_alerts(twmon_http *h, const twh_request *req, twh_response *res);
 
-/* twmon_http.c: the fleet event's data of w (rendered once, shared). */
+/* twmon_http.c: /api/vehicles' answer of w, and its fleet event's data
+ * (each rendered once, by the first reader, and shared). */
 const twh_buf *twmon__fleet_of(twmon_web_snap *w);
+const twh_buf *twmon__stream_of(twmon_web_snap *w);
 
 #endif

@@ -1,6 +1,7 @@
 /* bench_http_render: what the monitor's HTTP threads spend rendering one
  * snapshot of N vehicles (default 1000, every alert kind active somewhere):
- * the /metrics exposition and the live view's fleet JSON, RUNS times each,
+ * the /metrics exposition, /api/vehicles and the live stream's fleet event
+ * (columns), RUNS times each,
  * median and max time and the size. No server, no DDS: the CPU cost alone
  * (bench_http.sh measures it through curl on a live monitor).
  * usage: bench_http_render [--vehicles N] [--runs R] */
@@ -55,7 +56,15 @@ static void fill(twmon_web_snap *w, size_t n)
   (void)twh_hist_init(&w->latency, le, 4);
 }
 
-static void measure(const char *what, const twmon_web_snap *w, int runs, int json)
+typedef void render_fn(twh_buf *b, const twmon_web_snap *w);
+
+/* twmon__metrics with the renderers' argument order. */
+static void metrics(twh_buf *b, const twmon_web_snap *w)
+{
+  twmon__metrics(w, b);
+}
+
+static void measure(const char *what, const twmon_web_snap *w, int runs, render_fn *render)
 {
   double *t = malloc((size_t)runs * sizeof *t);
   size_t size = 0;
@@ -64,16 +73,13 @@ static void measure(const char *what, const twmon_web_snap *w, int runs, int jso
   for (int k = 0; k < runs; k++) {
     twh_buf b = twh_buf_init();
     double t0 = now_s();
-    if (json)
-      twmon__fleet_json(&b, w);
-    else
-      twmon__metrics(w, &b);
+    render(&b, w);
     t[k] = now_s() - t0;
     size = b.len;
     twh_buf_free(&b);
   }
   qsort(t, (size_t)runs, sizeof *t, cmp);
-  printf("  %-12s %zu vehicles: median %.2f ms, max %.2f ms over %d runs; %zu bytes\n", what, w->s.n,
+  printf("  %-14s %zu vehicles: median %.2f ms, max %.2f ms over %d runs; %zu bytes\n", what, w->s.n,
          t[(runs - 1) / 2] * 1e3, t[runs - 1] * 1e3, runs, size);
   free(t);
 }
@@ -95,8 +101,9 @@ int main(int argc, char **argv)
   twmon_web_snap w;
   fill(&w, n);
   printf("bench_http_render: rendering one snapshot (the HTTP threads' CPU cost)\n");
-  measure("/metrics", &w, runs, 0);
-  measure("fleet JSON", &w, runs, 1);
+  measure("/metrics", &w, runs, metrics);
+  measure("/api/vehicles", &w, runs, twmon__fleet_json);
+  measure("fleet event", &w, runs, twmon__fleet_columns);
   free(w.s.rows);
   return 0;
 }

@@ -15,6 +15,19 @@ const RANK = { TIP_IMMINENT: 5, TIP_WARNING: 4, DIVERGENCE: 3, STALE_TWIN: 2, ST
 const state = { fleet: null, lastFleet: 0, events: [], seen: new Set(), lost: true, vehicle: null };
 
 const $ = (id) => document.getElementById(id);
+const KINDS = ['TIP_WARNING', 'TIP_IMMINENT', 'DIVERGENCE', 'STALE_PLANT', 'STALE_TWIN']; // bit k of "alerts"
+const COLUMNS = ['tilt_rad', 'tilt_rate_rad_s', 'pred_tilt_rad', 'static_margin_m', 'dem_j', 'fa_nm',
+  'time_to_tip_s', 'state_age_s', 'estimate_age_s'];
+
+// The stream's fleet event comes by columns (a third of the bytes); rows as /api/vehicles has them.
+function rows(f) {
+  return f.id.map((id, i) => {
+    const v = { id, alerts: {} };
+    for (const c of COLUMNS) v[c] = f[c][i];
+    KINDS.forEach((k, b) => { if (f.alerts[i] & (1 << b)) v.alerts[k] = true; });
+    return v;
+  });
+}
 
 function el(tag, text, cls) {
   const e = document.createElement(tag);
@@ -139,7 +152,8 @@ function connect() {
     loadHistory();
   });
   es.addEventListener('fleet', (ev) => {
-    state.fleet = JSON.parse(ev.data);
+    const f = JSON.parse(ev.data);
+    state.fleet = { monitor_id: f.monitor_id, vehicles: rows(f) };
     state.lastFleet = Date.now();
     checkFresh();
     if (!$('fleet-page').hidden) renderFleet();
