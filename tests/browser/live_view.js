@@ -5,7 +5,7 @@
 // waits for the fleet's three vehicles, notes the wall time (ms) at which a
 // TIP_IMMINENT tile first appears, stops the monitor (SIGSTOP) until the page
 // says "stale", resumes it, opens the tipping vehicle's page, and saves
-// screenshots. One JSON line of results on stdout; exit 1 on a failure or on
+// screenshots; chromium's pid goes to OUT_DIR/chromium.pid. One JSON line of results on stdout; exit 1 on a failure or on
 // any error in the browser's console.
 'use strict';
 const fs = require('fs');
@@ -32,6 +32,8 @@ async function main() {
     headless: true,
     args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--no-first-run'],
   });
+  // The driver stops the browser by this pid too, should this script be killed.
+  fs.writeFileSync(path.join(out, 'chromium.pid'), String(browser.process().pid));
   try {
     const page = await browser.newPage();
     await page.setViewport({ width: 1200, height: 900 });

@@ -29,6 +29,9 @@ start_twin_monitor --http 127.0.0.1:0
 http_url MON_URL "$WORK/mon.err"
 NODE_PATH=$NODE_DIR/node_modules sys_start browser node "$SYS_SRC/tests/browser/live_view.js" "$MON_URL/" "$MON_PID" "$WORK"
 BROWSER_PID=$PROC_LAST
+# chromium is node's child: its pid joins the ones every exit path stops.
+CHROME_PID=""
+wait_until 20 test -s "$WORK/chromium.pid" && CHROME_PID=$(cat "$WORK/chromium.pid") && PROC_PIDS="$PROC_PIDS $CHROME_PID"
 wait_until 20 test -e "$WORK/ready" || fail "the browser did not get the page live"
 D=$SYS_SRC/config/scenarios/demo
 sys_start demo.plant "$SYS_PLANT" run "$D/obstacle.json" "$D/slope.json" "$D/idle.json" $DDS --realtime \
@@ -36,6 +39,11 @@ sys_start demo.plant "$SYS_PLANT" run "$D/obstacle.json" "$D/slope.json" "$D/idl
 PLANT_PID=$PROC_LAST
 proc_wait "$BROWSER_PID" 60
 rc=$?
+# node closed the browser on its way out (or proc_wait killed node: then stop it here)
+if [ -n "$CHROME_PID" ]; then
+  wait_until 5 sh -c "! kill -0 $CHROME_PID 2>/dev/null" || kill -KILL "$CHROME_PID" 2>/dev/null
+  proc_forget "$CHROME_PID"
+fi
 proc_wait "$PLANT_PID" 60 || fail "the plant failed (status $?)"
 sleep 0.3
 stop_twin_monitor
