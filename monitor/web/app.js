@@ -74,8 +74,10 @@ function tile(v) {
     dl.appendChild(el('dd', x));
   }
   t.appendChild(dl);
-  if (v.state_age_s === null || v.state_age_s > DATA_STALE_S)
-    t.appendChild(el('div', 'stale data: ' + (v.state_age_s === null ? 'no state yet' : v.state_age_s.toFixed(1) + ' s old'), 'stale-data'));
+  // its age at the monitor, plus the time since that news came (the monitor may have stalled)
+  const age = v.state_age_s === null ? null : v.state_age_s + (Date.now() - state.lastFleet) / 1000;
+  if (age === null || age > DATA_STALE_S)
+    t.appendChild(el('div', 'stale data: ' + (age === null ? 'no state yet' : age.toFixed(1) + ' s old'), 'stale-data'));
   return t;
 }
 
@@ -125,8 +127,12 @@ function setStatus(s, text) {
 function checkFresh() {
   if (state.lost) return;
   const age = Date.now() - state.lastFleet;
-  if (age > STALE_MS) setStatus('stale', 'stale: no update for ' + (age / 1000).toFixed(1) + ' s');
-  else setStatus('live', 'live');
+  if (age > STALE_MS) {
+    setStatus('stale', 'stale: no update for ' + (age / 1000).toFixed(1) + ' s');
+    if (!$('fleet-page').hidden) renderFleet(); // the tiles' ages keep counting
+  } else {
+    setStatus('live', 'live');
+  }
 }
 
 async function getJSON(url) {
