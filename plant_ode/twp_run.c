@@ -274,6 +274,8 @@ static int release_delayed(run_ctx *r, vslot *vs, double T)
   while (vs->q_n > 0 && vs->q[vs->q_head].release <= T + 1e-12) {
     delayed *d = &vs->q[vs->q_head];
     int rc = publish_state(r, &d->st, d->delay);
+    if (rc == 0 && r->o->on_late != NULL)
+      r->o->on_late(r->o->user, &d->st, to_ns(d->release));
     vs->q_head = (vs->q_head + 1) % vs->q_cap;
     vs->q_n--;
     if (rc != 0)

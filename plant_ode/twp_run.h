@@ -28,6 +28,9 @@
  * the state sample was dropped or is being delayed) with the vehicle. */
 typedef void twp_sample_fn(void *user, const tiltwin_ChassisState *st, const tiltwin_PlantTruth *tr,
                            const twp_vehicle *v);
+/* Called for a delayed state sample when it is published, at t_ns (ns, simulated) after its
+ * sample time: what a subscriber receives late. */
+typedef void twp_late_fn(void *user, const tiltwin_ChassisState *st, int64_t t_ns);
 
 typedef struct twp_run_opts {
   const char *scenario;            /* scenario file */
@@ -46,7 +49,8 @@ typedef struct twp_run_opts {
   uint64_t seed;
   volatile sig_atomic_t *stop;     /* becomes non-zero to stop cleanly; may be NULL */
   twp_sample_fn *on_sample;        /* may be NULL */
-  void *user;                      /* for on_sample */
+  twp_late_fn *on_late;            /* may be NULL */
+  void *user;                      /* for on_sample and on_late */
 } twp_run_opts;
 
 typedef struct twp_run_stats {

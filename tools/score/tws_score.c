@@ -26,6 +26,7 @@ typedef struct ctx {
   track *v;
   size_t n, cap;
   track *cur;           /* the vehicle whose sample is being processed (emit's) */
+  double now;           /* s, that sample's time */
   int imminent_raised;  /* emit saw a TIP_IMMINENT raise for cur */
   tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
   int rc;
@@ -55,6 +56,10 @@ static track *find(ctx *c, uint32_t id)
   for (int k = 0; k < TWMON_NKINDS; k++)
     t->s.first_raise_t[k] = NAN;
   t->s.inevitable_t = NAN;
+  t->s.fault_start_t = t->s.fault_end_t = NAN;
+  t->s.dem_min = INFINITY;
+  for (int k = 0; k < TWMON_NKINDS; k++)
+    t->s.first_after_fault_t[k] = NAN;
   t->neg_start = t->neg_lead_raise = t->last_imminent = t->doomed = NAN;
   return t;
 }
@@ -71,6 +76,12 @@ static int emit(void *ud, const tiltwin_Alert *a)
   t->s.raised[a->kind]++;
   if (isnan(t->s.first_raise_t[a->kind]))
     t->s.first_raise_t[a->kind] = sec(a->raise_t_ns);
+  /* by when it was raised, not its raise_t: a STALE alert carries the last
+   * data time of the silent source, which is before the fault that silenced it */
+  if (isnan(t->s.fault_start_t))
+    t->s.raised_before_fault[a->kind]++;
+  else if (isnan(t->s.first_after_fault_t[a->kind]))
+    t->s.first_after_fault_t[a->kind] = c->now;
   if (a->kind == tiltwin_ALERT_TIP_IMMINENT) {
     t->last_imminent = sec(a->raise_t_ns);
     c->imminent_raised = t == c->cur;
@@ -121,8 +132,22 @@ static int estimate(ctx *c, track *t, const tiltwin_ChassisState *st, const tilt
     return fail(c, rc, "the monitor failed on an estimate", st->vehicle_id);
   if (c->imminent_raised && isnan(t->s.imminent_ttt))
     t->s.imminent_ttt = est.time_to_tip;
-  compare(&t->s, &est, tr);
+  if (tr != NULL)
+    compare(&t->s, &est, tr);
   return 0;
+}
+
+/* The faults active in the truth: their first onset and the end after it. */
+static void follow_faults(track *t, const tiltwin_PlantTruth *tr)
+{
+  double now = sec(tr->t_ns);
+  t->s.fault_bits |= tr->active_faults;
+  if (tr->active_faults != 0 && isnan(t->s.fault_start_t))
+    t->s.fault_start_t = now;
+  else if (tr->active_faults == 0 && !isnan(t->s.fault_start_t) && isnan(t->s.fault_end_t))
+    t->s.fault_end_t = now;
+  if (isnan(t->s.fault_start_t) && isfinite(tr->dyn_energy_margin))
+    t->s.dem_min = fmin(t->s.dem_min, tr->dyn_energy_margin);
 }
 
 /* The truth's tilt, margin stretches and tip-over. */
@@ -174,6 +199,8 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
     fail(c, TWB_ENOMEM, "out of memory", tr->vehicle_id);
     return;
   }
+  c->now = sec(now);
+  follow_faults(c->cur, tr);
   if (st != NULL && estimate(c, c->cur, st, tr, now) != 0)
     return;
   twmon_sweep_stale(c->mon, now);
@@ -182,6 +209,23 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
     twmon_vehicle_left(c->mon, tr->vehicle_id);
     twt_engine_forget(c->eng, tr->vehicle_id);
   }
+}
+
+/* A delayed state arriving now: the twin and the monitor get it late, as over
+ * DDS; it has no truth of its own sample time to compare with. */
+static void on_late(void *user, const tiltwin_ChassisState *st, int64_t now)
+{
+  ctx *c = user;
+  if (c->rc != 0 || c->eng == NULL)
+    return;
+  if ((c->cur = find(c, st->vehicle_id)) == NULL) {
+    fail(c, TWB_ENOMEM, "out of memory", st->vehicle_id);
+    return;
+  }
+  if (c->cur->s.tipped)
+    return;
+  c->now = sec(now);
+  estimate(c, c->cur, st, NULL, now);
 }
 
 static int by_id(const void *a, const void *b)
@@ -211,7 +255,7 @@ static int collect(ctx *c, tws_result *r)
 int tws_run(const tws_opts *o, tws_result *r, char *err, size_t errlen)
 {
   ctx c = {.err = err, .errlen = errlen};
-  twmon_config mcfg = twmon_config_default();
+  twmon_config mcfg = o->monitor != NULL ? *o->monitor : twmon_config_default();
   twp_run_opts po;
   twp_run_stats st;
   int rc;
@@ -234,6 +278,7 @@ int tws_run(const tws_opts *o, tws_result *r, char *err, size_t errlen)
   po.have_seed = o->have_seed;
   po.seed = o->seed;
   po.on_sample = on_sample;
+  po.on_late = on_late;
   po.user = &c;
   rc = twp_run(&po, &st, err, errlen);
   if (rc == TWP_RUN_BADINPUT)

@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "twmon_alert.h"
+#include "twmon_core.h"
 
 /* One vehicle's score. Times are s of simulated time; NaN when the event did
  * not happen. */
@@ -31,6 +32,13 @@ typedef struct tws_vehicle {
   uint64_t margin_n;       /* ... whose static margins are both finite */
   double margin_sumsq;     /* m^2, sum of squared static margin errors (twin - truth) */
   double margin_max;       /* m, largest |error| */
+  uint32_t fault_bits;     /* every PlantTruth.active_faults bit seen (bit k: fault kind k) */
+  double fault_start_t;    /* s, the first sample with a fault active; NaN: none */
+  double fault_end_t;      /* s, the first sample after it with none active; NaN: active to the end */
+  uint32_t raised_before_fault[TWMON_NKINDS]; /* alerts raised before fault_start_t (all, without a fault) */
+  double first_after_fault_t[TWMON_NKINDS];   /* s, sample time the first alert of each kind was raised
+                                                 at or after fault_start_t; NaN */
+  double dem_min;          /* J, lowest true dynamic energy margin before fault_start_t; INFINITY: none */
 } tws_vehicle;
 
 typedef struct tws_opts {
@@ -39,6 +47,7 @@ typedef struct tws_opts {
   double duration;              /* s per vehicle; <= 0: the scenarios' */
   int have_seed;
   uint64_t seed;
+  const twmon_config *monitor;  /* thresholds; NULL: twmon_config_default() */
 } tws_opts;
 
 typedef struct tws_result {
