@@ -10,6 +10,7 @@ set(cli_programs
   "$<TARGET_FILE:tiltwin-monitor>||--log|--monitor-id 1.5|--div-angle abc|--domain x|--http 99999|--http host:80"
   "$<TARGET_FILE:tiltwin-calc>|margins|"
   "$<TARGET_FILE:tiltwin-reproduce>||--out"
-  "$<TARGET_FILE:tiltwin-score>||--duration|--seed 1.5|--duration abc")
+  "$<TARGET_FILE:tiltwin-score>||--duration|--seed 1.5|--duration abc"
+  "$<TARGET_FILE:tiltwin-campaign>||--out|--jobs 1.5|--jobs 0|--mode fast")
 add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh ${PROJECT_VERSION} ${cli_programs})
 set_tests_properties(test_cli PROPERTIES TIMEOUT 120)

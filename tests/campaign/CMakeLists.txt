@@ -1,0 +1,5 @@
+# tests/campaign: tiltwin-campaign on the smoke campaign (determinism across --jobs, hand-checked
+# scores), malformed specs refused before anything runs, and a clean stop on SIGINT.
+add_test(NAME test_campaign COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign.sh $<TARGET_FILE:tiltwin-campaign>
+                                    ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_campaign PROPERTIES TIMEOUT 120)

@@ -1,0 +1,125 @@
+#!/bin/sh
+# test_campaign.sh: tiltwin-campaign in inproc mode.
+#  - config/campaigns/smoke.json gives byte-identical runs.csv with --jobs 1 and 3;
+#  - its scores against hand-checked cases on level ground standing still:
+#    the fault-free run raises nothing; a 0.3 rad/s roll-rate gyro bias raises
+#    DIVERGENCE no sooner than the low-pass passes div_rate (div_tau ln(0.3 /
+#    0.15) = 0.347 s) plus div_time (0.5 s), its closed form for a tilt axis
+#    along x; the standing machine's critical axis is oblique (the bias shows
+#    as 0.3 cos(angle) on it), measured 1.24 s, so up to 1.5 s; a 4 t payload 5 m out (the system test's
+#    fault_payload_shift) raises DIVERGENCE inside the 0.5 .. 2 s the system
+#    test measured around (1.3 s); a total loss of the state stream raises
+#    STALE_PLANT once, stale_plant (0.1 s) after the last state;
+#  - malformed specs are refused with one line and status 2 before anything
+#    runs (no output folder);
+#  - SIGINT stops it: no new runs, the done ones scored, status 130.
+# usage: test_campaign.sh TILTWIN-CAMPAIGN SOURCE_DIR
+set -uf
+prog=$1 src=$2
+. "$src/tests/lib/proc.sh"
+tmp=$(mktemp -d)
+trap 'proc_cleanup; rm -rf "$tmp"' EXIT
+fails=0
+
+fail() {
+  echo "FAIL: $*"
+  fails=$((fails + 1))
+}
+
+# get CSV RUN COLUMN: the value of COLUMN (by header name) in the row of run RUN.
+get() {
+  awk -F, -v run="$2" -v col="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == col) c = i; next }
+    $1 == run { print $c }' "$1"
+}
+
+# within X LO HI: LO <= X <= HI (X not empty).
+within() {
+  [ -n "$1" ] && awk -v x="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(x >= lo && x <= hi) }'
+}
+
+# check WHAT X LO HI
+check() {
+  if within "$2" "$3" "$4"; then echo "ok: $1: $2"; else fail "$1: '$2' not in [$3, $4]"; fi
+}
+
+# ---------------------------------------------------------------- smoke, determinism
+smoke=$src/config/campaigns/smoke.json
+"$prog" "$smoke" --out "$tmp/j1" --jobs 1 --no-plots 2>"$tmp/j1.err" || fail "smoke --jobs 1: status $?: $(cat "$tmp/j1.err")"
+"$prog" "$smoke" --out "$tmp/j3" --jobs 3 2>"$tmp/j3.err" || fail "smoke --jobs 3: status $?: $(cat "$tmp/j3.err")"
+if cmp -s "$tmp/j1/runs.csv" "$tmp/j3/runs.csv"; then
+  echo "ok: runs.csv identical with --jobs 1 and 3 ($(($(wc -l <"$tmp/j1/runs.csv") - 1)) runs)"
+else
+  fail "runs.csv differs between --jobs 1 and 3"
+fi
+for f in summary.json summary.md spec.json figures.gp latency.png; do
+  [ -s "$tmp/j3/$f" ] || fail "smoke: no $f"
+done
+csv=$tmp/j1/runs.csv
+[ "$(get "$csv" 0 fault)" = none ] && [ "$(get "$csv" 0 scenario)" = idle_flat ] || fail "run 0 is not idle_flat without a fault"
+for k in TIP_WARNING TIP_IMMINENT DIVERGENCE STALE_PLANT STALE_TWIN; do
+  [ "$(get "$csv" 0 "raised_$k")" = 0 ] || fail "fault-free idle run raised $k"
+done
+echo "ok: the fault-free run raised nothing"
+[ "$(get "$csv" 1 expected)" = DIVERGENCE ] && [ "$(get "$csv" 1 detected)" = 1 ] || fail "gyro bias not detected as DIVERGENCE"
+check "gyro bias 0.3 rad/s: DIVERGENCE latency (s)" "$(get "$csv" 1 latency_s)" 0.84 1.5
+[ "$(get "$csv" 2 expected)" = DIVERGENCE ] && [ "$(get "$csv" 2 detected)" = 1 ] || fail "payload shift not detected as DIVERGENCE"
+check "payload shift 4 t at 5 m: DIVERGENCE latency (s)" "$(get "$csv" 2 latency_s)" 0.5 2.0
+[ "$(get "$csv" 3 expected)" = STALE_PLANT ] && [ "$(get "$csv" 3 detected)" = 1 ] || fail "state loss not detected as STALE_PLANT"
+check "state loss: STALE_PLANT latency (s)" "$(get "$csv" 3 latency_s)" 0.09 0.111
+[ "$(get "$csv" 3 raised_STALE_PLANT)" = 1 ] || fail "state loss raised STALE_PLANT $(get "$csv" 3 raised_STALE_PLANT) times, not once"
+for r in 1 2 3; do
+  [ "$(get "$csv" $r false_DIVERGENCE)" = 0 ] || fail "run $r: a DIVERGENCE before the fault"
+done
+
+# ---------------------------------------------------------------- malformed specs
+# bad NAME WORD JSON-FAULT-ENTRY [SCENARIO]: a spec with that fault entry is refused.
+bad() {
+  scen=${4-../scenarios/idle_flat.json}
+  cat >"$tmp/$1.json" <<EOS
+{"name": "$1", "scenarios": [{"file": "$src/config/scenarios/${scen#../scenarios/}"}], "faults": [$3]}
+EOS
+  "$prog" "$tmp/$1.json" --out "$tmp/out-$1" >"$tmp/out" 2>"$tmp/err"
+  rc=$?
+  if [ "$rc" -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "^tiltwin-campaign: .*$2" "$tmp/err" &&
+    [ ! -e "$tmp/out-$1" ] && [ ! -s "$tmp/out" ]; then
+    echo "ok: $1 refused: $(cat "$tmp/err")"
+  else
+    fail "$1: status $rc, stderr: $(head -c 300 "$tmp/err"), output folder $(ls -d "$tmp/out-$1" 2>/dev/null)"
+  fi
+}
+bad unknown_kind "faults\[0\].kind" '{"kind": "gremlins", "onsets": [[1], "s"]}'
+bad negative_magnitude "faults\[0\].magnitudes" \
+  '{"kind": "payload_shift", "magnitudes": [[-100], "kg"], "pos": [[0, 0, 1], "m"], "onsets": [[1], "s"]}'
+bad missing_scenario "scenarios\[0\].file" '{"kind": "none"}' no_such_scenario.json
+bad unknown_key "faults\[0\].magnitude" '{"kind": "drop_samples", "magnitude": [1.0], "onsets": [[1], "s"]}'
+bad wrong_unit "faults\[0\].magnitudes" \
+  '{"kind": "sensor_bias", "sensor": "gyro", "magnitudes": [[0.1], "kg"], "onsets": [[1], "s"]}'
+
+# ---------------------------------------------------------------- SIGINT
+cat >"$tmp/long.json" <<EOS
+{"name": "long", "repeat": 200, "duration": [4, "s"],
+ "scenarios": [{"file": "$src/config/scenarios/idle_flat.json"}], "faults": [{"kind": "none"}]}
+EOS
+proc_start "$prog" "$tmp/long.json" --out "$tmp/long" --jobs 2 --no-plots 2>"$tmp/long.err"
+pid=$PROC_LAST
+n=0
+while [ ! -s "$tmp/long.err" ] && [ $n -lt 100 ]; do # the first progress line: the runs have started
+  sleep 0.1
+  n=$((n + 1))
+done
+sleep 1
+kill -INT "$pid"
+proc_wait "$pid" 20
+rc=$?
+rows=$(($(wc -l <"$tmp/long/runs.csv" 2>/dev/null || echo 1) - 1))
+if [ "$rc" -eq 130 ] && [ "$rows" -ge 2 ] && [ "$rows" -lt 200 ] && grep -q '"stopped":[[:space:]]*true' "$tmp/long/summary.json"; then
+  echo "ok: SIGINT: status 130, $rows of 200 runs done and summarised"
+else
+  fail "SIGINT: status $rc, $rows rows, stderr: $(tail -c 300 "$tmp/long.err")"
+fi
+
+[ "$fails" -eq 0 ] || {
+  echo "$fails check(s) failed"
+  exit 1
+}
+echo "all passed"
