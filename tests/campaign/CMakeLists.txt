@@ -3,3 +3,4 @@
 add_test(NAME test_campaign COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign.sh $<TARGET_FILE:tiltwin-campaign>
                                     ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_campaign PROPERTIES TIMEOUT 120)
+tiltwin_unit_test(test_twc_score test_twc_score.c tiltwin_campaign)

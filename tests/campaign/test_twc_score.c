@@ -1,0 +1,168 @@
+#include <string.h>
+/* tiltwin-campaign's scoring: the outcome line carries every number exactly,
+ * malformed lines are refused, the expected alert kinds of docs/campaigns.md,
+ * and the scores of hand-made outcomes (detection, latency, false alerts,
+ * tip-over leads). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+
+#include "tw_test.h"
+#include "twc_score.h"
+
+#define BIT(k) (1u << (k))
+
+static twc_outcome clean_outcome(void)
+{
+  twc_outcome o;
+  memset(&o, 0, sizeof o);
+  for (int i = 0; i < TWC_NOUT; i++)
+    o.f[i] = NAN;
+  o.f[TWC_O_TIPPED] = 0;
+  o.f[TWC_O_SIM_T] = 10.0;
+  o.f[TWC_O_DEM_MIN] = 5e4;
+  for (int k = 0; k < TWMON_NKINDS; k++)
+    o.f[TWC_O_RAISED + k] = o.f[TWC_O_BEFORE + k] = 0;
+  return o;
+}
+
+static void test_line_round_trip(void **state)
+{
+  (void)state;
+  twc_outcome o = clean_outcome(), back;
+  char line[TWC_LINE_MAX];
+  size_t run;
+  o.f[TWC_O_FAULT_START] = 0.1 + 0.2; /* not a short decimal: must come back bit for bit */
+  o.f[TWC_O_PEAK_TILT] = 1.0 / 3.0;
+  snprintf(o.error, sizeof o.error, "vehicle 1: the ODE step failed");
+  assert_int_equal(twc_outcome_format(41, &o, line, sizeof line), 0);
+  assert_int_equal(twc_outcome_parse(line, &run, &back), 0);
+  assert_int_equal(run, 41);
+  assert_int_equal(back.status, TWC_OK);
+  for (int i = 0; i < TWC_NOUT; i++)
+    if (isnan(o.f[i]))
+      assert_true(isnan(back.f[i]));
+    else
+      assert_memory_equal(&o.f[i], &back.f[i], sizeof(double));
+  assert_string_equal(back.error, o.error);
+  assert_int_equal(twc_outcome_format(1, &o, line, 40), -1); /* does not fit: refused, not cut */
+}
+
+static void test_line_malformed(void **state)
+{
+  (void)state;
+  twc_outcome o;
+  size_t run;
+  assert_int_equal(twc_outcome_parse("", &run, &o), -1);
+  assert_int_equal(twc_outcome_parse("x 0 1", &run, &o), -1);
+  assert_int_equal(twc_outcome_parse("3 7 1 2", &run, &o), -1); /* unknown status */
+  assert_int_equal(twc_outcome_parse("3 0 1 2 3", &run, &o), -1); /* too few numbers */
+}
+
+static void test_expected(void **state)
+{
+  (void)state;
+  twc_fault gyro = {.kind = TWP_FAULT_SENSOR_BIAS, .sensor = TWP_SENS_GYRO, .index = 0};
+  twc_fault yaw = {.kind = TWP_FAULT_SENSOR_BIAS, .sensor = TWP_SENS_GYRO, .index = 2};
+  twc_fault att = {.kind = TWP_FAULT_SENSOR_BIAS, .sensor = TWP_SENS_ATTITUDE, .index = 0};
+  twc_fault pay = {.kind = TWP_FAULT_PAYLOAD_SHIFT, .sensor = -1, .index = -1};
+  twc_fault drop = {.kind = TWP_FAULT_DROP_SAMPLES, .sensor = -1, .index = -1};
+  twc_fault tyre = {.kind = TWP_FAULT_TYRE_LOSS, .sensor = -1, .index = 1};
+  twc_fault none = {.kind = TWC_NOFAULT, .sensor = -1, .index = -1};
+  assert_int_equal(twc_expected(&gyro), BIT(tiltwin_ALERT_DIVERGENCE));
+  assert_int_equal(twc_expected(&yaw), 0);
+  assert_int_equal(twc_expected(&att), 0);
+  assert_int_equal(twc_expected(&pay), BIT(tiltwin_ALERT_DIVERGENCE));
+  assert_int_equal(twc_expected(&drop), BIT(tiltwin_ALERT_STALE_PLANT));
+  assert_int_equal(twc_expected(&tyre), 0);
+  assert_int_equal(twc_expected(&none), 0);
+}
+
+/* A spec of one scenario and the given fault; r its first run. */
+static void one(twc_spec *s, twc_run *r, twc_fault ft)
+{
+  memset(s, 0, sizeof *s);
+  s->n_scen = 1;
+  s->n_fault = 1;
+  s->fault[0] = ft;
+  s->sweep.param = -1;
+  memset(r, 0, sizeof *r);
+  r->sweep = -1;
+}
+
+static void test_scores_detection(void **state)
+{
+  (void)state;
+  twc_spec s;
+  twc_run r;
+  twc_scores sc;
+  twc_outcome o = clean_outcome();
+  one(&s, &r, (twc_fault){.kind = TWP_FAULT_PAYLOAD_SHIFT, .sensor = -1, .index = -1, .n_mag = 1, .mag = {4000},
+                         .n_onset = 1, .onset = {2.0}, .duration = INFINITY});
+  o.f[TWC_O_FAULT_START] = 2.01;
+  o.f[TWC_O_BEFORE + tiltwin_ALERT_TIP_WARNING] = 1; /* a warning before onset without a low true margin */
+  o.f[TWC_O_AFTER + tiltwin_ALERT_TIP_WARNING] = 2.5; /* not an expected kind: no detection */
+  twc_score_run(&s, &r, &o, &sc);
+  assert_int_equal(sc.detected, 0);
+  assert_true(isnan(sc.latency));
+  assert_int_equal(sc.false_alerts[tiltwin_ALERT_TIP_WARNING], 1);
+  assert_double_equal(sc.nominal_time, 2.01, 1e-12);
+  o.f[TWC_O_AFTER + tiltwin_ALERT_DIVERGENCE] = 3.31;
+  o.f[TWC_O_DEM_MIN] = 1e4; /* below dem_warn (19 kJ): the warning was right */
+  twc_score_run(&s, &r, &o, &sc);
+  assert_int_equal(sc.detected, 1);
+  assert_double_equal(sc.latency, 1.30, 1e-9);
+  assert_int_equal(sc.false_alerts[tiltwin_ALERT_TIP_WARNING], 0);
+  o.f[TWC_O_FAULT_START] = NAN; /* the run ended before the onset: nothing to detect */
+  twc_score_run(&s, &r, &o, &sc);
+  assert_int_equal(sc.detected, -1);
+  assert_double_equal(sc.nominal_time, 10.0, 0.0);
+}
+
+static void test_scores_tipover(void **state)
+{
+  (void)state;
+  twc_spec s;
+  twc_run r;
+  twc_scores sc;
+  twc_outcome o = clean_outcome();
+  one(&s, &r, (twc_fault){.kind = TWC_NOFAULT, .sensor = -1, .index = -1, .n_mag = 1, .mag = {NAN}, .n_onset = 1,
+                         .onset = {NAN}, .duration = INFINITY});
+  o.f[TWC_O_TIPPED] = 1;
+  o.f[TWC_O_TIP_T] = 2.8;
+  o.f[TWC_O_CROSS_T] = 2.2;
+  o.f[TWC_O_INEVITABLE_T] = 1.9;
+  o.f[TWC_O_IMMINENT_T] = 1.6;
+  o.f[TWC_O_IMMINENT_LAST_T] = 1.7;
+  o.f[TWC_O_BEFORE + tiltwin_ALERT_TIP_IMMINENT] = 2; /* in a run that tipped: not false */
+  twc_score_run(&s, &r, &o, &sc);
+  assert_int_equal(sc.detected, -1);
+  assert_int_equal(sc.imminent_caught, 1);
+  assert_double_equal(sc.lead_cross, 0.5, 1e-12);
+  assert_double_equal(sc.lead_inevitable, 0.3, 1e-12);
+  assert_int_equal(sc.false_alerts[tiltwin_ALERT_TIP_IMMINENT], 0);
+  assert_double_equal(sc.nominal_time, 2.8, 0.0);
+  o.f[TWC_O_IMMINENT_LAST_T] = NAN; /* raised only after the crossing */
+  o.f[TWC_O_IMMINENT_T] = 2.4;
+  twc_score_run(&s, &r, &o, &sc);
+  assert_int_equal(sc.imminent_caught, 0);
+  assert_double_equal(sc.lead_inevitable, -0.5, 1e-12);
+  o.status = TWC_CRASHED; /* a lost run scores nothing */
+  twc_score_run(&s, &r, &o, &sc);
+  assert_int_equal(sc.imminent_caught, -1);
+  assert_double_equal(sc.nominal_time, 0.0, 0.0);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(test_line_round_trip), cmocka_unit_test(test_line_malformed),
+    cmocka_unit_test(test_expected),        cmocka_unit_test(test_scores_detection),
+    cmocka_unit_test(test_scores_tipover),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
