@@ -12,6 +12,7 @@
 #    STALE_PLANT once, stale_plant (0.1 s) after the last state;
 #  - malformed specs are refused with one line and status 2 before anything
 #    runs (no output folder);
+#  - progress: one updating line on a terminal, whole lines otherwise;
 #  - SIGINT stops it: no new runs, the done ones scored, status 130.
 # usage: test_campaign.sh TILTWIN-CAMPAIGN SOURCE_DIR
 set -uf
@@ -70,6 +71,23 @@ check "state loss: STALE_PLANT latency (s)" "$(get "$csv" 3 latency_s)" 0.09 0.1
 for r in 1 2 3; do
   [ "$(get "$csv" $r false_DIVERGENCE)" = 0 ] || fail "run $r: a DIVERGENCE before the fault"
 done
+
+# ---------------------------------------------------------------- progress
+# Off a terminal (above) whole lines; on one (script(1) gives it a pty) one line
+# rewritten in place: carriage returns, and the last count is the total.
+if command -v script >/dev/null; then
+  timeout 60 script -qec "'$prog' '$smoke' --out '$tmp/tty' --no-plots" /dev/null >"$tmp/tty.out" </dev/null
+  if grep -q "$(printf '\r')" "$tmp/tty.out" && tr '\r' '\n' <"$tmp/tty.out" | grep -q '^.*12/12 runs, 0 failed'; then
+    echo "ok: on a terminal: one updating progress line"
+  else
+    fail "no updating progress line on a terminal: $(od -c "$tmp/tty.out" | head -3)"
+  fi
+fi
+if [ "$(grep -c 'runs, 0 failed' "$tmp/j1.err")" -ge 1 ] && ! grep -q "$(printf '\r')" "$tmp/j1.err"; then
+  echo "ok: off a terminal: whole progress lines"
+else
+  fail "progress off a terminal: $(head -c 200 "$tmp/j1.err")"
+fi
 
 # ---------------------------------------------------------------- malformed specs
 # bad NAME WORD JSON-FAULT-ENTRY [SCENARIO]: a spec with that fault entry is refused.
