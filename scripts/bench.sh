@@ -3,7 +3,8 @@
 # BUILD_DIR/bench/*/ (the bench_* executables; each prints medians of several
 # runs), then the system benchmark of the real processes over DDS
 # (bench/system/bench_system.sh), with the plant's campaign of ten-second runs
-# (bench/plant/campaign.sh) between them, then the HTTP side's cost
+# (bench/plant/campaign.sh) and tiltwin-campaign's 1000 runs
+# (bench/campaign/bench_campaign.sh) between them, then the HTTP side's cost
 # (bench/http/bench_http.sh). Exit status 1 when any failed.
 # usage: scripts/bench.sh [BUILD_DIR]   (default: build)
 set -u
@@ -23,6 +24,9 @@ done
 echo
 echo "== plant campaign (bench/plant/campaign.sh)"
 sh "$SRC/bench/plant/campaign.sh" "$BUILD" || { echo "bench.sh: the plant campaign failed" >&2; status=1; }
+echo
+echo "== fault campaign (bench/campaign/bench_campaign.sh)"
+sh "$SRC/bench/campaign/bench_campaign.sh" "$BUILD" 2 || { echo "bench.sh: the campaign benchmark failed" >&2; status=1; }
 echo
 echo "== system (bench/system/bench_system.sh)"
 sh "$SRC/bench/system/bench_system.sh" "$BUILD" || { echo "bench.sh: the system benchmark failed" >&2; status=1; }
