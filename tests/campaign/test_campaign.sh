@@ -13,7 +13,8 @@
 #  - malformed specs are refused with one line and status 2 before anything
 #    runs (no output folder);
 #  - progress: one updating line on a terminal, whole lines otherwise;
-#  - SIGINT stops it: no new runs, the done ones scored, status 130.
+#  - SIGINT stops it: no new runs, the done ones scored, status 130, no
+#    worker left running.
 # usage: test_campaign.sh TILTWIN-CAMPAIGN SOURCE_DIR
 set -uf
 prog=$1 src=$2
@@ -129,6 +130,9 @@ sleep 1
 kill -INT "$pid"
 proc_wait "$pid" 20
 rc=$?
+# its workers are forks with the same command line: none may outlive it
+left=$(grep -las "$tmp/long\\.jso[n]" /proc/[0-9]*/cmdline) # [n]: not its own command line
+[ -z "$left" ] || fail "SIGINT: workers still running after the campaign exited: $left"
 rows=$(($(wc -l <"$tmp/long/runs.csv" 2>/dev/null || echo 1) - 1))
 if [ "$rc" -eq 130 ] && [ "$rows" -ge 2 ] && [ "$rows" -lt 200 ] && grep -q '"stopped":[[:space:]]*true' "$tmp/long/summary.json"; then
   echo "ok: SIGINT: status 130, $rows of 200 runs done and summarised"
