@@ -201,8 +201,10 @@ static int parse_scen(pctx *c, const cJSON *o, int i, twc_scen *sc)
   snprintf(f, sizeof f, "scenarios[%d]", i);
   if (!cJSON_IsObject(o) || !known_keys(c, o, f, KEYS))
     return fail(c, TWB_EPARSE, f, "must be an object {\"file\": ..., \"generate\": {...}}");
-  if (!cJSON_IsString(file))
-    return snprintf(sub, sizeof sub, "%s.file", f), fail(c, TWB_EPARSE, sub, "missing (a scenario file path)");
+  if (!cJSON_IsString(file)) {
+    snprintf(sub, sizeof sub, "%s.file", f);
+    return fail(c, TWB_EPARSE, sub, "missing (a scenario file path)");
+  }
   resolve(c->path, file->valuestring, sc->path, sizeof sc->path);
   label_of(sc->path, sc->label, sizeof sc->label);
   if ((gen = cJSON_GetObjectItemCaseSensitive(o, "generate")) != NULL) {
@@ -277,8 +279,10 @@ static int parse_target(pctx *c, const cJSON *o, const char *f, twc_fault *ft)
     parse_sensor(c, o, f, ft);
   else if (leg || ft->kind == TWP_FAULT_TYRE_LOSS) {
     const char *key = leg ? "leg" : "wheel";
-    if (cJSON_GetObjectItemCaseSensitive(o, key) == NULL)
-      return snprintf(sub, sizeof sub, "%s.%s", f, key), fail(c, TWB_EPARSE, sub, "missing (0..3)");
+    if (cJSON_GetObjectItemCaseSensitive(o, key) == NULL) {
+      snprintf(sub, sizeof sub, "%s.%s", f, key);
+      return fail(c, TWB_EPARSE, sub, "missing (0..3)");
+    }
     ft->index = whole(c, o, f, key, 0, 3, 0);
   } else if (ft->kind == TWP_FAULT_PAYLOAD_SHIFT) {
     snprintf(sub, sizeof sub, "%s.pos", f);
@@ -434,8 +438,10 @@ static int parse_top(pctx *c, const cJSON *doc, twc_spec *s)
   if (c->rc == 0 && (!cJSON_IsArray(fl) || cJSON_GetArraySize(fl) < 1 || cJSON_GetArraySize(fl) > TWC_MAX_FAULTS))
     return fail(c, TWB_EPARSE, "faults", "missing (a list of 1 to %d faults; {\"kind\": \"none\"} for none)",
                 TWC_MAX_FAULTS);
-  cJSON_ArrayForEach(it, sc) if (c->rc == 0) parse_scen(c, it, s->n_scen, &s->scen[s->n_scen]), s->n_scen++;
-  cJSON_ArrayForEach(it, fl) if (c->rc == 0) parse_fault(c, it, s->n_fault, &s->fault[s->n_fault]), s->n_fault++;
+  for (int i = 0; c->rc == 0 && i < cJSON_GetArraySize(sc); i++, s->n_scen++)
+    parse_scen(c, cJSON_GetArrayItem(sc, i), i, &s->scen[i]);
+  for (int i = 0; c->rc == 0 && i < cJSON_GetArraySize(fl); i++, s->n_fault++)
+    parse_fault(c, cJSON_GetArrayItem(fl, i), i, &s->fault[i]);
   s->sweep.param = -1;
   if (c->rc == 0 && (it = cJSON_GetObjectItemCaseSensitive(doc, "sweep")) != NULL)
     parse_sweep(c, it, &s->sweep);
