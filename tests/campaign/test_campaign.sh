@@ -12,6 +12,7 @@
 #    STALE_PLANT once, stale_plant (0.1 s) after the last state;
 #  - malformed specs are refused with one line and status 2 before anything
 #    runs (no output folder);
+#  - a swept threshold reaches the monitor and gives a ROC figure;
 #  - progress: one updating line on a terminal, whole lines otherwise;
 #  - SIGINT stops it: no new runs, the done ones scored, status 130, no
 #    worker left running.
@@ -72,6 +73,23 @@ check "state loss: STALE_PLANT latency (s)" "$(get "$csv" 3 latency_s)" 0.09 0.1
 for r in 1 2 3; do
   [ "$(get "$csv" $r false_DIVERGENCE)" = 0 ] || fail "run $r: a DIVERGENCE before the fault"
 done
+
+# ---------------------------------------------------------------- threshold sweep
+# The swept threshold reaches the monitor: a 0.3 rad/s gyro bias is outside a
+# 0.1 rad/s band (detected) and inside a 0.4 rad/s one (missed); roc.png drawn.
+cat >"$tmp/sweep.json" <<EOS
+{"name": "sweep", "duration": [4, "s"], "scenarios": [{"file": "$src/config/scenarios/idle_flat.json"}],
+ "faults": [{"kind": "sensor_bias", "sensor": "gyro", "index": 0, "magnitudes": [[0.3], "rad/s"], "onsets": [[1], "s"]}],
+ "sweep": {"param": "div_rate", "values": [[0.1, 0.4], "rad/s"]}}
+EOS
+"$prog" "$tmp/sweep.json" --out "$tmp/sweep" 2>"$tmp/sweep.err" || fail "sweep: status $?: $(cat "$tmp/sweep.err")"
+if [ "$(get "$tmp/sweep/runs.csv" 0 sweep_value)" = 0.1 ] && [ "$(get "$tmp/sweep/runs.csv" 0 detected)" = 1 ] &&
+  [ "$(get "$tmp/sweep/runs.csv" 1 sweep_value)" = 0.4 ] && [ "$(get "$tmp/sweep/runs.csv" 1 detected)" = 0 ] &&
+  [ -s "$tmp/sweep/roc.png" ] && [ "$(wc -l <"$tmp/sweep/figures/roc.csv")" -eq 3 ]; then
+  echo "ok: div_rate swept: detected at 0.1 rad/s, missed at 0.4 rad/s, ROC drawn"
+else
+  fail "sweep: $(cut -d, -f1,16-20 "$tmp/sweep/runs.csv" | tr '\n' ' ')"
+fi
 
 # ---------------------------------------------------------------- progress
 # Off a terminal (above) whole lines; on one (script(1) gives it a pty) one line
