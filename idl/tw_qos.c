@@ -2,6 +2,7 @@
 #include "tw_qos.h"
 
 #include <stddef.h>
+#include <string.h>
 
 typedef struct topic_info {
   const char *name;
@@ -54,7 +55,8 @@ dds_qos_t *tw_qos_create(tw_topic_id id, tw_role role, dds_duration_t deadline_n
   dds_qset_reliability(qos, ti->reliability, TW_QOS_MAX_BLOCKING_NS);
   dds_qset_durability(qos, ti->durability);
   dds_qset_history(qos, ti->history, ti->depth);
-  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, TW_QOS_LIVELINESS_LEASE_NS);
+  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC,
+                      id == TW_TOPIC_ESTIMATE ? TW_QOS_ESTIMATE_LEASE_NS : TW_QOS_LIVELINESS_LEASE_NS);
   if (ti->deadline_ns != DDS_INFINITY)
     dds_qset_deadline(qos, deadline_ns > 0 ? deadline_ns : ti->deadline_ns);
   if (ti->durability == DDS_DURABILITY_TRANSIENT_LOCAL) {
@@ -66,6 +68,8 @@ dds_qos_t *tw_qos_create(tw_topic_id id, tw_role role, dds_duration_t deadline_n
     dds_qset_durability_service(qos, 0, DDS_HISTORY_KEEP_LAST, ti->late_depth, DDS_LENGTH_UNLIMITED,
                                 DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   }
+  if (id == TW_TOPIC_ESTIMATE)
+    dds_qset_ownership(qos, DDS_OWNERSHIP_EXCLUSIVE); /* a shard's standby takes over per vehicle */
   if (ti->history == DDS_HISTORY_KEEP_ALL)
     dds_qset_resource_limits(qos, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   /* Destination order stays BY_RECEPTION: the plant stamps samples with
@@ -74,10 +78,48 @@ dds_qos_t *tw_qos_create(tw_topic_id id, tw_role role, dds_duration_t deadline_n
   return qos;
 }
 
+tw_endpoint_cfg tw_endpoint_default_cfg(void)
+{
+  tw_endpoint_cfg c = {0, 0, 0, NULL, NULL};
+  return c;
+}
+
+/* The endpoint's own QoS: the contract's plus cfg's additions. */
+static dds_qos_t *endpoint_qos(tw_topic_id id, tw_role role, const tw_endpoint_cfg *cfg)
+{
+  static const char *const state_all[] = {TW_QOS_STATE_ALL_PARTITIONS};
+  dds_qos_t *qos = tw_qos_create(id, role, cfg->deadline_ns);
+  if (qos == NULL)
+    return NULL;
+  if (cfg->npartitions > 0)
+    dds_qset_partition(qos, cfg->npartitions, (const char **)cfg->partitions);
+  else if (id == TW_TOPIC_STATE && role == TW_ROLE_READER)
+    dds_qset_partition(qos, sizeof state_all / sizeof state_all[0], (const char **)state_all);
+  if (id == TW_TOPIC_ESTIMATE && role == TW_ROLE_WRITER) {
+    dds_qset_ownership_strength(qos, cfg->strength);
+    /* A twin that stops (or a primary that hands over to its standby) has
+     * not seen its vehicles leave: its writer must not dispose their
+     * estimates on the way out, readers would forget the vehicles. */
+    dds_qset_writer_data_lifecycle(qos, false);
+  }
+  if (cfg->user_data != NULL)
+    dds_qset_userdata(qos, cfg->user_data, strlen(cfg->user_data));
+  return qos;
+}
+
 dds_entity_t tw_endpoint_create(dds_entity_t participant, tw_topic_id id, tw_role role,
                                 dds_duration_t deadline_ns, const dds_listener_t *listener)
 {
+  tw_endpoint_cfg c = tw_endpoint_default_cfg();
+  c.deadline_ns = deadline_ns;
+  return tw_endpoint_create_cfg(participant, id, role, &c, listener);
+}
+
+dds_entity_t tw_endpoint_create_cfg(dds_entity_t participant, tw_topic_id id, tw_role role,
+                                    const tw_endpoint_cfg *cfg, const dds_listener_t *listener)
+{
   const topic_info *ti = info_of(id);
+  tw_endpoint_cfg defaults = tw_endpoint_default_cfg();
   dds_qos_t *topic_qos, *ep_qos;
   dds_entity_t topic, ep;
   if (ti == NULL)
@@ -85,10 +127,10 @@ dds_entity_t tw_endpoint_create(dds_entity_t participant, tw_topic_id id, tw_rol
   /* The topic always gets the contract's own QoS: a topic is created again
    * for every endpoint, and Cyclone refuses a second creation of the same
    * topic with a different QoS (INCONSISTENT_POLICY). Only the endpoint
-   * carries a deadline override. */
+   * carries a deadline override, partitions, strength and user data. */
   if ((topic_qos = tw_qos_create(id, role, 0)) == NULL)
     return DDS_RETCODE_OUT_OF_RESOURCES;
-  if ((ep_qos = tw_qos_create(id, role, deadline_ns)) == NULL) {
+  if ((ep_qos = endpoint_qos(id, role, cfg != NULL ? cfg : &defaults)) == NULL) {
     ep = DDS_RETCODE_OUT_OF_RESOURCES;
     goto free_topic_qos;
   }

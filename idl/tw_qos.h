@@ -11,7 +11,7 @@ typedef enum tw_topic_id {
   TW_TOPIC_STATE,    /* tiltwin_ChassisState: sensor state, latest value, deadline */
   TW_TOPIC_TRUTH,    /* tiltwin_PlantTruth: simulator truth, latest value, deadline */
   TW_TOPIC_COMMAND,  /* tiltwin_ActuatorCommand: reliable, latest command kept for late joiners */
-  TW_TOPIC_ESTIMATE, /* tiltwin_TwinEstimate: reliable, latest value, deadline */
+  TW_TOPIC_ESTIMATE, /* tiltwin_TwinEstimate: reliable, latest value, deadline, exclusive ownership */
   TW_TOPIC_ALERT,    /* tiltwin_Alert: reliable, keep-all; transient-local: raise and clear of each kept alert */
   TW_TOPIC_COUNT
 } tw_topic_id;
@@ -22,7 +22,21 @@ typedef enum tw_role { TW_ROLE_READER, TW_ROLE_WRITER } tw_role;
 #define TW_QOS_STATE_DEADLINE_NS    DDS_MSECS(100) /* 10 periods at the 100 Hz default */
 #define TW_QOS_ESTIMATE_DEADLINE_NS DDS_MSECS(200) /* estimates may lag the state by a period */
 #define TW_QOS_LIVELINESS_LEASE_NS  DDS_MSECS(1000) /* a dead process is noticed within 1 s */
+/* TwinEstimate's lease is its deadline: Cyclone 0.10.2 hands an instance of
+ * an EXCLUSIVE topic to the next writer when its owner loses liveliness (not
+ * when it misses a deadline), so this is how soon a standby takes over. */
+#define TW_QOS_ESTIMATE_LEASE_NS    TW_QOS_ESTIMATE_DEADLINE_NS
 #define TW_QOS_MAX_BLOCKING_NS      DDS_MSECS(500) /* reliable writers block at most this long */
+
+/* Ownership strengths of TwinEstimate writers (EXCLUSIVE: per vehicle,
+ * readers take the estimates of the strongest writer alive and within its
+ * deadline). A twin shard's primary and its hot standby. */
+#define TW_QOS_STRENGTH_PRIMARY 20
+#define TW_QOS_STRENGTH_STANDBY 10
+
+/* ChassisState readers by default: the default partition and every shard
+ * bucket's (tw_shard.h), so an unsharded reader sees every vehicle. */
+#define TW_QOS_STATE_ALL_PARTITIONS "", "tiltwin.b*"
 
 /* Samples per Alert instance a late joiner gets (durability service KEEP_LAST):
  * its raise and its clear. The monitor unregisters the alerts it no longer
@@ -49,5 +63,22 @@ dds_qos_t *tw_qos_create(tw_topic_id id, tw_role role, dds_duration_t deadline_n
  * other way round they do not match (requested_incompatible_qos). */
 dds_entity_t tw_endpoint_create(dds_entity_t participant, tw_topic_id id, tw_role role,
                                 dds_duration_t deadline_ns, const dds_listener_t *listener);
+
+/* What one endpoint adds to the contract's QoS (tw_endpoint_create_cfg). */
+typedef struct tw_endpoint_cfg {
+  dds_duration_t deadline_ns;    /* ns; > 0: override as for tw_qos_create, 0: the contract's */
+  int32_t strength;              /* ownership strength of a TwinEstimate writer (0 by default) */
+  uint32_t npartitions;          /* 0: the topic's default (ChassisState readers: every
+                                    partition of the contract, others: the default one) */
+  const char *const *partitions; /* npartitions names, wildcards allowed on one side */
+  const char *user_data;         /* NUL-terminated USER_DATA of the endpoint; NULL: none */
+} tw_endpoint_cfg;
+
+/* Defaults: everything as tw_endpoint_create(..., 0, ...). */
+tw_endpoint_cfg tw_endpoint_default_cfg(void);
+
+/* As tw_endpoint_create, with cfg's additions (NULL: defaults). */
+dds_entity_t tw_endpoint_create_cfg(dds_entity_t participant, tw_topic_id id, tw_role role,
+                                    const tw_endpoint_cfg *cfg, const dds_listener_t *listener);
 
 #endif

@@ -6,11 +6,13 @@
 #include <stdlib.h>
 
 #include "tw_qos.h"
+#include "tw_shard.h"
 #include "twb_error.h"
 
 struct twp_dds {
   dds_entity_t participant;
-  dds_entity_t state_w, truth_w, cmd_r;
+  dds_entity_t truth_w, cmd_r;
+  tw_bucket_writers state_w; /* each vehicle's states in its shard bucket's partition */
 };
 
 static int endpoint(dds_entity_t p, tw_topic_id id, tw_role role, dds_entity_t *out, char *err, size_t errlen)
@@ -35,8 +37,8 @@ int twp_dds_open(const tw_dds_opts *opts, twp_dds **out, char *err, size_t errle
   }
   if ((d->participant = tw_dds_participant_create(opts, err, errlen)) < 0)
     goto fail_free;
-  if ((rc = endpoint(d->participant, TW_TOPIC_STATE, TW_ROLE_WRITER, &d->state_w, err, errlen)) != 0 ||
-      (rc = endpoint(d->participant, TW_TOPIC_TRUTH, TW_ROLE_WRITER, &d->truth_w, err, errlen)) != 0 ||
+  tw_bucket_writers_init(&d->state_w, d->participant, TW_TOPIC_STATE);
+  if ((rc = endpoint(d->participant, TW_TOPIC_TRUTH, TW_ROLE_WRITER, &d->truth_w, err, errlen)) != 0 ||
       (rc = endpoint(d->participant, TW_TOPIC_COMMAND, TW_ROLE_READER, &d->cmd_r, err, errlen)) != 0)
     goto fail_participant;
   *out = d;
@@ -58,7 +60,8 @@ void twp_dds_close(twp_dds *d)
 
 int twp_dds_write_state(twp_dds *d, const tiltwin_ChassisState *st)
 {
-  return dds_write_ts(d->state_w, st, (dds_time_t)st->t_ns) < 0 ? TWB_EDDS : 0;
+  dds_entity_t wr = tw_bucket_writer(&d->state_w, st->vehicle_id);
+  return wr < 0 || dds_write_ts(wr, st, (dds_time_t)st->t_ns) < 0 ? TWB_EDDS : 0;
 }
 
 int twp_dds_write_truth(twp_dds *d, const tiltwin_PlantTruth *tr)
@@ -70,10 +73,11 @@ int twp_dds_dispose(twp_dds *d, uint32_t vehicle_id)
 {
   tiltwin_ChassisState st = {.vehicle_id = vehicle_id};
   tiltwin_PlantTruth tr = {.vehicle_id = vehicle_id};
-  dds_return_t rc = dds_dispose(d->state_w, &st);
+  dds_entity_t wr = tw_bucket_writer(&d->state_w, vehicle_id);
+  dds_return_t rc = wr < 0 ? wr : dds_dispose(wr, &st);
   if (rc == DDS_RETCODE_OK)
     rc = dds_dispose(d->truth_w, &tr);
-  dds_write_flush(d->state_w); /* out now, not in a batch that an exit may drop */
+  tw_bucket_writers_flush(&d->state_w); /* out now, not in a batch that an exit may drop */
   dds_write_flush(d->truth_w);
   return rc < 0 ? TWB_EDDS : 0;
 }

@@ -14,6 +14,8 @@
     TILTWIN_PEER_1  address of another host; unset: refuses to start.
     TILTWIN_PEER_2  a third host, or by default 127.0.0.1 so processes on
                     this host also find each other.
+    TILTWIN_PEER_3  with three hosts: 127.0.0.1 (the default), so processes
+                    on this host still find each other; or a fourth host.
   More hosts: add Peer lines.
 -->
 <CycloneDDS xmlns="https://cdds.io/config">
@@ -30,6 +32,7 @@
       <Peers>
         <Peer Address="${TILTWIN_PEER_1:?must be the address of another host (docs/multihost.md)}"/>
         <Peer Address="${TILTWIN_PEER_2:-127.0.0.1}"/>
+        <Peer Address="${TILTWIN_PEER_3:-127.0.0.1}"/>
       </Peers>
     </Discovery>
   </Domain>

@@ -29,5 +29,10 @@ tiltwin_unit_test(test_qos test_qos.c tiltwin_wire)
 tiltwin_next_domain(qos_dom)
 set_tests_properties(test_qos PROPERTIES ENVIRONMENT "TILTWIN_DOMAIN=${qos_dom}" TIMEOUT 60 LABELS dds)
 
+# The shard rule and the partitions that carry it (idl/tw_shard.h); its DDS case uses its own domain and tag.
+tiltwin_unit_test(test_shard test_shard.c tiltwin_wire)
+tiltwin_next_domain(shard_dom)
+set_tests_properties(test_shard PROPERTIES ENVIRONMENT "TILTWIN_DOMAIN=${shard_dom}" TIMEOUT 60 LABELS dds)
+
 # The shared DDS options (tw_dds_option, TW_DDS_LONG_OPTIONS): pure, no DDS entity.
 tiltwin_unit_test(test_dds_opts test_dds_opts.c tiltwin_wire)

@@ -9,6 +9,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #include <cmocka.h>
@@ -56,7 +57,7 @@ static void check_promise(const promise *p, const dds_qos_t *q)
   assert_int_equal(deadline, p->deadline);
   assert_true(dds_qget_liveliness(q, &live, &lease));
   assert_int_equal(live, DDS_LIVELINESS_AUTOMATIC);
-  assert_int_equal(lease, TW_QOS_LIVELINESS_LEASE_NS);
+  assert_int_equal(lease, p->id == TW_TOPIC_ESTIMATE ? TW_QOS_ESTIMATE_LEASE_NS : TW_QOS_LIVELINESS_LEASE_NS);
 }
 
 /* What a late joiner gets: the durability service keeps the last late_depth
@@ -214,6 +215,37 @@ static void deadline_override_rule(void **state)
   dds_delete(wr);
 }
 
+/* TwinEstimate is EXCLUSIVE for both roles; a writer carries the strength and
+ * the user data it was given, and does not dispose on unregister. */
+static void estimate_ownership(void **state)
+{
+  dds_entity_t pp = *(dds_entity_t *)*state;
+  tw_endpoint_cfg c = tw_endpoint_default_cfg();
+  dds_qos_t *q = dds_create_qos();
+  dds_ownership_kind_t kind;
+  int32_t strength;
+  bool autodispose;
+  void *ud = NULL;
+  size_t sz = 0;
+  c.strength = TW_QOS_STRENGTH_STANDBY;
+  c.user_data = "who";
+  dds_entity_t wr = tw_endpoint_create_cfg(pp, TW_TOPIC_ESTIMATE, TW_ROLE_WRITER, &c, NULL);
+  dds_entity_t rd = tw_endpoint_create(pp, TW_TOPIC_ESTIMATE, TW_ROLE_READER, 0, NULL);
+  assert_true(wr > 0 && rd > 0);
+  assert_int_equal(dds_get_qos(wr, q), 0);
+  assert_true(dds_qget_ownership(q, &kind) && kind == DDS_OWNERSHIP_EXCLUSIVE);
+  assert_true(dds_qget_ownership_strength(q, &strength) && strength == TW_QOS_STRENGTH_STANDBY);
+  assert_true(dds_qget_writer_data_lifecycle(q, &autodispose) && !autodispose);
+  assert_true(dds_qget_userdata(q, &ud, &sz) && sz == 3 && memcmp(ud, "who", 3) == 0);
+  dds_free(ud);
+  assert_int_equal(dds_get_qos(rd, q), 0);
+  assert_true(dds_qget_ownership(q, &kind) && kind == DDS_OWNERSHIP_EXCLUSIVE);
+  assert_true(TW_QOS_STRENGTH_PRIMARY > TW_QOS_STRENGTH_STANDBY);
+  dds_delete_qos(q);
+  dds_delete(rd);
+  dds_delete(wr);
+}
+
 int main(void)
 {
   const struct CMUnitTest pure[] = {
@@ -225,6 +257,7 @@ int main(void)
   const struct CMUnitTest dds[] = {
     cmocka_unit_test(reader_and_writer_in_one_process_match),
     cmocka_unit_test(deadline_override_rule),
+    cmocka_unit_test(estimate_ownership),
   };
   int failed = cmocka_run_group_tests_name("tw_qos", pure, NULL, NULL);
   return failed + cmocka_run_group_tests_name("tw_qos_dds", dds, pp_setup, pp_teardown);
