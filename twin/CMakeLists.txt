@@ -5,7 +5,7 @@ target_include_directories(tiltwin_twin_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(tiltwin_twin_engine PUBLIC tiltwin_model tiltwin_wire)
 
 find_package(Threads REQUIRED)
-add_executable(tiltwin-twin main.c)
+add_executable(tiltwin-twin main.c twf_fleet.c)
 target_link_libraries(tiltwin-twin PRIVATE tiltwin_twin_engine Threads::Threads)
 install(TARGETS tiltwin-twin RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -1,7 +1,9 @@
 /* tiltwin-twin: runs the analytic model on every vehicle's ChassisState as it
  * arrives and publishes a TwinEstimate for each (DDS glue around twt_engine).
  * With --threads N, N workers each serve the vehicles with id % N == their
- * index: own engine, own query conditions on the shared readers, one writer. */
+ * index: own engine, own query conditions on the shared readers, one writer.
+ * With --shard K/N it reads only its shard's vehicles, with --standby it is
+ * the hot standby of that shard (twf_fleet.h, docs/twin.md "Fleets"). */
 #include <getopt.h>
 #include <pthread.h>
 #include <signal.h>
@@ -20,6 +22,7 @@
 #include "twm_chassis.h"
 #include "twb_error.h"
 #include "twm_tilt.h"
+#include "twf_fleet.h"
 #include "twt_engine.h"
 #include "twt_http.h"
 
@@ -34,6 +37,7 @@ typedef struct options {
   double stats_every;    /* s between counter lines on stderr, 0: only at exit */
   int threads;           /* worker threads, 1..MAX_WORKERS */
   const char *http;      /* --http [ADDR:]PORT: serve /metrics; NULL: off */
+  twf_config fleet;      /* shard, role, warm-up */
 } options;
 
 /* One worker thread: its vehicles' engine, its conditions, its buffers. */
@@ -56,6 +60,7 @@ typedef struct worker {
   tiltwin_TwinEstimate est;
   tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
   uint64_t write_failures;
+  twf_gate gate;          /* quiet for --warmup after the start */
 } worker;
 
 typedef struct twin {
@@ -63,11 +68,14 @@ typedef struct twin {
   twt_http *http;
   int nworkers;
   worker *w[MAX_WORKERS];
+  tw_shard shard;         /* the vehicles this twin serves */
+  twf_watch *watch;       /* the other twins of the fleet */
 } twin;
 
 static atomic_int stop_flag;
 static dds_entity_t stop_guard; /* a guard condition the signal handler triggers */
 static uint32_t nparts = 1;     /* workers the vehicles are split over (the filters' modulus) */
+static uint32_t nshards = 1;    /* shards of the fleet: a shard's ids are spaced by it */
 
 static void on_signal(int sig)
 {
@@ -82,11 +90,11 @@ static void on_signal(int sig)
 #define TWIN_PART_FILTERS(K)                                                              \
   static bool part_##K##_state(const void *s)                                            \
   {                                                                                       \
-    return ((const tiltwin_ChassisState *)s)->vehicle_id % nparts == K;                  \
+    return ((const tiltwin_ChassisState *)s)->vehicle_id / nshards % nparts == K;        \
   }                                                                                       \
   static bool part_##K##_cmd(const void *s)                                              \
   {                                                                                       \
-    return ((const tiltwin_ActuatorCommand *)s)->vehicle_id % nparts == K;               \
+    return ((const tiltwin_ActuatorCommand *)s)->vehicle_id / nshards % nparts == K;     \
   }
 TWIN_PART_FILTERS(0)
 TWIN_PART_FILTERS(1)
@@ -103,6 +111,7 @@ static void usage(FILE *f)
   fprintf(f,
           "usage: tiltwin-twin [--chassis FILE] [--horizon S] [--points N] [--fixed-step]\n"
           "                    [--predict-every S] [--threads N] [--evict-after S]\n"
+          "                    [--shard K/N] [--standby] [--warmup S]\n"
           "                    [--duration S] [--stats-every S] [--http [ADDR:]PORT] %s\n"
           "       tiltwin-twin --help | --version\n"
           "Estimates contacts, tilt axis, margins and the tilt prediction of every vehicle\n"
@@ -110,12 +119,17 @@ static void usage(FILE *f)
           "--threads N: N worker threads (1..%d, default 1), vehicles split by id modulo N.\n"
           "--evict-after S: forget a vehicle with no sample or command for S s (default 60).\n"
           "--http [ADDR:]PORT: serve /metrics (Prometheus) there; off by default, ADDR 127.0.0.1\n"
-          "  unless given (* for all), port 0: any free one.\n",
-          tw_dds_usage(), MAX_WORKERS);
+          "  unless given (* for all), port 0: any free one.\n"
+          "--shard K/N: serve the vehicles with vehicle_id %% %u %% N == K (default: all).\n"
+          "--standby: the shard's hot standby (lower ownership strength; takes over per vehicle\n"
+          "  when the primary's estimates stop for one deadline).\n"
+          "--warmup S: for S s after the start, compute but publish nothing (default 0).\n",
+          tw_dds_usage(), MAX_WORKERS, TW_SHARD_BUCKETS);
 }
 
 enum { OPT_CHASSIS = 'c', OPT_HORIZON = 'H', OPT_POINTS = 'p', OPT_FIXED_STEP = 'f', OPT_PREDICT_EVERY = 'e',
-       OPT_DURATION = 'd', OPT_STATS_EVERY = 's', OPT_THREADS = 't', OPT_EVICT_AFTER = 'E', OPT_HTTP = 'P' };
+       OPT_DURATION = 'd', OPT_STATS_EVERY = 's', OPT_THREADS = 't', OPT_EVICT_AFTER = 'E', OPT_HTTP = 'P',
+       OPT_SHARD = 'S', OPT_STANDBY = 'b', OPT_WARMUP = 'w' };
 
 static const struct option long_options[] = {
   {"chassis", required_argument, NULL, OPT_CHASSIS},
@@ -128,6 +142,9 @@ static const struct option long_options[] = {
   {"threads", required_argument, NULL, OPT_THREADS},
   {"evict-after", required_argument, NULL, OPT_EVICT_AFTER},
   {"http", required_argument, NULL, OPT_HTTP},
+  {"shard", required_argument, NULL, OPT_SHARD},
+  {"standby", no_argument, NULL, OPT_STANDBY},
+  {"warmup", required_argument, NULL, OPT_WARMUP},
   TWB_CLI_LONG_OPTIONS,
   TW_DDS_LONG_OPTIONS,
   {NULL, 0, NULL, 0}};
@@ -140,6 +157,16 @@ static int parse_int(const char *opt, long long lo, long long hi, int *out)
     return -1;
   *out = (int)v;
   return 0;
+}
+
+/* --shard's value into *out; 0, or -1 (reported). */
+static int parse_shard(tw_shard *out)
+{
+  char err[160];
+  if (tw_shard_parse(optarg, out, err, sizeof err) == 0)
+    return 0;
+  fprintf(stderr, PROG ": %s\n", err);
+  return -1;
 }
 
 /* twb_cli_option_fn: the option getopt_long returned as c; 0, or -1 (reported). */
@@ -157,6 +184,9 @@ static int apply_option(void *user, int c)
   case OPT_STATS_EVERY: return twb_cli_number(PROG, "--stats-every", optarg, 0.0, 1e9, &o->stats_every);
   case OPT_THREADS: return parse_int("--threads", 1, MAX_WORKERS, &o->threads);
   case OPT_EVICT_AFTER: return twb_cli_number(PROG, "--evict-after", optarg, 1.0, 1e6, &o->cfg.evict_after);
+  case OPT_SHARD: return parse_shard(&o->fleet.shard);
+  case OPT_STANDBY: o->fleet.standby = true; return 0;
+  case OPT_WARMUP: return twb_cli_number(PROG, "--warmup", optarg, 0.0, 60.0, &o->fleet.warmup);
   default: return tw_dds_cli_option(PROG, &o->dds, c, optarg);
   }
 }
@@ -173,6 +203,7 @@ static int parse_args(options *o, int argc, char **argv)
   o->stats_every = 0.0;
   o->threads = 1;
   o->http = NULL;
+  o->fleet = twf_default_config();
   return twb_cli_parse(PROG, argc, argv, long_options, usage, apply_option, o, NULL);
 }
 
@@ -182,7 +213,8 @@ static void handle_commands(worker *w)
   void *buf[1] = {&cmd};
   dds_sample_info_t info;
   while (dds_take(w->cmd_cond, buf, &info, 1, 1) > 0)
-    if (info.valid_data && twt_engine_command(w->engine, &cmd) != 0)
+    if (info.valid_data && tw_shard_serves(&w->t->shard, cmd.vehicle_id) &&
+        twt_engine_command(w->engine, &cmd) != 0)
       fprintf(stderr, "tiltwin-twin: out of memory recording a command\n");
 }
 
@@ -199,6 +231,8 @@ static void publish(worker *w, const tiltwin_ChassisState *s, int64_t taken_ns)
   int rc = twt_engine_process(w->engine, s, &w->est, NULL);
   if (rc != 0)
     return; /* rejected or unusable: counted by the engine */
+  if (!twf_gate_pass(&w->gate))
+    return; /* warming up: the history grows, readers still have the standby */
   dds_return_t r = dds_write_ts(w->t->est_wr, &w->est, s->t_ns);
   if (r == DDS_RETCODE_OK)
     twh_hist_observe(&w->latency, (double)(mono_ns() - taken_ns) * 1e-9);
@@ -292,12 +326,16 @@ static int setup_dds(twin *t, const options *o)
     fprintf(stderr, "tiltwin-twin: %s\n", err);
     return t->pp == DDS_RETCODE_BAD_PARAMETER ? -2 : -1; /* -2: a bad setting, exit 2 */
   }
-  t->state_rd = tw_endpoint_create(t->pp, TW_TOPIC_STATE, TW_ROLE_READER, 0, NULL);
+  t->state_rd = twf_state_reader_create(t->pp, &o->fleet);
   t->cmd_rd = tw_endpoint_create(t->pp, TW_TOPIC_COMMAND, TW_ROLE_READER, 0, NULL);
-  t->est_wr = tw_endpoint_create(t->pp, TW_TOPIC_ESTIMATE, TW_ROLE_WRITER, 0, NULL);
+  t->est_wr = twf_estimate_writer_create(t->pp, &o->fleet, stderr);
   t->guard = dds_create_guardcondition(t->pp);
   if (t->state_rd < 0 || t->cmd_rd < 0 || t->est_wr < 0 || t->guard < 0) {
     fprintf(stderr, "tiltwin-twin: cannot create DDS readers/writers\n");
+    return -1;
+  }
+  if (twf_watch_create(t->pp, &o->fleet, stderr, &t->watch) != 0) {
+    fprintf(stderr, "tiltwin-twin: cannot watch the other twins (DCPSPublication)\n");
     return -1;
   }
   for (int k = 0; k < t->nworkers; k++)
@@ -329,6 +367,7 @@ static void *worker_run(void *arg)
   worker *w = arg;
   while (!atomic_load(&stop_flag)) {
     (void)dds_waitset_wait(w->ws, NULL, 0, DDS_MSECS(100));
+    twf_gate_tick(&w->gate, mono_ns(), stderr, w->index);
     /* the receive time of what is taken next, and the silent vehicles forgotten */
     (void)twt_engine_evict(w->engine, mono_ns(), estimate_evicted, w);
     handle_commands(w);
@@ -393,14 +432,17 @@ static int run(twin *t, const options *o)
 {
   dds_time_t start = dds_time(), next_stats = start + (dds_duration_t)(o->stats_every * 1e9);
   dds_time_t end = o->duration > 0 ? start + (dds_duration_t)(o->duration * 1e9) : DDS_NEVER;
+  int64_t settle = mono_ns() + 2 * TW_QOS_LIVELINESS_LEASE_NS; /* the others have been discovered */
   int rc = 0;
   for (int k = 0; k < t->nworkers && rc == 0; k++) {
+    twf_gate_init(&t->w[k]->gate, &o->fleet, mono_ns());
     if ((rc = pthread_create(&t->w[k]->thread, NULL, worker_run, t->w[k])) != 0)
       fprintf(stderr, "tiltwin-twin: cannot start worker thread %d: %s\n", k, strerror(rc));
     t->w[k]->started = rc == 0;
   }
   while (rc == 0 && !atomic_load(&stop_flag) && dds_time() < end) {
     dds_sleepfor(DDS_MSECS(20));
+    twf_watch_poll(t->watch, mono_ns(), settle);
     if (o->stats_every > 0 && dds_time() >= next_stats) {
       print_counters(t);
       next_stats += (dds_duration_t)(o->stats_every * 1e9);
@@ -430,6 +472,8 @@ static void workers_destroy(twin *t)
 static int workers_create(twin *t, const options *o, const twm_chassis *chassis)
 {
   nparts = (uint32_t)o->threads;
+  nshards = o->fleet.shard.count > 0 ? o->fleet.shard.count : 1;
+  t->shard = o->fleet.shard;
   for (int k = 0; k < o->threads; k++) {
     worker *w = calloc(1, sizeof *w);
     int rc = w == NULL ? TWB_ENOMEM : twt_engine_create(chassis, &o->cfg, &w->engine);
@@ -486,6 +530,7 @@ delete_dds:
   twt_http_stop(t.http);
   stop_guard = 0;
   print_counters(&t);
+  twf_watch_destroy(t.watch);
   dds_delete(DDS_CYCLONEDDS_HANDLE);
 free_workers:
   workers_destroy(&t);

@@ -6,7 +6,7 @@
 # none); each BAD ARGS is an option with a malformed value.
 set(cli_programs
   "$<TARGET_FILE:tiltwin-plant>|run|--log|--fleet 1.5|--rate fast|--domain x"
-  "$<TARGET_FILE:tiltwin-twin>||--chassis|--points abc|--threads 1.5|--domain x|--http 99999|--http 1.2.3:80"
+  "$<TARGET_FILE:tiltwin-twin>||--chassis|--points abc|--threads 1.5|--domain x|--http 99999|--http 1.2.3:80|--shard 2/2|--shard 1|--warmup -1"
   "$<TARGET_FILE:tiltwin-monitor>||--log|--monitor-id 1.5|--div-angle abc|--domain x|--http 99999|--http host:80"
   "$<TARGET_FILE:tiltwin-calc>|margins|"
   "$<TARGET_FILE:tiltwin-reproduce>||--out"

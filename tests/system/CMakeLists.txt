@@ -51,3 +51,6 @@ tiltwin_system_test(system_validate_paper_tilt_shorten test_validate.sh 90 paper
 tiltwin_system_test(system_validate_rough_ground test_validate.sh 90 rough_ground 0.15 0.08 0.10 0.70)
 tiltwin_system_test(system_validate_slope_tipover test_validate.sh 90 slope_tipover 0.15 0.05 0.15 0.70)
 tiltwin_system_test(system_validate_tilt_table test_validate.sh 150 tilt_table)
+# Fleets: two twin shards and a hot standby on three hosts (network namespaces; root, else it skips).
+tiltwin_system_test(system_fleet_netns test_fleet_netns.sh 90)
+set_tests_properties(system_fleet_netns PROPERTIES SKIP_RETURN_CODE 77)

@@ -48,7 +48,7 @@ static int emit(FILE *f, cJSON *root)
   return rc;
 }
 
-static cJSON *estimate_json(const tiltwin_TwinEstimate *e, long long recv)
+static cJSON *estimate_json(const tiltwin_TwinEstimate *e, long long recv, const char *writer)
 {
   cJSON *o = cJSON_CreateObject();
   int poly[4], inc[4];
@@ -61,6 +61,7 @@ static cJSON *estimate_json(const tiltwin_TwinEstimate *e, long long recv)
   cJSON_AddStringToObject(o, "topic", "estimate");
   cJSON_AddNumberToObject(o, "recv_ns", (double)recv);
   cJSON_AddNumberToObject(o, "vehicle", e->vehicle_id);
+  cJSON_AddStringToObject(o, "writer", writer); /* the GUID of the twin's writer */
   cJSON_AddNumberToObject(o, "seq", (double)e->seq);
   cJSON_AddNumberToObject(o, "state_seq", (double)e->state_seq);
   cJSON_AddNumberToObject(o, "t_ns", (double)e->t_ns);
@@ -116,10 +117,10 @@ static cJSON *alert_json(const tiltwin_Alert *a, long long recv)
 /* Takes every waiting sample of rd and writes it. 0, or -1 on a failure. */
 typedef enum rec_kind { REC_ESTIMATE, REC_ALERT, REC_STATE } rec_kind;
 
-static cJSON *to_json(rec_kind k, const void *sample, long long recv)
+static cJSON *to_json(rec_kind k, const void *sample, long long recv, const char *writer)
 {
   switch (k) {
-  case REC_ESTIMATE: return estimate_json(sample, recv);
+  case REC_ESTIMATE: return estimate_json(sample, recv, writer);
   case REC_ALERT: return alert_json(sample, recv);
   case REC_STATE: return state_json(sample, recv);
   }
@@ -132,6 +133,29 @@ static int wanted(rec_kind k, const void *sample, long long max_state_id)
   return k != REC_STATE || (long long)((const tiltwin_ChassisState *)sample)->vehicle_id <= max_state_id;
 }
 
+/* The GUID (32 hex digits) of the writer rd knows as handle, into out[33]
+ * ("?" when it is not known); the last few looked up are kept. */
+static void writer_guid(dds_entity_t rd, dds_instance_handle_t handle, char out[33])
+{
+  static struct { dds_instance_handle_t h; char g[33]; } cache[8];
+  static unsigned next;
+  dds_builtintopic_endpoint_t *ep;
+  for (unsigned i = 0; i < 8; i++)
+    if (cache[i].h == handle && handle != 0) {
+      memcpy(out, cache[i].g, 33);
+      return;
+    }
+  if ((ep = dds_get_matched_publication_data(rd, handle)) == NULL) {
+    strcpy(out, "?");
+    return;
+  }
+  for (int k = 0; k < 16; k++)
+    snprintf(out + 2 * k, 3, "%02x", ep->key.v[k]);
+  dds_builtintopic_free_endpoint(ep);
+  cache[next % 8].h = handle;
+  memcpy(cache[next++ % 8].g, out, 33);
+}
+
 static int drain(dds_entity_t rd, rec_kind kind, long long max_state_id, FILE *out)
 {
   void *buf[64] = {NULL};
@@ -142,7 +166,12 @@ static int drain(dds_entity_t rd, rec_kind kind, long long max_state_id, FILE *o
     int rc = 0;
     for (int i = 0; i < n && rc == 0; i++)
       if (si[i].valid_data && wanted(kind, buf[i], max_state_id))
-        rc = emit(out, to_json(kind, buf[i], now));
+      {
+        char guid[33] = "";
+        if (kind == REC_ESTIMATE)
+          writer_guid(rd, si[i].publication_handle, guid);
+        rc = emit(out, to_json(kind, buf[i], now, guid));
+      }
     (void)dds_return_loan(rd, buf, n);
     buf[0] = NULL;
     if (rc != 0)

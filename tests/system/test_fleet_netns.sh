@@ -1,0 +1,177 @@
+#!/bin/sh
+# System test: a sharded twin with a hot standby across three "hosts"
+# (network namespaces on one bridge, docs/twin.md "Fleets"):
+#   host P: the plant, a fleet of 4 (vehicles 1..4: buckets 1..4);
+#   host T: twin shard 0/2 (vehicles 2, 4), twin shard 1/2 (1, 3) and the
+#           standby of shard 0/2, all with --warmup 0.5;
+#   host M: the monitor and a recorder.
+# Every vehicle gets its estimates from exactly one twin: 1 and 3 only from
+# shard 1; 2 and 4 from shard 0's primary, from the standby after a SIGKILL
+# of the primary (within one estimate deadline: the gap is bounded on both
+# sides), from the restarted primary after its warm-up, from the standby
+# during a SIGSTOP of it, from it again after SIGCONT, and from the standby
+# once more when it is stopped for good (SIGTERM: it unregisters, the
+# standby follows at once). The monitor's STALE_TWIN for 2 and 4 (raised at
+# the lease that hands them over) clears with the standby's first estimate;
+# none for 1 and 3. A second primary for shard 0 is reported by the twins,
+# and the standby reports the vehicles left without a primary when shard 0's
+# primary has gone. Needs root (skips 77 otherwise);
+# every namespace is deleted and every process stopped on every exit path.
+. "$(dirname "$0")/lib.sh"
+[ "$(id -u)" = 0 ] || { echo "SKIP: needs root for ip netns (running as uid $(id -u))"; exit 77; }
+command -v ip >/dev/null 2>&1 || fail "running as root, but 'ip' is not installed (Debian package iproute2)"
+DEADLINE=0.2 # s, TW_QOS_ESTIMATE_DEADLINE_NS: the readers hand a vehicle over after it
+TAKEOVER_MIN=0.15 # s: sooner than the deadline (less a sample and margin) no reader lets the standby in
+TAKEOVER_MAX=0.4  # s: the deadline, the standby's next sample (10 ms) and a loaded machine's wake-ups
+
+id=$$
+NP=twfP$id NT=twfT$id NM=twfM$id
+VT=twfvt$id VM=twfvm$id
+NET=10.78.$((id % 250 + 1))
+A_P=$NET.1 A_T=$NET.2 A_M=$NET.3
+netns_cleanup() {
+  proc_cleanup # the processes first: they run inside the namespaces
+  ip netns del "$NP" 2>/dev/null
+  ip netns del "$NT" 2>/dev/null
+  ip netns del "$NM" 2>/dev/null
+  return 0
+}
+trap 'netns_cleanup' EXIT
+
+setup() { # the bridge lives in P; T and M hang on it by veth pairs
+  exec 3>&2 2>"$WORK/setup.err"
+  ip netns add "$NP" && ip netns add "$NT" && ip netns add "$NM" &&
+    ip -n "$NP" link add br0 type bridge && ip -n "$NP" link set br0 up &&
+    ip link add "$VT" netns "$NT" type veth peer name "${VT}p" netns "$NP" &&
+    ip link add "$VM" netns "$NM" type veth peer name "${VM}p" netns "$NP" &&
+    ip -n "$NP" link set "${VT}p" master br0 up && ip -n "$NP" link set "${VM}p" master br0 up &&
+    ip -n "$NP" addr add "$A_P/24" dev br0 && ip -n "$NT" addr add "$A_T/24" dev "$VT" &&
+    ip -n "$NM" addr add "$A_M/24" dev "$VM" &&
+    ip -n "$NT" link set "$VT" up && ip -n "$NM" link set "$VM" up &&
+    ip -n "$NP" link set lo up && ip -n "$NT" link set lo up && ip -n "$NM" link set lo up
+  _rc=$?
+  exec 2>&3 3>&-
+  return $_rc
+}
+setup || fail "cannot set up the namespaces: $(tr '\n' ' ' <"$WORK/setup.err") (needs CAP_SYS_ADMIN and CAP_NET_ADMIN)"
+
+CFG=$SYS_SRC/config/dds/multihost.xml
+# on NS IFACE PEER1 PEER2 CMD...: CMD on that host, configured the documented way (docs/multihost.md)
+on() {
+  ns=$1 ifc=$2 p1=$3 p2=$4
+  shift 4
+  exec env TILTWIN_IFACE="$ifc" TILTWIN_PEER_1="$p1" TILTWIN_PEER_2="$p2" ip netns exec "$ns" "$@"
+}
+onP() { on "$NP" br0 "$A_T" "$A_M" "$@"; }
+onT() { on "$NT" "$VT" "$A_P" "$A_M" "$@"; }
+onM() { on "$NM" "$VM" "$A_P" "$A_T" "$@"; }
+FDDS="$DDS --dds-config $CFG"
+TWIN="$SYS_TWIN $FDDS --warmup 0.5 --stats-every 1"
+REC=$WORK/rec.jsonl
+
+sys_start rec onM "$SYS_REC" $FDDS --out "$REC"
+sys_start mon onM "$SYS_MON" $FDDS --json --no-view --log "$WORK/alerts.jsonl"
+MON_PID=$PROC_LAST
+sys_start p0 onT $TWIN --shard 0/2
+P0=$PROC_LAST
+sys_start p1 onT $TWIN --shard 1/2
+P1=$PROC_LAST
+sys_start s0 onT $TWIN --shard 0/2 --standby
+S0=$PROC_LAST
+wait_until 5 grep -q "alert ids continue" "$WORK/mon.err" || fail "monitor did not start"
+guid() { sed -n 's/.*estimate writer \([0-9a-f]*\)$/\1/p' "$WORK/$1.err"; }
+wait_until 5 grep -q "estimate writer" "$WORK/p0.err" "$WORK/p1.err" "$WORK/s0.err" || fail "the twins did not start"
+sleep 2.5 # discovery across the bridge; the watch settles (2 liveliness leases)
+sys_start plant onP "$SYS_PLANT" run "$SCEN/idle_flat.json" $FDDS --realtime --fleet 4 --duration 14 \
+  --log "$WORK/plant.jsonl"
+PLANT=$PROC_LAST
+got_est() { [ "$("$SYS_CHECK" estimates "$REC" "$1" | cut -d' ' -f1)" -ge 10 ]; }
+wait_until 8 got_est 2 || fail "no estimates for vehicle 2 on host M"
+sleep 1.5
+proc_kill "$P0"
+echo "SIGKILL shard 0's primary"
+sleep 2
+sys_start p0b onT $TWIN --shard 0/2
+P0B=$PROC_LAST
+echo "restarted shard 0's primary"
+sleep 2.5
+kill -STOP "$P0B"
+echo "SIGSTOP shard 0's primary"
+sleep 1.5
+kill -CONT "$P0B"
+echo "SIGCONT shard 0's primary"
+sleep 1.5
+# a configuration error: a second primary for shard 0, for a moment
+sys_start dup onT $TWIN --shard 0/2
+DUP=$PROC_LAST
+wait_until 5 grep -q "shard configuration error" "$WORK/dup.err" || fail "the second primary did not report the first"
+wait_until 5 grep -q "shard configuration error" "$WORK/p0b.err" ||
+  fail "shard 0's primary did not report the second primary"
+proc_stop "$DUP" || fail "the second primary's exit status $?"
+sleep 0.5
+proc_stop "$P0B" || fail "shard 0's primary's exit status $?"
+echo "SIGTERM shard 0's primary"
+wait_until 3 grep -q "no primary twin serves 60 of 120 vehicle buckets" "$WORK/s0.err" ||
+  fail "the standby did not report the buckets left without a primary"
+proc_wait "$PLANT" 30 || fail "plant failed (status $?)"
+sleep 0.5
+proc_stop "$MON_PID" || fail "monitor exit status $?"
+for p in "$P1" "$S0"; do proc_stop "$p" || fail "twin $p exit status $?"; done
+
+G0=$(guid p0) G1=$(guid p1) GS=$(guid s0) G0B=$(guid p0b)
+# writers VEHICLE: the twins (by name) that vehicle's estimates came from, in
+# order, one word per change; and the gap (s) at each change.
+writers() {
+  awk -v v="$1" -v g0="$G0" -v g1="$G1" -v gs="$GS" -v g0b="$G0B" '
+    index($0, "\"topic\":\"estimate\"") && index($0, "\"vehicle\":" v ",") {
+      match($0, /"recv_ns":[0-9.e+]+/); t = substr($0, RSTART + 10, RLENGTH - 10) + 0
+      match($0, /"writer":"[0-9a-f?]+"/); w = substr($0, RSTART + 10, RLENGTH - 11)
+      n = w == g0 ? "P0" : w == g1 ? "P1" : w == gs ? "S0" : w == g0b ? "P0b" : "other"
+      if (n != last) { printf "%s%s", sep, n; if (last != "") printf "(%.3f)", (t - lt) / 1e9; sep = " " }
+      last = n; lt = t
+    }
+    index($0, "\"topic\":\"estimate\"") && index($0, "\"vehicle\":" v ",") { lt = t }
+    END { print "" }' "$REC"
+}
+fail=0
+for v in 1 3; do
+  w=$(writers $v)
+  echo "vehicle $v: $w"
+  [ "$w" = P1 ] || { echo "FAIL: vehicle $v not served by shard 1 alone"; fail=1; }
+done
+for v in 2 4; do
+  w=$(writers $v)
+  echo "vehicle $v: $w"
+  # a vehicle's very first state may reach both twins of its shard at once:
+  # the standby's estimate of it can come first (then the primary's wins)
+  plain=$(echo "$w" | sed 's/([0-9.]*)//g; s/^S0 P0 /P0 /')
+  [ "$plain" = "P0 S0 P0b S0 P0b S0" ] || { echo "FAIL: vehicle $v: writers '$plain', not P0 S0 P0b S0 P0b S0"; fail=1; }
+  # the standby's takeovers after the SIGKILL and the SIGSTOP (not the SIGTERM's)
+  for hand in $(echo "$w" | tr ' ' '\n' | sed -n 's/^S0(\([0-9.]*\))$/\1/p' | head -n 2); do
+    ge "$hand" "$TAKEOVER_MIN" && ge "$TAKEOVER_MAX" "$hand" ||
+      { echo "FAIL: vehicle $v: the standby took over after $hand s, not $TAKEOVER_MIN..$TAKEOVER_MAX"; fail=1; }
+  done
+  # every STALE_TWIN raised for it clears (with the standby's first estimate)
+  r=$(count_alerts "$REC" --kind STALE_TWIN --state RAISED --vehicle $v)
+  c=$(count_alerts "$REC" --kind STALE_TWIN --state CLEARED --vehicle $v)
+  echo "vehicle $v: $r STALE_TWIN raised, $c cleared"
+  [ "$r" = "$c" ] || { echo "FAIL: vehicle $v: $r STALE_TWIN raised, only $c cleared"; fail=1; }
+  gap=$("$SYS_CHECK" gap "$REC" estimate $v)
+  ge "$TAKEOVER_MAX" "$gap" || { echo "FAIL: vehicle $v: estimates stopped for $gap s"; fail=1; }
+done
+for v in 1 3; do
+  n=$(count_alerts "$REC" --kind STALE_TWIN --state RAISED --vehicle $v)
+  [ "$n" -eq 0 ] || { echo "FAIL: $n STALE_TWIN for vehicle $v, whose twin never stopped"; fail=1; }
+done
+# one estimate per state: the same (vehicle, state_seq) from two twins
+dups=$(awk 'index($0, "\"topic\":\"estimate\"") {
+    match($0, /"vehicle":[0-9]+/); v = substr($0, RSTART + 10, RLENGTH - 10)
+    match($0, /"state_seq":[0-9]+/); s = substr($0, RSTART + 12, RLENGTH - 12)
+    if (seen[v " " s]++) d++ } END { print d + 0 }' "$REC")
+# A take-back can deliver one state's estimate from both twins (the
+# standby's came first, the primary's wins by strength; docs/twin.md): at
+# most one per vehicle of shard 0 per take-back (2) or first state (1).
+echo "estimates delivered twice for one state: $dups"
+[ "$dups" -le 6 ] || { echo "FAIL: $dups estimates delivered twice for one state, more than 6"; fail=1; }
+[ "$fail" = 0 ] || fail "see above"
+echo "PASS"

@@ -1,0 +1,77 @@
+/* twf_fleet: what makes one tiltwin-twin a member of a fleet of twins: its
+ * shard (which vehicles' states it reads), its role (primary or hot standby:
+ * the ownership strength of its TwinEstimate writer), the warm-up gate that
+ * keeps a twin quiet after its start until its history is warm, and
+ * the watch over the other twins that reports two primaries for one shard
+ * and vehicles no primary serves. */
+#ifndef TWF_FLEET_H
+#define TWF_FLEET_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include <dds/dds.h>
+
+#include "tw_shard.h"
+
+typedef struct twf_config {
+  tw_shard shard; /* count 0: every vehicle */
+  bool standby;   /* publish at TW_QOS_STRENGTH_STANDBY instead of _PRIMARY */
+  double warmup;  /* s: after the start, compute but publish nothing this long */
+} twf_config;
+
+/* No sharding, primary, no warm-up: a lone twin as before fleets. */
+twf_config twf_default_config(void);
+
+/* The ChassisState reader of the shard's partitions. Returns it, or a
+ * negative DDS return code. */
+dds_entity_t twf_state_reader_create(dds_entity_t pp, const twf_config *cfg);
+
+/* The TwinEstimate writer: ownership strength of the role, USER_DATA
+ * "tiltwin-twin shard=K/N strength=S" for the other twins' watch; its shard,
+ * role and GUID said in one line on log (may be NULL). Returns it, or a
+ * negative DDS return code. */
+dds_entity_t twf_estimate_writer_create(dds_entity_t pp, const twf_config *cfg, FILE *log);
+
+/* The warm-up gate of one worker thread: closed for the warm-up after the
+ * start, so a restarted primary takes its vehicles back from the standby
+ * only once its own history is warm. */
+typedef struct twf_gate {
+  int64_t stall_ns;    /* a loop gap longer than this is a stall (the estimate lease) */
+  int64_t last_ns;     /* monotonic time the loop last ran, ns */
+  int64_t open_ns;     /* publishing allowed from this monotonic time, ns */
+  uint64_t stalls;     /* stalls seen */
+  uint64_t held_back;  /* estimates computed but not published while closed */
+} twf_gate;
+
+/* A gate closed for cfg->warmup from now_ns (open at once with no warm-up). */
+void twf_gate_init(twf_gate *g, const twf_config *cfg, int64_t now_ns);
+
+/* Called once per loop of the worker at monotonic now_ns: a gap since the
+ * last call longer than the estimate lease (the process was stopped or
+ * starved: readers have handed its vehicles to the standby) is counted and
+ * said on log (may be NULL). */
+void twf_gate_tick(twf_gate *g, int64_t now_ns, FILE *log, int worker);
+
+/* True when estimates may be published now; counts one held back when not. */
+bool twf_gate_pass(twf_gate *g);
+
+/* The watch over the other twins (DCPSPublication, the builtin topic). */
+typedef struct twf_watch twf_watch;
+
+/* Starts watching from participant pp with this twin's cfg; reports go to
+ * log. Returns 0, or TWB_EDDS / TWB_ENOMEM; *out owned by the caller. */
+int twf_watch_create(dds_entity_t pp, const twf_config *cfg, FILE *log, twf_watch **out);
+void twf_watch_destroy(twf_watch *w);
+
+/* Takes what discovery learnt since the last call and reports, once per
+ * change: another twin at the same strength over vehicles of this shard
+ * (two primaries, or two standbys), and, from settle_ns (monotonic) on,
+ * buckets no primary serves. now_ns: monotonic. */
+void twf_watch_poll(twf_watch *w, int64_t now_ns, int64_t settle_ns);
+
+/* Conflicts seen so far (twins at this one's strength over its vehicles). */
+uint64_t twf_watch_conflicts(const twf_watch *w);
+
+#endif
