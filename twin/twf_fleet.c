@@ -39,8 +39,11 @@ dds_entity_t twf_estimate_writer_create(dds_entity_t pp, const twf_config *cfg, 
   if (wr < 0 || log == NULL || dds_get_guid(wr, &g) != DDS_RETCODE_OK)
     return wr;
   /* the writer's GUID is what readers see (dds_get_matched_publication_data) */
-  fprintf(log, "tiltwin-twin: shard %u/%u, %s (ownership strength %d), estimate writer ", cfg->shard.index,
-          cfg->shard.count, cfg->standby ? "standby" : "primary", c.strength);
+  if (cfg->shard.count > 0)
+    fprintf(log, "tiltwin-twin: shard %u/%u", cfg->shard.index, cfg->shard.count);
+  else
+    fprintf(log, "tiltwin-twin: every vehicle (no --shard)");
+  fprintf(log, ", %s (ownership strength %d), estimate writer ", cfg->standby ? "standby" : "primary", c.strength);
   for (int k = 0; k < 16; k++)
     fprintf(log, "%02x", g.v[k]);
   fprintf(log, "\n");

@@ -11,13 +11,18 @@
 #      the whole run; README.md); all of it for
 #      the twin with the loopback configuration, with Internal/WriteBatch
 #      added (the twin's writes only; everything else keeps the plain one),
-#      and with WriteBatch and two worker threads (--threads 2);
+#      and with WriteBatch and two worker threads (--threads 2); and as from
+#      site gateways (tw_loadgen --gateway: 100 vehicles a batch, WriteBatch
+#      on both sides: twin config "gateway"); tw_loadgen times every 10th
+#      vehicle (--timed-every), every vehicle's estimates are counted;
 #   3. alert latency: tiltwin-twin + tiltwin-monitor, tw_loadgen replays the
 #      slope_tipover states ALERT_RUNS times; again with the monitor's alert
 #      log on tmpfs (/dev/shm) to show what its fsync costs;
 #   4. ddsperf again; then the table of medians (tw_benchreport);
 #   5. the twin's engine alone on the same load, without DDS (tw_engine_replay):
-#      the per-sample cost that bounds the fleet one core can serve.
+#      the per-sample cost that bounds the fleet one core can serve;
+#   6. last line, issue 17's summary (tw_benchreport summary): "fleet:
+#      kept_up=N batched_kept_up=M twin_us_per_sample=X ...".
 # usage: bench_system.sh BUILD_DIR [OUT_DIR]
 # Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (10 s),
 # TILTWIN_BENCH_FLEETS ("10 100 250 500 1000 2000 5000"), TILTWIN_BENCH_ALERT_RUNS (20),
@@ -64,7 +69,8 @@ DDS="--dds-tag $TAG"
 # (tiltwin-twin flushes its estimates after each batch it takes, so a
 # batch's estimates leave in a few large messages instead of one each).
 WRITEBATCH="<Internal><WriteBatch>true</WriteBatch></Internal>"
-TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default writebatch threads2"}
+TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default writebatch threads2 gateway"}
+GATEWAY=100 # vehicles per gateway batch (config "gateway")
 ONLY=${TILTWIN_BENCH_ONLY:-all}
 
 PIDS=""
@@ -148,10 +154,11 @@ ddsperf_ping() {
 # usage: fleet_run N RUN CONFIG
 fleet_run() {
   n=$1 r=$2 base="$OUT/fleet-$3-$1-$2"
-  twin_uri=$CYCLONEDDS_URI twin_args=""
+  twin_uri=$CYCLONEDDS_URI twin_args="" lg_uri=$CYCLONEDDS_URI lg_args=""
   case $3 in
     writebatch) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" ;;
     threads2) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" twin_args="--threads 2" ;;
+    gateway) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" lg_uri=$twin_uri lg_args="--gateway $GATEWAY" ;;
   esac
   # The twin's counters every 0.5 s, time-stamped, to cut them to the window.
   rm -f "$base.fifo"
@@ -164,8 +171,8 @@ fleet_run() {
   PIDS="$PIDS $tp $sp"
   t0=$(now_s)
   j0=$(cpu_jiffies)
-  "$LOADGEN" --states "$OUT/paper_obstacle.jsonl" --vehicles "$n" --window "$WINDOW" --domain "$DOMAIN" $DDS \
-    >"$base.loadgen.json" 2>"$base.loadgen.txt"
+  CYCLONEDDS_URI=$lg_uri "$LOADGEN" --states "$OUT/paper_obstacle.jsonl" --vehicles "$n" --window "$WINDOW" \
+    --domain "$DOMAIN" $DDS $lg_args >"$base.loadgen.json" 2>"$base.loadgen.txt"
   lrc=$?
   cpu=$(cpu_of "$tp")
   wall=$(awk -v a="$t0" -v b="$(now_s)" 'BEGIN { print b - a }')
@@ -259,3 +266,6 @@ echo
 "$REPORT" table "$RESULTS"
 cat "$OUT/engine.txt"
 echo "(raw results: $RESULTS)"
+# tw_engine_replay's "per sample  9.88 us (wall, one thread) ..." line
+engine_us=$(awk '$1 == "per" && $2 == "sample" { print $3; exit }' "$OUT/engine.txt")
+"$REPORT" summary "$RESULTS" "${engine_us:-0}"

@@ -490,16 +490,45 @@ static int print_window(const char *stats_path, const char *loadgen_path)
   return 0;
 }
 
+/* The largest size of series `label` that every run kept up (0: none). */
+static double best_kept(results *r, const char *label)
+{
+  double sizes[MAX_FLEETS], best = 0;
+  int s = series_of(r, label), kept, runs;
+  size_t m = fleet_sizes(r, s, sizes);
+  for (size_t i = 0; i < m; i++) {
+    count_kept(r, s, sizes[i], &kept, &runs);
+    if (runs > 0 && kept == runs && sizes[i] > best)
+      best = sizes[i];
+  }
+  return best;
+}
+
+/* Issue 17's one summary line: the largest fleets kept up one datagram per
+ * state (series "default") and batched (series "gateway"), the twin's CPU
+ * per sample at 1000 vehicles, the engine's alone (engine_us, from
+ * tw_engine_replay), the state-to-estimate latency at 250 vehicles, and
+ * ddsperf's round trip in the same run (listener, as fast as it goes). */
+static void print_summary(results *r, double engine_us)
+{
+  int s = series_of(r, "default");
+  printf("fleet: kept_up=%.0f batched_kept_up=%.0f twin_us_per_sample=%.2f engine_us_per_sample=%.2f "
+         "est_p50_us=%.1f est_p99_us=%.1f ddsperf_p50_us=%.1f ddsperf_p99_us=%.1f\n",
+         best_kept(r, "default"), best_kept(r, "gateway"), median_of(r, s, 1000, g_usw), engine_us,
+         median_of(r, s, 250, g_med), median_of(r, s, 250, g_p99), r->nping[0] ? ping_stat(r, 0, 0) : NAN,
+         r->nping[0] ? ping_stat(r, 0, 1) : NAN);
+}
+
 static void usage(FILE *f)
 {
   fprintf(f, "usage: tw_benchreport table RESULTS.jsonl | check RESULTS.jsonl N [TWIN_CONFIG] |"
-             " window TWIN_STATS LOADGEN.json\n"
+             " window TWIN_STATS LOADGEN.json | summary RESULTS.jsonl ENGINE_US\n"
              "       tw_benchreport --help | --version\n");
 }
 
 int main(int argc, char **argv)
 {
-  static const char *const commands[] = {"table", "check", "window", NULL};
+  static const char *const commands[] = {"table", "check", "window", "summary", NULL};
   static results r;
   long long n;
   int status, cmd = twb_cli_subcommand(PROG, argc, argv, commands, usage, &status);
@@ -507,12 +536,19 @@ int main(int argc, char **argv)
     return status;
   if (cmd == 2 && argc == 4)
     return print_window(argv[2], argv[3]);
-  if (!((cmd == 0 && argc == 3) || (cmd == 1 && (argc == 4 || argc == 5)))) {
+  if (!((cmd == 0 && argc == 3) || (cmd == 1 && (argc == 4 || argc == 5)) || (cmd == 3 && argc == 4))) {
     fprintf(stderr, PROG " %s: wrong number of arguments (see --help)\n", argv[1]);
     return TWB_CLI_BAD;
   }
   if (load(argv[2], &r) != 0)
     return TWB_CLI_BAD;
+  if (cmd == 3) {
+    double engine_us;
+    if (twb_cli_number(PROG " summary", "ENGINE_US", argv[3], 0.0, 1e6, &engine_us) != 0)
+      return TWB_CLI_BAD;
+    print_summary(&r, engine_us);
+    return 0;
+  }
   if (cmd == 1) {
     int kept, runs;
     if (twb_cli_whole(PROG " check", "N", argv[3], 1, 1000000, &n) != 0)

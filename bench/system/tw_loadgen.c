@@ -1,9 +1,14 @@
 /* tw_loadgen: the system benchmark's load generator. Replays recorded plant
  * states over DDS (ChassisState) and measures what comes back:
- *   fleet mode: N vehicles at RATE Hz each (distinct ids, staggered phases,
- *     fresh seq and t_ns); TwinEstimates matched by (vehicle_id, state_seq)
- *     give the latency from dds_write of the state to the estimate's arrival,
- *     and the share of the measured window's states that got an estimate;
+ *   fleet mode: N vehicles at RATE Hz each (distinct ids, fresh seq and
+ *     t_ns), one datagram per state as N separate machines would send them
+ *     (staggered phases), or with --gateway G as site gateways would: groups
+ *     of G vehicles due at once, flushed together (with Internal/WriteBatch
+ *     in the configuration: one message per group). TwinEstimates matched by
+ *     (vehicle_id, state_seq) give the latency from dds_write of the state to
+ *     the estimate's arrival for every --timed-every'th vehicle (a sample:
+ *     timing them all cost the generator more than the twin), and the share
+ *     of the measured window's states, of all vehicles, that got an estimate;
  *   alert mode: one vehicle's recording (a tip-over) replayed RUNS times
  *     under fresh ids; Alerts matched by raise_t_ns give the latency from
  *     dds_write of that state to the alert's arrival.
@@ -31,6 +36,7 @@
 #include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
+#include "tw_shard.h"
 
 #define RING 256          /* per-vehicle write times kept: 2.56 s at 100 Hz */
 #define RX_BATCH 64       /* samples per dds_take in the listeners */
@@ -55,7 +61,9 @@ typedef struct options {
   double window_s;     /* s, the measured window */
   double drain_s;      /* s waited after the last write for late answers */
   double match_s;      /* s to wait for the readers to appear */
-  uint32_t readers;    /* ChassisState readers to wait for */
+  uint32_t readers;    /* ChassisState readers to wait for, per bucket writer */
+  uint32_t gateway;    /* vehicles per gateway batch; 0: one datagram per state */
+  uint32_t timed_every; /* the latency of every this many'th vehicle is timed */
 } options;
 
 /* Write time of one state, readable from the listener thread (a seqlock:
@@ -66,8 +74,8 @@ typedef struct slot {
 } slot;
 
 typedef struct fleet_rx {
-  slot *ring;                      /* vehicles * RING */
-  uint32_t id_base, vehicles;
+  slot *ring;                      /* timed vehicles * RING */
+  uint32_t id_base, vehicles, timed_every;
   uint64_t first_seq, last_seq;    /* the measured window's states */
   uint32_t *lat_ns;                /* latencies of the window's estimates */
   size_t lat_cap;
@@ -128,16 +136,19 @@ static void usage(FILE *f)
   fprintf(f,
           "usage: tw_loadgen --states PLANT_LOG [--mode fleet|alert] [--vehicles N] [--id-base ID]\n"
           "                  [--rate HZ] [--warmup S] [--window S] [--drain S] [--runs R]\n"
-          "                  [--match-timeout S] [--readers K] %s\n"
+          "                  [--match-timeout S] [--readers K] [--gateway G] [--timed-every M] %s\n"
           "Replays the recorded ChassisStates over DDS; fleet mode times TwinEstimates, alert mode\n"
-          "times Alerts. One JSON line of results on stdout.\n",
+          "times Alerts. One JSON line of results on stdout.\n"
+          "--gateway G: send the fleet in batches of G vehicles (default 0: one datagram per state).\n"
+          "--timed-every M: time the estimates of every M'th vehicle (default 10).\n",
           tw_dds_usage());
 }
 
 #define PROG "tw_loadgen"
 
 enum { OPT_STATES = 's', OPT_MODE = 'm', OPT_VEHICLES = 'n', OPT_ID_BASE = 'i', OPT_RUNS = 'R', OPT_READERS = 'k',
-       OPT_RATE = 'r', OPT_WARMUP = 'w', OPT_WINDOW = 'W', OPT_DRAIN = 'd', OPT_MATCH = 'M' };
+       OPT_RATE = 'r', OPT_WARMUP = 'w', OPT_WINDOW = 'W', OPT_DRAIN = 'd', OPT_MATCH = 'M', OPT_GATEWAY = 'g',
+       OPT_TIMED = 't' };
 
 static const struct option long_options[] = {
   {"states", required_argument, NULL, OPT_STATES},       {"mode", required_argument, NULL, OPT_MODE},
@@ -145,7 +156,8 @@ static const struct option long_options[] = {
   {"runs", required_argument, NULL, OPT_RUNS},           {"readers", required_argument, NULL, OPT_READERS},
   {"rate", required_argument, NULL, OPT_RATE},           {"warmup", required_argument, NULL, OPT_WARMUP},
   {"window", required_argument, NULL, OPT_WINDOW},       {"drain", required_argument, NULL, OPT_DRAIN},
-  {"match-timeout", required_argument, NULL, OPT_MATCH}, TWB_CLI_LONG_OPTIONS,
+  {"match-timeout", required_argument, NULL, OPT_MATCH}, {"gateway", required_argument, NULL, OPT_GATEWAY},
+  {"timed-every", required_argument, NULL, OPT_TIMED},   TWB_CLI_LONG_OPTIONS,
   TW_DDS_LONG_OPTIONS,                                   {NULL, 0, NULL, 0}};
 
 static int parse_num(const char *opt, double lo, double hi, double *out)
@@ -184,6 +196,8 @@ static int apply_option(void *user, int c)
   case OPT_WINDOW: return parse_num("--window", 0.01, 3600.0, &o->window_s);
   case OPT_DRAIN: return parse_num("--drain", 0.0, 60.0, &o->drain_s);
   case OPT_MATCH: return parse_num("--match-timeout", 0.1, 600.0, &o->match_s);
+  case OPT_GATEWAY: return parse_count("--gateway", 0, MAX_VEHICLES, &o->gateway);
+  case OPT_TIMED: return parse_count("--timed-every", 1, MAX_VEHICLES, &o->timed_every);
   default: return tw_dds_cli_option(PROG, &o->dds, c, optarg);
   }
 }
@@ -211,7 +225,7 @@ static int parse_args(options *o, int argc, char **argv)
   tw_dds_opts_default(&dds);
   *o = (options){.dds = dds, .mode = MODE_FLEET, .vehicles = 10, .id_base = 1000, .runs = 10,
                  .rate_hz = 100.0, .warmup_s = 2.0, .window_s = 10.0, .drain_s = 1.0, .match_s = 20.0,
-                 .readers = 1};
+                 .readers = 1, .gateway = 0, .timed_every = 10};
   if ((rc = twb_cli_parse(PROG, argc, argv, long_options, usage, apply_option, o, NULL)) != 0)
     return rc;
   return check_options(o) == 0 ? 0 : TWB_CLI_BAD;
@@ -219,17 +233,39 @@ static int parse_args(options *o, int argc, char **argv)
 
 /* ------------------------------------------------------------ DDS helpers */
 
-/* Waits until `wr` has at least `readers` matched readers and `rd` at least
- * one matched writer. 0, or -1 on timeout or signal. */
-static int wait_matched(dds_entity_t wr, dds_entity_t rd, uint32_t readers, double timeout_s)
+/* Makes the state writers of vehicles [id0, id0 + n) (one per bucket:
+ * each vehicle's states go out in its shard bucket's partition). 0, or the
+ * first negative DDS return code. */
+static dds_return_t make_writers(tw_bucket_writers *bw, uint32_t id0, uint32_t n)
+{
+  for (uint32_t i = 0; i < n && i < TW_SHARD_BUCKETS; i++) {
+    dds_entity_t wr = tw_bucket_writer(bw, id0 + i);
+    if (wr < 0)
+      return wr;
+  }
+  return 0;
+}
+
+/* True when every writer made in bw has at least `readers` matched readers. */
+static bool writers_matched(const tw_bucket_writers *bw, uint32_t readers)
+{
+  dds_publication_matched_status_t pm;
+  for (uint32_t k = 0; k < TW_SHARD_BUCKETS; k++)
+    if (bw->wr[k] > 0 && (dds_get_publication_matched_status(bw->wr[k], &pm) < 0 || pm.current_count < readers))
+      return false;
+  return true;
+}
+
+/* Waits until every writer of bw has at least `readers` matched readers
+ * and `rd` at least one matched writer. 0, or -1 on timeout or signal. */
+static int wait_matched(const tw_bucket_writers *bw, dds_entity_t rd, uint32_t readers, double timeout_s)
 {
   int64_t end = mono_ns() + (int64_t)(timeout_s * 1e9);
-  dds_publication_matched_status_t pm;
   dds_subscription_matched_status_t sm;
   while (!stop_flag && mono_ns() < end) {
-    if (dds_get_publication_matched_status(wr, &pm) < 0 || dds_get_subscription_matched_status(rd, &sm) < 0)
+    if (dds_get_subscription_matched_status(rd, &sm) < 0)
       return -1;
-    if (pm.current_count >= readers && sm.current_count >= 1)
+    if (sm.current_count >= 1 && writers_matched(bw, readers))
       return 0;
     dds_sleepfor(DDS_MSECS(10));
   }
@@ -262,7 +298,12 @@ static void fleet_account(fleet_rx *x, const tiltwin_TwinEstimate *e, int64_t no
     atomic_fetch_add(&x->foreign, 1);
     return;
   }
-  s = &x->ring[(size_t)v * RING + e->state_seq % RING];
+  if (e->state_seq < x->first_seq || e->state_seq > x->last_seq)
+    return;
+  atomic_fetch_add(&x->received, 1);
+  if (v % x->timed_every != 0)
+    return;
+  s = &x->ring[(size_t)(v / x->timed_every) * RING + e->state_seq % RING];
   s1 = atomic_load(&s->seq);
   t = atomic_load(&s->t);
   s2 = atomic_load(&s->seq);
@@ -270,9 +311,6 @@ static void fleet_account(fleet_rx *x, const tiltwin_TwinEstimate *e, int64_t no
     atomic_fetch_add(&x->unmatched, 1); /* older than the ring, or not ours */
     return;
   }
-  if (e->state_seq < x->first_seq || e->state_seq > x->last_seq)
-    return;
-  atomic_fetch_add(&x->received, 1);
   size_t i = atomic_fetch_add(&x->lat_n, 1);
   if (i < x->lat_cap)
     x->lat_ns[i] = (uint32_t)((now - t) > 0xffffffffLL ? 0xffffffffLL : (now - t));
@@ -308,7 +346,8 @@ static void on_estimates(dds_entity_t rd, void *arg)
 }
 
 typedef struct sender {
-  dds_entity_t wr;
+  tw_bucket_writers *bw; /* the vehicles' writers, by bucket */
+  uint32_t gateway;    /* vehicles per batch, 0: none */
   const lg_record *rec;
   int64_t period_ns;   /* ns between two samples of one vehicle */
   int64_t t0_mono;     /* ns, CLOCK_MONOTONIC of cycle 0, vehicle 0 */
@@ -317,13 +356,24 @@ typedef struct sender {
   int64_t late_max_ns; /* worst lateness of a write behind its due time */
 } sender;
 
+/* The phase of vehicle v of n within a period: staggered one by one, or
+ * with gateways by groups of s->gateway, a group's vehicles all at once. */
+static int64_t phase_ns(const sender *s, uint32_t v, uint32_t n)
+{
+  if (s->gateway == 0)
+    return (int64_t)v * s->period_ns / n;
+  uint32_t groups = (n + s->gateway - 1) / s->gateway;
+  return (int64_t)(v / s->gateway) * s->period_ns / groups;
+}
+
 /* Writes sample `k` (seq k+1) of the vehicle with index v of n at its due
  * time, after recording the write time in *sl (fleet mode) or *wt (alert
- * mode) when not NULL. */
+ * mode) when not NULL; the last of a gateway's group flushes the batch. */
 static void send_one(sender *s, slot *sl, _Atomic int64_t *wt, uint32_t id, uint32_t v, uint32_t n, uint64_t k)
 {
   tiltwin_ChassisState st = s->rec->state[((size_t)v * s->rec->n / n + k) % s->rec->n];
-  int64_t offset = (int64_t)k * s->period_ns + (int64_t)v * s->period_ns / n, due = s->t0_mono + offset, now;
+  int64_t offset = (int64_t)k * s->period_ns + phase_ns(s, v, n), due = s->t0_mono + offset, now;
+  dds_entity_t wr = tw_bucket_writer(s->bw, id);
   if (due - mono_ns() > SLEEP_MIN_NS)
     sleep_until(due);
   st.vehicle_id = id;
@@ -338,19 +388,22 @@ static void send_one(sender *s, slot *sl, _Atomic int64_t *wt, uint32_t id, uint
   }
   if (wt != NULL)
     atomic_store(wt, now);
-  if (dds_write(s->wr, &st) != DDS_RETCODE_OK)
+  if (wr < 0 || dds_write(wr, &st) != DDS_RETCODE_OK)
     s->write_errors++;
   else
     s->sent++;
+  if (s->gateway > 0 && ((v + 1) % s->gateway == 0 || v + 1 == n))
+    tw_bucket_writers_flush(s->bw);
   if (now - due > s->late_max_ns)
     s->late_max_ns = now - due;
   s->late += now - due > s->period_ns;
 }
 
-static void sender_start(sender *s, dds_entity_t wr, const lg_record *rec, double rate_hz)
+static void sender_start(sender *s, tw_bucket_writers *bw, uint32_t gateway, const lg_record *rec, double rate_hz)
 {
   memset(s, 0, sizeof *s);
-  s->wr = wr;
+  s->bw = bw;
+  s->gateway = gateway;
   s->rec = rec;
   s->period_ns = (int64_t)llround(1e9 / rate_hz);
   s->t0_mono = mono_ns() + DDS_MSECS(10);
@@ -406,6 +459,8 @@ static int fleet_report(const options *o, const sender *s, fleet_rx *x, uint64_t
     lat[i] = x->lat_ns[i];
   cJSON_AddStringToObject(r, "mode", "fleet");
   cJSON_AddNumberToObject(r, "vehicles", o->vehicles);
+  cJSON_AddNumberToObject(r, "gateway", o->gateway);
+  cJSON_AddNumberToObject(r, "timed_vehicles", (o->vehicles + o->timed_every - 1) / o->timed_every);
   cJSON_AddNumberToObject(r, "rate_hz", 1e9 / (double)s->period_ns);
   cJSON_AddNumberToObject(r, "window_s", o->window_s);
   cJSON_AddNumberToObject(r, "states_sent", (double)window_sent);
@@ -430,43 +485,48 @@ static int fleet_report(const options *o, const sender *s, fleet_rx *x, uint64_t
 static void send_cycles(sender *s, fleet_rx *x, uint32_t n, uint32_t id_base, uint64_t k0, uint64_t k1)
 {
   for (uint64_t k = k0; k < k1 && !stop_flag; k++)
-    for (uint32_t v = 0; v < n; v++)
-      send_one(s, &x->ring[(size_t)v * RING + (k + 1) % RING], NULL, id_base + v, v, n, k);
+    for (uint32_t v = 0; v < n; v++) {
+      slot *sl = v % x->timed_every == 0 ? &x->ring[(size_t)(v / x->timed_every) * RING + (k + 1) % RING] : NULL;
+      send_one(s, sl, NULL, id_base + v, v, n, k);
+    }
 }
 
 static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
 {
-  fleet_rx x = {.id_base = o->id_base, .vehicles = o->vehicles};
+  fleet_rx x = {.id_base = o->id_base, .vehicles = o->vehicles, .timed_every = o->timed_every};
+  uint32_t timed = (o->vehicles + o->timed_every - 1) / o->timed_every;
+  tw_bucket_writers bw;
   sender s;
   dds_entity_t wr, rd;
   uint64_t kw, km, sent_before;
   int64_t t_start, t_window;
   double c0;
   int rc = 1;
-  x.ring = calloc((size_t)o->vehicles * RING, sizeof *x.ring);
-  sender_start(&s, 0, rec, o->rate_hz);
+  x.ring = calloc((size_t)timed * RING, sizeof *x.ring);
+  tw_bucket_writers_init(&bw, pp, TW_TOPIC_STATE);
+  sender_start(&s, &bw, o->gateway, rec, o->rate_hz);
   kw = (uint64_t)llround(o->warmup_s * 1e9 / (double)s.period_ns);
   km = (uint64_t)llround(o->window_s * 1e9 / (double)s.period_ns);
   x.first_seq = kw + 1;
   x.last_seq = kw + km;
-  x.lat_cap = (size_t)(km * o->vehicles);
+  x.lat_cap = (size_t)(km * timed);
   x.lat_ns = malloc(x.lat_cap * sizeof *x.lat_ns);
   if (x.ring == NULL || x.lat_ns == NULL) {
     fprintf(stderr, "tw_loadgen: out of memory for %u vehicles\n", (unsigned)o->vehicles);
     goto free_mem;
   }
-  wr = tw_endpoint_create(pp, TW_TOPIC_STATE, TW_ROLE_WRITER, 0, NULL);
+  wr = make_writers(&bw, o->id_base, o->vehicles);
   rd = make_reader(pp, TW_TOPIC_ESTIMATE, on_estimates, &x);
   if (wr < 0 || rd < 0) {
-    fprintf(stderr, "tw_loadgen: cannot create the state writer or estimate reader: %s\n",
+    fprintf(stderr, "tw_loadgen: cannot create the state writers or estimate reader: %s\n",
             dds_strretcode(wr < 0 ? wr : rd));
     goto free_mem;
   }
-  if (wait_matched(wr, rd, o->readers, o->match_s) != 0)
+  if (wait_matched(&bw, rd, o->readers, o->match_s) != 0)
     goto delete_endpoints;
   t_start = mono_ns();
   c0 = cpu_s();
-  sender_start(&s, wr, rec, o->rate_hz);
+  sender_start(&s, &bw, o->gateway, rec, o->rate_hz);
   send_cycles(&s, &x, o->vehicles, o->id_base, 0, kw);
   sent_before = s.sent;
   t_window = mono_ns();
@@ -483,7 +543,6 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
 delete_endpoints:
   if (rd > 0)
     (void)dds_delete(rd);
-  (void)dds_delete(wr);
 free_mem:
   free(x.lat_ns);
   free(x.ring);
@@ -551,7 +610,7 @@ static void alert_run(const options *o, sender *s, alert_rx *x, uint32_t run, ui
   }
   for (int k = 0; k < TIMED_KINDS; k++)
     atomic_store(&x->seen[k], 0);
-  sender_start(s, s->wr, s->rec, o->rate_hz);
+  sender_start(s, s->bw, 0, s->rec, o->rate_hz);
   atomic_store(&x->run, run);
   atomic_store(&x->t0_ns, s->t0_data);
   atomic_store(&x->vehicle, id);
@@ -560,7 +619,7 @@ static void alert_run(const options *o, sender *s, alert_rx *x, uint32_t run, ui
   sleep_until(mono_ns() + (int64_t)(o->drain_s * 1e9));
   /* The vehicle leaves: twin and monitor may forget it. */
   tiltwin_ChassisState key = {.vehicle_id = id};
-  (void)dds_unregister_instance(s->wr, &key);
+  (void)dds_unregister_instance(tw_bucket_writer(s->bw, id), &key);
 }
 
 /* Adds the values of field `off` of kind `kind`'s hits, in us, as array `key`,
@@ -619,6 +678,7 @@ static int alert_report(const options *o, const alert_rx *x)
 static int run_alerts(const options *o, dds_entity_t pp, const lg_record *rec)
 {
   alert_rx x = {.n = rec->n};
+  tw_bucket_writers bw;
   sender s;
   dds_entity_t wr, rd, erd = 0;
   int rc = 1;
@@ -632,9 +692,10 @@ static int run_alerts(const options *o, dds_entity_t pp, const lg_record *rec)
     fprintf(stderr, "tw_loadgen: out of memory\n");
     goto free_mem;
   }
-  sender_start(&s, 0, rec, o->rate_hz);
+  tw_bucket_writers_init(&bw, pp, TW_TOPIC_STATE);
+  sender_start(&s, &bw, 0, rec, o->rate_hz);
   x.period_ns = s.period_ns;
-  wr = tw_endpoint_create(pp, TW_TOPIC_STATE, TW_ROLE_WRITER, 0, NULL);
+  wr = make_writers(&bw, o->id_base, o->runs);
   rd = make_reader(pp, TW_TOPIC_ALERT, on_alerts, &x);
   erd = make_reader(pp, TW_TOPIC_ESTIMATE, on_run_estimates, &x);
   if (wr < 0 || rd < 0 || erd < 0) {
@@ -642,9 +703,8 @@ static int run_alerts(const options *o, dds_entity_t pp, const lg_record *rec)
             dds_strretcode(wr < 0 ? wr : rd < 0 ? rd : erd));
     goto free_mem;
   }
-  if (wait_matched(wr, rd, o->readers, o->match_s) != 0)
+  if (wait_matched(&bw, rd, o->readers, o->match_s) != 0)
     goto delete_endpoints;
-  s.wr = wr;
   for (uint32_t r = 0; r < o->runs && !stop_flag; r++)
     alert_run(o, &s, &x, r, o->id_base + r);
   (void)dds_delete(rd);
@@ -656,7 +716,6 @@ delete_endpoints:
     (void)dds_delete(rd);
   if (erd > 0)
     (void)dds_delete(erd);
-  (void)dds_delete(wr);
 free_mem:
   free(x.hit);
   free(x.ecomp);
