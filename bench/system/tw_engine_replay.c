@@ -5,7 +5,8 @@
  * at 100 Hz that one core could serve at that cost: the ceiling tiltwin-twin
  * cannot pass, whatever DDS does. Also prints a checksum of every estimate
  * (all but compute_ns), to show that a change to the engine left its
- * results as they were.
+ * results as they were; the checksum has a run of its own, outside the
+ * timed ones (hashing every estimate cost about a tenth of the engine).
  * usage: tw_engine_replay PLANT_LOG [VEHICLES [CHASSIS]] (bench_system.sh runs it) */
 #include <getopt.h>
 #include <math.h>
@@ -58,8 +59,9 @@ static double now_s(void)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* One replay of the whole recording for `vehicles` vehicles on a new engine. */
-static int replay(const twm_chassis *c, const lg_record *rec, unsigned vehicles, run_cost *out)
+/* One replay of the whole recording for `vehicles` vehicles on a new
+ * engine; with hash, the checksum of its estimates into out->checksum. */
+static int replay(const twm_chassis *c, const lg_record *rec, unsigned vehicles, int hash, run_cost *out)
 {
   twt_config cfg = twt_default_config();
   twt_engine *e;
@@ -84,7 +86,7 @@ static int replay(const twm_chassis *c, const lg_record *rec, unsigned vehicles,
       s.vehicle_id = 1000 + v;
       s.seq = step + 1;
       s.t_ns = (int64_t)step * period + (int64_t)v * period / vehicles + period;
-      if (twt_engine_process(e, &s, &est, NULL) == 0)
+      if (twt_engine_process(e, &s, &est, NULL) == 0 && hash)
         sum = fold_estimate(sum, &est);
     }
   double wall = now_s() - t0;
@@ -148,7 +150,7 @@ int main(int argc, char **argv)
   char err[512];
   lg_record rec;
   twm_chassis c;
-  run_cost r[RUNS];
+  run_cost r[RUNS], check;
   int rc = parse_args(argc, argv, &log, &vehicles, &chassis);
   if (rc != 0)
     return rc == 1 ? 0 : TWB_CLI_BAD;
@@ -156,19 +158,19 @@ int main(int argc, char **argv)
     fprintf(stderr, "tw_engine_replay: %s\n", err);
     return 2;
   }
-  for (int i = 0; i < RUNS; i++)
-    if (replay(&c, &rec, (unsigned)vehicles, &r[i]) != 0) {
+  for (int i = -1; i < RUNS; i++)
+    if (replay(&c, &rec, (unsigned)vehicles, i < 0, i < 0 ? &check : &r[i]) != 0) {
       lg_record_free(&rec);
       return 1;
     }
   double total = median_field(r, offsetof(run_cost, us_total));
-  printf("tw_engine_replay: twt_engine alone, %lld vehicles x %zu recorded states (%s), medians of %d runs\n", vehicles,
-         rec.n, log, RUNS);
+  printf("tw_engine_replay: twt_engine alone, %lld vehicles x %zu recorded states (%s), medians of %d runs\n"
+         "  (the checksum from a run of its own, untimed)\n", vehicles, rec.n, log, RUNS);
   printf("  per sample %8.2f us (wall, one thread)", total);
   for (int k = 0; k < 4; k++)
     printf("  %s %.2f", stage[k], median_field(r, offsetof(run_cost, us_stage) + (size_t)k * sizeof(double)));
   printf(" us\n  samples that ran a prediction: %.1f %%\n", 100.0 * median_field(r, offsetof(run_cost, predicted)));
-  printf("  estimates checksum %016llx (FNV-1a, all fields but compute_ns)\n", (unsigned long long)r[0].checksum);
+  printf("  estimates checksum %016llx (FNV-1a, all fields but compute_ns)\n", (unsigned long long)check.checksum);
   printf("  one core at this cost serves at most %.0f vehicles at %.0f Hz (goal: 1000)\n", 1e6 / total / RATE_HZ, RATE_HZ);
   lg_record_free(&rec);
   return 0;
