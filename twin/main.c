@@ -454,6 +454,7 @@ static int run(twin *t, const options *o)
     if (t->w[k]->started)
       pthread_join(t->w[k]->thread, NULL);
     snapshot_counters(t->w[k]); /* the final counters (the thread is gone) */
+    twf_gate_print(&t->w[k]->gate, k, stderr);
   }
   return rc == 0 ? 0 : -1;
 }

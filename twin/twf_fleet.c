@@ -9,6 +9,10 @@
 
 #define USER_DATA_FMT "tiltwin-twin shard=%u/%u strength=%d"
 #define WATCH_BATCH 16
+/* After a stall, estimates are computed but not published this long: half a
+ * state deadline, far below the estimate deadline, far above the few ms the
+ * queued states take to drain. */
+#define TWF_STALL_QUIET_NS (TW_QOS_STATE_DEADLINE_NS / 2)
 
 twf_config twf_default_config(void)
 {
@@ -67,12 +71,16 @@ void twf_gate_tick(twf_gate *g, int64_t now_ns, FILE *log, int worker)
   g->last_ns = now_ns;
   if (gap <= g->stall_ns)
     return;
-  /* Readers gave this twin's vehicles to the standby after one lease. They
-   * come back with the first estimate it sends, which may be one its writer
-   * still held from before the stall (a retransmit): staying quiet now would
-   * leave them without estimates, so it goes on at once, and the readers'
-   * time check drops those old ones (docs/twin.md, "Fleets"). */
+  /* Readers gave this twin's vehicles to the standby after one lease. What
+   * its reader takes first now are states queued during the stall, which the
+   * standby has estimated already: computed, not published, for a moment
+   * (the socket's backlog drains in a few ms). Not for the warm-up: the
+   * vehicles come back with the first estimate its writer sends, and that
+   * may be one it still held from before the stall (a retransmit); a long
+   * quiet time would leave them without estimates (docs/twin.md "Fleets"). */
   g->stalls++;
+  if (g->open_ns < now_ns + TWF_STALL_QUIET_NS)
+    g->open_ns = now_ns + TWF_STALL_QUIET_NS;
   if (log != NULL)
     fprintf(log, "tiltwin-twin: worker %d stalled for %.3f s (stopped or starved)\n", worker, (double)gap * 1e-9);
 }
@@ -83,6 +91,13 @@ bool twf_gate_pass(twf_gate *g)
     return true;
   g->held_back++;
   return false;
+}
+
+void twf_gate_print(const twf_gate *g, int worker, FILE *log)
+{
+  if (g->held_back > 0 || g->stalls > 0)
+    fprintf(log, "tiltwin-twin: worker %d: %llu estimates held back in the warm-up, %llu stalls\n", worker,
+            (unsigned long long)g->held_back, (unsigned long long)g->stalls);
 }
 
 /* ------------------------------------------------------------ the watch */

@@ -36,7 +36,7 @@ dds_entity_t twf_estimate_writer_create(dds_entity_t pp, const twf_config *cfg, 
 
 /* The warm-up gate of one worker thread: closed for the warm-up after the
  * start, so a restarted primary takes its vehicles back from the standby
- * only once its own history is warm. */
+ * only once its own history is warm; and briefly after a stall. */
 typedef struct twf_gate {
   int64_t stall_ns;    /* a loop gap longer than this is a stall (the estimate lease) */
   int64_t last_ns;     /* monotonic time the loop last ran, ns */
@@ -50,12 +50,16 @@ void twf_gate_init(twf_gate *g, const twf_config *cfg, int64_t now_ns);
 
 /* Called once per loop of the worker at monotonic now_ns: a gap since the
  * last call longer than the estimate lease (the process was stopped or
- * starved: readers have handed its vehicles to the standby) is counted and
- * said on log (may be NULL). */
+ * starved: readers have handed its vehicles to the standby) is counted, said
+ * on log (may be NULL), and closes the gate for 50 ms, so that the states
+ * queued meanwhile are not published again after the standby's. */
 void twf_gate_tick(twf_gate *g, int64_t now_ns, FILE *log, int worker);
 
 /* True when estimates may be published now; counts one held back when not. */
 bool twf_gate_pass(twf_gate *g);
+
+/* One line on log with the gate's counts (nothing when both are 0). */
+void twf_gate_print(const twf_gate *g, int worker, FILE *log);
 
 /* The watch over the other twins (DCPSPublication, the builtin topic). */
 typedef struct twf_watch twf_watch;

@@ -101,8 +101,9 @@ sleep 1.5
 kill -CONT "$P0B"
 echo "SIGCONT shard 0's primary"
 sleep 1.5
-# a configuration error: a second primary for shard 0, for a moment
-sys_start dup onT $TWIN --shard 0/2
+# a configuration error: a second primary for shard 0, for a moment (in its
+# warm-up all along: it is there to be reported, not to win vehicles by GUID)
+sys_start dup onT $TWIN --shard 0/2 --warmup 10
 DUP=$PROC_LAST
 wait_until 5 grep -q "shard configuration error" "$WORK/dup.err" || fail "the second primary did not report the first"
 wait_until 5 grep -q "shard configuration error" "$WORK/p0b.err" ||
