@@ -231,8 +231,8 @@ static void publish(worker *w, const tiltwin_ChassisState *s, int64_t taken_ns)
   int rc = twt_engine_process(w->engine, s, &w->est, NULL);
   if (rc != 0)
     return; /* rejected or unusable: counted by the engine */
-  if (!twf_gate_pass(&w->gate))
-    return; /* warming up: the history grows, readers still have the standby */
+  if (!twf_gate_pass(&w->gate, &w->est))
+    return; /* warming up (the history grows, readers still have the standby), or a standby's new vehicle */
   dds_return_t r = dds_write_ts(w->t->est_wr, &w->est, s->t_ns);
   if (r == DDS_RETCODE_OK)
     twh_hist_observe(&w->latency, (double)(mono_ns() - taken_ns) * 1e-9);

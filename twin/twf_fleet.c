@@ -61,6 +61,7 @@ void twf_gate_init(twf_gate *g, const twf_config *cfg, int64_t now_ns)
   g->stall_ns = TW_QOS_ESTIMATE_LEASE_NS;
   g->last_ns = now_ns;
   g->open_ns = now_ns + (int64_t)(cfg->warmup * 1e9);
+  g->hold_first = cfg->standby ? TWF_STANDBY_HOLD : 0;
   g->stalls = 0;
   g->held_back = 0;
 }
@@ -85,9 +86,9 @@ void twf_gate_tick(twf_gate *g, int64_t now_ns, FILE *log, int worker)
     fprintf(log, "tiltwin-twin: worker %d stalled for %.3f s (stopped or starved)\n", worker, (double)gap * 1e-9);
 }
 
-bool twf_gate_pass(twf_gate *g)
+bool twf_gate_pass(twf_gate *g, const tiltwin_TwinEstimate *e)
 {
-  if (g->last_ns >= g->open_ns)
+  if (g->last_ns >= g->open_ns && e->seq > g->hold_first)
     return true;
   g->held_back++;
   return false;

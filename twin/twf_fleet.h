@@ -13,7 +13,10 @@
 
 #include <dds/dds.h>
 
+#include "tiltwin.h"
 #include "tw_shard.h"
+
+#define TWF_STANDBY_HOLD 20 /* estimates: 0.2 s (TW_QOS_ESTIMATE_LEASE_NS) of a vehicle at 100 Hz */
 
 typedef struct twf_config {
   tw_shard shard; /* count 0: every vehicle */
@@ -41,6 +44,7 @@ typedef struct twf_gate {
   int64_t stall_ns;    /* a loop gap longer than this is a stall (the estimate lease) */
   int64_t last_ns;     /* monotonic time the loop last ran, ns */
   int64_t open_ns;     /* publishing allowed from this monotonic time, ns */
+  uint64_t hold_first; /* a vehicle's first this many estimates are not published (a standby's) */
   uint64_t stalls;     /* stalls seen */
   uint64_t held_back;  /* estimates computed but not published while closed */
 } twf_gate;
@@ -55,8 +59,12 @@ void twf_gate_init(twf_gate *g, const twf_config *cfg, int64_t now_ns);
  * queued meanwhile are not published again after the standby's. */
 void twf_gate_tick(twf_gate *g, int64_t now_ns, FILE *log, int worker);
 
-/* True when estimates may be published now; counts one held back when not. */
-bool twf_gate_pass(twf_gate *g);
+/* True when estimate e may be published now; counts one held back when not.
+ * A standby holds back each vehicle's first TWF_STANDBY_HOLD estimates (its
+ * seq, the engine's count per vehicle): one estimate lease at 100 Hz, so a
+ * live primary owns a new vehicle before the standby's estimates reach the
+ * readers, and a dead one's new vehicles still get theirs within a lease. */
+bool twf_gate_pass(twf_gate *g, const tiltwin_TwinEstimate *e);
 
 /* One line on log with the gate's counts (nothing when both are 0). */
 void twf_gate_print(const twf_gate *g, int worker, FILE *log);

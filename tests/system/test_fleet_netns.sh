@@ -143,9 +143,7 @@ done
 for v in 2 4; do
   w=$(writers $v)
   echo "vehicle $v: $w"
-  # a vehicle's very first state may reach both twins of its shard at once:
-  # the standby's estimate of it can come first (then the primary's wins)
-  plain=$(echo "$w" | sed 's/([0-9.]*)//g; s/^S0 P0 /P0 /')
+  plain=$(echo "$w" | sed 's/([0-9.]*)//g')
   [ "$plain" = "P0 S0 P0b S0 P0b S0" ] || { echo "FAIL: vehicle $v: writers '$plain', not P0 S0 P0b S0 P0b S0"; fail=1; }
   # the standby's takeovers after the SIGKILL and the SIGSTOP (not the SIGTERM's)
   for hand in $(echo "$w" | tr ' ' '\n' | sed -n 's/^S0(\([0-9.]*\))$/\1/p' | head -n 2); do
@@ -171,8 +169,8 @@ dups=$(awk 'index($0, "\"topic\":\"estimate\"") {
     if (seen[v " " s]++) d++ } END { print d + 0 }' "$REC")
 # A take-back can deliver one state's estimate from both twins (the
 # standby's came first, the primary's wins by strength; docs/twin.md): at
-# most one per vehicle of shard 0 per take-back (2) or first state (1).
+# most one per vehicle of shard 0 per take-back (2).
 echo "estimates delivered twice for one state: $dups"
-[ "$dups" -le 6 ] || { echo "FAIL: $dups estimates delivered twice for one state, more than 6"; fail=1; }
+[ "$dups" -le 4 ] || { echo "FAIL: $dups estimates delivered twice for one state, more than 4"; fail=1; }
 [ "$fail" = 0 ] || fail "see above"
 echo "PASS"
