@@ -76,11 +76,7 @@ static double axis_inertia(const twm_body_state *b, const double p[3], const dou
 static int gather_legs(const twm_chassis *c, const twm_joints *j, const twm_bodyset *bs, est_leg leg[4],
                        double *mass)
 {
-  double centre[4][3];
   const twm_body_state *b = bs->body;
-  int rc = twm_kin_wheel_centres(c, j, centre);
-  if (rc != TWB_OK)
-    return rc;
   twm_mass_total(bs, mass, NULL, NULL);
   for (int k = 0; k < TWM_NWHEELS; k++) {
     double P[3], w[3], T[4][4];
@@ -89,7 +85,7 @@ static int gather_legs(const twm_chassis *c, const twm_joints *j, const twm_body
     twm_T_apply(TWM_CT44(T), P, leg[k].pivot);
     for (int i = 0; i < 3; i++)
       leg[k].axis[i] = T[i][0] * w[0] + T[i][1] * w[1] + T[i][2] * w[2];
-    memcpy(leg[k].centre, centre[k], sizeof centre[k]);
+    memcpy(leg[k].centre, bs->wheel_centre[k], sizeof leg[k].centre); /* twm_mass_bodies made them at j */
     memcpy(leg[k].com, b[TWM_BODY_LEG0 + k].com, sizeof leg[k].com);
     leg[k].mass = b[TWM_BODY_LEG0 + k].mass;
     leg[k].I_axis = axis_inertia(&b[TWM_BODY_LEG0 + k], leg[k].pivot, leg[k].axis);

@@ -99,6 +99,16 @@ static int rates_finite(const twm_joints *j)
   return 1;
 }
 
+/* Wheel k's centre in O under its leg transform T, computed as
+ * twm_kin_wheel_centres does (same operations, same order: same bits). */
+static void wheel_centre(const twm_chassis *c, int k, const double (*T)[4], double out[3])
+{
+  double P[3], w[3];
+  twm_kin_pivot0(c, k, P, w);
+  double c0[3] = {w[1] * c->L1, 0.0, 0.0}; /* in the pivot frame; w[1] = s_k */
+  twm_T_apply(T, c0, out);
+}
+
 int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out)
 {
   if (!c || !j || !out || !rates_finite(j))
@@ -119,6 +129,7 @@ int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out)
     twm_kin_leg_transform(c, j, k, T);
     displace_body(s, TWM_CT44(T));
     joint_velocity(c, j, k >= TWM_RL, k, s);
+    wheel_centre(c, k, TWM_CT44(T), out->wheel_centre[k]);
   }
   return TWB_OK;
 }

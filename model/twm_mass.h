@@ -16,6 +16,8 @@ enum { TWM_BODY_FRONT = 0, TWM_BODY_REAR = 1, TWM_BODY_LEG0 = 2 };
  * frame: x along the arm toward the wheel, y left, z up at theta = 0); the
  * other legs are its mirror images: leg k maps local (u, v, w) to pivot-based
  * O axes diag(s_k, l_k, 1) before swinging (s = +1 front, l = +1 left).
+ * Also the wheel centres at j (out->wheel_centre, bit for bit those of
+ * twm_kin_wheel_centres: the leg transforms are at hand here already).
  * Returns 0 or TWB_EINVAL (NULL or non-finite joints). */
 int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out);
 

@@ -94,6 +94,8 @@ typedef struct twm_body_state {
 typedef struct twm_bodyset {
   int n;                               /* bodies in use, <= TWM_NBODIES */
   twm_body_state body[TWM_NBODIES];
+  double wheel_centre[TWM_NWHEELS][3]; /* m, wheel centres in O at the same joints (twm_mass_bodies
+                                          fills them, as twm_kin_wheel_centres would) */
 } twm_bodyset;
 
 #endif
