@@ -116,13 +116,13 @@ static void usage(FILE *f)
           "       tiltwin-twin --help | --version\n"
           "Estimates contacts, tilt axis, margins and the tilt prediction of every vehicle\n"
           "publishing ChassisState, and publishes TwinEstimate. Counters go to stderr as JSON.\n"
-          "--threads N: N worker threads (1..%d, default 1), vehicles split by id modulo N.\n"
+          "--threads N: N worker threads (1..%d, default 1), vehicles split by id (/ shards) modulo N.\n"
           "--evict-after S: forget a vehicle with no sample or command for S s (default 60).\n"
           "--http [ADDR:]PORT: serve /metrics (Prometheus) there; off by default, ADDR 127.0.0.1\n"
           "  unless given (* for all), port 0: any free one.\n"
           "--shard K/N: serve the vehicles with vehicle_id %% %u %% N == K (default: all).\n"
-          "--standby: the shard's hot standby (lower ownership strength; takes over per vehicle\n"
-          "  when the primary's estimates stop for one deadline).\n"
+          "--standby: the shard's hot standby (lower ownership strength; its estimates take over\n"
+          "  when the primary's writer loses liveliness: dead or stopped for 0.2 s).\n"
           "--warmup S: for S s after the start, compute but publish nothing (default 0).\n",
           tw_dds_usage(), MAX_WORKERS, TW_SHARD_BUCKETS);
 }
