@@ -84,17 +84,23 @@ tw_endpoint_cfg tw_endpoint_default_cfg(void)
   return c;
 }
 
+void tw_qos_default_partitions(dds_qos_t *qos, tw_topic_id id, tw_role role)
+{
+  static const char *const state_all[] = {TW_QOS_STATE_ALL_PARTITIONS};
+  if (id == TW_TOPIC_STATE && role == TW_ROLE_READER)
+    dds_qset_partition(qos, sizeof state_all / sizeof state_all[0], (const char **)state_all);
+}
+
 /* The endpoint's own QoS: the contract's plus cfg's additions. */
 static dds_qos_t *endpoint_qos(tw_topic_id id, tw_role role, const tw_endpoint_cfg *cfg)
 {
-  static const char *const state_all[] = {TW_QOS_STATE_ALL_PARTITIONS};
   dds_qos_t *qos = tw_qos_create(id, role, cfg->deadline_ns);
   if (qos == NULL)
     return NULL;
   if (cfg->npartitions > 0)
     dds_qset_partition(qos, cfg->npartitions, (const char **)cfg->partitions);
-  else if (id == TW_TOPIC_STATE && role == TW_ROLE_READER)
-    dds_qset_partition(qos, sizeof state_all / sizeof state_all[0], (const char **)state_all);
+  else
+    tw_qos_default_partitions(qos, id, role);
   if (id == TW_TOPIC_ESTIMATE && role == TW_ROLE_WRITER) {
     dds_qset_ownership_strength(qos, cfg->strength);
     /* A twin that stops (or a primary that hands over to its standby) has

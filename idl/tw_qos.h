@@ -74,6 +74,12 @@ typedef struct tw_endpoint_cfg {
   const char *user_data;         /* NUL-terminated USER_DATA of the endpoint; NULL: none */
 } tw_endpoint_cfg;
 
+/* Sets on qos (an endpoint's) the contract's partitions of topic id for
+ * role: a ChassisState reader sees every partition a plant writes in
+ * (TW_QOS_STATE_ALL_PARTITIONS), every other endpoint the default one (no
+ * partition set). For readers made from tw_qos_create by hand. */
+void tw_qos_default_partitions(dds_qos_t *qos, tw_topic_id id, tw_role role);
+
 /* Defaults: everything as tw_endpoint_create(..., 0, ...). */
 tw_endpoint_cfg tw_endpoint_default_cfg(void);
 

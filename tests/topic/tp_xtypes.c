@@ -94,8 +94,14 @@ static int resolve(dds_entity_t pp, const char *topic, dds_topic_descriptor_t **
 /* Reads count samples of topic with desc, printing each one's key. */
 static int read_samples(dds_entity_t pp, const char *topic, dds_topic_descriptor_t *desc, long long count)
 {
+  /* A generic reader must name the partitions: plants write ChassisState in
+   * one per shard bucket (docs/topics.md), the rest is in the default one. */
+  static const char *const parts[] = {"", "tiltwin.b*"};
+  dds_qos_t *q = dds_create_qos();
+  dds_qset_partition(q, 2, (const char **)parts);
   dds_entity_t tp = dds_create_topic(pp, desc, topic, NULL, NULL);
-  dds_entity_t rd = tp < 0 ? tp : dds_create_reader(pp, tp, NULL, NULL);
+  dds_entity_t rd = tp < 0 ? tp : dds_create_reader(pp, tp, q, NULL);
+  dds_delete_qos(q);
   long long got = 0;
   if (rd < 0) {
     fprintf(stderr, PROG ": cannot read %s with the resolved type: %s\n", topic, dds_strretcode(rd));

@@ -86,6 +86,7 @@ dds_entity_t twtp_reader_create(dds_entity_t participant, tw_topic_id id)
   dds_qset_history(rd_qos, DDS_HISTORY_KEEP_ALL, 0);
   dds_qset_resource_limits(rd_qos, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   dds_qset_deadline(rd_qos, DDS_INFINITY);
+  tw_qos_default_partitions(rd_qos, id, TW_ROLE_READER); /* the plant writes states in shard partitions */
   if ((topic = dds_create_topic(participant, tw_topic_descriptor(id), tw_topic_name(id), topic_qos, NULL)) < 0) {
     rd = topic;
     goto free_qos;
