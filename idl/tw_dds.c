@@ -2,6 +2,7 @@
 #include "tw_dds.h"
 
 #include <errno.h>
+#include <inttypes.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -51,6 +52,7 @@ void tw_dds_opts_default(tw_dds_opts *opts)
   opts->tag = (t != NULL && t[0] != '\0') ? t : NULL;
   opts->trace = (tr != NULL && tr[0] != '\0') ? tr : NULL;
   opts->bad_domain_env = NULL;
+  opts->rcvbuf_bytes = 0;
   if (d != NULL && d[0] != '\0' && parse_domain(d, &opts->domain_id) != 0)
     opts->bad_domain_env = d;
 }
@@ -125,9 +127,12 @@ static char *base_config(const tw_dds_opts *opts)
   return out;
 }
 
-/* The configuration string for dds_create_domain: base config, then the tag
- * and trace fragments (Cyclone merges comma-separated fragments, later ones
- * adding to earlier ones). malloc'd; NULL with errno set on failure. */
+/* The configuration string for dds_create_domain: base config, then the tag,
+ * receive buffer and trace fragments (Cyclone merges comma-separated
+ * fragments, later ones adding to earlier ones). The buffer is asked for as
+ * SocketReceiveBufferSize's max, which Cyclone requests and accepts less of;
+ * a min would make the domain fail where net.core.rmem_max is lower.
+ * malloc'd; NULL with errno set on failure. */
 static char *config_string(const tw_dds_opts *opts)
 {
   static const char open_dom[] = ",<CycloneDDS><Domain Id=\"any\">";
@@ -143,6 +148,10 @@ static char *config_string(const tw_dds_opts *opts)
   if (opts->tag != NULL)
     used += (size_t)snprintf(out + used, n - used, "%s<Discovery><Tag>%s</Tag></Discovery>%s", open_dom,
                              opts->tag, close_dom);
+  if (opts->rcvbuf_bytes != 0)
+    used += (size_t)snprintf(out + used, n - used,
+                             "%s<Internal><SocketReceiveBufferSize max=\"%" PRIu32 "B\"/></Internal>%s", open_dom,
+                             opts->rcvbuf_bytes, close_dom);
   if (opts->trace != NULL)
     (void)snprintf(out + used, n - used,
                    "%s<Tracing><Category>config,info,discovery</Category>"

@@ -19,10 +19,15 @@ typedef struct tw_dds_opts {
                        * Adds only a Tracing fragment: it never changes the network settings. */
   const char *bad_domain_env; /* TILTWIN_DOMAIN when it is no domain id (participant creation
                                  then fails saying so); NULL when fine or unset */
+  uint32_t rcvbuf_bytes; /* bytes of UDP socket receive buffer to ask for (Internal/
+                          * SocketReceiveBufferSize max; the kernel grants at most
+                          * net.core.rmem_max and nothing fails when it grants less);
+                          * 0: Cyclone's default (1 MiB). Set by a program, not an option. */
 } tw_dds_opts;
 
 /* Defaults: domain from TILTWIN_DOMAIN (else 0), config NULL, tag from
- * TILTWIN_DDS_TAG (else NULL), trace from TILTWIN_DDS_TRACE (else NULL). */
+ * TILTWIN_DDS_TAG (else NULL), trace from TILTWIN_DDS_TRACE (else NULL),
+ * rcvbuf_bytes 0. */
 void tw_dds_opts_default(tw_dds_opts *opts);
 
 /* getopt_long codes of the DDS options, above every character code. */

@@ -13,6 +13,18 @@
 #define CMD TWTP_PROG " record"
 #define TWTP_COMMIT_NS DDS_MSECS(200) /* the most a crash can lose: well inside the promised second */
 #define TAKE_BATCH 256
+/* The readers are drained this often rather than woken by every sample:
+ * waking costs Cyclone's receive thread a futex call per sample and the two
+ * threads then fight over the reader's lock, at 100 000 samples/s most of
+ * the receive thread's time. The KEEP_ALL history holds what arrives meanwhile. */
+#define DRAIN_PERIOD_NS DDS_MSECS(10)
+/* Receive buffer asked of the kernel: the state topics are best effort and
+ * every write is one datagram, so a sample the socket cannot queue while
+ * the receive thread waits for a core is lost. Loopback charges a
+ * ChassisState datagram 1280 B of buffer, and Linux grants twice what is
+ * asked, so 64 MiB holds 1 s of the 1000-vehicle fleet (100 000 datagrams/s). */
+#define TWTP_RCVBUF_BYTES (64u << 20)
+#define RMEM_MAX "/proc/sys/net/core/rmem_max"
 
 typedef struct rec_opts {
   tw_dds_opts dds;
@@ -82,16 +94,19 @@ static int store_event(recorder *r, tw_topic_id id, const dds_sample_info_t *si,
   return rc;
 }
 
-/* One sample into the recording. */
+/* One sample into the recording. Its key and time come from Cyclone's own
+ * deserialization of the serdata (which Cyclone validated on receipt), not
+ * from twtp_cdr_decode: that one is hardened for files (a copy, two
+ * re-encodings) and cost more than the insert at 100 000 samples/s. */
 static int store_sample(recorder *r, tw_topic_id id, const struct ddsi_serdata *sd, twtp_msg *m)
 {
   int rc;
   if ((m->size = serialize(r, sd)) == 0)
     return TWB_ENOMEM;
   m->data = r->buf;
-  /* Decoding what was recorded proves the bytes readable and gives the key and time. */
-  if ((rc = twtp_cdr_decode(id, m->data, m->size, r->scratch[id])) != 0)
-    return rc;
+  memset(r->scratch[id], 0, tw_topic_descriptor(id)->m_size);
+  if (!ddsi_serdata_to_sample(sd, r->scratch[id], NULL, NULL))
+    return TWB_EPARSE;
   m->vehicle_id = twtp_sample_vehicle(r->scratch[id]);
   m->t_ns = twtp_sample_time(id, r->scratch[id]);
   dds_sample_free(r->scratch[id], tw_topic_descriptor(id), DDS_FREE_CONTENTS);
@@ -119,19 +134,41 @@ static int store(recorder *r, tw_topic_id id, const struct ddsi_serdata *sd, con
   return rc;
 }
 
-/* Stores everything reader id holds that it has not read yet, then takes
- * it out. Reading first keeps an ended instance alive until its key is
- * looked up (store_event). */
-static int drain(recorder *r, tw_topic_id id)
+/* Takes what the alive instances of reader id hold, TAKE_BATCH at a time,
+ * into the recording: the bulk of the samples, in one pass. */
+static int drain_alive(recorder *r, tw_topic_id id)
 {
   struct ddsi_serdata *sd[TAKE_BATCH];
   dds_sample_info_t si[TAKE_BATCH];
-  const uint32_t unread = DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE;
-  const uint32_t read = DDS_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE;
+  const uint32_t alive = DDS_ANY_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ALIVE_INSTANCE_STATE;
   int32_t n;
   int rc = 0;
   do {
-    if ((n = dds_readcdr(r->readers[id], sd, TAKE_BATCH, si, unread)) < 0)
+    if ((n = dds_takecdr(r->readers[id], sd, TAKE_BATCH, si, alive)) < 0)
+      return TWB_EDDS;
+    for (int32_t i = 0; i < n; i++) {
+      if (rc == 0 && si[i].valid_data)
+        rc = store_sample(r, id, sd[i], &(twtp_msg){.topic = id, .recv_ns = twtp_wall_ns(),
+                                                     .src_ns = si[i].source_timestamp});
+      ddsi_serdata_unref(sd[i]);
+    }
+  } while (rc == 0 && n == TAKE_BATCH);
+  return rc;
+}
+
+/* Stores everything the ended instances of reader id hold that it has not
+ * read yet, then takes it out. Reading first keeps an ended instance alive
+ * until its key is looked up (store_event). */
+static int drain_ended(recorder *r, tw_topic_id id)
+{
+  struct ddsi_serdata *sd[TAKE_BATCH];
+  dds_sample_info_t si[TAKE_BATCH];
+  const uint32_t ended = DDS_ANY_VIEW_STATE | DDS_NOT_ALIVE_DISPOSED_INSTANCE_STATE |
+                         DDS_NOT_ALIVE_NO_WRITERS_INSTANCE_STATE;
+  int32_t n;
+  int rc = 0;
+  do {
+    if ((n = dds_readcdr(r->readers[id], sd, TAKE_BATCH, si, DDS_NOT_READ_SAMPLE_STATE | ended)) < 0)
       return TWB_EDDS;
     for (int32_t i = 0; i < n; i++) {
       if (rc == 0)
@@ -139,7 +176,7 @@ static int drain(recorder *r, tw_topic_id id)
       ddsi_serdata_unref(sd[i]);
     }
     int32_t m;
-    while ((m = dds_takecdr(r->readers[id], sd, TAKE_BATCH, si, read)) > 0)
+    while ((m = dds_takecdr(r->readers[id], sd, TAKE_BATCH, si, DDS_READ_SAMPLE_STATE | ended)) > 0)
       for (int32_t i = 0; i < m; i++)
         ddsi_serdata_unref(sd[i]);
     if (m < 0)
@@ -148,13 +185,21 @@ static int drain(recorder *r, tw_topic_id id)
   return rc;
 }
 
-static int setup(recorder *r, dds_entity_t pp, dds_entity_t ws, unsigned mask)
+/* Everything reader id holds into the recording: the alive instances' samples,
+ * then what ended instances hold (their last samples and their ends). */
+static int drain(recorder *r, tw_topic_id id)
+{
+  int rc = drain_alive(r, id);
+  return rc != 0 ? rc : drain_ended(r, id);
+}
+
+static int setup(recorder *r, dds_entity_t pp, unsigned mask)
 {
   for (int i = 0; i < TW_TOPIC_COUNT; i++) {
     if (!(mask & 1u << i))
       continue;
     dds_entity_t rd = twtp_reader_create(pp, (tw_topic_id)i);
-    if (rd < 0 || dds_set_status_mask(rd, DDS_DATA_AVAILABLE_STATUS) < 0 || dds_waitset_attach(ws, rd, i) < 0) {
+    if (rd < 0 || dds_set_status_mask(rd, 0) < 0) {
       fprintf(stderr, CMD ": cannot subscribe to %s: %s\n", tw_topic_name((tw_topic_id)i),
               dds_strretcode(rd < 0 ? rd : DDS_RETCODE_ERROR));
       return TWB_EDDS;
@@ -166,15 +211,16 @@ static int setup(recorder *r, dds_entity_t pp, dds_entity_t ws, unsigned mask)
   return 0;
 }
 
-/* Waits for data until signalled or the duration ends, draining every
- * reader and committing at least every TWTP_COMMIT_NS. */
+/* Drains every reader every DRAIN_PERIOD_NS until signalled (ws holds the
+ * stop guard) or the duration ends, committing at least every
+ * TWTP_COMMIT_NS, then once more. */
 static int loop(recorder *r, dds_entity_t ws, double duration)
 {
   int64_t end = duration > 0 ? twtp_mono_ns() + (int64_t)(duration * 1e9) : INT64_MAX;
   int rc = 0;
   r->last_commit_ns = twtp_mono_ns();
   while (rc == 0 && !twtp_stopping() && twtp_mono_ns() < end) {
-    if (dds_waitset_wait(ws, NULL, 0, DDS_MSECS(50)) < 0)
+    if (dds_waitset_wait(ws, NULL, 0, DRAIN_PERIOD_NS) < 0)
       return TWB_EDDS;
     for (int i = 0; i < TW_TOPIC_COUNT && rc == 0; i++)
       if (r->readers[i] > 0)
@@ -184,7 +230,27 @@ static int loop(recorder *r, dds_entity_t ws, double duration)
       r->last_commit_ns = twtp_mono_ns();
     }
   }
+  /* What arrived since the last pass: a stop loses nothing the readers hold. */
+  for (int i = 0; i < TW_TOPIC_COUNT && rc == 0; i++)
+    if (r->readers[i] > 0)
+      rc = drain(r, (tw_topic_id)i);
   return rc;
+}
+
+/* Says on stderr when the kernel caps the receive buffer below what the
+ * recorder asks for (Cyclone then runs with what it got). */
+static void check_rmem_max(void)
+{
+  FILE *f = fopen(RMEM_MAX, "r");
+  unsigned long max;
+  if (f == NULL)
+    return; /* not Linux, or no /proc: nothing to advise */
+  if (fscanf(f, "%lu", &max) == 1 && max < TWTP_RCVBUF_BYTES)
+    fprintf(stderr,
+            CMD ": net.core.rmem_max is %lu B, below the %u B receive buffer the recorder asks for:"
+            " a burst may overflow it (sysctl -w net.core.rmem_max=%u)\n",
+            max, TWTP_RCVBUF_BYTES, TWTP_RCVBUF_BYTES);
+  fclose(f);
 }
 
 static void report(const recorder *r, const char *out)
@@ -210,6 +276,7 @@ static int record(const rec_opts *o, unsigned mask)
     fprintf(stderr, CMD ": %s\n", err);
     return rc == TWB_EINVAL ? TWB_CLI_BAD : 1;
   }
+  check_rmem_max();
   if ((pp = twtp_participant(CMD, &o->dds)) < 0) {
     rc = pp == DDS_RETCODE_BAD_PARAMETER ? TWB_CLI_BAD : 1;
     goto close_bag;
@@ -219,7 +286,7 @@ static int record(const rec_opts *o, unsigned mask)
     fprintf(stderr, CMD ": cannot create the waitset\n");
     goto delete_pp;
   }
-  if (setup(&r, pp, ws, mask) != 0)
+  if (setup(&r, pp, mask) != 0)
     goto delete_pp;
   fprintf(stderr, CMD ": recording to %s\n", o->out);
   if ((rc = loop(&r, ws, o->duration)) != 0)
@@ -249,6 +316,7 @@ int twtp_cmd_record(int argc, char **argv)
   unsigned mask;
   int first, rc;
   tw_dds_opts_default(&o.dds);
+  o.dds.rcvbuf_bytes = TWTP_RCVBUF_BYTES;
   if ((rc = twb_cli_parse(CMD, argc, argv, opts, twtp_usage, rec_option, &o, &first)) != 0)
     return rc == 1 ? 0 : rc;
   if (o.out == NULL) {
