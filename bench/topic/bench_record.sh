@@ -10,6 +10,12 @@
 # same sample size on the same loopback configuration is the reference.
 # tw_probe stands in for the twin (tw_loadgen waits for an estimate writer):
 # the cores go to the load and the recorder, not to estimates.
+# Per run also the datagrams the kernel dropped at the recorder's sockets
+# (ss's skmem d counter: a best-effort sample lost, which Cyclone 0.10.2 does
+# not count as SAMPLE_LOST), the CPU of Cyclone's receive thread (recvUC)
+# apart, and the load average. As root the script raises net.core.rmem_max
+# to the 64 MiB the recorder asks for (it holds 1 s of this load) and puts it
+# back at the end; otherwise the kernel's cap stands and the output says so.
 # usage: bench_record.sh BUILD_DIR [OUT_DIR]
 # Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (60 s),
 # TILTWIN_BENCH_VEHICLES (1000), TILTWIN_BENCH_DOMAIN (210).
@@ -38,13 +44,26 @@ export CYCLONEDDS_URI="file://$SRC/config/dds/loopback.xml"
 DDS="--domain $DOMAIN --dds-tag bench-record-$(hostname)-$$"
 
 PIDS=""
+RMEM_WANT=67108864 # bytes: the recorder's receive buffer request (tools/topic/twtp_record.c)
+RMEM_OLD=$(cat /proc/sys/net/core/rmem_max)
+restore_rmem() {
+  [ "$(cat /proc/sys/net/core/rmem_max)" = "$RMEM_OLD" ] || echo "$RMEM_OLD" >/proc/sys/net/core/rmem_max
+}
 stop_all() {
   for p in $PIDS; do kill -TERM "$p" 2>/dev/null; done
   for p in $PIDS; do wait "$p" 2>/dev/null; done
   PIDS=""
+  restore_rmem
 }
 trap 'stop_all' EXIT
 trap 'stop_all; exit 130' INT TERM
+if [ "$RMEM_OLD" -lt "$RMEM_WANT" ]; then
+  if echo "$RMEM_WANT" 2>/dev/null >/proc/sys/net/core/rmem_max; then
+    echo "bench_record: net.core.rmem_max raised from $RMEM_OLD to $RMEM_WANT B for the run"
+  else
+    echo "bench_record: net.core.rmem_max is $RMEM_OLD B (not root): the recorder gets less buffer than it asks for"
+  fi
+fi
 stop_pid() {
   kill -TERM "$1" 2>/dev/null
   wait "$1" 2>/dev/null
@@ -54,6 +73,19 @@ stop_pid() {
 cpu_of() {
   awk -v hz="$(getconf CLK_TCK)" '{ sub(/^.*\) /, ""); print ($12 + $13) / hz }' "/proc/$1/stat" 2>/dev/null || echo 0
 }
+# Datagrams the kernel dropped at process $1's UDP sockets (they overflowed).
+udp_drops() {
+  ss -uamp 2>/dev/null | awk -v p="pid=$1," 'index($0, p) { want = 1; next }
+    want { if (match($0, /,d[0-9]+\)/)) n += substr($0, RSTART + 2, RLENGTH - 3); want = 0 } END { print n + 0 }'
+}
+# CPU seconds of process $1's thread named $2.
+thread_cpu() {
+  for t in /proc/"$1"/task/*; do
+    awk -v hz="$(getconf CLK_TCK)" -v want="($2)" '{ c = $0; sub(/^[0-9]+ /, "", c); n = split(c, f, " ")
+      if (f[1] == want) print (f[13] + f[14]) / hz }' "$t/stat" 2>/dev/null
+  done | awk '{ s += $1 } END { print s + 0 }'
+}
+loadavg() { cut -d ' ' -f 1 /proc/loadavg; }
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
 echo "bench_record: $VEHICLES vehicles at 100 Hz, $WINDOW s windows, $RUNS runs, on $(nproc) cores"
@@ -79,10 +111,14 @@ for r in $(seq 1 "$RUNS"); do
   PP=$!
   PIDS="$PIDS $PP"
   sleep 1
+  la0=$(loadavg)
   t0=$(date +%s.%N)
   "$LOADGEN" --states "$OUT/states.jsonl" --vehicles "$VEHICLES" --window "$WINDOW" $DDS >"$OUT/run$r.lg" 2>&1
   sleep 1
   cpu=$(cpu_of "$RP")
+  recv_cpu=$(thread_cpu "$RP" recvUC)
+  kdrops=$(udp_drops "$RP")
+  la1=$(loadavg)
   t1=$(date +%s.%N)
   stop_pid "$RP"
   stop_pid "$PP"
@@ -93,15 +129,17 @@ for r in $(seq 1 "$RUNS"); do
   bytes=$(wc -c <"$rec")
   sent_hz=$(jq -r '.send_rate_hz' "$OUT/run$r.lg" 2>/dev/null | tail -n 1)
   awk -v n="$n" -v d="$dropped" -v s="$span" -v c="$cpu" -v b="$bytes" -v v="$VEHICLES" -v hz="$sent_hz" -v t="$t0 $t1" \
-    'BEGIN { split(t, w, " "); printf "%d %d %.0f %.3f %.0f %.0f %.0f\n", n, d, n / s, c / (w[2] - w[1]), b / n * 360000, hz, c / n * 1e9 }' \
+    -v rc="$recv_cpu" -v k="$kdrops" -v la="$la0 $la1" \
+    'BEGIN { split(t, w, " "); printf "%d %d %.0f %.3f %.0f %.0f %.0f %.0f %d %s\n", n, d, n / s, c / (w[2] - w[1]), b / n * 360000, hz, c / n * 1e9, rc / n * 1e9, k, la }' \
     >>"$OUT/runs.txt"
-  echo "run $r: $(tail -n 1 "$OUT/runs.txt" | awk '{ printf "%d samples, %d dropped, %d samples/s recorded (load sent %d/s), recorder %.2f cores, %.0f ns CPU/sample, %.0f MB per vehicle-hour", $1, $2, $3, $6, $4, $7, $5 / 1e6 }')"
+  echo "run $r: $(tail -n 1 "$OUT/runs.txt" | awk '{ printf "%d samples, %d dropped (%d datagrams dropped by the kernel), %d samples/s recorded (load sent %d/s), recorder %.2f cores, %.0f ns CPU/sample (%.0f of them the receive thread), %.0f MB per vehicle-hour, load average %s to %s", $1, $2, $9, $3, $6, $4, $7, $8, $5 / 1e6, $10, $11 }')"
 done
 echo "medians over $RUNS runs: samples/s $(awk '{ print $3 }' "$OUT/runs.txt" | median)," \
   "dropped $(awk '{ print $2 }' "$OUT/runs.txt" | median)," \
   "recorder cores $(awk '{ print $4 }' "$OUT/runs.txt" | median)," \
   "CPU ns/sample $(awk '{ print $7 }' "$OUT/runs.txt" | median)," \
-  "MB per vehicle-hour $(awk '{ print $5 / 1e6 }' "$OUT/runs.txt" | median)"
+  "MB per vehicle-hour $(awk '{ print $5 / 1e6 }' "$OUT/runs.txt" | median)," \
+  "load sent/s $(awk '{ print $6 }' "$OUT/runs.txt" | median)"
 
 # Replay at 10x into a second recorder.
 rm -f "$OUT/replay.db"
@@ -118,4 +156,5 @@ stop_pid "$RP"
 got=$(sqlite3 "$OUT/replay.db" "SELECT count(*) FROM messages WHERE kind = 0")
 all=$(sqlite3 "$OUT/run1.db" "SELECT count(*) FROM messages WHERE kind = 0")
 awk -v a="$t0" -v b="$t1" -v w="$want" -v g="$got" -v n="$all" \
-  'BEGIN { printf "replay at 10x: %.2f s for a tenth of the recording (%.2f s), %d of %d samples recorded again\n", b - a, w, g, n }'
+  'BEGIN { printf "replay at 10x: %.2f s for a tenth of the recording (%.2f s), %d of %d samples recorded again, play %.0f samples/s\n", b - a, w, g, n, n / (b - a) }'
+echo "load average after the replay: $(loadavg)"
