@@ -13,10 +13,10 @@
 #define CMD TWTP_PROG " record"
 #define TWTP_COMMIT_NS DDS_MSECS(200) /* the most a crash can lose: well inside the promised second */
 #define TAKE_BATCH 256
-/* The readers are drained this often rather than woken by every sample:
- * waking costs Cyclone's receive thread a futex call per sample and the two
- * threads then fight over the reader's lock, at 100 000 samples/s most of
- * the receive thread's time. The KEEP_ALL history holds what arrives meanwhile. */
+/* The readers are drained this often rather than on every sample's wake-up:
+ * the takes then come in batches of a few hundred (3.0 instead of 3.4 us of
+ * this thread per sample at 60 000 samples/s, docs/topic.md). The KEEP_ALL
+ * history holds what arrives meanwhile. */
 #define DRAIN_PERIOD_NS DDS_MSECS(10)
 /* Receive buffer asked of the kernel: the state topics are best effort and
  * every write is one datagram, so a sample the socket cannot queue while
