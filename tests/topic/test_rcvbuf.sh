@@ -3,15 +3,19 @@
 # the 64 MiB receive buffer it asks for, as far as net.core.rmem_max lets
 # them (Linux grants twice the request), where a program that asks nothing
 # gets Cyclone's 1 MiB; it says when rmem_max caps it; and a burst of 2000
-# states written as fast as tw_probe can are all in the file, with no
-# datagram dropped by the kernel (Cyclone's default buffer holds 1638 such
-# datagrams), when a SIGTERM follows as soon as the sockets' queues are empty.
+# states written as fast as tw_probe can (state k has seq k) is in the file
+# without a gap and up to the last, with no datagram dropped by the kernel
+# (Cyclone's default buffer holds 1638 such datagrams), when a SIGTERM
+# follows as soon as the sockets' queues are empty. Only the first states
+# may be missing: the writer starts when it has matched the recorder, which
+# may not have discovered the writer yet (docs/topic.md, "Limits").
 . "$(dirname "$0")/lib.sh"
 command -v ss >/dev/null || { echo "FAIL: ss is missing (Debian package iproute2)"; exit 1; }
 REC=$WORK/burst.db
 WANT=67108864 # bytes: TWTP_RCVBUF_BYTES in tools/topic/twtp_record.c
 DEFAULT=1048576 # bytes: Cyclone's request when nothing is configured
 N=2000
+HEAD_MAX=200 # states at the start the recorder may miss while it discovers the writer
 rmem_max=$(cat /proc/sys/net/core/rmem_max)
 min() { [ "$1" -lt "$2" ] && echo "$1" || echo "$2"; }
 
@@ -46,8 +50,10 @@ proc_stop "$SUB_PID"
 wait_until 10 queues_empty "$REC_PID" || fail "the recorder's sockets still hold datagrams 10 s after the burst"
 drops=$(skmem d "$REC_PID" | awk '{ n += $1 } END { print n + 0 }')
 proc_stop "$REC_PID" || fail "the recorder did not stop cleanly"
-got=$(sql "$REC" "SELECT count(*) FROM messages WHERE kind = 0")
-echo "burst of $N states, SIGTERM once received: $got recorded, $drops datagrams dropped by the kernel"
+set -- $("$TOPIC" export "$REC" --jsonl | jq -s -r '[.[] | select(.kind == "sample") | .sample.seq] | "\(min) \(max) \(unique | length)"')
+echo "burst of $N states, SIGTERM once received: seq $1 to $2 recorded ($3 states), $drops datagrams dropped by the kernel"
 [ "$drops" = 0 ] || fail "the kernel dropped $drops datagrams at the recorder"
-[ "$got" = $N ] || fail "$got of $N states recorded"
+[ "$2" = $N ] || fail "the last state recorded is $2 of $N"
+[ "$3" = $(($2 - $1 + 1)) ] || fail "states missing between seq $1 and $2"
+[ "$1" -le $((HEAD_MAX + 1)) ] || fail "the first $(($1 - 1)) states missing (at most $HEAD_MAX)"
 echo "PASS"
