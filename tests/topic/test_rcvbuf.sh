@@ -45,9 +45,13 @@ else
 fi
 proc_stop "$SUB_PID"
 
-"$TP_PROBE" pub state --count $N --period-ms 0 --wait-match 10000 --hold-ms 0 $DDS >"$WORK/pub.out" 2>"$WORK/pub.err" ||
+# the writer stays 1 s after its burst (a writer deleted at once may not
+# have sent its tail on a loaded machine), the recorder 0.5 s after its
+# sockets are empty (its 10 ms drain and last commit)
+"$TP_PROBE" pub state --count $N --period-ms 0 --wait-match 10000 --hold-ms 1000 $DDS >"$WORK/pub.out" 2>"$WORK/pub.err" ||
   fail "tw_probe pub failed (status $?)"
 wait_until 10 queues_empty "$REC_PID" || fail "the recorder's sockets still hold datagrams 10 s after the burst"
+sleep 0.5
 drops=$(skmem d "$REC_PID" | awk '{ n += $1 } END { print n + 0 }')
 proc_stop "$REC_PID" || fail "the recorder did not stop cleanly"
 set -- $("$TOPIC" export "$REC" --jsonl | jq -s -r '[.[] | select(.kind == "sample") | .sample.seq] | "\(min) \(max) \(unique | length)"')
