@@ -27,7 +27,7 @@ const char *tw_dds_default_xml(void)
 
 const char *tw_dds_usage(void)
 {
-  return "[--domain N] [--dds-config FILE.xml] [--dds-tag TAG] [--dds-trace FILE]";
+  return "[--domain N] [--dds-config FILE.xml] [--dds-tag TAG] [--dds-trace FILE] [--security DIR/ROLE]";
 }
 
 static int parse_domain(const char *s, uint32_t *out)
@@ -47,10 +47,12 @@ void tw_dds_opts_default(tw_dds_opts *opts)
   const char *d = getenv("TILTWIN_DOMAIN");
   const char *t = getenv("TILTWIN_DDS_TAG");
   const char *tr = getenv("TILTWIN_DDS_TRACE");
+  const char *sec = getenv("TILTWIN_SECURITY");
   opts->domain_id = 0;
   opts->config = NULL;
   opts->tag = (t != NULL && t[0] != '\0') ? t : NULL;
   opts->trace = (tr != NULL && tr[0] != '\0') ? tr : NULL;
+  opts->security = (sec != NULL && sec[0] != '\0') ? sec : NULL;
   opts->bad_domain_env = NULL;
   opts->rcvbuf_bytes = 0;
   if (d != NULL && d[0] != '\0' && parse_domain(d, &opts->domain_id) != 0)
@@ -95,10 +97,33 @@ int tw_dds_option(tw_dds_opts *opts, int code, const char *arg, char *err, size_
     }
     opts->trace = arg;
     return 0;
+  case TW_DDS_OPT_SECURITY:
+    if (tw_dds_security_check(arg, err, errlen) != 0)
+      return TWB_EINVAL;
+    opts->security = arg;
+    return 0;
   default:
     snprintf(err, errlen, "option code %d is no DDS option", code);
     return TWB_EINVAL;
   }
+}
+
+int tw_dds_security_check(const char *dir, char *err, size_t errlen)
+{
+  char files[] = TW_DDS_SECURITY_FILES, path[4096], *save = NULL;
+  if (!xml_safe(dir)) {
+    snprintf(err, errlen, "--security: '%s' must be a non-empty folder name free of XML characters", dir);
+    return TWB_EINVAL;
+  }
+  for (char *f = strtok_r(files, " ", &save); f != NULL; f = strtok_r(NULL, " ", &save)) {
+    snprintf(path, sizeof path, "%s/%s", dir, f);
+    if (access(path, R_OK) != 0) {
+      snprintf(err, errlen, "--security: cannot read '%s': %s (a folder made by scripts/pki.sh, docs/security.md)",
+               path, strerror(errno));
+      return TWB_EINVAL;
+    }
+  }
+  return 0;
 }
 
 int tw_dds_cli_option(const char *prog, tw_dds_opts *opts, int code, const char *arg)
@@ -127,8 +152,31 @@ static char *base_config(const tw_dds_opts *opts)
   return out;
 }
 
+/* The Security element for identity folder dir (absolute path abs): the
+ * builtin plugins (Debian's libddsc finds them by their default short names),
+ * every file as a file: URI, the CRL when the folder has one. Appended to
+ * out (n bytes, used so far); returns the new length. */
+static size_t security_fragment(char *out, size_t n, size_t used, const char *abs)
+{
+  char crl[4096];
+  snprintf(crl, sizeof crl, "<CRL>file:%s/crl.pem</CRL>", abs);
+  snprintf(out + used, n - used, "%s/crl.pem", abs); /* scratch: the CRL's path */
+  if (access(out + used, R_OK) != 0)
+    crl[0] = '\0';
+  return used + (size_t)snprintf(out + used, n - used,
+                                 "<Security><Authentication>"
+                                 "<IdentityCA>file:%s/identity_ca.pem</IdentityCA>"
+                                 "<IdentityCertificate>file:%s/identity.pem</IdentityCertificate>"
+                                 "<PrivateKey>file:%s/identity.key</PrivateKey>%s</Authentication>"
+                                 "<AccessControl><PermissionsCA>file:%s/permissions_ca.pem</PermissionsCA>"
+                                 "<Governance>file:%s/governance.p7s</Governance>"
+                                 "<Permissions>file:%s/permissions.p7s</Permissions></AccessControl>"
+                                 "<Cryptographic/></Security>",
+                                 abs, abs, abs, crl, abs, abs, abs);
+}
+
 /* The configuration string for dds_create_domain: base config, then the tag,
- * receive buffer and trace fragments (Cyclone merges comma-separated
+ * receive buffer, trace and security fragments (Cyclone merges comma-separated
  * fragments, later ones adding to earlier ones). The buffer is asked for as
  * SocketReceiveBufferSize's max, which Cyclone requests and accepts less of;
  * a min would make the domain fail where net.core.rmem_max is lower.
@@ -137,11 +185,14 @@ static char *config_string(const tw_dds_opts *opts)
 {
   static const char open_dom[] = ",<CycloneDDS><Domain Id=\"any\">";
   static const char close_dom[] = "</Domain></CycloneDDS>";
-  char *base, *out;
+  char *base, *out = NULL, *sec = NULL;
   size_t n, used;
   if ((base = base_config(opts)) == NULL)
     return NULL;
-  n = strlen(base) + (opts->tag ? strlen(opts->tag) : 0) + (opts->trace ? strlen(opts->trace) : 0) + 512;
+  if (opts->security != NULL && (sec = realpath(opts->security, NULL)) == NULL)
+    goto free_base;
+  n = strlen(base) + (opts->tag ? strlen(opts->tag) : 0) + (opts->trace ? strlen(opts->trace) : 0) +
+      (sec ? 12 * strlen(sec) : 0) + 1024;
   if ((out = malloc(n)) == NULL)
     goto free_base;
   used = (size_t)snprintf(out, n, "%s", base);
@@ -153,11 +204,17 @@ static char *config_string(const tw_dds_opts *opts)
                              "%s<Internal><SocketReceiveBufferSize max=\"%" PRIu32 "B\"/></Internal>%s", open_dom,
                              opts->rcvbuf_bytes, close_dom);
   if (opts->trace != NULL)
-    (void)snprintf(out + used, n - used,
-                   "%s<Tracing><Category>config,info,discovery</Category>"
-                   "<OutputFile>%s</OutputFile></Tracing>%s",
-                   open_dom, opts->trace, close_dom);
+    used += (size_t)snprintf(out + used, n - used,
+                             "%s<Tracing><Category>config,info,discovery</Category>"
+                             "<OutputFile>%s</OutputFile></Tracing>%s",
+                             open_dom, opts->trace, close_dom);
+  if (sec != NULL) {
+    used += (size_t)snprintf(out + used, n - used, "%s", open_dom);
+    used = security_fragment(out, n, used, sec);
+    (void)snprintf(out + used, n - used, "%s", close_dom);
+  }
 free_base:
+  free(sec);
   free(base);
   return out;
 }
@@ -170,6 +227,8 @@ dds_entity_t tw_dds_participant_create(const tw_dds_opts *opts, char *err, size_
     snprintf(err, errlen, "TILTWIN_DOMAIN: '%s' is not a domain id in 0..230", opts->bad_domain_env);
     return DDS_RETCODE_BAD_PARAMETER;
   }
+  if (opts->security != NULL && tw_dds_security_check(opts->security, err, errlen) != 0)
+    return DDS_RETCODE_BAD_PARAMETER; /* TILTWIN_SECURITY, checked only now */
   cfg = config_string(opts);
   if (cfg == NULL) {
     snprintf(err, errlen, "cannot build the DDS configuration: %s", strerror(errno));
@@ -190,4 +249,13 @@ dds_entity_t tw_dds_participant_create(const tw_dds_opts *opts, char *err, size_
       dds_delete(dom);
   }
   return pp;
+}
+
+dds_return_t tw_dds_participant_delete(dds_entity_t pp)
+{
+  dds_entity_t dom = dds_get_parent(pp);
+  dds_return_t rc = dds_delete(pp);
+  if (rc == DDS_RETCODE_OK && dom > 0 && dds_get_children(dom, NULL, 0) == 0)
+    (void)dds_delete(dom);
+  return rc;
 }

@@ -551,7 +551,7 @@ delete_dds:
   twmon_http_stop(a.http);
   twmon_recorder_close(a.rec);
   if (a.pp > 0)
-    dds_delete(a.pp);
+    tw_dds_participant_delete(a.pp);
   twmon_destroy(a.mon);
   fflush(stdout);
   return status;

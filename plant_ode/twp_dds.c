@@ -44,7 +44,7 @@ int twp_dds_open(const tw_dds_opts *opts, twp_dds **out, char *err, size_t errle
   *out = d;
   return 0;
 fail_participant:
-  dds_delete(d->participant);
+  tw_dds_participant_delete(d->participant);
 fail_free:
   free(d);
   return rc;
@@ -54,7 +54,7 @@ void twp_dds_close(twp_dds *d)
 {
   if (d == NULL)
     return;
-  dds_delete(d->participant);
+  tw_dds_participant_delete(d->participant);
   free(d);
 }
 

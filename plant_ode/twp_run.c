@@ -382,6 +382,9 @@ static int tick(run_ctx *r, vslot *vs, long long N)
   if (vs->pending && to_ns(T - h) >= vs->pending_t_ns) {
     twp_vehicle_command(vs->v, &vs->cmd);
     vs->pending = 0;
+    /* Logged: who commanded the machine is a safety question (docs/security.md). */
+    if (r->log != NULL && (rc = twp_log_event(r->log, vs->id, to_ns(T - h), "command")) != 0)
+      return rc;
   }
   if ((rc = update_faults(r, vs, T - h)) != 0)
     return rc;

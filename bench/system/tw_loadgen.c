@@ -750,7 +750,7 @@ int main(int argc, char **argv)
     goto free_record;
   }
   rc = o.mode == MODE_FLEET ? run_fleet(&o, pp, &rec) : run_alerts(&o, pp, &rec);
-  (void)dds_delete(pp);
+  (void)tw_dds_participant_delete(pp);
 free_record:
   lg_record_free(&rec);
   return rc;

@@ -6,7 +6,7 @@
       -\-dds-config /path/to/this.xml      (or CYCLONEDDS_URI=file:///path)
   Multicast stays off (it is often filtered on plant networks); unicast
   discovery with ParticipantIndex auto finds the processes on each peer.
-  TILTWIN_IFACE, TILTWIN_PEER_1 and TILTWIN_PEER_2 are placeholders that
+  TILTWIN_IFACE and TILTWIN_PEER_1..3 are placeholders that
   Cyclone 0.10.2 expands from the environment, so one file serves every host
   (docs/multihost.md; tests/dds/multihost_netns.sh runs it):
     TILTWIN_IFACE   the interface on the shared network (eth0, enp3s0, ...);

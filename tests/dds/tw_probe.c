@@ -672,6 +672,6 @@ int main(int argc, char **argv)
     return 2;
   }
   rc = o.pub ? run_pub(pp, &o) : run_sub(pp, &o);
-  dds_delete(pp);
+  tw_dds_participant_delete(pp);
   return rc;
 }

@@ -79,7 +79,7 @@ int main(int argc, char **argv)
   dds_entity_t rd = tw_endpoint_create(pp, TW_TOPIC_ALERT, TW_ROLE_READER, 0, NULL);
   if (rd < 0) {
     fprintf(stderr, "mon_alertdump: reader: %s\n", dds_strretcode(rd));
-    dds_delete(pp);
+    tw_dds_participant_delete(pp);
     return 1;
   }
   int n = 0;
@@ -89,6 +89,6 @@ int main(int argc, char **argv)
     n += drain(rd);
   }
   fprintf(stderr, "mon_alertdump: %d alert samples\n", n);
-  dds_delete(pp);
+  tw_dds_participant_delete(pp);
   return 0;
 }

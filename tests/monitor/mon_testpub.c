@@ -289,7 +289,7 @@ int main(int argc, char **argv)
   p.wr_truth = tw_endpoint_create(p.pp, TW_TOPIC_TRUTH, TW_ROLE_WRITER, 0, NULL);
   if (p.wr_state < 0 || p.wr_est < 0 || p.wr_truth < 0) {
     fprintf(stderr, "mon_testpub: writers: %s\n", dds_strretcode(p.wr_state < 0 ? p.wr_state : p.wr_est));
-    dds_delete(p.pp);
+    tw_dds_participant_delete(p.pp);
     return 1;
   }
   double period = 1.0 / p.o.rate;
@@ -302,6 +302,6 @@ int main(int argc, char **argv)
   }
   printf("mon_testpub: states %llu estimates %llu truths %llu garbage %llu failed writes %llu\n", p.states, p.estimates, p.truths,
          p.garbage, p.failures);
-  dds_delete(p.pp);
+  tw_dds_participant_delete(p.pp);
   return 0;
 }

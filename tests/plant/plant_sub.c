@@ -127,8 +127,8 @@ int main(int argc, char **argv)
   rt = tw_endpoint_create(p, TW_TOPIC_TRUTH, TW_ROLE_READER, 0, NULL);
   wc = tw_endpoint_create(p, TW_TOPIC_COMMAND, TW_ROLE_WRITER, 0, NULL);
   if (rs < 0 || rt < 0 || wc < 0) {
-    fprintf(stderr, "plant_sub: cannot create endpoints\n");
-    dds_delete(p);
+    fprintf(stderr, "plant_sub: cannot create endpoints: %s\n", dds_strretcode(rs < 0 ? rs : rt < 0 ? rt : wc));
+    tw_dds_participant_delete(p);
     return 1;
   }
   for (double t = 0.0; t < timeout && !ok; t += 0.01) {
@@ -144,6 +144,6 @@ int main(int argc, char **argv)
   }
   printf("plant_sub: %d states, %d truths, %d bad; leg 0 from %.4f to %.4f rad (commanded %.4f)\n", s.states, s.truths,
          s.bad, s.leg0_first, s.leg0_last, s.leg0_first + LEG_STEP);
-  dds_delete(p);
+  tw_dds_participant_delete(p);
   return ok && s.bad == 0 ? 0 : 1;
 }

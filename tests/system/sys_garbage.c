@@ -470,6 +470,6 @@ int main(int argc, char **argv)
   if ((o.flood ? run_flood(pp, &o, &tmpl) : run_table(pp, &o, &tmpl)) == 0)
     status = 0;
   fflush(stdout);
-  dds_delete(pp);
+  tw_dds_participant_delete(pp);
   return status;
 }

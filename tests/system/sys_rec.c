@@ -283,7 +283,7 @@ int main(int argc, char **argv)
   }
   status = 0;
 delete_pp:
-  dds_delete(pp);
+  tw_dds_participant_delete(pp);
 close_out:
   if (fclose(out) != 0)
     status = 1;
