@@ -22,6 +22,7 @@ static void defaults_with(tw_dds_opts *o, const char *domain, const char *tag)
   setenv("TILTWIN_DOMAIN", domain, 1);
   setenv("TILTWIN_DDS_TAG", tag, 1);
   unsetenv("TILTWIN_DDS_TRACE");
+  unsetenv("TILTWIN_SECURITY");
   tw_dds_opts_default(o);
 }
 
@@ -64,11 +65,15 @@ static void bad_values_are_refused(void **state)
   refused(&o, TW_DDS_OPT_TAG, "a<b", "--dds-tag: 'a<b'");
   refused(&o, TW_DDS_OPT_TAG, "", "--dds-tag: ''");
   refused(&o, TW_DDS_OPT_TRACE, "x\"y", "--dds-trace: 'x\"y'");
+  refused(&o, TW_DDS_OPT_SECURITY, "/nonexistent/plant", "--security: cannot read '/nonexistent/plant/identity_ca.pem'");
+  refused(&o, TW_DDS_OPT_SECURITY, "", "--security: ''");
+  refused(&o, TW_DDS_OPT_SECURITY, "a&b", "--security: 'a&b'");
   refused(&o, 'x', "1", "no DDS option");
   assert_int_equal(o.domain_id, 3); /* nothing refused was applied */
   assert_string_equal(o.tag, "t");
   assert_null(o.config);
   assert_null(o.trace);
+  assert_null(o.security);
 }
 
 static void domain_option_overrides_a_bad_environment(void **state)

@@ -11,3 +11,5 @@ function(tiltwin_security_test name script timeout)
 endfunction()
 
 tiltwin_security_test(security_fleet_netns fleet_netns.sh 120)
+tiltwin_security_test(security_intruders_netns intruders_netns.sh 120)
+tiltwin_security_test(security_pki pki.sh 60)
