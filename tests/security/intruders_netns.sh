@@ -30,7 +30,9 @@ start plant 1 "$SEC_PLANT" run "$SRC/config/scenarios/idle_flat.json" $S --secur
 plant=$PROC_LAST
 wait_until 10 test -s "$TW_TMP/plant.jsonl" || fail "the secured plant did not start"
 sleep 3 # the 'soon' certificate has expired now
-start victim 3 "$SEC_PROBE" sub alert $S --security "$PKI/viewer" --seed 72 --count 5 --timeout-ms 30000
+# The victim is secured through its configuration file alone (the other documented way).
+start victim 3 env TILTWIN_IDENTITY="$PKI/viewer" "$SEC_PROBE" sub alert --domain "$DOM" \
+  --dds-config "$SRC/config/dds/multihost-secure.xml" --seed 72 --count 5 --timeout-ms 30000
 victim=$PROC_LAST
 
 # intrude NAME STATUS TEXT K CMD...: starts CMD on host K as NAME; verdict
