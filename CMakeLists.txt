@@ -69,3 +69,11 @@ add_subdirectory(tools)
 add_subdirectory(reproduce)
 add_subdirectory(bench)
 add_subdirectory(tests)
+
+# The installation: programs in PREFIX/bin, the data they ship in
+# PREFIX/share/tiltwin (the same layout as config/, so scenarios still find
+# their chassis by their relative paths). Programs look for it beside
+# themselves, at <their folder>/../share/tiltwin (base/twb_data.c), so the
+# installed tree can be moved; TILTWIN_DATA_DIR points elsewhere.
+install(DIRECTORY config/chassis config/scenarios config/dds DESTINATION share/tiltwin)
+install(PROGRAMS scripts/pki.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME tiltwin-pki)

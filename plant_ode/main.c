@@ -5,8 +5,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "twb_cli.h"
+#include "twb_data.h"
 #include "twp_run.h"
 
 static volatile sig_atomic_t stop_flag;
@@ -26,7 +28,9 @@ static void usage(FILE *f)
           "                     [--rate HZ] [--fleet N] [--chassis FILE] [--duration S] [--seed N] [--quiet]\n"
           "                     %s\n"
           "       tiltwin-plant --help | --version\n"
-          "Runs the scenarios' vehicles side by side on one simulated clock (docs/plant.md).\n",
+          "Runs the scenarios' vehicles side by side on one simulated clock (docs/plant.md).\n"
+          "SCENARIO: a file, or the name of a shipped one (slope_tipover, demo/slope) in the\n"
+          "installation's share/tiltwin/scenarios (or $TILTWIN_DATA_DIR/scenarios).\n",
           tw_dds_usage());
 }
 
@@ -109,6 +113,37 @@ static int parse_args(twp_run_opts *o, int argc, char **argv, int *quiet)
   return parse_run(o, argc - 1, argv + 1, quiet);
 }
 
+/* arg as a scenario file: itself when readable or absolute, else the shipped scenario
+ * of that name (".json" added when missing) into buf (TWB_DATA_PATH_MAX).
+ * NULL with the reason, naming where it looked, on stderr. */
+static const char *scenario_path(const char *arg, char *buf)
+{
+  char rel[TWB_DATA_PATH_MAX], err[2 * TWB_DATA_PATH_MAX];
+  size_t n = strlen(arg);
+  if (access(arg, R_OK) == 0 || arg[0] == '/')
+    return arg; /* a file: twp_run reads it (and says why it cannot) */
+  snprintf(rel, sizeof rel, "scenarios/%s%s", arg, n > 5 && strcmp(arg + n - 5, ".json") == 0 ? "" : ".json");
+  if (twb_data_find(rel, buf, TWB_DATA_PATH_MAX, err, sizeof err) != 0) {
+    fprintf(stderr, PROG ": scenario '%s' is no readable file, and %s\n", arg, err);
+    return NULL;
+  }
+  return buf;
+}
+
+/* Replaces o's scenario arguments by their files (scenario_path), in paths
+ * (1 + n_more entries of TWB_DATA_PATH_MAX, the caller's). 0, or -1 (said). */
+static int resolve_scenarios(twp_run_opts *o, char (*paths)[TWB_DATA_PATH_MAX], const char **files)
+{
+  if ((files[0] = scenario_path(o->scenario, paths[0])) == NULL)
+    return -1;
+  for (int i = 0; i < o->n_more; i++)
+    if ((files[i + 1] = scenario_path(o->more[i], paths[i + 1])) == NULL)
+      return -1;
+  o->scenario = files[0];
+  o->more = files + 1;
+  return 0;
+}
+
 static int install_signals(void)
 {
   struct sigaction sa;
@@ -122,24 +157,36 @@ int main(int argc, char **argv)
 {
   twp_run_opts o;
   twp_run_stats st;
-  char err[512];
+  char err[512], (*paths)[TWB_DATA_PATH_MAX] = NULL;
+  const char **files = NULL;
   int quiet = 0, rc;
   twp_run_opts_default(&o);
   if ((rc = parse_args(&o, argc, argv, &quiet)) != 0)
     return rc == 1 ? TWP_RUN_OK : TWP_RUN_BADINPUT;
-  if (install_signals() != 0) {
-    perror("tiltwin-plant: sigaction");
+  if ((paths = malloc((size_t)(o.n_more + 1) * sizeof *paths)) == NULL ||
+      (files = malloc((size_t)(o.n_more + 1) * sizeof *files)) == NULL) {
+    fprintf(stderr, PROG ": out of memory\n");
+    free(paths);
     return TWP_RUN_FAILED;
   }
-  o.stop = &stop_flag;
-  rc = twp_run(&o, &st, err, sizeof err);
-  if (rc != TWP_RUN_OK) {
-    fprintf(stderr, "tiltwin-plant: %s\n", err);
-    return rc;
+  if (resolve_scenarios(&o, paths, files) != 0) {
+    rc = TWP_RUN_BADINPUT;
+    goto free_paths;
   }
-  if (!quiet)
+  if (install_signals() != 0) {
+    perror("tiltwin-plant: sigaction");
+    rc = TWP_RUN_FAILED;
+    goto free_paths;
+  }
+  o.stop = &stop_flag;
+  if ((rc = twp_run(&o, &st, err, sizeof err)) != TWP_RUN_OK)
+    fprintf(stderr, "tiltwin-plant: %s\n", err);
+  else if (!quiet)
     fprintf(stderr, "tiltwin-plant: %.3f s simulated in %.3f s (%.1fx real time), %lld steps, %lld samples, %d tipped over%s\n",
             st.sim_time, st.wall_time, st.wall_time > 0 ? st.sim_time / st.wall_time : 0.0, st.steps, st.samples,
             st.tipped, stop_flag ? " (stopped by signal)" : "");
-  return TWP_RUN_OK;
+free_paths:
+  free(paths);
+  free(files);
+  return rc;
 }

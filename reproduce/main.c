@@ -11,6 +11,7 @@
 
 #include "trp_internal.h"
 #include "twb_cli.h"
+#include "twb_data.h"
 
 
 static void usage(FILE *f)
@@ -19,7 +20,8 @@ static void usage(FILE *f)
              "                         [--hump-height M | --calibrate]\n"
              "  --out DIR        write reproduce.json, table.md, runs/*.csv, figures.gp and the figures\n"
              "                   fig7_tilting_side.png, fig8_other_side.png, fig9_steering.png into DIR\n"
-             "  --scenarios DIR  the folder of the paper_*.json scenarios (default: the source tree's)\n"
+             "  --scenarios DIR  the folder of the paper_*.json scenarios (default: the installation's,\n"
+             "                   PREFIX/share/tiltwin/scenarios, or $TILTWIN_DATA_DIR/scenarios)\n"
              "  --quick          simulate the first 2 s of each situation (the excursion peaks before 1 s)\n"
              "  --no-plots       write everything but the figures (no gnuplot needed)\n"
              "  --tyre MODE      stick: tyres that grip (default); adams: the paper's ADAMS tyre, each\n"
@@ -115,9 +117,10 @@ int main(int argc, char **argv)
   trp_options o;
   trp_row rows[TRP_NSIT];
   trp_plant_result *store;
+  char scen[TWB_DATA_PATH_MAX], err[TWB_DATA_PATH_MAX + 256];
   int rc;
   memset(&o, 0, sizeof o);
-  o.dir = TILTWIN_SOURCE_CONFIG "/scenarios";
+  o.dir = NULL; /* the installation's scenarios (twb_data) */
   o.plots = 1;
   o.hump_height = NAN;
   if ((rc = twb_cli_parse(TRP_PROG, argc, argv, LONG_OPTIONS, usage, apply_option, &o, NULL)) != 0)
@@ -125,6 +128,14 @@ int main(int argc, char **argv)
   if (o.calibrate && !isnan(o.hump_height)) {
     fprintf(stderr, TRP_PROG ": --calibrate fits the hump's height: give it or --hump-height, not both\n");
     return TWB_CLI_BAD;
+  }
+  if (o.dir == NULL) {
+    if (twb_data_find("scenarios/paper_obstacle.json", scen, sizeof scen, err, sizeof err) != 0) {
+      fprintf(stderr, TRP_PROG ": %s\n", err);
+      return 2;
+    }
+    scen[strlen(scen) - strlen("/paper_obstacle.json")] = '\0';
+    o.dir = scen;
   }
   if (o.out != NULL && trp__make_out_dirs(&o) != 0)
     return 2;

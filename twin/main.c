@@ -19,6 +19,7 @@
 #include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
+#include "twb_data.h"
 #include "twm_chassis.h"
 #include "twb_error.h"
 #include "twm_tilt.h"
@@ -196,7 +197,7 @@ static int apply_option(void *user, int c)
 static int parse_args(options *o, int argc, char **argv)
 {
   tw_dds_opts_default(&o->dds);
-  o->chassis = TILTWIN_SOURCE_CONFIG "/chassis/ecolog570d.json";
+  o->chassis = NULL; /* the installation's chassis/ecolog570d.json (twb_data) */
   o->cfg = twt_default_config();
   o->cfg.log = stderr;
   o->duration = 0.0;
@@ -499,7 +500,7 @@ int main(int argc, char **argv)
 {
   options o;
   twm_chassis chassis;
-  char err[512];
+  char err[TWB_DATA_PATH_MAX + 256], default_chassis[TWB_DATA_PATH_MAX];
   int rc, status = 1;
   static twin t;
   struct sigaction sa;
@@ -510,7 +511,10 @@ int main(int argc, char **argv)
     fprintf(stderr, "tiltwin-twin: --http %s\n", err);
     return TWB_CLI_BAD;
   }
-  if (twm_chassis_load(o.chassis, &chassis, err, sizeof err) != 0) {
+  if (o.chassis == NULL && twb_data_find("chassis/ecolog570d.json", default_chassis, sizeof default_chassis, err,
+                                          sizeof err) == 0)
+    o.chassis = default_chassis;
+  if (o.chassis == NULL || twm_chassis_load(o.chassis, &chassis, err, sizeof err) != 0) {
     fprintf(stderr, "tiltwin-twin: %s\n", err);
     return 2;
   }
