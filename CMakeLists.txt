@@ -47,6 +47,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 include(GNUInstallDirs)
 enable_testing()
@@ -77,3 +78,6 @@ add_subdirectory(tests)
 # installed tree can be moved; TILTWIN_DATA_DIR points elsewhere.
 install(DIRECTORY config/chassis config/scenarios config/dds DESTINATION share/tiltwin)
 install(PROGRAMS scripts/pki.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME tiltwin-pki)
+install(FILES docs/multihost.md docs/security.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The systemd units (PREFIX/lib/systemd/system) and their example environment file.
+add_subdirectory(config/systemd)

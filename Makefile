@@ -19,6 +19,7 @@ FUZZ_SECONDS ?= 60
 DEB_PACKAGES := build-essential cmake pkg-config cyclonedds-dev cyclonedds-tools \
                 libode-dev libsundials-dev libcjson-dev libcmocka-dev iproute2 gnuplot-nox \
                 clang libclang-rt-14-dev libsqlite3-dev sqlite3 jq openssl tcpdump \
+                libsystemd-dev systemd \
                 libmicrohttpd-dev prometheus curl chromium nodejs
 # npm drives the browser test's puppeteer-core; Debian's nodejs ships without
 # it, other builds of nodejs (NodeSource) bundle it and conflict with Debian's.

@@ -13,6 +13,7 @@
 #include <dds/dds.h>
 
 #include "tiltwin.h"
+#include "twb_service.h"
 #include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
@@ -468,8 +469,13 @@ static int run(app *a)
 {
   int64_t start = mono_ns(), next_view = start, next_sweep = start;
   int64_t end = a->o.duration > 0 ? start + (int64_t)(a->o.duration * 1e9) : INT64_MAX;
+  twb_service svc;
+  twb_service_init(&svc);
+  if (twb_service_ready(&svc) != 0)
+    fprintf(stderr, "tiltwin-monitor: systemd's notification socket refused READY=1\n");
   while (!stop_flag) {
     dds_return_t rc = dds_waitset_wait(a->ws, NULL, 0, DDS_MSECS(100));
+    twb_service_alive(&svc);
     if (rc < 0) {
       fprintf(stderr, "tiltwin-monitor: waitset: %s\n", dds_strretcode(rc));
       return -1;
@@ -499,6 +505,7 @@ static int run(app *a)
     if (now >= end)
       break;
   }
+  twb_service_stopping(&svc);
   return 0;
 }
 

@@ -9,6 +9,7 @@
 
 #include "twb_cli.h"
 #include "twb_data.h"
+#include "twb_service.h"
 #include "twp_run.h"
 
 static volatile sig_atomic_t stop_flag;
@@ -159,6 +160,7 @@ int main(int argc, char **argv)
   twp_run_stats st;
   char err[512], (*paths)[TWB_DATA_PATH_MAX] = NULL;
   const char **files = NULL;
+  twb_service svc;
   int quiet = 0, rc;
   twp_run_opts_default(&o);
   if ((rc = parse_args(&o, argc, argv, &quiet)) != 0)
@@ -179,6 +181,8 @@ int main(int argc, char **argv)
     goto free_paths;
   }
   o.stop = &stop_flag;
+  twb_service_init(&svc);
+  o.service = &svc;
   if ((rc = twp_run(&o, &st, err, sizeof err)) != TWP_RUN_OK)
     fprintf(stderr, "tiltwin-plant: %s\n", err);
   else if (!quiet)

@@ -478,6 +478,8 @@ static int main_loop(run_ctx *r)
   double wall0 = now_s(), h = r->step;
   int active = 1, rc = 0;
   long long N;
+  if (r->o->service != NULL && twb_service_ready(r->o->service) != 0)
+    fprintf(stderr, "tiltwin-plant: systemd's notification socket refused READY=1\n");
   for (N = 0; active; N++) {
     if (r->o->stop != NULL && *r->o->stop)
       break;
@@ -485,11 +487,15 @@ static int main_loop(run_ctx *r)
       break;
     if ((N + 1) % r->per != 0)
       continue;
+    if (r->o->service != NULL)
+      twb_service_alive(r->o->service);
     if (r->dds != NULL && (rc = poll_commands(r)) != 0)
       break;
     if (r->o->realtime)
       sleep_until(wall0 + (double)(N + 1) * h);
   }
+  if (r->o->service != NULL)
+    twb_service_stopping(r->o->service);
   r->st.sim_time = (double)N * h;
   r->st.wall_time = now_s() - wall0;
   return rc;

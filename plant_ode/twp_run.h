@@ -10,6 +10,7 @@
 
 #include "tiltwin.h"
 #include "tw_dds.h"
+#include "twb_service.h"
 #include "twp_vehicle.h"
 
 /* Beyond this roll (rad) the lifted wheels' ground projection passes the
@@ -51,6 +52,8 @@ typedef struct twp_run_opts {
   twp_sample_fn *on_sample;        /* may be NULL */
   twp_late_fn *on_late;            /* may be NULL */
   void *user;                      /* for on_sample and on_late */
+  twb_service *service;            /* systemd's protocol: READY once running, watchdog pings from
+                                      the loop, STOPPING on a stop; NULL: none */
 } twp_run_opts;
 
 typedef struct twp_run_stats {

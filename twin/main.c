@@ -20,6 +20,7 @@
 #include "tw_dds.h"
 #include "tw_qos.h"
 #include "twb_data.h"
+#include "twb_service.h"
 #include "twm_chassis.h"
 #include "twb_error.h"
 #include "twm_tilt.h"
@@ -434,6 +435,7 @@ static int run(twin *t, const options *o)
   dds_time_t start = dds_time(), next_stats = start + (dds_duration_t)(o->stats_every * 1e9);
   dds_time_t end = o->duration > 0 ? start + (dds_duration_t)(o->duration * 1e9) : DDS_NEVER;
   int64_t settle = mono_ns() + 2 * TW_QOS_LIVELINESS_LEASE_NS; /* the others have been discovered */
+  twb_service svc;
   int rc = 0;
   for (int k = 0; k < t->nworkers && rc == 0; k++) {
     twf_gate_init(&t->w[k]->gate, &o->fleet, mono_ns());
@@ -441,14 +443,19 @@ static int run(twin *t, const options *o)
       fprintf(stderr, "tiltwin-twin: cannot start worker thread %d: %s\n", k, strerror(rc));
     t->w[k]->started = rc == 0;
   }
+  twb_service_init(&svc);
+  if (rc == 0 && twb_service_ready(&svc) != 0)
+    fprintf(stderr, "tiltwin-twin: systemd's notification socket refused READY=1\n");
   while (rc == 0 && !atomic_load(&stop_flag) && dds_time() < end) {
     dds_sleepfor(DDS_MSECS(20));
     twf_watch_poll(t->watch, mono_ns(), settle);
+    twb_service_alive(&svc);
     if (o->stats_every > 0 && dds_time() >= next_stats) {
       print_counters(t);
       next_stats += (dds_duration_t)(o->stats_every * 1e9);
     }
   }
+  twb_service_stopping(&svc);
   atomic_store(&stop_flag, 1);
   (void)dds_set_guardcondition(t->guard, true);
   for (int k = 0; k < t->nworkers; k++) {
