@@ -5,7 +5,8 @@
 # (bench/system/bench_system.sh), with the plant's campaign of ten-second runs
 # (bench/plant/campaign.sh) and tiltwin-campaign's 1000 runs
 # (bench/campaign/bench_campaign.sh) between them, then the HTTP side's cost
-# (bench/http/bench_http.sh). Exit status 1 when any failed.
+# (bench/http/bench_http.sh) and DDS Security's (bench/security/bench_security.sh).
+# Exit status 1 when any failed.
 # usage: scripts/bench.sh [BUILD_DIR]   (default: build)
 set -u
 BUILD=${1:-build}
@@ -33,4 +34,6 @@ sh "$SRC/bench/system/bench_system.sh" "$BUILD" || { echo "bench.sh: the system 
 echo
 echo "== HTTP (bench/http/bench_http.sh)"
 sh "$SRC/bench/http/bench_http.sh" "$BUILD" || { echo "bench.sh: the HTTP benchmark failed" >&2; status=1; }
+echo "== security (bench/security/bench_security.sh)"
+sh "$SRC/bench/security/bench_security.sh" "$BUILD" || { echo "bench.sh: the security benchmark failed" >&2; status=1; }
 exit $status
