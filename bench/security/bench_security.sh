@@ -82,8 +82,9 @@ fleet() {
   cpu=$(cpu_of "$twin")
   stop_pid "$twin"
   samples=$(sed -n 's/^{"samples":\([0-9]*\),.*/\1/p' "$OUT/twin-$1-$2.err" | tail -n 1)
+  skipped=$(sed -n 's/^{"samples":.*"skipped":\([0-9]*\),.*/\1/p' "$OUT/twin-$1-$2.err" | tail -n 1)
   [ -n "$lg" ] || lg=null
-  echo "{\"kind\":\"fleet\",\"mode\":\"$1\",\"run\":$2,\"twin_cpu_s\":$cpu,\"twin_samples\":${samples:-0},\"loadgen\":$lg}" >>"$RESULTS"
+  echo "{\"kind\":\"fleet\",\"mode\":\"$1\",\"run\":$2,\"twin_cpu_s\":$cpu,\"twin_samples\":${samples:-0},\"twin_skipped\":${skipped:-0},\"loadgen\":$lg}" >>"$RESULTS"
 }
 
 echo "bench_security: $RUNS runs each, plain and secured alternating; output in $OUT"
@@ -102,13 +103,19 @@ ddsperf_ref after
 # The table: medians over the runs.
 med() { sort -n | awk '{ v[NR] = $1 } END { if (NR == 0) print "nan"; else print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 field() { grep "\"kind\":\"$1\",\"mode\":\"$2\"" "$RESULTS" | sed -n "s/.*\"$3\":\([-0-9.e+]*\).*/\1/p"; }
+# cpu_per MODE [received]: the twin's CPU time per sample processed (or per
+# sample received: processed + skipped, the skipped ones still decoded).
 cpu_per() { grep "\"kind\":\"fleet\",\"mode\":\"$1\"" "$RESULTS" |
-  sed -n 's/.*"twin_cpu_s":\([0-9.]*\),"twin_samples":\([0-9]*\),.*/\1 \2/p' | awk '$2 > 0 { print $1 * 1e6 / $2 }'; }
+  sed -n 's/.*"twin_cpu_s":\([0-9.]*\),"twin_samples":\([0-9]*\),"twin_skipped":\([0-9]*\),.*/\1 \2 \3/p' |
+  awk -v rx="${2:-}" '{ n = $2 + (rx != "" ? $3 : 0) } n > 0 { print $1 * 1e6 / n }'; }
+ratio() { field fleet "$1" ratio | awk '{ print 100 * $1 }'; }
 printf '\n%-44s %12s %12s %10s\n' "median of $RUNS runs" plain secured overhead
 row() { awk -v n="$1" -v a="$2" -v b="$3" 'BEGIN { printf "%-44s %12.1f %12.1f %+9.0f%%\n", n, a, b, (a > 0 ? 100 * (b - a) / a : 0) }'; }
 row "round trip ChassisState->TwinEstimate p50 us" "$(field rtt plain p50_us | med)" "$(field rtt secured p50_us | med)"
 row "round trip p99 us" "$(field rtt plain p99_us | med)" "$(field rtt secured p99_us | med)"
-row "twin CPU per sample, 100 vehicles, us" "$(cpu_per plain | med)" "$(cpu_per secured | med)"
+row "twin CPU per sample processed, 100 veh., us" "$(cpu_per plain | med)" "$(cpu_per secured | med)"
+row "twin CPU per sample received, 100 veh., us" "$(cpu_per plain received | med)" "$(cpu_per secured received | med)"
+row "states estimated in the window, %" "$(ratio plain | med)" "$(ratio secured | med)"
 row "state->estimate latency p50 us (tw_loadgen)" "$(field fleet plain lat_median_us | med)" "$(field fleet secured lat_median_us | med)"
 row "state->estimate latency p99 us (tw_loadgen)" "$(field fleet plain lat_p99_us | med)" "$(field fleet secured lat_p99_us | med)"
 echo "ddsperf reference (plain, 320 B at 200 Hz), p50/p99 us: before $(grep '"when":"before"' "$RESULTS" |
