@@ -152,17 +152,16 @@ static char *base_config(const tw_dds_opts *opts)
   return out;
 }
 
-/* The Security element for identity folder dir (absolute path abs): the
+/* The Security element for the identity folder at absolute path abs: the
  * builtin plugins (Debian's libddsc finds them by their default short names),
  * every file as a file: URI, the CRL when the folder has one. Appended to
  * out (n bytes, used so far); returns the new length. */
 static size_t security_fragment(char *out, size_t n, size_t used, const char *abs)
 {
-  char crl[4096];
-  snprintf(crl, sizeof crl, "<CRL>file:%s/crl.pem</CRL>", abs);
-  snprintf(out + used, n - used, "%s/crl.pem", abs); /* scratch: the CRL's path */
-  if (access(out + used, R_OK) != 0)
-    crl[0] = '\0';
+  char crl_path[4096], crl[4096 + 32] = "";
+  snprintf(crl_path, sizeof crl_path, "%s/crl.pem", abs);
+  if (access(crl_path, R_OK) == 0)
+    snprintf(crl, sizeof crl, "<CRL>file:%s</CRL>", crl_path);
   return used + (size_t)snprintf(out + used, n - used,
                                  "<Security><Authentication>"
                                  "<IdentityCA>file:%s/identity_ca.pem</IdentityCA>"
@@ -180,7 +179,8 @@ static size_t security_fragment(char *out, size_t n, size_t used, const char *ab
  * fragments, later ones adding to earlier ones). The buffer is asked for as
  * SocketReceiveBufferSize's max, which Cyclone requests and accepts less of;
  * a min would make the domain fail where net.core.rmem_max is lower.
- * malloc'd; NULL with errno set on failure. */
+ * malloc'd; NULL with errno set on failure (EINVAL: the security folder's
+ * real path holds XML characters). */
 static char *config_string(const tw_dds_opts *opts)
 {
   static const char open_dom[] = ",<CycloneDDS><Domain Id=\"any\">";
@@ -191,6 +191,10 @@ static char *config_string(const tw_dds_opts *opts)
     return NULL;
   if (opts->security != NULL && (sec = realpath(opts->security, NULL)) == NULL)
     goto free_base;
+  if (sec != NULL && !xml_safe(sec)) {
+    errno = EINVAL;
+    goto free_base;
+  }
   n = strlen(base) + (opts->tag ? strlen(opts->tag) : 0) + (opts->trace ? strlen(opts->trace) : 0) +
       (sec ? 12 * strlen(sec) : 0) + 1024;
   if ((out = malloc(n)) == NULL)
