@@ -8,7 +8,7 @@
 # Other targets: build, test-asan (the same as test-sanitized), test-fuzz,
 # test-tsan, fuzz (each libFuzzer target for FUZZ_SECONDS, default 60),
 # reproduce (the paper's table and figures, plant against model), bench,
-# install (PREFIX=/usr/local), clean.
+# install (PREFIX=/usr/local; DESTDIR=DIR stages it under DIR), clean.
 
 BUILD_DIR  ?= build
 PREFIX     ?= /usr/local

@@ -18,18 +18,22 @@ pki issue spare monitor
 cp -r "$PKI/spare" "$TW_TMP/spare.before" # what the revoked host still holds
 pki revoke spare
 pki issue soon monitor --not-before "$(date -u -d '-1 min' +%Y%m%d%H%M%SZ)" \
-  --not-after "$(date -u -d '+4 sec' +%Y%m%d%H%M%SZ)"
+  --not-after "$(date -u -d '+6 sec' +%Y%m%d%H%M%SZ)"
 S="--domain $DOM --dds-config $CFG"
 INTRUDER="--seed 71 --count 50 --period-ms 20 --hold-ms 0"
 
 # Started while its certificate is still valid; the reader comes after it expired.
-start soon 4 "$SEC_PROBE" pub alert $S --security "$PKI/soon" $INTRUDER --wait-match 12000
+start soon 4 "$SEC_PROBE" pub alert $S --security "$PKI/soon" $INTRUDER --wait-match 14000
 soon=$PROC_LAST
 start plant 1 "$SEC_PLANT" run "$SRC/config/scenarios/idle_flat.json" $S --security "$PKI/plant" --realtime \
   --duration 40 --log "$TW_TMP/plant.jsonl"
 plant=$PROC_LAST
 wait_until 10 test -s "$TW_TMP/plant.jsonl" || fail "the secured plant did not start"
-sleep 3 # the 'soon' certificate has expired now
+# The reader starts once the 'soon' certificate has expired (a second past its notAfter).
+soon_end=$(date -u -d "$(openssl x509 -in "$PKI/soon/identity.pem" -noout -enddate | cut -d= -f2)" +%s) ||
+  fail "cannot read the 'soon' certificate's end"
+past_soon() { [ "$(date +%s)" -gt $((soon_end + 1)) ]; }
+wait_until 10 past_soon || fail "the 'soon' certificate did not expire"
 # The victim is secured through its configuration file alone (the other documented way).
 start victim 3 env TILTWIN_IDENTITY="$PKI/viewer" "$SEC_PROBE" sub alert --domain "$DOM" \
   --dds-config "$SRC/config/dds/multihost-secure.xml" --seed 72 --count 5 --timeout-ms 30000
