@@ -32,7 +32,7 @@ int twp_log_truth(twp_log *log, const tiltwin_PlantTruth *tr, double table_tilt)
 /* A fault onset (start = 1) or end of fault ft of vehicle id at t_ns. */
 int twp_log_fault(twp_log *log, uint32_t id, int64_t t_ns, const twp_fault *ft, int index, int start);
 
-/* A vehicle event ("tipover", "finish", "dropped"). */
+/* A vehicle event ("tipover", "finish", "dropped", "command": an ActuatorCommand took effect). */
 int twp_log_event(twp_log *log, uint32_t id, int64_t t_ns, const char *what);
 
 /* The start or end of episode ev of vehicle id at t_ns: an "event" record
