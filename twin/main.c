@@ -333,7 +333,8 @@ static int setup_dds(twin *t, const options *o)
   t->est_wr = twf_estimate_writer_create(t->pp, &o->fleet, stderr);
   t->guard = dds_create_guardcondition(t->pp);
   if (t->state_rd < 0 || t->cmd_rd < 0 || t->est_wr < 0 || t->guard < 0) {
-    fprintf(stderr, "tiltwin-twin: cannot create DDS readers/writers\n");
+    fprintf(stderr, "tiltwin-twin: cannot create DDS readers/writers: %s\n", /* e.g. Not Allowed By Security */
+            dds_strretcode(t->est_wr < 0 ? t->est_wr : t->state_rd < 0 ? t->state_rd : t->cmd_rd < 0 ? t->cmd_rd : t->guard));
     return -1;
   }
   if (twf_watch_create(t->pp, &o->fleet, stderr, &t->watch) != 0) {

@@ -7,8 +7,10 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -88,6 +90,47 @@ static void domain_option_overrides_a_bad_environment(void **state)
   assert_int_equal(o.domain_id, 5);
 }
 
+/* A folder holding (empty) files named as an identity folder's, in dir. */
+static void make_identity_folder(char *dir)
+{
+  char files[] = TW_DDS_SECURITY_FILES, path[512], *save = NULL;
+  assert_non_null(mkdtemp(dir));
+  for (char *f = strtok_r(files, " ", &save); f != NULL; f = strtok_r(NULL, " ", &save)) {
+    FILE *fp;
+    snprintf(path, sizeof path, "%s/%s", dir, f);
+    assert_non_null(fp = fopen(path, "w"));
+    fclose(fp);
+  }
+}
+
+static void security_from_option_and_environment(void **state)
+{
+  tw_dds_opts o;
+  char dir[] = "/tmp/tw_dds_opts.XXXXXX", path[512], err[512];
+  (void)state;
+  make_identity_folder(dir);
+  setenv("TILTWIN_SECURITY", dir, 1);
+  tw_dds_opts_default(&o);
+  assert_string_equal(o.security, dir);
+  unsetenv("TILTWIN_SECURITY");
+  tw_dds_opts_default(&o);
+  assert_null(o.security);
+  assert_int_equal(tw_dds_option(&o, TW_DDS_OPT_SECURITY, dir, err, sizeof err), 0);
+  assert_string_equal(o.security, dir);
+  snprintf(path, sizeof path, "%s/permissions.p7s", dir); /* one file gone: refused, that file named */
+  assert_int_equal(unlink(path), 0);
+  assert_int_equal(tw_dds_option(&o, TW_DDS_OPT_SECURITY, dir, err, sizeof err), TWB_EINVAL);
+  assert_non_null(strstr(err, path));
+  assert_int_equal(tw_dds_security_check(dir, err, sizeof err), TWB_EINVAL);
+  for (const char *f = TW_DDS_SECURITY_FILES; *f != '\0';) { /* clean up */
+    size_t n = strcspn(f, " ");
+    snprintf(path, sizeof path, "%s/%.*s", dir, (int)n, f);
+    (void)unlink(path);
+    f += n + (f[n] == ' ');
+  }
+  assert_int_equal(rmdir(dir), 0);
+}
+
 static void entries_drive_getopt_long(void **state)
 {
   static const struct option table[] = {{"log", required_argument, NULL, 'l'}, TW_DDS_LONG_OPTIONS, {NULL, 0, NULL, 0}};
@@ -119,6 +162,7 @@ int main(void)
     cmocka_unit_test(bad_values_are_refused),
     cmocka_unit_test(domain_option_overrides_a_bad_environment),
     cmocka_unit_test(entries_drive_getopt_long),
+    cmocka_unit_test(security_from_option_and_environment),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
