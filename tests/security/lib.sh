@@ -28,6 +28,7 @@ SWITCH=twS$ID
 HOSTS="" # the namespaces made so far
 
 sec_cleanup() {
+  # SEC_KEEP=DIR keeps a copy of the scratch dir (outputs, captures) for a post-mortem.
   [ -n "${SEC_KEEP:-}" ] && cp -r "$TW_TMP" "$SEC_KEEP"
   proc_cleanup
   for h in $HOSTS; do ip netns del "$h" 2>/dev/null; done
