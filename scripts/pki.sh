@@ -147,9 +147,10 @@ permissions_xml() {
   if [ -n "$pub" ]; then
     echo "        <publish><topics>"
     for t in $pub; do echo "          <topic>$t</topic>"; done
-    echo "        </topics></publish>"
+    echo "        </topics><partitions><partition>*</partition></partitions></publish>"
   fi
-  echo "        <subscribe><topics><topic>tiltwin/*</topic></topics></subscribe>"
+  # every partition: plants write ChassisState in one per shard bucket (docs/topics.md)
+  echo "        <subscribe><topics><topic>tiltwin/*</topic></topics><partitions><partition>*</partition></partitions></subscribe>"
   echo "      </allow_rule>"
   echo "      <default>DENY</default>"
   echo "    </grant>"
