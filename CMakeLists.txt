@@ -76,7 +76,7 @@ add_subdirectory(tests)
 # their chassis by their relative paths). Programs look for it beside
 # themselves, at <their folder>/../share/tiltwin (base/twb_data.c), so the
 # installed tree can be moved; TILTWIN_DATA_DIR points elsewhere.
-install(DIRECTORY config/chassis config/scenarios config/dds DESTINATION share/tiltwin)
+install(DIRECTORY config/chassis config/scenarios config/dds config/web DESTINATION share/tiltwin)
 install(PROGRAMS scripts/pki.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME tiltwin-pki)
 install(FILES docs/multihost.md docs/security.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # The systemd units (PREFIX/lib/systemd/system) and their example environment file.

@@ -13,13 +13,8 @@ target_link_libraries(tiltwin-monitor PRIVATE tiltwin_monitor_core tiltwin_wire 
 install(TARGETS tiltwin-monitor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # tiltwin_monitor_http: /metrics, the JSON API and the live view over tiltwin_http;
-# the live view's static files (web/) are installed with the program.
+# the live view's static files are shipped data (config/web, installed in share/tiltwin/web).
 add_library(tiltwin_monitor_http STATIC twmon_http.c twmon_api.c twmon_metrics.c)
 target_include_directories(tiltwin_monitor_http PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tiltwin_monitor_http PUBLIC tiltwin_monitor_core tiltwin_http)
 target_link_libraries(tiltwin-monitor PRIVATE tiltwin_monitor_http)
-set(TILTWIN_WEB_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/tiltwin/web)
-target_compile_definitions(tiltwin-monitor PRIVATE
-  TILTWIN_WEB_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web"
-  TILTWIN_WEB_RELDIR="${TILTWIN_WEB_INSTALL_DIR}")
-install(FILES web/index.html web/app.js web/style.css DESTINATION ${TILTWIN_WEB_INSTALL_DIR})

@@ -16,6 +16,7 @@
 #include "twb_service.h"
 #include "twb_cli.h"
 #include "tw_dds.h"
+#include "twb_data.h"
 #include "tw_qos.h"
 #include "twh_server.h"
 #include "twmon_core.h"
@@ -411,41 +412,35 @@ static void install_signals(void)
 
 /* ------------------------------------------------------------ http */
 
-/* The live view's files: --web-dir; else the installed ones beside the
- * program (BINDIR/../TILTWIN_WEB_RELDIR, wherever `make install PREFIX=`
- * put both); else the source tree's (a build-tree run). buf holds the path. */
-static const char *web_dir(const app *a, char *buf, size_t n)
+/* The live view's files: --web-dir; else the shipped ones in the data
+ * folder (twb_data: the installation's share/tiltwin/web, the source's
+ * config/web in a build tree). buf holds the path; NULL with the places
+ * looked at in err. */
+static const char *web_dir(const app *a, char *buf, size_t n, char *err, size_t errlen)
 {
   if (a->o.web_dir != NULL)
     return a->o.web_dir;
-  ssize_t len = readlink("/proc/self/exe", buf, n - 1);
-  if (len > 0) {
-    buf[len] = '\0';
-    for (int up = 0; up < 2; up++) {
-      char *slash = strrchr(buf, '/');
-      if (slash != NULL)
-        *slash = '\0';
-    }
-    size_t used = strlen(buf);
-    snprintf(buf + used, n - used, "/%s/index.html", TILTWIN_WEB_RELDIR);
-    if (access(buf, R_OK) == 0) {
-      buf[strlen(buf) - strlen("/index.html")] = '\0';
-      return buf;
-    }
-  }
-  return TILTWIN_WEB_SOURCE_DIR;
+  if (twb_data_find("web/index.html", buf, n, err, errlen) != 0)
+    return NULL;
+  buf[strlen(buf) - strlen("/index.html")] = '\0';
+  return buf;
 }
 
 /* --http: starts serving. 0, or the exit status (2: a bad address, 1: cannot serve). */
 static int http_setup(app *a)
 {
-  char err[512], dir[4096];
+  char err[TWB_DATA_PATH_MAX + 256], dir[TWB_DATA_PATH_MAX];
+  const char *web;
   twh_config c = twh_default_config();
   if (twh_parse_addr(a->o.http, &c, err, sizeof err) != 0) {
     fprintf(stderr, "tiltwin-monitor: --http %s\n", err);
     return 2;
   }
-  if (twmon_http_start(&c, web_dir(a, dir, sizeof dir), &a->http, err, sizeof err) != 0) {
+  if ((web = web_dir(a, dir, sizeof dir, err, sizeof err)) == NULL) {
+    fprintf(stderr, "tiltwin-monitor: the live view's files: %s\n", err);
+    return 2;
+  }
+  if (twmon_http_start(&c, web, &a->http, err, sizeof err) != 0) {
     fprintf(stderr, "tiltwin-monitor: %s\n", err);
     return 1;
   }
