@@ -144,7 +144,7 @@ for v in 1 2 3; do
 done
 set -- $(grep '^recover ' "$WORK/flood.out")
 [ "$#" -eq 3 ] || fail "sys_garbage flood printed no recover line"
-grep -q "\"topic\":\"estimate\",.*\"vehicle\":$2,\"seq\":[0-9]*,\"state_seq\":$3," "$REC" ||
+grep "\"topic\":\"estimate\"," "$REC" | grep "\"vehicle\":$2," | grep -q "\"state_seq\":$3," ||
   fail "vehicle $2: no estimate of its first good sample after the flood (seq $3)"
 echo "ok: vehicle $2 recovered: its first good sample after the flood (seq $3) was estimated"
 echo "PASS"
