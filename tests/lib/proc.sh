@@ -78,3 +78,16 @@ proc_cleanup() {
   PROC_PIDS=""
   return 0
 }
+
+# wait_until SECONDS CMD...: polls CMD every 50 ms until it succeeds; 1 on timeout.
+wait_until() {
+  _wu_t=$1
+  shift
+  _wu_n=0
+  until "$@"; do
+    _wu_n=$((_wu_n + 1))
+    [ "$_wu_n" -gt $((_wu_t * 20)) ] && return 1
+    sleep 0.05
+  done
+  return 0
+}

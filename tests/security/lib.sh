@@ -103,18 +103,6 @@ run() {
   proc_wait "$PROC_LAST" 30
 }
 
-# wait_until SECONDS CMD...: polls CMD every 50 ms; 1 on timeout.
-wait_until() {
-  _t=$1
-  shift
-  _n=0
-  until "$@"; do
-    _n=$((_n + 1))
-    [ "$_n" -gt $((_t * 20)) ] && return 1
-    sleep 0.05
-  done
-}
-
 # pki: a fresh CA and the five roles in $PKI (scripts/pki.sh, the documented way).
 PKI=$TW_TMP/pki
 pki() {

@@ -38,19 +38,6 @@ fail() {
   exit 1
 }
 
-# wait_until SECONDS CMD...: polls CMD every 50 ms until it succeeds; 1 on timeout.
-wait_until() {
-  t=$1
-  shift
-  n=0
-  until "$@"; do
-    n=$((n + 1))
-    [ "$n" -gt $((t * 20)) ] && return 1
-    sleep 0.05
-  done
-  return 0
-}
-
 # count_alerts FILE [sys_check alerts filters]: number of matching alert events.
 count_alerts() {
   "$SYS_CHECK" alerts "$@" | cut -d' ' -f1

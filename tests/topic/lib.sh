@@ -33,18 +33,6 @@ fail() {
   exit 1
 }
 
-# wait_until SECONDS CMD...: polls CMD every 50 ms; 1 on timeout.
-wait_until() {
-  _t=$1
-  shift
-  _n=0
-  until "$@"; do
-    _n=$((_n + 1))
-    [ "$_n" -gt $((_t * 20)) ] && return 1
-    sleep 0.05
-  done
-}
-
 # fleet NAME SECONDS: the demo fleet (vehicles 1..3, docs/topic.md) in real
 # time for SECONDS, logging to $WORK/NAME.plant.jsonl; waits for its end.
 fleet() {
