@@ -38,12 +38,10 @@ export CYCLONEDDS_URI="file://$SRC/config/dds/loopback.xml"
 export TILTWIN_DDS_TAG="bench-sec-$$"
 D="--domain $DOMAIN"
 
-PIDS=""
-trap 'for p in $PIDS; do kill -TERM "$p" 2>/dev/null; done; wait' EXIT
+. "$SRC/bench/lib.sh"
+trap 'stop_all' EXIT
 trap 'exit 130' INT TERM
 start() { "$@" & PIDS="$PIDS $!"; LAST=$!; }
-stop_pid() { kill -TERM "$1" 2>/dev/null; wait "$1" 2>/dev/null; PIDS=$(echo " $PIDS " | sed "s/ $1 / /"); }
-cpu_of() { awk -v hz="$(getconf CLK_TCK)" '{ sub(/^.*\) /, ""); print ($12 + $13) / hz }' "/proc/$1/stat"; }
 sec() { [ "$1" = secured ] && echo "--security $OUT/pki/$2"; }
 
 sh "$SRC/scripts/pki.sh" "$OUT/pki" >"$OUT/pki.log" 2>&1 || { echo "bench_security: pki.sh failed" >&2; exit 1; }

@@ -73,26 +73,9 @@ TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default writebatch threads2 gateway"
 GATEWAY=100 # vehicles per gateway batch (config "gateway")
 ONLY=${TILTWIN_BENCH_ONLY:-all}
 
-PIDS=""
-stop_all() {
-  for p in $PIDS; do kill -TERM "$p" 2>/dev/null; done
-  for p in $PIDS; do wait "$p" 2>/dev/null; done
-  PIDS=""
-}
+. "$SRC/bench/lib.sh"
 trap 'stop_all' EXIT
 trap 'stop_all; exit 130' INT TERM
-
-# Stops one process by pid and waits for it.
-stop_pid() {
-  kill -TERM "$1" 2>/dev/null
-  wait "$1" 2>/dev/null
-  PIDS=$(echo " $PIDS " | sed "s/ $1 / /")
-}
-
-# CPU seconds (user + system) a running process has used.
-cpu_of() {
-  awk -v hz="$(getconf CLK_TCK)" '{ sub(/^.*\) /, ""); print ($12 + $13) / hz }' "/proc/$1/stat" 2>/dev/null || echo 0
-}
 
 now_s() { date +%s.%N; }
 

@@ -43,20 +43,18 @@ mkdir -p "$OUT" || exit 2
 export CYCLONEDDS_URI="file://$SRC/config/dds/loopback.xml"
 DDS="--domain $DOMAIN --dds-tag bench-record-$(hostname)-$$"
 
-PIDS=""
+. "$SRC/bench/lib.sh"
 RMEM_WANT=67108864 # bytes: the recorder's receive buffer request (tools/topic/twtp_record.c)
 RMEM_OLD=$(cat /proc/sys/net/core/rmem_max)
 restore_rmem() {
   [ "$(cat /proc/sys/net/core/rmem_max)" = "$RMEM_OLD" ] || echo "$RMEM_OLD" >/proc/sys/net/core/rmem_max
 }
-stop_all() {
-  for p in $PIDS; do kill -TERM "$p" 2>/dev/null; done
-  for p in $PIDS; do wait "$p" 2>/dev/null; done
-  PIDS=""
+stop_record() {
+  stop_all
   restore_rmem
 }
-trap 'stop_all' EXIT
-trap 'stop_all; exit 130' INT TERM
+trap 'stop_record' EXIT
+trap 'stop_record; exit 130' INT TERM
 if [ "$RMEM_OLD" -lt "$RMEM_WANT" ]; then
   if echo "$RMEM_WANT" 2>/dev/null >/proc/sys/net/core/rmem_max; then
     echo "bench_record: net.core.rmem_max raised from $RMEM_OLD to $RMEM_WANT B for the run"
@@ -64,15 +62,6 @@ if [ "$RMEM_OLD" -lt "$RMEM_WANT" ]; then
     echo "bench_record: net.core.rmem_max is $RMEM_OLD B (not root): the recorder gets less buffer than it asks for"
   fi
 fi
-stop_pid() {
-  kill -TERM "$1" 2>/dev/null
-  wait "$1" 2>/dev/null
-  PIDS=$(echo " $PIDS " | sed "s/ $1 / /")
-}
-# CPU seconds (user + system) a running process has used.
-cpu_of() {
-  awk -v hz="$(getconf CLK_TCK)" '{ sub(/^.*\) /, ""); print ($12 + $13) / hz }' "/proc/$1/stat" 2>/dev/null || echo 0
-}
 # Datagrams the kernel dropped at process $1's UDP sockets (they overflowed).
 udp_drops() {
   ss -uamp 2>/dev/null | awk -v p="pid=$1," 'index($0, p) { want = 1; next }
