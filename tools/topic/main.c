@@ -61,6 +61,22 @@ dds_entity_t twtp_participant(const char *cmd, const tw_dds_opts *opts)
   return pp;
 }
 
+int twtp_subscribe(const char *cmd, const tw_dds_opts *opts, tw_topic_id id, dds_entity_t *pp, dds_entity_t *rd,
+                   dds_entity_t *ws)
+{
+  dds_entity_t guard;
+  if ((*pp = twtp_participant(cmd, opts)) < 0)
+    return *pp == DDS_RETCODE_BAD_PARAMETER ? TWB_CLI_BAD : 1;
+  if ((*rd = twtp_reader_create(*pp, id)) < 0 || dds_set_status_mask(*rd, DDS_DATA_AVAILABLE_STATUS) < 0 ||
+      (*ws = dds_create_waitset(*pp)) < 0 || dds_waitset_attach(*ws, *rd, 0) < 0 ||
+      (guard = twtp_stop_guard(*pp)) < 0 || dds_waitset_attach(*ws, guard, 1) < 0) {
+    fprintf(stderr, "%s: cannot subscribe to %s\n", cmd, tw_topic_name(id));
+    tw_dds_participant_delete(*pp);
+    return 1;
+  }
+  return 0;
+}
+
 void twtp_usage(FILE *f)
 {
   fprintf(f,

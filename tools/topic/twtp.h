@@ -185,4 +185,13 @@ void twtp_usage(FILE *f);
  * ("tiltwin-topic CMD: reason"). */
 dds_entity_t twtp_participant(const char *cmd, const tw_dds_opts *opts);
 
+/* A participant with opts, a reader of topic id (twtp_reader_create) and a
+ * waitset that wakes on its data (attached with argument 0) and on a stop
+ * (twtp_stop_guard, argument 1), for the commands that watch one topic.
+ * Returns 0 (the caller deletes *pp with tw_dds_participant_delete),
+ * TWB_CLI_BAD (bad DDS options) or 1, each failure after one line on
+ * stderr and with nothing left to delete. */
+int twtp_subscribe(const char *cmd, const tw_dds_opts *opts, tw_topic_id id, dds_entity_t *pp, dds_entity_t *rd,
+                   dds_entity_t *ws);
+
 #endif

@@ -53,17 +53,12 @@ static long long print_taken(dds_entity_t rd, tw_topic_id id, const echo_opts *o
 
 static int echo(const echo_opts *o, tw_topic_id id)
 {
-  dds_entity_t pp, rd, ws, guard;
+  dds_entity_t pp, rd, ws;
   long long printed = 0;
-  int rc = 1;
-  if ((pp = twtp_participant(CMD, &o->dds)) < 0)
-    return pp == DDS_RETCODE_BAD_PARAMETER ? TWB_CLI_BAD : 1;
-  if ((rd = twtp_reader_create(pp, id)) < 0 || dds_set_status_mask(rd, DDS_DATA_AVAILABLE_STATUS) < 0 ||
-      (ws = dds_create_waitset(pp)) < 0 || dds_waitset_attach(ws, rd, 0) < 0 || (guard = twtp_stop_guard(pp)) < 0 ||
-      dds_waitset_attach(ws, guard, 1) < 0) {
-    fprintf(stderr, CMD ": cannot subscribe to %s\n", tw_topic_name(id));
-    goto delete_pp;
-  }
+  int rc;
+  if ((rc = twtp_subscribe(CMD, &o->dds, id, &pp, &rd, &ws)) != 0)
+    return rc;
+  rc = 1;
   while (!twtp_stopping() && (o->count == 0 || printed < o->count)) {
     long long n;
     if (dds_waitset_wait(ws, NULL, 0, DDS_MSECS(100)) < 0 ||
@@ -75,7 +70,7 @@ static int echo(const echo_opts *o, tw_topic_id id)
   }
   rc = 0;
 delete_pp:
-  dds_delete(pp);
+  tw_dds_participant_delete(pp);
   return rc;
 }
 

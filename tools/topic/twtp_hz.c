@@ -161,22 +161,15 @@ static int hz_loop(hz_state *h, dds_entity_t rd, dds_entity_t ws)
 static int hz(const hz_opts *o, tw_topic_id id)
 {
   hz_state h = {.o = o};
-  dds_entity_t pp, rd, ws, guard;
-  int rc = 1;
-  if ((pp = twtp_participant(CMD, &o->dds)) < 0)
-    return pp == DDS_RETCODE_BAD_PARAMETER ? TWB_CLI_BAD : 1;
-  if ((rd = twtp_reader_create(pp, id)) < 0 || dds_set_status_mask(rd, DDS_DATA_AVAILABLE_STATUS) < 0 ||
-      (ws = dds_create_waitset(pp)) < 0 || dds_waitset_attach(ws, rd, 0) < 0 || (guard = twtp_stop_guard(pp)) < 0 ||
-      dds_waitset_attach(ws, guard, 1) < 0) {
-    fprintf(stderr, CMD ": cannot subscribe to %s\n", tw_topic_name(id));
-    goto delete_pp;
-  }
-  if (hz_loop(&h, rd, ws) != 0)
+  dds_entity_t pp, rd, ws;
+  int rc = twtp_subscribe(CMD, &o->dds, id, &pp, &rd, &ws);
+  if (rc != 0)
+    return rc;
+  if ((rc = hz_loop(&h, rd, ws)) != 0) {
     fprintf(stderr, CMD ": reading %s failed\n", tw_topic_name(id));
-  else
-    rc = 0;
-delete_pp:
-  dds_delete(pp);
+    rc = 1;
+  }
+  tw_dds_participant_delete(pp);
   for (size_t i = 0; i < h.nv; i++)
     free(h.v[i].iv);
   free(h.v);

@@ -116,7 +116,7 @@ static int list(const list_opts *o)
     printf("(no tiltwin topic on this domain)\n");
   rc = 0;
 delete_pp:
-  dds_delete(pp);
+  tw_dds_participant_delete(pp);
   return rc;
 }
 

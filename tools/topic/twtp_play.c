@@ -203,7 +203,7 @@ static int play(const play_opts *o, const char *path)
   fprintf(stderr, CMD ": played %" PRId64 " samples\n", n);
 done:
   if (pp > 0)
-    dds_delete(pp);
+    tw_dds_participant_delete(pp);
   for (int i = 0; i < TW_TOPIC_COUNT; i++)
     free(p.scratch[i]);
   twtp_bag_close(bag);

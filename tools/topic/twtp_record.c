@@ -293,7 +293,7 @@ static int record(const rec_opts *o, unsigned mask)
     fprintf(stderr, CMD ": %s while recording\n", twb_strerror(rc));
   rc = rc != 0;
 delete_pp:
-  dds_delete(pp);
+  tw_dds_participant_delete(pp);
 close_bag:
   for (int i = 0; i < TW_TOPIC_COUNT; i++)
     free(r.scratch[i]);
