@@ -55,3 +55,28 @@ int twm_attitude_tilt_rate(const double q_wxyz[4], const double gyro[3], const d
   *rate = twb_dot(w, a);
   return TWB_OK;
 }
+
+int twm_attitude_body_rate(const double q0_wxyz[4], const double q1_wxyz[4], double dt, double w[3])
+{
+  const double *a = q0_wxyz, *b = q1_wxyz;
+  double na = 0.0, nb = 0.0;
+  for (int i = 0; i < 4; i++) {
+    na += a[i] * a[i];
+    nb += b[i] * b[i];
+  }
+  if (!(na > 1e-18) || !(nb > 1e-18) || !isfinite(na + nb) || !(dt > 0.0) || !isfinite(dt))
+    return TWB_EINVAL;
+  double d[4] = {a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3], /* conj(a) b */
+                 a[0] * b[1] - a[1] * b[0] - a[2] * b[3] + a[3] * b[2],
+                 a[0] * b[2] + a[1] * b[3] - a[2] * b[0] - a[3] * b[1],
+                 a[0] * b[3] - a[1] * b[2] + a[2] * b[1] - a[3] * b[0]};
+  if (d[0] < 0.0) /* q and -q are one attitude: take the rotation of at most pi */
+    for (int i = 0; i < 4; i++)
+      d[i] = -d[i];
+  double vn = sqrt(d[1] * d[1] + d[2] * d[2] + d[3] * d[3]);
+  double angle = 2.0 * atan2(vn, d[0]);
+  double k = vn > 1e-15 ? angle / (vn * dt) : 2.0 / (d[0] * dt); /* small angle: 2 v / w */
+  for (int i = 0; i < 3; i++)
+    w[i] = k * d[i + 1];
+  return TWB_OK;
+}

@@ -19,4 +19,11 @@ int twm_attitude_tilt(const double q_wxyz[4], const double u[3], double *tilt);
  * u in Gl. Returns 0 or TWB_EINVAL. */
 int twm_attitude_tilt_rate(const double q_wxyz[4], const double gyro[3], const double u[3], double *rate);
 
+/* The constant body rate w (rad/s, O axes) that turns attitude q0 into q1
+ * (both w, x, y, z; body/O -> G, normalised here) in dt s: the rotation
+ * vector of conj(q0) q1 over dt, the shorter way round. What a gyro reads on
+ * average between two attitudes, so the two can be checked against each other.
+ * Returns 0 or TWB_EINVAL (degenerate quaternion, dt not > 0). */
+int twm_attitude_body_rate(const double q0_wxyz[4], const double q1_wxyz[4], double dt, double w[3]);
+
 #endif

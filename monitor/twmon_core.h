@@ -27,7 +27,7 @@ typedef struct twmon_config {
   double tip_horizon;      /* s, TIP_IMMINENT when the twin predicts a tip within min(this, its horizon) */
   double tip_clear_hold;   /* s, no tip predicted this long before TIP_IMMINENT clears */
   double div_angle;        /* rad, DIVERGENCE when |tilt residual| exceeds this ... */
-  double div_rate;         /* rad/s, ... or |tilt-rate residual| exceeds this ... */
+  double div_rate;         /* rad/s, ... or |gyro - the attitude's own rate| exceeds this ... */
   double div_time;         /* s, ... continuously this long */
   double div_clear_frac;   /* 1, clears when both residuals are below this fraction of their thresholds ... */
   double div_clear_time;   /* s, ... continuously this long */
@@ -84,6 +84,7 @@ typedef struct twmon_stats {
   twmon_running res_rate;                  /* rad/s, measured minus predicted tilt rate */
   twmon_running res_angle_lp;              /* rad, the same low-passed (div_tau) */
   twmon_running res_rate_lp;               /* rad/s, the same low-passed (div_tau) */
+  twmon_running res_kin_lp;                /* rad/s, |gyro - attitude's rate|, low-passed (div_tau) */
   twmon_running val_axis_angle;            /* rad, angle between twin and true tilt axis */
   twmon_running val_axis_dist;             /* m, distance between the axes, each relative to its CoM */
   twmon_running val_margin;                /* m, twin minus true static margin */

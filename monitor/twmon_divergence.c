@@ -2,11 +2,14 @@
  * the low-passed residual between a state and the prediction made before it. */
 #include "twmon_core.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "twmon_internal.h"
 #include "twmon_tilt.h"
+#include "twb_math.h"
+#include "twm_attitude.h"
 
 static const twmon_pred *ring_at(const twmon_vehicle *v, int k) /* k = 0: newest */
 {
@@ -63,25 +66,47 @@ static const twmon_pred *pred_for(const twmon *m, const twmon_vehicle *v, int64_
   return NULL;
 }
 
-/* First-order low-pass of the residuals in data time (time constant div_tau);
- * restarts from the raw value after a gap of 5 time constants or time going back. */
-static void low_pass(const twmon_config *c, twmon_vehicle *v, int64_t t_ns, double ra, double rr)
+/* First-order low-pass of the n residuals raw in data time (time constant
+ * div_tau); restarts from the raw values after a gap of 5 time constants or
+ * time going back. */
+static void low_pass(const twmon_config *c, twmon_lowpass *lp, int64_t t_ns, const double *raw, int n)
 {
-  double dt = (double)(t_ns - v->lp_t_ns) / TWMON_NS_PER_S;
-  if (!v->have_lp || dt < 0.0 || dt > 5.0 * c->div_tau || c->div_tau <= 0.0) {
-    v->lp_angle = ra;
-    v->lp_rate = rr;
-  } else {
-    double k = 1.0 - exp(-dt / c->div_tau);
-    v->lp_angle += k * (ra - v->lp_angle);
-    v->lp_rate += k * (rr - v->lp_rate);
+  double dt = (double)(t_ns - lp->t_ns) / TWMON_NS_PER_S;
+  bool restart = !lp->have || dt < 0.0 || dt > 5.0 * c->div_tau || c->div_tau <= 0.0;
+  double k = restart ? 1.0 : 1.0 - exp(-dt / c->div_tau);
+  for (int i = 0; i < n; i++)
+    lp->x[i] += k * (raw[i] - lp->x[i]);
+  lp->have = true;
+  lp->t_ns = t_ns;
+}
+
+/* The IMU checked against itself: the gyro (the mean of this reading and the
+ * last) against the rate that turns the last attitude into this one. Ground
+ * input moves both alike, so unlike the predictions this residual stays near
+ * zero over rough ground and strikes, and a biased, noisy or frozen rate or
+ * attitude channel shows whatever the machine does. Returns the norm of the
+ * low-passed residual (rad/s), or -1 while there is none. */
+static double step_imu(const twmon_config *c, twmon_vehicle *v, const tiltwin_ChassisState *s)
+{
+  double dt = (double)(s->t_ns - v->imu_t_ns) / TWMON_NS_PER_S, w[3], r[3];
+  bool fresh = v->have_imu && dt > 0.0 && dt <= TWMON_IMU_MAX_GAP &&
+               twm_attitude_body_rate(v->imu_q, s->att_q, dt, w) == TWB_OK;
+  if (fresh) {
+    for (int i = 0; i < 3; i++)
+      r[i] = 0.5 * (s->gyro[i] + v->imu_gyro[i]) - w[i];
+    low_pass(c, &v->lp_imu, s->t_ns, r, 3);
   }
-  v->have_lp = true;
-  v->lp_t_ns = t_ns;
+  memcpy(v->imu_q, s->att_q, sizeof v->imu_q);
+  memcpy(v->imu_gyro, s->gyro, sizeof v->imu_gyro);
+  v->imu_t_ns = s->t_ns;
+  v->have_imu = true;
+  return v->lp_imu.have ? twb_norm(v->lp_imu.x) : -1.0;
 }
 
 void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisState *s)
 {
+  const twmon_config *c = &m->cfg;
+  double fr = step_imu(c, v, s);
   const twmon_pred *p = pred_for(m, v, s->t_ns);
   double pa, pr, ma, mr;
   double lead = p ? (double)(s->t_ns - p->t_ns) / TWMON_NS_PER_S : 0.0;
@@ -90,26 +115,29 @@ void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisSta
   if (twmon_measured_tilt(s->att_q, p->axis_dir, &ma) != 0 ||
       twmon_measured_tilt_rate(s->att_q, s->gyro, p->axis_dir, &mr) != 0)
     return;
-  const twmon_config *c = &m->cfg;
   v->have_pred_tilt = true;
   v->pred_tilt = pa;
-  low_pass(c, v, s->t_ns, ma - pa, mr - pr);
-  double fa = v->lp_angle, fr = v->lp_rate;
-  twmon__run_add(&m->st.res_angle, ma - pa);
-  twmon__run_add(&m->st.res_rate, mr - pr);
+  double raw[2] = {ma - pa, mr - pr};
+  low_pass(c, &v->lp_pred, s->t_ns, raw, 2);
+  double fa = v->lp_pred.x[0];
+  fr = fmax(fr, 0.0);
+  twmon__run_add(&m->st.res_angle, raw[0]);
+  twmon__run_add(&m->st.res_rate, raw[1]);
   twmon__run_add(&m->st.res_angle_lp, fa);
-  twmon__run_add(&m->st.res_rate_lp, fr);
+  twmon__run_add(&m->st.res_rate_lp, v->lp_pred.x[1]);
+  twmon__run_add(&m->st.res_kin_lp, fr);
   bool by_angle = fabs(fa) > c->div_angle;
-  bool raise = by_angle || fabs(fr) > c->div_rate;
-  bool clear = fabs(fa) < c->div_clear_frac * c->div_angle && fabs(fr) < c->div_clear_frac * c->div_rate;
+  bool raise = by_angle || fr > c->div_rate;
+  bool clear = fabs(fa) < c->div_clear_frac * c->div_angle && fr < c->div_clear_frac * c->div_rate;
   twmon_hyst_cfg hc = {twmon__s_to_ns(c->div_time), twmon__s_to_ns(c->div_clear_time)};
   twmon_hyst_event ev = twmon_hyst_step(&v->slot[tiltwin_ALERT_DIVERGENCE].h, &hc, raise, clear, s->t_ns);
   if (ev == TWMON_HYST_NONE)
     return;
   bool angle_value = by_angle || !raise;
-  twmon_alert_msg msg = {angle_value ? fabs(fa) : fabs(fr), angle_value ? c->div_angle : c->div_rate, ""};
+  twmon_alert_msg msg = {angle_value ? fabs(fa) : fr, angle_value ? c->div_angle : c->div_rate, ""};
   snprintf(msg.reason, sizeof msg.reason,
-           "low-passed residuals: tilt %+.4f rad, rate %+.4f rad/s (raw %+.4f, %+.4f) at %.2f s lead", fa, fr,
-           ma - pa, mr - pr, lead);
+           "low-passed residuals: tilt %+.4f rad against the prediction at %.2f s lead (raw %+.4f), "
+           "gyro against attitude %.4f rad/s",
+           fa, lead, raw[0], fr);
   twmon__transition(m, v, tiltwin_ALERT_DIVERGENCE, ev, s->t_ns, &msg);
 }

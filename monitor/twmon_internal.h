@@ -12,6 +12,13 @@
 #include "twmon_hyst.h"
 
 #define TWMON_NS_PER_S 1e9
+/* s: the IMU consistency residual compares the mean of two gyro readings with
+ * the attitude's change between them, exact for a rate that varies linearly;
+ * the tyre roll mode (up to 3.4 Hz, 0.4 rad/s over rough ground) leaves an
+ * error of about (2 pi f dt)^2 / 12 of its amplitude: 0.002 rad/s at 10 ms,
+ * 0.04 at 50 ms, 0.15 (the threshold) at 100 ms. Longer gaps (lost samples)
+ * give no residual. */
+#define TWMON_IMU_MAX_GAP 0.05
 #define TWMON_RING 6     /* predictions kept per vehicle (decimated to div_lead / 4 apart) */
 #define TWMON_ATT_RING 8 /* attitudes of the last accepted states, to bring a truth into Gl */
 
@@ -50,6 +57,13 @@ typedef struct twmon_truth_summary {
   double static_margin;                      /* m */
 } twmon_truth_summary;
 
+/* A first-order low-pass of up to three residuals in data time (DIVERGENCE's). */
+typedef struct twmon_lowpass {
+  bool have;
+  int64_t t_ns; /* ns, data time of the last residual */
+  double x[3];
+} twmon_lowpass;
+
 typedef struct twmon_vehicle {
   uint32_t id;
   bool have_state, have_est;
@@ -70,9 +84,11 @@ typedef struct twmon_vehicle {
   twmon_est_summary est;
   twmon_truth_summary truth;
   uint64_t compared_seq;             /* last seq validated, 0: none */
-  bool have_lp;
-  int64_t lp_t_ns;                   /* ns, data time of the last residual */
-  double lp_angle, lp_rate;          /* rad, rad/s: low-passed residuals */
+  twmon_lowpass lp_pred;             /* rad, rad/s: tilt and rate residuals against the predictions */
+  twmon_lowpass lp_imu;              /* rad/s, O axes: gyro minus the attitude's own rate */
+  bool have_imu;
+  int64_t imu_t_ns;                  /* ns, data time of the last state's IMU reading */
+  double imu_q[4], imu_gyro[3];      /* its att_q and gyro (rad/s, O axes) */
   uint64_t att_seq[TWMON_ATT_RING];  /* seq of the state each attitude came from, 0: none */
   double att_q[TWMON_ATT_RING][4];   /* its att_q (O -> G) */
   twmon_slot slot[TWMON_NKINDS];

@@ -110,6 +110,7 @@ void twmon_summary_print(const twmon *m, FILE *f)
   print_running(f, "tilt-rate residual", "rad/s", &s->res_rate);
   print_running(f, "low-passed tilt residual", "rad", &s->res_angle_lp);
   print_running(f, "low-passed tilt-rate residual", "rad/s", &s->res_rate_lp);
+  print_running(f, "low-passed gyro-attitude residual", "rad/s", &s->res_kin_lp);
   if (s->truths > 0) {
     fprintf(f, "  validation: %llu estimates against the truth, the same axis wheels in %llu\n",
             (unsigned long long)s->val_compared, (unsigned long long)s->val_same_axis);

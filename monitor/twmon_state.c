@@ -46,7 +46,9 @@ static void start_over(twmon *m, twmon_vehicle *v)
 {
   m->st.plant_restarts++;
   v->ring_n = 0;
-  v->have_lp = false;
+  v->lp_pred.have = false;
+  v->lp_imu.have = false;
+  v->have_imu = false;
   tw_val_clock_init(&v->clock[TWMON_SRC_TWIN]);
 }
 

@@ -74,7 +74,7 @@ static void test_expected(void **state)
   twc_fault tyre = {.kind = TWP_FAULT_TYRE_LOSS, .sensor = -1, .index = 1};
   twc_fault none = {.kind = TWC_NOFAULT, .sensor = -1, .index = -1};
   assert_int_equal(twc_expected(&gyro), BIT(tiltwin_ALERT_DIVERGENCE));
-  assert_int_equal(twc_expected(&yaw), 0);
+  assert_int_equal(twc_expected(&yaw), BIT(tiltwin_ALERT_DIVERGENCE)); /* the gyro is checked against the attitude */
   assert_int_equal(twc_expected(&att), 0);
   assert_int_equal(twc_expected(&pay), BIT(tiltwin_ALERT_DIVERGENCE));
   assert_int_equal(twc_expected(&drop), BIT(tiltwin_ALERT_STALE_PLANT));

@@ -230,17 +230,24 @@ static void tip_imminent(void **state)
 typedef double (*roll_fn)(int64_t t_ns);
 
 /* States and estimates at 100 Hz for t < t_end; the twin always predicts a
- * level chassis, the plant rolls roll(t) rad. */
-static void run_rolls(twmon *m, roll_fn roll, int64_t t_end)
+ * level chassis, the plant rolls roll(t) rad and its gyro reads gyro(t) rad/s
+ * about x (NULL: 0). */
+static void run_imu(twmon *m, roll_fn roll, roll_fn gyro, int64_t t_end)
 {
   tiltwin_TiltPoint pts[21];
   uint64_t seq = 1;
   for (int64_t t = 0; t < t_end; t += 10 * MS, seq++) {
     tiltwin_ChassisState st = state_at(2, seq, t, roll(t));
+    st.gyro[0] = gyro ? gyro(t) : 0.0;
     assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), 0);
     tiltwin_TwinEstimate e = estimate_at(2, seq, t, 0.0, pts, 21);
     assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
   }
+}
+
+static void run_rolls(twmon *m, roll_fn roll, int64_t t_end)
+{
+  run_imu(m, roll, NULL, t_end);
 }
 
 static double step_0p1(int64_t t) /* 0.1 rad from 1 s to 3 s */
@@ -263,6 +270,28 @@ static double ringing(int64_t t) /* tyre roll mode (2.1-3.4 Hz): 3.4 Hz, 0.1 rad
   return t >= 1000 * MS ? 0.1 * sin(2.0 * M_PI * 3.4 * (double)(t - 1000 * MS) * 1e-9) : 0.0;
 }
 
+static double ringing_on(int64_t t) /* the ringing from the start: its rate has no jump */
+{
+  return 0.1 * sin(2.0 * M_PI * 3.4 * (double)t * 1e-9);
+}
+
+static double ringing_on_rate(int64_t t) /* what a true gyro reads of it */
+{
+  double w = 2.0 * M_PI * 3.4;
+  return 0.1 * w * cos(w * (double)t * 1e-9);
+}
+
+static double level(int64_t t)
+{
+  (void)t;
+  return 0.0;
+}
+
+static double gyro_bias_0p2(int64_t t) /* a gyro that reads 0.2 rad/s too much from 1 s */
+{
+  return t >= 1000 * MS ? 0.2 : 0.0;
+}
+
 static double ringing_slow(int64_t t) /* the same mode rolling about the ground line: 2.1 Hz */
 {
   return t >= 1000 * MS ? 0.1 * sin(2.0 * M_PI * 2.1 * (double)(t - 1000 * MS) * 1e-9) : 0.0;
@@ -273,11 +302,14 @@ static double bias_0p05(int64_t t) /* a lasting 0.05 rad offset from 1 s */
   return t >= 1000 * MS ? 0.05 : 0.0;
 }
 
-static twmon *make_raw(sink *s, twmon_config *c) /* no low-pass: exact timing */
+/* No low-pass, and the tilt residual alone (its steps are jumps of the
+ * attitude no gyro follows): exact timing. */
+static twmon *make_raw(sink *s, twmon_config *c)
 {
   memset(s, 0, sizeof *s);
   *c = twmon_config_default();
   c->div_tau = 0.0;
+  c->div_rate = 100.0;
   twmon *m = twmon_create(c, sink_emit, s);
   assert_non_null(m);
   return m;
@@ -344,6 +376,36 @@ static void divergence_low_pass(void **state)
   const tiltwin_Alert *r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
   assert_non_null(r);
   assert_int_equal(r->raise_t_ns, 1000 * MS + 600 * MS + 500 * MS);
+  twmon_destroy(m);
+}
+
+/* The gyro checked against the attitude: a true gyro over the tyre roll
+ * mode leaves almost no residual (the trapezoid rule's error at 3.4 Hz and
+ * 100 Hz: (2 pi 3.4 0.01)^2 / 12 of 2.1 rad/s, 8e-3 rad/s raw, which the
+ * low-pass starts from), though the prediction's
+ * rate residual swings by 2.1 rad/s; a 0.2 rad/s bias on a machine standing
+ * still raises when the low-pass has passed 0.15 rad/s (0.2 (1 - e^(-t/0.5))
+ * > 0.15: t = 0.5 ln 4 = 0.69 s, the first sample's mean reading being half)
+ * and held for div_time: 1 + 0.70 + 0.5 s, within a sample. */
+static void divergence_gyro_against_attitude(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  run_imu(m, ringing_on, ringing_on_rate, 4000 * MS);
+  assert_int_equal(s.n, 0);
+  assert_true(twmon_get_stats(m)->res_rate.max_abs > 2.0);
+  assert_true(twmon_get_stats(m)->res_kin_lp.max_abs < 0.01);
+  twmon_destroy(m);
+  m = make(&s, &c);
+  run_imu(m, level, gyro_bias_0p2, 4000 * MS);
+  const tiltwin_Alert *r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
+  assert_non_null(r);
+  assert_true(r->raise_t_ns >= 2190 * MS && r->raise_t_ns <= 2220 * MS);
+  assert_double_equal(r->threshold, c.div_rate, 1e-12);
+  assert_true(r->value > c.div_rate && r->value < 0.2);
+  assert_true(twmon_get_stats(m)->res_kin_lp.max_abs < 0.2 + 1e-9);
   twmon_destroy(m);
 }
 
@@ -771,6 +833,7 @@ int main(void)
     cmocka_unit_test(force_angle_warning),     cmocka_unit_test(tip_imminent),
     cmocka_unit_test(divergence_timing),       cmocka_unit_test(divergence_short_or_small),
     cmocka_unit_test(divergence_low_pass),
+    cmocka_unit_test(divergence_gyro_against_attitude),
     cmocka_unit_test(stale_raise_and_clear),   cmocka_unit_test(stale_twin_from_status),
     cmocka_unit_test(stale_by_lost_writer),
     cmocka_unit_test(emit_failure_retried),    cmocka_unit_test(restore_continues),

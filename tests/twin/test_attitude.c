@@ -67,6 +67,36 @@ static void rate_is_gyro_projected(void **state)
   assert_double_equal(r, 0.7, 1e-12);
 }
 
+/* q0 turned by a constant body rate w for dt (q1 = q0 exp(w dt / 2)) gives
+ * back w, for small and large turns and with q1's sign flipped; the turn
+ * longer than pi comes back as the shorter one the other way. */
+static void body_rate_inverts_a_constant_turn(void **state)
+{
+  (void)state;
+  const double w[3] = {0.3, -1.2, 0.7}, dts[] = {1e-4, 0.01, 0.5, 2.0};
+  double q0[4], wn = sqrt(0.09 + 1.44 + 0.49);
+  quat_yaw_roll(0.8, -0.3, q0);
+  for (size_t i = 0; i < sizeof dts / sizeof dts[0]; i++) {
+    double h = 0.5 * wn * dts[i], s = sin(h) / wn, e[4] = {cos(h), s * w[0], s * w[1], s * w[2]}, q1[4], r[3];
+    q1[0] = q0[0] * e[0] - q0[1] * e[1] - q0[2] * e[2] - q0[3] * e[3];
+    q1[1] = q0[0] * e[1] + q0[1] * e[0] + q0[2] * e[3] - q0[3] * e[2];
+    q1[2] = q0[0] * e[2] - q0[1] * e[3] + q0[2] * e[0] + q0[3] * e[1];
+    q1[3] = q0[0] * e[3] + q0[1] * e[2] - q0[2] * e[1] + q0[3] * e[0];
+    double turn = wn * dts[i], k = turn < M_PI ? 1.0 : (turn - 2.0 * M_PI) / turn;
+    for (int sign = 1; sign >= -1; sign -= 2) {
+      double qs[4] = {sign * q1[0], sign * q1[1], sign * q1[2], sign * q1[3]};
+      assert_int_equal(twm_attitude_body_rate(q0, qs, dts[i], r), 0);
+      for (int c = 0; c < 3; c++)
+        assert_double_equal(r[c], k * w[c], 1e-9 * wn / fmin(dts[i], 1.0));
+    }
+  }
+  double r[3], zero[4] = {0, 0, 0, 0};
+  assert_int_equal(twm_attitude_body_rate(q0, q0, 0.01, r), 0);
+  assert_double_equal(fabs(r[0]) + fabs(r[1]) + fabs(r[2]), 0.0, 1e-12);
+  assert_int_equal(twm_attitude_body_rate(q0, q0, 0.0, r), TWB_EINVAL);
+  assert_int_equal(twm_attitude_body_rate(zero, q0, 0.01, r), TWB_EINVAL);
+}
+
 static void degenerate_input_is_refused(void **state)
 {
   (void)state;
@@ -86,6 +116,7 @@ int main(void)
     cmocka_unit_test(roll_is_tilt_about_x_whatever_the_heading),
     cmocka_unit_test(pitch_is_no_tilt_about_x),
     cmocka_unit_test(rate_is_gyro_projected),
+    cmocka_unit_test(body_rate_inverts_a_constant_turn),
     cmocka_unit_test(degenerate_input_is_refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

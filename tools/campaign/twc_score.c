@@ -104,13 +104,10 @@ int twc_outcome_parse(const char *line, size_t *run, twc_outcome *o)
 
 uint32_t twc_expected(const twc_fault *ft)
 {
-  int roll_axis = ft->index == 0 || ft->index == -1;
   switch (ft->kind) {
-  case TWP_FAULT_SENSOR_BIAS: return ft->sensor == TWP_SENS_GYRO && roll_axis ? BIT(tiltwin_ALERT_DIVERGENCE) : 0;
+  case TWP_FAULT_SENSOR_BIAS: return ft->sensor == TWP_SENS_GYRO ? BIT(tiltwin_ALERT_DIVERGENCE) : 0;
   case TWP_FAULT_SENSOR_NOISE:
-    return (ft->sensor == TWP_SENS_GYRO && roll_axis) || ft->sensor == TWP_SENS_ATTITUDE
-               ? BIT(tiltwin_ALERT_DIVERGENCE)
-               : 0;
+    return ft->sensor == TWP_SENS_GYRO || ft->sensor == TWP_SENS_ATTITUDE ? BIT(tiltwin_ALERT_DIVERGENCE) : 0;
   case TWP_FAULT_PAYLOAD_SHIFT: return BIT(tiltwin_ALERT_DIVERGENCE);
   case TWP_FAULT_DROP_SAMPLES:
   case TWP_FAULT_DELAY_SAMPLES: return BIT(tiltwin_ALERT_STALE_PLANT);
