@@ -19,6 +19,7 @@ static const twmon_pred *ring_at(const twmon_vehicle *v, int k) /* k = 0: newest
 void twmon__ring_push(twmon *m, twmon_vehicle *v, const tiltwin_TwinEstimate *e)
 {
   int64_t spacing = twmon__s_to_ns(m->cfg.div_lead / 4.0);
+  twmon_ground_normal(e, v->ground);
   if (v->ring_n > 0) {
     const twmon_pred *newest = ring_at(v, 0);
     if (e->t_ns < newest->t_ns)
@@ -32,6 +33,7 @@ void twmon__ring_push(twmon *m, twmon_vehicle *v, const tiltwin_TwinEstimate *e)
   twmon_pred *p = &v->ring[v->ring_head];
   p->t_ns = e->t_ns;
   memcpy(p->axis_dir, e->axis_dir, sizeof p->axis_dir);
+  memcpy(p->ground, v->ground, sizeof p->ground);
   p->horizon = e->horizon;
   p->n = e->trajectory._length;
   memcpy(p->pts, e->trajectory._buffer, p->n * sizeof p->pts[0]);
@@ -117,7 +119,12 @@ void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisSta
     return;
   v->have_pred_tilt = true;
   v->pred_tilt = pa;
-  double raw[2] = {ma - pa, mr - pr};
+  /* The tilt residual relative to the ground: less what the ground under
+   * the wheels turned about the axis since the prediction was made, which no
+   * twin without a ground map can predict (over 0.25 s on rough ground it
+   * turns by about as much as the residual's threshold). */
+  double ground_turn = twmon_plane_tilt(v->ground, p->axis_dir) - twmon_plane_tilt(p->ground, p->axis_dir);
+  double raw[2] = {ma - pa - ground_turn, mr - pr};
   low_pass(c, &v->lp_pred, s->t_ns, raw, 2);
   double fa = v->lp_pred.x[0];
   fr = fmax(fr, 0.0);

@@ -25,7 +25,8 @@
 /* One kept prediction of the twin. */
 typedef struct twmon_pred {
   int64_t t_ns;                              /* ns, time of the state it was made from */
-  double axis_dir[3];                        /* unit critical axis in G */
+  double axis_dir[3];                        /* unit critical axis in Gl */
+  double ground[3];                          /* unit normal (Gl) of the ground it was made on */
   double horizon;                            /* s */
   uint32_t n;                                /* points used */
   tiltwin_TiltPoint pts[tiltwin_MAX_PRED];   /* t s, angle rad, rate rad/s */
@@ -89,6 +90,8 @@ typedef struct twmon_vehicle {
   bool have_imu;
   int64_t imu_t_ns;                  /* ns, data time of the last state's IMU reading */
   double imu_q[4], imu_gyro[3];      /* its att_q and gyro (rad/s, O axes) */
+  double ground[3];                  /* unit normal (Gl): the ground the last estimate that showed one
+                                        showed (twmon_ground_normal); level before any did */
   uint64_t att_seq[TWMON_ATT_RING];  /* seq of the state each attitude came from, 0: none */
   double att_q[TWMON_ATT_RING][4];   /* its att_q (O -> G) */
   twmon_slot slot[TWMON_NKINDS];

@@ -73,3 +73,39 @@ double twmon_line_distance(const double p1[3], const double d1[3], const double 
   twb_cross(dp, u1, t); /* parallel: distance of p2 from line 1 */
   return twb_norm(t);
 }
+
+int twmon_ground_normal(const tiltwin_TwinEstimate *e, double n[3])
+{
+  int idx[4], k = 0;
+  double u[3], w[3], t[3];
+  for (int i = 0; i < 4; i++)
+    if (e->in_contact[i])
+      idx[k++] = i;
+  if (k < 3)
+    return 0;
+  if (k == 4) { /* FL-RR x FR-RL */
+    twb_axpy(e->contact[3], -1.0, e->contact[0], u);
+    twb_axpy(e->contact[2], -1.0, e->contact[1], w);
+  } else {
+    twb_axpy(e->contact[idx[1]], -1.0, e->contact[idx[0]], u);
+    twb_axpy(e->contact[idx[2]], -1.0, e->contact[idx[0]], w);
+  }
+  twb_cross(u, w, t);
+  double len = twb_norm(t);
+  if (!(len > 0.0) || !isfinite(len))
+    return 0;
+  if (t[2] < 0.0)
+    len = -len;
+  for (int i = 0; i < 3; i++)
+    t[i] /= len;
+  if (!(t[2] >= M_SQRT1_2))
+    return 0;
+  memcpy(n, t, sizeof t);
+  return 1;
+}
+
+double twmon_plane_tilt(const double n[3], const double axis_dir[3])
+{
+  double side[3] = {axis_dir[1], -axis_dir[0], 0.0}; /* axis_dir x z: where a tilt moves the top */
+  return atan2(twb_dot(n, side), n[2]);
+}

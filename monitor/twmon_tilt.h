@@ -5,6 +5,7 @@
 #define TWMON_TILT_H
 
 #include "twb_error.h"
+#include "tiltwin.h"
 
 /* Measured tilt of the front frame O about the tilt axis axis_dir, as the
  * contract defines it (docs/topics.md): axis_dir is a unit vector in the
@@ -23,6 +24,20 @@ int twmon_measured_tilt(const double att_q[4], const double axis_dir[3], double 
  * TWB_EINVAL on degenerate or non-finite input. */
 int twmon_measured_tilt_rate(const double att_q[4], const double gyro[3], const double axis_dir[3],
                              double *rate);
+
+/* The ground under the machine as estimate e shows it: the unit upward
+ * normal (Gl) of the plane through the contacts the twin takes for loaded (the
+ * diagonals' cross product for four, as the twin fits it; the contacts lie at
+ * the wheel centres less one common offset, so this is the plane of the
+ * loaded wheel centres and turns with the tyres' deflection). Returns 1, or 0
+ * when fewer than three are loaded or the plane is further than 45 deg from
+ * level (then the twin did not believe it either); *n is then untouched. */
+int twmon_ground_normal(const tiltwin_TwinEstimate *e, double n[3]);
+
+/* Tilt of a plane with unit upward normal n (Gl) about the tilt axis
+ * axis_dir, the contract's definition applied to n instead of O's z axis:
+ * rad, zero for a level plane. */
+double twmon_plane_tilt(const double n[3], const double axis_dir[3]);
 
 /* A vector of the world frame G (such as PlantTruth's axis_dir) expressed in
  * the heading-free frame Gl of attitude att_q: out = R_OGl R_OG^T v.

@@ -409,6 +409,69 @@ static void divergence_gyro_against_attitude(void **state)
   twmon_destroy(m);
 }
 
+static double ramp_0p3(int64_t t) /* rolls at 0.3 rad/s from 1 s to 2 s */
+{
+  double s = (double)(t - 1000 * MS) * 1e-9;
+  return s <= 0.0 ? 0.0 : 0.3 * fmin(s, 1.0);
+}
+
+static double ramp_0p3_rate(int64_t t)
+{
+  return t >= 1000 * MS && t < 2000 * MS ? 0.3 : 0.0;
+}
+
+/* States and estimates at 100 Hz of a machine in its stance, four wheels
+ * loaded: it rolls roll(t) (its gyro reading the true rate), on ground that
+ * rolls with it (ground_follows: the contacts turn with the chassis) or stays
+ * level; the twin predicts no motion from each estimate's tilt, as it does
+ * for a machine standing. */
+static void run_on_ground(twmon *m, roll_fn roll, roll_fn rate, int ground_follows, int64_t t_end)
+{
+  static const double xs[4] = {1.5, 1.5, -1.5, -1.5}, ys[4] = {1.1, -1.1, 1.1, -1.1};
+  tiltwin_TiltPoint pts[21];
+  uint64_t seq = 1;
+  for (int64_t t = 0; t < t_end; t += 10 * MS, seq++) {
+    double th = roll(t), g = ground_follows ? th : 0.0;
+    tiltwin_ChassisState st = state_at(2, seq, t, th);
+    st.gyro[0] = rate(t);
+    assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), 0);
+    tiltwin_TwinEstimate e = estimate_at(2, seq, t, th, pts, 21);
+    for (int k = 0; k < 4; k++) {
+      e.contact[k][0] = xs[k];
+      e.contact[k][1] = ys[k] * cos(g);
+      e.contact[k][2] = ys[k] * sin(g);
+      e.in_contact[k] = true;
+    }
+    assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
+  }
+}
+
+/* Driving onto a 0.3 rad bank: the ground under the wheels turns with the
+ * machine, which no twin without a ground map predicts; the residual is
+ * taken relative to the ground, so nothing is raised (the raw one stays at
+ * what the ground turns in a sample, 0.003 rad: a state meets the ground of
+ * the estimate before it, its own comes after). The same roll with the contacts level (the
+ * machine leaning on its own ground: the model is wrong) is 0.075-0.093 rad
+ * at 0.25-0.31 s lead for a second and raises. */
+static void divergence_relative_to_ground(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  run_on_ground(m, ramp_0p3, ramp_0p3_rate, 1, 4000 * MS);
+  assert_int_equal(s.n, 0);
+  assert_true(twmon_get_stats(m)->res_angle.max_abs < 0.0031);
+  twmon_destroy(m);
+  m = make(&s, &c);
+  run_on_ground(m, ramp_0p3, ramp_0p3_rate, 0, 4000 * MS);
+  const tiltwin_Alert *r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
+  assert_non_null(r);
+  assert_double_equal(r->threshold, c.div_angle, 1e-12);
+  assert_true(twmon_get_stats(m)->res_angle.max_abs > 0.07 && twmon_get_stats(m)->res_angle.max_abs < 0.1);
+  twmon_destroy(m);
+}
+
 /* ------------------------------------------------------------ STALE */
 
 static void stale_raise_and_clear(void **state)
@@ -834,6 +897,7 @@ int main(void)
     cmocka_unit_test(divergence_timing),       cmocka_unit_test(divergence_short_or_small),
     cmocka_unit_test(divergence_low_pass),
     cmocka_unit_test(divergence_gyro_against_attitude),
+    cmocka_unit_test(divergence_relative_to_ground),
     cmocka_unit_test(stale_raise_and_clear),   cmocka_unit_test(stale_twin_from_status),
     cmocka_unit_test(stale_by_lost_writer),
     cmocka_unit_test(emit_failure_retried),    cmocka_unit_test(restore_continues),

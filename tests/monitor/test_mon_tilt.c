@@ -177,6 +177,55 @@ static void line_geometry(void **state)
 
 /* ------------------------------------------------------------ hysteresis */
 
+/* Four contacts of a 2.2 m by 3 m stance on a plane rolled by th about x (in
+ * Gl), lifted by dz: the loaded ones give that plane's normal whatever the
+ * offset; its tilt about +x is th, about -x is -th, about y 0; fewer than
+ * three loaded, or a plane steeper than 45 deg, shows no ground. */
+static void ground_plane(void **state)
+{
+  (void)state;
+  const double xs[4] = {1.5, 1.5, -1.5, -1.5}, ys[4] = {1.1, -1.1, 1.1, -1.1};
+  const double ex[3] = {1, 0, 0}, mx[3] = {-1, 0, 0}, ey[3] = {0, 1, 0};
+  for (double th = -0.6; th <= 0.6; th += 0.2) {
+    tiltwin_TwinEstimate e;
+    memset(&e, 0, sizeof e);
+    for (int k = 0; k < 4; k++) {
+      e.contact[k][0] = xs[k];
+      e.contact[k][1] = ys[k] * cos(th);
+      e.contact[k][2] = ys[k] * sin(th) - 0.3;
+      e.in_contact[k] = true;
+    }
+    for (int lifted = -1; lifted < 4; lifted++) {
+      double n[3] = {9, 9, 9};
+      if (lifted >= 0)
+        e.in_contact[lifted] = false;
+      assert_int_equal(twmon_ground_normal(&e, n), 1);
+      assert_double_equal(n[0], 0.0, TOL);
+      assert_double_equal(n[1], -sin(th), TOL);
+      assert_double_equal(n[2], cos(th), TOL);
+      assert_double_equal(twmon_plane_tilt(n, ex), th, TOL);
+      assert_double_equal(twmon_plane_tilt(n, mx), -th, TOL);
+      assert_double_equal(twmon_plane_tilt(n, ey), 0.0, TOL);
+      if (lifted >= 0)
+        e.in_contact[lifted] = true;
+    }
+    double n[3] = {9, 9, 9};
+    e.in_contact[0] = e.in_contact[3] = false;
+    assert_int_equal(twmon_ground_normal(&e, n), 0);
+    assert_double_equal(n[0], 9.0, 0.0);
+  }
+  tiltwin_TwinEstimate e;
+  memset(&e, 0, sizeof e);
+  for (int k = 0; k < 4; k++) { /* rolled by 50 deg */
+    e.contact[k][0] = xs[k];
+    e.contact[k][1] = ys[k] * cos(0.87);
+    e.contact[k][2] = ys[k] * sin(0.87);
+    e.in_contact[k] = true;
+  }
+  double n[3];
+  assert_int_equal(twmon_ground_normal(&e, n), 0);
+}
+
 static void hyst_hold_and_retry(void **state)
 {
   (void)state;
@@ -241,7 +290,7 @@ int main(void)
     cmocka_unit_test(unnormalised_quaternion), cmocka_unit_test(rate_projection),
     cmocka_unit_test(world_to_level),
     cmocka_unit_test(degenerate_input),     cmocka_unit_test(line_geometry),
-    cmocka_unit_test(hyst_hold_and_retry),  cmocka_unit_test(options),
+    cmocka_unit_test(ground_plane),         cmocka_unit_test(hyst_hold_and_retry),  cmocka_unit_test(options),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
