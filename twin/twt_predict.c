@@ -147,21 +147,21 @@ static void hold_uncommanded(const twt__vehicle *v, twm_joints *j)
     j->gamma_dot = 0.0;
 }
 
-/* The effective gravity g - a (O axes) the prediction tilts under, seconds
- * ahead: gravity from the attitude, minus the inertial load that lasts: the
- * centripetal acceleration of a turn, yaw rate times horizontal velocity (in
- * Gl: (0, 0, w_z) x (v_x, v_y, 0)). The accelerometer's reading, and pitch
- * or roll rates times speed, are not used: over a bump they spike for
- * milliseconds and in a bounce the accelerometer reads free fall, neither of
- * which lasts over the horizon. The margins use the instantaneous load. */
-static void lasting_gravity(const twt_engine *e, const tiltwin_ChassisState *s, const twt__estimate *x, double g_O[3])
+/* The gravity (O axes) the prediction tilts under, seconds ahead: gravity
+ * from the attitude. The turn's load that lasts is the one the articulation
+ * makes (twm_predict_chassis adds it from the joints: both axles rolling
+ * without side slip); a yaw rate the articulation does not explain is not a
+ * turn that lasts: a strike kicks the frame round for a moment, and a tyre
+ * that slides gives no centripetal force at all (measured: the ADAMS-tyre
+ * strike yaws the machine at 0.43 rad/s with the articulation straight,
+ * which as a turn at 3.7 m/s would push 1.6 m/s^2 sideways for the whole
+ * horizon). The accelerometer's reading, and pitch or roll rates times speed,
+ * are not used either: over a bump they spike for milliseconds and in a
+ * bounce the accelerometer reads free fall. The margins use the
+ * instantaneous load. */
+static void lasting_gravity(const twt_engine *e, const twt__estimate *x, double g_O[3])
 {
-  double w[3], v[3], g_Gl[3];
-  twb_mv(TWB_CM33(x->R), s->gyro, w);
-  twb_mv(TWB_CM33(x->R), s->vel, v);
-  g_Gl[0] = w[2] * v[1];
-  g_Gl[1] = -w[2] * v[0];
-  g_Gl[2] = -e->chassis.gravity;
+  const double g_Gl[3] = {0.0, 0.0, -e->chassis.gravity};
   twb_mtv(TWB_CM33(x->R), g_Gl, g_O);
 }
 
@@ -215,9 +215,8 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
   ct.wheel_a = ed->from;
   ct.wheel_b = ed->to;
   ct.wheel_c = far;
-  lasting_gravity(e, s, x, ct.g_eff_O);
-  ct.speed = s->vel[0]; /* the articulation's yaw over the horizon: its change from now */
-  ct.turn_change_only = 1;
+  lasting_gravity(e, x, ct.g_eff_O);
+  ct.speed = s->vel[0]; /* the articulation's turn over the horizon */
   cfg.method = e->cfg.method;
   e->c.predictions++;
   rc = twm_predict_chassis(e->solver, &ct, phi0, start_rate(x, ed, phi_dot0), e->cfg.horizon, e->cfg.nout, &cfg, &p);
