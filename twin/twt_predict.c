@@ -165,20 +165,21 @@ static void lasting_gravity(const twt_engine *e, const twt__estimate *x, double 
   twb_mtv(TWB_CM33(x->R), g_Gl, g_O);
 }
 
-/* The tilt rate the prediction starts from. Pivoting on the axis (both
- * its wheels loaded) it is the measured one. Off it, the state shows the
- * machine riding on other wheels or flying: its wheels on the axis land
- * first, and an impact on them keeps the angular momentum about the axis,
- * so the tilt about it starts at L / I_a (twm_margins' axis momentum and
- * inertia: u . (I_c w + m r x v_c) over u^T I_c u + m |u x r|^2). A machine
- * thrown up by a strike spins about its CoM faster than it turns about the
- * edge it lands on. */
-static double start_rate(const twt__estimate *x, const twm_edge *ed, double measured)
+/* The tilt rate the prediction starts from: the angular momentum about the
+ * axis over the inertia about it, L / I_a (twm_margins' axis momentum and
+ * inertia: u . (I_c w + m r x v_c) over u^T I_c u + m |u x r|^2). For a
+ * machine pivoting on the axis (v_c = w x r) it is the measured rate about
+ * the axis; for one riding on other wheels or thrown up by a strike, its
+ * wheels on the axis land first, and an impact on them keeps the angular
+ * momentum about the axis: a machine spinning about its CoM turns about the
+ * edge it lands on more slowly than it spins. Which case holds the load
+ * estimate cannot tell in a strike (a static balance of each leg lags a
+ * wheel leaving the ground), and need not: the momentum covers both. The
+ * measured rate serves when the inertia is unknown. */
+static double start_rate(const twt__estimate *x, double measured)
 {
   const twm_edge_margin *m = &x->foot_mar.edge[x->tip];
-  if ((x->in_contact[ed->from] && x->in_contact[ed->to]) || !(m->axis_inertia > 0.0))
-    return measured;
-  return m->axis_momentum / m->axis_inertia;
+  return m->axis_inertia > 0.0 ? m->axis_momentum / m->axis_inertia : measured;
 }
 
 int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, const twt__estimate *x,
@@ -219,7 +220,7 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
   ct.speed = s->vel[0]; /* the articulation's turn over the horizon */
   cfg.method = e->cfg.method;
   e->c.predictions++;
-  rc = twm_predict_chassis(e->solver, &ct, phi0, start_rate(x, ed, phi_dot0), e->cfg.horizon, e->cfg.nout, &cfg, &p);
+  rc = twm_predict_chassis(e->solver, &ct, phi0, start_rate(x, phi_dot0), e->cfg.horizon, e->cfg.nout, &cfg, &p);
   if (rc != TWB_OK)
     return rc;
   store_prediction(e, v, &p, s->t_ns, ed, tilt, phi0);

@@ -14,6 +14,8 @@
 
 #include "tw_test.h"
 
+#include "twb_math.h"
+#include "twm_attitude.h"
 #include "twm_chassis.h"
 #include "twm_tilt.h"
 #include "twt_engine.h"
@@ -102,6 +104,24 @@ static void on_right_wheels(const fixture *f, tiltwin_ChassisState *s, double ro
   s->leg_cyl_force[TWM_FL] = s->leg_cyl_force[TWM_RL] = lifted_force(f);
 }
 
+/* O's velocity in s when the chassis pivots on its tilt axis at its gyro
+ * rate, v = w x (O - p) for p on the axis (the twin's axis for s, asked of a
+ * vehicle of its own): what a machine really rolling over an edge shows, and
+ * what the twin's start rate (the angular momentum about the axis) reads. */
+static void pivot_on_axis(fixture *f, tiltwin_ChassisState *s)
+{
+  tiltwin_ChassisState probe = *s;
+  double R[3][3], w[3], r[3], v[3];
+  probe.vehicle_id = s->vehicle_id + 900000;
+  assert_int_equal(twt_engine_process(f->e, &probe, &f->est, NULL), 0);
+  assert_int_equal(twm_attitude_frame(s->att_q, R), 0);
+  twb_mv(TWB_CM33(R), s->gyro, w);
+  for (int i = 0; i < 3; i++)
+    r[i] = -f->est.axis_point[i]; /* Gl's origin is O */
+  twb_cross(w, r, v);
+  twb_mtv(TWB_CM33(R), v, s->vel);
+}
+
 static void level_rest_is_stable(void **state)
 {
   fixture *f = *state;
@@ -134,6 +154,7 @@ static void fast_roll_on_two_wheels_tips(void **state)
   s.leg_cyl_force[1] *= 2.0;
   s.leg_cyl_force[3] *= 2.0;
   s.gyro[0] = 1.5; /* rad/s, rolling further right */
+  pivot_on_axis(f, &s);
   assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   assert_false(f->est.in_contact[0]);
   assert_true(f->est.in_contact[1] && f->est.in_contact[3]);
@@ -179,6 +200,7 @@ static void predictions_are_rebased_while_they_hold(void **state)
   tiltwin_ChassisState s = level_state(f, 6, 1);
   on_right_wheels(f, &s, 0.35);
   s.gyro[0] = 1.5;
+  pivot_on_axis(f, &s);
   assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   double ttt = f->est.time_to_tip, a1 = f->est.trajectory._buffer[1].angle;
   double r1 = f->est.trajectory._buffer[1].rate;
