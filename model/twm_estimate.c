@@ -124,6 +124,20 @@ static double traction_moment(const twm_chassis *c, const est_leg *L, const doub
   return twb_dot(m, L->axis);
 }
 
+/* The effective gravity (m/s^2, O axes) at point x of the front frame (m, in
+ * O): g_eff, the frame's at the IMU (O), less the acceleration of x relative
+ * to O in the rotating frame, omega_dot x x + omega x (omega x x). The rear
+ * frame turns with it but for the articulation's rate, which is left out. */
+static void frame_load_at(const twm_est_sensors *in, const double g_eff[3], const double x[3], double out[3])
+{
+  double a[3], wx[3], wwx[3];
+  twb_cross(in->omega_dot_O, x, a);
+  twb_cross(in->omega_O, x, wx);
+  twb_cross(in->omega_O, wx, wwx);
+  for (int i = 0; i < 3; i++)
+    out[i] = g_eff[i] - a[i] - wwx[i];
+}
+
 /* Loads for ground normal n (unit, up, in O): contact p = c - r n; balance
  * about the pivot of leg and wheel together, in the frame's accelerating
  * reference: F lever_cyl + m_leg (g - a) . h_com + M_traction - N h_contact
@@ -134,8 +148,10 @@ static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const do
                             double p[4][3], double N[4])
 {
   for (int k = 0; k < TWM_NWHEELS; k++) {
+    double g_leg[3];
+    frame_load_at(in, g_eff, leg[k].com, g_leg);
     twb_axpy(leg[k].centre, -c->r, n, p[k]);
-    double h = lever(&leg[k], p[k], ghat), weight = leg[k].mass * lever(&leg[k], leg[k].com, g_eff);
+    double h = lever(&leg[k], p[k], ghat), weight = leg[k].mass * lever(&leg[k], leg[k].com, g_leg);
     if (!(fabs(h) > EST_MIN_LEVER_FRACTION * c->L1))
       return TWB_EGEOM;
     double mt = traction_moment(c, &leg[k], p[k], n, in->drive_torque[k]);
@@ -214,6 +230,8 @@ static int inputs_ok(const twm_chassis *c, const twm_joints *j, const twm_est_se
                      int in_contact[4], double load[4])
 {
   if (!c || !j || !in || !p || !in_contact || !load || !twb_finite3(in->f_O))
+    return 0;
+  if (!twb_finite3(in->omega_O) || !twb_finite3(in->omega_dot_O))
     return 0;
   for (int k = 0; k < TWM_NWHEELS; k++)
     if (!isfinite(in->cyl_force[k]) || !isfinite(in->drive_torque[k]) || !isfinite(in->theta_ddot[k]))

@@ -24,6 +24,8 @@ typedef struct twm_est_sensors {
   double cyl_force[4];    /* N, leg cylinder forces, positive pushing the wheel toward the ground */
   double drive_torque[4]; /* N m, wheel drive torques, positive driving forward (zeros: none) */
   double theta_ddot[4];   /* rad/s^2, leg swing accelerations (from successive leg rates; zeros: none) */
+  double omega_O[3];      /* rad/s, the front frame's body rate (the gyro, O axes; zeros: none) */
+  double omega_dot_O[3];  /* rad/s^2, its rate of change (from successive gyro readings; zeros: none) */
   double ground_hint_O[3]; /* the ground's up normal in O when fewer than three wheels are loaded
                               (the last one fitted, say); zeros: vertical */
   double max_ground_turn;  /* rad, the most a fitted ground may turn from the hint in this sample
@@ -33,8 +35,10 @@ typedef struct twm_est_sensors {
 
 /* Contacts and wheel loads from sensors. Each leg and wheel is balanced
  * about its pivot in the frame's accelerating reference: cylinder torque,
- * the leg's weight under the effective gravity g - a = -f (so a leg in a
- * bounce's free fall weighs nothing), the traction of the drive torque at
+ * the leg's weight under the effective gravity at its own CoM, g - a = -f
+ * less the frame's rotation there, omega_dot x r + omega x (omega x r) with
+ * r from the IMU at O (so a leg in a bounce's free fall weighs nothing, and a
+ * rear leg swung up by a strike's roll acceleration is not taken for loaded), the traction of the drive torque at
  * the contact, the ground's normal reaction, and the leg's own swing
  * acceleration times its inertia about the pivot. Outputs:
  * p_Gl contact points (m) in the frame of twm_estimate_frame(down_O);

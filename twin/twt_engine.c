@@ -223,13 +223,13 @@ int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd)
 
 /* ------------------------------------------------------------ pipeline */
 
-/* Leg swing accelerations from this sample's and the last accepted one's
- * rates, dt apart (zero for a vehicle's first sample or after a gap of over
- * 0.1 s). */
-static void leg_accelerations(const twt__vehicle *v, const tiltwin_ChassisState *s, double dt, double acc[4])
+/* Accelerations from this sample's and the last accepted one's n rates, dt
+ * apart (zero for a vehicle's first sample or after a gap of over 0.1 s):
+ * the legs' swings, the front frame's body rate. */
+static void rate_change(const double *now, const double *last, int n, double dt, double *acc)
 {
-  for (int k = 0; k < TWM_NWHEELS; k++)
-    acc[k] = (dt > 0.0 && dt <= 0.1) ? (s->leg_rate[k] - v->leg_rate[k]) / dt : 0.0;
+  for (int k = 0; k < n; k++)
+    acc[k] = (dt > 0.0 && dt <= 0.1) ? (now[k] - last[k]) / dt : 0.0;
 }
 
 void twt_joints_of_state(const tiltwin_ChassisState *s, const double leg_acc[4], double steer_acc, twm_joints *j)
@@ -259,6 +259,8 @@ static int estimate_geometry(const twt_engine *e, twt__vehicle *v, const tiltwin
   memcpy(sens.cyl_force, s->leg_cyl_force, sizeof sens.cyl_force);
   memcpy(sens.drive_torque, s->drive_torque, sizeof sens.drive_torque);
   memcpy(sens.theta_ddot, x->leg_acc, sizeof sens.theta_ddot);
+  memcpy(sens.omega_O, s->gyro, sizeof sens.omega_O);
+  memcpy(sens.omega_dot_O, x->omega_dot, sizeof sens.omega_dot_O);
   twb_mtv(TWB_CM33(x->R), v->ground_Gl, sens.ground_hint_O); /* the ground last seen under three or more wheels */
   sens.max_ground_turn = GROUND_TURN_RATE * x->dt;
   if ((rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWB_OK ||
@@ -406,6 +408,7 @@ static tw_val_result admit(twt_engine *e, twt__vehicle *v, const tiltwin_Chassis
   if (*dt < 0.0) {
     *dt = 0.0;
     memset(v->leg_rate, 0, sizeof v->leg_rate);
+    memset(v->gyro, 0, sizeof v->gyro);
     memset(v->ground_Gl, 0, sizeof v->ground_Gl);
     v->pred.valid = 0;
   }
@@ -431,8 +434,10 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   e->c.ns_validate += t1 - t0;
   if (r != TW_VAL_OK)
     return reject(e, v, r, detail);
-  leg_accelerations(v, s, x.dt, x.leg_acc);
+  rate_change(s->leg_rate, v->leg_rate, TWM_NWHEELS, x.dt, x.leg_acc);
+  rate_change(s->gyro, v->gyro, 3, x.dt, x.omega_dot);
   memcpy(v->leg_rate, s->leg_rate, sizeof v->leg_rate);
+  memcpy(v->gyro, s->gyro, sizeof v->gyro);
   twt_joints_of_state(s, v->leg_acc, v->steer_acc, &x.j);
   rc = estimate_geometry(e, v, s, &x);
   if (rc == TWB_OK)

@@ -27,6 +27,7 @@ typedef struct twt__vehicle {
   double steer_acc;                  /* rad/s^2, commanded steering acceleration in force */
   unsigned moving;                   /* bit k: leg k under a rate or acceleration command; bit 4: steering */
   double leg_rate[TWM_NWHEELS];      /* rad/s, leg rates of the last accepted sample */
+  double gyro[3];                    /* rad/s, O axes: its body rate */
   double ground_Gl[3];               /* the ground's up normal in Gl when three or more wheels were last loaded */
   struct {                           /* the last prediction, re-based while it holds */
     int valid;
@@ -60,6 +61,7 @@ typedef struct twt__estimate {
   twm_joints j;
   double dt;             /* s, since the vehicle's last accepted sample (0 for its first) */
   double leg_acc[4];     /* rad/s^2, measured leg swing accelerations (successive rates) */
+  double omega_dot[3];   /* rad/s^2, O axes: the front frame's angular acceleration (successive gyros) */
   double R[3][3];        /* O -> Gl */
   double p[4][3];        /* m, contacts */
   int in_contact[4];

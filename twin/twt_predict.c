@@ -12,14 +12,19 @@
 
 /* Tilt of the chassis about edge ed now: the angle, about the tip axis, of
  * the far wheel's contact above the plane through the edge parallel to the
- * ground (0 while every wheel of the polygon is down). */
+ * ground, while that wheel is in the air and at most two carry load (the
+ * machine on one side, on one wheel, or flying); 0 while it is down (every
+ * wheel of the polygon, or a diagonal pair the machine balances on: it
+ * stands on the far wheel, whatever the edge's other wheel does). */
 static double stance_tilt(const twt__estimate *x, const twm_edge *ed, int far)
 {
   double d[3], run;
+  if (x->loaded > 2 || x->in_contact[far])
+    return 0.0;
   for (int i = 0; i < 3; i++)
     d[i] = x->p[far][i] - ed->p[i];
   run = d[0] * ed->inward[0] + d[1] * ed->inward[1]; /* inward: horizontal, toward the polygon */
-  return (x->loaded == 2 && run > 1e-6) ? atan2(d[2], run) : 0.0;
+  return run > 1e-6 ? atan2(d[2], run) : 0.0;
 }
 
 /* A wheel of the polygon that is not on edge ed (the stance's third point). */
