@@ -84,7 +84,7 @@ typedef struct twmon_stats {
   twmon_running res_rate;                  /* rad/s, measured minus predicted tilt rate */
   twmon_running res_angle_lp;              /* rad, the same low-passed (div_tau) */
   twmon_running res_rate_lp;               /* rad/s, the same low-passed (div_tau) */
-  twmon_running res_kin_lp;                /* rad/s, |gyro - attitude's rate|, low-passed (div_tau) */
+  twmon_running res_kin_lp;                /* rad/s, RMS of |gyro - attitude's rate| over the low-pass (div_tau) */
   twmon_running val_axis_angle;            /* rad, angle between twin and true tilt axis */
   twmon_running val_axis_dist;             /* m, distance between the axes, each relative to its CoM */
   twmon_running val_margin;                /* m, twin minus true static margin */

@@ -86,8 +86,10 @@ static void low_pass(const twmon_config *c, twmon_lowpass *lp, int64_t t_ns, con
  * last) against the rate that turns the last attitude into this one. Ground
  * input moves both alike, so unlike the predictions this residual stays near
  * zero over rough ground and strikes, and a biased, noisy or frozen rate or
- * attitude channel shows whatever the machine does. Returns the norm of the
- * low-passed residual (rad/s), or -1 while there is none. */
+ * attitude channel shows whatever the machine does. Its RMS over the
+ * low-pass (the square root of the low-passed squared norm) sees a bias and
+ * a noise alike: a zero-mean noise the low-pass of the residual itself would
+ * average away. Returns the RMS (rad/s), or -1 while there is none. */
 static double step_imu(const twmon_config *c, twmon_vehicle *v, const tiltwin_ChassisState *s)
 {
   double dt = (double)(s->t_ns - v->imu_t_ns) / TWMON_NS_PER_S, w[3], r[3];
@@ -96,27 +98,30 @@ static double step_imu(const twmon_config *c, twmon_vehicle *v, const tiltwin_Ch
   if (fresh) {
     for (int i = 0; i < 3; i++)
       r[i] = 0.5 * (s->gyro[i] + v->imu_gyro[i]) - w[i];
-    low_pass(c, &v->lp_imu, s->t_ns, r, 3);
+    double r2 = twb_dot(r, r);
+    low_pass(c, &v->lp_imu, s->t_ns, &r2, 1);
   }
   memcpy(v->imu_q, s->att_q, sizeof v->imu_q);
   memcpy(v->imu_gyro, s->gyro, sizeof v->imu_gyro);
   v->imu_t_ns = s->t_ns;
   v->have_imu = true;
-  return v->lp_imu.have ? twb_norm(v->lp_imu.x) : -1.0;
+  return v->lp_imu.have ? sqrt(fmax(v->lp_imu.x[0], 0.0)) : -1.0;
 }
 
-void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisState *s)
+/* The low-passed tilt residual against the prediction made div_lead before
+ * s, relative to the ground (docs/monitor.md), into *fa; 0 when there is
+ * none (no such prediction, s beyond its trajectory), 1 otherwise. */
+static int step_prediction(twmon *m, twmon_vehicle *v, const tiltwin_ChassisState *s, double *fa, double *raw_out,
+                           double *lead_out)
 {
-  const twmon_config *c = &m->cfg;
-  double fr = step_imu(c, v, s);
   const twmon_pred *p = pred_for(m, v, s->t_ns);
   double pa, pr, ma, mr;
   double lead = p ? (double)(s->t_ns - p->t_ns) / TWMON_NS_PER_S : 0.0;
   if (p == NULL || pred_at(p, lead, &pa, &pr) != 0)
-    return;
+    return 0;
   if (twmon_measured_tilt(s->att_q, p->axis_dir, &ma) != 0 ||
       twmon_measured_tilt_rate(s->att_q, s->gyro, p->axis_dir, &mr) != 0)
-    return;
+    return 0;
   v->have_pred_tilt = true;
   v->pred_tilt = pa;
   /* The tilt residual relative to the ground: less what the ground under
@@ -125,13 +130,25 @@ void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisSta
    * turns by about as much as the residual's threshold). */
   double ground_turn = twmon_plane_tilt(v->ground, p->axis_dir) - twmon_plane_tilt(p->ground, p->axis_dir);
   double raw[2] = {ma - pa - ground_turn, mr - pr};
-  low_pass(c, &v->lp_pred, s->t_ns, raw, 2);
-  double fa = v->lp_pred.x[0];
-  fr = fmax(fr, 0.0);
+  low_pass(&m->cfg, &v->lp_pred, s->t_ns, raw, 2);
   twmon__run_add(&m->st.res_angle, raw[0]);
   twmon__run_add(&m->st.res_rate, raw[1]);
-  twmon__run_add(&m->st.res_angle_lp, fa);
+  twmon__run_add(&m->st.res_angle_lp, v->lp_pred.x[0]);
   twmon__run_add(&m->st.res_rate_lp, v->lp_pred.x[1]);
+  *fa = v->lp_pred.x[0];
+  *raw_out = raw[0];
+  *lead_out = lead;
+  return 1;
+}
+
+void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisState *s)
+{
+  const twmon_config *c = &m->cfg;
+  double fr = step_imu(c, v, s), fa = 0.0, raw = 0.0, lead = 0.0;
+  int have_pred = step_prediction(m, v, s, &fa, &raw, &lead);
+  if (fr < 0.0 && !have_pred)
+    return;
+  fr = fmax(fr, 0.0);
   twmon__run_add(&m->st.res_kin_lp, fr);
   bool by_angle = fabs(fa) > c->div_angle;
   bool raise = by_angle || fr > c->div_rate;
@@ -142,9 +159,12 @@ void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisSta
     return;
   bool angle_value = by_angle || !raise;
   twmon_alert_msg msg = {angle_value ? fabs(fa) : fr, angle_value ? c->div_angle : c->div_rate, ""};
-  snprintf(msg.reason, sizeof msg.reason,
-           "low-passed residuals: tilt %+.4f rad against the prediction at %.2f s lead (raw %+.4f), "
-           "gyro against attitude %.4f rad/s",
-           fa, lead, raw[0], fr);
+  if (have_pred)
+    snprintf(msg.reason, sizeof msg.reason,
+             "low-passed residuals: tilt %+.4f rad against the prediction at %.2f s lead (raw %+.4f), "
+             "gyro against attitude %.4f rad/s RMS",
+             fa, lead, raw, fr);
+  else
+    snprintf(msg.reason, sizeof msg.reason, "gyro against attitude %.4f rad/s RMS (no prediction to compare)", fr);
   twmon__transition(m, v, tiltwin_ALERT_DIVERGENCE, ev, s->t_ns, &msg);
 }

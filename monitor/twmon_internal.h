@@ -86,7 +86,7 @@ typedef struct twmon_vehicle {
   twmon_truth_summary truth;
   uint64_t compared_seq;             /* last seq validated, 0: none */
   twmon_lowpass lp_pred;             /* rad, rad/s: tilt and rate residuals against the predictions */
-  twmon_lowpass lp_imu;              /* rad/s, O axes: gyro minus the attitude's own rate */
+  twmon_lowpass lp_imu;              /* rad^2/s^2: squared norm of the gyro minus the attitude's own rate */
   bool have_imu;
   int64_t imu_t_ns;                  /* ns, data time of the last state's IMU reading */
   double imu_q[4], imu_gyro[3];      /* its att_q and gyro (rad/s, O axes) */

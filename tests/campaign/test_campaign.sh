@@ -64,7 +64,9 @@ for k in TIP_WARNING TIP_IMMINENT DIVERGENCE STALE_PLANT STALE_TWIN; do
 done
 echo "ok: the fault-free run raised nothing"
 [ "$(get "$csv" 1 expected)" = DIVERGENCE ] && [ "$(get "$csv" 1 detected)" = 1 ] || fail "gyro bias not detected as DIVERGENCE"
-check "gyro bias 0.3 rad/s: DIVERGENCE latency (s)" "$(get "$csv" 1 latency_s)" 0.84 1.5
+# the RMS of the gyro-attitude residual passes div_rate (0.15) when 0.09 (1 - e^(-t / 0.5)) > 0.0225:
+# t = 0.5 ln(4/3) = 0.14 s, then div_time (0.5 s): 0.64 s, a sample either way
+check "gyro bias 0.3 rad/s: DIVERGENCE latency (s)" "$(get "$csv" 1 latency_s)" 0.62 0.68
 [ "$(get "$csv" 2 expected)" = DIVERGENCE ] && [ "$(get "$csv" 2 detected)" = 1 ] || fail "payload shift not detected as DIVERGENCE"
 check "payload shift 4 t at 5 m: DIVERGENCE latency (s)" "$(get "$csv" 2 latency_s)" 0.5 2.0
 [ "$(get "$csv" 3 expected)" = STALE_PLANT ] && [ "$(get "$csv" 3 detected)" = 1 ] || fail "state loss not detected as STALE_PLANT"

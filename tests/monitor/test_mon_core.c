@@ -265,20 +265,46 @@ static double small_step(int64_t t) /* 0.8 x div_angle from 1 s to 3 s */
   return t >= 1000 * MS && t < 3000 * MS ? 0.8 * 0.035 : 0.0;
 }
 
-static double ringing(int64_t t) /* tyre roll mode (2.1-3.4 Hz): 3.4 Hz, 0.1 rad, from 1 s */
+/* The tyre roll mode (2.1-3.4 Hz) at 0.1 rad from t0, and what a true gyro reads of it. */
+static double ring(double f, int64_t t0, int64_t t)
 {
-  return t >= 1000 * MS ? 0.1 * sin(2.0 * M_PI * 3.4 * (double)(t - 1000 * MS) * 1e-9) : 0.0;
+  return t >= t0 ? 0.1 * sin(2.0 * M_PI * f * (double)(t - t0) * 1e-9) : 0.0;
 }
 
-static double ringing_on(int64_t t) /* the ringing from the start: its rate has no jump */
+static double ring_rate(double f, int64_t t0, int64_t t)
 {
-  return 0.1 * sin(2.0 * M_PI * 3.4 * (double)t * 1e-9);
+  double w = 2.0 * M_PI * f;
+  return t >= t0 ? 0.1 * w * cos(w * (double)(t - t0) * 1e-9) : 0.0;
 }
 
-static double ringing_on_rate(int64_t t) /* what a true gyro reads of it */
+static double ringing(int64_t t) /* 3.4 Hz from 1 s */
 {
-  double w = 2.0 * M_PI * 3.4;
-  return 0.1 * w * cos(w * (double)t * 1e-9);
+  return ring(3.4, 1000 * MS, t);
+}
+
+static double ringing_rate(int64_t t)
+{
+  return ring_rate(3.4, 1000 * MS, t);
+}
+
+static double ringing_slow(int64_t t) /* the same mode rolling about the ground line: 2.1 Hz */
+{
+  return ring(2.1, 1000 * MS, t);
+}
+
+static double ringing_slow_rate(int64_t t)
+{
+  return ring_rate(2.1, 1000 * MS, t);
+}
+
+static double ringing_on(int64_t t) /* 3.4 Hz from the start: its rate has no jump */
+{
+  return ring(3.4, 0, t);
+}
+
+static double ringing_on_rate(int64_t t)
+{
+  return ring_rate(3.4, 0, t);
 }
 
 static double level(int64_t t)
@@ -292,9 +318,14 @@ static double gyro_bias_0p2(int64_t t) /* a gyro that reads 0.2 rad/s too much f
   return t >= 1000 * MS ? 0.2 : 0.0;
 }
 
-static double ringing_slow(int64_t t) /* the same mode rolling about the ground line: 2.1 Hz */
+static double gyro_noise_1p5(int64_t t) /* from 1 s, white noise of 1.5 rad/s (a fixed LCG, uniform) */
 {
-  return t >= 1000 * MS ? 0.1 * sin(2.0 * M_PI * 2.1 * (double)(t - 1000 * MS) * 1e-9) : 0.0;
+  static uint64_t x = 88172645463325252ull;
+  if (t < 1000 * MS)
+    return 0.0;
+  x = x * 6364136223846793005ull + 1442695040888963407ull;
+  double u = (double)(x >> 11) / 9007199254740992.0; /* [0, 1) */
+  return 1.5 * sqrt(12.0) * (u - 0.5);
 }
 
 static double bias_0p05(int64_t t) /* a lasting 0.05 rad offset from 1 s */
@@ -302,17 +333,22 @@ static double bias_0p05(int64_t t) /* a lasting 0.05 rad offset from 1 s */
   return t >= 1000 * MS ? 0.05 : 0.0;
 }
 
-/* No low-pass, and the tilt residual alone (its steps are jumps of the
- * attitude no gyro follows): exact timing. */
-static twmon *make_raw(sink *s, twmon_config *c)
+/* The tilt residual alone, low-passed with tau (its steps are jumps of the
+ * attitude no gyro follows, which the gyro-attitude check would see). */
+static twmon *make_tilt_only(sink *s, twmon_config *c, double tau)
 {
   memset(s, 0, sizeof *s);
   *c = twmon_config_default();
-  c->div_tau = 0.0;
+  c->div_tau = tau;
   c->div_rate = 100.0;
   twmon *m = twmon_create(c, sink_emit, s);
   assert_non_null(m);
   return m;
+}
+
+static twmon *make_raw(sink *s, twmon_config *c) /* no low-pass: exact timing */
+{
+  return make_tilt_only(s, c, 0.0);
 }
 
 static void divergence_timing(void **state)
@@ -352,8 +388,8 @@ static void divergence_short_or_small(void **state)
   twmon_destroy(m);
 }
 
-/* With the default low-pass (0.5 s): the tyre roll mode ringing (3.4 or 2.1 Hz)
- * at three times the threshold raises nothing; a lasting 0.05 rad bias raises when the
+/* With the default low-pass (0.5 s): the tyre roll mode ringing (3.4 or 2.1 Hz,
+ * the gyro reading its rate) at three times the threshold raises nothing; a lasting 0.05 rad bias raises when the
  * filtered residual has passed 0.035 rad (n = 61 samples: 0.05 (1 - e^(-0.02 n))
  * > 0.035) and held for div_time. */
 static void divergence_low_pass(void **state)
@@ -362,16 +398,16 @@ static void divergence_low_pass(void **state)
   sink s;
   twmon_config c;
   twmon *m;
-  roll_fn modes[2] = {ringing, ringing_slow};
+  roll_fn modes[2] = {ringing, ringing_slow}, rates[2] = {ringing_rate, ringing_slow_rate};
   for (int k = 0; k < 2; k++) {
     m = make(&s, &c);
-    run_rolls(m, modes[k], 4000 * MS);
+    run_imu(m, modes[k], rates[k], 4000 * MS);
     assert_int_equal(s.n, 0);
     assert_true(twmon_get_stats(m)->res_angle.max_abs > 0.09);
     assert_true(twmon_get_stats(m)->res_angle_lp.max_abs < c.div_angle);
     twmon_destroy(m);
   }
-  m = make(&s, &c);
+  m = make_tilt_only(&s, &c, twmon_config_default().div_tau);
   run_rolls(m, bias_0p05, 3000 * MS);
   const tiltwin_Alert *r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
   assert_non_null(r);
@@ -381,12 +417,14 @@ static void divergence_low_pass(void **state)
 
 /* The gyro checked against the attitude: a true gyro over the tyre roll
  * mode leaves almost no residual (the trapezoid rule's error at 3.4 Hz and
- * 100 Hz: (2 pi 3.4 0.01)^2 / 12 of 2.1 rad/s, 8e-3 rad/s raw, which the
- * low-pass starts from), though the prediction's
- * rate residual swings by 2.1 rad/s; a 0.2 rad/s bias on a machine standing
- * still raises when the low-pass has passed 0.15 rad/s (0.2 (1 - e^(-t/0.5))
- * > 0.15: t = 0.5 ln 4 = 0.69 s, the first sample's mean reading being half)
- * and held for div_time: 1 + 0.70 + 0.5 s, within a sample. */
+ * 100 Hz: (2 pi 3.4 0.01)^2 / 12 of 2.1 rad/s, 8e-3 rad/s at its peaks),
+ * though the prediction's rate residual swings by 2.1 rad/s; a 0.2 rad/s
+ * bias on a machine standing still raises when the RMS has passed 0.15
+ * rad/s (0.04 (1 - e^(-t/0.5)) > 0.0225: t = 0.5 ln(1 / 0.4375) = 0.41 s,
+ * the first sample's mean reading being half) and held for div_time: 1 +
+ * 0.42 + 0.5 s, within a sample; white noise of 1.5 rad/s on one axis, which
+ * the low-pass of the residual itself would leave at 0.15 rad/s, shows as
+ * its RMS, about 1.5 / sqrt 2 (the mean of two readings). */
 static void divergence_gyro_against_attitude(void **state)
 {
   (void)state;
@@ -402,10 +440,17 @@ static void divergence_gyro_against_attitude(void **state)
   run_imu(m, level, gyro_bias_0p2, 4000 * MS);
   const tiltwin_Alert *r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
   assert_non_null(r);
-  assert_true(r->raise_t_ns >= 2190 * MS && r->raise_t_ns <= 2220 * MS);
+  assert_true(r->raise_t_ns >= 1910 * MS && r->raise_t_ns <= 1940 * MS);
   assert_double_equal(r->threshold, c.div_rate, 1e-12);
   assert_true(r->value > c.div_rate && r->value < 0.2);
   assert_true(twmon_get_stats(m)->res_kin_lp.max_abs < 0.2 + 1e-9);
+  twmon_destroy(m);
+  m = make(&s, &c);
+  run_imu(m, level, gyro_noise_1p5, 4000 * MS);
+  r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
+  assert_non_null(r);
+  assert_true(r->raise_t_ns >= 1500 * MS && r->raise_t_ns <= 1700 * MS);
+  assert_true(twmon_get_stats(m)->res_kin_lp.max_abs > 0.8 && twmon_get_stats(m)->res_kin_lp.max_abs < 1.4);
   twmon_destroy(m);
 }
 
