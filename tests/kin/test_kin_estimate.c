@@ -1,6 +1,7 @@
 /* test_kin_estimate: sensor-only contact estimation (leg moment balance,
  * gravity-aligned frame) against hand cases: level, rolled and pitched
  * 10 deg, one wheel unloaded, the load threshold. */
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -102,6 +103,38 @@ static void test_free_fall(void **state)
   assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWB_OK);
   for (int k = 0; k < 4; k++)
     assert_double_equal(o.N[k], LEG_WEIGHT_MOMENT, TOL);
+}
+
+/* The frame pitching up at the rate's rate alpha about O's y (nose down,
+ * omega_dot = (0, alpha, 0)), at rest otherwise: a leg's CoM at r feels
+ * alpha x r = (alpha z, 0, -alpha x) relative to O, so under the effective
+ * gravity (-alpha z, 0, alpha x - g) it weighs 300 (g - alpha x) on its
+ * 0.8 m lever (the horizontal part acts along the arm): x = 1.8 m for the
+ * front legs, -2.8 m for the rear. With no cylinder force N = 240 (g - alpha
+ * x); a roll rate w = 3 rad/s about x adds w^2 (0, y, z) outward, of
+ * which only the vertical part acts on these levers: N = 240 (g - 9 x 0.5). */
+static void test_frame_rotation(void **state)
+{
+  (void)state;
+  twm_joints j;
+  twm_chassis c;
+  est_out o;
+  twm_est_sensors in = {.down_O = {0, 0, -1}, .have_f = 1, .omega_dot_O = {0, 2.0, 0}};
+  kin_simple_chassis(&c);
+  in.f_O[2] = c.gravity;
+  kin_joints(&j, 0, 0, 0, 0, 0);
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWB_OK);
+  for (int k = 0; k < 4; k++)
+    assert_double_equal(o.N[k], 300.0 * 0.8 * (c.gravity - 2.0 * (k < 2 ? 1.8 : -2.8)), 1e-6);
+  twm_est_sensors still = in;
+  memset(still.omega_dot_O, 0, sizeof still.omega_dot_O);
+  still.omega_O[0] = 3.0;
+  est_out r; /* the legs' CoMs 0.5 m above O (the pivots' height) */
+  assert_int_equal(twm_estimate_contacts(&c, &j, &still, r.p, r.in, r.N, NULL), TWB_OK);
+  for (int k = 0; k < 4; k++)
+    assert_double_equal(r.N[k], 300.0 * 0.8 * (c.gravity - 9.0 * 0.5), 1e-6);
+  in.omega_dot_O[1] = NAN;
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWB_EINVAL);
 }
 
 static void test_rolled_10deg(void **state)
@@ -280,7 +313,7 @@ int main(void)
     cmocka_unit_test(test_threshold),   cmocka_unit_test(test_mirror),
     cmocka_unit_test(test_frame),       cmocka_unit_test(test_bad_input),
     cmocka_unit_test(test_drive_torque), cmocka_unit_test(test_free_fall),
-    cmocka_unit_test(test_ground_hint),
+    cmocka_unit_test(test_ground_hint),  cmocka_unit_test(test_frame_rotation),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
