@@ -78,7 +78,7 @@ static void test_slope_tips(void **state)
 
 /* The tilt table tips the machine over slowly: issue 12's bar for a tip-over
  * that becomes inevitable late is TIP_IMMINENT at least 1.0 s before the
- * CoM crosses the axis (1.39 s today), and the crossing and the moment of no
+ * CoM crosses the axis (1.19 s today), and the crossing and the moment of no
  * return come together at the end of the roll-over, not at the tipover angle. */
 static void test_tilt_table_lead(void **state)
 {
@@ -92,6 +92,45 @@ static void test_tilt_table_lead(void **state)
   assert_true(v->inevitable_t <= v->cross_t + 0.05 && v->inevitable_t > v->cross_t - 1.0);
   assert_true(tws_lead(v) >= 1.0 && tws_lead(v) < 10.0);
   tws_result_free(&r);
+}
+
+/* Issue 12's bar for nominal driving, on every shipped scenario with tyres
+ * that grip and no fault: no DIVERGENCE, no TIP_IMMINENT, and the loaded
+ * wheels as the truth's on at least 90 % of the samples; and the faults the
+ * system tests detect by DIVERGENCE still raise it. */
+static void test_nominal_is_quiet(void **state)
+{
+  (void)state;
+  static const char *const nominal[] = {
+    "paper_obstacle",     "paper_tilt_lift",  "paper_tilt_shorten", "paper_other_lift",
+    "paper_other_shorten", "paper_steer_toward", "paper_steer_away",  "rough_ground",
+    "drive_flat",         "side_slope",       "demo/obstacle",      "demo/idle"};
+  for (size_t i = 0; i < sizeof nominal / sizeof nominal[0]; i++) {
+    char path[512];
+    snprintf(path, sizeof path, SCEN "%s.json", nominal[i]);
+    const char *p[] = {path};
+    tws_result r;
+    run(p, 1, &r);
+    const tws_vehicle *v = &r.v[0];
+    if (v->raised[tiltwin_ALERT_DIVERGENCE] || v->raised[tiltwin_ALERT_TIP_IMMINENT] || tws_loaded_share(v) < 0.9)
+      print_error("%s: DIVERGENCE %u, TIP_IMMINENT %u, same loaded wheels %.3f\n", nominal[i],
+                  v->raised[tiltwin_ALERT_DIVERGENCE], v->raised[tiltwin_ALERT_TIP_IMMINENT], tws_loaded_share(v));
+    assert_int_equal(v->raised[tiltwin_ALERT_DIVERGENCE], 0);
+    assert_int_equal(v->raised[tiltwin_ALERT_TIP_IMMINENT], 0);
+    assert_true(tws_loaded_share(v) >= 0.9);
+    tws_result_free(&r);
+  }
+  static const char *const faulty[] = {"fault_payload_shift", "fault_gyro_bias"};
+  for (size_t i = 0; i < sizeof faulty / sizeof faulty[0]; i++) {
+    char path[512];
+    snprintf(path, sizeof path, TILTWIN_SOURCE_DIR "/tests/system/scenarios/%s.json", faulty[i]);
+    const char *p[] = {path};
+    tws_result r;
+    run(p, 1, &r);
+    assert_int_equal(r.v[0].raised[tiltwin_ALERT_DIVERGENCE], 1);
+    assert_true(r.v[0].first_raise_t[tiltwin_ALERT_DIVERGENCE] > r.v[0].fault_start_t);
+    tws_result_free(&r);
+  }
 }
 
 static void test_bad_file(void **state)
@@ -112,6 +151,7 @@ int main(void)
     cmocka_unit_test(test_idle_is_quiet),
     cmocka_unit_test(test_slope_tips),
     cmocka_unit_test(test_tilt_table_lead),
+    cmocka_unit_test(test_nominal_is_quiet),
     cmocka_unit_test(test_bad_file),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
