@@ -349,10 +349,17 @@ static void fill_geometry(const twt__estimate *x, tiltwin_TwinEstimate *out)
   memcpy(out->com, x->com, sizeof out->com);
 }
 
+/* The static margin is the support polygon's (where the CoM projects in
+ * the loaded wheels' polygon, as the truth defines it); the energy and
+ * force-angle margins are the tilt axis's, the footprint edge the machine
+ * would tip over. Over a diagonal of three loaded wheels, or a diagonal pair,
+ * the machine only rocks onto a lifted wheel: its margins there said
+ * "tipping" on every rock over rough ground (nominal.json: 56 TIP_WARNING in
+ * 0.695 vehicle-hours, the true margin high). */
 static void fill_margins(const twt__estimate *x, tiltwin_TwinEstimate *out)
 {
-  const twm_edge_margin *m = &x->mar.edge[x->edge];
-  out->static_margin = m->static_margin;
+  const twm_edge_margin *m = &x->foot_mar.edge[x->tip];
+  out->static_margin = x->mar.edge[x->edge].static_margin;
   out->esm = m->esm;
   out->nesm = m->nesm;
   out->fa_angle = m->force_angle;

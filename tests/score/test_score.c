@@ -120,6 +120,19 @@ static void test_nominal_is_quiet(void **state)
     assert_true(tws_loaded_share(v) >= 0.9);
     tws_result_free(&r);
   }
+  /* a leg collapse or a puncture on level ground: the machine rocks onto
+   * the lifted wheel, the true margin stays above 40 kJ: nothing to warn of */
+  static const char *const harmless[] = {"leg_collapse_level", "tyre_loss_level"};
+  for (size_t i = 0; i < sizeof harmless / sizeof harmless[0]; i++) {
+    char path[512];
+    snprintf(path, sizeof path, TILTWIN_SOURCE_DIR "/tests/score/data/%s.json", harmless[i]);
+    const char *p[] = {path};
+    tws_result r;
+    run(p, 1, &r);
+    for (int k = 0; k < TWMON_NKINDS; k++)
+      assert_int_equal(r.v[0].raised[k], 0);
+    tws_result_free(&r);
+  }
   static const char *const faulty[] = {"fault_payload_shift", "fault_gyro_bias"};
   for (size_t i = 0; i < sizeof faulty / sizeof faulty[0]; i++) {
     char path[512];

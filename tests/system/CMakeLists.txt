@@ -29,11 +29,11 @@ tiltwin_system_test(system_fleet_threads test_fleet_threads.sh 90)
 # Faults: the alert expected and its detection delay (s after the onset,
 # data time). At least the monitor's hold for that alert (div-time 0.5 s,
 # warn-hold 0.1 s): none can come sooner. At most the delay measured
-# (README.md: 1.29, 1.67, 0.30, 0.33 s) plus half again, rounded up to 0.5 s.
+# (README.md: 1.29, 1.67, 0.54, 0.42 s) plus half again, rounded up to 0.5 s.
 tiltwin_system_test(system_fault_payload_shift test_fault.sh 60 fault_payload_shift DIVERGENCE 0.5 2.0)
 tiltwin_system_test(system_fault_gyro_bias test_fault.sh 60 fault_gyro_bias DIVERGENCE 0.5 2.5)
-tiltwin_system_test(system_fault_leg_collapse test_fault.sh 60 fault_leg_collapse TIP_WARNING 0.1 0.5)
-tiltwin_system_test(system_fault_tyre_loss test_fault.sh 60 fault_tyre_loss TIP_WARNING 0.1 0.5)
+tiltwin_system_test(system_fault_leg_collapse test_fault.sh 60 fault_leg_collapse TIP_WARNING 0.1 1.0)
+tiltwin_system_test(system_fault_tyre_loss test_fault.sh 60 fault_tyre_loss TIP_WARNING 0.1 1.0)
 tiltwin_system_test(system_kill_restart test_kill.sh 90)
 tiltwin_system_test(system_garbage test_garbage.sh 60)
 tiltwin_system_test(system_validate_idle_flat test_validate.sh 90 idle_flat)
