@@ -20,11 +20,17 @@ typedef struct track {
   double last_imminent; /* s, the last TIP_IMMINENT raise so far */
 } track;
 
+/* The vehicles scored so far (tws_tracker's inside). */
+struct tws_tracker {
+  track *v;
+  size_t n, cap;
+  double outage;        /* s, an outside fault's start (tws_track_outage); NaN: none */
+};
+
 typedef struct ctx {
   twt_engine *eng;
   twmon *mon;
-  track *v;
-  size_t n, cap;
+  tws_tracker tk;
   track *cur;           /* the vehicle whose sample is being processed (emit's) */
   double now;           /* s, that sample's time */
   int imminent_raised;  /* emit saw a TIP_IMMINENT raise for cur */
@@ -36,7 +42,7 @@ typedef struct ctx {
 
 static double sec(int64_t t_ns) { return (double)t_ns * 1e-9; }
 
-static track *find(ctx *c, uint32_t id)
+static track *find(tws_tracker *c, uint32_t id)
 {
   for (size_t i = 0; i < c->n; i++)
     if (c->v[i].s.vehicle_id == id)
@@ -64,28 +70,34 @@ static track *find(ctx *c, uint32_t id)
   return t;
 }
 
-/* The monitor's emit: every alert is recorded here, none is refused. */
-static int emit(void *ud, const tiltwin_Alert *a)
+/* Alert a, raised at now (s), into vehicle t's score. */
+static void alert(const tws_tracker *c, track *t, const tiltwin_Alert *a, double now)
 {
-  ctx *c = ud;
-  track *t = c->cur != NULL && c->cur->s.vehicle_id == a->vehicle_id ? c->cur : find(c, a->vehicle_id);
-  if (t == NULL)
-    return TWB_ENOMEM;
   if (a->state != tiltwin_ALERT_RAISED || (int)a->kind < 0 || (int)a->kind >= TWMON_NKINDS)
-    return 0;
+    return;
   t->s.raised[a->kind]++;
   if (isnan(t->s.first_raise_t[a->kind]))
     t->s.first_raise_t[a->kind] = sec(a->raise_t_ns);
   /* by when it was raised, not its raise_t: a STALE alert carries the last
    * data time of the silent source, which is before the fault that silenced it */
-  if (isnan(t->s.fault_start_t))
+  if (isnan(t->s.fault_start_t) && !(now >= c->outage))
     t->s.raised_before_fault[a->kind]++;
-  else if (isnan(t->s.first_after_fault_t[a->kind]))
-    t->s.first_after_fault_t[a->kind] = c->now;
-  if (a->kind == tiltwin_ALERT_TIP_IMMINENT) {
+  else if (!isnan(t->s.fault_start_t) && isnan(t->s.first_after_fault_t[a->kind]))
+    t->s.first_after_fault_t[a->kind] = now;
+  if (a->kind == tiltwin_ALERT_TIP_IMMINENT)
     t->last_imminent = sec(a->raise_t_ns);
+}
+
+/* The monitor's emit: every alert is recorded here, none is refused. */
+static int emit(void *ud, const tiltwin_Alert *a)
+{
+  ctx *c = ud;
+  track *t = c->cur != NULL && c->cur->s.vehicle_id == a->vehicle_id ? c->cur : find(&c->tk, a->vehicle_id);
+  if (t == NULL)
+    return TWB_ENOMEM;
+  alert(&c->tk, t, a, c->now);
+  if (a->state == tiltwin_ALERT_RAISED && a->kind == tiltwin_ALERT_TIP_IMMINENT)
     c->imminent_raised = t == c->cur;
-  }
   return 0;
 }
 
@@ -195,7 +207,7 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
       return;
     }
   }
-  if ((c->cur = find(c, tr->vehicle_id)) == NULL) {
+  if ((c->cur = find(&c->tk, tr->vehicle_id)) == NULL) {
     fail(c, TWB_ENOMEM, "out of memory", tr->vehicle_id);
     return;
   }
@@ -218,7 +230,7 @@ static void on_late(void *user, const tiltwin_ChassisState *st, int64_t now)
   ctx *c = user;
   if (c->rc != 0 || c->eng == NULL)
     return;
-  if ((c->cur = find(c, st->vehicle_id)) == NULL) {
+  if ((c->cur = find(&c->tk, st->vehicle_id)) == NULL) {
     fail(c, TWB_ENOMEM, "out of memory", st->vehicle_id);
     return;
   }
@@ -234,15 +246,23 @@ static int by_id(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
-static int collect(ctx *c, tws_result *r)
+/* The tracker's vehicles, sorted by id, into r (r->v owned by r). Returns 0 or TWB_ENOMEM. */
+static int vehicles(const tws_tracker *c, tws_result *r)
 {
-  twt_counters k;
   if ((r->v = calloc(c->n ? c->n : 1, sizeof *r->v)) == NULL)
     return TWB_ENOMEM;
   for (size_t i = 0; i < c->n; i++)
     r->v[i] = c->v[i].s;
   r->n = c->n;
   qsort(r->v, r->n, sizeof *r->v, by_id);
+  return 0;
+}
+
+static int collect(ctx *c, tws_result *r)
+{
+  twt_counters k;
+  if (vehicles(&c->tk, r) != 0)
+    return TWB_ENOMEM;
   if (c->eng != NULL) {
     twt_engine_counters(c->eng, &k, NULL);
     r->estimates = k.estimates;
@@ -254,7 +274,7 @@ static int collect(ctx *c, tws_result *r)
 
 int tws_run(const tws_opts *o, tws_result *r, char *err, size_t errlen)
 {
-  ctx c = {.err = err, .errlen = errlen};
+  ctx c = {.err = err, .errlen = errlen, .tk = {.outage = NAN}};
   twmon_config mcfg = o->monitor != NULL ? *o->monitor : twmon_config_default();
   twp_run_opts po;
   twp_run_stats st;
@@ -290,8 +310,58 @@ int tws_run(const tws_opts *o, tws_result *r, char *err, size_t errlen)
   r->sim_time = st.sim_time;
   twt_engine_destroy(c.eng);
   twmon_destroy(c.mon);
-  free(c.v);
+  free(c.tk.v);
   return rc;
+}
+
+/* ------------------------------------------------------------ streams scored elsewhere */
+
+tws_tracker *tws_tracker_create(void)
+{
+  tws_tracker *t = calloc(1, sizeof *t);
+  if (t != NULL)
+    t->outage = NAN;
+  return t;
+}
+
+void tws_tracker_destroy(tws_tracker *t)
+{
+  if (t != NULL)
+    free(t->v);
+  free(t);
+}
+
+void tws_track_outage(tws_tracker *t, double start)
+{
+  if (!(t->outage <= start))
+    t->outage = start;
+}
+
+int tws_track_truth(tws_tracker *t, const tiltwin_PlantTruth *tr, int tipped)
+{
+  track *v = find(t, tr->vehicle_id);
+  if (v == NULL)
+    return TWB_ENOMEM;
+  if (v->s.tipped)
+    return 0;
+  follow_faults(v, tr);
+  follow_truth(v, tr, tipped);
+  return 0;
+}
+
+int tws_track_alert(tws_tracker *t, const tiltwin_Alert *a, double now)
+{
+  track *v = find(t, a->vehicle_id);
+  if (v == NULL)
+    return TWB_ENOMEM;
+  alert(t, v, a, now);
+  return 0;
+}
+
+int tws_tracker_result(const tws_tracker *t, tws_result *r)
+{
+  memset(r, 0, sizeof *r);
+  return vehicles(t, r);
 }
 
 void tws_result_free(tws_result *r)

@@ -64,6 +64,32 @@ int tws_run(const tws_opts *o, tws_result *r, char *err, size_t errlen);
 
 void tws_result_free(tws_result *r);
 
+/* Scoring streams that ran elsewhere (tiltwin-campaign's dds mode reads the
+ * plant's log and the monitor's alert log) by the rules tws_run applies:
+ * feed each vehicle's truth in time order and the alerts with the time each
+ * was raised. Opaque; tws_tracker_create returns NULL when out of memory. */
+typedef struct tws_tracker tws_tracker;
+tws_tracker *tws_tracker_create(void);
+void tws_tracker_destroy(tws_tracker *t);
+
+/* One truth sample; tipped 1 from the sample the plant saw the tip-over on
+ * (its "tipover" event). Later samples of a tipped vehicle are ignored.
+ * Returns 0 or TWB_ENOMEM. */
+int tws_track_truth(tws_tracker *t, const tiltwin_PlantTruth *tr, int tipped);
+
+/* An alert event (a clear counts for nothing), raised at now (s on the
+ * plant's clock). Returns 0 or TWB_ENOMEM. */
+int tws_track_alert(tws_tracker *t, const tiltwin_Alert *a, double now);
+
+/* A fault outside the plant (the network, a process) from start (s): alerts
+ * raised from then on are not counted as raised before a fault (the
+ * earliest start given wins). */
+void tws_track_outage(tws_tracker *t, double start);
+
+/* The vehicles so far, sorted by id, into *r (free with tws_result_free; the
+ * engine's counters and sim_time stay 0). Returns 0 or TWB_ENOMEM. */
+int tws_tracker_result(const tws_tracker *t, tws_result *r);
+
 /* The lead of TIP_IMMINENT before the CoM crossed the axis (s), the true
  * time left at the first TIP_IMMINENT (s), the rms static margin error (m)
  * and the share of samples with the same loaded wheels (1); NaN when the
