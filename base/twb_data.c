@@ -73,3 +73,31 @@ int twb_data_find(const char *rel, char *out, size_t outlen, char *err, size_t e
   }
   return 0;
 }
+
+int twb_data_program(const char *name, const char *built_path, char *out, size_t outlen, char *err,
+                     size_t errlen)
+{
+  char exe[TWB_DATA_PATH_MAX], *slash;
+  ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n < 0) {
+    snprintf(err, errlen, "cannot read /proc/self/exe to find the program '%s': %s", name, strerror(errno));
+    return TWB_EIO;
+  }
+  exe[n] = '\0';
+  if ((slash = strrchr(exe, '/')) != NULL)
+    *slash = '\0';
+  if (inside(exe, TILTWIN_BUILD_DIR)) {
+    if ((size_t)snprintf(out, outlen, "%s", built_path) >= outlen)
+      goto too_long;
+  } else if ((size_t)snprintf(out, outlen, "%s/%s", exe, name) >= outlen) {
+    goto too_long;
+  }
+  if (access(out, X_OK) != 0) {
+    snprintf(err, errlen, "cannot find the program '%s': no executable %s (%s)", name, out, strerror(errno));
+    return TWB_EIO;
+  }
+  return 0;
+too_long:
+  snprintf(err, errlen, "cannot find the program '%s': its path is too long", name);
+  return TWB_EIO;
+}

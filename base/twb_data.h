@@ -20,4 +20,12 @@ int twb_data_dir(char dir[TWB_DATA_PATH_MAX], char *err, size_t errlen);
  * readable DIR/rel (set TILTWIN_DATA_DIR ...)" in err, naming where it looked. */
 int twb_data_find(const char *rel, char *out, size_t outlen, char *err, size_t errlen);
 
+/* The program `name` that ships beside the caller into out: in an
+ * installation the file of that name in the caller's own folder
+ * (PREFIX/bin), in the build tree built_path (the build knows where each
+ * target lands: CMake's $<TARGET_FILE>). Returns 0, or TWB_EIO with "cannot
+ * find the program 'name': no executable PATH" in err. */
+int twb_data_program(const char *name, const char *built_path, char *out, size_t outlen, char *err,
+                     size_t errlen);
+
 #endif

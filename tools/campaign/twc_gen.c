@@ -234,11 +234,29 @@ static size_t count_runs(const twc_spec *s)
     per_scen += (size_t)(s->scen[i].gen.count > 0 ? s->scen[i].gen.count : 1);
   for (int f = 0; f < s->n_fault; f++)
     faults += (size_t)s->fault[f].n_mag * (size_t)s->fault[f].n_onset;
-  return per_scen * faults * (size_t)s->repeat * (size_t)(s->sweep.param >= 0 ? s->sweep.n : 1);
+  return per_scen * faults * (size_t)s->repeat * (size_t)(s->sweep.param >= 0 ? s->sweep.n : 1) *
+         (size_t)(s->n_dist > 0 ? s->n_dist : 1);
+}
+
+/* The runs of one grid cell but the disturbance, from *k on: one per network
+ * or process fault (one without any). */
+static int fill_dist(gctx *g, twc_run *runs, size_t *k, const twc_run *cell)
+{
+  const twc_spec *s = g->s;
+  int rc = 0;
+  for (int d = 0; d < (s->n_dist > 0 ? s->n_dist : 1) && rc == 0; d++, (*k)++) {
+    twc_run *r = &runs[*k];
+    *r = *cell;
+    r->index = *k;
+    r->dist = s->n_dist > 0 ? d : -1;
+    r->seed = derive(s->seed, r->scen, r->instance, r->rep) >> 11; /* < 2^53: exact in JSON */
+    rc = write_scenario(g, r);
+  }
+  return rc;
 }
 
 /* The grid, outermost first: sweep value, scenario, instance, fault,
- * magnitude, onset, repetition. */
+ * magnitude, onset, repetition, network or process fault. */
 static int fill(gctx *g, twc_run *runs)
 {
   const twc_spec *s = g->s;
@@ -250,13 +268,44 @@ static int fill(gctx *g, twc_run *runs)
         for (int f = 0; f < s->n_fault; f++)
           for (int m = 0; m < s->fault[f].n_mag; m++)
             for (int o = 0; o < s->fault[f].n_onset; o++)
-              for (int rep = 0; rep < s->repeat && rc == 0; rep++, k++) {
-                twc_run *r = &runs[k];
-                *r = (twc_run){.index = k, .scen = sc, .instance = in, .fault = f, .mag = m, .onset = o,
-                               .rep = rep, .sweep = s->sweep.param >= 0 ? w : -1};
-                r->seed = derive(s->seed, sc, in, rep) >> 11; /* < 2^53: exact in JSON */
-                rc = write_scenario(g, r);
+              for (int rep = 0; rep < s->repeat && rc == 0; rep++) {
+                twc_run cell = {.scen = sc, .instance = in, .fault = f, .mag = m, .onset = o, .rep = rep,
+                                .sweep = s->sweep.param >= 0 ? w : -1};
+                rc = fill_dist(g, runs, &k, &cell);
               }
+  return rc;
+}
+
+int twc_gen_host_scenario(const twc_run *r, const twc_host *h, char *out, size_t outlen, char *err,
+                          size_t errlen)
+{
+  cJSON *doc = cJSON_CreateObject(), *fleet;
+  char *text;
+  int rc;
+  size_t n = strlen(r->scenario);
+  if (doc == NULL) {
+    snprintf(err, errlen, "out of memory");
+    return TWB_ENOMEM;
+  }
+  if ((size_t)snprintf(out, outlen, "%.*s-%s.json", (int)(n > 5 ? n - 5 : n), r->scenario, h->name) >= outlen) {
+    snprintf(err, errlen, "%s: path too long for host %s", r->scenario, h->name);
+    cJSON_Delete(doc);
+    return TWB_EIO;
+  }
+  const char *base = strrchr(r->scenario, '/');
+  cJSON_AddStringToObject(doc, "extends", base != NULL ? base + 1 : r->scenario); /* beside it */
+  fleet = cJSON_AddObjectToObject(doc, "fleet");
+  cJSON_AddNumberToObject(fleet, "base_id", h->first_id);
+  cJSON_AddNumberToObject(fleet, "count", h->vehicles);
+  cJSON_AddItemToObject(fleet, "stagger", qty(0.0, "s"));
+  text = cJSON_Print(doc);
+  cJSON_Delete(doc);
+  if (text == NULL) {
+    snprintf(err, errlen, "out of memory writing %s", out);
+    return TWB_ENOMEM;
+  }
+  rc = write_text(out, text, err, errlen);
+  free(text);
   return rc;
 }
 

@@ -17,6 +17,7 @@ typedef struct twc_run {
   int fault, mag, onset; /* into spec->fault, its mag[] and onset[] */
   int rep;           /* repetition */
   int sweep;         /* into spec->sweep.value, -1 without a sweep */
+  int dist;          /* into spec->dist (dds mode), -1 without a network or process fault */
   uint64_t seed;     /* the plant's seed: shared by the runs of one instance and repetition */
   double rough_rms;  /* m, generated ground (NaN: the base's) */
   double slope;      /* rad */
@@ -30,5 +31,13 @@ typedef struct twc_run {
  * (a written file does not load: a field of the spec the plant refuses) with
  * one line in err. */
 int twc_gen_runs(const twc_spec *s, const char *dir, twc_run **runs, size_t *n, char *err, size_t errlen);
+
+/* dds mode: the scenario file of plant host h in run r, written beside the
+ * run's own (path in out): the run's scenario with the host's fleet (its
+ * first id and count, no stagger, so every vehicle starts with the plant and
+ * the network and process faults' times hold on every vehicle's clock).
+ * Returns 0 or TWB_EIO / TWB_ENOMEM with one line in err. */
+int twc_gen_host_scenario(const twc_run *r, const twc_host *h, char *out, size_t outlen, char *err,
+                          size_t errlen);
 
 #endif

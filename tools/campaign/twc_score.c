@@ -15,6 +15,10 @@ static const char *const OUT_NAME[TWC_NOUT] = {
   "before_TIP_WARNING", "before_TIP_IMMINENT", "before_DIVERGENCE", "before_STALE_PLANT", "before_STALE_TWIN",
   "after_TIP_WARNING_s", "after_TIP_IMMINENT_s", "after_DIVERGENCE_s", "after_STALE_PLANT_s", "after_STALE_TWIN_s",
   "margin_rms_m", "loaded_share", "sim_t_s", "estimates", "rejected",
+  "vehicles", "dist_start_s", "dist_end_s",
+  "stale_plant_vehicles", "stale_plant_raise_s", "stale_plant_clear_s", "stale_plant_open",
+  "stale_twin_vehicles", "stale_twin_raise_s", "stale_twin_clear_s", "stale_twin_open",
+  "alerts_logged", "alerts_late", "alerts_lost", "alerts_extra", "alerts_doubled",
 };
 
 const char *twc_out_name(int i)
@@ -151,13 +155,71 @@ static void detection(const twc_fault *ft, const twc_outcome *o, twc_scores *sc)
   sc->detected = isfinite(sc->latency);
 }
 
+/* The vehicles of all plant hosts (on loopback: vehicle 1). */
+static uint32_t all_vehicles(const twc_spec *s)
+{
+  uint32_t m = s->n_host == 0 ? BIT(1) : 0;
+  for (int i = 0; i < s->n_host; i++)
+    for (int k = 0; k < s->host[i].vehicles; k++)
+      m |= BIT(s->host[i].first_id + (uint32_t)k);
+  return m;
+}
+
+void twc_dist_expect(const twc_spec *s, const twc_run *r, const twmon_config *cfg, uint32_t expect[2])
+{
+  const twc_dist *d = r->dist >= 0 ? &s->dist[r->dist] : NULL;
+  const twc_host *h = d != NULL && d->kind == TWC_DIST_NET ? &s->host[d->host] : NULL;
+  /* a silence shorter than twice a stale limit may end before the sweep sees it */
+  int plant_long = d != NULL && d->duration > 2.0 * cfg->stale_plant,
+      twin_long = d != NULL && d->duration > 2.0 * cfg->stale_twin;
+  uint32_t all = all_vehicles(s), own = 0;
+  expect[0] = expect[1] = 0;
+  if (d == NULL || (h != NULL && d->loss < 100.0))
+    return; /* a share of the samples lost: the next arrives within the limits (docs/campaigns.md) */
+  if (h != NULL && h->role == TWC_ROLE_PLANT) {
+    for (int k = 0; k < h->vehicles; k++)
+      own |= BIT(h->first_id + (uint32_t)k);
+    expect[0] = plant_long ? own : 0; /* its states reach no one, */
+    expect[1] = twin_long ? own : 0;  /* so the twin estimates nothing for them either */
+  } else if (h != NULL) {
+    expect[0] = h->role == TWC_ROLE_MONITOR && plant_long ? all : 0;
+    expect[1] = twin_long ? all : 0;
+  } else if (d->target == TWC_ROLE_TWIN) {
+    expect[1] = twin_long ? all : 0; /* KILL or STOP of the monitor: nothing it could say */
+  }
+}
+
+/* The network or process fault's scores from the STALE columns. */
+static void dist_scores(const twc_spec *s, const twc_run *r, const twc_outcome *o, const twmon_config *cfg,
+                        twc_scores *sc)
+{
+  const double *f = o->f;
+  uint32_t got[2];
+  double open = 0;
+  sc->dist_detected = sc->dist_cleared = -1;
+  if (isnan(f[TWC_O_VEHICLES]))
+    return; /* inproc */
+  twc_dist_expect(s, r, cfg, sc->dist_expect);
+  for (int k = 0; k < 2; k++) {
+    const double *x = &f[TWC_O_STALE + 4 * k];
+    got[k] = (uint32_t)x[TWC_S_VEHICLES];
+    open += x[TWC_S_OPEN];
+    sc->dist_stray |= got[k] & ~sc->dist_expect[k];
+  }
+  if (sc->dist_expect[0] | sc->dist_expect[1])
+    sc->dist_detected = (got[0] & sc->dist_expect[0]) == sc->dist_expect[0] &&
+                        (got[1] & sc->dist_expect[1]) == sc->dist_expect[1];
+  if (got[0] | got[1])
+    sc->dist_cleared = open == 0;
+}
+
 void twc_score_run(const twc_spec *s, const twc_run *r, const twc_outcome *o, twc_scores *sc)
 {
   const double *f = o->f;
   twmon_config cfg = twc_run_config(s, r);
   double end;
   memset(sc, 0, sizeof *sc);
-  sc->detected = sc->imminent_caught = -1;
+  sc->detected = sc->imminent_caught = sc->dist_detected = sc->dist_cleared = -1;
   sc->latency = sc->lead_cross = sc->lead_inevitable = NAN;
   if (o->status != TWC_OK)
     return;
@@ -165,6 +227,11 @@ void twc_score_run(const twc_spec *s, const twc_run *r, const twc_outcome *o, tw
   false_alerts(o, &cfg, sc);
   end = f[TWC_O_TIPPED] != 0.0 ? f[TWC_O_TIP_T] : f[TWC_O_SIM_T];
   sc->nominal_time = isfinite(f[TWC_O_FAULT_START]) ? fmin(end, f[TWC_O_FAULT_START]) : end;
+  if (isfinite(f[TWC_O_DIST_START])) /* dds: the network or process fault ends the nominal part too */
+    sc->nominal_time = fmin(sc->nominal_time, f[TWC_O_DIST_START]);
+  if (isfinite(f[TWC_O_VEHICLES])) /* dds: every vehicle drove that long */
+    sc->nominal_time *= f[TWC_O_VEHICLES];
+  dist_scores(s, r, o, &cfg, sc);
   if (f[TWC_O_TIPPED] != 0.0) {
     sc->imminent_caught = isfinite(f[TWC_O_IMMINENT_LAST_T]);
     sc->lead_cross = f[TWC_O_CROSS_T] - f[TWC_O_IMMINENT_LAST_T];

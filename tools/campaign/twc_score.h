@@ -23,8 +23,21 @@ enum {
   TWC_O_AFTER = TWC_O_BEFORE + TWMON_NKINDS, /* s, first raise of the kind at or after the fault */
   TWC_O_MARGIN_RMS = TWC_O_AFTER + TWMON_NKINDS,
   TWC_O_LOADED, TWC_O_SIM_T, TWC_O_ESTIMATES, TWC_O_REJECTED,
+  /* dds mode only (NaN in inproc): the vehicles, the network or process
+   * fault as applied (s on the plants' clock), per STALE kind the vehicles
+   * raising it from the fault's start on (a bit per vehicle id), their first
+   * raise_t and last clear_t (s, data times), raises never cleared; the
+   * alert events (alert_id, state) in the log, those the late reader got,
+   * in the log only, in the reader only, and repeated in either */
+  TWC_O_VEHICLES, TWC_O_DIST_START, TWC_O_DIST_END,
+  TWC_O_STALE, /* + 4 * (kind - STALE_PLANT): vehicles, first raise, last clear, open */
+  TWC_O_LOGGED = TWC_O_STALE + 8, TWC_O_LATE, TWC_O_LOST, TWC_O_EXTRA, TWC_O_DOUBLED,
   TWC_NOUT
 };
+#define TWC_S_VEHICLES 0 /* offsets within a STALE kind's four */
+#define TWC_S_FIRST 1
+#define TWC_S_CLEAR 2
+#define TWC_S_OPEN 3
 
 #define TWC_OK 0
 #define TWC_FAILED 1  /* tws_run failed: the error column says why */
@@ -46,6 +59,11 @@ typedef struct twc_scores {
   int imminent_caught;    /* tip-over: 1 TIP_IMMINENT before the CoM crossed the axis, 0 not, -1 no tip */
   double lead_cross;      /* s, the last TIP_IMMINENT before the crossing to the crossing; NaN */
   double lead_inevitable; /* s, first TIP_IMMINENT before (> 0) the tip became inevitable; NaN */
+  uint32_t dist_expect[2]; /* dds: vehicles (bit per id) the run's network or process fault should
+                              make STALE_PLANT [0] and STALE_TWIN [1] (docs/campaigns.md) */
+  int dist_detected;       /* 1 every expected vehicle raised its expected kinds, 0 not, -1 none expected */
+  int dist_cleared;        /* 1 every STALE raised from the fault on cleared, 0 not, -1 none raised */
+  uint32_t dist_stray;     /* vehicles with a STALE kind not expected of them */
 } twc_scores;
 
 const char *twc_out_name(int i);
@@ -60,6 +78,10 @@ int twc_outcome_parse(const char *line, size_t *run, twc_outcome *o);
 
 /* Alert kinds fault ft should raise (docs/campaigns.md); 0: none can reveal it. */
 uint32_t twc_expected(const twc_fault *ft);
+
+/* The vehicles (bit per id) run r's network or process fault should make
+ * STALE_PLANT (expect[0]) and STALE_TWIN (expect[1]), under cfg's limits. */
+void twc_dist_expect(const twc_spec *s, const twc_run *r, const twmon_config *cfg, uint32_t expect[2]);
 
 /* Scores run r of spec s from its outcome, under the monitor config of its sweep value. */
 void twc_score_run(const twc_spec *s, const twc_run *r, const twc_outcome *o, twc_scores *sc);

@@ -411,12 +411,204 @@ static int parse_sweep(pctx *c, const cJSON *o, twc_sweep *sw)
   return c->rc;
 }
 
+/* ------------------------------------------------------------ dds mode: hosts, network, process */
+
+static int host_name_ok(const char *n)
+{
+  size_t len = strlen(n);
+  if (len < 1 || len >= TWC_HOST_NAME_MAX)
+    return 0;
+  for (const char *p = n; *p; p++)
+    if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || (*p >= '0' && *p <= '9') || *p == '_' ||
+          *p == '-'))
+      return 0;
+  return 1;
+}
+
+static int host_index(const twc_spec *s, const char *name)
+{
+  for (int i = 0; i < s->n_host; i++)
+    if (strcmp(s->host[i].name, name) == 0)
+      return i;
+  return -1;
+}
+
+static int parse_host(pctx *c, const cJSON *o, int i, twc_spec *s)
+{
+  static const char *const KEYS[] = {"name", "role", "vehicles", "comment", NULL};
+  static const char *const ROLE[] = {"plant", "twin", "monitor"};
+  const cJSON *name = cJSON_GetObjectItemCaseSensitive(o, "name"), *role = cJSON_GetObjectItemCaseSensitive(o, "role");
+  twc_host *h = &s->host[i];
+  char f[32], sub[48];
+  snprintf(f, sizeof f, "hosts[%d]", i);
+  if (!cJSON_IsObject(o))
+    return fail(c, TWB_EPARSE, f, "must be an object {\"name\": ..., \"role\": ...}");
+  if (!known_keys(c, o, f, KEYS))
+    return c->rc;
+  snprintf(sub, sizeof sub, "%s.name", f);
+  if (!cJSON_IsString(name) || !host_name_ok(name->valuestring))
+    return fail(c, TWB_EPARSE, sub, "missing or not a host name (1 to %d of A-Z a-z 0-9 _ -)", TWC_HOST_NAME_MAX - 1);
+  if (host_index(s, name->valuestring) >= 0)
+    return fail(c, TWB_EPARSE, sub, "host '%s' named twice", name->valuestring);
+  snprintf(h->name, sizeof h->name, "%s", name->valuestring);
+  h->role = -1;
+  for (int k = 0; k < 3 && cJSON_IsString(role); k++)
+    if (strcmp(role->valuestring, ROLE[k]) == 0)
+      h->role = k;
+  snprintf(sub, sizeof sub, "%s.role", f);
+  if (h->role < 0)
+    return fail(c, TWB_EPARSE, sub, "missing or unknown (plant, twin or monitor)");
+  h->vehicles = whole(c, o, f, "vehicles", 1, TWC_MAX_VEHICLES, 0);
+  snprintf(sub, sizeof sub, "%s.vehicles", f);
+  if (c->rc == 0 && (h->role == TWC_ROLE_PLANT) != (h->vehicles > 0))
+    return fail(c, TWB_EPARSE, sub, h->role == TWC_ROLE_PLANT ? "missing (the plant host's fleet, 1 to %d)"
+                                                              : "only a plant host has vehicles",
+                TWC_MAX_VEHICLES);
+  return c->rc;
+}
+
+/* Hosts: one twin, one monitor, at least one plant; vehicle ids in host order from 1. */
+static int parse_hosts(pctx *c, const cJSON *hs, twc_spec *s)
+{
+  int count[3] = {0, 0, 0};
+  uint32_t next = 1;
+  if (!cJSON_IsArray(hs) || cJSON_GetArraySize(hs) < 3 || cJSON_GetArraySize(hs) > TWC_MAX_HOSTS)
+    return fail(c, TWB_EPARSE, "hosts", "must be a list of 3 to %d hosts", TWC_MAX_HOSTS);
+  for (int i = 0; c->rc == 0 && i < cJSON_GetArraySize(hs); i++, s->n_host++)
+    if (parse_host(c, cJSON_GetArrayItem(hs, i), i, s) == 0) {
+      twc_host *h = &s->host[i];
+      count[h->role]++;
+      h->first_id = h->role == TWC_ROLE_PLANT ? next : 0;
+      next += (uint32_t)h->vehicles;
+    }
+  if (c->rc == 0 && (count[TWC_ROLE_PLANT] < 1 || count[TWC_ROLE_TWIN] != 1 || count[TWC_ROLE_MONITOR] != 1))
+    return fail(c, TWB_EPARSE, "hosts", "needs one or more plant hosts, one twin host and one monitor host");
+  if (c->rc == 0 && next - 1 > TWC_MAX_VEHICLES)
+    return fail(c, TWB_EPARSE, "hosts", "%u vehicles in all, more than %d", (unsigned)(next - 1), TWC_MAX_VEHICLES);
+  return c->rc;
+}
+
+/* "at" (>= 0) and "duration" (> 0, default INFINITY) of a disturbance. */
+static void parse_when(pctx *c, const cJSON *o, const char *f, twc_dist *d)
+{
+  const cJSON *at = cJSON_GetObjectItemCaseSensitive(o, "at"), *du = cJSON_GetObjectItemCaseSensitive(o, "duration");
+  char sub[48], msg[256];
+  snprintf(sub, sizeof sub, "%s.at", f);
+  if (at == NULL) {
+    fail(c, TWB_EPARSE, sub, "missing ([t, \"s\"] after the plants' start)");
+    return;
+  }
+  qty(c, twb_quantity_scalar(at, sub, TWB_TIME, 0.0, 1e6, &d->at, msg, sizeof msg), msg);
+  d->duration = INFINITY;
+  snprintf(sub, sizeof sub, "%s.duration", f);
+  if (du != NULL)
+    qty(c, twb_quantity_scalar(du, sub, TWB_TIME, 1e-3, 1e6, &d->duration, msg, sizeof msg), msg);
+}
+
+static int parse_net(pctx *c, const cJSON *o, int i, twc_spec *s, twc_dist *d)
+{
+  static const char *const KEYS[] = {"host", "loss_percent", "at", "duration", "comment", NULL};
+  const cJSON *h = cJSON_GetObjectItemCaseSensitive(o, "host");
+  char f[32], sub[48], msg[256];
+  snprintf(f, sizeof f, "network[%d]", i);
+  if (!cJSON_IsObject(o))
+    return fail(c, TWB_EPARSE, f, "must be an object {\"host\": ..., \"loss_percent\": ..., \"at\": ...}");
+  if (!known_keys(c, o, f, KEYS))
+    return c->rc;
+  d->kind = TWC_DIST_NET;
+  d->target = -1;
+  snprintf(sub, sizeof sub, "%s.host", f);
+  if (s->n_host == 0)
+    return fail(c, TWB_EPARSE, sub, "a network fault needs \"hosts\" (network namespaces)");
+  if (!cJSON_IsString(h) || (d->host = host_index(s, h->valuestring)) < 0)
+    return fail(c, TWB_EPARSE, sub, "missing or not one of hosts[].name%s%s%s", cJSON_IsString(h) ? " ('" : "",
+                cJSON_IsString(h) ? h->valuestring : "", cJSON_IsString(h) ? "')" : "");
+  snprintf(sub, sizeof sub, "%s.loss_percent", f);
+  if (!qty(c, twb_quantity_number(cJSON_GetObjectItemCaseSensitive(o, "loss_percent"), sub, 0.0, 100.0, &d->loss,
+                                  msg, sizeof msg),
+           msg))
+    return c->rc;
+  parse_when(c, o, f, d);
+  return c->rc;
+}
+
+static int parse_proc(pctx *c, const cJSON *o, int i, twc_dist *d)
+{
+  static const char *const KEYS[] = {"target", "signal", "at", "duration", "comment", NULL};
+  const cJSON *t = cJSON_GetObjectItemCaseSensitive(o, "target"), *sg = cJSON_GetObjectItemCaseSensitive(o, "signal");
+  char f[32], sub[48];
+  snprintf(f, sizeof f, "process[%d]", i);
+  if (!cJSON_IsObject(o))
+    return fail(c, TWB_EPARSE, f, "must be an object {\"target\": ..., \"signal\": ..., \"at\": ...}");
+  if (!known_keys(c, o, f, KEYS))
+    return c->rc;
+  d->host = -1;
+  d->target = !cJSON_IsString(t) ? -1 : strcmp(t->valuestring, "twin") == 0 ? TWC_ROLE_TWIN
+                                   : strcmp(t->valuestring, "monitor") == 0 ? TWC_ROLE_MONITOR : -1;
+  snprintf(sub, sizeof sub, "%s.target", f);
+  if (d->target < 0)
+    return fail(c, TWB_EPARSE, sub, "missing or unknown (twin or monitor)");
+  d->kind = !cJSON_IsString(sg) ? -1 : strcmp(sg->valuestring, "KILL") == 0 ? TWC_DIST_KILL
+                                     : strcmp(sg->valuestring, "STOP") == 0 ? TWC_DIST_STOP : -1;
+  snprintf(sub, sizeof sub, "%s.signal", f);
+  if (d->kind < 0)
+    return fail(c, TWB_EPARSE, sub, "missing or unknown (KILL or STOP)");
+  parse_when(c, o, f, d);
+  return c->rc;
+}
+
+static int parse_dds(pctx *c, const cJSON *doc, twc_spec *s)
+{
+  const cJSON *hs = cJSON_GetObjectItemCaseSensitive(doc, "hosts"),
+              *net = cJSON_GetObjectItemCaseSensitive(doc, "network"),
+              *pr = cJSON_GetObjectItemCaseSensitive(doc, "process");
+  int nn = cJSON_GetArraySize(net), np = cJSON_GetArraySize(pr);
+  s->dds_only = hs != NULL || net != NULL || pr != NULL;
+  if (hs != NULL && parse_hosts(c, hs, s) != 0)
+    return c->rc;
+  if (net != NULL && (!cJSON_IsArray(net) || nn < 1))
+    return fail(c, TWB_EPARSE, "network", "must be a list of network faults");
+  if (pr != NULL && (!cJSON_IsArray(pr) || np < 1))
+    return fail(c, TWB_EPARSE, "process", "must be a list of process faults");
+  if (nn + np > TWC_MAX_DIST)
+    return fail(c, TWB_EPARSE, "network", "%d network and process faults, more than %d", nn + np, TWC_MAX_DIST);
+  for (int i = 0; c->rc == 0 && i < nn; i++, s->n_dist++)
+    parse_net(c, cJSON_GetArrayItem(net, i), i, s, &s->dist[s->n_dist]);
+  for (int i = 0; c->rc == 0 && i < np; i++, s->n_dist++)
+    parse_proc(c, cJSON_GetArrayItem(pr, i), i, &s->dist[s->n_dist]);
+  return c->rc;
+}
+
+int twc_spec_check_mode(const twc_spec *s, int dds, char *err, size_t errlen)
+{
+  if (!dds && s->dds_only) {
+    snprintf(err, errlen, "%s: field '%s': a dds-mode field (run it with --mode dds)", s->path,
+             s->n_host > 0 ? "hosts" : s->n_dist > 0 && s->dist[0].kind == TWC_DIST_NET ? "network" : "process");
+    return TWB_EINVAL;
+  }
+  return 0;
+}
+
+void twc_dist_label(const twc_spec *s, int d, char *buf, size_t len)
+{
+  const twc_dist *x = d >= 0 && d < s->n_dist ? &s->dist[d] : NULL;
+  if (x == NULL)
+    snprintf(buf, len, "none");
+  else if (x->kind == TWC_DIST_NET && x->loss >= 100.0)
+    snprintf(buf, len, "partition %s", s->host[x->host].name);
+  else if (x->kind == TWC_DIST_NET)
+    snprintf(buf, len, "loss %g%% %s", x->loss, s->host[x->host].name);
+  else
+    snprintf(buf, len, "%s %s", x->kind == TWC_DIST_KILL ? "KILL" : "STOP",
+             x->target == TWC_ROLE_TWIN ? "twin" : "monitor");
+}
+
 /* ------------------------------------------------------------ file */
 
 static int parse_top(pctx *c, const cJSON *doc, twc_spec *s)
 {
-  static const char *const KEYS[] = {"name", "comment", "seed", "repeat", "duration",
-                                     "scenarios", "faults", "sweep", NULL};
+  static const char *const KEYS[] = {"name", "comment", "seed", "repeat", "duration", "scenarios",
+                                     "faults", "sweep", "hosts", "network", "process", NULL};
   const cJSON *name = cJSON_GetObjectItemCaseSensitive(doc, "name"), *it, *sc, *fl;
   char msg[256];
   double seed = 1;
@@ -445,6 +637,8 @@ static int parse_top(pctx *c, const cJSON *doc, twc_spec *s)
   s->sweep.param = -1;
   if (c->rc == 0 && (it = cJSON_GetObjectItemCaseSensitive(doc, "sweep")) != NULL)
     parse_sweep(c, it, &s->sweep);
+  if (c->rc == 0)
+    parse_dds(c, doc, s);
   return c->rc;
 }
 

@@ -60,6 +60,34 @@ typedef struct twc_sweep {
   double value[TWC_MAX_VALUES]; /* SI */
 } twc_sweep;
 
+/* dds mode: the simulated hosts (network namespaces on one bridge). */
+#define TWC_MAX_HOSTS 6
+#define TWC_MAX_VEHICLES 31 /* over all plant hosts: ids 1..31 (a bit each in the scores) */
+#define TWC_MAX_DIST 32
+#define TWC_HOST_NAME_MAX 16
+
+enum { TWC_ROLE_PLANT, TWC_ROLE_TWIN, TWC_ROLE_MONITOR };
+
+typedef struct twc_host {
+  char name[TWC_HOST_NAME_MAX]; /* [A-Za-z0-9_-], unique */
+  int role;                     /* TWC_ROLE_* */
+  int vehicles;                 /* plant: its fleet (0 otherwise) */
+  uint32_t first_id;            /* plant: its first vehicle id (the hosts' fleets in order from 1) */
+} twc_host;
+
+/* A network or process fault of dds mode (a "disturbance": nothing the plant
+ * itself does); one per run, a dimension of the grid. */
+enum { TWC_DIST_NET, TWC_DIST_KILL, TWC_DIST_STOP };
+
+typedef struct twc_dist {
+  int kind;          /* TWC_DIST_* */
+  int host;          /* NET: into twc_spec.host */
+  int target;        /* KILL, STOP: TWC_ROLE_TWIN or TWC_ROLE_MONITOR */
+  double loss;       /* %, NET: share of the host's packets dropped, each way (100: a partition) */
+  double at;         /* s after the plants' start */
+  double duration;   /* s; INFINITY: to the end (KILL: never restarted; STOP: never continued) */
+} twc_dist;
+
 typedef struct twc_spec {
   char path[TWP_PATH_MAX];
   char name[64];
@@ -71,12 +99,25 @@ typedef struct twc_spec {
   int n_fault;
   twc_fault fault[TWC_MAX_FAULTS];
   twc_sweep sweep;
+  int dds_only;                /* 1: hosts, network or process given: --mode dds only */
+  int n_host;                  /* 0: dds mode on loopback (one vehicle) */
+  twc_host host[TWC_MAX_HOSTS];
+  int n_dist;                  /* 0: runs without network and process faults */
+  twc_dist dist[TWC_MAX_DIST]; /* the network faults, then the process faults */
 } twc_spec;
 
 /* Reads the spec at path into *s. Returns 0, or TWB_EIO / TWB_EPARSE /
  * TWB_EPHYS with one line "PATH: field 'faults[2].kind': problem" in err. A
  * scenario file is checked to load (twp_scenario_load) here. */
 int twc_spec_load(const char *path, twc_spec *s, char *err, size_t errlen);
+
+/* Whether s runs in the mode asked for (dds 1: --mode dds). Returns 0, or
+ * TWB_EINVAL with one line in err: a dds-only field in inproc mode. */
+int twc_spec_check_mode(const twc_spec *s, int dds, char *err, size_t errlen);
+
+/* "none", "loss 30% plant1", "partition twin", "KILL monitor", ... of run
+ * disturbance d (-1: none) into buf. */
+void twc_dist_label(const twc_spec *s, int d, char *buf, size_t len);
 
 /* Name of swept parameter i ("div_angle", ...); NULL past the table. */
 const char *twc_sweep_name(int i);

@@ -1,0 +1,21 @@
+/* twc_dscore: a dds run's outcome from its files: the plants' logs (the
+ * truth: faults, margins, tip-overs), the monitor's alert log and the late
+ * reader's samples, scored by tws_score's rules (the tracker) into the same
+ * outcome fields as an inproc run, plus the STALE alerts from the network or
+ * process fault on and whether the alert log and the late reader agree. */
+#ifndef TWC_DSCORE_H
+#define TWC_DSCORE_H
+
+#include <stddef.h>
+
+#include "twc_gen.h"
+#include "twc_score.h"
+#include "twc_world.h"
+
+/* Run r's outcome into *o from the files in dir (twc_world_run's) and its
+ * world's result w. Returns 0, or TWB_EIO / TWB_EPARSE / TWB_ENOMEM with one
+ * line in err (a file missing or malformed); *o is then a failed outcome. */
+int twc_dscore_outcome(const twc_spec *s, const twc_run *r, const char *dir, const twc_world_result *w,
+                       twc_outcome *o, char *err, size_t errlen);
+
+#endif
