@@ -32,6 +32,9 @@ static void header(FILE *f)
   for (int k = 0; k < TWMON_NKINDS; k++)
     fprintf(f, ",false_%s", twmon_kind_name(k));
   fputs(",nominal_s,imminent_caught,lead_cross_s,lead_inevitable_s", f);
+  fputs(",disturbance,dist_at_s,dist_duration_s,expect_stale_plant,expect_stale_twin,dist_detected,dist_cleared,"
+        "dist_stray",
+        f);
   for (int i = 0; i < TWC_NOUT; i++)
     fprintf(f, ",%s", twc_out_name(i));
   fputs(",error\n", f);
@@ -46,6 +49,41 @@ static void expected_cell(FILE *f, uint32_t mask)
       fprintf(f, "%s%s", first ? "" : "|", twmon_kind_name(k));
       first = 0;
     }
+}
+
+/* Vehicle ids of a mask (bit k: vehicle k) as "1|2"; NaN: empty. */
+static void vehicles_cell(FILE *f, double mask)
+{
+  uint32_t m = isfinite(mask) ? (uint32_t)mask : 0;
+  int first = 1;
+  fputc(',', f);
+  for (int k = 0; k < 32; k++)
+    if (m & (1u << k)) {
+      fprintf(f, "%s%d", first ? "" : "|", k);
+      first = 0;
+    }
+}
+
+static void flag(FILE *f, int v)
+{
+  fprintf(f, ",%s", v < 0 ? "" : v ? "1" : "0");
+}
+
+/* dds mode's columns of the run's network or process fault (empty in inproc). */
+static void dist_cells(FILE *f, const twc_campaign *c, const twc_run *r, const twc_outcome *o, const twc_scores *sc)
+{
+  const twc_dist *d = r->dist >= 0 ? &c->spec->dist[r->dist] : NULL;
+  char label[64];
+  if (isnan(o->f[TWC_O_VEHICLES])) {
+    fputs(",,,,,,,,", f);
+    return;
+  }
+  twc_dist_label(c->spec, r->dist, label, sizeof label);
+  fprintf(f, ",%s", label);
+  num(f, d != NULL ? d->at : NAN), num(f, d != NULL ? d->duration : NAN);
+  vehicles_cell(f, sc->dist_expect[0]), vehicles_cell(f, sc->dist_expect[1]);
+  flag(f, sc->dist_detected), flag(f, sc->dist_cleared);
+  vehicles_cell(f, sc->dist_stray);
 }
 
 static void row(FILE *f, const twc_campaign *c, size_t i)
@@ -74,8 +112,12 @@ static void row(FILE *f, const twc_campaign *c, size_t i)
   num(f, sc.nominal_time);
   fprintf(f, ",%s", sc.imminent_caught < 0 ? "" : sc.imminent_caught ? "1" : "0");
   num(f, sc.lead_cross), num(f, sc.lead_inevitable);
+  dist_cells(f, c, r, o, &sc);
   for (int k = 0; k < TWC_NOUT; k++)
-    num(f, o->f[k]);
+    if (k == TWC_O_STALE + TWC_S_VEHICLES || k == TWC_O_STALE + 4 + TWC_S_VEHICLES)
+      vehicles_cell(f, o->f[k]);
+    else
+      num(f, o->f[k]);
   fprintf(f, ",%s\n", o->error);
 }
 
