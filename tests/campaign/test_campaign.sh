@@ -22,28 +22,7 @@ prog=$1 src=$2
 . "$src/tests/lib/proc.sh"
 tmp=$(mktemp -d)
 trap 'proc_cleanup; rm -rf "$tmp"' EXIT
-fails=0
-
-fail() {
-  echo "FAIL: $*"
-  fails=$((fails + 1))
-}
-
-# get CSV RUN COLUMN: the value of COLUMN (by header name) in the row of run RUN.
-get() {
-  awk -F, -v run="$2" -v col="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == col) c = i; next }
-    $1 == run { print $c }' "$1"
-}
-
-# within X LO HI: LO <= X <= HI (X not empty).
-within() {
-  [ -n "$1" ] && awk -v x="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(x >= lo && x <= hi) }'
-}
-
-# check WHAT X LO HI
-check() {
-  if within "$2" "$3" "$4"; then echo "ok: $1: $2"; else fail "$1: '$2' not in [$3, $4]"; fi
-}
+. "$src/tests/campaign/lib.sh"
 
 # ---------------------------------------------------------------- smoke, determinism
 smoke=$src/config/campaigns/smoke.json
@@ -117,14 +96,7 @@ bad() {
   cat >"$tmp/$1.json" <<EOS
 {"name": "$1", "scenarios": [{"file": "$src/config/scenarios/${scen#../scenarios/}"}], "faults": [$3]}
 EOS
-  "$prog" "$tmp/$1.json" --out "$tmp/out-$1" >"$tmp/out" 2>"$tmp/err"
-  rc=$?
-  if [ "$rc" -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "^tiltwin-campaign: .*$2" "$tmp/err" &&
-    [ ! -e "$tmp/out-$1" ] && [ ! -s "$tmp/out" ]; then
-    echo "ok: $1 refused: $(cat "$tmp/err")"
-  else
-    fail "$1: status $rc, stderr: $(head -c 300 "$tmp/err"), output folder $(ls -d "$tmp/out-$1" 2>/dev/null)"
-  fi
+  refused "$1" "$2" "$tmp/$1.json"
 }
 bad unknown_kind "faults\[0\].kind" '{"kind": "gremlins", "onsets": [[1], "s"]}'
 bad negative_magnitude "faults\[0\].magnitudes" \
@@ -160,8 +132,4 @@ else
   fail "SIGINT: status $rc, $rows rows, stderr: $(tail -c 300 "$tmp/long.err")"
 fi
 
-[ "$fails" -eq 0 ] || {
-  echo "$fails check(s) failed"
-  exit 1
-}
-echo "all passed"
+finish
