@@ -2,7 +2,7 @@
 # workers, or through the real plant, twin and monitor over DDS (dds mode: twc_world, twc_proc,
 # twc_dscore). tiltwin_campaign holds everything but main.c, for the tests.
 add_library(tiltwin_campaign STATIC twc_spec.c twc_gen.c twc_score.c twc_runner.c twc_report.c twc_figures.c
-            twc_proc.c twc_world.c twc_dscore.c)
+            twc_report_dds.c twc_proc.c twc_world.c twc_dscore.c)
 target_include_directories(tiltwin_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tiltwin_campaign PUBLIC tiltwin_score tiltwin_reproduce tiltwin_plant tiltwin_base
                       PkgConfig::CJSON m)

@@ -202,7 +202,7 @@ static int run_all(app *a, const opts *o, twc_runner_stats *st)
 static int report(app *a, const opts *o, const twc_runner_stats *st)
 {
   twc_campaign c = {.spec = &a->spec, .runs = a->runs, .n = a->n, .out = a->out, .have = a->have, .st = *st,
-                    .jobs = (int)o->jobs};
+                    .jobs = (int)o->jobs, .dds = o->dds};
   char err[512];
   if (twc_report_runs(&c, o->out, err, sizeof err) != 0 || twc_report_summary(&c, o->out, o->plots, err, sizeof err) != 0) {
     fprintf(stderr, PROG ": %s\n", err);

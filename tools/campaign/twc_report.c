@@ -334,7 +334,7 @@ static int write_json(const twc_campaign *c, const twc__summary *s, const char *
   cJSON_AddStringToObject(o, "campaign", c->spec->name);
   cJSON_AddStringToObject(o, "spec", c->spec->path);
   cJSON_AddStringToObject(o, "version", twb_cli_version_string());
-  cJSON_AddStringToObject(o, "mode", "inproc");
+  cJSON_AddStringToObject(o, "mode", c->dds ? "dds" : "inproc");
   cJSON_AddNumberToObject(o, "seed", (double)c->spec->seed);
   cJSON_AddNumberToObject(o, "runs", (double)c->n);
   cJSON_AddNumberToObject(o, "done", (double)c->st.done);
@@ -347,6 +347,8 @@ static int write_json(const twc_campaign *c, const twc__summary *s, const char *
   t = cJSON_AddArrayToObject(o, "totals");
   for (int w = 0; w < s->nsweep; w++)
     cJSON_AddItemToArray(t, total_json(c->spec, &s->t[w], w));
+  if (c->dds)
+    cJSON_AddItemToObject(o, "disturbances", twc__dds_json(c));
   text = cJSON_Print(o);
   cJSON_Delete(o);
   if (text == NULL) {
@@ -446,12 +448,15 @@ static int write_md(const twc_campaign *c, const twc__summary *s, const char *di
   FILE *f = open_out(dir, "summary.md", path, sizeof path, err, errlen);
   if (f == NULL)
     return TWB_EIO;
-  fprintf(f, "# Campaign %s\n\nSpec `%s`, seed %llu, tiltwin %s, inproc mode: %zu of %zu runs done (%zu failed)%s "
+  fprintf(f, "# Campaign %s\n\nSpec `%s`, seed %llu, tiltwin %s, %s mode: %zu of %zu runs done (%zu failed)%s "
              "in %.1f s on %d workers.\n\n",
-          c->spec->name, c->spec->path, (unsigned long long)c->spec->seed, twb_cli_version_string(), c->st.done, c->n,
-          c->st.failed, c->st.stopped ? ", stopped early" : "", c->st.wall, c->jobs);
+          c->spec->name, c->spec->path, (unsigned long long)c->spec->seed, twb_cli_version_string(),
+          c->dds ? "dds" : "inproc", c->st.done, c->n, c->st.failed, c->st.stopped ? ", stopped early" : "", c->st.wall,
+          c->jobs);
   md_groups(f, c, s);
   md_totals(f, c, s);
+  if (c->dds)
+    twc__dds_md(f, c);
   return close_out(f, path, err, errlen);
 }
 

@@ -20,6 +20,7 @@ typedef struct twc_campaign {
   const unsigned char *have;   /* n: 1 when the run has a result (a stop leaves the rest without) */
   twc_runner_stats st;
   int jobs;
+  int dds;                     /* 1: --mode dds */
 } twc_campaign;
 
 /* Writes runs.csv into dir: the runs with a result, in run order (so the

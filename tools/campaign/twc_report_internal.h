@@ -2,6 +2,10 @@
 #ifndef TWC_REPORT_INTERNAL_H
 #define TWC_REPORT_INTERNAL_H
 
+#include <stdio.h>
+
+#include <cjson/cJSON.h>
+
 #include "twc_report.h"
 
 /* One cell of the summary: a fault entry at one magnitude under one sweep value. */
@@ -36,5 +40,11 @@ double twc__quantile(const double *v, size_t n, double q);
 
 /* The CSV data under figures/ and figures.gp in dir, then gnuplot. Returns 0 or TWB_EIO. */
 int twc__figures(const twc_campaign *c, const twc__summary *s, const char *dir, char *err, size_t errlen);
+
+/* dds mode: per network or process fault, what the runs raised and cleared
+ * and whether the alert log and the late reader agreed (twc_report_dds.c):
+ * a Markdown section, and the same as a JSON array. */
+void twc__dds_md(FILE *f, const twc_campaign *c);
+cJSON *twc__dds_json(const twc_campaign *c);
 
 #endif
