@@ -17,7 +17,7 @@ CMAKE_ARGS ?=
 FUZZ_SECONDS ?= 60
 # Debian 12 packages the build and the tests need (README.md says why each).
 DEB_PACKAGES := build-essential cmake pkg-config cyclonedds-dev cyclonedds-tools \
-                libode-dev libsundials-dev libcjson-dev libcmocka-dev iproute2 gnuplot-nox \
+                libode-dev libsundials-dev libcjson-dev libcmocka-dev iproute2 nftables gnuplot-nox \
                 clang libclang-rt-14-dev libsqlite3-dev sqlite3 jq openssl tcpdump \
                 libsystemd-dev systemd \
                 libmicrohttpd-dev prometheus curl chromium nodejs
