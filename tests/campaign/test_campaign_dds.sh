@@ -7,10 +7,11 @@
 #  - two runs side by side (--jobs 2) through the real plant, twin and
 #    monitor: SIGKILL of the twin at 3 s, restarted at 5 s; SIGSTOP of the
 #    twin at 3 s, SIGCONT at 5 s. Each raises STALE_TWIN for vehicle 1 from
-#    its last estimate (raise_t 2.7 .. 3.05 s: the kill lands within the 5 ms
-#    the campaign polls, the last estimate is at most two states older), that
-#    clears once estimates are back (5.0 .. 6.5 s: a restarted twin needs its
-#    start-up and discovery, under ASan too), no STALE_PLANT; the alert log
+#    its last estimate (raise_t 2.85 .. 3.05 s: the campaign's clock starts
+#    with the plant's, at its READY=1, and polls every 5 ms; the plant
+#    computes a sample up to a step before its time), that clears once
+#    estimates are back (5.0 .. 6.5 s: a restarted twin needs its start-up and
+#    discovery, under ASan too), no STALE_PLANT; the alert log
 #    and the late reader hold the same events, none twice;
 #  - Ctrl-C twice: the workers are killed, and with them every plant, twin
 #    and monitor they started (nothing of the run's is left running).
@@ -67,7 +68,7 @@ for r in 0 1; do
   is "$d: detected" "$(get "$csv" $r dist_detected)" 1
   is "$d: cleared" "$(get "$csv" $r dist_cleared)" 1
   check "$d: applied at (s)" "$(get "$csv" $r dist_start_s)" 3.0 3.05
-  check "$d: STALE_TWIN raise_t (s)" "$(get "$csv" $r stale_twin_raise_s)" 2.7 3.05
+  check "$d: STALE_TWIN raise_t (s)" "$(get "$csv" $r stale_twin_raise_s)" 2.85 3.05
   check "$d: STALE_TWIN cleared at (s)" "$(get "$csv" $r stale_twin_clear_s)" 5.0 6.5
   logged=$(get "$csv" $r alerts_logged)
   check "$d: alert events in the log (the STALE_TWIN's raise and clear, a pause of the plant's under load)" \

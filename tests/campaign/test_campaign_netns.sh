@@ -3,12 +3,16 @@
 # (network namespaces on one bridge; needs root, skips 77 otherwise): two
 # plant hosts (vehicles 1-2 and 3-4), a twin host, a monitor host; a 100 %
 # loss partition of plant host 1 from t = 4 s for 3 s (nftables inside its
-# namespace). It raises STALE_PLANT for vehicles 1 and 2 only, from their
-# last state before the partition (raise_t 3.85 .. 4.05 s: the drop starts
-# within the campaign's 5 ms poll, the plant's clock starts a few ms after
-# the campaign's), and STALE_TWIN for the same two (the twin gets no states
-# for them either), all cleared once the partition heals (6.9 .. 7.6 s: the
-# first state through, under ASan too); vehicles 3 and 4 raise nothing from
+# namespace; the campaign's clock starts with the plant's, at its READY=1).
+# The partition is in force once its nft table is committed (4.0 .. 4.3 s:
+# ip netns exec and nft take 30-130 ms, more under load) and healed once it
+# is deleted (7.0 .. 7.3 s). It raises STALE_PLANT for vehicles 1 and 2 only,
+# from their last state before the partition (raise_t 50 ms before to 15 ms
+# after it is in force: the plant computes a sample up to a step early, and
+# the commit's moment is known to the campaign's 5 ms poll), and STALE_TWIN
+# for the same two (the twin gets no states for them either), all cleared
+# by the first state after it heals (0 .. 0.3 s after, measured 0.01);
+# vehicles 3 and 4 raise nothing from
 # the partition on; no
 # alert is lost or doubled (the alert log and a late-joining Alert reader
 # hold the same events). Then Ctrl-C twice in a run: no namespace and no
@@ -54,11 +58,12 @@ is "STALE_TWIN raised for" "$(get "$csv" 0 stale_twin_vehicles)" "1|2"
 is "stray vehicles" "$(get "$csv" 0 dist_stray)" ""
 is "detected" "$(get "$csv" 0 dist_detected)" 1
 is "cleared" "$(get "$csv" 0 dist_cleared)" 1
-check "partition applied at (s)" "$(get "$csv" 0 dist_start_s)" 4.0 4.05
-check "partition healed at (s)" "$(get "$csv" 0 dist_end_s)" 7.0 7.05
-check "STALE_PLANT raise_t (s)" "$(get "$csv" 0 stale_plant_raise_s)" 3.85 4.05
-check "STALE_PLANT cleared at (s)" "$(get "$csv" 0 stale_plant_clear_s)" 6.9 7.6
-check "STALE_TWIN cleared at (s)" "$(get "$csv" 0 stale_twin_clear_s)" 6.9 7.6
+on=$(get "$csv" 0 dist_start_s) off=$(get "$csv" 0 dist_end_s)
+check "partition in force at (s)" "$on" 4.0 4.3
+check "partition healed at (s)" "$off" 7.0 7.3
+check "STALE_PLANT raise_t - in force (s)" "$(echo "$(get "$csv" 0 stale_plant_raise_s) - $on" | bc)" -0.05 0.015
+check "STALE_PLANT cleared - healed (s)" "$(echo "$(get "$csv" 0 stale_plant_clear_s) - $off" | bc)" 0 0.3
+check "STALE_TWIN cleared - healed (s)" "$(echo "$(get "$csv" 0 stale_twin_clear_s) - $off" | bc)" 0 0.3
 is "STALE alerts never cleared" "$(get "$csv" 0 stale_plant_open) $(get "$csv" 0 stale_twin_open)" "0 0"
 # The alerts before the partition are not this test's: on a loaded 2-core
 # machine a plant's states can pause past stale_plant (0.1 s) now and then,

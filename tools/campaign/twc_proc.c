@@ -8,7 +8,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <poll.h>
 #include <sys/prctl.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -43,7 +46,7 @@ static void redirect(int to, const char *path, int flags)
     close(fd);
 }
 
-pid_t twc_proc_start(char *const argv[], const char *out_path, const char *err_path)
+pid_t twc_proc_start(char *const argv[], const char *out_path, const char *err_path, const char *env)
 {
   pid_t parent = getpid(), pid = fork();
   if (pid != 0)
@@ -59,6 +62,8 @@ pid_t twc_proc_start(char *const argv[], const char *out_path, const char *err_p
   redirect(STDERR_FILENO, err_path, O_WRONLY | O_CREAT | O_APPEND);
   for (int fd = 3; fd < 1024; fd++) /* the runner's pipes stay with the worker */
     close(fd);
+  if (env != NULL && putenv((char *)env) != 0)
+    _exit(127);
   execvp(argv[0], argv);
   fprintf(stderr, "cannot run %s: %s\n", argv[0], strerror(errno));
   _exit(127);
@@ -127,7 +132,7 @@ int twc_proc_run(char *const argv[], const char *err_path, double timeout, char 
   FILE *f = fopen(err_path, "w"); /* this command's lines only: the message shows the first */
   if (f != NULL)
     fclose(f);
-  if ((pid = twc_proc_start(argv, NULL, err_path)) < 0) {
+  if ((pid = twc_proc_start(argv, NULL, err_path, NULL)) < 0) {
     snprintf(err, errlen, "%s: fork failed: %s", argv[0], strerror(errno));
     return TWB_EIO;
   }
@@ -160,4 +165,45 @@ int twc_proc_wait_text(const char *path, const char *needle, double timeout)
     twc_proc_sleep(0.02);
   } while (twc_proc_now() < end);
   return 0;
+}
+
+int twc_proc_notify_socket(const char *path)
+{
+  struct sockaddr_un a;
+  int fd;
+  if (strlen(path) >= sizeof a.sun_path)
+    return -1;
+  memset(&a, 0, sizeof a);
+  a.sun_family = AF_UNIX;
+  memcpy(a.sun_path, path, strlen(path));
+  unlink(path);
+  if ((fd = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0)) < 0)
+    return -1;
+  if (bind(fd, (struct sockaddr *)&a, sizeof a) != 0) {
+    close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+int twc_proc_wait_ready(int fd, double timeout, double *at)
+{
+  double end = twc_proc_now() + timeout;
+  char buf[512];
+  for (;;) {
+    struct pollfd pf = {.fd = fd, .events = POLLIN};
+    double left = end - twc_proc_now();
+    ssize_t n;
+    if (left <= 0)
+      return 0;
+    if (poll(&pf, 1, (int)(left * 1000) + 1) <= 0)
+      continue; /* EINTR or the time is up: the loop decides */
+    if ((n = recv(fd, buf, sizeof buf - 1, 0)) <= 0)
+      continue;
+    buf[n] = '\0';
+    if (strstr(buf, "READY=1") != NULL) {
+      *at = twc_proc_now();
+      return 1;
+    }
+  }
 }

@@ -10,10 +10,18 @@
 #include <sys/types.h>
 
 /* Starts argv (argv[0] a path) with stdin from /dev/null, stdout appended to
- * out_path and stderr to err_path (NULL: /dev/null). Returns its pid, or -1
- * (fork failed; an exec failure shows as exit status 127 and a line in
- * err_path). */
-pid_t twc_proc_start(char *const argv[], const char *out_path, const char *err_path);
+ * out_path and stderr to err_path (NULL: /dev/null), and env ("NAME=VALUE",
+ * or NULL) added to its environment. Returns its pid, or -1 (fork failed; an
+ * exec failure shows as exit status 127 and a line in err_path). */
+pid_t twc_proc_start(char *const argv[], const char *out_path, const char *err_path, const char *env);
+
+/* A datagram socket bound at path (an old file there removed) to hear a
+ * program's systemd notifications (NOTIFY_SOCKET=path). Returns its fd or -1. */
+int twc_proc_notify_socket(const char *path);
+
+/* Waits up to timeout s for "READY=1" on fd. Returns 1 (the monotonic time
+ * it came in *at, s) or 0. */
+int twc_proc_wait_ready(int fd, double timeout, double *at);
 
 /* Runs argv to its end, at most timeout s (then SIGKILL), its stderr into
  * err_path. Returns 0 for exit status 0, else TWB_EIO with "CMD: status N:

@@ -38,6 +38,7 @@ typedef struct proc {
   int n;
   pid_t pid;
   char err[PATHN], out[PATHN];
+  char env[PATHN];                   /* one NAME=VALUE for it, or "" */
 } proc;
 
 typedef struct world {
@@ -50,7 +51,10 @@ typedef struct world {
   char xml[PATHN];
   proc mon, twin, late, plant[TWC_MAX_HOSTS];
   int host_of_twin, host_of_mon;
-  double t0;                         /* monotonic s of the plants' start */
+  int notify[TWC_MAX_HOSTS];         /* plant k's systemd notifications (READY=1: its clock starts), -1 */
+  char notify_path[TWC_MAX_HOSTS][108];
+  double ready[TWC_MAX_HOSTS];       /* monotonic s plant k's clock started at */
+  double t0;                         /* monotonic s of the plants' start: the reference plant's ready */
   char *err;
   size_t errlen;
   int rc;
@@ -108,7 +112,7 @@ static void files(world *w, proc *p, const char *name, int out)
 
 static int start(world *w, proc *p, const char *what)
 {
-  if ((p->pid = twc_proc_start(p->argv, p->out[0] ? p->out : NULL, p->err)) < 0)
+  if ((p->pid = twc_proc_start(p->argv, p->out[0] ? p->out : NULL, p->err, p->env[0] ? p->env : NULL)) < 0)
     return fail(w, "starting the %s failed: %s", what, strerror(errno));
   return 0;
 }
@@ -266,13 +270,46 @@ static int is_plant(const world *w, int k)
   return !w->netns ? k == 0 : w->s->host[k].role == TWC_ROLE_PLANT;
 }
 
+/* The plants, each told to notify its own socket: its READY=1 comes the
+ * moment its clock starts (twp_run's main loop), which puts the faults on
+ * the plants' clock whatever their start-up took. */
 static int start_plants(world *w)
 {
+  char line[256];
+  for (int k = 0; k < w->nh && w->rc == 0; k++) {
+    if (!is_plant(w, k) || plant_line(w, k) != 0)
+      continue;
+    snprintf(w->notify_path[k], sizeof w->notify_path[k], "/tmp/%sp%d.sock", w->o->ns_prefix, k);
+    if ((w->notify[k] = twc_proc_notify_socket(w->notify_path[k])) < 0)
+      return fail(w, "%s: cannot make a notification socket: %s", w->notify_path[k], strerror(errno));
+    snprintf(w->plant[k].env, sizeof w->plant[k].env, "NOTIFY_SOCKET=%s", w->notify_path[k]);
+    start(w, &w->plant[k], "plant");
+  }
   for (int k = 0; k < w->nh && w->rc == 0; k++)
-    if (is_plant(w, k) && plant_line(w, k) == 0)
-      start(w, &w->plant[k], "plant");
-  w->t0 = twc_proc_now();
+    if (w->notify[k] >= 0 && !twc_proc_wait_ready(w->notify[k], READY_TIMEOUT, &w->ready[k]))
+      return fail(w, "the plant on host %d did not start within %.0f s: %s", k, READY_TIMEOUT,
+                  first_line(w->plant[k].err, line, sizeof line));
   return w->rc;
+}
+
+static void close_notify(world *w)
+{
+  for (int k = 0; k < w->nh; k++)
+    if (w->notify[k] >= 0) {
+      close(w->notify[k]);
+      unlink(w->notify_path[k]);
+      w->notify[k] = -1;
+    }
+}
+
+/* The clock a fault's times are on: its plant host's, else the first plant's. */
+static void reference_clock(world *w, const twc_dist *d)
+{
+  int ref = d != NULL && d->kind == TWC_DIST_NET && is_plant(w, d->host) ? d->host : -1;
+  for (int k = 0; k < w->nh && ref < 0; k++)
+    if (is_plant(w, k))
+      ref = k;
+  w->t0 = w->ready[ref];
 }
 
 /* ------------------------------------------------------------ the fault */
@@ -354,17 +391,19 @@ static int timeline(world *w, const twc_dist *d, twc_world_result *res)
   int on = 0, off = 0;
   for (;;) {
     double t = twc_proc_now() - w->t0;
+    /* the times it took effect: once the nft table is committed (a fork, two
+     * execs and a commit: tens of ms), once the signal is sent */
     if (d != NULL && !on && t >= d->at) {
       on = 1;
-      res->dist_start = t;
       if (apply(w, d, 0) != 0)
         return w->rc;
+      res->dist_start = twc_proc_now() - w->t0;
     }
     if (d != NULL && on && !off && t >= d->at + d->duration) {
       off = 1;
-      res->dist_end = t;
       if (apply(w, d, 1) != 0)
         return w->rc;
+      res->dist_end = twc_proc_now() - w->t0;
     }
     if (plants_running(w, res) == 0)
       break;
@@ -437,6 +476,8 @@ int twc_world_run(const twc_world_opts *o, twc_world_result *res, char *err, siz
   w->netns = o->spec->n_host > 0;
   d = o->run->dist >= 0 ? &o->spec->dist[o->run->dist] : NULL;
   layout(w);
+  for (int k = 0; k < TWC_MAX_HOSTS; k++)
+    w->notify[k] = -1;
   if (mkdir(o->dir, 0777) != 0 && errno != EEXIST) {
     fail(w, "%s: %s", o->dir, strerror(errno));
     goto out;
@@ -449,12 +490,16 @@ int twc_world_run(const twc_world_opts *o, twc_world_result *res, char *err, siz
       start(w, &w->twin, "twin") != 0 || ready(w, &w->twin, "twin", "estimate writer") != 0)
     goto procs;
   twc_proc_sleep(w->netns ? SETTLE_NETNS : SETTLE_LOOPBACK);
-  if (start_plants(w) != 0 || timeline(w, d, res) != 0)
+  if (start_plants(w) != 0)
+    goto procs;
+  reference_clock(w, d);
+  if (timeline(w, d, res) != 0)
     goto procs;
   if (res->monitor_at_end)
     late_reader(w);
 procs:
   stop_all(w);
+  close_notify(w);
 hosts:
   delete_hosts(w);
 out:
