@@ -265,7 +265,7 @@ int main(int argc, char *argv[])
   } else if ((rc = run_all(a, &o, &st)) == 0 && (rc = report(a, &o, &st)) == 0) {
     rc = st.stopped ? 130 : 0;
   }
-  if (o.dds && a->spec.n_host > 0 && a->n > 0) { /* what a killed worker left */
+  if (o.dds && a->n > 0) { /* what a killed worker left */
     char prefix[32];
     snprintf(prefix, sizeof prefix, "twc%ldr", a->pid);
     twc_world_sweep(prefix);

@@ -180,6 +180,12 @@ static int by_now(const void *a, const void *b)
   return x->now != y->now ? (x->now > y->now) - (x->now < y->now) : (x->seq > y->seq) - (x->seq < y->seq);
 }
 
+static int by_seq(const void *a, const void *b)
+{
+  const event *x = a, *y = b;
+  return (x->seq > y->seq) - (x->seq < y->seq);
+}
+
 /* Keys of l sorted; how many repeat one before them. */
 static size_t sort_keys(list *l)
 {
@@ -242,6 +248,31 @@ static void stale(dctx *c, double from, twc_outcome *o)
     x[TWC_S_CLEAR] = isfinite(clear) && open == 0 ? clear : NAN;
     x[TWC_S_OPEN] = open;
   }
+}
+
+/* TIP_WARNING, TIP_IMMINENT and DIVERGENCE alerts raised before from (s),
+ * cleared at or after it and then raised again for the same vehicle: an alert
+ * whose cause went on, dropped across the fault. Events in log order. */
+static double dropped(const dctx *c, double from)
+{
+  const event *e = c->ev.v;
+  size_t n = 0;
+  for (size_t i = 0; i < c->ev.n; i++) {
+    const tiltwin_Alert *a = &e[i].a;
+    size_t j, k;
+    if (a->state != tiltwin_ALERT_RAISED || a->kind >= tiltwin_ALERT_STALE_PLANT || e[i].now >= from)
+      continue;
+    for (j = i + 1; j < c->ev.n; j++) /* its clear, after the fault's start */
+      if (e[j].a.alert_id == a->alert_id && e[j].a.state == tiltwin_ALERT_CLEARED)
+        break;
+    if (j == c->ev.n || (double)e[j].a.clear_t_ns * 1e-9 < from)
+      continue;
+    for (k = j + 1; k < c->ev.n; k++) /* the same kind raised again for the vehicle */
+      if (e[k].a.state == tiltwin_ALERT_RAISED && e[k].a.kind == a->kind && e[k].a.vehicle_id == a->vehicle_id)
+        break;
+    n += k < c->ev.n;
+  }
+  return (double)n;
 }
 
 /* ------------------------------------------------------------ through the tracker */
@@ -353,7 +384,9 @@ int twc_dscore_outcome(const twc_spec *s, const twc_run *r, const char *dir, con
   if (c.rc == 0 && outcome(&c, w, o) == 0) {
     o->f[TWC_O_DIST_START] = w->dist_start;
     o->f[TWC_O_DIST_END] = w->dist_end;
+    qsort(c.ev.v, c.ev.n, sizeof(event), by_seq); /* back to the log's order */
     stale(&c, isfinite(w->dist_start) ? w->dist_start : -INFINITY, o);
+    o->f[TWC_O_DROPPED] = isfinite(w->dist_start) ? dropped(&c, w->dist_start) : 0.0;
     if (w->monitor_at_end)
       agreement(&c, o);
   }

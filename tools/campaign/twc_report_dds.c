@@ -14,6 +14,7 @@ typedef struct dsum {
   size_t before;             /* STALE alerts before the fault (runs' false_STALE_*) */
   size_t compared;           /* runs whose alert log met a late reader */
   double logged, lost, extra, doubled;
+  double dropped;            /* alerts active at the fault, dropped and raised again */
   double *lag[2], *back[2];  /* s, per STALE kind: first raise_t - applied; last clear_t - healed */
   size_t n_lag[2], n_back[2];
   uint32_t expect[2];        /* vehicles, as the first run says */
@@ -35,6 +36,7 @@ static void add(dsum *d, const twc_outcome *o, const twc_scores *sc)
   d->cleared += sc->dist_cleared == 1;
   d->stray += sc->dist_stray != 0;
   d->before += sc->false_alerts[tiltwin_ALERT_STALE_PLANT] + sc->false_alerts[tiltwin_ALERT_STALE_TWIN];
+  d->dropped += f[TWC_O_DROPPED];
   if (isfinite(f[TWC_O_LOGGED])) {
     d->compared++;
     d->logged += f[TWC_O_LOGGED], d->lost += f[TWC_O_LOST], d->extra += f[TWC_O_EXTRA];
@@ -113,8 +115,8 @@ void twc__dds_md(FILE *f, const twc_campaign *c)
   fputs("\n## Network and process faults (dds mode)\n\n"
         "| fault | at (s) | for (s) | runs | STALE_PLANT expected | STALE_TWIN expected | detected | cleared | stray "
         "| STALE before | raise_t - applied, median PLANT / TWIN (s) | last clear_t - healed, median PLANT / TWIN (s) "
-        "| log vs late reader: events, lost, extra, doubled |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| alerts dropped and raised again | log vs late reader: events, lost, extra, doubled |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         f);
   for (int w = 0; w < n; w++) {
     int which = c->spec->n_dist > 0 ? w : -1;
@@ -136,6 +138,7 @@ void twc__dds_md(FILE *f, const twc_campaign *c)
             d.before);
     medians(f, d.lag, d.n_lag);
     medians(f, d.back, d.n_back);
+    fprintf(f, " %.0f |", d.dropped);
     fprintf(f, " %.0f, %.0f, %.0f, %.0f (%zu runs) |\n", d.logged, d.lost, d.extra, d.doubled, d.compared);
     release(&d);
   }
@@ -177,6 +180,7 @@ cJSON *twc__dds_json(const twc_campaign *c)
       cJSON_AddNumberToObject(o, "lost", d.lost);
       cJSON_AddNumberToObject(o, "extra", d.extra);
       cJSON_AddNumberToObject(o, "doubled", d.doubled);
+      cJSON_AddNumberToObject(o, "dropped", d.dropped);
     }
     release(&d);
     cJSON_AddItemToArray(a, o);

@@ -18,7 +18,7 @@ static const char *const OUT_NAME[TWC_NOUT] = {
   "vehicles", "dist_start_s", "dist_end_s",
   "stale_plant_vehicles", "stale_plant_raise_s", "stale_plant_clear_s", "stale_plant_open",
   "stale_twin_vehicles", "stale_twin_raise_s", "stale_twin_clear_s", "stale_twin_open",
-  "alerts_logged", "alerts_late", "alerts_lost", "alerts_extra", "alerts_doubled",
+  "alerts_logged", "alerts_late", "alerts_lost", "alerts_extra", "alerts_doubled", "alerts_dropped",
 };
 
 const char *twc_out_name(int i)

@@ -512,7 +512,7 @@ int twc_world_sweep(const char *prefix)
 {
   DIR *dir = opendir("/run/netns");
   struct dirent *e;
-  char msg[256];
+  char msg[256], path[PATHN];
   int n = 0;
   size_t len = strlen(prefix);
   while (dir != NULL && (e = readdir(dir)) != NULL) {
@@ -523,5 +523,15 @@ int twc_world_sweep(const char *prefix)
   }
   if (dir != NULL)
     closedir(dir);
+  if ((dir = opendir("/tmp")) == NULL) /* the plants' notification sockets */
+    return n;
+  while ((e = readdir(dir)) != NULL) {
+    size_t l = strlen(e->d_name);
+    if (strncmp(e->d_name, prefix, len) != 0 || l < 5 || strcmp(e->d_name + l - 5, ".sock") != 0)
+      continue;
+    snprintf(path, sizeof path, "/tmp/%s", e->d_name);
+    unlink(path);
+  }
+  closedir(dir);
   return n;
 }

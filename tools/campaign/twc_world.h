@@ -40,8 +40,9 @@ typedef struct twc_world_result {
  * did not start, a namespace could not be made, the plants did not end). */
 int twc_world_run(const twc_world_opts *o, twc_world_result *res, char *err, size_t errlen);
 
-/* Deletes every network namespace whose name begins with prefix (what a
- * killed worker left). Returns how many. */
+/* Deletes every network namespace whose name begins with prefix, and the
+ * notification sockets /tmp/PREFIX*.sock (what a killed worker left).
+ * Returns how many namespaces. */
 int twc_world_sweep(const char *prefix);
 
 #endif
