@@ -75,8 +75,10 @@ add_subdirectory(tests)
 # PREFIX/share/tiltwin (the same layout as config/, so scenarios still find
 # their chassis by their relative paths). Programs look for it beside
 # themselves, at <their folder>/../share/tiltwin (base/twb_data.c), so the
-# installed tree can be moved; TILTWIN_DATA_DIR points elsewhere.
-install(DIRECTORY config/chassis config/scenarios config/dds config/web DESTINATION share/tiltwin)
+# installed tree can be moved; TILTWIN_DATA_DIR points elsewhere. The
+# shipped campaigns name their scenarios as ../scenarios/..., so they run from
+# there too (tiltwin-campaign PREFIX/share/tiltwin/campaigns/smoke.json).
+install(DIRECTORY config/chassis config/scenarios config/dds config/web config/campaigns DESTINATION share/tiltwin)
 install(PROGRAMS scripts/pki.sh DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME tiltwin-pki)
 install(FILES docs/multihost.md docs/security.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # The systemd units (PREFIX/lib/systemd/system) and their example environment file.

@@ -1,6 +1,6 @@
 # tests/fuzz/: libFuzzer targets (TILTWIN_FUZZ, clang; the whole tree is built
 # with coverage, ASan and UBSan): samples off the wire, chassis and scenario
-# files, the monitor's alert log, tiltwin-calc's JSON. Each is a ctest test
+# files, the monitor's alert log, tiltwin-calc's JSON, campaign specs. Each is a ctest test
 # (label fuzz) that fuzzes for FUZZ_SECONDS (default 3) from its seed corpus
 # corpus/NAME/ (docs/fuzzing.md); the target tiltwin_fuzz builds them all.
 add_custom_target(tiltwin_fuzz)
@@ -27,6 +27,7 @@ tiltwin_fuzz_target(chassis fuzz_chassis.c tiltwin_model)
 tiltwin_fuzz_target(scenario fuzz_scenario.c tiltwin_plant)
 tiltwin_fuzz_target(log fuzz_log.c tiltwin_monitor_core)
 tiltwin_fuzz_target(calc fuzz_calc.c tiltwin_model tiltwin_base PkgConfig::CJSON m)
+tiltwin_fuzz_target(campaign fuzz_campaign.c tiltwin_campaign)
 # tiltwin-topic's decoder of recorded samples, compiled from its source (a program, not a library).
 tiltwin_fuzz_target(topic fuzz_topic.c tiltwin_wire CycloneDDS::ddsc)
 target_sources(fuzz_topic PRIVATE ${PROJECT_SOURCE_DIR}/tools/topic/twtp_cdr.c)

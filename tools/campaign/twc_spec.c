@@ -25,7 +25,7 @@ typedef struct pctx {
 } pctx;
 
 /* The first failure wins: one line, "PATH: field 'F': problem". */
-static int fail(pctx *c, int rc, const char *field, const char *fmt, ...)
+__attribute__((format(printf, 4, 5))) static int fail(pctx *c, int rc, const char *field, const char *fmt, ...)
 {
   char msg[256];
   va_list ap;
@@ -668,13 +668,23 @@ int twc_spec_load(const char *path, twc_spec *s, char *err, size_t errlen)
   pctx c = {path, err, errlen, 0};
   size_t n = 0;
   char *buf;
-  cJSON *doc;
+  int rc;
   memset(s, 0, sizeof *s);
   snprintf(s->path, sizeof s->path, "%s", path);
   if ((buf = slurp(&c, &n)) == NULL)
     return c.rc;
-  doc = cJSON_ParseWithLength(buf, n);
+  rc = twc_spec_parse(buf, n, path, s, err, errlen);
   free(buf);
+  return rc;
+}
+
+int twc_spec_parse(const char *text, size_t len, const char *path, twc_spec *s, char *err, size_t errlen)
+{
+  pctx c = {path, err, errlen, 0};
+  cJSON *doc;
+  memset(s, 0, sizeof *s);
+  snprintf(s->path, sizeof s->path, "%s", path);
+  doc = cJSON_ParseWithLength(text, len);
   if (!cJSON_IsObject(doc)) {
     snprintf(err, errlen, "%s: not a JSON object (a syntax error?)", path);
     cJSON_Delete(doc);

@@ -111,6 +111,10 @@ typedef struct twc_spec {
  * scenario file is checked to load (twp_scenario_load) here. */
 int twc_spec_load(const char *path, twc_spec *s, char *err, size_t errlen);
 
+/* The spec text[0..len) as if read from path (its scenarios resolve against
+ * path's folder). Returns as twc_spec_load (TWB_EIO only for a scenario file). */
+int twc_spec_parse(const char *text, size_t len, const char *path, twc_spec *s, char *err, size_t errlen);
+
 /* Whether s runs in the mode asked for (dds 1: --mode dds). Returns 0, or
  * TWB_EINVAL with one line in err: a dds-only field in inproc mode. */
 int twc_spec_check_mode(const twc_spec *s, int dds, char *err, size_t errlen);

@@ -60,7 +60,7 @@ typedef struct world {
   int rc;
 } world;
 
-static int fail(world *w, const char *fmt, ...)
+__attribute__((format(printf, 2, 3))) static int fail(world *w, const char *fmt, ...)
 {
   va_list ap;
   if (w->rc != 0)
