@@ -67,7 +67,7 @@ for r in 0 1; do
   is "$d: STALE_PLANT raised for" "$(get "$csv" $r stale_plant_vehicles)" ""
   is "$d: detected" "$(get "$csv" $r dist_detected)" 1
   is "$d: cleared" "$(get "$csv" $r dist_cleared)" 1
-  check "$d: applied at (s)" "$(get "$csv" $r dist_start_s)" 3.0 3.05
+  check "$d: applied at (s)" "$(get "$csv" $r dist_start_s)" 3.0 3.1
   check "$d: STALE_TWIN raise_t (s)" "$(get "$csv" $r stale_twin_raise_s)" 2.85 3.05
   check "$d: STALE_TWIN cleared at (s)" "$(get "$csv" $r stale_twin_clear_s)" 5.0 6.5
   logged=$(get "$csv" $r alerts_logged)

@@ -4,12 +4,13 @@
 # plant hosts (vehicles 1-2 and 3-4), a twin host, a monitor host; a 100 %
 # loss partition of plant host 1 from t = 4 s for 3 s (nftables inside its
 # namespace; the campaign's clock starts with the plant's, at its READY=1).
-# The partition is in force once its nft table is committed (4.0 .. 4.3 s:
-# ip netns exec and nft take 30-130 ms, more under load) and healed once it
-# is deleted (7.0 .. 7.3 s). It raises STALE_PLANT for vehicles 1 and 2 only,
-# from their last state before the partition (raise_t 50 ms before to 15 ms
-# after it is in force: the plant computes a sample up to a step early, and
-# the commit's moment is known to the campaign's 5 ms poll), and STALE_TWIN
+# The partition is in force once its nft table is committed (4.0 .. 4.5 s:
+# ip netns exec and nft take 30-210 ms here, more under load) and healed once
+# it is deleted (7.0 .. 7.5 s). It raises STALE_PLANT for vehicles 1 and 2
+# only, from their last state before the partition (raise_t 100 ms before to
+# 15 ms after it is in force: the plant computes a sample up to a step early;
+# the commit's moment is known once the command has exited and the
+# campaign's 5 ms poll has seen it, measured 4-28 ms late), and STALE_TWIN
 # for the same two (the twin gets no states for them either), all cleared
 # by the first state after it heals (0 .. 0.3 s after, measured 0.01);
 # vehicles 3 and 4 raise nothing from
@@ -59,9 +60,9 @@ is "stray vehicles" "$(get "$csv" 0 dist_stray)" ""
 is "detected" "$(get "$csv" 0 dist_detected)" 1
 is "cleared" "$(get "$csv" 0 dist_cleared)" 1
 on=$(get "$csv" 0 dist_start_s) off=$(get "$csv" 0 dist_end_s)
-check "partition in force at (s)" "$on" 4.0 4.3
-check "partition healed at (s)" "$off" 7.0 7.3
-check "STALE_PLANT raise_t - in force (s)" "$(echo "$(get "$csv" 0 stale_plant_raise_s) - $on" | bc)" -0.05 0.015
+check "partition in force at (s)" "$on" 4.0 4.5
+check "partition healed at (s)" "$off" 7.0 7.5
+check "STALE_PLANT raise_t - in force (s)" "$(echo "$(get "$csv" 0 stale_plant_raise_s) - $on" | bc)" -0.1 0.015
 check "STALE_PLANT cleared - healed (s)" "$(echo "$(get "$csv" 0 stale_plant_clear_s) - $off" | bc)" 0 0.3
 check "STALE_TWIN cleared - healed (s)" "$(echo "$(get "$csv" 0 stale_twin_clear_s) - $off" | bc)" 0 0.3
 is "STALE alerts never cleared" "$(get "$csv" 0 stale_plant_open) $(get "$csv" 0 stale_twin_open)" "0 0"
