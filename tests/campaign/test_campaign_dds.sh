@@ -4,9 +4,10 @@
 #    anything runs: a network fault in inproc mode, an unknown host, a bad
 #    host name, a negative time, a loss over 100 %, an unknown signal, a
 #    network fault without hosts;
-#  - two runs side by side (--jobs 2) through the real plant, twin and
-#    monitor: SIGKILL of the twin at 3 s, restarted at 5 s; SIGSTOP of the
-#    twin at 3 s, SIGCONT at 5 s. Each raises STALE_TWIN for vehicle 1 from
+#  - three runs side by side (--jobs 3) through the real plant, twin and
+#    monitor: a baseline without a fault (no STALE at all); SIGKILL of the
+#    twin at 3 s, restarted at 5 s; SIGSTOP of the twin at 3 s, SIGCONT at
+#    5 s. Each of these raises STALE_TWIN for vehicle 1 from
 #    its last estimate (raise_t 2.85 .. 3.05 s: the campaign's clock starts
 #    with the plant's, at its READY=1, and polls every 5 ms; the plant
 #    computes a sample up to a step before its time), that clears once
@@ -52,14 +53,19 @@ spec net_no_hosts '"network": [{"host": "p1", "loss_percent": 30, "at": [4, "s"]
 refused net_no_hosts "field 'network\[0\].host': a network fault needs" "$tmp/net_no_hosts.json" --mode dds
 
 # ---------------------------------------------------------------- process faults
-spec proc '"process": [{"target": "twin", "signal": "KILL", "at": [3, "s"], "duration": [2, "s"]},
+spec proc '"baseline": true,
+           "process": [{"target": "twin", "signal": "KILL", "at": [3, "s"], "duration": [2, "s"]},
                        {"target": "twin", "signal": "STOP", "at": [3, "s"], "duration": [2, "s"]}]'
 t0=$(date +%s.%N)
-"$prog" "$tmp/proc.json" --out "$tmp/proc" --mode dds --jobs 2 --no-plots 2>"$tmp/proc.err" ||
+"$prog" "$tmp/proc.json" --out "$tmp/proc" --mode dds --jobs 3 --no-plots 2>"$tmp/proc.err" ||
   fail "process faults: status $?: $(tail -c 300 "$tmp/proc.err")"
 t1=$(date +%s.%N)
 csv=$tmp/proc/runs.csv
-for r in 0 1; do
+is "baseline run: disturbance" "$(get "$csv" 0 disturbance)" none
+is "baseline run: STALE vehicles" "$(get "$csv" 0 stale_plant_vehicles) $(get "$csv" 0 stale_twin_vehicles)" " "
+is "baseline run: expected, detected" "$(get "$csv" 0 expect_stale_twin) $(get "$csv" 0 dist_detected)" " "
+is "baseline run: the late reader's events" "$(get "$csv" 0 alerts_late)" "$(get "$csv" 0 alerts_logged)"
+for r in 1 2; do
   d=$(get "$csv" $r disturbance)
   is "run $r: status" "$(get "$csv" $r status)" ok
   is "$d: STALE_TWIN expected for" "$(get "$csv" $r expect_stale_twin)" 1
@@ -79,8 +85,8 @@ for r in 0 1; do
   is "$d: doubled" "$(get "$csv" $r alerts_doubled)" 0
   echo "info: $d: STALE alerts before it: $(get "$csv" $r false_STALE_PLANT) STALE_PLANT, $(get "$csv" $r false_STALE_TWIN) STALE_TWIN"
 done
-# side by side: two 7 s runs (start-up 1 s, late reader 2 s) in about one run's time
-check "two runs with --jobs 2: wall time (s)" "$(echo "$t1 - $t0" | bc)" 9 20
+# side by side: three 7 s runs (start-up 1 s, late reader 2 s) in about one run's time
+check "three runs with --jobs 3: wall time (s)" "$(echo "$t1 - $t0" | bc)" 9 20
 [ -s "$tmp/proc/summary.md" ] || fail "no summary.md"
 
 # ---------------------------------------------------------------- Ctrl-C twice

@@ -235,20 +235,20 @@ static size_t count_runs(const twc_spec *s)
   for (int f = 0; f < s->n_fault; f++)
     faults += (size_t)s->fault[f].n_mag * (size_t)s->fault[f].n_onset;
   return per_scen * faults * (size_t)s->repeat * (size_t)(s->sweep.param >= 0 ? s->sweep.n : 1) *
-         (size_t)(s->n_dist > 0 ? s->n_dist : 1);
+         (size_t)(s->n_dist - twc_dist_first(s));
 }
 
 /* The runs of one grid cell but the disturbance, from *k on: one per network
- * or process fault (one without any). */
+ * or process fault, after one without any (a baseline, or none given). */
 static int fill_dist(gctx *g, twc_run *runs, size_t *k, const twc_run *cell)
 {
   const twc_spec *s = g->s;
-  int rc = 0;
-  for (int d = 0; d < (s->n_dist > 0 ? s->n_dist : 1) && rc == 0; d++, (*k)++) {
+  int rc = 0, last = s->n_dist > 0 ? s->n_dist - 1 : -1;
+  for (int d = twc_dist_first(s); d <= last && rc == 0; d++, (*k)++) {
     twc_run *r = &runs[*k];
     *r = *cell;
     r->index = *k;
-    r->dist = s->n_dist > 0 ? d : -1;
+    r->dist = d;
     r->seed = derive(s->seed, r->scen, r->instance, r->rep) >> 11; /* < 2^53: exact in JSON */
     rc = write_scenario(g, r);
   }

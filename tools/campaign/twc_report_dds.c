@@ -111,15 +111,13 @@ static void medians(FILE *f, double *const v[2], const size_t n[2])
 
 void twc__dds_md(FILE *f, const twc_campaign *c)
 {
-  int n = c->spec->n_dist > 0 ? c->spec->n_dist : 1;
   fputs("\n## Network and process faults (dds mode)\n\n"
         "| fault | at (s) | for (s) | runs | STALE_PLANT expected | STALE_TWIN expected | detected | cleared | stray "
         "| STALE before | raise_t - applied, median PLANT / TWIN (s) | last clear_t - healed, median PLANT / TWIN (s) "
         "| alerts dropped and raised again | log vs late reader: events, lost, extra, doubled |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         f);
-  for (int w = 0; w < n; w++) {
-    int which = c->spec->n_dist > 0 ? w : -1;
+  for (int which = twc_dist_first(c->spec); which < c->spec->n_dist || which == -1; which++) {
     const twc_dist *x = which >= 0 ? &c->spec->dist[which] : NULL;
     char label[64];
     dsum d;
@@ -155,9 +153,7 @@ static void jmedian(cJSON *o, const char *k, const double *v, size_t n)
 cJSON *twc__dds_json(const twc_campaign *c)
 {
   cJSON *a = cJSON_CreateArray();
-  int n = c->spec->n_dist > 0 ? c->spec->n_dist : 1;
-  for (int w = 0; w < n && a != NULL; w++) {
-    int which = c->spec->n_dist > 0 ? w : -1;
+  for (int which = twc_dist_first(c->spec); a != NULL && (which < c->spec->n_dist || which == -1); which++) {
     cJSON *o = cJSON_CreateObject();
     char label[64];
     dsum d;

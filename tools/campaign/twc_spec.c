@@ -561,7 +561,8 @@ static int parse_dds(pctx *c, const cJSON *doc, twc_spec *s)
 {
   const cJSON *hs = cJSON_GetObjectItemCaseSensitive(doc, "hosts"),
               *net = cJSON_GetObjectItemCaseSensitive(doc, "network"),
-              *pr = cJSON_GetObjectItemCaseSensitive(doc, "process");
+              *pr = cJSON_GetObjectItemCaseSensitive(doc, "process"),
+              *base = cJSON_GetObjectItemCaseSensitive(doc, "baseline");
   int nn = cJSON_GetArraySize(net), np = cJSON_GetArraySize(pr);
   s->dds_only = hs != NULL || net != NULL || pr != NULL;
   if (hs != NULL && parse_hosts(c, hs, s) != 0)
@@ -576,7 +577,15 @@ static int parse_dds(pctx *c, const cJSON *doc, twc_spec *s)
     parse_net(c, cJSON_GetArrayItem(net, i), i, s, &s->dist[s->n_dist]);
   for (int i = 0; c->rc == 0 && i < np; i++, s->n_dist++)
     parse_proc(c, cJSON_GetArrayItem(pr, i), i, &s->dist[s->n_dist]);
+  if (c->rc == 0 && base != NULL && !cJSON_IsBool(base))
+    return fail(c, TWB_EPARSE, "baseline", "must be true or false");
+  s->baseline = cJSON_IsTrue(base);
   return c->rc;
+}
+
+int twc_dist_first(const twc_spec *s)
+{
+  return s->n_dist == 0 || s->baseline ? -1 : 0;
 }
 
 int twc_spec_check_mode(const twc_spec *s, int dds, char *err, size_t errlen)
@@ -607,8 +616,8 @@ void twc_dist_label(const twc_spec *s, int d, char *buf, size_t len)
 
 static int parse_top(pctx *c, const cJSON *doc, twc_spec *s)
 {
-  static const char *const KEYS[] = {"name", "comment", "seed", "repeat", "duration", "scenarios",
-                                     "faults", "sweep", "hosts", "network", "process", NULL};
+  static const char *const KEYS[] = {"name", "comment", "seed", "repeat", "duration", "scenarios", "faults",
+                                     "sweep", "hosts", "network", "process", "baseline", NULL};
   const cJSON *name = cJSON_GetObjectItemCaseSensitive(doc, "name"), *it, *sc, *fl;
   char msg[256];
   double seed = 1;

@@ -103,6 +103,7 @@ typedef struct twc_spec {
   int n_host;                  /* 0: dds mode on loopback (one vehicle) */
   twc_host host[TWC_MAX_HOSTS];
   int n_dist;                  /* 0: runs without network and process faults */
+  int baseline;                /* 1: with network or process faults, one run per cell without any too */
   twc_dist dist[TWC_MAX_DIST]; /* the network faults, then the process faults */
 } twc_spec;
 
@@ -118,6 +119,10 @@ int twc_spec_parse(const char *text, size_t len, const char *path, twc_spec *s, 
 /* Whether s runs in the mode asked for (dds 1: --mode dds). Returns 0, or
  * TWB_EINVAL with one line in err: a dds-only field in inproc mode. */
 int twc_spec_check_mode(const twc_spec *s, int dds, char *err, size_t errlen);
+
+/* The network or process faults of a grid cell: first (-1 with a baseline
+ * or without any faults) to n_dist - 1. */
+int twc_dist_first(const twc_spec *s);
 
 /* "none", "loss 30% plant1", "partition twin", "KILL monitor", ... of run
  * disturbance d (-1: none) into buf. */
