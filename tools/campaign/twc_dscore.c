@@ -250,27 +250,23 @@ static void stale(dctx *c, double from, twc_outcome *o)
   }
 }
 
-/* TIP_WARNING, TIP_IMMINENT and DIVERGENCE alerts raised before from (s),
- * cleared at or after it and then raised again for the same vehicle: an alert
- * whose cause went on, dropped across the fault. Events in log order. */
-static double dropped(const dctx *c, double from)
+/* TIP_WARNING, TIP_IMMINENT and DIVERGENCE alerts raised before from (s)
+ * and cleared in [from, until): alerts the monitor let go of during the
+ * network or process fault or in the second after it, while the plants ran
+ * on (until stops short of their end, where every alert clears). Whether
+ * their cause went on the log cannot say; a raise again (the same kind for
+ * the vehicle) shows that it did. */
+static double dropped(const dctx *c, double from, double until)
 {
   const event *e = c->ev.v;
   size_t n = 0;
   for (size_t i = 0; i < c->ev.n; i++) {
     const tiltwin_Alert *a = &e[i].a;
-    size_t j, k;
-    if (a->state != tiltwin_ALERT_RAISED || a->kind >= tiltwin_ALERT_STALE_PLANT || e[i].now >= from)
+    double cleared;
+    if (a->state != tiltwin_ALERT_CLEARED || a->kind >= tiltwin_ALERT_STALE_PLANT)
       continue;
-    for (j = i + 1; j < c->ev.n; j++) /* its clear, after the fault's start */
-      if (e[j].a.alert_id == a->alert_id && e[j].a.state == tiltwin_ALERT_CLEARED)
-        break;
-    if (j == c->ev.n || (double)e[j].a.clear_t_ns * 1e-9 < from)
-      continue;
-    for (k = j + 1; k < c->ev.n; k++) /* the same kind raised again for the vehicle */
-      if (e[k].a.state == tiltwin_ALERT_RAISED && e[k].a.kind == a->kind && e[k].a.vehicle_id == a->vehicle_id)
-        break;
-    n += k < c->ev.n;
+    cleared = (double)a->clear_t_ns * 1e-9;
+    n += (double)a->raise_t_ns * 1e-9 < from && cleared >= from && cleared < until;
   }
   return (double)n;
 }
@@ -386,7 +382,9 @@ int twc_dscore_outcome(const twc_spec *s, const twc_run *r, const char *dir, con
     o->f[TWC_O_DIST_END] = w->dist_end;
     qsort(c.ev.v, c.ev.n, sizeof(event), by_seq); /* back to the log's order */
     stale(&c, isfinite(w->dist_start) ? w->dist_start : -INFINITY, o);
-    o->f[TWC_O_DROPPED] = isfinite(w->dist_start) ? dropped(&c, w->dist_start) : 0.0;
+    double end = o->f[TWC_O_SIM_T] - 1e-3; /* the plants' end clears every alert: not a drop */
+    o->f[TWC_O_DROPPED] = !isfinite(w->dist_start) ? 0.0
+                          : dropped(&c, w->dist_start, isfinite(w->dist_end) ? fmin(w->dist_end + 1.0, end) : end);
     if (w->monitor_at_end)
       agreement(&c, o);
   }

@@ -14,7 +14,7 @@ typedef struct dsum {
   size_t before;             /* STALE alerts before the fault (runs' false_STALE_*) */
   size_t compared;           /* runs whose alert log met a late reader */
   double logged, lost, extra, doubled;
-  double dropped;            /* alerts active at the fault, dropped and raised again */
+  double dropped;            /* alerts active at the fault, cleared during it or the second after */
   double *lag[2], *back[2];  /* s, per STALE kind: first raise_t - applied; last clear_t - healed */
   size_t n_lag[2], n_back[2];
   uint32_t expect[2];        /* vehicles, as the first run says */
@@ -114,7 +114,7 @@ void twc__dds_md(FILE *f, const twc_campaign *c)
   fputs("\n## Network and process faults (dds mode)\n\n"
         "| fault | at (s) | for (s) | runs | STALE_PLANT expected | STALE_TWIN expected | detected | cleared | stray "
         "| STALE before | raise_t - applied, median PLANT / TWIN (s) | last clear_t - healed, median PLANT / TWIN (s) "
-        "| alerts dropped and raised again | log vs late reader: events, lost, extra, doubled |\n"
+        "| alerts dropped (active before, cleared during or 1 s after) | log vs late reader: events, lost, extra, doubled |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         f);
   for (int which = twc_dist_first(c->spec); which < c->spec->n_dist || which == -1; which++) {
@@ -127,8 +127,10 @@ void twc__dds_md(FILE *f, const twc_campaign *c)
       return;
     }
     twc_dist_label(c->spec, which, label, sizeof label);
-    fprintf(f, "| %s | %s%.3g | %s%.3g | %zu | ", label, x ? "" : "-", x ? x->at : 0.0, x ? "" : "-",
-            x ? x->duration : 0.0, d.runs);
+    if (x != NULL)
+      fprintf(f, "| %s | %.3g | %.3g | %zu | ", label, x->at, x->duration, d.runs);
+    else
+      fprintf(f, "| %s | - | - | %zu | ", label, d.runs);
     ids(f, d.expect[0]);
     fputs(" | ", f);
     ids(f, d.expect[1]);

@@ -32,7 +32,7 @@ enum {
   TWC_O_VEHICLES, TWC_O_DIST_START, TWC_O_DIST_END,
   TWC_O_STALE, /* + 4 * (kind - STALE_PLANT): vehicles, first raise, last clear, open */
   TWC_O_LOGGED = TWC_O_STALE + 8, TWC_O_LATE, TWC_O_LOST, TWC_O_EXTRA, TWC_O_DOUBLED,
-  TWC_O_DROPPED, /* TIP_*, DIVERGENCE alerts active at the fault's start, cleared after it and raised again */
+  TWC_O_DROPPED, /* TIP_*, DIVERGENCE alerts active at the fault's start, cleared during it or 1 s after */
   TWC_NOUT
 };
 #define TWC_S_VEHICLES 0 /* offsets within a STALE kind's four */
