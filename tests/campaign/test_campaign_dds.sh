@@ -5,15 +5,18 @@
 #    host name, a negative time, a loss over 100 %, an unknown signal, a
 #    network fault without hosts;
 #  - three runs side by side (--jobs 3) through the real plant, twin and
-#    monitor: a baseline without a fault (no STALE at all); SIGKILL of the
-#    twin at 3 s, restarted at 5 s; SIGSTOP of the twin at 3 s, SIGCONT at
-#    5 s. Each of these raises STALE_TWIN for vehicle 1 from
-#    its last estimate (raise_t 2.85 .. 3.05 s: the campaign's clock starts
-#    with the plant's, at its READY=1, and polls every 5 ms; the plant
-#    computes a sample up to a step before its time), that clears once
-#    estimates are back (5.0 .. 6.5 s: a restarted twin needs its start-up and
-#    discovery, under ASan too), no STALE_PLANT; the alert log
-#    and the late reader hold the same events, none twice;
+#    monitor, each with the plant's state stream lost from 1 s for 0.5 s
+#    (detected as STALE_PLANT 0.08 .. 0.12 s after, as inproc scores it):
+#    a baseline without a network or process fault (no STALE but the
+#    drop's); SIGKILL of the twin at 3 s, restarted at 5 s; SIGSTOP of the
+#    twin at 3 s, SIGCONT at 5 s. Each of these two raises STALE_TWIN for
+#    vehicle 1 from its last estimate (raise_t 2.85 .. 3.05 s: the
+#    campaign's clock starts with the plant's, at its READY=1, and polls
+#    every 5 ms; the plant computes a sample up to a step before its time),
+#    that clears once estimates are back (5.0 .. 6.5 s: a restarted twin
+#    needs its start-up and discovery, under ASan too), no STALE_PLANT from
+#    the fault on; the alert log and the late reader hold the same events,
+#    none twice;
 #  - Ctrl-C twice: the workers are killed, and with them every plant, twin
 #    and monitor they started (nothing of the run's is left running).
 # usage: test_campaign_dds.sh TILTWIN-CAMPAIGN SOURCE_DIR   (TILTWIN_DOMAIN: the test's domain)
@@ -26,10 +29,11 @@ trap 'proc_cleanup; rm -rf "$tmp"' EXIT
 idle=$src/config/scenarios/idle_flat.json
 
 # ---------------------------------------------------------------- refused specs
-# spec NAME EXTRA-TOP-LEVEL-JSON: a one-run spec with those fields.
+# spec NAME EXTRA-TOP-LEVEL-JSON [FAULT-ENTRY]: a spec with those fields (no plant fault by default).
 spec() {
+  _fault=${3:-'{"kind": "none"}'}
   cat >"$tmp/$1.json" <<EOS
-{"name": "$1", "duration": [7, "s"], "scenarios": [{"file": "$idle"}], "faults": [{"kind": "none"}], $2}
+{"name": "$1", "duration": [7, "s"], "scenarios": [{"file": "$idle"}], "faults": [$_fault], $2}
 EOS
 }
 HOSTS='"hosts": [{"name": "p1", "role": "plant", "vehicles": 2}, {"name": "tw", "role": "twin"}, {"name": "mo", "role": "monitor"}]'
@@ -55,16 +59,26 @@ refused net_no_hosts "field 'network\[0\].host': a network fault needs" "$tmp/ne
 # ---------------------------------------------------------------- process faults
 spec proc '"baseline": true,
            "process": [{"target": "twin", "signal": "KILL", "at": [3, "s"], "duration": [2, "s"]},
-                       {"target": "twin", "signal": "STOP", "at": [3, "s"], "duration": [2, "s"]}]'
+                       {"target": "twin", "signal": "STOP", "at": [3, "s"], "duration": [2, "s"]}]' \
+  '{"kind": "drop_samples", "magnitudes": [1.0], "onsets": [[1], "s"], "duration": [0.5, "s"]}'
 t0=$(date +%s.%N)
 "$prog" "$tmp/proc.json" --out "$tmp/proc" --mode dds --jobs 3 --no-plots 2>"$tmp/proc.err" ||
   fail "process faults: status $?: $(tail -c 300 "$tmp/proc.err")"
 t1=$(date +%s.%N)
 csv=$tmp/proc/runs.csv
 is "baseline run: disturbance" "$(get "$csv" 0 disturbance)" none
-is "baseline run: STALE vehicles" "$(get "$csv" 0 stale_plant_vehicles) $(get "$csv" 0 stale_twin_vehicles)" " "
+# without a network or process fault its STALE columns cover the whole run: the drop's
+is "baseline run: STALE_PLANT, STALE_TWIN vehicles" "$(get "$csv" 0 stale_plant_vehicles) $(get "$csv" 0 stale_twin_vehicles)" "1 1"
+check "baseline run: STALE_PLANT raise_t (s)" "$(get "$csv" 0 stale_plant_raise_s)" 0.95 1.01
+check "baseline run: STALE_PLANT cleared at (s)" "$(get "$csv" 0 stale_plant_clear_s)" 1.5 1.6
 is "baseline run: expected, detected" "$(get "$csv" 0 expect_stale_twin) $(get "$csv" 0 dist_detected)" " "
 is "baseline run: the late reader's events" "$(get "$csv" 0 alerts_late)" "$(get "$csv" 0 alerts_logged)"
+# the plant's own fault, scored as inproc scores it: the state stream lost
+# from 1 s raises STALE_PLANT stale_plant (0.1 s) after the last state
+for r in 0 1 2; do
+  is "run $r: plant fault detected" "$(get "$csv" $r expected) $(get "$csv" $r detected)" "STALE_PLANT 1"
+  check "run $r: its STALE_PLANT latency (s)" "$(get "$csv" $r latency_s)" 0.08 0.12
+done
 for r in 1 2; do
   d=$(get "$csv" $r disturbance)
   is "run $r: status" "$(get "$csv" $r status)" ok
