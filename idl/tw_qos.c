@@ -101,11 +101,17 @@ static dds_qos_t *endpoint_qos(tw_topic_id id, tw_role role, const tw_endpoint_c
     dds_qset_partition(qos, cfg->npartitions, (const char **)cfg->partitions);
   else
     tw_qos_default_partitions(qos, id, role);
-  if (id == TW_TOPIC_ESTIMATE && role == TW_ROLE_WRITER) {
+  if (id == TW_TOPIC_ESTIMATE && role == TW_ROLE_WRITER)
     dds_qset_ownership_strength(qos, cfg->strength);
-    /* A twin that stops (or a primary that hands over to its standby) has
-     * not seen its vehicles leave: its writer must not dispose their
-     * estimates on the way out, readers would forget the vehicles. */
+  if (role == TW_ROLE_WRITER && (id == TW_TOPIC_STATE || id == TW_TOPIC_TRUTH || id == TW_TOPIC_ESTIMATE)) {
+    /* Disposed means the vehicle left: the plant disposes a vehicle whose run
+     * ended, the twin follows it. A writer that stops, stalls or is cut off
+     * (a twin handing over to its standby, a plant or a reader stopped for
+     * longer than the liveliness lease, a partition) has not seen its
+     * vehicles leave, but a reader that loses a writer unregisters its
+     * instances with that writer's autodispose: with it set, the monitor
+     * took a stalled plant's or twin's vehicles for gone and cleared their
+     * alerts (the campaign's SIGSTOP runs). */
     dds_qset_writer_data_lifecycle(qos, false);
   }
   if (cfg->user_data != NULL)

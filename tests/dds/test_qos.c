@@ -246,6 +246,50 @@ static void estimate_ownership(void **state)
   dds_delete(wr);
 }
 
+/* The instance state a reader is left with when the writer of a sample goes
+ * away without disposing it. */
+static dds_instance_state_t state_after_writer_lost(dds_entity_t pp, tw_topic_id id, const void *sample)
+{
+  dds_entity_t wr = tw_endpoint_create(pp, id, TW_ROLE_WRITER, 0, NULL);
+  dds_entity_t rd = tw_endpoint_create(pp, id, TW_ROLE_READER, 0, NULL);
+  assert_true(wr > 0 && rd > 0);
+  assert_int_equal(wait_match(wr), 1);
+  assert_int_equal(dds_write(wr, sample), DDS_RETCODE_OK);
+  assert_int_equal(dds_delete(wr), DDS_RETCODE_OK);
+  union {
+    tiltwin_ChassisState s;
+    tiltwin_PlantTruth t;
+    tiltwin_TwinEstimate e;
+  } buf;
+  void *ptr = &buf;
+  dds_sample_info_t si;
+  dds_instance_state_t st = DDS_IST_ALIVE;
+  for (int i = 0; i < 300 && st == DDS_IST_ALIVE; i++) {
+    memset(&buf, 0, sizeof buf);
+    if (dds_read(rd, &ptr, &si, 1, 1) == 1)
+      st = si.instance_state;
+    if (st == DDS_IST_ALIVE)
+      usleep(10000);
+  }
+  dds_delete(rd);
+  return st;
+}
+
+/* A plant's, a truth's or a twin's writer that goes away (stops, stalls
+ * past its lease, is cut off) leaves its vehicles without writers, not
+ * disposed: only the plant's own dispose says a vehicle left (the monitor
+ * clears a vehicle's alerts on it). */
+static void lost_writers_do_not_dispose(void **state)
+{
+  dds_entity_t pp = *(dds_entity_t *)*state;
+  tiltwin_ChassisState s = {.vehicle_id = 7, .seq = 1, .t_ns = 1, .att_q = {1, 0, 0, 0}};
+  tiltwin_PlantTruth t = {.vehicle_id = 7, .seq = 1, .t_ns = 1};
+  tiltwin_TwinEstimate e = {.vehicle_id = 7, .seq = 1, .t_ns = 1};
+  assert_int_equal(state_after_writer_lost(pp, TW_TOPIC_STATE, &s), DDS_IST_NOT_ALIVE_NO_WRITERS);
+  assert_int_equal(state_after_writer_lost(pp, TW_TOPIC_TRUTH, &t), DDS_IST_NOT_ALIVE_NO_WRITERS);
+  assert_int_equal(state_after_writer_lost(pp, TW_TOPIC_ESTIMATE, &e), DDS_IST_NOT_ALIVE_NO_WRITERS);
+}
+
 int main(void)
 {
   const struct CMUnitTest pure[] = {
@@ -258,6 +302,7 @@ int main(void)
     cmocka_unit_test(reader_and_writer_in_one_process_match),
     cmocka_unit_test(deadline_override_rule),
     cmocka_unit_test(estimate_ownership),
+    cmocka_unit_test(lost_writers_do_not_dispose),
   };
   int failed = cmocka_run_group_tests_name("tw_qos", pure, NULL, NULL);
   return failed + cmocka_run_group_tests_name("tw_qos_dds", dds, pp_setup, pp_teardown);
