@@ -97,6 +97,9 @@ for r in 1 2; do
   is "$d: lost" "$(get "$csv" $r alerts_lost)" 0
   is "$d: extra" "$(get "$csv" $r alerts_extra)" 0
   is "$d: doubled" "$(get "$csv" $r alerts_doubled)" 0
+  # an alert cleared as "vehicle left" while it drives on (its STALE_TWIN: a
+  # lost writer used to dispose the vehicle at the stalled reader)
+  is "$d: dropped" "$(get "$csv" $r alerts_dropped)" 0
   echo "info: $d: STALE alerts before it: $(get "$csv" $r false_STALE_PLANT) STALE_PLANT, $(get "$csv" $r false_STALE_TWIN) STALE_TWIN"
 done
 # side by side: three 7 s runs (start-up 1 s, late reader 2 s) in about one run's time
