@@ -77,12 +77,15 @@ static int gather_legs(const twm_chassis *c, const twm_joints *j, const twm_body
                        double *mass)
 {
   const twm_body_state *b = bs->body;
+  double Tframe[2][4][4]; /* the front frame's pose (the identity) and the rear frame's */
   twm_mass_total(bs, mass, NULL, NULL);
+  twm_kin_rear_transform(0.0, Tframe[0]);
+  twm_kin_rear_transform(j->gamma, Tframe[1]);
   for (int k = 0; k < TWM_NWHEELS; k++) {
-    double P[3], w[3], T[4][4];
+    double P[3], w[3];
+    const double(*T)[4] = TWM_CT44(Tframe[k >= TWM_RL]);
     twm_kin_pivot0(c, k, P, w);
-    twm_kin_rear_transform(k >= TWM_RL ? j->gamma : 0.0, T);
-    twm_T_apply(TWM_CT44(T), P, leg[k].pivot);
+    twm_T_apply(T, P, leg[k].pivot);
     for (int i = 0; i < 3; i++)
       leg[k].axis[i] = T[i][0] * w[0] + T[i][1] * w[1] + T[i][2] * w[2];
     memcpy(leg[k].centre, bs->wheel_centre[k], sizeof leg[k].centre); /* twm_mass_bodies made them at j */

@@ -85,16 +85,16 @@ void twm_kin_rear_transform(double gamma, double T[4][4])
   twm_screw_exp(z, o, gamma, T);
 }
 
-void twm_kin_leg_transform(const twm_chassis *c, const twm_joints *j, int k, double T[4][4])
+void twm_kin_leg_transform_at(const twm_chassis *c, const twm_joints *j, int k, const double Trear[4][4],
+                              double T[4][4])
 {
   double P[3], w[3], g[4][4];
   twm_kin_pivot0(c, k, P, w);
   twm_screw_exp(w, P, j->theta[k], g);
   if (k == TWM_RL || k == TWM_RR) {
-    double Trear[4][4], gl[4][4];
+    double gl[4][4];
     memcpy(gl, g, sizeof gl);
-    twm_kin_rear_transform(j->gamma, Trear);
-    twm_T_mul(TWM_CT44(Trear), TWM_CT44(gl), g);
+    twm_T_mul(Trear, TWM_CT44(gl), g);
   }
   /* T = g Trans(P), written out: R stays, the translation is R P + p (the
    * same sums, in the same order, as the product with the translation). */
@@ -105,6 +105,14 @@ void twm_kin_leg_transform(const twm_chassis *c, const twm_joints *j, int k, dou
   }
   T[3][0] = T[3][1] = T[3][2] = 0.0;
   T[3][3] = 1.0;
+}
+
+void twm_kin_leg_transform(const twm_chassis *c, const twm_joints *j, int k, double T[4][4])
+{
+  double Trear[4][4];
+  if (k == TWM_RL || k == TWM_RR)
+    twm_kin_rear_transform(j->gamma, Trear);
+  twm_kin_leg_transform_at(c, j, k, TWM_CT44(Trear), T);
 }
 
 static int joints_finite(const twm_joints *j)
@@ -119,13 +127,15 @@ static int joints_finite(const twm_joints *j)
 
 int twm_kin_wheel_centres(const twm_chassis *c, const twm_joints *j, double centre_O[4][3])
 {
+  double Trear[4][4];
   if (!c || !j || !centre_O || !joints_finite(j))
     return TWB_EINVAL;
+  twm_kin_rear_transform(j->gamma, Trear); /* once for both rear legs */
   for (int k = 0; k < TWM_NWHEELS; k++) {
     double P[3], w[3], T[4][4];
     twm_kin_pivot0(c, k, P, w);
     double c0[3] = {w[1] * c->L1, 0.0, 0.0}; /* in the pivot frame; w[1] = s_k */
-    twm_kin_leg_transform(c, j, k, T);
+    twm_kin_leg_transform_at(c, j, k, TWM_CT44(Trear), T);
     twm_T_apply(TWM_CT44(T), c0, centre_O[k]);
   }
   return TWB_OK;

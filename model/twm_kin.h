@@ -40,6 +40,11 @@ int twm_kin_wheel_centres(const twm_chassis *c, const twm_joints *j, double cent
  * with coordinates x in that frame is at T_k x in O; the wheel centre is at
  * x = (s_k L1, 0, 0). k in 0..3; j must be finite. */
 void twm_kin_leg_transform(const twm_chassis *c, const twm_joints *j, int k, double T[4][4]);
+/* twm_kin_leg_transform with the rear frame's pose Trear =
+ * twm_kin_rear_transform(j->gamma) already at hand (read for rear legs
+ * only; the same bits): who needs several legs turns gamma once. */
+void twm_kin_leg_transform_at(const twm_chassis *c, const twm_joints *j, int k, const double Trear[4][4],
+                              double T[4][4]);
 void twm_kin_rear_transform(double gamma, double T[4][4]);
 
 /* Leg-k pivot P_k(0) (m, in O at gamma = 0) and swing axis w_k(0) = (0, s_k, 0). */

@@ -63,9 +63,11 @@ static void mirror_leg(int k, twm_body_state *s)
 }
 
 /* Sets omega and the CoM velocity of body s from the spatial twist of its
- * joint chain: rear articulation (if rear) and leg swing k (if k >= 0). */
+ * joint chain: rear articulation (if rear) and leg swing k (if k >= 0);
+ * Trear: the rear frame's pose when rear, else the identity (what
+ * twm_kin_rear_transform gives for 0). */
 static void joint_velocity(const twm_chassis *c, const twm_joints *j, int rear, int k,
-                           twm_body_state *s)
+                           const double Trear[4][4], twm_body_state *s)
 {
   double v[3] = {0.0, 0.0, 0.0}, om[3] = {0.0, 0.0, 0.0};
   if (rear) { /* xi_gamma: w = z through O */
@@ -74,10 +76,10 @@ static void joint_velocity(const twm_chassis *c, const twm_joints *j, int rear, 
     twb_cross(z, s->com, v);
   }
   if (k >= 0) { /* xi_k moved by the articulation: axis R_gamma w_k through R_gamma P_k */
-    double P[3], w[3], T[4][4], wk[3], Pk[3], d[3], vk[3];
+    double P[3], w[3], wk[3], Pk[3], d[3], vk[3];
+    const double(*T)[4] = Trear;
     twm_kin_pivot0(c, k, P, w);
-    twm_kin_rear_transform(rear ? j->gamma : 0.0, T);
-    twm_T_apply(TWM_CT44(T), P, Pk);
+    twm_T_apply(T, P, Pk);
     for (int i = 0; i < 3; i++)
       wk[i] = (T[i][0] * w[0] + T[i][1] * w[1] + T[i][2] * w[2]) * j->theta_dot[k];
     twb_axpy(s->com, -1.0, Pk, d);
@@ -113,22 +115,24 @@ int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out)
 {
   if (!c || !j || !out || !rates_finite(j))
     return TWB_EINVAL;
-  double T[4][4];
+  double T[4][4], Trear[4][4], Tfront[4][4];
   out->n = TWM_NBODIES;
   set_body(&out->body[TWM_BODY_FRONT], &c->front);
   set_body(&out->body[TWM_BODY_REAR], &c->rear);
-  twm_kin_rear_transform(j->gamma, T);
-  displace_body(&out->body[TWM_BODY_REAR], TWM_CT44(T));
-  joint_velocity(c, j, 1, -1, &out->body[TWM_BODY_REAR]);
+  twm_kin_rear_transform(j->gamma, Trear); /* once: the rear body and both rear legs use it */
+  twm_kin_rear_transform(0.0, Tfront);
+  displace_body(&out->body[TWM_BODY_REAR], TWM_CT44(Trear));
+  joint_velocity(c, j, 1, -1, TWM_CT44(Trear), &out->body[TWM_BODY_REAR]);
   twm_body_state leg;
   lump_leg(c, &leg);
   for (int k = 0; k < TWM_NWHEELS; k++) {
     twm_body_state *s = &out->body[TWM_BODY_LEG0 + k];
+    int rear = k >= TWM_RL;
     *s = leg;
     mirror_leg(k, s);
-    twm_kin_leg_transform(c, j, k, T);
+    twm_kin_leg_transform_at(c, j, k, TWM_CT44(Trear), T);
     displace_body(s, TWM_CT44(T));
-    joint_velocity(c, j, k >= TWM_RL, k, s);
+    joint_velocity(c, j, rear, k, TWM_CT44(rear ? Trear : Tfront), s);
     wheel_centre(c, k, TWM_CT44(T), out->wheel_centre[k]);
   }
   return TWB_OK;
@@ -138,13 +142,15 @@ void twm_mass_total(const twm_bodyset *b, double *mass, double com[3], double in
 {
   double m = 0.0, x[3] = {0.0, 0.0, 0.0}, I[3][3] = {{0.0}};
   int n = b->n < TWM_NBODIES ? b->n : TWM_NBODIES;
+  int whole = com != NULL || inertia != NULL; /* the mass alone needs no CoM */
   for (int i = 0; i < n; i++) {
     m += b->body[i].mass;
-    twb_axpy(x, b->body[i].mass, b->body[i].com, x);
+    if (whole)
+      twb_axpy(x, b->body[i].mass, b->body[i].com, x);
   }
   for (int i = 0; i < 3; i++)
     x[i] = m > 0.0 ? x[i] / m : 0.0;
-  for (int i = 0; m > 0.0 && i < n; i++) {
+  for (int i = 0; m > 0.0 && inertia != NULL && i < n; i++) {
     double d[3];
     for (int r = 0; r < 3; r++)
       for (int k = 0; k < 3; k++)
