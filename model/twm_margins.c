@@ -156,17 +156,25 @@ static double load_transfer(const twm_margin_input *in)
   return sum > 0.0 ? (right - left) / sum : NAN;
 }
 
-int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_margins *out)
+/* Checks s and in and sets f_r, the net support force (N); returns 0 or the
+ * error of twm_margins_compute. */
+static int support_force(const twm_support *s, const twm_margin_input *in, double f_r[3])
 {
-  if (!s || !in || !out || s->n < 3 || s->n > TWM_SUPPORT_MAX || !input_ok(in))
+  if (!s || !in || s->n < 3 || s->n > TWM_SUPPORT_MAX || !input_ok(in))
     return TWB_EINVAL;
   if (!(in->mass > 0.0) || !(in->gravity > 0.0))
     return TWB_EPHYS;
-  double f_r[3];
   for (int k = 0; k < 3; k++)
     f_r[k] = in->mass * ((k == 2 ? -in->gravity : 0.0) - in->accel[k]) + in->force[k];
-  if (!(twb_norm(f_r) > 0.0))
-    return TWB_EPHYS;
+  return twb_norm(f_r) > 0.0 ? TWB_OK : TWB_EPHYS;
+}
+
+int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_margins *out)
+{
+  double f_r[3];
+  int rc = out ? support_force(s, in, f_r) : TWB_EINVAL;
+  if (rc != TWB_OK)
+    return rc;
   memset(out, 0, sizeof *out);
   out->n = s->n;
   for (int i = 0; i < s->n; i++) {
@@ -176,6 +184,19 @@ int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_ma
   }
   overall(out);
   out->ltr = load_transfer(in);
+  return TWB_OK;
+}
+
+int twm_margins_dynamic(const twm_support *s, const twm_margin_input *in, twm_margins *out)
+{
+  double f_r[3];
+  int rc = out ? support_force(s, in, f_r) : TWB_EINVAL;
+  if (rc != TWB_OK)
+    return rc;
+  memset(out, 0, sizeof *out);
+  out->n = s->n;
+  for (int i = 0; i < s->n; i++)
+    dynamic_margin(&s->edge[i], s->com, in, f_r, &out->edge[i]);
   return TWB_OK;
 }
 

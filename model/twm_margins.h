@@ -60,6 +60,13 @@ twm_margin_input twm_margin_input_default(void);
  * (mass <= 0, gravity <= 0, or a net support force that is zero). */
 int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_margins *out);
 
+/* The dynamic part of twm_margins_compute alone: per edge axis_inertia,
+ * axis_momentum and dyn_energy, the same bits; every other field of out
+ * zero, the overall minima not formed. For who only picks a tip edge
+ * (twm_margins_tip_edge) or needs an edge's momentum: no atan2, tan, acos
+ * of the other margins. Returns what twm_margins_compute returns. */
+int twm_margins_dynamic(const twm_support *s, const twm_margin_input *in, twm_margins *out);
+
 /* The edge of s the chassis would tip over first: the least dynamic energy
  * margin (the energy still needed to tip over the edge, less the tilting
  * energy already heading there); edges within 1e-4 of it (relative: a few

@@ -316,14 +316,14 @@ static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, 
     x->foot = x->sup;
     x->foot_mar = x->mar;
   } else if ((rc = twm_support_build((const double(*)[3])x->p, NULL, TWM_NWHEELS, x->com, &x->foot)) != TWB_OK ||
-             (rc = twm_margins_compute(&x->foot, &in, &x->foot_mar)) != TWB_OK) {
+             (rc = twm_margins_dynamic(&x->foot, &in, &x->foot_mar)) != TWB_OK) {
     return rc;
   }
   x->edge = x->mar.critical_edge;
   /* The axis is chosen under gravity alone (docs/twin.md: the measured
    * load, instantaneous or lasting, picks the wrong side in a strike) */
   memset(in.accel, 0, sizeof in.accel);
-  if ((rc = twm_margins_compute(&x->foot, &in, &statik)) != TWB_OK)
+  if ((rc = twm_margins_dynamic(&x->foot, &in, &statik)) != TWB_OK) /* the tip edge reads dyn_energy only */
     return rc;
   x->tip = twm_margins_tip_axis(&x->foot, &statik, x->in_contact, &on_pair);
   if (on_pair)

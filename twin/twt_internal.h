@@ -74,7 +74,7 @@ typedef struct twt__estimate {
   twm_margins mar;
   int edge;              /* critical edge of sup: the margins published */
   twm_support foot;      /* footprint: polygon of all four contacts */
-  twm_margins foot_mar;
+  twm_margins foot_mar;  /* foot's margins; with three wheels loaded the dynamic ones only (twm_margins_dynamic) */
   int tip;               /* edge of foot the chassis would tip over: the axis published and predicted */
 } twt__estimate;
 

@@ -242,6 +242,41 @@ static void test_dynamic_energy_effective_gravity(void **state)
   assert_true(m.edge[1].dyn_energy < 0.0 && m.edge[3].dyn_energy > 0.0);
 }
 
+/* twm_margins_dynamic gives twm_margins_compute's dynamic fields, bit for
+ * bit, under a turning, rolling load, and the same errors. */
+static void test_dynamic_only(void **state)
+{
+  (void)state;
+  twm_support s;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins full, dyn;
+  in.mass = 3.0;
+  in.inertia[0][0] = 2.0;
+  in.inertia[1][1] = 5.0;
+  in.inertia[2][2] = 6.0;
+  in.accel[0] = 1.1;
+  in.accel[1] = -2.3;
+  in.omega[0] = 0.7;
+  in.omega[2] = -0.2;
+  in.vel[1] = 0.4;
+  assert_int_equal(twm_support_from_polygon(RECT, 4, RECT_COM, &s), TWB_OK);
+  assert_int_equal(twm_margins_compute(&s, &in, &full), TWB_OK);
+  assert_int_equal(twm_margins_dynamic(&s, &in, &dyn), TWB_OK);
+  assert_int_equal(dyn.n, full.n);
+  for (int i = 0; i < full.n; i++) {
+    assert_memory_equal(&dyn.edge[i].axis_inertia, &full.edge[i].axis_inertia, sizeof(double));
+    assert_memory_equal(&dyn.edge[i].axis_momentum, &full.edge[i].axis_momentum, sizeof(double));
+    assert_memory_equal(&dyn.edge[i].dyn_energy, &full.edge[i].dyn_energy, sizeof(double));
+    assert_true(dyn.edge[i].force_angle == 0.0 && dyn.edge[i].nesm == 0.0);
+  }
+  assert_int_equal(twm_margins_tip_edge(&s, &dyn), twm_margins_tip_edge(&s, &full));
+  in.accel[2] = -9.81;
+  in.accel[0] = in.accel[1] = 0.0; /* free fall */
+  assert_int_equal(twm_margins_dynamic(&s, &in, &dyn), TWB_EPHYS);
+  assert_int_equal(twm_margins_dynamic(NULL, &in, &dyn), TWB_EINVAL);
+  assert_int_equal(twm_margins_dynamic(&s, &in, NULL), TWB_EINVAL);
+}
+
 static void test_load_transfer_ratio(void **state)
 {
   (void)state;
@@ -280,7 +315,7 @@ int main(void)
       cmocka_unit_test(test_moment_term),          cmocka_unit_test(test_slope),
       cmocka_unit_test(test_lifted_wheel),         cmocka_unit_test(test_outside_is_negative),
       cmocka_unit_test(test_dynamic_energy_margin), cmocka_unit_test(test_dynamic_energy_effective_gravity),
-      cmocka_unit_test(test_load_transfer_ratio),
+      cmocka_unit_test(test_load_transfer_ratio),  cmocka_unit_test(test_dynamic_only),
       cmocka_unit_test(test_bad_input),            cmocka_unit_test(test_tip_axis),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
