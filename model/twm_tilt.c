@@ -14,6 +14,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "twb_math.h"
+#include "twm_nvec.h"
 
 enum { ROOT_TIP = 0, ROOT_TOUCH = 1, ROOT_PEAK = 2, NROOTS = 3 };
 
@@ -194,6 +195,8 @@ int twm_tilt_create(twm_tilt_solver **out)
   s->abstol = N_VNew_Serial(2, s->ctx);
   if (!s->y || !s->abstol)
     goto fail_vectors;
+  twm__nvec_fast_ops(s->y); /* before CVodeInit, which clones its vectors from y */
+  twm__nvec_fast_ops(s->abstol);
   s->A = SUNDenseMatrix(2, 2, s->ctx);
   if (!s->A)
     goto fail_vectors;

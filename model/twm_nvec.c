@@ -1,0 +1,158 @@
+/* twm_nvec: the serial N_Vector operations CVODE calls on every step of a
+ * tilt prediction, compiled with the project's flags. Debian 12 builds its
+ * SUNDIALS 6.4.1 without optimisation (every variable through the stack),
+ * and on the tilt's two-state system these operations were about a fifth of
+ * the twin engine's instructions (issue 17). Each one computes what
+ * SUNDIALS 6.4.1's nvector_serial.c computes, its special cases included
+ * (c (x + y) when a == b, not a x + b y): the same operations in the same
+ * order give the same bits, so every prediction stays as it was. */
+#include "twm_nvec.h"
+
+#include <math.h>
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_config.h>
+
+/* z[i] = f(x[i], y[i]) for the forms N_VLinearSum_Serial tells apart. */
+static void lin_axpy(double a, N_Vector x, N_Vector y) /* y <- a x + y */
+{
+  double *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
+  sunindextype n = NV_LENGTH_S(x);
+  if (a == 1.0) {
+    for (sunindextype i = 0; i < n; i++)
+      yd[i] += xd[i];
+  } else if (a == -1.0) {
+    for (sunindextype i = 0; i < n; i++)
+      yd[i] -= xd[i];
+  } else {
+    for (sunindextype i = 0; i < n; i++)
+      yd[i] += a * xd[i];
+  }
+}
+
+enum lin_form { LIN_SUM, LIN_DIFF, LIN_AXPY1, LIN_AXMY, LIN_SCALE_SUM, LIN_SCALE_DIFF, LIN_GENERAL };
+
+static void lin_apply(enum lin_form f, double a, double b, N_Vector x, N_Vector y, N_Vector z)
+{
+  const double *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
+  double *zd = NV_DATA_S(z);
+  sunindextype n = NV_LENGTH_S(x);
+  for (sunindextype i = 0; i < n; i++) {
+    switch (f) {
+    case LIN_SUM: zd[i] = xd[i] + yd[i]; break;
+    case LIN_DIFF: zd[i] = xd[i] - yd[i]; break;
+    case LIN_AXPY1: zd[i] = (a * xd[i]) + yd[i]; break;
+    case LIN_AXMY: zd[i] = (a * xd[i]) - yd[i]; break;
+    case LIN_SCALE_SUM: zd[i] = a * (xd[i] + yd[i]); break;
+    case LIN_SCALE_DIFF: zd[i] = a * (xd[i] - yd[i]); break;
+    default: zd[i] = (a * xd[i]) + (b * yd[i]); break;
+    }
+  }
+}
+
+/* z = a x + b y, case by case as N_VLinearSum_Serial. */
+static void nv_linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
+{
+  if (b == 1.0 && z == y)
+    lin_axpy(a, x, y);
+  else if (a == 1.0 && z == x)
+    lin_axpy(b, y, x);
+  else if (a == 1.0 && b == 1.0)
+    lin_apply(LIN_SUM, 0.0, 0.0, x, y, z);
+  else if (a == 1.0 && b == -1.0)
+    lin_apply(LIN_DIFF, 0.0, 0.0, x, y, z);
+  else if (a == -1.0 && b == 1.0)
+    lin_apply(LIN_DIFF, 0.0, 0.0, y, x, z);
+  else if (a == 1.0)
+    lin_apply(LIN_AXPY1, b, 0.0, y, x, z);
+  else if (b == 1.0)
+    lin_apply(LIN_AXPY1, a, 0.0, x, y, z);
+  else if (a == -1.0)
+    lin_apply(LIN_AXMY, b, 0.0, y, x, z);
+  else if (b == -1.0)
+    lin_apply(LIN_AXMY, a, 0.0, x, y, z);
+  else if (a == b)
+    lin_apply(LIN_SCALE_SUM, a, 0.0, x, y, z);
+  else if (a == -b)
+    lin_apply(LIN_SCALE_DIFF, a, 0.0, x, y, z);
+  else
+    lin_apply(LIN_GENERAL, a, b, x, y, z);
+}
+
+/* z = c x, as N_VScale_Serial (in place, copy, negation, product). */
+static void nv_scale(sunrealtype c, N_Vector x, N_Vector z)
+{
+  const double *xd = NV_DATA_S(x);
+  double *zd = NV_DATA_S(z);
+  sunindextype n = NV_LENGTH_S(x);
+  for (sunindextype i = 0; i < n; i++) {
+    if (z == x)
+      zd[i] *= c;
+    else if (c == 1.0)
+      zd[i] = xd[i];
+    else if (c == -1.0)
+      zd[i] = -xd[i];
+    else
+      zd[i] = c * xd[i];
+  }
+}
+
+static void nv_const(sunrealtype c, N_Vector z)
+{
+  double *zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < NV_LENGTH_S(z); i++)
+    zd[i] = c;
+}
+
+static void nv_abs(N_Vector x, N_Vector z)
+{
+  const double *xd = NV_DATA_S(x);
+  double *zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < NV_LENGTH_S(x); i++)
+    zd[i] = fabs(xd[i]);
+}
+
+static void nv_inv(N_Vector x, N_Vector z)
+{
+  const double *xd = NV_DATA_S(x);
+  double *zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < NV_LENGTH_S(x); i++)
+    zd[i] = 1.0 / xd[i];
+}
+
+/* sum of (x w)^2, in index order. */
+static sunrealtype nv_wsqrsum(N_Vector x, N_Vector w)
+{
+  const double *xd = NV_DATA_S(x), *wd = NV_DATA_S(w);
+  double sum = 0.0;
+  for (sunindextype i = 0; i < NV_LENGTH_S(x); i++) {
+    double p = xd[i] * wd[i];
+    sum += p * p;
+  }
+  return sum;
+}
+
+/* sqrt(sum / n), 0 for a sum <= 0 (SUNRsqrt). */
+static sunrealtype nv_wrmsnorm(N_Vector x, N_Vector w)
+{
+  double q = nv_wsqrsum(x, w) / (double)NV_LENGTH_S(x);
+  return q <= 0.0 ? 0.0 : sqrt(q);
+}
+
+void twm__nvec_fast_ops(N_Vector v)
+{
+#if SUNDIALS_VERSION_MAJOR == 6 && defined(SUNDIALS_DOUBLE_PRECISION)
+  /* the twins of 6.4.1's operations; another release keeps its own */
+  if (v == NULL || N_VGetVectorID(v) != SUNDIALS_NVEC_SERIAL)
+    return;
+  v->ops->nvlinearsum = nv_linear_sum;
+  v->ops->nvscale = nv_scale;
+  v->ops->nvconst = nv_const;
+  v->ops->nvabs = nv_abs;
+  v->ops->nvinv = nv_inv;
+  v->ops->nvwrmsnorm = nv_wrmsnorm;
+  v->ops->nvwsqrsumlocal = nv_wsqrsum;
+#else
+  (void)v;
+#endif
+}
