@@ -52,8 +52,9 @@ typedef struct twm_est_sensors {
 int twm_estimate_contacts(const twm_chassis *c, const twm_joints *j, const twm_est_sensors *in,
                           double p_Gl[4][3], int in_contact[4], double wheel_load[4], double normal_O[3]);
 
-/* The same with the bodies at j given (twm_mass_bodies(c, j), which the
- * caller needs too: computed once). Same returns; TWB_EINVAL for NULL bodies. */
+/* The same with the bodies at j given (twm_mass_bodies(c, j) or
+ * twm_mass_poses(c, j): their velocities are not read; the caller needs
+ * them too: computed once). Same returns; TWB_EINVAL for NULL bodies. */
 int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const twm_bodyset *bodies,
                              const twm_est_sensors *in, double p_Gl[4][3], int in_contact[4], double wheel_load[4],
                              double normal_O[3]);

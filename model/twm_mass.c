@@ -111,7 +111,9 @@ static void wheel_centre(const twm_chassis *c, int k, const double (*T)[4], doub
   twm_T_apply(T, c0, out);
 }
 
-int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out)
+/* twm_mass_bodies, with the joint-induced velocities when moving, else
+ * with vel and omega left zero (set_body's and lump_leg's). */
+static int bodies_at(const twm_chassis *c, const twm_joints *j, int moving, twm_bodyset *out)
 {
   if (!c || !j || !out || !rates_finite(j))
     return TWB_EINVAL;
@@ -122,7 +124,8 @@ int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out)
   twm_kin_rear_transform(j->gamma, Trear); /* once: the rear body and both rear legs use it */
   twm_kin_rear_transform(0.0, Tfront);
   displace_body(&out->body[TWM_BODY_REAR], TWM_CT44(Trear));
-  joint_velocity(c, j, 1, -1, TWM_CT44(Trear), &out->body[TWM_BODY_REAR]);
+  if (moving)
+    joint_velocity(c, j, 1, -1, TWM_CT44(Trear), &out->body[TWM_BODY_REAR]);
   twm_body_state leg;
   lump_leg(c, &leg);
   for (int k = 0; k < TWM_NWHEELS; k++) {
@@ -132,10 +135,21 @@ int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out)
     mirror_leg(k, s);
     twm_kin_leg_transform_at(c, j, k, TWM_CT44(Trear), T);
     displace_body(s, TWM_CT44(T));
-    joint_velocity(c, j, rear, k, TWM_CT44(rear ? Trear : Tfront), s);
+    if (moving)
+      joint_velocity(c, j, rear, k, TWM_CT44(rear ? Trear : Tfront), s);
     wheel_centre(c, k, TWM_CT44(T), out->wheel_centre[k]);
   }
   return TWB_OK;
+}
+
+int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out)
+{
+  return bodies_at(c, j, 1, out);
+}
+
+int twm_mass_poses(const twm_chassis *c, const twm_joints *j, twm_bodyset *out)
+{
+  return bodies_at(c, j, 0, out);
 }
 
 void twm_mass_total(const twm_bodyset *b, double *mass, double com[3], double inertia[3][3])

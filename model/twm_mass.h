@@ -21,6 +21,11 @@ enum { TWM_BODY_FRONT = 0, TWM_BODY_REAR = 1, TWM_BODY_LEG0 = 2 };
  * Returns 0 or TWB_EINVAL (NULL or non-finite joints). */
 int twm_mass_bodies(const twm_chassis *c, const twm_joints *j, twm_bodyset *out);
 
+/* twm_mass_bodies without the joint-induced velocities (vel and omega zero;
+ * every other field the same bits), for who needs the poses and mass
+ * properties alone (the contact estimate, the totals). Same returns. */
+int twm_mass_poses(const twm_chassis *c, const twm_joints *j, twm_bodyset *out);
+
 /* Total mass (kg), CoM (m) and inertia about the total CoM (kg m^2, parallel
  * axis theorem) of the bodies in b, in b's frame. Any output may be NULL.
  * Zero total mass gives zeros. */

@@ -263,7 +263,7 @@ static int estimate_geometry(const twt_engine *e, twt__vehicle *v, const tiltwin
   memcpy(sens.omega_dot_O, x->omega_dot, sizeof sens.omega_dot_O);
   twb_mtv(TWB_CM33(x->R), v->ground_Gl, sens.ground_hint_O); /* the ground last seen under three or more wheels */
   sens.max_ground_turn = GROUND_TURN_RATE * x->dt;
-  if ((rc = twm_mass_bodies(&e->chassis, &x->j, &x->bodies)) != TWB_OK ||
+  if ((rc = twm_mass_poses(&e->chassis, &x->j, &x->bodies)) != TWB_OK || /* no velocities: nobody reads them */
       (rc = twm_estimate_contacts_at(&e->chassis, &x->j, &x->bodies, &sens, x->p, x->in_contact, x->load, n_O)) !=
           TWB_OK)
     return rc;

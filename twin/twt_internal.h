@@ -67,7 +67,7 @@ typedef struct twt__estimate {
   int in_contact[4];
   double load[4];        /* N */
   int loaded;            /* wheels in contact */
-  twm_bodyset bodies;    /* in O */
+  twm_bodyset bodies;    /* in O, poses only (twm_mass_poses: velocities zero) */
   double com[3];         /* m, in Gl */
   double inertia[3][3];  /* kg m^2 about the CoM, Gl axes */
   twm_support sup;       /* support polygon of the loaded wheels (all four when only two are) */
