@@ -22,6 +22,7 @@ struct twm_tilt_solver {
   SUNContext ctx;
   N_Vector y;
   N_Vector abstol;
+  N_Vector yout;              /* the state CVode returns at each step (one for every run) */
   SUNMatrix A;
   SUNLinearSolver LS;
   void *mem;
@@ -197,6 +198,8 @@ int twm_tilt_create(twm_tilt_solver **out)
     goto fail_vectors;
   twm__nvec_fast_ops(s->y); /* before CVodeInit, which clones its vectors from y */
   twm__nvec_fast_ops(s->abstol);
+  if ((s->yout = N_VClone(s->y)) == NULL)
+    goto fail_vectors;
   s->A = SUNDenseMatrix(2, 2, s->ctx);
   if (!s->A)
     goto fail_vectors;
@@ -213,6 +216,8 @@ fail_linsol:
 fail_matrix:
   SUNMatDestroy(s->A);
 fail_vectors:
+  if (s->yout)
+    N_VDestroy(s->yout);
   if (s->abstol)
     N_VDestroy(s->abstol);
   if (s->y)
@@ -230,6 +235,7 @@ void twm_tilt_destroy(twm_tilt_solver *s)
   CVodeFree(&s->mem);
   SUNLinSolFree(s->LS);
   SUNMatDestroy(s->A);
+  N_VDestroy(s->yout);
   N_VDestroy(s->abstol);
   N_VDestroy(s->y);
   SUNContext_Free(&s->ctx);
@@ -407,12 +413,9 @@ static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, dou
   int rc = cv_setup(s, rs->cfg, phi0, p0, J0, next_break(rs, 0.0)), stop = 0;
   if (rc == TWB_OK && CVodeSetMaxStep(s->mem, rs->horizon / 8.0) != CV_SUCCESS)
     rc = TWB_ESOLVER; /* no step may hide a pair of roots or many samples */
-  N_Vector yv = N_VClone(s->y);
-  if (rc != TWB_OK || !yv) {
-    if (yv)
-      N_VDestroy(yv);
-    return rc != TWB_OK ? rc : TWB_ENOMEM;
-  }
+  N_Vector yv = s->yout;
+  if (rc != TWB_OK)
+    return rc;
   double t = 0.0;
   while (!stop && t < rs->horizon) {
     int flag = CVode(s->mem, rs->horizon, yv, &t, CV_ONE_STEP);
@@ -437,7 +440,6 @@ static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, dou
   long ns = 0;
   CVodeGetNumSteps(s->mem, &ns);
   o->steps = s->steps_done + ns;
-  N_VDestroy(yv);
   return rc;
 }
 
