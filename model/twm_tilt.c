@@ -14,7 +14,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "twb_math.h"
-#include "twm_nvec.h"
+#include "twm_sunops.h"
 
 enum { ROOT_TIP = 0, ROOT_TOUCH = 1, ROOT_PEAK = 2, NROOTS = 3 };
 
@@ -196,8 +196,8 @@ int twm_tilt_create(twm_tilt_solver **out)
   s->abstol = N_VNew_Serial(2, s->ctx);
   if (!s->y || !s->abstol)
     goto fail_vectors;
-  twm__nvec_fast_ops(s->y); /* before CVodeInit, which clones its vectors from y */
-  twm__nvec_fast_ops(s->abstol);
+  twm__sunops_vector(s->y); /* before CVodeInit, which clones its vectors from y */
+  twm__sunops_vector(s->abstol);
   if ((s->yout = N_VClone(s->y)) == NULL)
     goto fail_vectors;
   s->A = SUNDenseMatrix(2, 2, s->ctx);
@@ -206,6 +206,7 @@ int twm_tilt_create(twm_tilt_solver **out)
   s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx);
   if (!s->LS)
     goto fail_matrix;
+  twm__sunops_dense(s->A, s->LS);
   s->mem = CVodeCreate(CV_ADAMS, s->ctx);
   if (!s->mem)
     goto fail_linsol;

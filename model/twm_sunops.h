@@ -1,0 +1,24 @@
+/* twm_sunops: optimised twins of the SUNDIALS operations CVODE uses on
+ * twm_tilt's solver (serial vectors, the dense matrix and its LU solver);
+ * not part of the model's API. */
+#ifndef TWM_SUNOPS_H
+#define TWM_SUNOPS_H
+
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+#include <sundials/sundials_nvector.h>
+
+/* Points the hot operations of serial vector v (linear sum, scale, const,
+ * abs, inv, weighted RMS norm and its local sum of squares) at functions
+ * compiled with the project's flags that compute the same bits as SUNDIALS
+ * 6.4.1's own; vectors cloned from v afterwards (CVODE's, from the one given
+ * to CVodeInit) share them. Leaves v as it is under another SUNDIALS major
+ * version or for a vector that is not serial. */
+void twm__sunops_vector(N_Vector v);
+
+/* The same for dense matrix A (c A + I, copy) and dense linear solver LS
+ * (LU setup and solve); either may be NULL. Matrices cloned from A (CVODE's
+ * saved Jacobian) keep SUNDIALS's operations. */
+void twm__sunops_dense(SUNMatrix A, SUNLinearSolver LS);
+
+#endif
