@@ -150,7 +150,7 @@ static double tip_lever(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, do
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
 {
   twm_tilt_solver *s = user;
-  sunrealtype *yv = N_VGetArrayPointer(y), *dv = N_VGetArrayPointer(ydot);
+  sunrealtype *yv = NV_DATA_S(y), *dv = NV_DATA_S(ydot); /* serial, cloned from s->y: no dispatch */
   double fd, pd;
   twm_tilt_coeffs k;
   s->nrhs++;
@@ -164,7 +164,7 @@ static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
 static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user)
 {
   twm_tilt_solver *s = user;
-  sunrealtype *yv = N_VGetArrayPointer(y);
+  sunrealtype *yv = NV_DATA_S(y);
   twm_tilt_coeffs k;
   if (coeffs_at(s, s->cfg, t, &k) != TWB_OK)
     return -1;
@@ -344,7 +344,7 @@ static int cv_samples(twm_tilt_solver *s, run_state *rs, double t)
     double ts = fmin(next_sample_time(rs), t);
     if (CVodeGetDky(s->mem, ts, 0, s->y) != CV_SUCCESS)
       return TWB_ESOLVER;
-    sunrealtype *y = N_VGetArrayPointer(s->y);
+    sunrealtype *y = NV_DATA_S(s->y);
     if (coeffs_at(s, rs->cfg, ts, &k) != TWB_OK)
       return s->err;
     note_sample(rs, ts, y[0], (y[1] - k.B) / k.J);
@@ -424,7 +424,7 @@ static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, dou
       rc = s->err != TWB_OK ? s->err : TWB_ESOLVER;
       break;
     }
-    sunrealtype *y = N_VGetArrayPointer(yv);
+    sunrealtype *y = NV_DATA_S(yv);
     note_peak(o, t, y[0]);
     if ((rc = cv_samples(s, rs, t)) != TWB_OK)
       break;
