@@ -15,6 +15,23 @@
  * not convert a pointer to arrays to one to const arrays by itself). */
 #define TWB_CM33(M) ((const double(*)[3])(M))
 
+/* atan2(y, x) >= 0, without the atan2 where the signs decide it (a hot
+ * path that needs the sign only): NaN no; y > 0 yes; y = +0 yes; y = -0 when
+ * x is +0 or above (atan2 gives -0, else -pi); y < 0 no, unless y / x is so
+ * small that atan2 may round to -0 (then it is asked). */
+static inline int twb_atan2_nonneg(double y, double x)
+{
+  if (isnan(y) || isnan(x))
+    return 0;
+  if (y > 0.0)
+    return 1;
+  if (y == 0.0)
+    return !signbit(y) || !signbit(x);
+  if (x > 0.0 && fabs(y) < x * 0x1p-1000)
+    return atan2(y, x) >= 0.0;
+  return 0;
+}
+
 static inline double twb_dot(const double a[3], const double b[3])
 {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];

@@ -32,11 +32,13 @@ static int input_ok(const twm_margin_input *in)
 
 /* The work (J) to turn the CoM about edge e's tip axis into the plane
  * through the edge along up (N: the opposite of the constant load the
- * support carries, m g ez statically), and in *tip_angle that rotation (rad,
- * negative when the CoM is already past the plane). The CoM moves on a
- * circle of radius |R| about the edge, so only the part of up normal to the
- * edge works: |up_n| (|R| - R . unit(up_n)). Signed like the tip angle. */
-static double barrier(const twm_edge *e, const double up[3], double *tip_angle)
+ * support carries, m g ez statically), unsigned, and in *ty, *tx the
+ * arguments whose atan2 is that rotation (rad, negative when the CoM is
+ * already past the plane). The CoM moves on a circle of radius |R| about the
+ * edge, so only the part of up normal to the edge works: |up_n| (|R| - R .
+ * unit(up_n)). *along: 1 for a load along the edge, which does not resist
+ * turning about it (no work, tip angle 0). */
+static double barrier_parts(const twm_edge *e, const double up[3], double *ty, double *tx, int *along)
 {
   const double *u = e->tip_axis;
   double R[3], un[3], rz[3];
@@ -44,14 +46,32 @@ static double barrier(const twm_edge *e, const double up[3], double *tip_angle)
     R[k] = -e->l[k];
   twb_axpy(up, -twb_dot(u, up), u, un);
   double f = twb_norm(un);
-  if (!(f > 0.0)) { /* a load along the edge does not resist turning about it */
-    *tip_angle = 0.0;
+  *along = !(f > 0.0);
+  if (*along)
     return 0.0;
-  }
   twb_cross(R, un, rz);
-  *tip_angle = atan2(twb_dot(rz, u), twb_dot(R, un));
-  double work = f * twb_norm(R) - twb_dot(R, un);
+  *ty = twb_dot(rz, u);
+  *tx = twb_dot(R, un);
+  return f * twb_norm(R) - twb_dot(R, un);
+}
+
+/* The work signed like the tip angle, the angle in *tip_angle. */
+static double barrier(const twm_edge *e, const double up[3], double *tip_angle)
+{
+  double y = 0.0, x = 0.0;
+  int along;
+  double work = barrier_parts(e, up, &y, &x, &along);
+  *tip_angle = along ? 0.0 : atan2(y, x);
   return *tip_angle >= 0.0 ? work : -work;
+}
+
+/* barrier's signed work alone (the angle's sign, not the angle). */
+static double barrier_work(const twm_edge *e, const double up[3])
+{
+  double y = 0.0, x = 0.0;
+  int along;
+  double work = barrier_parts(e, up, &y, &x, &along);
+  return along || twb_atan2_nonneg(y, x) ? work : -work;
 }
 
 /* Static margin, tip angle, (N)ESM and SSF of edge e for CoM x_c. */
@@ -105,7 +125,7 @@ static void force_angle(const twm_edge *e, const double f_r[3], const double n_r
 static void dynamic_margin(const twm_edge *e, const double x_c[3], const twm_margin_input *in,
                            const double f_r[3], twm_edge_margin *out)
 {
-  double up[3] = {-f_r[0], -f_r[1], -f_r[2]}, tip;
+  double up[3] = {-f_r[0], -f_r[1], -f_r[2]};
   const double *u = e->tip_axis;
   double r[3], uxr[3], Iu[3], Iw[3], rxv[3];
   twb_sub(x_c, e->p, r);
@@ -116,7 +136,7 @@ static void dynamic_margin(const twm_edge *e, const double x_c[3], const twm_mar
   twb_cross(r, in->vel, rxv);
   out->axis_momentum = twb_dot(u, Iw) + in->mass * twb_dot(u, rxv);
   double L = out->axis_momentum;
-  out->dyn_energy = barrier(e, up, &tip);
+  out->dyn_energy = barrier_work(e, up);
   if (L > 0.0 && out->axis_inertia > 0.0)
     out->dyn_energy -= L * L / (2.0 * out->axis_inertia);
 }

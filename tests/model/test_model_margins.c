@@ -277,6 +277,24 @@ static void test_dynamic_only(void **state)
   assert_int_equal(twm_margins_dynamic(&s, &in, NULL), TWB_EINVAL);
 }
 
+/* twb_atan2_nonneg (the dynamic margin's sign) says what atan2 >= 0 says:
+ * signed zeros, infinities, NaN, tiny ratios, and a sweep of both signs. */
+static void test_atan2_sign(void **state)
+{
+  (void)state;
+  const double v[] = {0.0, -0.0, 1.0, -1.0, 1e-310, -1e-310, 1e300, -1e300, INFINITY, -INFINITY, NAN,
+                      3.7, -2.2e-5, 0x1p-1020, -0x1p-1060};
+  const int n = (int)(sizeof v / sizeof v[0]);
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < n; k++)
+      assert_int_equal(twb_atan2_nonneg(v[i], v[k]), atan2(v[i], v[k]) >= 0.0);
+  for (int i = -50; i <= 50; i++)
+    for (int k = -50; k <= 50; k++) {
+      double y = 0.37 * i * (i < 0 ? -i : i), x = 1.3 * k;
+      assert_int_equal(twb_atan2_nonneg(y, x), atan2(y, x) >= 0.0);
+    }
+}
+
 static void test_load_transfer_ratio(void **state)
 {
   (void)state;
@@ -316,6 +334,7 @@ int main(void)
       cmocka_unit_test(test_lifted_wheel),         cmocka_unit_test(test_outside_is_negative),
       cmocka_unit_test(test_dynamic_energy_margin), cmocka_unit_test(test_dynamic_energy_effective_gravity),
       cmocka_unit_test(test_load_transfer_ratio),  cmocka_unit_test(test_dynamic_only),
+      cmocka_unit_test(test_atan2_sign),
       cmocka_unit_test(test_bad_input),            cmocka_unit_test(test_tip_axis),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
