@@ -362,11 +362,11 @@ static int joints_rates_zero(const twm_joints *j)
 static void turn_accel_O(const twm_chassis_tilt *ct, const twm_joints *j, const double cen[4][3],
                          const twm_bodyset *b, double a[3])
 {
-  double L_f, L_r, mass, com[3], inertia[3][3], axle[3];
+  double L_f, L_r, mass, com[3], axle[3];
   twm_turn_axles(cen, j->gamma, &L_f, &L_r);
   double w = twm_turn_yaw_rate(ct->speed, j->gamma, j->gamma_dot, L_f, L_r);
   double w_dot = twm_turn_yaw_accel(ct->speed, j->gamma, j->gamma_dot, j->gamma_ddot, L_f, L_r);
-  twm_mass_total(b, &mass, com, inertia);
+  twm_mass_total(b, &mass, com, NULL); /* the CoM alone */
   for (int i = 0; i < 3; i++)
     axle[i] = 0.5 * (cen[TWM_FL][i] + cen[TWM_FR][i]);
   twm_turn_accel(ct->speed, w, w_dot, axle, com, a);
@@ -547,6 +547,10 @@ static int turn_baseline(const twm_chassis_tilt *ct, const double cen[4][3], dou
   memset(a0, 0, 3 * sizeof a0[0]);
   if (ct->speed == 0.0 || !ct->turn_change_only)
     return TWB_OK;
+  if (ct->bodies0 != NULL) { /* the turn reads the bodies' masses and CoMs only */
+    turn_accel_O(ct, &ct->j0, cen, ct->bodies0, a0);
+    return TWB_OK;
+  }
   int rc = twm_mass_bodies(ct->chassis, &ct->j0, &b);
   if (rc == TWB_OK)
     turn_accel_O(ct, &ct->j0, cen, &b, a0);

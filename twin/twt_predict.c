@@ -217,6 +217,7 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
   phi0 = stance_tilt(x, ed, far);
   ct.chassis = &e->chassis;
   ct.j0 = x->j;
+  ct.bodies0 = &x->bodies; /* at the same angles: hold_uncommanded changes rates only */
   hold_uncommanded(v, &ct.j0);
   ct.wheel_a = ed->from;
   ct.wheel_b = ed->to;
