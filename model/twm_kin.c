@@ -34,6 +34,32 @@ static void skew_squared(const double w[3], double K2[3][3])
   K2[2][1] = w[1] * w[2];
 }
 
+/* R of exp([w] theta) for the chassis' own axes, (0, +-1, 0) (the legs) and
+ * (0, 0, 1) (the articulation), s = sin(theta), c1 = 1 - cos(theta) finite:
+ * twm_screw_exp's sums I + s K + c1 K^2 without their zero terms, bit for bit.
+ * There a diagonal entry is 1 + (+-0 + c1 (-1)) = 1 - c1, or 1 + (+-0) = 1; an
+ * entry with one nonzero term x is 0 + (x + +-0) = x + 0.0 (x itself, or +0
+ * for x = -0); one with none is 0 + (+-0) = +0 (the identity's zeros stay).
+ * Returns 0 when w is not such an axis (the general sums then). */
+static int axis_rotation(const double w[3], double s, double c1, double T[4][4])
+{
+  if (w[0] == 0.0 && w[2] == 0.0 && (w[1] == 1.0 || w[1] == -1.0)) { /* about y: rows x and z turn */
+    T[0][0] = 1.0 - c1;
+    T[0][2] = s * w[1] + 0.0;
+    T[2][0] = s * -w[1] + 0.0;
+    T[2][2] = 1.0 - c1;
+    return 1;
+  }
+  if (w[0] == 0.0 && w[1] == 0.0 && w[2] == 1.0) { /* about z */
+    T[0][0] = 1.0 - c1;
+    T[0][1] = -s + 0.0;
+    T[1][0] = s + 0.0;
+    T[1][1] = 1.0 - c1;
+    return 1;
+  }
+  return 0;
+}
+
 void twm_screw_exp(const double w[3], const double q[3], double theta, double T[4][4])
 {
   const double K[3][3] = {{0.0, -w[2], w[1]}, {w[2], 0.0, -w[0]}, {-w[1], w[0], 0.0}};
@@ -43,10 +69,12 @@ void twm_screw_exp(const double w[3], const double q[3], double theta, double T[
     return; /* exactly what the general case gives: I, no translation */
   s = sin(theta);
   c1 = 1.0 - cos(theta);
-  skew_squared(w, K2);
-  for (int i = 0; i < 3; i++)
-    for (int k = 0; k < 3; k++)
-      T[i][k] += s * K[i][k] + c1 * K2[i][k];
+  if (!isfinite(theta) || !axis_rotation(w, s, c1, T)) {
+    skew_squared(w, K2);
+    for (int i = 0; i < 3; i++)
+      for (int k = 0; k < 3; k++)
+        T[i][k] += s * K[i][k] + c1 * K2[i][k];
+  }
   for (int i = 0; i < 3; i++) /* p = (I - R) q */
     T[i][3] = q[i] - (T[i][0] * q[0] + T[i][1] * q[1] + T[i][2] * q[2]);
 }

@@ -74,6 +74,44 @@ static void test_exp_diagonal_axis(void **state)
 
 /* Same axis: exp(a) exp(b) = exp(a + b); and T_mul agrees with applying the
  * factors in turn. */
+/* exp([xi] theta) by the general sums, written out as docs/kinematics.md
+ * has them (R = I + sin K + (1 - cos) K^2, p = (I - R) q): the reference
+ * twm_screw_exp's shortcut for the chassis' axes must match bit for bit. */
+static void screw_exp_reference(const double w[3], const double q[3], double theta, double T[4][4])
+{
+  const double K[3][3] = {{0.0, -w[2], w[1]}, {w[2], 0.0, -w[0]}, {-w[1], w[0], 0.0}};
+  double K2[3][3] = {{-w[2] * w[2] - w[1] * w[1], w[1] * w[0], w[2] * w[0]},
+                     {w[0] * w[1], -w[2] * w[2] - w[0] * w[0], w[2] * w[1]},
+                     {w[0] * w[2], w[1] * w[2], -w[1] * w[1] - w[0] * w[0]}};
+  double s = sin(theta), c1 = 1.0 - cos(theta);
+  for (int i = 0; i < 4; i++)
+    for (int k = 0; k < 4; k++)
+      T[i][k] = i == k ? 1.0 : 0.0;
+  if (theta == 0.0)
+    return;
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++)
+      T[i][k] += s * K[i][k] + c1 * K2[i][k];
+  for (int i = 0; i < 3; i++)
+    T[i][3] = q[i] - (T[i][0] * q[0] + T[i][1] * q[1] + T[i][2] * q[2]);
+}
+
+static void test_exp_axes_bitwise(void **state)
+{
+  (void)state;
+  const double axes[4][3] = {{0.0, 1.0, 0.0}, {0.0, -1.0, 0.0}, {0.0, 0.0, 1.0}, {0.6, 0.0, 0.8}};
+  const double q[3] = {1.85, -1.1, 0.45};
+  const double special[] = {0.0, -0.0, 1e-300, -1e-300, 1e-9, M_PI, -M_PI, 2 * M_PI, 0.5 * M_PI, 1e6};
+  for (int a = 0; a < 4; a++) {
+    for (int i = -400; i <= 400 + (int)(sizeof special / sizeof special[0]); i++) {
+      double th = i <= 400 ? 0.0137 * i : special[i - 401], T[4][4], E[4][4];
+      twm_screw_exp(axes[a], q, th, T);
+      screw_exp_reference(axes[a], q, th, E);
+      assert_memory_equal(T, E, sizeof T);
+    }
+  }
+}
+
 static void test_composition(void **state)
 {
   (void)state;
@@ -237,6 +275,7 @@ int main(void)
     cmocka_unit_test(test_exp_zero_is_identity), cmocka_unit_test(test_exp_z_through_point),
     cmocka_unit_test(test_exp_y),               cmocka_unit_test(test_exp_diagonal_axis),
     cmocka_unit_test(test_composition),         cmocka_unit_test(test_centres_zero),
+    cmocka_unit_test(test_exp_axes_bitwise),
     cmocka_unit_test(test_centres_angles),      cmocka_unit_test(test_leg_frames),
     cmocka_unit_test(test_centres_mirror),
     cmocka_unit_test(test_centres_bad_args),    cmocka_unit_test(test_pose_from_quat),
