@@ -24,8 +24,8 @@
 #define TWM_SUNOPS_TWINS 0
 #endif
 
-/* z[i] = f(x[i], y[i]) for the forms N_VLinearSum_Serial tells apart. */
-static void lin_axpy(double a, N_Vector x, N_Vector y) /* y <- a x + y */
+/* y <- a x + y, as Vaxpy_Serial (a == 1 and a == -1 apart). */
+static void lin_axpy(double a, N_Vector x, N_Vector y)
 {
   double *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
   sunindextype n = NV_LENGTH_S(x);
@@ -41,8 +41,11 @@ static void lin_axpy(double a, N_Vector x, N_Vector y) /* y <- a x + y */
   }
 }
 
+/* The forms N_VLinearSum_Serial tells apart: x + y, x - y, a x + y, a x - y,
+ * a (x + y), a (x - y), a x + b y. */
 enum lin_form { LIN_SUM, LIN_DIFF, LIN_AXPY1, LIN_AXMY, LIN_SCALE_SUM, LIN_SCALE_DIFF, LIN_GENERAL };
 
+/* z[i] = form f of (x[i], y[i]), element by element (z may be x or y). */
 static void lin_apply(enum lin_form f, double a, double b, N_Vector x, N_Vector y, N_Vector z)
 {
   const double *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
