@@ -153,6 +153,34 @@ static sunrealtype nv_wrmsnorm(N_Vector x, N_Vector w)
   return q <= 0.0 ? 0.0 : sqrt(q);
 }
 
+/* The three vector-array operations CVODE calls each step, as
+ * sundials_nvector.c composes them when a vector has none of its own: the
+ * same scale and linear-sum steps in the same order, without the -O0 loop
+ * around them. z = sum c[i] X[i]: */
+static int nv_linear_combination(int nvec, sunrealtype *c, N_Vector *X, N_Vector z)
+{
+  nv_scale(c[0], X[0], z);
+  for (int i = 1; i < nvec; i++)
+    nv_linear_sum(c[i], X[i], 1.0, z, z);
+  return 0;
+}
+
+/* Z[i] = a[i] x + Y[i]. */
+static int nv_scale_add_multi(int nvec, sunrealtype *a, N_Vector x, N_Vector *Y, N_Vector *Z)
+{
+  for (int i = 0; i < nvec; i++)
+    nv_linear_sum(a[i], x, 1.0, Y[i], Z[i]);
+  return 0;
+}
+
+/* Z[i] = c[i] X[i]. */
+static int nv_scale_vector_array(int nvec, sunrealtype *c, N_Vector *X, N_Vector *Z)
+{
+  for (int i = 0; i < nvec; i++)
+    nv_scale(c[i], X[i], Z[i]);
+  return 0;
+}
+
 void twm__sunops_vector(N_Vector v)
 {
 #if TWM_SUNOPS_TWINS
@@ -165,6 +193,9 @@ void twm__sunops_vector(N_Vector v)
   v->ops->nvinv = nv_inv;
   v->ops->nvwrmsnorm = nv_wrmsnorm;
   v->ops->nvwsqrsumlocal = nv_wsqrsum;
+  v->ops->nvlinearcombination = nv_linear_combination;
+  v->ops->nvscaleaddmulti = nv_scale_add_multi;
+  v->ops->nvscalevectorarray = nv_scale_vector_array;
 #else
   (void)v;
 #endif

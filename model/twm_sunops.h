@@ -9,7 +9,9 @@
 #include <sundials/sundials_nvector.h>
 
 /* Points the hot operations of serial vector v (linear sum, scale, const,
- * abs, inv, weighted RMS norm and its local sum of squares) at functions
+ * abs, inv, weighted RMS norm and its local sum of squares; linear
+ * combination, scale-add-multi and scale of a vector array, composed of
+ * those as SUNDIALS composes them without them) at functions
  * compiled with the project's flags that compute the same bits as SUNDIALS
  * 6.4.1's own; vectors cloned from v afterwards (CVODE's, from the one given
  * to CVodeInit) share them. Leaves v as it is under another SUNDIALS major

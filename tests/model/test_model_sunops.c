@@ -129,6 +129,34 @@ static void test_scale_and_the_rest(void **state)
   assert_memory_equal(&r, &f, sizeof r);
 }
 
+/* The vector-array operations (with fused operations set, N_VLinearCombination
+ * and the others call ours instead of composing scale and linear sum). */
+static void test_vector_arrays(void **state)
+{
+  pair *p = *state;
+  double c[3] = {1.0, -0.4, 2.5}, out[2][LEN];
+  assert_non_null(p->fast[0]->ops->nvlinearcombination);
+  for (int s = 0; s < 2; s++) {
+    N_Vector *v = s ? p->fast : p->ref, X[2] = {v[0], v[1]};
+    reset(p);
+    assert_int_equal(N_VLinearCombination(2, c + 1, X, v[2]), 0);
+    memcpy(out[s], N_VGetArrayPointer(v[2]), sizeof out[s]);
+  }
+  assert_memory_equal(out[0], out[1], sizeof out[0]);
+  reset(p);
+  for (int s = 0; s < 2; s++) {
+    N_Vector *v = s ? p->fast : p->ref, Y[2] = {v[1], v[2]}, Z[2] = {v[2], v[1]};
+    assert_int_equal(N_VScaleAddMulti(2, c + 1, v[0], Y, Z), 0);
+  }
+  assert_same(p);
+  reset(p);
+  for (int s = 0; s < 2; s++) {
+    N_Vector *v = s ? p->fast : p->ref, X[2] = {v[0], v[1]}, Z[2] = {v[2], v[1]};
+    assert_int_equal(N_VScaleVectorArray(2, c, X, Z), 0);
+  }
+  assert_same(p);
+}
+
 /* One n x n system through SUNDIALS's dense solver and through ours:
  * c A + I, a copy of it, its LU factors, pivots and the solution, bit for bit. */
 static void check_dense(SUNContext ctx, int n, const double *a, double c, const double *b)
@@ -193,6 +221,7 @@ int main(void)
       cmocka_unit_test(test_ops_replaced),
       cmocka_unit_test(test_linear_sum),
       cmocka_unit_test(test_scale_and_the_rest),
+      cmocka_unit_test(test_vector_arrays),
       cmocka_unit_test(test_dense),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
