@@ -316,7 +316,7 @@ static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, 
     x->foot = x->sup;
     x->foot_mar = x->mar;
   } else if ((rc = twm_support_build((const double(*)[3])x->p, NULL, TWM_NWHEELS, x->com, &x->foot)) != TWB_OK ||
-             (rc = twm_margins_dynamic(&x->foot, &in, &x->foot_mar)) != TWB_OK) {
+             (rc = twm_margins_compute(&x->foot, &in, &x->foot_mar)) != TWB_OK) { /* all of them: published */
     return rc;
   }
   x->edge = x->mar.critical_edge;
