@@ -189,7 +189,9 @@ static int support_force(const twm_support *s, const twm_margin_input *in, doubl
   return twb_norm(f_r) > 0.0 ? TWB_OK : TWB_EPHYS;
 }
 
-int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_margins *out)
+/* Every edge's margins into out (full: all of them; else the dynamic
+ * energy margin, axis inertia and momentum alone). */
+static int margins_of(const twm_support *s, const twm_margin_input *in, int full, twm_margins *out)
 {
   double f_r[3];
   int rc = out ? support_force(s, in, f_r) : TWB_EINVAL;
@@ -198,26 +200,27 @@ int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_ma
   memset(out, 0, sizeof *out);
   out->n = s->n;
   for (int i = 0; i < s->n; i++) {
-    energy_margins(&s->edge[i], s->com, in->mass, in->gravity, &out->edge[i]);
-    force_angle(&s->edge[i], f_r, in->moment, &out->edge[i]);
+    if (full) {
+      energy_margins(&s->edge[i], s->com, in->mass, in->gravity, &out->edge[i]);
+      force_angle(&s->edge[i], f_r, in->moment, &out->edge[i]);
+    }
     dynamic_margin(&s->edge[i], s->com, in, f_r, &out->edge[i]);
   }
-  overall(out);
-  out->ltr = load_transfer(in);
+  if (full) {
+    overall(out);
+    out->ltr = load_transfer(in);
+  }
   return TWB_OK;
+}
+
+int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_margins *out)
+{
+  return margins_of(s, in, 1, out);
 }
 
 int twm_margins_dynamic(const twm_support *s, const twm_margin_input *in, twm_margins *out)
 {
-  double f_r[3];
-  int rc = out ? support_force(s, in, f_r) : TWB_EINVAL;
-  if (rc != TWB_OK)
-    return rc;
-  memset(out, 0, sizeof *out);
-  out->n = s->n;
-  for (int i = 0; i < s->n; i++)
-    dynamic_margin(&s->edge[i], s->com, in, f_r, &out->edge[i]);
-  return TWB_OK;
+  return margins_of(s, in, 0, out);
 }
 
 /* The pair of contact indices of edge i, as a bit set. */

@@ -94,10 +94,20 @@ static void test_tilt_table_lead(void **state)
   tws_result_free(&r);
 }
 
+/* Runs the one scenario dir/name.json into *r. */
+static void run_named(const char *dir, const char *name, tws_result *r)
+{
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s.json", dir, name);
+  const char *p[] = {path};
+  run(p, 1, r);
+}
+
 /* Issue 12's bar for nominal driving, on every shipped scenario with tyres
  * that grip and no fault: no DIVERGENCE, no TIP_IMMINENT, and the loaded
- * wheels as the truth's on at least 90 % of the samples; and the faults the
- * system tests detect by DIVERGENCE still raise it. */
+ * wheels as the truth's on at least 90 % of the samples; faults that do not
+ * endanger the machine raise nothing; and the faults the system tests detect
+ * by DIVERGENCE still raise it. */
 static void test_nominal_is_quiet(void **state)
 {
   (void)state;
@@ -106,11 +116,8 @@ static void test_nominal_is_quiet(void **state)
     "paper_other_shorten", "paper_steer_toward", "paper_steer_away",  "rough_ground",
     "drive_flat",         "side_slope",       "demo/obstacle",      "demo/idle"};
   for (size_t i = 0; i < sizeof nominal / sizeof nominal[0]; i++) {
-    char path[512];
-    snprintf(path, sizeof path, SCEN "%s.json", nominal[i]);
-    const char *p[] = {path};
     tws_result r;
-    run(p, 1, &r);
+    run_named(SCEN, nominal[i], &r);
     const tws_vehicle *v = &r.v[0];
     if (v->raised[tiltwin_ALERT_DIVERGENCE] || v->raised[tiltwin_ALERT_TIP_IMMINENT] || tws_loaded_share(v) < 0.9)
       print_error("%s: DIVERGENCE %u, TIP_IMMINENT %u, same loaded wheels %.3f\n", nominal[i],
@@ -124,22 +131,16 @@ static void test_nominal_is_quiet(void **state)
    * the lifted wheel, the true margin stays above 40 kJ: nothing to warn of */
   static const char *const harmless[] = {"leg_collapse_level", "tyre_loss_level"};
   for (size_t i = 0; i < sizeof harmless / sizeof harmless[0]; i++) {
-    char path[512];
-    snprintf(path, sizeof path, TILTWIN_SOURCE_DIR "/tests/score/data/%s.json", harmless[i]);
-    const char *p[] = {path};
     tws_result r;
-    run(p, 1, &r);
+    run_named(TILTWIN_SOURCE_DIR "/tests/score/data", harmless[i], &r);
     for (int k = 0; k < TWMON_NKINDS; k++)
       assert_int_equal(r.v[0].raised[k], 0);
     tws_result_free(&r);
   }
   static const char *const faulty[] = {"fault_payload_shift", "fault_gyro_bias"};
   for (size_t i = 0; i < sizeof faulty / sizeof faulty[0]; i++) {
-    char path[512];
-    snprintf(path, sizeof path, TILTWIN_SOURCE_DIR "/tests/system/scenarios/%s.json", faulty[i]);
-    const char *p[] = {path};
     tws_result r;
-    run(p, 1, &r);
+    run_named(TILTWIN_SOURCE_DIR "/tests/system/scenarios", faulty[i], &r);
     assert_int_equal(r.v[0].raised[tiltwin_ALERT_DIVERGENCE], 1);
     assert_true(r.v[0].first_raise_t[tiltwin_ALERT_DIVERGENCE] > r.v[0].fault_start_t);
     tws_result_free(&r);

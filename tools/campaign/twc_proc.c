@@ -113,8 +113,7 @@ int twc_proc_stop(pid_t pid, double grace)
   return -1;
 }
 
-/* The first line of the file at path into buf ("" when none). */
-static void first_line(const char *path, char *buf, size_t len)
+const char *twc_proc_first_line(const char *path, char *buf, size_t len)
 {
   FILE *f = fopen(path, "r");
   buf[0] = '\0';
@@ -122,6 +121,7 @@ static void first_line(const char *path, char *buf, size_t len)
     buf[strcspn(buf, "\n")] = '\0';
   if (f != NULL)
     fclose(f);
+  return buf[0] ? buf : "(nothing on stderr)";
 }
 
 int twc_proc_run(char *const argv[], const char *err_path, double timeout, char *err, size_t errlen)
@@ -143,7 +143,7 @@ int twc_proc_run(char *const argv[], const char *err_path, double timeout, char 
   }
   if (WIFEXITED(st) && WEXITSTATUS(st) == 0)
     return 0;
-  first_line(err_path, line, sizeof line);
+  twc_proc_first_line(err_path, line, sizeof line);
   snprintf(err, errlen, "%s %s %s: status %d: %s", argv[0], argv[1] ? argv[1] : "", argv[1] && argv[2] ? argv[2] : "",
            WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st), line);
   return TWB_EIO;

@@ -45,6 +45,10 @@ int twc_proc_wait_text(const char *path, const char *needle, double timeout);
 /* s, monotonic. */
 double twc_proc_now(void);
 
+/* The first line of the file at path (a process's stderr) into buf, for a
+ * message; returns buf, or "(nothing on stderr)" when there is none. */
+const char *twc_proc_first_line(const char *path, char *buf, size_t len);
+
 /* Sleeps s seconds (EINTR resumed). */
 void twc_proc_sleep(double s);
 

@@ -117,18 +117,6 @@ static int start(world *w, proc *p, const char *what)
   return 0;
 }
 
-/* The first line of path into buf, for a message. */
-static const char *first_line(const char *path, char *buf, size_t len)
-{
-  FILE *f = fopen(path, "r");
-  buf[0] = '\0';
-  if (f != NULL && fgets(buf, (int)len, f) != NULL)
-    buf[strcspn(buf, "\n")] = '\0';
-  if (f != NULL)
-    fclose(f);
-  return buf[0] ? buf : "(nothing on stderr)";
-}
-
 static int ready(world *w, proc *p, const char *what, const char *needle)
 {
   char line[256];
@@ -137,7 +125,7 @@ static int ready(world *w, proc *p, const char *what, const char *needle)
     return 0;
   if (twc_proc_ended(p->pid, &st))
     p->pid = 0;
-  return fail(w, "the %s did not start within %.0f s: %s", what, READY_TIMEOUT, first_line(p->err, line, sizeof line));
+  return fail(w, "the %s did not start within %.0f s: %s", what, READY_TIMEOUT, twc_proc_first_line(p->err, line, sizeof line));
 }
 
 /* ------------------------------------------------------------ namespaces */
@@ -288,7 +276,7 @@ static int start_plants(world *w)
   for (int k = 0; k < w->nh && w->rc == 0; k++)
     if (w->notify[k] >= 0 && !twc_proc_wait_ready(w->notify[k], READY_TIMEOUT, &w->ready[k]))
       return fail(w, "the plant on host %d did not start within %.0f s: %s", k, READY_TIMEOUT,
-                  first_line(w->plant[k].err, line, sizeof line));
+                  twc_proc_first_line(w->plant[k].err, line, sizeof line));
   return w->rc;
 }
 
