@@ -166,11 +166,12 @@ static int restore(void *ud, const tiltwin_Alert *al)
 /* A sample that is no data: the instance was disposed or lost its writers. */
 static void instance_change(app *a, uint32_t vid, const dds_sample_info_t *si, twmon_source src)
 {
-  /* The plant disposes a vehicle whose run ended: only that says it left.
-   * The twin disposes its estimates when it sees that (after its last
-   * estimate); an estimate disposed on its own is a twin that let the
-   * vehicle go, which the staleness rules judge. */
-  if (si->instance_state == DDS_IST_NOT_ALIVE_DISPOSED && src == TWMON_SRC_PLANT)
+  /* The plant disposes a vehicle whose run ended; the twin disposes its
+   * estimates of it when it sees that (after its last estimate), which also
+   * tells a monitor that missed the plant's best-effort dispose. Nothing else
+   * disposes: a writer lost (stalled, stopped, cut off) leaves its instances
+   * without writers (tw_qos: no writer autodisposes). */
+  if (si->instance_state == DDS_IST_NOT_ALIVE_DISPOSED)
     twmon_vehicle_left(a->mon, vid);
   else if (si->instance_state != DDS_IST_ALIVE)
     twmon_source_lost(a->mon, vid, src, mono_ns());
