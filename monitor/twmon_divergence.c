@@ -148,6 +148,8 @@ void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisSta
   int have_pred = step_prediction(m, v, s, &fa, &raw, &lead);
   if (fr < 0.0 && !have_pred)
     return;
+  if (!have_pred && v->lp_pred.have) /* no new evidence: the tilt residual stays as last seen, */
+    fa = v->lp_pred.x[0];            /* so a silent twin neither raises nor clears by it */
   fr = fmax(fr, 0.0);
   twmon__run_add(&m->st.res_kin_lp, fr);
   bool by_angle = fabs(fa) > c->div_angle;

@@ -372,6 +372,28 @@ static void divergence_timing(void **state)
   twmon_destroy(m);
 }
 
+/* A DIVERGENCE raised by the tilt residual is not cleared by a twin that
+ * falls silent: once its predictions run out (their 2 s horizon), there is
+ * no new evidence either way, and the states alone (with a gyro that agrees
+ * with them) must neither clear it nor raise another. */
+static void divergence_kept_when_the_twin_is_silent(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make_raw(&s, &c);
+  run_rolls(m, bias_0p05, 2000 * MS);
+  assert_non_null(find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED));
+  uint64_t seq = 1000;
+  for (int64_t t = 2000 * MS; t < 7000 * MS; t += 10 * MS, seq++) {
+    tiltwin_ChassisState st = state_at(2, seq, t, bias_0p05(t));
+    assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), 0);
+  }
+  assert_null(find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_CLEARED));
+  assert_int_equal(twmon_active_count(m, tiltwin_ALERT_DIVERGENCE), 1);
+  twmon_destroy(m);
+}
+
 /* A residual shorter than div_time, or below the threshold, raises nothing. */
 static void divergence_short_or_small(void **state)
 {
@@ -942,6 +964,7 @@ int main(void)
     cmocka_unit_test(divergence_timing),       cmocka_unit_test(divergence_short_or_small),
     cmocka_unit_test(divergence_low_pass),
     cmocka_unit_test(divergence_gyro_against_attitude),
+    cmocka_unit_test(divergence_kept_when_the_twin_is_silent),
     cmocka_unit_test(divergence_relative_to_ground),
     cmocka_unit_test(stale_raise_and_clear),   cmocka_unit_test(stale_twin_from_status),
     cmocka_unit_test(stale_by_lost_writer),
