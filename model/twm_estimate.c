@@ -175,31 +175,33 @@ static int unit_hint(const double hint[3], const double ghat[3], double h[3])
   return 1;
 }
 
-/* Unit normal t (oriented up) of the plane through the loaded wheel centres
- * idx[0..m-1], m 3 or 4 (4: the cross product of the diagonals FL-RR and
- * FR-RL, exact when they are coplanar; *twist: the distance between the
- * diagonals, m; 0 for 3). Returns 0, or TWB_EGEOM when degenerate. */
-static int centre_plane(const est_leg leg[4], const int idx[4], int m, const double ghat[3], double t[3],
-                        double *twist)
+int twm_estimate_wheel_plane(const double p[4][3], const int loaded[4], const double down[3], double t[3],
+                             double *twist)
 {
+  int idx[4], m = 0;
   double u[3], v[3], d[3];
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    if (loaded[k])
+      idx[m++] = k;
+  if (m < 3)
+    return 0;
   if (m == 4) {
-    twb_axpy(leg[TWM_RR].centre, -1.0, leg[TWM_FL].centre, u);
-    twb_axpy(leg[TWM_RL].centre, -1.0, leg[TWM_FR].centre, v);
+    twb_axpy(p[TWM_RR], -1.0, p[TWM_FL], u);
+    twb_axpy(p[TWM_RL], -1.0, p[TWM_FR], v);
   } else {
-    twb_axpy(leg[idx[1]].centre, -1.0, leg[idx[0]].centre, u);
-    twb_axpy(leg[idx[2]].centre, -1.0, leg[idx[0]].centre, v);
+    twb_axpy(p[idx[1]], -1.0, p[idx[0]], u);
+    twb_axpy(p[idx[2]], -1.0, p[idx[0]], v);
   }
   twb_cross(u, v, t);
   double len = twb_norm(t);
-  if (!(len > 0.0))
-    return TWB_EGEOM;
-  double s = twb_dot(t, ghat) < 0.0 ? 1.0 / len : -1.0 / len;
+  if (!(len > 0.0) || !isfinite(len))
+    return 0;
+  double s = twb_dot(t, down) < 0.0 ? 1.0 / len : -1.0 / len;
   for (int i = 0; i < 3; i++)
     t[i] *= s;
-  twb_axpy(leg[TWM_FR].centre, -1.0, leg[TWM_FL].centre, d);
+  twb_axpy(p[TWM_FR], -1.0, p[TWM_FL], d);
   *twist = m == 4 ? fabs(twb_dot(d, t)) : 0.0;
-  return 0;
+  return m;
 }
 
 /* The ground normal n (unit, up, in O): the plane through the loaded wheel
@@ -213,15 +215,14 @@ static int centre_plane(const est_leg leg[4], const int idx[4], int m, const dou
 static void fit_normal(const est_leg leg[4], const int loaded[4], const double ghat[3],
                        const double hint[3], double max_turn, double n[3])
 {
-  int idx[4], m = 0, have_hint;
-  double t[3], h[3], twist;
-  for (int k = 0; k < 4; k++)
-    if (loaded[k])
-      idx[m++] = k;
-  have_hint = unit_hint(hint, ghat, h);
+  double t[3], h[3], twist, centres[4][3];
+  int have_hint = unit_hint(hint, ghat, h), m;
   for (int i = 0; i < 3; i++)
     n[i] = have_hint ? h[i] : -ghat[i];
-  if (m < 3 || centre_plane(leg, idx, m, ghat, t, &twist) != 0 || -twb_dot(t, ghat) < EST_MIN_NORMAL_COS)
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    memcpy(centres[k], leg[k].centre, sizeof centres[k]);
+  m = twm_estimate_wheel_plane(TWB_CM33(centres), loaded, ghat, t, &twist);
+  if (m == 0 || -twb_dot(t, ghat) < EST_MIN_NORMAL_COS)
     return;
   if (have_hint && max_turn > 0.0 && twb_dot(t, h) < cos(fmin(max_turn, M_PI)) &&
       !(m == 4 && twist <= EST_COPLANAR_TOL))

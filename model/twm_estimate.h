@@ -59,4 +59,14 @@ int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const tw
                              const twm_est_sensors *in, double p_Gl[4][3], int in_contact[4], double wheel_load[4],
                              double normal_O[3]);
 
+/* Unit normal t of the plane through the loaded points p[k] (wheel centres,
+ * or contacts: the same plane shifted), oriented against down (need not be
+ * unit): for four, the cross product of the diagonals FL-RR and FR-RL, exact
+ * when they are coplanar, with *twist the distance between the diagonals (m;
+ * 0 for three). Returns how many are loaded (3 or 4), or 0 when fewer or
+ * the plane is degenerate (t and *twist then unspecified). The twin fits its
+ * ground with it, the monitor reads the twin's ground from an estimate. */
+int twm_estimate_wheel_plane(const double p[4][3], const int loaded[4], const double down[3], double t[3],
+                             double *twist);
+
 #endif

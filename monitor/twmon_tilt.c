@@ -6,6 +6,7 @@
 
 #include "twb_math.h"
 #include "twm_attitude.h"
+#include "twm_estimate.h"
 #include "twm_kin.h"
 #include "twm_types.h"
 
@@ -76,29 +77,12 @@ double twmon_line_distance(const double p1[3], const double d1[3], const double 
 
 int twmon_ground_normal(const tiltwin_TwinEstimate *e, double n[3])
 {
-  int idx[4], k = 0;
-  double u[3], w[3], t[3];
-  for (int i = 0; i < 4; i++)
-    if (e->in_contact[i])
-      idx[k++] = i;
-  if (k < 3)
-    return 0;
-  if (k == 4) { /* FL-RR x FR-RL */
-    twb_axpy(e->contact[3], -1.0, e->contact[0], u);
-    twb_axpy(e->contact[2], -1.0, e->contact[1], w);
-  } else {
-    twb_axpy(e->contact[idx[1]], -1.0, e->contact[idx[0]], u);
-    twb_axpy(e->contact[idx[2]], -1.0, e->contact[idx[0]], w);
-  }
-  twb_cross(u, w, t);
-  double len = twb_norm(t);
-  if (!(len > 0.0) || !isfinite(len))
-    return 0;
-  if (t[2] < 0.0)
-    len = -len;
-  for (int i = 0; i < 3; i++)
-    t[i] /= len;
-  if (!(t[2] >= M_SQRT1_2))
+  static const double down[3] = {0.0, 0.0, -1.0};
+  int loaded[4];
+  double t[3], twist;
+  for (int k = 0; k < 4; k++)
+    loaded[k] = e->in_contact[k];
+  if (twm_estimate_wheel_plane(TWB_CM33(e->contact), loaded, down, t, &twist) == 0 || !(t[2] >= M_SQRT1_2))
     return 0;
   memcpy(n, t, sizeof t);
   return 1;

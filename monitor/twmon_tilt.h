@@ -27,7 +27,8 @@ int twmon_measured_tilt_rate(const double att_q[4], const double gyro[3], const 
 
 /* The ground under the machine as estimate e shows it: the unit upward
  * normal (Gl) of the plane through the contacts the twin takes for loaded (the
- * diagonals' cross product for four, as the twin fits it; the contacts lie at
+ * twin's own fit, twm_estimate_wheel_plane: the diagonals' cross product
+ * for four; the contacts lie at
  * the wheel centres less one common offset, so this is the plane of the
  * loaded wheel centres and turns with the tyres' deflection). Returns 1, or 0
  * when fewer than three are loaded or the plane is further than 45 deg from
