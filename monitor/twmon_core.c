@@ -40,7 +40,6 @@ static twmon_vehicle *vehicle_new(const twmon *m, uint32_t id)
     return NULL;
   v->id = id;
   v->heard_ns = m->now_ns;
-  v->ground[2] = 1.0; /* level until an estimate shows the ground */
   tw_val_clock_init(&v->clock[TWMON_SRC_PLANT]);
   tw_val_clock_init(&v->clock[TWMON_SRC_TWIN]);
   return v;

@@ -19,7 +19,12 @@ static const twmon_pred *ring_at(const twmon_vehicle *v, int k) /* k = 0: newest
 void twmon__ring_push(twmon *m, twmon_vehicle *v, const tiltwin_TwinEstimate *e)
 {
   int64_t spacing = twmon__s_to_ns(m->cfg.div_lead / 4.0);
-  twmon_ground_normal(e, v->ground);
+  if (twmon_ground_normal(e, v->ground))
+    v->have_ground = true;
+  /* Not kept before the ground is known (a machine settling on its wheels at
+   * the start): its residual would hold the ground's whole slope. */
+  if (!v->have_ground)
+    return;
   if (v->ring_n > 0) {
     const twmon_pred *newest = ring_at(v, 0);
     if (e->t_ns < newest->t_ns)

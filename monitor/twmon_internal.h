@@ -91,7 +91,8 @@ typedef struct twmon_vehicle {
   int64_t imu_t_ns;                  /* ns, data time of the last state's IMU reading */
   double imu_q[4], imu_gyro[3];      /* its att_q and gyro (rad/s, O axes) */
   double ground[3];                  /* unit normal (Gl): the ground the last estimate that showed one
-                                        showed (twmon_ground_normal); level before any did */
+                                        showed (twmon_ground_normal) */
+  bool have_ground;                  /* an estimate has shown the ground */
   uint64_t att_seq[TWMON_ATT_RING];  /* seq of the state each attitude came from, 0: none */
   double att_q[TWMON_ATT_RING][4];   /* its att_q (O -> G) */
   twmon_slot slot[TWMON_NKINDS];

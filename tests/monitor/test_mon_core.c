@@ -71,7 +71,11 @@ static tiltwin_ChassisState state_at(uint32_t vid, uint64_t seq, int64_t t_ns, d
   return s;
 }
 
-/* A calm estimate about the right edge (tip axis +x), flat predicted tilt `angle`. */
+/* The contacts of the machine's four wheels (x forward, y left, m). */
+static const double wheel_x[4] = {1.5, 1.5, -1.5, -1.5}, wheel_y[4] = {1.1, -1.1, 1.1, -1.1};
+
+/* A calm estimate about the right edge (tip axis +x), four wheels loaded on
+ * level ground, flat predicted tilt `angle`. */
 static tiltwin_TwinEstimate estimate_at(uint32_t vid, uint64_t seq, int64_t t_ns, double angle,
                                         tiltwin_TiltPoint *pts, uint32_t npts)
 {
@@ -90,6 +94,11 @@ static tiltwin_TwinEstimate estimate_at(uint32_t vid, uint64_t seq, int64_t t_ns
   e.tilt_angle = angle;
   e.horizon = 2.0;
   e.time_to_tip = -1.0;
+  for (int k = 0; k < 4; k++) {
+    e.contact[k][0] = wheel_x[k];
+    e.contact[k][1] = wheel_y[k];
+    e.in_contact[k] = true;
+  }
   for (uint32_t k = 0; k < npts; k++)
     pts[k] = (tiltwin_TiltPoint){(float)(2.0 * k / (npts - 1)), (float)angle, 0.0f};
   e.trajectory._length = e.trajectory._maximum = npts;
@@ -488,13 +497,14 @@ static double ramp_0p3_rate(int64_t t)
 }
 
 /* States and estimates at 100 Hz of a machine in its stance, four wheels
- * loaded: it rolls roll(t) (its gyro reading the true rate), on ground that
- * rolls with it (ground_follows: the contacts turn with the chassis) or stays
- * level; the twin predicts no motion from each estimate's tilt, as it does
- * for a machine standing. */
-static void run_on_ground(twmon *m, roll_fn roll, roll_fn rate, int ground_follows, int64_t t_end)
+ * loaded (the estimates before shown_from show none: a machine settling on
+ * its wheels at the start): it rolls roll(t) (its gyro reading the true
+ * rate), on ground that rolls with it (ground_follows: the contacts turn
+ * with the chassis) or stays level; the twin predicts no motion from each
+ * estimate's tilt, as it does for a machine standing. */
+static void run_on_ground(twmon *m, roll_fn roll, roll_fn rate, int ground_follows, int64_t shown_from,
+                          int64_t t_end)
 {
-  static const double xs[4] = {1.5, 1.5, -1.5, -1.5}, ys[4] = {1.1, -1.1, 1.1, -1.1};
   tiltwin_TiltPoint pts[21];
   uint64_t seq = 1;
   for (int64_t t = 0; t < t_end; t += 10 * MS, seq++) {
@@ -504,10 +514,9 @@ static void run_on_ground(twmon *m, roll_fn roll, roll_fn rate, int ground_follo
     assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), 0);
     tiltwin_TwinEstimate e = estimate_at(2, seq, t, th, pts, 21);
     for (int k = 0; k < 4; k++) {
-      e.contact[k][0] = xs[k];
-      e.contact[k][1] = ys[k] * cos(g);
-      e.contact[k][2] = ys[k] * sin(g);
-      e.in_contact[k] = true;
+      e.contact[k][1] = wheel_y[k] * cos(g);
+      e.contact[k][2] = wheel_y[k] * sin(g);
+      e.in_contact[k] = t >= shown_from;
     }
     assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
   }
@@ -526,16 +535,45 @@ static void divergence_relative_to_ground(void **state)
   sink s;
   twmon_config c;
   twmon *m = make(&s, &c);
-  run_on_ground(m, ramp_0p3, ramp_0p3_rate, 1, 4000 * MS);
+  run_on_ground(m, ramp_0p3, ramp_0p3_rate, 1, 0, 4000 * MS);
   assert_int_equal(s.n, 0);
   assert_true(twmon_get_stats(m)->res_angle.max_abs < 0.0031);
   twmon_destroy(m);
   m = make(&s, &c);
-  run_on_ground(m, ramp_0p3, ramp_0p3_rate, 0, 4000 * MS);
+  run_on_ground(m, ramp_0p3, ramp_0p3_rate, 0, 0, 4000 * MS);
   const tiltwin_Alert *r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
   assert_non_null(r);
   assert_double_equal(r->threshold, c.div_angle, 1e-12);
   assert_true(twmon_get_stats(m)->res_angle.max_abs > 0.07 && twmon_get_stats(m)->res_angle.max_abs < 0.1);
+  twmon_destroy(m);
+}
+
+static double bank_0p2(int64_t t)
+{
+  (void)t;
+  return 0.2;
+}
+
+static double no_rate(int64_t t)
+{
+  (void)t;
+  return 0.0;
+}
+
+/* A machine standing on a 0.2 rad bank whose first estimates (0.3 s) show
+ * no wheel loaded: a prediction made then cannot be read relative to its
+ * ground, so none is kept until the ground is known (kept with level ground,
+ * as before, its residual held the bank's whole 0.2 rad and raised). */
+static void divergence_needs_the_ground(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  run_on_ground(m, bank_0p2, no_rate, 1, 300 * MS, 3000 * MS);
+  assert_int_equal(s.n, 0);
+  assert_true(twmon_get_stats(m)->res_angle.max_abs < 0.0031);
+  assert_true(twmon_get_stats(m)->res_angle.n > 200); /* compared from 0.55 s on */
   twmon_destroy(m);
 }
 
@@ -966,6 +1004,7 @@ int main(void)
     cmocka_unit_test(divergence_gyro_against_attitude),
     cmocka_unit_test(divergence_kept_when_the_twin_is_silent),
     cmocka_unit_test(divergence_relative_to_ground),
+    cmocka_unit_test(divergence_needs_the_ground),
     cmocka_unit_test(stale_raise_and_clear),   cmocka_unit_test(stale_twin_from_status),
     cmocka_unit_test(stale_by_lost_writer),
     cmocka_unit_test(emit_failure_retried),    cmocka_unit_test(restore_continues),
