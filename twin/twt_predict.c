@@ -10,21 +10,33 @@
 #include "twm_predict.h"
 #include "twt_internal.h"
 
-/* Tilt of the chassis about edge ed now: the angle, about the tip axis, of
- * the far wheel's contact above the plane through the edge parallel to the
+/* Tilt of the chassis about edge ed now: the angle, about the edge, of the
+ * far wheel's contact above the plane through the edge tilted like the
  * ground, while that wheel is in the air and at most two carry load (the
  * machine on one side, on one wheel, or flying); 0 while it is down (every
  * wheel of the polygon, or a diagonal pair the machine balances on: it
- * stands on the far wheel, whatever the edge's other wheel does). */
-static double stance_tilt(const twt__estimate *x, const twm_edge *ed, int far)
+ * stands on the far wheel, whatever the edge's other wheel does). On two
+ * wheels the ground is the one last seen under three or more (ground_Gl):
+ * the chassis pivots on the ground it lifted from, and its far wheel lands
+ * there, not where level ground would be (on a side slope or in a hollow of
+ * rough ground the two differ by more than the alert's threshold). On one
+ * wheel or none (thrown up by a strike) that plane may be tilted by the
+ * obstacle itself, a wheel on top of it, and level is the better guess. */
+static double stance_tilt(const twt__estimate *x, const twm_edge *ed, int far, const double ground_Gl[3])
 {
-  double d[3], run;
+  static const double level[3] = {0.0, 0.0, 1.0};
+  const double *n = x->loaded == 2 && twb_norm(ground_Gl) > 0.5 ? ground_Gl : level;
+  double d[3], up[3], w[3], h, run;
   if (x->loaded > 2 || x->in_contact[far])
     return 0.0;
-  for (int i = 0; i < 3; i++)
-    d[i] = x->p[far][i] - ed->p[i];
-  run = d[0] * ed->inward[0] + d[1] * ed->inward[1]; /* inward: horizontal, toward the polygon */
-  return run > 1e-6 ? atan2(d[2], run) : 0.0;
+  twb_axpy(n, -twb_dot(n, ed->axis), ed->axis, up); /* the ground's normal across the edge */
+  twb_cross(up, ed->axis, w);
+  if (twb_unit(up) < 1e-6 || twb_unit(w) < 1e-6)
+    return 0.0;
+  twb_sub(x->p[far], ed->p, d);
+  h = twb_dot(d, up);
+  run = twb_dot(d, w) * (twb_dot(w, ed->inward) < 0.0 ? -1.0 : 1.0); /* toward the polygon, in the ground's plane */
+  return run > 1e-6 ? atan2(h, run) : 0.0;
 }
 
 /* A wheel of the polygon that is not on edge ed (the stance's third point). */
@@ -214,7 +226,7 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
     emit_prediction(e, v, s->t_ns, out);
     return TWB_OK;
   }
-  phi0 = stance_tilt(x, ed, far);
+  phi0 = stance_tilt(x, ed, far, v->ground_Gl);
   ct.chassis = &e->chassis;
   ct.j0 = x->j;
   ct.bodies0 = &x->bodies; /* at the same angles: hold_uncommanded changes rates only */

@@ -127,6 +127,17 @@ static void test_nominal_is_quiet(void **state)
     assert_true(tws_loaded_share(v) >= 0.9);
     tws_result_free(&r);
   }
+  /* rough ground from nominal.json where the machine rides on two wheels
+   * (docs/twin.md: the stance tilt above the ground); its true margin runs
+   * low enough for a TIP_WARNING, which is right */
+  static const char *const rough[] = {"rough_slope_two_wheels", "rough_stones_diagonal"};
+  for (size_t i = 0; i < sizeof rough / sizeof rough[0]; i++) {
+    tws_result r;
+    run_named(TILTWIN_SOURCE_DIR "/tests/score/data", rough[i], &r);
+    assert_int_equal(r.v[0].raised[tiltwin_ALERT_DIVERGENCE], 0);
+    assert_int_equal(r.v[0].raised[tiltwin_ALERT_TIP_IMMINENT], 0);
+    tws_result_free(&r);
+  }
   /* a leg collapse or a puncture on level ground: the machine rocks onto
    * the lifted wheel, the true margin stays above 40 kJ: nothing to warn of */
   static const char *const harmless[] = {"leg_collapse_level", "tyre_loss_level"};
