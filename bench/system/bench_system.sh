@@ -27,7 +27,7 @@
 # Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (10 s),
 # TILTWIN_BENCH_FLEETS ("10 100 250 500 1000 2000 5000"), TILTWIN_BENCH_ALERT_RUNS (20),
 # TILTWIN_BENCH_DOMAIN (first of the 3 domain ids used, 200),
-# TILTWIN_BENCH_TWIN_CONFIGS ("default writebatch threads2"), TILTWIN_BENCH_ONLY ("fleet":
+# TILTWIN_BENCH_TWIN_CONFIGS ("default writebatch threads2 gateway shards2"), TILTWIN_BENCH_ONLY ("fleet":
 # only the fleet runs and the table, no ddsperf, alert or engine runs),
 # TILTWIN_BENCH_TWIN (the tiltwin-twin to measure, default BUILD_DIR's: for
 # before/after comparisons in one session).
@@ -69,7 +69,7 @@ DDS="--dds-tag $TAG"
 # (tiltwin-twin flushes its estimates after each batch it takes, so a
 # batch's estimates leave in a few large messages instead of one each).
 WRITEBATCH="<Internal><WriteBatch>true</WriteBatch></Internal>"
-TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default writebatch threads2 gateway"}
+TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default writebatch threads2 gateway shards2"}
 GATEWAY=100 # vehicles per gateway batch (config "gateway")
 ONLY=${TILTWIN_BENCH_ONLY:-all}
 
@@ -131,47 +131,80 @@ ddsperf_ping() {
     "$f" >>"$RESULTS"
 }
 
+# twin_start NAME URI ARGS: a tiltwin-twin whose counters (every 0.5 s,
+# time-stamped, to cut them to the window) go to $base.NAME.txt; sets tp, sp.
+twin_start() {
+  rm -f "$base.$1.fifo"
+  mkfifo "$base.$1.fifo" || exit 1
+  # (the twin's shell blocks opening the fifo until stamp opens it to read)
+  CYCLONEDDS_URI=$2 "$TWIN" --domain "$DOMAIN" $DDS $3 --stats-every 0.5 2>"$base.$1.fifo" &
+  tp=$!
+  stamp "$tp" <"$base.$1.fifo" >"$base.$1.txt" &
+  sp=$!
+  PIDS="$PIDS $tp $sp"
+}
+
+# twin_stop NAME: stops the twin tp (its stamp sp ends with its stderr).
+twin_stop() {
+  stop_pid "$tp"
+  wait "$sp" 2>/dev/null
+  PIDS=$(echo " $PIDS " | sed "s/ $sp / /")
+  rm -f "$base.$1.fifo"
+}
+
+# The twin's last counters line in $base.NAME.txt, or null.
+twin_counters() {
+  tw=$(grep '^[0-9.]* {' "$base.$1.txt" | tail -n 1 | cut -d' ' -f2-)
+  echo "${tw:-null}"
+}
+
 # One fleet run: a fresh twin (CONFIG: default; writebatch: with
-# Internal/WriteBatch; threads2: the same and --threads 2), tw_loadgen with N
-# vehicles; one JSON line.
+# Internal/WriteBatch; threads2: the same and --threads 2; gateway: the
+# same, tw_loadgen batching as site gateways; shards2: two twins with
+# WriteBatch, --shard 0/2 and 1/2, their CPU and counters added up),
+# tw_loadgen with N vehicles; one JSON line. twin_rss_kib: the twins' resident
+# memory at the end of the load (VmRSS).
 # usage: fleet_run N RUN CONFIG
 fleet_run() {
   n=$1 r=$2 base="$OUT/fleet-$3-$1-$2"
-  twin_uri=$CYCLONEDDS_URI twin_args="" lg_uri=$CYCLONEDDS_URI lg_args=""
+  twin_uri=$CYCLONEDDS_URI twin_args="" lg_uri=$CYCLONEDDS_URI lg_args="" shards=1
   case $3 in
     writebatch) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" ;;
     threads2) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" twin_args="--threads 2" ;;
     gateway) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" lg_uri=$twin_uri lg_args="--gateway $GATEWAY" ;;
+    shards2) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" twin_args="--shard 0/2" shards=2 ;;
   esac
-  # The twin's counters every 0.5 s, time-stamped, to cut them to the window.
-  rm -f "$base.fifo"
-  mkfifo "$base.fifo" || exit 1
-  # (the twin's shell blocks opening the fifo until stamp opens it to read)
-  CYCLONEDDS_URI=$twin_uri "$TWIN" --domain "$DOMAIN" $DDS $twin_args --stats-every 0.5 2>"$base.fifo" &
-  tp=$!
-  stamp "$tp" <"$base.fifo" >"$base.twin.txt" &
-  sp=$!
-  PIDS="$PIDS $tp $sp"
+  twin_start twin "$twin_uri" "$twin_args"
+  tp1=$tp sp1=$sp
+  if [ "$shards" = 2 ]; then
+    twin_start twin2 "$twin_uri" "--shard 1/2"
+    tp2=$tp sp2=$sp
+  fi
   t0=$(now_s)
   j0=$(cpu_jiffies)
   CYCLONEDDS_URI=$lg_uri "$LOADGEN" --states "$OUT/paper_obstacle.jsonl" --vehicles "$n" --window "$WINDOW" \
     --domain "$DOMAIN" $DDS $lg_args >"$base.loadgen.json" 2>"$base.loadgen.txt"
   lrc=$?
-  cpu=$(cpu_of "$tp")
+  cpu=$(cpu_of "$tp1") rss=$(awk '/^VmRSS:/ { print $2 }' "/proc/$tp1/status" 2>/dev/null)
+  if [ "$shards" = 2 ]; then
+    cpu=$(awk -v a="$cpu" -v b="$(cpu_of "$tp2")" 'BEGIN { print a + b }')
+    rss=$(awk -v a="${rss:-0}" -v b="$(awk '/^VmRSS:/ { print $2 }' "/proc/$tp2/status" 2>/dev/null)" 'BEGIN { print a + b }')
+  fi
   wall=$(awk -v a="$t0" -v b="$(now_s)" 'BEGIN { print b - a }')
   busy=$(busy_cores "$j0" "$(cpu_jiffies)")
-  stop_pid "$tp"
-  wait "$sp" 2>/dev/null # ends with the twin's stderr
-  PIDS=$(echo " $PIDS " | sed "s/ $sp / /")
-  rm -f "$base.fifo"
+  tp=$tp1 sp=$sp1 twin_stop twin
+  tw=$(twin_counters twin) tw2=null stats="$base.twin.txt"
+  if [ "$shards" = 2 ]; then
+    tp=$tp2 sp=$sp2 twin_stop twin2
+    tw2=$(twin_counters twin2) stats="$stats $base.twin2.txt"
+  fi
   lg=$(cat "$base.loadgen.json")
-  tw=$(grep '^[0-9.]* {' "$base.twin.txt" | tail -n 1 | cut -d' ' -f2-)
   [ "$lrc" -eq 0 ] && [ -n "$lg" ] || lg=null
-  [ -n "$tw" ] || tw=null
   win=null
-  [ "$lg" = null ] || win=$("$REPORT" window "$base.twin.txt" "$base.loadgen.json") || win=null
-  printf '{"kind":"fleet","twin_config":"%s","vehicles":%s,"run":%s,"twin_cpu_s":%s,"twin_wall_s":%s,"machine_busy":%s,"loadgen":%s,"twin":%s,"twin_window":%s}\n' \
-    "$3" "$n" "$r" "$cpu" "$wall" "$busy" "$lg" "$tw" "$win" >>"$RESULTS"
+  # shellcheck disable=SC2086 # one argument per twin's stats file
+  [ "$lg" = null ] || win=$("$REPORT" window $stats "$base.loadgen.json") || win=null
+  printf '{"kind":"fleet","twin_config":"%s","vehicles":%s,"run":%s,"twin_cpu_s":%s,"twin_wall_s":%s,"twin_rss_kib":%s,"machine_busy":%s,"loadgen":%s,"twin":%s,"twin2":%s,"twin_window":%s}\n' \
+    "$3" "$n" "$r" "$cpu" "$wall" "${rss:-null}" "$busy" "$lg" "$tw" "$tw2" "$win" >>"$RESULTS"
   echo "  fleet $3 $n run $r: $(cut -c1-160 "$base.loadgen.json" 2>/dev/null)" >&2
 }
 

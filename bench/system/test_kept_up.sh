@@ -2,7 +2,9 @@
 # (bench/system/README.md): a run counts only when tw_loadgen delivered the
 # nominal rate (>= 99 % of vehicles x rate, no failed write), >= 99 % of the
 # window's states were estimated and the twin skipped none in the whole run
-# (the window's count is not enough). One fleet size per case.
+# (the window's count is not enough), a second shard's skips included. One
+# fleet size per case. Then tw_benchreport window over two shards' stats
+# files (their counters added up), and the table's memory per vehicle.
 # usage: test_kept_up.sh TW_BENCHREPORT WORKDIR
 set -u
 REPORT=$1 WORK=$2
@@ -23,6 +25,7 @@ run() {
   run 30 3000 2 1.0 0 0    # two failed writes
   run 40 4000 0 0.98 0 0   # 98 % estimated
   run 50 5000 0 1.0 7 0    # 7 skipped in the warm-up, none in the window
+  run 60 6000 0 1.0 0 0 | sed 's/,"twin_window"/,"twin2":{"samples":1,"estimates":1,"skipped":4,"ns_validate":1,"ns_estimate":1,"ns_margins":1,"ns_predict":1},"twin_window"/'
 } >"$R"
 fail=0
 expect() { # expect N STATUS WHY
@@ -36,6 +39,21 @@ expect 20 1 "tw_loadgen delivered half the nominal rate"
 expect 30 1 "tw_loadgen's writes failed"
 expect 40 1 "98 % of the states estimated"
 expect 50 1 "the twin skipped samples in the warm-up"
+expect 60 1 "the second shard's twin skipped samples"
 "$REPORT" table "$R" | grep -q "^Largest fleet kept up in every run: 11 vehicles" ||
   { echo "FAIL: the table's largest fleet kept up is not 11:"; "$REPORT" table "$R" | grep "Largest"; fail=1; }
+# two shards' stats over the window [10, 20]: from the lines at 9.5 to those at 20.5
+printf '9.5 {"skipped":1,"samples":100,"estimates":90,"cpu_s":1.0}\n20.5 {"skipped":3,"samples":1100,"estimates":1090,"cpu_s":2.5}\n' >"$WORK/a.txt"
+printf '9.0 {"skipped":0,"samples":50,"estimates":50,"cpu_s":0.5}\n9.5 {"skipped":0,"samples":60,"estimates":60,"cpu_s":0.6}\n21.0 {"skipped":0,"samples":560,"estimates":560,"cpu_s":1.1}\n' >"$WORK/b.txt"
+echo '{"window_start_s":10,"window_end_s":20}' >"$WORK/lg.json"
+got=$("$REPORT" window "$WORK/a.txt" "$WORK/b.txt" "$WORK/lg.json")
+want='{"skipped":2,"samples":1500,"estimates":1500,"cpu_s":2.00,"from_s":9.500,"to_s":21.000}'
+[ "$got" = "$want" ] && echo "ok: window over two shards" || { echo "FAIL: window over two shards: $got, expected $want"; fail=1; }
+"$REPORT" window "$WORK/a.txt" "$WORK/no-such.txt" "$WORK/lg.json" >/dev/null 2>&1
+[ $? = 2 ] && echo "ok: a missing stats file: exit 2" || { echo "FAIL: a missing stats file did not exit 2"; fail=1; }
+# memory per vehicle between the smallest and largest fleet: (rss 60 - rss 10) / 50
+sed -e 's/"vehicles":10,"run":1,/"vehicles":10,"run":1,"twin_rss_kib":20000,/' \
+  -e 's/"vehicles":60,"run":1,/"vehicles":60,"run":1,"twin_rss_kib":20500,/' "$R" >"$WORK/rss.jsonl"
+"$REPORT" table "$WORK/rss.jsonl" | grep -q "20000 KiB at 10 vehicles, 20500 KiB at 60: 10.0 KiB per vehicle" ||
+  { echo "FAIL: memory per vehicle:"; "$REPORT" table "$WORK/rss.jsonl" | grep "memory"; fail=1; }
 exit $fail

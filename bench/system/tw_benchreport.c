@@ -5,10 +5,11 @@
  *   tw_benchreport table RESULTS.jsonl
  *   tw_benchreport check RESULTS.jsonl N [TWIN_CONFIG]
  *     (exit 0: every run of N, of that twin configuration, kept up; 1: not)
- *   tw_benchreport window TWIN_STATS LOADGEN.json
+ *   tw_benchreport window TWIN_STATS... LOADGEN.json
  *     TWIN_STATS: lines "EPOCH_S {counters}" (tiltwin-twin --stats-every,
- *     time-stamped); prints the counters' growth from the last line at or
- *     before the window's start to the first at or after its end, as JSON
+ *     time-stamped; one file per twin of a sharded fleet, added up); prints
+ *     the counters' growth from the last line at or before the window's
+ *     start to the first at or after its end, as JSON
  *     ({"skipped":..,"samples":..,"estimates":..,["cpu_s":..,]"from_s":..,"to_s":..}:
  *     cpu_s when the lines carry the twin's CPU time, bench_system.sh adds it), or null.
  * Exit 2 on a bad file or argument. */
@@ -60,6 +61,7 @@ typedef struct fleet_run {
   double us_window;      /* us, the twin's CPU time per sample over the window (NAN: unknown) */
   int series;            /* index of the twin's DDS configuration label */
   double ns[4]; /* validate, estimate, margins, predict: ns per sample */
+  double rss_kib; /* the twins' resident memory at the end of the load (NAN: unknown) */
   int ok;       /* the loadgen finished and the twin printed its counters */
 } fleet_run;
 
@@ -101,6 +103,7 @@ static void take_fleet(results *r, const cJSON *o)
 {
   const cJSON *label = cJSON_GetObjectItemCaseSensitive(o, "twin_config");
   const cJSON *lg = cJSON_GetObjectItemCaseSensitive(o, "loadgen"), *tw = cJSON_GetObjectItemCaseSensitive(o, "twin");
+  const cJSON *tw2 = cJSON_GetObjectItemCaseSensitive(o, "twin2");
   static const char *const stage[4] = {"ns_validate", "ns_estimate", "ns_margins", "ns_predict"};
   fleet_run *f;
   if (r->nfleet == MAX_RUNS)
@@ -122,13 +125,22 @@ static void take_fleet(results *r, const cJSON *o)
   f->late = num(lg, "late_writes");
   if (isfinite(num(lg, "window_s")))
     r->window_s = num(lg, "window_s");
+  f->rss_kib = num(o, "twin_rss_kib");
   f->skipped = num(tw, "skipped");
   f->skipped_window = num(cJSON_GetObjectItemCaseSensitive(o, "twin_window"), "skipped");
   f->us_window = 1e6 * num(cJSON_GetObjectItemCaseSensitive(o, "twin_window"), "cpu_s") /
                  num(cJSON_GetObjectItemCaseSensitive(o, "twin_window"), "samples");
   f->samples = num(tw, "samples");
   for (int k = 0; k < 4; k++)
-    f->ns[k] = num(tw, stage[k]) / f->samples;
+    f->ns[k] = num(tw, stage[k]);
+  if (cJSON_IsObject(tw2)) { /* a second shard: the fleet's counters are both twins' */
+    f->skipped += num(tw2, "skipped");
+    f->samples += num(tw2, "samples");
+    for (int k = 0; k < 4; k++)
+      f->ns[k] += num(tw2, stage[k]);
+  }
+  for (int k = 0; k < 4; k++)
+    f->ns[k] /= f->samples;
   f->ok = f->ok && isfinite(f->ratio) && isfinite(f->skipped) && f->samples > 0;
 }
 
@@ -270,6 +282,7 @@ static double g_val(const fleet_run *f) { return f->ns[0] / 1e3; }
 static double g_est(const fleet_run *f) { return (f->ns[1] + f->ns[2]) / 1e3; }
 static double g_pred(const fleet_run *f) { return f->ns[3] / 1e3; }
 static double g_usw(const fleet_run *f) { return f->us_window; }
+static double g_rss(const fleet_run *f) { return f->rss_kib; }
 /* The twin's CPU per sample (the window's when known, else the whole run's)
  * minus its stages. */
 static double g_rest(const fleet_run *f)
@@ -343,6 +356,23 @@ static void print_fleet_row(const results *r, int s, double n, double *best, dou
     *best = n;
 }
 
+/* The twins' resident memory (medians) at the smallest and the largest
+ * fleet of series s, and what one more vehicle costs between them. */
+static void print_memory(const results *r, int s, const double *sizes, size_t m)
+{
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t i = 0; i < m; i++) {
+    lo = fmin(lo, sizes[i]);
+    hi = fmax(hi, sizes[i]);
+  }
+  double rlo = m > 0 ? median_of(r, s, lo, g_rss) : NAN, rhi = m > 0 ? median_of(r, s, hi, g_rss) : NAN;
+  if (m < 2 || !isfinite(rlo) || !isfinite(rhi))
+    return;
+  printf("Twin memory (VmRSS at the end of the load): %.0f KiB at %.0f vehicles, %.0f KiB at %.0f: "
+         "%.1f KiB per vehicle (goal: at most 64).\n",
+         rlo, lo, rhi, hi, (rhi - rlo) / (hi - lo));
+}
+
 /* One table per series (the twin's DDS configuration). */
 static void print_series(const results *r, int s)
 {
@@ -353,7 +383,9 @@ static void print_series(const results *r, int s)
          "                        window  run      us        us    cpu   cpu   cpu  up                 cpu\n");
   for (size_t i = 0; i < m; i++)
     print_fleet_row(r, s, sizes[i], &best, &best_any);
-  printf("Largest fleet kept up in every run: %.0f vehicles; in at least one run: %.0f vehicles.\n\n", best, best_any);
+  printf("Largest fleet kept up in every run: %.0f vehicles; in at least one run: %.0f vehicles.\n", best, best_any);
+  print_memory(r, s, sizes, m);
+  printf("\n");
 }
 
 static void print_fleet(const results *r)
@@ -456,37 +488,64 @@ static int window_bounds(const char *path, double *start, double *end)
   return 0;
 }
 
-static int print_window(const char *stats_path, const char *loadgen_path)
+/* The lines of one twin's stats file that bound the window [start, end]:
+ * the last at or before start, the first at or after end. 0, 1 when the file
+ * does not span the window, or 2 (reported) when it cannot be read. */
+static int window_lines(const char *stats_path, double start, double end, stats_line *from, stats_line *to)
 {
-  double start, end;
-  stats_line cur, from = {.t_s = NAN}, to = {.t_s = NAN};
+  stats_line cur;
   char *line = NULL;
   size_t cap = 0;
   FILE *f;
-  if (window_bounds(loadgen_path, &start, &end) != 0)
-    return 2;
   if ((f = fopen(stats_path, "r")) == NULL) {
     fprintf(stderr, "tw_benchreport: %s: cannot open: %s\n", stats_path, strerror(errno));
     return 2;
   }
+  from->t_s = to->t_s = NAN;
   while (getline(&line, &cap, f) >= 0)
     if (parse_stats(line, &cur) == 0) {
       if (cur.t_s <= start)
-        from = cur;
-      else if (cur.t_s >= end && isnan(to.t_s))
-        to = cur;
+        *from = cur;
+      else if (cur.t_s >= end && isnan(to->t_s))
+        *to = cur;
     }
   free(line);
   fclose(f);
-  if (isnan(from.t_s) || isnan(to.t_s))
-    printf("null\n");
-  else if (isnan(to.cpu_s - from.cpu_s))
-    printf("{\"skipped\":%.0f,\"samples\":%.0f,\"estimates\":%.0f,\"from_s\":%.3f,\"to_s\":%.3f}\n",
-           to.skipped - from.skipped, to.samples - from.samples, to.estimates - from.estimates, from.t_s, to.t_s);
+  return isnan(from->t_s) || isnan(to->t_s) ? 1 : 0;
+}
+
+/* The twins' counters over tw_loadgen's window (one stats file per twin:
+ * the shards of one fleet), added up, as one JSON line; null when a file
+ * does not span the window. from_s, to_s: the widest bounding lines.
+ * Returns 0 or 2. */
+static int print_window(const char *const *stats_paths, int nstats, const char *loadgen_path)
+{
+  double start, end;
+  stats_line sum = {.t_s = 0}, lo = {.t_s = NAN}, hi = {.t_s = NAN};
+  if (window_bounds(loadgen_path, &start, &end) != 0)
+    return 2;
+  for (int i = 0; i < nstats; i++) {
+    stats_line from = {.t_s = NAN}, to = {.t_s = NAN};
+    int rc = window_lines(stats_paths[i], start, end, &from, &to);
+    if (rc == 2)
+      return 2;
+    if (rc == 1) {
+      printf("null\n");
+      return 0;
+    }
+    sum.skipped += to.skipped - from.skipped;
+    sum.samples += to.samples - from.samples;
+    sum.estimates += to.estimates - from.estimates;
+    sum.cpu_s += to.cpu_s - from.cpu_s;
+    lo.t_s = isnan(lo.t_s) ? from.t_s : fmin(lo.t_s, from.t_s);
+    hi.t_s = isnan(hi.t_s) ? to.t_s : fmax(hi.t_s, to.t_s);
+  }
+  if (isnan(sum.cpu_s))
+    printf("{\"skipped\":%.0f,\"samples\":%.0f,\"estimates\":%.0f,\"from_s\":%.3f,\"to_s\":%.3f}\n", sum.skipped,
+           sum.samples, sum.estimates, lo.t_s, hi.t_s);
   else
     printf("{\"skipped\":%.0f,\"samples\":%.0f,\"estimates\":%.0f,\"cpu_s\":%.2f,\"from_s\":%.3f,\"to_s\":%.3f}\n",
-           to.skipped - from.skipped, to.samples - from.samples, to.estimates - from.estimates, to.cpu_s - from.cpu_s,
-           from.t_s, to.t_s);
+           sum.skipped, sum.samples, sum.estimates, sum.cpu_s, lo.t_s, hi.t_s);
   return 0;
 }
 
@@ -522,7 +581,7 @@ static void print_summary(results *r, double engine_us)
 static void usage(FILE *f)
 {
   fprintf(f, "usage: tw_benchreport table RESULTS.jsonl | check RESULTS.jsonl N [TWIN_CONFIG] |"
-             " window TWIN_STATS LOADGEN.json | summary RESULTS.jsonl ENGINE_US\n"
+             " window TWIN_STATS... LOADGEN.json | summary RESULTS.jsonl ENGINE_US\n"
              "       tw_benchreport --help | --version\n");
 }
 
@@ -534,8 +593,8 @@ int main(int argc, char **argv)
   int status, cmd = twb_cli_subcommand(PROG, argc, argv, commands, usage, &status);
   if (cmd < 0)
     return status;
-  if (cmd == 2 && argc == 4)
-    return print_window(argv[2], argv[3]);
+  if (cmd == 2 && argc >= 4)
+    return print_window((const char *const *)argv + 2, argc - 3, argv[argc - 1]);
   if (!((cmd == 0 && argc == 3) || (cmd == 1 && (argc == 4 || argc == 5)) || (cmd == 3 && argc == 4))) {
     fprintf(stderr, PROG " %s: wrong number of arguments (see --help)\n", argv[1]);
     return TWB_CLI_BAD;
