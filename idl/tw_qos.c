@@ -34,6 +34,12 @@ static const topic_info *info_of(tw_topic_id id)
   return (id >= 0 && id < TW_TOPIC_COUNT) ? &topics[id] : NULL;
 }
 
+/* The liveliness lease of topic id, ns. */
+static dds_duration_t lease_of(tw_topic_id id)
+{
+  return id == TW_TOPIC_ESTIMATE ? TW_QOS_ESTIMATE_LEASE_NS : TW_QOS_LIVELINESS_LEASE_NS;
+}
+
 const char *tw_topic_name(tw_topic_id id)
 {
   const topic_info *ti = info_of(id);
@@ -55,8 +61,7 @@ dds_qos_t *tw_qos_create(tw_topic_id id, tw_role role, dds_duration_t deadline_n
   dds_qset_reliability(qos, ti->reliability, TW_QOS_MAX_BLOCKING_NS);
   dds_qset_durability(qos, ti->durability);
   dds_qset_history(qos, ti->history, ti->depth);
-  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC,
-                      id == TW_TOPIC_ESTIMATE ? TW_QOS_ESTIMATE_LEASE_NS : TW_QOS_LIVELINESS_LEASE_NS);
+  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, lease_of(id));
   if (ti->deadline_ns != DDS_INFINITY)
     dds_qset_deadline(qos, deadline_ns > 0 ? deadline_ns : ti->deadline_ns);
   if (ti->durability == DDS_DURABILITY_TRANSIENT_LOCAL) {
@@ -80,7 +85,7 @@ dds_qos_t *tw_qos_create(tw_topic_id id, tw_role role, dds_duration_t deadline_n
 
 tw_endpoint_cfg tw_endpoint_default_cfg(void)
 {
-  tw_endpoint_cfg c = {0, 0, 0, NULL, NULL};
+  tw_endpoint_cfg c = {0, 0, 0, NULL, NULL, false};
   return c;
 }
 
@@ -113,6 +118,14 @@ static dds_qos_t *endpoint_qos(tw_topic_id id, tw_role role, const tw_endpoint_c
      * took a stalled plant's or twin's vehicles for gone and cleared their
      * alerts (the campaign's SIGSTOP runs). */
     dds_qset_writer_data_lifecycle(qos, false);
+  }
+  if (role == TW_ROLE_WRITER && cfg->manual_liveliness) {
+    /* Alive while the thread that writes asserts it (every write does), not
+     * while Cyclone's own threads run: a process whose writing thread hangs
+     * loses this writer after the same lease. The contract's readers request
+     * AUTOMATIC, which matches (requested kind <= offered: AUTOMATIC <
+     * MANUAL_BY_PARTICIPANT < MANUAL_BY_TOPIC; tests/dds/test_qos.c). */
+    dds_qset_liveliness(qos, DDS_LIVELINESS_MANUAL_BY_TOPIC, lease_of(id));
   }
   if (cfg->user_data != NULL)
     dds_qset_userdata(qos, cfg->user_data, strlen(cfg->user_data));

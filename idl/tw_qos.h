@@ -3,6 +3,8 @@
 #ifndef TW_QOS_H
 #define TW_QOS_H
 
+#include <stdbool.h>
+
 #include <dds/dds.h>
 
 #include "tiltwin.h"
@@ -72,6 +74,9 @@ typedef struct tw_endpoint_cfg {
                                     partition of the contract, others: the default one) */
   const char *const *partitions; /* npartitions names, wildcards allowed on one side */
   const char *user_data;         /* NUL-terminated USER_DATA of the endpoint; NULL: none */
+  bool manual_liveliness;        /* writers: liveliness MANUAL_BY_TOPIC (same lease), asserted
+                                    by the writing thread: every write, and dds_assert_liveliness
+                                    at least every lease / 4 when idle; readers: ignored */
 } tw_endpoint_cfg;
 
 /* Sets on qos (an endpoint's) the contract's partitions of topic id for

@@ -246,6 +246,71 @@ static void estimate_ownership(void **state)
   dds_delete(wr);
 }
 
+/* The reader's liveliness_changed counts of rd, waited for up to 2 s until
+ * alive_count is `alive`; returns the monotonic time it got there, ns. */
+static int64_t wait_alive_count(dds_entity_t rd, uint32_t alive)
+{
+  dds_liveliness_changed_status_t lv = {0};
+  for (int i = 0; i < 400; i++) {
+    assert_int_equal(dds_get_liveliness_changed_status(rd, &lv), DDS_RETCODE_OK);
+    if (lv.alive_count == alive)
+      break;
+    dds_sleepfor(DDS_MSECS(5));
+  }
+  assert_int_equal(lv.alive_count, alive);
+  return dds_time();
+}
+
+/* An estimate writer with manual liveliness (the twin's workers') is
+ * MANUAL_BY_TOPIC with the estimate lease and matches the contract's reader
+ * (which requests AUTOMATIC: requested kind <= offered). Asserted every
+ * quarter lease (an idle worker) it stays alive for three leases; left alone
+ * it is not alive one lease later; its next write makes it alive again
+ * (Cyclone 0.10.2 revives a lapsed writer with data, not with an assertion). */
+static void manual_estimate_writer(void **state)
+{
+  dds_entity_t pp = *(dds_entity_t *)*state;
+  tw_endpoint_cfg c = tw_endpoint_default_cfg();
+  tiltwin_TwinEstimate e = {.vehicle_id = 3, .seq = 1, .t_ns = 1};
+  dds_liveliness_changed_status_t lv;
+  dds_qos_t *q = dds_create_qos();
+  dds_liveliness_kind_t kind;
+  dds_duration_t lease;
+  c.strength = TW_QOS_STRENGTH_PRIMARY;
+  c.manual_liveliness = true;
+  dds_entity_t wr = tw_endpoint_create_cfg(pp, TW_TOPIC_ESTIMATE, TW_ROLE_WRITER, &c, NULL);
+  dds_entity_t rd = tw_endpoint_create(pp, TW_TOPIC_ESTIMATE, TW_ROLE_READER, 0, NULL);
+  assert_true(wr > 0 && rd > 0);
+  assert_int_equal(dds_get_qos(wr, q), 0);
+  assert_true(dds_qget_liveliness(q, &kind, &lease));
+  assert_int_equal(kind, DDS_LIVELINESS_MANUAL_BY_TOPIC);
+  assert_int_equal(lease, TW_QOS_ESTIMATE_LEASE_NS);
+  assert_int_equal(dds_get_qos(rd, q), 0);
+  assert_true(dds_qget_liveliness(q, &kind, &lease) && kind == DDS_LIVELINESS_AUTOMATIC);
+  dds_delete_qos(q);
+  assert_int_equal(wait_match(wr), 1);
+  assert_int_equal(dds_write(wr, &e), DDS_RETCODE_OK);
+  (void)wait_alive_count(rd, 1);
+  for (int i = 0; i < 12; i++) {
+    dds_sleepfor(TW_QOS_ESTIMATE_LEASE_NS / 4);
+    assert_int_equal(dds_assert_liveliness(wr), DDS_RETCODE_OK);
+  }
+  assert_int_equal(dds_get_liveliness_changed_status(rd, &lv), DDS_RETCODE_OK);
+  assert_int_equal(lv.alive_count, 1);
+  assert_int_equal(lv.not_alive_count, 0);
+  int64_t asserted = dds_time();
+  double lapsed = (double)(wait_alive_count(rd, 0) - asserted) * 1e-9;
+  printf("manual liveliness: not alive %.3f s after the last assertion (lease %.3f s)\n", lapsed,
+         (double)TW_QOS_ESTIMATE_LEASE_NS * 1e-9);
+  assert_true(lapsed >= 0.8 * (double)TW_QOS_ESTIMATE_LEASE_NS * 1e-9);
+  assert_true(lapsed <= 2.5 * (double)TW_QOS_ESTIMATE_LEASE_NS * 1e-9);
+  e.seq = 2;
+  assert_int_equal(dds_write(wr, &e), DDS_RETCODE_OK);
+  (void)wait_alive_count(rd, 1);
+  dds_delete(rd);
+  dds_delete(wr);
+}
+
 /* The instance state a reader is left with when the writer of a sample goes
  * away without disposing it. */
 static dds_instance_state_t state_after_writer_lost(dds_entity_t pp, tw_topic_id id, const void *sample)
@@ -302,6 +367,7 @@ int main(void)
     cmocka_unit_test(reader_and_writer_in_one_process_match),
     cmocka_unit_test(deadline_override_rule),
     cmocka_unit_test(estimate_ownership),
+    cmocka_unit_test(manual_estimate_writer),
     cmocka_unit_test(lost_writers_do_not_dispose),
   };
   int failed = cmocka_run_group_tests_name("tw_qos", pure, NULL, NULL);
