@@ -1,9 +1,11 @@
 /* tiltwin-twin: runs the analytic model on every vehicle's ChassisState as it
  * arrives and publishes a TwinEstimate for each (DDS glue around twt_engine).
  * With --threads N, N workers each serve the vehicles with id % N == their
- * index: own engine, own query conditions on the shared readers, one writer.
- * With --shard K/N it reads only its shard's vehicles, with --standby it is
- * the hot standby of that shard (twf_fleet.h, docs/twin.md "Fleets"). */
+ * index: own engine, own query conditions on the shared readers, own writer
+ * (alive while the worker runs). With --shard K/N it reads only its shard's
+ * vehicles, with --standby it is the hot standby of that shard (twf_fleet.h,
+ * docs/twin.md "Fleets"). */
+#define _GNU_SOURCE /* pthread_setname_np: the workers' names, for top -H, gdb and the hang test */
 #include <getopt.h>
 #include <pthread.h>
 #include <signal.h>
@@ -56,6 +58,8 @@ typedef struct worker {
   twh_hist latency;       /* s, take to estimate write (this worker's) */
   twh_hist snap_latency;
   uint64_t snap_write_failures;
+  dds_entity_t wr;        /* its own TwinEstimate writer (MANUAL_BY_TOPIC: alive while it runs) */
+  twf_alive alive;
   dds_entity_t ws, state_cond, cmd_cond;
   tiltwin_ChassisState states[BATCH];
   dds_sample_info_t infos[BATCH];
@@ -66,7 +70,7 @@ typedef struct worker {
 } worker;
 
 typedef struct twin {
-  dds_entity_t pp, state_rd, cmd_rd, est_wr, guard;
+  dds_entity_t pp, state_rd, cmd_rd, guard;
   twt_http *http;
   int nworkers;
   worker *w[MAX_WORKERS];
@@ -124,7 +128,8 @@ static void usage(FILE *f)
           "  unless given (* for all), port 0: any free one.\n"
           "--shard K/N: serve the vehicles with vehicle_id %% %u %% N == K (default: all).\n"
           "--standby: the shard's hot standby (lower ownership strength; its estimates take over\n"
-          "  when the primary's writer loses liveliness: dead or stopped for 0.2 s).\n"
+          "  when the primary's writer loses liveliness: dead or stopped, or the worker thread\n"
+          "  serving them hung, for 0.2 s).\n"
           "--warmup S: for S s after the start, compute but publish nothing (default 0).\n",
           tw_dds_usage(), MAX_WORKERS, TW_SHARD_BUCKETS);
 }
@@ -235,10 +240,12 @@ static void publish(worker *w, const tiltwin_ChassisState *s, int64_t taken_ns)
     return; /* rejected or unusable: counted by the engine */
   if (!twf_gate_pass(&w->gate, &w->est))
     return; /* warming up (the history grows, readers still have the standby), or a standby's new vehicle */
-  dds_return_t r = dds_write_ts(w->t->est_wr, &w->est, s->t_ns);
-  if (r == DDS_RETCODE_OK)
-    twh_hist_observe(&w->latency, (double)(mono_ns() - taken_ns) * 1e-9);
-  if (r != DDS_RETCODE_OK) {
+  dds_return_t r = dds_write_ts(w->wr, &w->est, s->t_ns);
+  if (r == DDS_RETCODE_OK) {
+    int64_t now = mono_ns();
+    twh_hist_observe(&w->latency, (double)(now - taken_ns) * 1e-9);
+    twf_alive_wrote(&w->alive, now);
+  } else {
     if (w->write_failures++ == 0)
       fprintf(stderr, "tiltwin-twin: writing TwinEstimate failed: %s (counted from now on)\n", dds_strretcode(r));
   }
@@ -255,7 +262,7 @@ static void vehicle_left(worker *w, uint32_t vehicle_id, dds_instance_state_t st
     return;
   memset(&key, 0, sizeof key);
   key.vehicle_id = vehicle_id;
-  dds_return_t rc = dds_dispose(w->t->est_wr, &key);
+  dds_return_t rc = dds_dispose(w->wr, &key);
   if (rc != DDS_RETCODE_OK && rc != DDS_RETCODE_PRECONDITION_NOT_MET)
     fprintf(stderr, "tiltwin-twin: disposing the estimate of vehicle %u: %s\n", vehicle_id, dds_strretcode(rc));
 }
@@ -268,7 +275,7 @@ static void estimate_evicted(void *user, uint32_t vehicle_id)
   tiltwin_TwinEstimate key;
   memset(&key, 0, sizeof key);
   key.vehicle_id = vehicle_id;
-  dds_return_t rc = dds_unregister_instance(w->t->est_wr, &key);
+  dds_return_t rc = dds_unregister_instance(w->wr, &key);
   if (rc != DDS_RETCODE_OK && rc != DDS_RETCODE_PRECONDITION_NOT_MET && rc != DDS_RETCODE_BAD_PARAMETER)
     fprintf(stderr, "tiltwin-twin: releasing the estimate of vehicle %u: %s\n", vehicle_id, dds_strretcode(rc));
 }
@@ -295,7 +302,7 @@ static void handle_states(worker *w)
     /* With Internal/WriteBatch in the configuration, the batch's estimates
      * leave in a few large messages here (far fewer syscalls under load);
      * without it, writes went out at once and this does nothing. */
-    dds_write_flush(w->t->est_wr);
+    dds_write_flush(w->wr);
   }
 }
 
@@ -308,8 +315,15 @@ static dds_entity_t part_condition(const twin *t, dds_entity_t rd, const dds_que
   return dds_create_querycondition(rd, DDS_ANY_STATE, filter[k]);
 }
 
-static int worker_setup(twin *t, worker *w)
+/* Worker w's writer, conditions and waitset. 0, or -1 (reported). */
+static int worker_setup(twin *t, worker *w, const twf_config *fleet)
 {
+  if ((w->wr = twf_estimate_writer_create(t->pp, fleet, w->index, stderr)) < 0) {
+    fprintf(stderr, "tiltwin-twin: cannot create worker %d's TwinEstimate writer: %s\n", w->index, /* e.g. Not Allowed By Security */
+            dds_strretcode(w->wr));
+    return -1;
+  }
+  twf_alive_init(&w->alive, w->wr, mono_ns());
   w->state_cond = part_condition(t, t->state_rd, state_filter, w->index);
   w->cmd_cond = part_condition(t, t->cmd_rd, cmd_filter, w->index);
   w->ws = dds_create_waitset(t->pp);
@@ -330,11 +344,10 @@ static int setup_dds(twin *t, const options *o)
   }
   t->state_rd = twf_state_reader_create(t->pp, &o->fleet);
   t->cmd_rd = tw_endpoint_create(t->pp, TW_TOPIC_COMMAND, TW_ROLE_READER, 0, NULL);
-  t->est_wr = twf_estimate_writer_create(t->pp, &o->fleet, stderr);
   t->guard = dds_create_guardcondition(t->pp);
-  if (t->state_rd < 0 || t->cmd_rd < 0 || t->est_wr < 0 || t->guard < 0) {
-    fprintf(stderr, "tiltwin-twin: cannot create DDS readers/writers: %s\n", /* e.g. Not Allowed By Security */
-            dds_strretcode(t->est_wr < 0 ? t->est_wr : t->state_rd < 0 ? t->state_rd : t->cmd_rd < 0 ? t->cmd_rd : t->guard));
+  if (t->state_rd < 0 || t->cmd_rd < 0 || t->guard < 0) {
+    fprintf(stderr, "tiltwin-twin: cannot create DDS readers: %s\n", /* e.g. Not Allowed By Security */
+            dds_strretcode(t->state_rd < 0 ? t->state_rd : t->cmd_rd < 0 ? t->cmd_rd : t->guard));
     return -1;
   }
   if (twf_watch_create(t->pp, &o->fleet, stderr, &t->watch) != 0) {
@@ -342,7 +355,7 @@ static int setup_dds(twin *t, const options *o)
     return -1;
   }
   for (int k = 0; k < t->nworkers; k++)
-    if (worker_setup(t, t->w[k]) != 0)
+    if (worker_setup(t, t->w[k], &o->fleet) != 0)
       return -1;
   stop_guard = t->guard;
   return 0;
@@ -365,12 +378,26 @@ static void snapshot_counters(worker *w)
   pthread_mutex_unlock(&w->lock);
 }
 
+/* Names the calling worker's thread "tw-workerK" (seen in /proc/PID/task/TID/comm). */
+static void name_thread(const worker *w)
+{
+  char name[16]; /* the kernel's limit, with the NUL */
+  int rc;
+  snprintf(name, sizeof name, "tw-worker%d", w->index);
+  if ((rc = pthread_setname_np(pthread_self(), name)) != 0)
+    fprintf(stderr, "tiltwin-twin: cannot name worker thread %d: %s\n", w->index, strerror(rc));
+}
+
 static void *worker_run(void *arg)
 {
   worker *w = arg;
+  name_thread(w);
   while (!atomic_load(&stop_flag)) {
-    (void)dds_waitset_wait(w->ws, NULL, 0, DDS_MSECS(100));
-    twf_gate_tick(&w->gate, mono_ns(), stderr, w->index);
+    /* round at least every TWF_ALIVE_EVERY_NS: an idle worker asserts its writer's liveliness */
+    (void)dds_waitset_wait(w->ws, NULL, 0, TWF_ALIVE_EVERY_NS);
+    int64_t now = mono_ns();
+    twf_gate_tick(&w->gate, now, stderr, w->index);
+    twf_alive_tick(&w->alive, now, stderr, w->index);
     /* the receive time of what is taken next, and the silent vehicles forgotten */
     (void)twt_engine_evict(w->engine, mono_ns(), estimate_evicted, w);
     handle_commands(w);
@@ -464,6 +491,9 @@ static int run(twin *t, const options *o)
       pthread_join(t->w[k]->thread, NULL);
     snapshot_counters(t->w[k]); /* the final counters (the thread is gone) */
     twf_gate_print(&t->w[k]->gate, k, stderr);
+    if (t->w[k]->alive.failures > 0)
+      fprintf(stderr, "tiltwin-twin: worker %d: %llu liveliness assertions failed\n", k,
+              (unsigned long long)t->w[k]->alive.failures);
   }
   return rc == 0 ? 0 : -1;
 }

@@ -30,7 +30,7 @@ dds_entity_t twf_state_reader_create(dds_entity_t pp, const twf_config *cfg)
   return tw_shard_reader_create(pp, TW_TOPIC_STATE, &cfg->shard, NULL, NULL);
 }
 
-dds_entity_t twf_estimate_writer_create(dds_entity_t pp, const twf_config *cfg, FILE *log)
+dds_entity_t twf_estimate_writer_create(dds_entity_t pp, const twf_config *cfg, int worker, FILE *log)
 {
   char ud[64];
   dds_guid_t g;
@@ -39,6 +39,7 @@ dds_entity_t twf_estimate_writer_create(dds_entity_t pp, const twf_config *cfg, 
   snprintf(ud, sizeof ud, USER_DATA_FMT, cfg->shard.index, cfg->shard.count, strength_of(cfg));
   c.strength = strength_of(cfg);
   c.user_data = ud;
+  c.manual_liveliness = true; /* alive while its worker runs (twf_alive_tick) */
   wr = tw_endpoint_create_cfg(pp, TW_TOPIC_ESTIMATE, TW_ROLE_WRITER, &c, NULL);
   if (wr < 0 || log == NULL || dds_get_guid(wr, &g) != DDS_RETCODE_OK)
     return wr;
@@ -47,11 +48,42 @@ dds_entity_t twf_estimate_writer_create(dds_entity_t pp, const twf_config *cfg, 
     fprintf(log, "tiltwin-twin: shard %u/%u", cfg->shard.index, cfg->shard.count);
   else
     fprintf(log, "tiltwin-twin: every vehicle (no --shard)");
-  fprintf(log, ", %s (ownership strength %d), estimate writer ", cfg->standby ? "standby" : "primary", c.strength);
+  fprintf(log, ", %s (ownership strength %d), worker %d's estimate writer ", cfg->standby ? "standby" : "primary",
+          c.strength, worker);
   for (int k = 0; k < 16; k++)
     fprintf(log, "%02x", g.v[k]);
   fprintf(log, "\n");
   return wr;
+}
+
+/* ------------------------------------------------------------ liveliness */
+
+void twf_alive_init(twf_alive *a, dds_entity_t wr, int64_t now_ns)
+{
+  a->wr = wr;
+  a->last_ns = now_ns;
+  a->failures = 0;
+}
+
+void twf_alive_wrote(twf_alive *a, int64_t now_ns)
+{
+  a->last_ns = now_ns;
+}
+
+void twf_alive_tick(twf_alive *a, int64_t now_ns, FILE *log, int worker)
+{
+  dds_return_t rc;
+  if (now_ns - a->last_ns < TWF_ALIVE_EVERY_NS)
+    return;
+  /* Cyclone 0.10.2 renews the lease of a writer still alive; one that has
+   * lapsed (after a hang) comes back with its next write, not with this. */
+  if ((rc = dds_assert_liveliness(a->wr)) == DDS_RETCODE_OK) {
+    a->last_ns = now_ns;
+    return;
+  }
+  if (a->failures++ == 0 && log != NULL)
+    fprintf(log, "tiltwin-twin: worker %d: asserting its estimate writer's liveliness failed: %s (counted from now on)\n",
+            worker, dds_strretcode(rc));
 }
 
 /* ------------------------------------------------------------ warm-up gate */
@@ -104,7 +136,8 @@ void twf_gate_print(const twf_gate *g, int worker, FILE *log)
 /* ------------------------------------------------------------ the watch */
 
 typedef struct peer {
-  dds_guid_t key;  /* the other twin's TwinEstimate writer */
+  dds_guid_t key;  /* one TwinEstimate writer of another twin (one per worker) */
+  dds_guid_t participant; /* that twin's participant */
   tw_shard shard;
   int32_t strength;
 } peer;
@@ -161,6 +194,14 @@ static peer *find_peer(twf_watch *w, const dds_guid_t *key)
 }
 
 /* The shard and strength a twin's writer announces; false for any other writer. */
+static bool has_participant(const twf_watch *w, const dds_guid_t *pp)
+{
+  for (size_t i = 0; i < w->n; i++)
+    if (memcmp(&w->peers[i].participant, pp, sizeof *pp) == 0)
+      return true;
+  return false;
+}
+
 static bool parse_twin(const dds_builtintopic_endpoint_t *ep, tw_shard *sh, int32_t *strength)
 {
   void *ud = NULL;
@@ -195,6 +236,7 @@ static void check_conflict(twf_watch *w, const peer *p)
 static void add_peer(twf_watch *w, const dds_builtintopic_endpoint_t *ep)
 {
   peer p;
+  bool known_twin;
   if (memcmp(&ep->participant_key, &w->self, sizeof w->self) == 0 || find_peer(w, &ep->key) != NULL ||
       !parse_twin(ep, &p.shard, &p.strength))
     return;
@@ -206,10 +248,14 @@ static void add_peer(twf_watch *w, const dds_builtintopic_endpoint_t *ep)
     w->peers = np;
     w->cap = cap;
   }
+  /* a twin's workers' writers announce the same shard and strength: judged once per twin */
+  known_twin = has_participant(w, &ep->participant_key);
   p.key = ep->key;
+  p.participant = ep->participant_key;
   w->peers[w->n++] = p;
   w->changed = true;
-  check_conflict(w, &p);
+  if (!known_twin)
+    check_conflict(w, &p);
 }
 
 static void drop_peer(twf_watch *w, const dds_guid_t *key)

@@ -14,6 +14,7 @@
 #include <dds/dds.h>
 
 #include "tiltwin.h"
+#include "tw_qos.h"
 #include "tw_shard.h"
 
 #define TWF_STANDBY_HOLD 20 /* estimates: 0.2 s (TW_QOS_ESTIMATE_LEASE_NS) of a vehicle at 100 Hz */
@@ -31,11 +32,37 @@ twf_config twf_default_config(void);
  * negative DDS return code. */
 dds_entity_t twf_state_reader_create(dds_entity_t pp, const twf_config *cfg);
 
-/* The TwinEstimate writer: ownership strength of the role, USER_DATA
- * "tiltwin-twin shard=K/N strength=S" for the other twins' watch; its shard,
- * role and GUID said in one line on log (may be NULL). Returns it, or a
- * negative DDS return code. */
-dds_entity_t twf_estimate_writer_create(dds_entity_t pp, const twf_config *cfg, FILE *log);
+/* Worker `worker`'s TwinEstimate writer: ownership strength of the role,
+ * USER_DATA "tiltwin-twin shard=K/N strength=S" for the other twins' watch,
+ * liveliness MANUAL_BY_TOPIC with the estimate lease (the worker keeps it
+ * alive: every write, twf_alive_tick); its shard, role, worker and GUID said
+ * in one line on log (may be NULL). Returns it, or a negative DDS return code. */
+dds_entity_t twf_estimate_writer_create(dds_entity_t pp, const twf_config *cfg, int worker, FILE *log);
+
+/* The liveliness of one worker's estimate writer (MANUAL_BY_TOPIC, the
+ * estimate lease): every write renews it; a worker that has neither written
+ * nor asserted for TWF_ALIVE_EVERY_NS asserts it, so an idle worker stays
+ * alive while a hung one loses its writer, and its vehicles go to the
+ * standby, one lease after its last write. The worker's loop must come
+ * round at least that often (its waitset's timeout). */
+#define TWF_ALIVE_EVERY_NS (TW_QOS_ESTIMATE_LEASE_NS / 4)
+
+typedef struct twf_alive {
+  dds_entity_t wr;   /* the worker's estimate writer */
+  int64_t last_ns;   /* monotonic time of its last write or assertion, ns */
+  uint64_t failures; /* dds_assert_liveliness calls that failed */
+} twf_alive;
+
+/* Starts keeping writer wr alive from monotonic now_ns (it was just made). */
+void twf_alive_init(twf_alive *a, dds_entity_t wr, int64_t now_ns);
+
+/* A write on the writer succeeded at monotonic now_ns (that renewed its lease). */
+void twf_alive_wrote(twf_alive *a, int64_t now_ns);
+
+/* Once per loop of the worker: dds_assert_liveliness when TWF_ALIVE_EVERY_NS
+ * has passed since the last write or assertion. A failure is counted and
+ * said on log (may be NULL) the first time only. */
+void twf_alive_tick(twf_alive *a, int64_t now_ns, FILE *log, int worker);
 
 /* The warm-up gate of one worker thread: closed for the warm-up after the
  * start, so a restarted primary takes its vehicles back from the standby
@@ -79,7 +106,8 @@ void twf_watch_destroy(twf_watch *w);
 
 /* Takes what discovery learnt since the last call and reports, once per
  * change: another twin at the same strength over vehicles of this shard
- * (two primaries, or two standbys), and, from settle_ns (monotonic) on,
+ * (two primaries, or two standbys; once per twin, whatever its number of
+ * workers' writers), and, from settle_ns (monotonic) on,
  * buckets no primary serves. now_ns: monotonic. */
 void twf_watch_poll(twf_watch *w, int64_t now_ns, int64_t settle_ns);
 
