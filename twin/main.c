@@ -56,6 +56,9 @@ typedef struct worker {
   uint64_t snap_skipped;
   size_t snap_active;
   twh_hist latency;       /* s, take to estimate write (this worker's) */
+  atomic_llong loop_ns;   /* monotonic time its loop last came round, ns (the main thread watches it) */
+  bool hung;              /* main thread only: seen not running for longer than the estimate lease */
+  int64_t hung_last_ns;   /* main thread only: loop_ns when it was seen hung */
   twh_hist snap_latency;
   uint64_t snap_write_failures;
   dds_entity_t wr;        /* its own TwinEstimate writer (MANUAL_BY_TOPIC: alive while it runs) */
@@ -76,6 +79,8 @@ typedef struct twin {
   worker *w[MAX_WORKERS];
   tw_shard shard;         /* the vehicles this twin serves */
   twf_watch *watch;       /* the other twins of the fleet */
+  int64_t checked_ns;     /* main thread: monotonic time it last looked at the workers, ns */
+  bool all_alive;         /* main thread: every worker ran within the lease at that look */
 } twin;
 
 static atomic_int stop_flag;
@@ -396,6 +401,7 @@ static void *worker_run(void *arg)
     /* round at least every TWF_ALIVE_EVERY_NS: an idle worker asserts its writer's liveliness */
     (void)dds_waitset_wait(w->ws, NULL, 0, TWF_ALIVE_EVERY_NS);
     int64_t now = mono_ns();
+    atomic_store(&w->loop_ns, now);
     twf_gate_tick(&w->gate, now, stderr, w->index);
     twf_alive_tick(&w->alive, now, stderr, w->index);
     /* the receive time of what is taken next, and the silent vehicles forgotten */
@@ -455,6 +461,42 @@ static int http_setup(twin *t, const twh_config *c)
   return 0;
 }
 
+/* The main thread's look at worker w at monotonic now: false when its loop
+ * has not come round for longer than the estimate lease (its writer has lost
+ * liveliness, readers have its vehicles from the standby); said on stderr
+ * once when seen, once when it runs again. */
+static bool worker_runs(worker *w, int64_t now)
+{
+  int64_t last = atomic_load(&w->loop_ns);
+  bool hung = now - last > TW_QOS_ESTIMATE_LEASE_NS;
+  if (hung && !w->hung) {
+    w->hung_last_ns = last;
+    fprintf(stderr, "tiltwin-twin: worker %d has not run for %.3f s (hung)\n", w->index, (double)(now - last) * 1e-9);
+  } else if (!hung && w->hung) {
+    fprintf(stderr, "tiltwin-twin: worker %d runs again (hung for %.3f s)\n", w->index,
+            (double)(last - w->hung_last_ns) * 1e-9);
+  }
+  w->hung = hung;
+  return !hung;
+}
+
+/* True while every worker ran its loop within the estimate lease: what
+ * systemd's watchdog is fed on. A look that comes over half a lease after
+ * the last one (the main thread itself was stopped or starved, so the
+ * workers' times say nothing yet) keeps the last verdict. */
+static bool workers_run(twin *t, int64_t now)
+{
+  bool all = true;
+  int64_t gap = now - t->checked_ns;
+  t->checked_ns = now;
+  if (gap > TW_QOS_ESTIMATE_LEASE_NS / 2)
+    return t->all_alive;
+  for (int k = 0; k < t->nworkers; k++)
+    all = worker_runs(t->w[k], now) && all;
+  t->all_alive = all;
+  return all;
+}
+
 /* Starts the workers, prints the counters every stats_every s, stops them
  * at a signal or after the duration. Returns 0, or -1 when a thread could
  * not be started. */
@@ -465,8 +507,11 @@ static int run(twin *t, const options *o)
   int64_t settle = mono_ns() + 2 * TW_QOS_LIVELINESS_LEASE_NS; /* the others have been discovered */
   twb_service svc;
   int rc = 0;
+  t->checked_ns = mono_ns();
+  t->all_alive = true;
   for (int k = 0; k < t->nworkers && rc == 0; k++) {
     twf_gate_init(&t->w[k]->gate, &o->fleet, mono_ns());
+    atomic_store(&t->w[k]->loop_ns, mono_ns());
     if ((rc = pthread_create(&t->w[k]->thread, NULL, worker_run, t->w[k])) != 0)
       fprintf(stderr, "tiltwin-twin: cannot start worker thread %d: %s\n", k, strerror(rc));
     t->w[k]->started = rc == 0;
@@ -477,7 +522,8 @@ static int run(twin *t, const options *o)
   while (rc == 0 && !atomic_load(&stop_flag) && dds_time() < end) {
     dds_sleepfor(DDS_MSECS(20));
     twf_watch_poll(t->watch, mono_ns(), settle);
-    twb_service_alive(&svc);
+    if (workers_run(t, mono_ns()))
+      twb_service_alive(&svc); /* not while a worker hangs: systemd restarts the twin */
     if (o->stats_every > 0 && dds_time() >= next_stats) {
       print_counters(t);
       next_stats += (dds_duration_t)(o->stats_every * 1e9);
