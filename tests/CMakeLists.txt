@@ -16,7 +16,7 @@ function(tiltwin_unit_test name src)
 endfunction()
 
 # One folder per area; each owns its CMakeLists.txt. fuzz (libFuzzer) only in a fuzz build.
-set(areas base http wire kin model twin plant dds monitor system security install service browser reproduce cli score topic campaign)
+set(areas lib base http wire kin model twin plant dds monitor system security install service browser reproduce cli score topic campaign)
 if(TILTWIN_FUZZ)
   list(APPEND areas fuzz)
 endif()
