@@ -18,11 +18,9 @@
 # primary has gone. Needs root (skips 77 otherwise);
 # every namespace is deleted and every process stopped on every exit path.
 . "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/fleet_lib.sh"
 [ "$(id -u)" = 0 ] || { echo "SKIP: needs root for ip netns (running as uid $(id -u))"; exit 77; }
 command -v ip >/dev/null 2>&1 || fail "running as root, but 'ip' is not installed (Debian package iproute2)"
-DEADLINE=0.2 # s, TW_QOS_ESTIMATE_DEADLINE_NS: the readers hand a vehicle over after it
-TAKEOVER_MIN=0.15 # s: sooner than the deadline (less a sample and margin) no reader lets the standby in
-TAKEOVER_MAX=0.4  # s: the deadline, the standby's next sample (10 ms) and a loaded machine's wake-ups
 
 id=$$
 NP=twfP$id NT=twfT$id NM=twfM$id
@@ -79,7 +77,6 @@ P1=$PROC_LAST
 sys_start s0 onT $TWIN --shard 0/2 --standby
 S0=$PROC_LAST
 wait_until 5 grep -q "alert ids continue" "$WORK/mon.err" || fail "monitor did not start"
-guid() { sed -n 's/.*estimate writer \([0-9a-f]*\)$/\1/p' "$WORK/$1.err"; }
 wait_until 5 grep -q "estimate writer" "$WORK/p0.err" "$WORK/p1.err" "$WORK/s0.err" || fail "the twins did not start"
 sleep 2.5 # discovery across the bridge; the watch settles (2 liveliness leases)
 sys_start plant onP "$SYS_PLANT" run "$SCEN/idle_flat.json" $FDDS --realtime --fleet 4 --duration 14 \
@@ -119,54 +116,25 @@ sleep 0.5
 proc_stop "$MON_PID" || fail "monitor exit status $?"
 for p in "$P1" "$S0"; do proc_stop "$p" || fail "twin $p exit status $?"; done
 
-G0=$(guid p0) G1=$(guid p1) GS=$(guid s0) G0B=$(guid p0b)
-# writers VEHICLE: the twins (by name) that vehicle's estimates came from, in
-# order, one word per change; and the gap (s) at each change.
-writers() {
-  awk -v v="$1" -v g0="$G0" -v g1="$G1" -v gs="$GS" -v g0b="$G0B" '
-    index($0, "\"topic\":\"estimate\"") && index($0, "\"vehicle\":" v ",") {
-      match($0, /"recv_ns":[0-9.e+]+/); t = substr($0, RSTART + 10, RLENGTH - 10) + 0
-      match($0, /"writer":"[0-9a-f?]+"/); w = substr($0, RSTART + 10, RLENGTH - 11)
-      n = w == g0 ? "P0" : w == g1 ? "P1" : w == gs ? "S0" : w == g0b ? "P0b" : "other"
-      if (n != last) { printf "%s%s", sep, n; if (last != "") printf "(%.3f)", (t - lt) / 1e9; sep = " " }
-      last = n; lt = t
-    }
-    index($0, "\"topic\":\"estimate\"") && index($0, "\"vehicle\":" v ",") { lt = t }
-    END { print "" }' "$REC"
-}
+NAMES="P0=$(twin_guid "$WORK/p0.err") P1=$(twin_guid "$WORK/p1.err") S0=$(twin_guid "$WORK/s0.err")"
+NAMES="$NAMES P0b=$(twin_guid "$WORK/p0b.err")"
 fail=0
 for v in 1 3; do
-  w=$(writers $v)
+  w=$(fleet_writers "$REC" $v $NAMES)
   echo "vehicle $v: $w"
   [ "$w" = P1 ] || { echo "FAIL: vehicle $v not served by shard 1 alone"; fail=1; }
+  fleet_check_never_stale "$REC" $v || fail=1
 done
 for v in 2 4; do
-  w=$(writers $v)
+  w=$(fleet_writers "$REC" $v $NAMES)
   echo "vehicle $v: $w"
-  plain=$(echo "$w" | sed 's/([0-9.]*)//g')
+  plain=$(fleet_plain "$w")
   [ "$plain" = "P0 S0 P0b S0 P0b S0" ] || { echo "FAIL: vehicle $v: writers '$plain', not P0 S0 P0b S0 P0b S0"; fail=1; }
   # the standby's takeovers after the SIGKILL and the SIGSTOP (not the SIGTERM's)
-  for hand in $(echo "$w" | tr ' ' '\n' | sed -n 's/^S0(\([0-9.]*\))$/\1/p' | head -n 2); do
-    ge "$hand" "$TAKEOVER_MIN" && ge "$TAKEOVER_MAX" "$hand" ||
-      { echo "FAIL: vehicle $v: the standby took over after $hand s, not $TAKEOVER_MIN..$TAKEOVER_MAX"; fail=1; }
-  done
-  # every STALE_TWIN raised for it clears (with the standby's first estimate)
-  r=$(count_alerts "$REC" --kind STALE_TWIN --state RAISED --vehicle $v)
-  c=$(count_alerts "$REC" --kind STALE_TWIN --state CLEARED --vehicle $v)
-  echo "vehicle $v: $r STALE_TWIN raised, $c cleared"
-  [ "$r" = "$c" ] || { echo "FAIL: vehicle $v: $r STALE_TWIN raised, only $c cleared"; fail=1; }
-  gap=$("$SYS_CHECK" gap "$REC" estimate $v)
-  ge "$TAKEOVER_MAX" "$gap" || { echo "FAIL: vehicle $v: estimates stopped for $gap s"; fail=1; }
+  fleet_check_takeovers $v "$w" S0 2 || fail=1
+  fleet_check_stale_cleared "$REC" $v || fail=1
 done
-for v in 1 3; do
-  n=$(count_alerts "$REC" --kind STALE_TWIN --state RAISED --vehicle $v)
-  [ "$n" -eq 0 ] || { echo "FAIL: $n STALE_TWIN for vehicle $v, whose twin never stopped"; fail=1; }
-done
-# one estimate per state: the same (vehicle, state_seq) from two twins
-dups=$(awk 'index($0, "\"topic\":\"estimate\"") {
-    match($0, /"vehicle":[0-9]+/); v = substr($0, RSTART + 10, RLENGTH - 10)
-    match($0, /"state_seq":[0-9]+/); s = substr($0, RSTART + 12, RLENGTH - 12)
-    if (seen[v " " s]++) d++ } END { print d + 0 }' "$REC")
+dups=$(fleet_doubled "$REC")
 # A take-back can deliver one state's estimate from both twins (the
 # standby's came first, the primary's wins by strength; docs/twin.md): at
 # most one per vehicle of shard 0 per take-back (2).
