@@ -54,3 +54,6 @@ tiltwin_system_test(system_validate_tilt_table test_validate.sh 150 tilt_table)
 # Fleets: two twin shards and a hot standby on three hosts (network namespaces; root, else it skips).
 tiltwin_system_test(system_fleet_netns test_fleet_netns.sh 90)
 set_tests_properties(system_fleet_netns PROPERTIES SKIP_RETURN_CODE 77)
+# One worker thread of the primary hung (ptrace; skips where that is not permitted): its vehicles fail over alone.
+tiltwin_system_test(system_fleet_hang test_fleet_hang.sh 60 $<TARGET_FILE:tw_threadstop> $<TARGET_FILE:notify_listen>)
+set_tests_properties(system_fleet_hang PROPERTIES SKIP_RETURN_CODE 77)
