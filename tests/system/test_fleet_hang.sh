@@ -11,9 +11,10 @@
 # along. Every STALE_TWIN raised (the monitor's, at the lease that hands 2
 # and 4 over) clears; none for 1 and 3; estimates delivered twice for one
 # state at most one per vehicle and take-back. The primary says once that
-# worker 0 hangs and once that it runs again, no twin reports a shard
-# configuration error, and systemd's watchdog (a notify_listen socket)
-# gets no ping while the worker hangs and gets them again after.
+# worker 0 hangs and once that it runs again, and systemd's watchdog (a
+# notify_listen socket) gets no ping while the worker hangs and gets them
+# again after. No twin takes its own writers for another's; a second primary
+# started at the end is reported once by each of the two.
 # Skips (77) where ptrace is not permitted.
 # usage (ctest): test_fleet_hang.sh TW_THREADSTOP NOTIFY_LISTEN
 . "$(dirname "$0")/lib.sh"
@@ -67,6 +68,15 @@ echo "worker 0 resumed"
 resumed() { [ "$(pings)" -gt "$n2" ]; }
 wait_until 2 resumed || fail "no watchdog ping within 2 s after worker 0 resumed"
 proc_wait "$PLANT" 20 || fail "plant failed (status $?)"
+# a configuration error: a second primary, with two workers too (in its
+# warm-up all along: it is there to be reported, not to win vehicles by GUID);
+# each of the two reports the other once, whatever its number of writers
+sys_start dup "$SYS_TWIN" $DDS --threads 2 --warmup 10
+DUP=$PROC_LAST
+wait_until 5 grep -q "shard configuration error" "$WORK/dup.err" || fail "the second primary did not report the first"
+wait_until 5 grep -q "shard configuration error" "$WORK/p.err" || fail "the primary did not report the second primary"
+sleep 0.5
+proc_stop "$DUP" || fail "the second primary's exit status $?"
 sleep 0.5
 proc_stop "$MON_PID" || fail "monitor exit status $?"
 proc_stop "$P" || fail "primary exit status $?"
@@ -76,8 +86,11 @@ fail=0
 echo "watchdog pings before the hang: $n0; while worker 0 hung: $((n2 - n1)) in 1 s"
 [ "$n0" -ge 5 ] || { echo "FAIL: only $n0 watchdog pings in the 2.5 s before the hang (every 0.2 s)"; fail=1; }
 [ "$n2" = "$n1" ] || { echo "FAIL: $((n2 - n1)) watchdog pings while worker 0 hung"; fail=1; }
-for f in p s; do
-  ! grep -q "shard configuration error" "$WORK/$f.err" || { echo "FAIL: $f: $(grep -m1 "configuration error" "$WORK/$f.err")"; fail=1; }
+! grep -q "shard configuration error" "$WORK/s.err" || { echo "FAIL: the standby reported a configuration error"; fail=1; }
+for f in p dup; do
+  n=$(grep -c "shard configuration error" "$WORK/$f.err")
+  echo "$f: $n shard configuration error(s) reported"
+  [ "$n" = 1 ] || { echo "FAIL: $f reported $n shard configuration errors, not 1 (one other twin)"; fail=1; }
 done
 grep "worker . has not run\|worker . runs again" "$WORK/p.err"
 [ "$(grep -c "worker 0 has not run for .* s (hung)" "$WORK/p.err")" = 1 ] ||
