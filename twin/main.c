@@ -56,9 +56,6 @@ typedef struct worker {
   uint64_t snap_skipped;
   size_t snap_active;
   twh_hist latency;       /* s, take to estimate write (this worker's) */
-  atomic_llong loop_ns;   /* monotonic time its loop last came round, ns (the main thread watches it) */
-  bool hung;              /* main thread only: seen not running for longer than the estimate lease */
-  int64_t hung_last_ns;   /* main thread only: loop_ns when it was seen hung */
   twh_hist snap_latency;
   uint64_t snap_write_failures;
   dds_entity_t wr;        /* its own TwinEstimate writer (MANUAL_BY_TOPIC: alive while it runs) */
@@ -70,6 +67,9 @@ typedef struct worker {
   tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
   uint64_t write_failures;
   twf_gate gate;          /* quiet for --warmup after the start */
+  atomic_llong loop_ns;   /* monotonic time its loop last came round, ns (the main thread watches it) */
+  bool hung;              /* main thread only: seen not running for longer than the estimate lease */
+  int64_t hung_last_ns;   /* main thread only: loop_ns when it was seen hung */
 } worker;
 
 typedef struct twin {
@@ -324,8 +324,8 @@ static dds_entity_t part_condition(const twin *t, dds_entity_t rd, const dds_que
 static int worker_setup(twin *t, worker *w, const twf_config *fleet)
 {
   if ((w->wr = twf_estimate_writer_create(t->pp, fleet, w->index, stderr)) < 0) {
-    fprintf(stderr, "tiltwin-twin: cannot create worker %d's TwinEstimate writer: %s\n", w->index, /* e.g. Not Allowed By Security */
-            dds_strretcode(w->wr));
+    fprintf(stderr, "tiltwin-twin: cannot create worker %d's TwinEstimate writer: %s\n", w->index,
+            dds_strretcode(w->wr)); /* e.g. Not Allowed By Security */
     return -1;
   }
   twf_alive_init(&w->alive, w->wr, mono_ns());

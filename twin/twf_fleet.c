@@ -82,8 +82,8 @@ void twf_alive_tick(twf_alive *a, int64_t now_ns, FILE *log, int worker)
     return;
   }
   if (a->failures++ == 0 && log != NULL)
-    fprintf(log, "tiltwin-twin: worker %d: asserting its estimate writer's liveliness failed: %s (counted from now on)\n",
-            worker, dds_strretcode(rc));
+    fprintf(log, "tiltwin-twin: worker %d: asserting its estimate writer's liveliness failed: %s (counted from now "
+                 "on)\n", worker, dds_strretcode(rc));
 }
 
 /* ------------------------------------------------------------ warm-up gate */
@@ -193,7 +193,7 @@ static peer *find_peer(twf_watch *w, const dds_guid_t *key)
   return NULL;
 }
 
-/* The shard and strength a twin's writer announces; false for any other writer. */
+/* True when a writer of the twin with participant GUID pp is known already. */
 static bool has_participant(const twf_watch *w, const dds_guid_t *pp)
 {
   for (size_t i = 0; i < w->n; i++)
@@ -202,6 +202,7 @@ static bool has_participant(const twf_watch *w, const dds_guid_t *pp)
   return false;
 }
 
+/* The shard and strength a twin's writer announces; false for any other writer. */
 static bool parse_twin(const dds_builtintopic_endpoint_t *ep, tw_shard *sh, int32_t *strength)
 {
   void *ud = NULL;
