@@ -134,12 +134,14 @@ int main(int argc, char **argv)
   double secs;
   char task[64];
   int rc;
-  if (argc != 4 || twb_cli_whole(PROG, "PID", argv[1], 1, 4194304, &pid) != 0 ||
-      twb_cli_whole(PROG, "TID", argv[2], 1, 4194304, &tid) != 0 ||
-      twb_cli_number(PROG, "SECONDS", argv[3], 0.01, 60.0, &secs) != 0) {
+  if (argc != 4) {
     fprintf(stderr, "usage: " PROG " PID TID SECONDS (stops thread TID of process PID for 0.01..60 s)\n");
     return 2;
   }
+  if (twb_cli_whole(PROG, "PID", argv[1], 1, 4194304, &pid) != 0 ||
+      twb_cli_whole(PROG, "TID", argv[2], 1, 4194304, &tid) != 0 ||
+      twb_cli_number(PROG, "SECONDS", argv[3], 0.01, 60.0, &secs) != 0)
+    return 2; /* said by twb_cli */
   snprintf(task, sizeof task, "/proc/%lld/task/%lld", pid, tid);
   if (access(task, F_OK) != 0) {
     fprintf(stderr, PROG ": process %lld has no thread %lld (%s: %s)\n", pid, tid, task, strerror(errno));

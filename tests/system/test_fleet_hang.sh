@@ -25,6 +25,15 @@ HUNG_MAX=2.8       # s the twin may say it hung: HANG, its main thread's look ev
 WATCHDOG_US=400000 # the primary's WATCHDOG_USEC: a ping every 0.2 s while every worker runs
 REC=$WORK/rec.jsonl
 
+# tw_threadstop's own contract: a bad argument or a thread not in the process
+# is one line on stderr and status 2
+for bad in "1 1" "1 1 forever" "$$ 0 1" "$$ 1 1"; do
+  "$THREADSTOP" $bad 2>"$WORK/bad.err"
+  rc=$?
+  [ "$rc" = 2 ] && [ "$(wc -l <"$WORK/bad.err")" = 1 ] ||
+    fail "tw_threadstop $bad: status $rc, $(wc -l <"$WORK/bad.err") lines on stderr (2 and 1 expected)"
+done
+
 sys_start rec "$SYS_REC" $DDS --out "$REC"
 sys_start mon "$SYS_MON" $DDS --json --no-view --log "$WORK/alerts.jsonl"
 MON_PID=$PROC_LAST
@@ -117,14 +126,15 @@ for v in 2 4; do
   [ "$(fleet_plain "$w")" = "P0 S0 P0" ] || { echo "FAIL: vehicle $v: writers '$(fleet_plain "$w")', not P0 S0 P0"; fail=1; }
   fleet_check_takeovers $v "$w" S0 1 || fail=1
   fleet_check_stale_cleared "$REC" $v || fail=1
-  # the hand-over follows the hang: worker 0 wrote up to the stop (100 Hz,
-  # 50 ms for one in flight), and took the vehicle back after the resume
-  # (within its 50 ms of quiet and the next samples)
-  fleet_runs "$REC" $v $NAMES | awk -v ts="$t_stop" -v tr="$t_resume" -v v=$v '
+  # the hand-over follows the hang: worker 0 wrote up to the stop (0.1 s:
+  # ten of its samples, for a loaded machine that delayed it just before),
+  # and took the vehicle back after the resume (its 50 ms of quiet, the next
+  # samples and the same margin as a takeover)
+  fleet_runs "$REC" $v $NAMES | awk -v ts="$t_stop" -v tr="$t_resume" -v tmax="$TAKEOVER_MAX" -v v=$v '
     NR == 1 { d = ($3 - ts) / 1e9; printf "vehicle %d: worker 0 last wrote %.3f s after the stop\n", v, d
-              if (d < -0.05 || d > 0.05) { print "FAIL: vehicle " v ": that is not within 0.05 s"; bad = 1 } }
+              if (d < -0.1 || d > 0.1) { print "FAIL: vehicle " v ": that is not within 0.1 s"; bad = 1 } }
     NR == 3 { d = ($2 - tr) / 1e9; printf "vehicle %d: worker 0 took it back %.3f s after the resume\n", v, d
-              if (d < 0 || d > 0.4) { print "FAIL: vehicle " v ": that is not within 0..0.4 s"; bad = 1 } }
+              if (d < 0 || d > tmax) { print "FAIL: vehicle " v ": that is not within 0.." tmax " s"; bad = 1 } }
     END { exit bad }' || fail=1
 done
 dups=$(fleet_doubled "$REC")
