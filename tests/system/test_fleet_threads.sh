@@ -5,7 +5,7 @@
 # (steering commands), vehicle 3 idles. Every vehicle gets its estimates
 # from its own worker; a TIP_IMMINENT for vehicle 2 is active when its CoM
 # crosses the tilt axis, raised 0.2 to 2 s before (lib.sh); no vehicle goes
-# STALE_TWIN; the twin skips at most 1 %.
+# STALE_TWIN; the twin skips at most 5 %.
 . "$(dirname "$0")/lib.sh"
 
 D=$SYS_SRC/config/scenarios/demo
@@ -24,10 +24,13 @@ done
 twin=$(tail -n 1 "$WORK/twin.err")
 echo "twin: $twin"
 # a loaded machine can delay a worker past a vehicle's next sample (keep-last
-# 1 overwrites it): allow 1 % of the samples
+# 1 overwrites it; the twin estimates the newest): allow 5 % of the samples
+# (1.5 % seen under the sanitizers beside other tests on two cores); what
+# must not happen, a vehicle without estimates for the stale limit, is the
+# STALE_TWIN check below
 get_counter samples "$WORK/twin.err" samples
 get_counter skipped "$WORK/twin.err" skipped
-[ "$((skipped * 100))" -le "$samples" ] || fail "the twin skipped $skipped of $samples samples, more than 1 %"
+[ "$((skipped * 20))" -le "$samples" ] || fail "the twin skipped $skipped of $samples samples, more than 5 %"
 N=$(count_alerts "$WORK/mon.out" --kind STALE_TWIN --state RAISED)
 [ "$N" -eq 0 ] || fail "$N STALE_TWIN alerts"
 "$SYS_CHECK" lead "$WORK/fleet.plant.jsonl" "$WORK/mon.out" 2 "$LEAD_MIN_S" "$LEAD_MAX_S" ||

@@ -121,7 +121,10 @@ get_counter model_errors "$T" model_errors
 set -- $(grep '^flood ' "$WORK/flood.out")
 [ "$#" -eq 6 ] || fail "sys_garbage flood printed no flood line"
 SENT=$3 GOT_RATE=$4 W0=$5 W1=$6
-within "the flood's rate (bad samples/s; the test is of $RATE/s)" "$GOT_RATE" $((RATE * 9 / 10)) $((RATE * 11 / 10))
+# at least half the rate: under the sanitizers, beside other tests on two
+# cores, sys_garbage itself reached 6700-8800 of the 10 000/s (still 70 times
+# a vehicle's rate, which is what the flood is to be)
+within "the flood's rate (bad samples/s; the test is of $RATE/s)" "$GOT_RATE" $((RATE / 2)) $((RATE * 11 / 10))
 for k in rejected skipped; do
   get_counter "${k}0" "$T" "$k"
   get_counter "${k}1" "$WORK/twin.err" "$k"
