@@ -104,17 +104,21 @@ static void run_named(const char *dir, const char *name, tws_result *r)
 }
 
 /* Issue 12's bar for nominal driving, on every shipped scenario with tyres
- * that grip and no fault: no DIVERGENCE, no TIP_IMMINENT, and the loaded
- * wheels as the truth's on at least 90 % of the samples; faults that do not
- * endanger the machine raise nothing; and the faults the system tests detect
- * by DIVERGENCE still raise it. */
+ * that grip and no fault, and on two runs of nominal.json where the machine
+ * rides on two wheels (tests/score/data: docs/twin.md, the stance tilt above
+ * the ground; their true margin runs low enough for a TIP_WARNING, which is
+ * right): no DIVERGENCE, no TIP_IMMINENT, and the loaded wheels as the
+ * truth's on at least 90 % of the samples; faults that do not endanger the
+ * machine raise nothing; and the faults the system tests detect by
+ * DIVERGENCE still raise it. */
 static void test_nominal_is_quiet(void **state)
 {
   (void)state;
   static const char *const nominal[] = {
     "paper_obstacle",     "paper_tilt_lift",  "paper_tilt_shorten", "paper_other_lift",
     "paper_other_shorten", "paper_steer_toward", "paper_steer_away",  "rough_ground",
-    "drive_flat",         "side_slope",       "demo/obstacle",      "demo/idle"};
+    "drive_flat",         "side_slope",       "demo/obstacle",      "demo/idle",
+    "../../tests/score/data/rough_slope_two_wheels", "../../tests/score/data/rough_stones_diagonal"};
   for (size_t i = 0; i < sizeof nominal / sizeof nominal[0]; i++) {
     tws_result r;
     run_named(SCEN, nominal[i], &r);
@@ -125,17 +129,6 @@ static void test_nominal_is_quiet(void **state)
     assert_int_equal(v->raised[tiltwin_ALERT_DIVERGENCE], 0);
     assert_int_equal(v->raised[tiltwin_ALERT_TIP_IMMINENT], 0);
     assert_true(tws_loaded_share(v) >= 0.9);
-    tws_result_free(&r);
-  }
-  /* rough ground from nominal.json where the machine rides on two wheels
-   * (docs/twin.md: the stance tilt above the ground); its true margin runs
-   * low enough for a TIP_WARNING, which is right */
-  static const char *const rough[] = {"rough_slope_two_wheels", "rough_stones_diagonal"};
-  for (size_t i = 0; i < sizeof rough / sizeof rough[0]; i++) {
-    tws_result r;
-    run_named(TILTWIN_SOURCE_DIR "/tests/score/data", rough[i], &r);
-    assert_int_equal(r.v[0].raised[tiltwin_ALERT_DIVERGENCE], 0);
-    assert_int_equal(r.v[0].raised[tiltwin_ALERT_TIP_IMMINENT], 0);
     tws_result_free(&r);
   }
   /* a leg collapse or a puncture on level ground: the machine rocks onto
