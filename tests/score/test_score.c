@@ -42,6 +42,24 @@ static void test_idle_is_quiet(void **state)
   assert_true(v->compared > 100);
   assert_double_equal(tws_loaded_share(v), 1.0, 0.0);
   assert_true(tws_margin_rms(v) < 1e-3);
+  assert_double_equal(tws_margin_rms_same(v), tws_margin_rms(v), 0.0); /* every sample has the same wheels */
+  tws_result_free(&r);
+}
+
+/* The static margin's error split by the loaded wheels (docs/twin.md): on
+ * the paper's obstacle the few samples with a wheel classed otherwise than
+ * the truth (a load between the two contact thresholds) make most of the
+ * rms; where the wheels agree it is the polygon's own error, under 0.1 m. */
+static void test_margin_error_split(void **state)
+{
+  (void)state;
+  const char *p[] = {SCEN "paper_obstacle.json"};
+  tws_result r;
+  run(p, 1, &r);
+  const tws_vehicle *v = &r.v[0];
+  assert_true(v->margin_same_n < v->margin_n && v->margin_same_n > v->margin_n * 9 / 10);
+  assert_true(tws_margin_rms_same(v) > 0.0 && tws_margin_rms_same(v) < 0.1);
+  assert_true(tws_margin_rms(v) > 2.0 * tws_margin_rms_same(v));
   tws_result_free(&r);
 }
 
@@ -170,6 +188,7 @@ int main(void)
     cmocka_unit_test(test_slope_tips),
     cmocka_unit_test(test_tilt_table_lead),
     cmocka_unit_test(test_nominal_is_quiet),
+    cmocka_unit_test(test_margin_error_split),
     cmocka_unit_test(test_bad_file),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

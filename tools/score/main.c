@@ -88,6 +88,7 @@ static int print_json(const tws_vehicle *v)
   add_num(o, "loaded_same_share", tws_loaded_share(v));
   add_num(o, "margin_rms_m", tws_margin_rms(v));
   add_num(o, "margin_max_m", v->margin_n ? v->margin_max : NAN);
+  add_num(o, "margin_rms_same_wheels_m", tws_margin_rms_same(v));
   cJSON_AddNumberToObject(o, "compared", (double)v->compared);
   if ((s = cJSON_PrintUnformatted(o)) == NULL) {
     cJSON_Delete(o);
@@ -112,8 +113,9 @@ static void print_text(const tws_vehicle *v)
            tws_true_ttt(v), tws_lead(v));
   else
     printf("no tip-over, largest tilt %.2f deg\n  ", v->peak_tilt * 57.29577951308232);
-  printf("same loaded wheels %.1f %% of %llu samples; static margin error rms %.4f m, max %.4f m\n",
-         100.0 * tws_loaded_share(v), (unsigned long long)v->compared, tws_margin_rms(v),
+  printf("same loaded wheels %.1f %% of %llu samples; static margin error rms %.4f m (%.4f m where the loaded\n"
+         "  wheels are the same), max %.4f m\n",
+         100.0 * tws_loaded_share(v), (unsigned long long)v->compared, tws_margin_rms(v), tws_margin_rms_same(v),
          v->margin_n ? v->margin_max : NAN);
 }
 

@@ -121,6 +121,8 @@ static void compare(tws_vehicle *s, const tiltwin_TwinEstimate *e, const tiltwin
     s->margin_n++;
     s->margin_sumsq += d * d;
     s->margin_max = fmax(s->margin_max, fabs(d));
+    s->margin_same_n += (uint64_t)same;
+    s->margin_same_sumsq += same ? d * d : 0.0;
   }
 }
 
@@ -389,6 +391,11 @@ double tws_true_ttt(const tws_vehicle *v)
 double tws_margin_rms(const tws_vehicle *v)
 {
   return v->margin_n ? sqrt(v->margin_sumsq / (double)v->margin_n) : NAN;
+}
+
+double tws_margin_rms_same(const tws_vehicle *v)
+{
+  return v->margin_same_n ? sqrt(v->margin_same_sumsq / (double)v->margin_same_n) : NAN;
 }
 
 double tws_loaded_share(const tws_vehicle *v)

@@ -32,6 +32,9 @@ typedef struct tws_vehicle {
   uint64_t margin_n;       /* ... whose static margins are both finite */
   double margin_sumsq;     /* m^2, sum of squared static margin errors (twin - truth) */
   double margin_max;       /* m, largest |error| */
+  uint64_t margin_same_n;  /* ... of them with the same loaded wheels as the truth */
+  double margin_same_sumsq; /* m^2, their sum of squared errors: the polygon's own error, not the
+                               jump of a wheel classed differently near a contact threshold */
   uint32_t fault_bits;     /* every PlantTruth.active_faults bit seen (bit k: fault kind k) */
   double fault_start_t;    /* s, the first sample with a fault active; NaN: none */
   double fault_end_t;      /* s, the first sample after it with none active; NaN: active to the end */
@@ -99,6 +102,10 @@ double tws_lead(const tws_vehicle *v);
 double tws_after_inevitable(const tws_vehicle *v);
 double tws_true_ttt(const tws_vehicle *v);
 double tws_margin_rms(const tws_vehicle *v);
+
+/* The rms over the samples with the same loaded wheels as the truth; NaN
+ * when there are none. */
+double tws_margin_rms_same(const tws_vehicle *v);
 double tws_loaded_share(const tws_vehicle *v);
 
 #endif
