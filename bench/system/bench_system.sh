@@ -18,6 +18,8 @@
 #   3. alert latency: tiltwin-twin + tiltwin-monitor, tw_loadgen replays the
 #      slope_tipover states ALERT_RUNS times; again with the monitor's alert
 #      log on tmpfs (/dev/shm) to show what its fsync costs;
+#      and one fsync'ed append alone where each alert log lives, the disk
+#      idle between appends as between alerts (tw_fsync_probe);
 #   4. ddsperf again; then the table of medians (tw_benchreport);
 #   5. the twin's engine alone on the same load, without DDS (tw_engine_replay):
 #      the per-sample cost that bounds the fleet one core can serve;
@@ -52,7 +54,8 @@ MON=$BUILD/monitor/tiltwin-monitor
 LOADGEN=$BUILD/bench/system/tw_loadgen
 REPORT=$BUILD/bench/system/tw_benchreport
 REPLAY=$BUILD/bench/system/tw_engine_replay
-for exe in "$PLANT" "$TWIN" "$MON" "$LOADGEN" "$REPORT" "$REPLAY"; do
+FSYNC=$BUILD/bench/system/tw_fsync_probe
+for exe in "$PLANT" "$TWIN" "$MON" "$LOADGEN" "$REPORT" "$REPLAY" "$FSYNC"; do
   [ -x "$exe" ] || { echo "bench_system: $exe: not built" >&2; exit 2; }
 done
 command -v ddsperf >/dev/null || { echo "bench_system: ddsperf not found (Debian package cyclonedds-tools)" >&2; exit 2; }
@@ -232,6 +235,14 @@ alert_runs() {
   fi
 }
 
+# fsync_probe LABEL DIR: one fsync'ed alert-sized append in DIR, the disk idle
+# 0.7 s before each as between two alerts (tw_fsync_probe, 10 of them), alone,
+# for the alert goal of issue 17; one JSON line with the alert group's LABEL.
+fsync_probe() {
+  p=$("$FSYNC" "$2" 10 700) || { echo "bench_system: tw_fsync_probe in $2 failed" >&2; return; }
+  echo "$p" | sed "s|^{|{\"kind\":\"fsync\",\"log\":\"$1\",|" >>"$RESULTS"
+}
+
 printf '{"kind":"machine","cores":%s,"load_start":"%s"}\n' "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
 echo "bench_system: recording plant states" >&2
 record paper_obstacle
@@ -264,11 +275,13 @@ if [ "$ONLY" = fleet ]; then
 fi
 echo "bench_system: alert latency, $ALERT_RUNS tip-overs" >&2
 alert_runs disk "$OUT" "disk ($OUT)"
+fsync_probe "disk ($OUT)" "$OUT"
 # The same with the log on tmpfs, where fsync costs next to nothing: the
 # difference is what the monitor's durable log costs.
 if [ -d /dev/shm ] && [ -w /dev/shm ]; then
   echo "bench_system: alert latency, alert log on tmpfs" >&2
   alert_runs tmpfs /dev/shm "tmpfs (/dev/shm)"
+  fsync_probe "tmpfs (/dev/shm)" /dev/shm
 fi
 echo "bench_system: ddsperf round trip again" >&2
 ddsperf_ping after listener

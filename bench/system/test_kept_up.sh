@@ -56,4 +56,13 @@ sed -e 's/"vehicles":10,"run":1,/"vehicles":10,"run":1,"twin_rss_kib":20000,/' \
   -e 's/"vehicles":60,"run":1,/"vehicles":60,"run":1,"twin_rss_kib":20500,/' "$R" >"$WORK/rss.jsonl"
 "$REPORT" table "$WORK/rss.jsonl" | grep -q "20000 KiB at 10 vehicles, 20500 KiB at 60: 10.0 KiB per vehicle" ||
   { echo "FAIL: memory per vehicle:"; "$REPORT" table "$WORK/rss.jsonl" | grep "memory"; fail=1; }
+# the alert goal: TIP_IMMINENT's median <= its estimate's + one fsync alone + two ddsperf round trips
+goal() { # goal FSYNC_US EXPECTED
+  printf '{"kind":"alert","log":"disk (x)","runs":3,"kinds":[{"kind":1,"lat_us":[1100,1200,1141],"est_lat_us":[350,360,370],"compute_us":[90]}]}\n' >"$WORK/ag.jsonl"
+  printf '{"kind":"fsync","log":"disk (x)","n":10,"gap_ms":700,"p50_us":%s,"max_us":900}\n{"kind":"ddsperf","mode":"listener","rate":"max","size":320,"p50_us":15,"p99_us":30}\n' "$1" >>"$WORK/ag.jsonl"
+  "$REPORT" table "$WORK/ag.jsonl" | grep -q "= $3 us: $2\$" && echo "ok: alert goal with a $1 us fsync: $2" ||
+    { echo "FAIL: alert goal with a $1 us fsync:"; "$REPORT" table "$WORK/ag.jsonl" | grep -A1 "alone"; fail=1; }
+}
+goal 700 "goal NOT met" 1090.0 # 1141 > 360 + 700 + 30
+goal 800 "goal met" 1190.0     # 1141 <= 360 + 800 + 30
 exit $fail

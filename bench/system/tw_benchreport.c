@@ -50,6 +50,7 @@ typedef struct alert_group {
   /* us, one per run that raised the kind: state -> alert, state -> estimate, twin's compute */
   double lat[NKINDS][MAX_RUNS], est[NKINDS][MAX_RUNS], comp[NKINDS][MAX_RUNS];
   size_t nlat[NKINDS], nest[NKINDS], ncomp[NKINDS];
+  double fsync_us; /* us, one fsync'ed append where the alert log lives, alone (median; NAN: not measured) */
 } alert_group;
 
 /* Everything the table needs from one fleet run. */
@@ -163,7 +164,17 @@ static alert_group *group_of(results *r, const char *label)
     return NULL;
   alert_group *g = &r->alert[r->nalert_groups++];
   snprintf(g->label, sizeof g->label, "%s", label);
+  g->fsync_us = NAN;
   return g;
+}
+
+/* The fsync probe of an alert group's log directory (bench_system.sh fsync_probe). */
+static void take_fsync(results *r, const cJSON *o)
+{
+  const cJSON *label = cJSON_GetObjectItemCaseSensitive(o, "log");
+  alert_group *g = group_of(r, cJSON_IsString(label) ? label->valuestring : "?");
+  if (g != NULL)
+    g->fsync_us = num(o, "p50_us");
 }
 
 static void take_alert(results *r, const cJSON *o)
@@ -236,6 +247,8 @@ static int load(const char *path, results *r)
       take_fleet(r, o);
     else if (strcmp(kind->valuestring, "alert") == 0)
       take_alert(r, o);
+    else if (strcmp(kind->valuestring, "fsync") == 0)
+      take_fsync(r, o);
     else if (strcmp(kind->valuestring, "ddsperf") == 0)
       take_ping(r, o);
     else if (strcmp(kind->valuestring, "machine") == 0)
@@ -409,6 +422,21 @@ static void print_fleet(const results *r)
     print_series(r, s);
 }
 
+/* Issue 17's alert goal for group g: TIP_IMMINENT's median latency at most
+ * its estimate's median plus one fsync of the alert log (measured alone)
+ * plus two ddsperf round trips (rtt, us). */
+static void print_alert_goal(alert_group *g, double rtt)
+{
+  size_t k = 1; /* TIP_IMMINENT */
+  if (g->nlat[k] == 0 || g->nest[k] == 0 || !isfinite(g->fsync_us) || !isfinite(rtt))
+    return;
+  double lat = lg_quantile(g->lat[k], g->nlat[k], 0.5), est = lg_quantile(g->est[k], g->nest[k], 0.5);
+  double bound = est + g->fsync_us + 2.0 * rtt;
+  printf("  one fsync'ed append there, alone (tw_fsync_probe): %.1f us; TIP_IMMINENT %.1f us against its estimate %.1f\n"
+         "  + that %.1f + two round trips %.1f = %.1f us: %s\n",
+         g->fsync_us, lat, est, g->fsync_us, 2.0 * rtt, bound, lat <= bound ? "goal met" : "goal NOT met");
+}
+
 static void print_group(alert_group *g, const double ping[2])
 {
   printf("  monitor's alert log on %s:\n", g->label);
@@ -421,6 +449,7 @@ static void print_group(alert_group *g, const double ping[2])
            p99, med / ping[0], med / ping[1], lg_quantile(g->est[k], g->nest[k], 0.5), lg_quantile(g->est[k], g->nest[k], 0.99),
            lg_quantile(g->comp[k], g->ncomp[k], 0.5));
   }
+  print_alert_goal(g, ping[0]);
   printf("\n");
 }
 
