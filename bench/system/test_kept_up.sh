@@ -65,4 +65,14 @@ goal() { # goal FSYNC_US EXPECTED
 }
 goal 700 "goal NOT met" 1090.0 # 1141 > 360 + 700 + 30
 goal 800 "goal met" 1190.0     # 1141 <= 360 + 800 + 30
+# and against ddsperf at the alert runs' pace (waitset, 100 Hz), when it was measured
+paced() { # paced RTT_US EXPECTED BOUND
+  goal 700 "goal NOT met" 1090.0
+  printf '{"kind":"ddsperf","mode":"waitset","rate":"100Hz","size":320,"p50_us":%s,"p99_us":300}\n' "$1" >>"$WORK/ag.jsonl"
+  "$REPORT" table "$WORK/ag.jsonl" | grep -q "(waitset, 100 Hz) $(awk -v r="$1" 'BEGIN { printf "%.1f", 2 * r }'): $3 us: $2\$" &&
+    echo "ok: paced alert goal with a $1 us round trip: $2" ||
+    { echo "FAIL: paced alert goal with a $1 us round trip:"; "$REPORT" table "$WORK/ag.jsonl" | grep "pace"; fail=1; }
+}
+paced 30 "NOT met" 1120.0 # 1141 > 360 + 700 + 60
+paced 50 "met" 1160.0     # 1141 <= 360 + 700 + 100
 exit $fail

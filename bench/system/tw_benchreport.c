@@ -424,17 +424,25 @@ static void print_fleet(const results *r)
 
 /* Issue 17's alert goal for group g: TIP_IMMINENT's median latency at most
  * its estimate's median plus one fsync of the alert log (measured alone)
- * plus two ddsperf round trips (rtt, us). */
-static void print_alert_goal(alert_group *g, double rtt)
+ * plus two ddsperf round trips: ping[0], listener mode as fast as it goes
+ * (processes that never sleep), and ping[1], waitset mode at 100 Hz, the
+ * alert runs' pace and the way monitor and reader wake (us; NAN: not
+ * measured, that line left out). */
+static void print_alert_goal(alert_group *g, const double ping[2])
 {
   size_t k = 1; /* TIP_IMMINENT */
-  if (g->nlat[k] == 0 || g->nest[k] == 0 || !isfinite(g->fsync_us) || !isfinite(rtt))
+  if (g->nlat[k] == 0 || g->nest[k] == 0 || !isfinite(g->fsync_us) || !isfinite(ping[0]))
     return;
   double lat = lg_quantile(g->lat[k], g->nlat[k], 0.5), est = lg_quantile(g->est[k], g->nest[k], 0.5);
-  double bound = est + g->fsync_us + 2.0 * rtt;
+  double bound = est + g->fsync_us + 2.0 * ping[0];
   printf("  one fsync'ed append there, alone (tw_fsync_probe): %.1f us; TIP_IMMINENT %.1f us against its estimate %.1f\n"
          "  + that %.1f + two round trips %.1f = %.1f us: %s\n",
-         g->fsync_us, lat, est, g->fsync_us, 2.0 * rtt, bound, lat <= bound ? "goal met" : "goal NOT met");
+         g->fsync_us, lat, est, g->fsync_us, 2.0 * ping[0], bound, lat <= bound ? "goal met" : "goal NOT met");
+  if (!isfinite(ping[1]))
+    return;
+  bound = est + g->fsync_us + 2.0 * ping[1];
+  printf("  with the round trips at the alert runs' pace (waitset, 100 Hz) %.1f: %.1f us: %s\n", 2.0 * ping[1], bound,
+         lat <= bound ? "met" : "NOT met");
 }
 
 static void print_group(alert_group *g, const double ping[2])
@@ -449,7 +457,7 @@ static void print_group(alert_group *g, const double ping[2])
            p99, med / ping[0], med / ping[1], lg_quantile(g->est[k], g->nest[k], 0.5), lg_quantile(g->est[k], g->nest[k], 0.99),
            lg_quantile(g->comp[k], g->ncomp[k], 0.5));
   }
-  print_alert_goal(g, ping[0]);
+  print_alert_goal(g, ping);
   printf("\n");
 }
 
