@@ -55,6 +55,7 @@ void tw_dds_opts_default(tw_dds_opts *opts)
   opts->security = (sec != NULL && sec[0] != '\0') ? sec : NULL;
   opts->bad_domain_env = NULL;
   opts->rcvbuf_bytes = 0;
+  opts->write_batch = false;
   if (d != NULL && d[0] != '\0' && parse_domain(d, &opts->domain_id) != 0)
     opts->bad_domain_env = d;
 }
@@ -175,7 +176,7 @@ static size_t security_fragment(char *out, size_t n, size_t used, const char *ab
 }
 
 /* The configuration string for dds_create_domain: base config, then the tag,
- * receive buffer, trace and security fragments (Cyclone merges comma-separated
+ * receive buffer, write batching, trace and security fragments (Cyclone merges comma-separated
  * fragments, later ones adding to earlier ones). The buffer is asked for as
  * SocketReceiveBufferSize's max, which Cyclone requests and accepts less of;
  * a min would make the domain fail where net.core.rmem_max is lower.
@@ -196,7 +197,7 @@ static char *config_string(const tw_dds_opts *opts)
     goto free_base;
   }
   n = strlen(base) + (opts->tag ? strlen(opts->tag) : 0) + (opts->trace ? strlen(opts->trace) : 0) +
-      (sec ? 12 * strlen(sec) : 0) + 1024;
+      (sec ? 12 * strlen(sec) : 0) + 2048; /* the fragments' fixed text: about 1 kB with all of them */
   if ((out = malloc(n)) == NULL)
     goto free_base;
   used = (size_t)snprintf(out, n, "%s", base);
@@ -207,6 +208,9 @@ static char *config_string(const tw_dds_opts *opts)
     used += (size_t)snprintf(out + used, n - used,
                              "%s<Internal><SocketReceiveBufferSize max=\"%" PRIu32 "B\"/></Internal>%s", open_dom,
                              opts->rcvbuf_bytes, close_dom);
+  if (opts->write_batch)
+    used += (size_t)snprintf(out + used, n - used, "%s<Internal><WriteBatch>true</WriteBatch></Internal>%s",
+                             open_dom, close_dom);
   if (opts->trace != NULL)
     used += (size_t)snprintf(out + used, n - used,
                              "%s<Tracing><Category>config,info,discovery</Category>"

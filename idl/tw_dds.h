@@ -5,6 +5,7 @@
 #define TW_DDS_H
 
 #include <stddef.h>
+#include <stdbool.h>
 #include <stdint.h>
 
 #include <getopt.h>
@@ -26,11 +27,14 @@ typedef struct tw_dds_opts {
                           * SocketReceiveBufferSize max; the kernel grants at most
                           * net.core.rmem_max and nothing fails when it grants less);
                           * 0: Cyclone's default (1 MiB). Set by a program, not an option. */
+  bool write_batch; /* Internal/WriteBatch: a write waits in its writer's message until
+                     * dds_write_flush, a liveliness assertion or a full message; for a
+                     * program that flushes after every batch it takes. Set by a program. */
 } tw_dds_opts;
 
 /* Defaults: domain from TILTWIN_DOMAIN (else 0), config NULL, tag from
  * TILTWIN_DDS_TAG (else NULL), trace from TILTWIN_DDS_TRACE (else NULL),
- * rcvbuf_bytes 0;
+ * rcvbuf_bytes 0, write_batch false;
  * security from TILTWIN_SECURITY (else NULL; checked when the participant is
  * created). */
 void tw_dds_opts_default(tw_dds_opts *opts);

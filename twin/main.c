@@ -122,7 +122,7 @@ static void usage(FILE *f)
   fprintf(f,
           "usage: tiltwin-twin [--chassis FILE] [--horizon S] [--points N] [--fixed-step]\n"
           "                    [--predict-every S] [--threads N] [--evict-after S]\n"
-          "                    [--shard K/N] [--standby] [--warmup S]\n"
+          "                    [--shard K/N] [--standby] [--warmup S] [--no-write-batch]\n"
           "                    [--duration S] [--stats-every S] [--http [ADDR:]PORT] %s\n"
           "       tiltwin-twin --help | --version\n"
           "Estimates contacts, tilt axis, margins and the tilt prediction of every vehicle\n"
@@ -135,13 +135,15 @@ static void usage(FILE *f)
           "--standby: the shard's hot standby (lower ownership strength; its estimates take over\n"
           "  when the primary's writer loses liveliness: dead or stopped, or the worker thread\n"
           "  serving them hung, for 0.2 s).\n"
-          "--warmup S: for S s after the start, compute but publish nothing (default 0).\n",
+          "--warmup S: for S s after the start, compute but publish nothing (default 0).\n"
+          "--no-write-batch: send each estimate at once, not the estimates of each batch taken\n"
+          "  together (Internal/WriteBatch, flushed after the batch; default): for comparisons.\n",
           tw_dds_usage(), MAX_WORKERS, TW_SHARD_BUCKETS);
 }
 
 enum { OPT_CHASSIS = 'c', OPT_HORIZON = 'H', OPT_POINTS = 'p', OPT_FIXED_STEP = 'f', OPT_PREDICT_EVERY = 'e',
        OPT_DURATION = 'd', OPT_STATS_EVERY = 's', OPT_THREADS = 't', OPT_EVICT_AFTER = 'E', OPT_HTTP = 'P',
-       OPT_SHARD = 'S', OPT_STANDBY = 'b', OPT_WARMUP = 'w' };
+       OPT_SHARD = 'S', OPT_STANDBY = 'b', OPT_WARMUP = 'w', OPT_NO_WRITE_BATCH = 'n' };
 
 static const struct option long_options[] = {
   {"chassis", required_argument, NULL, OPT_CHASSIS},
@@ -157,6 +159,7 @@ static const struct option long_options[] = {
   {"shard", required_argument, NULL, OPT_SHARD},
   {"standby", no_argument, NULL, OPT_STANDBY},
   {"warmup", required_argument, NULL, OPT_WARMUP},
+  {"no-write-batch", no_argument, NULL, OPT_NO_WRITE_BATCH},
   TWB_CLI_LONG_OPTIONS,
   TW_DDS_LONG_OPTIONS,
   {NULL, 0, NULL, 0}};
@@ -198,6 +201,7 @@ static int apply_option(void *user, int c)
   case OPT_EVICT_AFTER: return twb_cli_number(PROG, "--evict-after", optarg, 1.0, 1e6, &o->cfg.evict_after);
   case OPT_SHARD: return parse_shard(&o->fleet.shard);
   case OPT_STANDBY: o->fleet.standby = true; return 0;
+  case OPT_NO_WRITE_BATCH: o->dds.write_batch = false; return 0;
   case OPT_WARMUP: return twb_cli_number(PROG, "--warmup", optarg, 0.0, 60.0, &o->fleet.warmup);
   default: return tw_dds_cli_option(PROG, &o->dds, c, optarg);
   }
@@ -208,6 +212,11 @@ static int apply_option(void *user, int c)
 static int parse_args(options *o, int argc, char **argv)
 {
   tw_dds_opts_default(&o->dds);
+  /* Each worker flushes its estimates after every batch it takes: under load
+   * they leave in a few large messages instead of a sendmsg each (bench/system:
+   * 23 instead of 29 us of CPU per sample at 1000 vehicles), and a batch of one
+   * leaves at once. */
+  o->dds.write_batch = true;
   o->chassis = NULL; /* the installation's chassis/ecolog570d.json (twb_data) */
   o->cfg = twt_default_config();
   o->cfg.log = stderr;
