@@ -1,9 +1,12 @@
 # bench/system: the fleet benchmark of the real twin and monitor over DDS
 # (tw_loadgen replays recorded plant states; bench_system.sh drives it all,
 # tw_benchreport prints the table of medians, tw_fsync_probe times an
-# isolated fsync where the alert log lives).
+# isolated fsync where the alert log lives, tw_nulltwin is the twin's DDS
+# path without its engine).
 add_executable(tw_loadgen tw_loadgen.c lg_record.c lg_stats.c)
 target_link_libraries(tw_loadgen PRIVATE tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON m)
+add_executable(tw_nulltwin tw_nulltwin.c)
+target_link_libraries(tw_nulltwin PRIVATE tiltwin_twin_fleet tiltwin_twin_engine)
 add_executable(tw_benchreport tw_benchreport.c lg_stats.c)
 target_link_libraries(tw_benchreport PRIVATE tiltwin_base PkgConfig::CJSON m)
 add_executable(tw_fsync_probe tw_fsync_probe.c lg_stats.c)
