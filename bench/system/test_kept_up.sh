@@ -4,7 +4,9 @@
 # window's states were estimated and the twin skipped none in the whole run
 # (the window's count is not enough), a second shard's skips included. One
 # fleet size per case. Then tw_benchreport window over two shards' stats
-# files (their counters added up), and the table's memory per vehicle.
+# files (their counters added up), the table's memory per vehicle, six twin
+# configurations kept apart, the null twin against the twin and ddsperf's
+# subscriber CPU per sample, and the alert goal.
 # usage: test_kept_up.sh TW_BENCHREPORT WORKDIR
 set -u
 REPORT=$1 WORK=$2
@@ -63,6 +65,18 @@ goal() { # goal FSYNC_US EXPECTED
   "$REPORT" table "$WORK/ag.jsonl" | grep -q "= $3 us: $2\$" && echo "ok: alert goal with a $1 us fsync: $2" ||
     { echo "FAIL: alert goal with a $1 us fsync:"; "$REPORT" table "$WORK/ag.jsonl" | grep -A1 "alone"; fail=1; }
 }
+# six configurations kept apart; the null twin (20 us per sample) against the twin (50 us) at one size;
+# ddsperf's subscriber CPU per sample
+for c in default writebatch threads2 gateway shards2 null; do
+  run 10 1000 0 1.0 0 0 | sed "s/\"twin_config\":\"default\"/\"twin_config\":\"$c\"/"
+done | sed '/"twin_config":"null"/s/"cpu_s":0.5,/"cpu_s":0.2,/' >"$WORK/null.jsonl"
+printf '{"kind":"ddsperf_sub","mode":"waitset","size":352,"keys":1000,"rate_asked_hz":100000,"rate_hz":99990,"lost":0,"reports":5,"sub_cores":0.49,"us_per_sample":4.90}\n' >>"$WORK/null.jsonl"
+"$REPORT" table "$WORK/null.jsonl" >"$WORK/null.txt"
+for want in "tiltwin-twin with DDS configuration: shards2" "tw_nulltwin (the twin's DDS path, no engine) with DDS configuration: null" \
+  "null against default at 10 vehicles: 20.00 against 50.00 us per sample: the twin adds 30.00 us" \
+  "received of 100000 sent, 0 lost: 4.90 us CPU per sample"; do
+  tr -s ' ' <"$WORK/null.txt" | grep -qF "$want" && echo "ok: table says '$want'" || { echo "FAIL: the table lacks '$want'"; fail=1; }
+done
 goal 700 "goal NOT met" 1090.0 # 1141 > 360 + 700 + 30
 goal 800 "goal met" 1190.0     # 1141 <= 360 + 800 + 30
 # and against ddsperf at the alert runs' pace (waitset, 100 Hz), when it was measured

@@ -1,5 +1,6 @@
 /* tw_benchreport: turns the system benchmark's results (JSON lines written by
- * bench_system.sh: fleet runs, alert runs, ddsperf reports) into the table
+ * bench_system.sh: fleet runs, alert runs, ddsperf reports, ddsperf's
+ * subscriber CPU per sample) into the table
  * of medians, checks whether one fleet size kept up, or cuts the twin's
  * counters down to tw_loadgen's measured window.
  *   tw_benchreport table RESULTS.jsonl
@@ -42,6 +43,7 @@ static const char *const KIND_NAMES[] = {"TIP_WARNING", "TIP_IMMINENT", "DIVERGE
 #define NKINDS (sizeof KIND_NAMES / sizeof KIND_NAMES[0])
 
 #define MAX_GROUPS 4 /* alert measurements with different monitor settings */
+#define MAX_SERIES 8 /* the twin's configurations in one results file (bench_system.sh has 7) */
 
 /* The alert runs of one monitor setting (where its log lives). */
 typedef struct alert_group {
@@ -69,7 +71,7 @@ typedef struct fleet_run {
 typedef struct results {
   fleet_run fleet[MAX_RUNS];
   size_t nfleet;
-  char series[MAX_GROUPS][64]; /* the twin's DDS configuration of each fleet series */
+  char series[MAX_SERIES][64]; /* the twin's DDS configuration of each fleet series */
   int nseries;
   /* us, one per ddsperf one-second report; [mode + 2 paced]: mode 0 listener
    * (the default), 1 waitset; paced 0 as fast as it goes, 1 at PACED_RATE */
@@ -79,6 +81,9 @@ typedef struct results {
   alert_group alert[MAX_GROUPS];
   size_t nalert_groups;
   double window_s;                    /* s, the fleet runs' measured window */
+  /* ddsperf's subscriber alone (bench_system.sh ddsperf_sub; NAN: not run): us of
+   * its CPU per sample, samples/s received and asked, bytes each, lost */
+  double sub_us, sub_rate, sub_asked, sub_size, sub_lost;
   char load_start[64], load_end[64];  /* /proc/loadavg before and after */
 } results;
 
@@ -94,8 +99,8 @@ static int series_of(results *r, const char *label)
   for (int i = 0; i < r->nseries; i++)
     if (strcmp(r->series[i], label) == 0)
       return i;
-  if (r->nseries == MAX_GROUPS)
-    return MAX_GROUPS - 1;
+  if (r->nseries == MAX_SERIES)
+    return MAX_SERIES - 1;
   snprintf(r->series[r->nseries], sizeof r->series[0], "%s", label);
   return r->nseries++;
 }
@@ -211,6 +216,15 @@ static void take_ping(results *r, const cJSON *o)
     r->nping[m]++;
 }
 
+static void take_sub(results *r, const cJSON *o)
+{
+  r->sub_us = num(o, "us_per_sample");
+  r->sub_rate = num(o, "rate_hz");
+  r->sub_asked = num(o, "rate_asked_hz");
+  r->sub_size = num(o, "size");
+  r->sub_lost = num(o, "lost");
+}
+
 static void copy_string(const cJSON *o, const char *key, char *dst, size_t n)
 {
   const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
@@ -253,6 +267,8 @@ static int load(const char *path, results *r)
       take_ping(r, o);
     else if (strcmp(kind->valuestring, "machine") == 0)
       take_machine(r, o);
+    else if (strcmp(kind->valuestring, "ddsperf_sub") == 0)
+      take_sub(r, o);
     cJSON_Delete(o);
   }
   free(line);
@@ -391,13 +407,56 @@ static void print_series(const results *r, int s)
 {
   double sizes[MAX_FLEETS], best = 0, best_any = 0;
   size_t m = fleet_sizes(r, s, sizes);
-  printf("tiltwin-twin with DDS configuration: %s\n", r->series[s]);
+  if (strncmp(r->series[s], "null", 4) == 0) /* bench_system.sh's null, nullgateway */
+    printf("tw_nulltwin (the twin's DDS path, no engine) with DDS configuration: %s\n", r->series[s]);
+  else
+    printf("tiltwin-twin with DDS configuration: %s\n", r->series[s]);
   printf("vehicles  sent/s est/st skipped skipped  lat med   lat p99  twin  lgen other kept    us/sample: twin  valid. est+mar  predict dds+rest\n"
          "                        window  run      us        us    cpu   cpu   cpu  up                 cpu\n");
   for (size_t i = 0; i < m; i++)
     print_fleet_row(r, s, sizes[i], &best, &best_any);
   printf("Largest fleet kept up in every run: %.0f vehicles; in at least one run: %.0f vehicles.\n", best, best_any);
   print_memory(r, s, sizes, m);
+  printf("\n");
+}
+
+/* The series with this label, or -1 (never made here: a report only). */
+static int find_series(const results *r, const char *label)
+{
+  for (int i = 0; i < r->nseries; i++)
+    if (strcmp(r->series[i], label) == 0)
+      return i;
+  return -1;
+}
+
+/* The twin's DDS path alone (tw_nulltwin, series null_label) against the
+ * twin in the same DDS configuration (twin_label), per fleet size both ran:
+ * CPU per sample of each, and what the twin adds (engine and the rest). */
+static void print_null_pair(const results *r, const char *null_label, const char *twin_label)
+{
+  double sizes[MAX_FLEETS];
+  int sn = find_series(r, null_label), st = find_series(r, twin_label);
+  size_t m = sn < 0 || st < 0 ? 0 : fleet_sizes(r, sn, sizes);
+  for (size_t i = 0; i < m; i++) {
+    double un = median_of(r, sn, sizes[i], g_usw), ut = median_of(r, st, sizes[i], g_usw);
+    if (isfinite(un) && isfinite(ut))
+      printf("  %-11s against %-8s at %5.0f vehicles: %6.2f against %6.2f us per sample: the twin adds %6.2f us\n",
+             null_label, twin_label, sizes[i], un, ut, ut - un);
+  }
+}
+
+static void print_null(const results *r)
+{
+  if (find_series(r, "null") < 0 && find_series(r, "nullgateway") < 0 && !isfinite(r->sub_us))
+    return;
+  printf("The twin's DDS path alone (tw_nulltwin: the twin's readers, take loop and estimate writer,\n"
+         "no engine; medians of the window's CPU per sample):\n");
+  print_null_pair(r, "null", "default");
+  print_null_pair(r, "nullgateway", "gateway");
+  if (isfinite(r->sub_us))
+    printf("  ddsperf subscriber (waitset, best effort, %.0f-byte samples, one datagram each): %.0f samples/s\n"
+           "  received of %.0f sent, %.0f lost: %.2f us CPU per sample (receiving and taking only; no writes)\n",
+           r->sub_size, r->sub_rate, r->sub_asked, r->sub_lost, r->sub_us);
   printf("\n");
 }
 
@@ -420,6 +479,7 @@ static void print_fleet(const results *r)
          100 * RATE_RATIO, 100 * KEEP_RATIO);
   for (int s = 0; s < r->nseries; s++)
     print_series(r, s);
+  print_null(r);
 }
 
 /* Issue 17's alert goal for group g: TIP_IMMINENT's median latency at most
@@ -625,7 +685,7 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
   static const char *const commands[] = {"table", "check", "window", "summary", NULL};
-  static results r;
+  static results r = {.sub_us = NAN};
   long long n;
   int status, cmd = twb_cli_subcommand(PROG, argc, argv, commands, usage, &status);
   if (cmd < 0)
