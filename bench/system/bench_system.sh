@@ -14,13 +14,18 @@
 #      and with WriteBatch and two worker threads (--threads 2); and as from
 #      site gateways (tw_loadgen --gateway: 100 vehicles a batch, WriteBatch
 #      on both sides: twin config "gateway"); tw_loadgen times every 10th
-#      vehicle (--timed-every), every vehicle's estimates are counted;
+#      vehicle (--timed-every), every vehicle's estimates are counted; on
+#      request (not in the default list: each configuration adds about as
+#      long again) the twin's DDS path alone, tw_nulltwin instead of the
+#      twin, as "default" (config "null") and as "gateway" ("nullgateway"),
+#      and then, as its reference, ddsperf's subscriber CPU per sample;
 #   3. alert latency: tiltwin-twin + tiltwin-monitor, tw_loadgen replays the
 #      slope_tipover states ALERT_RUNS times; again with the monitor's alert
 #      log on tmpfs (/dev/shm) to show what its fsync costs;
 #      and one fsync'ed append alone where each alert log lives, the disk
 #      idle between appends as between alerts (tw_fsync_probe);
-#   4. ddsperf again; then the table of medians (tw_benchreport);
+#   4. ddsperf again, and a ddsperf subscriber's CPU per sample receiving
+#      100 000 samples/s; then the table of medians (tw_benchreport);
 #   5. the twin's engine alone on the same load, without DDS (tw_engine_replay):
 #      the per-sample cost that bounds the fleet one core can serve;
 #   6. last line, issue 17's summary (tw_benchreport summary): "fleet:
@@ -29,8 +34,9 @@
 # Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (10 s),
 # TILTWIN_BENCH_FLEETS ("10 100 250 500 1000 2000 5000"), TILTWIN_BENCH_ALERT_RUNS (20),
 # TILTWIN_BENCH_DOMAIN (first of the 3 domain ids used, 200),
-# TILTWIN_BENCH_TWIN_CONFIGS ("default writebatch threads2 gateway shards2"), TILTWIN_BENCH_ONLY ("fleet":
-# only the fleet runs and the table, no ddsperf, alert or engine runs),
+# TILTWIN_BENCH_TWIN_CONFIGS ("default writebatch threads2 gateway shards2"; also "null" and
+# "nullgateway"), TILTWIN_BENCH_ONLY ("fleet": only the fleet runs and the table, no ddsperf,
+# alert or engine runs; but the ddsperf subscriber when a null configuration ran),
 # TILTWIN_BENCH_TWIN (the tiltwin-twin to measure, default BUILD_DIR's: for
 # before/after comparisons in one session).
 # Every process it starts is stopped by pid on exit. Traffic stays on loopback.
@@ -47,15 +53,19 @@ ALERT_RUNS=${TILTWIN_BENCH_ALERT_RUNS:-20}
 DOMAIN=${TILTWIN_BENCH_DOMAIN:-200}
 PING_S=5
 PING_SIZE=320 # bytes: about one serialized ChassisState
+# ddsperf_sub: samples/s and size (a serialized ChassisState with its RTPS
+# headers: what 1000 vehicles at 100 Hz send), keys (the vehicles), seconds
+SUB_RATE=100000 SUB_SIZE=352 SUB_KEYS=1000 SUB_S=8
 
 PLANT=$BUILD/plant_ode/tiltwin-plant
 TWIN=${TILTWIN_BENCH_TWIN:-$BUILD/twin/tiltwin-twin}
 MON=$BUILD/monitor/tiltwin-monitor
 LOADGEN=$BUILD/bench/system/tw_loadgen
+NULLTWIN=$BUILD/bench/system/tw_nulltwin
 REPORT=$BUILD/bench/system/tw_benchreport
 REPLAY=$BUILD/bench/system/tw_engine_replay
 FSYNC=$BUILD/bench/system/tw_fsync_probe
-for exe in "$PLANT" "$TWIN" "$MON" "$LOADGEN" "$REPORT" "$REPLAY" "$FSYNC"; do
+for exe in "$PLANT" "$TWIN" "$MON" "$LOADGEN" "$NULLTWIN" "$REPORT" "$REPLAY" "$FSYNC"; do
   [ -x "$exe" ] || { echo "bench_system: $exe: not built" >&2; exit 2; }
 done
 command -v ddsperf >/dev/null || { echo "bench_system: ddsperf not found (Debian package cyclonedds-tools)" >&2; exit 2; }
@@ -134,13 +144,48 @@ ddsperf_ping() {
     "$f" >>"$RESULTS"
 }
 
-# twin_start NAME URI ARGS: a tiltwin-twin whose counters (every 0.5 s,
-# time-stamped, to cut them to the window) go to $base.NAME.txt; sets tp, sp.
+# ddsperf's own subscriber, the reference of the twin's DDS path alone
+# (configs null*): a ddsperf publisher sends SUB_RATE samples/s of SUB_SIZE
+# bytes over SUB_KEYS keys, best effort, one datagram each (as tw_loadgen
+# without gateways), for SUB_S s in its own domain; ddsperf sub takes them
+# after a waitset wakes (as the twin). Its CPU time (/proc: every thread)
+# from 2 s after the start to 1 s before the end, over the samples its
+# one-second reports count in that stretch; one JSON line into RESULTS.
+ddsperf_sub() {
+  f="$OUT/ddsperf-sub.txt"
+  t_sub=$(now_s)
+  ddsperf -D $((SUB_S + 3)) -i $((DOMAIN + 2)) -u -n $SUB_KEYS sub waitset >"$f" 2>&1 &
+  dsub=$!
+  PIDS="$PIDS $dsub"
+  sleep 1 # discovery
+  ddsperf -D "$SUB_S" -i $((DOMAIN + 2)) -u -n $SUB_KEYS pub ${SUB_RATE}Hz size $SUB_SIZE >"$OUT/ddsperf-pub.txt" 2>&1 &
+  dpub=$!
+  PIDS="$PIDS $dpub"
+  sleep 2
+  c0=$(cpu_of "$dsub") t0=$(now_s)
+  sleep $((SUB_S - 3))
+  c1=$(cpu_of "$dsub") t1=$(now_s)
+  wait "$dpub"
+  PIDS=$(echo " $PIDS " | sed "s/ $dpub / /")
+  stop_pid "$dsub"
+  # reports "[pid] T  size S total N lost L delta D lost L rate ...": those
+  # whose second lies inside [t0, t1] (T: s since the subscriber started)
+  awk -v a="$t0" -v b="$t1" -v ts="$t_sub" -v c0="$c0" -v c1="$c1" -v rate="$SUB_RATE" -v size="$SUB_SIZE" \
+    -v keys="$SUB_KEYS" '$3 == "size" && $2 - 1 >= a - ts && $2 <= b - ts { n += $10; lost += $12; s++ }
+    END { if (s == 0 || n == 0) exit 1
+      cores = (c1 - c0) / (b - a); got = n / s
+      printf "{\"kind\":\"ddsperf_sub\",\"mode\":\"waitset\",\"size\":%d,\"keys\":%d,\"rate_asked_hz\":%d,\"rate_hz\":%.0f,\"lost\":%d,\"reports\":%d,\"sub_cores\":%.3f,\"us_per_sample\":%.2f}\n", size, keys, rate, got, lost, s, cores, 1e6 * cores / got }' \
+    "$f" >>"$RESULTS" || echo "bench_system: ddsperf sub reported nothing in its window (see $f)" >&2
+}
+
+# twin_start NAME URI ARGS: a tiltwin-twin (or twin_exe: tw_nulltwin) whose
+# counters (every 0.5 s, time-stamped, to cut them to the window) go to
+# $base.NAME.txt; sets tp, sp.
 twin_start() {
   rm -f "$base.$1.fifo"
   mkfifo "$base.$1.fifo" || exit 1
   # (the twin's shell blocks opening the fifo until stamp opens it to read)
-  CYCLONEDDS_URI=$2 "$TWIN" --domain "$DOMAIN" $DDS $3 --stats-every 0.5 2>"$base.$1.fifo" &
+  CYCLONEDDS_URI=$2 "${twin_exe:-$TWIN}" --domain "$DOMAIN" $DDS $3 --stats-every 0.5 2>"$base.$1.fifo" &
   tp=$!
   stamp "$tp" <"$base.$1.fifo" >"$base.$1.txt" &
   sp=$!
@@ -164,14 +209,17 @@ twin_counters() {
 # One fleet run: a fresh twin (CONFIG: default; writebatch: with
 # Internal/WriteBatch; threads2: the same and --threads 2; gateway: the
 # same, tw_loadgen batching as site gateways; shards2: two twins with
-# WriteBatch, --shard 0/2 and 1/2, their CPU and counters added up),
+# WriteBatch, --shard 0/2 and 1/2, their CPU and counters added up;
+# null, nullgateway: tw_nulltwin as default, as gateway),
 # tw_loadgen with N vehicles; one JSON line. twin_rss_kib: the twins' resident
 # memory at the end of the load (VmRSS).
 # usage: fleet_run N RUN CONFIG
 fleet_run() {
   n=$1 r=$2 base="$OUT/fleet-$3-$1-$2"
-  twin_uri=$CYCLONEDDS_URI twin_args="" lg_uri=$CYCLONEDDS_URI lg_args="" shards=1
+  twin_uri=$CYCLONEDDS_URI twin_args="" lg_uri=$CYCLONEDDS_URI lg_args="" shards=1 twin_exe=$TWIN
   case $3 in
+    null) twin_exe=$NULLTWIN ;;
+    nullgateway) twin_exe=$NULLTWIN twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" lg_uri=$twin_uri lg_args="--gateway $GATEWAY" ;;
     writebatch) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" ;;
     threads2) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" twin_args="--threads 2" ;;
     gateway) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" lg_uri=$twin_uri lg_args="--gateway $GATEWAY" ;;
@@ -267,6 +315,12 @@ for config in $TWIN_CONFIGS; do
     if ! "$REPORT" check "$RESULTS" "$n" "$config" && [ "$n" -ge 1000 ]; then break; fi
   done
 done
+case " $TWIN_CONFIGS " in
+  *" null"*)
+    echo "bench_system: ddsperf subscriber, $SUB_RATE samples/s" >&2
+    ddsperf_sub
+    ;;
+esac
 if [ "$ONLY" = fleet ]; then
   printf '{"kind":"machine","load_end":"%s"}\n' "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
   "$REPORT" table "$RESULTS"
@@ -288,6 +342,10 @@ ddsperf_ping after listener
 ddsperf_ping after waitset
 ddsperf_ping after listener 100Hz
 ddsperf_ping after waitset 100Hz
+case " $TWIN_CONFIGS " in
+  *" null"*) ;;
+  *) ddsperf_sub ;; # (ran already after the null twin's runs)
+esac
 printf '{"kind":"machine","load_end":"%s"}\n' "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
 echo "bench_system: the twin's engine alone" >&2
 "$REPLAY" "$OUT/paper_obstacle.jsonl" 1000 >"$OUT/engine.txt" 2>&1 || echo "bench_system: tw_engine_replay failed" >&2
