@@ -18,14 +18,15 @@
 #      request (not in the default list: each configuration adds about as
 #      long again) the twin's DDS path alone, tw_nulltwin instead of the
 #      twin, as "default" (config "null") and as "gateway" ("nullgateway"),
-#      and then, as its reference, ddsperf's subscriber CPU per sample;
+#      with, as its reference, ddsperf's subscriber CPU per sample;
 #   3. alert latency: tiltwin-twin + tiltwin-monitor, tw_loadgen replays the
 #      slope_tipover states ALERT_RUNS times; again with the monitor's alert
 #      log on tmpfs (/dev/shm) to show what its fsync costs;
 #      and one fsync'ed append alone where each alert log lives, the disk
 #      idle between appends as between alerts (tw_fsync_probe);
-#   4. ddsperf again, and a ddsperf subscriber's CPU per sample receiving
-#      100 000 samples/s; then the table of medians (tw_benchreport);
+#   4. ddsperf again; then the table of medians (tw_benchreport), with
+#      ddsperf's subscriber CPU per sample receiving 100 000 samples/s, run
+#      twice before the fleet runs and twice after them;
 #   5. the twin's engine alone on the same load, without DDS (tw_engine_replay):
 #      the per-sample cost that bounds the fleet one core can serve;
 #   6. last line, issue 17's summary (tw_benchreport summary): "fleet:
@@ -150,7 +151,9 @@ ddsperf_ping() {
 # without gateways), for SUB_S s in its own domain; ddsperf sub takes them
 # after a waitset wakes (as the twin). Its CPU time (/proc: every thread)
 # from 2 s after the start to 1 s before the end, over the samples its
-# one-second reports count in that stretch; one JSON line into RESULTS.
+# one-second reports count in that stretch, and the publisher's over the
+# same samples (best effort: no acknowledgements, unlike the estimates);
+# one JSON line into RESULTS.
 ddsperf_sub() {
   f="$OUT/ddsperf-sub.txt"
   t_sub=$(now_s)
@@ -162,19 +165,19 @@ ddsperf_sub() {
   dpub=$!
   PIDS="$PIDS $dpub"
   sleep 2
-  c0=$(cpu_of "$dsub") t0=$(now_s)
+  c0=$(cpu_of "$dsub") p0=$(cpu_of "$dpub") t0=$(now_s)
   sleep $((SUB_S - 3))
-  c1=$(cpu_of "$dsub") t1=$(now_s)
+  c1=$(cpu_of "$dsub") p1=$(cpu_of "$dpub") t1=$(now_s)
   wait "$dpub"
   PIDS=$(echo " $PIDS " | sed "s/ $dpub / /")
   stop_pid "$dsub"
   # reports "[pid] T  size S total N lost L delta D lost L rate ...": those
   # whose second lies inside [t0, t1] (T: s since the subscriber started)
-  awk -v a="$t0" -v b="$t1" -v ts="$t_sub" -v c0="$c0" -v c1="$c1" -v rate="$SUB_RATE" -v size="$SUB_SIZE" \
+  awk -v a="$t0" -v b="$t1" -v ts="$t_sub" -v c0="$c0" -v c1="$c1" -v p0="$p0" -v p1="$p1" -v rate="$SUB_RATE" -v size="$SUB_SIZE" \
     -v keys="$SUB_KEYS" '$3 == "size" && $2 - 1 >= a - ts && $2 <= b - ts { n += $10; lost += $12; s++ }
     END { if (s == 0 || n == 0) exit 1
-      cores = (c1 - c0) / (b - a); got = n / s
-      printf "{\"kind\":\"ddsperf_sub\",\"mode\":\"waitset\",\"size\":%d,\"keys\":%d,\"rate_asked_hz\":%d,\"rate_hz\":%.0f,\"lost\":%d,\"reports\":%d,\"sub_cores\":%.3f,\"us_per_sample\":%.2f}\n", size, keys, rate, got, lost, s, cores, 1e6 * cores / got }' \
+      cores = (c1 - c0) / (b - a); pcores = (p1 - p0) / (b - a); got = n / s
+      printf "{\"kind\":\"ddsperf_sub\",\"mode\":\"waitset\",\"size\":%d,\"keys\":%d,\"rate_asked_hz\":%d,\"rate_hz\":%.0f,\"lost\":%d,\"reports\":%d,\"sub_cores\":%.3f,\"us_per_sample\":%.2f,\"pub_cores\":%.3f,\"pub_us_per_sample\":%.2f}\n", size, keys, rate, got, lost, s, cores, 1e6 * cores / got, pcores, 1e6 * pcores / got }' \
     "$f" >>"$RESULTS" || echo "bench_system: ddsperf sub reported nothing in its window (see $f)" >&2
 }
 
@@ -302,6 +305,19 @@ if [ "$ONLY" != fleet ]; then
   ddsperf_ping before listener 100Hz
   ddsperf_ping before waitset 100Hz
 fi
+# ddsperf's subscriber, twice before the fleet runs and twice after (this
+# VM's speed drifts within minutes): always, but with TILTWIN_BENCH_ONLY=fleet
+# only when a null configuration runs, as their reference
+case "$ONLY: $TWIN_CONFIGS " in
+  fleet:*" null"*) SUB=yes ;;
+  fleet:*) SUB=no ;;
+  *) SUB=yes ;;
+esac
+if [ "$SUB" = yes ]; then
+  echo "bench_system: ddsperf subscriber, $SUB_RATE samples/s, twice" >&2
+  ddsperf_sub
+  ddsperf_sub
+fi
 for config in $TWIN_CONFIGS; do
   for n in $FLEETS; do
     echo "bench_system: fleet of $n vehicles, twin configuration $config, $RUNS runs" >&2
@@ -315,12 +331,11 @@ for config in $TWIN_CONFIGS; do
     if ! "$REPORT" check "$RESULTS" "$n" "$config" && [ "$n" -ge 1000 ]; then break; fi
   done
 done
-case " $TWIN_CONFIGS " in
-  *" null"*)
-    echo "bench_system: ddsperf subscriber, $SUB_RATE samples/s" >&2
-    ddsperf_sub
-    ;;
-esac
+if [ "$SUB" = yes ]; then
+  echo "bench_system: ddsperf subscriber again, twice" >&2
+  ddsperf_sub
+  ddsperf_sub
+fi
 if [ "$ONLY" = fleet ]; then
   printf '{"kind":"machine","load_end":"%s"}\n' "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
   "$REPORT" table "$RESULTS"
@@ -342,10 +357,6 @@ ddsperf_ping after listener
 ddsperf_ping after waitset
 ddsperf_ping after listener 100Hz
 ddsperf_ping after waitset 100Hz
-case " $TWIN_CONFIGS " in
-  *" null"*) ;;
-  *) ddsperf_sub ;; # (ran already after the null twin's runs)
-esac
 printf '{"kind":"machine","load_end":"%s"}\n' "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
 echo "bench_system: the twin's engine alone" >&2
 "$REPLAY" "$OUT/paper_obstacle.jsonl" 1000 >"$OUT/engine.txt" 2>&1 || echo "bench_system: tw_engine_replay failed" >&2

@@ -70,11 +70,14 @@ goal() { # goal FSYNC_US EXPECTED
 for c in default writebatch threads2 gateway shards2 null; do
   run 10 1000 0 1.0 0 0 | sed "s/\"twin_config\":\"default\"/\"twin_config\":\"$c\"/"
 done | sed '/"twin_config":"null"/s/"cpu_s":0.5,/"cpu_s":0.2,/' >"$WORK/null.jsonl"
-printf '{"kind":"ddsperf_sub","mode":"waitset","size":352,"keys":1000,"rate_asked_hz":100000,"rate_hz":99990,"lost":0,"reports":5,"sub_cores":0.49,"us_per_sample":4.90}\n' >>"$WORK/null.jsonl"
+for us in 4.90 1.30 3.10; do # three ddsperf subscriber runs: their median and range
+  printf '{"kind":"ddsperf_sub","mode":"waitset","size":352,"keys":1000,"rate_asked_hz":100000,"rate_hz":99990,"lost":0,"reports":5,"sub_cores":0.49,"us_per_sample":%s,"pub_cores":0.2,"pub_us_per_sample":2.00}\n' "$us"
+done >>"$WORK/null.jsonl"
 "$REPORT" table "$WORK/null.jsonl" >"$WORK/null.txt"
 for want in "tiltwin-twin with DDS configuration: shards2" "tw_nulltwin (the twin's DDS path, no engine) with DDS configuration: null" \
   "null against default at 10 vehicles: 20.00 against 50.00 us per sample: the twin adds 30.00 us" \
-  "received of 100000 sent, 0 lost: 4.90 us CPU per sample"; do
+  "received of 100000 sent, 0 lost (medians): 3.10 (1.30 .. 4.90) us CPU per sample" \
+  "its publisher: 2.00 (2.00 .. 2.00) us per sample"; do
   tr -s ' ' <"$WORK/null.txt" | grep -qF "$want" && echo "ok: table says '$want'" || { echo "FAIL: the table lacks '$want'"; fail=1; }
 done
 goal 700 "goal NOT met" 1090.0 # 1141 > 360 + 700 + 30

@@ -81,9 +81,12 @@ typedef struct results {
   alert_group alert[MAX_GROUPS];
   size_t nalert_groups;
   double window_s;                    /* s, the fleet runs' measured window */
-  /* ddsperf's subscriber alone (bench_system.sh ddsperf_sub; NAN: not run): us of
-   * its CPU per sample, samples/s received and asked, bytes each, lost */
-  double sub_us, sub_rate, sub_asked, sub_size, sub_lost;
+  /* ddsperf's subscriber alone (bench_system.sh ddsperf_sub), one per run:
+   * us of its CPU per sample, of its publisher's, samples/s received, lost;
+   * and the runs' samples/s asked and bytes each */
+  double sub_us[MAX_RUNS], pub_us[MAX_RUNS], sub_rate[MAX_RUNS], sub_lost[MAX_RUNS];
+  size_t nsub;
+  double sub_asked, sub_size;
   char load_start[64], load_end[64];  /* /proc/loadavg before and after */
 } results;
 
@@ -218,11 +221,16 @@ static void take_ping(results *r, const cJSON *o)
 
 static void take_sub(results *r, const cJSON *o)
 {
-  r->sub_us = num(o, "us_per_sample");
-  r->sub_rate = num(o, "rate_hz");
+  size_t i = r->nsub;
+  if (i == MAX_RUNS || !isfinite(num(o, "us_per_sample")))
+    return;
+  r->sub_us[i] = num(o, "us_per_sample");
+  r->pub_us[i] = num(o, "pub_us_per_sample");
+  r->sub_rate[i] = num(o, "rate_hz");
+  r->sub_lost[i] = num(o, "lost");
   r->sub_asked = num(o, "rate_asked_hz");
   r->sub_size = num(o, "size");
-  r->sub_lost = num(o, "lost");
+  r->nsub++;
 }
 
 static void copy_string(const cJSON *o, const char *key, char *dst, size_t n)
@@ -445,18 +453,46 @@ static void print_null_pair(const results *r, const char *null_label, const char
   }
 }
 
+/* Median (min .. max) of the finite values of v[n] into "M (A .. B)"
+ * ("?" when there are none). */
+static void spread(const double *v, size_t n, char *out, size_t len)
+{
+  double c[MAX_RUNS];
+  size_t m = 0;
+  for (size_t i = 0; i < n; i++)
+    if (isfinite(v[i]))
+      c[m++] = v[i];
+  if (m == 0)
+    snprintf(out, len, "?");
+  else
+    snprintf(out, len, "%.2f (%.2f .. %.2f)", lg_quantile(c, m, 0.5), lg_quantile(c, m, 0.0), lg_quantile(c, m, 1.0));
+}
+
+/* ddsperf's subscriber runs: medians over them, with their range. */
+static void print_sub(const results *r)
+{
+  char sub[64], pub[64];
+  double rate[MAX_RUNS], lost[MAX_RUNS];
+  memcpy(rate, r->sub_rate, r->nsub * sizeof *rate);
+  memcpy(lost, r->sub_lost, r->nsub * sizeof *lost);
+  spread(r->sub_us, r->nsub, sub, sizeof sub);
+  spread(r->pub_us, r->nsub, pub, sizeof pub);
+  printf("  ddsperf subscriber (waitset, best effort, %.0f-byte samples, one datagram each), %zu runs:\n"
+         "  %.0f samples/s received of %.0f sent, %.0f lost (medians): %s us CPU per sample\n"
+         "  (receiving and taking only, no writes); its publisher: %s us per sample\n",
+         r->sub_size, r->nsub, lg_quantile(rate, r->nsub, 0.5), r->sub_asked, lg_quantile(lost, r->nsub, 0.5), sub, pub);
+}
+
 static void print_null(const results *r)
 {
-  if (find_series(r, "null") < 0 && find_series(r, "nullgateway") < 0 && !isfinite(r->sub_us))
+  if (find_series(r, "null") < 0 && find_series(r, "nullgateway") < 0 && r->nsub == 0)
     return;
   printf("The twin's DDS path alone (tw_nulltwin: the twin's readers, take loop and estimate writer,\n"
          "no engine; medians of the window's CPU per sample):\n");
   print_null_pair(r, "null", "default");
   print_null_pair(r, "nullgateway", "gateway");
-  if (isfinite(r->sub_us))
-    printf("  ddsperf subscriber (waitset, best effort, %.0f-byte samples, one datagram each): %.0f samples/s\n"
-           "  received of %.0f sent, %.0f lost: %.2f us CPU per sample (receiving and taking only; no writes)\n",
-           r->sub_size, r->sub_rate, r->sub_asked, r->sub_lost, r->sub_us);
+  if (r->nsub > 0)
+    print_sub(r);
   printf("\n");
 }
 
@@ -685,7 +721,7 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
   static const char *const commands[] = {"table", "check", "window", "summary", NULL};
-  static results r = {.sub_us = NAN};
+  static results r;
   long long n;
   int status, cmd = twb_cli_subcommand(PROG, argc, argv, commands, usage, &status);
   if (cmd < 0)
