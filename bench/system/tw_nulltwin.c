@@ -13,8 +13,10 @@
  * carrying its vehicle, seq and time, a unit tilt axis and a flat
  * trajectory of as many points as the twin publishes (the same serialized
  * size); commands are taken and dropped. What the twin does besides
- * (validation, eviction, the warm-up gate, the fleet watch, the counter
- * snapshot under a mutex) is not here. Counters go to stderr as the twin's
+ * (validation, eviction, the warm-up gate, the latency histogram, the
+ * fleet watch, the counter snapshot under a mutex, a second thread) is not
+ * here (the largest, validation, is 0.2-0.7 us per sample in the twin's
+ * own counters, bench/system/README.md). Counters go to stderr as the twin's
  * (twt_counters_print: samples, estimates, skipped; the stage times 0), so
  * bench_system.sh and tw_benchreport read both alike.
  * Exit 0, 1 (DDS failure) or 2 (bad argument). */
