@@ -30,7 +30,8 @@
 #   5. the twin's engine alone on the same load, without DDS (tw_engine_replay):
 #      the per-sample cost that bounds the fleet one core can serve;
 #   6. last line, issue 17's summary (tw_benchreport summary): "fleet:
-#      kept_up=N batched_kept_up=M twin_us_per_sample=X ...".
+#      kept_up=N batched_kept_up=M twin_us_per_sample=X ... dds_us_per_sample=E
+#      ddsperf_sub_us=F".
 # usage: bench_system.sh BUILD_DIR [OUT_DIR]
 # Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (10 s),
 # TILTWIN_BENCH_FLEETS ("10 100 250 500 1000 2000 5000"), TILTWIN_BENCH_ALERT_RUNS (20),

@@ -69,6 +69,7 @@ goal() { # goal FSYNC_US EXPECTED
 # ddsperf's subscriber CPU per sample
 for c in default writebatch threads2 gateway shards2 null; do
   run 10 1000 0 1.0 0 0 | sed "s/\"twin_config\":\"default\"/\"twin_config\":\"$c\"/"
+  run 1000 100000 0 1.0 0 0 | sed "s/\"twin_config\":\"default\"/\"twin_config\":\"$c\"/"
 done | sed '/"twin_config":"null"/s/"cpu_s":0.5,/"cpu_s":0.2,/' >"$WORK/null.jsonl"
 for us in 4.90 1.30 3.10; do # three ddsperf subscriber runs: their median and range
   printf '{"kind":"ddsperf_sub","mode":"waitset","size":352,"keys":1000,"rate_asked_hz":100000,"rate_hz":99990,"lost":0,"reports":5,"sub_cores":0.49,"us_per_sample":%s,"pub_cores":0.2,"pub_us_per_sample":2.00}\n' "$us"
@@ -80,6 +81,9 @@ for want in "tiltwin-twin with DDS configuration: shards2" "tw_nulltwin (the twi
   "its publisher: 2.00 (2.00 .. 2.00) us per sample"; do
   tr -s ' ' <"$WORK/null.txt" | grep -qF "$want" && echo "ok: table says '$want'" || { echo "FAIL: the table lacks '$want'"; fail=1; }
 done
+# issue 17's summary line: the null twin at 1000 vehicles (0.2 s of CPU for 10^6 samples), ddsperf's subscriber
+"$REPORT" summary "$WORK/null.jsonl" 7.5 | grep -q " dds_us_per_sample=0.20 ddsperf_sub_us=3.10\$" &&
+  echo "ok: summary with the DDS path alone" || { echo "FAIL: summary:"; "$REPORT" summary "$WORK/null.jsonl" 7.5; fail=1; }
 goal 700 "goal NOT met" 1090.0 # 1141 > 360 + 700 + 30
 goal 800 "goal met" 1190.0     # 1141 <= 360 + 800 + 30
 # and against ddsperf at the alert runs' pace (waitset, 100 Hz), when it was measured

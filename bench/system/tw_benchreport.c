@@ -699,16 +699,22 @@ static double best_kept(results *r, const char *label)
 /* Issue 17's one summary line: the largest fleets kept up one datagram per
  * state (series "default") and batched (series "gateway"), the twin's CPU
  * per sample at 1000 vehicles, the engine's alone (engine_us, from
- * tw_engine_replay), the state-to-estimate latency at 250 vehicles, and
- * ddsperf's round trip in the same run (listener, as fast as it goes). */
+ * tw_engine_replay), the state-to-estimate latency at 250 vehicles,
+ * ddsperf's round trip in the same run (listener, as fast as it goes), the
+ * twin's DDS path alone at 1000 vehicles (series "null", tw_nulltwin; nan
+ * when not run) and ddsperf's subscriber CPU per sample (median of its runs). */
 static void print_summary(results *r, double engine_us)
 {
-  int s = series_of(r, "default");
+  int s = series_of(r, "default"), sn = find_series(r, "null");
+  double sub[MAX_RUNS];
+  memcpy(sub, r->sub_us, r->nsub * sizeof *sub);
   printf("fleet: kept_up=%.0f batched_kept_up=%.0f twin_us_per_sample=%.2f engine_us_per_sample=%.2f "
-         "est_p50_us=%.1f est_p99_us=%.1f ddsperf_p50_us=%.1f ddsperf_p99_us=%.1f\n",
+         "est_p50_us=%.1f est_p99_us=%.1f ddsperf_p50_us=%.1f ddsperf_p99_us=%.1f dds_us_per_sample=%.2f "
+         "ddsperf_sub_us=%.2f\n",
          best_kept(r, "default"), best_kept(r, "gateway"), median_of(r, s, 1000, g_usw), engine_us,
          median_of(r, s, 250, g_med), median_of(r, s, 250, g_p99), r->nping[0] ? ping_stat(r, 0, 0) : NAN,
-         r->nping[0] ? ping_stat(r, 0, 1) : NAN);
+         r->nping[0] ? ping_stat(r, 0, 1) : NAN, sn < 0 ? NAN : median_of(r, sn, 1000, g_usw),
+         r->nsub > 0 ? lg_quantile(sub, r->nsub, 0.5) : NAN);
 }
 
 static void usage(FILE *f)
