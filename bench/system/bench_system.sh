@@ -55,8 +55,8 @@ ALERT_RUNS=${TILTWIN_BENCH_ALERT_RUNS:-20}
 DOMAIN=${TILTWIN_BENCH_DOMAIN:-200}
 PING_S=5
 PING_SIZE=320 # bytes: about one serialized ChassisState
-# ddsperf_sub: samples/s and size (a serialized ChassisState with its RTPS
-# headers: what 1000 vehicles at 100 Hz send), keys (the vehicles), seconds
+# ddsperf_sub: samples/s (1000 vehicles at 100 Hz), size (bytes: a
+# ChassisState's CDR payload, 8-byte aligned), keys (the vehicles), seconds
 SUB_RATE=100000 SUB_SIZE=352 SUB_KEYS=1000 SUB_S=8
 
 PLANT=$BUILD/plant_ode/tiltwin-plant
