@@ -62,7 +62,7 @@ typedef struct nulltwin {
   twf_alive alive;
   vehicle *tab; /* open addressing, capacity a power of two */
   size_t cap, count;
-  twt_counters c; /* samples, estimates, vehicles; the stage times stay 0 */
+  twt_counters c; /* samples taken, estimates written, vehicles; the stage times stay 0 */
   uint64_t skipped, write_failures;
   size_t active;
   tiltwin_ChassisState states[BATCH];
@@ -226,11 +226,12 @@ static void publish(nulltwin *n, const tiltwin_ChassisState *s, int64_t taken_ns
   }
   vehicle_note(n, v, s->seq);
   answer(n, v, s, taken_ns);
-  n->c.estimates++;
-  if ((rc = dds_write_ts(n->wr, &n->est, s->t_ns)) == DDS_RETCODE_OK)
+  if ((rc = dds_write_ts(n->wr, &n->est, s->t_ns)) == DDS_RETCODE_OK) {
+    n->c.estimates++; /* written (the twin counts those its engine made) */
     twf_alive_wrote(&n->alive, mono_ns());
-  else if (n->write_failures++ == 0)
+  } else if (n->write_failures++ == 0) {
     fprintf(stderr, PROG ": writing TwinEstimate failed: %s (counted from now on)\n", dds_strretcode(rc));
+  }
 }
 
 /* The vehicle's state instance is gone: it starts over when it comes back;
