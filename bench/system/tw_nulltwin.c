@@ -2,8 +2,8 @@
  * measure what DDS and the loop cost per sample directly instead of by
  * subtraction. It is one worker of the twin (twin/main.c) as far as DDS
  * goes: the participant of tw_dds, the twin's ChassisState reader
- * (twf_state_reader_create) and ActuatorCommand reader, a waitset on their
- * read conditions woken at least every TWF_ALIVE_EVERY_NS, a dds_take of up
+ * (twf_state_reader_create) and ActuatorCommand reader, a waitset on the
+ * states' read condition woken at least every TWF_ALIVE_EVERY_NS, a dds_take of up
  * to BATCH states, then of the waiting commands, per round, each state
  * answered with dds_write_ts, the batch's estimates flushed
  * (dds_write_flush: one message with Internal/WriteBatch), the primary's
@@ -14,7 +14,8 @@
  * trajectory of as many points as the twin publishes (the same serialized
  * size); commands are taken and dropped. What the twin does besides
  * (validation, eviction, the warm-up gate, the latency histogram, the
- * fleet watch, the counter snapshot under a mutex, a second thread) is not
+ * fleet watch, the counter snapshot under a mutex, the main thread beside
+ * the worker: here the one thread is the worker) is not
  * here (the largest, validation, is 0.2-0.7 us per sample in the twin's
  * own counters, bench/system/README.md). Counters go to stderr as the twin's
  * (twt_counters_print: samples, estimates, skipped; the stage times 0), so
@@ -54,7 +55,7 @@ typedef struct vehicle {
   uint32_t id;
   bool used;
   uint64_t last_seq; /* seq of the last state answered, 0: none (new, or left) */
-  uint64_t est_seq;  /* estimates written */
+  uint64_t est_seq;  /* estimates made for it: the seq of the last one */
 } vehicle;
 
 typedef struct nulltwin {
