@@ -16,7 +16,7 @@
  * (validation, eviction, the warm-up gate, the latency histogram, the
  * fleet watch, the counter snapshot under a mutex, the main thread beside
  * the worker: here the one thread is the worker) is not
- * here (the largest, validation, is 0.2-0.7 us per sample in the twin's
+ * here (the largest, validation, is 0.2-1.2 us per sample, wall clock, in the twin's
  * own counters, bench/system/README.md). Counters go to stderr as the twin's
  * (twt_counters_print: samples, estimates, skipped; the stage times 0), so
  * bench_system.sh and tw_benchreport read both alike.
