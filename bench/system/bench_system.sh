@@ -9,11 +9,12 @@
 #      1000 only while every run of the previous size kept up (tw_benchreport
 #      check: the nominal load delivered, 99 % estimated, none skipped in
 #      the whole run; README.md); all of it for
-#      the twin with the loopback configuration, with Internal/WriteBatch
-#      added (the twin's writes only; everything else keeps the plain one),
-#      and with WriteBatch and two worker threads (--threads 2); and as from
-#      site gateways (tw_loadgen --gateway: 100 vehicles a batch, WriteBatch
-#      on both sides: twin config "gateway"); tw_loadgen times every 10th
+#      the twin as it ships (the loopback configuration; the twin batches
+#      its estimates per take, Internal/WriteBatch: config "default"), with
+#      each estimate sent at once (--no-write-batch: "unbatched"), with two
+#      worker threads (--threads 2); and as from site gateways (tw_loadgen
+#      --gateway: 100 vehicles a batch, WriteBatch on its side too: twin
+#      config "gateway"); tw_loadgen times every 10th
 #      vehicle (--timed-every), every vehicle's estimates are counted; on
 #      request (not in the default list: each configuration adds about as
 #      long again) the twin's DDS path alone, tw_nulltwin instead of the
@@ -36,7 +37,7 @@
 # Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (10 s),
 # TILTWIN_BENCH_FLEETS ("10 100 250 500 1000 2000 5000"), TILTWIN_BENCH_ALERT_RUNS (20),
 # TILTWIN_BENCH_DOMAIN (first of the 3 domain ids used, 200),
-# TILTWIN_BENCH_TWIN_CONFIGS ("default writebatch threads2 gateway shards2"; also "null" and
+# TILTWIN_BENCH_TWIN_CONFIGS ("default unbatched threads2 gateway shards2"; also "null" and
 # "nullgateway"), TILTWIN_BENCH_ONLY ("fleet": only the fleet runs and the table, no ddsperf,
 # alert or engine runs; but the ddsperf subscriber when a null configuration ran),
 # TILTWIN_BENCH_TWIN (the tiltwin-twin to measure, default BUILD_DIR's: for
@@ -80,11 +81,10 @@ RESULTS=$OUT/results.jsonl
 export CYCLONEDDS_URI="file://$SRC/config/dds/loopback.xml"
 TAG="bench-$(hostname)-$$"
 DDS="--dds-tag $TAG"
-# The twin's configurations: the default, and the same plus write batching
-# (tiltwin-twin flushes its estimates after each batch it takes, so a
-# batch's estimates leave in a few large messages instead of one each).
+# Write batching for tw_loadgen as a gateway (config "gateway"; the twin
+# batches its own writes, flushed after each batch it takes).
 WRITEBATCH="<Internal><WriteBatch>true</WriteBatch></Internal>"
-TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default writebatch threads2 gateway shards2"}
+TWIN_CONFIGS=${TILTWIN_BENCH_TWIN_CONFIGS:-"default unbatched threads2 gateway shards2"}
 GATEWAY=100 # vehicles per gateway batch (config "gateway")
 ONLY=${TILTWIN_BENCH_ONLY:-all}
 
@@ -210,11 +210,10 @@ twin_counters() {
   echo "${tw:-null}"
 }
 
-# One fleet run: a fresh twin (CONFIG: default; writebatch: with
-# Internal/WriteBatch; threads2: the same and --threads 2; gateway: the
-# same, tw_loadgen batching as site gateways; shards2: two twins with
-# WriteBatch, --shard 0/2 and 1/2, their CPU and counters added up;
-# null, nullgateway: tw_nulltwin as default, as gateway),
+# One fleet run: a fresh twin (CONFIG: default, as it ships; unbatched:
+# --no-write-batch; threads2: --threads 2; gateway: tw_loadgen batching as
+# site gateways; shards2: two twins, --shard 0/2 and 1/2, their CPU and
+# counters added up; null, nullgateway: tw_nulltwin as default, as gateway),
 # tw_loadgen with N vehicles; one JSON line. twin_rss_kib: the twins' resident
 # memory at the end of the load (VmRSS).
 # usage: fleet_run N RUN CONFIG
@@ -223,11 +222,11 @@ fleet_run() {
   twin_uri=$CYCLONEDDS_URI twin_args="" lg_uri=$CYCLONEDDS_URI lg_args="" shards=1 twin_exe=$TWIN
   case $3 in
     null) twin_exe=$NULLTWIN ;;
-    nullgateway) twin_exe=$NULLTWIN twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" lg_uri=$twin_uri lg_args="--gateway $GATEWAY" ;;
-    writebatch) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" ;;
-    threads2) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" twin_args="--threads 2" ;;
-    gateway) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" lg_uri=$twin_uri lg_args="--gateway $GATEWAY" ;;
-    shards2) twin_uri="$CYCLONEDDS_URI,$WRITEBATCH" twin_args="--shard 0/2" shards=2 ;;
+    nullgateway) twin_exe=$NULLTWIN lg_uri="$CYCLONEDDS_URI,$WRITEBATCH" lg_args="--gateway $GATEWAY" ;;
+    unbatched) twin_args="--no-write-batch" ;;
+    threads2) twin_args="--threads 2" ;;
+    gateway) lg_uri="$CYCLONEDDS_URI,$WRITEBATCH" lg_args="--gateway $GATEWAY" ;;
+    shards2) twin_args="--shard 0/2" shards=2 ;;
   esac
   twin_start twin "$twin_uri" "$twin_args"
   tp1=$tp sp1=$sp

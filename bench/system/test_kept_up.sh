@@ -67,7 +67,7 @@ goal() { # goal FSYNC_US EXPECTED
 }
 # six configurations kept apart; the null twin (20 us per sample) against the twin (50 us) at one size;
 # ddsperf's subscriber CPU per sample
-for c in default writebatch threads2 gateway shards2 null; do
+for c in default unbatched threads2 gateway shards2 null; do
   run 10 1000 0 1.0 0 0 | sed "s/\"twin_config\":\"default\"/\"twin_config\":\"$c\"/"
   run 1000 100000 0 1.0 0 0 | sed "s/\"twin_config\":\"default\"/\"twin_config\":\"$c\"/"
 done | sed '/"twin_config":"null"/s/"cpu_s":0.5,/"cpu_s":0.2,/' >"$WORK/null.jsonl"

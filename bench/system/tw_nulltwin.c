@@ -86,7 +86,7 @@ static void on_signal(int sig)
 static void usage(FILE *f)
 {
   fprintf(f,
-          "usage: tw_nulltwin [--points N] [--horizon S] [--duration S] [--stats-every S] %s\n"
+          "usage: tw_nulltwin [--points N] [--horizon S] [--duration S] [--stats-every S] [--no-write-batch] %s\n"
           "       tw_nulltwin --help | --version\n"
           "tiltwin-twin's DDS path without the model: answers every ChassisState taken with a\n"
           "TwinEstimate of its vehicle, seq and time (N trajectory points over S s, default 31\n"
@@ -94,13 +94,14 @@ static void usage(FILE *f)
           tw_dds_usage());
 }
 
-enum { OPT_POINTS = 'p', OPT_HORIZON = 'H', OPT_DURATION = 'd', OPT_STATS_EVERY = 's' };
+enum { OPT_POINTS = 'p', OPT_HORIZON = 'H', OPT_DURATION = 'd', OPT_STATS_EVERY = 's', OPT_NO_WRITE_BATCH = 'n' };
 
 static const struct option long_options[] = {
   {"points", required_argument, NULL, OPT_POINTS},
   {"horizon", required_argument, NULL, OPT_HORIZON},
   {"duration", required_argument, NULL, OPT_DURATION},
   {"stats-every", required_argument, NULL, OPT_STATS_EVERY},
+  {"no-write-batch", no_argument, NULL, OPT_NO_WRITE_BATCH},
   TWB_CLI_LONG_OPTIONS,
   TW_DDS_LONG_OPTIONS,
   {NULL, 0, NULL, 0}};
@@ -119,6 +120,7 @@ static int apply_option(void *user, int c)
   case OPT_HORIZON: return twb_cli_number(PROG, "--horizon", optarg, 0.01, 60.0, &o->horizon);
   case OPT_DURATION: return twb_cli_number(PROG, "--duration", optarg, 0.0, 1e9, &o->duration);
   case OPT_STATS_EVERY: return twb_cli_number(PROG, "--stats-every", optarg, 0.0, 1e9, &o->stats_every);
+  case OPT_NO_WRITE_BATCH: o->dds.write_batch = false; return 0;
   default: return tw_dds_cli_option(PROG, &o->dds, c, optarg);
   }
 }
@@ -129,6 +131,7 @@ static int parse_args(options *o, int argc, char **argv)
 {
   twt_config twin = twt_default_config(); /* the twin's trajectory, for the same estimate size */
   tw_dds_opts_default(&o->dds);
+  o->dds.write_batch = true; /* as the twin: flushed after every batch taken */
   o->points = twin.nout;
   o->horizon = twin.horizon;
   o->duration = 0.0;
