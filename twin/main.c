@@ -57,6 +57,8 @@ typedef struct worker {
   size_t snap_active;
   twh_hist latency;       /* s, take to estimate write (this worker's) */
   twh_hist snap_latency;
+  twh_hist per_take;      /* states each of its takes returned */
+  twh_hist snap_per_take;
   uint64_t snap_write_failures;
   dds_entity_t wr;        /* its own TwinEstimate writer (MANUAL_BY_TOPIC: alive while it runs) */
   twf_alive alive;
@@ -306,6 +308,7 @@ static void handle_states(worker *w)
     ptrs[i] = &w->states[i];
   if ((n = dds_take(w->state_cond, ptrs, w->infos, BATCH, BATCH)) > 0) {
     int64_t taken = mono_ns();
+    twh_hist_observe(&w->per_take, n);
     for (int i = 0; i < n; i++) {
       if (w->infos[i].valid_data)
         publish(w, &w->states[i], taken);
@@ -388,6 +391,7 @@ static void snapshot_counters(worker *w)
   w->snap_skipped = skipped;
   w->snap_active = active;
   w->snap_latency = w->latency;
+  w->snap_per_take = w->per_take;
   w->snap_write_failures = w->write_failures;
   pthread_mutex_unlock(&w->lock);
 }
@@ -445,6 +449,7 @@ static void gather(void *ud, twt_http_view *v)
 {
   twin *t = ud;
   twt_latency_init(&v->latency);
+  twt_per_take_init(&v->per_take);
   for (int k = 0; k < t->nworkers; k++) {
     worker *w = t->w[k];
     pthread_mutex_lock(&w->lock);
@@ -453,6 +458,7 @@ static void gather(void *ud, twt_http_view *v)
     v->active += w->snap_active;
     v->write_failures += w->snap_write_failures;
     twh_hist_add(&v->latency, &w->snap_latency);
+    twh_hist_add(&v->per_take, &w->snap_per_take);
     pthread_mutex_unlock(&w->lock);
   }
 }
@@ -584,6 +590,8 @@ static int workers_create(twin *t, const options *o, const twm_chassis *chassis)
     w->est.trajectory._maximum = tiltwin_MAX_PRED;
     twt_latency_init(&w->latency);
     w->snap_latency = w->latency;
+    twt_per_take_init(&w->per_take);
+    w->snap_per_take = w->per_take;
     t->w[t->nworkers++] = w;
   }
   return 0;

@@ -20,6 +20,13 @@ void twt_latency_init(twh_hist *h)
   (void)twh_hist_init(h, latency_le, sizeof latency_le / sizeof latency_le[0]);
 }
 
+static const double per_take_le[] = {1, 2, 4, 8, 16, 32, 64, 128, 256};
+
+void twt_per_take_init(twh_hist *h)
+{
+  (void)twh_hist_init(h, per_take_le, sizeof per_take_le / sizeof per_take_le[0]);
+}
+
 static void counter(twh_buf *b, const char *name, const char *help, uint64_t v)
 {
   twh_prom_family(b, name, "counter", help);
@@ -52,6 +59,10 @@ void twt_http_metrics(const twt_http_view *v, twh_buf *b)
   twh_prom_histogram(b, "tiltwin_twin_sample_to_estimate_latency_seconds",
                      "From the take of a ChassisState from the reader to the write of its TwinEstimate.",
                      &v->latency);
+  twh_prom_histogram(b, "tiltwin_twin_states_per_take",
+                     "ChassisStates each take from the reader returned, up to the batch of 256: ones while the "
+                     "twin keeps ahead of its fleet, full batches when it falls behind.",
+                     &v->per_take);
 }
 
 /* twh_handler_fn: /metrics, and a line saying so at /. */

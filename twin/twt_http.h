@@ -19,6 +19,7 @@ typedef struct twt_http_view {
   size_t active;           /* vehicles tracked now */
   uint64_t write_failures; /* TwinEstimate writes that failed */
   twh_hist latency;        /* s, sample taken from the reader to its estimate written */
+  twh_hist per_take;       /* ChassisStates each take returned (1 .. the batch of 256) */
 } twt_http_view;
 
 /* Fills *out with the current view, in an HTTP thread (it may only copy
@@ -27,6 +28,11 @@ typedef void twt_gather_fn(void *ud, twt_http_view *out);
 
 /* The latency histogram's empty form (its buckets: 50 us to 1 s). */
 void twt_latency_init(twh_hist *h);
+
+/* The states-per-take histogram's empty form (its buckets: 1, 2, 4 .. 256):
+ * takes of one state are a twin ahead of its fleet, full batches one that
+ * has fallen behind. */
+void twt_per_take_init(twh_hist *h);
 
 /* The whole exposition of v. */
 void twt_http_metrics(const twt_http_view *v, twh_buf *b);

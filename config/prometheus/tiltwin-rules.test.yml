@@ -116,3 +116,30 @@ tests:
           - exp_labels: {severity: warning, instance: "t:1", reason: nonfinite}
             exp_annotations:
               summary: "The twin rejects nonfinite samples (2/s)"
+
+  # A twin skipping 5 states/s from 100 s on: the 1-minute rate passes 1/s at
+  # 112 s, the alert fires two minutes later (not yet at 200 s, at 240 s); a
+  # twin that skipped 2000 states in its first second (a whole fleet arriving
+  # at once) and none after never does.
+  - interval: 1s
+    input_series:
+      - series: 'tiltwin_twin_samples_skipped_total{instance="t:1"}'
+        values: '0x100 5+5x200'
+      - series: 'tiltwin_twin_samples_skipped_total{instance="t:2"}'
+        values: '0 2000x300'
+    alert_rule_test:
+      - eval_time: 200s
+        alertname: TiltwinTwinFallingBehind
+        exp_alerts: []
+      - eval_time: 240s
+        alertname: TiltwinTwinFallingBehind
+        exp_alerts:
+          - exp_labels: {severity: warning, instance: "t:1"}
+            exp_annotations:
+              summary: "The twin on t:1 skips 5 states/s: its fleet outgrows it"
+      - eval_time: 60s
+        alertname: TiltwinTwinFallingBehind
+        exp_alerts: []
+      - eval_time: 90s
+        alertname: TiltwinTwinFallingBehind
+        exp_alerts: []

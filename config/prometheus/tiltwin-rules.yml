@@ -68,3 +68,15 @@ groups:
           severity: warning
         annotations:
           summary: "The twin rejects {{ $labels.reason }} samples ({{ $value | humanize }}/s)"
+      # A twin that keeps skipping states (a vehicle's newest state replaced
+      # in its reader before the twin took the last) serves its fleet late:
+      # more than 1 a second for two minutes is a fleet grown past what the
+      # twin can serve; add a shard (docs/twin.md). The burst of a whole
+      # fleet arriving at once, a restart or a stall, passes in seconds.
+      - alert: TiltwinTwinFallingBehind
+        expr: sum by (instance) (rate(tiltwin_twin_samples_skipped_total[1m])) > 1
+        for: 2m
+        labels:
+          severity: warning
+        annotations:
+          summary: "The twin on {{ $labels.instance }} skips {{ $value | humanize }} states/s: its fleet outgrows it"

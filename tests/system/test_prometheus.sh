@@ -48,6 +48,15 @@ VEH=$(curl -s -G "$PROM_URL/api/v1/query" \
 [ -n "$VEH" ] || fail "no vehicle label on the TIP_IMMINENT series"
 EST=$(prom_value 'max(tiltwin_twin_estimates_total)')
 ge "${EST:-0}" 100 || fail "Prometheus has ${EST:-no} twin estimates"
+# One vehicle at 100 Hz: the twin's takes return one state, now and then
+# two (the histogram's count is the takes, its sum the states; each ratio in
+# one query, so both sides come from the same scrape).
+TAKES=$(prom_value 'max(tiltwin_twin_states_per_take_count)')
+MEAN=$(prom_value 'max(tiltwin_twin_states_per_take_sum) / max(tiltwin_twin_states_per_take_count)')
+SMALL=$(prom_value 'max(tiltwin_twin_states_per_take_bucket{le="2"}) / max(tiltwin_twin_states_per_take_count)')
+ge "${TAKES:-0}" 100 || fail "Prometheus has ${TAKES:-no} twin takes"
+ge "${MEAN:-0}" 1 && ge 1.5 "$MEAN" || fail "the twin's takes returned ${MEAN:-no} states each on average (1 to 1.5)"
+ge "${SMALL:-0}" 0.9 && ge 1 "$SMALL" || fail "a share ${SMALL:-none} of the twin's takes returned one or two states (0.9 to 1)"
 
 for who in mon twin; do
   eval "url=\$$(echo "$who" | tr a-z A-Z)_URL"
@@ -61,4 +70,4 @@ wait_until 3 sh -c "! curl -s '$MON_URL/metrics' | grep -q 'vehicle=\"$VEH\"'" |
 
 proc_stop "$PROM_PID" || fail "prometheus exit status $?"
 stop_twin_monitor
-echo "PASS: vehicle $VEH's TIP_IMMINENT in Prometheus, TiltwinTipImminent fired, $EST estimates counted"
+echo "PASS: vehicle $VEH's TIP_IMMINENT in Prometheus, TiltwinTipImminent fired, $EST estimates counted, $TAKES takes of $MEAN states on average"
