@@ -444,14 +444,27 @@ static void print_counters(twin *t)
   twt_counters_print(&sum, skipped, active, stderr);
 }
 
+/* Whether worker w's loop last came round (its monotonic time into *last)
+ * longer than the estimate lease before now: its writer has lost liveliness
+ * and readers have its vehicles from the standby. Any thread. */
+static bool loop_late(worker *w, int64_t now, int64_t *last)
+{
+  *last = atomic_load(&w->loop_ns);
+  return now - *last > TW_QOS_ESTIMATE_LEASE_NS;
+}
+
 /* twt_gather_fn: the workers' snapshots added up, for /metrics (an HTTP thread). */
 static void gather(void *ud, twt_http_view *v)
 {
   twin *t = ud;
+  int64_t now = mono_ns();
   twt_latency_init(&v->latency);
   twt_per_take_init(&v->per_take);
+  v->workers = t->nworkers;
   for (int k = 0; k < t->nworkers; k++) {
     worker *w = t->w[k];
+    int64_t last;
+    v->workers_hung += loop_late(w, now, &last);
     pthread_mutex_lock(&w->lock);
     twt_counters_add(&v->c, &w->snap);
     v->skipped += w->snap_skipped;
@@ -477,13 +490,12 @@ static int http_setup(twin *t, const twh_config *c)
 }
 
 /* The main thread's look at worker w at monotonic now: false when its loop
- * has not come round for longer than the estimate lease (its writer has lost
- * liveliness, readers have its vehicles from the standby); said on stderr
- * once when seen, once when it runs again. */
+ * is late (loop_late); said on stderr once when seen, once when it runs
+ * again. */
 static bool worker_runs(worker *w, int64_t now)
 {
-  int64_t last = atomic_load(&w->loop_ns);
-  bool hung = now - last > TW_QOS_ESTIMATE_LEASE_NS;
+  int64_t last;
+  bool hung = loop_late(w, now, &last);
   if (hung && !w->hung) {
     w->hung_last_ns = last;
     fprintf(stderr, "tiltwin-twin: worker %d has not run for %.3f s (hung)\n", w->index, (double)(now - last) * 1e-9);
@@ -592,6 +604,7 @@ static int workers_create(twin *t, const options *o, const twm_chassis *chassis)
     w->snap_latency = w->latency;
     twt_per_take_init(&w->per_take);
     w->snap_per_take = w->per_take;
+    atomic_store(&w->loop_ns, mono_ns()); /* not late before it starts (/metrics may ask) */
     t->w[t->nworkers++] = w;
   }
   return 0;

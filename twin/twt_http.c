@@ -56,6 +56,12 @@ void twt_http_metrics(const twt_http_view *v, twh_buf *b)
   counter(b, "tiltwin_twin_vehicles_evicted_total", "Vehicles forgotten after a silence.", c->evicted);
   twh_prom_family(b, "tiltwin_twin_vehicles", "gauge", "Vehicles the twin tracks now.");
   twh_prom_count(b, "tiltwin_twin_vehicles", NULL, 0, v->active);
+  twh_prom_family(b, "tiltwin_twin_workers", "gauge", "Worker threads (--threads).");
+  twh_prom_count(b, "tiltwin_twin_workers", NULL, 0, (uint64_t)v->workers);
+  twh_prom_family(b, "tiltwin_twin_workers_hung", "gauge",
+                  "Worker threads whose loop has not come round within the estimate lease: their vehicles' "
+                  "estimates come from the standby, and systemd's watchdog is not fed.");
+  twh_prom_count(b, "tiltwin_twin_workers_hung", NULL, 0, (uint64_t)v->workers_hung);
   twh_prom_histogram(b, "tiltwin_twin_sample_to_estimate_latency_seconds",
                      "From the take of a ChassisState from the reader to the write of its TwinEstimate.",
                      &v->latency);

@@ -18,6 +18,8 @@ typedef struct twt_http_view {
   uint64_t skipped;        /* samples never processed (twt_engine_counters) */
   size_t active;           /* vehicles tracked now */
   uint64_t write_failures; /* TwinEstimate writes that failed */
+  int workers;             /* worker threads */
+  int workers_hung;        /* of them, not come round their loop within the estimate lease (0.2 s) */
   twh_hist latency;        /* s, sample taken from the reader to its estimate written */
   twh_hist per_take;       /* ChassisStates each take returned (1 .. the batch of 256) */
 } twt_http_view;

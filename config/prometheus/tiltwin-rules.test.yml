@@ -143,3 +143,22 @@ tests:
       - eval_time: 90s
         alertname: TiltwinTwinFallingBehind
         exp_alerts: []
+
+  # A worker hung from 10 s on fires at 40 s, not at 30 s; one hung for 5 s
+  # (a stall the watchdog outlives) never does.
+  - interval: 1s
+    input_series:
+      - series: 'tiltwin_twin_workers_hung{instance="t:1"}'
+        values: '0x10 1x60'
+      - series: 'tiltwin_twin_workers_hung{instance="t:2"}'
+        values: '0x10 1x5 0x55'
+    alert_rule_test:
+      - eval_time: 30s
+        alertname: TiltwinTwinWorkerHung
+        exp_alerts: []
+      - eval_time: 41s
+        alertname: TiltwinTwinWorkerHung
+        exp_alerts:
+          - exp_labels: {severity: warning, instance: "t:1"}
+            exp_annotations:
+              summary: "1 worker thread(s) of the twin on t:1 hang"

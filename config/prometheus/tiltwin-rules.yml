@@ -80,3 +80,13 @@ groups:
           severity: warning
         annotations:
           summary: "The twin on {{ $labels.instance }} skips {{ $value | humanize }} states/s: its fleet outgrows it"
+      # A worker thread of a twin that hangs: its vehicles' estimates come
+      # from the standby, and systemd's watchdog, no longer fed, restarts the
+      # twin; for half a minute without that, no standby may be covering it.
+      - alert: TiltwinTwinWorkerHung
+        expr: max by (instance) (tiltwin_twin_workers_hung) > 0
+        for: 30s
+        labels:
+          severity: warning
+        annotations:
+          summary: "{{ $value }} worker thread(s) of the twin on {{ $labels.instance }} hang"

@@ -19,6 +19,7 @@
 # usage (ctest): test_fleet_hang.sh TW_THREADSTOP NOTIFY_LISTEN
 . "$(dirname "$0")/lib.sh"
 . "$(dirname "$0")/fleet_lib.sh"
+. "$(dirname "$0")/http_lib.sh"
 THREADSTOP=${1:?tw_threadstop} LISTEN=${2:?notify_listen}
 HANG=2.5           # s the worker is stopped
 HUNG_MAX=2.8       # s the twin may say it hung: HANG, its main thread's look every 20 ms, a loaded machine
@@ -39,7 +40,8 @@ sys_start mon "$SYS_MON" $DDS --json --no-view --log "$WORK/alerts.jsonl"
 MON_PID=$PROC_LAST
 sys_start notify "$LISTEN" "$WORK/notify.sock" 60
 wait_until 5 grep -q listening "$WORK/notify.out" || fail "notify_listen did not start"
-sys_start p env NOTIFY_SOCKET="$WORK/notify.sock" WATCHDOG_USEC=$WATCHDOG_US "$SYS_TWIN" $DDS --threads 2 --stats-every 1
+sys_start p env NOTIFY_SOCKET="$WORK/notify.sock" WATCHDOG_USEC=$WATCHDOG_US "$SYS_TWIN" $DDS --threads 2 --stats-every 1 \
+  --http 127.0.0.1:0
 P=$PROC_LAST
 sys_start s "$SYS_TWIN" $DDS --standby --stats-every 1
 S=$PROC_LAST
@@ -54,6 +56,11 @@ wait_until 8 got_est 2 || fail "no estimates for vehicle 2"
 sleep 1
 
 pings() { grep -c " WATCHDOG=1" "$WORK/notify.out"; }
+# the primary's /metrics: gauge NAME's value
+http_url P_URL "$WORK/p.err"
+gauge() { curl -s --max-time 2 "$P_URL/metrics" | sed -n "s/^$1 \([0-9]*\)\$/\1/p"; }
+not_hung() { [ "$(gauge tiltwin_twin_workers_hung)" = 0 ]; }
+workers=$(gauge tiltwin_twin_workers) hung_before=$(gauge tiltwin_twin_workers_hung)
 tid=$(grep -lx "tw-worker0" /proc/"$P"/task/*/comm | cut -d/ -f5)
 [ -n "$tid" ] || fail "the primary has no thread named tw-worker0"
 n0=$(pings)
@@ -69,6 +76,7 @@ echo "worker 0 (thread $tid) stopped for $HANG s"
 # from one lease and a ping interval after the stop to 1 s before the resume
 sleep 0.6
 n1=$(pings)
+hung_during=$(gauge tiltwin_twin_workers_hung)
 sleep 1.0
 n2=$(pings)
 proc_alive "$STOP" || fail "the watchdog window overran the hang (the machine stalled this script for > 0.9 s)"
@@ -76,6 +84,7 @@ proc_wait "$STOP" 5 || fail "tw_threadstop failed (status $?)"
 echo "worker 0 resumed"
 resumed() { [ "$(pings)" -gt "$n2" ]; }
 wait_until 2 resumed || fail "no watchdog ping within 2 s after worker 0 resumed"
+wait_until 2 not_hung || fail "/metrics still says $(gauge tiltwin_twin_workers_hung) worker(s) hung 2 s after worker 0 resumed"
 proc_wait "$PLANT" 20 || fail "plant failed (status $?)"
 # a configuration error: a second primary, with two workers too (in its
 # warm-up all along: it is there to be reported, not to win vehicles by GUID);
@@ -95,6 +104,9 @@ fail=0
 echo "watchdog pings before the hang: $n0; while worker 0 hung: $((n2 - n1)) in 1 s"
 [ "$n0" -ge 5 ] || { echo "FAIL: only $n0 watchdog pings in the 2.5 s before the hang (every 0.2 s)"; fail=1; }
 [ "$n2" = "$n1" ] || { echo "FAIL: $((n2 - n1)) watchdog pings while worker 0 hung"; fail=1; }
+echo "/metrics: $workers workers, $hung_before hung before the stop, $hung_during while worker 0 was stopped"
+[ "$workers" = 2 ] && [ "$hung_before" = 0 ] && [ "$hung_during" = 1 ] ||
+  { echo "FAIL: /metrics said $workers workers, $hung_before then $hung_during hung (2, 0 then 1 expected)"; fail=1; }
 ! grep -q "shard configuration error" "$WORK/s.err" || { echo "FAIL: the standby reported a configuration error"; fail=1; }
 for f in p dup; do
   n=$(grep -c "shard configuration error" "$WORK/$f.err")
