@@ -65,6 +65,15 @@ goal() { # goal FSYNC_US EXPECTED
   "$REPORT" table "$WORK/ag.jsonl" | grep -q "= $3 us: $2\$" && echo "ok: alert goal with a $1 us fsync: $2" ||
     { echo "FAIL: alert goal with a $1 us fsync:"; "$REPORT" table "$WORK/ag.jsonl" | grep -A1 "alone"; fail=1; }
 }
+# nine configurations: the ninth is said on stderr and left out, not added into the eighth's
+for c in c1 c2 c3 c4 c5 c6 c7 c8 c9; do
+  run 10 1000 0 1.0 0 0 | sed "s/\"twin_config\":\"default\"/\"twin_config\":\"$c\"/"
+done >"$WORK/nine.jsonl"
+"$REPORT" table "$WORK/nine.jsonl" >"$WORK/nine.txt" 2>"$WORK/nine.err"
+grep -q "configuration: c8\$" "$WORK/nine.txt" && ! grep -q "configuration: c9" "$WORK/nine.txt" &&
+  [ "$(grep -c "more than 8 twin configurations: 'c9'" "$WORK/nine.err")" = 1 ] &&
+  echo "ok: a ninth configuration left out and said" ||
+  { echo "FAIL: nine configurations:"; cat "$WORK/nine.err"; grep configuration: "$WORK/nine.txt"; fail=1; }
 # six configurations kept apart; the null twin (20 us per sample) against the twin (50 us) at one size;
 # ddsperf's subscriber CPU per sample
 for c in default unbatched threads2 gateway shards2 null; do

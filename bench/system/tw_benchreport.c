@@ -16,6 +16,7 @@
  * Exit 2 on a bad file or argument. */
 #include <errno.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -72,6 +73,7 @@ typedef struct results {
   fleet_run fleet[MAX_RUNS];
   size_t nfleet;
   char series[MAX_SERIES][64]; /* the twin's DDS configuration of each fleet series */
+  bool series_full_said;        /* a configuration beyond MAX_SERIES was reported */
   int nseries;
   /* us, one per ddsperf one-second report; [mode + 2 paced]: mode 0 listener
    * (the default), 1 waitset; paced 0 as fast as it goes, 1 at PACED_RATE */
@@ -96,14 +98,29 @@ static double num(const cJSON *o, const char *key)
   return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
-/* Index of the series with this label, made when new (the last one when full). */
-static int series_of(results *r, const char *label)
+/* The series with this label, or -1 (never made here: a report only). */
+static int find_series(const results *r, const char *label)
 {
   for (int i = 0; i < r->nseries; i++)
     if (strcmp(r->series[i], label) == 0)
       return i;
-  if (r->nseries == MAX_SERIES)
-    return MAX_SERIES - 1;
+  return -1;
+}
+
+/* The series with this label, made when new; -1 (said once on stderr) when
+ * MAX_SERIES are made already: that configuration's runs are left out
+ * rather than added into another's medians. */
+static int series_of(results *r, const char *label)
+{
+  int s = find_series(r, label);
+  if (s >= 0)
+    return s;
+  if (r->nseries == MAX_SERIES) {
+    if (!r->series_full_said)
+      fprintf(stderr, PROG ": more than %d twin configurations: '%s' and any after it left out\n", MAX_SERIES, label);
+    r->series_full_said = true;
+    return -1;
+  }
   snprintf(r->series[r->nseries], sizeof r->series[0], "%s", label);
   return r->nseries++;
 }
@@ -115,10 +132,11 @@ static void take_fleet(results *r, const cJSON *o)
   const cJSON *tw2 = cJSON_GetObjectItemCaseSensitive(o, "twin2");
   static const char *const stage[4] = {"ns_validate", "ns_estimate", "ns_margins", "ns_predict"};
   fleet_run *f;
-  if (r->nfleet == MAX_RUNS)
+  int series = series_of(r, cJSON_IsString(label) ? label->valuestring : "default");
+  if (r->nfleet == MAX_RUNS || series < 0)
     return;
   f = &r->fleet[r->nfleet++];
-  f->series = series_of(r, cJSON_IsString(label) ? label->valuestring : "default");
+  f->series = series;
   f->vehicles = num(o, "vehicles");
   f->twin_cpu = num(o, "twin_cpu_s");
   f->twin_wall = num(o, "twin_wall_s");
@@ -426,15 +444,6 @@ static void print_series(const results *r, int s)
   printf("Largest fleet kept up in every run: %.0f vehicles; in at least one run: %.0f vehicles.\n", best, best_any);
   print_memory(r, s, sizes, m);
   printf("\n");
-}
-
-/* The series with this label, or -1 (never made here: a report only). */
-static int find_series(const results *r, const char *label)
-{
-  for (int i = 0; i < r->nseries; i++)
-    if (strcmp(r->series[i], label) == 0)
-      return i;
-  return -1;
 }
 
 /* The twin's DDS path alone (tw_nulltwin, series null_label) against the
