@@ -138,11 +138,17 @@ echo "ok: flood: $SENT bad samples at $GOT_RATE/s; the twin rejected $((rejected
 W_S=$(awk "BEGIN { print ($W1 - $W0) / 1e9 }")
 lo=$(awk "BEGIN { printf \"%d\", 0.9 * 100 * $W_S }")
 hi=$(awk "BEGIN { printf \"%d\", 1.1 * 100 * $W_S + 2 }")
+# estimates: at most one per state sent in the window, the more of the
+# states the recorder saw and the plant's 100 Hz: the recorder's best-effort
+# states may lose a few under the flood (297 of 300 seen once under ASan),
+# its reliable estimates do not
+paced=$(awk "BEGIN { printf \"%d\", 100 * $W_S }")
 for v in 1 2 3; do
   s=$("$SYS_CHECK" arrivals "$REC" state $v "$W0" "$W1")
   e=$("$SYS_CHECK" arrivals "$REC" estimate $v "$W0" "$W1")
   within "vehicle $v: states during the $W_S s flood (100 Hz)" "$s" "$lo" "$hi"
-  within "vehicle $v: estimates during the $W_S s flood (one per state)" "$e" "$(((95 * s) / 100))" $((s + 2))
+  within "vehicle $v: estimates during the $W_S s flood (one per state)" "$e" "$(((95 * s) / 100))" \
+    $(((s > paced ? s : paced) + 2))
   echo "ok: vehicle $v during the flood: $s states, $e estimates"
 done
 set -- $(grep '^recover ' "$WORK/flood.out")
