@@ -182,14 +182,15 @@ ddsperf_sub() {
     "$f" >>"$RESULTS" || echo "bench_system: ddsperf sub reported nothing in its window (see $f)" >&2
 }
 
-# twin_start NAME URI ARGS: a tiltwin-twin (or twin_exe: tw_nulltwin) whose
+# twin_start NAME ARGS: a tiltwin-twin (or twin_exe: tw_nulltwin), with the
+# loopback configuration of every process (its write batching is its own), whose
 # counters (every 0.5 s, time-stamped, to cut them to the window) go to
 # $base.NAME.txt; sets tp, sp.
 twin_start() {
   rm -f "$base.$1.fifo"
   mkfifo "$base.$1.fifo" || exit 1
   # (the twin's shell blocks opening the fifo until stamp opens it to read)
-  CYCLONEDDS_URI=$2 "${twin_exe:-$TWIN}" --domain "$DOMAIN" $DDS $3 --stats-every 0.5 2>"$base.$1.fifo" &
+  "${twin_exe:-$TWIN}" --domain "$DOMAIN" $DDS $2 --stats-every 0.5 2>"$base.$1.fifo" &
   tp=$!
   stamp "$tp" <"$base.$1.fifo" >"$base.$1.txt" &
   sp=$!
@@ -219,7 +220,7 @@ twin_counters() {
 # usage: fleet_run N RUN CONFIG
 fleet_run() {
   n=$1 r=$2 base="$OUT/fleet-$3-$1-$2"
-  twin_uri=$CYCLONEDDS_URI twin_args="" lg_uri=$CYCLONEDDS_URI lg_args="" shards=1 twin_exe=$TWIN
+  twin_args="" lg_uri=$CYCLONEDDS_URI lg_args="" shards=1 twin_exe=$TWIN
   case $3 in
     null) twin_exe=$NULLTWIN ;;
     nullgateway) twin_exe=$NULLTWIN lg_uri="$CYCLONEDDS_URI,$WRITEBATCH" lg_args="--gateway $GATEWAY" ;;
@@ -228,10 +229,10 @@ fleet_run() {
     gateway) lg_uri="$CYCLONEDDS_URI,$WRITEBATCH" lg_args="--gateway $GATEWAY" ;;
     shards2) twin_args="--shard 0/2" shards=2 ;;
   esac
-  twin_start twin "$twin_uri" "$twin_args"
+  twin_start twin "$twin_args"
   tp1=$tp sp1=$sp
   if [ "$shards" = 2 ]; then
-    twin_start twin2 "$twin_uri" "--shard 1/2"
+    twin_start twin2 "--shard 1/2"
     tp2=$tp sp2=$sp
   fi
   t0=$(now_s)
