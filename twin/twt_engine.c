@@ -349,8 +349,9 @@ static void fill_geometry(const twt__estimate *x, tiltwin_TwinEstimate *out)
   memcpy(out->com, x->com, sizeof out->com);
 }
 
-/* The static margin is the support polygon's (where the CoM projects in
- * the loaded wheels' polygon, as the truth defines it); the energy and
+/* The static margin is the support polygon's (McGhee and Frank: the least
+ * over its edges, not the force-angle critical edge's) or, on two wheels,
+ * the tilt axis's, as the truth defines both; the energy and
  * force-angle margins are the tilt axis's, the footprint edge the machine
  * would tip over. Over a diagonal of three loaded wheels, or a diagonal pair,
  * the machine only rocks onto a lifted wheel: its margins there said
@@ -359,7 +360,7 @@ static void fill_geometry(const twt__estimate *x, tiltwin_TwinEstimate *out)
 static void fill_margins(const twt__estimate *x, tiltwin_TwinEstimate *out)
 {
   const twm_edge_margin *m = &x->foot_mar.edge[x->tip];
-  out->static_margin = x->mar.edge[x->edge].static_margin;
+  out->static_margin = x->loaded == 2 ? x->foot_mar.edge[x->tip].static_margin : x->mar.static_margin;
   out->esm = m->esm;
   out->nesm = m->nesm;
   out->fa_angle = m->force_angle;

@@ -141,12 +141,17 @@ static void test_nominal_is_quiet(void **state)
     tws_result r;
     run_named(SCEN, nominal[i], &r);
     const tws_vehicle *v = &r.v[0];
-    if (v->raised[tiltwin_ALERT_DIVERGENCE] || v->raised[tiltwin_ALERT_TIP_IMMINENT] || tws_loaded_share(v) < 0.9)
-      print_error("%s: DIVERGENCE %u, TIP_IMMINENT %u, same loaded wheels %.3f\n", nominal[i],
-                  v->raised[tiltwin_ALERT_DIVERGENCE], v->raised[tiltwin_ALERT_TIP_IMMINENT], tws_loaded_share(v));
+    if (v->raised[tiltwin_ALERT_DIVERGENCE] || v->raised[tiltwin_ALERT_TIP_IMMINENT] || tws_loaded_share(v) < 0.9 ||
+        !(tws_margin_rms_same(v) < 0.06))
+      print_error("%s: DIVERGENCE %u, TIP_IMMINENT %u, same loaded wheels %.3f, their margin error rms %.3f m\n",
+                  nominal[i], v->raised[tiltwin_ALERT_DIVERGENCE], v->raised[tiltwin_ALERT_TIP_IMMINENT],
+                  tws_loaded_share(v), tws_margin_rms_same(v));
     assert_int_equal(v->raised[tiltwin_ALERT_DIVERGENCE], 0);
     assert_int_equal(v->raised[tiltwin_ALERT_TIP_IMMINENT], 0);
     assert_true(tws_loaded_share(v) >= 0.9);
+    /* with the truth's wheels the margin is the truth's polygon's (0.07-0.20
+     * m while the twin published the force-angle critical edge's) */
+    assert_true(tws_margin_rms_same(v) < 0.06);
     tws_result_free(&r);
   }
   /* a leg collapse or a puncture on level ground: the machine rocks onto
