@@ -118,6 +118,26 @@ static void force_angle(const twm_edge *e, const double f_r[3], const double n_r
   out->force_angle_measure = out->force_angle * twb_norm(dv) * fn;
 }
 
+/* The CoM velocity whose moment about the edge is tilting momentum: all of
+ * it where the tyres grip (a landing on the edge stops the edge, so the
+ * momentum about it is kept and turns into tilt), less the edge's own
+ * horizontal slide across itself where they make no lateral force (the
+ * edge slides on through the landing: the machine translates, it does not
+ * tilt). The edge's velocity is the body's at the foot of r, v - w x r. */
+static void tilting_velocity(const twm_margin_input *in, const double u[3], const double r[3], double v[3])
+{
+  const double z[3] = {0.0, 0.0, 1.0};
+  double wr[3], ve[3], l[3];
+  memcpy(v, in->vel, 3 * sizeof v[0]);
+  twb_cross(z, u, l); /* horizontal, across the edge */
+  double ln = twb_norm(l);
+  if (!in->edge_slides || !(ln > 1e-9))
+    return;
+  twb_cross(in->omega, r, wr);
+  twb_sub(in->vel, wr, ve);
+  twb_axpy(v, -twb_dot(ve, l) / (ln * ln), l, v);
+}
+
 /* Axis inertia, angular momentum about the edge, dynamic energy margin:
  * the work to tip over the edge against the load the support carries now,
  * f_r = m (g - a) + external force (Ghasempoor and Sepehri's effective
@@ -127,13 +147,14 @@ static void dynamic_margin(const twm_edge *e, const double x_c[3], const twm_mar
 {
   double up[3] = {-f_r[0], -f_r[1], -f_r[2]};
   const double *u = e->tip_axis;
-  double r[3], uxr[3], Iu[3], Iw[3], rxv[3];
+  double r[3], uxr[3], Iu[3], Iw[3], rxv[3], v[3];
   twb_sub(x_c, e->p, r);
   twb_cross(u, r, uxr);
   twb_mv(in->inertia, u, Iu);
   out->axis_inertia = twb_dot(u, Iu) + in->mass * twb_dot(uxr, uxr);
   twb_mv(in->inertia, in->omega, Iw);
-  twb_cross(r, in->vel, rxv);
+  tilting_velocity(in, u, r, v);
+  twb_cross(r, v, rxv);
   out->axis_momentum = twb_dot(u, Iw) + in->mass * twb_dot(u, rxv);
   double L = out->axis_momentum;
   out->dyn_energy = barrier_work(e, up);

@@ -19,6 +19,9 @@ typedef struct twm_margin_input {
   double inertia[3][3]; /* kg m^2, about the CoM, G axes (zeros: point mass) */
   double vel[3];        /* m/s, CoM velocity in G (dynamic energy margin) */
   double omega[3];      /* rad/s, body angular velocity in G (dynamic energy margin) */
+  int edge_slides;      /* 1: the tyres make no lateral force (no cornering stiffness), so a
+                           landing on an edge does not stop it sliding sideways: that slide
+                           is no tilting momentum about the edge (0: they grip, it is) */
   int has_wheel_loads;  /* 1 when wheel_load holds measured loads */
   double wheel_load[TWM_NWHEELS]; /* N, normal load per wheel, order FL, FR, RL, RR (LTR) */
 } twm_margin_input;

@@ -370,6 +370,11 @@ static void parse_solver(twp__sctx *c, const cJSON *d, twp_scenario *s)
   get_bool(c, o, "solver", "speculative", &s->speculative);
 }
 
+int twp_tyre_slides(const twp_tyre_spec *t)
+{
+  return t->mode == TWP_TYRE_FIALA && t->cornering == 0.0;
+}
+
 /* "tyre": {"mode": "stick" | "fiala", "cornering_stiffness" (fiala only,
  * default 0), "damping" (default: the chassis's cz)}. */
 static void parse_tyre(twp__sctx *c, const cJSON *d, twp_tyre_spec *t)

@@ -140,6 +140,11 @@ int twp_scenario_load(const char *path, const char *chassis_override, twp_scenar
 int twp_scenario_parse(const char *text, size_t len, const char *path, const char *chassis_override,
                        twp_scenario *out, char *err, size_t errlen);
 
+/* 1 when tyres of spec t make no lateral force from slip (FIALA with no
+ * cornering stiffness): the machine slides sideways freely and its
+ * articulation turns no path; 0 when they grip. */
+int twp_tyre_slides(const twp_tyre_spec *t);
+
 /* Name of a fault kind ("sensor_bias", ...) or of a sensor ("gyro", ...). */
 const char *twp_fault_name(int kind);
 const char *twp_sensor_name(int sensor);

@@ -222,6 +222,11 @@ const twm_chassis *twp_vehicle_chassis(const twp_vehicle *v)
   return v->c;
 }
 
+int twp_vehicle_tyres_slide(const twp_vehicle *v)
+{
+  return twp_tyre_slides(&v->s->tyre);
+}
+
 void twp_vehicle_joints(const twp_vehicle *v, twm_joints *j)
 {
   memset(j, 0, sizeof *j);

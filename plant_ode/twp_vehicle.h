@@ -86,6 +86,9 @@ void twp_vehicle_wheel_centres_O(const twp_vehicle *v, double centre_O[4][3]);
 /* The chassis and scenario the vehicle was built from. */
 const twm_chassis *twp_vehicle_chassis(const twp_vehicle *v);
 
+/* twp_tyre_slides of the vehicle's scenario's tyres. */
+int twp_vehicle_tyres_slide(const twp_vehicle *v);
+
 /* Current joint angles and rates (gamma, theta; accelerations zero). */
 void twp_vehicle_joints(const twp_vehicle *v, twm_joints *j);
 

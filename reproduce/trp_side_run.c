@@ -34,7 +34,7 @@ int trp__run_side_model(const trp_plant_result *p, twm_tilt_solver *sol, int met
   in.method = method;
   in.horizon = TRP_MODEL_HORIZON;
   in.nout = TRP_MODEL_NOUT;
-  in.steers = !(p->sc.tyre.mode == TWP_TYRE_FIALA && p->sc.tyre.cornering == 0.0);
+  in.steers = !twp_tyre_slides(&p->sc.tyre);
   if (side_run(p, sol, &in, &out) != 0)
     return 1;
   m->edge[0] = out.wheel_a;

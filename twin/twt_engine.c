@@ -296,6 +296,7 @@ static void margin_input(const twt_engine *e, const tiltwin_ChassisState *s, con
   memcpy(in->inertia, x->inertia, sizeof in->inertia);
   in->has_wheel_loads = 1;
   memcpy(in->wheel_load, x->load, sizeof in->wheel_load);
+  in->edge_slides = e->cfg.tyres_slide;
 }
 
 /* Support polygon and margins. With three or four wheels loaded the polygon

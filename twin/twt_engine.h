@@ -25,6 +25,10 @@ typedef struct twt_config {
                               below this (0.02, about 1 deg/s), the chassis stands: no ODE */
   double evict_after;      /* s of the receiver's clock (twt_engine_evict): a vehicle with no
                               sample or command for longer is forgotten (default 60) */
+  int tyres_slide;         /* 1: the machines' tyres make no lateral force from slip (Fiala
+                              with no cornering stiffness, the source paper's ADAMS runs): a
+                              sideways slide is no tilting momentum about an edge, and the
+                              articulation turns no path (default 0: the tyres grip) */
   FILE *log;         /* where rejections are reported once per vehicle and kind (NULL: silent) */
 } twt_config;
 

@@ -235,7 +235,7 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
   ct.wheel_b = ed->to;
   ct.wheel_c = far;
   lasting_gravity(e, x, ct.g_eff_O);
-  ct.speed = s->vel[0]; /* the articulation's turn over the horizon */
+  ct.speed = e->cfg.tyres_slide ? 0.0 : s->vel[0]; /* the articulation's turn over the horizon */
   cfg.method = e->cfg.method;
   e->c.predictions++;
   rc = twm_predict_chassis(e->solver, &ct, phi0, start_rate(x, phi_dot0), e->cfg.horizon, e->cfg.nout, &cfg, &p);

@@ -209,6 +209,43 @@ static void test_dynamic_energy_margin(void **state)
   assert_true(m.edge[3].axis_momentum < 0.0);
 }
 
+/* A machine sliding sideways at 1 m/s toward the right edge (r = (0, 1.3,
+ * 1.3) from it): on tyres that grip, the landing trips it, L = m r_z v = 3.9;
+ * on tyres that make no lateral force (edge_slides) it slides on, L = 0 and
+ * the margin is the ESM. A fall onto the edge (v_z) and a rotation about it
+ * are tilting momentum either way, with a slide added or not. */
+static void test_dynamic_energy_slide(void **state)
+{
+  (void)state;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins grip, slide;
+  double w = 0.8, Ia = 2.0 + 3.0 * 2 * 1.3 * 1.3;
+  in.mass = 3.0;
+  in.inertia[0][0] = 2.0;
+  in.inertia[1][1] = 5.0;
+  in.inertia[2][2] = 6.0;
+  in.vel[1] = -1.0;
+  rect_margins(&in, &grip);
+  in.edge_slides = 1;
+  rect_margins(&in, &slide);
+  assert_double_equal(grip.edge[1].axis_momentum, 3.0 * 1.3, TOL);
+  assert_double_equal(grip.edge[1].dyn_energy, grip.edge[1].esm - 3.9 * 3.9 / (2.0 * Ia), 1e-9);
+  assert_double_equal(slide.edge[1].axis_momentum, 0.0, TOL);
+  assert_double_equal(slide.edge[1].dyn_energy, slide.edge[1].esm, TOL);
+  in.vel[1] = 0.0;
+  in.vel[2] = -1.0; /* falling: the edge's landing stops it whatever the tyres */
+  rect_margins(&in, &slide);
+  assert_double_equal(slide.edge[1].axis_momentum, -3.0 * 1.3, TOL);
+  in.omega[0] = w; /* rotating about the right edge, sliding at 1 m/s besides */
+  in.vel[1] = -w * 1.3 - 1.0;
+  in.vel[2] = w * 1.3;
+  rect_margins(&in, &slide);
+  assert_double_equal(slide.edge[1].axis_momentum, Ia * w, 1e-12);
+  in.edge_slides = 0;
+  rect_margins(&in, &grip);
+  assert_double_equal(grip.edge[1].axis_momentum, Ia * w + 3.0 * 1.3, 1e-12);
+}
+
 /* A steady lateral acceleration a_y = g toward +y (a left turn's
  * centripetal acceleration): the effective load m (g - a) points 45 deg down
  * to the right, exactly through the right edge from the CoM at (0, 0, 1.3),
@@ -333,6 +370,7 @@ int main(void)
       cmocka_unit_test(test_moment_term),          cmocka_unit_test(test_slope),
       cmocka_unit_test(test_lifted_wheel),         cmocka_unit_test(test_outside_is_negative),
       cmocka_unit_test(test_dynamic_energy_margin), cmocka_unit_test(test_dynamic_energy_effective_gravity),
+      cmocka_unit_test(test_dynamic_energy_slide),
       cmocka_unit_test(test_load_transfer_ratio),  cmocka_unit_test(test_dynamic_only),
       cmocka_unit_test(test_atan2_sign),
       cmocka_unit_test(test_bad_input),            cmocka_unit_test(test_tip_axis),

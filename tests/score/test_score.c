@@ -174,6 +174,36 @@ static void test_nominal_is_quiet(void **state)
   }
 }
 
+/* The paper's runs on its ADAMS tyres (no cornering stiffness, no damping):
+ * the machine slides sideways at 1.5-3.6 m/s and rocks from side to side
+ * for the whole run without tipping. The twin, told the tyres slide, takes
+ * no slide for tilting momentum about an edge: no TIP_IMMINENT in any, no
+ * DIVERGENCE (7 of 7 raised one while the slide counted). Other lift is
+ * left out of the DIVERGENCE bar: its rocking fits a ground plane 0.24 rad
+ * off under wheels taken for loaded in the air (docs/twin.md). */
+static void test_adams_tyres_quiet(void **state)
+{
+  (void)state;
+  static const char *const adams[] = {"paper_obstacle_adams",     "paper_tilt_lift_adams",
+                                      "paper_tilt_shorten_adams", "paper_other_lift_adams",
+                                      "paper_other_shorten_adams", "paper_steer_toward_adams",
+                                      "paper_steer_away_adams"};
+  for (size_t i = 0; i < sizeof adams / sizeof adams[0]; i++) {
+    tws_result r;
+    run_named(SCEN, adams[i], &r);
+    const tws_vehicle *v = &r.v[0];
+    int div_barred = strcmp(adams[i], "paper_other_lift_adams") != 0;
+    if (v->raised[tiltwin_ALERT_TIP_IMMINENT] || (div_barred && v->raised[tiltwin_ALERT_DIVERGENCE]))
+      print_error("%s: DIVERGENCE %u, TIP_IMMINENT %u\n", adams[i], v->raised[tiltwin_ALERT_DIVERGENCE],
+                  v->raised[tiltwin_ALERT_TIP_IMMINENT]);
+    assert_false(v->tipped);
+    assert_int_equal(v->raised[tiltwin_ALERT_TIP_IMMINENT], 0);
+    if (div_barred)
+      assert_int_equal(v->raised[tiltwin_ALERT_DIVERGENCE], 0);
+    tws_result_free(&r);
+  }
+}
+
 static void test_bad_file(void **state)
 {
   (void)state;
@@ -186,6 +216,21 @@ static void test_bad_file(void **state)
   tws_result_free(&r);
 }
 
+/* One twin serves machines of one kind of tyre: a fleet mixing tyres that
+ * grip with tyres that slide is refused with the vehicle that differs. */
+static void test_mixed_tyres(void **state)
+{
+  (void)state;
+  const char *p[] = {SCEN "paper_obstacle.json", TILTWIN_SOURCE_DIR "/tests/score/data/obstacle_adams_vehicle2.json"};
+  tws_opts o = {.scenarios = p, .n_scenarios = 2};
+  tws_result r;
+  char err[256] = "";
+  assert_int_equal(tws_run(&o, &r, err, sizeof err), 2);
+  assert_non_null(strstr(err, "vehicle 2"));
+  assert_non_null(strstr(err, "tyres slide"));
+  tws_result_free(&r);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -193,8 +238,10 @@ int main(void)
     cmocka_unit_test(test_slope_tips),
     cmocka_unit_test(test_tilt_table_lead),
     cmocka_unit_test(test_nominal_is_quiet),
+    cmocka_unit_test(test_adams_tyres_quiet),
     cmocka_unit_test(test_margin_error_split),
     cmocka_unit_test(test_bad_file),
+    cmocka_unit_test(test_mixed_tyres),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -34,6 +34,7 @@ typedef struct ctx {
   track *cur;           /* the vehicle whose sample is being processed (emit's) */
   double now;           /* s, that sample's time */
   int imminent_raised;  /* emit saw a TIP_IMMINENT raise for cur */
+  int tyres_slide;      /* the engine's twt_config.tyres_slide */
   tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
   int rc;
   char *err;
@@ -204,10 +205,18 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
     return;
   if (c->eng == NULL) {
     twt_config cfg = twt_default_config();
+    cfg.tyres_slide = twp_vehicle_tyres_slide(v); /* the twin knows the machine's tyres */
     if ((rc = twt_engine_create(twp_vehicle_chassis(v), &cfg, &c->eng)) != 0) {
       fail(c, rc, "creating the twin's engine failed", tr->vehicle_id);
       return;
     }
+    c->tyres_slide = cfg.tyres_slide;
+  }
+  if (twp_vehicle_tyres_slide(v) != c->tyres_slide) { /* a bad set of scenarios: tws_run's 2 */
+    snprintf(c->err, c->errlen, "vehicle %u: its tyres %s where the first vehicle's %s: one twin serves one kind of tyre",
+             (unsigned)tr->vehicle_id, c->tyres_slide ? "grip" : "slide", c->tyres_slide ? "slide" : "grip");
+    c->rc = 2;
+    return;
   }
   if ((c->cur = find(&c->tk, tr->vehicle_id)) == NULL) {
     fail(c, TWB_ENOMEM, "out of memory", tr->vehicle_id);
@@ -305,7 +314,7 @@ int tws_run(const tws_opts *o, tws_result *r, char *err, size_t errlen)
   rc = twp_run(&po, &st, err, errlen);
   if (rc == TWP_RUN_BADINPUT)
     rc = 2;
-  else if (rc == 0 && c.rc != 0)
+  else if (c.rc != 0) /* what err says (the run then fails for the err it finds written) */
     rc = c.rc;
   else if (rc == 0)
     rc = collect(&c, r);

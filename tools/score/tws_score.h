@@ -60,8 +60,9 @@ typedef struct tws_result {
   double sim_time;              /* s */
 } tws_result;
 
-/* Runs o and scores it into *r. Returns 0, 2 (a bad scenario file: err says
- * why) or another non-zero value (the plant, the engine or the monitor
+/* Runs o and scores it into *r. Returns 0, 2 (a bad scenario file, or
+ * scenarios whose tyres slide beside others whose tyres grip, which one
+ * twin cannot serve: err says why) or another non-zero value (the plant, the engine or the monitor
  * failed; err says which). r is always safe to free afterwards. */
 int tws_run(const tws_opts *o, tws_result *r, char *err, size_t errlen);
 
