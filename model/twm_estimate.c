@@ -213,7 +213,7 @@ int twm_estimate_wheel_plane(const double p[4][3], const int loaded[4], const do
  * leaving the ground while the chassis rolls fast), and the plane through
  * its centre is not the ground. */
 static void fit_normal(const est_leg leg[4], const int loaded[4], const double ghat[3],
-                       const double hint[3], double max_turn, double n[3])
+                       const double hint[3], double max_turn, int doubt_coplanar, double n[3])
 {
   double t[3], h[3], twist, centres[4][3];
   int have_hint = unit_hint(hint, ghat, h), m;
@@ -225,7 +225,7 @@ static void fit_normal(const est_leg leg[4], const int loaded[4], const double g
   if (m == 0 || -twb_dot(t, ghat) < EST_MIN_NORMAL_COS)
     return;
   if (have_hint && max_turn > 0.0 && twb_dot(t, h) < cos(fmin(max_turn, M_PI)) &&
-      !(m == 4 && twist <= EST_COPLANAR_TOL))
+      !(m == 4 && !doubt_coplanar && twist <= EST_COPLANAR_TOL))
     return;
   memcpy(n, t, sizeof t);
 }
@@ -282,7 +282,7 @@ int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const tw
     for (int k = 0; k < TWM_NWHEELS; k++)
       in_contact[k] = wheel_load[k] > threshold;
     if (pass == 0)
-      fit_normal(leg, in_contact, ghat, in->ground_hint_O, in->max_ground_turn, n);
+      fit_normal(leg, in_contact, ghat, in->ground_hint_O, in->max_ground_turn, in->doubt_coplanar, n);
   }
   for (int k = 0; k < TWM_NWHEELS; k++)
     twb_mv(TWB_CM33(R), p[k], p_Gl[k]);

@@ -31,6 +31,10 @@ typedef struct twm_est_sensors {
   double max_ground_turn;  /* rad, the most a fitted ground may turn from the hint in this sample
                               (the ground's turn rate times the time since the hint's sample);
                               <= 0: no limit */
+  int doubt_coplanar;      /* 1: four loaded wheel centres on one plane are held to that limit
+                              too (they were not all loaded in the sample before: a glitch
+                              of the leg balances in a throw, not new ground); 0: they show
+                              the ground by themselves */
 } twm_est_sensors;
 
 /* Contacts and wheel loads from sensors. Each leg and wheel is balanced

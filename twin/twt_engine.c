@@ -263,6 +263,7 @@ static int estimate_geometry(const twt_engine *e, twt__vehicle *v, const tiltwin
   memcpy(sens.omega_dot_O, x->omega_dot, sizeof sens.omega_dot_O);
   twb_mtv(TWB_CM33(x->R), v->ground_Gl, sens.ground_hint_O); /* the ground last seen under three or more wheels */
   sens.max_ground_turn = GROUND_TURN_RATE * x->dt;
+  sens.doubt_coplanar = v->last_loaded != TWM_NWHEELS;
   if ((rc = twm_mass_poses(&e->chassis, &x->j, &x->bodies)) != TWB_OK || /* no velocities: nobody reads them */
       (rc = twm_estimate_contacts_at(&e->chassis, &x->j, &x->bodies, &sens, x->p, x->in_contact, x->load, n_O)) !=
           TWB_OK)
@@ -275,6 +276,7 @@ static int estimate_geometry(const twt_engine *e, twt__vehicle *v, const tiltwin
     x->loaded += x->in_contact[k] != 0;
   if (x->loaded >= 3) /* remember the ground, for when the wheels lift */
     twb_mv(TWB_CM33(x->R), n_O, v->ground_Gl);
+  v->last_loaded = x->loaded;
   return TWB_OK;
 }
 
@@ -419,6 +421,7 @@ static tw_val_result admit(twt_engine *e, twt__vehicle *v, const tiltwin_Chassis
     memset(v->leg_rate, 0, sizeof v->leg_rate);
     memset(v->gyro, 0, sizeof v->gyro);
     memset(v->ground_Gl, 0, sizeof v->ground_Gl);
+    v->last_loaded = 0;
     v->pred.valid = 0;
   }
   return r;

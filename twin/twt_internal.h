@@ -29,6 +29,7 @@ typedef struct twt__vehicle {
   double leg_rate[TWM_NWHEELS];      /* rad/s, leg rates of the last accepted sample */
   double gyro[3];                    /* rad/s, O axes: its body rate */
   double ground_Gl[3];               /* the ground's up normal in Gl when three or more wheels were last loaded */
+  int last_loaded;                   /* wheels loaded in the last accepted sample */
   struct {                           /* the last prediction, re-based while it holds */
     int valid;
     int64_t t_ns;                    /* state time it was made for */

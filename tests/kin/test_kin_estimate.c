@@ -204,9 +204,10 @@ static void test_one_wheel_unloaded(void **state)
  * a limit of 10 deg for this sample's turn keeps the hint as the ground, so
  * each contact is c - r h; a hint 5 deg off, or no limit, lets the level
  * plane through; with all four wheels loaded on one plane (test_level) that
- * plane is the ground whatever the hint; a hint steeper than 45 deg is no
- * hint. */
-static void hint_case(int fr_loaded, double roll, double max_turn, double expect_roll)
+ * plane is the ground whatever the hint, unless the four are doubted (not
+ * all loaded the sample before), when the limit holds for them too; a hint
+ * steeper than 45 deg is no hint. */
+static void hint_case(int fr_loaded, int doubt_coplanar, double roll, double max_turn, double expect_roll)
 {
   twm_joints j;
   twm_chassis c;
@@ -220,6 +221,7 @@ static void hint_case(int fr_loaded, double roll, double max_turn, double expect
   in.ground_hint_O[1] = -2.0 * sin(roll); /* any length */
   in.ground_hint_O[2] = 2.0 * cos(roll);
   in.max_ground_turn = max_turn;
+  in.doubt_coplanar = doubt_coplanar;
   assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWB_OK);
   assert_int_equal(o.in[TWM_FL] + o.in[TWM_RL] + o.in[TWM_RR], 3);
   assert_int_equal(o.in[TWM_FR], fr_loaded);
@@ -231,11 +233,13 @@ static void test_ground_hint(void **state)
 {
   (void)state;
   const double lim = 10 * TWB_RAD_PER_DEG;
-  hint_case(0, 20 * TWB_RAD_PER_DEG, lim, 20 * TWB_RAD_PER_DEG); /* three loaded, a 20 deg turn: the hint */
-  hint_case(0, 5 * TWB_RAD_PER_DEG, lim, 0.0);           /* a 5 deg turn: the fitted level plane */
-  hint_case(0, 20 * TWB_RAD_PER_DEG, 0.0, 0.0);          /* no limit: the fitted plane */
-  hint_case(1, 20 * TWB_RAD_PER_DEG, lim, 0.0);          /* four coplanar: their plane */
-  hint_case(0, 50 * TWB_RAD_PER_DEG, lim, 0.0);          /* steeper than 45 deg: ignored */
+  hint_case(0, 0, 20 * TWB_RAD_PER_DEG, lim, 20 * TWB_RAD_PER_DEG); /* three loaded, a 20 deg turn: the hint */
+  hint_case(0, 0, 5 * TWB_RAD_PER_DEG, lim, 0.0);           /* a 5 deg turn: the fitted level plane */
+  hint_case(0, 0, 20 * TWB_RAD_PER_DEG, 0.0, 0.0);          /* no limit: the fitted plane */
+  hint_case(1, 0, 20 * TWB_RAD_PER_DEG, lim, 0.0);          /* four coplanar: their plane */
+  hint_case(1, 1, 20 * TWB_RAD_PER_DEG, lim, 20 * TWB_RAD_PER_DEG); /* ... doubted (new): the hint */
+  hint_case(1, 1, 5 * TWB_RAD_PER_DEG, lim, 0.0);           /* ... doubted, within the limit: their plane */
+  hint_case(0, 0, 50 * TWB_RAD_PER_DEG, lim, 0.0);          /* steeper than 45 deg: ignored */
 }
 
 /* Threshold: 0.05 m g / 4 = 0.05 3200 9.81 / 4 = 392.4 N. A wheel with

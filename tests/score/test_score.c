@@ -179,8 +179,8 @@ static void test_nominal_is_quiet(void **state)
  * for the whole run without tipping. The twin, told the tyres slide, takes
  * no slide for tilting momentum about an edge: no TIP_IMMINENT in any, no
  * DIVERGENCE (7 of 7 raised one while the slide counted). Other lift is
- * left out of the DIVERGENCE bar: its rocking fits a ground plane 0.24 rad
- * off under wheels taken for loaded in the air (docs/twin.md). */
+ * left out of the DIVERGENCE bar: it rocks through +-0.1 rad on its
+ * undamped tyres, a spring's motion no rigid tilt follows (docs/twin.md). */
 static void test_adams_tyres_quiet(void **state)
 {
   (void)state;
