@@ -33,6 +33,8 @@ int twb_cli_option_error(int c, char *const argv[], char *err, size_t errlen)
     snprintf(what, sizeof what, "%s", arg != NULL ? arg : "?");
   if (c == ':')
     snprintf(err, errlen, "option '%s' needs a value", what);
+  else if (optopt != 0 && arg != NULL && strncmp(arg, "--", 2) == 0 && strchr(arg, '=') != NULL)
+    snprintf(err, errlen, "option '%s' takes no value", what); /* getopt knew it: a flag given one */
   else
     snprintf(err, errlen, "unknown option '%s'", what);
   return TWB_CLI_BAD;

@@ -35,6 +35,9 @@ expect2 "unreadable DDS config" "$twin" --dds-config "$tmp/none.xml"
 expect2 "missing chassis file" "$twin" --chassis "$tmp/none.json"
 expect2 "malformed chassis file" "$twin" --chassis "$tmp/broken.json"
 expect2 "bad TILTWIN_DOMAIN" env TILTWIN_DOMAIN=abc "$twin" --duration 1
+expect2 "a flag given a value" "$twin" --tyres-slide=yes
+grep -q "option .--tyres-slide. takes no value" "$tmp/err" || { echo "FAIL: a flag given a value: $(cat "$tmp/err")"; fails=$((fails + 1)); }
+"$twin" --help 2>/dev/null | grep -q -- "--tyres-slide:" || { echo "FAIL: --help does not say --tyres-slide"; fails=$((fails + 1)); }
 "$twin" --help >/dev/null 2>&1 || { echo "FAIL: --help exit $?"; fails=$((fails + 1)); }
 "$twin" --version >/dev/null 2>&1 || { echo "FAIL: --version exit $?"; fails=$((fails + 1)); }
 [ "$fails" -eq 0 ] && echo PASS
