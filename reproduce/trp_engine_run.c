@@ -82,6 +82,7 @@ int trp__run_engine_at(const trp_plant_result *p, const tiltwin_ChassisState *st
   cfg.horizon = TRP_MODEL_HORIZON;
   cfg.nout = TRP_MODEL_NOUT;
   cfg.log = stderr;
+  cfg.tyres_slide = twp_tyre_slides(&p->sc.tyre); /* the twin knows the machine's tyres, as in tiltwin-score */
   if ((rc = twt_engine_create(&p->chassis, &cfg, &e)) != TWB_OK) {
     fprintf(stderr, TRP_PROG ": twin engine: %s\n", twb_strerror(rc));
     return 1;
