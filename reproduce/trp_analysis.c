@@ -47,17 +47,17 @@ double trp__model_peak_signed(const trp_row *r, int m)
   return m < TRP_NMETHOD || x->tracks ? x->roll_sign * x->peak / TWB_RAD_PER_DEG : NAN;
 }
 
-void trp__row_changes(const trp_row *rows, const trp_row *r, double ch[1 + TRP_NMETHOD])
+void trp__row_changes(const trp_row *rows, const trp_row *r, double ch[TRP_NCHANGE])
 {
   const trp_row *b = base_of(rows, r->sit->series);
   ch[0] = change_pct(trp__plant_accel(r), trp__plant_accel(b));
-  for (int m = 0; m < TRP_NMETHOD; m++)
+  for (int m = 0; m <= TRP_TWIN; m++)
     ch[1 + m] = change_pct(trp__model_accel(r, m), trp__model_accel(b, m));
 }
 
 double trp__series_error(const trp_row *rows, int series, int m)
 {
-  double sum = 0.0, ch[1 + TRP_NMETHOD];
+  double sum = 0.0, ch[TRP_NCHANGE];
   int n = 0;
   for (int i = 0; i < TRP_NSIT; i++) {
     if (rows[i].sit->series != series || isnan(rows[i].sit->adams_change.v))
@@ -108,7 +108,7 @@ const trp_row *trp__row_named(const trp_row *rows, const char *name)
 int trp__lift_beats_shorten(const trp_row *rows, int k)
 {
   const trp_row *a = trp__row_named(rows, "tilt_lift"), *b = trp__row_named(rows, "other_shorten");
-  double ca[1 + TRP_NMETHOD], cb[1 + TRP_NMETHOD], x, y;
+  double ca[TRP_NCHANGE], cb[TRP_NCHANGE], x, y;
   if (k < 2) {
     x = k == 0 ? a->sit->adams_change.v : a->sit->calc_change.v;
     y = k == 0 ? b->sit->adams_change.v : b->sit->calc_change.v;

@@ -22,6 +22,7 @@
 #define TRP_NSERIES 3
 #define TRP_NMETHOD 2          /* the side model's methods: CVODE, the fixed 0.1 s step */
 #define TRP_TWIN TRP_NMETHOD   /* a row's model[] index of the twin engine */
+#define TRP_NCHANGE (2 + TRP_NMETHOD) /* change rates of a row: the plant's, each method's, the twin's */
 
 /* Onset of the obstacle strike: the outward tilt rate first above 1 deg/s.
  * Rolling on level ground the plant's tilt rate stays below 1e-5 deg/s;
@@ -201,7 +202,7 @@ double trp__model_accel(const trp_row *r, int m);       /* deg/s^2 */
 double trp__model_peak_signed(const trp_row *r, int m); /* deg */
 /* Change rates of the row's average acceleration against its series' base,
  * %: plant, then the side model by method. */
-void trp__row_changes(const trp_row *rows, const trp_row *r, double ch[1 + TRP_NMETHOD]);
+void trp__row_changes(const trp_row *rows, const trp_row *r, double ch[TRP_NCHANGE]);
 /* Mean |model change - plant change| over the series' adjusted rows, %. */
 double trp__series_error(const trp_row *rows, int series, int m);
 void trp__row_verdicts(const trp_row *rows, const trp_row *r, trp_verdict v[TRP_NVERDICT]);

@@ -91,7 +91,7 @@ static cJSON *paper_json(const trp_situation *s)
 static cJSON *row_json(const trp_row *rows, const trp_row *r)
 {
   cJSON *o = cJSON_CreateObject();
-  double ch[1 + TRP_NMETHOD];
+  double ch[TRP_NCHANGE];
   cJSON_AddNumberToObject(o, "series", r->sit->series);
   cJSON_AddStringToObject(o, "name", r->sit->name);
   cJSON_AddStringToObject(o, "paper_wording", r->sit->wording);
@@ -104,7 +104,7 @@ static cJSON *row_json(const trp_row *rows, const trp_row *r)
     cJSON *c = cJSON_AddObjectToObject(o, "change_pct");
     trp__row_changes(rows, r, ch);
     add_num(c, "plant", ch[0]);
-    for (int m = 0; m < TRP_NMETHOD; m++)
+    for (int m = 0; m <= TRP_TWIN; m++)
       add_num(c, trp__method_key[m], ch[1 + m]);
   }
   cJSON_AddItemToObject(o, "paper", paper_json(r->sit));
@@ -117,7 +117,7 @@ static cJSON *series_json(const trp_row *rows)
   for (int s = 1; s <= TRP_NSERIES; s++) {
     cJSON *o = cJSON_CreateObject();
     cJSON_AddNumberToObject(o, "series", s);
-    for (int m = 0; m < TRP_NMETHOD; m++) {
+    for (int m = 0; m <= TRP_TWIN; m++) {
       char k[64];
       snprintf(k, sizeof k, "%s_mean_abs_change_error_pct", trp__method_key[m]);
       add_num(o, k, trp__series_error(rows, s, m));

@@ -6,11 +6,11 @@
 
 static void md_series(FILE *f, const trp_row *rows)
 {
-  fprintf(f, "| series | CVODE vs plant | fixed 0.1 s vs plant | paper*: calculation vs ADAMS |\n"
-             "| --- | ---: | ---: | ---: |\n");
+  fprintf(f, "| series | CVODE vs plant | fixed 0.1 s vs plant | twin vs plant | paper*: calculation vs ADAMS |\n"
+             "| --- | ---: | ---: | ---: | ---: |\n");
   for (int s = 1; s <= TRP_NSERIES; s++)
-    fprintf(f, "| %d | %.2f | %.2f | %s |\n", s, trp__series_error(rows, s, 0), trp__series_error(rows, s, 1),
-            trp__paper_series_error[s - 1].text);
+    fprintf(f, "| %d | %.2f | %.2f | %.2f | %s |\n", s, trp__series_error(rows, s, 0), trp__series_error(rows, s, 1),
+            trp__series_error(rows, s, TRP_TWIN), trp__paper_series_error[s - 1].text);
 }
 
 static void md_findings(FILE *f, const trp_row *rows)

@@ -55,7 +55,7 @@ static int model_cells(const trp_row *r, double (*of)(const trp_row *, int), dou
 static void row_cells(const trp_row *rows, const trp_row *r, cell_text c[NCOL])
 {
   const trp_situation *s = r->sit;
-  double ch[1 + TRP_NMETHOD];
+  double ch[TRP_NCHANGE];
   int k = 4;
   snprintf(c[0], sizeof c[0], "%d", s->series);
   snprintf(c[1], sizeof c[1], "%s", s->name);
@@ -145,8 +145,9 @@ void trp__print_table(const trp_row *rows, const trp_options *o)
          "prediction of this excursion (its critical edge on the tilting side and a rising tilt)\n");
   printf("mean |change of model - change of plant| over each series' two adjustments (%%):\n");
   for (int s = 1; s <= TRP_NSERIES; s++)
-    printf("  series %d: CVODE %5.2f  fixed %5.2f  (paper*, its calculation vs ADAMS: %s)\n", s,
-           trp__series_error(rows, s, 0), trp__series_error(rows, s, 1), trp__paper_series_error[s - 1].text);
+    printf("  series %d: CVODE %5.2f  fixed %5.2f  twin %5.2f  (paper*, its calculation vs ADAMS: %s)\n", s,
+           trp__series_error(rows, s, 0), trp__series_error(rows, s, 1), trp__series_error(rows, s, TRP_TWIN),
+           trp__paper_series_error[s - 1].text);
   printf("the paper's findings (helps: avg accel up and |peak| down; hurts: both the other way):\n");
   print_findings_line("", trp__verdict_key);
   for (int i = 0; i < TRP_NSIT; i++)
