@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "twb_math.h"
+#include "twm_estimate.h"
 
 twm_margin_input twm_margin_input_default(void)
 {
@@ -118,22 +119,44 @@ static void force_angle(const twm_edge *e, const double f_r[3], const double n_r
   out->force_angle_measure = out->force_angle * twb_norm(dv) * fn;
 }
 
-/* The CoM velocity whose moment about the edge is tilting momentum: all of
- * it where the tyres grip (a landing on the edge stops the edge, so the
+/* Where the ground holds edge e: its centre of pressure, the loads of its
+ * wheels that carry load (above the contact estimate's threshold: a thrown
+ * machine often touches with one end only), or with neither loaded the
+ * lower end, which lands first. */
+static void edge_hold_point(const twm_edge *e, const twm_margin_input *in, double pt[3])
+{
+  if (in->has_wheel_loads && e->from >= 0 && e->from < TWM_NWHEELS && e->to >= 0 && e->to < TWM_NWHEELS) {
+    double th = TWM_EST_LOAD_FRACTION * in->mass * in->gravity / 4.0;
+    double a = in->wheel_load[e->from] > th ? in->wheel_load[e->from] : 0.0;
+    double b = in->wheel_load[e->to] > th ? in->wheel_load[e->to] : 0.0;
+    if (a + b > 0.0) {
+      for (int i = 0; i < 3; i++)
+        pt[i] = (a * e->p[i] + b * e->q[i]) / (a + b);
+      return;
+    }
+  }
+  memcpy(pt, e->p[2] <= e->q[2] ? e->p : e->q, 3 * sizeof pt[0]);
+}
+
+/* The CoM velocity whose moment about edge e is tilting momentum: all of it
+ * where the tyres grip (a landing on the edge stops the edge, so the
  * momentum about it is kept and turns into tilt), less the edge's own
  * horizontal slide across itself where they make no lateral force (the
  * edge slides on through the landing: the machine translates, it does not
- * tilt). The edge's velocity is the body's at the foot of r, v - w x r. */
-static void tilting_velocity(const twm_margin_input *in, const double u[3], const double r[3], double v[3])
+ * tilt). The slide is the body's velocity where the ground holds the edge
+ * (edge_hold_point): under yaw an edge slides differently along its length. */
+static void tilting_velocity(const twm_edge *e, const double x_c[3], const twm_margin_input *in, double v[3])
 {
   const double z[3] = {0.0, 0.0, 1.0};
-  double wr[3], ve[3], l[3];
+  double pt[3], rh[3], wr[3], ve[3], l[3];
   memcpy(v, in->vel, 3 * sizeof v[0]);
-  twb_cross(z, u, l); /* horizontal, across the edge */
+  twb_cross(z, e->tip_axis, l); /* horizontal, across the edge */
   double ln = twb_norm(l);
   if (!in->edge_slides || !(ln > 1e-9))
     return;
-  twb_cross(in->omega, r, wr);
+  edge_hold_point(e, in, pt);
+  twb_sub(x_c, pt, rh);
+  twb_cross(in->omega, rh, wr);
   twb_sub(in->vel, wr, ve);
   twb_axpy(v, -twb_dot(ve, l) / (ln * ln), l, v);
 }
@@ -153,7 +176,7 @@ static void dynamic_margin(const twm_edge *e, const double x_c[3], const twm_mar
   twb_mv(in->inertia, u, Iu);
   out->axis_inertia = twb_dot(u, Iu) + in->mass * twb_dot(uxr, uxr);
   twb_mv(in->inertia, in->omega, Iw);
-  tilting_velocity(in, u, r, v);
+  tilting_velocity(e, x_c, in, v);
   twb_cross(r, v, rxv);
   out->axis_momentum = twb_dot(u, Iw) + in->mass * twb_dot(u, rxv);
   double L = out->axis_momentum;

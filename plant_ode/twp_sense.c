@@ -170,6 +170,9 @@ static void truth_axis(const twp_vehicle *v, const double p[4][3], const int in_
   rot_x(v->phi, dBodyGetAngularVel(v->front), in.omega); /* the front frame's motion, for the tilting energy */
   rot_x(v->phi, dBodyGetLinearVel(v->front), in.vel);
   in.edge_slides = twp_vehicle_tyres_slide(v);
+  in.has_wheel_loads = 1; /* where the ground holds an edge, for tyres that slide */
+  for (int k = 0; k < 4; k++)
+    in.wheel_load[k] = tr->normal_force[k];
   /* the axis under gravity alone (the twin's rule), its margin under the
    * true load */
   if (twm_margins_compute(&foot, &in, &mg) != 0)

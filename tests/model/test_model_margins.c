@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include <cmocka.h>
 
@@ -246,6 +247,42 @@ static void test_dynamic_energy_slide(void **state)
   assert_double_equal(grip.edge[1].axis_momentum, Ia * w + 3.0 * 1.3, 1e-12);
 }
 
+/* Where the ground holds a yawing edge: the rectangle spinning about its
+ * CoM at 0.5 rad/s, its right edge's front end (vertex 1) sliding inward at
+ * 1 m/s, its rear end (vertex 2) outward. Tyres that slide, the front end
+ * loaded: relative to it the CoM moves outward, L = m r_z 1 = +3.9; the rear
+ * end loaded: -3.9; both: their centre of pressure (here the middle, which
+ * does not slide: L = 0); neither loaded: the lower end (the rectangle
+ * pitched nose down: the front). Tyres that grip: L = 0 (no rotation about
+ * the edge, the CoM at rest). */
+static void test_dynamic_energy_slide_yaw(void **state)
+{
+  (void)state;
+  twm_margin_input in = twm_margin_input_default();
+  twm_margins m;
+  double p[4][3];
+  in.mass = 3.0;
+  in.inertia[0][0] = 2.0;
+  in.inertia[1][1] = 5.0;
+  in.inertia[2][2] = 6.0;
+  in.omega[2] = 0.5;
+  rect_margins(&in, &m);
+  assert_double_equal(m.edge[1].axis_momentum, 0.0, TOL);
+  in.edge_slides = 1;
+  in.has_wheel_loads = 1;
+  const double loads[3][4] = {{0, 10, 0, 0}, {0, 0, 10, 0}, {0, 10, 10, 0}}, expect[3] = {3.9, -3.9, 0.0};
+  for (int c = 0; c < 3; c++) {
+    memcpy(in.wheel_load, loads[c], sizeof in.wheel_load);
+    rect_margins(&in, &m);
+    assert_double_equal(m.edge[1].axis_momentum, expect[c], 1e-12);
+  }
+  memset(in.wheel_load, 0, sizeof in.wheel_load);
+  memcpy(p, RECT, sizeof p);
+  p[0][2] = p[1][2] = -0.1; /* nose down: the front end lower */
+  margins_of((const double(*)[3])p, 4, RECT_COM, &in, &m);
+  assert_true(m.edge[1].axis_momentum > 3.0 && m.edge[1].axis_momentum < 4.5);
+}
+
 /* A steady lateral acceleration a_y = g toward +y (a left turn's
  * centripetal acceleration): the effective load m (g - a) points 45 deg down
  * to the right, exactly through the right edge from the CoM at (0, 0, 1.3),
@@ -370,7 +407,7 @@ int main(void)
       cmocka_unit_test(test_moment_term),          cmocka_unit_test(test_slope),
       cmocka_unit_test(test_lifted_wheel),         cmocka_unit_test(test_outside_is_negative),
       cmocka_unit_test(test_dynamic_energy_margin), cmocka_unit_test(test_dynamic_energy_effective_gravity),
-      cmocka_unit_test(test_dynamic_energy_slide),
+      cmocka_unit_test(test_dynamic_energy_slide),     cmocka_unit_test(test_dynamic_energy_slide_yaw),
       cmocka_unit_test(test_load_transfer_ratio),  cmocka_unit_test(test_dynamic_only),
       cmocka_unit_test(test_atan2_sign),
       cmocka_unit_test(test_bad_input),            cmocka_unit_test(test_tip_axis),
