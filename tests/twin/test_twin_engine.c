@@ -175,6 +175,31 @@ static void slow_roll_back_does_not_tip(void **state)
   assert_true(f->est.peak_tilt < 0.5);
 }
 
+/* On its right wheels, at rest but for a sideways slide toward them at
+ * 1.5 m/s: on tyres that grip a landing on that edge trips the machine, so
+ * the slide is tilting energy (the dynamic energy margin below the ESM, a
+ * rising prediction); told its tyres slide (twt_config.tyres_slide) the twin
+ * takes none (the margin is the ESM, the tilt does not rise). */
+static void sliding_machine_tilts_only_on_grip(void **state)
+{
+  fixture *f = *state;
+  twt_config cfg = twt_default_config();
+  twt_engine *slide;
+  tiltwin_ChassisState s = level_state(f, 11, 1);
+  on_right_wheels(f, &s, 0.10);
+  s.vel[1] = -1.5; /* body y is left: toward the right wheels */
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
+  assert_true(f->est.dyn_energy_margin < f->est.esm - 1e3);
+  assert_true(f->est.peak_tilt > f->est.tilt_angle + 0.01);
+  cfg.log = f->log;
+  cfg.tyres_slide = 1;
+  assert_int_equal(twt_engine_create(&f->c, &cfg, &slide), 0);
+  assert_int_equal(twt_engine_process(slide, &s, &f->est, NULL), 0);
+  assert_double_equal(f->est.dyn_energy_margin, f->est.esm, 1e-6 * f->est.esm);
+  assert_true(f->est.peak_tilt <= f->est.tilt_angle + 1e-3);
+  twt_engine_destroy(slide);
+}
+
 /* One wheel lifted: the support is a triangle, but the published tilt axis
  * is an edge of the four-wheel footprint (over the triangle's diagonal the
  * chassis only rocks onto the lifted wheel). */
@@ -432,6 +457,7 @@ int main(void)
     cmocka_unit_test(level_rest_is_stable),
     cmocka_unit_test(fast_roll_on_two_wheels_tips),
     cmocka_unit_test(slow_roll_back_does_not_tip),
+    cmocka_unit_test(sliding_machine_tilts_only_on_grip),
     cmocka_unit_test(lifted_wheel_axis_is_a_footprint_edge),
     cmocka_unit_test(predictions_are_rebased_while_they_hold),
     cmocka_unit_test(rejections_are_counted_and_logged_once),
