@@ -27,6 +27,10 @@ REC=$WORK/rec.jsonl
 within() {
   awk -v g="$2" -v a="$3" -v b="$4" 'BEGIN { exit !(g >= a && g <= b) }' || fail "$1: $2, accepted $3..$4"
 }
+# estimated VEHICLE SEQ: the recorder has the twin's estimate of that state.
+estimated() {
+  grep "\"topic\":\"estimate\"," "$REC" | grep "\"vehicle\":$1," | grep -q "\"state_seq\":$2,"
+}
 # most WHAT GOT SENT: ChassisState is best effort (the latest value is what
 # counts), so on a loaded machine a sample can be lost on the way: of what
 # was sent at least 90 % must be counted, and never more than was sent.
@@ -59,6 +63,13 @@ cp "$WORK/mon.err" "$WORK/mon.table.err"
 "$SYS_GARBAGE" flood $DDS --template "$WORK/template.jsonl" --base $FLOOD_V --rate $RATE --seconds $FLOOD_S \
   --state-readers 3 >"$WORK/flood.out" 2>"$WORK/flood.err" || fail "sys_garbage flood failed"
 proc_wait "$PLANT_PID" 20 || fail "plant failed"
+# the twin's count of the flood closes with vehicle 990's first good sample
+# after it: stop the twin once that is estimated (a twin behind the load,
+# under the sanitizers beside other tests, had not reached it 0.3 s after
+# the plant's end and counted 1 139 samples short)
+set -- $(grep '^recover ' "$WORK/flood.out")
+[ "$#" -eq 3 ] || fail "sys_garbage flood printed no recover line"
+wait_until 20 estimated "$2" "$3" || fail "vehicle $2: no estimate of its first good sample after the flood (seq $3)"
 sleep 0.3
 proc_alive "$TWIN_PID" || fail "the twin died"
 stop_twin_monitor
@@ -152,8 +163,5 @@ for v in 1 2 3; do
   echo "ok: vehicle $v during the flood: $s states, $e estimates"
 done
 set -- $(grep '^recover ' "$WORK/flood.out")
-[ "$#" -eq 3 ] || fail "sys_garbage flood printed no recover line"
-grep "\"topic\":\"estimate\"," "$REC" | grep "\"vehicle\":$2," | grep -q "\"state_seq\":$3," ||
-  fail "vehicle $2: no estimate of its first good sample after the flood (seq $3)"
 echo "ok: vehicle $2 recovered: its first good sample after the flood (seq $3) was estimated"
 echo "PASS"
