@@ -11,7 +11,9 @@
  *   sys_garbage flood --template LOG [--base ID] [--rate HZ] [--seconds S]
  *                     [--state-readers R] [DDS options]
  *     vehicle BASE: 20 good samples at 100 Hz, then S seconds of bad samples
- *     at HZ (the state makers in turn), 0.3 s of silence, 20 good samples.
+ *     at HZ (the state makers in turn; a writer slowed by the machine's load
+ *     sends fewer in the S s, never for longer), 0.3 s of silence, 20 good
+ *     samples.
  *
  * Before writing it waits until the state writer has matched R readers
  * (and the estimate writer its R), so that discovery loses nothing. It
@@ -400,15 +402,20 @@ static int flood_good(flood_run *f, int n)
   return 0;
 }
 
-/* n bad samples at rate_hz on a fixed schedule, the active makers in turn. */
-static int flood_bad(flood_run *f, long n, double rate_hz)
+/* Up to n bad samples at rate_hz on a fixed schedule, the active makers in
+ * turn, for at most seconds of the clock: a writer slowed by a loaded
+ * machine sends fewer, never for longer (time-ahead's samples, 4.5 s past
+ * the last good one, are only bad while less than 3.5 s have passed since
+ * it). Returns the number sent, or -1. */
+static long flood_bad(flood_run *f, long n, double rate_hz, double seconds)
 {
   size_t act[EST_BASE_OFFSET], na = 0;
-  long long start = mono_ns(), period = (long long)(1e9 / rate_hz);
+  long long start = mono_ns(), period = (long long)(1e9 / rate_hz), end = start + (long long)(seconds * 1e9);
+  long j;
   for (size_t i = 0; i < sys_state_maker_count; i++)
     if (sys_bad_reason_known(sys_state_makers[i].reason))
       act[na++] = i;
-  for (long j = 0; j < n; j++) {
+  for (j = 0; j < n && mono_ns() < end; j++) {
     long long due = start + j * period;
     if (due - mono_ns() > 200000) /* batch the writes that are due within 0.2 ms */
       sleep_until_mono(due);
@@ -419,7 +426,7 @@ static int flood_bad(flood_run *f, long n, double rate_hz)
     if (sys_bad_check_state(m, &s, f->t_good) != 0 || write_state(f->wr, &s) != 0)
       return -1;
   }
-  return 0;
+  return j;
 }
 
 static int run_flood(dds_entity_t pp, const options *o, const tiltwin_ChassisState *tmpl)
@@ -431,7 +438,7 @@ static int run_flood(dds_entity_t pp, const options *o, const tiltwin_ChassisSta
     return -1;
   w0 = wall_ns();
   m0 = mono_ns();
-  if (flood_bad(&f, n, o->rate_hz) != 0)
+  if ((n = flood_bad(&f, n, o->rate_hz, o->seconds)) < 0)
     return -1;
   m1 = mono_ns();
   w1 = wall_ns();
