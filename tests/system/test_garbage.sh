@@ -64,9 +64,8 @@ cp "$WORK/mon.err" "$WORK/mon.table.err"
   --state-readers 3 >"$WORK/flood.out" 2>"$WORK/flood.err" || fail "sys_garbage flood failed"
 proc_wait "$PLANT_PID" 20 || fail "plant failed"
 # the twin's count of the flood closes with vehicle 990's first good sample
-# after it: stop the twin once that is estimated (a twin behind the load,
-# under the sanitizers beside other tests, had not reached it 0.3 s after
-# the plant's end and counted 1 139 samples short)
+# after it: stop the twin once that is estimated, not at a fixed time after
+# the plant's end (a twin behind the load may not have got there)
 set -- $(grep '^recover ' "$WORK/flood.out")
 [ "$#" -eq 3 ] || fail "sys_garbage flood printed no recover line"
 wait_until 20 estimated "$2" "$3" || fail "vehicle $2: no estimate of its first good sample after the flood (seq $3)"
