@@ -106,6 +106,22 @@ done
 check "three runs with --jobs 3: wall time (s)" "$(echo "$t1 - $t0" | bc)" 9 20
 [ -s "$tmp/proc/summary.md" ] || fail "no summary.md"
 
+# ---------------------------------------------------------------- the twin told the machine's tyres
+# every run folder says how its processes were started (commands.txt); the
+# twin of a scenario whose tyres slide (the paper's ADAMS tyre) gets
+# --tyres-slide, as tws_run's inproc twin does, and one of tyres that grip not
+cmds=$tmp/proc/worlds/run-000000/commands.txt
+grep -q '^plant: ' "$cmds" && grep -q '^monitor: ' "$cmds" || fail "commands.txt lacks the plant or the monitor: $(cat "$cmds")"
+grep '^twin: ' "$cmds" | grep -vq -- '--tyres-slide' || fail "idle_flat's twin: $(grep '^twin: ' "$cmds")"
+cat >"$tmp/adams.json" <<EOS
+{"name": "adams", "duration": [2, "s"], "scenarios": [{"file": "$src/config/scenarios/paper_obstacle_adams.json"}], "faults": [{"kind": "none"}]}
+EOS
+"$prog" "$tmp/adams.json" --out "$tmp/adams" --mode dds --no-plots 2>"$tmp/adams.err" ||
+  fail "ADAMS tyres: status $?: $(tail -c 300 "$tmp/adams.err")"
+grep '^twin: ' "$tmp/adams/worlds/run-000000/commands.txt" | grep -q -- ' --tyres-slide' ||
+  fail "ADAMS tyres: the twin was not told: $(cat "$tmp/adams/worlds/run-000000/commands.txt")"
+echo "ok: the twin is told the tyres slide on the paper's ADAMS tyres, not on idle_flat's"
+
 # ---------------------------------------------------------------- Ctrl-C twice
 spec long '"repeat": 2, "process": [{"target": "monitor", "signal": "STOP", "at": [3, "s"], "duration": [1, "s"]}]'
 proc_start "$prog" "$tmp/long.json" --out "$tmp/long" --mode dds --no-plots 2>"$tmp/long.err"

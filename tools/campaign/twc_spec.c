@@ -216,6 +216,8 @@ static int parse_scen(pctx *c, const cJSON *o, int i, twc_scen *sc)
   if (twp_scenario_load(sc->path, NULL, tmp, msg, sizeof msg) != 0) {
     snprintf(sub, sizeof sub, "%s.file", f);
     fail(c, TWB_EPARSE, sub, "%s", msg);
+  } else {
+    sc->tyres_slide = twp_tyre_slides(&tmp->tyre);
   }
   free(tmp);
   return c->rc;

@@ -38,6 +38,7 @@ typedef struct twc_scen {
   char path[TWP_PATH_MAX]; /* the base scenario file (resolved against the spec's folder) */
   char label[64];          /* its file name without .json, for tables */
   twc_gen gen;
+  int tyres_slide;         /* its tyres make no lateral force (twp_tyre_slides): the twin is told so */
 } twc_scen;
 
 typedef struct twc_fault {

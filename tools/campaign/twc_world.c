@@ -110,8 +110,28 @@ static void files(world *w, proc *p, const char *name, int out)
     p->out[0] = '\0';
 }
 
+/* Appends "WHAT: ARGV..." to the run's commands.txt: how each process of
+ * the run was started, for who reruns or reads it. */
+static int note_command(world *w, const proc *p, const char *what)
+{
+  char path[PATHN];
+  FILE *f;
+  snprintf(path, sizeof path, "%s/commands.txt", w->o->dir);
+  if ((f = fopen(path, "a")) == NULL)
+    return fail(w, "%s: %s", path, strerror(errno));
+  fprintf(f, "%s:", what);
+  for (int i = 0; i < p->n; i++)
+    fprintf(f, " %s", p->argv[i]);
+  fputc('\n', f);
+  if (fclose(f) != 0)
+    return fail(w, "%s: %s", path, strerror(errno));
+  return 0;
+}
+
 static int start(world *w, proc *p, const char *what)
 {
+  if (note_command(w, p, what) != 0)
+    return w->rc;
   if ((p->pid = twc_proc_start(p->argv, p->out[0] ? p->out : NULL, p->err, p->env[0] ? p->env : NULL)) < 0)
     return fail(w, "starting the %s failed: %s", what, strerror(errno));
   return 0;
@@ -228,6 +248,8 @@ static void twin_line(world *w)
 {
   on_host(w, &w->twin, w->host_of_twin);
   arg(&w->twin, w->o->prog[TWC_PROG_TWIN]);
+  if (w->s->scen[w->o->run->scen].tyres_slide) /* as tws_run tells the inproc twin */
+    arg(&w->twin, "--tyres-slide");
   dds_args(w, &w->twin);
   files(w, &w->twin, "twin", 0);
 }
