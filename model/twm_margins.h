@@ -23,7 +23,8 @@ typedef struct twm_margin_input {
                            landing on an edge does not stop it sliding sideways: that slide
                            is no tilting momentum about the edge (0: they grip, it is) */
   int has_wheel_loads;  /* 1 when wheel_load holds measured loads */
-  double wheel_load[TWM_NWHEELS]; /* N, normal load per wheel, order FL, FR, RL, RR (LTR) */
+  double wheel_load[TWM_NWHEELS]; /* N, normal load per wheel, order FL, FR, RL, RR (LTR; with
+                                     edge_slides, where the ground holds an edge) */
 } twm_margin_input;
 
 /* All margins of one edge. Positive means stable for every signed one. */
