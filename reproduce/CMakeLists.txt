@@ -8,7 +8,7 @@ target_link_libraries(tiltwin_reproduce PUBLIC tiltwin_model tiltwin_twin_engine
 
 add_executable(tiltwin-reproduce main.c trp_paper.c trp_rows.c trp_plant_run.c trp_side_run.c trp_engine_run.c
                trp_command.c trp_analysis.c trp_table.c trp_markdown.c trp_json.c trp_runs.c trp_figures.c
-               trp_output.c trp_calibrate.c)
+               trp_output.c trp_calibrate.c trp_bounce_run.c)
 target_link_libraries(tiltwin-reproduce PRIVATE tiltwin_reproduce tiltwin_plant tiltwin_twin_engine tiltwin_base
                       PkgConfig::CJSON)
 install(TARGETS tiltwin-reproduce RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,7 +8,13 @@
 
 const char *const trp__verdict_name[] = {"n/a", "helps", "hurts", "mixed"};
 const char *const trp__verdict_key[TRP_NVERDICT] = {"paper_adams", "paper_calc", "plant", "model_cvode",
-                                                    "model_fixed"};
+                                                    "model_fixed", "model_tyres"};
+
+/* The model[] index of verdict k >= 3. */
+static int verdict_model(int k)
+{
+  return k - 3 < TRP_NMETHOD ? k - 3 : TRP_TYRES;
+}
 
 /* Change rate of x against the base, %. */
 static double change_pct(double x, double base)
@@ -51,7 +57,7 @@ void trp__row_changes(const trp_row *rows, const trp_row *r, double ch[TRP_NCHAN
 {
   const trp_row *b = base_of(rows, r->sit->series);
   ch[0] = change_pct(trp__plant_accel(r), trp__plant_accel(b));
-  for (int m = 0; m <= TRP_TWIN; m++)
+  for (int m = 0; m < TRP_NMODEL; m++)
     ch[1 + m] = change_pct(trp__model_accel(r, m), trp__model_accel(b, m));
 }
 
@@ -89,9 +95,11 @@ void trp__row_verdicts(const trp_row *rows, const trp_row *r, trp_verdict v[TRP_
   v[0] = judge(s->adams_accel.v, s->adams_peak.v, bs->adams_accel.v, bs->adams_peak.v);
   v[1] = judge(s->calc_accel.v, s->calc_peak.v, bs->calc_accel.v, bs->calc_peak.v);
   v[2] = judge(trp__plant_accel(r), trp__plant_peak_signed(r), trp__plant_accel(b), trp__plant_peak_signed(b));
-  for (int m = 0; m < TRP_NMETHOD; m++)
-    v[3 + m] = judge(trp__model_accel(r, m), trp__model_peak_signed(r, m), trp__model_accel(b, m),
-                     trp__model_peak_signed(b, m));
+  for (int k = 3; k < TRP_NVERDICT; k++) {
+    int m = verdict_model(k);
+    v[k] = judge(trp__model_accel(r, m), trp__model_peak_signed(r, m), trp__model_accel(b, m),
+                 trp__model_peak_signed(b, m));
+  }
 }
 
 const trp_row *trp__row_named(const trp_row *rows, const char *name)
@@ -115,8 +123,8 @@ int trp__lift_beats_shorten(const trp_row *rows, int k)
   } else {
     trp__row_changes(rows, a, ca);
     trp__row_changes(rows, b, cb);
-    x = ca[k - 2];
-    y = cb[k - 2];
+    x = ca[k == 2 ? 0 : 1 + verdict_model(k)];
+    y = cb[k == 2 ? 0 : 1 + verdict_model(k)];
   }
   return isfinite(x) && isfinite(y) ? x > y : -1;
 }

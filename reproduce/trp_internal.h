@@ -22,7 +22,9 @@
 #define TRP_NSERIES 3
 #define TRP_NMETHOD 2          /* the side model's methods: CVODE, the fixed 0.1 s step */
 #define TRP_TWIN TRP_NMETHOD   /* a row's model[] index of the twin engine */
-#define TRP_NCHANGE (2 + TRP_NMETHOD) /* change rates of a row: the plant's, each method's, the twin's */
+#define TRP_TYRES (TRP_TWIN + 1) /* a row's model[] index of the free body on its tyres (twm_bounce) */
+#define TRP_NMODEL (TRP_TYRES + 1)
+#define TRP_NCHANGE (1 + TRP_NMODEL) /* change rates of a row: the plant's, then each model[]'s */
 
 /* Onset of the obstacle strike: the outward tilt rate first above 1 deg/s.
  * Rolling on level ground the plant's tilt rate stays below 1e-5 deg/s;
@@ -70,9 +72,9 @@ extern const trp_situation trp__situation[TRP_NSIT];
  * calculation" per series, %. */
 extern const trp_quoted trp__paper_series_error[TRP_NSERIES];
 /* The model methods (TWM_TILT_*) by model[] index, and the JSON and file
- * name keys of model[0..TRP_TWIN]. */
+ * name keys of model[0..TRP_NMODEL-1]. */
 extern const int trp__method[TRP_NMETHOD];
-extern const char *const trp__method_key[TRP_NMETHOD + 1];
+extern const char *const trp__method_key[TRP_NMODEL];
 
 typedef struct trp_options {
   const char *out;       /* output directory or NULL */
@@ -97,6 +99,7 @@ typedef struct trp_plant_result {
   double run_peak;               /* rad, largest outward tilt of the whole run (later excursions too) */
   double t_vehicle;              /* s, vehicle time of the free-tilt start (schedule clock) */
   tiltwin_ChassisState start;    /* the sensor state at the free-tilt start */
+  double start_com[3];           /* m, the machine's CoM then (PlantTruth, ground frame) */
   int start_contact[4];          /* wheels touching the ground then (PlantTruth) */
   int scan_n;                    /* published samples from contact to peak fed to the twin engine */
   int scan_tracking;             /* ... from which it predicted this excursion */
@@ -128,11 +131,12 @@ typedef struct trp_model_result {
 
 /* Results of a row: model[0..TRP_NMETHOD-1] the model about the tilting
  * side's edge by method, model[TRP_TWIN] the twin engine as it runs (its
- * own edge). */
+ * own edge), model[TRP_TYRES] the free body on its tyres (tyres that slide
+ * only: otherwise it does not track). */
 typedef struct trp_row {
   const trp_situation *sit;
   trp_plant_result *plant;      /* shared between rows of the same scenario */
-  trp_model_result model[TRP_NMETHOD + 1];
+  trp_model_result model[TRP_NMODEL];
 } trp_row;
 
 /* ---- running (trp_rows.c, trp_plant_run.c, trp_side_run.c, trp_engine_run.c, trp_command.c) */
@@ -172,6 +176,12 @@ void trp__setup_line(const trp_options *o, char *buf, size_t len);
  * plant's free-tilt start, and its trajectory for the figures. Returns 0 or 1. */
 int trp__run_side_model(const trp_plant_result *p, twm_tilt_solver *sol, int method, trp_model_result *m);
 
+/* The machine as a free multibody on its tyres (twm_bounce) from the
+ * plant's free-tilt start and its CoM, its first excursion; with tyres
+ * that make lateral force (which it has none of) no run, m->tracks 0.
+ * Returns 0 or 1. */
+int trp__run_bounce_model(const trp_plant_result *p, trp_model_result *m);
+
 /* A fresh twin engine fed st (at vehicle time t_vehicle, s) with the
  * scenario's prescribed accelerations; a stance or an unusable state is a
  * result (no prediction), not a failure. Returns 0 or 1. */
@@ -190,18 +200,19 @@ void trp__command_at(const twp_scenario *sc, double t, uint32_t id, tiltwin_Actu
 typedef enum { TRP_NA, TRP_HELPS, TRP_HURTS, TRP_MIXED } trp_verdict;
 extern const char *const trp__verdict_name[]; /* by trp_verdict */
 
-/* Verdicts of a row: 0 paper ADAMS, 1 paper calc, 2 plant, 3.. models. */
-#define TRP_NVERDICT (3 + TRP_NMETHOD)
+/* Verdicts of a row: 0 paper ADAMS, 1 paper calc, 2 plant, 3.. the side
+ * model by method, last the free body on its tyres. */
+#define TRP_NVERDICT (4 + TRP_NMETHOD)
 extern const char *const trp__verdict_key[TRP_NVERDICT];
 
 double trp__plant_accel(const trp_row *r);       /* deg/s^2 */
 double trp__plant_peak_signed(const trp_row *r); /* deg */
-/* m: 0..TRP_NMETHOD-1 the side model, TRP_TWIN the engine (NAN when it
- * did not predict the excursion). */
+/* m: 0..TRP_NMETHOD-1 the side model, TRP_TWIN the engine, TRP_TYRES the
+ * free body (NAN when it did not track the excursion). */
 double trp__model_accel(const trp_row *r, int m);       /* deg/s^2 */
 double trp__model_peak_signed(const trp_row *r, int m); /* deg */
 /* Change rates of the row's average acceleration against its series' base,
- * %: plant, then the side model by method. */
+ * %: plant, then model[0..TRP_NMODEL-1]. */
 void trp__row_changes(const trp_row *rows, const trp_row *r, double ch[TRP_NCHANGE]);
 /* Mean |model change - plant change| over the series' adjusted rows, %. */
 double trp__series_error(const trp_row *rows, int series, int m);
@@ -215,6 +226,10 @@ int trp__lift_beats_shorten(const trp_row *rows, int k);
 const char *trp__yes_no(int b);
 
 /* ---- output (trp_table.c, trp_markdown.c, trp_json.c, trp_runs.c, trp_figures.c, trp_output.c) */
+
+/* v as "%.Pf" (with a sign when with_sign), or "n/a" when it is not finite. */
+#define TRP_CELL 24
+void trp__fmt(char c[TRP_CELL], double v, int prec, int with_sign);
 
 /* The table, the series errors and the findings on stdout. */
 void trp__print_table(const trp_row *rows, const trp_options *o);

@@ -49,10 +49,14 @@ static cJSON *model_json(const trp_row *r, int m)
 {
   const trp_model_result *x = &r->model[m];
   cJSON *o = cJSON_CreateObject(), *a;
-  cJSON_AddStringToObject(o, "method", m == 1 ? "fixed_0.1s" : "cvode");
-  a = cJSON_AddArrayToObject(o, "edge_wheels");
-  cJSON_AddItemToArray(a, cJSON_CreateNumber(x->edge[0]));
-  cJSON_AddItemToArray(a, cJSON_CreateNumber(x->edge[1]));
+  cJSON_AddStringToObject(o, "method", m == 1 ? "fixed_0.1s" : m == TRP_TYRES ? "free_body_on_tyres_cvode" : "cvode");
+  if (m == TRP_TYRES) {
+    cJSON_AddBoolToObject(o, "tracks_excursion", x->tracks);
+  } else {
+    a = cJSON_AddArrayToObject(o, "edge_wheels");
+    cJSON_AddItemToArray(a, cJSON_CreateNumber(x->edge[0]));
+    cJSON_AddItemToArray(a, cJSON_CreateNumber(x->edge[1]));
+  }
   cJSON_AddStringToObject(o, "side", x->roll_sign < 0 ? "left" : x->roll_sign > 0 ? "right" : "none");
   add_num(o, "start_tilt_deg", x->tilt0 / TWB_RAD_PER_DEG);
   add_num(o, "start_rate_dps", x->rate0 / TWB_RAD_PER_DEG);
@@ -98,13 +102,13 @@ static cJSON *row_json(const trp_row *rows, const trp_row *r)
   cJSON_AddStringToObject(o, "scenario", r->plant->sc.path);
   cJSON_AddStringToObject(o, "tilting_side", side_name(r->plant->sc.tilting_side));
   cJSON_AddItemToObject(o, "plant", plant_json(r));
-  for (int m = 0; m <= TRP_TWIN; m++)
+  for (int m = 0; m < TRP_NMODEL; m++)
     cJSON_AddItemToObject(o, trp__method_key[m], model_json(r, m));
   if (!isnan(r->sit->adams_change.v)) {
     cJSON *c = cJSON_AddObjectToObject(o, "change_pct");
     trp__row_changes(rows, r, ch);
     add_num(c, "plant", ch[0]);
-    for (int m = 0; m <= TRP_TWIN; m++)
+    for (int m = 0; m < TRP_NMODEL; m++)
       add_num(c, trp__method_key[m], ch[1 + m]);
   }
   cJSON_AddItemToObject(o, "paper", paper_json(r->sit));
@@ -117,7 +121,7 @@ static cJSON *series_json(const trp_row *rows)
   for (int s = 1; s <= TRP_NSERIES; s++) {
     cJSON *o = cJSON_CreateObject();
     cJSON_AddNumberToObject(o, "series", s);
-    for (int m = 0; m <= TRP_TWIN; m++) {
+    for (int m = 0; m < TRP_NMODEL; m++) {
       char k[64];
       snprintf(k, sizeof k, "%s_mean_abs_change_error_pct", trp__method_key[m]);
       add_num(o, k, trp__series_error(rows, s, m));

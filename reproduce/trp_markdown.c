@@ -6,11 +6,15 @@
 
 static void md_series(FILE *f, const trp_row *rows)
 {
-  fprintf(f, "| series | CVODE vs plant | fixed 0.1 s vs plant | twin vs plant | paper*: calculation vs ADAMS |\n"
-             "| --- | ---: | ---: | ---: | ---: |\n");
-  for (int s = 1; s <= TRP_NSERIES; s++)
-    fprintf(f, "| %d | %.2f | %.2f | %.2f | %s |\n", s, trp__series_error(rows, s, 0), trp__series_error(rows, s, 1),
-            trp__series_error(rows, s, TRP_TWIN), trp__paper_series_error[s - 1].text);
+  fprintf(f, "| series | CVODE vs plant | fixed 0.1 s vs plant | twin vs plant | tyres vs plant | paper*: calculation "
+             "vs ADAMS |\n| --- | ---: | ---: | ---: | ---: | ---: |\n");
+  for (int s = 1; s <= TRP_NSERIES; s++) {
+    char e[4][TRP_CELL];
+    const int m[4] = {0, 1, TRP_TWIN, TRP_TYRES};
+    for (int k = 0; k < 4; k++)
+      trp__fmt(e[k], trp__series_error(rows, s, m[k]), 2, 0);
+    fprintf(f, "| %d | %s | %s | %s | %s | %s |\n", s, e[0], e[1], e[2], e[3], trp__paper_series_error[s - 1].text);
+  }
 }
 
 static void md_findings(FILE *f, const trp_row *rows)
@@ -48,7 +52,8 @@ int trp__write_markdown(const trp_row *rows, const trp_options *o, const char *p
              "negative = to the left; accel = the average tilting angular acceleration (deg/s^2) of the "
              "first excursion; change = its change rate against no adjustment (%%). plant = our ODE plant "
              "(for the paper's ADAMS); CVODE, fixed = our model about the tilting side's edge (CVODE, the "
-             "paper's 0.1 s step); twin = the twin engine as it runs; * = the paper's numbers, quoted.\n\n");
+             "paper's 0.1 s step); twin = the twin engine as it runs; tyres = the machine as a free body on its "
+             "tyres (tyres that slide only); * = the paper's numbers, quoted.\n\n");
   char setup[512];
   trp__setup_line(o, setup, sizeof setup);
   fprintf(f, "%c%s.\n\n", setup[0] - 32, setup + 1);

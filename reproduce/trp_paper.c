@@ -32,4 +32,4 @@ const trp_quoted trp__paper_series_error[TRP_NSERIES] = {Q(2.4), Q(0.67), Q(2.75
 #undef NONE
 
 const int trp__method[TRP_NMETHOD] = {TWM_TILT_CVODE, TWM_TILT_FIXED};
-const char *const trp__method_key[TRP_NMETHOD + 1] = {"model_cvode", "model_fixed", "twin_engine"};
+const char *const trp__method_key[TRP_NMODEL] = {"model_cvode", "model_fixed", "twin_engine", "model_tyres"};

@@ -23,6 +23,7 @@ typedef struct collector {
   tiltwin_ChassisState *st;
   double *tv;                /* s, vehicle time */
   unsigned char *contact;    /* bit k: wheel k touches (PlantTruth.in_contact) */
+  double (*com)[3];          /* m, the CoM (PlantTruth) */
 } collector;
 
 /* Doubles the collector's room; 0 or TWB_ENOMEM (what was kept stays). */
@@ -45,6 +46,10 @@ static int collector_grow(collector *c)
   if (ct == NULL)
     return TWB_ENOMEM;
   c->contact = ct;
+  double(*com)[3] = realloc(c->com, (size_t)cap * sizeof *com);
+  if (com == NULL)
+    return TWB_ENOMEM;
+  c->com = com;
   c->cap = cap;
   return 0;
 }
@@ -55,6 +60,7 @@ static void collector_free(collector *c)
   free(c->st);
   free(c->tv);
   free(c->contact);
+  free(c->com);
 }
 
 static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_PlantTruth *tr, const twp_vehicle *v)
@@ -72,6 +78,7 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
   c->s[c->n].rate = -c->side * tr->tilt_rate;
   c->st[c->n] = *st;
   c->tv[c->n] = twp_vehicle_time(v);
+  memcpy(c->com[c->n], tr->com, sizeof c->com[0]);
   c->contact[c->n] = 0;
   for (int k = 0; k < 4; k++)
     c->contact[c->n] |= (unsigned char)(tr->in_contact[k] ? 1u << k : 0u);
@@ -115,6 +122,7 @@ static int analyse_plant(const collector *c, trp_plant_result *p)
     p->run_peak = fmax(p->run_peak, c->s[i].tilt);
   p->t_vehicle = c->tv[p->x.start];
   p->start = c->st[p->x.start];
+  memcpy(p->start_com, c->com[p->x.start], sizeof p->start_com);
   for (int k = 0; k < 4; k++)
     p->start_contact[k] = (c->contact[p->x.start] >> k) & 1u;
   return 0;

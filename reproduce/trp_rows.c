@@ -39,6 +39,8 @@ int trp__run_rows(trp_row rows[TRP_NSIT], trp_plant_result *store, const trp_opt
       rc = trp__run_side_model(p, sol, trp__method[m], &rows[i].model[m]);
     if (rc == 0)
       rc = trp__run_engine_at(p, &p->start, p->t_vehicle, &rows[i].model[TRP_TWIN]);
+    if (rc == 0)
+      rc = trp__run_bounce_model(p, &rows[i].model[TRP_TYRES]);
   }
   twm_tilt_destroy(sol);
   return rc;

@@ -6,23 +6,23 @@
 
 /* The table's columns: Markdown header, text width, left-aligned, a "|"
  * after it in the text table (end of a group). */
-#define NCOL 22
+#define NCOL 25
 typedef struct column {
   const char *md;
   int width, left, bar;
 } column;
 static const column COL[NCOL] = {
-  {"s", 1, 1, 0},           {"situation", 14, 1, 0},  {"start (s)", 5, 0, 0},   {"rate0 (deg/s)", 6, 0, 1},
-  {"peak plant", 6, 0, 0},  {"peak CVODE", 6, 0, 0},  {"peak fixed", 6, 0, 0},  {"peak twin", 6, 0, 0},
-  {"peak ADAMS*", 6, 0, 0}, {"peak calc*", 6, 0, 1},  {"accel plant", 6, 0, 0}, {"accel CVODE", 6, 0, 0},
-  {"accel fixed", 6, 0, 0}, {"accel twin", 6, 0, 0},  {"accel ADAMS*", 6, 0, 0}, {"accel calc*", 6, 0, 1},
-  {"change plant", 6, 0, 0}, {"change CVODE", 6, 0, 0}, {"change fixed", 6, 0, 0}, {"change ADAMS*", 6, 0, 0},
-  {"change calc*", 6, 0, 1}, {"twin scan", 5, 1, 0},
+  {"s", 1, 1, 0},            {"situation", 14, 1, 0},    {"start (s)", 5, 0, 0},     {"rate0 (deg/s)", 6, 0, 1},
+  {"peak plant", 6, 0, 0},   {"peak CVODE", 6, 0, 0},    {"peak fixed", 6, 0, 0},    {"peak twin", 6, 0, 0},
+  {"peak tyres", 6, 0, 0},   {"peak ADAMS*", 6, 0, 0},   {"peak calc*", 6, 0, 1},    {"accel plant", 6, 0, 0},
+  {"accel CVODE", 6, 0, 0},  {"accel fixed", 6, 0, 0},   {"accel twin", 6, 0, 0},    {"accel tyres", 6, 0, 0},
+  {"accel ADAMS*", 6, 0, 0}, {"accel calc*", 6, 0, 1},   {"change plant", 6, 0, 0},  {"change CVODE", 6, 0, 0},
+  {"change fixed", 6, 0, 0}, {"change tyres", 6, 0, 0},  {"change ADAMS*", 6, 0, 0}, {"change calc*", 6, 0, 1},
+  {"twin scan", 5, 1, 0},
 };
-typedef char cell_text[24];
+typedef char cell_text[TRP_CELL];
 
-/* v as "%.Pf" (with a sign when signed), or "n/a" when it is not finite. */
-static void fmt(cell_text c, double v, int prec, int with_sign)
+void trp__fmt(char c[TRP_CELL], double v, int prec, int with_sign)
 {
   if (!isfinite(v))
     snprintf(c, sizeof(cell_text), "n/a");
@@ -39,13 +39,13 @@ static void quote(cell_text c, const trp_quoted *q, int with_sign)
     snprintf(c, sizeof(cell_text), "%s%s", with_sign && q->text[0] != '-' ? "+" : "", q->text);
 }
 
-/* Six cells from k on: plant, CVODE, fixed, twin, ADAMS*, calc*. */
+/* Seven cells from k on: plant, CVODE, fixed, twin, tyres, ADAMS*, calc*. */
 static int model_cells(const trp_row *r, double (*of)(const trp_row *, int), double plant, const trp_quoted *adams,
                        const trp_quoted *calc, int prec, cell_text *c, int k)
 {
-  fmt(c[k++], plant, prec, 0);
-  for (int m = 0; m <= TRP_TWIN; m++)
-    fmt(c[k++], of(r, m), prec, 0);
+  trp__fmt(c[k++], plant, prec, 0);
+  for (int m = 0; m < TRP_NMODEL; m++)
+    trp__fmt(c[k++], of(r, m), prec, 0);
   quote(c[k++], adams, 0);
   quote(c[k++], calc, 0);
   return k;
@@ -59,17 +59,18 @@ static void row_cells(const trp_row *rows, const trp_row *r, cell_text c[NCOL])
   int k = 4;
   snprintf(c[0], sizeof c[0], "%d", s->series);
   snprintf(c[1], sizeof c[1], "%s", s->name);
-  fmt(c[2], r->plant->x.t_start, 3, 0);
-  fmt(c[3], r->plant->x.w0 / TWB_RAD_PER_DEG, 1, 0);
+  trp__fmt(c[2], r->plant->x.t_start, 3, 0);
+  trp__fmt(c[3], r->plant->x.w0 / TWB_RAD_PER_DEG, 1, 0);
   k = model_cells(r, trp__model_peak_signed, trp__plant_peak_signed(r), &s->adams_peak, &s->calc_peak, 2, c, k);
   k = model_cells(r, trp__model_accel, trp__plant_accel(r), &s->adams_accel, &s->calc_accel, 1, c, k);
   if (isnan(s->adams_change.v)) {
-    for (int i = 0; i < 5; i++)
+    for (int i = 0; i < 6; i++)
       snprintf(c[k++], sizeof c[0], "-");
   } else {
     trp__row_changes(rows, r, ch);
     for (int i = 0; i < 1 + TRP_NMETHOD; i++)
-      fmt(c[k++], ch[i], 2, 1);
+      trp__fmt(c[k++], ch[i], 2, 1);
+    trp__fmt(c[k++], ch[1 + TRP_TYRES], 2, 1);
     quote(c[k++], &s->adams_change, 1);
     quote(c[k++], &s->calc_change, 1);
   }
@@ -122,17 +123,18 @@ static void print_header(const trp_options *o)
   char setup[512];
   trp__setup_line(o, setup, sizeof setup);
   printf(TRP_PROG ": the paper's nine situations%s; plant = our ODE plant (for the paper's ADAMS), CVODE / fixed =\n"
-         "our model about the tilting side's edge (CVODE / the paper's 0.1 s step), twin = the twin engine as it runs\n",
+         "our model about the tilting side's edge (CVODE / the paper's 0.1 s step), twin = the twin engine as it runs,\n"
+         "tyres = the machine as a free body on its tyres (tyres that slide only)\n",
          o->quick ? " [quick]" : "");
   printf("tilt: negative = to the left; start = free-tilt start (largest outward rate), rate0 = plant's rate there;\n"
          "peak = first excursion's peak; avg accel = start rate / time from start to peak; n/a = no such number\n");
   printf("%s\n", setup);
-  printf("%-16s %5s %6s |%-42s |%-42s |%-35s | %s\n", "", "start", "rate0", " peak tilt (deg)",
+  printf("%-16s %5s %6s |%-49s |%-49s |%-42s | %s\n", "", "start", "rate0", " peak tilt (deg)",
          " avg tilt accel (deg/s^2)", " change of avg accel (%)", "twin");
   printf("%-16s %5s %6s |", "s situation", "(s)", "(dps)");
   for (int k = 0; k < 2; k++)
-    printf(" %6s %6s %6s %6s %6s %6s |", "plant", "CVODE", "fixed", "twin", "ADAMS*", "calc*");
-  printf(" %6s %6s %6s %6s %6s | %s\n", "plant", "CVODE", "fixed", "ADAMS*", "calc*", "scan");
+    printf(" %6s %6s %6s %6s %6s %6s %6s |", "plant", "CVODE", "fixed", "twin", "tyres", "ADAMS*", "calc*");
+  printf(" %6s %6s %6s %6s %6s %6s | %s\n", "plant", "CVODE", "fixed", "tyres", "ADAMS*", "calc*", "scan");
 }
 
 void trp__print_table(const trp_row *rows, const trp_options *o)
@@ -144,10 +146,14 @@ void trp__print_table(const trp_row *rows, const trp_options *o)
   printf("twin scan k/n: of the n published samples from contact to peak, each fed to a fresh twin engine, k gave a\n"
          "prediction of this excursion (its critical edge on the tilting side and a rising tilt)\n");
   printf("mean |change of model - change of plant| over each series' two adjustments (%%):\n");
-  for (int s = 1; s <= TRP_NSERIES; s++)
-    printf("  series %d: CVODE %5.2f  fixed %5.2f  twin %5.2f  (paper*, its calculation vs ADAMS: %s)\n", s,
-           trp__series_error(rows, s, 0), trp__series_error(rows, s, 1), trp__series_error(rows, s, TRP_TWIN),
-           trp__paper_series_error[s - 1].text);
+  for (int s = 1; s <= TRP_NSERIES; s++) {
+    cell_text e[4];
+    const int m[4] = {0, 1, TRP_TWIN, TRP_TYRES};
+    for (int k = 0; k < 4; k++)
+      trp__fmt(e[k], trp__series_error(rows, s, m[k]), 2, 0);
+    printf("  series %d: CVODE %5s  fixed %5s  twin %5s  tyres %5s  (paper*, its calculation vs ADAMS: %s)\n", s, e[0],
+           e[1], e[2], e[3], trp__paper_series_error[s - 1].text);
+  }
   printf("the paper's findings (helps: avg accel up and |peak| down; hurts: both the other way):\n");
   print_findings_line("", trp__verdict_key);
   for (int i = 0; i < TRP_NSIT; i++)

@@ -6,8 +6,11 @@
  * (EFFECTS); table.md, the runs' CSV files and the three figures are
  * well formed (docs/reproduction.md, "What the test checks"). It does not
  * check the paper's findings: those are reported, not required.
- * Usage: check_reproduce DIR [--no-plots]; exit 0 when all holds, 1 with
- * one line per problem, 2 when the JSON cannot be read or parsed. */
+ * With --tyres (a run on the paper's ADAMS tyre) it checks instead of the
+ * model's bounds the free body on its tyres against the plant
+ * (TYRES_*); without, that the tyre model did not run (tyres that grip).
+ * Usage: check_reproduce DIR [--no-plots] [--tyres]; exit 0 when all holds,
+ * 1 with one line per problem, 2 when the JSON cannot be read or parsed. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,6 +31,15 @@
  * today (steering toward; docs/reproduction.md). */
 #define STEER_CHANGE_BOUND 6.3
 
+/* The free body on its tyres against the plant on the paper's ADAMS tyre:
+ * the largest |change of tyres - change of plant| of an adjustment and of a
+ * series' mean (points; today 1.35 and 1.36, uncalibrated other side), and
+ * of the peak tilt (deg; today 1.95, tilting side shortened). The rigid
+ * tilt's are 8 to 46 points there and 14 to 32 deg. */
+#define TYRES_CHANGE_BOUND 2.0
+#define TYRES_SERIES_BOUND 1.5
+#define TYRES_PEAK_BOUND 2.5
+
 /* Each adjustment's change rate of the average acceleration, plant and
  * model (CVODE), %, as tiltwin-reproduce --quick computes them today (the
  * table in docs/reproduction.md, from the JSON's change_pct to 4 digits). */
@@ -43,7 +55,7 @@ static const struct {
  * passes (then the numbers above are updated with the table). */
 #define EFFECT_TOL 0.4
 /* Columns of table.md's main table (tiltwin-reproduce's COL). */
-#define TABLE_COLS 22
+#define TABLE_COLS 25
 
 /* The nine situations in order: series and name. */
 static const struct {
@@ -58,6 +70,7 @@ static const char *const MODELS[2] = {"model_cvode", "model_fixed"};
 typedef struct checker {
   int problems;
   const char *where; /* current situation label */
+  int tyres;         /* --tyres: the paper's ADAMS tyre, where the rigid tilt may foresee a tip-over */
 } checker;
 
 static void problem(checker *c, const char *what, double value)
@@ -89,8 +102,10 @@ static void all_finite(checker *c, const cJSON *j, const char *path)
   cJSON_ArrayForEach(it, j)
   {
     /* the twin engine's numbers are null when it did not predict the
-     * excursion: a finding (tracks_excursion), not a fault of the run */
-    if (it->string != NULL && strcmp(it->string, "twin_engine") == 0)
+     * excursion, the tyre model's when the tyres grip: a finding
+     * (tracks_excursion), not a fault of the run */
+    if (it->string != NULL &&
+        (strcmp(it->string, "twin_engine") == 0 || strncmp(it->string, "model_tyres", 11) == 0))
       continue;
     snprintf(sub, sizeof sub, "%s.%s", path, it->string ? it->string : "[]");
     all_finite(c, it, sub);
@@ -149,7 +164,9 @@ static void check_model(checker *c, const cJSON *m, const cJSON *p, int side)
   expect(c, side_of(m, "side") == side, "model tilts about an edge on the other side", side_of(m, "side"));
   expect(c, peak * ppeak > 0.0, "model and plant peak tilts of opposite sign", peak);
   expect(c, fabs(peak) < num(p, "tipover_deg"), "model peak tilt not below the tip-over angle", peak);
-  expect(c, cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(m, "tips_over")), "model predicts a tip-over", 1);
+  /* on tyres that slide the rigid tilt, started from a thrown machine's
+   * rate, can foresee a tip-over where the machine lands: a finding there */
+  expect(c, c->tyres || cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(m, "tips_over")), "model predicts a tip-over", 1);
   expect(c, tp > 0.0, "model peak not after the start", tp);
   expect(c, num(m, "avg_accel_dps2") > 0.0, "model average acceleration not a deceleration", num(m, "avg_accel_dps2"));
   /* Both rates are of the same state: the plant's roll rate and the
@@ -447,17 +464,66 @@ static void check_figures(checker *c, const char *dir)
   check_png(c, dir, "fig9_steering.png");
 }
 
+/* --tyres: each situation's free body on its tyres tracks the excursion,
+ * peaks and changes near the plant; each series' mean error within bound. */
+static void check_tyres(checker *c, const cJSON *root, const cJSON *a)
+{
+  const cJSON *s;
+  cJSON_ArrayForEach(s, a)
+  {
+    const cJSON *t = cJSON_GetObjectItemCaseSensitive(s, "model_tyres"),
+                *ch = cJSON_GetObjectItemCaseSensitive(s, "change_pct");
+    double dp = num(t, "peak_tilt_deg") - num(cJSON_GetObjectItemCaseSensitive(s, "plant"), "peak_tilt_deg");
+    c->where = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(s, "name"));
+    expect(c, cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(t, "tracks_excursion")), "tyre model: no excursion", 0);
+    expect(c, fabs(dp) <= TYRES_PEAK_BOUND, "tyre model: peak tilt off the plant's by (deg)", dp);
+    if (ch != NULL) {
+      double d = num(ch, "model_tyres") - num(ch, "plant");
+      expect(c, fabs(d) <= TYRES_CHANGE_BOUND, "tyre model: change off the plant's by (points)", d);
+    }
+  }
+  cJSON_ArrayForEach(s, cJSON_GetObjectItemCaseSensitive(root, "series"))
+  {
+    double e = num(s, "model_tyres_mean_abs_change_error_pct");
+    c->where = "series";
+    expect(c, e >= 0.0 && e <= TYRES_SERIES_BOUND, "tyre model: series error (points)", e);
+  }
+}
+
+/* Without --tyres (tyres that grip): the tyre model, which has no lateral
+ * force, did not run. */
+static void check_no_tyres(checker *c, const cJSON *a)
+{
+  const cJSON *s;
+  cJSON_ArrayForEach(s, a)
+  {
+    const cJSON *t = cJSON_GetObjectItemCaseSensitive(s, "model_tyres");
+    c->where = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(s, "name"));
+    expect(c, cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(t, "tracks_excursion")),
+           "tyre model ran on tyres that grip", 0);
+  }
+}
+
 int main(int argc, char **argv)
 {
-  checker c = {0, "document"};
+  checker c = {0, "document", 0};
   char json[1024], *text;
   cJSON *root;
   const cJSON *a;
-  int plots = !(argc == 3 && strcmp(argv[2], "--no-plots") == 0);
-  if (argc != 2 && plots) {
-    fprintf(stderr, "usage: check_reproduce DIR [--no-plots]\n");
+  int plots = 1, tyres = 0;
+  for (int i = 2; i < argc; i++) {
+    if (strcmp(argv[i], "--no-plots") == 0)
+      plots = 0;
+    else if (strcmp(argv[i], "--tyres") == 0)
+      tyres = 1;
+    else
+      argc = 0;
+  }
+  if (argc < 2) {
+    fprintf(stderr, "usage: check_reproduce DIR [--no-plots] [--tyres]\n");
     return 2;
   }
+  c.tyres = tyres;
   snprintf(json, sizeof json, "%s/reproduce.json", argv[1]);
   if ((text = slurp(json)) == NULL) {
     fprintf(stderr, "check_reproduce: %s: cannot read\n", json);
@@ -478,7 +544,12 @@ int main(int argc, char **argv)
     for (int i = 0; i < 9; i++)
       check_situation(&c, cJSON_GetArrayItem(a, i), i);
     check_bases(&c, a);
-    check_directions(&c, a);
+    if (tyres) {
+      check_tyres(&c, root, a);
+    } else {
+      check_directions(&c, a);
+      check_no_tyres(&c, a);
+    }
     check_table(&c, argv[1], a);
   }
   check_runs(&c, argv[1]);

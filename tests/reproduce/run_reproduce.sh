@@ -31,6 +31,7 @@ jnum() { sed -n "s/.*\"$1\":[[:space:]]*\(-\{0,1\}[0-9.eE+-]*\).*/\1/p" "$work/o
 awk -v h="$(jnum fitted_m)" -v p="$(jnum plant_peak_deg)" 'BEGIN { exit !(h > 0.05 && h < 0.6 && p > -13.62 && p < -13.52) }' ||
   { echo "--calibrate: fitted $(jnum fitted_m) m, plant peak $(jnum plant_peak_deg) deg (want -13.57 +- 0.05)"; fail=1; }
 grep -q "^setup: .*CALIBRATED" "$work/cal.txt" || { echo "--calibrate: the table does not say it is calibrated"; fail=1; }
+"$check" "$work/out-cal" --no-plots --tyres || fail=1
 grep -q "uncalibrated" "$work/out-cal/table_uncalibrated.md" && ! cmp -s "$work/out-cal/table.md" "$work/out-cal/table_uncalibrated.md" ||
   { echo "--calibrate: no uncalibrated table beside the calibrated one"; fail=1; }
 
