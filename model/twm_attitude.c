@@ -80,3 +80,14 @@ int twm_attitude_body_rate(const double q0_wxyz[4], const double q1_wxyz[4], dou
     w[i] = k * d[i + 1];
   return TWB_OK;
 }
+
+double twm_frame_roll(const double y[3], const double z[3], const double n[3], const double w[3], double *rate)
+{
+  double a = twb_dot(y, n), b = twb_dot(z, n), wy[3], wz[3];
+  if (rate != NULL) {
+    twb_cross(w, y, wy);
+    twb_cross(w, z, wz);
+    *rate = (twb_dot(wy, n) * b - a * twb_dot(wz, n)) / (a * a + b * b);
+  }
+  return atan2(a, b);
+}

@@ -19,6 +19,12 @@ int twm_attitude_tilt(const double q_wxyz[4], const double u[3], double *tilt);
  * u in Gl. Returns 0 or TWB_EINVAL. */
 int twm_attitude_tilt_rate(const double q_wxyz[4], const double gyro[3], const double u[3], double *rate);
 
+/* Roll (rad, (-pi, pi]) of a frame with axes y and z (unit, G) relative
+ * to the ground plane of unit normal n: atan2(y . n, z . n), the plant's
+ * truth tilt; its rate under the frame's angular velocity w (rad/s, G) into
+ * *rate when rate is not NULL. */
+double twm_frame_roll(const double y[3], const double z[3], const double n[3], const double w[3], double *rate);
+
 /* The constant body rate w (rad/s, O axes) that turns attitude q0 into q1
  * (both w, x, y, z; body/O -> G, normalised here) in dt s: the rotation
  * vector of conj(q0) q1 over dt, the shorter way round. What a gyro reads on

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "twb_math.h"
+#include "twm_attitude.h"
 #include "twm_margins.h"
 #include "twm_support.h"
 
@@ -46,18 +47,10 @@ double twp__hinge_torque(dJointID j, const dJointFeedback *fb)
 
 double twp__tilt(const twp_vehicle *v, double *rate)
 {
-  const dReal *Rm = dBodyGetRotation(v->front), *w = dBodyGetAngularVel(v->front);
-  double n[3], y[3] = {Rm[1], Rm[5], Rm[9]}, z[3] = {Rm[2], Rm[6], Rm[10]}, wy[3], wz[3];
-  double a, b;
+  const dReal *Rm = dBodyGetRotation(v->front), *wd = dBodyGetAngularVel(v->front);
+  double n[3], y[3] = {Rm[1], Rm[5], Rm[9]}, z[3] = {Rm[2], Rm[6], Rm[10]}, w[3] = {wd[0], wd[1], wd[2]};
   twp_ground_plane_normal(v->g, n);
-  a = twb_dot(y, n);
-  b = twb_dot(z, n);
-  if (rate != NULL) {
-    twb_cross(w, y, wy);
-    twb_cross(w, z, wz);
-    *rate = (twb_dot(wy, n) * b - a * twb_dot(wz, n)) / (a * a + b * b);
-  }
-  return atan2(a, b);
+  return twm_frame_roll(y, z, n, w, rate);
 }
 
 void twp__com_motion(const twp_vehicle *v, double *mass, double com[3], double vel[3])

@@ -7,6 +7,7 @@
 #include "trp_internal.h"
 #include "twb_error.h"
 #include "twm_bounce.h"
+#include "twm_attitude.h"
 #include "twm_kin.h"
 #include "twt_engine.h"
 
@@ -16,22 +17,19 @@
 #define SPACING 0.005 /* s */
 
 /* The plant's tilt (twp__tilt) of the front frame in sample o on level
- * ground: atan2 of its y and z axes' heights, and the rate of it. */
+ * ground, and its rate. */
 static void level_tilt(const twm_bounce_sample *o, double *tilt, double *rate)
 {
-  static const double zero[3] = {0.0, 0.0, 0.0};
+  static const double zero[3] = {0.0, 0.0, 0.0}, up[3] = {0.0, 0.0, 1.0};
   twm_pose P;
-  double w[3], y[3], z[3], wy[3], wz[3];
+  double w[3], y[3], z[3];
   twm_pose_from_quat(o->att_q, zero, &P);
   twb_mv(TWB_CM33(P.R), o->gyro, w);
   for (int i = 0; i < 3; i++) {
     y[i] = P.R[i][1];
     z[i] = P.R[i][2];
   }
-  twb_cross(w, y, wy);
-  twb_cross(w, z, wz);
-  *tilt = atan2(y[2], z[2]);
-  *rate = (wy[2] * z[2] - y[2] * wz[2]) / (y[2] * y[2] + z[2] * z[2]);
+  *tilt = twm_frame_roll(y, z, up, w, rate);
 }
 
 int trp__run_bounce_model(const trp_plant_result *p, trp_model_result *m)
