@@ -61,6 +61,11 @@ void twm_pose_to_O(const twm_pose *P, const double pG[3], double pO[3]);
  * gives the identity rotation. */
 void twm_pose_from_quat(const double q_wxyz[4], const double t[3], twm_pose *P);
 
+/* The unit quaternion (w, x, y, z, w >= 0) of a rotation matrix R (proper,
+ * orthonormal): twm_pose_from_quat's inverse (Shepperd: from the largest of
+ * the four squared components, so no division by a small one). */
+void twm_quat_from_R(const double R[3][3], double q_wxyz[4]);
+
 /* Contact point under each wheel in G, p = c - r n with n the ground normal at
  * the foot of the normal through the wheel centre c (the tyre meets the
  * ground perpendicularly; found by a short fixed-point iteration, exact on a

@@ -269,6 +269,32 @@ static void test_pose_round_trip(void **state)
   assert_v3(back, p[0], p[1], p[2], TOL);
 }
 
+/* A quaternion from a rotation matrix and back: every branch of Shepperd's
+ * choice (trace largest, then each diagonal entry), the half turns included,
+ * gives the matrix again to 1e-15 and a unit quaternion with w >= 0. */
+static void test_quat_from_R(void **state)
+{
+  (void)state;
+  static const double zero[3] = {0.0, 0.0, 0.0};
+  static const double q_in[][4] = {{1, 0, 0, 0},       {0.9, 0.3, -0.2, 0.1}, {0.1, 0.9, 0.3, -0.2},
+                                   {0.1, -0.3, 0.9, 0.2}, {0.05, 0.2, -0.1, 0.95}, {0, 1, 0, 0},
+                                   {0, 0, 1, 0},       {0, 0, 0, 1},          {-0.5, 0.5, 0.5, 0.5}};
+  for (size_t c = 0; c < sizeof q_in / sizeof q_in[0]; c++) {
+    twm_pose P, Q;
+    double q[4], n = 0.0;
+    twm_pose_from_quat(q_in[c], zero, &P);
+    twm_quat_from_R(TWB_CM33(P.R), q);
+    for (int i = 0; i < 4; i++)
+      n += q[i] * q[i];
+    assert_double_equal(n, 1.0, 1e-15);
+    assert_true(q[0] >= 0.0);
+    twm_pose_from_quat(q, zero, &Q);
+    for (int r = 0; r < 3; r++)
+      for (int k = 0; k < 3; k++)
+        assert_double_equal(Q.R[r][k], P.R[r][k], 1e-15);
+  }
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -280,6 +306,7 @@ int main(void)
     cmocka_unit_test(test_centres_mirror),
     cmocka_unit_test(test_centres_bad_args),    cmocka_unit_test(test_pose_from_quat),
     cmocka_unit_test(test_pose_round_trip),
+    cmocka_unit_test(test_quat_from_R),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
