@@ -22,6 +22,13 @@ enum { Y_X = 0, Y_V = 3, Y_Q = 6, Y_H = 10, NY = 13 };
 #define RTOL 1e-8
 #define WHEEL_DT 1e-5 /* s, central difference for the wheel centres' joint-driven velocity */
 
+/* The machine's mass properties at time t relative to O (O axes): CoM c,
+ * its joint-driven velocity cdot, inertia I about c, the joint motion's
+ * angular momentum h about c, the wheel centres w. */
+typedef struct mass_at {
+  double M, c[3], cdot[3], I[3][3], h[3], wheel[TWM_NWHEELS][3];
+} mass_at;
+
 struct twm_bounce_solver {
   SUNContext ctx;
   N_Vector y, abstol;
@@ -31,16 +38,12 @@ struct twm_bounce_solver {
   const twm_chassis *c; /* the run's, for the right-hand side */
   const twm_bounce_start *st;
   double n[3];          /* unit ground normal */
+  int still;            /* the joints hold still over the run: fixed is their mass properties */
+  mass_at fixed;
 };
 
-/* The machine's mass properties at time t relative to O (O axes): CoM c,
- * its joint-driven velocity cdot, inertia I about c, the joint motion's
- * angular momentum h about c, the wheel centres w. */
-typedef struct mass_at {
-  double M, c[3], cdot[3], I[3][3], h[3], wheel[TWM_NWHEELS][3];
-} mass_at;
 
-static int mass_properties(const twm_chassis *ch, const twm_joints *j0, double t, mass_at *m)
+static int bodies_at_time(const twm_chassis *ch, const twm_joints *j0, double t, mass_at *m)
 {
   twm_joints j;
   twm_bodyset bs;
@@ -105,8 +108,27 @@ static void quat_to_R(const double q[4], double R[3][3])
 /* The machine's motion at t in state y: body rate w (O axes), tyre forces
  * F and the derivative dy (when not NULL); the tyres' deflections into defl. */
 typedef struct motion {
-  double R[3][3], w[3], load[TWM_NWHEELS], defl[TWM_NWHEELS];
+  double R[3][3], w[3], load[TWM_NWHEELS], defl[TWM_NWHEELS], centre[TWM_NWHEELS][3];
 } motion;
+
+/* The mass properties at t: computed once for joints that hold still. */
+static int mass_properties(const twm_bounce_solver *s, double t, mass_at *m)
+{
+  if (s->still) {
+    *m = s->fixed;
+    return TWB_OK;
+  }
+  return bodies_at_time(s->c, &s->st->j0, t, m);
+}
+
+/* 1 when no joint moves or is accelerated from j. */
+static int joints_still(const twm_joints *j)
+{
+  int still = j->gamma_dot == 0.0 && j->gamma_ddot == 0.0;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    still &= j->theta_dot[k] == 0.0 && j->theta_ddot[k] == 0.0;
+  return still;
+}
 
 static int eval(const twm_bounce_solver *s, double t, const double *y, double *dy, motion *mo)
 {
@@ -115,7 +137,7 @@ static int eval(const twm_bounce_solver *s, double t, const double *y, double *d
   mass_at m, mp, mm;
   double q[4], qn = 0.0, Hb[3], force[3] = {0.0, 0.0, 0.0}, torque[3] = {0.0, 0.0, 0.0};
   int rc;
-  if ((rc = mass_properties(ch, &st->j0, t, &m)) != TWB_OK)
+  if ((rc = mass_properties(s, t, &m)) != TWB_OK)
     return rc;
   for (int i = 0; i < 4; i++)
     qn += y[Y_Q + i] * y[Y_Q + i];
@@ -128,14 +150,15 @@ static int eval(const twm_bounce_solver *s, double t, const double *y, double *d
     Hb[i] -= m.h[i];
   if ((rc = solve3(TWB_CM33(m.I), Hb, mo->w)) != TWB_OK)
     return rc;
-  if (st->tyre_c > 0.0 && ((rc = mass_properties(ch, &st->j0, t + WHEEL_DT, &mp)) != TWB_OK ||
-                           (rc = mass_properties(ch, &st->j0, fmax(t - WHEEL_DT, 0.0), &mm)) != TWB_OK))
+  if (st->tyre_c > 0.0 && ((rc = mass_properties(s, t + WHEEL_DT, &mp)) != TWB_OK ||
+                           (rc = mass_properties(s, fmax(t - WHEEL_DT, 0.0), &mm)) != TWB_OK))
     return rc;
   for (int k = 0; k < TWM_NWHEELS; k++) {
     double d_O[3], d[3], cen[3], rel[3], f, arm[3], tq[3];
     twb_sub(m.wheel[k], m.c, d_O);
     twb_mv(TWB_CM33(mo->R), d_O, d);
     twb_axpy(y + Y_X, 1.0, d, cen);
+    memcpy(mo->centre[k], cen, sizeof cen);
     twb_sub(cen, st->ground_p, rel);
     mo->defl[k] = ch->r - twb_dot(s->n, rel);
     f = st->tyre_k * mo->defl[k];
@@ -260,7 +283,7 @@ static int initial_state(const twm_bounce_solver *s, double *y)
   mass_at m;
   double R[3][3], wxc[3], v_O[3], L_O[3];
   int rc;
-  if ((rc = mass_properties(s->c, &st->j0, 0.0, &m)) != TWB_OK)
+  if ((rc = mass_properties(s, 0.0, &m)) != TWB_OK)
     return rc;
   quat_to_R(st->att_q, R);
   twb_cross(st->gyro, m.c, wxc);
@@ -317,6 +340,7 @@ static int sample_at(const twm_bounce_solver *s, double t, const double *y, twm_
   memcpy(o->com, y + Y_X, sizeof o->com);
   memcpy(o->com_vel, y + Y_V, sizeof o->com_vel);
   memcpy(o->load, mo.load, sizeof o->load);
+  memcpy(o->wheel, mo.centre, sizeof o->wheel);
   return TWB_OK;
 }
 
@@ -336,6 +360,12 @@ int twm_bounce_run(twm_bounce_solver *s, const twm_chassis *c, const twm_bounce_
   memcpy(s->n, n, sizeof n);
   s->c = c;
   s->st = st;
+  s->still = 0;
+  if (joints_still(&st->j0)) {
+    if ((rc = bodies_at_time(c, &st->j0, 0.0, &s->fixed)) != TWB_OK)
+      return rc;
+    s->still = 1;
+  }
   if ((rc = initial_state(s, y0)) != TWB_OK)
     return rc;
   L0 = fmax(twb_norm(y0 + Y_H), 1.0);

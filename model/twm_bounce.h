@@ -36,6 +36,7 @@ typedef struct twm_bounce_sample {
   double com[3];  /* m, CoM, Gl */
   double com_vel[3]; /* m/s, CoM velocity, Gl */
   double load[TWM_NWHEELS]; /* N, tyre normal forces */
+  double wheel[TWM_NWHEELS][3]; /* m, wheel centres, Gl */
 } twm_bounce_sample;
 
 typedef struct twm_bounce_solver twm_bounce_solver;

@@ -227,6 +227,11 @@ int twp_vehicle_tyres_slide(const twp_vehicle *v)
   return twp_tyre_slides(&v->s->tyre);
 }
 
+double twp_vehicle_tyre_damping(const twp_vehicle *v)
+{
+  return v->tyre_cz;
+}
+
 void twp_vehicle_joints(const twp_vehicle *v, twm_joints *j)
 {
   memset(j, 0, sizeof *j);

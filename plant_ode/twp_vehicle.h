@@ -89,6 +89,9 @@ const twm_chassis *twp_vehicle_chassis(const twp_vehicle *v);
 /* twp_tyre_slides of the vehicle's scenario's tyres. */
 int twp_vehicle_tyres_slide(const twp_vehicle *v);
 
+/* N s/m, the vertical damping of each of its tyres (the scenario's, else the chassis's). */
+double twp_vehicle_tyre_damping(const twp_vehicle *v);
+
 /* Current joint angles and rates (gamma, theta; accelerations zero). */
 void twp_vehicle_joints(const twp_vehicle *v, twm_joints *j);
 

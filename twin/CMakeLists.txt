@@ -1,6 +1,6 @@
 # tiltwin-twin: the real-time twin process. twt_engine is the pipeline
 # (no DDS calls; tested and benchmarked alone), main.c the DDS glue.
-add_library(tiltwin_twin_engine STATIC twt_engine.c twt_predict.c)
+add_library(tiltwin_twin_engine STATIC twt_engine.c twt_predict.c twt_bounce.c)
 target_include_directories(tiltwin_twin_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tiltwin_twin_engine PUBLIC tiltwin_model tiltwin_wire)
 

@@ -125,7 +125,7 @@ static void usage(FILE *f)
           "usage: tiltwin-twin [--chassis FILE] [--horizon S] [--points N] [--fixed-step]\n"
           "                    [--predict-every S] [--threads N] [--evict-after S]\n"
           "                    [--shard K/N] [--standby] [--warmup S] [--no-write-batch]\n"
-          "                    [--tyres-slide]\n"
+          "                    [--tyres-slide [--tyre-damping NS_PER_M]]\n"
           "                    [--duration S] [--stats-every S] [--http [ADDR:]PORT] %s\n"
           "       tiltwin-twin --help | --version\n"
           "Estimates contacts, tilt axis, margins and the tilt prediction of every vehicle\n"
@@ -142,13 +142,17 @@ static void usage(FILE *f)
           "--no-write-batch: send each estimate at once, not the estimates of each batch taken\n"
           "  together (Internal/WriteBatch, flushed after the batch; default): for comparisons.\n"
           "--tyres-slide: the machines' tyres make no lateral force from slip (the source paper's\n"
-          "  ADAMS tyres: a sideways slide is no tilting momentum, the articulation turns no path).\n",
+          "  ADAMS tyres: a sideways slide is no tilting momentum, the articulation turns no path,\n"
+          "  and the prediction is the machine as a free body on its tyres).\n"
+          "--tyre-damping NS_PER_M: each tyre's vertical damping in that prediction (N s/m; default\n"
+          "  the chassis file's; the paper's ADAMS tyre has 0).\n",
           tw_dds_usage(), MAX_WORKERS, TW_SHARD_BUCKETS);
 }
 
 enum { OPT_CHASSIS = 'c', OPT_HORIZON = 'H', OPT_POINTS = 'p', OPT_FIXED_STEP = 'f', OPT_PREDICT_EVERY = 'e',
        OPT_DURATION = 'd', OPT_STATS_EVERY = 's', OPT_THREADS = 't', OPT_EVICT_AFTER = 'E', OPT_HTTP = 'P',
-       OPT_SHARD = 'S', OPT_STANDBY = 'b', OPT_WARMUP = 'w', OPT_NO_WRITE_BATCH = 'n', OPT_TYRES_SLIDE = 'y' };
+       OPT_SHARD = 'S', OPT_STANDBY = 'b', OPT_WARMUP = 'w', OPT_NO_WRITE_BATCH = 'n', OPT_TYRES_SLIDE = 'y',
+       OPT_TYRE_DAMPING = 'D' };
 
 static const struct option long_options[] = {
   {"chassis", required_argument, NULL, OPT_CHASSIS},
@@ -166,6 +170,7 @@ static const struct option long_options[] = {
   {"warmup", required_argument, NULL, OPT_WARMUP},
   {"no-write-batch", no_argument, NULL, OPT_NO_WRITE_BATCH},
   {"tyres-slide", no_argument, NULL, OPT_TYRES_SLIDE},
+  {"tyre-damping", required_argument, NULL, OPT_TYRE_DAMPING},
   TWB_CLI_LONG_OPTIONS,
   TW_DDS_LONG_OPTIONS,
   {NULL, 0, NULL, 0}};
@@ -209,6 +214,7 @@ static int apply_option(void *user, int c)
   case OPT_STANDBY: o->fleet.standby = true; return 0;
   case OPT_NO_WRITE_BATCH: o->dds.write_batch = false; return 0;
   case OPT_TYRES_SLIDE: o->cfg.tyres_slide = 1; return 0;
+  case OPT_TYRE_DAMPING: return twb_cli_number(PROG, "--tyre-damping", optarg, 0.0, 1e7, &o->cfg.tyre_damping);
   case OPT_WARMUP: return twb_cli_number(PROG, "--warmup", optarg, 0.0, 60.0, &o->fleet.warmup);
   default: return tw_dds_cli_option(PROG, &o->dds, c, optarg);
   }

@@ -39,6 +39,7 @@ twt_config twt_default_config(void)
                   .reuse_rate_tol = 0.05,
                   .stance_rate = 0.02,
                   .evict_after = 60.0,
+                  .tyre_damping = NAN,
                   .log = NULL};
   return c;
 }
@@ -199,6 +200,7 @@ void twt_engine_destroy(twt_engine *e)
   if (e == NULL)
     return;
   twm_tilt_destroy(e->solver);
+  twm_bounce_destroy(e->bounce);
   free(e->tab);
   free(e);
 }
@@ -422,6 +424,8 @@ static tw_val_result admit(twt_engine *e, twt__vehicle *v, const tiltwin_Chassis
     memset(v->gyro, 0, sizeof v->gyro);
     memset(v->ground_Gl, 0, sizeof v->ground_Gl);
     v->last_loaded = 0;
+    v->ground_h_ok = 0;
+    memset(v->ground4_Gl, 0, sizeof v->ground4_Gl);
     v->pred.valid = 0;
   }
   return r;
@@ -452,6 +456,8 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   memcpy(v->gyro, s->gyro, sizeof v->gyro);
   twt_joints_of_state(s, v->leg_acc, v->steer_acc, &x.j);
   rc = estimate_geometry(e, v, s, &x);
+  if (rc == TWB_OK && e->cfg.tyres_slide)
+    twt__track_ground(e, v, s, &x);
   if (rc == TWB_OK)
     rc = estimate_margins(e, s, &x);
   t2 = now_ns();

@@ -28,7 +28,9 @@ typedef struct twt_config {
   int tyres_slide;         /* 1: the machines' tyres make no lateral force from slip (Fiala
                               with no cornering stiffness, the source paper's ADAMS runs): a
                               sideways slide is no tilting momentum about an edge, and the
-                              articulation turns no path (default 0: the tyres grip) */
+                              articulation turns no path, and the prediction is the machine
+                              as a free body on its tyres (twm_bounce; default 0: the tyres grip) */
+  double tyre_damping;     /* N s/m per tyre for that free body (NAN, the default: the chassis's cz) */
   FILE *log;         /* where rejections are reported once per vehicle and kind (NULL: silent) */
 } twt_config;
 

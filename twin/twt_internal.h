@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "tw_validate.h"
+#include "twm_bounce.h"
 #include "twm_margins.h"
 #include "twm_mass.h"
 #include "twm_support.h"
@@ -30,6 +31,9 @@ typedef struct twt__vehicle {
   double gyro[3];                    /* rad/s, O axes: its body rate */
   double ground_Gl[3];               /* the ground's up normal in Gl when three or more wheels were last loaded */
   int last_loaded;                   /* wheels loaded in the last accepted sample */
+  double ground4_Gl[3];              /* the ground's up normal when all four wheels were last loaded */
+  double ground_h;                   /* m, O's height over the ground along its normal (tyres that slide) */
+  int ground_h_ok;                   /* ground_h known: a wheel was loaded since the history began */
   struct {                           /* the last prediction, re-based while it holds */
     int valid;
     int64_t t_ns;                    /* state time it was made for */
@@ -48,6 +52,7 @@ struct twt_engine {
   twt_config cfg;
   tw_val_limits limits;
   twm_tilt_solver *solver;
+  twm_bounce_solver *bounce;         /* tyres that slide: made on first use */
   double mass;                       /* kg, whole machine */
   twt__vehicle *tab;                      /* open addressing, capacity a power of two */
   size_t cap, count;
@@ -86,5 +91,15 @@ typedef struct twt__estimate {
  * attitude, TWB_EGEOM: no wheel off the edge, or the prediction's code). */
 int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, const twt__estimate *x,
                  tiltwin_TwinEstimate *out);
+
+/* Tyres that slide (twt_bounce.c): O's height over the ground from the
+ * loaded wheels' deflections, or carried through a flight by O's velocity. */
+void twt__track_ground(const twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, const twt__estimate *x);
+
+/* The machine as a free body on its tyres from s (joints j0: rates held as
+ * the rigid prediction holds them) about edge ed, into v's stored
+ * prediction. Returns 0 or the solver's TWB_E* code. */
+int twt__predict_bounce(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, const twt__estimate *x,
+                        const twm_edge *ed, const twm_joints *j0);
 
 #endif

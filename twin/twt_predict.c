@@ -226,11 +226,18 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
     emit_prediction(e, v, s->t_ns, out);
     return TWB_OK;
   }
+  ct.j0 = x->j;
+  hold_uncommanded(v, &ct.j0);
+  if (e->cfg.tyres_slide && v->ground_h_ok) {
+    e->c.predictions++;
+    if ((rc = twt__predict_bounce(e, v, s, x, ed, &ct.j0)) != TWB_OK)
+      return rc;
+    emit_prediction(e, v, s->t_ns, out);
+    return TWB_OK;
+  }
   phi0 = stance_tilt(x, ed, far, v->ground_Gl);
   ct.chassis = &e->chassis;
-  ct.j0 = x->j;
   ct.bodies0 = &x->bodies; /* at the same angles: hold_uncommanded changes rates only */
-  hold_uncommanded(v, &ct.j0);
   ct.wheel_a = ed->from;
   ct.wheel_b = ed->to;
   ct.wheel_c = far;

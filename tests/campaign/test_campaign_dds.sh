@@ -118,9 +118,9 @@ cat >"$tmp/adams.json" <<EOS
 EOS
 "$prog" "$tmp/adams.json" --out "$tmp/adams" --mode dds --no-plots 2>"$tmp/adams.err" ||
   fail "ADAMS tyres: status $?: $(tail -c 300 "$tmp/adams.err")"
-grep '^twin: ' "$tmp/adams/worlds/run-000000/commands.txt" | grep -q -- ' --tyres-slide' ||
+grep '^twin: ' "$tmp/adams/worlds/run-000000/commands.txt" | grep -q -- ' --tyres-slide --tyre-damping 0' ||
   fail "ADAMS tyres: the twin was not told: $(cat "$tmp/adams/worlds/run-000000/commands.txt")"
-echo "ok: the twin is told the tyres slide on the paper's ADAMS tyres, not on idle_flat's"
+echo "ok: the twin is told the tyres slide (and have no damping) on the paper's ADAMS tyres, not on idle_flat's"
 
 # ---------------------------------------------------------------- Ctrl-C twice
 spec long '"repeat": 2, "process": [{"target": "monitor", "signal": "STOP", "at": [3, "s"], "duration": [1, "s"]}]'

@@ -175,30 +175,34 @@ static void test_nominal_is_quiet(void **state)
 }
 
 /* The paper's runs on its ADAMS tyres (no cornering stiffness, no damping):
- * the machine slides sideways at 1.5-3.6 m/s and rocks from side to side
- * for the whole run without tipping. The twin, told the tyres slide, takes
- * no slide for tilting momentum about an edge: no TIP_IMMINENT in six of
- * the seven (steering away raised one while the slide counted). Tilt
- * shorten's one, 0.6 s after its strike, and the DIVERGENCE of all seven
- * (the strike throws the machine further than a rigid tilt follows) are
- * left out of the bar (docs/twin.md). */
+ * the strike throws the machine, it flies, lands and rocks from side to
+ * side on its undamped tyres for the whole run without tipping. The twin,
+ * told the tyres slide, predicts the machine as a free body on its tyres:
+ * no TIP_IMMINENT in any of the seven (one, tilt shorten's, with the rigid
+ * tilt), no DIVERGENCE in four (seven with the rigid tilt). The three left
+ * (tilt shorten, other shorten, steering toward) are the strike itself,
+ * which no twin without a ground map foresees, and the monitor's ground
+ * plane through the rocking machine's loaded wheels (docs/twin.md). */
 static void test_adams_tyres_quiet(void **state)
 {
   (void)state;
-  static const char *const adams[] = {"paper_obstacle_adams",     "paper_tilt_lift_adams",
-                                      "paper_tilt_shorten_adams", "paper_other_lift_adams",
-                                      "paper_other_shorten_adams", "paper_steer_toward_adams",
-                                      "paper_steer_away_adams"};
+  static const struct {
+    const char *name;
+    int diverges; /* DIVERGENCE left out of the bar */
+  } adams[] = {{"paper_obstacle_adams", 0},      {"paper_tilt_lift_adams", 0},    {"paper_tilt_shorten_adams", 1},
+               {"paper_other_lift_adams", 0},    {"paper_other_shorten_adams", 1}, {"paper_steer_toward_adams", 1},
+               {"paper_steer_away_adams", 0}};
   for (size_t i = 0; i < sizeof adams / sizeof adams[0]; i++) {
     tws_result r;
-    run_named(SCEN, adams[i], &r);
+    run_named(SCEN, adams[i].name, &r);
     const tws_vehicle *v = &r.v[0];
-    int barred = strcmp(adams[i], "paper_tilt_shorten_adams") != 0;
-    if (barred && v->raised[tiltwin_ALERT_TIP_IMMINENT])
-      print_error("%s: TIP_IMMINENT %u\n", adams[i], v->raised[tiltwin_ALERT_TIP_IMMINENT]);
+    if (v->raised[tiltwin_ALERT_TIP_IMMINENT] || (!adams[i].diverges && v->raised[tiltwin_ALERT_DIVERGENCE]))
+      print_error("%s: TIP_IMMINENT %u DIVERGENCE %u\n", adams[i].name, v->raised[tiltwin_ALERT_TIP_IMMINENT],
+                  v->raised[tiltwin_ALERT_DIVERGENCE]);
     assert_false(v->tipped);
-    if (barred)
-      assert_int_equal(v->raised[tiltwin_ALERT_TIP_IMMINENT], 0);
+    assert_int_equal(v->raised[tiltwin_ALERT_TIP_IMMINENT], 0);
+    if (!adams[i].diverges)
+      assert_int_equal(v->raised[tiltwin_ALERT_DIVERGENCE], 0);
     tws_result_free(&r);
   }
 }

@@ -38,6 +38,9 @@ expect2 "bad TILTWIN_DOMAIN" env TILTWIN_DOMAIN=abc "$twin" --duration 1
 expect2 "a flag given a value" "$twin" --tyres-slide=yes
 grep -q "option .--tyres-slide. takes no value" "$tmp/err" || { echo "FAIL: a flag given a value: $(cat "$tmp/err")"; fails=$((fails + 1)); }
 "$twin" --help 2>/dev/null | grep -q -- "--tyres-slide:" || { echo "FAIL: --help does not say --tyres-slide"; fails=$((fails + 1)); }
+"$twin" --help 2>/dev/null | grep -q -- "--tyre-damping NS_PER_M:" || { echo "FAIL: --help does not say --tyre-damping"; fails=$((fails + 1)); }
+expect2 "a negative tyre damping" "$twin" --tyres-slide --tyre-damping -1
+grep -q -- "--tyre-damping" "$tmp/err" || { echo "FAIL: a negative tyre damping: $(cat "$tmp/err")"; fails=$((fails + 1)); }
 "$twin" --help >/dev/null 2>&1 || { echo "FAIL: --help exit $?"; fails=$((fails + 1)); }
 "$twin" --version >/dev/null 2>&1 || { echo "FAIL: --version exit $?"; fails=$((fails + 1)); }
 [ "$fails" -eq 0 ] && echo PASS

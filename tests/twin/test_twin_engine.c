@@ -200,6 +200,51 @@ static void sliding_machine_tilts_only_on_grip(void **state)
   twt_engine_destroy(slide);
 }
 
+/* Told the tyres slide, the twin predicts the machine as a free body on
+ * its tyres (twm_bounce). Pivoting fast on its right wheels, the rigid
+ * tilt tips it; the free body starts from the same tilt and rate, and its
+ * tilt slows faster: its wheels cannot pull the CoM sideways, so the whole
+ * of their load turns the machine about its CoM (about 6 rad/s^2 here: m g
+ * times the CoM's 0.6 m lever over the 1.7e4 kg m^2 roll inertia), where
+ * the rigid tilt turns the whole machine about the edge (inertia 5e4).
+ * Rolling slowly back it does not tip and lands. Each is a new prediction. */
+static void free_body_on_tyres_that_slide(void **state)
+{
+  fixture *f = *state;
+  twt_config cfg = twt_default_config();
+  twt_engine *slide;
+  twt_counters c;
+  tiltwin_ChassisState s = level_state(f, 12, 1);
+  double rigid_rate, tilt;
+  on_right_wheels(f, &s, 0.35);
+  s.leg_cyl_force[1] *= 2.0;
+  s.leg_cyl_force[3] *= 2.0;
+  s.gyro[0] = 1.5;
+  pivot_on_axis(f, &s);
+  assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
+  assert_true(f->est.tips_over);
+  rigid_rate = f->est.trajectory._buffer[1].rate; /* 0.1 s on */
+  tilt = f->est.tilt_angle;
+  cfg.log = f->log;
+  cfg.tyres_slide = 1;
+  cfg.tyre_damping = 0.0;
+  assert_int_equal(twt_engine_create(&f->c, &cfg, &slide), 0);
+  assert_int_equal(twt_engine_process(slide, &s, &f->est, NULL), 0);
+  assert_double_equal(f->est.trajectory._buffer[0].angle, tilt, 1e-6);
+  assert_double_equal(f->est.trajectory._buffer[0].rate, f->est.tilt_rate, 1e-6);
+  assert_true(f->est.trajectory._buffer[1].rate < rigid_rate - 0.2);
+  assert_true(f->est.trajectory._buffer[1].rate > 0.0);
+  s = level_state(f, 13, 1);
+  on_right_wheels(f, &s, 0.10);
+  s.gyro[0] = -0.2; /* back toward level */
+  assert_int_equal(twt_engine_process(slide, &s, &f->est, NULL), 0);
+  assert_false(f->est.tips_over);
+  assert_true(f->est.peak_tilt < 0.15);
+  twt_engine_counters(slide, &c, NULL);
+  assert_int_equal(c.predictions, 2);
+  twt_engine_destroy(slide);
+}
+
 /* One wheel lifted: the support is a triangle, but the published tilt axis
  * is an edge of the four-wheel footprint (over the triangle's diagonal the
  * chassis only rocks onto the lifted wheel). */
@@ -458,6 +503,7 @@ int main(void)
     cmocka_unit_test(fast_roll_on_two_wheels_tips),
     cmocka_unit_test(slow_roll_back_does_not_tip),
     cmocka_unit_test(sliding_machine_tilts_only_on_grip),
+    cmocka_unit_test(free_body_on_tyres_that_slide),
     cmocka_unit_test(lifted_wheel_axis_is_a_footprint_edge),
     cmocka_unit_test(predictions_are_rebased_while_they_hold),
     cmocka_unit_test(rejections_are_counted_and_logged_once),

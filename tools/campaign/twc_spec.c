@@ -218,6 +218,7 @@ static int parse_scen(pctx *c, const cJSON *o, int i, twc_scen *sc)
     fail(c, TWB_EPARSE, sub, "%s", msg);
   } else {
     sc->tyres_slide = twp_tyre_slides(&tmp->tyre);
+    sc->tyre_damping = tmp->tyre.damping;
   }
   free(tmp);
   return c->rc;

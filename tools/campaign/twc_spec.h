@@ -39,6 +39,7 @@ typedef struct twc_scen {
   char label[64];          /* its file name without .json, for tables */
   twc_gen gen;
   int tyres_slide;         /* its tyres make no lateral force (twp_tyre_slides): the twin is told so */
+  double tyre_damping;     /* N s/m, its tyres' damping when the scenario sets one (NaN: the chassis's) */
 } twc_scen;
 
 typedef struct twc_fault {

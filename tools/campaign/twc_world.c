@@ -248,8 +248,15 @@ static void twin_line(world *w)
 {
   on_host(w, &w->twin, w->host_of_twin);
   arg(&w->twin, w->o->prog[TWC_PROG_TWIN]);
-  if (w->s->scen[w->o->run->scen].tyres_slide) /* as tws_run tells the inproc twin */
+  const twc_scen *sc = &w->s->scen[w->o->run->scen];
+  if (sc->tyres_slide) { /* as tws_run tells the inproc twin */
     arg(&w->twin, "--tyres-slide");
+    if (!isnan(sc->tyre_damping)) {
+      char d[32];
+      snprintf(d, sizeof d, "%.17g", sc->tyre_damping);
+      arg(&w->twin, "--tyre-damping"), arg(&w->twin, d);
+    }
+  }
   dds_args(w, &w->twin);
   files(w, &w->twin, "twin", 0);
 }

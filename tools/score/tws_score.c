@@ -206,6 +206,7 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
   if (c->eng == NULL) {
     twt_config cfg = twt_default_config();
     cfg.tyres_slide = twp_vehicle_tyres_slide(v); /* the twin knows the machine's tyres */
+    cfg.tyre_damping = twp_vehicle_tyre_damping(v);
     if ((rc = twt_engine_create(twp_vehicle_chassis(v), &cfg, &c->eng)) != 0) {
       fail(c, rc, "creating the twin's engine failed", tr->vehicle_id);
       return;
