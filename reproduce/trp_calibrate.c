@@ -150,7 +150,7 @@ static int peak_at(trp_options *o, double h, double *peak)
   rc = trp__run_plant(path, 1, 0, &p);
   if (rc == 0)
     *peak = -p.sc.tilting_side * p.x.peak_tilt / TWB_RAD_PER_DEG;
-  free(p.trace);
+  trp__free_plant(&p);
   return rc;
 }
 

@@ -1,6 +1,6 @@
-/* trp_engine_run: the twin engine (CVODE, as the twin runs) fed one plant
- * state with the situation's prescribed accelerations; it picks its own
- * tilt edge. */
+/* trp_engine_run: the twin engine (CVODE, as the twin runs) fed the plant's
+ * published states with the situation's prescribed accelerations, as the
+ * twin would receive them; it picks its own tilt edge. */
 #include <math.h>
 #include <string.h>
 
@@ -68,43 +68,88 @@ static void fill_engine(const tiltwin_TwinEstimate *est, int tilting_side, trp_m
     m->in_contact[k] = est->in_contact[k];
 }
 
-int trp__run_engine_at(const trp_plant_result *p, const tiltwin_ChassisState *st, double t_vehicle,
-                       trp_model_result *m)
+/* A twin engine configured as tiltwin-reproduce runs it: CVODE on every
+ * sample (no re-use), the model's horizon and samples, told the tyres.
+ * Returns 0 or 1 (said). */
+static int open_engine(const trp_plant_result *p, twt_engine **e)
 {
   twt_config cfg = twt_default_config();
-  twt_engine *e;
-  twt_counters cnt;
-  tiltwin_ActuatorCommand cmd;
-  tiltwin_TwinEstimate est;
-  tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
   int rc;
   cfg.predict_every = 0.0;
   cfg.horizon = TRP_MODEL_HORIZON;
   cfg.nout = TRP_MODEL_NOUT;
   cfg.log = stderr;
   cfg.tyres_slide = twp_tyre_slides(&p->sc.tyre); /* the twin knows the machine's tyres, as in tiltwin-score */
-  if ((rc = twt_engine_create(&p->chassis, &cfg, &e)) != TWB_OK) {
+  cfg.tyre_damping = isnan(p->sc.tyre.damping) ? p->chassis.tyre_cz : p->sc.tyre.damping;
+  if ((rc = twt_engine_create(&p->chassis, &cfg, e)) != TWB_OK) {
     fprintf(stderr, TRP_PROG ": twin engine: %s\n", twb_strerror(rc));
     return 1;
   }
+  return 0;
+}
+
+/* Feeds engine e the state st at vehicle time t_vehicle (s) with the
+ * scenario's accelerations in force then, and fills m from its estimate; a
+ * stance or an unusable state is a result (no prediction), not a failure.
+ * Returns 0 or 1 (said). */
+static int feed(const trp_plant_result *p, twt_engine *e, const tiltwin_ChassisState *st, double t_vehicle,
+                trp_model_result *m)
+{
+  twt_counters before, after;
+  tiltwin_ActuatorCommand cmd;
+  tiltwin_TwinEstimate est;
+  tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  int rc;
   trp__command_at(&p->sc, t_vehicle, st->vehicle_id, &cmd, m);
   memset(&est, 0, sizeof est);
   est.trajectory._buffer = traj;
   est.trajectory._maximum = tiltwin_MAX_PRED;
+  twt_engine_counters(e, &before, NULL);
   if ((rc = twt_engine_command(e, &cmd)) == TWB_OK)
     rc = twt_engine_process(e, st, &est, NULL);
-  twt_engine_counters(e, &cnt, NULL);
-  twt_engine_destroy(e);
+  twt_engine_counters(e, &after, NULL);
   if (rc == TWB_EREJECTED || rc == TWB_ENOMEM) {
     fprintf(stderr, TRP_PROG ": %s: twin engine: %s\n", p->sc.path,
-            rc == TWB_EREJECTED ? "the validator refused the start state" : twb_strerror(rc));
+            rc == TWB_EREJECTED ? "the validator refused a state" : twb_strerror(rc));
     return 1;
   }
   no_prediction(m);
   if (rc == TWB_OK)
     fill_engine(&est, p->sc.tilting_side, m);
-  m->stance = rc == TWB_OK && cnt.predictions == 0;
+  m->stance = rc == TWB_OK && after.rest_shortcuts > before.rest_shortcuts;
   if (m->stance)
     m->tracks = 0; /* no tilt predicted */
   return 0;
+}
+
+int trp__run_engine_at(const trp_plant_result *p, trp_model_result *m)
+{
+  twt_engine *e;
+  trp_model_result scratch;
+  int rc = open_engine(p, &e);
+  for (int i = 0; rc == 0 && i < p->pub_n && p->pub_tv[i] < p->t_vehicle; i++)
+    rc = feed(p, e, &p->pub[i], p->pub_tv[i], &scratch);
+  if (rc == 0)
+    rc = feed(p, e, &p->start, p->t_vehicle, m);
+  twt_engine_destroy(e);
+  return rc;
+}
+
+int trp__scan_engine(trp_plant_result *p)
+{
+  twt_engine *e;
+  trp_model_result m;
+  int rc = open_engine(p, &e);
+  p->scan_n = p->scan_tracking = p->scan_stance = 0;
+  for (int i = 0; rc == 0 && i < p->pub_n; i++) {
+    memset(&m, 0, sizeof m);
+    rc = feed(p, e, &p->pub[i], p->pub_tv[i], &m);
+    if (rc != 0 || p->pub[i].t_ns < (int64_t)llround(p->t_contact * 1e9))
+      continue;
+    p->scan_n++;
+    p->scan_tracking += m.tracks;
+    p->scan_stance += m.stance;
+  }
+  twt_engine_destroy(e);
+  return rc;
 }

@@ -101,6 +101,9 @@ typedef struct trp_plant_result {
   tiltwin_ChassisState start;    /* the sensor state at the free-tilt start */
   double start_com[3];           /* m, the machine's CoM then (PlantTruth, ground frame) */
   int start_contact[4];          /* wheels touching the ground then (PlantTruth) */
+  tiltwin_ChassisState *pub;     /* the states published (the scenario's rate) up to the peak, owned */
+  double *pub_tv;                /* s, vehicle time of each */
+  int pub_n;
   int scan_n;                    /* published samples from contact to peak fed to the twin engine */
   int scan_tracking;             /* ... from which it predicted this excursion */
   int scan_stance;               /* ... which it took for a stance */
@@ -151,6 +154,8 @@ void trp__free_plants(trp_plant_result *store);
  * finds its first excursion and, when scan is 1, scans the twin engine over it. Returns 0,
  * 1 (simulation failed) or 2 (bad input). */
 int trp__run_plant(const char *path, int quick, int scan, trp_plant_result *p);
+/* Frees what trp__run_plant allocated in p (its trace and published states). */
+void trp__free_plant(trp_plant_result *p);
 
 /* ---- the tyre mode and the one calibration (trp_calibrate.c) */
 
@@ -182,11 +187,16 @@ int trp__run_side_model(const trp_plant_result *p, twm_tilt_solver *sol, int met
  * Returns 0 or 1. */
 int trp__run_bounce_model(const trp_plant_result *p, trp_model_result *m);
 
-/* A fresh twin engine fed st (at vehicle time t_vehicle, s) with the
- * scenario's prescribed accelerations; a stance or an unusable state is a
- * result (no prediction), not a failure. Returns 0 or 1. */
-int trp__run_engine_at(const trp_plant_result *p, const tiltwin_ChassisState *st, double t_vehicle,
-                       trp_model_result *m);
+/* The twin engine as it runs: fed the published states before the
+ * free-tilt start and then the start state, with the scenario's prescribed
+ * accelerations; m from its last estimate (a stance or an unusable state is
+ * a result, no prediction, not a failure). Returns 0 or 1. */
+int trp__run_engine_at(const trp_plant_result *p, trp_model_result *m);
+
+/* The twin engine fed every published state up to the peak: of those from
+ * the contact on, how many predicted this excursion or were a stance
+ * (p->scan_*). Returns 0 or 1. */
+int trp__scan_engine(trp_plant_result *p);
 
 /* The scenario's prescribed accelerations in force at vehicle time t (s) as
  * the ActuatorCommand of vehicle id (joints without an acceleration hold),

@@ -128,23 +128,24 @@ static int analyse_plant(const collector *c, trp_plant_result *p)
   return 0;
 }
 
-/* The twin engine on every published sample (the scenario's rate) from the
- * contact to the peak, each fed to a fresh engine: how many of them it
- * predicts this excursion from (tracks) or takes for a stance. Returns 0
+/* The states the plant published (the scenario's rate, from its first
+ * sample) up to the first excursion's peak, for the twin engine. Returns 0
  * or 1 (said on stderr). */
-static int scan_engine(const collector *c, trp_plant_result *p)
+static int keep_published(const collector *c, trp_plant_result *p)
 {
-  int every = (int)lround(1.0 / (p->sc.rate * (c->s[1].t - c->s[0].t)));
-  trp_model_result m;
-  p->scan_n = p->scan_tracking = p->scan_stance = 0;
-  for (int i = p->x.contact; i < c->n && c->s[i].t < p->x.t_peak; i += every > 0 ? every : 1) {
-    memset(&m, 0, sizeof m);
-    if (trp__run_engine_at(p, &c->st[i], c->tv[i], &m) != 0)
-      return 1;
-    p->scan_n++;
-    p->scan_tracking += m.tracks;
-    p->scan_stance += m.stance;
+  int every = (int)lround(1.0 / (p->sc.rate * (c->s[1].t - c->s[0].t))), n = 0;
+  every = every > 0 ? every : 1;
+  p->pub = malloc((size_t)(c->n / every + 1) * sizeof *p->pub);
+  p->pub_tv = malloc((size_t)(c->n / every + 1) * sizeof *p->pub_tv);
+  if (p->pub == NULL || p->pub_tv == NULL) {
+    fprintf(stderr, TRP_PROG ": %s: out of memory for the published states\n", p->sc.path);
+    return 1;
   }
+  for (int i = 0; i < c->n && c->s[i].t < p->x.t_peak; i += every, n++) {
+    p->pub[n] = c->st[i];
+    p->pub_tv[n] = c->tv[i];
+  }
+  p->pub_n = n;
   return 0;
 }
 
@@ -180,12 +181,24 @@ int trp__run_plant(const char *path, int quick, int scan, trp_plant_result *p)
   }
   p->tipped = stats.tipped > 0;
   rc = analyse_plant(&c, p);
+  if (rc == 0)
+    rc = keep_published(&c, p);
   if (rc == 0 && scan)
-    rc = scan_engine(&c, p);
+    rc = trp__scan_engine(p);
   p->trace = c.s; /* the run's history is kept for the CSV and the figures */
   p->trace_n = c.n;
   c.s = NULL;
 free_samples:
   collector_free(&c);
   return rc;
+}
+
+void trp__free_plant(trp_plant_result *p)
+{
+  free(p->trace);
+  free(p->pub);
+  free(p->pub_tv);
+  p->trace = NULL;
+  p->pub = NULL;
+  p->pub_tv = NULL;
 }

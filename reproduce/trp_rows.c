@@ -38,7 +38,7 @@ int trp__run_rows(trp_row rows[TRP_NSIT], trp_plant_result *store, const trp_opt
     for (int m = 0; m < TRP_NMETHOD && rc == 0; m++)
       rc = trp__run_side_model(p, sol, trp__method[m], &rows[i].model[m]);
     if (rc == 0)
-      rc = trp__run_engine_at(p, &p->start, p->t_vehicle, &rows[i].model[TRP_TWIN]);
+      rc = trp__run_engine_at(p, &rows[i].model[TRP_TWIN]);
     if (rc == 0)
       rc = trp__run_bounce_model(p, &rows[i].model[TRP_TYRES]);
   }
@@ -48,8 +48,6 @@ int trp__run_rows(trp_row rows[TRP_NSIT], trp_plant_result *store, const trp_opt
 
 void trp__free_plants(trp_plant_result *store)
 {
-  for (int i = 0; i < TRP_NSIT; i++) {
-    free(store[i].trace);
-    store[i].trace = NULL;
-  }
+  for (int i = 0; i < TRP_NSIT; i++)
+    trp__free_plant(&store[i]);
 }

@@ -143,8 +143,8 @@ void trp__print_table(const trp_row *rows, const trp_options *o)
   for (int i = 0; i < TRP_NSIT; i++)
     print_row(rows, &rows[i]);
   printf("* the paper's numbers, quoted (ADAMS simulation and its calculation); every other number is computed in this run\n");
-  printf("twin scan k/n: of the n published samples from contact to peak, each fed to a fresh twin engine, k gave a\n"
-         "prediction of this excursion (its critical edge on the tilting side and a rising tilt)\n");
+  printf("twin scan k/n: of the n published samples from contact to peak, fed with those before to one twin engine,\n"
+         "k gave a prediction of this excursion (its critical edge on the tilting side and a rising tilt)\n");
   printf("mean |change of model - change of plant| over each series' two adjustments (%%):\n");
   for (int s = 1; s <= TRP_NSERIES; s++) {
     cell_text e[4];
