@@ -42,7 +42,8 @@ struct twm_bounce_solver {
   mass_at fixed;
 };
 
-
+/* The mass properties of the six bodies at time t of the joint motion
+ * prescribed from j0. Returns 0 or twm_mass_bodies' code. */
 static int bodies_at_time(const twm_chassis *ch, const twm_joints *j0, double t, mass_at *m)
 {
   twm_joints j;
@@ -105,12 +106,6 @@ static void quat_to_R(const double q[4], double R[3][3])
   memcpy(R, P.R, sizeof P.R);
 }
 
-/* The machine's motion at t in state y: body rate w (O axes), tyre forces
- * F and the derivative dy (when not NULL); the tyres' deflections into defl. */
-typedef struct motion {
-  double R[3][3], w[3], load[TWM_NWHEELS], defl[TWM_NWHEELS], centre[TWM_NWHEELS][3];
-} motion;
-
 /* The mass properties at t: computed once for joints that hold still. */
 static int mass_properties(const twm_bounce_solver *s, double t, mass_at *m)
 {
@@ -129,6 +124,12 @@ static int joints_still(const twm_joints *j)
     still &= j->theta_dot[k] == 0.0 && j->theta_ddot[k] == 0.0;
   return still;
 }
+
+/* The machine's motion at t in state y: body rate w (O axes), tyre loads,
+ * deflections and wheel centres (Gl); the derivative into dy when not NULL. */
+typedef struct motion {
+  double R[3][3], w[3], load[TWM_NWHEELS], defl[TWM_NWHEELS], centre[TWM_NWHEELS][3];
+} motion;
 
 static int eval(const twm_bounce_solver *s, double t, const double *y, double *dy, motion *mo)
 {
