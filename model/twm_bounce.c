@@ -14,6 +14,7 @@
 #include "twm_kin.h"
 #include "twm_mass.h"
 #include "twm_predict.h"
+#include "twm_sunops.h"
 
 /* State: CoM position and velocity (Gl), attitude quaternion of O (w, x, y,
  * z), angular momentum about the CoM (Gl). */
@@ -217,15 +218,6 @@ static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user)
   return 0;
 }
 
-static void cv_silent(int code, const char *module, const char *function, char *msg, void *data)
-{
-  (void)code;
-  (void)module;
-  (void)function;
-  (void)msg;
-  (void)data;
-}
-
 int twm_bounce_create(twm_bounce_solver **out)
 {
   twm_bounce_solver *s;
@@ -308,7 +300,7 @@ static int solver_start(twm_bounce_solver *s, double t, const double *y0, double
   if (!s->initialised) {
     rc = CVodeInit(s->mem, cv_rhs, t, s->y);
     rc = rc ? rc : CVodeSetNonlinearSolver(s->mem, s->nls);
-    rc = rc ? rc : CVodeSetErrHandlerFn(s->mem, cv_silent, NULL);
+    rc = rc ? rc : CVodeSetErrHandlerFn(s->mem, twm__cv_silent, NULL);
     rc = rc ? rc : CVodeRootInit(s->mem, TWM_NWHEELS, cv_roots);
     rc = rc ? rc : CVodeSetNoInactiveRootWarn(s->mem);
     rc = rc ? rc : CVodeSetMaxNumSteps(s->mem, 200000);

@@ -327,3 +327,12 @@ void twm__sunops_dense(SUNMatrix A, SUNLinearSolver LS)
   (void)LS;
 #endif
 }
+
+void twm__cv_silent(int code, const char *module, const char *function, char *msg, void *data)
+{
+  (void)code;
+  (void)module;
+  (void)function;
+  (void)msg;
+  (void)data;
+}

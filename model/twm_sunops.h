@@ -1,6 +1,7 @@
-/* twm_sunops: optimised twins of the SUNDIALS operations CVODE uses on
- * twm_tilt's solver (serial vectors, the dense matrix and its LU solver);
- * not part of the model's API. */
+/* twm_sunops: what the model's CVODE solvers share: optimised twins of the
+ * SUNDIALS operations CVODE uses on twm_tilt's solver (serial vectors, the
+ * dense matrix and its LU solver) and a silent error handler; not part of
+ * the model's API. */
 #ifndef TWM_SUNOPS_H
 #define TWM_SUNOPS_H
 
@@ -22,5 +23,9 @@ void twm__sunops_vector(N_Vector v);
  * (LU setup and solve); either may be NULL. Matrices cloned from A (CVODE's
  * saved Jacobian) keep SUNDIALS's operations. */
 void twm__sunops_dense(SUNMatrix A, SUNLinearSolver LS);
+
+/* CVodeSetErrHandlerFn's handler that prints nothing: a solver's failure
+ * reaches the caller as its TWB_ESOLVER, said once there. */
+void twm__cv_silent(int code, const char *module, const char *function, char *msg, void *data);
 
 #endif

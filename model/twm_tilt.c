@@ -174,15 +174,6 @@ static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user)
   return 0;
 }
 
-static void cv_silent(int code, const char *module, const char *function, char *msg, void *data)
-{
-  (void)code;
-  (void)module;
-  (void)function;
-  (void)msg;
-  (void)data;
-}
-
 int twm_tilt_create(twm_tilt_solver **out)
 {
   if (!out)
@@ -319,7 +310,7 @@ static int cv_setup(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0,
   if (!s->initialised) {
     rc = CVodeInit(s->mem, cv_rhs, 0.0, s->y);
     rc = rc ? rc : CVodeSetLinearSolver(s->mem, s->LS, s->A);
-    rc = rc ? rc : CVodeSetErrHandlerFn(s->mem, cv_silent, NULL);
+    rc = rc ? rc : CVodeSetErrHandlerFn(s->mem, twm__cv_silent, NULL);
     rc = rc ? rc : CVodeSetUserData(s->mem, s);
     rc = rc ? rc : CVodeRootInit(s->mem, NROOTS, cv_roots);
     rc = rc ? rc : CVodeSetNoInactiveRootWarn(s->mem);
