@@ -38,7 +38,6 @@ struct twm_bounce_solver {
   int initialised;
   const twm_chassis *c; /* the run's, for the right-hand side */
   const twm_bounce_start *st;
-  double n[3];          /* unit ground normal */
   int still;            /* the joints hold still over the run: fixed is their mass properties */
   mass_at fixed;
 };
@@ -156,13 +155,13 @@ static int eval(const twm_bounce_solver *s, double t, const double *y, double *d
                            (rc = mass_properties(s, fmax(t - WHEEL_DT, 0.0), &mm)) != TWB_OK))
     return rc;
   for (int k = 0; k < TWM_NWHEELS; k++) {
-    double d_O[3], d[3], cen[3], rel[3], f, arm[3], tq[3];
+    double d_O[3], d[3], cen[3], n[3], dist, f, arm[3], tq[3];
     twb_sub(m.wheel[k], m.c, d_O);
     twb_mv(TWB_CM33(mo->R), d_O, d);
     twb_axpy(y + Y_X, 1.0, d, cen);
     memcpy(mo->centre[k], cen, sizeof cen);
-    twb_sub(cen, st->ground_p, rel);
-    mo->defl[k] = ch->r - twb_dot(s->n, rel);
+    dist = twm_ground_foot(&st->ground, cen, n);
+    mo->defl[k] = ch->r - dist;
     f = st->tyre_k * mo->defl[k];
     if (st->tyre_c > 0.0 && mo->defl[k] > 0.0) {
       /* the centre's velocity: the CoM's, the rotation's, the joints' */
@@ -173,13 +172,13 @@ static int eval(const twm_bounce_solver *s, double t, const double *y, double *d
       twb_axpy(wxd, 1.0, dd, v_O);
       twb_mv(TWB_CM33(mo->R), v_O, v);
       twb_axpy(v, 1.0, y + Y_V, v);
-      f -= st->tyre_c * twb_dot(s->n, v);
+      f -= st->tyre_c * twb_dot(n, v);
     }
     mo->load[k] = f > 0.0 && mo->defl[k] > 0.0 ? f : 0.0;
-    /* the force acts at the sphere's foot on the ground */
-    twb_axpy(d, -(ch->r - fmax(mo->defl[k], 0.0)), s->n, arm);
-    twb_cross(arm, s->n, tq);
-    twb_axpy(force, mo->load[k], s->n, force);
+    /* the force acts at the foot on the ground, along its normal */
+    twb_axpy(d, -dist, n, arm);
+    twb_cross(arm, n, tq);
+    twb_axpy(force, mo->load[k], n, force);
     twb_axpy(torque, mo->load[k], tq, torque);
   }
   if (dy == NULL)
@@ -268,6 +267,21 @@ static int finite_n(const double *v, int n)
   return 1;
 }
 
+/* 1 for a ground of finite numbers and at most its room of obstacles. */
+static int ground_ok(const twm_ground *g)
+{
+  double p[3] = {g->z0, g->slope_x, g->slope_y};
+  if (!finite_n(p, 3) || g->n_obstacles < 0 || g->n_obstacles > TWM_GROUND_MAX_OBSTACLES)
+    return 0;
+  for (int i = 0; i < g->n_obstacles; i++) {
+    const twm_obstacle *o = &g->obstacle[i];
+    double q[5] = {o->x, o->y, o->half_x, o->half_y, o->height};
+    if (!finite_n(q, 5))
+      return 0;
+  }
+  return 1;
+}
+
 /* y at t = 0 from st: the CoM's velocity is O's plus the rotation's and the
  * joints' share at the CoM; the angular momentum about the CoM I w + h. */
 static int initial_state(const twm_bounce_solver *s, double *y)
@@ -340,17 +354,13 @@ static int sample_at(const twm_bounce_solver *s, double t, const double *y, twm_
 int twm_bounce_run(twm_bounce_solver *s, const twm_chassis *c, const twm_bounce_start *st, double horizon,
                    int nout, twm_bounce_sample *out)
 {
-  double y0[NY], n[3], t = 0.0, L0;
+  double y0[NY], t = 0.0, L0;
   int rc;
   if (s == NULL || c == NULL || st == NULL || out == NULL || !(horizon > 0.0) || !isfinite(horizon) ||
       nout < 2 || nout > TWM_BOUNCE_MAXOUT || !(st->tyre_k > 0.0) || !(st->tyre_c >= 0.0) ||
       !finite_n(st->att_q, 4) || !finite_n(st->gyro, 3) || !finite_n(st->com, 3) ||
-      !finite_n(st->vel_O, 3) || !finite_n(st->ground_p, 3) || !isfinite(st->tyre_k) || !isfinite(st->tyre_c))
+      !finite_n(st->vel_O, 3) || !isfinite(st->tyre_k) || !isfinite(st->tyre_c) || !ground_ok(&st->ground))
     return TWB_EINVAL;
-  memcpy(n, st->ground_n, sizeof n);
-  if (!(twb_unit(n) > 0.0))
-    return TWB_EINVAL;
-  memcpy(s->n, n, sizeof n);
   s->c = c;
   s->st = st;
   s->still = 0;

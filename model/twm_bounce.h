@@ -4,13 +4,15 @@
  * edge in the ground; thrown by a strike, such a machine leaves it, flies and
  * lands on its springs, which no rotation about a fixed line can follow. Here
  * the six bodies move as one free system: its joints prescribed as in
- * twm_predict (twm_predict_joints_at), the ground a plane, each tyre a
- * unilateral spring and damper along the ground's normal at its wheel centre's
- * foot (the plant's sphere: deflection r - the centre's height), no force
- * along the ground. docs/model.md section 4.7. */
+ * twm_predict (twm_predict_joints_at), the ground a twm_ground (a plane or
+ * slope with bumps), each tyre a unilateral spring and damper along the
+ * ground's normal at its wheel centre's foot (the plant's sphere: deflection
+ * r - the centre's distance to the ground), no force along the ground.
+ * docs/model.md section 4.7. */
 #ifndef TWM_BOUNCE_H
 #define TWM_BOUNCE_H
 
+#include "twm_ground.h"
 #include "twm_types.h"
 
 #define TWM_BOUNCE_MAXOUT 256
@@ -22,8 +24,7 @@ typedef struct twm_bounce_start {
   double gyro[3];     /* rad/s, angular velocity of the front frame, O axes */
   double com[3];      /* m, the machine's CoM, Gl */
   double vel_O[3];    /* m/s, velocity of O's origin, O axes (ChassisState.vel) */
-  double ground_n[3]; /* 1, the ground plane's normal, Gl (made a unit vector) */
-  double ground_p[3]; /* m, a point of the ground plane, Gl */
+  twm_ground ground;  /* the ground, in the frame of com and att_q */
   double tyre_k;      /* N/m per tyre, > 0 */
   double tyre_c;      /* N s/m per tyre, >= 0 */
 } twm_bounce_start;

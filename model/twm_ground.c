@@ -4,6 +4,7 @@
 
 #include <math.h>
 
+#include "twb_math.h"
 #include "twm_types.h"
 
 void twm_ground_flat(twm_ground *g)
@@ -103,4 +104,27 @@ void twm_ground_normal(const twm_ground *g, double x, double y, double n[3])
   n[0] = -gx / len;
   n[1] = -gy / len;
   n[2] = 1.0 / len;
+}
+
+#define FOOT_ITERS 12
+#define FOOT_TOL 1e-10 /* m */
+
+/* Iterate "drop c onto the tangent plane at the current foot" (exact on a
+ * plane in one step). */
+double twm_ground_foot(const twm_ground *g, const double c[3], double n[3])
+{
+  double x = c[0], y = c[1], d = 0.0;
+  for (int it = 0; it < FOOT_ITERS; it++) {
+    double s[3] = {x, y, twm_ground_height(g, x, y)}, diff[3];
+    twm_ground_normal(g, x, y, n);
+    twb_axpy(c, -1.0, s, diff);
+    d = twb_dot(diff, n);
+    double nx = c[0] - d * n[0], ny = c[1] - d * n[1];
+    double step = fabs(nx - x) + fabs(ny - y);
+    x = nx;
+    y = ny;
+    if (step < FOOT_TOL)
+      break;
+  }
+  return d;
 }

@@ -45,6 +45,11 @@ int twm_ground_add(twm_ground *g, int kind, double x, double y, double half_x,
 /* Ground height (m) at (x, y) in G. */
 double twm_ground_height(const twm_ground *g, double x, double y);
 
+/* Foot of the ground normal through point c (G): returns the distance (m)
+ * from c to the ground along the unit upward normal n at the foot (negative:
+ * c below the ground); the foot is c - d n. */
+double twm_ground_foot(const twm_ground *g, const double c[3], double n[3]);
+
 /* Unit upward ground normal n at (x, y) in G (from the height gradient; on a
  * block top the plane's normal, the block's sides are not normals). */
 void twm_ground_normal(const twm_ground *g, double x, double y, double n[3]);

@@ -9,8 +9,6 @@
 #include "twb_math.h"
 
 /* Contact search: iterations of the normal-foot fixed point and its step tolerance (m). */
-#define KIN_FOOT_ITERS 12
-#define KIN_FOOT_TOL 1e-10
 
 static void T_identity(double T[4][4])
 {
@@ -206,27 +204,6 @@ void twm_pose_from_quat(const double q_wxyz[4], const double t[3], twm_pose *P)
     P->t[i] = t[i];
 }
 
-/* Foot of the ground normal through point c (G): iterate "drop c onto the
- * tangent plane at the current foot". Returns the distance from c to the
- * ground along the normal n at the foot (negative: c below ground). */
-static double ground_foot(const twm_ground *g, const double c[3], double n[3])
-{
-  double x = c[0], y = c[1], d = 0.0;
-  for (int it = 0; it < KIN_FOOT_ITERS; it++) {
-    double s[3] = {x, y, twm_ground_height(g, x, y)}, diff[3];
-    twm_ground_normal(g, x, y, n);
-    twb_axpy(c, -1.0, s, diff);
-    d = twb_dot(diff, n);
-    double nx = c[0] - d * n[0], ny = c[1] - d * n[1];
-    double step = fabs(nx - x) + fabs(ny - y);
-    x = nx;
-    y = ny;
-    if (step < KIN_FOOT_TOL)
-      break;
-  }
-  return d;
-}
-
 int twm_kin_contacts(const twm_chassis *c, const twm_pose *P, const twm_joints *j,
                      const twm_ground *g, double p_G[4][3], int in_contact[4], double tol)
 {
@@ -239,7 +216,7 @@ int twm_kin_contacts(const twm_chassis *c, const twm_pose *P, const twm_joints *
   for (int k = 0; k < TWM_NWHEELS; k++) {
     double cG[3], n[3];
     twm_pose_to_G(P, centre[k], cG);
-    double d = ground_foot(g, cG, n);
+    double d = twm_ground_foot(g, cG, n);
     twb_axpy(cG, -c->r, n, p_G[k]);
     in_contact[k] = d <= c->r + tol;
   }

@@ -53,7 +53,7 @@ int trp__run_bounce_model(const trp_plant_result *p, trp_model_result *m)
   memcpy(st.gyro, p->start.gyro, sizeof st.gyro);
   memcpy(st.vel_O, p->start.vel, sizeof st.vel_O);
   memcpy(st.com, p->start_com, sizeof st.com);
-  st.ground_n[2] = 1.0;
+  twm_ground_flat(&st.ground);
   st.tyre_k = p->chassis.tyre_kz;
   st.tyre_c = isnan(p->sc.tyre.damping) ? p->chassis.tyre_cz : p->sc.tyre.damping;
   if ((rc = twm_bounce_create(&sol)) == TWB_OK) {

@@ -115,6 +115,16 @@ static void store_bounce(twt__vehicle *v, const twm_bounce_sample *o, int n, con
   v->pred.n = (uint32_t)n;
 }
 
+/* The plane of unit upward normal n that O (Gl's origin) is h above, as a
+ * twm_ground: z = z0 + sx x + sy y through the point -h n. */
+static void plane_through(const double n[3], double h, twm_ground *g)
+{
+  twm_ground_flat(g);
+  g->slope_x = -n[0] / n[2];
+  g->slope_y = -n[1] / n[2];
+  g->z0 = -h * n[2] - g->slope_x * (-h * n[0]) - g->slope_y * (-h * n[1]);
+}
+
 int twt__predict_bounce(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, const twt__estimate *x,
                         const twm_edge *ed, const twm_joints *j0)
 {
@@ -129,9 +139,7 @@ int twt__predict_bounce(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisSta
   memcpy(st.com, x->com, sizeof st.com);
   memcpy(st.vel_O, s->vel, sizeof st.vel_O);
   ground_normal(v, n);
-  memcpy(st.ground_n, n, sizeof n);
-  for (int i = 0; i < 3; i++)
-    st.ground_p[i] = -v->ground_h * n[i];
+  plane_through(n, v->ground_h, &st.ground);
   st.tyre_k = e->chassis.tyre_kz;
   st.tyre_c = isnan(e->cfg.tyre_damping) ? e->chassis.tyre_cz : e->cfg.tyre_damping;
   if (e->bounce == NULL && (rc = twm_bounce_create(&e->bounce)) != TWB_OK)

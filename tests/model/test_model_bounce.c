@@ -47,7 +47,7 @@ static twm_bounce_start level_start(const twm_chassis *c, double com_z)
     st.j0.theta[k] = c->leg_angle0;
   st.att_q[0] = 1.0;
   st.com[2] = com_z;
-  st.ground_n[2] = 1.0;
+  twm_ground_flat(&st.ground);
   st.tyre_k = c->tyre_kz;
   return st;
 }
@@ -248,9 +248,12 @@ static void test_bad_input(void **state)
   st.com[0] = NAN;
   assert_int_equal(twm_bounce_run(s, &f->c, &st, 1.0, NOUT, out), TWB_EINVAL);
   st.com[0] = 0.0;
-  st.ground_n[2] = 0.0;
+  st.ground.slope_x = INFINITY;
   assert_int_equal(twm_bounce_run(s, &f->c, &st, 1.0, NOUT, out), TWB_EINVAL);
-  st.ground_n[2] = 1.0;
+  st.ground.slope_x = 0.0;
+  st.ground.n_obstacles = TWM_GROUND_MAX_OBSTACLES + 1;
+  assert_int_equal(twm_bounce_run(s, &f->c, &st, 1.0, NOUT, out), TWB_EINVAL);
+  twm_ground_flat(&st.ground);
   st.tyre_k = 0.0;
   assert_int_equal(twm_bounce_run(s, &f->c, &st, 1.0, NOUT, out), TWB_EINVAL);
   twm_bounce_destroy(s);
