@@ -40,7 +40,19 @@ struct twm_bounce_solver {
   const twm_bounce_start *st;
   int still;            /* the joints hold still over the run: fixed is their mass properties */
   mass_at fixed;
+  int plane;            /* the ground is a plane (no obstacles): n its unit normal, z0 on it */
+  double n[3], z0;
 };
+
+/* The distance of point c from the ground along the normal n at its foot:
+ * on a plane in closed form, else twm_ground_foot's iteration. */
+static double ground_distance(const twm_bounce_solver *s, const double c[3], double n[3])
+{
+  if (!s->plane)
+    return twm_ground_foot(&s->st->ground, c, n);
+  memcpy(n, s->n, sizeof s->n);
+  return n[0] * c[0] + n[1] * c[1] + n[2] * (c[2] - s->z0);
+}
 
 /* The mass properties of the six bodies at time t of the joint motion
  * prescribed from j0. Returns 0 or twm_mass_bodies' code. */
@@ -160,7 +172,7 @@ static int eval(const twm_bounce_solver *s, double t, const double *y, double *d
     twb_mv(TWB_CM33(mo->R), d_O, d);
     twb_axpy(y + Y_X, 1.0, d, cen);
     memcpy(mo->centre[k], cen, sizeof cen);
-    dist = twm_ground_foot(&st->ground, cen, n);
+    dist = ground_distance(s, cen, n);
     mo->defl[k] = ch->r - dist;
     f = st->tyre_k * mo->defl[k];
     if (st->tyre_c > 0.0 && mo->defl[k] > 0.0) {
@@ -226,7 +238,10 @@ int twm_bounce_create(twm_bounce_solver **out)
     return TWB_ENOMEM;
   if (SUNContext_Create(NULL, &s->ctx) != 0)
     goto fail_free;
-  if ((s->y = N_VNew_Serial(NY, s->ctx)) == NULL || (s->abstol = N_VClone(s->y)) == NULL)
+  if ((s->y = N_VNew_Serial(NY, s->ctx)) == NULL)
+    goto fail_vectors;
+  twm__sunops_vector(s->y); /* before the clones and CVodeInit, which clone theirs from y */
+  if ((s->abstol = N_VClone(s->y)) == NULL)
     goto fail_vectors;
   if ((s->nls = SUNNonlinSol_FixedPoint(s->y, 0, s->ctx)) == NULL)
     goto fail_vectors;
@@ -363,6 +378,14 @@ int twm_bounce_run(twm_bounce_solver *s, const twm_chassis *c, const twm_bounce_
     return TWB_EINVAL;
   s->c = c;
   s->st = st;
+  s->plane = st->ground.n_obstacles == 0;
+  if (s->plane) {
+    s->n[0] = -st->ground.slope_x;
+    s->n[1] = -st->ground.slope_y;
+    s->n[2] = 1.0;
+    twb_unit(s->n);
+    s->z0 = st->ground.z0;
+  }
   s->still = 0;
   if (joints_still(&st->j0)) {
     if ((rc = bodies_at_time(c, &st->j0, 0.0, &s->fixed)) != TWB_OK)
