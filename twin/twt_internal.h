@@ -31,7 +31,7 @@ typedef struct twt__vehicle {
   double gyro[3];                    /* rad/s, O axes: its body rate */
   double ground_Gl[3];               /* the ground's up normal in Gl when three or more wheels were last loaded */
   int last_loaded;                   /* wheels loaded in the last accepted sample */
-  double ground4_Gl[3];              /* the ground's up normal when all four wheels were last loaded */
+  double ground4_Gl[3];              /* the ground's up normal when all four were last loaded, the machine still */
   double ground_h;                   /* m, O's height over the ground along its normal (tyres that slide) */
   int ground_h_ok;                   /* ground_h known: a wheel was loaded since the history began */
   struct {                           /* the last prediction, re-based while it holds */
