@@ -53,7 +53,8 @@ int trp__run_bounce_model(const trp_plant_result *p, trp_model_result *m)
   memcpy(st.gyro, p->start.gyro, sizeof st.gyro);
   memcpy(st.vel_O, p->start.vel, sizeof st.vel_O);
   memcpy(st.com, p->start_com, sizeof st.com);
-  twm_ground_flat(&st.ground);
+  st.ground = p->sc.ground.shape; /* the scenario's plane, without its obstacles (docs/model.md 4.7) */
+  st.ground.n_obstacles = 0;
   st.tyre_k = p->chassis.tyre_kz;
   st.tyre_c = isnan(p->sc.tyre.damping) ? p->chassis.tyre_cz : p->sc.tyre.damping;
   if ((rc = twm_bounce_create(&sol)) == TWB_OK) {
