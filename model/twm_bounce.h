@@ -32,7 +32,7 @@ typedef struct twm_bounce_start {
 /* The machine at one time of the run. */
 typedef struct twm_bounce_sample {
   double t;       /* s from the start */
-  double att_q[4];/* 1, attitude of O in Gl (w, x, y, z), unit */
+  double att_q[4]; /* 1, attitude of O in Gl (w, x, y, z), unit */
   double gyro[3]; /* rad/s, angular velocity of O, O axes */
   double com[3];  /* m, CoM, Gl */
   double com_vel[3]; /* m/s, CoM velocity, Gl */

@@ -13,13 +13,6 @@
 #include "twm_kin.h"
 #include "twt_internal.h"
 
-/* The time constant (s) over which the loaded wheels' deflections correct
- * O's height over the ground that its measured velocity carries: long
- * against a strike (a wheel on a hump, 0.1 s at 5 m/s, reads the hump's
- * top as ground; a wheel leaving the ground still reads a few kN for a few
- * samples), short against the drift of an integrated velocity. */
-#define GROUND_TAU 0.5
-
 /* The ground's unit normal (Gl) the machine stands or flies over: the one
  * last seen under all four wheels while the machine stood still (body rate
  * under stance_rate), else level. Under three it may be an obstacle's (a
@@ -56,8 +49,8 @@ void twt__track_ground(const twt_engine *e, twt__vehicle *v, const tiltwin_Chass
   if (w > 0.0 && !v->ground_h_ok) {
     v->ground_h = h / w;
     v->ground_h_ok = 1;
-  } else if (w > 0.0) { /* the wheels pull it toward their ground over GROUND_TAU */
-    v->ground_h += (h / w - v->ground_h) * (1.0 - exp(-x->dt / GROUND_TAU));
+  } else if (w > 0.0) { /* the wheels pull it toward their ground over TWT_GROUND_TAU */
+    v->ground_h += (h / w - v->ground_h) * (1.0 - exp(-x->dt / TWT_GROUND_TAU));
   }
 }
 

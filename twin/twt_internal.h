@@ -92,8 +92,16 @@ typedef struct twt__estimate {
 int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, const twt__estimate *x,
                  tiltwin_TwinEstimate *out);
 
+/* The time constant (s) over which the loaded wheels' deflections correct
+ * O's height over the ground that its measured velocity carries: long
+ * against a strike (a wheel on a hump, 0.1 s at 5 m/s, reads the hump's
+ * top as ground; a wheel leaving the ground still reads a few kN for a few
+ * samples), short against the drift of an integrated velocity. */
+#define TWT_GROUND_TAU 0.5 /* s */
+
 /* Tyres that slide (twt_bounce.c): O's height over the ground from the
- * loaded wheels' deflections, or carried through a flight by O's velocity. */
+ * loaded wheels' deflections, or carried through a flight by O's velocity,
+ * pulled toward the wheels' over TWT_GROUND_TAU. */
 void twt__track_ground(const twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, const twt__estimate *x);
 
 /* The machine as a free body on its tyres from s (joints j0: rates held as

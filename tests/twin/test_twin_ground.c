@@ -2,7 +2,7 @@
  * be (twt__track_ground, twin/twt_bounce.c), against closed forms: on four
  * loaded wheels O stands the tyre's radius less its deflection over the
  * wheels' feet; in a flight O's height follows its measured velocity; on
- * landing the wheels pull it over GROUND_TAU; a wheel's weight in that pull
+ * landing the wheels pull it over TWT_GROUND_TAU; a wheel's weight in that pull
  * is its load. */
 #include <math.h>
 #include <setjmp.h>
@@ -21,8 +21,6 @@
 #include "twm_chassis.h"
 #include "twm_mass.h"
 #include "twt_internal.h"
-
-#define TAU 0.5 /* s, twt_bounce.c's GROUND_TAU */
 
 typedef struct fixture {
   twm_chassis c;
@@ -105,15 +103,15 @@ static void test_standing_then_flying_then_landing(void **state)
   for (int i = 0; i < 10; i++)
     twt__track_ground(f->e, &f->v, &f->s, &f->x);
   assert_double_equal(f->v.ground_h, h0 + 0.3 - 0.05, 1e-9);
-  /* lands at rest: the wheels pull the height back over TAU */
+  /* lands at rest: the wheels pull the height back over TWT_GROUND_TAU */
   f->s.vel[2] = 0.0;
   set_loads(f, still);
   h = f->v.ground_h;
   twt__track_ground(f->e, &f->v, &f->s, &f->x);
-  assert_double_equal(f->v.ground_h, h + (h0 - h) * (1.0 - exp(-0.01 / TAU)), 1e-12);
+  assert_double_equal(f->v.ground_h, h + (h0 - h) * (1.0 - exp(-0.01 / TWT_GROUND_TAU)), 1e-12);
   for (int i = 0; i < 500; i++)
     twt__track_ground(f->e, &f->v, &f->s, &f->x);
-  assert_double_equal(f->v.ground_h, h0, 1e-4); /* 5 s = 10 TAU: e^-10 of 0.25 m */
+  assert_double_equal(f->v.ground_h, h0, 1e-4); /* 5 s = 10 TWT_GROUND_TAU: e^-10 of 0.25 m */
 }
 
 /* Each loaded wheel says where the ground is by its own deflection, and
