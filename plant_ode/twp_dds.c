@@ -9,6 +9,14 @@
 #include "tw_shard.h"
 #include "twb_error.h"
 
+/* How long a closing plant waits before it deletes its participant, ns. Its
+ * last samples are best-effort disposes (the vehicles leaving), which a
+ * reader handles on its data receive thread, while the participant's removal
+ * arrives through discovery on another thread: a reader that takes the
+ * removal first drops the disposes of a writer it no longer knows, and the
+ * vehicle never leaves its view (seen once in system_prometheus). */
+#define TWP_DDS_LINGER_NS DDS_MSECS(100)
+
 struct twp_dds {
   dds_entity_t participant;
   dds_entity_t truth_w, cmd_r;
@@ -54,6 +62,7 @@ void twp_dds_close(twp_dds *d)
 {
   if (d == NULL)
     return;
+  dds_sleepfor(TWP_DDS_LINGER_NS);
   tw_dds_participant_delete(d->participant);
   free(d);
 }

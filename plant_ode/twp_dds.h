@@ -15,7 +15,8 @@ typedef struct twp_dds twp_dds;
  * TWB_EDDS / TWB_ENOMEM with a one-line reason in err. */
 int twp_dds_open(const tw_dds_opts *opts, twp_dds **out, char *err, size_t errlen);
 
-/* Deletes the participant and everything in it. NULL is fine. */
+/* Lets the last best-effort samples (the disposes) reach the readers for
+ * 100 ms, then deletes the participant and everything in it. NULL is fine. */
 void twp_dds_close(twp_dds *d);
 
 /* Writes a sample with source timestamp t_ns of the sample. Returns 0 or
