@@ -1,21 +1,17 @@
-/* twm_sunops: the serial N_Vector, dense SUNMatrix and dense
- * SUNLinearSolver operations CVODE calls on every step of a tilt
- * prediction, compiled with the project's flags. Debian 12 builds its
+/* twm_sunops: the serial N_Vector operations CVODE calls on every step of a
+ * tilt prediction, compiled with the project's flags. Debian 12 builds its
  * SUNDIALS 6.4.1 without optimisation (every variable through the stack),
  * and on the tilt's two-state system the vector operations alone were about
  * a fifth of the twin engine's instructions (issue 17). Each one computes
- * what SUNDIALS 6.4.1 computes (nvector_serial.c, sunmatrix_dense.c,
- * sunlinsol_dense.c, sundials_dense.c), its special cases included (c (x +
- * y) when a == b, not a x + b y): the same operations in the same order give
- * the same bits, so every prediction stays as it was. */
+ * what SUNDIALS 6.4.1 computes (nvector_serial.c), its special cases
+ * included (c (x + y) when a == b, not a x + b y): the same operations in
+ * the same order give the same bits, so every prediction stays as it was. */
 #include "twm_sunops.h"
 
 #include <math.h>
 
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_config.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
 
 /* the twins of 6.4.1's operations; another release keeps its own */
 #if SUNDIALS_VERSION_MAJOR == 6 && defined(SUNDIALS_DOUBLE_PRECISION)
@@ -198,133 +194,6 @@ void twm__sunops_vector(N_Vector v)
   v->ops->nvscalevectorarray = nv_scale_vector_array;
 #else
   (void)v;
-#endif
-}
-
-/* ---- dense matrix and its LU solver ---- */
-
-/* A = c A + I, column by column (SUNMatScaleAddI_Dense). */
-static int mat_scale_add_i(sunrealtype c, SUNMatrix A)
-{
-  for (sunindextype j = 0; j < SM_COLUMNS_D(A); j++)
-    for (sunindextype i = 0; i < SM_ROWS_D(A); i++) {
-      SM_ELEMENT_D(A, i, j) *= c;
-      if (i == j)
-        SM_ELEMENT_D(A, i, j) += 1.0;
-    }
-  return SUNMAT_SUCCESS;
-}
-
-/* B = A for two dense matrices of one shape (SUNMatCopy_Dense). */
-static int mat_copy(SUNMatrix A, SUNMatrix B)
-{
-  if (SUNMatGetID(A) != SUNMATRIX_DENSE || SUNMatGetID(B) != SUNMATRIX_DENSE || SM_ROWS_D(A) != SM_ROWS_D(B) || SM_COLUMNS_D(A) != SM_COLUMNS_D(B))
-    return SUNMAT_ILL_INPUT;
-  for (sunindextype j = 0; j < SM_COLUMNS_D(A); j++)
-    for (sunindextype i = 0; i < SM_ROWS_D(A); i++)
-      SM_ELEMENT_D(B, i, j) = SM_ELEMENT_D(A, i, j);
-  return SUNMAT_SUCCESS;
-}
-
-/* LU with partial pivoting in place, columns a[0..n-1] of m rows
- * (SUNDlsMat_denseGETRF): 0, or k + 1 for a zero pivot in column k. */
-static sunindextype lu_factor(sunrealtype **a, sunindextype m, sunindextype n, sunindextype *p)
-{
-  for (sunindextype k = 0; k < n; k++) {
-    sunrealtype *col_k = a[k], mult;
-    sunindextype l = k;
-    for (sunindextype i = k + 1; i < m; i++)
-      if (fabs(col_k[i]) > fabs(col_k[l]))
-        l = i;
-    p[k] = l;
-    if (col_k[l] == 0.0)
-      return k + 1;
-    if (l != k)
-      for (sunindextype i = 0; i < n; i++) {
-        sunrealtype t = a[i][l];
-        a[i][l] = a[i][k];
-        a[i][k] = t;
-      }
-    mult = 1.0 / col_k[k];
-    for (sunindextype i = k + 1; i < m; i++)
-      col_k[i] *= mult;
-    for (sunindextype j = k + 1; j < n; j++) {
-      sunrealtype *col_j = a[j], a_kj = col_j[k];
-      if (a_kj != 0.0)
-        for (sunindextype i = k + 1; i < m; i++)
-          col_j[i] -= a_kj * col_k[i];
-    }
-  }
-  return 0;
-}
-
-/* b = A^-1 b from lu_factor's factors (SUNDlsMat_denseGETRS). */
-static void lu_solve(sunrealtype **a, sunindextype n, const sunindextype *p, sunrealtype *b)
-{
-  for (sunindextype k = 0; k < n; k++)
-    if (p[k] != k) {
-      sunrealtype t = b[k];
-      b[k] = b[p[k]];
-      b[p[k]] = t;
-    }
-  for (sunindextype k = 0; k < n - 1; k++)
-    for (sunindextype i = k + 1; i < n; i++)
-      b[i] -= a[k][i] * b[k];
-  for (sunindextype k = n - 1; k > 0; k--) {
-    b[k] /= a[k][k];
-    for (sunindextype i = 0; i < k; i++)
-      b[i] -= a[k][i] * b[k];
-  }
-  b[0] /= a[0][0];
-}
-
-#define LS_CONTENT(S) ((SUNLinearSolverContent_Dense)(S)->content)
-
-static int ls_setup(SUNLinearSolver S, SUNMatrix A)
-{
-  if (A == NULL || S == NULL)
-    return SUNLS_MEM_NULL;
-  if (SUNMatGetID(A) != SUNMATRIX_DENSE) {
-    LS_CONTENT(S)->last_flag = SUNLS_ILL_INPUT;
-    return SUNLS_ILL_INPUT;
-  }
-  if (SM_COLS_D(A) == NULL || LS_CONTENT(S)->pivots == NULL) {
-    LS_CONTENT(S)->last_flag = SUNLS_MEM_FAIL;
-    return SUNLS_MEM_FAIL;
-  }
-  LS_CONTENT(S)->last_flag = lu_factor(SM_COLS_D(A), SM_ROWS_D(A), SM_COLUMNS_D(A), LS_CONTENT(S)->pivots);
-  return LS_CONTENT(S)->last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
-}
-
-static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol)
-{
-  (void)tol;
-  if (A == NULL || S == NULL || x == NULL || b == NULL)
-    return SUNLS_MEM_NULL;
-  N_VScale(1.0, b, x);
-  if (SM_COLS_D(A) == NULL || N_VGetArrayPointer(x) == NULL || LS_CONTENT(S)->pivots == NULL) {
-    LS_CONTENT(S)->last_flag = SUNLS_MEM_FAIL;
-    return SUNLS_MEM_FAIL;
-  }
-  lu_solve(SM_COLS_D(A), SM_ROWS_D(A), LS_CONTENT(S)->pivots, N_VGetArrayPointer(x));
-  LS_CONTENT(S)->last_flag = SUNLS_SUCCESS;
-  return SUNLS_SUCCESS;
-}
-
-void twm__sunops_dense(SUNMatrix A, SUNLinearSolver LS)
-{
-#if TWM_SUNOPS_TWINS
-  if (A != NULL && SUNMatGetID(A) == SUNMATRIX_DENSE) {
-    A->ops->scaleaddi = mat_scale_add_i;
-    A->ops->copy = mat_copy;
-  }
-  if (LS != NULL && SUNLinSolGetID(LS) == SUNLINEARSOLVER_DENSE) {
-    LS->ops->setup = ls_setup;
-    LS->ops->solve = ls_solve;
-  }
-#else
-  (void)A;
-  (void)LS;
 #endif
 }
 

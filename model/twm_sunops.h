@@ -1,12 +1,9 @@
 /* twm_sunops: what the model's CVODE solvers share: optimised twins of the
- * SUNDIALS operations CVODE uses on twm_tilt's solver (serial vectors, the
- * dense matrix and its LU solver) and a silent error handler; not part of
- * the model's API. */
+ * serial vector operations CVODE calls on every step, and a silent error
+ * handler; not part of the model's API. */
 #ifndef TWM_SUNOPS_H
 #define TWM_SUNOPS_H
 
-#include <sundials/sundials_linearsolver.h>
-#include <sundials/sundials_matrix.h>
 #include <sundials/sundials_nvector.h>
 
 /* Points the hot operations of serial vector v (linear sum, scale, const,
@@ -18,11 +15,6 @@
  * to CVodeInit) share them. Leaves v as it is under another SUNDIALS major
  * version or for a vector that is not serial. */
 void twm__sunops_vector(N_Vector v);
-
-/* The same for dense matrix A (c A + I, copy) and dense linear solver LS
- * (LU setup and solve); either may be NULL. Matrices cloned from A (CVODE's
- * saved Jacobian) keep SUNDIALS's operations. */
-void twm__sunops_dense(SUNMatrix A, SUNLinearSolver LS);
 
 /* CVodeSetErrHandlerFn's handler that prints nothing: a solver's failure
  * reaches the caller as its TWB_ESOLVER, said once there. */

@@ -40,7 +40,7 @@ typedef struct twm_tilt_config {
   double tyre_k;           /* N m/rad, tilt stiffness of the lifted side's tyres once
                               phi < phi_touch (0: no tyre model, the run stops at touchdown) */
   double tyre_c;           /* N m s/rad, tilt damping of those tyres (phi < phi_touch only) */
-  int method;              /* TWM_TILT_CVODE (Adams, Newton, dense) or TWM_TILT_FIXED */
+  int method;              /* TWM_TILT_CVODE (Adams, fixed-point) or TWM_TILT_FIXED */
   double dt_fixed;         /* s, step of the fixed-step iteration (default 0.1, the paper's) */
   double rtol;             /* 1, CVODE relative tolerance (default 1e-8) */
   double atol;             /* CVODE absolute tolerance on phi (rad) and p_phi (kg m^2/s) (default 1e-10) */
@@ -71,7 +71,7 @@ typedef struct twm_tilt_result {
   long rhs_evals;                         /* right-hand side evaluations */
 } twm_tilt_result;
 
-/* Opaque solver: CVODE memory, vector and dense linear solver, reused
+/* Opaque solver: CVODE memory, vectors and fixed-point iteration, reused
  * (CVodeReInit) across runs. One per caller context; not thread-safe. */
 typedef struct twm_tilt_solver twm_tilt_solver;
 

@@ -1,8 +1,6 @@
 /* test_model_sunops: twm_sunops's operations give SUNDIALS's results bit for
  * bit: the serial vector's on every case N_VLinearSum and N_VScale tell apart
- * (coefficients 1, -1, equal, opposite, other; results in place or not), the
- * dense matrix's c A + I and copy, and the dense LU solver's setup and solve
- * (with and without a row swap, and a singular matrix's return). */
+ * (coefficients 1, -1, equal, opposite, other; results in place or not). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -11,8 +9,6 @@
 
 #include <cmocka.h>
 #include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
 
 #include "twm_sunops.h"
 
@@ -157,64 +153,6 @@ static void test_vector_arrays(void **state)
   assert_same(p);
 }
 
-/* One n x n system through SUNDIALS's dense solver and through ours:
- * c A + I, a copy of it, its LU factors, pivots and the solution, bit for bit. */
-static void check_dense(SUNContext ctx, int n, const double *a, double c, const double *b)
-{
-  SUNMatrix A[2], B[2];
-  N_Vector x[2], rhs;
-  SUNLinearSolver LS[2];
-  int rc[2];
-  rhs = N_VNew_Serial(n, ctx);
-  assert_non_null(rhs);
-  memcpy(N_VGetArrayPointer(rhs), b, (size_t)n * sizeof(double));
-  for (int s = 0; s < 2; s++) {
-    A[s] = SUNDenseMatrix(n, n, ctx);
-    B[s] = SUNDenseMatrix(n, n, ctx);
-    x[s] = N_VNew_Serial(n, ctx);
-    assert_true(A[s] && B[s] && x[s]);
-    LS[s] = SUNLinSol_Dense(x[s], A[s], ctx);
-    assert_non_null(LS[s]);
-    if (s == 1)
-      twm__sunops_dense(A[s], LS[s]);
-    memcpy(SUNDenseMatrix_Data(A[s]), a, (size_t)(n * n) * sizeof(double));
-    assert_int_equal(SUNMatScaleAddI(c, A[s]), SUNMAT_SUCCESS);
-    assert_int_equal(SUNMatCopy(A[s], B[s]), SUNMAT_SUCCESS);
-    rc[s] = SUNLinSolSetup(LS[s], A[s]);
-    if (rc[s] == SUNLS_SUCCESS)
-      assert_int_equal(SUNLinSolSolve(LS[s], A[s], x[s], rhs, 0.0), SUNLS_SUCCESS);
-  }
-  assert_int_equal(rc[0], rc[1]);
-  assert_int_equal(SUNLinSolLastFlag(LS[0]), SUNLinSolLastFlag(LS[1]));
-  assert_memory_equal(SUNDenseMatrix_Data(B[0]), SUNDenseMatrix_Data(B[1]), (size_t)(n * n) * sizeof(double));
-  assert_memory_equal(SUNDenseMatrix_Data(A[0]), SUNDenseMatrix_Data(A[1]), (size_t)(n * n) * sizeof(double));
-  assert_memory_equal(((SUNLinearSolverContent_Dense)LS[0]->content)->pivots,
-                      ((SUNLinearSolverContent_Dense)LS[1]->content)->pivots, (size_t)n * sizeof(sunindextype));
-  if (rc[0] == SUNLS_SUCCESS)
-    assert_memory_equal(N_VGetArrayPointer(x[0]), N_VGetArrayPointer(x[1]), (size_t)n * sizeof(double));
-  for (int s = 0; s < 2; s++) {
-    SUNLinSolFree(LS[s]);
-    SUNMatDestroy(A[s]);
-    SUNMatDestroy(B[s]);
-    N_VDestroy(x[s]);
-  }
-  N_VDestroy(rhs);
-}
-
-static void test_dense(void **state)
-{
-  pair *p = *state;
-  const double a2[4] = {0.3, -7.0, 1.0 / 3.0, 2.5e-4};     /* column-major: a pivot swap in column 0 */
-  const double a2n[4] = {-4.0, 0.1, 0.7, 1e-3};           /* no swap */
-  const double a3[9] = {0.2, 1.5, -0.3, 4.0, 0.0, 2.0, -1.0, 0.5, 3.0 / 7.0};
-  const double sing[4] = {1.0, 2.0, 2.0, 4.0};            /* c A + I singular for c = -1/5 */
-  const double b[3] = {1.0, -2.0 / 3.0, 1e-5};
-  check_dense(p->ctx, 2, a2, -0.37, b);
-  check_dense(p->ctx, 2, a2n, 1.0, b);
-  check_dense(p->ctx, 3, a3, -2.0, b);
-  check_dense(p->ctx, 2, sing, -0.2, b);
-}
-
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -222,7 +160,6 @@ int main(void)
       cmocka_unit_test(test_linear_sum),
       cmocka_unit_test(test_scale_and_the_rest),
       cmocka_unit_test(test_vector_arrays),
-      cmocka_unit_test(test_dense),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
