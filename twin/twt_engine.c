@@ -27,6 +27,16 @@
  * the ground (twm_est_sensors.max_ground_turn). */
 #define GROUND_TURN_RATE 4.0
 
+/* The prediction's tolerances. The model's own (1e-8, 1e-10 rad) serve the
+ * reproduction, whose table compares integrators; the twin publishes its
+ * trajectory in single precision (6e-8 relative) against alert thresholds of
+ * degrees and tenths of a second. At 1e-6 and 1e-8 rad a prediction moves by
+ * at most 6e-7 rad and 4e-7 s from the model's tolerances on seven shipped
+ * scenarios (test_twin_engine bounds it at 1e-5 on a grid of starts), and
+ * costs a fifth less. */
+#define TWT_PRED_RTOL 1e-6
+#define TWT_PRED_ATOL 1e-8
+
 #define EVICT_SCAN_NS 1000000000LL /* ns between scans of the table for silent vehicles */
 
 twt_config twt_default_config(void)
@@ -34,6 +44,8 @@ twt_config twt_default_config(void)
   twt_config c = {.horizon = 3.0,
                   .nout = 31,
                   .method = TWM_TILT_CVODE,
+                  .pred_rtol = TWT_PRED_RTOL,
+                  .pred_atol = TWT_PRED_ATOL,
                   .predict_every = 0.1,
                   .reuse_angle_tol = 0.01,
                   .reuse_rate_tol = 0.05,
@@ -166,7 +178,8 @@ int twt_engine_create(const twm_chassis *chassis, const twt_config *cfg, twt_eng
   twm_joints j0 = {0};
   int rc;
   if (chassis == NULL || out == NULL || (cfg && (cfg->nout < 2 || cfg->nout > TWM_TILT_MAXOUT ||
-                                                 !(cfg->horizon > 0.0) || !(cfg->evict_after > 0.0))))
+                                                 !(cfg->horizon > 0.0) || !(cfg->evict_after > 0.0) ||
+                                                 !(cfg->pred_rtol > 0.0) || !(cfg->pred_atol > 0.0))))
     return TWB_EINVAL;
   if ((e = calloc(1, sizeof *e)) == NULL)
     return TWB_ENOMEM;

@@ -244,6 +244,8 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
   lasting_gravity(e, x, ct.g_eff_O);
   ct.speed = e->cfg.tyres_slide ? 0.0 : s->vel[0]; /* the articulation's turn over the horizon */
   cfg.method = e->cfg.method;
+  cfg.rtol = e->cfg.pred_rtol;
+  cfg.atol = e->cfg.pred_atol;
   e->c.predictions++;
   rc = twm_predict_chassis(e->solver, &ct, phi0, start_rate(x, phi_dot0), e->cfg.horizon, e->cfg.nout, &cfg, &p);
   if (rc != TWB_OK)

@@ -245,6 +245,51 @@ static void free_body_on_tyres_that_slide(void **state)
   twt_engine_destroy(slide);
 }
 
+/* The twin's prediction tolerances (twt_config.pred_rtol, pred_atol) move a
+ * prediction by at most 1e-5 rad and 1e-5 s from one solved 10^4 times
+ * tighter: on the right wheels at 0.05 to 0.4 rad, rolling back at 0.3 rad/s
+ * to outward at 2 rad/s, tipping or not, the same verdict, time to tip, peak
+ * and trajectory. Each start is a fresh vehicle: every estimate is solved. */
+static void prediction_within_its_tolerance_bound(void **state)
+{
+  fixture *f = *state;
+  static tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  tiltwin_TwinEstimate ref = f->est;
+  twt_config cfg = twt_default_config();
+  twt_engine *tight;
+  twt_counters c;
+  int tipped = 0, n = 0;
+  uint32_t id = 500;
+  ref.trajectory._buffer = traj;
+  cfg.log = f->log;
+  cfg.pred_rtol *= 1e-4;
+  cfg.pred_atol *= 1e-4;
+  assert_int_equal(twt_engine_create(&f->c, &cfg, &tight), 0);
+  for (double roll = 0.05; roll < 0.41; roll += 0.05)
+    for (double rate = -0.3; rate < 2.01; rate += 0.23, n++) {
+      tiltwin_ChassisState s = level_state(f, id++, 1);
+      on_right_wheels(f, &s, roll);
+      s.gyro[0] = rate;
+      pivot_on_axis(f, &s);
+      assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
+      assert_int_equal(twt_engine_process(tight, &s, &ref, NULL), 0);
+      assert_int_equal(f->est.tips_over, ref.tips_over);
+      tipped += ref.tips_over;
+      assert_double_equal(f->est.time_to_tip, ref.time_to_tip, 1e-5);
+      assert_double_equal(f->est.peak_tilt, ref.peak_tilt, 1e-5);
+      assert_double_equal(f->est.time_to_peak, ref.time_to_peak, 1e-5);
+      assert_int_equal(f->est.trajectory._length, ref.trajectory._length);
+      for (uint32_t k = 0; k < ref.trajectory._length; k++) {
+        assert_double_equal(f->est.trajectory._buffer[k].angle, ref.trajectory._buffer[k].angle, 1e-5);
+        assert_double_equal(f->est.trajectory._buffer[k].rate, ref.trajectory._buffer[k].rate, 1e-4);
+      }
+    }
+  twt_engine_counters(tight, &c, NULL);
+  assert_int_equal(c.predictions, (uint64_t)n); /* none stood in its stance */
+  assert_true(tipped > n / 4 && tipped < n);    /* both verdicts covered */
+  twt_engine_destroy(tight);
+}
+
 /* One wheel lifted: the support is a triangle, but the published tilt axis
  * is an edge of the four-wheel footprint (over the triangle's diagonal the
  * chassis only rocks onto the lifted wheel). */
@@ -504,6 +549,7 @@ int main(void)
     cmocka_unit_test(slow_roll_back_does_not_tip),
     cmocka_unit_test(sliding_machine_tilts_only_on_grip),
     cmocka_unit_test(free_body_on_tyres_that_slide),
+    cmocka_unit_test(prediction_within_its_tolerance_bound),
     cmocka_unit_test(lifted_wheel_axis_is_a_footprint_edge),
     cmocka_unit_test(predictions_are_rebased_while_they_hold),
     cmocka_unit_test(rejections_are_counted_and_logged_once),
