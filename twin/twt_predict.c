@@ -39,13 +39,19 @@ static double stance_tilt(const twt__estimate *x, const twm_edge *ed, int far, c
   return run > 1e-6 ? atan2(h, run) : 0.0;
 }
 
-/* A wheel of the polygon that is not on edge ed (the stance's third point). */
-static int far_wheel(const twm_support *sup, const twm_edge *ed)
+/* The wheel off edge ed whose landing ends a tilt about it (the stance's
+ * third point): the first in the polygon, but on a diagonal pair the one of
+ * the pair (the machine stands on it, whatever the other off-edge wheel
+ * does); -1 when the polygon has none. */
+static int far_wheel(const twt__estimate *x, const twm_edge *ed)
 {
-  for (int i = 0; i < sup->n; i++)
-    if (sup->index[i] != ed->from && sup->index[i] != ed->to)
-      return sup->index[i];
-  return -1;
+  int far = -1;
+  for (int i = 0; i < x->foot.n; i++) {
+    int k = x->foot.index[i];
+    if (k != ed->from && k != ed->to && (far < 0 || (x->loaded == 2 && x->in_contact[k] && !x->in_contact[far])))
+      far = k;
+  }
+  return far;
 }
 
 /* The chassis stands in its stance (no tilt dynamics to predict) when every
@@ -207,7 +213,7 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
   twm_chassis_tilt ct = {0};
   twm_tilt_config cfg = twm_tilt_default_config();
   twm_prediction p;
-  int far = far_wheel(&x->foot, ed), rc;
+  int far = far_wheel(x, ed), rc;
   if (twm_attitude_tilt(s->att_q, ed->tip_axis, &tilt) != TWB_OK ||
       twm_attitude_tilt_rate(s->att_q, s->gyro, ed->tip_axis, &phi_dot0) != TWB_OK)
     return TWB_EINVAL;

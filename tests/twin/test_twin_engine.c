@@ -290,6 +290,42 @@ static void prediction_within_its_tolerance_bound(void **state)
   twt_engine_destroy(tight);
 }
 
+/* Standing on a diagonal pair (front left and rear right loaded, the other
+ * two in the air), rolled 0.03 rad from the level ground it stood on and
+ * rocking slowly either way: the machine stands on the pair's wheel off the
+ * published edge (front right - rear right), so the prediction rests at the
+ * tilt it has. It had taken the other off-edge wheel, in the air, for the
+ * one to land on, and predicted a fall back to the ground last seen under
+ * three wheels within 0.3 s (a false DIVERGENCE on generated rough ground). */
+static void diagonal_pair_rests_where_it_stands(void **state)
+{
+  fixture *f = *state;
+  const double roll = 0.03, rate[2] = {-0.05, 0.05};
+  for (int r = 0; r < 2; r++) {
+    tiltwin_ChassisState s = level_state(f, 14 + r, 1);
+    s.gyro[0] = rate[r]; /* the same on both samples: no roll acceleration in the loads */
+    assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0); /* the ground: level */
+    s.seq = 2;
+    s.t_ns += 10000000;
+    for (int k = 0; k < 4; k++)
+      s.leg_cyl_force[k] *= 2.0;
+    s.leg_cyl_force[TWM_FR] = s.leg_cyl_force[TWM_RL] = lifted_force(f);
+    set_roll(&s, roll);
+    s.accel[1] = f->c.gravity * sin(roll);
+    s.accel[2] = f->c.gravity * cos(roll);
+    assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
+    assert_true(f->est.in_contact[TWM_FL] && f->est.in_contact[TWM_RR]);
+    assert_false(f->est.in_contact[TWM_FR] || f->est.in_contact[TWM_RL]);
+    assert_int_equal(f->est.axis_wheels[0], TWM_FR);
+    assert_int_equal(f->est.axis_wheels[1], TWM_RR);
+    assert_double_equal(f->est.tilt_angle, roll, 1e-9);
+    assert_false(f->est.tips_over);
+    assert_int_equal(f->est.trajectory._length, 31);
+    for (uint32_t k = 0; k < f->est.trajectory._length; k++)
+      assert_double_equal(f->est.trajectory._buffer[k].angle, roll, 1e-3);
+  }
+}
+
 /* One wheel lifted: the support is a triangle, but the published tilt axis
  * is an edge of the four-wheel footprint (over the triangle's diagonal the
  * chassis only rocks onto the lifted wheel). */
@@ -550,6 +586,7 @@ int main(void)
     cmocka_unit_test(sliding_machine_tilts_only_on_grip),
     cmocka_unit_test(free_body_on_tyres_that_slide),
     cmocka_unit_test(prediction_within_its_tolerance_bound),
+    cmocka_unit_test(diagonal_pair_rests_where_it_stands),
     cmocka_unit_test(lifted_wheel_axis_is_a_footprint_edge),
     cmocka_unit_test(predictions_are_rebased_while_they_hold),
     cmocka_unit_test(rejections_are_counted_and_logged_once),
