@@ -31,11 +31,7 @@ typedef struct mass_at {
 } mass_at;
 
 struct twm_bounce_solver {
-  SUNContext ctx;
-  N_Vector y, abstol;
-  SUNNonlinearSolver nls;
-  void *mem;
-  int initialised;
+  twm__cv cv;
   const twm_chassis *c; /* the run's, for the right-hand side */
   const twm_bounce_start *st;
   int still;            /* the joints hold still over the run: fixed is their mass properties */
@@ -236,41 +232,19 @@ int twm_bounce_create(twm_bounce_solver **out)
     return TWB_EINVAL;
   if ((s = calloc(1, sizeof *s)) == NULL)
     return TWB_ENOMEM;
-  if (SUNContext_Create(NULL, &s->ctx) != 0)
-    goto fail_free;
-  if ((s->y = N_VNew_Serial(NY, s->ctx)) == NULL)
-    goto fail_vectors;
-  twm__sunops_vector(s->y); /* before the clones and CVodeInit, which clone theirs from y */
-  if ((s->abstol = N_VClone(s->y)) == NULL)
-    goto fail_vectors;
-  if ((s->nls = SUNNonlinSol_FixedPoint(s->y, 0, s->ctx)) == NULL)
-    goto fail_vectors;
-  if ((s->mem = CVodeCreate(CV_ADAMS, s->ctx)) == NULL)
-    goto fail_nls;
+  if (twm__cv_create(&s->cv, NY) != TWB_OK) {
+    free(s);
+    return TWB_ESOLVER;
+  }
   *out = s;
   return TWB_OK;
-fail_nls:
-  SUNNonlinSolFree(s->nls);
-fail_vectors:
-  if (s->abstol)
-    N_VDestroy(s->abstol);
-  if (s->y)
-    N_VDestroy(s->y);
-  SUNContext_Free(&s->ctx);
-fail_free:
-  free(s);
-  return TWB_ESOLVER;
 }
 
 void twm_bounce_destroy(twm_bounce_solver *s)
 {
   if (s == NULL)
     return;
-  CVodeFree(&s->mem);
-  SUNNonlinSolFree(s->nls);
-  N_VDestroy(s->abstol);
-  N_VDestroy(s->y);
-  SUNContext_Free(&s->ctx);
+  twm__cv_destroy(&s->cv);
   free(s);
 }
 
@@ -323,27 +297,13 @@ static int initial_state(const twm_bounce_solver *s, double *y)
 
 static int solver_start(twm_bounce_solver *s, double t, const double *y0, double L0)
 {
-  double *y = N_VGetArrayPointer(s->y), *at = N_VGetArrayPointer(s->abstol);
-  int rc = 0;
+  double *y = N_VGetArrayPointer(s->cv.y), *at = N_VGetArrayPointer(s->cv.abstol);
   memcpy(y, y0, NY * sizeof(double));
-  if (!s->initialised) {
-    rc = CVodeInit(s->mem, cv_rhs, t, s->y);
-    rc = rc ? rc : CVodeSetNonlinearSolver(s->mem, s->nls);
-    rc = rc ? rc : CVodeSetErrHandlerFn(s->mem, twm__cv_silent, NULL);
-    rc = rc ? rc : CVodeRootInit(s->mem, TWM_NWHEELS, cv_roots);
-    rc = rc ? rc : CVodeSetNoInactiveRootWarn(s->mem);
-    rc = rc ? rc : CVodeSetMaxNumSteps(s->mem, 200000);
-    if (rc != CV_SUCCESS)
-      return TWB_ESOLVER;
-    s->initialised = 1;
-  } else if (CVodeReInit(s->mem, t, s->y) != CV_SUCCESS) {
+  if (twm__cv_start(&s->cv, cv_rhs, cv_roots, TWM_NWHEELS, 200000, s, t) != TWB_OK)
     return TWB_ESOLVER;
-  }
   for (int i = 0; i < NY; i++)
     at[i] = i < Y_V ? 1e-9 : i < Y_Q ? 1e-8 : i < Y_H ? 1e-10 : 1e-10 * L0;
-  rc = CVodeSVtolerances(s->mem, RTOL, s->abstol);
-  rc = rc ? rc : CVodeSetUserData(s->mem, s);
-  return rc == CV_SUCCESS ? TWB_OK : TWB_ESOLVER;
+  return CVodeSVtolerances(s->cv.mem, RTOL, s->cv.abstol) == CV_SUCCESS ? TWB_OK : TWB_ESOLVER;
 }
 
 static int sample_at(const twm_bounce_solver *s, double t, const double *y, twm_bounce_sample *o)
@@ -400,17 +360,17 @@ int twm_bounce_run(twm_bounce_solver *s, const twm_chassis *c, const twm_bounce_
   for (int k = 1; k < nout; k++) {
     double tout = horizon * k / (nout - 1);
     while (t < tout) {
-      int flag = CVode(s->mem, tout, s->y, &t, CV_NORMAL);
+      int flag = CVode(s->cv.mem, tout, s->cv.y, &t, CV_NORMAL);
       if (flag == CV_ROOT_RETURN) {
         /* a tyre touched or left: restart past the kink */
-        memcpy(y0, N_VGetArrayPointer(s->y), sizeof y0);
+        memcpy(y0, N_VGetArrayPointer(s->cv.y), sizeof y0);
         if ((rc = solver_start(s, t, y0, L0)) != TWB_OK)
           return rc;
       } else if (flag < 0) {
         return TWB_ESOLVER;
       }
     }
-    if ((rc = sample_at(s, tout, N_VGetArrayPointer(s->y), &out[k])) != TWB_OK)
+    if ((rc = sample_at(s, tout, N_VGetArrayPointer(s->cv.y), &out[k])) != TWB_OK)
       return rc;
   }
   return TWB_OK;

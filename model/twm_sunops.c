@@ -1,5 +1,6 @@
 /* twm_sunops: the serial N_Vector operations CVODE calls on every step of a
- * tilt prediction, compiled with the project's flags. Debian 12 builds its
+ * tilt prediction, compiled with the project's flags, and the integrator
+ * core the model's two solvers build on. Debian 12 builds its
  * SUNDIALS 6.4.1 without optimisation (every variable through the stack),
  * and on the tilt's two-state system the vector operations alone were about
  * a fifth of the twin engine's instructions (issue 17). Each one computes
@@ -9,9 +10,13 @@
 #include "twm_sunops.h"
 
 #include <math.h>
+#include <string.h>
 
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_config.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "twb_error.h"
 
 /* the twins of 6.4.1's operations; another release keeps its own */
 #if SUNDIALS_VERSION_MAJOR == 6 && defined(SUNDIALS_DOUBLE_PRECISION)
@@ -204,4 +209,55 @@ void twm__cv_silent(int code, const char *module, const char *function, char *ms
   (void)function;
   (void)msg;
   (void)data;
+}
+
+int twm__cv_create(twm__cv *c, int n)
+{
+  memset(c, 0, sizeof *c);
+  if (SUNContext_Create(NULL, &c->ctx) != 0)
+    return TWB_ESOLVER;
+  if ((c->y = N_VNew_Serial(n, c->ctx)) == NULL)
+    goto fail;
+  twm__sunops_vector(c->y); /* before the clones and CVodeInit, which clone theirs from y */
+  if ((c->abstol = N_VClone(c->y)) == NULL || (c->nls = SUNNonlinSol_FixedPoint(c->y, 0, c->ctx)) == NULL ||
+      (c->mem = CVodeCreate(CV_ADAMS, c->ctx)) == NULL)
+    goto fail;
+  return TWB_OK;
+fail:
+  twm__cv_destroy(c);
+  return TWB_ESOLVER;
+}
+
+void twm__cv_destroy(twm__cv *c)
+{
+  if (c->mem != NULL)
+    CVodeFree(&c->mem);
+  if (c->nls != NULL)
+    SUNNonlinSolFree(c->nls);
+  if (c->abstol != NULL)
+    N_VDestroy(c->abstol);
+  if (c->y != NULL)
+    N_VDestroy(c->y);
+  if (c->ctx != NULL)
+    SUNContext_Free(&c->ctx);
+  memset(c, 0, sizeof *c);
+}
+
+int twm__cv_start(twm__cv *c, CVRhsFn rhs, CVRootFn roots, int nroots, long max_steps, void *user, double t)
+{
+  int rc;
+  if (!c->initialised) {
+    rc = CVodeInit(c->mem, rhs, t, c->y);
+    rc = rc ? rc : CVodeSetNonlinearSolver(c->mem, c->nls);
+    rc = rc ? rc : CVodeSetErrHandlerFn(c->mem, twm__cv_silent, NULL);
+    rc = rc ? rc : CVodeRootInit(c->mem, nroots, roots);
+    rc = rc ? rc : CVodeSetNoInactiveRootWarn(c->mem);
+    rc = rc ? rc : CVodeSetMaxNumSteps(c->mem, max_steps);
+    if (rc != CV_SUCCESS)
+      return TWB_ESOLVER;
+    c->initialised = 1;
+  } else if (CVodeReInit(c->mem, t, c->y) != CV_SUCCESS) {
+    return TWB_ESOLVER;
+  }
+  return CVodeSetUserData(c->mem, user) == CV_SUCCESS ? TWB_OK : TWB_ESOLVER;
 }

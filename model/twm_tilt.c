@@ -10,7 +10,6 @@
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "twb_math.h"
 #include "twm_sunops.h"
@@ -18,13 +17,8 @@
 enum { ROOT_TIP = 0, ROOT_TOUCH = 1, ROOT_PEAK = 2, NROOTS = 3 };
 
 struct twm_tilt_solver {
-  SUNContext ctx;
-  N_Vector y;
-  N_Vector abstol;
+  twm__cv cv;                 /* y = (phi, p_phi) */
   N_Vector yout;              /* the state CVode returns at each step (one for every run) */
-  SUNNonlinearSolver nls;
-  void *mem;
-  int initialised;            /* CVodeInit done: later runs use CVodeReInit */
   const twm_tilt_config *cfg; /* of the current run */
   int err;                    /* first TWB_E* error from the coefficients */
   long nrhs;
@@ -148,7 +142,7 @@ static double tip_lever(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, do
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
 {
   twm_tilt_solver *s = user;
-  sunrealtype *yv = NV_DATA_S(y), *dv = NV_DATA_S(ydot); /* serial, cloned from s->y: no dispatch */
+  sunrealtype *yv = NV_DATA_S(y), *dv = NV_DATA_S(ydot); /* serial, cloned from s->cv.y: no dispatch */
   double fd, pd;
   twm_tilt_coeffs k;
   s->nrhs++;
@@ -179,37 +173,18 @@ int twm_tilt_create(twm_tilt_solver **out)
   twm_tilt_solver *s = calloc(1, sizeof *s);
   if (!s)
     return TWB_ENOMEM;
-  if (SUNContext_Create(NULL, &s->ctx) != 0)
-    goto fail_free;
-  s->y = N_VNew_Serial(2, s->ctx);
-  s->abstol = N_VNew_Serial(2, s->ctx);
-  if (!s->y || !s->abstol)
-    goto fail_vectors;
-  twm__sunops_vector(s->y); /* before CVodeInit, which clones its vectors from y */
-  twm__sunops_vector(s->abstol);
-  if ((s->yout = N_VClone(s->y)) == NULL)
-    goto fail_vectors;
   /* Non-stiff (two states; the stiffest term, a tyre spring under the
-   * lifted side, rings over tenths of a second against steps of ms):
-   * fixed-point iteration needs no Jacobian and no linear solve (Newton
-   * with the dense solver cost 12 % more per prediction, same tolerances). */
-  if ((s->nls = SUNNonlinSol_FixedPoint(s->y, 0, s->ctx)) == NULL)
-    goto fail_vectors;
-  s->mem = CVodeCreate(CV_ADAMS, s->ctx);
-  if (!s->mem)
-    goto fail_nls;
+   * lifted side, rings over tenths of a second against steps of ms): the
+   * fixed-point iteration of twm__cv (Newton with the dense solver cost 12 %
+   * more per prediction, same tolerances). */
+  if (twm__cv_create(&s->cv, 2) != TWB_OK)
+    goto fail_free;
+  if ((s->yout = N_VClone(s->cv.y)) == NULL)
+    goto fail_cv;
   *out = s;
   return TWB_OK;
-fail_nls:
-  SUNNonlinSolFree(s->nls);
-fail_vectors:
-  if (s->yout)
-    N_VDestroy(s->yout);
-  if (s->abstol)
-    N_VDestroy(s->abstol);
-  if (s->y)
-    N_VDestroy(s->y);
-  SUNContext_Free(&s->ctx);
+fail_cv:
+  twm__cv_destroy(&s->cv);
 fail_free:
   free(s);
   return TWB_ESOLVER;
@@ -219,12 +194,8 @@ void twm_tilt_destroy(twm_tilt_solver *s)
 {
   if (!s)
     return;
-  CVodeFree(&s->mem);
-  SUNNonlinSolFree(s->nls);
   N_VDestroy(s->yout);
-  N_VDestroy(s->abstol);
-  N_VDestroy(s->y);
-  SUNContext_Free(&s->ctx);
+  twm__cv_destroy(&s->cv);
   free(s);
 }
 
@@ -293,7 +264,7 @@ static int config_ok(const twm_tilt_config *cfg, double phi0, double phi_dot0, d
 static int cv_setup(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, double p0,
                     double J0, double t_stop)
 {
-  sunrealtype *y = N_VGetArrayPointer(s->y), *at = N_VGetArrayPointer(s->abstol);
+  sunrealtype *y = N_VGetArrayPointer(s->cv.y), *at = N_VGetArrayPointer(s->cv.abstol);
   /* tip: lever falls through 0; touch: phi crosses phi_touch either way; peak: max */
   int dirs[NROOTS] = {-1, 0, -1};
   int rc;
@@ -301,23 +272,11 @@ static int cv_setup(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0,
   y[1] = p0;
   at[0] = cfg->atol;
   at[1] = cfg->atol * J0; /* p_phi = J phi_dot: same angular-rate accuracy */
-  if (!s->initialised) {
-    rc = CVodeInit(s->mem, cv_rhs, 0.0, s->y);
-    rc = rc ? rc : CVodeSetNonlinearSolver(s->mem, s->nls);
-    rc = rc ? rc : CVodeSetErrHandlerFn(s->mem, twm__cv_silent, NULL);
-    rc = rc ? rc : CVodeSetUserData(s->mem, s);
-    rc = rc ? rc : CVodeRootInit(s->mem, NROOTS, cv_roots);
-    rc = rc ? rc : CVodeSetNoInactiveRootWarn(s->mem);
-    rc = rc ? rc : CVodeSetMaxNumSteps(s->mem, 100000);
-    if (rc)
-      return TWB_ESOLVER;
-    s->initialised = 1;
-  } else if (CVodeReInit(s->mem, 0.0, s->y) != CV_SUCCESS) {
+  if (twm__cv_start(&s->cv, cv_rhs, cv_roots, NROOTS, 100000, s, 0.0) != TWB_OK)
     return TWB_ESOLVER;
-  }
-  rc = CVodeSVtolerances(s->mem, cfg->rtol, s->abstol);
-  rc = rc ? rc : CVodeSetRootDirection(s->mem, dirs);
-  rc = rc ? rc : CVodeSetStopTime(s->mem, t_stop);
+  rc = CVodeSVtolerances(s->cv.mem, cfg->rtol, s->cv.abstol);
+  rc = rc ? rc : CVodeSetRootDirection(s->cv.mem, dirs);
+  rc = rc ? rc : CVodeSetStopTime(s->cv.mem, t_stop);
   return rc ? TWB_ESOLVER : TWB_OK;
 }
 
@@ -327,9 +286,9 @@ static int cv_samples(twm_tilt_solver *s, run_state *rs, double t)
   twm_tilt_coeffs k;
   while (next_sample_time(rs) <= t * (1.0 + 1e-12)) {
     double ts = fmin(next_sample_time(rs), t);
-    if (CVodeGetDky(s->mem, ts, 0, s->y) != CV_SUCCESS)
+    if (CVodeGetDky(s->cv.mem, ts, 0, s->cv.y) != CV_SUCCESS)
       return TWB_ESOLVER;
-    sunrealtype *y = NV_DATA_S(s->y);
+    sunrealtype *y = NV_DATA_S(s->cv.y);
     if (coeffs_at(s, rs->cfg, ts, &k) != TWB_OK)
       return s->err;
     note_sample(rs, ts, y[0], (y[1] - k.B) / k.J);
@@ -350,13 +309,13 @@ static double next_break(const run_state *rs, double t)
  * returns 0 or TWB_ESOLVER. */
 static int cv_restart(twm_tilt_solver *s, double t, const double *y, double t_stop)
 {
-  sunrealtype *v = N_VGetArrayPointer(s->y);
+  sunrealtype *v = N_VGetArrayPointer(s->cv.y);
   long ns = 0;
-  CVodeGetNumSteps(s->mem, &ns);
+  CVodeGetNumSteps(s->cv.mem, &ns);
   s->steps_done += ns;
   v[0] = y[0];
   v[1] = y[1];
-  if (CVodeReInit(s->mem, t, s->y) != CV_SUCCESS || CVodeSetStopTime(s->mem, t_stop) != CV_SUCCESS)
+  if (CVodeReInit(s->cv.mem, t, s->cv.y) != CV_SUCCESS || CVodeSetStopTime(s->cv.mem, t_stop) != CV_SUCCESS)
     return TWB_ESOLVER;
   return TWB_OK;
 }
@@ -367,7 +326,7 @@ static int cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const doub
 {
   int found[NROOTS];
   twm_tilt_result *o = rs->out;
-  if (CVodeGetRootInfo(s->mem, found) != CV_SUCCESS)
+  if (CVodeGetRootInfo(s->cv.mem, found) != CV_SUCCESS)
     return TWB_ESOLVER;
   if (found[ROOT_PEAK])
     note_peak(o, t, y[0]);
@@ -397,14 +356,14 @@ static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, dou
 {
   twm_tilt_result *o = rs->out;
   int rc = cv_setup(s, rs->cfg, phi0, p0, J0, next_break(rs, 0.0)), stop = 0;
-  if (rc == TWB_OK && CVodeSetMaxStep(s->mem, rs->horizon / 8.0) != CV_SUCCESS)
+  if (rc == TWB_OK && CVodeSetMaxStep(s->cv.mem, rs->horizon / 8.0) != CV_SUCCESS)
     rc = TWB_ESOLVER; /* no step may hide a pair of roots or many samples */
   N_Vector yv = s->yout;
   if (rc != TWB_OK)
     return rc;
   double t = 0.0;
   while (!stop && t < rs->horizon) {
-    int flag = CVode(s->mem, rs->horizon, yv, &t, CV_ONE_STEP);
+    int flag = CVode(s->cv.mem, rs->horizon, yv, &t, CV_ONE_STEP);
     if (flag < 0) {
       rc = s->err != TWB_OK ? s->err : TWB_ESOLVER;
       break;
@@ -424,7 +383,7 @@ static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, dou
     o->phi_dot_end = phi_dot_of(s, rs->cfg, t, y[1]);
   }
   long ns = 0;
-  CVodeGetNumSteps(s->mem, &ns);
+  CVodeGetNumSteps(s->cv.mem, &ns);
   o->steps = s->steps_done + ns;
   return rc;
 }
