@@ -36,23 +36,26 @@ static int setup(void **state)
   twt_config cfg = twt_default_config();
   char err[256];
   if (f == NULL || twm_chassis_load(TILTWIN_SOURCE_CONFIG "/chassis/ecolog570d.json", &f->c, err, sizeof err)) {
-    free(f);
-    return -1;
+    fprintf(stderr, "%s\n", f == NULL ? "out of memory" : err);
+    goto fail;
   }
   cfg.tyres_slide = 1;
-  if (twt_engine_create(&f->c, &cfg, &f->e) != 0) {
-    free(f);
-    return -1;
-  }
+  if (twt_engine_create(&f->c, &cfg, &f->e) != 0)
+    goto fail;
   /* a level machine, O's axes Gl's, its joints at the stance */
   for (int k = 0; k < TWM_NWHEELS; k++)
     f->x.j.theta[k] = f->c.leg_angle0;
   for (int i = 0; i < 3; i++)
     f->x.R[i][i] = 1.0;
   if (twm_mass_poses(&f->c, &f->x.j, &f->x.bodies) != 0)
-    return -1;
+    goto fail;
   *state = f;
   return 0;
+fail:
+  if (f != NULL)
+    twt_engine_destroy(f->e);
+  free(f);
+  return -1;
 }
 
 static int teardown(void **state)
