@@ -27,6 +27,8 @@ twmon_config twmon_config_default(void)
     .div_clear_time = 1.0,
     .div_lead = 0.25,
     .div_tau = 0.5,       /* the tyre roll mode's (shorter) decay time: its 2-3.4 Hz ringing 7-10x weaker */
+    .div_impact = 400.0,  /* 4 m/s^2 in a 10 ms sample: wheels striking or landing, not the machine's own
+                             motion (docs/monitor.md, "Ground impacts") */
     .stale_plant = 0.1,   /* TW_QOS_STATE_DEADLINE_NS */
     .stale_twin = 0.2,    /* TW_QOS_ESTIMATE_DEADLINE_NS */
     .alert_keep = 1000,   /* the clears of a fleet-wide event of 1000 vehicles (bench/monitor's fleet) */
@@ -60,7 +62,7 @@ int twmon_config_check(const twmon_config *c, char *err, size_t errlen)
     {"--div-angle", c->div_angle, 1e-6, 3.15},     {"--div-rate", c->div_rate, 1e-6, 100},
     {"--div-time", c->div_time, 0, 3600},          {"--div-clear-frac", c->div_clear_frac, 0, 1},
     {"--div-clear-time", c->div_clear_time, 0, 3600}, {"--div-lead", c->div_lead, 0, 60},
-    {"--div-tau", c->div_tau, 0, 60},
+    {"--div-tau", c->div_tau, 0, 60},            {"--div-impact", c->div_impact, 0, 1e6},
     {"--stale-plant", c->stale_plant, 1e-3, 3600}, {"--stale-twin", c->stale_twin, 1e-3, 3600},
     {"--alert-keep", c->alert_keep, 0, TWMON_KEEP_MAX}, {"--alert-keep-age", c->alert_keep_age, 0, 3.2e7},
     {"--log-slack", c->log_slack, 0, TWMON_SLACK_MAX},

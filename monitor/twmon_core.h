@@ -33,6 +33,9 @@ typedef struct twmon_config {
   double div_clear_time;   /* s, ... continuously this long */
   double div_lead;         /* s, residuals compare a state with the prediction made at least this long before */
   double div_tau;          /* s, time constant of the low-pass on the residuals DIVERGENCE looks at (0: raw) */
+  double div_impact;       /* m/s^3, a ground impact: the specific force jumping faster than this between two
+                              states; predictions made before it are not compared and the tilt residual
+                              restarts (0: never) */
   double stale_plant;      /* s, STALE_PLANT when a vehicle's state is older than this (sweep) */
   double stale_twin;       /* s, STALE_TWIN when its estimate is older than this (sweep) */
   uint32_t alert_keep;     /* cleared alerts kept on the topic and in the log, at most (the window) */
@@ -80,6 +83,7 @@ typedef struct twmon_stats {
   uint64_t raised[TWMON_NKINDS];           /* alerts raised, by kind */
   uint64_t cleared[TWMON_NKINDS];          /* alerts cleared, by kind */
   uint64_t emit_failures;                  /* events the emit callback refused (retried) */
+  uint64_t impacts;                        /* ground impacts (div_impact): tilt residual restarted */
   twmon_running res_angle;                 /* rad, measured minus predicted tilt */
   twmon_running res_rate;                  /* rad/s, measured minus predicted tilt rate */
   twmon_running res_angle_lp;              /* rad, the same low-passed (div_tau) */

@@ -61,14 +61,16 @@ static int pred_at(const twmon_pred *p, double dt, double *angle, double *rate)
   return 0;
 }
 
-/* The newest kept prediction made at least div_lead before t_ns. */
+/* The newest kept prediction made at least div_lead before t_ns; NULL when
+ * there is none, or it was made before the last ground impact, which it
+ * could not know of. */
 static const twmon_pred *pred_for(const twmon *m, const twmon_vehicle *v, int64_t t_ns)
 {
   int64_t lead = twmon__s_to_ns(m->cfg.div_lead);
   for (int k = 0; k < v->ring_n; k++) {
     const twmon_pred *p = ring_at(v, k);
     if (p->t_ns <= t_ns - lead && p->t_ns < t_ns)
-      return p;
+      return p->t_ns < v->impact_ns ? NULL : p;
   }
   return NULL;
 }
@@ -85,6 +87,26 @@ static void low_pass(const twmon_config *c, twmon_lowpass *lp, int64_t t_ns, con
     lp->x[i] += k * (raw[i] - lp->x[i]);
   lp->have = true;
   lp->t_ns = t_ns;
+}
+
+/* A ground impact: the specific force (the accelerometer, O axes) jumping
+ * faster than div_impact between this state and the last (at most
+ * TWMON_IMU_MAX_GAP apart). A wheel striking or landing changes the support
+ * force within a sample; the machine's own motion (its legs, drive and
+ * articulation, a load shifting) does not. Predictions made before it could
+ * not know of it and are not compared; the tilt residual's low-pass starts
+ * again from zero with the first prediction made after it. */
+static void step_impact(twmon *m, twmon_vehicle *v, const tiltwin_ChassisState *s)
+{
+  double dt = (double)(s->t_ns - v->imu_t_ns) / TWMON_NS_PER_S, d[3];
+  twb_sub(s->accel, v->imu_f, d);
+  if (m->cfg.div_impact > 0.0 && v->have_imu && dt > 0.0 && dt <= TWMON_IMU_MAX_GAP &&
+      twb_norm(d) > m->cfg.div_impact * dt) {
+    m->st.impacts++;
+    v->impact_ns = s->t_ns;
+    v->lp_restart = true;
+  }
+  memcpy(v->imu_f, s->accel, sizeof v->imu_f);
 }
 
 /* The IMU checked against itself: the gyro (the mean of this reading and the
@@ -135,6 +157,9 @@ static int step_prediction(twmon *m, twmon_vehicle *v, const tiltwin_ChassisStat
    * turns by about as much as the residual's threshold). */
   double ground_turn = twmon_plane_tilt(v->ground, p->axis_dir) - twmon_plane_tilt(p->ground, p->axis_dir);
   double raw[2] = {ma - pa - ground_turn, mr - pr};
+  if (v->lp_restart) /* after an impact: from zero, this residual weighing nothing yet */
+    v->lp_pred = (twmon_lowpass){.have = true, .t_ns = s->t_ns};
+  v->lp_restart = false;
   low_pass(&m->cfg, &v->lp_pred, s->t_ns, raw, 2);
   twmon__run_add(&m->st.res_angle, raw[0]);
   twmon__run_add(&m->st.res_rate, raw[1]);
@@ -149,12 +174,13 @@ static int step_prediction(twmon *m, twmon_vehicle *v, const tiltwin_ChassisStat
 void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisState *s)
 {
   const twmon_config *c = &m->cfg;
+  step_impact(m, v, s);
   double fr = step_imu(c, v, s), fa = 0.0, raw = 0.0, lead = 0.0;
   int have_pred = step_prediction(m, v, s, &fa, &raw, &lead);
   if (fr < 0.0 && !have_pred)
     return;
-  if (!have_pred && v->lp_pred.have) /* no new evidence: the tilt residual stays as last seen, */
-    fa = v->lp_pred.x[0];            /* so a silent twin neither raises nor clears by it */
+  if (!have_pred && v->lp_pred.have && !v->lp_restart) /* no new evidence: the tilt residual stays */
+    fa = v->lp_pred.x[0]; /* as last seen, so a silent twin neither raises nor clears by it; after an impact, 0 */
   fr = fmax(fr, 0.0);
   twmon__run_add(&m->st.res_kin_lp, fr);
   bool by_angle = fabs(fa) > c->div_angle;

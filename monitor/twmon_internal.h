@@ -90,6 +90,9 @@ typedef struct twmon_vehicle {
   bool have_imu;
   int64_t imu_t_ns;                  /* ns, data time of the last state's IMU reading */
   double imu_q[4], imu_gyro[3];      /* its att_q and gyro (rad/s, O axes) */
+  double imu_f[3];                   /* its specific force (m/s^2, O axes) */
+  int64_t impact_ns;                 /* ns, data time of the last ground impact (div_impact); 0: none */
+  bool lp_restart;                   /* the tilt residual's low-pass starts at 0 with its next residual */
   double ground[3];                  /* unit normal (Gl): the ground the last estimate that showed one
                                         showed (twmon_ground_normal) */
   bool have_ground;                  /* an estimate has shown the ground */

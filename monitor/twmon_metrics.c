@@ -120,6 +120,8 @@ static void totals(const twmon_web_snap *w, twh_buf *b)
   counter(b, "tiltwin_monitor_plant_restarts_total", "Plant restarts seen (seq back to 1, time going back).",
           st->plant_restarts);
   counter(b, "tiltwin_monitor_vehicles_evicted_total", "Vehicles forgotten after a silence.", st->evicted);
+  counter(b, "tiltwin_monitor_ground_impacts_total", "Ground impacts seen: the tilt residual restarted.",
+          st->impacts);
   counter(b, "tiltwin_monitor_alert_record_failures_total", "Alert events the log refused (retried).",
           st->emit_failures);
   gauge1(b, "tiltwin_alert_log_records", "Records in the alert log file.", (double)w->rec.log_records);

@@ -46,7 +46,7 @@ static size_t num_opts(twmon_opts *o, num_opt *t)
     {"--div-angle", &c->div_angle},       {"--div-rate", &c->div_rate},
     {"--div-time", &c->div_time},         {"--div-clear-frac", &c->div_clear_frac},
     {"--div-clear-time", &c->div_clear_time}, {"--div-lead", &c->div_lead},
-    {"--div-tau", &c->div_tau},
+    {"--div-tau", &c->div_tau},           {"--div-impact", &c->div_impact},
     {"--stale-plant", &c->stale_plant},   {"--stale-twin", &c->stale_twin},
     {"--alert-keep-age", &c->alert_keep_age},
     {"--evict-after", &c->evict_after},   {"--duration", &o->duration},
@@ -169,6 +169,8 @@ const char *twmon_usage(void)
          "  --div-angle RAD --div-rate RAD/S    DIVERGENCE residual thresholds (0.035, 0.15)\n"
          "  --div-time S --div-clear-time S --div-clear-frac F --div-lead S  (0.5, 1, 0.5, 0.25)\n"
          "  --div-tau S                         low-pass time constant of the residuals (0.5; 0: raw)\n"
+         "  --div-impact M/S^3                  ground impact: specific-force jerk that restarts the tilt\n"
+         "                                      residual (400; 0: never)\n"
          "  --stale-plant S --stale-twin S      STALE sweep ages (0.1, 0.2)\n"
          "  --evict-after S                     forget a vehicle silent this long, alerts cleared (60)\n"
          "cleared alerts kept on the Alert topic and in the log (docs/monitor.md):\n"

@@ -106,6 +106,7 @@ void twmon_summary_print(const twmon *m, FILE *f)
     fprintf(f, "  alerts %-12s raised=%llu cleared=%llu active=%zu\n", twmon_kind_name(k),
             (unsigned long long)s->raised[k], (unsigned long long)s->cleared[k], twmon_active_count(m, k));
   fprintf(f, "  alert events not recorded (retried): %llu\n", (unsigned long long)s->emit_failures);
+  fprintf(f, "  ground impacts (tilt residual restarted): %llu\n", (unsigned long long)s->impacts);
   print_running(f, "tilt residual", "rad", &s->res_angle);
   print_running(f, "tilt-rate residual", "rad/s", &s->res_rate);
   print_running(f, "low-passed tilt residual", "rad", &s->res_angle_lp);

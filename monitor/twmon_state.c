@@ -49,6 +49,8 @@ static void start_over(twmon *m, twmon_vehicle *v)
   v->lp_pred.have = false;
   v->lp_imu.have = false;
   v->have_imu = false;
+  v->impact_ns = 0;
+  v->lp_restart = false;
   tw_val_clock_init(&v->clock[TWMON_SRC_TWIN]);
 }
 

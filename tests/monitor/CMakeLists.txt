@@ -1,6 +1,7 @@
 # tests/monitor/: unit tests of the monitor core and a DDS test driving the real tiltwin-monitor.
 tiltwin_unit_test(test_mon_tilt test_mon_tilt.c tiltwin_monitor_core)
 tiltwin_unit_test(test_mon_core test_mon_core.c tiltwin_monitor_core)
+tiltwin_unit_test(test_mon_divergence test_mon_divergence.c tiltwin_monitor_core)
 tiltwin_unit_test(test_mon_log test_mon_log.c tiltwin_monitor_core)
 tiltwin_unit_test(test_mon_retain test_mon_retain.c tiltwin_monitor_core)
 tiltwin_unit_test(test_mon_crash test_mon_crash.c tiltwin_monitor_core)

@@ -372,6 +372,7 @@ static const sweep_param SWEEP[] = {
   {"div_rate", TWB_ANGULAR_RATE, offsetof(twmon_config, div_rate)},
   {"div_time", TWB_TIME, offsetof(twmon_config, div_time)},
   {"div_tau", TWB_TIME, offsetof(twmon_config, div_tau)},
+  {"div_impact", -1, offsetof(twmon_config, div_impact)}, /* m/s^3 */
   {"dem_warn", -1, offsetof(twmon_config, dem_warn)},
   {"tip_horizon", TWB_TIME, offsetof(twmon_config, tip_horizon)},
   {"stale_plant", TWB_TIME, offsetof(twmon_config, stale_plant)},
@@ -402,7 +403,7 @@ static int parse_sweep(pctx *c, const cJSON *o, twc_sweep *sw)
       sw->param = i;
   if (sw->param < 0)
     return fail(c, TWB_EPARSE, "sweep.param", "missing or unknown (div_angle, div_rate, div_time, div_tau, "
-                                              "dem_warn, tip_horizon, stale_plant)");
+                                              "div_impact, dem_warn, tip_horizon, stale_plant)");
   sw->n = values(c, cJSON_GetObjectItemCaseSensitive(o, "values"), "sweep.values", SWEEP[sw->param].kind, 0.0,
                  INFINITY, sw->value);
   for (int i = 0; i < sw->n && c->rc == 0; i++) {
