@@ -23,9 +23,9 @@ typedef struct twm_est_sensors {
   double f_O[3];          /* m/s^2, IMU specific force a - g in O */
   double cyl_force[4];    /* N, leg cylinder forces, positive pushing the wheel toward the ground */
   double drive_torque[4]; /* N m, wheel drive torques, positive driving forward (zeros: none) */
-  double theta_ddot[4];   /* rad/s^2, leg swing accelerations (from successive leg rates; zeros: none) */
+  double theta_ddot[4];   /* rad/s^2, leg swing accelerations (at the sample's time; zeros: none) */
   double omega_O[3];      /* rad/s, the front frame's body rate (the gyro, O axes; zeros: none) */
-  double omega_dot_O[3];  /* rad/s^2, its rate of change (from successive gyro readings; zeros: none) */
+  double omega_dot_O[3];  /* rad/s^2, its rate of change (at the sample's time; zeros: none) */
   double ground_hint_O[3]; /* the ground's up normal in O when fewer than three wheels are loaded
                               (the last one fitted, say); zeros: vertical */
   double max_ground_turn;  /* rad, the most a fitted ground may turn from the hint in this sample

@@ -238,13 +238,26 @@ int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd)
 
 /* ------------------------------------------------------------ pipeline */
 
-/* Accelerations from this sample's and the last accepted one's n rates, dt
- * apart (zero for a vehicle's first sample or after a gap of over 0.1 s):
- * the legs' swings, the front frame's body rate. */
-static void rate_change(const double *now, const double *last, int n, double dt, double *acc)
+/* Accelerations at this sample's time (the legs' swings, the front frame's
+ * body rate) from its n rates and the last accepted sample's, dt before: the
+ * difference over that interval is the rate of change at its middle, carried
+ * to this sample along its change since the interval before (change,
+ * change_dt before; the one-sided second-order difference, 3 w_k - 4 w_k-1 +
+ * w_k-2 over 2 dt when evenly spaced). The difference alone lags half a
+ * sample: in a strike, where the frame's roll acceleration changes by 3 to
+ * 5 rad/s^2 a sample, that put several kN on a wheel in the air. First order
+ * when there is no interval before (change_dt 0); zero for a vehicle's
+ * first sample or after a gap of over 0.1 s. change takes this interval's
+ * difference. */
+void twt__rate_change(const double *now, const double *last, double *change, int n, double dt, double change_dt,
+                      double *acc)
 {
-  for (int k = 0; k < n; k++)
-    acc[k] = (dt > 0.0 && dt <= 0.1) ? (now[k] - last[k]) / dt : 0.0;
+  int fresh = dt > 0.0 && dt <= 0.1;
+  for (int k = 0; k < n; k++) {
+    double d = fresh ? (now[k] - last[k]) / dt : 0.0;
+    acc[k] = fresh && change_dt > 0.0 ? d + (d - change[k]) * dt / (dt + change_dt) : d;
+    change[k] = d;
+  }
 }
 
 void twt_joints_of_state(const tiltwin_ChassisState *s, const double leg_acc[4], double steer_acc, twm_joints *j)
@@ -435,6 +448,7 @@ static tw_val_result admit(twt_engine *e, twt__vehicle *v, const tiltwin_Chassis
     *dt = 0.0;
     memset(v->leg_rate, 0, sizeof v->leg_rate);
     memset(v->gyro, 0, sizeof v->gyro);
+    v->change_dt = 0.0;
     memset(v->ground_Gl, 0, sizeof v->ground_Gl);
     v->last_loaded = 0;
     v->ground_h_ok = 0;
@@ -463,8 +477,9 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
   e->c.ns_validate += t1 - t0;
   if (r != TW_VAL_OK)
     return reject(e, v, r, detail);
-  rate_change(s->leg_rate, v->leg_rate, TWM_NWHEELS, x.dt, x.leg_acc);
-  rate_change(s->gyro, v->gyro, 3, x.dt, x.omega_dot);
+  twt__rate_change(s->leg_rate, v->leg_rate, v->leg_rate_change, TWM_NWHEELS, x.dt, v->change_dt, x.leg_acc);
+  twt__rate_change(s->gyro, v->gyro, v->gyro_change, 3, x.dt, v->change_dt, x.omega_dot);
+  v->change_dt = x.dt > 0.0 && x.dt <= 0.1 ? x.dt : 0.0;
   memcpy(v->leg_rate, s->leg_rate, sizeof v->leg_rate);
   memcpy(v->gyro, s->gyro, sizeof v->gyro);
   twt_joints_of_state(s, v->leg_acc, v->steer_acc, &x.j);

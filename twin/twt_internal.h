@@ -29,6 +29,9 @@ typedef struct twt__vehicle {
   unsigned moving;                   /* bit k: leg k under a rate or acceleration command; bit 4: steering */
   double leg_rate[TWM_NWHEELS];      /* rad/s, leg rates of the last accepted sample */
   double gyro[3];                    /* rad/s, O axes: its body rate */
+  double leg_rate_change[TWM_NWHEELS]; /* rad/s^2, (its leg rates - the sample's before) / change_dt */
+  double gyro_change[3];             /* rad/s^2, O axes: the same of the body rate */
+  double change_dt;                  /* s, the interval of those; 0: none (first sample, gap, restart) */
   double ground_Gl[3];               /* the ground's up normal in Gl when three or more wheels were last loaded */
   int last_loaded;                   /* wheels loaded in the last accepted sample */
   double ground4_Gl[3];              /* the ground's up normal when all four were last loaded, the machine still */
@@ -66,8 +69,8 @@ struct twt_engine {
 typedef struct twt__estimate {
   twm_joints j;
   double dt;             /* s, since the vehicle's last accepted sample (0 for its first) */
-  double leg_acc[4];     /* rad/s^2, measured leg swing accelerations (successive rates) */
-  double omega_dot[3];   /* rad/s^2, O axes: the front frame's angular acceleration (successive gyros) */
+  double leg_acc[4];     /* rad/s^2, measured leg swing accelerations at the sample (twt__rate_change) */
+  double omega_dot[3];   /* rad/s^2, O axes: the front frame's angular acceleration at the sample (twt__rate_change) */
   double R[3][3];        /* O -> Gl */
   double p[4][3];        /* m, contacts */
   int in_contact[4];
@@ -83,6 +86,14 @@ typedef struct twt__estimate {
   twm_margins foot_mar;  /* foot's margins; with three wheels loaded the dynamic ones only (twm_margins_dynamic) */
   int tip;               /* edge of foot the chassis would tip over: the axis published and predicted */
 } twt__estimate;
+
+/* Accelerations (n of them, units of now per s) at this sample's time from
+ * its rates now, the last sample's (dt s before) and change, the difference
+ * over the interval before that (change_dt s long; 0: none): second order,
+ * first order without an interval before, zero when dt is not in (0, 0.1].
+ * change takes this interval's difference. twt_engine.c says why. */
+void twt__rate_change(const double *now, const double *last, double *change, int n, double dt, double change_dt,
+                      double *acc);
 
 /* The prediction stage for the accepted state s of vehicle v with its
  * estimate x: the tilt and rate about x's tip axis into out, and the
