@@ -37,6 +37,7 @@
 #define TWT_PRED_RTOL 1e-6
 #define TWT_PRED_ATOL 1e-8
 
+#define RATE_GAP_S 0.1 /* s: rates further apart say nothing of the acceleration between them */
 #define EVICT_SCAN_NS 1000000000LL /* ns between scans of the table for silent vehicles */
 
 twt_config twt_default_config(void)
@@ -247,12 +248,12 @@ int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd)
  * sample: in a strike, where the frame's roll acceleration changes by 3 to
  * 5 rad/s^2 a sample, that put several kN on a wheel in the air. First order
  * when there is no interval before (change_dt 0); zero for a vehicle's
- * first sample or after a gap of over 0.1 s. change takes this interval's
+ * first sample or after a gap of over RATE_GAP_S. change takes this interval's
  * difference. */
 void twt__rate_change(const double *now, const double *last, double *change, int n, double dt, double change_dt,
                       double *acc)
 {
-  int fresh = dt > 0.0 && dt <= 0.1;
+  int fresh = dt > 0.0 && dt <= RATE_GAP_S;
   for (int k = 0; k < n; k++) {
     double d = fresh ? (now[k] - last[k]) / dt : 0.0;
     acc[k] = fresh && change_dt > 0.0 ? d + (d - change[k]) * dt / (dt + change_dt) : d;
@@ -479,7 +480,7 @@ int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_Twi
     return reject(e, v, r, detail);
   twt__rate_change(s->leg_rate, v->leg_rate, v->leg_rate_change, TWM_NWHEELS, x.dt, v->change_dt, x.leg_acc);
   twt__rate_change(s->gyro, v->gyro, v->gyro_change, 3, x.dt, v->change_dt, x.omega_dot);
-  v->change_dt = x.dt > 0.0 && x.dt <= 0.1 ? x.dt : 0.0;
+  v->change_dt = x.dt > 0.0 && x.dt <= RATE_GAP_S ? x.dt : 0.0;
   memcpy(v->leg_rate, s->leg_rate, sizeof v->leg_rate);
   memcpy(v->gyro, s->gyro, sizeof v->gyro);
   twt_joints_of_state(s, v->leg_acc, v->steer_acc, &x.j);
