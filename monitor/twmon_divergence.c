@@ -179,13 +179,17 @@ void twmon__step_divergence(twmon *m, twmon_vehicle *v, const tiltwin_ChassisSta
   int have_pred = step_prediction(m, v, s, &fa, &raw, &lead);
   if (fr < 0.0 && !have_pred)
     return;
-  if (!have_pred && v->lp_pred.have && !v->lp_restart) /* no new evidence: the tilt residual stays */
-    fa = v->lp_pred.x[0]; /* as last seen, so a silent twin neither raises nor clears by it; after an impact, 0 */
+  /* No new evidence: the tilt residual stays as last seen, so a silent twin
+   * neither raises nor clears by it; after an impact until a prediction made
+   * since is due there is none, which raises nothing and clears nothing. */
+  bool unknown = !have_pred && v->lp_restart;
+  if (!have_pred && v->lp_pred.have && !unknown)
+    fa = v->lp_pred.x[0];
   fr = fmax(fr, 0.0);
   twmon__run_add(&m->st.res_kin_lp, fr);
   bool by_angle = fabs(fa) > c->div_angle;
   bool raise = by_angle || fr > c->div_rate;
-  bool clear = fabs(fa) < c->div_clear_frac * c->div_angle && fr < c->div_clear_frac * c->div_rate;
+  bool clear = !unknown && fabs(fa) < c->div_clear_frac * c->div_angle && fr < c->div_clear_frac * c->div_rate;
   twmon_hyst_cfg hc = {twmon__s_to_ns(c->div_time), twmon__s_to_ns(c->div_clear_time)};
   twmon_hyst_event ev = twmon_hyst_step(&v->slot[tiltwin_ALERT_DIVERGENCE].h, &hc, raise, clear, s->t_ns);
   if (ev == TWMON_HYST_NONE)

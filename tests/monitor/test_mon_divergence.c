@@ -347,22 +347,24 @@ static void divergence_needs_the_ground(void **state)
   twmon_destroy(m);
 }
 
-/* A strike: the plant thrown to 0.15 rad from 1.0 s to 1.5 s, its
- * accelerometer jumping by `jump` m/s^2 for the first sample of it (an
- * impact when jump / 10 ms exceeds div_impact); the twin predicts a level
- * chassis throughout, as one that cannot know the ground would. */
+/* A strike: the plant thrown to 0.15 rad from 1.0 s to 1.5 s. run_struck:
+ * states rolling roll(t), the accelerometer jumping by `jump` m/s^2 for one
+ * sample at `from` and then every `period` (0: once; an impact when jump /
+ * 10 ms exceeds div_impact); the twin predicts a level chassis throughout,
+ * as one that cannot know the ground would. */
 static double thrown(int64_t t)
 {
   return t >= 1000 * MS && t < 1500 * MS ? 0.15 : 0.0;
 }
 
-static void run_struck(twmon *m, roll_fn roll, double jump, int64_t t_end)
+static void run_struck(twmon *m, roll_fn roll, double jump, int64_t from, int64_t period, int64_t t_end)
 {
   tiltwin_TiltPoint pts[21];
   uint64_t seq = 1;
   for (int64_t t = 0; t < t_end; t += 10 * MS, seq++) {
     tiltwin_ChassisState st = state_at(2, seq, t, roll(t));
-    st.accel[2] += t == 1000 * MS ? jump : 0.0;
+    bool struck = t == from || (period > 0 && t > from && (t - from) % period == 0);
+    st.accel[2] += struck ? jump : 0.0;
     assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), 0);
     tiltwin_TwinEstimate e = estimate_at(2, seq, t, 0.0, pts, 21);
     assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
@@ -391,7 +393,7 @@ static void divergence_impact_restarts_the_residual(void **state)
     c.div_impact = cases[i].div_impact;
     twmon *m = twmon_create(&c, sink_emit, &s);
     assert_non_null(m);
-    run_struck(m, thrown, cases[i].jump, 4000 * MS);
+    run_struck(m, thrown, cases[i].jump, 1000 * MS, 0, 4000 * MS);
     assert_int_equal(count(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED), cases[i].raised);
     assert_int_equal(twmon_get_stats(m)->impacts, cases[i].impacts);
     twmon_destroy(m);
@@ -409,7 +411,7 @@ static void divergence_after_an_impact_still_raised(void **state)
     sink s;
     twmon_config c;
     twmon *m = make_tilt_only(&s, &c, twmon_config_default().div_tau);
-    run_struck(m, step_0p1, seen ? 9.81 : 0.0, 4000 * MS);
+    run_struck(m, step_0p1, seen ? 9.81 : 0.0, 1000 * MS, 0, 4000 * MS);
     const tiltwin_Alert *r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
     assert_non_null(r);
     raised[seen] = r->raise_t_ns;
@@ -417,6 +419,25 @@ static void divergence_after_an_impact_still_raised(void **state)
   }
   assert_true(raised[1] > raised[0]);
   assert_true(raised[1] <= raised[0] + 400 * MS);
+}
+
+/* Impacts that come faster than div_lead (every 0.2 s from 2.5 s: rough
+ * ground at speed) leave the tilt residual without evidence: a DIVERGENCE
+ * raised before them by a lasting 0.05 rad offset is held, not cleared
+ * (with the residual counted as zero in the gaps, it cleared in them). */
+static void divergence_held_through_impacts(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make_tilt_only(&s, &c, twmon_config_default().div_tau);
+  run_struck(m, bias_0p05, 9.81, 2500 * MS, 200 * MS, 5000 * MS);
+  const tiltwin_Alert *r = find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
+  assert_non_null(r);
+  assert_true(r->raise_t_ns < 2500 * MS);
+  assert_null(find(&s, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_CLEARED));
+  assert_true(twmon_get_stats(m)->impacts >= 24);
+  twmon_destroy(m);
 }
 
 int main(void)
@@ -430,6 +451,7 @@ int main(void)
     cmocka_unit_test(divergence_needs_the_ground),
     cmocka_unit_test(divergence_impact_restarts_the_residual),
     cmocka_unit_test(divergence_after_an_impact_still_raised),
+    cmocka_unit_test(divergence_held_through_impacts),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
