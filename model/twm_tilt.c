@@ -13,18 +13,7 @@
 
 #include "twb_math.h"
 #include "twm_sunops.h"
-
-enum { ROOT_TIP = 0, ROOT_TOUCH = 1, ROOT_PEAK = 2, NROOTS = 3 };
-
-struct twm_tilt_solver {
-  twm__cv cv;                 /* y = (phi, p_phi) */
-  N_Vector yout;              /* the state CVode returns at each step (one for every run) */
-  const twm_tilt_config *cfg; /* of the current run */
-  int err;                    /* first TWB_E* error from the coefficients */
-  long nrhs;
-  long steps_done;            /* steps of the run before its last restart */
-  double touch_cap;           /* rad: touchdown no higher than this (see touch_of) */
-};
+#include "twm_tilt_internal.h"
 
 twm_tilt_config twm_tilt_default_config(void)
 {
@@ -78,7 +67,7 @@ void twm_tilt_coeffs_from_bodies(const twm_bodyset *b, const double p[3], const 
 }
 
 /* Coefficients at t, checked; records the first error in s->err. */
-static int coeffs_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, twm_tilt_coeffs *k)
+int twm__tilt_coeffs_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, twm_tilt_coeffs *k)
 {
   memset(k, 0, sizeof *k); /* a coefficient function may leave the ones it has no use for */
   int rc = cfg->coeffs(t, cfg->user, k);
@@ -108,11 +97,11 @@ static double tyre_torque(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, 
 }
 
 /* phi_dot and p_phi_dot at (t, phi, p); returns 0 or a TWB_E* code. */
-static int derivs(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, double phi, double p,
+int twm__tilt_derivs(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, double phi, double p,
                   double *phi_dot, double *p_dot, twm_tilt_coeffs *k)
 {
   double g[3];
-  int rc = coeffs_at(s, cfg, t, k);
+  int rc = twm__tilt_coeffs_at(s, cfg, t, k);
   if (rc != TWB_OK)
     return rc;
   g_eff_at(cfg, k, g);
@@ -126,13 +115,13 @@ static int derivs(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, doub
  * below the lifted side's touchdown angle starts with that side on the
  * ground (uneven ground, or a fourth wheel below the stance plane): it lands
  * again where it started, so touchdown is capped at phi0 (touch_cap). */
-static double touch_of(const twm_tilt_solver *s, const twm_tilt_coeffs *k, double phi)
+double twm__tilt_touch(const twm_tilt_solver *s, const twm_tilt_coeffs *k, double phi)
 {
   return phi - fmin(k->phi_touch, s->touch_cap);
 }
 
 /* Signed lever (m) of gravity about the axis: > 0 while it pulls back. */
-static double tip_lever(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, double phi)
+double twm__tilt_lever(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, double phi)
 {
   double g[3];
   g_eff_at(cfg, k, g);
@@ -146,7 +135,7 @@ static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
   double fd, pd;
   twm_tilt_coeffs k;
   s->nrhs++;
-  if (derivs(s, s->cfg, t, yv[0], yv[1], &fd, &pd, &k) != TWB_OK)
+  if (twm__tilt_derivs(s, s->cfg, t, yv[0], yv[1], &fd, &pd, &k) != TWB_OK)
     return -1;
   dv[0] = fd;
   dv[1] = pd;
@@ -158,10 +147,10 @@ static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user)
   twm_tilt_solver *s = user;
   sunrealtype *yv = NV_DATA_S(y);
   twm_tilt_coeffs k;
-  if (coeffs_at(s, s->cfg, t, &k) != TWB_OK)
+  if (twm__tilt_coeffs_at(s, s->cfg, t, &k) != TWB_OK)
     return -1;
-  g[ROOT_TIP] = tip_lever(s->cfg, &k, yv[0]);
-  g[ROOT_TOUCH] = touch_of(s, &k, yv[0]);
+  g[ROOT_TIP] = twm__tilt_lever(s->cfg, &k, yv[0]);
+  g[ROOT_TOUCH] = twm__tilt_touch(s, &k, yv[0]);
   g[ROOT_PEAK] = (yv[1] - k.B) / k.J;
   return 0;
 }
@@ -199,16 +188,9 @@ void twm_tilt_destroy(twm_tilt_solver *s)
   free(s);
 }
 
-/* ---- run bookkeeping shared by both methods ---- */
+/* ---- run bookkeeping shared by every method ---- */
 
-typedef struct run_state {
-  const twm_tilt_config *cfg;
-  twm_tilt_result *out;
-  double spacing, horizon;
-  int nout;
-} run_state;
-
-static void note_sample(run_state *rs, double t, double phi, double phi_dot)
+void twm__tilt_note_sample(twm__tilt_run *rs, double t, double phi, double phi_dot)
 {
   twm_tilt_result *o = rs->out;
   twm_tilt_coeffs k;
@@ -217,19 +199,19 @@ static void note_sample(run_state *rs, double t, double phi, double phi_dot)
   sm->phi = phi;
   sm->phi_dot = phi_dot;
   sm->energy = NAN;
-  if (coeffs_at(NULL, rs->cfg, t, &k) == TWB_OK) {
+  if (twm__tilt_coeffs_at(NULL, rs->cfg, t, &k) == TWB_OK) {
     double g[3];
     g_eff_at(rs->cfg, &k, g);
     sm->energy = twm_tilt_energy(rs->cfg->axis, g, &k, phi, phi_dot);
   }
 }
 
-static double next_sample_time(const run_state *rs)
+double twm__tilt_next_sample(const twm__tilt_run *rs)
 {
   return rs->out->n < rs->nout ? rs->out->n * rs->spacing : INFINITY;
 }
 
-static void note_peak(twm_tilt_result *o, double t, double phi)
+void twm__tilt_note_peak(twm_tilt_result *o, double t, double phi)
 {
   if (phi > o->peak_phi) {
     o->peak_phi = phi;
@@ -256,7 +238,7 @@ static int config_ok(const twm_tilt_config *cfg, double phi0, double phi_dot0, d
       return 0;
   if (cfg->method == TWM_TILT_FIXED)
     return cfg->dt_fixed > 0.0 && isfinite(cfg->dt_fixed);
-  return cfg->method == TWM_TILT_CVODE && cfg->rtol > 0.0 && cfg->atol > 0.0;
+  return (cfg->method == TWM_TILT_CVODE || cfg->method == TWM_TILT_RK) && cfg->rtol > 0.0 && cfg->atol > 0.0;
 }
 
 /* ---- CVODE ---- */
@@ -281,23 +263,23 @@ static int cv_setup(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0,
 }
 
 /* Samples due up to t from CVODE's interpolant. */
-static int cv_samples(twm_tilt_solver *s, run_state *rs, double t)
+static int cv_samples(twm_tilt_solver *s, twm__tilt_run *rs, double t)
 {
   twm_tilt_coeffs k;
-  while (next_sample_time(rs) <= t * (1.0 + 1e-12)) {
-    double ts = fmin(next_sample_time(rs), t);
+  while (twm__tilt_next_sample(rs) <= t * (1.0 + 1e-12)) {
+    double ts = fmin(twm__tilt_next_sample(rs), t);
     if (CVodeGetDky(s->cv.mem, ts, 0, s->cv.y) != CV_SUCCESS)
       return TWB_ESOLVER;
     sunrealtype *y = NV_DATA_S(s->cv.y);
-    if (coeffs_at(s, rs->cfg, ts, &k) != TWB_OK)
+    if (twm__tilt_coeffs_at(s, rs->cfg, ts, &k) != TWB_OK)
       return s->err;
-    note_sample(rs, ts, y[0], (y[1] - k.B) / k.J);
+    twm__tilt_note_sample(rs, ts, y[0], (y[1] - k.B) / k.J);
   }
   return TWB_OK;
 }
 
 /* The first break time after t (the horizon when none is left). */
-static double next_break(const run_state *rs, double t)
+double twm__tilt_next_break(const twm__tilt_run *rs, double t)
 {
   for (int i = 0; i < rs->cfg->n_breaks; i++)
     if (rs->cfg->breaks[i] > t * (1.0 + 1e-12) + 1e-12 && rs->cfg->breaks[i] < rs->horizon)
@@ -322,14 +304,14 @@ static int cv_restart(twm_tilt_solver *s, double t, const double *y, double t_st
 
 /* Handles a root return at t; sets *stop when the run ends there.
  * Returns 0 or TWB_ESOLVER. */
-static int cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const double *y, int *stop)
+static int cv_root_event(twm_tilt_solver *s, twm__tilt_run *rs, double t, const double *y, int *stop)
 {
   int found[NROOTS];
   twm_tilt_result *o = rs->out;
   if (CVodeGetRootInfo(s->cv.mem, found) != CV_SUCCESS)
     return TWB_ESOLVER;
   if (found[ROOT_PEAK])
-    note_peak(o, t, y[0]);
+    twm__tilt_note_peak(o, t, y[0]);
   if (found[ROOT_TIP] && !o->tipped) {
     o->tipped = 1;
     o->t_tip = t;
@@ -341,7 +323,7 @@ static int cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const doub
     *stop = *stop || rs->cfg->tyre_k == 0.0;
   }
   if (found[ROOT_TOUCH] && !*stop)
-    return cv_restart(s, t, y, next_break(rs, t)); /* the tyre's force law has a kink there */
+    return cv_restart(s, t, y, twm__tilt_next_break(rs, t)); /* the tyre's force law has a kink there */
   return TWB_OK;
 }
 
@@ -349,13 +331,13 @@ static int cv_root_event(twm_tilt_solver *s, run_state *rs, double t, const doub
 static double phi_dot_of(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, double p)
 {
   twm_tilt_coeffs k;
-  return coeffs_at(s, cfg, t, &k) == TWB_OK ? (p - k.B) / k.J : NAN;
+  return twm__tilt_coeffs_at(s, cfg, t, &k) == TWB_OK ? (p - k.B) / k.J : NAN;
 }
 
-static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, double J0)
+static int cv_run(twm_tilt_solver *s, twm__tilt_run *rs, double phi0, double p0, double J0)
 {
   twm_tilt_result *o = rs->out;
-  int rc = cv_setup(s, rs->cfg, phi0, p0, J0, next_break(rs, 0.0)), stop = 0;
+  int rc = cv_setup(s, rs->cfg, phi0, p0, J0, twm__tilt_next_break(rs, 0.0)), stop = 0;
   if (rc == TWB_OK && CVodeSetMaxStep(s->cv.mem, rs->horizon / 8.0) != CV_SUCCESS)
     rc = TWB_ESOLVER; /* no step may hide a pair of roots or many samples */
   N_Vector yv = s->yout;
@@ -369,13 +351,13 @@ static int cv_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0, dou
       break;
     }
     sunrealtype *y = NV_DATA_S(yv);
-    note_peak(o, t, y[0]);
+    twm__tilt_note_peak(o, t, y[0]);
     if ((rc = cv_samples(s, rs, t)) != TWB_OK)
       break;
     if (flag == CV_ROOT_RETURN)
       rc = cv_root_event(s, rs, t, y, &stop);
     if (rc == TWB_OK && flag == CV_TSTOP_RETURN && !stop && t < rs->horizon)
-      rc = cv_restart(s, t, y, next_break(rs, t)); /* a kink in the coefficients */
+      rc = cv_restart(s, t, y, twm__tilt_next_break(rs, t)); /* a kink in the coefficients */
     if (rc != TWB_OK)
       break;
     o->t_end = t;
@@ -398,18 +380,18 @@ static int fx_point_at(twm_tilt_solver *s, const twm_tilt_config *cfg, double t,
                        double p, fx_point *pt)
 {
   twm_tilt_coeffs k;
-  if (coeffs_at(s, cfg, t, &k) != TWB_OK)
+  if (twm__tilt_coeffs_at(s, cfg, t, &k) != TWB_OK)
     return s->err;
   pt->t = t;
   pt->phi = phi;
   pt->phi_dot = (p - k.B) / k.J;
-  pt->lever = tip_lever(cfg, &k, phi);
-  pt->touch = touch_of(s, &k, phi);
+  pt->lever = twm__tilt_lever(cfg, &k, phi);
+  pt->touch = twm__tilt_touch(s, &k, phi);
   return TWB_OK;
 }
 
 /* Linear interpolation of samples and events between two step ends. */
-static void fx_between(run_state *rs, const fx_point *a, const fx_point *b, int *stop)
+static void fx_between(twm__tilt_run *rs, const fx_point *a, const fx_point *b, int *stop)
 {
   twm_tilt_result *o = rs->out;
   double t_stop = b->t;
@@ -427,18 +409,18 @@ static void fx_between(run_state *rs, const fx_point *a, const fx_point *b, int 
   }
   *stop = t_stop < b->t || (o->tipped && rs->cfg->stop_at_tip) ||
           (o->touched && rs->cfg->tyre_k == 0.0);
-  for (double ts = next_sample_time(rs); ts <= t_stop * (1.0 + 1e-12); ts = next_sample_time(rs)) {
+  for (double ts = twm__tilt_next_sample(rs); ts <= t_stop * (1.0 + 1e-12); ts = twm__tilt_next_sample(rs)) {
     double w = (ts - a->t) / (b->t - a->t);
-    note_sample(rs, ts, a->phi + w * (b->phi - a->phi), a->phi_dot + w * (b->phi_dot - a->phi_dot));
+    twm__tilt_note_sample(rs, ts, a->phi + w * (b->phi - a->phi), a->phi_dot + w * (b->phi_dot - a->phi_dot));
   }
   double w = (t_stop - a->t) / (b->t - a->t);
   o->t_end = t_stop;
   o->phi_end = a->phi + w * (b->phi - a->phi);
   o->phi_dot_end = a->phi_dot + w * (b->phi_dot - a->phi_dot);
-  note_peak(o, o->t_end, o->phi_end);
+  twm__tilt_note_peak(o, o->t_end, o->phi_end);
 }
 
-static int fx_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0)
+static int fx_run(twm_tilt_solver *s, twm__tilt_run *rs, double phi0, double p0)
 {
   const twm_tilt_config *cfg = rs->cfg;
   double phi = phi0, p = p0, fd, pd;
@@ -447,11 +429,11 @@ static int fx_run(twm_tilt_solver *s, run_state *rs, double phi0, double p0)
   int rc = fx_point_at(s, cfg, 0.0, phi, p, &a), stop = 0;
   for (long n = 0; rc == TWB_OK && !stop && a.t < rs->horizon * (1.0 - 1e-12); n++) {
     double t1 = fmin((double)(n + 1) * cfg->dt_fixed, rs->horizon), h = t1 - a.t;
-    if ((rc = derivs(s, cfg, a.t, phi, p, &fd, &pd, &k)) != TWB_OK)
+    if ((rc = twm__tilt_derivs(s, cfg, a.t, phi, p, &fd, &pd, &k)) != TWB_OK)
       break;
     s->nrhs++;
     p += h * pd; /* semi-implicit Euler: momentum first, then the angle */
-    if ((rc = coeffs_at(s, cfg, t1, &k)) != TWB_OK)
+    if ((rc = twm__tilt_coeffs_at(s, cfg, t1, &k)) != TWB_OK)
       break;
     phi += h * (p - k.B) / k.J;
     if ((rc = fx_point_at(s, cfg, t1, phi, p, &b)) != TWB_OK)
@@ -482,15 +464,15 @@ int twm_tilt_run(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, do
   s->err = TWB_OK;
   s->nrhs = 0;
   s->steps_done = 0;
-  int rc = coeffs_at(s, cfg, 0.0, &k0);
+  int rc = twm__tilt_coeffs_at(s, cfg, 0.0, &k0);
   if (rc != TWB_OK)
     return rc;
-  run_state rs = {cfg, out, horizon / (nout - 1), horizon, nout};
+  twm__tilt_run rs = {cfg, out, horizon / (nout - 1), horizon, nout};
   out->peak_phi = phi0;
   out->phi_end = phi0;
   out->phi_dot_end = phi_dot0;
-  note_sample(&rs, 0.0, phi0, phi_dot0);
-  if (tip_lever(cfg, &k0, phi0) <= 0.0) {
+  twm__tilt_note_sample(&rs, 0.0, phi0, phi_dot0);
+  if (twm__tilt_lever(cfg, &k0, phi0) <= 0.0) {
     out->tipped = 1;
     out->t_tip = 0.0;
     if (cfg->stop_at_tip)
@@ -503,7 +485,12 @@ int twm_tilt_run(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, do
     return TWB_OK;
   }
   double p0 = k0.J * phi_dot0 + k0.B;
-  rc = cfg->method == TWM_TILT_FIXED ? fx_run(s, &rs, phi0, p0) : cv_run(s, &rs, phi0, p0, k0.J);
+  if (cfg->method == TWM_TILT_FIXED)
+    rc = fx_run(s, &rs, phi0, p0);
+  else if (cfg->method == TWM_TILT_RK)
+    rc = twm__tilt_rk_run(s, &rs, phi0, p0, k0.J);
+  else
+    rc = cv_run(s, &rs, phi0, p0, k0.J);
   out->rhs_evals = s->nrhs;
   s->cfg = NULL;
   return rc;

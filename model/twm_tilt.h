@@ -29,7 +29,9 @@ typedef struct twm_tilt_coeffs {
  * negative TWB_E* code (the run stops with it). */
 typedef int (*twm_tilt_coeffs_fn)(double t, void *user, twm_tilt_coeffs *out);
 
-enum { TWM_TILT_CVODE = 0, TWM_TILT_FIXED = 1 };
+/* CVODE's Adams method; the paper's fixed step; Dormand-Prince 5(4) with
+ * the same tolerances (twm_tilt_rk.c; the twin's prediction). */
+enum { TWM_TILT_CVODE = 0, TWM_TILT_FIXED = 1, TWM_TILT_RK = 2 };
 
 typedef struct twm_tilt_config {
   double axis[3];          /* 1, unit tilt axis u; phi is a right-hand rotation about it */
@@ -40,10 +42,10 @@ typedef struct twm_tilt_config {
   double tyre_k;           /* N m/rad, tilt stiffness of the lifted side's tyres once
                               phi < phi_touch (0: no tyre model, the run stops at touchdown) */
   double tyre_c;           /* N m s/rad, tilt damping of those tyres (phi < phi_touch only) */
-  int method;              /* TWM_TILT_CVODE (Adams, fixed-point) or TWM_TILT_FIXED */
+  int method;              /* TWM_TILT_CVODE (Adams, fixed-point), TWM_TILT_FIXED or TWM_TILT_RK */
   double dt_fixed;         /* s, step of the fixed-step iteration (default 0.1, the paper's) */
-  double rtol;             /* 1, CVODE relative tolerance (default 1e-8) */
-  double atol;             /* CVODE absolute tolerance on phi (rad) and p_phi (kg m^2/s) (default 1e-10) */
+  double rtol;             /* 1, relative tolerance of CVODE or RK (default 1e-8) */
+  double atol;             /* their absolute tolerance on phi (rad) and p_phi (kg m^2/s) (default 1e-10) */
   int stop_at_tip;         /* 1 (default): stop when the tip-over root fires */
   int n_breaks;            /* times (s, ascending) where the coefficients have kinks ... */
   double breaks[TWM_TILT_MAXBREAKS]; /* ... (joint limits): CVODE restarts there */

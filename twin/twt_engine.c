@@ -44,7 +44,7 @@ twt_config twt_default_config(void)
 {
   twt_config c = {.horizon = 3.0,
                   .nout = 31,
-                  .method = TWM_TILT_CVODE,
+                  .method = TWM_TILT_RK,
                   .pred_rtol = TWT_PRED_RTOL,
                   .pred_atol = TWT_PRED_ATOL,
                   .predict_every = 0.1,

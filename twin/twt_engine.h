@@ -15,8 +15,9 @@
 typedef struct twt_config {
   double horizon;    /* s, prediction horizon (default 3.0) */
   int nout;          /* trajectory samples, 2..64 (default 31: every 0.1 s over 3 s) */
-  int method;        /* TWM_TILT_CVODE (default) or TWM_TILT_FIXED (the paper's 0.1 s iteration) */
-  double pred_rtol;  /* 1, CVODE's relative tolerance in the prediction (default 1e-6) */
+  int method;        /* TWM_TILT_RK (default: Dormand-Prince 5(4)), TWM_TILT_CVODE or
+                        TWM_TILT_FIXED (the paper's 0.1 s iteration) */
+  double pred_rtol;  /* 1, the prediction's relative tolerance (default 1e-6) */
   double pred_atol;  /* rad, its absolute tolerance on the tilt (default 1e-8; on the
                         momentum the same rate accuracy) */
   double predict_every;   /* s: a prediction is re-based, not recomputed, on later samples

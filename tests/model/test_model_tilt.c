@@ -1,7 +1,9 @@
-/* test_model_tilt: the one-degree-of-freedom tilt dynamics on CVODE and the
- * fixed-step iteration: energy conservation, the energy-balance peak, the
- * tip-over root, touchdown symmetry, momentum exchange with prescribed
- * motion, tyre rebound, agreement of the two methods, solver reuse. */
+/* test_model_tilt: the one-degree-of-freedom tilt dynamics, each test once
+ * on CVODE and once on the Dormand-Prince pair (TWM_TILT_RK), against the
+ * fixed-step iteration where they compare: energy conservation, the
+ * energy-balance peak, the tip-over root, touchdown symmetry, momentum
+ * exchange with prescribed motion (and a kink at a break), tyre rebound,
+ * solver reuse. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -37,16 +39,29 @@ static double peak_closed_form(double w)
 typedef struct fixture {
   twm_tilt_solver *sol;
   twm_support s;
+  int method; /* TWM_TILT_CVODE or TWM_TILT_RK */
 } fixture;
 
-static int setup(void **state)
+static int setup_method(void **state, int method)
 {
   fixture *f = calloc(1, sizeof *f);
   if (!f || twm_tilt_create(&f->sol) != TWB_OK ||
       twm_support_from_polygon(RECT, 4, RECT_COM, &f->s) != TWB_OK)
     return -1;
+  f->method = method;
   *state = f;
   return 0;
+}
+
+static int setup_cvode(void **state) { return setup_method(state, TWM_TILT_CVODE); }
+static int setup_rk(void **state) { return setup_method(state, TWM_TILT_RK); }
+
+/* The defaults, on the fixture's method. */
+static twm_tilt_config base_cfg(const fixture *f)
+{
+  twm_tilt_config c = twm_tilt_default_config();
+  c.method = f->method;
+  return c;
 }
 
 static int teardown(void **state)
@@ -59,6 +74,8 @@ static int teardown(void **state)
 
 static void predict(fixture *f, int edge, double w, const twm_tilt_config *cfg, twm_prediction *p)
 {
+  twm_tilt_config base = base_cfg(f);
+  cfg = cfg ? cfg : &base;
   assert_int_equal(twm_predict_rigid(f->sol, &f->s, edge, M, INERTIA, NULL, G, 0.0, w, 3.0, 64, cfg, p),
                    TWB_OK);
 }
@@ -115,8 +132,9 @@ static void test_mirror_symmetry(void **state)
   fixture *f = *state;
   twm_prediction r, l;
   const double ar[3] = {0, 2.0, 0}, al[3] = {0, -2.0, 0};
-  assert_int_equal(twm_predict_rigid(f->sol, &f->s, 1, M, INERTIA, ar, G, 0.0, 0.3, 3.0, 64, NULL, &r), 0);
-  assert_int_equal(twm_predict_rigid(f->sol, &f->s, 3, M, INERTIA, al, G, 0.0, 0.3, 3.0, 64, NULL, &l), 0);
+  twm_tilt_config c = base_cfg(f);
+  assert_int_equal(twm_predict_rigid(f->sol, &f->s, 1, M, INERTIA, ar, G, 0.0, 0.3, 3.0, 64, &c, &r), 0);
+  assert_int_equal(twm_predict_rigid(f->sol, &f->s, 3, M, INERTIA, al, G, 0.0, 0.3, 3.0, 64, &c, &l), 0);
   assert_double_equal(r.peak_tilt, l.peak_tilt, 1e-12);
   assert_double_equal(r.time_to_peak, l.time_to_peak, 1e-12);
   assert_int_equal(r.run.n, l.run.n);
@@ -128,13 +146,13 @@ static void test_mirror_symmetry(void **state)
   assert_true(r.peak_tilt > n.peak_tilt);
 }
 
-/* CVODE and a fine fixed step (1e-4 s) agree; the paper's 0.1 s step is
- * first order: its error shrinks about tenfold per tenfold smaller step. */
+/* The method and a fine fixed step (1e-4 s) agree; the paper's 0.1 s step
+ * is first order: its error shrinks about tenfold per tenfold smaller step. */
 static void test_cvode_vs_fixed_step(void **state)
 {
   fixture *f = *state;
   twm_prediction c, x;
-  twm_tilt_config cfg = twm_tilt_default_config();
+  twm_tilt_config cfg = base_cfg(f);
   predict(f, 1, 25 * TWB_RAD_PER_DEG, NULL, &c);
   cfg.method = TWM_TILT_FIXED;
   cfg.dt_fixed = 1e-4;
@@ -153,7 +171,7 @@ static void test_cvode_vs_fixed_step(void **state)
   assert_true(err[1] < 0.3 * err[0]);
 }
 
-/* Same state, same solver, twice: CVodeReInit gives identical results. */
+/* Same state, same solver, twice: a reused solver gives identical results. */
 static void test_solver_reuse(void **state)
 {
   fixture *f = *state;
@@ -170,7 +188,7 @@ static void test_solver_reuse(void **state)
 static void test_tyre_rebound(void **state)
 {
   fixture *f = *state;
-  twm_tilt_config cfg = twm_tilt_default_config();
+  twm_tilt_config cfg = base_cfg(f);
   twm_prediction p;
   cfg.tyre_k = 5e6; /* N m/rad: a soft tyre (two 1.9e6 N/m tyres at 2.6 m give 2.6e7) so the
                        rebound spans several samples */
@@ -217,7 +235,7 @@ static void test_momentum_exchange(void **state)
 {
   fixture *f = *state;
   ramp r = {50.0, 20.0};
-  twm_tilt_config cfg = twm_tilt_default_config();
+  twm_tilt_config cfg = base_cfg(f);
   twm_tilt_result res;
   cfg.axis[0] = 1.0;
   cfg.gravity[0] = -9.81;
@@ -239,6 +257,47 @@ static void test_momentum_exchange(void **state)
   assert_double_equal(res.sample[20].phi_dot, w0 - r.beta * 2.0 / r.J, 1e-12);
 }
 
+/* The same exchange with the joints starting at t1 = 0.55 s (between
+ * samples and steps), declared as a break: B = beta max(0, t - t1), so
+ * phi = w0 t - beta (t - t1)^2 / (2 J) after t1, to the tolerance (without
+ * the break either method steps over the kink and misses this). */
+typedef struct late_ramp {
+  ramp r;
+  double t1;
+} late_ramp;
+
+static int late_ramp_coeffs(double t, void *user, twm_tilt_coeffs *k)
+{
+  const late_ramp *lr = user;
+  int rc = ramp_coeffs(t, (void *)&lr->r, k);
+  k->B = lr->r.beta * fmax(0.0, t - lr->t1);
+  return rc;
+}
+
+static void test_kink_at_a_break(void **state)
+{
+  fixture *f = *state;
+  late_ramp lr = {{50.0, 20.0}, 0.55};
+  twm_tilt_config cfg = base_cfg(f);
+  twm_tilt_result res;
+  cfg.axis[0] = 1.0;
+  cfg.gravity[0] = -9.81;
+  cfg.coeffs = late_ramp_coeffs;
+  cfg.user = &lr;
+  cfg.stop_at_tip = 0;
+  cfg.n_breaks = 1;
+  cfg.breaks[0] = lr.t1;
+  double w0 = 1.0;
+  assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, w0, 2.0, 21, &res), TWB_OK);
+  assert_int_equal(res.n, 21);
+  for (int i = 0; i < res.n; i++) {
+    double t = res.sample[i].t, d = fmax(0.0, t - lr.t1);
+    assert_double_equal(res.sample[i].phi, w0 * t - lr.r.beta * d * d / (2 * lr.r.J), 1e-8);
+    assert_double_equal(res.sample[i].phi_dot, w0 - lr.r.beta * d / lr.r.J, 1e-8);
+  }
+  assert_double_equal(res.t_end, 2.0, 0.0);
+}
+
 /* The block split into two halves (same total mass, CoM and inertia about
  * the CoM) predicts exactly what the single rigid body does. */
 static void test_bodies_equal_rigid(void **state)
@@ -258,7 +317,8 @@ static void test_bodies_equal_rigid(void **state)
     b.body[k].inertia[2][2] = (2400 - M * 0.25) / 2;
   }
   const double p[3] = {2.0, -1.3, 0.0}, u[3] = {1, 0, 0}, g[3] = {0, 0, -G};
-  assert_int_equal(twm_predict_bodies(f->sol, &b, p, u, g, 0.0, 0.3, 3.0, 64, NULL, &pb), TWB_OK);
+  twm_tilt_config c = base_cfg(f);
+  assert_int_equal(twm_predict_bodies(f->sol, &b, p, u, g, 0.0, 0.3, 3.0, 64, &c, &pb), TWB_OK);
   predict(f, 1, 0.3, NULL, &pr);
   assert_double_equal(pb.peak_tilt, pr.peak_tilt, 1e-12);
   assert_double_equal(pb.run.t_touch, pr.run.t_touch, 1e-12);
@@ -287,7 +347,7 @@ static void test_coeffs_from_bodies(void **state)
 static void test_bad_arguments(void **state)
 {
   fixture *f = *state;
-  twm_tilt_config cfg = twm_tilt_default_config();
+  twm_tilt_config cfg = base_cfg(f);
   twm_tilt_result res;
   ramp r = {0.0, 0.0};
   cfg.axis[0] = 1.0;
@@ -320,9 +380,11 @@ int main(void)
       cmocka_unit_test(test_solver_reuse),
       cmocka_unit_test(test_tyre_rebound),
       cmocka_unit_test(test_momentum_exchange),
+      cmocka_unit_test(test_kink_at_a_break),
       cmocka_unit_test(test_bodies_equal_rigid),
       cmocka_unit_test(test_coeffs_from_bodies),
       cmocka_unit_test(test_bad_arguments),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  int failed = cmocka_run_group_tests_name("cvode", tests, setup_cvode, teardown);
+  return failed + cmocka_run_group_tests_name("rk", tests, setup_rk, teardown);
 }

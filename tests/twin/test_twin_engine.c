@@ -262,6 +262,7 @@ static void prediction_within_its_tolerance_bound(void **state)
   uint32_t id = 500;
   ref.trajectory._buffer = traj;
   cfg.log = f->log;
+  cfg.method = TWM_TILT_CVODE; /* another method, 10^4 times tighter */
   cfg.pred_rtol *= 1e-4;
   cfg.pred_atol *= 1e-4;
   assert_int_equal(twt_engine_create(&f->c, &cfg, &tight), 0);
