@@ -2,19 +2,16 @@
  * (twm_bounce.h; docs/model.md section 4.7). */
 #include "twm_bounce.h"
 
-#include <cvode/cvode.h>
 #include <math.h>
-#include <nvector/nvector_serial.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "twb_error.h"
 #include "twb_math.h"
 #include "twm_kin.h"
 #include "twm_mass.h"
 #include "twm_predict.h"
-#include "twm_sunops.h"
+#include "twm_rk.h"
 
 /* State: CoM position and velocity (Gl), attitude quaternion of O (w, x, y,
  * z), angular momentum about the CoM (Gl). */
@@ -31,7 +28,7 @@ typedef struct mass_at {
 } mass_at;
 
 struct twm_bounce_solver {
-  twm__cv cv;
+  twm_rk_problem p;     /* the run's tolerances, right-hand side and roots */
   const twm_chassis *c; /* the run's, for the right-hand side */
   const twm_bounce_start *st;
   int still;            /* the joints hold still over the run: fixed is their mass properties */
@@ -207,22 +204,16 @@ static int eval(const twm_bounce_solver *s, double t, const double *y, double *d
   return TWB_OK;
 }
 
-static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
+/* The right-hand side into dy (when not NULL), and one root per tyre into
+ * g (when not NULL): its deflection crossing zero, the spring's kink, where
+ * a step ends. */
+static int rk_fn(double t, const double *y, double *dy, double *g, void *user)
 {
   motion mo;
-  return eval(user, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), &mo) == TWB_OK ? 0 : -1;
-}
-
-/* One root per tyre: its deflection crossing zero (the spring's kink), where
- * the integrator restarts. */
-static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user)
-{
-  motion mo;
-  if (eval(user, t, N_VGetArrayPointer(y), NULL, &mo) != TWB_OK)
-    return -1;
-  for (int k = 0; k < TWM_NWHEELS; k++)
+  int rc = eval(user, t, y, dy, &mo);
+  for (int k = 0; rc == TWB_OK && g && k < TWM_NWHEELS; k++)
     g[k] = mo.defl[k];
-  return 0;
+  return rc;
 }
 
 int twm_bounce_create(twm_bounce_solver **out)
@@ -232,19 +223,12 @@ int twm_bounce_create(twm_bounce_solver **out)
     return TWB_EINVAL;
   if ((s = calloc(1, sizeof *s)) == NULL)
     return TWB_ENOMEM;
-  if (twm__cv_create(&s->cv, NY) != TWB_OK) {
-    free(s);
-    return TWB_ESOLVER;
-  }
   *out = s;
   return TWB_OK;
 }
 
 void twm_bounce_destroy(twm_bounce_solver *s)
 {
-  if (s == NULL)
-    return;
-  twm__cv_destroy(&s->cv);
   free(s);
 }
 
@@ -295,15 +279,22 @@ static int initial_state(const twm_bounce_solver *s, double *y)
   return TWB_OK;
 }
 
-static int solver_start(twm_bounce_solver *s, double t, const double *y0, double L0)
+/* The run's problem: 13 states, a root per tyre either way, RTOL with
+ * absolute tolerances per kind of state (L0: the angular momentum's scale,
+ * kg m^2/s), no step longer than the samples' spacing. */
+static void problem_set(twm_bounce_solver *s, double L0, double spacing)
 {
-  double *y = N_VGetArrayPointer(s->cv.y), *at = N_VGetArrayPointer(s->cv.abstol);
-  memcpy(y, y0, NY * sizeof(double));
-  if (twm__cv_start(&s->cv, cv_rhs, cv_roots, TWM_NWHEELS, 200000, s, t) != TWB_OK)
-    return TWB_ESOLVER;
+  twm_rk_problem *p = &s->p;
+  memset(p, 0, sizeof *p);
+  p->n = NY;
+  p->nroots = TWM_NWHEELS;
+  p->fn = rk_fn;
+  p->user = s;
+  p->rtol = RTOL;
   for (int i = 0; i < NY; i++)
-    at[i] = i < Y_V ? 1e-9 : i < Y_Q ? 1e-8 : i < Y_H ? 1e-10 : 1e-10 * L0;
-  return CVodeSVtolerances(s->cv.mem, RTOL, s->cv.abstol) == CV_SUCCESS ? TWB_OK : TWB_ESOLVER;
+    p->atol[i] = i < Y_V ? 1e-9 : i < Y_Q ? 1e-8 : i < Y_H ? 1e-10 : 1e-10 * L0;
+  p->hmax = spacing;
+  p->max_steps = 200000;
 }
 
 static int sample_at(const twm_bounce_solver *s, double t, const double *y, twm_bounce_sample *o)
@@ -329,7 +320,8 @@ static int sample_at(const twm_bounce_solver *s, double t, const double *y, twm_
 int twm_bounce_run(twm_bounce_solver *s, const twm_chassis *c, const twm_bounce_start *st, double horizon,
                    int nout, twm_bounce_sample *out)
 {
-  double y0[NY], t = 0.0, L0;
+  double y0[NY], L0;
+  twm_rk r;
   int rc;
   if (s == NULL || c == NULL || st == NULL || out == NULL || !(horizon > 0.0) || !isfinite(horizon) ||
       nout < 2 || nout > TWM_BOUNCE_MAXOUT || !(st->tyre_k > 0.0) || !(st->tyre_c >= 0.0) ||
@@ -355,22 +347,15 @@ int twm_bounce_run(twm_bounce_solver *s, const twm_chassis *c, const twm_bounce_
   if ((rc = initial_state(s, y0)) != TWB_OK)
     return rc;
   L0 = fmax(twb_norm(y0 + Y_H), 1.0);
-  if ((rc = solver_start(s, 0.0, y0, L0)) != TWB_OK || (rc = sample_at(s, 0.0, y0, &out[0])) != TWB_OK)
+  problem_set(s, L0, horizon / (nout - 1));
+  if ((rc = twm_rk_start(&r, &s->p, 0.0, y0)) != TWB_OK || (rc = sample_at(s, 0.0, y0, &out[0])) != TWB_OK)
     return rc;
   for (int k = 1; k < nout; k++) {
     double tout = horizon * k / (nout - 1);
-    while (t < tout) {
-      int flag = CVode(s->cv.mem, tout, s->cv.y, &t, CV_NORMAL);
-      if (flag == CV_ROOT_RETURN) {
-        /* a tyre touched or left: restart past the kink */
-        memcpy(y0, N_VGetArrayPointer(s->cv.y), sizeof y0);
-        if ((rc = solver_start(s, t, y0, L0)) != TWB_OK)
-          return rc;
-      } else if (flag < 0) {
-        return TWB_ESOLVER;
-      }
-    }
-    if ((rc = sample_at(s, tout, N_VGetArrayPointer(s->cv.y), &out[k])) != TWB_OK)
+    while (r.t < tout) /* steps end at each tyre's kink and at tout */
+      if ((rc = twm_rk_step(&r, tout, NULL)) != TWB_OK)
+        return rc;
+    if ((rc = sample_at(s, tout, r.y, &out[k])) != TWB_OK)
       return rc;
   }
   return TWB_OK;

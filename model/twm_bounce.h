@@ -42,7 +42,7 @@ typedef struct twm_bounce_sample {
 
 typedef struct twm_bounce_solver twm_bounce_solver;
 
-/* A CVODE solver for runs of twm_bounce_run, reused run to run. Returns 0
+/* A solver for runs of twm_bounce_run (Dormand-Prince, twm_rk), reused run to run. Returns 0
  * (caller owns *out, freed with twm_bounce_destroy), TWB_EINVAL or TWB_ENOMEM. */
 int twm_bounce_create(twm_bounce_solver **out);
 void twm_bounce_destroy(twm_bounce_solver *s);
@@ -50,7 +50,7 @@ void twm_bounce_destroy(twm_bounce_solver *s);
 /* Runs the machine from st for horizon s (> 0) and writes nout (2 to
  * TWM_BOUNCE_MAXOUT) samples horizon / (nout - 1) apart into out, the first at
  * t = 0. Returns 0, TWB_EINVAL (bad argument, non-finite input) or
- * TWB_ESOLVER (CVODE failed). */
+ * TWB_ESOLVER (the integrator failed: too many steps, a step too small). */
 int twm_bounce_run(twm_bounce_solver *s, const twm_chassis *c, const twm_bounce_start *st, double horizon,
                    int nout, twm_bounce_sample *out);
 

@@ -1,6 +1,6 @@
 /* twt_engine: the twin's per-vehicle pipeline, without DDS: a validated
  * ChassisState in, a TwinEstimate out (estimated contacts, support polygon,
- * tilt axis, margins, CVODE tilt prediction). tiltwin-twin is DDS glue
+ * tilt axis, margins, tilt prediction). tiltwin-twin is DDS glue
  * around it; tests and benchmarks drive it directly. */
 #ifndef TWT_ENGINE_H
 #define TWT_ENGINE_H
@@ -45,7 +45,7 @@ typedef struct twt_counters {
   uint64_t rejected;                /* samples the validator refused */
   uint64_t rejected_by[TW_VAL_COUNT]; /* ... by reason */
   uint64_t model_errors;            /* valid samples the model could not use (degenerate geometry) */
-  uint64_t predictions;             /* CVODE / fixed-step runs */
+  uint64_t predictions;             /* prediction runs (ODE solves) */
   uint64_t reused;                  /* estimates that re-based a still-valid prediction */
   uint64_t rest_shortcuts;          /* estimates in stance (every wheel loaded): no ODE */
   uint64_t vehicles;                /* vehicles seen */

@@ -98,7 +98,7 @@ void twt__rate_change(const double *now, const double *last, double *change, int
 /* The prediction stage for the accepted state s of vehicle v with its
  * estimate x: the tilt and rate about x's tip axis into out, and the
  * trajectory: none at rest, the last one re-based while it holds, else a new
- * CVODE run. Returns 0 or a TWB_E* code (TWB_EINVAL: no tilt from the
+ * prediction run. Returns 0 or a TWB_E* code (TWB_EINVAL: no tilt from the
  * attitude, TWB_EGEOM: no wheel off the edge, or the prediction's code). */
 int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, const twt__estimate *x,
                  tiltwin_TwinEstimate *out);
