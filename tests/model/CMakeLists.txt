@@ -1,6 +1,6 @@
 # tests/model: support polygon, margins, tilt dynamics, prediction,
 # and tiltwin-calc through a shell script.
-foreach(t support margins tilt predict touch turn sunops bounce)
+foreach(t support margins tilt predict touch turn sunops bounce rk)
   tiltwin_unit_test(test_model_${t} test_model_${t}.c tiltwin_model)
   target_compile_definitions(test_model_${t} PRIVATE TILTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
