@@ -231,17 +231,25 @@ static int ramp_coeffs(double t, void *user, twm_tilt_coeffs *k)
   return TWB_OK;
 }
 
+/* The fixture's method with gravity along the axis x (no gravity torque,
+ * no tip-over) and coefficients fn(user). */
+static twm_tilt_config exchange_cfg(const fixture *f, twm_tilt_coeffs_fn fn, void *user)
+{
+  twm_tilt_config cfg = base_cfg(f);
+  cfg.axis[0] = 1.0;
+  cfg.gravity[0] = -9.81;
+  cfg.coeffs = fn;
+  cfg.user = user;
+  cfg.stop_at_tip = 0;
+  return cfg;
+}
+
 static void test_momentum_exchange(void **state)
 {
   fixture *f = *state;
   ramp r = {50.0, 20.0};
-  twm_tilt_config cfg = base_cfg(f);
+  twm_tilt_config cfg = exchange_cfg(f, ramp_coeffs, &r);
   twm_tilt_result res;
-  cfg.axis[0] = 1.0;
-  cfg.gravity[0] = -9.81;
-  cfg.coeffs = ramp_coeffs;
-  cfg.user = &r;
-  cfg.stop_at_tip = 0;
   double w0 = 1.0;
   assert_int_equal(twm_tilt_run(f->sol, &cfg, 0.0, w0, 2.0, 21, &res), TWB_OK);
   /* rises until t = w0 J / beta = 2.5 s: no touchdown within 2 s */
@@ -278,13 +286,8 @@ static void test_kink_at_a_break(void **state)
 {
   fixture *f = *state;
   late_ramp lr = {{50.0, 20.0}, 0.55};
-  twm_tilt_config cfg = base_cfg(f);
+  twm_tilt_config cfg = exchange_cfg(f, late_ramp_coeffs, &lr);
   twm_tilt_result res;
-  cfg.axis[0] = 1.0;
-  cfg.gravity[0] = -9.81;
-  cfg.coeffs = late_ramp_coeffs;
-  cfg.user = &lr;
-  cfg.stop_at_tip = 0;
   cfg.n_breaks = 1;
   cfg.breaks[0] = lr.t1;
   double w0 = 1.0;
