@@ -1,7 +1,8 @@
 /* twm_tilt: Lagrange tilting dynamics in momentum form, y = (phi, p_phi),
  * integrated by CVODE (Adams-Moulton with fixed-point iteration, roots for
- * tip-over, touchdown and tilt peaks) or by the paper's fixed-step
- * iteration (semi-implicit Euler). Derivation: docs/model.md. */
+ * tip-over, touchdown and tilt peaks), by the Dormand-Prince pair
+ * (twm_tilt_rk.c, the same roots) or by the paper's fixed-step iteration
+ * (semi-implicit Euler). Derivation: docs/model.md. */
 #include "twm_tilt.h"
 
 #include <math.h>
@@ -206,6 +207,21 @@ void twm__tilt_note_sample(twm__tilt_run *rs, double t, double phi, double phi_d
   }
 }
 
+void twm__tilt_note_events(twm__tilt_run *rs, double t, int tipped, int touched_down, int *stop)
+{
+  twm_tilt_result *o = rs->out;
+  if (tipped && !o->tipped) {
+    o->tipped = 1;
+    o->t_tip = t;
+    *stop = *stop || rs->cfg->stop_at_tip;
+  }
+  if (touched_down && !o->touched) {
+    o->touched = 1;
+    o->t_touch = t;
+    *stop = *stop || rs->cfg->tyre_k == 0.0;
+  }
+}
+
 double twm__tilt_next_sample(const twm__tilt_run *rs)
 {
   return rs->out->n < rs->nout ? rs->out->n * rs->spacing : INFINITY;
@@ -312,16 +328,7 @@ static int cv_root_event(twm_tilt_solver *s, twm__tilt_run *rs, double t, const 
     return TWB_ESOLVER;
   if (found[ROOT_PEAK])
     twm__tilt_note_peak(o, t, y[0]);
-  if (found[ROOT_TIP] && !o->tipped) {
-    o->tipped = 1;
-    o->t_tip = t;
-    *stop = *stop || rs->cfg->stop_at_tip;
-  }
-  if (found[ROOT_TOUCH] && found[ROOT_TOUCH] < 0 && !o->touched) {
-    o->touched = 1;
-    o->t_touch = t;
-    *stop = *stop || rs->cfg->tyre_k == 0.0;
-  }
+  twm__tilt_note_events(rs, t, found[ROOT_TIP], found[ROOT_TOUCH] < 0, stop);
   if (found[ROOT_TOUCH] && !*stop)
     return cv_restart(s, t, y, twm__tilt_next_break(rs, t)); /* the tyre's force law has a kink there */
   return TWB_OK;

@@ -1,7 +1,8 @@
 /* twm_tilt: one-degree-of-freedom Lagrange tilting dynamics about a fixed
  * tilt axis (the generalised coordinate phi, positive tipping outward),
- * integrated with SUNDIALS CVODE (root functions for tip-over and touchdown)
- * or with the paper's fixed-step iteration. Derivation: docs/model.md. */
+ * integrated with SUNDIALS CVODE or the Dormand-Prince pair (twm_rk; root
+ * functions for tip-over, touchdown and peaks) or with the paper's
+ * fixed-step iteration. Derivation: docs/model.md. */
 #ifndef TWM_TILT_H
 #define TWM_TILT_H
 

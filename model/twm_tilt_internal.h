@@ -48,6 +48,9 @@ double twm__tilt_lever(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, dou
 void twm__tilt_note_sample(twm__tilt_run *rs, double t, double phi, double phi_dot);
 double twm__tilt_next_sample(const twm__tilt_run *rs);
 void twm__tilt_note_peak(twm_tilt_result *o, double t, double phi);
+/* The run's first tip-over and first touchdown (phi falling through
+ * phi_touch) at t (s); *stop set when the config ends the run there. */
+void twm__tilt_note_events(twm__tilt_run *rs, double t, int tipped, int touched_down, int *stop);
 double twm__tilt_next_break(const twm__tilt_run *rs, double t);
 
 /* Integrates rs from (phi0, p0) at t = 0 by Dormand-Prince 5(4)

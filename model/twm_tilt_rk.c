@@ -46,23 +46,6 @@ static int samples_to(twm_tilt_solver *s, twm__tilt_run *rs, const twm_rk *r)
   return TWB_OK;
 }
 
-/* The events at the step's end (the tyre's kink at touchdown needs nothing
- * more: the step ended there, and a one-step method keeps no history). */
-static void on_roots(twm__tilt_run *rs, const twm_rk *r, const int fired[NROOTS], int *stop)
-{
-  twm_tilt_result *o = rs->out;
-  if (fired[ROOT_TIP] && !o->tipped) {
-    o->tipped = 1;
-    o->t_tip = r->t;
-    *stop = *stop || rs->cfg->stop_at_tip;
-  }
-  if (fired[ROOT_TOUCH] && r->g[ROOT_TOUCH] <= 0.0 && !o->touched) {
-    o->touched = 1;
-    o->t_touch = r->t;
-    *stop = *stop || rs->cfg->tyre_k == 0.0;
-  }
-}
-
 int twm__tilt_rk_run(twm_tilt_solver *s, twm__tilt_run *rs, double phi0, double p0, double J0)
 {
   const twm_tilt_config *cfg = rs->cfg;
@@ -80,7 +63,9 @@ int twm__tilt_rk_run(twm_tilt_solver *s, twm__tilt_run *rs, double phi0, double 
     if ((rc = twm_rk_step(&r, t_stop, fired)) != TWB_OK || (rc = samples_to(s, rs, &r)) != TWB_OK)
       break;
     twm__tilt_note_peak(o, r.t, r.y[0]);
-    on_roots(rs, &r, fired, &stop);
+    /* the tyre's kink at touchdown needs nothing more: the step ended there,
+     * and a one-step method keeps no history */
+    twm__tilt_note_events(rs, r.t, fired[ROOT_TIP], fired[ROOT_TOUCH] && r.g[ROOT_TOUCH] <= 0.0, &stop);
     if (r.t == t_stop)
       t_stop = twm__tilt_next_break(rs, r.t); /* no step crosses a kink of the coefficients */
     o->t_end = r.t;
