@@ -247,6 +247,12 @@ int twm_rk_step(twm_rk *r, double t_stop, int *fired)
   double k[NS][TWM_RK_MAXN], e[TWM_RK_MAXN];
   size_t ny = (size_t)p->n * sizeof(double), ng = (size_t)p->nroots * sizeof(double);
   point a, b;
+  if (t_stop - r->t <= 16.0 * DBL_EPSILON * fabs(t_stop)) { /* a root cut the last step there */
+    r->t = t_stop;
+    for (int j = 0; fired && j < p->nroots; j++)
+      fired[j] = 0;
+    return TWB_OK;
+  }
   a.t = r->t;
   memcpy(a.y, r->y, ny);
   memcpy(a.f, r->f, ny);

@@ -50,6 +50,7 @@ int twm_rk_start(twm_rk *r, const twm_rk_problem *p, double t, const double *y0)
 /* One accepted step, ending at t_stop (> r->t) at the latest and cut at the
  * first root that crosses in it (in its direction); r->t, y, f, g are the
  * step's end. fired[j] (when not NULL) says which roots crossed by then.
+ * A t_stop within rounding of r->t is reached without a step.
  * Returns 0, TWB_ESOLVER (too many steps, a step too small) or fn's code. */
 int twm_rk_step(twm_rk *r, double t_stop, int *fired);
 

@@ -1,8 +1,10 @@
 /* test_model_rk: the Dormand-Prince pair (twm_rk) on the harmonic
  * oscillator y'' = -w^2 y, whose solution is known: its steps and its
  * interpolant keep the tolerance, a root is located where cos(w t) crosses
- * zero and only in its direction, a step ends exactly at its stop, and a bad
- * problem or too few steps are refused. */
+ * zero and only in its direction, a step ends exactly at its stop (one
+ * within rounding is reached without a step), and a bad problem or too few
+ * steps are refused. */
+#include <float.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -122,6 +124,12 @@ static void bad_problems_and_step_limits(void **state)
   bad.nroots = TWM_RK_MAXROOTS + 1;
   assert_int_equal(twm_rk_start(&r, &bad, 0.0, y0), TWB_EINVAL);
   assert_int_equal(twm_rk_start(&r, &p, NAN, y0), TWB_EINVAL);
+  /* a stop within rounding of the present (a root cut the last step just
+   * before it) is reached without a step, not refused as too small a one */
+  assert_int_equal(twm_rk_start(&r, &p, 1.0, y0), TWB_OK);
+  assert_int_equal(twm_rk_step(&r, 1.0 + 2 * DBL_EPSILON, NULL), TWB_OK);
+  assert_double_equal(r.t, 1.0 + 2 * DBL_EPSILON, 0.0);
+  assert_int_equal(r.steps, 0);
   p.max_steps = 3;
   assert_int_equal(twm_rk_start(&r, &p, 0.0, y0), TWB_OK);
   int rc = TWB_OK;
