@@ -382,14 +382,18 @@ static int chassis_coeffs_eval(double t, const chassis_ctx *cx, twm_tilt_coeffs 
   twm_predict_joints_at(ct->chassis, &ct->j0, t, &j);
   joints_shift(&j, -TWM_PREDICT_FD, &jm);
   joints_shift(&j, TWM_PREDICT_FD, &jp);
-  int rc = frame_at(cx, &j, &f, cen);
+  /* the bodies' wheel centres are twm_kin_wheel_centres' to the bit */
+  int rc = twm_mass_bodies(ct->chassis, &j, &b);
+  if (rc == TWB_OK) {
+    memcpy(cen, b.wheel_centre, sizeof cen);
+    rc = stance_at(ct, cx->n0, (const double(*)[3])cen, &f);
+  }
   if (rc == TWB_OK && joints_rates_zero(&j)) { /* jm = jp = j: the frame stands still */
     fm = fp = f;
   } else {
     rc = rc ? rc : frame_at(cx, &jm, &fm, cm);
     rc = rc ? rc : frame_at(cx, &jp, &fp, cm);
   }
-  rc = rc ? rc : twm_mass_bodies(ct->chassis, &j, &b);
   if (rc != TWB_OK)
     return rc;
   if (ct->speed != 0.0)
@@ -568,8 +572,10 @@ int twm_predict_chassis(twm_tilt_solver *sol, const twm_chassis_tilt *ct, double
   stance_frame f0;
   const stance_frame *f0c = &f0;
   double cen[4][3];
-  int rc = twm_kin_wheel_centres(ct->chassis, &ct->j0, cen);
-  if (rc != TWB_OK)
+  int rc = TWB_OK;
+  if (ct->bodies0 != NULL) /* at j0's angles: its wheel centres are twm_kin_wheel_centres' */
+    memcpy(cen, ct->bodies0->wheel_centre, sizeof cen);
+  else if (twm_kin_wheel_centres(ct->chassis, &ct->j0, cen) != TWB_OK)
     return TWB_EINVAL;
   rc = initial_plane(ct, (const double(*)[3])cen, cx.n0, &cx.sgn);
   rc = rc ? rc : stance_at(ct, cx.n0, (const double(*)[3])cen, &f0);
