@@ -37,9 +37,8 @@ typedef struct point {
   double t, y[TWM_RK_MAXN], f[TWM_RK_MAXN], g[TWM_RK_MAXROOTS];
 } point;
 
-static int call(twm_rk *r, double t, const double *y, double *f, double *g)
+static int call(const twm_rk *r, double t, const double *y, double *f, double *g)
 {
-  r->evals += f != NULL;
   return r->p->fn(t, y, f, g, r->p->user);
 }
 

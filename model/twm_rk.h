@@ -40,7 +40,7 @@ typedef struct twm_rk {
   double t0, h_done, r[5][TWM_RK_MAXN]; /* the interpolant of [t0, t] */
   double h;                             /* the next step to try */
   int rejected;                         /* the last try was rejected: no growth next */
-  long steps, evals;                    /* accepted steps, calls of fn */
+  long steps;                           /* accepted steps */
 } twm_rk;
 
 /* Starts at (t, y0) (fn called twice: at the start and for the first step's

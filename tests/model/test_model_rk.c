@@ -21,16 +21,12 @@
 
 #define W 3.0 /* rad/s */
 
-typedef struct osc {
-  int calls;
-} osc;
-
 /* y = (x, v), x(0) = 1, v(0) = 0: x = cos(W t), v = -W sin(W t); the roots
  * x (falls through 0 at t = pi/2W) and v (rises through 0 at t = pi/W). */
 static int osc_fn(double t, const double *y, double *f, double *g, void *user)
 {
   (void)t;
-  ((osc *)user)->calls++;
+  (void)user;
   if (f) {
     f[0] = y[1];
     f[1] = -W * W * y[0];
@@ -42,9 +38,9 @@ static int osc_fn(double t, const double *y, double *f, double *g, void *user)
   return 0;
 }
 
-static twm_rk_problem problem(osc *o, int dir1)
+static twm_rk_problem problem(int dir1)
 {
-  twm_rk_problem p = {.n = 2, .nroots = 2, .dir = {-1, dir1}, .fn = osc_fn, .user = o, .rtol = 1e-9,
+  twm_rk_problem p = {.n = 2, .nroots = 2, .dir = {-1, dir1}, .fn = osc_fn, .user = NULL, .rtol = 1e-9,
                       .atol = {1e-12, 1e-12}, .hmax = 0.5, .max_steps = 10000};
   return p;
 }
@@ -52,8 +48,7 @@ static twm_rk_problem problem(osc *o, int dir1)
 static void steps_and_interpolant_keep_the_tolerance(void **state)
 {
   (void)state;
-  osc o = {0};
-  twm_rk_problem p = problem(&o, -1);
+  twm_rk_problem p = problem(-1);
   p.nroots = 0;
   twm_rk r;
   const double y0[2] = {1.0, 0.0};
@@ -75,8 +70,7 @@ static void steps_and_interpolant_keep_the_tolerance(void **state)
 static void roots_are_located_in_their_direction(void **state)
 {
   (void)state;
-  osc o = {0};
-  twm_rk_problem p = problem(&o, -1);
+  twm_rk_problem p = problem(-1);
   twm_rk r;
   int fired[2];
   const double y0[2] = {1.0, 0.0};
@@ -94,7 +88,7 @@ static void roots_are_located_in_their_direction(void **state)
   assert_true(fired[1]); /* v falls through 0 at 2 pi/W: the rise at pi/W was passed by */
   assert_double_equal(r.t, 2 * M_PI / W, 1e-9);
   /* either way: the rise of v at pi/W is a root too */
-  p = problem(&o, 0);
+  p = problem(0);
   assert_int_equal(twm_rk_start(&r, &p, 0.0, y0), TWB_OK);
   int seen = 0;
   while (r.t < 1.2 * M_PI / W) {
@@ -110,8 +104,7 @@ static void roots_are_located_in_their_direction(void **state)
 static void bad_problems_and_step_limits(void **state)
 {
   (void)state;
-  osc o = {0};
-  twm_rk_problem p = problem(&o, -1);
+  twm_rk_problem p = problem(-1);
   twm_rk r;
   const double y0[2] = {1.0, 0.0};
   twm_rk_problem bad = p;
