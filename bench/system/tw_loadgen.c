@@ -81,6 +81,7 @@ typedef struct fleet_rx {
   size_t lat_cap;
   _Atomic size_t lat_n;
   _Atomic uint64_t received, unmatched, foreign;
+  void *own[RX_BATCH];             /* the listener's samples, refilled by each take */
 } fleet_rx;
 
 typedef struct alert_hit {
@@ -316,22 +317,28 @@ static void fleet_account(fleet_rx *x, const tiltwin_TwinEstimate *e, int64_t no
     x->lat_ns[i] = (uint32_t)((now - t) > 0xffffffffLL ? 0xffffffffLL : (now - t));
 }
 
-/* Takes every waiting sample of rd (loaned) and hands each valid one, with
- * its arrival time, to each(arg, sample, now). */
-static void take_all(dds_entity_t rd, void *arg, void (*each)(void *, const void *, int64_t))
+/* Takes every waiting sample of rd and hands each valid one, with its
+ * arrival time, to each(arg, sample, now): into own[0..RX_BATCH) when given
+ * (samples whose buffers are kept and refilled: no allocation per sample),
+ * else loaned. */
+static void take_all(dds_entity_t rd, void *const *own, void *arg, void (*each)(void *, const void *, int64_t))
 {
   void *ptrs[RX_BATCH];
   dds_sample_info_t info[RX_BATCH];
   dds_return_t n;
   for (;;) {
-    ptrs[0] = NULL;
+    if (own != NULL)
+      memcpy(ptrs, own, sizeof ptrs);
+    else
+      ptrs[0] = NULL;
     if ((n = dds_take(rd, ptrs, info, RX_BATCH, RX_BATCH)) <= 0)
       return;
     int64_t now = mono_ns();
     for (int k = 0; k < n; k++)
       if (info[k].valid_data)
         each(arg, ptrs[k], now);
-    (void)dds_return_loan(rd, ptrs, n);
+    if (own == NULL)
+      (void)dds_return_loan(rd, ptrs, n);
   }
 }
 
@@ -342,7 +349,31 @@ static void fleet_each(void *arg, const void *e, int64_t now)
 
 static void on_estimates(dds_entity_t rd, void *arg)
 {
-  take_all(rd, arg, fleet_each);
+  fleet_rx *x = arg;
+  take_all(rd, x->own, arg, fleet_each);
+}
+
+/* The estimate listener's own samples, their trajectories allocated at
+ * their largest; 0, or -1 out of memory (what was made, freed). */
+static void own_samples_free(fleet_rx *x)
+{
+  for (int k = 0; k < RX_BATCH; k++)
+    if (x->own[k] != NULL)
+      tiltwin_TwinEstimate_free(x->own[k], DDS_FREE_ALL);
+}
+
+static int own_samples_make(fleet_rx *x)
+{
+  for (int k = 0; k < RX_BATCH; k++) {
+    tiltwin_TwinEstimate *e = tiltwin_TwinEstimate__alloc();
+    if ((x->own[k] = e) == NULL || (e->trajectory._buffer = dds_sequence_tiltwin_TiltPoint_allocbuf(tiltwin_MAX_PRED)) == NULL) {
+      own_samples_free(x);
+      return -1;
+    }
+    e->trajectory._maximum = tiltwin_MAX_PRED;
+    e->trajectory._release = true;
+  }
+  return 0;
 }
 
 typedef struct sender {
@@ -511,7 +542,7 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
   x.last_seq = kw + km;
   x.lat_cap = (size_t)(km * timed);
   x.lat_ns = malloc(x.lat_cap * sizeof *x.lat_ns);
-  if (x.ring == NULL || x.lat_ns == NULL) {
+  if (x.ring == NULL || x.lat_ns == NULL || own_samples_make(&x) != 0) {
     fprintf(stderr, "tw_loadgen: out of memory for %u vehicles\n", (unsigned)o->vehicles);
     goto free_mem;
   }
@@ -544,6 +575,7 @@ delete_endpoints:
   if (rd > 0)
     (void)dds_delete(rd);
 free_mem:
+  own_samples_free(&x);
   free(x.lat_ns);
   free(x.ring);
   return rc;
@@ -587,7 +619,7 @@ static void run_each(void *arg, const void *e, int64_t now)
 
 static void on_run_estimates(dds_entity_t rd, void *arg)
 {
-  take_all(rd, arg, run_each);
+  take_all(rd, NULL, arg, run_each);
 }
 
 static void alert_each(void *arg, const void *al, int64_t now)
@@ -597,7 +629,7 @@ static void alert_each(void *arg, const void *al, int64_t now)
 
 static void on_alerts(dds_entity_t rd, void *arg)
 {
-  take_all(rd, arg, alert_each);
+  take_all(rd, NULL, arg, alert_each);
 }
 
 /* One replay of the recording under vehicle id `id`. */
