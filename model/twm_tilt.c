@@ -191,19 +191,21 @@ void twm_tilt_destroy(twm_tilt_solver *s)
 
 /* ---- run bookkeeping shared by every method ---- */
 
-void twm__tilt_note_sample(twm__tilt_run *rs, double t, double phi, double phi_dot)
+void twm__tilt_note_sample(twm__tilt_run *rs, double t, double phi, double phi_dot, const twm_tilt_coeffs *k)
 {
   twm_tilt_result *o = rs->out;
-  twm_tilt_coeffs k;
+  twm_tilt_coeffs kt;
   twm_tilt_sample *sm = &o->sample[o->n++];
   sm->t = t;
   sm->phi = phi;
   sm->phi_dot = phi_dot;
   sm->energy = NAN;
-  if (twm__tilt_coeffs_at(NULL, rs->cfg, t, &k) == TWB_OK) {
+  if (k == NULL && twm__tilt_coeffs_at(NULL, rs->cfg, t, &kt) == TWB_OK)
+    k = &kt;
+  if (k != NULL) {
     double g[3];
-    g_eff_at(rs->cfg, &k, g);
-    sm->energy = twm_tilt_energy(rs->cfg->axis, g, &k, phi, phi_dot);
+    g_eff_at(rs->cfg, k, g);
+    sm->energy = twm_tilt_energy(rs->cfg->axis, g, k, phi, phi_dot);
   }
 }
 
@@ -289,7 +291,7 @@ static int cv_samples(twm_tilt_solver *s, twm__tilt_run *rs, double t)
     sunrealtype *y = NV_DATA_S(s->cv.y);
     if (twm__tilt_coeffs_at(s, rs->cfg, ts, &k) != TWB_OK)
       return s->err;
-    twm__tilt_note_sample(rs, ts, y[0], (y[1] - k.B) / k.J);
+    twm__tilt_note_sample(rs, ts, y[0], (y[1] - k.B) / k.J, &k);
   }
   return TWB_OK;
 }
@@ -418,7 +420,7 @@ static void fx_between(twm__tilt_run *rs, const fx_point *a, const fx_point *b, 
           (o->touched && rs->cfg->tyre_k == 0.0);
   for (double ts = twm__tilt_next_sample(rs); ts <= t_stop * (1.0 + 1e-12); ts = twm__tilt_next_sample(rs)) {
     double w = (ts - a->t) / (b->t - a->t);
-    twm__tilt_note_sample(rs, ts, a->phi + w * (b->phi - a->phi), a->phi_dot + w * (b->phi_dot - a->phi_dot));
+    twm__tilt_note_sample(rs, ts, a->phi + w * (b->phi - a->phi), a->phi_dot + w * (b->phi_dot - a->phi_dot), NULL);
   }
   double w = (t_stop - a->t) / (b->t - a->t);
   o->t_end = t_stop;
@@ -478,7 +480,7 @@ int twm_tilt_run(twm_tilt_solver *s, const twm_tilt_config *cfg, double phi0, do
   out->peak_phi = phi0;
   out->phi_end = phi0;
   out->phi_dot_end = phi_dot0;
-  twm__tilt_note_sample(&rs, 0.0, phi0, phi_dot0);
+  twm__tilt_note_sample(&rs, 0.0, phi0, phi_dot0, &k0);
   if (twm__tilt_lever(cfg, &k0, phi0) <= 0.0) {
     out->tipped = 1;
     out->t_tip = 0.0;

@@ -42,10 +42,11 @@ int twm__tilt_derivs(twm_tilt_solver *s, const twm_tilt_config *cfg, double t, d
 double twm__tilt_touch(const twm_tilt_solver *s, const twm_tilt_coeffs *k, double phi);
 double twm__tilt_lever(const twm_tilt_config *cfg, const twm_tilt_coeffs *k, double phi);
 
-/* Keeps the trajectory sample at t; the next one's time (INFINITY when
- * all are kept); the peak seen so far; the first coefficient break after t
- * (the horizon when none is left). */
-void twm__tilt_note_sample(twm__tilt_run *rs, double t, double phi, double phi_dot);
+/* Keeps the trajectory sample at t, its energy from k, the coefficients at
+ * t (NULL: evaluated here; unknown, the energy is NaN); the next one's time
+ * (INFINITY when all are kept); the peak seen so far; the first coefficient
+ * break after t (the horizon when none is left). */
+void twm__tilt_note_sample(twm__tilt_run *rs, double t, double phi, double phi_dot, const twm_tilt_coeffs *k);
 double twm__tilt_next_sample(const twm__tilt_run *rs);
 void twm__tilt_note_peak(twm_tilt_result *o, double t, double phi);
 /* The run's first tip-over and first touchdown (phi falling through

@@ -32,16 +32,18 @@ static int tilt_fn(double t, const double *y, double *f, double *g, void *user)
   return rc;
 }
 
-/* Samples due up to the step's end from its interpolant. */
+/* Samples due up to the step's end from its interpolant (a sample needs
+ * the rate, not the roots). */
 static int samples_to(twm_tilt_solver *s, twm__tilt_run *rs, const twm_rk *r)
 {
+  twm_tilt_coeffs k;
   while (twm__tilt_next_sample(rs) <= r->t * (1.0 + 1e-12)) {
-    double ts = fmin(twm__tilt_next_sample(rs), r->t), y[2], g[NROOTS];
+    double ts = fmin(twm__tilt_next_sample(rs), r->t), y[2];
     twm_rk_dense(r, ts, y);
-    int rc = tilt_fn(ts, y, NULL, g, s);
+    int rc = twm__tilt_coeffs_at(s, s->cfg, ts, &k);
     if (rc != TWB_OK)
       return rc;
-    twm__tilt_note_sample(rs, ts, y[0], g[ROOT_PEAK]);
+    twm__tilt_note_sample(rs, ts, y[0], (y[1] - k.B) / k.J, &k);
   }
   return TWB_OK;
 }
