@@ -41,6 +41,23 @@ if(TILTWIN_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# The optimised builds at -O3, and optimised across files and libraries at
+# link time where the compiler can: the model's and the engine's small
+# fixed-size loops (3x3 and 4x4 products, the Dormand-Prince stages) unrolled
+# and vectorised, still without reassociation or contraction (no
+# -ffast-math, no -march: the results are the same to the bit,
+# scripts/fingerprint.sh), about a fifth less per sample (bench/system/README.md).
+# The sanitizer builds keep their own flags.
+add_compile_options($<$<CONFIG:RelWithDebInfo,Release>:-O3>)
+if(NOT (TILTWIN_SANITIZE OR TILTWIN_FUZZ OR TILTWIN_TSAN))
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT TILTWIN_IPO LANGUAGES C)
+  if(TILTWIN_IPO)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO ON)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE ON)
+  endif()
+endif()
+
 find_package(CycloneDDS REQUIRED)
 find_package(SUNDIALS REQUIRED)
 find_package(PkgConfig REQUIRED)

@@ -238,7 +238,9 @@ static int support_force(const twm_support *s, const twm_margin_input *in, doubl
 static int margins_of(const twm_support *s, const twm_margin_input *in, int full, twm_margins *out)
 {
   double f_r[3];
-  int rc = out ? support_force(s, in, f_r) : TWB_EINVAL;
+  if (!s || !in || !out) /* also here: -O3 across files warned of the loop reading a NULL s */
+    return TWB_EINVAL;
+  int rc = support_force(s, in, f_r);
   if (rc != TWB_OK)
     return rc;
   memset(out, 0, sizeof *out);
