@@ -42,6 +42,16 @@ static int call(const twm_rk *r, double t, const double *y, double *f, double *g
   return r->p->fn(t, y, f, g, r->p->user);
 }
 
+static int call_root(const twm_rk *r, double t, const double *y, int j, double *gj)
+{
+  double g[TWM_RK_MAXROOTS];
+  if (r->p->root != NULL)
+    return r->p->root(t, y, j, gj, r->p->user);
+  int rc = call(r, t, y, NULL, g);
+  *gj = g[j];
+  return rc;
+}
+
 /* One step of h from a: b (f and g included), the stages k, the embedded
  * error e. */
 static int try_step(twm_rk *r, const point *a, double h, point *b, double k[NS][TWM_RK_MAXN], double *e)
@@ -123,22 +133,22 @@ static int locate(twm_rk *r, const point *a, const point *b, int j, double *t_ro
   double ta = a->t, tb = b->t, ga = a->g[j], gb = b->g[j];
   double tol = 100.0 * DBL_EPSILON * (fabs(a->t) + fabs(r->h_done));
   for (int it = 0; it < ROOT_ITERS && tb - ta > tol; it++) {
-    double t = tb - gb * (tb - ta) / (gb - ga), y[TWM_RK_MAXN], g[TWM_RK_MAXROOTS];
+    double t = tb - gb * (tb - ta) / (gb - ga), y[TWM_RK_MAXN], gj;
     if (!(t > ta && t < tb))
       t = 0.5 * (ta + tb);
     twm_rk_dense(r, t, y);
-    int rc = call(r, t, y, NULL, g);
+    int rc = call_root(r, t, y, j, &gj);
     if (rc != TWB_OK)
       return rc;
-    if (crosses(dir, ga, g[j])) {
+    if (crosses(dir, ga, gj)) {
       tb = t;
-      gb = g[j];
+      gb = gj;
       if (side == -1)
         ga *= 0.5;
       side = -1;
     } else {
       ta = t;
-      ga = g[j];
+      ga = gj;
       if (side == 1)
         gb *= 0.5;
       side = 1;

@@ -20,12 +20,17 @@
  * stops with it). */
 typedef int (*twm_rk_fn)(double t, const double *y, double *f, double *g, void *user);
 
+/* Root function j alone at (t, y) into *gj, as fn would set g[j]: what
+ * locating one crossing asks for. Returns as fn. */
+typedef int (*twm_rk_root_fn)(double t, const double *y, int j, double *gj, void *user);
+
 typedef struct twm_rk_problem {
   int n;                        /* states, 1..TWM_RK_MAXN */
   int nroots;                   /* root functions, 0..TWM_RK_MAXROOTS */
   int dir[TWM_RK_MAXROOTS];     /* -1: a root where g falls through 0; 0: either way */
   twm_rk_fn fn;                 /* required */
-  void *user;                   /* passed to fn */
+  twm_rk_root_fn root;          /* optional: locating a crossing calls fn without it */
+  void *user;                   /* passed to fn and root */
   double rtol;                  /* 1, relative tolerance (> 0) */
   double atol[TWM_RK_MAXN];     /* absolute tolerance per state (> 0), its units */
   double hmax;                  /* largest step (> 0), s */

@@ -9,11 +9,31 @@
 
 #define RK_MAX_STEPS 100000 /* CVODE's limit for the same runs */
 
+static double root_of(const twm_tilt_solver *s, const twm_tilt_coeffs *k, const double *y, int j)
+{
+  if (j == ROOT_TIP)
+    return twm__tilt_lever(s->cfg, k, y[0]);
+  if (j == ROOT_TOUCH)
+    return twm__tilt_touch(s, k, y[0]);
+  return (y[1] - k->B) / k->J; /* ROOT_PEAK: phi_dot */
+}
+
 static void roots_of(const twm_tilt_solver *s, const twm_tilt_coeffs *k, const double *y, double *g)
 {
-  g[ROOT_TIP] = twm__tilt_lever(s->cfg, k, y[0]);
-  g[ROOT_TOUCH] = twm__tilt_touch(s, k, y[0]);
-  g[ROOT_PEAK] = (y[1] - k->B) / k->J; /* phi_dot */
+  for (int j = 0; j < NROOTS; j++)
+    g[j] = root_of(s, k, y, j);
+}
+
+/* One root alone (locating its crossing): the peak's and touchdown's need
+ * no rotation of the CoM. */
+static int tilt_root(double t, const double *y, int j, double *gj, void *user)
+{
+  twm_tilt_solver *s = user;
+  twm_tilt_coeffs k;
+  int rc = twm__tilt_coeffs_at(s, s->cfg, t, &k);
+  if (rc == TWB_OK)
+    *gj = root_of(s, &k, y, j);
+  return rc;
 }
 
 static int tilt_fn(double t, const double *y, double *f, double *g, void *user)
@@ -54,7 +74,7 @@ int twm__tilt_rk_run(twm_tilt_solver *s, twm__tilt_run *rs, double phi0, double 
   twm_tilt_result *o = rs->out;
   /* tip: lever falls through 0; touch: phi crosses phi_touch either way;
    * peak: phi_dot falls through 0. p_phi = J phi_dot: the same rate accuracy */
-  twm_rk_problem p = {.n = 2, .nroots = NROOTS, .dir = {-1, 0, -1}, .fn = tilt_fn, .user = s,
+  twm_rk_problem p = {.n = 2, .nroots = NROOTS, .dir = {-1, 0, -1}, .fn = tilt_fn, .root = tilt_root, .user = s,
                       .rtol = cfg->rtol, .atol = {cfg->atol, cfg->atol * J0}, .hmax = rs->horizon / 8.0,
                       .max_steps = RK_MAX_STEPS};
   double y0[2] = {phi0, p0}, t_stop = twm__tilt_next_break(rs, 0.0);

@@ -2,8 +2,9 @@
  * oscillator y'' = -w^2 y, whose solution is known: its steps and its
  * interpolant keep the tolerance, a root is located where cos(w t) crosses
  * zero and only in its direction, a step ends exactly at its stop (one
- * within rounding is reached without a step), and a bad problem or too few
- * steps are refused. */
+ * within rounding is reached without a step), a root function given alone
+ * locates the same crossings to the bit, and a bad problem or too few steps
+ * are refused. */
 #include <float.h>
 #include <math.h>
 #include <setjmp.h>
@@ -35,6 +36,16 @@ static int osc_fn(double t, const double *y, double *f, double *g, void *user)
     g[0] = y[0];
     g[1] = y[1];
   }
+  return 0;
+}
+
+/* Root j alone, as osc_fn sets it; counts its calls in *user (an int) and
+ * the calls that locating made of osc_fn for all roots at once. */
+static int osc_root(double t, const double *y, int j, double *gj, void *user)
+{
+  (void)t;
+  (*(int *)user)++;
+  *gj = y[j];
   return 0;
 }
 
@@ -101,6 +112,41 @@ static void roots_are_located_in_their_direction(void **state)
   assert_int_equal(seen, 1);
 }
 
+/* Root crossings and the steps after them, with the root function alone and
+ * without it. */
+static void run_roots(const twm_rk_problem *p, double t_end, double *t_root, int *nroot, long *steps)
+{
+  twm_rk r;
+  int fired[2];
+  const double y0[2] = {1.0, 0.0};
+  *nroot = 0;
+  assert_int_equal(twm_rk_start(&r, p, 0.0, y0), TWB_OK);
+  while (r.t < t_end) {
+    assert_int_equal(twm_rk_step(&r, t_end, fired), TWB_OK);
+    if ((fired[0] || fired[1]) && *nroot < 8)
+      t_root[(*nroot)++] = r.t;
+  }
+  *steps = r.steps;
+}
+
+static void one_root_alone_locates_the_same(void **state)
+{
+  (void)state;
+  int calls = 0, n_all, n_one;
+  double t_all[8], t_one[8];
+  long s_all, s_one;
+  twm_rk_problem p = problem(0);
+  run_roots(&p, 5.0, t_all, &n_all, &s_all);
+  p.root = osc_root;
+  p.user = &calls;
+  run_roots(&p, 5.0, t_one, &n_one, &s_one);
+  assert_int_equal(n_one, n_all);
+  assert_int_equal(n_all, 7); /* by 5 s: x falls through 0 3 times, v crosses it 4 times */
+  assert_memory_equal(t_one, t_all, sizeof(double) * (size_t)n_all);
+  assert_int_equal(s_one, s_all);
+  assert_true(calls > n_all); /* several iterations a root, each through it */
+}
+
 static void bad_problems_and_step_limits(void **state)
 {
   (void)state;
@@ -137,6 +183,7 @@ int main(void)
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(steps_and_interpolant_keep_the_tolerance),
       cmocka_unit_test(roots_are_located_in_their_direction),
+      cmocka_unit_test(one_root_alone_locates_the_same),
       cmocka_unit_test(bad_problems_and_step_limits),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
