@@ -238,7 +238,7 @@ static int support_force(const twm_support *s, const twm_margin_input *in, doubl
 static int margins_of(const twm_support *s, const twm_margin_input *in, int full, twm_margins *out)
 {
   double f_r[3];
-  if (!s || !in || !out) /* also here: -O3 across files warned of the loop reading a NULL s */
+  if (!s || !in || !out) /* here, not only in support_force: else GCC's link-time pass warns of a NULL s in the loop */
     return TWB_EINVAL;
   int rc = support_force(s, in, f_r);
   if (rc != TWB_OK)

@@ -353,8 +353,7 @@ static void on_estimates(dds_entity_t rd, void *arg)
   take_all(rd, x->own, arg, fleet_each);
 }
 
-/* The estimate listener's own samples, their trajectories allocated at
- * their largest; 0, or -1 out of memory (what was made, freed). */
+/* Frees the estimate listener's own samples (those made). */
 static void own_samples_free(fleet_rx *x)
 {
   for (int k = 0; k < RX_BATCH; k++)
@@ -362,11 +361,13 @@ static void own_samples_free(fleet_rx *x)
       tiltwin_TwinEstimate_free(x->own[k], DDS_FREE_ALL);
 }
 
+/* The estimate listener's own samples, their trajectories allocated at
+ * their largest; 0, or -1 out of memory (what was made, freed). */
 static int own_samples_make(fleet_rx *x)
 {
   for (int k = 0; k < RX_BATCH; k++) {
-    tiltwin_TwinEstimate *e = tiltwin_TwinEstimate__alloc();
-    if ((x->own[k] = e) == NULL || (e->trajectory._buffer = dds_sequence_tiltwin_TiltPoint_allocbuf(tiltwin_MAX_PRED)) == NULL) {
+    tiltwin_TwinEstimate *e = x->own[k] = tiltwin_TwinEstimate__alloc();
+    if (e == NULL || (e->trajectory._buffer = dds_sequence_tiltwin_TiltPoint_allocbuf(tiltwin_MAX_PRED)) == NULL) {
       own_samples_free(x);
       return -1;
     }

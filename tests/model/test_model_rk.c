@@ -39,8 +39,7 @@ static int osc_fn(double t, const double *y, double *f, double *g, void *user)
   return 0;
 }
 
-/* Root j alone, as osc_fn sets it; counts its calls in *user (an int) and
- * the calls that locating made of osc_fn for all roots at once. */
+/* Root j alone, as osc_fn sets it; counts its calls in *user (an int). */
 static int osc_root(double t, const double *y, int j, double *gj, void *user)
 {
   (void)t;
