@@ -452,7 +452,7 @@ static void print_counters(twin *t)
     active += w->snap_active;
     pthread_mutex_unlock(&w->lock);
   }
-  twt_counters_print(&sum, skipped, active, stderr);
+  twt_counters_print(&sum, skipped, active, 1, stderr);
 }
 
 /* Whether worker w's loop last came round (its monotonic time into *last)

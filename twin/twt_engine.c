@@ -552,10 +552,20 @@ void twt_counters_add(twt_counters *sum, const twt_counters *c)
   sum->ns_predict += c->ns_predict;
 }
 
-void twt_counters_print(const twt_counters *c, uint64_t skipped, size_t active, FILE *f)
+static double clock_s(clockid_t id)
 {
+  struct timespec ts;
+  return clock_gettime(id, &ts) == 0 ? (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec : NAN;
+}
+
+void twt_counters_print(const twt_counters *c, uint64_t skipped, size_t active, int stamped, FILE *f)
+{
+  double t_s = stamped ? clock_s(CLOCK_REALTIME) : NAN, cpu_s = stamped ? clock_s(CLOCK_PROCESS_CPUTIME_ID) : NAN;
+  fputc('{', f);
+  if (isfinite(t_s) && isfinite(cpu_s)) /* a clock that cannot be read leaves the line unstamped */
+    fprintf(f, "\"t_s\":%.6f,\"cpu_s\":%.3f,", t_s, cpu_s);
   fprintf(f,
-          "{\"samples\":%llu,\"estimates\":%llu,\"rejected\":%llu,\"skipped\":%llu,\"model_errors\":%llu,"
+          "\"samples\":%llu,\"estimates\":%llu,\"rejected\":%llu,\"skipped\":%llu,\"model_errors\":%llu,"
           "\"predictions\":%llu,\"reused\":%llu,\"rest_shortcuts\":%llu,\"vehicles\":%llu,\"active_vehicles\":%zu,"
           "\"evicted\":%llu,"
           "\"ns_validate\":%llu,\"ns_estimate\":%llu,\"ns_margins\":%llu,\"ns_predict\":%llu,\"rejected_by\":{",
@@ -578,5 +588,5 @@ void twt_counters_print(const twt_counters *c, uint64_t skipped, size_t active, 
 
 void twt_engine_print_counters(const twt_engine *e, FILE *f)
 {
-  twt_counters_print(&e->c, e->skipped, e->count, f);
+  twt_counters_print(&e->c, e->skipped, e->count, 0, f);
 }

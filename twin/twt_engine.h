@@ -116,8 +116,11 @@ size_t twt_engine_capacity(const twt_engine *e);
 void twt_counters_add(twt_counters *sum, const twt_counters *c);
 
 /* The line twt_engine_print_counters writes, for counters c, skipped
- * samples and active vehicles gathered by the caller. */
-void twt_counters_print(const twt_counters *c, uint64_t skipped, size_t active, FILE *f);
+ * samples and active vehicles gathered by the caller; stamped: first the
+ * time it is written, "t_s" (s since the epoch, CLOCK_REALTIME), and the
+ * CPU time the process has used by then, "cpu_s" (s), so that a benchmark
+ * can cut the lines to its window without a process of its own per line. */
+void twt_counters_print(const twt_counters *c, uint64_t skipped, size_t active, int stamped, FILE *f);
 
 /* The model's joints from a sensor state: angles and rates as measured,
  * with the leg swing accelerations leg_acc[4] and steering acceleration

@@ -94,18 +94,6 @@ trap 'stop_all; exit 130' INT TERM
 
 now_s() { date +%s.%N; }
 
-# Prefixes every line of stdin with the time it arrived (s since the epoch);
-# into each JSON object line it adds "cpu_s", the CPU time process PID
-# (the twin) had used by then, so its CPU per sample can be cut to a window.
-# usage: stamp PID
-stamp() {
-  while IFS= read -r line; do
-    case $line in
-      "{"*) printf '%s {"cpu_s":%s,%s\n' "$(date +%s.%N)" "$(cpu_of "$1")" "${line#?}" ;;
-      *) printf '%s %s\n' "$(date +%s.%N)" "$line" ;;
-    esac
-  done
-}
 
 # Busy and total jiffies of all cores (/proc/stat), "busy total".
 cpu_jiffies() {
@@ -184,30 +172,25 @@ ddsperf_sub() {
 
 # twin_start NAME ARGS: a tiltwin-twin (or twin_exe: tw_nulltwin), with the
 # loopback configuration of every process (its write batching is its own), whose
-# counters (every 0.5 s, time-stamped, to cut them to the window) go to
-# $base.NAME.txt; sets tp, sp.
+# counters go to $base.NAME.txt every 0.5 s, each line stamped by the twin
+# itself with its time and CPU time (t_s, cpu_s) to cut them to the window;
+# sets tp. Not stamped here: a date and an awk per line, two processes every
+# 0.5 s, took the twin's latency p99 at 250 vehicles from 0.14-0.20 ms to
+# 2.1-2.2 ms on this VM.
 twin_start() {
-  rm -f "$base.$1.fifo"
-  mkfifo "$base.$1.fifo" || exit 1
-  # (the twin's shell blocks opening the fifo until stamp opens it to read)
-  "${twin_exe:-$TWIN}" --domain "$DOMAIN" $DDS $2 --stats-every 0.5 2>"$base.$1.fifo" &
+  "${twin_exe:-$TWIN}" --domain "$DOMAIN" $DDS $2 --stats-every 0.5 2>"$base.$1.txt" &
   tp=$!
-  stamp "$tp" <"$base.$1.fifo" >"$base.$1.txt" &
-  sp=$!
-  PIDS="$PIDS $tp $sp"
+  PIDS="$PIDS $tp"
 }
 
-# twin_stop NAME: stops the twin tp (its stamp sp ends with its stderr).
+# twin_stop: stops the twin tp.
 twin_stop() {
   stop_pid "$tp"
-  wait "$sp" 2>/dev/null
-  PIDS=$(echo " $PIDS " | sed "s/ $sp / /")
-  rm -f "$base.$1.fifo"
 }
 
 # The twin's last counters line in $base.NAME.txt, or null.
 twin_counters() {
-  tw=$(grep '^[0-9.]* {' "$base.$1.txt" | tail -n 1 | cut -d' ' -f2-)
+  tw=$(grep '^{' "$base.$1.txt" | tail -n 1)
   echo "${tw:-null}"
 }
 
@@ -230,10 +213,10 @@ fleet_run() {
     shards2) twin_args="--shard 0/2" shards=2 ;;
   esac
   twin_start twin "$twin_args"
-  tp1=$tp sp1=$sp
+  tp1=$tp
   if [ "$shards" = 2 ]; then
     twin_start twin2 "--shard 1/2"
-    tp2=$tp sp2=$sp
+    tp2=$tp
   fi
   t0=$(now_s)
   j0=$(cpu_jiffies)
@@ -247,10 +230,10 @@ fleet_run() {
   fi
   wall=$(awk -v a="$t0" -v b="$(now_s)" 'BEGIN { print b - a }')
   busy=$(busy_cores "$j0" "$(cpu_jiffies)")
-  tp=$tp1 sp=$sp1 twin_stop twin
+  tp=$tp1 twin_stop
   tw=$(twin_counters twin) tw2=null stats="$base.twin.txt"
   if [ "$shards" = 2 ]; then
-    tp=$tp2 sp=$sp2 twin_stop twin2
+    tp=$tp2 twin_stop
     tw2=$(twin_counters twin2) stats="$stats $base.twin2.txt"
   fi
   lg=$(cat "$base.loadgen.json")

@@ -45,8 +45,9 @@ expect 60 1 "the second shard's twin skipped samples"
 "$REPORT" table "$R" | grep -q "^Largest fleet kept up in every run: 11 vehicles" ||
   { echo "FAIL: the table's largest fleet kept up is not 11:"; "$REPORT" table "$R" | grep "Largest"; fail=1; }
 # two shards' stats over the window [10, 20]: from the lines at 9.5 to those at 20.5
-printf '9.5 {"skipped":1,"samples":100,"estimates":90,"cpu_s":1.0}\n20.5 {"skipped":3,"samples":1100,"estimates":1090,"cpu_s":2.5}\n' >"$WORK/a.txt"
-printf '9.0 {"skipped":0,"samples":50,"estimates":50,"cpu_s":0.5}\n9.5 {"skipped":0,"samples":60,"estimates":60,"cpu_s":0.6}\n21.0 {"skipped":0,"samples":560,"estimates":560,"cpu_s":1.1}\n' >"$WORK/b.txt"
+# (each line stamped by the twin; the first one's banner is not a counters line)
+printf 'tiltwin-twin: every vehicle\n{"t_s":9.5,"cpu_s":1.0,"skipped":1,"samples":100,"estimates":90}\n{"t_s":20.5,"cpu_s":2.5,"skipped":3,"samples":1100,"estimates":1090}\n' >"$WORK/a.txt"
+printf '{"t_s":9.0,"cpu_s":0.5,"skipped":0,"samples":50,"estimates":50}\n{"t_s":9.5,"cpu_s":0.6,"skipped":0,"samples":60,"estimates":60}\n{"t_s":21.0,"cpu_s":1.1,"skipped":0,"samples":560,"estimates":560}\n' >"$WORK/b.txt"
 echo '{"window_start_s":10,"window_end_s":20}' >"$WORK/lg.json"
 got=$("$REPORT" window "$WORK/a.txt" "$WORK/b.txt" "$WORK/lg.json")
 want='{"skipped":2,"samples":1500,"estimates":1500,"cpu_s":2.00,"from_s":9.500,"to_s":21.000}'

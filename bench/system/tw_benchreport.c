@@ -7,12 +7,13 @@
  *   tw_benchreport check RESULTS.jsonl N [TWIN_CONFIG]
  *     (exit 0: every run of N, of that twin configuration, kept up; 1: not)
  *   tw_benchreport window TWIN_STATS... LOADGEN.json
- *     TWIN_STATS: lines "EPOCH_S {counters}" (tiltwin-twin --stats-every,
- *     time-stamped; one file per twin of a sharded fleet, added up); prints
- *     the counters' growth from the last line at or before the window's
- *     start to the first at or after its end, as JSON
+ *     TWIN_STATS: counters lines of tiltwin-twin --stats-every (or
+ *     tw_nulltwin's), each stamped with its "t_s" and the process's "cpu_s";
+ *     one file per twin of a sharded fleet, added up; prints the counters'
+ *     growth from the last line at or before the window's start to the
+ *     first at or after its end, as JSON
  *     ({"skipped":..,"samples":..,"estimates":..,["cpu_s":..,]"from_s":..,"to_s":..}:
- *     cpu_s when the lines carry the twin's CPU time, bench_system.sh adds it), or null.
+ *     cpu_s when the lines carry it), or null.
  * Exit 2 on a bad file or argument. */
 #include <errno.h>
 #include <math.h>
@@ -586,26 +587,25 @@ static void print_alerts(results *r, const double ping[2])
 
 /* ------------------------------------------------------------ window */
 
-/* The twin's counters of one time-stamped stats line. */
+/* The twin's counters of one stats line, stamped by the twin. */
 typedef struct stats_line {
   double t_s, skipped, samples, estimates, cpu_s; /* cpu_s: NAN when the line has none */
 } stats_line;
 
-/* Parses "EPOCH_S {json}"; 0, or -1 when the line is something else. */
+/* Parses a counters line with its "t_s"; 0, or -1 when the line is
+ * something else. */
 static int parse_stats(const char *line, stats_line *out)
 {
-  char *end;
-  double t = strtod(line, &end);
   cJSON *o;
-  if (end == line || *end != ' ' || (o = cJSON_Parse(end + 1)) == NULL)
+  if (line[0] != '{' || (o = cJSON_Parse(line)) == NULL)
     return -1;
-  out->t_s = t;
+  out->t_s = num(o, "t_s");
   out->skipped = num(o, "skipped");
   out->samples = num(o, "samples");
   out->estimates = num(o, "estimates");
   out->cpu_s = num(o, "cpu_s");
   cJSON_Delete(o);
-  return isfinite(out->skipped) && isfinite(out->samples) && isfinite(out->estimates) ? 0 : -1;
+  return isfinite(out->t_s) && isfinite(out->skipped) && isfinite(out->samples) && isfinite(out->estimates) ? 0 : -1;
 }
 
 /* Reads the window bounds from tw_loadgen's result file. */

@@ -285,7 +285,7 @@ static void handle_round(nulltwin *n)
 
 static void print_counters(const nulltwin *n)
 {
-  twt_counters_print(&n->c, n->skipped, n->active, stderr);
+  twt_counters_print(&n->c, n->skipped, n->active, 1, stderr);
 }
 
 /* Answers until signalled or the duration is over; counters every stats_every s. */
