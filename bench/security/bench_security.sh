@@ -79,8 +79,8 @@ fleet() {
     2>"$OUT/fleet-$1-$2.err")
   cpu=$(cpu_of "$twin")
   stop_pid "$twin"
-  samples=$(sed -n 's/^{"samples":\([0-9]*\),.*/\1/p' "$OUT/twin-$1-$2.err" | tail -n 1)
-  skipped=$(sed -n 's/^{"samples":.*"skipped":\([0-9]*\),.*/\1/p' "$OUT/twin-$1-$2.err" | tail -n 1)
+  samples=$(sed -n 's/^{.*"samples":\([0-9]*\),.*/\1/p' "$OUT/twin-$1-$2.err" | tail -n 1)
+  skipped=$(sed -n 's/^{.*"skipped":\([0-9]*\),.*/\1/p' "$OUT/twin-$1-$2.err" | tail -n 1)
   [ -n "$lg" ] || lg=null
   echo "{\"kind\":\"fleet\",\"mode\":\"$1\",\"run\":$2,\"twin_cpu_s\":$cpu,\"twin_samples\":${samples:-0},\"twin_skipped\":${skipped:-0},\"loadgen\":$lg}" >>"$RESULTS"
 }
