@@ -94,7 +94,6 @@ trap 'stop_all; exit 130' INT TERM
 
 now_s() { date +%s.%N; }
 
-
 # Busy and total jiffies of all cores (/proc/stat), "busy total".
 cpu_jiffies() {
   awk '/^cpu / { print $2 + $3 + $4 + $7 + $8 + $9, $2 + $3 + $4 + $5 + $6 + $7 + $8 + $9; exit }' /proc/stat
@@ -183,11 +182,6 @@ twin_start() {
   PIDS="$PIDS $tp"
 }
 
-# twin_stop: stops the twin tp.
-twin_stop() {
-  stop_pid "$tp"
-}
-
 # The twin's last counters line in $base.NAME.txt, or null.
 twin_counters() {
   tw=$(grep '^{' "$base.$1.txt" | tail -n 1)
@@ -230,10 +224,10 @@ fleet_run() {
   fi
   wall=$(awk -v a="$t0" -v b="$(now_s)" 'BEGIN { print b - a }')
   busy=$(busy_cores "$j0" "$(cpu_jiffies)")
-  tp=$tp1 twin_stop
+  stop_pid "$tp1"
   tw=$(twin_counters twin) tw2=null stats="$base.twin.txt"
   if [ "$shards" = 2 ]; then
-    tp=$tp2 twin_stop
+    stop_pid "$tp2"
     tw2=$(twin_counters twin2) stats="$stats $base.twin2.txt"
   fi
   lg=$(cat "$base.loadgen.json")
