@@ -26,13 +26,14 @@
 #      and one fsync'ed append alone where each alert log lives, the disk
 #      idle between appends as between alerts (tw_fsync_probe);
 #   4. ddsperf again; then the table of medians (tw_benchreport), with
-#      ddsperf's subscriber CPU per sample receiving 100 000 samples/s, run
-#      twice before the fleet runs and twice after them;
+#      ddsperf's subscriber CPU per sample receiving 100 000 samples/s one
+#      datagram each and as ddsperf packs them, each run twice before the
+#      fleet runs and twice after them;
 #   5. the twin's engine alone on the same load, without DDS (tw_engine_replay):
 #      the per-sample cost that bounds the fleet one core can serve;
 #   6. last line, issue 17's summary (tw_benchreport summary): "fleet:
 #      kept_up=N batched_kept_up=M twin_us_per_sample=X ... dds_us_per_sample=E
-#      ddsperf_sub_us=F".
+#      ddsperf_sub_us=F ddsperf_sub_batched_us=G".
 # usage: bench_system.sh BUILD_DIR [OUT_DIR]
 # Environment: TILTWIN_BENCH_RUNS (3), TILTWIN_BENCH_WINDOW (10 s),
 # TILTWIN_BENCH_FLEETS ("10 100 250 500 1000 2000 5000"), TILTWIN_BENCH_ALERT_RUNS (20),
@@ -133,40 +134,63 @@ ddsperf_ping() {
     "$f" >>"$RESULTS"
 }
 
+# UDP datagrams the kernel has delivered to every socket of the host
+# (/proc/net/snmp, Udp InDatagrams).
+udp_in() {
+  awk '$1 == "Udp:" { if (seen) print $2; seen = 1 }' /proc/net/snmp
+}
+
 # ddsperf's own subscriber, the reference of the twin's DDS path alone
 # (configs null*): a ddsperf publisher sends SUB_RATE samples/s of SUB_SIZE
-# bytes over SUB_KEYS keys, best effort, one datagram each (as tw_loadgen
-# without gateways), for SUB_S s in its own domain; ddsperf sub takes them
-# after a waitset wakes (as the twin). Its CPU time (/proc: every thread)
-# from 2 s after the start to 1 s before the end, over the samples its
-# one-second reports count in that stretch, and the publisher's over the
-# same samples (best effort: no acknowledgements, unlike the estimates);
-# one JSON line into RESULTS.
+# bytes over SUB_KEYS keys, best effort, for SUB_S s in its own domain;
+# ddsperf sub takes them after a waitset wakes (as the twin). PACKING
+# single: both with Cyclone's General/MaxMessageSize at 600 bytes, so each
+# sample travels in a datagram of its own, as tw_loadgen sends states
+# without gateways; ddsperf: as ddsperf packs them (it batches its writes
+# and flushes them after each millisecond's sleep, some 30 samples a
+# datagram at this rate), the gateways' case. Its CPU time (/proc: every
+# thread) from 2 s after the start to 1 s before the end, over the samples
+# its one-second reports count in that stretch, the publisher's over the
+# same samples (best effort: no acknowledgements, unlike the estimates),
+# and the datagrams received meanwhile (nothing else runs then); one JSON
+# line into RESULTS.
+# usage: ddsperf_sub PACKING
 ddsperf_sub() {
-  f="$OUT/ddsperf-sub.txt"
+  f="$OUT/ddsperf-sub-$1.txt" uri=$CYCLONEDDS_URI
+  [ "$1" = single ] && uri="$uri,<General><MaxMessageSize>600B</MaxMessageSize></General>"
   t_sub=$(now_s)
-  ddsperf -D $((SUB_S + 3)) -i $((DOMAIN + 2)) -u -n $SUB_KEYS sub waitset >"$f" 2>&1 &
+  CYCLONEDDS_URI=$uri ddsperf -D $((SUB_S + 3)) -i $((DOMAIN + 2)) -u -n $SUB_KEYS sub waitset >"$f" 2>&1 &
   dsub=$!
   PIDS="$PIDS $dsub"
   sleep 1 # discovery
-  ddsperf -D "$SUB_S" -i $((DOMAIN + 2)) -u -n $SUB_KEYS pub ${SUB_RATE}Hz size $SUB_SIZE >"$OUT/ddsperf-pub.txt" 2>&1 &
+  CYCLONEDDS_URI=$uri ddsperf -D "$SUB_S" -i $((DOMAIN + 2)) -u -n $SUB_KEYS pub ${SUB_RATE}Hz size $SUB_SIZE \
+    >"$OUT/ddsperf-pub-$1.txt" 2>&1 &
   dpub=$!
   PIDS="$PIDS $dpub"
   sleep 2
-  c0=$(cpu_of "$dsub") p0=$(cpu_of "$dpub") t0=$(now_s)
+  c0=$(cpu_of "$dsub") p0=$(cpu_of "$dpub") d0=$(udp_in) t0=$(now_s)
   sleep $((SUB_S - 3))
-  c1=$(cpu_of "$dsub") p1=$(cpu_of "$dpub") t1=$(now_s)
+  c1=$(cpu_of "$dsub") p1=$(cpu_of "$dpub") d1=$(udp_in) t1=$(now_s)
   wait "$dpub"
   PIDS=$(echo " $PIDS " | sed "s/ $dpub / /")
   stop_pid "$dsub"
   # reports "[pid] T  size S total N lost L delta D lost L rate ...": those
   # whose second lies inside [t0, t1] (T: s since the subscriber started)
   awk -v a="$t0" -v b="$t1" -v ts="$t_sub" -v c0="$c0" -v c1="$c1" -v p0="$p0" -v p1="$p1" -v rate="$SUB_RATE" -v size="$SUB_SIZE" \
-    -v keys="$SUB_KEYS" '$3 == "size" && $2 - 1 >= a - ts && $2 <= b - ts { n += $10; lost += $12; s++ }
-    END { if (s == 0 || n == 0) exit 1
-      cores = (c1 - c0) / (b - a); pcores = (p1 - p0) / (b - a); got = n / s
-      printf "{\"kind\":\"ddsperf_sub\",\"mode\":\"waitset\",\"size\":%d,\"keys\":%d,\"rate_asked_hz\":%d,\"rate_hz\":%.0f,\"lost\":%d,\"reports\":%d,\"sub_cores\":%.3f,\"us_per_sample\":%.2f,\"pub_cores\":%.3f,\"pub_us_per_sample\":%.2f}\n", size, keys, rate, got, lost, s, cores, 1e6 * cores / got, pcores, 1e6 * pcores / got }' \
+    -v keys="$SUB_KEYS" -v packing="$1" -v dg="$((d1 - d0))" '$3 == "size" && $2 - 1 >= a - ts && $2 <= b - ts { n += $10; lost += $12; s++ }
+    END { if (s == 0 || n == 0 || dg <= 0) exit 1
+      cores = (c1 - c0) / (b - a); pcores = (p1 - p0) / (b - a); got = n / s; dhz = dg / (b - a)
+      printf "{\"kind\":\"ddsperf_sub\",\"mode\":\"waitset\",\"packing\":\"%s\",\"size\":%d,\"keys\":%d,\"rate_asked_hz\":%d,\"rate_hz\":%.0f,\"datagrams_hz\":%.0f,\"samples_per_datagram\":%.2f,\"lost\":%d,\"reports\":%d,\"sub_cores\":%.3f,\"us_per_sample\":%.2f,\"pub_cores\":%.3f,\"pub_us_per_sample\":%.2f}\n", packing, size, keys, rate, got, dhz, got / dhz, lost, s, cores, 1e6 * cores / got, pcores, 1e6 * pcores / got }' \
     "$f" >>"$RESULTS" || echo "bench_system: ddsperf sub reported nothing in its window (see $f)" >&2
+}
+
+# ddsperf_sub with each packing, twice (WHEN: words for the progress line).
+# usage: ddsperf_subs WHEN
+ddsperf_subs() {
+  for packing in single ddsperf single ddsperf; do
+    echo "bench_system: ddsperf subscriber$1, $SUB_RATE samples/s, packing $packing" >&2
+    ddsperf_sub $packing
+  done
 }
 
 # twin_start NAME ARGS: a tiltwin-twin (or twin_exe: tw_nulltwin), with the
@@ -292,9 +316,7 @@ case "$ONLY: $TWIN_CONFIGS " in
   *) SUB=yes ;;
 esac
 if [ "$SUB" = yes ]; then
-  echo "bench_system: ddsperf subscriber, $SUB_RATE samples/s, twice" >&2
-  ddsperf_sub
-  ddsperf_sub
+  ddsperf_subs ""
 fi
 for config in $TWIN_CONFIGS; do
   for n in $FLEETS; do
@@ -310,9 +332,7 @@ for config in $TWIN_CONFIGS; do
   done
 done
 if [ "$SUB" = yes ]; then
-  echo "bench_system: ddsperf subscriber again, twice" >&2
-  ddsperf_sub
-  ddsperf_sub
+  ddsperf_subs " again"
 fi
 if [ "$ONLY" = fleet ]; then
   printf '{"kind":"machine","load_end":"%s"}\n' "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"

@@ -81,18 +81,26 @@ for c in default unbatched threads2 gateway shards2 null; do
   run 10 1000 0 1.0 0 0 | sed "s/\"twin_config\":\"default\"/\"twin_config\":\"$c\"/"
   run 1000 100000 0 1.0 0 0 | sed "s/\"twin_config\":\"default\"/\"twin_config\":\"$c\"/"
 done | sed '/"twin_config":"null"/s/"cpu_s":0.5,/"cpu_s":0.2,/' >"$WORK/null.jsonl"
-for us in 4.90 1.30 3.10; do # three ddsperf subscriber runs: their median and range
-  printf '{"kind":"ddsperf_sub","mode":"waitset","size":352,"keys":1000,"rate_asked_hz":100000,"rate_hz":99990,"lost":0,"reports":5,"sub_cores":0.49,"us_per_sample":%s,"pub_cores":0.2,"pub_us_per_sample":2.00}\n' "$us"
-done >>"$WORK/null.jsonl"
+sub() { # sub PACKING US PER_DATAGRAM: one ddsperf subscriber run
+  printf '{"kind":"ddsperf_sub","mode":"waitset","packing":"%s","size":352,"keys":1000,"rate_asked_hz":100000,"rate_hz":99990,"datagrams_hz":%s,"samples_per_datagram":%s,"lost":0,"reports":5,"sub_cores":0.49,"us_per_sample":%s,"pub_cores":0.2,"pub_us_per_sample":2.00}\n' \
+    "$1" "$(awk -v p="$3" 'BEGIN { print 99990 / p }')" "$3" "$2"
+}
+{ # three runs of each packing: each packing's median and range
+  sub single 4.90 1.00; sub single 1.30 1.00; sub ddsperf 1.50 30.00; sub single 3.10 1.00; sub ddsperf 1.70 32.00
+  sub ddsperf 1.60 31.00
+} >>"$WORK/null.jsonl"
 "$REPORT" table "$WORK/null.jsonl" >"$WORK/null.txt"
 for want in "tiltwin-twin with DDS configuration: shards2" "tw_nulltwin (the twin's DDS path, no engine) with DDS configuration: null" \
   "null against default at 10 vehicles: 20.00 against 50.00 us per sample: the twin adds 30.00 us" \
-  "received of 100000 sent, 0 lost (medians): 3.10 (1.30 .. 4.90) us CPU per sample" \
+  "352-byte samples, one datagram each (MaxMessageSize 600 B)), 3 runs:" \
+  "received of 100000 sent, 1.0 per datagram, 0 lost (medians): 3.10 (1.30 .. 4.90) us CPU per" \
+  "352-byte samples, as ddsperf packs them (its writes batched)), 3 runs:" \
+  "received of 100000 sent, 31.0 per datagram, 0 lost (medians): 1.60 (1.50 .. 1.70) us CPU per" \
   "its publisher: 2.00 (2.00 .. 2.00) us per sample"; do
   tr -s ' ' <"$WORK/null.txt" | grep -qF "$want" && echo "ok: table says '$want'" || { echo "FAIL: the table lacks '$want'"; fail=1; }
 done
 # issue 17's summary line: the null twin at 1000 vehicles (0.2 s of CPU for 10^6 samples), ddsperf's subscriber
-"$REPORT" summary "$WORK/null.jsonl" 7.5 | grep -q " dds_us_per_sample=0.20 ddsperf_sub_us=3.10\$" &&
+"$REPORT" summary "$WORK/null.jsonl" 7.5 | grep -q " dds_us_per_sample=0.20 ddsperf_sub_us=3.10 ddsperf_sub_batched_us=1.60\$" &&
   echo "ok: summary with the DDS path alone" || { echo "FAIL: summary:"; "$REPORT" summary "$WORK/null.jsonl" 7.5; fail=1; }
 goal 700 "goal NOT met" 1090.0 # 1141 > 360 + 700 + 30
 goal 800 "goal met" 1190.0     # 1141 <= 360 + 800 + 30

@@ -70,6 +70,16 @@ typedef struct fleet_run {
   int ok;       /* the loadgen finished and the twin printed its counters */
 } fleet_run;
 
+/* ddsperf's subscriber runs of one packing: per run us of its CPU per
+ * sample, of its publisher's, samples/s received, lost, samples per
+ * datagram; the runs' samples/s asked and bytes each. */
+enum { SUB_SINGLE, SUB_DDSPERF, NSUB };
+typedef struct sub_group {
+  double us[MAX_RUNS], pub_us[MAX_RUNS], rate[MAX_RUNS], lost[MAX_RUNS], per_dgram[MAX_RUNS];
+  size_t n;
+  double asked, size;
+} sub_group;
+
 typedef struct results {
   fleet_run fleet[MAX_RUNS];
   size_t nfleet;
@@ -84,12 +94,9 @@ typedef struct results {
   alert_group alert[MAX_GROUPS];
   size_t nalert_groups;
   double window_s;                    /* s, the fleet runs' measured window */
-  /* ddsperf's subscriber alone (bench_system.sh ddsperf_sub), one per run:
-   * us of its CPU per sample, of its publisher's, samples/s received, lost;
-   * and the runs' samples/s asked and bytes each */
-  double sub_us[MAX_RUNS], pub_us[MAX_RUNS], sub_rate[MAX_RUNS], sub_lost[MAX_RUNS];
-  size_t nsub;
-  double sub_asked, sub_size;
+  /* ddsperf's subscriber alone (bench_system.sh ddsperf_sub), one group
+   * per packing (SUB_SINGLE, SUB_DDSPERF) */
+  sub_group sub[NSUB];
   char load_start[64], load_end[64];  /* /proc/loadavg before and after */
 } results;
 
@@ -238,18 +245,23 @@ static void take_ping(results *r, const cJSON *o)
     r->nping[m]++;
 }
 
+/* A run without "packing" is ddsperf's own (bench_system.sh before it
+ * measured one datagram per sample). */
 static void take_sub(results *r, const cJSON *o)
 {
-  size_t i = r->nsub;
+  const cJSON *p = cJSON_GetObjectItemCaseSensitive(o, "packing");
+  sub_group *g = &r->sub[cJSON_IsString(p) && strcmp(p->valuestring, "single") == 0 ? SUB_SINGLE : SUB_DDSPERF];
+  size_t i = g->n;
   if (i == MAX_RUNS || !isfinite(num(o, "us_per_sample")))
     return;
-  r->sub_us[i] = num(o, "us_per_sample");
-  r->pub_us[i] = num(o, "pub_us_per_sample");
-  r->sub_rate[i] = num(o, "rate_hz");
-  r->sub_lost[i] = num(o, "lost");
-  r->sub_asked = num(o, "rate_asked_hz");
-  r->sub_size = num(o, "size");
-  r->nsub++;
+  g->us[i] = num(o, "us_per_sample");
+  g->pub_us[i] = num(o, "pub_us_per_sample");
+  g->rate[i] = num(o, "rate_hz");
+  g->lost[i] = num(o, "lost");
+  g->per_dgram[i] = num(o, "samples_per_datagram");
+  g->asked = num(o, "rate_asked_hz");
+  g->size = num(o, "size");
+  g->n++;
 }
 
 static void copy_string(const cJSON *o, const char *key, char *dst, size_t n)
@@ -478,31 +490,42 @@ static void spread(const double *v, size_t n, char *out, size_t len)
     snprintf(out, len, "%.2f (%.2f .. %.2f)", lg_quantile(c, m, 0.5), lg_quantile(c, m, 0.0), lg_quantile(c, m, 1.0));
 }
 
-/* ddsperf's subscriber runs: medians over them, with their range. */
-static void print_sub(const results *r)
+/* Median of the n values v (NaN when none), v left as it is. */
+static double median(const double *v, size_t n)
 {
+  double c[MAX_RUNS];
+  memcpy(c, v, n * sizeof *c);
+  return n > 0 ? lg_quantile(c, n, 0.5) : NAN;
+}
+
+/* ddsperf's subscriber runs of one packing: medians over them, with their range. */
+static void print_sub(const sub_group *g, int packing)
+{
+  static const char *const how[NSUB] = {"one datagram each (MaxMessageSize 600 B)",
+                                        "as ddsperf packs them (its writes batched)"};
   char sub[64], pub[64];
-  double rate[MAX_RUNS], lost[MAX_RUNS];
-  memcpy(rate, r->sub_rate, r->nsub * sizeof *rate);
-  memcpy(lost, r->sub_lost, r->nsub * sizeof *lost);
-  spread(r->sub_us, r->nsub, sub, sizeof sub);
-  spread(r->pub_us, r->nsub, pub, sizeof pub);
-  printf("  ddsperf subscriber (waitset, best effort, %.0f-byte samples, one datagram each), %zu runs:\n"
-         "  %.0f samples/s received of %.0f sent, %.0f lost (medians): %s us CPU per sample\n"
-         "  (receiving and taking only, no writes); its publisher: %s us per sample\n",
-         r->sub_size, r->nsub, lg_quantile(rate, r->nsub, 0.5), r->sub_asked, lg_quantile(lost, r->nsub, 0.5), sub, pub);
+  if (g->n == 0)
+    return;
+  spread(g->us, g->n, sub, sizeof sub);
+  spread(g->pub_us, g->n, pub, sizeof pub);
+  printf("  ddsperf subscriber (waitset, best effort, %.0f-byte samples, %s), %zu runs:\n"
+         "  %.0f samples/s received of %.0f sent, %.1f per datagram, %.0f lost (medians): %s us CPU per\n"
+         "  sample (receiving and taking only, no writes); its publisher: %s us per sample\n",
+         g->size, how[packing], g->n, median(g->rate, g->n), g->asked, median(g->per_dgram, g->n),
+         median(g->lost, g->n), sub, pub);
 }
 
 static void print_null(const results *r)
 {
-  if (find_series(r, "null") < 0 && find_series(r, "nullgateway") < 0 && r->nsub == 0)
+  if (find_series(r, "null") < 0 && find_series(r, "nullgateway") < 0 && r->sub[SUB_SINGLE].n == 0 &&
+      r->sub[SUB_DDSPERF].n == 0)
     return;
   printf("The twin's DDS path alone (tw_nulltwin: the twin's readers, take loop and estimate writer,\n"
          "no engine; medians of the window's CPU per sample):\n");
   print_null_pair(r, "null", "default");
   print_null_pair(r, "nullgateway", "gateway");
-  if (r->nsub > 0)
-    print_sub(r);
+  for (int k = 0; k < NSUB; k++)
+    print_sub(&r->sub[k], k);
   printf("\n");
 }
 
@@ -711,19 +734,18 @@ static double best_kept(results *r, const char *label)
  * tw_engine_replay), the state-to-estimate latency at 250 vehicles,
  * ddsperf's round trip in the same run (listener, as fast as it goes), the
  * twin's DDS path alone at 1000 vehicles (series "null", tw_nulltwin; nan
- * when not run) and ddsperf's subscriber CPU per sample (median of its runs). */
+ * when not run) and ddsperf's subscriber CPU per sample (median of its
+ * runs) one datagram per sample and batched as ddsperf batches. */
 static void print_summary(results *r, double engine_us)
 {
   int s = series_of(r, "default"), sn = find_series(r, "null");
-  double sub[MAX_RUNS];
-  memcpy(sub, r->sub_us, r->nsub * sizeof *sub);
   printf("fleet: kept_up=%.0f batched_kept_up=%.0f twin_us_per_sample=%.2f engine_us_per_sample=%.2f "
          "est_p50_us=%.1f est_p99_us=%.1f ddsperf_p50_us=%.1f ddsperf_p99_us=%.1f dds_us_per_sample=%.2f "
-         "ddsperf_sub_us=%.2f\n",
+         "ddsperf_sub_us=%.2f ddsperf_sub_batched_us=%.2f\n",
          best_kept(r, "default"), best_kept(r, "gateway"), median_of(r, s, 1000, g_usw), engine_us,
          median_of(r, s, 250, g_med), median_of(r, s, 250, g_p99), r->nping[0] ? ping_stat(r, 0, 0) : NAN,
          r->nping[0] ? ping_stat(r, 0, 1) : NAN, sn < 0 ? NAN : median_of(r, sn, 1000, g_usw),
-         r->nsub > 0 ? lg_quantile(sub, r->nsub, 0.5) : NAN);
+         median(r->sub[SUB_SINGLE].us, r->sub[SUB_SINGLE].n), median(r->sub[SUB_DDSPERF].us, r->sub[SUB_DDSPERF].n));
 }
 
 static void usage(FILE *f)
