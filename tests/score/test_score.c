@@ -97,7 +97,10 @@ static void test_slope_tips(void **state)
 /* The tilt table tips the machine over slowly: issue 12's bar for a tip-over
  * that becomes inevitable late is TIP_IMMINENT at least 1.0 s before the
  * CoM crosses the axis (1.19 s today), and the crossing and the moment of no
- * return come together at the end of the roll-over, not at the tipover angle. */
+ * return come together at the end of the roll-over, not at the tipover angle.
+ * The static margin is scored while the roll is below TWP_TRUTH_ROLL_MAX:
+ * past it the lifted wheels' ground points lie beyond the loaded edge and
+ * the truth's footprint margin flips sign (errors of 2.27 m when scored). */
 static void test_tilt_table_lead(void **state)
 {
   (void)state;
@@ -109,6 +112,8 @@ static void test_tilt_table_lead(void **state)
   assert_true(v->cross_t > 30.0 && v->cross_t < v->tip_t - 1.0);
   assert_true(v->inevitable_t <= v->cross_t + 0.05 && v->inevitable_t > v->cross_t - 1.0);
   assert_true(tws_lead(v) >= 1.0 && tws_lead(v) < 10.0);
+  assert_true(v->margin_n > v->compared * 9 / 10 && v->margin_n < v->compared);
+  assert_true(v->margin_max < 0.5);
   tws_result_free(&r);
 }
 

@@ -28,7 +28,8 @@ static void usage(FILE *f)
         "when it became inevitable (the true dynamic energy margin stayed negative from then),\n"
         "the lead of TIP_IMMINENT before the crossing and its predicted against the true time to tip;\n"
         "the share of samples with the same loaded wheels as the truth; the static margin\n"
-        "error (rms, max). --json: one JSON object per vehicle and line.\n",
+        "error (rms, max) while the roll is below 45 deg. --json: one JSON object per vehicle\n"
+        "and line.\n",
         f);
 }
 

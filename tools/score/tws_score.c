@@ -109,7 +109,10 @@ static int fail(ctx *c, int rc, const char *what, uint32_t id)
   return rc;
 }
 
-/* The estimate against the truth of the same sample. */
+/* The estimate against the truth of the same sample: the loaded wheels on
+ * every sample, the static margin while the roll is below
+ * TWP_TRUTH_ROLL_MAX (beyond it the truth's footprint margin has no meaning,
+ * as for the margin stretches of follow_truth). */
 static void compare(tws_vehicle *s, const tiltwin_TwinEstimate *e, const tiltwin_PlantTruth *tr)
 {
   int same = 1;
@@ -117,7 +120,7 @@ static void compare(tws_vehicle *s, const tiltwin_TwinEstimate *e, const tiltwin
     same &= e->in_contact[k] == tr->in_contact[k];
   s->compared++;
   s->same_loaded += (uint64_t)same;
-  if (isfinite(e->static_margin) && isfinite(tr->static_margin)) {
+  if (isfinite(e->static_margin) && isfinite(tr->static_margin) && fabs(tr->tilt_angle) < TWP_TRUTH_ROLL_MAX) {
     double d = e->static_margin - tr->static_margin;
     s->margin_n++;
     s->margin_sumsq += d * d;
