@@ -78,6 +78,8 @@ typedef struct twmon_stats {
   uint64_t estimates;                      /* accepted TwinEstimate samples */
   uint64_t estimates_rejected[TW_VAL_COUNT]; /* rejected, by tw_validate_estimate result */
   uint64_t estimates_after_leave;          /* estimates of a vehicle that had left the fleet: ignored */
+  uint64_t twin_handovers;                 /* a vehicle's estimates from another writer than its last ones
+                                              (a standby taking over, a primary taking back, a twin restarted) */
   uint64_t evicted;                        /* vehicles forgotten after evict_after of silence */
   uint64_t truths;                         /* PlantTruth samples (validation mode) */
   uint64_t raised[TWMON_NKINDS];           /* alerts raised, by kind */
@@ -150,7 +152,8 @@ void twmon_on_truth(twmon *m, const tiltwin_PlantTruth *t);
 void twmon_source_lost(twmon *m, uint32_t vehicle_id, twmon_source src, int64_t now_ns);
 
 /* The writer (an opaque id: the DDS publication handle) of the vehicle's last
- * accepted sample from src, so a lost writer can be traced to its vehicles. */
+ * accepted sample from src, so a lost writer can be traced to its vehicles;
+ * an estimate from another writer than the vehicle's last counts a handover. */
 void twmon_note_writer(twmon *m, uint32_t vehicle_id, twmon_source src, uint64_t writer);
 
 /* Writer `writer` of src lost its liveliness: every vehicle whose last sample

@@ -119,6 +119,9 @@ static void totals(const twmon_web_snap *w, twh_buf *b)
           st->estimates_after_leave);
   counter(b, "tiltwin_monitor_plant_restarts_total", "Plant restarts seen (seq back to 1, time going back).",
           st->plant_restarts);
+  counter(b, "tiltwin_monitor_twin_handovers_total",
+          "Vehicles whose estimates came from another twin writer than before (standby or primary taking over).",
+          st->twin_handovers);
   counter(b, "tiltwin_monitor_vehicles_evicted_total", "Vehicles forgotten after a silence.", st->evicted);
   counter(b, "tiltwin_monitor_ground_impacts_total", "Ground impacts seen: the tilt residual restarted.",
           st->impacts);

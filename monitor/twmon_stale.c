@@ -47,8 +47,10 @@ void twmon_source_lost(twmon *m, uint32_t vehicle_id, twmon_source src, int64_t 
 void twmon_note_writer(twmon *m, uint32_t vehicle_id, twmon_source src, uint64_t writer)
 {
   twmon_vehicle *v = twmon__lookup(m, vehicle_id);
-  if (v != NULL)
-    v->writer[src] = writer;
+  if (v == NULL)
+    return;
+  m->st.twin_handovers += src == TWMON_SRC_TWIN && v->writer[src] != 0 && v->writer[src] != writer;
+  v->writer[src] = writer;
 }
 
 void twmon_writer_lost(twmon *m, twmon_source src, uint64_t writer, int64_t now_ns)

@@ -201,6 +201,31 @@ static void stale_by_lost_writer(void **state)
   twmon_destroy(m);
 }
 
+/* A vehicle's estimates from another writer than its last ones count one
+ * handover each time (the standby takes over, the primary takes back); its
+ * first writer and the plant's writers count none. */
+static void handovers_counted(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  static const uint64_t writers[] = {21, 21, 22, 22, 21, 21};
+  for (uint32_t vid = 1; vid <= 2; vid++) {
+    tiltwin_ChassisState st = state_at(vid, 1, 10 * MS, 0.0);
+    twmon_on_state(m, &st, 0, NULL, NULL, 0);
+    twmon_note_writer(m, vid, TWMON_SRC_PLANT, vid);
+  }
+  for (size_t i = 0; i < sizeof writers / sizeof writers[0]; i++)
+    twmon_note_writer(m, 1, TWMON_SRC_TWIN, writers[i]); /* vehicle 1: away and back */
+  twmon_note_writer(m, 2, TWMON_SRC_TWIN, 22);           /* vehicle 2: one writer all along */
+  twmon_note_writer(m, 2, TWMON_SRC_TWIN, 22);
+  twmon_note_writer(m, 2, TWMON_SRC_PLANT, 7);           /* a new plant writer: no twin handover */
+  twmon_note_writer(m, 9, TWMON_SRC_TWIN, 23);           /* an unknown vehicle: nothing */
+  assert_int_equal(twmon_get_stats(m)->twin_handovers, 2);
+  twmon_destroy(m);
+}
+
 /* ------------------------------------------------------------ recording */
 
 /* A refused record is retried: the alert is raised once, ids have no gaps. */
@@ -542,7 +567,7 @@ int main(void)
     cmocka_unit_test(noisy_margin_one_alert),
     cmocka_unit_test(force_angle_warning),     cmocka_unit_test(tip_imminent),
     cmocka_unit_test(stale_raise_and_clear),   cmocka_unit_test(stale_twin_from_status),
-    cmocka_unit_test(stale_by_lost_writer),
+    cmocka_unit_test(stale_by_lost_writer),    cmocka_unit_test(handovers_counted),
     cmocka_unit_test(emit_failure_retried),    cmocka_unit_test(restore_continues),
     cmocka_unit_test(garbage_rejected_and_counted), cmocka_unit_test(time_checks_and_recovery),
     cmocka_unit_test(left_vehicle_raises_nothing), cmocka_unit_test(silent_vehicles_evicted),

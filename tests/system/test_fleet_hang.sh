@@ -10,7 +10,8 @@
 # and from worker 0 again after it resumes; 1 and 3 from worker 1 alone all
 # along. Every STALE_TWIN raised (the monitor's, at the lease that hands 2
 # and 4 over) clears; none for 1 and 3; estimates delivered twice for one
-# state at most one per vehicle and take-back. The primary says once that
+# state at most one per vehicle and take-back; the monitor's /metrics counts
+# the 4 handovers (2 and 4, away and back). The primary says once that
 # worker 0 hangs and once that it runs again, and systemd's watchdog (a
 # notify_listen socket) gets no ping while the worker hangs and gets them
 # again after. No twin takes its own writers for another's; a second primary
@@ -36,7 +37,7 @@ for bad in "1 1" "1 1 forever" "$$ 0 1" "$$ 1 1"; do
 done
 
 sys_start rec "$SYS_REC" $DDS --out "$REC"
-sys_start mon "$SYS_MON" $DDS --json --no-view --log "$WORK/alerts.jsonl"
+sys_start mon "$SYS_MON" $DDS --json --no-view --log "$WORK/alerts.jsonl" --http 127.0.0.1:0
 MON_PID=$PROC_LAST
 sys_start notify "$LISTEN" "$WORK/notify.sock" 60
 wait_until 5 grep -q listening "$WORK/notify.out" || fail "notify_listen did not start"
@@ -56,9 +57,10 @@ wait_until 8 got_est 2 || fail "no estimates for vehicle 2"
 sleep 1
 
 pings() { grep -c " WATCHDOG=1" "$WORK/notify.out"; }
-# the primary's /metrics: gauge NAME's value
 http_url P_URL "$WORK/p.err"
-gauge() { curl -s --max-time 2 "$P_URL/metrics" | sed -n "s/^$1 \([0-9]*\)\$/\1/p"; }
+http_url M_URL "$WORK/mon.err"
+# gauge NAME [URL]: metric NAME's value on the primary's /metrics (or URL's)
+gauge() { curl -s --max-time 2 "${2:-$P_URL}/metrics" | sed -n "s/^$1 \([0-9]*\)\$/\1/p"; }
 not_hung() { [ "$(gauge tiltwin_twin_workers_hung)" = 0 ]; }
 workers=$(gauge tiltwin_twin_workers) hung_before=$(gauge tiltwin_twin_workers_hung)
 tid=$(grep -lx "tw-worker0" /proc/"$P"/task/*/comm | cut -d/ -f5)
@@ -86,6 +88,7 @@ resumed() { [ "$(pings)" -gt "$n2" ]; }
 wait_until 2 resumed || fail "no watchdog ping within 2 s after worker 0 resumed"
 wait_until 2 not_hung || fail "/metrics still says $(gauge tiltwin_twin_workers_hung) worker(s) hung 2 s after worker 0 resumed"
 proc_wait "$PLANT" 20 || fail "plant failed (status $?)"
+handovers=$(gauge tiltwin_monitor_twin_handovers_total "$M_URL")
 # a configuration error: a second primary, with two workers too (in its
 # warm-up all along: it is there to be reported, not to win vehicles by GUID);
 # each of the two reports the other once, whatever its number of writers
@@ -108,6 +111,9 @@ echo "/metrics: $workers workers, $hung_before hung before the stop, $hung_durin
 [ "$workers" = 2 ] && [ "$hung_before" = 0 ] && [ "$hung_during" = 1 ] ||
   { echo "FAIL: /metrics said $workers workers, $hung_before then $hung_during hung (2, 0 then 1 expected)"; fail=1; }
 ! grep -q "shard configuration error" "$WORK/s.err" || { echo "FAIL: the standby reported a configuration error"; fail=1; }
+# vehicles 2 and 4 to the standby and back (P0 S0 P0 below), 1 and 3 never
+echo "the monitor's /metrics: $handovers handovers from one twin writer to another"
+[ "$handovers" = 4 ] || { echo "FAIL: the monitor counted '$handovers' handovers, not 4"; fail=1; }
 for f in p dup; do
   n=$(grep -c "shard configuration error" "$WORK/$f.err")
   echo "$f: $n shard configuration error(s) reported"
