@@ -11,9 +11,9 @@
 # sides), from the restarted primary after its warm-up, from the standby
 # during a SIGSTOP of it, from it again after SIGCONT, and from the standby
 # once more when it is stopped for good (SIGTERM: it unregisters, the
-# standby follows at once). The monitor's STALE_TWIN for 2 and 4 (raised at
-# the lease that hands them over) clears with the standby's first estimate;
-# none for 1 and 3. A second primary for shard 0 is reported by the twins,
+# standby follows at once), which the monitor counts as 10 handovers. The
+# monitor's STALE_TWIN for 2 and 4 (raised at the lease that hands them
+# over) clears with the standby's first estimate; none for 1 and 3. A second primary for shard 0 is reported by the twins,
 # and the standby reports the vehicles left without a primary when shard 0's
 # primary has gone. Needs root (skips 77 otherwise);
 # every namespace is deleted and every process stopped on every exit path.
@@ -134,6 +134,10 @@ for v in 2 4; do
   fleet_check_takeovers $v "$w" S0 2 || fail=1
   fleet_check_stale_cleared "$REC" $v || fail=1
 done
+# the monitor's summary: 2 and 4 handed from twin to twin 5 times each
+handed=$(sed -n 's/.* \([0-9]*\) handed to another twin.*/\1/p' "$WORK/mon.err")
+echo "the monitor counted $handed handovers"
+[ "$handed" = 10 ] || { echo "FAIL: the monitor counted '$handed' handovers, not 10"; fail=1; }
 dups=$(fleet_doubled "$REC")
 # A take-back can deliver one state's estimate from both twins (the
 # standby's came first, the primary's wins by strength; docs/twin.md): at
