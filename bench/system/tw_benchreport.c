@@ -245,8 +245,8 @@ static void take_ping(results *r, const cJSON *o)
     r->nping[m]++;
 }
 
-/* A run without "packing" is ddsperf's own (bench_system.sh before it
- * measured one datagram per sample). */
+/* A run without "packing" (results of a bench_system.sh that did not yet
+ * measure one datagram per sample) is ddsperf's own packing. */
 static void take_sub(results *r, const cJSON *o)
 {
   const cJSON *p = cJSON_GetObjectItemCaseSensitive(o, "packing");

@@ -65,7 +65,8 @@ check "partition healed at (s)" "$off" 7.0 7.5
 check "STALE_PLANT raise_t - in force (s)" "$(echo "$(get "$csv" 0 stale_plant_raise_s) - $on" | bc)" -0.1 0.015
 # A clear's time is its state's data time, and "healed" is read after nft
 # has committed and exited: the first state through may have been stamped a
-# few ms before that (seen: -1.8 ms under ASan), never a sample period (10 ms).
+# few ms before that (seen: -1.8 ms under ASan), less than the 10 ms period
+# within which the plant sends each state.
 check "STALE_PLANT cleared - healed (s)" "$(echo "$(get "$csv" 0 stale_plant_clear_s) - $off" | bc)" -0.01 0.3
 check "STALE_TWIN cleared - healed (s)" "$(echo "$(get "$csv" 0 stale_twin_clear_s) - $off" | bc)" -0.01 0.3
 is "STALE alerts never cleared" "$(get "$csv" 0 stale_plant_open) $(get "$csv" 0 stale_twin_open)" "0 0"
