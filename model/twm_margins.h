@@ -5,7 +5,15 @@
 #ifndef TWM_MARGINS_H
 #define TWM_MARGINS_H
 
+#include "twb_math.h"
 #include "twm_support.h"
+
+/* Beyond this roll (rad, the front frame's from the ground plane) the lifted
+ * wheels' ground points pass the loaded edge and a footprint's margins lose
+ * their meaning; who follows or compares them stops there. A machine that
+ * tips has crossed its axis long before (the shipped chassis' static tip
+ * angles are below 40 deg). */
+#define TWM_FOOTPRINT_ROLL_MAX (45.0 * TWB_RAD_PER_DEG)
 
 /* What the margins need besides the polygon. Start from
  * twm_margin_input_default() and fill in what you know. */

@@ -1,10 +1,13 @@
 /* twmon_truth: the validation mode: the twin's estimate against the plant's
- * truth of the same seq (axis angle and distance, static margin error). */
+ * truth of the same seq (axis angle and distance, static margin error),
+ * while the truth's roll is below TWM_FOOTPRINT_ROLL_MAX. */
 #include "twmon_core.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "twb_math.h"
+#include "twm_margins.h"
 #include "twmon_internal.h"
 #include "twmon_tilt.h"
 
@@ -62,7 +65,7 @@ void twmon_on_truth(twmon *m, const tiltwin_PlantTruth *t)
     return; /* it left (its last truths may follow its dispose), or out of memory */
   m->st.truths++;
   twmon_truth_summary *s = &v->truth;
-  s->valid = isfinite(t->static_margin);
+  s->valid = isfinite(t->static_margin) && fabs(t->tilt_angle) < TWM_FOOTPRINT_ROLL_MAX;
   s->seq = t->seq;
   memcpy(s->axis_point, t->axis_point, sizeof s->axis_point);
   memcpy(s->axis_dir, t->axis_dir, sizeof s->axis_dir);

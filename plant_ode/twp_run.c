@@ -10,6 +10,7 @@
 
 #include "twb_error.h"
 #include "twm_chassis.h"
+#include "twm_margins.h"
 #include "twp_dds.h"
 #include "twp_fault.h"
 #include "twp_ground.h"
@@ -317,7 +318,7 @@ static int sample(run_ctx *r, vslot *vs, double T)
   twp_faults_apply(&vs->faults, &st);
   if ((rc = route_state(r, vs, &st, T, &published)) != 0)
     return rc;
-  if (fabs(tr.tilt_angle) >= TWP_TRUTH_ROLL_MAX) /* rolled so far that the footprint margins lose their meaning */
+  if (fabs(tr.tilt_angle) >= TWM_FOOTPRINT_ROLL_MAX) /* rolled so far that the footprint margins lose their meaning */
     ;
   else if (tr.dyn_energy_margin >= 0.0) /* NaN (no load on the wheels: falling) leaves it */
     vs->doomed_ns = -1;

@@ -13,13 +13,6 @@
 #include "twb_service.h"
 #include "twp_vehicle.h"
 
-/* Beyond this roll (rad) the lifted wheels' ground projection passes the
- * loaded edge and the truth's footprint margins lose their meaning; a
- * machine that tips has crossed its axis long before (the static tip angles
- * of the shipped chassis are below 40 deg). Who follows the truth's margins
- * to a tip-over (tip_inevitable, tiltwin-score) stops there. */
-#define TWP_TRUTH_ROLL_MAX (45.0 * 3.14159265358979323846 / 180.0)
-
 /* twp_run results: also the process exit status. */
 #define TWP_RUN_OK 0
 #define TWP_RUN_FAILED 1   /* the simulation or DDS failed */

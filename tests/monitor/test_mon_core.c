@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "mon_fixture.h"
+#include "twm_margins.h"
 
 /* ------------------------------------------------------------ TIP_WARNING */
 
@@ -558,6 +559,22 @@ static void validation_against_truth(void **state)
   twmon_on_truth(m, &tr);
   twmon_on_estimate(m, &e, 0, NULL, 0);
   assert_int_equal(sts->val_axis_angle.n, 1);
+  /* past TWM_FOOTPRINT_ROLL_MAX the truth's footprint has no meaning: not
+   * compared; just below it, compared */
+  static const double roll[] = {TWM_FOOTPRINT_ROLL_MAX + 0.01, TWM_FOOTPRINT_ROLL_MAX - 0.01};
+  for (int k = 0; k < 2; k++) {
+    uint64_t seq = 44 + (uint64_t)k;
+    st = state_at(1, seq, (int64_t)seq * 10 * MS, 0.0);
+    st.att_q[0] = cos(psi / 2);
+    st.att_q[3] = sin(psi / 2);
+    assert_int_equal(twmon_on_state(m, &st, 0, NULL, NULL, 0), 0);
+    tr.seq = seq;
+    tr.tilt_angle = roll[k];
+    twmon_on_truth(m, &tr);
+    e = estimate_at(1, seq, (int64_t)seq * 10 * MS, 0.0, pts, 8);
+    twmon_on_estimate(m, &e, 0, NULL, 0);
+    assert_int_equal(sts->val_compared, (uint64_t)(1 + k));
+  }
   twmon_destroy(m);
 }
 

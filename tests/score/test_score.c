@@ -98,7 +98,7 @@ static void test_slope_tips(void **state)
  * that becomes inevitable late is TIP_IMMINENT at least 1.0 s before the
  * CoM crosses the axis (1.19 s today), and the crossing and the moment of no
  * return come together at the end of the roll-over, not at the tipover angle.
- * The static margin is scored while the roll is below TWP_TRUTH_ROLL_MAX:
+ * The static margin is scored while the roll is below TWM_FOOTPRINT_ROLL_MAX:
  * past it the lifted wheels' ground points lie beyond the loaded edge and
  * the truth's footprint margin flips sign (errors of 2.27 m when scored). */
 static void test_tilt_table_lead(void **state)

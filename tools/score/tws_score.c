@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "twb_error.h"
+#include "twm_margins.h"
 #include "twmon_core.h"
 #include "twp_run.h"
 #include "twt_engine.h"
@@ -111,7 +112,7 @@ static int fail(ctx *c, int rc, const char *what, uint32_t id)
 
 /* The estimate against the truth of the same sample: the loaded wheels on
  * every sample, the static margin while the roll is below
- * TWP_TRUTH_ROLL_MAX (beyond it the truth's footprint margin has no meaning,
+ * TWM_FOOTPRINT_ROLL_MAX (beyond it the truth's footprint margin has no meaning,
  * as for the margin stretches of follow_truth). */
 static void compare(tws_vehicle *s, const tiltwin_TwinEstimate *e, const tiltwin_PlantTruth *tr)
 {
@@ -120,7 +121,7 @@ static void compare(tws_vehicle *s, const tiltwin_TwinEstimate *e, const tiltwin
     same &= e->in_contact[k] == tr->in_contact[k];
   s->compared++;
   s->same_loaded += (uint64_t)same;
-  if (isfinite(e->static_margin) && isfinite(tr->static_margin) && fabs(tr->tilt_angle) < TWP_TRUTH_ROLL_MAX) {
+  if (isfinite(e->static_margin) && isfinite(tr->static_margin) && fabs(tr->tilt_angle) < TWM_FOOTPRINT_ROLL_MAX) {
     double d = e->static_margin - tr->static_margin;
     s->margin_n++;
     s->margin_sumsq += d * d;
@@ -173,7 +174,7 @@ static void follow_truth(track *t, const tiltwin_PlantTruth *tr, int tipped)
 {
   double now = sec(tr->t_ns);
   t->s.peak_tilt = fmax(t->s.peak_tilt, fabs(tr->tilt_angle));
-  if (fabs(tr->tilt_angle) >= TWP_TRUTH_ROLL_MAX) /* the footprint margins lose their meaning there */
+  if (fabs(tr->tilt_angle) >= TWM_FOOTPRINT_ROLL_MAX) /* the footprint margins lose their meaning there */
     ;
   else if (isfinite(tr->static_margin)) {
     if (tr->static_margin >= 0.0) {
@@ -183,7 +184,7 @@ static void follow_truth(track *t, const tiltwin_PlantTruth *tr, int tipped)
       t->neg_lead_raise = t->last_imminent;
     }
   }
-  if (fabs(tr->tilt_angle) >= TWP_TRUTH_ROLL_MAX)
+  if (fabs(tr->tilt_angle) >= TWM_FOOTPRINT_ROLL_MAX)
     ;
   else if (tr->dyn_energy_margin >= 0.0) /* NaN (no load on the wheels: falling) leaves it */
     t->doomed = NAN;

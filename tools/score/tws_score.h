@@ -19,7 +19,7 @@ typedef struct tws_vehicle {
   double tip_t;            /* s, when it did */
   double cross_t;          /* s, the CoM over the tilt axis: start of the last stretch of
                               negative true static margin before the tip-over (followed
-                              while the roll is below TWP_TRUTH_ROLL_MAX) */
+                              while the roll is below TWM_FOOTPRINT_ROLL_MAX) */
   double inevitable_t;     /* s, the tip-over became inevitable: start of the last stretch of
                               negative true dynamic energy margin before it */
   double peak_tilt;        /* rad, largest |true tilt| */
@@ -29,7 +29,7 @@ typedef struct tws_vehicle {
   double imminent_last_t;  /* s, the last TIP_IMMINENT raise at or before cross_t (the lead's) */
   uint64_t compared;       /* estimates compared with the truth of their sample */
   uint64_t same_loaded;    /* ... with the same set of loaded wheels */
-  uint64_t margin_n;       /* ... whose static margins are both finite, roll below TWP_TRUTH_ROLL_MAX */
+  uint64_t margin_n;       /* ... whose static margins are both finite, roll below TWM_FOOTPRINT_ROLL_MAX */
   double margin_sumsq;     /* m^2, sum of squared static margin errors (twin - truth) */
   double margin_max;       /* m, largest |error| */
   uint64_t margin_same_n;  /* ... of them with the same loaded wheels as the truth */
