@@ -174,22 +174,18 @@ static void follow_truth(track *t, const tiltwin_PlantTruth *tr, int tipped)
 {
   double now = sec(tr->t_ns);
   t->s.peak_tilt = fmax(t->s.peak_tilt, fabs(tr->tilt_angle));
-  if (fabs(tr->tilt_angle) >= TWM_FOOTPRINT_ROLL_MAX) /* the footprint margins lose their meaning there */
-    ;
-  else if (isfinite(tr->static_margin)) {
+  if (fabs(tr->tilt_angle) < TWM_FOOTPRINT_ROLL_MAX) { /* beyond, the footprint margins lose their meaning */
     if (tr->static_margin >= 0.0) {
       t->neg_start = NAN;
-    } else if (isnan(t->neg_start)) {
+    } else if (tr->static_margin < 0.0 && isnan(t->neg_start)) { /* NaN leaves it */
       t->neg_start = now;
       t->neg_lead_raise = t->last_imminent;
     }
+    if (tr->dyn_energy_margin >= 0.0) /* NaN (no load on the wheels: falling) leaves it */
+      t->doomed = NAN;
+    else if (tr->dyn_energy_margin < 0.0 && isnan(t->doomed))
+      t->doomed = now;
   }
-  if (fabs(tr->tilt_angle) >= TWM_FOOTPRINT_ROLL_MAX)
-    ;
-  else if (tr->dyn_energy_margin >= 0.0) /* NaN (no load on the wheels: falling) leaves it */
-    t->doomed = NAN;
-  else if (tr->dyn_energy_margin < 0.0 && isnan(t->doomed))
-    t->doomed = now;
   if (tipped && !t->s.tipped) {
     t->s.tipped = 1;
     t->s.inevitable_t = t->doomed;
