@@ -179,6 +179,9 @@ static void crash_at(twmon_log_step step)
   assert_int_equal(restored.n, n);
   twmon_recorder_close(r);
   assert_int_equal(check_log(path), kept);
+  /* Only a passing run cleans up: a failing one leaves its log to read. */
+  assert_int_equal(unlink(path), 0);
+  assert_int_equal(rmdir(dir), 0);
 }
 
 static void crash_after_created(void **state)
