@@ -96,13 +96,13 @@ static int gather_legs(const twm_chassis *c, const twm_joints *j, const twm_body
   return TWB_OK;
 }
 
-/* Lever h of a downward (along ghat) force at point x about the leg's swing
- * axis: its moment about the axis is |F| h, h = ((x - pivot) x ghat) . axis. */
-static double lever(const est_leg *L, const double x[3], const double ghat[3])
+/* Lever h of a force along unit dir at point x about the leg's swing axis:
+ * its moment about the axis is |F| h, h = ((x - pivot) x dir) . axis. */
+static double lever(const est_leg *L, const double x[3], const double dir[3])
 {
   double d[3], m[3];
   twb_axpy(x, -1.0, L->pivot, d);
-  twb_cross(d, ghat, m);
+  twb_cross(d, dir, m);
   return twb_dot(m, L->axis);
 }
 
@@ -145,16 +145,19 @@ static void frame_load_at(const twm_est_sensors *in, const double g_eff[3], cons
  * about the pivot of leg and wheel together, in the frame's accelerating
  * reference: F lever_cyl + m_leg (g - a) . h_com + M_traction - N h_contact
  * = I_axis theta_ddot (the drive motor's torque is internal to leg and
- * wheel; the traction it causes is not). */
-static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const double ghat[3],
-                            const double g_eff[3], const double n[3], const twm_est_sensors *in,
-                            double p[4][3], double N[4])
+ * wheel; the traction it causes is not). N acts along n: the ground's
+ * side force lies along the swing axis and turns nothing about it, so the
+ * balance gives the normal force itself, the load a tyre deflects under
+ * (taken along gravity, it read 1 / cos(slope) too high on a slope). */
+static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const double g_eff[3],
+                            const double n[3], const twm_est_sensors *in, double p[4][3], double N[4])
 {
+  const double down_n[3] = {-n[0], -n[1], -n[2]};
   for (int k = 0; k < TWM_NWHEELS; k++) {
     double g_leg[3];
     frame_load_at(in, g_eff, leg[k].com, g_leg);
     twb_axpy(leg[k].centre, -c->r, n, p[k]);
-    double h = lever(&leg[k], p[k], ghat), weight = leg[k].mass * lever(&leg[k], leg[k].com, g_leg);
+    double h = lever(&leg[k], p[k], down_n), weight = leg[k].mass * lever(&leg[k], leg[k].com, g_leg);
     if (!(fabs(h) > EST_MIN_LEVER_FRACTION * c->L1))
       return TWB_EGEOM;
     double mt = traction_moment(c, &leg[k], p[k], n, in->drive_torque[k]);
@@ -277,7 +280,7 @@ int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const tw
   }
   double threshold = TWM_EST_LOAD_FRACTION * mass * c->gravity / 4.0;
   for (int pass = 0; pass < 2; pass++) { /* pass 0: vertical normal; pass 1: fitted */
-    if ((rc = loads_for_normal(c, leg, ghat, g_eff, n, in, p, wheel_load)) != TWB_OK)
+    if ((rc = loads_for_normal(c, leg, g_eff, n, in, p, wheel_load)) != TWB_OK)
       return rc;
     for (int k = 0; k < TWM_NWHEELS; k++)
       in_contact[k] = wheel_load[k] > threshold;

@@ -53,13 +53,8 @@ static void test_level(void **state)
   }
 }
 
-/* Rolled 10 deg, left side up: gravity in O is (0, -sin 10, -cos 10). All
- * wheels on the cross slope, so the ground normal is O's z and the contacts
- * stay at c - r z in O. The leg axis (O's y) is tilted, so the vertical
- * reaction's lever is L1 cos 10 and the weight's 0.8 cos 10:
- * N = 5000 / cos 10 + 300 g 0.8. In Gl: p = (x, y cos 10, y sin 10). */
 /* Legs horizontal (theta = 0): a forward traction tau / r at the contact,
- * r below the pivot, has the moment tau about it; the vertical reaction's
+ * r below the pivot, has the moment tau about it; the normal force's
  * lever is L1. So a drive torque tau takes tau / L1 off each front wheel's
  * estimate and adds it to each rear one (their wheels trail their pivots). */
 static void test_drive_torque(void **state)
@@ -137,27 +132,38 @@ static void test_frame_rotation(void **state)
   assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWB_EINVAL);
 }
 
+/* Rolled 10 deg, left side up: gravity in O is (0, -sin 10, -cos 10). All
+ * wheels on the cross slope, so the ground normal is O's z and the contacts
+ * stay at c - r z in O. Each wheel carries a normal force N0 along O's z
+ * and a side force along O's y, the leg's swing axis, which turns nothing
+ * about it; the weight's lever is 0.8 cos 10. So the cylinder that holds the
+ * leg pushes F = (N0 L1 - 300 g 0.8 cos 10) / 0.5, and the estimate is N0
+ * itself, the normal force (taken along gravity it would read N0 / cos 10,
+ * 1.5 % high). In Gl: p = (x, y cos 10, y sin 10). */
 static void test_rolled_10deg(void **state)
 {
   (void)state;
   twm_joints j;
   est_out o;
-  const double a = 10 * TWB_RAD_PER_DEG, ca = cos(a), sa = sin(a);
-  const double g[3] = {0, -sa, -ca}, F[4] = {1e4, 1e4, 1e4, 1e4};
+  const double a = 10 * TWB_RAD_PER_DEG, ca = cos(a), sa = sin(a), N0 = 2e4;
+  const double f = (N0 - LEG_WEIGHT_MOMENT * ca) / 0.5;
+  const double g[3] = {0, -sa, -ca}, F[4] = {f, f, f, f};
   kin_joints(&j, 0, 0, 0, 0, 0);
   assert_int_equal(run(&j, g, F, &o), TWB_OK);
   const double x[4] = {2, 2, -3, -3}, y[4] = {1, -1, 1, -1};
   for (int k = 0; k < 4; k++) {
-    assert_double_equal(o.N[k], 5000.0 / ca + LEG_WEIGHT_MOMENT, 1e-8);
+    assert_double_equal(o.N[k], N0, 1e-8);
     assert_int_equal(o.in[k], 1);
     assert_v3(o.p[k], x[k], y[k] * ca, y[k] * sa, TOL);
   }
 }
 
-/* Pitched 10 deg nose-down: gravity in O is (sin 10, 0, -cos 10). The
- * contact (1, 0, -0.5) from a front pivot has horizontal lever
- * cos 10 - 0.5 sin 10, from a rear pivot cos 10 + 0.5 sin 10 (the tyre's
- * radius leans downhill); the weight's lever is 0.8 cos 10 on both. */
+/* Pitched 10 deg nose-down: gravity in O is (sin 10, 0, -cos 10), the
+ * ground normal O's z (the wheel centres' plane). The contact (+-1, 0,
+ * -0.5) from a pivot has the normal force's lever L1 = 1 about it, front
+ * and rear alike (along gravity the levers would be cos 10 -+ 0.5 sin 10:
+ * the tyre's radius leans downhill); the weight's lever is 0.8 cos 10 on
+ * both, so equal cylinder forces mean equal normal forces. */
 static void test_pitched_10deg(void **state)
 {
   (void)state;
@@ -167,11 +173,8 @@ static void test_pitched_10deg(void **state)
   const double g[3] = {sa, 0, -ca}, F[4] = {1e4, 1e4, 1e4, 1e4};
   kin_joints(&j, 0, 0, 0, 0, 0);
   assert_int_equal(run(&j, g, F, &o), TWB_OK);
-  double num = 5000.0 + LEG_WEIGHT_MOMENT * ca;
-  assert_double_equal(o.N[TWM_FL], num / (ca - 0.5 * sa), 1e-8);
-  assert_double_equal(o.N[TWM_FR], num / (ca - 0.5 * sa), 1e-8);
-  assert_double_equal(o.N[TWM_RL], num / (ca + 0.5 * sa), 1e-8);
-  assert_double_equal(o.N[TWM_RR], num / (ca + 0.5 * sa), 1e-8);
+  for (int k = 0; k < 4; k++)
+    assert_double_equal(o.N[k], 5000.0 + LEG_WEIGHT_MOMENT * ca, 1e-8);
   /* Gl: x_l = (cos 10, 0, sin 10) in O; front contact (2, 1, 0) -> x 2 cos 10, z -2 sin 10 */
   assert_v3(o.p[TWM_FL], 2 * ca, 1, -2 * sa, TOL);
   assert_v3(o.p[TWM_RR], -3 * ca, -1, 3 * sa, TOL);
