@@ -358,6 +358,7 @@ static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, 
   if ((rc = twm_margins_dynamic(&x->foot, &in, &statik)) != TWB_OK) /* the tip edge reads dyn_energy only */
     return rc;
   x->tip = twm_margins_tip_axis(&x->foot, &statik, x->in_contact, &on_pair);
+  x->over_barrier = statik.edge[x->tip].dyn_energy < 0.0;
   if (on_pair)
     x->edge = x->tip;
   return TWB_OK;

@@ -47,6 +47,7 @@ typedef struct twt__vehicle {
     double peak, t_peak;             /* rad, s */
     int tips;
     double t_tip;                    /* s, -1 when it does not tip */
+    int over_barrier;                /* its estimate's over_barrier */
   } pred;
 } twt__vehicle;
 
@@ -85,6 +86,7 @@ typedef struct twt__estimate {
   twm_support foot;      /* footprint: polygon of all four contacts */
   twm_margins foot_mar;  /* foot's margins; with three wheels loaded the dynamic ones only (twm_margins_dynamic) */
   int tip;               /* edge of foot the chassis would tip over: the axis published and predicted */
+  int over_barrier;      /* 1: tip's dynamic energy margin under gravity alone is negative (energy to tip over) */
 } twt__estimate;
 
 /* Accelerations (n of them, units of now per s) at this sample's time from

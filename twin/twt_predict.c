@@ -126,14 +126,19 @@ static int pred_at(const twt_engine *e, const twt__vehicle *v, double tau, float
 }
 
 /* The vehicle's stored prediction still describes this sample: same edge,
- * younger than predict_every, and the measured tilt and rate within the
- * tolerances of what it predicted for now. */
-static int prediction_holds(const twt_engine *e, const twt__vehicle *v, const twm_edge *ed, int64_t t_ns,
+ * younger than predict_every, the same side of the edge's energy barrier
+ * (near its top a state within the tolerances below can have energy to
+ * spare where the prediction had none: reused, a prediction that does not
+ * tip held TIP_IMMINENT back by up to predict_every), and the measured tilt
+ * and rate within the tolerances of what it predicted for now. */
+static int prediction_holds(const twt_engine *e, const twt__vehicle *v, const twt__estimate *x, int64_t t_ns,
                             double tilt, double rate)
 {
+  const twm_edge *ed = &x->foot.edge[x->tip];
   float a, r;
   double age = (double)(t_ns - v->pred.t_ns) * 1e-9;
-  if (!v->pred.valid || age >= e->cfg.predict_every || v->pred.from != ed->from || v->pred.to != ed->to)
+  if (!v->pred.valid || age >= e->cfg.predict_every || v->pred.from != ed->from || v->pred.to != ed->to ||
+      v->pred.over_barrier != x->over_barrier)
     return 0;
   if (!pred_at(e, v, age, &a, &r))
     return 0;
@@ -227,7 +232,7 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
     fill_rest(e, tilt, out);
     return TWB_OK;
   }
-  if (prediction_holds(e, v, ed, s->t_ns, tilt, phi_dot0)) {
+  if (prediction_holds(e, v, x, s->t_ns, tilt, phi_dot0)) {
     e->c.reused++;
     emit_prediction(e, v, s->t_ns, out);
     return TWB_OK;
@@ -238,6 +243,7 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
     e->c.predictions++;
     if ((rc = twt__predict_bounce(e, v, s, x, ed, &ct.j0)) != TWB_OK)
       return rc;
+    v->pred.over_barrier = x->over_barrier;
     emit_prediction(e, v, s->t_ns, out);
     return TWB_OK;
   }
@@ -257,6 +263,7 @@ int twt__predict(twt_engine *e, twt__vehicle *v, const tiltwin_ChassisState *s, 
   if (rc != TWB_OK)
     return rc;
   store_prediction(e, v, &p, s->t_ns, ed, tilt, phi0);
+  v->pred.over_barrier = x->over_barrier;
   emit_prediction(e, v, s->t_ns, out);
   return TWB_OK;
 }

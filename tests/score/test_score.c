@@ -112,6 +112,11 @@ static void test_tilt_table_lead(void **state)
   assert_true(v->cross_t > 30.0 && v->cross_t < v->tip_t - 1.0);
   assert_true(v->inevitable_t <= v->cross_t + 0.05 && v->inevitable_t > v->cross_t - 1.0);
   assert_true(tws_lead(v) >= 1.0 && tws_lead(v) < 10.0);
+  /* TIP_IMMINENT as soon as the twin sees the energy to tip over, not after
+   * it reused a prediction from below the barrier (0.04 s later, when it did) */
+  assert_true(v->over_t > 30.0 && v->over_t < v->cross_t);
+  assert_true(v->first_raise_t[tiltwin_ALERT_TIP_IMMINENT] <= v->over_t + 1e-9);
+  assert_true(v->first_raise_t[tiltwin_ALERT_TIP_IMMINENT] > v->over_t - 0.5);
   assert_true(v->margin_n > v->compared * 9 / 10 && v->margin_n < v->compared);
   assert_true(v->margin_max < 0.5);
   tws_result_free(&r);

@@ -83,6 +83,7 @@ static int print_json(const tws_vehicle *v)
   for (int k = 0; k < TWMON_NKINDS; k++)
     cJSON_AddNumberToObject(r, twmon_kind_name(k), v->raised[k]);
   add_num(o, "imminent_t_s", v->first_raise_t[1]);
+  add_num(o, "twin_over_barrier_t_s", v->over_t);
   add_num(o, "imminent_time_to_tip_s", v->imminent_ttt);
   add_num(o, "true_time_to_tip_s", tws_true_ttt(v));
   add_num(o, "lead_s", tws_lead(v));

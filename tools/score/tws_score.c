@@ -60,7 +60,7 @@ static track *find(tws_tracker *c, uint32_t id)
   track *t = &c->v[c->n++];
   memset(t, 0, sizeof *t);
   t->s.vehicle_id = id;
-  t->s.tip_t = t->s.cross_t = t->s.imminent_ttt = t->s.imminent_last_t = NAN;
+  t->s.tip_t = t->s.cross_t = t->s.imminent_ttt = t->s.imminent_last_t = t->s.over_t = NAN;
   for (int k = 0; k < TWMON_NKINDS; k++)
     t->s.first_raise_t[k] = NAN;
   t->s.inevitable_t = NAN;
@@ -151,6 +151,8 @@ static int estimate(ctx *c, track *t, const tiltwin_ChassisState *st, const tilt
     return fail(c, rc, "the monitor failed on an estimate", st->vehicle_id);
   if (c->imminent_raised && isnan(t->s.imminent_ttt))
     t->s.imminent_ttt = est.time_to_tip;
+  if (isnan(t->s.over_t) && est.dyn_energy_margin < 0.0)
+    t->s.over_t = sec(est.t_ns);
   if (tr != NULL)
     compare(&t->s, &est, tr);
   return 0;

@@ -26,6 +26,8 @@ typedef struct tws_vehicle {
   uint32_t raised[TWMON_NKINDS]; /* alerts raised, by kind */
   double first_raise_t[TWMON_NKINDS]; /* s, the first raise of each kind */
   double imminent_ttt;     /* s, time_to_tip of the estimate that raised the first TIP_IMMINENT */
+  double over_t;           /* s, the first estimate whose dynamic energy margin is negative (the twin
+                              sees energy to tip over) */
   double imminent_last_t;  /* s, the last TIP_IMMINENT raise at or before cross_t (the lead's) */
   uint64_t compared;       /* estimates compared with the truth of their sample */
   uint64_t same_loaded;    /* ... with the same set of loaded wheels */
