@@ -43,6 +43,8 @@ static void test_idle_is_quiet(void **state)
   assert_double_equal(tws_loaded_share(v), 1.0, 0.0);
   assert_true(tws_margin_rms(v) < 1e-3);
   assert_double_equal(tws_margin_rms_same(v), tws_margin_rms(v), 0.0); /* every sample has the same wheels */
+  assert_int_equal(v->light_n, 0);
+  assert_double_equal(tws_margin_light_share(v), 0.0, 0.0);
   tws_result_free(&r);
 }
 
@@ -60,6 +62,29 @@ static void test_margin_error_split(void **state)
   assert_true(v->margin_same_n < v->margin_n && v->margin_same_n > v->margin_n * 9 / 10);
   assert_true(tws_margin_rms_same(v) > 0.0 && tws_margin_rms_same(v) < 0.1);
   assert_true(tws_margin_rms(v) > 2.0 * tws_margin_rms_same(v));
+  tws_result_free(&r);
+}
+
+/* Which part of the split: with grip tyres most of the error is the
+ * estimate misreading a load at the strike; with the ADAMS tyre, whose
+ * strike throws the machine, most is wheels the truth loads with less than
+ * the twin's threshold and the twin takes for unloaded (the two thresholds). */
+static void test_margin_error_light(void **state)
+{
+  (void)state;
+  const char *grip[] = {SCEN "paper_obstacle.json"}, *adams[] = {SCEN "paper_obstacle_adams.json"};
+  tws_result r;
+  run(grip, 1, &r);
+  const tws_vehicle *v = &r.v[0];
+  uint64_t differ = v->compared - v->same_loaded;
+  assert_true(differ > 0 && v->light_n < differ / 2);
+  assert_true(tws_margin_light_share(v) >= 0.0 && tws_margin_light_share(v) < 0.5);
+  tws_result_free(&r);
+  run(adams, 1, &r);
+  v = &r.v[0];
+  differ = v->compared - v->same_loaded;
+  assert_true(v->light_n > differ / 2 && v->light_n <= differ);
+  assert_true(tws_margin_light_share(v) > 0.5 && tws_margin_light_share(v) <= 1.0);
   tws_result_free(&r);
 }
 
@@ -250,6 +275,7 @@ int main(void)
     cmocka_unit_test(test_idle_is_quiet),
     cmocka_unit_test(test_slope_tips),
     cmocka_unit_test(test_tilt_table_lead),
+    cmocka_unit_test(test_margin_error_light),
     cmocka_unit_test(test_nominal_is_quiet),
     cmocka_unit_test(test_adams_tyres_quiet),
     cmocka_unit_test(test_margin_error_split),

@@ -91,6 +91,8 @@ static int print_json(const tws_vehicle *v)
   add_num(o, "margin_rms_m", tws_margin_rms(v));
   add_num(o, "margin_max_m", v->margin_n ? v->margin_max : NAN);
   add_num(o, "margin_rms_same_wheels_m", tws_margin_rms_same(v));
+  cJSON_AddNumberToObject(o, "loaded_differ_light_n", (double)v->light_n);
+  add_num(o, "margin_light_share", tws_margin_light_share(v));
   cJSON_AddNumberToObject(o, "compared", (double)v->compared);
   if ((s = cJSON_PrintUnformatted(o)) == NULL) {
     cJSON_Delete(o);
@@ -116,9 +118,10 @@ static void print_text(const tws_vehicle *v)
   else
     printf("no tip-over, largest tilt %.2f deg\n  ", v->peak_tilt * 57.29577951308232);
   printf("same loaded wheels %.1f %% of %llu samples; static margin error rms %.4f m (%.4f m where the loaded\n"
-         "  wheels are the same), max %.4f m\n",
+         "  wheels are the same), max %.4f m; %llu samples differ only by wheels lighter than the twin's threshold\n"
+         "  (%.0f %% of the squared margin error)\n",
          100.0 * tws_loaded_share(v), (unsigned long long)v->compared, tws_margin_rms(v), tws_margin_rms_same(v),
-         v->margin_n ? v->margin_max : NAN);
+         v->margin_n ? v->margin_max : NAN, (unsigned long long)v->light_n, 100.0 * tws_margin_light_share(v));
 }
 
 int main(int argc, char *argv[])

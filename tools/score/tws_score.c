@@ -8,7 +8,9 @@
 #include <string.h>
 
 #include "twb_error.h"
+#include "twm_estimate.h"
 #include "twm_margins.h"
+#include "twm_mass.h"
 #include "twmon_core.h"
 #include "twp_run.h"
 #include "twt_engine.h"
@@ -36,6 +38,7 @@ typedef struct ctx {
   double now;           /* s, that sample's time */
   int imminent_raised;  /* emit saw a TIP_IMMINENT raise for cur */
   int tyres_slide;      /* the engine's twt_config.tyres_slide */
+  double light_N;       /* N, the twin's contact threshold, TWM_EST_LOAD_FRACTION m g / 4 */
   tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
   int rc;
   char *err;
@@ -110,17 +113,34 @@ static int fail(ctx *c, int rc, const char *what, uint32_t id)
   return rc;
 }
 
+/* 1 when the estimate's loaded wheels differ from the truth's only by
+ * wheels the truth loads with less than light_N that the twin takes for
+ * unloaded. */
+static int only_light(const tiltwin_TwinEstimate *e, const tiltwin_PlantTruth *tr, double light_N)
+{
+  int differ = 0;
+  for (int k = 0; k < 4; k++) {
+    if (e->in_contact[k] == tr->in_contact[k])
+      continue;
+    if (e->in_contact[k] || !(tr->normal_force[k] < light_N))
+      return 0;
+    differ = 1;
+  }
+  return differ;
+}
+
 /* The estimate against the truth of the same sample: the loaded wheels on
  * every sample, the static margin while the roll is below
  * TWM_FOOTPRINT_ROLL_MAX (beyond it the truth's footprint margin has no meaning,
  * as for the margin stretches of follow_truth). */
-static void compare(tws_vehicle *s, const tiltwin_TwinEstimate *e, const tiltwin_PlantTruth *tr)
+static void compare(tws_vehicle *s, const tiltwin_TwinEstimate *e, const tiltwin_PlantTruth *tr, double light_N)
 {
-  int same = 1;
+  int same = 1, light = only_light(e, tr, light_N);
   for (int k = 0; k < 4; k++)
     same &= e->in_contact[k] == tr->in_contact[k];
   s->compared++;
   s->same_loaded += (uint64_t)same;
+  s->light_n += (uint64_t)light;
   if (isfinite(e->static_margin) && isfinite(tr->static_margin) && fabs(tr->tilt_angle) < TWM_FOOTPRINT_ROLL_MAX) {
     double d = e->static_margin - tr->static_margin;
     s->margin_n++;
@@ -128,6 +148,7 @@ static void compare(tws_vehicle *s, const tiltwin_TwinEstimate *e, const tiltwin
     s->margin_max = fmax(s->margin_max, fabs(d));
     s->margin_same_n += (uint64_t)same;
     s->margin_same_sumsq += same ? d * d : 0.0;
+    s->light_sumsq += light ? d * d : 0.0;
   }
 }
 
@@ -154,7 +175,7 @@ static int estimate(ctx *c, track *t, const tiltwin_ChassisState *st, const tilt
   if (isnan(t->s.over_t) && est.dyn_energy_margin < 0.0)
     t->s.over_t = sec(est.t_ns);
   if (tr != NULL)
-    compare(&t->s, &est, tr);
+    compare(&t->s, &est, tr, c->light_N);
   return 0;
 }
 
@@ -197,6 +218,21 @@ static void follow_truth(track *t, const tiltwin_PlantTruth *tr, int tipped)
   }
 }
 
+/* The twin's contact threshold for chassis ch into *out (N): TWM_EST_LOAD_FRACTION
+ * of its weight over four, its mass as the engine takes it (the joints at 0). */
+static int contact_threshold(const twm_chassis *ch, double *out)
+{
+  twm_joints j0 = {0};
+  twm_bodyset b;
+  double mass;
+  int rc = twm_mass_bodies(ch, &j0, &b);
+  if (rc != TWB_OK)
+    return rc;
+  twm_mass_total(&b, &mass, NULL, NULL);
+  *out = TWM_EST_LOAD_FRACTION * mass * ch->gravity / 4.0;
+  return TWB_OK;
+}
+
 static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_PlantTruth *tr,
                       const twp_vehicle *v)
 {
@@ -209,7 +245,8 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
     twt_config cfg = twt_default_config();
     cfg.tyres_slide = twp_vehicle_tyres_slide(v); /* the twin knows the machine's tyres */
     cfg.tyre_damping = twp_vehicle_tyre_damping(v);
-    if ((rc = twt_engine_create(twp_vehicle_chassis(v), &cfg, &c->eng)) != 0) {
+    if ((rc = twt_engine_create(twp_vehicle_chassis(v), &cfg, &c->eng)) != 0 ||
+        (rc = contact_threshold(twp_vehicle_chassis(v), &c->light_N)) != 0) {
       fail(c, rc, "creating the twin's engine failed", tr->vehicle_id);
       return;
     }
@@ -413,4 +450,9 @@ double tws_margin_rms_same(const tws_vehicle *v)
 double tws_loaded_share(const tws_vehicle *v)
 {
   return v->compared ? (double)v->same_loaded / (double)v->compared : NAN;
+}
+
+double tws_margin_light_share(const tws_vehicle *v)
+{
+  return v->margin_sumsq > 0.0 ? v->light_sumsq / v->margin_sumsq : NAN;
 }

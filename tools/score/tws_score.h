@@ -37,6 +37,10 @@ typedef struct tws_vehicle {
   uint64_t margin_same_n;  /* ... of them with the same loaded wheels as the truth */
   double margin_same_sumsq; /* m^2, their sum of squared errors: the polygon's own error, not the
                                jump of a wheel classed differently near a contact threshold */
+  uint64_t light_n;        /* estimates whose loaded wheels differ from the truth's only by wheels the
+                              truth loads with less than the twin's threshold (TWM_EST_LOAD_FRACTION
+                              m g / 4) and the twin takes for unloaded: the two thresholds, not a misread */
+  double light_sumsq;      /* m^2, the squared static margin errors of those scored (of margin_sumsq) */
   uint32_t fault_bits;     /* every PlantTruth.active_faults bit seen (bit k: fault kind k) */
   double fault_start_t;    /* s, the first sample with a fault active; NaN: none */
   double fault_end_t;      /* s, the first sample after it with none active; NaN: active to the end */
@@ -110,5 +114,7 @@ double tws_margin_rms(const tws_vehicle *v);
  * when there are none. */
 double tws_margin_rms_same(const tws_vehicle *v);
 double tws_loaded_share(const tws_vehicle *v);
+/* The share of the squared static margin error that light_n's samples make (0..1; NaN: no error at all). */
+double tws_margin_light_share(const tws_vehicle *v);
 
 #endif
