@@ -161,14 +161,23 @@ static void tilting_velocity(const twm_edge *e, const double x_c[3], const twm_m
   twb_axpy(v, -twb_dot(ve, l) / (ln * ln), l, v);
 }
 
-/* Axis inertia, angular momentum about the edge, dynamic energy margin:
- * the work to tip over the edge against the load the support carries now,
- * f_r = m (g - a) + external force (Ghasempoor and Sepehri's effective
- * gravity), less the tilting energy already heading there. */
+/* The dynamic energy margin of edge e: the work to tip over it against
+ * the load the support carries now, f_r = m (g - a) + external force
+ * (Ghasempoor and Sepehri's effective gravity), less the tilting energy
+ * already heading there (momentum L about the edge, inertia I about it). */
+static double dyn_energy(const twm_edge *e, const double f_r[3], double L, double I)
+{
+  double up[3] = {-f_r[0], -f_r[1], -f_r[2]};
+  double w = barrier_work(e, up);
+  if (L > 0.0 && I > 0.0)
+    w -= L * L / (2.0 * I);
+  return w;
+}
+
+/* Axis inertia, angular momentum about the edge, dynamic energy margin. */
 static void dynamic_margin(const twm_edge *e, const double x_c[3], const twm_margin_input *in,
                            const double f_r[3], twm_edge_margin *out)
 {
-  double up[3] = {-f_r[0], -f_r[1], -f_r[2]};
   const double *u = e->tip_axis;
   double r[3], uxr[3], Iu[3], Iw[3], rxv[3], v[3];
   twb_sub(x_c, e->p, r);
@@ -179,10 +188,7 @@ static void dynamic_margin(const twm_edge *e, const double x_c[3], const twm_mar
   tilting_velocity(e, x_c, in, v);
   twb_cross(r, v, rxv);
   out->axis_momentum = twb_dot(u, Iw) + in->mass * twb_dot(u, rxv);
-  double L = out->axis_momentum;
-  out->dyn_energy = barrier_work(e, up);
-  if (L > 0.0 && out->axis_inertia > 0.0)
-    out->dyn_energy -= L * L / (2.0 * out->axis_inertia);
+  out->dyn_energy = dyn_energy(e, f_r, out->axis_momentum, out->axis_inertia);
 }
 
 static void overall(twm_margins *m)
@@ -234,11 +240,15 @@ static int support_force(const twm_support *s, const twm_margin_input *in, doubl
 }
 
 /* Every edge's margins into out (full: all of them; else the dynamic
- * energy margin, axis inertia and momentum alone). */
-static int margins_of(const twm_support *s, const twm_margin_input *in, int full, twm_margins *out)
+ * energy margin, axis inertia and momentum alone, those two from motion
+ * when it is not NULL). */
+static int margins_of(const twm_support *s, const twm_margin_input *in, int full, const twm_margins *motion,
+                      twm_margins *out)
 {
   double f_r[3];
   if (!s || !in || !out) /* here, not only in support_force: else GCC's link-time pass warns of a NULL s in the loop */
+    return TWB_EINVAL;
+  if (motion != NULL && (motion == out || motion->n != s->n))
     return TWB_EINVAL;
   int rc = support_force(s, in, f_r);
   if (rc != TWB_OK)
@@ -246,11 +256,18 @@ static int margins_of(const twm_support *s, const twm_margin_input *in, int full
   memset(out, 0, sizeof *out);
   out->n = s->n;
   for (int i = 0; i < s->n; i++) {
+    twm_edge_margin *o = &out->edge[i];
     if (full) {
-      energy_margins(&s->edge[i], s->com, in->mass, in->gravity, &out->edge[i]);
-      force_angle(&s->edge[i], f_r, in->moment, &out->edge[i]);
+      energy_margins(&s->edge[i], s->com, in->mass, in->gravity, o);
+      force_angle(&s->edge[i], f_r, in->moment, o);
     }
-    dynamic_margin(&s->edge[i], s->com, in, f_r, &out->edge[i]);
+    if (motion == NULL) {
+      dynamic_margin(&s->edge[i], s->com, in, f_r, o);
+      continue;
+    }
+    o->axis_inertia = motion->edge[i].axis_inertia;
+    o->axis_momentum = motion->edge[i].axis_momentum;
+    o->dyn_energy = dyn_energy(&s->edge[i], f_r, o->axis_momentum, o->axis_inertia);
   }
   if (full) {
     overall(out);
@@ -261,12 +278,13 @@ static int margins_of(const twm_support *s, const twm_margin_input *in, int full
 
 int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_margins *out)
 {
-  return margins_of(s, in, 1, out);
+  return margins_of(s, in, 1, NULL, out);
 }
 
-int twm_margins_dynamic(const twm_support *s, const twm_margin_input *in, twm_margins *out)
+int twm_margins_dynamic(const twm_support *s, const twm_margin_input *in, const twm_margins *motion,
+                        twm_margins *out)
 {
-  return margins_of(s, in, 0, out);
+  return margins_of(s, in, 0, motion, out);
 }
 
 /* The pair of contact indices of edge i, as a bit set. */

@@ -76,8 +76,14 @@ int twm_margins_compute(const twm_support *s, const twm_margin_input *in, twm_ma
  * axis_momentum and dyn_energy, the same bits; every other field of out
  * zero, the overall minima not formed. For who only picks a tip edge
  * (twm_margins_tip_edge) or needs an edge's momentum: no atan2, tan, acos
- * of the other margins. Returns what twm_margins_compute returns. */
-int twm_margins_dynamic(const twm_support *s, const twm_margin_input *in, twm_margins *out);
+ * of the other margins. motion: NULL, or margins of s for the same motion
+ * as in's (inertia, rates, velocity, wheel loads, edge_slides; any accel or
+ * force), whose axis inertia and momentum are then taken as they are
+ * instead of computed again (the same bits); out must not be motion.
+ * Returns what twm_margins_compute returns; TWB_EINVAL for a motion of
+ * another polygon (another edge count). */
+int twm_margins_dynamic(const twm_support *s, const twm_margin_input *in, const twm_margins *motion,
+                        twm_margins *out);
 
 /* The edge of s the chassis would tip over first: the least dynamic energy
  * margin (the energy still needed to tip over the edge, less the tilting

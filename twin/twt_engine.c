@@ -355,7 +355,7 @@ static int estimate_margins(const twt_engine *e, const tiltwin_ChassisState *s, 
   /* The axis is chosen under gravity alone (docs/twin.md: the measured
    * load, instantaneous or lasting, picks the wrong side in a strike) */
   memset(in.accel, 0, sizeof in.accel);
-  if ((rc = twm_margins_dynamic(&x->foot, &in, &statik)) != TWB_OK) /* the tip edge reads dyn_energy only */
+  if ((rc = twm_margins_dynamic(&x->foot, &in, &x->foot_mar, &statik)) != TWB_OK) /* the same motion */
     return rc;
   x->tip = twm_margins_tip_axis(&x->foot, &statik, x->in_contact, &on_pair);
   x->over_barrier = statik.edge[x->tip].dyn_energy < 0.0;

@@ -84,7 +84,7 @@ typedef struct twt__estimate {
   twm_margins mar;
   int edge;              /* critical edge of sup: the margins published */
   twm_support foot;      /* footprint: polygon of all four contacts */
-  twm_margins foot_mar;  /* foot's margins; with three wheels loaded the dynamic ones only (twm_margins_dynamic) */
+  twm_margins foot_mar;  /* foot's margins (with four wheels loaded: sup's, mar) */
   int tip;               /* edge of foot the chassis would tip over: the axis published and predicted */
   int over_barrier;      /* 1: tip's dynamic energy margin under gravity alone is negative (energy to tip over) */
 } twt__estimate;

@@ -317,7 +317,9 @@ static void test_dynamic_energy_effective_gravity(void **state)
 }
 
 /* twm_margins_dynamic gives twm_margins_compute's dynamic fields, bit for
- * bit, under a turning, rolling load, and the same errors. */
+ * bit, under a turning, rolling load, and the same errors; given those
+ * margins as the motion, the same bits under gravity alone as computing the
+ * motion again. */
 static void test_dynamic_only(void **state)
 {
   (void)state;
@@ -335,7 +337,7 @@ static void test_dynamic_only(void **state)
   in.vel[1] = 0.4;
   assert_int_equal(twm_support_from_polygon(RECT, 4, RECT_COM, &s), TWB_OK);
   assert_int_equal(twm_margins_compute(&s, &in, &full), TWB_OK);
-  assert_int_equal(twm_margins_dynamic(&s, &in, &dyn), TWB_OK);
+  assert_int_equal(twm_margins_dynamic(&s, &in, NULL, &dyn), TWB_OK);
   assert_int_equal(dyn.n, full.n);
   for (int i = 0; i < full.n; i++) {
     assert_memory_equal(&dyn.edge[i].axis_inertia, &full.edge[i].axis_inertia, sizeof(double));
@@ -344,11 +346,24 @@ static void test_dynamic_only(void **state)
     assert_true(dyn.edge[i].force_angle == 0.0 && dyn.edge[i].nesm == 0.0);
   }
   assert_int_equal(twm_margins_tip_edge(&s, &dyn), twm_margins_tip_edge(&s, &full));
+  twm_margin_input g = in;
+  twm_margins reused, fresh;
+  memset(g.accel, 0, sizeof g.accel);
+  assert_int_equal(twm_margins_dynamic(&s, &g, &full, &reused), TWB_OK);
+  assert_int_equal(twm_margins_dynamic(&s, &g, NULL, &fresh), TWB_OK);
+  assert_memory_equal(&reused, &fresh, sizeof reused);
+  int moved = 0;
+  for (int i = 0; i < full.n; i++)
+    moved |= reused.edge[i].dyn_energy != full.edge[i].dyn_energy; /* the load changed, not the motion */
+  assert_true(moved);
+  assert_int_equal(twm_margins_dynamic(&s, &g, &reused, &reused), TWB_EINVAL);
+  full.n = 3;
+  assert_int_equal(twm_margins_dynamic(&s, &g, &full, &reused), TWB_EINVAL);
   in.accel[2] = -9.81;
   in.accel[0] = in.accel[1] = 0.0; /* free fall */
-  assert_int_equal(twm_margins_dynamic(&s, &in, &dyn), TWB_EPHYS);
-  assert_int_equal(twm_margins_dynamic(NULL, &in, &dyn), TWB_EINVAL);
-  assert_int_equal(twm_margins_dynamic(&s, &in, NULL), TWB_EINVAL);
+  assert_int_equal(twm_margins_dynamic(&s, &in, NULL, &dyn), TWB_EPHYS);
+  assert_int_equal(twm_margins_dynamic(NULL, &in, NULL, &dyn), TWB_EINVAL);
+  assert_int_equal(twm_margins_dynamic(&s, &in, NULL, NULL), TWB_EINVAL);
 }
 
 /* twb_atan2_nonneg (the dynamic margin's sign) says what atan2 >= 0 says:
