@@ -534,6 +534,11 @@ size_t twt_engine_capacity(const twt_engine *e)
   return e->cap;
 }
 
+double twt_engine_contact_threshold(const twt_engine *e)
+{
+  return TWM_EST_LOAD_FRACTION * e->mass * e->chassis.gravity / 4.0;
+}
+
 void twt_counters_add(twt_counters *sum, const twt_counters *c)
 {
   sum->samples += c->samples;

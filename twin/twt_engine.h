@@ -111,6 +111,10 @@ size_t twt_engine_active(const twt_engine *e);
  * vehicles tracked at once, and is reused after they are forgotten). */
 size_t twt_engine_capacity(const twt_engine *e);
 
+/* N, the load above which the engine takes a wheel for loaded:
+ * TWM_EST_LOAD_FRACTION of its chassis' weight over four. */
+double twt_engine_contact_threshold(const twt_engine *e);
+
 /* sum += c, field by field: the counters of engines that serve disjoint
  * sets of vehicles (one per worker thread) add up. */
 void twt_counters_add(twt_counters *sum, const twt_counters *c);

@@ -8,9 +8,7 @@
 #include <string.h>
 
 #include "twb_error.h"
-#include "twm_estimate.h"
 #include "twm_margins.h"
-#include "twm_mass.h"
 #include "twmon_core.h"
 #include "twp_run.h"
 #include "twt_engine.h"
@@ -38,7 +36,7 @@ typedef struct ctx {
   double now;           /* s, that sample's time */
   int imminent_raised;  /* emit saw a TIP_IMMINENT raise for cur */
   int tyres_slide;      /* the engine's twt_config.tyres_slide */
-  double light_N;       /* N, the twin's contact threshold, TWM_EST_LOAD_FRACTION m g / 4 */
+  double light_N;       /* N, the twin's contact threshold (twt_engine_contact_threshold) */
   tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
   int rc;
   char *err;
@@ -218,21 +216,6 @@ static void follow_truth(track *t, const tiltwin_PlantTruth *tr, int tipped)
   }
 }
 
-/* The twin's contact threshold for chassis ch into *out (N): TWM_EST_LOAD_FRACTION
- * of its weight over four, its mass as the engine takes it (the joints at 0). */
-static int contact_threshold(const twm_chassis *ch, double *out)
-{
-  twm_joints j0 = {0};
-  twm_bodyset b;
-  double mass;
-  int rc = twm_mass_bodies(ch, &j0, &b);
-  if (rc != TWB_OK)
-    return rc;
-  twm_mass_total(&b, &mass, NULL, NULL);
-  *out = TWM_EST_LOAD_FRACTION * mass * ch->gravity / 4.0;
-  return TWB_OK;
-}
-
 static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_PlantTruth *tr,
                       const twp_vehicle *v)
 {
@@ -245,11 +228,11 @@ static void on_sample(void *user, const tiltwin_ChassisState *st, const tiltwin_
     twt_config cfg = twt_default_config();
     cfg.tyres_slide = twp_vehicle_tyres_slide(v); /* the twin knows the machine's tyres */
     cfg.tyre_damping = twp_vehicle_tyre_damping(v);
-    if ((rc = twt_engine_create(twp_vehicle_chassis(v), &cfg, &c->eng)) != 0 ||
-        (rc = contact_threshold(twp_vehicle_chassis(v), &c->light_N)) != 0) {
+    if ((rc = twt_engine_create(twp_vehicle_chassis(v), &cfg, &c->eng)) != 0) {
       fail(c, rc, "creating the twin's engine failed", tr->vehicle_id);
       return;
     }
+    c->light_N = twt_engine_contact_threshold(c->eng);
     c->tyres_slide = cfg.tyres_slide;
   }
   if (twp_vehicle_tyres_slide(v) != c->tyres_slide) { /* a bad set of scenarios: tws_run's 2 */
