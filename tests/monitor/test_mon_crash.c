@@ -18,6 +18,7 @@
 #include <cmocka.h>
 
 #include "mon_test.h"
+#include "tw_tempdir.h"
 #include "twmon_recorder.h"
 
 #define KEEP 5      /* cleared alerts kept */
@@ -150,9 +151,8 @@ static int check_log(const char *path)
 
 static void crash_at(twmon_log_step step)
 {
-  char dir[] = "/tmp/twmon_crash_XXXXXX", path[256], err[256];
-  assert_non_null(mkdtemp(dir));
-  snprintf(path, sizeof path, "%s/alerts.jsonl", dir);
+  char path[256], err[256];
+  tw_temp_path("twmon_crash_", "alerts.jsonl", path, sizeof path);
   prepare(path);
   fflush(NULL);
   pid_t pid = fork();
@@ -179,9 +179,7 @@ static void crash_at(twmon_log_step step)
   assert_int_equal(restored.n, n);
   twmon_recorder_close(r);
   assert_int_equal(check_log(path), kept);
-  /* Only a passing run cleans up: a failing one leaves its log to read. */
-  assert_int_equal(unlink(path), 0);
-  assert_int_equal(rmdir(dir), 0);
+  tw_temp_remove(path);
 }
 
 static void crash_after_created(void **state)

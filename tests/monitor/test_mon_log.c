@@ -15,6 +15,7 @@
 #include <cmocka.h>
 
 #include "mon_test.h"
+#include "tw_tempdir.h"
 #include "twmon_log.h"
 
 #define MAXREC 16
@@ -83,14 +84,6 @@ static void assert_same(const tiltwin_Alert *a, const tiltwin_Alert *b)
   assert_string_equal(a->reason, b->reason);
 }
 
-/* A fresh path in a private temporary directory. */
-static void temp_path(char *path, size_t n)
-{
-  char dir[] = "/tmp/twmon_log_XXXXXX";
-  assert_non_null(mkdtemp(dir));
-  snprintf(path, n, "%s/alerts.jsonl", dir);
-}
-
 static void write_raw(const char *path, const char *bytes, size_t n)
 {
   int fd = open(path, O_WRONLY | O_APPEND);
@@ -150,7 +143,7 @@ static void append_and_reload(void **state)
   twmon_log *log;
   twmon_log_info info;
   loaded l = {.n = 0};
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_log_", "alerts.jsonl", path, sizeof path);
   assert_int_equal(twmon_log_open(path, collect, &l, &info, &log, err, sizeof err), 0);
   assert_int_equal(info.created, 1);
   assert_int_equal(info.records, 0);
@@ -171,6 +164,7 @@ static void append_and_reload(void **state)
   assert_int_equal(l.n, 3);
   for (int i = 0; i < 3; i++)
     assert_same(&in[i], &l.rec[i]);
+  tw_temp_remove(path);
 }
 
 /* A crash mid-append leaves part of a line: cut at open, earlier records kept. */
@@ -181,7 +175,7 @@ static void torn_last_line(void **state)
   twmon_log *log;
   twmon_log_info info;
   loaded l = {.n = 0};
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_log_", "alerts.jsonl", path, sizeof path);
   assert_int_equal(twmon_log_open(path, NULL, NULL, &info, &log, err, sizeof err), 0);
   tiltwin_Alert a1 = alert(1, tiltwin_ALERT_DIVERGENCE, tiltwin_ALERT_RAISED);
   tiltwin_Alert a2 = alert(2, tiltwin_ALERT_STALE_PLANT, tiltwin_ALERT_RAISED);
@@ -203,6 +197,7 @@ static void torn_last_line(void **state)
   assert_int_equal(info.records, 3);
   assert_int_equal(info.torn_bytes, 0);
   assert_same(&l.rec[2], &a3);
+  tw_temp_remove(path);
 }
 
 /* Zeros after the last line (size grown, data lost) are a torn tail too;
@@ -212,7 +207,7 @@ static void zero_tail_and_missing_newline(void **state)
   (void)state;
   char path[256], line[1024];
   twmon_log_info info;
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_log_", "alerts.jsonl", path, sizeof path);
   (void)open_close(path, NULL);
   tiltwin_Alert a = alert(5, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_RAISED);
   int n = twmon_alert_to_json(&a, line, sizeof line);
@@ -227,6 +222,7 @@ static void zero_tail_and_missing_newline(void **state)
   assert_int_equal(info.records, 1);
   assert_int_equal(info.torn_bytes, sizeof zeros);
   assert_int_equal(info.last_id, 5);
+  tw_temp_remove(path);
 }
 
 /* A bad line with good records after it is damage, not a crash: refused. */
@@ -236,7 +232,7 @@ static void damaged_middle_line(void **state)
   char path[256], err[256], line[1024];
   twmon_log *log;
   twmon_log_info info;
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_log_", "alerts.jsonl", path, sizeof path);
   assert_int_equal(twmon_log_open(path, NULL, NULL, &info, &log, err, sizeof err), 0);
   tiltwin_Alert a = alert(1, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED);
   assert_int_equal(twmon_log_append(log, &a, err, sizeof err), 0);
@@ -253,6 +249,7 @@ static void damaged_middle_line(void **state)
   assert_non_null(strstr(err, "line 2"));
   assert_int_equal(l.n, 0); /* nothing restored from a refused file */
   assert_int_equal(size_of(path), before);
+  tw_temp_remove(path);
 }
 
 /* A file that is not an alert log (complete lines that are no records) is
@@ -262,7 +259,7 @@ static void foreign_file_untouched(void **state)
   (void)state;
   char path[256], err[256];
   twmon_log *log;
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_log_", "alerts.jsonl", path, sizeof path);
   int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
   assert_true(fd >= 0);
   close(fd);
@@ -270,6 +267,7 @@ static void foreign_file_untouched(void **state)
   assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), TWB_EPARSE);
   assert_non_null(strstr(err, "line 1"));
   assert_int_equal(size_of(path), 21);
+  tw_temp_remove(path);
 }
 
 static void second_monitor_is_refused(void **state)
@@ -277,7 +275,7 @@ static void second_monitor_is_refused(void **state)
   (void)state;
   char path[256], err[256];
   twmon_log *log, *other = NULL;
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_log_", "alerts.jsonl", path, sizeof path);
   assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), 0);
   assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &other, err, sizeof err), TWB_EBUSY);
   assert_null(other);
@@ -287,6 +285,7 @@ static void second_monitor_is_refused(void **state)
   assert_int_equal(twmon_log_open("/nonexistent-dir/x.jsonl", NULL, NULL, NULL, &other, err, sizeof err),
                    TWB_EIO);
   assert_non_null(strstr(err, "/nonexistent-dir/x.jsonl"));
+  tw_temp_remove(path);
 }
 
 /* ------------------------------------------------------------ compaction */
@@ -326,7 +325,7 @@ static void compact_to_given_records(void **state)
   twmon_log *log, *other = NULL;
   tiltwin_Alert all[10];
   loaded l = {.n = 0};
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_log_", "alerts.jsonl", path, sizeof path);
   snprintf(temp, sizeof temp, "%s.compact", path);
   assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), 0);
   for (int i = 0; i < 10; i++) {
@@ -351,6 +350,7 @@ static void compact_to_given_records(void **state)
   assert_same(&l.rec[1], &keep[1]);
   assert_same(&l.rec[2], &keep[2]);
   assert_same(&l.rec[3], &all[9]);
+  tw_temp_remove(path);
 }
 
 /* A compaction whose records cannot all be had leaves the log as it was,
@@ -362,7 +362,7 @@ static void failed_compaction_changes_nothing(void **state)
   twmon_log *log;
   tiltwin_Alert a[4];
   loaded l = {.n = 0};
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_log_", "alerts.jsonl", path, sizeof path);
   snprintf(temp, sizeof temp, "%s.compact", path);
   assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), 0);
   for (int i = 0; i < 4; i++) {
@@ -380,6 +380,7 @@ static void failed_compaction_changes_nothing(void **state)
   twmon_log_close(log);
   (void)open_close(path, &l);
   assert_int_equal(l.n, 5);
+  tw_temp_remove(path);
 }
 
 typedef struct probe {
@@ -406,7 +407,7 @@ static void locked_while_compacting(void **state)
   (void)state;
   char path[256], err[256];
   twmon_log *log;
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_log_", "alerts.jsonl", path, sizeof path);
   assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), 0);
   tiltwin_Alert a[2] = {alert(1, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED),
                         alert(2, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED)};
@@ -418,6 +419,7 @@ static void locked_while_compacting(void **state)
   assert_int_equal(twmon_log_compact(log, from_array, &src, err, sizeof err), 0);
   assert_int_equal(p.refused, TWMON_LOG_STEP_COUNT);
   twmon_log_close(log);
+  tw_temp_remove(path);
 }
 
 /* A temporary file left by a compaction a crash interrupted is deleted at
@@ -427,7 +429,7 @@ static void stale_temp_deleted_at_open(void **state)
   (void)state;
   char path[256], temp[300], err[256];
   twmon_log *log;
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_log_", "alerts.jsonl", path, sizeof path);
   snprintf(temp, sizeof temp, "%s.compact", path);
   assert_int_equal(twmon_log_open(path, NULL, NULL, NULL, &log, err, sizeof err), 0);
   tiltwin_Alert a = alert(3, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_RAISED);
@@ -441,6 +443,7 @@ static void stale_temp_deleted_at_open(void **state)
   assert_int_equal(info.records, 1);
   assert_int_equal(info.last_id, 3);
   assert_false(exists(temp));
+  tw_temp_remove(path);
 }
 
 int main(void)

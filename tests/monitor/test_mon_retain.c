@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include "mon_test.h"
+#include "tw_tempdir.h"
 #include "twmon_opts.h"
 #include "twmon_recorder.h"
 
@@ -174,13 +175,6 @@ static void many_alerts_against_reference(void **state)
 
 /* ------------------------------------------------------------ twmon_recorder */
 
-static void temp_path(char *path, size_t n)
-{
-  char dir[] = "/tmp/twmon_retain_XXXXXX";
-  assert_non_null(mkdtemp(dir));
-  snprintf(path, n, "%s/alerts.jsonl", dir);
-}
-
 static twmon_config config(uint32_t keep, uint32_t slack)
 {
   twmon_config c = twmon_config_default();
@@ -222,7 +216,7 @@ static void publish_forget_restore(void **state)
   seen pub = {.n = 0}, gone = {.n = 0}, restored, kept = {.n = 0};
   twmon_config c = config(2, 1000000);
   twmon_log_info info;
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_retain_", "alerts.jsonl", path, sizeof path);
   twmon_recorder *r = open_rec(path, &c, NULL, NULL);
   twmon_recorder_sink pub_sink = {note, NULL, &pub}, gone_sink = {NULL, note, &gone};
   event(r, 1, R, &pub_sink);
@@ -247,6 +241,7 @@ static void publish_forget_restore(void **state)
   assert_int_equal(twmon_recorder_each(r, note, &kept), 0);
   assert_seen(&kept, (uint64_t[]){2, 4, 4}, (int[]){R, R, C}, 3);
   twmon_recorder_close(r);
+  tw_temp_remove(path);
 }
 
 /* keep 0 and slack 0: every cleared alert leaves at once and the log is
@@ -260,7 +255,7 @@ static void ids_continue_after_compaction(void **state)
   twmon_config c = config(0, 0);
   twmon_log_info info;
   twmon_recorder_stats st;
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_retain_", "alerts.jsonl", path, sizeof path);
   twmon_recorder *r = open_rec(path, &c, NULL, NULL);
   event(r, 1, R, NULL);
   for (uint64_t id = 2; id <= 6; id++) {
@@ -282,6 +277,7 @@ static void ids_continue_after_compaction(void **state)
   twmon_recorder_get_stats(r, &st);
   assert_int_equal(st.active, 1);
   twmon_recorder_close(r);
+  tw_temp_remove(path);
 }
 
 /* Raising and clearing 1500 alerts with a window of 20 and slack 50: the
@@ -294,7 +290,7 @@ static void log_stays_bounded(void **state)
   twmon_config c = config(20, 50);
   twmon_recorder_stats st;
   struct stat fs;
-  temp_path(path, sizeof path);
+  tw_temp_path("twmon_retain_", "alerts.jsonl", path, sizeof path);
   twmon_recorder *r = open_rec(path, &c, NULL, NULL);
   size_t most = 0;
   for (uint64_t id = 1; id <= 1500; id++) {
@@ -313,6 +309,7 @@ static void log_stays_bounded(void **state)
   assert_int_equal(stat(path, &fs), 0);
   assert_int_equal((uint64_t)fs.st_size, st.log_bytes);
   twmon_recorder_close(r);
+  tw_temp_remove(path);
 }
 
 /* ------------------------------------------------------------ options */
