@@ -60,6 +60,7 @@ typedef struct worker {
   twh_hist per_take;      /* states each of its takes returned */
   twh_hist snap_per_take;
   uint64_t snap_write_failures;
+  bool snap_warming;      /* its gate held estimates back at the snapshot */
   dds_entity_t wr;        /* its own TwinEstimate writer (MANUAL_BY_TOPIC: alive while it runs) */
   twf_alive alive;
   dds_entity_t ws, state_cond, cmd_cond;
@@ -80,7 +81,10 @@ typedef struct twin {
   int nworkers;
   worker *w[MAX_WORKERS];
   tw_shard shard;         /* the vehicles this twin serves */
+  bool standby;           /* its role */
   twf_watch *watch;       /* the other twins of the fleet */
+  pthread_mutex_t watch_lock;
+  twf_watch_view watch_view; /* the watch's last view, under watch_lock (the main thread writes it) */
   int64_t checked_ns;     /* main thread: monotonic time it last looked at the workers, ns */
   bool all_alive;         /* main thread: every worker ran within the lease at that look */
 } twin;
@@ -404,6 +408,7 @@ static void snapshot_counters(worker *w)
   w->snap_latency = w->latency;
   w->snap_per_take = w->per_take;
   w->snap_write_failures = w->write_failures;
+  w->snap_warming = !twf_gate_open(&w->gate);
   pthread_mutex_unlock(&w->lock);
 }
 
@@ -481,10 +486,18 @@ static void gather(void *ud, twt_http_view *v)
     v->skipped += w->snap_skipped;
     v->active += w->snap_active;
     v->write_failures += w->snap_write_failures;
+    v->workers_warming += w->snap_warming;
     twh_hist_add(&v->latency, &w->snap_latency);
     twh_hist_add(&v->per_take, &w->snap_per_take);
     pthread_mutex_unlock(&w->lock);
   }
+  v->shard = t->shard;
+  v->standby = t->standby;
+  pthread_mutex_lock(&t->watch_lock);
+  v->conflicting = t->watch_view.conflicting;
+  v->conflicts = t->watch_view.conflicts;
+  v->without_primary = t->watch_view.without_primary;
+  pthread_mutex_unlock(&t->watch_lock);
 }
 
 /* --http: serves /metrics on c's address (the workers exist). 0, or -1 (reported). */
@@ -535,6 +548,17 @@ static bool workers_run(twin *t, int64_t now)
   return all;
 }
 
+/* Takes what discovery learnt of the other twins; their view for /metrics. */
+static void watch_fleet(twin *t, int64_t settle_ns)
+{
+  twf_watch_view v;
+  twf_watch_poll(t->watch, mono_ns(), settle_ns);
+  twf_watch_view_get(t->watch, &v);
+  pthread_mutex_lock(&t->watch_lock);
+  t->watch_view = v;
+  pthread_mutex_unlock(&t->watch_lock);
+}
+
 /* Starts the workers, prints the counters every stats_every s, stops them
  * at a signal or after the duration. Returns 0, or -1 when a thread could
  * not be started. */
@@ -559,7 +583,7 @@ static int run(twin *t, const options *o)
     fprintf(stderr, "tiltwin-twin: systemd's notification socket refused READY=1\n");
   while (rc == 0 && !atomic_load(&stop_flag) && dds_time() < end) {
     dds_sleepfor(DDS_MSECS(20));
-    twf_watch_poll(t->watch, mono_ns(), settle);
+    watch_fleet(t, settle);
     if (workers_run(t, mono_ns()))
       twb_service_alive(&svc); /* not while a worker hangs: systemd restarts the twin */
     if (o->stats_every > 0 && dds_time() >= next_stats) {
@@ -598,6 +622,7 @@ static int workers_create(twin *t, const options *o, const twm_chassis *chassis)
   nparts = (uint32_t)o->threads;
   nshards = o->fleet.shard.count > 0 ? o->fleet.shard.count : 1;
   t->shard = o->fleet.shard;
+  t->standby = o->fleet.standby;
   for (int k = 0; k < o->threads; k++) {
     worker *w = calloc(1, sizeof *w);
     int rc = w == NULL ? TWB_ENOMEM : twt_engine_create(chassis, &o->cfg, &w->engine);
@@ -643,6 +668,8 @@ int main(int argc, char **argv)
     fprintf(stderr, "tiltwin-twin: %s\n", err);
     return 2;
   }
+  pthread_mutex_init(&t.watch_lock, NULL);
+  t.watch_view.without_primary = -1; /* unknown until the watch has settled */
   if (workers_create(&t, &o, &chassis) != 0)
     goto free_workers;
   memset(&sa, 0, sizeof sa);
@@ -664,5 +691,6 @@ delete_dds:
   dds_delete(DDS_CYCLONEDDS_HANDLE);
 free_workers:
   workers_destroy(&t);
+  pthread_mutex_destroy(&t.watch_lock);
   return status;
 }

@@ -118,9 +118,14 @@ void twf_gate_tick(twf_gate *g, int64_t now_ns, FILE *log, int worker)
     fprintf(log, "tiltwin-twin: worker %d stalled for %.3f s (stopped or starved)\n", worker, (double)gap * 1e-9);
 }
 
+bool twf_gate_open(const twf_gate *g)
+{
+  return g->last_ns >= g->open_ns;
+}
+
 bool twf_gate_pass(twf_gate *g, const tiltwin_TwinEstimate *e)
 {
-  if (g->last_ns >= g->open_ns && e->seq > g->hold_first)
+  if (twf_gate_open(g) && e->seq > g->hold_first)
     return true;
   g->held_back++;
   return false;
@@ -151,6 +156,7 @@ struct twf_watch {
   size_t n, cap;
   bool changed;        /* a twin came or went since the coverage was last checked */
   bool reported[TW_SHARD_BUCKETS]; /* uncovered in the last coverage report */
+  int32_t without_primary;         /* buckets uncovered at the last check; -1 before the first */
   uint64_t conflicts;
 };
 
@@ -162,6 +168,7 @@ int twf_watch_create(dds_entity_t pp, const twf_config *cfg, FILE *log, twf_watc
   w->cfg = *cfg;
   w->log = log;
   w->changed = true;
+  w->without_primary = -1;
   if (dds_get_guid(pp, &w->self) != DDS_RETCODE_OK ||
       (w->rd = dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, NULL, NULL)) < 0) {
     free(w);
@@ -180,10 +187,6 @@ void twf_watch_destroy(twf_watch *w)
   free(w);
 }
 
-uint64_t twf_watch_conflicts(const twf_watch *w)
-{
-  return w->conflicts;
-}
 
 static peer *find_peer(twf_watch *w, const dds_guid_t *key)
 {
@@ -221,9 +224,15 @@ static bool parse_twin(const dds_builtintopic_endpoint_t *ep, tw_shard *sh, int3
   return ok;
 }
 
+/* True when twin p serves vehicles of this one at the same strength. */
+static bool conflicts_with(const twf_watch *w, const peer *p)
+{
+  return p->strength == strength_of(&w->cfg) && tw_shard_overlap(&p->shard, &w->cfg.shard);
+}
+
 static void check_conflict(twf_watch *w, const peer *p)
 {
-  if (p->strength != strength_of(&w->cfg) || !tw_shard_overlap(&p->shard, &w->cfg.shard))
+  if (!conflicts_with(w, p))
     return;
   w->conflicts++;
   if (w->log != NULL)
@@ -293,6 +302,7 @@ static void check_coverage(twf_watch *w)
     if (now[b] && missing++ < 8 && used < sizeof list)
       used += (size_t)snprintf(list + used, sizeof list - used, "%s%u", missing > 1 ? ", " : "", b);
   }
+  w->without_primary = (int32_t)missing;
   if (same)
     return;
   memcpy(w->reported, now, sizeof now);
@@ -327,4 +337,18 @@ void twf_watch_poll(twf_watch *w, int64_t now_ns, int64_t settle_ns)
     w->changed = false;
     check_coverage(w);
   }
+}
+
+void twf_watch_view_get(const twf_watch *w, twf_watch_view *out)
+{
+  out->conflicting = 0;
+  for (size_t i = 0; i < w->n; i++) {
+    bool first = conflicts_with(w, &w->peers[i]);
+    /* one twin, however many workers' writers it has */
+    for (size_t j = 0; first && j < i; j++)
+      first = memcmp(&w->peers[j].participant, &w->peers[i].participant, sizeof w->peers[i].participant) != 0;
+    out->conflicting += first;
+  }
+  out->conflicts = w->conflicts;
+  out->without_primary = w->without_primary;
 }

@@ -86,6 +86,10 @@ void twf_gate_init(twf_gate *g, const twf_config *cfg, int64_t now_ns);
  * queued meanwhile are not published again after the standby's. */
 void twf_gate_tick(twf_gate *g, int64_t now_ns, FILE *log, int worker);
 
+/* True when the gate is open at its last tick (warm-up and stall quiet over);
+ * a standby's new vehicles are held back even so (twf_gate_pass). */
+bool twf_gate_open(const twf_gate *g);
+
 /* True when estimate e may be published now; counts one held back when not.
  * A standby holds back each vehicle's first TWF_STANDBY_HOLD estimates (its
  * seq, the engine's count per vehicle): one estimate lease at 100 Hz, so a
@@ -111,7 +115,13 @@ void twf_watch_destroy(twf_watch *w);
  * buckets no primary serves. now_ns: monotonic. */
 void twf_watch_poll(twf_watch *w, int64_t now_ns, int64_t settle_ns);
 
-/* Conflicts seen so far (twins at this one's strength over its vehicles). */
-uint64_t twf_watch_conflicts(const twf_watch *w);
+/* What the watch sees of the fleet now, for /metrics. */
+typedef struct twf_watch_view {
+  uint32_t conflicting;    /* other twins present at this one's strength over its vehicles */
+  uint64_t conflicts;      /* such twins seen since the start */
+  int32_t without_primary; /* vehicle buckets (of TW_SHARD_BUCKETS) no primary serves; -1 until settled */
+} twf_watch_view;
+
+void twf_watch_view_get(const twf_watch *w, twf_watch_view *out);
 
 #endif

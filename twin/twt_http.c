@@ -1,6 +1,7 @@
 /* twt_http: the twin's /metrics. */
 #include "twt_http.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -33,6 +34,40 @@ static void counter(twh_buf *b, const char *name, const char *help, uint64_t v)
   twh_prom_count(b, name, NULL, 0, v);
 }
 
+static void gauge(twh_buf *b, const char *name, const char *help, uint64_t v)
+{
+  twh_prom_family(b, name, "gauge", help);
+  twh_prom_count(b, name, NULL, 0, v);
+}
+
+/* The twin as a member of a fleet: its shard and role, its gate, and what
+ * its watch sees of the other twins (docs/twin.md, "Fleets"). */
+static void fleet_metrics(const twt_http_view *v, twh_buf *b)
+{
+  char shard[24] = "all";
+  if (v->shard.count > 0)
+    snprintf(shard, sizeof shard, "%u/%u", v->shard.index, v->shard.count);
+  twh_label info[2] = {{"shard", shard}, {"role", v->standby ? "standby" : "primary"}};
+  twh_prom_family(b, "tiltwin_twin_info", "gauge", "The twin's shard (--shard K/N, or all) and role (--standby).");
+  twh_prom_count(b, "tiltwin_twin_info", info, 2, 1);
+  gauge(b, "tiltwin_twin_workers_warming_up",
+        "Worker threads holding their estimates back: the warm-up after the start (--warmup), or 50 ms after "
+        "a stall.",
+        (uint64_t)v->workers_warming);
+  gauge(b, "tiltwin_twin_shard_conflicts",
+        "Other twins present that serve vehicles of this one at the same ownership strength (two primaries or "
+        "two standbys of a shard): a configuration error.",
+        v->conflicting);
+  counter(b, "tiltwin_twin_shard_conflicts_total", "Such twins seen since the start.", v->conflicts);
+  char help[160];
+  snprintf(help, sizeof help,
+           "Vehicle buckets (vehicle_id %% %u) no primary twin serves, as this twin sees the fleet: a shard left "
+           "to its standby, or to nobody.",
+           TW_SHARD_BUCKETS);
+  if (v->without_primary >= 0) /* known once discovery has settled */
+    gauge(b, "tiltwin_twin_buckets_without_primary", help, (uint64_t)v->without_primary);
+}
+
 void twt_http_metrics(const twt_http_view *v, twh_buf *b)
 {
   const twt_counters *c = &v->c;
@@ -62,6 +97,7 @@ void twt_http_metrics(const twt_http_view *v, twh_buf *b)
                   "Worker threads whose loop has not come round within the estimate lease: their vehicles' "
                   "estimates come from the standby, and systemd's watchdog is not fed.");
   twh_prom_count(b, "tiltwin_twin_workers_hung", NULL, 0, (uint64_t)v->workers_hung);
+  fleet_metrics(v, b);
   twh_prom_histogram(b, "tiltwin_twin_sample_to_estimate_latency_seconds",
                      "From the take of a ChassisState from the reader to the write of its TwinEstimate.",
                      &v->latency);

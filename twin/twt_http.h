@@ -5,11 +5,13 @@
 #ifndef TWT_HTTP_H
 #define TWT_HTTP_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
 #include "twh_prom.h"
 #include "twh_server.h"
+#include "tw_shard.h"
 #include "twt_engine.h"
 
 /* What /metrics shows: the workers' snapshots added up. */
@@ -20,6 +22,12 @@ typedef struct twt_http_view {
   uint64_t write_failures; /* TwinEstimate writes that failed */
   int workers;             /* worker threads */
   int workers_hung;        /* of them, not come round their loop within the estimate lease (0.2 s) */
+  int workers_warming;     /* of them, holding their estimates back (the warm-up, or just after a stall) */
+  tw_shard shard;          /* the vehicles this twin serves (count 0: every vehicle) */
+  bool standby;            /* its role: hot standby (lower ownership strength), else primary */
+  uint32_t conflicting;    /* other twins present at this one's strength over its vehicles */
+  uint64_t conflicts;      /* such twins seen since the start */
+  int32_t without_primary; /* vehicle buckets no primary serves, as this twin sees the fleet; -1: not yet known */
   twh_hist latency;        /* s, sample taken from the reader to its estimate written */
   twh_hist per_take;       /* ChassisStates each take returned (1 .. the batch of 256) */
 } twt_http_view;

@@ -162,3 +162,45 @@ tests:
           - exp_labels: {severity: warning, instance: "t:1"}
             exp_annotations:
               summary: "1 worker thread(s) of the twin on t:1 hang"
+
+  # A second primary from 10 s to 40 s fires at 20 s (not at 19 s) on both
+  # twins; one present for 5 s (a restart's overlap) never does.
+  - interval: 1s
+    input_series:
+      - series: 'tiltwin_twin_shard_conflicts{instance="t:1"}'
+        values: '0x10 1x30 0x20'
+      - series: 'tiltwin_twin_shard_conflicts{instance="t:2"}'
+        values: '0x10 1x5 0x45'
+    alert_rule_test:
+      - eval_time: 19s
+        alertname: TiltwinShardConflict
+        exp_alerts: []
+      - eval_time: 21s
+        alertname: TiltwinShardConflict
+        exp_alerts:
+          - exp_labels: {severity: warning, instance: "t:1"}
+            exp_annotations:
+              summary: "The twin on t:1 shares its vehicles with 1 twin(s) at its own strength: check --shard and --standby"
+      - eval_time: 55s
+        alertname: TiltwinShardConflict
+        exp_alerts: []
+
+  # A standby that sees its shard's 60 buckets without a primary from 10 s
+  # on fires at 40 s, not at 39 s; a primary back after 20 s (a restart and
+  # its warm-up) never lets it fire.
+  - interval: 1s
+    input_series:
+      - series: 'tiltwin_twin_buckets_without_primary{instance="s:1"}'
+        values: '0x10 60x60'
+      - series: 'tiltwin_twin_buckets_without_primary{instance="s:2"}'
+        values: '0x10 60x20 0x40'
+    alert_rule_test:
+      - eval_time: 39s
+        alertname: TiltwinShardWithoutPrimary
+        exp_alerts: []
+      - eval_time: 41s
+        alertname: TiltwinShardWithoutPrimary
+        exp_alerts:
+          - exp_labels: {severity: warning, instance: "s:1"}
+            exp_annotations:
+              summary: "60 of 120 vehicle buckets have no primary twin (seen by s:1): served by a standby, or by nobody"

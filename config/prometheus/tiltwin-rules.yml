@@ -90,3 +90,26 @@ groups:
           severity: warning
         annotations:
           summary: "{{ $value }} worker thread(s) of the twin on {{ $labels.instance }} hang"
+      # Two twins serving the same vehicles at the same ownership strength
+      # (two primaries, or two standbys, of one shard: a --shard or
+      # --standby mistake). Readers keep one stream per vehicle by GUID, so
+      # nothing goes dark, but a failover no longer goes where it should.
+      # Each of the two reports it; held 10 s, past a restart's overlap.
+      - alert: TiltwinShardConflict
+        expr: max by (instance) (tiltwin_twin_shard_conflicts) > 0
+        for: 10s
+        labels:
+          severity: warning
+        annotations:
+          summary: "The twin on {{ $labels.instance }} shares its vehicles with {{ $value }} twin(s) at its own strength: check --shard and --standby"
+      # Vehicle buckets no primary twin serves, as some twin sees the fleet:
+      # a shard left to its standby (its primary is down) or to nobody (no
+      # twin configured for it: its vehicles' STALE_TWIN alerts say so too).
+      # A primary's restart and warm-up take seconds: held 30 s.
+      - alert: TiltwinShardWithoutPrimary
+        expr: max by (instance) (tiltwin_twin_buckets_without_primary) > 0
+        for: 30s
+        labels:
+          severity: warning
+        annotations:
+          summary: "{{ $value }} of 120 vehicle buckets have no primary twin (seen by {{ $labels.instance }}): served by a standby, or by nobody"

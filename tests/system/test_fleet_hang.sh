@@ -15,7 +15,9 @@
 # worker 0 hangs and once that it runs again, and systemd's watchdog (a
 # notify_listen socket) gets no ping while the worker hangs and gets them
 # again after. No twin takes its own writers for another's; a second primary
-# started at the end is reported once by each of the two.
+# started at the end is reported once by each of the two, and by their
+# /metrics (tiltwin_twin_shard_conflicts 1 while both run, 0 after; the
+# second one's workers warming up).
 # Skips (77) where ptrace is not permitted.
 # usage (ctest): test_fleet_hang.sh TW_THREADSTOP NOTIFY_LISTEN
 . "$(dirname "$0")/lib.sh"
@@ -92,12 +94,23 @@ handovers=$(gauge tiltwin_monitor_twin_handovers_total "$M_URL")
 # a configuration error: a second primary, with two workers too (in its
 # warm-up all along: it is there to be reported, not to win vehicles by GUID);
 # each of the two reports the other once, whatever its number of writers
-sys_start dup "$SYS_TWIN" $DDS --threads 2 --warmup 10
+# /metrics says the same: the shard conflict while the second primary is
+# there (the primary's gauge back to 0 when it has gone, its counter kept),
+# the second primary's two workers in their warm-up
+info=$(curl -s --max-time 2 "$P_URL/metrics" | grep '^tiltwin_twin_info{')
+conflicts_before=$(gauge tiltwin_twin_shard_conflicts) unserved=$(gauge tiltwin_twin_buckets_without_primary)
+sys_start dup "$SYS_TWIN" $DDS --threads 2 --warmup 10 --http 127.0.0.1:0
 DUP=$PROC_LAST
 wait_until 5 grep -q "shard configuration error" "$WORK/dup.err" || fail "the second primary did not report the first"
 wait_until 5 grep -q "shard configuration error" "$WORK/p.err" || fail "the primary did not report the second primary"
+http_url DUP_URL "$WORK/dup.err"
 sleep 0.5
+conflicts_during=$(gauge tiltwin_twin_shard_conflicts) dup_conflicts=$(gauge tiltwin_twin_shard_conflicts "$DUP_URL")
+dup_warming=$(gauge tiltwin_twin_workers_warming_up "$DUP_URL") p_warming=$(gauge tiltwin_twin_workers_warming_up)
 proc_stop "$DUP" || fail "the second primary's exit status $?"
+no_conflict() { [ "$(gauge tiltwin_twin_shard_conflicts)" = 0 ]; }
+wait_until 3 no_conflict || fail "the primary's /metrics still says $(gauge tiltwin_twin_shard_conflicts) conflicts 3 s after the second primary stopped"
+conflicts_seen=$(gauge tiltwin_twin_shard_conflicts_total)
 sleep 0.5
 proc_stop "$MON_PID" || fail "monitor exit status $?"
 proc_stop "$P" || fail "primary exit status $?"
@@ -114,6 +127,14 @@ echo "/metrics: $workers workers, $hung_before hung before the stop, $hung_durin
 # vehicles 2 and 4 to the standby and back (P0 S0 P0 below), 1 and 3 never
 echo "the monitor's /metrics: $handovers handovers from one twin writer to another"
 [ "$handovers" = 4 ] || { echo "FAIL: the monitor counted '$handovers' handovers, not 4"; fail=1; }
+echo "the primary's /metrics: $info; $unserved buckets without a primary; shard conflicts $conflicts_before," \
+  "$conflicts_during with the second primary (it said $dup_conflicts), $conflicts_seen seen in all;" \
+  "workers warming up: $p_warming, the second primary's $dup_warming"
+[ "$info" = 'tiltwin_twin_info{shard="all",role="primary"} 1' ] || { echo "FAIL: the primary's info line"; fail=1; }
+[ "$unserved" = 0 ] || { echo "FAIL: a lone primary of every vehicle saw buckets without a primary"; fail=1; }
+[ "$conflicts_before" = 0 ] && [ "$conflicts_during" = 1 ] && [ "$dup_conflicts" = 1 ] && [ "$conflicts_seen" = 1 ] ||
+  { echo "FAIL: shard conflicts not 0, 1 (and 1 on the second primary), then 1 seen"; fail=1; }
+[ "$p_warming" = 0 ] && [ "$dup_warming" = 2 ] || { echo "FAIL: workers warming up not 0 and 2"; fail=1; }
 for f in p dup; do
   n=$(grep -c "shard configuration error" "$WORK/$f.err")
   echo "$f: $n shard configuration error(s) reported"

@@ -15,10 +15,12 @@
 # monitor's STALE_TWIN for 2 and 4 (raised at the lease that hands them
 # over) clears with the standby's first estimate; none for 1 and 3. A second primary for shard 0 is reported by the twins,
 # and the standby reports the vehicles left without a primary when shard 0's
-# primary has gone. Needs root (skips 77 otherwise);
+# primary has gone, on stderr and on its /metrics (tiltwin_twin_buckets_
+# without_primary: 0 while both primaries run, 60 after). Needs root (skips 77 otherwise);
 # every namespace is deleted and every process stopped on every exit path.
 . "$(dirname "$0")/lib.sh"
 . "$(dirname "$0")/fleet_lib.sh"
+. "$(dirname "$0")/http_lib.sh"
 [ "$(id -u)" = 0 ] || { echo "SKIP: needs root for ip netns (running as uid $(id -u))"; exit 77; }
 command -v ip >/dev/null 2>&1 || fail "running as root, but 'ip' is not installed (Debian package iproute2)"
 
@@ -74,7 +76,7 @@ sys_start p0 onT $TWIN --shard 0/2
 P0=$PROC_LAST
 sys_start p1 onT $TWIN --shard 1/2
 P1=$PROC_LAST
-sys_start s0 onT $TWIN --shard 0/2 --standby
+sys_start s0 onT $TWIN --shard 0/2 --standby --http 127.0.0.1:0
 S0=$PROC_LAST
 wait_until 5 grep -q "alert ids continue" "$WORK/mon.err" || fail "monitor did not start"
 wait_until 5 grep -q "estimate writer" "$WORK/p0.err" "$WORK/p1.err" "$WORK/s0.err" || fail "the twins did not start"
@@ -84,6 +86,11 @@ sys_start plant onP "$SYS_PLANT" run "$SCEN/idle_flat.json" $FDDS --realtime --f
 PLANT=$PROC_LAST
 got_est() { [ "$("$SYS_CHECK" estimates "$REC" "$1" | cut -d' ' -f1)" -ge 10 ]; }
 wait_until 8 got_est 2 || fail "no estimates for vehicle 2 on host M"
+# the standby's /metrics, on host T's loopback: s0_metrics [NAME]
+http_url S0_URL "$WORK/s0.err"
+s0_metrics() { ip netns exec "$NT" curl -s --max-time 2 "$S0_URL/metrics" | grep "^${1:-tiltwin_twin_}"; }
+s0_unserved() { s0_metrics 'tiltwin_twin_buckets_without_primary ' | cut -d' ' -f2; }
+S0_INFO=$(s0_metrics tiltwin_twin_info) S0_UNSERVED=$(s0_unserved)
 sleep 1.5
 proc_kill "$P0"
 echo "SIGKILL shard 0's primary"
@@ -111,6 +118,8 @@ proc_stop "$P0B" || fail "shard 0's primary's exit status $?"
 echo "SIGTERM shard 0's primary"
 wait_until 3 grep -q "no primary twin serves 60 of 120 vehicle buckets" "$WORK/s0.err" ||
   fail "the standby did not report the buckets left without a primary"
+unserved_60() { [ "$(s0_unserved)" = 60 ]; }
+wait_until 2 unserved_60 || fail "the standby's /metrics says $(s0_unserved) buckets without a primary, not 60"
 proc_wait "$PLANT" 30 || fail "plant failed (status $?)"
 sleep 0.5
 proc_stop "$MON_PID" || fail "monitor exit status $?"
@@ -119,6 +128,9 @@ for p in "$P1" "$S0"; do proc_stop "$p" || fail "twin $p exit status $?"; done
 NAMES="P0=$(twin_guid "$WORK/p0.err") P1=$(twin_guid "$WORK/p1.err") S0=$(twin_guid "$WORK/s0.err")"
 NAMES="$NAMES P0b=$(twin_guid "$WORK/p0b.err")"
 fail=0
+echo "the standby's /metrics: $S0_INFO; $S0_UNSERVED buckets without a primary while shard 0's primary ran, 60 after"
+[ "$S0_INFO" = 'tiltwin_twin_info{shard="0/2",role="standby"} 1' ] || { echo "FAIL: the standby's info line"; fail=1; }
+[ "$S0_UNSERVED" = 0 ] || { echo "FAIL: the standby saw buckets without a primary while both primaries ran"; fail=1; }
 for v in 1 3; do
   w=$(fleet_writers "$REC" $v $NAMES)
   echo "vehicle $v: $w"

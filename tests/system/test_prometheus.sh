@@ -4,7 +4,8 @@
 # (config/prometheus/tiltwin-rules.yml). Through Prometheus' HTTP API: both
 # targets are up, the tipping vehicle's tiltwin_alert_active{kind=
 # "TIP_IMMINENT"} became 1, the rule's TiltwinTipImminent alert fired
-# (ALERTS), the twin's estimates were counted. promtool check metrics passes
+# (ALERTS), the twin's estimates were counted, the twin is the primary of
+# every vehicle with no bucket left without one and no conflict. promtool check metrics passes
 # on both live expositions, and the vehicle is gone from the monitor's
 # metrics once it left the fleet.
 . "$(dirname "$0")/lib.sh"
@@ -48,6 +49,12 @@ VEH=$(curl -s -G "$PROM_URL/api/v1/query" \
 [ -n "$VEH" ] || fail "no vehicle label on the TIP_IMMINENT series"
 EST=$(prom_value 'max(tiltwin_twin_estimates_total)')
 ge "${EST:-0}" 100 || fail "Prometheus has ${EST:-no} twin estimates"
+# A lone twin as a fleet sees it: the primary of every vehicle, no bucket
+# without a primary, no other twin in its way.
+ROLE='max(tiltwin_twin_info{shard="all",role="primary"})'
+FLEET='max(tiltwin_twin_buckets_without_primary) + max(tiltwin_twin_shard_conflicts) + max(tiltwin_twin_workers_warming_up)'
+prom_is "$ROLE" 1 || fail "no tiltwin_twin_info{shard=\"all\",role=\"primary\"} 1 in Prometheus ($(prom_value "$ROLE"))"
+prom_is "$FLEET" 0 || fail "the lone twin's buckets without a primary, conflicts and warming workers add up to $(prom_value "$FLEET"), not 0"
 # One vehicle at 100 Hz: the twin's takes return one state, now and then
 # two (the histogram's count is the takes, its sum the states; each ratio in
 # one query, so both sides come from the same scrape).
