@@ -359,6 +359,26 @@ static int joints_rates_zero(const twm_joints *j)
 /* The acceleration (m/s^2, in O) at the CoM of bodies b of the machine
  * driving at ct->speed with joints j (wheel centres cen): the front frame's
  * planar motion, its yaw from the articulation (twm_turn). */
+/* Poses b0 with no joint moving: their velocities zero, as twm_mass_bodies
+ * gives them at zero rates. */
+static void still_bodies(const twm_bodyset *b0, twm_bodyset *b)
+{
+  *b = *b0;
+  for (int k = 0; k < b->n; k++) {
+    memset(b->body[k].vel, 0, sizeof b->body[k].vel);
+    memset(b->body[k].omega, 0, sizeof b->body[k].omega);
+  }
+}
+
+/* The same joint angles, to the bit. */
+static int same_angles(const twm_joints *a, const twm_joints *b)
+{
+  int same = a->gamma == b->gamma;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    same = same && a->theta[k] == b->theta[k];
+  return same;
+}
+
 static void turn_accel_O(const twm_chassis_tilt *ct, const twm_joints *j, const double cen[4][3],
                          const twm_bodyset *b, double a[3])
 {
@@ -383,7 +403,11 @@ static int chassis_coeffs_eval(double t, const chassis_ctx *cx, twm_tilt_coeffs 
   joints_shift(&j, -TWM_PREDICT_FD, &jm);
   joints_shift(&j, TWM_PREDICT_FD, &jp);
   /* the bodies' wheel centres are twm_kin_wheel_centres' to the bit */
-  int rc = twm_mass_bodies(ct->chassis, &j, &b);
+  int rc = TWB_OK;
+  if (ct->bodies0 != NULL && joints_rates_zero(&j) && same_angles(&j, &ct->j0))
+    still_bodies(ct->bodies0, &b); /* no joint moves: the caller's poses serve */
+  else
+    rc = twm_mass_bodies(ct->chassis, &j, &b);
   if (rc == TWB_OK) {
     memcpy(cen, b.wheel_centre, sizeof cen);
     rc = stance_at(ct, cx->n0, (const double(*)[3])cen, &f);

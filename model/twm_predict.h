@@ -62,8 +62,9 @@ typedef struct twm_chassis_tilt {
                            holds the measured load of now, the twin's case) */
   int exact_coeffs;  /* 1: rebuild the bodies at every solver request (reference, slow);
                         0: degree-10 Chebyshev interpolants (11 nodes) per smooth segment (<= 0.5 s) */
-  const twm_bodyset *bodies0; /* the bodies at j0's angles (twm_mass_poses suffices), when the caller
-                                 has them: not built again for the turn's baseline; NULL: built */
+  const twm_bodyset *bodies0; /* the bodies at j0's angles (twm_mass_poses suffices: their velocities
+                                 are not read), when the caller has them: not built again for the
+                                 turn's baseline, nor at t = 0 while no joint moves; NULL: built */
 } twm_chassis_tilt;
 
 /* Prediction for the chassis (see twm_chassis_tilt). Returns 0 or a TWB_E*

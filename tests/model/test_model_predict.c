@@ -211,6 +211,61 @@ static void test_steering_effect_is_the_acceleration(void **state)
   assert_true(peak_steering(f, 0, 0, 30 * d) > base);
 }
 
+/* Bit for bit the same double (NaN included). */
+static void assert_same_bits(double a, double b)
+{
+  assert_memory_equal(&a, &b, sizeof a);
+}
+
+static void assert_same_prediction(const twm_prediction *a, const twm_prediction *b)
+{
+  assert_int_equal(a->run.n, b->run.n);
+  for (int k = 0; k < a->run.n; k++) {
+    assert_same_bits(a->run.sample[k].phi, b->run.sample[k].phi);
+    assert_same_bits(a->run.sample[k].phi_dot, b->run.sample[k].phi_dot);
+    assert_same_bits(a->run.sample[k].energy, b->run.sample[k].energy);
+  }
+  assert_int_equal(a->tips_over, b->tips_over);
+  assert_same_bits(a->time_to_tip, b->time_to_tip);
+  assert_same_bits(a->peak_tilt, b->peak_tilt);
+  assert_same_bits(a->time_to_peak, b->time_to_peak);
+  assert_int_equal(a->run.steps, b->run.steps);
+}
+
+/* The caller's bodies (ct.bodies0) change nothing, whatever velocities they
+ * carry: standing still, turning at 3 m/s, or with a leg moving, the
+ * prediction from the poses, and from bodies moving at other rates than
+ * j0's, is the one that builds its own, to the bit. */
+static void test_given_bodies_change_nothing(void **state)
+{
+  fixture *f = *state;
+  for (int c = 0; c < 3; c++) {
+    twm_chassis_tilt ct = stance(f, 1);
+    twm_joints moving;
+    twm_bodyset poses, fast;
+    ct.j0.gamma = 4 * TWB_RAD_PER_DEG;
+    if (c == 1) {
+      ct.speed = 3.0;
+      ct.turn_change_only = 1;
+    } else if (c == 2) {
+      ct.j0.theta_ddot[TWM_FL] = 60 * TWB_RAD_PER_DEG;
+    }
+    twm_prediction own = run(f, &ct, NULL);
+    moving = ct.j0;
+    moving.gamma_dot = 0.2;
+    for (int k = 0; k < TWM_NWHEELS; k++)
+      moving.theta_dot[k] = 0.3;
+    assert_int_equal(twm_mass_poses(&f->c, &ct.j0, &poses), TWB_OK);
+    assert_int_equal(twm_mass_bodies(&f->c, &moving, &fast), TWB_OK);
+    ct.bodies0 = &poses;
+    twm_prediction from_poses = run(f, &ct, NULL);
+    ct.bodies0 = &fast;
+    twm_prediction from_fast = run(f, &ct, NULL);
+    assert_same_prediction(&own, &from_poses);
+    assert_same_prediction(&own, &from_fast);
+  }
+}
+
 static void test_bad_arguments(void **state)
 {
   fixture *f = *state;
@@ -235,6 +290,7 @@ int main(void)
       cmocka_unit_test(test_mirror_symmetry),        cmocka_unit_test(test_cvode_vs_fine_fixed_step),
       cmocka_unit_test(test_paper_trends),           cmocka_unit_test(test_bad_arguments),
       cmocka_unit_test(test_interpolated_equals_exact), cmocka_unit_test(test_steering_effect_is_the_acceleration),
+      cmocka_unit_test(test_given_bodies_change_nothing),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
