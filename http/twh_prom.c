@@ -78,6 +78,18 @@ void twh_prom_count(twh_buf *b, const char *name, const twh_label *labels, size_
   twh_buf_put(b, p, (size_t)(digits + sizeof digits - p));
 }
 
+void twh_prom_counter(twh_buf *b, const char *name, const char *help, uint64_t value)
+{
+  twh_prom_family(b, name, "counter", help);
+  twh_prom_count(b, name, NULL, 0, value);
+}
+
+void twh_prom_gauge(twh_buf *b, const char *name, const char *help, double value)
+{
+  twh_prom_family(b, name, "gauge", help);
+  twh_prom_sample(b, name, NULL, 0, value);
+}
+
 int twh_hist_init(twh_hist *h, const double *le, size_t n)
 {
   memset(h, 0, sizeof *h);

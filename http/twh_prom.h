@@ -27,6 +27,10 @@ void twh_prom_family(twh_buf *b, const char *name, const char *type, const char 
 void twh_prom_sample(twh_buf *b, const char *name, const twh_label *labels, size_t nlabels, double value);
 void twh_prom_count(twh_buf *b, const char *name, const twh_label *labels, size_t nlabels, uint64_t value);
 
+/* A whole family of one unlabelled sample: a counter (exact), a gauge. */
+void twh_prom_counter(twh_buf *b, const char *name, const char *help, uint64_t value);
+void twh_prom_gauge(twh_buf *b, const char *name, const char *help, double value);
+
 #define TWH_HIST_MAX 16 /* finite bucket bounds at most */
 
 /* A histogram with fixed upper bounds (unit of the observed quantity). */

@@ -85,18 +85,6 @@ static void rejected(twh_buf *b, const twmon_stats *st)
   }
 }
 
-static void counter(twh_buf *b, const char *name, const char *help, uint64_t v)
-{
-  twh_prom_family(b, name, "counter", help);
-  twh_prom_count(b, name, NULL, 0, v);
-}
-
-static void gauge1(twh_buf *b, const char *name, const char *help, double v)
-{
-  twh_prom_family(b, name, "gauge", help);
-  twh_prom_sample(b, name, NULL, 0, v);
-}
-
 static void totals(const twmon_web_snap *w, twh_buf *b)
 {
   const twmon_stats *st = &w->s.st;
@@ -105,7 +93,7 @@ static void totals(const twmon_web_snap *w, twh_buf *b)
   snprintf(mid, sizeof mid, "%u", w->s.monitor_id);
   twh_prom_family(b, "tiltwin_monitor_info", "gauge", "The monitor's id (always 1).");
   twh_prom_count(b, "tiltwin_monitor_info", &(twh_label){"monitor_id", mid}, 1, 1);
-  gauge1(b, "tiltwin_monitor_vehicles", "Vehicles the monitor knows now.", (double)w->s.n);
+  twh_prom_gauge(b, "tiltwin_monitor_vehicles", "Vehicles the monitor knows now.", (double)w->s.n);
   for (int k = 0; k < TWMON_NKINDS; k++)
     active[k] = w->s.active[k];
   by_kind(b, "tiltwin_alerts_active", "gauge", "Active alerts, by kind, over all vehicles.", active);
@@ -115,21 +103,23 @@ static void totals(const twmon_web_snap *w, twh_buf *b)
   twh_prom_count(b, "tiltwin_monitor_samples_total", &(twh_label){"topic", "ChassisState"}, 1, st->states);
   twh_prom_count(b, "tiltwin_monitor_samples_total", &(twh_label){"topic", "TwinEstimate"}, 1, st->estimates);
   rejected(b, st);
-  counter(b, "tiltwin_monitor_estimates_after_leave_total", "Estimates of vehicles that had left: ignored.",
-          st->estimates_after_leave);
-  counter(b, "tiltwin_monitor_plant_restarts_total", "Plant restarts seen (seq back to 1, time going back).",
-          st->plant_restarts);
-  counter(b, "tiltwin_monitor_twin_handovers_total",
-          "Vehicles whose estimates came from another twin writer than before (standby or primary taking over).",
-          st->twin_handovers);
-  counter(b, "tiltwin_monitor_vehicles_evicted_total", "Vehicles forgotten after a silence.", st->evicted);
-  counter(b, "tiltwin_monitor_ground_impacts_total", "Ground impacts seen: the tilt residual restarted.",
-          st->impacts);
-  counter(b, "tiltwin_monitor_alert_record_failures_total", "Alert events the log refused (retried).",
-          st->emit_failures);
-  gauge1(b, "tiltwin_alert_log_records", "Records in the alert log file.", (double)w->rec.log_records);
-  gauge1(b, "tiltwin_alert_log_bytes", "Size of the alert log file.", (double)w->rec.log_bytes);
-  counter(b, "tiltwin_alert_log_compactions_total", "Compactions of the alert log since start.", w->rec.compactions);
+  twh_prom_counter(b, "tiltwin_monitor_estimates_after_leave_total", "Estimates of vehicles that had left: ignored.",
+                   st->estimates_after_leave);
+  twh_prom_counter(b, "tiltwin_monitor_plant_restarts_total", "Plant restarts seen (seq back to 1, time going back).",
+                   st->plant_restarts);
+  twh_prom_counter(b, "tiltwin_monitor_twin_handovers_total",
+                   "Vehicles whose estimates came from another twin writer than before (standby or primary "
+                   "taking over).",
+                   st->twin_handovers);
+  twh_prom_counter(b, "tiltwin_monitor_vehicles_evicted_total", "Vehicles forgotten after a silence.", st->evicted);
+  twh_prom_counter(b, "tiltwin_monitor_ground_impacts_total", "Ground impacts seen: the tilt residual restarted.",
+                   st->impacts);
+  twh_prom_counter(b, "tiltwin_monitor_alert_record_failures_total", "Alert events the log refused (retried).",
+                   st->emit_failures);
+  twh_prom_gauge(b, "tiltwin_alert_log_records", "Records in the alert log file.", (double)w->rec.log_records);
+  twh_prom_gauge(b, "tiltwin_alert_log_bytes", "Size of the alert log file.", (double)w->rec.log_bytes);
+  twh_prom_counter(b, "tiltwin_alert_log_compactions_total", "Compactions of the alert log since start.",
+                   w->rec.compactions);
 }
 
 void twmon__metrics(const twmon_web_snap *w, twh_buf *b)

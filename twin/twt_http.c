@@ -28,18 +28,6 @@ void twt_per_take_init(twh_hist *h)
   (void)twh_hist_init(h, per_take_le, sizeof per_take_le / sizeof per_take_le[0]);
 }
 
-static void counter(twh_buf *b, const char *name, const char *help, uint64_t v)
-{
-  twh_prom_family(b, name, "counter", help);
-  twh_prom_count(b, name, NULL, 0, v);
-}
-
-static void gauge(twh_buf *b, const char *name, const char *help, uint64_t v)
-{
-  twh_prom_family(b, name, "gauge", help);
-  twh_prom_count(b, name, NULL, 0, v);
-}
-
 /* The twin as a member of a fleet: its shard and role, its gate, and what
  * its watch sees of the other twins (docs/twin.md, "Fleets"). */
 static void fleet_metrics(const twt_http_view *v, twh_buf *b)
@@ -50,53 +38,52 @@ static void fleet_metrics(const twt_http_view *v, twh_buf *b)
   twh_label info[2] = {{"shard", shard}, {"role", v->standby ? "standby" : "primary"}};
   twh_prom_family(b, "tiltwin_twin_info", "gauge", "The twin's shard (--shard K/N, or all) and role (--standby).");
   twh_prom_count(b, "tiltwin_twin_info", info, 2, 1);
-  gauge(b, "tiltwin_twin_workers_warming_up",
-        "Worker threads holding their estimates back: the warm-up after the start (--warmup), or 50 ms after "
-        "a stall.",
-        (uint64_t)v->workers_warming);
-  gauge(b, "tiltwin_twin_shard_conflicts",
-        "Other twins present that serve vehicles of this one at the same ownership strength (two primaries or "
-        "two standbys of a shard): a configuration error.",
-        v->conflicting);
-  counter(b, "tiltwin_twin_shard_conflicts_total", "Such twins seen since the start.", v->conflicts);
+  twh_prom_gauge(b, "tiltwin_twin_workers_warming_up",
+                 "Worker threads holding their estimates back: the warm-up after the start (--warmup), or "
+                 "50 ms after a stall.",
+                 v->workers_warming);
+  twh_prom_gauge(b, "tiltwin_twin_shard_conflicts",
+                 "Other twins present that serve vehicles of this one at the same ownership strength (two "
+                 "primaries or two standbys of a shard): a configuration error.",
+                 v->conflicting);
+  twh_prom_counter(b, "tiltwin_twin_shard_conflicts_total", "Such twins seen since the start.", v->conflicts);
   char help[160];
   snprintf(help, sizeof help,
            "Vehicle buckets (vehicle_id %% %u) no primary twin serves, as this twin sees the fleet: a shard left "
            "to its standby, or to nobody.",
            TW_SHARD_BUCKETS);
   if (v->without_primary >= 0) /* known once discovery has settled */
-    gauge(b, "tiltwin_twin_buckets_without_primary", help, (uint64_t)v->without_primary);
+    twh_prom_gauge(b, "tiltwin_twin_buckets_without_primary", help, v->without_primary);
 }
 
 void twt_http_metrics(const twt_http_view *v, twh_buf *b)
 {
   const twt_counters *c = &v->c;
   const char *rej = "tiltwin_twin_samples_rejected_total";
-  counter(b, "tiltwin_twin_samples_total", "ChassisState samples offered to the engine.", c->samples);
-  counter(b, "tiltwin_twin_estimates_total", "TwinEstimates produced.", c->estimates);
+  twh_prom_counter(b, "tiltwin_twin_samples_total", "ChassisState samples offered to the engine.", c->samples);
+  twh_prom_counter(b, "tiltwin_twin_estimates_total", "TwinEstimates produced.", c->estimates);
   twh_prom_family(b, rej, "counter", "Samples the twin's validator refused, by reason.");
   for (int r = 1; r < TW_VAL_COUNT; r++)
     twh_prom_count(b, rej, &(twh_label){"reason", tw_val_name((tw_val_result)r)}, 1, c->rejected_by[r]);
-  counter(b, "tiltwin_twin_samples_skipped_total",
-          "Samples never processed (seq gaps: overwritten in the reader's cache or lost).", v->skipped);
-  counter(b, "tiltwin_twin_model_errors_total", "Valid samples the model could not use (degenerate geometry).",
-          c->model_errors);
-  counter(b, "tiltwin_twin_predictions_solved_total", "Tilt predictions solved (CVODE or fixed step).",
-          c->predictions);
-  counter(b, "tiltwin_twin_predictions_rebased_total", "Estimates that re-based a still-valid prediction.",
-          c->reused);
-  counter(b, "tiltwin_twin_rest_shortcuts_total", "Estimates in stance (every wheel loaded): no prediction run.",
-          c->rest_shortcuts);
-  counter(b, "tiltwin_twin_estimate_write_failures_total", "TwinEstimate writes that failed.", v->write_failures);
-  counter(b, "tiltwin_twin_vehicles_evicted_total", "Vehicles forgotten after a silence.", c->evicted);
-  twh_prom_family(b, "tiltwin_twin_vehicles", "gauge", "Vehicles the twin tracks now.");
-  twh_prom_count(b, "tiltwin_twin_vehicles", NULL, 0, v->active);
-  twh_prom_family(b, "tiltwin_twin_workers", "gauge", "Worker threads (--threads).");
-  twh_prom_count(b, "tiltwin_twin_workers", NULL, 0, (uint64_t)v->workers);
-  twh_prom_family(b, "tiltwin_twin_workers_hung", "gauge",
-                  "Worker threads whose loop has not come round within the estimate lease: their vehicles' "
-                  "estimates come from the standby, and systemd's watchdog is not fed.");
-  twh_prom_count(b, "tiltwin_twin_workers_hung", NULL, 0, (uint64_t)v->workers_hung);
+  twh_prom_counter(b, "tiltwin_twin_samples_skipped_total",
+                   "Samples never processed (seq gaps: overwritten in the reader's cache or lost).", v->skipped);
+  twh_prom_counter(b, "tiltwin_twin_model_errors_total", "Valid samples the model could not use (degenerate geometry).",
+                   c->model_errors);
+  twh_prom_counter(b, "tiltwin_twin_predictions_solved_total", "Tilt predictions solved (CVODE or fixed step).",
+                   c->predictions);
+  twh_prom_counter(b, "tiltwin_twin_predictions_rebased_total", "Estimates that re-based a still-valid prediction.",
+                   c->reused);
+  twh_prom_counter(b, "tiltwin_twin_rest_shortcuts_total",
+                   "Estimates in stance (every wheel loaded): no prediction run.", c->rest_shortcuts);
+  twh_prom_counter(b, "tiltwin_twin_estimate_write_failures_total", "TwinEstimate writes that failed.",
+                   v->write_failures);
+  twh_prom_counter(b, "tiltwin_twin_vehicles_evicted_total", "Vehicles forgotten after a silence.", c->evicted);
+  twh_prom_gauge(b, "tiltwin_twin_vehicles", "Vehicles the twin tracks now.", (double)v->active);
+  twh_prom_gauge(b, "tiltwin_twin_workers", "Worker threads (--threads).", v->workers);
+  twh_prom_gauge(b, "tiltwin_twin_workers_hung",
+                 "Worker threads whose loop has not come round within the estimate lease: their vehicles' "
+                 "estimates come from the standby, and systemd's watchdog is not fed.",
+                 v->workers_hung);
   fleet_metrics(v, b);
   twh_prom_histogram(b, "tiltwin_twin_sample_to_estimate_latency_seconds",
                      "From the take of a ChassisState from the reader to the write of its TwinEstimate.",

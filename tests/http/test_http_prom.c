@@ -1,7 +1,7 @@
 /* test_http_prom: the exposition writer: label values escaped (backslash,
  * quote, newline), HELP escaped, NaN and infinities spelled as the format
  * wants, counts exact beyond 2^53; histograms cumulative with le="+Inf" equal
- * to _count; bounds refused when not increasing; the twin's view of the
+ * to _count; one-sample families; bounds refused when not increasing; the twin's view of the
  * address option ("PORT", "ADDR:PORT", "*:PORT", bad forms refused). */
 #include <arpa/inet.h>
 #include <math.h>
@@ -33,6 +33,19 @@ static void test_help_and_type(void **state)
   twh_buf b = twh_buf_init();
   twh_prom_family(&b, "tiltwin_x_seconds", "gauge", "a \"quoted\" back\\slash\nline");
   assert_string_equal(b.p, "# HELP tiltwin_x_seconds a \"quoted\" back\\\\slash\\nline\n# TYPE tiltwin_x_seconds gauge\n");
+  twh_buf_free(&b);
+}
+
+/* A family of one unlabelled sample: a counter exact, a gauge as samples are. */
+static void test_single_sample_families(void **state)
+{
+  (void)state;
+  twh_buf b = twh_buf_init();
+  twh_prom_counter(&b, "t_total", "seen", UINT64_MAX);
+  twh_prom_gauge(&b, "g", "now", 60.0);
+  twh_prom_gauge(&b, "h", "odd", 0.125);
+  assert_string_equal(b.p, "# HELP t_total seen\n# TYPE t_total counter\nt_total 18446744073709551615\n"
+                           "# HELP g now\n# TYPE g gauge\ng 60\n# HELP h odd\n# TYPE h gauge\nh 0.125\n");
   twh_buf_free(&b);
 }
 
@@ -123,6 +136,7 @@ int main(void)
     cmocka_unit_test(test_label_escaping),   cmocka_unit_test(test_help_and_type),
     cmocka_unit_test(test_special_values),   cmocka_unit_test(test_histogram),
     cmocka_unit_test(test_histogram_bounds), cmocka_unit_test(test_addresses),
+    cmocka_unit_test(test_single_sample_families),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
