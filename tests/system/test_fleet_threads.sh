@@ -5,22 +5,47 @@
 # (steering commands), vehicle 3 idles. Every vehicle gets its estimates
 # from its own worker; a TIP_IMMINENT for vehicle 2 is active when its CoM
 # crosses the tilt axis, raised 0.2 to 2 s before (lib.sh); no vehicle goes
-# STALE_TWIN; the twin skips at most 5 %.
+# STALE_TWIN; the twin skips at most 5 %. Its /metrics, scraped all along
+# (its HTTP threads read what the workers and the main thread write: the
+# TSan build runs this test), says two workers, none hung, and every
+# vehicle's estimates counted.
 . "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/http_lib.sh"
 
 D=$SYS_SRC/config/scenarios/demo
-SYS_TWIN_ARGS="--threads 2"
+SYS_TWIN_ARGS="--threads 2 --http 127.0.0.1:0"
 start_twin_monitor
+http_url TWIN_URL "$WORK/twin.err"
 sys_start fleet.plant "$SYS_PLANT" run "$D/obstacle.json" "$D/slope.json" "$D/idle.json" $DDS --realtime \
   --log "$WORK/fleet.plant.jsonl"
-proc_wait "$PROC_LAST" 90 || fail "plant fleet failed (status $?)"
+PLANT=$PROC_LAST
+scrapes=0
+while proc_alive "$PLANT"; do
+  curl -s --max-time 2 "$TWIN_URL/metrics" >"$WORK/twin.metrics.new" && mv "$WORK/twin.metrics.new" "$WORK/twin.metrics" &&
+    scrapes=$((scrapes + 1))
+  sleep 0.1
+done
+proc_wait "$PLANT" 90 || fail "plant fleet failed (status $?)"
+curl -s --max-time 2 "$TWIN_URL/metrics" >"$WORK/twin.metrics" || fail "no /metrics from the twin after the run"
+metric() { sed -n "s/^$1 \([0-9]*\)\$/\1/p" "$WORK/twin.metrics"; }
+echo "twin /metrics: $scrapes scrapes during the run; after it $(metric tiltwin_twin_workers) workers," \
+  "$(metric tiltwin_twin_workers_hung) hung, $(metric tiltwin_twin_estimates_total) estimates"
+[ "$scrapes" -ge 10 ] || fail "only $scrapes scrapes of the twin's /metrics during the run"
+[ "$(metric tiltwin_twin_workers)" = 2 ] && [ "$(metric tiltwin_twin_workers_hung)" = 0 ] ||
+  fail "the twin's /metrics does not say 2 workers, none hung"
 sleep 0.5
 stop_twin_monitor
 for v in 1 2 3; do
   n=$(grep -c "\"topic\":\"estimate\",[^}]*\"vehicle\":$v," "$WORK/rec.jsonl")
   [ "$n" -ge 100 ] || fail "vehicle $v: only $n estimates"
   echo "vehicle $v: $n estimates"
+  total=$((${total:-0} + n))
 done
+# the recorder saw what the twin counted, but for 5 % at most (a slow
+# recorder's keep-last reader, as for the twin's skips above)
+est=$(metric tiltwin_twin_estimates_total)
+[ "${est:-0}" -ge "$total" ] && [ "$((${est:-0} * 20))" -le "$((total * 21))" ] ||
+  fail "the twin's /metrics counted ${est:-no} estimates, the recorder $total"
 twin=$(tail -n 1 "$WORK/twin.err")
 echo "twin: $twin"
 # a loaded machine can delay a worker past a vehicle's next sample (keep-last
