@@ -91,9 +91,9 @@ tw_endpoint_cfg tw_endpoint_default_cfg(void)
 
 void tw_qos_default_partitions(dds_qos_t *qos, tw_topic_id id, tw_role role)
 {
-  static const char *const state_all[] = {TW_QOS_STATE_ALL_PARTITIONS};
-  if (id == TW_TOPIC_STATE && role == TW_ROLE_READER)
-    dds_qset_partition(qos, sizeof state_all / sizeof state_all[0], (const char **)state_all);
+  static const char *const all[] = {TW_QOS_ALL_PARTITIONS};
+  if ((id == TW_TOPIC_STATE || id == TW_TOPIC_ESTIMATE) && role == TW_ROLE_READER)
+    dds_qset_partition(qos, sizeof all / sizeof all[0], (const char **)all);
 }
 
 /* The endpoint's own QoS: the contract's plus cfg's additions. */

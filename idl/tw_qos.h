@@ -36,9 +36,10 @@ typedef enum tw_role { TW_ROLE_READER, TW_ROLE_WRITER } tw_role;
 #define TW_QOS_STRENGTH_PRIMARY 20
 #define TW_QOS_STRENGTH_STANDBY 10
 
-/* ChassisState readers by default: the default partition and every shard
- * bucket's (tw_shard.h), so an unsharded reader sees every vehicle. */
-#define TW_QOS_STATE_ALL_PARTITIONS "", "tiltwin.b*"
+/* ChassisState and TwinEstimate readers by default: the default partition
+ * and every shard bucket's (tw_shard.h), so an unsharded reader sees every
+ * vehicle, whoever wrote it. */
+#define TW_QOS_ALL_PARTITIONS "", "tiltwin.b*"
 
 /* Samples per Alert instance a late joiner gets (durability service KEEP_LAST):
  * its raise and its clear. The monitor unregisters the alerts it no longer
@@ -80,9 +81,10 @@ typedef struct tw_endpoint_cfg {
 } tw_endpoint_cfg;
 
 /* Sets on qos (an endpoint's) the contract's partitions of topic id for
- * role: a ChassisState reader sees every partition a plant writes in
- * (TW_QOS_STATE_ALL_PARTITIONS), every other endpoint the default one (no
- * partition set). For readers made from tw_qos_create by hand. */
+ * role: a ChassisState or TwinEstimate reader sees every partition a plant
+ * or a sharded twin writes in (TW_QOS_ALL_PARTITIONS), every other endpoint
+ * the default one (no partition set). For readers made from tw_qos_create
+ * by hand. */
 void tw_qos_default_partitions(dds_qos_t *qos, tw_topic_id id, tw_role role);
 
 /* Defaults: everything as tw_endpoint_create(..., 0, ...). */

@@ -57,15 +57,15 @@ void tw_shard_partition(uint32_t bucket, char buf[TW_SHARD_NAME_MAX])
   snprintf(buf, TW_SHARD_NAME_MAX, TW_SHARD_PARTITION_PREFIX "%u", bucket);
 }
 
-dds_entity_t tw_shard_reader_create(dds_entity_t participant, tw_topic_id id, const tw_shard *sh,
-                                    const tw_endpoint_cfg *cfg, const dds_listener_t *listener)
+dds_entity_t tw_shard_endpoint_create(dds_entity_t participant, tw_topic_id id, tw_role role, const tw_shard *sh,
+                                      const tw_endpoint_cfg *cfg, const dds_listener_t *listener)
 {
   char names[TW_SHARD_BUCKETS][TW_SHARD_NAME_MAX];
   const char *ptrs[TW_SHARD_BUCKETS];
   tw_endpoint_cfg c = cfg != NULL ? *cfg : tw_endpoint_default_cfg();
   uint32_t n = 0;
   if (sh->count == 0)
-    return tw_endpoint_create_cfg(participant, id, TW_ROLE_READER, &c, listener); /* the topic's default: all */
+    return tw_endpoint_create_cfg(participant, id, role, &c, listener); /* the topic's defaults */
   for (uint32_t k = 0; k < TW_SHARD_BUCKETS; k++) {
     if (!serves_bucket(sh, k))
       continue;
@@ -75,7 +75,7 @@ dds_entity_t tw_shard_reader_create(dds_entity_t participant, tw_topic_id id, co
   }
   c.npartitions = n;
   c.partitions = ptrs;
-  return tw_endpoint_create_cfg(participant, id, TW_ROLE_READER, &c, listener);
+  return tw_endpoint_create_cfg(participant, id, role, &c, listener);
 }
 
 void tw_bucket_writers_init(tw_bucket_writers *b, dds_entity_t participant, tw_topic_id id)

@@ -41,12 +41,16 @@ bool tw_shard_overlap(const tw_shard *a, const tw_shard *b);
 /* The partition name of bucket b into buf (TW_SHARD_NAME_MAX bytes). */
 void tw_shard_partition(uint32_t bucket, char buf[TW_SHARD_NAME_MAX]);
 
-/* A reader of topic id (TW_TOPIC_STATE) that sees only the vehicles of sh
- * (every vehicle when sh->count == 0), otherwise as tw_endpoint_create_cfg
- * with cfg (NULL: defaults; its partitions are replaced). Returns the reader
- * or a negative DDS return code. */
-dds_entity_t tw_shard_reader_create(dds_entity_t participant, tw_topic_id id, const tw_shard *sh,
-                                    const tw_endpoint_cfg *cfg, const dds_listener_t *listener);
+/* An endpoint of topic id (TW_TOPIC_STATE or TW_TOPIC_ESTIMATE) in the
+ * partitions of sh's buckets: a reader that sees only the vehicles of sh, a
+ * writer (a twin shard's estimates) that only the readers of sh's buckets
+ * and the readers of every vehicle see; with sh->count == 0 the topic's
+ * default partitions (a reader of every vehicle, a writer in the default
+ * partition). Otherwise as tw_endpoint_create_cfg with cfg (NULL: defaults;
+ * its partitions are replaced). Returns the endpoint or a negative DDS
+ * return code. */
+dds_entity_t tw_shard_endpoint_create(dds_entity_t participant, tw_topic_id id, tw_role role, const tw_shard *sh,
+                                      const tw_endpoint_cfg *cfg, const dds_listener_t *listener);
 
 /* Writers of one topic, one per bucket, made when first used: a plant of one
  * vehicle has one, a gateway of a thousand has all of them. */

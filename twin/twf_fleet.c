@@ -27,7 +27,7 @@ static int32_t strength_of(const twf_config *cfg)
 
 dds_entity_t twf_state_reader_create(dds_entity_t pp, const twf_config *cfg)
 {
-  return tw_shard_reader_create(pp, TW_TOPIC_STATE, &cfg->shard, NULL, NULL);
+  return tw_shard_endpoint_create(pp, TW_TOPIC_STATE, TW_ROLE_READER, &cfg->shard, NULL, NULL);
 }
 
 dds_entity_t twf_estimate_writer_create(dds_entity_t pp, const twf_config *cfg, int worker, FILE *log)
@@ -40,7 +40,8 @@ dds_entity_t twf_estimate_writer_create(dds_entity_t pp, const twf_config *cfg, 
   c.strength = strength_of(cfg);
   c.user_data = ud;
   c.manual_liveliness = true; /* alive while its worker runs (twf_alive_tick) */
-  wr = tw_endpoint_create_cfg(pp, TW_TOPIC_ESTIMATE, TW_ROLE_WRITER, &c, NULL);
+  /* in its buckets' partitions: a monitor of the same shard reads them alone */
+  wr = tw_shard_endpoint_create(pp, TW_TOPIC_ESTIMATE, TW_ROLE_WRITER, &cfg->shard, &c, NULL);
   if (wr < 0 || log == NULL || dds_get_guid(wr, &g) != DDS_RETCODE_OK)
     return wr;
   /* the writer's GUID is what readers see (dds_get_matched_publication_data) */

@@ -1,7 +1,9 @@
 /* Unit tests of the shard rule (idl/tw_shard.h): "K/N" parsing, which shard
  * serves which vehicle, overlaps, partition names; and, with DDS in one
  * process, that partitions carry it: a shard's reader matches the writers of
- * its buckets only, a default ChassisState reader matches every bucket. */
+ * its buckets only, a default ChassisState reader matches every bucket; a
+ * twin shard's estimate writer only the same shard's reader and the
+ * readers of every vehicle. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -138,14 +140,41 @@ static void partitions_carry_the_rule(void **state)
   for (uint32_t v = 1; v <= 4; v++) /* buckets 1..4: two in each shard */
     assert_true(tw_bucket_writer(&bw, v) > 0);
   assert_int_equal(tw_bucket_writer(&bw, 1), tw_bucket_writer(&bw, 1 + TW_SHARD_BUCKETS)); /* one per bucket */
-  dds_entity_t r0 = tw_shard_reader_create(pp, TW_TOPIC_STATE, &s0, NULL, NULL);
-  dds_entity_t r1 = tw_shard_reader_create(pp, TW_TOPIC_STATE, &s1, NULL, NULL);
+  dds_entity_t r0 = tw_shard_endpoint_create(pp, TW_TOPIC_STATE, TW_ROLE_READER, &s0, NULL, NULL);
+  dds_entity_t r1 = tw_shard_endpoint_create(pp, TW_TOPIC_STATE, TW_ROLE_READER, &s1, NULL, NULL);
   dds_entity_t all = tw_endpoint_create(pp, TW_TOPIC_STATE, TW_ROLE_READER, 0, NULL);
   dds_entity_t plain = tw_endpoint_create(pp, TW_TOPIC_STATE, TW_ROLE_WRITER, 0, NULL); /* default partition */
   assert_true(r0 > 0 && r1 > 0 && all > 0 && plain > 0);
   assert_int_equal(matched(all, 5), 5); /* four buckets and the default partition */
   assert_int_equal(matched(r0, 2), 2);
   assert_int_equal(matched(r1, 2), 2);
+}
+
+/* A twin shard's estimate writer lives in its buckets' partitions: the
+ * reader of the same shard matches it alone, a reader of every vehicle
+ * matches it and an unsharded twin's (default partition) both. */
+static void estimates_by_shard(void **state)
+{
+  dds_entity_t pp = *(dds_entity_t *)*state;
+  tw_shard s0 = {0, 2}, s1 = {1, 2}, none = {0, 0};
+  tw_endpoint_cfg c = tw_endpoint_default_cfg();
+  c.strength = TW_QOS_STRENGTH_PRIMARY;
+  dds_entity_t w0 = tw_shard_endpoint_create(pp, TW_TOPIC_ESTIMATE, TW_ROLE_WRITER, &s0, &c, NULL);
+  dds_entity_t w1 = tw_shard_endpoint_create(pp, TW_TOPIC_ESTIMATE, TW_ROLE_WRITER, &s1, &c, NULL);
+  dds_entity_t wall = tw_shard_endpoint_create(pp, TW_TOPIC_ESTIMATE, TW_ROLE_WRITER, &none, &c, NULL);
+  dds_entity_t r0 = tw_shard_endpoint_create(pp, TW_TOPIC_ESTIMATE, TW_ROLE_READER, &s0, NULL, NULL);
+  dds_entity_t all = tw_endpoint_create(pp, TW_TOPIC_ESTIMATE, TW_ROLE_READER, 0, NULL);
+  assert_true(w0 > 0 && w1 > 0 && wall > 0 && r0 > 0 && all > 0);
+  assert_int_equal(matched(all, 3), 3);
+  assert_int_equal(matched(r0, 1), 1);
+  dds_instance_handle_t h;
+  assert_int_equal(dds_get_matched_publications(r0, &h, 1), 1);
+  dds_builtintopic_endpoint_t *ep = dds_get_matched_publication_data(r0, h);
+  assert_non_null(ep);
+  dds_guid_t g0;
+  assert_int_equal(dds_get_guid(w0, &g0), DDS_RETCODE_OK);
+  assert_memory_equal(&ep->key, &g0, sizeof g0); /* shard 0's writer, not 1's or the unsharded one */
+  dds_builtintopic_free_endpoint(ep);
 }
 
 int main(void)
@@ -157,6 +186,7 @@ int main(void)
   };
   const struct CMUnitTest dds[] = {
     cmocka_unit_test(partitions_carry_the_rule),
+    cmocka_unit_test(estimates_by_shard),
   };
   int failed = cmocka_run_group_tests_name("tw_shard", pure, NULL, NULL);
   return failed + cmocka_run_group_tests_name("tw_shard_dds", dds, pp_setup, pp_teardown);
