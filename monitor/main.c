@@ -315,9 +315,16 @@ static void print_view(app *a)
 
 /* ------------------------------------------------------------ setup */
 
+/* A reader of topic t; of states and estimates, only in the partitions of
+ * the monitored shard's buckets (--shard: the twins of the same shard write
+ * their estimates there). The truth has no partitions: the core keeps only
+ * the truths of vehicles it knows. */
 static int make_reader(app *a, tw_topic_id t, dds_entity_t *rd)
 {
-  *rd = tw_endpoint_create(a->pp, t, TW_ROLE_READER, 0, NULL);
+  if (t == TW_TOPIC_TRUTH)
+    *rd = tw_endpoint_create(a->pp, t, TW_ROLE_READER, 0, NULL);
+  else
+    *rd = tw_shard_endpoint_create(a->pp, t, TW_ROLE_READER, &a->o.cfg.shard, NULL, NULL);
   if (*rd < 0) {
     fprintf(stderr, "tiltwin-monitor: reader on %s: %s\n", tw_topic_name(t), dds_strretcode(*rd));
     return -1;
@@ -356,6 +363,10 @@ static int dds_setup(app *a)
     return -1;
   if (a->o.validate && make_reader(a, TW_TOPIC_TRUTH, &a->rd_truth) != 0)
     return -1;
+  if (a->o.cfg.shard.count > 0)
+    fprintf(stderr, "tiltwin-monitor %u: shard %u/%u: the vehicles with vehicle_id %% %u %% %u == %u\n",
+            a->o.cfg.monitor_id, a->o.cfg.shard.index, a->o.cfg.shard.count, TW_SHARD_BUCKETS,
+            a->o.cfg.shard.count, a->o.cfg.shard.index);
   return 0;
 }
 

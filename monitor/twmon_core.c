@@ -115,6 +115,14 @@ static size_t gone_index(const twmon *m, uint32_t id)
   return i;
 }
 
+bool twmon__serves(twmon *m, uint32_t id)
+{
+  if (tw_shard_serves(&m->cfg.shard, id))
+    return true;
+  m->st.outside_shard++; /* partitions keep them out; a twin sharded with another N lets some in */
+  return false;
+}
+
 twmon_vehicle *twmon__for_sample(twmon *m, uint32_t id, bool revive, bool *gone)
 {
   twmon_vehicle *v = twmon__lookup(m, id);

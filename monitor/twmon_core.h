@@ -11,12 +11,15 @@
 #include <stdio.h>
 
 #include "tiltwin.h"
+#include "tw_shard.h"
 #include "tw_validate.h"
 #include "twmon_alert.h"
 
 /* Thresholds and times; docs/monitor.md gives the reason for each default. */
 typedef struct twmon_config {
   uint32_t monitor_id;     /* written into every alert */
+  tw_shard shard;          /* the vehicles monitored (count 0: every vehicle): the readers' partitions,
+                              tiltwin-monitor --shard; the core sees no others */
   double dem_warn;         /* J, TIP_WARNING when dyn_energy_margin falls below */
   double dem_clear;        /* J, ... clears only when it is back above (>= dem_warn) */
   double fa_warn;          /* N m, TIP_WARNING when fa_measure falls below */
@@ -78,6 +81,7 @@ typedef struct twmon_stats {
   uint64_t estimates;                      /* accepted TwinEstimate samples */
   uint64_t estimates_rejected[TW_VAL_COUNT]; /* rejected, by tw_validate_estimate result */
   uint64_t estimates_after_leave;          /* estimates of a vehicle that had left the fleet: ignored */
+  uint64_t outside_shard;                  /* samples of vehicles outside cfg.shard: ignored */
   uint64_t twin_handovers;                 /* a vehicle's estimates from another writer than its last ones
                                               (a standby taking over, a primary taking back, a twin restarted) */
   uint64_t evicted;                        /* vehicles forgotten after evict_after of silence */
@@ -118,7 +122,8 @@ int twmon_restore(twmon *m, const tiltwin_Alert *a);
  * for an accepted one clears STALE_PLANT, measures the tilt and its residual
  * and steps DIVERGENCE; one whose time went back (a restart) drops the
  * vehicle's history. A state of a vehicle that left brings it back (a new
- * run). Returns 0, TWB_EREJECTED (counted by tw_val_result in the stats;
+ * run). A state of a vehicle outside cfg.shard is ignored and counted
+ * (st.outside_shard), as are estimates and truths. Returns 0, TWB_EREJECTED (counted by tw_val_result in the stats;
  * detail gets the reason, led by tw_val_name), or TWB_ENOMEM; *first (may
  * be NULL) is 1 when this vehicle had not yet had a rejection of that kind
  * (log it once). */

@@ -94,6 +94,8 @@ int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, c
   if (detail != NULL && detail_len > 0)
     detail[0] = '\0';
   m->now_ns = now_ns;
+  if (!twmon__serves(m, e->vehicle_id))
+    return 0;
   if ((v = twmon__for_sample(m, e->vehicle_id, false, &gone)) == NULL) {
     m->st.estimates_after_leave += gone;
     return gone ? 0 : TWB_ENOMEM;

@@ -147,6 +147,10 @@ twmon_vehicle *twmon__get_or_add(twmon *m, uint32_t id);
  * one. NULL (and *gone false) when out of memory. */
 twmon_vehicle *twmon__for_sample(twmon *m, uint32_t id, bool revive, bool *gone);
 
+/* True when vehicle id is of the monitored shard (cfg.shard); a sample of
+ * another is counted (st.outside_shard) and to be ignored. */
+bool twmon__serves(twmon *m, uint32_t id);
+
 /* twmon_core.c: counts rejection r of a sample of v from src; true when v
  * had none of that kind from src yet (report it once). */
 bool twmon__rejected(twmon *m, twmon_vehicle *v, twmon_source src, tw_val_result r);

@@ -91,8 +91,13 @@ static void totals(const twmon_web_snap *w, twh_buf *b)
   uint64_t active[TWMON_NKINDS];
   char mid[16];
   snprintf(mid, sizeof mid, "%u", w->s.monitor_id);
-  twh_prom_family(b, "tiltwin_monitor_info", "gauge", "The monitor's id (always 1).");
-  twh_prom_count(b, "tiltwin_monitor_info", &(twh_label){"monitor_id", mid}, 1, 1);
+  char shard[24] = "all";
+  if (w->s.shard.count > 0)
+    snprintf(shard, sizeof shard, "%u/%u", w->s.shard.index, w->s.shard.count);
+  twh_label info[2] = {{"monitor_id", mid}, {"shard", shard}};
+  twh_prom_family(b, "tiltwin_monitor_info", "gauge",
+                  "The monitor's id (--monitor-id) and the vehicles it monitors (--shard K/N, or all).");
+  twh_prom_count(b, "tiltwin_monitor_info", info, 2, 1);
   twh_prom_gauge(b, "tiltwin_monitor_vehicles", "Vehicles the monitor knows now.", (double)w->s.n);
   for (int k = 0; k < TWMON_NKINDS; k++)
     active[k] = w->s.active[k];
@@ -105,6 +110,8 @@ static void totals(const twmon_web_snap *w, twh_buf *b)
   rejected(b, st);
   twh_prom_counter(b, "tiltwin_monitor_estimates_after_leave_total", "Estimates of vehicles that had left: ignored.",
                    st->estimates_after_leave);
+  twh_prom_counter(b, "tiltwin_monitor_samples_outside_shard_total",
+                   "Samples of vehicles outside the monitored shard (--shard): ignored.", st->outside_shard);
   twh_prom_counter(b, "tiltwin_monitor_plant_restarts_total", "Plant restarts seen (seq back to 1, time going back).",
                    st->plant_restarts);
   twh_prom_counter(b, "tiltwin_monitor_twin_handovers_total",

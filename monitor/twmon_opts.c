@@ -11,7 +11,8 @@
 #define NUM_MAX 24 /* room in the table of number options */
 
 enum { OPT_LOG = 'l', OPT_MONITOR_ID = 'm', OPT_JSON = 'j', OPT_VIEW = 'v', OPT_NO_VIEW = 'n', OPT_VALIDATE = 'a',
-       OPT_ALERT_KEEP = 'k', OPT_LOG_SLACK = 's', OPT_HTTP = 'H', OPT_WEB_DIR = 'W', OPT_NUM = 0x200 /* + index into the number options */ };
+       OPT_ALERT_KEEP = 'k', OPT_LOG_SLACK = 's', OPT_HTTP = 'H', OPT_WEB_DIR = 'W', OPT_SHARD = 0x1f0,
+       OPT_NUM = 0x200 /* + index into the number options */ };
 
 static const struct option fixed_options[] = {
   {"log", required_argument, NULL, OPT_LOG},     {"monitor-id", required_argument, NULL, OPT_MONITOR_ID},
@@ -19,6 +20,7 @@ static const struct option fixed_options[] = {
   {"no-view", no_argument, NULL, OPT_NO_VIEW},   {"validate", no_argument, NULL, OPT_VALIDATE},
   {"alert-keep", required_argument, NULL, OPT_ALERT_KEEP}, {"log-slack", required_argument, NULL, OPT_LOG_SLACK},
   {"http", required_argument, NULL, OPT_HTTP},   {"web-dir", required_argument, NULL, OPT_WEB_DIR},
+  {"shard", required_argument, NULL, OPT_SHARD},
   TWB_CLI_LONG_OPTIONS,                          TW_DDS_LONG_OPTIONS};
 #define N_FIXED (sizeof fixed_options / sizeof fixed_options[0])
 
@@ -106,6 +108,7 @@ static int apply(twmon_opts *o, int c, const num_opt *num, size_t nn, char **arg
   case OPT_WEB_DIR:
     o->web_dir = optarg;
     return optarg[0] != '\0' ? 0 : fail(err, n, "--web-dir", "empty path");
+  case OPT_SHARD: return tw_shard_parse(optarg, &o->cfg.shard, err, n);
   case OPT_LOG:
     o->log = optarg;
     return optarg[0] != '\0' ? 0 : fail(err, n, "--log", "empty path");
@@ -147,13 +150,15 @@ int twmon_opts_parse(twmon_opts *o, int argc, char **argv, char *err, size_t err
 
 const char *twmon_usage(void)
 {
-  return "usage: tiltwin-monitor [DDS options] [--log FILE] [--monitor-id N] [--duration S]\n"
+  return "usage: tiltwin-monitor [DDS options] [--log FILE] [--monitor-id N] [--shard K/N] [--duration S]\n"
          "                       [--json] [--view | --no-view] [--validate] [thresholds]\n"
          "                       [--alert-keep N] [--alert-keep-age S] [--log-slack N]\n"
          "                       [--http [ADDR:]PORT] [--web-dir DIR]\n"
          "       tiltwin-monitor --help | --version\n"
          "  --log FILE          alert log, JSON lines, fsync'ed (default tiltwin-alerts.jsonl)\n"
          "  --monitor-id N      id written into every alert (default 1)\n"
+         "  --shard K/N         only the vehicles of twin shard K of N: their states, and the estimates\n"
+         "                      of that shard's twins (same N; default: every vehicle, every twin)\n"
          "  --duration S        stop after S s (default 0: until SIGINT/SIGTERM)\n"
          "  --json              print every alert event as a JSON line on stdout\n"
          "  --view / --no-view  console view at 2 Hz (default: when stdout is a tty)\n"

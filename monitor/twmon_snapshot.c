@@ -36,6 +36,7 @@ int twmon_snapshot_take(const twmon *m, int64_t now_ns, twmon_snapshot *out)
   memset(out, 0, sizeof *out);
   out->t_ns = now_ns;
   out->monitor_id = m->cfg.monitor_id;
+  out->shard = m->cfg.shard;
   out->st = m->st;
   if (m->n > 0 && (out->rows = malloc(m->n * sizeof *out->rows)) == NULL)
     return TWB_ENOMEM;

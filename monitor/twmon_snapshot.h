@@ -30,6 +30,7 @@ typedef struct twmon_row {
 typedef struct twmon_snapshot {
   int64_t t_ns;                 /* ns, monotonic time it was taken */
   uint32_t monitor_id;
+  tw_shard shard;               /* the vehicles monitored (count 0: every vehicle) */
   twmon_stats st;               /* the core's counters */
   size_t active[TWMON_NKINDS];  /* active alerts by kind, over all vehicles */
   size_t n;                     /* vehicles */

@@ -61,6 +61,8 @@ int twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t now_ns, int 
   if (first != NULL)
     *first = 0;
   m->now_ns = now_ns;
+  if (!twmon__serves(m, s->vehicle_id))
+    return 0;
   if ((v = twmon__for_sample(m, s->vehicle_id, true, NULL)) == NULL) {
     if (detail != NULL)
       snprintf(detail, detail_len, "out of memory");

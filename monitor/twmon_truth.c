@@ -60,6 +60,8 @@ void twmon__compare_truth(twmon *m, twmon_vehicle *v)
 
 void twmon_on_truth(twmon *m, const tiltwin_PlantTruth *t)
 {
+  if (!twmon__serves(m, t->vehicle_id))
+    return;
   twmon_vehicle *v = twmon__for_sample(m, t->vehicle_id, false, NULL);
   if (v == NULL)
     return; /* it left (its last truths may follow its dispose), or out of memory */

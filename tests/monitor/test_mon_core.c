@@ -431,6 +431,39 @@ static void left_vehicle_raises_nothing(void **state)
   twmon_destroy(m);
 }
 
+/* A monitor of shard 1/2 (vehicles with an odd bucket) ignores the states,
+ * estimates and truths of vehicle 2, even a tipping one, and counts them;
+ * vehicle 3 it monitors. */
+static void outside_shard_ignored(void **state)
+{
+  (void)state;
+  sink s;
+  memset(&s, 0, sizeof s);
+  twmon_config c = twmon_config_default();
+  c.shard = (tw_shard){1, 2};
+  twmon *m = twmon_create(&c, sink_emit, &s);
+  assert_non_null(m);
+  tiltwin_TiltPoint pts[8];
+  for (uint32_t id = 2; id <= 3; id++) {
+    tiltwin_ChassisState st = state_at(id, 1, 10 * MS, 0.0);
+    tiltwin_TwinEstimate e = estimate_at(id, 1, 10 * MS, 0.0, pts, 8);
+    tiltwin_PlantTruth tr;
+    memset(&tr, 0, sizeof tr);
+    tr.vehicle_id = id;
+    tr.seq = 1;
+    e.tips_over = true;
+    e.time_to_tip = 0.5;
+    assert_int_equal(twmon_on_state(m, &st, 10 * MS, NULL, NULL, 0), 0);
+    assert_int_equal(twmon_on_estimate(m, &e, 10 * MS, NULL, 0), 0);
+    twmon_on_truth(m, &tr);
+  }
+  assert_int_equal(twmon_vehicle_count(m), 1);
+  assert_int_equal(twmon_get_stats(m)->outside_shard, 3);
+  assert_int_equal(count(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_RAISED), 1);
+  assert_int_equal(s.rec[0].vehicle_id, 3);
+  twmon_destroy(m);
+}
+
 /* 10 000 vehicle ids, one state each, then silence: after evict_after the
  * table is empty, and its memory does not grow over repeated sprays. */
 static void silent_vehicles_evicted(void **state)
@@ -587,7 +620,7 @@ int main(void)
     cmocka_unit_test(stale_by_lost_writer),    cmocka_unit_test(handovers_counted),
     cmocka_unit_test(emit_failure_retried),    cmocka_unit_test(restore_continues),
     cmocka_unit_test(garbage_rejected_and_counted), cmocka_unit_test(time_checks_and_recovery),
-    cmocka_unit_test(left_vehicle_raises_nothing), cmocka_unit_test(silent_vehicles_evicted),
+    cmocka_unit_test(left_vehicle_raises_nothing), cmocka_unit_test(outside_shard_ignored), cmocka_unit_test(silent_vehicles_evicted),
     cmocka_unit_test(eviction_clears_alerts_first), cmocka_unit_test(many_vehicles_sorted),
     cmocka_unit_test(validation_against_truth),
   };

@@ -278,6 +278,14 @@ static void options(void **state)
   char *bad7[] = {"m", "--stale-twin", "10", "--evict-after", "5"};
   assert_int_equal(twmon_opts_parse(&o, 5, bad7, err, sizeof err), TWB_EINVAL);
   assert_non_null(strstr(err, "--evict-after"));
+  assert_int_equal(o.cfg.shard.count, 0); /* every vehicle unless --shard */
+  char *shard[] = {"m", "--shard", "1/3"};
+  assert_int_equal(twmon_opts_parse(&o, 3, shard, err, sizeof err), 0);
+  assert_int_equal(o.cfg.shard.index, 1);
+  assert_int_equal(o.cfg.shard.count, 3);
+  char *bad8[] = {"m", "--shard", "3/3"};
+  assert_int_equal(twmon_opts_parse(&o, 3, bad8, err, sizeof err), TWB_EINVAL);
+  assert_non_null(strstr(err, "--shard"));
   twmon_config d = twmon_config_default();
   assert_int_equal(twmon_config_check(&d, err, sizeof err), 0);
 }

@@ -26,6 +26,8 @@ tiltwin_system_test(system_nominal_drive test_nominal.sh 60 drive_flat)
 tiltwin_system_test(system_recovers_obstacle test_nominal.sh 60 paper_obstacle TIP_IMMINENT)
 tiltwin_system_test(system_plant_leaves test_plant_leaves.sh 60)
 tiltwin_system_test(system_fleet_threads test_fleet_threads.sh 90)
+# the monitor sharded as the twins are: each knows its shard's vehicles alone.
+tiltwin_system_test(system_monitor_shards test_monitor_shards.sh 90)
 # bench/system's tw_nulltwin (the twin's DDS path alone) answers tw_loadgen's 10 vehicles; the monitor accepts its estimates.
 tiltwin_system_test(system_nulltwin test_nulltwin.sh 30 $<TARGET_FILE:tw_nulltwin> $<TARGET_FILE:tw_loadgen>)
 # Faults: the alert expected and its detection delay (s after the onset,

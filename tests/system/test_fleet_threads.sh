@@ -26,13 +26,17 @@ while proc_alive "$PLANT"; do
   sleep 0.1
 done
 proc_wait "$PLANT" 90 || fail "plant fleet failed (status $?)"
-curl -s --max-time 2 "$TWIN_URL/metrics" >"$WORK/twin.metrics" || fail "no /metrics from the twin after the run"
 metric() { sed -n "s/^$1 \([0-9]*\)\$/\1/p" "$WORK/twin.metrics"; }
+# idle after the run, both workers come round every 50 ms: a scrape within
+# 3 s says so (a loaded machine can hold one back past the 0.2 s lease)
+settled() {
+  curl -s --max-time 2 "$TWIN_URL/metrics" >"$WORK/twin.metrics" &&
+    [ "$(metric tiltwin_twin_workers)" = 2 ] && [ "$(metric tiltwin_twin_workers_hung)" = 0 ]
+}
+wait_until 3 settled || fail "the twin's /metrics after the run does not say 2 workers, none hung: $(grep workers "$WORK/twin.metrics")"
 echo "twin /metrics: $scrapes scrapes during the run; after it $(metric tiltwin_twin_workers) workers," \
   "$(metric tiltwin_twin_workers_hung) hung, $(metric tiltwin_twin_estimates_total) estimates"
 [ "$scrapes" -ge 10 ] || fail "only $scrapes scrapes of the twin's /metrics during the run"
-[ "$(metric tiltwin_twin_workers)" = 2 ] && [ "$(metric tiltwin_twin_workers_hung)" = 0 ] ||
-  fail "the twin's /metrics does not say 2 workers, none hung"
 sleep 0.5
 stop_twin_monitor
 for v in 1 2 3; do
