@@ -52,6 +52,14 @@ bool tw_shard_overlap(const tw_shard *a, const tw_shard *b)
   return false;
 }
 
+void tw_shard_name(const tw_shard *sh, char buf[TW_SHARD_NAME_MAX])
+{
+  if (sh->count == 0)
+    snprintf(buf, TW_SHARD_NAME_MAX, "all");
+  else
+    snprintf(buf, TW_SHARD_NAME_MAX, "%u/%u", sh->index, sh->count);
+}
+
 void tw_shard_partition(uint32_t bucket, char buf[TW_SHARD_NAME_MAX])
 {
   snprintf(buf, TW_SHARD_NAME_MAX, TW_SHARD_PARTITION_PREFIX "%u", bucket);

@@ -38,6 +38,10 @@ bool tw_shard_serves(const tw_shard *sh, uint32_t vehicle_id);
 /* True when some vehicle is served by both a and b. */
 bool tw_shard_overlap(const tw_shard *a, const tw_shard *b);
 
+/* "K/N", or "all" without sharding, into buf (TW_SHARD_NAME_MAX bytes): the
+ * shard as the processes' /metrics label it. */
+void tw_shard_name(const tw_shard *sh, char buf[TW_SHARD_NAME_MAX]);
+
 /* The partition name of bucket b into buf (TW_SHARD_NAME_MAX bytes). */
 void tw_shard_partition(uint32_t bucket, char buf[TW_SHARD_NAME_MAX]);
 

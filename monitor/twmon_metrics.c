@@ -91,9 +91,8 @@ static void totals(const twmon_web_snap *w, twh_buf *b)
   uint64_t active[TWMON_NKINDS];
   char mid[16];
   snprintf(mid, sizeof mid, "%u", w->s.monitor_id);
-  char shard[24] = "all";
-  if (w->s.shard.count > 0)
-    snprintf(shard, sizeof shard, "%u/%u", w->s.shard.index, w->s.shard.count);
+  char shard[TW_SHARD_NAME_MAX];
+  tw_shard_name(&w->s.shard, shard);
   twh_label info[2] = {{"monitor_id", mid}, {"shard", shard}};
   twh_prom_family(b, "tiltwin_monitor_info", "gauge",
                   "The monitor's id (--monitor-id) and the vehicles it monitors (--shard K/N, or all).");

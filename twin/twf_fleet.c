@@ -188,7 +188,6 @@ void twf_watch_destroy(twf_watch *w)
   free(w);
 }
 
-
 static peer *find_peer(twf_watch *w, const dds_guid_t *key)
 {
   for (size_t i = 0; i < w->n; i++)

@@ -122,6 +122,7 @@ typedef struct twf_watch_view {
   int32_t without_primary; /* vehicle buckets (of TW_SHARD_BUCKETS) no primary serves; -1 until settled */
 } twf_watch_view;
 
+/* The view after the last twf_watch_poll, from the thread that polls. */
 void twf_watch_view_get(const twf_watch *w, twf_watch_view *out);
 
 #endif

@@ -32,9 +32,8 @@ void twt_per_take_init(twh_hist *h)
  * its watch sees of the other twins (docs/twin.md, "Fleets"). */
 static void fleet_metrics(const twt_http_view *v, twh_buf *b)
 {
-  char shard[24] = "all";
-  if (v->shard.count > 0)
-    snprintf(shard, sizeof shard, "%u/%u", v->shard.index, v->shard.count);
+  char shard[TW_SHARD_NAME_MAX];
+  tw_shard_name(&v->shard, shard);
   twh_label info[2] = {{"shard", shard}, {"role", v->standby ? "standby" : "primary"}};
   twh_prom_family(b, "tiltwin_twin_info", "gauge", "The twin's shard (--shard K/N, or all) and role (--standby).");
   twh_prom_count(b, "tiltwin_twin_info", info, 2, 1);

@@ -91,6 +91,11 @@ static void partition_names(void **state)
   assert_string_equal(name, "tiltwin.b1");
   tw_shard_partition(119, name);
   assert_string_equal(name, "tiltwin.b119");
+  tw_shard none = {0, 0}, one = {3, 40};
+  tw_shard_name(&none, name);
+  assert_string_equal(name, "all");
+  tw_shard_name(&one, name);
+  assert_string_equal(name, "3/40");
 }
 
 static int pp_setup(void **state)
