@@ -56,6 +56,8 @@ typedef struct app {
   bool sync_failing;        /* the last fsync failed (reported once until it works) */
   twmon_http *http;         /* --http: metrics, API, live view; NULL: off */
   int64_t taken_ns;         /* ns, monotonic take of the samples being processed; 0 outside a take */
+  int64_t no_twin_ns;       /* ns, monotonic: since when states come but no twin writes estimates; 0: one does */
+  bool no_twin_said;        /* ... and that was said */
 } app;
 
 static int64_t mono_ns(void)
@@ -474,6 +476,37 @@ static void http_tick(app *a)
 
 /* ------------------------------------------------------------ loop */
 
+/* Says once when plants write states this monitor reads but no twin writes
+ * the estimates it reads, for two liveliness leases (discovery had its
+ * time), and once when one does again. With --shard: no twin of that shard
+ * runs, or only twins of another N or none sharded (they write elsewhere). */
+static void check_twins(app *a, int64_t now)
+{
+  dds_subscription_matched_status_t st, se;
+  const tw_shard *sh = &a->o.cfg.shard;
+  if (dds_get_subscription_matched_status(a->rd_state, &st) != DDS_RETCODE_OK ||
+      dds_get_subscription_matched_status(a->rd_est, &se) != DDS_RETCODE_OK)
+    return;
+  if (st.current_count == 0 || se.current_count > 0) {
+    if (a->no_twin_said && se.current_count > 0)
+      fprintf(stderr, "tiltwin-monitor %u: a twin writes the estimates again\n", a->o.cfg.monitor_id);
+    a->no_twin_ns = 0;
+    a->no_twin_said = false;
+    return;
+  }
+  if (a->no_twin_ns == 0)
+    a->no_twin_ns = now;
+  if (a->no_twin_said || now - a->no_twin_ns < 2 * TW_QOS_LIVELINESS_LEASE_NS)
+    return;
+  a->no_twin_said = true;
+  if (sh->count > 0)
+    fprintf(stderr, "tiltwin-monitor %u: plants write the states of shard %u/%u but no twin writes its estimates: "
+                    "start tiltwin-twin --shard %u/%u (the same N) for its vehicles\n",
+            a->o.cfg.monitor_id, sh->index, sh->count, sh->index, sh->count);
+  else
+    fprintf(stderr, "tiltwin-monitor %u: plants write states but no twin writes estimates\n", a->o.cfg.monitor_id);
+}
+
 static int run(app *a)
 {
   int64_t start = mono_ns(), next_view = start, next_sweep = start;
@@ -498,6 +531,7 @@ static int run(app *a)
     if (ev || now >= next_sweep) {
       twmon_sweep_stale(a->mon, now);
       (void)twmon_evict(a->mon, now);
+      check_twins(a, now);
       next_sweep = now + SWEEP_PERIOD_NS;
     }
     commit(a);

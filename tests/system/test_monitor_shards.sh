@@ -9,7 +9,8 @@
 # axis with the usual lead; no STALE_TWIN at either (each reads the
 # estimates of its own shard's twin, in that shard's partitions: no
 # sample of another shard's vehicle reaches either monitor); a
-# recorder of every vehicle still gets every vehicle's estimates.
+# recorder of every vehicle still gets every vehicle's estimates. A monitor
+# shard without its twins says so, and says when one comes.
 . "$(dirname "$0")/lib.sh"
 . "$(dirname "$0")/http_lib.sh"
 
@@ -85,4 +86,22 @@ for v in 1 2 3; do
   echo "vehicle $v: $n estimates recorded"
   [ "$n" -ge 100 ] || fail "the recorder of every vehicle got only $n estimates of vehicle $v"
 done
+
+# A monitor shard whose twins are missing says so (2 s after the states
+# came), and says when one writes again.
+sys_start mon2 "$SYS_MON" $DDS --no-view --log "$WORK/alerts2.jsonl" --shard 1/2 --monitor-id 12
+MON2=$PROC_LAST
+wait_until 5 grep -q "alert ids continue" "$WORK/mon2.err" || fail "monitor 12 did not start"
+sys_start idle.plant "$SYS_PLANT" run "$SCEN/idle_flat.json" $DDS --realtime --duration 8
+PLANT=$PROC_LAST
+wait_until 5 grep -q "plants write the states of shard 1/2 but no twin writes its estimates" "$WORK/mon2.err" ||
+  fail "monitor 12 did not say that no twin of shard 1/2 runs"
+sys_start twin1b "$SYS_TWIN" $DDS --shard 1/2
+TWIN1=$PROC_LAST
+wait_until 3 grep -q "a twin writes the estimates again" "$WORK/mon2.err" ||
+  fail "monitor 12 did not say that a twin of its shard writes again"
+grep "no twin writes\|writes the estimates again" "$WORK/mon2.err"
+proc_stop "$PLANT"
+proc_stop "$TWIN1" || fail "twin 1 (again) exit status $?"
+proc_stop "$MON2" || fail "monitor 12 exit status $?"
 echo "PASS"
