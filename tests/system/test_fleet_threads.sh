@@ -7,8 +7,8 @@
 # crosses the tilt axis, raised 0.2 to 2 s before (lib.sh); no vehicle goes
 # STALE_TWIN; the twin skips at most 5 %. Its /metrics, scraped all along
 # (its HTTP threads read what the workers and the main thread write: the
-# TSan build runs this test), says two workers, none hung, and every
-# vehicle's estimates counted.
+# TSan build runs this test), says two workers, none hung, and the
+# estimates its counter line at exit gives, but for the few in flight.
 . "$(dirname "$0")/lib.sh"
 . "$(dirname "$0")/http_lib.sh"
 
@@ -43,13 +43,13 @@ for v in 1 2 3; do
   n=$(grep -c "\"topic\":\"estimate\",[^}]*\"vehicle\":$v," "$WORK/rec.jsonl")
   [ "$n" -ge 100 ] || fail "vehicle $v: only $n estimates"
   echo "vehicle $v: $n estimates"
-  total=$((${total:-0} + n))
 done
-# the recorder saw what the twin counted, but for 5 % at most (a slow
-# recorder's keep-last reader, as for the twin's skips above)
+# /metrics after the run counted what the twin's own last counter line says,
+# but for the last states still on their way at the scrape (a few)
 est=$(metric tiltwin_twin_estimates_total)
-[ "${est:-0}" -ge "$total" ] && [ "$((${est:-0} * 20))" -le "$((total * 21))" ] ||
-  fail "the twin's /metrics counted ${est:-no} estimates, the recorder $total"
+get_counter final "$WORK/twin.err" estimates
+[ "${est:-0}" -le "$final" ] && [ "$((${est:-0} + 30))" -ge "$final" ] ||
+  fail "the twin's /metrics counted ${est:-no} estimates after the run, its counter line at exit $final"
 twin=$(tail -n 1 "$WORK/twin.err")
 echo "twin: $twin"
 # a loaded machine can delay a worker past a vehicle's next sample (keep-last
