@@ -25,13 +25,16 @@
 #      log on tmpfs (/dev/shm) to show what its fsync costs;
 #      and one fsync'ed append alone where each alert log lives, the disk
 #      idle between appends as between alerts (tw_fsync_probe);
-#   4. ddsperf again; then the table of medians (tw_benchreport), with
+#   4. the monitor's cost: tiltwin-twin + tiltwin-monitor, tw_loadgen with
+#      MON_VEHICLES vehicles, RUNS runs: the monitor's CPU per sample it took
+#      (states and estimates), beside ddsperf's subscriber of the same run;
+#   5. ddsperf again; then the table of medians (tw_benchreport), with
 #      ddsperf's subscriber CPU per sample receiving 100 000 samples/s one
 #      datagram each and as ddsperf packs them, each run twice before the
 #      fleet runs and twice after them;
-#   5. the twin's engine alone on the same load, without DDS (tw_engine_replay):
+#   6. the twin's engine alone on the same load, without DDS (tw_engine_replay):
 #      the per-sample cost that bounds the fleet one core can serve;
-#   6. last line, issue 17's summary (tw_benchreport summary): "fleet:
+#   7. last line, issue 17's summary (tw_benchreport summary): "fleet:
 #      kept_up=N batched_kept_up=M twin_us_per_sample=X ... dds_us_per_sample=E
 #      ddsperf_sub_us=F ddsperf_sub_batched_us=G".
 # usage: bench_system.sh BUILD_DIR [OUT_DIR]
@@ -40,7 +43,9 @@
 # TILTWIN_BENCH_DOMAIN (first of the 3 domain ids used, 200),
 # TILTWIN_BENCH_TWIN_CONFIGS ("default unbatched threads2 gateway shards2"; also "null" and
 # "nullgateway"), TILTWIN_BENCH_ONLY ("fleet": only the fleet runs and the table, no ddsperf,
-# alert or engine runs; but the ddsperf subscriber when a null configuration ran),
+# alert or engine runs; but the ddsperf subscriber when a null configuration ran;
+# "monitor": only ddsperf's subscriber and the monitor's runs),
+# TILTWIN_BENCH_MON_VEHICLES (250: the monitor's fleet),
 # TILTWIN_BENCH_TWIN (the tiltwin-twin to measure, default BUILD_DIR's: for
 # before/after comparisons in one session).
 # Every process it starts is stopped by pid on exit. Traffic stays on loopback.
@@ -54,6 +59,7 @@ RUNS=${TILTWIN_BENCH_RUNS:-3}
 WINDOW=${TILTWIN_BENCH_WINDOW:-10}
 FLEETS=${TILTWIN_BENCH_FLEETS:-"10 100 250 500 1000 2000 5000"}
 ALERT_RUNS=${TILTWIN_BENCH_ALERT_RUNS:-20}
+MON_VEHICLES=${TILTWIN_BENCH_MON_VEHICLES:-250}
 DOMAIN=${TILTWIN_BENCH_DOMAIN:-200}
 PING_S=5
 PING_SIZE=320 # bytes: about one serialized ChassisState
@@ -296,6 +302,57 @@ fsync_probe() {
   echo "$p" | sed "s|^{|{\"kind\":\"fsync\",\"log\":\"$1\",|" >>"$RESULTS"
 }
 
+# monitor_run RUN: a fresh twin and monitor (its alert log on tmpfs where
+# there is one: the alerts are not what is measured), tw_loadgen playing the
+# obstacle recording for MON_VEHICLES vehicles; the monitor's CPU time over
+# its whole run (cpu_of, just before it stops) over the states and estimates
+# its summary at exit says it accepted; one JSON line into RESULTS.
+monitor_run() {
+  base="$OUT/monitor-$1" logdir=$OUT
+  [ -d /dev/shm ] && [ -w /dev/shm ] && logdir=/dev/shm
+  log="$logdir/tiltwin-bench-monitor-$$.jsonl"
+  rm -f "$log"
+  "$TWIN" --domain "$DOMAIN" $DDS 2>"$base.twin.txt" &
+  tp=$!
+  "$MON" --domain "$DOMAIN" $DDS --no-view --log "$log" >"$base.monitor.txt" 2>&1 &
+  mp=$!
+  PIDS="$PIDS $tp $mp"
+  sleep 1 # discovery
+  "$LOADGEN" --states "$OUT/paper_obstacle.jsonl" --vehicles "$MON_VEHICLES" --window "$WINDOW" \
+    --domain "$DOMAIN" $DDS >"$base.loadgen.json" 2>"$base.loadgen.txt" ||
+    echo "bench_system: tw_loadgen failed in the monitor's run $1 (see $base.loadgen.txt)" >&2
+  cpu=$(cpu_of "$mp")
+  stop_pid "$mp"
+  stop_pid "$tp"
+  rm -f "$log"
+  # its summary: "  states: N accepted, ..." and "  estimates: N accepted, ..."
+  awk -v cpu="$cpu" -v n="$MON_VEHICLES" -v r="$1" '$1 == "states:" { s = $2 } $1 == "estimates:" { e = $2 }
+    END { if (s + e == 0) exit 1
+      printf "{\"kind\":\"monitor\",\"vehicles\":%d,\"run\":%d,\"cpu_s\":%s,\"states\":%d,\"estimates\":%d,\"us_per_sample\":%.2f}\n", n, r, cpu, s, e, 1e6 * cpu / (s + e) }' \
+    "$base.monitor.txt" >>"$RESULTS" || echo "bench_system: no monitor summary in $base.monitor.txt" >&2
+}
+
+# RUNS monitor runs.
+monitor_runs() {
+  r=1
+  while [ "$r" -le "$RUNS" ]; do
+    echo "bench_system: the monitor, $MON_VEHICLES vehicles, run $r" >&2
+    monitor_run "$r"
+    r=$((r + 1))
+  done
+}
+
+# The monitor's runs and ddsperf's subscriber (one datagram a sample) of
+# this run, medians: one line.
+monitor_line() {
+  awk '/"kind":"monitor"/ { if (match($0, /"us_per_sample":[0-9.]+/)) m[nm++] = substr($0, RSTART + 16, RLENGTH - 16) }
+    /"kind":"ddsperf_sub"/ && /"packing":"single"/ { if (match($0, /"us_per_sample":[0-9.]+/)) d[nd++] = substr($0, RSTART + 16, RLENGTH - 16) }
+    function med(a, n,   i, j, t) { for (i = 1; i < n; i++) for (j = i; j > 0 && a[j - 1] + 0 > a[j] + 0; j--) { t = a[j]; a[j] = a[j - 1]; a[j - 1] = t }
+      return n == 0 ? "nan" : a[int((n - 1) / 2)] } # nearest rank: the lower middle
+    END { printf "monitor: %s us of CPU per sample it took (states and estimates; median of %d runs at %s vehicles), ddsperf subscriber %s us per sample one datagram each (median of %d)\n", med(m, nm), nm, veh, med(d, nd), nd }' \
+    veh="$MON_VEHICLES" "$RESULTS"
+}
+
 printf '{"kind":"machine","cores":%s,"load_start":"%s"}\n' "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)" >>"$RESULTS"
 echo "bench_system: recording plant states" >&2
 record paper_obstacle
@@ -311,6 +368,11 @@ fi
 # VM's speed drifts within minutes): always, but with TILTWIN_BENCH_ONLY=fleet
 # only when a null configuration runs, as their reference
 case "$ONLY: $TWIN_CONFIGS " in
+  monitor:*)
+    ddsperf_subs ""
+    monitor_runs
+    monitor_line
+    exit 0 ;;
   fleet:*" null"*) SUB=yes ;;
   fleet:*) SUB=no ;;
   *) SUB=yes ;;
@@ -350,6 +412,7 @@ if [ -d /dev/shm ] && [ -w /dev/shm ]; then
   alert_runs tmpfs /dev/shm "tmpfs (/dev/shm)"
   fsync_probe "tmpfs (/dev/shm)" /dev/shm
 fi
+monitor_runs
 echo "bench_system: ddsperf round trip again" >&2
 ddsperf_ping after listener
 ddsperf_ping after waitset
@@ -360,6 +423,7 @@ echo "bench_system: the twin's engine alone" >&2
 "$REPLAY" "$OUT/paper_obstacle.jsonl" 1000 >"$OUT/engine.txt" 2>&1 || echo "bench_system: tw_engine_replay failed" >&2
 echo
 "$REPORT" table "$RESULTS"
+monitor_line
 cat "$OUT/engine.txt"
 echo "(raw results: $RESULTS)"
 # tw_engine_replay's "per sample  9.88 us (wall, one thread) ..." line
