@@ -356,9 +356,6 @@ static int joints_rates_zero(const twm_joints *j)
   return zero;
 }
 
-/* The acceleration (m/s^2, in O) at the CoM of bodies b of the machine
- * driving at ct->speed with joints j (wheel centres cen): the front frame's
- * planar motion, its yaw from the articulation (twm_turn). */
 /* Poses b0 with no joint moving: their velocities zero, as twm_mass_bodies
  * gives them at zero rates. */
 static void still_bodies(const twm_bodyset *b0, twm_bodyset *b)
@@ -379,6 +376,9 @@ static int same_angles(const twm_joints *a, const twm_joints *b)
   return same;
 }
 
+/* The acceleration (m/s^2, in O) at the CoM of bodies b of the machine
+ * driving at ct->speed with joints j (wheel centres cen): the front frame's
+ * planar motion, its yaw from the articulation (twm_turn). */
 static void turn_accel_O(const twm_chassis_tilt *ct, const twm_joints *j, const double cen[4][3],
                          const twm_bodyset *b, double a[3])
 {

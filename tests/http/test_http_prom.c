@@ -1,8 +1,9 @@
 /* test_http_prom: the exposition writer: label values escaped (backslash,
  * quote, newline), HELP escaped, NaN and infinities spelled as the format
  * wants, counts exact beyond 2^53; histograms cumulative with le="+Inf" equal
- * to _count; one-sample families; bounds refused when not increasing; the twin's view of the
- * address option ("PORT", "ADDR:PORT", "*:PORT", bad forms refused). */
+ * to _count; one-sample families; bounds refused when not increasing; the
+ * twin's view of the address option ("PORT", "ADDR:PORT", "*:PORT", bad
+ * forms refused). */
 #include <arpa/inet.h>
 #include <math.h>
 #include <setjmp.h>
