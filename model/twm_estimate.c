@@ -30,6 +30,9 @@ typedef struct est_leg {
   double com[3];    /* m, CoM of arm + wheel */
   double mass;      /* kg, arm + wheel */
   double I_axis;    /* kg m^2, arm + wheel about the swing axis */
+  double I_com[3][3]; /* kg m^2, arm + wheel about its CoM, O axes */
+  double theta_dot; /* rad/s, swing rate */
+  double turn;      /* N m, about the swing axis: frame_turn_moment */
 } est_leg;
 
 int twm_estimate_frame(const double gravity_O[3], double R[3][3])
@@ -92,6 +95,8 @@ static int gather_legs(const twm_chassis *c, const twm_joints *j, const twm_body
     memcpy(leg[k].com, b[TWM_BODY_LEG0 + k].com, sizeof leg[k].com);
     leg[k].mass = b[TWM_BODY_LEG0 + k].mass;
     leg[k].I_axis = axis_inertia(&b[TWM_BODY_LEG0 + k], leg[k].pivot, leg[k].axis);
+    memcpy(leg[k].I_com, b[TWM_BODY_LEG0 + k].inertia, sizeof leg[k].I_com);
+    leg[k].theta_dot = j->theta_dot[k];
   }
   return TWB_OK;
 }
@@ -141,11 +146,41 @@ static void frame_load_at(const twm_est_sensors *in, const double g_eff[3], cons
     out[i] = g_eff[i] - a[i] - wwx[i];
 }
 
+/* The moment about the swing axis (N m, +theta sense) that the leg's
+ * turning with the frame asks of it and the frame's reference leaves out
+ * (frame_load_at moves only its CoM; I_axis theta_ddot is the swing
+ * itself): the leg turns at w_b = omega + theta_dot w, so its Euler
+ * equation about the CoM needs I (omega_dot + omega x theta_dot w) +
+ * w_b x I w_b, and its CoM, moving at v = theta_dot w x r in the frame,
+ * the Coriolis acceleration 2 omega x v. Returned as the reaction,
+ * minus these, along w. A strike's pitch acceleration of 10 rad/s^2 on the
+ * default leg (210 kg m^2 about the axis) is 2.1 kN m: 2.5 kN of load on
+ * a wheel in the air. */
+static double frame_turn_moment(const est_leg *L, const twm_est_sensors *in)
+{
+  double wb[3], sw[3], ws[3], alpha[3], Ia[3], Iwb[3], gyro[3], r[3], v[3], cor[3], rc[3];
+  for (int i = 0; i < 3; i++) {
+    sw[i] = L->theta_dot * L->axis[i];
+    wb[i] = in->omega_O[i] + sw[i];
+  }
+  twb_cross(in->omega_O, sw, ws);
+  for (int i = 0; i < 3; i++)
+    alpha[i] = in->omega_dot_O[i] + ws[i];
+  twb_mv(TWB_CM33(L->I_com), alpha, Ia);
+  twb_mv(TWB_CM33(L->I_com), wb, Iwb);
+  twb_cross(wb, Iwb, gyro);
+  twb_axpy(L->com, -1.0, L->pivot, r);
+  twb_cross(sw, r, v);
+  twb_cross(in->omega_O, v, cor);
+  twb_cross(r, cor, rc);
+  return -twb_dot(L->axis, Ia) - twb_dot(L->axis, gyro) - 2.0 * L->mass * twb_dot(L->axis, rc);
+}
+
 /* Loads for ground normal n (unit, up, in O): contact p = c - r n; balance
  * about the pivot of leg and wheel together, in the frame's accelerating
- * reference: F lever_cyl + m_leg (g - a) . h_com + M_traction - N h_contact
- * = I_axis theta_ddot (the drive motor's torque is internal to leg and
- * wheel; the traction it causes is not). N acts along n: the ground's
+ * reference: F lever_cyl + m_leg (g - a) . h_com + M_traction + M_turn -
+ * N h_contact = I_axis theta_ddot (the drive motor's torque is internal to
+ * leg and wheel; the traction it causes is not). N acts along n: the ground's
  * side force lies along the swing axis and turns nothing about it, so the
  * balance gives the normal force itself, the load a tyre deflects under
  * (taken along gravity, it read 1 / cos(slope) too high on a slope). */
@@ -161,7 +196,7 @@ static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const do
     if (!(fabs(h) > EST_MIN_LEVER_FRACTION * c->L1))
       return TWB_EGEOM;
     double mt = traction_moment(c, &leg[k], p[k], n, in->drive_torque[k]);
-    N[k] = (in->cyl_force[k] * c->leg_cyl_lever + weight + mt - leg[k].I_axis * in->theta_ddot[k]) / h;
+    N[k] = (in->cyl_force[k] * c->leg_cyl_lever + weight + mt + leg[k].turn - leg[k].I_axis * in->theta_ddot[k]) / h;
   }
   return TWB_OK;
 }
@@ -279,6 +314,8 @@ int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const tw
     g_eff[i] = in->have_f ? -in->f_O[i] : c->gravity * ghat[i];
   }
   double threshold = TWM_EST_LOAD_FRACTION * mass * c->gravity / 4.0;
+  for (int k = 0; k < TWM_NWHEELS; k++)
+    leg[k].turn = frame_turn_moment(&leg[k], in);
   for (int pass = 0; pass < 2; pass++) { /* pass 0: vertical normal; pass 1: fitted */
     if ((rc = loads_for_normal(c, leg, g_eff, n, in, p, wheel_load)) != TWB_OK)
       return rc;

@@ -43,8 +43,10 @@ typedef struct twm_est_sensors {
  * less the frame's rotation there, omega_dot x r + omega x (omega x r) with
  * r from the IMU at O (so a leg in a bounce's free fall weighs nothing, and a
  * rear leg swung up by a strike's roll acceleration is not taken for loaded), the traction of the drive torque at
- * the contact, the ground's normal reaction, and the leg's own swing
- * acceleration times its inertia about the pivot. Outputs:
+ * the contact, the ground's normal reaction, the leg's own swing
+ * acceleration times its inertia about the pivot, and its turning with the
+ * frame (its inertia about its CoM under omega_dot, with the gyroscopic and
+ * Coriolis terms). Outputs:
  * p_Gl contact points (m) in the frame of twm_estimate_frame(down_O);
  * wheel_load (N, that normal reaction); in_contact = load above
  * TWM_EST_LOAD_FRACTION m g / 4. The ground normal under the wheels is taken

@@ -14,6 +14,9 @@
 
 #include "kin_fixture.h"
 #include "twm_estimate.h"
+#include "twm_kin.h"
+#include "twm_mass.h"
+#include "twb_math.h"
 
 #define TOL 1e-9
 /* Simple chassis: lumped leg 300 kg with CoM 0.8 m along the arm, lever
@@ -105,9 +108,13 @@ static void test_free_fall(void **state)
  * alpha x r = (alpha z, 0, -alpha x) relative to O, so under the effective
  * gravity (-alpha z, 0, alpha x - g) it weighs 300 (g - alpha x) on its
  * 0.8 m lever (the horizontal part acts along the arm): x = 1.8 m for the
- * front legs, -2.8 m for the rear. With no cylinder force N = 240 (g - alpha
- * x); a roll rate w = 3 rad/s about x adds w^2 (0, y, z) outward, of
- * which only the vertical part acts on these levers: N = 240 (g - 9 x 0.5). */
+ * front legs, -2.8 m for the rear. The leg also turns with the frame: its
+ * 46 kg m^2 about its CoM and y (arm 2 + 100 x 0.4^2, wheel 20 + 200 x
+ * 0.2^2) ask alpha 46 N m about the swing axis, +y in front (wheel down),
+ * -y behind, on the normal force's lever L1 = 1 m. With no cylinder force
+ * N = 240 (g - alpha x) -/+ 46 alpha; a roll rate w = 3 rad/s about x adds
+ * w^2 (0, y, z) outward, of which only the vertical part acts on these
+ * levers: N = 240 (g - 9 x 0.5). */
 static void test_frame_rotation(void **state)
 {
   (void)state;
@@ -120,7 +127,8 @@ static void test_frame_rotation(void **state)
   kin_joints(&j, 0, 0, 0, 0, 0);
   assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWB_OK);
   for (int k = 0; k < 4; k++)
-    assert_double_equal(o.N[k], 300.0 * 0.8 * (c.gravity - 2.0 * (k < 2 ? 1.8 : -2.8)), 1e-6);
+    assert_double_equal(o.N[k], 300.0 * 0.8 * (c.gravity - 2.0 * (k < 2 ? 1.8 : -2.8)) - (k < 2 ? 1 : -1) * 46.0 * 2.0,
+                        1e-6);
   twm_est_sensors still = in;
   memset(still.omega_dot_O, 0, sizeof still.omega_dot_O);
   still.omega_O[0] = 3.0;
@@ -130,6 +138,102 @@ static void test_frame_rotation(void **state)
     assert_double_equal(r.N[k], 300.0 * 0.8 * (c.gravity - 9.0 * 0.5), 1e-6);
   in.omega_dot_O[1] = NAN;
   assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWB_EINVAL);
+}
+
+/* R(t) p = exp([a t + b t^2 / 2]x) p (Rodrigues): the frame turning at a,
+ * its rate's rate b, to second order in t. */
+static void turned(const double a[3], const double b[3], double t, const double p[3], double out[3])
+{
+  double u[3];
+  for (int i = 0; i < 3; i++)
+    u[i] = a[i] * t + 0.5 * b[i] * t * t;
+  double phi = twb_norm(u);
+  if (phi == 0.0) {
+    memcpy(out, p, 3 * sizeof(double));
+    return;
+  }
+  for (int i = 0; i < 3; i++)
+    u[i] /= phi;
+  twb_rotate(u, phi, p, out);
+}
+
+/* Leg k at time t of the motion below, in the inertial frame (O's at t =
+ * 0): its CoM and its angular momentum about it. */
+static void leg_motion(const twm_chassis *c, const double theta0[4], const double theta_dot[4], const double w0[3],
+                       const double wd[3], int k, double t, double com[3], double L[3])
+{
+  twm_joints j;
+  twm_bodyset b;
+  double P[3], axis[3], wb[3], col[3], R[3][3], I[3][3];
+  kin_joints(&j, 0, theta0[0] + theta_dot[0] * t, theta0[1] + theta_dot[1] * t, theta0[2] + theta_dot[2] * t,
+             theta0[3] + theta_dot[3] * t);
+  assert_int_equal(twm_mass_poses(c, &j, &b), TWB_OK);
+  const twm_body_state *leg = &b.body[TWM_BODY_LEG0 + k];
+  turned(w0, wd, t, leg->com, com);
+  twm_kin_pivot0(c, k, P, axis);
+  turned(w0, wd, t, axis, wb);
+  for (int i = 0; i < 3; i++)
+    wb[i] = w0[i] + wd[i] * t + theta_dot[k] * wb[i];
+  for (int m = 0; m < 3; m++) { /* R, column by column */
+    double e[3] = {0, 0, 0};
+    e[m] = 1.0;
+    turned(w0, wd, t, e, col);
+    for (int i = 0; i < 3; i++)
+      R[i][m] = col[i];
+  }
+  twb_rotate_tensor(TWB_CM33(R), TWB_CM33(leg->inertia), I);
+  twb_mv(TWB_CM33(I), wb, L);
+}
+
+/* Every leg in the air, swinging at its own rate on a frame that turns
+ * about all three axes at once and speeds up about them, O at rest: the
+ * cylinder force each needs comes from the legs' own Newton-Euler
+ * equations, differentiated numerically in the inertial frame (the
+ * moment about the pivot, d(I w_b)/dt + r x m (a - g), along the swing
+ * axis), independently of the estimate's algebra. The estimate must read
+ * no load on any wheel; the leg's turning with the frame alone (its
+ * inertia times the frame's acceleration) is tens of newtons of load, so
+ * leaving it out fails by far more than the tolerance. */
+static void test_frame_turning_legs_in_air(void **state)
+{
+  (void)state;
+  twm_chassis c;
+  twm_joints j;
+  est_out o;
+  const double theta0[4] = {0.3, -0.2, 0.25, 0.1}, theta_dot[4] = {0.2, -0.3, 0.1, 0.4};
+  const double w0[3] = {0.4, -0.3, 0.2}, wd[3] = {1.0, 2.0, -0.5}, dt = 1e-4;
+  kin_simple_chassis(&c);
+  const double g[3] = {0, 0, -c.gravity};
+  twm_est_sensors in = {.down_O = {0, 0, -1}, .have_f = 1, .f_O = {0, 0, c.gravity}};
+  memcpy(in.omega_O, w0, sizeof in.omega_O);
+  memcpy(in.omega_dot_O, wd, sizeof in.omega_dot_O);
+  for (int k = 0; k < 4; k++) {
+    double cm[3][3], L[2][3], dL[3], a[3], P[3], axis[3], r[3], fa[3], M[3], m = c.leg.mass + c.wheel.mass;
+    leg_motion(&c, theta0, theta_dot, w0, wd, k, -dt, cm[0], L[0]);
+    leg_motion(&c, theta0, theta_dot, w0, wd, k, 0.0, cm[1], r);
+    leg_motion(&c, theta0, theta_dot, w0, wd, k, dt, cm[2], L[1]);
+    twm_kin_pivot0(&c, k, P, axis);
+    for (int i = 0; i < 3; i++) {
+      dL[i] = (L[1][i] - L[0][i]) / (2.0 * dt);
+      a[i] = (cm[2][i] - 2.0 * cm[1][i] + cm[0][i]) / (dt * dt);
+      r[i] = cm[1][i] - P[i];
+      fa[i] = m * (a[i] - g[i]);
+    }
+    twb_cross(r, fa, M);
+    in.cyl_force[k] = (twb_dot(axis, dL) + twb_dot(axis, M)) / c.leg_cyl_lever;
+  }
+  kin_joints(&j, 0, theta0[0], theta0[1], theta0[2], theta0[3]);
+  memcpy(j.theta_dot, theta_dot, sizeof j.theta_dot);
+  assert_int_equal(twm_estimate_contacts(&c, &j, &in, o.p, o.in, o.N, NULL), TWB_OK);
+  for (int k = 0; k < 4; k++) {
+    assert_double_equal(o.N[k], 0.0, 1e-2); /* N, against cylinder forces of kN */
+    assert_int_equal(o.in[k], 0);
+  }
+  twm_est_sensors frame_only = in; /* the same legs as if they only moved their CoMs with the frame */
+  memset(frame_only.omega_dot_O, 0, sizeof frame_only.omega_dot_O);
+  assert_int_equal(twm_estimate_contacts(&c, &j, &frame_only, o.p, o.in, o.N, NULL), TWB_OK);
+  for (int k = 0; k < 4; k++)
+    assert_true(fabs(o.N[k]) > 10.0);
 }
 
 /* Rolled 10 deg, left side up: gravity in O is (0, -sin 10, -cos 10). All
@@ -321,6 +425,7 @@ int main(void)
     cmocka_unit_test(test_frame),       cmocka_unit_test(test_bad_input),
     cmocka_unit_test(test_drive_torque), cmocka_unit_test(test_free_fall),
     cmocka_unit_test(test_ground_hint),  cmocka_unit_test(test_frame_rotation),
+    cmocka_unit_test(test_frame_turning_legs_in_air),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
