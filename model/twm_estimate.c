@@ -32,6 +32,8 @@ typedef struct est_leg {
   double I_axis;    /* kg m^2, arm + wheel about the swing axis */
   double I_com[3][3]; /* kg m^2, arm + wheel about its CoM, O axes */
   double theta_dot; /* rad/s, swing rate */
+  double held;      /* N m, about the swing axis: the cylinder's torque and the leg's weight under
+                       the effective gravity at its CoM (the same for any ground normal) */
   double turn;      /* N m, about the swing axis: frame_turn_moment */
 } est_leg;
 
@@ -184,21 +186,30 @@ static double frame_turn_moment(const est_leg *L, const twm_est_sensors *in)
  * side force lies along the swing axis and turns nothing about it, so the
  * balance gives the normal force itself, the load a tyre deflects under
  * (taken along gravity, it read 1 / cos(slope) too high on a slope). */
-static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const double g_eff[3],
-                            const double n[3], const twm_est_sensors *in, double p[4][3], double N[4])
+static int loads_for_normal(const twm_chassis *c, const est_leg leg[4], const double n[3],
+                            const twm_est_sensors *in, double p[4][3], double N[4])
 {
   const double down_n[3] = {-n[0], -n[1], -n[2]};
   for (int k = 0; k < TWM_NWHEELS; k++) {
-    double g_leg[3];
-    frame_load_at(in, g_eff, leg[k].com, g_leg);
     twb_axpy(leg[k].centre, -c->r, n, p[k]);
-    double h = lever(&leg[k], p[k], down_n), weight = leg[k].mass * lever(&leg[k], leg[k].com, g_leg);
+    double h = lever(&leg[k], p[k], down_n);
     if (!(fabs(h) > EST_MIN_LEVER_FRACTION * c->L1))
       return TWB_EGEOM;
     double mt = traction_moment(c, &leg[k], p[k], n, in->drive_torque[k]);
-    N[k] = (in->cyl_force[k] * c->leg_cyl_lever + weight + mt + leg[k].turn - leg[k].I_axis * in->theta_ddot[k]) / h;
+    N[k] = (leg[k].held + mt + leg[k].turn - leg[k].I_axis * in->theta_ddot[k]) / h;
   }
   return TWB_OK;
+}
+
+/* The moments on each leg that no ground normal changes (held, turn). */
+static void leg_moments(const twm_chassis *c, const double g_eff[3], const twm_est_sensors *in, est_leg leg[4])
+{
+  for (int k = 0; k < TWM_NWHEELS; k++) {
+    double g_leg[3];
+    frame_load_at(in, g_eff, leg[k].com, g_leg);
+    leg[k].held = in->cyl_force[k] * c->leg_cyl_lever + leg[k].mass * lever(&leg[k], leg[k].com, g_leg);
+    leg[k].turn = frame_turn_moment(&leg[k], in);
+  }
 }
 
 /* The hint (the ground last seen, any length; zero: none) as a unit normal
@@ -314,10 +325,9 @@ int twm_estimate_contacts_at(const twm_chassis *c, const twm_joints *j, const tw
     g_eff[i] = in->have_f ? -in->f_O[i] : c->gravity * ghat[i];
   }
   double threshold = TWM_EST_LOAD_FRACTION * mass * c->gravity / 4.0;
-  for (int k = 0; k < TWM_NWHEELS; k++)
-    leg[k].turn = frame_turn_moment(&leg[k], in);
+  leg_moments(c, g_eff, in, leg);
   for (int pass = 0; pass < 2; pass++) { /* pass 0: vertical normal; pass 1: fitted */
-    if ((rc = loads_for_normal(c, leg, g_eff, n, in, p, wheel_load)) != TWB_OK)
+    if ((rc = loads_for_normal(c, leg, n, in, p, wheel_load)) != TWB_OK)
       return rc;
     for (int k = 0; k < TWM_NWHEELS; k++)
       in_contact[k] = wheel_load[k] > threshold;
