@@ -144,13 +144,21 @@ static void test_scores_tipover(void **state)
   assert_int_equal(sc.imminent_caught, 1);
   assert_double_equal(sc.lead_cross, 0.5, 1e-12);
   assert_double_equal(sc.lead_inevitable, 0.3, 1e-12);
+  assert_true(isnan(sc.ttt_error)); /* no predicted time recorded */
   assert_int_equal(sc.false_alerts[tiltwin_ALERT_TIP_IMMINENT], 0);
   assert_double_equal(sc.nominal_time, 2.8, 0.0);
+  o.f[TWC_O_IMMINENT_TTT] = 0.75; /* 0.6 s from the first TIP_IMMINENT to the crossing */
+  twc_score_run(&s, &r, &o, &sc);
+  assert_double_equal(sc.ttt_error, 0.25, 1e-12);
+  o.f[TWC_O_IMMINENT_TTT] = 0.45;
+  twc_score_run(&s, &r, &o, &sc);
+  assert_double_equal(sc.ttt_error, -0.25, 1e-12);
   o.f[TWC_O_IMMINENT_LAST_T] = NAN; /* raised only after the crossing */
   o.f[TWC_O_IMMINENT_T] = 2.4;
   twc_score_run(&s, &r, &o, &sc);
   assert_int_equal(sc.imminent_caught, 0);
   assert_double_equal(sc.lead_inevitable, -0.5, 1e-12);
+  assert_true(isnan(sc.ttt_error)); /* the crossing came first: nothing left to predict */
   o.status = TWC_CRASHED; /* a lost run scores nothing */
   twc_score_run(&s, &r, &o, &sc);
   assert_int_equal(sc.imminent_caught, -1);

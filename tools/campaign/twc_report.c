@@ -31,7 +31,7 @@ static void header(FILE *f)
         f);
   for (int k = 0; k < TWMON_NKINDS; k++)
     fprintf(f, ",false_%s", twmon_kind_name(k));
-  fputs(",nominal_s,imminent_caught,lead_cross_s,lead_inevitable_s", f);
+  fputs(",nominal_s,imminent_caught,lead_cross_s,lead_inevitable_s,ttt_error", f);
   fputs(",disturbance,dist_at_s,dist_duration_s,expect_stale_plant,expect_stale_twin,dist_detected,dist_cleared,"
         "dist_stray",
         f);
@@ -111,7 +111,7 @@ static void row(FILE *f, const twc_campaign *c, size_t i)
     fprintf(f, ",%u", (unsigned)sc.false_alerts[k]);
   num(f, sc.nominal_time);
   fprintf(f, ",%s", sc.imminent_caught < 0 ? "" : sc.imminent_caught ? "1" : "0");
-  num(f, sc.lead_cross), num(f, sc.lead_inevitable);
+  num(f, sc.lead_cross), num(f, sc.lead_inevitable), num(f, sc.ttt_error);
   dist_cells(f, c, r, o, &sc);
   for (int k = 0; k < TWC_NOUT; k++)
     if (k == TWC_O_STALE + TWC_S_VEHICLES || k == TWC_O_STALE + 4 + TWC_S_VEHICLES)
@@ -200,6 +200,8 @@ static void add_run(const twc_campaign *c, size_t i, twc__group *g, twc__total *
       t->lead_cross[t->caught++] = sc.lead_cross;
     if (isfinite(sc.lead_inevitable))
       t->lead_inev[t->n_inev++] = sc.lead_inevitable;
+    if (isfinite(sc.ttt_error))
+      t->ttt_err[t->n_ttt++] = fabs(sc.ttt_error);
   }
 }
 
@@ -210,6 +212,7 @@ static void summary_free(twc__summary *s)
   for (int w = 0; s->t != NULL && w < s->nsweep; w++) {
     free(s->t[w].lead_cross);
     free(s->t[w].lead_inev);
+    free(s->t[w].ttt_err);
   }
   free(s->g);
   free(s->t);
@@ -235,6 +238,7 @@ static int summary_alloc(const twc_campaign *c, twc__summary *s, size_t *fault_b
   for (int w = 0; w < s->nsweep; w++) {
     bad |= (s->t[w].lead_cross = calloc(c->n ? c->n : 1, sizeof(double))) == NULL;
     bad |= (s->t[w].lead_inev = calloc(c->n ? c->n : 1, sizeof(double))) == NULL;
+    bad |= (s->t[w].ttt_err = calloc(c->n ? c->n : 1, sizeof(double))) == NULL;
   }
   return bad ? TWB_ENOMEM : 0;
 }
@@ -262,6 +266,7 @@ static int summarise(const twc_campaign *c, twc__summary *s)
   for (int w = 0; w < s->nsweep; w++) {
     qsort(s->t[w].lead_cross, s->t[w].caught, sizeof(double), cmp_double);
     qsort(s->t[w].lead_inev, s->t[w].n_inev, sizeof(double), cmp_double);
+    qsort(s->t[w].ttt_err, s->t[w].n_ttt, sizeof(double), cmp_double);
   }
   return 0;
 }
@@ -302,6 +307,15 @@ static cJSON *group_json(const twc_spec *sp, const twc__group *g)
   return o;
 }
 
+/* How many of the n sorted values are at most bound. */
+static size_t within(const double *v, size_t n, double bound)
+{
+  size_t k = 0;
+  while (k < n && v[k] <= bound)
+    k++;
+  return k;
+}
+
 static cJSON *total_json(const twc_spec *sp, const twc__total *t, int w)
 {
   cJSON *o = cJSON_CreateObject(), *fa = cJSON_AddObjectToObject(o, "false_alarms_per_vehicle_hour"),
@@ -323,6 +337,10 @@ static cJSON *total_json(const twc_spec *sp, const twc__total *t, int w)
   jnum(o, "lead_cross_median_s", twc__quantile(t->lead_cross, t->caught, 0.5));
   jnum(o, "lead_inevitable_min_s", twc__quantile(t->lead_inev, t->n_inev, 0.0));
   jnum(o, "lead_inevitable_median_s", twc__quantile(t->lead_inev, t->n_inev, 0.5));
+  cJSON_AddNumberToObject(o, "ttt_scored", (double)t->n_ttt);
+  cJSON_AddNumberToObject(o, "ttt_within_25pct", (double)within(t->ttt_err, t->n_ttt, 0.25));
+  jnum(o, "ttt_error_median", twc__quantile(t->ttt_err, t->n_ttt, 0.5));
+  jnum(o, "ttt_error_max", twc__quantile(t->ttt_err, t->n_ttt, 1.0));
   return o;
 }
 
@@ -419,9 +437,9 @@ static void md_totals(FILE *f, const twc_campaign *c, const twc__summary *s)
   for (int k = 0; k < TWMON_NKINDS; k++)
     fprintf(f, " %s |", twmon_kind_name(k));
   fputs(" pooled recall | tip-overs | with TIP_IMMINENT | lead before crossing min / median (s) | "
-        "lead before inevitable min / median (s) |\n|",
+        "lead before inevitable min / median (s) | time to tip within 25 % | its error median / max |\n|",
         f);
-  for (int k = 0; k < TWMON_NKINDS + 6 + (sp->sweep.param >= 0); k++)
+  for (int k = 0; k < TWMON_NKINDS + 8 + (sp->sweep.param >= 0); k++)
     fputs("---|", f);
   for (int w = 0; w < s->nsweep; w++) {
     const twc__total *t = &s->t[w];
@@ -438,6 +456,8 @@ static void md_totals(FILE *f, const twc_campaign *c, const twc__summary *s)
     fprintf(f, " %zu | %zu |", t->tipped, t->caught);
     md_pair(f, twc__quantile(t->lead_cross, t->caught, 0.0), twc__quantile(t->lead_cross, t->caught, 0.5));
     md_pair(f, twc__quantile(t->lead_inev, t->n_inev, 0.0), twc__quantile(t->lead_inev, t->n_inev, 0.5));
+    fprintf(f, " %zu of %zu |", within(t->ttt_err, t->n_ttt, 0.25), t->n_ttt);
+    md_pair(f, twc__quantile(t->ttt_err, t->n_ttt, 0.5), twc__quantile(t->ttt_err, t->n_ttt, 1.0));
   }
   fputs("\n", f);
 }

@@ -26,6 +26,8 @@ typedef struct twc__total {
   size_t tipped, caught;         /* tip-overs, and of them with TIP_IMMINENT before the crossing */
   double *lead_cross, *lead_inev; /* s, sorted, `caught` and the finite ones */
   size_t n_inev;
+  double *ttt_err;               /* |ttt_error|, sorted, n_ttt of them */
+  size_t n_ttt;
 } twc__total;
 
 typedef struct twc__summary {

@@ -10,7 +10,7 @@
 
 static const char *const OUT_NAME[TWC_NOUT] = {
   "tipped", "tip_t_s", "cross_t_s", "inevitable_t_s", "peak_tilt_rad", "fault_bits", "fault_start_s",
-  "fault_end_s", "true_dem_min_J", "imminent_t_s", "imminent_last_t_s",
+  "fault_end_s", "true_dem_min_J", "imminent_t_s", "imminent_last_t_s", "imminent_time_to_tip_s",
   "raised_TIP_WARNING", "raised_TIP_IMMINENT", "raised_DIVERGENCE", "raised_STALE_PLANT", "raised_STALE_TWIN",
   "before_TIP_WARNING", "before_TIP_IMMINENT", "before_DIVERGENCE", "before_STALE_PLANT", "before_STALE_TWIN",
   "after_TIP_WARNING_s", "after_TIP_IMMINENT_s", "after_DIVERGENCE_s", "after_STALE_PLANT_s", "after_STALE_TWIN_s",
@@ -56,6 +56,7 @@ void twc_outcome_from(twc_outcome *o, int rc, const tws_vehicle *v, const tws_re
   f[TWC_O_DEM_MIN] = isfinite(v->dem_min) ? v->dem_min : NAN;
   f[TWC_O_IMMINENT_T] = v->first_raise_t[tiltwin_ALERT_TIP_IMMINENT];
   f[TWC_O_IMMINENT_LAST_T] = v->imminent_last_t;
+  f[TWC_O_IMMINENT_TTT] = v->imminent_ttt;
   for (int k = 0; k < TWMON_NKINDS; k++) {
     f[TWC_O_RAISED + k] = v->raised[k];
     f[TWC_O_BEFORE + k] = v->raised_before_fault[k];
@@ -220,7 +221,7 @@ void twc_score_run(const twc_spec *s, const twc_run *r, const twc_outcome *o, tw
   double end;
   memset(sc, 0, sizeof *sc);
   sc->detected = sc->imminent_caught = sc->dist_detected = sc->dist_cleared = -1;
-  sc->latency = sc->lead_cross = sc->lead_inevitable = NAN;
+  sc->latency = sc->lead_cross = sc->lead_inevitable = sc->ttt_error = NAN;
   if (o->status != TWC_OK)
     return;
   detection(&s->fault[r->fault], o, sc);
@@ -236,5 +237,8 @@ void twc_score_run(const twc_spec *s, const twc_run *r, const twc_outcome *o, tw
     sc->imminent_caught = isfinite(f[TWC_O_IMMINENT_LAST_T]);
     sc->lead_cross = f[TWC_O_CROSS_T] - f[TWC_O_IMMINENT_LAST_T];
     sc->lead_inevitable = f[TWC_O_INEVITABLE_T] - f[TWC_O_IMMINENT_T];
+    double left = f[TWC_O_CROSS_T] - f[TWC_O_IMMINENT_T];
+    if (left > 0.0 && f[TWC_O_IMMINENT_TTT] >= 0.0)
+      sc->ttt_error = f[TWC_O_IMMINENT_TTT] / left - 1.0;
   }
 }

@@ -18,6 +18,7 @@
 enum {
   TWC_O_TIPPED, TWC_O_TIP_T, TWC_O_CROSS_T, TWC_O_INEVITABLE_T, TWC_O_PEAK_TILT, TWC_O_FAULT_BITS,
   TWC_O_FAULT_START, TWC_O_FAULT_END, TWC_O_DEM_MIN, TWC_O_IMMINENT_T, TWC_O_IMMINENT_LAST_T,
+  TWC_O_IMMINENT_TTT, /* s, the time to tip the first TIP_IMMINENT's estimate predicted */
   TWC_O_RAISED, /* + kind */
   TWC_O_BEFORE = TWC_O_RAISED + TWMON_NKINDS,
   TWC_O_AFTER = TWC_O_BEFORE + TWMON_NKINDS, /* s, first raise of the kind at or after the fault */
@@ -60,6 +61,8 @@ typedef struct twc_scores {
   int imminent_caught;    /* tip-over: 1 TIP_IMMINENT before the CoM crossed the axis, 0 not, -1 no tip */
   double lead_cross;      /* s, the last TIP_IMMINENT before the crossing to the crossing; NaN */
   double lead_inevitable; /* s, first TIP_IMMINENT before (> 0) the tip became inevitable; NaN */
+  double ttt_error;       /* 1, the first TIP_IMMINENT's predicted time to tip over the true one (from
+                             it to the crossing), less 1 (+0.25: 25 % late); NaN unless it came before */
   uint32_t dist_expect[2]; /* dds: vehicles (bit per id) the run's network or process fault should
                               make STALE_PLANT [0] and STALE_TWIN [1] (docs/campaigns.md) */
   int dist_detected;       /* 1 every expected vehicle raised its expected kinds, 0 not, -1 none expected */
