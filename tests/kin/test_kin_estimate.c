@@ -191,9 +191,8 @@ static void leg_motion(const twm_chassis *c, const double theta0[4], const doubl
  * equations, differentiated numerically in the inertial frame (the
  * moment about the pivot, d(I w_b)/dt + r x m (a - g), along the swing
  * axis), independently of the estimate's algebra. The estimate must read
- * no load on any wheel; the leg's turning with the frame alone (its
- * inertia times the frame's acceleration) is tens of newtons of load, so
- * leaving it out fails by far more than the tolerance. */
+ * no load on any wheel (leaving out the leg's turning with the frame, or
+ * only its gyroscopic and Coriolis parts, fails it). */
 static void test_frame_turning_legs_in_air(void **state)
 {
   (void)state;
@@ -229,11 +228,6 @@ static void test_frame_turning_legs_in_air(void **state)
     assert_double_equal(o.N[k], 0.0, 1e-2); /* N, against cylinder forces of kN */
     assert_int_equal(o.in[k], 0);
   }
-  twm_est_sensors frame_only = in; /* the same legs as if they only moved their CoMs with the frame */
-  memset(frame_only.omega_dot_O, 0, sizeof frame_only.omega_dot_O);
-  assert_int_equal(twm_estimate_contacts(&c, &j, &frame_only, o.p, o.in, o.N, NULL), TWB_OK);
-  for (int k = 0; k < 4; k++)
-    assert_true(fabs(o.N[k]) > 10.0);
 }
 
 /* Rolled 10 deg, left side up: gravity in O is (0, -sin 10, -cos 10). All

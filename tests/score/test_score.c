@@ -81,7 +81,7 @@ static void test_margin_error_light(void **state)
   const tws_vehicle *v = &r.v[0];
   uint64_t differ = v->compared - v->same_loaded;
   assert_true(differ > 0 && v->light_n < differ / 2);
-  assert_true(tws_margin_light_share(v) >= 0.0 && tws_margin_light_share(v) <= 1.0);
+  assert_true(differ <= v->compared / 50); /* 5 of 600 (13 before the legs' turning was in the balance) */
   tws_result_free(&r);
   run(adams, 1, &r);
   v = &r.v[0];
