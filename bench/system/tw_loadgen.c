@@ -3,8 +3,9 @@
  *   fleet mode: N vehicles at RATE Hz each (distinct ids, fresh seq and
  *     t_ns), one datagram per state as N separate machines would send them
  *     (staggered phases), or with --gateway G as site gateways would: groups
- *     of G vehicles due at once, flushed together (with Internal/WriteBatch
- *     in the configuration: one message per group). TwinEstimates matched by
+ *     of G vehicles due at once, in one shard bucket (lg_ids: their states
+ *     share a writer), flushed together (with Internal/WriteBatch in the
+ *     configuration: a few messages per group). TwinEstimates matched by
  *     (vehicle_id, state_seq) give the latency from dds_write of the state to
  *     the estimate's arrival for every --timed-every'th vehicle (a sample:
  *     timing them all cost the generator more than the twin), and the share
@@ -30,6 +31,7 @@
 #include <cjson/cJSON.h>
 #include <dds/dds.h>
 
+#include "lg_ids.h"
 #include "lg_record.h"
 #include "lg_stats.h"
 #include "tiltwin.h"
@@ -75,7 +77,8 @@ typedef struct slot {
 
 typedef struct fleet_rx {
   slot *ring;                      /* timed vehicles * RING */
-  uint32_t id_base, vehicles, timed_every;
+  lg_ids ids;                       /* the fleet's vehicle ids */
+  uint32_t timed_every;
   uint64_t first_seq, last_seq;    /* the measured window's states */
   uint32_t *lat_ns;                /* latencies of the window's estimates */
   size_t lat_cap;
@@ -140,7 +143,8 @@ static void usage(FILE *f)
           "                  [--match-timeout S] [--readers K] [--gateway G] [--timed-every M] %s\n"
           "Replays the recorded ChassisStates over DDS; fleet mode times TwinEstimates, alert mode\n"
           "times Alerts. One JSON line of results on stdout.\n"
-          "--gateway G: send the fleet in batches of G vehicles (default 0: one datagram per state).\n"
+          "--gateway G: send the fleet in batches of G vehicles of one shard bucket each (their ids\n"
+          "  TW_SHARD_BUCKETS apart; default 0: one datagram per state, consecutive ids).\n"
           "--timed-every M: time the estimates of every M'th vehicle (default 10).\n",
           tw_dds_usage());
 }
@@ -210,7 +214,8 @@ static int check_options(const options *o)
     fprintf(stderr, PROG ": --states PLANT_LOG is required (see --help)\n");
     return -1;
   }
-  if ((uint64_t)o->id_base + o->vehicles + o->runs > 0xffffffffull) {
+  lg_ids ids = lg_ids_make(o->id_base, o->vehicles, o->gateway);
+  if ((uint64_t)o->id_base + o->vehicles + o->runs > 0xffffffffull || lg_ids_max(&ids) > 0xffffffffull) {
     fprintf(stderr, PROG ": --id-base: ids would pass 2^32-1\n");
     return -1;
   }
@@ -234,13 +239,13 @@ static int parse_args(options *o, int argc, char **argv)
 
 /* ------------------------------------------------------------ DDS helpers */
 
-/* Makes the state writers of vehicles [id0, id0 + n) (one per bucket:
- * each vehicle's states go out in its shard bucket's partition). 0, or the
+/* Makes the state writers of the vehicles of ids (one per bucket: each
+ * vehicle's states go out in its shard bucket's partition). 0, or the
  * first negative DDS return code. */
-static dds_return_t make_writers(tw_bucket_writers *bw, uint32_t id0, uint32_t n)
+static dds_return_t make_writers(tw_bucket_writers *bw, const lg_ids *ids)
 {
-  for (uint32_t i = 0; i < n && i < TW_SHARD_BUCKETS; i++) {
-    dds_entity_t wr = tw_bucket_writer(bw, id0 + i);
+  for (uint32_t v = 0; v < ids->n; v++) {
+    dds_entity_t wr = tw_bucket_writer(bw, lg_ids_id(ids, v));
     if (wr < 0)
       return wr;
   }
@@ -291,11 +296,11 @@ static dds_entity_t make_reader(dds_entity_t pp, tw_topic_id id, dds_on_data_ava
 
 static void fleet_account(fleet_rx *x, const tiltwin_TwinEstimate *e, int64_t now)
 {
-  uint32_t v = e->vehicle_id - x->id_base;
+  uint32_t v;
   slot *s;
   uint64_t s1, s2;
   int64_t t;
-  if (e->vehicle_id < x->id_base || v >= x->vehicles) {
+  if (!lg_ids_index(&x->ids, e->vehicle_id, &v)) {
     atomic_fetch_add(&x->foreign, 1);
     return;
   }
@@ -424,8 +429,8 @@ static void send_one(sender *s, slot *sl, _Atomic int64_t *wt, uint32_t id, uint
     s->write_errors++;
   else
     s->sent++;
-  if (s->gateway > 0 && ((v + 1) % s->gateway == 0 || v + 1 == n))
-    tw_bucket_writers_flush(s->bw);
+  if (s->gateway > 0 && ((v + 1) % s->gateway == 0 || v + 1 == n) && wr >= 0)
+    dds_write_flush(wr); /* the gateway's vehicles share this writer (lg_ids) */
   if (now - due > s->late_max_ns)
     s->late_max_ns = now - due;
   s->late += now - due > s->period_ns;
@@ -514,18 +519,19 @@ static int fleet_report(const options *o, const sender *s, fleet_rx *x, uint64_t
 }
 
 /* Sends cycles [k0, k1) of every vehicle; stops early on a signal. */
-static void send_cycles(sender *s, fleet_rx *x, uint32_t n, uint32_t id_base, uint64_t k0, uint64_t k1)
+static void send_cycles(sender *s, fleet_rx *x, uint64_t k0, uint64_t k1)
 {
+  uint32_t n = x->ids.n;
   for (uint64_t k = k0; k < k1 && !stop_flag; k++)
     for (uint32_t v = 0; v < n; v++) {
       slot *sl = v % x->timed_every == 0 ? &x->ring[(size_t)(v / x->timed_every) * RING + (k + 1) % RING] : NULL;
-      send_one(s, sl, NULL, id_base + v, v, n, k);
+      send_one(s, sl, NULL, lg_ids_id(&x->ids, v), v, n, k);
     }
 }
 
 static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
 {
-  fleet_rx x = {.id_base = o->id_base, .vehicles = o->vehicles, .timed_every = o->timed_every};
+  fleet_rx x = {.ids = lg_ids_make(o->id_base, o->vehicles, o->gateway), .timed_every = o->timed_every};
   uint32_t timed = (o->vehicles + o->timed_every - 1) / o->timed_every;
   tw_bucket_writers bw;
   sender s;
@@ -547,7 +553,7 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
     fprintf(stderr, "tw_loadgen: out of memory for %u vehicles\n", (unsigned)o->vehicles);
     goto free_mem;
   }
-  wr = make_writers(&bw, o->id_base, o->vehicles);
+  wr = make_writers(&bw, &x.ids);
   rd = make_reader(pp, TW_TOPIC_ESTIMATE, on_estimates, &x);
   if (wr < 0 || rd < 0) {
     fprintf(stderr, "tw_loadgen: cannot create the state writers or estimate reader: %s\n",
@@ -559,11 +565,11 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
   t_start = mono_ns();
   c0 = cpu_s();
   sender_start(&s, &bw, o->gateway, rec, o->rate_hz);
-  send_cycles(&s, &x, o->vehicles, o->id_base, 0, kw);
+  send_cycles(&s, &x, 0, kw);
   sent_before = s.sent;
   t_window = mono_ns();
   window_rt wrt = {.start_s = (double)dds_time() / 1e9};
-  send_cycles(&s, &x, o->vehicles, o->id_base, kw, kw + km);
+  send_cycles(&s, &x, kw, kw + km);
   double window_wall = (double)(mono_ns() - t_window) / 1e9;
   wrt.end_s = (double)dds_time() / 1e9;
   sleep_until(mono_ns() + (int64_t)(o->drain_s * 1e9));
@@ -728,7 +734,8 @@ static int run_alerts(const options *o, dds_entity_t pp, const lg_record *rec)
   tw_bucket_writers_init(&bw, pp, TW_TOPIC_STATE);
   sender_start(&s, &bw, 0, rec, o->rate_hz);
   x.period_ns = s.period_ns;
-  wr = make_writers(&bw, o->id_base, o->runs);
+  lg_ids run_ids = lg_ids_make(o->id_base, o->runs, 0);
+  wr = make_writers(&bw, &run_ids);
   rd = make_reader(pp, TW_TOPIC_ALERT, on_alerts, &x);
   erd = make_reader(pp, TW_TOPIC_ESTIMATE, on_run_estimates, &x);
   if (wr < 0 || rd < 0 || erd < 0) {
