@@ -78,6 +78,7 @@ typedef struct slot {
 typedef struct fleet_rx {
   slot *ring;                      /* timed vehicles * RING */
   lg_ids ids;                       /* the fleet's vehicle ids */
+  unsigned char *heard;            /* per vehicle index: 1 once a window's estimate of it came */
   uint32_t timed_every;
   uint64_t first_seq, last_seq;    /* the measured window's states */
   uint32_t *lat_ns;                /* latencies of the window's estimates */
@@ -307,6 +308,7 @@ static void fleet_account(fleet_rx *x, const tiltwin_TwinEstimate *e, int64_t no
   if (e->state_seq < x->first_seq || e->state_seq > x->last_seq)
     return;
   atomic_fetch_add(&x->received, 1);
+  x->heard[v] = 1; /* the listener's alone until the reader is deleted */
   if (v % x->timed_every != 0)
     return;
   s = &x->ring[(size_t)(v / x->timed_every) * RING + e->state_seq % RING];
@@ -506,6 +508,10 @@ static int fleet_report(const options *o, const sender *s, fleet_rx *x, uint64_t
   cJSON_AddNumberToObject(r, "window_end_s", wrt.end_s);
   cJSON_AddNumberToObject(r, "estimates_received", (double)got);
   cJSON_AddNumberToObject(r, "ratio", window_sent ? (double)got / (double)window_sent : 0.0);
+  uint32_t heard = 0;
+  for (uint32_t v = 0; v < x->ids.n; v++)
+    heard += x->heard[v];
+  cJSON_AddNumberToObject(r, "vehicles_answered", heard);
   add_us(r, "lat_median_us", lg_quantile(lat, n, 0.5));
   add_us(r, "lat_p99_us", lg_quantile(lat, n, 0.99));
   add_us(r, "lat_max_us", n ? lat[n - 1] : NAN);
@@ -541,6 +547,7 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
   double c0;
   int rc = 1;
   x.ring = calloc((size_t)timed * RING, sizeof *x.ring);
+  x.heard = calloc(o->vehicles ? o->vehicles : 1, 1);
   tw_bucket_writers_init(&bw, pp, TW_TOPIC_STATE);
   sender_start(&s, &bw, o->gateway, rec, o->rate_hz);
   kw = (uint64_t)llround(o->warmup_s * 1e9 / (double)s.period_ns);
@@ -549,7 +556,7 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
   x.last_seq = kw + km;
   x.lat_cap = (size_t)(km * timed);
   x.lat_ns = malloc(x.lat_cap * sizeof *x.lat_ns);
-  if (x.ring == NULL || x.lat_ns == NULL || own_samples_make(&x) != 0) {
+  if (x.ring == NULL || x.heard == NULL || x.lat_ns == NULL || own_samples_make(&x) != 0) {
     fprintf(stderr, "tw_loadgen: out of memory for %u vehicles\n", (unsigned)o->vehicles);
     goto free_mem;
   }
@@ -585,6 +592,7 @@ free_mem:
   own_samples_free(&x);
   free(x.lat_ns);
   free(x.ring);
+  free(x.heard);
   return rc;
 }
 

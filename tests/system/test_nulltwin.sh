@@ -5,12 +5,15 @@
 # states; the null twin took 90 to 101 % of the 2000 states sent (warm-up
 # and window), answered each and skipped at most 10 %; a tiltwin-monitor
 # beside it accepts every estimate (the validator's bar) and rejects none.
+# Then the same as site gateways (2 of 5 vehicles, their ids 120 apart,
+# WriteBatch as bench_system.sh's "gateway"): every vehicle's estimates
+# come back to its own id, and the timed ones are matched to their states.
 # Bad arguments: one line on stderr, exit 2. Then SIGTERM: exit 0.
 # usage: test_nulltwin.sh TW_NULLTWIN TW_LOADGEN
 . "$(dirname "$0")/lib.sh"
 NULLTWIN=$1 LOADGEN=$2
 VEHICLES=10 RATE=100 WARMUP=0.5 WINDOW=1.5
-SENT=$((VEHICLES * RATE * 2)) # states over warm-up and window
+SENT=$((VEHICLES * RATE * 2 * 2)) # states over warm-up and window, two runs
 
 for bad in "--points 1" "--horizon x" "--stats-every -1" "--domain 999" "extra"; do
   # shellcheck disable=SC2086 # one option and its value per case
@@ -29,6 +32,10 @@ NULL_PID=$PROC_LAST
 wait_until 5 grep -q "alert ids continue" "$WORK/mon.err" || fail "monitor did not start"
 "$LOADGEN" --states "$WORK/states.jsonl" --vehicles $VEHICLES --rate $RATE --warmup $WARMUP --window $WINDOW \
   --drain 0.5 --readers 2 --match-timeout 10 $DDS >"$WORK/lg.json" 2>"$WORK/lg.err" || fail "tw_loadgen failed (status $?)"
+CYCLONEDDS_URI="file://$SYS_SRC/config/dds/loopback.xml,<Internal><WriteBatch>true</WriteBatch></Internal>" \
+  "$LOADGEN" --states "$WORK/states.jsonl" --vehicles $VEHICLES --rate $RATE --warmup $WARMUP --window $WINDOW \
+  --drain 0.5 --readers 2 --match-timeout 10 --gateway 5 --id-base 5000 --timed-every 1 $DDS \
+  >"$WORK/lg_gw.json" 2>"$WORK/lg_gw.err" || fail "tw_loadgen --gateway 5 failed (status $?)"
 proc_stop "$NULL_PID" || fail "tw_nulltwin exit status $?"
 proc_stop "$MON_PID" || fail "monitor exit status $?"
 
@@ -38,6 +45,13 @@ ratio=$(sed -n 's/.*"ratio":\([0-9.e+-]*\).*/\1/p' "$WORK/lg.json")
 [ -n "$ratio" ] || fail "no ratio in tw_loadgen's result"
 ge "$ratio" 0.90 || fail "estimates per state $ratio, below 0.90"
 ge 1.0 "$ratio" || fail "estimates per state $ratio, above 1"
+echo "tw_loadgen --gateway 5: $(cat "$WORK/lg_gw.json")"
+ratio=$(sed -n 's/.*"ratio":\([0-9.e+-]*\).*/\1/p' "$WORK/lg_gw.json")
+[ -n "$ratio" ] && ge "$ratio" 0.90 && ge 1.0 "$ratio" || fail "from gateways: estimates per state ${ratio:-none}, not 0.90 to 1"
+grep -q '"lat_median_us":[0-9]' "$WORK/lg_gw.json" || fail "from gateways: no estimate matched to its state's write"
+grep -q '"unmatched":0,' "$WORK/lg_gw.json" || fail "from gateways: estimates not matched to their states"
+grep -q "\"vehicles_answered\":$VEHICLES," "$WORK/lg_gw.json" || fail "from gateways: not every vehicle's estimates came back"
+grep -q "\"vehicles_answered\":$VEHICLES," "$WORK/lg.json" || fail "not every vehicle's estimates came back"
 get_counter samples "$WORK/null.err" samples
 get_counter estimates "$WORK/null.err" estimates
 get_counter skipped "$WORK/null.err" skipped
