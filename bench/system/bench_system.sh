@@ -13,8 +13,8 @@
 #      its estimates per take, Internal/WriteBatch: config "default"), with
 #      each estimate sent at once (--no-write-batch: "unbatched"), with two
 #      worker threads (--threads 2); and as from site gateways (tw_loadgen
-#      --gateway: 100 vehicles a batch, WriteBatch on its side too: twin
-#      config "gateway"); tw_loadgen times every 10th
+#      --gateway: 100 vehicles of one shard bucket a batch, WriteBatch on
+#      its side too: twin config "gateway"); tw_loadgen times every 10th
 #      vehicle (--timed-every), every vehicle's estimates are counted; on
 #      request (not in the default list: each configuration adds about as
 #      long again) the twin's DDS path alone, tw_nulltwin instead of the
