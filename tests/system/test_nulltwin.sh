@@ -5,7 +5,7 @@
 # states; the null twin took 90 to 101 % of the 2000 states sent (warm-up
 # and window), answered each and skipped at most 10 %; a tiltwin-monitor
 # beside it accepts every estimate (the validator's bar) and rejects none.
-# Then the same as site gateways (2 of 5 vehicles, their ids 120 apart,
+# Then the same as two site gateways of 5 vehicles (their ids 120 apart,
 # WriteBatch as bench_system.sh's "gateway"): every vehicle's estimates
 # come back to its own id, and the timed ones are matched to their states.
 # Bad arguments: one line on stderr, exit 2. Then SIGTERM: exit 0.
