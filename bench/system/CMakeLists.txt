@@ -3,7 +3,7 @@
 # tw_benchreport prints the table of medians, tw_fsync_probe times an
 # isolated fsync where the alert log lives, tw_nulltwin is the twin's DDS
 # path without its engine).
-add_executable(tw_loadgen tw_loadgen.c lg_ids.c lg_record.c lg_stats.c)
+add_executable(tw_loadgen tw_loadgen.c lg_ids.c lg_record.c lg_send.c lg_stats.c)
 target_link_libraries(tw_loadgen PRIVATE tiltwin_wire CycloneDDS::ddsc PkgConfig::CJSON m)
 add_executable(tw_nulltwin tw_nulltwin.c)
 target_link_libraries(tw_nulltwin PRIVATE tiltwin_twin_fleet tiltwin_twin_engine)

@@ -15,7 +15,6 @@
  *     dds_write of that state to the alert's arrival.
  * Prints one JSON object line on stdout. Exit 0, 1 (DDS failure, nobody to
  * talk to) or 2 (bad argument or recording). */
-#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <signal.h>
@@ -26,13 +25,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
 
 #include <cjson/cJSON.h>
 #include <dds/dds.h>
 
 #include "lg_ids.h"
 #include "lg_record.h"
+#include "lg_send.h"
 #include "lg_stats.h"
 #include "tiltwin.h"
 #include "twb_cli.h"
@@ -44,7 +43,6 @@
 #define RX_BATCH 64       /* samples per dds_take in the listeners */
 #define MAX_VEHICLES 20000
 #define MAX_RUNS 1000
-#define SLEEP_MIN_NS 20000 /* closer than this to a due time: write now */
 /* Alert kinds timed: TIP_WARNING, TIP_IMMINENT, DIVERGENCE. STALE alerts are
  * not: their raise_t_ns names the last sample before a silence. */
 #define TIMED_KINDS (tiltwin_ALERT_DIVERGENCE + 1)
@@ -68,16 +66,9 @@ typedef struct options {
   uint32_t timed_every; /* the latency of every this many'th vehicle is timed */
 } options;
 
-/* Write time of one state, readable from the listener thread (a seqlock:
- * seq 0 while the slot is being rewritten). */
-typedef struct slot {
-  _Atomic uint64_t seq;
-  _Atomic int64_t t;   /* ns, CLOCK_MONOTONIC just before dds_write */
-} slot;
-
 typedef struct fleet_rx {
-  slot *ring;                      /* timed vehicles * RING */
-  lg_ids ids;                       /* the fleet's vehicle ids */
+  lg_slot *ring;                   /* timed vehicles * RING */
+  lg_ids ids;                      /* the fleet's vehicle ids */
   unsigned char *heard;            /* per vehicle index: 1 once a window's estimate of it came */
   uint32_t timed_every;
   uint64_t first_seq, last_seq;    /* the measured window's states */
@@ -118,20 +109,6 @@ static void on_signal(int sig)
 {
   (void)sig;
   stop_flag = 1;
-}
-
-static int64_t mono_ns(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
-}
-
-static void sleep_until(int64_t t_ns)
-{
-  struct timespec ts = {(time_t)(t_ns / 1000000000LL), (long)(t_ns % 1000000000LL)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR && !stop_flag)
-    ;
 }
 
 /* ------------------------------------------------------------ options */
@@ -267,9 +244,9 @@ static bool writers_matched(const tw_bucket_writers *bw, uint32_t readers)
  * and `rd` at least one matched writer. 0, or -1 on timeout or signal. */
 static int wait_matched(const tw_bucket_writers *bw, dds_entity_t rd, uint32_t readers, double timeout_s)
 {
-  int64_t end = mono_ns() + (int64_t)(timeout_s * 1e9);
+  int64_t end = lg_mono_ns() + (int64_t)(timeout_s * 1e9);
   dds_subscription_matched_status_t sm;
-  while (!stop_flag && mono_ns() < end) {
+  while (!stop_flag && lg_mono_ns() < end) {
     if (dds_get_subscription_matched_status(rd, &sm) < 0)
       return -1;
     if (sm.current_count >= 1 && writers_matched(bw, readers))
@@ -298,7 +275,7 @@ static dds_entity_t make_reader(dds_entity_t pp, tw_topic_id id, dds_on_data_ava
 static void fleet_account(fleet_rx *x, const tiltwin_TwinEstimate *e, int64_t now)
 {
   uint32_t v;
-  slot *s;
+  lg_slot *s;
   uint64_t s1, s2;
   int64_t t;
   if (!lg_ids_index(&x->ids, e->vehicle_id, &v)) {
@@ -340,7 +317,7 @@ static void take_all(dds_entity_t rd, void *const *own, void *arg, void (*each)(
       ptrs[0] = NULL;
     if ((n = dds_take(rd, ptrs, info, RX_BATCH, RX_BATCH)) <= 0)
       return;
-    int64_t now = mono_ns();
+    int64_t now = lg_mono_ns();
     for (int k = 0; k < n; k++)
       if (info[k].valid_data)
         each(arg, ptrs[k], now);
@@ -384,71 +361,6 @@ static int own_samples_make(fleet_rx *x)
   return 0;
 }
 
-typedef struct sender {
-  tw_bucket_writers *bw; /* the vehicles' writers, by bucket */
-  uint32_t gateway;    /* vehicles per batch, 0: none */
-  const lg_record *rec;
-  int64_t period_ns;   /* ns between two samples of one vehicle */
-  int64_t t0_mono;     /* ns, CLOCK_MONOTONIC of cycle 0, vehicle 0 */
-  int64_t t0_data;     /* ns, data time (t_ns) of the same instant */
-  uint64_t sent, write_errors, late;
-  int64_t late_max_ns; /* worst lateness of a write behind its due time */
-} sender;
-
-/* The phase of vehicle v of n within a period: staggered one by one, or
- * with gateways by groups of s->gateway, a group's vehicles all at once. */
-static int64_t phase_ns(const sender *s, uint32_t v, uint32_t n)
-{
-  if (s->gateway == 0)
-    return (int64_t)v * s->period_ns / n;
-  uint32_t groups = (n + s->gateway - 1) / s->gateway;
-  return (int64_t)(v / s->gateway) * s->period_ns / groups;
-}
-
-/* Writes sample `k` (seq k+1) of the vehicle with index v of n at its due
- * time, after recording the write time in *sl (fleet mode) or *wt (alert
- * mode) when not NULL; the last of a gateway's group flushes the batch. */
-static void send_one(sender *s, slot *sl, _Atomic int64_t *wt, uint32_t id, uint32_t v, uint32_t n, uint64_t k)
-{
-  tiltwin_ChassisState st = s->rec->state[((size_t)v * s->rec->n / n + k) % s->rec->n];
-  int64_t offset = (int64_t)k * s->period_ns + phase_ns(s, v, n), due = s->t0_mono + offset, now;
-  dds_entity_t wr = tw_bucket_writer(s->bw, id);
-  if (due - mono_ns() > SLEEP_MIN_NS)
-    sleep_until(due);
-  st.vehicle_id = id;
-  st.seq = k + 1;
-  st.t_ns = s->t0_data + offset;
-  if (sl != NULL)
-    atomic_store(&sl->seq, 0);
-  now = mono_ns();
-  if (sl != NULL) {
-    atomic_store(&sl->t, now);
-    atomic_store(&sl->seq, st.seq);
-  }
-  if (wt != NULL)
-    atomic_store(wt, now);
-  if (wr < 0 || dds_write(wr, &st) != DDS_RETCODE_OK)
-    s->write_errors++;
-  else
-    s->sent++;
-  if (s->gateway > 0 && ((v + 1) % s->gateway == 0 || v + 1 == n) && wr >= 0)
-    dds_write_flush(wr); /* the gateway's vehicles share this writer (lg_ids) */
-  if (now - due > s->late_max_ns)
-    s->late_max_ns = now - due;
-  s->late += now - due > s->period_ns;
-}
-
-static void sender_start(sender *s, tw_bucket_writers *bw, uint32_t gateway, const lg_record *rec, double rate_hz)
-{
-  memset(s, 0, sizeof *s);
-  s->bw = bw;
-  s->gateway = gateway;
-  s->rec = rec;
-  s->period_ns = (int64_t)llround(1e9 / rate_hz);
-  s->t0_mono = mono_ns() + DDS_MSECS(10);
-  s->t0_data = dds_time() + DDS_MSECS(10);
-}
-
 static double cpu_s(void)
 {
   struct rusage ru;
@@ -481,7 +393,7 @@ typedef struct window_rt {
   double start_s, end_s; /* s since the epoch */
 } window_rt;
 
-static int fleet_report(const options *o, const sender *s, fleet_rx *x, uint64_t window_sent, double window_wall_s,
+static int fleet_report(const options *o, const lg_sender *s, fleet_rx *x, uint64_t window_sent, double window_wall_s,
                         window_rt wrt, double wall_s, double cpu)
 {
   size_t n = atomic_load(&x->lat_n) < x->lat_cap ? atomic_load(&x->lat_n) : x->lat_cap;
@@ -525,13 +437,13 @@ static int fleet_report(const options *o, const sender *s, fleet_rx *x, uint64_t
 }
 
 /* Sends cycles [k0, k1) of every vehicle; stops early on a signal. */
-static void send_cycles(sender *s, fleet_rx *x, uint64_t k0, uint64_t k1)
+static void send_cycles(lg_sender *s, fleet_rx *x, uint64_t k0, uint64_t k1)
 {
   uint32_t n = x->ids.n;
   for (uint64_t k = k0; k < k1 && !stop_flag; k++)
     for (uint32_t v = 0; v < n; v++) {
-      slot *sl = v % x->timed_every == 0 ? &x->ring[(size_t)(v / x->timed_every) * RING + (k + 1) % RING] : NULL;
-      send_one(s, sl, NULL, lg_ids_id(&x->ids, v), v, n, k);
+      lg_slot *sl = v % x->timed_every == 0 ? &x->ring[(size_t)(v / x->timed_every) * RING + (k + 1) % RING] : NULL;
+      lg_send_one(s, sl, NULL, lg_ids_id(&x->ids, v), v, n, k);
     }
 }
 
@@ -540,7 +452,7 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
   fleet_rx x = {.ids = lg_ids_make(o->id_base, o->vehicles, o->gateway), .timed_every = o->timed_every};
   uint32_t timed = (o->vehicles + o->timed_every - 1) / o->timed_every;
   tw_bucket_writers bw;
-  sender s;
+  lg_sender s;
   dds_entity_t wr, rd;
   uint64_t kw, km, sent_before;
   int64_t t_start, t_window;
@@ -549,7 +461,7 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
   x.ring = calloc((size_t)timed * RING, sizeof *x.ring);
   x.heard = calloc(o->vehicles ? o->vehicles : 1, 1);
   tw_bucket_writers_init(&bw, pp, TW_TOPIC_STATE);
-  sender_start(&s, &bw, o->gateway, rec, o->rate_hz);
+  lg_sender_start(&s, &bw, o->gateway, rec, o->rate_hz, &stop_flag);
   kw = (uint64_t)llround(o->warmup_s * 1e9 / (double)s.period_ns);
   km = (uint64_t)llround(o->window_s * 1e9 / (double)s.period_ns);
   x.first_seq = kw + 1;
@@ -569,22 +481,22 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
   }
   if (wait_matched(&bw, rd, o->readers, o->match_s) != 0)
     goto delete_endpoints;
-  t_start = mono_ns();
+  t_start = lg_mono_ns();
   c0 = cpu_s();
-  sender_start(&s, &bw, o->gateway, rec, o->rate_hz);
+  lg_sender_start(&s, &bw, o->gateway, rec, o->rate_hz, &stop_flag);
   send_cycles(&s, &x, 0, kw);
   sent_before = s.sent;
-  t_window = mono_ns();
+  t_window = lg_mono_ns();
   window_rt wrt = {.start_s = (double)dds_time() / 1e9};
   send_cycles(&s, &x, kw, kw + km);
-  double window_wall = (double)(mono_ns() - t_window) / 1e9;
+  double window_wall = (double)(lg_mono_ns() - t_window) / 1e9;
   wrt.end_s = (double)dds_time() / 1e9;
-  sleep_until(mono_ns() + (int64_t)(o->drain_s * 1e9));
+  lg_sleep_until(lg_mono_ns() + (int64_t)(o->drain_s * 1e9), &stop_flag);
   /* Deleting the reader waits for a running listener: afterwards x is ours alone. */
   (void)dds_delete(rd);
   rd = 0;
   rc = stop_flag ? 1 : fleet_report(o, &s, &x, s.sent - sent_before, window_wall, wrt,
-                                     (double)(mono_ns() - t_start) / 1e9, cpu_s() - c0);
+                                     (double)(lg_mono_ns() - t_start) / 1e9, cpu_s() - c0);
 delete_endpoints:
   if (rd > 0)
     (void)dds_delete(rd);
@@ -648,7 +560,7 @@ static void on_alerts(dds_entity_t rd, void *arg)
 }
 
 /* One replay of the recording under vehicle id `id`. */
-static void alert_run(const options *o, sender *s, alert_rx *x, uint32_t run, uint32_t id)
+static void alert_run(const options *o, lg_sender *s, alert_rx *x, uint32_t run, uint32_t id)
 {
   atomic_store(&x->vehicle, UINT32_MAX);
   for (size_t k = 0; k < x->n; k++) {
@@ -657,13 +569,13 @@ static void alert_run(const options *o, sender *s, alert_rx *x, uint32_t run, ui
   }
   for (int k = 0; k < TIMED_KINDS; k++)
     atomic_store(&x->seen[k], 0);
-  sender_start(s, s->bw, 0, s->rec, o->rate_hz);
+  lg_sender_start(s, s->bw, 0, s->rec, o->rate_hz, &stop_flag);
   atomic_store(&x->run, run);
   atomic_store(&x->t0_ns, s->t0_data);
   atomic_store(&x->vehicle, id);
   for (size_t k = 0; k < x->n && !stop_flag; k++)
-    send_one(s, NULL, &x->wtime[k], id, 0, 1, k);
-  sleep_until(mono_ns() + (int64_t)(o->drain_s * 1e9));
+    lg_send_one(s, NULL, &x->wtime[k], id, 0, 1, k);
+  lg_sleep_until(lg_mono_ns() + (int64_t)(o->drain_s * 1e9), &stop_flag);
   /* The vehicle leaves: twin and monitor may forget it. */
   tiltwin_ChassisState key = {.vehicle_id = id};
   (void)dds_unregister_instance(tw_bucket_writer(s->bw, id), &key);
@@ -726,7 +638,7 @@ static int run_alerts(const options *o, dds_entity_t pp, const lg_record *rec)
 {
   alert_rx x = {.n = rec->n};
   tw_bucket_writers bw;
-  sender s;
+  lg_sender s;
   dds_entity_t wr, rd, erd = 0;
   int rc = 1;
   x.wtime = calloc(rec->n, sizeof *x.wtime);
@@ -740,7 +652,7 @@ static int run_alerts(const options *o, dds_entity_t pp, const lg_record *rec)
     goto free_mem;
   }
   tw_bucket_writers_init(&bw, pp, TW_TOPIC_STATE);
-  sender_start(&s, &bw, 0, rec, o->rate_hz);
+  lg_sender_start(&s, &bw, 0, rec, o->rate_hz, &stop_flag);
   x.period_ns = s.period_ns;
   lg_ids run_ids = lg_ids_make(o->id_base, o->runs, 0);
   wr = make_writers(&bw, &run_ids);
