@@ -428,6 +428,7 @@ static int fleet_report(const options *o, const lg_sender *s, fleet_rx *x, uint6
   add_us(r, "lat_p99_us", lg_quantile(lat, n, 0.99));
   add_us(r, "lat_max_us", n ? lat[n - 1] : NAN);
   cJSON_AddNumberToObject(r, "unmatched", (double)atomic_load(&x->unmatched));
+  cJSON_AddNumberToObject(r, "foreign", (double)atomic_load(&x->foreign)); /* ids not of this fleet */
   cJSON_AddNumberToObject(r, "write_errors", (double)s->write_errors);
   cJSON_AddNumberToObject(r, "late_writes", (double)s->late);
   add_us(r, "late_max_us", (double)s->late_max_ns);
@@ -629,6 +630,7 @@ static int alert_report(const options *o, const alert_rx *x)
   cJSON_AddStringToObject(r, "mode", "alert");
   cJSON_AddNumberToObject(r, "runs", o->runs);
   cJSON_AddNumberToObject(r, "samples_per_run", (double)x->n);
+  cJSON_AddNumberToObject(r, "foreign", (double)atomic_load(&x->foreign));
   for (int k = 0; k < TIMED_KINDS; k++)
     cJSON_AddItemToArray(kinds, kind_stats(x, n, k, o->runs));
   return print_json(r);
