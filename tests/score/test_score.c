@@ -114,11 +114,19 @@ static void test_slope_tips(void **state)
   assert_true(tws_after_inevitable(v) <= 0.05 && tws_after_inevitable(v) > -1.0);
   assert_true(v->imminent_ttt > 0.0 && v->imminent_ttt < 3.0);
   assert_double_equal(tws_true_ttt(v), v->cross_t - v->first_raise_t[tiltwin_ALERT_TIP_IMMINENT], 1e-12);
+  /* every estimate from the first TIP_IMMINENT to the crossing (100 Hz) is
+   * scored, each against its own remaining time */
+  assert_int_equal(v->alert_n, (uint32_t)lround(100.0 * tws_true_ttt(v)));
+  assert_true(v->alert_tips >= 1 && v->alert_tips <= v->alert_n);
+  assert_true(v->alert_within <= v->alert_tips);
+  assert_true(v->alert_err_median >= -1.0 && v->alert_err_median < 3.0);
   assert_int_equal(v->raised[tiltwin_ALERT_STALE_PLANT], 0); /* it left the fleet: no stale alert */
   assert_true(tws_loaded_share(v) > 0.5 && tws_loaded_share(v) <= 1.0);
   assert_false(idle->tipped);
   for (int k = 0; k < TWMON_NKINDS; k++)
     assert_int_equal(idle->raised[k], 0);
+  assert_int_equal(idle->alert_n, 0);
+  assert_true(isnan(idle->alert_err_median));
   tws_result_free(&r);
 }
 

@@ -87,6 +87,10 @@ static int print_json(const tws_vehicle *v)
   add_num(o, "imminent_time_to_tip_s", v->imminent_ttt);
   add_num(o, "true_time_to_tip_s", tws_true_ttt(v));
   add_num(o, "lead_s", tws_lead(v));
+  cJSON_AddNumberToObject(o, "alert_estimates", v->alert_n);
+  cJSON_AddNumberToObject(o, "alert_tipping", v->alert_tips);
+  cJSON_AddNumberToObject(o, "alert_time_to_tip_within_25pct", v->alert_within);
+  add_num(o, "alert_time_to_tip_error_median", v->alert_err_median);
   add_num(o, "loaded_same_share", tws_loaded_share(v));
   add_num(o, "margin_rms_m", tws_margin_rms(v));
   add_num(o, "margin_max_m", v->margin_n ? v->margin_max : NAN);
@@ -115,7 +119,11 @@ static void print_text(const tws_vehicle *v)
            "%.3f s (%+.3f s after inevitable) predicting %.3f s (true %.3f s), lead %.3f s\n  ",
            v->tip_t, v->inevitable_t, v->cross_t, v->first_raise_t[1], tws_after_inevitable(v), v->imminent_ttt,
            tws_true_ttt(v), tws_lead(v));
-  else
+  if (v->tipped && v->alert_n > 0)
+    printf("from then to the crossing: %u estimates, %u predicting the tip, %u within 25 %% of the true\n"
+           "  remaining time (median error %+.0f %%)\n  ",
+           (unsigned)v->alert_n, (unsigned)v->alert_tips, (unsigned)v->alert_within, 100.0 * v->alert_err_median);
+  if (!v->tipped)
     printf("no tip-over, largest tilt %.2f deg\n  ", v->peak_tilt * 57.29577951308232);
   printf("same loaded wheels %.1f %% of %llu samples; static margin error rms %.4f m (%.4f m where the loaded\n"
          "  wheels are the same), max %.4f m; %llu samples differ only by wheels lighter than the twin's threshold\n"

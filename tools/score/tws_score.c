@@ -19,6 +19,9 @@ typedef struct track {
   double neg_lead_raise; /* s, the last TIP_IMMINENT raise at or before neg_start */
   double doomed;        /* s, start of the current stretch of negative true dynamic energy margin; NaN */
   double last_imminent; /* s, the last TIP_IMMINENT raise so far */
+  size_t pred_n;        /* estimates kept below since the first TIP_IMMINENT raise */
+  double pred_t[TWS_ALERT_MAX];   /* s, their sample times */
+  double pred_ttt[TWS_ALERT_MAX]; /* s, their time_to_tip; NaN where the prediction does not tip */
 } track;
 
 /* The vehicles scored so far (tws_tracker's inside). */
@@ -70,6 +73,7 @@ static track *find(tws_tracker *c, uint32_t id)
   for (int k = 0; k < TWMON_NKINDS; k++)
     t->s.first_after_fault_t[k] = NAN;
   t->neg_start = t->neg_lead_raise = t->last_imminent = t->doomed = NAN;
+  t->s.alert_err_median = NAN;
   return t;
 }
 
@@ -150,6 +154,45 @@ static void compare(tws_vehicle *s, const tiltwin_TwinEstimate *e, const tiltwin
   }
 }
 
+/* From the first TIP_IMMINENT raise until the tip-over, the estimate's
+ * predicted time to tip, for score_alert once the crossing is known. */
+static void keep_prediction(track *t, const tiltwin_TwinEstimate *e)
+{
+  if (t->s.tipped || isnan(t->s.first_raise_t[tiltwin_ALERT_TIP_IMMINENT]) || t->pred_n == TWS_ALERT_MAX)
+    return;
+  t->pred_t[t->pred_n] = sec(e->t_ns);
+  t->pred_ttt[t->pred_n] = e->tips_over ? e->time_to_tip : NAN;
+  t->pred_n++;
+}
+
+static int by_value(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* The predictions kept from the first TIP_IMMINENT up to the crossing
+ * against the true remaining time (cross_t less the sample's time). */
+static void score_alert(track *t)
+{
+  double err[TWS_ALERT_MAX];
+  size_t m = 0;
+  for (size_t i = 0; i < t->pred_n && t->pred_t[i] < t->s.cross_t; i++) {
+    double left = t->s.cross_t - t->pred_t[i];
+    t->s.alert_n++;
+    if (isnan(t->pred_ttt[i]))
+      continue;
+    err[m] = t->pred_ttt[i] / left - 1.0;
+    t->s.alert_within += fabs(err[m]) <= 0.25;
+    m++;
+  }
+  t->s.alert_tips = (uint32_t)m;
+  if (m == 0)
+    return;
+  qsort(err, m, sizeof err[0], by_value);
+  t->s.alert_err_median = m % 2 ? err[m / 2] : 0.5 * (err[m / 2 - 1] + err[m / 2]);
+}
+
 static int estimate(ctx *c, track *t, const tiltwin_ChassisState *st, const tiltwin_PlantTruth *tr, int64_t now)
 {
   tiltwin_TwinEstimate est;
@@ -170,6 +213,7 @@ static int estimate(ctx *c, track *t, const tiltwin_ChassisState *st, const tilt
     return fail(c, rc, "the monitor failed on an estimate", st->vehicle_id);
   if (c->imminent_raised && isnan(t->s.imminent_ttt))
     t->s.imminent_ttt = est.time_to_tip;
+  keep_prediction(t, &est);
   if (isnan(t->s.over_t) && est.dyn_energy_margin < 0.0)
     t->s.over_t = sec(est.t_ns);
   if (tr != NULL)
@@ -213,6 +257,7 @@ static void follow_truth(track *t, const tiltwin_PlantTruth *tr, int tipped)
     t->s.tip_t = now;
     t->s.cross_t = isnan(t->neg_start) ? now : t->neg_start;
     t->s.imminent_last_t = isnan(t->neg_start) ? t->last_imminent : t->neg_lead_raise;
+    score_alert(t);
   }
 }
 

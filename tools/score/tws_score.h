@@ -29,6 +29,11 @@ typedef struct tws_vehicle {
   double over_t;           /* s, the first estimate whose dynamic energy margin is negative (the twin
                               sees energy to tip over) */
   double imminent_last_t;  /* s, the last TIP_IMMINENT raise at or before cross_t (the lead's) */
+  uint32_t alert_n;        /* estimates from the first TIP_IMMINENT raise to cross_t (a tip-over's only;
+                              at most TWS_ALERT_MAX scored) */
+  uint32_t alert_tips;     /* ... whose prediction tips over */
+  uint32_t alert_within;   /* ... whose time to tip is within 25 % of the true remaining time */
+  double alert_err_median; /* 1, median of (time_to_tip / true remaining time - 1) over those that tip */
   uint64_t compared;       /* estimates compared with the truth of their sample */
   uint64_t same_loaded;    /* ... with the same set of loaded wheels */
   uint64_t margin_n;       /* ... whose static margins are both finite, roll below TWM_FOOTPRINT_ROLL_MAX */
@@ -49,6 +54,10 @@ typedef struct tws_vehicle {
                                                  at or after fault_start_t; NaN */
   double dem_min;          /* J, lowest true dynamic energy margin before fault_start_t; INFINITY: none */
 } tws_vehicle;
+
+/* Most estimates between the first TIP_IMMINENT and the crossing scored per
+ * vehicle (10 s at 100 Hz). */
+#define TWS_ALERT_MAX 1000
 
 typedef struct tws_opts {
   const char *const *scenarios; /* run beside each other on one clock, as tiltwin-plant runs them */
