@@ -26,7 +26,8 @@ static void usage(FILE *f)
         "the twin's engine and the monitor's core (default configurations) and prints per\n"
         "vehicle: alerts raised by kind; for a tip-over, when the CoM crossed the tilt axis,\n"
         "when it became inevitable (the true dynamic energy margin stayed negative from then),\n"
-        "the lead of TIP_IMMINENT before the crossing and its predicted against the true time to tip;\n"
+        "the lead of TIP_IMMINENT before the crossing and its predicted against the true time to tip,\n"
+        "and of every estimate from then to the crossing, against its own remaining time;\n"
         "the share of samples with the same loaded wheels as the truth; the static margin\n"
         "error (rms, max) while the roll is below 45 deg. --json: one JSON object per vehicle\n"
         "and line.\n",
