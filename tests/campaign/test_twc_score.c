@@ -52,6 +52,32 @@ static void test_line_round_trip(void **state)
   assert_int_equal(twc_outcome_format(1, &o, line, 40), -1); /* does not fit: refused, not cut */
 }
 
+/* The time to tip over a tip-over's alert reaches the outcome when it was
+ * scored (inproc mode); without estimates (dds mode) it is blank, not 0. */
+static void test_outcome_alert(void **state)
+{
+  (void)state;
+  tws_vehicle v;
+  tws_result r = {.n = 1, .v = &v, .sim_time = 3.0};
+  twc_outcome o;
+  memset(&v, 0, sizeof v);
+  v.tipped = 1;
+  v.alert_n = 45;
+  v.alert_tips = 45;
+  v.alert_within = 3;
+  v.alert_err_median = -0.8;
+  twc_outcome_from(&o, 0, &v, &r, "");
+  assert_int_equal(o.status, TWC_OK);
+  assert_double_equal(o.f[TWC_O_ALERT_N], 45.0, 0.0);
+  assert_double_equal(o.f[TWC_O_ALERT_WITHIN], 3.0, 0.0);
+  assert_double_equal(o.f[TWC_O_ALERT_ERR], -0.8, 0.0);
+  assert_string_equal(twc_out_name(TWC_O_ALERT_N), "alert_estimates");
+  v.alert_n = v.alert_tips = v.alert_within = 0;
+  v.alert_err_median = NAN;
+  twc_outcome_from(&o, 0, &v, &r, "");
+  assert_true(isnan(o.f[TWC_O_ALERT_N]) && isnan(o.f[TWC_O_ALERT_WITHIN]) && isnan(o.f[TWC_O_ALERT_ERR]));
+}
+
 static void test_line_malformed(void **state)
 {
   (void)state;
@@ -170,7 +196,7 @@ int main(void)
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(test_line_round_trip), cmocka_unit_test(test_line_malformed),
     cmocka_unit_test(test_expected),        cmocka_unit_test(test_scores_detection),
-    cmocka_unit_test(test_scores_tipover),
+    cmocka_unit_test(test_scores_tipover),  cmocka_unit_test(test_outcome_alert),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

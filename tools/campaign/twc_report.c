@@ -176,6 +176,17 @@ static size_t group_of(const twc_run *r, const size_t *fault_base, size_t per_sw
   return (size_t)(r->sweep < 0 ? 0 : r->sweep) * per_sweep + fault_base[r->fault] + (size_t)r->mag;
 }
 
+/* A tip-over's time to tip over its alert (f: its outcome), when scored. */
+static void add_alert(twc__total *t, const double *f)
+{
+  if (!(f[TWC_O_ALERT_N] > 0.0))
+    return;
+  t->alert_n += (size_t)f[TWC_O_ALERT_N];
+  t->alert_within += (size_t)f[TWC_O_ALERT_WITHIN];
+  if (isfinite(f[TWC_O_ALERT_ERR]))
+    t->alert_err[t->n_alert++] = f[TWC_O_ALERT_ERR];
+}
+
 static void add_run(const twc_campaign *c, size_t i, twc__group *g, twc__total *t)
 {
   twc_scores sc;
@@ -202,6 +213,7 @@ static void add_run(const twc_campaign *c, size_t i, twc__group *g, twc__total *
       t->lead_inev[t->n_inev++] = sc.lead_inevitable;
     if (isfinite(sc.ttt_error))
       t->ttt_err[t->n_ttt++] = fabs(sc.ttt_error);
+    add_alert(t, c->out[i].f);
   }
 }
 
@@ -213,6 +225,7 @@ static void summary_free(twc__summary *s)
     free(s->t[w].lead_cross);
     free(s->t[w].lead_inev);
     free(s->t[w].ttt_err);
+    free(s->t[w].alert_err);
   }
   free(s->g);
   free(s->t);
@@ -239,6 +252,7 @@ static int summary_alloc(const twc_campaign *c, twc__summary *s, size_t *fault_b
     bad |= (s->t[w].lead_cross = calloc(c->n ? c->n : 1, sizeof(double))) == NULL;
     bad |= (s->t[w].lead_inev = calloc(c->n ? c->n : 1, sizeof(double))) == NULL;
     bad |= (s->t[w].ttt_err = calloc(c->n ? c->n : 1, sizeof(double))) == NULL;
+    bad |= (s->t[w].alert_err = calloc(c->n ? c->n : 1, sizeof(double))) == NULL;
   }
   return bad ? TWB_ENOMEM : 0;
 }
@@ -267,6 +281,7 @@ static int summarise(const twc_campaign *c, twc__summary *s)
     qsort(s->t[w].lead_cross, s->t[w].caught, sizeof(double), cmp_double);
     qsort(s->t[w].lead_inev, s->t[w].n_inev, sizeof(double), cmp_double);
     qsort(s->t[w].ttt_err, s->t[w].n_ttt, sizeof(double), cmp_double);
+    qsort(s->t[w].alert_err, s->t[w].n_alert, sizeof(double), cmp_double);
   }
   return 0;
 }
@@ -341,6 +356,9 @@ static cJSON *total_json(const twc_spec *sp, const twc__total *t, int w)
   cJSON_AddNumberToObject(o, "ttt_within_25pct", (double)within(t->ttt_err, t->n_ttt, 0.25));
   jnum(o, "ttt_error_median", twc__quantile(t->ttt_err, t->n_ttt, 0.5));
   jnum(o, "ttt_error_max", twc__quantile(t->ttt_err, t->n_ttt, 1.0));
+  cJSON_AddNumberToObject(o, "alert_estimates", (double)t->alert_n);
+  cJSON_AddNumberToObject(o, "alert_ttt_within_25pct", (double)t->alert_within);
+  jnum(o, "alert_ttt_error_median", twc__quantile(t->alert_err, t->n_alert, 0.5));
   return o;
 }
 
@@ -427,6 +445,15 @@ static void md_pair(FILE *f, double a, double b)
     fputs(" - |", f);
 }
 
+/* A cell " x |" (3 decimals); " - |" when there is nothing. */
+static void md_num(FILE *f, double x)
+{
+  if (isfinite(x))
+    fprintf(f, " %+.3f |", x);
+  else
+    fputs(" - |", f);
+}
+
 static void md_totals(FILE *f, const twc_campaign *c, const twc__summary *s)
 {
   const twc_spec *sp = c->spec;
@@ -437,9 +464,10 @@ static void md_totals(FILE *f, const twc_campaign *c, const twc__summary *s)
   for (int k = 0; k < TWMON_NKINDS; k++)
     fprintf(f, " %s |", twmon_kind_name(k));
   fputs(" pooled recall | tip-overs | with TIP_IMMINENT | lead before crossing min / median (s) | "
-        "lead before inevitable min / median (s) | time to tip within 25 % | its error median / max |\n|",
+        "lead before inevitable min / median (s) | time to tip within 25 % | its error median / max | "
+        "from then to the crossing: estimates within 25 % | their error, median of the tip-overs |\n|",
         f);
-  for (int k = 0; k < TWMON_NKINDS + 8 + (sp->sweep.param >= 0); k++)
+  for (int k = 0; k < TWMON_NKINDS + 10 + (sp->sweep.param >= 0); k++)
     fputs("---|", f);
   for (int w = 0; w < s->nsweep; w++) {
     const twc__total *t = &s->t[w];
@@ -458,6 +486,11 @@ static void md_totals(FILE *f, const twc_campaign *c, const twc__summary *s)
     md_pair(f, twc__quantile(t->lead_inev, t->n_inev, 0.0), twc__quantile(t->lead_inev, t->n_inev, 0.5));
     fprintf(f, " %zu of %zu |", within(t->ttt_err, t->n_ttt, 0.25), t->n_ttt);
     md_pair(f, twc__quantile(t->ttt_err, t->n_ttt, 0.5), twc__quantile(t->ttt_err, t->n_ttt, 1.0));
+    if (t->alert_n > 0)
+      fprintf(f, " %zu of %zu |", t->alert_within, t->alert_n);
+    else
+      fputs(" - |", f);
+    md_num(f, twc__quantile(t->alert_err, t->n_alert, 0.5));
   }
   fputs("\n", f);
 }

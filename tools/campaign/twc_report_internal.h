@@ -28,6 +28,10 @@ typedef struct twc__total {
   size_t n_inev;
   double *ttt_err;               /* |ttt_error|, sorted, n_ttt of them */
   size_t n_ttt;
+  size_t alert_n, alert_within;  /* tip-overs' estimates from the first TIP_IMMINENT to the crossing,
+                                    and of them within 25 % of their remaining time */
+  double *alert_err;             /* each such tip-over's median error, sorted, n_alert of them */
+  size_t n_alert;
 } twc__total;
 
 typedef struct twc__summary {

@@ -19,6 +19,7 @@ static const char *const OUT_NAME[TWC_NOUT] = {
   "stale_plant_vehicles", "stale_plant_raise_s", "stale_plant_clear_s", "stale_plant_open",
   "stale_twin_vehicles", "stale_twin_raise_s", "stale_twin_clear_s", "stale_twin_open",
   "alerts_logged", "alerts_late", "alerts_lost", "alerts_extra", "alerts_doubled", "alerts_dropped",
+  "alert_estimates", "alert_ttt_within", "alert_ttt_error_median",
 };
 
 const char *twc_out_name(int i)
@@ -61,6 +62,11 @@ void twc_outcome_from(twc_outcome *o, int rc, const tws_vehicle *v, const tws_re
     f[TWC_O_RAISED + k] = v->raised[k];
     f[TWC_O_BEFORE + k] = v->raised_before_fault[k];
     f[TWC_O_AFTER + k] = v->first_after_fault_t[k];
+  }
+  if (v->alert_n > 0) { /* estimates: inproc mode only (the dds mode's logs have none) */
+    f[TWC_O_ALERT_N] = v->alert_n;
+    f[TWC_O_ALERT_WITHIN] = v->alert_within;
+    f[TWC_O_ALERT_ERR] = v->alert_err_median;
   }
   f[TWC_O_MARGIN_RMS] = tws_margin_rms(v);
   f[TWC_O_LOADED] = tws_loaded_share(v);

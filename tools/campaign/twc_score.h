@@ -34,6 +34,9 @@ enum {
   TWC_O_STALE, /* + 4 * (kind - STALE_PLANT): vehicles, first raise, last clear, open */
   TWC_O_LOGGED = TWC_O_STALE + 8, TWC_O_LATE, TWC_O_LOST, TWC_O_EXTRA, TWC_O_DOUBLED,
   TWC_O_DROPPED, /* TIP_*, DIVERGENCE alerts active at the fault's start, cleared during it or 1 s after */
+  TWC_O_ALERT_N, /* a tip-over's estimates from its first TIP_IMMINENT to the crossing (inproc mode) */
+  TWC_O_ALERT_WITHIN, /* ... whose time to tip is within 25 % of their own remaining time */
+  TWC_O_ALERT_ERR, /* 1, the median of their time to tip over that, less 1 */
   TWC_NOUT
 };
 #define TWC_S_VEHICLES 0 /* offsets within a STALE kind's four */
