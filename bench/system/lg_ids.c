@@ -49,7 +49,7 @@ uint32_t lg_ids_id(const lg_ids *l, uint32_t v)
 bool lg_ids_index(const lg_ids *l, uint32_t id, uint32_t *v)
 {
   uint64_t off, r, g, j, idx;
-  if (id < l->base)
+  if (id < l->base || l->n == 0) /* an empty fleet has no rows to divide by */
     return false;
   off = id - l->base;
   if (l->gateway == 0) {

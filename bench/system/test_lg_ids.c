@@ -73,6 +73,19 @@ static void test_gateways_share_a_bucket(void **state)
   check_gateways(5, 20000, 1);     /* a gateway per vehicle: consecutive again, in rows */
 }
 
+/* No vehicles: no id is one of them, with gateways or without (no
+ * division by the gateways' zero rows). */
+static void test_empty_fleet(void **state)
+{
+  (void)state;
+  uint32_t v = 7;
+  lg_ids a = lg_ids_make(1000, 0, 0), b = lg_ids_make(1000, 0, 100);
+  assert_false(lg_ids_index(&a, 1000, &v));
+  assert_false(lg_ids_index(&b, 1000, &v));
+  assert_int_equal(lg_ids_max(&b), 1000);
+  assert_int_equal(v, 7);
+}
+
 static void test_gateway_ids_as_documented(void **state)
 {
   (void)state;
@@ -89,6 +102,7 @@ int main(void)
     cmocka_unit_test(test_consecutive_without_gateways),
     cmocka_unit_test(test_gateways_share_a_bucket),
     cmocka_unit_test(test_gateway_ids_as_documented),
+    cmocka_unit_test(test_empty_fleet),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
