@@ -462,7 +462,7 @@ static int run_fleet(const options *o, dds_entity_t pp, const lg_record *rec)
   x.ring = calloc((size_t)timed * RING, sizeof *x.ring);
   x.heard = calloc(o->vehicles ? o->vehicles : 1, 1);
   tw_bucket_writers_init(&bw, pp, TW_TOPIC_STATE);
-  lg_sender_start(&s, &bw, o->gateway, rec, o->rate_hz, &stop_flag);
+  lg_sender_start(&s, &bw, o->gateway, rec, o->rate_hz, &stop_flag); /* its period; started again once matched */
   kw = (uint64_t)llround(o->warmup_s * 1e9 / (double)s.period_ns);
   km = (uint64_t)llround(o->window_s * 1e9 / (double)s.period_ns);
   x.first_seq = kw + 1;
