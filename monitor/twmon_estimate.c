@@ -1,4 +1,5 @@
-/* twmon_estimate: one TwinEstimate in: validated, then it clears STALE_TWIN,
+/* twmon_estimate: one TwinEstimate in: validated, then it clears STALE_TWIN (or
+ * raises it, when it is behind the plant's states),
  * is kept as a prediction and steps TIP_WARNING and TIP_IMMINENT. */
 #include "twmon_core.h"
 
@@ -108,7 +109,7 @@ int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, c
   v->have_est = true;
   v->est_t_ns = e->t_ns;
   v->est_rx_ns = now_ns;
-  twmon__clear_stale(m, v, TWMON_SRC_TWIN, e->t_ns, now_ns, prev_rx);
+  twmon__estimate_lag(m, v, e->t_ns, now_ns, prev_rx);
   keep_summary(v, e);
   twmon__ring_push(m, v, e);
   step_warning(m, v, e);

@@ -168,6 +168,14 @@ void twmon__transition(twmon *m, twmon_vehicle *v, int kind, twmon_hyst_event ev
 void twmon__clear_stale(twmon *m, twmon_vehicle *v, twmon_source src, int64_t t_ns, int64_t now_ns,
                         int64_t prev_rx);
 
+/* twmon_stale.c: an estimate accepted at data time t_ns (ns; arrival now_ns,
+ * the previous at prev_rx) clears STALE_TWIN when it is at most stale_twin
+ * behind v's newest state and raises it when it is further behind: a twin
+ * that publishes but has fallen behind its plant (a backlog after a hang,
+ * an overloaded host) tells the machine's past. Without states every
+ * estimate is current. */
+void twmon__estimate_lag(twmon *m, twmon_vehicle *v, int64_t t_ns, int64_t now_ns, int64_t prev_rx);
+
 /* twmon_divergence.c: keeps e's prediction (decimated); compares the accepted
  * state s with the prediction made div_lead before it and steps DIVERGENCE. */
 void twmon__ring_push(twmon *m, twmon_vehicle *v, const tiltwin_TwinEstimate *e);

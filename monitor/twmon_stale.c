@@ -1,5 +1,7 @@
 /* twmon_stale: STALE_PLANT and STALE_TWIN: raised when a source stops
- * (deadline, liveliness, the sweep), cleared by its next accepted sample. */
+ * (deadline, liveliness, the sweep) or, for the twin, when its estimates
+ * fall behind the plant's states; cleared by the next accepted sample (of
+ * the twin: the next that is not behind). */
 #include "twmon_core.h"
 
 #include <stdio.h>
@@ -35,6 +37,21 @@ void twmon__clear_stale(twmon *m, twmon_vehicle *v, twmon_source src, int64_t t_
                          src == TWMON_SRC_PLANT ? m->cfg.stale_plant : m->cfg.stale_twin, ""};
   snprintf(msg.reason, sizeof msg.reason, "%s data back", src_topic[src]);
   twmon__clear(m, v, kind, t_ns, &msg);
+}
+
+void twmon__estimate_lag(twmon *m, twmon_vehicle *v, int64_t t_ns, int64_t now_ns, int64_t prev_rx)
+{
+  int64_t lag = v->have_state ? v->state_t_ns - t_ns : 0;
+  double limit = m->cfg.stale_twin;
+  if (lag <= twmon__s_to_ns(limit)) {
+    twmon__clear_stale(m, v, TWMON_SRC_TWIN, t_ns, now_ns, prev_rx);
+    return;
+  }
+  if (v->slot[tiltwin_ALERT_STALE_TWIN].h.active)
+    return;
+  twmon_alert_msg msg = {(double)lag / TWMON_NS_PER_S, limit, ""};
+  snprintf(msg.reason, sizeof msg.reason, "TwinEstimate %.2f s behind its ChassisState", msg.value);
+  twmon__raise(m, v, tiltwin_ALERT_STALE_TWIN, t_ns, &msg);
 }
 
 void twmon_source_lost(twmon *m, uint32_t vehicle_id, twmon_source src, int64_t now_ns)

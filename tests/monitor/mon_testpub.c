@@ -3,7 +3,8 @@
  * tw_endpoint_create: one vehicle is predicted to tip for a while, one pauses
  * (no data at all) and sends two garbage states (NaN, time backwards). It
  * also publishes a PlantTruth off the estimate by known amounts (--validate).
- * --topics state,estimate,truth picks what this process plays (plant, twin). */
+ * --topics state,estimate,truth picks what this process plays (plant, twin).
+ * Data times are the host's monotonic clock (data_time). */
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -228,11 +229,11 @@ static void write_one(pub *p, dds_entity_t wr, const void *sample, unsigned long
     p->failures++;
 }
 
-/* One tick at simulated time t for vehicle vid. */
-static void tick(pub *p, uint32_t vid, uint64_t seq, double t, double period)
+/* One tick for vehicle vid at time t (s) since this process started (its
+ * windows) and data time t_ns (ns). */
+static void tick(pub *p, uint32_t vid, uint64_t seq, double t, int64_t t_ns, double period)
 {
   const pub_opts *o = &p->o;
-  int64_t t_ns = (int64_t)llround(t * 1e9);
   if (vid == o->pause_vehicle && t >= o->pause_from && t < o->pause_until)
     return;
   tiltwin_ChassisState s = make_state(vid, seq, t_ns);
@@ -257,6 +258,16 @@ static void tick(pub *p, uint32_t vid, uint64_t seq, double t, double period)
   tiltwin_PlantTruth tr = make_truth(vid, seq, t_ns);
   if (o->topics & PUB_TRUTH)
     write_one(p, p->wr_truth, &tr, &p->truths);
+}
+
+/* The data time of the tick due at `due` (CLOCK_MONOTONIC): that clock on
+ * the grid of the period, so that a plant and a twin played by separate
+ * processes, or a twin restarted, stamp the same times, as a real twin
+ * stamps an estimate with the time of its state. */
+static int64_t data_time(const struct timespec *due, double period)
+{
+  int64_t ns = (int64_t)due->tv_sec * 1000000000LL + due->tv_nsec, per = (int64_t)llround(period * 1e9);
+  return ns / per * per;
 }
 
 static void sleep_until(struct timespec *next, long period_ns)
@@ -297,7 +308,7 @@ int main(int argc, char **argv)
   clock_gettime(CLOCK_MONOTONIC, &next);
   for (uint64_t seq = 1; !stop_flag && (double)seq * period <= p.o.duration; seq++) {
     for (uint32_t vid = 1; vid <= p.o.vehicles; vid++)
-      tick(&p, vid, seq, (double)seq * period, period);
+      tick(&p, vid, seq, (double)seq * period, data_time(&next, period), period);
     sleep_until(&next, (long)llround(period * 1e9));
   }
   printf("mon_testpub: states %llu estimates %llu truths %llu garbage %llu failed writes %llu\n", p.states, p.estimates, p.truths,

@@ -181,6 +181,59 @@ static void stale_twin_from_status(void **state)
   twmon_destroy(m);
 }
 
+/* Estimates that keep coming but fall behind the states (a twin working off
+ * a backlog after a hang) are stale: raised by the first one more than
+ * stale_twin behind the newest state (exactly that far is not), once, and
+ * cleared by the first one back within it; a monitor without states takes
+ * every estimate as current. */
+static void stale_twin_behind(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  tiltwin_TiltPoint pts[8];
+  int64_t lim = (int64_t)(c.stale_twin * S), t = 0;
+  uint64_t seq = 1;
+  for (; t <= 3000 * MS; t += 10 * MS, seq++) {
+    tiltwin_ChassisState st = state_at(7, seq, t, 0.0);
+    assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), 0);
+  }
+  t -= 10 * MS; /* the newest state's time */
+  tiltwin_TwinEstimate e = estimate_at(7, 1, t - lim, 0.0, pts, 8);
+  assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
+  assert_int_equal(s.n, 0);
+  e = estimate_at(7, 2, t - lim + 1 * MS, 0.0, pts, 8); /* time goes on: the newer, nearer one */
+  assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
+  assert_int_equal(s.n, 0);
+  tiltwin_ChassisState st = state_at(7, seq++, t + 2000 * MS, 0.0); /* the twin stops keeping up */
+  assert_int_equal(twmon_on_state(m, &st, t + 2000 * MS, NULL, NULL, 0), 0);
+  int64_t behind = t - lim + 10 * MS; /* 2.19 s behind the new state */
+  e = estimate_at(7, 3, behind, 0.0, pts, 8);
+  assert_int_equal(twmon_on_estimate(m, &e, t + 2000 * MS, NULL, 0), 0);
+  assert_int_equal(s.n, 1);
+  assert_int_equal(s.rec[0].kind, tiltwin_ALERT_STALE_TWIN);
+  assert_int_equal(s.rec[0].state, tiltwin_ALERT_RAISED);
+  assert_int_equal(s.rec[0].raise_t_ns, behind);
+  assert_double_equal(s.rec[0].value, 2.19, 1e-9);
+  assert_double_equal(s.rec[0].threshold, c.stale_twin, 1e-12);
+  e = estimate_at(7, 4, behind + 1000 * MS, 0.0, pts, 8); /* still 1.19 s behind: no second alert */
+  assert_int_equal(twmon_on_estimate(m, &e, t + 2000 * MS, NULL, 0), 0);
+  assert_int_equal(s.n, 1);
+  e = estimate_at(7, 5, t + 2000 * MS - lim, 0.0, pts, 8); /* caught up */
+  assert_int_equal(twmon_on_estimate(m, &e, t + 2001 * MS, NULL, 0), 0);
+  assert_int_equal(s.n, 2);
+  assert_int_equal(s.rec[1].state, tiltwin_ALERT_CLEARED);
+  assert_int_equal(s.rec[1].alert_id, s.rec[0].alert_id);
+  assert_int_equal(s.rec[1].clear_t_ns, t + 2000 * MS - lim);
+  for (uint64_t k = 1; k <= 3; k++) { /* vehicle 8 has no states: its old estimates are not behind anything */
+    e = estimate_at(8, k, (int64_t)k * 10 * MS, 0.0, pts, 8);
+    assert_int_equal(twmon_on_estimate(m, &e, t + 2001 * MS, NULL, 0), 0);
+  }
+  assert_int_equal(s.n, 2);
+  twmon_destroy(m);
+}
+
 /* A lost writer makes exactly the vehicles it served stale. */
 static void stale_by_lost_writer(void **state)
 {
@@ -617,7 +670,7 @@ int main(void)
     cmocka_unit_test(noisy_margin_one_alert),
     cmocka_unit_test(force_angle_warning),     cmocka_unit_test(tip_imminent),
     cmocka_unit_test(stale_raise_and_clear),   cmocka_unit_test(stale_twin_from_status),
-    cmocka_unit_test(stale_by_lost_writer),    cmocka_unit_test(handovers_counted),
+    cmocka_unit_test(stale_twin_behind),       cmocka_unit_test(stale_by_lost_writer),    cmocka_unit_test(handovers_counted),
     cmocka_unit_test(emit_failure_retried),    cmocka_unit_test(restore_continues),
     cmocka_unit_test(garbage_rejected_and_counted), cmocka_unit_test(time_checks_and_recovery),
     cmocka_unit_test(left_vehicle_raises_nothing), cmocka_unit_test(outside_shard_ignored), cmocka_unit_test(silent_vehicles_evicted),
