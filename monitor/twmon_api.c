@@ -30,6 +30,8 @@ void twmon__row_json(twh_buf *b, const twmon_row *r)
   twh_buf_json_num(b, r->state_age);
   twh_buf_puts(b, ",\"estimate_age_s\":");
   twh_buf_json_num(b, r->est_age);
+  twh_buf_puts(b, ",\"twin_lag_s\":");
+  twh_buf_json_num(b, r->twin_lag);
   twh_buf_puts(b, ",\"alerts\":{");
   int any = 0;
   for (int k = 0; k < TWMON_NKINDS; k++) {
@@ -60,7 +62,7 @@ static const struct {
   {"pred_tilt_rad", offsetof(twmon_row, pred_tilt)}, {"static_margin_m", offsetof(twmon_row, static_margin)},
   {"dem_j", offsetof(twmon_row, dem)},               {"fa_nm", offsetof(twmon_row, fa)},
   {"time_to_tip_s", offsetof(twmon_row, time_to_tip)}, {"state_age_s", offsetof(twmon_row, state_age)},
-  {"estimate_age_s", offsetof(twmon_row, est_age)},
+  {"estimate_age_s", offsetof(twmon_row, est_age)},   {"twin_lag_s", offsetof(twmon_row, twin_lag)},
 };
 
 void twmon__fleet_columns(twh_buf *b, const twmon_web_snap *w)

@@ -27,6 +27,10 @@ static const gauge vehicle_gauges[] = {
   {"tiltwin_vehicle_time_to_tip_seconds",
    "Time until the predicted tip-over, from the last estimate's data time; NaN when none is predicted.",
    ROW_FIELD(time_to_tip)},
+  {"tiltwin_vehicle_twin_lag_seconds",
+   "Data time of the last accepted state less that of the last accepted estimate: how far the twin is behind "
+   "the vehicle (STALE_TWIN beyond the monitor's stale_twin); NaN before both.",
+   ROW_FIELD(twin_lag)},
 };
 
 static double field(const twmon_row *r, size_t offset)

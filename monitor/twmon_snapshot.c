@@ -24,6 +24,7 @@ static void fill_row(const twmon_vehicle *v, int64_t now_ns, twmon_row *r)
   r->time_to_tip = v->est.valid ? v->est.time_to_tip : NAN;
   r->state_age = age(v->have_state, v->state_rx_ns, now_ns);
   r->est_age = age(v->have_est, v->est_rx_ns, now_ns);
+  r->twin_lag = v->have_state && v->have_est ? (double)(v->state_t_ns - v->est_t_ns) / TWMON_NS_PER_S : NAN;
   r->state_t_ns = v->have_state ? v->state_t_ns : 0;
   for (int k = 0; k < TWMON_NKINDS; k++) {
     r->active[k] = v->slot[k].h.active;

@@ -22,6 +22,8 @@ typedef struct twmon_row {
   double time_to_tip;      /* s, after the last estimate's time; NaN when no tip is predicted */
   double state_age;        /* s, since the last accepted ChassisState arrived */
   double est_age;          /* s, since the last accepted TwinEstimate arrived */
+  double twin_lag;         /* s, the last accepted state's data time less the last accepted estimate's: how
+                              far the twin is behind (STALE_TWIN beyond stale_twin); NaN without both */
   int64_t state_t_ns;      /* ns, data time of the last accepted state (0: none) */
   bool active[TWMON_NKINDS];    /* alert of that kind active */
   uint64_t alert_id[TWMON_NKINDS]; /* ... its id */

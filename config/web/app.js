@@ -17,7 +17,7 @@ const state = { fleet: null, lastFleet: 0, events: [], seen: new Set(), lost: tr
 const $ = (id) => document.getElementById(id);
 const KINDS = ['TIP_WARNING', 'TIP_IMMINENT', 'DIVERGENCE', 'STALE_PLANT', 'STALE_TWIN']; // bit k of "alerts"
 const COLUMNS = ['tilt_rad', 'tilt_rate_rad_s', 'pred_tilt_rad', 'static_margin_m', 'dem_j', 'fa_nm',
-  'time_to_tip_s', 'state_age_s', 'estimate_age_s'];
+  'time_to_tip_s', 'state_age_s', 'estimate_age_s', 'twin_lag_s'];
 
 // The stream's fleet event comes by columns (a third of the bytes); rows as /api/vehicles has them.
 function rows(f) {
@@ -223,7 +223,8 @@ async function loadVehicle(id) {
     const facts = [['tilt', deg(v.tilt_rad)], ['predicted tilt', deg(v.pred_tilt_rad)],
       ['static margin', num(v.static_margin_m, 'm', 3)], ['energy margin', num(v.dem_j, 'J', 0)],
       ['force-angle', num(v.fa_nm, 'N m', 0)], ['time to tip', v.time_to_tip_s === null ? 'none' : v.time_to_tip_s.toFixed(2) + ' s'],
-      ['state age', num(v.state_age_s, 's', 2)], ['estimate age', num(v.estimate_age_s, 's', 2)]];
+      ['state age', num(v.state_age_s, 's', 2)], ['estimate age', num(v.estimate_age_s, 's', 2)],
+      ['twin behind by', num(v.twin_lag_s, 's', 2)]];
     $('vehicle-facts').replaceChildren(...facts.map(([k, x]) => el('div', k + ': ' + x)));
     plot($('tilt-chart'), j.history);
     $('vehicle-alerts').replaceChildren(...j.alerts.slice().reverse().map((a) => alertRow(a, false)));

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "mon_fixture.h"
+#include "twmon_snapshot.h"
 #include "twm_margins.h"
 
 /* ------------------------------------------------------------ TIP_WARNING */
@@ -217,6 +218,10 @@ static void stale_twin_behind(void **state)
   assert_int_equal(s.rec[0].raise_t_ns, behind);
   assert_double_equal(s.rec[0].value, 2.19, 1e-9);
   assert_double_equal(s.rec[0].threshold, c.stale_twin, 1e-12);
+  twmon_snapshot snap;
+  assert_int_equal(twmon_snapshot_take(m, t + 2000 * MS, &snap), 0);
+  assert_double_equal(twmon_snapshot_find(&snap, 7)->twin_lag, 2.19, 1e-9); /* what /metrics shows */
+  twmon_snapshot_free(&snap);
   e = estimate_at(7, 4, behind + 1000 * MS, 0.0, pts, 8); /* still 1.19 s behind: no second alert */
   assert_int_equal(twmon_on_estimate(m, &e, t + 2000 * MS, NULL, 0), 0);
   assert_int_equal(s.n, 1);
@@ -231,6 +236,10 @@ static void stale_twin_behind(void **state)
     assert_int_equal(twmon_on_estimate(m, &e, t + 2001 * MS, NULL, 0), 0);
   }
   assert_int_equal(s.n, 2);
+  assert_int_equal(twmon_snapshot_take(m, t + 2001 * MS, &snap), 0);
+  assert_double_equal(twmon_snapshot_find(&snap, 7)->twin_lag, 0.2, 1e-9);
+  assert_true(isnan(twmon_snapshot_find(&snap, 8)->twin_lag));
+  twmon_snapshot_free(&snap);
   twmon_destroy(m);
 }
 
