@@ -10,9 +10,14 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
 
 #include "tw_test.h"
+#include "twc_dscore.h"
 #include "twc_score.h"
+#include "twmon_alert.h"
 
 #define BIT(k) (1u << (k))
 
@@ -28,6 +33,75 @@ static twc_outcome clean_outcome(void)
   for (int k = 0; k < TWMON_NKINDS; k++)
     o.f[TWC_O_RAISED + k] = o.f[TWC_O_BEFORE + k] = 0;
   return o;
+}
+
+/* An alerts.jsonl in a new folder (dir, a mkdtemp template): one raise and,
+ * when clear_s > 0, its clear, per row {vehicle, kind, raise_s, clear_s}. */
+static void write_log(char *dir, const double rows[][4], int n)
+{
+  char path[512], line[1024];
+  FILE *f;
+  assert_non_null(mkdtemp(dir));
+  snprintf(path, sizeof path, "%s/alerts.jsonl", dir);
+  assert_non_null(f = fopen(path, "w"));
+  for (int i = 0; i < n; i++) {
+    tiltwin_Alert a = {.alert_id = (uint64_t)i + 1, .vehicle_id = (uint32_t)rows[i][0], .monitor_id = 1,
+                       .kind = (tiltwin_AlertKind)rows[i][1], .severity = tiltwin_SEV_WARNING,
+                       .state = tiltwin_ALERT_RAISED, .raise_t_ns = (int64_t)(rows[i][2] * 1e9)};
+    snprintf(a.reason, sizeof a.reason, "test");
+    assert_true(twmon_alert_to_json(&a, line, sizeof line) > 0);
+    fprintf(f, "%s\n", line);
+    if (rows[i][3] > 0) {
+      a.state = tiltwin_ALERT_CLEARED;
+      a.clear_t_ns = (int64_t)(rows[i][3] * 1e9);
+      assert_true(twmon_alert_to_json(&a, line, sizeof line) > 0);
+      fprintf(f, "%s\n", line);
+    }
+  }
+  fclose(f);
+}
+
+static void remove_log(const char *dir)
+{
+  char path[512];
+  snprintf(path, sizeof path, "%s/alerts.jsonl", dir);
+  unlink(path);
+  rmdir(dir);
+}
+
+/* A fault from 4 s for 2 s: of the alerts active at 4 s and cleared in
+ * [4, 7) s, those the baseline clears too (same vehicle and kind, same
+ * window) are not dropped by the fault; the others are; a clear after the
+ * window or of a STALE kind never counts. */
+static void test_dropped_vs_baseline(void **state)
+{
+  (void)state;
+  enum { DIV = tiltwin_ALERT_DIVERGENCE, WARN = tiltwin_ALERT_TIP_WARNING, STALE = tiltwin_ALERT_STALE_TWIN };
+  static const double run[][4] = {{1, DIV, 2.0, 6.05}, {2, WARN, 2.0, 4.5}, {3, DIV, 2.0, 7.5},
+                                  {4, STALE, 2.0, 5.0}, {5, DIV, 2.0, 5.0}};
+  static const double base[][4] = {{1, DIV, 2.0, 6.06}, {2, WARN, 2.0, 0}, {3, DIV, 2.0, 7.5},
+                                   {4, STALE, 2.0, 5.0}, {5, WARN, 2.0, 5.0}}; /* 5: another kind */
+  char rdir[] = "/tmp/twc_drop_run.XXXXXX", bdir[] = "/tmp/twc_drop_base.XXXXXX", err[256];
+  twc_spec s;
+  twc_run r = {.sweep = -1, .dist = 0};
+  twc_outcome o = clean_outcome();
+  memset(&s, 0, sizeof s);
+  write_log(rdir, run, 5);
+  write_log(bdir, base, 5);
+  o.f[TWC_O_DIST_START] = 4.0;
+  o.f[TWC_O_DIST_END] = 6.0;
+  o.f[TWC_O_DROPPED] = 3; /* what the run counts alone: vehicles 1, 2 and 5 */
+  assert_int_equal(twc_dscore_dropped_vs(&s, &r, rdir, bdir, &o, err, sizeof err), 0);
+  assert_double_equal(o.f[TWC_O_DROPPED], 2.0, 0.0); /* 2 and 5: the baseline cleared 1 too */
+  o.f[TWC_O_DIST_START] = NAN; /* no fault: nothing to compare, the count stays */
+  assert_int_equal(twc_dscore_dropped_vs(&s, &r, rdir, bdir, &o, err, sizeof err), 0);
+  assert_double_equal(o.f[TWC_O_DROPPED], 2.0, 0.0);
+  o.f[TWC_O_DIST_START] = 4.0;
+  assert_int_equal(twc_dscore_dropped_vs(&s, &r, rdir, "/nonexistent", &o, err, sizeof err), TWB_EIO);
+  assert_non_null(strstr(err, "/nonexistent/alerts.jsonl"));
+  assert_double_equal(o.f[TWC_O_DROPPED], 2.0, 0.0);
+  remove_log(rdir);
+  remove_log(bdir);
 }
 
 static void test_line_round_trip(void **state)
@@ -197,6 +271,7 @@ int main(void)
     cmocka_unit_test(test_line_round_trip), cmocka_unit_test(test_line_malformed),
     cmocka_unit_test(test_expected),        cmocka_unit_test(test_scores_detection),
     cmocka_unit_test(test_scores_tipover),  cmocka_unit_test(test_outcome_alert),
+    cmocka_unit_test(test_dropped_vs_baseline),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -199,6 +199,24 @@ static int run_all(app *a, const opts *o, twc_runner_stats *st)
   return 0;
 }
 
+/* dds mode with a baseline: every run's alerts_dropped against the run of
+ * its grid cell without a network or process fault (twc_gen: the first of
+ * the cell), once every world has run. */
+static void against_baselines(app *a)
+{
+  char dir[TWP_PATH_MAX + 32], base[TWP_PATH_MAX + 32], err[640];
+  for (size_t i = 0; a->spec.baseline && i < a->n; i++) {
+    const twc_run *r = &a->runs[i];
+    size_t b = i - (size_t)(r->dist - twc_dist_first(&a->spec));
+    if (r->dist < 0 || !a->have[i] || !a->have[b] || a->out[i].status != TWC_OK || a->out[b].status != TWC_OK)
+      continue;
+    snprintf(dir, sizeof dir, "%s/worlds/run-%06zu", a->dir, i);
+    snprintf(base, sizeof base, "%s/worlds/run-%06zu", a->dir, b);
+    if (twc_dscore_dropped_vs(&a->spec, r, dir, base, &a->out[i], err, sizeof err) != 0)
+      fprintf(stderr, PROG ": run %zu: its dropped alerts not compared with the baseline's: %s\n", i, err);
+  }
+}
+
 static int report(app *a, const opts *o, const twc_runner_stats *st)
 {
   twc_campaign c = {.spec = &a->spec, .runs = a->runs, .n = a->n, .out = a->out, .have = a->have, .st = *st,
@@ -262,8 +280,11 @@ int main(int argc, char *argv[])
     rc = 1;
   } else if (o.dds && (rc = dds_prepare(a, o.out)) != 0) {
     ;
-  } else if ((rc = run_all(a, &o, &st)) == 0 && (rc = report(a, &o, &st)) == 0) {
-    rc = st.stopped ? 130 : 0;
+  } else if ((rc = run_all(a, &o, &st)) == 0) {
+    if (o.dds)
+      against_baselines(a);
+    if ((rc = report(a, &o, &st)) == 0)
+      rc = st.stopped ? 130 : 0;
   }
   if (o.dds && a->n > 0) { /* what a killed worker left */
     char prefix[32];

@@ -250,25 +250,53 @@ static void stale(dctx *c, double from, twc_outcome *o)
   }
 }
 
-/* TIP_WARNING, TIP_IMMINENT and DIVERGENCE alerts raised before from (s)
- * and cleared in [from, until): alerts the monitor let go of during the
- * network or process fault or in the second after it, while the plants ran
- * on (until stops short of their end, where every alert clears). Whether
- * their cause went on the log cannot say; a raise again (the same kind for
- * the vehicle) shows that it did. */
-static double dropped(const dctx *c, double from, double until)
+/* 1 when a is the clear of a TIP_WARNING, TIP_IMMINENT or DIVERGENCE
+ * raised before from (s) and cleared in [from, until). */
+static int cleared_in(const tiltwin_Alert *a, double from, double until)
+{
+  double cleared = (double)a->clear_t_ns * 1e-9;
+  return a->state == tiltwin_ALERT_CLEARED && a->kind < tiltwin_ALERT_STALE_PLANT &&
+         (double)a->raise_t_ns * 1e-9 < from && cleared >= from && cleared < until;
+}
+
+/* 1 when the events of base clear vehicle's alert of kind in [from, until). */
+static int base_clears(const dctx *base, uint32_t vehicle, int kind, double from, double until)
+{
+  const event *e = base->ev.v;
+  for (size_t i = 0; i < base->ev.n; i++)
+    if (e[i].a.vehicle_id == vehicle && (int)e[i].a.kind == kind && cleared_in(&e[i].a, from, until))
+      return 1;
+  return 0;
+}
+
+/* Alerts raised before from (s) and cleared in [from, until) (cleared_in):
+ * alerts the monitor let go of during the network or process fault or in
+ * the second after it, while the plants ran on (until stops short of their
+ * end, where every alert clears). Whether their cause went on the log cannot
+ * say; a raise again (the same kind for the vehicle) shows that it did, and
+ * so does the baseline (base, when not NULL: the same plants without the
+ * fault): a clear it makes too, of the same vehicle and kind in the same
+ * window, is the scenario's own and not counted. */
+static double dropped(const dctx *c, const dctx *base, double from, double until)
 {
   const event *e = c->ev.v;
   size_t n = 0;
-  for (size_t i = 0; i < c->ev.n; i++) {
-    const tiltwin_Alert *a = &e[i].a;
-    double cleared;
-    if (a->state != tiltwin_ALERT_CLEARED || a->kind >= tiltwin_ALERT_STALE_PLANT)
-      continue;
-    cleared = (double)a->clear_t_ns * 1e-9;
-    n += (double)a->raise_t_ns * 1e-9 < from && cleared >= from && cleared < until;
-  }
+  for (size_t i = 0; i < c->ev.n; i++)
+    n += cleared_in(&e[i].a, from, until) &&
+         !(base != NULL && base_clears(base, e[i].a.vehicle_id, (int)e[i].a.kind, from, until));
   return (double)n;
+}
+
+/* The window dropped counts in for outcome o: from the fault's start to a
+ * second after its end, short of the plants' end. 0 without a fault. */
+static int drop_window(const twc_outcome *o, double *from, double *until)
+{
+  double end = o->f[TWC_O_SIM_T] - 1e-3; /* the plants' end clears every alert: not a drop */
+  if (!isfinite(o->f[TWC_O_DIST_START]))
+    return 0;
+  *from = o->f[TWC_O_DIST_START];
+  *until = isfinite(o->f[TWC_O_DIST_END]) ? fmin(o->f[TWC_O_DIST_END] + 1.0, end) : end;
+  return 1;
 }
 
 /* ------------------------------------------------------------ through the tracker */
@@ -382,9 +410,8 @@ int twc_dscore_outcome(const twc_spec *s, const twc_run *r, const char *dir, con
     o->f[TWC_O_DIST_END] = w->dist_end;
     qsort(c.ev.v, c.ev.n, sizeof(event), by_seq); /* back to the log's order */
     stale(&c, isfinite(w->dist_start) ? w->dist_start : -INFINITY, o);
-    double end = o->f[TWC_O_SIM_T] - 1e-3; /* the plants' end clears every alert: not a drop */
-    o->f[TWC_O_DROPPED] = !isfinite(w->dist_start) ? 0.0
-                          : dropped(&c, w->dist_start, isfinite(w->dist_end) ? fmin(w->dist_end + 1.0, end) : end);
+    double from, until;
+    o->f[TWC_O_DROPPED] = drop_window(o, &from, &until) ? dropped(&c, NULL, from, until) : 0.0;
     if (w->monitor_at_end)
       agreement(&c, o);
   }
@@ -392,4 +419,23 @@ int twc_dscore_outcome(const twc_spec *s, const twc_run *r, const char *dir, con
   if (c.rc != 0)
     twc_outcome_from(o, c.rc, NULL, NULL, err);
   return c.rc;
+}
+
+int twc_dscore_dropped_vs(const twc_spec *s, const twc_run *r, const char *dir, const char *baseline_dir,
+                          twc_outcome *o, char *err, size_t errlen)
+{
+  dctx c = {.s = s, .cfg = twc_run_config(s, r), .err = err, .errlen = errlen}, b = c;
+  char path[PATHN];
+  double from, until;
+  c.ev.size = b.ev.size = sizeof(event), c.logk.size = b.logk.size = sizeof(key);
+  if (!drop_window(o, &from, &until))
+    return 0;
+  snprintf(path, sizeof path, "%s/alerts.jsonl", dir);
+  if (each_line(&c, path, log_line) == 0) {
+    snprintf(path, sizeof path, "%s/alerts.jsonl", baseline_dir);
+    if (each_line(&b, path, log_line) == 0)
+      o->f[TWC_O_DROPPED] = dropped(&c, &b, from, until);
+  }
+  free(c.ev.v), free(c.logk.v), free(b.ev.v), free(b.logk.v);
+  return c.rc != 0 ? c.rc : b.rc;
 }

@@ -18,4 +18,13 @@
 int twc_dscore_outcome(const twc_spec *s, const twc_run *r, const char *dir, const twc_world_result *w,
                        twc_outcome *o, char *err, size_t errlen);
 
+/* Run r's alerts_dropped in *o (scored from dir) against its baseline, the
+ * run of its grid cell without a network or process fault (scored from
+ * baseline_dir: the same plants and seed): a clear the baseline makes too,
+ * of the same vehicle and kind in the same window, was not the fault's. No
+ * change without a fault. Returns 0, or TWB_EIO / TWB_EPARSE / TWB_ENOMEM
+ * with one line in err (*o then as it was). */
+int twc_dscore_dropped_vs(const twc_spec *s, const twc_run *r, const char *dir, const char *baseline_dir,
+                          twc_outcome *o, char *err, size_t errlen);
+
 #endif

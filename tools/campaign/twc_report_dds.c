@@ -114,7 +114,7 @@ void twc__dds_md(FILE *f, const twc_campaign *c)
   fputs("\n## Network and process faults (dds mode)\n\n"
         "| fault | at (s) | for (s) | runs | STALE_PLANT expected | STALE_TWIN expected | detected | cleared | stray "
         "| STALE before | raise_t - applied, median PLANT / TWIN (s) | last clear_t - healed, median PLANT / TWIN (s) "
-        "| alerts dropped (active before, cleared during or 1 s after) | log vs late reader: events, lost, extra, doubled |\n"
+        "| alerts dropped (active before, cleared during or 1 s after, not by the baseline) | log vs late reader: events, lost, extra, doubled |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         f);
   for (int which = twc_dist_first(c->spec); which < c->spec->n_dist || which == -1; which++) {
