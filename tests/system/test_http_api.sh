@@ -23,9 +23,11 @@ curl -s "$URL/api/vehicles/1" >"$WORK/vehicle1.json"
 grep -q '^{"in_fleet":true,"vehicle":{"id":1,' "$WORK/vehicle1.json" || fail "/api/vehicles/1: $(cut -c1-200 "$WORK/vehicle1.json")"
 pts=$(sed -n 's/.*"history":{"t_s":\[\([^]]*\)\].*/\1/p' "$WORK/vehicle1.json" | tr ',' '\n' | grep -c .)
 [ "$pts" -ge 3 ] || fail "vehicle 1's history has $pts points after 0.5 s at 10 Hz"
-# the twin keeps up with one vehicle: its estimate at most a few samples behind the newest state
+# the twin keeps up with one vehicle: its estimate at most a few samples behind the newest state (one
+# ahead when the monitor took an estimate before its state)
 lag=$(sed -n 's/.*"twin_lag_s":\([-0-9.e]*\).*/\1/p' "$WORK/vehicle1.json")
-awk -v x="$lag" 'BEGIN { exit !(x != "" && x >= 0 && x <= 0.1) }' || fail "vehicle 1's twin_lag_s '$lag' not in [0, 0.1] s"
+awk -v x="$lag" 'BEGIN { exit !(x != "" && x >= -0.01 && x <= 0.1) }' ||
+  fail "vehicle 1's twin_lag_s '$lag' not in [-0.01, 0.1] s"
 proc_wait "$PLANT_PID" 60 || fail "the plant failed (status $?)"
 
 curl -s "$URL/api/alerts" >"$WORK/alerts.json"
