@@ -194,7 +194,7 @@ static void on_state(app *a, const tiltwin_ChassisState *s, dds_instance_handle_
 static void on_estimate(app *a, const tiltwin_TwinEstimate *e, dds_instance_handle_t writer)
 {
   char why[200];
-  int rc = twmon_on_estimate(a->mon, e, mono_ns(), why, sizeof why);
+  int rc = twmon_on_estimate_from(a->mon, e, writer, mono_ns(), why, sizeof why);
   if (rc == 0)
     twmon_note_writer(a->mon, e->vehicle_id, TWMON_SRC_TWIN, writer);
   else if (rc == TWB_EREJECTED && why[0] != '\0')

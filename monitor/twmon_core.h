@@ -84,6 +84,8 @@ typedef struct twmon_stats {
   uint64_t outside_shard;                  /* samples of vehicles outside cfg.shard: ignored */
   uint64_t twin_handovers;                 /* a vehicle's estimates from another writer than its last ones
                                               (a standby taking over, a primary taking back, a twin restarted) */
+  uint64_t handover_repeats;               /* estimates of the state the vehicle's last accepted one answered, from
+                                              another writer: both twins of a shard around a handover; ignored */
   uint64_t evicted;                        /* vehicles forgotten after evict_after of silence */
   uint64_t truths;                         /* PlantTruth samples (validation mode) */
   uint64_t raised[TWMON_NKINDS];           /* alerts raised, by kind */
@@ -142,6 +144,15 @@ int twmon_on_state(twmon *m, const tiltwin_ChassisState *s, int64_t now_ns, int 
  * vehicle has an estimate rejected for it and is empty after that: log it
  * when not empty), or TWB_ENOMEM. */
 int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail, size_t detail_len);
+
+/* twmon_on_estimate for an estimate written by `writer` (an opaque id: the
+ * DDS publication handle; 0: unknown, as twmon_on_estimate). One with the
+ * data time of the vehicle's last accepted estimate from another writer than
+ * that one's is the primary and the standby answering the same state at a
+ * handover, not bad input: ignored and counted (st.handover_repeats), 0
+ * returned. Returns as twmon_on_estimate. */
+int twmon_on_estimate_from(twmon *m, const tiltwin_TwinEstimate *e, uint64_t writer, int64_t now_ns, char *detail,
+                           size_t detail_len);
 
 /* One PlantTruth (validation mode): compared with the twin's estimate made
  * from the same seq, whichever of the two comes second, once the state of

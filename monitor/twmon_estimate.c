@@ -90,6 +90,20 @@ static tw_val_result admit(twmon *m, twmon_vehicle *v, const tiltwin_TwinEstimat
 
 int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, char *detail, size_t detail_len)
 {
+  return twmon_on_estimate_from(m, e, 0, now_ns, detail, detail_len);
+}
+
+/* e, from writer, answers the state v's last accepted estimate answered, and
+ * another writer wrote that one. */
+static bool handover_repeat(const twmon_vehicle *v, const tiltwin_TwinEstimate *e, uint64_t writer)
+{
+  uint64_t last = v->writer[TWMON_SRC_TWIN];
+  return v->have_est && e->t_ns == v->est_t_ns && writer != 0 && last != 0 && writer != last;
+}
+
+int twmon_on_estimate_from(twmon *m, const tiltwin_TwinEstimate *e, uint64_t writer, int64_t now_ns, char *detail,
+                           size_t detail_len)
+{
   twmon_vehicle *v;
   bool gone;
   if (detail != NULL && detail_len > 0)
@@ -102,6 +116,10 @@ int twmon_on_estimate(twmon *m, const tiltwin_TwinEstimate *e, int64_t now_ns, c
     return gone ? 0 : TWB_ENOMEM;
   }
   v->heard_ns = now_ns;
+  if (handover_repeat(v, e, writer)) {
+    m->st.handover_repeats++;
+    return 0;
+  }
   if (admit(m, v, e, now_ns, detail, detail_len) != TW_VAL_OK)
     return TWB_EREJECTED;
   int64_t prev_rx = v->est_rx_ns;

@@ -121,6 +121,10 @@ static void totals(const twmon_web_snap *w, twh_buf *b)
                    "Vehicles whose estimates came from another twin writer than before (standby or primary "
                    "taking over).",
                    st->twin_handovers);
+  twh_prom_counter(b, "tiltwin_monitor_handover_repeats_total",
+                   "Estimates of the state a vehicle's last estimate answered, from the other twin of its shard "
+                   "at a handover: ignored.",
+                   st->handover_repeats);
   twh_prom_counter(b, "tiltwin_monitor_vehicles_evicted_total", "Vehicles forgotten after a silence.", st->evicted);
   twh_prom_counter(b, "tiltwin_monitor_ground_impacts_total", "Ground impacts seen: the tilt residual restarted.",
                    st->impacts);

@@ -91,9 +91,10 @@ static void print_rejections(FILE *f, const twmon_stats *s)
   fprintf(f, "  estimates: %llu accepted, %llu rejected", (unsigned long long)s->estimates,
           (unsigned long long)sum_of(s->estimates_rejected));
   print_by_reason(f, s->estimates_rejected);
-  fprintf(f, ", %llu after their vehicle left, %llu handed to another twin; truths: %llu\n",
+  fprintf(f, ", %llu after their vehicle left, %llu handed to another twin (%llu repeated at a handover)"
+             "; truths: %llu\n",
           (unsigned long long)s->estimates_after_leave, (unsigned long long)s->twin_handovers,
-          (unsigned long long)s->truths);
+          (unsigned long long)s->handover_repeats, (unsigned long long)s->truths);
 }
 
 void twmon_summary_print(const twmon *m, FILE *f)

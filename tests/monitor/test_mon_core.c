@@ -289,6 +289,41 @@ static void handovers_counted(void **state)
   twmon_destroy(m);
 }
 
+/* At a take-back the primary and the standby may both answer one state:
+ * the second of them, from another writer than the accepted one, is ignored
+ * and counted, not rejected (its writer then the vehicle's, as the monitor's
+ * loop notes it); a writer repeating its own time is rejected; without a
+ * writer (0) the time rule alone holds. */
+static void handover_repeat_ignored(void **state)
+{
+  (void)state;
+  sink s;
+  twmon_config c;
+  twmon *m = make(&s, &c);
+  tiltwin_TiltPoint pts[8];
+  const twmon_stats *st = twmon_get_stats(m);
+  struct {
+    uint64_t seq, writer;
+    int64_t t_ms;
+    int rc;
+  } in[] = {{1, 21, 10, 0},  {2, 21, 20, 0},  /* the standby serves the vehicle */
+            {3, 22, 20, 0},                   /* the primary back, the same state: ignored, a handover */
+            {4, 22, 20, TWB_EREJECTED},       /* the primary's own time again: rejected */
+            {5, 22, 30, 0},                   /* the primary's next state: accepted */
+            {6, 0, 30, TWB_EREJECTED}};       /* no writer known: the time rule */
+  for (size_t i = 0; i < sizeof in / sizeof in[0]; i++) {
+    tiltwin_TwinEstimate e = estimate_at(1, in[i].seq, in[i].t_ms * MS, 0.0, pts, 8);
+    assert_int_equal(twmon_on_estimate_from(m, &e, in[i].writer, in[i].t_ms * MS, NULL, 0), in[i].rc);
+    if (in[i].rc == 0)
+      twmon_note_writer(m, 1, TWMON_SRC_TWIN, in[i].writer);
+  }
+  assert_int_equal(st->handover_repeats, 1);
+  assert_int_equal(st->estimates_rejected[TW_VAL_TIME_REPEATED], 2);
+  assert_int_equal(st->estimates, 3);
+  assert_int_equal(st->twin_handovers, 1);
+  twmon_destroy(m);
+}
+
 /* ------------------------------------------------------------ recording */
 
 /* A refused record is retried: the alert is raised once, ids have no gaps. */
@@ -679,7 +714,8 @@ int main(void)
     cmocka_unit_test(noisy_margin_one_alert),
     cmocka_unit_test(force_angle_warning),     cmocka_unit_test(tip_imminent),
     cmocka_unit_test(stale_raise_and_clear),   cmocka_unit_test(stale_twin_from_status),
-    cmocka_unit_test(stale_twin_behind),       cmocka_unit_test(stale_by_lost_writer),    cmocka_unit_test(handovers_counted),
+    cmocka_unit_test(stale_twin_behind),       cmocka_unit_test(stale_by_lost_writer),
+    cmocka_unit_test(handovers_counted),       cmocka_unit_test(handover_repeat_ignored),
     cmocka_unit_test(emit_failure_retried),    cmocka_unit_test(restore_continues),
     cmocka_unit_test(garbage_rejected_and_counted), cmocka_unit_test(time_checks_and_recovery),
     cmocka_unit_test(left_vehicle_raises_nothing), cmocka_unit_test(outside_shard_ignored), cmocka_unit_test(silent_vehicles_evicted),

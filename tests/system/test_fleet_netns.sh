@@ -156,5 +156,11 @@ dups=$(fleet_doubled "$REC")
 # most one per vehicle of shard 0 per take-back (2).
 echo "estimates delivered twice for one state: $dups"
 [ "$dups" -le 4 ] || { echo "FAIL: $dups estimates delivered twice for one state, more than 4"; fail=1; }
+# ... which the monitor ignores as a handover's repeats, rejecting no estimate
+rej=$(sed -n 's/.*estimates: [0-9]* accepted, \([0-9]*\) rejected.*/\1/p' "$WORK/mon.err")
+reps=$(sed -n 's/.*(\([0-9]*\) repeated at a handover).*/\1/p' "$WORK/mon.err")
+echo "the monitor rejected $rej estimates and ignored $reps repeats at a handover"
+[ "$rej" = 0 ] && [ -n "$reps" ] && [ "$reps" -le 4 ] ||
+  { echo "FAIL: the monitor rejected '$rej' estimates (0 expected), ignored '$reps' repeats (0 to 4)"; fail=1; }
 [ "$fail" = 0 ] || fail "see above"
 echo "PASS"
