@@ -63,12 +63,14 @@ on=$(get "$csv" 0 dist_start_s) off=$(get "$csv" 0 dist_end_s)
 check "partition in force at (s)" "$on" 4.0 4.5
 check "partition healed at (s)" "$off" 7.0 7.5
 check "STALE_PLANT raise_t - in force (s)" "$(echo "$(get "$csv" 0 stale_plant_raise_s) - $on" | bc)" -0.1 0.015
-# A clear's time is its state's data time, and "healed" is read after nft
-# has committed and exited: the first state through may have been stamped a
-# few ms before that (seen: -1.8 ms under ASan), less than the 10 ms period
-# within which the plant sends each state.
-check "STALE_PLANT cleared - healed (s)" "$(echo "$(get "$csv" 0 stale_plant_clear_s) - $off" | bc)" -0.01 0.3
-check "STALE_TWIN cleared - healed (s)" "$(echo "$(get "$csv" 0 stale_twin_clear_s) - $off" | bc)" -0.01 0.3
+# A clear's time is its state's data time, and "healed" is read once nft and
+# ip netns exec have exited and been reaped, which on a loaded machine is
+# some ms after the commit took effect; the first state through may also
+# have been stamped up to a 10 ms period before it went out (seen: -1.8 ms
+# under ASan, -11.8 ms in a CI run). A state let through the partition
+# before its last 40 ms would show here.
+check "STALE_PLANT cleared - healed (s)" "$(echo "$(get "$csv" 0 stale_plant_clear_s) - $off" | bc)" -0.04 0.3
+check "STALE_TWIN cleared - healed (s)" "$(echo "$(get "$csv" 0 stale_twin_clear_s) - $off" | bc)" -0.04 0.3
 is "STALE alerts never cleared" "$(get "$csv" 0 stale_plant_open) $(get "$csv" 0 stale_twin_open)" "0 0"
 # The alerts before the partition are not this test's: on a loaded 2-core
 # machine a plant's states can pause past stale_plant (0.1 s) now and then,
