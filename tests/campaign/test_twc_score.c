@@ -90,9 +90,10 @@ static void test_dropped_vs_baseline(void **state)
   write_log(bdir, base, 5);
   o.f[TWC_O_DIST_START] = 4.0;
   o.f[TWC_O_DIST_END] = 6.0;
-  o.f[TWC_O_DROPPED] = 3; /* what the run counts alone: vehicles 1, 2 and 5 */
+  assert_int_equal(twc_dscore_dropped_vs(&s, &r, rdir, rdir, &o, err, sizeof err), 0);
+  assert_double_equal(o.f[TWC_O_DROPPED], 0.0, 0.0); /* its own log as the baseline: every clear shared */
   assert_int_equal(twc_dscore_dropped_vs(&s, &r, rdir, bdir, &o, err, sizeof err), 0);
-  assert_double_equal(o.f[TWC_O_DROPPED], 2.0, 0.0); /* 2 and 5: the baseline cleared 1 too */
+  assert_double_equal(o.f[TWC_O_DROPPED], 2.0, 0.0); /* of 1, 2 and 5 in the window: the baseline cleared 1 too */
   o.f[TWC_O_DIST_START] = NAN; /* no fault: nothing to compare, the count stays */
   assert_int_equal(twc_dscore_dropped_vs(&s, &r, rdir, bdir, &o, err, sizeof err), 0);
   assert_double_equal(o.f[TWC_O_DROPPED], 2.0, 0.0);

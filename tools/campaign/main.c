@@ -205,7 +205,9 @@ static int run_all(app *a, const opts *o, twc_runner_stats *st)
 static void against_baselines(app *a)
 {
   char dir[TWP_PATH_MAX + 32], base[TWP_PATH_MAX + 32], err[640];
-  for (size_t i = 0; a->spec.baseline && i < a->n; i++) {
+  if (!a->spec.baseline)
+    return;
+  for (size_t i = 0; i < a->n; i++) {
     const twc_run *r = &a->runs[i];
     size_t b = i - (size_t)(r->dist - twc_dist_first(&a->spec));
     if (r->dist < 0 || !a->have[i] || !a->have[b] || a->out[i].status != TWC_OK || a->out[b].status != TWC_OK)
