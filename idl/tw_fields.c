@@ -47,7 +47,8 @@ static const tw_field estimate_fields[] = {
   FLD(E_, tilt_angle, TW_F_F64), FLD(E_, tilt_rate, TW_F_F64), FLD(E_, horizon, TW_F_F64),
   FLD(E_, peak_tilt, TW_F_F64), FLD(E_, time_to_peak, TW_F_F64), FLD(E_, tips_over, TW_F_BOOL),
   FLD(E_, time_to_tip, TW_F_F64), FLD(E_, trajectory, TW_F_TRAJ), FLD(E_, compute_ns, TW_F_I64),
-  FLD(E_, axis_wheels, TW_F_U8), END};
+  FLD(E_, axis_wheels, TW_F_U8), FLD(E_, traj_t, TW_F_SEQF32), FLD(E_, traj_angle, TW_F_SEQF32),
+  FLD(E_, traj_rate, TW_F_SEQF32), END};
 #undef E_
 
 #define T_ tiltwin_TiltPoint

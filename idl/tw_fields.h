@@ -22,7 +22,8 @@ typedef enum tw_fkind {
   TW_F_F64,   /* double (array, of any rank: elements in memory order) */
   TW_F_ENUM,  /* enum (array), 32 bits each; mod enumerators */
   TW_F_STR,   /* bounded string held inline (char[size]) */
-  TW_F_TRAJ   /* sequence<TiltPoint>: elements described by tw_point_fields */
+  TW_F_TRAJ,  /* sequence<TiltPoint>: elements described by tw_point_fields */
+  TW_F_SEQF32 /* sequence<float> (dds_sequence_float) */
 } tw_fkind;
 
 typedef struct tw_field {
@@ -41,7 +42,8 @@ const tw_field *tw_fields(tw_topic_id id);
 const tw_field *tw_point_fields(void);
 
 /* Bytes of one element of a member of this kind (a character for TW_F_STR;
- * meaningless for TW_F_TRAJ, whose elements are TiltPoints). */
+ * meaningless for the sequences TW_F_TRAJ and TW_F_SEQF32, whose size is
+ * the sequence header's). */
 size_t tw_fkind_size(tw_fkind kind);
 
 /* The member called name in fields (a tw_fields table), or NULL. */

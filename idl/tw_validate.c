@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "tw_traj.h"
 #include "twb_math.h"
 
 static const char *const names[TW_VAL_COUNT] = {
@@ -328,16 +329,31 @@ static tw_val_result reject(tw_val_result r, char *d, size_t dn, const char *fie
   return r;
 }
 
-static tw_val_result check_trajectory(const dds_sequence_tiltwin_TiltPoint *tr, char *d, size_t dn)
+/* A bounded sequence's length within MAX_PRED and its buffer there when it
+ * has points. */
+static int seq_ok(uint32_t length, const void *buffer)
 {
-  if (tr->_length > tiltwin_MAX_PRED || (tr->_length > 0 && tr->_buffer == NULL))
-    return reject(TW_VAL_TRAJ_LENGTH, d, dn, "trajectory", "too long");
-  for (uint32_t k = 0; k < tr->_length; k++) {
-    const tiltwin_TiltPoint *p = &tr->_buffer[k];
-    if (!isfinite(p->t) || !isfinite(p->angle) || !isfinite(p->rate) || p->t < 0.0f)
-      return reject(TW_VAL_TRAJ_POINT, d, dn, "trajectory", "non-finite or negative point");
-    if (k > 0 && p->t < tr->_buffer[k - 1].t)
-      return reject(TW_VAL_TRAJ_ORDER, d, dn, "trajectory", "times not increasing");
+  return length <= tiltwin_MAX_PRED && (length == 0 || buffer != NULL);
+}
+
+/* Both forms of the trajectory well formed (tw_traj.h), then the points of
+ * the one readers take: finite, at t >= 0, in time order. */
+static tw_val_result check_trajectory(const tiltwin_TwinEstimate *e, char *d, size_t dn)
+{
+  const char *name = tw_traj_is_current(e) ? "traj_t/traj_angle/traj_rate" : "trajectory";
+  if (!seq_ok(e->trajectory._length, e->trajectory._buffer) || !seq_ok(e->traj_t._length, e->traj_t._buffer) ||
+      !seq_ok(e->traj_angle._length, e->traj_angle._buffer) || !seq_ok(e->traj_rate._length, e->traj_rate._buffer))
+    return reject(TW_VAL_TRAJ_LENGTH, d, dn, name, "too long");
+  if (e->traj_t._length != e->traj_angle._length || e->traj_t._length != e->traj_rate._length)
+    return reject(TW_VAL_TRAJ_LENGTH, d, dn, name, "lengths differ");
+  float prev_t = 0.0f;
+  for (uint32_t k = 0, n = tw_traj_length(e); k < n; k++) {
+    tiltwin_TiltPoint p = tw_traj_point(e, k);
+    if (!isfinite(p.t) || !isfinite(p.angle) || !isfinite(p.rate) || p.t < 0.0f)
+      return reject(TW_VAL_TRAJ_POINT, d, dn, name, "non-finite or negative point");
+    if (k > 0 && p.t < prev_t)
+      return reject(TW_VAL_TRAJ_ORDER, d, dn, name, "times not increasing");
+    prev_t = p.t;
   }
   return TW_VAL_OK;
 }
@@ -360,7 +376,7 @@ tw_val_result tw_validate_estimate_at(const tiltwin_TwinEstimate *e, const tw_va
     return reject(TW_VAL_AXIS_NORM, detail, detail_len, "axis_dir", "not a unit vector");
   if (e->horizon < 0.0)
     return reject(TW_VAL_HORIZON_NEGATIVE, detail, detail_len, "horizon", "negative");
-  if ((r = check_trajectory(&e->trajectory, detail, detail_len)) != TW_VAL_OK ||
+  if ((r = check_trajectory(e, detail, detail_len)) != TW_VAL_OK ||
       (r = check_time(c, e->t_ns, rx_ns, lim, "estimate t_ns", detail, detail_len)) != TW_VAL_OK)
     return r;
   clear_detail(detail, detail_len);

@@ -26,7 +26,7 @@ typedef enum tw_val_result {
   TW_VAL_TIME_REPEATED,    /* same sample time as the vehicle's previous sample */
   TW_VAL_AXIS_NORM,        /* estimate: tilt axis direction not of unit norm */
   TW_VAL_HORIZON_NEGATIVE, /* estimate: prediction horizon before 0 */
-  TW_VAL_TRAJ_LENGTH,      /* estimate: trajectory longer than MAX_PRED, or points without a buffer */
+  TW_VAL_TRAJ_LENGTH,      /* estimate: trajectory beyond MAX_PRED, without a buffer, or traj_* unequal */
   TW_VAL_TRAJ_POINT,       /* estimate: a trajectory point not finite or before 0 */
   TW_VAL_TRAJ_ORDER,       /* estimate: trajectory times going back */
   TW_VAL_STATUS,           /* state: sensor status not 0 (a reading the machine itself marks invalid) */

@@ -264,7 +264,7 @@ static int instance_vehicle(dds_entity_t rd, rd_kind k, dds_instance_handle_t ih
   if (dds_instance_get_key(rd, ih, &key) != DDS_RETCODE_OK)
     return -1;
   *vid = k == RD_STATE ? key.s.vehicle_id : key.e.vehicle_id;
-  if (k == RD_EST && key.e.trajectory._buffer != NULL)
+  if (k == RD_EST) /* its sequences, should the key have come with any */
     dds_sample_free(&key.e, &tiltwin_TwinEstimate_desc, DDS_FREE_CONTENTS);
   return 0;
 }

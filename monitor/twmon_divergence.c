@@ -8,6 +8,7 @@
 
 #include "twmon_internal.h"
 #include "twmon_tilt.h"
+#include "tw_traj.h"
 #include "twb_math.h"
 #include "twm_attitude.h"
 
@@ -40,8 +41,9 @@ void twmon__ring_push(twmon *m, twmon_vehicle *v, const tiltwin_TwinEstimate *e)
   memcpy(p->axis_dir, e->axis_dir, sizeof p->axis_dir);
   memcpy(p->ground, v->ground, sizeof p->ground);
   p->horizon = e->horizon;
-  p->n = e->trajectory._length;
-  memcpy(p->pts, e->trajectory._buffer, p->n * sizeof p->pts[0]);
+  p->n = tw_traj_length(e);
+  for (uint32_t k = 0; k < p->n; k++)
+    p->pts[k] = tw_traj_point(e, k);
 }
 
 /* Predicted angle and rate of p at dt s after its time: 0, or TWB_EINVAL

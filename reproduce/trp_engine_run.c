@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "trp_internal.h"
+#include "tw_traj.h"
 #include "twb_error.h"
 #include "twt_engine.h"
 
@@ -28,17 +29,17 @@ static int roll_sign_of(const tiltwin_TwinEstimate *e)
  * 0.1 s), so there the largest sample is the peak. */
 static double trajectory_peak(const tiltwin_TwinEstimate *e, int smooth)
 {
-  const tiltwin_TiltPoint *p = e->trajectory._buffer;
-  uint32_t n = e->trajectory._length, k = 0;
+  const float *a = e->traj_angle._buffer; /* the engine's own estimate: today's form (tw_traj.h) */
+  uint32_t n = tw_traj_length(e), k = 0;
   double y0, y1, y2, den;
   for (uint32_t i = 1; i < n; i++)
-    if (p[i].angle > p[k].angle)
+    if (a[i] > a[k])
       k = i;
   if (!smooth || k == 0 || k + 1 >= n)
-    return p[k].angle;
-  y0 = p[k - 1].angle;
-  y1 = p[k].angle;
-  y2 = p[k + 1].angle;
+    return a[k];
+  y0 = a[k - 1];
+  y1 = a[k];
+  y2 = a[k + 1];
   den = y0 - 2.0 * y1 + y2; /* < 0 at a strict maximum */
   return den < 0.0 ? y1 - (y0 - y2) * (y0 - y2) / (8.0 * den) : y1;
 }
@@ -98,12 +99,11 @@ static int feed(const trp_plant_result *p, twt_engine *e, const tiltwin_ChassisS
   twt_counters before, after;
   tiltwin_ActuatorCommand cmd;
   tiltwin_TwinEstimate est;
-  tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  tw_traj_store traj;
   int rc;
   trp__command_at(&p->sc, t_vehicle, st->vehicle_id, &cmd, m);
   memset(&est, 0, sizeof est);
-  est.trajectory._buffer = traj;
-  est.trajectory._maximum = tiltwin_MAX_PRED;
+  tw_traj_attach(&est, &traj);
   twt_engine_counters(e, &before, NULL);
   if ((rc = twt_engine_command(e, &cmd)) == TWB_OK)
     rc = twt_engine_process(e, st, &est, NULL);

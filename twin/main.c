@@ -21,6 +21,7 @@
 #include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
+#include "tw_traj.h"
 #include "twb_data.h"
 #include "twb_service.h"
 #include "twm_chassis.h"
@@ -67,7 +68,7 @@ typedef struct worker {
   tiltwin_ChassisState states[BATCH];
   dds_sample_info_t infos[BATCH];
   tiltwin_TwinEstimate est;
-  tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  tw_traj_store traj;     /* est's trajectory */
   uint64_t write_failures;
   twf_gate gate;          /* quiet for --warmup after the start */
   atomic_llong loop_ns;   /* monotonic time its loop last came round, ns (the main thread watches it) */
@@ -634,8 +635,7 @@ static int workers_create(twin *t, const options *o, const twm_chassis *chassis)
     pthread_mutex_init(&w->lock, NULL);
     w->t = t;
     w->index = k;
-    w->est.trajectory._buffer = w->traj;
-    w->est.trajectory._maximum = tiltwin_MAX_PRED;
+    tw_traj_attach(&w->est, &w->traj);
     twt_latency_init(&w->latency);
     w->snap_latency = w->latency;
     twt_per_take_init(&w->per_take);

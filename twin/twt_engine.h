@@ -74,7 +74,8 @@ int twt_engine_command(twt_engine *e, const tiltwin_ActuatorCommand *cmd);
  * reason, logged once per vehicle and reason; *why, when not NULL, says the
  * reason; the vehicle's clock and seq stay where its last accepted sample
  * left them) or another TWB_E* code (the model could not use the sample;
- * counted). *out is untouched unless 0 is returned. An accepted sample whose
+ * counted). *out's trajectory is the caller's storage, attached with
+ * tw_traj_attach. *out is untouched unless 0 is returned. An accepted sample whose
  * time went back (the validator re-based a restarted clock) starts the
  * vehicle's history over. */
 int twt_engine_process(twt_engine *e, const tiltwin_ChassisState *s, tiltwin_TwinEstimate *out,

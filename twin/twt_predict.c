@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "tw_traj.h"
 #include "twb_error.h"
 #include "twb_math.h"
 #include "twm_attitude.h"
@@ -76,12 +77,9 @@ static void fill_rest(const twt_engine *e, double tilt, tiltwin_TwinEstimate *ou
   out->time_to_peak = 0.0;
   out->tips_over = false;
   out->time_to_tip = -1.0;
-  out->trajectory._length = n;
-  for (uint32_t k = 0; k < n; k++) {
-    out->trajectory._buffer[k].t = (float)(e->cfg.horizon * k / (n - 1));
-    out->trajectory._buffer[k].angle = (float)tilt;
-    out->trajectory._buffer[k].rate = 0.0f;
-  }
+  tw_traj_set_length(out, n);
+  for (uint32_t k = 0; k < n; k++)
+    tw_traj_set(out, k, (float)(e->cfg.horizon * k / (n - 1)), (float)tilt, 0.0f);
 }
 
 /* Keeps a fresh prediction in the vehicle's record, angles absolute
@@ -155,12 +153,12 @@ static void emit_prediction(const twt_engine *e, const twt__vehicle *v, int64_t 
   out->tips_over = v->pred.tips != 0;
   out->time_to_tip = v->pred.tips ? fmax(0.0, v->pred.t_tip - age) : -1.0;
   for (k = 0; k < (uint32_t)e->cfg.nout; k++) {
-    tiltwin_TiltPoint *tp = &out->trajectory._buffer[k];
-    tp->t = (float)(spacing * k);
-    if (!pred_at(e, v, spacing * k + age, &tp->angle, &tp->rate))
+    float angle, rate;
+    if (!pred_at(e, v, spacing * k + age, &angle, &rate))
       break;
+    tw_traj_set(out, k, (float)(spacing * k), angle, rate);
   }
-  out->trajectory._length = k;
+  tw_traj_set_length(out, k);
 }
 
 /* The prescribed motion over the horizon: a joint keeps its measured rate

@@ -11,6 +11,7 @@
 
 #include "bench_mon_data.h"
 #include "twmon_core.h"
+#include "tw_traj.h"
 
 #define RATE 100.0
 #define RUNS 5
@@ -35,9 +36,10 @@ static int no_emit(void *ud, const tiltwin_Alert *a)
   return 0;
 }
 
-static void fill_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint32_t vid, uint64_t seq, int64_t t_ns)
+static void fill_estimate(tiltwin_TwinEstimate *e, tw_traj_store *pts, uint32_t vid, uint64_t seq, int64_t t_ns)
 {
   memset(e, 0, sizeof *e);
+  tw_traj_attach(e, pts);
   e->vehicle_id = vid;
   e->seq = e->state_seq = seq;
   e->t_ns = t_ns;
@@ -49,10 +51,9 @@ static void fill_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint3
   e->fa_measure = 2.0e5;
   e->horizon = 2.0;
   e->time_to_tip = -1.0;
-  for (int k = 0; k < tiltwin_MAX_PRED; k++)
-    pts[k] = (tiltwin_TiltPoint){(float)(2.0 * k / (tiltwin_MAX_PRED - 1)), 0.02f, 0.0f};
-  e->trajectory._length = e->trajectory._maximum = tiltwin_MAX_PRED;
-  e->trajectory._buffer = pts;
+  for (uint32_t k = 0; k < tiltwin_MAX_PRED; k++)
+    tw_traj_set(e, k, (float)(2.0 * k / (tiltwin_MAX_PRED - 1)), 0.02f, 0.0f);
+  tw_traj_set_length(e, tiltwin_MAX_PRED);
 }
 
 /* One run: `secs` of data for n vehicles; ns per state and per estimate. */
@@ -65,7 +66,7 @@ static int run(uint32_t n, double secs, double *ns_state, double *ns_est)
     return -1;
   tiltwin_ChassisState s;
   tiltwin_TwinEstimate e;
-  tiltwin_TiltPoint pts[tiltwin_MAX_PRED];
+  tw_traj_store pts;
   double t_state = 0, t_est = 0;
   uint64_t ticks = (uint64_t)(secs * RATE);
   for (uint64_t k = 1; k <= ticks; k++) {
@@ -77,7 +78,7 @@ static int run(uint32_t n, double secs, double *ns_state, double *ns_est)
     }
     double t1 = now_s();
     for (uint32_t v = 1; v <= n; v++) {
-      fill_estimate(&e, pts, v, k, t_ns);
+      fill_estimate(&e, &pts, v, k, t_ns);
       twmon_on_estimate(m, &e, t_ns, NULL, 0);
     }
     t_state += t1 - t0;

@@ -22,6 +22,7 @@
 #include "twb_cli.h"
 #include "twm_chassis.h"
 #include "twb_error.h"
+#include "tw_traj.h"
 #include "twt_engine.h"
 
 #define RUNS 5
@@ -44,11 +45,18 @@ static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
 
 /* Folds one estimate into h: every field but compute_ns (the fields before
  * the trajectory as laid out, padding included: the estimate starts zeroed
- * and only its fields are ever written). */
+ * and only its fields are ever written), the trajectory's points each as
+ * t, angle, rate (the bytes of a TiltPoint, as when the points travelled as
+ * those: the same sum for the same estimates). */
 static uint64_t fold_estimate(uint64_t h, const tiltwin_TwinEstimate *e)
 {
   h = fnv1a(h, e, offsetof(tiltwin_TwinEstimate, trajectory));
-  h = fnv1a(h, e->trajectory._buffer, e->trajectory._length * sizeof e->trajectory._buffer[0]);
+  for (uint32_t k = 0, n = tw_traj_length(e); k < n; k++) {
+    tiltwin_TiltPoint p = tw_traj_point(e, k);
+    h = fnv1a(h, &p.t, sizeof p.t);
+    h = fnv1a(h, &p.angle, sizeof p.angle);
+    h = fnv1a(h, &p.rate, sizeof p.rate);
+  }
   return fnv1a(h, e->axis_wheels, sizeof e->axis_wheels);
 }
 
@@ -66,15 +74,14 @@ static int replay(const twm_chassis *c, const lg_record *rec, unsigned vehicles,
   twt_config cfg = twt_default_config();
   twt_engine *e;
   twt_counters k;
-  static tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  static tw_traj_store traj;
   tiltwin_TwinEstimate est;
   int64_t period = rec->period_ns;
   double t0;
   uint64_t sum = 14695981039346656037u;
   int rc = twt_engine_create(c, &cfg, &e);
   memset(&est, 0, sizeof est); /* padding too: the checksum reads it */
-  est.trajectory._buffer = traj;
-  est.trajectory._maximum = tiltwin_MAX_PRED;
+  tw_traj_attach(&est, &traj);
   if (rc != TWB_OK) {
     fprintf(stderr, "tw_engine_replay: cannot create the engine: %s\n", twb_strerror(rc));
     return -1;

@@ -38,6 +38,7 @@
 #include "tw_dds.h"
 #include "tw_qos.h"
 #include "tw_shard.h"
+#include "tw_traj.h"
 
 #define RING 256          /* per-vehicle write times kept: 2.56 s at 100 Hz */
 #define RX_BATCH 64       /* samples per dds_take in the listeners */
@@ -345,18 +346,28 @@ static void own_samples_free(fleet_rx *x)
       tiltwin_TwinEstimate_free(x->own[k], DDS_FREE_ALL);
 }
 
-/* The estimate listener's own samples, their trajectories allocated at
- * their largest; 0, or -1 out of memory (what was made, freed). */
+/* A sequence of floats of e's allocated at its largest; 0, or -1. */
+static int floats_make(dds_sequence_float *q)
+{
+  if ((q->_buffer = dds_sequence_float_allocbuf(tiltwin_MAX_PRED)) == NULL)
+    return -1;
+  q->_maximum = tiltwin_MAX_PRED;
+  q->_release = true;
+  return 0;
+}
+
+/* The estimate listener's own samples, their trajectories (today's form,
+ * tw_traj.h) allocated at their largest; 0, or -1 out of memory (what was
+ * made, freed). */
 static int own_samples_make(fleet_rx *x)
 {
   for (int k = 0; k < RX_BATCH; k++) {
     tiltwin_TwinEstimate *e = x->own[k] = tiltwin_TwinEstimate__alloc();
-    if (e == NULL || (e->trajectory._buffer = dds_sequence_tiltwin_TiltPoint_allocbuf(tiltwin_MAX_PRED)) == NULL) {
+    if (e == NULL || floats_make(&e->traj_t) != 0 || floats_make(&e->traj_angle) != 0 ||
+        floats_make(&e->traj_rate) != 0) {
       own_samples_free(x);
       return -1;
     }
-    e->trajectory._maximum = tiltwin_MAX_PRED;
-    e->trajectory._release = true;
   }
   return 0;
 }

@@ -36,6 +36,7 @@
 #include "twb_cli.h"
 #include "twb_error.h"
 #include "twf_fleet.h"
+#include "tw_traj.h"
 #include "twt_engine.h"
 
 #define PROG "tw_nulltwin"
@@ -69,7 +70,7 @@ typedef struct nulltwin {
   tiltwin_ChassisState states[BATCH];
   dds_sample_info_t infos[BATCH];
   tiltwin_TwinEstimate est;
-  tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  tw_traj_store traj;
 } nulltwin;
 
 static atomic_int stop_flag;
@@ -315,11 +316,10 @@ static void estimate_init(nulltwin *n, const options *o)
   n->est.axis_dir[0] = 1.0;
   n->est.horizon = o->horizon;
   n->est.time_to_tip = -1.0; /* does not tip */
-  n->est.trajectory._buffer = n->traj;
-  n->est.trajectory._maximum = tiltwin_MAX_PRED;
-  n->est.trajectory._length = (uint32_t)o->points;
+  tw_traj_attach(&n->est, &n->traj);
+  tw_traj_set_length(&n->est, (uint32_t)o->points);
   for (int k = 0; k < o->points; k++)
-    n->traj[k] = (tiltwin_TiltPoint){.t = (float)(o->horizon * k / (o->points - 1))};
+    tw_traj_set(&n->est, (uint32_t)k, (float)(o->horizon * k / (o->points - 1)), 0.0f, 0.0f);
 }
 
 /* The entities of one twin worker. 0, or -1 (reported); -2: a bad setting. */

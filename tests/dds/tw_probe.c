@@ -123,6 +123,24 @@ static int fill_traj(dds_sequence_tiltwin_TiltPoint *seq, uint64_t seed, uint64_
   return 0;
 }
 
+/* Fills a sequence of floats as fill_traj fills the trajectory: k mod
+ * (MAX_PRED + 1) of them, dds_alloc'd and released with the sample. 0, or
+ * -1 when out of memory. */
+static int fill_floats(dds_sequence_float *seq, uint64_t seed, uint64_t k, size_t fi)
+{
+  uint32_t n = (uint32_t)(k % (tiltwin_MAX_PRED + 1));
+  seq->_maximum = seq->_length = n;
+  seq->_release = true;
+  seq->_buffer = NULL;
+  if (n == 0)
+    return 0;
+  if ((seq->_buffer = dds_sequence_float_allocbuf(n)) == NULL)
+    return -1;
+  for (uint32_t i = 0; i < n; i++)
+    seq->_buffer[i] = hash_float(value_hash(seed, k, fi, i));
+  return 0;
+}
+
 /* Fills sample number k of a topic. Returns 0, or -1 when out of memory. */
 static int fill_sample(void *sample, const tw_field *fields, uint64_t seed, uint64_t k)
 {
@@ -134,6 +152,9 @@ static int fill_sample(void *sample, const tw_field *fields, uint64_t seed, uint
     } else if (f->kind == TW_F_TRAJ) {
       if (fill_traj((dds_sequence_tiltwin_TiltPoint *)(void *)p, seed, k, fi) != 0)
         return -1;
+    } else if (f->kind == TW_F_SEQF32) {
+      if (fill_floats((dds_sequence_float *)(void *)p, seed, k, fi) != 0)
+        return -1;
     } else {
       for (size_t e = 0; e < f->size / tw_fkind_size(f->kind); e++)
         fill_scalar(p + e * tw_fkind_size(f->kind), f, value_hash(seed, k, fi, e), seed, k);
@@ -143,6 +164,13 @@ static int fill_sample(void *sample, const tw_field *fields, uint64_t seed, uint
 }
 
 static bool traj_equal(const dds_sequence_tiltwin_TiltPoint *a, const dds_sequence_tiltwin_TiltPoint *b)
+{
+  if (a->_length != b->_length)
+    return false;
+  return a->_length == 0 || memcmp(a->_buffer, b->_buffer, a->_length * sizeof a->_buffer[0]) == 0;
+}
+
+static bool floats_equal(const dds_sequence_float *a, const dds_sequence_float *b)
 {
   if (a->_length != b->_length)
     return false;
@@ -160,6 +188,8 @@ static const char *first_difference(const void *got, const void *want, const tw_
       same = strncmp((const char *)g, (const char *)w, f->size) == 0;
     else if (f->kind == TW_F_TRAJ)
       same = traj_equal((const void *)g, (const void *)w);
+    else if (f->kind == TW_F_SEQF32)
+      same = floats_equal((const void *)g, (const void *)w);
     else
       same = memcmp(g, w, f->size) == 0;
     if (!same)

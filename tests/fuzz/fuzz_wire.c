@@ -20,6 +20,7 @@
 #include <dds/ddsi/ddsi_serdata.h>
 #include <dds/ddsi/ddsi_sertype.h>
 
+#include "tw_traj.h"
 #include "tw_validate.h"
 
 #ifdef FUZZ_WIRE_ESTIMATE
@@ -68,20 +69,30 @@ static int good_samples(wire_sample out[2])
     s->seq = 10 + (uint64_t)i;
     s->t_ns = 100000000LL * (i + 1);
 #ifdef FUZZ_WIRE_ESTIMATE
-    static tiltwin_TiltPoint traj[2][4];
+    /* the first as today's twins send it, the second as older ones (tw_traj.h) */
+    static tiltwin_TiltPoint old_traj[4];
+    static tw_traj_store traj;
     s->polygon_n = 4;
+    if (i == 0)
+      tw_traj_attach(s, &traj);
     for (int k = 0; k < 4; k++) {
       s->in_contact[k] = 1;
       s->polygon[k] = (uint8_t)k;
-      traj[i][k].t = 0.1f * (float)k;
-      traj[i][k].angle = 0.01f * (float)k;
+      if (i == 0)
+        tw_traj_set(s, (uint32_t)k, 0.1f * (float)k, 0.01f * (float)k, 0.0f);
+      else
+        old_traj[k] = (tiltwin_TiltPoint){0.1f * (float)k, 0.01f * (float)k, 0.0f};
+    }
+    if (i == 0)
+      tw_traj_set_length(s, 4);
+    else {
+      s->trajectory._buffer = old_traj;
+      s->trajectory._length = s->trajectory._maximum = 4;
     }
     s->axis_dir[0] = 1.0;
     s->static_margin = 0.8;
     s->horizon = 3.0;
     s->time_to_tip = -1.0;
-    s->trajectory._buffer = traj[i];
-    s->trajectory._length = s->trajectory._maximum = 4 * (uint32_t)i;
     s->axis_wheels[1] = 2;
 #else
     s->att_q[0] = 1.0;

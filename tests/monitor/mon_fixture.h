@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include "mon_test.h"
+#include "tw_traj.h"
 #include "twmon_core.h"
 
 #define MS 1000000LL
@@ -79,10 +80,11 @@ static const double wheel_x[4] = {1.5, 1.5, -1.5, -1.5}, wheel_y[4] = {1.1, -1.1
 /* A calm estimate about the right edge (tip axis +x), four wheels loaded on
  * level ground, flat predicted tilt `angle`. */
 static inline tiltwin_TwinEstimate estimate_at(uint32_t vid, uint64_t seq, int64_t t_ns, double angle,
-                                        tiltwin_TiltPoint *pts, uint32_t npts)
+                                        tw_traj_store *pts, uint32_t npts)
 {
   tiltwin_TwinEstimate e;
   memset(&e, 0, sizeof e);
+  tw_traj_attach(&e, pts);
   e.vehicle_id = vid;
   e.seq = seq;
   e.state_seq = seq;
@@ -102,9 +104,8 @@ static inline tiltwin_TwinEstimate estimate_at(uint32_t vid, uint64_t seq, int64
     e.in_contact[k] = true;
   }
   for (uint32_t k = 0; k < npts; k++)
-    pts[k] = (tiltwin_TiltPoint){(float)(2.0 * k / (npts - 1)), (float)angle, 0.0f};
-  e.trajectory._length = e.trajectory._maximum = npts;
-  e.trajectory._buffer = pts;
+    tw_traj_set(&e, k, (float)(2.0 * k / (npts - 1)), (float)angle, 0.0f);
+  tw_traj_set_length(&e, npts);
   return e;
 }
 

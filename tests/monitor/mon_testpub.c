@@ -21,6 +21,7 @@
 #include "twb_cli.h"
 #include "tw_dds.h"
 #include "tw_qos.h"
+#include "tw_traj.h"
 
 #define NPTS 21
 #define BASE_TILT 0.02 /* rad, a calm roll toward the right edge */
@@ -164,10 +165,11 @@ static tiltwin_ChassisState make_state(uint32_t vid, uint64_t seq, int64_t t_ns)
 }
 
 /* The right edge (tip axis +x in the twin's heading-free frame); calm margins unless tipping. */
-static void make_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint32_t vid, uint64_t seq, int64_t t_ns,
+static void make_estimate(tiltwin_TwinEstimate *e, tw_traj_store *pts, uint32_t vid, uint64_t seq, int64_t t_ns,
                           int tipping)
 {
   memset(e, 0, sizeof *e);
+  tw_traj_attach(e, pts);
   e->vehicle_id = vid;
   e->seq = seq;
   e->state_seq = seq;
@@ -183,10 +185,9 @@ static void make_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint3
   e->tips_over = tipping != 0;
   e->time_to_tip = tipping ? 0.8 : -1.0;
   e->peak_tilt = tipping ? 0.7 : BASE_TILT;
-  for (int k = 0; k < NPTS; k++)
-    pts[k] = (tiltwin_TiltPoint){(float)(2.0 * k / (NPTS - 1)), (float)BASE_TILT, 0.0f};
-  e->trajectory._length = e->trajectory._maximum = NPTS;
-  e->trajectory._buffer = pts;
+  for (uint32_t k = 0; k < NPTS; k++)
+    tw_traj_set(e, k, (float)(2.0 * k / (NPTS - 1)), (float)BASE_TILT, 0.0f);
+  tw_traj_set_length(e, NPTS);
 }
 
 /* The truth (world frame: the machine at (25, 5), heading HEADING) differs
@@ -251,8 +252,8 @@ static void tick(pub *p, uint32_t vid, uint64_t seq, double t, int64_t t_ns, dou
   if (o->topics & PUB_STATE)
     write_one(p, p->wr_state, &s, &p->states);
   tiltwin_TwinEstimate e;
-  tiltwin_TiltPoint pts[NPTS];
-  make_estimate(&e, pts, vid, seq, t_ns, vid == o->tip_vehicle && t >= o->tip_from && t < o->tip_until);
+  tw_traj_store pts;
+  make_estimate(&e, &pts, vid, seq, t_ns, vid == o->tip_vehicle && t >= o->tip_from && t < o->tip_until);
   if (o->topics & PUB_EST)
     write_one(p, p->wr_est, &e, &p->estimates);
   tiltwin_PlantTruth tr = make_truth(vid, seq, t_ns);

@@ -20,13 +20,13 @@ static void noisy_margin_one_alert(void **state)
   sink s;
   twmon_config c;
   twmon *m = make(&s, &c);
-  tiltwin_TiltPoint pts[8];
+  tw_traj_store pts;
   uint32_t x = 12345;
   int crossings = 0, below_prev = 0;
   int64_t t = 0;
   uint64_t seq = 1;
   for (; t < 20000 * MS; t += 10 * MS, seq++) {
-    tiltwin_TwinEstimate e = estimate_at(1, seq, t, 0.0, pts, 8);
+    tiltwin_TwinEstimate e = estimate_at(1, seq, t, 0.0, &pts, 8);
     double drift = 1.15 - 0.3 * (double)t / (20000.0 * MS); /* mean from 15 % above to 15 % below */
     e.dyn_energy_margin = c.dem_warn * (drift + 0.6 * ((double)(lcg(&x) % 10001) / 10000.0 - 0.5));
     int below = e.dyn_energy_margin < c.dem_warn;
@@ -39,7 +39,7 @@ static void noisy_margin_one_alert(void **state)
   assert_int_equal(count(&s, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_CLEARED), 0);
   int64_t high_from = t;
   for (; t < high_from + 3000 * MS; t += 10 * MS, seq++) {
-    tiltwin_TwinEstimate e = estimate_at(1, seq, t, 0.0, pts, 8);
+    tiltwin_TwinEstimate e = estimate_at(1, seq, t, 0.0, &pts, 8);
     assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
   }
   const tiltwin_Alert *cl = find(&s, tiltwin_ALERT_TIP_WARNING, tiltwin_ALERT_CLEARED);
@@ -58,10 +58,10 @@ static void force_angle_warning(void **state)
   sink s;
   twmon_config c;
   twmon *m = make(&s, &c);
-  tiltwin_TiltPoint pts[8];
+  tw_traj_store pts;
   for (int64_t k = 0; k <= 120; k++) { /* 0.3 s dip from 0.2 s, then a lasting one from 0.6 s */
     int64_t t = k * 10 * MS;
-    tiltwin_TwinEstimate e = estimate_at(1, (uint64_t)k + 1, t, 0.0, pts, 8);
+    tiltwin_TwinEstimate e = estimate_at(1, (uint64_t)k + 1, t, 0.0, &pts, 8);
     if ((t >= 200 * MS && t < 500 * MS) || t >= 600 * MS)
       e.fa_measure = 0.5 * c.fa_warn;
     twmon_on_estimate(m, &e, 0, NULL, 0);
@@ -84,18 +84,18 @@ static void tip_imminent(void **state)
   sink s;
   twmon_config c;
   twmon *m = make(&s, &c);
-  tiltwin_TiltPoint pts[8];
+  tw_traj_store pts;
   uint64_t seq = 1;
   int64_t t = 0;
   /* a tip predicted beyond the horizon is not imminent */
-  tiltwin_TwinEstimate e = estimate_at(4, seq++, t, 0.0, pts, 8);
+  tiltwin_TwinEstimate e = estimate_at(4, seq++, t, 0.0, &pts, 8);
   e.tips_over = true;
   e.time_to_tip = 3.0;
   twmon_on_estimate(m, &e, t, NULL, 0);
   assert_int_equal(s.n, 0);
   /* within it: raised on the first sample; flickering keeps one alert */
   for (t = 10 * MS; t < 610 * MS; t += 10 * MS) {
-    e = estimate_at(4, seq++, t, 0.0, pts, 8);
+    e = estimate_at(4, seq++, t, 0.0, &pts, 8);
     e.tips_over = (seq % 2) == 0;
     e.time_to_tip = 0.8;
     twmon_on_estimate(m, &e, t, NULL, 0);
@@ -110,7 +110,7 @@ static void tip_imminent(void **state)
   /* no tip for tip_clear_hold: cleared exactly then */
   int64_t calm = t;
   for (; t < calm + 1500 * MS; t += 10 * MS) {
-    e = estimate_at(4, seq++, t, 0.0, pts, 8);
+    e = estimate_at(4, seq++, t, 0.0, &pts, 8);
     twmon_on_estimate(m, &e, t, NULL, 0);
   }
   const tiltwin_Alert *cl = find(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_CLEARED);
@@ -167,15 +167,15 @@ static void stale_twin_from_status(void **state)
   sink s;
   twmon_config c;
   twmon *m = make(&s, &c);
-  tiltwin_TiltPoint pts[8];
-  tiltwin_TwinEstimate e = estimate_at(5, 1, 0, 0.0, pts, 8);
+  tw_traj_store pts;
+  tiltwin_TwinEstimate e = estimate_at(5, 1, 0, 0.0, &pts, 8);
   twmon_on_estimate(m, &e, 0, NULL, 0);
   twmon_source_lost(m, 5, TWMON_SRC_TWIN, 150 * MS); /* younger than the 0.2 s limit: a late status */
   assert_int_equal(s.n, 0);
   twmon_source_lost(m, 5, TWMON_SRC_TWIN, 250 * MS);
   assert_int_equal(s.n, 1);
   assert_int_equal(s.rec[0].kind, tiltwin_ALERT_STALE_TWIN);
-  e = estimate_at(5, 2, 30 * MS, 0.0, pts, 8);
+  e = estimate_at(5, 2, 30 * MS, 0.0, &pts, 8);
   twmon_on_estimate(m, &e, 260 * MS, NULL, 0);
   assert_int_equal(s.n, 2);
   assert_int_equal(s.rec[1].state, tiltwin_ALERT_CLEARED);
@@ -193,7 +193,7 @@ static void stale_twin_behind(void **state)
   sink s;
   twmon_config c;
   twmon *m = make(&s, &c);
-  tiltwin_TiltPoint pts[8];
+  tw_traj_store pts;
   int64_t lim = (int64_t)(c.stale_twin * S), t = 0;
   uint64_t seq = 1;
   for (; t <= 3000 * MS; t += 10 * MS, seq++) {
@@ -201,16 +201,16 @@ static void stale_twin_behind(void **state)
     assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), 0);
   }
   t -= 10 * MS; /* the newest state's time */
-  tiltwin_TwinEstimate e = estimate_at(7, 1, t - lim, 0.0, pts, 8);
+  tiltwin_TwinEstimate e = estimate_at(7, 1, t - lim, 0.0, &pts, 8);
   assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
   assert_int_equal(s.n, 0);
-  e = estimate_at(7, 2, t - lim + 1 * MS, 0.0, pts, 8); /* time goes on: the newer, nearer one */
+  e = estimate_at(7, 2, t - lim + 1 * MS, 0.0, &pts, 8); /* time goes on: the newer, nearer one */
   assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
   assert_int_equal(s.n, 0);
   tiltwin_ChassisState st = state_at(7, seq++, t + 2000 * MS, 0.0); /* the twin stops keeping up */
   assert_int_equal(twmon_on_state(m, &st, t + 2000 * MS, NULL, NULL, 0), 0);
   int64_t behind = t - lim + 10 * MS; /* 2.19 s behind the new state */
-  e = estimate_at(7, 3, behind, 0.0, pts, 8);
+  e = estimate_at(7, 3, behind, 0.0, &pts, 8);
   assert_int_equal(twmon_on_estimate(m, &e, t + 2000 * MS, NULL, 0), 0);
   assert_int_equal(s.n, 1);
   assert_int_equal(s.rec[0].kind, tiltwin_ALERT_STALE_TWIN);
@@ -222,17 +222,17 @@ static void stale_twin_behind(void **state)
   assert_int_equal(twmon_snapshot_take(m, t + 2000 * MS, &snap), 0);
   assert_double_equal(twmon_snapshot_find(&snap, 7)->twin_lag, 2.19, 1e-9); /* what /metrics shows */
   twmon_snapshot_free(&snap);
-  e = estimate_at(7, 4, behind + 1000 * MS, 0.0, pts, 8); /* still 1.19 s behind: no second alert */
+  e = estimate_at(7, 4, behind + 1000 * MS, 0.0, &pts, 8); /* still 1.19 s behind: no second alert */
   assert_int_equal(twmon_on_estimate(m, &e, t + 2000 * MS, NULL, 0), 0);
   assert_int_equal(s.n, 1);
-  e = estimate_at(7, 5, t + 2000 * MS - lim, 0.0, pts, 8); /* caught up */
+  e = estimate_at(7, 5, t + 2000 * MS - lim, 0.0, &pts, 8); /* caught up */
   assert_int_equal(twmon_on_estimate(m, &e, t + 2001 * MS, NULL, 0), 0);
   assert_int_equal(s.n, 2);
   assert_int_equal(s.rec[1].state, tiltwin_ALERT_CLEARED);
   assert_int_equal(s.rec[1].alert_id, s.rec[0].alert_id);
   assert_int_equal(s.rec[1].clear_t_ns, t + 2000 * MS - lim);
   for (uint64_t k = 1; k <= 3; k++) { /* vehicle 8 has no states: its old estimates are not behind anything */
-    e = estimate_at(8, k, (int64_t)k * 10 * MS, 0.0, pts, 8);
+    e = estimate_at(8, k, (int64_t)k * 10 * MS, 0.0, &pts, 8);
     assert_int_equal(twmon_on_estimate(m, &e, t + 2001 * MS, NULL, 0), 0);
   }
   assert_int_equal(s.n, 2);
@@ -300,7 +300,7 @@ static void handover_repeat_ignored(void **state)
   sink s;
   twmon_config c;
   twmon *m = make(&s, &c);
-  tiltwin_TiltPoint pts[8];
+  tw_traj_store pts;
   const twmon_stats *st = twmon_get_stats(m);
   struct {
     uint64_t seq, writer;
@@ -312,7 +312,7 @@ static void handover_repeat_ignored(void **state)
             {5, 22, 30, 0},                   /* the primary's next state: accepted */
             {6, 0, 30, TWB_EREJECTED}};       /* no writer known: the time rule */
   for (size_t i = 0; i < sizeof in / sizeof in[0]; i++) {
-    tiltwin_TwinEstimate e = estimate_at(1, in[i].seq, in[i].t_ms * MS, 0.0, pts, 8);
+    tiltwin_TwinEstimate e = estimate_at(1, in[i].seq, in[i].t_ms * MS, 0.0, &pts, 8);
     assert_int_equal(twmon_on_estimate_from(m, &e, in[i].writer, in[i].t_ms * MS, NULL, 0), in[i].rc);
     if (in[i].rc == 0)
       twmon_note_writer(m, 1, TWMON_SRC_TWIN, in[i].writer);
@@ -333,10 +333,10 @@ static void emit_failure_retried(void **state)
   sink s;
   twmon_config c;
   twmon *m = make(&s, &c);
-  tiltwin_TiltPoint pts[8];
+  tw_traj_store pts;
   s.refuse = 2;
   for (int k = 0; k < 4; k++) {
-    tiltwin_TwinEstimate e = estimate_at(1, (uint64_t)k + 1, k * 10 * MS, 0.0, pts, 8);
+    tiltwin_TwinEstimate e = estimate_at(1, (uint64_t)k + 1, k * 10 * MS, 0.0, &pts, 8);
     e.tips_over = true;
     e.time_to_tip = 0.5;
     twmon_on_estimate(m, &e, 0, NULL, 0);
@@ -355,7 +355,7 @@ static void restore_continues(void **state)
   sink s;
   twmon_config c;
   twmon *m = make(&s, &c);
-  tiltwin_TiltPoint pts[8];
+  tw_traj_store pts;
   tiltwin_Alert a;
   memset(&a, 0, sizeof a);
   a.vehicle_id = 3;
@@ -373,7 +373,7 @@ static void restore_continues(void **state)
   assert_int_equal(twmon_active_count(m, tiltwin_ALERT_TIP_IMMINENT), 1);
   assert_int_equal(twmon_active_count(m, tiltwin_ALERT_DIVERGENCE), 0);
   /* still tipping: no second raise; a new kind gets id 8 */
-  tiltwin_TwinEstimate e = estimate_at(3, 1, 0, 0.0, pts, 8);
+  tiltwin_TwinEstimate e = estimate_at(3, 1, 0, 0.0, &pts, 8);
   e.tips_over = true;
   e.time_to_tip = 0.5;
   e.dyn_energy_margin = -1.0;
@@ -385,7 +385,7 @@ static void restore_continues(void **state)
   assert_int_equal(s.rec[0].kind, tiltwin_ALERT_TIP_WARNING);
   assert_int_equal(s.rec[0].alert_id, 8);
   for (int64_t t = 200 * MS; t <= 1300 * MS; t += 10 * MS) {
-    tiltwin_TwinEstimate calm = estimate_at(3, 2, t, 0.0, pts, 8);
+    tiltwin_TwinEstimate calm = estimate_at(3, 2, t, 0.0, &pts, 8);
     twmon_on_estimate(m, &calm, t, NULL, 0);
   }
   const tiltwin_Alert *cl = find(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_CLEARED);
@@ -429,16 +429,16 @@ static void garbage_rejected_and_counted(void **state)
   assert_int_equal(sts->states_rejected[TW_VAL_TIME_BACKWARDS], 1);
   assert_int_equal(sts->plant_restarts, 1);
   /* estimates: NaN margin, non-unit axis, unordered trajectory */
-  tiltwin_TiltPoint pts[8];
-  tiltwin_TwinEstimate e = estimate_at(1, 1, 0, 0.0, pts, 8);
+  tw_traj_store pts;
+  tiltwin_TwinEstimate e = estimate_at(1, 1, 0, 0.0, &pts, 8);
   e.fa_measure = NAN;
   assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EREJECTED);
-  e = estimate_at(1, 1, 0, 0.0, pts, 8);
+  e = estimate_at(1, 1, 0, 0.0, &pts, 8);
   e.axis_dir[1] = 0.5;
   assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EREJECTED);
   assert_string_equal(why, "estimate field axis_dir: not a unit vector"); /* the monitor logs this text */
-  e = estimate_at(1, 1, 0, 0.0, pts, 8);
-  pts[3].t = 0.0f;
+  e = estimate_at(1, 1, 0, 0.0, &pts, 8);
+  pts.t[3] = 0.0f;
   assert_int_equal(twmon_on_estimate(m, &e, 0, why, sizeof why), TWB_EREJECTED);
   assert_int_equal(sts->estimates_rejected[TW_VAL_NONFINITE], 1);
   assert_int_equal(sts->estimates_rejected[TW_VAL_AXIS_NORM], 1);
@@ -458,12 +458,12 @@ static void time_checks_and_recovery(void **state)
   twmon_config c;
   twmon *m = make(&s, &c);
   char why[160];
-  tiltwin_TiltPoint pts[8];
+  tw_traj_store pts;
   const int64_t te[] = {100 * MS, 90 * MS, 80 * MS, 100 * MS, INT64_MAX, 3000 * MS, 110 * MS};
   const int want[] = {TW_VAL_OK, TW_VAL_TIME_BACKWARDS, TW_VAL_TIME_BACKWARDS, TW_VAL_TIME_REPEATED,
                       TW_VAL_TIME_JUMP, TW_VAL_TIME_AHEAD, TW_VAL_OK};
   for (int k = 0; k < 7; k++) {
-    tiltwin_TwinEstimate e = estimate_at(3, (uint64_t)k + 1, te[k], 0.0, pts, 8);
+    tiltwin_TwinEstimate e = estimate_at(3, (uint64_t)k + 1, te[k], 0.0, &pts, 8);
     assert_int_equal(twmon_on_estimate(m, &e, (100 + k) * MS, why, sizeof why), want[k] ? TWB_EREJECTED : 0);
     if (want[k] != TW_VAL_OK && k != 2)
       assert_non_null(strstr(why, tw_val_name((tw_val_result)want[k])));
@@ -500,9 +500,9 @@ static void left_vehicle_raises_nothing(void **state)
   sink s;
   twmon_config c;
   twmon *m = make(&s, &c);
-  tiltwin_TiltPoint pts[8];
+  tw_traj_store pts;
   tiltwin_ChassisState st = state_at(2, 1, 10 * MS, 0.0);
-  tiltwin_TwinEstimate e = estimate_at(2, 1, 10 * MS, 0.0, pts, 8);
+  tiltwin_TwinEstimate e = estimate_at(2, 1, 10 * MS, 0.0, &pts, 8);
   e.tips_over = true;
   e.time_to_tip = 0.5;
   assert_int_equal(twmon_on_state(m, &st, 10 * MS, NULL, NULL, 0), 0);
@@ -510,7 +510,7 @@ static void left_vehicle_raises_nothing(void **state)
   assert_int_equal(count(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_RAISED), 1);
   twmon_vehicle_left(m, 2); /* the plant disposed it */
   assert_int_equal(count(&s, tiltwin_ALERT_TIP_IMMINENT, tiltwin_ALERT_CLEARED), 1);
-  e = estimate_at(2, 2, 20 * MS, 1.5, pts, 8); /* the twin's last: tip-over in 0.00 s */
+  e = estimate_at(2, 2, 20 * MS, 1.5, &pts, 8); /* the twin's last: tip-over in 0.00 s */
   e.tips_over = true;
   e.time_to_tip = 0.0;
   assert_int_equal(twmon_on_estimate(m, &e, 21 * MS, NULL, 0), 0);
@@ -520,7 +520,7 @@ static void left_vehicle_raises_nothing(void **state)
   assert_int_equal(twmon_get_stats(m)->estimates_after_leave, 1);
   st = state_at(2, 1, 10 * MS, 0.0);
   assert_int_equal(twmon_on_state(m, &st, 5 * S, NULL, NULL, 0), 0);
-  e = estimate_at(2, 1, 10 * MS, 0.0, pts, 8);
+  e = estimate_at(2, 1, 10 * MS, 0.0, &pts, 8);
   e.tips_over = true;
   e.time_to_tip = 0.5;
   assert_int_equal(twmon_on_estimate(m, &e, 5 * S, NULL, 0), 0);
@@ -540,10 +540,10 @@ static void outside_shard_ignored(void **state)
   c.shard = (tw_shard){1, 2};
   twmon *m = twmon_create(&c, sink_emit, &s);
   assert_non_null(m);
-  tiltwin_TiltPoint pts[8];
+  tw_traj_store pts;
   for (uint32_t id = 2; id <= 3; id++) {
     tiltwin_ChassisState st = state_at(id, 1, 10 * MS, 0.0);
-    tiltwin_TwinEstimate e = estimate_at(id, 1, 10 * MS, 0.0, pts, 8);
+    tiltwin_TwinEstimate e = estimate_at(id, 1, 10 * MS, 0.0, &pts, 8);
     tiltwin_PlantTruth tr;
     memset(&tr, 0, sizeof tr);
     tr.vehicle_id = id;
@@ -650,7 +650,7 @@ static void validation_against_truth(void **state)
   sink s;
   twmon_config c;
   twmon *m = make(&s, &c);
-  tiltwin_TiltPoint pts[8];
+  tw_traj_store pts;
   const double psi = 0.6, cp = cos(psi), sp = sin(psi);
   tiltwin_ChassisState st = state_at(1, 42, 420 * MS, 0.0);
   st.att_q[0] = cos(psi / 2);
@@ -672,7 +672,7 @@ static void validation_against_truth(void **state)
   tr.axis_point[2] = tr.com[2] + rel[2];
   tr.static_margin = 1.25;
   twmon_on_truth(m, &tr);
-  tiltwin_TwinEstimate e = estimate_at(1, 42, 420 * MS, 0.0, pts, 8);
+  tiltwin_TwinEstimate e = estimate_at(1, 42, 420 * MS, 0.0, &pts, 8);
   twmon_on_estimate(m, &e, 0, NULL, 0);
   const twmon_stats *sts = twmon_get_stats(m);
   assert_int_equal(sts->val_axis_angle.n, 1);
@@ -701,7 +701,7 @@ static void validation_against_truth(void **state)
     tr.seq = seq;
     tr.tilt_angle = roll[k];
     twmon_on_truth(m, &tr);
-    e = estimate_at(1, seq, (int64_t)seq * 10 * MS, 0.0, pts, 8);
+    e = estimate_at(1, seq, (int64_t)seq * 10 * MS, 0.0, &pts, 8);
     twmon_on_estimate(m, &e, 0, NULL, 0);
     assert_int_equal(sts->val_compared, (uint64_t)(1 + k));
   }

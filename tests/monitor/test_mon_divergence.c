@@ -8,20 +8,40 @@
 /* The plant's roll as a function of data time. */
 typedef double (*roll_fn)(int64_t t_ns);
 
+/* e's points moved to the old trajectory member (old: room for them), as
+ * older twins sent them (tw_traj.h). */
+static void as_older_twin(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *old)
+{
+  uint32_t n = tw_traj_length(e);
+  for (uint32_t k = 0; k < n; k++)
+    old[k] = tw_traj_point(e, k);
+  e->trajectory._buffer = old;
+  e->trajectory._length = e->trajectory._maximum = n;
+  tw_traj_set_length(e, 0);
+}
+
 /* States and estimates at 100 Hz for t < t_end; the twin always predicts a
  * level chassis, the plant rolls roll(t) rad and its gyro reads gyro(t) rad/s
- * about x (NULL: 0). */
-static void run_imu(twmon *m, roll_fn roll, roll_fn gyro, int64_t t_end)
+ * about x (NULL: 0); with older, the estimates as an older twin's. */
+static void run_imu_as(twmon *m, roll_fn roll, roll_fn gyro, int64_t t_end, int older)
 {
-  tiltwin_TiltPoint pts[21];
+  tw_traj_store pts;
+  tiltwin_TiltPoint old[21];
   uint64_t seq = 1;
   for (int64_t t = 0; t < t_end; t += 10 * MS, seq++) {
     tiltwin_ChassisState st = state_at(2, seq, t, roll(t));
     st.gyro[0] = gyro ? gyro(t) : 0.0;
     assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), 0);
-    tiltwin_TwinEstimate e = estimate_at(2, seq, t, 0.0, pts, 21);
+    tiltwin_TwinEstimate e = estimate_at(2, seq, t, 0.0, &pts, 21);
+    if (older)
+      as_older_twin(&e, old);
     assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
   }
+}
+
+static void run_imu(twmon *m, roll_fn roll, roll_fn gyro, int64_t t_end)
+{
+  run_imu_as(m, roll, gyro, t_end, 0);
 }
 
 static void run_rolls(twmon *m, roll_fn roll, int64_t t_end)
@@ -151,6 +171,30 @@ static void divergence_timing(void **state)
   twmon_destroy(m);
 }
 
+/* An older twin's estimates (their points in the trajectory member) give
+ * the same DIVERGENCE, at the same times, as today's: a monitor upgraded
+ * before its twins loses no alert. */
+static void divergence_from_an_older_twin(void **state)
+{
+  (void)state;
+  sink s[2];
+  twmon_config c;
+  for (int older = 0; older < 2; older++) {
+    twmon *m = make_raw(&s[older], &c);
+    run_imu_as(m, step_0p1, NULL, 5000 * MS, older);
+    twmon_destroy(m);
+  }
+  assert_int_equal(s[1].n, 2);
+  assert_int_equal(s[1].n, s[0].n);
+  for (int k = 0; k < s[0].n; k++) {
+    assert_int_equal(s[1].rec[k].kind, tiltwin_ALERT_DIVERGENCE);
+    assert_int_equal(s[1].rec[k].state, s[0].rec[k].state);
+    assert_int_equal(s[1].rec[k].raise_t_ns, s[0].rec[k].raise_t_ns);
+    assert_int_equal(s[1].rec[k].clear_t_ns, s[0].rec[k].clear_t_ns);
+    assert_true(s[1].rec[k].value == s[0].rec[k].value);
+  }
+}
+
 /* A DIVERGENCE raised by the tilt residual is not cleared by a twin that
  * falls silent: once its predictions run out (their 2 s horizon), there is
  * no new evidence either way, and the states alone (with a gyro that agrees
@@ -275,14 +319,14 @@ static double ramp_0p3_rate(int64_t t)
 static void run_on_ground(twmon *m, roll_fn roll, roll_fn rate, int ground_follows, int64_t shown_from,
                           int64_t t_end)
 {
-  tiltwin_TiltPoint pts[21];
+  tw_traj_store pts;
   uint64_t seq = 1;
   for (int64_t t = 0; t < t_end; t += 10 * MS, seq++) {
     double th = roll(t), g = ground_follows ? th : 0.0;
     tiltwin_ChassisState st = state_at(2, seq, t, th);
     st.gyro[0] = rate(t);
     assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), 0);
-    tiltwin_TwinEstimate e = estimate_at(2, seq, t, th, pts, 21);
+    tiltwin_TwinEstimate e = estimate_at(2, seq, t, th, &pts, 21);
     for (int k = 0; k < 4; k++) {
       e.contact[k][1] = wheel_y[k] * cos(g);
       e.contact[k][2] = wheel_y[k] * sin(g);
@@ -359,14 +403,14 @@ static double thrown(int64_t t)
 
 static void run_struck(twmon *m, roll_fn roll, double jump, int64_t from, int64_t period, int64_t t_end)
 {
-  tiltwin_TiltPoint pts[21];
+  tw_traj_store pts;
   uint64_t seq = 1;
   for (int64_t t = 0; t < t_end; t += 10 * MS, seq++) {
     tiltwin_ChassisState st = state_at(2, seq, t, roll(t));
     bool struck = t == from || (period > 0 && t > from && (t - from) % period == 0);
     st.accel[2] += struck ? jump : 0.0;
     assert_int_equal(twmon_on_state(m, &st, t, NULL, NULL, 0), 0);
-    tiltwin_TwinEstimate e = estimate_at(2, seq, t, 0.0, pts, 21);
+    tiltwin_TwinEstimate e = estimate_at(2, seq, t, 0.0, &pts, 21);
     assert_int_equal(twmon_on_estimate(m, &e, t, NULL, 0), 0);
   }
 }
@@ -444,6 +488,7 @@ int main(void)
 {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(divergence_timing),       cmocka_unit_test(divergence_short_or_small),
+    cmocka_unit_test(divergence_from_an_older_twin),
     cmocka_unit_test(divergence_low_pass),
     cmocka_unit_test(divergence_gyro_against_attitude),
     cmocka_unit_test(divergence_kept_when_the_twin_is_silent),

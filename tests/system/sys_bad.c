@@ -174,53 +174,64 @@ const sys_state_maker sys_state_makers[] = {
 };
 const size_t sys_state_maker_count = sizeof sys_state_makers / sizeof sys_state_makers[0];
 
-static void es_nonfinite(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, size_t cap)
+static void es_nonfinite(tiltwin_TwinEstimate *e, sys_bad_points *pts)
 {
   (void)pts;
-  (void)cap;
   e->static_margin = NAN;
 }
 
-static void es_axis_norm(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, size_t cap)
+static void es_axis_norm(tiltwin_TwinEstimate *e, sys_bad_points *pts)
 {
   (void)pts;
-  (void)cap;
   e->axis_dir[0] = 0.5;
 }
 
-static void es_horizon(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, size_t cap)
+static void es_horizon(tiltwin_TwinEstimate *e, sys_bad_points *pts)
 {
   (void)pts;
-  (void)cap;
   e->horizon = -1.0;
 }
 
-/* n points 0.01 s apart, all of them plausible. */
-static void points(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, size_t cap, uint32_t n)
+static void point_to(dds_sequence_float *q, float *buf, uint32_t n)
 {
-  n = n <= cap ? n : (uint32_t)cap;
-  for (uint32_t k = 0; k < n; k++)
-    pts[k] = (tiltwin_TiltPoint){0.01f * (float)k, 0.0f, 0.0f};
-  e->trajectory._buffer = pts;
-  e->trajectory._length = e->trajectory._maximum = n;
-  e->trajectory._release = false;
+  q->_buffer = buf;
+  q->_length = q->_maximum = n;
+  q->_release = false;
 }
 
-static void es_traj_length(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, size_t cap)
+/* n points 0.01 s apart, all of them plausible, as today's twins send them
+ * (tw_traj.h); the rate's sequence rate_n long. */
+static void points(tiltwin_TwinEstimate *e, sys_bad_points *pts, uint32_t n, uint32_t rate_n)
 {
-  points(e, pts, cap, tiltwin_MAX_PRED + 1);
+  for (uint32_t k = 0; k < SYS_BAD_MAX_POINTS; k++) {
+    pts->t[k] = 0.01f * (float)k;
+    pts->angle[k] = pts->rate[k] = 0.0f;
+  }
+  point_to(&e->traj_t, pts->t, n);
+  point_to(&e->traj_angle, pts->angle, n);
+  point_to(&e->traj_rate, pts->rate, rate_n);
 }
 
-static void es_traj_point(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, size_t cap)
+static void es_traj_length(tiltwin_TwinEstimate *e, sys_bad_points *pts)
 {
-  points(e, pts, cap, 3);
-  pts[2].angle = NAN;
+  points(e, pts, tiltwin_MAX_PRED + 1, tiltwin_MAX_PRED + 1);
 }
 
-static void es_traj_order(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, size_t cap)
+static void es_traj_unequal(tiltwin_TwinEstimate *e, sys_bad_points *pts)
 {
-  points(e, pts, cap, 3);
-  pts[2].t = pts[0].t;
+  points(e, pts, 3, 2);
+}
+
+static void es_traj_point(tiltwin_TwinEstimate *e, sys_bad_points *pts)
+{
+  points(e, pts, 3, 3);
+  pts->angle[2] = NAN;
+}
+
+static void es_traj_order(tiltwin_TwinEstimate *e, sys_bad_points *pts)
+{
+  points(e, pts, 3, 3);
+  pts->t[2] = pts->t[0];
 }
 
 /* The estimate reasons, for the monitor (the twin reads no estimates). */
@@ -229,6 +240,7 @@ const sys_est_maker sys_est_makers[] = {
   {"axis-norm", "axis-norm", es_axis_norm},
   {"horizon-negative", "horizon-negative", es_horizon},
   {"trajectory-length", "trajectory-length", es_traj_length},
+  {"trajectory-unequal", "trajectory-length", es_traj_unequal},
   {"trajectory-point", "trajectory-point", es_traj_point},
   {"trajectory-order", "trajectory-order", es_traj_order},
 };

@@ -21,18 +21,22 @@ typedef struct sys_state_maker {
   sys_state_spoil spoil;
 } sys_state_maker;
 
-/* Spoils e, a good estimate; pts is room for up to cap trajectory points that
- * e->trajectory may point to (not released with e). */
-typedef void (*sys_est_spoil)(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, size_t cap);
+/* Room sys_est_spoil may need for trajectory points: more than MAX_PRED. */
+#define SYS_BAD_MAX_POINTS (tiltwin_MAX_PRED + 2)
+
+/* Trajectory points e's traj_* sequences may point to (not released with e). */
+typedef struct sys_bad_points {
+  float t[SYS_BAD_MAX_POINTS], angle[SYS_BAD_MAX_POINTS], rate[SYS_BAD_MAX_POINTS];
+} sys_bad_points;
+
+/* Spoils e, a good estimate, its trajectory's points (if any) in pts. */
+typedef void (*sys_est_spoil)(tiltwin_TwinEstimate *e, sys_bad_points *pts);
 
 typedef struct sys_est_maker {
   const char *name;
   const char *reason;
   sys_est_spoil spoil;
 } sys_est_maker;
-
-/* Room sys_est_spoil may need in pts: more than MAX_PRED points. */
-#define SYS_BAD_MAX_POINTS (tiltwin_MAX_PRED + 2)
 
 /* The tables and their lengths. */
 extern const sys_state_maker sys_state_makers[];

@@ -287,14 +287,14 @@ static int table_states(table_run *r, const options *o, long k, long long t, int
  * writer refuses is counted as refused; any other failure is an error. */
 static int table_estimates(table_run *r, const options *o, long k, long long t)
 {
-  static tiltwin_TiltPoint pts[SYS_BAD_MAX_POINTS];
+  static sys_bad_points pts;
   for (size_t i = 0; i < sys_est_maker_count; i++) {
     const sys_est_maker *m = &sys_est_makers[i];
     tiltwin_TwinEstimate e;
     if (!sys_bad_reason_known(m->reason))
       continue;
     sys_bad_good_estimate(&e, (uint32_t)(o->base + EST_BASE_OFFSET + (long)i), (unsigned long long)k + 1, t);
-    m->spoil(&e, pts, SYS_BAD_MAX_POINTS);
+    m->spoil(&e, &pts);
     if (sys_bad_check_estimate(m, &e) != 0)
       return -1;
     dds_return_t rc = dds_write(r->wr_est, &e);

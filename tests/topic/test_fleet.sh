@@ -93,7 +93,9 @@ for t in ChassisState:echo_state TwinEstimate:echo_est; do
   [ "$(cat "$WORK/$type.keys")" = "$want" ] || fail "echo $type members '$(cat "$WORK/$type.keys")' are not '$want'"
 done
 jq -e 'select(.vehicle_id != 2)' "$WORK/echo_est.out" >/dev/null && fail "echo --vehicle 2 printed another vehicle"
-jq -e '.trajectory[0] | .t and .angle and .rate' "$WORK/echo_est.out" >/dev/null || fail "echo: no trajectory points"
+jq -e '(.trajectory | length) == 0 and (.traj_t | length) > 0 and (.traj_angle | length) == (.traj_t | length) and
+  (.traj_rate | length) == (.traj_t | length)' "$WORK/echo_est.out" >/dev/null ||
+  fail "echo: no trajectory points in traj_t, traj_angle and traj_rate (or points in the old trajectory)"
 echo "echo: 50 ChassisState and 50 TwinEstimate lines, every field of the IDL"
 
 # ---- export: every message once (JSON lines), every state (CSV)

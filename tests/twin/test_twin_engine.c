@@ -18,6 +18,7 @@
 #include "twm_attitude.h"
 #include "twm_chassis.h"
 #include "twm_tilt.h"
+#include "tw_traj.h"
 #include "twt_engine.h"
 
 #define CHASSIS_FILE TILTWIN_SOURCE_CONFIG "/chassis/ecolog570d.json"
@@ -26,7 +27,7 @@ typedef struct fixture {
   twm_chassis c;
   twt_engine *e;
   FILE *log;
-  tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  tw_traj_store traj;
   tiltwin_TwinEstimate est;
 } fixture;
 
@@ -44,8 +45,7 @@ static int setup(void **state)
   cfg.log = f.log;
   if (f.log == NULL || twt_engine_create(&f.c, &cfg, &f.e) != 0)
     return -1;
-  f.est.trajectory._buffer = f.traj;
-  f.est.trajectory._maximum = tiltwin_MAX_PRED;
+  tw_traj_attach(&f.est, &f.traj);
   *state = &f;
   return 0;
 }
@@ -136,8 +136,8 @@ static void level_rest_is_stable(void **state)
   assert_false(f->est.tips_over);
   assert_true(f->est.time_to_tip < 0.0);
   assert_double_equal(f->est.tilt_angle, 0.0, 1e-12);
-  assert_int_equal(f->est.trajectory._length, 31);
-  assert_double_equal(f->est.trajectory._buffer[30].t, 3.0, 1e-6);
+  assert_int_equal(tw_traj_length(&f->est), 31);
+  assert_double_equal(tw_traj_point(&f->est, 30).t, 3.0, 1e-6);
   /* axis direction is a unit vector in the horizontal plane */
   double n = sqrt(f->est.axis_dir[0] * f->est.axis_dir[0] + f->est.axis_dir[1] * f->est.axis_dir[1] +
                   f->est.axis_dir[2] * f->est.axis_dir[2]);
@@ -223,17 +223,17 @@ static void free_body_on_tyres_that_slide(void **state)
   pivot_on_axis(f, &s);
   assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
   assert_true(f->est.tips_over);
-  rigid_rate = f->est.trajectory._buffer[1].rate; /* 0.1 s on */
+  rigid_rate = tw_traj_point(&f->est, 1).rate; /* 0.1 s on */
   tilt = f->est.tilt_angle;
   cfg.log = f->log;
   cfg.tyres_slide = 1;
   cfg.tyre_damping = 0.0;
   assert_int_equal(twt_engine_create(&f->c, &cfg, &slide), 0);
   assert_int_equal(twt_engine_process(slide, &s, &f->est, NULL), 0);
-  assert_double_equal(f->est.trajectory._buffer[0].angle, tilt, 1e-6);
-  assert_double_equal(f->est.trajectory._buffer[0].rate, f->est.tilt_rate, 1e-6);
-  assert_true(f->est.trajectory._buffer[1].rate < rigid_rate - 0.2);
-  assert_true(f->est.trajectory._buffer[1].rate > 0.0);
+  assert_double_equal(tw_traj_point(&f->est, 0).angle, tilt, 1e-6);
+  assert_double_equal(tw_traj_point(&f->est, 0).rate, f->est.tilt_rate, 1e-6);
+  assert_true(tw_traj_point(&f->est, 1).rate < rigid_rate - 0.2);
+  assert_true(tw_traj_point(&f->est, 1).rate > 0.0);
   s = level_state(f, 13, 1);
   on_right_wheels(f, &s, 0.10);
   s.gyro[0] = -0.2; /* back toward level */
@@ -253,14 +253,14 @@ static void free_body_on_tyres_that_slide(void **state)
 static void prediction_within_its_tolerance_bound(void **state)
 {
   fixture *f = *state;
-  static tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  static tw_traj_store traj;
   tiltwin_TwinEstimate ref = f->est;
   twt_config cfg = twt_default_config();
   twt_engine *tight;
   twt_counters c;
   int tipped = 0, n = 0;
   uint32_t id = 500;
-  ref.trajectory._buffer = traj;
+  tw_traj_attach(&ref, &traj);
   cfg.log = f->log;
   cfg.method = TWM_TILT_CVODE; /* another method, 10^4 times tighter */
   cfg.pred_rtol *= 1e-4;
@@ -279,10 +279,10 @@ static void prediction_within_its_tolerance_bound(void **state)
       assert_double_equal(f->est.time_to_tip, ref.time_to_tip, 1e-5);
       assert_double_equal(f->est.peak_tilt, ref.peak_tilt, 1e-5);
       assert_double_equal(f->est.time_to_peak, ref.time_to_peak, 1e-5);
-      assert_int_equal(f->est.trajectory._length, ref.trajectory._length);
-      for (uint32_t k = 0; k < ref.trajectory._length; k++) {
-        assert_double_equal(f->est.trajectory._buffer[k].angle, ref.trajectory._buffer[k].angle, 1e-5);
-        assert_double_equal(f->est.trajectory._buffer[k].rate, ref.trajectory._buffer[k].rate, 1e-4);
+      assert_int_equal(tw_traj_length(&f->est), tw_traj_length(&ref));
+      for (uint32_t k = 0; k < tw_traj_length(&ref); k++) {
+        assert_double_equal(tw_traj_point(&f->est, k).angle, tw_traj_point(&ref, k).angle, 1e-5);
+        assert_double_equal(tw_traj_point(&f->est, k).rate, tw_traj_point(&ref, k).rate, 1e-4);
       }
     }
   twt_engine_counters(tight, &c, NULL);
@@ -321,9 +321,9 @@ static void diagonal_pair_rests_where_it_stands(void **state)
     assert_int_equal(f->est.axis_wheels[1], TWM_RR);
     assert_double_equal(f->est.tilt_angle, roll, 1e-9);
     assert_false(f->est.tips_over);
-    assert_int_equal(f->est.trajectory._length, 31);
-    for (uint32_t k = 0; k < f->est.trajectory._length; k++)
-      assert_double_equal(f->est.trajectory._buffer[k].angle, roll, 1e-3);
+    assert_int_equal(tw_traj_length(&f->est), 31);
+    for (uint32_t k = 0; k < tw_traj_length(&f->est); k++)
+      assert_double_equal(tw_traj_point(&f->est, k).angle, roll, 1e-3);
   }
 }
 
@@ -354,8 +354,8 @@ static void predictions_are_rebased_while_they_hold(void **state)
   s.gyro[0] = 1.5;
   pivot_on_axis(f, &s);
   assert_int_equal(twt_engine_process(f->e, &s, &f->est, NULL), 0);
-  double ttt = f->est.time_to_tip, a1 = f->est.trajectory._buffer[1].angle;
-  double r1 = f->est.trajectory._buffer[1].rate;
+  double ttt = f->est.time_to_tip, a1 = tw_traj_point(&f->est, 1).angle;
+  double r1 = tw_traj_point(&f->est, 1).rate;
   assert_true(f->est.tips_over);
   twt_engine_counters(f->e, &c0, NULL);
   /* 0.1 s later (one trajectory spacing), where the prediction said it would be */

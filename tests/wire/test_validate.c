@@ -12,6 +12,7 @@
 
 #include <cmocka.h>
 
+#include "tw_traj.h"
 #include "tw_validate.h"
 
 static tiltwin_ChassisState good_sample(void)
@@ -527,6 +528,102 @@ static void estimate_trajectory_order(void **state)
   expect_est(&f.e, TW_VAL_TRAJ_ORDER, "estimate field trajectory: times not increasing");
 }
 
+/* The trajectory as today's twins send it (tw_traj.h): traj_t, traj_angle,
+ * traj_rate, NPTS points, the fixture's old-form points still there. */
+typedef struct cur_fixture {
+  est_fixture f;
+  float t[tiltwin_MAX_PRED + 1], angle[tiltwin_MAX_PRED + 1], rate[tiltwin_MAX_PRED + 1];
+} cur_fixture;
+
+static void point_to(dds_sequence_float *q, float *buf)
+{
+  q->_buffer = buf;
+  q->_length = NPTS;
+  q->_maximum = tiltwin_MAX_PRED + 1;
+}
+
+/* good_estimate's, its points in the traj_* sequences, the old member empty. */
+static void good_current(cur_fixture *c)
+{
+  good_estimate(&c->f);
+  c->f.e.trajectory._length = 0;
+  for (int k = 0; k < tiltwin_MAX_PRED + 1; k++) {
+    c->t[k] = 0.03f * (float)k;
+    c->angle[k] = 0.01f;
+    c->rate[k] = 0.0f;
+  }
+  point_to(&c->f.e.traj_t, c->t);
+  point_to(&c->f.e.traj_angle, c->angle);
+  point_to(&c->f.e.traj_rate, c->rate);
+}
+
+static void current_trajectory_accepted(void **state)
+{
+  cur_fixture c;
+  (void)state;
+  good_current(&c);
+  expect_est(&c.f.e, TW_VAL_OK, NULL);
+  assert_int_equal(tw_traj_length(&c.f.e), NPTS);
+  assert_true(tw_traj_point(&c.f.e, 2).t == c.t[2] && tw_traj_point(&c.f.e, 2).angle == 0.01f);
+  c.t[4] = c.t[3]; /* a repeated time is no going back */
+  expect_est(&c.f.e, TW_VAL_OK, NULL);
+  c.f.e.traj_t._length = c.f.e.traj_angle._length = c.f.e.traj_rate._length = tiltwin_MAX_PRED;
+  expect_est(&c.f.e, TW_VAL_OK, NULL);
+  /* both forms: the traj_* sequences are read, the old member's points not */
+  good_current(&c);
+  c.f.e.trajectory._length = NPTS;
+  c.f.pts[1].angle = NAN;
+  expect_est(&c.f.e, TW_VAL_OK, NULL);
+  assert_true(tw_traj_point(&c.f.e, 1).angle == 0.01f);
+}
+
+static void current_trajectory_length(void **state)
+{
+  const char *text = "estimate field traj_t/traj_angle/traj_rate: too long";
+  const char *unequal = "estimate field traj_t/traj_angle/traj_rate: lengths differ";
+  cur_fixture c;
+  dds_sequence_float *q[3];
+  (void)state;
+  for (int i = 0; i < 3; i++) {
+    good_current(&c);
+    q[0] = &c.f.e.traj_t, q[1] = &c.f.e.traj_angle, q[2] = &c.f.e.traj_rate;
+    q[i]->_length = NPTS - 1;
+    expect_est(&c.f.e, TW_VAL_TRAJ_LENGTH, unequal);
+    q[i]->_length = NPTS + 1;
+    expect_est(&c.f.e, TW_VAL_TRAJ_LENGTH, unequal);
+    q[0]->_length = q[1]->_length = q[2]->_length = tiltwin_MAX_PRED + 1;
+    expect_est(&c.f.e, TW_VAL_TRAJ_LENGTH, text);
+    good_current(&c);
+    q[i]->_buffer = NULL; /* points announced, none there */
+    expect_est(&c.f.e, TW_VAL_TRAJ_LENGTH, text);
+  }
+}
+
+static void current_trajectory_points(void **state)
+{
+  const char *text = "estimate field traj_t/traj_angle/traj_rate: non-finite or negative point";
+  cur_fixture c;
+  (void)state;
+  good_current(&c);
+  c.t[0] = -0.01f;
+  expect_est(&c.f.e, TW_VAL_TRAJ_POINT, text);
+  good_current(&c);
+  c.t[NPTS - 1] = NAN;
+  expect_est(&c.f.e, TW_VAL_TRAJ_POINT, text);
+  good_current(&c);
+  c.angle[3] = NAN;
+  expect_est(&c.f.e, TW_VAL_TRAJ_POINT, text);
+  good_current(&c);
+  c.rate[5] = -INFINITY;
+  expect_est(&c.f.e, TW_VAL_TRAJ_POINT, text);
+  good_current(&c);
+  c.angle[NPTS] = NAN; /* beyond the length: not part of the sample */
+  expect_est(&c.f.e, TW_VAL_OK, NULL);
+  good_current(&c);
+  c.t[5] = c.t[4] - 0.001f;
+  expect_est(&c.f.e, TW_VAL_TRAJ_ORDER, "estimate field traj_t/traj_angle/traj_rate: times not increasing");
+}
+
 /* An estimate's time against the vehicle's previous accepted estimate, as a state's. */
 static void estimate_time(void **state)
 {
@@ -569,6 +666,8 @@ int main(void)
     cmocka_unit_test(accepts_good_estimate),     cmocka_unit_test(estimate_nonfinite),
     cmocka_unit_test(estimate_axis_norm),        cmocka_unit_test(estimate_horizon_negative),
     cmocka_unit_test(estimate_trajectory_length), cmocka_unit_test(estimate_trajectory_point),
+    cmocka_unit_test(current_trajectory_accepted), cmocka_unit_test(current_trajectory_length),
+    cmocka_unit_test(current_trajectory_points),
     cmocka_unit_test(estimate_trajectory_order), cmocka_unit_test(estimate_time),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

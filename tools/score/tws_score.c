@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "tw_traj.h"
 #include "twb_error.h"
 #include "twm_margins.h"
 #include "twmon_core.h"
@@ -40,7 +41,7 @@ typedef struct ctx {
   int imminent_raised;  /* emit saw a TIP_IMMINENT raise for cur */
   int tyres_slide;      /* the engine's twt_config.tyres_slide */
   double light_N;       /* N, the twin's contact threshold (twt_engine_contact_threshold) */
-  tiltwin_TiltPoint traj[tiltwin_MAX_PRED];
+  tw_traj_store traj;   /* the estimate's trajectory */
   int rc;
   char *err;
   size_t errlen;
@@ -199,8 +200,7 @@ static int estimate(ctx *c, track *t, const tiltwin_ChassisState *st, const tilt
   char detail[160];
   int first, rc;
   memset(&est, 0, sizeof est);
-  est.trajectory._buffer = c->traj;
-  est.trajectory._maximum = tiltwin_MAX_PRED;
+  tw_traj_attach(&est, &c->traj);
   rc = twmon_on_state(c->mon, st, now, &first, detail, sizeof detail);
   if (rc != 0 && rc != TWB_EREJECTED)
     return fail(c, rc, "the monitor failed on a state", st->vehicle_id);

@@ -77,7 +77,7 @@ void twtp_print_sample(FILE *f, tw_topic_id id, const void *sample, bool json);
 void twtp_print_json_members(FILE *f, tw_topic_id id, const void *sample);
 
 /* CSV: the header of topic id's flattened members ("att_q[0]"...; the
- * trajectory as its point count), and one row of values. Both without the
+ * sequences as their lengths), and one row of values. Both without the
  * leading separator or newline: the caller adds its own columns first. */
 void twtp_print_csv_header(FILE *f, tw_topic_id id);
 void twtp_print_csv_row(FILE *f, tw_topic_id id, const void *sample);

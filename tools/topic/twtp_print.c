@@ -75,6 +75,17 @@ static void print_traj(FILE *f, const dds_sequence_tiltwin_TiltPoint *seq, style
   fputc(']', f);
 }
 
+/* n scalars of kind at p, as a list. */
+static void print_list(FILE *f, tw_fkind kind, const unsigned char *p, size_t n, style s)
+{
+  fputc('[', f);
+  for (size_t e = 0; e < n; e++) {
+    fputs(e > 0 ? ", " : "", f);
+    print_scalar(f, kind, p + e * tw_fkind_size(kind), s);
+  }
+  fputc(']', f);
+}
+
 static void print_value(FILE *f, const tw_field *fd, const unsigned char *p, style s)
 {
   size_t n = count_of(fd);
@@ -82,15 +93,13 @@ static void print_value(FILE *f, const tw_field *fd, const unsigned char *p, sty
     print_json_string(f, (const char *)p, fd->size);
   } else if (fd->kind == TW_F_TRAJ) {
     print_traj(f, (const dds_sequence_tiltwin_TiltPoint *)(const void *)p, s);
+  } else if (fd->kind == TW_F_SEQF32) {
+    const dds_sequence_float *q = (const void *)p;
+    print_list(f, TW_F_F32, (const unsigned char *)q->_buffer, q->_length, s);
   } else if (n == 1) {
     print_scalar(f, fd->kind, p, s);
   } else {
-    fputc('[', f);
-    for (size_t e = 0; e < n; e++) {
-      fputs(e > 0 ? ", " : "", f);
-      print_scalar(f, fd->kind, p + e * tw_fkind_size(fd->kind), s);
-    }
-    fputc(']', f);
+    print_list(f, fd->kind, p, n, s);
   }
 }
 
@@ -121,13 +130,19 @@ void twtp_print_sample(FILE *f, tw_topic_id id, const void *sample, bool json)
   }
 }
 
+/* A sequence member: one CSV column, its length. */
+static bool is_seq(tw_fkind kind)
+{
+  return kind == TW_F_TRAJ || kind == TW_F_SEQF32;
+}
+
 void twtp_print_csv_header(FILE *f, tw_topic_id id)
 {
   for (const tw_field *fd = tw_fields(id); fd->name != NULL; fd++) {
-    size_t n = fd->kind == TW_F_STR || fd->kind == TW_F_TRAJ ? 1 : count_of(fd);
+    size_t n = fd->kind == TW_F_STR || is_seq(fd->kind) ? 1 : count_of(fd);
     for (size_t e = 0; e < n; e++) {
       fputs(fd == tw_fields(id) && e == 0 ? "" : ",", f);
-      if (fd->kind == TW_F_TRAJ)
+      if (is_seq(fd->kind))
         fprintf(f, "%s_n", fd->name);
       else if (n == 1)
         fputs(fd->name, f);
@@ -150,6 +165,8 @@ void twtp_print_csv_row(FILE *f, tw_topic_id id, const void *sample)
       fputc('"', f);
     } else if (fd->kind == TW_F_TRAJ) {
       fprintf(f, "%" PRIu32, ((const dds_sequence_tiltwin_TiltPoint *)(const void *)p)->_length);
+    } else if (fd->kind == TW_F_SEQF32) {
+      fprintf(f, "%" PRIu32, ((const dds_sequence_float *)(const void *)p)->_length);
     } else {
       for (size_t e = 0; e < count_of(fd); e++) {
         fputs(e > 0 ? "," : "", f);
