@@ -105,40 +105,40 @@ static void fill_scalar(unsigned char *p, const tw_field *f, uint64_t h, uint64_
 
 static int fill_sample(void *sample, const tw_field *fields, uint64_t seed, uint64_t k);
 
-/* Fills the trajectory with k mod (MAX_PRED + 1) points, point i as sample
- * (k, i) of tw_point_fields() under a seed of this field's own; the buffer is
- * dds_alloc'd and released with the sample. 0, or -1 when out of memory. */
-static int fill_traj(dds_sequence_tiltwin_TiltPoint *seq, uint64_t seed, uint64_t k, size_t fi)
+/* Gives seq (a sequence of any element type: the generated ones share
+ * dds_sequence_t's layout) k mod (MAX_PRED + 1) elements of elem bytes,
+ * dds_alloc'd and released with the sample, none allocated when empty.
+ * Their count, or -1 when out of memory. */
+static int64_t seq_make(dds_sequence_t *seq, size_t elem, uint64_t k)
 {
   uint32_t n = (uint32_t)(k % (tiltwin_MAX_PRED + 1));
   seq->_maximum = seq->_length = n;
   seq->_release = true;
   seq->_buffer = NULL;
-  if (n == 0)
-    return 0;
-  if ((seq->_buffer = dds_sequence_tiltwin_TiltPoint_allocbuf(n)) == NULL)
+  if (n > 0 && (seq->_buffer = dds_alloc(n * elem)) == NULL)
     return -1;
-  for (uint32_t i = 0; i < n; i++)
-    (void)fill_sample(&seq->_buffer[i], tw_point_fields(), value_hash(seed, k, fi, 0), i);
-  return 0;
+  return n;
 }
 
-/* Fills a sequence of floats as fill_traj fills the trajectory: k mod
- * (MAX_PRED + 1) of them, dds_alloc'd and released with the sample. 0, or
- * -1 when out of memory. */
+/* Fills the trajectory (seq_make's points), point i as sample (k, i) of
+ * tw_point_fields() under a seed of this field's own. 0, or -1 when out of
+ * memory. */
+static int fill_traj(dds_sequence_tiltwin_TiltPoint *seq, uint64_t seed, uint64_t k, size_t fi)
+{
+  int64_t n = seq_make((dds_sequence_t *)(void *)seq, sizeof seq->_buffer[0], k);
+  for (int64_t i = 0; i < n; i++)
+    (void)fill_sample(&seq->_buffer[i], tw_point_fields(), value_hash(seed, k, fi, 0), (uint64_t)i);
+  return n < 0 ? -1 : 0;
+}
+
+/* Fills a sequence of floats (seq_make's), each from its own hash. 0, or -1
+ * when out of memory. */
 static int fill_floats(dds_sequence_float *seq, uint64_t seed, uint64_t k, size_t fi)
 {
-  uint32_t n = (uint32_t)(k % (tiltwin_MAX_PRED + 1));
-  seq->_maximum = seq->_length = n;
-  seq->_release = true;
-  seq->_buffer = NULL;
-  if (n == 0)
-    return 0;
-  if ((seq->_buffer = dds_sequence_float_allocbuf(n)) == NULL)
-    return -1;
-  for (uint32_t i = 0; i < n; i++)
-    seq->_buffer[i] = hash_float(value_hash(seed, k, fi, i));
-  return 0;
+  int64_t n = seq_make((dds_sequence_t *)(void *)seq, sizeof seq->_buffer[0], k);
+  for (int64_t i = 0; i < n; i++)
+    seq->_buffer[i] = hash_float(value_hash(seed, k, fi, (size_t)i));
+  return n < 0 ? -1 : 0;
 }
 
 /* Fills sample number k of a topic. Returns 0, or -1 when out of memory. */
@@ -163,18 +163,13 @@ static int fill_sample(void *sample, const tw_field *fields, uint64_t seed, uint
   return 0;
 }
 
-static bool traj_equal(const dds_sequence_tiltwin_TiltPoint *a, const dds_sequence_tiltwin_TiltPoint *b)
+/* Two sequences of elements of elem bytes hold the same bytes. */
+static bool seq_equal(const void *a, const void *b, size_t elem)
 {
-  if (a->_length != b->_length)
+  const dds_sequence_t *x = a, *y = b;
+  if (x->_length != y->_length)
     return false;
-  return a->_length == 0 || memcmp(a->_buffer, b->_buffer, a->_length * sizeof a->_buffer[0]) == 0;
-}
-
-static bool floats_equal(const dds_sequence_float *a, const dds_sequence_float *b)
-{
-  if (a->_length != b->_length)
-    return false;
-  return a->_length == 0 || memcmp(a->_buffer, b->_buffer, a->_length * sizeof a->_buffer[0]) == 0;
+  return x->_length == 0 || memcmp(x->_buffer, y->_buffer, x->_length * elem) == 0;
 }
 
 /* Name of the first field where got differs from want, or NULL when all are equal. */
@@ -187,9 +182,9 @@ static const char *first_difference(const void *got, const void *want, const tw_
     if (f->kind == TW_F_STR)
       same = strncmp((const char *)g, (const char *)w, f->size) == 0;
     else if (f->kind == TW_F_TRAJ)
-      same = traj_equal((const void *)g, (const void *)w);
+      same = seq_equal(g, w, sizeof(tiltwin_TiltPoint));
     else if (f->kind == TW_F_SEQF32)
-      same = floats_equal((const void *)g, (const void *)w);
+      same = seq_equal(g, w, sizeof(float));
     else
       same = memcmp(g, w, f->size) == 0;
     if (!same)
