@@ -8,6 +8,12 @@ target_link_libraries(sys_garbage PRIVATE tiltwin_wire CycloneDDS::ddsc PkgConfi
 add_executable(sys_check sys_check.c sys_compare.c sys_jlines.c)
 target_link_libraries(sys_check PRIVATE tiltwin_monitor_core PkgConfig::CJSON m)
 
+# A TwinEstimate reader and writer of the contract before the trajectory's
+# traj_* sequences (v1/): its types only, so Cyclone alone, not tiltwin_wire.
+idlc_generate(TARGET sys_v1_idl FILES v1/tiltwin_v1.idl WARNINGS no-implicit-extensibility)
+add_executable(sys_v1 sys_v1.c)
+target_link_libraries(sys_v1 PRIVATE sys_v1_idl CycloneDDS::ddsc m)
+
 set(SYS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 # tiltwin_system_test(name script timeout [args...]): the driver gets every program by environment.
 function(tiltwin_system_test name script timeout)
@@ -18,6 +24,8 @@ function(tiltwin_system_test name script timeout)
 endfunction()
 
 tiltwin_system_test(system_tipover test_tipover.sh 60)
+# Today's twin and monitor beside a reader and a writer of the contract before the traj_* sequences.
+tiltwin_system_test(system_versions test_versions.sh 60 $<TARGET_FILE:sys_v1>)
 tiltwin_system_test(system_prometheus test_prometheus.sh 90)
 tiltwin_system_test(system_http_bad test_http_bad.sh 90)
 tiltwin_system_test(system_http_api test_http_api.sh 90)
