@@ -25,7 +25,7 @@ endfunction()
 
 tiltwin_system_test(system_tipover test_tipover.sh 60)
 # Today's twin and monitor beside a reader and a writer of the contract before the traj_* sequences.
-tiltwin_system_test(system_versions test_versions.sh 60 $<TARGET_FILE:sys_v1>)
+tiltwin_system_test(system_versions test_versions.sh 60 $<TARGET_FILE:sys_v1> $<TARGET_FILE:tiltwin-topic>)
 tiltwin_system_test(system_prometheus test_prometheus.sh 90)
 tiltwin_system_test(system_http_bad test_http_bad.sh 90)
 tiltwin_system_test(system_http_api test_http_api.sh 90)

@@ -52,17 +52,38 @@ static uint32_t reencoded_size(const dds_topic_descriptor_t *desc, const void *s
   return n;
 }
 
+/* Bytes the XCDR2 body of topic id's type had less in its first version
+ * when the members added since are empty: a recording made before holds
+ * such bodies. TwinEstimate: traj_t, traj_angle and traj_rate (docs/
+ * topics.md), a 4-byte length each after 2 bytes that align the first
+ * behind axis_wheels (the old body's size is 2 mod 4 whatever its
+ * trajectory: its points are 16 bytes each). tests/system system_versions
+ * exports a recording of the first version's estimates. */
+static uint32_t added_since_first(tw_topic_id id)
+{
+  return id == TW_TOPIC_ESTIMATE ? 2u + 3u * 4u : 0u;
+}
+
 /* Whether a normalized XCDR2 body of actual bytes holds every member of
- * the type: at least as long as the smallest sample (a zeroed one, empty
- * strings and sequences). A shorter one would be an older version of the
- * type, of which there is none, and Cyclone 0.10.2 aborts while reading one
- * that lacks an array of enums (ActuatorCommand with DHEADER 0: found by
+ * the type's first version: at least as long as its smallest sample (a
+ * zeroed one, empty strings and sequences). A shorter one would be a
+ * version older than any, and Cyclone 0.10.2 aborts while reading one that
+ * lacks an array of enums (ActuatorCommand with DHEADER 0: found by
  * tests/fuzz/fuzz_topic.c). sample is scratch (zeroed on return). */
-static bool holds_every_member(const dds_topic_descriptor_t *desc, uint32_t actual, void *sample)
+static bool holds_every_member(tw_topic_id id, const dds_topic_descriptor_t *desc, uint32_t actual, void *sample)
 {
   memset(sample, 0, desc->m_size);
   uint32_t smallest = reencoded_size(desc, sample);
-  return actual >= smallest;
+  return actual + added_since_first(id) >= smallest;
+}
+
+/* Whether sample, read from a body of actual bytes, was all of it: it
+ * serializes back to that size, or (a first version's body) to that and
+ * the members added since. */
+static bool read_whole(tw_topic_id id, const dds_topic_descriptor_t *desc, const void *sample, uint32_t actual)
+{
+  uint32_t n = reencoded_size(desc, sample);
+  return n == actual || (added_since_first(id) > 0 && n == actual + added_since_first(id));
 }
 
 int twtp_cdr_encode(tw_topic_id id, const void *sample, unsigned char **data, size_t *size)
@@ -115,13 +136,13 @@ int twtp_cdr_decode(tw_topic_id id, const void *data, size_t size, void *sample)
   bool bswap = ((enc & 1u) != 0) != (DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN); /* byte order not the host's */
   fake_sertype(&st, desc);
   if (dds_stream_normalize(copy, body, bswap, xcdr, &st, false, &actual) &&
-      (xcdr != 2 || holds_every_member(desc, actual, sample))) {
+      (xcdr != 2 || holds_every_member(id, desc, actual, sample))) {
     dds_istream_t is;
     dds_istream_init(&is, actual, copy, xcdr);
     memset(sample, 0, desc->m_size);
     dds_stream_read_sample(&is, sample, &st);
     dds_istream_fini(&is);
-    rc = xcdr == 2 && reencoded_size(desc, sample) != actual ? TWB_EPARSE : 0;
+    rc = xcdr == 2 && !read_whole(id, desc, sample, actual) ? TWB_EPARSE : 0;
     if (rc != 0)
       dds_sample_free(sample, desc, DDS_FREE_CONTENTS);
   }
