@@ -5,11 +5,13 @@
  * same names) and takes its QoS from the endpoint it is to meet, so it
  * differs from today's programs in the type alone.
  *
- *   sys_v1 sub COUNT [--domain D]   waits for a TwinEstimate writer, reads
+ *   sys_v1 sub COUNT [--domain D]   waits for a TwinEstimate writer (of the
+ *       contract's QoS: one with a deadline, as the twin's), reads
  *       COUNT estimates with its QoS; prints "read N estimates of vehicles
  *       A..B, P with trajectory points, horizons H1..H2 s"
  *   sys_v1 pub COUNT VEHICLE [--domain D]   waits for a TwinEstimate
- *       reader, writes COUNT estimates of VEHICLE at 100 Hz, 8 trajectory
+ *       reader of the contract's QoS (the monitor's, not a recorder's),
+ *       writes COUNT estimates of VEHICLE at 100 Hz, 8 trajectory
  *       points each in the old member, every tenth with its points' times
  *       going back (a monitor reading them must refuse those); prints
  *       "wrote N estimates, M with times going back"
@@ -19,6 +21,7 @@
  * found within 10 s; 2 for bad arguments (one line on stderr). */
 #include <inttypes.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -83,8 +86,17 @@ static int parse(int argc, char **argv, v1_opts *o)
   return 0;
 }
 
-/* The QoS of the first endpoint of TOPIC that builtin reader rd shows within
- * WAIT_NS (a copy, the caller's), or NULL. */
+/* Whether ep is an endpoint of the contract's QoS on TOPIC: its readers
+ * and writers set a deadline (a tool's reader, tiltwin-topic record's,
+ * asks none, and a writer offering none would not match the monitor). */
+static bool contract_endpoint(const dds_builtintopic_endpoint_t *ep)
+{
+  dds_duration_t deadline;
+  return strcmp(ep->topic_name, TOPIC) == 0 && dds_qget_deadline(ep->qos, &deadline) && deadline != DDS_INFINITY;
+}
+
+/* The QoS of the first contract endpoint of TOPIC that builtin reader rd
+ * shows within WAIT_NS (a copy, the caller's), or NULL. */
 static dds_qos_t *peer_qos(dds_entity_t pp, dds_entity_t rd)
 {
   dds_entity_t ws = dds_create_waitset(pp), cond = dds_create_readcondition(rd, DDS_ANY_STATE);
@@ -98,7 +110,7 @@ static dds_qos_t *peer_qos(dds_entity_t pp, dds_entity_t rd)
     (void)dds_waitset_wait_until(ws, NULL, 0, end);
     while (qos == NULL && dds_take(rd, buf, &si, 1, 1) > 0) {
       const dds_builtintopic_endpoint_t *ep = buf[0];
-      if (si.valid_data && strcmp(ep->topic_name, TOPIC) == 0 && (qos = dds_create_qos()) != NULL)
+      if (si.valid_data && contract_endpoint(ep) && (qos = dds_create_qos()) != NULL)
         (void)dds_copy_qos(qos, ep->qos);
       (void)dds_return_loan(rd, buf, 1);
     }

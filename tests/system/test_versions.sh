@@ -55,7 +55,7 @@ proc_stop "$MON_PID" || fail "monitor exit status $?"
 proc_stop "$TREC_PID" || fail "tiltwin-topic record exit status $?"
 "$TOPIC" export "$WORK/v1.db" --jsonl >"$WORK/v1.jsonl" 2>"$WORK/export.err" || fail "tiltwin-topic export: exit status $?"
 n=$(grep -c '"trajectory": \[{"t": ' "$WORK/v1.jsonl")
-echo "recording of then: $n of $(wc -l <"$WORK/v1.jsonl") estimates exported with their points in trajectory"
+echo "recording of then: $n of the $(wc -l <"$WORK/v1.jsonl") messages exported are estimates with their points in trajectory"
 [ "$n" -eq 100 ] || fail "tiltwin-topic exported $n, not 100, of the estimates of then with their points"
 echo "writer of then: $(cat "$WORK/v1pub.out")"
 grep -qx "wrote 100 estimates, 10 with times going back" "$WORK/v1pub.out" || fail "sys_v1 pub did not write them"
