@@ -3,6 +3,8 @@
 
 #include <stddef.h>
 
+#include "twb_error.h"
+
 static void attach_seq(dds_sequence_float *q, float *buf)
 {
   q->_buffer = buf;
@@ -17,6 +19,23 @@ void tw_traj_attach(tiltwin_TwinEstimate *e, tw_traj_store *s)
   attach_seq(&e->traj_angle, s->angle);
   attach_seq(&e->traj_rate, s->rate);
   e->trajectory._length = 0;
+}
+
+static int reserve_seq(dds_sequence_float *q)
+{
+  if (q->_buffer == NULL && (q->_buffer = dds_sequence_float_allocbuf(tiltwin_MAX_PRED)) == NULL)
+    return TWB_ENOMEM;
+  q->_maximum = tiltwin_MAX_PRED;
+  q->_release = true;
+  return TWB_OK;
+}
+
+int tw_traj_reserve(tiltwin_TwinEstimate *e)
+{
+  if (reserve_seq(&e->traj_t) != TWB_OK || reserve_seq(&e->traj_angle) != TWB_OK ||
+      reserve_seq(&e->traj_rate) != TWB_OK)
+    return TWB_ENOMEM;
+  return TWB_OK;
 }
 
 void tw_traj_set(tiltwin_TwinEstimate *e, uint32_t k, float t, float angle, float rate)

@@ -23,6 +23,12 @@ typedef struct tw_traj_store {
  * the old trajectory member empty. */
 void tw_traj_attach(tiltwin_TwinEstimate *e, tw_traj_store *s);
 
+/* Gives e (zeroed, or as tw_traj_reserve left it) traj_* sequences of its
+ * own, MAX_PRED points each, dds_alloc'd and released with e: a reader's
+ * sample that takes after take refill without allocating. Returns 0 or
+ * TWB_ENOMEM (what was allocated stays e's, released with it). */
+int tw_traj_reserve(tiltwin_TwinEstimate *e);
+
 /* Sets point k (k < MAX_PRED) of an estimate tw_traj_attach has prepared:
  * t s after its state, angle rad, rate rad/s. */
 void tw_traj_set(tiltwin_TwinEstimate *e, uint32_t k, float t, float angle, float rate);

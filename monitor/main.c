@@ -18,6 +18,7 @@
 #include "tw_dds.h"
 #include "twb_data.h"
 #include "tw_qos.h"
+#include "tw_traj.h"
 #include "twh_server.h"
 #include "twmon_core.h"
 #include "twmon_http.h"
@@ -44,8 +45,20 @@ static void on_usr1(int sig)
   summary_flag = 1;
 }
 
+/* The readers (app.own is indexed by them). */
+typedef enum rd_kind { RD_STATE, RD_EST, RD_TRUTH } rd_kind;
+#define RD_KINDS 3
+
+/* A reader's own samples, which every take refills: a loan would be
+ * handed out, zeroed and its estimates' sequences freed and allocated again
+ * each take (a tenth of the monitor's CPU at 250 vehicles, perf). */
+typedef struct own_samples {
+  void *p[BATCH];
+} own_samples;
+
 typedef struct app {
   twmon_opts o;
+  own_samples own[RD_KINDS];
   dds_entity_t pp, rd_state, rd_est, rd_truth, wr_alert, ws;
   twmon_recorder *rec;
   twmon *mon;
@@ -202,8 +215,6 @@ static void on_estimate(app *a, const tiltwin_TwinEstimate *e, dds_instance_hand
             e->vehicle_id, (unsigned long long)e->seq, why);
 }
 
-typedef enum rd_kind { RD_STATE, RD_EST, RD_TRUTH } rd_kind;
-
 static uint32_t vehicle_of(rd_kind k, const void *p)
 {
   switch (k) {
@@ -230,13 +241,43 @@ static void dispatch(app *a, rd_kind k, const void *p, const dds_sample_info_t *
     instance_change(a, vehicle_of(k, p), si, k == RD_STATE ? TWMON_SRC_PLANT : TWMON_SRC_TWIN);
 }
 
-/* Takes everything waiting on reader rd (loaned samples). 0, or -1 on error. */
+static const dds_topic_descriptor_t *desc_of(rd_kind k)
+{
+  static const dds_topic_descriptor_t *const d[RD_KINDS] = {&tiltwin_ChassisState_desc, &tiltwin_TwinEstimate_desc,
+                                                            &tiltwin_PlantTruth_desc};
+  return d[k];
+}
+
+/* Every reader's own samples, zeroed, the estimates' trajectories reserved
+ * (tw_traj_reserve). 0, or -1 out of memory (reported; own_free frees what
+ * was made). */
+static int own_make(app *a)
+{
+  for (int k = 0; k < RD_KINDS; k++)
+    for (int i = 0; i < BATCH; i++)
+      if ((a->own[k].p[i] = dds_alloc(desc_of(k)->m_size)) == NULL ||
+          (k == RD_EST && tw_traj_reserve(a->own[k].p[i]) != TWB_OK)) {
+        fprintf(stderr, "tiltwin-monitor: out of memory for the readers' samples\n");
+        return -1;
+      }
+  return 0;
+}
+
+static void own_free(app *a)
+{
+  for (int k = 0; k < RD_KINDS; k++)
+    for (int i = 0; i < BATCH; i++)
+      if (a->own[k].p[i] != NULL)
+        dds_sample_free(a->own[k].p[i], desc_of(k), DDS_FREE_ALL);
+}
+
+/* Takes everything waiting on reader rd into its own samples. 0, or -1 on
+ * error. */
 static int drain(app *a, dds_entity_t rd, rd_kind k)
 {
-  void *buf[BATCH];
+  void **buf = a->own[k].p;
   dds_sample_info_t si[BATCH];
   for (;;) {
-    buf[0] = NULL;
     dds_return_t n = dds_take(rd, buf, si, BATCH, BATCH);
     if (n < 0) {
       fprintf(stderr, "tiltwin-monitor: dds_take: %s\n", dds_strretcode(n));
@@ -246,8 +287,6 @@ static int drain(app *a, dds_entity_t rd, rd_kind k)
     for (int i = 0; i < n; i++)
       dispatch(a, k, buf[i], &si[i]);
     a->taken_ns = 0;
-    if (n > 0)
-      (void)dds_return_loan(rd, buf, n);
     if (n < BATCH)
       return 0;
   }
@@ -580,7 +619,7 @@ int main(int argc, char **argv)
   if (a.o.http != NULL && (status = http_setup(&a)) != 0)
     goto delete_dds;
   status = 1;
-  if (dds_setup(&a) != 0)
+  if (own_make(&a) != 0 || dds_setup(&a) != 0)
     goto delete_dds;
   if (log_setup(&a) != 0) {
     status = 2;
@@ -602,6 +641,7 @@ delete_dds:
   twmon_recorder_close(a.rec);
   if (a.pp > 0)
     tw_dds_participant_delete(a.pp);
+  own_free(&a);
   twmon_destroy(a.mon);
   fflush(stdout);
   return status;

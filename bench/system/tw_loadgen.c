@@ -346,16 +346,6 @@ static void own_samples_free(fleet_rx *x)
       tiltwin_TwinEstimate_free(x->own[k], DDS_FREE_ALL);
 }
 
-/* A sequence of floats of e's allocated at its largest; 0, or -1. */
-static int floats_make(dds_sequence_float *q)
-{
-  if ((q->_buffer = dds_sequence_float_allocbuf(tiltwin_MAX_PRED)) == NULL)
-    return -1;
-  q->_maximum = tiltwin_MAX_PRED;
-  q->_release = true;
-  return 0;
-}
-
 /* The estimate listener's own samples, their trajectories (today's form,
  * tw_traj.h) allocated at their largest; 0, or -1 out of memory (what was
  * made, freed). */
@@ -363,8 +353,7 @@ static int own_samples_make(fleet_rx *x)
 {
   for (int k = 0; k < RX_BATCH; k++) {
     tiltwin_TwinEstimate *e = x->own[k] = tiltwin_TwinEstimate__alloc();
-    if (e == NULL || floats_make(&e->traj_t) != 0 || floats_make(&e->traj_angle) != 0 ||
-        floats_make(&e->traj_rate) != 0) {
+    if (e == NULL || tw_traj_reserve(e) != 0) {
       own_samples_free(x);
       return -1;
     }
