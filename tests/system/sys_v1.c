@@ -160,7 +160,9 @@ static int64_t mono_ns(void)
   return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
 }
 
-/* Estimate k of the vehicle, calm, about the right edge, its data time now
+/* Estimate k of the vehicle, calm, about the right edge (the monitor tests' and
+ * bench's calm estimate, in the type of then: no code of theirs links here),
+ * its data time now
  * on the host's monotonic clock (as a twin stamps its state's). */
 static void make_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint32_t vehicle, long k, int back)
 {
@@ -185,23 +187,32 @@ static void make_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint3
   e->trajectory._release = false;
 }
 
-static int publish(dds_entity_t pp, dds_entity_t tp, const v1_opts *o)
+/* A writer (or reader) of topic tp with the QoS of the first contract
+ * reader (writer) found; < 0 after a line on stderr. */
+static dds_entity_t endpoint_like_peer(dds_entity_t pp, dds_entity_t tp, int writer)
 {
-  dds_entity_t subs = dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, NULL, NULL), wr;
-  dds_qos_t *peer = subs < 0 ? NULL : peer_qos(pp, subs), *q = peer == NULL ? NULL : own_qos(peer, 1);
-  tiltwin_TiltPoint pts[NPTS];
-  long back = 0;
+  dds_entity_t builtin = writer ? DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION : DDS_BUILTIN_TOPIC_DCPSPUBLICATION;
+  dds_entity_t seen = dds_create_reader(pp, builtin, NULL, NULL), ep;
+  dds_qos_t *peer = seen < 0 ? NULL : peer_qos(pp, seen), *q = peer == NULL ? NULL : own_qos(peer, writer);
   dds_delete_qos(peer);
   if (q == NULL) {
-    fprintf(stderr, PROG ": no reader of " TOPIC " found within 10 s\n");
-    return 1;
+    fprintf(stderr, PROG ": no %s of " TOPIC " found within 10 s\n", writer ? "reader" : "writer");
+    return DDS_RETCODE_TIMEOUT;
   }
-  wr = dds_create_writer(pp, tp, q, NULL);
+  ep = writer ? dds_create_writer(pp, tp, q, NULL) : dds_create_reader(pp, tp, q, NULL);
   dds_delete_qos(q);
-  if (wr < 0) {
-    fprintf(stderr, PROG ": cannot create the writer: %s\n", dds_strretcode(wr));
+  if (ep < 0)
+    fprintf(stderr, PROG ": cannot create the %s: %s\n", writer ? "writer" : "reader", dds_strretcode(ep));
+  return ep;
+}
+
+static int publish(dds_entity_t pp, dds_entity_t tp, const v1_opts *o)
+{
+  dds_entity_t wr = endpoint_like_peer(pp, tp, 1);
+  tiltwin_TiltPoint pts[NPTS];
+  long back = 0;
+  if (wr < 0)
     return 1;
-  }
   dds_sleepfor(DDS_MSECS(500)); /* the reader matches the new writer */
   for (long k = 0; k < o->count; k++) {
     tiltwin_TwinEstimate e;
@@ -240,21 +251,15 @@ static void note(v1_seen *s, const tiltwin_TwinEstimate *e)
 
 static int subscribe(dds_entity_t pp, dds_entity_t tp, const v1_opts *o)
 {
-  dds_entity_t pubs = dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, NULL, NULL), rd, ws, cond;
-  dds_qos_t *peer = pubs < 0 ? NULL : peer_qos(pp, pubs), *q = peer == NULL ? NULL : own_qos(peer, 0);
+  dds_entity_t rd = endpoint_like_peer(pp, tp, 0), ws, cond;
   v1_seen seen = {0};
   dds_time_t end = dds_time() + WAIT_NS;
-  dds_delete_qos(peer);
-  if (q == NULL) {
-    fprintf(stderr, PROG ": no writer of " TOPIC " found within 10 s\n");
+  if (rd < 0)
     return 1;
-  }
-  rd = dds_create_reader(pp, tp, q, NULL);
-  dds_delete_qos(q);
   ws = dds_create_waitset(pp);
-  cond = rd < 0 ? rd : dds_create_readcondition(rd, DDS_ANY_STATE);
-  if (rd < 0 || ws < 0 || cond < 0 || dds_waitset_attach(ws, cond, 0) < 0) {
-    fprintf(stderr, PROG ": cannot create the reader: %s\n", dds_strretcode(rd < 0 ? rd : cond));
+  cond = dds_create_readcondition(rd, DDS_ANY_STATE);
+  if (ws < 0 || cond < 0 || dds_waitset_attach(ws, cond, 0) < 0) {
+    fprintf(stderr, PROG ": cannot wait on the reader: %s\n", dds_strretcode(ws < 0 ? ws : cond));
     return 1;
   }
   while (seen.n < o->count && dds_time() < end) {
