@@ -160,10 +160,10 @@ static int64_t mono_ns(void)
   return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
 }
 
-/* Estimate k of the vehicle, calm, about the right edge (the monitor tests' and
- * bench's calm estimate, in the type of then: no code of theirs links here),
- * its data time now
- * on the host's monotonic clock (as a twin stamps its state's). */
+/* Estimate k of the vehicle, calm, about the right edge (the monitor tests'
+ * and bench's calm estimate, in the type of then: no code of theirs links
+ * here), its data time now on the host's monotonic clock (as a twin stamps
+ * its state's). */
 static void make_estimate(tiltwin_TwinEstimate *e, tiltwin_TiltPoint *pts, uint32_t vehicle, long k, int back)
 {
   memset(e, 0, sizeof *e);
