@@ -29,17 +29,16 @@ static int roll_sign_of(const tiltwin_TwinEstimate *e)
  * 0.1 s), so there the largest sample is the peak. */
 static double trajectory_peak(const tiltwin_TwinEstimate *e, int smooth)
 {
-  const float *a = e->traj_angle._buffer; /* the engine's own estimate: today's form (tw_traj.h) */
   uint32_t n = tw_traj_length(e), k = 0;
   double y0, y1, y2, den;
   for (uint32_t i = 1; i < n; i++)
-    if (a[i] > a[k])
+    if (tw_traj_point(e, i).angle > tw_traj_point(e, k).angle)
       k = i;
   if (!smooth || k == 0 || k + 1 >= n)
-    return a[k];
-  y0 = a[k - 1];
-  y1 = a[k];
-  y2 = a[k + 1];
+    return tw_traj_point(e, k).angle;
+  y0 = tw_traj_point(e, k - 1).angle;
+  y1 = tw_traj_point(e, k).angle;
+  y2 = tw_traj_point(e, k + 1).angle;
   den = y0 - 2.0 * y1 + y2; /* < 0 at a strict maximum */
   return den < 0.0 ? y1 - (y0 - y2) * (y0 - y2) / (8.0 * den) : y1;
 }
