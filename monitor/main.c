@@ -51,7 +51,8 @@ typedef enum rd_kind { RD_STATE, RD_EST, RD_TRUTH } rd_kind;
 
 /* A reader's own samples, which every take refills: a loan would be
  * handed out, zeroed and its estimates' sequences freed and allocated again
- * each take (a tenth of the monitor's CPU at 250 vehicles, perf). */
+ * each take (9 % of the monitor's CPU at 250 vehicles: perf,
+ * bench/system/README.md). */
 typedef struct own_samples {
   void *p[BATCH];
 } own_samples;
